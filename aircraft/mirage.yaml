@@ -1,0 +1,41 @@
+# Dassault Mirage — delta-wing fighter (course data; rates in the k = 1, V* = V_ref convention).
+name: Mirage
+description: Delta-wing fighter, course data set
+model: longitudinal
+
+mass:
+  m: 7400 kg
+  Iyy: 5.4e4 kg m^2
+  Ixx: 0.9e4 kg m^2
+  Izz: 6e4 kg m^2
+  Ixz: 1.8e3 kg m^2
+
+geometry:
+  S: 36 m^2
+  c: 5.25 m
+  b: 5.25 m          # as given in the course table
+
+aero:
+  rates: {length: c, factor: 1, speed: 250 m/s}
+  CL: {zero: 0, alpha: 2.204, q: 0, elevator: 0.7}
+  CD: {zero: 0.015, k1: 0, k2: 0.4}
+  Cm: {zero: 0, alpha: -0.17, q: -0.2, alphadot: -0.225, elevator: -0.45}
+
+propulsion:
+  T_max: 40000 N
+  rho_0: 1.225 kg/m^3
+  V_0: 100 m/s
+  n_V: 0
+  n_rho: 1
+  alpha_F: 0 deg
+  x_F: 0 m
+  z_F: 0 m
+
+controls:
+  throttle: {min: 0, max: 1}
+  elevator: {min: -20 deg, max: 20 deg}
+
+limits:
+  alpha: {min: -10 deg, max: 25 deg}
+
+flying_qualities: {class: IV, category: A}

@@ -1,0 +1,330 @@
+"""1976 U.S. Standard Atmosphere (ISA) written with CasADi operations.
+
+The model covers the seven layers of the 1976 U.S. Standard Atmosphere from sea
+level up to 84 852 m geopotential altitude (about 86 km geometric). Every
+operation is a CasADi operation and the layer is selected with
+:func:`casadi.if_else`, so the same code works on CasADi ``SX``/``MX`` symbols
+(derivatives such as ``d rho / dH`` are exact through :func:`casadi.jacobian`)
+and, through a cached :class:`casadi.Function`, on plain floats and NumPy arrays.
+
+Outside the standard range the model is extrapolated:
+
+* below 0 m the first (troposphere) layer is extended with its lapse rate of
+  -6.5 K/km; this is the usual convention and is valid down to -5 km and beyond;
+* above 84 852 m the last layer (lapse rate -2.0 K/km) is extended. This is not
+  part of the standard; the temperature reaches zero near 178 km geopotential,
+  beyond which the results are meaningless (NaN).
+
+Within a layer the exact closed forms of the hydrostatic equation are used::
+
+    gradient layer (L != 0):  T = T_b + L (H - H_b),  p = p_b (T / T_b) ** (-g0 / (R L))
+    isothermal layer (L = 0): T = T_b,                p = p_b exp(-g0 (H - H_b) / (R T_b))
+
+with density ``rho = p / (R T)`` and speed of sound ``a = sqrt(gamma R T)``.
+The base pressures ``p_b`` are computed once at import from the layer table and
+the sea-level pressure, so they cannot disagree with the formulas above.
+
+Examples
+--------
+>>> import casadi as ca
+>>> from symflight.atmosphere import isa, isa_numeric
+>>> round(isa_numeric(0.0).density, 4)
+1.225
+>>> H = ca.SX.sym("H")
+>>> drho_dH = ca.jacobian(isa(H).density, H)
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from itertools import pairwise
+from typing import NamedTuple
+
+import casadi as ca
+import numpy as np
+
+__all__ = [
+    "ALTITUDE_MODES",
+    "BASE_PRESSURES",
+    "EARTH_RADIUS",
+    "G0",
+    "GAMMA_AIR",
+    "H_TOP",
+    "LAYERS",
+    "M0",
+    "P0",
+    "RHO0",
+    "R_AIR",
+    "R_STAR",
+    "T0",
+    "AtmosphereState",
+    "geometric_to_geopotential",
+    "geopotential_to_geometric",
+    "isa",
+    "isa_numeric",
+]
+
+#: A scalar altitude or atmospheric quantity: a float or a CasADi expression.
+Expr = float | ca.SX | ca.MX | ca.DM
+
+# ---------------------------------------------------------------------------
+# Constants (U.S. Standard Atmosphere 1976)
+# ---------------------------------------------------------------------------
+
+#: Standard gravitational acceleration [m/s^2].
+G0: float = 9.80665
+#: Universal gas constant as used by the 1976 standard [J/(kmol K)].
+R_STAR: float = 8314.32
+#: Sea-level mean molar mass of air [kg/kmol].
+M0: float = 28.9644
+#: Specific gas constant of air, ``R_STAR / M0`` [J/(kg K)] (about 287.05307).
+R_AIR: float = R_STAR / M0
+#: Ratio of specific heats of air [-].
+GAMMA_AIR: float = 1.4
+#: Sea-level temperature [K].
+T0: float = 288.15
+#: Sea-level pressure [Pa].
+P0: float = 101325.0
+#: Sea-level density [kg/m^3] (the tabulated value; the model gives 1.2250 to 5 digits).
+RHO0: float = 1.225
+#: Effective Earth radius used for the geopotential conversion [m].
+EARTH_RADIUS: float = 6356766.0
+
+#: Layer table: ``(base geopotential altitude [m], base temperature [K], lapse rate [K/m])``.
+LAYERS: tuple[tuple[float, float, float], ...] = (
+    (0.0, 288.15, -0.0065),
+    (11000.0, 216.65, 0.0),
+    (20000.0, 216.65, 0.001),
+    (32000.0, 228.65, 0.0028),
+    (47000.0, 270.65, 0.0),
+    (51000.0, 270.65, -0.0028),
+    (71000.0, 214.65, -0.002),
+)
+#: Top of the standard (geopotential altitude [m]); the last layer is extended above it.
+H_TOP: float = 84852.0
+
+#: Accepted values of the ``altitude`` argument of :func:`isa` and :func:`isa_numeric`.
+ALTITUDE_MODES: tuple[str, ...] = ("geopotential", "geometric")
+
+
+def _layer_temperature(h: Expr, h_b: float, t_b: float, lapse: float) -> Expr:
+    """Temperature within one layer (linear in geopotential altitude)."""
+    if lapse == 0.0:  # decided on the table constant, never on ``h``
+        return t_b + 0.0 * h
+    return t_b + lapse * (h - h_b)
+
+
+def _layer_pressure(
+    h: Expr, temperature: Expr, h_b: float, t_b: float, lapse: float, p_b: float
+) -> Expr:
+    """Pressure within one layer from the exact hydrostatic closed form."""
+    if lapse == 0.0:  # decided on the table constant, never on ``h``
+        return p_b * ca.exp(-G0 * (h - h_b) / (R_AIR * t_b))
+    return p_b * (temperature / t_b) ** (-G0 / (R_AIR * lapse))
+
+
+def _compute_base_pressures() -> tuple[float, ...]:
+    """Integrate the layer table upwards from ``P0`` with the closed forms."""
+    pressures = [P0]
+    for (h_b, t_b, lapse), (h_next, _, _) in pairwise(LAYERS):
+        if lapse == 0.0:
+            p_next = pressures[-1] * math.exp(-G0 * (h_next - h_b) / (R_AIR * t_b))
+        else:
+            t_next = t_b + lapse * (h_next - h_b)
+            p_next = pressures[-1] * (t_next / t_b) ** (-G0 / (R_AIR * lapse))
+        pressures.append(p_next)
+    return tuple(pressures)
+
+
+def _check_layer_table() -> None:
+    """Check that base temperatures are continuous and altitudes increase."""
+    for (h_b, t_b, lapse), (h_next, t_next, _) in pairwise(LAYERS):
+        if not h_next > h_b:
+            raise AssertionError("layer base altitudes must increase")
+        if not math.isclose(t_b + lapse * (h_next - h_b), t_next, rel_tol=0.0, abs_tol=1e-9):
+            raise AssertionError(f"temperature discontinuity at {h_next} m")
+
+
+_check_layer_table()
+
+#: Base pressure of each layer in :data:`LAYERS` [Pa], computed at import.
+BASE_PRESSURES: tuple[float, ...] = _compute_base_pressures()
+
+
+class AtmosphereState(NamedTuple):
+    """Atmospheric state at one altitude.
+
+    Attributes
+    ----------
+    temperature : float or casadi.SX or casadi.MX or casadi.DM or numpy.ndarray
+        Static temperature [K].
+    pressure : float or casadi.SX or casadi.MX or casadi.DM or numpy.ndarray
+        Static pressure [Pa].
+    density : float or casadi.SX or casadi.MX or casadi.DM or numpy.ndarray
+        Density [kg/m^3].
+    speed_of_sound : float or casadi.SX or casadi.MX or casadi.DM or numpy.ndarray
+        Speed of sound [m/s].
+    """
+
+    temperature: Expr | np.ndarray
+    pressure: Expr | np.ndarray
+    density: Expr | np.ndarray
+    speed_of_sound: Expr | np.ndarray
+
+
+def geometric_to_geopotential(z: Expr) -> Expr:
+    """Convert geometric altitude to geopotential altitude.
+
+    Parameters
+    ----------
+    z : float or numpy.ndarray or casadi.SX or casadi.MX or casadi.DM
+        Geometric altitude above mean sea level [m].
+
+    Returns
+    -------
+    float or numpy.ndarray or casadi.SX or casadi.MX or casadi.DM
+        Geopotential altitude ``H = r0 z / (r0 + z)`` [m] with
+        ``r0 =`` :data:`EARTH_RADIUS`; same type as `z`.
+    """
+    return EARTH_RADIUS * z / (EARTH_RADIUS + z)
+
+
+def geopotential_to_geometric(h: Expr) -> Expr:
+    """Convert geopotential altitude to geometric altitude.
+
+    Parameters
+    ----------
+    h : float or numpy.ndarray or casadi.SX or casadi.MX or casadi.DM
+        Geopotential altitude [m].
+
+    Returns
+    -------
+    float or numpy.ndarray or casadi.SX or casadi.MX or casadi.DM
+        Geometric altitude ``z = r0 H / (r0 - H)`` [m] with
+        ``r0 =`` :data:`EARTH_RADIUS`; same type as `h`. Inverse of
+        :func:`geometric_to_geopotential`.
+    """
+    return EARTH_RADIUS * h / (EARTH_RADIUS - h)
+
+
+def _check_altitude_mode(altitude: object) -> None:
+    if not isinstance(altitude, str) or altitude not in ALTITUDE_MODES:
+        allowed = ", ".join(repr(m) for m in ALTITUDE_MODES)
+        raise ValueError(f"altitude must be one of {allowed}; got {altitude!r}")
+
+
+def _isa_expr(h: Expr) -> AtmosphereState:
+    """Evaluate the model on a CasADi expression of geopotential altitude."""
+    temperature = None
+    pressure = None
+    # Build the nested selection from the top layer downwards:
+    #   if H < H_1: layer 0 elif H < H_2: layer 1 ... else: last layer.
+    # Layer 0 therefore also covers H < 0 and the last layer H > H_TOP.
+    for i in reversed(range(len(LAYERS))):
+        h_b, t_b, lapse = LAYERS[i]
+        t_i = _layer_temperature(h, h_b, t_b, lapse)
+        p_i = _layer_pressure(h, t_i, h_b, t_b, lapse, BASE_PRESSURES[i])
+        if temperature is None:
+            temperature, pressure = t_i, p_i
+        else:
+            upper_base = LAYERS[i + 1][0]
+            temperature = ca.if_else(h < upper_base, t_i, temperature)
+            pressure = ca.if_else(h < upper_base, p_i, pressure)
+    density = pressure / (R_AIR * temperature)
+    speed_of_sound = ca.sqrt(GAMMA_AIR * R_AIR * temperature)
+    return AtmosphereState(temperature, pressure, density, speed_of_sound)
+
+
+def isa(h: Expr, altitude: str = "geopotential") -> AtmosphereState:
+    """International Standard Atmosphere (U.S. Standard Atmosphere 1976).
+
+    Parameters
+    ----------
+    h : float or casadi.SX or casadi.MX or casadi.DM
+        Altitude above mean sea level [m]. A CasADi expression (scalar, or a
+        matrix evaluated element-wise) gives CasADi expressions whose
+        derivatives with respect to `h` are exact. A float, int or NumPy array
+        is evaluated numerically through :func:`isa_numeric`.
+    altitude : {"geopotential", "geometric"}, optional
+        Kind of altitude `h` is. ``"geometric"`` altitudes are converted with
+        :func:`geometric_to_geopotential` first. Default ``"geopotential"``.
+
+    Returns
+    -------
+    AtmosphereState
+        ``(temperature [K], pressure [Pa], density [kg/m^3], speed_of_sound [m/s])``,
+        of the same kind as `h` (CasADi expressions, or floats / NumPy arrays).
+
+    Raises
+    ------
+    ValueError
+        If `altitude` is not one of :data:`ALTITUDE_MODES`.
+
+    Notes
+    -----
+    The layer is selected with :func:`casadi.if_else`; a layer boundary belongs
+    to the layer above it. Below 0 m the first layer is extended, and above
+    84 852 m geopotential the last layer (-2.0 K/km) is extended, which is
+    usable until the temperature approaches zero (about 178 km geopotential).
+    """
+    _check_altitude_mode(altitude)
+    if not isinstance(h, (ca.SX, ca.MX, ca.DM)):
+        return isa_numeric(h, altitude)
+    if altitude == "geometric":
+        h = geometric_to_geopotential(h)
+    return _isa_expr(h)
+
+
+@functools.cache
+def _isa_function(altitude: str) -> ca.Function:
+    """Build (once per altitude mode) a scalar CasADi Function of the model."""
+    h = ca.SX.sym("h")
+    state = isa(h, altitude)
+    return ca.Function(
+        f"isa_{altitude}",
+        [h],
+        list(state),
+        ["h"],
+        list(AtmosphereState._fields),
+    )
+
+
+def isa_numeric(h: float | np.ndarray, altitude: str = "geopotential") -> AtmosphereState:
+    """Numerical International Standard Atmosphere.
+
+    Evaluates the same model as :func:`isa` through a cached
+    :class:`casadi.Function` (one per altitude mode).
+
+    Parameters
+    ----------
+    h : float or array_like
+        Altitude above mean sea level [m].
+    altitude : {"geopotential", "geometric"}, optional
+        Kind of altitude `h` is. Default ``"geopotential"``.
+
+    Returns
+    -------
+    AtmosphereState
+        ``(temperature [K], pressure [Pa], density [kg/m^3], speed_of_sound [m/s])``
+        as Python floats if `h` is a scalar, else as NumPy arrays of the shape
+        of `h`.
+
+    Raises
+    ------
+    ValueError
+        If `altitude` is not one of :data:`ALTITUDE_MODES`.
+    """
+    _check_altitude_mode(altitude)
+    if isinstance(h, ca.DM):
+        h = h.full()
+    h_arr = np.asarray(h, dtype=float)
+    function = _isa_function(altitude)
+    if h_arr.ndim == 0:
+        values = function(float(h_arr))
+        return AtmosphereState(*(float(v) for v in values))
+    if h_arr.size == 0:
+        return AtmosphereState(*(np.empty(h_arr.shape) for _ in AtmosphereState._fields))
+    mapped = function.map(h_arr.size)
+    values = mapped(ca.DM(h_arr.reshape(1, -1)))
+    return AtmosphereState(*(np.asarray(v.full()).reshape(h_arr.shape) for v in values))
