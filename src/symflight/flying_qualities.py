@@ -767,7 +767,7 @@ class _Edge:
     bound: str
 
     def omega(self, x: float) -> float:
-        return self.c if self.kind == "const" else math.sqrt(self.c * x)
+        return math.sqrt(self.c * x) if self.kind == "cap" else self.c
 
 
 _Piece = tuple[_Edge, list[tuple[float, float]]]

@@ -86,6 +86,7 @@ def equations(
 
     atm = isa(H, options["altitude"])
     rho = atm.density
+    rho_H = ca.jacobian(rho, H) / rho  # (1/ρ) dρ/dH, exact
     qbar = 0.5 * rho * V**2
 
     length = c if options["rate_length"] == "c" else p["geometry.b"]
@@ -120,6 +121,7 @@ def equations(
     }
     outputs = {
         "rho": rho,
+        "rho_H": rho_H,
         "a": atm.speed_of_sound,
         "Mach": V / atm.speed_of_sound,
         "qbar": qbar,

@@ -1,0 +1,198 @@
+"""Checks for CI: golden linearizations and a finite-difference cross-check of A and B.
+
+``compare_golden`` re-runs the deck and condition recorded in a saved
+``symflight linearize --json`` output and lists every entry that moved;
+``fd_jacobians`` is an independent Richardson-extrapolated central difference of
+the compiled dynamics, to confirm the symbolic Jacobian.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .deck import load_deck
+from .errors import DeckError
+from .linear import LinearModel, linearize
+from .model import build_model
+from .modes import modes
+from .records import linearization_record
+from .trim import trim
+
+__all__ = ["Difference", "compare_golden", "fd_jacobians", "fd_check", "rerun_record"]
+
+
+@dataclass(frozen=True)
+class Difference:
+    """One entry that differs: where, the golden value, the new one, the relative change."""
+
+    entry: str
+    golden: float
+    current: float
+
+    @property
+    def relative(self) -> float:
+        scale = abs(self.golden)
+        return abs(self.current - self.golden) / scale if scale > 0 else math.inf
+
+
+def _resolve_deck(deck: str, golden_path: str) -> str:
+    if os.path.exists(deck):
+        return deck
+    beside = os.path.join(os.path.dirname(os.path.abspath(golden_path)), deck)
+    return beside if os.path.exists(beside) else deck
+
+
+def read_golden(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Read a saved ``linearize --json`` record (one-line errors for bad files)."""
+    source = os.fspath(path)
+    try:
+        with open(source, encoding="utf-8") as stream:
+            record = json.load(stream)
+    except FileNotFoundError:
+        raise DeckError(source, "", "file not found") from None
+    except json.JSONDecodeError as exc:
+        raise DeckError(source, "", f"expected JSON, found a syntax error: {exc.msg}", exc.lineno) from None
+    if not isinstance(record, dict):
+        raise DeckError(source, "", "expected a JSON object from 'symflight linearize --json'")
+    for key in ("deck", "condition", "states", "inputs", "A", "B", "trim"):
+        if key not in record:
+            raise DeckError(
+                source, key, "missing key (expected the output of 'symflight linearize --json')"
+            )
+    return record
+
+
+def rerun_record(record: Mapping[str, Any], golden_path: str = ".") -> dict[str, Any]:
+    """Re-run the deck, overrides, condition, states and inputs of a record."""
+    deck = load_deck(_resolve_deck(record["deck"], golden_path), record.get("set") or {})
+    model = build_model(deck)
+    op = trim(model, record["condition"])
+    lin = linearize(op, record["states"], record["inputs"])
+    return linearization_record(lin, modes(lin), record["deck"], record.get("set") or {})
+
+
+def _entries(record: Mapping[str, Any]) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for section in ("states", "controls"):
+        for name, value in record["trim"][section].items():
+            out[f"trim.{section}.{name}"] = float(value)
+    for matrix, rows, cols in (("A", "states", "states"), ("B", "states", "inputs")):
+        for i, r in enumerate(record[rows]):
+            for j, c in enumerate(record[cols]):
+                out[f"{matrix}[{r},{c}]"] = float(record[matrix][i][j])
+    for k, (re, im) in enumerate(record.get("eigenvalues", [])):
+        out[f"eigenvalues[{k}].re"] = float(re)
+        out[f"eigenvalues[{k}].im"] = float(im)
+    return out
+
+
+def compare_golden(
+    path: str | os.PathLike[str], rtol: float = 1e-9, atol: float = 1e-12
+) -> tuple[list[Difference], int]:
+    """Entries that moved beyond ``|new - old| <= rtol·|old| + atol``.
+
+    Returns
+    -------
+    differences : list of Difference
+    compared : int
+        How many entries were compared.
+    """
+    source = os.fspath(path)
+    golden = read_golden(source)
+    current = rerun_record(golden, source)
+    if list(current["states"]) != list(golden["states"]) or list(current["inputs"]) != list(
+        golden["inputs"]
+    ):
+        raise DeckError(source, "states", "the names recorded differ from the model's")
+    old, new = _entries(golden), _entries(current)
+    diffs = []
+    for key in sorted(set(old) | set(new), key=lambda k: list(old).index(k) if k in old else 1e9):
+        a, b = old.get(key, math.nan), new.get(key, math.nan)
+        if not (abs(b - a) <= rtol * abs(a) + atol):
+            diffs.append(Difference(key, a, b))
+    return diffs, len(old)
+
+
+def fd_jacobians(
+    model: Any, x: np.ndarray, u: np.ndarray, rel_step: float = 1e-3
+) -> tuple[np.ndarray, np.ndarray]:
+    """A and B by Richardson-extrapolated central differences of the compiled f.
+
+    D(h) = (f(x+h) − f(x−h))/(2h); the estimate (4·D(h/2) − D(h))/3 has error O(h⁴).
+    The step is ``rel_step·max(1, |x_j|)`` per variable.
+    """
+    p = model.param_values
+
+    def f(xv: np.ndarray, uv: np.ndarray) -> np.ndarray:
+        return np.asarray(model.f(xv, uv, p)).ravel()
+
+    def jac(which: int) -> np.ndarray:
+        base = x if which == 0 else u
+        cols = []
+        for j in range(len(base)):
+            h = rel_step * max(1.0, abs(base[j]))
+
+            def d(step: float, j: int = j) -> np.ndarray:
+                plus, minus = base.copy(), base.copy()
+                plus[j] += step
+                minus[j] -= step
+                if which == 0:
+                    return (f(plus, u) - f(minus, u)) / (2 * step)
+                return (f(x, plus) - f(x, minus)) / (2 * step)
+
+            cols.append((4 * d(h / 2) - d(h)) / 3)
+        return np.column_stack(cols)
+
+    return jac(0), jac(1)
+
+
+def fd_check(
+    lin: LinearModel, rtol: float = 1e-6, rel_step: float = 1e-3
+) -> tuple[list[Difference], float]:
+    """Compare a linear model's A and B with :func:`fd_jacobians`.
+
+    An entry fails when ``|fd - exact| > rtol·(|exact| + 1e-6·max|row|)``, i.e.
+    relative, with a floor from the largest entry of its row.
+
+    Returns
+    -------
+    differences : list of Difference
+    worst : float
+        The largest such scaled error found.
+    """
+    op = lin.operating_point
+    model = op.model
+    A_fd, B_fd = fd_jacobians(model, op.x, op.u, rel_step)
+    si = [model.state_names.index(n) for n in lin.state_names]
+    ui = [model.control_names.index(n) for n in lin.input_names]
+    A_fd, B_fd = A_fd[np.ix_(si, si)], B_fd[np.ix_(si, ui)]
+    diffs: list[Difference] = []
+    worst = 0.0
+    for name, exact, approx, cols in (
+        ("A", lin.A, A_fd, lin.state_names),
+        ("B", lin.B, B_fd, lin.input_names),
+    ):
+        for i, r in enumerate(lin.state_names):
+            floor = 1e-6 * max(np.max(np.abs(lin.A[i])), np.max(np.abs(lin.B[i])), 1e-300)
+            for j, c in enumerate(cols):
+                err = abs(approx[i, j] - exact[i, j]) / (abs(exact[i, j]) + floor)
+                worst = max(worst, err)
+                if err > rtol:
+                    diffs.append(Difference(f"{name}[{r},{c}]", exact[i, j], approx[i, j]))
+    return diffs, worst
+
+
+def difference_table(diffs: Sequence[Difference], labels: tuple[str, str] = ("golden", "now")) -> str:
+    """The table printed by ``symflight check``."""
+    width = max(12, *(len(d.entry) for d in diffs)) if diffs else 12
+    lines = [f"{'entry':<{width}} {labels[0]:>22} {labels[1]:>22} {'rel. change':>12}"]
+    for d in diffs:
+        lines.append(f"{d.entry:<{width}} {d.golden:>22.15g} {d.current:>22.15g} {d.relative:>12.3e}")
+    return "\n".join(lines)

@@ -1,0 +1,80 @@
+"""The ``symflight`` command line: a thin layer over the Python API.
+
+Every user error ends with one line on stderr and exit status 2 (1 for a trim that
+does not exist or a check that finds a difference); ``--debug`` shows tracebacks.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from ..errors import SymflightError, TrimError
+from . import check_cmd, linearize_cmd, trim_cmd
+
+__all__ = ["main", "build_parser", "COMMANDS"]
+
+#: command modules; each has ``register(subparsers)`` setting ``func`` on its parser
+COMMANDS = [trim_cmd, linearize_cmd, check_cmd]
+
+
+def _optional_commands() -> list:
+    found = []
+    for name in ("report_cmd", "simulate_cmd", "study_cmd"):
+        try:
+            module = __import__(f"{__name__}.{name}", fromlist=["register"])
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{name}":
+                raise
+            continue
+        found.append(module)
+    return found
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (exit status 2, no usage dump)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of all commands."""
+    parser = Parser(
+        prog="symflight",
+        description="Aircraft trim, exact linearization and dynamic-stability analysis.",
+    )
+    from .. import __version__
+
+    parser.add_argument("--version", action="version", version=f"symflight {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    sub.required = True
+    for module in COMMANDS + _optional_commands():
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    debug = getattr(args, "debug", False)
+    try:
+        return int(args.func(args) or 0)
+    except TrimError as exc:
+        if debug:
+            raise
+        print(f"symflight: {exc}", file=sys.stderr)
+        return 1
+    except SymflightError as exc:
+        if debug:
+            raise
+        print(f"symflight: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("symflight: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # pragma: no cover - e.g. piped into head
+        return 0

@@ -1,0 +1,143 @@
+"""Options and steps shared by the commands (deck, condition, overrides, output)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from ..deck import Deck, load_deck
+from ..errors import UsageError
+from ..model import Model, build_model
+from ..trim import OperatingPoint, trim
+from ..units import QuantityError, parse_quantity
+from ..yamlio import suggest
+
+__all__ = [
+    "add_deck_arguments",
+    "add_output_arguments",
+    "parse_assignments",
+    "parse_condition",
+    "load_and_trim",
+    "print_json",
+    "fmt_value",
+]
+
+
+def add_deck_arguments(parser: argparse.ArgumentParser, *, condition: bool = True) -> None:
+    """DECK, ``-c NAME=VALUE``, ``--set PATH=VALUE``, ``--verbose``, ``--debug``."""
+    parser.add_argument("deck", metavar="DECK", help="aircraft deck (YAML), e.g. aircraft/a310.yaml")
+    if condition:
+        parser.add_argument(
+            "-c",
+            "--condition",
+            dest="condition",
+            action="append",
+            default=[],
+            metavar="NAME=VALUE",
+            help="flight condition, e.g. -c V=250 -c H=13000ft -c gamma=3deg (SI if no unit)",
+        )
+    parser.add_argument(
+        "--set",
+        dest="set",
+        action="append",
+        default=[],
+        metavar="PATH=VALUE",
+        help="override a deck value, e.g. --set aero.Cm.alphadot=0 --set mass.m=130t",
+    )
+    add_common_flags(parser)
+
+
+def add_common_flags(parser: argparse.ArgumentParser) -> None:
+    """``--verbose`` (solver output) and ``--debug`` (tracebacks)."""
+    parser.add_argument("--verbose", action="store_true", help="show IPOPT's own output")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+
+
+def add_output_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--json``."""
+    parser.add_argument("--json", action="store_true", help="print one JSON object (SI, radians)")
+
+
+def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
+    """``["V=250", "H=4000"]`` -> ``{"V": "250", "H": "4000"}`` (one-line errors)."""
+    out: dict[str, str] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        name, value = name.strip(), value.strip()
+        if not sep or not name or not value:
+            raise UsageError(f"{option} {item}", "expected NAME=VALUE")
+        if name in out:
+            raise UsageError(f"{option} {item}", f"{name!r} given twice")
+        out[name] = value
+    return out
+
+
+def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
+    """Parse ``-c`` values with units for the model's condition names (SI out)."""
+    module = model.module
+    out: dict[str, float] = {}
+    for name, value in parse_assignments(items, "-c").items():
+        if name not in module.CONDITION:
+            raise UsageError(
+                f"-c {name}={value}",
+                f"unknown condition {name!r}; {suggest(name, list(module.CONDITION))}",
+            )
+        try:
+            number = parse_quantity(value, module.CONDITION_UNITS[name])
+        except QuantityError as exc:
+            raise UsageError(f"-c {name}={value}", str(exc)) from None
+        if not math.isfinite(number):
+            raise UsageError(f"-c {name}={value}", f"expected a finite number, found {value!r}")
+        out[name] = number
+    missing = [n for n, d in module.CONDITION.items() if d is None and n not in out]
+    if missing:
+        raise UsageError("-c", f"missing flight condition {missing[0]!r} (e.g. -c {missing[0]}=...)")
+    return out
+
+
+def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
+    """The deck with ``--set`` overrides applied."""
+    overrides = parse_assignments(args.set, "--set")
+    return load_deck(args.deck, overrides), overrides
+
+
+def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, str]]:
+    """Deck -> model -> trim for a command's arguments."""
+    deck, overrides = load(args)
+    model = build_model(deck)
+    condition = parse_condition(model, args.condition)
+    options: dict[str, Any] = {}
+    if getattr(args, "verbose", False):
+        options = {"ipopt.print_level": 5, "print_time": True}
+    return trim(model, condition, solver_options=options), overrides
+
+
+def print_json(record: Mapping[str, Any]) -> None:
+    """One JSON object on stdout (NaN/inf as null)."""
+    json.dump(_clean(record), sys.stdout, indent=2, allow_nan=False)
+    sys.stdout.write("\n")
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, Mapping):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_clean(v) for v in value]
+    return value
+
+
+def fmt_value(value: float, unit: str) -> tuple[str, str]:
+    """A value in the familiar unit for people: radians -> degrees, fraction -> %."""
+    if unit == "rad":
+        return f"{math.degrees(value):.4f}", "deg"
+    if unit == "rad/s":
+        return f"{math.degrees(value):.4f}", "deg/s"
+    if unit == "-":
+        return f"{100 * value:.3f}", "%"
+    return f"{value:.6g}", unit

@@ -1,0 +1,74 @@
+"""``symflight linearize DECK -c ... [--states ...] [--inputs ...] [--json] [--mat out.mat]``."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from ..linear import LinearModel, linearize
+from ..matfile import write_mat
+from ..modes import Mode, modes
+from ..records import linearization_record
+from .common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+from .trim_cmd import trim_table
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser("linearize", help="trim, then exact A and B and the modes")
+    add_deck_arguments(parser)
+    add_linear_arguments(parser)
+    add_output_arguments(parser)
+    parser.add_argument("--mat", metavar="FILE", help="write A, B and the names to a MATLAB file")
+    parser.set_defaults(func=run)
+
+
+def add_linear_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--states`` and ``--inputs``."""
+    parser.add_argument(
+        "--states", metavar="NAMES", help="states and their order, e.g. V,gamma,q,H,alpha"
+    )
+    parser.add_argument("--inputs", metavar="NAMES", help="inputs, e.g. throttle,elevator")
+
+
+def matrix_table(name: str, M: np.ndarray, rows: tuple[str, ...], cols: tuple[str, ...]) -> str:
+    """A matrix with row and column names."""
+    width = max(12, *(len(c) + 2 for c in cols))
+    head = f"{name:<8}" + "".join(f"{c:>{width}}" for c in cols)
+    body = [f"{r:<8}" + "".join(f"{v:>{width}.5g}" for v in row) for r, row in zip(rows, M, strict=True)]
+    return "\n".join([head, *body])
+
+
+def linear_text(lin: LinearModel, mode_list: list[Mode]) -> str:
+    """A, B, eigenvalues and one line per mode."""
+    units = ", ".join(f"{n} [{u}]" for n, u in zip(lin.state_names, lin.state_units, strict=True))
+    inputs = ", ".join(f"{n} [{u}]" for n, u in zip(lin.input_names, lin.input_units, strict=True))
+    lines = [
+        f"states: {units}",
+        f"inputs: {inputs}",
+        "",
+        matrix_table("A", lin.A, lin.state_names, lin.state_names),
+        "",
+        matrix_table("B", lin.B, lin.state_names, lin.input_names),
+        "",
+        "modes:",
+    ]
+    lines += ["  " + m.summary() for m in mode_list]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    op, overrides = load_and_trim(args)
+    lin = linearize(op, args.states, args.inputs)
+    mode_list = modes(lin)
+    if args.mat:
+        write_mat(args.mat, lin)
+    if args.json:
+        print_json(linearization_record(lin, mode_list, args.deck, overrides))
+    else:
+        print(trim_table(op, args.deck))
+        print()
+        print(linear_text(lin, mode_list))
+        if args.mat:
+            print(f"\nwrote {args.mat}")
+    return 0

@@ -1,0 +1,49 @@
+"""MATLAB ``.mat`` output of a linear model (scipy.io)."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+from scipy import io
+
+from .linear import LinearModel
+
+__all__ = ["write_mat", "read_mat"]
+
+
+def write_mat(path: str | os.PathLike[str], lin: LinearModel) -> None:
+    """Write A, B, x0, u0 and the state/input names and units (cell arrays of char).
+
+    In MATLAB: ``s = load('out.mat'); sys = ss(s.A, s.B, eye(size(s.A)), 0,
+    'StateName', s.state_names, 'InputName', s.input_names)``.
+    """
+    def cell(names: tuple[str, ...]) -> np.ndarray:
+        out = np.empty((len(names),), dtype=object)
+        out[:] = list(names)
+        return out
+
+    io.savemat(
+        os.fspath(path),
+        {
+            "A": lin.A,
+            "B": lin.B,
+            "x0": lin.x0,
+            "u0": lin.u0,
+            "state_names": cell(lin.state_names),
+            "input_names": cell(lin.input_names),
+            "state_units": cell(lin.state_units),
+            "input_units": cell(lin.input_units),
+        },
+        oned_as="column",
+    )
+
+
+def read_mat(path: str | os.PathLike[str]) -> dict[str, object]:
+    """Read back what :func:`write_mat` wrote: arrays and lists of names."""
+    raw = io.loadmat(os.fspath(path))
+    out: dict[str, object] = {k: raw[k] for k in ("A", "B")}
+    out["x0"], out["u0"] = raw["x0"].ravel(), raw["u0"].ravel()
+    for key in ("state_names", "input_names", "state_units", "input_units"):
+        out[key] = [str(np.asarray(v).ravel()[0]) for v in raw[key].ravel()]
+    return out
