@@ -785,7 +785,12 @@ def _region(
     w_range: tuple[float, float],
     points: int,
 ) -> tuple[list[_Piece], list[_Piece], Limit | None, Limit | None]:
-    """Lower and upper boundary pieces of one Level's region, and its limit-formed sides."""
+    """Lower and upper boundary pieces of one Level's region, and its limit-formed sides.
+
+    The lower boundary is the highest of the omega_sp floor, the CAP-min line and the
+    frame; the upper one the lowest of the CAP-max line and the frame; the n/alpha
+    limits cut the sides.  Both are monotonic in n/alpha, so the region is one piece.
+    """
     lowers = [_Edge("frame", w_range[0], None, "min")]
     uppers = [_Edge("frame", w_range[1], None, "max")]
     x_lo, x_hi = x_range

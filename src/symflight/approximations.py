@@ -1,0 +1,242 @@
+"""Analytic approximations of the longitudinal modes, beside the exact eigenvalues.
+
+Plain numpy, vectorised: every ``*_terms`` function takes scalars or arrays (one
+entry per flight condition), so a study evaluates them for all its points at
+once; :func:`approximations` wraps them for one :class:`~symflight.OperatingPoint`.
+
+Short period (V̇ = 0, M_F = 0, small γ, α̇ effects neglected), states (q, α)::
+
+    A = [[m_q/I_yy, m_α/I_yy], [1 − L_q/(mV), −(T + L_α)/(mV)]],  B = [m_δp/I_yy, −L_δp/(mV)]
+
+with m_q = q̄Sc·C_mq·ℓ/(kV*), m_α = q̄Sc·C_mα, L_q = q̄S·C_Lq·ℓ/(kV*), L_α = q̄S·C_Lα,
+m_δp = q̄Sc·C_mδp, L_δp = q̄S·C_Lδp (the deck's rate convention ℓ/(kV*), c/V_ref for
+the course decks).
+
+Phugoid and height mode (constant C_L and C_D, α set by the elevator), states
+(V̄ = ΔV/V_E, ΔH, γ)::
+
+    [[U_V, U_H, U_γ], [0, 0, V_E], [Γ_V, Γ_H, 0]]
+
+U_V = (n_V − 2)g/(V_E E), U_H = (n_ρ − 1)ρ_H g/(V_E E), U_γ = −g/V_E,
+Γ_V = 2g/V_E + (n_V − 2)g tan(α_E + α_F)/(V_E E),
+Γ_H = [g/V_E + (n_ρ − 1)g tan(α_E + α_F)/(V_E E)]·ρ_H, E = L/D, ρ_H = (1/ρ)dρ/dH;
+closed forms s₁ ≈ gρ_H(2n_ρ − n_V)/(V_E E(2g/V_E² − ρ_H)) (height mode),
+ω_n ≈ √(g(2g/V_E² − ρ_H)), and the phugoid's real part from the trace,
+σ ≈ (U_V − s₁)/2.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .atmosphere import G0
+
+__all__ = [
+    "short_period_terms",
+    "phugoid_terms",
+    "approximations",
+    "ENGINE_NOTE",
+    "SHORT_PERIOD_NOTE",
+]
+
+#: why the short-period approximation differs from the exact result
+SHORT_PERIOD_NOTE = (
+    "The 2x2 short-period model holds V constant and neglects C_m_alphadot "
+    "(and C_L_alphadot), the thrust moment M_F, gravity and the coupling with the "
+    "phugoid; the neglected C_m_alphadot adds damping (it enters q-dot through "
+    "alphadot = q - gammadot), so the exact damping is usually higher than the "
+    "approximation's."
+)
+
+#: how the engine type shapes the height mode
+ENGINE_NOTE = (
+    "The height-mode root s1 is proportional to (2 n_rho - n_V): the larger it is, "
+    "the more damped the height mode. Typical values: rocket 0, supersonic jet 1, "
+    "subsonic jet 2, turbofan 2-3, piston engine 3."
+)
+
+
+def short_period_terms(
+    *,
+    V: Any,
+    rho: Any,
+    T: Any,
+    m: Any,
+    Iyy: Any,
+    S: Any,
+    c: Any,
+    rate_scale: Any,
+    CL_alpha: Any,
+    CL_q: Any,
+    CL_elevator: Any,
+    Cm_alpha: Any,
+    Cm_q: Any,
+    Cm_elevator: Any,
+) -> dict[str, np.ndarray]:
+    """The 2×2 short-period model, its characteristic polynomial, ω_n and ζ.
+
+    All arguments are scalars or arrays (SI); ``rate_scale`` is ℓ/(kV*).
+
+    Returns
+    -------
+    dict
+        ``A`` (..., 2, 2) and ``B`` (..., 2) in states (q, α); ``c1``, ``c0`` of
+        λ² + c1 λ + c0; ``wn`` = √c0 (NaN if c0 ≤ 0), ``zeta`` = c1/(2 wn);
+        ``eigenvalues`` (..., 2) complex; the dimensional derivatives ``m_q``,
+        ``m_alpha``, ``L_q``, ``L_alpha``, ``m_elevator``, ``L_elevator``.
+    """
+    V, rho, T = np.asarray(V, float), np.asarray(rho, float), np.asarray(T, float)
+    qS = 0.5 * rho * V**2 * S
+    m_q = qS * c * Cm_q * rate_scale
+    m_a = qS * c * Cm_alpha
+    L_q = qS * CL_q * rate_scale
+    L_a = qS * CL_alpha
+    m_de = qS * c * Cm_elevator
+    L_de = qS * CL_elevator
+    mV = m * V
+    a11, a12 = m_q / Iyy, m_a / Iyy
+    a21, a22 = 1.0 - L_q / mV, -(T + L_a) / mV
+    A = np.stack([np.stack([a11, a12], -1), np.stack([a21 * np.ones_like(a11), a22], -1)], -2)
+    B = np.stack([m_de / Iyy, -L_de / mV], -1)
+    c1 = -m_q / Iyy + (L_a + T) / mV
+    c0 = -m_a / Iyy - m_q * (T + L_a) / (Iyy * mV) + L_q * m_a / (Iyy * mV)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        wn = np.where(c0 > 0, np.sqrt(np.abs(c0)), np.nan)
+        zeta = c1 / (2.0 * wn)
+    disc = np.sqrt((c1**2 - 4.0 * c0).astype(complex))
+    eigs = np.stack([(-c1 + disc) / 2.0, (-c1 - disc) / 2.0], -1)
+    return {
+        "A": A,
+        "B": B,
+        "c1": c1,
+        "c0": c0,
+        "wn": wn,
+        "zeta": zeta,
+        "eigenvalues": eigs,
+        "m_q": m_q,
+        "m_alpha": m_a,
+        "L_q": L_q,
+        "L_alpha": L_a,
+        "m_elevator": m_de,
+        "L_elevator": L_de,
+    }
+
+
+def phugoid_terms(
+    *, V: Any, E: Any, rho_H: Any, alpha: Any, alpha_F: Any, n_V: Any, n_rho: Any
+) -> dict[str, np.ndarray]:
+    """The 3×3 phugoid/height-mode model and its closed-form roots.
+
+    Returns
+    -------
+    dict
+        ``A`` (..., 3, 3) in states (V̄, ΔH, γ); its ``eigenvalues`` (..., 3) sorted
+        (complex pair first, positive imaginary part first, then the real root);
+        the closed forms ``s1`` (height root), ``wn`` (phugoid ω_n), ``sigma``
+        (phugoid real part, (trace − s1)/2), ``zeta`` = −σ/ω_n; and ``U_V``, ``U_H``,
+        ``U_gamma``, ``Gamma_V``, ``Gamma_H``, ``engine_factor`` = 2n_ρ − n_V.
+    """
+    g = G0
+    V, E, rho_H = np.asarray(V, float), np.asarray(E, float), np.asarray(rho_H, float)
+    tan = np.tan(np.asarray(alpha, float) + alpha_F)
+    U_V = (n_V - 2.0) * g / (V * E)
+    U_H = (n_rho - 1.0) * rho_H * g / (V * E)
+    U_g = -g / V
+    G_V = 2.0 * g / V + (n_V - 2.0) * g * tan / (V * E)
+    G_H = (g / V + (n_rho - 1.0) * g * tan / (V * E)) * rho_H
+    zero = np.zeros_like(U_V)
+    A = np.stack(
+        [
+            np.stack([U_V, U_H, U_g], -1),
+            np.stack([zero, zero, V * np.ones_like(U_V)], -1),
+            np.stack([G_V, G_H, zero], -1),
+        ],
+        -2,
+    )
+    eigs = np.linalg.eigvals(A)
+    order = np.argsort(-np.abs(eigs.imag) * 1e6 - eigs.imag, axis=-1)
+    eigs = np.take_along_axis(eigs, order, -1)
+    bracket = 2.0 * g / V**2 - rho_H
+    s1 = g * rho_H * (2.0 * n_rho - n_V) / (V * E * bracket)
+    wn = np.sqrt(g * bracket)
+    sigma = (U_V - s1) / 2.0
+    return {
+        "A": A,
+        "eigenvalues": eigs,
+        "s1": s1,
+        "wn": wn,
+        "sigma": sigma,
+        "zeta": -sigma / wn,
+        "U_V": U_V,
+        "U_H": U_H,
+        "U_gamma": U_g,
+        "Gamma_V": G_V,
+        "Gamma_H": G_H,
+        "engine_factor": 2.0 * n_rho - n_V + zero,
+    }
+
+
+def approximations(op: Any) -> dict[str, dict[str, Any]]:
+    """Both approximations at one operating point, as plain floats/lists.
+
+    Parameters
+    ----------
+    op : OperatingPoint
+
+    Returns
+    -------
+    dict
+        ``{"short_period": {...}, "phugoid_height": {...}}`` with the matrices as
+        lists, eigenvalues as ``[re, im]`` pairs and the notes.
+    """
+    model = op.model
+    out = op.outputs
+    p = model.param
+    sp = short_period_terms(
+        V=op.states["V"],
+        rho=out["rho"],
+        T=out["T"],
+        m=p("mass.m"),
+        Iyy=p("mass.Iyy"),
+        S=p("geometry.S"),
+        c=p("geometry.c"),
+        rate_scale=out["rate_scale"],
+        CL_alpha=p("aero.CL.alpha"),
+        CL_q=p("aero.CL.q"),
+        CL_elevator=p("aero.CL.elevator"),
+        Cm_alpha=p("aero.Cm.alpha"),
+        Cm_q=p("aero.Cm.q"),
+        Cm_elevator=p("aero.Cm.elevator"),
+    )
+    ph = phugoid_terms(
+        V=op.states["V"],
+        E=out["L_over_D"],
+        rho_H=out["rho_H"],
+        alpha=op.states["alpha"],
+        alpha_F=p("propulsion.alpha_F"),
+        n_V=p("propulsion.n_V"),
+        n_rho=p("propulsion.n_rho"),
+    )
+
+    def plain(d: dict[str, np.ndarray]) -> dict[str, Any]:
+        res: dict[str, Any] = {}
+        for k, v in d.items():
+            v = np.asarray(v)
+            if np.iscomplexobj(v):
+                res[k] = [[float(e.real), float(e.imag)] for e in v.ravel()]
+            elif v.ndim == 0:
+                res[k] = float(v)
+            else:
+                res[k] = v.tolist()
+        return res
+
+    return {
+        "short_period": {**plain(sp), "states": ["q", "alpha"], "note": SHORT_PERIOD_NOTE},
+        "phugoid_height": {
+            **plain(ph),
+            "states": ["V/V_E", "H", "gamma"],
+            "note": ENGINE_NOTE,
+        },
+    }
