@@ -299,25 +299,22 @@ class Deck:
 
 
 def _check_path(path: str, source: str) -> None:
+    """Refuse an override path that is not a deck value, suggesting the closest key."""
     if path in DECK_PATHS:
         return
     parts = path.split(".")
-    # find the deepest valid prefix to suggest siblings
-    for depth in range(len(parts) - 1, -1, -1):
-        prefix = ".".join(parts[:depth])
-        siblings = sorted(
-            {
-                p[len(prefix) + 1 :].split(".")[0] if prefix else p.split(".")[0]
-                for p in DECK_PATHS
-                if (p.startswith(prefix + ".") if prefix else True)
-            }
+    for depth, part in enumerate(parts):
+        prefix = parts[:depth]
+        children = sorted(
+            {p.split(".")[depth] for p in DECK_PATHS if p.split(".")[:depth] == prefix
+             and len(p.split(".")) > depth}
         )
-        if siblings and (depth == 0 or any(p.startswith(prefix + ".") for p in DECK_PATHS)):
-            leaf = parts[depth] if depth < len(parts) else ""
-            if leaf in siblings:
-                raise DeckError(source, path, "expected a path to a value, found a section")
-            raise DeckError(source, path, f"unknown key; {suggest(leaf, siblings)}")
-    raise DeckError(source, path, "unknown key")  # pragma: no cover
+        if part not in children:
+            raise DeckError(source, path, f"unknown key; {suggest(part, children)}")
+        here = ".".join(parts[: depth + 1])
+        if here in DECK_PATHS and depth + 1 < len(parts):
+            raise DeckError(source, path, f"expected a path to a value, found a key below the value {here!r}")
+    raise DeckError(source, path, "expected a path to a value, found a section")
 
 
 def load_deck(

@@ -7,6 +7,7 @@ errors into symflight's one-line messages with file, key path and line.
 
 from __future__ import annotations
 
+import difflib
 import math
 import typing
 from collections.abc import Mapping
@@ -53,7 +54,7 @@ def Choice(*choices: str) -> Any:  # noqa: N802
             return value
         listed = ", ".join(repr(c) for c in choices)
         hint = ""
-        if isinstance(value, str):
+        if isinstance(value, str) and difflib.get_close_matches(value, choices, n=1, cutoff=0.6):
             hint = " (" + suggest(value, list(choices)) + ")"
         raise ValueError(f"expected one of {listed}, found {value!r}{hint}")
 

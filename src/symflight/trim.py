@@ -290,9 +290,11 @@ def _explain(model, cond, solver, point, unknowns, condition_names, P, z0, lo, h
         unit = "°" if angle else ""
         word_hi, word_lo = ("limit", "limit") if name == "alpha" else ("max", "min")
         if value > hi[i] + 1e-9:
-            violations.append(f"needs {name} {show(value):.3g}{unit} ({word_hi} {show(hi[i]):.3g}{unit})")
+            need, lim = _distinct(show(value), show(hi[i]))
+            violations.append(f"needs {name} {need}{unit} ({word_hi} {lim}{unit})")
         elif value < lo[i] - 1e-9:
-            violations.append(f"needs {name} {show(value):.3g}{unit} ({word_lo} {show(lo[i]):.3g}{unit})")
+            need, lim = _distinct(show(value), show(lo[i]))
+            violations.append(f"needs {name} {need}{unit} ({word_lo} {lim}{unit})")
     if not violations:
         return TrimError(
             cond,
@@ -301,3 +303,12 @@ def _explain(model, cond, solver, point, unknowns, condition_names, P, z0, lo, h
             needs,
         )
     return TrimError(cond, "; ".join(violations), status, needs)
+
+
+def _distinct(value: float, limit: float) -> tuple[str, str]:
+    """Format a needed value and its limit with 3 significant digits, more if they'd look equal."""
+    for digits in range(3, 10):
+        a, b = f"{value:.{digits}g}", f"{limit:.{digits}g}"
+        if a != b:
+            return a, f"{limit:.3g}"
+    return f"{value:.10g}", f"{limit:.3g}"

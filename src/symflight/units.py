@@ -192,6 +192,8 @@ def _show(value: object) -> str:
         return repr(value)
     if value is None:
         return "nothing"
+    if isinstance(value, bool):
+        return "true" if value else "false"
     if isinstance(value, dict):
         return "a mapping"
     if isinstance(value, list):

@@ -42,12 +42,8 @@ def _construct_mapping(loader: _LineLoader, node: yaml.MappingNode) -> _Located:
             )
         key = str(key)
         if key in result:
-            raise DeckError(
-                loader.name,
-                key,
-                f"duplicate key (first given on line {result.key_lines[key]})",
-                key_node.start_mark.line + 1,
-            )
+            loader.duplicates.append((result, key, key_node.start_mark.line + 1))
+            continue
         result[key] = loader.construct_object(value_node, deep=True)
         result.key_lines[key] = key_node.start_mark.line + 1
     return result
@@ -82,6 +78,7 @@ def load_yaml(path: str | os.PathLike[str], error: type[DeckError] = DeckError) 
         raise error(source, "", f"cannot read file ({exc.__class__.__name__}: {exc})") from None
     loader = _LineLoader(text)
     loader.name = source
+    loader.duplicates = []
     try:
         data = loader.get_single_data()
     except DeckError as exc:
@@ -103,6 +100,15 @@ def load_yaml(path: str | os.PathLike[str], error: type[DeckError] = DeckError) 
         raise error(source, "", f"YAML error: {exc}") from None
     finally:
         loader.dispose()
+    if loader.duplicates:
+        mapping, key, line = loader.duplicates[0]
+        path = _path_to(data, mapping) or ()
+        raise error(
+            source,
+            join_path((*path, key)),
+            f"duplicate key (first given on line {mapping.key_lines[key]})",
+            line,
+        )
     if not isinstance(data, dict):
         found = "an empty file" if data is None else f"{type(data).__name__} {data!r}"
         raise error(source, "", f"expected a mapping of keys at the top level, found {found}", 1)
@@ -142,3 +148,14 @@ def join_path(loc: tuple[str | int, ...]) -> str:
         else:
             out += ("." if out else "") + str(part)
     return out
+
+
+def _path_to(tree: Any, target: Any, path: tuple[str | int, ...] = ()) -> tuple | None:
+    if tree is target:
+        return path
+    items = tree.items() if isinstance(tree, dict) else enumerate(tree) if isinstance(tree, list) else ()
+    for key, value in items:
+        found = _path_to(value, target, (*path, key))
+        if found is not None:
+            return found
+    return None

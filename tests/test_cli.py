@@ -1,0 +1,202 @@
+"""The command line: outputs, JSON schema, --mat round trip, check, and bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import symflight as sf
+from symflight.cli import main
+from symflight.matfile import read_mat
+
+A310 = ["aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000"]
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_trim_human(capsys):
+    code, out, err = run(capsys, "trim", *A310)
+    assert code == 0 and err == ""
+    assert "Airbus A310" in out
+    assert "  alpha              2.2672 deg\n" in out
+    assert "  throttle           80.347 %\n" in out
+    assert "converged" in out
+
+
+def test_trim_json_schema(capsys):
+    code, out, _ = run(capsys, "trim", *A310, "--set", "aero.Cm.alphadot=0", "--json")
+    record = json.loads(out)
+    assert code == 0
+    assert record["aircraft"] == "Airbus A310"
+    assert record["deck"] == "aircraft/a310.yaml"
+    assert record["set"] == {"aero.Cm.alphadot": "0"}
+    assert record["condition"] == {"V": 250.0, "H": 4000.0, "gamma": 0.0}
+    trim = record["trim"]
+    assert set(trim["states"]) == {"V", "gamma", "q", "alpha", "H", "x"}
+    assert set(trim["controls"]) == {"throttle", "elevator"}
+    assert trim["converged"] is True and trim["residual"] <= 1e-9
+    assert trim["states"]["alpha"] == pytest.approx(math.radians(2.2671712), rel=1e-6)
+
+
+def test_linearize_json_schema(capsys):
+    code, out, _ = run(capsys, "linearize", *A310, "--states", "V,gamma,q,H,alpha", "--json")
+    record = json.loads(out)
+    assert code == 0
+    for key in ("aircraft", "deck", "set", "condition", "trim", "states", "inputs", "A", "B",
+                "eigenvalues", "modes"):
+        assert key in record
+    assert record["states"] == ["V", "gamma", "q", "H", "alpha"]
+    assert record["inputs"] == ["throttle", "elevator"]
+    assert np.shape(record["A"]) == (5, 5) and np.shape(record["B"]) == (5, 2)
+    assert len(record["eigenvalues"]) == 5 and all(len(e) == 2 for e in record["eigenvalues"])
+    names = [m["name"] for m in record["modes"]]
+    assert names == ["short_period", "phugoid", "height"]
+    for m in record["modes"]:
+        assert {"name", "eigenvalues", "wn", "zeta", "period", "settling_time",
+                "time_to_half"} <= set(m)
+    # the JSON numbers are the API's numbers
+    op = sf.trim(sf.build_model(sf.load_deck("aircraft/a310.yaml")), V=250, H=4000)
+    lin = sf.linearize(op, "V,gamma,q,H,alpha")
+    np.testing.assert_array_equal(np.array(record["A"]), lin.A)
+    np.testing.assert_array_equal(np.array(record["B"]), lin.B)
+
+
+def test_linearize_human(capsys):
+    code, out, _ = run(capsys, "linearize", "aircraft/vant.yaml", "-c", "V=33", "-c", "H=30")
+    assert code == 0
+    assert "short_period" in out and "phugoid" in out and "height" in out
+    assert out.count("\nA ") == 1 and "elevator" in out
+
+
+def test_units_on_command_line(capsys):
+    code, out, _ = run(capsys, "trim", "aircraft/a310.yaml", "-c", "V=486kt", "-c", "H=13000ft",
+                       "-c", "gamma=1deg", "--json")
+    cond = json.loads(out)["condition"]
+    assert cond["V"] == pytest.approx(486 * 1852 / 3600, rel=1e-14)
+    assert cond["H"] == pytest.approx(13000 * 0.3048, rel=1e-14)
+    assert cond["gamma"] == pytest.approx(math.radians(1), rel=1e-14)
+
+
+def test_mat_round_trip(capsys, tmp_path):
+    path = tmp_path / "out.mat"
+    code, _, _ = run(capsys, "linearize", *A310, "--states", "V,gamma,q,alpha", "--inputs",
+                     "elevator", "--mat", str(path), "--json")
+    assert code == 0
+    data = read_mat(path)
+    op = sf.trim(sf.build_model(sf.load_deck("aircraft/a310.yaml")), V=250, H=4000)
+    lin = sf.linearize(op, "V,gamma,q,alpha", "elevator")
+    np.testing.assert_array_equal(data["A"], lin.A)
+    np.testing.assert_array_equal(data["B"], lin.B)
+    assert data["state_names"] == ["V", "gamma", "q", "alpha"]
+    assert data["input_names"] == ["elevator"]
+    assert data["state_units"] == ["m/s", "rad", "rad/s", "rad"]
+    np.testing.assert_array_equal(data["x0"], lin.x0)
+
+
+def test_check_golden(capsys, tmp_path):
+    golden = tmp_path / "golden.json"
+    code, out, _ = run(capsys, "linearize", *A310, "--json")
+    golden.write_text(out)
+    code, out, _ = run(capsys, "check", str(golden))
+    assert code == 0 and out.startswith("OK: ")
+    # a drifted golden file: one A entry moved by 1e-6 relative
+    record = json.loads(golden.read_text())
+    record["A"][2][3] *= 1 + 1e-6
+    golden.write_text(json.dumps(record))
+    code, out, _ = run(capsys, "check", str(golden))
+    assert code == 1
+    assert "A[q,alpha]" in out and "FAIL: 1 of" in out
+    code, out, _ = run(capsys, "check", str(golden), "--rtol", "1e-5")
+    assert code == 0
+
+
+def test_check_fd(capsys):
+    code, out, _ = run(capsys, "check", "aircraft/mirage.yaml", "-c", "V=200", "-c", "H=3000", "--fd")
+    assert code == 0 and out.startswith("OK: 35 entries")
+
+
+BAD = [
+    (["trim", "aircraft/a310.yaml", "-c", "V=250"], 2,
+     "symflight: error: -c: missing flight condition 'H' (e.g. -c H=...)"),
+    (["trim", "aircraft/a310.yaml", "-c", "V=250", "-c", "Hh=4000"], 2,
+     "symflight: error: -c Hh=4000: unknown condition 'Hh'; did you mean 'H'?"),
+    (["trim", "aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000 furlong"], 2,
+     "symflight: error: -c H=4000 furlong: expected a length (a number in m or e.g. '13000 ft'), "
+     "found unknown unit 'furlong' (known units: m, km, cm, mm, ft, in, nmi)"),
+    (["trim", "aircraft/a310.yaml", "-c", "V=fast", "-c", "H=0"], 2,
+     "symflight: error: -c V=fast: expected a speed (a number in m/s or e.g. '486 kt'), found 'fast'"),
+    (["trim", "aircraft/a310.yaml", "-c", "V250", "-c", "H=0"], 2,
+     "symflight: error: -c V250: expected NAME=VALUE"),
+    (["trim", *A310, "--set", "aero.Cm.alfa=1"], 2,
+     "symflight: error: --set aero.Cm.alfa: unknown key; did you mean 'alpha'?"),
+    (["trim", *A310, "--set", "aero.Cm.alpha=abc"], 2,
+     "symflight: error: --set aero.Cm.alpha: expected a number, found 'abc'"),
+    (["trim", *A310, "--set", "mass.m"], 2, "symflight: error: --set mass.m: expected NAME=VALUE"),
+    (["linearize", *A310, "--states", "V,gama,q"], 2,
+     "symflight: error: --states: unknown state 'gama'; did you mean 'gamma'?"),
+    (["linearize", *A310, "--states", "V,V"], 2,
+     "symflight: error: --states: expected each name once, found 'V' twice"),
+    (["linearize", *A310, "--inputs", "rudder"], 2,
+     "symflight: error: --inputs: unknown input 'rudder'; expected one of: throttle, elevator"),
+    (["trim", "aircraft/nope.yaml", "-c", "V=250", "-c", "H=0"], 2,
+     "symflight: error: aircraft/nope.yaml: file not found"),
+    (["trim", "aircraft/a310.yaml", "-c", "V=60", "-c", "H=0"], 1,
+     "symflight: no trim at V=60 m/s, H=0 m: needs alpha 24.1° (limit 20°)"),
+    (["check", "aircraft/nope.json"], 2, "symflight: error: aircraft/nope.json: file not found"),
+    (["check", "aircraft/a310.yaml"], 2,
+     "symflight: error: aircraft/a310.yaml:1: expected JSON, found a syntax error: Expecting value"),
+    (["frobnicate"], 2,
+     "symflight: error: argument COMMAND: invalid choice: 'frobnicate'"),
+]
+
+
+@pytest.mark.parametrize(("argv", "code", "message"), BAD, ids=[" ".join(b[0]) for b in BAD])
+def test_bad_command_line(capsys, argv, code, message):
+    with pytest.raises(SystemExit) if argv == ["frobnicate"] else _nothing() as info:
+        got, out, err = run(capsys, *argv)
+    if argv == ["frobnicate"]:
+        got = info.value.code
+        err = capsys.readouterr().err
+    assert got == code
+    assert err.startswith(message)
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+class _nothing:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc):
+        return False
+
+
+def test_bad_deck_through_cli_and_debug(capsys, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(open("aircraft/a310.yaml").read().replace("alpha: -1.246", "alpha: abc"))
+    code, _, err = run(capsys, "trim", str(bad), "-c", "V=250", "-c", "H=0")
+    assert code == 2
+    assert err == f"symflight: error: {bad}:23 aero.Cm.alpha: expected a number, found 'abc'\n"
+    with pytest.raises(sf.DeckError):
+        main(["trim", str(bad), "-c", "V=250", "-c", "H=0", "--debug"])
+
+
+def test_entry_points_cold():
+    """`python -m symflight` and the `symflight` script, as a user runs them."""
+    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    done = subprocess.run([sys.executable, "-m", "symflight", "linearize", *A310, "--json"],
+                          capture_output=True, text=True, env=env, check=False)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["modes"][0]["name"] == "short_period"
+    bad = subprocess.run([sys.executable, "-m", "symflight", "trim", "aircraft/a310.yaml", "-c",
+                          "V=250"], capture_output=True, text=True, env=env, check=False)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr
