@@ -12,8 +12,12 @@ import numpy as np
 G = 9.80665
 R = 8314.32 / 28.9644
 # base geopotential altitude, base temperature, lapse rate
-LAYERS = [(0.0, 288.15, -0.0065), (11000.0, 216.65, 0.0), (20000.0, 216.65, 0.001),
-          (32000.0, 228.65, 0.0028)]
+LAYERS = [
+    (0.0, 288.15, -0.0065),
+    (11000.0, 216.65, 0.0),
+    (20000.0, 216.65, 0.001),
+    (32000.0, 228.65, 0.0028),
+]
 
 
 def density(H):
@@ -46,11 +50,19 @@ def xdot(x, u, d):
     k = d["aero.rates.factor"]
     Vs = d["aero.rates.speed"]
     scale = c / (k * Vs)
-    T = (thr * d["propulsion.T_max"] * (rho / d["propulsion.rho_0"]) ** d["propulsion.n_rho"]
-         * (V / d["propulsion.V_0"]) ** d["propulsion.n_V"])
+    T = (
+        thr
+        * d["propulsion.T_max"]
+        * (rho / d["propulsion.rho_0"]) ** d["propulsion.n_rho"]
+        * (V / d["propulsion.V_0"]) ** d["propulsion.n_V"]
+    )
     aF = d["propulsion.alpha_F"]
-    CL_static = (d["aero.CL.zero"] + d["aero.CL.alpha"] * alpha + d["aero.CL.elevator"] * de
-                 + d["aero.CL.q"] * q * scale)
+    CL_static = (
+        d["aero.CL.zero"]
+        + d["aero.CL.alpha"] * alpha
+        + d["aero.CL.elevator"] * de
+        + d["aero.CL.q"] * q * scale
+    )
     # gamma_dot = (L + T sin(a + aF))/(mV) - g cos(gamma)/V with L containing CL_ad * ad_hat,
     # ad = q - gamma_dot: solve the linear equation by hand.
     CLad = d["aero.CL.alphadot"]
@@ -60,19 +72,26 @@ def xdot(x, u, d):
     ad = q - gdot
     CL = CL_static + CLad * ad * scale
     CD = d["aero.CD.zero"] + d["aero.CD.k1"] * CL + d["aero.CD.k2"] * CL**2
-    Cm = (d["aero.Cm.zero"] + d["aero.Cm.alpha"] * alpha + d["aero.Cm.elevator"] * de
-          + d["aero.Cm.q"] * q * scale + d["aero.Cm.alphadot"] * ad * scale)
+    Cm = (
+        d["aero.Cm.zero"]
+        + d["aero.Cm.alpha"] * alpha
+        + d["aero.Cm.elevator"] * de
+        + d["aero.Cm.q"] * q * scale
+        + d["aero.Cm.alphadot"] * ad * scale
+    )
     D = qbar * S * CD
     MA = qbar * S * c * Cm
     MF = (d["propulsion.z_F"] * np.cos(aF) + d["propulsion.x_F"] * np.sin(aF)) * T
-    return np.array([
-        (T * np.cos(alpha + aF) - D) / m - G * np.sin(gam),
-        gdot,
-        (MA + MF) / Iyy,
-        ad,
-        V * np.sin(gam),
-        V * np.cos(gam),
-    ])
+    return np.array(
+        [
+            (T * np.cos(alpha + aF) - D) / m - G * np.sin(gam),
+            gdot,
+            (MA + MF) / Iyy,
+            ad,
+            V * np.sin(gam),
+            V * np.cos(gam),
+        ]
+    )
 
 
 def complex_step_jacobians(x, u, d, h=1e-30):

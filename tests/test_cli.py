@@ -52,8 +52,19 @@ def test_linearize_json_schema(capsys):
     code, out, _ = run(capsys, "linearize", *A310, "--states", "V,gamma,q,H,alpha", "--json")
     record = json.loads(out)
     assert code == 0
-    for key in ("aircraft", "deck", "set", "condition", "trim", "states", "inputs", "A", "B",
-                "eigenvalues", "modes"):
+    for key in (
+        "aircraft",
+        "deck",
+        "set",
+        "condition",
+        "trim",
+        "states",
+        "inputs",
+        "A",
+        "B",
+        "eigenvalues",
+        "modes",
+    ):
         assert key in record
     assert record["states"] == ["V", "gamma", "q", "H", "alpha"]
     assert record["inputs"] == ["throttle", "elevator"]
@@ -62,8 +73,15 @@ def test_linearize_json_schema(capsys):
     names = [m["name"] for m in record["modes"]]
     assert names == ["short_period", "phugoid", "height"]
     for m in record["modes"]:
-        assert {"name", "eigenvalues", "wn", "zeta", "period", "settling_time",
-                "time_to_half"} <= set(m)
+        assert {
+            "name",
+            "eigenvalues",
+            "wn",
+            "zeta",
+            "period",
+            "settling_time",
+            "time_to_half",
+        } <= set(m)
     # the JSON numbers are the API's numbers
     op = sf.trim(sf.build_model(sf.load_deck("aircraft/a310.yaml")), V=250, H=4000)
     lin = sf.linearize(op, "V,gamma,q,H,alpha")
@@ -79,8 +97,18 @@ def test_linearize_human(capsys):
 
 
 def test_units_on_command_line(capsys):
-    code, out, _ = run(capsys, "trim", "aircraft/a310.yaml", "-c", "V=486kt", "-c", "H=13000ft",
-                       "-c", "gamma=1deg", "--json")
+    code, out, _ = run(
+        capsys,
+        "trim",
+        "aircraft/a310.yaml",
+        "-c",
+        "V=486kt",
+        "-c",
+        "H=13000ft",
+        "-c",
+        "gamma=1deg",
+        "--json",
+    )
     cond = json.loads(out)["condition"]
     assert cond["V"] == pytest.approx(486 * 1852 / 3600, rel=1e-14)
     assert cond["H"] == pytest.approx(13000 * 0.3048, rel=1e-14)
@@ -89,8 +117,18 @@ def test_units_on_command_line(capsys):
 
 def test_mat_round_trip(capsys, tmp_path):
     path = tmp_path / "out.mat"
-    code, _, _ = run(capsys, "linearize", *A310, "--states", "V,gamma,q,alpha", "--inputs",
-                     "elevator", "--mat", str(path), "--json")
+    code, _, _ = run(
+        capsys,
+        "linearize",
+        *A310,
+        "--states",
+        "V,gamma,q,alpha",
+        "--inputs",
+        "elevator",
+        "--mat",
+        str(path),
+        "--json",
+    )
     assert code == 0
     data = read_mat(path)
     op = sf.trim(sf.build_model(sf.load_deck("aircraft/a310.yaml")), V=250, H=4000)
@@ -121,42 +159,82 @@ def test_check_golden(capsys, tmp_path):
 
 
 def test_check_fd(capsys):
-    code, out, _ = run(capsys, "check", "aircraft/mirage.yaml", "-c", "V=200", "-c", "H=3000", "--fd")
+    code, out, _ = run(
+        capsys, "check", "aircraft/mirage.yaml", "-c", "V=200", "-c", "H=3000", "--fd"
+    )
     assert code == 0 and out.startswith("OK: 35 entries")
 
 
 BAD = [
-    (["trim", "aircraft/a310.yaml", "-c", "V=250"], 2,
-     "symflight: error: -c: missing flight condition 'H' (e.g. -c H=...)"),
-    (["trim", "aircraft/a310.yaml", "-c", "V=250", "-c", "Hh=4000"], 2,
-     "symflight: error: -c Hh=4000: unknown condition 'Hh'; did you mean 'H'?"),
-    (["trim", "aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000 furlong"], 2,
-     "symflight: error: -c H=4000 furlong: expected a length (a number in m or e.g. '13000 ft'), "
-     "found unknown unit 'furlong' (known units: m, km, cm, mm, ft, in, nmi)"),
-    (["trim", "aircraft/a310.yaml", "-c", "V=fast", "-c", "H=0"], 2,
-     "symflight: error: -c V=fast: expected a speed (a number in m/s or e.g. '486 kt'), found 'fast'"),
-    (["trim", "aircraft/a310.yaml", "-c", "V250", "-c", "H=0"], 2,
-     "symflight: error: -c V250: expected NAME=VALUE"),
-    (["trim", *A310, "--set", "aero.Cm.alfa=1"], 2,
-     "symflight: error: --set aero.Cm.alfa: unknown key; did you mean 'alpha'?"),
-    (["trim", *A310, "--set", "aero.Cm.alpha=abc"], 2,
-     "symflight: error: --set aero.Cm.alpha: expected a number, found 'abc'"),
+    (
+        ["trim", "aircraft/a310.yaml", "-c", "V=250"],
+        2,
+        "symflight: error: -c: missing flight condition 'H' (e.g. -c H=...)",
+    ),
+    (
+        ["trim", "aircraft/a310.yaml", "-c", "V=250", "-c", "Hh=4000"],
+        2,
+        "symflight: error: -c Hh=4000: unknown condition 'Hh'; did you mean 'H'?",
+    ),
+    (
+        ["trim", "aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000 furlong"],
+        2,
+        "symflight: error: -c H=4000 furlong: expected a length (a number in m or e.g. '13000 ft'), "
+        "found unknown unit 'furlong' (known units: m, km, cm, mm, ft, in, nmi)",
+    ),
+    (
+        ["trim", "aircraft/a310.yaml", "-c", "V=fast", "-c", "H=0"],
+        2,
+        "symflight: error: -c V=fast: expected a speed (a number in m/s or e.g. '486 kt'), found 'fast'",
+    ),
+    (
+        ["trim", "aircraft/a310.yaml", "-c", "V250", "-c", "H=0"],
+        2,
+        "symflight: error: -c V250: expected NAME=VALUE",
+    ),
+    (
+        ["trim", *A310, "--set", "aero.Cm.alfa=1"],
+        2,
+        "symflight: error: --set aero.Cm.alfa: unknown key; did you mean 'alpha'?",
+    ),
+    (
+        ["trim", *A310, "--set", "aero.Cm.alpha=abc"],
+        2,
+        "symflight: error: --set aero.Cm.alpha: expected a number, found 'abc'",
+    ),
     (["trim", *A310, "--set", "mass.m"], 2, "symflight: error: --set mass.m: expected NAME=VALUE"),
-    (["linearize", *A310, "--states", "V,gama,q"], 2,
-     "symflight: error: --states: unknown state 'gama'; did you mean 'gamma'?"),
-    (["linearize", *A310, "--states", "V,V"], 2,
-     "symflight: error: --states: expected each name once, found 'V' twice"),
-    (["linearize", *A310, "--inputs", "rudder"], 2,
-     "symflight: error: --inputs: unknown input 'rudder'; expected one of: throttle, elevator"),
-    (["trim", "aircraft/nope.yaml", "-c", "V=250", "-c", "H=0"], 2,
-     "symflight: error: aircraft/nope.yaml: file not found"),
-    (["trim", "aircraft/a310.yaml", "-c", "V=60", "-c", "H=0"], 1,
-     "symflight: no trim at V=60 m/s, H=0 m: needs alpha 24.1° (limit 20°)"),
+    (
+        ["linearize", *A310, "--states", "V,gama,q"],
+        2,
+        "symflight: error: --states: unknown state 'gama'; did you mean 'gamma'?",
+    ),
+    (
+        ["linearize", *A310, "--states", "V,V"],
+        2,
+        "symflight: error: --states: expected each name once, found 'V' twice",
+    ),
+    (
+        ["linearize", *A310, "--inputs", "rudder"],
+        2,
+        "symflight: error: --inputs: unknown input 'rudder'; expected one of: throttle, elevator",
+    ),
+    (
+        ["trim", "aircraft/nope.yaml", "-c", "V=250", "-c", "H=0"],
+        2,
+        "symflight: error: aircraft/nope.yaml: file not found",
+    ),
+    (
+        ["trim", "aircraft/a310.yaml", "-c", "V=60", "-c", "H=0"],
+        1,
+        "symflight: no trim at V=60 m/s, H=0 m: needs alpha 24.1° (limit 20°)",
+    ),
     (["check", "aircraft/nope.json"], 2, "symflight: error: aircraft/nope.json: file not found"),
-    (["check", "aircraft/a310.yaml"], 2,
-     "symflight: error: aircraft/a310.yaml:1: expected JSON, found a syntax error: Expecting value"),
-    (["frobnicate"], 2,
-     "symflight: error: argument COMMAND: invalid choice: 'frobnicate'"),
+    (
+        ["check", "aircraft/a310.yaml"],
+        2,
+        "symflight: error: aircraft/a310.yaml:1: expected JSON, found a syntax error: Expecting value",
+    ),
+    (["frobnicate"], 2, "symflight: error: argument COMMAND: invalid choice: 'frobnicate'"),
 ]
 
 
@@ -193,10 +271,20 @@ def test_bad_deck_through_cli_and_debug(capsys, tmp_path):
 def test_entry_points_cold():
     """`python -m symflight` and the `symflight` script, as a user runs them."""
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
-    done = subprocess.run([sys.executable, "-m", "symflight", "linearize", *A310, "--json"],
-                          capture_output=True, text=True, env=env, check=False)
+    done = subprocess.run(
+        [sys.executable, "-m", "symflight", "linearize", *A310, "--json"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["modes"][0]["name"] == "short_period"
-    bad = subprocess.run([sys.executable, "-m", "symflight", "trim", "aircraft/a310.yaml", "-c",
-                          "V=250"], capture_output=True, text=True, env=env, check=False)
+    bad = subprocess.run(
+        [sys.executable, "-m", "symflight", "trim", "aircraft/a310.yaml", "-c", "V=250"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr

@@ -16,49 +16,107 @@ from symflight.errors import DeckError, StudyError, TrimError, UsageError
 BASE = (AIRCRAFT / "a310.yaml").read_text()
 
 BAD_DECKS = [
-    ("syntax", ("  m: 120000 kg", "  m: [120000 kg"),
-     "bad.yaml:9: YAML syntax error: while parsing a flow sequence expected ',' or ']', but got ':'"),
+    (
+        "syntax",
+        ("  m: 120000 kg", "  m: [120000 kg"),
+        "bad.yaml:9: YAML syntax error: while parsing a flow sequence expected ',' or ']', but got ':'",
+    ),
     ("missing", ("  Iyy: 9.72e6 kg m^2\n", ""), "bad.yaml:7 mass.Iyy: missing required key"),
-    ("unknown", ("alphadot: -2.5", "alfadot: -2.5"),
-     "bad.yaml:23 aero.Cm.alfadot: unknown key; did you mean 'alphadot'?"),
-    ("type", ("alpha: -1.246", "alpha: abc"),
-     "bad.yaml:23 aero.Cm.alpha: expected a number, found 'abc'"),
-    ("nan", ("alpha: -1.246", "alpha: .nan"),
-     "bad.yaml:23 aero.Cm.alpha: expected a finite number, found nan"),
-    ("inf", ("T_max: 240000 N", "T_max: .inf"),
-     "bad.yaml:26 propulsion.T_max: expected a finite number, found inf"),
-    ("negative mass", ("m: 120000 kg", "m: -120000 kg"),
-     "bad.yaml:8 mass.m: expected a positive mass, found '-120000 kg'"),
-    ("zero inertia", ("Iyy: 9.72e6 kg m^2", "Iyy: 0"),
-     "bad.yaml:9 mass.Iyy: expected a positive moment of inertia, found 0"),
+    (
+        "unknown",
+        ("alphadot: -2.5", "alfadot: -2.5"),
+        "bad.yaml:23 aero.Cm.alfadot: unknown key; did you mean 'alphadot'?",
+    ),
+    (
+        "type",
+        ("alpha: -1.246", "alpha: abc"),
+        "bad.yaml:23 aero.Cm.alpha: expected a number, found 'abc'",
+    ),
+    (
+        "nan",
+        ("alpha: -1.246", "alpha: .nan"),
+        "bad.yaml:23 aero.Cm.alpha: expected a finite number, found nan",
+    ),
+    (
+        "inf",
+        ("T_max: 240000 N", "T_max: .inf"),
+        "bad.yaml:26 propulsion.T_max: expected a finite number, found inf",
+    ),
+    (
+        "negative mass",
+        ("m: 120000 kg", "m: -120000 kg"),
+        "bad.yaml:8 mass.m: expected a positive mass, found '-120000 kg'",
+    ),
+    (
+        "zero inertia",
+        ("Iyy: 9.72e6 kg m^2", "Iyy: 0"),
+        "bad.yaml:9 mass.Iyy: expected a positive moment of inertia, found 0",
+    ),
     ("zero S", ("S: 260 m^2", "S: 0"), "bad.yaml:15 geometry.S: expected a positive area, found 0"),
-    ("negative c", ("c: 6.61 m", "c: -6.61 m"),
-     "bad.yaml:16 geometry.c: expected a positive length, found '-6.61 m'"),
-    ("limits min>=max", ("elevator: {min: -20 deg, max: 20 deg}", "elevator: {min: 20 deg, max: -20 deg}"),
-     "bad.yaml:37 controls.elevator: expected min < max, found min 20 deg >= max -20 deg"),
-    ("limits equal", ("throttle: {min: 0, max: 1}", "throttle: {min: 1, max: 1}"),
-     "bad.yaml:36 controls.throttle: expected min < max, found min 1 >= max 1"),
-    ("python tag", ("name: Airbus A310", 'name: !!python/object/apply:os.system ["echo hi"]'),
-     "bad.yaml:3: expected plain YAML data, found the tag "
-     "'tag:yaml.org,2002:python/object/apply:os.system' (refused: YAML is loaded safely)"),
-    ("unknown unit", ("alpha_F: -2 deg", "alpha_F: -2 furlong"),
-     "bad.yaml:31 propulsion.alpha_F: expected an angle (a number in rad or e.g. '-2 deg'), "
-     "found unknown unit 'furlong' (known units: rad, deg, °)"),
-    ("wrong dimension", ("alpha_F: -2 deg", "alpha_F: -2 ft"),
-     "bad.yaml:31 propulsion.alpha_F: expected an angle (a number in rad or e.g. '-2 deg'), "
-     "found '-2 ft' (a length)"),
-    ("duplicate key", ("  n_V: 0\n", "  n_V: 0\n  n_V: 1\n"),
-     "bad.yaml:30 propulsion.n_V: duplicate key (first given on line 29)"),
-    ("bool", ("n_rho: 1", "n_rho: yes"), "bad.yaml:30 propulsion.n_rho: expected a number, found true"),
-    ("section not mapping", ("limits:\n  alpha: {min: -10 deg, max: 20 deg}", "limits: 5"),
-     "bad.yaml:39 limits: expected a mapping of keys, found 5"),
-    ("model", ("model: longitudinal", "model: sixdof"),
-     "bad.yaml:5 model: expected one of 'longitudinal', found 'sixdof'"),
-    ("class", ("class: III", "class: V"),
-     "bad.yaml:42 flying_qualities.class: expected one of 'I', 'II-L', 'II-C', 'III', 'IV', "
-     "found 'V' (did you mean 'IV'?)"),
-    ("rate speed", ("speed: 250 m/s", "speed: fast"),
-     "bad.yaml:20 aero.rates.speed: expected a speed (e.g. '250 m/s') or 'airspeed', found 'fast'"),
+    (
+        "negative c",
+        ("c: 6.61 m", "c: -6.61 m"),
+        "bad.yaml:16 geometry.c: expected a positive length, found '-6.61 m'",
+    ),
+    (
+        "limits min>=max",
+        ("elevator: {min: -20 deg, max: 20 deg}", "elevator: {min: 20 deg, max: -20 deg}"),
+        "bad.yaml:37 controls.elevator: expected min < max, found min 20 deg >= max -20 deg",
+    ),
+    (
+        "limits equal",
+        ("throttle: {min: 0, max: 1}", "throttle: {min: 1, max: 1}"),
+        "bad.yaml:36 controls.throttle: expected min < max, found min 1 >= max 1",
+    ),
+    (
+        "python tag",
+        ("name: Airbus A310", 'name: !!python/object/apply:os.system ["echo hi"]'),
+        "bad.yaml:3: expected plain YAML data, found the tag "
+        "'tag:yaml.org,2002:python/object/apply:os.system' (refused: YAML is loaded safely)",
+    ),
+    (
+        "unknown unit",
+        ("alpha_F: -2 deg", "alpha_F: -2 furlong"),
+        "bad.yaml:31 propulsion.alpha_F: expected an angle (a number in rad or e.g. '-2 deg'), "
+        "found unknown unit 'furlong' (known units: rad, deg, °)",
+    ),
+    (
+        "wrong dimension",
+        ("alpha_F: -2 deg", "alpha_F: -2 ft"),
+        "bad.yaml:31 propulsion.alpha_F: expected an angle (a number in rad or e.g. '-2 deg'), "
+        "found '-2 ft' (a length)",
+    ),
+    (
+        "duplicate key",
+        ("  n_V: 0\n", "  n_V: 0\n  n_V: 1\n"),
+        "bad.yaml:30 propulsion.n_V: duplicate key (first given on line 29)",
+    ),
+    (
+        "bool",
+        ("n_rho: 1", "n_rho: yes"),
+        "bad.yaml:30 propulsion.n_rho: expected a number, found true",
+    ),
+    (
+        "section not mapping",
+        ("limits:\n  alpha: {min: -10 deg, max: 20 deg}", "limits: 5"),
+        "bad.yaml:39 limits: expected a mapping of keys, found 5",
+    ),
+    (
+        "model",
+        ("model: longitudinal", "model: sixdof"),
+        "bad.yaml:5 model: expected one of 'longitudinal', found 'sixdof'",
+    ),
+    (
+        "class",
+        ("class: III", "class: V"),
+        "bad.yaml:42 flying_qualities.class: expected one of 'I', 'II-L', 'II-C', 'III', 'IV', "
+        "found 'V' (did you mean 'IV'?)",
+    ),
+    (
+        "rate speed",
+        ("speed: 250 m/s", "speed: fast"),
+        "bad.yaml:20 aero.rates.speed: expected a speed (e.g. '250 m/s') or 'airspeed', found 'fast'",
+    ),
 ]
 
 
@@ -77,11 +135,16 @@ def test_bad_deck_message(tmp_path, label, edit, message):
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("- 1\n- 2\n", "bad.yaml:1: expected a mapping of keys at the top level, found list [1, 2]"),
+        (
+            "- 1\n- 2\n",
+            "bad.yaml:1: expected a mapping of keys at the top level, found list [1, 2]",
+        ),
         ("", "bad.yaml:1: expected a mapping of keys at the top level, found an empty file"),
-        (BASE + "\nengines: 2\n",
-         "bad.yaml:44 engines: unknown key; expected one of: name, description, model, mass, "
-         "geometry, aero, propulsion, controls, limits, atmosphere, flying_qualities"),
+        (
+            BASE + "\nengines: 2\n",
+            "bad.yaml:44 engines: unknown key; expected one of: name, description, model, mass, "
+            "geometry, aero, propulsion, controls, limits, atmosphere, flying_qualities",
+        ),
     ],
 )
 def test_bad_file_shape(tmp_path, text, message):
@@ -101,8 +164,11 @@ def test_missing_file():
 def test_python_object_never_built(tmp_path):
     marker = tmp_path / "pwned"
     path = tmp_path / "bad.yaml"
-    path.write_text(BASE.replace("name: Airbus A310",
-                                 f'name: !!python/object/apply:os.system ["touch {marker}"]'))
+    path.write_text(
+        BASE.replace(
+            "name: Airbus A310", f'name: !!python/object/apply:os.system ["touch {marker}"]'
+        )
+    )
     with pytest.raises(DeckError):
         sf.load_deck(path)
     assert not marker.exists()
@@ -112,14 +178,20 @@ BAD_OVERRIDES = [
     ({"aero.Cm.alfa": "1"}, "--set aero.Cm.alfa: unknown key; did you mean 'alpha'?"),
     ({"aero.Cm.alpha": "abc"}, "--set aero.Cm.alpha: expected a number, found 'abc'"),
     ({"mass.m": "-5"}, "--set mass.m: expected a positive mass, found '-5'"),
-    ({"mass.m": "5 deg"},
-     "--set mass.m: expected a mass (a number in kg or e.g. '120 t'), found '5 deg' (an angle)"),
-    ({"controls.elevator.min": "30deg"},
-     "--set controls.elevator: expected min < max, found min 30 deg >= max 20 deg"),
+    (
+        {"mass.m": "5 deg"},
+        "--set mass.m: expected a mass (a number in kg or e.g. '120 t'), found '5 deg' (an angle)",
+    ),
+    (
+        {"controls.elevator.min": "30deg"},
+        "--set controls.elevator: expected min < max, found min 30 deg >= max 20 deg",
+    ),
     ({"aero": "1"}, "--set aero: expected a path to a value, found a section"),
     ({"aerro.CL.alpha": "1"}, "--set aerro.CL.alpha: unknown key; did you mean 'aero'?"),
-    ({"aero.CL.alpha.x": "1"},
-     "--set aero.CL.alpha.x: expected a path to a value, found a key below the value 'aero.CL.alpha'"),
+    (
+        {"aero.CL.alpha.x": "1"},
+        "--set aero.CL.alpha.x: expected a path to a value, found a key below the value 'aero.CL.alpha'",
+    ),
     ({"propulsion.T_max": "nan"}, "--set propulsion.T_max: expected a finite number, found 'nan'"),
 ]
 
@@ -134,15 +206,23 @@ def test_bad_override(overrides, message):
 def test_overrides_with_units():
     deck = sf.load_deck(
         "aircraft/a310.yaml",
-        {"mass.m": "130 t", "aero.Cm.alphadot": "0", "controls.elevator.max": "25 deg",
-         "aero.CL.alphadot": 1.5},
+        {
+            "mass.m": "130 t",
+            "aero.Cm.alphadot": "0",
+            "controls.elevator.max": "25 deg",
+            "aero.CL.alphadot": 1.5,
+        },
     )
     assert deck["mass.m"] == 130000.0
     assert deck["aero.Cm.alphadot"] == 0.0
     assert deck["controls.elevator.max"] == pytest.approx(math.radians(25), rel=1e-15)
     assert deck["aero.CL.alphadot"] == 1.5
-    assert deck.overrides == {"mass.m": "130 t", "aero.Cm.alphadot": "0",
-                              "controls.elevator.max": "25 deg", "aero.CL.alphadot": 1.5}
+    assert deck.overrides == {
+        "mass.m": "130 t",
+        "aero.Cm.alphadot": "0",
+        "controls.elevator.max": "25 deg",
+        "aero.CL.alphadot": 1.5,
+    }
 
 
 def test_values_in_si():
@@ -169,35 +249,99 @@ def test_every_shipped_deck_loads_trims_linearizes(name):
 
 
 COURSE = {
-    "a310.yaml": {"mass.m": 120000, "mass.Iyy": 9.72e6, "geometry.S": 260, "geometry.c": 6.61,
-                  "aero.rates.speed": 250, "aero.CD.zero": 0.0175, "aero.CD.k1": 0,
-                  "aero.CD.k2": 0.06, "aero.CL.zero": 0, "aero.CL.alpha": 4.982,
-                  "aero.CL.q": -0.35, "aero.CL.elevator": 0.435, "aero.Cm.zero": -0.025,
-                  "aero.Cm.alpha": -1.246, "aero.Cm.q": -7.5, "aero.Cm.alphadot": -2.5,
-                  "aero.Cm.elevator": -1.46, "propulsion.T_max": 240000, "propulsion.rho_0": 1.225,
-                  "propulsion.V_0": 250, "propulsion.n_V": 0, "propulsion.n_rho": 1,
-                  "propulsion.alpha_F": math.radians(-2), "propulsion.x_F": 0.5,
-                  "propulsion.z_F": 2, "mass.Ixx": 5.55e6, "mass.Izz": 14.51e6,
-                  "mass.Ixz": -3.3e4, "geometry.b": 6.61},
-    "vant.yaml": {"mass.m": 20, "mass.Iyy": 3.881, "geometry.S": 0.883, "geometry.c": 0.355,
-                  "aero.rates.speed": 33, "aero.CD.zero": 0.08, "aero.CD.k1": -0.0629,
-                  "aero.CD.k2": 0.0985, "aero.CL.zero": 0.3606, "aero.CL.alpha": 4.8677,
-                  "aero.CL.q": 3.14375, "aero.CL.elevator": 0.4424, "aero.Cm.zero": -0.0062,
-                  "aero.Cm.alpha": -0.9402, "aero.Cm.q": -8.5771, "aero.Cm.alphadot": -2.63405,
-                  "aero.Cm.elevator": -1.5521, "propulsion.T_max": 43.4145,
-                  "propulsion.rho_0": 1.225, "propulsion.V_0": 33, "propulsion.n_V": -1,
-                  "propulsion.n_rho": 0.75, "propulsion.alpha_F": 0, "propulsion.x_F": 0,
-                  "propulsion.z_F": 0, "mass.Ixx": 1.05, "mass.Izz": 4.512, "mass.Ixz": 0.1497,
-                  "geometry.b": 2.486},
-    "mirage.yaml": {"mass.m": 7400, "mass.Iyy": 5.4e4, "geometry.S": 36, "geometry.c": 5.25,
-                    "aero.rates.speed": 250, "aero.CD.zero": 0.015, "aero.CD.k1": 0,
-                    "aero.CD.k2": 0.4, "aero.CL.zero": 0, "aero.CL.alpha": 2.204, "aero.CL.q": 0,
-                    "aero.CL.elevator": 0.7, "aero.Cm.zero": 0, "aero.Cm.alpha": -0.17,
-                    "aero.Cm.q": -0.2, "aero.Cm.alphadot": -0.225, "aero.Cm.elevator": -0.45,
-                    "propulsion.T_max": 40000, "propulsion.rho_0": 1.225, "propulsion.V_0": 100,
-                    "propulsion.n_V": 0, "propulsion.n_rho": 1, "propulsion.alpha_F": 0,
-                    "propulsion.x_F": 0, "propulsion.z_F": 0, "mass.Ixx": 0.9e4,
-                    "mass.Izz": 6e4, "mass.Ixz": 1.8e3, "geometry.b": 5.25},
+    "a310.yaml": {
+        "mass.m": 120000,
+        "mass.Iyy": 9.72e6,
+        "geometry.S": 260,
+        "geometry.c": 6.61,
+        "aero.rates.speed": 250,
+        "aero.CD.zero": 0.0175,
+        "aero.CD.k1": 0,
+        "aero.CD.k2": 0.06,
+        "aero.CL.zero": 0,
+        "aero.CL.alpha": 4.982,
+        "aero.CL.q": -0.35,
+        "aero.CL.elevator": 0.435,
+        "aero.Cm.zero": -0.025,
+        "aero.Cm.alpha": -1.246,
+        "aero.Cm.q": -7.5,
+        "aero.Cm.alphadot": -2.5,
+        "aero.Cm.elevator": -1.46,
+        "propulsion.T_max": 240000,
+        "propulsion.rho_0": 1.225,
+        "propulsion.V_0": 250,
+        "propulsion.n_V": 0,
+        "propulsion.n_rho": 1,
+        "propulsion.alpha_F": math.radians(-2),
+        "propulsion.x_F": 0.5,
+        "propulsion.z_F": 2,
+        "mass.Ixx": 5.55e6,
+        "mass.Izz": 14.51e6,
+        "mass.Ixz": -3.3e4,
+        "geometry.b": 6.61,
+    },
+    "vant.yaml": {
+        "mass.m": 20,
+        "mass.Iyy": 3.881,
+        "geometry.S": 0.883,
+        "geometry.c": 0.355,
+        "aero.rates.speed": 33,
+        "aero.CD.zero": 0.08,
+        "aero.CD.k1": -0.0629,
+        "aero.CD.k2": 0.0985,
+        "aero.CL.zero": 0.3606,
+        "aero.CL.alpha": 4.8677,
+        "aero.CL.q": 3.14375,
+        "aero.CL.elevator": 0.4424,
+        "aero.Cm.zero": -0.0062,
+        "aero.Cm.alpha": -0.9402,
+        "aero.Cm.q": -8.5771,
+        "aero.Cm.alphadot": -2.63405,
+        "aero.Cm.elevator": -1.5521,
+        "propulsion.T_max": 43.4145,
+        "propulsion.rho_0": 1.225,
+        "propulsion.V_0": 33,
+        "propulsion.n_V": -1,
+        "propulsion.n_rho": 0.75,
+        "propulsion.alpha_F": 0,
+        "propulsion.x_F": 0,
+        "propulsion.z_F": 0,
+        "mass.Ixx": 1.05,
+        "mass.Izz": 4.512,
+        "mass.Ixz": 0.1497,
+        "geometry.b": 2.486,
+    },
+    "mirage.yaml": {
+        "mass.m": 7400,
+        "mass.Iyy": 5.4e4,
+        "geometry.S": 36,
+        "geometry.c": 5.25,
+        "aero.rates.speed": 250,
+        "aero.CD.zero": 0.015,
+        "aero.CD.k1": 0,
+        "aero.CD.k2": 0.4,
+        "aero.CL.zero": 0,
+        "aero.CL.alpha": 2.204,
+        "aero.CL.q": 0,
+        "aero.CL.elevator": 0.7,
+        "aero.Cm.zero": 0,
+        "aero.Cm.alpha": -0.17,
+        "aero.Cm.q": -0.2,
+        "aero.Cm.alphadot": -0.225,
+        "aero.Cm.elevator": -0.45,
+        "propulsion.T_max": 40000,
+        "propulsion.rho_0": 1.225,
+        "propulsion.V_0": 100,
+        "propulsion.n_V": 0,
+        "propulsion.n_rho": 1,
+        "propulsion.alpha_F": 0,
+        "propulsion.x_F": 0,
+        "propulsion.z_F": 0,
+        "mass.Ixx": 0.9e4,
+        "mass.Izz": 6e4,
+        "mass.Ixz": 1.8e3,
+        "geometry.b": 5.25,
+    },
 }
 
 
@@ -212,17 +356,34 @@ def test_course_values(name):
 
 # ----------------------------------------------------------------------------- errors
 ERRORS = [
-    (DeckError("aircraft/a310.yaml", "aero.Cm.alpha", "expected a number, found 'abc'", 12),
-     "aircraft/a310.yaml:12 aero.Cm.alpha: expected a number, found 'abc'"),
+    (
+        DeckError("aircraft/a310.yaml", "aero.Cm.alpha", "expected a number, found 'abc'", 12),
+        "aircraft/a310.yaml:12 aero.Cm.alpha: expected a number, found 'abc'",
+    ),
     (DeckError("f.yaml", "", "file not found"), "f.yaml: file not found"),
-    (StudyError("s.yaml", "grid.V.num", "expected a whole number, found 'x'", 7),
-     "s.yaml:7 grid.V.num: expected a whole number, found 'x'"),
-    (UsageError("-c V=abc", "expected a speed, found 'abc'"), "-c V=abc: expected a speed, found 'abc'"),
-    (TrimError({"V": 60.0, "H": 0.0, "gamma": 0.0}, "needs throttle 1.84 (max 1)", "Infeasible",
-               {"throttle": 1.84}),
-     "no trim at V=60 m/s, H=0 m: needs throttle 1.84 (max 1)"),
-    (TrimError({"V": 60.0, "H": 1000.0, "gamma": math.radians(3)}, "needs alpha 31° (limit 20°)"),
-     "no trim at V=60 m/s, H=1000 m, gamma=3 deg: needs alpha 31° (limit 20°)"),
+    (
+        StudyError("s.yaml", "grid.V.num", "expected a whole number, found 'x'", 7),
+        "s.yaml:7 grid.V.num: expected a whole number, found 'x'",
+    ),
+    (
+        UsageError("-c V=abc", "expected a speed, found 'abc'"),
+        "-c V=abc: expected a speed, found 'abc'",
+    ),
+    (
+        TrimError(
+            {"V": 60.0, "H": 0.0, "gamma": 0.0},
+            "needs throttle 1.84 (max 1)",
+            "Infeasible",
+            {"throttle": 1.84},
+        ),
+        "no trim at V=60 m/s, H=0 m: needs throttle 1.84 (max 1)",
+    ),
+    (
+        TrimError(
+            {"V": 60.0, "H": 1000.0, "gamma": math.radians(3)}, "needs alpha 31° (limit 20°)"
+        ),
+        "no trim at V=60 m/s, H=1000 m, gamma=3 deg: needs alpha 31° (limit 20°)",
+    ),
 ]
 
 

@@ -28,8 +28,9 @@ def test_jacobians_match_complex_step(name, condition, overrides):
     lin = sf.linearize(op, states=list(model.state_names))
     ref_A, ref_B = complex_step_jacobians(op.x, op.u, deck.numbers)
     # the reference dynamics themselves agree with the model's
-    np.testing.assert_allclose(np.real(xdot(op.x, op.u, deck.numbers)), model.xdot(op.x, op.u),
-                               rtol=1e-12, atol=1e-13)
+    np.testing.assert_allclose(
+        np.real(xdot(op.x, op.u, deck.numbers)), model.xdot(op.x, op.u), rtol=1e-12, atol=1e-13
+    )
     # every entry to 1e-10 relative; entries that are zero in exact arithmetic (e.g. ∂V̇/∂H
     # at a trim with n_rho = 1, where thrust and drag changes cancel) to 1e-10 of their row
     for exact, ref in ((lin.A, ref_A), (lin.B, ref_B)):
@@ -46,7 +47,7 @@ def test_alphadot_implicit_relation_solved_exactly():
     u = model.control_vector({"throttle": 0.7, "elevator": -0.03})
     f = model.xdot(x, u)
     out = model.output_values(x, u)
-    m, S = deck["mass.m"], deck["geometry.S"]
+    m = deck["mass.m"]
     T, aF = out["T"], deck["propulsion.alpha_F"]
     # γ̇ = (L + T sin(α + α_F))/(mV) − g cos γ/V, with L built from the α̇ that results
     gdot = (out["L"] + T * np.sin(x[3] + aF)) / (m * x[0]) - 9.80665 * np.cos(x[1]) / x[0]

@@ -43,7 +43,9 @@ def test_labels_and_figures(name, condition):
     assert sum(sp.participation.values()) == pytest.approx(1.0, rel=1e-12)
     # every eigenvalue of A is in exactly one mode
     eigs = sorted(np.linalg.eigvals(lin.A), key=lambda e: (e.real, e.imag))
-    ours = sorted((e for m in found.values() for e in m.eigenvalues), key=lambda e: (e.real, e.imag))
+    ours = sorted(
+        (e for m in found.values() for e in m.eigenvalues), key=lambda e: (e.real, e.imag)
+    )
     np.testing.assert_allclose(ours, eigs, rtol=1e-12)
 
 
@@ -111,5 +113,6 @@ def test_state_space_conversions():
     assert isinstance(sys, control.StateSpace)
     assert list(sys.state_labels) == list(lin.state_names)
     assert list(sys.input_labels) == ["throttle", "elevator"]
-    np.testing.assert_allclose(np.sort_complex(sys.poles()), np.sort_complex(lin.eigenvalues()),
-                               rtol=1e-10)
+    np.testing.assert_allclose(
+        np.sort_complex(sys.poles()), np.sort_complex(lin.eigenvalues()), rtol=1e-10
+    )

@@ -55,12 +55,16 @@ def test_climb_and_geometric_altitude(a310):
     level = sf.trim(a310, V=200, H=3000)
     assert climb.controls["throttle"] > level.controls["throttle"] + 0.05
     assert climb.residual <= 1e-9
-    geo = sf.trim(sf.build_model(sf.load_deck("aircraft/a310.yaml",
-                                              {"atmosphere.altitude": "geometric"})), V=200, H=3000)
+    geo = sf.trim(
+        sf.build_model(sf.load_deck("aircraft/a310.yaml", {"atmosphere.altitude": "geometric"})),
+        V=200,
+        H=3000,
+    )
     # geometric 3000 m is geopotential 2998.585 m: denser by -rho_H * 1.415 m
     dh = 3000.0 - 3000.0 * 6356766.0 / (6356766.0 + 3000.0)
     assert geo.outputs["rho"] / level.outputs["rho"] - 1 == pytest.approx(
-        -level.outputs["rho_H"] * dh, rel=1e-3)
+        -level.outputs["rho_H"] * dh, rel=1e-3
+    )
 
 
 @pytest.mark.parametrize(
@@ -68,11 +72,21 @@ def test_climb_and_geometric_altitude(a310):
     [
         ({}, {"V": 60, "H": 0}, "no trim at V=60 m/s, H=0 m: needs alpha 24.1° (limit 20°)"),
         ({}, {"V": 330, "H": 0}, "no trim at V=330 m/s, H=0 m: needs throttle 1.28 (max 1)"),
-        ({}, {"V": 240, "H": 10000}, "no trim at V=240 m/s, H=10000 m: needs throttle 1.0003 (max 1)"),
-        ({"controls.elevator.max": "5 deg", "controls.elevator.min": "-5 deg"}, {"V": 120, "H": 0},
-         "no trim at V=120 m/s, H=0 m: needs elevator -6.05° (min -5°)"),
-        ({}, {"V": 250, "H": 4000, "gamma": math.radians(-10)},
-         "no trim at V=250 m/s, H=4000 m, gamma=-10 deg: needs throttle -0.472 (min 0)"),
+        (
+            {},
+            {"V": 240, "H": 10000},
+            "no trim at V=240 m/s, H=10000 m: needs throttle 1.0003 (max 1)",
+        ),
+        (
+            {"controls.elevator.max": "5 deg", "controls.elevator.min": "-5 deg"},
+            {"V": 120, "H": 0},
+            "no trim at V=120 m/s, H=0 m: needs elevator -6.05° (min -5°)",
+        ),
+        (
+            {},
+            {"V": 250, "H": 4000, "gamma": math.radians(-10)},
+            "no trim at V=250 m/s, H=4000 m, gamma=-10 deg: needs throttle -0.472 (min 0)",
+        ),
     ],
 )
 def test_no_trim_reason(overrides, condition, message):

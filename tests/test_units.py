@@ -48,11 +48,23 @@ def test_parse(text, dimension, expected):
 BAD = [
     ("abc", "dimensionless", "expected a number, found 'abc'"),
     ("", "dimensionless", "expected a number, found ''"),
-    ("1 2", "length", "expected a length (a number in m or e.g. '13000 ft'), found unknown unit '2' "
-     "(known units: m, km, cm, mm, ft, in, nmi)"),
-    ("13000 furlong", "length", "expected a length (a number in m or e.g. '13000 ft'), found unknown "
-     "unit 'furlong' (known units: m, km, cm, mm, ft, in, nmi)"),
-    ("3 ft", "angle", "expected an angle (a number in rad or e.g. '-2 deg'), found '3 ft' (a length)"),
+    (
+        "1 2",
+        "length",
+        "expected a length (a number in m or e.g. '13000 ft'), found unknown unit '2' "
+        "(known units: m, km, cm, mm, ft, in, nmi)",
+    ),
+    (
+        "13000 furlong",
+        "length",
+        "expected a length (a number in m or e.g. '13000 ft'), found unknown "
+        "unit 'furlong' (known units: m, km, cm, mm, ft, in, nmi)",
+    ),
+    (
+        "3 ft",
+        "angle",
+        "expected an angle (a number in rad or e.g. '-2 deg'), found '3 ft' (a length)",
+    ),
     (True, "dimensionless", "expected a number, found true"),
     (None, "speed", "expected a speed (a number in m/s or e.g. '486 kt'), found nothing"),
     ([1], "dimensionless", "expected a number, found a list"),

@@ -58,7 +58,9 @@ def read_golden(path: str | os.PathLike[str]) -> dict[str, Any]:
     except FileNotFoundError:
         raise DeckError(source, "", "file not found") from None
     except json.JSONDecodeError as exc:
-        raise DeckError(source, "", f"expected JSON, found a syntax error: {exc.msg}", exc.lineno) from None
+        raise DeckError(
+            source, "", f"expected JSON, found a syntax error: {exc.msg}", exc.lineno
+        ) from None
     if not isinstance(record, dict):
         raise DeckError(source, "", "expected a JSON object from 'symflight linearize --json'")
     for key in ("deck", "condition", "states", "inputs", "A", "B", "trim"):
@@ -189,10 +191,14 @@ def fd_check(
     return diffs, worst
 
 
-def difference_table(diffs: Sequence[Difference], labels: tuple[str, str] = ("golden", "now")) -> str:
+def difference_table(
+    diffs: Sequence[Difference], labels: tuple[str, str] = ("golden", "now")
+) -> str:
     """The table printed by ``symflight check``."""
     width = max(12, *(len(d.entry) for d in diffs)) if diffs else 12
     lines = [f"{'entry':<{width}} {labels[0]:>22} {labels[1]:>22} {'rel. change':>12}"]
     for d in diffs:
-        lines.append(f"{d.entry:<{width}} {d.golden:>22.15g} {d.current:>22.15g} {d.relative:>12.3e}")
+        lines.append(
+            f"{d.entry:<{width}} {d.golden:>22.15g} {d.current:>22.15g} {d.relative:>12.3e}"
+        )
     return "\n".join(lines)

@@ -139,11 +139,11 @@ def _range(dimension: str, lo: float, hi: float, doc: str) -> type[Strict]:
         @model_validator(mode="after")
         def _ordered(self) -> Range:
             if not self.min < self.max:
-                unit = "deg" if dimension == "angle" else ""
+                unit = " deg" if dimension == "angle" else ""
                 scale = 180.0 / math.pi if dimension == "angle" else 1.0
                 raise ValueError(
-                    f"expected min < max, found min {self.min * scale:.6g}{' ' + unit if unit else ''}"
-                    f" >= max {self.max * scale:.6g}{' ' + unit if unit else ''}"
+                    f"expected min < max, found min {self.min * scale:.6g}{unit}"
+                    f" >= max {self.max * scale:.6g}{unit}"
                 )
             return self
 
@@ -268,8 +268,10 @@ class Deck:
         """
         if not overrides:
             return self
-        tree = copy.deepcopy(self._tree) if self._tree is not None else self.spec.model_dump(
-            by_alias=True
+        tree = (
+            copy.deepcopy(self._tree)
+            if self._tree is not None
+            else self.spec.model_dump(by_alias=True)
         )
         merged = dict(self.overrides)
         for path, value in overrides.items():
@@ -306,14 +308,19 @@ def _check_path(path: str, source: str) -> None:
     for depth, part in enumerate(parts):
         prefix = parts[:depth]
         children = sorted(
-            {p.split(".")[depth] for p in DECK_PATHS if p.split(".")[:depth] == prefix
-             and len(p.split(".")) > depth}
+            {
+                p.split(".")[depth]
+                for p in DECK_PATHS
+                if p.split(".")[:depth] == prefix and len(p.split(".")) > depth
+            }
         )
         if part not in children:
             raise DeckError(source, path, f"unknown key; {suggest(part, children)}")
         here = ".".join(parts[: depth + 1])
         if here in DECK_PATHS and depth + 1 < len(parts):
-            raise DeckError(source, path, f"expected a path to a value, found a key below the value {here!r}")
+            raise DeckError(
+                source, path, f"expected a path to a value, found a key below the value {here!r}"
+            )
     raise DeckError(source, path, "expected a path to a value, found a section")
 
 

@@ -104,7 +104,10 @@ class LinearModel:
 
 
 def select_names(
-    requested: Sequence[str] | str | None, available: Sequence[str], default: Sequence[str], what: str
+    requested: Sequence[str] | str | None,
+    available: Sequence[str],
+    default: Sequence[str],
+    what: str,
 ) -> tuple[str, ...]:
     """Validate a user's subset/order of names (``"V,gamma,q"`` or a list).
 
@@ -117,8 +120,8 @@ def select_names(
 
     if requested is None:
         return tuple(default)
-    names = [n.strip() for n in requested.split(",")] if isinstance(requested, str) else list(
-        requested
+    names = (
+        [n.strip() for n in requested.split(",")] if isinstance(requested, str) else list(requested)
     )
     option = f"--{what}"
     if not names or any(not n for n in names):

@@ -18,6 +18,7 @@ def write_mat(path: str | os.PathLike[str], lin: LinearModel) -> None:
     In MATLAB: ``s = load('out.mat'); sys = ss(s.A, s.B, eye(size(s.A)), 0,
     'StateName', s.state_names, 'InputName', s.input_names)``.
     """
+
     def cell(names: tuple[str, ...]) -> np.ndarray:
         out = np.empty((len(names),), dtype=object)
         out[:] = list(names)

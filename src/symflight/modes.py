@@ -86,8 +86,10 @@ class Mode:
     def summary(self) -> str:
         """One line for people."""
         lam = self.eigenvalues[0]
-        lam_s = f"{lam.real:.5g} ± {abs(lam.imag):.5g}j" if self.oscillatory else ", ".join(
-            f"{e.real:.5g}" for e in self.eigenvalues
+        lam_s = (
+            f"{lam.real:.5g} ± {abs(lam.imag):.5g}j"
+            if self.oscillatory
+            else ", ".join(f"{e.real:.5g}" for e in self.eigenvalues)
         )
 
         def fmt(v: float | None, unit: str) -> str:
@@ -166,7 +168,9 @@ def _groups(lam: np.ndarray) -> list[list[int]]:
     return groups
 
 
-def modes(lin: LinearModel, families: dict[str, tuple[tuple[str, ...], int]] | None = None) -> list[Mode]:
+def modes(
+    lin: LinearModel, families: dict[str, tuple[tuple[str, ...], int]] | None = None
+) -> list[Mode]:
     """Eigen-analysis and labelled modes of a linear model.
 
     Parameters

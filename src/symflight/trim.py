@@ -36,8 +36,11 @@ DEFAULT_SOLVER_OPTIONS: dict[str, Any] = {
 }
 
 # bounds of the re-solve that explains an infeasible trim
-_RELAXED = {"alpha": (-math.radians(60), math.radians(60)), "throttle": (-20.0, 20.0),
-            "elevator": (-math.radians(80), math.radians(80))}
+_RELAXED = {
+    "alpha": (-math.radians(60), math.radians(60)),
+    "throttle": (-20.0, 20.0),
+    "elevator": (-math.radians(80), math.radians(80)),
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -240,8 +243,9 @@ def trim(
     success = bool(stats.get("success", False))
     converged = success and residual <= TRIM_TOLERANCE
     if not converged:
-        raise _explain(model, cond, solver, point, unknowns, condition_names, P, z0, lo, hi, stats,
-                       residual)
+        raise _explain(
+            model, cond, solver, point, unknowns, condition_names, P, z0, lo, hi, stats, residual
+        )
     return OperatingPoint(
         model=model,
         condition=cond,
@@ -266,8 +270,9 @@ def _initial_guess(model, unknowns, lo, hi, initial) -> np.ndarray:
     return np.clip(z0, lo, hi)
 
 
-def _explain(model, cond, solver, point, unknowns, condition_names, P, z0, lo, hi, stats,
-             residual) -> TrimError:
+def _explain(
+    model, cond, solver, point, unknowns, condition_names, P, z0, lo, hi, stats, residual
+) -> TrimError:
     status = str(stats.get("return_status", ""))
     rlo = [min(_RELAXED.get(n, (-1e3, 1e3))[0], lo[i]) for i, n in enumerate(unknowns)]
     rhi = [max(_RELAXED.get(n, (-1e3, 1e3))[1], hi[i]) for i, n in enumerate(unknowns)]

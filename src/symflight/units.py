@@ -177,8 +177,7 @@ def parse_quantity(value: object, dimension: str = "dimensionless") -> float:
     if dimension == "dimensionless" and unit_dimension == "per_angle":
         return number * factor
     raise QuantityError(
-        f"expected {_describe(dimension)}, found {_show(value)} "
-        f"({DIMENSIONS[unit_dimension][0]})"
+        f"expected {_describe(dimension)}, found {_show(value)} ({DIMENSIONS[unit_dimension][0]})"
     )
 
 

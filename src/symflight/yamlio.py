@@ -38,7 +38,10 @@ def _construct_mapping(loader: _LineLoader, node: yaml.MappingNode) -> _Located:
         key = loader.construct_object(key_node, deep=True)
         if not isinstance(key, str | int | float | bool) or key is None:
             raise DeckError(
-                loader.name, "", f"expected a plain key, found {key!r}", key_node.start_mark.line + 1
+                loader.name,
+                "",
+                f"expected a plain key, found {key!r}",
+                key_node.start_mark.line + 1,
             )
         key = str(key)
         if key in result:
@@ -89,7 +92,9 @@ def load_yaml(path: str | os.PathLike[str], error: type[DeckError] = DeckError) 
         problem = exc.problem or "cannot construct value"
         if "could not determine a constructor" in problem:
             tag = problem.split("tag", 1)[-1].strip()
-            problem = f"expected plain YAML data, found the tag {tag} (refused: YAML is loaded safely)"
+            problem = (
+                f"expected plain YAML data, found the tag {tag} (refused: YAML is loaded safely)"
+            )
         raise error(source, "", problem, line) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
@@ -153,7 +158,13 @@ def join_path(loc: tuple[str | int, ...]) -> str:
 def _path_to(tree: Any, target: Any, path: tuple[str | int, ...] = ()) -> tuple | None:
     if tree is target:
         return path
-    items = tree.items() if isinstance(tree, dict) else enumerate(tree) if isinstance(tree, list) else ()
+    items = (
+        tree.items()
+        if isinstance(tree, dict)
+        else enumerate(tree)
+        if isinstance(tree, list)
+        else ()
+    )
     for key, value in items:
         found = _path_to(value, target, (*path, key))
         if found is not None:

@@ -13,7 +13,7 @@ from .common import add_common_flags, load_and_trim
 def register(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser(
         "check",
-        help="CI checks: a golden linearization has not drifted, or A/B agree with finite differences",
+        help="CI checks: golden linearization unchanged; A, B agree with finite differences",
         description=(
             "symflight check GOLDEN.json [--rtol 1e-9]: re-run a saved 'linearize --json' output "
             "and list the entries that changed (exit 1). "
@@ -22,17 +22,38 @@ def register(sub: argparse._SubParsersAction) -> None:
         ),
     )
     parser.add_argument("target", metavar="GOLDEN.json|DECK")
-    parser.add_argument("-c", "--condition", dest="condition", action="append", default=[],
-                        metavar="NAME=VALUE", help="flight condition (with --fd)")
-    parser.add_argument("--set", dest="set", action="append", default=[], metavar="PATH=VALUE",
-                        help="override a deck value (with --fd)")
+    parser.add_argument(
+        "-c",
+        "--condition",
+        dest="condition",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="flight condition (with --fd)",
+    )
+    parser.add_argument(
+        "--set",
+        dest="set",
+        action="append",
+        default=[],
+        metavar="PATH=VALUE",
+        help="override a deck value (with --fd)",
+    )
     parser.add_argument("--states", metavar="NAMES", help="states (with --fd)")
     parser.add_argument("--inputs", metavar="NAMES", help="inputs (with --fd)")
     parser.add_argument("--fd", action="store_true", help="finite-difference cross-check of A, B")
-    parser.add_argument("--rtol", type=float, default=None,
-                        help="relative tolerance (default 1e-9 golden, 1e-6 with --fd)")
-    parser.add_argument("--atol", type=float, default=1e-12,
-                        help="absolute tolerance of the golden check (default 1e-12)")
+    parser.add_argument(
+        "--rtol",
+        type=float,
+        default=None,
+        help="relative tolerance (default 1e-9 golden, 1e-6 with --fd)",
+    )
+    parser.add_argument(
+        "--atol",
+        type=float,
+        default=1e-12,
+        help="absolute tolerance of the golden check (default 1e-12)",
+    )
     add_common_flags(parser)
     parser.set_defaults(func=run)
 
@@ -47,15 +68,20 @@ def run(args: argparse.Namespace) -> int:
         n = lin.A.size + lin.B.size
         if diffs:
             print(difference_table(diffs, ("symbolic", "finite diff.")))
-            print(f"FAIL: {len(diffs)} of {n} entries differ beyond rtol {rtol:g} "
-                  f"(worst scaled error {worst:.2e})")
+            print(
+                f"FAIL: {len(diffs)} of {n} entries differ beyond rtol {rtol:g} "
+                f"(worst scaled error {worst:.2e})"
+            )
             return 1
-        print(f"OK: {n} entries of A and B agree with finite differences "
-              f"(worst scaled error {worst:.2e}, rtol {rtol:g})")
+        print(
+            f"OK: {n} entries of A and B agree with finite differences "
+            f"(worst scaled error {worst:.2e}, rtol {rtol:g})"
+        )
         return 0
     if args.condition or args.set or args.states or args.inputs:
-        raise UsageError("check", "-c/--set/--states/--inputs go with --fd; a golden file "
-                         "carries its own")
+        raise UsageError(
+            "check", "-c/--set/--states/--inputs go with --fd; a golden file carries its own"
+        )
     rtol = 1e-9 if args.rtol is None else args.rtol
     diffs, n = compare_golden(args.target, rtol=rtol, atol=args.atol)
     if diffs:

@@ -29,7 +29,9 @@ __all__ = [
 
 def add_deck_arguments(parser: argparse.ArgumentParser, *, condition: bool = True) -> None:
     """DECK, ``-c NAME=VALUE``, ``--set PATH=VALUE``, ``--verbose``, ``--debug``."""
-    parser.add_argument("deck", metavar="DECK", help="aircraft deck (YAML), e.g. aircraft/a310.yaml")
+    parser.add_argument(
+        "deck", metavar="DECK", help="aircraft deck (YAML), e.g. aircraft/a310.yaml"
+    )
     if condition:
         parser.add_argument(
             "-c",
@@ -95,7 +97,9 @@ def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
         out[name] = number
     missing = [n for n, d in module.CONDITION.items() if d is None and n not in out]
     if missing:
-        raise UsageError("-c", f"missing flight condition {missing[0]!r} (e.g. -c {missing[0]}=...)")
+        raise UsageError(
+            "-c", f"missing flight condition {missing[0]!r} (e.g. -c {missing[0]}=...)"
+        )
     return out
 
 

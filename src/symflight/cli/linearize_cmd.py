@@ -35,7 +35,9 @@ def matrix_table(name: str, M: np.ndarray, rows: tuple[str, ...], cols: tuple[st
     """A matrix with row and column names."""
     width = max(12, *(len(c) + 2 for c in cols))
     head = f"{name:<8}" + "".join(f"{c:>{width}}" for c in cols)
-    body = [f"{r:<8}" + "".join(f"{v:>{width}.5g}" for v in row) for r, row in zip(rows, M, strict=True)]
+    body = [
+        f"{r:<8}" + "".join(f"{v:>{width}.5g}" for v in row) for r, row in zip(rows, M, strict=True)
+    ]
     return "\n".join([head, *body])
 
 

@@ -57,7 +57,10 @@ MODE_FAMILIES: dict[str, tuple[tuple[str, ...], int]] = {
 
 
 def equations(
-    x: Mapping[str, ca.SX], u: Mapping[str, ca.SX], p: Mapping[str, ca.SX], options: Mapping[str, Any]
+    x: Mapping[str, ca.SX],
+    u: Mapping[str, ca.SX],
+    p: Mapping[str, ca.SX],
+    options: Mapping[str, Any],
 ) -> tuple[dict[str, ca.SX], dict[str, ca.SX]]:
     """State derivatives and named outputs as CasADi expressions.
 
@@ -144,7 +147,10 @@ def equations(
 
 
 def trim_residual(
-    x: Mapping[str, ca.SX], u: Mapping[str, ca.SX], p: Mapping[str, ca.SX], xdot: Mapping[str, ca.SX]
+    x: Mapping[str, ca.SX],
+    u: Mapping[str, ca.SX],
+    p: Mapping[str, ca.SX],
+    xdot: Mapping[str, ca.SX],
 ) -> ca.SX:
     """The equilibrium equations, made dimensionless: V̇/g, γ̇·V/g, q̇·I_yy/(m g c).
 

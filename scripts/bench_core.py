@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""Benchmark: trim + linearize + modes for the A310, symflight vs a hand-written baseline.
+
+The baseline is what users write by hand today: the same longitudinal equations in
+numpy, ``scipy.optimize.fsolve`` for the trim and central finite differences for A
+and B.  Printed side by side with ratios:
+
+* in-process median wall time of trim + linearize + modes (target: symflight ≤ 5 ms);
+* a cold shell: ``symflight linearize aircraft/a310.yaml -c V=250 -c H=4000``
+  (target ≤ 1.5 s) beside ``python scripts/bench_core.py --baseline-once``.
+
+Run: ``python scripts/bench_core.py [--repeat 200]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+DECK = ROOT / "aircraft" / "a310.yaml"
+G = 9.80665
+
+# ------------------------------------------------------------------ the hand-written baseline
+P = dict(
+    m=120000.0,
+    Iyy=9.72e6,
+    S=260.0,
+    c=6.61,
+    Vref=250.0,
+    CD0=0.0175,
+    k1=0.0,
+    k2=0.06,
+    CL0=0.0,
+    CLa=4.982,
+    CLq=-0.35,
+    CLde=0.435,
+    Cm0=-0.025,
+    Cma=-1.246,
+    Cmq=-7.5,
+    Cmad=-2.5,
+    Cmde=-1.46,
+    Tmax=240000.0,
+    rho0=1.225,
+    V0=250.0,
+    nV=0.0,
+    nrho=1.0,
+    aF=np.radians(-2.0),
+    xF=0.5,
+    zF=2.0,
+)
+
+
+def rho_isa(H: float) -> float:
+    T = 288.15 - 0.0065 * H
+    return 1.225 * (T / 288.15) ** (G / (287.05287 * 0.0065) - 1.0)
+
+
+def f_baseline(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    V, gam, q, alpha, H, _ = x
+    thr, de = u
+    p = P
+    rho = rho_isa(H)
+    qbar = 0.5 * rho * V**2
+    T = thr * p["Tmax"] * (rho / p["rho0"]) ** p["nrho"] * (V / p["V0"]) ** p["nV"]
+    CL = p["CL0"] + p["CLa"] * alpha + p["CLde"] * de + p["CLq"] * q * p["c"] / p["Vref"]
+    L = qbar * p["S"] * CL
+    D = qbar * p["S"] * (p["CD0"] + p["k1"] * CL + p["k2"] * CL**2)
+    gdot = (L + T * np.sin(alpha + p["aF"])) / (p["m"] * V) - G * np.cos(gam) / V
+    ad = q - gdot
+    Cm = (
+        p["Cm0"]
+        + p["Cma"] * alpha
+        + p["Cmde"] * de
+        + p["Cmq"] * q * p["c"] / p["Vref"]
+        + p["Cmad"] * ad * p["c"] / p["Vref"]
+    )
+    MF = (p["zF"] * np.cos(p["aF"]) + p["xF"] * np.sin(p["aF"])) * T
+    return np.array(
+        [
+            (T * np.cos(alpha + p["aF"]) - D) / p["m"] - G * np.sin(gam),
+            gdot,
+            (qbar * p["S"] * p["c"] * Cm + MF) / p["Iyy"],
+            ad,
+            V * np.sin(gam),
+            V * np.cos(gam),
+        ]
+    )
+
+
+def baseline(V: float = 250.0, H: float = 4000.0):
+    from scipy.optimize import fsolve
+
+    def res(z):
+        x = np.array([V, 0.0, 0.0, z[0], H, 0.0])
+        return f_baseline(x, np.array([z[1], z[2]]))[:3]
+
+    z = fsolve(res, [0.05, 0.5, 0.0], xtol=1e-12)
+    x0, u0 = np.array([V, 0.0, 0.0, z[0], H, 0.0]), np.array([z[1], z[2]])
+    A, B = np.zeros((6, 6)), np.zeros((6, 2))
+    for j in range(6):
+        h = 1e-6 * max(1.0, abs(x0[j]))
+        e = np.zeros(6)
+        e[j] = h
+        A[:, j] = (f_baseline(x0 + e, u0) - f_baseline(x0 - e, u0)) / (2 * h)
+    for j in range(2):
+        h = 1e-6
+        e = np.zeros(2)
+        e[j] = h
+        B[:, j] = (f_baseline(x0, u0 + e) - f_baseline(x0, u0 - e)) / (2 * h)
+    sel = [0, 1, 2, 3, 4]
+    eig = np.linalg.eig(A[np.ix_(sel, sel)])
+    return z, A, B, eig
+
+
+# ------------------------------------------------------------------ measurements
+def median_ms(fn, repeat: int) -> float:
+    fn()  # warm
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return 1e3 * statistics.median(times)
+
+
+def cold(cmd: list[str], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=200)
+    parser.add_argument("--cold-repeat", type=int, default=5)
+    parser.add_argument("--baseline-once", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.baseline_once:
+        z, A, B, eig = baseline()
+        print(z, eig[0])
+        return
+
+    import symflight as sf
+
+    model = sf.build_model(sf.load_deck(DECK))
+
+    def ours():
+        op = sf.trim(model, V=250, H=4000)
+        return sf.modes(sf.linearize(op))
+
+    op = sf.trim(model, V=250, H=4000)
+    lin = sf.linearize(op, list(model.state_names))
+    z, A_fd, B_fd, _ = baseline()
+    err = np.max(np.abs(A_fd - lin.A) / np.maximum(np.abs(lin.A), 1e-6 * np.abs(lin.A).max()))
+
+    t_ours = median_ms(ours, args.repeat)
+    t_base = median_ms(baseline, args.repeat)
+    exe = [sys.executable, "-m", "symflight"]
+    c_ours = cold([*exe, "linearize", str(DECK), "-c", "V=250", "-c", "H=4000"], args.cold_repeat)
+    c_base = cold([sys.executable, __file__, "--baseline-once"], args.cold_repeat)
+
+    print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}")
+    print(f"{'':42}{'symflight':>12}{'fsolve + FD':>14}{'ratio':>9}")
+    print(
+        f"{'in-process trim+linearize+modes (median)':42}{t_ours:>10.2f}ms{t_base:>12.2f}ms"
+        f"{t_base / t_ours:>8.2f}x   target <= 5 ms"
+    )
+    print(
+        f"{'cold shell, whole command (median)':42}{c_ours:>11.2f}s{c_base:>13.2f}s"
+        f"{c_base / c_ours:>8.2f}x   target <= 1.5 s"
+    )
+    print(
+        f"baseline FD error in A vs exact: {err:.1e} (scaled); trim alpha differs by "
+        f"{abs(z[0] - op.states['alpha']):.1e} rad (baseline ISA is troposphere-only)"
+    )
+
+
+if __name__ == "__main__":
+    main()
