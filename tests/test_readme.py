@@ -1,0 +1,64 @@
+"""The README's examples are run, so they cannot go stale."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from symflight.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+README = (ROOT / "README.md").read_text()
+
+
+def _transcripts() -> list[tuple[str, list[str]]]:
+    """``$ symflight ...`` lines of the README's text blocks and the lines shown after them."""
+    found = []
+    for block in re.findall(r"```text\n(.*?)```", README, flags=re.S):
+        lines = block.splitlines()
+        for i, line in enumerate(lines):
+            if line.startswith("$ symflight "):
+                shown = []
+                for nxt in lines[i + 1 :]:
+                    if nxt.startswith("$ "):
+                        break
+                    shown.append(nxt)
+                found.append((line[2:], [s for s in shown if s.strip() and s.strip() != "..."]))
+    return found
+
+
+TRANSCRIPTS = _transcripts()
+
+
+def test_readme_has_transcripts():
+    assert len(TRANSCRIPTS) >= 3
+
+
+@pytest.mark.parametrize(("command", "shown"), TRANSCRIPTS, ids=[t[0] for t in TRANSCRIPTS])
+def test_readme_transcript(capsys, command, shown):
+    main(command.split()[1:])
+    captured = capsys.readouterr()
+    printed = (captured.out + captured.err).splitlines()
+    for line in shown:
+        assert line in printed, line
+
+
+def test_first_command_of_readme_is_the_main_job():
+    first = re.search(r"```sh\n(.*?)\n```", README, flags=re.S).group(1)
+    assert "pip install ." in first
+    command = first.split("&& ")[-1]
+    assert command.startswith("symflight linearize aircraft/a310.yaml")
+    assert main(command.split()[1:]) == 0
+
+
+def test_benchmark_script_runs():
+    done = subprocess.run(
+        [sys.executable, "scripts/bench_core.py", "--repeat", "3", "--cold-repeat", "1"],
+        capture_output=True, text=True, cwd=ROOT, check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "in-process trim+linearize+modes" in done.stdout and "ratio" in done.stdout
