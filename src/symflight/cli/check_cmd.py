@@ -7,7 +7,7 @@ import argparse
 from ..checks import compare_golden, difference_table, fd_check
 from ..errors import UsageError
 from ..linear import linearize
-from .common import add_common_flags, load_and_trim
+from .common import add_common_flags, add_condition_arguments, load_and_trim
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -22,23 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         ),
     )
     parser.add_argument("target", metavar="GOLDEN.json|DECK")
-    parser.add_argument(
-        "-c",
-        "--condition",
-        dest="condition",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="flight condition (with --fd)",
-    )
-    parser.add_argument(
-        "--set",
-        dest="set",
-        action="append",
-        default=[],
-        metavar="PATH=VALUE",
-        help="override a deck value (with --fd)",
-    )
+    add_condition_arguments(parser, note=" (with --fd)")
     parser.add_argument("--states", metavar="NAMES", help="states (with --fd)")
     parser.add_argument("--inputs", metavar="NAMES", help="inputs (with --fd)")
     parser.add_argument("--fd", action="store_true", help="finite-difference cross-check of A, B")

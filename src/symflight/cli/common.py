@@ -18,6 +18,7 @@ from ..yamlio import suggest
 
 __all__ = [
     "add_deck_arguments",
+    "add_condition_arguments",
     "add_output_arguments",
     "parse_assignments",
     "parse_condition",
@@ -32,6 +33,14 @@ def add_deck_arguments(parser: argparse.ArgumentParser, *, condition: bool = Tru
     parser.add_argument(
         "deck", metavar="DECK", help="aircraft deck (YAML), e.g. aircraft/a310.yaml"
     )
+    add_condition_arguments(parser, condition=condition)
+    add_common_flags(parser)
+
+
+def add_condition_arguments(
+    parser: argparse.ArgumentParser, *, condition: bool = True, note: str = ""
+) -> None:
+    """``-c NAME=VALUE`` (unless ``condition`` is false) and ``--set PATH=VALUE``."""
     if condition:
         parser.add_argument(
             "-c",
@@ -40,7 +49,8 @@ def add_deck_arguments(parser: argparse.ArgumentParser, *, condition: bool = Tru
             action="append",
             default=[],
             metavar="NAME=VALUE",
-            help="flight condition, e.g. -c V=250 -c H=13000ft -c gamma=3deg (SI if no unit)",
+            help="flight condition, e.g. -c V=250 -c H=13000ft -c gamma=3deg (SI if no unit)"
+            + note,
         )
     parser.add_argument(
         "--set",
@@ -48,9 +58,8 @@ def add_deck_arguments(parser: argparse.ArgumentParser, *, condition: bool = Tru
         action="append",
         default=[],
         metavar="PATH=VALUE",
-        help="override a deck value, e.g. --set aero.Cm.alphadot=0 --set mass.m=130t",
+        help="override a deck value, e.g. --set aero.Cm.alphadot=0 --set mass.m=130t" + note,
     )
-    add_common_flags(parser)
 
 
 def add_common_flags(parser: argparse.ArgumentParser) -> None:
