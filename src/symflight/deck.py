@@ -8,6 +8,7 @@ SI units and radians here, once.  A deck holds no flight condition.
 from __future__ import annotations
 
 import copy
+import functools
 import math
 import os
 from collections.abc import Iterable, Mapping
@@ -238,12 +239,12 @@ class Deck:
         """The aircraft's name (``name`` key)."""
         return self.spec.name
 
-    @property
+    @functools.cached_property
     def values(self) -> dict[str, Any]:
         """Every leaf as ``{dotted path: value}`` (floats in SI; None where absent)."""
         return _flatten(self.spec.model_dump(by_alias=True))
 
-    @property
+    @functools.cached_property
     def numbers(self) -> dict[str, float]:
         """The numeric leaves ``{dotted path: float}`` that are set."""
         return {

@@ -129,7 +129,7 @@ def _solver(
     p = ca.SX.sym("p", n_params)
     x, u = _assemble(z, cond, state_names, control_names, unknowns, condition_names)
     g = compiled.residual(x, u, p)
-    nlp = {"x": z, "p": ca.vertcat(cond, p), "f": 0.5 * ca.sumsqr(g) * 0, "g": g}
+    nlp = {"x": z, "p": ca.vertcat(cond, p), "f": ca.SX(0), "g": g}  # square feasibility problem
     solver = ca.nlpsol("trim", "ipopt", nlp, dict(options))
     point = ca.Function("point", [z, cond], [x, u], ["z", "condition"], ["x", "u"])
     return solver, point
