@@ -83,6 +83,19 @@ def test_overdamped_and_unstable_short_period_still_labelled():
     assert not sp.stable and sp.time_to_double is not None and sp.settling_time is None
 
 
+def test_statically_unstable_third_oscillatory_mode():
+    """C_m_alpha > 0: the short period is a fast subsidence plus a divergence, and the
+    phugoid and height mode merge into one oscillation — still called the phugoid."""
+    lin = _lin("a310.yaml", {"V": 250, "H": 4000}, {"aero.Cm.alpha": 0.2})
+    found = {m.name: m for m in sf.modes(lin)}
+    assert list(found) == ["short_period", "phugoid", "height"]
+    sp, ph = found["short_period"], found["phugoid"]
+    assert not sp.oscillatory and len(sp.eigenvalues) == 2
+    assert sorted(e.real for e in sp.eigenvalues) == pytest.approx([-2.2676, 0.11952], rel=1e-4)
+    assert not sp.stable and sp.wn is None and sp.time_to_double == pytest.approx(5.799, rel=1e-3)
+    assert ph.oscillatory and ph.stable and ph.period == pytest.approx(50.83, rel=1e-3)
+
+
 def test_second_order_real_root():
     fig = second_order([-0.5 + 0j])
     assert fig["wn"] == 0.5 and fig["zeta"] == 1.0 and fig["period"] is None

@@ -6,6 +6,10 @@ mode.  A mode is labelled by the family of states that dominates it (for the
 longitudinal model: q and α → ``short_period``, V and γ → ``phugoid``, H →
 ``height``, x → ``range``), not by the eigenvalues' size; an overdamped short
 period (two real roots dominated by q, α) is still one ``short_period`` mode.
+Oscillatory pairs are placed before real roots, so a statically unstable airplane
+(short period split into a fast subsidence and a divergence, phugoid and height
+mode merged into one oscillation) gets ``short_period`` = the two real roots and
+``phugoid`` = the oscillation.
 """
 
 from __future__ import annotations
@@ -195,9 +199,13 @@ def modes(
         states = [s for s in families[family][0] if s in names]
         return float(sum(P[names.index(s), i] for s in states for i in group)) / len(group)
 
+    # Oscillatory pairs are placed first (best-scoring first), then the real roots fill the
+    # capacity left: a statically unstable airplane's short period splits into two real
+    # roots while the phugoid and height mode merge into a "third oscillatory mode", which
+    # is then still called the phugoid rather than left unlabelled.
     candidates = sorted(
         ((score(g, f), gi, f) for gi, g in enumerate(groups) for f in families),
-        key=lambda c: -c[0],
+        key=lambda c: (len(groups[c[1]]) != 2 or abs(lam[groups[c[1]][0]].imag) <= 0.0, -c[0]),
     )
     capacity = {f: cap for f, (_, cap) in families.items()}
     members: dict[str, list[int]] = {}

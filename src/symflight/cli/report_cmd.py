@@ -1,0 +1,63 @@
+"""``symflight report DECK -c V=250 -c H=4000 [--class III] [--category B] [--out DIR]
+[--format html,md,json]``."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+from .common import add_deck_arguments, load, parse_condition
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "report",
+        help="dynamic-stability report: trim, modes, approximations, MIL-F-8785C, responses",
+        description=(
+            "Trim, linearize and analyse one flight condition and write the dynamic-stability "
+            "report: an HTML page (figures embedded), Markdown (figures linked) and JSON (every "
+            "number shown), with the figures as PNG and the time responses as CSV."
+        ),
+    )
+    add_deck_arguments(parser)
+    parser.add_argument("--class", dest="airplane_class", metavar="CLASS",
+                        help="MIL-F-8785C airplane class: I, II-L, II-C, III, IV "
+                             "(default: the deck's flying_qualities.class)")
+    parser.add_argument("--category", metavar="CAT",
+                        help="MIL-F-8785C flight-phase category: A, B, C "
+                             "(default: the deck's flying_qualities.category)")
+    parser.add_argument("--out", metavar="DIR",
+                        help="output directory (default: report-<aircraft>/)")
+    parser.add_argument("--format", default="html,md,json", metavar="LIST",
+                        help="comma-separated formats among html, md, json (default: all)")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..report.data import build_report, normalise_category, normalise_class, slugify
+    from ..report.writers import parse_formats, write_report
+
+    # cheap checks first: a bad option fails before any solve or plot
+    formats = parse_formats(args.format)
+    airplane_class = normalise_class(args.airplane_class)
+    category = normalise_category(args.category)
+    deck, overrides = load(args)
+    from ..model import build_model
+
+    condition = parse_condition(build_model(deck), args.condition)
+    report = build_report(deck, condition, airplane_class=airplane_class, category=category)
+    out = args.out or f"report-{slugify(deck.name)}"
+    written = write_report(report, out, formats)
+    data = report.data
+    fq = data["flying_qualities"]
+    for m in report.modes:
+        print("  " + m.summary())
+    levels = ", ".join(f"{v['criterion']} {v['level_name']}" for v in fq["verdicts"])
+    print(f"MIL-F-8785C Class {fq['airplane_class']}, Category {fq['category']}: "
+          f"{fq['worst_level_name']} ({levels})")
+    main = [written[f] for f in formats if f in written]
+    figures = sum(1 for k in written if k not in ("html", "md", "json") and
+                  not k.endswith(".csv"))
+    print(f"wrote {', '.join(os.fspath(p) for p in main)}"
+          + (f" and {figures} figures in {os.fspath(out)}" if figures else ""))
+    return 0

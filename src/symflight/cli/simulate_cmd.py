@@ -1,0 +1,123 @@
+"""``symflight simulate DECK -c ... --perturb alpha=2deg [--step elevator=-1deg]
+[--duration 400] [--out DIR]``: nonlinear and linear time response, CSV and plot."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+from collections.abc import Sequence
+
+from ..errors import UsageError
+from ..units import QuantityError, parse_quantity
+from .common import add_deck_arguments, load_and_trim, parse_assignments
+
+#: SI unit of a state or control -> the dimension its value is parsed in
+_DIMENSION = {"m/s": "speed", "rad": "angle", "rad/s": "angular_rate", "m": "length",
+              "-": "fraction"}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "simulate",
+        help="time response from the trim: nonlinear integrator beside the linear model",
+        description=(
+            "Trim, then integrate the nonlinear model (CasADi, CVODES) and the linear model "
+            "from an initial perturbation and/or control steps; write a CSV and a plot."
+        ),
+    )
+    add_deck_arguments(parser)
+    parser.add_argument("--perturb", action="append", default=[], metavar="STATE=VALUE",
+                        help="initial perturbation of a state, e.g. --perturb alpha=2deg "
+                             "--perturb V=5 (SI if no unit)")
+    parser.add_argument("--step", action="append", default=[], metavar="CONTROL=VALUE",
+                        help="control step at t = 0, held, e.g. --step elevator=-1deg "
+                             "--step throttle=5%%")
+    parser.add_argument("--duration", metavar="TIME",
+                        help="seconds, e.g. 400 or 7min (default: 3.5 periods of the slowest "
+                             "oscillatory mode)")
+    parser.add_argument("--out", metavar="DIR",
+                        help="output directory (default: simulate-<aircraft>/)")
+    parser.set_defaults(func=run)
+
+
+def parse_values(items: Sequence[str], names: Sequence[str], units: Sequence[str],
+                 option: str, what: str) -> dict[str, float]:
+    """``["alpha=2deg"]`` -> ``{"alpha": 0.0349}`` with each name's unit; one-line errors."""
+    from ..yamlio import suggest
+
+    out: dict[str, float] = {}
+    for name, text in parse_assignments(items, option).items():
+        if name not in names:
+            raise UsageError(f"{option} {name}={text}",
+                             f"unknown {what} {name!r}; {suggest(name, list(names))}")
+        dimension = _DIMENSION.get(units[list(names).index(name)], "dimensionless")
+        try:
+            value = parse_quantity(text, dimension)
+        except QuantityError as exc:
+            raise UsageError(f"{option} {name}={text}", str(exc)) from None
+        if not math.isfinite(value):
+            raise UsageError(f"{option} {name}={text}", f"expected a finite value, found {text!r}")
+        out[name] = value
+    return out
+
+
+def parse_duration(text: str | None) -> float | None:
+    """``"400"``/``"7min"`` -> seconds (None if not given); UsageError if not positive."""
+    if text is None:
+        return None
+    try:
+        value = parse_quantity(text, "time")
+    except QuantityError as exc:
+        raise UsageError(f"--duration {text}", str(exc)) from None
+    if not (math.isfinite(value) and value > 0):
+        raise UsageError(f"--duration {text}", "expected a positive, finite time")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..linear import linearize
+    from ..modes import modes
+    from ..report.data import slugify
+    from ..simulate import simulate
+
+    duration = parse_duration(args.duration)
+    op, _ = load_and_trim(args)
+    lin = linearize(op)
+    perturb = parse_values(args.perturb, lin.state_names, lin.state_units, "--perturb", "state")
+    steps = parse_values(args.step, lin.input_names, lin.input_units, "--step", "control")
+    if not perturb and not steps:
+        raise UsageError("--perturb/--step", "nothing to simulate; give e.g. --perturb alpha=2deg "
+                         "or --step elevator=-1deg")
+    mode_list = modes(lin)
+    sim = simulate(op, perturb, steps, duration, lin=lin, mode_list=mode_list)
+
+    out = args.out or f"simulate-{slugify(op.model.deck.name)}"
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as exc:
+        raise UsageError("--out", f"cannot create directory {out!r}: {exc.strerror}") from None
+    csv_path = os.path.join(out, "simulation.csv")
+    png_path = os.path.join(out, "simulation.png")
+    sim.to_csv(csv_path)
+
+    from ..report.figures import png, response_figure
+    from ..simulate import short_window
+
+    condition = ", ".join(f"{k}={v:g}" for k, v in op.condition.items() if k != "gamma" or v)
+    fig = response_figure(sim, f"{op.model.deck.name}, {condition}",
+                          short_window(mode_list, sim.duration))
+    with open(png_path, "wb") as fh:
+        fh.write(png(fig))
+
+    dev, diff, rel = sim.max_deviation(), sim.max_difference(), sim.relative_difference()
+    print(f"{op.model.deck.name}: {sim.duration:g} s, {len(sim.t)} points (CVODES) ")
+    print(f"  {'state':<8}{'max |nonlinear - trim|':>24}{'max |nonlinear - linear|':>26}"
+          f"{'relative':>10}")
+    for name, unit in zip(sim.state_names, sim.state_units, strict=True):
+        f, shown = (180 / math.pi, "deg" if unit == "rad" else "deg/s") if unit in (
+            "rad", "rad/s") else (1.0, unit)
+        print(f"  {name:<8}{dev[name] * f:>18.5g} {shown:<5}{diff[name] * f:>20.5g} {shown:<5}"
+              f"{100 * rel[name]:>9.2f}%")
+    print(f"wrote {csv_path}, {png_path}")
+    return 0

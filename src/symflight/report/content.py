@@ -1,0 +1,483 @@
+"""The report as a document (headings, paragraphs, tables, figure places), from the data only.
+
+:func:`document` reads nothing but the dict of :func:`~symflight.report.stability_report`
+(plus its ``figures`` list), so the HTML and the Markdown show the same numbers,
+formatted once here, and a report re-rendered from its JSON file is identical.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = [
+    "Heading",
+    "Paragraph",
+    "Bullets",
+    "Table",
+    "FigureRef",
+    "document",
+    "fmt",
+    "MODE_TITLES",
+]
+
+MODE_TITLES = {"short_period": "Short period", "phugoid": "Phugoid", "height": "Height mode",
+               "range": "Range"}
+
+_STATE_LABELS = {"V": ("V", "m/s"), "gamma": ("γ", "deg"), "q": ("q", "deg/s"),
+                 "alpha": ("α", "deg"), "H": ("H", "m"), "x": ("x", "m")}
+_QUANTITY = {"zeta_sp": "ζ_sp", "CAP": "CAP", "omega_sp": "ω_sp", "n_alpha": "n/α",
+             "zeta_p": "ζ_p", "T2": "T₂", "omega_p": "ω_p"}
+_UNIT = {"g^-1 s^-2": "g⁻¹ s⁻²", "rad/s": "rad/s", "g/rad": "g/rad", "s": "s", "": ""}
+_APPROX_QUANTITY = {"omega_n": "ω_n", "zeta": "ζ", "Re lambda": "Re λ", "Im lambda": "Im λ",
+                    "lambda": "λ"}
+_CRITERIA = {
+    "short_period_damping": "Short-period damping",
+    "short_period_frequency": "Short-period frequency",
+    "phugoid_damping": "Phugoid damping",
+}
+
+
+@dataclass(frozen=True)
+class Heading:
+    level: int
+    text: str
+    anchor: str = ""
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    text: str
+    kind: str = ""  # "", "note", "summary", "small"
+
+
+@dataclass(frozen=True)
+class Bullets:
+    items: tuple[str, ...]
+    kind: str = ""
+
+
+@dataclass(frozen=True)
+class Table:
+    header: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+    caption: str = ""
+    align: str = ""  # one letter per column: l or r (default: first l, others r)
+    row_kinds: tuple[str, ...] = field(default=())  # CSS class per row ("level1" ...)
+    kind: str = ""
+
+
+@dataclass(frozen=True)
+class FigureRef:
+    name: str
+    file: str
+    title: str
+    caption: str
+
+
+Block = Heading | Paragraph | Bullets | Table | FigureRef
+
+
+# ------------------------------------------------------------------ formats
+def fmt(value: Any, digits: int = 4) -> str:
+    """A number for people: ``digits`` significant digits, ``–`` for None/NaN."""
+    if value is None:
+        return "–"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value)
+    x = float(value)
+    if not math.isfinite(x):
+        return "–" if math.isnan(x) else ("∞" if x > 0 else "−∞")
+    if x == 0.0:
+        return "0"
+    return f"{x:.{digits}g}"
+
+
+def _signed(value: Any, digits: int = 4) -> str:
+    text = fmt(value, digits)
+    return text if text.startswith(("-", "–")) or text == "0" else "+" + text
+
+
+def _eig(re: float, im: float) -> str:
+    if im == 0.0:
+        return fmt(re)
+    return f"{fmt(re)} ± {fmt(abs(im))}j"
+
+
+def _state_value(name: str, unit: str, value: float) -> str:
+    if unit in ("rad", "rad/s"):
+        value = math.degrees(value)
+    return fmt(value)
+
+
+def _pretty_limit(text: str | None) -> str:
+    if not text:
+        return "–"
+    for a, b in ((">=", "≥"), ("<=", "≤"), ("g^-1 s^-2", "g⁻¹ s⁻²")):
+        text = text.replace(a, b)
+    for k, v in _QUANTITY.items():
+        text = text.replace(f" {k} ", f" {v} ")
+    return text
+
+
+def _figure(data: dict[str, Any], name: str) -> list[Block]:
+    for fig in data.get("figures", []):
+        if fig["name"] == name:
+            return [FigureRef(name, fig["file"], fig["title"], fig["caption"])]
+    return []
+
+
+def _figures_with_prefix(data: dict[str, Any], prefix: str) -> list[Block]:
+    return [FigureRef(f["name"], f["file"], f["title"], f["caption"])
+            for f in data.get("figures", []) if f["name"].startswith(prefix)]
+
+
+def _condition_text(data: dict[str, Any]) -> str:
+    ts = data["trim_summary"]
+    text = f"V = {fmt(ts['V'])} m/s, H = {fmt(ts['H'], 6)} m"
+    if ts["gamma_deg"]:
+        text += f", γ = {fmt(ts['gamma_deg'])}°"
+    return text
+
+
+# ----------------------------------------------------------------- sections
+def _summary(data: dict[str, Any]) -> list[Block]:
+    fq = data["flying_qualities"]
+    modes = {m["name"]: m for m in data["modes"]}
+    parts = []
+    sp, ph = modes.get("short_period"), modes.get("phugoid")
+    if sp:
+        parts.append(f"short period ω_n {fmt(sp['wn'])} rad/s, ζ {fmt(sp['zeta'], 3)}")
+    if ph:
+        parts.append(f"phugoid T {fmt(ph['period'])} s, ζ {fmt(ph['zeta'], 3)}")
+    unstable = [MODE_TITLES.get(m["name"], m["name"]) for m in data["modes"] if not m["stable"]]
+    stability = ("all modes stable" if not unstable else "UNSTABLE: " + ", ".join(unstable))
+    levels = "; ".join(
+        f"{_CRITERIA.get(v['criterion'], v['criterion'])} {v['level_name']}"
+        for v in fq["verdicts"]
+    )
+    return [
+        Paragraph(
+            f"{data['aircraft']} at {_condition_text(data)} "
+            f"(Mach {fmt(data['trim_summary']['Mach'], 3)}): {stability}; {'; '.join(parts)}.",
+            "summary",
+        ),
+        Paragraph(
+            f"MIL-F-8785C, Class {fq['airplane_class']}, Category {fq['category']}: "
+            f"overall {fq['worst_level_name']} ({levels}).",
+            "summary level%s" % (fq["worst_level"] or "x"),
+        ),
+    ]
+
+
+def _trim(data: dict[str, Any]) -> list[Block]:
+    ts = data["trim_summary"]
+    rows = [
+        ("True airspeed V", fmt(ts["V"]), "m/s"),
+        ("Altitude H", fmt(ts["H"], 6), "m"),
+        ("Flight-path angle γ", fmt(ts["gamma_deg"]), "deg"),
+        ("Mach number", fmt(ts["Mach"]), "–"),
+        ("Dynamic pressure q̄", fmt(ts["qbar"], 5), "Pa"),
+        ("Air density ρ", fmt(ts["rho"]), "kg/m³"),
+        ("Angle of attack α", fmt(ts["alpha_deg"]), "deg"),
+        ("Pitch attitude θ", fmt(ts["theta_deg"]), "deg"),
+        ("Elevator δ_e", fmt(ts["elevator_deg"]), "deg"),
+        ("Throttle", fmt(ts["throttle_percent"]), "%"),
+        ("Thrust T", fmt(ts["thrust"] / 1e3), "kN"),
+        ("Lift coefficient C_L", fmt(ts["CL"]), "–"),
+        ("Drag coefficient C_D", fmt(ts["CD"]), "–"),
+        ("Lift-to-drag ratio L/D", fmt(ts["L_over_D"]), "–"),
+        ("n/α = q̄SC_Lα/W", fmt(ts["n_alpha"]), "g/rad"),
+        ("Trim residual (scaled, max-norm)", f"{ts['residual']:.2e}", "–"),
+    ]
+    status = (f"Trim {'converged' if ts['converged'] else 'NOT converged'} "
+              f"(IPOPT {ts['status']}, {ts['iterations']} iterations).")
+    overrides = data.get("set") or {}
+    where = f"Deck {data['deck']}"
+    if overrides:
+        where += "; overrides " + ", ".join(f"{k} = {v}" for k, v in overrides.items())
+    return [
+        Heading(2, "1. Flight condition and trim", "trim"),
+        Paragraph(where + "."),
+        Table(("Quantity", "Value", "Unit"), tuple(rows), align="lrl"),
+        Paragraph(status, "small"),
+    ]
+
+
+def _matrix(name: str, M: list[list[float]], rows: list[str], cols: list[str]) -> Table:
+    body = tuple((r, *(fmt(v) for v in row)) for r, row in zip(rows, M, strict=True))
+    return Table((name, *cols), body, kind="matrix")
+
+
+def _linear(data: dict[str, Any]) -> list[Block]:
+    units = ", ".join(f"{n} [{u}]" for n, u in zip(data["states"], data["state_units"],
+                                                     strict=True))
+    inputs = ", ".join(f"{n} [{u}]" for n, u in zip(data["inputs"], data["input_units"],
+                                                      strict=True))
+    eig_rows = []
+    kinds = []
+    for i, e in enumerate(data["eigenvalue_table"], 1):
+        eig_rows.append((
+            str(i),
+            _eig(e["re"], e["im"]) if e["im"] >= 0 else f"{fmt(e['re'])} − {fmt(-e['im'])}j",
+            MODE_TITLES.get(e["mode"], e["mode"]),
+            "yes" if e["stable"] else "NO",
+            "yes" if e["oscillatory"] else "no",
+        ))
+        kinds.append("" if e["stable"] else "bad")
+    return [
+        Heading(2, "2. Linear model", "linear"),
+        Paragraph(f"Exact Jacobians at the trim (CasADi). States: {units}; inputs: {inputs}."),
+        _matrix("A", data["A"], data["states"], data["states"]),
+        _matrix("B", data["B"], data["states"], data["inputs"]),
+        Heading(3, "Eigenvalues", "eigenvalues"),
+        Table(("#", "λ [1/s]", "Mode", "Stable (Re λ < 0)", "Oscillatory (Im λ ≠ 0)"),
+              tuple(eig_rows), align="lrlll", row_kinds=tuple(kinds)),
+        *_figure(data, "pole_map"),
+    ]
+
+
+def _modes(data: dict[str, Any]) -> list[Block]:
+    rows = []
+    kinds = []
+    for m in data["modes"]:
+        e = m["eigenvalues"][0]
+        if m["time_to_double"] is not None:
+            half = f"t₂ = {fmt(m['time_to_double'])}"
+        else:
+            half = fmt(m["time_to_half"])
+        rows.append((
+            MODE_TITLES.get(m["name"], m["name"]),
+            _eig(e[0], e[1]) if len(m["eigenvalues"]) != 2 or e[1] != 0 else
+            ", ".join(fmt(x[0]) for x in m["eigenvalues"]),
+            fmt(m["wn"]),
+            fmt(m["zeta"]),
+            fmt(m["period"]),
+            fmt(m["settling_time"]),
+            half,
+            "yes" if m["stable"] else "NO",
+        ))
+        kinds.append("" if m["stable"] else "bad")
+    shapes = data["mode_shapes"]
+    header = ["State (scaled)"]
+    for s in shapes:
+        title = MODE_TITLES.get(s["mode"], s["mode"])
+        header += [f"{title} mag.", f"{title} phase [deg]"]
+    shape_rows = []
+    for state in data["states"]:
+        label = shapes[0]["components"][state]["label"] if shapes else state
+        row = [label]
+        for s in shapes:
+            c = s["components"][state]
+            row += [fmt(c["magnitude"], 3), fmt(c["phase_deg"], 3)]
+        shape_rows.append(tuple(row))
+    return [
+        Heading(2, "3. Modes", "modes"),
+        Table(
+            ("Mode", "λ [1/s]", "ω_n [rad/s]", "ζ", "Period T [s]", "t_s (5 %) [s]",
+             "t_½ [s]", "Stable"),
+            tuple(rows), align="lrrrrrrl", row_kinds=tuple(kinds),
+            caption="T = 2π/(ω_n√(1−ζ²)); t_s = 4.6/(ζω_n); t_½ = ln 2/|Re λ| "
+                    "(t₂, time to double, for a divergent mode).",
+        ),
+        Heading(3, "Mode shapes", "shapes"),
+        Paragraph(
+            "Eigenvector components, magnitude and phase, normalised to the largest "
+            "(magnitude 1, phase 0). So that the components compare, speed is divided by "
+            "V_E, pitch rate by |λ| (q/|λ| is the pitch-attitude amplitude it implies) and "
+            "altitude multiplied by |λ|/V_E (the flight-path angle it implies); angles in rad.",
+            "small",
+        ),
+        Table(tuple(header), tuple(shape_rows), align="l" + "r" * (len(header) - 1)),
+        *_figures_with_prefix(data, "phasor_"),
+    ]
+
+
+def _approximations(data: dict[str, Any]) -> list[Block]:
+    ap = data["approximations"]
+    rows = []
+    for r in ap["rows"]:
+        rows.append((
+            MODE_TITLES.get(r["mode"], r["mode"]),
+            _APPROX_QUANTITY.get(r["quantity"], r["quantity"])
+            + (f" [{r['unit']}]" if r["unit"] != "-" else ""),
+            fmt(r["approximation"]),
+            fmt(r["exact"]),
+            _signed(r["difference_percent"], 3),
+            r["method"],
+        ))
+    sp, ph, eng = ap["short_period"], ap["phugoid_height"], ap["engine"]
+    sp_A = Table(("A_sp", "q", "α"), tuple(
+        (n, *(fmt(v) for v in row)) for n, row in zip(("q", "α"), sp["A"], strict=True)),
+        kind="matrix",
+        caption=f"B_sp = [{fmt(sp['B'][0])}, {fmt(sp['B'][1])}] per rad of elevator.")
+    ph_A = Table(("A_ph", "V/V_E", "H", "γ"), tuple(
+        (n, *(fmt(v) for v in row)) for n, row in zip(("V/V_E", "H", "γ"), ph["A"], strict=True)),
+        kind="matrix")
+    return [
+        Heading(2, "4. Analytic approximations", "approximations"),
+        Paragraph(
+            "Difference = (approximation − exact)/|exact|. The exact values are the "
+            "eigenvalues of the linear model above."
+        ),
+        Table(("Mode", "Quantity", "Approximation", "Exact", "Difference [%]", "Model"),
+              tuple(rows), align="llrrrl"),
+        Heading(3, "Why the short-period approximation differs", "why-sp"),
+        Paragraph(sp["note"], "note"),
+        Bullets(tuple(sp["reasons"])),
+        sp_A,
+        Heading(3, "Phugoid and height mode", "why-ph"),
+        Paragraph(ph["note"], "note"),
+        Bullets(tuple(ap.get("phugoid_reasons", ()))),
+        ph_A,
+        Paragraph(f"{eng['note']} {eng['text']}", "note"),
+    ]
+
+
+def _verdicts(data: dict[str, Any]) -> list[Block]:
+    fq = data["flying_qualities"]
+    sources = {lim["criterion"]: lim["source"] for lim in fq["limits"]}
+    rows, kinds = [], []
+    for v in fq["verdicts"]:
+        crit = _CRITERIA.get(v["criterion"], v["criterion"])
+        para = v["paragraph"]
+        src = sources.get(v["criterion"], "")
+        where = f"{para}" + (f", {src}" if src and src != para else "")
+        if v["level"] is None:
+            rows.append((f"{crit} ({where})", "–", "not assessed", v.get("reason", ""), "–", "–"))
+            kinds.append("levelx")
+            continue
+        q = v["quantity"]
+        unit = _UNIT.get(fq_unit(fq, q), "")
+        value = f"{_QUANTITY.get(q, q)} = {fmt(v['value'])}" + (f" {unit}" if unit else "")
+        extra = [f"{_QUANTITY.get(k, k)} {fmt(x)}" for k, x in v["inputs"].items() if k != q]
+        if extra:
+            value += " (" + ", ".join(extra) + ")"
+        munit = f" {unit}" if unit else ""
+        rows.append((
+            f"{crit} ({where})",
+            value,
+            v["level_name"],
+            _pretty_limit(v["limit"]),
+            _signed(v["margin"]) + munit,
+            _pretty_limit(v["failed_limit"]),
+        ))
+        kinds.append(f"level{v['level']}")
+    cls_src = "deck default" if fq.get("class_source") == "deck" else "given"
+    cat_src = "deck default" if fq.get("category_source") == "deck" else "given"
+    inp = fq["inputs"]
+    return [
+        Heading(2, "5. MIL-F-8785C compliance", "compliance"),
+        Paragraph(
+            f"{fq['specification']}: airplane Class {fq['airplane_class']} ({cls_src}), "
+            f"flight-phase Category {fq['category']} ({cat_src}). ω_sp = {fmt(inp['omega_sp'])} "
+            f"rad/s, ζ_sp = {fmt(inp['zeta_sp'])}, n/α = {fmt(inp['n_alpha'])} g/rad, "
+            f"CAP = ω_sp²/(n/α) = {fmt(inp['CAP'])} g⁻¹ s⁻², ζ_p = {fmt(inp['zeta_p'])}."
+        ),
+        Paragraph(fq["n_alpha_note"].replace("n/alpha", "n/α").replace("qbar", "q̄")
+                  .replace("C_L_alpha", "C_Lα"), "note"),
+        Table(("Criterion", "Value", "Level", "Deciding limit", "Margin",
+               "Limit of the better Level that fails"), tuple(rows), align="llllrl",
+              row_kinds=tuple(kinds)),
+        Bullets(tuple(f"Warning: {w}" for w in fq.get("warnings", ())), "warning"),
+        Paragraph(
+            "The deciding limit is, for Level N, the Level N boundary nearest to the value "
+            "(the first one crossed on the way to Level N+1); the margin is the distance to "
+            "it, positive on the allowed side. Phugoid Level 3 is judged on the time to "
+            "double amplitude T₂ = 0.693/|ζω_n| when the phugoid is unstable.",
+            "small",
+        ),
+        Paragraph(f"Overall: {fq['worst_level_name']}.", "summary level%s" % (
+            fq["worst_level"] or "x")),
+        *_figure(data, "sp_chart"),
+        *_figure(data, "freq_damping"),
+    ]
+
+
+def fq_unit(fq: dict[str, Any], quantity: str) -> str:
+    """The unit of a flying-quality quantity, from the report's own limit table."""
+    for lim in fq["limits"]:
+        if lim["quantity"] == quantity:
+            return lim["unit"]
+    return ""
+
+
+def _perturbation_text(sim: dict[str, Any]) -> str:
+    parts = []
+    for name, value in sim["perturbation"].items():
+        label, unit = _STATE_LABELS.get(name, (name, ""))
+        shown = math.degrees(value) if unit in ("deg", "deg/s") else value
+        parts.append(f"Δ{label}(0) = {_signed(shown, 3)} {unit}")
+    for name, value in sim["steps"].items():
+        if name == "elevator":
+            parts.append(f"δ_e step {_signed(math.degrees(value), 3)} deg")
+        elif name == "throttle":
+            parts.append(f"throttle step {_signed(100 * value, 3)} %")
+        else:
+            parts.append(f"{name} step {_signed(value, 3)}")
+    return ", ".join(parts)
+
+
+def _responses(data: dict[str, Any]) -> list[Block]:
+    sims = data.get("simulations", [])
+    if not sims:
+        return []
+    rows = []
+    for sim in sims:
+        first = True
+        for name, unit in zip(sim["states"], sim["units"], strict=True):
+            label, shown = _STATE_LABELS.get(name, (name, unit))
+            dev = sim["max_deviation"][name]
+            diff = sim["max_difference"][name]
+            rel = 100.0 * sim["relative_difference"][name]
+            rows.append((
+                f"{sim['title']}: {_perturbation_text(sim)}" if first else "",
+                f"{label} [{shown}]",
+                _state_value(name, unit, dev),
+                _state_value(name, unit, diff),
+                fmt(rel, 2),
+            ))
+            first = False
+    durations = sorted({fmt(s["duration"]) for s in sims})
+    csvs = ", ".join(s["csv"] for s in sims)
+    return [
+        Heading(2, "6. Time responses", "responses"),
+        Paragraph(
+            "The nonlinear model (CasADi integrator, CVODES, tolerances 1e-10) and the linear "
+            "model (matrix exponential on the same time grid) from the trim, over "
+            f"{' / '.join(durations)} s (3.5 periods of the slowest oscillation, at most 5 times "
+            "the shortest time to double amplitude). Throttle is held at its trim value unless "
+            "stepped. The linear model's error grows with the square of the amplitude and, "
+            "over a long run, as a phase drift. The data are in " + csvs + "."
+        ),
+        Table(("Response", "State", "max |nonlinear − trim|", "max |nonlinear − linear|",
+               "Relative [%]"), tuple(rows), align="llrrr",
+              caption="Relative = max |nonlinear − linear| / max |nonlinear − trim|: how far the "
+                      "linear model is from the nonlinear one, as a share of the response."),
+        *_figure(data, "response_alpha"),
+        *_figure(data, "response_V"),
+        *_figure(data, "response_elevator"),
+    ]
+
+
+def document(data: dict[str, Any]) -> list[Block]:
+    """The whole report as blocks, from the report dict alone."""
+    title = f"Dynamic stability report — {data['aircraft']}"
+    return [
+        Heading(1, title, "top"),
+        *_summary(data),
+        *_trim(data),
+        *_linear(data),
+        *_modes(data),
+        *_approximations(data),
+        *_verdicts(data),
+        *_responses(data),
+        Paragraph(
+            f"Generated by {data['report']['generator']} from {data['deck']}. SI units; angles "
+            "in degrees in the tables, radians in the matrices and the JSON.",
+            "small",
+        ),
+    ]

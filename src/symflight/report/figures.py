@@ -1,0 +1,683 @@
+"""The report's figures (matplotlib, Agg, PNG bytes).
+
+Every figure is drawn from the report dict (poles, mode shapes, MIL-F-8785C chart
+and limits) or, for the time responses, from the :class:`~symflight.simulate.Simulation`
+objects behind its ``simulations`` entries.  matplotlib is imported here only, and
+only the object-oriented API is used (no pyplot, no GUI backend).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import os
+import pickle
+import sys
+from collections.abc import Iterator, Sequence
+from typing import Any
+
+import numpy as np
+
+from ..simulate import Simulation
+
+__all__ = [
+    "FigureSpec",
+    "render_all",
+    "pole_map",
+    "short_period_chart_figure",
+    "frequency_damping_figure",
+    "phasor_figure",
+    "response_figure",
+    "png",
+    "DPI",
+]
+
+DPI = 100
+MODE_COLORS = {"short_period": "#1f5fa8", "phugoid": "#c0392b", "height": "#2e8b3a",
+               "range": "#7f7f7f"}
+LEVEL_COLORS = {1: "#cfe8c4", 2: "#fbeeb0", 3: "#f9cf9f"}
+WORSE_COLOR = "#f6dede"
+LEVEL_LINES = {1: "-", 2: "--", 3: ":"}
+MODE_TITLES = {"short_period": "Short period", "phugoid": "Phugoid", "height": "Height mode",
+               "range": "Range"}
+NONLINEAR_STYLE = {"color": "#1f5fa8", "lw": 1.7, "label": "nonlinear (CasADi integrator)"}
+LINEAR_STYLE = {"color": "#e67e22", "lw": 1.5, "ls": (0, (5, 3)), "label": "linear (A, B)"}
+
+_RC = {
+    "font.size": 9.5,
+    "axes.titlesize": 10.5,
+    "axes.labelsize": 9.5,
+    "legend.fontsize": 8.5,
+    "xtick.labelsize": 8.5,
+    "ytick.labelsize": 8.5,
+    "axes.grid": True,
+    "grid.color": "#d0d0d0",
+    "grid.linewidth": 0.6,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "path.simplify": True,
+    "axes.titley": 1.0,  # a fixed title position: matplotlib's automatic one costs ~0.5 s
+}
+
+
+_STYLED = False
+
+
+@contextlib.contextmanager
+def _style() -> Iterator[None]:
+    """The report's rcParams, set once however deeply figure functions nest (a copy costs)."""
+    global _STYLED
+    if _STYLED:
+        yield
+        return
+    import matplotlib
+
+    with matplotlib.rc_context(_RC):
+        _STYLED = True
+        try:
+            yield
+        finally:
+            _STYLED = False
+
+
+class FigureSpec(dict):
+    """``{"name", "title", "caption", "png"}`` of one rendered figure."""
+
+
+def _figure(width: float, height: float, **margins: float) -> Any:
+    """A Figure with fixed margins (in inches; a layout engine would double the render time)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), dpi=DPI)
+    m = {"left": 0.75, "right": 0.2, "bottom": 0.55, "top": 0.6, "wspace": 0.3, "hspace": 0.3,
+         **margins}
+    fig.subplots_adjust(left=m["left"] / width, right=1 - m["right"] / width,
+                        bottom=m["bottom"] / height, top=1 - m["top"] / height,
+                        wspace=m["wspace"], hspace=m["hspace"])
+    return fig
+
+
+def png(fig: Any) -> bytes:
+    """The figure as PNG bytes."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
+    return buf.getvalue()
+
+
+def _f(x: float | None, digits: int = 3) -> str:
+    return "–" if x is None else f"{x:.{digits}g}"
+
+
+def _condition(data: dict[str, Any]) -> str:
+    ts = data["trim_summary"]
+    text = f"V = {ts['V']:.4g} m/s, H = {ts['H']:.6g} m"
+    if ts["gamma_deg"]:
+        text += f", γ = {ts['gamma_deg']:.3g}°"
+    return text
+
+
+def _no_minor_labels(ax: Any) -> None:
+    """No labels on log-axis minor ticks (they cost draw time and crowd the axis)."""
+    from matplotlib.ticker import NullFormatter
+
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.yaxis.set_minor_formatter(NullFormatter())
+
+
+# ------------------------------------------------------------------- poles
+def _zeta_rays(ax: Any, rays: Sequence[tuple[float, str]], box: tuple[float, float, float]
+               ) -> None:
+    """Lines of constant damping ratio from the origin to the frame, labelled inside it."""
+    x_lo, _, y_hi = box
+    for z, text in rays:
+        s = math.sqrt(max(1.0 - z * z, 0.0))
+        t_edge = min(-x_lo / z if z > 0 else math.inf, y_hi / s if s > 0 else math.inf)
+        far = 3.0 * t_edge
+        for sign in (1, -1):
+            ax.plot([0, -z * far], [0, sign * s * far], color="#8a8a8a", lw=0.8, ls=":",
+                    zorder=1)
+        t = 0.9 * t_edge  # label the lower ray: the mode labels sit by the upper poles
+        ax.annotate(text, (-z * t, -s * t), fontsize=7.5, color="#606060", ha="left",
+                    va="center", xytext=(5, 0), textcoords="offset points", zorder=2,
+                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
+                          "alpha": 0.8})
+
+
+def _plot_poles(ax: Any, data: dict[str, Any], names: set[str]) -> None:
+    for m in data["modes"]:
+        if m["name"] not in names:
+            continue
+        color = MODE_COLORS.get(m["name"], "#444444")
+        eigs = m["eigenvalues"]
+        ax.scatter([e[0] for e in eigs], [e[1] for e in eigs], marker="x", s=70, lw=2.0,
+                   color=color, zorder=5, label=MODE_TITLES.get(m["name"], m["name"]))
+        top = max(eigs, key=lambda e: e[1])
+        if m["oscillatory"]:
+            text = (f"{MODE_TITLES.get(m['name'], m['name'])}\n"
+                    f"ω_n {_f(m['wn'])} rad/s, ζ {_f(m['zeta'])}")
+        else:
+            text = f"{MODE_TITLES.get(m['name'], m['name'])}\nλ = {_f(top[0])} 1/s"
+        ax.annotate(text, (top[0], top[1]), xytext=(8, 8), textcoords="offset points",
+                    fontsize=8.5, color=color, ha="left", va="bottom", zorder=6,
+                    bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none",
+                          "alpha": 0.8})
+
+
+def _limits(points: list[list[float]]) -> tuple[float, float, float]:
+    """(x_lo, x_hi, y_hi) framing the poles, with room on the right for their labels."""
+    re = [p[0] for p in points]
+    re_min, re_max = min(min(re), 0.0), max(max(re), 0.0)
+    im_max = max(abs(p[1]) for p in points)
+    width = max(re_max - re_min, 0.15 * im_max, 1e-12)
+    y_hi = max(1.35 * im_max, 0.6 * width)
+    return re_min - 0.35 * width, re_max + 0.9 * width, y_hi
+
+
+def _zeta_limit(data: dict[str, Any], criterion: str, quantity: str) -> float | None:
+    rows = [r for r in data["flying_qualities"]["limits"]
+            if r["criterion"] == criterion and r["quantity"] == quantity and r["level"] == 1
+            and r["minimum"] is not None]
+    return rows[0]["minimum"] if rows else None
+
+
+def pole_map(data: dict[str, Any]) -> Any:
+    """Eigenvalues in the complex plane, modes labelled; right: zoom on the slow modes."""
+    from matplotlib.patches import Rectangle
+
+    with _style():
+        fig = _figure(10.5, 4.6, left=0.7, right=0.25, top=0.65, wspace=0.22)
+        ax1, ax2 = fig.subplots(1, 2)
+        mags = {m["name"]: max(math.hypot(*e) for e in m["eigenvalues"]) for m in data["modes"]}
+        fastest = max(mags.values()) if mags else 1.0
+        slow = {n for n, v in mags.items() if v < 0.2 * fastest}
+        pts = [e for m in data["modes"] for e in m["eigenvalues"]]
+        box = _limits(pts)
+        z_sp = _zeta_limit(data, "short_period_damping", "zeta_sp")
+        z_ph = _zeta_limit(data, "phugoid_damping", "zeta_p")
+        if z_sp:
+            _zeta_rays(ax1, [(z_sp, f"ζ = {z_sp:g} (short period, Level 1 min.)")], box)
+        _plot_poles(ax1, data, set(mags) - slow)
+        ax1.set_xlim(box[0], box[1])
+        ax1.set_ylim(-box[2], box[2])
+        if slow:
+            spts = [e for m in data["modes"] if m["name"] in slow for e in m["eigenvalues"]]
+            sbox = _limits(spts)
+            ax1.scatter([e[0] for e in spts], [e[1] for e in spts], marker="x", s=30, lw=1.2,
+                        color="#555555", zorder=4)
+            w = max(sbox[1] - sbox[0], (box[1] - box[0]) * 0.03)
+            h = max(2 * sbox[2], 2 * box[2] * 0.05)
+            ax1.add_patch(Rectangle((sbox[0], -h / 2), w, h, fill=False, ec="#555555", lw=0.9,
+                                    ls="--", zorder=3))
+            ax1.annotate("slow modes\n(zoom, right)", (sbox[0] + w, -h / 2),
+                         xytext=(6, -6), textcoords="offset points", fontsize=8,
+                         color="#555555", ha="left", va="top")
+            if z_ph:
+                _zeta_rays(ax2, [(z_ph, f"ζ = {z_ph:g} (phugoid, Level 1 min.)")], sbox)
+            _plot_poles(ax2, data, slow)
+            ax2.set_xlim(sbox[0], sbox[1])
+            ax2.set_ylim(-sbox[2], sbox[2])
+            ax2.set_title("Zoom on the slow modes")
+        else:
+            ax2.set_visible(False)
+        ax1.set_title("All eigenvalues")
+        for ax in (ax1, ax2):
+            ax.axhline(0, color="black", lw=0.8, zorder=2)
+            ax.axvline(0, color="black", lw=0.8, zorder=2)
+            ax.set_xlabel("Re λ [1/s]")
+            ax.set_ylabel("Im λ [rad/s]")
+            ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
+        fig.suptitle(f"Pole map — {data['aircraft']}, {_condition(data)}", fontsize=11)
+    return fig
+
+
+# -------------------------------------------------------- MIL-F-8785C charts
+def _line_label(ax: Any, xs: Sequence[float], ys: Sequence[float], text: str, at: float,
+                **kw: Any) -> None:
+    """Label a line at fraction ``at`` of its (log) length, rotated along it."""
+    n = len(xs)
+    i = min(max(int(at * (n - 1)), 0), n - 2)
+    x0, y0, x1, y1 = xs[i], ys[i], xs[i + 1], ys[i + 1]
+    p0 = ax.transData.transform((x0, y0))
+    p1 = ax.transData.transform((x1, y1))
+    angle = math.degrees(math.atan2(p1[1] - p0[1], p1[0] - p0[0]))
+    if angle > 90:
+        angle -= 180
+    elif angle < -90:
+        angle += 180
+    xm, ym = math.sqrt(x0 * x1), math.sqrt(y0 * y1)
+    ax.text(xm, ym, text, rotation=angle, rotation_mode="anchor", ha="center", va="bottom",
+            fontsize=7.5, color="#333333", transform_rotates_text=False, **kw)
+
+
+def short_period_chart_figure(data: dict[str, Any]) -> Any:
+    """The MIL-F-8785C short-period chart (log-log ω_sp vs n/α) with the aircraft point."""
+    from matplotlib.patches import Patch, Polygon
+
+    fq = data["flying_qualities"]
+    chart = fq["chart"]
+    with _style():
+        fig = _figure(7.6, 6.2, left=0.8, top=0.7)
+        ax = fig.subplots()
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlim(*chart["n_alpha_range"])
+        ax.set_ylim(*chart["omega_range"])
+        ax.set_facecolor(WORSE_COLOR)
+        ax.grid(True, which="both", color="#ffffff", lw=0.6, alpha=0.9)
+        _no_minor_labels(ax)
+        for region in sorted(chart["regions"], key=lambda r: -r["level"]):
+            if region["n_alpha"]:
+                ax.add_patch(Polygon(list(zip(region["n_alpha"], region["omega_sp"],
+                                              strict=True)),
+                                     closed=True, fc=LEVEL_COLORS[region["level"]], ec="none",
+                                     zorder=1))
+        labelled: set[tuple[str, float]] = set()
+        for line in chart["lines"]:
+            ax.plot(line["n_alpha"], line["omega_sp"], color="#303030",
+                    ls=LEVEL_LINES[line["level"]], lw=1.2, zorder=3)
+        # label each distinct limit once (lines of several Levels may coincide)
+        for line in chart["lines"]:
+            key = (line["quantity"], line["limit_value"])
+            if key in labelled:
+                continue
+            labelled.add(key)
+            if line["quantity"] == "CAP":
+                text = f"CAP = {line['limit_value']:g}"
+                _line_label(ax, line["n_alpha"], line["omega_sp"], text, 0.82)
+            elif line["quantity"] == "omega_sp":
+                ax.text(line["n_alpha"][0] * 1.08, line["limit_value"] * 1.04,
+                        f"ω_sp = {line['limit_value']:g} rad/s", fontsize=7.5, color="#333333",
+                        va="bottom", zorder=4)
+            elif line["quantity"] == "n_alpha":
+                ax.text(line["limit_value"] * 1.04, line["omega_sp"][-1] / 1.08,
+                        f"n/α = {line['limit_value']:g}", fontsize=7.5, rotation=90,
+                        color="#333333", va="top", ha="left", zorder=4)
+        inp = fq["inputs"]
+        sfc = next((v for v in fq["verdicts"] if v["criterion"] == "short_period_frequency"),
+                   None)
+        if inp["omega_sp"] and inp["n_alpha"]:
+            ax.plot([inp["n_alpha"]], [inp["omega_sp"]], marker="*", ms=17, mfc="#1f5fa8",
+                    mec="black", mew=0.8, zorder=6, ls="none")
+            level = sfc["level_name"] if sfc and sfc.get("level") else "not assessed"
+            caps = [ln["limit_value"] for ln in chart["lines"]
+                    if ln["quantity"] == "CAP" and ln["level"] == 1]
+            cap = inp["CAP"]
+            # put the label on the side with more room inside the Level 1 band (log scale)
+            up = (not caps or cap <= 0 or
+                  math.log(max(caps) / cap) >= math.log(cap / min(caps)) if caps else True)
+            ax.annotate(
+                f"{data['aircraft']}\nω_sp = {inp['omega_sp']:.3g} rad/s\n"
+                f"n/α = {inp['n_alpha']:.3g} g/rad\nCAP = {inp['CAP']:.3g} → {level}",
+                (inp["n_alpha"], inp["omega_sp"]), xytext=(-14, 12 if up else -12),
+                textcoords="offset points", ha="right", va="bottom" if up else "top",
+                fontsize=8.5, zorder=7,
+                bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#1f5fa8", "lw": 0.8},
+            )
+        handles = [Patch(fc=LEVEL_COLORS[n], ec="#999999", lw=0.5, label=f"Level {n}")
+                   for n in (1, 2, 3)]
+        handles.append(Patch(fc=WORSE_COLOR, ec="#999999", lw=0.5, label="worse than Level 3"))
+        ax.legend(handles=handles, loc="upper left", framealpha=0.95)
+        ax.set_xlabel("n/α [g/rad]")
+        ax.set_ylabel("ω_sp [rad/s]")
+        ax.set_title(
+            f"MIL-F-8785C {chart['paragraph']} ({chart['source']}): short-period frequency\n"
+            f"Category {chart['category']}, Class {chart['airplane_class']} — "
+            f"{data['aircraft']}, {_condition(data)}"
+        )
+    return fig
+
+
+def _range(limits: list[dict[str, Any]], criterion: str, quantity: str, level: int
+           ) -> tuple[float | None, float | None] | None:
+    rows = [r for r in limits if r["criterion"] == criterion and r["quantity"] == quantity
+            and r["level"] == level]
+    if not rows:
+        return None
+    lo = max((r["minimum"] for r in rows if r["minimum"] is not None), default=None)
+    hi = min((r["maximum"] for r in rows if r["maximum"] is not None), default=None)
+    return lo, hi
+
+
+def _omega_frame(lims: list[dict[str, Any]], n_a: float | None, w_sp: float | None
+                 ) -> tuple[float, float]:
+    """ω range of the frequency-damping chart: the Level 3 floor to the Level 2 ceiling, ×2.5."""
+    lows, highs = [], []
+    for level in (1, 2, 3):
+        cap = _range(lims, "short_period_frequency", "CAP", level)
+        wf = _range(lims, "short_period_frequency", "omega_sp", level)
+        if cap and n_a:
+            if cap[0] is not None:
+                lows.append(math.sqrt(cap[0] * n_a))
+            if cap[1] is not None:
+                highs.append(math.sqrt(cap[1] * n_a))
+        if wf and wf[0] is not None:
+            lows.append(wf[0])
+    if w_sp:
+        lows.append(w_sp)
+        highs.append(w_sp)
+    lo = min(lows) / 2.5 if lows else 0.1
+    hi = max(highs) * 2.5 if highs else 100.0
+    return lo, hi
+
+
+def frequency_damping_figure(data: dict[str, Any]) -> Any:
+    """ω_sp against ζ_sp with the Level boxes at the aircraft's n/α (Table IV and Figures 1–3)."""
+    from matplotlib.patches import Patch, Rectangle
+
+    fq = data["flying_qualities"]
+    lims = fq["limits"]
+    inp = fq["inputs"]
+    n_a, w_sp, z_sp = inp["n_alpha"], inp["omega_sp"], inp["zeta_sp"]
+    with _style():
+        fig = _figure(7.6, 5.4, left=0.8, top=0.7)
+        ax = fig.subplots()
+        ax.set_yscale("log")
+        z_max = max(2.6, 1.15 * (z_sp or 0.0))
+        w_lo, w_hi = _omega_frame(lims, n_a, w_sp)
+        ax.set_xlim(0.0, z_max)
+        ax.set_ylim(w_lo, w_hi)
+        _no_minor_labels(ax)
+        ax.set_facecolor(WORSE_COLOR)
+        for level in (3, 2, 1):
+            z = _range(lims, "short_period_damping", "zeta_sp", level)
+            cap = _range(lims, "short_period_frequency", "CAP", level)
+            wf = _range(lims, "short_period_frequency", "omega_sp", level)
+            nf = _range(lims, "short_period_frequency", "n_alpha", level)
+            if z is None or cap is None or not n_a:
+                continue
+            if nf is not None and nf[0] is not None and n_a < nf[0]:
+                continue  # the n/α floor already fails this Level: no box
+            z0, z1 = z[0] or 0.0, z[1] if z[1] is not None else z_max
+            w0 = math.sqrt(cap[0] * n_a) if cap[0] is not None else w_lo
+            if wf is not None and wf[0] is not None:
+                w0 = max(w0, wf[0])
+            w1 = math.sqrt(cap[1] * n_a) if cap[1] is not None else w_hi
+            ax.add_patch(Rectangle((z0, w0), z1 - z0, w1 - w0, fc=LEVEL_COLORS[level],
+                                   ec="#303030", ls=LEVEL_LINES[level], lw=1.1, zorder=1))
+            ax.text(z1 - 0.02 * z_max if z[1] is not None else z_max * 0.98, w1 / 1.08,
+                    f"Level {level}", ha="right", va="top", fontsize=8, color="#333333",
+                    zorder=2)
+        if w_sp and z_sp is not None:
+            ax.plot([z_sp], [w_sp], marker="*", ms=17, mfc="#1f5fa8", mec="black", mew=0.8,
+                    ls="none", zorder=6)
+            levels = {v["criterion"]: v.get("level_name", "") for v in fq["verdicts"]}
+            right = z_sp < 0.6 * z_max
+            ax.annotate(
+                f"{data['aircraft']}\nζ_sp = {z_sp:.3g} ({levels.get('short_period_damping')})\n"
+                f"ω_sp = {w_sp:.3g} rad/s ({levels.get('short_period_frequency')})",
+                (z_sp, w_sp), xytext=(14, 14) if right else (-14, 14),
+                textcoords="offset points", ha="left" if right else "right", va="bottom",
+                fontsize=8.5, zorder=7,
+                bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#1f5fa8", "lw": 0.8},
+            )
+        handles = [Patch(fc=LEVEL_COLORS[n], ec="#303030", ls=LEVEL_LINES[n], label=f"Level {n}")
+                   for n in (1, 2, 3)]
+        handles.append(Patch(fc=WORSE_COLOR, ec="#999999", lw=0.5, label="worse than Level 3"))
+        ax.legend(handles=handles, loc="lower right", framealpha=0.95)
+        ax.set_xlabel("short-period damping ratio ζ_sp [–]")
+        ax.set_ylabel("short-period frequency ω_sp [rad/s]")
+        ax.set_title(
+            f"Short-period frequency and damping, Category {fq['category']}, "
+            f"Class {fq['airplane_class']}\n"
+            f"ω limits at n/α = {n_a:.3g} g/rad (ω = √(CAP·n/α) and floors), ζ limits Table IV"
+        )
+    return fig
+
+
+# ---------------------------------------------------------------- phasors
+def phasor_figure(data: dict[str, Any], mode_name: str) -> Any:
+    """Polar plot of one oscillatory mode's scaled shape (magnitude, phase)."""
+
+    shape = next(s for s in data["mode_shapes"] if s["mode"] == mode_name)
+    mode = next(m for m in data["modes"] if m["name"] == mode_name)
+    color = MODE_COLORS.get(mode_name, "#333333")
+    with _style():
+        fig = _figure(4.4, 4.4, left=0.45, right=0.45, bottom=0.45, top=0.75)
+        ax = fig.add_subplot(projection="polar")
+        ax.set_ylim(0, 1.45)
+        ax.set_yticks([0.25, 0.5, 0.75, 1.0])
+        ax.set_yticklabels(["", "0.5", "", "1"], fontsize=7.5, color="#777777")
+        ax.set_rlabel_position(-22)
+        ax.set_xticks(np.radians(np.arange(0, 360, 45)))
+        ax.set_xticklabels([f"{d}°" for d in (0, 45, 90, 135, 180, -135, -90, -45)],
+                           fontsize=7.5, color="#999999")
+        ax.tick_params(axis="x", pad=1)
+        small = []
+        arrows = [(c["label"], c["magnitude"], math.radians(c["phase_deg"]))
+                  for c in shape["components"].values()]
+        for label, r, th in arrows:
+            if r < 0.03:
+                small.append(label)
+                continue
+            ax.annotate("", xy=(th, r), xytext=(0, 0),
+                        arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.6,
+                                    "shrinkA": 0, "shrinkB": 0})
+            # label beyond the tip; pushed sideways off a longer arrow at a close angle
+            ux, uy = math.cos(th), math.sin(th)
+            dx, dy = 7 * ux, 7 * uy
+            side = 0.0
+            for other, r2, th2 in arrows:
+                d = math.remainder(th - th2, 2 * math.pi)
+                if other != label and r2 > r and abs(d) < math.radians(25):
+                    side = 1.0 if d >= 0 else -1.0
+            dx, dy = dx - 11 * side * uy, dy + 11 * side * ux
+            ha = "left" if dx > 3 else "right" if dx < -3 else "center"
+            va = "bottom" if dy > 3 else "top" if dy < -3 else "center"
+            ax.annotate(label, (th, r), xytext=(dx, dy), textcoords="offset points", ha=ha,
+                        va=va, fontsize=9, color="black",
+                        bbox={"boxstyle": "round,pad=0.12", "fc": "white", "ec": "none",
+                              "alpha": 0.85})
+        e = mode["eigenvalues"][0]
+        ax.set_title(f"{MODE_TITLES.get(mode_name, mode_name)} mode shape\n"
+                     f"λ = {e[0]:.4g} ± {abs(e[1]):.4g}j", fontsize=10)
+        if small:
+            fig.text(0.02, 0.01, "below 0.03, not drawn: " + ", ".join(small), fontsize=7.5,
+                     color="#555555", ha="left", va="bottom")
+    return fig
+
+
+# -------------------------------------------------------------- responses
+_RESPONSE_STATES = (("V", "ΔV [m/s]", 1.0), ("H", "ΔH [m]", 1.0),
+                    ("q", "q [deg/s]", 180.0 / math.pi), ("alpha", "Δα [deg]", 180.0 / math.pi))
+
+
+def _perturbation_label(sim: Simulation) -> str:
+    parts = []
+    units = dict(zip(sim.state_names, sim.state_units, strict=True))
+    greek = {"alpha": "α", "gamma": "γ"}
+    for name, value in sim.perturbation.items():
+        unit = units.get(name, "")
+        if unit in ("rad", "rad/s"):
+            parts.append(f"Δ{greek.get(name, name)}(0) = {math.degrees(value):+.3g}"
+                         f"{'°' if unit == 'rad' else ' deg/s'}")
+        else:
+            parts.append(f"Δ{greek.get(name, name)}(0) = {value:+.3g} {unit}")
+    for name, value in sim.steps.items():
+        if name == "elevator":
+            parts.append(f"elevator step {math.degrees(value):+.3g}° at t = 0")
+        elif name == "throttle":
+            parts.append(f"throttle step {100 * value:+.3g} % at t = 0")
+        else:
+            parts.append(f"{name} step {value:+.3g}")
+    return ", ".join(parts) or "no perturbation"
+
+
+def _dwarfed(t: np.ndarray, nl: np.ndarray, li: np.ndarray, short: float) -> bool:
+    """Whether the fast transient (t ≤ short) is over 4 times the slow motion after it."""
+    late = t > short
+    if not late.any():
+        return False
+    peak = max(np.max(np.abs(nl)), np.max(np.abs(li)))
+    late_peak = max(np.max(np.abs(nl[late])), np.max(np.abs(li[late])))
+    return bool(late_peak > 0 and peak > 4.0 * late_peak)
+
+
+def response_figure(sim: Simulation, title: str, short: float | None = None) -> Any:
+    """V, H, q, α against time: nonlinear (solid) and linear (dashed), two time windows."""
+    import matplotlib
+
+    states = [s for s in _RESPONSE_STATES if s[0] in sim.state_names]
+    two = short is not None and short < 0.8 * sim.duration
+    with _style():
+        fig = _figure(11.0 if two else 7.5, 1.95 * len(states) + 1.0, left=0.8, right=0.2,
+                      top=0.75, bottom=0.55, wspace=0.2, hspace=0.12)
+        axes = fig.subplots(len(states), 2 if two else 1, squeeze=False, sharex="col")
+        windows = [(short, f"first {short:g} s (short-term)"),
+                   (sim.duration, f"0–{sim.duration:g} s (long-term)")] if two else [
+            (sim.duration, f"0–{sim.duration:g} s")]
+        for col, (end, wtitle) in enumerate(windows):
+            mask = sim.t <= end * (1 + 1e-9)
+            t = sim.t[mask]
+            for row, (name, label, factor) in enumerate(states):
+                ax = axes[row][col]
+                nl = sim.deviation(name, "nonlinear")[mask] * factor
+                li = sim.deviation(name, "linear")[mask] * factor
+                tt = t
+                start = 2.0 * short if two else 0.0
+                if two and col == 1 and _dwarfed(t, nl, li, start):
+                    # the slow motion only: the fast transient is in the left panel
+                    keep = t >= start
+                    tt, nl, li = t[keep], nl[keep], li[keep]
+                    ax.axvspan(0, start, color="#ececec", lw=0, zorder=0)
+                    ax.text(0.99, 0.96, f"from t = {start:g} s (fast transient: left panel)",
+                            transform=ax.transAxes, ha="right", va="top", fontsize=7.5,
+                            color="#555555", bbox={"boxstyle": "round,pad=0.15", "fc": "white",
+                                                   "ec": "none", "alpha": 0.85})
+                ax.plot(tt, nl, **NONLINEAR_STYLE)
+                ax.plot(tt, li, **LINEAR_STYLE)
+                ax.axhline(0, color="#888888", lw=0.6)
+                ax.set_xlim(0, end)
+                ax.set_ylabel(label)
+                ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(5))
+                if row == 0:
+                    ax.set_title(wtitle)
+            axes[-1][col].set_xlabel("time t [s]")
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="upper right", ncol=2, frameon=False,
+                   bbox_to_anchor=(1.0, 1.0))
+        fig.suptitle(f"{title}: {_perturbation_label(sim)}", fontsize=11, x=0.01, y=0.995,
+                     ha="left", va="top")
+    return fig
+
+
+# --------------------------------------------------------------- all of it
+def render_all(report: Any, parallel: bool | None = None) -> list[FigureSpec]:
+    """Every report figure: ``[{"name", "title", "caption", "png"}]`` in report order.
+
+    With ``parallel`` (default: on Linux with two or more CPUs) the three time-response
+    figures, about half the drawing time, are drawn in a forked child process while
+    this one draws the others; if the child fails they are drawn here instead.
+    """
+    jobs = _jobs(report)
+    if parallel is None:
+        parallel = sys.platform == "linux" and (os.cpu_count() or 1) > 1
+    heavy = [j for j in jobs if j[0].startswith("response_")]
+    done: dict[str, bytes] = {}
+    with _style():
+        if parallel and len(heavy) > 1:
+            child = _fork_render(heavy)
+            for job in jobs:
+                if job not in heavy:
+                    done[job[0]] = png(job[3]())
+            done.update(_collect(child))
+        for job in jobs:
+            if job[0] not in done:
+                done[job[0]] = png(job[3]())
+    return [FigureSpec(name=n, title=t, caption=c, png=done[n]) for n, t, c, _ in jobs]
+
+
+def _fork_render(jobs: list[tuple[str, str, str, Any]]) -> tuple[int, int] | None:
+    """Fork a child that draws ``jobs`` and pickles ``{name: png}`` into a pipe."""
+    try:
+        rd, wr = os.pipe()
+        pid = os.fork()
+    except OSError:
+        return None
+    if pid == 0:  # child: draw, write, leave without running any exit handlers
+        code = 1
+        try:
+            os.close(rd)
+            blob = pickle.dumps({name: png(make()) for name, _, _, make in jobs})
+            with os.fdopen(wr, "wb") as fh:
+                fh.write(blob)
+            code = 0
+        finally:
+            os._exit(code)
+    os.close(wr)
+    return pid, rd
+
+
+def _collect(child: tuple[int, int] | None) -> dict[str, bytes]:
+    if child is None:
+        return {}
+    pid, rd = child
+    with os.fdopen(rd, "rb") as fh:
+        blob = fh.read()
+    _, status = os.waitpid(pid, 0)
+    if status != 0 or not blob:
+        return {}
+    try:
+        return dict(pickle.loads(blob))
+    except Exception:  # pragma: no cover - a truncated pipe: draw them here
+        return {}
+
+
+def _jobs(report: Any) -> list[tuple[str, str, str, Any]]:
+    """``[(name, title, caption, make_figure)]`` of the report, in report order."""
+    data = report.data
+    jobs: list[tuple[str, str, str, Any]] = [(
+        "pole_map", "Pole map",
+        "Eigenvalues of A in the complex plane, labelled by mode (ω_n, ζ); dotted rays are "
+        "lines of constant damping ratio. Right: the slow modes, enlarged.",
+        lambda: pole_map(data),
+    )]
+    for m in data["modes"]:
+        if m["oscillatory"]:
+            title = MODE_TITLES.get(m["name"], m["name"])
+            jobs.append((
+                f"phasor_{m['name']}", f"{title} phasors",
+                f"{title}: eigenvector components (scaled as in the mode-shape table) as "
+                "phasors; the angle is the phase relative to the largest component.",
+                lambda name=m["name"]: phasor_figure(data, name),
+            ))
+    fq = data["flying_qualities"]
+    jobs.append((
+        "sp_chart", "MIL-F-8785C short-period chart",
+        f"{fq['chart']['source']} of MIL-F-8785C for Category {fq['category']}, Class "
+        f"{fq['airplane_class']}: Level boundaries drawn from the same limit table as the "
+        "verdicts (CAP lines ω = √(CAP·n/α), ω_sp and n/α floors), and the aircraft's point.",
+        lambda: short_period_chart_figure(data),
+    ))
+    jobs.append((
+        "freq_damping", "Short-period frequency–damping chart",
+        "Level boxes: ζ_sp limits of Table IV and ω_sp limits at the aircraft's n/α; the star "
+        "is the aircraft.",
+        lambda: frequency_damping_figure(data),
+    ))
+    titles = {"alpha": "Response to an initial angle-of-attack perturbation",
+              "V": "Response to an initial airspeed perturbation",
+              "elevator": "Elevator step response"}
+    short = _short_window(report)
+    where = f"{data['aircraft']}, {_condition(data)}"
+    for sim_data in data.get("simulations", []):
+        name = sim_data["name"]
+        sim = report.simulations[name]
+        title = titles.get(name, name)
+        jobs.append((
+            f"response_{name}", title,
+            f"{title} ({_perturbation_label(sim)}): nonlinear model (solid) and linear model "
+            "(dashed), deviations from the trim; left the short-period transient, right the "
+            "whole run. Data in " + sim_data["csv"] + ".",
+            lambda sim=sim: response_figure(sim, where, short),
+        ))
+    return jobs
+
+
+def _short_window(report: Any) -> float | None:
+    from ..simulate import short_window
+
+    sims = list(report.simulations.values())
+    if not sims:
+        return None
+    return short_window(report.modes, sims[0].duration)

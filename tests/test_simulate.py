@@ -1,0 +1,176 @@
+"""Time responses: the CasADi integrator against the linear model, CSV, duration rule, CLI."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import symflight as sf
+from symflight.cli import main
+from symflight.errors import UsageError
+from symflight.modes import modal_response
+from symflight.simulate import (
+    Simulation,
+    default_duration,
+    nice_ceil,
+    short_window,
+    simulate,
+    time_grid,
+)
+
+
+@pytest.fixture(scope="module")
+def a310():
+    op = sf.trim(sf.build_model(sf.load_deck("aircraft/a310.yaml")), V=250, H=4000)
+    lin = sf.linearize(op)
+    return op, lin, sf.modes(lin)
+
+
+def test_duration_rule_gives_400_s_for_the_a310_phugoid(a310):
+    _, _, mode_list = a310
+    phugoid = next(m for m in mode_list if m.name == "phugoid")
+    assert phugoid.period == pytest.approx(112.5, abs=0.1)
+    assert default_duration(mode_list) == 400.0  # 3.5 x 112.5 = 394 -> 400
+    assert short_window(mode_list, 400.0) == 15.0  # 4 x 2.725 s = 10.9 -> 15
+
+
+def test_duration_rule_for_the_vant_and_nice_numbers():
+    op = sf.trim(sf.build_model(sf.load_deck("aircraft/vant.yaml")), V=33, H=500)
+    mode_list = sf.modes(sf.linearize(op))
+    # phugoid period 18.09 s -> 63.3 s -> 80 s
+    assert default_duration(mode_list) == 80.0
+    assert [nice_ceil(v) for v in (0.7, 1.0, 1.2, 2.6, 39, 394, 4100)] == [
+        0.8, 1.0, 1.5, 3.0, 40.0, 400.0, 5000.0]
+    with pytest.raises(ValueError):
+        nice_ceil(0.0)
+
+
+def test_time_grid_is_fine_then_coarse():
+    t = time_grid(400.0, 15.0, fine=300, coarse=1200)
+    assert t[0] == 0.0 and t[-1] == 400.0 and len(t) == 1501
+    assert np.all(np.diff(t) > 0)
+    assert np.diff(t)[0] == pytest.approx(0.05) and np.diff(t)[-1] == pytest.approx(385 / 1200)
+    with pytest.raises(UsageError):
+        time_grid(-1.0)
+
+
+def test_small_perturbation_nonlinear_and_linear_agree(a310):
+    """Δα(0) = 0.2°: every state within 0.5 % of its response amplitude (second-order error)."""
+    op, lin, mode_list = a310
+    sim = simulate(op, {"alpha": math.radians(0.2)}, lin=lin, mode_list=mode_list)
+    assert sim.duration == 400.0
+    rel = sim.relative_difference()
+    assert max(rel.values()) < 5e-3, rel
+    # the fast states agree far better than that
+    assert rel["alpha"] < 1e-4 and rel["q"] < 1e-3
+    # and the motion is real: α starts at +0.2° and the phugoid moves the altitude
+    assert sim.deviation("alpha")[0] == pytest.approx(math.radians(0.2), rel=1e-12)
+    assert sim.max_deviation()["H"] > 2.0
+
+
+def test_large_perturbation_diverges_like_a_second_order_error(a310):
+    """The nonlinear-linear gap grows with the square of the amplitude: its share doubles."""
+    op, lin, mode_list = a310
+    rel = {}
+    for deg in (1.0, 2.0, 8.0):
+        sim = simulate(op, {"alpha": math.radians(deg)}, lin=lin, mode_list=mode_list)
+        rel[deg] = sim.relative_difference()
+    for state in ("V", "H"):
+        ratio = rel[2.0][state] / rel[1.0][state]
+        assert 1.7 < ratio < 2.3, (state, ratio)
+        assert rel[8.0][state] > 0.05  # 8°: the linear model is visibly off
+    assert rel[8.0]["H"] > 4 * rel[1.0]["H"]
+
+
+def test_linear_response_matches_the_core_modal_response(a310):
+    op, lin, mode_list = a310
+    x0 = {"alpha": math.radians(1.0), "V": 3.0}
+    sim = simulate(op, x0, lin=lin, mode_list=mode_list)
+    modal = modal_response(lin, x0, sim.t)
+    scale = np.abs(modal.total).max(axis=0)
+    err = np.abs(sim.linear - sim.trim - modal.total).max(axis=0) / scale
+    assert err.max() < 1e-8, dict(zip(lin.state_names, err, strict=True))
+
+
+def test_elevator_step_linear_response_reaches_the_linear_steady_state(a310):
+    op, lin, _ = a310
+    step = -math.radians(0.1)
+    t = np.linspace(0.0, 30000.0, 3001)
+    sim = simulate(op, steps={"elevator": step}, lin=lin, t=t)
+    du = np.array([0.0, step])
+    x_ss = -np.linalg.solve(lin.A, lin.B @ du)
+    np.testing.assert_allclose(sim.linear[-1] - sim.trim, x_ss, rtol=1e-6, atol=1e-9)
+    # the nonlinear run settles on a new equilibrium close to it (2nd-order difference)
+    assert sim.nonlinear[-1, sim.index("alpha")] - sim.trim[sim.index("alpha")] == pytest.approx(
+        x_ss[lin.state_names.index("alpha")], rel=0.05)
+    np.testing.assert_allclose(sim.u, sim.u_trim + du)
+
+
+def test_result_is_immutable_and_csv_has_names_units_and_values(a310, tmp_path):
+    op, lin, mode_list = a310
+    sim = simulate(op, {"alpha": math.radians(1.0)}, duration=20.0, lin=lin,
+                   mode_list=mode_list)
+    assert isinstance(sim, Simulation)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        sim.t = None  # type: ignore[misc]
+    path = tmp_path / "sim.csv"
+    sim.to_csv(path)
+    with open(path) as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][:6] == ["t [s]", "V [m/s]", "gamma [rad]", "q [rad/s]", "alpha [rad]", "H [m]"]
+    assert rows[0][6] == "V_linear [m/s]" and rows[0][-2:] == ["throttle [-]", "elevator [rad]"]
+    assert len(rows) == len(sim.t) + 1
+    first = [float(v) for v in rows[1]]
+    assert first[0] == 0.0
+    assert first[4] == pytest.approx(op.states["alpha"] + math.radians(1.0), rel=1e-9)
+    assert float(rows[-1][0]) == 20.0
+
+
+def test_bad_names_are_usage_errors(a310):
+    op, lin, _ = a310
+    with pytest.raises(UsageError, match="unknown state 'alfa'; did you mean 'alpha'"):
+        simulate(op, {"alfa": 0.01}, lin=lin)
+    with pytest.raises(UsageError, match="unknown control"):
+        simulate(op, steps={"rudder": 0.01}, lin=lin)
+    with pytest.raises(UsageError, match="positive duration"):
+        simulate(op, {"alpha": 0.01}, duration=0.0, lin=lin)
+
+
+# ------------------------------------------------------------------- CLI
+A310 = ["aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000"]
+
+
+def test_cli_simulate_writes_csv_and_plot(tmp_path, capsys):
+    out = tmp_path / "sim"
+    rc = main(["simulate", *A310, "--perturb", "alpha=2deg", "--duration", "400",
+               "--step", "elevator=-0.1deg", "--out", str(out)])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "400 s" in text and "wrote" in text
+    csv_file, png_file = out / "simulation.csv", out / "simulation.png"
+    assert csv_file.stat().st_size > 10_000
+    assert png_file.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png_file.stat().st_size > 20_000
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--perturb", "alfa=2deg"], "--perturb alfa=2deg: unknown state 'alfa'; did you mean"),
+        (["--perturb", "alpha=2furlong"], "unknown unit 'furlong'"),
+        (["--perturb", "V=3deg"], "expected a speed"),
+        (["--step", "rudder=1deg"], "unknown control 'rudder'"),
+        (["--perturb", "alpha=1deg", "--duration", "-5"], "expected a positive, finite time"),
+        (["--perturb", "alpha=1deg", "--duration", "5 kg"], "expected a time"),
+        ([], "nothing to simulate"),
+    ],
+)
+def test_cli_simulate_bad_options_one_line_exit_2(extra, message, tmp_path, capsys):
+    rc = main(["simulate", *A310, *extra, "--out", str(tmp_path / "x")])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert message in err
+    assert err.count("\n") == 1 and err.startswith("symflight: error: ")
