@@ -384,7 +384,9 @@ def test_split_short_period_is_flagged_and_overall_level_is_worst():
     data = stability_report(A310, COND, overrides={"aero.Cm.alpha": 0.2}, responses=False)
     fq = data["flying_qualities"]
     assert fq["worst_level"] == 4
-    assert any("single real root" in w for w in fq["warnings"])
+    assert any("is not oscillatory and diverges" in w for w in fq["warnings"])
+    sp = next(m for m in data["modes"] if m["name"] == "short_period")
+    assert len(sp["eigenvalues"]) == 2 and not sp["stable"]
     assert not all(m["stable"] for m in data["modes"])
     md = render_markdown(data)
     assert "UNSTABLE" in md and "- Warning: The " in md

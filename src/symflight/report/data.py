@@ -28,6 +28,7 @@ from ..flying_qualities import (
     FLIGHT_PHASE_CATEGORIES,
     LEVEL_NAMES,
     QUANTITY_UNITS,
+    WORSE_THAN_LEVEL_3,
     limits_for,
     phugoid_damping,
     short_period_chart,
@@ -435,6 +436,14 @@ def flying_qualities_section(
     for label, mode in (("short period", short_period), ("phugoid", phugoid)):
         if mode is None:
             warnings.append(f"No mode is labelled {label}; its criteria are not assessed.")
+        elif not mode.oscillatory and not mode.stable:
+            # an aperiodic divergence (e.g. C_m_alpha > 0): no Level of 3.2.2.1 or 3.2.1.2 admits it
+            roots = ", ".join(f"{e.real:.4g}" for e in mode.eigenvalues)
+            warnings.append(
+                f"The {label} is not oscillatory and diverges (real roots λ = {roots} 1/s, "
+                f"time to double {mode.time_to_double:.3g} s): worse than Level 3."
+            )
+            worst = WORSE_THAN_LEVEL_3
         elif len(mode.eigenvalues) == 1:
             lam = mode.eigenvalues[0].real
             warnings.append(

@@ -555,7 +555,7 @@ def response_figure(sim: Simulation, title: str, short: float | None = None) -> 
             axes[-1][col].set_xlabel("time t [s]")
         handles, labels = axes[0][0].get_legend_handles_labels()
         fig.legend(handles, labels, loc="upper right", ncol=2, frameon=False,
-                   bbox_to_anchor=(1.0, 1.0))
+                   bbox_to_anchor=(0.985, 1.0))
         fig.suptitle(f"{title}: {_perturbation_label(sim)}", fontsize=11, x=0.01, y=0.995,
                      ha="left", va="top")
     return fig
