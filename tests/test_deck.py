@@ -405,3 +405,10 @@ def test_readme_example_deck_is_the_shipped_one():
     """The README explains the deck format with the A310 deck, verbatim."""
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
     assert BASE.strip() in readme
+
+
+def test_deck_pickles_for_batch_workers():
+    deck = sf.load_deck("aircraft/a310.yaml", {"mass.m": "130 t"})
+    back = pickle.loads(pickle.dumps(deck))
+    assert back.numbers == deck.numbers and back.overrides == {"mass.m": "130 t"}
+    assert back.with_overrides({"aero.Cm.q": -8})["aero.Cm.q"] == -8.0

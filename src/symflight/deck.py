@@ -132,7 +132,7 @@ class Propulsion(Strict):
 
 
 # --------------------------------------------------------------------------- limits
-def _range(dimension: str, lo: float, hi: float, doc: str) -> type[Strict]:
+def _range(name: str, dimension: str, lo: float, hi: float, doc: str) -> type[Strict]:
     class Range(Strict):
         min: Quantity(dimension) = lo
         max: Quantity(dimension) = hi
@@ -149,13 +149,17 @@ def _range(dimension: str, lo: float, hi: float, doc: str) -> type[Strict]:
             return self
 
     Range.__doc__ = doc
-    Range.__name__ = Range.__qualname__ = f"Range_{doc.split()[0]}"
+    Range.__name__ = Range.__qualname__ = name  # the module attribute, so that decks pickle
     return Range
 
 
-ThrottleRange = _range("fraction", 0.0, 1.0, "throttle limits (fraction, 0...1)")
-ElevatorRange = _range("angle", -math.radians(20), math.radians(20), "elevator limits (rad)")
-AlphaRange = _range("angle", -math.radians(10), math.radians(20), "alpha trim range (rad)")
+ThrottleRange = _range("ThrottleRange", "fraction", 0.0, 1.0, "throttle limits (fraction, 0...1)")
+ElevatorRange = _range(
+    "ElevatorRange", "angle", -math.radians(20), math.radians(20), "elevator limits (rad)"
+)
+AlphaRange = _range(
+    "AlphaRange", "angle", -math.radians(10), math.radians(20), "alpha trim range (rad)"
+)
 
 
 class Controls(Strict):

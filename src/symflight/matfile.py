@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 
 import numpy as np
-from scipy import io
 
 from .linear import LinearModel
 
@@ -18,6 +17,8 @@ def write_mat(path: str | os.PathLike[str], lin: LinearModel) -> None:
     In MATLAB: ``s = load('out.mat'); sys = ss(s.A, s.B, eye(size(s.A)), 0,
     'StateName', s.state_names, 'InputName', s.input_names)``.
     """
+
+    from scipy import io  # here, not at import: every cold command would pay 0.1 s
 
     def cell(names: tuple[str, ...]) -> np.ndarray:
         out = np.empty((len(names),), dtype=object)
@@ -42,6 +43,8 @@ def write_mat(path: str | os.PathLike[str], lin: LinearModel) -> None:
 
 def read_mat(path: str | os.PathLike[str]) -> dict[str, object]:
     """Read back what :func:`write_mat` wrote: arrays and lists of names."""
+    from scipy import io
+
     raw = io.loadmat(os.fspath(path))
     out: dict[str, object] = {k: raw[k] for k in ("A", "B")}
     out["x0"], out["u0"] = raw["x0"].ravel(), raw["u0"].ravel()

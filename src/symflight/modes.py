@@ -211,7 +211,7 @@ def modes(
     members: dict[str, list[int]] = {}
     assigned: dict[int, str] = {}
     for sc, gi, fam in candidates:
-        if gi in assigned or sc <= 0.0:
+        if gi in assigned or not sc > 0.0:  # (NaN scores are never assigned)
             continue
         size = len(groups[gi])
         if capacity[fam] >= size:

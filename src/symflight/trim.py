@@ -10,7 +10,7 @@ from __future__ import annotations
 import functools
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,7 +20,14 @@ import numpy as np
 from .errors import TrimError, UsageError, format_condition
 from .model import Compiled, Model
 
-__all__ = ["OperatingPoint", "trim", "TRIM_TOLERANCE", "DEFAULT_SOLVER_OPTIONS"]
+__all__ = [
+    "OperatingPoint",
+    "trim",
+    "limit_reason",
+    "TRIM_TOLERANCE",
+    "DEFAULT_SOLVER_OPTIONS",
+    "RELAXED_BOUNDS",
+]
 
 #: a trim is reported as converged only if the scaled residual is at most this
 TRIM_TOLERANCE = 1e-9
@@ -35,8 +42,8 @@ DEFAULT_SOLVER_OPTIONS: dict[str, Any] = {
     "ipopt.max_iter": 200,
 }
 
-# bounds of the re-solve that explains an infeasible trim
-_RELAXED = {
+#: bounds of the re-solve that explains an infeasible trim
+RELAXED_BOUNDS = {
     "alpha": (-math.radians(60), math.radians(60)),
     "throttle": (-20.0, 20.0),
     "elevator": (-math.radians(80), math.radians(80)),
@@ -274,8 +281,8 @@ def _explain(
     model, cond, solver, point, unknowns, condition_names, P, z0, lo, hi, stats, residual
 ) -> TrimError:
     status = str(stats.get("return_status", ""))
-    rlo = [min(_RELAXED.get(n, (-1e3, 1e3))[0], lo[i]) for i, n in enumerate(unknowns)]
-    rhi = [max(_RELAXED.get(n, (-1e3, 1e3))[1], hi[i]) for i, n in enumerate(unknowns)]
+    rlo = [min(RELAXED_BOUNDS.get(n, (-1e3, 1e3))[0], lo[i]) for i, n in enumerate(unknowns)]
+    rhi = [max(RELAXED_BOUNDS.get(n, (-1e3, 1e3))[1], hi[i]) for i, n in enumerate(unknowns)]
     sol = solver(x0=z0, p=P, lbx=rlo, ubx=rhi, lbg=0.0, ubg=0.0)
     z = np.asarray(sol["x"]).ravel()
     x, u = (np.asarray(v).ravel() for v in point(z, [cond[n] for n in condition_names]))
@@ -287,27 +294,50 @@ def _explain(
             status,
         )
     needs = dict(zip(unknowns, map(float, z), strict=True))
-    violations = []
-    for i, name in enumerate(unknowns):
-        value = z[i]
-        angle = name != "throttle"
-        show = math.degrees if angle else (lambda v: v)
-        unit = "°" if angle else ""
-        word_hi, word_lo = ("limit", "limit") if name == "alpha" else ("max", "min")
-        if value > hi[i] + 1e-9:
-            need, lim = _distinct(show(value), show(hi[i]))
-            violations.append(f"needs {name} {need}{unit} ({word_hi} {lim}{unit})")
-        elif value < lo[i] - 1e-9:
-            need, lim = _distinct(show(value), show(lo[i]))
-            violations.append(f"needs {name} {need}{unit} ({word_lo} {lim}{unit})")
-    if not violations:
+    reason = limit_reason(unknowns, z, lo, hi)
+    if not reason:
         return TrimError(
             cond,
             f"IPOPT did not converge inside the limits ({status}, residual {residual:.1e})",
             status,
             needs,
         )
-    return TrimError(cond, "; ".join(violations), status, needs)
+    return TrimError(cond, reason, status, needs)
+
+
+def limit_reason(
+    unknowns: Sequence[str], z: Sequence[float], lo: Sequence[float], hi: Sequence[float]
+) -> str:
+    """Which limits an unconstrained trim ``z`` violates: ``needs throttle 1.28 (max 1)``.
+
+    Parameters
+    ----------
+    unknowns : sequence of str
+        Names of the trim unknowns (``alpha``, ``throttle``, ``elevator``).
+    z, lo, hi : sequences of float
+        The unconstrained solution and the deck's bounds (SI, radians).
+
+    Returns
+    -------
+    str
+        The violations joined by ``"; "``; empty if ``z`` is inside the limits.
+    """
+    violations = []
+    for i, name in enumerate(unknowns):
+        value = float(z[i])
+        if value > hi[i] + 1e-9:
+            bound, word = float(hi[i]), ("limit" if name == "alpha" else "max")
+        elif value < lo[i] - 1e-9:
+            bound, word = float(lo[i]), ("limit" if name == "alpha" else "min")
+        else:
+            continue
+        if name != "throttle":
+            need, lim = _distinct(math.degrees(value), math.degrees(bound))
+            violations.append(f"needs {name} {need}° ({word} {lim}°)")
+        else:
+            need, lim = _distinct(value, bound)
+            violations.append(f"needs {name} {need} ({word} {lim})")
+    return "; ".join(violations)
 
 
 def _distinct(value: float, limit: float) -> tuple[str, str]:

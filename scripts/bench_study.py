@@ -1,0 +1,282 @@
+#!/usr/bin/env python3
+"""Benchmark of ``symflight study`` on the 10 000-point A310 grid (V 100…300 m/s × H 0…10 000 m).
+
+One run prints:
+
+* whole processes from a cold shell: (a) a plain loop written here — the A310
+  equations in numpy, ``scipy.optimize.fsolve`` per point (started from the previous
+  point's solution), central differences for A and B, ``numpy.linalg.eig`` — and (b)
+  ``symflight study`` on the same grid (table written, no plots); both times and the
+  ratio (target ≥ 20×), and the largest difference between their short-period ω_n;
+* in process: the study's computation (trim + A/B + modes + approximations + Levels,
+  no files) against a bare CasADi ``map`` + Newton loop over the same residual
+  (target: within 2×);
+* with ``--million``: a 1 000 000-point study as a whole process, its time and the
+  peak memory of its process tree (target: < 2 GB);
+* the core count.
+
+Run: ``python scripts/bench_study.py [--repeat 3] [--million]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+DECK = ROOT / "aircraft" / "a310.yaml"
+G = 9.80665
+NV, NH = 100, 100
+
+# ------------------------------------------------------------------ the plain loop (a)
+# the A310 deck in SI (aircraft/a310.yaml)
+P = dict(m=120000.0, Iyy=9.72e6, S=260.0, c=6.61, Vref=250.0, CD0=0.0175, k1=0.0, k2=0.06,
+         CL0=0.0, CLa=4.982, CLq=-0.35, CLde=0.435, Cm0=-0.025, Cma=-1.246, Cmq=-7.5,
+         Cmad=-2.5, Cmde=-1.46, Tmax=240000.0, rho0=1.225, V0=250.0, nV=0.0, nrho=1.0,
+         aF=math.radians(-2.0), xF=0.5, zF=2.0)
+LIMITS = {"alpha": (math.radians(-10), math.radians(20)), "throttle": (0.0, 1.0),
+          "elevator": (math.radians(-20), math.radians(20))}
+
+
+def rho_isa(H: float) -> float:
+    T = 288.15 - 0.0065 * H  # troposphere (the grid stays below 11 km)
+    return 1.225 * (T / 288.15) ** (G / (287.05287 * 0.0065) - 1.0)
+
+
+def f_plain(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """The A310 longitudinal equations as users write them (as in scripts/bench_core.py)."""
+    V, gam, q, alpha, H, _ = x
+    thr, de = u
+    p = P
+    rho = rho_isa(H)
+    qbar = 0.5 * rho * V**2
+    T = thr * p["Tmax"] * (rho / p["rho0"]) ** p["nrho"] * (V / p["V0"]) ** p["nV"]
+    CL = p["CL0"] + p["CLa"] * alpha + p["CLde"] * de + p["CLq"] * q * p["c"] / p["Vref"]
+    L = qbar * p["S"] * CL
+    D = qbar * p["S"] * (p["CD0"] + p["k1"] * CL + p["k2"] * CL**2)
+    gdot = (L + T * np.sin(alpha + p["aF"])) / (p["m"] * V) - G * np.cos(gam) / V
+    ad = q - gdot
+    Cm = (p["Cm0"] + p["Cma"] * alpha + p["Cmde"] * de + p["Cmq"] * q * p["c"] / p["Vref"]
+          + p["Cmad"] * ad * p["c"] / p["Vref"])
+    MF = (p["zF"] * np.cos(p["aF"]) + p["xF"] * np.sin(p["aF"])) * T
+    return np.array([(T * np.cos(alpha + p["aF"]) - D) / p["m"] - G * np.sin(gam), gdot,
+                     (qbar * p["S"] * p["c"] * Cm + MF) / p["Iyy"], ad, V * np.sin(gam),
+                     V * np.cos(gam)])
+
+
+def plain_point(V: float, H: float, z0) -> tuple[np.ndarray, float]:
+    """fsolve trim, limits, central-difference A and B, eigenvalues: one point."""
+    from scipy.optimize import fsolve
+
+    def res(z):
+        return f_plain(np.array([V, 0.0, 0.0, z[0], H, 0.0]), np.array([z[1], z[2]]))[:3]
+
+    z, _, ier, _ = fsolve(res, z0, xtol=1e-12, full_output=True)
+    inside = all(lo - 1e-9 <= v <= hi + 1e-9 for v, (lo, hi) in
+                 zip(z, LIMITS.values(), strict=True))
+    if ier != 1 or not inside:
+        return z, math.nan
+    x0, u0 = np.array([V, 0.0, 0.0, z[0], H, 0.0]), np.array([z[1], z[2]])
+    A, B = np.zeros((6, 6)), np.zeros((6, 2))
+    for j in range(6):
+        e = np.zeros(6)
+        e[j] = h = 1e-6 * max(1.0, abs(x0[j]))
+        A[:, j] = (f_plain(x0 + e, u0) - f_plain(x0 - e, u0)) / (2 * h)
+    for j in range(2):
+        e = np.zeros(2)
+        e[j] = h = 1e-6
+        B[:, j] = (f_plain(x0, u0 + e) - f_plain(x0, u0 - e)) / (2 * h)
+    lam, _ = np.linalg.eig(A[:5, :5])
+    return z, float(np.abs(lam[np.argmax(np.abs(lam))]))  # the short period is the fastest
+
+
+def plain_loop(out: str | None, warm: bool) -> None:
+    Vs, Hs = np.linspace(100, 300, NV), np.linspace(0, 10000, NH)
+    wn = np.full((NV, NH), np.nan)
+    for j, H in enumerate(Hs):
+        z = np.array([0.05, 0.5, 0.0])
+        for i, V in enumerate(Vs):
+            znew, wn[i, j] = plain_point(V, H, z if warm else np.array([0.05, 0.5, 0.0]))
+            if warm and np.isfinite(znew).all():
+                z = znew
+    if out:
+        np.save(out, wn)
+
+
+# ------------------------------------------------------------------ helpers
+STUDY = """aircraft: {deck}
+grid:
+  V: {{from: 100, to: 300, num: {nv}}}
+  H: {{from: 0, to: 10000, num: {nh}}}
+outputs: [trim, modes, approximations, flying_qualities]
+"""
+
+
+def write_study(folder: Path, nv: int, nh: int) -> Path:
+    path = folder / f"bench_{nv}x{nh}.yaml"
+    path.write_text(STUDY.format(deck=DECK, nv=nv, nh=nh))
+    return path
+
+
+def timed(cmd: list[str], cwd: Path, repeat: int) -> float:
+    best = math.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True, cwd=cwd)
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def symflight_cmd() -> list[str]:
+    exe = Path(sys.executable).with_name("symflight")
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "symflight"]
+
+
+def bare_newton(model, cond: np.ndarray, params: np.ndarray):
+    """The practical limit: CasADi map of the residual and its Jacobian, numpy Newton steps."""
+    import casadi as ca
+
+    z = ca.SX.sym("z", 3)
+    c = ca.SX.sym("c", 3)
+    p = ca.SX.sym("p", len(model.param_names))
+    x = ca.vertcat(c[0], c[2], 0, z[0], c[1], 0)
+    u = ca.vertcat(z[1], z[2])
+    r = model.residual(x, u, p)
+    fn = ca.Function("rj", [z, c, p], [r, ca.densify(ca.vec(ca.jacobian(r, z).T))])
+    n = len(cond)
+    buf, trigger = fn.map(n).buffer()
+    Z = np.tile([0.05, 0.5, 0.0], (n, 1))
+    R, J = np.empty((n, 3)), np.empty((n, 9))
+    for i, a in enumerate((Z, cond, params)):
+        buf.set_arg(i, memoryview(a))
+    buf.set_res(0, memoryview(R))
+    buf.set_res(1, memoryview(J))
+
+    keep = (cond, params, buf)  # the buffer points into these arrays: keep them (and it) alive
+
+    def run() -> np.ndarray:
+        assert keep
+        Z[:] = [0.05, 0.5, 0.0]
+        for _ in range(30):
+            trigger()
+            if np.nanmax(np.abs(R)) <= 1e-13:
+                break
+            Z[:] -= np.linalg.solve(J.reshape(n, 3, 3), R[..., None])[..., 0]
+        return Z
+
+    return run
+
+
+def best_of(fn, repeat: int) -> float:
+    best = math.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def peak_memory(cmd: list[str], cwd: Path) -> tuple[float, float]:
+    """Wall time and the peak resident memory (MB) of a process and its children."""
+
+    def tree_rss(pid: int) -> int:
+        total, todo = 0, [pid]
+        while todo:
+            p = todo.pop()
+            try:
+                with open(f"/proc/{p}/statm") as f:
+                    total += int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+                with open(f"/proc/{p}/task/{p}/children") as f:
+                    todo += [int(c) for c in f.read().split()]
+            except OSError:
+                pass
+        return total
+
+    t = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    peak = 0
+    while proc.poll() is None:
+        peak = max(peak, tree_rss(proc.pid))
+        time.sleep(0.05)
+    if proc.returncode:
+        raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode})")
+    return time.perf_counter() - t, peak / 2**20
+
+
+# ------------------------------------------------------------------ main
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeat", type=int, default=3, help="best of N for each timing")
+    ap.add_argument("--million", action="store_true", help="also run 1e6 points (about 1 min)")
+    ap.add_argument("--plain-loop", metavar="OUT", help=argparse.SUPPRESS)
+    ap.add_argument("--warm", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.plain_loop:
+        plain_loop(args.plain_loop, args.warm)
+        return
+    print(f"cores: {os.cpu_count()}")
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        study = write_study(tmp, NV, NH)
+        out_np = tmp / "plain.npy"
+        t_plain = timed([sys.executable, __file__, "--plain-loop", str(out_np)], ROOT, 1)
+        t_warm = timed([sys.executable, __file__, "--plain-loop", str(tmp / "w.npy"), "--warm"],
+                       ROOT, 1)
+        t_study = timed(symflight_cmd() + ["study", str(study), "--out", str(tmp / "out")],
+                        ROOT, args.repeat)
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(tmp / "out" / "results.parquet", columns=["short_period.wn"])
+        wn = np.array(table.column(0).to_numpy(zero_copy_only=False), float).reshape(NV, NH)
+        plain = np.load(out_np)
+        both = np.isfinite(wn) & np.isfinite(plain)
+        only_one = int(np.sum(np.isfinite(wn) != np.isfinite(plain)))
+        print(f"{NV * NH} points, whole processes from a cold shell:")
+        print(f"  plain fsolve + central differences loop   {t_plain:8.2f} s")
+        print(f"    the same, warm-started from the last point{t_warm:8.2f} s")
+        print(f"  symflight study                           {t_study:8.2f} s"
+              f"   ratio {t_plain / t_study:5.1f}x (target >= 20x)")
+        dev = np.max(np.abs(wn[both] - plain[both]) / wn[both])
+        print(f"  trimmed by both {int(both.sum())}, by one only {only_one} (fsolve failures or"
+              f" limits at rounding); max |Δω_n|/ω_n {dev:.1e}")
+
+        from symflight.study import load_study
+        from symflight.study.compute import compute_points, context
+
+        plan = load_study(study)
+        ctx = context(plan)
+
+        def full() -> None:
+            for k in range(plan.n_chunks):
+                compute_points(ctx, *plan.chunk_range(k))
+
+        pts = plan.points(0, plan.n_points, ctx.model.param_names, ctx.model.param_values)
+        bare = bare_newton(ctx.model, np.ascontiguousarray(pts["condition"]),
+                           np.ascontiguousarray(pts["params"]))
+        full()
+        bare()
+        t_full = best_of(full, max(3, args.repeat))
+        t_bare = best_of(bare, max(3, args.repeat))
+        print("in process (no files):")
+        print(f"  study computation: trim + A/B + modes + approximations + Levels "
+              f"{1e3 * t_full:7.1f} ms")
+        print(f"  bare CasADi map + Newton loop (trim only)                  "
+              f"{1e3 * t_bare:7.1f} ms   ratio {t_full / t_bare:4.2f}x (target <= 2x)")
+        if args.million:
+            big = write_study(tmp, 1000, 1000)
+            t_big, mb = peak_memory(symflight_cmd() + ["study", str(big), "--out",
+                                                       str(tmp / "big")], ROOT)
+            print(f"1 000 000 points: {t_big:.1f} s, peak memory of the process tree "
+                  f"{mb:.0f} MB (target < 2048 MB)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,29 @@
+"""Batch studies over the flight envelope: a YAML file in, a table of trims, modes and Levels out.
+
+>>> from symflight.study import load_study, run_study
+>>> plan = load_study("aircraft/studies/a310_envelope.yaml")
+>>> summary = run_study(plan, "out/a310_envelope")          # doctest: +SKIP
+
+Modules: :mod:`.schema` (the file format and the resolved :class:`Plan`),
+:mod:`.batch` (vectorised Newton trim with continuation and IPOPT fallback, exact
+A and B), :mod:`.eigen` (batched modes), :mod:`.levels` (vectorised MIL-F-8785C
+Levels), :mod:`.compute` (one chunk), :mod:`.storage` (atomic files, resume),
+:mod:`.runner` (processes, progress, summary), :mod:`.dask_backend`, :mod:`.plots`.
+"""
+
+from .schema import Plan, load_study
+
+__all__ = ["Plan", "load_study", "run_study", "compute_points", "context"]
+
+
+def __getattr__(name: str):
+    # keep ``import symflight.study`` light: the runner pulls in more
+    if name == "run_study":
+        from .runner import run_study
+
+        return run_study
+    if name in ("compute_points", "context"):
+        from . import compute
+
+        return getattr(compute, name)
+    raise AttributeError(name)

@@ -1,0 +1,373 @@
+"""Running a study: chunks to compute, where (this process, local processes, Dask), progress,
+atomic chunk files, resume, the results table, the summary and the plots.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import multiprocessing
+import os
+import re
+import sys
+import time
+from collections import Counter, defaultdict
+from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+import numpy as np
+
+from ..errors import StudyError
+from .compute import STATUS_OK, compute_points, context
+from .schema import Plan
+from .storage import Store, atomic_write
+
+__all__ = ["run_study", "Summary", "default_out"]
+
+
+def default_out(plan: Plan) -> str:
+    """The default output folder: the study file's name, in the current folder."""
+    return os.path.splitext(os.path.basename(plan.source))[0]
+
+
+# --------------------------------------------------------------------------- progress
+class Progress:
+    """A tqdm bar on a terminal; plain log lines (at most one every 2 s) otherwise."""
+
+    def __init__(self, total: int, done: int, stream: TextIO, enabled: bool | None = None):
+        self.total, self.done, self.stream = total, done, stream
+        self.start = time.perf_counter()
+        self.first = done
+        self.last_line = 0.0
+        tty = stream.isatty() if enabled is None else enabled
+        self.bar = None
+        if tty:
+            try:
+                from tqdm import tqdm
+            except ImportError:  # pragma: no cover
+                tqdm = None
+            if tqdm is not None:
+                tqdm.monitor_interval = 0
+                self.bar = tqdm(total=total, initial=done, unit="pt", unit_scale=True,
+                                file=stream, desc="study", dynamic_ncols=True, leave=False)
+
+    def update(self, n: int) -> None:
+        self.done += n
+        if self.bar is not None:
+            self.bar.update(n)
+            return
+        now = time.perf_counter()
+        if now - self.last_line >= 2.0 or self.done >= self.total:
+            self.last_line = now
+            elapsed = now - self.start
+            rate = (self.done - self.first) / elapsed if elapsed > 0 else 0.0
+            eta = (self.total - self.done) / rate if rate > 0 else math.inf
+            pct = 100.0 * self.done / self.total if self.total else 100.0
+            print(f"study: {self.done}/{self.total} points ({pct:.0f} %), {rate:.0f} points/s, "
+                  f"ETA {eta:.1f} s", file=self.stream, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+# --------------------------------------------------------------------------- summary
+_NEEDS = re.compile(r"needs (\w+) (-?[0-9.e+-]+)(°?) \((\w+) (-?[0-9.e+-]+)°?\)")
+
+
+def reason_group(reason: str) -> tuple[str, dict[str, float]]:
+    """``needs throttle 1.28 (max 1)`` -> (``needs throttle > max 1``, {throttle: 1.28})."""
+    needed: dict[str, float] = {}
+
+    def sub(m: re.Match[str]) -> str:
+        name, need, unit, word, lim = m.groups()
+        needed[name] = float(need)
+        sign = ">" if float(need) > float(lim) else "<"
+        return f"needs {name} {sign} {word} {lim}{unit}"
+
+    return _NEEDS.sub(sub, reason), needed
+
+
+@dataclass
+class Summary:
+    """What a study run produced (also written as ``summary.json``)."""
+
+    name: str
+    aircraft: str
+    points: int = 0
+    converged: int = 0
+    methods: Counter = field(default_factory=Counter)
+    failed: int = 0
+    reasons: dict[str, int] = field(default_factory=dict)
+    needed: dict[str, dict[str, list[float]]] = field(default_factory=dict)
+    computed: int = 0
+    time: float = 0.0
+    workers: str = ""
+    table: list[str] = field(default_factory=list)
+    plots: list[str] = field(default_factory=list)
+    missing_chunks: list[int] = field(default_factory=list)
+    errors: list[str] = field(default_factory=list)
+    columns: int = 0
+
+    def consume(self, t: Any) -> None:
+        status = t.column("status").to_pylist()
+        method = t.column("method").to_pylist()
+        reason = t.column("reason").to_pylist()
+        self.points += len(status)
+        for s, m, r in zip(status, method, reason, strict=True):
+            if s == STATUS_OK:
+                self.converged += 1
+                self.methods[m] += 1
+            else:
+                self.failed += 1
+                group, needed = reason_group(r or "")
+                self.reasons[group] = self.reasons.get(group, 0) + 1
+                for name, value in needed.items():
+                    lo_hi = self.needed.setdefault(group, {}).setdefault(name, [value, value])
+                    lo_hi[0], lo_hi[1] = min(lo_hi[0], value), max(lo_hi[1], value)
+
+    def text(self) -> str:
+        lines = [f"study {self.name}: {self.aircraft}, {self.points} points"]
+        how = ", ".join(f"{n} {_METHOD.get(m, m)}" for m, n in
+                        sorted(self.methods.items(), key=lambda kv: -kv[1]))
+        lines.append(f"  converged {self.converged}" + (f" ({how})" if how else ""))
+        lines.append(f"  failed    {self.failed}")
+        for group, count in sorted(self.reasons.items(), key=lambda kv: -kv[1]):
+            ranges = self.needed.get(group, {})
+            extra = "; ".join(f"{n} needed {_g(a)} … {_g(b)}" for n, (a, b) in ranges.items())
+            lines.append(f"    {count:>7}  {group}" + (f"  ({extra})" if extra else ""))
+        rate = self.computed / self.time if self.time > 0 else 0.0
+        lines.append(f"  time {self.time:.2f} s for {self.computed} points computed in this run"
+                     f" ({rate:.0f} points/s; {self.workers})")
+        if self.missing_chunks:
+            lines.append(f"  NOT FINISHED: {len(self.missing_chunks)} chunks failed "
+                         f"({self.errors[0] if self.errors else ''}); run again with --resume")
+        for path in self.table:
+            lines.append(f"table {path} ({self.points} rows, {self.columns} columns)")
+        for path in self.plots:
+            lines.append(f"plot  {path}")
+        return "\n".join(lines)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name, "aircraft": self.aircraft, "points": self.points,
+            "converged": self.converged, "methods": dict(self.methods), "failed": self.failed,
+            "reasons": self.reasons, "needed": self.needed, "computed": self.computed,
+            "time": self.time, "workers": self.workers, "table": self.table, "plots": self.plots,
+            "missing_chunks": self.missing_chunks, "errors": self.errors,
+        }
+
+
+_METHOD = {"newton": "by vectorised Newton", "ipopt": "by IPOPT"}
+
+
+def _g(v: float) -> str:
+    return f"{v:.6g}"
+
+
+# --------------------------------------------------------------------------- workers
+#: with the default --workers, fewer points than this are computed in this process
+_PARALLEL_FROM = 20_000
+
+_FORKED: list[Plan] = []  # the plan of this run, inherited by forked workers
+
+
+def _local_chunk(plan: Plan | None, k: int) -> tuple[int, dict[str, np.ndarray]]:
+    plan = plan if plan is not None else _FORKED[0]
+    start, stop = plan.chunk_range(k)
+    return k, compute_points(context(plan), start, stop)
+
+
+def _fork() -> bool:
+    return sys.platform.startswith("linux")
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    method = "fork" if _fork() else "spawn"
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context(method))
+
+
+def _run_local(plan: Plan, todo: list[int], workers: int,
+               done: Callable[[int, dict[str, np.ndarray]], None]) -> list[str]:
+    errors: list[str] = []
+    if workers <= 1 or len(todo) <= 1:
+        ctx = context(plan)
+        for k in todo:
+            start, stop = plan.chunk_range(k)
+            done(k, compute_points(ctx, start, stop))
+        return errors
+    context(plan)  # built once here; forked workers inherit it (and the plan)
+    _FORKED[:] = [plan]
+    sent = None if _fork() else plan
+    pool = _pool(workers)
+    try:
+        pending = {pool.submit(_local_chunk, sent, k): k for k in todo}
+        while pending:
+            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                k = pending.pop(fut)
+                try:
+                    _, cols = fut.result()
+                except Exception as exc:  # noqa: BLE001 - other chunks go on
+                    errors.append(f"chunk {k}: {type(exc).__name__}: {exc}")
+                    continue
+                done(k, cols)
+    except BaseException:
+        for proc in list(getattr(pool, "_processes", {}).values()):
+            proc.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+    return errors
+
+
+# --------------------------------------------------------------------------- the run
+def run_study(plan: Plan, out: str | os.PathLike[str] | None = None, *, workers: int | None = None,
+              resume: bool = False, scheduler: str | None = None, stream: TextIO | None = None,
+              progress: bool | None = None, plots: bool = True) -> Summary:
+    """Compute a study and write its results, summary and plots.
+
+    Parameters
+    ----------
+    plan : Plan
+        From :func:`symflight.study.load_study`.
+    out : path, optional
+        Output folder (default: the study file's name in the current folder).
+    workers : int, optional
+        Local processes (default: the number of cores).
+    resume : bool
+        Keep the finished chunks of an interrupted run of the same study and compute
+        only the missing ones.
+    scheduler : str, optional
+        Address of a Dask distributed scheduler; the chunks run there.
+    stream : file, optional
+        Where progress goes (default stderr).
+    progress : bool, optional
+        Force the progress bar on/off (default: on a terminal).
+
+    Returns
+    -------
+    Summary
+    """
+    stream = stream or sys.stderr
+    out = Path(out or default_out(plan))
+    started = time.perf_counter()
+    ctx = context(plan)
+    fingerprint = plan.fingerprint()
+    meta = {"study": plan.name, "source": plan.source, "aircraft": plan.deck.name,
+            "deck": plan.deck.source, "fingerprint": fingerprint, "points": plan.n_points,
+            "chunk": plan.chunk, "chunks": plan.n_chunks}
+    store = Store(out, ctx.units, meta)
+    previous = store.read_manifest()
+    if out.exists() and not out.is_dir():
+        raise StudyError("--out", "", f"{out} exists and is not a folder")
+    complete = False
+    if resume and previous is not None:
+        if previous.get("fingerprint") != fingerprint:
+            raise StudyError(
+                str(out / Store.MANIFEST), "fingerprint",
+                "holds the results of a different study (or deck, or symflight version); "
+                "run without --resume to start again, or choose another --out")
+        complete = bool(previous.get("complete")) and all(
+            p.exists() for p in store.result_paths(plan.table))
+    elif previous is not None or store.chunks.is_dir():
+        store.clear()
+    summary = Summary(plan.name, plan.deck.name)
+    summary.columns = len(ctx.units)
+    if not complete:
+        store.write_manifest(complete=False)
+        done = store.done_chunks(plan) if resume else set()
+        todo = [k for k in range(plan.n_chunks) if k not in done]
+        done_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in done)
+        if resume and done:
+            print(f"study: resuming, {len(done)} of {plan.n_chunks} chunks already done",
+                  file=stream, flush=True)
+        bar = Progress(plan.n_points, done_points, stream, progress)
+
+        def finished(k: int, cols: dict[str, np.ndarray]) -> None:
+            rows = store.write_chunk(k, cols)
+            summary.computed += rows
+            bar.update(rows)
+
+        try:
+            if scheduler:
+                from .dask_backend import run_on_dask
+
+                summary.workers = f"Dask scheduler {scheduler}"
+                errors = run_on_dask(scheduler, plan, todo, finished)
+            else:
+                n = max(1, workers or os.cpu_count() or 1)
+                todo_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in todo)
+                if workers is None and todo_points < _PARALLEL_FROM:
+                    n = 1  # starting processes costs more than it saves
+                used = 1 if n <= 1 or len(todo) <= 1 else min(n, len(todo))
+                summary.workers = f"{used} process{'es' if used > 1 else ''}"
+                errors = _run_local(plan, todo, used, finished)
+        except KeyboardInterrupt:
+            bar.close()
+            print(f"study: interrupted; the finished chunks are kept in {out}, "
+                  "continue with --resume", file=stream, flush=True)
+            raise
+        bar.close()
+        summary.errors = errors
+        summary.missing_chunks = sorted(set(range(plan.n_chunks)) - store.done_chunks(plan)) \
+            if errors else []
+    summary.time = time.perf_counter() - started
+    collect = _PlotData(plan) if plots and plan.plots else None
+    consumers: list[Callable[[Any], None]] = [summary.consume]
+    if collect is not None:
+        consumers.append(collect)
+    if summary.missing_chunks:
+        _write_summary(store, summary)
+        return summary
+    if complete:
+        columns = ["status", "method", "reason"] + (collect.columns if collect else [])
+        for t in store.iter_results(plan.table, list(dict.fromkeys(columns))):
+            for c in consumers:
+                c(t)
+        paths = store.result_paths(plan.table)
+    else:
+        paths = store.assemble(plan, plan.table, consumers)
+    summary.table = [str(p) for p in paths]
+    if collect is not None:
+        from .plots import make_plots
+
+        summary.plots = [str(p) for p in make_plots(plan, collect.data(), ctx.units, out)]
+    store.write_manifest(complete=True)
+    if not complete:
+        store.remove_chunks()
+    summary.time = time.perf_counter() - started
+    _write_summary(store, summary)
+    return summary
+
+
+def _write_summary(store: Store, summary: Summary) -> None:
+    store.out.mkdir(parents=True, exist_ok=True)
+    with atomic_write(store.out / "summary.json", "w") as f:
+        json.dump(summary.to_dict(), f, indent=1)
+    with atomic_write(store.out / "summary.txt", "w") as f:
+        f.write(summary.text() + "\n")
+
+
+class _PlotData:
+    """Collects the columns the plots need while the table is streamed."""
+
+    def __init__(self, plan: Plan) -> None:
+        cols: list[str] = ["status"]
+        for p in plan.plots:
+            ys = p.y if isinstance(p.y, list) else ([p.y] if p.y else [])
+            cols += [p.x, *ys] + ([p.series] if p.series else []) + list(p.where)
+        cols += [a.name for a in plan.axes] + list(plan.param_inputs)
+        self.columns = list(dict.fromkeys(cols))
+        self.parts: dict[str, list[Any]] = defaultdict(list)
+
+    def __call__(self, t: Any) -> None:
+        for name in self.columns:
+            if name in t.column_names:
+                self.parts[name].append(t.column(name).to_numpy(zero_copy_only=False))
+
+    def data(self) -> dict[str, np.ndarray]:
+        return {k: np.concatenate(v) for k, v in self.parts.items()}

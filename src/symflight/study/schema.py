@@ -1,0 +1,685 @@
+"""The study file: its schema, validation (deck-style one-line errors) and the resolved plan.
+
+A study file names a deck, optional deck overrides (``set``), and the points to
+compute as the Cartesian product of three optional factors:
+
+* ``grid`` -- full factorial axes, each a list of values or a range
+  (``{from, to, num}`` or ``{from, to, step}``), keyed by a flight-condition name
+  (``V``, ``H``, ``gamma``) or any numeric deck path (``mass.m``);
+* ``cases`` -- a list of explicit points (zipped values), each a mapping of the
+  same keys plus an optional ``name``;
+* ``samples`` -- ``num`` seeded random draws of deck parameters (Monte Carlo),
+  the same draws crossed with every grid point and case.
+
+Values take units (``"486 kt"``, ``"13000 ft"``, ``"130 t"``); everything is SI and
+radians after loading.  :func:`load_study` returns an immutable :class:`Plan`
+that enumerates its points chunk by chunk (memory stays linear in the chunk).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import typing
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from pydantic import Field
+
+from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, load_deck
+from ..eom import get as get_eom
+from ..errors import DeckError, StudyError
+from ..schema import Choice, Strict, validate_tree
+from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity
+from ..yamlio import line_of, load_yaml, suggest
+
+__all__ = [
+    "OUTPUT_GROUPS",
+    "DEFAULT_OUTPUTS",
+    "DEFAULT_CHUNK",
+    "Plan",
+    "PlotSpec",
+    "load_study",
+    "plan_from_tree",
+]
+
+#: the output groups a study may ask for (columns are listed in the README)
+OUTPUT_GROUPS = ("trim", "linear", "modes", "approximations", "flying_qualities")
+DEFAULT_OUTPUTS = ("trim", "modes", "approximations", "flying_qualities")
+#: points computed (and written) together
+DEFAULT_CHUNK = 2500
+_MAX_POINTS = 100_000_000
+
+
+# --------------------------------------------------------------------------- schema
+class _Span(Strict):
+    """``{from, to, num}`` (linspace, both ends) or ``{from, to, step}``."""
+
+    start: Any = Field(alias="from")
+    to: Any
+    num: int | None = None
+    step: Any = None
+
+
+class _Distribution(Strict):
+    """One randomly sampled deck parameter."""
+
+    dist: Choice("normal", "uniform")
+    mean: Any = None
+    std: Any = None
+    low: Any = None
+    high: Any = None
+    rel: Any = None
+
+
+class _Samples(Strict):
+    num: int
+    seed: int = 0
+    vary: dict[str, Any]
+
+
+class PlotSpec(Strict):
+    """One plot: ``y`` (a column or a list of columns) against ``x``, one line per ``series``."""
+
+    y: Any = None
+    x: str
+    series: str | None = None
+    kind: Choice("line", "scatter", "hist") = "line"
+    where: dict[str, Any] = {}
+    xunit: str | None = None
+    yunit: str | None = None
+    title: str | None = None
+    file: str | None = None
+
+
+class _StudySpec(Strict):
+    aircraft: str
+    name: str | None = None
+    description: str = ""
+    set: dict[str, Any] = {}
+    grid: dict[str, Any] = {}
+    cases: list[dict[str, Any]] = []
+    samples: _Samples | None = None
+    condition: dict[str, Any] = {}
+    outputs: list[Choice(*OUTPUT_GROUPS)] = list(DEFAULT_OUTPUTS)
+    states: list[str] | None = None
+    inputs: list[str] | None = None
+    flying_qualities: FlyingQualities | None = None
+    plots: list[PlotSpec] = []
+    table: Choice("parquet", "csv", "both") = "parquet"
+    chunk: int = DEFAULT_CHUNK
+
+
+# --------------------------------------------------------------------------- the plan
+@dataclass(frozen=True)
+class Axis:
+    """One grid axis (values in SI)."""
+
+    name: str
+    values: np.ndarray
+    unit: str
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """A validated, resolved study: what to compute for which points.
+
+    Points are numbered ``0 … n_points-1``; point ``k`` is sample ``s``, case ``c``,
+    grid index ``g`` with ``k = (s·n_cases + c)·n_grid + g`` and the grid in C
+    order (last axis fastest).
+    """
+
+    source: str
+    name: str
+    description: str
+    deck: Deck
+    axes: tuple[Axis, ...]
+    cases: tuple[dict[str, float], ...]
+    case_names: tuple[str, ...] | None
+    sample_names: tuple[str, ...]
+    samples: np.ndarray  # (n_samples, len(sample_names)), empty if none
+    condition: dict[str, float]
+    input_units: dict[str, str]
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    airplane_class: str
+    category: str
+    plots: tuple[PlotSpec, ...]
+    plot_lines: tuple[int | None, ...]
+    table: str
+    chunk: int
+    tree: Any = field(default=None, repr=False)
+
+    # -- sizes ---------------------------------------------------------------
+    @property
+    def grid_shape(self) -> tuple[int, ...]:
+        return tuple(len(a.values) for a in self.axes)
+
+    @property
+    def n_grid(self) -> int:
+        return int(np.prod(self.grid_shape, dtype=np.int64)) if self.axes else 1
+
+    @property
+    def n_cases(self) -> int:
+        return max(1, len(self.cases))
+
+    @property
+    def n_samples(self) -> int:
+        return max(1, len(self.samples)) if self.sample_names else 1
+
+    @property
+    def n_points(self) -> int:
+        return self.n_grid * self.n_cases * self.n_samples
+
+    @property
+    def n_chunks(self) -> int:
+        return -(-self.n_points // self.chunk)
+
+    def chunk_range(self, k: int) -> tuple[int, int]:
+        return k * self.chunk, min((k + 1) * self.chunk, self.n_points)
+
+    # -- inputs --------------------------------------------------------------
+    @property
+    def condition_names(self) -> tuple[str, ...]:
+        return tuple(get_eom(self.deck.spec.model).CONDITION)
+
+    @property
+    def param_inputs(self) -> tuple[str, ...]:
+        """Deck paths that vary between points (grid, cases, samples), in order."""
+        cond = set(self.condition_names)
+        names: list[str] = []
+        for name in [a.name for a in self.axes] + [k for c in self.cases for k in c]:
+            if name not in cond and name not in names:
+                names.append(name)
+        names += [n for n in self.sample_names if n not in names]
+        return tuple(names)
+
+    def points(self, start: int, stop: int, param_names: Sequence[str], base: np.ndarray
+               ) -> dict[str, Any]:
+        """The inputs of points ``start … stop-1``.
+
+        Returns
+        -------
+        dict
+            ``condition`` (n, n_condition) SI, ``params`` (n, n_params), ``index``
+            (n,), ``grid_index`` (n, n_axes), ``case`` (n,) and ``sample`` (n,) indices.
+        """
+        idx = np.arange(start, stop, dtype=np.int64)
+        n = len(idx)
+        g = idx % self.n_grid
+        c = (idx // self.n_grid) % self.n_cases
+        s = idx // (self.n_grid * self.n_cases)
+        gi = (np.stack(np.unravel_index(g, self.grid_shape), axis=1) if self.axes
+              else np.zeros((n, 0), dtype=np.int64))
+        cond_names = self.condition_names
+        cond = np.empty((n, len(cond_names)))
+        for j, name in enumerate(cond_names):
+            cond[:, j] = self.condition.get(name, math.nan)
+        params = np.repeat(base[None, :], n, axis=0)
+        column = {name: ("c", j) for j, name in enumerate(cond_names)}
+        column.update({name: ("p", param_names.index(name)) for name in self.param_inputs})
+
+        def put(name: str, values: Any, rows: Any = slice(None)) -> None:
+            kind, j = column[name]
+            (cond if kind == "c" else params)[rows, j] = values
+
+        for case_index, case in enumerate(self.cases):
+            rows = c == case_index
+            for name, value in case.items():
+                put(name, value, rows)
+        for a, axis in enumerate(self.axes):
+            put(axis.name, axis.values[gi[:, a]])
+        for j, name in enumerate(self.sample_names):
+            put(name, self.samples[s, j])
+        return {"condition": cond, "params": params, "index": idx, "grid_index": gi,
+                "case": c, "sample": s}
+
+    # -- pickling (workers): the deck travels as its validated YAML tree -------
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        deck = state.pop("deck")
+        state["_deck"] = (deck.source, deck._tree, deck.overrides)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        source, tree, overrides = state.pop("_deck")
+        spec = validate_tree(DeckSpec, tree, source)
+        state["deck"] = Deck(source, spec, dict(overrides), tree)
+        for key, value in state.items():
+            object.__setattr__(self, key, value)
+
+    # -- identity ------------------------------------------------------------
+    def fingerprint(self) -> str:
+        """A hash of everything that decides the results (not the plots)."""
+        from .. import __version__
+
+        doc = {
+            "symflight": __version__,
+            "deck": self.deck.spec.model_dump(by_alias=True),
+            "axes": [[a.name, a.values.tolist()] for a in self.axes],
+            "cases": [sorted(c.items()) for c in self.cases],
+            "case_names": self.case_names,
+            "sample_names": self.sample_names,
+            "samples": hashlib.sha256(np.ascontiguousarray(self.samples).tobytes()).hexdigest(),
+            "condition": sorted(self.condition.items()),
+            "states": self.states,
+            "inputs": self.inputs,
+            "outputs": self.outputs,
+            "fq": [self.airplane_class, self.category],
+            "chunk": self.chunk,
+        }
+        text = json.dumps(doc, sort_keys=True, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+# --------------------------------------------------------------------------- loading
+def load_study(path: str | os.PathLike[str]) -> Plan:
+    """Load, validate and resolve a study file.
+
+    ``aircraft:`` is resolved relative to the study file's folder.
+
+    Raises
+    ------
+    StudyError
+        ``aircraft/studies/x.yaml:7 grid.V.num: expected a whole number, found 'abc'``.
+    DeckError
+        A problem inside the deck itself (it names the deck file).
+    """
+    source = os.fspath(path)
+    tree = load_yaml(source, error=StudyError)
+    return plan_from_tree(tree, source)
+
+
+def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
+    """Resolve an already-loaded study tree (see :func:`load_study`)."""
+    spec = validate_tree(_StudySpec, tree, source, error=StudyError)
+
+    def fail(loc: tuple[Any, ...], message: str) -> StudyError:
+        from ..yamlio import join_path
+
+        return StudyError(source, join_path(loc), message, line_of(tree, loc))
+
+    # the deck, relative to the study file, with the study's overrides
+    deck_path = spec.aircraft
+    if not os.path.isabs(deck_path):
+        deck_path = os.path.join(os.path.dirname(source), deck_path)
+    deck_path = os.path.normpath(deck_path)
+    if not os.path.exists(deck_path):
+        raise fail(("aircraft",), f"deck not found: {spec.aircraft!r} (looked for {deck_path})")
+    deck = load_deck(deck_path)
+    if spec.set:
+        try:
+            deck = deck.with_overrides(spec.set, source=source)
+        except DeckError as exc:
+            key = exc.key if exc.key in spec.set else next(
+                (k for k in spec.set if exc.key.startswith(k) or k.startswith(exc.key)), exc.key
+            )
+            raise fail(("set", key), exc.message) from None
+    module = get_eom(deck.spec.model)
+    numbers = deck.numbers
+    cond_names = list(module.CONDITION)
+    keys_known = cond_names + sorted(numbers)
+    input_units: dict[str, str] = {}
+
+    def parser(name: str, loc: tuple[Any, ...]) -> Any:
+        if name in module.CONDITION:
+            dimension = module.CONDITION_UNITS[name]
+            input_units[name] = DIMENSIONS[dimension][2]
+
+            def parse(value: Any, where: tuple[Any, ...], check: bool = True) -> float:
+                try:
+                    number = parse_quantity(value, dimension)
+                except QuantityError as exc:
+                    raise fail(where, str(exc)) from None
+                if not math.isfinite(number):
+                    raise fail(where, f"expected a finite number, found {value!r}")
+                if check and name == "V" and number <= 0.0:
+                    raise fail(where, f"expected a positive airspeed, found {value!r}")
+                return number
+
+            return parse
+        if name in DECK_PATHS:
+            if name not in numbers:
+                raise fail(loc, f"not a numeric value of the deck {deck.source} "
+                                "(unset, or a structural choice): it cannot vary")
+            check = _deck_leaf(name)
+            input_units[name] = _unit_of(check)
+
+            def parse(value: Any, where: tuple[Any, ...], strict: bool = True) -> float:
+                try:
+                    number = float(check(value))
+                except (QuantityError, ValueError) as exc:
+                    if strict:
+                        raise fail(where, str(exc)) from None
+                    try:  # a step or spread may be negative where values may not
+                        number = -float(check(str(value).lstrip().removeprefix("-")))
+                    except (QuantityError, ValueError):
+                        raise fail(where, str(exc)) from None
+                return number
+
+            return parse
+        raise fail(loc, f"unknown condition or deck path; {suggest(name, keys_known)}")
+
+    # fixed condition
+    condition: dict[str, float] = {}
+    for name, value in spec.condition.items():
+        if name not in module.CONDITION:
+            raise fail(("condition", name),
+                       f"unknown condition; {suggest(name, cond_names)}")
+        condition[name] = parser(name, ("condition", name))(value, ("condition", name))
+
+    # grid
+    axes: list[Axis] = []
+    for name, value in spec.grid.items():
+        loc = ("grid", name)
+        parse = parser(name, loc)
+        if name in condition:
+            raise fail(loc, "given in both condition and grid")
+        values = _axis_values(value, loc, parse, tree, source, fail)
+        axes.append(Axis(name, values, input_units[name]))
+
+    # cases
+    cases: list[dict[str, float]] = []
+    names: list[str] = []
+    for i, case in enumerate(spec.cases):
+        values_c: dict[str, float] = {}
+        for name, value in case.items():
+            loc = ("cases", i, name)
+            if name == "name":
+                if not isinstance(value, str | int) or isinstance(value, bool):
+                    raise fail(loc, f"expected a string, found {value!r}")
+                names.append(str(value))
+                continue
+            parse = parser(name, loc)
+            if name in spec.grid:
+                raise fail(loc, "given in both grid and cases")
+            if name in condition:
+                raise fail(loc, "given in both condition and cases")
+            values_c[name] = parse(value, loc)
+        if not values_c:
+            raise fail(("cases", i), "expected at least one condition or deck path")
+        cases.append(values_c)
+    if names and len(names) != len(cases):
+        raise fail(("cases",), "expected a name on every case or on none")
+    if len(set(names)) != len(names):
+        dup = next(n for n in names if names.count(n) > 1)
+        raise fail(("cases",), f"expected distinct case names, found {dup!r} twice")
+
+    # samples
+    sample_names: list[str] = []
+    samples = np.zeros((0, 0))
+    if spec.samples is not None:
+        sample_names, samples = _draw_samples(spec.samples, tree, source, parser, numbers,
+                                              spec, fail)
+
+    # every required condition must come from somewhere
+    case_keys = {k for c in cases for k in c}
+    for name, default in module.CONDITION.items():
+        given = name in condition or name in spec.grid
+        if default is None and not given:
+            if not cases or any(name not in c for c in cases):
+                raise fail(("grid",), f"missing flight condition {name!r} "
+                                      "(give it in grid, cases or condition)")
+        if default is not None and not given and name not in case_keys:
+            condition[name] = float(default)
+        elif default is not None and name in case_keys:
+            for c in cases:
+                c.setdefault(name, float(default))
+        input_units.setdefault(name, DIMENSIONS[module.CONDITION_UNITS[name]][2])
+
+    # states, inputs
+    state_names = list(deck_state_names(deck))
+    states = _names(spec.states, state_names, list(module.DEFAULT_LINEAR_STATES), "states",
+                    fail)
+    control_names = [c[0] for c in module.CONTROLS]
+    inputs = _names(spec.inputs, control_names, control_names, "inputs", fail)
+
+    outputs = tuple(dict.fromkeys(spec.outputs))
+    fq = spec.flying_qualities or deck.spec.flying_qualities
+    if spec.chunk < 1:
+        raise fail(("chunk",), f"expected a whole number >= 1, found {spec.chunk}")
+
+    plan = Plan(
+        source=source,
+        name=spec.name or os.path.splitext(os.path.basename(source))[0],
+        description=spec.description,
+        deck=deck,
+        axes=tuple(axes),
+        cases=tuple(cases),
+        case_names=tuple(names) if names else None,
+        sample_names=tuple(sample_names),
+        samples=samples,
+        condition=condition,
+        input_units=input_units,
+        states=states,
+        inputs=inputs,
+        outputs=outputs,
+        airplane_class=fq.airplane_class,
+        category=fq.category,
+        plots=tuple(spec.plots),
+        plot_lines=tuple(line_of(tree, ("plots", i)) for i in range(len(spec.plots))),
+        table=spec.table,
+        chunk=spec.chunk,
+        tree=None,
+    )
+    if plan.n_points > _MAX_POINTS:
+        raise fail(("grid",), f"expected at most {_MAX_POINTS:,} points, found {plan.n_points:,}")
+    _check_plots(plan, fail)
+    return plan
+
+
+def deck_state_names(deck: Deck) -> tuple[str, ...]:
+    return tuple(s[0] for s in get_eom(deck.spec.model).STATES)
+
+
+def _names(requested, available, default, what, fail) -> tuple[str, ...]:
+    if requested is None:
+        return tuple(default)
+    if not requested:
+        raise fail((what,), "expected at least one name")
+    for i, name in enumerate(requested):
+        if name not in available:
+            raise fail((what, i), f"unknown {what[:-1]} {name!r}; {suggest(name, available)}")
+        if requested.index(name) != i:
+            raise fail((what, i), f"expected each name once, found {name!r} twice")
+    return tuple(requested)
+
+
+def _axis_values(value, loc, parse, tree, source, fail) -> np.ndarray:
+    if isinstance(value, list):
+        if not value:
+            raise fail(loc, "expected at least one value")
+        values = np.array([parse(v, loc + (i,)) for i, v in enumerate(value)])
+    elif isinstance(value, Mapping):
+        span = validate_tree(_Span, value, source, error=StudyError, prefix=loc)
+        start = parse(span.start, loc + ("from",))
+        stop = parse(span.to, loc + ("to",))
+        if (span.num is None) == (span.step is None):
+            raise fail(loc, "expected exactly one of 'num' and 'step'")
+        if span.num is not None:
+            if span.num < 1:
+                raise fail(loc + ("num",), f"expected a whole number >= 1, found {span.num}")
+            if span.num == 1 and start != stop:
+                raise fail(loc + ("num",), "expected num >= 2 for a range with from != to")
+            values = np.linspace(start, stop, span.num)
+        else:
+            step = parse(span.step, loc + ("step",), False)
+            if step == 0.0 or (stop - start) * step < 0.0:
+                raise fail(loc + ("step",), f"expected a step from {span.start!r} towards "
+                                            f"{span.to!r}, found {span.step!r}")
+            count = int(math.floor((stop - start) / step + 1e-9)) + 1
+            if count > _MAX_POINTS:
+                raise fail(loc + ("step",), f"expected at most {_MAX_POINTS:,} values")
+            values = start + step * np.arange(count)
+    else:
+        values = np.array([parse(value, loc)])
+    if len(np.unique(values)) != len(values):
+        raise fail(loc, "expected distinct values")
+    return values.astype(float)
+
+
+def _draw_samples(samples, tree, source, parser, numbers, spec, fail):
+    loc0 = ("samples",)
+    if samples.num < 1:
+        raise fail(loc0 + ("num",), f"expected a whole number >= 1, found {samples.num}")
+    if not samples.vary:
+        raise fail(loc0 + ("vary",), "expected at least one deck path to vary")
+    rng = np.random.default_rng(samples.seed)
+    names, columns = [], []
+    for name, raw in samples.vary.items():
+        loc = loc0 + ("vary", name)
+        if not isinstance(raw, Mapping):
+            raise fail(loc, "expected a mapping such as {dist: normal, std: 0.1}")
+        if name not in DECK_PATHS:
+            parser(name, loc)  # raises the unknown-key message
+            raise fail(loc, "expected a deck path (flight conditions go in grid or cases)")
+        parse = parser(name, loc)
+        for where in ("grid",):
+            if name in getattr(spec, where):
+                raise fail(loc, f"given in both {where} and samples")
+        dist = validate_tree(_Distribution, raw, source, error=StudyError, prefix=loc)
+        nominal = numbers[name] if dist.mean is None else parse(dist.mean, loc + ("mean",))
+        rel = None
+        if dist.rel is not None:
+            try:
+                rel = parse_quantity(dist.rel, "fraction")
+            except QuantityError as exc:
+                raise fail(loc + ("rel",), str(exc)) from None
+            if not (math.isfinite(rel) and rel > 0):
+                raise fail(loc + ("rel",), f"expected a positive fraction, found {dist.rel!r}")
+        if dist.dist == "normal":
+            if (dist.std is None) == (rel is None) or dist.low is not None or dist.high is not None:
+                raise fail(loc, "a normal distribution takes exactly one of 'std' and 'rel' "
+                                "(and an optional 'mean')")
+            std = rel * abs(nominal) if rel is not None else parse(dist.std, loc + ("std",), False)
+            if not std > 0:
+                raise fail(loc + ("std",), f"expected a positive spread, found {dist.std!r}")
+            columns.append(rng.normal(nominal, std, samples.num))
+        else:
+            if dist.std is not None:
+                raise fail(loc + ("std",), "a uniform distribution takes low/high or rel")
+            if rel is not None:
+                if dist.low is not None or dist.high is not None:
+                    raise fail(loc, "expected either 'rel' or 'low' and 'high', not both")
+                low, high = nominal - rel * abs(nominal), nominal + rel * abs(nominal)
+            else:
+                if dist.low is None or dist.high is None or dist.mean is not None:
+                    raise fail(loc, "a uniform distribution takes 'low' and 'high', or 'rel'")
+                low, high = parse(dist.low, loc + ("low",)), parse(dist.high, loc + ("high",))
+            if not low < high:
+                raise fail(loc, f"expected low < high, found {dist.low!r} >= {dist.high!r}")
+            columns.append(rng.uniform(low, high, samples.num))
+        names.append(name)
+    return names, np.stack(columns, axis=1)
+
+
+# --------------------------------------------------------------------------- deck leaves
+def _deck_leaf(path: str) -> Any:
+    """The validator of one deck leaf (value -> SI float), from the deck schema itself."""
+    from pydantic import BaseModel
+
+    model: Any = DeckSpec
+    info = None
+    for part in path.split("."):
+        fields = {(f.alias or n): f for n, f in model.model_fields.items()}
+        info = fields[part]
+        model = _submodel(info.annotation)
+    assert info is not None
+    for meta in _metadata(info):
+        func = getattr(meta, "func", None)
+        if func is not None:
+            return func
+    if isinstance(model, type) and issubclass(model, BaseModel):  # pragma: no cover
+        raise ValueError(f"{path} is a section")
+    return lambda v: parse_quantity(v, "dimensionless")
+
+
+def _submodel(annotation: Any) -> Any:
+    from pydantic import BaseModel
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _submodel(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _metadata(info: Any) -> list[Any]:
+    found = list(info.metadata)
+
+    def walk(annotation: Any) -> None:
+        found.extend(getattr(annotation, "__metadata__", ()))
+        for arg in typing.get_args(annotation):
+            walk(arg)
+
+    walk(info.annotation)
+    return found
+
+
+_PROBE = ("length", "mass", "angle", "speed", "angular_rate", "force", "area", "density",
+          "inertia", "time")
+
+
+def _unit_of(check: Any) -> str:
+    """The SI unit a deck leaf is expressed in (probing its validator with SI units)."""
+    for dimension in _PROBE:
+        unit = DIMENSIONS[dimension][2]
+        if unit not in UNITS:
+            continue
+        try:
+            check(f"1 {unit}")
+        except (ValueError, QuantityError):
+            continue
+        return unit
+    return "-"
+
+
+# --------------------------------------------------------------------------- plots
+def _check_plots(plan: Plan, fail) -> None:
+    from .columns import column_units
+
+    units = column_units(plan)
+    cols = list(units)
+    for i, plot in enumerate(plan.plots):
+        loc = ("plots", i)
+        ys = plot.y if isinstance(plot.y, list) else ([] if plot.y is None else [plot.y])
+        if plot.kind == "hist":
+            if ys:
+                raise fail(loc + ("y",), "a histogram takes only x (the column counted)")
+        elif not ys:
+            raise fail(loc, "missing required key y (a column or a list of columns)")
+        for j, y in enumerate(ys):
+            where = loc + ("y",) + ((j,) if isinstance(plot.y, list) else ())
+            if not isinstance(y, str):
+                raise fail(where, f"expected a column name, found {y!r}")
+            if y not in units:
+                raise fail(where, f"unknown column {y!r}; {suggest(y, cols)}")
+        for key in ("x", "series"):
+            name = getattr(plot, key)
+            if name is not None and name not in units:
+                raise fail(loc + (key,), f"unknown column {name!r}; {suggest(name, cols)}")
+        for name, value in plot.where.items():
+            if name not in plan.input_units:
+                raise fail(loc + ("where", name),
+                           f"expected an input column; {suggest(name, list(plan.input_units))}")
+            if not isinstance(value, int | float | str) or isinstance(value, bool):
+                raise fail(loc + ("where", name), f"expected a value, found {value!r}")
+        for key, column in (("xunit", plot.x), ("yunit", ys[0] if ys else None)):
+            unit = getattr(plot, key)
+            if unit is None or column is None:
+                continue
+            si = units[column]
+            dims = [d for d, v in DIMENSIONS.items() if v[2] == si and d != "dimensionless"]
+            if unit not in UNITS or UNITS[unit][0] not in dims:
+                known = [u for u, (d, _) in UNITS.items() if d in dims]
+                raise fail(loc + (key,), f"expected a unit for {column} [{si}]"
+                                         + (f" ({', '.join(known)})" if known else
+                                            " (this column has no other unit)")
+                                         + f", found {unit!r}")

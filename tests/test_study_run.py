@@ -1,0 +1,178 @@
+"""``symflight study``: files, summary, progress, resume after kill -9, processes, Dask."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from symflight.cli import main
+
+
+def write_study(tmp_path, body: str, name: str = "s.yaml"):
+    from conftest import ROOT
+
+    path = tmp_path / name
+    path.write_text(f"aircraft: {ROOT / 'aircraft' / 'a310.yaml'}\n"
+                    + textwrap.dedent(body).lstrip())
+    return path
+
+
+SMALL = """
+    grid:
+      V: {from: 100, to: 300, num: 41}
+      H: [0, 6000, 11000]
+    plots:
+      - {y: short_period.wn, x: V, series: H}
+      - {y: [short_period.zeta, approx.short_period.zeta], x: V, where: {H: 6 km}}
+    table: both
+    chunk: 30
+"""
+
+
+def test_study_command_writes_table_plots_summary(tmp_path, capsys):
+    path = write_study(tmp_path, SMALL)
+    out = tmp_path / "out"
+    assert main(["study", str(path), "--out", str(out), "--workers", "1"]) == 0
+    printed = capsys.readouterr()
+    assert "123 points" in printed.out and "needs throttle > max 1" in printed.out
+    assert "study: 123/123 points (100 %)" in printed.err  # plain progress lines, no TTY
+    table = pq.read_table(out / "results.parquet")
+    assert table.num_rows == 123
+    assert table.column("point").to_pylist() == list(range(123))
+    assert table.schema.field("V").metadata[b"unit"] == b"m/s"
+    assert table.schema.field("short_period.wn").metadata[b"unit"] == b"rad/s"
+    status = table.column("status").to_pylist()
+    reasons = table.column("reason").to_pylist()
+    assert all((s == "ok") == (r == "") for s, r in zip(status, reasons, strict=True))
+    assert (out / "results.csv").read_text().splitlines()[0].startswith("point,V,H,gamma,")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["points"] == 123 and summary["converged"] + summary["failed"] == 123
+    assert summary["failed"] == sum(summary["reasons"].values())
+    for plot in summary["plots"]:
+        assert os.path.getsize(plot) > 10_000
+    assert not (out / "chunks").exists()  # merged into the table
+    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
+    # resume of a finished study recomputes nothing and gives the same table
+    assert main(["study", str(path), "--out", str(out), "--resume"]) == 0
+    assert pq.read_table(out / "results.parquet").equals(table)
+
+
+def test_bad_study_is_one_line_exit_2(tmp_path, capsys):
+    path = write_study(tmp_path, "grid: {V: {from: 1, to: 2, num: abc}, H: [0]}\n")
+    assert main(["study", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"symflight: error: {path}:2 grid.V.num: expected a whole number, found 'abc'"
+    assert main(["study", str(write_study(tmp_path, SMALL, "t.yaml")), "--workers", "0"]) == 2
+
+
+def test_resume_refuses_another_study(tmp_path, capsys):
+    out = tmp_path / "out"
+    a = write_study(tmp_path, "grid: {V: [200, 250], H: [0]}\n", "a.yaml")
+    b = write_study(tmp_path, "grid: {V: [200, 260], H: [0]}\n", "b.yaml")
+    assert main(["study", str(a), "--out", str(out)]) == 0
+    assert main(["study", str(b), "--out", str(out), "--resume"]) == 2
+    assert "holds the results of a different study" in capsys.readouterr().err
+
+
+KILLED = """
+    grid:
+      V: {from: 100, to: 300, num: 100}
+      H: {from: 0, to: 11000, num: 45}
+    outputs: [trim, linear, modes, approximations, flying_qualities]
+    chunk: 45
+"""
+
+
+def test_resume_after_kill_9_equals_uninterrupted_run(tmp_path):
+    path = write_study(tmp_path, KILLED)
+    out = tmp_path / "killed"
+    n_chunks = 100
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "symflight", "study", str(path), "--out", str(out),
+         "--workers", "2"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    chunks = out / "chunks"
+    deadline = time.monotonic() + 60
+    seen = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        if chunks.is_dir():
+            seen = len([p for p in chunks.iterdir() if p.name.startswith("chunk-")])
+            if seen >= 4:
+                break
+        time.sleep(0.002)
+    os.killpg(proc.pid, signal.SIGKILL)  # the process and its workers, at once
+    proc.wait()
+    assert 4 <= seen < n_chunks, seen
+    assert not (out / "results.parquet").exists()
+    kept = len([p for p in chunks.iterdir() if p.name.startswith("chunk-")])
+    assert kept < n_chunks
+    assert main(["study", str(path), "--out", str(out), "--resume"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["computed"] == 4500 - 45 * kept  # only the missing chunks
+    whole = tmp_path / "whole"
+    assert main(["study", str(path), "--out", str(whole), "--workers", "1"]) == 0
+    resumed = pq.read_table(out / "results.parquet")
+    fresh = pq.read_table(whole / "results.parquet")
+    assert resumed.column("point").to_pylist() == list(range(4500))  # none missing, no dupes
+    assert resumed.equals(fresh)
+
+
+def test_processes_give_the_same_table(tmp_path):
+    path = write_study(tmp_path, SMALL.replace("table: both", "table: parquet"))
+    assert main(["study", str(path), "--out", str(tmp_path / "one"), "--workers", "1"]) == 0
+    assert main(["study", str(path), "--out", str(tmp_path / "two"), "--workers", "2"]) == 0
+    one = pq.read_table(tmp_path / "one" / "results.parquet")
+    two = pq.read_table(tmp_path / "two" / "results.parquet")
+    assert one.equals(two)
+
+
+def test_dask_local_cluster_gives_the_same_table(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    path = write_study(tmp_path, SMALL.replace("table: both", "table: parquet"))
+    assert main(["study", str(path), "--out", str(tmp_path / "local"), "--workers", "1"]) == 0
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        address = cluster.scheduler_address
+        assert main(["study", str(path), "--out", str(tmp_path / "dask"),
+                     "--scheduler", address]) == 0
+    local = pq.read_table(tmp_path / "local" / "results.parquet")
+    remote = pq.read_table(tmp_path / "dask" / "results.parquet")
+    assert local.equals(remote)
+    summary = json.loads((tmp_path / "dask" / "summary.json").read_text())
+    assert summary["workers"].startswith("Dask scheduler tcp://")
+
+
+def test_monte_carlo_and_cases(tmp_path):
+    path = write_study(tmp_path, """
+        cases:
+          - {name: cruise, V: 240, H: 9000}
+          - {name: approach, V: 80 m/s, H: 0, mass.m: 100 t}
+        samples:
+          num: 40
+          seed: 3
+          vary:
+            aero.Cm.alpha: {dist: normal, rel: 15 %}
+            aero.Cm.q: {dist: uniform, rel: 30 %}
+        table: csv
+        plots:
+          - {x: short_period.zeta, kind: hist, series: case}
+    """)
+    out = tmp_path / "mc"
+    assert main(["study", str(path), "--out", str(out)]) == 0
+    import pyarrow.csv as pcsv
+
+    table = pcsv.read_csv(out / "results.csv")
+    assert table.num_rows == 80
+    assert set(table.column("case").to_pylist()) == {"cruise", "approach"}
+    cm = np.array(table.column("aero.Cm.alpha").to_pylist())
+    assert len(np.unique(cm)) == 40 and np.all(cm < 0)
+    assert (out / "hist-short_period.zeta-by-case.png").exists()
