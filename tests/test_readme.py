@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
@@ -62,3 +63,19 @@ def test_benchmark_script_runs():
     )
     assert done.returncode == 0, done.stderr
     assert "in-process trim+linearize+modes" in done.stdout and "ratio" in done.stdout
+
+
+def test_readme_study_example_is_a_valid_study(tmp_path):
+    """The study YAML shown in the README loads (placed where the shipped studies live)."""
+    from symflight.study import load_study
+
+    blocks = [b for b in re.findall(r"```yaml\n(.*?)```", README, flags=re.S)
+              if b.startswith("aircraft: ../")]
+    assert blocks
+    path = ROOT / "aircraft" / "studies" / f".readme-{os.getpid()}.yaml"
+    try:
+        path.write_text(blocks[0])
+        plan = load_study(path)
+    finally:
+        path.unlink()
+    assert plan.n_points == 101 * 6

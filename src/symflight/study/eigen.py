@@ -11,7 +11,10 @@ point at a time (the tests compare them).
 
 from __future__ import annotations
 
+import functools
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -22,8 +25,26 @@ __all__ = ["batch_modes", "second_order"]
 _LN2 = math.log(2.0)
 
 
+#: below this many matrices one thread does the eigen-decomposition
+_THREAD_MIN = 2000
+
+
+@functools.lru_cache(maxsize=1)
+def _pool() -> ThreadPoolExecutor:
+    return ThreadPoolExecutor(max(1, min(4, os.cpu_count() or 1)), thread_name_prefix="eig")
+
+
+def _eig_vectors(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``numpy.linalg.eig`` over the stack, split across the cores (LAPACK releases the GIL)."""
+    workers = _pool()._max_workers
+    if len(A) < _THREAD_MIN or workers == 1:
+        return np.linalg.eig(A)
+    parts = list(_pool().map(np.linalg.eig, np.array_split(A, workers)))
+    return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+
+
 def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    lam, V = np.linalg.eig(A)
+    lam, V = _eig_vectors(A)
     try:
         W = np.linalg.inv(V)
     except np.linalg.LinAlgError:  # a defective matrix somewhere: go one by one
