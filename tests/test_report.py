@@ -449,3 +449,10 @@ def test_cli_report_bad_unit_in_condition(tmp_path, capsys):
     rc = main(["report", A310, "-c", "V=250", "-c", "H=4 furlong", "--out", str(tmp_path / "r")])
     err = capsys.readouterr().err
     assert rc == 2 and "unknown unit 'furlong'" in err and err.count("\n") == 1
+
+
+def test_eigenvalue_rows_show_each_conjugate_with_its_sign():
+    md = render_markdown(stability_report(A310, COND, responses=False))
+    rows = [line for line in md.splitlines() if line.startswith(("| 1 |", "| 2 |"))]
+    assert rows[0].startswith("| 1 | -1.154 + 2.306j | Short period |")
+    assert rows[1].startswith("| 2 | -1.154 − 2.306j | Short period |")

@@ -107,6 +107,13 @@ def _eig(re: float, im: float) -> str:
     return f"{fmt(re)} ± {fmt(abs(im))}j"
 
 
+def _one_eig(re: float, im: float) -> str:
+    """One eigenvalue (not a conjugate pair): ``-1.154 + 2.306j``."""
+    if im == 0.0:
+        return fmt(re)
+    return f"{fmt(re)} {'+' if im > 0 else '−'} {fmt(abs(im))}j"
+
+
 def _state_value(name: str, unit: str, value: float) -> str:
     if unit in ("rad", "rad/s"):
         value = math.degrees(value)
@@ -222,7 +229,7 @@ def _linear(data: dict[str, Any]) -> list[Block]:
     for i, e in enumerate(data["eigenvalue_table"], 1):
         eig_rows.append((
             str(i),
-            _eig(e["re"], e["im"]) if e["im"] >= 0 else f"{fmt(e['re'])} − {fmt(-e['im'])}j",
+            _one_eig(e["re"], e["im"]),
             MODE_TITLES.get(e["mode"], e["mode"]),
             "yes" if e["stable"] else "NO",
             "yes" if e["oscillatory"] else "no",
