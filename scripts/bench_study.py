@@ -8,14 +8,18 @@ One run prints:
   point's solution), central differences for A and B, ``numpy.linalg.eig`` — and (b)
   ``symflight study`` on the same grid (table written, no plots); both times and the
   ratio (target ≥ 20×), and the largest difference between their short-period ω_n;
-* in process: the study's computation (trim + A/B + modes + approximations + Levels,
-  no files) against a bare CasADi ``map`` + Newton loop over the same residual
-  (target: within 2×);
+* in process (no files): the study's computation of what the target lists —
+  trim + A/B + modes + Levels (``outputs: [trim, modes, flying_qualities]``) —
+  against a bare CasADi ``map`` + Newton loop over the same residual (target:
+  within 2×), and for information the full-output study (with approximations);
+  the three are timed in turns (best of N each) so that the machine's noise
+  falls on all of them alike;
 * with ``--million``: a 1 000 000-point study as a whole process, its time and the
   peak memory of its process tree (target: < 2 GB);
 * the core count.
 
-Run: ``python scripts/bench_study.py [--repeat 3] [--million]``.
+Run: ``python scripts/bench_study.py [--repeat 3] [--million] [--in-process]``
+(``--in-process``: only the in-process figures).
 """
 
 from __future__ import annotations
@@ -116,13 +120,16 @@ STUDY = """aircraft: {deck}
 grid:
   V: {{from: 100, to: 300, num: {nv}}}
   H: {{from: 0, to: 10000, num: {nh}}}
-outputs: [trim, modes, approximations, flying_qualities]
+outputs: [{outputs}]
 """
+FULL = "trim, modes, approximations, flying_qualities"
+#: what the in-process target lists: trim + A/B + modes + Levels
+TARGET = "trim, modes, flying_qualities"
 
 
-def write_study(folder: Path, nv: int, nh: int) -> Path:
-    path = folder / f"bench_{nv}x{nh}.yaml"
-    path.write_text(STUDY.format(deck=DECK, nv=nv, nh=nh))
+def write_study(folder: Path, nv: int, nh: int, outputs: str = FULL) -> Path:
+    path = folder / f"bench_{nv}x{nh}_{len(outputs.split(','))}.yaml"
+    path.write_text(STUDY.format(deck=DECK, nv=nv, nh=nh, outputs=outputs))
     return path
 
 
@@ -175,13 +182,47 @@ def bare_newton(model, cond: np.ndarray, params: np.ndarray):
     return run
 
 
-def best_of(fn, repeat: int) -> float:
-    best = math.inf
+def best_of(fns, repeat: int) -> list[float]:
+    """Best time of each function over ``repeat`` rounds, the functions run in turns."""
+    best = [math.inf] * len(fns)
     for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
+        for k, fn in enumerate(fns):
+            t = time.perf_counter()
+            fn()
+            best[k] = min(best[k], time.perf_counter() - t)
     return best
+
+
+def in_process(tmp: Path, repeat: int) -> None:
+    """The study's computation (no files) against the bare CasADi map + Newton loop."""
+    from symflight.study import load_study
+    from symflight.study.compute import compute_points, context
+
+    def study_fn(outputs: str):
+        plan = load_study(write_study(tmp, NV, NH, outputs))
+        ctx = context(plan)
+
+        def run() -> None:
+            for k in range(plan.n_chunks):
+                compute_points(ctx, *plan.chunk_range(k))
+
+        return plan, ctx, run
+
+    plan, ctx, target = study_fn(TARGET)
+    _, _, full = study_fn(FULL)
+    pts = plan.points(0, plan.n_points, ctx.model.param_names, ctx.model.param_values)
+    bare = bare_newton(ctx.model, np.ascontiguousarray(pts["condition"]),
+                       np.ascontiguousarray(pts["params"]))
+    for fn in (target, full, bare):
+        fn()
+    t_target, t_full, t_bare = best_of([target, full, bare], max(3, repeat))
+    print(f"in process (no files), {plan.n_points} points, best of {max(3, repeat)} in turns:")
+    print(f"  bare CasADi map + Newton loop (trim only)                  "
+          f"{1e3 * t_bare:7.1f} ms")
+    print(f"  study computation: trim + A/B + modes + Levels (target)    "
+          f"{1e3 * t_target:7.1f} ms   ratio {t_target / t_bare:4.2f}x (target <= 2x)")
+    print(f"  full outputs: trim + A/B + modes + approximations + Levels "
+          f"{1e3 * t_full:7.1f} ms   ratio {t_full / t_bare:4.2f}x (for information)")
 
 
 def peak_memory(cmd: list[str], cwd: Path) -> tuple[float, float]:
@@ -216,6 +257,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=3, help="best of N for each timing")
     ap.add_argument("--million", action="store_true", help="also run 1e6 points (about 1 min)")
+    ap.add_argument("--in-process", action="store_true", help="only the in-process figures")
     ap.add_argument("--plain-loop", metavar="OUT", help=argparse.SUPPRESS)
     ap.add_argument("--warm", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -225,6 +267,9 @@ def main() -> None:
     print(f"cores: {os.cpu_count()}")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
+        if args.in_process:
+            in_process(tmp, args.repeat)
+            return
         study = write_study(tmp, NV, NH)
         out_np = tmp / "plain.npy"
         t_plain = timed([sys.executable, __file__, "--plain-loop", str(out_np)], ROOT, 1)
@@ -248,28 +293,7 @@ def main() -> None:
         print(f"  trimmed by both {int(both.sum())}, by one only {only_one} (fsolve failures or"
               f" limits at rounding); max |Δω_n|/ω_n {dev:.1e}")
 
-        from symflight.study import load_study
-        from symflight.study.compute import compute_points, context
-
-        plan = load_study(study)
-        ctx = context(plan)
-
-        def full() -> None:
-            for k in range(plan.n_chunks):
-                compute_points(ctx, *plan.chunk_range(k))
-
-        pts = plan.points(0, plan.n_points, ctx.model.param_names, ctx.model.param_values)
-        bare = bare_newton(ctx.model, np.ascontiguousarray(pts["condition"]),
-                           np.ascontiguousarray(pts["params"]))
-        full()
-        bare()
-        t_full = best_of(full, max(3, args.repeat))
-        t_bare = best_of(bare, max(3, args.repeat))
-        print("in process (no files):")
-        print(f"  study computation: trim + A/B + modes + approximations + Levels "
-              f"{1e3 * t_full:7.1f} ms")
-        print(f"  bare CasADi map + Newton loop (trim only)                  "
-              f"{1e3 * t_bare:7.1f} ms   ratio {t_full / t_bare:4.2f}x (target <= 2x)")
+        in_process(tmp, args.repeat)
         if args.million:
             big = write_study(tmp, 1000, 1000)
             t_big, mb = peak_memory(symflight_cmd() + ["study", str(big), "--out",

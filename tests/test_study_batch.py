@@ -227,3 +227,49 @@ def test_levels_equal_assess_longitudinal():
                  zeta_p=np.array([0.1]), omega_p=np.array([0.1]), airplane_class="I",
                  category="A")
     assert bad["short_period_damping"][0] == 0 and bad["level"][0] == 0
+
+
+def test_limit_reasons_equal_limit_reason():
+    from symflight.study.batch import limit_reasons
+    from symflight.trim import limit_reason
+
+    names = ("alpha", "throttle", "elevator")
+    rng = np.random.default_rng(7)
+    n = 300
+    lo = np.tile([math.radians(-10), 0.0, math.radians(-20)], (n, 1))
+    hi = np.tile([math.radians(20), 1.0, math.radians(20)], (n, 1))
+    z = np.stack([rng.uniform(-0.4, 0.5, n), rng.uniform(-0.5, 1.5, n),
+                  rng.uniform(-0.5, 0.5, n)], axis=1)
+    # values that look equal to the limit at 3 digits, and at the 1e-9 tolerance
+    z[:6, 1] = 1.0 + np.array([1e-9, 2e-9, 1e-6, 1e-4, 1.00001e-9, -1e-3])
+    z[6:9, 0] = math.radians(20) + np.array([1e-9, 1e-8, 1.1e-9])
+    z[9:12, 2] = math.radians(-20) - np.array([1e-9, 3e-9, 1e-5])
+    got = limit_reasons(names, z, lo, hi)
+    assert got == [limit_reason(names, z[k], lo[k], hi[k]) for k in range(n)]
+    assert any("; " in t for t in got) and "" in got
+
+
+def test_batch_modes_on_degenerate_matrices():
+    """Repeated, defective and zero roots take the eigenvector path: still as modes()."""
+    fams = sf.eom.get("longitudinal").MODE_FAMILIES
+    names = ("V", "gamma", "q", "alpha", "H")
+    fam5 = {f: (s, c) for f, (s, c) in fams.items() if any(x in names for x in s)}
+    rng = np.random.default_rng(11)
+    A = rng.normal(size=(12, 5, 5))
+    A[0] = np.eye(5)
+    A[1] = np.diag([1.0, 1.0, -2.0, 3.0, -4.0])
+    A[2] = -np.eye(5) + np.diag(np.ones(4), 1)
+    A[3] = 0.0
+    A[4, :, 3:] = 0.0  # a double zero root
+    A[5, :, 4] = A[5, 4, :] = 0.0  # a single zero root
+    A[6] = np.diag([-1.0, -1.0 + 1e-12, -3.0, 2.0, 0.5])
+    got = batch_modes(A, names, fam5)
+    for k in range(len(A)):
+        lin = LinearModel(A[k], np.zeros((5, 1)), names, ("u",), ("",) * 5, ("",), None)
+        modes = _scalar_families(lin, fam5)
+        assert got["unlabelled"][k] == sum(1 for m in modes if m.startswith("mode_")), k
+        for fam in fam5:
+            mode = modes.get(fam)
+            assert got[f"{fam}.count"][k] == (0 if mode is None else len(mode.eigenvalues))
+            if mode is not None:
+                assert same(mode.eigenvalues[0], got[f"{fam}.e1"][k], 1e-13), (k, fam)

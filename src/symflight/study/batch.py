@@ -28,9 +28,9 @@ import numpy as np
 
 from ..errors import TrimError
 from ..model import Model
-from ..trim import RELAXED_BOUNDS, TRIM_TOLERANCE, limit_reason, trim
+from ..trim import RELAXED_BOUNDS, TRIM_TOLERANCE, _distinct, trim
 
-__all__ = ["Mapped", "BatchSolver", "TrimBatch"]
+__all__ = ["Mapped", "BatchSolver", "TrimBatch", "limit_reasons"]
 
 #: Newton stops when the scaled residual is below this (the floor is ~1e-16)
 _TIGHT = 1e-13
@@ -38,6 +38,36 @@ _MAXIT = 30
 #: |unknown| beyond this during Newton counts as divergence
 _DIVERGED = {"alpha": math.pi / 2, "throttle": 1e3, "elevator": math.pi / 2}
 _DEFAULT_GUESS = {"alpha": 0.05, "throttle": 0.5, "elevator": 0.0}  # as symflight.trim
+
+
+_RAD2DEG = 180.0 / math.pi  # (math.degrees multiplies by this)
+
+
+def limit_reasons(unknowns: Sequence[str], z: np.ndarray, lo: np.ndarray, hi: np.ndarray
+                  ) -> list[str]:
+    """:func:`symflight.trim.limit_reason` for rows of ``z``, ``lo``, ``hi`` (n, n_unknowns).
+
+    The violations are found on the arrays; only they are formatted, one by one, with
+    the same text (the tests compare both).
+    """
+    over = z > hi + 1e-9
+    viol = over | (z < lo - 1e-9)
+    deg = [u != "throttle" for u in unknowns]
+    scale = np.where(deg, _RAD2DEG, 1.0)
+    ks, js = np.nonzero(viol)
+    value = (z[ks, js] * scale[js]).tolist()
+    bound = (np.where(over, hi, lo)[ks, js] * scale[js]).tolist()
+    heads = [(f"needs {u} ", "°" if d else "",
+              ("limit", "limit") if u == "alpha" else ("max", "min"))
+             for u, d in zip(unknowns, deg, strict=True)]
+    texts = [""] * len(z)
+    for k, j, v, b, o in zip(ks.tolist(), js.tolist(), value, bound, over[ks, js].tolist(),
+                             strict=True):
+        head, unit, words = heads[j]
+        need, lim = _distinct(v, b)
+        text = f"{head}{need}{unit} ({words[0] if o else words[1]} {lim}{unit})"
+        texts[k] = f"{texts[k]}; {text}" if texts[k] else text
+    return texts
 
 
 class Mapped:
@@ -150,8 +180,8 @@ class BatchSolver:
             w, pw = ca.vertcat(*syms), ca.vertcat(*pexprs)
         else:  # pragma: no cover - every model has parametric parts (the atmosphere)
             w, pw = ca.SX.sym("w", 0), ca.SX(0, 1)
-        self._param = Mapped(ca.Function("trim_param", [c, p], [ca.densify(pw)]))
-        self._step = Mapped(ca.Function("trim_step", [z, c, p, w], [ca.densify(e)]))
+        self._param = Mapped(ca.Function("trim_param", [c, p], [ca.cse(ca.densify(pw))]))
+        self._step = Mapped(ca.Function("trim_step", [z, c, p, w], [ca.cse(ca.densify(e))]))
         # exact A, B (the model's own Jacobian Function, composed) and the outputs
         xs = ca.SX.sym("x", len(model.state_names))
         us = ca.SX.sym("u", len(model.control_names))
@@ -159,10 +189,10 @@ class BatchSolver:
         si = [model.state_names.index(s) for s in self.states]
         ui = [model.control_names.index(s) for s in self.inputs]
         y = model.outputs(xs, us, p)
-        self._linear = Mapped(ca.Function(
-            "linear", [xs, us, p],
+        # (common subexpressions of A, B and the outputs are shared: a third fewer operations)
+        self._linear = Mapped(ca.Function("linear", [xs, us, p], ca.cse(
             [ca.densify(ca.vec(A[si, si].T)), ca.densify(ca.vec(B[si, ui].T)), ca.densify(y)],
-        ))
+        )))
         # bounds of the unknowns, by parameter index (as symflight.trim reads them)
         self._bounds = []
         for name in self.unknowns:
@@ -315,12 +345,14 @@ class BatchSolver:
             zc = z[cand]
             relaxed = ((zc >= np.minimum(rlo, lo[cand])) & (zc <= np.maximum(rhi, hi[cand]))
                        ).all(axis=1)
-            for k in cand[relaxed]:
-                text = limit_reason(self.unknowns, z[k], lo[k], hi[k])
-                if text:
-                    reason[k] = text
-                    needs[k] = z[k]
-                    explained[k] = True
+            rows = cand[relaxed]
+            texts = limit_reasons(self.unknowns, z[rows], lo[rows], hi[rows])
+            has = np.array([bool(t) for t in texts], dtype=bool)
+            if has.any():
+                got = rows[has]
+                reason[got] = [t for t in texts if t]
+                needs[got] = z[got]
+                explained[got] = True
         # the rest: the single-point IPOPT trim (whose TrimError says why)
         for k in np.flatnonzero(~ok & ~explained):
             if not fallback:

@@ -1,12 +1,12 @@
 """Batched eigen-analysis and mode labelling that agrees with :func:`symflight.modes`.
 
-One ``numpy.linalg.eig`` and one ``numpy.linalg.inv`` on the stacked matrices,
-then the same steps as :func:`symflight.modes` — participation factors, pairing
-of complex conjugates, greedy assignment of root groups to mode families by
-participation score and capacity, second-order figures — each written as array
-operations over all points (loops run over the few eigenvalues and candidates,
-never over points).  The results are the same numbers as ``modes()`` gives one
-point at a time (the tests compare them).
+One ``numpy.linalg.eigvals`` on the stacked matrices and participation factors
+from the adjugate (no eigenvectors, see :func:`_eig_participation`), then the
+same steps as :func:`symflight.modes` — pairing of complex conjugates, greedy
+assignment of root groups to mode families by participation score and capacity,
+second-order figures — each written as array operations over all points (loops
+run over the few eigenvalues and candidates, never over points).  The results are
+the same numbers as ``modes()`` gives one point at a time (the tests compare them).
 """
 
 from __future__ import annotations
@@ -34,17 +34,22 @@ def _pool() -> ThreadPoolExecutor:
     return ThreadPoolExecutor(max(1, min(4, os.cpu_count() or 1)), thread_name_prefix="eig")
 
 
-def _eig_vectors(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``numpy.linalg.eig`` over the stack, split across the cores (LAPACK releases the GIL)."""
+def _split(fn, A: np.ndarray):
+    """``fn`` over the stack, split across the cores (LAPACK releases the GIL)."""
     workers = _pool()._max_workers
     if len(A) < _THREAD_MIN or workers == 1:
-        return np.linalg.eig(A)
-    parts = list(_pool().map(np.linalg.eig, np.array_split(A, workers)))
-    return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+        return fn(A)
+    return list(_pool().map(fn, np.array_split(A, workers)))
 
 
 def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    lam, V = _eig_vectors(A)
+    """Eigenvalues, eigenvectors and participation factors as :func:`symflight.modes.eigen`."""
+    parts = _split(np.linalg.eig, A)
+    if isinstance(parts, list):
+        lam = np.concatenate([q[0] for q in parts])
+        V = np.concatenate([q[1] for q in parts])
+    else:
+        lam, V = parts
     try:
         W = np.linalg.inv(V)
     except np.linalg.LinAlgError:  # a defective matrix somewhere: go one by one
@@ -57,6 +62,67 @@ def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     P = np.abs(np.swapaxes(W, 1, 2) * V)
     P = P / np.maximum(P.sum(axis=1, keepdims=True), np.finfo(float).tiny)
     return lam, V, P
+
+
+#: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
+#: adjugate loses more than 1/_CANCEL to cancellation takes the eigenvector path
+_ILL = 1e-8
+_CANCEL = 1e-6
+
+
+def _eig_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues and participation factors without eigenvectors.
+
+    For a simple eigenvalue λ, adj(λI − A) = p'(λ) v wᵀ / (wᵀ v), so the
+    participation |w_k v_k| / Σ|w_j v_j| is |adj(λI − A)_kk| / Σ_j |adj(λI − A)_jj|.
+    The adjugate is Σ_j B_j λ^(n−1−j) with the Faddeev–LeVerrier matrices B_j
+    (B_0 = I, B_j = A B_(j−1) + c_j I): n − 2 batched matmuls and a polynomial
+    evaluation instead of eigenvectors and their inverse.  Points with (nearly)
+    repeated or non-finite eigenvalues take :func:`_eig` (as ``modes()``).
+    """
+    N, n = A.shape[0], A.shape[1]
+    parts = _split(np.linalg.eigvals, A)
+    lam = np.concatenate(parts) if isinstance(parts, list) else parts
+    # D[:, k, j] = B_j[k, k] for k < n; D[:, n, j] = trace B_j (for p'(λ))
+    D = np.empty((N, n + 1, n))
+    D[:, :n, 0] = 1.0
+    D[:, n, 0] = n
+    B = np.array(A, dtype=float)  # A B_0
+    for j in range(1, n):
+        d = np.diagonal(B, axis1=1, axis2=2)  # a view: diag(A B_(j-1)), then diag(B_j)
+        c = d.sum(axis=1) * (-1.0 / j)
+        B.reshape(N, n * n)[:, ::n + 1] += c[:, None]  # B_j = A B_(j-1) + c_j I
+        D[:, :n, j] = d
+        D[:, n, j] = (n - j) * c
+        if j < n - 1:
+            B = np.matmul(A, B)
+    with np.errstate(all="ignore"):
+        # adj(λ_i I − A)_kk = Σ_j D[k, j] λ_i^(n-1-j): one real matmul on the (re, im) view
+        powers = np.empty((N, n, n), complex)
+        powers[:, n - 1] = 1.0
+        for j in range(n - 2, -1, -1):
+            powers[:, j] = powers[:, j + 1] * lam
+        adj = np.matmul(D, powers.view(float)).view(complex)
+        slope = np.abs(adj[:, n])  # |p'(λ)| = |trace adj(λI − A)|
+        P = np.abs(adj[:, :n])
+        total = P.sum(axis=1)
+        # the size of the adjugate's terms at the largest |λ|
+        top = np.abs(lam).max(axis=1)
+        size = np.abs(D[:, :n]).sum(axis=1)
+        terms = size[:, 0]
+        for j in range(1, n):
+            terms = terms * top + size[:, j]
+        # the eigenvalue's condition number is ≥ total/|p'(λ)|, and total/terms is about
+        # Π|λ_i − λ_j|/|λ|max^(n-1): ill-conditioned, defective, (nearly) repeated roots
+        # and sums lost to rounding take the eigenvector path
+        good = (slope > _ILL * total) & (total > _CANCEL * terms[:, None]) & np.isfinite(total)
+        bad = ~good.all(axis=1)
+        P = P / np.maximum(total, np.finfo(float).tiny)[:, None, :]
+    if bad.any():
+        lam_b, _, P_b = _eig(A[bad])
+        lam = lam.copy()
+        lam[bad], P[bad] = lam_b, P_b
+    return lam, P
 
 
 def second_order(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str, np.ndarray]:
@@ -118,7 +184,7 @@ def batch_modes(A: np.ndarray, state_names: tuple[str, ...],
         lam = np.zeros((0, n), complex)
         P = np.zeros((0, n, n))
     else:
-        lam, _, P = _eig(A)
+        lam, P = _eig_participation(A)
     absl = np.abs(lam)
     order = np.lexsort((-lam.imag, -absl), axis=-1) if N else np.zeros((0, n), int)
 
@@ -175,7 +241,7 @@ def batch_modes(A: np.ndarray, state_names: tuple[str, ...],
         gi, fi = cand // F, cand % F
         sc = S[rows, cand]
         sz = size[rows, gi]
-        take = ~((assigned[rows, gi] >= 0) | (sc <= 0.0)) & (capacity[rows, fi] >= sz)
+        take = ~((assigned[rows, gi] >= 0) | ~(sc > 0.0)) & (capacity[rows, fi] >= sz)
         r = rows[take]
         capacity[r, fi[take]] -= sz[take]
         assigned[r, gi[take]] = fi[take]
