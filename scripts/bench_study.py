@@ -41,39 +41,13 @@ G = 9.80665
 NV, NH = 100, 100
 
 # ------------------------------------------------------------------ the plain loop (a)
-# the A310 deck in SI (aircraft/a310.yaml)
-P = dict(m=120000.0, Iyy=9.72e6, S=260.0, c=6.61, Vref=250.0, CD0=0.0175, k1=0.0, k2=0.06,
-         CL0=0.0, CLa=4.982, CLq=-0.35, CLde=0.435, Cm0=-0.025, Cma=-1.246, Cmq=-7.5,
-         Cmad=-2.5, Cmde=-1.46, Tmax=240000.0, rho0=1.225, V0=250.0, nV=0.0, nrho=1.0,
-         aF=math.radians(-2.0), xF=0.5, zF=2.0)
+# The plain equations, written once for both benchmarks (scripts/bench_core.py): the A310
+# longitudinal model as users write it, troposphere-only ISA (the grid stays below 11 km).
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_core import f_baseline as f_plain  # noqa: E402
+
 LIMITS = {"alpha": (math.radians(-10), math.radians(20)), "throttle": (0.0, 1.0),
           "elevator": (math.radians(-20), math.radians(20))}
-
-
-def rho_isa(H: float) -> float:
-    T = 288.15 - 0.0065 * H  # troposphere (the grid stays below 11 km)
-    return 1.225 * (T / 288.15) ** (G / (287.05287 * 0.0065) - 1.0)
-
-
-def f_plain(x: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """The A310 longitudinal equations as users write them (as in scripts/bench_core.py)."""
-    V, gam, q, alpha, H, _ = x
-    thr, de = u
-    p = P
-    rho = rho_isa(H)
-    qbar = 0.5 * rho * V**2
-    T = thr * p["Tmax"] * (rho / p["rho0"]) ** p["nrho"] * (V / p["V0"]) ** p["nV"]
-    CL = p["CL0"] + p["CLa"] * alpha + p["CLde"] * de + p["CLq"] * q * p["c"] / p["Vref"]
-    L = qbar * p["S"] * CL
-    D = qbar * p["S"] * (p["CD0"] + p["k1"] * CL + p["k2"] * CL**2)
-    gdot = (L + T * np.sin(alpha + p["aF"])) / (p["m"] * V) - G * np.cos(gam) / V
-    ad = q - gdot
-    Cm = (p["Cm0"] + p["Cma"] * alpha + p["Cmde"] * de + p["Cmq"] * q * p["c"] / p["Vref"]
-          + p["Cmad"] * ad * p["c"] / p["Vref"])
-    MF = (p["zF"] * np.cos(p["aF"]) + p["xF"] * np.sin(p["aF"])) * T
-    return np.array([(T * np.cos(alpha + p["aF"]) - D) / p["m"] - G * np.sin(gam), gdot,
-                     (qbar * p["S"] * p["c"] * Cm + MF) / p["Iyy"], ad, V * np.sin(gam),
-                     V * np.cos(gam)])
 
 
 def plain_point(V: float, H: float, z0) -> tuple[np.ndarray, float]:
