@@ -19,7 +19,15 @@ from .errors import DeckError
 from .units import DIMENSIONS, QuantityError, parse_quantity
 from .yamlio import join_path, line_of, suggest
 
-__all__ = ["Strict", "Quantity", "Choice", "validate_tree", "field_names", "leaf_paths"]
+__all__ = [
+    "Strict",
+    "Quantity",
+    "Choice",
+    "validate_tree",
+    "field_names",
+    "leaf_paths",
+    "model_of",
+]
 
 
 class Strict(BaseModel):
@@ -61,11 +69,12 @@ def Choice(*choices: str) -> Any:  # noqa: N802
     return Annotated[str, PlainValidator(check)]
 
 
-def _model_of(annotation: Any) -> type[BaseModel] | None:
+def model_of(annotation: Any) -> type[BaseModel] | None:
+    """The schema model inside a field annotation (``X``, ``X | None`` ...), or None."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return annotation
     for arg in typing.get_args(annotation):
-        found = _model_of(arg)
+        found = model_of(arg)
         if found is not None:
             return found
     return None
@@ -85,7 +94,7 @@ def _model_at(model: type[BaseModel], loc: tuple[Any, ...]) -> type[BaseModel] |
         for name, info in current.model_fields.items():
             if (info.alias or name) == part:
                 match = info
-        current = _model_of(match.annotation) if match is not None else None
+        current = model_of(match.annotation) if match is not None else None
     return current
 
 
@@ -95,7 +104,7 @@ def leaf_paths(model: type[BaseModel], prefix: str = "") -> list[str]:
     for name, info in model.model_fields.items():
         key = info.alias or name
         path = f"{prefix}.{key}" if prefix else key
-        sub = _model_of(info.annotation)
+        sub = model_of(info.annotation)
         if sub is None:
             out.append(path)
         else:

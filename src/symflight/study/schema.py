@@ -33,7 +33,7 @@ from pydantic import Field
 from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, load_deck
 from ..eom import get as get_eom
 from ..errors import DeckError, StudyError
-from ..schema import Choice, Strict, validate_tree
+from ..schema import Choice, Strict, model_of, validate_tree
 from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity
 from ..yamlio import line_of, load_yaml, suggest
 
@@ -588,7 +588,7 @@ def _deck_leaf(path: str) -> Any:
     for part in path.split("."):
         fields = {(f.alias or n): f for n, f in model.model_fields.items()}
         info = fields[part]
-        model = _submodel(info.annotation)
+        model = model_of(info.annotation)
     assert info is not None
     for meta in _metadata(info):
         func = getattr(meta, "func", None)
@@ -597,18 +597,6 @@ def _deck_leaf(path: str) -> Any:
     if isinstance(model, type) and issubclass(model, BaseModel):  # pragma: no cover
         raise ValueError(f"{path} is a section")
     return lambda v: parse_quantity(v, "dimensionless")
-
-
-def _submodel(annotation: Any) -> Any:
-    from pydantic import BaseModel
-
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in typing.get_args(annotation):
-        found = _submodel(arg)
-        if found is not None:
-            return found
-    return None
 
 
 def _metadata(info: Any) -> list[Any]:
