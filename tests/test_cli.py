@@ -288,3 +288,12 @@ def test_entry_points_cold():
         check=False,
     )
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr
+
+
+def test_verbose_solver_output_goes_to_stderr():
+    """--verbose shows IPOPT's own output, on stderr: --json stays one parseable object."""
+    done = subprocess.run([sys.executable, "-m", "symflight", "trim", *A310, "--json", "--verbose"],
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 0
+    assert json.loads(done.stdout)["trim"]["converged"] is True
+    assert "This is Ipopt version" in done.stderr

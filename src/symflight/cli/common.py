@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
 from ..deck import Deck, load_deck
@@ -123,10 +125,29 @@ def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, s
     deck, overrides = load(args)
     model = build_model(deck)
     condition = parse_condition(model, args.condition)
-    options: dict[str, Any] = {}
-    if getattr(args, "verbose", False):
-        options = {"ipopt.print_level": 5, "print_time": True}
-    return trim(model, condition, solver_options=options), overrides
+    if not getattr(args, "verbose", False):
+        return trim(model, condition), overrides
+    options = {"ipopt.print_level": 5, "print_time": True}
+    with _solver_output_to_stderr():  # stdout stays one JSON object / one table
+        return trim(model, condition, solver_options=options), overrides
+
+
+@contextlib.contextmanager
+def _solver_output_to_stderr() -> Iterator[None]:
+    """Send what IPOPT prints (C-level stdout) to stderr for the duration of a solve."""
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # pragma: no cover - no file descriptors (embedded use)
+        yield
+        return
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def print_json(record: Mapping[str, Any]) -> None:
