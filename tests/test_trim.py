@@ -121,3 +121,15 @@ def test_solver_options_merged(a310):
     assert op.converged
     with pytest.raises(TrimError):
         sf.trim(a310, V=250, H=4000, solver_options={"ipopt.max_iter": 0})
+
+
+@pytest.mark.parametrize(("name", "condition"), CASES)
+def test_trim_guess_is_close(name, condition):
+    """The equations of motion's starting point is within a few 1e-3 of the trim."""
+    model = sf.build_model(sf.load_deck(deck_path(name)))
+    op = sf.trim(model, condition)
+    cond = [op.condition[n] for n in model.module.CONDITION]
+    guess = np.asarray(model.compiled.trim_guess(cond, model.param_values)).ravel()
+    exact = np.array([op.states["alpha"], op.controls["throttle"], op.controls["elevator"]])
+    assert np.abs(guess - exact).max() < 5e-3
+    assert op.iterations <= 3

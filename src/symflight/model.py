@@ -31,6 +31,7 @@ class Compiled:
     outputs: ca.Function  # (x, u, p) -> y
     residual: ca.Function  # (x, u, p) -> scaled trim residual
     output_names: tuple[str, ...]
+    trim_guess: ca.Function | None = None  # (condition, p) -> trim unknowns, if the EOM has one
 
 
 @functools.lru_cache(maxsize=32)
@@ -51,6 +52,15 @@ def _compile(
     y = ca.vertcat(*outputs_d.values())
     r = module.trim_residual(xs, us, ps, xdot_d)
     names = ["x", "u", "p"]
+    guess = None
+    if hasattr(module, "trim_guess"):
+        c = ca.SX.sym("condition", len(module.CONDITION))
+        cs = {n: c[i] for i, n in enumerate(module.CONDITION)}
+        g = module.trim_guess(cs, ps, dict(options))
+        guess = ca.Function(
+            "trim_guess", [c, p], [ca.vertcat(*[g[n] for n in module.TRIM_UNKNOWNS])],
+            ["condition", "p"], ["z"],
+        )
     return Compiled(
         f=ca.Function("f", [x, u, p], [xdot], names, ["xdot"]),
         jacobians=ca.Function(
@@ -59,6 +69,7 @@ def _compile(
         outputs=ca.Function("outputs", [x, u, p], [y], names, ["y"]),
         residual=ca.Function("residual", [x, u, p], [r], names, ["r"]),
         output_names=tuple(outputs_d),
+        trim_guess=guess,
     )
 
 

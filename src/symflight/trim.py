@@ -237,7 +237,7 @@ def trim(
         tuple(sorted(options.items())),
     )
     lo, hi = _bounds(model, unknowns)
-    z0 = _initial_guess(model, unknowns, lo, hi, initial)
+    z0 = _initial_guess(model, unknowns, lo, hi, initial, [cond[n] for n in condition_names])
     P = np.concatenate([[cond[n] for n in condition_names], model.param_values])
 
     start = time.perf_counter()
@@ -266,8 +266,12 @@ def trim(
     )
 
 
-def _initial_guess(model, unknowns, lo, hi, initial) -> np.ndarray:
+def _initial_guess(model, unknowns, lo, hi, initial, condition) -> np.ndarray:
     guess = {"alpha": 0.05, "throttle": 0.5, "elevator": 0.0}
+    if initial is None and model.compiled.trim_guess is not None:
+        z = np.asarray(model.compiled.trim_guess(condition, model.param_values)).ravel()
+        if np.all(np.isfinite(z)):
+            guess.update(zip(unknowns, map(float, z), strict=True))
     if isinstance(initial, OperatingPoint):
         guess.update(initial.states)
         guess.update(initial.controls)

@@ -162,3 +162,38 @@ def trim_residual(
         xdot["gamma"] * V / G0,
         xdot["q"] * p["mass.Iyy"] / (p["mass.m"] * G0 * p["geometry.c"]),
     )
+
+
+def trim_guess(
+    condition: Mapping[str, ca.SX], p: Mapping[str, ca.SX], options: Mapping[str, Any]
+) -> dict[str, ca.SX]:
+    """A close starting point for the trim unknowns, from the linear derivatives.
+
+    Lift balances the weight's normal component (C_L* = mg cos γ/(q̄S)), thrust
+    balances drag plus the weight's along-track component, and the aerodynamic moment
+    balances the thrust's; the thrust's share of the lift is neglected.  Not the trim,
+    but close to it (a few 1e-4 rad for the shipped decks), so Newton needs fewer steps.
+    """
+    V, H, gamma = condition["V"], condition["H"], condition["gamma"]
+    m, S, c = p["mass.m"], p["geometry.S"], p["geometry.c"]
+    rho = isa(H, options["altitude"]).density
+    qS = 0.5 * rho * V**2 * S
+    CL = m * G0 * ca.cos(gamma) / qS
+    D = qS * (p["aero.CD.zero"] + p["aero.CD.k1"] * CL + p["aero.CD.k2"] * CL**2)
+    T = D + m * G0 * ca.sin(gamma)  # thrust along the path, before the inclination
+    alpha_F = p["propulsion.alpha_F"]
+    arm = p["propulsion.z_F"] * ca.cos(alpha_F) + p["propulsion.x_F"] * ca.sin(alpha_F)
+    Cm = -arm * T / (qS * c)  # the aerodynamic moment that balances the thrust's
+    CLa, CLd, CL0 = p["aero.CL.alpha"], p["aero.CL.elevator"], p["aero.CL.zero"]
+    Cma, Cmd, Cm0 = p["aero.Cm.alpha"], p["aero.Cm.elevator"], p["aero.Cm.zero"]
+    det = CLa * Cmd - CLd * Cma
+    safe = ca.if_else(det == 0, 1.0, det)
+    alpha = ca.if_else(det == 0, 0.05, ((CL - CL0) * Cmd - CLd * (Cm - Cm0)) / safe)
+    elevator = ca.if_else(det == 0, 0.0, (CLa * (Cm - Cm0) - Cma * (CL - CL0)) / safe)
+    full = (
+        p["propulsion.T_max"]
+        * (rho / p["propulsion.rho_0"]) ** p["propulsion.n_rho"]
+        * (V / p["propulsion.V_0"]) ** p["propulsion.n_V"]
+    )
+    throttle = T / (full * ca.cos(alpha + alpha_F))
+    return {"alpha": alpha, "throttle": throttle, "elevator": elevator}

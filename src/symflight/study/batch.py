@@ -201,6 +201,9 @@ class BatchSolver:
                                  model.param_names.index(base + ".max")))
         self._diverged = np.array([_DIVERGED.get(n, 1e6) for n in self.unknowns])
         self._guess = np.array([_DEFAULT_GUESS.get(n, 0.0) for n in self.unknowns])
+        # the equations of motion's own starting point (as symflight.trim uses), if any
+        guess_fn = model.compiled.trim_guess
+        self._guess_fn = Mapped(guess_fn) if guess_fn is not None else None
 
     # ------------------------------------------------------------------ helpers
     def _assemble(self, z: Any, c: Any) -> tuple[Any, Any]:
@@ -285,6 +288,10 @@ class BatchSolver:
         n = len(cond)
         w = self._param(cond, params)[0]
         z0 = np.repeat(self._guess[None, :], n, axis=0)
+        if self._guess_fn is not None and n:
+            g = self._guess_fn(cond, params)[0]
+            finite = np.isfinite(g).all(axis=1)
+            z0[finite] = g[finite]
         z, res, conv = self.newton(z0, cond, params, w)
         lo, hi = self.bounds(params)
 
