@@ -3,8 +3,9 @@
 Each module exposes ``STATES`` and ``CONTROLS`` (name, unit, description),
 ``CONDITION`` (the flight-condition names a trim takes), ``TRIM_UNKNOWNS``,
 ``equations(x, u, p, options)`` returning ``(xdot, outputs)`` as dicts of CasADi
-expressions, and ``trim_residual(x, u, p, xdot)`` (the scaled equilibrium
-equations).  ``longitudinal`` now; a 6-DOF body model plugs in beside it, fed by
+expressions, ``trim_residual(x, u, p, xdot)`` (the scaled equilibrium
+equations), ``MODE_FAMILIES`` (which states mark which mode) and, optionally,
+``trim_guess(condition, p, options)`` (a starting point for the trim).  ``longitudinal`` now; a 6-DOF body model plugs in beside it, fed by
 the same aero, propulsion and atmosphere parts.
 """
 
