@@ -5,8 +5,9 @@ Each module exposes ``STATES`` and ``CONTROLS`` (name, unit, description),
 ``equations(x, u, p, options)`` returning ``(xdot, outputs)`` as dicts of CasADi
 expressions, ``trim_residual(x, u, p, xdot)`` (the scaled equilibrium
 equations), ``MODE_FAMILIES`` (which states mark which mode) and, optionally,
-``trim_guess(condition, p, options)`` (a starting point for the trim).  ``longitudinal`` now; a 6-DOF body model plugs in beside it, fed by
-the same aero, propulsion and atmosphere parts.
+``trim_guess(condition, p, options)`` (a starting point for the trim).
+``longitudinal`` now; a 6-DOF body model plugs in beside it, fed by the same aero,
+propulsion and atmosphere parts.
 """
 
 from __future__ import annotations
