@@ -142,7 +142,8 @@ def _figures_with_prefix(data: dict[str, Any], prefix: str) -> list[Block]:
             for f in data.get("figures", []) if f["name"].startswith(prefix)]
 
 
-def _condition_text(data: dict[str, Any]) -> str:
+def condition_text(data: dict[str, Any]) -> str:
+    """``V = 250 m/s, H = 4000 m`` (and γ when not zero) for titles and headlines."""
     ts = data["trim_summary"]
     text = f"V = {fmt(ts['V'])} m/s, H = {fmt(ts['H'], 6)} m"
     if ts["gamma_deg"]:
@@ -168,7 +169,7 @@ def _summary(data: dict[str, Any]) -> list[Block]:
     )
     return [
         Paragraph(
-            f"{data['aircraft']} at {_condition_text(data)} "
+            f"{data['aircraft']} at {condition_text(data)} "
             f"(Mach {fmt(data['trim_summary']['Mach'], 3)}): {stability}; {'; '.join(parts)}.",
             "summary",
         ),

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..simulate import Simulation
+from .content import condition_text
 
 __all__ = [
     "FigureSpec",
@@ -107,14 +108,6 @@ def png(fig: Any) -> bytes:
 
 def _f(x: float | None, digits: int = 3) -> str:
     return "–" if x is None else f"{x:.{digits}g}"
-
-
-def _condition(data: dict[str, Any]) -> str:
-    ts = data["trim_summary"]
-    text = f"V = {ts['V']:.4g} m/s, H = {ts['H']:.6g} m"
-    if ts["gamma_deg"]:
-        text += f", γ = {ts['gamma_deg']:.3g}°"
-    return text
 
 
 def _no_minor_labels(ax: Any) -> None:
@@ -227,7 +220,7 @@ def pole_map(data: dict[str, Any]) -> Any:
             ax.set_xlabel("Re λ [1/s]")
             ax.set_ylabel("Im λ [rad/s]")
             ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
-        fig.suptitle(f"Pole map — {data['aircraft']}, {_condition(data)}", fontsize=11)
+        fig.suptitle(f"Pole map — {data['aircraft']}, {condition_text(data)}", fontsize=11)
     return fig
 
 
@@ -323,7 +316,7 @@ def short_period_chart_figure(data: dict[str, Any]) -> Any:
         ax.set_title(
             f"MIL-F-8785C {chart['paragraph']} ({chart['source']}): short-period frequency\n"
             f"Category {chart['category']}, Class {chart['airplane_class']} — "
-            f"{data['aircraft']}, {_condition(data)}"
+            f"{data['aircraft']}, {condition_text(data)}"
         )
     return fig
 
@@ -659,7 +652,7 @@ def _jobs(report: Any) -> list[tuple[str, str, str, Any]]:
               "V": "Response to an initial airspeed perturbation",
               "elevator": "Elevator step response"}
     short = _short_window(report)
-    where = f"{data['aircraft']}, {_condition(data)}"
+    where = f"{data['aircraft']}, {condition_text(data)}"
     for sim_data in data.get("simulations", []):
         name = sim_data["name"]
         sim = report.simulations[name]
