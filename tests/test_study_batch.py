@@ -137,10 +137,10 @@ def test_one_crashing_point_does_not_lose_the_chunk(a310_mass, monkeypatch):
 
     real = comp._trimmed
 
-    def crash(ctx_, z, cond, params):
+    def crash(ctx_, z, cond, params, *rest):
         if np.any(np.isclose(cond[:, 0], cols["V"][7])):
             raise RuntimeError("boom")
-        return real(ctx_, z, cond, params)
+        return real(ctx_, z, cond, params, *rest)
 
     monkeypatch.setattr(comp, "_trimmed", crash)
     again = compute_points(ctx, 0, 20)

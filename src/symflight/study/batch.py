@@ -78,21 +78,36 @@ class Mapped:
     through ``Function.buffer``.  The map has a fixed block size (creating a map
     costs time proportional to its size), so ``n`` points take ⌈n/block⌉ calls; the
     last block is padded.  Outputs must be dense.
+
+    With ``native`` the Function runs as compiled C where that is available
+    (:func:`symflight.study.native.native`; ``compile_missing``: compile it if it is
+    not cached yet), else in CasADi's virtual machine — the same numbers either way.
+    Pickling sends the symbolic Function; the receiving process decides again.
     """
 
     BLOCK = 256
 
-    def __init__(self, fn: ca.Function) -> None:
+    def __init__(self, fn: ca.Function, *, native: bool = False,
+                 compile_missing: bool = True) -> None:
         self.fn = fn
+        self._options = {"native": native, "compile_missing": compile_missing}
         self._in = [fn.nnz_in(i) for i in range(fn.n_in())]
         self._out = [fn.nnz_out(i) for i in range(fn.n_out())]
         self._buffer: Any = None
+        compiled = None
+        if native:
+            from .native import native as to_native
+
+            compiled = to_native(fn, compile_missing=compile_missing)
+        #: the Function evaluated: compiled C, or ``fn`` itself
+        self.run = compiled if compiled is not None else fn
+        self.native = compiled is not None
 
     def __getstate__(self) -> dict[str, Any]:
-        return {"fn": self.fn}
+        return {"fn": self.fn, "options": self._options}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(state["fn"])
+        self.__init__(state["fn"], **state.get("options", {}))
 
     def __call__(self, *args: np.ndarray) -> list[np.ndarray]:
         n = int(args[0].shape[0])
@@ -101,7 +116,7 @@ class Mapped:
         if n == 0:
             return outs
         if self._buffer is None:
-            self._buffer = self.fn.map(block).buffer()
+            self._buffer = self.run.map(block).buffer()
         buf, trigger = self._buffer
         ins = []
         for i, a in enumerate(args):
@@ -146,6 +161,8 @@ class TrimBatch:
     method: np.ndarray  # (n,) object: "newton" / "ipopt"
     reason: np.ndarray  # (n,) object: "" or TrimError's reason
     needs: np.ndarray  # (n, n_unknowns): the unconstrained solution where one exists
+    #: (n, k) the parametric part of A, B and the outputs (for :meth:`BatchSolver.linear`)
+    w_linear: np.ndarray | None = None
 
 
 class BatchSolver:
@@ -158,9 +175,15 @@ class BatchSolver:
         (every point brings its own parameter vector).
     states, inputs : sequence of str
         Rows/columns of the A and B returned by :meth:`linear`.
+    native : bool
+        Run the Functions as compiled C where a compiler (or a cached library) is
+        available (:mod:`symflight.study.native`); the numbers are the same.
+    compile_missing : bool
+        With ``native``: compile what is not cached yet (else use only the cache).
     """
 
-    def __init__(self, model: Model, states: Sequence[str], inputs: Sequence[str]) -> None:
+    def __init__(self, model: Model, states: Sequence[str], inputs: Sequence[str], *,
+                 native: bool = False, compile_missing: bool = True) -> None:
         module = model.module
         self.model = model
         self.unknowns = tuple(module.TRIM_UNKNOWNS)
@@ -175,24 +198,37 @@ class BatchSolver:
         r = model.residual(x, u, p)
         J = ca.jacobian(r, z)
         out = ca.vertcat(z - ca.solve(J, r), ca.mmax(ca.fabs(r)))
-        e, syms, pexprs = ca.extract_parametric(out, ca.vertcat(c, p))
-        if syms:
-            w, pw = ca.vertcat(*syms), ca.vertcat(*pexprs)
-        else:  # pragma: no cover - every model has parametric parts (the atmosphere)
-            w, pw = ca.SX.sym("w", 0), ca.SX(0, 1)
-        self._param = Mapped(ca.Function("trim_param", [c, p], [ca.cse(ca.densify(pw))]))
-        self._step = Mapped(ca.Function("trim_step", [z, c, p, w], [ca.cse(ca.densify(e))]))
-        # exact A, B (the model's own Jacobian Function, composed) and the outputs
-        xs = ca.SX.sym("x", len(model.state_names))
-        us = ca.SX.sym("u", len(model.control_names))
-        A, B = model.jacobians(xs, us, p)
+        # exact A, B (the model's own Jacobian Function, composed) and the outputs, at the
+        # trim: the same expressions in (z, c, p)
+        A, B = model.jacobians(x, u, p)
         si = [model.state_names.index(s) for s in self.states]
         ui = [model.control_names.index(s) for s in self.inputs]
-        y = model.outputs(xs, us, p)
-        # (common subexpressions of A, B and the outputs are shared: a third fewer operations)
-        self._linear = Mapped(ca.Function("linear", [xs, us, p], ca.cse(
-            [ca.densify(ca.vec(A[si, si].T)), ca.densify(ca.vec(B[si, ui].T)), ca.densify(y)],
-        )))
+        y = model.outputs(x, u, p)
+        lin = ca.vertcat(ca.vec(A[si, si].T), ca.vec(B[si, ui].T), y)
+        self._sizes = (len(si) ** 2, len(si) * len(ui), y.numel())
+        # the equations of motion's own starting point (as symflight.trim uses), if any
+        guess_fn = model.compiled.trim_guess
+        guess = guess_fn(c, p) if guess_fn is not None else ca.SX(0, 1)
+        self._has_guess = guess_fn is not None
+        # what depends only on the condition and the parameters (the atmosphere, dynamic
+        # pressure, thrust lapse …) is split off, once for the Newton step and once for
+        # A, B, y, and evaluated once per point by one Function with the starting guess
+        # (common subexpressions shared)
+        cp = ca.vertcat(c, p)
+        e, syms, pexprs = ca.extract_parametric(out, cp)
+        e_lin, syms_lin, pexprs_lin = ca.extract_parametric(lin, cp)
+        w, pw = self._stack(syms, pexprs)
+        w_lin, pw_lin = self._stack(syms_lin, pexprs_lin)
+        self._nw = pw.numel()
+        how = {"native": native, "compile_missing": compile_missing}
+        self._param = Mapped(ca.Function("trim_param", [c, p], [ca.vertcat(*ca.cse(
+            [ca.densify(pw), ca.densify(pw_lin), ca.densify(guess)]))]), **how)
+        self._step = Mapped(ca.Function("trim_step", [z, c, p, w], [ca.cse(ca.densify(e))]),
+                            **how)
+        self._linear = Mapped(ca.Function("linear", [z, c, p, w_lin],
+                                          [ca.cse(ca.densify(e_lin))]), **how)
+        #: True when the Functions run as compiled C (:mod:`symflight.study.native`)
+        self.native = self._param.native and self._step.native and self._linear.native
         # bounds of the unknowns, by parameter index (as symflight.trim reads them)
         self._bounds = []
         for name in self.unknowns:
@@ -201,9 +237,20 @@ class BatchSolver:
                                  model.param_names.index(base + ".max")))
         self._diverged = np.array([_DIVERGED.get(n, 1e6) for n in self.unknowns])
         self._guess = np.array([_DEFAULT_GUESS.get(n, 0.0) for n in self.unknowns])
-        # the equations of motion's own starting point (as symflight.trim uses), if any
-        guess_fn = model.compiled.trim_guess
-        self._guess_fn = Mapped(guess_fn) if guess_fn is not None else None
+
+    @staticmethod
+    def _stack(syms: list[Any], exprs: list[Any]) -> tuple[Any, Any]:
+        if syms:
+            return ca.vertcat(*syms), ca.vertcat(*exprs)
+        return ca.SX.sym("w", 0), ca.SX(0, 1)  # pragma: no cover - (the atmosphere is one)
+
+    def parametric(self, cond: np.ndarray, params: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """Per-point values of the parametric parts: (Newton step's, A/B/y's, guess)."""
+        out = self._param(cond, params)[0]
+        nw, nl = self._nw, out.shape[1] - self._nw - (len(self.unknowns) * self._has_guess)
+        guess = out[:, nw + nl:] if self._has_guess else None
+        return out[:, :nw], out[:, nw:nw + nl], guess
 
     # ------------------------------------------------------------------ helpers
     def _assemble(self, z: Any, c: Any) -> tuple[Any, Any]:
@@ -286,10 +333,9 @@ class BatchSolver:
             axis, and the points' flat indices (for continuation from neighbours).
         """
         n = len(cond)
-        w = self._param(cond, params)[0]
+        w, w_lin, g = self.parametric(cond, params)
         z0 = np.repeat(self._guess[None, :], n, axis=0)
-        if self._guess_fn is not None and n:
-            g = self._guess_fn(cond, params)[0]
+        if g is not None:
             finite = np.isfinite(g).all(axis=1)
             z0[finite] = g[finite]
         z, res, conv = self.newton(z0, cond, params, w)
@@ -379,7 +425,8 @@ class BatchSolver:
                     needs[k] = nk
         z[~ok] = np.nan
         res = np.where(ok, res, np.where(np.isfinite(res), res, np.nan))
-        return TrimBatch(z=z, ok=ok, residual=res, method=method, reason=reason, needs=needs)
+        return TrimBatch(z=z, ok=ok, residual=res, method=method, reason=reason, needs=needs,
+                         w_linear=w_lin)
 
     def single(self, cond: np.ndarray, params: np.ndarray, guess: dict[str, float] | None
                ) -> tuple[np.ndarray | None, float, str | None, np.ndarray | None]:
@@ -399,10 +446,19 @@ class BatchSolver:
         return np.array([values[u] for u in self.unknowns]), op.residual, None, None
 
     # ------------------------------------------------------------------ A, B, y
-    def linear(self, z: np.ndarray, cond: np.ndarray, params: np.ndarray
+    def linear(self, z: np.ndarray, cond: np.ndarray, params: np.ndarray,
+               w_linear: np.ndarray | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Exact A (n, ns, ns), B (n, ns, ni), outputs y (n, ny) and x, u at trimmed points."""
+        """Exact A (n, ns, ns), B (n, ns, ni), outputs y (n, ny) and x, u at trimmed points.
+
+        ``w_linear`` (from :attr:`TrimBatch.w_linear`, the same rows) saves evaluating
+        the parametric parts again.
+        """
         x, u = self.point_vectors(z, cond)
-        a, b, y = self._linear(x, u, params)
+        if w_linear is None:
+            w_linear = self.parametric(cond, params)[1]
+        out = self._linear(z, cond, params, w_linear)[0]
+        na, nb, _ = self._sizes
         ns, ni = len(self.states), len(self.inputs)
-        return a.reshape(-1, ns, ns), b.reshape(-1, ns, ni), y, x, u
+        return (out[:, :na].reshape(-1, ns, ns), out[:, na:na + nb].reshape(-1, ns, ni),
+                out[:, na + nb:], x, u)

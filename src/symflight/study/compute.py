@@ -22,7 +22,8 @@ from .eigen import batch_modes
 from .levels import levels
 from .schema import Plan
 
-__all__ = ["Context", "context", "compute_points", "STATUS_OK", "STATUS_FAILED"]
+__all__ = ["Context", "context", "compute_points", "STATUS_OK", "STATUS_FAILED",
+           "NATIVE_FROM"]
 
 STATUS_OK = "ok"
 STATUS_FAILED = "failed"
@@ -51,7 +52,7 @@ def context(plan: Plan) -> Context:
         if len(_CONTEXTS) > 4:
             _CONTEXTS.clear()
         model = build_model(plan.deck)
-        solver = _solver(model, plan.states, plan.inputs)
+        solver = _solver(model, plan.states, plan.inputs, plan.n_points >= NATIVE_FROM)
         shape = plan.grid_shape
         strides = tuple(int(np.prod(shape[a + 1:], dtype=np.int64)) for a in range(len(shape)))
         found = _CONTEXTS[key] = Context(
@@ -65,17 +66,24 @@ def context(plan: Plan) -> Context:
     return found
 
 
-_SOLVERS: dict[tuple[int, tuple[str, ...], tuple[str, ...]], tuple[Any, BatchSolver]] = {}
+#: studies of at least this many points compile their Functions to native code (about
+#: 0.4 s once per model structure, then cached on disk); smaller ones use a cached
+#: library if there is one, else CasADi's virtual machine
+NATIVE_FROM = 5000
+
+_SOLVERS: dict[tuple[int, tuple[str, ...], tuple[str, ...], bool], tuple[Any, BatchSolver]] = {}
 
 
-def _solver(model: Model, states: tuple[str, ...], inputs: tuple[str, ...]) -> BatchSolver:
+def _solver(model: Model, states: tuple[str, ...], inputs: tuple[str, ...],
+            compile_missing: bool) -> BatchSolver:
     """One solver per compiled model structure and state/input selection, per process."""
-    key = (id(model.compiled), tuple(states), tuple(inputs))
+    key = (id(model.compiled), tuple(states), tuple(inputs), compile_missing)
     found = _SOLVERS.get(key)
     if found is None or found[0] is not model.compiled:
         if len(_SOLVERS) > 8:
             _SOLVERS.clear()
-        found = _SOLVERS[key] = (model.compiled, BatchSolver(model, states, inputs))
+        found = _SOLVERS[key] = (model.compiled, BatchSolver(
+            model, states, inputs, native=True, compile_missing=compile_missing))
     return found[1]
 
 
@@ -147,7 +155,8 @@ def _compute(ctx: Context, start: int, stop: int, *, fallback: bool, skip: bool 
     rows = np.flatnonzero(ok)
     sub = {}
     if rows.size:
-        sub = _trimmed(ctx, tb.z[rows], cond[rows], params[rows])
+        w_lin = tb.w_linear[rows] if tb.w_linear is not None else None
+        sub = _trimmed(ctx, tb.z[rows], cond[rows], params[rows], w_lin)
     for name in units:
         if name in cols:
             continue
@@ -168,10 +177,10 @@ def _kind(unit: str, name: str) -> str:
     return "float"
 
 
-def _trimmed(ctx: Context, z: np.ndarray, cond: np.ndarray, params: np.ndarray
-             ) -> dict[str, np.ndarray]:
+def _trimmed(ctx: Context, z: np.ndarray, cond: np.ndarray, params: np.ndarray,
+             w_linear: np.ndarray | None = None) -> dict[str, np.ndarray]:
     plan, model, solver = ctx.plan, ctx.model, ctx.solver
-    A, B, y, x, u = solver.linear(z, cond, params)
+    A, B, y, x, u = solver.linear(z, cond, params, w_linear)
     out: dict[str, np.ndarray] = {}
     ynames = model.output_names
     Y = {name: y[:, j] for j, name in enumerate(ynames)}

@@ -26,7 +26,7 @@ _LN2 = math.log(2.0)
 
 
 #: below this many matrices one thread does the eigen-decomposition
-_THREAD_MIN = 2000
+_THREAD_MIN = 400
 
 
 @functools.lru_cache(maxsize=1)
@@ -43,13 +43,11 @@ def _split(fn, A: np.ndarray):
 
 
 def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eigenvalues, eigenvectors and participation factors as :func:`symflight.modes.eigen`."""
-    parts = _split(np.linalg.eig, A)
-    if isinstance(parts, list):
-        lam = np.concatenate([q[0] for q in parts])
-        V = np.concatenate([q[1] for q in parts])
-    else:
-        lam, V = parts
+    """Eigenvalues, eigenvectors and participation factors as :func:`symflight.modes.eigen`.
+
+    (Called from the worker threads of :func:`_split`: it never submits to the pool.)
+    """
+    lam, V = np.linalg.eig(A)
     try:
         W = np.linalg.inv(V)
     except np.linalg.LinAlgError:  # a defective matrix somewhere: go one by one
@@ -80,9 +78,15 @@ def _eig_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     evaluation instead of eigenvectors and their inverse.  Points with (nearly)
     repeated or non-finite eigenvalues take :func:`_eig` (as ``modes()``).
     """
+    parts = _split(_eig_participation_part, A)  # (numpy releases the GIL: both cores)
+    if not isinstance(parts, list):
+        return parts
+    return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])
+
+
+def _eig_participation_part(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     N, n = A.shape[0], A.shape[1]
-    parts = _split(np.linalg.eigvals, A)
-    lam = np.concatenate(parts) if isinstance(parts, list) else parts
+    lam = np.linalg.eigvals(A)
     # D[:, k, j] = B_j[k, k] for k < n; D[:, n, j] = trace B_j (for p'(λ))
     D = np.empty((N, n + 1, n))
     D[:, :n, 0] = 1.0
@@ -166,6 +170,12 @@ def batch_modes(A: np.ndarray, state_names: tuple[str, ...],
                 families: dict[str, tuple[tuple[str, ...], int]]) -> dict[str, np.ndarray]:
     """Eigenvalues and labelled modes of stacked matrices ``A`` (N, n, n).
 
+    Points whose spectrum is plain — complex roots in exact conjugate pairs, all roots
+    distinct, finite scores, and each family's best group alone in it and within its
+    capacity (the usual case) — are labelled by :func:`_label_plain` in a few array
+    operations; the others by :func:`_label_greedy`, the step-by-step greedy
+    assignment of ``modes()``.  Both give ``modes()``'s labels.
+
     Returns
     -------
     dict
@@ -178,16 +188,101 @@ def batch_modes(A: np.ndarray, state_names: tuple[str, ...],
     N, n = A.shape[0], A.shape[1]
     names = list(state_names)
     fams = list(families)
-    F = len(fams)
-    rows = np.arange(N)
+    specs = [([names.index(s) for s in families[f][0] if s in names], families[f][1])
+             for f in fams]
     if N == 0:
         lam = np.zeros((0, n), complex)
         P = np.zeros((0, n, n))
     else:
         lam, P = _eig_participation(A)
-    absl = np.abs(lam)
-    order = np.lexsort((-lam.imag, -absl), axis=-1) if N else np.zeros((0, n), int)
+    order = np.lexsort((-lam.imag, -np.abs(lam)), axis=-1) if N else np.zeros((0, n), int)
+    ls = np.take_along_axis(lam, order, axis=1)
+    plain, e0, e1, count, unlabelled = _label_plain(ls, np.take_along_axis(
+        P, order[:, None, :], axis=2), specs)
+    rest = np.flatnonzero(~plain)
+    if rest.size:
+        g = _label_greedy(lam[rest], P[rest], order[rest], specs)
+        e0[rest], e1[rest], count[rest], unlabelled[rest] = g
+    result: dict[str, np.ndarray] = {"eigenvalues": ls, "unlabelled": unlabelled}
+    nan = np.full(N, np.nan + 0j)
+    for fi, fam in enumerate(fams):
+        c, a, b = count[:, fi], e0[:, fi], e1[:, fi]
+        figures = second_order(a, b, c)
+        two = c == 2
+        re_all = np.stack([a.real, np.where(two, b.real, -np.inf)], axis=1)
+        im_all = np.stack([a.imag, np.where(two, b.imag, 0.0)], axis=1)
+        result[f"{fam}.count"] = c
+        result[f"{fam}.e1"] = a
+        result[f"{fam}.e2"] = np.where(two, b, nan)
+        for key, value in figures.items():
+            result[f"{fam}.{key}"] = value
+        result[f"{fam}.stable"] = (c > 0) & (re_all < 0).all(axis=1)
+        result[f"{fam}.oscillatory"] = (c > 0) & (np.abs(im_all) > _IMAG_TOL).any(axis=1)
+    return result
 
+
+def _label_plain(ls: np.ndarray, ps: np.ndarray, specs: list[tuple[list[int], int]]):
+    """Labels of the points with a plain spectrum, and which points those are.
+
+    ``ls`` (N, n) are the eigenvalues sorted by (−|λ|, −Im λ), ``ps`` (N, n, n) the
+    participation factors with their columns in the same order.  On a plain point the
+    greedy assignment of ``modes()`` reduces to "every group to its best family", and
+    the groups are the sorted positions: a real root, or a pair at t, t + 1 (positive
+    imaginary part first).  Returns (plain, e0, e1, count, unlabelled) with (N, F)
+    e0, e1, count, meaningful where ``plain``.
+    """
+    N, n = ls.shape
+    F = len(specs)
+    rows = np.arange(N)
+    im = ls.imag
+    cplx = np.abs(im) > _IMAG_TOL * np.maximum(1.0, np.abs(ls))
+    first = cplx & (im > 0)
+    second = cplx & ~first
+    plain = np.isfinite(ls).all(axis=1) & ~first[:, -1] & ~second[:, 0]
+    if n > 1:
+        plain &= (second[:, 1:] == first[:, :-1]).all(axis=1)
+        plain &= (~first[:, :-1] | (ls[:, 1:] == np.conj(ls[:, :-1]))).all(axis=1)
+        plain &= (ls[:, 1:] != ls[:, :-1]).all(axis=1)
+    start = ~second
+    size = np.where(first, 2, 1)
+    nxt = np.zeros_like(ps)
+    nxt[:, :, :-1] = ps[:, :, 1:]
+    # scores in modes()'s order of sums (first root, then its partner, state by state)
+    S = np.empty((N, n, F))
+    for fi, (states, _) in enumerate(specs):
+        acc = np.zeros((N, n))
+        for k in states:
+            acc = acc + ps[:, k, :]
+            acc = acc + np.where(first, nxt[:, k, :], 0.0)
+        S[:, :, fi] = acc / size
+    plain &= np.isfinite(np.where(start[:, :, None], S, 0.0)).all(axis=(1, 2))
+    best = np.argmax(S, axis=2) if F else np.zeros((N, n), int)
+    top = np.take_along_axis(S, best[:, :, None], axis=2)[:, :, 0] if F else np.zeros((N, n))
+    assigned = np.where(start & (top > 0.0), best, -1)
+    e0 = np.full((N, F), np.nan + 0j)
+    e1 = np.full((N, F), np.nan + 0j)
+    count = np.zeros((N, F), dtype=int)
+    for fi, (_, cap) in enumerate(specs):
+        member = assigned == fi
+        k = member.sum(axis=1)
+        t = np.argmax(member, axis=1)
+        sz = size[rows, t]
+        has = k == 1
+        plain &= (k <= 1) & (~has | (sz <= cap))
+        e0[has, fi] = ls[rows[has], t[has]]
+        pair = has & (sz == 2)
+        e1[pair, fi] = ls[rows[pair], t[pair] + 1]
+        count[has, fi] = sz[has]
+    unlabelled = start.sum(axis=1) - (assigned >= 0).sum(axis=1)
+    return plain, e0, e1, count, unlabelled
+
+
+def _label_greedy(lam: np.ndarray, P: np.ndarray, order: np.ndarray,
+                  specs: list[tuple[list[int], int]]):
+    """``modes()``'s labelling step by step: (e0, e1, count, unlabelled), (N, F) each."""
+    N, n = lam.shape
+    F = len(specs)
+    rows = np.arange(N)
     # root groups (a real root, or a complex pair with the positive imaginary part first)
     used = np.zeros((N, n), dtype=bool)
     g_first = np.full((N, n), -1)
@@ -216,23 +311,21 @@ def batch_modes(A: np.ndarray, state_names: tuple[str, ...],
     pair = g_second >= 0
     size = np.where(pair, 2, 1)
     S = np.full((N, n, F), -np.inf)
-    for fi, fam in enumerate(fams):
-        states = [s for s in families[fam][0] if s in names]
+    valid = np.arange(n)[None, :] < g_count[:, None]
+    for fi, (states, _) in enumerate(specs):
         acc = np.zeros((N, n))
-        for s in states:
-            ps = P[:, names.index(s), :]
+        for k in states:
+            ps = P[:, k, :]
             acc = acc + np.take_along_axis(ps, np.maximum(g_first, 0), axis=1)
             acc = acc + np.where(pair, np.take_along_axis(ps, np.maximum(g_second, 0), axis=1),
                                  0.0)
-        score = acc / size
-        valid = np.arange(n)[None, :] < g_count[:, None]
-        S[:, :, fi] = np.where(valid, score, -np.inf)
+        S[:, :, fi] = np.where(valid, acc / size, -np.inf)
     S = S.reshape(N, n * F)
     # as modes(): oscillatory pairs first (best score first), then the real roots
     real_root = np.repeat(~pair, F, axis=1)
     rank = np.lexsort((-S, real_root), axis=-1) if N else np.zeros((0, n * F), int)
-    capacity = np.tile(np.array([families[f][1] for f in fams]), (N, 1))
-    maxcap = max((families[f][1] for f in fams), default=0)
+    capacity = np.tile(np.array([cap for _, cap in specs], dtype=int), (N, 1))
+    maxcap = max((cap for _, cap in specs), default=0)
     assigned = np.full((N, n), -1)
     members = np.full((N, F, max(maxcap, 1)), -1)
     n_members = np.zeros((N, F), dtype=int)
@@ -248,12 +341,11 @@ def batch_modes(A: np.ndarray, state_names: tuple[str, ...],
         members[r, fi[take], n_members[r, fi[take]]] = gi[take]
         n_members[r, fi[take]] += 1
 
-    result: dict[str, np.ndarray] = {
-        "eigenvalues": np.take_along_axis(lam, order, axis=1),
-        "unlabelled": g_count - (assigned >= 0).sum(axis=1),
-    }
+    e0 = np.full((N, F), np.nan + 0j)
+    e1 = np.full((N, F), np.nan + 0j)
+    count = np.zeros((N, F), dtype=int)
     nan = np.full(N, np.nan + 0j)
-    for fi, fam in enumerate(fams):
+    for fi in range(F):
         roots: list[np.ndarray] = []  # eigenvalue indices in modes() order, -1 = none
         for slot in range(members.shape[2]):
             g = members[:, fi, slot]
@@ -265,22 +357,13 @@ def batch_modes(A: np.ndarray, state_names: tuple[str, ...],
         # compact: drop the -1 holes keeping order (at most 'capacity' roots remain)
         keyed = np.where(idx >= 0, np.arange(idx.shape[1])[None, :], idx.shape[1] + 1)
         idx = np.take_along_axis(idx, np.argsort(keyed, axis=1, kind="stable"), axis=1)
-        count = (idx >= 0).sum(axis=1)
+        c = (idx >= 0).sum(axis=1)
         e = [np.where(idx[:, m] >= 0, lam[rows, np.maximum(idx[:, m], 0)], nan)
              for m in range(min(2, idx.shape[1]))]
         while len(e) < 2:
             e.append(nan.copy())
-        e0, e1 = e
-        swap = (count == 2) & (e0.imag < e1.imag)
-        e0, e1 = np.where(swap, e1, e0), np.where(swap, e0, e1)
-        figures = second_order(e0, e1, count)
-        re_all = np.stack([e0.real, np.where(count == 2, e1.real, -np.inf)], axis=1)
-        im_all = np.stack([e0.imag, np.where(count == 2, e1.imag, 0.0)], axis=1)
-        result[f"{fam}.count"] = count
-        result[f"{fam}.e1"] = e0
-        result[f"{fam}.e2"] = np.where(count == 2, e1, nan)
-        for key, value in figures.items():
-            result[f"{fam}.{key}"] = value
-        result[f"{fam}.stable"] = (count > 0) & (re_all < 0).all(axis=1)
-        result[f"{fam}.oscillatory"] = (count > 0) & (np.abs(im_all) > _IMAG_TOL).any(axis=1)
-    return result
+        a, b = e
+        swap = (c == 2) & (a.imag < b.imag)
+        e0[:, fi], e1[:, fi] = np.where(swap, b, a), np.where(swap, a, b)
+        count[:, fi] = c
+    return e0, e1, count, g_count - (assigned >= 0).sum(axis=1)

@@ -1,0 +1,126 @@
+"""CasADi Functions compiled to native code, cached on disk.
+
+A study evaluates the same few Functions (trim step, parametric parts, A/B) for
+every point.  CasADi's virtual machine interprets them; the C code that
+``casadi.CodeGenerator`` writes for them, compiled once with the system's C
+compiler and loaded with ``casadi.external``, gives the same numbers (bit for bit,
+on this machine: the same operations in the same order) about three times faster.
+
+The shared library is cached under ``$SYMFLIGHT_CACHE_DIR`` (default
+``$XDG_CACHE_HOME/symflight`` or ``~/.cache/symflight``), in ``native/``, named by a
+hash of the serialised Function, the CasADi version, the compiler and its flags, so
+a changed model never loads a stale library.  It is written to a temporary name and
+renamed into place, so parallel workers can compile the same Function at once.
+
+``SYMFLIGHT_NATIVE=off`` turns this off; without a C compiler (``$CC``, else ``cc``)
+or when compiling fails, the virtual machine is used, with the same results.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+
+__all__ = ["native", "cache_dir", "compiler", "enabled", "FLAGS"]
+
+#: how the generated C is compiled
+FLAGS: tuple[str, ...] = ("-O2", "-fPIC", "-shared")
+
+_FAILED: set[str] = set()  # keys that did not compile in this process (not retried)
+
+
+def enabled() -> bool:
+    """False when ``SYMFLIGHT_NATIVE`` is ``off`` (or ``0``, ``no``, ``false``)."""
+    return os.environ.get("SYMFLIGHT_NATIVE", "auto").strip().lower() not in (
+        "off", "0", "no", "false")
+
+
+def compiler() -> str | None:
+    """The C compiler to use: ``$CC``, else ``cc`` (or ``gcc``) on the PATH; None if none."""
+    cc = os.environ.get("CC")
+    if cc:
+        return shutil.which(cc) or None
+    return shutil.which("cc") or shutil.which("gcc")
+
+
+def cache_dir() -> Path:
+    """Where compiled Functions are kept (``native/`` inside the symflight cache)."""
+    root = os.environ.get("SYMFLIGHT_CACHE_DIR")
+    if root:
+        base = Path(root)
+    else:
+        xdg = os.environ.get("XDG_CACHE_HOME")
+        base = (Path(xdg) if xdg else Path.home() / ".cache") / "symflight"
+    return base / "native"
+
+
+def _key(fn: ca.Function, cc: str) -> str:
+    h = hashlib.sha256()
+    for part in (fn.serialize(), ca.__version__, cc, " ".join(FLAGS), sys.platform):
+        h.update(part.encode())
+        h.update(b"\0")
+    return f"{fn.name()}-{h.hexdigest()[:24]}"
+
+
+def native(fn: ca.Function, *, compile_missing: bool = True) -> ca.Function | None:
+    """``fn`` as compiled native code, or None where that is not available.
+
+    Parameters
+    ----------
+    fn : casadi.Function
+        An SX Function (its inputs and outputs keep their shapes).
+    compile_missing : bool
+        Compile it if it is not in the cache yet (else only a cached library is used).
+
+    Returns
+    -------
+    casadi.Function or None
+        The external Function, evaluating to the same numbers as ``fn``; None when
+        native code is turned off, there is no compiler, compiling failed, or it is
+        not cached and ``compile_missing`` is False.
+    """
+    if not enabled():
+        return None
+    cc = compiler()
+    if cc is None:
+        return None
+    key = _key(fn, cc)
+    folder = cache_dir()
+    lib = folder / f"{key}.so"
+    if not lib.exists():
+        if not compile_missing or key in _FAILED:
+            return None
+        try:
+            _compile(fn, cc, folder, lib)
+        except (OSError, subprocess.SubprocessError):
+            _FAILED.add(key)
+            return None
+    try:
+        return ca.external(fn.name(), str(lib))
+    except RuntimeError:  # a damaged library: build it again next time
+        _FAILED.add(key)
+        lib.unlink(missing_ok=True)
+        return None
+
+
+def _compile(fn: ca.Function, cc: str, folder: Path, lib: Path) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=".build-", dir=folder))
+    try:
+        source = f"{fn.name()}.c"
+        gen = ca.CodeGenerator(source, {"with_header": False})
+        gen.add(fn)
+        gen.generate(f"{work}{os.sep}")
+        tmp = work / lib.name
+        subprocess.run([cc, *FLAGS, str(work / source), "-o", str(tmp), "-lm"], check=True,
+                       capture_output=True, timeout=300)
+        os.replace(tmp, lib)  # atomic: other processes see the whole library or none
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
