@@ -4,16 +4,19 @@
 One run prints:
 
 * whole processes from a cold shell: (a) a plain loop written here — the A310
-  equations in numpy, ``scipy.optimize.fsolve`` per point (started from the previous
-  point's solution), central differences for A and B, ``numpy.linalg.eig`` — and (b)
-  ``symflight study`` on the same grid (table written, no plots); both times and the
-  ratio (target ≥ 20×), and the largest difference between their short-period ω_n;
+  equations in numpy, ``scipy.optimize.fsolve`` per point (from a fixed guess, and
+  for information started from the previous point's solution), central differences
+  for A and B, ``numpy.linalg.eig`` — and (b) ``symflight study`` on the same grid
+  (table written, no plots) with its native code cached, as every run after the
+  first; both times and the ratio (target ≥ 20×); for information the first run
+  (which compiles the native code) and a run in CasADi's VM; and the largest
+  difference between their short-period ω_n;
 * in process (no files): the study's computation of what the target lists —
   trim + A/B + modes + Levels (``outputs: [trim, modes, flying_qualities]``) —
-  against a bare CasADi ``map`` + Newton loop over the same residual (target:
-  within 2×), and for information the full-output study (with approximations);
-  the three are timed in turns (best of N each) so that the machine's noise
-  falls on all of them alike;
+  against a bare CasADi ``map`` + Newton loop over the same residual in CasADi's VM
+  (target: within 2×); for information the same computation in the VM, and the
+  full-output study (with approximations); all are timed in turns (best of N each)
+  so that the machine's noise falls on all of them alike;
 * with ``--million``: a 1 000 000-point study as a whole process, its time and the
   peak memory of its process tree (target: < 2 GB);
 * the core count.
@@ -107,11 +110,17 @@ def write_study(folder: Path, nv: int, nh: int, outputs: str = FULL) -> Path:
     return path
 
 
-def timed(cmd: list[str], cwd: Path, repeat: int) -> float:
+def timed(cmd: list[str], cwd: Path, repeat: int, env: dict[str, str] | None = None,
+          fresh_cache: Path | None = None) -> float:
+    """Best wall time of ``cmd``; with ``fresh_cache`` every run starts from an empty
+    native-code cache there (so it compiles)."""
     best = math.inf
-    for _ in range(repeat):
+    for k in range(repeat):
+        run_env = {**os.environ, **(env or {})}
+        if fresh_cache is not None:
+            run_env["SYMFLIGHT_CACHE_DIR"] = str(fresh_cache / str(k))
         t = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True, cwd=cwd)
+        subprocess.run(cmd, check=True, capture_output=True, cwd=cwd, env=run_env)
         best = min(best, time.perf_counter() - t)
     return best
 
@@ -169,12 +178,18 @@ def best_of(fns, repeat: int) -> list[float]:
 
 def in_process(tmp: Path, repeat: int) -> None:
     """The study's computation (no files) against the bare CasADi map + Newton loop."""
+    import dataclasses
+
     from symflight.study import load_study
+    from symflight.study.batch import BatchSolver
     from symflight.study.compute import compute_points, context
 
-    def study_fn(outputs: str):
+    def study_fn(outputs: str, native: bool = True):
         plan = load_study(write_study(tmp, NV, NH, outputs))
         ctx = context(plan)
+        if not native:  # the same computation in CasADi's virtual machine
+            ctx = dataclasses.replace(ctx, solver=BatchSolver(ctx.model, plan.states,
+                                                              plan.inputs))
 
         def run() -> None:
             for k in range(plan.n_chunks):
@@ -183,18 +198,35 @@ def in_process(tmp: Path, repeat: int) -> None:
         return plan, ctx, run
 
     plan, ctx, target = study_fn(TARGET)
+    _, _, target_vm = study_fn(TARGET, native=False)
     _, _, full = study_fn(FULL)
     pts = plan.points(0, plan.n_points, ctx.model.param_names, ctx.model.param_values)
     bare = bare_newton(ctx.model, np.ascontiguousarray(pts["condition"]),
                        np.ascontiguousarray(pts["params"]))
-    for fn in (target, full, bare):
+    from symflight.study import eigen
+
+    def one_thread() -> None:  # the eigen-analysis not split across the cores
+        saved, eigen._THREAD_MIN = eigen._THREAD_MIN, 1 << 62
+        try:
+            target()
+        finally:
+            eigen._THREAD_MIN = saved
+
+    fns = [target, one_thread, target_vm, full, bare]
+    for fn in fns:
         fn()
-    t_target, t_full, t_bare = best_of([target, full, bare], max(3, repeat))
-    print(f"in process (no files), {plan.n_points} points, best of {max(3, repeat)} in turns:")
-    print(f"  bare CasADi map + Newton loop (trim only)                  "
+    rounds = max(10, repeat)
+    t_target, t_one, t_vm, t_full, t_bare = best_of(fns, rounds)
+    how = "native C" if ctx.solver.native else "CasADi VM (no C compiler?)"
+    print(f"in process (no files), {plan.n_points} points, best of {rounds} in turns:")
+    print(f"  bare CasADi map + Newton loop (trim only, CasADi VM)       "
           f"{1e3 * t_bare:7.1f} ms")
-    print(f"  study computation: trim + A/B + modes + Levels (target)    "
+    print(f"  study computation: trim + A/B + modes + Levels ({how:8s}) "
           f"{1e3 * t_target:7.1f} ms   ratio {t_target / t_bare:4.2f}x (target <= 2x)")
+    print(f"    the same on one core (eigenvalues not split in 2 threads) "
+          f"{1e3 * t_one:7.1f} ms   ratio {t_one / t_bare:4.2f}x")
+    print(f"    the same in CasADi's VM (SYMFLIGHT_NATIVE=off)           "
+          f"{1e3 * t_vm:7.1f} ms   ratio {t_vm / t_bare:4.2f}x")
     print(f"  full outputs: trim + A/B + modes + approximations + Levels "
           f"{1e3 * t_full:7.1f} ms   ratio {t_full / t_bare:4.2f}x (for information)")
 
@@ -239,8 +271,14 @@ def main() -> None:
         plain_loop(args.plain_loop, args.warm)
         return
     print(f"cores: {os.cpu_count()}")
+    # symflight's byte code compiled once, as 'pip install' does (an editable install
+    # under PYTHONDONTWRITEBYTECODE would compile every module in every process)
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(ROOT / "src" / "symflight")],
+                   check=False, capture_output=True)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
+        # the compiled study Functions of this run (and its subprocesses) stay in tmp
+        os.environ["SYMFLIGHT_CACHE_DIR"] = str(tmp / "cache")
         if args.in_process:
             in_process(tmp, args.repeat)
             return
@@ -249,8 +287,11 @@ def main() -> None:
         t_plain = timed([sys.executable, __file__, "--plain-loop", str(out_np)], ROOT, 1)
         t_warm = timed([sys.executable, __file__, "--plain-loop", str(tmp / "w.npy"), "--warm"],
                        ROOT, 1)
-        t_study = timed(symflight_cmd() + ["study", str(study), "--out", str(tmp / "out")],
-                        ROOT, args.repeat)
+        cmd = symflight_cmd() + ["study", str(study), "--out", str(tmp / "out")]
+        t_first = timed(cmd, ROOT, args.repeat, fresh_cache=tmp / "cold-cache")
+        timed(cmd, ROOT, 1)  # compiles into this run's cache (not timed) ...
+        t_study = timed(cmd, ROOT, args.repeat)  # ... which these runs load
+        t_vm = timed(cmd, ROOT, args.repeat, env={"SYMFLIGHT_NATIVE": "off"})
         import pyarrow.parquet as pq
 
         table = pq.read_table(tmp / "out" / "results.parquet", columns=["short_period.wn"])
@@ -263,6 +304,10 @@ def main() -> None:
         print(f"    the same, warm-started from the last point{t_warm:8.2f} s")
         print(f"  symflight study                           {t_study:8.2f} s"
               f"   ratio {t_plain / t_study:5.1f}x (target >= 20x)")
+        print(f"    first run (compiles the native code)    {t_first:8.2f} s"
+              f"   ratio {t_plain / t_first:5.1f}x")
+        print(f"    CasADi VM (SYMFLIGHT_NATIVE=off)        {t_vm:8.2f} s"
+              f"   ratio {t_plain / t_vm:5.1f}x")
         dev = np.max(np.abs(wn[both] - plain[both]) / wn[both])
         print(f"  trimmed by both {int(both.sum())}, by one only {only_one} (fsolve failures or"
               f" limits at rounding); max |Δω_n|/ω_n {dev:.1e}")

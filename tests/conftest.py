@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 import matplotlib
 import pytest
 
 matplotlib.use("Agg")
+
+# compiled study Functions go to a cache of this test run (and its subprocesses), not ~/.cache
+os.environ.setdefault("SYMFLIGHT_CACHE_DIR", tempfile.mkdtemp(prefix="symflight-test-cache-"))
 
 ROOT = Path(__file__).resolve().parent.parent
 AIRCRAFT = ROOT / "aircraft"

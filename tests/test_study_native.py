@@ -1,0 +1,197 @@
+"""Native code for the study Functions (same numbers as CasADi's VM), and the fast labelling."""
+
+from __future__ import annotations
+
+import pickle
+import shutil
+
+import casadi as ca
+import numpy as np
+import pytest
+from test_study_batch import FIGURES, same, study
+
+import symflight as sf
+from symflight.linear import LinearModel
+from symflight.study import compute, eigen, native
+from symflight.study.batch import Mapped
+from symflight.study.eigen import batch_modes
+
+needs_cc = pytest.mark.skipif(native.compiler() is None, reason="no C compiler")
+
+
+@pytest.fixture()
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("SYMFLIGHT_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("SYMFLIGHT_NATIVE", raising=False)
+    native._FAILED.clear()
+    return tmp_path / "cache" / "native"
+
+
+def _function() -> ca.Function:
+    x = ca.SX.sym("x", 3)
+    p = ca.SX.sym("p", 2)
+    rho = ca.if_else(x[0] < 11000, 1.225 * (1 - 2.25577e-5 * x[0]) ** 4.2559,
+                     0.3639 * ca.exp(-(x[0] - 11000) / 6341.6))
+    y = ca.vertcat(0.5 * rho * x[1] ** 2 * p[0], ca.sin(x[2]) * p[1] / x[1], ca.atan2(x[2], p[0]))
+    return ca.Function("demo", [x, p], [y, ca.densify(ca.jacobian(y, x))])
+
+
+def _inputs(n: int = 1000):
+    rng = np.random.default_rng(1)
+    x = np.stack([rng.uniform(0, 20000, n), rng.uniform(50, 300, n), rng.uniform(-1, 1, n)], 1)
+    p = np.stack([rng.uniform(100, 300, n), rng.uniform(0.1, 2, n)], 1)
+    return x, p
+
+
+@needs_cc
+def test_native_equals_the_virtual_machine_and_is_cached(cache, monkeypatch):
+    fn = _function()
+    vm = Mapped(fn)
+    nat = Mapped(fn, native=True)
+    assert nat.native and not vm.native
+    libs = list(cache.glob("demo-*.so"))
+    assert len(libs) == 1 and not list(cache.glob(".build-*"))  # no build folder left
+    x, p = _inputs(1000)  # 3 full blocks of 256 and a padded one
+    for a, b in zip(vm(x, p), nat(x, p), strict=True):
+        assert np.array_equal(a, b)  # bit for bit
+    # a second process-level load uses the cached library: no compiler is run
+    monkeypatch.setattr(native.subprocess, "run", lambda *a, **k: pytest.fail("compiled again"))
+    again = native.native(fn)
+    assert again is not None and np.array_equal(np.array(again(x[0], p[0])[0]),
+                                                np.array(fn(x[0], p[0])[0]))
+    # pickling sends the symbolic Function and the choice; the receiver loads the cache
+    back = pickle.loads(pickle.dumps(nat))
+    assert back.native and np.array_equal(back(x, p)[0], vm(x, p)[0])
+
+
+@needs_cc
+def test_a_changed_function_gets_its_own_library(cache):
+    x = ca.SX.sym("x")
+    native.native(ca.Function("f", [x], [2 * x]))
+    native.native(ca.Function("f", [x], [3 * x]))
+    assert len(list(cache.glob("f-*.so"))) == 2
+
+
+@pytest.mark.parametrize("setting", ["off", "0", "no", "False"])
+def test_native_can_be_turned_off(cache, monkeypatch, setting):
+    monkeypatch.setenv("SYMFLIGHT_NATIVE", setting)
+    assert native.native(_function()) is None
+    m = Mapped(_function(), native=True)
+    assert not m.native and m.run is m.fn
+    assert not cache.exists()
+
+
+def test_without_a_compiler_the_virtual_machine_is_used(cache, monkeypatch):
+    monkeypatch.setenv("CC", "no-such-compiler-xyz")
+    assert native.compiler() is None
+    assert native.native(_function()) is None
+
+
+@needs_cc
+def test_a_failing_compiler_falls_back_and_is_not_retried(cache, monkeypatch):
+    monkeypatch.setenv("CC", shutil.which("false"))
+    fn = _function()
+    assert native.native(fn) is None
+    assert not list(cache.glob("*.so")) and not list(cache.glob(".build-*"))
+    calls = []
+    real = native._compile
+    monkeypatch.setattr(native, "_compile", lambda *a: calls.append(a) or real(*a))
+    assert native.native(fn) is None and calls == []  # remembered for this process
+
+
+@needs_cc
+def test_only_cached_when_compiling_is_not_wanted(cache):
+    fn = _function()
+    assert native.native(fn, compile_missing=False) is None
+    assert native.native(fn) is not None
+    assert native.native(fn, compile_missing=False) is not None
+
+
+@needs_cc
+def test_a_damaged_library_is_rebuilt(cache):
+    fn = _function()
+    native.native(fn)
+    (lib,) = cache.glob("demo-*.so")
+    lib.write_bytes(b"not a library")
+    assert native.native(fn) is None and not lib.exists()
+    native._FAILED.clear()
+    assert native.native(fn) is not None
+
+
+@needs_cc
+def test_study_columns_identical_with_and_without_native_code(cache, tmp_path, monkeypatch):
+
+    body = """
+        grid:
+          V: {from: 90, to: 310, num: 30}
+          H: [0, 6000, 11000]
+        outputs: [trim, linear, modes, approximations, flying_qualities]
+    """
+    monkeypatch.setattr(compute, "NATIVE_FROM", 0)
+    compute._CONTEXTS.clear()
+    compute._SOLVERS.clear()
+    _, ctx, fast = study(tmp_path, "a310.yaml", body)
+    assert ctx.solver.native
+    monkeypatch.setenv("SYMFLIGHT_NATIVE", "off")
+    compute._CONTEXTS.clear()
+    compute._SOLVERS.clear()
+    _, ctx, slow = study(tmp_path, "a310.yaml", body, "t.yaml")
+    assert not ctx.solver.native
+    compute._CONTEXTS.clear()
+    compute._SOLVERS.clear()
+    assert (fast["status"] == "ok").sum() > 40
+    for name, col in slow.items():
+        if col.dtype == object:
+            assert list(col) == list(fast[name]), name
+        else:
+            assert np.array_equal(col, fast[name], equal_nan=True), name
+
+
+# ------------------------------------------------------------------ labelling
+def _spectra(n: int, seed: int) -> np.ndarray:
+    """Matrices with spectra like an airplane's (two complex pairs and a real root)."""
+    rng = np.random.default_rng(seed)
+    out = np.empty((n, 5, 5))
+    for k in range(n):
+        sp = complex(-rng.uniform(0.2, 3), rng.uniform(0.5, 4))
+        ph = complex(rng.uniform(-0.05, 0.02), rng.uniform(0.02, 0.2))
+        h = rng.uniform(-0.01, 0.01)
+        D = np.zeros((5, 5))
+        for i, lam in ((0, sp), (2, ph)):
+            D[i:i + 2, i:i + 2] = [[lam.real, lam.imag], [-lam.imag, lam.real]]
+        D[4, 4] = h
+        T = np.eye(5) + 0.3 * rng.normal(size=(5, 5))
+        out[k] = T @ D @ np.linalg.inv(T)
+    return out
+
+
+@pytest.mark.parametrize("kind", ["airplane-like", "random"])
+def test_fast_and_greedy_labelling_agree_with_modes(kind):
+    fams = sf.eom.get("longitudinal").MODE_FAMILIES
+    names = ("V", "gamma", "q", "alpha", "H")
+    fam5 = {f: (s, c) for f, (s, c) in fams.items() if any(x in names for x in s)}
+    rng = np.random.default_rng(2)
+    A = (_spectra(300, 4) if kind == "airplane-like"
+         else rng.normal(size=(300, 5, 5)) * rng.choice([0.01, 1, 10], size=(300, 1, 5)))
+    lam, P = eigen._eig_participation(A)
+    order = np.lexsort((-lam.imag, -np.abs(lam)), axis=-1)
+    specs = [([names.index(s) for s in fam5[f][0] if s in names], fam5[f][1]) for f in fam5]
+    plain, *fast = eigen._label_plain(np.take_along_axis(lam, order, axis=1), np.take_along_axis(
+        P, order[:, None, :], axis=2), specs)
+    greedy = eigen._label_greedy(lam, P, order, specs)
+    # both paths are exercised, and give the same labels where the fast one applies
+    assert 0 < plain.sum() < len(A) if kind == "random" else plain.mean() > 0.5
+    for a, b in zip(fast, greedy, strict=True):
+        assert np.array_equal(a[plain], b[plain], equal_nan=True)
+    got = batch_modes(A, names, fam5)
+    for k in range(len(A)):
+        lin = LinearModel(A[k], np.zeros((5, 1)), names, ("u",), ("",) * 5, ("",), None)
+        modes = {m.name: m for m in sf.modes(lin, fam5)}
+        assert got["unlabelled"][k] == sum(1 for m in modes if m.startswith("mode_")), k
+        for fam in fam5:
+            mode = modes.get(fam)
+            assert got[f"{fam}.count"][k] == (0 if mode is None else len(mode.eigenvalues))
+            if mode is not None:
+                assert got[f"{fam}.e1"][k] == pytest.approx(mode.eigenvalues[0], rel=1e-13)
+                for fig in FIGURES:
+                    assert same(getattr(mode, fig), got[f"{fam}.{fig}"][k], 1e-13), (k, fam, fig)
