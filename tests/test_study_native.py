@@ -195,3 +195,22 @@ def test_fast_and_greedy_labelling_agree_with_modes(kind):
                 assert got[f"{fam}.e1"][k] == pytest.approx(mode.eigenvalues[0], rel=1e-13)
                 for fig in FIGURES:
                     assert same(getattr(mode, fig), got[f"{fam}.{fig}"][k], 1e-13), (k, fam, fig)
+
+
+def test_threads_may_share_a_context(tmp_path):
+    """A Dask worker with several threads computes chunks of one cached context at once."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    plan, ctx, whole = study(tmp_path, "a310.yaml", """
+        grid:
+          V: {from: 100, to: 300, num: 40}
+          H: [0, 4000, 8000, 10000]
+        outputs: [trim, linear, modes, flying_qualities]
+        chunk: 20
+    """)
+    ranges = [plan.chunk_range(k) for k in range(plan.n_chunks)] * 3
+    with ThreadPoolExecutor(4) as pool:
+        parts = list(pool.map(lambda r: compute.compute_points(ctx, *r), ranges))
+    for (start, stop), part in zip(ranges, parts, strict=True):
+        for name in ("alpha", "A.q.alpha", "short_period.wn", "fq.level"):
+            assert np.array_equal(part[name], whole[name][start:stop], equal_nan=True), name

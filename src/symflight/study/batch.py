@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import threading
 from collections.abc import Sequence
 from typing import Any
 
@@ -83,6 +84,7 @@ class Mapped:
     (:func:`symflight.study.native.native`; ``compile_missing``: compile it if it is
     not cached yet), else in CasADi's virtual machine — the same numbers either way.
     Pickling sends the symbolic Function; the receiving process decides again.
+    Each thread evaluates through its own buffer, so threads may share a Mapped.
     """
 
     BLOCK = 256
@@ -93,7 +95,7 @@ class Mapped:
         self._options = {"native": native, "compile_missing": compile_missing}
         self._in = [fn.nnz_in(i) for i in range(fn.n_in())]
         self._out = [fn.nnz_out(i) for i in range(fn.n_out())]
-        self._buffer: Any = None
+        self._local = threading.local()  # one buffer per thread (Dask workers run threads)
         compiled = None
         if native:
             from .native import native as to_native
@@ -115,9 +117,10 @@ class Mapped:
         outs = [np.empty((n, k)) for k in self._out]
         if n == 0:
             return outs
-        if self._buffer is None:
-            self._buffer = self.run.map(block).buffer()
-        buf, trigger = self._buffer
+        buffer = getattr(self._local, "buffer", None)
+        if buffer is None:
+            buffer = self._local.buffer = self.run.map(block).buffer()
+        buf, trigger = buffer
         ins = []
         for i, a in enumerate(args):
             a = np.ascontiguousarray(a, dtype=float)

@@ -106,6 +106,8 @@ class Summary:
     computed: int = 0
     time: float = 0.0
     workers: str = ""
+    #: how the Functions ran: "native code" or "CasADi VM" (see symflight.study.native)
+    evaluation: str = ""
     table: list[str] = field(default_factory=list)
     plots: list[str] = field(default_factory=list)
     missing_chunks: list[int] = field(default_factory=list)
@@ -141,7 +143,8 @@ class Summary:
             lines.append(f"    {count:>7}  {group}" + (f"  ({extra})" if extra else ""))
         rate = self.computed / self.time if self.time > 0 else 0.0
         lines.append(f"  time {self.time:.2f} s for {self.computed} points computed in this run"
-                     f" ({rate:.0f} points/s; {self.workers})")
+                     f" ({rate:.0f} points/s; {self.workers}"
+                     + (f", {self.evaluation})" if self.evaluation else ")"))
         if self.missing_chunks:
             lines.append(f"  NOT FINISHED: {len(self.missing_chunks)} chunks failed "
                          f"({self.errors[0] if self.errors else ''}); run again with --resume")
@@ -156,7 +159,8 @@ class Summary:
             "name": self.name, "aircraft": self.aircraft, "points": self.points,
             "converged": self.converged, "methods": dict(self.methods), "failed": self.failed,
             "reasons": self.reasons, "needed": self.needed, "computed": self.computed,
-            "time": self.time, "workers": self.workers, "table": self.table, "plots": self.plots,
+            "time": self.time, "workers": self.workers, "evaluation": self.evaluation,
+            "table": self.table, "plots": self.plots,
             "missing_chunks": self.missing_chunks, "errors": self.errors,
         }
 
@@ -305,6 +309,7 @@ def run_study(plan: Plan, out: str | os.PathLike[str] | None = None, *, workers:
                     n = 1  # starting processes costs more than it saves
                 used = 1 if n <= 1 or len(todo) <= 1 else min(n, len(todo))
                 summary.workers = f"{used} process{'es' if used > 1 else ''}"
+                summary.evaluation = "native code" if ctx.solver.native else "CasADi VM"
                 errors = _run_local(plan, todo, used, finished)
         except KeyboardInterrupt:
             bar.close()

@@ -51,7 +51,7 @@ __all__ = [
 OUTPUT_GROUPS = ("trim", "linear", "modes", "approximations", "flying_qualities")
 DEFAULT_OUTPUTS = ("trim", "modes", "approximations", "flying_qualities")
 #: points computed (and written) together
-DEFAULT_CHUNK = 2500
+DEFAULT_CHUNK = 10000
 _MAX_POINTS = 100_000_000
 
 
