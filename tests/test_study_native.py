@@ -100,6 +100,51 @@ def test_a_failing_compiler_falls_back_and_is_not_retried(cache, monkeypatch):
 
 
 @needs_cc
+def test_cc_may_carry_arguments(cache, monkeypatch):
+    monkeypatch.setenv("CC", f"{shutil.which('cc') or shutil.which('gcc')} -w")
+    assert native.compiler()[1:] == ["-w"]
+    assert native.native(_function()) is not None
+
+
+def test_the_key_names_the_machine_and_keeps_fused_multiply_add_off(monkeypatch):
+    fn, cc = _function(), ["cc"]
+    here = native._key(fn, cc)
+    assert native._key(fn, cc) == here
+    monkeypatch.setattr(native.platform, "machine", lambda: "some-other-arch")
+    assert native._key(fn, cc) != here
+    assert "-ffp-contract=off" in native.FLAGS  # fused a*b+c would round differently
+
+
+@needs_cc
+def test_a_damaged_library_in_a_read_only_cache_falls_back(cache, monkeypatch):
+    fn = _function()
+    native.native(fn)
+    (lib,) = cache.glob("demo-*.so")
+    lib.write_bytes(b"not a library")
+
+    def refuse(self, missing_ok=False):
+        raise PermissionError(f"read-only: {self}")
+
+    monkeypatch.setattr(native.Path, "unlink", refuse)
+    assert native.native(fn) is None and lib.exists()
+
+
+@needs_cc
+def test_build_folders_of_killed_builds_are_removed(cache):
+    import os
+    import time
+
+    cache.mkdir(parents=True)
+    old, new = cache / ".build-old", cache / ".build-new"
+    old.mkdir()
+    new.mkdir()
+    t = time.time() - 2 * native._STALE
+    os.utime(old, (t, t))
+    native.native(_function())
+    assert not old.exists() and new.exists()  # a build of another process may be running
+
+
+@needs_cc
 def test_only_cached_when_compiling_is_not_wanted(cache):
     fn = _function()
     assert native.native(fn, compile_missing=False) is None
@@ -193,14 +238,22 @@ def test_fast_and_greedy_labelling_agree_with_modes(kind):
             assert got[f"{fam}.count"][k] == (0 if mode is None else len(mode.eigenvalues))
             if mode is not None:
                 assert got[f"{fam}.e1"][k] == pytest.approx(mode.eigenvalues[0], rel=1e-13)
+                if len(mode.eigenvalues) == 2:
+                    assert got[f"{fam}.e2"][k] == pytest.approx(mode.eigenvalues[1], rel=1e-13)
+                else:
+                    assert np.isnan(got[f"{fam}.e2"][k])
                 for fig in FIGURES:
                     assert same(getattr(mode, fig), got[f"{fam}.{fig}"][k], 1e-13), (k, fam, fig)
 
 
-def test_threads_may_share_a_context(tmp_path):
+@pytest.mark.parametrize("use_native", [False, pytest.param(True, marks=needs_cc)])
+def test_threads_may_share_a_context(tmp_path, monkeypatch, use_native):
     """A Dask worker with several threads computes chunks of one cached context at once."""
     from concurrent.futures import ThreadPoolExecutor
 
+    monkeypatch.setattr(compute, "NATIVE_FROM", 0 if use_native else 10**9)
+    compute._CONTEXTS.clear()
+    compute._SOLVERS.clear()
     plan, ctx, whole = study(tmp_path, "a310.yaml", """
         grid:
           V: {from: 100, to: 300, num: 40}
@@ -208,9 +261,39 @@ def test_threads_may_share_a_context(tmp_path):
         outputs: [trim, linear, modes, flying_qualities]
         chunk: 20
     """)
+    assert ctx.solver.native == use_native
     ranges = [plan.chunk_range(k) for k in range(plan.n_chunks)] * 3
     with ThreadPoolExecutor(4) as pool:
         parts = list(pool.map(lambda r: compute.compute_points(ctx, *r), ranges))
     for (start, stop), part in zip(ranges, parts, strict=True):
         for name in ("alpha", "A.q.alpha", "short_period.wn", "fq.level"):
             assert np.array_equal(part[name], whole[name][start:stop], equal_nan=True), name
+    compute._CONTEXTS.clear()
+    compute._SOLVERS.clear()
+
+
+def test_forked_workers_after_an_in_process_study_do_not_hang(tmp_path):
+    """The eigen thread pool of the parent is not inherited half-alive by forked workers."""
+    import subprocess
+    import sys
+    import textwrap
+
+    from conftest import ROOT
+
+    path = tmp_path / "s.yaml"
+    path.write_text(f"aircraft: {ROOT / 'aircraft' / 'a310.yaml'}\n"
+                    "grid: {V: {from: 120, to: 280, num: 30}, H: {from: 0, to: 8000, num: 30}}\n"
+                    "outputs: [trim, modes]\nchunk: 450\n")
+    script = textwrap.dedent(f"""
+        import io
+        from symflight.study import load_study, run_study
+        plan = load_study({str(path)!r})
+        run_study(plan, {str(tmp_path / 'one')!r}, workers=1, stream=io.StringIO(), plots=False)
+        s = run_study(plan, {str(tmp_path / 'two')!r}, workers=2, stream=io.StringIO(),
+                      plots=False)
+        print(s.workers, s.converged)
+    """)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=180)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split()[:2] == ["2", "processes"]

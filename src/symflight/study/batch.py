@@ -230,8 +230,12 @@ class BatchSolver:
                             **how)
         self._linear = Mapped(ca.Function("linear", [z, c, p, w_lin],
                                           [ca.cse(ca.densify(e_lin))]), **how)
-        #: True when the Functions run as compiled C (:mod:`symflight.study.native`)
-        self.native = self._param.native and self._step.native and self._linear.native
+        #: "native code" (compiled C, :mod:`symflight.study.native`), "CasADi VM", or
+        #: "partly native code"
+        parts = [self._param.native, self._step.native, self._linear.native]
+        self.native = all(parts)
+        self.evaluation = ("native code" if self.native else
+                           "partly native code" if any(parts) else "CasADi VM")
         # bounds of the unknowns, by parameter index (as symflight.trim reads them)
         self._bounds = []
         for name in self.unknowns:

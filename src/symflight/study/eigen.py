@@ -34,6 +34,10 @@ def _pool() -> ThreadPoolExecutor:
     return ThreadPoolExecutor(max(1, min(4, os.cpu_count() or 1)), thread_name_prefix="eig")
 
 
+# a forked process inherits the pool object but none of its threads: it makes its own
+os.register_at_fork(after_in_child=_pool.cache_clear)
+
+
 def _split(fn, A: np.ndarray):
     """``fn`` over the stack, split across the cores (LAPACK releases the GIL)."""
     workers = _pool()._max_workers

@@ -13,25 +13,33 @@ a changed model never loads a stale library.  It is written to a temporary name 
 renamed into place, so parallel workers can compile the same Function at once.
 
 ``SYMFLIGHT_NATIVE=off`` turns this off; without a C compiler (``$CC``, else ``cc``)
-or when compiling fails, the virtual machine is used, with the same results.
+or when compiling fails, the virtual machine is used, with the same results.  The C is
+compiled without fused multiply-adds (``-ffp-contract=off``), which would change the
+rounding.
 """
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import hashlib
 import os
+import platform
+import shlex
 import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import casadi as ca
 
 __all__ = ["native", "cache_dir", "compiler", "enabled", "FLAGS"]
 
-#: how the generated C is compiled
-FLAGS: tuple[str, ...] = ("-O2", "-fPIC", "-shared")
+#: how the generated C is compiled; no fused multiply-add (``-ffp-contract=off``), so the
+#: compiled code rounds exactly as CasADi's virtual machine does
+FLAGS: tuple[str, ...] = ("-O2", "-ffp-contract=off", "-fPIC", "-shared")
 
 _FAILED: set[str] = set()  # keys that did not compile in this process (not retried)
 
@@ -42,12 +50,25 @@ def enabled() -> bool:
         "off", "0", "no", "false")
 
 
-def compiler() -> str | None:
-    """The C compiler to use: ``$CC``, else ``cc`` (or ``gcc``) on the PATH; None if none."""
+def compiler() -> list[str] | None:
+    """The C compiler command: ``$CC`` (split like a shell, e.g. ``ccache gcc``), else
+    ``cc`` (or ``gcc``) on the PATH; None if there is none."""
     cc = os.environ.get("CC")
     if cc:
-        return shutil.which(cc) or None
-    return shutil.which("cc") or shutil.which("gcc")
+        words = shlex.split(cc)
+        exe = shutil.which(words[0]) if words else None
+        return [exe, *words[1:]] if exe else None
+    exe = shutil.which("cc") or shutil.which("gcc")
+    return [exe] if exe else None
+
+
+@functools.cache
+def _compiler_version(cc: tuple[str, ...]) -> str:
+    try:
+        done = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=30)
+        return done.stdout.splitlines()[0] if done.stdout else ""
+    except (OSError, subprocess.SubprocessError):
+        return ""
 
 
 def cache_dir() -> Path:
@@ -61,9 +82,12 @@ def cache_dir() -> Path:
     return base / "native"
 
 
-def _key(fn: ca.Function, cc: str) -> str:
+def _key(fn: ca.Function, cc: list[str]) -> str:
+    """The library's name: the Function, CasADi, the compiler (and its version), the flags
+    and the platform (machine architecture too: a shared home holds several)."""
     h = hashlib.sha256()
-    for part in (fn.serialize(), ca.__version__, cc, " ".join(FLAGS), sys.platform):
+    for part in (fn.serialize(), ca.__version__, " ".join(cc), _compiler_version(tuple(cc)),
+                 " ".join(FLAGS), sys.platform, platform.machine()):
         h.update(part.encode())
         h.update(b"\0")
     return f"{fn.name()}-{h.hexdigest()[:24]}"
@@ -106,12 +130,21 @@ def native(fn: ca.Function, *, compile_missing: bool = True) -> ca.Function | No
         return ca.external(fn.name(), str(lib))
     except RuntimeError:  # a damaged library: build it again next time
         _FAILED.add(key)
-        lib.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):  # (a read-only cache keeps it; the VM runs)
+            lib.unlink()
         return None
 
 
-def _compile(fn: ca.Function, cc: str, folder: Path, lib: Path) -> None:
+#: build folders older than this (seconds) were left by a killed build: removed
+_STALE = 3600.0
+
+
+def _compile(fn: ca.Function, cc: list[str], folder: Path, lib: Path) -> None:
     folder.mkdir(parents=True, exist_ok=True)
+    for old in folder.glob(".build-*"):
+        with contextlib.suppress(OSError):
+            if time.time() - old.stat().st_mtime > _STALE:
+                shutil.rmtree(old)
     work = Path(tempfile.mkdtemp(prefix=".build-", dir=folder))
     try:
         source = f"{fn.name()}.c"
@@ -119,7 +152,7 @@ def _compile(fn: ca.Function, cc: str, folder: Path, lib: Path) -> None:
         gen.add(fn)
         gen.generate(f"{work}{os.sep}")
         tmp = work / lib.name
-        subprocess.run([cc, *FLAGS, str(work / source), "-o", str(tmp), "-lm"], check=True,
+        subprocess.run([*cc, *FLAGS, str(work / source), "-o", str(tmp), "-lm"], check=True,
                        capture_output=True, timeout=300)
         os.replace(tmp, lib)  # atomic: other processes see the whole library or none
     finally:

@@ -309,7 +309,7 @@ def run_study(plan: Plan, out: str | os.PathLike[str] | None = None, *, workers:
                     n = 1  # starting processes costs more than it saves
                 used = 1 if n <= 1 or len(todo) <= 1 else min(n, len(todo))
                 summary.workers = f"{used} process{'es' if used > 1 else ''}"
-                summary.evaluation = "native code" if ctx.solver.native else "CasADi VM"
+                summary.evaluation = ctx.solver.evaluation
                 errors = _run_local(plan, todo, used, finished)
         except KeyboardInterrupt:
             bar.close()
