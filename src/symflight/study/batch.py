@@ -299,25 +299,30 @@ class BatchSolver:
         n = len(z0)
         z = np.array(z0, dtype=float)
         res = np.full(n, np.inf)
-        prev = np.full(n, np.inf)
         done = np.zeros(n, dtype=bool)
         act = np.arange(n)
+        # the active points' arrays, compressed only when the active set shrinks
+        zs, cs, ps, ws = z, cond, params, w
+        prev = np.full(n, np.inf)
         for _ in range(_MAXIT):
             if act.size == 0:
                 break
-            out = self._step(z[act], cond[act], params[act], w[act])[0]
+            out = self._step(zs, cs, ps, ws)[0]
             r, znew = out[:, -1], out[:, :-1]
             res[act] = r
-            finished = (r <= _TIGHT) | ((r >= 0.5 * prev[act]) & (r <= TRIM_TOLERANCE))
+            finished = (r <= _TIGHT) | ((r >= 0.5 * prev) & (r <= TRIM_TOLERANCE))
             bad = ~(np.isfinite(znew).all(axis=1) & np.isfinite(r)) | (
                 np.abs(znew) > self._diverged).any(axis=1)
             done[act[finished]] = True
-            prev[act] = r
             move = ~finished & ~bad
-            z[act[move]] = znew[move]
-            act = act[move]
+            if move.all():
+                zs, prev = znew, r
+            else:
+                act = act[move]
+                zs, cs, ps, ws, prev = znew[move], cs[move], ps[move], ws[move], r[move]
+            z[act] = zs
         if act.size:  # out of iterations: judge the last iterate
-            r = self._step(z[act], cond[act], params[act], w[act])[0][:, -1]
+            r = self._step(zs, cs, ps, ws)[0][:, -1]
             res[act] = r
             done[act[r <= TRIM_TOLERANCE]] = True
         done &= np.isfinite(z).all(axis=1)
