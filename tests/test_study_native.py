@@ -65,6 +65,20 @@ def test_native_equals_the_virtual_machine_and_is_cached(cache, monkeypatch):
 
 
 @needs_cc
+def test_several_functions_share_one_library(cache):
+    x = ca.SX.sym("x")
+    fns = [_function(), ca.Function("twice", [x], [2 * x])]
+    got = native.native_all(fns)
+    assert [f.name() for f in got] == ["demo", "twice"]
+    assert [p.name.split("-")[0] for p in cache.glob("*.so")] == ["demo+twice"]
+    xs, ps = _inputs(300)
+    assert np.array_equal(Mapped(fns[0], compiled=got[0])(xs, ps)[1], Mapped(fns[0])(xs, ps)[1])
+    assert float(got[1](3.5)) == 7.0
+    # the same name twice cannot share a C file: none is compiled
+    assert native.native_all([fns[1], ca.Function("twice", [x], [3 * x])]) is None
+
+
+@needs_cc
 def test_a_changed_function_gets_its_own_library(cache):
     x = ca.SX.sym("x")
     native.native(ca.Function("f", [x], [2 * x]))
@@ -108,10 +122,10 @@ def test_cc_may_carry_arguments(cache, monkeypatch):
 
 def test_the_key_names_the_machine_and_keeps_fused_multiply_add_off(monkeypatch):
     fn, cc = _function(), ["cc"]
-    here = native._key(fn, cc)
-    assert native._key(fn, cc) == here
+    here = native._key([fn], cc)
+    assert native._key([fn], cc) == here and here.startswith("demo-")
     monkeypatch.setattr(native.platform, "machine", lambda: "some-other-arch")
-    assert native._key(fn, cc) != here
+    assert native._key([fn], cc) != here
     assert "-ffp-contract=off" in native.FLAGS  # fused a*b+c would round differently
 
 

@@ -90,18 +90,18 @@ class Mapped:
     BLOCK = 256
 
     def __init__(self, fn: ca.Function, *, native: bool = False,
-                 compile_missing: bool = True) -> None:
+                 compile_missing: bool = True, compiled: ca.Function | None = None) -> None:
         self.fn = fn
-        self._options = {"native": native, "compile_missing": compile_missing}
+        self._options = {"native": native or compiled is not None,
+                         "compile_missing": compile_missing}
         self._in = [fn.nnz_in(i) for i in range(fn.n_in())]
         self._out = [fn.nnz_out(i) for i in range(fn.n_out())]
         self._local = threading.local()  # one buffer per thread (Dask workers run threads)
-        compiled = None
-        if native:
+        if compiled is None and native:
             from .native import native as to_native
 
             compiled = to_native(fn, compile_missing=compile_missing)
-        #: the Function evaluated: compiled C, or ``fn`` itself
+        #: the Function evaluated: compiled C (``compiled``, or looked up), or ``fn`` itself
         self.run = compiled if compiled is not None else fn
         self.native = compiled is not None
 
@@ -223,13 +223,20 @@ class BatchSolver:
         w, pw = self._stack(syms, pexprs)
         w_lin, pw_lin = self._stack(syms_lin, pexprs_lin)
         self._nw = pw.numel()
-        how = {"native": native, "compile_missing": compile_missing}
-        self._param = Mapped(ca.Function("trim_param", [c, p], [ca.vertcat(*ca.cse(
-            [ca.densify(pw), ca.densify(pw_lin), ca.densify(guess)]))]), **how)
-        self._step = Mapped(ca.Function("trim_step", [z, c, p, w], [ca.cse(ca.densify(e))]),
-                            **how)
-        self._linear = Mapped(ca.Function("linear", [z, c, p, w_lin],
-                                          [ca.cse(ca.densify(e_lin))]), **how)
+        fns = [
+            ca.Function("trim_param", [c, p], [ca.vertcat(*ca.cse(
+                [ca.densify(pw), ca.densify(pw_lin), ca.densify(guess)]))]),
+            ca.Function("trim_step", [z, c, p, w], [ca.cse(ca.densify(e))]),
+            ca.Function("linear", [z, c, p, w_lin], [ca.cse(ca.densify(e_lin))]),
+        ]
+        compiled: list[Any] = [None] * len(fns)
+        if native:  # the three in one library: one compiler run
+            from .native import native_all
+
+            compiled = native_all(fns, compile_missing=compile_missing) or compiled
+        self._param, self._step, self._linear = (
+            Mapped(fn, compiled=cfn, compile_missing=compile_missing)
+            for fn, cfn in zip(fns, compiled, strict=True))
         #: "native code" (compiled C, :mod:`symflight.study.native`), "CasADi VM", or
         #: "partly native code"
         parts = [self._param.native, self._step.native, self._linear.native]

@@ -31,11 +31,12 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["native", "cache_dir", "compiler", "enabled", "FLAGS"]
+__all__ = ["native", "native_all", "cache_dir", "compiler", "enabled", "FLAGS"]
 
 #: how the generated C is compiled; no fused multiply-add (``-ffp-contract=off``), so the
 #: compiled code rounds exactly as CasADi's virtual machine does
@@ -82,15 +83,16 @@ def cache_dir() -> Path:
     return base / "native"
 
 
-def _key(fn: ca.Function, cc: list[str]) -> str:
-    """The library's name: the Function, CasADi, the compiler (and its version), the flags
+def _key(fns: Sequence[ca.Function], cc: list[str]) -> str:
+    """The library's name: the Functions, CasADi, the compiler (and its version), the flags
     and the platform (machine architecture too: a shared home holds several)."""
     h = hashlib.sha256()
-    for part in (fn.serialize(), ca.__version__, " ".join(cc), _compiler_version(tuple(cc)),
+    parts = [fn.serialize() for fn in fns]
+    for part in (*parts, ca.__version__, " ".join(cc), _compiler_version(tuple(cc)),
                  " ".join(FLAGS), sys.platform, platform.machine()):
         h.update(part.encode())
         h.update(b"\0")
-    return f"{fn.name()}-{h.hexdigest()[:24]}"
+    return f"{'+'.join(fn.name() for fn in fns)}-{h.hexdigest()[:24]}"
 
 
 def native(fn: ca.Function, *, compile_missing: bool = True) -> ca.Function | None:
@@ -110,24 +112,35 @@ def native(fn: ca.Function, *, compile_missing: bool = True) -> ca.Function | No
         native code is turned off, there is no compiler, compiling failed, or it is
         not cached and ``compile_missing`` is False.
     """
-    if not enabled():
+    found = native_all([fn], compile_missing=compile_missing)
+    return found[0] if found is not None else None
+
+
+def native_all(fns: Sequence[ca.Function], *, compile_missing: bool = True
+               ) -> list[ca.Function] | None:
+    """Several Functions (distinct names) in one library: one compiler run for all.
+
+    As :func:`native`, for all of ``fns`` or (None) for none of them.
+    """
+    names = [fn.name() for fn in fns]
+    if not enabled() or not fns or len(set(names)) != len(names):
         return None
     cc = compiler()
     if cc is None:
         return None
-    key = _key(fn, cc)
+    key = _key(fns, cc)
     folder = cache_dir()
     lib = folder / f"{key}.so"
     if not lib.exists():
         if not compile_missing or key in _FAILED:
             return None
         try:
-            _compile(fn, cc, folder, lib)
+            _compile(fns, cc, folder, lib)
         except (OSError, subprocess.SubprocessError):
             _FAILED.add(key)
             return None
     try:
-        return ca.external(fn.name(), str(lib))
+        return [ca.external(name, str(lib)) for name in names]
     except RuntimeError:  # a damaged library: build it again next time
         _FAILED.add(key)
         with contextlib.suppress(OSError):  # (a read-only cache keeps it; the VM runs)
@@ -139,7 +152,7 @@ def native(fn: ca.Function, *, compile_missing: bool = True) -> ca.Function | No
 _STALE = 3600.0
 
 
-def _compile(fn: ca.Function, cc: list[str], folder: Path, lib: Path) -> None:
+def _compile(fns: Sequence[ca.Function], cc: list[str], folder: Path, lib: Path) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     for old in folder.glob(".build-*"):
         with contextlib.suppress(OSError):
@@ -147,9 +160,10 @@ def _compile(fn: ca.Function, cc: list[str], folder: Path, lib: Path) -> None:
                 shutil.rmtree(old)
     work = Path(tempfile.mkdtemp(prefix=".build-", dir=folder))
     try:
-        source = f"{fn.name()}.c"
+        source = "functions.c"
         gen = ca.CodeGenerator(source, {"with_header": False})
-        gen.add(fn)
+        for fn in fns:
+            gen.add(fn)
         gen.generate(f"{work}{os.sep}")
         tmp = work / lib.name
         subprocess.run([*cc, *FLAGS, str(work / source), "-o", str(tmp), "-lm"], check=True,
