@@ -67,7 +67,7 @@ def context(plan: Plan) -> Context:
 
 
 #: studies of at least this many points compile their Functions to native code (about
-#: 0.4 s once per model structure, then cached on disk); smaller ones use a cached
+#: 0.25 s once per model structure, then cached on disk); smaller ones use a cached
 #: library if there is one, else CasADi's virtual machine
 NATIVE_FROM = 5000
 
