@@ -14,12 +14,17 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="batch trim + linearization + modes + Levels over a YAML study",
         description="Run a study file: every point's trim, exact A and B, modes, "
         "approximations and MIL-F-8785C Levels into one table, plus plots and a summary.",
+        epilog="environment: studies of 5000 points or more compile their CasADi Functions "
+        "to C once (with $CC, else cc) and keep them in $SYMFLIGHT_CACHE_DIR (default "
+        "~/.cache/symflight); SYMFLIGHT_NATIVE=off keeps CasADi's virtual machine "
+        "(the same numbers, about 3x slower).",
     )
     parser.add_argument("study", metavar="STUDY.yaml", help="the study file")
     parser.add_argument("--out", metavar="DIR",
                         help="output folder (default: the study file's name, here)")
     parser.add_argument("--workers", metavar="N", type=int, default=None,
-                        help="local processes (default: the number of cores)")
+                        help="local processes (default: the number of cores for studies of "
+                        "20 000 points or more, else 1)")
     parser.add_argument("--resume", action="store_true",
                         help="keep the finished chunks of an interrupted run, compute the rest")
     parser.add_argument("--scheduler", metavar="ADDRESS",
