@@ -150,15 +150,19 @@ def test_one_crashing_point_does_not_lose_the_chunk(a310_mass, monkeypatch):
     np.testing.assert_allclose(again["short_period.wn"][good], cols["short_period.wn"][good])
 
 
-@pytest.mark.parametrize("deck", ["mirage.yaml", "vant.yaml"])
-def test_modes_agree_with_modes_on_every_point(tmp_path, deck):
-    speeds = {"mirage.yaml": (100, 340), "vant.yaml": (20, 45)}[deck]
+@pytest.mark.parametrize(("deck", "states"), [
+    ("mirage.yaml", "[V, gamma, q, H, alpha]"),
+    ("vant.yaml", "[V, gamma, q, H, alpha]"),
+    ("a310.yaml", "[V, gamma, q, alpha, H, x]"),  # with x: a zero root, the range mode
+])
+def test_modes_agree_with_modes_on_every_point(tmp_path, deck, states):
+    speeds = {"mirage.yaml": (100, 340), "vant.yaml": (20, 45), "a310.yaml": (100, 300)}[deck]
     plan, ctx, cols = study(tmp_path, deck, f"""
         grid:
           V: {{from: {speeds[0]}, to: {speeds[1]}, num: 25}}
           H: [0, 3000, 9000]
           aero.Cm.q: [-40, -2, 0]
-        states: [V, gamma, q, H, alpha]
+        states: {states}
     """)
     ok = np.flatnonzero(cols["status"] == "ok")
     assert len(ok) > 20
