@@ -143,11 +143,14 @@ def second_order(eigs: Sequence[complex]) -> dict[str, float | None]:
 
 
 def eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eigenvalues, right eigenvectors (columns) and participation factors (states × modes)."""
+    """Eigenvalues, right eigenvectors (columns) and participation factors (states × modes).
+
+    ``A`` may also be a stack ``(N, n, n)``; the results are then stacked too.
+    """
     lam, V = np.linalg.eig(A)
     W = np.linalg.inv(V)
-    P = np.abs(W.T * V)
-    P = P / np.maximum(P.sum(axis=0, keepdims=True), np.finfo(float).tiny)
+    P = np.abs(np.swapaxes(W, -1, -2) * V)
+    P = P / np.maximum(P.sum(axis=-2, keepdims=True), np.finfo(float).tiny)
     return lam, V, P
 
 

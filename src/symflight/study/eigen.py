@@ -3,7 +3,8 @@
 One ``numpy.linalg.eigvals`` on the stacked matrices and participation factors
 from the adjugate (no eigenvectors, see :func:`_eig_participation`), then the
 same steps as :func:`symflight.modes` — pairing of complex conjugates, greedy
-assignment of root groups to mode families by participation score and capacity,
+assignment of root groups to mode families by participation score and capacity
+(in a few array operations where the spectrum is plain, :func:`_label_plain`),
 second-order figures — each written as array operations over all points (loops
 run over the few eigenvalues and candidates, never over points).  The results are
 the same numbers as ``modes()`` gives one point at a time (the tests compare them).
@@ -18,7 +19,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from ..modes import _IMAG_TOL
+from ..modes import _IMAG_TOL, eigen
 
 __all__ = ["batch_modes", "second_order"]
 
@@ -38,32 +39,32 @@ def _pool() -> ThreadPoolExecutor:
 os.register_at_fork(after_in_child=_pool.cache_clear)
 
 
-def _split(fn, A: np.ndarray):
-    """``fn`` over the stack, split across the cores (LAPACK releases the GIL)."""
+def _split(fn, A: np.ndarray) -> list:
+    """``fn`` over the stack, split across the cores (LAPACK releases the GIL): its results."""
     workers = _pool()._max_workers
     if len(A) < _THREAD_MIN or workers == 1:
-        return fn(A)
+        return [fn(A)]
     return list(_pool().map(fn, np.array_split(A, workers)))
 
 
-def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eigenvalues, eigenvectors and participation factors as :func:`symflight.modes.eigen`.
+def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues and participation factors by :func:`symflight.modes.eigen`.
 
-    (Called from the worker threads of :func:`_split`: it never submits to the pool.)
+    A stack whose eigenvectors are singular somewhere goes one matrix at a time, NaN
+    participation where they are.  (Called from the worker threads of :func:`_split`:
+    it never submits to the pool.)
     """
-    lam, V = np.linalg.eig(A)
     try:
-        W = np.linalg.inv(V)
-    except np.linalg.LinAlgError:  # a defective matrix somewhere: go one by one
-        W = np.full_like(V, np.nan)
-        for k in range(len(V)):
+        lam, _, P = eigen(A)
+    except np.linalg.LinAlgError:
+        lam = np.linalg.eig(A)[0]
+        P = np.full(A.shape, np.nan)
+        for k in range(len(A)):
             try:
-                W[k] = np.linalg.inv(V[k])
+                lam[k], _, P[k] = eigen(A[k])
             except np.linalg.LinAlgError:
                 pass
-    P = np.abs(np.swapaxes(W, 1, 2) * V)
-    P = P / np.maximum(P.sum(axis=1, keepdims=True), np.finfo(float).tiny)
-    return lam, V, P
+    return lam, P
 
 
 #: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
@@ -83,8 +84,8 @@ def _eig_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     repeated or non-finite eigenvalues take :func:`_eig` (as ``modes()``).
     """
     parts = _split(_eig_participation_part, A)  # (numpy releases the GIL: both cores)
-    if not isinstance(parts, list):
-        return parts
+    if len(parts) == 1:
+        return parts[0]
     return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])
 
 
@@ -127,7 +128,7 @@ def _eig_participation_part(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         bad = ~good.all(axis=1)
         P = P / np.maximum(total, np.finfo(float).tiny)[:, None, :]
     if bad.any():
-        lam_b, _, P_b = _eig(A[bad])
+        lam_b, P_b = _eig(A[bad])
         lam = lam.copy()
         lam[bad], P[bad] = lam_b, P_b
     return lam, P
