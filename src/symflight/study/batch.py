@@ -222,7 +222,7 @@ class BatchSolver:
         e_lin, syms_lin, pexprs_lin = ca.extract_parametric(lin, cp)
         w, pw = self._stack(syms, pexprs)
         w_lin, pw_lin = self._stack(syms_lin, pexprs_lin)
-        self._nw = pw.numel()
+        self._nw = (pw.numel(), pw_lin.numel())  # the step's and A/B/y's parts of w
         fns = [
             ca.Function("trim_param", [c, p], [ca.vertcat(*ca.cse(
                 [ca.densify(pw), ca.densify(pw_lin), ca.densify(guess)]))]),
@@ -262,7 +262,7 @@ class BatchSolver:
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """Per-point values of the parametric parts: (Newton step's, A/B/y's, guess)."""
         out = self._param(cond, params)[0]
-        nw, nl = self._nw, out.shape[1] - self._nw - (len(self.unknowns) * self._has_guess)
+        nw, nl = self._nw
         guess = out[:, nw + nl:] if self._has_guess else None
         return out[:, :nw], out[:, nw:nw + nl], guess
 
