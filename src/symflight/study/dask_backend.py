@@ -37,6 +37,7 @@ def run_on_dask(address: str, plan: Plan, todo: list[int],
     except ImportError:  # pragma: no cover - depends on the environment
         raise StudyError("--scheduler", "", "needs dask: pip install 'symflight[study]'"
                          ) from None
+    from .runner import deliver  # (the runner imports this module only when it needs it)
     try:
         client = Client(address, timeout="20s")
     except (OSError, TimeoutError) as exc:
@@ -49,13 +50,7 @@ def run_on_dask(address: str, plan: Plan, todo: list[int],
         remote_plan = client.scatter(plan, broadcast=True)
         futures = {client.submit(_chunk, remote_plan, k, pure=False): k for k in todo}
         for fut in as_completed(futures):
-            k = futures[fut]
-            try:
-                _, cols = fut.result()
-            except Exception as exc:  # noqa: BLE001 - other chunks go on
-                errors.append(f"chunk {k}: {type(exc).__name__}: {exc}")
-                continue
-            done(k, cols)
+            deliver(futures[fut], fut, done, errors)
     finally:
         client.close()
     return errors

@@ -194,6 +194,18 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context(method))
 
 
+def deliver(k: int, future: Any, done: Callable[[int, dict[str, np.ndarray]], None],
+            errors: list[str]) -> None:
+    """Hand chunk ``k``'s finished future to ``done``; a failed chunk goes to ``errors``
+    (``concurrent.futures`` and Dask futures alike) and the others go on."""
+    try:
+        _, cols = future.result()
+    except Exception as exc:  # noqa: BLE001 - other chunks go on
+        errors.append(f"chunk {k}: {type(exc).__name__}: {exc}")
+        return
+    done(k, cols)
+
+
 def _run_local(plan: Plan, todo: list[int], workers: int,
                done: Callable[[int, dict[str, np.ndarray]], None]) -> list[str]:
     errors: list[str] = []
@@ -212,13 +224,7 @@ def _run_local(plan: Plan, todo: list[int], workers: int,
         while pending:
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
             for fut in finished:
-                k = pending.pop(fut)
-                try:
-                    _, cols = fut.result()
-                except Exception as exc:  # noqa: BLE001 - other chunks go on
-                    errors.append(f"chunk {k}: {type(exc).__name__}: {exc}")
-                    continue
-                done(k, cols)
+                deliver(pending.pop(fut), fut, done, errors)
     except BaseException:
         for proc in list(getattr(pool, "_processes", {}).values()):
             proc.terminate()
