@@ -95,6 +95,26 @@ def test_native_can_be_turned_off(cache, monkeypatch, setting):
     assert not cache.exists()
 
 
+@pytest.mark.parametrize("setting", ["auto", "ON", " yes ", "1", "true"])
+def test_native_settings_that_allow_it(monkeypatch, setting):
+    monkeypatch.setenv("SYMFLIGHT_NATIVE", setting)
+    assert native.enabled()
+
+
+def test_a_bad_native_setting_is_one_line_exit_2(tmp_path, monkeypatch, capsys):
+    from symflight.cli import main
+    from symflight.errors import UsageError
+
+    monkeypatch.setenv("SYMFLIGHT_NATIVE", "of")
+    with pytest.raises(UsageError) as info:
+        native.enabled()
+    message = ("SYMFLIGHT_NATIVE=of: expected one of auto, on, 1, yes, true, off, 0, no, "
+               "false, found 'of'")
+    assert str(info.value) == message
+    assert main(["study", str(tmp_path / "never-read.yaml")]) == 2
+    assert capsys.readouterr().err.strip() == f"symflight: error: {message}"
+
+
 def test_without_a_compiler_the_virtual_machine_is_used(cache, monkeypatch):
     monkeypatch.setenv("CC", "no-such-compiler-xyz")
     assert native.compiler() is None

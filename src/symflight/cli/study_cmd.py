@@ -41,6 +41,9 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--workers {args.workers}", "expected a whole number >= 1")
     if args.scheduler is not None and args.workers is not None:
         raise UsageError("--workers", "not with --scheduler (the cluster has its own workers)")
+    from ..study.native import enabled
+
+    enabled()  # a bad SYMFLIGHT_NATIVE ends here, before any work
     plan = load_study(args.study)
     summary = run_study(plan, args.out, workers=args.workers, resume=args.resume,
                         scheduler=args.scheduler, stream=sys.stderr)

@@ -36,6 +36,8 @@ from pathlib import Path
 
 import casadi as ca
 
+from ..errors import UsageError
+
 __all__ = ["native", "native_all", "cache_dir", "compiler", "enabled", "FLAGS"]
 
 #: how the generated C is compiled; no fused multiply-add (``-ffp-contract=off``), so the
@@ -45,10 +47,27 @@ FLAGS: tuple[str, ...] = ("-O2", "-ffp-contract=off", "-fPIC", "-shared")
 _FAILED: set[str] = set()  # keys that did not compile in this process (not retried)
 
 
+_ON = ("auto", "on", "1", "yes", "true")
+_OFF = ("off", "0", "no", "false")
+
+
 def enabled() -> bool:
-    """False when ``SYMFLIGHT_NATIVE`` is ``off`` (or ``0``, ``no``, ``false``)."""
-    return os.environ.get("SYMFLIGHT_NATIVE", "auto").strip().lower() not in (
-        "off", "0", "no", "false")
+    """Whether ``SYMFLIGHT_NATIVE`` allows native code: ``auto`` (default), ``on``, ``1``,
+    ``yes``, ``true`` do; ``off``, ``0``, ``no``, ``false`` do not.
+
+    Raises
+    ------
+    UsageError
+        For any other value (a typo never silently means "on").
+    """
+    value = os.environ.get("SYMFLIGHT_NATIVE", "auto")
+    word = value.strip().lower()
+    if word in _ON:
+        return True
+    if word in _OFF:
+        return False
+    raise UsageError(f"SYMFLIGHT_NATIVE={value}",
+                     f"expected one of {', '.join(_ON + _OFF)}, found {value!r}")
 
 
 def compiler() -> list[str] | None:
