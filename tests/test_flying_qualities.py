@@ -6,22 +6,33 @@ import itertools
 import json
 import math
 
+import numpy as np
 import pytest
 
 from symflight.flying_qualities import (
     AIRPLANE_CLASSES,
+    CRITERIA,
     FLIGHT_PHASE_CATEGORIES,
     LEVEL_NAMES,
     LIMITS,
     QUANTITY_UNITS,
+    Limit,
     Verdict,
+    assess,
     assess_longitudinal,
+    criteria_for,
+    evaluate,
     limits_for,
+    limits_table,
     phugoid_damping,
+    point_values,
+    point_verdicts,
     short_period_chart,
     short_period_damping,
     short_period_frequency,
+    study_columns,
     time_to_double,
+    time_to_double_array,
     worst_level,
 )
 
@@ -591,3 +602,334 @@ def test_chart_frame_and_points_arguments():
         assert all(0.5 <= w <= 20.0 for w in line.omega_sp)
     with pytest.raises(ValueError, match="increasing positive"):
         short_period_chart("B", "III", n_alpha_range=(10.0, 1.0))
+
+
+# ------------------------------------------------- the registry and the evaluator
+def _random_points(seed: int, n: int = 150) -> dict[str, np.ndarray]:
+    """Random inputs with every boundary, exact CAP lines, T2 = 55 s and invalid points."""
+    rng = np.random.default_rng(seed)
+    bounds = sorted({b for row in LIMITS for b in (row.minimum, row.maximum) if b is not None})
+    zeta = np.concatenate([rng.uniform(-2.5, 3.0, n), bounds, [0.0, -1.0, math.nan]])
+    m = len(zeta)
+    omega = rng.lognormal(0.0, 1.2, m)
+    omega[:40] = rng.choice([0.4, 0.6, 0.7, 0.87, 1.0], 40)
+    n_alpha = rng.lognormal(1.5, 1.2, m)
+    n_alpha[40:100] = rng.choice([1.0, 1.7, 2.0, 2.7], 60)
+    k = rng.integers(100, m, 80)
+    caps = [b for row in LIMITS if row.quantity == "CAP" for b in (row.minimum, row.maximum)]
+    omega[k] = np.sqrt(rng.choice([c for c in caps if c is not None], 80) * n_alpha[k])
+    omega[-5:] = [0.0, -1.0, math.inf, 1.0, 1.0]
+    n_alpha[-3:] = [math.nan, 0.0, 3.0]
+    zeta_p = rng.uniform(-0.5, 0.3, m)
+    zeta_p[:6] = [0.0, 0.04, -0.01, -1.0, -2.0, -1.0000001]
+    omega_p = rng.lognormal(-3.0, 0.8, m)
+    kt = rng.integers(6, m - 4, 40)
+    zeta_p[kt] = -LN2 / (55.0 * omega_p[kt])  # T2 on the Level 3 limit
+    omega_p[-4:] = [0.0, math.nan, 0.1, 0.1]
+    zeta_p[-2:] = [math.inf, 0.1]
+    return {
+        "short_period.zeta": zeta,
+        "short_period.wn": omega,
+        "n_alpha": n_alpha,
+        "phugoid.zeta": zeta_p,
+        "phugoid.wn": omega_p,
+    }
+
+
+SINGLE = {
+    "short_period_damping": lambda x, cat, cls: short_period_damping(x["zeta"], cat),
+    "short_period_frequency": lambda x, cat, cls: short_period_frequency(
+        x["omega_sp"], x["n_alpha"], cat, cls
+    ),
+    "phugoid_damping": lambda x, cat, cls: phugoid_damping(x["zeta"], x["omega_n"]),
+}
+
+
+def _same_number(a: float, b: float, quantity: str, scale: float | None = None) -> bool:
+    """Equal; for CAP within 2 ulp of ``scale`` (default: of the numbers), as a float's
+    x**2 is C pow and an array's a multiplication."""
+    if quantity != "CAP":
+        return a == b
+    return abs(a - b) <= 2 * math.ulp(max(abs(a), abs(b), abs(scale or 0.0), 1e-300))
+
+
+def _check_choice(choice, i, limit_text, quantity, value, limit_value, margin, cat, cls):
+    row = choice.limit(i)
+    assert row.describe(str(choice.bound[i]), cat, cls) == limit_text
+    assert row.quantity == quantity
+    assert _same_number(float(choice.value[i]), value, quantity)
+    assert float(choice.limit_value[i]) == limit_value
+    assert _same_number(float(choice.margin[i]), margin, quantity, scale=value)
+
+
+@pytest.mark.parametrize(("category", "airplane_class"), CHARTS)
+def test_array_evaluator_equals_single_point_verdicts(category, airplane_class):
+    """Levels, deciding and failed limits, values and margins: point by point."""
+    values = _random_points(CHARTS.index((category, airplane_class)))
+    for name, single in SINGLE.items():
+        crit = CRITERIA[name]
+        inputs = {k: values[s] for k, s in crit.inputs.items()}
+        ev = evaluate(name, inputs, category, airplane_class)
+        cat = category if crit.by_category else None
+        cls = airplane_class if crit.by_class else None
+        for i in range(len(ev.level)):
+            point = {k: float(v[i]) for k, v in inputs.items()}
+            try:
+                v = single(point, category, airplane_class)
+            except ValueError:
+                assert ev.level[i] == 0 and not ev.assessable[i]
+                assert ev.deciding.row[i] == -1 and ev.failed.row[i] == -1
+                continue
+            assert ev.level[i] == v.level, (name, i)
+            _check_choice(
+                ev.deciding, i, v.limit, v.quantity, v.value, v.limit_value, v.margin, cat, cls
+            )
+            if v.level == 1:
+                assert ev.failed.row[i] == -1 and ev.failed.bound[i] == ""
+                assert math.isnan(ev.failed.margin[i])
+            else:
+                _check_choice(
+                    ev.failed,
+                    i,
+                    v.failed_limit,
+                    v.failed_quantity,
+                    v.failed_value,
+                    v.failed_limit_value,
+                    v.failed_margin,
+                    cat,
+                    cls,
+                )
+            w = ev.verdict(i)
+            assert (w.level, w.limit, w.failed_limit, w.paragraph) == (
+                v.level,
+                v.limit,
+                v.failed_limit,
+                v.paragraph,
+            )
+            assert [k for k, _ in w.inputs] == [k for k, _ in v.inputs]
+
+
+@pytest.mark.parametrize(("category", "airplane_class"), CHARTS)
+def test_assess_levels_equal_single_points_and_columns(category, airplane_class):
+    values = _random_points(7)
+    criteria = tuple(CRITERIA)
+    got = assess(criteria, values, category, airplane_class)
+    assert list(got) == [*criteria, "level", "CAP"]
+    assert [key for key, _, _ in study_columns(criteria)] == list(got)
+    n = len(values["n_alpha"])
+    for i in range(n):
+        point = {s: float(v[i]) for s, v in values.items()}
+        dicts = point_verdicts(criteria, point, category, airplane_class)
+        levels = [d["level"] or 0 for d in dicts]
+        assert [got[c][i] for c in criteria] == levels
+        assert got["level"][i] == (max(levels) if all(levels) else 0)
+        freq = dicts[1]
+        if freq["level"] is None:
+            assert math.isnan(got["CAP"][i])
+        else:
+            assert _same_number(got["CAP"][i], freq["inputs"]["CAP"], "CAP")
+    assert all(got[c].dtype == np.int64 for c in (*criteria, "level"))
+
+
+def test_assess_missing_sources_size_and_errors():
+    crits = ("short_period_damping", "phugoid_damping")
+    got = assess(crits, {"short_period.zeta": [0.5, 0.1]}, "A", "I")
+    assert got["short_period_damping"].tolist() == [1, 4]
+    assert got["phugoid_damping"].tolist() == [0, 0] and got["level"].tolist() == [0, 0]
+    assert assess(crits, {"phugoid.zeta": None}, "A", "I", size=3)["level"].tolist() == [0] * 3
+    with pytest.raises(ValueError, match="pass size="):
+        assess(crits, {}, "A", "I")
+    with pytest.raises(ValueError, match=CATEGORY_MSG):
+        assess(crits, {"short_period.zeta": [0.5]}, "D", "I")
+    with pytest.raises(ValueError, match="unknown criterion 'dutch_roll'"):
+        assess(("dutch_roll",), {"short_period.zeta": [0.5]}, "A", "I")
+    with pytest.raises(ValueError, match="1-d"):
+        evaluate("short_period_damping", {"zeta": np.ones((2, 2))}, "A")
+    with pytest.raises(ValueError, match="one length"):
+        evaluate("phugoid_damping", {"zeta": [0.1, 0.2], "omega_n": [0.1, 0.2, 0.3]})
+
+
+def test_evaluation_without_detail_and_not_assessable_points():
+    ev = evaluate(
+        "short_period_frequency", {"omega_sp": [3.0, 0.0], "n_alpha": 10.0}, "A", "I", detail=False
+    )
+    assert ev.level.tolist() == [1, 0] and ev.deciding is None
+    with pytest.raises(ValueError, match="detail=True"):
+        ev.verdict(0)
+    ev = evaluate("short_period_frequency", {"omega_sp": [3.0, 0.0], "n_alpha": 10.0}, "A", "I")
+    assert ev.verdict(0) == short_period_frequency(3.0, 10.0, "A", "I")
+    with pytest.raises(ValueError, match="not assessable"):
+        ev.verdict(1)
+
+
+def test_time_to_double_array_equals_scalar():
+    zeta = np.array([-0.05, -0.5, -1.0, -2.0, -0.9999999, 0.0, 0.3])
+    omega = np.array([0.2, 0.04, 0.1, 0.01, 0.3, 0.1, 0.1])
+    got = time_to_double_array(zeta, omega)
+    assert got.tolist() == [time_to_double(z, w) for z, w in zip(zeta, omega, strict=True)]
+
+
+def test_registry_is_consistent_with_the_rows():
+    assert list(CRITERIA) == ["short_period_damping", "short_period_frequency", "phugoid_damping"]
+    assert {row.criterion for row in LIMITS} == set(CRITERIA)
+    for name, crit in CRITERIA.items():
+        assert crit.name == name and crit.title and crit.family
+        rows = limits_for(name)
+        assert rows and all(row.paragraph == crit.paragraph for row in rows)
+        assert {row.quantity for row in rows} <= set(crit.quantities)
+        assert set(crit.positive) <= set(crit.inputs)
+        assert set(crit.columns) <= set(crit.quantities)
+        # a criterion that does not depend on the category (class) has rows for all of them
+        if not crit.by_category:
+            assert all(row.categories == FLIGHT_PHASE_CATEGORIES for row in rows)
+        if not crit.by_class:
+            assert all(row.classes == AIRPLANE_CLASSES for row in rows)
+        for source in crit.inputs.values():
+            family, dot, figure = source.partition(".")
+            assert (family and figure) if dot else source
+        point = {k: 0.5 for k in crit.inputs}
+        assert list(crit.compute(point)) == list(crit.quantities)
+        for quantity, unit in crit.quantities.items():
+            assert QUANTITY_UNITS[quantity] == unit
+    assert dict(QUANTITY_UNITS) == {
+        "zeta_sp": "",
+        "CAP": "g^-1 s^-2",
+        "omega_sp": "rad/s",
+        "n_alpha": "g/rad",
+        "zeta_p": "",
+        "omega_p": "rad/s",
+        "T2": "s",
+    }
+    assert study_columns(tuple(CRITERIA))[-2:] == (
+        ("level", "Level", "MIL-F-8785C Level"),
+        ("CAP", "1/(g s^2)", "CAP"),
+    )
+    assert criteria_for(["phugoid"]) == ("phugoid_damping",)
+    assert criteria_for(["short_period", "phugoid"]) == tuple(CRITERIA)
+
+
+def test_limits_table_lists_the_rows():
+    crits = tuple(CRITERIA)
+    table = limits_table(crits, "C", "I")
+    rows = [row for c in crits for row in limits_for(c, category="C", airplane_class="I")]
+    assert [
+        (d["criterion"], d["quantity"], d["level"], d["minimum"], d["maximum"]) for d in table
+    ] == [(r.criterion, r.quantity, r.level, r.minimum, r.maximum) for r in rows]
+    assert table[0] == {
+        "criterion": "short_period_damping",
+        "quantity": "zeta_sp",
+        "unit": "",
+        "level": 1,
+        "minimum": 0.35,
+        "maximum": 1.3,
+        "paragraph": "3.2.2.1.2",
+        "source": "Table IV",
+    }
+    assert {d["unit"] for d in table if d["quantity"] == "CAP"} == {"g^-1 s^-2"}
+
+
+class _Mode:
+    def __init__(self, name, wn, zeta):
+        self.name, self.wn, self.zeta = name, wn, zeta
+
+
+def test_point_verdicts_and_not_assessed_reasons():
+    values = point_values([_Mode("short_period", 3.0, 0.7), None], {"n_alpha": 20.0})
+    assert values == {"n_alpha": 20.0, "short_period.wn": 3.0, "short_period.zeta": 0.7}
+    got = point_verdicts(tuple(CRITERIA), values, "A", "IV")
+    assert got[:2] == [
+        short_period_damping(0.7, "A").to_dict(),
+        short_period_frequency(3.0, 20.0, "A", "IV").to_dict(),
+    ]
+    with pytest.raises(TypeError) as info:
+        float(None)
+    assert got[2] == {
+        "criterion": "phugoid_damping",
+        "paragraph": "3.2.1.2",
+        "level": None,
+        "level_name": "not assessed",
+        "reason": str(info.value),
+    }
+    values = point_values([_Mode("short_period", 0.0, 0.7)], {"n_alpha": 20.0})
+    got = point_verdicts(("short_period_frequency",), values, "A", "IV")
+    assert got[0]["reason"] == "omega_sp must be a positive finite number, got 0.0"
+
+
+def test_registry_drives_everything(monkeypatch):
+    """A criterion added as rows and one function works through every entry point."""
+    import symflight.flying_qualities as fq
+
+    def test_mode(x):
+        zeta, omega = x["zeta"], x["omega_n"]
+        with np.errstate(invalid="ignore"):
+            rise = 0.01 * np.maximum(omega**2 * x["ratio"] - 20.0, 0.0)
+        return {"zeta_t": zeta, "zeta_omega_t": zeta * omega, "rise_t": rise}
+
+    crit = fq.Criterion(
+        name="test_mode_damping",
+        paragraph="9.9.9",
+        title="Test-mode damping",
+        family="test_mode",
+        inputs={"zeta": "test_mode.zeta", "omega_n": "test_mode.wn", "ratio": "ratio"},
+        quantities={"zeta_t": "", "zeta_omega_t": "rad/s", "rise_t": "rad/s"},
+        compute=test_mode,
+        positive=("omega_n",),
+        columns={"zeta_omega_t": "rad/s"},
+        by_category=True,
+    )
+    common = {"criterion": crit.name, "paragraph": "9.9.9", "source": "Table T"}
+    rows = (
+        Limit(**common, quantity="zeta_t", level=1, minimum=0.2, maximum=None),
+        Limit(
+            **common,
+            quantity="zeta_omega_t",
+            level=1,
+            minimum=0.3,
+            maximum=None,
+            offset="rise_t",
+            categories=("A",),
+        ),
+        Limit(
+            **common,
+            quantity="zeta_omega_t",
+            level=1,
+            minimum=0.1,
+            maximum=None,
+            categories=("B", "C"),
+        ),
+        Limit(**common, quantity="zeta_t", level=2, minimum=0.05, maximum=None),
+        Limit(**common, quantity="zeta_t", level=3, minimum=0.0, maximum=None),
+    )
+    monkeypatch.setattr(fq, "LIMITS", fq.LIMITS + rows)
+    monkeypatch.setitem(fq.CRITERIA, crit.name, crit)
+
+    values = {
+        "test_mode.zeta": np.array([0.5, 0.5, 0.1, -0.1, 0.5]),
+        "test_mode.wn": np.array([2.0, 10.0, 2.0, 2.0, 0.0]),
+        "ratio": np.array([1.0, 1.0, 1.0, 1.0, 1.0]),
+    }
+    got = fq.assess(["test_mode_damping"], values, "A", "I")
+    # point 2: rise = 0.01 * (100 - 20) = 0.8, zeta*omega = 5 >= 0.3 + 0.8
+    assert got["test_mode_damping"].tolist() == [1, 1, 2, 4, 0]
+    assert got["zeta_omega_t"][:4].tolist() == [1.0, 5.0, 0.2, -0.2]
+    assert math.isnan(got["zeta_omega_t"][4])
+    assert [k for k, _, _ in fq.study_columns(["test_mode_damping"])] == list(got)
+    # the rise moves the bound: zeta*omega = 1.0 fails 0.3 + rise once omega^2 * ratio > 90
+    got = fq.assess(["test_mode_damping"], {**values, "ratio": np.full(5, 100.0)}, "A", "I")
+    assert got["test_mode_damping"].tolist() == [2, 2, 2, 4, 0]
+    ev = fq.evaluate(crit.name, {"zeta": 0.5, "omega_n": 2.0, "ratio": 100.0}, "A")
+    v = ev.verdict(0)
+    assert v.failed_limit == "Level 1 requires zeta_omega_t >= 0.3 + rise_t rad/s (9.9.9, Cat A)"
+    assert v.failed_limit_value == pytest.approx(0.3 + 0.01 * (400 - 20))
+    assert v.failed_margin == pytest.approx(1.0 - 4.1)
+    point = fq.point_values([_Mode("test_mode", 2.0, 0.5)], {"ratio": 100.0})
+    assert fq.point_verdicts([crit.name], point, "A", "I") == [v.to_dict()]
+    assert fq.point_verdicts([crit.name], {}, "A", "I")[0]["level"] is None
+    table = fq.limits_table([crit.name], "A", "I")
+    assert [d.get("offset") for d in table] == [None, "rise_t", None, None]
+    assert table[1]["unit"] == "rad/s"
+    assert fq.criteria_for(["test_mode"]) == (crit.name,)
+    with pytest.raises(ValueError, match="invalid flight-phase category"):
+        fq.evaluate(crit.name, {"zeta": 0.5, "omega_n": 2.0, "ratio": 1.0})
+    # the longitudinal criteria are unaffected by the added rows
+    assert fq.short_period_damping(0.5, "A").level == 1

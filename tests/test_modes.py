@@ -10,7 +10,10 @@ from conftest import CONDITIONS, deck_path
 from scipy.linalg import expm
 
 import symflight as sf
-from symflight.modes import second_order
+from symflight import modal
+from symflight.eom import ModeFamily
+from symflight.linear import LinearModel
+from symflight.modes import IMAG_TOL, second_order
 
 
 def _lin(name, condition, overrides=None, states=None):
@@ -102,6 +105,124 @@ def test_second_order_real_root():
     assert fig["time_to_half"] == pytest.approx(math.log(2) / 0.5)
     fig = second_order([0.2 + 0j])
     assert fig["zeta"] == -1.0 and fig["time_to_double"] == pytest.approx(math.log(2) / 0.2)
+
+
+def _reference_second_order(eigs):
+    """The scalar figures as symflight computed them before the array implementation."""
+    re = [e.real for e in eigs]
+    slow = min(eigs, key=lambda e: abs(e.real))
+    out = dict.fromkeys(modal.FIGURES)
+    if len(eigs) == 2 and abs(eigs[0].imag) > 1e-9:
+        wn = abs(eigs[0])
+        out["wn"], out["zeta"] = wn, -eigs[0].real / wn
+        out["period"] = 2.0 * math.pi / abs(eigs[0].imag)
+    elif len(eigs) == 2:
+        if re[0] * re[1] > 0:
+            wn = math.sqrt(re[0] * re[1])
+            out["wn"], out["zeta"] = wn, -(re[0] + re[1]) / (2.0 * wn)
+    elif abs(re[0]) > 0.0:
+        out["wn"], out["zeta"] = abs(re[0]), -math.copysign(1.0, re[0])
+    if max(re) < 0:
+        out["settling_time"] = 4.6 / -slow.real
+        out["time_to_half"] = math.log(2.0) / -slow.real
+    elif slow.real > 0 or max(re) > 0:
+        out["time_to_double"] = math.log(2.0) / max(re)
+    return out
+
+
+def _roots(rng, n):
+    """Single roots, real pairs and complex pairs of every sign, zeros included."""
+    cases = []
+    for _ in range(n):
+        re, im = rng.normal(size=2) * 10.0 ** rng.uniform(-4, 2, size=2)
+        kind = rng.integers(5)
+        if kind == 0:
+            cases.append([complex(re, im), complex(re, -im)])
+        elif kind == 1:
+            cases.append([complex(re), complex(im)])
+        elif kind == 2:
+            cases.append([complex(re)])
+        elif kind == 3:
+            cases.append([complex(rng.choice([0.0, re])), complex(rng.choice([0.0, im]))])
+        else:
+            cases.append([complex(re, 1e-10), complex(re, -1e-10)])
+    return cases + [[0j], [0j, 0j], [1j, -1j], [-0.0 + 0j]]
+
+
+def test_second_order_is_the_one_mode_case_of_mode_figures():
+    cases = _roots(np.random.default_rng(4), 2000)
+    e0 = np.array([c[0] for c in cases])
+    e1 = np.array([c[-1] for c in cases])
+    count = np.array([len(c) for c in cases])
+    arrays = modal.mode_figures(e0, e1, count)
+    for m, roots in enumerate(cases):
+        scalar = second_order(roots)
+        assert scalar == _reference_second_order(roots), roots  # (the same numbers as before)
+        for key in modal.FIGURES:
+            value = arrays[key][m]
+            assert (scalar[key] is None and np.isnan(value)) or scalar[key] == value, (roots, key)
+        assert arrays["stable"][m] == all(e.real < 0 for e in roots)
+        assert arrays["oscillatory"][m] == any(abs(e.imag) > IMAG_TOL for e in roots)
+    absent = modal.mode_figures(np.array([np.nan + 0j]), np.array([np.nan + 0j]), np.array([0]))
+    assert all(np.isnan(absent[k][0]) for k in modal.FIGURES)
+    assert not absent["stable"][0] and not absent["oscillatory"][0]
+    with pytest.raises(ValueError, match="one or two roots"):
+        second_order([-1 + 0j, -2 + 0j, -3 + 0j])
+
+
+def _unit_lin(A, names):
+    n = len(names)
+    return LinearModel(A, np.zeros((n, 1)), names, ("u",), ("",) * n, ("",), None)
+
+
+def test_one_labelling_for_one_point_and_for_a_stack():
+    """label() on a stack gives, row by row, what it gives each matrix alone (N = 1), and
+    modes() takes its families from it."""
+    names = ("V", "gamma", "q", "alpha", "H", "x")
+    fams = sf.eom.get("longitudinal").mode_families
+    rng = np.random.default_rng(8)
+    A = rng.normal(size=(200, 6, 6)) * rng.choice([0.01, 1, 10], size=(200, 1, 6))
+    A[:20] = np.round(A[:20])  # repeated and defective roots: the step-by-step path
+    lam, _, P = modal.eigen(A)
+    whole = modal.label(lam, P, names, fams)
+    for k in range(len(A)):
+        alone = modal.label(lam[k : k + 1], P[k : k + 1], names, fams)
+        for a, b in zip(alone, whole, strict=True):
+            assert np.array_equal(a[0], b[k], equal_nan=True)
+        found = {m.name: m for m in sf.modes(_unit_lin(A[k], names), fams)}
+        for fi, f in enumerate(fams):
+            roots = whole.roots[k, fi, : whole.count[k, fi]]
+            mode = found.get(f.name)
+            assert (mode is None) == (len(roots) == 0)
+            if mode is not None:
+                assert mode.eigenvalues == tuple(complex(lam[k, i]) for i in roots)
+        assert sum(n.startswith("mode_") for n in found) == whole.unlabelled[k]
+
+
+def test_families_are_declared_objects():
+    lin = _lin("a310.yaml", {"V": 250, "H": 4000})
+    default = sf.modes(lin)
+    fams = lin.operating_point.model.spec.mode_families
+    assert all(isinstance(f, ModeFamily) for f in fams)
+    assert [m.to_dict() for m in sf.modes(lin, list(fams))] == [m.to_dict() for m in default]
+    # a family of its own: only the height mode is named, the rest are numbered
+    only = sf.modes(lin, (ModeFamily("alt", "altitude", ("H",), 1),))
+    assert [m.name for m in only] == ["mode_1", "mode_2", "alt"]
+    with pytest.raises(ValueError, match="capacity 3"):
+        sf.modes(lin, (ModeFamily("big", "big", ("V",), 3),))
+
+
+def test_batch_modes_edge_shapes():
+    names = ("V", "gamma", "q", "alpha", "H")
+    fams = sf.eom.get("longitudinal").families_for(names)
+    empty = modal.batch_modes(np.zeros((0, 5, 5)), names, fams)
+    assert empty["eigenvalues"].shape == (0, 5) and empty["short_period.wn"].shape == (0,)
+    A = np.random.default_rng(1).normal(size=(3, 5, 5))
+    none = modal.batch_modes(A, names, ())
+    assert list(none) == ["eigenvalues", "unlabelled"] and (none["unlabelled"] > 0).all()
+    one = modal.batch_modes(np.array([[[-2.0]]]), ("H",), fams)
+    assert one["height.e1"][0] == -2.0 and one["height.wn"][0] == 2.0
+    assert one["short_period.count"][0] == 0 and np.isnan(one["short_period.e1"][0].real)
 
 
 def test_modal_decomposition_reproduces_free_response():

@@ -12,9 +12,9 @@ import pytest
 import symflight as sf
 from symflight.flying_qualities import AIRPLANE_CLASSES, FLIGHT_PHASE_CATEGORIES, LIMITS
 from symflight.linear import LinearModel
+from symflight.modal import batch_modes
 from symflight.study import load_study
 from symflight.study.compute import compute_points, context
-from symflight.study.eigen import batch_modes
 from symflight.study.levels import levels
 
 FIGURES = ("wn", "zeta", "period", "settling_time", "time_to_half", "time_to_double")
@@ -35,7 +35,7 @@ def single(plan, cols, k):
     overrides = {name: float(cols[name][k]) for name in plan.param_inputs}
     deck = sf.load_deck(plan.deck.source, {**plan.deck.overrides, **overrides})
     model = sf.build_model(deck)
-    condition = {n: float(cols[n][k]) for n in model.module.CONDITION}
+    condition = {n: float(cols[n][k]) for n in plan.condition_names}
     return model, condition
 
 
@@ -170,7 +170,7 @@ def test_modes_agree_with_modes_on_every_point(tmp_path, deck, states):
         model, cond = single(plan, cols, k)
         lin = sf.linearize(sf.trim(model, cond), plan.states)
         got = {m.name: m for m in sf.modes(lin)}
-        for fam in ctx.families:
+        for fam in (f.name for f in model.spec.families_for(plan.states)):
             mode = got.get(fam)
             for fig in FIGURES:
                 assert same(None if mode is None else getattr(mode, fig),
@@ -181,20 +181,24 @@ def _scalar_families(lin, fams):
     return {m.name: m for m in sf.modes(lin, fams)}
 
 
+def _families(names):
+    """The longitudinal mode families that can be labelled with these states."""
+    return sf.eom.get("longitudinal").families_for(names)
+
+
 def test_batch_modes_on_random_matrices():
     """Stress the labelling (real pairs, complex pairs, unassigned groups) on random A."""
-    fams = sf.eom.get("longitudinal").MODE_FAMILIES
     names = ("V", "gamma", "q", "alpha", "H")
     rng = np.random.default_rng(3)
     A = rng.normal(size=(400, 5, 5)) * rng.choice([0.01, 1, 10], size=(400, 1, 5))
-    fam5 = {f: (s, c) for f, (s, c) in fams.items() if any(x in names for x in s)}
+    fam5 = _families(names)
     got = batch_modes(A, names, fam5)
     for k in range(len(A)):
         lin = LinearModel(A[k], np.zeros((5, 1)), names, ("u",), ("",) * 5, ("",), None)
         modes = _scalar_families(lin, fam5)
         unlabelled = sum(1 for m in modes if m.startswith("mode_"))
         assert got["unlabelled"][k] == unlabelled
-        for fam in fam5:
+        for fam in (f.name for f in fam5):
             mode = modes.get(fam)
             if mode is None:
                 assert got[f"{fam}.count"][k] == 0
@@ -233,31 +237,32 @@ def test_levels_equal_assess_longitudinal():
     assert bad["short_period_damping"][0] == 0 and bad["level"][0] == 0
 
 
-def test_limit_reasons_equal_limit_reason():
-    from symflight.study.batch import limit_reasons
-    from symflight.trim import limit_reason
+@pytest.mark.parametrize(("z", "reason"), [
+    ((0.05, 1.28, 0.0), "needs throttle 1.28 (max 1)"),
+    ((math.radians(24.1), 0.5, 0.0), "needs alpha 24.1° (limit 20°)"),
+    ((0.05, 1.0 + 2e-9, 0.0), "needs throttle 1.000000002 (max 1)"),
+    ((0.05, 1.0 + 1e-9, 0.0), ""),  # within the 1e-9 tolerance
+    ((0.05, -0.5, math.radians(-25)), "needs throttle -0.5 (min 0); needs elevator -25° (min -20°)"),
+    ((math.radians(-10.5), 0.5, math.radians(21)),
+     "needs alpha -10.5° (limit -10°); needs elevator 21° (max 20°)"),
+])
+def test_limit_reasons(z, reason):
+    """One implementation for one point and many: the text of each row, exactly."""
+    from symflight.trim import limit_reasons
 
-    names = ("alpha", "throttle", "elevator")
-    rng = np.random.default_rng(7)
-    n = 300
-    lo = np.tile([math.radians(-10), 0.0, math.radians(-20)], (n, 1))
-    hi = np.tile([math.radians(20), 1.0, math.radians(20)], (n, 1))
-    z = np.stack([rng.uniform(-0.4, 0.5, n), rng.uniform(-0.5, 1.5, n),
-                  rng.uniform(-0.5, 0.5, n)], axis=1)
-    # values that look equal to the limit at 3 digits, and at the 1e-9 tolerance
-    z[:6, 1] = 1.0 + np.array([1e-9, 2e-9, 1e-6, 1e-4, 1.00001e-9, -1e-3])
-    z[6:9, 0] = math.radians(20) + np.array([1e-9, 1e-8, 1.1e-9])
-    z[9:12, 2] = math.radians(-20) - np.array([1e-9, 3e-9, 1e-5])
-    got = limit_reasons(names, z, lo, hi)
-    assert got == [limit_reason(names, z[k], lo[k], hi[k]) for k in range(n)]
-    assert any("; " in t for t in got) and "" in got
+    spec = sf.eom.get("longitudinal")
+    trim = spec.default_trim
+    lo = np.array([[math.radians(-10), 0.0, math.radians(-20)]])
+    hi = np.array([[math.radians(20), 1.0, math.radians(20)]])
+    assert limit_reasons(spec, trim, np.array([z]), lo, hi) == [reason]
+    many = limit_reasons(spec, trim, np.tile(z, (3, 1)), np.tile(lo, (3, 1)), np.tile(hi, (3, 1)))
+    assert many == [reason] * 3
 
 
 def test_batch_modes_on_degenerate_matrices():
     """Repeated, defective and zero roots take the eigenvector path: still as modes()."""
-    fams = sf.eom.get("longitudinal").MODE_FAMILIES
     names = ("V", "gamma", "q", "alpha", "H")
-    fam5 = {f: (s, c) for f, (s, c) in fams.items() if any(x in names for x in s)}
+    fam5 = _families(names)
     rng = np.random.default_rng(11)
     A = rng.normal(size=(12, 5, 5))
     A[0] = np.eye(5)
@@ -272,7 +277,7 @@ def test_batch_modes_on_degenerate_matrices():
         lin = LinearModel(A[k], np.zeros((5, 1)), names, ("u",), ("",) * 5, ("",), None)
         modes = _scalar_families(lin, fam5)
         assert got["unlabelled"][k] == sum(1 for m in modes if m.startswith("mode_")), k
-        for fam in fam5:
+        for fam in (f.name for f in fam5):
             mode = modes.get(fam)
             assert got[f"{fam}.count"][k] == (0 if mode is None else len(mode.eigenvalues))
             if mode is not None:

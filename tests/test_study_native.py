@@ -11,10 +11,12 @@ import pytest
 from test_study_batch import FIGURES, same, study
 
 import symflight as sf
+from symflight import modal
 from symflight.linear import LinearModel
-from symflight.study import compute, eigen, native
+from symflight.modal import batch_modes
+from symflight.modes import second_order
+from symflight.study import compute, native
 from symflight.study.batch import Mapped
-from symflight.study.eigen import batch_modes
 
 needs_cc = pytest.mark.skipif(native.compiler() is None, reason="no C compiler")
 
@@ -246,28 +248,31 @@ def _spectra(n: int, seed: int) -> np.ndarray:
 
 @pytest.mark.parametrize("kind", ["airplane-like", "random"])
 def test_fast_and_greedy_labelling_agree_with_modes(kind):
-    fams = sf.eom.get("longitudinal").MODE_FAMILIES
     names = ("V", "gamma", "q", "alpha", "H")
-    fam5 = {f: (s, c) for f, (s, c) in fams.items() if any(x in names for x in s)}
+    fam5 = sf.eom.get("longitudinal").families_for(names)
     rng = np.random.default_rng(2)
     A = (_spectra(300, 4) if kind == "airplane-like"
          else rng.normal(size=(300, 5, 5)) * rng.choice([0.01, 1, 10], size=(300, 1, 5)))
-    lam, P = eigen._eig_participation(A)
-    order = np.lexsort((-lam.imag, -np.abs(lam)), axis=-1)
-    specs = [([names.index(s) for s in fam5[f][0] if s in names], fam5[f][1]) for f in fam5]
-    plain, *fast = eigen._label_plain(np.take_along_axis(lam, order, axis=1), np.take_along_axis(
-        P, order[:, None, :], axis=2), specs)
-    greedy = eigen._label_greedy(lam, P, order, specs)
+    lam, P = modal.eigen_participation(A)
+    labels = modal.label(lam, P, names, fam5)
+    order = labels.order
+    specs = modal._specs(names, fam5)
+    rows = np.arange(len(A))[:, None]
+    plain, fast = modal._label_plain(lam[rows, order], P[rows[:, :, None], np.arange(5)[:, None],
+                                                         order[:, None, :]], order, specs)
+    greedy = modal._label_greedy(lam, P, order, specs)
     # both paths are exercised, and give the same labels where the fast one applies
     assert 0 < plain.sum() < len(A) if kind == "random" else plain.mean() > 0.5
-    for a, b in zip(fast, greedy, strict=True):
+    for a, b, c in zip(fast, greedy, labels[1:], strict=True):
         assert np.array_equal(a[plain], b[plain], equal_nan=True)
+        assert np.array_equal(c, np.where(plain.reshape((-1,) + (1,) * (c.ndim - 1)), a, b),
+                              equal_nan=True)
     got = batch_modes(A, names, fam5)
     for k in range(len(A)):
         lin = LinearModel(A[k], np.zeros((5, 1)), names, ("u",), ("",) * 5, ("",), None)
         modes = {m.name: m for m in sf.modes(lin, fam5)}
         assert got["unlabelled"][k] == sum(1 for m in modes if m.startswith("mode_")), k
-        for fam in fam5:
+        for fam in (f.name for f in fam5):
             mode = modes.get(fam)
             assert got[f"{fam}.count"][k] == (0 if mode is None else len(mode.eigenvalues))
             if mode is not None:
@@ -278,6 +283,13 @@ def test_fast_and_greedy_labelling_agree_with_modes(kind):
                     assert np.isnan(got[f"{fam}.e2"][k])
                 for fig in FIGURES:
                     assert same(getattr(mode, fig), got[f"{fam}.{fig}"][k], 1e-13), (k, fam, fig)
+            # the study's figures are the single-mode function's, bit for bit
+            roots = [got[f"{fam}.e1"][k], got[f"{fam}.e2"][k]][:got[f"{fam}.count"][k]]
+            if roots:
+                scalar = second_order(roots)
+                for fig in FIGURES:
+                    value = got[f"{fam}.{fig}"][k]
+                    assert (scalar[fig] is None and np.isnan(value)) or scalar[fig] == value
 
 
 @pytest.mark.parametrize("use_native", [False, pytest.param(True, marks=needs_cc)])

@@ -117,7 +117,7 @@ BAD = [
     ("grid: {V: [100], H: [0]}\noutputs: [trim, mode]",
      "s.yaml:3 outputs[1]: expected one of 'trim', 'linear', 'modes'"),
     ("grid: {V: [100]}", "grid: missing flight condition 'H'"),
-    ("grid: {V: [-100], H: [0]}", "grid.V[0]: expected a positive airspeed, found -100"),
+    ("grid: {V: [-100], H: [0]}", "grid.V[0]: expected a positive airspeed V, found -100 m/s"),
     ("grid: {V: {from: 100, to: 300}, H: [0]}", "grid.V: expected exactly one of 'num' and 'step'"),
     ("grid: {V: {from: 100, to: 300, step: -5}, H: [0]}", "grid.V.step: expected a step from"),
     ("grid: {V: [100, 100], H: [0]}", "grid.V: expected distinct values"),

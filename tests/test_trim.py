@@ -98,7 +98,7 @@ def test_no_trim_reason(overrides, condition, message):
 
 
 def test_bad_condition(a310):
-    with pytest.raises(UsageError, match="missing 'H'"):
+    with pytest.raises(UsageError, match="missing flight condition 'H'"):
         sf.trim(a310, V=250)
     with pytest.raises(UsageError, match="expected a positive airspeed V, found -5 m/s"):
         sf.trim(a310, V=-5, H=0)
@@ -128,8 +128,9 @@ def test_trim_guess_is_close(name, condition):
     """The equations of motion's starting point is within a few 1e-3 of the trim."""
     model = sf.build_model(sf.load_deck(deck_path(name)))
     op = sf.trim(model, condition)
-    cond = [op.condition[n] for n in model.module.CONDITION]
-    guess = np.asarray(model.compiled.trim_guess(cond, model.param_values)).ravel()
+    problem = model.trim_problem()
+    cond = [op.condition[n] for n in problem.condition_names]
+    guess = np.asarray(problem.guess(cond, model.param_values)).ravel()
     exact = np.array([op.states["alpha"], op.controls["throttle"], op.controls["elevator"]])
     assert np.abs(guess - exact).max() < 5e-3
     assert op.iterations <= 3

@@ -1,63 +1,143 @@
-"""Aerodynamic coefficients from the deck's derivatives (CasADi expressions).
+"""Aerodynamics: each coefficient a sum of named terms (CasADi expressions).
 
-Linear derivatives and a quadratic drag polar today; a coefficient term that is a
-lookup table (``casadi.interpolant``) slots in here later without touching the
-equations of motion.
+A term is a deck constant times a product of variables (α, δe, q̂, α̂̇ … or another
+coefficient, as the drag polar's C_L), in the manner of JSBSim's aircraft files:
+``aero.Cm.alphadot`` is the term C_mα̇·α̂̇ of C_m, ``aero.CD.k2`` the term k2·C_L² of
+C_D, ``aero.CL.zero`` the constant C_L0.  The deck keys are one notation for such
+polynomial terms; a lookup-table term slots in beside them.
+
+:func:`build_aerodynamics` reads which terms a deck has from its parameter paths;
+:meth:`Aerodynamics.coefficients` evaluates them for given variables, and
+:meth:`Aerodynamics.derivative` gives any ∂C/∂v exactly (``casadi.jacobian``), which
+is how later stages get C_Lα, C_mq … without reading a deck path.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import NamedTuple
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 
 import casadi as ca
 
-__all__ = ["LongitudinalCoefficients", "longitudinal_coefficients"]
+__all__ = ["Term", "Aerodynamics", "build_aerodynamics", "POLYNOMIAL_TERMS"]
+
+Factors = tuple[tuple[str, int], ...]
+
+#: coefficient -> deck key -> the variables (with powers) its constant multiplies
+POLYNOMIAL_TERMS: dict[str, dict[str, Factors]] = {
+    "CL": {
+        "zero": (),
+        "alpha": (("alpha", 1),),
+        "elevator": (("elevator", 1),),
+        "q": (("q_hat", 1),),
+        "alphadot": (("alphadot_hat", 1),),
+    },
+    "CD": {"zero": (), "k1": (("CL", 1),), "k2": (("CL", 2),)},
+    "Cm": {
+        "zero": (),
+        "alpha": (("alpha", 1),),
+        "elevator": (("elevator", 1),),
+        "q": (("q_hat", 1),),
+        "alphadot": (("alphadot_hat", 1),),
+    },
+}
 
 
-class LongitudinalCoefficients(NamedTuple):
-    """C_L, C_D, C_m as CasADi expressions."""
+@dataclass(frozen=True)
+class Term:
+    """One term of a coefficient: the deck constant ``path`` times Π variable^power."""
 
-    CL: ca.SX
-    CD: ca.SX
-    Cm: ca.SX
+    coefficient: str
+    key: str
+    factors: Factors
+
+    @property
+    def path(self) -> str:
+        """The deck path of its constant (``aero.CL.alpha``)."""
+        return f"aero.{self.coefficient}.{self.key}"
+
+    def value(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> ca.SX:
+        """The term's expression."""
+        out = p[self.path]
+        for name, power in self.factors:
+            v = variables[name]
+            out = out * (v if power == 1 else v**power)
+        return out
 
 
-def longitudinal_coefficients(
-    p: Mapping[str, ca.SX],
-    alpha: ca.SX,
-    elevator: ca.SX,
-    q_hat: ca.SX,
-    alphadot_hat: ca.SX,
-) -> LongitudinalCoefficients:
-    """Longitudinal coefficients.
+@dataclass(frozen=True)
+class Aerodynamics:
+    """The coefficients of a deck as sums of terms, in evaluation order.
 
-    C_L = C_L0 + C_Lα α + C_Lδp δp + C_Lq q̂ + C_Lα̇ α̂̇,
-    C_m = C_m0 + C_mα α + C_mδp δp + C_mq q̂ + C_mα̇ α̂̇,
-    C_D = C_D0 + k1 C_L + k2 C_L².
-
-    Parameters
+    Attributes
     ----------
-    p : mapping
-        Deck parameters by dotted path (symbols or numbers).
-    alpha, elevator : SX
-        Angle of attack and elevator deflection (rad).
-    q_hat, alphadot_hat : SX
-        Non-dimensional pitch rate and rate of change of angle of attack.
+    axes : str
+        ``wind``: lift, drag and moment coefficients C_L, C_D, C_m.
+    terms : tuple of (str, tuple of Term)
+        ``(coefficient, its terms)``; a coefficient may use the ones before it.
     """
-    CL = (
-        p["aero.CL.zero"]
-        + p["aero.CL.alpha"] * alpha
-        + p["aero.CL.elevator"] * elevator
-        + p["aero.CL.q"] * q_hat
-        + p["aero.CL.alphadot"] * alphadot_hat
-    )
-    Cm = (
-        p["aero.Cm.zero"]
-        + p["aero.Cm.alpha"] * alpha
-        + p["aero.Cm.elevator"] * elevator
-        + p["aero.Cm.q"] * q_hat
-        + p["aero.Cm.alphadot"] * alphadot_hat
-    )
-    CD = p["aero.CD.zero"] + p["aero.CD.k1"] * CL + p["aero.CD.k2"] * CL**2
-    return LongitudinalCoefficients(CL, CD, Cm)
+
+    axes: str
+    terms: tuple[tuple[str, tuple[Term, ...]], ...]
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The coefficient names (``CL``, ``CD``, ``Cm``)."""
+        return tuple(name for name, _ in self.terms)
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        """The variables the terms need (coefficients excluded), in first-use order."""
+        seen: dict[str, None] = {}
+        for _, terms in self.terms:
+            for term in terms:
+                for name, _ in term.factors:
+                    if name not in self.names:
+                        seen[name] = None
+        return tuple(seen)
+
+    def coefficients(
+        self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]
+    ) -> dict[str, ca.SX]:
+        """``{coefficient: expression}`` for the given variables (by name)."""
+        values: dict[str, ca.SX] = dict(variables)
+        out: dict[str, ca.SX] = {}
+        for name, terms in self.terms:
+            total = terms[0].value(p, values) if terms else ca.SX(0)
+            for term in terms[1:]:
+                total = total + term.value(p, values)
+            out[name] = values[name] = total
+        return out
+
+    def derivatives(
+        self,
+        p: Mapping[str, ca.SX],
+        variables: Mapping[str, ca.SX],
+        wanted: Iterable[tuple[str, str]],
+    ) -> dict[tuple[str, str], ca.SX]:
+        """Exact ∂C/∂v for ``(coefficient, variable)`` pairs, at the given variables."""
+        wanted = list(wanted)
+        names = sorted({v for _, v in wanted})
+        syms = {n: ca.SX.sym(n) for n in names}
+        coeffs = self.coefficients(p, {**variables, **syms})
+        free = ca.vertcat(*syms.values())
+        values = ca.vertcat(*[variables[n] for n in names])
+        out = {}
+        for coefficient, variable in wanted:
+            d = ca.jacobian(coeffs[coefficient], syms[variable])
+            out[(coefficient, variable)] = ca.substitute(d, free, values)
+        return out
+
+
+def build_aerodynamics(param_names: Iterable[str]) -> Aerodynamics:
+    """The terms a deck has, from its parameter paths (``aero.<coefficient>.<key>``)."""
+    present = set(param_names)
+    terms = []
+    for coefficient, keys in POLYNOMIAL_TERMS.items():
+        found = tuple(
+            Term(coefficient, key, factors)
+            for key, factors in keys.items()
+            if f"aero.{coefficient}.{key}" in present
+        )
+        terms.append((coefficient, found))
+    return Aerodynamics("wind", tuple(terms))

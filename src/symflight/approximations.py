@@ -27,6 +27,8 @@ closed forms s₁ ≈ gρ_H(2n_ρ − n_V)/(V_E E(2g/V_E² − ρ_H)) (height mo
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -37,6 +39,9 @@ __all__ = [
     "short_period_terms",
     "phugoid_terms",
     "approximations",
+    "Approximations",
+    "longitudinal_approximations",
+    "point_values",
     "ENGINE_NOTE",
     "SHORT_PERIOD_NOTE",
 ]
@@ -178,8 +183,62 @@ def phugoid_terms(
     }
 
 
+@dataclass(frozen=True)
+class Approximations:
+    """A model's analytic approximations: one vectorised evaluation and its columns.
+
+    Attributes
+    ----------
+    evaluate : callable
+        ``evaluate(values) -> {group: {name: array}}`` from ``values``, the states,
+        controls, outputs and deck parameters by name (scalars or arrays).
+    columns : tuple of (column, unit, group, key)
+        The study columns: ``approx.short_period.wn`` is ``evaluate(...)["short_period"]["wn"]``.
+    """
+
+    evaluate: Any
+    columns: tuple[tuple[str, str, str, str], ...]
+
+
+def _longitudinal(values: Mapping[str, Any]) -> dict[str, dict[str, np.ndarray]]:
+    """Both longitudinal approximations, from states, outputs and deck parameters."""
+    v = values
+    sp = short_period_terms(
+        V=v["V"], rho=v["rho"], T=v["T"], m=v["mass.m"], Iyy=v["mass.Iyy"],
+        S=v["geometry.S"], c=v["geometry.c"], rate_scale=v["rate_scale"],
+        CL_alpha=v["CL_alpha"], CL_q=v["CL_q"], CL_elevator=v["CL_elevator"],
+        Cm_alpha=v["Cm_alpha"], Cm_q=v["Cm_q"], Cm_elevator=v["Cm_elevator"],
+    )
+    with np.errstate(all="ignore"):
+        ph = phugoid_terms(
+            V=v["V"], E=v["L_over_D"], rho_H=v["rho_H"], alpha=v["alpha"],
+            alpha_F=v["alpha_F"], n_V=v["n_V"], n_rho=v["n_rho"],
+        )
+    return {"short_period": sp, "phugoid_height": ph}
+
+
+longitudinal_approximations = Approximations(
+    evaluate=_longitudinal,
+    columns=(
+        ("approx.short_period.wn", "rad/s", "short_period", "wn"),
+        ("approx.short_period.zeta", "-", "short_period", "zeta"),
+        ("approx.phugoid.wn", "rad/s", "phugoid_height", "wn"),
+        ("approx.phugoid.zeta", "-", "phugoid_height", "zeta"),
+        ("approx.phugoid.sigma", "1/s", "phugoid_height", "sigma"),
+        ("approx.height.eigenvalue", "1/s", "phugoid_height", "s1"),
+    ),
+)
+
+
+def point_values(op: Any) -> dict[str, Any]:
+    """States, controls, outputs and deck parameters of one operating point, by name."""
+    model = op.model
+    params = dict(zip(model.param_names, map(float, model.param_values), strict=True))
+    return {**params, **op.states, **op.controls, **op.outputs}
+
+
 def approximations(op: Any) -> dict[str, dict[str, Any]]:
-    """Both approximations at one operating point, as plain floats/lists.
+    """The model's approximations at one operating point, as plain floats/lists.
 
     Parameters
     ----------
@@ -189,54 +248,29 @@ def approximations(op: Any) -> dict[str, dict[str, Any]]:
     -------
     dict
         ``{"short_period": {...}, "phugoid_height": {...}}`` with the matrices as
-        lists, eigenvalues as ``[re, im]`` pairs and the notes.
+        lists, eigenvalues as ``[re, im]`` pairs and the notes (empty if the model
+        declares no approximations).
     """
-    model = op.model
-    out = op.outputs
-    p = model.param
-    sp = short_period_terms(
-        V=op.states["V"],
-        rho=out["rho"],
-        T=out["T"],
-        m=p("mass.m"),
-        Iyy=p("mass.Iyy"),
-        S=p("geometry.S"),
-        c=p("geometry.c"),
-        rate_scale=out["rate_scale"],
-        CL_alpha=p("aero.CL.alpha"),
-        CL_q=p("aero.CL.q"),
-        CL_elevator=p("aero.CL.elevator"),
-        Cm_alpha=p("aero.Cm.alpha"),
-        Cm_q=p("aero.Cm.q"),
-        Cm_elevator=p("aero.Cm.elevator"),
-    )
-    ph = phugoid_terms(
-        V=op.states["V"],
-        E=out["L_over_D"],
-        rho_H=out["rho_H"],
-        alpha=op.states["alpha"],
-        alpha_F=p("propulsion.alpha_F"),
-        n_V=p("propulsion.n_V"),
-        n_rho=p("propulsion.n_rho"),
-    )
+    approx = op.model.spec.approximations
+    if approx is None:
+        return {}
+    groups = approx.evaluate(point_values(op))
+    out = {name: _plain(group) for name, group in groups.items()}
+    if "short_period" in out:
+        out["short_period"].update(states=["q", "alpha"], note=SHORT_PERIOD_NOTE)
+    if "phugoid_height" in out:
+        out["phugoid_height"].update(states=["V/V_E", "H", "gamma"], note=ENGINE_NOTE)
+    return out
 
-    def plain(d: dict[str, np.ndarray]) -> dict[str, Any]:
-        res: dict[str, Any] = {}
-        for k, v in d.items():
-            v = np.asarray(v)
-            if np.iscomplexobj(v):
-                res[k] = [[float(e.real), float(e.imag)] for e in v.ravel()]
-            elif v.ndim == 0:
-                res[k] = float(v)
-            else:
-                res[k] = v.tolist()
-        return res
 
-    return {
-        "short_period": {**plain(sp), "states": ["q", "alpha"], "note": SHORT_PERIOD_NOTE},
-        "phugoid_height": {
-            **plain(ph),
-            "states": ["V/V_E", "H", "gamma"],
-            "note": ENGINE_NOTE,
-        },
-    }
+def _plain(d: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    res: dict[str, Any] = {}
+    for k, v in d.items():
+        v = np.asarray(v)
+        if np.iscomplexobj(v):
+            res[k] = [[float(e.real), float(e.imag)] for e in v.ravel()]
+        elif v.ndim == 0:
+            res[k] = float(v)
+        else:
+            res[k] = v.tolist()
+    return res

@@ -188,12 +188,19 @@ class FlyingQualities(Strict):
     category: Choice("A", "B", "C") = "B"
 
 
+def _model_name(value: Any) -> str:
+    """A registered model plug-in (:func:`symflight.eom.register`)."""
+    from .eom import names
+
+    return Choice(*names()).__metadata__[0].func(value)
+
+
 class DeckSpec(Strict):
     """The whole deck, top level."""
 
     name: str
     description: str = ""
-    model: Choice("longitudinal") = "longitudinal"
+    model: Annotated[str, PlainValidator(_model_name)] = "longitudinal"
     mass: Mass
     geometry: Geometry
     aero: Aero
@@ -242,6 +249,11 @@ class Deck:
     def name(self) -> str:
         """The aircraft's name (``name`` key)."""
         return self.spec.name
+
+    @property
+    def tree(self) -> Any:
+        """The YAML tree it was validated from (with key lines), or None."""
+        return self._tree
 
     @functools.cached_property
     def values(self) -> dict[str, Any]:

@@ -1,12 +1,29 @@
-"""MIL-F-8785C flying-quality limits and Level assessment.
+"""MIL-F-8785C flying-quality limits, criteria and Levels.
 
-The limits of MIL-F-8785C (5 November 1980) are held as *data*: every number is
-one row of :data:`LIMITS`, a :class:`Limit` that names the criterion, the
-quantity, the Level, the allowed range, the paragraph and figure/table it comes
-from, and the flight-phase categories and airplane classes it applies to.  The
-assessment functions only read that table, so further criteria (lateral-
-directional: Dutch roll 3.3.1.1, roll mode 3.3.1.2, spiral 3.3.1.3) are added by
-appending rows and a thin function that calls the same evaluator.
+Two tables hold the specification and everything else reads them:
+
+* :data:`LIMITS` -- the numbers of MIL-F-8785C (5 November 1980), one :class:`Limit`
+  a row: the criterion, the quantity, the Level, the allowed range, the paragraph and
+  figure/table it comes from, and the flight-phase categories and airplane classes it
+  applies to.
+* :data:`CRITERIA` -- one :class:`Criterion` per criterion, in order: its paragraph,
+  title and the mode family it judges; the values it is evaluated on and where they
+  come from (a mode figure such as ``"short_period.zeta"`` or a model output such as
+  ``"n_alpha"``); the quantities its rows limit, with units; the vectorised function
+  that computes them; which points are assessable; which derived quantities become
+  study columns; whether it depends on the category and the class.
+
+:func:`evaluate` is the one evaluator: for arrays of points it gives the Level, the
+deciding limit (row, side, value, margin) and the failed limit.  The single-point
+:class:`Verdict` functions (:func:`short_period_damping`, :func:`short_period_frequency`,
+:func:`phugoid_damping`, :func:`assess_longitudinal`) are its N = 1 case;
+:func:`assess` gives a study its Level columns without naming criteria;
+:func:`point_verdicts` and :func:`limits_table` give a report its verdicts and its
+limit table; :func:`short_period_chart` draws the rows.  A further criterion
+(lateral-directional: Dutch roll 3.3.1.1, roll mode 3.3.1.2, spiral 3.3.1.3) is its
+rows in :data:`LIMITS` and one :class:`Criterion` with its function; a limit that
+rises with another quantity (the Dutch-roll ζ_dω_nd minimum with ω_nd²|φ/β|_d) is a
+row with an ``offset`` that the function computes.
 
 Longitudinal criteria covered:
 
@@ -17,39 +34,55 @@ Longitudinal criteria covered:
 * ``phugoid_damping`` -- 3.2.1.2, on ``zeta_p`` (Levels 1 and 2) and on the time
   to double amplitude ``T2`` [s] (Level 3).
 
-A Level is an int: 1, 2, 3, or 4 meaning "worse than Level 3".  All limits are
-inclusive ("at least", "at most"); a value within a relative 1e-9 of a limit is
-taken as on it, so that points computed exactly on a boundary (e.g. from
-``omega = sqrt(CAP * n_alpha)``) are not lost to round-off.
+A Level is an int: 1, 2, 3, or 4 meaning "worse than Level 3" (0 in arrays where a
+point cannot be assessed).  All limits are inclusive ("at least", "at most"); a value
+within a relative 1e-9 of a limit is taken as on it, so that points computed exactly
+on a boundary (e.g. from ``omega = sqrt(CAP * n_alpha)``) are not lost to round-off.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
 from itertools import pairwise
 from typing import Any
 
+import numpy as np
+from numpy.typing import ArrayLike
+
 __all__ = [
     "AIRPLANE_CLASSES",
+    "CRITERIA",
     "FLIGHT_PHASE_CATEGORIES",
     "LEVEL_NAMES",
     "LIMITS",
+    "NOT_ASSESSED",
     "QUANTITY_UNITS",
     "WORSE_THAN_LEVEL_3",
     "ChartLine",
     "ChartRegion",
+    "Criterion",
+    "Evaluation",
     "Limit",
+    "LimitChoice",
     "ShortPeriodChart",
     "Verdict",
+    "assess",
     "assess_longitudinal",
+    "criteria_for",
+    "evaluate",
     "limits_for",
+    "limits_table",
     "phugoid_damping",
+    "point_values",
+    "point_verdicts",
     "short_period_chart",
     "short_period_damping",
     "short_period_frequency",
+    "study_columns",
     "time_to_double",
+    "time_to_double_array",
     "worst_level",
 ]
 
@@ -62,6 +95,9 @@ FLIGHT_PHASE_CATEGORIES: tuple[str, ...] = ("A", "B", "C")
 WORSE_THAN_LEVEL_3 = 4
 """The Level number used for "worse than Level 3"."""
 
+NOT_ASSESSED = 0
+"""The Level number of a point that cannot be assessed (in arrays only)."""
+
 LEVEL_NAMES: Mapping[int, str] = {
     1: "Level 1",
     2: "Level 2",
@@ -69,18 +105,9 @@ LEVEL_NAMES: Mapping[int, str] = {
     WORSE_THAN_LEVEL_3: "worse than Level 3",
 }
 
-QUANTITY_UNITS: Mapping[str, str] = {
-    "zeta_sp": "",
-    "CAP": "g^-1 s^-2",
-    "omega_sp": "rad/s",
-    "n_alpha": "g/rad",
-    "zeta_p": "",
-    "T2": "s",
-}
-"""Units of each quantity named in :data:`LIMITS` ("" for dimensionless)."""
-
 _REL_TOL = 1e-9
 _LEVELS = (1, 2, 3)
+_LN2 = math.log(2.0)
 
 
 @dataclass(frozen=True)
@@ -90,9 +117,10 @@ class Limit:
     Parameters
     ----------
     criterion : str
-        Criterion the limit belongs to, e.g. ``"short_period_damping"``.
+        Criterion the limit belongs to, a key of :data:`CRITERIA`, e.g.
+        ``"short_period_damping"``.
     quantity : str
-        Name of the limited quantity, a key of :data:`QUANTITY_UNITS`.
+        Name of the limited quantity, one of the criterion's ``quantities``.
     level : int
         The Level (1, 2 or 3) this limit is a requirement of.
     minimum, maximum : float or None
@@ -105,6 +133,9 @@ class Limit:
         Flight-phase categories the limit applies to.
     classes : tuple of str
         Airplane classes the limit applies to.
+    offset : str or None
+        A quantity of the criterion added to both bounds at each point (a limit that
+        rises with another quantity); ``None`` (every row today) for fixed bounds.
     """
 
     criterion: str
@@ -116,12 +147,20 @@ class Limit:
     source: str
     categories: tuple[str, ...] = FLIGHT_PHASE_CATEGORIES
     classes: tuple[str, ...] = AIRPLANE_CLASSES
+    offset: str | None = None
 
     def applies_to(self, category: str | None, airplane_class: str | None) -> bool:
         """Whether the limit applies; ``None`` for either argument matches any."""
         return (category is None or category in self.categories) and (
             airplane_class is None or airplane_class in self.classes
         )
+
+    @property
+    def unit(self) -> str:
+        """Unit of the limited quantity, from its criterion ("" if dimensionless)."""
+        crit = CRITERIA.get(self.criterion)
+        units = crit.quantities if crit is not None else QUANTITY_UNITS
+        return units.get(self.quantity, "")
 
     def describe(
         self, bound: str, category: str | None = None, airplane_class: str | None = None
@@ -144,15 +183,16 @@ class Limit:
         if value is None:
             raise ValueError(f"limit has no {bound} bound")
         op = ">=" if bound == "min" else "<="
-        unit = QUANTITY_UNITS.get(self.quantity, "")
+        unit = self.unit
         where = [self.paragraph]
         if category is not None and self.categories != FLIGHT_PHASE_CATEGORIES:
             where.append(f"Cat {category}")
         if airplane_class is not None and self.classes != AIRPLANE_CLASSES:
             where.append(f"Class {airplane_class}")
         unit_text = f" {unit}" if unit else ""
+        rise = f" + {self.offset}" if self.offset else ""
         return (
-            f"Level {self.level} requires {self.quantity} {op} {value:g}{unit_text}"
+            f"Level {self.level} requires {self.quantity} {op} {value:g}{rise}{unit_text}"
             f" ({', '.join(where)})"
         )
 
@@ -217,6 +257,145 @@ the Level N rows of a quantity also meets its Level N+1 rows.
 """
 
 
+# ---------------------------------------------------------------------- criteria
+QuantityFunction = Callable[[Mapping[str, Any]], Mapping[str, Any]]
+"""``f(inputs) -> quantities``: the limited quantities from the criterion's inputs."""
+
+
+@dataclass(frozen=True, eq=False)
+class Criterion:
+    """One flying-quality criterion: what it judges, on what, and how.
+
+    Attributes
+    ----------
+    name : str
+        Key in :data:`CRITERIA` and in :attr:`Limit.criterion`, e.g.
+        ``"short_period_damping"``.
+    paragraph : str
+        MIL-F-8785C paragraph, e.g. ``"3.2.2.1.2"`` (the paragraph of all its rows).
+    title : str
+        Words for people, e.g. ``"Short-period damping"``.
+    family : str
+        The mode family it judges (``"short_period"``, ``"phugoid"``).
+    inputs : mapping of str to str
+        Its input names (in order; the names its single-point errors use) and where
+        each comes from: a mode figure ``"<family>.<figure>"`` (``"short_period.zeta"``,
+        ``"phugoid.wn"``) or a model output name (``"n_alpha"``).
+    quantities : mapping of str to str
+        The quantities ``compute`` returns, in order, with their units ("" for
+        dimensionless); its rows limit some of them, the others are shown beside.
+    compute : callable
+        ``compute(inputs) -> {quantity: value}``, written with NumPy operations so that
+        it takes arrays (from :func:`assess`) and floats (from the single-point
+        functions) alike.
+    positive : tuple of str
+        Inputs that must be > 0 for a point to be assessable (all must be finite).
+    columns : mapping of str to str
+        Derived quantities that become study columns (``fq.<quantity>``), with the
+        column unit.
+    by_category, by_class : bool
+        Whether its rows (and so its Levels) depend on the flight-phase category and
+        on the airplane class.
+    """
+
+    name: str
+    paragraph: str
+    title: str
+    family: str
+    inputs: Mapping[str, str]
+    quantities: Mapping[str, str]
+    compute: QuantityFunction
+    positive: tuple[str, ...] = ()
+    columns: Mapping[str, str] = field(default_factory=dict)
+    by_category: bool = False
+    by_class: bool = False
+
+
+def time_to_double_array(zeta: ArrayLike, omega_n: ArrayLike) -> np.ndarray:
+    """Time to double amplitude of second-order modes [s], for arrays (no checks).
+
+    Parameters
+    ----------
+    zeta : array_like
+        Damping ratios.
+    omega_n : array_like
+        Undamped natural frequencies [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``ln 2 / |zeta * omega_n|`` where -1 < zeta < 0; ``ln 2 / lambda`` with
+        ``lambda = omega_n * (|zeta| + sqrt(zeta**2 - 1))``, the faster divergent root,
+        where zeta <= -1; ``inf`` where zeta >= 0 (NaN from NaN inputs).
+    """
+    zeta, omega_n = np.asarray(zeta, float), np.asarray(omega_n, float)
+    with np.errstate(all="ignore"):
+        osc = -zeta * omega_n
+        fast = omega_n * (-zeta + np.sqrt(zeta * zeta - 1.0))
+        rate = np.where(zeta > -1.0, osc, fast)
+        return np.where(zeta >= 0.0, np.inf, _LN2 / rate)
+
+
+def _short_period_damping(x: Mapping[str, Any]) -> dict[str, Any]:
+    return {"zeta_sp": x["zeta"]}
+
+
+def _short_period_frequency(x: Mapping[str, Any]) -> dict[str, Any]:
+    omega, n_alpha = x["omega_sp"], x["n_alpha"]
+    return {"CAP": omega**2 / n_alpha, "omega_sp": omega, "n_alpha": n_alpha}
+
+
+def _phugoid_damping(x: Mapping[str, Any]) -> dict[str, Any]:
+    zeta, omega = x["zeta"], x["omega_n"]
+    return {"zeta_p": zeta, "omega_p": omega, "T2": time_to_double_array(zeta, omega)}
+
+
+CRITERIA: dict[str, Criterion] = {
+    c.name: c
+    for c in (
+        Criterion(
+            name="short_period_damping",
+            paragraph="3.2.2.1.2",
+            title="Short-period damping",
+            family="short_period",
+            inputs={"zeta": "short_period.zeta"},
+            quantities={"zeta_sp": ""},
+            compute=_short_period_damping,
+            by_category=True,
+        ),
+        Criterion(
+            name="short_period_frequency",
+            paragraph="3.2.2.1.1",
+            title="Short-period frequency",
+            family="short_period",
+            inputs={"omega_sp": "short_period.wn", "n_alpha": "n_alpha"},
+            quantities={"CAP": "g^-1 s^-2", "omega_sp": "rad/s", "n_alpha": "g/rad"},
+            compute=_short_period_frequency,
+            positive=("omega_sp", "n_alpha"),
+            columns={"CAP": "1/(g s^2)"},
+            by_category=True,
+            by_class=True,
+        ),
+        Criterion(
+            name="phugoid_damping",
+            paragraph="3.2.1.2",
+            title="Phugoid damping",
+            family="phugoid",
+            inputs={"zeta": "phugoid.zeta", "omega_n": "phugoid.wn"},
+            quantities={"zeta_p": "", "omega_p": "rad/s", "T2": "s"},
+            compute=_phugoid_damping,
+            positive=("omega_n",),
+        ),
+    )
+}
+"""Every criterion, in order; :data:`LIMITS` holds their rows."""
+
+QUANTITY_UNITS: Mapping[str, str] = {
+    q: unit for crit in CRITERIA.values() for q, unit in crit.quantities.items()
+}
+"""Units of every quantity of :data:`CRITERIA` ("" for dimensionless)."""
+
+
 # ------------------------------------------------------------------ validation
 def _check_category(category: Any) -> str:
     if category not in FLIGHT_PHASE_CATEGORIES:
@@ -242,6 +421,37 @@ def _finite(name: str, value: Any, *, positive: bool = False) -> float:
         kind = "a positive finite" if positive else "a finite"
         raise ValueError(f"{name} must be {kind} number, got {value!r}")
     return x
+
+
+def _criterion(name: str) -> Criterion:
+    try:
+        return CRITERIA[name]
+    except KeyError:
+        known = ", ".join(CRITERIA)
+        raise ValueError(f"unknown criterion {name!r}; known criteria are: {known}") from None
+
+
+def _context(
+    crit: Criterion, category: str | None, airplane_class: str | None
+) -> tuple[str | None, str | None]:
+    """The category and class a criterion is judged in (None where it does not depend)."""
+    category = _check_category(category) if crit.by_category else None
+    airplane_class = _check_class(airplane_class) if crit.by_class else None
+    return category, airplane_class
+
+
+def _row_indices(
+    criterion: str, category: str | None, airplane_class: str | None, level: int | None = None
+) -> tuple[int, ...]:
+    rows = [i for i, row in enumerate(LIMITS) if row.criterion == criterion]
+    if not rows:
+        names = sorted({row.criterion for row in LIMITS})
+        raise ValueError(f"unknown criterion {criterion!r}; known criteria are: {', '.join(names)}")
+    return tuple(
+        i
+        for i in rows
+        if LIMITS[i].applies_to(category, airplane_class) and level in (None, LIMITS[i].level)
+    )
 
 
 def limits_for(
@@ -278,26 +488,19 @@ def limits_for(
         _check_category(category)
     if airplane_class is not None:
         _check_class(airplane_class)
-    rows = tuple(row for row in LIMITS if row.criterion == criterion)
-    if not rows:
-        names = sorted({row.criterion for row in LIMITS})
-        raise ValueError(f"unknown criterion {criterion!r}; known criteria are: {', '.join(names)}")
-    return tuple(
-        row
-        for row in rows
-        if row.applies_to(category, airplane_class) and (level is None or row.level == level)
-    )
+    return tuple(LIMITS[i] for i in _row_indices(criterion, category, airplane_class, level))
 
 
 # --------------------------------------------------------------------- verdicts
 @dataclass(frozen=True)
 class Verdict:
-    """The Level a criterion gives, and the limits that decide it.
+    """The Level a criterion gives at one point, and the limits that decide it.
 
     Attributes
     ----------
     criterion : str
-        ``"short_period_damping"``, ``"short_period_frequency"`` or ``"phugoid_damping"``.
+        ``"short_period_damping"``, ``"short_period_frequency"`` or ``"phugoid_damping"``
+        (a key of :data:`CRITERIA`).
     paragraph : str
         MIL-F-8785C paragraph of the criterion.
     quantity : str
@@ -385,96 +588,361 @@ class Verdict:
         }
 
 
-@dataclass(frozen=True)
-class _Check:
-    """One side of one limit checked against a value."""
-
-    limit: Limit
-    bound: str
-    value: float
-    limit_value: float
-    margin: float
-    met: bool
-
-    @property
-    def closeness(self) -> float:
-        if math.isinf(self.value):
-            return math.inf if self.met else -math.inf
-        if self.value != 0.0:
-            return self.margin / abs(self.value)
-        return 0.0 if self.margin == 0.0 else math.copysign(math.inf, self.margin)
+# -------------------------------------------------------------------- evaluator
+_BOUNDS = np.array(["min", "max", ""])
 
 
-def _checks(limit: Limit, value: float) -> list[_Check]:
-    out = []
-    for bound, bound_value in (("min", limit.minimum), ("max", limit.maximum)):
-        if bound_value is None:
-            continue
-        margin = value - bound_value if bound == "min" else bound_value - value
-        met = margin >= -_REL_TOL * max(abs(bound_value), abs(value))
-        out.append(
-            _Check(limit, bound, value, bound_value, max(margin, 0.0) if met else margin, met)
-        )
-    return out
+@dataclass(frozen=True, eq=False)
+class LimitChoice:
+    """One side of one limit chosen at each point (the deciding or the failed limit).
 
-
-def _evaluate(
-    criterion: str,
-    values: Mapping[str, float],
-    category: str | None,
-    airplane_class: str | None,
-) -> Verdict:
-    """Level of ``values`` against the :data:`LIMITS` rows of ``criterion``.
-
-    The Level is the smallest N whose rows are all met by ``values``; each row
-    is checked against ``values[row.quantity]``.
+    Attributes
+    ----------
+    row : numpy.ndarray of int
+        Index into :data:`LIMITS`; -1 where there is none (not assessable, or Level 1
+        for the failed limit).
+    bound : numpy.ndarray of str
+        ``"min"`` or ``"max"``; ``""`` where there is none.
+    value : numpy.ndarray
+        Value of the limited quantity (NaN where none).
+    limit_value : numpy.ndarray
+        The bound at that point (NaN where none).
+    margin : numpy.ndarray
+        Signed distance from ``value`` to ``limit_value``, positive on the allowed side
+        (0 for a value inside by less than the 1e-9 tolerance); NaN where none.
     """
-    rows = limits_for(criterion, category=category, airplane_class=airplane_class)
-    by_level = {
-        n: [c for row in rows if row.level == n for c in _checks(row, values[row.quantity])]
-        for n in _LEVELS
-    }
-    for n in _LEVELS:
-        if not by_level[n]:
-            raise LookupError(
-                f"no Level {n} limits for {criterion}, Cat {category}, Class {airplane_class}"
-            )
-    level = next((n for n in _LEVELS if all(c.met for c in by_level[n])), WORSE_THAN_LEVEL_3)
 
-    def pick(checks: Iterable[_Check]) -> _Check:
-        return min(checks, key=lambda c: c.closeness)
+    row: np.ndarray
+    bound: np.ndarray
+    value: np.ndarray
+    limit_value: np.ndarray
+    margin: np.ndarray
 
-    if level <= 3:
-        deciding = pick(by_level[level])
-    else:
-        deciding = pick(c for c in by_level[3] if not c.met)
-    failed = None if level == 1 else pick(c for c in by_level[level - 1] if not c.met)
+    def limit(self, i: int) -> Limit | None:
+        """The :class:`Limit` chosen at point ``i`` (None where there is none)."""
+        k = int(self.row[i])
+        return None if k < 0 else LIMITS[k]
 
-    def text(c: _Check) -> str:
-        return c.limit.describe(c.bound, category, airplane_class)
 
-    return Verdict(
-        criterion=criterion,
-        paragraph=rows[0].paragraph,
-        quantity=deciding.limit.quantity,
-        value=deciding.value,
-        level=level,
-        level_name=LEVEL_NAMES[level],
-        limit=text(deciding),
-        limit_value=deciding.limit_value,
-        margin=deciding.margin,
-        failed_limit=None if failed is None else text(failed),
-        failed_quantity=None if failed is None else failed.limit.quantity,
-        failed_value=None if failed is None else failed.value,
-        failed_limit_value=None if failed is None else failed.limit_value,
-        failed_margin=None if failed is None else failed.margin,
-        category=category,
-        airplane_class=airplane_class,
-        inputs=tuple((k, float(v)) for k, v in values.items() if math.isfinite(v)),
+@dataclass(frozen=True, eq=False)
+class _Table:
+    """The bounds of one criterion in one category and class, one check a bound.
+
+    ``K`` checks sorted by Level (stably: within a Level, :data:`LIMITS` order, ``min``
+    before ``max``), so that each Level is a slice and ties go to the earlier row.
+    """
+
+    row: np.ndarray  # (K,) index into LIMITS
+    upper: np.ndarray  # (K,) 1 for a max bound, 0 for a min
+    checks: tuple[tuple[str, float, bool, str | None], ...]  # (quantity, bound, upper, offset)
+    levels: tuple[slice, ...]  # the checks of Level 1, 2, 3
+
+
+_TABLES: dict[tuple[str, str | None, str | None], tuple[tuple[Limit, ...], _Table]] = {}
+
+
+def _table(criterion: str, category: str | None, airplane_class: str | None) -> _Table:
+    """The checks of a criterion, built once per :data:`LIMITS` table."""
+    key = (criterion, category, airplane_class)
+    cached = _TABLES.get(key)
+    if cached is not None and cached[0] is LIMITS:
+        return cached[1]
+    checks = []
+    for i in _row_indices(criterion, category, airplane_class):
+        row = LIMITS[i]
+        for side, bound in enumerate((row.minimum, row.maximum)):
+            if bound is not None:
+                checks.append((row.level, i, side, float(bound), row.quantity, row.offset))
+    checks.sort(key=lambda c: c[0])
+    levels = []
+    for lvl in _LEVELS:
+        mine = [k for k, c in enumerate(checks) if c[0] == lvl]
+        if not mine:
+            where = f"{criterion}, Cat {category}, Class {airplane_class}"
+            raise LookupError(f"no Level {lvl} limits for {where}")
+        levels.append(slice(mine[0], mine[-1] + 1))
+    table = _Table(
+        row=np.array([c[1] for c in checks], dtype=int),
+        upper=np.array([c[2] for c in checks], dtype=int),
+        checks=tuple((c[4], c[3], bool(c[2]), c[5]) for c in checks),
+        levels=tuple(levels),
     )
+    _TABLES[key] = (LIMITS, table)
+    return table
 
 
-# -------------------------------------------------------------------- criteria
+@dataclass(frozen=True, eq=False)
+class _Checks:
+    """Every check of a :class:`_Table` at every point: ``(K, N)`` arrays.
+
+    ``value``, ``limit`` and ``margin`` (positive on the allowed side; < 0 where met
+    within the tolerance) are kept only for choosing the deciding and failed limits.
+    """
+
+    table: _Table
+    met: np.ndarray
+    value: np.ndarray | None = None
+    limit: np.ndarray | None = None
+    margin: np.ndarray | None = None
+
+
+def _checks(table: _Table, quantities: Mapping[str, np.ndarray], n: int, keep: bool) -> _Checks:
+    """Check every bound at every point, one bound at a time (N-long temporaries)."""
+    shape = (len(table.checks), n)
+    met = np.empty(shape, dtype=bool)
+    if keep:
+        values, limits, margins = np.empty(shape), np.empty(shape), np.empty(shape)
+    with np.errstate(invalid="ignore"):
+        for k, (name, bound, upper, offset) in enumerate(table.checks):
+            value = quantities[name]
+            limit = bound if offset is None else bound + quantities[offset]
+            margin = limit - value if upper else value - limit
+            met[k] = margin >= -_REL_TOL * np.maximum(abs(limit), np.abs(value))
+            if keep:
+                values[k], limits[k], margins[k] = value, limit, margin
+    if not keep:
+        return _Checks(table, met)
+    return _Checks(table, met, values, limits, margins)
+
+
+def _levels(checks: _Checks, n: int) -> np.ndarray:
+    """The smallest Level N whose checks are all met (4 if none), at every point."""
+    level = np.full(n, WORSE_THAN_LEVEL_3)
+    met = checks.met
+    for lvl, rows in zip(reversed(_LEVELS), reversed(checks.table.levels), strict=True):
+        level = np.where(met[rows].all(axis=0), lvl, level)
+    return level
+
+
+def _closeness(value: np.ndarray, margin: np.ndarray, met: np.ndarray) -> np.ndarray:
+    """``margin / |value|``: how near each check is to failing (negative: failed)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        close = margin / np.abs(value)
+    on_zero = np.where(margin == 0.0, 0.0, np.copysign(np.inf, margin))
+    close = np.where(value == 0.0, on_zero, close)
+    return np.where(np.isinf(value), np.where(met, np.inf, -np.inf), close)
+
+
+def _choose(checks: _Checks, margin: np.ndarray, k: np.ndarray) -> list[LimitChoice]:
+    """The checks ``k[j]`` (one per point, -1 for none) as :class:`LimitChoice` s."""
+    none = k < 0
+    kk = np.maximum(k, 0)
+    cols = np.arange(k.shape[1])
+    table = checks.table
+    assert checks.value is not None and checks.limit is not None
+    row, bound = table.row[kk], _BOUNDS[table.upper[kk]]
+    value, limit, margin = checks.value[kk, cols], checks.limit[kk, cols], margin[kk, cols]
+    if none.any():
+        row[none], bound[none] = -1, ""
+        for a in (value, limit, margin):
+            a[none] = np.nan
+    return [LimitChoice(*parts) for parts in zip(row, bound, value, limit, margin, strict=True)]
+
+
+def _decide(checks: _Checks, level: np.ndarray) -> list[LimitChoice]:
+    """Deciding and failed checks (nearest, most violated; ties to the earlier row)."""
+    assert checks.value is not None and checks.margin is not None
+    met = checks.met
+    margin = np.where(met, np.maximum(checks.margin, 0.0), checks.margin)  # 0 within tolerance
+    close = _closeness(checks.value, margin, met)
+    nearest = np.zeros((WORSE_THAN_LEVEL_3 + 1, level.size), dtype=int)
+    violated = np.zeros_like(nearest)
+    for lvl, rows in zip(_LEVELS, checks.table.levels, strict=True):
+        nearest[lvl] = rows.start + np.argmin(close[rows], axis=0)
+        violated[lvl] = rows.start + np.argmin(np.where(met[rows], np.inf, close[rows]), axis=0)
+    nearest[WORSE_THAN_LEVEL_3] = violated[3]
+    cols = np.arange(level.size)
+    deciding = np.where(level > 0, nearest[level, cols], -1)
+    failed = np.where(level >= 2, violated[np.maximum(level - 1, 0), cols], -1)
+    return _choose(checks, margin, np.stack([deciding, failed]))
+
+
+def _column(value: Any, n: int | None) -> np.ndarray:
+    """A scalar or 1-d array as a float array of length n (n None: its own length)."""
+    a = np.asarray(value, dtype=float)
+    if a.ndim > 1:
+        raise ValueError(f"inputs must be scalars or 1-d arrays, found shape {a.shape}")
+    if a.ndim == 0 or (a.size == 1 and n is not None and n != 1):
+        return np.full(1 if n is None else n, a.reshape(-1)[0])
+    if n is not None and a.size != n:
+        raise ValueError(f"inputs must have one length, found {a.size} and {n}")
+    return a
+
+
+def _arrays(inputs: Mapping[str, Any], names: Iterable[str]) -> dict[str, np.ndarray]:
+    raw = {name: np.asarray(inputs[name], dtype=float) for name in names}
+    n = max(a.size if a.ndim else 1 for a in raw.values())
+    return {name: _column(a, n) for name, a in raw.items()}
+
+
+def _assessable(crit: Criterion, arrays: Mapping[str, np.ndarray]) -> np.ndarray:
+    """Points whose inputs are all finite, and > 0 where the criterion says so."""
+    ok = np.ones(len(next(iter(arrays.values()))), dtype=bool)
+    for name, a in arrays.items():
+        ok &= np.isfinite(a)
+        if name in crit.positive:
+            ok &= a > 0.0
+    return ok
+
+
+def _quantities(
+    crit: Criterion, inputs: Mapping[str, Any], arrays: Mapping[str, np.ndarray], scalar: bool
+) -> dict[str, np.ndarray]:
+    """The criterion's quantities as length-N arrays.
+
+    A single point with valid inputs is computed on Python floats, so that it gets
+    exactly the numbers of scalar arithmetic (``x**2`` of a float is C ``pow``, of an
+    array a multiplication: they differ in the last bit for about 0.1 % of values).
+    """
+    n = len(next(iter(arrays.values())))
+    args = {k: float(inputs[k]) for k in crit.inputs} if scalar else arrays
+    with np.errstate(all="ignore"):
+        raw = crit.compute(args)
+    return {q: _column(v, n) for q, v in raw.items()}
+
+
+@dataclass(frozen=True, eq=False)
+class Evaluation:
+    """One criterion judged at N points.
+
+    Attributes
+    ----------
+    criterion : str
+        Key of :data:`CRITERIA`.
+    category, airplane_class : str or None
+        Context judged in (None where the criterion does not depend on it).
+    quantities : mapping of str to numpy.ndarray
+        The criterion's quantities at every point (meaningless where not assessable).
+    assessable : numpy.ndarray of bool
+        Points whose inputs are finite (and > 0 where the criterion requires it).
+    level : numpy.ndarray of int
+        1, 2, 3 or 4; 0 (:data:`NOT_ASSESSED`) where not assessable.
+    deciding, failed : LimitChoice or None
+        The deciding and the failed limit at every point; None unless evaluated with
+        ``detail=True``.
+    """
+
+    criterion: str
+    category: str | None
+    airplane_class: str | None
+    quantities: Mapping[str, np.ndarray]
+    assessable: np.ndarray
+    level: np.ndarray
+    deciding: LimitChoice | None = None
+    failed: LimitChoice | None = None
+
+    def verdict(self, i: int = 0) -> Verdict:
+        """The :class:`Verdict` at point ``i``.
+
+        Raises
+        ------
+        ValueError
+            If the point is not assessable or the evaluation has no detail.
+        """
+        if self.deciding is None or self.failed is None:
+            raise ValueError("verdict() needs an evaluation with detail=True")
+        if not self.assessable[i]:
+            raise ValueError(f"point {i} of {self.criterion} is not assessable")
+        level = int(self.level[i])
+        deciding, failed = self.deciding.limit(i), self.failed.limit(i)
+        assert deciding is not None
+
+        def text(limit: Limit, choice: LimitChoice) -> str:
+            return limit.describe(str(choice.bound[i]), self.category, self.airplane_class)
+
+        def number(choice: LimitChoice, name: str) -> float | None:
+            return None if failed is None else float(getattr(choice, name)[i])
+
+        return Verdict(
+            criterion=self.criterion,
+            paragraph=CRITERIA[self.criterion].paragraph,
+            quantity=deciding.quantity,
+            value=float(self.deciding.value[i]),
+            level=level,
+            level_name=LEVEL_NAMES[level],
+            limit=text(deciding, self.deciding),
+            limit_value=float(self.deciding.limit_value[i]),
+            margin=float(self.deciding.margin[i]),
+            failed_limit=None if failed is None else text(failed, self.failed),
+            failed_quantity=None if failed is None else failed.quantity,
+            failed_value=number(self.failed, "value"),
+            failed_limit_value=number(self.failed, "limit_value"),
+            failed_margin=number(self.failed, "margin"),
+            category=self.category,
+            airplane_class=self.airplane_class,
+            inputs=tuple(
+                (q, float(v[i])) for q, v in self.quantities.items() if math.isfinite(v[i])
+            ),
+        )
+
+
+def evaluate(
+    criterion: str,
+    inputs: Mapping[str, ArrayLike],
+    category: str | None = None,
+    airplane_class: str | None = None,
+    *,
+    detail: bool = True,
+) -> Evaluation:
+    """Judge one criterion at N points against its :data:`LIMITS` rows.
+
+    The Level is the smallest N whose rows are all met (each row checked against its
+    quantity, both bounds inclusive with a 1e-9 relative tolerance), 4 if Level 3 is
+    not met, 0 where the point is not assessable.  With ``detail``, the deciding
+    limit is, for Level N <= 3, the Level N bound nearest to the value; for Level 4
+    the Level 3 bound most violated; the failed limit (Level >= 2) is the most
+    violated Level N-1 bound.  Nearness is ``margin / |value|``; ties go to the
+    earlier row (and ``min`` before ``max``).
+
+    Parameters
+    ----------
+    criterion : str
+        Key of :data:`CRITERIA`.
+    inputs : mapping of str to array_like
+        The criterion's inputs by its own input names (``Criterion.inputs`` keys):
+        scalars or 1-d arrays of one length.
+    category, airplane_class : str or None
+        Required where the criterion depends on them, ignored otherwise.
+    detail : bool
+        Also choose the deciding and failed limits (the Levels alone are faster).
+
+    Returns
+    -------
+    Evaluation
+
+    Raises
+    ------
+    ValueError
+        If the criterion, a needed category or class is unknown, or inputs are not
+        scalars or 1-d arrays of one length.
+    LookupError
+        If a Level has no rows in this category and class.
+    """
+    crit = _criterion(criterion)
+    category, airplane_class = _context(crit, category, airplane_class)
+    table = _table(crit.name, category, airplane_class)
+    arrays = _arrays(inputs, crit.inputs)
+    ok = _assessable(crit, arrays)
+    scalar = all(np.ndim(inputs[k]) == 0 for k in crit.inputs) and bool(ok.all())
+    quantities = _quantities(crit, inputs, arrays, scalar)
+    n = len(ok)
+    checks = _checks(table, quantities, n, detail)
+    level = np.where(ok, _levels(checks, n), NOT_ASSESSED)
+    deciding, failed = _decide(checks, level) if detail else (None, None)
+    return Evaluation(crit.name, category, airplane_class, quantities, ok, level, deciding, failed)
+
+
+# ------------------------------------------------------------ single points
+def _point(
+    criterion: str, inputs: Mapping[str, Any], category: Any, airplane_class: Any
+) -> Verdict:
+    """The Verdict of one point: the category, the class, then each input is checked."""
+    crit = _criterion(criterion)
+    category, airplane_class = _context(crit, category, airplane_class)
+    x = {name: _finite(name, inputs[name], positive=name in crit.positive) for name in crit.inputs}
+    return evaluate(crit.name, x, category, airplane_class).verdict(0)
+
+
 def short_period_damping(zeta: float, category: str) -> Verdict:
     """Level of the short-period damping ratio (3.2.2.1.2, Table IV).
 
@@ -495,9 +963,7 @@ def short_period_damping(zeta: float, category: str) -> Verdict:
     ValueError
         If the category is invalid or ``zeta`` is not finite.
     """
-    category = _check_category(category)
-    values = {"zeta_sp": _finite("zeta", zeta)}
-    return _evaluate("short_period_damping", values, category, None)
+    return _point("short_period_damping", {"zeta": zeta}, category, None)
 
 
 def short_period_frequency(
@@ -531,12 +997,8 @@ def short_period_frequency(
     ValueError
         If the category or class is invalid or an input is not a positive finite number.
     """
-    category = _check_category(category)
-    airplane_class = _check_class(airplane_class)
-    omega = _finite("omega_sp", omega_sp, positive=True)
-    n_a = _finite("n_alpha", n_alpha, positive=True)
-    values = {"CAP": omega**2 / n_a, "omega_sp": omega, "n_alpha": n_a}
-    return _evaluate("short_period_frequency", values, category, airplane_class)
+    inputs = {"omega_sp": omega_sp, "n_alpha": n_alpha}
+    return _point("short_period_frequency", inputs, category, airplane_class)
 
 
 def time_to_double(zeta: float, omega_n: float) -> float:
@@ -555,17 +1017,16 @@ def time_to_double(zeta: float, omega_n: float) -> float:
         ``ln 2 / |zeta * omega_n|`` for an unstable oscillation (-1 < zeta < 0);
         ``ln 2 / lambda`` with ``lambda = omega_n * (|zeta| + sqrt(zeta**2 - 1))``,
         the faster divergent root, for zeta <= -1; ``inf`` when zeta >= 0.
-        (ln 2 = 0.693...)
+        (ln 2 = 0.693...)  See :func:`time_to_double_array` for arrays.
+
+    Raises
+    ------
+    ValueError
+        If ``zeta`` is not finite or ``omega_n`` is not a positive finite number.
     """
     zeta = _finite("zeta", zeta)
     omega_n = _finite("omega_n", omega_n, positive=True)
-    if zeta >= 0.0:
-        return math.inf
-    if zeta > -1.0:
-        rate = -zeta * omega_n
-    else:
-        rate = omega_n * (-zeta + math.sqrt(zeta * zeta - 1.0))
-    return math.log(2.0) / rate
+    return float(time_to_double_array(zeta, omega_n))
 
 
 def phugoid_damping(zeta: float, omega_n: float) -> Verdict:
@@ -592,10 +1053,7 @@ def phugoid_damping(zeta: float, omega_n: float) -> Verdict:
     ValueError
         If ``zeta`` is not finite or ``omega_n`` is not a positive finite number.
     """
-    zeta = _finite("zeta", zeta)
-    omega_n = _finite("omega_n", omega_n, positive=True)
-    values = {"zeta_p": zeta, "omega_p": omega_n, "T2": time_to_double(zeta, omega_n)}
-    return _evaluate("phugoid_damping", values, None, None)
+    return _point("phugoid_damping", {"zeta": zeta, "omega_n": omega_n}, None, None)
 
 
 def assess_longitudinal(
@@ -627,6 +1085,12 @@ def assess_longitudinal(
     -------
     list of Verdict
         Short-period damping, short-period frequency and phugoid verdicts, in that order.
+
+    Raises
+    ------
+    ValueError
+        If the class or category is invalid (the class is checked first) or an input
+        is not a valid number.
     """
     _check_class(airplane_class)
     _check_category(category)
@@ -649,6 +1113,217 @@ def worst_level(verdicts: Iterable[Verdict]) -> int:
     if not levels:
         raise ValueError("worst_level() needs at least one verdict")
     return max(levels)
+
+
+# ----------------------------------------------- studies and reports (generic)
+def _size(crits: Sequence[Criterion], values: Mapping[str, Any], size: int | None) -> int:
+    if size is not None:
+        return int(size)
+    for crit in crits:
+        for source in crit.inputs.values():
+            if values.get(source) is not None:
+                return int(np.size(values[source]))
+    raise ValueError("assess() found none of the criteria's sources in values; pass size=")
+
+
+def _source(values: Mapping[str, Any], source: str, n: int) -> np.ndarray:
+    """A source as a length-n float array; all NaN where it is missing or None."""
+    value = values.get(source)
+    if value is None:
+        return np.full(n, math.nan)
+    return _column(value, n)
+
+
+def assess(
+    criteria: Sequence[str],
+    values: Mapping[str, ArrayLike | None],
+    category: str,
+    airplane_class: str,
+    *,
+    size: int | None = None,
+) -> dict[str, np.ndarray]:
+    """Levels of several criteria at N points, and their study columns.
+
+    Parameters
+    ----------
+    criteria : sequence of str
+        Keys of :data:`CRITERIA` (e.g. a model's ``criteria``), in column order.
+    values : mapping of str to array_like or None
+        Sources by name (``"short_period.zeta"``, ``"short_period.wn"``,
+        ``"phugoid.wn"``, ``"n_alpha"`` ...), each of length N; others are ignored.
+        A missing (or None) source is not available: its criteria give Level 0.
+    category : {"A", "B", "C"}
+        Flight-phase category.
+    airplane_class : {"I", "II-L", "II-C", "III", "IV"}
+        Airplane class.
+    size : int, optional
+        N, needed only if ``values`` holds none of the sources.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        One int array per criterion (its name: Level 1-4, 0 where not assessable),
+        ``"level"`` (the worst; 0 where any criterion is not assessable), then each
+        criterion's derived ``columns`` (e.g. ``"CAP"``; NaN where not assessable), in
+        the order of :func:`study_columns`.
+
+    Raises
+    ------
+    ValueError
+        If the category, class or a criterion is unknown.
+    """
+    _check_category(category)
+    _check_class(airplane_class)
+    crits = [_criterion(name) for name in criteria]
+    n = _size(crits, values, size)
+    out: dict[str, np.ndarray] = {}
+    derived: dict[str, np.ndarray] = {}
+    ok = np.ones(n, dtype=bool)
+    worst = np.zeros(n, dtype=int)
+    for crit in crits:
+        inputs = {name: _source(values, source, n) for name, source in crit.inputs.items()}
+        ev = evaluate(crit.name, inputs, category, airplane_class, detail=False)
+        out[crit.name] = ev.level
+        ok &= ev.assessable
+        worst = np.maximum(worst, ev.level)
+        for quantity in crit.columns:
+            derived[quantity] = np.where(ev.assessable, ev.quantities[quantity], np.nan)
+    out["level"] = np.where(ok, worst, NOT_ASSESSED)
+    out.update(derived)
+    return out
+
+
+def study_columns(criteria: Sequence[str]) -> tuple[tuple[str, str, str], ...]:
+    """The columns :func:`assess` gives: ``(key, unit, words)``, in its order.
+
+    A study names them ``fq.<key>``: one Level column per criterion, ``level`` (the
+    worst), then the criteria's derived quantities (``CAP``).
+    """
+    crits = [_criterion(name) for name in criteria]
+    out = [(c.name, "Level", f"MIL-F-8785C {c.name.replace('_', ' ')} Level") for c in crits]
+    out.append(("level", "Level", "MIL-F-8785C Level"))
+    out += [(q, unit, q) for c in crits for q, unit in c.columns.items()]
+    return tuple(out)
+
+
+def criteria_for(families: Iterable[str]) -> tuple[str, ...]:
+    """Names of the criteria that judge these mode families, in :data:`CRITERIA` order."""
+    wanted = set(families)
+    return tuple(name for name, crit in CRITERIA.items() if crit.family in wanted)
+
+
+def point_values(modes: Iterable[Any], outputs: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The sources of one point by name, from its modes and its model outputs.
+
+    Parameters
+    ----------
+    modes : iterable of Mode or None
+        Labelled modes (anything with ``name`` and the figures, e.g. ``wn``, ``zeta``);
+        None entries are skipped, so a missing mode leaves its sources out.
+    outputs : mapping, optional
+        Model outputs by name (``{"n_alpha": ...}``).
+
+    Returns
+    -------
+    dict
+        ``{"short_period.zeta": ..., "short_period.wn": ..., "n_alpha": ...}``: every
+        ``"<family>.<figure>"`` source of :data:`CRITERIA` that a mode provides, and
+        the outputs.
+    """
+    values = dict(outputs or {})
+    sources = {s for crit in CRITERIA.values() for s in crit.inputs.values()}
+    for mode in modes:
+        if mode is None:
+            continue
+        for source in sources:
+            family, _, figure = source.partition(".")
+            if family == mode.name and figure:
+                values[source] = getattr(mode, figure)
+    return values
+
+
+def point_verdicts(
+    criteria: Sequence[str],
+    values: Mapping[str, Any],
+    category: str,
+    airplane_class: str,
+) -> list[dict[str, Any]]:
+    """Verdict dictionaries of several criteria at one point, as a report lists them.
+
+    Parameters
+    ----------
+    criteria : sequence of str
+        Keys of :data:`CRITERIA`, in the order to list them.
+    values : mapping of str to float or None
+        Sources by name, as for :func:`assess` but scalars (a mode's ``wn`` and
+        ``zeta``, the trim's ``n_alpha``); missing means None.
+    category, airplane_class : str
+        Flight-phase category and airplane class.
+
+    Returns
+    -------
+    list of dict
+        :meth:`Verdict.to_dict` for each criterion that can be assessed; otherwise
+        ``{"criterion", "paragraph", "level": None, "level_name": "not assessed",
+        "reason"}`` with the reason the single-point function gives (e.g. ``"omega_sp
+        must be a positive finite number, got 0.0"``).
+    """
+    out: list[dict[str, Any]] = []
+    for name in criteria:
+        crit = _criterion(name)
+        inputs = {k: values.get(source) for k, source in crit.inputs.items()}
+        try:
+            verdict = _point(name, inputs, category, airplane_class)
+        except (ValueError, TypeError) as exc:
+            out.append(
+                {
+                    "criterion": name,
+                    "paragraph": crit.paragraph,
+                    "level": None,
+                    "level_name": "not assessed",
+                    "reason": str(exc),
+                }
+            )
+            continue
+        out.append(verdict.to_dict())
+    return out
+
+
+def limits_table(
+    criteria: Sequence[str], category: str | None, airplane_class: str | None
+) -> list[dict[str, Any]]:
+    """The rows of :data:`LIMITS` that judge these criteria, as plain dictionaries.
+
+    Parameters
+    ----------
+    criteria : sequence of str
+        Keys of :data:`CRITERIA`, in order.
+    category, airplane_class : str or None
+        Keep only the rows that apply (None keeps every category or class).
+
+    Returns
+    -------
+    list of dict
+        ``{"criterion", "quantity", "unit", "level", "minimum", "maximum",
+        "paragraph", "source"}`` per row (and ``"offset"`` for a row that has one).
+    """
+    out = []
+    for name in criteria:
+        for row in limits_for(name, category=category, airplane_class=airplane_class):
+            entry = {
+                "criterion": row.criterion,
+                "quantity": row.quantity,
+                "unit": row.unit,
+                "level": row.level,
+                "minimum": row.minimum,
+                "maximum": row.maximum,
+                "paragraph": row.paragraph,
+                "source": row.source,
+            }
+            if row.offset is not None:
+                entry["offset"] = row.offset
+            out.append(entry)
+    return out
 
 
 # ----------------------------------------------------------------------- chart
@@ -779,17 +1454,14 @@ def _geom(a: float, b: float, n: int) -> list[float]:
     return pts
 
 
-def _region(
-    rows: tuple[Limit, ...],
-    x_range: tuple[float, float],
-    w_range: tuple[float, float],
-    points: int,
-) -> tuple[list[_Piece], list[_Piece], Limit | None, Limit | None]:
-    """Lower and upper boundary pieces of one Level's region, and its limit-formed sides.
+def _edges(
+    rows: tuple[Limit, ...], x_range: tuple[float, float], w_range: tuple[float, float]
+) -> tuple[list[_Edge], list[_Edge], tuple[float, float], tuple[Limit | None, Limit | None]]:
+    """Candidate lower and upper edges of one Level's region, and its n/alpha cuts.
 
-    The lower boundary is the highest of the omega_sp floor, the CAP-min line and the
-    frame; the upper one the lowest of the CAP-max line and the frame; the n/alpha
-    limits cut the sides.  Both are monotonic in n/alpha, so the region is one piece.
+    Returns the lower edges (omega_sp floors and CAP minima, limits before the frame),
+    the upper edges (CAP maxima), the n/alpha interval cut by the n/alpha limits and
+    the limits that cut it on the left and right (None where the frame does).
     """
     lowers = [_Edge("frame", w_range[0], None, "min")]
     uppers = [_Edge("frame", w_range[1], None, "max")]
@@ -807,6 +1479,22 @@ def _region(
                 continue
             edge = _Edge("const" if row.quantity == "omega_sp" else "cap", v, row, bound)
             (lowers if bound == "min" else uppers).insert(0, edge)
+    return lowers, uppers, (x_lo, x_hi), (x_lo_limit, x_hi_limit)
+
+
+def _region(
+    rows: tuple[Limit, ...],
+    x_range: tuple[float, float],
+    w_range: tuple[float, float],
+    points: int,
+) -> tuple[list[_Piece], list[_Piece], Limit | None, Limit | None]:
+    """Lower and upper boundary pieces of one Level's region, and its limit-formed sides.
+
+    The lower boundary is the highest of the omega_sp floor, the CAP-min line and the
+    frame; the upper one the lowest of the CAP-max line and the frame; the n/alpha
+    limits cut the sides.  Both are monotonic in n/alpha, so the region is one piece.
+    """
+    lowers, uppers, (x_lo, x_hi), (x_lo_limit, x_hi_limit) = _edges(rows, x_range, w_range)
     if x_lo >= x_hi:
         return [], [], x_lo_limit, x_hi_limit
     cuts = {x_lo, x_hi}
@@ -843,6 +1531,55 @@ def _region(
     left = x_lo_limit if first_x == x_lo else None
     right = x_hi_limit if last_x == x_hi else None
     return lower_pieces, upper_pieces, left, right
+
+
+def _chart_line(
+    level: int,
+    limit: Limit,
+    bound: str,
+    pts: list[tuple[float, float]],
+    category: str,
+    airplane_class: str,
+) -> ChartLine:
+    value = limit.minimum if bound == "min" else limit.maximum
+    assert value is not None
+    return ChartLine(
+        level,
+        limit.quantity,
+        bound,
+        value,
+        limit.describe(bound, category, airplane_class),
+        tuple(p[0] for p in pts),
+        tuple(p[1] for p in pts),
+    )
+
+
+def _level_chart(
+    level: int,
+    rows: tuple[Limit, ...],
+    frame: tuple[tuple[float, float], tuple[float, float]],
+    points: int,
+    context: tuple[str, str],
+) -> tuple[list[ChartLine], ChartRegion]:
+    """The lines and the region polygon of one Level of the short-period chart."""
+    lower, upper, left, right = _region(rows, frame[0], frame[1], points)
+    if not lower:
+        return [], ChartRegion(level, (), ())
+    lines = [
+        _chart_line(level, edge.limit, edge.bound, pts, *context)
+        for edge, pts in lower + upper
+        if edge.limit is not None
+    ]
+    lower_pts = [p for _, pts in lower for p in pts]
+    upper_pts = [p for _, pts in upper for p in pts]
+    for side, bound, i in ((left, "min", 0), (right, "max", -1)):
+        if side is not None:
+            x = lower_pts[i][0]
+            pts = [(x, lower_pts[i][1]), (x, upper_pts[i][1])]
+            lines.append(_chart_line(level, side, bound, pts, *context))
+    poly = lower_pts + upper_pts[::-1]
+    poly = [p for i, p in enumerate(poly) if i == 0 or p != poly[i - 1]]
+    return lines, ChartRegion(level, tuple(p[0] for p in poly), tuple(p[1] for p in poly))
 
 
 def short_period_chart(
@@ -892,49 +1629,23 @@ def short_period_chart(
         raise ValueError("n_alpha_range and omega_range must be increasing positive pairs")
     if points < 2:
         raise ValueError("points must be at least 2")
-
-    def line(level: int, limit: Limit, bound: str, pts: list[tuple[float, float]]) -> ChartLine:
-        value = limit.minimum if bound == "min" else limit.maximum
-        assert value is not None
-        return ChartLine(
-            level,
-            limit.quantity,
-            bound,
-            value,
-            limit.describe(bound, category, airplane_class),
-            tuple(p[0] for p in pts),
-            tuple(p[1] for p in pts),
-        )
-
+    criterion = CRITERIA["short_period_frequency"]
     lines: list[ChartLine] = []
     regions: list[ChartRegion] = []
     source = ""
     for level in _LEVELS:
         rows = limits_for(
-            "short_period_frequency", category=category, airplane_class=airplane_class, level=level
+            criterion.name, category=category, airplane_class=airplane_class, level=level
         )
         source = rows[0].source
-        lower, upper, left, right = _region(rows, x_range, w_range, points)
-
-        if not lower:
-            regions.append(ChartRegion(level, (), ()))
-            continue
-        for edge, pts in lower + upper:
-            if edge.limit is not None:
-                lines.append(line(level, edge.limit, edge.bound, pts))
-        lower_pts = [p for _, pts in lower for p in pts]
-        upper_pts = [p for _, pts in upper for p in pts]
-        for side, bound, i in ((left, "min", 0), (right, "max", -1)):
-            if side is not None:
-                x = lower_pts[i][0]
-                lines.append(line(level, side, bound, [(x, lower_pts[i][1]), (x, upper_pts[i][1])]))
-        poly = lower_pts + upper_pts[::-1]
-        poly = [p for i, p in enumerate(poly) if i == 0 or p != poly[i - 1]]
-        regions.append(ChartRegion(level, tuple(p[0] for p in poly), tuple(p[1] for p in poly)))
+        context = (category, airplane_class)
+        level_lines, region = _level_chart(level, rows, (x_range, w_range), points, context)
+        lines += level_lines
+        regions.append(region)
     return ShortPeriodChart(
         category,
         airplane_class,
-        "3.2.2.1.1",
+        criterion.paragraph,
         source,
         x_range,
         w_range,

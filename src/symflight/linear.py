@@ -160,9 +160,10 @@ def linearize(
     LinearModel
     """
     model = op.model
-    state_sel = select_names(
-        states, model.state_names, model.module.DEFAULT_LINEAR_STATES, "states"
-    )
+    spec = model.spec
+    if isinstance(states, str) and states.strip() in spec.state_presets:
+        states = spec.state_presets[states.strip()]
+    state_sel = select_names(states, model.state_names, spec.default_states, "states")
     input_sel = select_names(inputs, model.control_names, model.control_names, "inputs")
     A_full, B_full = model.jacobians(op.x, op.u, model.param_values)
     A_full, B_full = np.asarray(A_full), np.asarray(B_full)

@@ -10,6 +10,7 @@ when the deck is loaded.
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -17,9 +18,41 @@ import casadi as ca
 import numpy as np
 
 from . import eom as eom_registry
+from .aero import Aerodynamics, build_aerodynamics
 from .deck import Deck
+from .eom.spec import ModelSpec, TrimSpec
+from .errors import DeckError
 
-__all__ = ["Model", "build_model"]
+__all__ = ["Model", "build_model", "Compiled", "CompiledTrim"]
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledTrim:
+    """One trim specification of a model structure, as CasADi Functions and expressions.
+
+    ``z`` are the unknowns (:attr:`TrimSpec.unknowns` order), ``c`` the given condition
+    values (:attr:`TrimSpec.given` order), ``p`` the deck parameters.  IPOPT
+    (:func:`symflight.trim`) and the batch Newton solver of studies both start here.
+    """
+
+    spec: TrimSpec
+    z: ca.SX
+    c: ca.SX
+    p: ca.SX
+    x: ca.SX  # the full state assembled from (z, c, p)
+    u: ca.SX
+    r: ca.SX  # the scaled residual
+    point: ca.Function  # (z, c, p) -> (x, u)
+    residual: ca.Function  # (z, c, p) -> r
+    guess: ca.Function | None  # (c, p) -> z, if the trim has an estimate of its own
+
+    @property
+    def unknowns(self) -> tuple[str, ...]:
+        return self.spec.unknown_names
+
+    @property
+    def condition_names(self) -> tuple[str, ...]:
+        return self.spec.given
 
 
 @dataclass(frozen=True, eq=False)
@@ -29,47 +62,77 @@ class Compiled:
     f: ca.Function  # (x, u, p) -> xdot
     jacobians: ca.Function  # (x, u, p) -> (A, B)
     outputs: ca.Function  # (x, u, p) -> y
-    residual: ca.Function  # (x, u, p) -> scaled trim residual
+    residual: ca.Function  # (x, u, p) -> scaled residual of the default trim
     output_names: tuple[str, ...]
-    trim_guess: ca.Function | None = None  # (condition, p) -> trim unknowns, if the EOM has one
+    trims: dict[str, CompiledTrim] = field(default_factory=dict)
+
+
+def _by_name(names: Sequence[str], vector: ca.SX) -> dict[str, ca.SX]:
+    return {n: vector[i] for i, n in enumerate(names)}
+
+
+def _vector(names: Sequence[str], values: Mapping[str, Any]) -> ca.SX:
+    return ca.vertcat(*[values.get(n, 0.0) for n in names])
+
+
+def _compile_trim(
+    spec: ModelSpec, trim: TrimSpec, f: ca.Function, param_names: tuple[str, ...],
+    options: Mapping[str, str], aero: Aerodynamics,
+) -> CompiledTrim:
+    z = ca.SX.sym("z", len(trim.unknowns))
+    c = ca.SX.sym("condition", len(trim.given))
+    p = ca.SX.sym("p", len(param_names))
+    zs, cs, ps = _by_name(trim.unknown_names, z), _by_name(trim.given, c), _by_name(param_names, p)
+    xd, ud = trim.assemble(zs, cs, ps)
+    x, u = _vector(spec.state_names, xd), _vector(spec.control_names, ud)
+    xdot = _by_name(spec.state_names, f(x, u, p))
+    r = trim.residual(_by_name(spec.state_names, x), _by_name(spec.control_names, u), ps, xdot)
+    guess = None
+    if trim.guess is not None:
+        g = trim.guess(cs, ps, options, aero)
+        guess = ca.Function("trim_guess", [c, p], [_vector(trim.unknown_names, g)],
+                            ["condition", "p"], ["z"])
+    return CompiledTrim(
+        spec=trim, z=z, c=c, p=p, x=x, u=u, r=r,
+        point=ca.Function("point", [z, c, p], [x, u], ["z", "condition", "p"], ["x", "u"]),
+        residual=ca.Function("trim_residual", [z, c, p], [r], ["z", "condition", "p"], ["r"]),
+        guess=guess,
+    )
 
 
 @functools.lru_cache(maxsize=32)
 def _compile(
     eom_name: str, options: tuple[tuple[str, str], ...], param_names: tuple[str, ...]
 ) -> Compiled:
-    module = eom_registry.get(eom_name)
-    state_names = [s[0] for s in module.STATES]
-    control_names = [c[0] for c in module.CONTROLS]
-    x = ca.SX.sym("x", len(state_names))
-    u = ca.SX.sym("u", len(control_names))
+    spec = eom_registry.get(eom_name)
+    aero = build_aerodynamics(param_names)
+    x = ca.SX.sym("x", len(spec.states))
+    u = ca.SX.sym("u", len(spec.controls))
     p = ca.SX.sym("p", len(param_names))
-    xs = {n: x[i] for i, n in enumerate(state_names)}
-    us = {n: u[i] for i, n in enumerate(control_names)}
-    ps = {n: p[i] for i, n in enumerate(param_names)}
-    xdot_d, outputs_d = module.equations(xs, us, ps, dict(options))
-    xdot = ca.vertcat(*[xdot_d[n] for n in state_names])
-    y = ca.vertcat(*outputs_d.values())
-    r = module.trim_residual(xs, us, ps, xdot_d)
+    xs, us, ps = (_by_name(spec.state_names, x), _by_name(spec.control_names, u),
+                  _by_name(param_names, p))
+    xdot_d, outputs_d = spec.equations(xs, us, ps, dict(options), aero)
+    missing = set(spec.output_names) ^ set(outputs_d)
+    if missing:
+        raise ValueError(f"model {eom_name!r}: outputs declared and returned differ: "
+                         f"{sorted(missing)}")
+    xdot = _vector(spec.state_names, xdot_d)
+    y = _vector(spec.output_names, outputs_d)
     names = ["x", "u", "p"]
-    guess = None
-    if hasattr(module, "trim_guess"):
-        c = ca.SX.sym("condition", len(module.CONDITION))
-        cs = {n: c[i] for i, n in enumerate(module.CONDITION)}
-        g = module.trim_guess(cs, ps, dict(options))
-        guess = ca.Function(
-            "trim_guess", [c, p], [ca.vertcat(*[g[n] for n in module.TRIM_UNKNOWNS])],
-            ["condition", "p"], ["z"],
-        )
+    f = ca.Function("f", [x, u, p], [xdot], names, ["xdot"])
+    default = spec.default_trim
+    r = default.residual(xs, us, ps, xdot_d)
+    trims = {t.name: _compile_trim(spec, t, f, param_names, dict(options), aero)
+             for t in spec.trims}
     return Compiled(
-        f=ca.Function("f", [x, u, p], [xdot], names, ["xdot"]),
+        f=f,
         jacobians=ca.Function(
             "jacobians", [x, u, p], [ca.jacobian(xdot, x), ca.jacobian(xdot, u)], names, ["A", "B"]
         ),
         outputs=ca.Function("outputs", [x, u, p], [y], names, ["y"]),
         residual=ca.Function("residual", [x, u, p], [r], names, ["r"]),
-        output_names=tuple(outputs_d),
-        trim_guess=guess,
+        output_names=spec.output_names,
+        trims=trims,
     )
 
 
@@ -82,7 +145,7 @@ class Model:
     deck : Deck
         The deck it was built from (with its overrides).
     eom : str
-        The equations-of-motion kind (``longitudinal``).
+        The model plug-in's name (``longitudinal``); :attr:`spec` is its declaration.
     state_names, state_units, control_names, control_units : tuple of str
         Names and SI units, in vector order.
     param_names : tuple of str
@@ -90,7 +153,7 @@ class Model:
     f, jacobians, outputs, residual : casadi.Function
         ``f(x, u, p) -> xdot``; ``jacobians(x, u, p) -> (A, B)`` (exact, symbolic);
         ``outputs(x, u, p) -> y`` named by ``output_names``; ``residual`` the scaled
-        trim equations.
+        equations of the default trim.
     """
 
     deck: Deck
@@ -105,8 +168,8 @@ class Model:
     compiled: Compiled = field(repr=False)
 
     @property
-    def module(self) -> Any:
-        """The equations-of-motion module."""
+    def spec(self) -> ModelSpec:
+        """The model plug-in's declaration (states, conditions, families, trims …)."""
         return eom_registry.get(self.eom)
 
     @property
@@ -129,9 +192,20 @@ class Model:
     def output_names(self) -> tuple[str, ...]:
         return self.compiled.output_names
 
+    def trim_problem(self, name: str | None = None) -> CompiledTrim:
+        """The compiled trim specification ``name`` (default: the model's first)."""
+        return self.compiled.trims[self.spec.trim_spec(name).name]
+
     def param(self, path: str) -> float:
         """The value of one deck parameter (SI)."""
         return float(self.param_values[self.param_names.index(path)])
+
+    def bounds(self, trim: TrimSpec) -> tuple[np.ndarray, np.ndarray]:
+        """The deck's bounds (min, max) of a trim's unknowns."""
+        paths = [self.spec.bounds_paths(n) for n in trim.unknown_names]
+        lo = np.array([self.param(a) for a, _ in paths])
+        hi = np.array([self.param(b) for _, b in paths])
+        return lo, hi
 
     def state_vector(self, values: dict[str, float]) -> np.ndarray:
         """A state vector from ``{name: value}`` (missing names are 0)."""
@@ -165,20 +239,35 @@ class Model:
         )
 
 
-def build_model(deck: Deck) -> Model:
+def build_model(deck: Deck, model: str | None = None) -> Model:
     """Compile a deck into its CasADi model.
 
     Parameters
     ----------
     deck : Deck
         A loaded deck (see :func:`symflight.load_deck`).
+    model : str, optional
+        A registered model plug-in (:func:`symflight.eom.register`) to use instead of
+        the deck's ``model``.
 
     Returns
     -------
     Model
+
+    Raises
+    ------
+    DeckError
+        The deck lacks a value the model needs.
     """
-    module = eom_registry.get(deck.spec.model)
+    name = model or deck.spec.model
+    try:
+        spec = eom_registry.get(name)
+    except ValueError as exc:
+        raise DeckError(deck.source, "model", str(exc)) from None
     numbers = deck.numbers
+    for path in spec.requires:
+        if path not in numbers:
+            raise DeckError(deck.source, path, f"missing required key (the {name} model needs it)")
     speed = deck.spec.aero.rates.speed
     options = (
         ("altitude", deck.spec.atmosphere.altitude),
@@ -186,14 +275,14 @@ def build_model(deck: Deck) -> Model:
         ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
     )
     param_names = tuple(numbers)
-    compiled = _compile(module.NAME, options, param_names)
+    compiled = _compile(spec.name, options, param_names)
     return Model(
         deck=deck,
-        eom=module.NAME,
-        state_names=tuple(s[0] for s in module.STATES),
-        state_units=tuple(s[1] for s in module.STATES),
-        control_names=tuple(c[0] for c in module.CONTROLS),
-        control_units=tuple(c[1] for c in module.CONTROLS),
+        eom=spec.name,
+        state_names=spec.state_names,
+        state_units=tuple(s.unit for s in spec.states),
+        control_names=spec.control_names,
+        control_units=tuple(c.unit for c in spec.controls),
         param_names=param_names,
         param_values=np.array([numbers[n] for n in param_names]),
         options=options,

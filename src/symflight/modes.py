@@ -10,23 +10,35 @@ Oscillatory pairs are placed before real roots, so a statically unstable airplan
 (short period split into a fast subsidence and a divergence, phugoid and height
 mode merged into one oscillation) gets ``short_period`` = the two real roots and
 ``phugoid`` = the oscillation.
+
+This module is the single-point API; the analysis itself is the array code of
+:mod:`symflight.modal` (one implementation, here its N = 1 case, in studies
+:func:`symflight.modal.batch_modes`).
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .linear import LinearModel
+from .modal import FIGURES, IMAG_TOL, Labels, eigen, label, mode_figures, modulus
 
-__all__ = ["Mode", "modes", "eigen", "modal_response", "ModalResponse", "second_order"]
+if TYPE_CHECKING:
+    from .eom.spec import ModeFamily
 
-_LN2 = math.log(2.0)
-_IMAG_TOL = 1e-9
+__all__ = [
+    "Mode",
+    "modes",
+    "eigen",
+    "modal_response",
+    "ModalResponse",
+    "second_order",
+    "IMAG_TOL",
+]
 
 
 @dataclass(frozen=True)
@@ -113,148 +125,105 @@ class Mode:
 
 
 def second_order(eigs: Sequence[complex]) -> dict[str, float | None]:
-    """ωn, ζ, period, settling time and time to half/double of one mode's roots."""
-    eigs = list(eigs)
-    re = [e.real for e in eigs]
-    slow = min(eigs, key=lambda e: abs(e.real))
-    out: dict[str, float | None] = dict.fromkeys(
-        ("wn", "zeta", "period", "settling_time", "time_to_half", "time_to_double")
-    )
-    if len(eigs) == 2 and abs(eigs[0].imag) > _IMAG_TOL:
-        wn = abs(eigs[0])
-        out["wn"], out["zeta"] = wn, -eigs[0].real / wn
-        out["period"] = 2.0 * math.pi / abs(eigs[0].imag)
-    elif len(eigs) == 2:
-        product = re[0] * re[1]
-        if product > 0:
-            wn = math.sqrt(product)
-            out["wn"], out["zeta"] = wn, -(re[0] + re[1]) / (2.0 * wn)
-    else:
-        if abs(re[0]) > 0.0:
-            out["wn"], out["zeta"] = abs(re[0]), -math.copysign(1.0, re[0])
-    sigma = slow.real
-    if max(re) < 0:
-        out["settling_time"] = 4.6 / -sigma
-        out["time_to_half"] = _LN2 / -sigma
-    elif sigma > 0 or max(re) > 0:
-        fastest_unstable = max(re)
-        out["time_to_double"] = _LN2 / fastest_unstable
-    return out
+    """ωn, ζ, period, settling time and time to half/double of one mode's roots.
 
+    The one-mode case of :func:`symflight.modal.mode_figures`.
 
-def eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eigenvalues, right eigenvectors (columns) and participation factors (states × modes).
+    Parameters
+    ----------
+    eigs : sequence of complex
+        One root, or two (for a pair, positive imaginary part first).
 
-    ``A`` may also be a stack ``(N, n, n)``; the results are then stacked too.
+    Returns
+    -------
+    dict
+        ``{figure: value}`` for :data:`symflight.modal.FIGURES`; None where a figure
+        does not apply.
     """
-    lam, V = np.linalg.eig(A)
-    W = np.linalg.inv(V)
-    P = np.abs(np.swapaxes(W, -1, -2) * V)
-    P = P / np.maximum(P.sum(axis=-2, keepdims=True), np.finfo(float).tiny)
-    return lam, V, P
+    eigs = [complex(e) for e in eigs]
+    if len(eigs) not in (1, 2):
+        raise ValueError(f"a mode has one or two roots, found {len(eigs)}")
+    e0 = np.array([eigs[0]])
+    e1 = np.array([eigs[-1]])
+    figures = mode_figures(e0, e1, np.array([len(eigs)]))
+    return {k: _optional(figures[k].tolist()[0]) for k in FIGURES}
 
 
-def _groups(lam: np.ndarray) -> list[list[int]]:
-    used: set[int] = set()
-    groups = []
-    order = sorted(range(len(lam)), key=lambda i: (-abs(lam[i]), -lam[i].imag))
-    for i in order:
-        if i in used:
-            continue
-        used.add(i)
-        if abs(lam[i].imag) > _IMAG_TOL * max(1.0, abs(lam[i])):
-            j = min(
-                (k for k in range(len(lam)) if k not in used),
-                key=lambda k: abs(lam[k] - np.conj(lam[i])),
-            )
-            used.add(j)
-            pair = [i, j] if lam[i].imag > 0 else [j, i]
-            groups.append(pair)
-        else:
-            groups.append([i])
-    return groups
-
-
-def modes(
-    lin: LinearModel, families: dict[str, tuple[tuple[str, ...], int]] | None = None
-) -> list[Mode]:
+def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> list[Mode]:
     """Eigen-analysis and labelled modes of a linear model.
+
+    The labels come from :func:`symflight.modal.label` (the study's labelling, N = 1)
+    on the participation factors of the eigenvectors; the figures from
+    :func:`symflight.modal.mode_figures`.
 
     Parameters
     ----------
     lin : LinearModel
-    families : dict, optional
-        ``{mode name: (states, capacity)}``; default from the model's equations of
-        motion (``MODE_FAMILIES``).
+    families : sequence of ModeFamily, optional
+        Default: the model's (``lin.operating_point.model.spec.mode_families``).
 
     Returns
     -------
     list of Mode
-        Fastest first (by |λ|).
+        Labelled families, then the unlabelled groups (``mode_1`` …), sorted fastest
+        first (by |λ|; stable).
     """
     if families is None:
-        families = lin.operating_point.model.module.MODE_FAMILIES
-    names = list(lin.state_names)
+        families = lin.operating_point.model.spec.mode_families
+    families = tuple(families)
+    names = tuple(lin.state_names)
     lam, V, P = eigen(lin.A)
-    groups = _groups(lam)
-
-    def score(group: list[int], family: str) -> float:
-        states = [s for s in families[family][0] if s in names]
-        return float(sum(P[names.index(s), i] for s in states for i in group)) / len(group)
-
-    # Oscillatory pairs are placed first (best-scoring first), then the real roots fill the
-    # capacity left: a statically unstable airplane's short period splits into two real
-    # roots while the phugoid and height mode merge into a "third oscillatory mode", which
-    # is then still called the phugoid rather than left unlabelled.
-    candidates = sorted(
-        ((score(g, f), gi, f) for gi, g in enumerate(groups) for f in families),
-        key=lambda c: (len(groups[c[1]]) != 2 or abs(lam[groups[c[1]][0]].imag) <= 0.0, -c[0]),
-    )
-    capacity = {f: cap for f, (_, cap) in families.items()}
-    members: dict[str, list[int]] = {}
-    assigned: dict[int, str] = {}
-    for sc, gi, fam in candidates:
-        if gi in assigned or not sc > 0.0:  # (NaN scores are never assigned)
-            continue
-        size = len(groups[gi])
-        if capacity[fam] >= size:
-            capacity[fam] -= size
-            assigned[gi] = fam
-            members.setdefault(fam, []).append(gi)
-    result: list[Mode] = []
-    generic = 0
-    labelled: list[tuple[str, list[int]]] = []
-    for fam, gis in members.items():
-        labelled.append((fam, [i for gi in gis for i in groups[gi]]))
-    for gi, g in enumerate(groups):
-        if gi not in assigned:
-            generic += 1
-            labelled.append((f"mode_{generic}", g))
-    for name, idx in labelled:
-        eigs = tuple(complex(lam[i]) for i in idx)
-        if len(eigs) == 2 and eigs[0].imag < eigs[1].imag:
-            eigs = (eigs[1], eigs[0])
-            idx = [idx[1], idx[0]]
-        figures = second_order(eigs)
-        first = idx[0]
-        vec = V[:, first]
-        k = int(np.argmax(np.abs(vec)))
-        vec = vec / vec[k]
-        shape = {n: (float(abs(vec[j])), float(np.angle(vec[j]))) for j, n in enumerate(names)}
-        participation = {n: float(P[j, first]) for j, n in enumerate(names)}
-        result.append(
-            Mode(
-                name=name,
-                eigenvalues=eigs,
-                stable=all(e.real < 0 for e in eigs),
-                oscillatory=any(abs(e.imag) > _IMAG_TOL for e in eigs),
-                participation=participation,
-                shape=shape,
-                **figures,
-            )
+    entries = _entries(label(lam[None], P[None], names, families), families)
+    if not entries:
+        return []
+    first = [idx[0] for _, idx in entries]
+    count = np.array([len(idx) for _, idx in entries])
+    figures = mode_figures(lam[first], lam[[idx[-1] for _, idx in entries]], count)
+    figures = {k: v.tolist() for k, v in figures.items()}  # (Python floats and bools)
+    # shapes: each mode's first eigenvector, normalised to its largest component
+    vec = V[:, first]
+    vec = vec / vec[np.abs(vec).argmax(axis=0), np.arange(len(first))]
+    shapes = zip(modulus(vec).T.tolist(), np.angle(vec).T.tolist(), strict=True)
+    result = [
+        Mode(
+            name=name,
+            eigenvalues=tuple(complex(lam[i]) for i in idx),
+            stable=figures["stable"][m],
+            oscillatory=figures["oscillatory"][m],
+            participation=dict(zip(names, part, strict=True)),
+            shape=dict(zip(names, zip(*shape, strict=True), strict=True)),
+            **{key: _optional(figures[key][m]) for key in FIGURES},
         )
+        for m, ((name, idx), part, shape) in enumerate(
+            zip(entries, P[:, first].T.tolist(), shapes, strict=True)
+        )
+    ]
     result.sort(key=lambda m: -max(abs(e) for e in m.eigenvalues))
     return result
+
+
+def _optional(value: float) -> float | None:
+    return None if value != value else value  # (NaN: None)
+
+
+def _entries(labels: Labels, families: tuple[ModeFamily, ...]) -> list[tuple[str, list[int]]]:
+    """``(name, eigenvalue indices)`` of one point's modes, before sorting by |λ|.
+
+    The families in the order they were given their first group, then the groups no
+    family took, in position order, as ``mode_1``, ``mode_2`` ….
+    """
+    lead, partner, family = labels.lead[0].tolist(), labels.partner[0].tolist(), labels.family[0]
+    head, score, count = labels.head[0].tolist(), labels.score[0].tolist(), labels.count[0]
+    taken = sorted(
+        (f for f in range(len(families)) if count[f] > 0),
+        key=lambda f: (partner[head[f]] < 0, -score[f], head[f], f),
+    )
+    roots = labels.roots[0].tolist()
+    out = [(families[f].name, roots[f][: count[f]]) for f in taken]
+    free = [t for t, f in enumerate(family.tolist()) if lead[t] >= 0 and f < 0]
+    for k, t in enumerate(free, start=1):
+        out.append((f"mode_{k}", [lead[t]] + ([partner[t]] if partner[t] >= 0 else [])))
+    return out
 
 
 @dataclass(frozen=True)

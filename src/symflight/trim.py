@@ -17,16 +17,19 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from .conditions import ConditionError, resolve
+from .eom.spec import ModelSpec, TrimSpec
 from .errors import TrimError, UsageError, format_condition
-from .model import Compiled, Model
+from .model import CompiledTrim, Model
 
 __all__ = [
     "OperatingPoint",
     "trim",
-    "limit_reason",
+    "limit_reasons",
+    "relaxed_bounds",
+    "resolve_condition",
     "TRIM_TOLERANCE",
     "DEFAULT_SOLVER_OPTIONS",
-    "RELAXED_BOUNDS",
 ]
 
 #: a trim is reported as converged only if the scaled residual is at most this
@@ -41,14 +44,6 @@ DEFAULT_SOLVER_OPTIONS: dict[str, Any] = {
     "ipopt.constr_viol_tol": 1e-12,
     "ipopt.max_iter": 200,
 }
-
-#: bounds of the re-solve that explains an infeasible trim
-RELAXED_BOUNDS = {
-    "alpha": (-math.radians(60), math.radians(60)),
-    "throttle": (-20.0, 20.0),
-    "elevator": (-math.radians(80), math.radians(80)),
-}
-
 
 @dataclass(frozen=True, eq=False)
 class OperatingPoint:
@@ -83,6 +78,7 @@ class OperatingPoint:
     status: str
     iterations: int
     solve_time: float
+    trim: str = "steady"
 
     @property
     def states(self) -> dict[str, float]:
@@ -112,77 +108,40 @@ class OperatingPoint:
         }
 
     def __str__(self) -> str:
-        s, c = self.states, self.controls
+        spec = self.model.spec
+        values = {**self.states, **self.controls}
+        shown = []
+        for name in spec.trim_spec(self.trim).unknown_names:
+            signal = spec.signal(name)
+            digits = 3 if signal.shown_unit == "%" else 4
+            shown.append(f"{name}={signal.shown(values[name]):.{digits}f} {signal.shown_unit}")
         return (
             f"trim of {self.model.deck.name} at {format_condition(self.condition)}: "
-            f"alpha={math.degrees(s['alpha']):.4f} deg, throttle={100 * c['throttle']:.3f} %, "
-            f"elevator={math.degrees(c['elevator']):.4f} deg, residual={self.residual:.1e}"
+            f"{', '.join(shown)}, residual={self.residual:.1e}"
             f"{'' if self.converged else ' (NOT converged)'}"
         )
 
 
 @functools.lru_cache(maxsize=32)
-def _solver(
-    compiled: Compiled,
-    state_names: tuple[str, ...],
-    control_names: tuple[str, ...],
-    unknowns: tuple[str, ...],
-    condition_names: tuple[str, ...],
-    n_params: int,
-    options: tuple[tuple[str, Any], ...],
-) -> tuple[ca.Function, ca.Function]:
-    z = ca.SX.sym("z", len(unknowns))
-    cond = ca.SX.sym("condition", len(condition_names))
-    p = ca.SX.sym("p", n_params)
-    x, u = _assemble(z, cond, state_names, control_names, unknowns, condition_names)
-    g = compiled.residual(x, u, p)
-    nlp = {"x": z, "p": ca.vertcat(cond, p), "f": ca.SX(0), "g": g}  # square feasibility problem
-    solver = ca.nlpsol("trim", "ipopt", nlp, dict(options))
-    point = ca.Function("point", [z, cond], [x, u], ["z", "condition"], ["x", "u"])
-    return solver, point
+def _solver(problem: CompiledTrim, options: tuple[tuple[str, Any], ...]) -> ca.Function:
+    """IPOPT on the square feasibility problem r(z; c, p) = 0 of one compiled trim."""
+    nlp = {"x": problem.z, "p": ca.vertcat(problem.c, problem.p), "f": ca.SX(0), "g": problem.r}
+    return ca.nlpsol("trim", "ipopt", nlp, dict(options))
 
 
-def _assemble(z, cond, state_names, control_names, unknowns, condition_names):
-    def pick(name: str) -> Any:
-        if name in unknowns:
-            return z[unknowns.index(name)]
-        if name in condition_names:
-            return cond[condition_names.index(name)]
-        return 0.0
+def resolve_condition(model: Model, condition: Mapping[str, Any], spec: TrimSpec | None = None
+                      ) -> dict[str, float]:
+    """The condition of a trim in SI, checked against the model's vocabulary.
 
-    x = ca.vertcat(*[pick(n) for n in state_names])
-    u = ca.vertcat(*[pick(n) for n in control_names])
-    return x, u
-
-
-def _bounds(model: Model, unknowns: tuple[str, ...]) -> tuple[list[float], list[float]]:
-    lo, hi = [], []
-    for name in unknowns:
-        base = f"controls.{name}" if name in model.control_names else f"limits.{name}"
-        lo.append(model.param(base + ".min"))
-        hi.append(model.param(base + ".max"))
-    return lo, hi
-
-
-def _condition(model: Model, condition: Mapping[str, float]) -> dict[str, float]:
-    spec = model.module.CONDITION
-    unknown = set(condition) - set(spec)
-    if unknown:
-        raise UsageError(
-            "condition", f"unknown condition {sorted(unknown)[0]!r}; expected one of {list(spec)}"
-        )
-    out: dict[str, float] = {}
-    for name, default in spec.items():
-        value = condition.get(name, default)
-        if value is None:
-            raise UsageError("condition", f"missing {name!r} (expected {list(spec)})")
-        value = float(value)
-        if not math.isfinite(value):
-            raise UsageError("condition", f"expected a finite {name}, found {value}")
-        out[name] = value
-    if out.get("V", 1.0) <= 0.0:
-        raise UsageError("condition", f"expected a positive airspeed V, found {out['V']:g} m/s")
-    return out
+    Raises
+    ------
+    UsageError
+        ``condition: unknown condition 'Vel'; did you mean 'V'?`` and the like.
+    """
+    try:
+        return resolve(model.spec, condition, spec)
+    except ConditionError as exc:
+        raise UsageError("condition", exc.message) from None
 
 
 def trim(
@@ -191,20 +150,24 @@ def trim(
     *,
     initial: OperatingPoint | Mapping[str, float] | None = None,
     solver_options: Mapping[str, Any] | None = None,
+    spec: str | None = None,
     **condition_kw: float,
 ) -> OperatingPoint:
-    """Find the equilibrium (V̇ = γ̇ = q̇ = 0, q = 0) at a flight condition.
+    """Find the equilibrium of a trim specification at a flight condition.
 
     Parameters
     ----------
     model : Model
         From :func:`symflight.build_model`.
     condition : mapping, optional
-        ``{"V": 250, "H": 4000, "gamma": 0}`` in SI and radians (keywords work too).
+        ``{"V": 250, "H": 4000, "gamma": 0}`` in SI and radians, or text with units
+        (keywords work too).
     initial : OperatingPoint or mapping, optional
         Starting guess for the unknowns (``alpha``, ``throttle``, ``elevator``).
     solver_options : mapping, optional
         IPOPT/nlpsol options, merged over :data:`DEFAULT_SOLVER_OPTIONS`.
+    spec : str, optional
+        The model's trim specification (default: its first, steady flight).
 
     Returns
     -------
@@ -222,37 +185,24 @@ def trim(
     --------
     >>> op = trim(build_model(load_deck("aircraft/a310.yaml")), V=250, H=4000)
     """
-    cond = _condition(model, {**(condition or {}), **condition_kw})
-    module = model.module
-    unknowns = tuple(module.TRIM_UNKNOWNS)
-    condition_names = tuple(cond)
+    problem = model.trim_problem(spec)
+    cond = resolve_condition(model, {**(condition or {}), **condition_kw}, problem.spec)
+    c = [cond[n] for n in problem.condition_names]
     options = {**DEFAULT_SOLVER_OPTIONS, **(solver_options or {})}
-    solver, point = _solver(
-        model.compiled,
-        model.state_names,
-        model.control_names,
-        unknowns,
-        condition_names,
-        len(model.param_names),
-        tuple(sorted(options.items())),
-    )
-    lo, hi = _bounds(model, unknowns)
-    z0 = _initial_guess(model, unknowns, lo, hi, initial, [cond[n] for n in condition_names])
-    P = np.concatenate([[cond[n] for n in condition_names], model.param_values])
+    solver = _solver(problem, tuple(sorted(options.items())))
+    lo, hi = model.bounds(problem.spec)
+    z0 = _initial_guess(model, problem, lo, hi, initial, c)
+    P = np.concatenate([c, model.param_values])
 
     start = time.perf_counter()
     sol = solver(x0=z0, p=P, lbx=lo, ubx=hi, lbg=0.0, ubg=0.0)
     elapsed = time.perf_counter() - start
     stats = solver.stats()
     z = np.asarray(sol["x"]).ravel()
-    x, u = (np.asarray(v).ravel() for v in point(z, [cond[n] for n in condition_names]))
-    residual = float(np.max(np.abs(np.asarray(model.residual(x, u, model.param_values)))))
-    success = bool(stats.get("success", False))
-    converged = success and residual <= TRIM_TOLERANCE
+    x, u, residual = _evaluate(model, problem, z, c)
+    converged = bool(stats.get("success", False)) and residual <= TRIM_TOLERANCE
     if not converged:
-        raise _explain(
-            model, cond, solver, point, unknowns, condition_names, P, z0, lo, hi, stats, residual
-        )
+        raise _explain(model, problem, cond, solver, P, z0, (lo, hi), stats, residual)
     return OperatingPoint(
         model=model,
         condition=cond,
@@ -263,42 +213,57 @@ def trim(
         status=str(stats.get("return_status", "")),
         iterations=int(stats.get("iter_count", 0)),
         solve_time=elapsed,
+        trim=problem.spec.name,
     )
 
 
-def _initial_guess(model, unknowns, lo, hi, initial, condition) -> np.ndarray:
-    guess = {"alpha": 0.05, "throttle": 0.5, "elevator": 0.0}
-    if initial is None and model.compiled.trim_guess is not None:
-        z = np.asarray(model.compiled.trim_guess(condition, model.param_values)).ravel()
+def _evaluate(model: Model, problem: CompiledTrim, z: np.ndarray, c: Sequence[float]
+              ) -> tuple[np.ndarray, np.ndarray, float]:
+    """Full x, u of unknowns ``z`` and the max-norm of the scaled residual there."""
+    x, u = (np.asarray(v).ravel() for v in problem.point(z, c, model.param_values))
+    residual = float(np.max(np.abs(np.asarray(problem.residual(z, c, model.param_values)))))
+    return x, u, residual
+
+
+def _initial_guess(model, problem, lo, hi, initial, condition) -> np.ndarray:
+    guess = {k.name: k.guess for k in problem.spec.unknowns}
+    if initial is None and problem.guess is not None:
+        z = np.asarray(problem.guess(condition, model.param_values)).ravel()
         if np.all(np.isfinite(z)):
-            guess.update(zip(unknowns, map(float, z), strict=True))
+            guess.update(zip(problem.unknowns, map(float, z), strict=True))
     if isinstance(initial, OperatingPoint):
         guess.update(initial.states)
         guess.update(initial.controls)
     elif initial is not None:
         guess.update({k: float(v) for k, v in initial.items()})
-    z0 = np.array([guess.get(n, 0.0) for n in unknowns], dtype=float)
+    z0 = np.array([guess.get(n, 0.0) for n in problem.unknowns], dtype=float)
     return np.clip(z0, lo, hi)
 
 
-def _explain(
-    model, cond, solver, point, unknowns, condition_names, P, z0, lo, hi, stats, residual
-) -> TrimError:
+def relaxed_bounds(spec: TrimSpec, lo: np.ndarray, hi: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds of the re-solve that explains an infeasible trim (never inside the deck's)."""
+    rlo = np.array([k.relaxed[0] for k in spec.unknowns])
+    rhi = np.array([k.relaxed[1] for k in spec.unknowns])
+    return np.minimum(rlo, lo), np.maximum(rhi, hi)
+
+
+def _explain(model, problem, cond, solver, P, z0, bounds, stats, residual) -> TrimError:
     status = str(stats.get("return_status", ""))
-    rlo = [min(RELAXED_BOUNDS.get(n, (-1e3, 1e3))[0], lo[i]) for i, n in enumerate(unknowns)]
-    rhi = [max(RELAXED_BOUNDS.get(n, (-1e3, 1e3))[1], hi[i]) for i, n in enumerate(unknowns)]
+    lo, hi = bounds
+    rlo, rhi = relaxed_bounds(problem.spec, lo, hi)
     sol = solver(x0=z0, p=P, lbx=rlo, ubx=rhi, lbg=0.0, ubg=0.0)
     z = np.asarray(sol["x"]).ravel()
-    x, u = (np.asarray(v).ravel() for v in point(z, [cond[n] for n in condition_names]))
-    relaxed_residual = float(np.max(np.abs(np.asarray(model.residual(x, u, model.param_values)))))
+    c = [cond[n] for n in problem.condition_names]
+    relaxed_residual = _evaluate(model, problem, z, c)[2]
     if not (solver.stats().get("success", False) and relaxed_residual <= TRIM_TOLERANCE):
         return TrimError(
             cond,
             f"no equilibrium found even without the deck's limits (IPOPT: {status})",
             status,
         )
-    needs = dict(zip(unknowns, map(float, z), strict=True))
-    reason = limit_reason(unknowns, z, lo, hi)
+    needs = dict(zip(problem.unknowns, map(float, z), strict=True))
+    reason = limit_reasons(model.spec, problem.spec, z[None, :], lo[None, :], hi[None, :])[0]
     if not reason:
         return TrimError(
             cond,
@@ -309,39 +274,51 @@ def _explain(
     return TrimError(cond, reason, status, needs)
 
 
-def limit_reason(
-    unknowns: Sequence[str], z: Sequence[float], lo: Sequence[float], hi: Sequence[float]
-) -> str:
-    """Which limits an unconstrained trim ``z`` violates: ``needs throttle 1.28 (max 1)``.
+_RAD2DEG = 180.0 / math.pi  # (math.degrees multiplies by this)
+
+
+def limit_reasons(
+    model: ModelSpec, spec: TrimSpec, z: np.ndarray, lo: np.ndarray, hi: np.ndarray
+) -> list[str]:
+    """Which limits unconstrained trims violate: ``needs throttle 1.28 (max 1)``, per row.
 
     Parameters
     ----------
-    unknowns : sequence of str
-        Names of the trim unknowns (``alpha``, ``throttle``, ``elevator``).
-    z, lo, hi : sequences of float
-        The unconstrained solution and the deck's bounds (SI, radians).
+    model : ModelSpec
+        The model (whether an unknown is a state, with a ``limit``, or a control, with a
+        ``max``/``min``; angles are shown in degrees).
+    spec : TrimSpec
+        The trim whose unknowns the columns of ``z`` are.
+    z, lo, hi : numpy.ndarray
+        ``(n, n_unknowns)``: the unconstrained solutions and the deck's bounds (SI).
 
     Returns
     -------
-    str
-        The violations joined by ``"; "``; empty if ``z`` is inside the limits.
+    list of str
+        Per row, the violations joined by ``"; "``; empty where inside the limits.  The
+        violations are found on the arrays; only they are formatted.
     """
-    violations = []
-    for i, name in enumerate(unknowns):
-        value = float(z[i])
-        if value > hi[i] + 1e-9:
-            bound, word = float(hi[i]), ("limit" if name == "alpha" else "max")
-        elif value < lo[i] - 1e-9:
-            bound, word = float(lo[i]), ("limit" if name == "alpha" else "min")
-        else:
-            continue
-        if name != "throttle":
-            need, lim = _distinct(math.degrees(value), math.degrees(bound))
-            violations.append(f"needs {name} {need}° ({word} {lim}°)")
-        else:
-            need, lim = _distinct(value, bound)
-            violations.append(f"needs {name} {need} ({word} {lim})")
-    return "; ".join(violations)
+    z, lo, hi = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (z, lo, hi))
+    over = z > hi + 1e-9
+    viol = over | (z < lo - 1e-9)
+    deg = [model.signal(n).unit == "rad" for n in spec.unknown_names]
+    scale = np.where(deg, _RAD2DEG, 1.0)
+    ks, js = np.nonzero(viol)
+    value = (z[ks, js] * scale[js]).tolist()
+    bound = (np.where(over, hi, lo)[ks, js] * scale[js]).tolist()
+    heads = [
+        (f"needs {n} ", "°" if d else "",
+         ("limit", "limit") if n in model.state_names else ("max", "min"))
+        for n, d in zip(spec.unknown_names, deg, strict=True)
+    ]
+    texts = [""] * len(z)
+    for k, j, v, b, o in zip(ks.tolist(), js.tolist(), value, bound, over[ks, js].tolist(),
+                             strict=True):
+        head, unit, words = heads[j]
+        need, lim = _distinct(v, b)
+        text = f"{head}{need}{unit} ({words[0] if o else words[1]} {lim}{unit})"
+        texts[k] = f"{texts[k]}; {text}" if texts[k] else text
+    return texts
 
 
 def _distinct(value: float, limit: float) -> tuple[str, str]:

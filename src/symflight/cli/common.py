@@ -11,12 +11,11 @@ import sys
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
+from ..conditions import ConditionError, resolve
 from ..deck import Deck, load_deck
 from ..errors import UsageError
 from ..model import Model, build_model
 from ..trim import OperatingPoint, trim
-from ..units import QuantityError, parse_quantity
-from ..yamlio import suggest
 
 __all__ = [
     "add_deck_arguments",
@@ -91,27 +90,13 @@ def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
 
 def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
     """Parse ``-c`` values with units for the model's condition names (SI out)."""
-    module = model.module
-    out: dict[str, float] = {}
-    for name, value in parse_assignments(items, "-c").items():
-        if name not in module.CONDITION:
-            raise UsageError(
-                f"-c {name}={value}",
-                f"unknown condition {name!r}; {suggest(name, list(module.CONDITION))}",
-            )
-        try:
-            number = parse_quantity(value, module.CONDITION_UNITS[name])
-        except QuantityError as exc:
-            raise UsageError(f"-c {name}={value}", str(exc)) from None
-        if not math.isfinite(number):
-            raise UsageError(f"-c {name}={value}", f"expected a finite number, found {value!r}")
-        out[name] = number
-    missing = [n for n, d in module.CONDITION.items() if d is None and n not in out]
-    if missing:
-        raise UsageError(
-            "-c", f"missing flight condition {missing[0]!r} (e.g. -c {missing[0]}=...)"
-        )
-    return out
+    given = parse_assignments(items, "-c")
+    try:
+        return resolve(model.spec, given)
+    except ConditionError as exc:
+        if exc.missing:
+            raise UsageError("-c", f"{exc.message} (e.g. -c {exc.name}=...)") from None
+        raise UsageError(f"-c {exc.name}={given[exc.name]}", exc.message) from None
 
 
 def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:

@@ -1,28 +1,51 @@
-"""Equations of motion: one pluggable piece per model kind.
+"""Equations of motion: one pluggable model per kind, each declared as one object.
 
-Each module exposes ``STATES`` and ``CONTROLS`` (name, unit, description),
-``CONDITION`` (the flight-condition names a trim takes), ``TRIM_UNKNOWNS``,
-``equations(x, u, p, options)`` returning ``(xdot, outputs)`` as dicts of CasADi
-expressions, ``trim_residual(x, u, p, xdot)`` (the scaled equilibrium
-equations), ``MODE_FAMILIES`` (which states mark which mode) and, optionally,
-``trim_guess(condition, p, options)`` (a starting point for the trim).
-``longitudinal`` now; a 6-DOF body model plugs in beside it, fed by the same aero,
-propulsion and atmosphere parts.
+A model plug-in is a :class:`~symflight.eom.spec.ModelSpec` (states, controls and
+outputs with units and labels, flight conditions, mode families, trims as data,
+the equations, criteria, approximations, responses).  The registry below maps the
+deck's ``model`` value to it; :func:`register` adds one (a test or a user's
+package can plug in a model without touching symflight).  ``longitudinal`` now; a
+6-DOF body model plugs in beside it, fed by the same aerodynamics, propulsion and
+atmosphere parts.
 """
 
 from __future__ import annotations
 
-from types import ModuleType
+from .longitudinal import MODEL as LONGITUDINAL
+from .spec import ConditionVar, ModeFamily, ModelSpec, Response, Signal, TrimSpec, Unknown
 
-from . import longitudinal
+__all__ = [
+    "EOM",
+    "get",
+    "register",
+    "names",
+    "ModelSpec",
+    "Signal",
+    "ConditionVar",
+    "ModeFamily",
+    "TrimSpec",
+    "Unknown",
+    "Response",
+]
 
-__all__ = ["EOM", "get"]
-
-EOM: dict[str, ModuleType] = {"longitudinal": longitudinal}
+EOM: dict[str, ModelSpec] = {LONGITUDINAL.name: LONGITUDINAL}
 
 
-def get(name: str) -> ModuleType:
-    """The equations-of-motion module called ``name``."""
+def register(spec: ModelSpec) -> ModelSpec:
+    """Add (or replace) a model plug-in under ``spec.name``; returns it."""
+    if not isinstance(spec, ModelSpec):
+        raise TypeError(f"expected a ModelSpec, found {type(spec).__name__}")
+    EOM[spec.name] = spec
+    return spec
+
+
+def names() -> tuple[str, ...]:
+    """The registered model names."""
+    return tuple(EOM)
+
+
+def get(name: str) -> ModelSpec:
+    """The model plug-in called ``name``."""
     try:
         return EOM[name]
     except KeyError:

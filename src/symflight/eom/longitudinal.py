@@ -8,52 +8,106 @@ States ``V, gamma, q, alpha, H, x``; controls ``throttle, elevator``::
     α̇  = q − γ̇
     Ḣ  = V sin γ,   ẋ = V cos γ
 
-With C_Lα̇ ≠ 0, α̇ appears on both sides of the γ̇ equation (through L).  The
-relation is linear in α̇, so it is solved exactly and symbolically: with
-L = L|α̂̇=0 + q̄S·∂C_L/∂α̂̇·α̂̇ and α̂̇ = α̇·ℓ/(kV*), writing a = q̄S·∂C_L/∂α̂̇·ℓ/(kV*)/(mV),
-γ̇ = (γ̇₀ + a q)/(1 + a) where γ̇₀ is γ̇ without the α̇ term.
+The forces come from the force model (:mod:`symflight.forces`, fed by the
+aerodynamic terms of :mod:`symflight.aero` and :mod:`symflight.propulsion`).  With
+C_Lα̇ ≠ 0, α̇ appears on both sides of the γ̇ equation (through L).  The relation is
+linear in α̇, so it is solved exactly and symbolically: with L = L|α̂̇=0 + L_α̂̇·α̂̇
+and α̂̇ = α̇·ℓ/(kV*), writing a = L_α̂̇·ℓ/(kV*)/(mV), γ̇ = (γ̇₀ + a q)/(1 + a) where
+γ̇₀ is γ̇ without the α̇ term.
+
+The whole declaration is :data:`MODEL` (a :class:`~symflight.eom.spec.ModelSpec`).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
 import casadi as ca
+import numpy as np
 
-from ..aero import longitudinal_coefficients
+from ..approximations import longitudinal_approximations
 from ..atmosphere import G0, isa
+from ..forces import aero_forces
 from ..propulsion import thrust
+from .spec import ConditionVar, ModeFamily, ModelSpec, Response, Signal, TrimSpec, Unknown
 
-NAME = "longitudinal"
+__all__ = ["MODEL", "equations", "ALPHA_PERTURBATION_DEG", "V_PERTURBATION_FRACTION",
+           "ELEVATOR_STEP_LIFT_FRACTION"]
 
-#: (name, SI unit, description), in state-vector order
-STATES: tuple[tuple[str, str, str], ...] = (
-    ("V", "m/s", "true airspeed"),
-    ("gamma", "rad", "flight-path angle"),
-    ("q", "rad/s", "pitch rate"),
-    ("alpha", "rad", "angle of attack"),
-    ("H", "m", "altitude"),
-    ("x", "m", "horizontal distance"),
+_DEG = math.pi / 180.0
+
+STATES = (
+    Signal("V", "m/s", "true airspeed", "V", "true airspeed $V$"),
+    Signal("gamma", "rad", "flight-path angle", "γ", r"flight-path angle $\gamma$", "deg"),
+    Signal("q", "rad/s", "pitch rate", "q", "pitch rate $q$", "deg/s"),
+    Signal("alpha", "rad", "angle of attack", "α", r"angle of attack $\alpha$", "deg"),
+    Signal("H", "m", "altitude", "H", "altitude $H$"),
+    Signal("x", "m", "horizontal distance", "x", "distance $x$"),
 )
-CONTROLS: tuple[tuple[str, str, str], ...] = (
-    ("throttle", "-", "throttle setting (0...1)"),
-    ("elevator", "rad", "elevator deflection"),
+CONTROLS = (
+    Signal("throttle", "-", "throttle", "", "throttle", "%"),
+    Signal("elevator", "rad", "elevator", "δ_e", "elevator", "deg"),
 )
-#: flight-condition names a trim takes, with defaults (None = required)
-CONDITION: dict[str, float | None] = {"V": None, "H": None, "gamma": 0.0}
-CONDITION_UNITS: dict[str, str] = {"V": "speed", "H": "length", "gamma": "angle"}
-#: what a trim solves for (states, then controls)
-TRIM_UNKNOWNS: tuple[str, ...] = ("alpha", "throttle", "elevator")
-#: the default states of a linear model (x is a pure integrator with no feedback)
-DEFAULT_LINEAR_STATES: tuple[str, ...] = ("V", "gamma", "q", "alpha", "H")
-#: mode name -> (states whose participation marks it, how many eigenvalues it holds)
-MODE_FAMILIES: dict[str, tuple[tuple[str, ...], int]] = {
-    "short_period": (("q", "alpha"), 2),
-    "phugoid": (("V", "gamma"), 2),
-    "height": (("H",), 1),
-    "range": (("x",), 1),
-}
+#: stability derivatives taken from the aerodynamic expressions at the trim
+DERIVATIVES = (
+    ("CL", "alpha", "1/rad"),
+    ("CL", "q_hat", "-"),
+    ("CL", "alphadot_hat", "-"),
+    ("CL", "elevator", "1/rad"),
+    ("Cm", "alpha", "1/rad"),
+    ("Cm", "q_hat", "-"),
+    ("Cm", "alphadot_hat", "-"),
+    ("Cm", "elevator", "1/rad"),
+)
+
+
+def _derivative_name(coefficient: str, variable: str) -> str:
+    return f"{coefficient}_{variable.removesuffix('_hat')}"
+
+
+OUTPUTS = (
+    Signal("rho", "kg/m^3", "air density", "ρ", r"$\rho$"),
+    Signal("rho_H", "1/m", "density gradient (1/ρ)dρ/dH", "ρ_H", r"$\rho_H$"),
+    Signal("a", "m/s", "speed of sound", "a", "$a$"),
+    Signal("Mach", "-", "Mach number", "", "Mach number"),
+    Signal("qbar", "Pa", "dynamic pressure", "q̄", "dynamic pressure"),
+    Signal("CL", "-", "lift coefficient", "C_L", "$C_L$"),
+    Signal("CD", "-", "drag coefficient", "C_D", "$C_D$"),
+    Signal("Cm", "-", "pitching-moment coefficient", "C_m", "$C_m$"),
+    Signal("T", "N", "thrust", "T", "thrust", "kN"),
+    Signal("L", "N", "lift", "L"),
+    Signal("D", "N", "drag", "D"),
+    Signal("M_A", "N m", "aerodynamic pitching moment", "M_A"),
+    Signal("M_F", "N m", "thrust pitching moment", "M_F"),
+    Signal("alphadot", "rad/s", "rate of change of angle of attack", "α̇"),
+    Signal("theta", "rad", "pitch attitude", "θ", r"pitch attitude $\theta$", "deg"),
+    Signal("n_alpha", "g/rad", "load factor per angle of attack", "n/α", r"$n/\alpha$"),
+    Signal("L_over_D", "-", "lift-to-drag ratio", "L/D", "L/D"),
+    Signal("rate_scale", "s", "rate scale ℓ/(kV*) of q̂ = q·ℓ/(kV*)", "ℓ/(kV*)"),
+    *(
+        Signal(_derivative_name(c, v), unit, f"∂{c}/∂{v}", f"{c}_{v.removesuffix('_hat')}")
+        for c, v, unit in DERIVATIVES
+    ),
+    Signal("n_V", "-", "thrust speed exponent (V/T)∂T/∂V", "n_V"),
+    Signal("n_rho", "-", "thrust density exponent (ρ/T)∂T/∂ρ", "n_ρ"),
+    Signal("alpha_F", "rad", "thrust inclination", "α_F", r"$\alpha_F$", "deg"),
+)
+
+CONDITIONS = (
+    ConditionVar("V", "speed", "airspeed", positive=True, symbol="V", tex="true airspeed $V$"),
+    ConditionVar("H", "length", "altitude", symbol="H", tex="altitude $H$"),
+    ConditionVar("gamma", "angle", "flight-path angle", 0.0, symbol="γ",
+                 tex=r"flight-path angle $\gamma$"),
+)
+
+MODE_FAMILIES = (
+    ModeFamily("short_period", "short period", ("q", "alpha"), 2, "short-period"),
+    ModeFamily("phugoid", "phugoid", ("V", "gamma"), 2),
+    ModeFamily("height", "height mode", ("H",), 1, "height-mode"),
+    ModeFamily("range", "range mode", ("x",), 1, "range-mode"),
+)
 
 
 def equations(
@@ -61,6 +115,7 @@ def equations(
     u: Mapping[str, ca.SX],
     p: Mapping[str, ca.SX],
     options: Mapping[str, Any],
+    aero: Any,
 ) -> tuple[dict[str, ca.SX], dict[str, ca.SX]]:
     """State derivatives and named outputs as CasADi expressions.
 
@@ -74,46 +129,39 @@ def equations(
         Structural deck choices settled at load: ``altitude`` ("geopotential" or
         "geometric"), ``rate_speed`` ("reference" or "airspeed"), ``rate_length``
         ("c" or "b").
+    aero : Aerodynamics
+        The deck's aerodynamic terms (:func:`symflight.aero.build_aerodynamics`).
 
     Returns
     -------
     xdot : dict
         ``{state name: derivative}``.
     outputs : dict
-        Named auxiliary signals (rho, a, Mach, qbar, CL, CD, Cm, T, L, D, M_A, M_F,
-        alphadot, theta, n_alpha, L_over_D, residual scale factors).
+        The signals of :data:`OUTPUTS`.
     """
     V, gamma, q, alpha, H = x["V"], x["gamma"], x["q"], x["alpha"], x["H"]
-    throttle, elevator = u["throttle"], u["elevator"]
-    m, Iyy, S, c = p["mass.m"], p["mass.Iyy"], p["geometry.S"], p["geometry.c"]
+    m, Iyy = p["mass.m"], p["mass.Iyy"]
 
     atm = isa(H, options["altitude"])
     rho = atm.density
-    rho_H = ca.jacobian(rho, H) / rho  # (1/ρ) dρ/dH, exact
     qbar = 0.5 * rho * V**2
-
-    length = c if options["rate_length"] == "c" else p["geometry.b"]
-    v_star = V if options["rate_speed"] == "airspeed" else p["aero.rates.speed"]
-    rate_scale = length / (p["aero.rates.factor"] * v_star)  # q̂ = q * rate_scale
-
-    prop = thrust(p, throttle, V, rho)
+    rate_scale = _rate_scale(V, p, options)  # q̂ = q * rate_scale
+    prop = thrust(p, u["throttle"], V, rho)
     T, alpha_F = prop.T, prop.alpha_F
 
-    # Solve the α̇ implicit relation exactly: the coefficients are affine in α̂̇.
+    # Solve the α̇ implicit relation exactly: the forces are affine in α̂̇.
     adh = ca.SX.sym("alphadot_hat")
-    coeffs = longitudinal_coefficients(p, alpha, elevator, q * rate_scale, adh)
-    CL_0 = ca.substitute(coeffs.CL, adh, 0)
-    CL_adh = ca.jacobian(coeffs.CL, adh)
-    gdot_0 = (qbar * S * CL_0 + T * ca.sin(alpha + alpha_F)) / (m * V) - G0 * ca.cos(gamma) / V
-    a = qbar * S * CL_adh * rate_scale / (m * V)
+    variables = {"alpha": alpha, "elevator": u["elevator"], "q_hat": q * rate_scale}
+    forces = aero_forces(aero, p, {**variables, "alphadot_hat": adh}, qbar)
+    L_0 = ca.substitute(forces.L, adh, 0)
+    L_adh = ca.jacobian(forces.L, adh)
+    gdot_0 = (L_0 + T * ca.sin(alpha + alpha_F)) / (m * V) - G0 * ca.cos(gamma) / V
+    a = L_adh * rate_scale / (m * V)
     gamma_dot = (gdot_0 + a * q) / (1 + a)
     alpha_dot = q - gamma_dot
 
-    CL, CD, Cm = (ca.substitute(expr, adh, alpha_dot * rate_scale) for expr in coeffs)
-    L = qbar * S * CL
-    D = qbar * S * CD
-    M_A = qbar * S * c * Cm
-
+    variables["alphadot_hat"] = alpha_dot * rate_scale
+    L, D, M_A, coeffs = _substituted(forces, adh, variables["alphadot_hat"])
     xdot = {
         "V": (T * ca.cos(alpha + alpha_F) - D) / m - G0 * ca.sin(gamma),
         "gamma": gamma_dot,
@@ -122,15 +170,16 @@ def equations(
         "H": V * ca.sin(gamma),
         "x": V * ca.cos(gamma),
     }
+    derivs = aero.derivatives(p, variables, [(c, v) for c, v, _ in DERIVATIVES])
     outputs = {
         "rho": rho,
-        "rho_H": rho_H,
+        "rho_H": ca.jacobian(rho, H) / rho,  # (1/ρ) dρ/dH, exact
         "a": atm.speed_of_sound,
         "Mach": V / atm.speed_of_sound,
         "qbar": qbar,
-        "CL": CL,
-        "CD": CD,
-        "Cm": Cm,
+        "CL": coeffs["CL"],
+        "CD": coeffs["CD"],
+        "Cm": coeffs["Cm"],
         "T": T,
         "L": L,
         "D": D,
@@ -138,62 +187,187 @@ def equations(
         "M_F": prop.M_F,
         "alphadot": alpha_dot,
         "theta": gamma + alpha,
-        "L_over_D": CL / CD,
-        # n/α = q̄ S C_Lα / W in g per radian (from the deck derivative at trim)
-        "n_alpha": qbar * S * p["aero.CL.alpha"] / (m * G0),
+        "L_over_D": coeffs["CL"] / coeffs["CD"],
+        # n/α = q̄ S C_Lα / W in g per radian (C_Lα from the aerodynamics at the trim)
+        "n_alpha": qbar * p["geometry.S"] * derivs[("CL", "alpha")] / (m * G0),
         "rate_scale": rate_scale,
     }
+    for (c, v), d in derivs.items():
+        outputs[_derivative_name(c, v)] = d
+    outputs.update(_thrust_exponents(p, V, rho))
+    outputs["alpha_F"] = alpha_F
     return xdot, outputs
 
 
-def trim_residual(
-    x: Mapping[str, ca.SX],
-    u: Mapping[str, ca.SX],
-    p: Mapping[str, ca.SX],
-    xdot: Mapping[str, ca.SX],
+def _substituted(forces: Any, symbol: ca.SX, value: ca.SX) -> tuple[Any, ...]:
+    """L, D, M_A and the coefficients with ``symbol`` replaced by ``value``."""
+    L, D, M_A = (ca.substitute(f, symbol, value) for f in forces[:3])
+    coeffs = {k: ca.substitute(v, symbol, value) for k, v in forces.coefficients.items()}
+    return L, D, M_A, coeffs
+
+
+def _rate_scale(V: ca.SX, p: Mapping[str, ca.SX], options: Mapping[str, Any]) -> ca.SX:
+    """ℓ/(kV*) of the deck's rate convention (q̂ = q·ℓ/(kV*))."""
+    length = p["geometry.c"] if options["rate_length"] == "c" else p["geometry.b"]
+    v_star = V if options["rate_speed"] == "airspeed" else p["aero.rates.speed"]
+    return length / (p["aero.rates.factor"] * v_star)
+
+
+def _thrust_exponents(p: Mapping[str, ca.SX], V: ca.SX, rho: ca.SX) -> dict[str, ca.SX]:
+    """The full-throttle thrust's local exponents n_V = (V/T)∂T/∂V, n_ρ = (ρ/T)∂T/∂ρ."""
+    v, r = ca.SX.sym("V"), ca.SX.sym("rho")
+    full = thrust(p, 1.0, v, r).T
+    exps = ca.vertcat(v * ca.jacobian(full, v) / full, r * ca.jacobian(full, r) / full)
+    exps = ca.substitute(exps, ca.vertcat(v, r), ca.vertcat(V, rho))
+    return {"n_V": exps[0], "n_rho": exps[1]}
+
+
+# --------------------------------------------------------------------------- the trim
+def _assemble(
+    z: Mapping[str, ca.SX], c: Mapping[str, ca.SX], p: Mapping[str, ca.SX]
+) -> tuple[dict[str, ca.SX], dict[str, ca.SX]]:
+    """Steady flight: V, H, γ given, q = 0; α, throttle, elevator solved for."""
+    x = {"V": c["V"], "gamma": c["gamma"], "alpha": z["alpha"], "H": c["H"]}
+    return x, {"throttle": z["throttle"], "elevator": z["elevator"]}
+
+
+def _residual(
+    x: Mapping[str, ca.SX], u: Mapping[str, ca.SX], p: Mapping[str, ca.SX], xdot: Any
 ) -> ca.SX:
     """The equilibrium equations, made dimensionless: V̇/g, γ̇·V/g, q̇·I_yy/(m g c).
 
     Zero at a trim (then α̇ = 0 too, since q = 0).
     """
-    V = x["V"]
     return ca.vertcat(
         xdot["V"] / G0,
-        xdot["gamma"] * V / G0,
+        xdot["gamma"] * x["V"] / G0,
         xdot["q"] * p["mass.Iyy"] / (p["mass.m"] * G0 * p["geometry.c"]),
     )
 
 
-def trim_guess(
-    condition: Mapping[str, ca.SX], p: Mapping[str, ca.SX], options: Mapping[str, Any]
+def _guess(
+    condition: Mapping[str, ca.SX], p: Mapping[str, ca.SX], options: Mapping[str, Any], aero: Any
 ) -> dict[str, ca.SX]:
-    """A close starting point for the trim unknowns, from the linear derivatives.
+    """A close starting point for the trim unknowns, from the aerodynamics at α = δe = 0.
 
     Lift balances the weight's normal component (C_L* = mg cos γ/(q̄S)), thrust
     balances drag plus the weight's along-track component, and the aerodynamic moment
-    balances the thrust's; the thrust's share of the lift is neglected.  Not the trim,
-    but close to it (a few 1e-4 rad for the shipped decks), so Newton needs fewer steps.
+    balances the thrust's; the thrust's share of the lift is neglected.  α and δe
+    solve the coefficients' linearisation at α = δe = 0 (exact for linear
+    derivatives).  Not the trim, but close to it (a few 1e-4 rad for the shipped
+    decks), so Newton needs fewer steps.
     """
     V, H, gamma = condition["V"], condition["H"], condition["gamma"]
     m, S, c = p["mass.m"], p["geometry.S"], p["geometry.c"]
     rho = isa(H, options["altitude"]).density
     qS = 0.5 * rho * V**2 * S
     CL = m * G0 * ca.cos(gamma) / qS
-    D = qS * (p["aero.CD.zero"] + p["aero.CD.k1"] * CL + p["aero.CD.k2"] * CL**2)
-    T = D + m * G0 * ca.sin(gamma)  # thrust along the path, before the inclination
-    alpha_F = p["propulsion.alpha_F"]
-    arm = p["propulsion.z_F"] * ca.cos(alpha_F) + p["propulsion.x_F"] * ca.sin(alpha_F)
-    Cm = -arm * T / (qS * c)  # the aerodynamic moment that balances the thrust's
-    CLa, CLd, CL0 = p["aero.CL.alpha"], p["aero.CL.elevator"], p["aero.CL.zero"]
-    Cma, Cmd, Cm0 = p["aero.Cm.alpha"], p["aero.Cm.elevator"], p["aero.Cm.zero"]
+    at_zero = {"alpha": 0.0, "elevator": 0.0, "q_hat": 0.0, "alphadot_hat": 0.0}
+    zero = aero.coefficients(p, at_zero)
+    d = aero.derivatives(p, at_zero, [(k, v) for k in ("CL", "Cm") for v in ("alpha", "elevator")])
+    CLa, CLd, Cma, Cmd = (d[k] for k in (("CL", "alpha"), ("CL", "elevator"),
+                                         ("Cm", "alpha"), ("Cm", "elevator")))
     det = CLa * Cmd - CLd * Cma
     safe = ca.if_else(det == 0, 1.0, det)
-    alpha = ca.if_else(det == 0, 0.05, ((CL - CL0) * Cmd - CLd * (Cm - Cm0)) / safe)
-    elevator = ca.if_else(det == 0, 0.0, (CLa * (Cm - Cm0) - Cma * (CL - CL0)) / safe)
-    full = (
-        p["propulsion.T_max"]
-        * (rho / p["propulsion.rho_0"]) ** p["propulsion.n_rho"]
-        * (V / p["propulsion.V_0"]) ** p["propulsion.n_V"]
-    )
-    throttle = T / (full * ca.cos(alpha + alpha_F))
+
+    def solve(Cm: ca.SX) -> tuple[ca.SX, ca.SX]:
+        dCL, dCm = CL - zero["CL"], Cm - zero["Cm"]
+        alpha = ca.if_else(det == 0, 0.05, (dCL * Cmd - CLd * dCm) / safe)
+        elevator = ca.if_else(det == 0, 0.0, (CLa * dCm - Cma * dCL) / safe)
+        return alpha, elevator
+
+    alpha, elevator = solve(0.0 * CL)  # first the lift alone: the drag at C_L*
+    CD = aero.coefficients(p, {**at_zero, "alpha": alpha, "elevator": elevator})["CD"]
+    T = qS * CD + m * G0 * ca.sin(gamma)  # thrust along the path, before the inclination
+    prop = thrust(p, 1.0, V, rho)
+    alpha, elevator = solve(-prop.M_F / prop.T * T / (qS * c))  # M_A balances M_F
+    throttle = T / (prop.T * ca.cos(alpha + prop.alpha_F))
     return {"alpha": alpha, "throttle": throttle, "elevator": elevator}
+
+
+STEADY = TrimSpec(
+    name="steady",
+    title="steady straight flight (level or climbing)",
+    given=("V", "H", "gamma"),
+    unknowns=(
+        Unknown("alpha", 0.05, (-60 * _DEG, 60 * _DEG), math.pi / 2),
+        Unknown("throttle", 0.5, (-20.0, 20.0), 1e3),
+        Unknown("elevator", 0.0, (-80 * _DEG, 80 * _DEG), math.pi / 2),
+    ),
+    assemble=_assemble,
+    residual=_residual,
+    guess=_guess,
+)
+
+
+# --------------------------------------------------------------------------- responses
+#: initial angle-of-attack perturbation of the first time response (degrees)
+ALPHA_PERTURBATION_DEG = 1.0
+#: initial airspeed perturbation of the second time response, as a fraction of V_E
+V_PERTURBATION_FRACTION = 0.04
+#: the elevator step is sized for a quasi-steady lift change of this fraction of the trim C_L
+ELEVATOR_STEP_LIFT_FRACTION = 0.05
+
+
+def _alpha_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, float]] | None:
+    if "alpha" not in lin.state_names:
+        return None
+    return {"alpha": math.radians(ALPHA_PERTURBATION_DEG)}, {}
+
+
+def _speed_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, float]] | None:
+    if "V" not in lin.state_names:
+        return None
+    return {"V": float(f"{V_PERTURBATION_FRACTION * op.states['V']:.2g}")}, {}
+
+
+def _elevator_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, float]] | None:
+    """Elevator step (rad) for a quasi-steady lift change of ELEVATOR_STEP_LIFT_FRACTION · C_L.
+
+    The α it needs, Δα = fraction · C_L / C_Lα, is turned into elevator with the
+    quasi-steady gain of the (q, α) block of the core's A and B (nose up: Δα > 0),
+    then rounded to two significant digits in degrees.
+    """
+    names = lin.state_names
+    if not {"q", "alpha"} <= set(names) or "elevator" not in lin.input_names:
+        return None
+    idx = [names.index("q"), names.index("alpha")]
+    A_sp = lin.A[np.ix_(idx, idx)]
+    b = lin.B[idx, lin.input_names.index("elevator")]
+    try:
+        gain = -np.linalg.solve(A_sp, b)[1]  # Δα_ss per radian of elevator
+    except np.linalg.LinAlgError:
+        return None
+    out = op.outputs
+    cl_alpha = out["CL_alpha"]
+    target = ELEVATOR_STEP_LIFT_FRACTION * abs(out["CL"]) / cl_alpha if cl_alpha else 0.0
+    target = max(target, math.radians(0.05))
+    if gain == 0.0 or not math.isfinite(gain):
+        return None
+    step_deg = math.degrees(target / gain)
+    return {}, {"elevator": math.radians(float(f"{step_deg:.2g}"))}
+
+
+MODEL = ModelSpec(
+    name="longitudinal",
+    title="longitudinal (V, γ, q, α, H, x)",
+    states=STATES,
+    controls=CONTROLS,
+    outputs=OUTPUTS,
+    conditions=CONDITIONS,
+    mode_families=MODE_FAMILIES,
+    # the default states of a linear model (x is a pure integrator with no feedback)
+    default_states=("V", "gamma", "q", "alpha", "H"),
+    trims=(STEADY,),
+    equations=equations,
+    requires=("mass.m", "mass.Iyy", "geometry.S", "geometry.c"),
+    criteria=("short_period_damping", "short_period_frequency", "phugoid_damping"),
+    approximations=longitudinal_approximations,
+    trim_table=("V", "H", "gamma", "Mach", "qbar", "rho", "alpha", "theta", "elevator", "throttle",
+                "T", "CL", "CD", "L_over_D", "n_alpha"),
+    responses=(
+        Response("alpha", "Initial angle-of-attack perturbation", _alpha_response),
+        Response("V", "Initial airspeed perturbation", _speed_response),
+        Response("elevator", "Elevator step (held, throttle fixed)", _elevator_response),
+    ),
+)

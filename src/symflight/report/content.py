@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..flying_qualities import CRITERIA
+
 __all__ = [
     "Heading",
     "Paragraph",
@@ -22,21 +24,16 @@ __all__ = [
     "MODE_TITLES",
 ]
 
+#: the longitudinal model's mode titles (a report reads its own model's from its data)
 MODE_TITLES = {"short_period": "Short period", "phugoid": "Phugoid", "height": "Height mode",
                "range": "Range"}
-
-_STATE_LABELS = {"V": ("V", "m/s"), "gamma": ("γ", "deg"), "q": ("q", "deg/s"),
-                 "alpha": ("α", "deg"), "H": ("H", "m"), "x": ("x", "m")}
+_UNIT_TEXT = {"-": "–", "kg/m^3": "kg/m³"}
 _QUANTITY = {"zeta_sp": "ζ_sp", "CAP": "CAP", "omega_sp": "ω_sp", "n_alpha": "n/α",
              "zeta_p": "ζ_p", "T2": "T₂", "omega_p": "ω_p"}
 _UNIT = {"g^-1 s^-2": "g⁻¹ s⁻²", "rad/s": "rad/s", "g/rad": "g/rad", "s": "s", "": ""}
 _APPROX_QUANTITY = {"omega_n": "ω_n", "zeta": "ζ", "Re lambda": "Re λ", "Im lambda": "Im λ",
                     "lambda": "λ"}
-_CRITERIA = {
-    "short_period_damping": "Short-period damping",
-    "short_period_frequency": "Short-period frequency",
-    "phugoid_damping": "Phugoid damping",
-}
+_CRITERIA = {name: c.title for name, c in CRITERIA.items()}
 
 
 @dataclass(frozen=True)
@@ -130,6 +127,27 @@ def _pretty_limit(text: str | None) -> str:
     return text
 
 
+def mode_titles(data: dict[str, Any]) -> dict[str, str]:
+    """``{mode: title}`` of the report's model (capitalised), from its declaration."""
+    families = data.get("declaration", {}).get("families")
+    if families is None:
+        return dict(MODE_TITLES)
+    return {f["name"]: f["title"][:1].upper() + f["title"][1:] for f in families}
+
+
+def _signal(data: dict[str, Any], name: str) -> dict[str, str]:
+    signals = data.get("declaration", {}).get("signals", {})
+    return signals.get(name, {"name": name, "label": name, "symbol": name, "unit": "",
+                              "display": ""})
+
+
+def _shown(sig: dict[str, str], value: float) -> float:
+    """A value (SI) in the unit the declaration says people read it in."""
+    factor = {("rad", "deg"): 180.0 / math.pi, ("rad/s", "deg/s"): 180.0 / math.pi,
+              ("-", "%"): 100.0, ("N", "kN"): 1e-3}
+    return value * factor.get((sig["unit"], sig["display"]), 1.0)
+
+
 def _figure(data: dict[str, Any], name: str) -> list[Block]:
     for fig in data.get("figures", []):
         if fig["name"] == name:
@@ -144,24 +162,30 @@ def _figures_with_prefix(data: dict[str, Any], prefix: str) -> list[Block]:
 
 def condition_text(data: dict[str, Any]) -> str:
     """``V = 250 m/s, H = 4000 m`` (and γ when not zero) for titles and headlines."""
-    ts = data["trim_summary"]
-    text = f"V = {fmt(ts['V'])} m/s, H = {fmt(ts['H'], 6)} m"
-    if ts["gamma_deg"]:
-        text += f", γ = {fmt(ts['gamma_deg'])}°"
-    return text
+    parts = []
+    for name, value in data["condition"].items():
+        sig = _signal(data, name)
+        shown = _shown(sig, value)
+        if sig["display"] == "deg":
+            if shown:
+                parts.append(f"{sig['symbol']} = {fmt(shown)}°")
+            continue
+        parts.append(f"{sig['symbol']} = {fmt(shown, 6)} {sig['display']}")
+    return ", ".join(parts)
 
 
 # ----------------------------------------------------------------- sections
 def _summary(data: dict[str, Any]) -> list[Block]:
     fq = data["flying_qualities"]
-    modes = {m["name"]: m for m in data["modes"]}
+    titles = mode_titles(data)
     parts = []
-    sp, ph = modes.get("short_period"), modes.get("phugoid")
-    if sp:
-        parts.append(f"short period ω_n {fmt(sp['wn'])} rad/s, ζ {fmt(sp['zeta'], 3)}")
-    if ph:
-        parts.append(f"phugoid T {fmt(ph['period'])} s, ζ {fmt(ph['zeta'], 3)}")
-    unstable = [MODE_TITLES.get(m["name"], m["name"]) for m in data["modes"] if not m["stable"]]
+    for m in data["modes"]:  # the oscillations, fastest first: frequency or period, damping
+        if m["name"] in titles and m["oscillatory"] and m["wn"]:
+            title = titles[m["name"]].lower()
+            what = (f"ω_n {fmt(m['wn'])} rad/s" if m["period"] < 20.0 else
+                    f"T {fmt(m['period'])} s")
+            parts.append(f"{title} {what}, ζ {fmt(m['zeta'], 3)}")
+    unstable = [titles.get(m["name"], m["name"]) for m in data["modes"] if not m["stable"]]
     stability = ("all modes stable" if not unstable else "UNSTABLE: " + ", ".join(unstable))
     levels = "; ".join(
         f"{_CRITERIA.get(v['criterion'], v['criterion'])} {v['level_name']}"
@@ -169,8 +193,8 @@ def _summary(data: dict[str, Any]) -> list[Block]:
     )
     return [
         Paragraph(
-            f"{data['aircraft']} at {condition_text(data)} "
-            f"(Mach {fmt(data['trim_summary']['Mach'], 3)}): {stability}; {'; '.join(parts)}.",
+            f"{data['aircraft']} at {condition_text(data)}{_mach(data)}: "
+            f"{'; '.join([stability, *parts])}.",
             "summary",
         ),
         Paragraph(
@@ -181,26 +205,26 @@ def _summary(data: dict[str, Any]) -> list[Block]:
     ]
 
 
+def _mach(data: dict[str, Any]) -> str:
+    mach = data["trim_summary"].get("Mach")
+    return "" if mach is None else f" (Mach {fmt(mach, 3)})"
+
+
 def _trim(data: dict[str, Any]) -> list[Block]:
     ts = data["trim_summary"]
-    rows = [
-        ("True airspeed V", fmt(ts["V"]), "m/s"),
-        ("Altitude H", fmt(ts["H"], 6), "m"),
-        ("Flight-path angle γ", fmt(ts["gamma_deg"]), "deg"),
-        ("Mach number", fmt(ts["Mach"]), "–"),
-        ("Dynamic pressure q̄", fmt(ts["qbar"], 5), "Pa"),
-        ("Air density ρ", fmt(ts["rho"]), "kg/m³"),
-        ("Angle of attack α", fmt(ts["alpha_deg"]), "deg"),
-        ("Pitch attitude θ", fmt(ts["theta_deg"]), "deg"),
-        ("Elevator δ_e", fmt(ts["elevator_deg"]), "deg"),
-        ("Throttle", fmt(ts["throttle_percent"]), "%"),
-        ("Thrust T", fmt(ts["thrust"] / 1e3), "kN"),
-        ("Lift coefficient C_L", fmt(ts["CL"]), "–"),
-        ("Drag coefficient C_D", fmt(ts["CD"]), "–"),
-        ("Lift-to-drag ratio L/D", fmt(ts["L_over_D"]), "–"),
-        ("n/α = q̄SC_Lα/W", fmt(ts["n_alpha"]), "g/rad"),
-        ("Trim residual (scaled, max-norm)", f"{ts['residual']:.2e}", "–"),
-    ]
+    values = {**data["condition"], **data["trim"]["states"], **data["trim"]["controls"],
+              **data["outputs"]}
+    rows = []
+    for name in data.get("declaration", {}).get("trim_table", ()):
+        sig = _signal(data, name)
+        label = sig["label"][:1].upper() + sig["label"][1:]
+        if sig["symbol"].lower() not in label.lower().split():
+            label += f" {sig['symbol']}"
+        digits = 6 if sig["unit"] == "m" else 5 if sig["unit"] == "Pa" else 4
+        value = values.get(name)
+        shown = None if value is None else _shown(sig, value)
+        rows.append((label, fmt(shown, digits), _UNIT_TEXT.get(sig["display"], sig["display"])))
+    rows.append(("Trim residual (scaled, max-norm)", f"{ts['residual']:.2e}", "–"))
     status = (f"Trim {'converged' if ts['converged'] else 'NOT converged'} "
               f"(IPOPT {ts['status']}, {ts['iterations']} iterations).")
     overrides = data.get("set") or {}
@@ -231,7 +255,7 @@ def _linear(data: dict[str, Any]) -> list[Block]:
         eig_rows.append((
             str(i),
             _one_eig(e["re"], e["im"]),
-            MODE_TITLES.get(e["mode"], e["mode"]),
+            mode_titles(data).get(e["mode"], e["mode"]),
             "yes" if e["stable"] else "NO",
             "yes" if e["oscillatory"] else "no",
         ))
@@ -258,7 +282,7 @@ def _modes(data: dict[str, Any]) -> list[Block]:
         else:
             half = fmt(m["time_to_half"])
         rows.append((
-            MODE_TITLES.get(m["name"], m["name"]),
+            mode_titles(data).get(m["name"], m["name"]),
             _eig(e[0], e[1]) if len(m["eigenvalues"]) != 2 or e[1] != 0 else
             ", ".join(fmt(x[0]) for x in m["eigenvalues"]),
             fmt(m["wn"]),
@@ -272,7 +296,7 @@ def _modes(data: dict[str, Any]) -> list[Block]:
     shapes = data["mode_shapes"]
     header = ["State (scaled)"]
     for s in shapes:
-        title = MODE_TITLES.get(s["mode"], s["mode"])
+        title = mode_titles(data).get(s["mode"], s["mode"])
         header += [f"{title} mag.", f"{title} phase [deg]"]
     shape_rows = []
     for state in data["states"]:
@@ -306,10 +330,12 @@ def _modes(data: dict[str, Any]) -> list[Block]:
 
 def _approximations(data: dict[str, Any]) -> list[Block]:
     ap = data["approximations"]
+    if not ap.get("rows"):
+        return []
     rows = []
     for r in ap["rows"]:
         rows.append((
-            MODE_TITLES.get(r["mode"], r["mode"]),
+            mode_titles(data).get(r["mode"], r["mode"]),
             _APPROX_QUANTITY.get(r["quantity"], r["quantity"])
             + (f" [{r['unit']}]" if r["unit"] != "-" else ""),
             fmt(r["approximation"]),
@@ -376,14 +402,18 @@ def _verdicts(data: dict[str, Any]) -> list[Block]:
         kinds.append(f"level{v['level']}")
     cls_src = "deck default" if fq.get("class_source") == "deck" else "given"
     cat_src = "deck default" if fq.get("category_source") == "deck" else "given"
-    inp = fq["inputs"]
+    inputs = ", ".join(
+        f"{_QUANTITY.get(k, k)} = {fmt(v)}"
+        + (f" {_UNIT.get(fq_unit(fq, k), fq_unit(fq, k))}" if fq_unit(fq, k) else "")
+        for k, v in fq["inputs"].items() if k != "omega_p"
+    )
+    if not fq["verdicts"]:
+        return []
     return [
         Heading(2, "5. MIL-F-8785C compliance", "compliance"),
         Paragraph(
             f"{fq['specification']}: airplane Class {fq['airplane_class']} ({cls_src}), "
-            f"flight-phase Category {fq['category']} ({cat_src}). ω_sp = {fmt(inp['omega_sp'])} "
-            f"rad/s, ζ_sp = {fmt(inp['zeta_sp'])}, n/α = {fmt(inp['n_alpha'])} g/rad, "
-            f"CAP = ω_sp²/(n/α) = {fmt(inp['CAP'])} g⁻¹ s⁻², ζ_p = {fmt(inp['zeta_p'])}."
+            f"flight-phase Category {fq['category']} ({cat_src}). {inputs}."
         ),
         Paragraph(fq["n_alpha_note"].replace("n/alpha", "n/α").replace("qbar", "q̄")
                   .replace("C_L_alpha", "C_Lα"), "note"),
@@ -413,19 +443,14 @@ def fq_unit(fq: dict[str, Any], quantity: str) -> str:
     return ""
 
 
-def _perturbation_text(sim: dict[str, Any]) -> str:
+def _perturbation_text(data: dict[str, Any], sim: dict[str, Any]) -> str:
     parts = []
     for name, value in sim["perturbation"].items():
-        label, unit = _STATE_LABELS.get(name, (name, ""))
-        shown = math.degrees(value) if unit in ("deg", "deg/s") else value
-        parts.append(f"Δ{label}(0) = {_signed(shown, 3)} {unit}")
+        sig = _signal(data, name)
+        parts.append(f"Δ{sig['symbol']}(0) = {_signed(_shown(sig, value), 3)} {sig['display']}")
     for name, value in sim["steps"].items():
-        if name == "elevator":
-            parts.append(f"δ_e step {_signed(math.degrees(value), 3)} deg")
-        elif name == "throttle":
-            parts.append(f"throttle step {_signed(100 * value, 3)} %")
-        else:
-            parts.append(f"{name} step {_signed(value, 3)}")
+        sig = _signal(data, name)
+        parts.append(f"{sig['symbol']} step {_signed(_shown(sig, value), 3)} {sig['display']}")
     return ", ".join(parts)
 
 
@@ -437,13 +462,13 @@ def _responses(data: dict[str, Any]) -> list[Block]:
     for sim in sims:
         first = True
         for name, unit in zip(sim["states"], sim["units"], strict=True):
-            label, shown = _STATE_LABELS.get(name, (name, unit))
+            sig = _signal(data, name)
             dev = sim["max_deviation"][name]
             diff = sim["max_difference"][name]
             rel = 100.0 * sim["relative_difference"][name]
             rows.append((
-                f"{sim['title']}: {_perturbation_text(sim)}" if first else "",
-                f"{label} [{shown}]",
+                f"{sim['title']}: {_perturbation_text(data, sim)}" if first else "",
+                f"{sig['symbol']} [{sig['display'] or unit}]",
                 _state_value(name, unit, dev),
                 _state_value(name, unit, diff),
                 fmt(rel, 2),
@@ -465,9 +490,7 @@ def _responses(data: dict[str, Any]) -> list[Block]:
                "Relative [%]"), tuple(rows), align="llrrr",
               caption="Relative = max |nonlinear − linear| / max |nonlinear − trim|: how far the "
                       "linear model is from the nonlinear one, as a share of the response."),
-        *_figure(data, "response_alpha"),
-        *_figure(data, "response_V"),
-        *_figure(data, "response_elevator"),
+        *(block for sim in sims for block in _figure(data, f"response_{sim['name']}")),
     ]
 
 

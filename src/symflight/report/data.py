@@ -12,37 +12,37 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
-
-import numpy as np
 
 from .. import __version__
 from ..approximations import ENGINE_NOTE, SHORT_PERIOD_NOTE, approximations
 from ..atmosphere import G0
 from ..deck import Deck, load_deck
+from ..eom.longitudinal import (
+    ALPHA_PERTURBATION_DEG,
+    ELEVATOR_STEP_LIFT_FRACTION,
+    V_PERTURBATION_FRACTION,
+)
 from ..errors import UsageError
 from ..flying_qualities import (
     AIRPLANE_CLASSES,
     FLIGHT_PHASE_CATEGORIES,
     LEVEL_NAMES,
-    QUANTITY_UNITS,
     WORSE_THAN_LEVEL_3,
-    limits_for,
-    phugoid_damping,
+    criteria_for,
+    limits_table,
+    point_values,
+    point_verdicts,
     short_period_chart,
-    short_period_damping,
-    short_period_frequency,
-    worst_level,
 )
 from ..linear import LinearModel, linearize
 from ..model import build_model
 from ..modes import Mode, modes
 from ..records import linearization_record
 from ..simulate import Simulation, simulate
-from ..trim import OperatingPoint, trim
-from ..units import QuantityError, parse_quantity
+from ..trim import OperatingPoint, resolve_condition, trim
 
 __all__ = [
     "Report",
@@ -59,12 +59,6 @@ __all__ = [
     "N_ALPHA_NOTE",
 ]
 
-#: initial angle-of-attack perturbation of the first time response (degrees)
-ALPHA_PERTURBATION_DEG = 1.0
-#: initial airspeed perturbation of the second time response, as a fraction of V_E
-V_PERTURBATION_FRACTION = 0.04
-#: the elevator step is sized for a quasi-steady lift change of this fraction of the trim C_L
-ELEVATOR_STEP_LIFT_FRACTION = 0.05
 
 N_ALPHA_NOTE = (
     "n/alpha = qbar S C_L_alpha / W (g/rad) is taken from the deck at the trim "
@@ -151,45 +145,31 @@ def _mode(mode_list: tuple[Mode, ...], name: str) -> Mode | None:
     return next((m for m in mode_list if m.name == name), None)
 
 
-def _parse_condition(op_model: Any, condition: Mapping[str, Any]) -> dict[str, float]:
-    module = op_model.module
-    out: dict[str, float] = {}
-    for name, value in condition.items():
-        if name not in module.CONDITION:
-            raise UsageError(
-                "condition", f"unknown condition {name!r}; expected one of {list(module.CONDITION)}"
-            )
-        try:
-            out[name] = parse_quantity(value, module.CONDITION_UNITS[name])
-        except QuantityError as exc:
-            raise UsageError(f"condition {name}", str(exc)) from None
-    return out
-
-
 # ----------------------------------------------------------------- sections
+_SUFFIX = {"deg": "_deg", "%": "_percent", "deg/s": "_deg_s"}
+#: further names of summary entries (kept for readers of the JSON)
+_ALIASES = {"thrust": "T"}
+
+
 def _trim_summary(op: OperatingPoint) -> dict[str, Any]:
-    s, c, o = op.states, op.controls, op.outputs
-    return {
-        "V": s["V"],
-        "H": s["H"],
-        "gamma_deg": math.degrees(s["gamma"]),
-        "Mach": o["Mach"],
-        "qbar": o["qbar"],
-        "rho": o["rho"],
-        "alpha_deg": math.degrees(s["alpha"]),
-        "theta_deg": math.degrees(o["theta"]),
-        "elevator_deg": math.degrees(c["elevator"]),
-        "throttle_percent": 100.0 * c["throttle"],
-        "thrust": o["T"],
-        "CL": o["CL"],
-        "CD": o["CD"],
-        "L_over_D": o["L_over_D"],
-        "n_alpha": o["n_alpha"],
-        "residual": op.residual,
-        "converged": op.converged,
-        "status": op.status,
-        "iterations": op.iterations,
-    }
+    """Every state, control and output of the trim, in the units people read.
+
+    Keys are the signal's name, with ``_deg``/``_percent``/``_deg_s`` where the model
+    declares it is read in degrees or percent (``alpha_deg``, ``throttle_percent``).
+    """
+    spec = op.model.spec
+    values = {**op.states, **op.controls, **op.outputs}
+    out: dict[str, Any] = {}
+    for signal in (*spec.states, *spec.controls, *spec.outputs):
+        suffix = _SUFFIX.get(signal.shown_unit, "")
+        out[signal.name + suffix] = signal.shown(values[signal.name]) if suffix else values[
+            signal.name]
+    for alias, name in _ALIASES.items():
+        if name in values:
+            out[alias] = values[name]
+    out.update(residual=op.residual, converged=op.converged, status=op.status,
+               iterations=op.iterations)
+    return out
 
 
 def _eigenvalue_table(mode_list: tuple[Mode, ...]) -> list[dict[str, Any]]:
@@ -275,54 +255,75 @@ def _second_order(pair: list[float] | None) -> tuple[float | None, float | None]
 def _approximations(
     op: OperatingPoint, lin: LinearModel, mode_list: tuple[Mode, ...]
 ) -> dict[str, Any]:
+    """The approximations beside the exact modes, with the reasons they differ."""
     ap = approximations(op)
+    if not {"short_period", "phugoid_height"} <= set(ap):
+        return {"rows": []}
     sp, ph = ap["short_period"], ap["phugoid_height"]
-    model, out, st = op.model, op.outputs, op.states
-    p = model.param
-    rows: list[dict[str, Any]] = []
+    out = op.outputs
+    exact = {name: _mode(mode_list, name) for name in ("short_period", "phugoid", "height")}
+    n_V, n_rho = out["n_V"], out["n_rho"]
+    factor = 2.0 * n_rho - n_V
+    return {
+        "rows": _short_period_rows(sp, exact["short_period"]) + _phugoid_rows(ph, exact),
+        "short_period": {**sp, "note": SHORT_PERIOD_NOTE,
+                         "reasons": _short_period_reasons(op, sp, exact)},
+        "phugoid_height": {**ph, "note": PHUGOID_NOTE},
+        "phugoid_reasons": _phugoid_reasons(op, lin, exact["phugoid"]),
+        "engine": {
+            "n_V": n_V,
+            "n_rho": n_rho,
+            "factor": factor,
+            "note": ENGINE_NOTE,
+            "text": f"This deck: n_V = {n_V:g}, n_ρ = {n_rho:g}, so 2n_ρ − n_V = {factor:g}.",
+        },
+    }
 
-    exact_sp = _mode(mode_list, "short_period")
+
+def _short_period_rows(sp: dict[str, Any], exact: Mode | None) -> list[dict[str, Any]]:
     sp_eig = sp["eigenvalues"][0]
-    e_sp = exact_sp.eigenvalues[0] if exact_sp else None
-    rows += [
-        _row("short_period", "omega_n", "rad/s", sp["wn"], exact_sp and exact_sp.wn, "2×2 (q, α)"),
-        _row("short_period", "zeta", "-", sp["zeta"], exact_sp and exact_sp.zeta, "2×2 (q, α)"),
-        _row("short_period", "Re lambda", "1/s", sp_eig[0], e_sp and e_sp.real, "2×2 (q, α)"),
-        _row("short_period", "Im lambda", "rad/s", sp_eig[1], e_sp and abs(e_sp.imag),
-             "2×2 (q, α)"),
+    e = exact.eigenvalues[0] if exact else None
+    method = "2×2 (q, α)"
+    return [
+        _row("short_period", "omega_n", "rad/s", sp["wn"], exact and exact.wn, method),
+        _row("short_period", "zeta", "-", sp["zeta"], exact and exact.zeta, method),
+        _row("short_period", "Re lambda", "1/s", sp_eig[0], e and e.real, method),
+        _row("short_period", "Im lambda", "rad/s", sp_eig[1], e and abs(e.imag), method),
     ]
 
-    exact_ph = _mode(mode_list, "phugoid")
+
+def _phugoid_rows(ph: dict[str, Any], exact: dict[str, Mode | None]) -> list[dict[str, Any]]:
+    exact_ph, exact_h = exact["phugoid"], exact["height"]
     e_ph = exact_ph.eigenvalues[0] if exact_ph else None
     pair = ph["eigenvalues"][0] if ph["eigenvalues"][0][1] != 0.0 else None
     wn3, zeta3 = _second_order(pair)
-    rows += [
-        _row("phugoid", "omega_n", "rad/s", wn3, exact_ph and exact_ph.wn, "3×3 (V/V_E, H, γ)"),
-        _row("phugoid", "omega_n", "rad/s", ph["wn"], exact_ph and exact_ph.wn,
-             "closed form √(g(2g/V_E² − ρ_H))"),
-        _row("phugoid", "zeta", "-", zeta3, exact_ph and exact_ph.zeta, "3×3 (V/V_E, H, γ)"),
-        _row("phugoid", "zeta", "-", ph["zeta"], exact_ph and exact_ph.zeta,
-             "closed form −σ/ω_n"),
-        _row("phugoid", "Re lambda", "1/s", pair and pair[0], e_ph and e_ph.real,
-             "3×3 (V/V_E, H, γ)"),
-        _row("phugoid", "Re lambda", "1/s", ph["sigma"], e_ph and e_ph.real,
-             "closed form σ = (U_V − s₁)/2"),
-    ]
-    exact_h = _mode(mode_list, "height")
+    three = "3×3 (V/V_E, H, γ)"
     e_h = exact_h.eigenvalues[0].real if exact_h else None
     real3 = [e for e in ph["eigenvalues"] if e[1] == 0.0]
-    rows += [
-        _row("height", "lambda", "1/s", real3[0][0] if real3 else None, e_h,
-             "3×3 (V/V_E, H, γ)"),
+    wn_x, zeta_x = (exact_ph and exact_ph.wn), (exact_ph and exact_ph.zeta)
+    return [
+        _row("phugoid", "omega_n", "rad/s", wn3, wn_x, three),
+        _row("phugoid", "omega_n", "rad/s", ph["wn"], wn_x, "closed form √(g(2g/V_E² − ρ_H))"),
+        _row("phugoid", "zeta", "-", zeta3, zeta_x, three),
+        _row("phugoid", "zeta", "-", ph["zeta"], zeta_x, "closed form −σ/ω_n"),
+        _row("phugoid", "Re lambda", "1/s", pair and pair[0], e_ph and e_ph.real, three),
+        _row("phugoid", "Re lambda", "1/s", ph["sigma"], e_ph and e_ph.real,
+             "closed form σ = (U_V − s₁)/2"),
+        _row("height", "lambda", "1/s", real3[0][0] if real3 else None, e_h, three),
         _row("height", "lambda", "1/s", ph["s1"], e_h,
              "closed form s₁ = gρ_H(2n_ρ − n_V)/(V_E E(2g/V_E² − ρ_H))"),
     ]
 
-    # why the short period differs: what this deck has that the 2x2 model neglects
+
+def _short_period_reasons(op: OperatingPoint, sp: dict[str, Any],
+                          exact: dict[str, Mode | None]) -> list[str]:
+    """Why the short period differs: what this deck has that the 2x2 model neglects."""
+    out, st, p = op.outputs, op.states, op.model.param
+    exact_sp, exact_ph = exact["short_period"], exact["phugoid"]
     reasons: list[str] = []
     qS = out["qbar"] * p("geometry.S")
-    Iyy, V = p("mass.Iyy"), st["V"]
-    cm_ad, cl_ad = p("aero.Cm.alphadot"), p("aero.CL.alphadot")
+    Iyy = p("mass.Iyy")
+    cm_ad, cl_ad = out["Cm_alphadot"], out["CL_alphadot"]
     if cm_ad != 0.0 and sp["wn"] and math.isfinite(sp["wn"]):
         m_ad = qS * p("geometry.c") * cm_ad * out["rate_scale"]
         zeta_with = (sp["c1"] - m_ad / Iyy) / (2.0 * sp["wn"])
@@ -337,10 +338,10 @@ def _approximations(
         reasons.append(f"C_Lα̇ = {cl_ad:g} is neglected by the 2×2 model.")
     if out["M_F"] != 0.0:
         reasons.append(
-            f"M_F = {out['M_F'] / 1e3:.4g} kN m at the trim (z_F = {p('propulsion.z_F'):g} m, "
-            f"x_F = {p('propulsion.x_F'):g} m): the trimmed aerodynamic moment M_A = −M_F is not "
-            "zero, so the pitching moment changes with speed (∂M_A/∂V = 2M_A/V), a coupling "
-            "with the phugoid that the 2×2 model (V constant, M_F = 0) ignores."
+            f"M_F = {out['M_F'] / 1e3:.4g} kN m at the trim{_thrust_arm(op)}: the trimmed "
+            "aerodynamic moment M_A = −M_F is not zero, so the pitching moment changes with "
+            "speed (∂M_A/∂V = 2M_A/V), a coupling with the phugoid that the 2×2 model "
+            "(V constant, M_F = 0) ignores."
         )
     if abs(st["gamma"]) > 1e-12:
         reasons.append(
@@ -357,43 +358,41 @@ def _approximations(
     if not reasons:
         reasons.append("This deck meets the 2×2 model's assumptions; the differences are the "
                        "residual coupling with the phugoid.")
+    return reasons
 
-    ph_reasons: list[str] = []
+
+def _thrust_arm(op: OperatingPoint) -> str:
+    """`` (z_F = 2 m, x_F = 0.5 m)`` where the deck places the thrust line by those keys."""
+    names = op.model.param_names
+    if "propulsion.z_F" not in names or "propulsion.x_F" not in names:
+        return ""
+    p = op.model.param
+    return f" (z_F = {p('propulsion.z_F'):g} m, x_F = {p('propulsion.x_F'):g} m)"
+
+
+def _phugoid_reasons(op: OperatingPoint, lin: LinearModel, exact_ph: Mode | None) -> list[str]:
+    out, V = op.outputs, op.states["V"]
+    reasons: list[str] = []
     if exact_ph is not None:
         shape = mode_shape_scaled(exact_ph, lin.state_names, lin.state_units, V)
         comp = shape["components"]
         if {"alpha", "V", "gamma"} <= set(comp) and comp["gamma"]["magnitude"] > 0:
             a_over_g = comp["alpha"]["magnitude"] / comp["gamma"]["magnitude"]
-            lift_alpha = p("aero.CL.alpha") * comp["alpha"]["magnitude"] / out["CL"]
+            lift_alpha = out["CL_alpha"] * comp["alpha"]["magnitude"] / out["CL"]
             lift_speed = 2.0 * comp["V"]["magnitude"]
-            ph_reasons.append(
+            reasons.append(
                 f"In the exact phugoid α is not constant (the elevator is fixed, not α): "
                 f"the mode shape gives |α|/|γ| = {a_over_g:.3g}, so the lift change "
                 f"C_Lα·Δα/C_L is {lift_alpha / lift_speed:.3g} times the speed term 2ΔV/V_E "
-                f"(the pitch damping C_mq = {p('aero.Cm.q'):g}, C_Lq = {p('aero.CL.q'):g} and "
+                f"(the pitch damping C_mq = {out['Cm_q']:g}, C_Lq = {out['CL_q']:g} and "
                 "the speed–moment coupling set α in the mode); the 3×3 model takes it as 0."
             )
-    ph_reasons.append(
+    reasons.append(
         f"E = L/D = {out['L_over_D']:.4g} and ρ_H = {out['rho_H']:.4g} 1/m at the trim; the "
         f"density gradient adds −ρ_H/(2g/V_E²) = {-out['rho_H'] / (2 * G0 / V**2):.3g} "
         "(relative) to the stiffness term of ω_n² = g(2g/V_E² − ρ_H)."
     )
-
-    n_V, n_rho = p("propulsion.n_V"), p("propulsion.n_rho")
-    factor = 2.0 * n_rho - n_V
-    return {
-        "rows": rows,
-        "short_period": {**sp, "note": SHORT_PERIOD_NOTE, "reasons": reasons},
-        "phugoid_height": {**ph, "note": PHUGOID_NOTE},
-        "phugoid_reasons": ph_reasons,
-        "engine": {
-            "n_V": n_V,
-            "n_rho": n_rho,
-            "factor": factor,
-            "note": ENGINE_NOTE,
-            "text": f"This deck: n_V = {n_V:g}, n_ρ = {n_rho:g}, so 2n_ρ − n_V = {factor:g}.",
-        },
-    }
+    return reasons
 
 
 def flying_qualities_section(
@@ -402,37 +401,52 @@ def flying_qualities_section(
     n_alpha: float,
     airplane_class: str,
     category: str,
+    criteria: Sequence[str] | None = None,
 ) -> dict[str, Any]:
     """MIL-F-8785C verdicts from the modes' ω_n, ζ and the trim's n/α.
 
-    The short period is judged on its ``Mode.zeta`` and ``Mode.wn`` (3.2.2.1.1,
-    3.2.2.1.2), the phugoid on its ``Mode.zeta`` and ``Mode.wn`` (3.2.1.2), with
-    :mod:`symflight.flying_qualities`.  A criterion whose mode is missing or has no
-    ω_n gets ``level: None`` and a ``reason``.
+    Each criterion (by default those of :data:`~symflight.flying_qualities.CRITERIA`
+    that judge the short period and the phugoid) is judged on the sources it names
+    (``short_period.zeta``, ``phugoid.wn``, ``n_alpha`` ...) with
+    :func:`symflight.flying_qualities.point_verdicts`.  A criterion whose mode is
+    missing or has no ω_n gets ``level: None`` and a ``reason``.
     """
-    verdicts: list[dict[str, Any]] = []
-    assessed = []
-
-    def add(criterion: str, paragraph: str, fn: Any, *args: Any) -> None:
-        try:
-            v = fn(*args)
-        except (ValueError, TypeError) as exc:
-            verdicts.append({"criterion": criterion, "paragraph": paragraph, "level": None,
-                             "level_name": "not assessed", "reason": str(exc)})
-            return
-        assessed.append(v)
-        verdicts.append(v.to_dict())
-
+    if criteria is None:
+        criteria = criteria_for(("short_period", "phugoid"))
+    values = point_values((short_period, phugoid), {"n_alpha": n_alpha})
+    verdicts = point_verdicts(criteria, values, category, airplane_class)
+    levels = [v["level"] for v in verdicts if v["level"] is not None]
+    worst = max(levels) if levels else None
+    warnings, diverges = _mode_warnings(short_period, phugoid)
+    if diverges:
+        worst = WORSE_THAN_LEVEL_3
     sp_zeta = short_period.zeta if short_period else None
     sp_wn = short_period.wn if short_period else None
-    ph_zeta = phugoid.zeta if phugoid else None
-    ph_wn = phugoid.wn if phugoid else None
-    add("short_period_damping", "3.2.2.1.2", short_period_damping, sp_zeta, category)
-    add("short_period_frequency", "3.2.2.1.1", short_period_frequency, sp_wn, n_alpha, category,
-        airplane_class)
-    add("phugoid_damping", "3.2.1.2", phugoid_damping, ph_zeta, ph_wn)
-    worst = worst_level(assessed) if assessed else None
+    return {
+        "specification": "MIL-F-8785C (5 November 1980)",
+        "airplane_class": airplane_class,
+        "category": category,
+        "inputs": {
+            "zeta_sp": _f(sp_zeta),
+            "omega_sp": _f(sp_wn),
+            "n_alpha": _f(n_alpha),
+            "CAP": _f(sp_wn**2 / n_alpha) if sp_wn and n_alpha else None,
+            "zeta_p": _f(phugoid.zeta if phugoid else None),
+            "omega_p": _f(phugoid.wn if phugoid else None),
+        },
+        "n_alpha_note": N_ALPHA_NOTE,
+        "verdicts": verdicts,
+        "worst_level": worst,
+        "worst_level_name": LEVEL_NAMES[worst] if worst else "not assessed",
+        "warnings": warnings,
+        "limits": limits_table(criteria, category, airplane_class),
+    }
+
+
+def _mode_warnings(short_period: Mode | None, phugoid: Mode | None) -> tuple[list[str], bool]:
+    """Warnings about missing, divergent or split modes; whether one diverges aperiodically."""
     warnings = []
+    diverges = False
     for label, mode in (("short period", short_period), ("phugoid", phugoid)):
         if mode is None:
             warnings.append(f"No mode is labelled {label}; its criteria are not assessed.")
@@ -443,7 +457,7 @@ def flying_qualities_section(
                 f"The {label} is not oscillatory and diverges (real roots λ = {roots} 1/s, "
                 f"time to double {mode.time_to_double:.3g} s): worse than Level 3."
             )
-            worst = WORSE_THAN_LEVEL_3
+            diverges = True
         elif len(mode.eigenvalues) == 1:
             lam = mode.eigenvalues[0].real
             warnings.append(
@@ -451,39 +465,7 @@ def flying_qualities_section(
                 f"ω_n = |λ| and ζ = {mode.zeta:g} (the convention for one real root): the "
                 "mode has split or diverges; read its verdict with the pole map."
             )
-    limits = [
-        {
-            "criterion": row.criterion,
-            "quantity": row.quantity,
-            "unit": QUANTITY_UNITS.get(row.quantity, ""),
-            "level": row.level,
-            "minimum": row.minimum,
-            "maximum": row.maximum,
-            "paragraph": row.paragraph,
-            "source": row.source,
-        }
-        for criterion in ("short_period_damping", "short_period_frequency", "phugoid_damping")
-        for row in limits_for(criterion, category=category, airplane_class=airplane_class)
-    ]
-    return {
-        "specification": "MIL-F-8785C (5 November 1980)",
-        "airplane_class": airplane_class,
-        "category": category,
-        "inputs": {
-            "zeta_sp": _f(sp_zeta),
-            "omega_sp": _f(sp_wn),
-            "n_alpha": _f(n_alpha),
-            "CAP": _f(sp_wn**2 / n_alpha) if sp_wn and n_alpha else None,
-            "zeta_p": _f(ph_zeta),
-            "omega_p": _f(ph_wn),
-        },
-        "n_alpha_note": N_ALPHA_NOTE,
-        "verdicts": verdicts,
-        "worst_level": worst,
-        "worst_level_name": LEVEL_NAMES[worst] if worst else "not assessed",
-        "warnings": warnings,
-        "limits": limits,
-    }
+    return warnings, diverges
 
 
 def _chart(fq: dict[str, Any]) -> dict[str, Any]:
@@ -495,53 +477,20 @@ def _chart(fq: dict[str, Any]) -> dict[str, Any]:
     return chart.to_dict()
 
 
-def _elevator_step(op: OperatingPoint, lin: LinearModel) -> float | None:
-    """Elevator step (rad) for a quasi-steady lift change of ELEVATOR_STEP_LIFT_FRACTION · C_L.
-
-    The α it needs, Δα = fraction · C_L / C_Lα, is turned into elevator with the
-    quasi-steady gain of the (q, α) block of the core's A and B (nose up: Δα > 0),
-    then rounded to two significant digits in degrees.
-    """
-    names = lin.state_names
-    if not {"q", "alpha"} <= set(names) or "elevator" not in lin.input_names:
-        return None
-    idx = [names.index("q"), names.index("alpha")]
-    A_sp = lin.A[np.ix_(idx, idx)]
-    b = lin.B[idx, lin.input_names.index("elevator")]
-    try:
-        gain = -np.linalg.solve(A_sp, b)[1]  # Δα_ss per radian of elevator
-    except np.linalg.LinAlgError:
-        return None
-    cl_alpha = op.model.param("aero.CL.alpha")
-    target = ELEVATOR_STEP_LIFT_FRACTION * abs(op.outputs["CL"]) / cl_alpha if cl_alpha else 0.0
-    target = max(target, math.radians(0.05))
-    if gain == 0.0 or not math.isfinite(gain):
-        return None
-    step_deg = math.degrees(target / gain)
-    return math.radians(float(f"{step_deg:.2g}"))
-
-
 def _simulations(op: OperatingPoint, lin: LinearModel, mode_list: tuple[Mode, ...]
                  ) -> dict[str, Simulation]:
+    """The model's declared time responses (those that apply to this linear model)."""
     sims: dict[str, Simulation] = {}
-    names = lin.state_names
-    if "alpha" in names:
-        sims["alpha"] = simulate(op, {"alpha": math.radians(ALPHA_PERTURBATION_DEG)}, lin=lin,
-                                 mode_list=mode_list)
-    if "V" in names:
-        dv = float(f"{V_PERTURBATION_FRACTION * op.states['V']:.2g}")
-        sims["V"] = simulate(op, {"V": dv}, lin=lin, mode_list=mode_list)
-    step = _elevator_step(op, lin)
-    if step is not None:
-        sims["elevator"] = simulate(op, steps={"elevator": step}, lin=lin, mode_list=mode_list)
+    for response in op.model.spec.responses:
+        size = response.size(op, lin)
+        if size is not None:
+            perturb, steps = size
+            sims[response.name] = simulate(op, perturb, steps, lin=lin, mode_list=mode_list)
     return sims
 
 
-_SIM_TITLES = {
-    "alpha": "Initial angle-of-attack perturbation",
-    "V": "Initial airspeed perturbation",
-    "elevator": "Elevator step (held, throttle fixed)",
-}
+def _titles(op: OperatingPoint) -> dict[str, str]:
+    return {r.name: r.title for r in op.model.spec.responses}
 
 
 # ------------------------------------------------------------------- build
@@ -553,6 +502,7 @@ def build_report(
     category: str | None = None,
     overrides: Mapping[str, Any] | None = None,
     responses: bool = True,
+    model: str | None = None,
 ) -> Report:
     """Trim, linearize, analyse and (optionally) simulate one flight condition.
 
@@ -568,7 +518,9 @@ def build_report(
     overrides : mapping, optional
         Deck overrides ``{"aero.Cm.alphadot": 0}`` (as ``--set``).
     responses : bool
-        Run the three time responses (α and V perturbation, elevator step).
+        Run the model's time responses (α and V perturbation, elevator step).
+    model : str, optional
+        A registered model plug-in to use instead of the deck's ``model``.
 
     Returns
     -------
@@ -581,8 +533,8 @@ def build_report(
         deck_obj = load_deck(deck, overrides)
     cls = normalise_class(airplane_class) or deck_obj.spec.flying_qualities.airplane_class
     cat = normalise_category(category) or deck_obj.spec.flying_qualities.category
-    model = build_model(deck_obj)
-    op = trim(model, _parse_condition(model, condition))
+    built = build_model(deck_obj, model)
+    op = trim(built, resolve_condition(built, condition))
     lin = linearize(op)
     mode_list = tuple(modes(lin))
 
@@ -590,7 +542,7 @@ def build_report(
     V_E = op.states["V"]
     fq = flying_qualities_section(
         _mode(mode_list, "short_period"), _mode(mode_list, "phugoid"), op.outputs["n_alpha"],
-        cls, cat,
+        cls, cat, criteria=built.spec.criteria,
     )
     fq["class_source"] = "option" if airplane_class else "deck"
     fq["category_source"] = "option" if category else "deck"
@@ -599,6 +551,7 @@ def build_report(
     data.update(
         {
             "report": {"kind": "stability report", "generator": f"symflight {__version__}"},
+            "declaration": op.model.spec.record(),
             "trim_summary": _trim_summary(op),
             "eigenvalue_table": _eigenvalue_table(mode_list),
             "mode_shapes": [
@@ -607,7 +560,7 @@ def build_report(
             "approximations": _approximations(op, lin, mode_list),
             "flying_qualities": fq,
             "simulations": [
-                {"name": name, "title": _SIM_TITLES[name], "csv": f"response_{name}.csv",
+                {"name": name, "title": _titles(op)[name], "csv": f"response_{name}.csv",
                  **sim.summary()}
                 for name, sim in sims.items()
             ],
@@ -625,6 +578,7 @@ def stability_report(
     category: str | None = None,
     overrides: Mapping[str, Any] | None = None,
     responses: bool = True,
+    model: str | None = None,
 ) -> dict[str, Any]:
     """Every number of the stability report for one flight condition, without writing files.
 
@@ -642,5 +596,5 @@ def stability_report(
     """
     return build_report(
         deck, condition, airplane_class=airplane_class, category=category,
-        overrides=overrides, responses=responses,
+        overrides=overrides, responses=responses, model=model,
     ).data

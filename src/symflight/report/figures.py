@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..simulate import Simulation
-from .content import condition_text
+from .content import condition_text, mode_titles
 
 __all__ = [
     "FigureSpec",
@@ -35,13 +35,15 @@ __all__ = [
 ]
 
 DPI = 100
-MODE_COLORS = {"short_period": "#1f5fa8", "phugoid": "#c0392b", "height": "#2e8b3a",
-               "range": "#7f7f7f"}
+MODE_COLORS = {
+    "short_period": "#1f5fa8",
+    "phugoid": "#c0392b",
+    "height": "#2e8b3a",
+    "range": "#7f7f7f",
+}
 LEVEL_COLORS = {1: "#cfe8c4", 2: "#fbeeb0", 3: "#f9cf9f"}
 WORSE_COLOR = "#f6dede"
 LEVEL_LINES = {1: "-", 2: "--", 3: ":"}
-MODE_TITLES = {"short_period": "Short period", "phugoid": "Phugoid", "height": "Height mode",
-               "range": "Range"}
 NONLINEAR_STYLE = {"color": "#1f5fa8", "lw": 1.7, "label": "nonlinear (CasADi integrator)"}
 LINEAR_STYLE = {"color": "#e67e22", "lw": 1.5, "ls": (0, (5, 3)), "label": "linear (A, B)"}
 
@@ -91,11 +93,23 @@ def _figure(width: float, height: float, **margins: float) -> Any:
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(width, height), dpi=DPI)
-    m = {"left": 0.75, "right": 0.2, "bottom": 0.55, "top": 0.6, "wspace": 0.3, "hspace": 0.3,
-         **margins}
-    fig.subplots_adjust(left=m["left"] / width, right=1 - m["right"] / width,
-                        bottom=m["bottom"] / height, top=1 - m["top"] / height,
-                        wspace=m["wspace"], hspace=m["hspace"])
+    m = {
+        "left": 0.75,
+        "right": 0.2,
+        "bottom": 0.55,
+        "top": 0.6,
+        "wspace": 0.3,
+        "hspace": 0.3,
+        **margins,
+    }
+    fig.subplots_adjust(
+        left=m["left"] / width,
+        right=1 - m["right"] / width,
+        bottom=m["bottom"] / height,
+        top=1 - m["top"] / height,
+        wspace=m["wspace"],
+        hspace=m["hspace"],
+    )
     return fig
 
 
@@ -119,8 +133,7 @@ def _no_minor_labels(ax: Any) -> None:
 
 
 # ------------------------------------------------------------------- poles
-def _zeta_rays(ax: Any, rays: Sequence[tuple[float, str]], box: tuple[float, float, float]
-               ) -> None:
+def _zeta_rays(ax: Any, rays: Sequence[tuple[float, str]], box: tuple[float, float, float]) -> None:
     """Lines of constant damping ratio from the origin to the frame, labelled inside it."""
     x_lo, _, y_hi = box
     for z, text in rays:
@@ -128,33 +141,56 @@ def _zeta_rays(ax: Any, rays: Sequence[tuple[float, str]], box: tuple[float, flo
         t_edge = min(-x_lo / z if z > 0 else math.inf, y_hi / s if s > 0 else math.inf)
         far = 3.0 * t_edge
         for sign in (1, -1):
-            ax.plot([0, -z * far], [0, sign * s * far], color="#8a8a8a", lw=0.8, ls=":",
-                    zorder=1)
+            ax.plot([0, -z * far], [0, sign * s * far], color="#8a8a8a", lw=0.8, ls=":", zorder=1)
         t = 0.9 * t_edge  # label the lower ray: the mode labels sit by the upper poles
-        ax.annotate(text, (-z * t, -s * t), fontsize=7.5, color="#606060", ha="left",
-                    va="center", xytext=(5, 0), textcoords="offset points", zorder=2,
-                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
-                          "alpha": 0.8})
+        ax.annotate(
+            text,
+            (-z * t, -s * t),
+            fontsize=7.5,
+            color="#606060",
+            ha="left",
+            va="center",
+            xytext=(5, 0),
+            textcoords="offset points",
+            zorder=2,
+            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8},
+        )
 
 
 def _plot_poles(ax: Any, data: dict[str, Any], names: set[str]) -> None:
+    titles = mode_titles(data)
     for m in data["modes"]:
         if m["name"] not in names:
             continue
         color = MODE_COLORS.get(m["name"], "#444444")
         eigs = m["eigenvalues"]
-        ax.scatter([e[0] for e in eigs], [e[1] for e in eigs], marker="x", s=70, lw=2.0,
-                   color=color, zorder=5, label=MODE_TITLES.get(m["name"], m["name"]))
+        ax.scatter(
+            [e[0] for e in eigs],
+            [e[1] for e in eigs],
+            marker="x",
+            s=70,
+            lw=2.0,
+            color=color,
+            zorder=5,
+            label=titles.get(m["name"], m["name"]),
+        )
         top = max(eigs, key=lambda e: e[1])
         if m["oscillatory"]:
-            text = (f"{MODE_TITLES.get(m['name'], m['name'])}\n"
-                    f"ω_n {_f(m['wn'])} rad/s, ζ {_f(m['zeta'])}")
+            text = f"{titles.get(m['name'], m['name'])}\nω_n {_f(m['wn'])} rad/s, ζ {_f(m['zeta'])}"
         else:
-            text = f"{MODE_TITLES.get(m['name'], m['name'])}\nλ = {_f(top[0])} 1/s"
-        ax.annotate(text, (top[0], top[1]), xytext=(8, 8), textcoords="offset points",
-                    fontsize=8.5, color=color, ha="left", va="bottom", zorder=6,
-                    bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none",
-                          "alpha": 0.8})
+            text = f"{titles.get(m['name'], m['name'])}\nλ = {_f(top[0])} 1/s"
+        ax.annotate(
+            text,
+            (top[0], top[1]),
+            xytext=(8, 8),
+            textcoords="offset points",
+            fontsize=8.5,
+            color=color,
+            ha="left",
+            va="bottom",
+            zorder=6,
+            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8},
+        )
 
 
 def _limits(points: list[list[float]]) -> tuple[float, float, float]:
@@ -168,16 +204,19 @@ def _limits(points: list[list[float]]) -> tuple[float, float, float]:
 
 
 def _zeta_limit(data: dict[str, Any], criterion: str, quantity: str) -> float | None:
-    rows = [r for r in data["flying_qualities"]["limits"]
-            if r["criterion"] == criterion and r["quantity"] == quantity and r["level"] == 1
-            and r["minimum"] is not None]
+    rows = [
+        r
+        for r in data["flying_qualities"]["limits"]
+        if r["criterion"] == criterion
+        and r["quantity"] == quantity
+        and r["level"] == 1
+        and r["minimum"] is not None
+    ]
     return rows[0]["minimum"] if rows else None
 
 
 def pole_map(data: dict[str, Any]) -> Any:
     """Eigenvalues in the complex plane, modes labelled; right: zoom on the slow modes."""
-    from matplotlib.patches import Rectangle
-
     with _style():
         fig = _figure(10.5, 4.6, left=0.7, right=0.25, top=0.65, wspace=0.22)
         ax1, ax2 = fig.subplots(1, 2)
@@ -187,30 +226,13 @@ def pole_map(data: dict[str, Any]) -> Any:
         pts = [e for m in data["modes"] for e in m["eigenvalues"]]
         box = _limits(pts)
         z_sp = _zeta_limit(data, "short_period_damping", "zeta_sp")
-        z_ph = _zeta_limit(data, "phugoid_damping", "zeta_p")
         if z_sp:
             _zeta_rays(ax1, [(z_sp, f"ζ = {z_sp:g} (short period, Level 1 min.)")], box)
         _plot_poles(ax1, data, set(mags) - slow)
         ax1.set_xlim(box[0], box[1])
         ax1.set_ylim(-box[2], box[2])
         if slow:
-            spts = [e for m in data["modes"] if m["name"] in slow for e in m["eigenvalues"]]
-            sbox = _limits(spts)
-            ax1.scatter([e[0] for e in spts], [e[1] for e in spts], marker="x", s=30, lw=1.2,
-                        color="#555555", zorder=4)
-            w = max(sbox[1] - sbox[0], (box[1] - box[0]) * 0.03)
-            h = max(2 * sbox[2], 2 * box[2] * 0.05)
-            ax1.add_patch(Rectangle((sbox[0], -h / 2), w, h, fill=False, ec="#555555", lw=0.9,
-                                    ls="--", zorder=3))
-            ax1.annotate("slow modes\n(zoom, right)", (sbox[0] + w, -h / 2),
-                         xytext=(6, -6), textcoords="offset points", fontsize=8,
-                         color="#555555", ha="left", va="top")
-            if z_ph:
-                _zeta_rays(ax2, [(z_ph, f"ζ = {z_ph:g} (phugoid, Level 1 min.)")], sbox)
-            _plot_poles(ax2, data, slow)
-            ax2.set_xlim(sbox[0], sbox[1])
-            ax2.set_ylim(-sbox[2], sbox[2])
-            ax2.set_title("Zoom on the slow modes")
+            _zoom_slow(ax1, ax2, data, slow, box)
         else:
             ax2.set_visible(False)
         ax1.set_title("All eigenvalues")
@@ -224,9 +246,51 @@ def pole_map(data: dict[str, Any]) -> Any:
     return fig
 
 
+def _zoom_slow(
+    ax1: Any, ax2: Any, data: dict[str, Any], slow: set[str], box: tuple[float, float, float]
+) -> None:
+    """The ``slow`` modes: marked in a box on ``ax1`` (framed by ``box``), zoomed on ``ax2``."""
+    from matplotlib.patches import Rectangle
+
+    z_ph = _zeta_limit(data, "phugoid_damping", "zeta_p")
+    spts = [e for m in data["modes"] if m["name"] in slow for e in m["eigenvalues"]]
+    sbox = _limits(spts)
+    ax1.scatter(
+        [e[0] for e in spts],
+        [e[1] for e in spts],
+        marker="x",
+        s=30,
+        lw=1.2,
+        color="#555555",
+        zorder=4,
+    )
+    w = max(sbox[1] - sbox[0], (box[1] - box[0]) * 0.03)
+    h = max(2 * sbox[2], 2 * box[2] * 0.05)
+    ax1.add_patch(
+        Rectangle((sbox[0], -h / 2), w, h, fill=False, ec="#555555", lw=0.9, ls="--", zorder=3)
+    )
+    ax1.annotate(
+        "slow modes\n(zoom, right)",
+        (sbox[0] + w, -h / 2),
+        xytext=(6, -6),
+        textcoords="offset points",
+        fontsize=8,
+        color="#555555",
+        ha="left",
+        va="top",
+    )
+    if z_ph:
+        _zeta_rays(ax2, [(z_ph, f"ζ = {z_ph:g} (phugoid, Level 1 min.)")], sbox)
+    _plot_poles(ax2, data, slow)
+    ax2.set_xlim(sbox[0], sbox[1])
+    ax2.set_ylim(-sbox[2], sbox[2])
+    ax2.set_title("Zoom on the slow modes")
+
+
 # -------------------------------------------------------- MIL-F-8785C charts
-def _line_label(ax: Any, xs: Sequence[float], ys: Sequence[float], text: str, at: float,
-                **kw: Any) -> None:
+def _line_label(
+    ax: Any, xs: Sequence[float], ys: Sequence[float], text: str, at: float, **kw: Any
+) -> None:
     """Label a line at fraction ``at`` of its (log) length, rotated along it."""
     n = len(xs)
     i = min(max(int(at * (n - 1)), 0), n - 2)
@@ -239,13 +303,24 @@ def _line_label(ax: Any, xs: Sequence[float], ys: Sequence[float], text: str, at
     elif angle < -90:
         angle += 180
     xm, ym = math.sqrt(x0 * x1), math.sqrt(y0 * y1)
-    ax.text(xm, ym, text, rotation=angle, rotation_mode="anchor", ha="center", va="bottom",
-            fontsize=7.5, color="#333333", transform_rotates_text=False, **kw)
+    ax.text(
+        xm,
+        ym,
+        text,
+        rotation=angle,
+        rotation_mode="anchor",
+        ha="center",
+        va="bottom",
+        fontsize=7.5,
+        color="#333333",
+        transform_rotates_text=False,
+        **kw,
+    )
 
 
 def short_period_chart_figure(data: dict[str, Any]) -> Any:
     """The MIL-F-8785C short-period chart (log-log ω_sp vs n/α) with the aircraft point."""
-    from matplotlib.patches import Patch, Polygon
+    from matplotlib.patches import Patch
 
     fq = data["flying_qualities"]
     chart = fq["chart"]
@@ -259,56 +334,12 @@ def short_period_chart_figure(data: dict[str, Any]) -> Any:
         ax.set_facecolor(WORSE_COLOR)
         ax.grid(True, which="both", color="#ffffff", lw=0.6, alpha=0.9)
         _no_minor_labels(ax)
-        for region in sorted(chart["regions"], key=lambda r: -r["level"]):
-            if region["n_alpha"]:
-                ax.add_patch(Polygon(list(zip(region["n_alpha"], region["omega_sp"],
-                                              strict=True)),
-                                     closed=True, fc=LEVEL_COLORS[region["level"]], ec="none",
-                                     zorder=1))
-        labelled: set[tuple[str, float]] = set()
-        for line in chart["lines"]:
-            ax.plot(line["n_alpha"], line["omega_sp"], color="#303030",
-                    ls=LEVEL_LINES[line["level"]], lw=1.2, zorder=3)
-        # label each distinct limit once (lines of several Levels may coincide)
-        for line in chart["lines"]:
-            key = (line["quantity"], line["limit_value"])
-            if key in labelled:
-                continue
-            labelled.add(key)
-            if line["quantity"] == "CAP":
-                text = f"CAP = {line['limit_value']:g}"
-                _line_label(ax, line["n_alpha"], line["omega_sp"], text, 0.82)
-            elif line["quantity"] == "omega_sp":
-                ax.text(line["n_alpha"][0] * 1.08, line["limit_value"] * 1.04,
-                        f"ω_sp = {line['limit_value']:g} rad/s", fontsize=7.5, color="#333333",
-                        va="bottom", zorder=4)
-            elif line["quantity"] == "n_alpha":
-                ax.text(line["limit_value"] * 1.04, line["omega_sp"][-1] / 1.08,
-                        f"n/α = {line['limit_value']:g}", fontsize=7.5, rotation=90,
-                        color="#333333", va="top", ha="left", zorder=4)
-        inp = fq["inputs"]
-        sfc = next((v for v in fq["verdicts"] if v["criterion"] == "short_period_frequency"),
-                   None)
-        if inp["omega_sp"] and inp["n_alpha"]:
-            ax.plot([inp["n_alpha"]], [inp["omega_sp"]], marker="*", ms=17, mfc="#1f5fa8",
-                    mec="black", mew=0.8, zorder=6, ls="none")
-            level = sfc["level_name"] if sfc and sfc.get("level") else "not assessed"
-            caps = [ln["limit_value"] for ln in chart["lines"]
-                    if ln["quantity"] == "CAP" and ln["level"] == 1]
-            cap = inp["CAP"]
-            # put the label on the side with more room inside the Level 1 band (log scale)
-            up = (not caps or cap <= 0 or
-                  math.log(max(caps) / cap) >= math.log(cap / min(caps)) if caps else True)
-            ax.annotate(
-                f"{data['aircraft']}\nω_sp = {inp['omega_sp']:.3g} rad/s\n"
-                f"n/α = {inp['n_alpha']:.3g} g/rad\nCAP = {inp['CAP']:.3g} → {level}",
-                (inp["n_alpha"], inp["omega_sp"]), xytext=(-14, 12 if up else -12),
-                textcoords="offset points", ha="right", va="bottom" if up else "top",
-                fontsize=8.5, zorder=7,
-                bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#1f5fa8", "lw": 0.8},
-            )
-        handles = [Patch(fc=LEVEL_COLORS[n], ec="#999999", lw=0.5, label=f"Level {n}")
-                   for n in (1, 2, 3)]
+        _chart_regions(ax, chart)
+        _chart_lines(ax, chart)
+        _chart_point(ax, data)
+        handles = [
+            Patch(fc=LEVEL_COLORS[n], ec="#999999", lw=0.5, label=f"Level {n}") for n in (1, 2, 3)
+        ]
         handles.append(Patch(fc=WORSE_COLOR, ec="#999999", lw=0.5, label="worse than Level 3"))
         ax.legend(handles=handles, loc="upper left", framealpha=0.95)
         ax.set_xlabel("n/α [g/rad]")
@@ -321,10 +352,121 @@ def short_period_chart_figure(data: dict[str, Any]) -> Any:
     return fig
 
 
-def _range(limits: list[dict[str, Any]], criterion: str, quantity: str, level: int
-           ) -> tuple[float | None, float | None] | None:
-    rows = [r for r in limits if r["criterion"] == criterion and r["quantity"] == quantity
-            and r["level"] == level]
+def _chart_regions(ax: Any, chart: dict[str, Any]) -> None:
+    """The chart's Level regions, filled, Level 3 first."""
+    from matplotlib.patches import Polygon
+
+    for region in sorted(chart["regions"], key=lambda r: -r["level"]):
+        if region["n_alpha"]:
+            ax.add_patch(
+                Polygon(
+                    list(zip(region["n_alpha"], region["omega_sp"], strict=True)),
+                    closed=True,
+                    fc=LEVEL_COLORS[region["level"]],
+                    ec="none",
+                    zorder=1,
+                )
+            )
+
+
+def _chart_lines(ax: Any, chart: dict[str, Any]) -> None:
+    """The chart's limit lines, each distinct limit labelled once."""
+    labelled: set[tuple[str, float]] = set()
+    for line in chart["lines"]:
+        ax.plot(
+            line["n_alpha"],
+            line["omega_sp"],
+            color="#303030",
+            ls=LEVEL_LINES[line["level"]],
+            lw=1.2,
+            zorder=3,
+        )
+    # label each distinct limit once (lines of several Levels may coincide)
+    for line in chart["lines"]:
+        key = (line["quantity"], line["limit_value"])
+        if key in labelled:
+            continue
+        labelled.add(key)
+        if line["quantity"] == "CAP":
+            text = f"CAP = {line['limit_value']:g}"
+            _line_label(ax, line["n_alpha"], line["omega_sp"], text, 0.82)
+        elif line["quantity"] == "omega_sp":
+            ax.text(
+                line["n_alpha"][0] * 1.08,
+                line["limit_value"] * 1.04,
+                f"ω_sp = {line['limit_value']:g} rad/s",
+                fontsize=7.5,
+                color="#333333",
+                va="bottom",
+                zorder=4,
+            )
+        elif line["quantity"] == "n_alpha":
+            ax.text(
+                line["limit_value"] * 1.04,
+                line["omega_sp"][-1] / 1.08,
+                f"n/α = {line['limit_value']:g}",
+                fontsize=7.5,
+                rotation=90,
+                color="#333333",
+                va="top",
+                ha="left",
+                zorder=4,
+            )
+
+
+def _chart_point(ax: Any, data: dict[str, Any]) -> None:
+    """The aircraft on the short-period chart, labelled with its values and Level."""
+    fq = data["flying_qualities"]
+    chart = fq["chart"]
+    inp = fq["inputs"]
+    sfc = next((v for v in fq["verdicts"] if v["criterion"] == "short_period_frequency"), None)
+    if inp["omega_sp"] and inp["n_alpha"]:
+        ax.plot(
+            [inp["n_alpha"]],
+            [inp["omega_sp"]],
+            marker="*",
+            ms=17,
+            mfc="#1f5fa8",
+            mec="black",
+            mew=0.8,
+            zorder=6,
+            ls="none",
+        )
+        level = sfc["level_name"] if sfc and sfc.get("level") else "not assessed"
+        caps = [
+            ln["limit_value"]
+            for ln in chart["lines"]
+            if ln["quantity"] == "CAP" and ln["level"] == 1
+        ]
+        cap = inp["CAP"]
+        # put the label on the side with more room inside the Level 1 band (log scale)
+        up = (
+            not caps or cap <= 0 or math.log(max(caps) / cap) >= math.log(cap / min(caps))
+            if caps
+            else True
+        )
+        ax.annotate(
+            f"{data['aircraft']}\nω_sp = {inp['omega_sp']:.3g} rad/s\n"
+            f"n/α = {inp['n_alpha']:.3g} g/rad\nCAP = {inp['CAP']:.3g} → {level}",
+            (inp["n_alpha"], inp["omega_sp"]),
+            xytext=(-14, 12 if up else -12),
+            textcoords="offset points",
+            ha="right",
+            va="bottom" if up else "top",
+            fontsize=8.5,
+            zorder=7,
+            bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#1f5fa8", "lw": 0.8},
+        )
+
+
+def _range(
+    limits: list[dict[str, Any]], criterion: str, quantity: str, level: int
+) -> tuple[float | None, float | None] | None:
+    rows = [
+        r
+        for r in limits
+        if r["criterion"] == criterion and r["quantity"] == quantity and r["level"] == level
+    ]
     if not rows:
         return None
     lo = max((r["minimum"] for r in rows if r["minimum"] is not None), default=None)
@@ -332,8 +474,9 @@ def _range(limits: list[dict[str, Any]], criterion: str, quantity: str, level: i
     return lo, hi
 
 
-def _omega_frame(lims: list[dict[str, Any]], n_a: float | None, w_sp: float | None
-                 ) -> tuple[float, float]:
+def _omega_frame(
+    lims: list[dict[str, Any]], n_a: float | None, w_sp: float | None
+) -> tuple[float, float]:
     """ω range of the frequency-damping chart: the Level 3 floor to the Level 2 ceiling, ×2.5."""
     lows, highs = [], []
     for level in (1, 2, 3):
@@ -356,7 +499,7 @@ def _omega_frame(lims: list[dict[str, Any]], n_a: float | None, w_sp: float | No
 
 def frequency_damping_figure(data: dict[str, Any]) -> Any:
     """ω_sp against ζ_sp with the Level boxes at the aircraft's n/α (Table IV and Figures 1–3)."""
-    from matplotlib.patches import Patch, Rectangle
+    from matplotlib.patches import Patch
 
     fq = data["flying_qualities"]
     lims = fq["limits"]
@@ -372,40 +515,13 @@ def frequency_damping_figure(data: dict[str, Any]) -> Any:
         ax.set_ylim(w_lo, w_hi)
         _no_minor_labels(ax)
         ax.set_facecolor(WORSE_COLOR)
-        for level in (3, 2, 1):
-            z = _range(lims, "short_period_damping", "zeta_sp", level)
-            cap = _range(lims, "short_period_frequency", "CAP", level)
-            wf = _range(lims, "short_period_frequency", "omega_sp", level)
-            nf = _range(lims, "short_period_frequency", "n_alpha", level)
-            if z is None or cap is None or not n_a:
-                continue
-            if nf is not None and nf[0] is not None and n_a < nf[0]:
-                continue  # the n/α floor already fails this Level: no box
-            z0, z1 = z[0] or 0.0, z[1] if z[1] is not None else z_max
-            w0 = math.sqrt(cap[0] * n_a) if cap[0] is not None else w_lo
-            if wf is not None and wf[0] is not None:
-                w0 = max(w0, wf[0])
-            w1 = math.sqrt(cap[1] * n_a) if cap[1] is not None else w_hi
-            ax.add_patch(Rectangle((z0, w0), z1 - z0, w1 - w0, fc=LEVEL_COLORS[level],
-                                   ec="#303030", ls=LEVEL_LINES[level], lw=1.1, zorder=1))
-            ax.text(z1 - 0.02 * z_max if z[1] is not None else z_max * 0.98, w1 / 1.08,
-                    f"Level {level}", ha="right", va="top", fontsize=8, color="#333333",
-                    zorder=2)
+        _level_boxes(ax, lims, n_a, z_max, (w_lo, w_hi))
         if w_sp and z_sp is not None:
-            ax.plot([z_sp], [w_sp], marker="*", ms=17, mfc="#1f5fa8", mec="black", mew=0.8,
-                    ls="none", zorder=6)
-            levels = {v["criterion"]: v.get("level_name", "") for v in fq["verdicts"]}
-            right = z_sp < 0.6 * z_max
-            ax.annotate(
-                f"{data['aircraft']}\nζ_sp = {z_sp:.3g} ({levels.get('short_period_damping')})\n"
-                f"ω_sp = {w_sp:.3g} rad/s ({levels.get('short_period_frequency')})",
-                (z_sp, w_sp), xytext=(14, 14) if right else (-14, 14),
-                textcoords="offset points", ha="left" if right else "right", va="bottom",
-                fontsize=8.5, zorder=7,
-                bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#1f5fa8", "lw": 0.8},
-            )
-        handles = [Patch(fc=LEVEL_COLORS[n], ec="#303030", ls=LEVEL_LINES[n], label=f"Level {n}")
-                   for n in (1, 2, 3)]
+            _frequency_damping_point(ax, data, z_max)
+        handles = [
+            Patch(fc=LEVEL_COLORS[n], ec="#303030", ls=LEVEL_LINES[n], label=f"Level {n}")
+            for n in (1, 2, 3)
+        ]
         handles.append(Patch(fc=WORSE_COLOR, ec="#999999", lw=0.5, label="worse than Level 3"))
         ax.legend(handles=handles, loc="lower right", framealpha=0.95)
         ax.set_xlabel("short-period damping ratio ζ_sp [–]")
@@ -416,6 +532,76 @@ def frequency_damping_figure(data: dict[str, Any]) -> Any:
             f"ω limits at n/α = {n_a:.3g} g/rad (ω = √(CAP·n/α) and floors), ζ limits Table IV"
         )
     return fig
+
+
+def _level_boxes(
+    ax: Any, lims: list[dict[str, Any]], n_a: float | None, z_max: float, frame: tuple[float, float]
+) -> None:
+    """The Level boxes (ζ limits × ω limits at ``n_a``) of the frequency-damping chart,
+    Level 3 first; ``frame``: its ω range."""
+    from matplotlib.patches import Rectangle
+
+    w_lo, w_hi = frame
+    for level in (3, 2, 1):
+        z = _range(lims, "short_period_damping", "zeta_sp", level)
+        cap = _range(lims, "short_period_frequency", "CAP", level)
+        wf = _range(lims, "short_period_frequency", "omega_sp", level)
+        nf = _range(lims, "short_period_frequency", "n_alpha", level)
+        if z is None or cap is None or not n_a:
+            continue
+        if nf is not None and nf[0] is not None and n_a < nf[0]:
+            continue  # the n/α floor already fails this Level: no box
+        z0, z1 = z[0] or 0.0, z[1] if z[1] is not None else z_max
+        w0 = math.sqrt(cap[0] * n_a) if cap[0] is not None else w_lo
+        if wf is not None and wf[0] is not None:
+            w0 = max(w0, wf[0])
+        w1 = math.sqrt(cap[1] * n_a) if cap[1] is not None else w_hi
+        ax.add_patch(
+            Rectangle(
+                (z0, w0),
+                z1 - z0,
+                w1 - w0,
+                fc=LEVEL_COLORS[level],
+                ec="#303030",
+                ls=LEVEL_LINES[level],
+                lw=1.1,
+                zorder=1,
+            )
+        )
+        ax.text(
+            z1 - 0.02 * z_max if z[1] is not None else z_max * 0.98,
+            w1 / 1.08,
+            f"Level {level}",
+            ha="right",
+            va="top",
+            fontsize=8,
+            color="#333333",
+            zorder=2,
+        )
+
+
+def _frequency_damping_point(ax: Any, data: dict[str, Any], z_max: float) -> None:
+    """The aircraft on the frequency-damping chart, labelled with its values and Levels."""
+    fq = data["flying_qualities"]
+    inp = fq["inputs"]
+    w_sp, z_sp = inp["omega_sp"], inp["zeta_sp"]
+    ax.plot(
+        [z_sp], [w_sp], marker="*", ms=17, mfc="#1f5fa8", mec="black", mew=0.8, ls="none", zorder=6
+    )
+    levels = {v["criterion"]: v.get("level_name", "") for v in fq["verdicts"]}
+    right = z_sp < 0.6 * z_max
+    ax.annotate(
+        f"{data['aircraft']}\nζ_sp = {z_sp:.3g} ({levels.get('short_period_damping')})\n"
+        f"ω_sp = {w_sp:.3g} rad/s ({levels.get('short_period_frequency')})",
+        (z_sp, w_sp),
+        xytext=(14, 14) if right else (-14, 14),
+        textcoords="offset points",
+        ha="left" if right else "right",
+        va="bottom",
+        fontsize=8.5,
+        zorder=7,
+        bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#1f5fa8", "lw": 0.8},
+    )
 
 
 # ---------------------------------------------------------------- phasors
@@ -433,46 +619,86 @@ def phasor_figure(data: dict[str, Any], mode_name: str) -> Any:
         ax.set_yticklabels(["", "0.5", "", "1"], fontsize=7.5, color="#777777")
         ax.set_rlabel_position(-22)
         ax.set_xticks(np.radians(np.arange(0, 360, 45)))
-        ax.set_xticklabels([f"{d}°" for d in (0, 45, 90, 135, 180, -135, -90, -45)],
-                           fontsize=7.5, color="#999999")
+        ax.set_xticklabels(
+            [f"{d}°" for d in (0, 45, 90, 135, 180, -135, -90, -45)], fontsize=7.5, color="#999999"
+        )
         ax.tick_params(axis="x", pad=1)
-        small = []
-        arrows = [(c["label"], c["magnitude"], math.radians(c["phase_deg"]))
-                  for c in shape["components"].values()]
-        for label, r, th in arrows:
-            if r < 0.03:
-                small.append(label)
-                continue
-            ax.annotate("", xy=(th, r), xytext=(0, 0),
-                        arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.6,
-                                    "shrinkA": 0, "shrinkB": 0})
-            # label beyond the tip; pushed sideways off a longer arrow at a close angle
-            ux, uy = math.cos(th), math.sin(th)
-            dx, dy = 7 * ux, 7 * uy
-            side = 0.0
-            for other, r2, th2 in arrows:
-                d = math.remainder(th - th2, 2 * math.pi)
-                if other != label and r2 > r and abs(d) < math.radians(25):
-                    side = 1.0 if d >= 0 else -1.0
-            dx, dy = dx - 11 * side * uy, dy + 11 * side * ux
-            ha = "left" if dx > 3 else "right" if dx < -3 else "center"
-            va = "bottom" if dy > 3 else "top" if dy < -3 else "center"
-            ax.annotate(label, (th, r), xytext=(dx, dy), textcoords="offset points", ha=ha,
-                        va=va, fontsize=9, color="black",
-                        bbox={"boxstyle": "round,pad=0.12", "fc": "white", "ec": "none",
-                              "alpha": 0.85})
+        arrows = [
+            (c["label"], c["magnitude"], math.radians(c["phase_deg"]))
+            for c in shape["components"].values()
+        ]
+        small = _phasor_arrows(ax, arrows, color)
         e = mode["eigenvalues"][0]
-        ax.set_title(f"{MODE_TITLES.get(mode_name, mode_name)} mode shape\n"
-                     f"λ = {e[0]:.4g} ± {abs(e[1]):.4g}j", fontsize=10)
+        ax.set_title(
+            f"{mode_titles(data).get(mode_name, mode_name)} mode shape\n"
+            f"λ = {e[0]:.4g} ± {abs(e[1]):.4g}j",
+            fontsize=10,
+        )
         if small:
-            fig.text(0.02, 0.01, "below 0.03, not drawn: " + ", ".join(small), fontsize=7.5,
-                     color="#555555", ha="left", va="bottom")
+            fig.text(
+                0.02,
+                0.01,
+                "below 0.03, not drawn: " + ", ".join(small),
+                fontsize=7.5,
+                color="#555555",
+                ha="left",
+                va="bottom",
+            )
     return fig
 
 
+def _phasor_arrows(ax: Any, arrows: list[tuple[str, float, float]], color: str) -> list[str]:
+    """Draw the ``(label, magnitude, phase)`` arrows, labelled; returns the labels of those too
+    small to draw."""
+    small = []
+    for label, r, th in arrows:
+        if r < 0.03:
+            small.append(label)
+            continue
+        ax.annotate(
+            "",
+            xy=(th, r),
+            xytext=(0, 0),
+            arrowprops={
+                "arrowstyle": "-|>",
+                "color": color,
+                "lw": 1.6,
+                "shrinkA": 0,
+                "shrinkB": 0,
+            },
+        )
+        # label beyond the tip; pushed sideways off a longer arrow at a close angle
+        ux, uy = math.cos(th), math.sin(th)
+        dx, dy = 7 * ux, 7 * uy
+        side = 0.0
+        for other, r2, th2 in arrows:
+            d = math.remainder(th - th2, 2 * math.pi)
+            if other != label and r2 > r and abs(d) < math.radians(25):
+                side = 1.0 if d >= 0 else -1.0
+        dx, dy = dx - 11 * side * uy, dy + 11 * side * ux
+        ha = "left" if dx > 3 else "right" if dx < -3 else "center"
+        va = "bottom" if dy > 3 else "top" if dy < -3 else "center"
+        ax.annotate(
+            label,
+            (th, r),
+            xytext=(dx, dy),
+            textcoords="offset points",
+            ha=ha,
+            va=va,
+            fontsize=9,
+            color="black",
+            bbox={"boxstyle": "round,pad=0.12", "fc": "white", "ec": "none", "alpha": 0.85},
+        )
+    return small
+
+
 # -------------------------------------------------------------- responses
-_RESPONSE_STATES = (("V", "ΔV [m/s]", 1.0), ("H", "ΔH [m]", 1.0),
-                    ("q", "q [deg/s]", 180.0 / math.pi), ("alpha", "Δα [deg]", 180.0 / math.pi))
+_RESPONSE_STATES = (
+    ("V", "ΔV [m/s]", 1.0),
+    ("H", "ΔH [m]", 1.0),
+    ("q", "q [deg/s]", 180.0 / math.pi),
+    ("alpha", "Δα [deg]", 180.0 / math.pi),
+)
 
 
 def _perturbation_label(sim: Simulation) -> str:
@@ -482,8 +708,10 @@ def _perturbation_label(sim: Simulation) -> str:
     for name, value in sim.perturbation.items():
         unit = units.get(name, "")
         if unit in ("rad", "rad/s"):
-            parts.append(f"Δ{greek.get(name, name)}(0) = {math.degrees(value):+.3g}"
-                         f"{'°' if unit == 'rad' else ' deg/s'}")
+            parts.append(
+                f"Δ{greek.get(name, name)}(0) = {math.degrees(value):+.3g}"
+                f"{'°' if unit == 'rad' else ' deg/s'}"
+            )
         else:
             parts.append(f"Δ{greek.get(name, name)}(0) = {value:+.3g} {unit}")
     for name, value in sim.steps.items():
@@ -506,6 +734,33 @@ def _dwarfed(t: np.ndarray, nl: np.ndarray, li: np.ndarray, short: float) -> boo
     return bool(late_peak > 0 and peak > 4.0 * late_peak)
 
 
+def _slow_only(
+    ax: Any, t: np.ndarray, nl: np.ndarray, li: np.ndarray, start: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``t``, ``nl``, ``li`` from ``start`` on, the earlier part of ``ax`` greyed and noted."""
+    # the slow motion only: the fast transient is in the left panel
+    keep = t >= start
+    tt, nl, li = t[keep], nl[keep], li[keep]
+    ax.axvspan(0, start, color="#ececec", lw=0, zorder=0)
+    ax.text(
+        0.99,
+        0.96,
+        f"from t = {start:g} s (fast transient: left panel)",
+        transform=ax.transAxes,
+        ha="right",
+        va="top",
+        fontsize=7.5,
+        color="#555555",
+        bbox={
+            "boxstyle": "round,pad=0.15",
+            "fc": "white",
+            "ec": "none",
+            "alpha": 0.85,
+        },
+    )
+    return tt, nl, li
+
+
 def response_figure(sim: Simulation, title: str, short: float | None = None) -> Any:
     """V, H, q, α against time: nonlinear (solid) and linear (dashed), two time windows."""
     import matplotlib
@@ -513,12 +768,25 @@ def response_figure(sim: Simulation, title: str, short: float | None = None) -> 
     states = [s for s in _RESPONSE_STATES if s[0] in sim.state_names]
     two = short is not None and short < 0.8 * sim.duration
     with _style():
-        fig = _figure(11.0 if two else 7.5, 1.95 * len(states) + 1.0, left=0.8, right=0.2,
-                      top=0.75, bottom=0.55, wspace=0.2, hspace=0.12)
+        fig = _figure(
+            11.0 if two else 7.5,
+            1.95 * len(states) + 1.0,
+            left=0.8,
+            right=0.2,
+            top=0.75,
+            bottom=0.55,
+            wspace=0.2,
+            hspace=0.12,
+        )
         axes = fig.subplots(len(states), 2 if two else 1, squeeze=False, sharex="col")
-        windows = [(short, f"first {short:g} s (short-term)"),
-                   (sim.duration, f"0–{sim.duration:g} s (long-term)")] if two else [
-            (sim.duration, f"0–{sim.duration:g} s")]
+        windows = (
+            [
+                (short, f"first {short:g} s (short-term)"),
+                (sim.duration, f"0–{sim.duration:g} s (long-term)"),
+            ]
+            if two
+            else [(sim.duration, f"0–{sim.duration:g} s")]
+        )
         for col, (end, wtitle) in enumerate(windows):
             mask = sim.t <= end * (1 + 1e-9)
             t = sim.t[mask]
@@ -529,14 +797,7 @@ def response_figure(sim: Simulation, title: str, short: float | None = None) -> 
                 tt = t
                 start = 2.0 * short if two else 0.0
                 if two and col == 1 and _dwarfed(t, nl, li, start):
-                    # the slow motion only: the fast transient is in the left panel
-                    keep = t >= start
-                    tt, nl, li = t[keep], nl[keep], li[keep]
-                    ax.axvspan(0, start, color="#ececec", lw=0, zorder=0)
-                    ax.text(0.99, 0.96, f"from t = {start:g} s (fast transient: left panel)",
-                            transform=ax.transAxes, ha="right", va="top", fontsize=7.5,
-                            color="#555555", bbox={"boxstyle": "round,pad=0.15", "fc": "white",
-                                                   "ec": "none", "alpha": 0.85})
+                    tt, nl, li = _slow_only(ax, t, nl, li, start)
                 ax.plot(tt, nl, **NONLINEAR_STYLE)
                 ax.plot(tt, li, **LINEAR_STYLE)
                 ax.axhline(0, color="#888888", lw=0.6)
@@ -547,10 +808,17 @@ def response_figure(sim: Simulation, title: str, short: float | None = None) -> 
                     ax.set_title(wtitle)
             axes[-1][col].set_xlabel("time t [s]")
         handles, labels = axes[0][0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="upper right", ncol=2, frameon=False,
-                   bbox_to_anchor=(0.985, 1.0))
-        fig.suptitle(f"{title}: {_perturbation_label(sim)}", fontsize=11, x=0.01, y=0.995,
-                     ha="left", va="top")
+        fig.legend(
+            handles, labels, loc="upper right", ncol=2, frameon=False, bbox_to_anchor=(0.985, 1.0)
+        )
+        fig.suptitle(
+            f"{title}: {_perturbation_label(sim)}",
+            fontsize=11,
+            x=0.01,
+            y=0.995,
+            ha="left",
+            va="top",
+        )
     return fig
 
 
@@ -619,51 +887,85 @@ def _collect(child: tuple[int, int] | None) -> dict[str, bytes]:
 def _jobs(report: Any) -> list[tuple[str, str, str, Any]]:
     """``[(name, title, caption, make_figure)]`` of the report, in report order."""
     data = report.data
-    jobs: list[tuple[str, str, str, Any]] = [(
-        "pole_map", "Pole map",
-        "Eigenvalues of A in the complex plane, labelled by mode (ω_n, ζ); dotted rays are "
-        "lines of constant damping ratio. Right: the slow modes, enlarged.",
-        lambda: pole_map(data),
-    )]
+    jobs: list[tuple[str, str, str, Any]] = [
+        (
+            "pole_map",
+            "Pole map",
+            "Eigenvalues of A in the complex plane, labelled by mode (ω_n, ζ); dotted rays are "
+            "lines of constant damping ratio. Right: the slow modes, enlarged.",
+            lambda: pole_map(data),
+        )
+    ]
     for m in data["modes"]:
         if m["oscillatory"]:
-            title = MODE_TITLES.get(m["name"], m["name"])
-            jobs.append((
-                f"phasor_{m['name']}", f"{title} phasors",
-                f"{title}: eigenvector components (scaled as in the mode-shape table) as "
-                "phasors; the angle is the phase relative to the largest component.",
-                lambda name=m["name"]: phasor_figure(data, name),
-            ))
+            title = mode_titles(data).get(m["name"], m["name"])
+            jobs.append(
+                (
+                    f"phasor_{m['name']}",
+                    f"{title} phasors",
+                    f"{title}: eigenvector components (scaled as in the mode-shape table) as "
+                    "phasors; the angle is the phase relative to the largest component.",
+                    lambda name=m["name"]: phasor_figure(data, name),
+                )
+            )
+    jobs += _chart_jobs(data)
+    jobs += _response_jobs(report)
+    return jobs
+
+
+def _chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
+    """The short-period charts, where the short-period criteria were assessed."""
     fq = data["flying_qualities"]
-    jobs.append((
-        "sp_chart", "MIL-F-8785C short-period chart",
-        f"{fq['chart']['source']} of MIL-F-8785C for Category {fq['category']}, Class "
-        f"{fq['airplane_class']}: Level boundaries drawn from the same limit table as the "
-        "verdicts (CAP lines ω = √(CAP·n/α), ω_sp and n/α floors), and the aircraft's point.",
-        lambda: short_period_chart_figure(data),
-    ))
-    jobs.append((
-        "freq_damping", "Short-period frequency–damping chart",
-        "Level boxes: ζ_sp limits of Table IV and ω_sp limits at the aircraft's n/α; the star "
-        "is the aircraft.",
-        lambda: frequency_damping_figure(data),
-    ))
-    titles = {"alpha": "Response to an initial angle-of-attack perturbation",
-              "V": "Response to an initial airspeed perturbation",
-              "elevator": "Elevator step response"}
+    judged = {v["criterion"] for v in fq["verdicts"] if v.get("level") is not None}
+    if not {"short_period_damping", "short_period_frequency"} <= judged or "chart" not in fq:
+        return []
+    jobs: list[tuple[str, str, str, Any]] = []
+    jobs.append(
+        (
+            "sp_chart",
+            "MIL-F-8785C short-period chart",
+            f"{fq['chart']['source']} of MIL-F-8785C for Category {fq['category']}, Class "
+            f"{fq['airplane_class']}: Level boundaries drawn from the same limit table as the "
+            "verdicts (CAP lines ω = √(CAP·n/α), ω_sp and n/α floors), and the aircraft's point.",
+            lambda: short_period_chart_figure(data),
+        )
+    )
+    jobs.append(
+        (
+            "freq_damping",
+            "Short-period frequency–damping chart",
+            "Level boxes: ζ_sp limits of Table IV and ω_sp limits at the aircraft's n/α; the star "
+            "is the aircraft.",
+            lambda: frequency_damping_figure(data),
+        )
+    )
+    return jobs
+
+
+def _response_jobs(report: Any) -> list[tuple[str, str, str, Any]]:
+    data = report.data
+    jobs: list[tuple[str, str, str, Any]] = []
+    titles = {
+        "alpha": "Response to an initial angle-of-attack perturbation",
+        "V": "Response to an initial airspeed perturbation",
+        "elevator": "Elevator step response",
+    }
     short = _short_window(report)
     where = f"{data['aircraft']}, {condition_text(data)}"
     for sim_data in data.get("simulations", []):
         name = sim_data["name"]
         sim = report.simulations[name]
         title = titles.get(name, name)
-        jobs.append((
-            f"response_{name}", title,
-            f"{title} ({_perturbation_label(sim)}): nonlinear model (solid) and linear model "
-            "(dashed), deviations from the trim; left the short-period transient, right the "
-            "whole run. Data in " + sim_data["csv"] + ".",
-            lambda sim=sim: response_figure(sim, where, short),
-        ))
+        jobs.append(
+            (
+                f"response_{name}",
+                title,
+                f"{title} ({_perturbation_label(sim)}): nonlinear model (solid) and linear model "
+                "(dashed), deviations from the trim; left the short-period transient, right the "
+                "whole run. Data in " + sim_data["csv"] + ".",
+                lambda sim=sim: response_figure(sim, where, short),
+            )
+        )
     return jobs
 
 

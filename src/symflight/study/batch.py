@@ -7,7 +7,9 @@ parameters (atmosphere, dynamic pressure, thrust lapse …) are split off with
 Newton iteration.  Every Function is evaluated for all points of a chunk in one
 call (``Function.map`` through zero-copy buffers on numpy arrays).
 
-Newton starts from the default guess of :func:`symflight.trim`; points that do
+The trim is the model's trim specification (:class:`~symflight.model.CompiledTrim`,
+the same one :func:`symflight.trim` solves with IPOPT).  Newton starts from its own
+estimate (or the unknowns' default guesses); points that do
 not converge are restarted from converged neighbours along the grid
 (continuation), then from the nearest converged point of the chunk, and last by
 the single-point IPOPT :func:`symflight.trim` — whose :class:`TrimError` reason is
@@ -29,46 +31,13 @@ import numpy as np
 
 from ..errors import TrimError
 from ..model import Model
-from ..trim import RELAXED_BOUNDS, TRIM_TOLERANCE, _distinct, trim
+from ..trim import TRIM_TOLERANCE, limit_reasons, relaxed_bounds, trim
 
-__all__ = ["Mapped", "BatchSolver", "TrimBatch", "limit_reasons"]
+__all__ = ["Mapped", "BatchSolver", "TrimBatch"]
 
 #: Newton stops when the scaled residual is below this (the floor is ~1e-16)
 _TIGHT = 1e-13
 _MAXIT = 30
-#: |unknown| beyond this during Newton counts as divergence
-_DIVERGED = {"alpha": math.pi / 2, "throttle": 1e3, "elevator": math.pi / 2}
-_DEFAULT_GUESS = {"alpha": 0.05, "throttle": 0.5, "elevator": 0.0}  # as symflight.trim
-
-
-_RAD2DEG = 180.0 / math.pi  # (math.degrees multiplies by this)
-
-
-def limit_reasons(unknowns: Sequence[str], z: np.ndarray, lo: np.ndarray, hi: np.ndarray
-                  ) -> list[str]:
-    """:func:`symflight.trim.limit_reason` for rows of ``z``, ``lo``, ``hi`` (n, n_unknowns).
-
-    The violations are found on the arrays; only they are formatted, one by one, with
-    the same text (the tests compare both).
-    """
-    over = z > hi + 1e-9
-    viol = over | (z < lo - 1e-9)
-    deg = [u != "throttle" for u in unknowns]
-    scale = np.where(deg, _RAD2DEG, 1.0)
-    ks, js = np.nonzero(viol)
-    value = (z[ks, js] * scale[js]).tolist()
-    bound = (np.where(over, hi, lo)[ks, js] * scale[js]).tolist()
-    heads = [(f"needs {u} ", "°" if d else "",
-              ("limit", "limit") if u == "alpha" else ("max", "min"))
-             for u, d in zip(unknowns, deg, strict=True)]
-    texts = [""] * len(z)
-    for k, j, v, b, o in zip(ks.tolist(), js.tolist(), value, bound, over[ks, js].tolist(),
-                             strict=True):
-        head, unit, words = heads[j]
-        need, lim = _distinct(v, b)
-        text = f"{head}{need}{unit} ({words[0] if o else words[1]} {lim}{unit})"
-        texts[k] = f"{texts[k]}; {text}" if texts[k] else text
-    return texts
 
 
 class Mapped:
@@ -168,6 +137,26 @@ class TrimBatch:
     w_linear: np.ndarray | None = None
 
 
+@dataclasses.dataclass
+class _State:
+    """The trim of a chunk while it is being solved (arrays over its points)."""
+
+    z: np.ndarray
+    res: np.ndarray
+    conv: np.ndarray  # Newton converged
+    ok: np.ndarray  # converged inside the limits
+    lo: np.ndarray
+    hi: np.ndarray
+
+    def inside(self, z: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        return ((z >= self.lo[rows] - 1e-9) & (z <= self.hi[rows] + 1e-9)).all(axis=1)
+
+    def take(self, rows: np.ndarray, z: np.ndarray, res: np.ndarray) -> None:
+        """Points ``rows`` converged to ``z`` by a restart."""
+        self.z[rows], self.res[rows], self.conv[rows] = z, res, True
+        self.ok[rows] = self.inside(z, rows)
+
+
 class BatchSolver:
     """The vectorised trim and linearization of one model structure.
 
@@ -186,49 +175,15 @@ class BatchSolver:
     """
 
     def __init__(self, model: Model, states: Sequence[str], inputs: Sequence[str], *,
-                 native: bool = False, compile_missing: bool = True) -> None:
-        module = model.module
+                 native: bool = False, compile_missing: bool = True,
+                 trim_spec: str | None = None) -> None:
         self.model = model
-        self.unknowns = tuple(module.TRIM_UNKNOWNS)
-        self.condition_names = tuple(module.CONDITION)
+        self.problem = problem = model.trim_problem(trim_spec)
+        self.unknowns = problem.unknowns
+        self.condition_names = problem.condition_names
         self.states = tuple(states)
         self.inputs = tuple(inputs)
-        nz, nc, n_p = len(self.unknowns), len(self.condition_names), len(model.param_names)
-        z = ca.SX.sym("z", nz)
-        c = ca.SX.sym("c", nc)
-        p = ca.SX.sym("p", n_p)
-        x, u = self._assemble(z, c)
-        r = model.residual(x, u, p)
-        J = ca.jacobian(r, z)
-        out = ca.vertcat(z - ca.solve(J, r), ca.mmax(ca.fabs(r)))
-        # exact A, B (the model's own Jacobian Function, composed) and the outputs, at the
-        # trim: the same expressions in (z, c, p)
-        A, B = model.jacobians(x, u, p)
-        si = [model.state_names.index(s) for s in self.states]
-        ui = [model.control_names.index(s) for s in self.inputs]
-        y = model.outputs(x, u, p)
-        lin = ca.vertcat(ca.vec(A[si, si].T), ca.vec(B[si, ui].T), y)
-        self._sizes = (len(si) ** 2, len(si) * len(ui), y.numel())
-        # the equations of motion's own starting point (as symflight.trim uses), if any
-        guess_fn = model.compiled.trim_guess
-        guess = guess_fn(c, p) if guess_fn is not None else ca.SX(0, 1)
-        self._has_guess = guess_fn is not None
-        # what depends only on the condition and the parameters (the atmosphere, dynamic
-        # pressure, thrust lapse …) is split off, once for the Newton step and once for
-        # A, B, y, and evaluated once per point by one Function with the starting guess
-        # (common subexpressions shared)
-        cp = ca.vertcat(c, p)
-        e, syms, pexprs = ca.extract_parametric(out, cp)
-        e_lin, syms_lin, pexprs_lin = ca.extract_parametric(lin, cp)
-        w, pw = self._stack(syms, pexprs)
-        w_lin, pw_lin = self._stack(syms_lin, pexprs_lin)
-        self._nw = (pw.numel(), pw_lin.numel())  # the step's and A/B/y's parts of w
-        fns = [
-            ca.Function("trim_param", [c, p], [ca.vertcat(*ca.cse(
-                [ca.densify(pw), ca.densify(pw_lin), ca.densify(guess)]))]),
-            ca.Function("trim_step", [z, c, p, w], [ca.cse(ca.densify(e))]),
-            ca.Function("linear", [z, c, p, w_lin], [ca.cse(ca.densify(e_lin))]),
-        ]
+        fns = self._functions(problem)
         compiled: list[Any] = [None] * len(fns)
         if native:  # the three in one library: one compiler run
             from .native import native_all
@@ -244,13 +199,47 @@ class BatchSolver:
         self.evaluation = ("native code" if self.native else
                            "partly native code" if any(parts) else "CasADi VM")
         # bounds of the unknowns, by parameter index (as symflight.trim reads them)
-        self._bounds = []
-        for name in self.unknowns:
-            base = f"controls.{name}" if name in model.control_names else f"limits.{name}"
-            self._bounds.append((model.param_names.index(base + ".min"),
-                                 model.param_names.index(base + ".max")))
-        self._diverged = np.array([_DIVERGED.get(n, 1e6) for n in self.unknowns])
-        self._guess = np.array([_DEFAULT_GUESS.get(n, 0.0) for n in self.unknowns])
+        spec = model.spec
+        self._bounds = [tuple(model.param_names.index(p) for p in spec.bounds_paths(name))
+                        for name in self.unknowns]
+        self._point = Mapped(problem.point)  # (z, c, p) -> (x, u), the trim's assembly
+        self._diverged = np.array([k.diverged for k in problem.spec.unknowns])
+        self._guess = np.array([k.guess for k in problem.spec.unknowns])
+
+    def _functions(self, problem: Any) -> list[ca.Function]:
+        """The parametric part, the Newton step and A/B/outputs as CasADi Functions.
+
+        What depends only on the condition and the parameters (the atmosphere, dynamic
+        pressure, thrust lapse …) is split off, once for the Newton step and once for
+        A, B, y, and evaluated once per point by one Function with the starting guess
+        (common subexpressions shared).
+        """
+        model = self.model
+        z, c, p, x, u, r = problem.z, problem.c, problem.p, problem.x, problem.u, problem.r
+        J = ca.jacobian(r, z)
+        out = ca.vertcat(z - ca.solve(J, r), ca.mmax(ca.fabs(r)))
+        # exact A, B (the model's own Jacobian Function, composed) and the outputs, at the
+        # trim: the same expressions in (z, c, p)
+        A, B = model.jacobians(x, u, p)
+        si = [model.state_names.index(s) for s in self.states]
+        ui = [model.control_names.index(s) for s in self.inputs]
+        y = model.outputs(x, u, p)
+        lin = ca.vertcat(ca.vec(A[si, si].T), ca.vec(B[si, ui].T), y)
+        self._sizes = (len(si) ** 2, len(si) * len(ui), y.numel())
+        guess = problem.guess(c, p) if problem.guess is not None else ca.SX(0, 1)
+        self._has_guess = problem.guess is not None
+        cp = ca.vertcat(c, p)
+        e, syms, pexprs = ca.extract_parametric(out, cp)
+        e_lin, syms_lin, pexprs_lin = ca.extract_parametric(lin, cp)
+        w, pw = self._stack(syms, pexprs)
+        w_lin, pw_lin = self._stack(syms_lin, pexprs_lin)
+        self._nw = (pw.numel(), pw_lin.numel())  # the step's and A/B/y's parts of w
+        return [
+            ca.Function("trim_param", [c, p], [ca.vertcat(*ca.cse(
+                [ca.densify(pw), ca.densify(pw_lin), ca.densify(guess)]))]),
+            ca.Function("trim_step", [z, c, p, w], [ca.cse(ca.densify(e))]),
+            ca.Function("linear", [z, c, p, w_lin], [ca.cse(ca.densify(e_lin))]),
+        ]
 
     @staticmethod
     def _stack(syms: list[Any], exprs: list[Any]) -> tuple[Any, Any]:
@@ -267,31 +256,10 @@ class BatchSolver:
         return out[:, :nw], out[:, nw:nw + nl], guess
 
     # ------------------------------------------------------------------ helpers
-    def _assemble(self, z: Any, c: Any) -> tuple[Any, Any]:
-        model = self.model
-
-        def pick(name: str) -> Any:
-            if name in self.unknowns:
-                return z[self.unknowns.index(name)]
-            if name in self.condition_names:
-                return c[self.condition_names.index(name)]
-            return 0.0
-
-        return (ca.vertcat(*[pick(n) for n in model.state_names]),
-                ca.vertcat(*[pick(n) for n in model.control_names]))
-
-    def point_vectors(self, z: np.ndarray, cond: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def point_vectors(self, z: np.ndarray, cond: np.ndarray, params: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
         """Full state and control vectors (n, n_x), (n, n_u) of trimmed points."""
-        model = self.model
-        n = len(z)
-        x = np.zeros((n, len(model.state_names)))
-        u = np.zeros((n, len(model.control_names)))
-        for target, names in ((x, model.state_names), (u, model.control_names)):
-            for j, name in enumerate(names):
-                if name in self.unknowns:
-                    target[:, j] = z[:, self.unknowns.index(name)]
-                elif name in self.condition_names:
-                    target[:, j] = cond[:, self.condition_names.index(name)]
+        x, u = self._point(z, cond, params)
         return x, u
 
     def bounds(self, params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -344,7 +312,7 @@ class BatchSolver:
         Parameters
         ----------
         cond : (n, n_condition) array
-            The flight conditions (SI) in ``CONDITION`` order.
+            The flight conditions (SI) in the trim's ``given`` order.
         params : (n, n_params) array
             Each point's deck parameters.
         grid_index, strides, shape, index : optional
@@ -358,94 +326,103 @@ class BatchSolver:
             finite = np.isfinite(g).all(axis=1)
             z0[finite] = g[finite]
         z, res, conv = self.newton(z0, cond, params, w)
-        lo, hi = self.bounds(params)
-
-        def inside(zz: np.ndarray, rows: np.ndarray) -> np.ndarray:
-            return ((zz >= lo[rows] - 1e-9) & (zz <= hi[rows] + 1e-9)).all(axis=1)
-
-        ok = conv & inside(z, np.arange(n))
-        # continuation: restart failed points from trimmed neighbours along the grid
+        st = _State(z, res, conv, np.zeros(n, dtype=bool), *self.bounds(params))
+        st.ok = conv & st.inside(z, np.arange(n))
         if neighbours and grid_index is not None and index is not None and len(strides):
-            start = int(index[0]) if n else 0
-            for _ in range(8):
-                todo = np.flatnonzero(~conv)
-                if todo.size == 0:
-                    break
-                seed = np.full((todo.size, z.shape[1]), np.nan)
-                for a, (stride, size) in enumerate(zip(strides, shape, strict=True)):
-                    for step in (-1, 1):
-                        g = grid_index[todo, a] + step
-                        row = index[todo] + step * stride - start
-                        valid = (g >= 0) & (g < size) & (row >= 0) & (row < n)
-                        valid[valid] &= ok[row[valid]]
-                        take = valid & np.isnan(seed[:, 0])
-                        seed[take] = z[row[take]]
-                has = ~np.isnan(seed[:, 0])
-                if not has.any():
-                    break
-                rows = todo[has]
-                z2, r2, c2 = self.newton(seed[has], cond[rows], params[rows], w[rows])
-                if not c2.any():
-                    break
-                got = rows[c2]
-                z[got], res[got], conv[got] = z2[c2], r2[c2], True
-                ok[got] = inside(z2[c2], got)
-        # then from the nearest trimmed point of the chunk (cases, samples)
-        todo = np.flatnonzero(~conv)
-        if neighbours and todo.size and ok.any():
-            seeds_from = np.flatnonzero(ok)
-            feats = np.concatenate([cond, params], axis=1)
-            scale = np.ptp(feats, axis=0)
-            scale[scale == 0] = 1.0
-            f_ok = feats[seeds_from] / scale
-            for block in np.array_split(todo, max(1, todo.size // 256)):
-                d = ((feats[block][:, None, :] / scale - f_ok[None, :, :]) ** 2).sum(-1)
-                nearest = seeds_from[np.argmin(d, axis=1)]
-                z2, r2, c2 = self.newton(z[nearest], cond[block], params[block], w[block])
-                got = block[c2]
-                z[got], res[got], conv[got] = z2[c2], r2[c2], True
-                ok[got] = inside(z2[c2], got)
+            self._continue_grid(st, cond, params, w, grid_index, strides, shape, index)
+        if neighbours:
+            self._continue_nearest(st, cond, params, w)
         method = np.full(n, "newton", dtype=object)
         reason = np.full(n, "", dtype=object)
-        needs = np.full_like(z, np.nan)
-        # limits: a converged Newton solution outside them is the unconstrained trim
-        rlo = np.array([RELAXED_BOUNDS.get(u, (-1e3, 1e3))[0] for u in self.unknowns])
-        rhi = np.array([RELAXED_BOUNDS.get(u, (-1e3, 1e3))[1] for u in self.unknowns])
-        explained = np.zeros(n, dtype=bool)
-        cand = np.flatnonzero(conv & ~ok)
-        if cand.size:
-            zc = z[cand]
-            relaxed = ((zc >= np.minimum(rlo, lo[cand])) & (zc <= np.maximum(rhi, hi[cand]))
-                       ).all(axis=1)
-            rows = cand[relaxed]
-            texts = limit_reasons(self.unknowns, z[rows], lo[rows], hi[rows])
-            has = np.array([bool(t) for t in texts], dtype=bool)
-            if has.any():
-                got = rows[has]
-                reason[got] = [t for t in texts if t]
-                needs[got] = z[got]
-                explained[got] = True
-        # the rest: the single-point IPOPT trim (whose TrimError says why)
-        for k in np.flatnonzero(~ok & ~explained):
+        needs = np.full_like(st.z, np.nan)
+        explained = self._explain_limits(st, reason, needs)
+        for k in np.flatnonzero(~st.ok & ~explained):
             if not fallback:
                 reason[k] = "Newton did not converge"
                 continue
             method[k] = "ipopt"
-            guess = None
-            if ok.any():
-                near = np.flatnonzero(ok)
-                guess = dict(zip(self.unknowns, z[near[np.argmin(np.abs(near - k))]], strict=True))
-            zk, rk, text, nk = self.single(cond[k], params[k], guess)
-            if text is None:
-                z[k], res[k], ok[k] = zk, rk, True
-            else:
-                reason[k] = text
-                if nk is not None:
-                    needs[k] = nk
-        z[~ok] = np.nan
-        res = np.where(ok, res, np.where(np.isfinite(res), res, np.nan))
-        return TrimBatch(z=z, ok=ok, residual=res, method=method, reason=reason, needs=needs,
-                         w_linear=w_lin)
+            self._ipopt(st, k, cond, params, reason, needs)
+        st.z[~st.ok] = np.nan
+        res = np.where(st.ok, st.res, np.where(np.isfinite(st.res), st.res, np.nan))
+        return TrimBatch(z=st.z, ok=st.ok, residual=res, method=method, reason=reason,
+                         needs=needs, w_linear=w_lin)
+
+    def _continue_grid(self, st: _State, cond, params, w, grid_index, strides, shape, index
+                       ) -> None:
+        """Restart failed points from trimmed neighbours along the grid (continuation)."""
+        n = len(cond)
+        start = int(index[0]) if n else 0
+        for _ in range(8):
+            todo = np.flatnonzero(~st.conv)
+            if todo.size == 0:
+                break
+            seed = np.full((todo.size, st.z.shape[1]), np.nan)
+            for a, (stride, size) in enumerate(zip(strides, shape, strict=True)):
+                for step in (-1, 1):
+                    g = grid_index[todo, a] + step
+                    row = index[todo] + step * stride - start
+                    valid = (g >= 0) & (g < size) & (row >= 0) & (row < n)
+                    valid[valid] &= st.ok[row[valid]]
+                    take = valid & np.isnan(seed[:, 0])
+                    seed[take] = st.z[row[take]]
+            has = ~np.isnan(seed[:, 0])
+            if not has.any():
+                break
+            rows = todo[has]
+            z2, r2, c2 = self.newton(seed[has], cond[rows], params[rows], w[rows])
+            if not c2.any():
+                break
+            st.take(rows[c2], z2[c2], r2[c2])
+
+    def _continue_nearest(self, st: _State, cond, params, w) -> None:
+        """Restart failed points from the nearest trimmed point of the chunk (cases, samples)."""
+        todo = np.flatnonzero(~st.conv)
+        if not (todo.size and st.ok.any()):
+            return
+        seeds_from = np.flatnonzero(st.ok)
+        feats = np.concatenate([cond, params], axis=1)
+        scale = np.ptp(feats, axis=0)
+        scale[scale == 0] = 1.0
+        f_ok = feats[seeds_from] / scale
+        for block in np.array_split(todo, max(1, todo.size // 256)):
+            d = ((feats[block][:, None, :] / scale - f_ok[None, :, :]) ** 2).sum(-1)
+            nearest = seeds_from[np.argmin(d, axis=1)]
+            z2, r2, c2 = self.newton(st.z[nearest], cond[block], params[block], w[block])
+            st.take(block[c2], z2[c2], r2[c2])
+
+    def _explain_limits(self, st: _State, reason: np.ndarray, needs: np.ndarray) -> np.ndarray:
+        """A converged Newton solution outside the limits is the unconstrained trim: say so."""
+        explained = np.zeros(len(st.z), dtype=bool)
+        cand = np.flatnonzero(st.conv & ~st.ok)
+        if not cand.size:
+            return explained
+        spec = self.problem.spec
+        zc = st.z[cand]
+        rlo, rhi = relaxed_bounds(spec, st.lo[cand], st.hi[cand])
+        rows = cand[((zc >= rlo) & (zc <= rhi)).all(axis=1)]
+        texts = limit_reasons(self.model.spec, spec, st.z[rows], st.lo[rows], st.hi[rows])
+        has = np.array([bool(t) for t in texts], dtype=bool)
+        if has.any():
+            got = rows[has]
+            reason[got] = [t for t in texts if t]
+            needs[got] = st.z[got]
+            explained[got] = True
+        return explained
+
+    def _ipopt(self, st: _State, k: int, cond, params, reason, needs) -> None:
+        """Point ``k`` by the single-point IPOPT trim, from the nearest trimmed point."""
+        guess = None
+        if st.ok.any():
+            near = np.flatnonzero(st.ok)
+            guess = dict(zip(self.unknowns, st.z[near[np.argmin(np.abs(near - k))]],
+                             strict=True))
+        zk, rk, text, nk = self.single(cond[k], params[k], guess)
+        if text is None:
+            st.z[k], st.res[k], st.ok[k] = zk, rk, True
+        else:
+            reason[k] = text
+            if nk is not None:
+                needs[k] = nk
 
     def single(self, cond: np.ndarray, params: np.ndarray, guess: dict[str, float] | None
                ) -> tuple[np.ndarray | None, float, str | None, np.ndarray | None]:
@@ -453,7 +430,7 @@ class BatchSolver:
         model = dataclasses.replace(self.model, param_values=np.array(params, dtype=float))
         condition = dict(zip(self.condition_names, map(float, cond), strict=True))
         try:
-            op = trim(model, condition, initial=guess)
+            op = trim(model, condition, initial=guess, spec=self.problem.spec.name)
         except TrimError as exc:
             needs = None
             if exc.needs:
@@ -473,7 +450,7 @@ class BatchSolver:
         ``w_linear`` (from :attr:`TrimBatch.w_linear`, the same rows) saves evaluating
         the parametric parts again.
         """
-        x, u = self.point_vectors(z, cond)
+        x, u = self.point_vectors(z, cond, params)
         if w_linear is None:
             w_linear = self.parametric(cond, params)[1]
         out = self._linear(z, cond, params, w_linear)[0]

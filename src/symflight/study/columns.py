@@ -1,72 +1,55 @@
-"""The columns of a study's results table: names, SI units, descriptions.
+"""The columns of a study's results table: names, SI units, kinds, words — from declarations.
 
-One row per point.  The columns depend only on the plan (the deck's model, the
-inputs that vary, the ``outputs`` groups, ``states`` and ``inputs``), so plots are
-checked against them before anything is computed.
+One row per point.  The columns depend only on the plan (the model's declaration,
+the inputs that vary, the ``outputs`` groups, ``states`` and ``inputs``), so plots are
+checked against them before anything is computed.  :func:`columns` is the one list
+(name, unit, kind) that the computation fills, the storage types and the plots label.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
-from ..eom import get as get_eom
+from ..eom.spec import ModelSpec
+from ..flying_qualities import study_columns
 
-__all__ = [
-    "column_units",
-    "families_for",
-    "OUTPUT_UNITS",
-    "MODE_FIGURES",
-    "describe",
-]
+__all__ = ["Column", "columns", "column_units", "MODE_FIGURES"]
 
-#: units of the model's named outputs (see ``eom.longitudinal.equations``)
-OUTPUT_UNITS: dict[str, str] = {
-    "rho": "kg/m^3", "rho_H": "1/m", "a": "m/s", "Mach": "-", "qbar": "Pa", "CL": "-",
-    "CD": "-", "Cm": "-", "T": "N", "L": "N", "D": "N", "M_A": "N m", "M_F": "N m",
-    "alphadot": "rad/s", "theta": "rad", "n_alpha": "g/rad", "L_over_D": "-",
-    "rate_scale": "s",
+
+@dataclass(frozen=True)
+class Column:
+    """One column of the results table.
+
+    Attributes
+    ----------
+    name : str
+    unit : str
+        SI unit (``-`` for none).
+    kind : str
+        ``float`` (NaN where a point has no value), ``int``, ``bool``, ``level``
+        (MIL-F-8785C Level, 0 where not assessed) or ``str``.
+    words : str
+        Axis-label words (matplotlib mathtext allowed).
+    """
+
+    name: str
+    unit: str
+    kind: str = "float"
+    words: str = ""
+
+
+#: mode figure -> (unit, words) (NaN in the table where :class:`~symflight.Mode` has None)
+MODE_FIGURES: dict[str, tuple[str, str]] = {
+    "wn": ("rad/s", r"$\omega_n$"),
+    "zeta": ("-", r"$\zeta$"),
+    "period": ("s", "period"),
+    "settling_time": ("s", "settling time"),
+    "time_to_half": ("s", "time to half"),
+    "time_to_double": ("s", "time to double"),
 }
-
-#: mode figure -> unit (NaN in the table where :class:`~symflight.Mode` has None)
-MODE_FIGURES: dict[str, str] = {
-    "wn": "rad/s", "zeta": "-", "period": "s", "settling_time": "s", "time_to_half": "s",
-    "time_to_double": "s",
-}
-
-_APPROX = {
-    "approx.short_period.wn": "rad/s",
-    "approx.short_period.zeta": "-",
-    "approx.phugoid.wn": "rad/s",
-    "approx.phugoid.zeta": "-",
-    "approx.phugoid.sigma": "1/s",
-    "approx.height.eigenvalue": "1/s",
-}
-
-_FQ = {
-    "fq.short_period_damping": "Level",
-    "fq.short_period_frequency": "Level",
-    "fq.phugoid_damping": "Level",
-    "fq.level": "Level",
-    "fq.CAP": "1/(g s^2)",
-}
-
-_WORDS = {
-    "V": "true airspeed $V$", "H": "altitude $H$", "gamma": r"flight-path angle $\gamma$",
-    "alpha": r"angle of attack $\alpha$", "throttle": "throttle", "elevator": "elevator",
-    "wn": r"$\omega_n$", "zeta": r"$\zeta$", "period": "period", "settling_time": "settling time",
-    "time_to_half": "time to half", "time_to_double": "time to double",
-    "eigenvalue": "root $s_1$", "sigma": r"$\sigma$", "re1": r"Re $\lambda$",
-    "im1": r"Im $\lambda$", "short_period": "short-period", "phugoid": "phugoid",
-    "height": "height-mode", "Mach": "Mach number", "qbar": "dynamic pressure",
-    "L_over_D": "L/D", "T": "thrust", "n_alpha": r"$n/\alpha$", "CL": "$C_L$", "CD": "$C_D$",
-}
-
-
-def families_for(model_name: str, states: tuple[str, ...]
-                 ) -> dict[str, tuple[tuple[str, ...], int]]:
-    """The mode families that can be labelled with these states (those with a state in them)."""
-    families = get_eom(model_name).MODE_FAMILIES
-    return {f: (s, cap) for f, (s, cap) in families.items() if any(x in states for x in s)}
+_ROOT_WORDS = {"eigenvalue": "root $s_1$", "re1": r"Re $\lambda$", "im1": r"Im $\lambda$",
+               "sigma": r"$\sigma$"}
 
 
 def _rate_unit(num: str, den: str) -> str:
@@ -77,70 +60,91 @@ def _rate_unit(num: str, den: str) -> str:
     return f"{num}/({den} s)" if num != "-" else f"1/({den} s)"
 
 
-def column_units(plan: Any, output_names: tuple[str, ...] | None = None) -> dict[str, str]:
-    """``{column: SI unit}`` of the results table, in table order."""
-    from ..model import build_model
-
-    module = get_eom(plan.deck.spec.model)
-    if output_names is None:
-        output_names = build_model(plan.deck).output_names
-    states = dict((s[0], s[1]) for s in module.STATES)
-    controls = dict((c[0], c[1]) for c in module.CONTROLS)
-    units: dict[str, str] = {"point": "-"}
-    for name in module.CONDITION:
-        units[name] = plan.input_units[name]
-    for name in plan.param_inputs:
-        units[name] = plan.input_units[name]
+def _inputs(plan: Any, spec: ModelSpec) -> list[Column]:
+    cols = [Column("point", "-", "int")]
+    for name in plan.condition_names:
+        var = spec.condition(name)
+        cols.append(Column(name, plan.input_units[name], words=var.tex or var.label))
+    cols += [Column(name, plan.input_units[name]) for name in plan.param_inputs]
     if plan.cases:
-        units["case"] = "-"
+        cols.append(Column("case", "-", "str" if plan.case_names else "int"))
     if plan.sample_names:
-        units["sample"] = "-"
-    units.update({"status": "-", "reason": "-", "method": "-", "residual": "-"})
-    for name in module.TRIM_UNKNOWNS:
-        units[name] = states.get(name) or controls[name]
-    for name in module.TRIM_UNKNOWNS:
-        units[f"needs.{name}"] = states.get(name) or controls[name]
+        cols.append(Column("sample", "-", "int"))
+    return cols
+
+
+def _trim(spec: ModelSpec, unknowns: tuple[str, ...]) -> list[Column]:
+    cols = [Column("status", "-", "str"), Column("reason", "-", "str"),
+            Column("method", "-", "str"), Column("residual", "-")]
+    signals = [spec.signal(n) for n in unknowns]
+    cols += [Column(s.name, s.unit, words=s.tex or s.name) for s in signals]
+    cols += [Column(f"needs.{s.name}", s.unit) for s in signals]
+    return cols
+
+
+def _linear(spec: ModelSpec, states: tuple[str, ...], inputs: tuple[str, ...]) -> list[Column]:
+    unit = {s.name: s.unit for s in (*spec.states, *spec.controls)}
+    cols = [Column(f"A.{r}.{c}", _rate_unit(unit[r], unit[c])) for r in states for c in states]
+    cols += [Column(f"B.{r}.{c}", _rate_unit(unit[r], unit[c])) for r in states for c in inputs]
+    return cols
+
+
+def _modes(spec: ModelSpec, states: tuple[str, ...]) -> list[Column]:
+    cols = []
+    for k in range(1, len(states) + 1):
+        cols += [Column(f"eig{k}.re", "1/s"), Column(f"eig{k}.im", "1/s")]
+    for fam in spec.families_for(states):
+        words = fam.tex or fam.title
+        if fam.capacity == 1:
+            cols.append(Column(f"{fam.name}.eigenvalue", "1/s",
+                               words=f"{words} {_ROOT_WORDS['eigenvalue']}"))
+        else:
+            for j in range(1, fam.capacity + 1):
+                cols += [Column(f"{fam.name}.re{j}", "1/s", words=f"{words} Re $\\lambda$"),
+                         Column(f"{fam.name}.im{j}", "1/s", words=f"{words} Im $\\lambda$")]
+        cols += [Column(f"{fam.name}.{fig}", unit, words=f"{words} {w}")
+                 for fig, (unit, w) in MODE_FIGURES.items()]
+        cols += [Column(f"{fam.name}.stable", "-", "bool"),
+                 Column(f"{fam.name}.oscillatory", "-", "bool")]
+    cols.append(Column("modes.unlabelled", "-"))
+    return cols
+
+
+def _approximations(spec: ModelSpec) -> list[Column]:
+    if spec.approximations is None:
+        return []
+    words = {f.name: f.tex or f.title for f in spec.mode_families}
+    cols = []
+    for name, unit, _, _ in spec.approximations.columns:
+        _, fam, fig = name.split(".")
+        what = MODE_FIGURES.get(fig, (None, _ROOT_WORDS.get(fig, fig)))[1]
+        cols.append(Column(name, unit, words=f"{words.get(fam, fam)} {what} (approx.)"))
+    return cols
+
+
+def fq_columns(criteria: tuple[str, ...]) -> list[tuple[str, str, str]]:
+    """(name, unit, words) of the flying-qualities columns, from the criterion registry."""
+    return [(f"fq.{key}", unit, words) for key, unit, words in study_columns(criteria)]
+
+
+def columns(plan: Any) -> tuple[Column, ...]:
+    """Every column of the plan's results table, in table order."""
+    spec = plan.model_spec
+    cols = _inputs(plan, spec) + _trim(spec, plan.unknowns)
     if "trim" in plan.outputs:
-        for name in output_names:
-            units[name] = OUTPUT_UNITS.get(name, "")
+        cols += [Column(s.name, s.unit, words=s.tex or s.label) for s in spec.outputs]
     if "linear" in plan.outputs:
-        for r in plan.states:
-            for c in plan.states:
-                units[f"A.{r}.{c}"] = _rate_unit(states[r], states[c])
-        for r in plan.states:
-            for c in plan.inputs:
-                units[f"B.{r}.{c}"] = _rate_unit(states[r], controls[c])
+        cols += _linear(spec, plan.states, plan.inputs)
     if "modes" in plan.outputs:
-        for k in range(1, len(plan.states) + 1):
-            units[f"eig{k}.re"] = "1/s"
-            units[f"eig{k}.im"] = "1/s"
-        for fam, (_, cap) in families_for(plan.deck.spec.model, plan.states).items():
-            if cap == 1:
-                units[f"{fam}.eigenvalue"] = "1/s"
-            else:
-                for j in range(1, cap + 1):
-                    units[f"{fam}.re{j}"] = "1/s"
-                    units[f"{fam}.im{j}"] = "1/s"
-            for fig, unit in MODE_FIGURES.items():
-                units[f"{fam}.{fig}"] = unit
-            units[f"{fam}.stable"] = "-"
-            units[f"{fam}.oscillatory"] = "-"
-        units["modes.unlabelled"] = "-"
+        cols += _modes(spec, plan.states)
     if "approximations" in plan.outputs:
-        units.update(_APPROX)
+        cols += _approximations(spec)
     if "flying_qualities" in plan.outputs:
-        units.update(_FQ)
-    return units
+        cols += [Column(name, unit, "level" if unit == "Level" else "float", words)
+                 for name, unit, words in fq_columns(spec.criteria)]
+    return tuple(cols)
 
 
-def describe(column: str) -> str:
-    """Words for an axis label: ``short_period.wn`` -> ``short period ω_n``."""
-    parts = column.split(".")
-    if parts[0] == "approx" and len(parts) == 3:
-        return f"{_WORDS.get(parts[1], parts[1])} {_WORDS.get(parts[2], parts[2])} (approx.)"
-    if len(parts) == 2 and parts[0] in _WORDS and parts[1] in _WORDS:
-        return f"{_WORDS[parts[0]]} {_WORDS[parts[1]]}"
-    if parts[0] == "fq" and len(parts) == 2:
-        return "MIL-F-8785C " + ("Level" if parts[1] == "level" else
-                                 parts[1].replace("_", " ") + " Level")
-    return _WORDS.get(column, column)
+def column_units(plan: Any) -> dict[str, str]:
+    """``{column: SI unit}`` of the results table, in table order."""
+    return {c.name: c.unit for c in columns(plan)}

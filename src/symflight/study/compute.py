@@ -8,18 +8,17 @@ with exactly the columns of :func:`~symflight.study.columns.column_units`.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ..approximations import phugoid_terms, short_period_terms
+from ..eom.spec import ModeFamily
+from ..flying_qualities import assess
 from ..model import Model, build_model
 from .batch import BatchSolver
-from .columns import column_units, families_for
+from .columns import Column, columns
 from .eigen import batch_modes
-from .levels import levels
 from .schema import Plan
 
 __all__ = ["Context", "context", "compute_points", "STATUS_OK", "STATUS_FAILED",
@@ -36,9 +35,14 @@ class Context:
     plan: Plan
     model: Model
     solver: BatchSolver
-    families: dict[str, tuple[tuple[str, ...], int]]
-    units: dict[str, str]
+    families: tuple[ModeFamily, ...]
+    columns: tuple[Column, ...]
     strides: tuple[int, ...]
+
+    @property
+    def units(self) -> dict[str, str]:
+        """``{column: SI unit}`` in table order."""
+        return {c.name: c.unit for c in self.columns}
 
 
 _CONTEXTS: dict[str, Context] = {}
@@ -51,7 +55,7 @@ def context(plan: Plan) -> Context:
     if found is None:
         if len(_CONTEXTS) > 4:
             _CONTEXTS.clear()
-        model = build_model(plan.deck)
+        model = build_model(plan.deck, plan.model)
         solver = _solver(model, plan.states, plan.inputs, plan.n_points >= NATIVE_FROM)
         shape = plan.grid_shape
         strides = tuple(int(np.prod(shape[a + 1:], dtype=np.int64)) for a in range(len(shape)))
@@ -59,8 +63,8 @@ def context(plan: Plan) -> Context:
             plan=plan,
             model=model,
             solver=solver,
-            families=families_for(plan.deck.spec.model, plan.states),
-            units=column_units(plan, model.output_names),
+            families=model.spec.families_for(plan.states),
+            columns=columns(plan),
             strides=strides,
         )
     return found
@@ -118,13 +122,38 @@ def _crashed(ctx: Context, k: int, exc: Exception) -> dict[str, np.ndarray]:
 def _compute(ctx: Context, start: int, stop: int, *, fallback: bool, skip: bool = False
              ) -> dict[str, np.ndarray]:
     plan, model, solver = ctx.plan, ctx.model, ctx.solver
-    module = model.module
     pts = plan.points(start, stop, model.param_names, model.param_values)
     cond, params = pts["condition"], pts["params"]
     n = stop - start
-    units = ctx.units
-    cols: dict[str, np.ndarray] = {}
-    cols["point"] = pts["index"]
+    cols = _input_columns(plan, model, pts)
+    tb = None
+    if not skip:
+        tb = solver.trim(cond, params, grid_index=pts["grid_index"], strides=ctx.strides,
+                         shape=plan.grid_shape, index=pts["index"], fallback=fallback)
+    ok = tb.ok if tb is not None else np.zeros(n, dtype=bool)
+    cols["status"] = np.where(ok, STATUS_OK, STATUS_FAILED).astype(object)
+    if tb is not None:
+        cols.update(reason=tb.reason, method=tb.method, residual=tb.residual)
+        for j, name in enumerate(solver.unknowns):
+            cols[name], cols[f"needs.{name}"] = tb.z[:, j], tb.needs[:, j]
+    # everything else only for trimmed points, scattered back into empty columns
+    rows = np.flatnonzero(ok)
+    sub = {}
+    if rows.size:
+        w_lin = tb.w_linear[rows] if tb.w_linear is not None else None
+        sub = _trimmed(ctx, tb.z[rows], cond[rows], params[rows], w_lin)
+    for column in ctx.columns:
+        if column.name not in cols:
+            full = _empty(column, n)
+            if column.name in sub:
+                full[rows] = sub[column.name]
+            cols[column.name] = full
+    return cols
+
+
+def _input_columns(plan: Plan, model: Model, pts: dict[str, Any]) -> dict[str, np.ndarray]:
+    cond, params = pts["condition"], pts["params"]
+    cols: dict[str, np.ndarray] = {"point": pts["index"]}
     for j, name in enumerate(plan.condition_names):
         cols[name] = cond[:, j]
     for name in plan.param_inputs:
@@ -134,47 +163,18 @@ def _compute(ctx: Context, start: int, stop: int, *, fallback: bool, skip: bool 
                         if plan.case_names else pts["case"].astype(np.int64))
     if plan.sample_names:
         cols["sample"] = pts["sample"].astype(np.int64)
-    if skip:
-        tb = None
-        ok = np.zeros(n, dtype=bool)
-    else:
-        tb = solver.trim(cond, params, grid_index=pts["grid_index"], strides=ctx.strides,
-                         shape=plan.grid_shape, index=pts["index"], fallback=fallback)
-        ok = tb.ok
-    cols["status"] = np.where(ok, STATUS_OK, STATUS_FAILED).astype(object)
-    cols["reason"] = tb.reason if tb is not None else np.full(n, "", dtype=object)
-    cols["method"] = tb.method if tb is not None else np.full(n, "", dtype=object)
-    cols["residual"] = tb.residual if tb is not None else np.full(n, np.nan)
-    unknowns = module.TRIM_UNKNOWNS
-    for j, name in enumerate(unknowns):
-        cols[name] = tb.z[:, j] if tb is not None else np.full(n, np.nan)
-    for j, name in enumerate(unknowns):
-        cols[f"needs.{name}"] = tb.needs[:, j] if tb is not None else np.full(n, np.nan)
-
-    # everything else only for trimmed points, scattered back into NaN-filled columns
-    rows = np.flatnonzero(ok)
-    sub = {}
-    if rows.size:
-        w_lin = tb.w_linear[rows] if tb.w_linear is not None else None
-        sub = _trimmed(ctx, tb.z[rows], cond[rows], params[rows], w_lin)
-    for name in units:
-        if name in cols:
-            continue
-        kind = _kind(units[name], name)
-        full = np.full(n, 0 if kind == "level" else (False if kind == "bool" else np.nan),
-                       dtype=np.int64 if kind == "level" else (bool if kind == "bool" else float))
-        if name in sub:
-            full[rows] = sub[name]
-        cols[name] = full
     return cols
 
 
-def _kind(unit: str, name: str) -> str:
-    if unit == "Level":
-        return "level"
-    if name.endswith((".stable", ".oscillatory")):
-        return "bool"
-    return "float"
+def _empty(column: Column, n: int) -> np.ndarray:
+    """A column of ``n`` points with no value: 0 Levels, False, "" or NaN."""
+    if column.kind == "level":
+        return np.zeros(n, dtype=np.int64)
+    if column.kind == "bool":
+        return np.zeros(n, dtype=bool)
+    if column.kind == "str":
+        return np.full(n, "", dtype=object)
+    return np.full(n, np.nan)
 
 
 def _trimmed(ctx: Context, z: np.ndarray, cond: np.ndarray, params: np.ndarray,
@@ -182,8 +182,7 @@ def _trimmed(ctx: Context, z: np.ndarray, cond: np.ndarray, params: np.ndarray,
     plan, model, solver = ctx.plan, ctx.model, ctx.solver
     A, B, y, x, u = solver.linear(z, cond, params, w_linear)
     out: dict[str, np.ndarray] = {}
-    ynames = model.output_names
-    Y = {name: y[:, j] for j, name in enumerate(ynames)}
+    Y = {name: y[:, j] for j, name in enumerate(model.output_names)}
     if "trim" in plan.outputs:
         out.update(Y)
     if "linear" in plan.outputs:
@@ -195,52 +194,45 @@ def _trimmed(ctx: Context, z: np.ndarray, cond: np.ndarray, params: np.ndarray,
     need_modes = "modes" in plan.outputs or "flying_qualities" in plan.outputs
     m = batch_modes(A, plan.states, ctx.families) if need_modes else {}
     if "modes" in plan.outputs:
-        eig = m["eigenvalues"]
-        for k in range(eig.shape[1]):
-            out[f"eig{k + 1}.re"] = eig[:, k].real
-            out[f"eig{k + 1}.im"] = eig[:, k].imag
-        for fam, (_, cap) in ctx.families.items():
-            e1, e2 = m[f"{fam}.e1"], m[f"{fam}.e2"]
-            if cap == 1:
-                out[f"{fam}.eigenvalue"] = e1.real
-            else:
-                out[f"{fam}.re1"], out[f"{fam}.im1"] = e1.real, e1.imag
-                out[f"{fam}.re2"], out[f"{fam}.im2"] = e2.real, e2.imag
-            for fig in ("wn", "zeta", "period", "settling_time", "time_to_half",
-                        "time_to_double", "stable", "oscillatory"):
-                out[f"{fam}.{fig}"] = m[f"{fam}.{fig}"]
-        out["modes.unlabelled"] = m["unlabelled"].astype(float)
-    p = {name: params[:, j] for j, name in enumerate(model.param_names)}
-    if "approximations" in plan.outputs:
-        sp = short_period_terms(
-            V=x[:, model.state_names.index("V")], rho=Y["rho"], T=Y["T"], m=p["mass.m"],
-            Iyy=p["mass.Iyy"], S=p["geometry.S"], c=p["geometry.c"],
-            rate_scale=Y["rate_scale"], CL_alpha=p["aero.CL.alpha"], CL_q=p["aero.CL.q"],
-            CL_elevator=p["aero.CL.elevator"], Cm_alpha=p["aero.Cm.alpha"],
-            Cm_q=p["aero.Cm.q"], Cm_elevator=p["aero.Cm.elevator"],
-        )
-        with np.errstate(all="ignore"):
-            ph = phugoid_terms(
-                V=x[:, model.state_names.index("V")], E=Y["L_over_D"], rho_H=Y["rho_H"],
-                alpha=x[:, model.state_names.index("alpha")], alpha_F=p["propulsion.alpha_F"],
-                n_V=p["propulsion.n_V"], n_rho=p["propulsion.n_rho"],
-            )
-        out["approx.short_period.wn"] = sp["wn"]
-        out["approx.short_period.zeta"] = sp["zeta"]
-        out["approx.phugoid.wn"] = ph["wn"]
-        out["approx.phugoid.zeta"] = ph["zeta"]
-        out["approx.phugoid.sigma"] = ph["sigma"]
-        out["approx.height.eigenvalue"] = ph["s1"]
+        out.update(_mode_columns(m, ctx.families))
+    values: dict[str, np.ndarray] = {name: params[:, j] for j, name in enumerate(model.param_names)}
+    values.update({n: x[:, j] for j, n in enumerate(model.state_names)})
+    values.update({n: u[:, j] for j, n in enumerate(model.control_names)})
+    values.update(Y)
+    approx = model.spec.approximations
+    if "approximations" in plan.outputs and approx is not None:
+        groups = approx.evaluate(values)
+        for name, _, group, key in approx.columns:
+            out[name] = groups[group][key]
     if "flying_qualities" in plan.outputs:
-        nan = np.full(len(z), math.nan)
-        lv = levels(
-            zeta_sp=m.get("short_period.zeta", nan), omega_sp=m.get("short_period.wn", nan),
-            n_alpha=Y["n_alpha"], zeta_p=m.get("phugoid.zeta", nan),
-            omega_p=m.get("phugoid.wn", nan), airplane_class=plan.airplane_class,
-            category=plan.category,
-        )
-        for key in ("short_period_damping", "short_period_frequency", "phugoid_damping",
-                    "level"):
-            out[f"fq.{key}"] = lv[key]
-        out["fq.CAP"] = lv["CAP"]
+        out.update(_fq_columns(ctx, m, values, len(z)))
     return out
+
+
+def _mode_columns(m: dict[str, np.ndarray], families: tuple[ModeFamily, ...]
+                  ) -> dict[str, np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    eig = m["eigenvalues"]
+    for k in range(eig.shape[1]):
+        out[f"eig{k + 1}.re"] = eig[:, k].real
+        out[f"eig{k + 1}.im"] = eig[:, k].imag
+    for fam in families:
+        e1, e2 = m[f"{fam.name}.e1"], m[f"{fam.name}.e2"]
+        if fam.capacity == 1:
+            out[f"{fam.name}.eigenvalue"] = e1.real
+        else:
+            out[f"{fam.name}.re1"], out[f"{fam.name}.im1"] = e1.real, e1.imag
+            out[f"{fam.name}.re2"], out[f"{fam.name}.im2"] = e2.real, e2.imag
+        for fig in ("wn", "zeta", "period", "settling_time", "time_to_half",
+                    "time_to_double", "stable", "oscillatory"):
+            out[f"{fam.name}.{fig}"] = m[f"{fam.name}.{fig}"]
+    out["modes.unlabelled"] = m["unlabelled"].astype(float)
+    return out
+
+
+def _fq_columns(ctx: Context, m: dict[str, np.ndarray], values: dict[str, np.ndarray],
+                n: int) -> dict[str, np.ndarray]:
+    plan = ctx.plan
+    fq = assess(plan.model_spec.criteria, {**values, **m}, plan.category, plan.airplane_class,
+                size=n)
+    return {f"fq.{key}": column for key, column in fq.items()}

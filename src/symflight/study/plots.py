@@ -10,14 +10,14 @@ from __future__ import annotations
 import os
 import re
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..eom import get as get_eom
-from ..units import UNITS, parse_quantity
-from .columns import describe
-from .schema import Plan, PlotSpec, _deck_leaf
+from ..conditions import parse_value
+from ..units import UNITS
+from .columns import columns
+from .schema import Plan, PlotSpec, deck_leaf
 
 __all__ = ["make_plots", "plot_file_name"]
 
@@ -36,10 +36,9 @@ def plot_file_name(plot: PlotSpec) -> str:
 
 
 def _parse_input(plan: Plan, name: str, value: Any) -> float:
-    module = get_eom(plan.deck.spec.model)
-    if name in module.CONDITION:
-        return parse_quantity(value, module.CONDITION_UNITS[name])
-    return float(_deck_leaf(name)(value))
+    if name in plan.condition_names:
+        return parse_value(plan.model_spec.condition(name), value)
+    return float(deck_leaf(name)(value))
 
 
 def _scale(unit: str | None, si: str) -> tuple[float, str]:
@@ -52,105 +51,209 @@ def _fmt(v: Any) -> str:
     return f"{v:g}" if isinstance(v, float | np.floating) else str(v)
 
 
-def make_plots(plan: Plan, data: dict[str, np.ndarray], units: dict[str, str],
-               out: Path) -> list[Path]:
+def make_plots(
+    plan: Plan, data: dict[str, np.ndarray], units: dict[str, str], out: Path
+) -> list[Path]:
     """Draw every plot of the plan from ``data`` (``{column: array}``); returns the files."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    words = {c.name: c.words or c.name for c in columns(plan)}
     paths = []
-    varying = [n for n in [a.name for a in plan.axes] + list(plan.param_inputs)
-               if n in data and len(np.unique(data[n])) > 1]
+    varying = [
+        n
+        for n in [a.name for a in plan.axes] + list(plan.param_inputs)
+        if n in data and len(np.unique(data[n])) > 1
+    ]
     for plot in plan.plots:
-        sel = np.ones(len(data["status"]), dtype=bool)
-        for name, value in plot.where.items():
-            sel &= np.isclose(data[name], _parse_input(plan, name, value), rtol=1e-9, atol=0)
-        ys = plot.y if isinstance(plot.y, list) else ([plot.y] if plot.y else [])
-        xs, xu = _scale(plot.xunit, units[plot.x])
-        fig, ax = plt.subplots(figsize=(7.5, 4.8), dpi=120)
-        series_vals = [None]
-        if plot.series:
-            series_vals = list(np.unique(data[plot.series][sel]))
-        n_series = len(series_vals)
-        others = [n for n in varying if n not in (plot.x, plot.series) and n not in plot.where]
-        colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-        ok = data["status"] == "ok"
-        for si, sval in enumerate(series_vals):
-            rows = sel.copy()
-            if plot.series:
-                rows &= data[plot.series] == sval
-            color = colors[si % len(colors)]
-            s_label = (f"{plot.series} = {_fmt(sval)}" if plot.series else None)
-            if plot.series and not (rows & ok).any():
-                s_label += " (no trim)"
-            if plot.kind == "hist":
-                vals = data[plot.x][rows & ok] * xs
-                vals = vals[np.isfinite(vals)]
-                ax.hist(vals, bins=30, alpha=0.6, color=color, label=s_label)
-                continue
-            keys = [tuple(data[n][k] for n in others) for k in np.flatnonzero(rows)]
-            groups: dict[tuple, list[int]] = {}
-            for key, k in zip(keys, np.flatnonzero(rows), strict=True):
-                groups.setdefault(key, []).append(k)
-            for yi, y in enumerate(ys):
-                ysc, _ = _scale(plot.yunit, units[y])
-                label = s_label
-                if len(ys) > 1:
-                    label = describe(y) + (f", {s_label}" if s_label else "")
-                for gi, idx in enumerate(groups.values()):
-                    idx = np.array(idx)
-                    idx = idx[np.argsort(data[plot.x][idx], kind="stable")]
-                    xv = data[plot.x][idx] * xs
-                    yv = np.where(ok[idx], data[y][idx].astype(float), np.nan) * ysc
-                    if units[y] == "Level" and n_series > 1:
-                        # Levels are whole numbers: spread the series within ±0.3 of each
-                        # Level so that no series hides another
-                        yv = yv + 0.6 * (si / (n_series - 1) - 0.5)
-                    lab = label if gi == 0 else None
-                    if plot.kind == "scatter":
-                        ax.scatter(xv, yv, s=10, color=color, label=lab,
-                                   marker="os^v"[yi % 4])
-                    else:
-                        ax.plot(xv, yv, _STYLES[yi % len(_STYLES)], color=color, label=lab,
-                                marker="." if len(xv) < 25 else None)
-        ax.set_xlabel(f"{describe(plot.x)} [{xu}]")
-        if plot.kind == "hist":
-            ax.set_ylabel("points")
-        else:
-            _, yu = _scale(plot.yunit, units[ys[0]])
-            if yu == "Level":
-                ax.set_ylabel(describe(ys[0]))
-                ax.set_yticks([1, 2, 3, 4], ["Level 1", "Level 2", "Level 3", "worse"])
-                ax.set_ylim(0.5, 4.5)
-            else:
-                ax.set_ylabel(f"{describe(ys[0]).replace(' (approx.)', '')} [{yu}]")
-        title = plot.title
-        if title is None:
-            what = describe(ys[0]) if len(ys) == 1 else (" and ".join(ys) if ys else
-                                                         f"distribution of {describe(plot.x)}")
-            title = f"{plan.deck.name}: {what}" + (f" vs {describe(plot.x)}" if ys else "")
-            if plot.where:
-                title += " (" + ", ".join(f"{k} = {v}" for k, v in plot.where.items()) + ")"
-        ax.set_title(title)
-        ax.grid(True, alpha=0.35)
-        handles, labels = ax.get_legend_handles_labels()
-        if labels:
-            legend_title = None
-            if plot.series and len(ys) <= 1:
-                unit = units[plot.series]
-                legend_title = describe(plot.series) + (f" [{unit}]" if unit != "-" else "")
-                for h, sval in zip(handles, series_vals, strict=False):
-                    rows = sel & (data[plot.series] == sval) & ok
-                    h.set_label(_fmt(sval) + ("" if rows.any() else " (no trim)"))
-            ax.legend(title=legend_title, fontsize="small", title_fontsize="small",
-                      loc="best", ncol=2 if len(labels) > 6 else 1)
-        fig.tight_layout()
-        path = out / plot_file_name(plot)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        fig.savefig(tmp, format="png")
-        plt.close(fig)
-        os.replace(tmp, path)
-        paths.append(path)
+        fig = _draw(plt, plan, plot, data, units, words, varying)
+        paths.append(_save(plt, fig, out / plot_file_name(plot)))
     return paths
+
+
+def _describe(words: dict[str, str], column: str) -> str:
+    return words.get(column, column)
+
+
+def _ys(plot: PlotSpec) -> list[str]:
+    return plot.y if isinstance(plot.y, list) else ([plot.y] if plot.y else [])
+
+
+def _draw(
+    plt: Any,
+    plan: Plan,
+    plot: PlotSpec,
+    data: dict[str, np.ndarray],
+    units: dict[str, str],
+    words: dict[str, str],
+    varying: list[str],
+) -> Any:
+    """The figure of one plot: its series, axis labels, title and legend."""
+    sel = np.ones(len(data["status"]), dtype=bool)
+    for name, value in plot.where.items():
+        sel &= np.isclose(data[name], _parse_input(plan, name, value), rtol=1e-9, atol=0)
+    xs, xu = _scale(plot.xunit, units[plot.x])
+    fig, ax = plt.subplots(figsize=(7.5, 4.8), dpi=120)
+    series_vals = [None]
+    if plot.series:
+        series_vals = list(np.unique(data[plot.series][sel]))
+    others = [n for n in varying if n not in (plot.x, plot.series) and n not in plot.where]
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    ok = data["status"] == "ok"
+    for si, sval in enumerate(series_vals):
+        rows = sel.copy()
+        if plot.series:
+            rows &= data[plot.series] == sval
+        color = colors[si % len(colors)]
+        s_label = f"{plot.series} = {_fmt(sval)}" if plot.series else None
+        if plot.series and not (rows & ok).any():
+            s_label += " (no trim)"
+        if plot.kind == "hist":
+            vals = data[plot.x][rows & ok] * xs
+            vals = vals[np.isfinite(vals)]
+            ax.hist(vals, bins=30, alpha=0.6, color=color, label=s_label)
+            continue
+        groups = _groups(data, others, rows)
+        series = _Series(si, len(series_vals), color, s_label)
+        _draw_series(ax, plot, data, units, words, ok, xs, groups, series)
+    _label_axes(ax, plot, units, words, xu)
+    ax.set_title(_title(plan, plot, words))
+    ax.grid(True, alpha=0.35)
+    _legend(ax, plot, data, units, words, series_vals, sel, ok)
+    fig.tight_layout()
+    return fig
+
+
+class _Series(NamedTuple):
+    """One series of a plot: its place among the plot's series, colour and legend label."""
+
+    index: int
+    count: int
+    color: str
+    label: str | None
+
+
+def _groups(data: dict[str, np.ndarray], others: list[str], rows: np.ndarray) -> list[list[int]]:
+    """The indices of ``rows`` grouped by the values of the ``others`` inputs (a line each)."""
+    keys = [tuple(data[n][k] for n in others) for k in np.flatnonzero(rows)]
+    groups: dict[tuple, list[int]] = {}
+    for key, k in zip(keys, np.flatnonzero(rows), strict=True):
+        groups.setdefault(key, []).append(k)
+    return list(groups.values())
+
+
+def _draw_series(
+    ax: Any,
+    plot: PlotSpec,
+    data: dict[str, np.ndarray],
+    units: dict[str, str],
+    words: dict[str, str],
+    ok: np.ndarray,
+    xs: float,
+    groups: list[list[int]],
+    series: _Series,
+) -> None:
+    """The lines (or points) of one series: one per y column and group of ``groups``."""
+    ys = _ys(plot)
+    si, n_series, color, s_label = series
+    for yi, y in enumerate(ys):
+        ysc, _ = _scale(plot.yunit, units[y])
+        label = s_label
+        if len(ys) > 1:
+            label = _describe(words, y) + (f", {s_label}" if s_label else "")
+        for gi, idx in enumerate(groups):
+            idx = np.array(idx)
+            idx = idx[np.argsort(data[plot.x][idx], kind="stable")]
+            xv = data[plot.x][idx] * xs
+            yv = np.where(ok[idx], data[y][idx].astype(float), np.nan) * ysc
+            if units[y] == "Level" and n_series > 1:
+                # Levels are whole numbers: spread the series within ±0.3 of each
+                # Level so that no series hides another
+                yv = yv + 0.6 * (si / (n_series - 1) - 0.5)
+            lab = label if gi == 0 else None
+            if plot.kind == "scatter":
+                ax.scatter(xv, yv, s=10, color=color, label=lab, marker="os^v"[yi % 4])
+            else:
+                ax.plot(
+                    xv,
+                    yv,
+                    _STYLES[yi % len(_STYLES)],
+                    color=color,
+                    label=lab,
+                    marker="." if len(xv) < 25 else None,
+                )
+
+
+def _label_axes(
+    ax: Any, plot: PlotSpec, units: dict[str, str], words: dict[str, str], xu: str
+) -> None:
+    ys = _ys(plot)
+    ax.set_xlabel(f"{_describe(words, plot.x)} [{xu}]")
+    if plot.kind == "hist":
+        ax.set_ylabel("points")
+        return
+    _, yu = _scale(plot.yunit, units[ys[0]])
+    if yu == "Level":
+        ax.set_ylabel(_describe(words, ys[0]))
+        ax.set_yticks([1, 2, 3, 4], ["Level 1", "Level 2", "Level 3", "worse"])
+        ax.set_ylim(0.5, 4.5)
+    else:
+        ax.set_ylabel(f"{_describe(words, ys[0]).replace(' (approx.)', '')} [{yu}]")
+
+
+def _title(plan: Plan, plot: PlotSpec, words: dict[str, str]) -> str:
+    """The plot's ``title``, or one made of the aircraft, the columns and the ``where``."""
+    if plot.title is not None:
+        return plot.title
+    ys = _ys(plot)
+    what = (
+        _describe(words, ys[0])
+        if len(ys) == 1
+        else (" and ".join(ys) if ys else f"distribution of {_describe(words, plot.x)}")
+    )
+    title = f"{plan.deck.name}: {what}" + (f" vs {_describe(words, plot.x)}" if ys else "")
+    if plot.where:
+        title += " (" + ", ".join(f"{k} = {v}" for k, v in plot.where.items()) + ")"
+    return title
+
+
+def _legend(
+    ax: Any,
+    plot: PlotSpec,
+    data: dict[str, np.ndarray],
+    units: dict[str, str],
+    words: dict[str, str],
+    series_vals: list[Any],
+    sel: np.ndarray,
+    ok: np.ndarray,
+) -> None:
+    """The legend, if anything is labelled: one entry a series (titled with the series
+    column) when the plot has at most one y column."""
+    handles, labels = ax.get_legend_handles_labels()
+    if not labels:
+        return
+    legend_title = None
+    if plot.series and len(_ys(plot)) <= 1:
+        unit = units[plot.series]
+        legend_title = _describe(words, plot.series) + (f" [{unit}]" if unit != "-" else "")
+        for h, sval in zip(handles, series_vals, strict=False):
+            rows = sel & (data[plot.series] == sval) & ok
+            h.set_label(_fmt(sval) + ("" if rows.any() else " (no trim)"))
+    ax.legend(
+        title=legend_title,
+        fontsize="small",
+        title_fontsize="small",
+        loc="best",
+        ncol=2 if len(labels) > 6 else 1,
+    )
+
+
+def _save(plt: Any, fig: Any, path: Path) -> Path:
+    """Write the figure to ``path`` atomically (a temporary file, then a rename)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    fig.savefig(tmp, format="png")
+    plt.close(fig)
+    os.replace(tmp, path)
+    return path

@@ -21,7 +21,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from ..errors import StudyError
-from .compute import STATUS_OK, compute_points, context
+from .compute import STATUS_OK, Context, compute_points, context
 from .schema import Plan
 from .storage import Store, atomic_write
 
@@ -51,8 +51,16 @@ class Progress:
                 tqdm = None
             if tqdm is not None:
                 tqdm.monitor_interval = 0
-                self.bar = tqdm(total=total, initial=done, unit="pt", unit_scale=True,
-                                file=stream, desc="study", dynamic_ncols=True, leave=False)
+                self.bar = tqdm(
+                    total=total,
+                    initial=done,
+                    unit="pt",
+                    unit_scale=True,
+                    file=stream,
+                    desc="study",
+                    dynamic_ncols=True,
+                    leave=False,
+                )
 
     def update(self, n: int) -> None:
         self.done += n
@@ -66,8 +74,12 @@ class Progress:
             rate = (self.done - self.first) / elapsed if elapsed > 0 else 0.0
             eta = (self.total - self.done) / rate if rate > 0 else math.inf
             pct = 100.0 * self.done / self.total if self.total else 100.0
-            print(f"study: {self.done}/{self.total} points ({pct:.0f} %), {rate:.0f} points/s, "
-                  f"ETA {eta:.1f} s", file=self.stream, flush=True)
+            print(
+                f"study: {self.done}/{self.total} points ({pct:.0f} %), {rate:.0f} points/s, "
+                f"ETA {eta:.1f} s",
+                file=self.stream,
+                flush=True,
+            )
 
     def close(self) -> None:
         if self.bar is not None:
@@ -113,28 +125,40 @@ class Summary:
     missing_chunks: list[int] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
     columns: int = 0
+    #: factor from SI to the unit a reason shows a trim unknown in (degrees for angles)
+    shown: dict[str, float] = field(default_factory=dict, repr=False)
 
     def consume(self, t: Any) -> None:
         status = t.column("status").to_pylist()
         method = t.column("method").to_pylist()
         reason = t.column("reason").to_pylist()
+        needs = {
+            c.removeprefix("needs."): t.column(c).to_pylist()
+            for c in t.column_names
+            if c.startswith("needs.")
+        }
         self.points += len(status)
-        for s, m, r in zip(status, method, reason, strict=True):
+        for i, (s, m, r) in enumerate(zip(status, method, reason, strict=True)):
             if s == STATUS_OK:
                 self.converged += 1
                 self.methods[m] += 1
             else:
                 self.failed += 1
-                group, needed = reason_group(r or "")
+                group, named = reason_group(r or "")
                 self.reasons[group] = self.reasons.get(group, 0) + 1
-                for name, value in needed.items():
+                for name in named:  # the values needed: the needs.* columns, as the reason shows
+                    value = (
+                        needs[name][i] * self.shown.get(name, 1.0) if name in needs else named[name]
+                    )
                     lo_hi = self.needed.setdefault(group, {}).setdefault(name, [value, value])
                     lo_hi[0], lo_hi[1] = min(lo_hi[0], value), max(lo_hi[1], value)
 
     def text(self) -> str:
         lines = [f"study {self.name}: {self.aircraft}, {self.points} points"]
-        how = ", ".join(f"{n} {_METHOD.get(m, m)}" for m, n in
-                        sorted(self.methods.items(), key=lambda kv: -kv[1]))
+        how = ", ".join(
+            f"{n} {_METHOD.get(m, m)}"
+            for m, n in sorted(self.methods.items(), key=lambda kv: -kv[1])
+        )
         lines.append(f"  converged {self.converged}" + (f" ({how})" if how else ""))
         lines.append(f"  failed    {self.failed}")
         for group, count in sorted(self.reasons.items(), key=lambda kv: -kv[1]):
@@ -142,12 +166,16 @@ class Summary:
             extra = "; ".join(f"{n} needed {_g(a)} … {_g(b)}" for n, (a, b) in ranges.items())
             lines.append(f"    {count:>7}  {group}" + (f"  ({extra})" if extra else ""))
         rate = self.computed / self.time if self.time > 0 else 0.0
-        lines.append(f"  time {self.time:.2f} s for {self.computed} points computed in this run"
-                     f" ({rate:.0f} points/s; {self.workers}"
-                     + (f", {self.evaluation})" if self.evaluation else ")"))
+        lines.append(
+            f"  time {self.time:.2f} s for {self.computed} points computed in this run"
+            f" ({rate:.0f} points/s; {self.workers}"
+            + (f", {self.evaluation})" if self.evaluation else ")")
+        )
         if self.missing_chunks:
-            lines.append(f"  NOT FINISHED: {len(self.missing_chunks)} chunks failed "
-                         f"({self.errors[0] if self.errors else ''}); run again with --resume")
+            lines.append(
+                f"  NOT FINISHED: {len(self.missing_chunks)} chunks failed "
+                f"({self.errors[0] if self.errors else ''}); run again with --resume"
+            )
         for path in self.table:
             lines.append(f"table {path} ({self.points} rows, {self.columns} columns)")
         for path in self.plots:
@@ -156,12 +184,22 @@ class Summary:
 
     def to_dict(self) -> dict[str, Any]:
         return {
-            "name": self.name, "aircraft": self.aircraft, "points": self.points,
-            "converged": self.converged, "methods": dict(self.methods), "failed": self.failed,
-            "reasons": self.reasons, "needed": self.needed, "computed": self.computed,
-            "time": self.time, "workers": self.workers, "evaluation": self.evaluation,
-            "table": self.table, "plots": self.plots,
-            "missing_chunks": self.missing_chunks, "errors": self.errors,
+            "name": self.name,
+            "aircraft": self.aircraft,
+            "points": self.points,
+            "converged": self.converged,
+            "methods": dict(self.methods),
+            "failed": self.failed,
+            "reasons": self.reasons,
+            "needed": self.needed,
+            "computed": self.computed,
+            "time": self.time,
+            "workers": self.workers,
+            "evaluation": self.evaluation,
+            "table": self.table,
+            "plots": self.plots,
+            "missing_chunks": self.missing_chunks,
+            "errors": self.errors,
         }
 
 
@@ -194,8 +232,9 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context(method))
 
 
-def deliver(k: int, future: Any, done: Callable[[int, dict[str, np.ndarray]], None],
-            errors: list[str]) -> None:
+def deliver(
+    k: int, future: Any, done: Callable[[int, dict[str, np.ndarray]], None], errors: list[str]
+) -> None:
     """Hand chunk ``k``'s finished future to ``done``; a failed chunk goes to ``errors``
     (``concurrent.futures`` and Dask futures alike) and the others go on."""
     try:
@@ -206,8 +245,9 @@ def deliver(k: int, future: Any, done: Callable[[int, dict[str, np.ndarray]], No
     done(k, cols)
 
 
-def _run_local(plan: Plan, todo: list[int], workers: int,
-               done: Callable[[int, dict[str, np.ndarray]], None]) -> list[str]:
+def _run_local(
+    plan: Plan, todo: list[int], workers: int, done: Callable[[int, dict[str, np.ndarray]], None]
+) -> list[str]:
     errors: list[str] = []
     if workers <= 1 or len(todo) <= 1:
         ctx = context(plan)
@@ -235,9 +275,17 @@ def _run_local(plan: Plan, todo: list[int], workers: int,
 
 
 # --------------------------------------------------------------------------- the run
-def run_study(plan: Plan, out: str | os.PathLike[str] | None = None, *, workers: int | None = None,
-              resume: bool = False, scheduler: str | None = None, stream: TextIO | None = None,
-              progress: bool | None = None, plots: bool = True) -> Summary:
+def run_study(
+    plan: Plan,
+    out: str | os.PathLike[str] | None = None,
+    *,
+    workers: int | None = None,
+    resume: bool = False,
+    scheduler: str | None = None,
+    stream: TextIO | None = None,
+    progress: bool | None = None,
+    plots: bool = True,
+) -> Summary:
     """Compute a study and write its results, summary and plots.
 
     Parameters
@@ -266,11 +314,54 @@ def run_study(plan: Plan, out: str | os.PathLike[str] | None = None, *, workers:
     out = Path(out or default_out(plan))
     started = time.perf_counter()
     ctx = context(plan)
+    store, complete = _open_store(plan, out, ctx.units, resume)
+    spec = plan.model_spec
+    summary = Summary(
+        plan.name,
+        plan.deck.name,
+        shown={
+            n: spec.signal(n).shown(1.0) if spec.signal(n).shown_unit == "deg" else 1.0
+            for n in plan.unknowns
+        },
+    )
+    summary.columns = len(ctx.units)
+    if not complete:
+        _compute(
+            plan,
+            ctx,
+            store,
+            summary,
+            resume=resume,
+            workers=workers,
+            scheduler=scheduler,
+            stream=stream,
+            progress=progress,
+        )
+    summary.time = time.perf_counter() - started
+    if summary.missing_chunks:
+        _write_summary(store, summary)
+        return summary
+    _finish(plan, store, summary, ctx.units, complete=complete, plots=plots)
+    summary.time = time.perf_counter() - started
+    _write_summary(store, summary)
+    return summary
+
+
+def _open_store(plan: Plan, out: Path, units: dict[str, str], resume: bool) -> tuple[Store, bool]:
+    """The run's store in ``out``, and whether it already holds the complete results (with
+    ``resume``); the results of an earlier run are cleared unless resumed."""
     fingerprint = plan.fingerprint()
-    meta = {"study": plan.name, "source": plan.source, "aircraft": plan.deck.name,
-            "deck": plan.deck.source, "fingerprint": fingerprint, "points": plan.n_points,
-            "chunk": plan.chunk, "chunks": plan.n_chunks}
-    store = Store(out, ctx.units, meta)
+    meta = {
+        "study": plan.name,
+        "source": plan.source,
+        "aircraft": plan.deck.name,
+        "deck": plan.deck.source,
+        "fingerprint": fingerprint,
+        "points": plan.n_points,
+        "chunk": plan.chunk,
+        "chunks": plan.n_chunks,
+    }
+    store = Store(out, units, meta)
     previous = store.read_manifest()
     if out.exists() and not out.is_dir():
         raise StudyError("--out", "", f"{out} exists and is not a folder")
@@ -278,64 +369,115 @@ def run_study(plan: Plan, out: str | os.PathLike[str] | None = None, *, workers:
     if resume and previous is not None:
         if previous.get("fingerprint") != fingerprint:
             raise StudyError(
-                str(out / Store.MANIFEST), "fingerprint",
+                str(out / Store.MANIFEST),
+                "fingerprint",
                 "holds the results of a different study (or deck, or symflight version); "
-                "run without --resume to start again, or choose another --out")
+                "run without --resume to start again, or choose another --out",
+            )
         complete = bool(previous.get("complete")) and all(
-            p.exists() for p in store.result_paths(plan.table))
+            p.exists() for p in store.result_paths(plan.table)
+        )
     elif previous is not None or store.chunks.is_dir():
         store.clear()
-    summary = Summary(plan.name, plan.deck.name)
-    summary.columns = len(ctx.units)
-    if not complete:
-        store.write_manifest(complete=False)
-        done = store.done_chunks(plan) if resume else set()
-        todo = [k for k in range(plan.n_chunks) if k not in done]
-        done_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in done)
-        if resume and done:
-            print(f"study: resuming, {len(done)} of {plan.n_chunks} chunks already done",
-                  file=stream, flush=True)
-        bar = Progress(plan.n_points, done_points, stream, progress)
+    return store, complete
 
-        def finished(k: int, cols: dict[str, np.ndarray]) -> None:
-            rows = store.write_chunk(k, cols)
-            summary.computed += rows
-            bar.update(rows)
 
-        try:
-            if scheduler:
-                from .dask_backend import run_on_dask
+def _compute(
+    plan: Plan,
+    ctx: Context,
+    store: Store,
+    summary: Summary,
+    *,
+    resume: bool,
+    workers: int | None,
+    scheduler: str | None,
+    stream: TextIO,
+    progress: bool | None,
+) -> None:
+    """Compute the chunks not yet done into ``store`` (with progress on ``stream``); how
+    many points, where, and the failed chunks go to ``summary``."""
+    store.write_manifest(complete=False)
+    done = store.done_chunks(plan) if resume else set()
+    todo = [k for k in range(plan.n_chunks) if k not in done]
+    done_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in done)
+    if resume and done:
+        print(
+            f"study: resuming, {len(done)} of {plan.n_chunks} chunks already done",
+            file=stream,
+            flush=True,
+        )
+    bar = Progress(plan.n_points, done_points, stream, progress)
 
-                summary.workers = f"Dask scheduler {scheduler}"
-                errors = run_on_dask(scheduler, plan, todo, finished)
-            else:
-                n = max(1, workers or os.cpu_count() or 1)
-                todo_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in todo)
-                if workers is None and todo_points < _PARALLEL_FROM:
-                    n = 1  # starting processes costs more than it saves
-                used = 1 if n <= 1 or len(todo) <= 1 else min(n, len(todo))
-                summary.workers = f"{used} process{'es' if used > 1 else ''}"
-                summary.evaluation = ctx.solver.evaluation
-                errors = _run_local(plan, todo, used, finished)
-        except KeyboardInterrupt:
-            bar.close()
-            print(f"study: interrupted; the finished chunks are kept in {out}, "
-                  "continue with --resume", file=stream, flush=True)
-            raise
+    def finished(k: int, cols: dict[str, np.ndarray]) -> None:
+        rows = store.write_chunk(k, cols)
+        summary.computed += rows
+        bar.update(rows)
+
+    try:
+        errors = _dispatch(plan, ctx, todo, finished, summary, workers=workers, scheduler=scheduler)
+    except KeyboardInterrupt:
         bar.close()
-        summary.errors = errors
-        summary.missing_chunks = sorted(set(range(plan.n_chunks)) - store.done_chunks(plan)) \
-            if errors else []
-    summary.time = time.perf_counter() - started
+        print(
+            f"study: interrupted; the finished chunks are kept in {store.out}, "
+            "continue with --resume",
+            file=stream,
+            flush=True,
+        )
+        raise
+    bar.close()
+    summary.errors = errors
+    summary.missing_chunks = (
+        sorted(set(range(plan.n_chunks)) - store.done_chunks(plan)) if errors else []
+    )
+
+
+def _dispatch(
+    plan: Plan,
+    ctx: Context,
+    todo: list[int],
+    finished: Callable[[int, dict[str, np.ndarray]], None],
+    summary: Summary,
+    *,
+    workers: int | None,
+    scheduler: str | None,
+) -> list[str]:
+    """Run the chunks ``todo`` on the Dask ``scheduler`` or in local processes (how many:
+    ``workers``, the default one below ``_PARALLEL_FROM`` points); returns the errors and
+    writes where they ran to ``summary``."""
+    if scheduler:
+        from .dask_backend import run_on_dask
+
+        summary.workers = f"Dask scheduler {scheduler}"
+        return run_on_dask(scheduler, plan, todo, finished)
+    n = max(1, workers or os.cpu_count() or 1)
+    todo_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in todo)
+    if workers is None and todo_points < _PARALLEL_FROM:
+        n = 1  # starting processes costs more than it saves
+    used = 1 if n <= 1 or len(todo) <= 1 else min(n, len(todo))
+    summary.workers = f"{used} process{'es' if used > 1 else ''}"
+    summary.evaluation = ctx.solver.evaluation
+    return _run_local(plan, todo, used, finished)
+
+
+def _finish(
+    plan: Plan,
+    store: Store,
+    summary: Summary,
+    units: dict[str, str],
+    *,
+    complete: bool,
+    plots: bool,
+) -> None:
+    """Stream the finished results through ``summary`` (and the plots' data): assemble the
+    table from the chunks, or read a ``complete`` one; then draw the plots and mark the
+    store complete."""
     collect = _PlotData(plan) if plots and plan.plots else None
     consumers: list[Callable[[Any], None]] = [summary.consume]
     if collect is not None:
         consumers.append(collect)
-    if summary.missing_chunks:
-        _write_summary(store, summary)
-        return summary
     if complete:
-        columns = ["status", "method", "reason"] + (collect.columns if collect else [])
+        needs = [f"needs.{name}" for name in plan.unknowns]
+        columns = ["status", "method", "reason", *needs] + (collect.columns if collect else [])
         for t in store.iter_results(plan.table, list(dict.fromkeys(columns))):
             for c in consumers:
                 c(t)
@@ -346,13 +488,10 @@ def run_study(plan: Plan, out: str | os.PathLike[str] | None = None, *, workers:
     if collect is not None:
         from .plots import make_plots
 
-        summary.plots = [str(p) for p in make_plots(plan, collect.data(), ctx.units, out)]
+        summary.plots = [str(p) for p in make_plots(plan, collect.data(), units, store.out)]
     store.write_manifest(complete=True)
     if not complete:
         store.remove_chunks()
-    summary.time = time.perf_counter() - started
-    _write_summary(store, summary)
-    return summary
 
 
 def _write_summary(store: Store, summary: Summary) -> None:

@@ -18,6 +18,7 @@ that enumerates its points chunk by chunk (memory stays linear in the chunk).
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -30,8 +31,11 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
+from ..conditions import ConditionError, parse_value
 from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, load_deck
+from ..eom import ModelSpec
 from ..eom import get as get_eom
+from ..eom import names as eom_names
 from ..errors import DeckError, StudyError
 from ..schema import Choice, Strict, model_of, validate_tree
 from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity
@@ -98,6 +102,7 @@ class PlotSpec(Strict):
 
 class _StudySpec(Strict):
     aircraft: str
+    model: str | None = None
     name: str | None = None
     description: str = ""
     set: dict[str, Any] = {}
@@ -137,6 +142,7 @@ class Plan:
     name: str
     description: str
     deck: Deck
+    model: str
     axes: tuple[Axis, ...]
     cases: tuple[dict[str, float], ...]
     case_names: tuple[str, ...] | None
@@ -183,10 +189,21 @@ class Plan:
     def chunk_range(self, k: int) -> tuple[int, int]:
         return k * self.chunk, min((k + 1) * self.chunk, self.n_points)
 
+    # -- the model -----------------------------------------------------------
+    @property
+    def model_spec(self) -> ModelSpec:
+        """The declaration of the model the study runs."""
+        return get_eom(self.model)
+
+    @property
+    def unknowns(self) -> tuple[str, ...]:
+        """What the trim solves for (columns of the table)."""
+        return self.model_spec.default_trim.unknown_names
+
     # -- inputs --------------------------------------------------------------
     @property
     def condition_names(self) -> tuple[str, ...]:
-        return tuple(get_eom(self.deck.spec.model).CONDITION)
+        return self.model_spec.default_trim.given
 
     @property
     def param_inputs(self) -> tuple[str, ...]:
@@ -243,7 +260,7 @@ class Plan:
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
         deck = state.pop("deck")
-        state["_deck"] = (deck.source, deck._tree, deck.overrides)
+        state["_deck"] = (deck.source, deck.tree, deck.overrides)
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
@@ -261,6 +278,7 @@ class Plan:
         doc = {
             "symflight": __version__,
             "deck": self.deck.spec.model_dump(by_alias=True),
+            "model": self.model,
             "axes": [[a.name, a.values.tolist()] for a in self.axes],
             "cases": [sorted(c.items()) for c in self.cases],
             "case_names": self.case_names,
@@ -304,161 +322,40 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
 
         return StudyError(source, join_path(loc), message, line_of(tree, loc))
 
-    # the deck, relative to the study file, with the study's overrides
-    deck_path = spec.aircraft
-    if not os.path.isabs(deck_path):
-        deck_path = os.path.join(os.path.dirname(source), deck_path)
-    deck_path = os.path.normpath(deck_path)
-    if not os.path.exists(deck_path):
-        raise fail(("aircraft",), f"deck not found: {spec.aircraft!r} (looked for {deck_path})")
-    deck = load_deck(deck_path)
-    if spec.set:
-        try:
-            deck = deck.with_overrides(spec.set, source=source)
-        except DeckError as exc:
-            key = exc.key if exc.key in spec.set else next(
-                (k for k in spec.set if exc.key.startswith(k) or k.startswith(exc.key)), exc.key
-            )
-            raise fail(("set", key), exc.message) from None
-    module = get_eom(deck.spec.model)
-    numbers = deck.numbers
-    cond_names = list(module.CONDITION)
-    keys_known = cond_names + sorted(numbers)
-    input_units: dict[str, str] = {}
-
-    def parser(name: str, loc: tuple[Any, ...]) -> Any:
-        if name in module.CONDITION:
-            dimension = module.CONDITION_UNITS[name]
-            input_units[name] = DIMENSIONS[dimension][2]
-
-            def parse(value: Any, where: tuple[Any, ...], check: bool = True) -> float:
-                try:
-                    number = parse_quantity(value, dimension)
-                except QuantityError as exc:
-                    raise fail(where, str(exc)) from None
-                if not math.isfinite(number):
-                    raise fail(where, f"expected a finite number, found {value!r}")
-                if check and name == "V" and number <= 0.0:
-                    raise fail(where, f"expected a positive airspeed, found {value!r}")
-                return number
-
-            return parse
-        if name in DECK_PATHS:
-            if name not in numbers:
-                raise fail(loc, f"not a numeric value of the deck {deck.source} "
-                                "(unset, or a structural choice): it cannot vary")
-            check = _deck_leaf(name)
-            input_units[name] = _unit_of(check)
-
-            def parse(value: Any, where: tuple[Any, ...], strict: bool = True) -> float:
-                try:
-                    number = float(check(value))
-                except (QuantityError, ValueError) as exc:
-                    if strict:
-                        raise fail(where, str(exc)) from None
-                    try:  # a step or spread may be negative where values may not
-                        number = -float(check(str(value).lstrip().removeprefix("-")))
-                    except (QuantityError, ValueError):
-                        raise fail(where, str(exc)) from None
-                return number
-
-            return parse
-        raise fail(loc, f"unknown condition or deck path; {suggest(name, keys_known)}")
-
-    # fixed condition
-    condition: dict[str, float] = {}
-    for name, value in spec.condition.items():
-        if name not in module.CONDITION:
-            raise fail(("condition", name),
-                       f"unknown condition; {suggest(name, cond_names)}")
-        condition[name] = parser(name, ("condition", name))(value, ("condition", name))
-
-    # grid
-    axes: list[Axis] = []
-    for name, value in spec.grid.items():
-        loc = ("grid", name)
-        parse = parser(name, loc)
-        if name in condition:
-            raise fail(loc, "given in both condition and grid")
-        values = _axis_values(value, loc, parse, tree, source, fail)
-        axes.append(Axis(name, values, input_units[name]))
-
-    # cases
-    cases: list[dict[str, float]] = []
-    names: list[str] = []
-    for i, case in enumerate(spec.cases):
-        values_c: dict[str, float] = {}
-        for name, value in case.items():
-            loc = ("cases", i, name)
-            if name == "name":
-                if not isinstance(value, str | int) or isinstance(value, bool):
-                    raise fail(loc, f"expected a string, found {value!r}")
-                names.append(str(value))
-                continue
-            parse = parser(name, loc)
-            if name in spec.grid:
-                raise fail(loc, "given in both grid and cases")
-            if name in condition:
-                raise fail(loc, "given in both condition and cases")
-            values_c[name] = parse(value, loc)
-        if not values_c:
-            raise fail(("cases", i), "expected at least one condition or deck path")
-        cases.append(values_c)
-    if names and len(names) != len(cases):
-        raise fail(("cases",), "expected a name on every case or on none")
-    if len(set(names)) != len(names):
-        dup = next(n for n in names if names.count(n) > 1)
-        raise fail(("cases",), f"expected distinct case names, found {dup!r} twice")
-
-    # samples
+    deck = _study_deck(spec, source, fail)
+    model = _model_spec(spec, deck, fail)
+    inputs = _Inputs(model, deck, fail)
+    condition = inputs.fixed(spec.condition)
+    axes = inputs.grid(spec.grid, condition, tree, source)
+    cases, names = inputs.cases(spec.cases, spec.grid, condition)
     sample_names: list[str] = []
     samples = np.zeros((0, 0))
     if spec.samples is not None:
-        sample_names, samples = _draw_samples(spec.samples, tree, source, parser, numbers,
-                                              spec, fail)
-
-    # every required condition must come from somewhere
-    case_keys = {k for c in cases for k in c}
-    for name, default in module.CONDITION.items():
-        given = name in condition or name in spec.grid
-        if default is None and not given:
-            if not cases or any(name not in c for c in cases):
-                raise fail(("grid",), f"missing flight condition {name!r} "
-                                      "(give it in grid, cases or condition)")
-        if default is not None and not given and name not in case_keys:
-            condition[name] = float(default)
-        elif default is not None and name in case_keys:
-            for c in cases:
-                c.setdefault(name, float(default))
-        input_units.setdefault(name, DIMENSIONS[module.CONDITION_UNITS[name]][2])
-
-    # states, inputs
-    state_names = list(deck_state_names(deck))
-    states = _names(spec.states, state_names, list(module.DEFAULT_LINEAR_STATES), "states",
-                    fail)
-    control_names = [c[0] for c in module.CONTROLS]
-    inputs = _names(spec.inputs, control_names, control_names, "inputs", fail)
-
-    outputs = tuple(dict.fromkeys(spec.outputs))
+        sample_names, samples = _draw_samples(spec.samples, tree, source, inputs.parser,
+                                              deck.numbers, spec, fail)
+    inputs.complete(condition, spec.grid, cases)
+    states = _names(spec.states, list(model.state_names), list(model.default_states),
+                    "states", fail)
+    control_names = list(model.control_names)
     fq = spec.flying_qualities or deck.spec.flying_qualities
     if spec.chunk < 1:
         raise fail(("chunk",), f"expected a whole number >= 1, found {spec.chunk}")
-
     plan = Plan(
         source=source,
         name=spec.name or os.path.splitext(os.path.basename(source))[0],
         description=spec.description,
         deck=deck,
+        model=model.name,
         axes=tuple(axes),
         cases=tuple(cases),
         case_names=tuple(names) if names else None,
         sample_names=tuple(sample_names),
         samples=samples,
         condition=condition,
-        input_units=input_units,
+        input_units=inputs.units,
         states=states,
-        inputs=inputs,
-        outputs=outputs,
+        inputs=_names(spec.inputs, control_names, control_names, "inputs", fail),
+        outputs=tuple(dict.fromkeys(spec.outputs)),
         airplane_class=fq.airplane_class,
         category=fq.category,
         plots=tuple(spec.plots),
@@ -473,8 +370,153 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     return plan
 
 
-def deck_state_names(deck: Deck) -> tuple[str, ...]:
-    return tuple(s[0] for s in get_eom(deck.spec.model).STATES)
+def _study_deck(spec: _StudySpec, source: str, fail: Any) -> Deck:
+    """The deck, relative to the study file, with the study's overrides."""
+    deck_path = spec.aircraft
+    if not os.path.isabs(deck_path):
+        deck_path = os.path.join(os.path.dirname(source), deck_path)
+    deck_path = os.path.normpath(deck_path)
+    if not os.path.exists(deck_path):
+        raise fail(("aircraft",), f"deck not found: {spec.aircraft!r} (looked for {deck_path})")
+    deck = load_deck(deck_path)
+    if not spec.set:
+        return deck
+    try:
+        return deck.with_overrides(spec.set, source=source)
+    except DeckError as exc:
+        key = exc.key if exc.key in spec.set else next(
+            (k for k in spec.set if exc.key.startswith(k) or k.startswith(exc.key)), exc.key
+        )
+        raise fail(("set", key), exc.message) from None
+
+
+def _model_spec(spec: _StudySpec, deck: Deck, fail: Any) -> ModelSpec:
+    """The model the study runs: its ``model`` key, else the deck's."""
+    name = spec.model or deck.spec.model
+    if name not in eom_names():
+        raise fail(("model",), f"unknown model {name!r}; {suggest(name, list(eom_names()))}")
+    return get_eom(name)
+
+
+class _Inputs:
+    """Parses the study's inputs: condition values and deck values, with their units."""
+
+    def __init__(self, model: ModelSpec, deck: Deck, fail: Any) -> None:
+        self.model, self.deck, self.fail = model, deck, fail
+        self.numbers = deck.numbers
+        self.trim = model.default_trim
+        self.units: dict[str, str] = {}
+
+    def parser(self, name: str, loc: tuple[Any, ...]) -> Any:
+        """The parser of one input (``parse(value, where, strict=True) -> float``)."""
+        if name in self.trim.given:
+            return self._condition_parser(name)
+        if name in DECK_PATHS:
+            return self._deck_parser(name, loc)
+        known = list(self.trim.given) + sorted(self.numbers)
+        raise self.fail(loc, f"unknown condition or deck path; {suggest(name, known)}")
+
+    def _condition_parser(self, name: str) -> Any:
+        var = self.model.condition(name)
+        self.units[name] = var.unit
+        fail = self.fail
+
+        def parse(value: Any, where: tuple[Any, ...], strict: bool = True) -> float:
+            try:  # a step may be negative where values may not
+                return parse_value(var if strict else dataclasses.replace(var, positive=False),
+                                   value)
+            except ConditionError as exc:
+                raise fail(where, exc.message) from None
+
+        return parse
+
+    def _deck_parser(self, name: str, loc: tuple[Any, ...]) -> Any:
+        if name not in self.numbers:
+            raise self.fail(loc, f"not a numeric value of the deck {self.deck.source} "
+                                 "(unset, or a structural choice): it cannot vary")
+        check = deck_leaf(name)
+        self.units[name] = _unit_of(check)
+        fail = self.fail
+
+        def parse(value: Any, where: tuple[Any, ...], strict: bool = True) -> float:
+            try:
+                return float(check(value))
+            except (QuantityError, ValueError) as exc:
+                if strict:
+                    raise fail(where, str(exc)) from None
+                try:  # a step or spread may be negative where values may not
+                    return -float(check(str(value).lstrip().removeprefix("-")))
+                except (QuantityError, ValueError):
+                    raise fail(where, str(exc)) from None
+
+        return parse
+
+    def fixed(self, given: Mapping[str, Any]) -> dict[str, float]:
+        """The study's ``condition``: fixed condition values."""
+        condition: dict[str, float] = {}
+        for name, value in given.items():
+            loc = ("condition", name)
+            if name not in self.trim.given:
+                raise self.fail(loc, f"unknown condition; {suggest(name, list(self.trim.given))}")
+            condition[name] = self.parser(name, loc)(value, loc)
+        return condition
+
+    def grid(self, grid: Mapping[str, Any], condition: Mapping[str, float], tree: Any,
+             source: str) -> list[Axis]:
+        axes = []
+        for name, value in grid.items():
+            loc = ("grid", name)
+            parse = self.parser(name, loc)
+            if name in condition:
+                raise self.fail(loc, "given in both condition and grid")
+            values = _axis_values(value, loc, parse, tree, source, self.fail)
+            axes.append(Axis(name, values, self.units[name]))
+        return axes
+
+    def cases(self, given: Sequence[Mapping[str, Any]], grid: Mapping[str, Any],
+              condition: Mapping[str, float]) -> tuple[list[dict[str, float]], list[str]]:
+        cases: list[dict[str, float]] = []
+        names: list[str] = []
+        for i, case in enumerate(given):
+            values: dict[str, float] = {}
+            for name, value in case.items():
+                loc = ("cases", i, name)
+                if name == "name":
+                    if not isinstance(value, str | int) or isinstance(value, bool):
+                        raise self.fail(loc, f"expected a string, found {value!r}")
+                    names.append(str(value))
+                    continue
+                parse = self.parser(name, loc)
+                for where, keys in (("grid", grid), ("condition", condition)):
+                    if name in keys:
+                        raise self.fail(loc, f"given in both {where} and cases")
+                values[name] = parse(value, loc)
+            if not values:
+                raise self.fail(("cases", i), "expected at least one condition or deck path")
+            cases.append(values)
+        if names and len(names) != len(cases):
+            raise self.fail(("cases",), "expected a name on every case or on none")
+        if len(set(names)) != len(names):
+            dup = next(n for n in names if names.count(n) > 1)
+            raise self.fail(("cases",), f"expected distinct case names, found {dup!r} twice")
+        return cases, names
+
+    def complete(self, condition: dict[str, float], grid: Mapping[str, Any],
+                 cases: list[dict[str, float]]) -> None:
+        """Every required condition must come from somewhere; defaults fill the rest."""
+        case_keys = {k for c in cases for k in c}
+        for name in self.trim.given:
+            var = self.model.condition(name)
+            given = name in condition or name in grid
+            if var.required and not given and (not cases or any(name not in c for c in cases)):
+                raise self.fail(("grid",), f"missing flight condition {name!r} "
+                                           "(give it in grid, cases or condition)")
+            if var.default is not None and not given and name not in case_keys:
+                condition[name] = float(var.default)
+            elif var.default is not None and name in case_keys:
+                for c in cases:
+                    c.setdefault(name, float(var.default))
+            self.units.setdefault(name, var.unit)
 
 
 def _names(requested, available, default, what, fail) -> tuple[str, ...]:
@@ -579,7 +621,7 @@ def _draw_samples(samples, tree, source, parser, numbers, spec, fail):
 
 
 # --------------------------------------------------------------------------- deck leaves
-def _deck_leaf(path: str) -> Any:
+def deck_leaf(path: str) -> Any:
     """The validator of one deck leaf (value -> SI float), from the deck schema itself."""
     from pydantic import BaseModel
 

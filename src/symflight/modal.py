@@ -1,0 +1,664 @@
+"""Modal analysis as array code, for one matrix or a stack of N: the one implementation.
+
+Every step works on stacks (loops run over the few eigenvalues, families and
+candidates, never over points):
+
+* :func:`eigen` — eigenvalues, right eigenvectors and participation factors
+  p_ki = |w_ik v_ki| (left and right eigenvectors; independent of the states' units);
+  :func:`eigen_participation` — the same eigenvalues and participation factors without
+  eigenvectors (from the adjugate; the study's fast path);
+* :func:`label` — root groups (a real root, or a complex pair) and their mode family:
+  a group goes to the family whose states dominate it (mean participation), oscillatory
+  pairs before real roots, within each family's capacity (see :mod:`symflight.modes`);
+  plain spectra take a few array operations (:func:`_label_plain`), the others the
+  step-by-step greedy assignment (:func:`_label_greedy`); both give the same labels;
+* :func:`mode_figures` — ω_n, ζ, period, settling time, time to half or double, stable,
+  oscillatory of one- or two-root modes;
+* :func:`batch_modes` — all of it for a study: columns per family.
+
+:func:`symflight.modes.modes` (one point: :class:`~symflight.modes.Mode` objects with
+participation and shape from the eigenvectors) is the N = 1 case of :func:`label` and
+:func:`mode_figures`.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from .eom.spec import ModeFamily
+
+__all__ = [
+    "IMAG_TOL",
+    "THREAD_MIN",
+    "FIGURES",
+    "Labels",
+    "eigen",
+    "eigen_participation",
+    "modulus",
+    "label",
+    "mode_figures",
+    "batch_modes",
+]
+
+#: imaginary-part tolerance: a root with |Im λ| ≤ IMAG_TOL·max(1, |λ|) is real when roots
+#: are paired, and a mode is oscillatory (has a period) when |Im λ| > IMAG_TOL
+IMAG_TOL = 1e-9
+
+#: below this many matrices one thread does the eigen-decomposition of a stack
+THREAD_MIN = 400
+
+#: the second-order figures of a mode, in output order
+FIGURES = ("wn", "zeta", "period", "settling_time", "time_to_half", "time_to_double")
+
+_LN2 = math.log(2.0)
+_TINY = np.finfo(float).tiny
+
+#: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
+#: adjugate loses more than 1/_CANCEL to cancellation takes the eigenvector path
+_ILL = 1e-8
+_CANCEL = 1e-6
+
+
+def modulus(z: np.ndarray) -> np.ndarray:
+    """|z| of a complex array as Python's ``abs(complex)`` and numpy's scalar ``abs`` give it.
+
+    (``numpy.abs`` of a complex *array* may differ from them in the last bit.)
+    """
+    return np.hypot(z.real, z.imag)
+
+
+# ------------------------------------------------------------------ eigen-analysis
+def eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eigenvalues, right eigenvectors and participation factors.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        ``(n, n)``, or a stack ``(N, n, n)``.
+
+    Returns
+    -------
+    lam : numpy.ndarray
+        Eigenvalues ``(n,)`` (``(N, n)``), as ``numpy.linalg.eig`` orders them.
+    V : numpy.ndarray
+        Right eigenvectors (columns).
+    P : numpy.ndarray
+        Participation factors (states × modes), each column summing to 1.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If the eigenvectors are singular (a defective matrix).
+    """
+    lam, V = np.linalg.eig(A)
+    W = np.linalg.inv(V)
+    P = np.abs(np.swapaxes(W, -1, -2) * V)
+    P = P / np.maximum(np.add.reduce(P, axis=-2, keepdims=True), _TINY)
+    return lam, V, P
+
+
+@functools.lru_cache(maxsize=1)
+def _pool() -> ThreadPoolExecutor:
+    return ThreadPoolExecutor(_workers(), thread_name_prefix="eig")
+
+
+def _workers() -> int:
+    return max(1, min(4, os.cpu_count() or 1))
+
+
+# a forked process inherits the pool object but none of its threads: it makes its own
+os.register_at_fork(after_in_child=_pool.cache_clear)
+
+
+def _split(fn: Callable[[np.ndarray], tuple], A: np.ndarray) -> list[tuple]:
+    """``fn`` over the stack, split across the cores (LAPACK releases the GIL): its results."""
+    workers = _workers()
+    if len(A) < THREAD_MIN or workers == 1:
+        return [fn(A)]
+    return list(_pool().map(fn, np.array_split(A, workers)))
+
+
+def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues and participation factors by :func:`eigen`.
+
+    A stack whose eigenvectors are singular somewhere goes one matrix at a time, NaN
+    participation where they are.  (Called from the worker threads of :func:`_split`:
+    it never submits to the pool.)
+    """
+    try:
+        lam, _, P = eigen(A)
+    except np.linalg.LinAlgError:
+        lam = np.linalg.eig(A)[0]
+        P = np.full(A.shape, np.nan)
+        for k in range(len(A)):
+            try:
+                lam[k], _, P[k] = eigen(A[k])
+            except np.linalg.LinAlgError:
+                pass
+    return lam, P
+
+
+def eigen_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues and participation factors of a stack, without eigenvectors.
+
+    For a simple eigenvalue λ, adj(λI − A) = p'(λ) v wᵀ / (wᵀ v), so the
+    participation |w_k v_k| / Σ|w_j v_j| is |adj(λI − A)_kk| / Σ_j |adj(λI − A)_jj|.
+    The adjugate is Σ_j B_j λ^(n−1−j) with the Faddeev–LeVerrier matrices B_j
+    (B_0 = I, B_j = A B_(j−1) + c_j I): n − 2 batched matmuls and a polynomial
+    evaluation instead of eigenvectors and their inverse.  Points with (nearly)
+    repeated or non-finite eigenvalues take :func:`eigen` (NaN participation where
+    even that fails).  Stacks of :data:`THREAD_MIN` or more are split across the cores.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        ``(N, n, n)``.
+
+    Returns
+    -------
+    lam : numpy.ndarray
+        ``(N, n)`` eigenvalues (``numpy.linalg.eigvals`` order).
+    P : numpy.ndarray
+        ``(N, n, n)`` participation factors (states × modes).
+    """
+    parts = _split(_adjugate_participation, A)
+    if len(parts) == 1:
+        return parts[0]
+    return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])
+
+
+def _adjugate_diagonals(A: np.ndarray) -> np.ndarray:
+    """D[:, k, j] = B_j[k, k] for k < n and D[:, n, j] = (n − j) c_j (for p'(λ))."""
+    N, n = A.shape[0], A.shape[1]
+    D = np.empty((N, n + 1, n))
+    D[:, :n, 0] = 1.0
+    D[:, n, 0] = n
+    B = np.array(A, dtype=float)  # A B_0
+    for j in range(1, n):
+        d = np.diagonal(B, axis1=1, axis2=2)  # a view: diag(A B_(j-1)), then diag(B_j)
+        c = d.sum(axis=1) * (-1.0 / j)
+        B.reshape(N, n * n)[:, :: n + 1] += c[:, None]  # B_j = A B_(j-1) + c_j I
+        D[:, :n, j] = d
+        D[:, n, j] = (n - j) * c
+        if j < n - 1:
+            B = np.matmul(A, B)
+    return D
+
+
+def _adjugate_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    n = A.shape[1]
+    lam = np.linalg.eigvals(A)
+    D = _adjugate_diagonals(A)
+    with np.errstate(all="ignore"):
+        # adj(λ_i I − A)_kk = Σ_j D[k, j] λ_i^(n-1-j): one real matmul on the (re, im) view
+        powers = np.empty((A.shape[0], n, n), complex)
+        powers[:, n - 1] = 1.0
+        for j in range(n - 2, -1, -1):
+            powers[:, j] = powers[:, j + 1] * lam
+        adj = np.matmul(D, powers.view(float)).view(complex)
+        slope = np.abs(adj[:, n])  # |p'(λ)| = |trace adj(λI − A)|
+        P = np.abs(adj[:, :n])
+        total = P.sum(axis=1)
+        # the size of the adjugate's terms at the largest |λ|
+        top = np.abs(lam).max(axis=1)
+        size = np.abs(D[:, :n]).sum(axis=1)
+        terms = size[:, 0]
+        for j in range(1, n):
+            terms = terms * top + size[:, j]
+        # the eigenvalue's condition number is ≥ total/|p'(λ)|, and total/terms is about
+        # Π|λ_i − λ_j|/|λ|max^(n-1): ill-conditioned, defective, (nearly) repeated roots
+        # and sums lost to rounding take the eigenvector path
+        good = (slope > _ILL * total) & (total > _CANCEL * terms[:, None]) & np.isfinite(total)
+        bad = ~good.all(axis=1)
+        P = P / np.maximum(total, _TINY)[:, None, :]
+    if bad.any():
+        lam_b, P_b = _eig(A[bad])
+        lam = lam.copy()
+        lam[bad], P[bad] = lam_b, P_b
+    return lam, P
+
+
+# ------------------------------------------------------------------ figures
+def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str, np.ndarray]:
+    """Second-order figures of M modes of one or two roots each.
+
+    Parameters
+    ----------
+    e0, e1 : numpy.ndarray
+        ``(M,)`` complex: the roots (for a pair, positive imaginary part first); ``e1``
+        is ignored where ``count`` is 1, both where it is 0.
+    count : numpy.ndarray
+        ``(M,)`` int, 0, 1 or 2: how many roots the mode has.
+
+    Returns
+    -------
+    dict
+        ``wn``, ``zeta``: for a pair with |Im λ| > :data:`IMAG_TOL` |λ| and −Re λ/|λ|;
+        for two real roots of product > 0 √(λ₁λ₂) and −(λ₁ + λ₂)/(2ω_n); for one root
+        |λ| and ∓1.  ``period`` 2π/|Im λ| of a pair.  ``settling_time`` 4.6/|σ| (5 %)
+        and ``time_to_half`` ln 2/|σ| of the slowest root σ if all are stable,
+        ``time_to_double`` ln 2/max Re λ if one grows.  NaN where a figure does not
+        apply.  ``stable`` (all Re λ < 0) and ``oscillatory`` (an |Im λ| > IMAG_TOL)
+        are boolean, False where ``count`` is 0.
+    """
+    re0, re1, im0 = e0.real, e1.real, e0.imag
+    two, has = count == 2, count > 0
+    size0 = np.abs(re0)
+    size_im = np.abs(im0)
+    big = size_im > IMAG_TOL
+    with np.errstate(all="ignore"):
+        osc = two & big
+        product = re0 * re1
+        real2 = two & (product > 0) & ~osc
+        one = (count == 1) & (size0 > 0.0)
+        wn = np.where(osc, np.hypot(re0, im0), np.where(one, size0, np.nan))  # (hypot: modulus)
+        wn = np.where(real2, np.sqrt(product), wn)
+        # −σ of the slowest root, and the largest Re λ
+        slow = -np.where(two & (np.abs(re1) < size0), re1, re0)
+        top = np.where(two, np.maximum(re0, re1), re0)
+        stable = has & (top < 0)
+        return {
+            "wn": wn,
+            "zeta": np.where(real2, -(re0 + re1) / (2.0 * wn), -re0 / wn),  # (−Re λ/|Re λ| = ∓1)
+            "period": np.where(osc, 2.0 * math.pi / size_im, np.nan),
+            "settling_time": np.where(stable, 4.6 / slow, np.nan),
+            "time_to_half": np.where(stable, _LN2 / slow, np.nan),
+            # (a root grows, or the slowest: then the largest too)
+            "time_to_double": np.where(has & (top > 0), _LN2 / top, np.nan),
+            "stable": stable,
+            "oscillatory": has & (big | (two & (np.abs(e1.imag) > IMAG_TOL))),
+        }
+
+
+# ------------------------------------------------------------------ labelling
+class Labels(NamedTuple):
+    """Root groups of N spectra and the mode family each was given (see :func:`label`).
+
+    A *position* is a place in the roots sorted by (−|λ|, −Im λ); a root group (a real
+    root, or a complex pair with the positive imaginary part first) sits at the position
+    of its first root.  Indices are into the eigenvalues as given to :func:`label`; −1
+    means none.  F is the number of families.
+
+    Attributes
+    ----------
+    order : numpy.ndarray
+        ``(N, n)`` eigenvalue indices sorted by (−|λ|, −Im λ).
+    lead : numpy.ndarray
+        ``(N, n)`` first root of the group at each position (−1 where none starts).
+    partner : numpy.ndarray
+        ``(N, n)`` second root of the pair at each position (−1: a real root, or none).
+    family : numpy.ndarray
+        ``(N, n)`` family index of the group at each position (−1: unlabelled, or none).
+    roots : numpy.ndarray
+        ``(N, F, 2)`` each family's roots (positive imaginary part first).
+    count : numpy.ndarray
+        ``(N, F)`` how many roots each family holds.
+    head : numpy.ndarray
+        ``(N, F)`` position of the group each family was given first (−1 where none) …
+    score : numpy.ndarray
+        ``(N, F)`` … and that group's score: families were given their first group in
+        the order of (real group, −score, head, family index).
+    """
+
+    order: np.ndarray
+    lead: np.ndarray
+    partner: np.ndarray
+    family: np.ndarray
+    roots: np.ndarray
+    count: np.ndarray
+    head: np.ndarray
+    score: np.ndarray
+
+    @property
+    def unlabelled(self) -> np.ndarray:
+        """``(N,)`` how many root groups no family took."""
+        return ((self.lead >= 0) & (self.family < 0)).sum(axis=1)
+
+
+class _Specs(NamedTuple):
+    """The families as index arrays (see :func:`_specs`)."""
+
+    capacity: np.ndarray  # (F,) int
+    table: np.ndarray  # (width, F): row j = each family's j-th state, n (a zero row) past its last
+    index: np.ndarray  # (F, 1): 0 … F − 1
+
+
+def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
+    """The families' states as indices among ``state_names`` (in the family's order)."""
+    try:
+        return _cached_specs(state_names, families)
+    except TypeError:  # an unhashable family (states given as a list)
+        return _build_specs(state_names, families)
+
+
+def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
+    names = list(state_names)
+    states = []
+    for f in families:
+        if f.capacity not in (1, 2):
+            raise ValueError(f"mode family {f.name!r}: capacity {f.capacity}, expected 1 or 2")
+        states.append([names.index(s) for s in f.states if s in names])
+    width = max((len(k) for k in states), default=0)
+    table = np.array([[k[j] if j < len(k) else len(names) for k in states] for j in range(width)])
+    capacity = np.array([f.capacity for f in families], dtype=int)
+    index = np.arange(len(families))[:, None]
+    for a in (table, capacity, index):
+        a.flags.writeable = False
+    return _Specs(capacity, table.reshape(width, len(families)), index)
+
+
+_cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
+
+
+def label(
+    lam: np.ndarray,
+    P: np.ndarray,
+    state_names: Sequence[str],
+    families: Sequence[ModeFamily],
+) -> Labels:
+    """Group the roots of N spectra and give the groups to mode families.
+
+    Complex roots are paired with their conjugates; each group scores, per family, the
+    mean participation of the family's states in its roots.  Oscillatory pairs are
+    placed first (best score first), then the real roots fill the capacity left; a
+    group goes to a family only with a score > 0 and room for all its roots.  Points
+    with a plain spectrum (finite, exact conjugate pairs, distinct roots, each family's
+    best group alone in it and within its capacity: the usual case) take
+    :func:`_label_plain`, a few array operations; the others :func:`_label_greedy`, the
+    assignment step by step.  The labels are the same.
+
+    Parameters
+    ----------
+    lam : numpy.ndarray
+        ``(N, n)`` eigenvalues.
+    P : numpy.ndarray
+        ``(N, n, n)`` participation factors (states × eigenvalues, as ``lam``).
+    state_names : sequence of str
+        The states of the rows of ``P``.
+    families : sequence of ModeFamily
+        Capacity 1 or 2 each.
+
+    Returns
+    -------
+    Labels
+    """
+    specs = _specs(tuple(state_names), tuple(families))
+    N, n = lam.shape
+    if N == 0:
+        order = np.zeros((0, n), dtype=np.intp)
+    else:
+        order = np.lexsort((-lam.imag, -modulus(lam)), axis=-1)
+    rows = np.arange(N)[:, None]
+    ls = lam[rows, order]
+    ps = P[rows[:, :, None], np.arange(n)[:, None], order[:, None, :]]
+    plain, found = _label_plain(ls, ps, order, specs)
+    rest = np.flatnonzero(~plain)
+    if rest.size:
+        for whole, part in zip(
+            found, _label_greedy(lam[rest], P[rest], order[rest], specs), strict=True
+        ):
+            whole[rest] = part
+    return Labels(order, *found)
+
+
+def _scores(ab: np.ndarray, pair: np.ndarray, specs: _Specs) -> np.ndarray:
+    """``(N, G, F)`` mean participation of each family's states in each of G root groups.
+
+    ``ab`` ``(N, 2, n + 1, G)`` holds the participation factors of each group's first
+    root (``ab[:, 0]``) and second root (``ab[:, 1]``; zero for a real root), state by
+    state, with a zero row ``n``; ``pair`` ``(N, G)`` says which groups are pairs.  The
+    sums run state by state, first root then partner (as ``modes()`` always did); a
+    family with fewer states adds zeros.
+    """
+    N, _, _, G = ab.shape
+    width = len(specs.table)
+    if width == 0:
+        return np.zeros((N, G, len(specs.capacity)))
+    g = ab[:, :, specs.table, :]  # (N, 2, width, F, G)
+    acc = g[:, 0, 0] + g[:, 1, 0]
+    for j in range(1, width):
+        acc = acc + g[:, 0, j]
+        acc = acc + g[:, 1, j]
+    return np.swapaxes(acc / np.where(pair, 2, 1)[:, None, :], 1, 2)
+
+
+def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Specs):
+    """Labels of the points with a plain spectrum, and which points those are.
+
+    ``ls`` (N, n) are the eigenvalues sorted by ``order``, ``ps`` (N, n, n) the
+    participation factors with their columns in the same order.  On a plain point the
+    greedy assignment reduces to "every group to its best family", and the groups are
+    the positions: a real root, or a pair at t, t + 1 (positive imaginary part first).
+    Returns (plain, fields): ``fields`` are :class:`Labels`' after ``order`` (arrays,
+    meaningful where ``plain``).
+    """
+    N, n = ls.shape
+    im = ls.imag
+    cplx = np.abs(im) > IMAG_TOL * np.maximum(1.0, modulus(ls))
+    first = cplx & (im > 0)
+    second = cplx ^ first
+    # plain: finite; each pair at t, t + 1, exact conjugates; all roots distinct
+    pad = np.zeros((N, 1), dtype=bool)
+    ok = np.concatenate([second, pad], axis=1) == np.concatenate([pad, first], axis=1)
+    pl, nl = ls[:, :-1], ls[:, 1:]
+    ok[:, 1:n] &= (nl != pl) & (~first[:, :-1] | (nl == np.conj(pl)))
+    ok[:, :n] &= np.isfinite(ls)
+    plain = np.logical_and.reduce(ok, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
+    ab = np.zeros((N, 2, n + 1, n))
+    ab[:, 0, :n] = ps
+    ab[:, 1, :n, :-1] = np.where(first[:, None, :-1], ps[:, :, 1:], 0.0)
+    S = _scores(ab, first, specs)
+    if len(specs.capacity):
+        best, top = S.argmax(axis=2), np.maximum.reduce(S, axis=2)
+    else:
+        best, top = np.zeros((N, n), int), np.zeros((N, n))
+    start = ~second
+    family = np.where(start & (top > 0.0), best, -1)
+    groups = np.full((N, n, 2), -1, dtype=order.dtype)  # (lead, partner) at each position
+    groups[:, :, 0] = np.where(start, order, -1)
+    groups[:, :-1, 1] = np.where(first[:, :-1], order[:, 1:], -1)
+    found = _plain_members(family, groups, top, specs)
+    plain &= found[0]
+    return plain, (groups[:, :, 0], groups[:, :, 1], family, *found[1:])
+
+
+def _plain_members(family: np.ndarray, groups: np.ndarray, top: np.ndarray, specs: _Specs):
+    """Each family's group on plain points: (ok, roots, count, head, score).
+
+    ``groups`` ``(N, n, 2)`` holds the (lead, partner) roots of the group at each
+    position.  ``ok`` is False where a family got more than one group, or one beyond
+    its capacity.
+    """
+    member = family[:, None, :] == specs.index  # (N, F, n)
+    k = np.add.reduce(member, axis=2)
+    t = member.argmax(axis=2)
+    has = k == 1
+    rows = np.arange(len(family))[:, None]
+    roots = groups[rows, t]  # (N, F, 2)
+    size = 1 + (roots[:, :, 1] >= 0)
+    ok = np.logical_and.reduce(k <= (size <= specs.capacity), axis=1)  # none, or one that fits
+    roots[~has] = -1
+    count = size * has
+    head = np.where(has, t, -1)
+    score = np.where(has, top[rows, t], np.nan)
+    return ok, roots, count, head, score
+
+
+def _label_greedy(lam: np.ndarray, P: np.ndarray, order: np.ndarray, specs: _Specs):
+    """The labelling step by step: :class:`Labels`' fields after ``order``."""
+    N, n = lam.shape
+    rows = np.arange(N)
+    lead, partner, g_first, g_second, g_pos, g_count = _greedy_groups(lam, order)
+    pair = g_second >= 0
+    valid = np.arange(n)[None, :] < g_count[:, None]
+    ab = np.zeros((N, 2, n + 1, n))
+    ab[:, 0, :n] = np.take_along_axis(P, np.maximum(g_first, 0)[:, None, :], axis=2)
+    second = np.take_along_axis(P, np.maximum(g_second, 0)[:, None, :], axis=2)
+    ab[:, 1, :n] = np.where(pair[:, None, :], second, 0.0)
+    S = np.where(valid[:, :, None], _scores(ab, pair, specs), -np.inf)
+    members, assigned, score = _greedy_assign(S, pair, specs)
+    roots, count = _greedy_roots(lam, members, g_first, g_second)
+    family = np.full((N, n), -1)
+    r, g = np.nonzero(valid)
+    family[r, g_pos[r, g]] = assigned[r, g]
+    m0 = members[:, :, 0]
+    head = np.where(m0 >= 0, g_pos[rows[:, None], np.maximum(m0, 0)], -1)
+    return lead, partner, family, roots, count, head, score
+
+
+def _greedy_groups(lam: np.ndarray, order: np.ndarray):
+    """Root groups in ``order``: a real root, or a complex root and its nearest conjugate.
+
+    Returns (lead, partner) by position (as :class:`Labels`) and, by group number,
+    (first, second, position) ``(N, n)`` and the number of groups ``(N,)``.
+    """
+    N, n = lam.shape
+    rows = np.arange(N)
+    used = np.zeros((N, n), dtype=bool)
+    lead = np.full((N, n), -1)
+    partner = np.full((N, n), -1)
+    g_first = np.full((N, n), -1)
+    g_second = np.full((N, n), -1)
+    g_pos = np.full((N, n), -1)
+    g_count = np.zeros(N, dtype=int)
+    for t in range(n):
+        i = order[:, t]
+        fresh = ~used[rows, i]
+        used[rows[fresh], i[fresh]] = True
+        li = lam[rows, i]
+        cplx = fresh & (np.abs(li.imag) > IMAG_TOL * np.maximum(1.0, modulus(li)))
+        d = modulus(lam - np.conj(li)[:, None])
+        d[used] = np.inf
+        j = np.argmin(d, axis=1)
+        cplx &= np.isfinite(d[rows, j])
+        used[rows[cplx], j[cplx]] = True
+        pos_imag = li.imag > 0
+        first = np.where(cplx & ~pos_imag, j, i)
+        second = np.where(cplx, np.where(pos_imag, j, i), -1)
+        r = rows[fresh]
+        lead[r, t], partner[r, t] = first[fresh], second[fresh]
+        g_first[r, g_count[r]] = first[fresh]
+        g_second[r, g_count[r]] = second[fresh]
+        g_pos[r, g_count[r]] = t
+        g_count[r] += 1
+    return lead, partner, g_first, g_second, g_pos, g_count
+
+
+def _greedy_assign(S: np.ndarray, pair: np.ndarray, specs: _Specs):
+    """Candidates (group, family) in turn: oscillatory pairs first, best score first.
+
+    A candidate is taken when its group is free, its score > 0 (NaN never) and its family
+    has room.  Returns the families' groups (N, F, 2) in the order they were taken, each
+    group's family (N, G) and the score of each family's first group (N, F).
+    """
+    N, G, F = S.shape
+    rows = np.arange(N)
+    S = S.reshape(N, G * F)
+    real_root = np.repeat(~pair, F, axis=1)
+    rank = np.lexsort((-S, real_root), axis=-1) if N else np.zeros((0, G * F), int)
+    capacity = np.tile(specs.capacity, (N, 1))
+    size = np.where(pair, 2, 1)
+    assigned = np.full((N, G), -1)
+    members = np.full((N, F, 2), -1)
+    n_members = np.zeros((N, F), dtype=int)
+    score = np.full((N, F), np.nan)
+    for k in range(G * F):
+        cand = rank[:, k]
+        gi, fi = cand // F, cand % F
+        sc = S[rows, cand]
+        sz = size[rows, gi]
+        take = ~((assigned[rows, gi] >= 0) | ~(sc > 0.0)) & (capacity[rows, fi] >= sz)
+        r, g, f = rows[take], gi[take], fi[take]
+        capacity[r, f] -= sz[take]
+        assigned[r, g] = f
+        score[r, f] = np.where(n_members[r, f] == 0, sc[take], score[r, f])
+        members[r, f, n_members[r, f]] = g
+        n_members[r, f] += 1
+    return members, assigned, score
+
+
+def _greedy_roots(lam: np.ndarray, members: np.ndarray, g_first: np.ndarray, g_second):
+    """Each family's roots from its groups: (roots (N, F, 2), count (N, F))."""
+    N, F = members.shape[:2]
+    rows = np.arange(N)
+    roots = np.full((N, F, 2), -1)
+    count = np.zeros((N, F), dtype=int)
+    for fi in range(F):
+        idx = []  # eigenvalue indices in the order taken, -1 = none
+        for slot in range(members.shape[2]):
+            g = members[:, fi, slot]
+            gg = np.maximum(g, 0)
+            idx.append(np.where(g >= 0, g_first[rows, gg], -1))
+            idx.append(np.where(g >= 0, g_second[rows, gg], -1))
+        idx = np.stack(idx, axis=1)
+        # compact: drop the -1 holes keeping order (at most the capacity, 2, remain)
+        keyed = np.where(idx >= 0, np.arange(idx.shape[1])[None, :], idx.shape[1] + 1)
+        idx = np.take_along_axis(idx, np.argsort(keyed, axis=1, kind="stable"), axis=1)[:, :2]
+        c = (idx >= 0).sum(axis=1)
+        a, b = (np.where(ix >= 0, lam[rows, np.maximum(ix, 0)], np.nan + 0j) for ix in idx.T)
+        swap = (c == 2) & (a.imag < b.imag)
+        roots[:, fi, 0] = np.where(swap, idx[:, 1], idx[:, 0])
+        roots[:, fi, 1] = np.where(swap, idx[:, 0], idx[:, 1])
+        count[:, fi] = c
+    return roots, count
+
+
+# ------------------------------------------------------------------ studies
+def batch_modes(
+    A: np.ndarray, state_names: Sequence[str], families: Sequence[ModeFamily]
+) -> dict[str, np.ndarray]:
+    """Eigenvalues and labelled modes of stacked matrices, as columns.
+
+    Eigenvalues and participation factors by :func:`eigen_participation`, labels by
+    :func:`label`, figures by :func:`mode_figures`: the numbers ``modes()`` gives one
+    point at a time (the tests compare them).
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        ``(N, n, n)``.
+    state_names : sequence of str
+        The states of A's rows and columns.
+    families : sequence of ModeFamily
+        The families to label (capacity 1 or 2 each).
+
+    Returns
+    -------
+    dict
+        ``eigenvalues`` (N, n) complex, sorted by (−|λ|, −Im λ) as in the JSON record;
+        for each family ``f``: ``f.count`` (roots it holds), ``f.e1``, ``f.e2``
+        (complex, NaN where absent; positive imaginary part first), the figures
+        ``f.wn`` … ``f.time_to_double``, ``f.stable``, ``f.oscillatory``; and
+        ``unlabelled`` (root groups no family took).
+    """
+    N, n = A.shape[0], A.shape[1]
+    if N == 0:
+        lam, P = np.zeros((0, n), complex), np.zeros((0, n, n))
+    else:
+        lam, P = eigen_participation(A)
+    labels = label(lam, P, state_names, families)
+    rows = np.arange(N)
+    result: dict[str, np.ndarray] = {
+        "eigenvalues": np.take_along_axis(lam, labels.order, axis=1),
+        "unlabelled": labels.unlabelled,
+    }
+    nan = np.nan + 0j  # (absent roots: NaN real part, zero imaginary part)
+    for fi, fam in enumerate(families):
+        c = labels.count[:, fi]
+        a, b = (
+            np.where(ix >= 0, lam[rows, np.maximum(ix, 0)], nan) for ix in labels.roots[:, fi].T
+        )
+        result[f"{fam.name}.count"] = c
+        result[f"{fam.name}.e1"] = a
+        result[f"{fam.name}.e2"] = np.where(c == 2, b, nan)
+        for key, value in mode_figures(a, b, c).items():
+            result[f"{fam.name}.{key}"] = value
+    return result
