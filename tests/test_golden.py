@@ -122,46 +122,57 @@ def _is_number(value: Any) -> bool:
 
 def diff_json(golden: Any, new: Any, path: tuple[Any, ...] = ()) -> Iterator[str]:
     """Every difference of ``new`` from ``golden`` (see the module docstring), in order."""
-    where = _fmt(path)
     if isinstance(golden, dict):
-        if not isinstance(new, dict):
-            yield f"{where}: golden is an object, now {type(new).__name__} {new!r:.80}"
-            return
-        for key, value in golden.items():
-            if key in SKIPPED_KEYS:
-                continue
-            if key not in new:
-                yield f"{_fmt((*path, key))}: missing (removed or renamed)"
-                continue
-            yield from diff_json(value, new[key], (*path, key))
+        yield from _diff_object(golden, new, path)
     elif isinstance(golden, list):
-        if not isinstance(new, list):
-            yield f"{where}: golden is a list, now {type(new).__name__} {new!r:.80}"
-        elif len(golden) != len(new):
-            yield f"{where}: golden has {len(golden)} items, now {len(new)}"
-        else:
-            for i, (g, n) in enumerate(zip(golden, new, strict=True)):
-                yield from diff_json(g, n, (*path, i))
+        yield from _diff_list(golden, new, path)
     elif isinstance(golden, float):
-        if not _is_number(new):
-            yield f"{where}: golden {golden!r}, now {new!r} (not a number)"
-            return
-        rtol, atol = _tolerance(path)
-        if not _close(golden, float(new), rtol, atol):
-            scale = max(abs(golden), abs(new))
-            rel = abs(golden - new) / scale if scale else 0.0
-            yield (
-                f"{where}: golden {golden!r}, now {new!r} (relative difference {rel:.3g}; "
-                f"tolerance {rtol:g} relative + {atol:g})"
-            )
+        yield from _diff_float(golden, new, path)
     elif isinstance(golden, bool) or golden is None or isinstance(golden, str):
         if type(new) is not type(golden) or new != golden:
-            yield f"{where}: golden {golden!r}, now {new!r}"
+            yield f"{_fmt(path)}: golden {golden!r}, now {new!r}"
     elif isinstance(golden, int):
         if isinstance(new, bool) or not isinstance(new, int) or new != golden:
-            yield f"{where}: golden {golden!r}, now {new!r}"
+            yield f"{_fmt(path)}: golden {golden!r}, now {new!r}"
     else:  # pragma: no cover - json.load gives no other types
-        raise TypeError(f"{where}: unexpected golden type {type(golden).__name__}")
+        raise TypeError(f"{_fmt(path)}: unexpected golden type {type(golden).__name__}")
+
+
+def _diff_object(golden: dict, new: Any, path: tuple[Any, ...]) -> Iterator[str]:
+    if not isinstance(new, dict):
+        yield f"{_fmt(path)}: golden is an object, now {type(new).__name__} {new!r:.80}"
+        return
+    for key, value in golden.items():
+        if key in SKIPPED_KEYS:
+            continue
+        if key not in new:
+            yield f"{_fmt((*path, key))}: missing (removed or renamed)"
+            continue
+        yield from diff_json(value, new[key], (*path, key))
+
+
+def _diff_list(golden: list, new: Any, path: tuple[Any, ...]) -> Iterator[str]:
+    if not isinstance(new, list):
+        yield f"{_fmt(path)}: golden is a list, now {type(new).__name__} {new!r:.80}"
+    elif len(golden) != len(new):
+        yield f"{_fmt(path)}: golden has {len(golden)} items, now {len(new)}"
+    else:
+        for i, (g, n) in enumerate(zip(golden, new, strict=True)):
+            yield from diff_json(g, n, (*path, i))
+
+
+def _diff_float(golden: float, new: Any, path: tuple[Any, ...]) -> Iterator[str]:
+    if not _is_number(new):
+        yield f"{_fmt(path)}: golden {golden!r}, now {new!r} (not a number)"
+        return
+    rtol, atol = _tolerance(path)
+    if not _close(golden, float(new), rtol, atol):
+        scale = max(abs(golden), abs(new))
+        rel = abs(golden - new) / scale if scale else 0.0
+        yield (
+            f"{_fmt(path)}: golden {golden!r}, now {new!r} (relative difference {rel:.3g}; "
+            f"tolerance {rtol:g} relative + {atol:g})"
+        )
 
 
 def _cell_number(text: str) -> float | None:

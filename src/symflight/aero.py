@@ -23,23 +23,20 @@ __all__ = ["Term", "Aerodynamics", "build_aerodynamics", "POLYNOMIAL_TERMS"]
 
 Factors = tuple[tuple[str, int], ...]
 
+#: the longitudinal derivatives: deck key -> the variable its constant multiplies
+_DERIVATIVES: dict[str, Factors] = {
+    "zero": (),
+    "alpha": (("alpha", 1),),
+    "elevator": (("elevator", 1),),
+    "q": (("q_hat", 1),),
+    "alphadot": (("alphadot_hat", 1),),
+}
+
 #: coefficient -> deck key -> the variables (with powers) its constant multiplies
 POLYNOMIAL_TERMS: dict[str, dict[str, Factors]] = {
-    "CL": {
-        "zero": (),
-        "alpha": (("alpha", 1),),
-        "elevator": (("elevator", 1),),
-        "q": (("q_hat", 1),),
-        "alphadot": (("alphadot_hat", 1),),
-    },
+    "CL": _DERIVATIVES,
     "CD": {"zero": (), "k1": (("CL", 1),), "k2": (("CL", 2),)},
-    "Cm": {
-        "zero": (),
-        "alpha": (("alpha", 1),),
-        "elevator": (("elevator", 1),),
-        "q": (("q_hat", 1),),
-        "alphadot": (("alphadot_hat", 1),),
-    },
+    "Cm": _DERIVATIVES,
 }
 
 

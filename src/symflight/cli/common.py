@@ -25,7 +25,6 @@ __all__ = [
     "parse_condition",
     "load_and_trim",
     "print_json",
-    "fmt_value",
 ]
 
 
@@ -149,14 +148,3 @@ def _clean(value: Any) -> Any:
     if isinstance(value, list | tuple):
         return [_clean(v) for v in value]
     return value
-
-
-def fmt_value(value: float, unit: str) -> tuple[str, str]:
-    """A value in the familiar unit for people: radians -> degrees, fraction -> %."""
-    if unit == "rad":
-        return f"{math.degrees(value):.4f}", "deg"
-    if unit == "rad/s":
-        return f"{math.degrees(value):.4f}", "deg/s"
-    if unit == "-":
-        return f"{100 * value:.3f}", "%"
-    return f"{value:.6g}", unit

@@ -104,9 +104,11 @@ def run(args: argparse.Namespace) -> int:
     from ..report.figures import png, response_figure
     from ..simulate import short_window
 
-    condition = ", ".join(f"{k}={v:g}" for k, v in op.condition.items() if k != "gamma" or v)
+    spec = op.model.spec
+    condition = ", ".join(f"{k}={v:g}" for k, v in op.condition.items()
+                          if v or spec.condition(k).required)
     fig = response_figure(sim, f"{op.model.deck.name}, {condition}",
-                          short_window(mode_list, sim.duration))
+                          short_window(mode_list, sim.duration), spec)
     with open(png_path, "wb") as fh:
         fh.write(png(fig))
 

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import math
 
+from ..eom.spec import Signal
 from ..errors import format_condition
 from ..records import trim_record
 from ..trim import OperatingPoint
-from .common import add_deck_arguments, add_output_arguments, fmt_value, load_and_trim, print_json
+from .common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,31 +18,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
+def _line(signal: Signal, value: float) -> str:
+    shown, unit = signal.shown(value), signal.shown_unit
+    digits = {"deg": ".4f", "deg/s": ".4f", "%": ".3f", "kN": ".4f"}.get(unit, ".6g")
+    return f"  {signal.name:<10} {shown:>14{digits}} {'' if unit == '-' else unit}".rstrip()
+
+
 def trim_table(op: OperatingPoint, deck_path: str) -> str:
-    """The human trim table (degrees, percent throttle)."""
-    model = op.model
+    """The human trim table (in the units the model declares people read: deg, %)."""
+    model, spec = op.model, op.model.spec
     lines = [
         f"{model.deck.name} ({deck_path}), {model.eom} model",
         f"trim at {format_condition(op.condition) or 'the given condition'}",
         "",
     ]
-    for name, unit, value in zip(model.state_names, model.state_units, op.x, strict=True):
-        text, shown = fmt_value(float(value), unit)
-        lines.append(f"  {name:<10} {text:>14} {shown}")
-    for name, unit, value in zip(model.control_names, model.control_units, op.u, strict=True):
-        text, shown = fmt_value(float(value), unit)
-        lines.append(f"  {name:<10} {text:>14} {shown}")
+    lines += [_line(s, float(v)) for s, v in zip(spec.states, op.x, strict=True)]
+    lines += [_line(s, float(v)) for s, v in zip(spec.controls, op.u, strict=True)]
     out = op.outputs
+    shown = [n for n in spec.trim_table if n in out]
+    lines += ["", *(_line(spec.signal(n), out[n]) for n in shown)]
     lines += [
-        "",
-        f"  {'theta':<10} {math.degrees(out['theta']):>14.4f} deg",
-        f"  {'thrust':<10} {out['T'] / 1000:>14.4f} kN",
-        f"  {'CL':<10} {out['CL']:>14.5f}",
-        f"  {'CD':<10} {out['CD']:>14.5f}",
-        f"  {'L/D':<10} {out['L_over_D']:>14.4f}",
-        f"  {'qbar':<10} {out['qbar']:>14.2f} Pa",
-        f"  {'Mach':<10} {out['Mach']:>14.4f}",
-        f"  {'rho':<10} {out['rho']:>14.5f} kg/m^3",
         "",
         f"residual {op.residual:.2e} ({'converged' if op.converged else 'NOT converged'}; "
         f"IPOPT {op.status}, {op.iterations} iterations, {op.solve_time * 1000:.1f} ms)",

@@ -365,6 +365,7 @@ MODEL = ModelSpec(
     approximations=longitudinal_approximations,
     trim_table=("V", "H", "gamma", "Mach", "qbar", "rho", "alpha", "theta", "elevator", "throttle",
                 "T", "CL", "CD", "L_over_D", "n_alpha"),
+    response_states=("V", "H", "q", "alpha"),
     responses=(
         Response("alpha", "Initial angle-of-attack perturbation", _alpha_response),
         Response("V", "Initial airspeed perturbation", _speed_response),

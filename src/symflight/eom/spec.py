@@ -271,6 +271,8 @@ class ModelSpec:
     trim_table : tuple of str
         The conditions, states, controls and outputs a report's trim table shows, in
         order (default: the conditions, then the trim's unknowns).
+    response_states : tuple of str
+        The states a time-response figure plots (default: the first four default states).
     """
 
     name: str
@@ -289,6 +291,7 @@ class ModelSpec:
     approximations: Callable[..., dict[str, Any]] | None = None
     responses: tuple[Response, ...] = ()
     trim_table: tuple[str, ...] = ()
+    response_states: tuple[str, ...] = ()
 
     # ------------------------------------------------------------------ lookups
     @property

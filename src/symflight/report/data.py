@@ -189,16 +189,17 @@ def _eigenvalue_table(mode_list: tuple[Mode, ...]) -> list[dict[str, Any]]:
     return rows
 
 
-_GREEK = {"alpha": "α", "gamma": "γ", "theta": "θ", "q": "q", "V": "V", "H": "H"}
-
-
-def _scaled_label(name: str, unit: str) -> str:
-    g = _GREEK.get(name, name)
+def _scaled_label(symbol: str, unit: str) -> str:
+    g = symbol
     return {"m/s": f"Δ{g}/V_E", "rad/s": f"{g}/|λ|", "m": f"Δ{g}·|λ|/V_E"}.get(unit, g)
 
 
 def mode_shape_scaled(
-    mode: Mode, state_names: tuple[str, ...], state_units: tuple[str, ...], V_E: float
+    mode: Mode,
+    state_names: tuple[str, ...],
+    state_units: tuple[str, ...],
+    V_E: float,
+    symbols: Mapping[str, str] | None = None,
 ) -> dict[str, Any]:
     """The core's mode shape rescaled so that every component is an angle-like number.
 
@@ -222,7 +223,7 @@ def mode_shape_scaled(
     for name, unit in zip(state_names, state_units, strict=True):
         phase = math.remainder(mode.shape[name][1] - ref_phase, 2.0 * math.pi)
         components[name] = {
-            "label": _scaled_label(name, unit),
+            "label": _scaled_label((symbols or {}).get(name, name), unit),
             "magnitude": mags[name] / ref_mag if ref_mag > 0 else 0.0,
             "phase_deg": math.degrees(phase) if mags[name] > 0 else 0.0,
         }
@@ -540,6 +541,7 @@ def build_report(
 
     data = linearization_record(lin, list(mode_list), deck_obj.source, dict(deck_obj.overrides))
     V_E = op.states["V"]
+    symbols = {n: built.spec.signal(n).text for n in lin.state_names}
     fq = flying_qualities_section(
         _mode(mode_list, "short_period"), _mode(mode_list, "phugoid"), op.outputs["n_alpha"],
         cls, cat, criteria=built.spec.criteria,
@@ -555,7 +557,8 @@ def build_report(
             "trim_summary": _trim_summary(op),
             "eigenvalue_table": _eigenvalue_table(mode_list),
             "mode_shapes": [
-                mode_shape_scaled(m, lin.state_names, lin.state_units, V_E) for m in mode_list
+                mode_shape_scaled(m, lin.state_names, lin.state_units, V_E, symbols)
+                for m in mode_list
             ],
             "approximations": _approximations(op, lin, mode_list),
             "flying_qualities": fq,

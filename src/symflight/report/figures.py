@@ -693,34 +693,27 @@ def _phasor_arrows(ax: Any, arrows: list[tuple[str, float, float]], color: str) 
 
 
 # -------------------------------------------------------------- responses
-_RESPONSE_STATES = (
-    ("V", "ΔV [m/s]", 1.0),
-    ("H", "ΔH [m]", 1.0),
-    ("q", "q [deg/s]", 180.0 / math.pi),
-    ("alpha", "Δα [deg]", 180.0 / math.pi),
-)
+def _response_states(sim: Simulation, spec: Any) -> list[tuple[str, str, float]]:
+    """(state, axis label, factor to the unit shown) of the states a response plots."""
+    wanted = spec.response_states or spec.default_states[:4]
+    out = []
+    for name in wanted:
+        if name in sim.state_names:
+            signal = spec.signal(name)
+            out.append((name, f"Δ{signal.text} [{signal.shown_unit}]", signal.shown(1.0)))
+    return out
 
 
-def _perturbation_label(sim: Simulation) -> str:
+def _perturbation_label(sim: Simulation, spec: Any) -> str:
     parts = []
-    units = dict(zip(sim.state_names, sim.state_units, strict=True))
-    greek = {"alpha": "α", "gamma": "γ"}
     for name, value in sim.perturbation.items():
-        unit = units.get(name, "")
-        if unit in ("rad", "rad/s"):
-            parts.append(
-                f"Δ{greek.get(name, name)}(0) = {math.degrees(value):+.3g}"
-                f"{'°' if unit == 'rad' else ' deg/s'}"
-            )
-        else:
-            parts.append(f"Δ{greek.get(name, name)}(0) = {value:+.3g} {unit}")
+        signal = spec.signal(name)
+        unit = "°" if signal.shown_unit == "deg" else f" {signal.shown_unit}"
+        parts.append(f"Δ{signal.text}(0) = {signal.shown(value):+.3g}{unit}")
     for name, value in sim.steps.items():
-        if name == "elevator":
-            parts.append(f"elevator step {math.degrees(value):+.3g}° at t = 0")
-        elif name == "throttle":
-            parts.append(f"throttle step {100 * value:+.3g} % at t = 0")
-        else:
-            parts.append(f"{name} step {value:+.3g}")
+        signal = spec.signal(name)
+        unit = "°" if signal.shown_unit == "deg" else f" {signal.shown_unit}"
+        parts.append(f"{signal.label} step {signal.shown(value):+.3g}{unit} at t = 0")
     return ", ".join(parts) or "no perturbation"
 
 
@@ -761,11 +754,12 @@ def _slow_only(
     return tt, nl, li
 
 
-def response_figure(sim: Simulation, title: str, short: float | None = None) -> Any:
-    """V, H, q, α against time: nonlinear (solid) and linear (dashed), two time windows."""
+def response_figure(sim: Simulation, title: str, short: float | None, spec: Any) -> Any:
+    """The model's response states (V, H, q, α) against time: nonlinear (solid) and linear
+    (dashed), two time windows."""
     import matplotlib
 
-    states = [s for s in _RESPONSE_STATES if s[0] in sim.state_names]
+    states = _response_states(sim, spec)
     two = short is not None and short < 0.8 * sim.duration
     with _style():
         fig = _figure(
@@ -812,7 +806,7 @@ def response_figure(sim: Simulation, title: str, short: float | None = None) -> 
             handles, labels, loc="upper right", ncol=2, frameon=False, bbox_to_anchor=(0.985, 1.0)
         )
         fig.suptitle(
-            f"{title}: {_perturbation_label(sim)}",
+            f"{title}: {_perturbation_label(sim, spec)}",
             fontsize=11,
             x=0.01,
             y=0.995,
@@ -945,11 +939,8 @@ def _chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
 def _response_jobs(report: Any) -> list[tuple[str, str, str, Any]]:
     data = report.data
     jobs: list[tuple[str, str, str, Any]] = []
-    titles = {
-        "alpha": "Response to an initial angle-of-attack perturbation",
-        "V": "Response to an initial airspeed perturbation",
-        "elevator": "Elevator step response",
-    }
+    spec = report.op.model.spec
+    titles = {r.name: f"Response: {r.title[:1].lower()}{r.title[1:]}" for r in spec.responses}
     short = _short_window(report)
     where = f"{data['aircraft']}, {condition_text(data)}"
     for sim_data in data.get("simulations", []):
@@ -960,10 +951,10 @@ def _response_jobs(report: Any) -> list[tuple[str, str, str, Any]]:
             (
                 f"response_{name}",
                 title,
-                f"{title} ({_perturbation_label(sim)}): nonlinear model (solid) and linear model "
-                "(dashed), deviations from the trim; left the short-period transient, right the "
-                "whole run. Data in " + sim_data["csv"] + ".",
-                lambda sim=sim: response_figure(sim, where, short),
+                f"{title} ({_perturbation_label(sim, spec)}): nonlinear model (solid) and "
+                "linear model (dashed), deviations from the trim; left the short-period "
+                "transient, right the whole run. Data in " + sim_data["csv"] + ".",
+                lambda sim=sim: response_figure(sim, where, short, spec),
             )
         )
     return jobs

@@ -89,38 +89,37 @@ class Mapped:
         buffer = getattr(self._local, "buffer", None)
         if buffer is None:
             buffer = self._local.buffer = self.run.map(block).buffer()
-        buf, trigger = buffer
-        ins = []
-        for i, a in enumerate(args):
-            a = np.ascontiguousarray(a, dtype=float)
-            if a.shape != (n, self._in[i]):
-                raise ValueError(f"{self.fn.name()} input {i}: expected {(n, self._in[i])}, "
-                                 f"found {a.shape}")
-            ins.append(a)
+        ins = [self._checked(i, a, n) for i, a in enumerate(args)]
         full = n - n % block
         for s in range(0, full, block):
-            for i, a in enumerate(ins):
-                if self._in[i]:
-                    buf.set_arg(i, memoryview(a[s:s + block]))
-            for i, o in enumerate(outs):
-                if self._out[i]:
-                    buf.set_res(i, memoryview(o[s:s + block]))
-            trigger()
+            self._trigger(buffer, [a[s:s + block] for a in ins], [o[s:s + block] for o in outs])
         if full < n:
             rest = n - full
             pad_in = [np.concatenate([a[full:], np.repeat(a[-1:], block - rest, axis=0)])
                       for a in ins]
             pad_out = [np.empty((block, k)) for k in self._out]
-            for i, a in enumerate(pad_in):
-                if self._in[i]:
-                    buf.set_arg(i, memoryview(a))
-            for i, o in enumerate(pad_out):
-                if self._out[i]:
-                    buf.set_res(i, memoryview(o))
-            trigger()
+            self._trigger(buffer, pad_in, pad_out)
             for o, po in zip(outs, pad_out, strict=True):
                 o[full:] = po[:rest]
         return outs
+
+    def _checked(self, i: int, a: np.ndarray, n: int) -> np.ndarray:
+        a = np.ascontiguousarray(a, dtype=float)
+        if a.shape != (n, self._in[i]):
+            raise ValueError(f"{self.fn.name()} input {i}: expected {(n, self._in[i])}, "
+                             f"found {a.shape}")
+        return a
+
+    def _trigger(self, buffer: Any, ins: list[np.ndarray], outs: list[np.ndarray]) -> None:
+        """One call of the map on one block (views into contiguous rows)."""
+        buf, trigger = buffer
+        for i, a in enumerate(ins):
+            if self._in[i]:
+                buf.set_arg(i, memoryview(a))
+        for i, o in enumerate(outs):
+            if self._out[i]:
+                buf.set_res(i, memoryview(o))
+        trigger()
 
 
 @dataclasses.dataclass

@@ -566,6 +566,7 @@ def _axis_values(value, loc, parse, tree, source, fail) -> np.ndarray:
 
 
 def _draw_samples(samples, tree, source, parser, numbers, spec, fail):
+    """The seeded draws of ``samples``: (deck paths, (num, n_paths) values)."""
     loc0 = ("samples",)
     if samples.num < 1:
         raise fail(loc0 + ("num",), f"expected a whole number >= 1, found {samples.num}")
@@ -581,43 +582,54 @@ def _draw_samples(samples, tree, source, parser, numbers, spec, fail):
             parser(name, loc)  # raises the unknown-key message
             raise fail(loc, "expected a deck path (flight conditions go in grid or cases)")
         parse = parser(name, loc)
-        for where in ("grid",):
-            if name in getattr(spec, where):
-                raise fail(loc, f"given in both {where} and samples")
+        if name in spec.grid:
+            raise fail(loc, "given in both grid and samples")
         dist = validate_tree(_Distribution, raw, source, error=StudyError, prefix=loc)
         nominal = numbers[name] if dist.mean is None else parse(dist.mean, loc + ("mean",))
-        rel = None
-        if dist.rel is not None:
-            try:
-                rel = parse_quantity(dist.rel, "fraction")
-            except QuantityError as exc:
-                raise fail(loc + ("rel",), str(exc)) from None
-            if not (math.isfinite(rel) and rel > 0):
-                raise fail(loc + ("rel",), f"expected a positive fraction, found {dist.rel!r}")
-        if dist.dist == "normal":
-            if (dist.std is None) == (rel is None) or dist.low is not None or dist.high is not None:
-                raise fail(loc, "a normal distribution takes exactly one of 'std' and 'rel' "
-                                "(and an optional 'mean')")
-            std = rel * abs(nominal) if rel is not None else parse(dist.std, loc + ("std",), False)
-            if not std > 0:
-                raise fail(loc + ("std",), f"expected a positive spread, found {dist.std!r}")
-            columns.append(rng.normal(nominal, std, samples.num))
-        else:
-            if dist.std is not None:
-                raise fail(loc + ("std",), "a uniform distribution takes low/high or rel")
-            if rel is not None:
-                if dist.low is not None or dist.high is not None:
-                    raise fail(loc, "expected either 'rel' or 'low' and 'high', not both")
-                low, high = nominal - rel * abs(nominal), nominal + rel * abs(nominal)
-            else:
-                if dist.low is None or dist.high is None or dist.mean is not None:
-                    raise fail(loc, "a uniform distribution takes 'low' and 'high', or 'rel'")
-                low, high = parse(dist.low, loc + ("low",)), parse(dist.high, loc + ("high",))
-            if not low < high:
-                raise fail(loc, f"expected low < high, found {dist.low!r} >= {dist.high!r}")
-            columns.append(rng.uniform(low, high, samples.num))
+        rel = _relative(dist, loc, fail)
+        draw = _normal if dist.dist == "normal" else _uniform
+        columns.append(draw(rng, dist, nominal, rel, samples.num, parse, loc, fail))
         names.append(name)
     return names, np.stack(columns, axis=1)
+
+
+def _relative(dist: _Distribution, loc: tuple[Any, ...], fail: Any) -> float | None:
+    """The relative spread ``rel`` (a positive fraction), if given."""
+    if dist.rel is None:
+        return None
+    try:
+        rel = parse_quantity(dist.rel, "fraction")
+    except QuantityError as exc:
+        raise fail(loc + ("rel",), str(exc)) from None
+    if not (math.isfinite(rel) and rel > 0):
+        raise fail(loc + ("rel",), f"expected a positive fraction, found {dist.rel!r}")
+    return rel
+
+
+def _normal(rng, dist, nominal, rel, num, parse, loc, fail) -> np.ndarray:
+    if (dist.std is None) == (rel is None) or dist.low is not None or dist.high is not None:
+        raise fail(loc, "a normal distribution takes exactly one of 'std' and 'rel' "
+                        "(and an optional 'mean')")
+    std = rel * abs(nominal) if rel is not None else parse(dist.std, loc + ("std",), False)
+    if not std > 0:
+        raise fail(loc + ("std",), f"expected a positive spread, found {dist.std!r}")
+    return rng.normal(nominal, std, num)
+
+
+def _uniform(rng, dist, nominal, rel, num, parse, loc, fail) -> np.ndarray:
+    if dist.std is not None:
+        raise fail(loc + ("std",), "a uniform distribution takes low/high or rel")
+    if rel is not None:
+        if dist.low is not None or dist.high is not None:
+            raise fail(loc, "expected either 'rel' or 'low' and 'high', not both")
+        low, high = nominal - rel * abs(nominal), nominal + rel * abs(nominal)
+    else:
+        if dist.low is None or dist.high is None or dist.mean is not None:
+            raise fail(loc, "a uniform distribution takes 'low' and 'high', or 'rel'")
+        low, high = parse(dist.low, loc + ("low",)), parse(dist.high, loc + ("high",))
+    if not low < high:
+        raise fail(loc, f"expected low < high, found {dist.low!r} >= {dist.high!r}")
+    return rng.uniform(low, high, num)
 
 
 # --------------------------------------------------------------------------- deck leaves
@@ -673,28 +685,14 @@ def _unit_of(check: Any) -> str:
 
 # --------------------------------------------------------------------------- plots
 def _check_plots(plan: Plan, fail) -> None:
+    """Every plot names existing columns, input values and units of the right kind."""
     from .columns import column_units
 
     units = column_units(plan)
-    cols = list(units)
     for i, plot in enumerate(plan.plots):
         loc = ("plots", i)
         ys = plot.y if isinstance(plot.y, list) else ([] if plot.y is None else [plot.y])
-        if plot.kind == "hist":
-            if ys:
-                raise fail(loc + ("y",), "a histogram takes only x (the column counted)")
-        elif not ys:
-            raise fail(loc, "missing required key y (a column or a list of columns)")
-        for j, y in enumerate(ys):
-            where = loc + ("y",) + ((j,) if isinstance(plot.y, list) else ())
-            if not isinstance(y, str):
-                raise fail(where, f"expected a column name, found {y!r}")
-            if y not in units:
-                raise fail(where, f"unknown column {y!r}; {suggest(y, cols)}")
-        for key in ("x", "series"):
-            name = getattr(plot, key)
-            if name is not None and name not in units:
-                raise fail(loc + (key,), f"unknown column {name!r}; {suggest(name, cols)}")
+        _check_plot_columns(plot, ys, units, loc, fail)
         for name, value in plot.where.items():
             if name not in plan.input_units:
                 raise fail(loc + ("where", name),
@@ -703,13 +701,35 @@ def _check_plots(plan: Plan, fail) -> None:
                 raise fail(loc + ("where", name), f"expected a value, found {value!r}")
         for key, column in (("xunit", plot.x), ("yunit", ys[0] if ys else None)):
             unit = getattr(plot, key)
-            if unit is None or column is None:
-                continue
-            si = units[column]
-            dims = [d for d, v in DIMENSIONS.items() if v[2] == si and d != "dimensionless"]
-            if unit not in UNITS or UNITS[unit][0] not in dims:
-                known = [u for u, (d, _) in UNITS.items() if d in dims]
-                raise fail(loc + (key,), f"expected a unit for {column} [{si}]"
-                                         + (f" ({', '.join(known)})" if known else
-                                            " (this column has no other unit)")
-                                         + f", found {unit!r}")
+            if unit is not None and column is not None:
+                _check_plot_unit(unit, column, units[column], loc + (key,), fail)
+
+
+def _check_plot_columns(plot: PlotSpec, ys: list[Any], units: dict[str, str],
+                        loc: tuple[Any, ...], fail: Any) -> None:
+    cols = list(units)
+    if plot.kind == "hist":
+        if ys:
+            raise fail(loc + ("y",), "a histogram takes only x (the column counted)")
+    elif not ys:
+        raise fail(loc, "missing required key y (a column or a list of columns)")
+    for j, y in enumerate(ys):
+        where = loc + ("y",) + ((j,) if isinstance(plot.y, list) else ())
+        if not isinstance(y, str):
+            raise fail(where, f"expected a column name, found {y!r}")
+        if y not in units:
+            raise fail(where, f"unknown column {y!r}; {suggest(y, cols)}")
+    for key in ("x", "series"):
+        name = getattr(plot, key)
+        if name is not None and name not in units:
+            raise fail(loc + (key,), f"unknown column {name!r}; {suggest(name, cols)}")
+
+
+def _check_plot_unit(unit: str, column: str, si: str, loc: tuple[Any, ...], fail: Any) -> None:
+    dims = [d for d, v in DIMENSIONS.items() if v[2] == si and d != "dimensionless"]
+    if unit not in UNITS or UNITS[unit][0] not in dims:
+        known = [u for u, (d, _) in UNITS.items() if d in dims]
+        raise fail(loc, f"expected a unit for {column} [{si}]"
+                        + (f" ({', '.join(known)})" if known else
+                           " (this column has no other unit)")
+                        + f", found {unit!r}")
