@@ -36,9 +36,18 @@ def main() -> int:
     times = []
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.runs):
-            cmd = [sys.executable, "-m", "symflight", "report", args.deck,
-                   *[a for c in condition for a in ("-c", c)], "--format", args.format,
-                   "--out", os.path.join(tmp, f"run{i}")]
+            cmd = [
+                sys.executable,
+                "-m",
+                "symflight",
+                "report",
+                args.deck,
+                *[a for c in condition for a in ("-c", c)],
+                "--format",
+                args.format,
+                "--out",
+                os.path.join(tmp, f"run{i}"),
+            ]
             start = time.perf_counter()
             proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
             elapsed = time.perf_counter() - start
@@ -49,9 +58,11 @@ def main() -> int:
             print(f"run {i + 1}: {elapsed:.2f} s")
     median = statistics.median(times)
     verdict = "within" if median <= TARGET_S else "OVER"
-    print(f"symflight report {Path(args.deck).name} {' '.join(condition)} ({args.format}): "
-          f"median {median:.2f} s over {len(times)} cold runs, min {min(times):.2f} s — "
-          f"{verdict} the {TARGET_S:.0f} s target")
+    print(
+        f"symflight report {Path(args.deck).name} {' '.join(condition)} ({args.format}): "
+        f"median {median:.2f} s over {len(times)} cold runs, min {min(times):.2f} s — "
+        f"{verdict} the {TARGET_S:.0f} s target"
+    )
     return 0
 
 

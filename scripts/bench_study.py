@@ -49,8 +49,11 @@ NV, NH = 100, 100
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_core import f_baseline as f_plain  # noqa: E402
 
-LIMITS = {"alpha": (math.radians(-10), math.radians(20)), "throttle": (0.0, 1.0),
-          "elevator": (math.radians(-20), math.radians(20))}
+LIMITS = {
+    "alpha": (math.radians(-10), math.radians(20)),
+    "throttle": (0.0, 1.0),
+    "elevator": (math.radians(-20), math.radians(20)),
+}
 
 
 def plain_point(V: float, H: float, z0) -> tuple[np.ndarray, float]:
@@ -61,8 +64,9 @@ def plain_point(V: float, H: float, z0) -> tuple[np.ndarray, float]:
         return f_plain(np.array([V, 0.0, 0.0, z[0], H, 0.0]), np.array([z[1], z[2]]))[:3]
 
     z, _, ier, _ = fsolve(res, z0, xtol=1e-12, full_output=True)
-    inside = all(lo - 1e-9 <= v <= hi + 1e-9 for v, (lo, hi) in
-                 zip(z, LIMITS.values(), strict=True))
+    inside = all(
+        lo - 1e-9 <= v <= hi + 1e-9 for v, (lo, hi) in zip(z, LIMITS.values(), strict=True)
+    )
     if ier != 1 or not inside:
         return z, math.nan
     x0, u0 = np.array([V, 0.0, 0.0, z[0], H, 0.0]), np.array([z[1], z[2]])
@@ -110,8 +114,13 @@ def write_study(folder: Path, nv: int, nh: int, outputs: str = FULL) -> Path:
     return path
 
 
-def timed(cmd: list[str], cwd: Path, repeat: int, env: dict[str, str] | None = None,
-          fresh_cache: Path | None = None) -> float:
+def timed(
+    cmd: list[str],
+    cwd: Path,
+    repeat: int,
+    env: dict[str, str] | None = None,
+    fresh_cache: Path | None = None,
+) -> float:
     """Best wall time of ``cmd``; with ``fresh_cache`` every run starts from an empty
     native-code cache there (so it compiles)."""
     best = math.inf
@@ -188,8 +197,7 @@ def in_process(tmp: Path, repeat: int) -> None:
         plan = load_study(write_study(tmp, NV, NH, outputs))
         ctx = context(plan)
         if not native:  # the same computation in CasADi's virtual machine
-            ctx = dataclasses.replace(ctx, solver=BatchSolver(ctx.model, plan.states,
-                                                              plan.inputs))
+            ctx = dataclasses.replace(ctx, solver=BatchSolver(ctx.model, plan.states, plan.inputs))
 
         def run() -> None:
             for k in range(plan.n_chunks):
@@ -201,8 +209,9 @@ def in_process(tmp: Path, repeat: int) -> None:
     _, _, target_vm = study_fn(TARGET, native=False)
     _, _, full = study_fn(FULL)
     pts = plan.points(0, plan.n_points, ctx.model.param_names, ctx.model.param_values)
-    bare = bare_newton(ctx.model, np.ascontiguousarray(pts["condition"]),
-                       np.ascontiguousarray(pts["params"]))
+    bare = bare_newton(
+        ctx.model, np.ascontiguousarray(pts["condition"]), np.ascontiguousarray(pts["params"])
+    )
     from symflight.study import eigen
 
     def one_thread() -> None:  # the eigen-analysis not split across the cores
@@ -219,16 +228,23 @@ def in_process(tmp: Path, repeat: int) -> None:
     t_target, t_one, t_vm, t_full, t_bare = best_of(fns, rounds)
     how = "native C" if ctx.solver.native else "CasADi VM (no C compiler?)"
     print(f"in process (no files), {plan.n_points} points, best of {rounds} in turns:")
-    print(f"  bare CasADi map + Newton loop (trim only, CasADi VM)       "
-          f"{1e3 * t_bare:7.1f} ms")
-    print(f"  study computation: trim + A/B + modes + Levels ({how:8s}) "
-          f"{1e3 * t_target:7.1f} ms   ratio {t_target / t_bare:4.2f}x (target <= 2x)")
-    print(f"    the same on one core (eigenvalues not split in 2 threads) "
-          f"{1e3 * t_one:7.1f} ms   ratio {t_one / t_bare:4.2f}x")
-    print(f"    the same in CasADi's VM (SYMFLIGHT_NATIVE=off)           "
-          f"{1e3 * t_vm:7.1f} ms   ratio {t_vm / t_bare:4.2f}x")
-    print(f"  full outputs: trim + A/B + modes + approximations + Levels "
-          f"{1e3 * t_full:7.1f} ms   ratio {t_full / t_bare:4.2f}x (for information)")
+    print(f"  bare CasADi map + Newton loop (trim only, CasADi VM)       {1e3 * t_bare:7.1f} ms")
+    print(
+        f"  study computation: trim + A/B + modes + Levels ({how:8s}) "
+        f"{1e3 * t_target:7.1f} ms   ratio {t_target / t_bare:4.2f}x (target <= 2x)"
+    )
+    print(
+        f"    the same on one core (eigenvalues not split in 2 threads) "
+        f"{1e3 * t_one:7.1f} ms   ratio {t_one / t_bare:4.2f}x"
+    )
+    print(
+        f"    the same in CasADi's VM (SYMFLIGHT_NATIVE=off)           "
+        f"{1e3 * t_vm:7.1f} ms   ratio {t_vm / t_bare:4.2f}x"
+    )
+    print(
+        f"  full outputs: trim + A/B + modes + approximations + Levels "
+        f"{1e3 * t_full:7.1f} ms   ratio {t_full / t_bare:4.2f}x (for information)"
+    )
 
 
 def peak_memory(cmd: list[str], cwd: Path) -> tuple[float, float]:
@@ -273,8 +289,11 @@ def main() -> None:
     print(f"cores: {os.cpu_count()}")
     # symflight's byte code compiled once, as 'pip install' does (an editable install
     # under PYTHONDONTWRITEBYTECODE would compile every module in every process)
-    subprocess.run([sys.executable, "-m", "compileall", "-q", str(ROOT / "src" / "symflight")],
-                   check=False, capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "compileall", "-q", str(ROOT / "src" / "symflight")],
+        check=False,
+        capture_output=True,
+    )
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         # the compiled study Functions of this run (and its subprocesses) stay in tmp
@@ -285,8 +304,9 @@ def main() -> None:
         study = write_study(tmp, NV, NH)
         out_np = tmp / "plain.npy"
         t_plain = timed([sys.executable, __file__, "--plain-loop", str(out_np)], ROOT, 1)
-        t_warm = timed([sys.executable, __file__, "--plain-loop", str(tmp / "w.npy"), "--warm"],
-                       ROOT, 1)
+        t_warm = timed(
+            [sys.executable, __file__, "--plain-loop", str(tmp / "w.npy"), "--warm"], ROOT, 1
+        )
         cmd = symflight_cmd() + ["study", str(study), "--out", str(tmp / "out")]
         t_first = timed(cmd, ROOT, args.repeat, fresh_cache=tmp / "cold-cache")
         timed(cmd, ROOT, 1)  # compiles into this run's cache (not timed) ...
@@ -302,23 +322,34 @@ def main() -> None:
         print(f"{NV * NH} points, whole processes from a cold shell:")
         print(f"  plain fsolve + central differences loop   {t_plain:8.2f} s")
         print(f"    the same, warm-started from the last point{t_warm:8.2f} s")
-        print(f"  symflight study                           {t_study:8.2f} s"
-              f"   ratio {t_plain / t_study:5.1f}x (target >= 20x)")
-        print(f"    first run (compiles the native code)    {t_first:8.2f} s"
-              f"   ratio {t_plain / t_first:5.1f}x")
-        print(f"    CasADi VM (SYMFLIGHT_NATIVE=off)        {t_vm:8.2f} s"
-              f"   ratio {t_plain / t_vm:5.1f}x")
+        print(
+            f"  symflight study                           {t_study:8.2f} s"
+            f"   ratio {t_plain / t_study:5.1f}x (target >= 20x)"
+        )
+        print(
+            f"    first run (compiles the native code)    {t_first:8.2f} s"
+            f"   ratio {t_plain / t_first:5.1f}x"
+        )
+        print(
+            f"    CasADi VM (SYMFLIGHT_NATIVE=off)        {t_vm:8.2f} s"
+            f"   ratio {t_plain / t_vm:5.1f}x"
+        )
         dev = np.max(np.abs(wn[both] - plain[both]) / wn[both])
-        print(f"  trimmed by both {int(both.sum())}, by one only {only_one} (fsolve failures or"
-              f" limits at rounding); max |Δω_n|/ω_n {dev:.1e}")
+        print(
+            f"  trimmed by both {int(both.sum())}, by one only {only_one} (fsolve failures or"
+            f" limits at rounding); max |Δω_n|/ω_n {dev:.1e}"
+        )
 
         in_process(tmp, args.repeat)
         if args.million:
             big = write_study(tmp, 1000, 1000)
-            t_big, mb = peak_memory(symflight_cmd() + ["study", str(big), "--out",
-                                                       str(tmp / "big")], ROOT)
-            print(f"1 000 000 points: {t_big:.1f} s, peak memory of the process tree "
-                  f"{mb:.0f} MB (target < 2048 MB)")
+            t_big, mb = peak_memory(
+                symflight_cmd() + ["study", str(big), "--out", str(tmp / "big")], ROOT
+            )
+            print(
+                f"1 000 000 points: {t_big:.1f} s, peak memory of the process tree "
+                f"{mb:.0f} MB (target < 2048 MB)"
+            )
 
 
 if __name__ == "__main__":

@@ -30,9 +30,19 @@ def test_terms_are_the_deck_keys():
     assert aero.names == ("CL", "CD", "Cm")
     paths = [t.path for _, terms in aero.terms for t in terms]
     assert paths == [
-        "aero.CL.zero", "aero.CL.alpha", "aero.CL.elevator", "aero.CL.q", "aero.CL.alphadot",
-        "aero.CD.zero", "aero.CD.k1", "aero.CD.k2",
-        "aero.Cm.zero", "aero.Cm.alpha", "aero.Cm.elevator", "aero.Cm.q", "aero.Cm.alphadot",
+        "aero.CL.zero",
+        "aero.CL.alpha",
+        "aero.CL.elevator",
+        "aero.CL.q",
+        "aero.CL.alphadot",
+        "aero.CD.zero",
+        "aero.CD.k1",
+        "aero.CD.k2",
+        "aero.Cm.zero",
+        "aero.Cm.alpha",
+        "aero.Cm.elevator",
+        "aero.Cm.q",
+        "aero.Cm.alphadot",
     ]
     assert aero.variables == ("alpha", "elevator", "q_hat", "alphadot_hat")
 
@@ -48,8 +58,9 @@ def test_coefficients_and_an_exact_derivative_of_the_polar():
     assert c["CL"] == pytest.approx(cl, rel=1e-15)
     assert c["CD"] == pytest.approx(0.0175 + 0.01 * cl + 0.06 * cl**2, rel=1e-15)
     d = aero.derivatives(p, v, [("CD", "alpha"), ("Cm", "q_hat")])
-    assert float(ca.evalf(d[("CD", "alpha")])) == pytest.approx((0.01 + 0.12 * cl) * 4.982,
-                                                                 rel=1e-15)
+    assert float(ca.evalf(d[("CD", "alpha")])) == pytest.approx(
+        (0.01 + 0.12 * cl) * 4.982, rel=1e-15
+    )
     assert float(ca.evalf(d[("Cm", "q_hat")])) == -7.5
 
 
@@ -63,4 +74,5 @@ def test_derivative_outputs_equal_the_linear_decks_values(name):
         assert out[output] == pytest.approx(model.param(path), rel=1e-14, abs=1e-15), output
     W = model.param("mass.m") * 9.80665
     assert out["n_alpha"] == pytest.approx(
-        out["qbar"] * model.param("geometry.S") * model.param("aero.CL.alpha") / W, rel=1e-14)
+        out["qbar"] * model.param("geometry.S") * model.param("aero.CL.alpha") / W, rel=1e-14
+    )

@@ -292,8 +292,12 @@ def test_entry_points_cold():
 
 def test_verbose_solver_output_goes_to_stderr():
     """--verbose shows IPOPT's own output, on stderr: --json stays one parseable object."""
-    done = subprocess.run([sys.executable, "-m", "symflight", "trim", *A310, "--json", "--verbose"],
-                          capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [sys.executable, "-m", "symflight", "trim", *A310, "--json", "--verbose"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 0
     assert json.loads(done.stdout)["trim"]["converged"] is True
     assert "This is Ipopt version" in done.stderr

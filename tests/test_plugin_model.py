@@ -47,8 +47,12 @@ def _equations(x, u, p, options, aero):
     rho = isa(H, options["altitude"]).density
     qbar = 0.5 * rho * V**2
     scale = p["geometry.c"] / (p["aero.rates.factor"] * p["aero.rates.speed"])
-    variables = {"alpha": alpha, "elevator": u["elevator"], "q_hat": q * scale,
-                 "alphadot_hat": 0.0 * q}
+    variables = {
+        "alpha": alpha,
+        "elevator": u["elevator"],
+        "q_hat": q * scale,
+        "alphadot_hat": 0.0 * q,
+    }
     forces = aero_forces(aero, p, variables, qbar)
     m = p["mass.m"]
     xdot = {
@@ -73,8 +77,9 @@ def _assemble(z, c, p):
 
 
 def _residual(x, u, p, xdot):
-    return ca.vertcat(xdot["alpha"], xdot["q"] * p["mass.Iyy"] / (p["mass.m"] * G0
-                                                                  * p["geometry.c"]))
+    return ca.vertcat(
+        xdot["alpha"], xdot["q"] * p["mass.Iyy"] / (p["mass.m"] * G0 * p["geometry.c"])
+    )
 
 
 def _alpha_step(op, lin):
@@ -105,15 +110,19 @@ MODEL = ModelSpec(
     ),
     mode_families=(ModeFamily("short_period", "short period", ("q", "alpha"), 2),),
     default_states=("q", "alpha"),
-    trims=(TrimSpec(
-        name="level",
-        title="level flight at constant speed",
-        given=("V", "H"),
-        unknowns=(Unknown("alpha", 0.05, (-1.0, 1.0), math.pi / 2),
-                  Unknown("elevator", 0.0, (-1.4, 1.4), math.pi / 2)),
-        assemble=_assemble,
-        residual=_residual,
-    ),),
+    trims=(
+        TrimSpec(
+            name="level",
+            title="level flight at constant speed",
+            given=("V", "H"),
+            unknowns=(
+                Unknown("alpha", 0.05, (-1.0, 1.0), math.pi / 2),
+                Unknown("elevator", 0.0, (-1.4, 1.4), math.pi / 2),
+            ),
+            assemble=_assemble,
+            residual=_residual,
+        ),
+    ),
     equations=_equations,
     criteria=("short_period_damping", "short_period_frequency"),
     responses=(Response("alpha", "Initial angle-of-attack perturbation", _alpha_step),),
@@ -150,10 +159,20 @@ def test_linear_model_is_the_two_by_two_approximation(op):
     lin = sf.linearize(op)
     p, out = op.model.param, op.outputs
     sp = short_period_terms(
-        V=250.0, rho=out["rho"], T=0.0, m=p("mass.m"), Iyy=p("mass.Iyy"), S=p("geometry.S"),
-        c=p("geometry.c"), rate_scale=p("geometry.c") / p("aero.rates.speed"),
-        CL_alpha=p("aero.CL.alpha"), CL_q=p("aero.CL.q"), CL_elevator=p("aero.CL.elevator"),
-        Cm_alpha=p("aero.Cm.alpha"), Cm_q=p("aero.Cm.q"), Cm_elevator=p("aero.Cm.elevator"),
+        V=250.0,
+        rho=out["rho"],
+        T=0.0,
+        m=p("mass.m"),
+        Iyy=p("mass.Iyy"),
+        S=p("geometry.S"),
+        c=p("geometry.c"),
+        rate_scale=p("geometry.c") / p("aero.rates.speed"),
+        CL_alpha=p("aero.CL.alpha"),
+        CL_q=p("aero.CL.q"),
+        CL_elevator=p("aero.CL.elevator"),
+        Cm_alpha=p("aero.Cm.alpha"),
+        Cm_q=p("aero.Cm.q"),
+        Cm_elevator=p("aero.Cm.elevator"),
     )
     assert lin.state_names == ("q", "alpha") and lin.input_names == ("elevator",)
     np.testing.assert_allclose(lin.A, sp["A"], rtol=1e-12)
@@ -177,8 +196,10 @@ def test_report_runs_the_sections_that_apply(tmp_path, op):
     assert data["model"] == NAME
     assert [m["name"] for m in data["modes"]] == ["short_period"]
     fq = data["flying_qualities"]
-    assert [v["criterion"] for v in fq["verdicts"]] == ["short_period_damping",
-                                                         "short_period_frequency"]
+    assert [v["criterion"] for v in fq["verdicts"]] == [
+        "short_period_damping",
+        "short_period_frequency",
+    ]
     assert fq["worst_level"] in (1, 2, 3)
     assert data["approximations"] == {"rows": []}
     assert [s["name"] for s in data["simulations"]] == ["alpha"]
@@ -194,7 +215,8 @@ def test_study_runs_on_the_plugin(tmp_path, op):
     from symflight.study import load_study, run_study
 
     study = tmp_path / "sp.yaml"
-    study.write_text(textwrap.dedent(f"""
+    study.write_text(
+        textwrap.dedent(f"""
         aircraft: {ROOT / "aircraft" / "a310.yaml"}
         model: {NAME}
         grid:
@@ -204,7 +226,8 @@ def test_study_runs_on_the_plugin(tmp_path, op):
         table: csv
         plots:
           - {{y: short_period.zeta, x: V, series: H}}
-    """))
+    """)
+    )
     summary = run_study(load_study(study), tmp_path / "out", workers=1, progress=False)
     import csv
 
@@ -215,5 +238,6 @@ def test_study_runs_on_the_plugin(tmp_path, op):
     mode = sf.modes(single)[0]
     assert float(rows[5]["short_period.zeta"]) == pytest.approx(mode.zeta, rel=1e-9)
     assert {"alpha", "elevator", "needs.alpha", "fq.short_period_damping", "fq.level"} <= set(
-        rows[0])
+        rows[0]
+    )
     assert "throttle" not in rows[0] and "phugoid.wn" not in rows[0]

@@ -59,7 +59,10 @@ def test_first_command_of_readme_is_the_main_job():
 def test_benchmark_script_runs():
     done = subprocess.run(
         [sys.executable, "scripts/bench_core.py", "--repeat", "3", "--cold-repeat", "1"],
-        capture_output=True, text=True, cwd=ROOT, check=False,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        check=False,
     )
     assert done.returncode == 0, done.stderr
     assert "in-process trim+linearize+modes" in done.stdout and "ratio" in done.stdout
@@ -69,8 +72,11 @@ def test_readme_study_example_is_a_valid_study(tmp_path):
     """The study YAML shown in the README loads (placed where the shipped studies live)."""
     from symflight.study import load_study
 
-    blocks = [b for b in re.findall(r"```yaml\n(.*?)```", README, flags=re.S)
-              if b.startswith("aircraft: ../")]
+    blocks = [
+        b
+        for b in re.findall(r"```yaml\n(.*?)```", README, flags=re.S)
+        if b.startswith("aircraft: ../")
+    ]
     assert blocks
     path = ROOT / "aircraft" / "studies" / f".readme-{os.getpid()}.yaml"
     try:

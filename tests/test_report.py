@@ -22,8 +22,16 @@ from symflight.report.markdown import render_markdown
 A310 = "aircraft/a310.yaml"
 COND = {"V": 250, "H": 4000}
 PNG = b"\x89PNG\r\n\x1a\n"
-FIGURES = {"pole_map", "phasor_short_period", "phasor_phugoid", "sp_chart", "freq_damping",
-           "response_alpha", "response_V", "response_elevator"}
+FIGURES = {
+    "pole_map",
+    "phasor_short_period",
+    "phasor_phugoid",
+    "sp_chart",
+    "freq_damping",
+    "response_alpha",
+    "response_V",
+    "response_elevator",
+}
 
 
 @pytest.fixture(scope="module")
@@ -97,9 +105,17 @@ def test_html_is_well_formed_and_has_the_six_sections(written):
     parser.feed(html)
     assert parser.errors == [] and parser.stack == []
     assert html.startswith("<!DOCTYPE html>")
-    for i, title in enumerate(["Flight condition and trim", "Linear model", "Modes",
-                               "Analytic approximations", "MIL-F-8785C compliance",
-                               "Time responses"], 1):
+    for i, title in enumerate(
+        [
+            "Flight condition and trim",
+            "Linear model",
+            "Modes",
+            "Analytic approximations",
+            "MIL-F-8785C compliance",
+            "Time responses",
+        ],
+        1,
+    ):
         assert f"{i}. {title}</h2>" in html
 
 
@@ -117,8 +133,20 @@ def test_report_numbers_are_the_linearize_json_numbers(written, capsys):
     data = json.loads((out / "report.json").read_text())
     assert main(["linearize", A310, "-c", "V=250", "-c", "H=4000", "--json"]) == 0
     lin = json.loads(capsys.readouterr().out)
-    for key in ("A", "B", "states", "inputs", "state_units", "input_units", "eigenvalues",
-                "modes", "outputs", "condition", "aircraft", "units"):
+    for key in (
+        "A",
+        "B",
+        "states",
+        "inputs",
+        "state_units",
+        "input_units",
+        "eigenvalues",
+        "modes",
+        "outputs",
+        "condition",
+        "aircraft",
+        "units",
+    ):
         assert data[key] == lin[key], key
     for key in ("states", "controls", "residual", "converged", "status"):
         assert data["trim"][key] == lin["trim"][key]
@@ -132,8 +160,7 @@ def test_report_numbers_are_the_linearize_json_numbers(written, capsys):
     eig = sorted([[e["re"], e["im"]] for e in data["eigenvalue_table"]])
     assert eig == sorted(lin["eigenvalues"])
     ts = data["trim_summary"]
-    assert ts["alpha_deg"] == pytest.approx(math.degrees(lin["trim"]["states"]["alpha"]),
-                                            rel=1e-15)
+    assert ts["alpha_deg"] == pytest.approx(math.degrees(lin["trim"]["states"]["alpha"]), rel=1e-15)
     assert ts["throttle_percent"] == pytest.approx(100 * lin["trim"]["controls"]["throttle"])
 
 
@@ -183,7 +210,8 @@ def test_modes_table_and_shapes(written):
     # the phugoid: V/V_E and γ of the same order, γ about 90° behind the speed
     assert 0.5 < ph["components"]["V"]["magnitude"] < 1.0
     assert ph["components"]["gamma"]["phase_deg"] - ph["components"]["V"]["phase_deg"] == (
-        pytest.approx(-95, abs=10))
+        pytest.approx(-95, abs=10)
+    )
 
 
 def test_simulation_summaries_in_the_report(written):
@@ -198,9 +226,14 @@ def test_simulation_summaries_in_the_report(written):
 
 
 # ---------------------------------------------------------- approximations
-@pytest.mark.parametrize("deck, cond", [("a310.yaml", {"V": 250, "H": 4000}),
-                                        ("mirage.yaml", {"V": 250, "H": 4000}),
-                                        ("vant.yaml", {"V": 33, "H": 500})])
+@pytest.mark.parametrize(
+    "deck, cond",
+    [
+        ("a310.yaml", {"V": 250, "H": 4000}),
+        ("mirage.yaml", {"V": 250, "H": 4000}),
+        ("vant.yaml", {"V": 33, "H": 500}),
+    ],
+)
 def test_short_period_approximation_where_its_assumptions_hold(deck, cond):
     """C_mα̇ = 0 and no thrust moment: the 2x2 ω_n and ζ within 0.5 % of the exact ones."""
     over = {"aero.Cm.alphadot": 0, "propulsion.z_F": 0, "propulsion.x_F": 0}
@@ -210,14 +243,18 @@ def test_short_period_approximation_where_its_assumptions_hold(deck, cond):
         r = rows[("short_period", q, "2×2")]
         assert abs(r["difference_percent"]) < 0.5, (deck, q, r)
         assert r["difference_percent"] == pytest.approx(
-            100 * (r["approximation"] - r["exact"]) / abs(r["exact"]))
+            100 * (r["approximation"] - r["exact"]) / abs(r["exact"])
+        )
 
 
-@pytest.mark.parametrize("deck, cond, low, high", [
-    ("a310.yaml", {"V": 250, "H": 4000}, -16, -10),
-    ("mirage.yaml", {"V": 250, "H": 4000}, -25, -18),
-    ("vant.yaml", {"V": 33, "H": 500}, -16, -10),
-])
+@pytest.mark.parametrize(
+    "deck, cond, low, high",
+    [
+        ("a310.yaml", {"V": 250, "H": 4000}, -16, -10),
+        ("mirage.yaml", {"V": 250, "H": 4000}, -25, -18),
+        ("vant.yaml", {"V": 33, "H": 500}, -16, -10),
+    ],
+)
 def test_shipped_decks_cm_alphadot_explains_the_damping_gap(deck, cond, low, high):
     """With the decks as shipped the 2x2 ζ is 10-25 % low; adding C_mα̇ back closes the gap."""
     data = stability_report(f"aircraft/{deck}", cond, responses=False)
@@ -236,10 +273,14 @@ def test_shipped_decks_cm_alphadot_explains_the_damping_gap(deck, cond, low, hig
 
 
 # ------------------------------------------------------- MIL-F-8785C Levels
-def _fq(modes, *, zeta_sp=None, omega_sp=None, n_alpha=10.0, zeta_p=0.1, omega_p=0.05,
-        cls="I", cat="A"):
-    sp = dataclasses.replace(modes["short_period"], zeta=zeta_sp if zeta_sp is not None else 0.7,
-                             wn=omega_sp if omega_sp is not None else math.sqrt(n_alpha))
+def _fq(
+    modes, *, zeta_sp=None, omega_sp=None, n_alpha=10.0, zeta_p=0.1, omega_p=0.05, cls="I", cat="A"
+):
+    sp = dataclasses.replace(
+        modes["short_period"],
+        zeta=zeta_sp if zeta_sp is not None else 0.7,
+        wn=omega_sp if omega_sp is not None else math.sqrt(n_alpha),
+    )
     ph = dataclasses.replace(modes["phugoid"], zeta=zeta_p, wn=omega_p)
     return flying_qualities_section(sp, ph, n_alpha, cls, cat)
 
@@ -252,10 +293,20 @@ REL = 1e-6
 
 # (category, limit value, bound, Level just inside, Level just outside)
 DAMPING = [
-    *[(c, *row) for c in ("A", "C") for row in [
-        (0.35, "min", 1, 2), (1.30, "max", 1, 2), (0.25, "min", 2, 3), (2.00, "max", 2, 3),
-        (0.15, "min", 3, 4)]],
-    ("B", 0.30, "min", 1, 2), ("B", 2.00, "max", 1, 3), ("B", 0.20, "min", 2, 3),
+    *[
+        (c, *row)
+        for c in ("A", "C")
+        for row in [
+            (0.35, "min", 1, 2),
+            (1.30, "max", 1, 2),
+            (0.25, "min", 2, 3),
+            (2.00, "max", 2, 3),
+            (0.15, "min", 3, 4),
+        ]
+    ],
+    ("B", 0.30, "min", 1, 2),
+    ("B", 2.00, "max", 1, 3),
+    ("B", 0.20, "min", 2, 3),
     ("B", 0.15, "min", 3, 4),
 ]
 
@@ -280,12 +331,22 @@ def test_short_period_damping_levels_at_every_boundary(a310_modes, cat, value, b
 
 # (category, classes, quantity, limit, bound, n_alpha or omega to hold, inside, outside)
 FREQUENCY = [
-    *[(c, "I", "CAP", *row) for c, rows in {
-        "A": [(0.28, "min", 1, 2), (3.6, "max", 1, 2), (0.16, "min", 2, 4), (10, "max", 2, 3)],
-        "B": [(0.085, "min", 1, 2), (3.6, "max", 1, 2), (0.038, "min", 2, 4), (10, "max", 2, 3)],
-        "C": [(0.16, "min", 1, 2), (3.6, "max", 1, 2), (0.096, "min", 2, 4), (10, "max", 2, 3)],
-    }.items() for row in rows],
-    ("A", "IV", "omega_sp", 1.0, "min", 1, 2), ("A", "IV", "omega_sp", 0.6, "min", 2, 3),
+    *[
+        (c, "I", "CAP", *row)
+        for c, rows in {
+            "A": [(0.28, "min", 1, 2), (3.6, "max", 1, 2), (0.16, "min", 2, 4), (10, "max", 2, 3)],
+            "B": [
+                (0.085, "min", 1, 2),
+                (3.6, "max", 1, 2),
+                (0.038, "min", 2, 4),
+                (10, "max", 2, 3),
+            ],
+            "C": [(0.16, "min", 1, 2), (3.6, "max", 1, 2), (0.096, "min", 2, 4), (10, "max", 2, 3)],
+        }.items()
+        for row in rows
+    ],
+    ("A", "IV", "omega_sp", 1.0, "min", 1, 2),
+    ("A", "IV", "omega_sp", 0.6, "min", 2, 3),
     *[("C", c, "omega_sp", 0.87, "min", 1, 2) for c in ("I", "II-C", "IV")],
     *[("C", c, "omega_sp", 0.6, "min", 2, 4) for c in ("I", "II-C", "IV")],
     *[("C", c, "omega_sp", 0.7, "min", 1, 2) for c in ("II-L", "III")],
@@ -312,25 +373,35 @@ def _frequency_point(quantity, value, cat, cls):
 
 
 @pytest.mark.parametrize("cat, cls, quantity, value, bound, lin, lout", FREQUENCY)
-def test_short_period_frequency_levels_at_every_boundary(a310_modes, cat, cls, quantity, value,
-                                                         bound, lin, lout):
+def test_short_period_frequency_levels_at_every_boundary(
+    a310_modes, cat, cls, quantity, value, bound, lin, lout
+):
     modes, _ = a310_modes
     levels = []
     omega0, n_a0 = _frequency_point(quantity, value, cat, cls)
     for v in _around(value, bound):
-        omega, n_a = {"CAP": (math.sqrt(v * n_a0), n_a0), "omega_sp": (v, n_a0),
-                      "n_alpha": (omega0, v)}[quantity]
-        levels.append(_level(_fq(modes, omega_sp=omega, n_alpha=n_a, cls=cls, cat=cat),
-                             "short_period_frequency"))
+        omega, n_a = {
+            "CAP": (math.sqrt(v * n_a0), n_a0),
+            "omega_sp": (v, n_a0),
+            "n_alpha": (omega0, v),
+        }[quantity]
+        levels.append(
+            _level(
+                _fq(modes, omega_sp=omega, n_alpha=n_a, cls=cls, cat=cat), "short_period_frequency"
+            )
+        )
     assert levels == [lin, lout]
 
 
-@pytest.mark.parametrize("zeta_in, zeta_out, lin, lout", [
-    (0.04 * (1 + REL), 0.04 * (1 - REL), 1, 2),
-    (1e-6, -1e-6, 2, 3),
-    # T2 = 0.693/|ζω_n| = 55 s at ω_n = 0.05 rad/s
-    (-math.log(2) / (55 * 0.05) * (1 - REL), -math.log(2) / (55 * 0.05) * (1 + REL), 3, 4),
-])
+@pytest.mark.parametrize(
+    "zeta_in, zeta_out, lin, lout",
+    [
+        (0.04 * (1 + REL), 0.04 * (1 - REL), 1, 2),
+        (1e-6, -1e-6, 2, 3),
+        # T2 = 0.693/|ζω_n| = 55 s at ω_n = 0.05 rad/s
+        (-math.log(2) / (55 * 0.05) * (1 - REL), -math.log(2) / (55 * 0.05) * (1 + REL), 3, 4),
+    ],
+)
 def test_phugoid_levels_at_every_boundary(a310_modes, zeta_in, zeta_out, lin, lout):
     modes, _ = a310_modes
     assert _level(_fq(modes, zeta_p=zeta_in), "phugoid_damping") == lin
@@ -340,10 +411,13 @@ def test_phugoid_levels_at_every_boundary(a310_modes, zeta_in, zeta_out, lin, lo
 def test_level_2_verdict_names_the_failed_level_1_limit_and_is_shown(a310_modes):
     modes, report = a310_modes
     data = dict(report.data)
-    data["flying_qualities"] = {**data["flying_qualities"],
-                                **_fq(modes, zeta_sp=0.28, cat="B", cls="III")}
-    v = next(v for v in data["flying_qualities"]["verdicts"]
-             if v["criterion"] == "short_period_damping")
+    data["flying_qualities"] = {
+        **data["flying_qualities"],
+        **_fq(modes, zeta_sp=0.28, cat="B", cls="III"),
+    }
+    v = next(
+        v for v in data["flying_qualities"]["verdicts"] if v["criterion"] == "short_period_damping"
+    )
     assert v["level"] == 2 and v["limit_value"] == 0.2
     assert v["margin"] == pytest.approx(0.08)
     assert v["failed_limit_value"] == 0.3 and v["failed_margin"] == pytest.approx(-0.02)
@@ -409,7 +483,8 @@ def test_document_renders_without_figures_and_slug():
     blocks = document(data)
     assert blocks[0].text == "Dynamic stability report — Airbus A310"
     assert slugify("Airbus A310") == "airbus-a310" and slugify("  Mirage 2000-5 ") == (
-        "mirage-2000-5")
+        "mirage-2000-5"
+    )
 
 
 # ------------------------------------------------------------------- CLI
@@ -428,14 +503,17 @@ def test_cli_report_default_out_dir_and_json_only(tmp_path, monkeypatch, capsys)
     assert data["flying_qualities"]["worst_level"] == 1
 
 
-@pytest.mark.parametrize("extra, message", [
-    (["--format", "pdf"], "--format: unknown format 'pdf'"),
-    (["--format", "html,,md"], "--format: expected a comma-separated list"),
-    (["--class", "V"], "--class: unknown airplane class 'V'; expected one of: I, II-L"),
-    (["--category", "D"], "--category: unknown flight-phase category 'D'"),
-    (["--set", "aero.Cm.alfa=0"], "did you mean 'alpha'"),
-    (["-c", "Vx=3"], "unknown condition 'Vx'"),
-])
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--format", "pdf"], "--format: unknown format 'pdf'"),
+        (["--format", "html,,md"], "--format: expected a comma-separated list"),
+        (["--class", "V"], "--class: unknown airplane class 'V'; expected one of: I, II-L"),
+        (["--category", "D"], "--category: unknown flight-phase category 'D'"),
+        (["--set", "aero.Cm.alfa=0"], "did you mean 'alpha'"),
+        (["-c", "Vx=3"], "unknown condition 'Vx'"),
+    ],
+)
 def test_cli_report_bad_options_one_line_exit_2(extra, message, tmp_path, capsys):
     rc = main([*ARGS, "--out", str(tmp_path / "r"), *extra])
     err = capsys.readouterr().err

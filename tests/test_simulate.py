@@ -44,7 +44,14 @@ def test_duration_rule_for_the_vant_and_nice_numbers():
     # phugoid period 18.09 s -> 63.3 s -> 80 s
     assert default_duration(mode_list) == 80.0
     assert [nice_ceil(v) for v in (0.7, 1.0, 1.2, 2.6, 39, 394, 4100)] == [
-        0.8, 1.0, 1.5, 3.0, 40.0, 400.0, 5000.0]
+        0.8,
+        1.0,
+        1.5,
+        3.0,
+        40.0,
+        400.0,
+        5000.0,
+    ]
     with pytest.raises(ValueError):
         nice_ceil(0.0)
 
@@ -106,14 +113,14 @@ def test_elevator_step_linear_response_reaches_the_linear_steady_state(a310):
     np.testing.assert_allclose(sim.linear[-1] - sim.trim, x_ss, rtol=1e-6, atol=1e-9)
     # the nonlinear run settles on a new equilibrium close to it (2nd-order difference)
     assert sim.nonlinear[-1, sim.index("alpha")] - sim.trim[sim.index("alpha")] == pytest.approx(
-        x_ss[lin.state_names.index("alpha")], rel=0.05)
+        x_ss[lin.state_names.index("alpha")], rel=0.05
+    )
     np.testing.assert_allclose(sim.u, sim.u_trim + du)
 
 
 def test_result_is_immutable_and_csv_has_names_units_and_values(a310, tmp_path):
     op, lin, mode_list = a310
-    sim = simulate(op, {"alpha": math.radians(1.0)}, duration=20.0, lin=lin,
-                   mode_list=mode_list)
+    sim = simulate(op, {"alpha": math.radians(1.0)}, duration=20.0, lin=lin, mode_list=mode_list)
     assert isinstance(sim, Simulation)
     with pytest.raises(dataclasses.FrozenInstanceError):
         sim.t = None  # type: ignore[misc]
@@ -146,8 +153,20 @@ A310 = ["aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000"]
 
 def test_cli_simulate_writes_csv_and_plot(tmp_path, capsys):
     out = tmp_path / "sim"
-    rc = main(["simulate", *A310, "--perturb", "alpha=2deg", "--duration", "400",
-               "--step", "elevator=-0.1deg", "--out", str(out)])
+    rc = main(
+        [
+            "simulate",
+            *A310,
+            "--perturb",
+            "alpha=2deg",
+            "--duration",
+            "400",
+            "--step",
+            "elevator=-0.1deg",
+            "--out",
+            str(out),
+        ]
+    )
     assert rc == 0
     text = capsys.readouterr().out
     assert "400 s" in text and "wrote" in text

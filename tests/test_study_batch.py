@@ -47,14 +47,18 @@ def same(a, b, rtol=1e-12):
 @pytest.fixture(scope="module")
 def a310_mass(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("a310")
-    return study(tmp, "a310.yaml", """
+    return study(
+        tmp,
+        "a310.yaml",
+        """
         grid:
           V: {from: 90, to: 310, num: 45}
           H: [0, 5000, 11000]
           mass.m: [90 t, 140 t]
         outputs: [trim, linear, modes, approximations, flying_qualities]
         chunk: 100
-    """)
+    """,
+    )
 
 
 def test_sample_equals_single_point_linearize(a310_mass):
@@ -82,9 +86,14 @@ def test_sample_equals_single_point_linearize(a310_mass):
             for fig in FIGURES:
                 assert same(getattr(mode, fig), cols[f"{fam}.{fig}"][k], 1e-8), (fam, fig)
         verdicts = sf.flying_qualities.assess_longitudinal(
-            zeta_sp=modes["short_period"].zeta, omega_sp=modes["short_period"].wn,
-            n_alpha=out["n_alpha"], zeta_p=modes["phugoid"].zeta, omega_p=modes["phugoid"].wn,
-            airplane_class=plan.airplane_class, category=plan.category)
+            zeta_sp=modes["short_period"].zeta,
+            omega_sp=modes["short_period"].wn,
+            n_alpha=out["n_alpha"],
+            zeta_p=modes["phugoid"].zeta,
+            omega_p=modes["phugoid"].wn,
+            airplane_class=plan.airplane_class,
+            category=plan.category,
+        )
         got = [cols[f"fq.{v.criterion}"][k] for v in verdicts]
         assert got == [v.level for v in verdicts]
 
@@ -150,20 +159,27 @@ def test_one_crashing_point_does_not_lose_the_chunk(a310_mass, monkeypatch):
     np.testing.assert_allclose(again["short_period.wn"][good], cols["short_period.wn"][good])
 
 
-@pytest.mark.parametrize(("deck", "states"), [
-    ("mirage.yaml", "[V, gamma, q, H, alpha]"),
-    ("vant.yaml", "[V, gamma, q, H, alpha]"),
-    ("a310.yaml", "[V, gamma, q, alpha, H, x]"),  # with x: a zero root, the range mode
-])
+@pytest.mark.parametrize(
+    ("deck", "states"),
+    [
+        ("mirage.yaml", "[V, gamma, q, H, alpha]"),
+        ("vant.yaml", "[V, gamma, q, H, alpha]"),
+        ("a310.yaml", "[V, gamma, q, alpha, H, x]"),  # with x: a zero root, the range mode
+    ],
+)
 def test_modes_agree_with_modes_on_every_point(tmp_path, deck, states):
     speeds = {"mirage.yaml": (100, 340), "vant.yaml": (20, 45), "a310.yaml": (100, 300)}[deck]
-    plan, ctx, cols = study(tmp_path, deck, f"""
+    plan, ctx, cols = study(
+        tmp_path,
+        deck,
+        f"""
         grid:
           V: {{from: {speeds[0]}, to: {speeds[1]}, num: 25}}
           H: [0, 3000, 9000]
           aero.Cm.q: [-40, -2, 0]
         states: {states}
-    """)
+    """,
+    )
     ok = np.flatnonzero(cols["status"] == "ok")
     assert len(ok) > 20
     for k in ok:
@@ -173,8 +189,9 @@ def test_modes_agree_with_modes_on_every_point(tmp_path, deck, states):
         for fam in (f.name for f in model.spec.families_for(plan.states)):
             mode = got.get(fam)
             for fig in FIGURES:
-                assert same(None if mode is None else getattr(mode, fig),
-                            cols[f"{fam}.{fig}"][k], 1e-8), (k, fam, fig)
+                assert same(
+                    None if mode is None else getattr(mode, fig), cols[f"{fam}.{fig}"][k], 1e-8
+                ), (k, fam, fig)
 
 
 def _scalar_families(lin, fams):
@@ -223,29 +240,56 @@ def test_levels_equal_assess_longitudinal():
     zeta_p = np.concatenate([rng.uniform(-0.3, 0.3, n - 5), [0.0, 0.04, -0.01, -1.0, -2.0]])
     omega_p = np.abs(rng.lognormal(-3, 0.5, n))
     for cls, cat in itertools.product(AIRPLANE_CLASSES, FLIGHT_PHASE_CATEGORIES):
-        got = levels(zeta_sp=zeta, omega_sp=omega, n_alpha=n_alpha, zeta_p=zeta_p,
-                     omega_p=omega_p, airplane_class=cls, category=cat)
+        got = levels(
+            zeta_sp=zeta,
+            omega_sp=omega,
+            n_alpha=n_alpha,
+            zeta_p=zeta_p,
+            omega_p=omega_p,
+            airplane_class=cls,
+            category=cat,
+        )
         for k in range(n):
-            v = assess_longitudinal(zeta_sp=zeta[k], omega_sp=omega[k], n_alpha=n_alpha[k],
-                                    zeta_p=zeta_p[k], omega_p=omega_p[k], airplane_class=cls,
-                                    category=cat)
+            v = assess_longitudinal(
+                zeta_sp=zeta[k],
+                omega_sp=omega[k],
+                n_alpha=n_alpha[k],
+                zeta_p=zeta_p[k],
+                omega_p=omega_p[k],
+                airplane_class=cls,
+                category=cat,
+            )
             assert [got[c.criterion][k] for c in v] == [c.level for c in v], (cls, cat, k)
             assert got["level"][k] == max(c.level for c in v)
-    bad = levels(zeta_sp=np.array([np.nan]), omega_sp=np.array([1.0]), n_alpha=np.array([0.0]),
-                 zeta_p=np.array([0.1]), omega_p=np.array([0.1]), airplane_class="I",
-                 category="A")
+    bad = levels(
+        zeta_sp=np.array([np.nan]),
+        omega_sp=np.array([1.0]),
+        n_alpha=np.array([0.0]),
+        zeta_p=np.array([0.1]),
+        omega_p=np.array([0.1]),
+        airplane_class="I",
+        category="A",
+    )
     assert bad["short_period_damping"][0] == 0 and bad["level"][0] == 0
 
 
-@pytest.mark.parametrize(("z", "reason"), [
-    ((0.05, 1.28, 0.0), "needs throttle 1.28 (max 1)"),
-    ((math.radians(24.1), 0.5, 0.0), "needs alpha 24.1° (limit 20°)"),
-    ((0.05, 1.0 + 2e-9, 0.0), "needs throttle 1.000000002 (max 1)"),
-    ((0.05, 1.0 + 1e-9, 0.0), ""),  # within the 1e-9 tolerance
-    ((0.05, -0.5, math.radians(-25)), "needs throttle -0.5 (min 0); needs elevator -25° (min -20°)"),
-    ((math.radians(-10.5), 0.5, math.radians(21)),
-     "needs alpha -10.5° (limit -10°); needs elevator 21° (max 20°)"),
-])
+@pytest.mark.parametrize(
+    ("z", "reason"),
+    [
+        ((0.05, 1.28, 0.0), "needs throttle 1.28 (max 1)"),
+        ((math.radians(24.1), 0.5, 0.0), "needs alpha 24.1° (limit 20°)"),
+        ((0.05, 1.0 + 2e-9, 0.0), "needs throttle 1.000000002 (max 1)"),
+        ((0.05, 1.0 + 1e-9, 0.0), ""),  # within the 1e-9 tolerance
+        (
+            (0.05, -0.5, math.radians(-25)),
+            "needs throttle -0.5 (min 0); needs elevator -25° (min -20°)",
+        ),
+        (
+            (math.radians(-10.5), 0.5, math.radians(21)),
+            "needs alpha -10.5° (limit -10°); needs elevator 21° (max 20°)",
+        ),
+    ],
+)
 def test_limit_reasons(z, reason):
     """One implementation for one point and many: the text of each row, exactly."""
     from symflight.trim import limit_reasons

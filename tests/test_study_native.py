@@ -32,8 +32,11 @@ def cache(tmp_path, monkeypatch):
 def _function() -> ca.Function:
     x = ca.SX.sym("x", 3)
     p = ca.SX.sym("p", 2)
-    rho = ca.if_else(x[0] < 11000, 1.225 * (1 - 2.25577e-5 * x[0]) ** 4.2559,
-                     0.3639 * ca.exp(-(x[0] - 11000) / 6341.6))
+    rho = ca.if_else(
+        x[0] < 11000,
+        1.225 * (1 - 2.25577e-5 * x[0]) ** 4.2559,
+        0.3639 * ca.exp(-(x[0] - 11000) / 6341.6),
+    )
     y = ca.vertcat(0.5 * rho * x[1] ** 2 * p[0], ca.sin(x[2]) * p[1] / x[1], ca.atan2(x[2], p[0]))
     return ca.Function("demo", [x, p], [y, ca.densify(ca.jacobian(y, x))])
 
@@ -59,8 +62,9 @@ def test_native_equals_the_virtual_machine_and_is_cached(cache, monkeypatch):
     # a second process-level load uses the cached library: no compiler is run
     monkeypatch.setattr(native.subprocess, "run", lambda *a, **k: pytest.fail("compiled again"))
     again = native.native(fn)
-    assert again is not None and np.array_equal(np.array(again(x[0], p[0])[0]),
-                                                np.array(fn(x[0], p[0])[0]))
+    assert again is not None and np.array_equal(
+        np.array(again(x[0], p[0])[0]), np.array(fn(x[0], p[0])[0])
+    )
     # pickling sends the symbolic Function and the choice; the receiver loads the cache
     back = pickle.loads(pickle.dumps(nat))
     assert back.native and np.array_equal(back(x, p)[0], vm(x, p)[0])
@@ -110,8 +114,9 @@ def test_a_bad_native_setting_is_one_line_exit_2(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("SYMFLIGHT_NATIVE", "of")
     with pytest.raises(UsageError) as info:
         native.enabled()
-    message = ("SYMFLIGHT_NATIVE=of: expected one of auto, on, 1, yes, true, off, 0, no, "
-               "false, found 'of'")
+    message = (
+        "SYMFLIGHT_NATIVE=of: expected one of auto, on, 1, yes, true, off, 0, no, false, found 'of'"
+    )
     assert str(info.value) == message
     assert main(["study", str(tmp_path / "never-read.yaml")]) == 2
     assert capsys.readouterr().err.strip() == f"symflight: error: {message}"
@@ -239,7 +244,7 @@ def _spectra(n: int, seed: int) -> np.ndarray:
         h = rng.uniform(-0.01, 0.01)
         D = np.zeros((5, 5))
         for i, lam in ((0, sp), (2, ph)):
-            D[i:i + 2, i:i + 2] = [[lam.real, lam.imag], [-lam.imag, lam.real]]
+            D[i : i + 2, i : i + 2] = [[lam.real, lam.imag], [-lam.imag, lam.real]]
         D[4, 4] = h
         T = np.eye(5) + 0.3 * rng.normal(size=(5, 5))
         out[k] = T @ D @ np.linalg.inv(T)
@@ -251,22 +256,30 @@ def test_fast_and_greedy_labelling_agree_with_modes(kind):
     names = ("V", "gamma", "q", "alpha", "H")
     fam5 = sf.eom.get("longitudinal").families_for(names)
     rng = np.random.default_rng(2)
-    A = (_spectra(300, 4) if kind == "airplane-like"
-         else rng.normal(size=(300, 5, 5)) * rng.choice([0.01, 1, 10], size=(300, 1, 5)))
+    A = (
+        _spectra(300, 4)
+        if kind == "airplane-like"
+        else rng.normal(size=(300, 5, 5)) * rng.choice([0.01, 1, 10], size=(300, 1, 5))
+    )
     lam, P = modal.eigen_participation(A)
     labels = modal.label(lam, P, names, fam5)
     order = labels.order
     specs = modal._specs(names, fam5)
     rows = np.arange(len(A))[:, None]
-    plain, fast = modal._label_plain(lam[rows, order], P[rows[:, :, None], np.arange(5)[:, None],
-                                                         order[:, None, :]], order, specs)
+    plain, fast = modal._label_plain(
+        lam[rows, order],
+        P[rows[:, :, None], np.arange(5)[:, None], order[:, None, :]],
+        order,
+        specs,
+    )
     greedy = modal._label_greedy(lam, P, order, specs)
     # both paths are exercised, and give the same labels where the fast one applies
     assert 0 < plain.sum() < len(A) if kind == "random" else plain.mean() > 0.5
     for a, b, c in zip(fast, greedy, labels[1:], strict=True):
         assert np.array_equal(a[plain], b[plain], equal_nan=True)
-        assert np.array_equal(c, np.where(plain.reshape((-1,) + (1,) * (c.ndim - 1)), a, b),
-                              equal_nan=True)
+        assert np.array_equal(
+            c, np.where(plain.reshape((-1,) + (1,) * (c.ndim - 1)), a, b), equal_nan=True
+        )
     got = batch_modes(A, names, fam5)
     for k in range(len(A)):
         lin = LinearModel(A[k], np.zeros((5, 1)), names, ("u",), ("",) * 5, ("",), None)
@@ -284,7 +297,7 @@ def test_fast_and_greedy_labelling_agree_with_modes(kind):
                 for fig in FIGURES:
                     assert same(getattr(mode, fig), got[f"{fam}.{fig}"][k], 1e-13), (k, fam, fig)
             # the study's figures are the single-mode function's, bit for bit
-            roots = [got[f"{fam}.e1"][k], got[f"{fam}.e2"][k]][:got[f"{fam}.count"][k]]
+            roots = [got[f"{fam}.e1"][k], got[f"{fam}.e2"][k]][: got[f"{fam}.count"][k]]
             if roots:
                 scalar = second_order(roots)
                 for fig in FIGURES:
@@ -300,13 +313,17 @@ def test_threads_may_share_a_context(tmp_path, monkeypatch, use_native):
     monkeypatch.setattr(compute, "NATIVE_FROM", 0 if use_native else 10**9)
     compute._CONTEXTS.clear()
     compute._SOLVERS.clear()
-    plan, ctx, whole = study(tmp_path, "a310.yaml", """
+    plan, ctx, whole = study(
+        tmp_path,
+        "a310.yaml",
+        """
         grid:
           V: {from: 100, to: 300, num: 40}
           H: [0, 4000, 8000, 10000]
         outputs: [trim, linear, modes, flying_qualities]
         chunk: 20
-    """)
+    """,
+    )
     assert ctx.solver.native == use_native
     ranges = [plan.chunk_range(k) for k in range(plan.n_chunks)] * 3
     with ThreadPoolExecutor(4) as pool:
@@ -327,19 +344,22 @@ def test_forked_workers_after_an_in_process_study_do_not_hang(tmp_path):
     from conftest import ROOT
 
     path = tmp_path / "s.yaml"
-    path.write_text(f"aircraft: {ROOT / 'aircraft' / 'a310.yaml'}\n"
-                    "grid: {V: {from: 120, to: 280, num: 30}, H: {from: 0, to: 8000, num: 30}}\n"
-                    "outputs: [trim, modes]\nchunk: 450\n")
+    path.write_text(
+        f"aircraft: {ROOT / 'aircraft' / 'a310.yaml'}\n"
+        "grid: {V: {from: 120, to: 280, num: 30}, H: {from: 0, to: 8000, num: 30}}\n"
+        "outputs: [trim, modes]\nchunk: 450\n"
+    )
     script = textwrap.dedent(f"""
         import io
         from symflight.study import load_study, run_study
         plan = load_study({str(path)!r})
-        run_study(plan, {str(tmp_path / 'one')!r}, workers=1, stream=io.StringIO(), plots=False)
-        s = run_study(plan, {str(tmp_path / 'two')!r}, workers=2, stream=io.StringIO(),
+        run_study(plan, {str(tmp_path / "one")!r}, workers=1, stream=io.StringIO(), plots=False)
+        s = run_study(plan, {str(tmp_path / "two")!r}, workers=2, stream=io.StringIO(),
                       plots=False)
         print(s.workers, s.converged)
     """)
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                          timeout=180)
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=180
+    )
     assert done.returncode == 0, done.stderr
     assert done.stdout.split()[:2] == ["2", "processes"]

@@ -21,8 +21,9 @@ def write_study(tmp_path, body: str, name: str = "s.yaml"):
     from conftest import ROOT
 
     path = tmp_path / name
-    path.write_text(f"aircraft: {ROOT / 'aircraft' / 'a310.yaml'}\n"
-                    + textwrap.dedent(body).lstrip())
+    path.write_text(
+        f"aircraft: {ROOT / 'aircraft' / 'a310.yaml'}\n" + textwrap.dedent(body).lstrip()
+    )
     return path
 
 
@@ -97,9 +98,21 @@ def test_resume_after_kill_9_equals_uninterrupted_run(tmp_path):
     out = tmp_path / "killed"
     n_chunks = 100
     proc = subprocess.Popen(
-        [sys.executable, "-m", "symflight", "study", str(path), "--out", str(out),
-         "--workers", "2"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        [
+            sys.executable,
+            "-m",
+            "symflight",
+            "study",
+            str(path),
+            "--out",
+            str(out),
+            "--workers",
+            "2",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     chunks = out / "chunks"
     deadline = time.monotonic() + 60
     seen = 0
@@ -139,11 +152,13 @@ def test_dask_local_cluster_gives_the_same_table(tmp_path):
     distributed = pytest.importorskip("distributed")
     path = write_study(tmp_path, SMALL.replace("table: both", "table: parquet"))
     assert main(["study", str(path), "--out", str(tmp_path / "local"), "--workers", "1"]) == 0
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
         address = cluster.scheduler_address
-        assert main(["study", str(path), "--out", str(tmp_path / "dask"),
-                     "--scheduler", address]) == 0
+        assert (
+            main(["study", str(path), "--out", str(tmp_path / "dask"), "--scheduler", address]) == 0
+        )
     local = pq.read_table(tmp_path / "local" / "results.parquet")
     remote = pq.read_table(tmp_path / "dask" / "results.parquet")
     assert local.equals(remote)
@@ -152,7 +167,9 @@ def test_dask_local_cluster_gives_the_same_table(tmp_path):
 
 
 def test_monte_carlo_and_cases(tmp_path):
-    path = write_study(tmp_path, """
+    path = write_study(
+        tmp_path,
+        """
         cases:
           - {name: cruise, V: 240, H: 9000}
           - {name: approach, V: 80 m/s, H: 0, mass.m: 100 t}
@@ -165,7 +182,8 @@ def test_monte_carlo_and_cases(tmp_path):
         table: csv
         plots:
           - {x: short_period.zeta, kind: hist, series: case}
-    """)
+    """,
+    )
     out = tmp_path / "mc"
     assert main(["study", str(path), "--out", str(out)]) == 0
     import pyarrow.csv as pcsv

@@ -42,7 +42,10 @@ def test_shipped_studies_load():
 
 
 def test_grid_units_cases_and_enumeration(tmp_path, root):
-    path = write(tmp_path, A310.format(root=root) + """
+    path = write(
+        tmp_path,
+        A310.format(root=root)
+        + """
         set: {aero.Cm.alphadot: 0}
         grid:
           V: {from: 400 kt, to: 500 kt, num: 3}
@@ -51,7 +54,8 @@ def test_grid_units_cases_and_enumeration(tmp_path, root):
           - {name: low, H: 1000 ft}
           - {name: high, H: 9 km, gamma: 2 deg}
         outputs: [trim, linear]
-    """)
+    """,
+    )
     plan = load_study(path)
     assert plan.deck["aero.Cm.alphadot"] == 0.0
     assert np.allclose(plan.axes[0].values, np.array([400, 450, 500]) * 1852 / 3600)
@@ -77,7 +81,9 @@ def test_grid_units_cases_and_enumeration(tmp_path, root):
 
 
 def test_samples_are_seeded(tmp_path, root):
-    text = A310.format(root=root) + """
+    text = (
+        A310.format(root=root)
+        + """
         grid: {{V: [200, 250], H: [3000]}}
         samples:
           num: 50
@@ -87,6 +93,7 @@ def test_samples_are_seeded(tmp_path, root):
             aero.CL.alpha: {{dist: uniform, low: 4.5, high: 5.5}}
             mass.m: {{dist: normal, mean: 110 t, std: 5 t}}
     """
+    )
     a = load_study(write(tmp_path, text.format(root=root, seed=7), "a.yaml"))
     b = load_study(write(tmp_path, text.format(root=root, seed=7), "b.yaml"))
     c = load_study(write(tmp_path, text.format(root=root, seed=8), "c.yaml"))
@@ -105,36 +112,67 @@ def test_aircraft_is_relative_to_the_study(tmp_path):
 
 
 BAD = [
-    ("grid: {V: {from: 100, to: 300, num: abc}, H: [0]}",
-     "s.yaml:2 grid.V.num: expected a whole number, found 'abc'"),
-    ("grid: {V: [100, 200 furlong], H: [0]}",
-     "s.yaml:2 grid.V[1]: expected a speed (a number in m/s or e.g. '486 kt'), found unknown unit"),
+    (
+        "grid: {V: {from: 100, to: 300, num: abc}, H: [0]}",
+        "s.yaml:2 grid.V.num: expected a whole number, found 'abc'",
+    ),
+    (
+        "grid: {V: [100, 200 furlong], H: [0]}",
+        "s.yaml:2 grid.V[1]: expected a speed (a number in m/s or e.g. '486 kt'), found unknown unit",
+    ),
     ("grid: {V: [100], H: [1 kg]}", "s.yaml:2 grid.H[0]: expected a length"),
-    ("grid: {V: [100], Hh: [1]}", "s.yaml:2 grid.Hh: unknown condition or deck path; did you mean 'H'?"),
-    ("grid: {V: [100], aero.Cm.alfa: [1]}",
-     "grid.aero.Cm.alfa: unknown condition or deck path; did you mean 'aero.Cm.alpha'?"),
-    ("grid: {V: [100], H: [0]}\nouputs: [trim]", "s.yaml:3 ouputs: unknown key; did you mean 'outputs'?"),
-    ("grid: {V: [100], H: [0]}\noutputs: [trim, mode]",
-     "s.yaml:3 outputs[1]: expected one of 'trim', 'linear', 'modes'"),
+    (
+        "grid: {V: [100], Hh: [1]}",
+        "s.yaml:2 grid.Hh: unknown condition or deck path; did you mean 'H'?",
+    ),
+    (
+        "grid: {V: [100], aero.Cm.alfa: [1]}",
+        "grid.aero.Cm.alfa: unknown condition or deck path; did you mean 'aero.Cm.alpha'?",
+    ),
+    (
+        "grid: {V: [100], H: [0]}\nouputs: [trim]",
+        "s.yaml:3 ouputs: unknown key; did you mean 'outputs'?",
+    ),
+    (
+        "grid: {V: [100], H: [0]}\noutputs: [trim, mode]",
+        "s.yaml:3 outputs[1]: expected one of 'trim', 'linear', 'modes'",
+    ),
     ("grid: {V: [100]}", "grid: missing flight condition 'H'"),
     ("grid: {V: [-100], H: [0]}", "grid.V[0]: expected a positive airspeed V, found -100 m/s"),
     ("grid: {V: {from: 100, to: 300}, H: [0]}", "grid.V: expected exactly one of 'num' and 'step'"),
     ("grid: {V: {from: 100, to: 300, step: -5}, H: [0]}", "grid.V.step: expected a step from"),
     ("grid: {V: [100, 100], H: [0]}", "grid.V: expected distinct values"),
     ("set: {mass.mm: 3}\ngrid: {V: [100], H: [0]}", "s.yaml:2 set.mass.mm: unknown key"),
-    ("set: {mass.m: -3}\ngrid: {V: [100], H: [0]}", "s.yaml:2 set.mass.m: expected a positive mass"),
-    ("grid: {V: [100], H: [0]}\ncases: [{mass.m: 1 t, V: 3}]", "cases[0].V: given in both grid and cases"),
+    (
+        "set: {mass.m: -3}\ngrid: {V: [100], H: [0]}",
+        "s.yaml:2 set.mass.m: expected a positive mass",
+    ),
+    (
+        "grid: {V: [100], H: [0]}\ncases: [{mass.m: 1 t, V: 3}]",
+        "cases[0].V: given in both grid and cases",
+    ),
     ("grid: {V: [100], H: [0]}\nstates: [V, gama]", "s.yaml:3 states[1]: unknown state 'gama'"),
-    ("grid: {V: [100], H: [0]}\nplots: [{y: short_period.wm, x: V}]",
-     "s.yaml:3 plots[0].y: unknown column 'short_period.wm'; did you mean 'short_period.wn'?"),
-    ("grid: {V: [100], H: [0]}\nplots: [{y: short_period.wn, x: V, xunit: ft}]",
-     "plots[0].xunit: expected a unit for V [m/s]"),
-    ("grid: {V: [100], H: [0]}\nsamples: {num: 3, vary: {aero.Cm.q: {dist: normal}}}",
-     "samples.vary.aero.Cm.q: a normal distribution takes exactly one of 'std' and 'rel'"),
-    ("grid: {V: [100], H: [0]}\nsamples: {num: 3, vary: {aero.Cm.q: {dist: gauss, std: 1}}}",
-     "samples.vary.aero.Cm.q.dist: expected one of 'normal', 'uniform'"),
+    (
+        "grid: {V: [100], H: [0]}\nplots: [{y: short_period.wm, x: V}]",
+        "s.yaml:3 plots[0].y: unknown column 'short_period.wm'; did you mean 'short_period.wn'?",
+    ),
+    (
+        "grid: {V: [100], H: [0]}\nplots: [{y: short_period.wn, x: V, xunit: ft}]",
+        "plots[0].xunit: expected a unit for V [m/s]",
+    ),
+    (
+        "grid: {V: [100], H: [0]}\nsamples: {num: 3, vary: {aero.Cm.q: {dist: normal}}}",
+        "samples.vary.aero.Cm.q: a normal distribution takes exactly one of 'std' and 'rel'",
+    ),
+    (
+        "grid: {V: [100], H: [0]}\nsamples: {num: 3, vary: {aero.Cm.q: {dist: gauss, std: 1}}}",
+        "samples.vary.aero.Cm.q.dist: expected one of 'normal', 'uniform'",
+    ),
     ("grid: {V: [100], H: [0]}\nchunk: 0", "chunk: expected a whole number >= 1, found 0"),
-    ("grid: {V: [100], H: [0]}\nflying_qualities: {class: V}", "flying_qualities.class: expected one of"),
+    (
+        "grid: {V: [100], H: [0]}\nflying_qualities: {class: V}",
+        "flying_qualities.class: expected one of",
+    ),
 ]
 
 

@@ -204,15 +204,30 @@ def _longitudinal(values: Mapping[str, Any]) -> dict[str, dict[str, np.ndarray]]
     """Both longitudinal approximations, from states, outputs and deck parameters."""
     v = values
     sp = short_period_terms(
-        V=v["V"], rho=v["rho"], T=v["T"], m=v["mass.m"], Iyy=v["mass.Iyy"],
-        S=v["geometry.S"], c=v["geometry.c"], rate_scale=v["rate_scale"],
-        CL_alpha=v["CL_alpha"], CL_q=v["CL_q"], CL_elevator=v["CL_elevator"],
-        Cm_alpha=v["Cm_alpha"], Cm_q=v["Cm_q"], Cm_elevator=v["Cm_elevator"],
+        V=v["V"],
+        rho=v["rho"],
+        T=v["T"],
+        m=v["mass.m"],
+        Iyy=v["mass.Iyy"],
+        S=v["geometry.S"],
+        c=v["geometry.c"],
+        rate_scale=v["rate_scale"],
+        CL_alpha=v["CL_alpha"],
+        CL_q=v["CL_q"],
+        CL_elevator=v["CL_elevator"],
+        Cm_alpha=v["Cm_alpha"],
+        Cm_q=v["Cm_q"],
+        Cm_elevator=v["Cm_elevator"],
     )
     with np.errstate(all="ignore"):
         ph = phugoid_terms(
-            V=v["V"], E=v["L_over_D"], rho_H=v["rho_H"], alpha=v["alpha"],
-            alpha_F=v["alpha_F"], n_V=v["n_V"], n_rho=v["n_rho"],
+            V=v["V"],
+            E=v["L_over_D"],
+            rho_H=v["rho_H"],
+            alpha=v["alpha"],
+            alpha_F=v["alpha_F"],
+            n_V=v["n_V"],
+            n_rho=v["n_rho"],
         )
     return {"short_period": sp, "phugoid_height": ph}
 

@@ -27,12 +27,13 @@ import functools
 import math
 import os
 from collections.abc import Callable, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 if TYPE_CHECKING:
+    from concurrent.futures import ThreadPoolExecutor
+
     from .eom.spec import ModeFamily
 
 __all__ = [
@@ -107,6 +108,8 @@ def eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 @functools.lru_cache(maxsize=1)
 def _pool() -> ThreadPoolExecutor:
+    from concurrent.futures import ThreadPoolExecutor  # (only studies need it)
+
     return ThreadPoolExecutor(_workers(), thread_name_prefix="eig")
 
 
@@ -324,11 +327,12 @@ class Labels(NamedTuple):
 
 
 class _Specs(NamedTuple):
-    """The families as index arrays (see :func:`_specs`)."""
+    """The families as index arrays (see :func:`_build_specs`)."""
 
     capacity: np.ndarray  # (F,) int
-    table: np.ndarray  # (width, F): row j = each family's j-th state, n (a zero row) past its last
     index: np.ndarray  # (F, 1): 0 … F − 1
+    slots: tuple[tuple[int, np.ndarray], ...]  # per j: (families with a j-th state, those states)
+    inverse: np.ndarray | None  # back from that family order to the given one (None: same)
 
 
 def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
@@ -340,19 +344,28 @@ def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _S
 
 
 def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
+    """Index arrays of the families, for :func:`_scores`.
+
+    The families are taken in order of decreasing number of states (stable), so that the
+    j-th states of all families that have one are the first ``width`` of them:
+    ``slots[j] = (width, their j-th states)``.
+    """
     names = list(state_names)
     states = []
     for f in families:
         if f.capacity not in (1, 2):
             raise ValueError(f"mode family {f.name!r}: capacity {f.capacity}, expected 1 or 2")
         states.append([names.index(s) for s in f.states if s in names])
+    order = sorted(range(len(families)), key=lambda f: -len(states[f]))
     width = max((len(k) for k in states), default=0)
-    table = np.array([[k[j] if j < len(k) else len(names) for k in states] for j in range(width)])
+    slots = []
+    for j in range(width):
+        rows = [states[f][j] for f in order if len(states[f]) > j]
+        slots.append((len(rows), np.array(rows)))
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
-    for a in (table, capacity, index):
-        a.flags.writeable = False
-    return _Specs(capacity, table.reshape(width, len(families)), index)
+    inverse = np.argsort(order) if order != sorted(order) else None
+    return _Specs(capacity, index, tuple(slots), inverse)
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
@@ -409,24 +422,22 @@ def label(
     return Labels(order, *found)
 
 
-def _scores(ab: np.ndarray, pair: np.ndarray, specs: _Specs) -> np.ndarray:
+def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np.ndarray:
     """``(N, G, F)`` mean participation of each family's states in each of G root groups.
 
-    ``ab`` ``(N, 2, n + 1, G)`` holds the participation factors of each group's first
-    root (``ab[:, 0]``) and second root (``ab[:, 1]``; zero for a real root), state by
-    state, with a zero row ``n``; ``pair`` ``(N, G)`` says which groups are pairs.  The
-    sums run state by state, first root then partner (as ``modes()`` always did); a
-    family with fewer states adds zeros.
+    ``a`` and ``b`` ``(N, states, G)`` are the participation factors of each group's first
+    root and second root (zero for a real root); ``pair`` ``(N, G)`` says which groups are
+    pairs.  The sums run state by state, first root then partner (as ``modes()`` always
+    did).
     """
-    N, _, _, G = ab.shape
-    width = len(specs.table)
-    if width == 0:
-        return np.zeros((N, G, len(specs.capacity)))
-    g = ab[:, :, specs.table, :]  # (N, 2, width, F, G)
-    acc = g[:, 0, 0] + g[:, 1, 0]
-    for j in range(1, width):
-        acc = acc + g[:, 0, j]
-        acc = acc + g[:, 1, j]
+    N, _, G = a.shape
+    acc = np.zeros((N, len(specs.capacity), G))
+    for width, rows in specs.slots:
+        part = acc[:, :width]
+        part += a[:, rows]
+        part += b[:, rows]
+    if specs.inverse is not None:
+        acc = acc[:, specs.inverse]
     return np.swapaxes(acc / np.where(pair, 2, 1)[:, None, :], 1, 2)
 
 
@@ -452,10 +463,9 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     ok[:, 1:n] &= (nl != pl) & (~first[:, :-1] | (nl == np.conj(pl)))
     ok[:, :n] &= np.isfinite(ls)
     plain = np.logical_and.reduce(ok, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
-    ab = np.zeros((N, 2, n + 1, n))
-    ab[:, 0, :n] = ps
-    ab[:, 1, :n, :-1] = np.where(first[:, None, :-1], ps[:, :, 1:], 0.0)
-    S = _scores(ab, first, specs)
+    partners = np.zeros_like(ps)  # the partner's participation at a pair's position
+    np.copyto(partners[:, :, :-1], ps[:, :, 1:], where=first[:, None, :-1])
+    S = _scores(ps, partners, first, specs)
     if len(specs.capacity):
         best, top = S.argmax(axis=2), np.maximum.reduce(S, axis=2)
     else:
@@ -485,7 +495,7 @@ def _plain_members(family: np.ndarray, groups: np.ndarray, top: np.ndarray, spec
     roots = groups[rows, t]  # (N, F, 2)
     size = 1 + (roots[:, :, 1] >= 0)
     ok = np.logical_and.reduce(k <= (size <= specs.capacity), axis=1)  # none, or one that fits
-    roots[~has] = -1
+    roots = np.where(has[:, :, None], roots, -1)
     count = size * has
     head = np.where(has, t, -1)
     score = np.where(has, top[rows, t], np.nan)
@@ -493,121 +503,116 @@ def _plain_members(family: np.ndarray, groups: np.ndarray, top: np.ndarray, spec
 
 
 def _label_greedy(lam: np.ndarray, P: np.ndarray, order: np.ndarray, specs: _Specs):
-    """The labelling step by step: :class:`Labels`' fields after ``order``."""
+    """The labelling step by step: :class:`Labels`' fields after ``order``.
+
+    Groups are named by their position, as in :class:`Labels` (positions keep the order
+    in which the groups were formed).
+    """
     N, n = lam.shape
-    rows = np.arange(N)
-    lead, partner, g_first, g_second, g_pos, g_count = _greedy_groups(lam, order)
-    pair = g_second >= 0
-    valid = np.arange(n)[None, :] < g_count[:, None]
-    ab = np.zeros((N, 2, n + 1, n))
-    ab[:, 0, :n] = np.take_along_axis(P, np.maximum(g_first, 0)[:, None, :], axis=2)
-    second = np.take_along_axis(P, np.maximum(g_second, 0)[:, None, :], axis=2)
-    ab[:, 1, :n] = np.where(pair[:, None, :], second, 0.0)
-    S = np.where(valid[:, :, None], _scores(ab, pair, specs), -np.inf)
-    members, assigned, score = _greedy_assign(S, pair, specs)
-    roots, count = _greedy_roots(lam, members, g_first, g_second)
-    family = np.full((N, n), -1)
-    r, g = np.nonzero(valid)
-    family[r, g_pos[r, g]] = assigned[r, g]
-    m0 = members[:, :, 0]
-    head = np.where(m0 >= 0, g_pos[rows[:, None], np.maximum(m0, 0)], -1)
+    rows = np.arange(N)[:, None]
+    lead, partner = _greedy_groups(lam, order)
+    pair, valid = partner >= 0, lead >= 0
+    a = P[rows[:, :, None], np.arange(n)[:, None], np.maximum(lead, 0)[:, None, :]]
+    b = P[rows[:, :, None], np.arange(n)[:, None], np.maximum(partner, 0)[:, None, :]]
+    b = np.where(pair[:, None, :], b, 0.0)
+    S = np.where(valid[:, :, None], _scores(a, b, pair, specs), -np.inf)
+    members, family, score = _greedy_assign(S, pair, specs)
+    roots, count = _greedy_roots(lam, members, lead, partner)
+    head = members[:, :, 0]
     return lead, partner, family, roots, count, head, score
 
 
-def _greedy_groups(lam: np.ndarray, order: np.ndarray):
+def _greedy_groups(lam: np.ndarray, order: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Root groups in ``order``: a real root, or a complex root and its nearest conjugate.
 
-    Returns (lead, partner) by position (as :class:`Labels`) and, by group number,
-    (first, second, position) ``(N, n)`` and the number of groups ``(N,)``.
+    Returns (lead, partner) by position, as :class:`Labels`.
     """
     N, n = lam.shape
     rows = np.arange(N)
+    ls = lam[rows[:, None], order]
+    cplx_all = np.abs(ls.imag) > IMAG_TOL * np.maximum(1.0, modulus(ls))
     used = np.zeros((N, n), dtype=bool)
     lead = np.full((N, n), -1)
     partner = np.full((N, n), -1)
-    g_first = np.full((N, n), -1)
-    g_second = np.full((N, n), -1)
-    g_pos = np.full((N, n), -1)
-    g_count = np.zeros(N, dtype=int)
     for t in range(n):
         i = order[:, t]
         fresh = ~used[rows, i]
-        used[rows[fresh], i[fresh]] = True
-        li = lam[rows, i]
-        cplx = fresh & (np.abs(li.imag) > IMAG_TOL * np.maximum(1.0, modulus(li)))
-        d = modulus(lam - np.conj(li)[:, None])
+        if not np.logical_or.reduce(fresh):  # (the second root of pairs everywhere)
+            continue
+        used[rows, i] = True
+        cplx = fresh & cplx_all[:, t]
+        if not np.logical_or.reduce(cplx):
+            lead[:, t] = np.where(fresh, i, -1)
+            continue
+        d = modulus(lam - np.conj(ls[:, t : t + 1]))
         d[used] = np.inf
         j = np.argmin(d, axis=1)
         cplx &= np.isfinite(d[rows, j])
         used[rows[cplx], j[cplx]] = True
-        pos_imag = li.imag > 0
-        first = np.where(cplx & ~pos_imag, j, i)
-        second = np.where(cplx, np.where(pos_imag, j, i), -1)
-        r = rows[fresh]
-        lead[r, t], partner[r, t] = first[fresh], second[fresh]
-        g_first[r, g_count[r]] = first[fresh]
-        g_second[r, g_count[r]] = second[fresh]
-        g_pos[r, g_count[r]] = t
-        g_count[r] += 1
-    return lead, partner, g_first, g_second, g_pos, g_count
+        up = ls[:, t].imag > 0
+        lead[:, t] = np.where(fresh, np.where(cplx & ~up, j, i), -1)
+        partner[:, t] = np.where(cplx, np.where(up, j, i), -1)
+    return lead, partner
 
 
 def _greedy_assign(S: np.ndarray, pair: np.ndarray, specs: _Specs):
     """Candidates (group, family) in turn: oscillatory pairs first, best score first.
 
     A candidate is taken when its group is free, its score > 0 (NaN never) and its family
-    has room.  Returns the families' groups (N, F, 2) in the order they were taken, each
-    group's family (N, G) and the score of each family's first group (N, F).
+    has room.  Returns the families' groups (N, F, 2) in the order they were taken (−1:
+    none), each group's family (N, G) and the score of each family's first group (N, F).
     """
     N, G, F = S.shape
-    rows = np.arange(N)
+    rows = np.arange(N)[:, None]
     S = S.reshape(N, G * F)
     real_root = np.repeat(~pair, F, axis=1)
     rank = np.lexsort((-S, real_root), axis=-1) if N else np.zeros((0, G * F), int)
-    capacity = np.tile(specs.capacity, (N, 1))
-    size = np.where(pair, 2, 1)
-    assigned = np.full((N, G), -1)
-    members = np.full((N, F, 2), -1)
-    n_members = np.zeros((N, F), dtype=int)
-    score = np.full((N, F), np.nan)
-    for k in range(G * F):
-        cand = rank[:, k]
-        gi, fi = cand // F, cand % F
-        sc = S[rows, cand]
-        sz = size[rows, gi]
-        take = ~((assigned[rows, gi] >= 0) | ~(sc > 0.0)) & (capacity[rows, fi] >= sz)
-        r, g, f = rows[take], gi[take], fi[take]
-        capacity[r, f] -= sz[take]
-        assigned[r, g] = f
-        score[r, f] = np.where(n_members[r, f] == 0, sc[take], score[r, f])
-        members[r, f, n_members[r, f]] = g
-        n_members[r, f] += 1
-    return members, assigned, score
+    cand_score = S[rows, rank]
+    positive = cand_score > 0.0  # (NaN never)
+    cand_group = rank // F
+    cand_size = np.where(pair[rows, cand_group], 2, 1)
+    at_group = rows * G + cand_group  # flat indices into (N, G) and (N, F)
+    at_family = rows * F + rank % F
+    capacity = np.tile(specs.capacity, (N, 1)).ravel()
+    family = np.full(N * G, -1)
+    members = np.full((N * F, 2), -1)
+    n_members = np.zeros(N * F, dtype=int)
+    score = np.full(N * F, np.nan)
+    for k in np.flatnonzero(np.logical_or.reduce(positive, axis=0)).tolist():
+        g, f, size = at_group[:, k], at_family[:, k], cand_size[:, k]
+        take = positive[:, k] & (family[g] < 0) & (capacity[f] >= size)
+        if not np.logical_or.reduce(take):
+            continue
+        g, f = g[take], f[take]
+        capacity[f] -= size[take]
+        family[g] = f % F
+        slot = n_members[f]
+        score[f] = np.where(slot == 0, cand_score[take, k], score[f])
+        members[f, slot] = g % G
+        n_members[f] = slot + 1
+        if not np.logical_or.reduce(capacity):  # (every family full everywhere)
+            break
+    return members.reshape(N, F, 2), family.reshape(N, G), score.reshape(N, F)
 
 
-def _greedy_roots(lam: np.ndarray, members: np.ndarray, g_first: np.ndarray, g_second):
-    """Each family's roots from its groups: (roots (N, F, 2), count (N, F))."""
+def _greedy_roots(lam: np.ndarray, members: np.ndarray, lead: np.ndarray, partner: np.ndarray):
+    """Each family's roots from its groups: (roots (N, F, 2), count (N, F)).
+
+    The groups' roots in the order the groups were taken; a pair's positive imaginary part
+    first, and of two real roots (two groups) the one of larger imaginary part first.
+    """
     N, F = members.shape[:2]
-    rows = np.arange(N)
-    roots = np.full((N, F, 2), -1)
-    count = np.zeros((N, F), dtype=int)
-    for fi in range(F):
-        idx = []  # eigenvalue indices in the order taken, -1 = none
-        for slot in range(members.shape[2]):
-            g = members[:, fi, slot]
-            gg = np.maximum(g, 0)
-            idx.append(np.where(g >= 0, g_first[rows, gg], -1))
-            idx.append(np.where(g >= 0, g_second[rows, gg], -1))
-        idx = np.stack(idx, axis=1)
-        # compact: drop the -1 holes keeping order (at most the capacity, 2, remain)
-        keyed = np.where(idx >= 0, np.arange(idx.shape[1])[None, :], idx.shape[1] + 1)
-        idx = np.take_along_axis(idx, np.argsort(keyed, axis=1, kind="stable"), axis=1)[:, :2]
-        c = (idx >= 0).sum(axis=1)
-        a, b = (np.where(ix >= 0, lam[rows, np.maximum(ix, 0)], np.nan + 0j) for ix in idx.T)
-        swap = (c == 2) & (a.imag < b.imag)
-        roots[:, fi, 0] = np.where(swap, idx[:, 1], idx[:, 0])
-        roots[:, fi, 1] = np.where(swap, idx[:, 0], idx[:, 1])
-        count[:, fi] = c
+    rows = np.arange(N)[:, None, None]
+    at = np.maximum(members, 0)
+    idx = np.stack([lead[rows, at], partner[rows, at]], axis=3)  # (N, F, slot, root)
+    idx = np.where((members >= 0)[:, :, :, None], idx, -1).reshape(N, F, 4)
+    # compact: drop the -1 holes keeping order (at most the capacity, 2, remain)
+    keyed = np.where(idx >= 0, np.arange(4), 5)
+    idx = np.take_along_axis(idx, np.argsort(keyed, axis=2, kind="stable"), axis=2)[:, :, :2]
+    count = (idx >= 0).sum(axis=2)
+    values = np.where(idx >= 0, lam[rows, np.maximum(idx, 0)], np.nan + 0j)
+    swap = (count == 2) & (values[:, :, 0].imag < values[:, :, 1].imag)
+    roots = np.where(swap[:, :, None], idx[:, :, ::-1], idx)
     return roots, count
 
 
@@ -645,20 +650,20 @@ def batch_modes(
     else:
         lam, P = eigen_participation(A)
     labels = label(lam, P, state_names, families)
-    rows = np.arange(N)
+    rows = np.arange(N)[:, None]
     result: dict[str, np.ndarray] = {
-        "eigenvalues": np.take_along_axis(lam, labels.order, axis=1),
+        "eigenvalues": lam[rows, labels.order],
         "unlabelled": labels.unlabelled,
     }
-    nan = np.nan + 0j  # (absent roots: NaN real part, zero imaginary part)
+    # every family's roots, NaN (+ 0j) where absent, and their figures in one call
+    F = len(families)
+    roots = labels.roots.reshape(N, 2 * F)
+    roots = np.where(roots >= 0, lam[rows, np.maximum(roots, 0)], np.nan + 0j).reshape(N, F, 2)
+    figures = mode_figures(roots[:, :, 0].ravel(), roots[:, :, 1].ravel(), labels.count.ravel())
     for fi, fam in enumerate(families):
-        c = labels.count[:, fi]
-        a, b = (
-            np.where(ix >= 0, lam[rows, np.maximum(ix, 0)], nan) for ix in labels.roots[:, fi].T
-        )
-        result[f"{fam.name}.count"] = c
-        result[f"{fam.name}.e1"] = a
-        result[f"{fam.name}.e2"] = np.where(c == 2, b, nan)
-        for key, value in mode_figures(a, b, c).items():
-            result[f"{fam.name}.{key}"] = value
+        result[f"{fam.name}.count"] = labels.count[:, fi]
+        result[f"{fam.name}.e1"] = roots[:, fi, 0]
+        result[f"{fam.name}.e2"] = roots[:, fi, 1]
+        for key, value in figures.items():
+            result[f"{fam.name}.{key}"] = value.reshape(N, F)[:, fi]
     return result

@@ -76,8 +76,12 @@ def _vector(names: Sequence[str], values: Mapping[str, Any]) -> ca.SX:
 
 
 def _compile_trim(
-    spec: ModelSpec, trim: TrimSpec, f: ca.Function, param_names: tuple[str, ...],
-    options: Mapping[str, str], aero: Aerodynamics,
+    spec: ModelSpec,
+    trim: TrimSpec,
+    f: ca.Function,
+    param_names: tuple[str, ...],
+    options: Mapping[str, str],
+    aero: Aerodynamics,
 ) -> CompiledTrim:
     z = ca.SX.sym("z", len(trim.unknowns))
     c = ca.SX.sym("condition", len(trim.given))
@@ -90,10 +94,17 @@ def _compile_trim(
     guess = None
     if trim.guess is not None:
         g = trim.guess(cs, ps, options, aero)
-        guess = ca.Function("trim_guess", [c, p], [_vector(trim.unknown_names, g)],
-                            ["condition", "p"], ["z"])
+        guess = ca.Function(
+            "trim_guess", [c, p], [_vector(trim.unknown_names, g)], ["condition", "p"], ["z"]
+        )
     return CompiledTrim(
-        spec=trim, z=z, c=c, p=p, x=x, u=u, r=r,
+        spec=trim,
+        z=z,
+        c=c,
+        p=p,
+        x=x,
+        u=u,
+        r=r,
         point=ca.Function("point", [z, c, p], [x, u], ["z", "condition", "p"], ["x", "u"]),
         residual=ca.Function("trim_residual", [z, c, p], [r], ["z", "condition", "p"], ["r"]),
         guess=guess,
@@ -109,21 +120,26 @@ def _compile(
     x = ca.SX.sym("x", len(spec.states))
     u = ca.SX.sym("u", len(spec.controls))
     p = ca.SX.sym("p", len(param_names))
-    xs, us, ps = (_by_name(spec.state_names, x), _by_name(spec.control_names, u),
-                  _by_name(param_names, p))
+    xs, us, ps = (
+        _by_name(spec.state_names, x),
+        _by_name(spec.control_names, u),
+        _by_name(param_names, p),
+    )
     xdot_d, outputs_d = spec.equations(xs, us, ps, dict(options), aero)
     missing = set(spec.output_names) ^ set(outputs_d)
     if missing:
-        raise ValueError(f"model {eom_name!r}: outputs declared and returned differ: "
-                         f"{sorted(missing)}")
+        raise ValueError(
+            f"model {eom_name!r}: outputs declared and returned differ: {sorted(missing)}"
+        )
     xdot = _vector(spec.state_names, xdot_d)
     y = _vector(spec.output_names, outputs_d)
     names = ["x", "u", "p"]
     f = ca.Function("f", [x, u, p], [xdot], names, ["xdot"])
     default = spec.default_trim
     r = default.residual(xs, us, ps, xdot_d)
-    trims = {t.name: _compile_trim(spec, t, f, param_names, dict(options), aero)
-             for t in spec.trims}
+    trims = {
+        t.name: _compile_trim(spec, t, f, param_names, dict(options), aero) for t in spec.trims
+    }
     return Compiled(
         f=f,
         jacobians=ca.Function(

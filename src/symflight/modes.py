@@ -183,11 +183,12 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
     # shapes: each mode's first eigenvector, normalised to its largest component
     vec = V[:, first]
     vec = vec / vec[np.abs(vec).argmax(axis=0), np.arange(len(first))]
-    shapes = zip(modulus(vec).T.tolist(), np.angle(vec).T.tolist(), strict=True)
+    shapes = zip(modulus(vec).T.tolist(), np.arctan2(vec.imag, vec.real).T.tolist(), strict=True)
+    roots = np.asarray(lam, dtype=complex).tolist()  # (eig gives a real array if it can)
     result = [
         Mode(
             name=name,
-            eigenvalues=tuple(complex(lam[i]) for i in idx),
+            eigenvalues=tuple(roots[i] for i in idx),
             stable=figures["stable"][m],
             oscillatory=figures["oscillatory"][m],
             participation=dict(zip(names, part, strict=True)),
@@ -212,15 +213,15 @@ def _entries(labels: Labels, families: tuple[ModeFamily, ...]) -> list[tuple[str
     The families in the order they were given their first group, then the groups no
     family took, in position order, as ``mode_1``, ``mode_2`` ….
     """
-    lead, partner, family = labels.lead[0].tolist(), labels.partner[0].tolist(), labels.family[0]
-    head, score, count = labels.head[0].tolist(), labels.score[0].tolist(), labels.count[0]
+    lead, partner, family = (a[0].tolist() for a in (labels.lead, labels.partner, labels.family))
+    head, score, count = labels.head[0].tolist(), labels.score[0].tolist(), labels.count[0].tolist()
     taken = sorted(
         (f for f in range(len(families)) if count[f] > 0),
         key=lambda f: (partner[head[f]] < 0, -score[f], head[f], f),
     )
     roots = labels.roots[0].tolist()
     out = [(families[f].name, roots[f][: count[f]]) for f in taken]
-    free = [t for t, f in enumerate(family.tolist()) if lead[t] >= 0 and f < 0]
+    free = [t for t, f in enumerate(family) if lead[t] >= 0 and f < 0]
     for k, t in enumerate(free, start=1):
         out.append((f"mode_{k}", [lead[t]] + ([partner[t]] if partner[t] >= 0 else [])))
     return out

@@ -109,8 +109,9 @@ def short_window(mode_list: Sequence[Mode], duration: float) -> float:
     return min(nice_ceil(raw), duration)
 
 
-def time_grid(duration: float, fine_until: float | None = None, fine: int = 300,
-              coarse: int = 1200) -> np.ndarray:
+def time_grid(
+    duration: float, fine_until: float | None = None, fine: int = 300, coarse: int = 1200
+) -> np.ndarray:
     """Output times: ``fine`` intervals up to ``fine_until``, ``coarse`` intervals after it."""
     if not duration > 0 or not math.isfinite(duration):
         raise UsageError("--duration", f"expected a positive duration, found {duration!r} s")
@@ -245,8 +246,9 @@ def _linear_response(A: np.ndarray, Bu: np.ndarray, dx0: np.ndarray, t: np.ndarr
     return out
 
 
-def _check_names(values: Mapping[str, float], allowed: Sequence[str], option: str,
-                 what: str) -> dict[str, float]:
+def _check_names(
+    values: Mapping[str, float], allowed: Sequence[str], option: str, what: str
+) -> dict[str, float]:
     from .yamlio import suggest
 
     out = {}

@@ -45,6 +45,7 @@ DEFAULT_SOLVER_OPTIONS: dict[str, Any] = {
     "ipopt.max_iter": 200,
 }
 
+
 @dataclass(frozen=True, eq=False)
 class OperatingPoint:
     """A trimmed flight condition.
@@ -129,8 +130,9 @@ def _solver(problem: CompiledTrim, options: tuple[tuple[str, Any], ...]) -> ca.F
     return ca.nlpsol("trim", "ipopt", nlp, dict(options))
 
 
-def resolve_condition(model: Model, condition: Mapping[str, Any], spec: TrimSpec | None = None
-                      ) -> dict[str, float]:
+def resolve_condition(
+    model: Model, condition: Mapping[str, Any], spec: TrimSpec | None = None
+) -> dict[str, float]:
     """The condition of a trim in SI, checked against the model's vocabulary.
 
     Raises
@@ -217,8 +219,9 @@ def trim(
     )
 
 
-def _evaluate(model: Model, problem: CompiledTrim, z: np.ndarray, c: Sequence[float]
-              ) -> tuple[np.ndarray, np.ndarray, float]:
+def _evaluate(
+    model: Model, problem: CompiledTrim, z: np.ndarray, c: Sequence[float]
+) -> tuple[np.ndarray, np.ndarray, float]:
     """Full x, u of unknowns ``z`` and the max-norm of the scaled residual there."""
     x, u = (np.asarray(v).ravel() for v in problem.point(z, c, model.param_values))
     residual = float(np.max(np.abs(np.asarray(problem.residual(z, c, model.param_values)))))
@@ -240,8 +243,7 @@ def _initial_guess(model, problem, lo, hi, initial, condition) -> np.ndarray:
     return np.clip(z0, lo, hi)
 
 
-def relaxed_bounds(spec: TrimSpec, lo: np.ndarray, hi: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray]:
+def relaxed_bounds(spec: TrimSpec, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bounds of the re-solve that explains an infeasible trim (never inside the deck's)."""
     rlo = np.array([k.relaxed[0] for k in spec.unknowns])
     rhi = np.array([k.relaxed[1] for k in spec.unknowns])
@@ -307,13 +309,17 @@ def limit_reasons(
     value = (z[ks, js] * scale[js]).tolist()
     bound = (np.where(over, hi, lo)[ks, js] * scale[js]).tolist()
     heads = [
-        (f"needs {n} ", "°" if d else "",
-         ("limit", "limit") if n in model.state_names else ("max", "min"))
+        (
+            f"needs {n} ",
+            "°" if d else "",
+            ("limit", "limit") if n in model.state_names else ("max", "min"),
+        )
         for n, d in zip(spec.unknown_names, deg, strict=True)
     ]
     texts = [""] * len(z)
-    for k, j, v, b, o in zip(ks.tolist(), js.tolist(), value, bound, over[ks, js].tolist(),
-                             strict=True):
+    for k, j, v, b, o in zip(
+        ks.tolist(), js.tolist(), value, bound, over[ks, js].tolist(), strict=True
+    ):
         head, unit, words = heads[j]
         need, lim = _distinct(v, b)
         text = f"{head}{need}{unit} ({words[0] if o else words[1]} {lim}{unit})"

@@ -20,16 +20,28 @@ def register(sub: argparse._SubParsersAction) -> None:
         ),
     )
     add_deck_arguments(parser)
-    parser.add_argument("--class", dest="airplane_class", metavar="CLASS",
-                        help="MIL-F-8785C airplane class: I, II-L, II-C, III, IV "
-                             "(default: the deck's flying_qualities.class)")
-    parser.add_argument("--category", metavar="CAT",
-                        help="MIL-F-8785C flight-phase category: A, B, C "
-                             "(default: the deck's flying_qualities.category)")
-    parser.add_argument("--out", metavar="DIR",
-                        help="output directory (default: report-<aircraft>/)")
-    parser.add_argument("--format", default="html,md,json", metavar="LIST",
-                        help="comma-separated formats among html, md, json (default: all)")
+    parser.add_argument(
+        "--class",
+        dest="airplane_class",
+        metavar="CLASS",
+        help="MIL-F-8785C airplane class: I, II-L, II-C, III, IV "
+        "(default: the deck's flying_qualities.class)",
+    )
+    parser.add_argument(
+        "--category",
+        metavar="CAT",
+        help="MIL-F-8785C flight-phase category: A, B, C "
+        "(default: the deck's flying_qualities.category)",
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", help="output directory (default: report-<aircraft>/)"
+    )
+    parser.add_argument(
+        "--format",
+        default="html,md,json",
+        metavar="LIST",
+        help="comma-separated formats among html, md, json (default: all)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -53,11 +65,14 @@ def run(args: argparse.Namespace) -> int:
     for m in report.modes:
         print("  " + m.summary())
     levels = ", ".join(f"{v['criterion']} {v['level_name']}" for v in fq["verdicts"])
-    print(f"MIL-F-8785C Class {fq['airplane_class']}, Category {fq['category']}: "
-          f"{fq['worst_level_name']} ({levels})")
+    print(
+        f"MIL-F-8785C Class {fq['airplane_class']}, Category {fq['category']}: "
+        f"{fq['worst_level_name']} ({levels})"
+    )
     main = [written[f] for f in formats if f in written]
-    figures = sum(1 for k in written if k not in ("html", "md", "json") and
-                  not k.endswith(".csv"))
-    print(f"wrote {', '.join(os.fspath(p) for p in main)}"
-          + (f" and {figures} figures in {os.fspath(out)}" if figures else ""))
+    figures = sum(1 for k in written if k not in ("html", "md", "json") and not k.endswith(".csv"))
+    print(
+        f"wrote {', '.join(os.fspath(p) for p in main)}"
+        + (f" and {figures} figures in {os.fspath(out)}" if figures else "")
+    )
     return 0

@@ -13,8 +13,13 @@ from ..units import QuantityError, parse_quantity
 from .common import add_deck_arguments, load_and_trim, parse_assignments
 
 #: SI unit of a state or control -> the dimension its value is parsed in
-_DIMENSION = {"m/s": "speed", "rad": "angle", "rad/s": "angular_rate", "m": "length",
-              "-": "fraction"}
+_DIMENSION = {
+    "m/s": "speed",
+    "rad": "angle",
+    "rad/s": "angular_rate",
+    "m": "length",
+    "-": "fraction",
+}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -27,30 +32,44 @@ def register(sub: argparse._SubParsersAction) -> None:
         ),
     )
     add_deck_arguments(parser)
-    parser.add_argument("--perturb", action="append", default=[], metavar="STATE=VALUE",
-                        help="initial perturbation of a state, e.g. --perturb alpha=2deg "
-                             "--perturb V=5 (SI if no unit)")
-    parser.add_argument("--step", action="append", default=[], metavar="CONTROL=VALUE",
-                        help="control step at t = 0, held, e.g. --step elevator=-1deg "
-                             "--step throttle=5%%")
-    parser.add_argument("--duration", metavar="TIME",
-                        help="seconds, e.g. 400 or 7min (default: 3.5 periods of the slowest "
-                             "oscillatory mode)")
-    parser.add_argument("--out", metavar="DIR",
-                        help="output directory (default: simulate-<aircraft>/)")
+    parser.add_argument(
+        "--perturb",
+        action="append",
+        default=[],
+        metavar="STATE=VALUE",
+        help="initial perturbation of a state, e.g. --perturb alpha=2deg "
+        "--perturb V=5 (SI if no unit)",
+    )
+    parser.add_argument(
+        "--step",
+        action="append",
+        default=[],
+        metavar="CONTROL=VALUE",
+        help="control step at t = 0, held, e.g. --step elevator=-1deg --step throttle=5%%",
+    )
+    parser.add_argument(
+        "--duration",
+        metavar="TIME",
+        help="seconds, e.g. 400 or 7min (default: 3.5 periods of the slowest oscillatory mode)",
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", help="output directory (default: simulate-<aircraft>/)"
+    )
     parser.set_defaults(func=run)
 
 
-def parse_values(items: Sequence[str], names: Sequence[str], units: Sequence[str],
-                 option: str, what: str) -> dict[str, float]:
+def parse_values(
+    items: Sequence[str], names: Sequence[str], units: Sequence[str], option: str, what: str
+) -> dict[str, float]:
     """``["alpha=2deg"]`` -> ``{"alpha": 0.0349}`` with each name's unit; one-line errors."""
     from ..yamlio import suggest
 
     out: dict[str, float] = {}
     for name, text in parse_assignments(items, option).items():
         if name not in names:
-            raise UsageError(f"{option} {name}={text}",
-                             f"unknown {what} {name!r}; {suggest(name, list(names))}")
+            raise UsageError(
+                f"{option} {name}={text}", f"unknown {what} {name!r}; {suggest(name, list(names))}"
+            )
         dimension = _DIMENSION.get(units[list(names).index(name)], "dimensionless")
         try:
             value = parse_quantity(text, dimension)
@@ -87,8 +106,10 @@ def run(args: argparse.Namespace) -> int:
     perturb = parse_values(args.perturb, lin.state_names, lin.state_units, "--perturb", "state")
     steps = parse_values(args.step, lin.input_names, lin.input_units, "--step", "control")
     if not perturb and not steps:
-        raise UsageError("--perturb/--step", "nothing to simulate; give e.g. --perturb alpha=2deg "
-                         "or --step elevator=-1deg")
+        raise UsageError(
+            "--perturb/--step",
+            "nothing to simulate; give e.g. --perturb alpha=2deg or --step elevator=-1deg",
+        )
     mode_list = modes(lin)
     sim = simulate(op, perturb, steps, duration, lin=lin, mode_list=mode_list)
 
@@ -105,21 +126,30 @@ def run(args: argparse.Namespace) -> int:
     from ..simulate import short_window
 
     spec = op.model.spec
-    condition = ", ".join(f"{k}={v:g}" for k, v in op.condition.items()
-                          if v or spec.condition(k).required)
-    fig = response_figure(sim, f"{op.model.deck.name}, {condition}",
-                          short_window(mode_list, sim.duration), spec)
+    condition = ", ".join(
+        f"{k}={v:g}" for k, v in op.condition.items() if v or spec.condition(k).required
+    )
+    fig = response_figure(
+        sim, f"{op.model.deck.name}, {condition}", short_window(mode_list, sim.duration), spec
+    )
     with open(png_path, "wb") as fh:
         fh.write(png(fig))
 
     dev, diff, rel = sim.max_deviation(), sim.max_difference(), sim.relative_difference()
     print(f"{op.model.deck.name}: {sim.duration:g} s, {len(sim.t)} points (CVODES) ")
-    print(f"  {'state':<8}{'max |nonlinear - trim|':>24}{'max |nonlinear - linear|':>26}"
-          f"{'relative':>10}")
+    print(
+        f"  {'state':<8}{'max |nonlinear - trim|':>24}{'max |nonlinear - linear|':>26}"
+        f"{'relative':>10}"
+    )
     for name, unit in zip(sim.state_names, sim.state_units, strict=True):
-        f, shown = (180 / math.pi, "deg" if unit == "rad" else "deg/s") if unit in (
-            "rad", "rad/s") else (1.0, unit)
-        print(f"  {name:<8}{dev[name] * f:>18.5g} {shown:<5}{diff[name] * f:>20.5g} {shown:<5}"
-              f"{100 * rel[name]:>9.2f}%")
+        f, shown = (
+            (180 / math.pi, "deg" if unit == "rad" else "deg/s")
+            if unit in ("rad", "rad/s")
+            else (1.0, unit)
+        )
+        print(
+            f"  {name:<8}{dev[name] * f:>18.5g} {shown:<5}{diff[name] * f:>20.5g} {shown:<5}"
+            f"{100 * rel[name]:>9.2f}%"
+        )
     print(f"wrote {csv_path}, {png_path}")
     return 0

@@ -20,15 +20,27 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(the same numbers, about 3x slower).",
     )
     parser.add_argument("study", metavar="STUDY.yaml", help="the study file")
-    parser.add_argument("--out", metavar="DIR",
-                        help="output folder (default: the study file's name, here)")
-    parser.add_argument("--workers", metavar="N", type=int, default=None,
-                        help="local processes (default: the number of cores for studies of "
-                        "20 000 points or more, else 1)")
-    parser.add_argument("--resume", action="store_true",
-                        help="keep the finished chunks of an interrupted run, compute the rest")
-    parser.add_argument("--scheduler", metavar="ADDRESS",
-                        help="run the chunks on a Dask distributed scheduler (tcp://host:8786)")
+    parser.add_argument(
+        "--out", metavar="DIR", help="output folder (default: the study file's name, here)"
+    )
+    parser.add_argument(
+        "--workers",
+        metavar="N",
+        type=int,
+        default=None,
+        help="local processes (default: the number of cores for studies of "
+        "20 000 points or more, else 1)",
+    )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the finished chunks of an interrupted run, compute the rest",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run the chunks on a Dask distributed scheduler (tcp://host:8786)",
+    )
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
     parser.set_defaults(func=run)
 
@@ -45,7 +57,13 @@ def run(args: argparse.Namespace) -> int:
 
     enabled()  # a bad SYMFLIGHT_NATIVE ends here, before any work
     plan = load_study(args.study)
-    summary = run_study(plan, args.out, workers=args.workers, resume=args.resume,
-                        scheduler=args.scheduler, stream=sys.stderr)
+    summary = run_study(
+        plan,
+        args.out,
+        workers=args.workers,
+        resume=args.resume,
+        scheduler=args.scheduler,
+        stream=sys.stderr,
+    )
     print(summary.text())
     return 1 if summary.missing_chunks else 0

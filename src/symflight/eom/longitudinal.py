@@ -33,8 +33,13 @@ from ..forces import aero_forces
 from ..propulsion import thrust
 from .spec import ConditionVar, ModeFamily, ModelSpec, Response, Signal, TrimSpec, Unknown
 
-__all__ = ["MODEL", "equations", "ALPHA_PERTURBATION_DEG", "V_PERTURBATION_FRACTION",
-           "ELEVATOR_STEP_LIFT_FRACTION"]
+__all__ = [
+    "MODEL",
+    "equations",
+    "ALPHA_PERTURBATION_DEG",
+    "V_PERTURBATION_FRACTION",
+    "ELEVATOR_STEP_LIFT_FRACTION",
+]
 
 _DEG = math.pi / 180.0
 
@@ -98,8 +103,9 @@ OUTPUTS = (
 CONDITIONS = (
     ConditionVar("V", "speed", "airspeed", positive=True, symbol="V", tex="true airspeed $V$"),
     ConditionVar("H", "length", "altitude", symbol="H", tex="altitude $H$"),
-    ConditionVar("gamma", "angle", "flight-path angle", 0.0, symbol="γ",
-                 tex=r"flight-path angle $\gamma$"),
+    ConditionVar(
+        "gamma", "angle", "flight-path angle", 0.0, symbol="γ", tex=r"flight-path angle $\gamma$"
+    ),
 )
 
 MODE_FAMILIES = (
@@ -265,8 +271,9 @@ def _guess(
     at_zero = {"alpha": 0.0, "elevator": 0.0, "q_hat": 0.0, "alphadot_hat": 0.0}
     zero = aero.coefficients(p, at_zero)
     d = aero.derivatives(p, at_zero, [(k, v) for k in ("CL", "Cm") for v in ("alpha", "elevator")])
-    CLa, CLd, Cma, Cmd = (d[k] for k in (("CL", "alpha"), ("CL", "elevator"),
-                                         ("Cm", "alpha"), ("Cm", "elevator")))
+    CLa, CLd, Cma, Cmd = (
+        d[k] for k in (("CL", "alpha"), ("CL", "elevator"), ("Cm", "alpha"), ("Cm", "elevator"))
+    )
     det = CLa * Cmd - CLd * Cma
     safe = ca.if_else(det == 0, 1.0, det)
 
@@ -363,8 +370,23 @@ MODEL = ModelSpec(
     requires=("mass.m", "mass.Iyy", "geometry.S", "geometry.c"),
     criteria=("short_period_damping", "short_period_frequency", "phugoid_damping"),
     approximations=longitudinal_approximations,
-    trim_table=("V", "H", "gamma", "Mach", "qbar", "rho", "alpha", "theta", "elevator", "throttle",
-                "T", "CL", "CD", "L_over_D", "n_alpha"),
+    trim_table=(
+        "V",
+        "H",
+        "gamma",
+        "Mach",
+        "qbar",
+        "rho",
+        "alpha",
+        "theta",
+        "elevator",
+        "throttle",
+        "T",
+        "CL",
+        "CD",
+        "L_over_D",
+        "n_alpha",
+    ),
     response_states=("V", "H", "q", "alpha"),
     responses=(
         Response("alpha", "Initial angle-of-attack perturbation", _alpha_response),

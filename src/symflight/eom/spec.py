@@ -351,15 +351,22 @@ class ModelSpec:
         def sig(s: Signal | ConditionVar) -> dict[str, str]:
             unit = s.unit
             shown = s.shown_unit if isinstance(s, Signal) else ("deg" if unit == "rad" else unit)
-            return {"name": s.name, "label": s.label, "symbol": s.symbol or s.name,
-                    "unit": unit, "display": shown}
+            return {
+                "name": s.name,
+                "label": s.label,
+                "symbol": s.symbol or s.name,
+                "unit": unit,
+                "display": shown,
+            }
 
         table = self.trim_table or (*self.condition_names, *self.default_trim.unknown_names)
         return {
             "name": self.name,
             "title": self.title,
-            "signals": {s.name: sig(s) for s in (*self.conditions, *self.states,
-                                                  *self.controls, *self.outputs)},
+            "signals": {
+                s.name: sig(s)
+                for s in (*self.conditions, *self.states, *self.controls, *self.outputs)
+            },
             "families": [{"name": f.name, "title": f.title} for f in self.mode_families],
             "criteria": list(self.criteria),
             "trim_table": list(table),

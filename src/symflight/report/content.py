@@ -25,14 +25,30 @@ __all__ = [
 ]
 
 #: the longitudinal model's mode titles (a report reads its own model's from its data)
-MODE_TITLES = {"short_period": "Short period", "phugoid": "Phugoid", "height": "Height mode",
-               "range": "Range"}
+MODE_TITLES = {
+    "short_period": "Short period",
+    "phugoid": "Phugoid",
+    "height": "Height mode",
+    "range": "Range",
+}
 _UNIT_TEXT = {"-": "–", "kg/m^3": "kg/m³"}
-_QUANTITY = {"zeta_sp": "ζ_sp", "CAP": "CAP", "omega_sp": "ω_sp", "n_alpha": "n/α",
-             "zeta_p": "ζ_p", "T2": "T₂", "omega_p": "ω_p"}
+_QUANTITY = {
+    "zeta_sp": "ζ_sp",
+    "CAP": "CAP",
+    "omega_sp": "ω_sp",
+    "n_alpha": "n/α",
+    "zeta_p": "ζ_p",
+    "T2": "T₂",
+    "omega_p": "ω_p",
+}
 _UNIT = {"g^-1 s^-2": "g⁻¹ s⁻²", "rad/s": "rad/s", "g/rad": "g/rad", "s": "s", "": ""}
-_APPROX_QUANTITY = {"omega_n": "ω_n", "zeta": "ζ", "Re lambda": "Re λ", "Im lambda": "Im λ",
-                    "lambda": "λ"}
+_APPROX_QUANTITY = {
+    "omega_n": "ω_n",
+    "zeta": "ζ",
+    "Re lambda": "Re λ",
+    "Im lambda": "Im λ",
+    "lambda": "λ",
+}
 _CRITERIA = {name: c.title for name, c in CRITERIA.items()}
 
 
@@ -137,14 +153,19 @@ def mode_titles(data: dict[str, Any]) -> dict[str, str]:
 
 def _signal(data: dict[str, Any], name: str) -> dict[str, str]:
     signals = data.get("declaration", {}).get("signals", {})
-    return signals.get(name, {"name": name, "label": name, "symbol": name, "unit": "",
-                              "display": ""})
+    return signals.get(
+        name, {"name": name, "label": name, "symbol": name, "unit": "", "display": ""}
+    )
 
 
 def _shown(sig: dict[str, str], value: float) -> float:
     """A value (SI) in the unit the declaration says people read it in."""
-    factor = {("rad", "deg"): 180.0 / math.pi, ("rad/s", "deg/s"): 180.0 / math.pi,
-              ("-", "%"): 100.0, ("N", "kN"): 1e-3}
+    factor = {
+        ("rad", "deg"): 180.0 / math.pi,
+        ("rad/s", "deg/s"): 180.0 / math.pi,
+        ("-", "%"): 100.0,
+        ("N", "kN"): 1e-3,
+    }
     return value * factor.get((sig["unit"], sig["display"]), 1.0)
 
 
@@ -156,8 +177,11 @@ def _figure(data: dict[str, Any], name: str) -> list[Block]:
 
 
 def _figures_with_prefix(data: dict[str, Any], prefix: str) -> list[Block]:
-    return [FigureRef(f["name"], f["file"], f["title"], f["caption"])
-            for f in data.get("figures", []) if f["name"].startswith(prefix)]
+    return [
+        FigureRef(f["name"], f["file"], f["title"], f["caption"])
+        for f in data.get("figures", [])
+        if f["name"].startswith(prefix)
+    ]
 
 
 def condition_text(data: dict[str, Any]) -> str:
@@ -182,14 +206,12 @@ def _summary(data: dict[str, Any]) -> list[Block]:
     for m in data["modes"]:  # the oscillations, fastest first: frequency or period, damping
         if m["name"] in titles and m["oscillatory"] and m["wn"]:
             title = titles[m["name"]].lower()
-            what = (f"ω_n {fmt(m['wn'])} rad/s" if m["period"] < 20.0 else
-                    f"T {fmt(m['period'])} s")
+            what = f"ω_n {fmt(m['wn'])} rad/s" if m["period"] < 20.0 else f"T {fmt(m['period'])} s"
             parts.append(f"{title} {what}, ζ {fmt(m['zeta'], 3)}")
     unstable = [titles.get(m["name"], m["name"]) for m in data["modes"] if not m["stable"]]
-    stability = ("all modes stable" if not unstable else "UNSTABLE: " + ", ".join(unstable))
+    stability = "all modes stable" if not unstable else "UNSTABLE: " + ", ".join(unstable)
     levels = "; ".join(
-        f"{_CRITERIA.get(v['criterion'], v['criterion'])} {v['level_name']}"
-        for v in fq["verdicts"]
+        f"{_CRITERIA.get(v['criterion'], v['criterion'])} {v['level_name']}" for v in fq["verdicts"]
     )
     return [
         Paragraph(
@@ -212,8 +234,12 @@ def _mach(data: dict[str, Any]) -> str:
 
 def _trim(data: dict[str, Any]) -> list[Block]:
     ts = data["trim_summary"]
-    values = {**data["condition"], **data["trim"]["states"], **data["trim"]["controls"],
-              **data["outputs"]}
+    values = {
+        **data["condition"],
+        **data["trim"]["states"],
+        **data["trim"]["controls"],
+        **data["outputs"],
+    }
     rows = []
     for name in data.get("declaration", {}).get("trim_table", ()):
         sig = _signal(data, name)
@@ -225,8 +251,10 @@ def _trim(data: dict[str, Any]) -> list[Block]:
         shown = None if value is None else _shown(sig, value)
         rows.append((label, fmt(shown, digits), _UNIT_TEXT.get(sig["display"], sig["display"])))
     rows.append(("Trim residual (scaled, max-norm)", f"{ts['residual']:.2e}", "–"))
-    status = (f"Trim {'converged' if ts['converged'] else 'NOT converged'} "
-              f"(IPOPT {ts['status']}, {ts['iterations']} iterations).")
+    status = (
+        f"Trim {'converged' if ts['converged'] else 'NOT converged'} "
+        f"(IPOPT {ts['status']}, {ts['iterations']} iterations)."
+    )
     overrides = data.get("set") or {}
     where = f"Deck {data['deck']}"
     if overrides:
@@ -245,20 +273,24 @@ def _matrix(name: str, M: list[list[float]], rows: list[str], cols: list[str]) -
 
 
 def _linear(data: dict[str, Any]) -> list[Block]:
-    units = ", ".join(f"{n} [{u}]" for n, u in zip(data["states"], data["state_units"],
-                                                     strict=True))
-    inputs = ", ".join(f"{n} [{u}]" for n, u in zip(data["inputs"], data["input_units"],
-                                                      strict=True))
+    units = ", ".join(
+        f"{n} [{u}]" for n, u in zip(data["states"], data["state_units"], strict=True)
+    )
+    inputs = ", ".join(
+        f"{n} [{u}]" for n, u in zip(data["inputs"], data["input_units"], strict=True)
+    )
     eig_rows = []
     kinds = []
     for i, e in enumerate(data["eigenvalue_table"], 1):
-        eig_rows.append((
-            str(i),
-            _one_eig(e["re"], e["im"]),
-            mode_titles(data).get(e["mode"], e["mode"]),
-            "yes" if e["stable"] else "NO",
-            "yes" if e["oscillatory"] else "no",
-        ))
+        eig_rows.append(
+            (
+                str(i),
+                _one_eig(e["re"], e["im"]),
+                mode_titles(data).get(e["mode"], e["mode"]),
+                "yes" if e["stable"] else "NO",
+                "yes" if e["oscillatory"] else "no",
+            )
+        )
         kinds.append("" if e["stable"] else "bad")
     return [
         Heading(2, "2. Linear model", "linear"),
@@ -266,33 +298,48 @@ def _linear(data: dict[str, Any]) -> list[Block]:
         _matrix("A", data["A"], data["states"], data["states"]),
         _matrix("B", data["B"], data["states"], data["inputs"]),
         Heading(3, "Eigenvalues", "eigenvalues"),
-        Table(("#", "λ [1/s]", "Mode", "Stable (Re λ < 0)", "Oscillatory (Im λ ≠ 0)"),
-              tuple(eig_rows), align="lrlll", row_kinds=tuple(kinds)),
+        Table(
+            ("#", "λ [1/s]", "Mode", "Stable (Re λ < 0)", "Oscillatory (Im λ ≠ 0)"),
+            tuple(eig_rows),
+            align="lrlll",
+            row_kinds=tuple(kinds),
+        ),
         *_figure(data, "pole_map"),
     ]
 
 
-def _modes(data: dict[str, Any]) -> list[Block]:
-    rows = []
-    kinds = []
+def _mode_rows(data: dict[str, Any]) -> tuple[list[tuple[str, ...]], list[str]]:
+    """One row per mode (λ, ω_n, ζ, T, t_s, t_½ or t₂, stable) and its CSS kind."""
+    rows, kinds = [], []
     for m in data["modes"]:
         e = m["eigenvalues"][0]
         if m["time_to_double"] is not None:
             half = f"t₂ = {fmt(m['time_to_double'])}"
         else:
             half = fmt(m["time_to_half"])
-        rows.append((
-            mode_titles(data).get(m["name"], m["name"]),
-            _eig(e[0], e[1]) if len(m["eigenvalues"]) != 2 or e[1] != 0 else
-            ", ".join(fmt(x[0]) for x in m["eigenvalues"]),
-            fmt(m["wn"]),
-            fmt(m["zeta"]),
-            fmt(m["period"]),
-            fmt(m["settling_time"]),
-            half,
-            "yes" if m["stable"] else "NO",
-        ))
+        roots = (
+            _eig(e[0], e[1])
+            if len(m["eigenvalues"]) != 2 or e[1] != 0
+            else ", ".join(fmt(x[0]) for x in m["eigenvalues"])
+        )
+        rows.append(
+            (
+                mode_titles(data).get(m["name"], m["name"]),
+                roots,
+                fmt(m["wn"]),
+                fmt(m["zeta"]),
+                fmt(m["period"]),
+                fmt(m["settling_time"]),
+                half,
+                "yes" if m["stable"] else "NO",
+            )
+        )
         kinds.append("" if m["stable"] else "bad")
+    return rows, kinds
+
+
+def _shape_table(data: dict[str, Any]) -> Table:
+    """The scaled mode shapes: magnitude and phase of every state, per mode."""
     shapes = data["mode_shapes"]
     header = ["State (scaled)"]
     for s in shapes:
@@ -306,14 +353,32 @@ def _modes(data: dict[str, Any]) -> list[Block]:
             c = s["components"][state]
             row += [fmt(c["magnitude"], 3), fmt(c["phase_deg"], 3)]
         shape_rows.append(tuple(row))
+    return Table(tuple(header), tuple(shape_rows), align="l" + "r" * (len(header) - 1))
+
+
+_MODE_HEADER = (
+    "Mode",
+    "λ [1/s]",
+    "ω_n [rad/s]",
+    "ζ",
+    "Period T [s]",
+    "t_s (5 %) [s]",
+    "t_½ [s]",
+    "Stable",
+)
+
+
+def _modes(data: dict[str, Any]) -> list[Block]:
+    rows, kinds = _mode_rows(data)
     return [
         Heading(2, "3. Modes", "modes"),
         Table(
-            ("Mode", "λ [1/s]", "ω_n [rad/s]", "ζ", "Period T [s]", "t_s (5 %) [s]",
-             "t_½ [s]", "Stable"),
-            tuple(rows), align="lrrrrrrl", row_kinds=tuple(kinds),
+            _MODE_HEADER,
+            tuple(rows),
+            align="lrrrrrrl",
+            row_kinds=tuple(kinds),
             caption="T = 2π/(ω_n√(1−ζ²)); t_s = 4.6/(ζω_n); t_½ = ln 2/|Re λ| "
-                    "(t₂, time to double, for a divergent mode).",
+            "(t₂, time to double, for a divergent mode).",
         ),
         Heading(3, "Mode shapes", "shapes"),
         Paragraph(
@@ -323,7 +388,7 @@ def _modes(data: dict[str, Any]) -> list[Block]:
             "altitude multiplied by |λ|/V_E (the flight-path angle it implies); angles in rad.",
             "small",
         ),
-        Table(tuple(header), tuple(shape_rows), align="l" + "r" * (len(header) - 1)),
+        _shape_table(data),
         *_figures_with_prefix(data, "phasor_"),
     ]
 
@@ -334,31 +399,42 @@ def _approximations(data: dict[str, Any]) -> list[Block]:
         return []
     rows = []
     for r in ap["rows"]:
-        rows.append((
-            mode_titles(data).get(r["mode"], r["mode"]),
-            _APPROX_QUANTITY.get(r["quantity"], r["quantity"])
-            + (f" [{r['unit']}]" if r["unit"] != "-" else ""),
-            fmt(r["approximation"]),
-            fmt(r["exact"]),
-            _signed(r["difference_percent"], 3),
-            r["method"],
-        ))
+        rows.append(
+            (
+                mode_titles(data).get(r["mode"], r["mode"]),
+                _APPROX_QUANTITY.get(r["quantity"], r["quantity"])
+                + (f" [{r['unit']}]" if r["unit"] != "-" else ""),
+                fmt(r["approximation"]),
+                fmt(r["exact"]),
+                _signed(r["difference_percent"], 3),
+                r["method"],
+            )
+        )
     sp, ph, eng = ap["short_period"], ap["phugoid_height"], ap["engine"]
-    sp_A = Table(("A_sp", "q", "α"), tuple(
-        (n, *(fmt(v) for v in row)) for n, row in zip(("q", "α"), sp["A"], strict=True)),
+    sp_A = Table(
+        ("A_sp", "q", "α"),
+        tuple((n, *(fmt(v) for v in row)) for n, row in zip(("q", "α"), sp["A"], strict=True)),
         kind="matrix",
-        caption=f"B_sp = [{fmt(sp['B'][0])}, {fmt(sp['B'][1])}] per rad of elevator.")
-    ph_A = Table(("A_ph", "V/V_E", "H", "γ"), tuple(
-        (n, *(fmt(v) for v in row)) for n, row in zip(("V/V_E", "H", "γ"), ph["A"], strict=True)),
-        kind="matrix")
+        caption=f"B_sp = [{fmt(sp['B'][0])}, {fmt(sp['B'][1])}] per rad of elevator.",
+    )
+    ph_A = Table(
+        ("A_ph", "V/V_E", "H", "γ"),
+        tuple(
+            (n, *(fmt(v) for v in row)) for n, row in zip(("V/V_E", "H", "γ"), ph["A"], strict=True)
+        ),
+        kind="matrix",
+    )
     return [
         Heading(2, "4. Analytic approximations", "approximations"),
         Paragraph(
             "Difference = (approximation − exact)/|exact|. The exact values are the "
             "eigenvalues of the linear model above."
         ),
-        Table(("Mode", "Quantity", "Approximation", "Exact", "Difference [%]", "Model"),
-              tuple(rows), align="llrrrl"),
+        Table(
+            ("Mode", "Quantity", "Approximation", "Exact", "Difference [%]", "Model"),
+            tuple(rows),
+            align="llrrrl",
+        ),
         Heading(3, "Why the short-period approximation differs", "why-sp"),
         Paragraph(sp["note"], "note"),
         Bullets(tuple(sp["reasons"])),
@@ -371,55 +447,68 @@ def _approximations(data: dict[str, Any]) -> list[Block]:
     ]
 
 
-def _verdicts(data: dict[str, Any]) -> list[Block]:
-    fq = data["flying_qualities"]
+def _verdict_row(fq: dict[str, Any], v: dict[str, Any], where: str) -> tuple[str, ...]:
+    """One verdict: criterion, value (with the other inputs), Level, limits, margin."""
+    crit = _CRITERIA.get(v["criterion"], v["criterion"])
+    if v["level"] is None:
+        return (f"{crit} ({where})", "–", "not assessed", v.get("reason", ""), "–", "–")
+    q = v["quantity"]
+    unit = _UNIT.get(fq_unit(fq, q), "")
+    value = f"{_QUANTITY.get(q, q)} = {fmt(v['value'])}" + (f" {unit}" if unit else "")
+    extra = [f"{_QUANTITY.get(k, k)} {fmt(x)}" for k, x in v["inputs"].items() if k != q]
+    if extra:
+        value += " (" + ", ".join(extra) + ")"
+    munit = f" {unit}" if unit else ""
+    return (
+        f"{crit} ({where})",
+        value,
+        v["level_name"],
+        _pretty_limit(v["limit"]),
+        _signed(v["margin"]) + munit,
+        _pretty_limit(v["failed_limit"]),
+    )
+
+
+def _verdict_table(fq: dict[str, Any]) -> Table:
     sources = {lim["criterion"]: lim["source"] for lim in fq["limits"]}
     rows, kinds = [], []
     for v in fq["verdicts"]:
-        crit = _CRITERIA.get(v["criterion"], v["criterion"])
-        para = v["paragraph"]
-        src = sources.get(v["criterion"], "")
+        para, src = v["paragraph"], sources.get(v["criterion"], "")
         where = f"{para}" + (f", {src}" if src and src != para else "")
-        if v["level"] is None:
-            rows.append((f"{crit} ({where})", "–", "not assessed", v.get("reason", ""), "–", "–"))
-            kinds.append("levelx")
-            continue
-        q = v["quantity"]
-        unit = _UNIT.get(fq_unit(fq, q), "")
-        value = f"{_QUANTITY.get(q, q)} = {fmt(v['value'])}" + (f" {unit}" if unit else "")
-        extra = [f"{_QUANTITY.get(k, k)} {fmt(x)}" for k, x in v["inputs"].items() if k != q]
-        if extra:
-            value += " (" + ", ".join(extra) + ")"
-        munit = f" {unit}" if unit else ""
-        rows.append((
-            f"{crit} ({where})",
-            value,
-            v["level_name"],
-            _pretty_limit(v["limit"]),
-            _signed(v["margin"]) + munit,
-            _pretty_limit(v["failed_limit"]),
-        ))
-        kinds.append(f"level{v['level']}")
+        rows.append(_verdict_row(fq, v, where))
+        kinds.append("levelx" if v["level"] is None else f"level{v['level']}")
+    header = (
+        "Criterion",
+        "Value",
+        "Level",
+        "Deciding limit",
+        "Margin",
+        "Limit of the better Level that fails",
+    )
+    return Table(header, tuple(rows), align="llllrl", row_kinds=tuple(kinds))
+
+
+def _verdicts(data: dict[str, Any]) -> list[Block]:
+    fq = data["flying_qualities"]
+    if not fq["verdicts"]:
+        return []
     cls_src = "deck default" if fq.get("class_source") == "deck" else "given"
     cat_src = "deck default" if fq.get("category_source") == "deck" else "given"
     inputs = ", ".join(
         f"{_QUANTITY.get(k, k)} = {fmt(v)}"
         + (f" {_UNIT.get(fq_unit(fq, k), fq_unit(fq, k))}" if fq_unit(fq, k) else "")
-        for k, v in fq["inputs"].items() if k != "omega_p"
+        for k, v in fq["inputs"].items()
+        if k != "omega_p"
     )
-    if not fq["verdicts"]:
-        return []
+    note = fq["n_alpha_note"].replace("n/alpha", "n/α").replace("qbar", "q̄")
     return [
         Heading(2, "5. MIL-F-8785C compliance", "compliance"),
         Paragraph(
             f"{fq['specification']}: airplane Class {fq['airplane_class']} ({cls_src}), "
             f"flight-phase Category {fq['category']} ({cat_src}). {inputs}."
         ),
-        Paragraph(fq["n_alpha_note"].replace("n/alpha", "n/α").replace("qbar", "q̄")
-                  .replace("C_L_alpha", "C_Lα"), "note"),
-        Table(("Criterion", "Value", "Level", "Deciding limit", "Margin",
-               "Limit of the better Level that fails"), tuple(rows), align="llllrl",
-              row_kinds=tuple(kinds)),
+        Paragraph(note.replace("C_L_alpha", "C_Lα"), "note"),
+        _verdict_table(fq),
         Bullets(tuple(f"Warning: {w}" for w in fq.get("warnings", ())), "warning"),
         Paragraph(
             "The deciding limit is, for Level N, the Level N boundary nearest to the value "
@@ -428,8 +517,9 @@ def _verdicts(data: dict[str, Any]) -> list[Block]:
             "double amplitude T₂ = 0.693/|ζω_n| when the phugoid is unstable.",
             "small",
         ),
-        Paragraph(f"Overall: {fq['worst_level_name']}.", "summary level%s" % (
-            fq["worst_level"] or "x")),
+        Paragraph(
+            f"Overall: {fq['worst_level_name']}.", "summary level%s" % (fq["worst_level"] or "x")
+        ),
         *_figure(data, "sp_chart"),
         *_figure(data, "freq_damping"),
     ]
@@ -466,13 +556,15 @@ def _responses(data: dict[str, Any]) -> list[Block]:
             dev = sim["max_deviation"][name]
             diff = sim["max_difference"][name]
             rel = 100.0 * sim["relative_difference"][name]
-            rows.append((
-                f"{sim['title']}: {_perturbation_text(data, sim)}" if first else "",
-                f"{sig['symbol']} [{sig['display'] or unit}]",
-                _state_value(name, unit, dev),
-                _state_value(name, unit, diff),
-                fmt(rel, 2),
-            ))
+            rows.append(
+                (
+                    f"{sim['title']}: {_perturbation_text(data, sim)}" if first else "",
+                    f"{sig['symbol']} [{sig['display'] or unit}]",
+                    _state_value(name, unit, dev),
+                    _state_value(name, unit, diff),
+                    fmt(rel, 2),
+                )
+            )
             first = False
     durations = sorted({fmt(s["duration"]) for s in sims})
     csvs = ", ".join(s["csv"] for s in sims)
@@ -486,10 +578,19 @@ def _responses(data: dict[str, Any]) -> list[Block]:
             "stepped. The linear model's error grows with the square of the amplitude and, "
             "over a long run, as a phase drift. The data are in " + csvs + "."
         ),
-        Table(("Response", "State", "max |nonlinear − trim|", "max |nonlinear − linear|",
-               "Relative [%]"), tuple(rows), align="llrrr",
-              caption="Relative = max |nonlinear − linear| / max |nonlinear − trim|: how far the "
-                      "linear model is from the nonlinear one, as a share of the response."),
+        Table(
+            (
+                "Response",
+                "State",
+                "max |nonlinear − trim|",
+                "max |nonlinear − linear|",
+                "Relative [%]",
+            ),
+            tuple(rows),
+            align="llrrr",
+            caption="Relative = max |nonlinear − linear| / max |nonlinear − trim|: how far the "
+            "linear model is from the nonlinear one, as a share of the response.",
+        ),
         *(block for sim in sims for block in _figure(data, f"response_{sim['name']}")),
     ]
 

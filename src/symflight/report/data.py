@@ -162,13 +162,15 @@ def _trim_summary(op: OperatingPoint) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for signal in (*spec.states, *spec.controls, *spec.outputs):
         suffix = _SUFFIX.get(signal.shown_unit, "")
-        out[signal.name + suffix] = signal.shown(values[signal.name]) if suffix else values[
-            signal.name]
+        out[signal.name + suffix] = (
+            signal.shown(values[signal.name]) if suffix else values[signal.name]
+        )
     for alias, name in _ALIASES.items():
         if name in values:
             out[alias] = values[name]
-    out.update(residual=op.residual, converged=op.converged, status=op.status,
-               iterations=op.iterations)
+    out.update(
+        residual=op.residual, converged=op.converged, status=op.status, iterations=op.iterations
+    )
     return out
 
 
@@ -267,8 +269,11 @@ def _approximations(
     factor = 2.0 * n_rho - n_V
     return {
         "rows": _short_period_rows(sp, exact["short_period"]) + _phugoid_rows(ph, exact),
-        "short_period": {**sp, "note": SHORT_PERIOD_NOTE,
-                         "reasons": _short_period_reasons(op, sp, exact)},
+        "short_period": {
+            **sp,
+            "note": SHORT_PERIOD_NOTE,
+            "reasons": _short_period_reasons(op, sp, exact),
+        },
         "phugoid_height": {**ph, "note": PHUGOID_NOTE},
         "phugoid_reasons": _phugoid_reasons(op, lin, exact["phugoid"]),
         "engine": {
@@ -308,16 +313,29 @@ def _phugoid_rows(ph: dict[str, Any], exact: dict[str, Mode | None]) -> list[dic
         _row("phugoid", "zeta", "-", zeta3, zeta_x, three),
         _row("phugoid", "zeta", "-", ph["zeta"], zeta_x, "closed form −σ/ω_n"),
         _row("phugoid", "Re lambda", "1/s", pair and pair[0], e_ph and e_ph.real, three),
-        _row("phugoid", "Re lambda", "1/s", ph["sigma"], e_ph and e_ph.real,
-             "closed form σ = (U_V − s₁)/2"),
+        _row(
+            "phugoid",
+            "Re lambda",
+            "1/s",
+            ph["sigma"],
+            e_ph and e_ph.real,
+            "closed form σ = (U_V − s₁)/2",
+        ),
         _row("height", "lambda", "1/s", real3[0][0] if real3 else None, e_h, three),
-        _row("height", "lambda", "1/s", ph["s1"], e_h,
-             "closed form s₁ = gρ_H(2n_ρ − n_V)/(V_E E(2g/V_E² − ρ_H))"),
+        _row(
+            "height",
+            "lambda",
+            "1/s",
+            ph["s1"],
+            e_h,
+            "closed form s₁ = gρ_H(2n_ρ − n_V)/(V_E E(2g/V_E² − ρ_H))",
+        ),
     ]
 
 
-def _short_period_reasons(op: OperatingPoint, sp: dict[str, Any],
-                          exact: dict[str, Mode | None]) -> list[str]:
+def _short_period_reasons(
+    op: OperatingPoint, sp: dict[str, Any], exact: dict[str, Mode | None]
+) -> list[str]:
     """Why the short period differs: what this deck has that the 2x2 model neglects."""
     out, st, p = op.outputs, op.states, op.model.param
     exact_sp, exact_ph = exact["short_period"], exact["phugoid"]
@@ -332,8 +350,7 @@ def _short_period_reasons(op: OperatingPoint, sp: dict[str, Any],
             f"C_mα̇ = {cm_ad:g}: its pitch damping −m_α̇/I_yy = "
             f"{-m_ad / Iyy:.4g} 1/s is missing from the 2×2 model's 2ζω_n = "
             f"{sp['c1']:.4g} 1/s; adding it gives ζ ≈ {zeta_with:.4g}"
-            + (f" (exact {exact_sp.zeta:.4g})." if exact_sp and exact_sp.zeta is not None
-               else ".")
+            + (f" (exact {exact_sp.zeta:.4g})." if exact_sp and exact_sp.zeta is not None else ".")
         )
     if cl_ad != 0.0:
         reasons.append(f"C_Lα̇ = {cl_ad:g} is neglected by the 2×2 model.")
@@ -353,12 +370,17 @@ def _short_period_reasons(op: OperatingPoint, sp: dict[str, Any],
         ratio = exact_ph.wn / exact_sp.wn
         reasons.append(
             f"Frequency separation ω_p/ω_sp = {ratio:.3g}: "
-            + ("the modes are well apart, so holding V constant is sound."
-               if ratio < 0.1 else "the modes are close, so holding V constant is questionable.")
+            + (
+                "the modes are well apart, so holding V constant is sound."
+                if ratio < 0.1
+                else "the modes are close, so holding V constant is questionable."
+            )
         )
     if not reasons:
-        reasons.append("This deck meets the 2×2 model's assumptions; the differences are the "
-                       "residual coupling with the phugoid.")
+        reasons.append(
+            "This deck meets the 2×2 model's assumptions; the differences are the "
+            "residual coupling with the phugoid."
+        )
     return reasons
 
 
@@ -473,13 +495,15 @@ def _chart(fq: dict[str, Any]) -> dict[str, Any]:
     n_a, w = fq["inputs"]["n_alpha"], fq["inputs"]["omega_sp"]
     x_range = (min(1.0, n_a / 2.0) if n_a else 1.0, max(100.0, 2.0 * n_a) if n_a else 100.0)
     w_range = (min(0.1, w / 2.0) if w else 0.1, max(100.0, 2.0 * w) if w else 100.0)
-    chart = short_period_chart(fq["category"], fq["airplane_class"], n_alpha_range=x_range,
-                               omega_range=w_range)
+    chart = short_period_chart(
+        fq["category"], fq["airplane_class"], n_alpha_range=x_range, omega_range=w_range
+    )
     return chart.to_dict()
 
 
-def _simulations(op: OperatingPoint, lin: LinearModel, mode_list: tuple[Mode, ...]
-                 ) -> dict[str, Simulation]:
+def _simulations(
+    op: OperatingPoint, lin: LinearModel, mode_list: tuple[Mode, ...]
+) -> dict[str, Simulation]:
     """The model's declared time responses (those that apply to this linear model)."""
     sims: dict[str, Simulation] = {}
     for response in op.model.spec.responses:
@@ -543,8 +567,12 @@ def build_report(
     V_E = op.states["V"]
     symbols = {n: built.spec.signal(n).text for n in lin.state_names}
     fq = flying_qualities_section(
-        _mode(mode_list, "short_period"), _mode(mode_list, "phugoid"), op.outputs["n_alpha"],
-        cls, cat, criteria=built.spec.criteria,
+        _mode(mode_list, "short_period"),
+        _mode(mode_list, "phugoid"),
+        op.outputs["n_alpha"],
+        cls,
+        cat,
+        criteria=built.spec.criteria,
     )
     fq["class_source"] = "option" if airplane_class else "deck"
     fq["category_source"] = "option" if category else "deck"
@@ -563,8 +591,12 @@ def build_report(
             "approximations": _approximations(op, lin, mode_list),
             "flying_qualities": fq,
             "simulations": [
-                {"name": name, "title": _titles(op)[name], "csv": f"response_{name}.csv",
-                 **sim.summary()}
+                {
+                    "name": name,
+                    "title": _titles(op)[name],
+                    "csv": f"response_{name}.csv",
+                    **sim.summary(),
+                }
                 for name, sim in sims.items()
             ],
             "figures": [],
@@ -598,6 +630,11 @@ def stability_report(
     1
     """
     return build_report(
-        deck, condition, airplane_class=airplane_class, category=category,
-        overrides=overrides, responses=responses, model=model,
+        deck,
+        condition,
+        airplane_class=airplane_class,
+        category=category,
+        overrides=overrides,
+        responses=responses,
+        model=model,
     ).data

@@ -46,8 +46,11 @@ def _table(block: Table) -> str:
     parts = [f"<table{cls}>"]
     if block.caption:
         parts.append(f"<caption>{escape(block.caption)}</caption>")
-    parts.append("<thead><tr>" + "".join(f"<th>{escape(h)}</th>" for h in block.header)
-                 + "</tr></thead><tbody>")
+    parts.append(
+        "<thead><tr>"
+        + "".join(f"<th>{escape(h)}</th>" for h in block.header)
+        + "</tr></thead><tbody>"
+    )
     for i, row in enumerate(block.rows):
         kind = block.row_kinds[i] if i < len(block.row_kinds) and block.row_kinds[i] else ""
         tr = f'<tr class="{kind}">' if kind else "<tr>"
@@ -74,8 +77,9 @@ def render_html(data: dict[str, Any], images: Mapping[str, bytes]) -> str:
         elif isinstance(block, Bullets):
             if block.items:
                 cls = f' class="{escape(block.kind)}"' if block.kind else ""
-                body.append(f"<ul{cls}>" + "".join(f"<li>{escape(i)}</li>" for i in block.items)
-                            + "</ul>")
+                body.append(
+                    f"<ul{cls}>" + "".join(f"<li>{escape(i)}</li>" for i in block.items) + "</ul>"
+                )
         elif isinstance(block, Table):
             body.append(_table(block))
         elif isinstance(block, FigureRef):
@@ -92,8 +96,8 @@ def render_html(data: dict[str, Any], images: Mapping[str, bytes]) -> str:
             )
     title = escape(f"Dynamic stability report — {data['aircraft']}")
     return (
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-        f"<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        f'<meta name="viewport" content="width=device-width, initial-scale=1">\n'
         f"<title>{title}</title>\n<style>{CSS}</style>\n</head>\n<body>\n"
         + "\n".join(body)
         + "\n</body>\n</html>\n"

@@ -16,8 +16,10 @@ def _cell(text: str) -> str:
 def _table(block: Table) -> list[str]:
     align = block.align or ("l" + "r" * (len(block.header) - 1))
     sep = ["---:" if a == "r" else ":---" for a in align]
-    lines = ["| " + " | ".join(_cell(h) for h in block.header) + " |",
-             "| " + " | ".join(sep) + " |"]
+    lines = [
+        "| " + " | ".join(_cell(h) for h in block.header) + " |",
+        "| " + " | ".join(sep) + " |",
+    ]
     lines += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in block.rows]
     if block.caption:
         lines += ["", f"*{block.caption}*"]

@@ -26,12 +26,14 @@ def parse_formats(value: str | Iterable[str]) -> tuple[str, ...]:
     items = value.split(",") if isinstance(value, str) else list(value)
     names = [str(i).strip().lower() for i in items]
     if not names or any(not n for n in names):
-        raise UsageError("--format", f"expected a comma-separated list of {', '.join(FORMATS)}, "
-                         f"found {value!r}")
+        raise UsageError(
+            "--format", f"expected a comma-separated list of {', '.join(FORMATS)}, found {value!r}"
+        )
     for n in names:
         if n not in FORMATS:
-            raise UsageError("--format", f"unknown format {n!r}; expected one or more of: "
-                             + ", ".join(FORMATS))
+            raise UsageError(
+                "--format", f"unknown format {n!r}; expected one or more of: " + ", ".join(FORMATS)
+            )
     return tuple(dict.fromkeys(names))
 
 
@@ -73,8 +75,9 @@ def write_report(
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise UsageError("--out", f"cannot create directory {os.fspath(out_dir)!r}: "
-                         f"{exc.strerror or exc}") from None
+        raise UsageError(
+            "--out", f"cannot create directory {os.fspath(out_dir)!r}: {exc.strerror or exc}"
+        ) from None
     data = dict(report.data)
     written: dict[str, Path] = {}
     images: dict[str, bytes] = {}
@@ -87,8 +90,14 @@ def write_report(
             path.write_bytes(spec["png"])
             images[spec["name"]] = spec["png"]
             written[spec["name"]] = path
-            figures.append({"name": spec["name"], "file": path.name, "title": spec["title"],
-                            "caption": spec["caption"]})
+            figures.append(
+                {
+                    "name": spec["name"],
+                    "file": path.name,
+                    "title": spec["title"],
+                    "caption": spec["caption"],
+                }
+            )
         data["figures"] = figures
         for name, sim in report.simulations.items():
             path = out / f"response_{name}.csv"
@@ -97,8 +106,9 @@ def write_report(
     data = jsonable(data)
     if "json" in formats:
         path = out / REPORT_FILES["json"]
-        path.write_text(json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False) + "\n",
-                        encoding="utf-8")
+        path.write_text(
+            json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False) + "\n", encoding="utf-8"
+        )
         written["json"] = path
     if "md" in formats:
         from .markdown import render_markdown

@@ -58,11 +58,19 @@ class Mapped:
 
     BLOCK = 256
 
-    def __init__(self, fn: ca.Function, *, native: bool = False,
-                 compile_missing: bool = True, compiled: ca.Function | None = None) -> None:
+    def __init__(
+        self,
+        fn: ca.Function,
+        *,
+        native: bool = False,
+        compile_missing: bool = True,
+        compiled: ca.Function | None = None,
+    ) -> None:
         self.fn = fn
-        self._options = {"native": native or compiled is not None,
-                         "compile_missing": compile_missing}
+        self._options = {
+            "native": native or compiled is not None,
+            "compile_missing": compile_missing,
+        }
         self._in = [fn.nnz_in(i) for i in range(fn.n_in())]
         self._out = [fn.nnz_out(i) for i in range(fn.n_out())]
         self._local = threading.local()  # one buffer per thread (Dask workers run threads)
@@ -92,11 +100,12 @@ class Mapped:
         ins = [self._checked(i, a, n) for i, a in enumerate(args)]
         full = n - n % block
         for s in range(0, full, block):
-            self._trigger(buffer, [a[s:s + block] for a in ins], [o[s:s + block] for o in outs])
+            self._trigger(buffer, [a[s : s + block] for a in ins], [o[s : s + block] for o in outs])
         if full < n:
             rest = n - full
-            pad_in = [np.concatenate([a[full:], np.repeat(a[-1:], block - rest, axis=0)])
-                      for a in ins]
+            pad_in = [
+                np.concatenate([a[full:], np.repeat(a[-1:], block - rest, axis=0)]) for a in ins
+            ]
             pad_out = [np.empty((block, k)) for k in self._out]
             self._trigger(buffer, pad_in, pad_out)
             for o, po in zip(outs, pad_out, strict=True):
@@ -106,8 +115,9 @@ class Mapped:
     def _checked(self, i: int, a: np.ndarray, n: int) -> np.ndarray:
         a = np.ascontiguousarray(a, dtype=float)
         if a.shape != (n, self._in[i]):
-            raise ValueError(f"{self.fn.name()} input {i}: expected {(n, self._in[i])}, "
-                             f"found {a.shape}")
+            raise ValueError(
+                f"{self.fn.name()} input {i}: expected {(n, self._in[i])}, found {a.shape}"
+            )
         return a
 
     def _trigger(self, buffer: Any, ins: list[np.ndarray], outs: list[np.ndarray]) -> None:
@@ -173,9 +183,16 @@ class BatchSolver:
         With ``native``: compile what is not cached yet (else use only the cache).
     """
 
-    def __init__(self, model: Model, states: Sequence[str], inputs: Sequence[str], *,
-                 native: bool = False, compile_missing: bool = True,
-                 trim_spec: str | None = None) -> None:
+    def __init__(
+        self,
+        model: Model,
+        states: Sequence[str],
+        inputs: Sequence[str],
+        *,
+        native: bool = False,
+        compile_missing: bool = True,
+        trim_spec: str | None = None,
+    ) -> None:
         self.model = model
         self.problem = problem = model.trim_problem(trim_spec)
         self.unknowns = problem.unknowns
@@ -190,17 +207,21 @@ class BatchSolver:
             compiled = native_all(fns, compile_missing=compile_missing) or compiled
         self._param, self._step, self._linear = (
             Mapped(fn, compiled=cfn, compile_missing=compile_missing)
-            for fn, cfn in zip(fns, compiled, strict=True))
+            for fn, cfn in zip(fns, compiled, strict=True)
+        )
         #: "native code" (compiled C, :mod:`symflight.study.native`), "CasADi VM", or
         #: "partly native code"
         parts = [self._param.native, self._step.native, self._linear.native]
         self.native = all(parts)
-        self.evaluation = ("native code" if self.native else
-                           "partly native code" if any(parts) else "CasADi VM")
+        self.evaluation = (
+            "native code" if self.native else "partly native code" if any(parts) else "CasADi VM"
+        )
         # bounds of the unknowns, by parameter index (as symflight.trim reads them)
         spec = model.spec
-        self._bounds = [tuple(model.param_names.index(p) for p in spec.bounds_paths(name))
-                        for name in self.unknowns]
+        self._bounds = [
+            tuple(model.param_names.index(p) for p in spec.bounds_paths(name))
+            for name in self.unknowns
+        ]
         self._point = Mapped(problem.point)  # (z, c, p) -> (x, u), the trim's assembly
         self._diverged = np.array([k.diverged for k in problem.spec.unknowns])
         self._guess = np.array([k.guess for k in problem.spec.unknowns])
@@ -234,8 +255,11 @@ class BatchSolver:
         w_lin, pw_lin = self._stack(syms_lin, pexprs_lin)
         self._nw = (pw.numel(), pw_lin.numel())  # the step's and A/B/y's parts of w
         return [
-            ca.Function("trim_param", [c, p], [ca.vertcat(*ca.cse(
-                [ca.densify(pw), ca.densify(pw_lin), ca.densify(guess)]))]),
+            ca.Function(
+                "trim_param",
+                [c, p],
+                [ca.vertcat(*ca.cse([ca.densify(pw), ca.densify(pw_lin), ca.densify(guess)]))],
+            ),
             ca.Function("trim_step", [z, c, p, w], [ca.cse(ca.densify(e))]),
             ca.Function("linear", [z, c, p, w_lin], [ca.cse(ca.densify(e_lin))]),
         ]
@@ -246,17 +270,19 @@ class BatchSolver:
             return ca.vertcat(*syms), ca.vertcat(*exprs)
         return ca.SX.sym("w", 0), ca.SX(0, 1)  # pragma: no cover - (the atmosphere is one)
 
-    def parametric(self, cond: np.ndarray, params: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    def parametric(
+        self, cond: np.ndarray, params: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """Per-point values of the parametric parts: (Newton step's, A/B/y's, guess)."""
         out = self._param(cond, params)[0]
         nw, nl = self._nw
-        guess = out[:, nw + nl:] if self._has_guess else None
-        return out[:, :nw], out[:, nw:nw + nl], guess
+        guess = out[:, nw + nl :] if self._has_guess else None
+        return out[:, :nw], out[:, nw : nw + nl], guess
 
     # ------------------------------------------------------------------ helpers
-    def point_vectors(self, z: np.ndarray, cond: np.ndarray, params: np.ndarray
-                      ) -> tuple[np.ndarray, np.ndarray]:
+    def point_vectors(
+        self, z: np.ndarray, cond: np.ndarray, params: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Full state and control vectors (n, n_x), (n, n_u) of trimmed points."""
         x, u = self._point(z, cond, params)
         return x, u
@@ -267,8 +293,9 @@ class BatchSolver:
         return lo, hi
 
     # ------------------------------------------------------------------ Newton
-    def newton(self, z0: np.ndarray, cond: np.ndarray, params: np.ndarray, w: np.ndarray
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def newton(
+        self, z0: np.ndarray, cond: np.ndarray, params: np.ndarray, w: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Vectorised Newton from ``z0``; returns (z, residual, converged)."""
         n = len(z0)
         z = np.array(z0, dtype=float)
@@ -286,7 +313,8 @@ class BatchSolver:
             res[act] = r
             finished = (r <= _TIGHT) | ((r >= 0.5 * prev) & (r <= TRIM_TOLERANCE))
             bad = ~(np.isfinite(znew).all(axis=1) & np.isfinite(r)) | (
-                np.abs(znew) > self._diverged).any(axis=1)
+                np.abs(znew) > self._diverged
+            ).any(axis=1)
             done[act[finished]] = True
             move = ~finished & ~bad
             if move.all():
@@ -302,10 +330,18 @@ class BatchSolver:
         done &= np.isfinite(z).all(axis=1)
         return z, res, done
 
-    def trim(self, cond: np.ndarray, params: np.ndarray, *, grid_index: np.ndarray | None = None,
-             strides: Sequence[int] = (), shape: Sequence[int] = (),
-             index: np.ndarray | None = None, neighbours: bool = True,
-             fallback: bool = True) -> TrimBatch:
+    def trim(
+        self,
+        cond: np.ndarray,
+        params: np.ndarray,
+        *,
+        grid_index: np.ndarray | None = None,
+        strides: Sequence[int] = (),
+        shape: Sequence[int] = (),
+        index: np.ndarray | None = None,
+        neighbours: bool = True,
+        fallback: bool = True,
+    ) -> TrimBatch:
         """Trim ``n`` points: vectorised Newton, continuation, then IPOPT.
 
         Parameters
@@ -343,11 +379,19 @@ class BatchSolver:
             self._ipopt(st, k, cond, params, reason, needs)
         st.z[~st.ok] = np.nan
         res = np.where(st.ok, st.res, np.where(np.isfinite(st.res), st.res, np.nan))
-        return TrimBatch(z=st.z, ok=st.ok, residual=res, method=method, reason=reason,
-                         needs=needs, w_linear=w_lin)
+        return TrimBatch(
+            z=st.z,
+            ok=st.ok,
+            residual=res,
+            method=method,
+            reason=reason,
+            needs=needs,
+            w_linear=w_lin,
+        )
 
-    def _continue_grid(self, st: _State, cond, params, w, grid_index, strides, shape, index
-                       ) -> None:
+    def _continue_grid(
+        self, st: _State, cond, params, w, grid_index, strides, shape, index
+    ) -> None:
         """Restart failed points from trimmed neighbours along the grid (continuation)."""
         n = len(cond)
         start = int(index[0]) if n else 0
@@ -413,8 +457,7 @@ class BatchSolver:
         guess = None
         if st.ok.any():
             near = np.flatnonzero(st.ok)
-            guess = dict(zip(self.unknowns, st.z[near[np.argmin(np.abs(near - k))]],
-                             strict=True))
+            guess = dict(zip(self.unknowns, st.z[near[np.argmin(np.abs(near - k))]], strict=True))
         zk, rk, text, nk = self.single(cond[k], params[k], guess)
         if text is None:
             st.z[k], st.res[k], st.ok[k] = zk, rk, True
@@ -423,8 +466,9 @@ class BatchSolver:
             if nk is not None:
                 needs[k] = nk
 
-    def single(self, cond: np.ndarray, params: np.ndarray, guess: dict[str, float] | None
-               ) -> tuple[np.ndarray | None, float, str | None, np.ndarray | None]:
+    def single(
+        self, cond: np.ndarray, params: np.ndarray, guess: dict[str, float] | None
+    ) -> tuple[np.ndarray | None, float, str | None, np.ndarray | None]:
         """One point through :func:`symflight.trim` (IPOPT): (z, residual, reason, needs)."""
         model = dataclasses.replace(self.model, param_values=np.array(params, dtype=float))
         condition = dict(zip(self.condition_names, map(float, cond), strict=True))
@@ -441,9 +485,13 @@ class BatchSolver:
         return np.array([values[u] for u in self.unknowns]), op.residual, None, None
 
     # ------------------------------------------------------------------ A, B, y
-    def linear(self, z: np.ndarray, cond: np.ndarray, params: np.ndarray,
-               w_linear: np.ndarray | None = None
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def linear(
+        self,
+        z: np.ndarray,
+        cond: np.ndarray,
+        params: np.ndarray,
+        w_linear: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Exact A (n, ns, ns), B (n, ns, ni), outputs y (n, ny) and x, u at trimmed points.
 
         ``w_linear`` (from :attr:`TrimBatch.w_linear`, the same rows) saves evaluating
@@ -455,5 +503,10 @@ class BatchSolver:
         out = self._linear(z, cond, params, w_linear)[0]
         na, nb, _ = self._sizes
         ns, ni = len(self.states), len(self.inputs)
-        return (out[:, :na].reshape(-1, ns, ns), out[:, na:na + nb].reshape(-1, ns, ni),
-                out[:, na + nb:], x, u)
+        return (
+            out[:, :na].reshape(-1, ns, ns),
+            out[:, na : na + nb].reshape(-1, ns, ni),
+            out[:, na + nb :],
+            x,
+            u,
+        )

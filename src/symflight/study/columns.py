@@ -48,8 +48,12 @@ MODE_FIGURES: dict[str, tuple[str, str]] = {
     "time_to_half": ("s", "time to half"),
     "time_to_double": ("s", "time to double"),
 }
-_ROOT_WORDS = {"eigenvalue": "root $s_1$", "re1": r"Re $\lambda$", "im1": r"Im $\lambda$",
-               "sigma": r"$\sigma$"}
+_ROOT_WORDS = {
+    "eigenvalue": "root $s_1$",
+    "re1": r"Re $\lambda$",
+    "im1": r"Im $\lambda$",
+    "sigma": r"$\sigma$",
+}
 
 
 def _rate_unit(num: str, den: str) -> str:
@@ -74,8 +78,12 @@ def _inputs(plan: Any, spec: ModelSpec) -> list[Column]:
 
 
 def _trim(spec: ModelSpec, unknowns: tuple[str, ...]) -> list[Column]:
-    cols = [Column("status", "-", "str"), Column("reason", "-", "str"),
-            Column("method", "-", "str"), Column("residual", "-")]
+    cols = [
+        Column("status", "-", "str"),
+        Column("reason", "-", "str"),
+        Column("method", "-", "str"),
+        Column("residual", "-"),
+    ]
     signals = [spec.signal(n) for n in unknowns]
     cols += [Column(s.name, s.unit, words=s.tex or s.name) for s in signals]
     cols += [Column(f"needs.{s.name}", s.unit) for s in signals]
@@ -96,16 +104,25 @@ def _modes(spec: ModelSpec, states: tuple[str, ...]) -> list[Column]:
     for fam in spec.families_for(states):
         words = fam.tex or fam.title
         if fam.capacity == 1:
-            cols.append(Column(f"{fam.name}.eigenvalue", "1/s",
-                               words=f"{words} {_ROOT_WORDS['eigenvalue']}"))
+            cols.append(
+                Column(
+                    f"{fam.name}.eigenvalue", "1/s", words=f"{words} {_ROOT_WORDS['eigenvalue']}"
+                )
+            )
         else:
             for j in range(1, fam.capacity + 1):
-                cols += [Column(f"{fam.name}.re{j}", "1/s", words=f"{words} Re $\\lambda$"),
-                         Column(f"{fam.name}.im{j}", "1/s", words=f"{words} Im $\\lambda$")]
-        cols += [Column(f"{fam.name}.{fig}", unit, words=f"{words} {w}")
-                 for fig, (unit, w) in MODE_FIGURES.items()]
-        cols += [Column(f"{fam.name}.stable", "-", "bool"),
-                 Column(f"{fam.name}.oscillatory", "-", "bool")]
+                cols += [
+                    Column(f"{fam.name}.re{j}", "1/s", words=f"{words} Re $\\lambda$"),
+                    Column(f"{fam.name}.im{j}", "1/s", words=f"{words} Im $\\lambda$"),
+                ]
+        cols += [
+            Column(f"{fam.name}.{fig}", unit, words=f"{words} {w}")
+            for fig, (unit, w) in MODE_FIGURES.items()
+        ]
+        cols += [
+            Column(f"{fam.name}.stable", "-", "bool"),
+            Column(f"{fam.name}.oscillatory", "-", "bool"),
+        ]
     cols.append(Column("modes.unlabelled", "-"))
     return cols
 
@@ -140,8 +157,10 @@ def columns(plan: Any) -> tuple[Column, ...]:
     if "approximations" in plan.outputs:
         cols += _approximations(spec)
     if "flying_qualities" in plan.outputs:
-        cols += [Column(name, unit, "level" if unit == "Level" else "float", words)
-                 for name, unit, words in fq_columns(spec.criteria)]
+        cols += [
+            Column(name, unit, "level" if unit == "Level" else "float", words)
+            for name, unit, words in fq_columns(spec.criteria)
+        ]
     return tuple(cols)
 
 

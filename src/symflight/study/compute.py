@@ -21,8 +21,7 @@ from .columns import Column, columns
 from .eigen import batch_modes
 from .schema import Plan
 
-__all__ = ["Context", "context", "compute_points", "STATUS_OK", "STATUS_FAILED",
-           "NATIVE_FROM"]
+__all__ = ["Context", "context", "compute_points", "STATUS_OK", "STATUS_FAILED", "NATIVE_FROM"]
 
 STATUS_OK = "ok"
 STATUS_FAILED = "failed"
@@ -58,7 +57,7 @@ def context(plan: Plan) -> Context:
         model = build_model(plan.deck, plan.model)
         solver = _solver(model, plan.states, plan.inputs, plan.n_points >= NATIVE_FROM)
         shape = plan.grid_shape
-        strides = tuple(int(np.prod(shape[a + 1:], dtype=np.int64)) for a in range(len(shape)))
+        strides = tuple(int(np.prod(shape[a + 1 :], dtype=np.int64)) for a in range(len(shape)))
         found = _CONTEXTS[key] = Context(
             plan=plan,
             model=model,
@@ -78,21 +77,25 @@ NATIVE_FROM = 5000
 _SOLVERS: dict[tuple[int, tuple[str, ...], tuple[str, ...], bool], tuple[Any, BatchSolver]] = {}
 
 
-def _solver(model: Model, states: tuple[str, ...], inputs: tuple[str, ...],
-            compile_missing: bool) -> BatchSolver:
+def _solver(
+    model: Model, states: tuple[str, ...], inputs: tuple[str, ...], compile_missing: bool
+) -> BatchSolver:
     """One solver per compiled model structure and state/input selection, per process."""
     key = (id(model.compiled), tuple(states), tuple(inputs), compile_missing)
     found = _SOLVERS.get(key)
     if found is None or found[0] is not model.compiled:
         if len(_SOLVERS) > 8:
             _SOLVERS.clear()
-        found = _SOLVERS[key] = (model.compiled, BatchSolver(
-            model, states, inputs, native=True, compile_missing=compile_missing))
+        found = _SOLVERS[key] = (
+            model.compiled,
+            BatchSolver(model, states, inputs, native=True, compile_missing=compile_missing),
+        )
     return found[1]
 
 
-def compute_points(ctx: Context, start: int, stop: int, *, fallback: bool = True
-                   ) -> dict[str, np.ndarray]:
+def compute_points(
+    ctx: Context, start: int, stop: int, *, fallback: bool = True
+) -> dict[str, np.ndarray]:
     """Compute points ``start … stop-1`` of the context's plan; a point never raises.
 
     If the vectorised path fails for the chunk as a whole (it should not), the
@@ -119,8 +122,9 @@ def _crashed(ctx: Context, k: int, exc: Exception) -> dict[str, np.ndarray]:
     return cols
 
 
-def _compute(ctx: Context, start: int, stop: int, *, fallback: bool, skip: bool = False
-             ) -> dict[str, np.ndarray]:
+def _compute(
+    ctx: Context, start: int, stop: int, *, fallback: bool, skip: bool = False
+) -> dict[str, np.ndarray]:
     plan, model, solver = ctx.plan, ctx.model, ctx.solver
     pts = plan.points(start, stop, model.param_names, model.param_values)
     cond, params = pts["condition"], pts["params"]
@@ -128,8 +132,15 @@ def _compute(ctx: Context, start: int, stop: int, *, fallback: bool, skip: bool 
     cols = _input_columns(plan, model, pts)
     tb = None
     if not skip:
-        tb = solver.trim(cond, params, grid_index=pts["grid_index"], strides=ctx.strides,
-                         shape=plan.grid_shape, index=pts["index"], fallback=fallback)
+        tb = solver.trim(
+            cond,
+            params,
+            grid_index=pts["grid_index"],
+            strides=ctx.strides,
+            shape=plan.grid_shape,
+            index=pts["index"],
+            fallback=fallback,
+        )
     ok = tb.ok if tb is not None else np.zeros(n, dtype=bool)
     cols["status"] = np.where(ok, STATUS_OK, STATUS_FAILED).astype(object)
     if tb is not None:
@@ -159,8 +170,11 @@ def _input_columns(plan: Plan, model: Model, pts: dict[str, Any]) -> dict[str, n
     for name in plan.param_inputs:
         cols[name] = params[:, model.param_names.index(name)]
     if plan.cases:
-        cols["case"] = (np.array(plan.case_names, dtype=object)[pts["case"]]
-                        if plan.case_names else pts["case"].astype(np.int64))
+        cols["case"] = (
+            np.array(plan.case_names, dtype=object)[pts["case"]]
+            if plan.case_names
+            else pts["case"].astype(np.int64)
+        )
     if plan.sample_names:
         cols["sample"] = pts["sample"].astype(np.int64)
     return cols
@@ -177,8 +191,13 @@ def _empty(column: Column, n: int) -> np.ndarray:
     return np.full(n, np.nan)
 
 
-def _trimmed(ctx: Context, z: np.ndarray, cond: np.ndarray, params: np.ndarray,
-             w_linear: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def _trimmed(
+    ctx: Context,
+    z: np.ndarray,
+    cond: np.ndarray,
+    params: np.ndarray,
+    w_linear: np.ndarray | None = None,
+) -> dict[str, np.ndarray]:
     plan, model, solver = ctx.plan, ctx.model, ctx.solver
     A, B, y, x, u = solver.linear(z, cond, params, w_linear)
     out: dict[str, np.ndarray] = {}
@@ -209,8 +228,9 @@ def _trimmed(ctx: Context, z: np.ndarray, cond: np.ndarray, params: np.ndarray,
     return out
 
 
-def _mode_columns(m: dict[str, np.ndarray], families: tuple[ModeFamily, ...]
-                  ) -> dict[str, np.ndarray]:
+def _mode_columns(
+    m: dict[str, np.ndarray], families: tuple[ModeFamily, ...]
+) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
     eig = m["eigenvalues"]
     for k in range(eig.shape[1]):
@@ -223,16 +243,26 @@ def _mode_columns(m: dict[str, np.ndarray], families: tuple[ModeFamily, ...]
         else:
             out[f"{fam.name}.re1"], out[f"{fam.name}.im1"] = e1.real, e1.imag
             out[f"{fam.name}.re2"], out[f"{fam.name}.im2"] = e2.real, e2.imag
-        for fig in ("wn", "zeta", "period", "settling_time", "time_to_half",
-                    "time_to_double", "stable", "oscillatory"):
+        for fig in (
+            "wn",
+            "zeta",
+            "period",
+            "settling_time",
+            "time_to_half",
+            "time_to_double",
+            "stable",
+            "oscillatory",
+        ):
             out[f"{fam.name}.{fig}"] = m[f"{fam.name}.{fig}"]
     out["modes.unlabelled"] = m["unlabelled"].astype(float)
     return out
 
 
-def _fq_columns(ctx: Context, m: dict[str, np.ndarray], values: dict[str, np.ndarray],
-                n: int) -> dict[str, np.ndarray]:
+def _fq_columns(
+    ctx: Context, m: dict[str, np.ndarray], values: dict[str, np.ndarray], n: int
+) -> dict[str, np.ndarray]:
     plan = ctx.plan
-    fq = assess(plan.model_spec.criteria, {**values, **m}, plan.category, plan.airplane_class,
-                size=n)
+    fq = assess(
+        plan.model_spec.criteria, {**values, **m}, plan.category, plan.airplane_class, size=n
+    )
     return {f"fq.{key}": column for key, column in fq.items()}

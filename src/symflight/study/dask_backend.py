@@ -26,8 +26,9 @@ def _chunk(plan: Plan, k: int) -> tuple[int, dict[str, np.ndarray]]:
     return k, compute_points(context(plan), start, stop)
 
 
-def run_on_dask(address: str, plan: Plan, todo: list[int],
-                done: Callable[[int, dict[str, np.ndarray]], None]) -> list[str]:
+def run_on_dask(
+    address: str, plan: Plan, todo: list[int], done: Callable[[int, dict[str, np.ndarray]], None]
+) -> list[str]:
     """Run chunks ``todo`` on the scheduler at ``address``; ``done(k, columns)`` as they finish.
 
     Returns the errors of chunks that failed (the others are kept).
@@ -35,14 +36,17 @@ def run_on_dask(address: str, plan: Plan, todo: list[int],
     try:
         from distributed import Client, as_completed
     except ImportError:  # pragma: no cover - depends on the environment
-        raise StudyError("--scheduler", "", "needs dask: pip install 'symflight[study]'"
-                         ) from None
+        raise StudyError("--scheduler", "", "needs dask: pip install 'symflight[study]'") from None
     from .runner import deliver  # (the runner imports this module only when it needs it)
+
     try:
         client = Client(address, timeout="20s")
     except (OSError, TimeoutError) as exc:
-        raise StudyError("--scheduler", "", f"cannot reach the Dask scheduler at {address!r} "
-                         f"({type(exc).__name__}: {exc})") from None
+        raise StudyError(
+            "--scheduler",
+            "",
+            f"cannot reach the Dask scheduler at {address!r} ({type(exc).__name__}: {exc})",
+        ) from None
     errors: list[str] = []
     try:
         if not todo:

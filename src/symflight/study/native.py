@@ -66,8 +66,9 @@ def enabled() -> bool:
         return True
     if word in _OFF:
         return False
-    raise UsageError(f"SYMFLIGHT_NATIVE={value}",
-                     f"expected one of {', '.join(_ON + _OFF)}, found {value!r}")
+    raise UsageError(
+        f"SYMFLIGHT_NATIVE={value}", f"expected one of {', '.join(_ON + _OFF)}, found {value!r}"
+    )
 
 
 def compiler() -> list[str] | None:
@@ -107,8 +108,15 @@ def _key(fns: Sequence[ca.Function], cc: list[str]) -> str:
     and the platform (machine architecture too: a shared home holds several)."""
     h = hashlib.sha256()
     parts = [fn.serialize() for fn in fns]
-    for part in (*parts, ca.__version__, " ".join(cc), _compiler_version(tuple(cc)),
-                 " ".join(FLAGS), sys.platform, platform.machine()):
+    for part in (
+        *parts,
+        ca.__version__,
+        " ".join(cc),
+        _compiler_version(tuple(cc)),
+        " ".join(FLAGS),
+        sys.platform,
+        platform.machine(),
+    ):
         h.update(part.encode())
         h.update(b"\0")
     return f"{'+'.join(fn.name() for fn in fns)}-{h.hexdigest()[:24]}"
@@ -135,8 +143,9 @@ def native(fn: ca.Function, *, compile_missing: bool = True) -> ca.Function | No
     return found[0] if found is not None else None
 
 
-def native_all(fns: Sequence[ca.Function], *, compile_missing: bool = True
-               ) -> list[ca.Function] | None:
+def native_all(
+    fns: Sequence[ca.Function], *, compile_missing: bool = True
+) -> list[ca.Function] | None:
     """Several Functions (distinct names) in one library: one compiler run for all.
 
     As :func:`native`, for all of ``fns`` or (None) for none of them.
@@ -185,8 +194,12 @@ def _compile(fns: Sequence[ca.Function], cc: list[str], folder: Path, lib: Path)
             gen.add(fn)
         gen.generate(f"{work}{os.sep}")
         tmp = work / lib.name
-        subprocess.run([*cc, *FLAGS, str(work / source), "-o", str(tmp), "-lm"], check=True,
-                       capture_output=True, timeout=300)
+        subprocess.run(
+            [*cc, *FLAGS, str(work / source), "-o", str(tmp), "-lm"],
+            check=True,
+            capture_output=True,
+            timeout=300,
+        )
         os.replace(tmp, lib)  # atomic: other processes see the whole library or none
     finally:
         shutil.rmtree(work, ignore_errors=True)

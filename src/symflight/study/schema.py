@@ -216,8 +216,9 @@ class Plan:
         names += [n for n in self.sample_names if n not in names]
         return tuple(names)
 
-    def points(self, start: int, stop: int, param_names: Sequence[str], base: np.ndarray
-               ) -> dict[str, Any]:
+    def points(
+        self, start: int, stop: int, param_names: Sequence[str], base: np.ndarray
+    ) -> dict[str, Any]:
         """The inputs of points ``start … stop-1``.
 
         Returns
@@ -231,8 +232,11 @@ class Plan:
         g = idx % self.n_grid
         c = (idx // self.n_grid) % self.n_cases
         s = idx // (self.n_grid * self.n_cases)
-        gi = (np.stack(np.unravel_index(g, self.grid_shape), axis=1) if self.axes
-              else np.zeros((n, 0), dtype=np.int64))
+        gi = (
+            np.stack(np.unravel_index(g, self.grid_shape), axis=1)
+            if self.axes
+            else np.zeros((n, 0), dtype=np.int64)
+        )
         cond_names = self.condition_names
         cond = np.empty((n, len(cond_names)))
         for j, name in enumerate(cond_names):
@@ -253,8 +257,14 @@ class Plan:
             put(axis.name, axis.values[gi[:, a]])
         for j, name in enumerate(self.sample_names):
             put(name, self.samples[s, j])
-        return {"condition": cond, "params": params, "index": idx, "grid_index": gi,
-                "case": c, "sample": s}
+        return {
+            "condition": cond,
+            "params": params,
+            "index": idx,
+            "grid_index": gi,
+            "case": c,
+            "sample": s,
+        }
 
     # -- pickling (workers): the deck travels as its validated YAML tree -------
     def __getstate__(self) -> dict[str, Any]:
@@ -331,11 +341,13 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     sample_names: list[str] = []
     samples = np.zeros((0, 0))
     if spec.samples is not None:
-        sample_names, samples = _draw_samples(spec.samples, tree, source, inputs.parser,
-                                              deck.numbers, spec, fail)
+        sample_names, samples = _draw_samples(
+            spec.samples, tree, source, inputs.parser, deck.numbers, spec, fail
+        )
     inputs.complete(condition, spec.grid, cases)
-    states = _names(spec.states, list(model.state_names), list(model.default_states),
-                    "states", fail)
+    states = _names(
+        spec.states, list(model.state_names), list(model.default_states), "states", fail
+    )
     control_names = list(model.control_names)
     fq = spec.flying_qualities or deck.spec.flying_qualities
     if spec.chunk < 1:
@@ -384,8 +396,12 @@ def _study_deck(spec: _StudySpec, source: str, fail: Any) -> Deck:
     try:
         return deck.with_overrides(spec.set, source=source)
     except DeckError as exc:
-        key = exc.key if exc.key in spec.set else next(
-            (k for k in spec.set if exc.key.startswith(k) or k.startswith(exc.key)), exc.key
+        key = (
+            exc.key
+            if exc.key in spec.set
+            else next(
+                (k for k in spec.set if exc.key.startswith(k) or k.startswith(exc.key)), exc.key
+            )
         )
         raise fail(("set", key), exc.message) from None
 
@@ -423,8 +439,9 @@ class _Inputs:
 
         def parse(value: Any, where: tuple[Any, ...], strict: bool = True) -> float:
             try:  # a step may be negative where values may not
-                return parse_value(var if strict else dataclasses.replace(var, positive=False),
-                                   value)
+                return parse_value(
+                    var if strict else dataclasses.replace(var, positive=False), value
+                )
             except ConditionError as exc:
                 raise fail(where, exc.message) from None
 
@@ -432,8 +449,11 @@ class _Inputs:
 
     def _deck_parser(self, name: str, loc: tuple[Any, ...]) -> Any:
         if name not in self.numbers:
-            raise self.fail(loc, f"not a numeric value of the deck {self.deck.source} "
-                                 "(unset, or a structural choice): it cannot vary")
+            raise self.fail(
+                loc,
+                f"not a numeric value of the deck {self.deck.source} "
+                "(unset, or a structural choice): it cannot vary",
+            )
         check = deck_leaf(name)
         self.units[name] = _unit_of(check)
         fail = self.fail
@@ -461,8 +481,9 @@ class _Inputs:
             condition[name] = self.parser(name, loc)(value, loc)
         return condition
 
-    def grid(self, grid: Mapping[str, Any], condition: Mapping[str, float], tree: Any,
-             source: str) -> list[Axis]:
+    def grid(
+        self, grid: Mapping[str, Any], condition: Mapping[str, float], tree: Any, source: str
+    ) -> list[Axis]:
         axes = []
         for name, value in grid.items():
             loc = ("grid", name)
@@ -473,8 +494,12 @@ class _Inputs:
             axes.append(Axis(name, values, self.units[name]))
         return axes
 
-    def cases(self, given: Sequence[Mapping[str, Any]], grid: Mapping[str, Any],
-              condition: Mapping[str, float]) -> tuple[list[dict[str, float]], list[str]]:
+    def cases(
+        self,
+        given: Sequence[Mapping[str, Any]],
+        grid: Mapping[str, Any],
+        condition: Mapping[str, float],
+    ) -> tuple[list[dict[str, float]], list[str]]:
         cases: list[dict[str, float]] = []
         names: list[str] = []
         for i, case in enumerate(given):
@@ -501,16 +526,19 @@ class _Inputs:
             raise self.fail(("cases",), f"expected distinct case names, found {dup!r} twice")
         return cases, names
 
-    def complete(self, condition: dict[str, float], grid: Mapping[str, Any],
-                 cases: list[dict[str, float]]) -> None:
+    def complete(
+        self, condition: dict[str, float], grid: Mapping[str, Any], cases: list[dict[str, float]]
+    ) -> None:
         """Every required condition must come from somewhere; defaults fill the rest."""
         case_keys = {k for c in cases for k in c}
         for name in self.trim.given:
             var = self.model.condition(name)
             given = name in condition or name in grid
             if var.required and not given and (not cases or any(name not in c for c in cases)):
-                raise self.fail(("grid",), f"missing flight condition {name!r} "
-                                           "(give it in grid, cases or condition)")
+                raise self.fail(
+                    ("grid",),
+                    f"missing flight condition {name!r} (give it in grid, cases or condition)",
+                )
             if var.default is not None and not given and name not in case_keys:
                 condition[name] = float(var.default)
             elif var.default is not None and name in case_keys:
@@ -552,8 +580,10 @@ def _axis_values(value, loc, parse, tree, source, fail) -> np.ndarray:
         else:
             step = parse(span.step, loc + ("step",), False)
             if step == 0.0 or (stop - start) * step < 0.0:
-                raise fail(loc + ("step",), f"expected a step from {span.start!r} towards "
-                                            f"{span.to!r}, found {span.step!r}")
+                raise fail(
+                    loc + ("step",),
+                    f"expected a step from {span.start!r} towards {span.to!r}, found {span.step!r}",
+                )
             count = int(math.floor((stop - start) / step + 1e-9)) + 1
             if count > _MAX_POINTS:
                 raise fail(loc + ("step",), f"expected at most {_MAX_POINTS:,} values")
@@ -608,8 +638,10 @@ def _relative(dist: _Distribution, loc: tuple[Any, ...], fail: Any) -> float | N
 
 def _normal(rng, dist, nominal, rel, num, parse, loc, fail) -> np.ndarray:
     if (dist.std is None) == (rel is None) or dist.low is not None or dist.high is not None:
-        raise fail(loc, "a normal distribution takes exactly one of 'std' and 'rel' "
-                        "(and an optional 'mean')")
+        raise fail(
+            loc,
+            "a normal distribution takes exactly one of 'std' and 'rel' (and an optional 'mean')",
+        )
     std = rel * abs(nominal) if rel is not None else parse(dist.std, loc + ("std",), False)
     if not std > 0:
         raise fail(loc + ("std",), f"expected a positive spread, found {dist.std!r}")
@@ -665,8 +697,18 @@ def _metadata(info: Any) -> list[Any]:
     return found
 
 
-_PROBE = ("length", "mass", "angle", "speed", "angular_rate", "force", "area", "density",
-          "inertia", "time")
+_PROBE = (
+    "length",
+    "mass",
+    "angle",
+    "speed",
+    "angular_rate",
+    "force",
+    "area",
+    "density",
+    "inertia",
+    "time",
+)
 
 
 def _unit_of(check: Any) -> str:
@@ -695,8 +737,10 @@ def _check_plots(plan: Plan, fail) -> None:
         _check_plot_columns(plot, ys, units, loc, fail)
         for name, value in plot.where.items():
             if name not in plan.input_units:
-                raise fail(loc + ("where", name),
-                           f"expected an input column; {suggest(name, list(plan.input_units))}")
+                raise fail(
+                    loc + ("where", name),
+                    f"expected an input column; {suggest(name, list(plan.input_units))}",
+                )
             if not isinstance(value, int | float | str) or isinstance(value, bool):
                 raise fail(loc + ("where", name), f"expected a value, found {value!r}")
         for key, column in (("xunit", plot.x), ("yunit", ys[0] if ys else None)):
@@ -705,8 +749,9 @@ def _check_plots(plan: Plan, fail) -> None:
                 _check_plot_unit(unit, column, units[column], loc + (key,), fail)
 
 
-def _check_plot_columns(plot: PlotSpec, ys: list[Any], units: dict[str, str],
-                        loc: tuple[Any, ...], fail: Any) -> None:
+def _check_plot_columns(
+    plot: PlotSpec, ys: list[Any], units: dict[str, str], loc: tuple[Any, ...], fail: Any
+) -> None:
     cols = list(units)
     if plot.kind == "hist":
         if ys:
@@ -729,7 +774,9 @@ def _check_plot_unit(unit: str, column: str, si: str, loc: tuple[Any, ...], fail
     dims = [d for d, v in DIMENSIONS.items() if v[2] == si and d != "dimensionless"]
     if unit not in UNITS or UNITS[unit][0] not in dims:
         known = [u for u, (d, _) in UNITS.items() if d in dims]
-        raise fail(loc, f"expected a unit for {column} [{si}]"
-                        + (f" ({', '.join(known)})" if known else
-                           " (this column has no other unit)")
-                        + f", found {unit!r}")
+        raise fail(
+            loc,
+            f"expected a unit for {column} [{si}]"
+            + (f" ({', '.join(known)})" if known else " (this column has no other unit)")
+            + f", found {unit!r}",
+        )

@@ -31,8 +31,9 @@ def arrow() -> Any:
         import pyarrow.ipc  # noqa: F401
         import pyarrow.parquet  # noqa: F401
     except ImportError:  # pragma: no cover - depends on the environment
-        raise StudyError("symflight study", "", "needs pyarrow: pip install 'symflight[study]'"
-                         ) from None
+        raise StudyError(
+            "symflight study", "", "needs pyarrow: pip install 'symflight[study]'"
+        ) from None
     return pyarrow
 
 
@@ -118,8 +119,13 @@ class Store:
             if name == "case":
                 typ = pa.string() if case_kind == "str" else pa.int64()
             else:
-                typ = {"int": pa.int64(), "str": pa.string(), "level": pa.int8(),
-                       "bool": pa.bool_(), "float": pa.float64()}[kind]
+                typ = {
+                    "int": pa.int64(),
+                    "str": pa.string(),
+                    "level": pa.int8(),
+                    "bool": pa.bool_(),
+                    "float": pa.float64(),
+                }[kind]
             fields.append(pa.field(name, typ, metadata={"unit": unit}))
         return pa.schema(fields, metadata={"symflight.study": json.dumps(self.meta)})
 
@@ -229,8 +235,9 @@ class Store:
                         if path.suffix == ".parquet":
                             writers.append(pa.parquet.ParquetWriter(stream, schema))
                         else:
-                            opts = pa.csv.WriteOptions(quoting_style="needed",
-                                                       quoting_header="none")
+                            opts = pa.csv.WriteOptions(
+                                quoting_style="needed", quoting_header="none"
+                            )
                             writers.append(pa.csv.CSVWriter(stream, schema, write_options=opts))
                 if not t.schema.equals(schema):
                     t = t.cast(schema)
