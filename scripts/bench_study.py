@@ -212,14 +212,14 @@ def in_process(tmp: Path, repeat: int) -> None:
     bare = bare_newton(
         ctx.model, np.ascontiguousarray(pts["condition"]), np.ascontiguousarray(pts["params"])
     )
-    from symflight.study import eigen
+    from symflight import modal
 
     def one_thread() -> None:  # the eigen-analysis not split across the cores
-        saved, eigen._THREAD_MIN = eigen._THREAD_MIN, 1 << 62
+        saved, modal.THREAD_MIN = modal.THREAD_MIN, 1 << 62
         try:
             target()
         finally:
-            eigen._THREAD_MIN = saved
+            modal.THREAD_MIN = saved
 
     fns = [target, one_thread, target_vm, full, bare]
     for fn in fns:

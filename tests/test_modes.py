@@ -197,6 +197,13 @@ def test_one_labelling_for_one_point_and_for_a_stack():
             if mode is not None:
                 assert mode.eigenvalues == tuple(complex(lam[k, i]) for i in roots)
         assert sum(n.startswith("mode_") for n in found) == whole.unlabelled[k]
+        if k < 20:  # (exact ties between families are broken by their order)
+            continue
+        # the families in another order (fewest states first): the same modes
+        again = {m.name: m for m in sf.modes(_unit_lin(A[k], names), fams[::-1])}
+        assert {n: m.eigenvalues for n, m in again.items()} == {
+            n: m.eigenvalues for n, m in found.items()
+        }
 
 
 def test_families_are_declared_objects():

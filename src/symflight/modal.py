@@ -244,13 +244,15 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
     Returns
     -------
     dict
-        ``wn``, ``zeta``: for a pair with |Im λ| > :data:`IMAG_TOL` |λ| and −Re λ/|λ|;
-        for two real roots of product > 0 √(λ₁λ₂) and −(λ₁ + λ₂)/(2ω_n); for one root
-        |λ| and ∓1.  ``period`` 2π/|Im λ| of a pair.  ``settling_time`` 4.6/|σ| (5 %)
-        and ``time_to_half`` ln 2/|σ| of the slowest root σ if all are stable,
-        ``time_to_double`` ln 2/max Re λ if one grows.  NaN where a figure does not
-        apply.  ``stable`` (all Re λ < 0) and ``oscillatory`` (an |Im λ| > IMAG_TOL)
-        are boolean, False where ``count`` is 0.
+        ``wn``, ``zeta``: for two roots, the first with |Im λ| > :data:`IMAG_TOL` (a pair),
+        |λ| and −Re λ/|λ|; for two real roots of product > 0, √(λ₁λ₂) and
+        −(λ₁ + λ₂)/(2ω_n); for one non-zero root, |Re λ| and ∓1.  ``period`` 2π/|Im λ| of
+        a pair.  ``settling_time`` 4.6/|σ| (5 %) and ``time_to_half`` ln 2/|σ| of the
+        slowest root σ (smallest |Re λ|) if all are stable, ``time_to_double``
+        ln 2/max Re λ if one grows.  NaN where a figure does not apply.  ``stable`` (all
+        Re λ < 0) and ``oscillatory`` (an |Im λ| > IMAG_TOL) are boolean, False where
+        ``count`` is 0.  The numbers are those of :func:`symflight.modes.second_order`
+        (its one-mode case), bit for bit.
     """
     re0, re1, im0 = e0.real, e1.real, e0.imag
     two, has = count == 2, count > 0
@@ -274,7 +276,7 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
             "period": np.where(osc, 2.0 * math.pi / size_im, np.nan),
             "settling_time": np.where(stable, 4.6 / slow, np.nan),
             "time_to_half": np.where(stable, _LN2 / slow, np.nan),
-            # (a root grows, or the slowest: then the largest too)
+            # (where the slowest root grows, the largest Re λ is > 0 too)
             "time_to_double": np.where(has & (top > 0), _LN2 / top, np.nan),
             "stable": stable,
             "oscillatory": has & (big | (two & (np.abs(e1.imag) > IMAG_TOL))),
@@ -365,6 +367,9 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
     inverse = np.argsort(order) if order != sorted(order) else None
+    for a in (capacity, index, inverse, *(rows for _, rows in slots)):
+        if a is not None:
+            a.flags.writeable = False  # (shared by the cache)
     return _Specs(capacity, index, tuple(slots), inverse)
 
 
@@ -644,6 +649,7 @@ def batch_modes(
         ``f.wn`` … ``f.time_to_double``, ``f.stable``, ``f.oscillatory``; and
         ``unlabelled`` (root groups no family took).
     """
+    families = tuple(families)
     N, n = A.shape[0], A.shape[1]
     if N == 0:
         lam, P = np.zeros((0, n), complex), np.zeros((0, n, n))

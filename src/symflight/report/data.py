@@ -39,7 +39,7 @@ from ..flying_qualities import (
 )
 from ..linear import LinearModel, linearize
 from ..model import build_model
-from ..modes import Mode, modes
+from ..modes import Mode, modes, second_order
 from ..records import linearization_record
 from ..simulate import Simulation, simulate
 from ..trim import OperatingPoint, resolve_condition, trim
@@ -248,11 +248,11 @@ def _row(
 
 
 def _second_order(pair: list[float] | None) -> tuple[float | None, float | None]:
-    """ω_n, ζ of a complex pair given as [re, im]; (None, None) if real."""
+    """ω_n, ζ of a complex pair given as [re, im] (:func:`symflight.modes.second_order`)."""
     if pair is None or pair[1] == 0.0:
         return None, None
-    wn = math.hypot(pair[0], pair[1])
-    return wn, -pair[0] / wn
+    figures = second_order([complex(pair[0], pair[1]), complex(pair[0], -pair[1])])
+    return figures["wn"], figures["zeta"]
 
 
 def _approximations(

@@ -5,10 +5,12 @@
 >>> summary = run_study(plan, "out/a310_envelope")          # doctest: +SKIP
 
 Modules: :mod:`.schema` (the file format and the resolved :class:`Plan`),
-:mod:`.batch` (vectorised Newton trim with continuation and IPOPT fallback, exact
-A and B), :mod:`.eigen` (batched modes), :mod:`.levels` (vectorised MIL-F-8785C
-Levels), :mod:`.compute` (one chunk), :mod:`.storage` (atomic files, resume),
-:mod:`.runner` (processes, progress, summary), :mod:`.dask_backend`, :mod:`.plots`.
+:mod:`.batch` (vectorised Newton trim of the model's ``TrimSpec`` with continuation
+and IPOPT fallback, exact A and B), :mod:`.columns` (the table's columns, from the
+model's declaration), :mod:`.compute` (one chunk: the batched modes of
+:mod:`symflight.modal` and the Levels of :func:`symflight.flying_qualities.assess`),
+:mod:`.storage` (atomic files, resume), :mod:`.runner` (processes, progress, summary),
+:mod:`.dask_backend`, :mod:`.plots`.
 """
 
 from .schema import Plan, load_study

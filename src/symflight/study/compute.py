@@ -15,10 +15,10 @@ import numpy as np
 
 from ..eom.spec import ModeFamily
 from ..flying_qualities import assess
+from ..modal import batch_modes
 from ..model import Model, build_model
 from .batch import BatchSolver
 from .columns import Column, columns
-from .eigen import batch_modes
 from .schema import Plan
 
 __all__ = ["Context", "context", "compute_points", "STATUS_OK", "STATUS_FAILED", "NATIVE_FROM"]
