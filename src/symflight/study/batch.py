@@ -222,7 +222,6 @@ class BatchSolver:
             tuple(model.param_names.index(p) for p in spec.bounds_paths(name))
             for name in self.unknowns
         ]
-        self._point = Mapped(problem.point)  # (z, c, p) -> (x, u), the trim's assembly
         self._diverged = np.array([k.diverged for k in problem.spec.unknowns])
         self._guess = np.array([k.guess for k in problem.spec.unknowns])
 
@@ -244,8 +243,9 @@ class BatchSolver:
         si = [model.state_names.index(s) for s in self.states]
         ui = [model.control_names.index(s) for s in self.inputs]
         y = model.outputs(x, u, p)
-        lin = ca.vertcat(ca.vec(A[si, si].T), ca.vec(B[si, ui].T), y)
-        self._sizes = (len(si) ** 2, len(si) * len(ui), y.numel())
+        # with the full x and u of the trim's assembly, so one call gives everything
+        lin = ca.vertcat(ca.vec(A[si, si].T), ca.vec(B[si, ui].T), y, x, u)
+        self._sizes = (len(si) ** 2, len(si) * len(ui), y.numel(), x.numel())
         guess = problem.guess(c, p) if problem.guess is not None else ca.SX(0, 1)
         self._has_guess = problem.guess is not None
         cp = ca.vertcat(c, p)
@@ -280,13 +280,6 @@ class BatchSolver:
         return out[:, :nw], out[:, nw : nw + nl], guess
 
     # ------------------------------------------------------------------ helpers
-    def point_vectors(
-        self, z: np.ndarray, cond: np.ndarray, params: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Full state and control vectors (n, n_x), (n, n_u) of trimmed points."""
-        x, u = self._point(z, cond, params)
-        return x, u
-
     def bounds(self, params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         lo = np.stack([params[:, i] for i, _ in self._bounds], axis=1)
         hi = np.stack([params[:, j] for _, j in self._bounds], axis=1)
@@ -497,16 +490,16 @@ class BatchSolver:
         ``w_linear`` (from :attr:`TrimBatch.w_linear`, the same rows) saves evaluating
         the parametric parts again.
         """
-        x, u = self.point_vectors(z, cond, params)
         if w_linear is None:
             w_linear = self.parametric(cond, params)[1]
         out = self._linear(z, cond, params, w_linear)[0]
-        na, nb, _ = self._sizes
+        na, nb, ny, nx = self._sizes
         ns, ni = len(self.states), len(self.inputs)
+        k = na + nb + ny
         return (
             out[:, :na].reshape(-1, ns, ns),
             out[:, na : na + nb].reshape(-1, ns, ni),
-            out[:, na + nb :],
-            x,
-            u,
+            out[:, na + nb : k],
+            out[:, k : k + nx],
+            out[:, k + nx :],
         )
