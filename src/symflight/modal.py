@@ -40,6 +40,7 @@ __all__ = [
     "IMAG_TOL",
     "THREAD_MIN",
     "FIGURES",
+    "SETTLING",
     "Labels",
     "eigen",
     "eigen_participation",
@@ -57,7 +58,22 @@ IMAG_TOL = 1e-9
 THREAD_MIN = 400
 
 #: the second-order figures of a mode, in output order
-FIGURES = ("wn", "zeta", "period", "settling_time", "time_to_half", "time_to_double")
+FIGURES = (
+    "wn",
+    "zeta",
+    "period",
+    "settling_time",
+    "settling_time_5pct",
+    "settling_time_2pct",
+    "time_to_half",
+    "time_to_double",
+)
+#: ln(1/band): the settling-time factors of the 1 % (the course's 4.6), 5 % and 2 % envelopes
+SETTLING = {
+    "settling_time": 4.6,
+    "settling_time_5pct": math.log(20.0),
+    "settling_time_2pct": math.log(50.0),
+}
 
 _LN2 = math.log(2.0)
 _TINY = np.finfo(float).tiny
@@ -247,7 +263,9 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
         ``wn``, ``zeta``: for two roots, the first with |Im λ| > :data:`IMAG_TOL` (a pair),
         |λ| and −Re λ/|λ|; for two real roots of product > 0, √(λ₁λ₂) and
         −(λ₁ + λ₂)/(2ω_n); for one non-zero root, |Re λ| and ∓1.  ``period`` 2π/|Im λ| of
-        a pair.  ``settling_time`` 4.6/|σ| (5 %) and ``time_to_half`` ln 2/|σ| of the
+        a pair.  ``settling_time`` 4.6/|σ| (the course's figure: the 1 % envelope,
+        ln 100 ≈ 4.6), ``settling_time_5pct`` ln 20/|σ| and ``settling_time_2pct``
+        ln 50/|σ| (the 5 % and 2 % envelopes), and ``time_to_half`` ln 2/|σ|, of the
         slowest root σ (smallest |Re λ|) if all are stable, ``time_to_double``
         ln 2/max Re λ if one grows.  NaN where a figure does not apply.  ``stable`` (all
         Re λ < 0) and ``oscillatory`` (an |Im λ| > IMAG_TOL) are boolean, False where
@@ -274,7 +292,7 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
             "wn": wn,
             "zeta": np.where(real2, -(re0 + re1) / (2.0 * wn), -re0 / wn),  # (−Re λ/|Re λ| = ∓1)
             "period": np.where(osc, 2.0 * math.pi / size_im, np.nan),
-            "settling_time": np.where(stable, 4.6 / slow, np.nan),
+            **{key: np.where(stable, factor / slow, np.nan) for key, factor in SETTLING.items()},
             "time_to_half": np.where(stable, _LN2 / slow, np.nan),
             # (where the slowest root grows, the largest Re λ is > 0 too)
             "time_to_double": np.where(has & (top > 0), _LN2 / top, np.nan),

@@ -57,7 +57,10 @@ class Mode:
     period : float or None
         2π/(ωn√(1−ζ²)) for an oscillation, else None.
     settling_time : float or None
-        4.6/(ζωn) (5 %), from the slowest root for real modes; None if not stable.
+        4.6/(ζωn), the course's figure: the time to settle inside the 1 % envelope
+        (ln 100 ≈ 4.6), from the slowest root for real modes; None if not stable.
+    settling_time_5pct, settling_time_2pct : float or None
+        ln 20/(ζωn) and ln 50/(ζωn): the 5 % and 2 % envelopes.
     time_to_half, time_to_double : float or None
         ln 2/|Re λ| of the slowest root, for a convergent / divergent mode.
     stable, oscillatory : bool
@@ -75,6 +78,8 @@ class Mode:
     zeta: float | None
     period: float | None
     settling_time: float | None
+    settling_time_5pct: float | None
+    settling_time_2pct: float | None
     time_to_half: float | None
     time_to_double: float | None
     stable: bool
@@ -91,6 +96,8 @@ class Mode:
             "zeta": self.zeta,
             "period": self.period,
             "settling_time": self.settling_time,
+            "settling_time_5pct": self.settling_time_5pct,
+            "settling_time_2pct": self.settling_time_2pct,
             "time_to_half": self.time_to_half,
             "time_to_double": self.time_to_double,
             "stable": self.stable,

@@ -330,6 +330,7 @@ def _mode_rows(data: dict[str, Any]) -> tuple[list[tuple[str, ...]], list[str]]:
                 fmt(m["zeta"]),
                 fmt(m["period"]),
                 fmt(m["settling_time"]),
+                fmt(m.get("settling_time_5pct")),
                 half,
                 "yes" if m["stable"] else "NO",
             )
@@ -362,6 +363,7 @@ _MODE_HEADER = (
     "ω_n [rad/s]",
     "ζ",
     "Period T [s]",
+    "t_s (1 %) [s]",
     "t_s (5 %) [s]",
     "t_½ [s]",
     "Stable",
@@ -375,9 +377,11 @@ def _modes(data: dict[str, Any]) -> list[Block]:
         Table(
             _MODE_HEADER,
             tuple(rows),
-            align="lrrrrrrl",
+            align="lrrrrrrrl",
             row_kinds=tuple(kinds),
-            caption="T = 2π/(ω_n√(1−ζ²)); t_s = 4.6/(ζω_n); t_½ = ln 2/|Re λ| "
+            caption="T = 2π/(ω_n√(1−ζ²)); t_s = 4.6/(ζω_n), the course's settling time, is "
+            "the 1 % envelope (ln 100 ≈ 4.6); t_s (5 %) = ln 20/(ζω_n) ≈ 3.0/(ζω_n); "
+            "t_s (2 %) = ln 50/(ζω_n) is in the JSON; t_½ = ln 2/|Re λ| "
             "(t₂, time to double, for a divergent mode).",
         ),
         Heading(3, "Mode shapes", "shapes"),

@@ -44,7 +44,9 @@ MODE_FIGURES: dict[str, tuple[str, str]] = {
     "wn": ("rad/s", r"$\omega_n$"),
     "zeta": ("-", r"$\zeta$"),
     "period": ("s", "period"),
-    "settling_time": ("s", "settling time"),
+    "settling_time": ("s", "settling time (1 %)"),
+    "settling_time_5pct": ("s", "settling time (5 %)"),
+    "settling_time_2pct": ("s", "settling time (2 %)"),
     "time_to_half": ("s", "time to half"),
     "time_to_double": ("s", "time to double"),
 }

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..eom.spec import ModeFamily
 from ..flying_qualities import assess
-from ..modal import batch_modes
+from ..modal import FIGURES, batch_modes
 from ..model import Model, build_model
 from .batch import BatchSolver
 from .columns import Column, columns
@@ -243,16 +243,7 @@ def _mode_columns(
         else:
             out[f"{fam.name}.re1"], out[f"{fam.name}.im1"] = e1.real, e1.imag
             out[f"{fam.name}.re2"], out[f"{fam.name}.im2"] = e2.real, e2.imag
-        for fig in (
-            "wn",
-            "zeta",
-            "period",
-            "settling_time",
-            "time_to_half",
-            "time_to_double",
-            "stable",
-            "oscillatory",
-        ):
+        for fig in (*FIGURES, "stable", "oscillatory"):
             out[f"{fam.name}.{fig}"] = m[f"{fam.name}.{fig}"]
     out["modes.unlabelled"] = m["unlabelled"].astype(float)
     return out
