@@ -257,3 +257,16 @@ def test_state_space_conversions():
     np.testing.assert_allclose(
         np.sort_complex(sys.poles()), np.sort_complex(lin.eigenvalues()), rtol=1e-10
     )
+
+
+def test_settling_times_name_their_envelope():
+    """4.6/(ζω_n) is the 1 % envelope (ln 100); the 5 % and 2 % ones are ln 20 and ln 50."""
+    fig = second_order([complex(-0.5, 2.0), complex(-0.5, -2.0)])
+    assert fig["settling_time"] == pytest.approx(4.6 / 0.5, rel=1e-15)
+    assert fig["settling_time_5pct"] == pytest.approx(math.log(20) / 0.5, rel=1e-15)
+    assert fig["settling_time_2pct"] == pytest.approx(math.log(50) / 0.5, rel=1e-15)
+    assert math.log(100) == pytest.approx(4.6, abs=0.006)  # why 4.6 is the 1 % figure
+    # the envelope e^(σt) really is at 5 % after ln 20/|σ|
+    assert math.exp(-0.5 * fig["settling_time_5pct"]) == pytest.approx(0.05, rel=1e-14)
+    unstable = second_order([complex(0.1, 1.0), complex(0.1, -1.0)])
+    assert unstable["settling_time_5pct"] is None and unstable["settling_time_2pct"] is None
