@@ -124,6 +124,8 @@ def _reference_second_order(eigs):
         out["wn"], out["zeta"] = abs(re[0]), -math.copysign(1.0, re[0])
     if max(re) < 0:
         out["settling_time"] = 4.6 / -slow.real
+        out["settling_time_5pct"] = math.log(20.0) / -slow.real  # (added with issue 9)
+        out["settling_time_2pct"] = math.log(50.0) / -slow.real
         out["time_to_half"] = math.log(2.0) / -slow.real
     elif slow.real > 0 or max(re) > 0:
         out["time_to_double"] = math.log(2.0) / max(re)

@@ -42,9 +42,11 @@ class CompiledTrim:
     x: ca.SX  # the full state assembled from (z, c, p)
     u: ca.SX
     r: ca.SX  # the scaled residual
+    step: ca.SX  # one Newton step and the residual's max-norm: [z - J⁻¹r; max|r|]
     point: ca.Function  # (z, c, p) -> (x, u)
     residual: ca.Function  # (z, c, p) -> r
     guess: ca.Function | None  # (c, p) -> z, if the trim has an estimate of its own
+    newton: ca.Function  # (z, c, p) -> (step, x, u): one Newton step and the point at z
 
     @property
     def unknowns(self) -> tuple[str, ...]:
@@ -97,6 +99,7 @@ def _compile_trim(
         guess = ca.Function(
             "trim_guess", [c, p], [_vector(trim.unknown_names, g)], ["condition", "p"], ["z"]
         )
+    step = ca.vertcat(z - ca.solve(ca.jacobian(r, z), r), ca.mmax(ca.fabs(r)))
     return CompiledTrim(
         spec=trim,
         z=z,
@@ -105,9 +108,13 @@ def _compile_trim(
         x=x,
         u=u,
         r=r,
+        step=step,
         point=ca.Function("point", [z, c, p], [x, u], ["z", "condition", "p"], ["x", "u"]),
         residual=ca.Function("trim_residual", [z, c, p], [r], ["z", "condition", "p"], ["r"]),
         guess=guess,
+        newton=ca.Function(
+            "newton_step", [z, c, p], [step, x, u], ["z", "condition", "p"], ["step", "x", "u"]
+        ),
     )
 
 

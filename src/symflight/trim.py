@@ -63,11 +63,15 @@ class OperatingPoint:
     converged : bool
         Solver success and ``residual <= TRIM_TOLERANCE``.
     status : str
-        IPOPT's return status.
+        IPOPT's return status (``Solve_Succeeded`` also for a Newton solution).
     iterations : int
-        IPOPT iterations.
+        Newton steps or IPOPT iterations.
     solve_time : float
         Wall time of the solve, seconds.
+    trim : str
+        The trim specification solved (``steady``).
+    method : str
+        ``newton`` or ``ipopt``: which solver found it.
     """
 
     model: Model = field(repr=False)
@@ -80,6 +84,7 @@ class OperatingPoint:
     iterations: int
     solve_time: float
     trim: str = "steady"
+    method: str = "ipopt"
 
     @property
     def states(self) -> dict[str, float]:
@@ -106,6 +111,7 @@ class OperatingPoint:
             "status": self.status,
             "iterations": self.iterations,
             "solve_time": self.solve_time,
+            "method": self.method,
         }
 
     def __str__(self) -> str:
@@ -153,6 +159,7 @@ def trim(
     initial: OperatingPoint | Mapping[str, float] | None = None,
     solver_options: Mapping[str, Any] | None = None,
     spec: str | None = None,
+    method: str = "auto",
     **condition_kw: float,
 ) -> OperatingPoint:
     """Find the equilibrium of a trim specification at a flight condition.
@@ -170,6 +177,11 @@ def trim(
         IPOPT/nlpsol options, merged over :data:`DEFAULT_SOLVER_OPTIONS`.
     spec : str, optional
         The model's trim specification (default: its first, steady flight).
+    method : {"auto", "ipopt"}
+        ``auto``: Newton's method on the compiled residual (the studies' step) from the
+        equations of motion's estimate, and IPOPT when Newton does not converge inside
+        the limits (a limit binds) or solver options are given; ``ipopt``: IPOPT only.
+        Both give the same trim (to ~1e-13), status and reasons.
 
     Returns
     -------
@@ -187,13 +199,19 @@ def trim(
     --------
     >>> op = trim(build_model(load_deck("aircraft/a310.yaml")), V=250, H=4000)
     """
+    if method not in METHODS:
+        raise UsageError("method", f"expected one of {', '.join(METHODS)}, found {method!r}")
     problem = model.trim_problem(spec)
     cond = resolve_condition(model, {**(condition or {}), **condition_kw}, problem.spec)
     c = [cond[n] for n in problem.condition_names]
-    options = {**DEFAULT_SOLVER_OPTIONS, **(solver_options or {})}
-    solver = _solver(problem, tuple(sorted(options.items())))
     lo, hi = model.bounds(problem.spec)
     z0 = _initial_guess(model, problem, lo, hi, initial, c)
+    if method == "auto" and solver_options is None:
+        op = _newton(model, problem, cond, z0, (lo, hi))
+        if op is not None:
+            return op
+    options = {**DEFAULT_SOLVER_OPTIONS, **(solver_options or {})}
+    solver = _solver(problem, tuple(sorted(options.items())))
     P = np.concatenate([c, model.param_values])
 
     start = time.perf_counter()
@@ -216,6 +234,54 @@ def trim(
         iterations=int(stats.get("iter_count", 0)),
         solve_time=elapsed,
         trim=problem.spec.name,
+    )
+
+
+#: Newton stops when the scaled residual is below this (the floor is ~1e-16)
+NEWTON_TIGHT = 1e-13
+NEWTON_MAXIT = 30
+METHODS = ("auto", "ipopt")
+
+
+def _newton(
+    model: Model,
+    problem: CompiledTrim,
+    cond: dict[str, float],
+    z0: np.ndarray,
+    bounds: tuple[np.ndarray, np.ndarray],
+) -> OperatingPoint | None:
+    """The trim by Newton's method from ``z0``, or None if it does not converge inside."""
+    start = time.perf_counter()
+    c = [cond[n] for n in problem.condition_names]
+    p, step = model.param_values, problem.newton
+    diverged = np.array([k.diverged for k in problem.spec.unknowns])
+    z, prev, done, k = np.array(z0, dtype=float), math.inf, False, 0
+    for k in range(NEWTON_MAXIT):  # noqa: B007 - k is the number of steps taken
+        out, x, u = step(z, c, p)
+        out = out.full().ravel()
+        r, znew = float(out[-1]), out[:-1]  # (r: the residual's max-norm at z)
+        if r <= NEWTON_TIGHT or (r >= 0.5 * prev and r <= TRIM_TOLERANCE):
+            done = True
+            break
+        if not (np.isfinite(znew).all() and math.isfinite(r)) or (np.abs(znew) > diverged).any():
+            return None
+        z, prev = znew, r
+    lo, hi = bounds
+    if not done or not ((z >= lo - 1e-9) & (z <= hi + 1e-9)).all():
+        return None
+    x, u, residual = x.full().ravel(), u.full().ravel(), r
+    return OperatingPoint(
+        model=model,
+        condition=cond,
+        x=x,
+        u=u,
+        residual=residual,
+        converged=residual <= TRIM_TOLERANCE,
+        status="Solve_Succeeded",
+        iterations=k,
+        solve_time=time.perf_counter() - start,
+        trim=problem.spec.name,
+        method="newton",
     )
 
 

@@ -253,7 +253,8 @@ def _trim(data: dict[str, Any]) -> list[Block]:
     rows.append(("Trim residual (scaled, max-norm)", f"{ts['residual']:.2e}", "–"))
     status = (
         f"Trim {'converged' if ts['converged'] else 'NOT converged'} "
-        f"(IPOPT {ts['status']}, {ts['iterations']} iterations)."
+        f"({'Newton' if ts.get('method') == 'newton' else 'IPOPT'} {ts['status']}, "
+        f"{ts['iterations']} iterations)."
     )
     overrides = data.get("set") or {}
     where = f"Deck {data['deck']}"

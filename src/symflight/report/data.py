@@ -169,7 +169,11 @@ def _trim_summary(op: OperatingPoint) -> dict[str, Any]:
         if name in values:
             out[alias] = values[name]
     out.update(
-        residual=op.residual, converged=op.converged, status=op.status, iterations=op.iterations
+        residual=op.residual,
+        converged=op.converged,
+        status=op.status,
+        iterations=op.iterations,
+        method=op.method,
     )
     return out
 

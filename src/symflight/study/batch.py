@@ -234,9 +234,8 @@ class BatchSolver:
         (common subexpressions shared).
         """
         model = self.model
-        z, c, p, x, u, r = problem.z, problem.c, problem.p, problem.x, problem.u, problem.r
-        J = ca.jacobian(r, z)
-        out = ca.vertcat(z - ca.solve(J, r), ca.mmax(ca.fabs(r)))
+        z, c, p, x, u = problem.z, problem.c, problem.p, problem.x, problem.u
+        out = problem.step  # the Newton step of symflight.trim, on a whole chunk
         # exact A, B (the model's own Jacobian Function, composed) and the outputs, at the
         # trim: the same expressions in (z, c, p)
         A, B = model.jacobians(x, u, p)
