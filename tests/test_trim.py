@@ -134,3 +134,29 @@ def test_trim_guess_is_close(name, condition):
     exact = np.array([op.states["alpha"], op.controls["throttle"], op.controls["elevator"]])
     assert np.abs(guess - exact).max() < 5e-3
     assert op.iterations <= 3
+
+
+@pytest.mark.parametrize(("name", "condition"), CASES)
+def test_newton_first_equals_ipopt(name, condition):
+    """The default trim (Newton's method on the compiled step) is IPOPT's to 1e-12."""
+    model = sf.build_model(sf.load_deck(deck_path(name)))
+    newton = sf.trim(model, condition)
+    ipopt = sf.trim(model, condition, method="ipopt")
+    assert newton.method == "newton" and ipopt.method == "ipopt"
+    assert newton.status == ipopt.status == "Solve_Succeeded"
+    np.testing.assert_allclose(newton.x, ipopt.x, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(newton.u, ipopt.u, rtol=1e-12, atol=1e-14)
+    assert newton.residual <= 1e-13 and newton.iterations <= 4
+    lin_n, lin_i = sf.linearize(newton), sf.linearize(ipopt)
+    np.testing.assert_allclose(lin_n.A, lin_i.A, rtol=1e-9, atol=1e-15)
+
+
+def test_newton_outside_the_limits_falls_back_to_ipopt_with_the_same_reason(a310):
+    with pytest.raises(TrimError) as auto:
+        sf.trim(a310, V=330, H=0)
+    with pytest.raises(TrimError) as ipopt:
+        sf.trim(a310, V=330, H=0, method="ipopt")
+    assert str(auto.value) == str(ipopt.value) == (
+        "no trim at V=330 m/s, H=0 m: needs throttle 1.28 (max 1)")
+    with pytest.raises(UsageError, match="expected one of auto, ipopt, found 'fsolve'"):
+        sf.trim(a310, V=250, H=0, method="fsolve")
