@@ -12,12 +12,21 @@ The pipeline, one small module per stage::
 ['short_period', 'phugoid', 'height']
 """
 
-from .deck import Deck, load_deck
+from __future__ import annotations
+
+import importlib
+import sys
+import types
+from typing import TYPE_CHECKING, Any
+
 from .errors import DeckError, StudyError, SymflightError, TrimError, UsageError
-from .linear import LinearModel, linearize
-from .model import Model, build_model
-from .modes import Mode, modal_response, modes
-from .trim import OperatingPoint, trim
+
+if TYPE_CHECKING:  # (imported on first use: `import symflight` stays cheap)
+    from .deck import Deck, load_deck
+    from .linear import LinearModel, linearize
+    from .model import Model, build_model
+    from .modes import Mode, modal_response, modes
+    from .trim import OperatingPoint, trim
 
 __version__ = "0.1.0"
 
@@ -39,3 +48,49 @@ __all__ = [
     "modes",
     "trim",
 ]
+
+#: public name -> the module that defines it (loaded when the name is first used)
+_LAZY = {
+    "Deck": "deck", "load_deck": "deck",
+    "LinearModel": "linear", "linearize": "linear",
+    "Model": "model", "build_model": "model",
+    "Mode": "modes", "modal_response": "modes", "modes": "modes",
+    "OperatingPoint": "trim", "trim": "trim",
+}  # fmt: skip
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'symflight' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+class _Package(types.ModuleType):
+    """``symflight.trim`` and ``symflight.modes`` are the functions, also once the submodules
+    of the same names are imported (the import system then sets the package attribute)."""
+
+    @property
+    def trim(self) -> Any:
+        from .trim import trim
+
+        return trim
+
+    @trim.setter
+    def trim(self, value: Any) -> None:  # the submodule: sys.modules keeps it
+        pass
+
+    @property
+    def modes(self) -> Any:
+        from .modes import modes
+
+        return modes
+
+    @modes.setter
+    def modes(self, value: Any) -> None:
+        pass
+
+
+sys.modules[__name__].__class__ = _Package
