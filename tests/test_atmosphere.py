@@ -32,10 +32,12 @@ import pytest
 
 from symflight.atmosphere import (
     ALTITUDE_MODES,
+    ALTITUDE_RANGES,
     BASE_PRESSURES,
     EARTH_RADIUS,
     G0,
     GAMMA_AIR,
+    H_MIN,
     H_TOP,
     LAYERS,
     P0,
@@ -43,6 +45,7 @@ from symflight.atmosphere import (
     RHO0,
     T0,
     AtmosphereState,
+    altitude_range,
     geometric_to_geopotential,
     geopotential_to_geometric,
     isa,
@@ -237,6 +240,28 @@ def test_matches_ambiance_dense(altitude):
     for name in FIELDS:
         err = _rel_err(getattr(state, name), ref[name])
         assert err.max() <= AMBIANCE_RTOL[name], (name, float(err.max()), z[err.argmax()])
+
+
+def test_declared_range_is_the_standards_and_matches_ambiance_at_its_bottom():
+    """-5 000 m ... 84 852 m geopotential (-5 ... 86 km geometric), from below sea level.
+
+    ``ambiance`` tabulates the same first layer from -5000 m geopotential (its ``H_min``),
+    so the model is compared with it at the bottom of the range in both modes.
+    """
+    assert H_MIN == -5000.0 == ambiance.CONST.H_min
+    assert altitude_range() == ALTITUDE_RANGES["geopotential"] == (-5000.0, H_TOP)
+    assert altitude_range("geometric") == (-5000.0, 86000.0)
+    assert geometric_to_geopotential(86000.0) == pytest.approx(H_TOP, abs=0.05)
+    for h, mode in ((-5000.0, "geopotential"), (-5000.0, "geometric"), (-2500.0, "geometric")):
+        z = h if mode == "geometric" else geopotential_to_geometric(h)
+        ref = _ambiance(z)
+        state = isa_numeric(h, mode)
+        for name in FIELDS:
+            assert _rel_err(getattr(state, name), ref[name]).max() <= AMBIANCE_RTOL[name]
+    # the first layer below sea level: 320.65 K at -5000 m geopotential (288.15 + 6.5 * 5)
+    assert isa_numeric(-5000.0).temperature == pytest.approx(320.65, abs=1e-12)
+    with pytest.raises(ValueError):
+        altitude_range("pressure")
 
 
 def test_ambiance_speed_of_sound_difference_is_only_the_gas_constant():

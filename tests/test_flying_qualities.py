@@ -933,3 +933,31 @@ def test_registry_drives_everything(monkeypatch):
         fq.evaluate(crit.name, {"zeta": 0.5, "omega_n": 2.0, "ratio": 1.0})
     # the longitudinal criteria are unaffected by the added rows
     assert fq.short_period_damping(0.5, "A").level == 1
+
+
+def test_level_3_rows_as_reviewed_for_issue_9():
+    """Every Level 3 row of the short-period criteria, pinned: a change must be deliberate.
+
+    Reviewed (issue 9, "the Level 3 floors look inconsistent between categories"): the
+    Level 3 CAP minimum equals the Level 2 one in every category; Table IV's Level 3 is
+    zeta_sp >= 0.15 everywhere; the only Level 3 omega_sp floor is Cat C, Classes I, II-C
+    and IV (0.6), kept as it was (see the comment in LIMITS); no Level 3 n_alpha floor.
+    """
+    from symflight.flying_qualities import LIMITS
+
+    rows = sorted(
+        (r.criterion, r.quantity, r.categories, r.classes, r.minimum, r.maximum)
+        for r in LIMITS
+        if r.level == 3 and r.criterion.startswith("short_period")
+    )
+    everyone = tuple(AIRPLANE_CLASSES)
+    assert rows == sorted(
+        [
+            ("short_period_damping", "zeta_sp", ("A", "C"), everyone, 0.15, None),
+            ("short_period_damping", "zeta_sp", ("B",), everyone, 0.15, None),
+            ("short_period_frequency", "CAP", ("A",), everyone, 0.16, None),
+            ("short_period_frequency", "CAP", ("B",), everyone, 0.038, None),
+            ("short_period_frequency", "CAP", ("C",), everyone, 0.096, None),
+            ("short_period_frequency", "omega_sp", ("C",), ("I", "II-C", "IV"), 0.6, None),
+        ]
+    )

@@ -156,7 +156,10 @@ def test_newton_outside_the_limits_falls_back_to_ipopt_with_the_same_reason(a310
         sf.trim(a310, V=330, H=0)
     with pytest.raises(TrimError) as ipopt:
         sf.trim(a310, V=330, H=0, method="ipopt")
-    assert str(auto.value) == str(ipopt.value) == (
-        "no trim at V=330 m/s, H=0 m: needs throttle 1.28 (max 1)")
+    assert (
+        str(auto.value)
+        == str(ipopt.value)
+        == ("no trim at V=330 m/s, H=0 m: needs throttle 1.28 (max 1)")
+    )
     with pytest.raises(UsageError, match="expected one of auto, ipopt, found 'fsolve'"):
         sf.trim(a310, V=250, H=0, method="fsolve")

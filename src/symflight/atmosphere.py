@@ -1,16 +1,20 @@
 """1976 U.S. Standard Atmosphere (ISA) written with CasADi operations.
 
-The model covers the seven layers of the 1976 U.S. Standard Atmosphere from sea
-level up to 84 852 m geopotential altitude (about 86 km geometric). Every
+The model covers the seven layers of the 1976 U.S. Standard Atmosphere from
+-5 000 m up to 84 852 m geopotential altitude (-5 km to 86 km geometric): the
+standard tabulates its first layer (-6.5 K/km) below sea level down to -5 km, and
+this is the range declared valid (:data:`ALTITUDE_RANGES`, :func:`altitude_range`;
+the flight condition ``H`` is checked against it). Every
 operation is a CasADi operation and the layer is selected with
 :func:`casadi.if_else`, so the same code works on CasADi ``SX``/``MX`` symbols
 (derivatives such as ``d rho / dH`` are exact through :func:`casadi.jacobian`)
 and, through a cached :class:`casadi.Function`, on plain floats and NumPy arrays.
 
-Outside the standard range the model is extrapolated:
+Outside the declared range the formulas still evaluate (callers that take a
+flight condition refuse such altitudes):
 
-* below 0 m the first (troposphere) layer is extended with its lapse rate of
-  -6.5 K/km; this is the usual convention and is valid down to -5 km and beyond;
+* below -5 000 m the first (troposphere) layer goes on with its lapse rate of
+  -6.5 K/km;
 * above 84 852 m the last layer (lapse rate -2.0 K/km) is extended. This is not
   part of the standard; the temperature reaches zero near 178 km geopotential,
   beyond which the results are meaningless (NaN).
@@ -46,10 +50,12 @@ import numpy as np
 
 __all__ = [
     "ALTITUDE_MODES",
+    "ALTITUDE_RANGES",
     "BASE_PRESSURES",
     "EARTH_RADIUS",
     "G0",
     "GAMMA_AIR",
+    "H_MIN",
     "H_TOP",
     "LAYERS",
     "M0",
@@ -59,6 +65,7 @@ __all__ = [
     "R_STAR",
     "T0",
     "AtmosphereState",
+    "altitude_range",
     "geometric_to_geopotential",
     "geopotential_to_geometric",
     "isa",
@@ -104,8 +111,20 @@ LAYERS: tuple[tuple[float, float, float], ...] = (
 #: Top of the standard (geopotential altitude [m]); the last layer is extended above it.
 H_TOP: float = 84852.0
 
+#: Bottom of the standard (geopotential altitude [m]): its first layer is tabulated from -5 km.
+H_MIN: float = -5000.0
+
 #: Accepted values of the ``altitude`` argument of :func:`isa` and :func:`isa_numeric`.
 ALTITUDE_MODES: tuple[str, ...] = ("geopotential", "geometric")
+
+#: The valid altitude range [m] in each altitude mode: where the 1976 standard defines the
+#: atmosphere, -5 000 m ... 84 852 m geopotential, and in geometric altitude the standard's
+#: own figures -5 km ... 86 km (3.9 m below and 0.05 m above the geopotential ends, on the
+#: same layer formulas).
+ALTITUDE_RANGES: dict[str, tuple[float, float]] = {
+    "geopotential": (H_MIN, H_TOP),
+    "geometric": (-5000.0, 86000.0),
+}
 
 
 def _layer_temperature(h: Expr, h_b: float, t_b: float, lapse: float) -> Expr:
@@ -208,6 +227,23 @@ def geopotential_to_geometric(h: Expr) -> Expr:
     return EARTH_RADIUS * h / (EARTH_RADIUS - h)
 
 
+def altitude_range(altitude: str = "geopotential") -> tuple[float, float]:
+    """The valid altitude range ``(lowest, highest)`` [m] of the model (:data:`ALTITUDE_RANGES`).
+
+    Parameters
+    ----------
+    altitude : {"geopotential", "geometric"}, optional
+        Kind of altitude. Default ``"geopotential"``.
+
+    Raises
+    ------
+    ValueError
+        If `altitude` is not one of :data:`ALTITUDE_MODES`.
+    """
+    _check_altitude_mode(altitude)
+    return ALTITUDE_RANGES[altitude]
+
+
 def _check_altitude_mode(altitude: object) -> None:
     if not isinstance(altitude, str) or altitude not in ALTITUDE_MODES:
         allowed = ", ".join(repr(m) for m in ALTITUDE_MODES)
@@ -264,9 +300,11 @@ def isa(h: Expr, altitude: str = "geopotential") -> AtmosphereState:
     Notes
     -----
     The layer is selected with :func:`casadi.if_else`; a layer boundary belongs
-    to the layer above it. Below 0 m the first layer is extended, and above
+    to the layer above it. The first layer holds below 0 m (the standard's
+    -5 km to 0 m and, outside the declared range, further down), and above
     84 852 m geopotential the last layer (-2.0 K/km) is extended, which is
     usable until the temperature approaches zero (about 178 km geopotential).
+    :func:`altitude_range` gives the declared valid range.
     """
     _check_altitude_mode(altitude)
     if not isinstance(h, (ca.SX, ca.MX, ca.DM)):

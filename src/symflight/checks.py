@@ -18,14 +18,39 @@ from typing import Any
 import numpy as np
 
 from .deck import load_deck
-from .errors import DeckError
+from .errors import DeckError, UsageError
 from .linear import LinearModel, linearize
 from .model import build_model
 from .modes import modes
 from .records import linearization_record
 from .trim import trim
 
-__all__ = ["Difference", "compare_golden", "fd_jacobians", "fd_check", "rerun_record"]
+__all__ = [
+    "Difference",
+    "compare_golden",
+    "fd_jacobians",
+    "fd_check",
+    "rerun_record",
+    "check_tolerance",
+]
+
+
+def check_tolerance(value: float, option: str, *, zero: bool = False) -> float:
+    """A tolerance as a float: positive and finite (``zero`` allows 0, for an absolute one).
+
+    A NaN tolerance would make every comparison false (``err > nan``: nothing ever
+    fails), an infinite or negative one makes the check meaningless.
+
+    Raises
+    ------
+    UsageError
+        ``--rtol nan: expected a positive finite tolerance, found nan``.
+    """
+    number = float(value)
+    if math.isfinite(number) and (number > 0.0 or (zero and number == 0.0)):
+        return number
+    what = "a non-negative" if zero else "a positive"
+    raise UsageError(f"{option} {value:g}", f"expected {what} finite tolerance, found {value:g}")
 
 
 @dataclass(frozen=True)
@@ -106,6 +131,8 @@ def compare_golden(
     compared : int
         How many entries were compared.
     """
+    rtol = check_tolerance(rtol, "rtol")
+    atol = check_tolerance(atol, "atol", zero=True)
     source = os.fspath(path)
     golden = read_golden(source)
     current = rerun_record(golden, source)
@@ -169,6 +196,8 @@ def fd_check(
     worst : float
         The largest such scaled error found.
     """
+    rtol = check_tolerance(rtol, "rtol")
+    rel_step = check_tolerance(rel_step, "rel_step")
     op = lin.operating_point
     model = op.model
     A_fd, B_fd = fd_jacobians(model, op.x, op.u, rel_step)

@@ -1,10 +1,13 @@
 """Flight conditions: one parser for the command line, the API, reports, studies and plots.
 
 A model declares its condition vocabulary (:class:`~symflight.eom.spec.ConditionVar`:
-name, kind of unit, default, whether it must be positive).  :func:`parse_value`
-turns one value (a number in SI, or text with a unit such as ``"13000 ft"``) into
-SI; :func:`resolve` checks a whole condition against the vocabulary of a trim (no
-unknown names, every required one given, defaults filled in).  Both raise
+name, kind of unit, default, whether it must be positive, its valid range as
+:class:`~symflight.eom.spec.Bounds`).  :func:`parse_value` turns one value (a number
+in SI, or text with a unit such as ``"13000 ft"``) into SI and checks it against the
+range (|γ| < 90°; the altitude inside the atmosphere model, which depends on the
+deck's ``atmosphere.altitude``, passed as ``options``); :func:`resolve` checks a
+whole condition against the vocabulary of a trim (no unknown names, every required
+one given, defaults filled in).  Both raise
 :class:`ConditionError` with the bare message; each caller puts it behind its own
 prefix (``-c H=abc: …``, ``study.yaml:4 grid.V[0]: …``).
 
@@ -14,14 +17,14 @@ Plain Python (no CasADi).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-from .eom.spec import ConditionVar, ModelSpec, TrimSpec
+from .eom.spec import Bounds, ConditionVar, ModelSpec, TrimSpec
 from .units import QuantityError, parse_quantity
 from .yamlio import suggest
 
-__all__ = ["ConditionError", "parse_value", "resolve", "check_name"]
+__all__ = ["ConditionError", "Options", "parse_value", "resolve", "check_name"]
 
 
 class ConditionError(ValueError):
@@ -34,19 +37,75 @@ class ConditionError(ValueError):
         self.missing = missing
 
 
+#: the structural deck options a range may depend on: a mapping, or the (key, value)
+#: pairs of :attr:`symflight.model.Model.options`
+Options = Mapping[str, Any] | Iterable[tuple[str, Any]] | None
+
+
 def _found(value: Any, var: ConditionVar, number: float) -> str:
     if isinstance(value, str):
         return repr(value)
     return f"{number:g} {var.unit}" if var.unit != "-" else f"{number:g}"
 
 
-def parse_value(var: ConditionVar, value: Any) -> float:
+def _shown(var: ConditionVar, number: float) -> str:
+    """A value as people read it: angles in degrees, the rest in SI."""
+    if var.unit == "rad":
+        return f"{math.degrees(number):.4g} deg"
+    return f"{number:g} {var.unit}" if var.unit != "-" else f"{number:g}"
+
+
+def _found_in_range(value: Any, var: ConditionVar, number: float) -> str:
+    """``'3.2' (183.3 deg)``: as given, and as read when that says more."""
+    shown = _shown(var, number)
+    if isinstance(value, str):
+        try:
+            bare = float(value) == number
+        except ValueError:
+            bare = False
+        return repr(value) if bare and var.unit != "rad" else f"{value!r} ({shown})"
+    if var.unit == "rad":
+        return f"{number:g} rad ({shown})"
+    return shown
+
+
+def _expected(var: ConditionVar, bounds: Bounds) -> str:
+    """``an altitude H from -5000 m to 84852 m (the 1976 standard atmosphere …)``."""
+    if bounds.text:
+        what = bounds.text
+    else:
+        lo = None if bounds.minimum is None else _shown(var, bounds.minimum)
+        hi = None if bounds.maximum is None else _shown(var, bounds.maximum)
+        if lo is not None and hi is not None:
+            what = f"strictly between {lo} and {hi}" if bounds.exclusive else f"from {lo} to {hi}"
+        elif lo is not None:
+            what = f"{'>' if bounds.exclusive else '>='} {lo}"
+        else:
+            what = f"{'<' if bounds.exclusive else '<='} {hi}"
+    article = "an" if var.label[:1].lower() in "aeiou" else "a"
+    note = f" ({bounds.note})" if bounds.note else ""
+    return f"{article} {var.label} {var.name} {what}{note}"
+
+
+def parse_value(var: ConditionVar, value: Any, options: Options = None) -> float:
     """One condition value in SI (``"13000 ft"`` -> 3962.4; a bare number is SI).
+
+    Parameters
+    ----------
+    var : ConditionVar
+        The declaration of the value.
+    value : float or str
+        A number in SI, or text with a unit.
+    options : mapping or pairs, optional
+        The deck's structural options (``Model.options``: ``altitude`` geopotential or
+        geometric) that its declared range may depend on; default the model's defaults.
 
     Raises
     ------
     ConditionError
-        Not a quantity of the right kind, not finite, or not positive where it must be.
+        Not a quantity of the right kind, not finite, not positive where it must be, or
+        outside its declared range (``expected a flight-path angle gamma with
+        |gamma| < 90 deg, found '3.2' (183.3 deg)``).
     """
     try:
         number = parse_quantity(value, var.dimension)
@@ -57,6 +116,10 @@ def parse_value(var: ConditionVar, value: Any) -> float:
     if var.positive and number <= 0.0:
         found = _found(value, var, number)
         raise ConditionError(var.name, f"expected a positive {var.label} {var.name}, found {found}")
+    bounds = var.bounds_for(dict(options or {}))
+    if bounds is not None and not bounds.contains(number):
+        found = _found_in_range(value, var, number)
+        raise ConditionError(var.name, f"expected {_expected(var, bounds)}, found {found}")
     return number
 
 
@@ -69,7 +132,10 @@ def check_name(spec: ModelSpec, name: str, allowed: Sequence[str] | None = None)
 
 
 def resolve(
-    spec: ModelSpec, values: Mapping[str, Any], trim: TrimSpec | None = None
+    spec: ModelSpec,
+    values: Mapping[str, Any],
+    trim: TrimSpec | None = None,
+    options: Options = None,
 ) -> dict[str, float]:
     """A whole condition for a trim, in SI, in the trim's order, defaults filled in.
 
@@ -81,6 +147,9 @@ def resolve(
         ``{name: value}``, values in SI or as text with units.
     trim : TrimSpec, optional
         The trim the condition is for (default: the model's first).
+    options : mapping or pairs, optional
+        The deck's structural options (``Model.options``), for the ranges that depend
+        on them (see :func:`parse_value`).
 
     Raises
     ------
@@ -94,7 +163,7 @@ def resolve(
     for name in trim.given:
         var = spec.condition(name)
         if name in values:
-            out[name] = parse_value(var, values[name])
+            out[name] = parse_value(var, values[name], options)
         elif var.default is not None:
             out[name] = float(var.default)
         else:

@@ -3,6 +3,12 @@
 Plain Python (no CasADi).  The schema below *is* the deck format; the README
 documents it with the A310 as the example.  Every numeric value is converted to
 SI units and radians here, once.  A deck holds no flight condition.
+
+Each field checks itself (a finite number; positive where declared with
+:func:`Positive`); the conditions between values (inertia triangle inequalities,
+min < max, reverse thrust) are :data:`symflight.plausibility.RELATIONS`, checked
+after the schema for the file and for ``--set`` alike; legal but implausible values
+are :attr:`Deck.warnings` (one line each, the run goes on).
 """
 
 from __future__ import annotations
@@ -11,6 +17,7 @@ import copy
 import functools
 import math
 import os
+import typing
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Annotated, Any
@@ -18,33 +25,73 @@ from typing import Annotated, Any
 from pydantic import Field, PlainValidator, model_validator
 
 from .errors import DeckError
-from .schema import Choice, Quantity, Strict, leaf_paths, validate_tree
+from .plausibility import implausible, order_message, violations
+from .schema import Choice, Quantity, Strict, leaf_paths, model_of, validate_tree
 from .units import parse_quantity
-from .yamlio import load_yaml, suggest
+from .yamlio import line_of, load_yaml, suggest
 
-__all__ = ["Deck", "DeckSpec", "load_deck", "DECK_PATHS"]
+__all__ = [
+    "Deck",
+    "DeckSpec",
+    "load_deck",
+    "deck_warnings",
+    "leaf_valid",
+    "Positive",
+    "DECK_PATHS",
+    "POSITIVE_PATHS",
+]
 
 Number = Quantity("dimensionless")
 Derivative = Quantity("dimensionless")  # per radian; "0.087 /deg" is accepted too
+
+
+class _PositiveMark:
+    """Metadata of a :func:`Positive` field (read by :func:`leaf_valid`)."""
+
+
+_POSITIVE = _PositiveMark()
+
+
+def Positive(dimension: str) -> Any:  # noqa: N802
+    """A quantity that must be finite and > 0 (mass, inertia, area, length, thrust ...)."""
+    return Annotated[Quantity(dimension, positive=True), _POSITIVE]
+
+
+def _flag(value: Any) -> bool:
+    """``true``/``false`` (also as text, for ``--set``)."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, str) and value.strip().lower() in ("true", "false"):
+        return value.strip().lower() == "true"
+    if isinstance(value, Mapping):
+        found = "a mapping"
+    elif isinstance(value, list):
+        found = "a list"
+    else:
+        found = "nothing" if value is None else repr(value)[:60]
+    raise ValueError(f"expected true or false, found {found}")
+
+
+Flag = Annotated[bool, PlainValidator(_flag)]
 
 
 # --------------------------------------------------------------------------- mass, geometry
 class Mass(Strict):
     """``mass``: mass and inertia (body axes; Ixx, Izz, Ixz for the 6-DOF model)."""
 
-    m: Quantity("mass", positive=True)
-    Iyy: Quantity("inertia", positive=True)
-    Ixx: Quantity("inertia", positive=True) | None = None
-    Izz: Quantity("inertia", positive=True) | None = None
+    m: Positive("mass")
+    Iyy: Positive("inertia")
+    Ixx: Positive("inertia") | None = None
+    Izz: Positive("inertia") | None = None
     Ixz: Quantity("inertia") | None = None
 
 
 class Geometry(Strict):
     """``geometry``: reference area, mean aerodynamic chord, span."""
 
-    S: Quantity("area", positive=True)
-    c: Quantity("length", positive=True)
-    b: Quantity("length", positive=True) | None = None
+    S: Positive("area")
+    c: Positive("length")
+    b: Positive("length") | None = None
 
 
 # --------------------------------------------------------------------------- aerodynamics
@@ -119,16 +166,21 @@ class Aero(Strict):
 
 # --------------------------------------------------------------------------- propulsion
 class Propulsion(Strict):
-    """``propulsion``: T = throttle·T_max·(ρ/rho_0)^n_rho·(V/V_0)^n_V, inclined alpha_F."""
+    """``propulsion``: T = throttle·T_max·(ρ/rho_0)^n_rho·(V/V_0)^n_V, inclined alpha_F.
 
-    T_max: Quantity("force", positive=True)
-    rho_0: Quantity("density", positive=True) = 1.225
-    V_0: Quantity("speed", positive=True)
+    ``reverse: true`` declares reverse thrust: only then may ``controls.throttle.min``
+    be below 0 (a negative throttle is a negative thrust).
+    """
+
+    T_max: Positive("force")
+    rho_0: Positive("density") = 1.225
+    V_0: Positive("speed")
     n_V: Number
     n_rho: Number
     alpha_F: Quantity("angle") = 0.0
     x_F: Quantity("length") = 0.0
     z_F: Quantity("length") = 0.0
+    reverse: Flag = False
 
 
 # --------------------------------------------------------------------------- limits
@@ -139,13 +191,8 @@ def _range(name: str, dimension: str, lo: float, hi: float, doc: str) -> type[St
 
         @model_validator(mode="after")
         def _ordered(self) -> Range:
-            if not self.min < self.max:
-                unit = " deg" if dimension == "angle" else ""
-                scale = 180.0 / math.pi if dimension == "angle" else 1.0
-                raise ValueError(
-                    f"expected min < max, found min {self.min * scale:.6g}{unit}"
-                    f" >= max {self.max * scale:.6g}{unit}"
-                )
+            if not self.min < self.max:  # also a RELATION, for the values of a study
+                raise ValueError(order_message(self.min, self.max, dimension))
             return self
 
     Range.__doc__ = doc
@@ -215,6 +262,63 @@ class DeckSpec(Strict):
 DECK_PATHS: tuple[str, ...] = tuple(leaf_paths(DeckSpec))
 
 
+def _positive_paths(model: Any, prefix: str = "") -> list[str]:
+    out = []
+    for name, info in model.model_fields.items():
+        path = f"{prefix}{info.alias or name}"
+        sub = model_of(info.annotation)
+        if sub is not None:
+            out.extend(_positive_paths(sub, path + "."))
+        elif _POSITIVE in [*info.metadata, *_metadata(info.annotation)]:
+            out.append(path)
+    return out
+
+
+def _metadata(annotation: Any) -> list[Any]:
+    found = list(getattr(annotation, "__metadata__", ()))
+    for arg in typing.get_args(annotation):
+        found.extend(_metadata(arg))
+    return found
+
+
+#: the deck paths whose values must be > 0 (the :func:`Positive` fields)
+POSITIVE_PATHS: frozenset[str] = frozenset(_positive_paths(DeckSpec))
+
+
+def leaf_valid(path: str, values: Any) -> Any:
+    """Which of ``values`` (SI, a float or an array) the field ``path`` accepts (vectorised).
+
+    The same rules as the schema's field (finite; > 0 for :data:`POSITIVE_PATHS`), for
+    values that did not come through it, such as a study's random draws.
+    """
+    import numpy as np
+
+    values = np.asarray(values, dtype=float)
+    ok = np.isfinite(values)
+    if path in POSITIVE_PATHS:
+        ok &= values > 0.0
+    return ok
+
+
+def _check_relations(spec: DeckSpec, tree: Any, source: str, where: Mapping[str, str]) -> None:
+    """Raise the first failed :data:`~symflight.plausibility.RELATIONS` as a DeckError."""
+    values = _flatten(spec.model_dump(by_alias=True))
+    for relation, _ in violations(values):
+        message = relation.message(values)
+        named = [p for p in (relation.key, *relation.paths, *relation.flags) if p in where]
+        if named:  # a value from --set (or a study's set) is involved: name it
+            raise DeckError(where[named[0]], named[0], message)
+        loc = tuple(relation.key.split("."))
+        raise DeckError(source, relation.key, message, line_of(tree, loc) if tree else None)
+
+
+def _validate(tree: Any, source: str, where: Mapping[str, str] | None = None) -> DeckSpec:
+    """The schema, then the relations between values."""
+    spec = validate_tree(DeckSpec, tree, source, overrides=where)
+    _check_relations(spec, tree, source, where or {})
+    return spec
+
+
 def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, value in tree.items():
@@ -269,6 +373,26 @@ class Deck:
             if isinstance(v, float | int) and not isinstance(v, bool)
         }
 
+    @property
+    def options(self) -> tuple[tuple[str, str], ...]:
+        """The structural choices settled at load, as ``(key, value)`` pairs.
+
+        ``altitude`` (geopotential or geometric), ``rate_length`` (c or b), ``rate_speed``
+        (reference or airspeed): what a flight condition's range may depend on
+        (:func:`symflight.conditions.resolve`), and what the compiled model is keyed on.
+        """
+        speed = self.spec.aero.rates.speed
+        return (
+            ("altitude", self.spec.atmosphere.altitude),
+            ("rate_length", self.spec.aero.rates.length),
+            ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
+        )
+
+    @functools.cached_property
+    def warnings(self) -> list[str]:
+        """Legal but implausible values, one line each (:func:`deck_warnings`)."""
+        return deck_warnings(self)
+
     def __getitem__(self, path: str) -> Any:
         values = self.values
         if path not in values:
@@ -304,7 +428,7 @@ class Deck:
             node[parts[-1]] = value
             merged[path] = value
         where = {p: source for p in overrides}
-        spec = validate_tree(DeckSpec, tree, self.source, overrides=where)
+        spec = _validate(tree, self.source, where)
         return Deck(self.source, spec, merged, tree)
 
     def to_dict(self) -> dict[str, Any]:
@@ -370,7 +494,26 @@ def load_deck(
     """
     source = os.fspath(path)
     tree = load_yaml(source)
-    spec = validate_tree(DeckSpec, tree, source)
+    spec = _validate(tree, source)
     deck = Deck(source, spec, {}, tree)
     overrides = dict(overrides)
     return deck.with_overrides(overrides) if overrides else deck
+
+
+def deck_warnings(deck: Deck) -> list[str]:
+    """Legal but implausible values of a deck, one line each, naming file, line and key.
+
+    ``aircraft/x.yaml:21 aero.CL.alpha: lift slope C_Lα = -4.982 /rad is not positive: …``;
+    a value that came from ``--set`` names ``--set`` instead of the file.  The checks are
+    :func:`symflight.plausibility.implausible` (C_Lα <= 0, k2 < 0, C_D0 < 0, C_mα >= 0,
+    magnitudes far outside anything that flies, angles beyond 90°).  Empty for the
+    shipped decks.  The command line prints them on stderr; they never fail a run.
+    """
+    out = []
+    for path, message in implausible(deck.values):
+        if path in deck.overrides:
+            out.append(str(DeckError("--set", path, message)))
+            continue
+        line = line_of(deck.tree, tuple(path.split("."))) if deck.tree is not None else None
+        out.append(str(DeckError(deck.source, path, message, line)))
+    return out

@@ -215,14 +215,25 @@ _SPF_C = {**_SPF, "source": "Figure 3", "categories": ("C",)}
 _PH = {"criterion": "phugoid_damping", "paragraph": "3.2.1.2", "source": "3.2.1.2"}
 
 LIMITS: tuple[Limit, ...] = (
-    # 3.2.2.1.2 Short-period damping, Table IV.
+    # 3.2.2.1.2 Short-period damping, Table IV.  Level 3 is zeta_sp >= 0.15 in every
+    # category, with no maximum; Table IV's note that lets the procuring activity accept
+    # less above 20 000 ft is not modelled (reviewed for issue 9).
     Limit(**_SPD, level=1, minimum=0.35, maximum=1.30, categories=_AC),
     Limit(**_SPD, level=2, minimum=0.25, maximum=2.00, categories=_AC),
     Limit(**_SPD, level=3, minimum=0.15, maximum=None, categories=_AC),
     Limit(**_SPD, level=1, minimum=0.30, maximum=2.00, categories=("B",)),
     Limit(**_SPD, level=2, minimum=0.20, maximum=2.00, categories=("B",)),
     Limit(**_SPD, level=3, minimum=0.15, maximum=None, categories=("B",)),
-    # 3.2.2.1.1 Short-period frequency and acceleration sensitivity, Cat A (Figure 1).
+    # 3.2.2.1.1 Short-period frequency and acceleration sensitivity (Figures 1-3).  The
+    # Level 3 rows, reviewed for issue 9 ("the Level 3 floors look inconsistent between
+    # categories"): in every category the Level 3 CAP minimum is the Level 2 one (0.16,
+    # 0.038, 0.096; the lower CAP boundary of each figure taken for both Levels), with no
+    # maximum; only Cat C, Classes I, II-C and IV has a Level 3 omega_sp floor (0.6, its
+    # Level 2 value), while Cat A (Level 2 omega_sp >= 0.6) and Cat C, Classes II-L and III
+    # (Level 2 omega_sp >= 0.4) have none, and no category has a Level 3 n_alpha floor.
+    # That one row could not be confirmed against the text of Figure 3 here, so it is kept
+    # as it was.
+    # Cat A (Figure 1).
     Limit(**_SPF_A, quantity="CAP", level=1, minimum=0.28, maximum=3.6),
     Limit(**_SPF_A, quantity="CAP", level=2, minimum=0.16, maximum=10.0),
     Limit(**_SPF_A, quantity="CAP", level=3, minimum=0.16, maximum=None),

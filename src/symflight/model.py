@@ -291,12 +291,7 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
     for path in spec.requires:
         if path not in numbers:
             raise DeckError(deck.source, path, f"missing required key (the {name} model needs it)")
-    speed = deck.spec.aero.rates.speed
-    options = (
-        ("altitude", deck.spec.atmosphere.altitude),
-        ("rate_length", deck.spec.aero.rates.length),
-        ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
-    )
+    options = deck.options
     param_names = tuple(numbers)
     compiled = _compile(spec.name, options, param_names)
     return Model(

@@ -19,7 +19,18 @@ A310 at 250 m/s and 4000 m (phugoid period 112.5 s) this gives 400 s.
 
 The grid is fine over the fast modes' transient (:func:`short_window`, e.g. 15 s
 for the A310's short period, 300 intervals) and coarser after it (1200 intervals),
-so the short period is resolved without thousands of output points.
+so the short period is resolved without thousands of output points.  A run is at
+most :data:`MAX_DURATION` (1e5 s, about 28 h; the default rule is capped there too),
+so that no input makes the integration run unbounded.
+
+Limits (:func:`check_limits`): a held control (trim + step) must stay within the
+deck's ``controls.<name>.min/max`` (a throttle step to 500 % is refused), and the
+initial state (trim + perturbation) within the deck's ``limits.<name>.min/max``
+(α within ``limits.alpha``) and within the model's flight-condition ranges (V > 0,
+|γ| < 90°, H inside the atmosphere model).  Both are errors: the deck's data are
+declared for that range only.  Where the response itself leaves ``limits.<name>``
+later in the run, :func:`limit_excursions` says so (the command line prints it as a
+warning; the run stands).
 """
 
 from __future__ import annotations
@@ -40,6 +51,9 @@ __all__ = [
     "Simulation",
     "SimulationError",
     "simulate",
+    "check_limits",
+    "limit_excursions",
+    "MAX_DURATION",
     "default_duration",
     "short_window",
     "time_grid",
@@ -51,6 +65,10 @@ __all__ = [
 INTEGRATOR_OPTIONS: dict[str, Any] = {"abstol": 1e-10, "reltol": 1e-10, "max_num_steps": 100000}
 
 _NICE = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
+
+#: the longest run (s): 1e5 s (27.8 h), some 900 phugoid periods of the A310, in about a
+#: second; CVODES' work grows with the length, so a longer request is refused
+MAX_DURATION = 1e5
 
 
 class SimulationError(SymflightError):
@@ -87,7 +105,7 @@ def default_duration(mode_list: Sequence[Mode]) -> float:
     doubles = [m.time_to_double for m in mode_list if m.time_to_double]
     if doubles:
         raw = min(raw, 5.0 * min(doubles))
-    return nice_ceil(raw)
+    return min(nice_ceil(raw), MAX_DURATION)
 
 
 def short_window(mode_list: Sequence[Mode], duration: float) -> float:
@@ -112,14 +130,29 @@ def short_window(mode_list: Sequence[Mode], duration: float) -> float:
 def time_grid(
     duration: float, fine_until: float | None = None, fine: int = 300, coarse: int = 1200
 ) -> np.ndarray:
-    """Output times: ``fine`` intervals up to ``fine_until``, ``coarse`` intervals after it."""
+    """Output times: ``fine`` intervals up to ``fine_until``, ``coarse`` intervals after it.
+
+    Raises
+    ------
+    UsageError
+        ``duration`` not positive and finite, or beyond :data:`MAX_DURATION`.
+    """
     if not duration > 0 or not math.isfinite(duration):
         raise UsageError("--duration", f"expected a positive duration, found {duration!r} s")
+    if duration > MAX_DURATION:
+        raise UsageError("--duration", duration_message(duration))
     if fine_until is None or fine_until >= duration * (1 - 1e-12):
         return np.linspace(0.0, duration, fine + coarse + 1)
     first = np.linspace(0.0, fine_until, fine + 1)
     second = np.linspace(fine_until, duration, coarse + 1)[1:]
     return np.concatenate([first, second])
+
+
+def duration_message(duration: float) -> str:
+    """``expected at most 100000 s (27.8 h), found 1e+09 s``."""
+    return (
+        f"expected at most {MAX_DURATION:g} s ({MAX_DURATION / 3600:.3g} h), found {duration:g} s"
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -262,6 +295,109 @@ def _check_names(
     return out
 
 
+def _shown(signal: Any, value: float) -> str:
+    """A value as people read it (``580.3 %``, ``23.1 deg``)."""
+    return f"{signal.shown(value):.4g} {signal.shown_unit}".rstrip(" -")
+
+
+def _deck_range(op: OperatingPoint, name: str) -> tuple[str, float | None, float | None]:
+    """``(deck section, min, max)`` of a control (``controls.<name>``) or state (``limits``)."""
+    lo_path, hi_path = op.model.spec.bounds_paths(name)
+    numbers = op.model.deck.numbers
+    return lo_path.rsplit(".", 1)[0], numbers.get(lo_path), numbers.get(hi_path)
+
+
+def _outside(value: float, lo: float | None, hi: float | None) -> bool:
+    return (lo is not None and value < lo) or (hi is not None and value > hi)
+
+
+def _range_text(signal: Any, lo: float | None, hi: float | None) -> str:
+    ends = (
+        "-inf" if lo is None else _shown(signal, lo),
+        "inf" if hi is None else _shown(signal, hi),
+    )
+    return f"{ends[0]} to {ends[1]}"
+
+
+def check_limits(
+    op: OperatingPoint,
+    perturbation: Mapping[str, float],
+    steps: Mapping[str, float],
+    written: Mapping[str, str] | None = None,
+) -> None:
+    """Refuse a held control outside the deck's limits, or an initial state outside its ranges.
+
+    Parameters
+    ----------
+    op : OperatingPoint
+        The trim.
+    perturbation, steps : mapping
+        ``{state: δ}`` and ``{control: δ}`` in SI.
+    written : mapping, optional
+        ``{name: option as written}`` (``--step throttle=500%``) for the messages;
+        default ``--step <name>`` / ``--perturb <name>``.
+
+    Raises
+    ------
+    UsageError
+        ``--step throttle=500%: the held throttle 580.3 % is outside controls.throttle
+        (0 % to 100 %): trim 80.35 % + step 500 %``, and the like.
+    """
+    from .conditions import ConditionError, parse_value
+
+    spec, written = op.model.spec, written or {}
+    for name, delta in steps.items():
+        signal, trim_value = spec.signal(name), op.controls[name]
+        section, lo, hi = _deck_range(op, name)
+        if _outside(trim_value + delta, lo, hi):
+            raise UsageError(
+                written.get(name, f"--step {name}"),
+                f"the held {name} {_shown(signal, trim_value + delta)} is outside {section} "
+                f"({_range_text(signal, lo, hi)}): trim {_shown(signal, trim_value)} + step "
+                f"{_shown(signal, delta)}",
+            )
+    for name, delta in perturbation.items():
+        signal, trim_value = spec.signal(name), op.states[name]
+        option = written.get(name, f"--perturb {name}")
+        how = f"trim {_shown(signal, trim_value)} + perturbation {_shown(signal, delta)}"
+        section, lo, hi = _deck_range(op, name)
+        if _outside(trim_value + delta, lo, hi):
+            raise UsageError(
+                option,
+                f"the initial {name} {_shown(signal, trim_value + delta)} is outside {section} "
+                f"({_range_text(signal, lo, hi)}): {how}",
+            )
+        if name in spec.condition_names:
+            try:
+                parse_value(spec.condition(name), trim_value + delta, op.model.options)
+            except ConditionError as exc:
+                raise UsageError(option, f"{how}: {exc.message}") from None
+
+
+def limit_excursions(sim: Simulation, op: OperatingPoint) -> list[str]:
+    """Where the nonlinear response leaves the deck's ``limits.<state>`` range, one line each.
+
+    ``alpha passes limits.alpha max 20 deg at t = 0.84 s (up to 23.1 deg)``: the response
+    is computed on with the deck's data; the command line prints it as a warning.
+    """
+    out = []
+    for j, name in enumerate(sim.state_names):
+        section, lo, hi = _deck_range(op, name)
+        x = sim.nonlinear[:, j]
+        signal = op.model.spec.signal(name)
+        for side, bound, beyond, extreme in (
+            ("max", hi, x > (hi if hi is not None else np.inf), np.max(x)),
+            ("min", lo, x < (lo if lo is not None else -np.inf), np.min(x)),
+        ):
+            if bound is not None and beyond.any():
+                first = float(sim.t[int(np.argmax(beyond))])
+                out.append(
+                    f"{name} passes {section} {side} {_shown(signal, bound)} at t = {first:.4g} s"
+                    f" (up to {_shown(signal, float(extreme))})"
+                )
+    return out
+
+
 def simulate(
     op: OperatingPoint,
     perturbation: Mapping[str, float] | None = None,
@@ -299,7 +435,9 @@ def simulate(
     Raises
     ------
     UsageError
-        An unknown state or control, a non-finite value, a non-positive duration.
+        An unknown state or control, a non-finite value, a duration not positive or
+        beyond :data:`MAX_DURATION`, a held control outside the deck's limits or an
+        initial state outside its ranges (:func:`check_limits`).
     SimulationError
         The integrator failed.
     """
@@ -310,6 +448,7 @@ def simulate(
     names = lin.state_names
     pert = _check_names(dict(perturbation or {}), names, "--perturb", "state")
     step = _check_names(dict(steps or {}), lin.input_names, "--step", "control")
+    check_limits(op, pert, step)
     if t is None:
         mode_list = modes(lin) if mode_list is None else mode_list
         if duration is None:

@@ -147,7 +147,7 @@ def resolve_condition(
         ``condition: unknown condition 'Vel'; did you mean 'V'?`` and the like.
     """
     try:
-        return resolve(model.spec, condition, spec)
+        return resolve(model.spec, condition, spec, model.options)
     except ConditionError as exc:
         raise UsageError("condition", exc.message) from None
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..checks import compare_golden, difference_table, fd_check
+from ..checks import check_tolerance, compare_golden, difference_table, fd_check
 from ..errors import UsageError
 from ..linear import linearize
 from .common import add_common_flags, add_condition_arguments, load_and_trim
@@ -30,19 +30,22 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--rtol",
         type=float,
         default=None,
-        help="relative tolerance (default 1e-9 golden, 1e-6 with --fd)",
+        help="relative tolerance, a positive finite number (default 1e-9 golden, 1e-6 with --fd)",
     )
     parser.add_argument(
         "--atol",
         type=float,
         default=1e-12,
-        help="absolute tolerance of the golden check (default 1e-12)",
+        help="absolute tolerance of the golden check, >= 0 (default 1e-12)",
     )
     add_common_flags(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.rtol is not None:
+        check_tolerance(args.rtol, "--rtol")
+    check_tolerance(args.atol, "--atol", zero=True)
     if args.fd:
         args.deck = args.target
         op, _ = load_and_trim(args)

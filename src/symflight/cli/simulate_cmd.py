@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import sys
 from collections.abc import Sequence
 
 from ..errors import UsageError
@@ -82,7 +83,15 @@ def parse_values(
 
 
 def parse_duration(text: str | None) -> float | None:
-    """``"400"``/``"7min"`` -> seconds (None if not given); UsageError if not positive."""
+    """``"400"``/``"7min"`` -> seconds (None if not given).
+
+    Raises
+    ------
+    UsageError
+        Not a time, not positive and finite, or beyond ``MAX_DURATION`` (1e5 s).
+    """
+    from ..simulate import MAX_DURATION, duration_message
+
     if text is None:
         return None
     try:
@@ -91,18 +100,15 @@ def parse_duration(text: str | None) -> float | None:
         raise UsageError(f"--duration {text}", str(exc)) from None
     if not (math.isfinite(value) and value > 0):
         raise UsageError(f"--duration {text}", "expected a positive, finite time")
+    if value > MAX_DURATION:
+        raise UsageError(f"--duration {text}", duration_message(value))
     return value
 
 
-def run(args: argparse.Namespace) -> int:
-    from ..linear import linearize
-    from ..modes import modes
-    from ..report.data import slugify
-    from ..simulate import simulate
+def _inputs(args: argparse.Namespace, op, lin) -> tuple[dict[str, float], dict[str, float]]:
+    """The ``--perturb`` and ``--step`` values (SI), checked against the deck's limits."""
+    from ..simulate import check_limits
 
-    duration = parse_duration(args.duration)
-    op, _ = load_and_trim(args)
-    lin = linearize(op)
     perturb = parse_values(args.perturb, lin.state_names, lin.state_units, "--perturb", "state")
     steps = parse_values(args.step, lin.input_names, lin.input_units, "--step", "control")
     if not perturb and not steps:
@@ -110,8 +116,28 @@ def run(args: argparse.Namespace) -> int:
             "--perturb/--step",
             "nothing to simulate; give e.g. --perturb alpha=2deg or --step elevator=-1deg",
         )
+    written = {}
+    for option, items in (("--perturb", args.perturb), ("--step", args.step)):
+        for name, text in parse_assignments(items, option).items():
+            written[name] = f"{option} {name}={text}"
+    check_limits(op, perturb, steps, written)
+    return perturb, steps
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..linear import linearize
+    from ..modes import modes
+    from ..report.data import slugify
+    from ..simulate import limit_excursions, simulate
+
+    duration = parse_duration(args.duration)
+    op, _ = load_and_trim(args)
+    lin = linearize(op)
+    perturb, steps = _inputs(args, op, lin)
     mode_list = modes(lin)
     sim = simulate(op, perturb, steps, duration, lin=lin, mode_list=mode_list)
+    for line in limit_excursions(sim, op):
+        print(f"symflight: warning: {line}", file=sys.stderr)
 
     out = args.out or f"simulate-{slugify(op.model.deck.name)}"
     try:
@@ -134,22 +160,26 @@ def run(args: argparse.Namespace) -> int:
     )
     with open(png_path, "wb") as fh:
         fh.write(png(fig))
+    _print_summary(sim, op.model.deck.name)
+    print(f"wrote {csv_path}, {png_path}")
+    return 0
 
+
+def _print_summary(sim, name: str) -> None:
+    """The table of maximum deviations and nonlinear-minus-linear differences."""
     dev, diff, rel = sim.max_deviation(), sim.max_difference(), sim.relative_difference()
-    print(f"{op.model.deck.name}: {sim.duration:g} s, {len(sim.t)} points (CVODES) ")
+    print(f"{name}: {sim.duration:g} s, {len(sim.t)} points (CVODES) ")
     print(
         f"  {'state':<8}{'max |nonlinear - trim|':>24}{'max |nonlinear - linear|':>26}"
         f"{'relative':>10}"
     )
-    for name, unit in zip(sim.state_names, sim.state_units, strict=True):
+    for state, unit in zip(sim.state_names, sim.state_units, strict=True):
         f, shown = (
             (180 / math.pi, "deg" if unit == "rad" else "deg/s")
             if unit in ("rad", "rad/s")
             else (1.0, unit)
         )
         print(
-            f"  {name:<8}{dev[name] * f:>18.5g} {shown:<5}{diff[name] * f:>20.5g} {shown:<5}"
-            f"{100 * rel[name]:>9.2f}%"
+            f"  {state:<8}{dev[state] * f:>18.5g} {shown:<5}{diff[state] * f:>20.5g} {shown:<5}"
+            f"{100 * rel[state]:>9.2f}%"
         )
-    print(f"wrote {csv_path}, {png_path}")
-    return 0

@@ -28,10 +28,19 @@ import casadi as ca
 import numpy as np
 
 from ..approximations import longitudinal_approximations
-from ..atmosphere import G0, isa
+from ..atmosphere import G0, altitude_range, isa
 from ..forces import aero_forces
 from ..propulsion import thrust
-from .spec import ConditionVar, ModeFamily, ModelSpec, Response, Signal, TrimSpec, Unknown
+from .spec import (
+    Bounds,
+    ConditionVar,
+    ModeFamily,
+    ModelSpec,
+    Response,
+    Signal,
+    TrimSpec,
+    Unknown,
+)
 
 __all__ = [
     "MODEL",
@@ -100,11 +109,28 @@ OUTPUTS = (
     Signal("alpha_F", "rad", "thrust inclination", "α_F", r"$\alpha_F$", "deg"),
 )
 
+
+def _altitude_bounds(options: Mapping[str, Any]) -> Bounds:
+    """H inside the atmosphere model (-5000 m … 84852 m geopotential, -5 … 86 km geometric)."""
+    mode = options.get("altitude", "geopotential")
+    lowest, highest = altitude_range(mode)
+    return Bounds(lowest, highest, note=f"the 1976 standard atmosphere, {mode} altitude")
+
+
 CONDITIONS = (
     ConditionVar("V", "speed", "airspeed", positive=True, symbol="V", tex="true airspeed $V$"),
-    ConditionVar("H", "length", "altitude", symbol="H", tex="altitude $H$"),
     ConditionVar(
-        "gamma", "angle", "flight-path angle", 0.0, symbol="γ", tex=r"flight-path angle $\gamma$"
+        "H", "length", "altitude", symbol="H", tex="altitude $H$", bounds=_altitude_bounds
+    ),
+    ConditionVar(
+        "gamma",
+        "angle",
+        "flight-path angle",
+        0.0,
+        symbol="γ",
+        tex=r"flight-path angle $\gamma$",
+        # straight flight has |γ| < 90°; a radian value typed as degrees (3.2 = 183°) fails
+        bounds=Bounds(-math.pi / 2, math.pi / 2, exclusive=True, text="with |gamma| < 90 deg"),
     ),
 )
 
@@ -316,10 +342,27 @@ V_PERTURBATION_FRACTION = 0.04
 ELEVATOR_STEP_LIFT_FRACTION = 0.05
 
 
+def _inside_limits(op: Any, name: str, delta: float) -> float | None:
+    """``delta``, or ``-delta`` where ``delta`` would leave the deck's limits, or None.
+
+    A report's responses obey the same rule as ``symflight simulate``: the initial state
+    stays within ``limits.<state>`` and a held control within ``controls.<control>``.
+    """
+    numbers = op.model.deck.numbers
+    lo, hi = (numbers.get(p) for p in op.model.spec.bounds_paths(name))
+    trim = op.controls[name] if name in op.controls else op.states[name]
+    for candidate in (delta, -delta):
+        value = trim + candidate
+        if (lo is None or value >= lo) and (hi is None or value <= hi):
+            return candidate
+    return None
+
+
 def _alpha_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, float]] | None:
     if "alpha" not in lin.state_names:
         return None
-    return {"alpha": math.radians(ALPHA_PERTURBATION_DEG)}, {}
+    delta = _inside_limits(op, "alpha", math.radians(ALPHA_PERTURBATION_DEG))
+    return None if delta is None else ({"alpha": delta}, {})
 
 
 def _speed_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, float]] | None:
@@ -333,7 +376,8 @@ def _elevator_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, f
 
     The α it needs, Δα = fraction · C_L / C_Lα, is turned into elevator with the
     quasi-steady gain of the (q, α) block of the core's A and B (nose up: Δα > 0),
-    then rounded to two significant digits in degrees.
+    then rounded to two significant digits in degrees; the opposite step where the
+    held elevator would leave ``controls.elevator`` (none if neither fits).
     """
     names = lin.state_names
     if not {"q", "alpha"} <= set(names) or "elevator" not in lin.input_names:
@@ -352,7 +396,8 @@ def _elevator_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, f
     if gain == 0.0 or not math.isfinite(gain):
         return None
     step_deg = math.degrees(target / gain)
-    return {}, {"elevator": math.radians(float(f"{step_deg:.2g}"))}
+    step = _inside_limits(op, "elevator", math.radians(float(f"{step_deg:.2g}")))
+    return None if step is None else ({}, {"elevator": step})
 
 
 MODEL = ModelSpec(

@@ -26,6 +26,7 @@ from ..units import DIMENSIONS
 
 __all__ = [
     "Signal",
+    "Bounds",
     "ConditionVar",
     "ModeFamily",
     "Unknown",
@@ -87,6 +88,41 @@ class Signal:
 
 
 @dataclass(frozen=True)
+class Bounds:
+    """The declared range of a condition value (SI), checked by its one parser.
+
+    Attributes
+    ----------
+    minimum, maximum : float or None
+        The ends (None: unbounded on that side).
+    exclusive : bool
+        The ends themselves are invalid (``minimum < v < maximum``); otherwise they
+        are valid (``minimum <= v <= maximum``).
+    text : str
+        What is expected, in the message (``|gamma| < 90 deg``); default: the range
+        written out (``from -5000 m to 84852 m``).
+    note : str
+        Why, in parentheses after it (``the 1976 standard atmosphere, geopotential``).
+    """
+
+    minimum: float | None = None
+    maximum: float | None = None
+    exclusive: bool = False
+    text: str = ""
+    note: str = ""
+
+    def contains(self, value: float) -> bool:
+        """Whether ``value`` (SI) is inside the range."""
+        if self.exclusive:
+            below = self.minimum is not None and not value > self.minimum
+            above = self.maximum is not None and not value < self.maximum
+        else:
+            below = self.minimum is not None and not value >= self.minimum
+            above = self.maximum is not None and not value <= self.maximum
+        return not (below or above)
+
+
+@dataclass(frozen=True)
 class ConditionVar:
     """One flight-condition value a trim may take (``V``, ``H``, ``gamma`` …).
 
@@ -103,6 +139,10 @@ class ConditionVar:
         Only values > 0 are valid (an airspeed).
     symbol, tex : str
         As :class:`Signal`.
+    bounds : Bounds or callable or None
+        The valid range, or ``bounds(options) -> Bounds | None`` when it depends on the
+        deck's structural options (the altitude range of the atmosphere depends on
+        ``altitude``: geopotential or geometric).  None: any finite value.
     """
 
     name: str
@@ -112,6 +152,13 @@ class ConditionVar:
     positive: bool = False
     symbol: str = ""
     tex: str = ""
+    bounds: Bounds | Callable[[Mapping[str, Any]], Bounds | None] | None = None
+
+    def bounds_for(self, options: Mapping[str, Any] | None = None) -> Bounds | None:
+        """The valid range for a deck's structural ``options`` (the model's defaults if None)."""
+        if self.bounds is None or isinstance(self.bounds, Bounds):
+            return self.bounds
+        return self.bounds(options or {})
 
     @property
     def unit(self) -> str:

@@ -32,11 +32,12 @@ import numpy as np
 from pydantic import Field
 
 from ..conditions import ConditionError, parse_value
-from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, load_deck
+from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, leaf_valid, load_deck
 from ..eom import ModelSpec
 from ..eom import get as get_eom
 from ..eom import names as eom_names
 from ..errors import DeckError, StudyError
+from ..plausibility import RELATIONS
 from ..schema import Choice, Strict, model_of, validate_tree
 from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity
 from ..yamlio import line_of, load_yaml, suggest
@@ -378,6 +379,7 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     )
     if plan.n_points > _MAX_POINTS:
         raise fail(("grid",), f"expected at most {_MAX_POINTS:,} points, found {plan.n_points:,}")
+    _check_relations(plan, fail)
     _check_plots(plan, fail)
     return plan
 
@@ -437,10 +439,14 @@ class _Inputs:
         self.units[name] = var.unit
         fail = self.fail
 
+        options = self.deck.options
+
         def parse(value: Any, where: tuple[Any, ...], strict: bool = True) -> float:
-            try:  # a step may be negative where values may not
+            try:  # a step may be negative (or outside the range) where values may not
                 return parse_value(
-                    var if strict else dataclasses.replace(var, positive=False), value
+                    var if strict else dataclasses.replace(var, positive=False, bounds=None),
+                    value,
+                    options,
                 )
             except ConditionError as exc:
                 raise fail(where, exc.message) from None
@@ -618,9 +624,29 @@ def _draw_samples(samples, tree, source, parser, numbers, spec, fail):
         nominal = numbers[name] if dist.mean is None else parse(dist.mean, loc + ("mean",))
         rel = _relative(dist, loc, fail)
         draw = _normal if dist.dist == "normal" else _uniform
-        columns.append(draw(rng, dist, nominal, rel, samples.num, parse, loc, fail))
+        column = draw(rng, dist, nominal, rel, samples.num, parse, loc, fail)
+        _check_draws(name, column, loc, fail)
+        columns.append(column)
         names.append(name)
     return names, np.stack(columns, axis=1)
+
+
+def _check_draws(name: str, column: np.ndarray, loc: tuple[Any, ...], fail: Any) -> None:
+    """Every draw must be a value the deck's field accepts (a drawn mass > 0 …)."""
+    bad = np.flatnonzero(~leaf_valid(name, column))
+    if not len(bad):
+        return
+    first = float(f"{column[bad[0]]:.6g}")
+    try:
+        deck_leaf(name)(first)
+        why = f"found {first!r}"
+    except (QuantityError, ValueError) as exc:
+        why = str(exc)
+    raise fail(
+        loc,
+        f"{len(bad)} of {len(column)} draws are invalid (the first, draw {bad[0]}: {why}); "
+        "narrow or bound the distribution",
+    )
 
 
 def _relative(dist: _Distribution, loc: tuple[Any, ...], fail: Any) -> float | None:
@@ -662,6 +688,102 @@ def _uniform(rng, dist, nominal, rel, num, parse, loc, fail) -> np.ndarray:
     if not low < high:
         raise fail(loc, f"expected low < high, found {dist.low!r} >= {dist.high!r}")
     return rng.uniform(low, high, num)
+
+
+# --------------------------------------------------------------------------- relations
+#: combinations of values evaluated at once by :func:`_check_relations` (bounded memory)
+_RELATION_BLOCK = 1 << 22
+
+
+def _check_relations(plan: Plan, fail: Any) -> None:
+    """The deck's relations (inertias, min < max, reverse thrust) at every point's values.
+
+    The values of a study's grid, cases and samples passed their field's own check one by
+    one; here the relations between them are evaluated on every combination that
+    occurs (only the dimensions that supply a value of the relation, broadcast, in
+    blocks of :data:`_RELATION_BLOCK` combinations).
+    """
+    varying = set(plan.param_inputs)
+    base = plan.deck.values
+    for relation in RELATIONS:
+        if not varying & set(relation.paths):
+            continue
+        if any(base.get(p) is None for p in relation.paths + relation.flags):
+            continue
+        dims = _relation_dims(plan, relation.paths)
+        shape = tuple(len(next(iter(columns.values()))) for _, _, columns in dims)
+        values: dict[str, Any] = {p: base[p] for p in (*relation.flags, *relation.paths)}
+        for axis, (_, supplies, columns) in enumerate(dims):
+            for p in supplies:
+                values[p] = np.reshape(
+                    columns[p], [-1 if a == axis else 1 for a in range(len(shape))]
+                )
+        first, last_axis = _failures(relation, values, shape)
+        if first is not None:
+            raise _relation_error(plan, relation, dims, first, last_axis, values, fail)
+
+
+def _failures(relation: Any, values: dict[str, Any], shape: tuple[int, ...]) -> tuple[Any, Any]:
+    """The first failing combination (an index tuple, or None) and, along the last
+    dimension, which entries fail anywhere (for counting failed draws)."""
+    rest = int(np.prod(shape[1:], dtype=np.int64))
+    block = max(1, _RELATION_BLOCK // max(rest, 1))
+    first, last_axis = None, np.zeros(shape[-1], dtype=bool)
+    for start in range(0, shape[0], block):
+        stop = min(start + block, shape[0])
+        sub = {
+            p: v[start:stop] if isinstance(v, np.ndarray) and v.shape[0] == shape[0] else v
+            for p, v in values.items()
+        }
+        with np.errstate(invalid="ignore", over="ignore"):
+            failed = np.broadcast_to(
+                np.logical_not(relation.holds(sub)), (stop - start, *shape[1:])
+            )
+        if failed.any():
+            last_axis |= failed.reshape(-1, shape[-1]).any(axis=0)
+            if first is None:
+                first = tuple(int(i) for i in np.argwhere(failed)[0])
+                first = (first[0] + start, *first[1:])
+    return first, last_axis
+
+
+def _relation_dims(plan: Plan, paths: Sequence[str]) -> list[tuple[Any, tuple[str, ...], Any]]:
+    """``(source, paths it supplies, {path: values})`` of each dimension of points involved."""
+    base = plan.deck.values
+    dims: list[tuple[Any, tuple[str, ...], Any]] = []
+    for axis in plan.axes:
+        if axis.name in paths:
+            dims.append((("grid", axis.name), (axis.name,), {axis.name: axis.values}))
+    in_cases = tuple(p for p in paths if any(p in c for c in plan.cases))
+    if in_cases:
+        columns = {p: np.array([c.get(p, base[p]) for c in plan.cases]) for p in in_cases}
+        dims.append((("cases",), in_cases, columns))
+    in_samples = tuple(p for p in paths if p in plan.sample_names)
+    if in_samples:
+        columns = {p: plan.samples[:, plan.sample_names.index(p)] for p in in_samples}
+        dims.append((("samples",), in_samples, columns))
+    return dims
+
+
+def _relation_error(plan, relation, dims, first, last_axis, values, fail) -> StudyError:
+    """The study error of a failed relation, at its first failing combination."""
+    at = {p: values[p] for p in relation.flags}
+    for p in relation.paths:
+        v = np.asarray(values[p])
+        at[p] = float(v[tuple(i if n > 1 else 0 for i, n in zip(first, v.shape, strict=False))])
+    message = relation.message(at)
+    source, supplies, _ = dims[-1]
+    axis = len(dims) - 1
+    if source == ("samples",):
+        return fail(
+            ("samples", "vary", supplies[0]),
+            f"{int(last_axis.sum())} of {len(last_axis)} draws are invalid (the first, draw "
+            f"{first[axis]}: {message}); narrow or bound the distribution",
+        )
+    if source == ("cases",):
+        case = plan.cases[first[axis]]
+        return fail(("cases", first[axis], next(p for p in supplies if p in case)), message)
+    return fail(source, message)
 
 
 # --------------------------------------------------------------------------- deck leaves

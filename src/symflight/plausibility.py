@@ -1,0 +1,302 @@
+"""What a deck's values must satisfy together (errors) and what is legal but implausible (warnings).
+
+Each field of the deck schema (:mod:`symflight.deck`) checks itself: a finite number,
+positive where declared.  This module holds the rest, as data read by every way a
+value arrives (the deck file, ``--set``, a study's ``grid``, ``cases`` and
+``samples``):
+
+* :data:`RELATIONS` -- conditions between several values that no aircraft can violate:
+  the triangle inequalities of the moments of inertia (Ixx + Iyy >= Izz and its
+  permutations, when all three are given), Ixz² <= Ixx·Izz, every range's
+  min < max, and a throttle minimum >= 0 unless ``propulsion.reverse: true``
+  declares reverse thrust.  :func:`violations` evaluates them on scalars (a deck) or
+  on arrays (the points of a study) alike.
+* :func:`implausible` -- one-line warnings for values that are legal but that no
+  airplane is likely to have: C_Lα <= 0, k2 < 0, C_D0 < 0, C_mα >= 0 (statically
+  unstable airplanes exist), magnitudes far outside anything that flies
+  (:data:`MAGNITUDES`, radii of gyration sqrt(I/m) outside 1 cm … 100 m), and angles
+  beyond 90° (degrees written without ``deg`` are radians).
+
+Plain Python (no CasADi; the relations are written so that they take numpy arrays
+too, without importing numpy for a deck).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = [
+    "Relation",
+    "RELATIONS",
+    "MAGNITUDES",
+    "GYRATION_RANGE",
+    "order_message",
+    "violations",
+    "implausible",
+]
+
+#: relative slack of the inertia relations: a flat body meets them with equality, and a
+#: unit conversion may move one side by an ulp
+_SLACK = 1e-12
+
+
+@dataclass(frozen=True)
+class Relation:
+    """A condition between deck values that every deck must meet.
+
+    Attributes
+    ----------
+    key : str
+        The deck path an error names (its key and line in the file).
+    paths : tuple of str
+        The numeric values it reads; it applies only when all are set.
+    holds : callable
+        ``holds(values) -> bool or bool array``: plain arithmetic and comparisons, so
+        that it takes floats (a deck) and numpy arrays (the points of a study) alike.
+    message : callable
+        ``message(values) -> str``: what was expected and what was found (scalars).
+    flags : tuple of str
+        Non-numeric deck values it also reads (``propulsion.reverse``).
+    """
+
+    key: str
+    paths: tuple[str, ...]
+    holds: Callable[[Mapping[str, Any]], Any]
+    message: Callable[[Mapping[str, Any]], str]
+    flags: tuple[str, ...] = ()
+
+
+def order_message(low: float, high: float, dimension: str) -> str:
+    """``expected min < max, found min 20 deg >= max -20 deg`` (angles in degrees)."""
+    unit = " deg" if dimension == "angle" else ""
+    scale = 180.0 / math.pi if dimension == "angle" else 1.0
+    return f"expected min < max, found min {low * scale:.6g}{unit} >= max {high * scale:.6g}{unit}"
+
+
+def _triangle(big: str, a: str, b: str) -> Relation:
+    paths = tuple(f"mass.{n}" for n in (a, b, big))
+    pa, pb, pbig = paths
+
+    def holds(v: Mapping[str, Any]) -> Any:
+        return v[pbig] <= (v[pa] + v[pb]) * (1 + _SLACK)
+
+    def message(v: Mapping[str, Any]) -> str:
+        return (
+            f"expected {big} <= {a} + {b} (the triangle inequality of moments of inertia), "
+            f"found {big} {v[pbig]:.6g} > {a} + {b} {v[pa] + v[pb]:.6g} kg m^2"
+        )
+
+    return Relation(pbig, paths, holds, message)
+
+
+def _product_of_inertia() -> Relation:
+    paths = ("mass.Ixx", "mass.Izz", "mass.Ixz")
+
+    def holds(v: Mapping[str, Any]) -> Any:
+        ixz = v["mass.Ixz"]
+        return ixz * ixz <= v["mass.Ixx"] * v["mass.Izz"] * (1 + _SLACK)
+
+    def message(v: Mapping[str, Any]) -> str:
+        return (
+            "expected Ixz^2 <= Ixx·Izz (the inertia tensor is positive semi-definite), "
+            f"found |Ixz| {abs(v['mass.Ixz']):.6g} > sqrt(Ixx·Izz) "
+            f"{math.sqrt(v['mass.Ixx'] * v['mass.Izz']):.6g} kg m^2"
+        )
+
+    return Relation("mass.Ixz", paths, holds, message)
+
+
+def _ordered(base: str, dimension: str) -> Relation:
+    lo, hi = f"{base}.min", f"{base}.max"
+    return Relation(
+        base,
+        (lo, hi),
+        lambda v: v[lo] < v[hi],
+        lambda v: order_message(v[lo], v[hi], dimension),
+    )
+
+
+def _reverse_thrust() -> Relation:
+    path = "controls.throttle.min"
+
+    def holds(v: Mapping[str, Any]) -> Any:
+        return bool(v["propulsion.reverse"]) | (v[path] >= 0.0)
+
+    def message(v: Mapping[str, Any]) -> str:
+        return (
+            "expected a throttle min >= 0 (or declare reverse thrust with "
+            f"propulsion.reverse: true), found {v[path]:.6g}"
+        )
+
+    return Relation(path, (path,), holds, message, flags=("propulsion.reverse",))
+
+
+#: every relation, in the order they are checked (the order of the deck's keys)
+RELATIONS: tuple[Relation, ...] = (
+    _triangle("Iyy", "Ixx", "Izz"),
+    _triangle("Ixx", "Iyy", "Izz"),
+    _triangle("Izz", "Ixx", "Iyy"),
+    _product_of_inertia(),
+    _reverse_thrust(),
+    _ordered("controls.throttle", "fraction"),
+    _ordered("controls.elevator", "angle"),
+    _ordered("limits.alpha", "angle"),
+)
+
+
+def violations(values: Mapping[str, Any]) -> Iterator[tuple[Relation, Any]]:
+    """The relations that fail, with where: ``(relation, bool or bool array of failures)``.
+
+    Parameters
+    ----------
+    values : mapping
+        ``{deck path: value}``: floats (a deck) or arrays that broadcast together (the
+        points of a study); None where a value is not set (its relations do not apply).
+    """
+    for relation in RELATIONS:
+        if any(values.get(p) is None for p in relation.paths + relation.flags):
+            continue
+        if all(isinstance(values[p], int | float) for p in relation.paths):
+            if not relation.holds(values):  # floats: NaN compares false, so it fails
+                yield relation, True
+            continue
+        import numpy as np
+
+        with np.errstate(invalid="ignore", over="ignore"):
+            failed = ~np.asarray(relation.holds(values), dtype=bool)
+        if failed.any():
+            yield relation, failed
+
+
+# --------------------------------------------------------------------------- warnings
+#: ``(path, lowest, highest, unit)``: a value outside this range (SI) is far from anything
+#: that flies (a paper dart to an An-225, rocket speeds; a mistaken unit or exponent is
+#: the usual cause).  Radii of gyration are :data:`GYRATION_RANGE`.
+MAGNITUDES: tuple[tuple[str, float, float, str], ...] = (
+    ("mass.m", 0.01, 1e6, "kg"),
+    ("geometry.S", 1e-4, 1e4, "m^2"),
+    ("geometry.c", 0.01, 100.0, "m"),
+    ("geometry.b", 0.01, 1000.0, "m"),
+    ("aero.rates.speed", 0.1, 3000.0, "m/s"),
+    ("propulsion.T_max", 0.01, 1e7, "N"),
+    ("propulsion.V_0", 0.1, 3000.0, "m/s"),
+    ("propulsion.rho_0", 1e-3, 10.0, "kg/m^3"),
+    ("propulsion.x_F", -1000.0, 1000.0, "m"),
+    ("propulsion.z_F", -1000.0, 1000.0, "m"),
+    ("propulsion.n_V", -10.0, 10.0, ""),
+    ("propulsion.n_rho", -10.0, 10.0, ""),
+)
+#: radius of gyration sqrt(I/m) [m] of each moment of inertia (a 20 kg UAV: 0.23 m; the
+#: A310: 9 m)
+GYRATION_RANGE: tuple[float, float] = (0.01, 100.0)
+#: aerodynamic coefficient terms beyond this magnitude (per rad or plain) fly nowhere
+_AERO_MAGNITUDE = 1000.0
+#: deck angles (limits, thrust inclination) beyond this are suspect [rad]
+_ANGLE_MAGNITUDE = math.pi / 2
+_ANGLES = (
+    "controls.elevator.min",
+    "controls.elevator.max",
+    "limits.alpha.min",
+    "limits.alpha.max",
+    "propulsion.alpha_F",
+)
+#: ``(path, test, words)``: implausible signs
+_SIGNS: tuple[tuple[str, Callable[[float], bool], str], ...] = (
+    (
+        "aero.CL.alpha",
+        lambda x: x <= 0.0,
+        "lift slope C_Lα = {x:g} /rad is not positive: lift falls as α grows "
+        "(implausible; check the sign)",
+    ),
+    (
+        "aero.CD.zero",
+        lambda x: x < 0.0,
+        "zero-lift drag C_D0 = {x:g} is negative (implausible; check the sign)",
+    ),
+    (
+        "aero.CD.k2",
+        lambda x: x < 0.0,
+        "induced-drag factor k2 = {x:g} is negative: drag falls as lift grows "
+        "(implausible; check the sign)",
+    ),
+    (
+        "aero.Cm.alpha",
+        lambda x: x >= 0.0,
+        "C_mα = {x:g} /rad is not negative: the airplane is statically unstable in pitch "
+        "(legal; check the sign)",
+    ),
+)
+
+
+def _number(values: Mapping[str, Any], path: str) -> float | None:
+    value = values.get(path)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    return float(value)
+
+
+def _magnitudes(values: Mapping[str, Any]) -> Iterator[tuple[str, str]]:
+    flagged = set()
+    for path, low, high, unit in MAGNITUDES:
+        x = _number(values, path)
+        if x is not None and not low <= x <= high:
+            flagged.add(path)
+            u = f" {unit}" if unit else ""
+            yield (
+                path,
+                f"{x:g}{u} is far outside anything that flies ({low:g}{u} to {high:g}{u})",
+            )
+    m = _number(values, "mass.m")
+    low, high = GYRATION_RANGE
+    for name in ("Ixx", "Iyy", "Izz"):
+        inertia = _number(values, f"mass.{name}")
+        if m is None or inertia is None or m <= 0.0 or inertia <= 0.0 or "mass.m" in flagged:
+            continue  # an implausible mass is said once, not again for each inertia
+        k = math.sqrt(inertia / m) if math.isfinite(inertia / m) else math.inf
+        if not low <= k <= high:
+            yield (
+                f"mass.{name}",
+                f"{inertia:g} kg m^2 gives a radius of gyration sqrt({name}/m) = {k:.3g} m, "
+                f"far outside anything that flies ({low:g} m to {high:g} m)",
+            )
+    for path, x in values.items():
+        if path.startswith("aero.") and not path.startswith("aero.rates."):
+            x = _number(values, path)
+            if x is not None and abs(x) > _AERO_MAGNITUDE:
+                yield path, f"{x:g} is far outside any airplane's coefficients (|x| > 1000)"
+
+
+def implausible(values: Mapping[str, Any]) -> list[tuple[str, str]]:
+    """Warnings for legal but implausible deck values: ``[(deck path, message)]``.
+
+    Parameters
+    ----------
+    values : mapping
+        ``{deck path: value}`` in SI (:attr:`symflight.deck.Deck.values`).
+
+    Returns
+    -------
+    list of (str, str)
+        In the order of :data:`_SIGNS`, then magnitudes, then angles; empty for the
+        shipped decks.
+    """
+    out: list[tuple[str, str]] = []
+    for path, test, words in _SIGNS:
+        x = _number(values, path)
+        if x is not None and test(x):
+            out.append((path, words.format(x=x)))
+    out.extend(_magnitudes(values))
+    for path in _ANGLES:
+        x = _number(values, path)
+        if x is not None and abs(x) > _ANGLE_MAGNITUDE:
+            out.append(
+                (
+                    path,
+                    f"{x:g} rad ({math.degrees(x):.4g} deg) is beyond 90 deg "
+                    "(a bare number is radians: degrees written without 'deg'?)",
+                )
+            )
+    return out
