@@ -10,7 +10,83 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["SymflightError", "DeckError", "StudyError", "UsageError", "TrimError"]
+__all__ = [
+    "SymflightError",
+    "DeckError",
+    "StudyError",
+    "UsageError",
+    "TrimError",
+    "shown",
+    "one_line",
+    "ECHO_LIMIT",
+]
+
+#: longest echo of a value found in a file or on the command line, in characters
+ECHO_LIMIT = 60
+#: longest key path and message of an error line (a safety net: messages echo values
+#: through :func:`shown`, which keeps them far shorter)
+_KEY_LIMIT = 120
+_MESSAGE_LIMIT = 600
+
+
+def one_line(text: str, limit: int | None = None) -> str:
+    r"""``text`` with every non-printable character escaped (``\n``, ``\x01``), so that it
+    stays on one line, and cut to ``limit`` characters (``…`` marks the cut).
+
+    Examples
+    --------
+    >>> one_line("a\nb")
+    'a\\nb'
+    >>> one_line("abcdef", 4)
+    'abc…'
+    """
+    text = str(text)
+    if limit is not None and len(text) > 4 * limit:
+        text = text[: 4 * limit]  # before escaping: a huge text is never copied whole
+    if not text.isprintable():
+        text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+    if limit is not None and len(text) > limit:
+        text = text[: limit - 1] + "…"
+    return text
+
+
+def shown(value: Any, limit: int = ECHO_LIMIT) -> str:
+    """A value as messages echo it: one line, at most about ``limit`` characters.
+
+    Strings are quoted (``'abc'``, control characters escaped), mappings and lists are
+    named (``a mapping``, ``a list``), numbers written as Python writes them; what is
+    longer than ``limit`` is cut (``'aaaa…' (10000 characters)``).
+
+    Examples
+    --------
+    >>> shown("abc")
+    "'abc'"
+    >>> shown("x" * 100, 10)
+    "'xxxxxxx…' (100 characters)"
+    >>> shown({"a": 1})
+    'a mapping'
+    """
+    if isinstance(value, str):
+        head = repr(value[:limit])
+        if len(value) <= limit and len(head) <= limit + 2:
+            return head
+        quote = head[0]
+        return f"{quote}{head[1:-1][: limit - 3]}…{quote} ({len(value)} characters)"
+    if isinstance(value, Mapping):
+        return "a mapping"
+    if isinstance(value, list | tuple):
+        return "a list"
+    if value is None:
+        return "nothing"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int) and value.bit_length() > 160:
+        return f"an integer of {len(str(value)) if value.bit_length() < 14000 else 'many'} digits"
+    if isinstance(value, int | float):
+        return repr(value)
+    if type(value).__module__ == "numpy":
+        return one_line(str(value), limit)
+    return one_line(f"{type(value).__name__} {value!r}", limit)
 
 
 class SymflightError(Exception):
@@ -55,8 +131,10 @@ class DeckError(ValueError, SymflightError):
         super().__init__(self.__str__())
 
     def __str__(self) -> str:
-        where = self.source if self.line is None else f"{self.source}:{self.line}"
-        return f"{where} {self.key}: {self.message}" if self.key else f"{where}: {self.message}"
+        source = one_line(self.source, _KEY_LIMIT)
+        where = source if self.line is None else f"{source}:{self.line}"
+        key, message = one_line(self.key, _KEY_LIMIT), one_line(self.message, _MESSAGE_LIMIT)
+        return f"{where} {key}: {message}" if key else f"{where}: {message}"
 
     def _fields(self) -> dict[str, Any]:
         return {"source": self.source, "key": self.key, "message": self.message, "line": self.line}
@@ -83,7 +161,7 @@ class UsageError(ValueError, SymflightError):
         super().__init__(self.__str__())
 
     def __str__(self) -> str:
-        return f"{self.option}: {self.message}"
+        return f"{one_line(self.option, _KEY_LIMIT)}: {one_line(self.message, _MESSAGE_LIMIT)}"
 
     def _fields(self) -> dict[str, Any]:
         return {"option": self.option, "message": self.message}
@@ -118,7 +196,7 @@ class TrimError(SymflightError):
         super().__init__(self.__str__())
 
     def __str__(self) -> str:
-        return f"no trim at {format_condition(self.condition)}: {self.reason}"
+        return f"no trim at {format_condition(self.condition)}: {one_line(self.reason)}"
 
     def _fields(self) -> dict[str, Any]:
         return {

@@ -8,14 +8,38 @@ import numpy as np
 
 from .linear import LinearModel
 
-__all__ = ["write_mat", "read_mat"]
+__all__ = ["write_mat", "read_mat", "mat_path"]
 
 
-def write_mat(path: str | os.PathLike[str], lin: LinearModel) -> None:
+def mat_path(path: str | os.PathLike[str]) -> str:
+    """The file :func:`write_mat` writes for ``path``: ``.mat`` appended if it lacks it
+    (as MATLAB's ``save`` and scipy do: ``--mat out`` writes ``out.mat``)."""
+    name = os.fspath(path)
+    return name if name.endswith(".mat") else name + ".mat"
+
+
+def write_mat(path: str | os.PathLike[str], lin: LinearModel) -> str:
     """Write A, B, x0, u0 and the state/input names and units (cell arrays of char).
 
     In MATLAB: ``s = load('out.mat'); sys = ss(s.A, s.B, eye(size(s.A)), 0,
     'StateName', s.state_names, 'InputName', s.input_names)``.
+
+    Parameters
+    ----------
+    path : path-like
+        The file; ``.mat`` is appended if it does not end so (:func:`mat_path`).
+    lin : LinearModel
+
+    Returns
+    -------
+    str
+        The file written.
+
+    Raises
+    ------
+    OSError
+        The file cannot be written (its folder does not exist, no permission ...); a
+        ``path`` that names a folder (``out/``) is ``IsADirectoryError``.
     """
 
     from scipy import io  # here, not at import: every cold command would pay 0.1 s
@@ -25,8 +49,11 @@ def write_mat(path: str | os.PathLike[str], lin: LinearModel) -> None:
         out[:] = list(names)
         return out
 
+    target = mat_path(path)
+    if os.fspath(path).endswith(("/", os.sep)) or os.path.isdir(target):
+        raise IsADirectoryError(f"{os.fspath(path)!r} names a folder")
     io.savemat(
-        os.fspath(path),
+        target,
         {
             "A": lin.A,
             "B": lin.B,
@@ -38,7 +65,9 @@ def write_mat(path: str | os.PathLike[str], lin: LinearModel) -> None:
             "input_units": cell(lin.input_units),
         },
         oned_as="column",
+        appendmat=False,
     )
+    return target
 
 
 def read_mat(path: str | os.PathLike[str]) -> dict[str, object]:

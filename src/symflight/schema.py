@@ -15,7 +15,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, PlainValidator, ValidationError
 
-from .errors import DeckError
+from .errors import DeckError, shown
 from .units import DIMENSIONS, QuantityError, parse_quantity
 from .yamlio import join_path, line_of, suggest
 
@@ -46,9 +46,9 @@ def Quantity(dimension: str = "dimensionless", *, positive: bool = False) -> Any
     def check(value: Any) -> float:
         number = parse_quantity(value, dimension)
         if not math.isfinite(number):
-            raise ValueError(f"expected a finite number, found {value!r}")
+            raise ValueError(f"expected a finite number, found {shown(value)}")
         if positive and number <= 0.0:
-            raise ValueError(f"expected a positive {what.split(' ', 1)[1]}, found {value!r}")
+            raise ValueError(f"expected a positive {what.split(' ', 1)[1]}, found {shown(value)}")
         return number
 
     return Annotated[float, PlainValidator(check)]
@@ -64,7 +64,7 @@ def Choice(*choices: str) -> Any:  # noqa: N802
         hint = ""
         if isinstance(value, str) and difflib.get_close_matches(value, choices, n=1, cutoff=0.6):
             hint = " (" + suggest(value, list(choices)) + ")"
-        raise ValueError(f"expected one of {listed}, found {value!r}{hint}")
+        raise ValueError(f"expected one of {listed}, found {shown(value)}{hint}")
 
     return Annotated[str, PlainValidator(check)]
 
@@ -140,13 +140,9 @@ def _message(error: Mapping[str, Any], model: type[BaseModel], loc: tuple[Any, .
 
 
 def _found(value: Any) -> str:
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    if value is None:
-        return "nothing"
-    return repr(value) if isinstance(value, str) else str(value)
+    if isinstance(value, bool):
+        return str(value)
+    return shown(value)
 
 
 def validate_tree(

@@ -14,6 +14,8 @@ from __future__ import annotations
 import math
 import re
 
+from .errors import shown
+
 __all__ = ["DIMENSIONS", "UNITS", "QuantityError", "parse_quantity", "format_unit"]
 
 _FT = 0.3048
@@ -106,6 +108,9 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
 _ALSO_FRACTION = {"dimensionless", "fraction"}
 # Dimensionless coefficients may be written per angle ("0.087 /deg"): handled by the field.
 
+#: longest text taken as a quantity, in characters
+_MAX_TEXT = 200
+
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _QUANTITY = re.compile(rf"^\s*(?P<num>{_NUMBER})\s*(?P<unit>.*?)\s*$")
 
@@ -151,8 +156,15 @@ def parse_quantity(value: object, dimension: str = "dimensionless") -> float:
     if isinstance(value, bool) or value is None:
         raise QuantityError(f"expected {_describe(dimension)}, found {_show(value)}")
     if isinstance(value, int | float):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:  # an integer beyond the range of floats
+            raise QuantityError(
+                f"expected {_describe(dimension)}, found {_show(value)} (beyond ±1.8e308)"
+            ) from None
     if not isinstance(value, str):
+        raise QuantityError(f"expected {_describe(dimension)}, found {_show(value)}")
+    if len(value) > _MAX_TEXT:  # no number with a unit is this long (and matching is bounded)
         raise QuantityError(f"expected {_describe(dimension)}, found {_show(value)}")
     text = value.strip()
     lowered = text.lower()
@@ -168,7 +180,9 @@ def parse_quantity(value: object, dimension: str = "dimensionless") -> float:
     if unit not in UNITS:
         known = ", ".join(u for u, (d, _) in UNITS.items() if d == dimension)
         hint = f" (known units: {known})" if known else ""
-        raise QuantityError(f"expected {_describe(dimension)}, found unknown unit {unit!r}{hint}")
+        raise QuantityError(
+            f"expected {_describe(dimension)}, found unknown unit {_show(unit)}{hint}"
+        )
     unit_dimension, factor = UNITS[unit]
     if unit_dimension == dimension or (
         unit_dimension == "fraction" and dimension in _ALSO_FRACTION
@@ -187,14 +201,4 @@ def format_unit(dimension: str) -> str:
 
 
 def _show(value: object) -> str:
-    if isinstance(value, str):
-        return repr(value)
-    if value is None:
-        return "nothing"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    return str(value)
+    return shown(value)

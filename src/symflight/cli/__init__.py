@@ -2,6 +2,9 @@
 
 Every user error ends with one line on stderr and exit status 2 (1 for a trim that
 does not exist or a check that finds a difference); ``--debug`` shows tracebacks.
+CasADi's and IPOPT's own messages are not shown unless ``--verbose``
+(:mod:`symflight.cli.quiet`).  An exception that is none of symflight's errors is a bug;
+it too ends with one line (``symflight: internal error: …``) and exit status 2.
 """
 
 from __future__ import annotations
@@ -10,8 +13,9 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from ..errors import SymflightError, TrimError
+from ..errors import SymflightError, TrimError, one_line
 from . import check_cmd, linearize_cmd, trim_cmd
+from .quiet import quiet
 
 __all__ = ["main", "build_parser", "COMMANDS"]
 
@@ -36,6 +40,7 @@ class Parser(argparse.ArgumentParser):
     """argparse with one-line errors (exit status 2, no usage dump)."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
+        message = one_line(message, 300)  # an argument may hold a newline or control characters
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
@@ -62,7 +67,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     debug = getattr(args, "debug", False)
     try:
-        return int(args.func(args) or 0)
+        with quiet(not getattr(args, "verbose", False)):
+            return int(args.func(args) or 0)
     except TrimError as exc:
         if debug:
             raise
@@ -78,3 +84,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:  # pragma: no cover - e.g. piped into head
         return 0
+    except (MemoryError, RecursionError) as exc:
+        if debug:
+            raise
+        print(
+            f"symflight: error: out of {'memory' if isinstance(exc, MemoryError) else 'stack'} "
+            "(an input larger or more deeply nested than symflight can take; --debug shows "
+            "where)",
+            file=sys.stderr,
+        )
+        return 2
+    except Exception as exc:  # noqa: BLE001 - a bug: still one line, not a traceback
+        if debug:
+            raise
+        print(
+            f"symflight: internal error: {type(exc).__name__}: {one_line(str(exc), 200)} "
+            "(a bug; --debug shows the traceback)",
+            file=sys.stderr,
+        )
+        return 2

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 import numpy as np
 
+from ..errors import UsageError
 from ..linear import LinearModel, linearize
-from ..matfile import write_mat
+from ..matfile import mat_path, write_mat
 from ..modes import Mode, modes
 from ..records import linearization_record
 from .common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
@@ -15,11 +17,24 @@ from .trim_cmd import trim_table
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser("linearize", help="trim, then exact A and B and the modes")
+    parser = sub.add_parser(
+        "linearize",
+        help="trim, then exact A and B and the modes",
+        description="Trim the aircraft of DECK at the flight condition given by -c, then take "
+        "the exact A and B (symbolic Jacobians, never finite differences) for the chosen "
+        "states and inputs and label the modes. Prints tables (degrees, percent throttle) or, "
+        "with --json, one object in SI units and radians; --mat also writes A, B, x0, u0 and "
+        "the names for MATLAB. Exit status 1 if no trim exists, 2 for a bad deck or option.",
+    )
     add_deck_arguments(parser)
     add_linear_arguments(parser)
     add_output_arguments(parser)
-    parser.add_argument("--mat", metavar="FILE", help="write A, B and the names to a MATLAB file")
+    parser.add_argument(
+        "--mat",
+        metavar="FILE",
+        help="write A, B, x0, u0 and the names and units to a MATLAB file "
+        "(.mat is appended if FILE lacks it)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -63,14 +78,29 @@ def run(args: argparse.Namespace) -> int:
     op, overrides = load_and_trim(args)
     lin = linearize(op, args.states, args.inputs)
     mode_list = modes(lin)
-    if args.mat:
-        write_mat(args.mat, lin)
+    written = _write_mat(args.mat, lin) if args.mat else None
     if args.json:
-        print_json(linearization_record(lin, mode_list, args.deck, overrides))
+        record = linearization_record(lin, mode_list, args.deck, overrides)
+        record.setdefault("deck_resolved", os.path.abspath(args.deck))
+        print_json(record)
     else:
         print(trim_table(op, args.deck))
         print()
         print(linear_text(lin, mode_list))
-        if args.mat:
-            print(f"\nwrote {args.mat}")
+        if written:
+            print(f"\nwrote {written}")
     return 0
+
+
+def _write_mat(path: str, lin: LinearModel) -> str:
+    """``write_mat`` with a file that cannot be written as a one-line error."""
+    try:
+        return write_mat(path, lin)
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        if isinstance(exc, FileNotFoundError):
+            folder = os.path.dirname(mat_path(path)) or "."
+            reason = f"the folder {folder!r} does not exist"
+        elif isinstance(exc, IsADirectoryError):
+            reason = "expected a file name such as out/linear.mat, found a folder"
+        raise UsageError(f"--mat {path}", f"cannot write the file: {reason}") from None

@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Mapping
+from typing import Any
 
+from ..errors import format_condition, one_line
 from .common import add_deck_arguments, load, parse_condition
 
 
@@ -45,6 +48,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
+def header(
+    name: str,
+    deck_path: str,
+    eom: str,
+    condition: Mapping[str, float],
+    overrides: Mapping[str, Any],
+) -> str:
+    """``Airbus A310 (aircraft/a310.yaml), longitudinal model, at V=250 m/s, H=4000 m``."""
+    line = f"{name} ({deck_path}), {eom} model, at {format_condition(condition)}"
+    if overrides:
+        line += "; " + ", ".join(f"{k}={one_line(str(v), 40)}" for k, v in overrides.items())
+    return line
+
+
 def run(args: argparse.Namespace) -> int:
     from ..report.data import build_report, normalise_category, normalise_class, slugify
     from ..report.writers import parse_formats, write_report
@@ -56,12 +73,14 @@ def run(args: argparse.Namespace) -> int:
     deck, overrides = load(args)
     from ..model import build_model
 
-    condition = parse_condition(build_model(deck), args.condition)
+    model = build_model(deck)
+    condition = parse_condition(model, args.condition)
     report = build_report(deck, condition, airplane_class=airplane_class, category=category)
     out = args.out or f"report-{slugify(deck.name)}"
     written = write_report(report, out, formats)
     data = report.data
     fq = data["flying_qualities"]
+    print(header(deck.name, args.deck, model.eom, condition, overrides))
     for m in report.modes:
         print("  " + m.summary())
     levels = ", ".join(f"{v['criterion']} {v['level_name']}" for v in fq["verdicts"])

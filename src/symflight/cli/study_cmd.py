@@ -41,22 +41,29 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="ADDRESS",
         help="run the chunks on a Dask distributed scheduler (tcp://host:8786)",
     )
+    parser.add_argument(
+        "--verbose", action="store_true", help="show CasADi's and IPOPT's own messages"
+    )
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..study.limits import load_checked_study
     from ..study.runner import run_study
-    from ..study.schema import load_study
 
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers {args.workers}", "expected a whole number >= 1")
     if args.scheduler is not None and args.workers is not None:
         raise UsageError("--workers", "not with --scheduler (the cluster has its own workers)")
+    if args.scheduler is not None:
+        from ..study.dask_backend import check_address
+
+        check_address(args.scheduler)
     from ..study.native import enabled
 
     enabled()  # a bad SYMFLIGHT_NATIVE ends here, before any work
-    plan = load_study(args.study)
+    plan = load_checked_study(args.study)
     summary = run_study(
         plan,
         args.out,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 from ..eom.spec import Signal
 from ..errors import format_condition
@@ -12,10 +13,22 @@ from .common import add_deck_arguments, add_output_arguments, load_and_trim, pri
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser("trim", help="find the equilibrium at a flight condition")
+    parser = sub.add_parser(
+        "trim",
+        help="find the equilibrium at a flight condition",
+        description="Find the steady flight (trim) of the aircraft of DECK at the flight "
+        "condition given by -c (speed V, altitude H, flight-path angle gamma; units allowed): "
+        "the states, the controls and the outputs (C_L, thrust, L/D, Mach ...), within the "
+        "deck's control and angle-of-attack limits. Prints a table or, with --json, one object "
+        "in SI units and radians. Exit status 1 with the reason if no trim exists (e.g. "
+        "'needs throttle 1.28 (max 1)'), 2 for a bad deck or option.",
+    )
     add_deck_arguments(parser)
     add_output_arguments(parser)
     parser.set_defaults(func=run)
+
+
+_SOLVER = {"newton": "Newton", "ipopt": "IPOPT"}
 
 
 def _line(signal: Signal, value: float) -> str:
@@ -40,7 +53,8 @@ def trim_table(op: OperatingPoint, deck_path: str) -> str:
     lines += [
         "",
         f"residual {op.residual:.2e} ({'converged' if op.converged else 'NOT converged'}; "
-        f"IPOPT {op.status}, {op.iterations} iterations, {op.solve_time * 1000:.1f} ms)",
+        f"{_SOLVER[op.method]} {op.status}, {op.iterations} iterations, "
+        f"{op.solve_time * 1000:.1f} ms)",
     ]
     return "\n".join(lines)
 
@@ -48,7 +62,9 @@ def trim_table(op: OperatingPoint, deck_path: str) -> str:
 def run(args: argparse.Namespace) -> int:
     op, overrides = load_and_trim(args)
     if args.json:
-        print_json(trim_record(op, args.deck, overrides))
+        record = trim_record(op, args.deck, overrides)
+        record.setdefault("deck_resolved", os.path.abspath(args.deck))
+        print_json(record)
     else:
         print(trim_table(op, args.deck))
     return 0

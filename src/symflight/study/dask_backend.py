@@ -9,14 +9,40 @@ files, so the workers need no shared file system.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
-from ..errors import StudyError
+from ..errors import StudyError, UsageError, shown
 from .schema import Plan
 
-__all__ = ["run_on_dask"]
+__all__ = ["run_on_dask", "connect", "check_address", "CONNECT_TIMEOUT"]
+
+#: seconds to wait for the scheduler before giving up (a wrong address fails this fast)
+CONNECT_TIMEOUT = 5.0
+
+_ADDRESS = re.compile(
+    r"^(?:(?P<scheme>tcp|tls|ws|wss|ucx)://)?(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+)"
+    r":(?P<port>[0-9]{1,5})$"
+)
+
+
+def check_address(address: str) -> None:
+    """Refuse a scheduler address that is not ``[tcp://]host:port`` (cheap: no dask import).
+
+    Raises
+    ------
+    UsageError
+        ``--scheduler notaurl: expected an address such as tcp://host:8786, found 'notaurl'``.
+    """
+    match = _ADDRESS.match(address)
+    if match is None or not 0 < int(match.group("port")) < 65536:
+        raise UsageError(
+            f"--scheduler {address}",
+            f"expected an address such as tcp://host:8786, found {shown(address)}",
+        )
 
 
 def _chunk(plan: Plan, k: int) -> tuple[int, dict[str, np.ndarray]]:
@@ -26,27 +52,47 @@ def _chunk(plan: Plan, k: int) -> tuple[int, dict[str, np.ndarray]]:
     return k, compute_points(context(plan), start, stop)
 
 
-def run_on_dask(
-    address: str, plan: Plan, todo: list[int], done: Callable[[int, dict[str, np.ndarray]], None]
-) -> list[str]:
-    """Run chunks ``todo`` on the scheduler at ``address``; ``done(k, columns)`` as they finish.
+def connect(address: str) -> Any:
+    """A ``distributed.Client`` of the scheduler at ``address``, within
+    :data:`CONNECT_TIMEOUT` seconds.
 
-    Returns the errors of chunks that failed (the others are kept).
+    Raises
+    ------
+    UsageError
+        A malformed address (:func:`check_address`).
+    StudyError
+        dask is not installed, or the scheduler does not answer in time.
     """
+    check_address(address)
     try:
-        from distributed import Client, as_completed
+        from distributed import Client
     except ImportError:  # pragma: no cover - depends on the environment
         raise StudyError("--scheduler", "", "needs dask: pip install 'symflight[study]'") from None
+    try:
+        return Client(address, timeout=f"{CONNECT_TIMEOUT}s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise StudyError(
+            "--scheduler", "", f"cannot reach the Dask scheduler at {shown(address)} ({exc})"
+        ) from None
+
+
+def run_on_dask(
+    address: str | Any,
+    plan: Plan,
+    todo: list[int],
+    done: Callable[[int, dict[str, np.ndarray]], None],
+) -> list[str]:
+    """Run chunks ``todo`` on the scheduler at ``address`` (or on a client of
+    :func:`connect`, which stays open); ``done(k, columns)`` as they finish.
+
+    Returns the errors of chunks that failed (the others are kept).  A worker that dies
+    costs only its chunks: the scheduler runs them again elsewhere.
+    """
+    from distributed import as_completed
+
     from .runner import deliver  # (the runner imports this module only when it needs it)
 
-    try:
-        client = Client(address, timeout="20s")
-    except (OSError, TimeoutError) as exc:
-        raise StudyError(
-            "--scheduler",
-            "",
-            f"cannot reach the Dask scheduler at {address!r} ({type(exc).__name__}: {exc})",
-        ) from None
+    client = connect(address) if isinstance(address, str) else address
     errors: list[str] = []
     try:
         if not todo:
@@ -56,5 +102,6 @@ def run_on_dask(
         for fut in as_completed(futures):
             deliver(futures[fut], fut, done, errors)
     finally:
-        client.close()
+        if client is not address:
+            client.close()
     return errors

@@ -15,13 +15,16 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..conditions import parse_value
+from ..errors import StudyError, shown
 from ..units import UNITS
 from .columns import columns
 from .schema import Plan, PlotSpec, deck_leaf
 
-__all__ = ["make_plots", "plot_file_name"]
+__all__ = ["make_plots", "plot_file_name", "check_plots", "MAX_LEGEND"]
 
 _STYLES = ("-", "--", ":", "-.")
+#: with more numeric series than this, a colour bar stands for the legend
+MAX_LEGEND = 12
 
 
 def plot_file_name(plot: PlotSpec) -> str:
@@ -39,6 +42,67 @@ def _parse_input(plan: Plan, name: str, value: Any) -> float:
     if name in plan.condition_names:
         return parse_value(plan.model_spec.condition(name), value)
     return float(deck_leaf(name)(value))
+
+
+def _input_values(plan: Plan, name: str) -> np.ndarray | None:
+    """Every value the input ``name`` takes in the study (SI), or None for a sampled one."""
+    if name in plan.sample_names:
+        return None
+    values = [a.values for a in plan.axes if a.name == name]
+    values.append(np.array([c[name] for c in plan.cases if name in c], dtype=float))
+    if name in plan.condition:
+        values.append(np.array([plan.condition[name]]))
+    if name in plan.deck.numbers and (not plan.cases or any(name not in c for c in plan.cases)):
+        if not any(a.name == name for a in plan.axes):
+            values.append(np.array([plan.deck.numbers[name]]))
+    return np.unique(np.concatenate(values))
+
+
+def _listing(values: np.ndarray, unit: str) -> str:
+    """``0, 6000, 11000 m`` (at most eight values shown)."""
+    shown_values = [_fmt(float(v)) for v in values[:8]]
+    more = f" … ({len(values)} values)" if len(values) > 8 else ""
+    return ", ".join(shown_values) + more + ("" if unit == "-" else f" {unit}")
+
+
+def check_plots(plan: Plan) -> None:
+    """Refuse, before anything is computed, a plot whose ``where`` value is not a value
+    of a study input: not a value of that kind, of a sampled input (random draws never
+    equal it), or none of the input's values (the plot would be empty).
+
+    Raises
+    ------
+    StudyError
+        ``study.yaml:9 plots[1].where.H: expected one of the study's values of H (0,
+        6000, 11000 m), found '5 km'``.
+    """
+    for i, plot in enumerate(plan.plots):
+        line = plan.plot_lines[i] if i < len(plan.plot_lines) else None
+        for name, value in plot.where.items():
+            key = f"plots[{i}].where.{name}"
+            try:
+                number = _parse_input(plan, name, value)
+            except (ValueError, KeyError) as exc:  # QuantityError, ConditionError
+                message = getattr(exc, "message", None) or str(exc)
+                raise StudyError(plan.source, key, message, line) from None
+            values = _input_values(plan, name)
+            if values is None:
+                raise StudyError(
+                    plan.source,
+                    key,
+                    f"expected a grid, case or condition input, found {name!r}, which is "
+                    "sampled (random draws never equal a given value)",
+                    line,
+                )
+            if not np.isclose(values, number, rtol=1e-9, atol=0).any():
+                unit = plan.input_units.get(name, "-")
+                raise StudyError(
+                    plan.source,
+                    key,
+                    f"expected one of the study's values of {name} ({_listing(values, unit)}), "
+                    f"found {shown(value)}",
+                    line,
+                )
 
 
 def _scale(unit: str | None, si: str) -> tuple[float, str]:
@@ -100,39 +164,70 @@ def _draw(
     if plot.series:
         series_vals = list(np.unique(data[plot.series][sel]))
     others = [n for n in varying if n not in (plot.x, plot.series) and n not in plot.where]
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colors, scale = _palette(plt, series_vals)
     ok = data["status"] == "ok"
     for si, sval in enumerate(series_vals):
         rows = sel.copy()
         if plot.series:
             rows &= data[plot.series] == sval
-        color = colors[si % len(colors)]
-        s_label = f"{plot.series} = {_fmt(sval)}" if plot.series else None
-        if plot.series and not (rows & ok).any():
+        s_label = f"{plot.series} = {_fmt(sval)}" if plot.series and scale is None else None
+        if s_label and not (rows & ok).any():
             s_label += " (no trim)"
         if plot.kind == "hist":
             vals = data[plot.x][rows & ok] * xs
             vals = vals[np.isfinite(vals)]
-            ax.hist(vals, bins=30, alpha=0.6, color=color, label=s_label)
+            ax.hist(vals, bins=30, alpha=0.6, color=colors[si], label=s_label)
             continue
         groups = _groups(data, others, rows)
-        series = _Series(si, len(series_vals), color, s_label)
+        series = _Series(si, len(series_vals), colors[si], s_label, scale is None)
         _draw_series(ax, plot, data, units, words, ok, xs, groups, series)
     _label_axes(ax, plot, units, words, xu)
     ax.set_title(_title(plan, plot, words))
     ax.grid(True, alpha=0.35)
-    _legend(ax, plot, data, units, words, series_vals, sel, ok)
+    if scale is None:
+        _legend(ax, plot, data, units, words, series_vals, sel, ok)
+    else:
+        _colorbar(fig, ax, plot, scale, units, words)
     fig.tight_layout()
     return fig
 
 
+def _palette(plt: Any, series_vals: list[Any]) -> tuple[list[Any], Any]:
+    """A colour per series, and the colour scale (a ``ScalarMappable``) when there are more
+    than :data:`MAX_LEGEND` numeric series (None: the legend names them)."""
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    values = np.asarray(series_vals)
+    if len(series_vals) <= MAX_LEGEND or not np.issubdtype(values.dtype, np.number):
+        return [cycle[i % len(cycle)] for i in range(len(series_vals))], None
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    finite = values[np.isfinite(values)]
+    lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+    scale = ScalarMappable(Normalize(lo, hi if hi > lo else lo + 1.0), plt.get_cmap("viridis"))
+    return [scale.to_rgba(v) for v in values], scale
+
+
+def _colorbar(
+    fig: Any, ax: Any, plot: PlotSpec, scale: Any, units: dict[str, str], words: dict[str, str]
+) -> None:
+    """The colour bar of a plot with many series (and a legend of its y columns, if several)."""
+    unit = units[plot.series]
+    label = _describe(words, plot.series) + (f" [{unit}]" if unit != "-" else "")
+    fig.colorbar(scale, ax=ax, label=label)
+    if ax.get_legend_handles_labels()[1]:
+        ax.legend(fontsize="small", loc="best")
+
+
 class _Series(NamedTuple):
-    """One series of a plot: its place among the plot's series, colour and legend label."""
+    """One series of a plot: its place among the plot's series, colour and legend label;
+    ``legend`` is false when a colour bar names the series."""
 
     index: int
     count: int
-    color: str
+    color: Any
     label: str | None
+    legend: bool = True
 
 
 def _groups(data: dict[str, np.ndarray], others: list[str], rows: np.ndarray) -> list[list[int]]:
@@ -157,11 +252,11 @@ def _draw_series(
 ) -> None:
     """The lines (or points) of one series: one per y column and group of ``groups``."""
     ys = _ys(plot)
-    si, n_series, color, s_label = series
+    si, n_series, color, s_label, legend = series
     for yi, y in enumerate(ys):
         ysc, _ = _scale(plot.yunit, units[y])
         label = s_label
-        if len(ys) > 1:
+        if len(ys) > 1 and (legend or si == 0):
             label = _describe(words, y) + (f", {s_label}" if s_label else "")
         for gi, idx in enumerate(groups):
             idx = np.array(idx)

@@ -16,14 +16,14 @@ from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, NamedTuple, TextIO
 
 import numpy as np
 
 from ..errors import StudyError
 from .compute import STATUS_OK, Context, compute_points, context
 from .schema import Plan
-from .storage import Store, atomic_write
+from .storage import Store, atomic_write, cannot_write, lock_folder
 
 __all__ = ["run_study", "Summary", "default_out"]
 
@@ -62,15 +62,19 @@ class Progress:
                     leave=False,
                 )
 
+    #: seconds from the start to the last update (the summary's compute_time)
+    elapsed: float = 0.0
+
     def update(self, n: int) -> None:
         self.done += n
+        now = time.perf_counter()
+        self.elapsed = now - self.start
         if self.bar is not None:
             self.bar.update(n)
             return
-        now = time.perf_counter()
         if now - self.last_line >= 2.0 or self.done >= self.total:
             self.last_line = now
-            elapsed = now - self.start
+            elapsed = self.elapsed
             rate = (self.done - self.first) / elapsed if elapsed > 0 else 0.0
             eta = (self.total - self.done) / rate if rate > 0 else math.inf
             pct = 100.0 * self.done / self.total if self.total else 100.0
@@ -117,7 +121,12 @@ class Summary:
     needed: dict[str, dict[str, list[float]]] = field(default_factory=dict)
     computed: int = 0
     time: float = 0.0
+    #: seconds from the start of the computing to the last chunk written (the clock of the
+    #: progress lines: both give points/s as computed / compute_time)
+    compute_time: float = 0.0
     workers: str = ""
+    #: why fewer processes ran than ``--workers`` asked for (empty if as asked)
+    workers_note: str = ""
     #: how the Functions ran: "native code" or "CasADi VM" (see symflight.study.native)
     evaluation: str = ""
     table: list[str] = field(default_factory=list)
@@ -165,12 +174,14 @@ class Summary:
             ranges = self.needed.get(group, {})
             extra = "; ".join(f"{n} needed {_g(a)} … {_g(b)}" for n, (a, b) in ranges.items())
             lines.append(f"    {count:>7}  {group}" + (f"  ({extra})" if extra else ""))
-        rate = self.computed / self.time if self.time > 0 else 0.0
+        rate = self.computed / self.compute_time if self.compute_time > 0 else 0.0
         lines.append(
-            f"  time {self.time:.2f} s for {self.computed} points computed in this run"
-            f" ({rate:.0f} points/s; {self.workers}"
+            f"  time {self.time:.2f} s; {self.computed} points computed in this run in "
+            f"{self.compute_time:.2f} s ({rate:.0f} points/s; {self.workers}"
             + (f", {self.evaluation})" if self.evaluation else ")")
         )
+        if self.workers_note:
+            lines.append(f"  {self.workers_note}")
         if self.missing_chunks:
             lines.append(
                 f"  NOT FINISHED: {len(self.missing_chunks)} chunks failed "
@@ -194,7 +205,9 @@ class Summary:
             "needed": self.needed,
             "computed": self.computed,
             "time": self.time,
+            "compute_time": self.compute_time,
             "workers": self.workers,
+            "workers_note": self.workers_note,
             "evaluation": self.evaluation,
             "table": self.table,
             "plots": self.plots,
@@ -229,7 +242,42 @@ def _fork() -> bool:
 
 def _pool(workers: int) -> ProcessPoolExecutor:
     method = "fork" if _fork() else "spawn"
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context(method))
+    return ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=multiprocessing.get_context(method),
+        initializer=die_with_parent,
+        initargs=(os.getpid(),),
+    )
+
+
+def die_with_parent(parent: int) -> None:
+    """Make this worker process end when the process ``parent`` that started it ends, even
+    by ``kill -9`` (which no handler sees): ``PR_SET_PDEATHSIG`` on Linux, a thread that
+    watches the parent elsewhere."""
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            import signal
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            if libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0:
+                if os.getppid() != parent:  # the parent ended before prctl took effect
+                    os._exit(1)
+                return
+        except (OSError, AttributeError):  # pragma: no cover - no prctl: watch instead
+            pass
+    import threading
+
+    def watch() -> None:  # pragma: no cover - not Linux
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="symflight-parent-watch", daemon=True).start()
+
+
+#: prctl(2) option: the signal sent to this process when its parent thread ends
+_PR_SET_PDEATHSIG = 1
 
 
 def deliver(
@@ -313,8 +361,60 @@ def run_study(
     stream = stream or sys.stderr
     out = Path(out or default_out(plan))
     started = time.perf_counter()
+    if plots and plan.plots:
+        from .plots import check_plots
+
+        check_plots(plan)  # a bad plots[].where fails now, not after the computing
+    if out.exists() and not out.is_dir():
+        raise StudyError("--out", "", f"{out} exists and is not a folder")
+    client = None
+    if scheduler:
+        from .dask_backend import connect
+
+        client = connect(scheduler)  # a wrong address fails before the folder is touched
+    try:
+        with lock_folder(out):
+            try:
+                return _run(
+                    plan,
+                    out,
+                    started,
+                    _Options(workers, resume, scheduler, client, stream, progress, plots),
+                )
+            except OSError as exc:
+                if exc.filename is not None and _inside(exc.filename, out):
+                    raise cannot_write(out, exc) from None
+                raise
+    finally:
+        if client is not None:
+            client.close()
+
+
+class _Options(NamedTuple):
+    """How :func:`run_study` runs (its keyword arguments, and the Dask client)."""
+
+    workers: int | None
+    resume: bool
+    scheduler: str | None
+    client: Any
+    stream: TextIO
+    progress: bool | None
+    plots: bool
+
+
+def _inside(name: Any, folder: Path) -> bool:
+    """Whether the file ``name`` is ``folder`` or lies in it."""
+    try:
+        path, top = Path(os.fsdecode(name)).absolute(), folder.absolute()
+    except (TypeError, ValueError):  # pragma: no cover - an odd file name
+        return False
+    return path == top or top in path.parents
+
+
+def _run(plan: Plan, out: Path, started: float, opts: _Options) -> Summary:
+    """:func:`run_study` in the locked folder ``out``."""
     ctx = context(plan)
-    store, complete = _open_store(plan, out, ctx.units, resume)
+    store, complete = _open_store(plan, out, ctx.units, opts.resume)
     spec = plan.model_spec
     summary = Summary(
         plan.name,
@@ -326,22 +426,12 @@ def run_study(
     )
     summary.columns = len(ctx.units)
     if not complete:
-        _compute(
-            plan,
-            ctx,
-            store,
-            summary,
-            resume=resume,
-            workers=workers,
-            scheduler=scheduler,
-            stream=stream,
-            progress=progress,
-        )
+        _compute(plan, ctx, store, summary, opts)
     summary.time = time.perf_counter() - started
     if summary.missing_chunks:
         _write_summary(store, summary)
         return summary
-    _finish(plan, store, summary, ctx.units, complete=complete, plots=plots)
+    _finish(plan, store, summary, ctx.units, complete=complete, plots=opts.plots)
     summary.time = time.perf_counter() - started
     _write_summary(store, summary)
     return summary
@@ -363,8 +453,6 @@ def _open_store(plan: Plan, out: Path, units: dict[str, str], resume: bool) -> t
     }
     store = Store(out, units, meta)
     previous = store.read_manifest()
-    if out.exists() and not out.is_dir():
-        raise StudyError("--out", "", f"{out} exists and is not a folder")
     complete = False
     if resume and previous is not None:
         if previous.get("fingerprint") != fingerprint:
@@ -377,25 +465,15 @@ def _open_store(plan: Plan, out: Path, units: dict[str, str], resume: bool) -> t
         complete = bool(previous.get("complete")) and all(
             p.exists() for p in store.result_paths(plan.table)
         )
-    elif previous is not None or store.chunks.is_dir():
+    elif previous is not None or store.chunks.is_dir() or (out / "summary.json").exists():
         store.clear()
     return store, complete
 
 
-def _compute(
-    plan: Plan,
-    ctx: Context,
-    store: Store,
-    summary: Summary,
-    *,
-    resume: bool,
-    workers: int | None,
-    scheduler: str | None,
-    stream: TextIO,
-    progress: bool | None,
-) -> None:
-    """Compute the chunks not yet done into ``store`` (with progress on ``stream``); how
-    many points, where, and the failed chunks go to ``summary``."""
+def _compute(plan: Plan, ctx: Context, store: Store, summary: Summary, opts: _Options) -> None:
+    """Compute the chunks not yet done into ``store`` (with progress on ``opts.stream``);
+    how many points, where, in how long, and the failed chunks go to ``summary``."""
+    resume, stream = opts.resume, opts.stream
     store.write_manifest(complete=False)
     done = store.done_chunks(plan) if resume else set()
     todo = [k for k in range(plan.n_chunks) if k not in done]
@@ -406,15 +484,16 @@ def _compute(
             file=stream,
             flush=True,
         )
-    bar = Progress(plan.n_points, done_points, stream, progress)
+    bar = Progress(plan.n_points, done_points, stream, opts.progress)
 
     def finished(k: int, cols: dict[str, np.ndarray]) -> None:
         rows = store.write_chunk(k, cols)
         summary.computed += rows
         bar.update(rows)
+        summary.compute_time = bar.elapsed  # the progress lines' clock: the same points/s
 
     try:
-        errors = _dispatch(plan, ctx, todo, finished, summary, workers=workers, scheduler=scheduler)
+        errors = _dispatch(plan, ctx, todo, finished, summary, opts)
     except KeyboardInterrupt:
         bar.close()
         print(
@@ -437,24 +516,29 @@ def _dispatch(
     todo: list[int],
     finished: Callable[[int, dict[str, np.ndarray]], None],
     summary: Summary,
-    *,
-    workers: int | None,
-    scheduler: str | None,
+    opts: _Options,
 ) -> list[str]:
-    """Run the chunks ``todo`` on the Dask ``scheduler`` or in local processes (how many:
-    ``workers``, the default one below ``_PARALLEL_FROM`` points); returns the errors and
-    writes where they ran to ``summary``."""
-    if scheduler:
+    """Run the chunks ``todo`` on the Dask scheduler or in local processes (how many:
+    ``opts.workers``, the default one below ``_PARALLEL_FROM`` points); returns the errors
+    and writes where they ran to ``summary``."""
+    if opts.client is not None:
         from .dask_backend import run_on_dask
 
-        summary.workers = f"Dask scheduler {scheduler}"
-        return run_on_dask(scheduler, plan, todo, finished)
+        summary.workers = f"Dask scheduler {opts.scheduler}"
+        return run_on_dask(opts.client, plan, todo, finished)
+    workers = opts.workers
     n = max(1, workers or os.cpu_count() or 1)
     todo_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in todo)
     if workers is None and todo_points < _PARALLEL_FROM:
         n = 1  # starting processes costs more than it saves
     used = 1 if n <= 1 or len(todo) <= 1 else min(n, len(todo))
     summary.workers = f"{used} process{'es' if used > 1 else ''}"
+    if workers is not None and used < workers and todo:
+        chunks = f"{len(todo)} chunk{'s' if len(todo) > 1 else ''}"
+        summary.workers_note = (
+            f"--workers {workers}: {used} used, as this run computes {chunks} of at most "
+            f"{plan.chunk} points (a smaller 'chunk' gives more)"
+        )
     summary.evaluation = ctx.solver.evaluation
     return _run_local(plan, todo, used, finished)
 
@@ -489,7 +573,7 @@ def _finish(
         from .plots import make_plots
 
         summary.plots = [str(p) for p in make_plots(plan, collect.data(), units, store.out)]
-    store.write_manifest(complete=True)
+    store.write_manifest(complete=True, plots=[os.path.basename(p) for p in summary.plots])
     if not complete:
         store.remove_chunks()
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import StudyError
 
-__all__ = ["Store", "atomic_write", "arrow"]
+__all__ = ["Store", "atomic_write", "arrow", "lock_folder", "cannot_write", "LOCK"]
 
 
 def arrow() -> Any:
@@ -66,6 +66,85 @@ def _sync_dir(folder: Path) -> None:
         pass
     finally:
         os.close(fd)
+
+
+#: held (``flock``) while a run writes a study's folder; holds the writer's process id
+LOCK = ".symflight.lock"
+
+
+@contextlib.contextmanager
+def lock_folder(out: str | os.PathLike[str]) -> Iterator[None]:
+    """Hold the output folder ``out`` for this run (creating it): a second run on it
+    refuses in one line.
+
+    The lock is an ``flock`` on ``out/.symflight.lock``, so that it ends with the process
+    that holds it (``kill -9`` included) and never needs cleaning up by hand.
+
+    Raises
+    ------
+    StudyError
+        Another run holds the folder, or the folder cannot be created or written.
+    """
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd = _locked(out / LOCK)
+    except OSError as exc:
+        raise cannot_write(out, exc) from None
+    if fd is None:
+        raise StudyError(
+            "--out",
+            "",
+            f"{out} is being written by another symflight study ({_holder(out / LOCK)}); "
+            "wait for it to end or choose another --out",
+        )
+    try:
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode())
+        yield
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(out / LOCK)
+        os.close(fd)
+
+
+def cannot_write(out: Path, exc: OSError) -> StudyError:
+    """The one-line error of a file of the output folder ``out`` that cannot be written."""
+    name = exc.filename if exc.filename is not None else out
+    return StudyError("--out", "", f"cannot write {name}: {exc.strerror or exc}")
+
+
+def _locked(path: Path) -> int | None:
+    """A descriptor of ``path`` holding an exclusive ``flock``, or None if another process
+    holds it (without ``fcntl``, e.g. on Windows, there is no lock)."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        return os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    for _ in range(10):
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            return None
+        try:
+            same = os.fstat(fd).st_ino == os.stat(path).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:  # not a file that the run before unlinked as we opened it
+            return fd
+        os.close(fd)
+    raise BlockingIOError(f"cannot lock {path}")  # pragma: no cover - a lock race 10 times
+
+
+def _holder(path: Path) -> str:
+    """``process 1234``, as the lock file says, for messages."""
+    try:
+        pid = path.read_text(encoding="ascii").strip()
+    except (OSError, UnicodeDecodeError):
+        pid = ""
+    return f"process {pid}" if pid.isdigit() else "another process"
 
 
 def _kind(name: str, unit: str) -> str:
@@ -194,14 +273,30 @@ class Store:
         return done
 
     def clear(self) -> None:
-        """Remove the files of a previous run (ours only)."""
+        """Remove the files of a previous run (ours only: its chunks, table, summary and
+        the plots its manifest or summary lists)."""
         if self.chunks.is_dir():
             for path in self.chunks.iterdir():
                 if path.name.startswith(("chunk-", ".chunk-")):
                     path.unlink()
+        for name in self._previous_plots():
+            with contextlib.suppress(FileNotFoundError):
+                (self.out / name).unlink()
         for name in ("results.parquet", "results.csv", "summary.json", "summary.txt"):
             with contextlib.suppress(FileNotFoundError):
                 (self.out / name).unlink()
+
+    def _previous_plots(self) -> set[str]:
+        """The PNG file names (in this folder) of the plots of the previous run."""
+        names: list[Any] = list((self.read_manifest() or {}).get("plots") or [])
+        try:
+            with open(self.out / "summary.json", encoding="utf-8") as stream:
+                names += list(json.load(stream).get("plots") or [])
+        except (OSError, ValueError, AttributeError, TypeError):
+            pass
+        return {os.path.basename(n) for n in names if isinstance(n, str) and n.endswith(".png")} - {
+            ""
+        }
 
     def remove_chunks(self) -> None:
         if self.chunks.is_dir():
