@@ -91,7 +91,7 @@ def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
     """Parse ``-c`` values with units for the model's condition names (SI out)."""
     given = parse_assignments(items, "-c")
     try:
-        return resolve(model.spec, given)
+        return resolve(model.spec, given, options=model.options)
     except ConditionError as exc:
         if exc.missing:
             raise UsageError("-c", f"{exc.message} (e.g. -c {exc.name}=...)") from None
@@ -101,7 +101,10 @@ def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
 def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
     """The deck with ``--set`` overrides applied."""
     overrides = parse_assignments(args.set, "--set")
-    return load_deck(args.deck, overrides), overrides
+    deck = load_deck(args.deck, overrides)
+    for warning in deck.warnings:  # implausible but legal values: say so, go on
+        print(f"symflight: warning: {warning}", file=sys.stderr)
+    return deck, overrides
 
 
 def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, str]]:

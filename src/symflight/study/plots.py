@@ -40,7 +40,7 @@ def plot_file_name(plot: PlotSpec) -> str:
 
 def _parse_input(plan: Plan, name: str, value: Any) -> float:
     if name in plan.condition_names:
-        return parse_value(plan.model_spec.condition(name), value)
+        return parse_value(plan.model_spec.condition(name), value, plan.deck.options)
     return float(deck_leaf(name)(value))
 
 
