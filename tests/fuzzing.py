@@ -534,7 +534,7 @@ def run_case(case: Case, time_limit: float = TIME_LIMIT) -> Outcome:
             started = time.perf_counter()
             pid = os.fork()
             if pid == 0:  # pragma: no cover - the child
-                os.chdir(ROOT)
+                os.chdir(folder)  # whatever a case writes by default stays in it
                 _child(argv, out_stream.fileno(), err_stream.fileno(), folder)
             ended, code = _wait(pid, time_limit)
             seconds = time.perf_counter() - started
