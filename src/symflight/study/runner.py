@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import StudyError
 from .compute import STATUS_OK, Context, compute_points, context
 from .schema import Plan
-from .storage import Store, atomic_write, cannot_write, lock_folder
+from .storage import Store, atomic_write, cannot_write, lock_folder, release_inherited_locks
 
 __all__ = ["run_study", "Summary", "default_out"]
 
@@ -253,7 +253,9 @@ def _pool(workers: int) -> ProcessPoolExecutor:
 def die_with_parent(parent: int) -> None:
     """Make this worker process end when the process ``parent`` that started it ends, even
     by ``kill -9`` (which no handler sees): ``PR_SET_PDEATHSIG`` on Linux, a thread that
-    watches the parent elsewhere."""
+    watches the parent elsewhere.  It also lets go of the parent's folder lock
+    (:func:`~symflight.study.storage.release_inherited_locks`)."""
+    release_inherited_locks()
     if sys.platform.startswith("linux"):
         try:
             import ctypes

@@ -20,7 +20,15 @@ import numpy as np
 
 from ..errors import StudyError
 
-__all__ = ["Store", "atomic_write", "arrow", "lock_folder", "cannot_write", "LOCK"]
+__all__ = [
+    "Store",
+    "atomic_write",
+    "arrow",
+    "lock_folder",
+    "cannot_write",
+    "release_inherited_locks",
+    "LOCK",
+]
 
 
 def arrow() -> Any:
@@ -98,14 +106,33 @@ def lock_folder(out: str | os.PathLike[str]) -> Iterator[None]:
             f"{out} is being written by another symflight study ({_holder(out / LOCK)}); "
             "wait for it to end or choose another --out",
         )
+    _HELD.add(fd)
     try:
         os.ftruncate(fd, 0)
         os.write(fd, f"{os.getpid()}\n".encode())
         yield
     finally:
+        _HELD.discard(fd)
         with contextlib.suppress(OSError):
             os.unlink(out / LOCK)
         os.close(fd)
+
+
+#: descriptors of the folder locks this process holds
+_HELD: set[int] = set()
+
+
+def release_inherited_locks() -> None:
+    """In a forked worker: close the folder-lock descriptors inherited from the parent.
+
+    An ``flock`` lasts while any descriptor of it is open, so a worker that kept its copy
+    would hold the folder after its parent was killed, until the worker itself ended; the
+    parent's own descriptor keeps the lock.
+    """
+    for fd in list(_HELD):
+        with contextlib.suppress(OSError):
+            os.close(fd)
+    _HELD.clear()
 
 
 def cannot_write(out: Path, exc: OSError) -> StudyError:
