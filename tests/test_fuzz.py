@@ -72,12 +72,6 @@ def test_studies(case):
     check(case)
 
 
-@pytest.mark.xfail(
-    reason="symflight.checks: a golden file with a key missing or of the wrong type (no "
-    "trim.states, eigenvalues not pairs, A not a matrix ...) ends in an internal error "
-    "(KeyError, ValueError, TypeError) instead of a DeckError naming the key",
-    strict=False,
-)
 @_settings(12)
 @given(check_case())
 def test_golden_files(case):

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from .deck import load_deck
-from .errors import DeckError, UsageError
+from .errors import DeckError, UsageError, shown
 from .linear import LinearModel, linearize
 from .model import build_model
 from .modes import modes
@@ -67,11 +67,16 @@ class Difference:
         return abs(self.current - self.golden) / scale if scale > 0 else math.inf
 
 
-def _resolve_deck(deck: str, golden_path: str) -> str:
+def _resolve_deck(record: Mapping[str, Any], golden_path: str) -> str:
+    """The deck of a record: as given (from here), beside the golden file, or absolute."""
+    deck = record["deck"]
     if os.path.exists(deck):
         return deck
     beside = os.path.join(os.path.dirname(os.path.abspath(golden_path)), deck)
-    return beside if os.path.exists(beside) else deck
+    if os.path.exists(beside):
+        return beside
+    resolved = record.get("deck_resolved")
+    return resolved if isinstance(resolved, str) and os.path.exists(resolved) else deck
 
 
 def read_golden(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -93,12 +98,68 @@ def read_golden(path: str | os.PathLike[str]) -> dict[str, Any]:
             raise DeckError(
                 source, key, "missing key (expected the output of 'symflight linearize --json')"
             )
+    _check_record(record, source)
     return record
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _check_record(record: Mapping[str, Any], source: str) -> None:
+    """The shapes and types of a golden record's entries (one line naming the key)."""
+
+    def fail(key: str, expected: str) -> DeckError:
+        found = record_at(key)
+        return DeckError(source, key, f"expected {expected}, found {shown(found)}")
+
+    def record_at(key: str) -> Any:
+        value: Any = record
+        for part in key.split("."):
+            value = value.get(part) if isinstance(value, dict) else None
+        return value
+
+    if not isinstance(record["deck"], str):
+        raise fail("deck", "a deck path")
+    for key in ("set", "condition", "trim.states", "trim.controls"):
+        value = record_at(key)
+        if key == "set" and value is None:
+            continue
+        if not isinstance(value, dict) or (
+            key != "set" and not all(_is_number(v) for v in value.values())
+        ):
+            raise fail(key, "a mapping" + ("" if key == "set" else " of numbers"))
+    for key in ("states", "inputs"):
+        names = record[key]
+        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+            raise fail(key, "a list of names")
+    _check_matrix(record, "A", len(record["states"]), len(record["states"]), source)
+    _check_matrix(record, "B", len(record["states"]), len(record["inputs"]), source)
+    eigs = record.get("eigenvalues", [])
+    if not isinstance(eigs, list) or not all(
+        isinstance(e, list) and len(e) == 2 and all(_is_number(x) for x in e) for e in eigs
+    ):
+        raise DeckError(
+            source, "eigenvalues", f"expected a list of [re, im] pairs, found {shown(eigs)}"
+        )
+
+
+def _check_matrix(record: Mapping[str, Any], key: str, rows: int, cols: int, source: str) -> None:
+    M = record[key]
+    ok = (
+        isinstance(M, list)
+        and len(M) == rows
+        and all(isinstance(r, list) and len(r) == cols and all(_is_number(v) for v in r) for r in M)
+    )
+    if not ok:
+        raise DeckError(
+            source, key, f"expected a {rows}×{cols} matrix of numbers, found {shown(M)}"
+        )
 
 
 def rerun_record(record: Mapping[str, Any], golden_path: str = ".") -> dict[str, Any]:
     """Re-run the deck, overrides, condition, states and inputs of a record."""
-    deck = load_deck(_resolve_deck(record["deck"], golden_path), record.get("set") or {})
+    deck = load_deck(_resolve_deck(record, golden_path), record.get("set") or {})
     model = build_model(deck)
     op = trim(model, record["condition"])
     lin = linearize(op, record["states"], record["inputs"])
