@@ -41,6 +41,7 @@ from ..plausibility import RELATIONS
 from ..schema import Choice, Strict, model_of, validate_tree
 from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity
 from ..yamlio import line_of, load_yaml, suggest
+from .limits import MAX_POINTS, check_study_tree
 
 __all__ = [
     "OUTPUT_GROUPS",
@@ -57,7 +58,7 @@ OUTPUT_GROUPS = ("trim", "linear", "modes", "approximations", "flying_qualities"
 DEFAULT_OUTPUTS = ("trim", "modes", "approximations", "flying_qualities")
 #: points computed (and written) together
 DEFAULT_CHUNK = 10000
-_MAX_POINTS = 100_000_000
+_MAX_POINTS = MAX_POINTS
 
 
 # --------------------------------------------------------------------------- schema
@@ -326,6 +327,7 @@ def load_study(path: str | os.PathLike[str]) -> Plan:
 
 def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     """Resolve an already-loaded study tree (see :func:`load_study`)."""
+    check_study_tree(tree, source)  # the sizes it asks for, before anything is drawn
     spec = validate_tree(_StudySpec, tree, source, error=StudyError)
 
     def fail(loc: tuple[Any, ...], message: str) -> StudyError:
@@ -869,6 +871,9 @@ def _check_plots(plan: Plan, fail) -> None:
             unit = getattr(plot, key)
             if unit is not None and column is not None:
                 _check_plot_unit(unit, column, units[column], loc + (key,), fail)
+    from .plots import check_plots  # (plots imports this module)
+
+    check_plots(plan)  # where-values that are no value of their input
 
 
 def _check_plot_columns(
