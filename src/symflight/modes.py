@@ -124,9 +124,9 @@ class Mode:
             else f"t_double {fmt(self.time_to_double, ' s')}"
         )
         return (
-            f"{self.name:<13} λ = {lam_s:<24} wn {fmt(self.wn, ' rad/s'):<13} "
-            f"zeta {fmt(self.zeta, ''):<8} T {fmt(self.period, ' s'):<9} "
-            f"ts {fmt(self.settling_time, ' s'):<9} {half}"
+            f"{self.name:<13} λ = {lam_s:<26} wn {fmt(self.wn, ' rad/s'):<15} "
+            f"zeta {fmt(self.zeta, ''):<10} T {fmt(self.period, ' s'):<11} "
+            f"ts {fmt(self.settling_time, ' s'):<11} {half}"
             f"{'' if self.stable else '  UNSTABLE' if self.wn else '  neutral'}"
         )
 
