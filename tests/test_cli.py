@@ -301,3 +301,17 @@ def test_verbose_solver_output_goes_to_stderr():
     assert done.returncode == 0
     assert json.loads(done.stdout)["trim"]["converged"] is True
     assert "This is Ipopt version" in done.stderr
+
+
+def test_help_imports_no_heavy_module():
+    """Building the parser (``symflight --help``) loads neither numpy, CasADi nor pydantic."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from symflight.cli import build_parser; build_parser(); "
+        "print(sorted(m for m in ('numpy', 'casadi', 'pydantic', 'yaml', 'scipy', "
+        "'matplotlib', 'pyarrow') if m in sys.modules))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[]"

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..checks import check_tolerance, compare_golden, difference_table, fd_check
 from ..errors import UsageError
-from ..linear import linearize
 from .common import add_common_flags, add_condition_arguments, load_and_trim
 
 
@@ -43,6 +41,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..checks import check_tolerance, compare_golden, difference_table, fd_check
+    from ..linear import linearize
+
     if args.rtol is not None:
         check_tolerance(args.rtol, "--rtol")
     check_tolerance(args.atol, "--atol", zero=True)

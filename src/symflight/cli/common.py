@@ -9,13 +9,14 @@ import math
 import os
 import sys
 from collections.abc import Iterator, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..conditions import ConditionError, resolve
-from ..deck import Deck, load_deck
 from ..errors import UsageError
-from ..model import Model, build_model
-from ..trim import OperatingPoint, trim
+
+if TYPE_CHECKING:  # (the heavy stages load when a command runs, not to build --help)
+    from ..deck import Deck
+    from ..model import Model
+    from ..trim import OperatingPoint
 
 __all__ = [
     "add_deck_arguments",
@@ -89,6 +90,8 @@ def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
 
 def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
     """Parse ``-c`` values with units for the model's condition names (SI out)."""
+    from ..conditions import ConditionError, resolve
+
     given = parse_assignments(items, "-c")
     try:
         return resolve(model.spec, given, options=model.options)
@@ -100,6 +103,8 @@ def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
 
 def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
     """The deck with ``--set`` overrides applied."""
+    from ..deck import load_deck
+
     overrides = parse_assignments(args.set, "--set")
     deck = load_deck(args.deck, overrides)
     for warning in deck.warnings:  # implausible but legal values: say so, go on
@@ -109,6 +114,9 @@ def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
 
 def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, str]]:
     """Deck -> model -> trim for a command's arguments."""
+    from ..model import build_model
+    from ..trim import trim
+
     deck, overrides = load(args)
     model = build_model(deck)
     condition = parse_condition(model, args.condition)

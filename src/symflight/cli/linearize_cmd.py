@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import argparse
 import os
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from ..errors import UsageError
-from ..linear import LinearModel, linearize
-from ..matfile import mat_path, write_mat
-from ..modes import Mode, modes
-from ..records import linearization_record
 from .common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
 from .trim_cmd import trim_table
+
+if TYPE_CHECKING:  # (loaded when the command runs, not to build --help)
+    import numpy as np
+
+    from ..linear import LinearModel
+    from ..modes import Mode
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -75,6 +76,10 @@ def linear_text(lin: LinearModel, mode_list: list[Mode]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..linear import linearize
+    from ..modes import modes
+    from ..records import linearization_record
+
     op, overrides = load_and_trim(args)
     lin = linearize(op, args.states, args.inputs)
     mode_list = modes(lin)
@@ -94,6 +99,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _write_mat(path: str, lin: LinearModel) -> str:
     """``write_mat`` with a file that cannot be written as a one-line error."""
+    from ..matfile import mat_path, write_mat
+
     try:
         return write_mat(path, lin)
     except OSError as exc:

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import os
+from typing import TYPE_CHECKING
 
-from ..eom.spec import Signal
 from ..errors import format_condition
-from ..records import trim_record
-from ..trim import OperatingPoint
 from .common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+
+if TYPE_CHECKING:
+    from ..eom.spec import Signal
+    from ..trim import OperatingPoint
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -62,6 +64,8 @@ def trim_table(op: OperatingPoint, deck_path: str) -> str:
 def run(args: argparse.Namespace) -> int:
     op, overrides = load_and_trim(args)
     if args.json:
+        from ..records import trim_record
+
         record = trim_record(op, args.deck, overrides)
         record.setdefault("deck_resolved", os.path.abspath(args.deck))
         print_json(record)
