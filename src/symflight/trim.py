@@ -43,6 +43,9 @@ DEFAULT_SOLVER_OPTIONS: dict[str, Any] = {
     "ipopt.tol": 1e-12,
     "ipopt.constr_viol_tol": 1e-12,
     "ipopt.max_iter": 200,
+    # CasADi's "NaN detected" lines for evaluations at absurd iterates: the trim's own
+    # one-line TrimError says what failed (the CLI's --verbose shows everything)
+    "show_eval_warnings": False,
 }
 
 

@@ -122,7 +122,7 @@ def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, s
     condition = parse_condition(model, args.condition)
     if not getattr(args, "verbose", False):
         return trim(model, condition), overrides
-    options = {"ipopt.print_level": 5, "print_time": True}
+    options = {"ipopt.print_level": 5, "print_time": True, "show_eval_warnings": True}
     with _solver_output_to_stderr():  # stdout stays one JSON object / one table
         return trim(model, condition, solver_options=options), overrides
 
