@@ -85,3 +85,13 @@ def test_readme_study_example_is_a_valid_study(tmp_path):
     finally:
         path.unlink()
     assert plan.n_points == 101 * 6
+
+
+def test_readme_python_api_example_runs(capsys):
+    """The README's Python API block runs as written (it once used an undefined ``t``)."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text[text.index("## Python API") :]
+    block = section[section.index("```python") + len("```python") : section.index("```\n", 10)]
+    exec(compile(block, "README.md (Python API)", "exec"), {})
+    out = capsys.readouterr().out
+    assert "short_period" in out and "phugoid" in out
