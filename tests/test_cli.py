@@ -39,7 +39,7 @@ def test_trim_json_schema(capsys):
     assert code == 0
     assert record["aircraft"] == "Airbus A310"
     assert record["deck"] == "aircraft/a310.yaml"
-    assert record["set"] == {"aero.Cm.alphadot": "0"}
+    assert record["set"] == {"aero.Cm.alphadot": 0}  # a number, as given
     assert record["condition"] == {"V": 250.0, "H": 4000.0, "gamma": 0.0}
     trim = record["trim"]
     assert set(trim["states"]) == {"V", "gamma", "q", "alpha", "H", "x"}
@@ -315,3 +315,24 @@ def test_help_imports_no_heavy_module():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "[]"
+
+
+def test_set_values_are_numbers_in_json_where_they_were_numbers(capsys):
+    argv = [
+        "trim",
+        "aircraft/a310.yaml",
+        "-c",
+        "V=250",
+        "-c",
+        "H=4000",
+        "--json",
+        "--set",
+        "mass.m=130t",
+        "--set",
+        "aero.Cm.alphadot=0",
+        "--set",
+        "aero.CD.k2=0.061",
+    ]
+    assert main(argv) == 0
+    record = json.loads(capsys.readouterr().out)
+    assert record["set"] == {"mass.m": "130t", "aero.Cm.alphadot": 0, "aero.CD.k2": 0.061}

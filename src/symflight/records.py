@@ -7,6 +7,7 @@ command line prints, ``symflight check`` re-creates and reports embed.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -25,6 +26,23 @@ def _finite(value: Any) -> Any:
     return value
 
 
+_INT = re.compile(r"[-+]?\d+")
+
+
+def _number(value: Any) -> Any:
+    """An override as given: a number where it was a plain number (``"0"`` -> 0)."""
+    if not isinstance(value, str):
+        return value
+    text = value.strip()
+    if _INT.fullmatch(text):
+        return int(text)
+    try:
+        number = float(text)
+    except ValueError:
+        return value  # with a unit ("130 t") or a word: kept as text
+    return number if math.isfinite(number) else value
+
+
 def trim_record(op: OperatingPoint, deck_path: str, overrides: Mapping[str, Any]) -> dict[str, Any]:
     """The ``symflight trim --json`` object."""
     deck = op.model.deck
@@ -33,7 +51,7 @@ def trim_record(op: OperatingPoint, deck_path: str, overrides: Mapping[str, Any]
         "aircraft": deck.name,
         "deck": deck_path,
         "model": op.model.eom,
-        "set": {k: v for k, v in overrides.items()},
+        "set": {k: _number(v) for k, v in overrides.items()},
         "condition": dict(op.condition),
         "trim": op.to_dict(),
         "outputs": {k: _finite(v) for k, v in op.outputs.items()},
