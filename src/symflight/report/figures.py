@@ -388,7 +388,7 @@ def _chart_lines(ax: Any, chart: dict[str, Any]) -> None:
             continue
         labelled.add(key)
         if line["quantity"] == "CAP":
-            text = f"CAP = {line['limit_value']:g}"
+            text = f"CAP = {line['limit_value']:g} g⁻¹s⁻²"
             _line_label(ax, line["n_alpha"], line["omega_sp"], text, 0.82)
         elif line["quantity"] == "omega_sp":
             ax.text(
@@ -447,7 +447,7 @@ def _chart_point(ax: Any, data: dict[str, Any]) -> None:
         )
         ax.annotate(
             f"{data['aircraft']}\nω_sp = {inp['omega_sp']:.3g} rad/s\n"
-            f"n/α = {inp['n_alpha']:.3g} g/rad\nCAP = {inp['CAP']:.3g} → {level}",
+            f"n/α = {inp['n_alpha']:.3g} g/rad\nCAP = {inp['CAP']:.3g} g⁻¹s⁻² → {level}",
             (inp["n_alpha"], inp["omega_sp"]),
             xytext=(-14, 12 if up else -12),
             textcoords="offset points",
