@@ -7,7 +7,10 @@ and B.  Printed side by side with ratios:
 
 * in-process median wall time of trim + linearize + modes (target: symflight ≤ 5 ms);
 * a cold shell: ``symflight linearize aircraft/a310.yaml -c V=250 -c H=4000``
-  (target ≤ 1.5 s) beside ``python scripts/bench_core.py --baseline-once``.
+  (target ≤ 1.5 s) beside ``python scripts/bench_core.py --baseline-once``, and beside a
+  bare CasADi script doing the same work (``--bare-casadi-once``: the equations written
+  directly in CasADi, Newton, exact A and B, eigenvalues; target ≤ 1.3×);
+* a cold ``symflight --help`` (target < 0.15 s).
 
 Run: ``python scripts/bench_core.py [--repeat 200]``.
 """
@@ -120,6 +123,53 @@ def baseline(V: float = 250.0, H: float = 4000.0):
     return z, A, B, eig
 
 
+def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
+    """The floor of a cold command: the same equations written directly in CasADi, a
+    Newton trim on the symbolic residual, exact A and B, eigenvalues — no deck, no checks."""
+    import casadi as ca
+
+    p = P
+    x = ca.SX.sym("x", 6)
+    u = ca.SX.sym("u", 2)
+    V, gam, q, alpha, H = x[0], x[1], x[2], x[3], x[4]
+    thr, de = u[0], u[1]
+    T_isa = 288.15 - 0.0065 * H
+    rho = 1.225 * (T_isa / 288.15) ** (G / (287.05287 * 0.0065) - 1.0)
+    qbar = 0.5 * rho * V**2
+    T = thr * p["Tmax"] * (rho / p["rho0"]) ** p["nrho"] * (V / p["V0"]) ** p["nV"]
+    CL = p["CL0"] + p["CLa"] * alpha + p["CLde"] * de + p["CLq"] * q * p["c"] / p["Vref"]
+    L = qbar * p["S"] * CL
+    D = qbar * p["S"] * (p["CD0"] + p["k1"] * CL + p["k2"] * CL**2)
+    gdot = (L + T * ca.sin(alpha + p["aF"])) / (p["m"] * V) - G * ca.cos(gam) / V
+    ad = q - gdot
+    Cm = (
+        p["Cm0"]
+        + p["Cma"] * alpha
+        + p["Cmde"] * de
+        + p["Cmq"] * q * p["c"] / p["Vref"]
+        + p["Cmad"] * ad * p["c"] / p["Vref"]
+    )
+    MF = (p["zF"] * np.cos(p["aF"]) + p["xF"] * np.sin(p["aF"])) * T
+    f = ca.vertcat(
+        (T * ca.cos(alpha + p["aF"]) - D) / p["m"] - G * ca.sin(gam),
+        gdot,
+        (qbar * p["S"] * p["c"] * Cm + MF) / p["Iyy"],
+        ad,
+        V * ca.sin(gam),
+        V * ca.cos(gam),
+    )
+    z = ca.SX.sym("z", 3)
+    at = ca.vertcat(250.0, 0, 0, z[0], 4000.0, 0, z[1], z[2])  # (x, u) of the trim
+    r = ca.substitute(f[:3], ca.vertcat(x, u), at)
+    step = ca.Function("step", [z], [z - ca.solve(ca.jacobian(r, z), r)])
+    jac = ca.Function("AB", [x, u], [ca.jacobian(f, x), ca.jacobian(f, u)])
+    zk = np.array([0.05, 0.5, 0.0])
+    for _ in range(20):
+        zk = np.asarray(step(zk)).ravel()
+    A, B = (np.asarray(M) for M in jac([250.0, 0, 0, zk[0], 4000.0, 0], zk[1:]))
+    return zk, np.linalg.eigvals(A[:5, :5])
+
+
 # ------------------------------------------------------------------ measurements
 def median_ms(fn, repeat: int) -> float:
     fn()  # warm
@@ -145,10 +195,14 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=200)
     parser.add_argument("--cold-repeat", type=int, default=5)
     parser.add_argument("--baseline-once", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--bare-casadi-once", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.baseline_once:
         z, A, B, eig = baseline()
         print(z, eig[0])
+        return
+    if args.bare_casadi_once:
+        print(*bare_casadi())
         return
 
     import symflight as sf
@@ -169,6 +223,8 @@ def main() -> None:
     exe = [sys.executable, "-m", "symflight"]
     c_ours = cold([*exe, "linearize", str(DECK), "-c", "V=250", "-c", "H=4000"], args.cold_repeat)
     c_base = cold([sys.executable, __file__, "--baseline-once"], args.cold_repeat)
+    c_bare = cold([sys.executable, __file__, "--bare-casadi-once"], args.cold_repeat)
+    c_help = cold([*exe, "--help"], args.cold_repeat)
 
     print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}")
     print(f"{'':42}{'symflight':>12}{'fsolve + FD':>14}{'ratio':>9}")
@@ -180,6 +236,11 @@ def main() -> None:
         f"{'cold shell, whole command (median)':42}{c_ours:>11.2f}s{c_base:>13.2f}s"
         f"{c_base / c_ours:>8.2f}x   target <= 1.5 s"
     )
+    print(
+        f"{'cold, bare CasADi script doing the same':42}{c_ours:>11.2f}s{c_bare:>13.2f}s"
+        f"{c_ours / c_bare:>8.2f}x   (symflight / bare) target <= 1.3x"
+    )
+    print(f"{'cold symflight --help':42}{c_help:>11.2f}s{'':>13}{'':>9}   target < 0.15 s")
     print(
         f"baseline FD error in A vs exact: {err:.1e} (scaled); trim alpha differs by "
         f"{abs(z[0] - op.states['alpha']):.1e} rad (baseline ISA is troposphere-only)"
