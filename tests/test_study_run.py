@@ -194,3 +194,39 @@ def test_monte_carlo_and_cases(tmp_path):
     cm = np.array(table.column("aero.Cm.alpha").to_pylist())
     assert len(np.unique(cm)) == 40 and np.all(cm < 0)
     assert (out / "hist-short_period.zeta-by-case.png").exists()
+
+
+def test_dask_worker_killed_mid_study_costs_only_its_chunks(tmp_path):
+    """A Dask worker killed in the middle of a study: the scheduler reruns its chunks on
+    the other worker (or its restarted self) and the table has every point exactly once."""
+    distributed = pytest.importorskip("distributed")
+    import signal
+    import threading
+    import time
+
+    body = SMALL.replace("table: both", "table: parquet").replace("chunk: 30", "chunk: 1")
+    path = write_study(tmp_path, body)
+    assert main(["study", str(path), "--out", str(tmp_path / "local"), "--workers", "1"]) == 0
+    out = tmp_path / "dask"
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        pids = client.run(os.getpid)
+        result = {}
+        argv = ["study", str(path), "--out", str(out), "--scheduler", cluster.scheduler_address]
+        runner = threading.Thread(target=lambda: result.setdefault("code", main(argv)))
+        runner.start()
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and len(list(out.glob("chunks/*.arrow"))) < 5:
+            time.sleep(0.005)
+        killed_mid_study = len(list(out.glob("chunks/*.arrow"))) < 123
+        os.kill(next(iter(pids.values())), signal.SIGKILL)
+        runner.join(120)
+    assert result.get("code") == 0 and killed_mid_study
+    local = pq.read_table(tmp_path / "local" / "results.parquet")
+    remote = pq.read_table(out / "results.parquet")
+    assert remote.num_rows == 123 and sorted(remote.column("point").to_pylist()) == list(range(123))
+    assert local.equals(remote)
