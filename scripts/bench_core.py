@@ -123,9 +123,8 @@ def baseline(V: float = 250.0, H: float = 4000.0):
     return z, A, B, eig
 
 
-def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
-    """The floor of a cold command: the same equations written directly in CasADi, a
-    Newton trim on the symbolic residual, exact A and B, eigenvalues — no deck, no checks."""
+def casadi_equations():
+    """The A310 equations of :func:`f_baseline` written directly in CasADi: (x, u, f)."""
     import casadi as ca
 
     p = P
@@ -158,6 +157,15 @@ def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
         V * ca.sin(gam),
         V * ca.cos(gam),
     )
+    return x, u, f
+
+
+def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
+    """The floor of a cold command: the same equations written directly in CasADi, a
+    Newton trim on the symbolic residual, exact A and B, eigenvalues — no deck, no checks."""
+    import casadi as ca
+
+    x, u, f = casadi_equations()
     z = ca.SX.sym("z", 3)
     at = ca.vertcat(250.0, 0, 0, z[0], 4000.0, 0, z[1], z[2])  # (x, u) of the trim
     r = ca.substitute(f[:3], ca.vertcat(x, u), at)

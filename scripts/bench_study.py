@@ -17,6 +17,9 @@ One run prints:
   (target: within 2×); for information the same computation in the VM, and the
   full-output study (with approximations); all are timed in turns (best of N each)
   so that the machine's noise falls on all of them alike;
+* whole processes against the bare floor (``--floor-once``: the same equations written
+  directly in CasADi, one mapped Newton over the grid, exact A and B, batched eigenvalues,
+  one Parquet file) at 10 000 and 100 000 points (target: the study within 1.5×);
 * with ``--million``: a 1 000 000-point study as a whole process, its time and the
   peak memory of its process tree (target: < 2 GB);
 * the core count.
@@ -106,6 +109,46 @@ outputs: [{outputs}]
 FULL = "trim, modes, approximations, flying_qualities"
 #: what the in-process target lists: trim + A/B + modes + Levels
 TARGET = "trim, modes, flying_qualities"
+
+
+def floor_once(nv: int, nh: int, out: str) -> None:
+    """The bare floor of a study process: the A310 equations written directly in CasADi
+    (:func:`bench_core.casadi_equations`), one mapped Newton Function over the whole V–H
+    grid from a fixed start, exact A and B mapped, batched eigenvalues, one Parquet file
+    — no deck, no checks, no limits, no labelling, no Levels."""
+    import casadi as ca
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    from bench_core import casadi_equations
+
+    x, u, f = casadi_equations()
+    z, c = ca.SX.sym("z", 3), ca.SX.sym("c", 2)
+    at = ca.vertcat(c[0], 0, 0, z[0], c[1], 0, z[1], z[2])
+    r = ca.substitute(f[:3], ca.vertcat(x, u), at)
+    step = ca.Function("step", [z, c], [z - ca.solve(ca.jacobian(r, z), r)])
+    A = ca.substitute(ca.jacobian(f, x)[:5, :5], ca.vertcat(x, u), at)
+    B = ca.substitute(ca.jacobian(f, u)[:5, :], ca.vertcat(x, u), at)
+    lin = ca.Function("lin", [z, c], [ca.vec(A.T), ca.vec(B.T)])
+    V, H = np.meshgrid(np.linspace(100, 300, nv), np.linspace(0, 10000, nh), indexing="ij")
+    C = np.stack([V.ravel(), H.ravel()])
+    n = C.shape[1]
+    Z = np.tile([[0.05], [0.5], [0.0]], (1, n))
+    block = 1024  # (a map's construction cost grows with its size: blocks of it)
+    steps, lins = step.map(block), lin.map(block)
+    a = np.empty((25, n))
+    for s in range(0, n, block):
+        cb, m = C[:, s : s + block], min(block, n - s)
+        cb = np.pad(cb, ((0, 0), (0, block - m)), mode="edge")
+        zb = np.pad(Z[:, s : s + block], ((0, 0), (0, block - m)), mode="edge")
+        for _ in range(6):
+            zb = np.asarray(steps(zb, cb))
+        Z[:, s : s + m] = zb[:, :m]
+        a[:, s : s + m] = np.asarray(lins(zb, cb)[0])[:, :m]
+    eig = np.linalg.eigvals(a.T.reshape(n, 5, 5))
+    cols = {"V": C[0], "H": C[1], "alpha": Z[0], "throttle": Z[1], "elevator": Z[2]}
+    for k in range(5):
+        cols[f"eig{k + 1}.re"], cols[f"eig{k + 1}.im"] = eig[:, k].real, eig[:, k].imag
+    pq.write_table(pa.table(cols), out)
 
 
 def write_study(folder: Path, nv: int, nh: int, outputs: str = FULL) -> Path:
@@ -281,10 +324,14 @@ def main() -> None:
     ap.add_argument("--million", action="store_true", help="also run 1e6 points (about 1 min)")
     ap.add_argument("--in-process", action="store_true", help="only the in-process figures")
     ap.add_argument("--plain-loop", metavar="OUT", help=argparse.SUPPRESS)
+    ap.add_argument("--floor-once", nargs=3, metavar=("NV", "NH", "OUT"), help=argparse.SUPPRESS)
     ap.add_argument("--warm", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.plain_loop:
         plain_loop(args.plain_loop, args.warm)
+        return
+    if args.floor_once:
+        floor_once(int(args.floor_once[0]), int(args.floor_once[1]), args.floor_once[2])
         return
     print(f"cores: {os.cpu_count()}")
     # symflight's byte code compiled once, as 'pip install' does (an editable install
@@ -312,6 +359,14 @@ def main() -> None:
         timed(cmd, ROOT, 1)  # compiles into this run's cache (not timed) ...
         t_study = timed(cmd, ROOT, args.repeat)  # ... which these runs load
         t_vm = timed(cmd, ROOT, args.repeat, env={"SYMFLIGHT_NATIVE": "off"})
+        floors = {}
+        for nv, nh in ((NV, NH), (NV, 10 * NH)):
+            floor_cmd = [sys.executable, __file__, "--floor-once", str(nv), str(nh)]
+            t_floor = timed([*floor_cmd, str(tmp / "floor.parquet")], ROOT, args.repeat)
+            big = write_study(tmp, nv, nh, TARGET)
+            study_cmd = symflight_cmd() + ["study", str(big), "--out", str(tmp / f"o{nh}")]
+            timed(study_cmd, ROOT, 1)  # (compiles its native code once)
+            floors[nv * nh] = (t_floor, timed(study_cmd, ROOT, args.repeat))
         import pyarrow.parquet as pq
 
         table = pq.read_table(tmp / "out" / "results.parquet", columns=["short_period.wn"])
@@ -334,6 +389,11 @@ def main() -> None:
             f"    CasADi VM (SYMFLIGHT_NATIVE=off)        {t_vm:8.2f} s"
             f"   ratio {t_plain / t_vm:5.1f}x"
         )
+        for points, (t_floor, t_target) in floors.items():
+            print(
+                f"  {points:>7} points: study (trim, modes, Levels) {t_target:6.2f} s, bare CasADi"
+                f" floor {t_floor:6.2f} s   ratio {t_target / t_floor:4.2f}x (target <= 1.5x)"
+            )
         dev = np.max(np.abs(wn[both] - plain[both]) / wn[both])
         print(
             f"  trimmed by both {int(both.sum())}, by one only {only_one} (fsolve failures or"
