@@ -66,9 +66,11 @@ def rho_isa(H: float) -> float:
     return 1.225 * (T / 288.15) ** (G / (287.05287 * 0.0065) - 1.0)
 
 
-def f_baseline(x: np.ndarray, u: np.ndarray) -> np.ndarray:
-    V, gam, q, alpha, H, _ = x
-    thr, de = u
+def a310(x, u, sin, cos):
+    """The A310 longitudinal equations as users write them, for numpy or CasADi (the list
+    of the six derivatives; ``sin``, ``cos`` of the library)."""
+    V, gam, q, alpha, H = x[0], x[1], x[2], x[3], x[4]
+    thr, de = u[0], u[1]
     p = P
     rho = rho_isa(H)
     qbar = 0.5 * rho * V**2
@@ -76,7 +78,7 @@ def f_baseline(x: np.ndarray, u: np.ndarray) -> np.ndarray:
     CL = p["CL0"] + p["CLa"] * alpha + p["CLde"] * de + p["CLq"] * q * p["c"] / p["Vref"]
     L = qbar * p["S"] * CL
     D = qbar * p["S"] * (p["CD0"] + p["k1"] * CL + p["k2"] * CL**2)
-    gdot = (L + T * np.sin(alpha + p["aF"])) / (p["m"] * V) - G * np.cos(gam) / V
+    gdot = (L + T * sin(alpha + p["aF"])) / (p["m"] * V) - G * cos(gam) / V
     ad = q - gdot
     Cm = (
         p["Cm0"]
@@ -86,16 +88,18 @@ def f_baseline(x: np.ndarray, u: np.ndarray) -> np.ndarray:
         + p["Cmad"] * ad * p["c"] / p["Vref"]
     )
     MF = (p["zF"] * np.cos(p["aF"]) + p["xF"] * np.sin(p["aF"])) * T
-    return np.array(
-        [
-            (T * np.cos(alpha + p["aF"]) - D) / p["m"] - G * np.sin(gam),
-            gdot,
-            (qbar * p["S"] * p["c"] * Cm + MF) / p["Iyy"],
-            ad,
-            V * np.sin(gam),
-            V * np.cos(gam),
-        ]
-    )
+    return [
+        (T * cos(alpha + p["aF"]) - D) / p["m"] - G * sin(gam),
+        gdot,
+        (qbar * p["S"] * p["c"] * Cm + MF) / p["Iyy"],
+        ad,
+        V * sin(gam),
+        V * cos(gam),
+    ]
+
+
+def f_baseline(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    return np.array(a310(x, u, np.sin, np.cos))
 
 
 def baseline(V: float = 250.0, H: float = 4000.0):
@@ -124,40 +128,11 @@ def baseline(V: float = 250.0, H: float = 4000.0):
 
 
 def casadi_equations():
-    """The A310 equations of :func:`f_baseline` written directly in CasADi: (x, u, f)."""
+    """The A310 equations of :func:`a310` as CasADi expressions: (x, u, f)."""
     import casadi as ca
 
-    p = P
-    x = ca.SX.sym("x", 6)
-    u = ca.SX.sym("u", 2)
-    V, gam, q, alpha, H = x[0], x[1], x[2], x[3], x[4]
-    thr, de = u[0], u[1]
-    T_isa = 288.15 - 0.0065 * H
-    rho = 1.225 * (T_isa / 288.15) ** (G / (287.05287 * 0.0065) - 1.0)
-    qbar = 0.5 * rho * V**2
-    T = thr * p["Tmax"] * (rho / p["rho0"]) ** p["nrho"] * (V / p["V0"]) ** p["nV"]
-    CL = p["CL0"] + p["CLa"] * alpha + p["CLde"] * de + p["CLq"] * q * p["c"] / p["Vref"]
-    L = qbar * p["S"] * CL
-    D = qbar * p["S"] * (p["CD0"] + p["k1"] * CL + p["k2"] * CL**2)
-    gdot = (L + T * ca.sin(alpha + p["aF"])) / (p["m"] * V) - G * ca.cos(gam) / V
-    ad = q - gdot
-    Cm = (
-        p["Cm0"]
-        + p["Cma"] * alpha
-        + p["Cmde"] * de
-        + p["Cmq"] * q * p["c"] / p["Vref"]
-        + p["Cmad"] * ad * p["c"] / p["Vref"]
-    )
-    MF = (p["zF"] * np.cos(p["aF"]) + p["xF"] * np.sin(p["aF"])) * T
-    f = ca.vertcat(
-        (T * ca.cos(alpha + p["aF"]) - D) / p["m"] - G * ca.sin(gam),
-        gdot,
-        (qbar * p["S"] * p["c"] * Cm + MF) / p["Iyy"],
-        ad,
-        V * ca.sin(gam),
-        V * ca.cos(gam),
-    )
-    return x, u, f
+    x, u = ca.SX.sym("x", 6), ca.SX.sym("u", 2)
+    return x, u, ca.vertcat(*a310(x, u, ca.sin, ca.cos))
 
 
 def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
