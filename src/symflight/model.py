@@ -215,6 +215,12 @@ class Model:
     def output_names(self) -> tuple[str, ...]:
         return self.compiled.output_names
 
+    @functools.cached_property
+    def param_dm(self) -> ca.DM:
+        """``param_values`` as a CasADi DM, converted once (a Function call then skips the
+        numpy conversion of every parameter: about 10 µs of each call)."""
+        return ca.DM(self.param_values)
+
     def trim_problem(self, name: str | None = None) -> CompiledTrim:
         """The compiled trim specification ``name`` (default: the model's first)."""
         return self.compiled.trims[self.spec.trim_spec(name).name]

@@ -256,7 +256,7 @@ def _newton(
     """The trim by Newton's method from ``z0``, or None if it does not converge inside."""
     start = time.perf_counter()
     c = [cond[n] for n in problem.condition_names]
-    p, step = model.param_values, problem.newton
+    p, step = model.param_dm, problem.newton
     diverged = np.array([k.diverged for k in problem.spec.unknowns])
     z, prev, done, k = np.array(z0, dtype=float), math.inf, False, 0
     for k in range(NEWTON_MAXIT):  # noqa: B007 - k is the number of steps taken
@@ -300,7 +300,7 @@ def _evaluate(
 def _initial_guess(model, problem, lo, hi, initial, condition) -> np.ndarray:
     guess = {k.name: k.guess for k in problem.spec.unknowns}
     if initial is None and problem.guess is not None:
-        z = np.asarray(problem.guess(condition, model.param_values)).ravel()
+        z = np.asarray(problem.guess(condition, model.param_dm)).ravel()
         if np.all(np.isfinite(z)):
             guess.update(zip(problem.unknowns, map(float, z), strict=True))
     if isinstance(initial, OperatingPoint):
