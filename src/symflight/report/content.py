@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..eom.spec import DISPLAY_FACTORS
 from ..flying_qualities import CRITERIA
 
 __all__ = [
@@ -159,14 +160,9 @@ def _signal(data: dict[str, Any], name: str) -> dict[str, str]:
 
 
 def _shown(sig: dict[str, str], value: float) -> float:
-    """A value (SI) in the unit the declaration says people read it in."""
-    factor = {
-        ("rad", "deg"): 180.0 / math.pi,
-        ("rad/s", "deg/s"): 180.0 / math.pi,
-        ("-", "%"): 100.0,
-        ("N", "kN"): 1e-3,
-    }
-    return value * factor.get((sig["unit"], sig["display"]), 1.0)
+    """A value (SI) in the unit the declaration says people read it in (as
+    :meth:`symflight.eom.spec.Signal.shown` converts it)."""
+    return value * DISPLAY_FACTORS.get((sig["unit"], sig["display"]), 1.0)
 
 
 def _figure(data: dict[str, Any], name: str) -> list[Block]:
