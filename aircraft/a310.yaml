@@ -1,4 +1,4 @@
-# Airbus A310 — longitudinal data of the flight-mechanics course (SI; rate
+# Airbus A310 — data of the flight-mechanics course (SI; rate
 # derivatives per the k = 1, V* = V_ref convention: q̂ = q·c/V_ref).
 name: Airbus A310
 description: Wide-body twin-jet transport, course data set
@@ -21,6 +21,10 @@ aero:
   CL: {zero: 0, alpha: 4.982, q: -0.35, elevator: 0.435}
   CD: {zero: 0.0175, k1: 0, k2: 0.06}
   Cm: {zero: -0.025, alpha: -1.246, q: -7.5, alphadot: -2.5, elevator: -1.46}
+  # lateral-directional (the 6-DOF model): p̂ = p·b/V_ref, r̂ = r·b/V_ref
+  CY: {beta: -1.5, p: 0, r: 0, aileron: 0.05, rudder: 0.3}
+  Cl: {beta: -1.3, p: -6.5, r: 1.45, aileron: -0.33, rudder: 0.25}
+  Cn: {beta: 1.75, p: -0.75, r: -3.75, aileron: -0.125, rudder: -1}
 
 propulsion:
   T_max: 240000 N
@@ -35,8 +39,11 @@ propulsion:
 controls:
   throttle: {min: 0, max: 1}
   elevator: {min: -20 deg, max: 20 deg}
+  aileron: {min: -20 deg, max: 20 deg}
+  rudder: {min: -25 deg, max: 25 deg}
 
 limits:
   alpha: {min: -10 deg, max: 20 deg}
+  beta: {min: -30 deg, max: 30 deg}
 
 flying_qualities: {class: III, category: B}

@@ -20,6 +20,10 @@ aero:
   CL: {zero: 0.3606, alpha: 4.8677, q: 3.14375, elevator: 0.4424}
   CD: {zero: 0.08, k1: -0.0629, k2: 0.0985}
   Cm: {zero: -0.0062, alpha: -0.9402, q: -8.5771, alphadot: -2.63405, elevator: -1.5521}
+  # lateral-directional (the 6-DOF model): p̂ = p·b/V_ref, r̂ = r·b/V_ref
+  CY: {beta: -0.1305, p: 0, r: 0.05935, aileron: 0, rudder: 0.0968}
+  Cl: {beta: -0.0684, p: -0.23295, r: 0.0583, aileron: -0.167, rudder: 0.0128}
+  Cn: {beta: 0.0399, p: -0.0384, r: -0.0579, aileron: 0.0109, rudder: -0.0501}
 
 propulsion:
   T_max: 43.4145 N
@@ -34,8 +38,11 @@ propulsion:
 controls:
   throttle: {min: 0, max: 1}
   elevator: {min: -20 deg, max: 20 deg}
+  aileron: {min: -20 deg, max: 20 deg}
+  rudder: {min: -25 deg, max: 25 deg}
 
 limits:
   alpha: {min: -10 deg, max: 20 deg}
+  beta: {min: -30 deg, max: 30 deg}
 
 flying_qualities: {class: I, category: B}

@@ -40,7 +40,7 @@ BAD_DECKS = [
     (
         "inf",
         ("T_max: 240000 N", "T_max: .inf"),
-        "bad.yaml:26 propulsion.T_max: expected a finite number, found inf",
+        "bad.yaml:30 propulsion.T_max: expected a finite number, found inf",
     ),
     (
         "negative mass",
@@ -61,12 +61,12 @@ BAD_DECKS = [
     (
         "limits min>=max",
         ("elevator: {min: -20 deg, max: 20 deg}", "elevator: {min: 20 deg, max: -20 deg}"),
-        "bad.yaml:37 controls.elevator: expected min < max, found min 20 deg >= max -20 deg",
+        "bad.yaml:41 controls.elevator: expected min < max, found min 20 deg >= max -20 deg",
     ),
     (
         "limits equal",
         ("throttle: {min: 0, max: 1}", "throttle: {min: 1, max: 1}"),
-        "bad.yaml:36 controls.throttle: expected min < max, found min 1 >= max 1",
+        "bad.yaml:40 controls.throttle: expected min < max, found min 1 >= max 1",
     ),
     (
         "python tag",
@@ -77,29 +77,32 @@ BAD_DECKS = [
     (
         "unknown unit",
         ("alpha_F: -2 deg", "alpha_F: -2 furlong"),
-        "bad.yaml:31 propulsion.alpha_F: expected an angle (a number in rad or e.g. '-2 deg'), "
+        "bad.yaml:35 propulsion.alpha_F: expected an angle (a number in rad or e.g. '-2 deg'), "
         "found unknown unit 'furlong' (known units: rad, deg, °)",
     ),
     (
         "wrong dimension",
         ("alpha_F: -2 deg", "alpha_F: -2 ft"),
-        "bad.yaml:31 propulsion.alpha_F: expected an angle (a number in rad or e.g. '-2 deg'), "
+        "bad.yaml:35 propulsion.alpha_F: expected an angle (a number in rad or e.g. '-2 deg'), "
         "found '-2 ft' (a length)",
     ),
     (
         "duplicate key",
         ("  n_V: 0\n", "  n_V: 0\n  n_V: 1\n"),
-        "bad.yaml:30 propulsion.n_V: duplicate key (first given on line 29)",
+        "bad.yaml:34 propulsion.n_V: duplicate key (first given on line 33)",
     ),
     (
         "bool",
         ("n_rho: 1", "n_rho: yes"),
-        "bad.yaml:30 propulsion.n_rho: expected a number, found true",
+        "bad.yaml:34 propulsion.n_rho: expected a number, found true",
     ),
     (
         "section not mapping",
-        ("limits:\n  alpha: {min: -10 deg, max: 20 deg}", "limits: 5"),
-        "bad.yaml:39 limits: expected a mapping of keys, found 5",
+        (
+            "limits:\n  alpha: {min: -10 deg, max: 20 deg}\n  beta: {min: -30 deg, max: 30 deg}",
+            "limits: 5",
+        ),
+        "bad.yaml:45 limits: expected a mapping of keys, found 5",
     ),
     (
         "model",
@@ -109,7 +112,7 @@ BAD_DECKS = [
     (
         "class",
         ("class: III", "class: V"),
-        "bad.yaml:42 flying_qualities.class: expected one of 'I', 'II-L', 'II-C', 'III', 'IV', "
+        "bad.yaml:49 flying_qualities.class: expected one of 'I', 'II-L', 'II-C', 'III', 'IV', "
         "found 'V' (did you mean 'IV'?)",
     ),
     (
@@ -142,7 +145,7 @@ def test_bad_deck_message(tmp_path, label, edit, message):
         ("", "bad.yaml:1: expected a mapping of keys at the top level, found an empty file"),
         (
             BASE + "\nengines: 2\n",
-            "bad.yaml:44 engines: unknown key; expected one of: name, description, model, mass, "
+            "bad.yaml:51 engines: unknown key; expected one of: name, description, model, mass, "
             "geometry, aero, propulsion, controls, limits, atmosphere, flying_qualities",
         ),
     ],

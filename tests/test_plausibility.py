@@ -35,7 +35,7 @@ BAD_DECKS = [
     (
         "n_V -inf",
         ("n_V: 0", "n_V: -.inf"),
-        "29 propulsion.n_V: expected a finite number, found -inf",
+        "33 propulsion.n_V: expected a finite number, found -inf",
     ),
     # non-positive mass, inertias, S, c, b, T_max (and the thrust model's references)
     ("m zero", ("m: 120000 kg", "m: 0"), "8 mass.m: expected a positive mass, found 0"),
@@ -58,17 +58,17 @@ BAD_DECKS = [
     (
         "T_max negative",
         ("T_max: 240000 N", "T_max: -240 kN"),
-        "26 propulsion.T_max: expected a positive force, found '-240 kN'",
+        "30 propulsion.T_max: expected a positive force, found '-240 kN'",
     ),
     (
         "V_0 zero",
         ("V_0: 250 m/s", "V_0: 0"),
-        "28 propulsion.V_0: expected a positive speed, found 0",
+        "32 propulsion.V_0: expected a positive speed, found 0",
     ),
     (
         "rho_0 zero",
         ("rho_0: 1.225 kg/m^3", "rho_0: 0"),
-        "27 propulsion.rho_0: expected a positive density, found 0",
+        "31 propulsion.rho_0: expected a positive density, found 0",
     ),
     # the triangle inequality of the inertias (all three given), and Ixz^2 <= Ixx Izz
     (
@@ -99,34 +99,34 @@ BAD_DECKS = [
     (
         "throttle min >= max",
         ("throttle: {min: 0, max: 1}", "throttle: {min: 0.5, max: 0.2}"),
-        "36 controls.throttle: expected min < max, found min 0.5 >= max 0.2",
+        "40 controls.throttle: expected min < max, found min 0.5 >= max 0.2",
     ),
     (
         "elevator min = max",
         ("elevator: {min: -20 deg, max: 20 deg}", "elevator: {min: 5 deg, max: 5 deg}"),
-        "37 controls.elevator: expected min < max, found min 5 deg >= max 5 deg",
+        "41 controls.elevator: expected min < max, found min 5 deg >= max 5 deg",
     ),
     (
         "alpha min > max",
         ("alpha: {min: -10 deg, max: 20 deg}", "alpha: {min: 10 deg, max: -10 deg}"),
-        "40 limits.alpha: expected min < max, found min 10 deg >= max -10 deg",
+        "46 limits.alpha: expected min < max, found min 10 deg >= max -10 deg",
     ),
     # a throttle below 0 needs declared reverse thrust
     (
         "throttle min < 0",
         ("throttle: {min: 0, max: 1}", "throttle: {min: -0.4, max: 1}"),
-        "36 controls.throttle.min: expected a throttle min >= 0 (or declare reverse thrust "
+        "40 controls.throttle.min: expected a throttle min >= 0 (or declare reverse thrust "
         "with propulsion.reverse: true), found -0.4",
     ),
     (
         "reverse not a flag",
         ("  z_F: 2 m\n", "  z_F: 2 m\n  reverse: maybe\n"),
-        "34 propulsion.reverse: expected true or false, found 'maybe'",
+        "38 propulsion.reverse: expected true or false, found 'maybe'",
     ),
     (
         "reverse a number",
         ("  z_F: 2 m\n", "  z_F: 2 m\n  reverse: 1\n"),
-        "34 propulsion.reverse: expected true or false, found 1",
+        "38 propulsion.reverse: expected true or false, found 1",
     ),
 ]
 

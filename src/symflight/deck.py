@@ -155,13 +155,53 @@ class Cm(Strict):
     alphadot: Derivative = 0.0
 
 
+class SideForce(Strict):
+    """``aero.CY``: C_Y = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
+
+    zero: Number = 0.0
+    beta: Derivative
+    p: Derivative = 0.0
+    r: Derivative = 0.0
+    aileron: Derivative = 0.0
+    rudder: Derivative = 0.0
+
+
+class RollingMoment(Strict):
+    """``aero.Cl``: C_l = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
+
+    zero: Number = 0.0
+    beta: Derivative
+    p: Derivative
+    r: Derivative
+    aileron: Derivative = 0.0
+    rudder: Derivative = 0.0
+
+
+class YawingMoment(Strict):
+    """``aero.Cn``: C_n = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
+
+    zero: Number = 0.0
+    beta: Derivative
+    p: Derivative
+    r: Derivative
+    aileron: Derivative = 0.0
+    rudder: Derivative = 0.0
+
+
 class Aero(Strict):
-    """``aero``: coefficient derivatives by coefficient, then by variable."""
+    """``aero``: coefficient derivatives by coefficient, then by variable.
+
+    The lateral-directional ``CY``, ``Cl``, ``Cn`` are needed by the 6-DOF model only
+    (their rates p̂ = p·b/(kV*), r̂ = r·b/(kV*) use the span).
+    """
 
     rates: Rates
     CL: CL
     CD: CD
     Cm: Cm
+    CY: SideForce | None = None
+    Cl: RollingMoment | None = None
+    Cn: YawingMoment | None = None
 
 
 # --------------------------------------------------------------------------- propulsion
@@ -178,7 +218,9 @@ class Propulsion(Strict):
     n_V: Number
     n_rho: Number
     alpha_F: Quantity("angle") = 0.0
+    beta_F: Quantity("angle") = 0.0
     x_F: Quantity("length") = 0.0
+    y_F: Quantity("length") = 0.0
     z_F: Quantity("length") = 0.0
     reverse: Flag = False
 
@@ -207,19 +249,33 @@ ElevatorRange = _range(
 AlphaRange = _range(
     "AlphaRange", "angle", -math.radians(10), math.radians(20), "alpha trim range (rad)"
 )
+AileronRange = _range(
+    "AileronRange", "angle", -math.radians(20), math.radians(20), "aileron limits (rad)"
+)
+RudderRange = _range(
+    "RudderRange", "angle", -math.radians(25), math.radians(25), "rudder limits (rad)"
+)
+BetaRange = _range(
+    "BetaRange", "angle", -math.radians(30), math.radians(30), "sideslip trim range (rad)"
+)
 
 
 class Controls(Strict):
-    """``controls``: control limits (throttle 0…1 and elevator ±20° by default)."""
+    """``controls``: control limits (by default throttle 0…1, elevator and aileron ±20°,
+    rudder ±25°)."""
 
     throttle: ThrottleRange = ThrottleRange()
     elevator: ElevatorRange = ElevatorRange()
+    aileron: AileronRange = AileronRange()
+    rudder: RudderRange = RudderRange()
 
 
 class Limits(Strict):
-    """``limits``: the range of angle of attack the trim may use (−10°…20° by default)."""
+    """``limits``: the ranges of angle of attack (−10°…20° by default) and sideslip
+    (±30°, 6-DOF) the trim may use."""
 
     alpha: AlphaRange = AlphaRange()
+    beta: BetaRange = BetaRange()
 
 
 class Atmosphere(Strict):

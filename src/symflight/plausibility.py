@@ -185,6 +185,7 @@ MAGNITUDES: tuple[tuple[str, float, float, str], ...] = (
     ("propulsion.V_0", 0.1, 3000.0, "m/s"),
     ("propulsion.rho_0", 1e-3, 10.0, "kg/m^3"),
     ("propulsion.x_F", -1000.0, 1000.0, "m"),
+    ("propulsion.y_F", -1000.0, 1000.0, "m"),
     ("propulsion.z_F", -1000.0, 1000.0, "m"),
     ("propulsion.n_V", -10.0, 10.0, ""),
     ("propulsion.n_rho", -10.0, 10.0, ""),
@@ -199,9 +200,16 @@ _ANGLE_MAGNITUDE = math.pi / 2
 _ANGLES = (
     "controls.elevator.min",
     "controls.elevator.max",
+    "controls.aileron.min",
+    "controls.aileron.max",
+    "controls.rudder.min",
+    "controls.rudder.max",
     "limits.alpha.min",
     "limits.alpha.max",
+    "limits.beta.min",
+    "limits.beta.max",
     "propulsion.alpha_F",
+    "propulsion.beta_F",
 )
 #: ``(path, test, words)``: implausible signs
 _SIGNS: tuple[tuple[str, Callable[[float], bool], str], ...] = (
@@ -227,6 +235,24 @@ _SIGNS: tuple[tuple[str, Callable[[float], bool], str], ...] = (
         lambda x: x >= 0.0,
         "C_mα = {x:g} /rad is not negative: the airplane is statically unstable in pitch "
         "(legal; check the sign)",
+    ),
+    (
+        "aero.Cn.beta",
+        lambda x: x < 0.0,
+        "C_nβ = {x:g} /rad is negative: the airplane is statically unstable in yaw "
+        "(legal; check the sign)",
+    ),
+    (
+        "aero.Cl.p",
+        lambda x: x > 0.0,
+        "roll damping C_lp = {x:g} is positive: the roll rate would feed itself "
+        "(implausible; check the sign)",
+    ),
+    (
+        "aero.Cn.r",
+        lambda x: x > 0.0,
+        "yaw damping C_nr = {x:g} is positive: the yaw rate would feed itself "
+        "(implausible; check the sign)",
     ),
 )
 
