@@ -27,8 +27,8 @@ DERIVATIVE_PATHS = {
 def test_terms_are_the_deck_keys():
     deck = sf.load_deck(deck_path("a310.yaml"))
     aero = build_aerodynamics(deck.numbers)
-    assert aero.names == ("CL", "CD", "Cm")
-    paths = [t.path for _, terms in aero.terms for t in terms]
+    assert aero.names == ("CL", "CD", "Cm", "CY", "Cl", "Cn")
+    paths = [t.path for c, terms in aero.terms for t in terms if c in ("CL", "CD", "Cm")]
     assert paths == [
         "aero.CL.zero",
         "aero.CL.alpha",
@@ -44,7 +44,15 @@ def test_terms_are_the_deck_keys():
         "aero.Cm.q",
         "aero.Cm.alphadot",
     ]
-    assert aero.variables == ("alpha", "elevator", "q_hat", "alphadot_hat")
+    lateral = [t.path for c, terms in aero.terms for t in terms if c == "Cn"]
+    assert lateral == [f"aero.Cn.{k}" for k in ("zero", "beta", "p", "r", "aileron", "rudder")]
+    assert aero.variables == (
+        *("alpha", "elevator", "q_hat", "alphadot_hat"),
+        *("beta", "p_hat", "r_hat", "aileron", "rudder"),
+    )
+    # a deck without lateral data has the longitudinal coefficients only
+    bare = [n for n in deck.numbers if not n.startswith(("aero.CY", "aero.Cl", "aero.Cn"))]
+    assert build_aerodynamics(bare).names == ("CL", "CD", "Cm")
 
 
 def test_coefficients_and_an_exact_derivative_of_the_polar():
@@ -53,7 +61,8 @@ def test_coefficients_and_an_exact_derivative_of_the_polar():
     aero = build_aerodynamics(deck.numbers)
     p = deck.numbers
     v = {"alpha": 0.05, "elevator": -0.02, "q_hat": 0.001, "alphadot_hat": 0.002}
-    c = {k: float(ca.evalf(e)) for k, e in aero.coefficients(p, v).items()}
+    c = {k: float(ca.evalf(e)) for k, e in aero.coefficients(p, v, ("CD", "Cm")).items()}
+    assert set(c) == {"CL", "CD", "Cm"}  # C_D's polar needs C_L: evaluated with it
     cl = 0.1 + 4.982 * 0.05 + 0.435 * -0.02 - 0.35 * 0.001 + 0.0 * 0.002
     assert c["CL"] == pytest.approx(cl, rel=1e-15)
     assert c["CD"] == pytest.approx(0.0175 + 0.01 * cl + 0.06 * cl**2, rel=1e-15)
@@ -62,6 +71,11 @@ def test_coefficients_and_an_exact_derivative_of_the_polar():
         (0.01 + 0.12 * cl) * 4.982, rel=1e-15
     )
     assert float(ca.evalf(d[("Cm", "q_hat")])) == -7.5
+    lat = {"beta": 0.1, "p_hat": 0.01, "r_hat": -0.02, "aileron": 0.03, "rudder": -0.04}
+    cn = float(ca.evalf(aero.coefficients(p, {**v, **lat}, ("Cn",))["Cn"]))
+    assert cn == pytest.approx(
+        1.75 * 0.1 - 0.75 * 0.01 - 3.75 * -0.02 - 0.125 * 0.03 - 1 * -0.04, rel=1e-15
+    )
 
 
 @pytest.mark.parametrize("name", sorted(CONDITIONS))

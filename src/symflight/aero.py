@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-__all__ = ["Term", "Aerodynamics", "build_aerodynamics", "POLYNOMIAL_TERMS"]
+__all__ = ["Term", "Aerodynamics", "build_aerodynamics", "POLYNOMIAL_TERMS", "LONGITUDINAL"]
 
 Factors = tuple[tuple[str, int], ...]
 
@@ -32,12 +32,27 @@ _DERIVATIVES: dict[str, Factors] = {
     "alphadot": (("alphadot_hat", 1),),
 }
 
+#: the lateral-directional derivatives (p̂ = p·b/(kV*), r̂ = r·b/(kV*))
+_LATERAL: dict[str, Factors] = {
+    "zero": (),
+    "beta": (("beta", 1),),
+    "p": (("p_hat", 1),),
+    "r": (("r_hat", 1),),
+    "aileron": (("aileron", 1),),
+    "rudder": (("rudder", 1),),
+}
+
 #: coefficient -> deck key -> the variables (with powers) its constant multiplies
 POLYNOMIAL_TERMS: dict[str, dict[str, Factors]] = {
     "CL": _DERIVATIVES,
     "CD": {"zero": (), "k1": (("CL", 1),), "k2": (("CL", 2),)},
     "Cm": _DERIVATIVES,
+    "CY": _LATERAL,
+    "Cl": _LATERAL,
+    "Cn": _LATERAL,
 }
+#: the coefficients of the longitudinal (symmetric) motion
+LONGITUDINAL = ("CL", "CD", "Cm")
 
 
 @dataclass(frozen=True)
@@ -69,7 +84,8 @@ class Aerodynamics:
     Attributes
     ----------
     axes : str
-        ``wind``: lift, drag and moment coefficients C_L, C_D, C_m.
+        ``wind``: lift, drag and side-force coefficients C_L, C_D, C_Y (wind axes) and
+        the moment coefficients C_l, C_m, C_n (body axes).
     terms : tuple of (str, tuple of Term)
         ``(coefficient, its terms)``; a coefficient may use the ones before it.
     """
@@ -93,13 +109,32 @@ class Aerodynamics:
                         seen[name] = None
         return tuple(seen)
 
+    def _closure(self, names: set[str]) -> set[str]:
+        """``names`` and the coefficients their terms use (C_D's polar uses C_L)."""
+        out = set(names)
+        for name, terms in reversed(self.terms):
+            if name in out:
+                out |= {v for term in terms for v, _ in term.factors if v in self.names}
+        return out
+
     def coefficients(
-        self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]
+        self,
+        p: Mapping[str, ca.SX],
+        variables: Mapping[str, ca.SX],
+        names: Iterable[str] | None = None,
     ) -> dict[str, ca.SX]:
-        """``{coefficient: expression}`` for the given variables (by name)."""
+        """``{coefficient: expression}`` for the given variables (by name).
+
+        ``names`` limits it to some coefficients (the longitudinal model asks for
+        :data:`LONGITUDINAL` only, and passes no sideslip or roll rate); a coefficient
+        may use the ones before it.
+        """
         values: dict[str, ca.SX] = dict(variables)
         out: dict[str, ca.SX] = {}
+        wanted = None if names is None else self._closure(set(names))
         for name, terms in self.terms:
+            if wanted is not None and name not in wanted:
+                continue
             total = terms[0].value(p, values) if terms else ca.SX(0)
             for term in terms[1:]:
                 total = total + term.value(p, values)
@@ -116,7 +151,7 @@ class Aerodynamics:
         wanted = list(wanted)
         names = sorted({v for _, v in wanted})
         syms = {n: ca.SX.sym(n) for n in names}
-        coeffs = self.coefficients(p, {**variables, **syms})
+        coeffs = self.coefficients(p, {**variables, **syms}, {c for c, _ in wanted})
         free = ca.vertcat(*syms.values())
         values = ca.vertcat(*[variables[n] for n in names])
         out = {}
@@ -136,5 +171,6 @@ def build_aerodynamics(param_names: Iterable[str]) -> Aerodynamics:
             for key, factors in keys.items()
             if f"aero.{coefficient}.{key}" in present
         )
-        terms.append((coefficient, found))
+        if found or coefficient in LONGITUDINAL:
+            terms.append((coefficient, found))
     return Aerodynamics("wind", tuple(terms))

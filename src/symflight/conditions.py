@@ -24,7 +24,18 @@ from .eom.spec import Bounds, ConditionVar, ModelSpec, TrimSpec
 from .units import QuantityError, parse_quantity
 from .yamlio import suggest
 
-__all__ = ["ConditionError", "Options", "parse_value", "resolve", "check_name"]
+__all__ = [
+    "ConditionError",
+    "Options",
+    "parse_value",
+    "resolve",
+    "check_name",
+    "select_trim",
+    "SPEED_ALIASES",
+]
+
+#: speeds a condition may give instead of the true airspeed V (converted at the altitude)
+SPEED_ALIASES = ("Mach", "EAS", "CAS")
 
 
 class ConditionError(ValueError):
@@ -131,6 +142,64 @@ def check_name(spec: ModelSpec, name: str, allowed: Sequence[str] | None = None)
     return spec.condition(name)
 
 
+def _check_exclusive(spec: ModelSpec, names: Iterable[str]) -> None:
+    given = list(names)
+    for group in spec.exclusive:
+        found = [n for n in given if n in group]
+        if len(found) > 1:
+            listed = ", ".join(group)
+            raise ConditionError(
+                found[1], f"expected at most one of {listed}, found {found[0]} and {found[1]}"
+            )
+
+
+def _trim_names(names: Iterable[str]) -> set[str]:
+    """The given names as the trims see them (a Mach, EAS or CAS is a V)."""
+    return {"V" if n in SPEED_ALIASES else n for n in names}
+
+
+def select_trim(spec: ModelSpec, names: Iterable[str]) -> TrimSpec:
+    """The trim of ``spec`` that a condition with these names asks for.
+
+    Raises
+    ------
+    ConditionError
+        Two names of one exclusive group (two speeds; ``phi`` and ``turn_rate``).
+    """
+    names = list(names)
+    _check_exclusive(spec, names)
+    return spec.trim_for(_trim_names(names))
+
+
+def _true_airspeed(spec: ModelSpec, kind: str, value: Any, H: float, options: Options) -> float:
+    """V (m/s) from a Mach number, EAS or CAS at altitude H (deck's atmosphere)."""
+    from .airspeed import SpeedError, true_airspeed
+    from .atmosphere import isa_numeric
+
+    number = parse_value(spec.condition(kind), value, options)
+    atm = isa_numeric(H, dict(options or {}).get("altitude", "geopotential"))
+    try:
+        return true_airspeed(kind, number, atm.density, atm.pressure, atm.speed_of_sound)
+    except SpeedError as exc:
+        raise ConditionError(kind, str(exc)) from None
+
+
+def _given(
+    spec: ModelSpec, values: Mapping[str, Any], trim: TrimSpec, options: Options
+) -> dict[str, Any]:
+    """``values`` with a Mach, EAS or CAS replaced by the true airspeed ``V``."""
+    aliases = [n for n in values if n in SPEED_ALIASES]
+    if not aliases or "V" not in trim.given:
+        return dict(values)
+    out = {k: v for k, v in values.items() if k not in SPEED_ALIASES}
+    var = spec.condition("H")
+    H = parse_value(var, values["H"], options) if "H" in values else var.default
+    if H is None:
+        raise ConditionError("H", "missing flight condition 'H'", missing=True)
+    out["V"] = _true_airspeed(spec, aliases[0], values[aliases[0]], H, options)
+    return out
+
+
 def resolve(
     spec: ModelSpec,
     values: Mapping[str, Any],
@@ -146,7 +215,10 @@ def resolve(
     values : mapping
         ``{name: value}``, values in SI or as text with units.
     trim : TrimSpec, optional
-        The trim the condition is for (default: the model's first).
+        The trim the condition is for (default: the one its names ask for,
+        :func:`select_trim`).  A speed may be given as ``Mach``, ``EAS`` or ``CAS``
+        instead of ``V`` (at most one of them): it is converted to the true airspeed at
+        the condition's altitude.
     options : mapping or pairs, optional
         The deck's structural options (``Model.options``), for the ranges that depend
         on them (see :func:`parse_value`).
@@ -156,9 +228,13 @@ def resolve(
     ConditionError
         An unknown name, a bad value, or a required value missing (``missing`` set).
     """
-    trim = trim or spec.default_trim
+    _check_exclusive(spec, values)
+    trim = trim or spec.trim_for(_trim_names(values))
+    allowed = (*trim.given, *SPEED_ALIASES) if "V" in trim.given else trim.given
+    allowed = [n for n in allowed if n in spec.condition_names]
     for name in values:
-        check_name(spec, name, trim.given)
+        check_name(spec, name, allowed)
+    values = _given(spec, values, trim, options)
     out: dict[str, float] = {}
     for name in trim.given:
         var = spec.condition(name)
@@ -167,5 +243,7 @@ def resolve(
         elif var.default is not None:
             out[name] = float(var.default)
         else:
-            raise ConditionError(name, f"missing flight condition {name!r}", missing=True)
+            also = [a for a in SPEED_ALIASES if a in spec.condition_names] if name == "V" else []
+            more = f" (or one of {', '.join(also)})" if also else ""
+            raise ConditionError(name, f"missing flight condition {name!r}{more}", missing=True)
     return out

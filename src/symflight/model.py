@@ -81,6 +81,7 @@ def _compile_trim(
     spec: ModelSpec,
     trim: TrimSpec,
     f: ca.Function,
+    outputs: ca.Function,
     param_names: tuple[str, ...],
     options: Mapping[str, str],
     aero: Aerodynamics,
@@ -93,6 +94,9 @@ def _compile_trim(
     x, u = _vector(spec.state_names, xd), _vector(spec.control_names, ud)
     xdot = _by_name(spec.state_names, f(x, u, p))
     r = trim.residual(_by_name(spec.state_names, x), _by_name(spec.control_names, u), ps, xdot)
+    if trim.constraints is not None:
+        y = _by_name(spec.output_names, outputs(x, u, p))
+        r = ca.vertcat(r, trim.constraints(y, cs))
     guess = None
     if trim.guess is not None:
         g = trim.guess(cs, ps, options, aero)
@@ -144,15 +148,17 @@ def _compile(
     f = ca.Function("f", [x, u, p], [xdot], names, ["xdot"])
     default = spec.default_trim
     r = default.residual(xs, us, ps, xdot_d)
+    outputs = ca.Function("outputs", [x, u, p], [y], names, ["y"])
     trims = {
-        t.name: _compile_trim(spec, t, f, param_names, dict(options), aero) for t in spec.trims
+        t.name: _compile_trim(spec, t, f, outputs, param_names, dict(options), aero)
+        for t in spec.trims
     }
     return Compiled(
         f=f,
         jacobians=ca.Function(
             "jacobians", [x, u, p], [ca.jacobian(xdot, x), ca.jacobian(xdot, u)], names, ["A", "B"]
         ),
-        outputs=ca.Function("outputs", [x, u, p], [y], names, ["y"]),
+        outputs=outputs,
         residual=ca.Function("residual", [x, u, p], [r], names, ["r"]),
         output_names=spec.output_names,
         trims=trims,
@@ -231,10 +237,11 @@ class Model:
 
     def bounds(self, trim: TrimSpec) -> tuple[np.ndarray, np.ndarray]:
         """The deck's bounds (min, max) of a trim's unknowns."""
-        paths = [self.spec.bounds_paths(n) for n in trim.unknown_names]
-        lo = np.array([self.param(a) for a, _ in paths])
-        hi = np.array([self.param(b) for _, b in paths])
-        return lo, hi
+        bounds = [
+            k.limits or tuple(self.param(path) for path in self.spec.bounds_paths(k.name))
+            for k in trim.unknowns
+        ]
+        return np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
 
     def state_vector(self, values: dict[str, float]) -> np.ndarray:
         """A state vector from ``{name: value}`` (missing names are 0)."""

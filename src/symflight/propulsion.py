@@ -7,7 +7,7 @@ from typing import NamedTuple
 
 import casadi as ca
 
-__all__ = ["Thrust", "thrust"]
+__all__ = ["Thrust", "thrust", "thrust_line"]
 
 
 class Thrust(NamedTuple):
@@ -37,5 +37,22 @@ def thrust(p: Mapping[str, ca.SX], throttle: ca.SX, V: ca.SX, rho: ca.SX) -> Thr
         * (V / p["propulsion.V_0"]) ** p["propulsion.n_V"]
     )
     alpha_F = p["propulsion.alpha_F"]
-    arm = p["propulsion.z_F"] * ca.cos(alpha_F) + p["propulsion.x_F"] * ca.sin(alpha_F)
-    return Thrust(T, alpha_F, arm * T)
+    _, moment = thrust_line(p, T, lateral=False)
+    return Thrust(T, alpha_F, moment[1])
+
+
+def thrust_line(p: Mapping[str, ca.SX], T: ca.SX, *, lateral: bool = True) -> tuple[ca.SX, ca.SX]:
+    """The thrust force and its moment about the CG, body axes (3×1 each).
+
+    The line is tilted nose-up by α_F and sideways by β_F, body direction
+    (cos α_F cos β_F, sin β_F, −sin α_F cos β_F), through r_F = (x_F, y_F, z_F); the
+    moment is r_F × F_T.  ``lateral=False`` takes β_F = y_F = 0 (the longitudinal
+    model), where the pitching moment is (z_F cos α_F + x_F sin α_F)·T.
+    """
+    aF = p["propulsion.alpha_F"]
+    bF = p.get("propulsion.beta_F", 0.0) if lateral else 0.0
+    yF = p.get("propulsion.y_F", 0.0) if lateral else 0.0
+    direction = ca.vertcat(ca.cos(aF) * ca.cos(bF), ca.sin(bF), -ca.sin(aF) * ca.cos(bF))
+    force = T * direction
+    arm = ca.vertcat(p["propulsion.x_F"], yF, p["propulsion.z_F"])
+    return force, ca.cross(arm, force)

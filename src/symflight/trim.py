@@ -17,7 +17,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from .conditions import ConditionError, resolve
+from .conditions import ConditionError, resolve, select_trim
 from .eom.spec import ModelSpec, TrimSpec
 from .errors import TrimError, UsageError, format_condition
 from .model import CompiledTrim, Model
@@ -119,7 +119,7 @@ class OperatingPoint:
 
     def __str__(self) -> str:
         spec = self.model.spec
-        values = {**self.states, **self.controls}
+        values = {**self.outputs, **self.states, **self.controls}
         shown = []
         for name in spec.trim_spec(self.trim).unknown_names:
             signal = spec.signal(name)
@@ -155,6 +155,14 @@ def resolve_condition(
         raise UsageError("condition", exc.message) from None
 
 
+def _select(model: Model, given: Mapping[str, Any]) -> str:
+    """The name of the trim the condition's names ask for (a turn, a sideslip …)."""
+    try:
+        return select_trim(model.spec, given).name
+    except ConditionError as exc:
+        raise UsageError("condition", exc.message) from None
+
+
 def trim(
     model: Model,
     condition: Mapping[str, float] | None = None,
@@ -179,7 +187,9 @@ def trim(
     solver_options : mapping, optional
         IPOPT/nlpsol options, merged over :data:`DEFAULT_SOLVER_OPTIONS`.
     spec : str, optional
-        The model's trim specification (default: its first, steady flight).
+        The model's trim specification (default: the one the condition's names ask for,
+        :func:`symflight.conditions.select_trim`: steady flight, or for the 6-DOF model
+        a sideslip, a turn or a pull-up).
     method : {"auto", "ipopt"}
         ``auto``: Newton's method on the compiled residual (the studies' step) from the
         equations of motion's estimate, and IPOPT when Newton does not converge inside
@@ -204,8 +214,9 @@ def trim(
     """
     if method not in METHODS:
         raise UsageError("method", f"expected one of {', '.join(METHODS)}, found {method!r}")
-    problem = model.trim_problem(spec)
-    cond = resolve_condition(model, {**(condition or {}), **condition_kw}, problem.spec)
+    given = {**(condition or {}), **condition_kw}
+    problem = model.trim_problem(spec or _select(model, given))
+    cond = resolve_condition(model, given, problem.spec)
     c = [cond[n] for n in problem.condition_names]
     lo, hi = model.bounds(problem.spec)
     z0 = _initial_guess(model, problem, lo, hi, initial, c)

@@ -4,14 +4,15 @@ A model plug-in is a :class:`~symflight.eom.spec.ModelSpec` (states, controls an
 outputs with units and labels, flight conditions, mode families, trims as data,
 the equations, criteria, approximations, responses).  The registry below maps the
 deck's ``model`` value to it; :func:`register` adds one (a test or a user's
-package can plug in a model without touching symflight).  ``longitudinal`` now; a
-6-DOF body model plugs in beside it, fed by the same aerodynamics, propulsion and
+package can plug in a model without touching symflight): ``longitudinal`` and the
+6-DOF body model ``six_dof``, fed by the same aerodynamics, propulsion and
 atmosphere parts.
 """
 
 from __future__ import annotations
 
 from .longitudinal import MODEL as LONGITUDINAL
+from .six_dof import MODEL as SIX_DOF
 from .spec import ConditionVar, ModeFamily, ModelSpec, Response, Signal, TrimSpec, Unknown
 
 __all__ = [
@@ -28,7 +29,7 @@ __all__ = [
     "Response",
 ]
 
-EOM: dict[str, ModelSpec] = {LONGITUDINAL.name: LONGITUDINAL}
+EOM: dict[str, ModelSpec] = {LONGITUDINAL.name: LONGITUDINAL, SIX_DOF.name: SIX_DOF}
 
 
 def register(spec: ModelSpec) -> ModelSpec:

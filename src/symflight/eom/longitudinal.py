@@ -27,6 +27,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from ..aero import LONGITUDINAL
 from ..approximations import longitudinal_approximations
 from ..atmosphere import G0, altitude_range, isa
 from ..forces import aero_forces
@@ -48,6 +49,10 @@ __all__ = [
     "ALPHA_PERTURBATION_DEG",
     "V_PERTURBATION_FRACTION",
     "ELEVATOR_STEP_LIFT_FRACTION",
+    "SPEED_CONDITIONS",
+    "rate_scale",
+    "thrust_exponents",
+    "estimate",
 ]
 
 _DEG = math.pi / 180.0
@@ -134,6 +139,17 @@ CONDITIONS = (
     ),
 )
 
+#: speeds a condition may give instead of V (converted at H, :mod:`symflight.conditions`)
+SPEED_CONDITIONS = (
+    ConditionVar("Mach", "dimensionless", "Mach number", positive=True, symbol="M", tex="Mach"),
+    ConditionVar(
+        "EAS", "speed", "equivalent airspeed", positive=True, symbol="EAS", tex="EAS"
+    ),
+    ConditionVar(
+        "CAS", "speed", "calibrated airspeed", positive=True, symbol="CAS", tex="CAS"
+    ),
+)
+
 MODE_FAMILIES = (
     ModeFamily("short_period", "short period", ("q", "alpha"), 2, "short-period"),
     ModeFamily("phugoid", "phugoid", ("V", "gamma"), 2),
@@ -177,22 +193,22 @@ def equations(
     atm = isa(H, options["altitude"])
     rho = atm.density
     qbar = 0.5 * rho * V**2
-    rate_scale = _rate_scale(V, p, options)  # q̂ = q * rate_scale
+    scale = rate_scale(V, p, options)  # q̂ = q * scale
     prop = thrust(p, u["throttle"], V, rho)
     T, alpha_F = prop.T, prop.alpha_F
 
     # Solve the α̇ implicit relation exactly: the forces are affine in α̂̇.
     adh = ca.SX.sym("alphadot_hat")
-    variables = {"alpha": alpha, "elevator": u["elevator"], "q_hat": q * rate_scale}
+    variables = {"alpha": alpha, "elevator": u["elevator"], "q_hat": q * scale}
     forces = aero_forces(aero, p, {**variables, "alphadot_hat": adh}, qbar)
     L_0 = ca.substitute(forces.L, adh, 0)
     L_adh = ca.jacobian(forces.L, adh)
     gdot_0 = (L_0 + T * ca.sin(alpha + alpha_F)) / (m * V) - G0 * ca.cos(gamma) / V
-    a = L_adh * rate_scale / (m * V)
+    a = L_adh * scale / (m * V)
     gamma_dot = (gdot_0 + a * q) / (1 + a)
     alpha_dot = q - gamma_dot
 
-    variables["alphadot_hat"] = alpha_dot * rate_scale
+    variables["alphadot_hat"] = alpha_dot * scale
     L, D, M_A, coeffs = _substituted(forces, adh, variables["alphadot_hat"])
     xdot = {
         "V": (T * ca.cos(alpha + alpha_F) - D) / m - G0 * ca.sin(gamma),
@@ -222,11 +238,11 @@ def equations(
         "L_over_D": coeffs["CL"] / coeffs["CD"],
         # n/α = q̄ S C_Lα / W in g per radian (C_Lα from the aerodynamics at the trim)
         "n_alpha": qbar * p["geometry.S"] * derivs[("CL", "alpha")] / (m * G0),
-        "rate_scale": rate_scale,
+        "rate_scale": scale,
     }
     for (c, v), d in derivs.items():
         outputs[_derivative_name(c, v)] = d
-    outputs.update(_thrust_exponents(p, V, rho))
+    outputs.update(thrust_exponents(p, V, rho))
     outputs["alpha_F"] = alpha_F
     return xdot, outputs
 
@@ -238,14 +254,14 @@ def _substituted(forces: Any, symbol: ca.SX, value: ca.SX) -> tuple[Any, ...]:
     return L, D, M_A, coeffs
 
 
-def _rate_scale(V: ca.SX, p: Mapping[str, ca.SX], options: Mapping[str, Any]) -> ca.SX:
+def rate_scale(V: ca.SX, p: Mapping[str, ca.SX], options: Mapping[str, Any]) -> ca.SX:
     """ℓ/(kV*) of the deck's rate convention (q̂ = q·ℓ/(kV*))."""
     length = p["geometry.c"] if options["rate_length"] == "c" else p["geometry.b"]
     v_star = V if options["rate_speed"] == "airspeed" else p["aero.rates.speed"]
     return length / (p["aero.rates.factor"] * v_star)
 
 
-def _thrust_exponents(p: Mapping[str, ca.SX], V: ca.SX, rho: ca.SX) -> dict[str, ca.SX]:
+def thrust_exponents(p: Mapping[str, ca.SX], V: ca.SX, rho: ca.SX) -> dict[str, ca.SX]:
     """The full-throttle thrust's local exponents n_V = (V/T)∂T/∂V, n_ρ = (ρ/T)∂T/∂ρ."""
     v, r = ca.SX.sym("V"), ca.SX.sym("rho")
     full = thrust(p, 1.0, v, r).T
@@ -277,12 +293,17 @@ def _residual(
     )
 
 
-def _guess(
-    condition: Mapping[str, ca.SX], p: Mapping[str, ca.SX], options: Mapping[str, Any], aero: Any
+def estimate(
+    condition: Mapping[str, ca.SX],
+    p: Mapping[str, ca.SX],
+    options: Mapping[str, Any],
+    aero: Any,
+    load: ca.SX | float = 1.0,
 ) -> dict[str, ca.SX]:
     """A close starting point for the trim unknowns, from the aerodynamics at α = δe = 0.
 
-    Lift balances the weight's normal component (C_L* = mg cos γ/(q̄S)), thrust
+    Lift balances the weight's normal component times the load factor ``load``
+    (C_L* = n·mg cos γ/(q̄S); 1 in straight flight), thrust
     balances drag plus the weight's along-track component, and the aerodynamic moment
     balances the thrust's; the thrust's share of the lift is neglected.  α and δe
     solve the coefficients' linearisation at α = δe = 0 (exact for linear
@@ -293,9 +314,9 @@ def _guess(
     m, S, c = p["mass.m"], p["geometry.S"], p["geometry.c"]
     rho = isa(H, options["altitude"]).density
     qS = 0.5 * rho * V**2 * S
-    CL = m * G0 * ca.cos(gamma) / qS
+    CL = load * m * G0 * ca.cos(gamma) / qS
     at_zero = {"alpha": 0.0, "elevator": 0.0, "q_hat": 0.0, "alphadot_hat": 0.0}
-    zero = aero.coefficients(p, at_zero)
+    zero = aero.coefficients(p, at_zero, LONGITUDINAL)
     d = aero.derivatives(p, at_zero, [(k, v) for k in ("CL", "Cm") for v in ("alpha", "elevator")])
     CLa, CLd, Cma, Cmd = (
         d[k] for k in (("CL", "alpha"), ("CL", "elevator"), ("Cm", "alpha"), ("Cm", "elevator"))
@@ -310,7 +331,7 @@ def _guess(
         return alpha, elevator
 
     alpha, elevator = solve(0.0 * CL)  # first the lift alone: the drag at C_L*
-    CD = aero.coefficients(p, {**at_zero, "alpha": alpha, "elevator": elevator})["CD"]
+    CD = aero.coefficients(p, {**at_zero, "alpha": alpha, "elevator": elevator}, ("CD",))["CD"]
     T = qS * CD + m * G0 * ca.sin(gamma)  # thrust along the path, before the inclination
     prop = thrust(p, 1.0, V, rho)
     alpha, elevator = solve(-prop.M_F / prop.T * T / (qS * c))  # M_A balances M_F
@@ -329,7 +350,7 @@ STEADY = TrimSpec(
     ),
     assemble=_assemble,
     residual=_residual,
-    guess=_guess,
+    guess=estimate,
 )
 
 

@@ -186,6 +186,12 @@ class ModeFamily:
         How many eigenvalues it holds (2 for an oscillation, 1 for a real root).
     tex : str
         Its words in axis labels (``short-period``); the title if empty.
+    kind : {"any", "real", "oscillatory"}
+        The roots it may take: ``real`` roots only (the roll subsidence and the spiral),
+        an ``oscillatory`` pair only (the coupled roll-spiral), or ``any``.
+    ratios : tuple of (str, str, str)
+        Eigenvector ratios reported with the mode: ``(figure, state, state)``, e.g.
+        ``("phi_beta", "phi", "beta")`` for the Dutch roll's |φ/β|.
     """
 
     name: str
@@ -193,6 +199,8 @@ class ModeFamily:
     states: tuple[str, ...]
     capacity: int
     tex: str = ""
+    kind: str = "any"
+    ratios: tuple[tuple[str, str, str], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -211,12 +219,16 @@ class Unknown:
         Bounds of the re-solve that explains an infeasible trim (wide, not infinite).
     diverged : float
         During Newton, |value| beyond this counts as divergence.
+    limits : tuple of float, optional
+        Fixed bounds (SI) for an unknown the deck has no limits for (the bank and pitch
+        angles of a 6-DOF trim, a turn rate); None: the deck's.
     """
 
     name: str
     guess: float
     relaxed: tuple[float, float]
     diverged: float
+    limits: tuple[float, float] | None = None
 
 
 Expr = Any  # a CasADi expression (SX)
@@ -247,6 +259,13 @@ class TrimSpec:
     guess : callable or None
         ``guess(condition, p, options, aero) -> {unknown: expr}``: a close starting
         point from the model's own equations (``aero`` evaluates the coefficients).
+    constraints : callable or None
+        ``constraints(outputs, condition) -> SX``: equations on the model's outputs
+        besides the equilibrium (the flight-path angle of a 6-DOF trim, a centred
+        slip ball, a load factor), scaled, appended to ``residual``.
+    required : tuple of str
+        The given names that must be present for this trim to be chosen (default: the
+        given names without a default); see :meth:`ModelSpec.trim_for`.
     """
 
     name: str
@@ -256,6 +275,8 @@ class TrimSpec:
     assemble: Callable[[Exprs, Exprs, Exprs], tuple[dict[str, Expr], dict[str, Expr]]]
     residual: Callable[[Exprs, Exprs, Exprs, Exprs], Expr]
     guess: Callable[[Exprs, Exprs, Mapping[str, Any], Any], dict[str, Expr]] | None = None
+    constraints: Callable[[Exprs, Exprs], Expr] | None = None
+    required: tuple[str, ...] | None = None
 
     @property
     def unknown_names(self) -> tuple[str, ...]:
@@ -320,6 +341,9 @@ class ModelSpec:
         order (default: the conditions, then the trim's unknowns).
     response_states : tuple of str
         The states a time-response figure plots (default: the first four default states).
+    exclusive : tuple of tuple of str
+        Groups of condition names of which at most one may be given (the speeds ``V``,
+        ``Mach``, ``EAS``, ``CAS``; a turn's ``turn_rate``, ``phi``, ``n``).
     """
 
     name: str
@@ -339,6 +363,7 @@ class ModelSpec:
     responses: tuple[Response, ...] = ()
     trim_table: tuple[str, ...] = ()
     response_states: tuple[str, ...] = ()
+    exclusive: tuple[tuple[str, ...], ...] = ()
 
     # ------------------------------------------------------------------ lookups
     @property
@@ -418,6 +443,22 @@ class ModelSpec:
             "criteria": list(self.criteria),
             "trim_table": list(table),
         }
+
+    def trim_for(self, names: Any) -> TrimSpec:
+        """The trim a condition with these given ``names`` asks for.
+
+        The first trim whose required names are all given and which takes every
+        given name; the default trim when none fits (its vocabulary check then names
+        what is wrong).
+        """
+        given = set(names)
+        for t in self.trims:
+            required = t.required
+            if required is None:
+                required = tuple(n for n in t.given if self.condition(n).required)
+            if set(required) <= given <= set(t.given):
+                return t
+        return self.default_trim
 
     def trim_spec(self, name: str | None = None) -> TrimSpec:
         """The trim called ``name`` (default: the first)."""
