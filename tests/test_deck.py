@@ -107,7 +107,8 @@ BAD_DECKS = [
     (
         "model",
         ("model: longitudinal", "model: sixdof"),
-        "bad.yaml:5 model: expected one of 'longitudinal', found 'sixdof'",
+        "bad.yaml:5 model: expected one of 'longitudinal', 'six_dof', found 'sixdof' (did you "
+        "mean 'six_dof'?)",
     ),
     (
         "class",

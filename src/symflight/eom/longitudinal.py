@@ -28,6 +28,7 @@ import casadi as ca
 import numpy as np
 
 from ..aero import LONGITUDINAL
+from ..airspeed import speeds
 from ..approximations import longitudinal_approximations
 from ..atmosphere import G0, altitude_range, isa
 from ..forces import aero_forces
@@ -91,6 +92,8 @@ OUTPUTS = (
     Signal("rho_H", "1/m", "density gradient (1/ρ)dρ/dH", "ρ_H", r"$\rho_H$"),
     Signal("a", "m/s", "speed of sound", "a", "$a$"),
     Signal("Mach", "-", "Mach number", "", "Mach number"),
+    Signal("EAS", "m/s", "equivalent airspeed", "EAS", "equivalent airspeed"),
+    Signal("CAS", "m/s", "calibrated airspeed", "CAS", "calibrated airspeed"),
     Signal("qbar", "Pa", "dynamic pressure", "q̄", "dynamic pressure"),
     Signal("CL", "-", "lift coefficient", "C_L", "$C_L$"),
     Signal("CD", "-", "drag coefficient", "C_D", "$C_D$"),
@@ -122,6 +125,13 @@ def _altitude_bounds(options: Mapping[str, Any]) -> Bounds:
     return Bounds(lowest, highest, note=f"the 1976 standard atmosphere, {mode} altitude")
 
 
+#: speeds a condition may give instead of V (converted at H, :mod:`symflight.conditions`)
+SPEED_CONDITIONS = (
+    ConditionVar("Mach", "dimensionless", "Mach number", positive=True, symbol="M", tex="Mach"),
+    ConditionVar("EAS", "speed", "equivalent airspeed", positive=True, symbol="EAS", tex="EAS"),
+    ConditionVar("CAS", "speed", "calibrated airspeed", positive=True, symbol="CAS", tex="CAS"),
+)
+
 CONDITIONS = (
     ConditionVar("V", "speed", "airspeed", positive=True, symbol="V", tex="true airspeed $V$"),
     ConditionVar(
@@ -137,17 +147,7 @@ CONDITIONS = (
         # straight flight has |γ| < 90°; a radian value typed as degrees (3.2 = 183°) fails
         bounds=Bounds(-math.pi / 2, math.pi / 2, exclusive=True, text="with |gamma| < 90 deg"),
     ),
-)
-
-#: speeds a condition may give instead of V (converted at H, :mod:`symflight.conditions`)
-SPEED_CONDITIONS = (
-    ConditionVar("Mach", "dimensionless", "Mach number", positive=True, symbol="M", tex="Mach"),
-    ConditionVar(
-        "EAS", "speed", "equivalent airspeed", positive=True, symbol="EAS", tex="EAS"
-    ),
-    ConditionVar(
-        "CAS", "speed", "calibrated airspeed", positive=True, symbol="CAS", tex="CAS"
-    ),
+    *SPEED_CONDITIONS,
 )
 
 MODE_FAMILIES = (
@@ -223,7 +223,7 @@ def equations(
         "rho": rho,
         "rho_H": ca.jacobian(rho, H) / rho,  # (1/ρ) dρ/dH, exact
         "a": atm.speed_of_sound,
-        "Mach": V / atm.speed_of_sound,
+        **speeds(V, rho, atm.pressure, atm.speed_of_sound, ca.if_else),
         "qbar": qbar,
         "CL": coeffs["CL"],
         "CD": coeffs["CD"],
@@ -454,6 +454,7 @@ MODEL = ModelSpec(
         "n_alpha",
     ),
     response_states=("V", "H", "q", "alpha"),
+    exclusive=(("V", "Mach", "EAS", "CAS"),),
     responses=(
         Response("alpha", "Initial angle-of-attack perturbation", _alpha_response),
         Response("V", "Initial airspeed perturbation", _speed_response),

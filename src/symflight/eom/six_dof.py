@@ -83,9 +83,7 @@ def _derivative_signal(c: str, v: str, unit: str) -> Signal:
 
 _SHARED = {s.name: s for s in lon.OUTPUTS}
 OUTPUTS = (
-    *(_SHARED[n] for n in ("rho", "rho_H", "a", "Mach")),
-    Signal("EAS", "m/s", "equivalent airspeed", "EAS", "equivalent airspeed"),
-    Signal("CAS", "m/s", "calibrated airspeed", "CAS", "calibrated airspeed"),
+    *(_SHARED[n] for n in ("rho", "rho_H", "a", "Mach", "EAS", "CAS")),
     *(_SHARED[n] for n in ("qbar", "CL", "CD", "Cm")),
     Signal("CY", "-", "side-force coefficient", "C_Y", "$C_Y$"),
     Signal("Cl", "-", "rolling-moment coefficient", "C_l", "$C_l$"),
@@ -104,20 +102,30 @@ OUTPUTS = (
 )
 
 CONDITIONS = (
-    *(c for c in lon.CONDITIONS if c.name == "V"),
-    *lon.SPEED_CONDITIONS,
-    *(c for c in lon.CONDITIONS if c.name != "V"),
+    *lon.CONDITIONS,
     ConditionVar("turn_rate", "angular_rate", "turn rate", symbol="Ω", tex=r"turn rate $\Omega$"),
     ConditionVar(
-        "phi", "angle", "bank angle", symbol="φ", tex=r"bank angle $\phi$",
+        "phi",
+        "angle",
+        "bank angle",
+        symbol="φ",
+        tex=r"bank angle $\phi$",
         bounds=Bounds(-math.pi / 2, math.pi / 2, exclusive=True, text="with |phi| < 90 deg"),
     ),
     ConditionVar(
-        "n", "dimensionless", "load factor", symbol="n", tex="load factor $n$",
+        "n",
+        "dimensionless",
+        "load factor",
+        symbol="n",
+        tex="load factor $n$",
         bounds=Bounds(1.0, None, exclusive=True, text="> 1 (a turn's load factor)"),
     ),
     ConditionVar(
-        "beta", "angle", "sideslip angle", symbol="β", tex=r"sideslip $\beta$",
+        "beta",
+        "angle",
+        "sideslip angle",
+        symbol="β",
+        tex=r"sideslip $\beta$",
         bounds=Bounds(-math.pi / 2, math.pi / 2, exclusive=True, text="with |beta| < 90 deg"),
     ),
     ConditionVar("pitch_rate", "angular_rate", "pitch rate", symbol="q", tex="pitch rate $q$"),
@@ -128,7 +136,12 @@ MODE_FAMILIES = (
     ModeFamily("phugoid", "phugoid", ("V", "theta"), 2),
     ModeFamily("height", "height mode", ("H",), 1, "height-mode"),
     ModeFamily(
-        "dutch_roll", "Dutch roll", ("beta", "r"), 2, "Dutch-roll", "oscillatory",
+        "dutch_roll",
+        "Dutch roll",
+        ("beta", "r"),
+        2,
+        "Dutch-roll",
+        "oscillatory",
         (("phi_beta", "phi", "beta"),),
     ),
     ModeFamily("roll", "roll subsidence", ("p",), 1, "roll-mode", "real"),

@@ -448,17 +448,21 @@ class ModelSpec:
         """The trim a condition with these given ``names`` asks for.
 
         The first trim whose required names are all given and which takes every
-        given name; the default trim when none fits (its vocabulary check then names
-        what is wrong).
+        given name; when none fits, the first that takes them all, or the default trim
+        (the vocabulary check of :func:`symflight.conditions.resolve` then names what
+        is missing or unknown).
         """
         given = set(names)
-        for t in self.trims:
+        takes = [t for t in self.trims if given <= set(t.given)]
+        for t in takes:
             required = t.required
             if required is None:
                 required = tuple(n for n in t.given if self.condition(n).required)
-            if set(required) <= given <= set(t.given):
+            if set(required) <= given:
                 return t
-        return self.default_trim
+        # none has all it needs: the first that takes these names (its check names what
+        # is missing), else the default (its check names the unknown name)
+        return takes[0] if takes else self.default_trim
 
     def trim_spec(self, name: str | None = None) -> TrimSpec:
         """The trim called ``name`` (default: the first)."""
