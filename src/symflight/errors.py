@@ -216,6 +216,10 @@ def format_condition(condition: Mapping[str, float]) -> str:
         if name == "gamma":
             if value != 0.0:
                 parts.append(f"gamma={math.degrees(value):.4g} deg")
+        elif name in _ANGLES:
+            parts.append(f"{name}={math.degrees(value):.4g} deg")
+        elif name in _RATES:
+            parts.append(f"{name}={math.degrees(value):.4g} deg/s")
         elif name == "V":
             parts.append(f"V={value:.4g} m/s")
         elif name == "H":
@@ -223,3 +227,8 @@ def format_condition(condition: Mapping[str, float]) -> str:
         else:
             parts.append(f"{name}={value:.6g}")
     return ", ".join(parts)
+
+
+#: condition names that are angles (rad, shown in degrees) and angular rates
+_ANGLES = ("phi", "beta")
+_RATES = ("turn_rate", "pitch_rate")

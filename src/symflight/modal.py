@@ -351,6 +351,7 @@ class _Specs(NamedTuple):
 
     capacity: np.ndarray  # (F,) int
     index: np.ndarray  # (F, 1): 0 … F − 1
+    takes: np.ndarray | None  # (2, F): may a family take a real root (row 0), a pair (row 1)
     slots: tuple[tuple[int, np.ndarray], ...]  # per j: (families with a j-th state, those states)
     inverse: np.ndarray | None  # back from that family order to the given one (None: same)
 
@@ -375,6 +376,8 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     for f in families:
         if f.capacity not in (1, 2):
             raise ValueError(f"mode family {f.name!r}: capacity {f.capacity}, expected 1 or 2")
+        if f.kind not in _KINDS:
+            raise ValueError(f"mode family {f.name!r}: kind {f.kind!r}, expected one of {_KINDS}")
         states.append([names.index(s) for s in f.states if s in names])
     order = sorted(range(len(families)), key=lambda f: -len(states[f]))
     width = max((len(k) for k in states), default=0)
@@ -385,13 +388,19 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
     inverse = np.argsort(order) if order != sorted(order) else None
-    for a in (capacity, index, inverse, *(rows for _, rows in slots)):
+    kinds = [f.kind for f in families]
+    takes = None
+    if any(k != "any" for k in kinds):
+        takes = np.array([[k != "oscillatory" for k in kinds], [k != "real" for k in kinds]])
+    for a in (capacity, index, inverse, takes, *(rows for _, rows in slots)):
         if a is not None:
             a.flags.writeable = False  # (shared by the cache)
-    return _Specs(capacity, index, tuple(slots), inverse)
+    return _Specs(capacity, index, takes, tuple(slots), inverse)
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
+#: the kinds of root a family may take (:attr:`ModeFamily.kind`)
+_KINDS = ("any", "real", "oscillatory")
 
 
 def label(
@@ -461,7 +470,10 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
         part += b[:, rows]
     if specs.inverse is not None:
         acc = acc[:, specs.inverse]
-    return np.swapaxes(acc / np.where(pair, 2, 1)[:, None, :], 1, 2)
+    S = np.swapaxes(acc / np.where(pair, 2, 1)[:, None, :], 1, 2)
+    if specs.takes is not None:  # a family of real roots scores 0 for a pair, and so on
+        S = S * specs.takes[pair.astype(np.intp)]
+    return S
 
 
 def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Specs):
@@ -639,6 +651,53 @@ def _greedy_roots(lam: np.ndarray, members: np.ndarray, lead: np.ndarray, partne
     return roots, count
 
 
+# ------------------------------------------------------------------ eigenvector ratios
+#: the shift of the inverse iteration, relative to 1 + |λ| (A − λI itself is singular)
+_SHIFT = 1e-9
+
+
+def eigenvector_ratio(A: np.ndarray, lam: np.ndarray, i: int, j: int) -> np.ndarray:
+    """``|v_i / v_j|`` of the right eigenvector v of each root ``lam`` (the Dutch roll's |φ/β|).
+
+    Two steps of inverse iteration with a shift a relative 1e-9 off the root: the other
+    eigenvalues' share falls by (shift/gap)² ≈ 1e-18, so the ratio is exact to rounding
+    for a simple root.  Vectorised over ``A`` (N, n, n) and ``lam`` (N,); NaN where the
+    root is NaN (absent).
+    """
+    N, n = A.shape[0], A.shape[1]
+    out = np.full(N, np.nan)
+    ok = np.isfinite(lam)
+    if not ok.any():
+        return out
+    roots = lam[ok]
+    shift = roots + _SHIFT * (1.0 + np.abs(roots))
+    M = A[ok].astype(complex) - shift[:, None, None] * np.eye(n)
+    v = np.broadcast_to(np.arange(1.0, n + 1.0) + 0.5j, (len(roots), n))
+    with np.errstate(all="ignore"):
+        for _ in range(2):
+            v = np.linalg.solve(M, v[..., None])[..., 0]
+            v = v / np.abs(v).max(axis=1, keepdims=True)
+        out[ok] = np.abs(v[:, i]) / np.abs(v[:, j])
+    return out
+
+
+def family_ratios(
+    A: np.ndarray, lead: np.ndarray, state_names: Sequence[str], family: ModeFamily
+) -> dict[str, np.ndarray]:
+    """The declared :attr:`ModeFamily.ratios` of one family from its first roots ``lead`` (N,).
+
+    NaN where a state of the ratio is not among ``state_names``.
+    """
+    names = list(state_names)
+    out = {}
+    for figure, a, b in family.ratios:
+        if a in names and b in names:
+            out[figure] = eigenvector_ratio(A, lead, names.index(a), names.index(b))
+        else:
+            out[figure] = np.full(len(lead), np.nan)
+    return out
+
+
 # ------------------------------------------------------------------ studies
 def batch_modes(
     A: np.ndarray, state_names: Sequence[str], families: Sequence[ModeFamily]
@@ -664,7 +723,8 @@ def batch_modes(
         ``eigenvalues`` (N, n) complex, sorted by (−|λ|, −Im λ) as in the JSON record;
         for each family ``f``: ``f.count`` (roots it holds), ``f.e1``, ``f.e2``
         (complex, NaN where absent; positive imaginary part first), the figures
-        ``f.wn`` … ``f.time_to_double``, ``f.stable``, ``f.oscillatory``; and
+        ``f.wn`` … ``f.time_to_double``, ``f.stable``, ``f.oscillatory``, the family's
+        eigenvector ratios (``dutch_roll.phi_beta``); and
         ``unlabelled`` (root groups no family took).
     """
     families = tuple(families)
@@ -690,4 +750,6 @@ def batch_modes(
         result[f"{fam.name}.e2"] = roots[:, fi, 1]
         for key, value in figures.items():
             result[f"{fam.name}.{key}"] = value.reshape(N, F)[:, fi]
+        for key, value in family_ratios(A, roots[:, fi, 0], state_names, fam).items():
+            result[f"{fam.name}.{key}"] = value
     return result

@@ -19,13 +19,22 @@ This module is the single-point API; the analysis itself is the array code of
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .linear import LinearModel
-from .modal import FIGURES, IMAG_TOL, Labels, eigen, label, mode_figures, modulus
+from .modal import (
+    FIGURES,
+    IMAG_TOL,
+    Labels,
+    eigen,
+    family_ratios,
+    label,
+    mode_figures,
+    modulus,
+)
 
 if TYPE_CHECKING:
     from .eom.spec import ModeFamily
@@ -70,6 +79,9 @@ class Mode:
     shape : dict
         ``{state: (magnitude, phase_rad)}`` of the eigenvector, normalised to the
         largest component (in the linear model's SI units) with phase 0 there.
+    ratios : dict
+        The family's declared eigenvector ratios (``phi_beta``: the Dutch roll's
+        |φ/β|), also readable as attributes; None where a state is not in the model.
     """
 
     name: str
@@ -86,6 +98,14 @@ class Mode:
     oscillatory: bool
     participation: dict[str, float]
     shape: dict[str, tuple[float, float]]
+    ratios: dict[str, float | None] = field(default_factory=dict)
+
+    def __getattr__(self, name: str) -> Any:
+        """A declared eigenvector ratio by name (``mode.phi_beta``)."""
+        ratios = self.__dict__.get("ratios", {})
+        if name in ratios:
+            return ratios[name]
+        raise AttributeError(name)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready (eigenvalues as ``[re, im]`` pairs)."""
@@ -104,6 +124,7 @@ class Mode:
             "oscillatory": self.oscillatory,
             "participation": self.participation,
             "shape": {k: [m, p] for k, (m, p) in self.shape.items()},
+            **self.ratios,
         }
 
     def summary(self) -> str:
@@ -192,6 +213,7 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
     vec = vec / vec[np.abs(vec).argmax(axis=0), np.arange(len(first))]
     shapes = zip(modulus(vec).T.tolist(), np.arctan2(vec.imag, vec.real).T.tolist(), strict=True)
     roots = np.asarray(lam, dtype=complex).tolist()  # (eig gives a real array if it can)
+    by_name = {f.name: f for f in families}
     result = [
         Mode(
             name=name,
@@ -200,6 +222,7 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
             oscillatory=figures["oscillatory"][m],
             participation=dict(zip(names, part, strict=True)),
             shape=dict(zip(names, zip(*shape, strict=True), strict=True)),
+            ratios=_ratios(lin.A, lam[first[m]], names, by_name.get(name)),
             **{key: _optional(figures[key][m]) for key in FIGURES},
         )
         for m, ((name, idx), part, shape) in enumerate(
@@ -208,6 +231,14 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
     ]
     result.sort(key=lambda m: -max(abs(e) for e in m.eigenvalues))
     return result
+
+
+def _ratios(A: np.ndarray, lead: complex, names: tuple[str, ...], family: Any) -> dict:
+    """The family's eigenvector ratios at its first root (the N = 1 case of studies')."""
+    if family is None or not family.ratios:
+        return {}
+    found = family_ratios(A[None], np.array([lead], dtype=complex), names, family)
+    return {k: _optional(float(v[0])) for k, v in found.items()}
 
 
 def _optional(value: float) -> float | None:

@@ -35,7 +35,35 @@ def add_deck_arguments(parser: argparse.ArgumentParser, *, condition: bool = Tru
         "deck", metavar="DECK", help="aircraft deck (YAML), e.g. aircraft/a310.yaml"
     )
     add_condition_arguments(parser, condition=condition)
+    add_model_argument(parser)
     add_common_flags(parser)
+
+
+def add_model_argument(parser: argparse.ArgumentParser) -> None:
+    """``--model NAME``: the model plug-in to run instead of the deck's ``model``."""
+    parser.add_argument(
+        "--model",
+        metavar="NAME",
+        default=None,
+        help="model to run instead of the deck's: longitudinal or six_dof (the 6-DOF body "
+        "model: turns with -c turn_rate=|phi=|n=, sideslips with -c beta=, pull-ups with "
+        "-c pitch_rate=)",
+    )
+
+
+def build(deck: Deck, args: argparse.Namespace) -> Model:
+    """The deck's model, or the one ``--model`` names (one-line error if unknown)."""
+    from .. import eom
+    from ..model import build_model
+
+    name = getattr(args, "model", None)
+    if name is not None and name not in eom.names():
+        from ..yamlio import suggest
+
+        raise UsageError(
+            f"--model {name}", f"unknown model {name!r}; {suggest(name, list(eom.names()))}"
+        )
+    return build_model(deck, name)
 
 
 def add_condition_arguments(
@@ -50,8 +78,8 @@ def add_condition_arguments(
             action="append",
             default=[],
             metavar="NAME=VALUE",
-            help="flight condition, e.g. -c V=250 -c H=13000ft -c gamma=3deg (SI if no unit)"
-            + note,
+            help="flight condition, e.g. -c V=250 -c H=13000ft -c gamma=3deg (SI if no unit); "
+            "the speed as one of V, Mach, EAS, CAS" + note,
         )
     parser.add_argument(
         "--set",
@@ -114,11 +142,10 @@ def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
 
 def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, str]]:
     """Deck -> model -> trim for a command's arguments."""
-    from ..model import build_model
     from ..trim import trim
 
     deck, overrides = load(args)
-    model = build_model(deck)
+    model = build(deck, args)
     condition = parse_condition(model, args.condition)
     if not getattr(args, "verbose", False):
         return trim(model, condition), overrides

@@ -9,7 +9,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ..errors import format_condition, one_line
-from .common import add_deck_arguments, load, parse_condition
+from .common import add_deck_arguments, build, load, parse_condition
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -71,9 +71,8 @@ def run(args: argparse.Namespace) -> int:
     airplane_class = normalise_class(args.airplane_class)
     category = normalise_category(args.category)
     deck, overrides = load(args)
-    from ..model import build_model
 
-    model = build_model(deck)
+    model = build(deck, args)
     condition = parse_condition(model, args.condition)
     report = build_report(deck, condition, airplane_class=airplane_class, category=category)
     out = args.out or f"report-{slugify(deck.name)}"
