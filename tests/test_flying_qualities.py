@@ -1,4 +1,4 @@
-"""Tests of the MIL-F-8785C longitudinal flying-quality limits and Levels."""
+"""Tests of the MIL-F-8785C flying-quality limits and Levels (longitudinal, lateral)."""
 
 from __future__ import annotations
 
@@ -37,6 +37,8 @@ from symflight.flying_qualities import (
 )
 
 REL = 1e-6
+LONGITUDINAL = ("short_period_damping", "short_period_frequency", "phugoid_damping")
+LATERAL = ("dutch_roll", "roll_mode", "spiral_stability", "roll_spiral")
 LN2 = math.log(2.0)
 CLASSES_C1 = ("I", "II-C", "IV")
 CLASSES_C2 = ("II-L", "III")
@@ -56,7 +58,7 @@ def outside(boundary: float, bound: str) -> float:
 def test_every_level_has_limits_and_levels_are_nested():
     """For every criterion, category and class: a row per Level, nested ranges, no duplicates."""
     criteria = sorted({row.criterion for row in LIMITS})
-    assert criteria == ["phugoid_damping", "short_period_damping", "short_period_frequency"]
+    assert criteria == sorted(CRITERIA)
     for criterion, cat, cls in itertools.product(
         criteria, FLIGHT_PHASE_CATEGORIES, AIRPLANE_CLASSES
     ):
@@ -83,15 +85,15 @@ def test_table_rows_are_well_formed():
         assert row.minimum is not None or row.maximum is not None
         assert set(row.categories) <= set(FLIGHT_PHASE_CATEGORIES)
         assert set(row.classes) <= set(AIRPLANE_CLASSES)
-        assert row.paragraph.startswith("3.2.")
+        assert row.paragraph.startswith(("3.2.", "3.3.1."))
         assert row.source
 
 
 def test_limits_for_filters_by_level_and_rejects_unknown():
     rows = limits_for("short_period_damping", category="B", level=2)
     assert [(r.minimum, r.maximum) for r in rows] == [(0.20, 2.00)]
-    with pytest.raises(ValueError, match="unknown criterion 'dutch_roll'"):
-        limits_for("dutch_roll")
+    with pytest.raises(ValueError, match="unknown criterion 'roll_performance'"):
+        limits_for("roll_performance")
 
 
 # ------------------------------------------------------- short-period damping
@@ -712,7 +714,7 @@ def test_array_evaluator_equals_single_point_verdicts(category, airplane_class):
 @pytest.mark.parametrize(("category", "airplane_class"), CHARTS)
 def test_assess_levels_equal_single_points_and_columns(category, airplane_class):
     values = _random_points(7)
-    criteria = tuple(CRITERIA)
+    criteria = LONGITUDINAL
     got = assess(criteria, values, category, airplane_class)
     assert list(got) == [*criteria, "level", "CAP"]
     assert [key for key, _, _ in study_columns(criteria)] == list(got)
@@ -741,8 +743,8 @@ def test_assess_missing_sources_size_and_errors():
         assess(crits, {}, "A", "I")
     with pytest.raises(ValueError, match=CATEGORY_MSG):
         assess(crits, {"short_period.zeta": [0.5]}, "D", "I")
-    with pytest.raises(ValueError, match="unknown criterion 'dutch_roll'"):
-        assess(("dutch_roll",), {"short_period.zeta": [0.5]}, "A", "I")
+    with pytest.raises(ValueError, match="unknown criterion 'roll_performance'"):
+        assess(("roll_performance",), {"short_period.zeta": [0.5]}, "A", "I")
     with pytest.raises(ValueError, match="1-d"):
         evaluate("short_period_damping", {"zeta": np.ones((2, 2))}, "A")
     with pytest.raises(ValueError, match="one length"):
@@ -770,7 +772,7 @@ def test_time_to_double_array_equals_scalar():
 
 
 def test_registry_is_consistent_with_the_rows():
-    assert list(CRITERIA) == ["short_period_damping", "short_period_frequency", "phugoid_damping"]
+    assert list(CRITERIA) == [*LONGITUDINAL, *LATERAL]
     assert {row.criterion for row in LIMITS} == set(CRITERIA)
     for name, crit in CRITERIA.items():
         assert crit.name == name and crit.title and crit.family
@@ -799,13 +801,31 @@ def test_registry_is_consistent_with_the_rows():
         "zeta_p": "",
         "omega_p": "rad/s",
         "T2": "s",
+        "zeta_d": "",
+        "omega_d": "rad/s",
+        "zeta_omega_d": "rad/s",
+        "phi_beta": "rad/rad",
+        "omega_d2_phi_beta": "rad^2/s^2",
+        "zeta_omega_rise_1": "rad/s",
+        "zeta_omega_rise_2": "rad/s",
+        "zeta_omega_rise_3": "rad/s",
+        "tau_R": "s",
+        "lambda_R": "1/s",
+        "T2_s": "s",
+        "lambda_s": "1/s",
+        "zeta_omega_RS": "rad/s",
+        "zeta_RS": "",
+        "omega_RS": "rad/s",
+        "coupled_roll_spiral": "",
     }
-    assert study_columns(tuple(CRITERIA))[-2:] == (
+    assert study_columns(LONGITUDINAL)[-2:] == (
         ("level", "Level", "MIL-F-8785C Level"),
         ("CAP", "1/(g s^2)", "CAP"),
     )
     assert criteria_for(["phugoid"]) == ("phugoid_damping",)
-    assert criteria_for(["short_period", "phugoid"]) == tuple(CRITERIA)
+    assert criteria_for(["short_period", "phugoid"]) == LONGITUDINAL
+    assert criteria_for(["dutch_roll", "roll", "spiral", "roll_spiral"]) == LATERAL
+    assert criteria_for(["roll_spiral", "dutch_roll"]) == ("dutch_roll", "roll_spiral")
 
 
 def test_limits_table_lists_the_rows():
@@ -961,3 +981,626 @@ def test_level_3_rows_as_reviewed_for_issue_9():
             ("short_period_frequency", "omega_sp", ("C",), ("I", "II-C", "IV"), 0.6, None),
         ]
     )
+
+
+# ===================================================== lateral-directional (3.3.1)
+from symflight.flying_qualities import (  # noqa: E402
+    DutchRollChart,
+    dutch_roll_chart,
+    dutch_roll_damping_required,
+)
+
+ALL = AIRPLANE_CLASSES
+A_I_IV = ("I", "IV")
+A_II_III = ("II-L", "II-C", "III")
+
+# MIL-F-8785C Table VI (3.3.1.1), written out independently of LIMITS:
+# (level, categories, classes, min zeta_d, min zeta_d*omega_nd [rad/s] or None, min omega_nd)
+TABLE_VI = [
+    (1, "A", A_I_IV, 0.19, 0.35, 1.0),
+    (1, "A", A_II_III, 0.19, 0.35, 0.4),
+    (1, "B", ALL, 0.08, 0.15, 0.4),
+    (1, "C", CLASSES_C1, 0.08, 0.15, 1.0),
+    (1, "C", CLASSES_C2, 0.08, 0.10, 0.4),
+    (2, "ABC", ALL, 0.02, 0.05, 0.4),
+    (3, "ABC", ALL, 0.0, None, 0.4),
+]
+DUTCH_ROLL_RISE = {1: 0.014, 2: 0.009, 3: 0.005}
+
+
+def _table_vi(level, category, airplane_class):
+    (row,) = [r for r in TABLE_VI if r[0] == level and category in r[1] and airplane_class in r[2]]
+    return row[3:]
+
+
+def _reference_dutch_roll_level(zeta, omega, phi_beta, category, airplane_class):
+    """Table VI read directly: every minimum met, the zeta_d*omega_nd one raised above
+    omega^2 |phi/beta| = 20 and, for Class III, at most the one giving zeta_d = 0.7."""
+    excess = max(omega**2 * phi_beta - 20.0, 0.0)
+    for level in (1, 2, 3):
+        z_min, zw_min, w_min = _table_vi(level, category, airplane_class)
+        zw_req = (zw_min or 0.0) + DUTCH_ROLL_RISE[level] * excess
+        z_req = max(z_min, zw_req / omega if airplane_class != "III" else min(zw_req / omega, 0.7))
+        if zeta >= z_req * (1 - 1e-12) and omega >= w_min * (1 - 1e-12):
+            return level
+    return 4
+
+
+def _dutch_roll(zeta, omega, phi_beta, category, airplane_class):
+    inputs = {"zeta": zeta, "omega_n": omega, "phi_beta": phi_beta}
+    return evaluate("dutch_roll", inputs, category, airplane_class).verdict(0)
+
+
+def _dutch_roll_cases():
+    """(level, category, class, quantity, boundary, zeta, omega) for every Table VI boundary,
+    each category and class it covers: zeta and omega put the point on the boundary, the
+    other limits of the Level met."""
+    cases = []
+    for level, cats, classes, z_min, zw_min, w_min in TABLE_VI:
+        for cat, cls in itertools.product(cats, classes):
+            # zeta_d: omega high enough that zeta_d*omega_nd does not govern
+            cases.append((level, cat, cls, "zeta_d", z_min, z_min, 5.0))
+            if zw_min is not None:
+                # zeta_d*omega_nd: omega low enough that it governs, above the floor
+                omega = 1.2 if w_min <= 1.2 and zw_min / 1.2 > z_min else 1.0
+                cases.append((level, cat, cls, "zeta_omega_d", zw_min, zw_min / omega, omega))
+            cases.append((level, cat, cls, "omega_d", w_min, 0.9, w_min))
+    return cases
+
+
+DUTCH_ROLL_CASES = _dutch_roll_cases()
+
+
+@pytest.mark.parametrize(
+    ("level", "category", "airplane_class", "quantity", "boundary", "zeta", "omega"),
+    DUTCH_ROLL_CASES,
+)
+def test_dutch_roll_boundaries(level, category, airplane_class, quantity, boundary, zeta, omega):
+    """Just inside every Table VI minimum: the row's Level; just outside: worse."""
+    ctx = (category, airplane_class)
+    if quantity == "omega_d":
+        points = [(zeta, inside(omega, "min")), (zeta, outside(omega, "min"))]
+    elif boundary == 0.0:
+        points = [(1e-9, omega), (-1e-9, omega)]
+    else:
+        points = [(inside(zeta, "min"), omega), (outside(zeta, "min"), omega)]
+    (z_in, w_in), (z_out, w_out) = points
+    got_in = _dutch_roll(z_in, w_in, 0.0, *ctx)
+    got_out = _dutch_roll(z_out, w_out, 0.0, *ctx)
+    assert got_in.level <= level, (quantity, got_in.limit)
+    assert got_in.level == _reference_dutch_roll_level(z_in, w_in, 0.0, *ctx)
+    assert got_out.level > level
+    assert got_out.level == _reference_dutch_roll_level(z_out, w_out, 0.0, *ctx)
+    assert got_out.failed_quantity == quantity
+    assert got_out.failed_limit.startswith(f"Level {got_out.level - 1 if got_out.level < 4 else 3}")
+    assert f"{boundary:g}" in got_out.failed_limit
+
+
+def test_dutch_roll_cases_cover_every_row_and_context():
+    rows = limits_for("dutch_roll")
+    covered = {(lvl, cat, cls, q) for lvl, cat, cls, q, *_ in DUTCH_ROLL_CASES}
+    for row in rows:
+        if row.quantity == "zeta_omega_d" and row.level == 3:
+            continue  # "-" in Table VI: 0 + rise, tested with the |phi/beta| rise
+        for cat, cls in itertools.product(row.categories, row.classes):
+            assert (row.level, cat, cls, row.quantity) in covered, row
+
+
+@pytest.mark.parametrize("category", FLIGHT_PHASE_CATEGORIES)
+@pytest.mark.parametrize("airplane_class", AIRPLANE_CLASSES)
+def test_dutch_roll_rows_are_table_vi(category, airplane_class):
+    for level in (1, 2, 3):
+        rows = limits_for(
+            "dutch_roll", category=category, airplane_class=airplane_class, level=level
+        )
+        got = {r.quantity: r for r in rows}
+        assert set(got) == {"zeta_d", "zeta_omega_d", "omega_d"}
+        z_min, zw_min, w_min = _table_vi(level, category, airplane_class)
+        assert got["zeta_d"].minimum == z_min and got["omega_d"].minimum == w_min
+        assert got["zeta_omega_d"].minimum == (zw_min or 0.0)
+        assert got["zeta_omega_d"].offset == f"zeta_omega_rise_{level}"
+        cap = (0.7, "omega_d") if airplane_class == "III" else (None, None)
+        assert (got["zeta_omega_d"].ceiling, got["zeta_omega_d"].ceiling_scale) == cap
+        assert all(r.maximum is None for r in rows)
+        assert all((r.paragraph, r.source) == ("3.3.1.1", "Table VI") for r in rows)
+
+
+# (omega, |phi/beta|, Level, required zeta_d): Cat B, Class I, omega^2 |phi/beta| = 40:
+# the minimum zeta_d*omega_nd rises by 0.014, 0.009, 0.005 x 20 = 0.28, 0.18, 0.10 rad/s.
+PHI_BETA_CASES = [
+    (2.0, 10.0, 1, (0.15 + 0.28) / 2.0),
+    (2.0, 10.0, 2, (0.05 + 0.18) / 2.0),
+    (2.0, 10.0, 3, (0.0 + 0.10) / 2.0),
+    (2.0, 5.0, 1, 0.08),  # omega^2 |phi/beta| = 20: no rise, zeta_d >= 0.08 governs
+    (2.0, 5.0, 2, 0.025),  # 0.05 / 2
+]
+
+
+@pytest.mark.parametrize(("omega", "phi_beta", "level", "zeta_req"), PHI_BETA_CASES)
+def test_dutch_roll_phi_beta_rise(omega, phi_beta, level, zeta_req):
+    got_in = _dutch_roll(inside(zeta_req, "min"), omega, phi_beta, "B", "I")
+    got_out = _dutch_roll(outside(zeta_req, "min"), omega, phi_beta, "B", "I")
+    assert got_in.level == level
+    assert got_out.level == level + 1
+    req = dutch_roll_damping_required(omega, phi_beta, "B", "I")[level]
+    assert req[0] == pytest.approx(zeta_req, rel=1e-12)
+
+
+def test_dutch_roll_phi_beta_verdict_texts_and_quantities():
+    v = _dutch_roll(0.2, 2.0, 10.0, "B", "I")
+    assert v.level == 2
+    # (the zeta_d*omega_nd rows name the class: Class III has rows of its own)
+    assert v.failed_limit == (
+        "Level 1 requires zeta_omega_d >= 0.15 + zeta_omega_rise_1 rad/s (3.3.1.1, Cat B, Class I)"
+    )
+    assert v.failed_limit_value == pytest.approx(0.43) and v.failed_value == pytest.approx(0.4)
+    assert v.limit == (
+        "Level 2 requires zeta_omega_d >= 0.05 + zeta_omega_rise_2 rad/s (3.3.1.1, Class I)"
+    )
+    inputs = dict(v.inputs)
+    assert list(inputs) == [
+        "zeta_d",
+        "omega_d",
+        "zeta_omega_d",
+        "phi_beta",
+        "omega_d2_phi_beta",
+        "zeta_omega_rise_1",
+        "zeta_omega_rise_2",
+        "zeta_omega_rise_3",
+    ]
+    assert inputs["omega_d2_phi_beta"] == pytest.approx(40.0)
+    assert [inputs[f"zeta_omega_rise_{n}"] for n in (1, 2, 3)] == pytest.approx([0.28, 0.18, 0.1])
+    # below the threshold there is no rise; |phi/beta| is taken as a magnitude
+    v = _dutch_roll(0.2, 2.0, -4.0, "B", "I")
+    assert dict(v.inputs)["zeta_omega_rise_1"] == 0.0 and dict(v.inputs)["phi_beta"] == 4.0
+    # Cat A and C texts name the class group
+    v = _dutch_roll(0.5, 0.9, 0.0, "C", "II-C")
+    assert v.level == 2
+    assert v.failed_limit == "Level 1 requires omega_d >= 1 rad/s (3.3.1.1, Cat C, Class II-C)"
+
+
+@pytest.mark.parametrize("category", FLIGHT_PHASE_CATEGORIES)
+def test_dutch_roll_class_iii_needs_no_more_than_zeta_07(category):
+    """A zeta_d of 0.7 is the maximum required for Class III (Table VI note *)."""
+    # omega^2 |phi/beta| = 100: Level 1 needs zeta_d*omega_nd >= 0.35/0.15/0.10 + 1.12
+    omega, phi_beta = 1.0, 100.0
+    iii = _dutch_roll(0.7, omega, phi_beta, category, "III")
+    assert iii.level == 1
+    assert iii.limit.endswith(
+        ", at most 0.7 omega_d (3.3.1.1" + (f", Cat {category}, Class III)" if True else "")
+    )
+    assert iii.limit_value == pytest.approx(0.7)
+    # just under 0.7: Levels 1 and 2 (0.05 + 0.72 > 0.7) capped at 0.7 fail, Level 3 (0.40) holds
+    assert _dutch_roll(outside(0.7, "min"), omega, phi_beta, category, "III").level == 3
+    # the other classes need the full rise
+    for cls in ("I", "II-L", "II-C", "IV"):
+        assert _dutch_roll(0.7, omega, phi_beta, category, cls).level == 3
+    # without |phi/beta|, low omega: 0.35/0.45 = 0.78 > 0.7 in Cat A
+    if category == "A":
+        assert _dutch_roll(0.7, 0.45, 0.0, "A", "III").level == 1
+        assert _dutch_roll(0.7, 0.45, 0.0, "A", "II-L").level == 2
+    req = dutch_roll_damping_required([0.45, 1.0], [0.0, 100.0], category, "III")
+    assert req[1].max() == pytest.approx(0.7) and req[2][1] == pytest.approx(0.7)
+    assert req[3][1] == pytest.approx(0.4)
+
+
+# 3.3.1.2 Table VII, maximum tau_R [s]: (category, classes, Level 1, Level 2, Level 3)
+TABLE_VII = [
+    ("A", A_I_IV, 1.0, 1.4, 10.0),
+    ("A", A_II_III, 1.4, 3.0, 10.0),
+    ("B", ALL, 1.4, 3.0, 10.0),
+    ("C", CLASSES_C1, 1.0, 1.4, 10.0),
+    ("C", CLASSES_C2, 1.4, 3.0, 10.0),
+]
+ROLL_CASES = [
+    (cat, cls, level, limits[level - 1])
+    for cat, classes, *limits in TABLE_VII
+    for cls in classes
+    for level in (1, 2, 3)
+]
+
+
+def _roll(tau, category, airplane_class, zeta=1.0):
+    return evaluate("roll_mode", {"zeta": zeta, "omega_n": 1.0 / tau}, category, airplane_class)
+
+
+@pytest.mark.parametrize(("category", "airplane_class", "level", "tau_max"), ROLL_CASES)
+def test_roll_mode_boundaries(category, airplane_class, level, tau_max):
+    got_in = _roll(inside(tau_max, "max"), category, airplane_class).verdict(0)
+    got_out = _roll(outside(tau_max, "max"), category, airplane_class).verdict(0)
+    assert got_in.level == level and got_out.level == level + 1
+    assert got_in.quantity == "tau_R" and got_in.value == pytest.approx(tau_max, rel=2e-6)
+    assert f"requires tau_R <= {tau_max:g} s (3.3.1.2" in got_out.failed_limit
+
+
+def test_roll_mode_texts_unstable_root_and_time_to_half():
+    v = _roll(1.2, "A", "IV").verdict(0)
+    assert (v.level, v.limit, v.failed_limit) == (
+        2,
+        "Level 2 requires tau_R <= 1.4 s (3.3.1.2, Cat A, Class IV)",
+        "Level 1 requires tau_R <= 1 s (3.3.1.2, Cat A, Class IV)",
+    )
+    assert v.margin == pytest.approx(0.2)
+    assert _roll(1.2, "A", "III").verdict(0).limit == (
+        "Level 1 requires tau_R <= 1.4 s (3.3.1.2, Cat A, Class III)"
+    )
+    assert _roll(5.0, "B", "I").verdict(0).limit == "Level 3 requires tau_R <= 10 s (3.3.1.2)"
+    # a divergent roll root (zeta = -1): tau_R infinite, worse than Level 3
+    v = _roll(0.5, "B", "I", zeta=-1.0).verdict(0)
+    assert v.level == 4 and v.failed_limit == "Level 3 requires tau_R <= 10 s (3.3.1.2)"
+    assert dict(v.inputs) == {"lambda_R": 2.0}
+    # tau_R = 1/|lambda| = time_to_half / ln 2 of the real root
+    lam = -2.5
+    t_half = LN2 / abs(lam)
+    tau = evaluate("roll_mode", {"zeta": 1.0, "omega_n": abs(lam)}, "A", "I").quantities["tau_R"]
+    assert tau[0] == pytest.approx(t_half / LN2, rel=1e-15) and tau[0] == 1 / 2.5
+
+
+def test_roll_mode_rows_are_table_vii():
+    for cat, classes, *limits in TABLE_VII:
+        for cls in classes:
+            rows = limits_for("roll_mode", category=cat, airplane_class=cls)
+            assert [(r.level, r.quantity, r.minimum, r.maximum) for r in rows] == [
+                (lvl, "tau_R", None, limits[lvl - 1]) for lvl in (1, 2, 3)
+            ]
+            assert {(r.paragraph, r.source) for r in rows} == {("3.3.1.2", "Table VII")}
+
+
+# 3.3.1.3 Table VIII: minimum time to double amplitude [s]
+TABLE_VIII = {"A": (12.0, 8.0, 4.0), "B": (20.0, 8.0, 4.0), "C": (12.0, 8.0, 4.0)}
+
+
+def _spiral(lam, category):
+    """The spiral verdict of one real root lambda [1/s] (wn = |lambda|, zeta = -sign)."""
+    zeta = -math.copysign(1.0, lam)
+    return evaluate("spiral_stability", {"zeta": zeta, "omega_n": abs(lam)}, category).verdict(0)
+
+
+@pytest.mark.parametrize("category", FLIGHT_PHASE_CATEGORIES)
+@pytest.mark.parametrize("level", [1, 2, 3])
+def test_spiral_boundaries(category, level):
+    t2 = TABLE_VIII[category][level - 1]
+    # T2 = ln 2 / lambda: a root slower by 1e-6 doubles later (inside)
+    got_in = _spiral(LN2 / t2 * (1 - REL), category)
+    got_out = _spiral(LN2 / t2 * (1 + REL), category)
+    assert got_in.level == level and got_out.level == level + 1
+    assert got_in.quantity == "T2_s" and got_in.value == pytest.approx(t2, rel=2e-6)
+    assert got_out.failed_limit == (
+        f"Level {min(level, 3)} requires T2_s >= {t2:g} s (3.3.1.3, Cat {category})"
+    )
+
+
+@pytest.mark.parametrize("category", FLIGHT_PHASE_CATEGORIES)
+def test_stable_spiral_passes_every_level(category):
+    for lam in (-1e-6, -0.01, -5.0):
+        v = _spiral(lam, category)
+        assert v.level == 1 and v.value == math.inf and v.margin == math.inf
+        assert v.failed_limit is None and dict(v.inputs) == {"lambda_s": lam}
+    # the same root unstable fails in proportion
+    assert _spiral(0.01, category).level == 1  # T2 = 69 s
+    assert _spiral(0.5, category).level == 4  # T2 = 1.4 s
+    assert _spiral(LN2 / 15.0, category).level == (2 if category == "B" else 1)
+
+
+def test_spiral_rows_are_table_viii():
+    for cat, limits in TABLE_VIII.items():
+        rows = limits_for("spiral_stability", category=cat)
+        assert [(r.level, r.quantity, r.minimum, r.maximum) for r in rows] == [
+            (lvl, "T2_s", limits[lvl - 1], None) for lvl in (1, 2, 3)
+        ]
+        assert all(r.classes == AIRPLANE_CLASSES for r in rows)
+
+
+# 3.3.1.4: minimum zeta_RS * omega_nRS [rad/s] in Cat B and C; not permitted in Cat A
+ROLL_SPIRAL_MIN = (0.5, 0.3, 0.15)
+
+
+@pytest.mark.parametrize("category", ["B", "C"])
+@pytest.mark.parametrize("level", [1, 2, 3])
+def test_roll_spiral_boundaries(category, level):
+    zw = ROLL_SPIRAL_MIN[level - 1]
+    omega = 1.5
+    ev = evaluate(
+        "roll_spiral",
+        {"zeta": [inside(zw, "min") / omega, outside(zw, "min") / omega], "omega_n": omega},
+        category,
+    )
+    assert ev.level.tolist() == [level, level + 1]
+    assert ev.verdict(1).failed_limit == (
+        f"Level {level} requires zeta_omega_RS >= {zw:g} rad/s (3.3.1.4, Cat {category})"
+    )
+
+
+def test_roll_spiral_by_category():
+    # any coupled roll-spiral mode, however well damped, fails every Level in Cat A
+    for zeta, omega in ((0.7, 5.0), (0.1, 0.5), (-0.1, 0.5)):
+        v = evaluate("roll_spiral", {"zeta": zeta, "omega_n": omega}, "A").verdict(0)
+        assert v.level == 4
+        assert v.limit == "Level 3 requires coupled_roll_spiral <= 0 (3.3.1.4, Cat A)"
+        assert v.failed_limit == v.limit and v.margin == -1.0
+        assert dict(v.inputs)["zeta_omega_RS"] == pytest.approx(zeta * omega)
+    # Cat B and C judge its damping; an unstable one is worse than Level 3
+    for cat in ("B", "C"):
+        ev = evaluate("roll_spiral", {"zeta": [0.7, 0.08, -0.1], "omega_n": 5.0}, cat)
+        assert ev.level.tolist() == [1, 2, 4]
+    rows = limits_for("roll_spiral")
+    assert [(r.categories, r.quantity, r.level, r.minimum, r.maximum) for r in rows] == [
+        (("B", "C"), "zeta_omega_RS", 1, 0.5, None),
+        (("B", "C"), "zeta_omega_RS", 2, 0.3, None),
+        (("B", "C"), "zeta_omega_RS", 3, 0.15, None),
+        (("A",), "coupled_roll_spiral", 1, None, 0.0),
+        (("A",), "coupled_roll_spiral", 2, None, 0.0),
+        (("A",), "coupled_roll_spiral", 3, None, 0.0),
+    ]
+
+
+def test_lateral_rise_coefficients_are_nested():
+    """The |phi/beta| rise shrinks with the Level, so the Levels stay nested."""
+    v = _dutch_roll(0.3, 3.0, 10.0, "A", "I")
+    rises = [dict(v.inputs)[f"zeta_omega_rise_{n}"] for n in (1, 2, 3)]
+    assert rises == pytest.approx([0.014 * 70, 0.009 * 70, 0.005 * 70])
+    assert rises[0] > rises[1] > rises[2] > 0
+
+
+# ------------------------------------------- lateral: evaluator, studies, reports
+def _lateral_points(seed: int, n: int = 200) -> dict[str, np.ndarray]:
+    """Random lateral sources with boundary values, exact limits and invalid points."""
+    rng = np.random.default_rng(seed)
+    zeta = rng.uniform(-0.3, 1.2, n)
+    zeta[:8] = [0.0, 0.02, 0.08, 0.19, 0.7, -1e-9, math.nan, math.inf]
+    omega = rng.lognormal(0.0, 0.8, n)
+    omega[8:16] = [0.4, 1.0, 0.4, 1.0, 0.0, -1.0, math.nan, 2.0]
+    k = rng.integers(16, n, 40)
+    omega[k] = rng.choice([0.35, 0.15, 0.10, 0.05], 40) / np.maximum(np.abs(zeta[k]), 0.05)
+    phi_beta = rng.lognormal(1.0, 1.5, n)
+    phi_beta[16:20] = [0.0, 20.0, math.nan, 5.0]
+    real = rng.choice([-1.0, 1.0], n)  # the sign of -lambda of a real root
+    lam = rng.lognormal(-1.0, 1.5, n)
+    tau = rng.choice([1.0, 1.4, 3.0, 10.0], n)
+    lam[:40] = 1.0 / tau[:40]
+    t2 = rng.choice([4.0, 8.0, 12.0, 20.0], n)
+    lam_s = rng.lognormal(-3.0, 1.5, n)
+    lam_s[40:80] = LN2 / t2[40:80]
+    lam_s[-2:] = [0.0, math.nan]
+    return {
+        "dutch_roll.zeta": zeta,
+        "dutch_roll.wn": omega,
+        "dutch_roll.phi_beta": phi_beta,
+        "roll.zeta": real,
+        "roll.wn": lam,
+        "spiral.zeta": real[::-1].copy(),
+        "spiral.wn": lam_s,
+        "roll_spiral.zeta": rng.uniform(-0.2, 1.0, n),
+        "roll_spiral.wn": rng.lognormal(0.0, 1.0, n),
+    }
+
+
+@pytest.mark.parametrize(("category", "airplane_class"), CHARTS)
+def test_lateral_array_evaluator_equals_single_points(category, airplane_class):
+    values = _lateral_points(CHARTS.index((category, airplane_class)))
+    for name in LATERAL:
+        crit = CRITERIA[name]
+        inputs = {k: values[s] for k, s in crit.inputs.items()}
+        ev = evaluate(name, inputs, category, airplane_class)
+        for i in range(len(ev.level)):
+            point = {s: float(values[s][i]) for s in crit.inputs.values()}
+            (single,) = point_verdicts((name,), point, category, airplane_class)
+            if single["level"] is None:
+                assert ev.level[i] == 0 and not ev.assessable[i]
+                assert ev.deciding.row[i] == -1
+                continue
+            w = ev.verdict(i).to_dict()
+            for key in ("level", "limit", "failed_limit", "quantity", "failed_quantity"):
+                assert w[key] == single[key], (name, i, key)
+            for key in ("value", "limit_value", "margin", "failed_value", "failed_margin"):
+                a, b = w[key], single[key]
+                assert (a is None and b is None) or a == pytest.approx(b, rel=1e-12, abs=1e-15)
+            assert w["inputs"] == pytest.approx(single["inputs"], rel=1e-12, abs=1e-15)
+            assert ev.level[i] == _reference_lateral_level(name, point, category, airplane_class)
+
+
+def _reference_lateral_level(name, point, category, airplane_class):
+    """The Level straight from Tables VI-VIII and 3.3.1.4 (independent of LIMITS)."""
+    zeta, omega = point[f"{CRITERIA[name].family}.zeta"], point[f"{CRITERIA[name].family}.wn"]
+    if name == "dutch_roll":
+        ratio = abs(point["dutch_roll.phi_beta"])
+        return _reference_dutch_roll_level(zeta, omega, ratio, category, airplane_class)
+    if name == "roll_mode":
+        (limits,) = [r[2:] for r in TABLE_VII if r[0] == category and airplane_class in r[1]]
+        tau = 1.0 / omega if zeta > 0 else math.inf
+        return next(
+            (lvl for lvl, t in zip((1, 2, 3), limits, strict=True) if tau <= t * (1 + 1e-9)), 4
+        )
+    if name == "spiral_stability":
+        t2 = LN2 / omega if zeta < 0 else math.inf
+        limits = TABLE_VIII[category]
+        return next(
+            (lvl for lvl, t in zip((1, 2, 3), limits, strict=True) if t2 >= t * (1 - 1e-9)), 4
+        )
+    if category == "A":
+        return 4
+    zw = zeta * omega
+    return next(
+        (lvl for lvl, m in zip((1, 2, 3), ROLL_SPIRAL_MIN, strict=True) if zw >= m * (1 - 1e-9)), 4
+    )
+
+
+def test_lateral_assess_columns_and_missing_sources():
+    values = _lateral_points(3)
+    got = assess(LATERAL, values, "C", "II-L")
+    assert list(got) == [
+        *LATERAL,
+        "level",
+        "zeta_omega_d",
+        "omega_d2_phi_beta",
+        "tau_R",
+        "T2_s",
+        "zeta_omega_RS",
+    ]
+    assert [key for key, _, _ in study_columns(LATERAL)] == list(got)
+    assert dict((k, u) for k, u, _ in study_columns(LATERAL))["tau_R"] == "s"
+    for name in LATERAL:
+        crit = CRITERIA[name]
+        ev = evaluate(name, {k: values[s] for k, s in crit.inputs.items()}, "C", "II-L")
+        assert got[name].tolist() == ev.level.tolist()
+    ok = np.all([got[c] > 0 for c in LATERAL], axis=0)
+    assert got["level"].tolist() == np.where(ok, np.max([got[c] for c in LATERAL], 0), 0).tolist()
+    # a model without |phi/beta| (or without a roll-spiral mode) is not assessed there
+    partial = {k: v for k, v in values.items() if k != "dutch_roll.phi_beta"}
+    got = assess(LATERAL, partial, "C", "II-L")
+    assert not got["dutch_roll"].any() and not got["level"].any()
+    assert got["roll_mode"].all()
+
+
+class _LateralMode:
+    def __init__(self, name, wn, zeta, phi_beta=None):
+        self.name, self.wn, self.zeta, self.phi_beta = name, wn, zeta, phi_beta
+
+
+def test_lateral_point_values_and_verdicts():
+    modes = [
+        _LateralMode("dutch_roll", 2.0, 0.2, 3.0),
+        _LateralMode("roll", 4.0, 1.0),
+        _LateralMode("spiral", 0.01, -1.0),
+        None,
+    ]
+    values = point_values(modes)
+    assert values == {
+        "dutch_roll.wn": 2.0,
+        "dutch_roll.zeta": 0.2,
+        "dutch_roll.phi_beta": 3.0,
+        "roll.wn": 4.0,
+        "roll.zeta": 1.0,
+        "spiral.wn": 0.01,
+        "spiral.zeta": -1.0,
+    }
+    got = point_verdicts(LATERAL, values, "B", "III")
+    assert [d["level"] for d in got] == [1, 1, 1, None]
+    assert got[1]["inputs"] == {"tau_R": 0.25, "lambda_R": -4.0}
+    assert got[2]["value"] == pytest.approx(LN2 / 0.01)
+    assert got[3]["level_name"] == "not assessed" and got[3]["paragraph"] == "3.3.1.4"
+    # no |phi/beta| on the mode: the Dutch roll is not assessed, with the reason
+    values = point_values([_LateralMode("dutch_roll", 2.0, 0.2)])
+    (dr,) = point_verdicts(("dutch_roll",), values, "B", "III")
+    assert dr["level"] is None and dr["reason"]
+    json.dumps(point_verdicts(LATERAL[:2], point_values(modes), "A", "I"), allow_nan=False)
+
+
+def test_lateral_limits_table_and_texts():
+    table = limits_table(("dutch_roll",), "A", "III")
+    assert [(d["quantity"], d["level"], d["minimum"]) for d in table] == [
+        ("zeta_d", 1, 0.19),
+        ("zeta_omega_d", 1, 0.35),
+        ("omega_d", 1, 0.4),
+        ("zeta_d", 2, 0.02),
+        ("zeta_omega_d", 2, 0.05),
+        ("omega_d", 2, 0.4),
+        ("zeta_d", 3, 0.0),
+        ("zeta_omega_d", 3, 0.0),
+        ("omega_d", 3, 0.4),
+    ]
+    assert table[1] == {
+        "criterion": "dutch_roll",
+        "quantity": "zeta_omega_d",
+        "unit": "rad/s",
+        "level": 1,
+        "minimum": 0.35,
+        "maximum": None,
+        "paragraph": "3.3.1.1",
+        "source": "Table VI",
+        "offset": "zeta_omega_rise_1",
+        "ceiling": 0.7,
+        "ceiling_scale": "omega_d",
+    }
+    assert "ceiling" not in limits_table(("dutch_roll",), "A", "IV")[1]
+    texts = [
+        row.describe("min" if row.minimum is not None else "max", "C", "II-L")
+        for name in LATERAL
+        for row in limits_for(name, category="C", airplane_class="II-L", level=1)
+    ]
+    assert texts == [
+        "Level 1 requires zeta_d >= 0.08 (3.3.1.1, Cat C)",
+        "Level 1 requires zeta_omega_d >= 0.1 + zeta_omega_rise_1 rad/s (3.3.1.1, Cat C, "
+        "Class II-L)",
+        "Level 1 requires omega_d >= 0.4 rad/s (3.3.1.1, Cat C, Class II-L)",
+        "Level 1 requires tau_R <= 1.4 s (3.3.1.2, Cat C, Class II-L)",
+        "Level 1 requires T2_s >= 12 s (3.3.1.3, Cat C)",
+        "Level 1 requires zeta_omega_RS >= 0.5 rad/s (3.3.1.4, Cat C)",
+    ]
+    for name, paragraph in zip(LATERAL, ("3.3.1.1", "3.3.1.2", "3.3.1.3", "3.3.1.4"), strict=True):
+        assert CRITERIA[name].paragraph == paragraph
+        assert all(r.paragraph == paragraph for r in limits_for(name))
+
+
+@pytest.mark.parametrize(("category", "airplane_class"), CHARTS)
+@pytest.mark.parametrize("phi_beta", [0.0, 8.0])
+def test_dutch_roll_chart_lines_separate_levels(category, airplane_class, phi_beta):
+    chart = dutch_roll_chart(category, airplane_class, phi_beta=phi_beta, points=41)
+    assert isinstance(chart, DutchRollChart)
+    assert (chart.paragraph, chart.source, chart.phi_beta) == ("3.3.1.1", "Table VI", phi_beta)
+    json.dumps(chart.to_dict(), allow_nan=False)
+    for level in (1, 2, 3):
+        lines = chart.lines_for(level)
+        assert lines and lines[-1].quantity == "omega_d"
+        for line in lines:
+            assert line.label.startswith(f"Level {level} requires {line.quantity} >= ")
+            for w, z in zip(line.omega_n, line.zeta, strict=True):
+                if line.quantity == "omega_d":
+                    z = max(z, 1e-3)  # the floor: just right of it is Level <= N
+                    assert (
+                        _dutch_roll(
+                            z + 0.3, w * (1 + 1e-6), phi_beta, category, airplane_class
+                        ).level
+                        <= level
+                    )
+                    assert (
+                        _dutch_roll(
+                            z + 0.3, w * (1 - 1e-6), phi_beta, category, airplane_class
+                        ).level
+                        > level
+                    )
+                    continue
+                above = _dutch_roll(z + 1e-6, w, phi_beta, category, airplane_class)
+                below = _dutch_roll(z - 1e-6, w, phi_beta, category, airplane_class)
+                assert above.level <= level < below.level, (line.label, w, z)
+
+
+def test_dutch_roll_chart_arguments():
+    chart = dutch_roll_chart("A", "I", omega_range=(0.5, 3.0), points=5)
+    assert chart.omega_range == (0.5, 3.0)
+    assert all(0.5 <= w <= 3.0 for line in chart.lines for w in line.omega_n)
+    # the Level 1 curve starts at the 1.0 rad/s floor, zeta = 0.35: both damping minima
+    # then zeta_d >= 0.19 governs from omega = 0.35 / 0.19
+    (curve, flat, floor) = chart.lines_for(1)
+    assert curve.omega_n[0] == 1.0 and curve.zeta[0] == pytest.approx(0.35)
+    assert curve.quantity == "zeta_omega_d" and flat.quantity == "zeta_d"
+    assert curve.omega_n[-1] == flat.omega_n[0] and set(flat.zeta[1:]) == {0.19}
+    assert flat.omega_n[-1] == 3.0
+    assert floor.omega_n == (1.0, 1.0) and floor.zeta == (pytest.approx(0.35), 1.0)
+    # a frame left of every floor has no lines
+    assert dutch_roll_chart("A", "I", omega_range=(0.1, 0.3)).lines == ()
+    with pytest.raises(ValueError, match="increasing positive"):
+        dutch_roll_chart("A", "I", omega_range=(3.0, 1.0))
+    with pytest.raises(ValueError, match="at least 2"):
+        dutch_roll_chart("A", "I", points=1)
+    with pytest.raises(ValueError, match=CATEGORY_MSG):
+        dutch_roll_chart("D", "I")
+
+
+def test_real_root_figures_of_modal_feed_roll_and_spiral():
+    """``wn`` = |lambda| and ``zeta`` = -sign(lambda) of one real root (symflight.modal):
+    tau_R = 1/wn = time_to_half / ln 2; T2_s = ln 2 / wn = time_to_double; the figure that
+    does not apply is NaN there, so the criteria read wn and zeta."""
+    from symflight.modal import mode_figures
+
+    roots = np.array([-2.5 + 0j, 0.04 + 0j, -0.02 + 0j])
+    f = mode_figures(roots, np.zeros_like(roots), np.ones(3, dtype=int))
+    assert f["zeta"].tolist() == [1.0, -1.0, 1.0] and f["wn"].tolist() == [2.5, 0.04, 0.02]
+    assert math.isnan(f["time_to_double"][0]) and math.isnan(f["time_to_half"][1])
+    roll = evaluate("roll_mode", {"zeta": f["zeta"], "omega_n": f["wn"]}, "A", "I")
+    assert roll.quantities["tau_R"][0] == pytest.approx(f["time_to_half"][0] / LN2, rel=1e-15)
+    assert roll.level.tolist() == [1, 4, 4]  # tau_R 0.4 s; divergent; 50 s
+    spiral = evaluate("spiral_stability", {"zeta": f["zeta"], "omega_n": f["wn"]}, "B")
+    assert spiral.quantities["T2_s"][1] == f["time_to_double"][1]
+    assert spiral.quantities["T2_s"][[0, 2]].tolist() == [math.inf, math.inf]
+    assert spiral.level.tolist() == [1, 2, 1]  # T2 = 17.3 s: under 20 s, over 8 s (Cat B)

@@ -19,11 +19,12 @@ deciding limit (row, side, value, margin) and the failed limit.  The single-poin
 :func:`phugoid_damping`, :func:`assess_longitudinal`) are its N = 1 case;
 :func:`assess` gives a study its Level columns without naming criteria;
 :func:`point_verdicts` and :func:`limits_table` give a report its verdicts and its
-limit table; :func:`short_period_chart` draws the rows.  A further criterion
-(lateral-directional: Dutch roll 3.3.1.1, roll mode 3.3.1.2, spiral 3.3.1.3) is its
-rows in :data:`LIMITS` and one :class:`Criterion` with its function; a limit that
-rises with another quantity (the Dutch-roll ζ_dω_nd minimum with ω_nd²|φ/β|_d) is a
-row with an ``offset`` that the function computes.
+limit table; :func:`short_period_chart` and :func:`dutch_roll_chart` draw the rows.  A
+criterion is its rows in :data:`LIMITS` and one :class:`Criterion` with its function; a
+limit that rises with another quantity (the Dutch-roll ζ_dω_nd minimum with
+ω_nd²|φ/β|_d) is a row with an ``offset`` that the function computes, and a minimum
+that need not exceed a multiple of another quantity (Class III: ζ_d = 0.7 is the most
+required) a row with a ``ceiling``.
 
 Longitudinal criteria covered:
 
@@ -33,6 +34,25 @@ Longitudinal criteria covered:
   ``n_alpha`` [g/rad].
 * ``phugoid_damping`` -- 3.2.1.2, on ``zeta_p`` (Levels 1 and 2) and on the time
   to double amplitude ``T2`` [s] (Level 3).
+
+Lateral-directional criteria covered (mode families ``dutch_roll``, ``roll``, ``spiral``,
+``roll_spiral``):
+
+* ``dutch_roll`` -- 3.3.1.1, Table VI, on ``zeta_d``, ``zeta_omega_d`` =
+  zeta_d * omega_nd [rad/s] and ``omega_d`` [rad/s], from ``dutch_roll.zeta``,
+  ``dutch_roll.wn`` and ``dutch_roll.phi_beta`` (|φ/β|_d [rad/rad]).  Each Level's
+  ζ_dω_nd minimum rises by ``zeta_omega_rise_N`` = 0.014, 0.009, 0.005 × (ω_nd²|φ/β|_d
+  − 20) where ω_nd²|φ/β|_d (``omega_d2_phi_beta``) exceeds 20 (rad/s)²; for Class III it
+  is at most 0.7 ω_nd.  :func:`dutch_roll_damping_required` gives the governing ζ_d.
+* ``roll_mode`` -- 3.3.1.2, Table VII, on ``tau_R`` [s] = 1/|λ| of the roll root, from
+  ``roll.wn`` (|λ| of one real root, = ln 2 / ``time_to_half``) and ``roll.zeta``
+  (+1 convergent, -1 divergent: then ``tau_R`` is infinite, worse than Level 3).
+* ``spiral_stability`` -- 3.3.1.3, Table VIII, on the time to double amplitude ``T2_s``
+  [s] = ln 2 / λ of a divergent spiral root (``spiral.wn``, ``spiral.zeta`` = -1), infinite
+  for a convergent one (``spiral.zeta`` = +1), which meets every Level.
+* ``roll_spiral`` -- 3.3.1.4, on ``zeta_omega_RS`` = ζ_RS ω_nRS [rad/s] in Categories B
+  and C; in Category A a coupled roll-spiral mode is not permitted
+  (``coupled_roll_spiral`` = 1 fails every Level).
 
 A Level is an int: 1, 2, 3, or 4 meaning "worse than Level 3" (0 in arrays where a
 point cannot be assessed).  All limits are inclusive ("at least", "at most"); a value
@@ -63,6 +83,8 @@ __all__ = [
     "ChartLine",
     "ChartRegion",
     "Criterion",
+    "DutchRollChart",
+    "DutchRollChartLine",
     "Evaluation",
     "Limit",
     "LimitChoice",
@@ -71,6 +93,8 @@ __all__ = [
     "assess",
     "assess_longitudinal",
     "criteria_for",
+    "dutch_roll_chart",
+    "dutch_roll_damping_required",
     "evaluate",
     "limits_for",
     "limits_table",
@@ -135,7 +159,13 @@ class Limit:
         Airplane classes the limit applies to.
     offset : str or None
         A quantity of the criterion added to both bounds at each point (a limit that
-        rises with another quantity); ``None`` (every row today) for fixed bounds.
+        rises with another quantity, e.g. the Dutch-roll ζ_dω_nd minimum with
+        ω_nd²|φ/β|_d); ``None`` for fixed bounds.
+    ceiling, ceiling_scale : float and str, or None
+        For a minimum only: the bound (after its offset) is at most ``ceiling`` times
+        the criterion's quantity ``ceiling_scale`` at each point (Table VI's "ζ_d of 0.7
+        is the maximum required for Class III" is ``ceiling=0.7, ceiling_scale="omega_d"``
+        on the ζ_dω_nd rows); ``None`` for no ceiling.
     """
 
     criterion: str
@@ -148,6 +178,8 @@ class Limit:
     categories: tuple[str, ...] = FLIGHT_PHASE_CATEGORIES
     classes: tuple[str, ...] = AIRPLANE_CLASSES
     offset: str | None = None
+    ceiling: float | None = None
+    ceiling_scale: str | None = None
 
     def applies_to(self, category: str | None, airplane_class: str | None) -> bool:
         """Whether the limit applies; ``None`` for either argument matches any."""
@@ -191,9 +223,12 @@ class Limit:
             where.append(f"Class {airplane_class}")
         unit_text = f" {unit}" if unit else ""
         rise = f" + {self.offset}" if self.offset else ""
+        cap = ""
+        if self.ceiling is not None and bound == "min":
+            cap = f", at most {self.ceiling:g} {self.ceiling_scale}"
         return (
             f"Level {self.level} requires {self.quantity} {op} {value:g}{rise}{unit_text}"
-            f" ({', '.join(where)})"
+            f"{cap} ({', '.join(where)})"
         )
 
 
@@ -213,6 +248,23 @@ _SPF_A = {**_SPF, "source": "Figure 1", "categories": ("A",)}
 _SPF_B = {**_SPF, "source": "Figure 2", "categories": ("B",)}
 _SPF_C = {**_SPF, "source": "Figure 3", "categories": ("C",)}
 _PH = {"criterion": "phugoid_damping", "paragraph": "3.2.1.2", "source": "3.2.1.2"}
+# Lateral-directional (3.3.1).  Class groups of Tables VI and VII ("Class II" in a Cat A
+# row is both II-L and II-C); Class III has rows of its own in Table VI for its ceiling.
+_CLASSES_I_IV = ("I", "IV")
+_CLASSES_II_III = ("II-L", "II-C", "III")
+_NOT_III = ("I", "II-L", "II-C", "IV")
+_DR = {"criterion": "dutch_roll", "paragraph": "3.3.1.1", "source": "Table VI"}
+_DR_Z = {**_DR, "quantity": "zeta_d", "maximum": None}
+_DR_W = {**_DR, "quantity": "omega_d", "maximum": None}
+_DR_ZW = {**_DR, "quantity": "zeta_omega_d", "maximum": None}
+_DR_ZW_III = {**_DR_ZW, "classes": ("III",), "ceiling": 0.7, "ceiling_scale": "omega_d"}
+_RM = {"criterion": "roll_mode", "paragraph": "3.3.1.2", "source": "Table VII"}
+_RM = {**_RM, "quantity": "tau_R", "minimum": None}
+_SP = {"criterion": "spiral_stability", "paragraph": "3.3.1.3", "source": "Table VIII"}
+_SP = {**_SP, "quantity": "T2_s", "maximum": None}
+_RS = {"criterion": "roll_spiral", "paragraph": "3.3.1.4", "source": "3.3.1.4"}
+_RS_BC = {**_RS, "quantity": "zeta_omega_RS", "maximum": None, "categories": ("B", "C")}
+_RS_A = {**_RS, "quantity": "coupled_roll_spiral", "minimum": None, "categories": ("A",)}
 
 LIMITS: tuple[Limit, ...] = (
     # 3.2.2.1.2 Short-period damping, Table IV.  Level 3 is zeta_sp >= 0.15 in every
@@ -260,6 +312,106 @@ LIMITS: tuple[Limit, ...] = (
     Limit(**_PH, quantity="zeta_p", level=1, minimum=0.04, maximum=None),
     Limit(**_PH, quantity="zeta_p", level=2, minimum=0.0, maximum=None),
     Limit(**_PH, quantity="T2", level=3, minimum=55.0, maximum=None),
+    # 3.3.1.1 Lateral-directional oscillations (Dutch roll), Table VI: minimum zeta_d,
+    # zeta_d*omega_nd [rad/s] and omega_nd [rad/s].  Both damping minima are checked, which
+    # is "the governing damping requirement is that yielding the larger value of zeta_d";
+    # for Class III the zeta_d*omega_nd minimum is capped at 0.7 omega_nd ("a zeta_d of 0.7
+    # is the maximum required for Class III").  Where omega_nd^2 |phi/beta|_d > 20 (rad/s)^2
+    # the zeta_d*omega_nd minimum rises by zeta_omega_rise_N (see _DUTCH_ROLL_RISE).  Level 3
+    # has no zeta_d*omega_nd minimum ("-") but its rise applies: minimum 0 + rise.
+    # Cat C, Classes II-L and III, Level 1: zeta_d*omega_nd >= 0.10, as Table VI reads in
+    # two public transcriptions that cite its page (22) -- not the 0.15 first proposed,
+    # which is the Cat C, Classes I, II-C and IV number.  Not modelled: the Class IV row
+    # for Flight Phases CO and GA (zeta_d >= 0.4, omega_nd >= 1.0: the categories here do
+    # not name phases) and note **, which may except Class III from the omega_nd minimum
+    # subject to approval.
+    # Level 1, Cat A.
+    Limit(**_DR_Z, level=1, minimum=0.19, categories=("A",)),
+    Limit(
+        **_DR_ZW,
+        level=1,
+        minimum=0.35,
+        categories=("A",),
+        classes=_NOT_III,
+        offset="zeta_omega_rise_1",
+    ),
+    Limit(**_DR_ZW_III, level=1, minimum=0.35, categories=("A",), offset="zeta_omega_rise_1"),
+    Limit(**_DR_W, level=1, minimum=1.0, categories=("A",), classes=_CLASSES_I_IV),
+    Limit(**_DR_W, level=1, minimum=0.4, categories=("A",), classes=_CLASSES_II_III),
+    # Level 1, Cat B.
+    Limit(**_DR_Z, level=1, minimum=0.08, categories=("B",)),
+    Limit(
+        **_DR_ZW,
+        level=1,
+        minimum=0.15,
+        categories=("B",),
+        classes=_NOT_III,
+        offset="zeta_omega_rise_1",
+    ),
+    Limit(**_DR_ZW_III, level=1, minimum=0.15, categories=("B",), offset="zeta_omega_rise_1"),
+    Limit(**_DR_W, level=1, minimum=0.4, categories=("B",)),
+    # Level 1, Cat C.
+    Limit(**_DR_Z, level=1, minimum=0.08, categories=("C",)),
+    Limit(
+        **_DR_ZW,
+        level=1,
+        minimum=0.15,
+        categories=("C",),
+        classes=_CLASSES_C1,
+        offset="zeta_omega_rise_1",
+    ),
+    Limit(
+        **_DR_ZW,
+        level=1,
+        minimum=0.10,
+        categories=("C",),
+        classes=("II-L",),
+        offset="zeta_omega_rise_1",
+    ),
+    Limit(**_DR_ZW_III, level=1, minimum=0.10, categories=("C",), offset="zeta_omega_rise_1"),
+    Limit(**_DR_W, level=1, minimum=1.0, categories=("C",), classes=_CLASSES_C1),
+    Limit(**_DR_W, level=1, minimum=0.4, categories=("C",), classes=_CLASSES_C2),
+    # Levels 2 and 3, every category and class.
+    Limit(**_DR_Z, level=2, minimum=0.02),
+    Limit(**_DR_ZW, level=2, minimum=0.05, classes=_NOT_III, offset="zeta_omega_rise_2"),
+    Limit(**_DR_ZW_III, level=2, minimum=0.05, offset="zeta_omega_rise_2"),
+    Limit(**_DR_W, level=2, minimum=0.4),
+    Limit(**_DR_Z, level=3, minimum=0.0),
+    Limit(**_DR_ZW, level=3, minimum=0.0, classes=_NOT_III, offset="zeta_omega_rise_3"),
+    Limit(**_DR_ZW_III, level=3, minimum=0.0, offset="zeta_omega_rise_3"),
+    Limit(**_DR_W, level=3, minimum=0.4),
+    # 3.3.1.2 Roll mode, Table VII: maximum roll-mode time constant tau_R [s] (the Level 3
+    # 10 s spans every row).
+    Limit(**_RM, level=1, maximum=1.0, categories=("A",), classes=_CLASSES_I_IV),
+    Limit(**_RM, level=2, maximum=1.4, categories=("A",), classes=_CLASSES_I_IV),
+    Limit(**_RM, level=1, maximum=1.4, categories=("A",), classes=_CLASSES_II_III),
+    Limit(**_RM, level=2, maximum=3.0, categories=("A",), classes=_CLASSES_II_III),
+    Limit(**_RM, level=1, maximum=1.4, categories=("B",)),
+    Limit(**_RM, level=2, maximum=3.0, categories=("B",)),
+    Limit(**_RM, level=1, maximum=1.0, categories=("C",), classes=_CLASSES_C1),
+    Limit(**_RM, level=2, maximum=1.4, categories=("C",), classes=_CLASSES_C1),
+    Limit(**_RM, level=1, maximum=1.4, categories=("C",), classes=_CLASSES_C2),
+    Limit(**_RM, level=2, maximum=3.0, categories=("C",), classes=_CLASSES_C2),
+    Limit(**_RM, level=3, maximum=10.0),
+    # 3.3.1.3 Spiral stability, Table VIII: minimum time to double amplitude of the bank
+    # angle T2_s [s]; a stable (or neutral) spiral has T2_s infinite and meets every Level.
+    Limit(**_SP, level=1, minimum=12.0, categories=_AC),
+    Limit(**_SP, level=2, minimum=8.0, categories=_AC),
+    Limit(**_SP, level=3, minimum=4.0, categories=_AC),
+    Limit(**_SP, level=1, minimum=20.0, categories=("B",)),
+    Limit(**_SP, level=2, minimum=8.0, categories=("B",)),
+    Limit(**_SP, level=3, minimum=4.0, categories=("B",)),
+    # 3.3.1.4 Coupled roll-spiral oscillation: permitted for Cat B and C Flight Phases
+    # provided zeta_RS*omega_nRS [rad/s] exceeds 0.5, 0.3, 0.15 (Levels 1, 2, 3).  Not
+    # permitted "for Flight Phases involving more than gentle maneuvering, such as CO and
+    # GA": read as every Cat A phase (the categories here do not name phases), so in Cat A
+    # the mode's presence (coupled_roll_spiral = 1) fails every Level.
+    Limit(**_RS_BC, level=1, minimum=0.5),
+    Limit(**_RS_BC, level=2, minimum=0.3),
+    Limit(**_RS_BC, level=3, minimum=0.15),
+    Limit(**_RS_A, level=1, maximum=0.0),
+    Limit(**_RS_A, level=2, maximum=0.0),
+    Limit(**_RS_A, level=3, maximum=0.0),
 )
 """Every MIL-F-8785C limit used by this module, one :class:`Limit` a row.
 
@@ -361,6 +513,51 @@ def _phugoid_damping(x: Mapping[str, Any]) -> dict[str, Any]:
     return {"zeta_p": zeta, "omega_p": omega, "T2": time_to_double_array(zeta, omega)}
 
 
+_DUTCH_ROLL_RISE = (0.014, 0.009, 0.005)
+"""3.3.1.1: the rise of the minimum ζ_dω_nd of Levels 1, 2, 3 per (rad/s)² of
+ω_nd²|φ/β|_d above :data:`_DUTCH_ROLL_THRESHOLD`."""
+_DUTCH_ROLL_THRESHOLD = 20.0  # (rad/s)^2, 3.3.1.1
+
+
+def _dutch_roll(x: Mapping[str, Any]) -> dict[str, Any]:
+    zeta, omega = x["zeta"], x["omega_n"]
+    phi_beta = np.abs(x["phi_beta"])
+    product = omega**2 * phi_beta
+    excess = np.maximum(product - _DUTCH_ROLL_THRESHOLD, 0.0)
+    rises = {f"zeta_omega_rise_{n}": k * excess for n, k in enumerate(_DUTCH_ROLL_RISE, 1)}
+    return {
+        "zeta_d": zeta,
+        "omega_d": omega,
+        "zeta_omega_d": zeta * omega,
+        "phi_beta": phi_beta,
+        "omega_d2_phi_beta": product,
+        **rises,
+    }
+
+
+def _roll_mode(x: Mapping[str, Any]) -> dict[str, Any]:
+    # one real root: omega_n = |lambda|, zeta = -sign(lambda) (+1 stable, -1 unstable);
+    # tau_R = 1/|lambda| (= time_to_half / ln 2) of a convergent root, infinite otherwise
+    zeta, omega = x["zeta"], x["omega_n"]
+    return {"tau_R": np.where(zeta > 0.0, 1.0 / omega, np.inf), "lambda_R": -zeta * omega}
+
+
+def _spiral_stability(x: Mapping[str, Any]) -> dict[str, Any]:
+    # one real root: T2_s = ln 2 / lambda (= time_to_double) if it diverges, inf if not
+    zeta, omega = x["zeta"], x["omega_n"]
+    return {"T2_s": time_to_double_array(zeta, omega), "lambda_s": -zeta * omega}
+
+
+def _roll_spiral(x: Mapping[str, Any]) -> dict[str, Any]:
+    zeta, omega = x["zeta"], x["omega_n"]
+    return {
+        "zeta_omega_RS": zeta * omega,
+        "zeta_RS": zeta,
+        "omega_RS": omega,
+        "coupled_roll_spiral": 1.0,
+    }
+
+
 CRITERIA: dict[str, Criterion] = {
     c.name: c
     for c in (
@@ -396,6 +593,74 @@ CRITERIA: dict[str, Criterion] = {
             quantities={"zeta_p": "", "omega_p": "rad/s", "T2": "s"},
             compute=_phugoid_damping,
             positive=("omega_n",),
+        ),
+        Criterion(
+            name="dutch_roll",
+            paragraph="3.3.1.1",
+            title="Dutch roll",
+            family="dutch_roll",
+            inputs={
+                "zeta": "dutch_roll.zeta",
+                "omega_n": "dutch_roll.wn",
+                "phi_beta": "dutch_roll.phi_beta",
+            },
+            quantities={
+                "zeta_d": "",
+                "omega_d": "rad/s",
+                "zeta_omega_d": "rad/s",
+                "phi_beta": "rad/rad",
+                "omega_d2_phi_beta": "rad^2/s^2",
+                "zeta_omega_rise_1": "rad/s",
+                "zeta_omega_rise_2": "rad/s",
+                "zeta_omega_rise_3": "rad/s",
+            },
+            compute=_dutch_roll,
+            positive=("omega_n",),
+            columns={"zeta_omega_d": "rad/s", "omega_d2_phi_beta": "rad^2/s^2"},
+            by_category=True,
+            by_class=True,
+        ),
+        Criterion(
+            name="roll_mode",
+            paragraph="3.3.1.2",
+            title="Roll mode",
+            family="roll",
+            inputs={"zeta": "roll.zeta", "omega_n": "roll.wn"},
+            quantities={"tau_R": "s", "lambda_R": "1/s"},
+            compute=_roll_mode,
+            positive=("omega_n",),
+            columns={"tau_R": "s"},
+            by_category=True,
+            by_class=True,
+        ),
+        Criterion(
+            name="spiral_stability",
+            paragraph="3.3.1.3",
+            title="Spiral stability",
+            family="spiral",
+            inputs={"zeta": "spiral.zeta", "omega_n": "spiral.wn"},
+            quantities={"T2_s": "s", "lambda_s": "1/s"},
+            compute=_spiral_stability,
+            positive=("omega_n",),
+            columns={"T2_s": "s"},
+            by_category=True,
+        ),
+        Criterion(
+            name="roll_spiral",
+            paragraph="3.3.1.4",
+            title="Coupled roll-spiral oscillation",
+            family="roll_spiral",
+            inputs={"zeta": "roll_spiral.zeta", "omega_n": "roll_spiral.wn"},
+            quantities={
+                "zeta_omega_RS": "rad/s",
+                "zeta_RS": "",
+                "omega_RS": "rad/s",
+                "coupled_roll_spiral": "",
+            },
+            compute=_roll_spiral,
+            positive=("omega_n",),
+            columns={"zeta_omega_RS": "rad/s"},
+            by_category=True,
         ),
     )
 }
@@ -510,13 +775,12 @@ class Verdict:
     Attributes
     ----------
     criterion : str
-        ``"short_period_damping"``, ``"short_period_frequency"`` or ``"phugoid_damping"``
-        (a key of :data:`CRITERIA`).
+        A key of :data:`CRITERIA` (``"short_period_damping"``, ``"dutch_roll"`` ...).
     paragraph : str
         MIL-F-8785C paragraph of the criterion.
     quantity : str
         Quantity of the deciding limit (``"zeta_sp"``, ``"CAP"``, ``"omega_sp"``,
-        ``"n_alpha"``, ``"zeta_p"`` or ``"T2"``).
+        ``"n_alpha"``, ``"zeta_p"``, ``"T2"``, ``"zeta_d"``, ``"tau_R"`` ...).
     value : float
         Value of that quantity.
     level : int
@@ -546,7 +810,8 @@ class Verdict:
         The category and class assessed; ``None`` where the criterion does not
         depend on them.
     inputs : tuple of (str, float)
-        Every quantity value the criterion was evaluated on (``T2`` only if finite).
+        Every quantity value the criterion was evaluated on (the finite ones: not an
+        infinite ``T2``, ``T2_s`` or ``tau_R``).
 
     Notes
     -----
@@ -645,7 +910,8 @@ class _Table:
 
     row: np.ndarray  # (K,) index into LIMITS
     upper: np.ndarray  # (K,) 1 for a max bound, 0 for a min
-    checks: tuple[tuple[str, float, bool, str | None], ...]  # (quantity, bound, upper, offset)
+    # (quantity, bound, upper, offset, (ceiling, ceiling_scale) or None)
+    checks: tuple[tuple[str, float, bool, str | None, tuple[float, str] | None], ...]
     levels: tuple[slice, ...]  # the checks of Level 1, 2, 3
 
 
@@ -661,9 +927,13 @@ def _table(criterion: str, category: str | None, airplane_class: str | None) -> 
     checks = []
     for i in _row_indices(criterion, category, airplane_class):
         row = LIMITS[i]
+        cap = None
+        if row.ceiling is not None and row.ceiling_scale is not None:
+            cap = (float(row.ceiling), row.ceiling_scale)
         for side, bound in enumerate((row.minimum, row.maximum)):
             if bound is not None:
-                checks.append((row.level, i, side, float(bound), row.quantity, row.offset))
+                ceiling = cap if side == 0 else None
+                checks.append((row.level, i, side, float(bound), row.quantity, row.offset, ceiling))
     checks.sort(key=lambda c: c[0])
     levels = []
     for lvl in _LEVELS:
@@ -675,7 +945,7 @@ def _table(criterion: str, category: str | None, airplane_class: str | None) -> 
     table = _Table(
         row=np.array([c[1] for c in checks], dtype=int),
         upper=np.array([c[2] for c in checks], dtype=int),
-        checks=tuple((c[4], c[3], bool(c[2]), c[5]) for c in checks),
+        checks=tuple((c[4], c[3], bool(c[2]), c[5], c[6]) for c in checks),
         levels=tuple(levels),
     )
     _TABLES[key] = (LIMITS, table)
@@ -697,6 +967,19 @@ class _Checks:
     margin: np.ndarray | None = None
 
 
+def _bound_at(
+    bound: float,
+    offset: str | None,
+    ceiling: tuple[float, str] | None,
+    quantities: Mapping[str, np.ndarray],
+) -> Any:
+    """A bound at every point: plus its offset, at most its ceiling."""
+    limit = bound if offset is None else bound + quantities[offset]
+    if ceiling is not None:
+        limit = np.minimum(limit, ceiling[0] * quantities[ceiling[1]])
+    return limit
+
+
 def _checks(table: _Table, quantities: Mapping[str, np.ndarray], n: int, keep: bool) -> _Checks:
     """Check every bound at every point, one bound at a time (N-long temporaries)."""
     shape = (len(table.checks), n)
@@ -704,11 +987,15 @@ def _checks(table: _Table, quantities: Mapping[str, np.ndarray], n: int, keep: b
     if keep:
         values, limits, margins = np.empty(shape), np.empty(shape), np.empty(shape)
     with np.errstate(invalid="ignore"):
-        for k, (name, bound, upper, offset) in enumerate(table.checks):
+        for k, (name, bound, upper, offset, ceiling) in enumerate(table.checks):
             value = quantities[name]
-            limit = bound if offset is None else bound + quantities[offset]
+            limit = _bound_at(bound, offset, ceiling, quantities)
             margin = limit - value if upper else value - limit
-            met[k] = margin >= -_REL_TOL * np.maximum(abs(limit), np.abs(value))
+            # (an infinitely violated bound, e.g. an infinite tau_R, is not met within the
+            # tolerance of an infinite value)
+            met[k] = (margin >= -_REL_TOL * np.maximum(abs(limit), np.abs(value))) & (
+                margin > -np.inf
+            )
             if keep:
                 values[k], limits[k], margins[k] = value, limit, margin
     if not keep:
@@ -1316,7 +1603,8 @@ def limits_table(
     -------
     list of dict
         ``{"criterion", "quantity", "unit", "level", "minimum", "maximum",
-        "paragraph", "source"}`` per row (and ``"offset"`` for a row that has one).
+        "paragraph", "source"}`` per row (and ``"offset"``, ``"ceiling"`` and
+        ``"ceiling_scale"`` for a row that has them).
     """
     out = []
     for name in criteria:
@@ -1333,6 +1621,9 @@ def limits_table(
             }
             if row.offset is not None:
                 entry["offset"] = row.offset
+            if row.ceiling is not None:
+                entry["ceiling"] = row.ceiling
+                entry["ceiling_scale"] = row.ceiling_scale
             out.append(entry)
     return out
 
@@ -1662,4 +1953,241 @@ def short_period_chart(
         w_range,
         tuple(lines),
         tuple(regions),
+    )
+
+
+# ------------------------------------------------------------- Dutch-roll chart
+@dataclass(frozen=True)
+class DutchRollChartLine:
+    """A stretch of a Level boundary on the Dutch-roll (omega_nd, zeta_d) chart.
+
+    Attributes
+    ----------
+    level : int
+        Level whose region this line bounds (the region, above and to the right of
+        its lines, includes them).
+    quantity : str
+        Quantity of the row that forms it: ``"zeta_d"`` (a horizontal line),
+        ``"zeta_omega_d"`` (the curve zeta_d = minimum / omega_nd, raised by the
+        |phi/beta| rise and capped at 0.7 for Class III) or ``"omega_d"`` (vertical).
+    bound : str
+        ``"min"`` (every Table VI row is a minimum).
+    limit_value : float
+        The row's number (before any rise or ceiling).
+    label : str
+        Same text as :attr:`Verdict.limit` for this row.
+    omega_n, zeta : tuple of float
+        Points of the line [rad/s], [-].
+    """
+
+    level: int
+    quantity: str
+    bound: str
+    limit_value: float
+    label: str
+    omega_n: tuple[float, ...]
+    zeta: tuple[float, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain, JSON-ready dictionary."""
+        return {
+            "level": self.level,
+            "quantity": self.quantity,
+            "bound": self.bound,
+            "limit_value": self.limit_value,
+            "label": self.label,
+            "omega_n": list(self.omega_n),
+            "zeta": list(self.zeta),
+        }
+
+
+@dataclass(frozen=True)
+class DutchRollChart:
+    """Level boundaries of MIL-F-8785C Table VI in the (omega_nd, zeta_d) plane.
+
+    Attributes
+    ----------
+    category, airplane_class : str
+        What the chart is for.
+    paragraph, source : str
+        ``"3.3.1.1"`` and ``"Table VI"``.
+    phi_beta : float
+        The |phi/beta|_d the zeta_d*omega_nd minima are raised with (0: no rise).
+    omega_range, zeta_range : tuple of float
+        Chart frame [rad/s], [-].
+    lines : tuple of DutchRollChartLine
+        For each Level (1 first): the required minimum zeta_d against omega_nd, one line
+        per governing row, from the omega_nd floor to the right edge, then the floor.
+    """
+
+    category: str
+    airplane_class: str
+    paragraph: str
+    source: str
+    phi_beta: float
+    omega_range: tuple[float, float]
+    zeta_range: tuple[float, float]
+    lines: tuple[DutchRollChartLine, ...]
+
+    def lines_for(self, level: int) -> tuple[DutchRollChartLine, ...]:
+        """Lines bounding the region of one Level."""
+        return tuple(line for line in self.lines if line.level == level)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain, JSON-ready dictionary."""
+        return {
+            "category": self.category,
+            "airplane_class": self.airplane_class,
+            "paragraph": self.paragraph,
+            "source": self.source,
+            "phi_beta": self.phi_beta,
+            "omega_range": list(self.omega_range),
+            "zeta_range": list(self.zeta_range),
+            "lines": [line.to_dict() for line in self.lines],
+        }
+
+
+def _zeta_required(rows: Sequence[Limit], omega: np.ndarray, phi_beta: np.ndarray) -> np.ndarray:
+    """``(len(rows), N)``: the zeta_d each damping row requires at omega_nd (-inf for others)."""
+    with np.errstate(all="ignore"):
+        q = _dutch_roll({"zeta": np.zeros_like(omega), "omega_n": omega, "phi_beta": phi_beta})
+        q = {k: _column(v, omega.size) for k, v in q.items()}
+        out = np.full((len(rows), omega.size), -np.inf)
+        for i, row in enumerate(rows):
+            if row.minimum is None or row.quantity not in ("zeta_d", "zeta_omega_d"):
+                continue
+            cap = None if row.ceiling is None else (row.ceiling, str(row.ceiling_scale))
+            limit = _bound_at(float(row.minimum), row.offset, cap, q)
+            out[i] = limit if row.quantity == "zeta_d" else limit / omega
+    return out
+
+
+def dutch_roll_damping_required(
+    omega_d: ArrayLike, phi_beta: ArrayLike, category: str, airplane_class: str
+) -> dict[int, np.ndarray]:
+    """The minimum zeta_d of each Level of Table VI (3.3.1.1) at given omega_nd, |phi/beta|_d.
+
+    The larger of the zeta_d minimum and (zeta_d*omega_nd minimum + its |phi/beta| rise)
+    / omega_nd, the latter at most 0.7 for Class III: the governing damping requirement,
+    from the same :data:`LIMITS` rows as the ``dutch_roll`` criterion (the omega_nd floor
+    is not part of it).
+
+    Parameters
+    ----------
+    omega_d : array_like
+        Dutch-roll undamped natural frequencies [rad/s], > 0 (scalar or 1-d).
+    phi_beta : array_like
+        |phi/beta|_d [rad/rad], one or one per frequency.
+    category, airplane_class : str
+        Flight-phase category and airplane class.
+
+    Returns
+    -------
+    dict of int to numpy.ndarray
+        ``{1: zeta_min, 2: ..., 3: ...}``, 1-d, one value per frequency.
+    """
+    category, airplane_class = _check_category(category), _check_class(airplane_class)
+    omega = _column(omega_d, None)
+    ratio = _column(phi_beta, omega.size)
+    out = {}
+    for level in _LEVELS:
+        rows = limits_for(
+            "dutch_roll", category=category, airplane_class=airplane_class, level=level
+        )
+        out[level] = _zeta_required(rows, omega, ratio).max(axis=0)
+    return out
+
+
+def _dutch_roll_level_lines(
+    level: int,
+    context: tuple[str, str],
+    omega_range: tuple[float, float],
+    phi_beta: float,
+    zeta_top: float,
+    points: int,
+) -> list[DutchRollChartLine]:
+    """The lines of one Level: the governing damping rows from the floor, then the floor."""
+    rows = limits_for("dutch_roll", category=context[0], airplane_class=context[1], level=level)
+    floors = [r for r in rows if r.quantity == "omega_d" and r.minimum is not None]
+    floor = max(floors, key=lambda r: float(r.minimum or 0.0)) if floors else None
+    w0 = max(omega_range[0], float(floor.minimum or 0.0) if floor else 0.0)
+    if w0 >= omega_range[1]:
+        return []
+    omega = np.array(_geom(w0, omega_range[1], points))
+    req = _zeta_required(rows, omega, np.full(omega.size, phi_beta))
+    governing = np.argmax(req, axis=0)
+    zeta = req[governing, np.arange(omega.size)]
+    lines = []
+    starts = [0, *(np.flatnonzero(np.diff(governing)) + 1).tolist()]
+    for a, b in zip(starts, [*starts[1:], omega.size], strict=True):
+        row = rows[int(governing[a])]
+        end = min(b + 1, omega.size)  # share the next run's first point: no gaps
+        lines.append(_dutch_roll_line(level, row, context, omega[a:end], zeta[a:end]))
+    if floor is not None and w0 == floor.minimum:
+        w = np.array([w0, w0])
+        lines.append(_dutch_roll_line(level, floor, context, w, np.array([zeta[0], zeta_top])))
+    return lines
+
+
+def _dutch_roll_line(
+    level: int, row: Limit, context: tuple[str, str], omega: np.ndarray, zeta: np.ndarray
+) -> DutchRollChartLine:
+    assert row.minimum is not None
+    return DutchRollChartLine(
+        level,
+        row.quantity,
+        "min",
+        float(row.minimum),
+        row.describe("min", *context),
+        tuple(float(w) for w in omega),
+        tuple(float(z) for z in zeta),
+    )
+
+
+def dutch_roll_chart(
+    category: str,
+    airplane_class: str,
+    *,
+    phi_beta: float = 0.0,
+    omega_range: tuple[float, float] = (0.1, 10.0),
+    zeta_range: tuple[float, float] = (0.0, 1.0),
+    points: int = 81,
+) -> DutchRollChart:
+    """Level boundaries for drawing Table VI (3.3.1.1) in the (omega_nd, zeta_d) plane.
+
+    Built from the same :data:`LIMITS` rows as the ``dutch_roll`` criterion: for each
+    Level, the required minimum zeta_d (:func:`dutch_roll_damping_required`, at the
+    given |phi/beta|_d) from the omega_nd floor to the right edge of the frame, and the
+    floor itself as a vertical line up to the top of the frame.  The Level N region is
+    above the curve and right of the floor.
+
+    Parameters
+    ----------
+    category, airplane_class : str
+        Flight-phase category and airplane class.
+    phi_beta : float, optional
+        |phi/beta|_d [rad/rad] of the airplane (default 0: no rise of the minima).
+    omega_range, zeta_range : tuple of float, optional
+        Chart frame [rad/s] (increasing, positive) and [-] (increasing).
+    points : int, optional
+        Points of the curves across the frame, geometrically spaced (>= 2).
+
+    Returns
+    -------
+    DutchRollChart
+    """
+    context = (_check_category(category), _check_class(airplane_class))
+    w_range = (float(omega_range[0]), float(omega_range[1]))
+    z_range = (float(zeta_range[0]), float(zeta_range[1]))
+    if not (0 < w_range[0] < w_range[1] and z_range[0] < z_range[1]):
+        raise ValueError("omega_range must be an increasing positive pair, zeta_range increasing")
+    if points < 2:
+        raise ValueError("points must be at least 2")
+    ratio = abs(_finite("phi_beta", phi_beta))
+    lines = []
+    for level in _LEVELS:
+        lines += _dutch_roll_level_lines(level, context, w_range, ratio, z_range[1], points)
+    crit = CRITERIA["dutch_roll"]
+    return DutchRollChart(
+        *context, crit.paragraph, "Table VI", ratio, w_range, z_range, tuple(lines)
     )
