@@ -74,7 +74,9 @@ def run(args: argparse.Namespace) -> int:
 
     model = build(deck, args)
     condition = parse_condition(model, args.condition)
-    report = build_report(deck, condition, airplane_class=airplane_class, category=category)
+    report = build_report(
+        deck, condition, airplane_class=airplane_class, category=category, model=model.eom
+    )
     out = args.out or f"report-{slugify(deck.name)}"
     written = write_report(report, out, formats)
     data = report.data

@@ -381,6 +381,10 @@ MODEL = ModelSpec(
         "short_period_damping",
         "short_period_frequency",
         "phugoid_damping",
+        "dutch_roll",
+        "roll_mode",
+        "spiral_stability",
+        "roll_spiral",
     ),
     approximations=None,
     trim_table=(

@@ -28,6 +28,7 @@ from ..eom.longitudinal import (
 from ..errors import UsageError
 from ..flying_qualities import (
     AIRPLANE_CLASSES,
+    CRITERIA,
     FLIGHT_PHASE_CATEGORIES,
     LEVEL_NAMES,
     WORSE_THAN_LEVEL_3,
@@ -429,22 +430,28 @@ def flying_qualities_section(
     airplane_class: str,
     category: str,
     criteria: Sequence[str] | None = None,
+    *,
+    modes: Sequence[Mode] = (),
+    outputs: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """MIL-F-8785C verdicts from the modes' ω_n, ζ and the trim's n/α.
+    """MIL-F-8785C verdicts from the modes' ω_n, ζ (|φ/β| …) and the trim's n/α.
 
     Each criterion (by default those of :data:`~symflight.flying_qualities.CRITERIA`
     that judge the short period and the phugoid) is judged on the sources it names
-    (``short_period.zeta``, ``phugoid.wn``, ``n_alpha`` ...) with
-    :func:`symflight.flying_qualities.point_verdicts`.  A criterion whose mode is
-    missing or has no ω_n gets ``level: None`` and a ``reason``.
+    (``short_period.zeta``, ``dutch_roll.phi_beta``, ``n_alpha`` ...) with
+    :func:`symflight.flying_qualities.point_verdicts`; ``modes`` are the other labelled
+    modes (the lateral ones of a 6-DOF model).  A criterion whose mode is missing or
+    has no ω_n gets ``level: None`` and a ``reason``.
     """
     if criteria is None:
         criteria = criteria_for(("short_period", "phugoid"))
-    values = point_values((short_period, phugoid), {"n_alpha": n_alpha})
+    by_family = {m.name: m for m in (*modes, short_period, phugoid) if m is not None}
+    values = point_values(by_family.values(), {**(outputs or {}), "n_alpha": n_alpha})
     verdicts = point_verdicts(criteria, values, category, airplane_class)
     levels = [v["level"] for v in verdicts if v["level"] is not None]
     worst = max(levels) if levels else None
-    warnings, diverges = _mode_warnings(short_period, phugoid)
+    judged = [CRITERIA[c].family for c in criteria]
+    warnings, diverges = _mode_warnings(by_family, dict.fromkeys(judged))
     if diverges:
         worst = WORSE_THAN_LEVEL_3
     sp_zeta = short_period.zeta if short_period else None
@@ -460,6 +467,7 @@ def flying_qualities_section(
             "CAP": _f(sp_wn**2 / n_alpha) if sp_wn and n_alpha else None,
             "zeta_p": _f(phugoid.zeta if phugoid else None),
             "omega_p": _f(phugoid.wn if phugoid else None),
+            **_lateral_inputs(by_family, judged),
         },
         "n_alpha_note": N_ALPHA_NOTE,
         "verdicts": verdicts,
@@ -470,15 +478,46 @@ def flying_qualities_section(
     }
 
 
-def _mode_warnings(short_period: Mode | None, phugoid: Mode | None) -> tuple[list[str], bool]:
+def _lateral_inputs(by_family: Mapping[str, Mode], judged: Sequence[str]) -> dict[str, Any]:
+    """ζ_d, ω_d, |φ/β|, τ_R and the spiral's time to double, where the model judges them."""
+    out: dict[str, Any] = {}
+    dr = by_family.get("dutch_roll")
+    if "dutch_roll" in judged:
+        out["zeta_d"] = _f(dr.zeta if dr else None)
+        out["omega_d"] = _f(dr.wn if dr else None)
+        out["phi_beta"] = _f(dr.phi_beta if dr else None)
+    roll = by_family.get("roll")
+    if "roll" in judged:
+        out["tau_R"] = _f(1.0 / roll.wn if roll and roll.wn else None)
+    spiral = by_family.get("spiral")
+    if "spiral" in judged:
+        out["spiral_T2"] = _f(spiral.time_to_double if spiral else None)
+    return out
+
+
+#: families whose verdicts need an oscillation (an aperiodic divergence is worse than Level 3)
+_OSCILLATORY = ("short_period", "phugoid", "dutch_roll")
+#: families that may be absent without a word (the coupled roll-spiral: usually none)
+_OPTIONAL = ("roll_spiral",)
+
+
+def _mode_warnings(
+    by_family: Mapping[str, Mode], families: Mapping[str, None]
+) -> tuple[list[str], bool]:
     """Warnings about missing, divergent or split modes; whether one diverges aperiodically."""
     warnings = []
     diverges = False
-    for label, mode in (("short period", short_period), ("phugoid", phugoid)):
+    coupled = "roll_spiral" in by_family
+    for family in families:
+        mode = by_family.get(family)
+        label = _FAMILY_WORDS.get(family, family.replace("_", " "))
         if mode is None:
-            warnings.append(f"No mode is labelled {label}; its criteria are not assessed.")
+            if family not in _OPTIONAL and not (coupled and family in ("roll", "spiral")):
+                warnings.append(f"No mode is labelled {label}; its criteria are not assessed.")
+        elif family in _OPTIONAL or family not in _OSCILLATORY:
+            continue
         elif not mode.oscillatory and not mode.stable:
-            # an aperiodic divergence (e.g. C_m_alpha > 0): no Level of 3.2.2.1 or 3.2.1.2 admits it
+            # an aperiodic divergence (e.g. C_m_alpha > 0): no Level admits it
             roots = ", ".join(f"{e.real:.4g}" for e in mode.eigenvalues)
             warnings.append(
                 f"The {label} is not oscillatory and diverges (real roots λ = {roots} 1/s, "
@@ -493,6 +532,9 @@ def _mode_warnings(short_period: Mode | None, phugoid: Mode | None) -> tuple[lis
                 "mode has split or diverges; read its verdict with the pole map."
             )
     return warnings, diverges
+
+
+_FAMILY_WORDS = {"short_period": "short period", "dutch_roll": "Dutch roll"}
 
 
 def _chart(fq: dict[str, Any]) -> dict[str, Any]:
@@ -577,6 +619,8 @@ def build_report(
         cls,
         cat,
         criteria=built.spec.criteria,
+        modes=mode_list,
+        outputs=op.outputs,
     )
     fq["class_source"] = "option" if airplane_class else "deck"
     fq["category_source"] = "option" if category else "deck"
