@@ -861,15 +861,15 @@ def test_point_verdicts_and_not_assessed_reasons():
         short_period_damping(0.7, "A").to_dict(),
         short_period_frequency(3.0, 20.0, "A", "IV").to_dict(),
     ]
-    with pytest.raises(TypeError) as info:
-        float(None)
     assert got[2] == {
         "criterion": "phugoid_damping",
         "paragraph": "3.2.1.2",
         "level": None,
         "level_name": "not assessed",
-        "reason": str(info.value),
+        "reason": "no value of phugoid.zeta, phugoid.wn",  # (its mode is absent)
     }
+    lateral = point_verdicts(("roll_spiral",), values, "B", "I")[0]["reason"]
+    assert lateral == "no coupled roll-spiral oscillation: roll and spiral are separate real roots"
     values = point_values([_Mode("short_period", 0.0, 0.7)], {"n_alpha": 20.0})
     got = point_verdicts(("short_period_frequency",), values, "A", "IV")
     assert got[0]["reason"] == "omega_sp must be a positive finite number, got 0.0"

@@ -1,4 +1,7 @@
-"""Analytic approximations of the longitudinal modes, beside the exact eigenvalues.
+"""Analytic approximations of the modes, beside the exact eigenvalues.
+
+The longitudinal ones below; the lateral ones (Dutch roll, roll subsidence, spiral) in
+:func:`lateral_terms`.
 
 Plain numpy, vectorised: every ``*_terms`` function takes scalars or arrays (one
 entry per flight condition), so a study evaluates them for all its points at
@@ -41,6 +44,9 @@ __all__ = [
     "approximations",
     "Approximations",
     "longitudinal_approximations",
+    "six_dof_approximations",
+    "lateral_terms",
+    "LATERAL_NOTE",
     "point_values",
     "ENGINE_NOTE",
     "SHORT_PERIOD_NOTE",
@@ -245,6 +251,112 @@ longitudinal_approximations = Approximations(
 )
 
 
+#: why the lateral approximations differ from the exact modes
+LATERAL_NOTE = (
+    "The approximations neglect the product of inertia I_xz, the coupling of roll and "
+    "yaw in the Dutch roll (the 2x2 (beta, r) model has no p or phi), gravity and the "
+    "side force's rate terms in the Dutch roll, and the spiral's and roll mode's coupling "
+    "with the Dutch roll beyond the quartic's last two coefficients; they are best when "
+    "the Dutch roll is lightly coupled with roll (small |phi/beta|)."
+)
+
+
+def lateral_terms(
+    *,
+    V: Any,
+    qbar: Any,
+    m: Any,
+    Ixx: Any,
+    Izz: Any,
+    S: Any,
+    b: Any,
+    rate_scale: Any,
+    derivatives: Mapping[str, Any],
+) -> dict[str, Any]:
+    """The Dutch roll (β, r), roll subsidence (p) and spiral approximations.
+
+    Dimensional derivatives Y_β = q̄S·C_Yβ/m, L_β = q̄Sb·C_lβ/I_xx, N_β = q̄Sb·C_nβ/I_zz
+    (and the rate ones with ``rate_scale`` = b/(kV*)) of the lateral quartic with
+    states (β, p, r, φ); then::
+
+        Dutch roll: A_dr = [[Y_β/V, Y_r/V − 1], [N_β, N_r]]: ω_n² = det, 2ζω_n = −trace
+        roll:       λ_R = L_p  (τ_R = −1/L_p)
+        spiral:     λ_S = (g/V)(L_β N_r − L_r N_β)/(L_p N_β − L_β N_p + g L_β/V)
+
+    the spiral from the quartic's last two coefficients (−E/D), the roll from its
+    rolling moment alone.  ``derivatives`` holds ``CY_beta``, ``CY_r``, ``Cl_beta``,
+    ``Cl_p``, ``Cl_r``, ``Cn_beta``, ``Cn_p``, ``Cn_r``.  Vectorised.
+    """
+    d = {k: np.asarray(v, float) for k, v in derivatives.items()}
+    V, qbar = np.asarray(V, float), np.asarray(qbar, float)
+    qS = qbar * S
+    Y_b, Y_r = qS * d["CY_beta"] / m, qS * d["CY_r"] * rate_scale / m
+    L_b = qS * b * d["Cl_beta"] / Ixx
+    L_p, L_r = (qS * b * d[k] * rate_scale / Ixx for k in ("Cl_p", "Cl_r"))
+    N_b = qS * b * d["Cn_beta"] / Izz
+    N_p, N_r = (qS * b * d[k] * rate_scale / Izz for k in ("Cn_p", "Cn_r"))
+    a11, a12 = Y_b / V, Y_r / V - 1.0
+    det = a11 * N_r - a12 * N_b
+    trace = a11 + N_r
+    g = G0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        wn = np.where(det > 0, np.sqrt(np.abs(det)), np.nan)
+        zeta = -trace / (2.0 * wn)
+        spiral = (g / V) * (L_b * N_r - L_r * N_b) / (L_p * N_b - L_b * N_p + g * L_b / V)
+        tau = -1.0 / L_p
+    disc = np.sqrt((trace**2 - 4.0 * det).astype(complex))
+    eigs = np.stack([(trace + disc) / 2.0, (trace - disc) / 2.0], -1)
+    A = np.stack([np.stack([a11, a12], -1), np.stack([N_b, N_r], -1)], -2)
+    return {
+        "A": A,
+        "wn": wn,
+        "zeta": zeta,
+        "eigenvalues": eigs,
+        "roll": L_p,
+        "tau_R": tau,
+        "spiral": spiral,
+        "Y_beta": Y_b,
+        "L_beta": L_b,
+        "L_p": L_p,
+        "L_r": L_r,
+        "N_beta": N_b,
+        "N_p": N_p,
+        "N_r": N_r,
+    }
+
+
+_LATERAL_INPUTS = ("CY_beta", "CY_r", "Cl_beta", "Cl_p", "Cl_r", "Cn_beta", "Cn_p", "Cn_r")
+
+
+def _six_dof(values: Mapping[str, Any]) -> dict[str, dict[str, np.ndarray]]:
+    """The longitudinal approximations and the lateral ones."""
+    v = values
+    lateral = lateral_terms(
+        V=v["V"],
+        qbar=v["qbar"],
+        m=v["mass.m"],
+        Ixx=v["mass.Ixx"],
+        Izz=v["mass.Izz"],
+        S=v["geometry.S"],
+        b=v["geometry.b"],
+        rate_scale=v["rate_scale_lateral"],
+        derivatives={k: v[k] for k in _LATERAL_INPUTS},
+    )
+    return {**_longitudinal(v), "lateral": lateral}
+
+
+six_dof_approximations = Approximations(
+    evaluate=_six_dof,
+    columns=(
+        *longitudinal_approximations.columns,
+        ("approx.dutch_roll.wn", "rad/s", "lateral", "wn"),
+        ("approx.dutch_roll.zeta", "-", "lateral", "zeta"),
+        ("approx.roll.eigenvalue", "1/s", "lateral", "roll"),
+        ("approx.spiral.eigenvalue", "1/s", "lateral", "spiral"),
+    ),
+)
+
+
 def point_values(op: Any) -> dict[str, Any]:
     """States, controls, outputs and deck parameters of one operating point, by name."""
     model = op.model
@@ -275,6 +387,8 @@ def approximations(op: Any) -> dict[str, dict[str, Any]]:
         out["short_period"].update(states=["q", "alpha"], note=SHORT_PERIOD_NOTE)
     if "phugoid_height" in out:
         out["phugoid_height"].update(states=["V/V_E", "H", "gamma"], note=ENGINE_NOTE)
+    if "lateral" in out:
+        out["lateral"].update(states=["beta", "r"], note=LATERAL_NOTE)
     return out
 
 

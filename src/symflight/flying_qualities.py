@@ -1571,6 +1571,9 @@ def point_verdicts(
         crit = _criterion(name)
         inputs = {k: values.get(source) for k, source in crit.inputs.items()}
         try:
+            absent = [s for k, s in crit.inputs.items() if inputs[k] is None]
+            if absent:
+                raise ValueError(_ABSENT.get(crit.family, f"no value of {', '.join(absent)}"))
             verdict = _point(name, inputs, category, airplane_class)
         except (ValueError, TypeError) as exc:
             out.append(
@@ -1585,6 +1588,12 @@ def point_verdicts(
             continue
         out.append(verdict.to_dict())
     return out
+
+
+#: why a criterion is not assessed when its mode is absent (default: the missing sources)
+_ABSENT = {
+    "roll_spiral": "no coupled roll-spiral oscillation: roll and spiral are separate real roots",
+}
 
 
 def limits_table(

@@ -36,6 +36,7 @@ from typing import Any
 import casadi as ca
 
 from ..airspeed import speeds
+from ..approximations import six_dof_approximations
 from ..atmosphere import G0, isa
 from ..forces import body_forces
 from ..propulsion import thrust, thrust_line
@@ -90,6 +91,7 @@ OUTPUTS = (
     Signal("Cn", "-", "yawing-moment coefficient", "C_n", "$C_n$"),
     *(_SHARED[n] for n in ("T", "L", "D")),
     Signal("Y", "N", "side force", "Y"),
+    *(_SHARED[n] for n in ("M_A", "M_F")),
     *(_SHARED[n] for n in ("alphadot",)),
     Signal("gamma", "rad", "flight-path angle", "γ", r"flight-path angle $\gamma$", "deg"),
     Signal("n", "-", "load factor −Z/(mg)", "n", "load factor $n$"),
@@ -328,6 +330,8 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
         "L": forces.L,
         "D": forces.D,
         "Y": forces.Y,
+        "M_A": forces.moment[1],
+        "M_F": env["thrust_moment"][1],
         "alphadot": d["alphadot"],
         "gamma": ca.asin(rates["H"] / V),
         "n": d["n"],
@@ -386,7 +390,7 @@ MODEL = ModelSpec(
         "spiral_stability",
         "roll_spiral",
     ),
-    approximations=None,
+    approximations=six_dof_approximations,
     trim_table=(
         "V",
         "H",

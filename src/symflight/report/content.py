@@ -41,6 +41,20 @@ _QUANTITY = {
     "zeta_p": "ζ_p",
     "T2": "T₂",
     "omega_p": "ω_p",
+    "zeta_d": "ζ_d",
+    "omega_d": "ω_nd",
+    "zeta_omega_d": "ζ_dω_nd",
+    "phi_beta": "|φ/β|_d",
+    "omega_d2_phi_beta": "ω_nd²|φ/β|_d",
+    "zeta_omega_rise_1": "rise L1",
+    "zeta_omega_rise_2": "rise L2",
+    "zeta_omega_rise_3": "rise L3",
+    "tau_R": "τ_R",
+    "lambda_R": "λ_R",
+    "T2_s": "T₂ (spiral)",
+    "lambda_s": "λ_s",
+    "zeta_omega_RS": "ζ_RSω_nRS",
+    "spiral_T2": "T₂ (spiral)",
 }
 _UNIT = {"g^-1 s^-2": "g⁻¹ s⁻²", "rad/s": "rad/s", "g/rad": "g/rad", "s": "s", "": ""}
 _APPROX_QUANTITY = {
@@ -195,17 +209,36 @@ def condition_text(data: dict[str, Any]) -> str:
 
 
 # ----------------------------------------------------------------- sections
+def _neutral(roots: Any) -> bool:
+    """Only zero roots (an integrator: heading, range): neither stable nor unstable."""
+    return all(re == 0.0 and im == 0.0 for re, im in roots)
+
+
+def _stable_word(stable: bool, roots: Any) -> str:
+    return "yes" if stable else ("neutral" if _neutral(roots) else "NO")
+
+
 def _summary(data: dict[str, Any]) -> list[Block]:
     fq = data["flying_qualities"]
     titles = mode_titles(data)
     parts = []
     for m in data["modes"]:  # the oscillations, fastest first: frequency or period, damping
         if m["name"] in titles and m["oscillatory"] and m["wn"]:
-            title = titles[m["name"]].lower()
+            title = titles[m["name"]]
+            title = title if title.startswith("Dutch") else title.lower()  # (a proper name)
             what = f"ω_n {fmt(m['wn'])} rad/s" if m["period"] < 20.0 else f"T {fmt(m['period'])} s"
             parts.append(f"{title} {what}, ζ {fmt(m['zeta'], 3)}")
-    unstable = [titles.get(m["name"], m["name"]) for m in data["modes"] if not m["stable"]]
+    unstable = [
+        titles.get(m["name"], m["name"])
+        for m in data["modes"]
+        if not m["stable"] and not _neutral(m["eigenvalues"])
+    ]
+    neutral = [
+        titles.get(m["name"], m["name"]) for m in data["modes"] if _neutral(m["eigenvalues"])
+    ]
     stability = "all modes stable" if not unstable else "UNSTABLE: " + ", ".join(unstable)
+    if neutral:
+        stability += f" ({', '.join(neutral)}: neutral, λ = 0)"
     levels = "; ".join(
         f"{_CRITERIA.get(v['criterion'], v['criterion'])} {v['level_name']}" for v in fq["verdicts"]
     )
@@ -284,11 +317,11 @@ def _linear(data: dict[str, Any]) -> list[Block]:
                 str(i),
                 _one_eig(e["re"], e["im"]),
                 mode_titles(data).get(e["mode"], e["mode"]),
-                "yes" if e["stable"] else "NO",
+                _stable_word(e["stable"], [(e["re"], e["im"])]),
                 "yes" if e["oscillatory"] else "no",
             )
         )
-        kinds.append("" if e["stable"] else "bad")
+        kinds.append("" if e["stable"] or _neutral([(e["re"], e["im"])]) else "bad")
     return [
         Heading(2, "2. Linear model", "linear"),
         Paragraph(f"Exact Jacobians at the trim (CasADi). States: {units}; inputs: {inputs}."),
@@ -329,10 +362,10 @@ def _mode_rows(data: dict[str, Any]) -> tuple[list[tuple[str, ...]], list[str]]:
                 fmt(m["settling_time"]),
                 fmt(m.get("settling_time_5pct")),
                 half,
-                "yes" if m["stable"] else "NO",
+                _stable_word(m["stable"], m["eigenvalues"]),
             )
         )
-        kinds.append("" if m["stable"] else "bad")
+        kinds.append("" if m["stable"] or _neutral(m["eigenvalues"]) else "bad")
     return rows, kinds
 
 
@@ -445,6 +478,29 @@ def _approximations(data: dict[str, Any]) -> list[Block]:
         Bullets(tuple(ap.get("phugoid_reasons", ()))),
         ph_A,
         Paragraph(f"{eng['note']} {eng['text']}", "note"),
+        *_lateral_approximations(ap),
+    ]
+
+
+def _lateral_approximations(ap: dict[str, Any]) -> list[Block]:
+    """The Dutch roll's 2×2 model and the note, where the model has lateral modes."""
+    la = ap.get("lateral")
+    if not la:
+        return []
+    names = ("β", "r")
+    return [
+        Heading(3, "Lateral-directional modes", "why-lat"),
+        Paragraph(la["note"], "note"),
+        Table(
+            ("A_dr", *names),
+            tuple((n, *(fmt(v) for v in row)) for n, row in zip(names, la["A"], strict=True)),
+            kind="matrix",
+            caption=(
+                f"L_p = {fmt(la['L_p'])} 1/s (τ_R ≈ {fmt(la['tau_R'])} s), "
+                f"L_β = {fmt(la['L_beta'])} and N_β = {fmt(la['N_beta'])} 1/s², "
+                f"N_r = {fmt(la['N_r'])} 1/s."
+            ),
+        ),
     ]
 
 
@@ -456,7 +512,11 @@ def _verdict_row(fq: dict[str, Any], v: dict[str, Any], where: str) -> tuple[str
     q = v["quantity"]
     unit = _UNIT.get(fq_unit(fq, q), "")
     value = f"{_QUANTITY.get(q, q)} = {fmt(v['value'])}" + (f" {unit}" if unit else "")
-    extra = [f"{_QUANTITY.get(k, k)} {fmt(x)}" for k, x in v["inputs"].items() if k != q]
+    extra = [
+        f"{_QUANTITY.get(k, k)} {fmt(x)}"
+        for k, x in v["inputs"].items()
+        if k != q and not (k.startswith("zeta_omega_rise") and not x)  # (a rise of 0: no news)
+    ]
     if extra:
         value += " (" + ", ".join(extra) + ")"
     munit = f" {unit}" if unit else ""
@@ -522,6 +582,7 @@ def _verdicts(data: dict[str, Any]) -> list[Block]:
             f"Overall: {fq['worst_level_name']}.", "summary level%s" % (fq["worst_level"] or "x")
         ),
         *_figure(data, "sp_chart"),
+        *_figure(data, "dr_chart"),
         *_figure(data, "freq_damping"),
     ]
 

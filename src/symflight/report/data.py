@@ -33,6 +33,7 @@ from ..flying_qualities import (
     LEVEL_NAMES,
     WORSE_THAN_LEVEL_3,
     criteria_for,
+    dutch_roll_chart,
     limits_table,
     point_values,
     point_verdicts,
@@ -272,7 +273,7 @@ def _approximations(
     exact = {name: _mode(mode_list, name) for name in ("short_period", "phugoid", "height")}
     n_V, n_rho = out["n_V"], out["n_rho"]
     factor = 2.0 * n_rho - n_V
-    return {
+    result = {
         "rows": _short_period_rows(sp, exact["short_period"]) + _phugoid_rows(ph, exact),
         "short_period": {
             **sp,
@@ -289,6 +290,25 @@ def _approximations(
             "text": f"This deck: n_V = {n_V:g}, n_ρ = {n_rho:g}, so 2n_ρ − n_V = {factor:g}.",
         },
     }
+    if "lateral" in ap:
+        result["rows"] += _lateral_rows(ap["lateral"], mode_list)
+        result["lateral"] = ap["lateral"]
+    return result
+
+
+def _lateral_rows(la: dict[str, Any], mode_list: tuple[Mode, ...]) -> list[dict[str, Any]]:
+    """Dutch roll ω_n, ζ; roll and spiral roots: approximation beside the exact mode."""
+    dr, roll, spiral = (_mode(mode_list, n) for n in ("dutch_roll", "roll", "spiral"))
+
+    def root(mode: Mode | None) -> float | None:
+        return mode.eigenvalues[0].real if mode else None
+
+    return [
+        _row("dutch_roll", "omega_n", "rad/s", la["wn"], dr and dr.wn, "2×2 (β, r)"),
+        _row("dutch_roll", "zeta", "-", la["zeta"], dr and dr.zeta, "2×2 (β, r)"),
+        _row("roll", "lambda", "1/s", la["roll"], root(roll), "λ_R = L_p"),
+        _row("spiral", "lambda", "1/s", la["spiral"], root(spiral), "quartic −E/D"),
+    ]
 
 
 def _short_period_rows(sp: dict[str, Any], exact: Mode | None) -> list[dict[str, Any]]:
@@ -366,9 +386,10 @@ def _short_period_reasons(
             "speed (∂M_A/∂V = 2M_A/V), a coupling with the phugoid that the 2×2 model "
             "(V constant, M_F = 0) ignores."
         )
-    if abs(st["gamma"]) > 1e-12:
+    gamma = st["gamma"] if "gamma" in st else out.get("gamma", 0.0)  # (a 6-DOF output)
+    if abs(gamma) > 1e-12:
         reasons.append(
-            f"γ = {math.degrees(st['gamma']):.3g}°: the 2×2 model assumes a small "
+            f"γ = {math.degrees(gamma):.3g}°: the 2×2 model assumes a small "
             "flight-path angle (gravity terms dropped)."
         )
     if exact_ph and exact_sp and exact_ph.wn and exact_sp.wn:
@@ -537,6 +558,16 @@ def _mode_warnings(
 _FAMILY_WORDS = {"short_period": "short period", "dutch_roll": "Dutch roll"}
 
 
+def _dutch_roll_chart(fq: dict[str, Any]) -> dict[str, Any]:
+    """Table VI's Level boundaries in the (ω_nd, ζ_d) plane, at the aircraft's |φ/β|."""
+    w, ratio = fq["inputs"].get("omega_d"), fq["inputs"].get("phi_beta")
+    w_range = (min(0.1, w / 2.0) if w else 0.1, max(10.0, 2.0 * w) if w else 10.0)
+    chart = dutch_roll_chart(
+        fq["category"], fq["airplane_class"], phi_beta=ratio or 0.0, omega_range=w_range
+    )
+    return chart.to_dict()
+
+
 def _chart(fq: dict[str, Any]) -> dict[str, Any]:
     n_a, w = fq["inputs"]["n_alpha"], fq["inputs"]["omega_sp"]
     x_range = (min(1.0, n_a / 2.0) if n_a else 1.0, max(100.0, 2.0 * n_a) if n_a else 100.0)
@@ -625,6 +656,8 @@ def build_report(
     fq["class_source"] = "option" if airplane_class else "deck"
     fq["category_source"] = "option" if category else "deck"
     fq["chart"] = _chart(fq)
+    if "dutch_roll" in built.spec.criteria:
+        fq["dutch_roll_chart"] = _dutch_roll_chart(fq)
     sims = _simulations(op, lin, mode_list) if responses else {}
     data.update(
         {

@@ -903,6 +903,7 @@ def _jobs(report: Any) -> list[tuple[str, str, str, Any]]:
                 )
             )
     jobs += _chart_jobs(data)
+    jobs += _dutch_roll_chart_jobs(data)
     jobs += _response_jobs(report)
     return jobs
 
@@ -934,6 +935,97 @@ def _chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
         )
     )
     return jobs
+
+
+def _dutch_roll_chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
+    """The Dutch-roll chart, where the Dutch roll was assessed."""
+    fq = data["flying_qualities"]
+    judged = {v["criterion"] for v in fq["verdicts"] if v.get("level") is not None}
+    if "dutch_roll" not in judged or "dutch_roll_chart" not in fq:
+        return []
+    chart = fq["dutch_roll_chart"]
+    return [
+        (
+            "dr_chart",
+            "MIL-F-8785C Dutch-roll chart",
+            f"{chart['source']} ({chart['paragraph']}) of MIL-F-8785C for Category "
+            f"{fq['category']}, Class {fq['airplane_class']}: the minimum ζ_d of each Level "
+            f"(the larger of the ζ_d and ζ_dω_nd rows, the latter raised for "
+            f"|φ/β| = {chart['phi_beta']:.3g}) right of the ω_nd floors, drawn from the same "
+            "limit table as the verdicts, and the aircraft's point.",
+            lambda: dutch_roll_chart_figure(data),
+        )
+    ]
+
+
+def dutch_roll_chart_figure(data: dict[str, Any]) -> Any:
+    """MIL-F-8785C Table VI in the (ω_nd, ζ_d) plane (log ω) with the aircraft's point."""
+    from matplotlib.patches import Patch
+
+    fq = data["flying_qualities"]
+    chart = fq["dutch_roll_chart"]
+    with _style():
+        fig = _figure(7.6, 5.6, left=0.8, top=0.7)
+        ax = fig.subplots()
+        ax.set_xscale("log")
+        ax.set_xlim(*chart["omega_range"])
+        ax.set_ylim(*chart["zeta_range"])
+        ax.set_facecolor(WORSE_COLOR)
+        ax.grid(True, which="both", color="#ffffff", lw=0.6, alpha=0.9)
+        _no_minor_labels(ax)
+        top = chart["zeta_range"][1]
+        for level in (3, 2, 1):
+            for line in chart["lines"]:
+                if line["level"] == level and line["quantity"] != "omega_d":
+                    ax.fill_between(
+                        line["omega_n"], line["zeta"], top, fc=LEVEL_COLORS[level], lw=0, zorder=1
+                    )
+        for line in chart["lines"]:
+            ax.plot(
+                line["omega_n"],
+                line["zeta"],
+                color="#303030",
+                ls=LEVEL_LINES[line["level"]],
+                lw=1.2,
+                zorder=3,
+            )
+        _dutch_roll_point(ax, data)
+        handles = [
+            Patch(fc=LEVEL_COLORS[n], ec="#999999", lw=0.5, label=f"Level {n}") for n in (1, 2, 3)
+        ]
+        handles.append(Patch(fc=WORSE_COLOR, ec="#999999", lw=0.5, label="worse than Level 3"))
+        ax.legend(handles=handles, loc="upper right", framealpha=0.95)
+        ax.set_xlabel("ω_nd [rad/s]")
+        ax.set_ylabel("ζ_d")
+        ax.set_title(
+            f"MIL-F-8785C {chart['paragraph']} ({chart['source']}): Dutch roll\n"
+            f"Category {chart['category']}, Class {chart['airplane_class']} — "
+            f"{data['aircraft']}, {condition_text(data)}"
+        )
+    return fig
+
+
+def _dutch_roll_point(ax: Any, data: dict[str, Any]) -> None:
+    fq = data["flying_qualities"]
+    inp = fq["inputs"]
+    w, z = inp.get("omega_d"), inp.get("zeta_d")
+    if not (w and z is not None):
+        return
+    verdict = next((v for v in fq["verdicts"] if v["criterion"] == "dutch_roll"), None)
+    level = verdict["level_name"] if verdict and verdict.get("level") else "not assessed"
+    ax.plot([w], [z], marker="*", ms=17, mfc="#1f5fa8", mec="black", mew=0.8, zorder=6, ls="none")
+    ax.annotate(
+        f"{data['aircraft']}\nω_nd = {w:.3g} rad/s\nζ_d = {z:.3g}\n"
+        f"|φ/β| = {inp.get('phi_beta') or 0:.3g} → {level}",
+        (w, z),
+        xytext=(14, 12),
+        textcoords="offset points",
+        ha="left",
+        va="bottom",
+        fontsize=8.5,
+        zorder=7,
+        bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#1f5fa8", "lw": 0.8},
+    )
 
 
 def _response_jobs(report: Any) -> list[tuple[str, str, str, Any]]:
