@@ -158,7 +158,13 @@ def _zeta_rays(ax: Any, rays: Sequence[tuple[float, str]], box: tuple[float, flo
 
 
 def _plot_poles(ax: Any, data: dict[str, Any], names: set[str]) -> None:
+    """The poles of the ``names`` modes, each labelled where its label overlaps none other.
+
+    The axes' limits must be set first (labels are placed in axes fractions).
+    """
     titles = mode_titles(data)
+    placed: list[tuple[float, float, float, float]] = []
+    to_axes = ax.transLimits  # data -> axes fraction, for the limits already set
     for m in data["modes"]:
         if m["name"] not in names:
             continue
@@ -179,18 +185,61 @@ def _plot_poles(ax: Any, data: dict[str, Any], names: set[str]) -> None:
             text = f"{titles.get(m['name'], m['name'])}\nω_n {_f(m['wn'])} rad/s, ζ {_f(m['zeta'])}"
         else:
             text = f"{titles.get(m['name'], m['name'])}\nλ = {_f(top[0])} 1/s"
+        anchor = to_axes.transform((top[0], top[1]))
+        fx, fy, ha, va = _free_spot(anchor, text, placed)
         ax.annotate(
             text,
             (top[0], top[1]),
-            xytext=(8, 8),
-            textcoords="offset points",
+            xytext=(fx, fy),
+            textcoords="axes fraction",
             fontsize=8.5,
             color=color,
-            ha="left",
-            va="bottom",
+            ha=ha,
+            va=va,
             zorder=6,
             bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8},
         )
+
+
+#: a label's size in axes fractions per character and per line (8.5 pt on a 4.5 in axes)
+_CHAR_W, _LINE_H = 0.0125, 0.06
+
+
+def _free_spot(
+    anchor: Any, text: str, placed: list[tuple[float, float, float, float]]
+) -> tuple[float, float, str, str]:
+    """Where a label next to ``anchor`` (axes fractions) overlaps no label in ``placed``.
+
+    Tries above right, above left, below right, below left (then further up); appends
+    the chosen box to ``placed``.
+    """
+    lines = text.split("\n")
+    w, h = max(len(line) for line in lines) * _CHAR_W, len(lines) * _LINE_H
+    x, y = float(anchor[0]), float(anchor[1])
+    tries = [(1, 1), (-1, 1), (1, -1), (-1, -1), (1, 2.5), (-1, 2.5), (1, -2.5), (-1, -2.5)]
+    choice = tries[0]
+    for sx, sy in tries:
+        x0 = x + 0.015 if sx > 0 else x - 0.015 - w
+        y0 = y + 0.02 * sy if sy > 0 else y + 0.02 * sy - h
+        box = (x0, y0, x0 + w, y0 + h)
+        inside = box[0] >= -0.02 and box[2] <= 1.02 and box[1] >= -0.02 and box[3] <= 1.02
+        if inside and not any(_overlap(box, other) for other in placed):
+            choice = (sx, sy)
+            break
+    sx, sy = choice
+    x0 = x + 0.015 if sx > 0 else x - 0.015 - w
+    y0 = y + 0.02 * sy if sy > 0 else y + 0.02 * sy - h
+    placed.append((x0, y0, x0 + w, y0 + h))
+    return (
+        x + 0.015 if sx > 0 else x - 0.015,
+        y + 0.02 * sy,
+        "left" if sx > 0 else "right",
+        "bottom" if sy > 0 else "top",
+    )
+
+
+def _overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
 def _limits(points: list[list[float]]) -> tuple[float, float, float]:
@@ -228,9 +277,9 @@ def pole_map(data: dict[str, Any]) -> Any:
         z_sp = _zeta_limit(data, "short_period_damping", "zeta_sp")
         if z_sp:
             _zeta_rays(ax1, [(z_sp, f"ζ = {z_sp:g} (short period, Level 1 min.)")], box)
-        _plot_poles(ax1, data, set(mags) - slow)
         ax1.set_xlim(box[0], box[1])
         ax1.set_ylim(-box[2], box[2])
+        _plot_poles(ax1, data, set(mags) - slow)
         if slow:
             _zoom_slow(ax1, ax2, data, slow, box)
         else:
@@ -281,9 +330,9 @@ def _zoom_slow(
     )
     if z_ph:
         _zeta_rays(ax2, [(z_ph, f"ζ = {z_ph:g} (phugoid, Level 1 min.)")], sbox)
-    _plot_poles(ax2, data, slow)
     ax2.set_xlim(sbox[0], sbox[1])
     ax2.set_ylim(-sbox[2], sbox[2])
+    _plot_poles(ax2, data, slow)
     ax2.set_title("Zoom on the slow modes")
 
 
