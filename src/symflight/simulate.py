@@ -174,6 +174,8 @@ class Simulation:
         The controls; ``u_trim`` their trim values, ``u`` the values held during the run.
     perturbation, steps : dict
         ``{name: δ}`` initial state perturbation and control steps (SI, radians).
+    pulses : dict
+        ``{control: (δ, width)}``: δ added from t = 0 to t = width (s), then removed.
     """
 
     t: np.ndarray
@@ -189,6 +191,14 @@ class Simulation:
     perturbation: dict[str, float] = field(default_factory=dict)
     steps: dict[str, float] = field(default_factory=dict)
     integrator: str = "cvodes"
+    pulses: dict[str, tuple[float, float]] = field(default_factory=dict)
+
+    def controls_at(self, t: np.ndarray) -> np.ndarray:
+        """``(len(t), n_controls)``: the held controls plus the pulses still on at ``t``."""
+        u = np.tile(self.u, (len(t), 1))
+        for name, (delta, width) in self.pulses.items():
+            u[:, self.input_names.index(name)] += np.where(np.asarray(t) < width, delta, 0.0)
+        return u
 
     @property
     def duration(self) -> float:
@@ -227,6 +237,7 @@ class Simulation:
         return {
             "perturbation": dict(self.perturbation),
             "steps": dict(self.steps),
+            **({"pulses": {k: list(v) for k, v in self.pulses.items()}} if self.pulses else {}),
             "duration": self.duration,
             "points": int(len(self.t)),
             "integrator": self.integrator,
@@ -244,8 +255,9 @@ class Simulation:
             cols.append((f"{n} [{u}]", self.nonlinear[:, j]))
         for j, (n, u) in enumerate(zip(self.state_names, self.state_units, strict=True)):
             cols.append((f"{n}_linear [{u}]", self.linear[:, j]))
+        held = self.controls_at(self.t)
         for j, (n, u) in enumerate(zip(self.input_names, self.input_units, strict=True)):
-            cols.append((f"{n} [{u}]", np.full_like(self.t, self.u[j])))
+            cols.append((f"{n} [{u}]", held[:, j]))
         return cols
 
     def to_csv(self, path: Any) -> None:
@@ -407,8 +419,9 @@ def simulate(
     lin: LinearModel | None = None,
     mode_list: Sequence[Mode] | None = None,
     t: np.ndarray | None = None,
+    pulses: Mapping[str, tuple[float, float]] | None = None,
 ) -> Simulation:
-    """Nonlinear and linear response from a trim to a perturbation and control steps.
+    """Nonlinear and linear response from a trim to a perturbation, control steps and pulses.
 
     Parameters
     ----------
@@ -427,6 +440,10 @@ def simulate(
         Its modes (default ``modes(lin)``), used for the duration and the grid.
     t : array, optional
         The output times (starting at 0); default :func:`time_grid`.
+    pulses : mapping, optional
+        ``{control: (δ, width)}``: δ applied from t = 0 to ``width`` seconds, then removed
+        (an aileron pulse).  Both models are integrated piecewise, restarting at each
+        pulse's end, so the discontinuity costs no accuracy.
 
     Returns
     -------
@@ -436,19 +453,21 @@ def simulate(
     ------
     UsageError
         An unknown state or control, a non-finite value, a duration not positive or
-        beyond :data:`MAX_DURATION`, a held control outside the deck's limits or an
-        initial state outside its ranges (:func:`check_limits`).
+        beyond :data:`MAX_DURATION`, a pulse width not inside the run, a held or pulsed
+        control outside the deck's limits or an initial state outside its ranges
+        (:func:`check_limits`).
     SimulationError
         The integrator failed.
     """
-    import casadi as ca
-
     model = op.model
     lin = linearize(op) if lin is None else lin
     names = lin.state_names
     pert = _check_names(dict(perturbation or {}), names, "--perturb", "state")
     step = _check_names(dict(steps or {}), lin.input_names, "--step", "control")
+    pulse = _check_pulses(dict(pulses or {}), lin.input_names)
+    pulsed = {k: step.get(k, 0.0) + d for k, (d, _) in pulse.items()}
     check_limits(op, pert, step)
+    check_limits(op, {}, pulsed, {k: f"--pulse {k}" for k in pulsed})
     if t is None:
         mode_list = modes(lin) if mode_list is None else mode_list
         if duration is None:
@@ -458,39 +477,27 @@ def simulate(
     t = np.asarray(t, dtype=float)
     if t[0] != 0.0 or np.any(np.diff(t) <= 0):
         raise UsageError("t", "expected increasing output times starting at 0")
+    for name, (_, width) in pulse.items():
+        if not width < t[-1]:
+            raise UsageError("--pulse", f"the {name} pulse ({width:g} s) outlasts the run")
 
     x0 = op.x.copy()
     for name, value in pert.items():
         x0[model.state_names.index(name)] += value
-    u = op.u.copy()
-    for name, value in step.items():
-        u[model.control_names.index(name)] += value
-
-    xs = ca.SX.sym("x", len(model.state_names))
-    us = ca.SX.sym("u", len(model.control_names))
-    dae = {"x": xs, "p": us, "ode": model.f(xs, us, model.param_values)}
-    try:
-        integrator = ca.integrator("simulate", "cvodes", dae, 0.0, t, INTEGRATOR_OPTIONS)
-        xf = np.asarray(integrator(x0=x0, p=u)["xf"]).T
-    except RuntimeError as exc:
-        first = str(exc).strip().splitlines()[-1] if str(exc).strip() else "failed"
-        raise SimulationError(
-            f"the nonlinear integration failed ({first}); try a smaller perturbation or step"
-        ) from None
-    rows = [model.state_names.index(n) for n in names]
-    nonlinear = xf[:, rows]
+    du = np.array([step.get(n, 0.0) for n in lin.input_names])
+    segments = _segments(t, pulse, lin.input_names)
+    nonlinear = _nonlinear(op, x0, du, segments, lin.input_names)[
+        :, [model.state_names.index(n) for n in names]
+    ]
     if not np.all(np.isfinite(nonlinear)):
         raise SimulationError("the nonlinear response is not finite; try a smaller perturbation")
-
     dx0 = np.array([pert.get(n, 0.0) for n in names])
-    du = np.array([step.get(n, 0.0) for n in lin.input_names])
-    trim_x = lin.x0
-    linear = trim_x + _linear_response(lin.A, lin.B @ du, dx0, t)
+    linear = lin.x0 + _linear_piecewise(lin, dx0, du, segments)
     return Simulation(
         t=t,
         state_names=tuple(names),
         state_units=tuple(lin.state_units),
-        trim=trim_x,
+        trim=lin.x0,
         nonlinear=nonlinear,
         linear=linear,
         input_names=tuple(lin.input_names),
@@ -500,4 +507,89 @@ def simulate(
         perturbation=pert,
         steps=step,
         integrator="cvodes",
+        pulses=pulse,
     )
+
+
+def _check_pulses(
+    pulses: Mapping[str, tuple[float, float]], allowed: Sequence[str]
+) -> dict[str, tuple[float, float]]:
+    amplitudes = _check_names({k: v[0] for k, v in pulses.items()}, allowed, "--pulse", "control")
+    out = {}
+    for name, delta in amplitudes.items():
+        width = float(pulses[name][1])
+        if not (math.isfinite(width) and width > 0.0):
+            raise UsageError(
+                "--pulse", f"expected a positive pulse width for {name!r}, found {width}"
+            )
+        out[name] = (delta, width)
+    return out
+
+
+#: one stretch of constant controls: (output times inside it, its end, the control offsets)
+Segment = tuple[np.ndarray, float, np.ndarray]
+
+
+def _segments(
+    t: np.ndarray, pulses: Mapping[str, tuple[float, float]], controls: Sequence[str]
+) -> list[Segment]:
+    """The run cut at each pulse's end: each stretch's output times (t0 < t <= end)."""
+    ends = sorted({w for _, w in pulses.values()} | {float(t[-1])})
+    out, start = [], 0.0
+    for end in ends:
+        offset = np.zeros(len(controls))
+        for name, (delta, width) in pulses.items():
+            if width > start:
+                offset[list(controls).index(name)] += delta
+        inside = t[(t > start) & (t <= end)]
+        out.append((inside, end, offset))
+        start = end
+    return out
+
+
+def _nonlinear(
+    op: OperatingPoint,
+    x0: np.ndarray,
+    du: np.ndarray,
+    segments: list[Segment],
+    names: Sequence[str],
+) -> np.ndarray:
+    """CVODES stretch by stretch; the states at the output times (first row: t = 0)."""
+    import casadi as ca
+
+    model = op.model
+    xs = ca.SX.sym("x", len(model.state_names))
+    us = ca.SX.sym("u", len(model.control_names))
+    dae = {"x": xs, "p": us, "ode": model.f(xs, us, model.param_values)}
+    rows, x, start = [x0], x0, 0.0
+    for times, end, offset in segments:
+        u = op.u.copy()
+        for j, name in enumerate(names):
+            u[model.control_names.index(name)] += du[j] + offset[j]
+        grid = np.unique(np.append(times, end))
+        try:
+            integrator = ca.integrator("simulate", "cvodes", dae, start, grid, INTEGRATOR_OPTIONS)
+            xf = np.asarray(integrator(x0=x, p=u)["xf"]).T
+        except RuntimeError as exc:
+            first = str(exc).strip().splitlines()[-1] if str(exc).strip() else "failed"
+            raise SimulationError(
+                f"the nonlinear integration failed ({first}); try a smaller perturbation or step"
+            ) from None
+        keep = np.isin(grid, times)
+        rows.extend(xf[keep])
+        x, start = xf[-1], end
+    return np.asarray(rows)
+
+
+def _linear_piecewise(
+    lin: LinearModel, dx0: np.ndarray, du: np.ndarray, segments: list[Segment]
+) -> np.ndarray:
+    """δx(t) of the linear model, exact stretch by stretch (constant controls in each)."""
+    rows, dx, start = [dx0], dx0, 0.0
+    for times, end, offset in segments:
+        local = np.unique(np.concatenate([[0.0], times - start, [end - start]]))
+        out = _linear_response(lin.A, lin.B @ (du + offset), dx, local)
+        keep = np.isin(local, times - start)
+        rows.extend(out[keep])
+        dx, start = out[-1], end
+    return np.asarray(rows)

@@ -49,6 +49,20 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="control step at t = 0, held, e.g. --step elevator=-1deg --step throttle=5%%",
     )
     parser.add_argument(
+        "--pulse",
+        action="append",
+        default=[],
+        metavar="CONTROL=VALUE,WIDTH",
+        help="control pulse from t = 0, then released, e.g. --pulse aileron=2deg,1s",
+    )
+    parser.add_argument(
+        "--states",
+        metavar="STATES",
+        default=None,
+        help="states of the linear model to compare: a preset (the 6-DOF model: "
+        "longitudinal, lateral, all) or a comma-separated list (default: the model's)",
+    )
+    parser.add_argument(
         "--duration",
         metavar="TIME",
         help="seconds, e.g. 400 or 7min (default: 3.5 periods of the slowest oscillatory mode)",
@@ -105,16 +119,38 @@ def parse_duration(text: str | None) -> float | None:
     return value
 
 
+def parse_pulses(items: Sequence[str], lin) -> dict[str, tuple[float, float]]:
+    """``["aileron=2deg,1s"]`` -> ``{"aileron": (0.0349, 1.0)}``; one-line errors."""
+    out = {}
+    for name, text in parse_assignments(items, "--pulse").items():
+        value, sep, width = text.partition(",")
+        where = f"--pulse {name}={text}"
+        if not sep or not width.strip():
+            raise UsageError(where, "expected CONTROL=VALUE,WIDTH (e.g. aileron=2deg,1s)")
+        amplitude = parse_values(
+            [f"{name}={value}"], lin.input_names, lin.input_units, "--pulse", "control"
+        )
+        try:
+            seconds = parse_quantity(width.strip(), "time")
+        except QuantityError as exc:
+            raise UsageError(where, str(exc)) from None
+        if not (math.isfinite(seconds) and seconds > 0):
+            raise UsageError(where, f"expected a positive, finite width, found {width.strip()!r}")
+        out[name] = (amplitude[name], seconds)
+    return out
+
+
 def _inputs(args: argparse.Namespace, op, lin) -> tuple[dict[str, float], dict[str, float]]:
     """The ``--perturb`` and ``--step`` values (SI), checked against the deck's limits."""
     from ..simulate import check_limits
 
     perturb = parse_values(args.perturb, lin.state_names, lin.state_units, "--perturb", "state")
     steps = parse_values(args.step, lin.input_names, lin.input_units, "--step", "control")
-    if not perturb and not steps:
+    if not perturb and not steps and not args.pulse:
         raise UsageError(
             "--perturb/--step",
-            "nothing to simulate; give e.g. --perturb alpha=2deg or --step elevator=-1deg",
+            "nothing to simulate; give e.g. --perturb alpha=2deg, --step elevator=-1deg or "
+            "--pulse aileron=2deg,1s",
         )
     written = {}
     for option, items in (("--perturb", args.perturb), ("--step", args.step)):
@@ -132,10 +168,11 @@ def run(args: argparse.Namespace) -> int:
 
     duration = parse_duration(args.duration)
     op, _ = load_and_trim(args)
-    lin = linearize(op)
+    lin = linearize(op, states=args.states)
     perturb, steps = _inputs(args, op, lin)
+    pulses = parse_pulses(args.pulse, lin)
     mode_list = modes(lin)
-    sim = simulate(op, perturb, steps, duration, lin=lin, mode_list=mode_list)
+    sim = simulate(op, perturb, steps, duration, lin=lin, mode_list=mode_list, pulses=pulses)
     for line in limit_excursions(sim, op):
         print(f"symflight: warning: {line}", file=sys.stderr)
 

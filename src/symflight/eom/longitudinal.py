@@ -54,6 +54,7 @@ __all__ = [
     "rate_scale",
     "thrust_exponents",
     "estimate",
+    "inside_limits",
 ]
 
 _DEG = math.pi / 180.0
@@ -363,7 +364,7 @@ V_PERTURBATION_FRACTION = 0.04
 ELEVATOR_STEP_LIFT_FRACTION = 0.05
 
 
-def _inside_limits(op: Any, name: str, delta: float) -> float | None:
+def inside_limits(op: Any, name: str, delta: float) -> float | None:
     """``delta``, or ``-delta`` where ``delta`` would leave the deck's limits, or None.
 
     A report's responses obey the same rule as ``symflight simulate``: the initial state
@@ -382,7 +383,7 @@ def _inside_limits(op: Any, name: str, delta: float) -> float | None:
 def _alpha_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, float]] | None:
     if "alpha" not in lin.state_names:
         return None
-    delta = _inside_limits(op, "alpha", math.radians(ALPHA_PERTURBATION_DEG))
+    delta = inside_limits(op, "alpha", math.radians(ALPHA_PERTURBATION_DEG))
     return None if delta is None else ({"alpha": delta}, {})
 
 
@@ -417,7 +418,7 @@ def _elevator_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, f
     if gain == 0.0 or not math.isfinite(gain):
         return None
     step_deg = math.degrees(target / gain)
-    step = _inside_limits(op, "elevator", math.radians(float(f"{step_deg:.2g}")))
+    step = inside_limits(op, "elevator", math.radians(float(f"{step_deg:.2g}")))
     return None if step is None else ({}, {"elevator": step})
 
 

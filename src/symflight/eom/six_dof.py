@@ -42,7 +42,7 @@ from ..forces import body_forces
 from ..propulsion import thrust, thrust_line
 from . import longitudinal as lon
 from .six_dof_trims import TRIMS
-from .spec import Bounds, ConditionVar, ModeFamily, ModelSpec, Signal
+from .spec import Bounds, ConditionVar, ModeFamily, ModelSpec, Response, Signal
 
 __all__ = ["MODEL", "equations", "STATES", "CONTROLS"]
 
@@ -349,6 +349,38 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
     return out
 
 
+#: the report's lateral responses: aileron pulse, rudder step, initial sideslip (degrees, s)
+AILERON_PULSE_DEG, AILERON_PULSE_S = 2.0, 1.0
+RUDDER_STEP_DEG = 1.0
+BETA_PERTURBATION_DEG = 1.0
+
+
+def _inside(op: Any, name: str, delta: float) -> float | None:
+    """``delta`` or ``-delta``, whichever keeps the control or state inside the deck's limits."""
+    return lon.inside_limits(op, name, delta)
+
+
+def _aileron_pulse(op: Any, lin: Any) -> tuple | None:
+    if not {"p", "phi"} <= set(lin.state_names) or "aileron" not in lin.input_names:
+        return None
+    delta = _inside(op, "aileron", math.radians(AILERON_PULSE_DEG))
+    return None if delta is None else ({}, {}, {"aileron": (delta, AILERON_PULSE_S)})
+
+
+def _rudder_step(op: Any, lin: Any) -> tuple | None:
+    if not {"beta", "r"} <= set(lin.state_names) or "rudder" not in lin.input_names:
+        return None
+    delta = _inside(op, "rudder", math.radians(RUDDER_STEP_DEG))
+    return None if delta is None else ({}, {"rudder": delta})
+
+
+def _beta_perturbation(op: Any, lin: Any) -> tuple | None:
+    if "beta" not in lin.state_names:
+        return None
+    delta = _inside(op, "beta", math.radians(BETA_PERTURBATION_DEG))
+    return None if delta is None else ({"beta": delta}, {})
+
+
 MODEL = ModelSpec(
     name="six_dof",
     title="6-DOF rigid body (V, α, β, p, q, r, φ, θ, ψ, x, y, H)",
@@ -418,6 +450,10 @@ MODEL = ModelSpec(
         "L_over_D",
     ),
     response_states=("beta", "p", "r", "phi"),
-    responses=(),
+    responses=(
+        Response("aileron", "Aileron pulse (then released)", _aileron_pulse),
+        Response("rudder", "Rudder step (held)", _rudder_step),
+        Response("beta", "Initial sideslip perturbation", _beta_perturbation),
+    ),
     exclusive=(("V", "Mach", "EAS", "CAS"), ("turn_rate", "phi", "n", "pitch_rate")),
 )

@@ -294,8 +294,9 @@ class Response:
     title : str
         Figure and section title.
     size : callable
-        ``size(op, lin) -> ({state: δx0}, {control: step})`` or None when it does not
-        apply (a state not in the linear model).
+        ``size(op, lin) -> ({state: δx0}, {control: step})``, optionally with a third item
+        ``{control: (δ, width)}`` of pulses, or None when it does not apply (a state not in
+        the linear model).
     """
 
     name: str

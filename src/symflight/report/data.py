@@ -586,8 +586,15 @@ def _simulations(
     for response in op.model.spec.responses:
         size = response.size(op, lin)
         if size is not None:
-            perturb, steps = size
-            sims[response.name] = simulate(op, perturb, steps, lin=lin, mode_list=mode_list)
+            perturb, steps, *pulses = size  # (a third item: pulses {control: (δ, width)})
+            sims[response.name] = simulate(
+                op,
+                perturb,
+                steps,
+                lin=lin,
+                mode_list=mode_list,
+                pulses=pulses[0] if pulses else None,
+            )
     return sims
 
 

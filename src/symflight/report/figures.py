@@ -763,6 +763,10 @@ def _perturbation_label(sim: Simulation, spec: Any) -> str:
         signal = spec.signal(name)
         unit = "°" if signal.shown_unit == "deg" else f" {signal.shown_unit}"
         parts.append(f"{signal.label} step {signal.shown(value):+.3g}{unit} at t = 0")
+    for name, (value, width) in getattr(sim, "pulses", {}).items():
+        signal = spec.signal(name)
+        unit = "°" if signal.shown_unit == "deg" else f" {signal.shown_unit}"
+        parts.append(f"{signal.label} pulse {signal.shown(value):+.3g}{unit} for {width:g} s")
     return ", ".join(parts) or "no perturbation"
 
 
