@@ -552,7 +552,7 @@ def load_deck(
     tree = load_yaml(source)
     spec = _validate(tree, source)
     deck = Deck(source, spec, {}, tree)
-    overrides = dict(overrides)
+    overrides = dict(overrides or {})
     return deck.with_overrides(overrides) if overrides else deck
 
 
