@@ -160,7 +160,10 @@ def _check_matrix(record: Mapping[str, Any], key: str, rows: int, cols: int, sou
 def rerun_record(record: Mapping[str, Any], golden_path: str = ".") -> dict[str, Any]:
     """Re-run the deck, overrides, condition, states and inputs of a record."""
     deck = load_deck(_resolve_deck(record, golden_path), record.get("set") or {})
-    model = build_model(deck)
+    name = record.get("model")  # (records before the 6-DOF model have the deck's)
+    if name is not None and not isinstance(name, str):
+        raise DeckError(golden_path, "model", f"expected a model name, found {shown(name)}")
+    model = build_model(deck, name)
     op = trim(model, record["condition"])
     lin = linearize(op, record["states"], record["inputs"])
     return linearization_record(lin, modes(lin), record["deck"], record.get("set") or {})
@@ -248,8 +251,10 @@ def fd_check(
 ) -> tuple[list[Difference], float]:
     """Compare a linear model's A and B with :func:`fd_jacobians`.
 
-    An entry fails when ``|fd - exact| > rtol·(|exact| + 1e-6·max|row|)``, i.e.
-    relative, with a floor from the largest entry of its row.
+    An entry fails when ``|fd - exact| > rtol·(|exact| + 1e-6·max(|row|, |ẋ_i|))``, i.e.
+    relative, with a floor from the largest entry of its row or the size of the state
+    derivative itself (ẋ = V of a position at the trim: the differences' rounding is
+    relative to it).
 
     Returns
     -------
@@ -265,6 +270,7 @@ def fd_check(
     si = [model.state_names.index(n) for n in lin.state_names]
     ui = [model.control_names.index(n) for n in lin.input_names]
     A_fd, B_fd = A_fd[np.ix_(si, si)], B_fd[np.ix_(si, ui)]
+    size = np.abs(model.xdot(op.x, op.u))[si]
     diffs: list[Difference] = []
     worst = 0.0
     for name, exact, approx, cols in (
@@ -272,7 +278,8 @@ def fd_check(
         ("B", lin.B, B_fd, lin.input_names),
     ):
         for i, r in enumerate(lin.state_names):
-            floor = 1e-6 * max(np.max(np.abs(lin.A[i])), np.max(np.abs(lin.B[i])), 1e-300)
+            row = max(np.max(np.abs(lin.A[i])), np.max(np.abs(lin.B[i])), size[i], 1e-300)
+            floor = 1e-6 * row
             for j, c in enumerate(cols):
                 err = abs(approx[i, j] - exact[i, j]) / (abs(exact[i, j]) + floor)
                 worst = max(worst, err)

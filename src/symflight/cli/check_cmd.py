@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..errors import UsageError
-from .common import add_common_flags, add_condition_arguments, load_and_trim
+from .common import add_common_flags, add_condition_arguments, add_model_argument, load_and_trim
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,6 +21,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("target", metavar="GOLDEN.json|DECK")
     add_condition_arguments(parser, note=" (with --fd)")
+    add_model_argument(parser)
     parser.add_argument("--states", metavar="NAMES", help="states (with --fd)")
     parser.add_argument("--inputs", metavar="NAMES", help="inputs (with --fd)")
     parser.add_argument("--fd", action="store_true", help="finite-difference cross-check of A, B")
