@@ -443,6 +443,11 @@ class ModelSpec:
             "families": [{"name": f.name, "title": f.title} for f in self.mode_families],
             "criteria": list(self.criteria),
             "trim_table": list(table),
+            **(
+                {"state_presets": {k: list(v) for k, v in self.state_presets.items()}}
+                if self.state_presets
+                else {}
+            ),
         }
 
     def trim_for(self, names: Any) -> TrimSpec:

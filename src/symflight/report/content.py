@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from ..eom.spec import DISPLAY_FACTORS
 from ..flying_qualities import CRITERIA
 
@@ -302,6 +304,44 @@ def _matrix(name: str, M: list[list[float]], rows: list[str], cols: list[str]) -
     return Table((name, *cols), body, kind="matrix")
 
 
+#: the blocks a model with longitudinal and lateral presets is shown in, when they decouple
+_BLOCKS = (("longitudinal", "lon"), ("lateral", "lat"))
+
+
+def _matrices(data: dict[str, Any]) -> list[Block]:
+    """A and B; as their longitudinal and lateral blocks where those decouple exactly."""
+    whole = [
+        _matrix("A", data["A"], data["states"], data["states"]),
+        _matrix("B", data["B"], data["states"], data["inputs"]),
+    ]
+    presets = data.get("declaration", {}).get("state_presets", {})
+    states = list(data["states"])
+    groups = [list(presets.get(p, ())) for p, _ in _BLOCKS]
+    if not all(g and set(g) <= set(states) for g in groups):
+        return whole
+    A, B = np.asarray(data["A"]), np.asarray(data["B"])
+    index = [[states.index(n) for n in g] for g in groups]
+    inputs = [[k for k in range(B.shape[1]) if np.any(B[rows, k] != 0.0)] for rows in index]
+    coupled = np.any(A[np.ix_(index[0], index[1])]) or np.any(A[np.ix_(index[1], index[0])])
+    if coupled or set(inputs[0]) & set(inputs[1]):
+        note = "The longitudinal and lateral motions are coupled at this trim: A and B in full."
+        return [Paragraph(note, "note"), *whole]
+    out: list[Block] = [
+        Paragraph(
+            "At this trim the longitudinal and lateral-directional motions decouple exactly "
+            "(the off-diagonal blocks of A and B are zero): the two blocks below; the "
+            "integrators (heading, position) and the full matrices are in the JSON.",
+            "note",
+        )
+    ]
+    for (_, tag), rows, cols in zip(_BLOCKS, index, inputs, strict=True):
+        names = [states[i] for i in rows]
+        out.append(_matrix(f"A_{tag}", A[np.ix_(rows, rows)].tolist(), names, names))
+        ins = [data["inputs"][k] for k in cols]
+        out.append(_matrix(f"B_{tag}", B[np.ix_(rows, cols)].tolist(), names, ins))
+    return out
+
+
 def _linear(data: dict[str, Any]) -> list[Block]:
     units = ", ".join(
         f"{n} [{u}]" for n, u in zip(data["states"], data["state_units"], strict=True)
@@ -325,8 +365,7 @@ def _linear(data: dict[str, Any]) -> list[Block]:
     return [
         Heading(2, "2. Linear model", "linear"),
         Paragraph(f"Exact Jacobians at the trim (CasADi). States: {units}; inputs: {inputs}."),
-        _matrix("A", data["A"], data["states"], data["states"]),
-        _matrix("B", data["B"], data["states"], data["inputs"]),
+        *_matrices(data),
         Heading(3, "Eigenvalues", "eigenvalues"),
         Table(
             ("#", "λ [1/s]", "Mode", "Stable (Re λ < 0)", "Oscillatory (Im λ ≠ 0)"),
