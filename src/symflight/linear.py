@@ -165,8 +165,7 @@ def linearize(
         states = spec.state_presets[states.strip()]
     state_sel = select_names(states, model.state_names, spec.default_states, "states")
     input_sel = select_names(inputs, model.control_names, model.control_names, "inputs")
-    A_full, B_full = model.jacobians(op.x, op.u, model.param_dm)
-    A_full, B_full = np.asarray(A_full), np.asarray(B_full)
+    A_full, B_full = model.fast_jacobians(op.x, op.u, model.param_values)
     si = [model.state_names.index(n) for n in state_sel]
     ui = [model.control_names.index(n) for n in input_sel]
     return LinearModel(

@@ -10,6 +10,7 @@ when the deck is loaded.
 from __future__ import annotations
 
 import functools
+import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -23,7 +24,70 @@ from .deck import Deck
 from .eom.spec import ModelSpec, TrimSpec
 from .errors import DeckError
 
-__all__ = ["Model", "build_model", "Compiled", "CompiledTrim"]
+__all__ = ["Model", "build_model", "Compiled", "CompiledTrim", "Buffered"]
+
+
+class Buffered:
+    """A CasADi Function called through its ``FunctionBuffer``: the same evaluation (the
+    same numbers, bit for bit) without the wrapper's argument conversion.
+
+    A plain call ``fn(z, c, p)`` converts every argument to a DM and every result back,
+    about 10–40 µs; here the inputs are copied into preallocated float arrays the buffer
+    reads and the outputs read from those it writes, about 1–2 µs.  Each thread has its
+    own buffer (a buffer is evaluation memory).  Pickles as its Function.
+    """
+
+    def __init__(self, fn: ca.Function) -> None:
+        if not (
+            fn.is_a("SXFunction") and all(fn.sparsity_in(i).is_dense() for i in range(fn.n_in()))
+        ):
+            raise ValueError(f"{fn.name()}: expected an SX Function of dense inputs")
+        self.fn = fn
+        self._local = threading.local()
+        # per output: its shape, and where a sparse one's nonzeros go in the dense array
+        self._out: list[tuple[tuple[int, int], np.ndarray | None]] = []
+        for i in range(fn.n_out()):
+            sp = fn.sparsity_out(i)
+            flat = None if sp.is_dense() else np.array(sp.find(), dtype=np.intp)
+            self._out.append(((sp.size2(), sp.size1()), flat))
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (Buffered, (self.fn,))
+
+    def _buffer(self) -> tuple[list[np.ndarray], list[np.ndarray], Any]:
+        fn = self.fn
+        buf, evaluate = fn.buffer()
+        args = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
+        res = [np.zeros(fn.nnz_out(i)) for i in range(fn.n_out())]
+        for i, a in enumerate(args):
+            buf.set_arg(i, memoryview(a))
+        for i, r in enumerate(res):
+            buf.set_res(i, memoryview(r))
+        state = (args, res, evaluate, buf)  # (the buffer owns the evaluation memory)
+        self._local.state = state
+        return state
+
+    def __call__(self, *inputs: Any) -> list[np.ndarray]:
+        """The outputs: a column vector as a 1-D array, a matrix 2-D (dense).
+
+        (An SX Function's evaluation cannot fail: NaN and inf propagate.)
+        """
+        state = getattr(self._local, "state", None)
+        args, res, evaluate, _ = state if state is not None else self._buffer()
+        for a, v in zip(args, inputs, strict=True):
+            a[:] = v
+        evaluate()
+        out = []
+        for r, (shape, flat) in zip(res, self._out, strict=True):
+            if flat is not None:
+                dense = np.zeros(shape[0] * shape[1])
+                dense[flat] = r
+                out.append(dense.reshape(shape).T)
+            elif shape[0] == 1:
+                out.append(r.copy())
+            else:
+                out.append(r.reshape(shape).T.copy())
+        return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,6 +116,21 @@ class CompiledTrim:
     def unknowns(self) -> tuple[str, ...]:
         return self.spec.unknown_names
 
+    @functools.cached_property
+    def diverged(self) -> np.ndarray:
+        """The size of each unknown beyond which Newton has diverged."""
+        return np.array([k.diverged for k in self.spec.unknowns])
+
+    @functools.cached_property
+    def fast_newton(self) -> Buffered:
+        """:attr:`newton` through its buffer (:class:`Buffered`): ``symflight.trim``'s."""
+        return Buffered(self.newton)
+
+    @functools.cached_property
+    def fast_guess(self) -> Buffered | None:
+        """:attr:`guess` through its buffer, if the trim has an estimate."""
+        return None if self.guess is None else Buffered(self.guess)
+
     @property
     def condition_names(self) -> tuple[str, ...]:
         return self.spec.given
@@ -67,6 +146,11 @@ class Compiled:
     residual: ca.Function  # (x, u, p) -> scaled residual of the default trim
     output_names: tuple[str, ...]
     trims: dict[str, CompiledTrim] = field(default_factory=dict)
+
+    @functools.cached_property
+    def fast_jacobians(self) -> Buffered:
+        """:attr:`jacobians` through its buffer (:class:`Buffered`): ``linearize``'s."""
+        return Buffered(self.jacobians)
 
 
 def _by_name(names: Sequence[str], vector: ca.SX) -> dict[str, ca.SX]:
@@ -215,6 +299,11 @@ class Model:
     def output_names(self) -> tuple[str, ...]:
         return self.compiled.output_names
 
+    @property
+    def fast_jacobians(self) -> Buffered:
+        """:attr:`jacobians` called through its buffer: ``(x, u, p) -> [A, B]`` arrays."""
+        return self.compiled.fast_jacobians
+
     @functools.cached_property
     def param_dm(self) -> ca.DM:
         """``param_values`` as a CasADi DM, converted once (a Function call then skips the
@@ -231,10 +320,19 @@ class Model:
 
     def bounds(self, trim: TrimSpec) -> tuple[np.ndarray, np.ndarray]:
         """The deck's bounds (min, max) of a trim's unknowns."""
-        paths = [self.spec.bounds_paths(n) for n in trim.unknown_names]
-        lo = np.array([self.param(a) for a, _ in paths])
-        hi = np.array([self.param(b) for _, b in paths])
-        return lo, hi
+        at = self._bounds_at.get(trim.unknown_names)
+        if at is None:
+            paths = [self.spec.bounds_paths(n) for n in trim.unknown_names]
+            at = self._bounds_at[trim.unknown_names] = tuple(
+                np.array([self.param_names.index(path[k]) for path in paths], dtype=np.intp)
+                for k in (0, 1)
+            )
+        return self.param_values[at[0]], self.param_values[at[1]]
+
+    @functools.cached_property
+    def _bounds_at(self) -> dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]]:
+        """The parameter indices of the bounds of each trim's unknowns, found once."""
+        return {}
 
     def state_vector(self, values: dict[str, float]) -> np.ndarray:
         """A state vector from ``{name: value}`` (missing names are 0)."""

@@ -256,12 +256,11 @@ def _newton(
     """The trim by Newton's method from ``z0``, or None if it does not converge inside."""
     start = time.perf_counter()
     c = [cond[n] for n in problem.condition_names]
-    p, step = model.param_dm, problem.newton
-    diverged = np.array([k.diverged for k in problem.spec.unknowns])
+    p, step = model.param_values, problem.fast_newton
+    diverged = problem.diverged
     z, prev, done, k = np.array(z0, dtype=float), math.inf, False, 0
     for k in range(NEWTON_MAXIT):  # noqa: B007 - k is the number of steps taken
         out, x, u = step(z, c, p)
-        out = out.full().ravel()
         r, znew = float(out[-1]), out[:-1]  # (r: the residual's max-norm at z)
         if r <= NEWTON_TIGHT or (r >= 0.5 * prev and r <= TRIM_TOLERANCE):
             done = True
@@ -272,7 +271,7 @@ def _newton(
     lo, hi = bounds
     if not done or not ((z >= lo - 1e-9) & (z <= hi + 1e-9)).all():
         return None
-    x, u, residual = x.full().ravel(), u.full().ravel(), r
+    residual = r
     return OperatingPoint(
         model=model,
         condition=cond,
@@ -298,11 +297,11 @@ def _evaluate(
 
 
 def _initial_guess(model, problem, lo, hi, initial, condition) -> np.ndarray:
-    guess = {k.name: k.guess for k in problem.spec.unknowns}
     if initial is None and problem.guess is not None:
-        z = np.asarray(problem.guess(condition, model.param_dm)).ravel()
-        if np.all(np.isfinite(z)):
-            guess.update(zip(problem.unknowns, map(float, z), strict=True))
+        z = problem.fast_guess(condition, model.param_values)[0]
+        if np.isfinite(z).all():
+            return np.clip(z, lo, hi)
+    guess = {k.name: k.guess for k in problem.spec.unknowns}
     if isinstance(initial, OperatingPoint):
         guess.update(initial.states)
         guess.update(initial.controls)

@@ -17,6 +17,7 @@ does not import CasADi.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -257,7 +258,7 @@ class TrimSpec:
     residual: Callable[[Exprs, Exprs, Exprs, Exprs], Expr]
     guess: Callable[[Exprs, Exprs, Mapping[str, Any], Any], dict[str, Expr]] | None = None
 
-    @property
+    @functools.cached_property
     def unknown_names(self) -> tuple[str, ...]:
         return tuple(k.name for k in self.unknowns)
 
@@ -341,19 +342,19 @@ class ModelSpec:
     response_states: tuple[str, ...] = ()
 
     # ------------------------------------------------------------------ lookups
-    @property
+    @functools.cached_property
     def state_names(self) -> tuple[str, ...]:
         return tuple(s.name for s in self.states)
 
-    @property
+    @functools.cached_property
     def control_names(self) -> tuple[str, ...]:
         return tuple(s.name for s in self.controls)
 
-    @property
+    @functools.cached_property
     def output_names(self) -> tuple[str, ...]:
         return tuple(s.name for s in self.outputs)
 
-    @property
+    @functools.cached_property
     def condition_names(self) -> tuple[str, ...]:
         return tuple(c.name for c in self.conditions)
 
