@@ -116,8 +116,6 @@ def select_names(
     UsageError
         An unknown or repeated name, or an empty list.
     """
-    from .yamlio import suggest
-
     if requested is None:
         return tuple(default)
     names = (
@@ -128,6 +126,8 @@ def select_names(
         raise UsageError(option, f"expected a comma-separated list of names, found {requested!r}")
     for name in names:
         if name not in available:
+            from .yamlio import suggest
+
             raise UsageError(
                 option, f"unknown {what[:-1]} {name!r}; {suggest(name, list(available))}"
             )
@@ -168,9 +168,10 @@ def linearize(
     A_full, B_full = model.fast_jacobians(op.x, op.u, model.param_values)
     si = [model.state_names.index(n) for n in state_sel]
     ui = [model.control_names.index(n) for n in input_sel]
+    rows = np.array(si)[:, None]  # (np.ix_'s index arrays, without its checks)
     return LinearModel(
-        A=A_full[np.ix_(si, si)],
-        B=B_full[np.ix_(si, ui)],
+        A=A_full[rows, si],
+        B=B_full[rows, ui],
         state_names=state_sel,
         input_names=input_sel,
         state_units=tuple(model.state_units[i] for i in si),

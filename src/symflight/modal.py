@@ -76,6 +76,9 @@ SETTLING = {
 }
 
 _LN2 = math.log(2.0)
+#: the figures that are factor/σ of a stable mode's slowest root σ, and their factors
+_STABLE_NAMES = (*SETTLING, "time_to_half")
+_STABLE_FACTORS = np.array([*SETTLING.values(), _LN2])[:, None]
 _TINY = np.finfo(float).tiny
 
 #: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
@@ -288,12 +291,13 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
         slow = -np.where(two & (np.abs(re1) < size0), re1, re0)
         top = np.where(two, np.maximum(re0, re1), re0)
         stable = has & (top < 0)
+        # the settling times and the time to half at once: factor/σ, one row each
+        timed = np.where(stable, _STABLE_FACTORS / slow, np.nan)
         return {
             "wn": wn,
             "zeta": np.where(real2, -(re0 + re1) / (2.0 * wn), -re0 / wn),  # (−Re λ/|Re λ| = ∓1)
             "period": np.where(osc, 2.0 * math.pi / size_im, np.nan),
-            **{key: np.where(stable, factor / slow, np.nan) for key, factor in SETTLING.items()},
-            "time_to_half": np.where(stable, _LN2 / slow, np.nan),
+            **dict(zip(_STABLE_NAMES, timed, strict=True)),
             # (where the slowest root grows, the largest Re λ is > 0 too)
             "time_to_double": np.where(has & (top > 0), _LN2 / top, np.nan),
             "stable": stable,
