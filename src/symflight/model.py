@@ -90,6 +90,11 @@ class Buffered:
         return out
 
 
+#: how many Newton evaluations :attr:`CompiledTrim.fast_start` makes (a trim from the
+#: estimate usually needs 3)
+NEWTON_UNROLLED = 4
+
+
 @dataclass(frozen=True, eq=False)
 class CompiledTrim:
     """One trim specification of a model structure, as CasADi Functions and expressions.
@@ -130,6 +135,32 @@ class CompiledTrim:
     def fast_guess(self) -> Buffered | None:
         """:attr:`guess` through its buffer, if the trim has an estimate."""
         return None if self.guess is None else Buffered(self.guess)
+
+    @functools.cached_property
+    def fast_start(self) -> Buffered | None:
+        """The estimate and the first :data:`NEWTON_UNROLLED` Newton evaluations in one call.
+
+        ``(c, p, lo, hi) -> (g, S, X, U)``: the estimate ``g`` (:attr:`guess`), and from
+        z₀ = clip(g, lo, hi) the rows k of ``S`` = :attr:`newton`'s step at z_k (z_(k+1)
+        its first entries), of ``X`` and ``U`` the point at z_k: the same numbers as
+        :attr:`newton` called again and again (the same operations), in one evaluation.
+        None if the trim has no estimate.
+        """
+        if self.guess is None:
+            return None
+        lo, hi = (ca.SX.sym(n, self.z.numel()) for n in ("lo", "hi"))
+        g = self.guess(self.c, self.p)
+        z, rows = ca.fmin(ca.fmax(g, lo), hi), ([], [], [])
+        for _ in range(NEWTON_UNROLLED):
+            out = self.newton(z, self.c, self.p)
+            for row, value in zip(rows, out, strict=True):
+                row.append(value.T)
+            z = out[0][:-1]
+        return Buffered(
+            ca.Function(
+                "trim_start", [self.c, self.p, lo, hi], [g, *(ca.vertcat(*r) for r in rows)]
+            )
+        )
 
     @property
     def condition_names(self) -> tuple[str, ...]:

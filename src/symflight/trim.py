@@ -208,9 +208,10 @@ def trim(
     cond = resolve_condition(model, {**(condition or {}), **condition_kw}, problem.spec)
     c = [cond[n] for n in problem.condition_names]
     lo, hi = model.bounds(problem.spec)
-    z0 = _initial_guess(model, problem, lo, hi, initial, c)
-    if method == "auto" and solver_options is None:
-        op = _newton(model, problem, cond, z0, (lo, hi))
+    newton = method == "auto" and solver_options is None
+    z0, first = _initial_guess(model, problem, lo, hi, initial, c, newton)
+    if newton:
+        op = _newton(model, problem, cond, z0, (lo, hi), first)
         if op is not None:
             return op
     options = {**DEFAULT_SOLVER_OPTIONS, **(solver_options or {})}
@@ -252,15 +253,22 @@ def _newton(
     cond: dict[str, float],
     z0: np.ndarray,
     bounds: tuple[np.ndarray, np.ndarray],
+    first: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> OperatingPoint | None:
-    """The trim by Newton's method from ``z0``, or None if it does not converge inside."""
+    """The trim by Newton's method from ``z0``, or None if it does not converge inside.
+
+    ``first``: the first evaluations (step, x, u by row) from ``z0``, made already
+    (:attr:`CompiledTrim.fast_start`); the step Function makes the others.
+    """
     start = time.perf_counter()
     c = [cond[n] for n in problem.condition_names]
     p, step = model.param_values, problem.fast_newton
     diverged = problem.diverged
+    S, X, U = first if first is not None else ((), (), ())
+    made = len(S)
     z, prev, done, k = np.array(z0, dtype=float), math.inf, False, 0
     for k in range(NEWTON_MAXIT):  # noqa: B007 - k is the number of steps taken
-        out, x, u = step(z, c, p)
+        out, x, u = (S[k], X[k], U[k]) if k < made else step(z, c, p)
         r, znew = float(out[-1]), out[:-1]  # (r: the residual's max-norm at z)
         if r <= NEWTON_TIGHT or (r >= 0.5 * prev and r <= TRIM_TOLERANCE):
             done = True
@@ -275,8 +283,8 @@ def _newton(
     return OperatingPoint(
         model=model,
         condition=cond,
-        x=x,
-        u=u,
+        x=x.copy(),
+        u=u.copy(),
         residual=residual,
         converged=residual <= TRIM_TOLERANCE,
         status="Solve_Succeeded",
@@ -296,11 +304,16 @@ def _evaluate(
     return x, u, residual
 
 
-def _initial_guess(model, problem, lo, hi, initial, condition) -> np.ndarray:
+def _initial_guess(model, problem, lo, hi, initial, condition, newton=False):
+    """The starting point ``z0`` (clipped into the bounds), and for Newton from the
+    estimate its first evaluations (:attr:`CompiledTrim.fast_start`; else None)."""
     if initial is None and problem.guess is not None:
-        z = problem.fast_guess(condition, model.param_values)[0]
+        if newton:
+            z, *first = problem.fast_start(condition, model.param_values, lo, hi)
+        else:
+            z, first = problem.fast_guess(condition, model.param_values)[0], None
         if np.isfinite(z).all():
-            return np.clip(z, lo, hi)
+            return np.clip(z, lo, hi), first
     guess = {k.name: k.guess for k in problem.spec.unknowns}
     if isinstance(initial, OperatingPoint):
         guess.update(initial.states)
@@ -308,7 +321,7 @@ def _initial_guess(model, problem, lo, hi, initial, condition) -> np.ndarray:
     elif initial is not None:
         guess.update({k: float(v) for k, v in initial.items()})
     z0 = np.array([guess.get(n, 0.0) for n in problem.unknowns], dtype=float)
-    return np.clip(z0, lo, hi)
+    return np.clip(z0, lo, hi), None
 
 
 def relaxed_bounds(spec: TrimSpec, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
