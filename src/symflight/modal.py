@@ -357,6 +357,7 @@ class _Specs(NamedTuple):
     index: np.ndarray  # (F, 1): 0 … F − 1
     slots: tuple[tuple[int, np.ndarray], ...]  # per j: (families with a j-th state, those states)
     inverse: np.ndarray | None  # back from that family order to the given one (None: same)
+    single: np.ndarray  # (F,) bool: capacity 1 (a pair does not fit)
 
 
 def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
@@ -389,10 +390,11 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
     inverse = np.argsort(order) if order != sorted(order) else None
-    for a in (capacity, index, inverse, *(rows for _, rows in slots)):
+    single = capacity < 2
+    for a in (capacity, index, inverse, single, *(rows for _, rows in slots)):
         if a is not None:
             a.flags.writeable = False  # (shared by the cache)
-    return _Specs(capacity, index, tuple(slots), inverse)
+    return _Specs(capacity, index, tuple(slots), inverse, single)
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
@@ -499,32 +501,32 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
         best, top = np.zeros((N, n), int), np.zeros((N, n))
     start = ~second
     family = np.where(start & (top > 0.0), best, -1)
-    groups = np.full((N, n, 2), -1, dtype=order.dtype)  # (lead, partner) at each position
-    groups[:, :, 0] = np.where(start, order, -1)
-    groups[:, :-1, 1] = np.where(first[:, :-1], order[:, 1:], -1)
+    # (lead, partner) at each position, and at position n (−1, −1): no group
+    groups = np.full((N, n + 1, 2), -1, dtype=order.dtype)
+    groups[:, :n, 0] = np.where(start, order, -1)
+    groups[:, : n - 1, 1] = np.where(first[:, :-1], order[:, 1:], -1)
     found = _plain_members(family, groups, top, specs)
     plain &= found[0]
-    return plain, (groups[:, :, 0], groups[:, :, 1], family, *found[1:])
+    return plain, (groups[:, :n, 0], groups[:, :n, 1], family, *found[1:])
 
 
 def _plain_members(family: np.ndarray, groups: np.ndarray, top: np.ndarray, specs: _Specs):
     """Each family's group on plain points: (ok, roots, count, head, score).
 
-    ``groups`` ``(N, n, 2)`` holds the (lead, partner) roots of the group at each
-    position.  ``ok`` is False where a family got more than one group, or one beyond
-    its capacity.
+    ``groups`` ``(N, n + 1, 2)`` holds the (lead, partner) roots of the group at each
+    position, and (−1, −1) at position n.  ``ok`` is False where a family got more than
+    one group, or a pair with room for one root.
     """
     member = family[:, None, :] == specs.index  # (N, F, n)
     k = np.add.reduce(member, axis=2)
-    t = member.argmax(axis=2)
     has = k == 1
-    rows = np.arange(len(family))[:, None]
-    roots = groups[rows, t]  # (N, F, 2)
-    size = 1 + (roots[:, :, 1] >= 0)
-    ok = np.logical_and.reduce(k <= (size <= specs.capacity), axis=1)  # none, or one that fits
-    roots = np.where(has[:, :, None], roots, -1)
-    count = size * has
+    t = member.argmax(axis=2)
     head = np.where(has, t, -1)
+    rows = np.arange(len(family))[:, None]
+    roots = groups[rows, head]  # (N, F, 2); (−1, −1) where none
+    paired = roots[:, :, 1] >= 0
+    ok = ~np.logical_or.reduce((k > 1) | (paired & specs.single), axis=1)
+    count = np.add.reduce(roots >= 0, axis=2)
     score = np.where(has, top[rows, t], np.nan)
     return ok, roots, count, head, score
 
