@@ -186,7 +186,11 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
     first = [idx[0] for _, idx in entries]
     count = np.array([len(idx) for _, idx in entries])
     figures = mode_figures(lam[first], lam[[idx[-1] for _, idx in entries]], count)
-    figures = {k: v.tolist() for k, v in figures.items()}  # (Python floats and bools)
+    stable, oscillatory = figures["stable"].tolist(), figures["oscillatory"].tolist()
+    # each mode's figures as Python floats, None where NaN (a figure does not apply)
+    values = zip(
+        *([None if v != v else v for v in figures[k].tolist()] for k in FIGURES), strict=True
+    )
     # shapes: each mode's first eigenvector, normalised to its largest component
     vec = V[:, first]
     vec = vec / vec[np.abs(vec).argmax(axis=0), np.arange(len(first))]
@@ -196,14 +200,14 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
         Mode(
             name=name,
             eigenvalues=tuple(roots[i] for i in idx),
-            stable=figures["stable"][m],
-            oscillatory=figures["oscillatory"][m],
+            stable=stable[m],
+            oscillatory=oscillatory[m],
             participation=dict(zip(names, part, strict=True)),
             shape=dict(zip(names, zip(*shape, strict=True), strict=True)),
-            **{key: _optional(figures[key][m]) for key in FIGURES},
+            **dict(zip(FIGURES, value, strict=True)),
         )
-        for m, ((name, idx), part, shape) in enumerate(
-            zip(entries, P[:, first].T.tolist(), shapes, strict=True)
+        for m, ((name, idx), part, shape, value) in enumerate(
+            zip(entries, P[:, first].T.tolist(), shapes, values, strict=True)
         )
     ]
     result.sort(key=lambda m: -max(abs(e) for e in m.eigenvalues))
