@@ -5,7 +5,8 @@ The baseline is what users write by hand today: the same longitudinal equations 
 numpy, ``scipy.optimize.fsolve`` for the trim and central finite differences for A
 and B.  Printed side by side with ratios:
 
-* in-process median wall time of trim + linearize + modes (target: symflight ≤ 5 ms);
+* in-process median wall time of trim + linearize + modes (target: symflight ≤ 5 ms; issue
+  9: ≤ 1.0× the baseline), the two measured in turn in the same loop;
 * a cold shell: ``symflight linearize aircraft/a310.yaml -c V=250 -c H=4000``
   (target ≤ 1.5 s) beside ``python scripts/bench_core.py --baseline-once``, and beside a
   bare CasADi script doing the same work (``--bare-casadi-once``: the equations written
@@ -154,14 +155,18 @@ def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
 
 
 # ------------------------------------------------------------------ measurements
-def median_ms(fn, repeat: int) -> float:
-    fn()  # warm
-    times = []
+def median_ms(fns, repeat: int) -> list[float]:
+    """Median wall times (ms) of ``fns``, run in turn ``repeat`` times: interleaved, so
+    that a busy spell of a shared machine slows all of them alike (the ratio holds)."""
+    for fn in fns:
+        fn()  # warm
+    times: list[list[float]] = [[] for _ in fns]
     for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return 1e3 * statistics.median(times)
+        for fn, spent in zip(fns, times, strict=True):
+            t = time.perf_counter()
+            fn()
+            spent.append(time.perf_counter() - t)
+    return [1e3 * statistics.median(spent) for spent in times]
 
 
 def cold(cmd: list[str], repeat: int) -> float:
@@ -201,8 +206,7 @@ def main() -> None:
     z, A_fd, B_fd, _ = baseline()
     err = np.max(np.abs(A_fd - lin.A) / np.maximum(np.abs(lin.A), 1e-6 * np.abs(lin.A).max()))
 
-    t_ours = median_ms(ours, args.repeat)
-    t_base = median_ms(baseline, args.repeat)
+    t_ours, t_base = median_ms([ours, baseline], args.repeat)
     exe = [sys.executable, "-m", "symflight"]
     c_ours = cold([*exe, "linearize", str(DECK), "-c", "V=250", "-c", "H=4000"], args.cold_repeat)
     c_base = cold([sys.executable, __file__, "--baseline-once"], args.cold_repeat)
