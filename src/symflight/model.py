@@ -127,6 +127,13 @@ class CompiledTrim:
         return np.array([k.diverged for k in self.spec.unknowns])
 
     @functools.cached_property
+    def sound(self) -> np.ndarray:
+        """``|z| <= sound`` everywhere: z finite and not diverged (:attr:`diverged`, the
+        largest float where that is not finite)."""
+        d = self.diverged
+        return np.where(np.isfinite(d), d, np.finfo(float).max)
+
+    @functools.cached_property
     def fast_newton(self) -> Buffered:
         """:attr:`newton` through its buffer (:class:`Buffered`): ``symflight.trim``'s."""
         return Buffered(self.newton)

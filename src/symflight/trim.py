@@ -263,7 +263,7 @@ def _newton(
     start = time.perf_counter()
     c = [cond[n] for n in problem.condition_names]
     p, step = model.param_values, problem.fast_newton
-    diverged = problem.diverged
+    sound = problem.sound
     S, X, U = first if first is not None else ((), (), ())
     made = len(S)
     z, prev, done, k = np.array(z0, dtype=float), math.inf, False, 0
@@ -273,7 +273,7 @@ def _newton(
         if r <= NEWTON_TIGHT or (r >= 0.5 * prev and r <= TRIM_TOLERANCE):
             done = True
             break
-        if not (np.isfinite(znew).all() and math.isfinite(r)) or (np.abs(znew) > diverged).any():
+        if not (math.isfinite(r) and (np.abs(znew) <= sound).all()):  # (NaN: not sound)
             return None
         z, prev = znew, r
     lo, hi = bounds
