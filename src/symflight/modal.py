@@ -120,7 +120,7 @@ def eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
     lam, V = np.linalg.eig(A)
     W = np.linalg.inv(V)
-    P = np.abs(np.swapaxes(W, -1, -2) * V)
+    P = np.abs(W.swapaxes(-1, -2) * V)
     P = P / np.maximum(np.add.reduce(P, axis=-2, keepdims=True), _TINY)
     return lam, V, P
 
@@ -442,8 +442,8 @@ def label(
     ls = lam[rows, order]
     ps = P[rows[:, :, None], np.arange(n)[:, None], order[:, None, :]]
     plain, found = _label_plain(ls, ps, order, specs)
-    rest = np.flatnonzero(~plain)
-    if rest.size:
+    if not plain.all():
+        rest = np.flatnonzero(~plain)
         for whole, part in zip(
             found, _label_greedy(lam[rest], P[rest], order[rest], specs), strict=True
         ):
@@ -467,7 +467,8 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
         part += b[:, rows]
     if specs.inverse is not None:
         acc = acc[:, specs.inverse]
-    return np.swapaxes(acc / np.where(pair, 2, 1)[:, None, :], 1, 2)
+    # (a mean of two: × 0.5, exactly / 2)
+    return (acc * np.where(pair, 0.5, 1.0)[:, None, :]).transpose(0, 2, 1)
 
 
 def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Specs):
@@ -492,7 +493,7 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     ok[:, 1:n] &= (nl != pl) & (~first[:, :-1] | (nl == np.conj(pl)))
     ok[:, :n] &= np.isfinite(ls)
     plain = np.logical_and.reduce(ok, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
-    partners = np.zeros_like(ps)  # the partner's participation at a pair's position
+    partners = np.zeros(ps.shape)  # the partner's participation at a pair's position
     np.copyto(partners[:, :, :-1], ps[:, :, 1:], where=first[:, None, :-1])
     S = _scores(ps, partners, first, specs)
     if len(specs.capacity):
@@ -502,9 +503,11 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     start = ~second
     family = np.where(start & (top > 0.0), best, -1)
     # (lead, partner) at each position, and at position n (−1, −1): no group
-    groups = np.full((N, n + 1, 2), -1, dtype=order.dtype)
+    groups = np.empty((N, n + 1, 2), dtype=order.dtype)
+    groups[:, n:] = -1
     groups[:, :n, 0] = np.where(start, order, -1)
     groups[:, : n - 1, 1] = np.where(first[:, :-1], order[:, 1:], -1)
+    groups[:, n - 1, 1] = -1
     found = _plain_members(family, groups, top, specs)
     plain &= found[0]
     return plain, (groups[:, :n, 0], groups[:, :n, 1], family, *found[1:])
