@@ -66,3 +66,39 @@ def test_fd_check_agrees():
     diffs, worst = fd_check(sf.linearize(op))
     assert diffs == []
     assert worst < 1e-7
+
+
+def test_buffered_calls_give_the_functions_numbers_bit_for_bit():
+    """model.Buffered (the single point's calls through CasADi's FunctionBuffer): the same
+    numbers as a plain call, dense or sparse outputs, from several threads, after pickling;
+    and the trim's unrolled start is the step Function called again and again."""
+    import pickle
+    from concurrent.futures import ThreadPoolExecutor
+
+    from symflight.model import Buffered
+
+    model = sf.build_model(sf.load_deck(deck_path("a310.yaml")))
+    problem = model.trim_problem()
+    op = sf.trim(model, V=250, H=4000)
+    c, p = [250.0, 4000.0, 0.0], model.param_values
+    cases = [
+        (problem.newton, (np.array([0.05, 0.6, -0.02]), c, p)),
+        (model.jacobians, (op.x, op.u, p)),  # sparse outputs
+    ]
+    for fn, args in cases:
+        want = [np.asarray(v) for v in fn(*args)]
+        for fast in (Buffered(fn), pickle.loads(pickle.dumps(Buffered(fn)))):
+            with ThreadPoolExecutor(4) as pool:
+                runs = list(pool.map(lambda _, f=fast, a=args: f(*a), range(16)))
+            for got in runs:
+                for g, w in zip(got, want, strict=True):
+                    assert np.array_equal(g.reshape(w.shape), w)
+    lo, hi = model.bounds(problem.spec)
+    g, S, X, U = problem.fast_start(c, p, lo, hi)
+    z = np.clip(g, lo, hi)
+    for k in range(len(S)):
+        out, x, u = problem.fast_newton(z, c, p)
+        assert np.array_equal(out, S[k]) and np.array_equal(x, X[k]) and np.array_equal(u, U[k])
+        z = out[:-1]
+    with pytest.raises(ValueError, match="SX Function"):
+        Buffered(problem.newton.expand().wrap())
