@@ -272,3 +272,20 @@ def test_settling_times_name_their_envelope():
     assert math.exp(-0.5 * fig["settling_time_5pct"]) == pytest.approx(0.05, rel=1e-14)
     unstable = second_order([complex(0.1, 1.0), complex(0.1, -1.0)])
     assert unstable["settling_time_5pct"] is None and unstable["settling_time_2pct"] is None
+
+
+def test_mode_fields_in_the_order_modes_builds_them():
+    """modes() builds Mode objects positionally: name, eigenvalues, the FIGURES, stable,
+    oscillatory, participation, shape."""
+    import dataclasses
+
+    names = tuple(f.name for f in dataclasses.fields(sf.Mode))
+    assert names == (
+        "name",
+        "eigenvalues",
+        *modal.FIGURES,
+        "stable",
+        "oscillatory",
+        "participation",
+        "shape",
+    )

@@ -196,15 +196,17 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
     vec = vec / vec[np.abs(vec).argmax(axis=0), np.arange(len(first))]
     shapes = zip(modulus(vec).T.tolist(), np.arctan2(vec.imag, vec.real).T.tolist(), strict=True)
     roots = np.asarray(lam, dtype=complex).tolist()  # (eig gives a real array if it can)
+    # (positional: Mode's fields are name, eigenvalues, the FIGURES, stable, oscillatory,
+    # participation, shape; keywords would take twice as long)
     result = [
         Mode(
-            name=name,
-            eigenvalues=tuple(roots[i] for i in idx),
-            stable=stable[m],
-            oscillatory=oscillatory[m],
-            participation=dict(zip(names, part, strict=True)),
-            shape=dict(zip(names, zip(*shape, strict=True), strict=True)),
-            **dict(zip(FIGURES, value, strict=True)),
+            name,
+            tuple(roots[i] for i in idx),
+            *value,
+            stable[m],
+            oscillatory[m],
+            dict(zip(names, part, strict=True)),
+            dict(zip(names, zip(*shape, strict=True), strict=True)),
         )
         for m, ((name, idx), part, shape, value) in enumerate(
             zip(entries, P[:, first].T.tolist(), shapes, values, strict=True)
