@@ -7,6 +7,7 @@ and input names and units everywhere.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -166,15 +167,39 @@ def linearize(
     state_sel = select_names(states, model.state_names, spec.default_states, "states")
     input_sel = select_names(inputs, model.control_names, model.control_names, "inputs")
     A_full, B_full = model.fast_jacobians(op.x, op.u, model.param_values)
-    si = [model.state_names.index(n) for n in state_sel]
-    ui = [model.control_names.index(n) for n in input_sel]
-    rows = np.array(si)[:, None]  # (np.ix_'s index arrays, without its checks)
+    rows, si, ui, state_units, input_units = _selection(
+        model.state_names, model.control_names, model.state_units, model.control_units,
+        state_sel, input_sel,
+    )  # fmt: skip
     return LinearModel(
         A=A_full[rows, si],
         B=B_full[rows, ui],
         state_names=state_sel,
         input_names=input_sel,
-        state_units=tuple(model.state_units[i] for i in si),
-        input_units=tuple(model.control_units[i] for i in ui),
+        state_units=state_units,
+        input_units=input_units,
         operating_point=op,
+    )
+
+
+@functools.lru_cache(maxsize=256)
+def _selection(
+    states: tuple[str, ...],
+    controls: tuple[str, ...],
+    state_units: tuple[str, ...],
+    control_units: tuple[str, ...],
+    state_sel: tuple[str, ...],
+    input_sel: tuple[str, ...],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[str, ...], tuple[str, ...]]:
+    """Index arrays of a selection of states and inputs (rows as a column: np.ix_'s
+    arrays), and their units; found once per selection."""
+    si = [states.index(n) for n in state_sel]
+    ui = [controls.index(n) for n in input_sel]
+    arrays = np.array(si)[:, None], np.array(si), np.array(ui, dtype=np.intp)
+    for a in arrays:
+        a.flags.writeable = False  # (shared by the cache)
+    return (
+        *arrays,
+        tuple(state_units[i] for i in si),
+        tuple(control_units[i] for i in ui),
     )
