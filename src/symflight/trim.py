@@ -209,9 +209,10 @@ def trim(
     c = [cond[n] for n in problem.condition_names]
     lo, hi = model.bounds(problem.spec)
     newton = method == "auto" and solver_options is None
+    start = time.perf_counter()  # (the first Newton evaluations come with the estimate)
     z0, first = _initial_guess(model, problem, lo, hi, initial, c, newton)
     if newton:
-        op = _newton(model, problem, cond, z0, (lo, hi), first)
+        op = _newton(model, problem, cond, z0, (lo, hi), first, start)
         if op is not None:
             return op
     options = {**DEFAULT_SOLVER_OPTIONS, **(solver_options or {})}
@@ -254,13 +255,14 @@ def _newton(
     z0: np.ndarray,
     bounds: tuple[np.ndarray, np.ndarray],
     first: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    start: float | None = None,
 ) -> OperatingPoint | None:
     """The trim by Newton's method from ``z0``, or None if it does not converge inside.
 
     ``first``: the first evaluations (step, x, u by row) from ``z0``, made already
-    (:attr:`CompiledTrim.fast_start`); the step Function makes the others.
+    (:attr:`CompiledTrim.fast_start`, since ``start``); the step Function makes the others.
     """
-    start = time.perf_counter()
+    start = time.perf_counter() if start is None else start
     c = [cond[n] for n in problem.condition_names]
     p, step = model.param_values, problem.fast_newton
     sound = problem.sound
@@ -313,7 +315,8 @@ def _initial_guess(model, problem, lo, hi, initial, condition, newton=False):
         else:
             z, first = problem.fast_guess(condition, model.param_values)[0], None
         if np.isfinite(z).all():
-            return np.clip(z, lo, hi), first
+            # (np.clip, without its Python-level wrappers)
+            return np.minimum(np.maximum(z, lo), hi), first
     guess = {k.name: k.guess for k in problem.spec.unknowns}
     if isinstance(initial, OperatingPoint):
         guess.update(initial.states)
