@@ -54,7 +54,7 @@ class Buffered:
     def __reduce__(self) -> tuple[Any, ...]:
         return (Buffered, (self.fn,))
 
-    def _buffer(self) -> tuple[list[np.ndarray], list[np.ndarray], Any]:
+    def _buffer(self) -> tuple[list[np.ndarray], list[np.ndarray], Any, Any]:
         fn = self.fn
         buf, evaluate = fn.buffer()
         args = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
@@ -70,7 +70,9 @@ class Buffered:
     def __call__(self, *inputs: Any) -> list[np.ndarray]:
         """The outputs: a column vector as a 1-D array, a matrix 2-D (dense).
 
-        (An SX Function's evaluation cannot fail: NaN and inf propagate.)
+        Each input is assigned as numpy does (``buffer[:] = value``: a number fills the
+        whole input), so pass the Function's sizes.  (An SX Function's evaluation cannot
+        fail: NaN and inf propagate.)
         """
         state = getattr(self._local, "state", None)
         args, res, evaluate, _ = state if state is not None else self._buffer()
