@@ -295,7 +295,8 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
         timed = np.where(stable, _STABLE_FACTORS / slow, np.nan)
         return {
             "wn": wn,
-            "zeta": np.where(real2, -(re0 + re1) / (2.0 * wn), -re0 / wn),  # (−Re λ/|Re λ| = ∓1)
+            # −(λ₁ + λ₂)/(2ω_n) as −((λ₁ + λ₂)·½)/ω_n (the same rounding), else −Re λ/|Re λ|
+            "zeta": -np.where(real2, (re0 + re1) * 0.5, re0) / wn,
             "period": np.where(osc, 2.0 * math.pi / size_im, np.nan),
             **dict(zip(_STABLE_NAMES, timed, strict=True)),
             # (where the slowest root grows, the largest Re λ is > 0 too)
@@ -486,13 +487,16 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     cplx = np.abs(im) > IMAG_TOL * np.maximum(1.0, modulus(ls))
     first = cplx & (im > 0)
     second = cplx ^ first
-    # plain: finite; each pair at t, t + 1, exact conjugates; all roots distinct
-    pad = np.zeros((N, 1), dtype=bool)
-    ok = np.concatenate([second, pad], axis=1) == np.concatenate([pad, first], axis=1)
+    # plain: finite; each pair at t, t + 1, exact conjugates; all roots distinct.  Not
+    # plain where bad: a second root not right after a first (bad[t] = second[t] ^
+    # first[t − 1]), equal neighbours, a pair not exact conjugates, a non-finite root
+    bad = np.zeros((N, n + 1), dtype=bool)
+    bad[:, :n] = second
+    bad[:, 1:] ^= first
     pl, nl = ls[:, :-1], ls[:, 1:]
-    ok[:, 1:n] &= (nl != pl) & (~first[:, :-1] | (nl == np.conj(pl)))
-    ok[:, :n] &= np.isfinite(ls)
-    plain = np.logical_and.reduce(ok, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
+    bad[:, 1:n] |= (nl == pl) | (first[:, :-1] & (nl != np.conj(pl)))
+    bad[:, :n] |= ~np.isfinite(ls)
+    plain = ~np.logical_or.reduce(bad, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
     partners = np.zeros(ps.shape)  # the partner's participation at a pair's position
     np.copyto(partners[:, :, :-1], ps[:, :, 1:], where=first[:, None, :-1])
     S = _scores(ps, partners, first, specs)
