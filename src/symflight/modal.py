@@ -76,6 +76,9 @@ SETTLING = {
 }
 
 _LN2 = math.log(2.0)
+#: the figures that are factor/σ of a stable mode's slowest root σ, and their factors
+_STABLE_NAMES = (*SETTLING, "time_to_half")
+_STABLE_FACTORS = np.array([*SETTLING.values(), _LN2])[:, None]
 _TINY = np.finfo(float).tiny
 
 #: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
@@ -117,7 +120,7 @@ def eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
     lam, V = np.linalg.eig(A)
     W = np.linalg.inv(V)
-    P = np.abs(np.swapaxes(W, -1, -2) * V)
+    P = np.abs(W.swapaxes(-1, -2) * V)
     P = P / np.maximum(np.add.reduce(P, axis=-2, keepdims=True), _TINY)
     return lam, V, P
 
@@ -288,12 +291,14 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
         slow = -np.where(two & (np.abs(re1) < size0), re1, re0)
         top = np.where(two, np.maximum(re0, re1), re0)
         stable = has & (top < 0)
+        # the settling times and the time to half at once: factor/σ, one row each
+        timed = np.where(stable, _STABLE_FACTORS / slow, np.nan)
         return {
             "wn": wn,
-            "zeta": np.where(real2, -(re0 + re1) / (2.0 * wn), -re0 / wn),  # (−Re λ/|Re λ| = ∓1)
+            # −(λ₁ + λ₂)/(2ω_n) as −((λ₁ + λ₂)·½)/ω_n (the same rounding), else −Re λ/|Re λ|
+            "zeta": -np.where(real2, (re0 + re1) * 0.5, re0) / wn,
             "period": np.where(osc, 2.0 * math.pi / size_im, np.nan),
-            **{key: np.where(stable, factor / slow, np.nan) for key, factor in SETTLING.items()},
-            "time_to_half": np.where(stable, _LN2 / slow, np.nan),
+            **dict(zip(_STABLE_NAMES, timed, strict=True)),
             # (where the slowest root grows, the largest Re λ is > 0 too)
             "time_to_double": np.where(has & (top > 0), _LN2 / top, np.nan),
             "stable": stable,
@@ -354,6 +359,7 @@ class _Specs(NamedTuple):
     takes: np.ndarray | None  # (2, F): may a family take a real root (row 0), a pair (row 1)
     slots: tuple[tuple[int, np.ndarray], ...]  # per j: (families with a j-th state, those states)
     inverse: np.ndarray | None  # back from that family order to the given one (None: same)
+    single: np.ndarray  # (F,) bool: capacity 1 (a pair does not fit)
 
 
 def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
@@ -392,10 +398,11 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     takes = None
     if any(k != "any" for k in kinds):
         takes = np.array([[k != "oscillatory" for k in kinds], [k != "real" for k in kinds]])
-    for a in (capacity, index, inverse, takes, *(rows for _, rows in slots)):
+    single = capacity < 2
+    for a in (capacity, index, inverse, takes, single, *(rows for _, rows in slots)):
         if a is not None:
             a.flags.writeable = False  # (shared by the cache)
-    return _Specs(capacity, index, takes, tuple(slots), inverse)
+    return _Specs(capacity, index, takes, tuple(slots), inverse, single)
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
@@ -445,8 +452,8 @@ def label(
     ls = lam[rows, order]
     ps = P[rows[:, :, None], np.arange(n)[:, None], order[:, None, :]]
     plain, found = _label_plain(ls, ps, order, specs)
-    rest = np.flatnonzero(~plain)
-    if rest.size:
+    if not plain.all():
+        rest = np.flatnonzero(~plain)
         for whole, part in zip(
             found, _label_greedy(lam[rest], P[rest], order[rest], specs), strict=True
         ):
@@ -470,7 +477,8 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
         part += b[:, rows]
     if specs.inverse is not None:
         acc = acc[:, specs.inverse]
-    S = np.swapaxes(acc / np.where(pair, 2, 1)[:, None, :], 1, 2)
+    # (a mean of two: × 0.5, exactly / 2)
+    S = (acc * np.where(pair, 0.5, 1.0)[:, None, :]).transpose(0, 2, 1)
     if specs.takes is not None:  # a family of real roots scores 0 for a pair, and so on
         S = S * specs.takes[pair.astype(np.intp)]
     return S
@@ -491,14 +499,17 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     cplx = np.abs(im) > IMAG_TOL * np.maximum(1.0, modulus(ls))
     first = cplx & (im > 0)
     second = cplx ^ first
-    # plain: finite; each pair at t, t + 1, exact conjugates; all roots distinct
-    pad = np.zeros((N, 1), dtype=bool)
-    ok = np.concatenate([second, pad], axis=1) == np.concatenate([pad, first], axis=1)
+    # plain: finite; each pair at t, t + 1, exact conjugates; all roots distinct.  Not
+    # plain where bad: a second root not right after a first (bad[t] = second[t] ^
+    # first[t − 1]), equal neighbours, a pair not exact conjugates, a non-finite root
+    bad = np.zeros((N, n + 1), dtype=bool)
+    bad[:, :n] = second
+    bad[:, 1:] ^= first
     pl, nl = ls[:, :-1], ls[:, 1:]
-    ok[:, 1:n] &= (nl != pl) & (~first[:, :-1] | (nl == np.conj(pl)))
-    ok[:, :n] &= np.isfinite(ls)
-    plain = np.logical_and.reduce(ok, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
-    partners = np.zeros_like(ps)  # the partner's participation at a pair's position
+    bad[:, 1:n] |= (nl == pl) | (first[:, :-1] & (nl != np.conj(pl)))
+    bad[:, :n] |= ~np.isfinite(ls)
+    plain = ~np.logical_or.reduce(bad, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
+    partners = np.zeros(ps.shape)  # the partner's participation at a pair's position
     np.copyto(partners[:, :, :-1], ps[:, :, 1:], where=first[:, None, :-1])
     S = _scores(ps, partners, first, specs)
     if len(specs.capacity):
@@ -507,32 +518,34 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
         best, top = np.zeros((N, n), int), np.zeros((N, n))
     start = ~second
     family = np.where(start & (top > 0.0), best, -1)
-    groups = np.full((N, n, 2), -1, dtype=order.dtype)  # (lead, partner) at each position
-    groups[:, :, 0] = np.where(start, order, -1)
-    groups[:, :-1, 1] = np.where(first[:, :-1], order[:, 1:], -1)
+    # (lead, partner) at each position, and at position n (−1, −1): no group
+    groups = np.empty((N, n + 1, 2), dtype=order.dtype)
+    groups[:, n:] = -1
+    groups[:, :n, 0] = np.where(start, order, -1)
+    groups[:, : n - 1, 1] = np.where(first[:, :-1], order[:, 1:], -1)
+    groups[:, n - 1, 1] = -1
     found = _plain_members(family, groups, top, specs)
     plain &= found[0]
-    return plain, (groups[:, :, 0], groups[:, :, 1], family, *found[1:])
+    return plain, (groups[:, :n, 0], groups[:, :n, 1], family, *found[1:])
 
 
 def _plain_members(family: np.ndarray, groups: np.ndarray, top: np.ndarray, specs: _Specs):
     """Each family's group on plain points: (ok, roots, count, head, score).
 
-    ``groups`` ``(N, n, 2)`` holds the (lead, partner) roots of the group at each
-    position.  ``ok`` is False where a family got more than one group, or one beyond
-    its capacity.
+    ``groups`` ``(N, n + 1, 2)`` holds the (lead, partner) roots of the group at each
+    position, and (−1, −1) at position n.  ``ok`` is False where a family got more than
+    one group, or a pair with room for one root.
     """
     member = family[:, None, :] == specs.index  # (N, F, n)
     k = np.add.reduce(member, axis=2)
-    t = member.argmax(axis=2)
     has = k == 1
-    rows = np.arange(len(family))[:, None]
-    roots = groups[rows, t]  # (N, F, 2)
-    size = 1 + (roots[:, :, 1] >= 0)
-    ok = np.logical_and.reduce(k <= (size <= specs.capacity), axis=1)  # none, or one that fits
-    roots = np.where(has[:, :, None], roots, -1)
-    count = size * has
+    t = member.argmax(axis=2)
     head = np.where(has, t, -1)
+    rows = np.arange(len(family))[:, None]
+    roots = groups[rows, head]  # (N, F, 2); (−1, −1) where none
+    paired = roots[:, :, 1] >= 0
+    ok = ~np.logical_or.reduce((k > 1) | (paired & specs.single), axis=1)
+    count = np.add.reduce(roots >= 0, axis=2)
     score = np.where(has, top[rows, t], np.nan)
     return ok, roots, count, head, score
 

@@ -207,26 +207,32 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
     first = [idx[0] for _, idx in entries]
     count = np.array([len(idx) for _, idx in entries])
     figures = mode_figures(lam[first], lam[[idx[-1] for _, idx in entries]], count)
-    figures = {k: v.tolist() for k, v in figures.items()}  # (Python floats and bools)
+    stable, oscillatory = figures["stable"].tolist(), figures["oscillatory"].tolist()
+    # each mode's figures as Python floats, None where NaN (a figure does not apply)
+    values = zip(
+        *([None if v != v else v for v in figures[k].tolist()] for k in FIGURES), strict=True
+    )
     # shapes: each mode's first eigenvector, normalised to its largest component
     vec = V[:, first]
     vec = vec / vec[np.abs(vec).argmax(axis=0), np.arange(len(first))]
     shapes = zip(modulus(vec).T.tolist(), np.arctan2(vec.imag, vec.real).T.tolist(), strict=True)
     roots = np.asarray(lam, dtype=complex).tolist()  # (eig gives a real array if it can)
     by_name = {f.name: f for f in families}
+    # (positional: Mode's fields are name, eigenvalues, the FIGURES, stable, oscillatory,
+    # participation, shape, ratios; keywords would take twice as long)
     result = [
         Mode(
-            name=name,
-            eigenvalues=tuple(roots[i] for i in idx),
-            stable=figures["stable"][m],
-            oscillatory=figures["oscillatory"][m],
-            participation=dict(zip(names, part, strict=True)),
-            shape=dict(zip(names, zip(*shape, strict=True), strict=True)),
-            ratios=_ratios(lin.A, lam[first[m]], names, by_name.get(name)),
-            **{key: _optional(figures[key][m]) for key in FIGURES},
+            name,
+            tuple(roots[i] for i in idx),
+            *value,
+            stable[m],
+            oscillatory[m],
+            dict(zip(names, part, strict=True)),
+            dict(zip(names, zip(*shape, strict=True), strict=True)),
+            _ratios(lin.A, lam[first[m]], names, by_name.get(name)),
         )
-        for m, ((name, idx), part, shape) in enumerate(
-            zip(entries, P[:, first].T.tolist(), shapes, strict=True)
+        for m, ((name, idx), part, shape, value) in enumerate(
+            zip(entries, P[:, first].T.tolist(), shapes, values, strict=True)
         )
     ]
     result.sort(key=lambda m: -max(abs(e) for e in m.eigenvalues))
