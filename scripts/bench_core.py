@@ -19,6 +19,7 @@ Run: ``python scripts/bench_core.py [--repeat 200]``.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import subprocess
@@ -178,6 +179,21 @@ def cold(cmd: list[str], repeat: int) -> float:
     return statistics.median(times)
 
 
+def six_dof_ms(repeat: int) -> tuple[float, float]:
+    """Median ms of trim + linearize (12 states) + modes of the 6-DOF model: level, 30° bank."""
+    import symflight as sf
+
+    model = sf.build_model(sf.load_deck(DECK), "six_dof")
+
+    def level():
+        return sf.modes(sf.linearize(sf.trim(model, V=250, H=4000)))
+
+    def turn():
+        return sf.modes(sf.linearize(sf.trim(model, V=250, H=4000, phi=math.radians(30))))
+
+    return tuple(median_ms([level, turn], repeat))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=200)
@@ -213,15 +229,20 @@ def main() -> None:
     c_bare = cold([sys.executable, __file__, "--bare-casadi-once"], args.cold_repeat)
     c_help = cold([*exe, "--help"], args.cold_repeat)
 
+    t_six = six_dof_ms(args.repeat)
     print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}")
-    print(f"{'':42}{'symflight':>12}{'fsolve + FD':>14}{'ratio':>9}")
+    print(f"{'':42}{'symflight':>12}{'baseline':>14}{'ratio':>9}   (symflight / baseline)")
     print(
         f"{'in-process trim+linearize+modes (median)':42}{t_ours:>10.2f}ms{t_base:>12.2f}ms"
-        f"{t_base / t_ours:>8.2f}x   target <= 5 ms"
+        f"{t_ours / t_base:>8.2f}x   fsolve + FD; target <= 1.0x"
+    )
+    print(
+        f"{'… the 6-DOF model, level and in a turn':42}{t_six[0]:>10.2f}ms{t_six[1]:>12.2f}ms"
+        f"{'':>9}   (both symflight) target <= 5 ms"
     )
     print(
         f"{'cold shell, whole command (median)':42}{c_ours:>11.2f}s{c_base:>13.2f}s"
-        f"{c_base / c_ours:>8.2f}x   target <= 1.5 s"
+        f"{c_ours / c_base:>8.2f}x   fsolve + FD script; target <= 1.5 s"
     )
     print(
         f"{'cold, bare CasADi script doing the same':42}{c_ours:>11.2f}s{c_bare:>13.2f}s"
