@@ -347,6 +347,50 @@ def clean_deck_case(draw: st.DrawFn) -> Case:
     return Case(command, argv + draw(st.sampled_from(extra)))
 
 
+#: 6-DOF conditions: sensible first, then junk (two of one group, out of range, no unit)
+_LATERAL = {
+    "turn_rate": ["3deg/s", "0.05", "-2deg/s", "90deg/s", "nan", "3 kg"],
+    "phi": ["30deg", "-20deg", "0", "89.9deg", "95deg", "1.6", "abc"],
+    "n": ["1.5", "2", "1", "0.5", "1e9", "-2"],
+    "beta": ["2deg", "-3deg", "0", "40deg", "91deg", "nan"],
+    "pitch_rate": ["2deg/s", "-1deg/s", "1e6", "inf"],
+    "Mach": ["0.7", "0.3", "3", "0", "-1"],
+    "EAS": ["200kt", "150", "0", "1e5"],
+    "CAS": ["210kt", "100", "700kt", "-1"],
+}
+
+
+@st.composite
+def six_dof_case(draw: st.DrawFn) -> Case:
+    """A 6-DOF command line: turns, sideslips, pull-ups, Mach/EAS/CAS, sensible or not."""
+    name = draw(st.sampled_from(sorted(DECKS)))
+    speeds, heights = _ENVELOPE[name]
+    command = draw(st.sampled_from(_COMMANDS))
+    model = draw(st.sampled_from(["six_dof"] * 6 + ["longitudinal", "sixdof", ""]))
+    argv = [command, str(DECKS[name]), "--model", model, "-c", f"H={heights[0]}"]
+    if draw(st.integers(0, 6)):
+        argv += ["-c", f"V={speeds[len(speeds) // 2]}"]
+    for key in draw(st.lists(st.sampled_from(sorted(_LATERAL)), max_size=2, unique=True)):
+        values = _LATERAL[key]
+        value = values[0] if draw(st.integers(0, 2)) else draw(st.sampled_from(values))
+        argv += ["-c", f"{key}={value}"]
+    if command in ("trim", "linearize") and draw(st.booleans()):
+        argv.append("--json")
+    extra = {
+        "check": [["--fd"]],
+        "linearize": [[], ["--states", "lateral"], ["--states", "beta,p,r,phi"], ["--states", "?"]],
+        "report": [["--out", "{dir}/r", "--format", "json"]],
+        "simulate": [
+            ["--out", "{dir}/s", "--duration", "20", "--pulse", "aileron=2deg,1s"],
+            ["--out", "{dir}/s", "--duration", "20", "--step", "rudder=1deg", "--states", "all"],
+            ["--out", "{dir}/s", "--duration", "20", "--pulse", "aileron=2deg"],
+            ["--out", "{dir}/s", "--duration", "5", "--pulse", "rudder=1deg,9s"],
+            ["--out", "{dir}/s", "--duration", "20", "--perturb", "beta=1deg"],
+        ],
+    }.get(command, [[]])
+    return Case(command, argv + draw(st.sampled_from(extra)))
+
+
 @st.composite
 def deck_case(draw: st.DrawFn) -> Case:
     """``trim`` / ``linearize`` / ``report`` / ``simulate`` / ``check --fd`` of a deck, valid
@@ -475,7 +519,15 @@ def argv_case(draw: st.DrawFn) -> Case:
 
 def cases() -> st.SearchStrategy[Case]:
     """Every kind of case, in proportion."""
-    return st.one_of(deck_case(), deck_case(), deck_case(), study_case(), check_case(), argv_case())
+    return st.one_of(
+        deck_case(),
+        deck_case(),
+        deck_case(),
+        six_dof_case(),
+        study_case(),
+        check_case(),
+        argv_case(),
+    )
 
 
 # ----------------------------------------------------------------------------- running
