@@ -4,12 +4,15 @@ atomic chunk files, resume, the results table, the summary and the plots.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import multiprocessing
 import os
+import queue
 import re
 import sys
+import threading
 import time
 from collections import Counter, defaultdict
 from collections.abc import Callable
@@ -23,7 +26,14 @@ import numpy as np
 from ..errors import StudyError
 from .compute import STATUS_OK, Context, compute_points, context
 from .schema import Plan
-from .storage import Store, atomic_write, cannot_write, lock_folder, release_inherited_locks
+from .storage import (
+    Results,
+    Store,
+    atomic_write,
+    cannot_write,
+    lock_folder,
+    release_inherited_locks,
+)
 
 __all__ = ["run_study", "Summary", "default_out"]
 
@@ -138,29 +148,37 @@ class Summary:
     shown: dict[str, float] = field(default_factory=dict, repr=False)
 
     def consume(self, t: Any) -> None:
-        status = t.column("status").to_pylist()
-        method = t.column("method").to_pylist()
-        reason = t.column("reason").to_pylist()
+        """Count the rows of the Arrow table ``t`` (a chunk of the results, in order)."""
+        status = t.column("status").to_numpy(zero_copy_only=False)
+        ok = status == STATUS_OK
+        self.points += len(status)
+        self.converged += int(np.count_nonzero(ok))
+        self.failed += len(status) - int(np.count_nonzero(ok))
+        self.methods.update(t.column("method").to_numpy(zero_copy_only=False)[ok].tolist())
+        bad = np.flatnonzero(~ok)
+        if bad.size:
+            self._failures(t, bad)
+
+    def _failures(self, t: Any, rows: np.ndarray) -> None:
+        """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed."""
+        reason = t.column("reason").to_numpy(zero_copy_only=False)[rows].tolist()
         needs = {
-            c.removeprefix("needs."): t.column(c).to_pylist()
+            c.removeprefix("needs."): t.column(c).to_numpy(zero_copy_only=False)[rows].tolist()
             for c in t.column_names
             if c.startswith("needs.")
         }
-        self.points += len(status)
-        for i, (s, m, r) in enumerate(zip(status, method, reason, strict=True)):
-            if s == STATUS_OK:
-                self.converged += 1
-                self.methods[m] += 1
-            else:
-                self.failed += 1
-                group, named = reason_group(r or "")
-                self.reasons[group] = self.reasons.get(group, 0) + 1
-                for name in named:  # the values needed: the needs.* columns, as the reason shows
-                    value = (
-                        needs[name][i] * self.shown.get(name, 1.0) if name in needs else named[name]
-                    )
-                    lo_hi = self.needed.setdefault(group, {}).setdefault(name, [value, value])
-                    lo_hi[0], lo_hi[1] = min(lo_hi[0], value), max(lo_hi[1], value)
+        for i, r in enumerate(reason):
+            group, named = reason_group(r or "")
+            self.reasons[group] = self.reasons.get(group, 0) + 1
+            for name in named:  # the values needed: the needs.* columns, as the reason shows
+                value = needs[name][i] * self.shown.get(name, 1.0) if name in needs else named[name]
+                lo_hi = self.needed.setdefault(group, {}).setdefault(name, [value, value])
+                lo_hi[0], lo_hi[1] = min(lo_hi[0], value), max(lo_hi[1], value)
+
+    def forget_results(self) -> None:
+        """Drop the counts of the rows consumed (a run that did not finish reports none)."""
+        self.points = self.converged = self.failed = 0
+        self.methods, self.reasons, self.needed = Counter(), {}, {}
 
     def text(self) -> str:
         lines = [f"study {self.name}: {self.aircraft}, {self.points} points"]
@@ -226,6 +244,9 @@ def _g(v: float) -> str:
 # --------------------------------------------------------------------------- workers
 #: with the default --workers, fewer points than this are computed in this process
 _PARALLEL_FROM = 20_000
+
+#: chunks submitted per local worker process at a time
+IN_FLIGHT = 2
 
 _FORKED: list[Plan] = []  # the plan of this run, inherited by forked workers
 
@@ -309,9 +330,16 @@ def _run_local(
     _FORKED[:] = [plan]
     sent = None if _fork() else plan
     pool = _pool(workers)
+    queued = iter(todo)
     try:
-        pending = {pool.submit(_local_chunk, sent, k): k for k in todo}
-        while pending:
+        pending: dict[Any, int] = {}
+        while True:
+            # at most IN_FLIGHT chunks per worker submitted: the finished ones' columns wait
+            # in this process only until written, so memory stays bounded by the chunk size
+            for k in itertools.islice(queued, IN_FLIGHT * workers - len(pending)):
+                pending[pool.submit(_local_chunk, sent, k)] = k
+            if not pending:
+                break
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
             for fut in finished:
                 deliver(pending.pop(fut), fut, done, errors)
@@ -427,13 +455,18 @@ def _run(plan: Plan, out: Path, started: float, opts: _Options) -> Summary:
         },
     )
     summary.columns = len(ctx.units)
+    collect = _PlotData(plan) if opts.plots and plan.plots else None
+    consumers: list[Callable[[Any], None]] = [summary.consume]
+    if collect is not None:
+        consumers.append(collect)
+    paths = None
     if not complete:
-        _compute(plan, ctx, store, summary, opts)
+        paths = _compute(plan, ctx, store, summary, opts, consumers)
     summary.time = time.perf_counter() - started
-    if summary.missing_chunks:
+    if paths is None and not complete:
         _write_summary(store, summary)
         return summary
-    _finish(plan, store, summary, ctx.units, complete=complete, plots=opts.plots)
+    _finish(plan, store, summary, ctx.units, paths=paths, collect=collect, consumers=consumers)
     summary.time = time.perf_counter() - started
     _write_summary(store, summary)
     return summary
@@ -472,9 +505,18 @@ def _open_store(plan: Plan, out: Path, units: dict[str, str], resume: bool) -> t
     return store, complete
 
 
-def _compute(plan: Plan, ctx: Context, store: Store, summary: Summary, opts: _Options) -> None:
-    """Compute the chunks not yet done into ``store`` (with progress on ``opts.stream``);
-    how many points, where, in how long, and the failed chunks go to ``summary``."""
+def _compute(
+    plan: Plan,
+    ctx: Context,
+    store: Store,
+    summary: Summary,
+    opts: _Options,
+    consumers: list[Callable[[Any], None]],
+) -> list[Path] | None:
+    """Compute the chunks not yet done into ``store`` (with progress on ``opts.stream``),
+    writing the results table as they finish (through ``consumers``); returns its paths,
+    or None if chunks failed (then the chunk files stay for ``--resume``).  How many
+    points, where, in how long, and the failed chunks go to ``summary``."""
     resume, stream = opts.resume, opts.stream
     store.write_manifest(complete=False)
     done = store.done_chunks(plan) if resume else set()
@@ -486,17 +528,20 @@ def _compute(plan: Plan, ctx: Context, store: Store, summary: Summary, opts: _Op
             file=stream,
             flush=True,
         )
+    results = Results(store, plan, plan.table, consumers, done)
     bar = Progress(plan.n_points, done_points, stream, opts.progress)
 
-    def finished(k: int, cols: dict[str, np.ndarray]) -> None:
-        rows = store.write_chunk(k, cols)
+    def written(rows: int) -> None:  # (in the writer's thread, once the chunk is in its file)
         summary.computed += rows
         bar.update(rows)
         summary.compute_time = bar.elapsed  # the progress lines' clock: the same points/s
 
+    sink = ChunkWriter(store, results, written)
     try:
-        errors = _dispatch(plan, ctx, todo, finished, summary, opts)
+        errors = _dispatch(plan, ctx, todo, sink.put, summary, opts)
+        sink.close()  # every chunk handed over is in its file (and the table) now
     except KeyboardInterrupt:
+        sink.stop()
         bar.close()
         print(
             f"study: interrupted; the finished chunks are kept in {store.out}, "
@@ -504,12 +549,74 @@ def _compute(plan: Plan, ctx: Context, store: Store, summary: Summary, opts: _Op
             file=stream,
             flush=True,
         )
+        results.abort()
+        raise
+    except BaseException:
+        sink.stop()
+        results.abort()
         raise
     bar.close()
     summary.errors = errors
-    summary.missing_chunks = (
-        sorted(set(range(plan.n_chunks)) - store.done_chunks(plan)) if errors else []
-    )
+    if not errors:
+        return results.close()
+    results.abort()
+    summary.forget_results()
+    summary.missing_chunks = sorted(set(range(plan.n_chunks)) - store.done_chunks(plan))
+    return None
+
+
+class ChunkWriter:
+    """Writes finished chunks — their files, then the results table (:class:`Results`) — in
+    a thread of its own, so that writing overlaps computing (the main process of a
+    parallel run does nothing else).  At most :attr:`DEPTH` chunks wait to be written:
+    memory stays bounded by the chunk size.  The thread starts with the first chunk (after
+    the worker processes have been forked); ``written(rows)`` is called there as each chunk
+    is in its file.  An error of the writing (a full disk …) is raised in the caller's
+    thread by the next :meth:`put` or by :meth:`close`.
+    """
+
+    DEPTH = 2
+
+    def __init__(self, store: Store, results: Results, written: Callable[[int], None]) -> None:
+        self.store, self.results, self.written = store, results, written
+        self.queue: queue.Queue[tuple[int, dict[str, np.ndarray]] | None] = queue.Queue(self.DEPTH)
+        self.error: BaseException | None = None
+        self.thread: threading.Thread | None = None
+
+    def put(self, k: int, cols: dict[str, np.ndarray]) -> None:
+        """Hand over chunk ``k`` (waits while :attr:`DEPTH` chunks are waiting)."""
+        self._raise()
+        if self.thread is None:
+            self.thread = threading.Thread(target=self._work, name="symflight-writer")
+            self.thread.daemon = True
+            self.thread.start()
+        self.queue.put((k, cols))
+
+    def _work(self) -> None:
+        while (item := self.queue.get()) is not None:
+            if self.error is None:  # after an error the rest is only drained
+                try:
+                    table = self.store.write_chunk(*item)
+                    self.written(table.num_rows)
+                    self.results.add(item[0], table)
+                except BaseException as exc:  # noqa: BLE001 - raised in the caller's thread
+                    self.error = exc
+
+    def stop(self) -> None:
+        """Wait until the chunks handed over are written (errors stay in :attr:`error`)."""
+        if self.thread is not None:
+            self.queue.put(None)
+            self.thread.join()
+            self.thread = None
+
+    def close(self) -> None:
+        """:meth:`stop`, then raise the writing's error, if any."""
+        self.stop()
+        self._raise()
+
+    def _raise(self) -> None:
+        if self.error is not None:
+            raise self.error
 
 
 def _dispatch(
@@ -551,33 +658,27 @@ def _finish(
     summary: Summary,
     units: dict[str, str],
     *,
-    complete: bool,
-    plots: bool,
+    paths: list[Path] | None,
+    collect: _PlotData | None,
+    consumers: list[Callable[[Any], None]],
 ) -> None:
-    """Stream the finished results through ``summary`` (and the plots' data): assemble the
-    table from the chunks, or read a ``complete`` one; then draw the plots and mark the
-    store complete."""
-    collect = _PlotData(plan) if plots and plan.plots else None
-    consumers: list[Callable[[Any], None]] = [summary.consume]
-    if collect is not None:
-        consumers.append(collect)
-    if complete:
+    """The results table is written (``paths``) or, if None, was complete already: then
+    stream it through ``consumers`` (the summary and the plots' data).  Draw the plots and
+    mark the store complete."""
+    if paths is None:
         needs = [f"needs.{name}" for name in plan.unknowns]
         columns = ["status", "method", "reason", *needs] + (collect.columns if collect else [])
         for t in store.iter_results(plan.table, list(dict.fromkeys(columns))):
             for c in consumers:
                 c(t)
         paths = store.result_paths(plan.table)
-    else:
-        paths = store.assemble(plan, plan.table, consumers)
     summary.table = [str(p) for p in paths]
     if collect is not None:
         from .plots import make_plots
 
         summary.plots = [str(p) for p in make_plots(plan, collect.data(), units, store.out)]
     store.write_manifest(complete=True, plots=[os.path.basename(p) for p in summary.plots])
-    if not complete:
-        store.remove_chunks()
+    store.remove_chunks()
 
 
 def _write_summary(store: Store, summary: Summary) -> None:

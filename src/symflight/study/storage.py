@@ -3,8 +3,13 @@
 Every file is written to a temporary name in the same folder, flushed to disk
 (``fsync``) and moved into place with ``os.replace``: a file under its final name
 is always complete.  A chunk file holds the rows of one chunk of points (Arrow IPC);
-the results table (Parquet and/or CSV) is assembled from them, streaming, so memory
-stays at one chunk.
+the results table (Parquet and/or CSV) is written from them in chunk order while the
+run goes on (:class:`Results`), so memory stays at a few chunks.
+
+Chunk files are not fsync'ed: they only serve ``--resume``, which reads every one back
+and recomputes any that is unreadable or holds the wrong points, so a chunk lost in an
+operating-system crash costs its time, never a wrong row.  The manifest, the results
+table and the summary are fsync'ed.
 """
 
 from __future__ import annotations
@@ -46,21 +51,24 @@ def arrow() -> Any:
 
 
 @contextlib.contextmanager
-def atomic_write(path: Path, mode: str = "wb") -> Iterator[Any]:
-    """Write ``path`` through a temporary file, fsync and ``os.replace``."""
+def atomic_write(path: Path, mode: str = "wb", *, sync: bool = True) -> Iterator[Any]:
+    """Write ``path`` through a temporary file, fsync (unless not ``sync``) and
+    ``os.replace``: under its final name the file is always whole."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         with open(tmp, mode) as stream:
             yield stream
-            stream.flush()
-            os.fsync(stream.fileno())
+            if sync:
+                stream.flush()
+                os.fsync(stream.fileno())
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
-    _sync_dir(path.parent)
+    if sync:
+        _sync_dir(path.parent)
 
 
 def _sync_dir(folder: Path) -> None:
@@ -174,6 +182,16 @@ def _holder(path: Path) -> str:
     return f"process {pid}" if pid.isdigit() else "another process"
 
 
+def parquet_writer(stream: Any, schema: Any) -> Any:
+    """A Parquet writer of the results table: dictionary encoding only for the text columns
+    (status, method, reason, case names).  Tried on the float columns, as by default, it
+    is abandoned for almost all of them and costs about two thirds of the writing time
+    (43 -> 14 ms per 10 000 rows of the A310 study); the values written are the same."""
+    pa = arrow()
+    text = [f.name for f in schema if f.type == pa.string()]
+    return pa.parquet.ParquetWriter(stream, schema, use_dictionary=text)
+
+
 def _kind(name: str, unit: str) -> str:
     if name in ("point", "sample"):
         return "int"
@@ -259,14 +277,15 @@ class Store:
                 arrays.append(pa.array(v, type=f.type))
         return pa.Table.from_arrays(arrays, schema=schema)
 
-    def write_chunk(self, k: int, cols: dict[str, np.ndarray]) -> int:
+    def write_chunk(self, k: int, cols: dict[str, np.ndarray]) -> Any:
+        """Write chunk ``k``'s file; returns its Arrow table."""
         pa = arrow()
         self.chunks.mkdir(parents=True, exist_ok=True)
         table = self.table(cols)
-        with atomic_write(self.chunk_path(k)) as stream:
+        with atomic_write(self.chunk_path(k), sync=False) as stream:
             with pa.ipc.new_file(stream, table.schema) as writer:
                 writer.write_table(table)
-        return table.num_rows
+        return table
 
     def read_chunk(self, k: int) -> Any:
         pa = arrow()
@@ -339,51 +358,12 @@ class Store:
         return [self.out / f"results.{k}" for k in kinds]
 
     def assemble(self, plan: Any, table: str, consumers: list[Any]) -> list[Path]:
-        """Stream the chunks, in order, into the results table(s); feed ``consumers``."""
-        pa = arrow()
-        paths = self.result_paths(table)
-        writers, streams, tmps = [], [], []
+        """Stream the chunk files, in order, into the results table(s); feed ``consumers``."""
+        results = Results(self, plan, table, consumers, set(range(plan.n_chunks)))
         try:
-            schema = None
-            for k in range(plan.n_chunks):
-                t = self.read_chunk(k)
-                if schema is None:
-                    schema = t.schema
-                    for path in paths:
-                        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-                        stream = open(tmp, "wb")  # noqa: SIM115 - closed in finally
-                        streams.append(stream)
-                        tmps.append((tmp, path))
-                        if path.suffix == ".parquet":
-                            writers.append(pa.parquet.ParquetWriter(stream, schema))
-                        else:
-                            opts = pa.csv.WriteOptions(
-                                quoting_style="needed", quoting_header="none"
-                            )
-                            writers.append(pa.csv.CSVWriter(stream, schema, write_options=opts))
-                if not t.schema.equals(schema):
-                    t = t.cast(schema)
-                for w in writers:
-                    w.write_table(t)
-                for c in consumers:
-                    c(t)
-            for w in writers:
-                w.close()
-            for stream in streams:
-                stream.flush()
-                os.fsync(stream.fileno())
-                stream.close()
-            for tmp, path in tmps:
-                os.replace(tmp, path)
-            _sync_dir(self.out)
+            return results.close()
         finally:
-            for stream in streams:
-                if not stream.closed:
-                    stream.close()
-            for tmp, _ in tmps:
-                with contextlib.suppress(OSError):
-                    tmp.unlink()
-        return paths
+            results.abort()
 
     def iter_results(self, table: str, columns: list[str]) -> Iterator[Any]:
         """Batches of the finished results table (for a study that is already complete)."""
@@ -398,3 +378,94 @@ class Store:
             reader = pa.csv.open_csv(path, convert_options=opts)
             for batch in reader:
                 yield pa.Table.from_batches([batch])
+
+
+class Results:
+    """The results table(s) of a run, written in chunk order as the chunks finish.
+
+    :meth:`add` takes a finished chunk (its table, whose file is written); a chunk that
+    comes before its turn is left in its file and read back when its turn comes, so
+    memory holds one chunk.  Each table goes to ``consumers`` (the summary, the plots'
+    data) in the same order.  The files are written under temporary names; :meth:`close`
+    syncs them and moves them into place once every chunk is in, :meth:`abort` removes
+    them (the chunk files stay, for ``--resume``).
+    """
+
+    def __init__(
+        self, store: Store, plan: Any, table: str, consumers: list[Any], done: set[int]
+    ) -> None:
+        self.store, self.n = store, plan.n_chunks
+        self.paths = store.result_paths(table)
+        self.consumers = consumers
+        self.next = 0
+        self.waiting = set(done)  # chunk files not yet written to the table
+        self.schema: Any = None
+        self.writers: list[Any] = []
+        self.streams: list[Any] = []
+        self.tmps: list[tuple[Path, Path]] = []
+        self._drain()
+
+    def add(self, k: int, table: Any) -> None:
+        """Chunk ``k`` is finished: ``table`` is its Arrow table, also in its file."""
+        if k != self.next:
+            self.waiting.add(k)
+            return
+        self._write(table)
+        self._drain()
+
+    def _drain(self) -> None:
+        while self.next in self.waiting:
+            self.waiting.discard(self.next)
+            self._write(self.store.read_chunk(self.next))
+
+    def _open(self, schema: Any) -> None:
+        pa = arrow()
+        self.schema = schema
+        for path in self.paths:
+            tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+            stream = open(tmp, "wb")  # noqa: SIM115 - closed in close() or abort()
+            self.streams.append(stream)
+            self.tmps.append((tmp, path))
+            if path.suffix == ".parquet":
+                self.writers.append(parquet_writer(stream, schema))
+            else:
+                opts = pa.csv.WriteOptions(quoting_style="needed", quoting_header="none")
+                self.writers.append(pa.csv.CSVWriter(stream, schema, write_options=opts))
+
+    def _write(self, t: Any) -> None:
+        if self.schema is None:
+            self._open(t.schema)
+        elif not t.schema.equals(self.schema):
+            t = t.cast(self.schema)
+        for w in self.writers:
+            w.write_table(t)
+        for c in self.consumers:
+            c(t)
+        self.next += 1
+
+    def close(self) -> list[Path]:
+        """Finish the table(s) (every chunk must be in) and move them into place."""
+        self._drain()
+        if self.next != self.n:  # pragma: no cover - the runner only closes complete runs
+            raise RuntimeError(f"results: {self.n - self.next} chunks missing")
+        for w in self.writers:
+            w.close()
+        for stream in self.streams:
+            stream.flush()
+            os.fsync(stream.fileno())
+            stream.close()
+        for tmp, path in self.tmps:
+            os.replace(tmp, path)
+        self.tmps = []
+        _sync_dir(self.store.out)
+        return self.paths
+
+    def abort(self) -> None:
+        """Remove the unfinished table(s) (nothing if :meth:`close` moved them into place)."""
+        for stream in self.streams:
+            if not stream.closed:
+                stream.close()
+        for tmp, _ in self.tmps:
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+        self.tmps = []
