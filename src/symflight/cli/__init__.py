@@ -10,6 +10,7 @@ it too ends with one line (``symflight: internal error: …``) and exit status 2
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -17,7 +18,7 @@ from ..errors import SymflightError, TrimError, one_line
 from . import check_cmd, linearize_cmd, trim_cmd
 from .quiet import quiet
 
-__all__ = ["main", "build_parser", "COMMANDS"]
+__all__ = ["main", "console", "build_parser", "COMMANDS"]
 
 #: command modules; each has ``register(subparsers)`` setting ``func`` on its parser
 COMMANDS = [trim_cmd, linearize_cmd, check_cmd]
@@ -103,3 +104,22 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 2
+
+
+def console() -> None:
+    """The ``symflight`` program (and ``python -m symflight``): :func:`main`, then the
+    process ends with its exit status.
+
+    After a study that returned (:data:`symflight.cli.study_cmd.ENDED`: its files closed,
+    synced and renamed, its folder lock released, its worker processes and Dask client
+    gone) the process ends with ``os._exit`` once stdout and stderr are flushed: the
+    interpreter's teardown of the CasADi, numpy and pyarrow objects (about 0.1 s of a
+    10 000-point study's 0.5 s) does nothing a study needs.
+    """
+    status = main()
+    study = sys.modules.get(f"{__name__}.study_cmd")
+    if study is not None and getattr(study, "ENDED", False):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    raise SystemExit(status)

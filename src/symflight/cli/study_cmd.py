@@ -7,6 +7,10 @@ import sys
 
 from ..errors import UsageError
 
+#: set when a study has returned with every file written and closed: the ``symflight``
+#: program may then end the process at once (:func:`symflight.cli.console`)
+ENDED = False
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser(
@@ -73,4 +77,6 @@ def run(args: argparse.Namespace) -> int:
         stream=sys.stderr,
     )
     print(summary.text())
+    global ENDED
+    ENDED = True
     return 1 if summary.missing_chunks else 0
