@@ -230,3 +230,65 @@ def test_dask_worker_killed_mid_study_costs_only_its_chunks(tmp_path):
     remote = pq.read_table(out / "results.parquet")
     assert remote.num_rows == 123 and sorted(remote.column("point").to_pylist()) == list(range(123))
     assert local.equals(remote)
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def _dask(*args: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+
+
+def test_dask_scheduler_restarted_mid_study_costs_only_the_lost_chunks(tmp_path):
+    """The Dask scheduler killed (SIGKILL) in the middle of a study and started again at the
+    same address, with new workers: the client reconnects, the chunks not yet delivered
+    run again, and the table has every point exactly once (equal to a local run)."""
+    pytest.importorskip("distributed")
+    import threading
+
+    body = SMALL.replace("table: both", "table: parquet").replace("chunk: 30", "chunk: 1")
+    path = write_study(tmp_path, body)
+    assert main(["study", str(path), "--out", str(tmp_path / "local"), "--workers", "1"]) == 0
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    scheduler_args = ("distributed.cli.dask_scheduler", "--host", "127.0.0.1")
+    scheduler_args += ("--port", str(port), "--no-dashboard")
+    worker_args = ("distributed.cli.dask_worker", address, "--nworkers", "2")
+    worker_args += ("--nthreads", "1", "--no-dashboard")
+    procs = [_dask(*scheduler_args)]
+    procs.append(_dask(*worker_args))
+    out = tmp_path / "dask"
+    result: dict[str, int] = {}
+    try:
+        from distributed import Client
+
+        with Client(address, timeout="30s") as client:
+            client.wait_for_workers(2, timeout=60)
+        argv = ["study", str(path), "--out", str(out), "--scheduler", address]
+        runner = threading.Thread(target=lambda: result.setdefault("code", main(argv)))
+        runner.start()
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and len(list(out.glob("chunks/*.arrow"))) < 5:
+            time.sleep(0.005)
+        procs[0].kill()
+        procs[0].wait()
+        written_before = len(list(out.glob("chunks/*.arrow")))
+        procs.append(_dask(*scheduler_args))
+        procs.append(_dask(*worker_args))
+        runner.join(180)
+    finally:
+        for proc in procs:
+            proc.kill()
+            proc.wait()
+    assert result.get("code") == 0 and 5 <= written_before < 123
+    local = pq.read_table(tmp_path / "local" / "results.parquet")
+    remote = pq.read_table(out / "results.parquet")
+    assert remote.num_rows == 123 and sorted(remote.column("point").to_pylist()) == list(range(123))
+    assert local.equals(remote)

@@ -462,6 +462,10 @@ class Results:
 
     def abort(self) -> None:
         """Remove the unfinished table(s) (nothing if :meth:`close` moved them into place)."""
+        if self.tmps:
+            for w in self.writers:  # (closed now: a writer closed later writes to a closed file)
+                with contextlib.suppress(Exception):
+                    w.close()
         for stream in self.streams:
             if not stream.closed:
                 stream.close()
