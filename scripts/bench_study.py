@@ -22,10 +22,18 @@ One run prints:
   one Parquet file) at 10 000 and 100 000 points (target: the study within 1.5×);
 * with ``--million``: a 1 000 000-point study as a whole process, its time and the
   peak memory of its process tree (target: < 2 GB);
+* with ``--scaling`` (only this): whole ``symflight study`` processes (trim, modes, Levels;
+  default workers; chunks of 10 000 points streamed to the table) at 10⁴, 10⁵, 10⁶ and, with
+  ``--ten-million``, 10⁷ points: seconds, µs per point and its ratio to the 10⁴ run's,
+  peak resident memory of the process tree and its ratio to the 10⁴ run's (linear cost:
+  µs/point flat; memory bounded by the chunk size: peak flat), each beside the bare floor
+  of the same size (up to 10⁶; it holds the whole grid in memory); at 10⁶ also one worker
+  against the default (the parallel speed-up);
 * the core count.
 
 Run: ``python scripts/bench_study.py [--repeat 3] [--million] [--in-process]``
-(``--in-process``: only the in-process figures).
+(``--in-process``: only the in-process figures), or
+``python scripts/bench_study.py --scaling [--ten-million]``.
 """
 
 from __future__ import annotations
@@ -311,10 +319,53 @@ def peak_memory(cmd: list[str], cwd: Path) -> tuple[float, float]:
     peak = 0
     while proc.poll() is None:
         peak = max(peak, tree_rss(proc.pid))
-        time.sleep(0.05)
+        time.sleep(0.02)
     if proc.returncode:
         raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode})")
     return time.perf_counter() - t, peak / 2**20
+
+
+#: --scaling: grid sizes (V × H points) and whether the floor runs beside (it holds the
+#: whole grid in memory, so not at 10⁷)
+SCALING = ((100, 100, True), (100, 1000, True), (1000, 1000, True))
+TEN_MILLION = (1000, 10000, False)
+
+
+def scaling(tmp: Path, ten_million: bool) -> None:
+    """Whole study processes from 10⁴ points up: cost per point and peak memory, each
+    beside the 10⁴ run's and the bare floor's of the same size."""
+    sizes = SCALING + ((TEN_MILLION,) if ten_million else ())
+    study = symflight_cmd() + ["study"]
+    warm = write_study(tmp, 100, 100, TARGET)
+    subprocess.run([*study, str(warm), "--out", str(tmp / "warm")], check=True, capture_output=True)
+    print("scaling: whole processes, trim + modes + Levels, chunks of 10 000 points streamed")
+    print("  points      study s   µs/pt (vs 1e4)  peak MB (vs 1e4)   floor s  MB    ratio")
+    base: tuple[float, float] | None = None
+    for nv, nh, with_floor in sizes:
+        n = nv * nh
+        path = write_study(tmp, nv, nh, TARGET)
+        t, mb = peak_memory([*study, str(path), "--out", str(tmp / f"scale{n}")], ROOT)
+        per = t / n
+        base = base or (per, mb)
+        line = (
+            f"  {n:>10,}  {t:8.2f}  {1e6 * per:6.2f} ({per / base[0]:4.2f}x)"
+            f"  {mb:7.0f} ({mb / base[1]:4.2f}x)"
+        )
+        if with_floor:
+            floor = [sys.executable, __file__, "--floor-once", str(nv), str(nh)]
+            tf, mbf = peak_memory([*floor, str(tmp / "floor.parquet")], ROOT)
+            line += f"   {tf:7.2f} {mbf:5.0f}   {t / tf:4.2f}x"
+        print(line, flush=True)
+        if n == 1_000_000:
+            out = str(tmp / "scale-one")
+            t1, mb1 = peak_memory([*study, str(path), "--out", out, "--workers", "1"], ROOT)
+            print(
+                f"  {n:>10,}  {t1:8.2f}  with --workers 1 ({mb1:.0f} MB): the default "
+                f"({os.cpu_count()} cores) is {t1 / t:4.2f}x faster",
+                flush=True,
+            )
+        for old in tmp.glob("scale*"):
+            subprocess.run(["rm", "-rf", str(old)], check=False)
 
 
 # ------------------------------------------------------------------ main
@@ -323,6 +374,12 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3, help="best of N for each timing")
     ap.add_argument("--million", action="store_true", help="also run 1e6 points (about 1 min)")
     ap.add_argument("--in-process", action="store_true", help="only the in-process figures")
+    ap.add_argument(
+        "--scaling", action="store_true", help="only the scaling figures: 1e4, 1e5, 1e6 points"
+    )
+    ap.add_argument(
+        "--ten-million", action="store_true", help="--scaling up to 1e7 points (a few minutes)"
+    )
     ap.add_argument("--plain-loop", metavar="OUT", help=argparse.SUPPRESS)
     ap.add_argument("--floor-once", nargs=3, metavar=("NV", "NH", "OUT"), help=argparse.SUPPRESS)
     ap.add_argument("--warm", action="store_true", help=argparse.SUPPRESS)
@@ -347,6 +404,9 @@ def main() -> None:
         os.environ["SYMFLIGHT_CACHE_DIR"] = str(tmp / "cache")
         if args.in_process:
             in_process(tmp, args.repeat)
+            return
+        if args.scaling or args.ten_million:
+            scaling(tmp, args.ten_million)
             return
         study = write_study(tmp, NV, NH)
         out_np = tmp / "plain.npy"
@@ -406,9 +466,12 @@ def main() -> None:
             t_big, mb = peak_memory(
                 symflight_cmd() + ["study", str(big), "--out", str(tmp / "big")], ROOT
             )
+            floor = [sys.executable, __file__, "--floor-once", "1000", "1000"]
+            t_floor, mb_floor = peak_memory([*floor, str(tmp / "floor.parquet")], ROOT)
             print(
                 f"1 000 000 points: {t_big:.1f} s, peak memory of the process tree "
-                f"{mb:.0f} MB (target < 2048 MB)"
+                f"{mb:.0f} MB (target < 2048 MB); bare floor {t_floor:.1f} s, {mb_floor:.0f} MB:"
+                f" ratio {t_big / t_floor:4.2f}x"
             )
 
 
