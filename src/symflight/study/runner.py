@@ -248,13 +248,24 @@ _PARALLEL_FROM = 20_000
 #: chunks submitted per local worker process at a time
 IN_FLIGHT = 2
 
-_FORKED: list[Plan] = []  # the plan of this run, inherited by forked workers
+_FORKED: list[Any] = []  # the plan and store of this run, inherited by forked workers
 
 
-def _local_chunk(plan: Plan | None, k: int) -> tuple[int, dict[str, np.ndarray]]:
-    plan = plan if plan is not None else _FORKED[0]
+def _local_chunk(
+    plan: Plan | None, store: Store | None, k: int
+) -> tuple[int, dict[str, np.ndarray] | None]:
+    """In a local worker process: compute chunk ``k`` and write its file; returns ``(k,
+    None)``, or ``(k, columns)`` if the file could not be written (the main process then
+    writes it, and reports the error as it does for its own chunks)."""
+    if plan is None or store is None:
+        plan, store = _FORKED
     start, stop = plan.chunk_range(k)
-    return k, compute_points(context(plan), start, stop)
+    cols = compute_points(context(plan), start, stop)
+    try:
+        store.write_chunk(k, cols)
+    except OSError:
+        return k, cols
+    return k, None
 
 
 def _fork() -> bool:
@@ -303,9 +314,7 @@ def die_with_parent(parent: int) -> None:
 _PR_SET_PDEATHSIG = 1
 
 
-def deliver(
-    k: int, future: Any, done: Callable[[int, dict[str, np.ndarray]], None], errors: list[str]
-) -> None:
+def deliver(k: int, future: Any, done: Callable[[int, Any], None], errors: list[str]) -> None:
     """Hand chunk ``k``'s finished future to ``done``; a failed chunk goes to ``errors``
     (``concurrent.futures`` and Dask futures alike) and the others go on."""
     try:
@@ -317,8 +326,15 @@ def deliver(
 
 
 def _run_local(
-    plan: Plan, todo: list[int], workers: int, done: Callable[[int, dict[str, np.ndarray]], None]
+    plan: Plan,
+    store: Store,
+    todo: list[int],
+    workers: int,
+    done: Callable[[int, dict[str, np.ndarray] | None], None],
 ) -> list[str]:
+    """Compute chunks ``todo`` here (one worker) or in ``workers`` processes, which write
+    the chunk files themselves (``done(k, None)``: chunk ``k`` is in its file) in parallel,
+    rather than sending their columns here to be written."""
     errors: list[str] = []
     if workers <= 1 or len(todo) <= 1:
         ctx = context(plan)
@@ -327,8 +343,8 @@ def _run_local(
             done(k, compute_points(ctx, start, stop))
         return errors
     context(plan)  # built once here; forked workers inherit it (and the plan)
-    _FORKED[:] = [plan]
-    sent = None if _fork() else plan
+    _FORKED[:] = [plan, store]
+    sent = (None, None) if _fork() else (plan, store)
     pool = _pool(workers)
     queued = iter(todo)
     try:
@@ -337,7 +353,7 @@ def _run_local(
             # at most IN_FLIGHT chunks per worker submitted: the finished ones' columns wait
             # in this process only until written, so memory stays bounded by the chunk size
             for k in itertools.islice(queued, IN_FLIGHT * workers - len(pending)):
-                pending[pool.submit(_local_chunk, sent, k)] = k
+                pending[pool.submit(_local_chunk, *sent, k)] = k
             if not pending:
                 break
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
@@ -518,7 +534,7 @@ def _compute(
     or None if chunks failed (then the chunk files stay for ``--resume``).  How many
     points, where, in how long, and the failed chunks go to ``summary``."""
     resume, stream = opts.resume, opts.stream
-    store.write_manifest(complete=False)
+    store.write_manifest(complete=False, sync=False)  # (lost in a crash: nothing to resume)
     done = store.done_chunks(plan) if resume else set()
     todo = [k for k in range(plan.n_chunks) if k not in done]
     done_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in done)
@@ -538,7 +554,7 @@ def _compute(
 
     sink = ChunkWriter(store, results, written)
     try:
-        errors = _dispatch(plan, ctx, todo, sink.put, summary, opts)
+        errors = _dispatch(plan, ctx, store, todo, sink.put, summary, opts)
         sink.close()  # every chunk handed over is in its file (and the table) now
     except KeyboardInterrupt:
         sink.stop()
@@ -579,12 +595,15 @@ class ChunkWriter:
 
     def __init__(self, store: Store, results: Results, written: Callable[[int], None]) -> None:
         self.store, self.results, self.written = store, results, written
-        self.queue: queue.Queue[tuple[int, dict[str, np.ndarray]] | None] = queue.Queue(self.DEPTH)
+        self.queue: queue.Queue[tuple[int, dict[str, np.ndarray] | None] | None] = queue.Queue(
+            self.DEPTH
+        )
         self.error: BaseException | None = None
         self.thread: threading.Thread | None = None
 
-    def put(self, k: int, cols: dict[str, np.ndarray]) -> None:
-        """Hand over chunk ``k`` (waits while :attr:`DEPTH` chunks are waiting)."""
+    def put(self, k: int, cols: dict[str, np.ndarray] | None) -> None:
+        """Hand over chunk ``k``: its columns, or None if a worker wrote its file (waits
+        while :attr:`DEPTH` chunks are waiting)."""
         self._raise()
         if self.thread is None:
             self.thread = threading.Thread(target=self._work, name="symflight-writer")
@@ -595,10 +614,15 @@ class ChunkWriter:
     def _work(self) -> None:
         while (item := self.queue.get()) is not None:
             if self.error is None:  # after an error the rest is only drained
+                k, cols = item
                 try:
-                    table = self.store.write_chunk(*item)
+                    table = (
+                        self.store.read_chunk(k)
+                        if cols is None
+                        else self.store.write_chunk(k, cols)
+                    )
                     self.written(table.num_rows)
-                    self.results.add(item[0], table)
+                    self.results.add(k, table)
                 except BaseException as exc:  # noqa: BLE001 - raised in the caller's thread
                     self.error = exc
 
@@ -622,8 +646,9 @@ class ChunkWriter:
 def _dispatch(
     plan: Plan,
     ctx: Context,
+    store: Store,
     todo: list[int],
-    finished: Callable[[int, dict[str, np.ndarray]], None],
+    finished: Callable[[int, dict[str, np.ndarray] | None], None],
     summary: Summary,
     opts: _Options,
 ) -> list[str]:
@@ -649,7 +674,7 @@ def _dispatch(
             f"{plan.chunk} points (a smaller 'chunk' gives more)"
         )
     summary.evaluation = ctx.solver.evaluation
-    return _run_local(plan, todo, used, finished)
+    return _run_local(plan, store, todo, used, finished)
 
 
 def _finish(
@@ -682,10 +707,12 @@ def _finish(
 
 
 def _write_summary(store: Store, summary: Summary) -> None:
+    """summary.json and summary.txt, whole under their names but not fsync'ed: lost in a
+    crash, they are written again by ``--resume`` (from the table, or from the chunks)."""
     store.out.mkdir(parents=True, exist_ok=True)
-    with atomic_write(store.out / "summary.json", "w") as f:
+    with atomic_write(store.out / "summary.json", "w", sync=False) as f:
         json.dump(summary.to_dict(), f, indent=1)
-    with atomic_write(store.out / "summary.txt", "w") as f:
+    with atomic_write(store.out / "summary.txt", "w", sync=False) as f:
         f.write(summary.text() + "\n")
 
 

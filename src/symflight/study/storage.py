@@ -9,7 +9,8 @@ run goes on (:class:`Results`), so memory stays at a few chunks.
 Chunk files are not fsync'ed: they only serve ``--resume``, which reads every one back
 and recomputes any that is unreadable or holds the wrong points, so a chunk lost in an
 operating-system crash costs its time, never a wrong row.  The manifest, the results
-table and the summary are fsync'ed.
+table and the manifest that marks the run complete are fsync'ed; the manifest of a run
+that has begun and the summary are not (lost, they are written again by ``--resume``).
 """
 
 from __future__ import annotations
@@ -225,10 +226,11 @@ class Store:
         except (OSError, ValueError):
             return None
 
-    def write_manifest(self, **extra: Any) -> None:
+    def write_manifest(self, *, sync: bool = True, **extra: Any) -> None:
+        """Write the manifest (``sync``: to disk, as the one that marks the run complete)."""
         self.out.mkdir(parents=True, exist_ok=True)
         doc = {**self.meta, "columns": self.units, **extra}
-        with atomic_write(self.out / self.MANIFEST, "w") as stream:
+        with atomic_write(self.out / self.MANIFEST, "w", sync=sync) as stream:
             json.dump(doc, stream, indent=1)
 
     # ------------------------------------------------------------------ chunks
