@@ -7,7 +7,6 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import multiprocessing
 import os
 import queue
 import re
@@ -16,10 +15,9 @@ import threading
 import time
 from collections import Counter, defaultdict
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, NamedTuple, TextIO
+from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
 
 import numpy as np
 
@@ -34,6 +32,9 @@ from .storage import (
     lock_folder,
     release_inherited_locks,
 )
+
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
 
 __all__ = ["run_study", "Summary", "default_out"]
 
@@ -273,6 +274,9 @@ def _fork() -> bool:
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
+    import multiprocessing  # (only parallel runs need these: not imported at start-up)
+    from concurrent.futures import ProcessPoolExecutor
+
     method = "fork" if _fork() else "spawn"
     return ProcessPoolExecutor(
         max_workers=workers,
@@ -342,6 +346,8 @@ def _run_local(
             start, stop = plan.chunk_range(k)
             done(k, compute_points(ctx, start, stop))
         return errors
+    from concurrent import futures
+
     context(plan)  # built once here; forked workers inherit it (and the plan)
     _FORKED[:] = [plan, store]
     sent = (None, None) if _fork() else (plan, store)
@@ -356,7 +362,7 @@ def _run_local(
                 pending[pool.submit(_local_chunk, *sent, k)] = k
             if not pending:
                 break
-            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            finished, _ = futures.wait(pending, return_when=futures.FIRST_COMPLETED)
             for fut in finished:
                 deliver(pending.pop(fut), fut, done, errors)
     except BaseException:
