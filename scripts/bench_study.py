@@ -24,9 +24,10 @@ One run prints:
   peak memory of its process tree (target: < 2 GB);
 * with ``--scaling`` (only this): whole ``symflight study`` processes (trim, modes, Levels;
   default workers; chunks of 10 000 points streamed to the table) at 10⁴, 10⁵, 10⁶ and, with
-  ``--ten-million``, 10⁷ points: seconds, µs per point and its ratio to the 10⁴ run's,
-  peak resident memory of the process tree and its ratio to the 10⁴ run's (linear cost:
-  µs/point flat; memory bounded by the chunk size: peak flat), each beside the bare floor
+  ``--ten-million``, 10⁷ points: seconds, µs per point, the marginal µs per point added
+  since the size before and its ratio to the step before's (linear cost: flat), peak
+  resident memory of the process tree and its ratio to the 10⁴ run's (bounded by the chunk
+  size: flat once the worker processes run, from 10⁵ points), each beside the bare floor
   of the same size (up to 10⁶; it holds the whole grid in memory); at 10⁶ also one worker
   against the default (the parallel speed-up);
 * the core count.
@@ -339,22 +340,35 @@ def scaling(tmp: Path, ten_million: bool) -> None:
     warm = write_study(tmp, 100, 100, TARGET)
     subprocess.run([*study, str(warm), "--out", str(tmp / "warm")], check=True, capture_output=True)
     print("scaling: whole processes, trim + modes + Levels, chunks of 10 000 points streamed")
-    print("  points      study s   µs/pt (vs 1e4)  peak MB (vs 1e4)   floor s  MB    ratio")
+    print(
+        "  (marginal: µs per point added since the size before, and its ratio to the step "
+        "before's; linear cost keeps it flat)"
+    )
+    print("      points  study s  µs/pt  marginal (ratio)  peak MB (vs 1e4)   floor s    MB  ratio")
     base: tuple[float, float] | None = None
+    last: tuple[int, float, float] | None = None  # points, seconds, marginal µs/point
     for nv, nh, with_floor in sizes:
         n = nv * nh
         path = write_study(tmp, nv, nh, TARGET)
         t, mb = peak_memory([*study, str(path), "--out", str(tmp / f"scale{n}")], ROOT)
         per = t / n
         base = base or (per, mb)
+        marginal, vs = "", ""
+        if last is not None:
+            m = 1e6 * (t - last[1]) / (n - last[0])
+            marginal = f"{m:6.2f}"
+            vs = f"({m / last[2]:4.2f}x)" if last[2] else ""
+            last = (n, t, m)
+        else:
+            last = (n, t, 0.0)
         line = (
-            f"  {n:>10,}  {t:8.2f}  {1e6 * per:6.2f} ({per / base[0]:4.2f}x)"
+            f"  {n:>10,}  {t:7.2f}  {1e6 * per:5.2f}  {marginal:>8} {vs:>8}"
             f"  {mb:7.0f} ({mb / base[1]:4.2f}x)"
         )
         if with_floor:
             floor = [sys.executable, __file__, "--floor-once", str(nv), str(nh)]
             tf, mbf = peak_memory([*floor, str(tmp / "floor.parquet")], ROOT)
-            line += f"   {tf:7.2f} {mbf:5.0f}   {t / tf:4.2f}x"
+            line += f"   {tf:7.2f} {mbf:5.0f}  {t / tf:4.2f}x"
         print(line, flush=True)
         if n == 1_000_000:
             out = str(tmp / "scale-one")
