@@ -301,6 +301,14 @@ def in_process(tmp: Path, repeat: int) -> None:
 
 def peak_memory(cmd: list[str], cwd: Path) -> tuple[float, float]:
     """Wall time and the peak resident memory (MB) of a process and its children."""
+    t, mb, _ = peak_memory_cpu(cmd, cwd)
+    return t, mb
+
+
+def peak_memory_cpu(cmd: list[str], cwd: Path) -> tuple[float, float, float]:
+    """Wall time, peak resident memory (MB) and CPU time (user + system, s) of a process
+    and its children (the CPU time shows linear cost even on a machine shared with others,
+    where the wall time depends on how much of the cores the run gets)."""
 
     def tree_rss(pid: int) -> int:
         total, todo = 0, [pid]
@@ -318,12 +326,16 @@ def peak_memory(cmd: list[str], cwd: Path) -> tuple[float, float]:
     t = time.perf_counter()
     proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     peak = 0
-    while proc.poll() is None:
+    while True:
+        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+        if pid:
+            break
         peak = max(peak, tree_rss(proc.pid))
         time.sleep(0.02)
+    proc.returncode = os.waitstatus_to_exitcode(status)
     if proc.returncode:
         raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode})")
-    return time.perf_counter() - t, peak / 2**20
+    return time.perf_counter() - t, peak / 2**20, usage.ru_utime + usage.ru_stime
 
 
 #: --scaling: grid sizes (V × H points) and whether the floor runs beside (it holds the
@@ -344,15 +356,18 @@ def scaling(tmp: Path, ten_million: bool) -> None:
         "  (marginal: µs per point added since the size before, and its ratio to the step "
         "before's; linear cost keeps it flat)"
     )
-    print("      points  study s  µs/pt  marginal (ratio)  peak MB (vs 1e4)   floor s    MB  ratio")
+    print(
+        "      points  study s  µs/pt  marginal (ratio)  peak MB (vs 1e4)  CPU µs/pt (vs 1e4)"
+        "   floor s    MB  ratio"
+    )
     base: tuple[float, float] | None = None
     last: tuple[int, float, float] | None = None  # points, seconds, marginal µs/point
     for nv, nh, with_floor in sizes:
         n = nv * nh
         path = write_study(tmp, nv, nh, TARGET)
-        t, mb = peak_memory([*study, str(path), "--out", str(tmp / f"scale{n}")], ROOT)
+        t, mb, cpu = peak_memory_cpu([*study, str(path), "--out", str(tmp / f"scale{n}")], ROOT)
         per = t / n
-        base = base or (per, mb)
+        base = base or (cpu / n, mb)
         marginal, vs = "", ""
         if last is not None:
             m = 1e6 * (t - last[1]) / (n - last[0])
@@ -363,7 +378,7 @@ def scaling(tmp: Path, ten_million: bool) -> None:
             last = (n, t, 0.0)
         line = (
             f"  {n:>10,}  {t:7.2f}  {1e6 * per:5.2f}  {marginal:>8} {vs:>8}"
-            f"  {mb:7.0f} ({mb / base[1]:4.2f}x)"
+            f"  {mb:7.0f} ({mb / base[1]:4.2f}x)  {1e6 * cpu / n:9.2f} ({cpu / n / base[0]:4.2f}x)"
         )
         if with_floor:
             floor = [sys.executable, __file__, "--floor-once", str(nv), str(nh)]
