@@ -4,26 +4,37 @@ atomic chunk files, resume, the results table, the summary and the plots.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
-import multiprocessing
 import os
+import queue
 import re
 import sys
+import threading
 import time
 from collections import Counter, defaultdict
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, NamedTuple, TextIO
+from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
 
 import numpy as np
 
 from ..errors import StudyError
 from .compute import STATUS_OK, Context, compute_points, context
 from .schema import Plan
-from .storage import Store, atomic_write, cannot_write, lock_folder, release_inherited_locks
+from .storage import (
+    Results,
+    Store,
+    atomic_write,
+    cannot_write,
+    lock_folder,
+    release_inherited_locks,
+)
+
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
 
 __all__ = ["run_study", "Summary", "default_out"]
 
@@ -138,29 +149,37 @@ class Summary:
     shown: dict[str, float] = field(default_factory=dict, repr=False)
 
     def consume(self, t: Any) -> None:
-        status = t.column("status").to_pylist()
-        method = t.column("method").to_pylist()
-        reason = t.column("reason").to_pylist()
+        """Count the rows of the Arrow table ``t`` (a chunk of the results, in order)."""
+        status = t.column("status").to_numpy(zero_copy_only=False)
+        ok = status == STATUS_OK
+        self.points += len(status)
+        self.converged += int(np.count_nonzero(ok))
+        self.failed += len(status) - int(np.count_nonzero(ok))
+        self.methods.update(t.column("method").to_numpy(zero_copy_only=False)[ok].tolist())
+        bad = np.flatnonzero(~ok)
+        if bad.size:
+            self._failures(t, bad)
+
+    def _failures(self, t: Any, rows: np.ndarray) -> None:
+        """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed."""
+        reason = t.column("reason").to_numpy(zero_copy_only=False)[rows].tolist()
         needs = {
-            c.removeprefix("needs."): t.column(c).to_pylist()
+            c.removeprefix("needs."): t.column(c).to_numpy(zero_copy_only=False)[rows].tolist()
             for c in t.column_names
             if c.startswith("needs.")
         }
-        self.points += len(status)
-        for i, (s, m, r) in enumerate(zip(status, method, reason, strict=True)):
-            if s == STATUS_OK:
-                self.converged += 1
-                self.methods[m] += 1
-            else:
-                self.failed += 1
-                group, named = reason_group(r or "")
-                self.reasons[group] = self.reasons.get(group, 0) + 1
-                for name in named:  # the values needed: the needs.* columns, as the reason shows
-                    value = (
-                        needs[name][i] * self.shown.get(name, 1.0) if name in needs else named[name]
-                    )
-                    lo_hi = self.needed.setdefault(group, {}).setdefault(name, [value, value])
-                    lo_hi[0], lo_hi[1] = min(lo_hi[0], value), max(lo_hi[1], value)
+        for i, r in enumerate(reason):
+            group, named = reason_group(r or "")
+            self.reasons[group] = self.reasons.get(group, 0) + 1
+            for name in named:  # the values needed: the needs.* columns, as the reason shows
+                value = needs[name][i] * self.shown.get(name, 1.0) if name in needs else named[name]
+                lo_hi = self.needed.setdefault(group, {}).setdefault(name, [value, value])
+                lo_hi[0], lo_hi[1] = min(lo_hi[0], value), max(lo_hi[1], value)
+
+    def forget_results(self) -> None:
+        """Drop the counts of the rows consumed (a run that did not finish reports none)."""
+        self.points = self.converged = self.failed = 0
+        self.methods, self.reasons, self.needed = Counter(), {}, {}
 
     def text(self) -> str:
         lines = [f"study {self.name}: {self.aircraft}, {self.points} points"]
@@ -227,13 +246,27 @@ def _g(v: float) -> str:
 #: with the default --workers, fewer points than this are computed in this process
 _PARALLEL_FROM = 20_000
 
-_FORKED: list[Plan] = []  # the plan of this run, inherited by forked workers
+#: chunks submitted per local worker process at a time
+IN_FLIGHT = 2
+
+_FORKED: list[Any] = []  # the plan and store of this run, inherited by forked workers
 
 
-def _local_chunk(plan: Plan | None, k: int) -> tuple[int, dict[str, np.ndarray]]:
-    plan = plan if plan is not None else _FORKED[0]
+def _local_chunk(
+    plan: Plan | None, store: Store | None, k: int
+) -> tuple[int, dict[str, np.ndarray] | None]:
+    """In a local worker process: compute chunk ``k`` and write its file; returns ``(k,
+    None)``, or ``(k, columns)`` if the file could not be written (the main process then
+    writes it, and reports the error as it does for its own chunks)."""
+    if plan is None or store is None:
+        plan, store = _FORKED
     start, stop = plan.chunk_range(k)
-    return k, compute_points(context(plan), start, stop)
+    cols = compute_points(context(plan), start, stop)
+    try:
+        store.write_chunk(k, cols)
+    except OSError:
+        return k, cols
+    return k, None
 
 
 def _fork() -> bool:
@@ -241,6 +274,9 @@ def _fork() -> bool:
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
+    import multiprocessing  # (only parallel runs need these: not imported at start-up)
+    from concurrent.futures import ProcessPoolExecutor
+
     method = "fork" if _fork() else "spawn"
     return ProcessPoolExecutor(
         max_workers=workers,
@@ -282,9 +318,7 @@ def die_with_parent(parent: int) -> None:
 _PR_SET_PDEATHSIG = 1
 
 
-def deliver(
-    k: int, future: Any, done: Callable[[int, dict[str, np.ndarray]], None], errors: list[str]
-) -> None:
+def deliver(k: int, future: Any, done: Callable[[int, Any], None], errors: list[str]) -> None:
     """Hand chunk ``k``'s finished future to ``done``; a failed chunk goes to ``errors``
     (``concurrent.futures`` and Dask futures alike) and the others go on."""
     try:
@@ -296,8 +330,15 @@ def deliver(
 
 
 def _run_local(
-    plan: Plan, todo: list[int], workers: int, done: Callable[[int, dict[str, np.ndarray]], None]
+    plan: Plan,
+    store: Store,
+    todo: list[int],
+    workers: int,
+    done: Callable[[int, dict[str, np.ndarray] | None], None],
 ) -> list[str]:
+    """Compute chunks ``todo`` here (one worker) or in ``workers`` processes, which write
+    the chunk files themselves (``done(k, None)``: chunk ``k`` is in its file) in parallel,
+    rather than sending their columns here to be written."""
     errors: list[str] = []
     if workers <= 1 or len(todo) <= 1:
         ctx = context(plan)
@@ -305,14 +346,23 @@ def _run_local(
             start, stop = plan.chunk_range(k)
             done(k, compute_points(ctx, start, stop))
         return errors
+    from concurrent import futures
+
     context(plan)  # built once here; forked workers inherit it (and the plan)
-    _FORKED[:] = [plan]
-    sent = None if _fork() else plan
+    _FORKED[:] = [plan, store]
+    sent = (None, None) if _fork() else (plan, store)
     pool = _pool(workers)
+    queued = iter(todo)
     try:
-        pending = {pool.submit(_local_chunk, sent, k): k for k in todo}
-        while pending:
-            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+        pending: dict[Any, int] = {}
+        while True:
+            # at most IN_FLIGHT chunks per worker submitted: the finished ones' columns wait
+            # in this process only until written, so memory stays bounded by the chunk size
+            for k in itertools.islice(queued, IN_FLIGHT * workers - len(pending)):
+                pending[pool.submit(_local_chunk, *sent, k)] = k
+            if not pending:
+                break
+            finished, _ = futures.wait(pending, return_when=futures.FIRST_COMPLETED)
             for fut in finished:
                 deliver(pending.pop(fut), fut, done, errors)
     except BaseException:
@@ -427,13 +477,18 @@ def _run(plan: Plan, out: Path, started: float, opts: _Options) -> Summary:
         },
     )
     summary.columns = len(ctx.units)
+    collect = _PlotData(plan) if opts.plots and plan.plots else None
+    consumers: list[Callable[[Any], None]] = [summary.consume]
+    if collect is not None:
+        consumers.append(collect)
+    paths = None
     if not complete:
-        _compute(plan, ctx, store, summary, opts)
+        paths = _compute(plan, ctx, store, summary, opts, consumers)
     summary.time = time.perf_counter() - started
-    if summary.missing_chunks:
+    if paths is None and not complete:
         _write_summary(store, summary)
         return summary
-    _finish(plan, store, summary, ctx.units, complete=complete, plots=opts.plots)
+    _finish(plan, store, summary, ctx.units, paths=paths, collect=collect, consumers=consumers)
     summary.time = time.perf_counter() - started
     _write_summary(store, summary)
     return summary
@@ -472,11 +527,20 @@ def _open_store(plan: Plan, out: Path, units: dict[str, str], resume: bool) -> t
     return store, complete
 
 
-def _compute(plan: Plan, ctx: Context, store: Store, summary: Summary, opts: _Options) -> None:
-    """Compute the chunks not yet done into ``store`` (with progress on ``opts.stream``);
-    how many points, where, in how long, and the failed chunks go to ``summary``."""
+def _compute(
+    plan: Plan,
+    ctx: Context,
+    store: Store,
+    summary: Summary,
+    opts: _Options,
+    consumers: list[Callable[[Any], None]],
+) -> list[Path] | None:
+    """Compute the chunks not yet done into ``store`` (with progress on ``opts.stream``),
+    writing the results table as they finish (through ``consumers``); returns its paths,
+    or None if chunks failed (then the chunk files stay for ``--resume``).  How many
+    points, where, in how long, and the failed chunks go to ``summary``."""
     resume, stream = opts.resume, opts.stream
-    store.write_manifest(complete=False)
+    store.write_manifest(complete=False, sync=False)  # (lost in a crash: nothing to resume)
     done = store.done_chunks(plan) if resume else set()
     todo = [k for k in range(plan.n_chunks) if k not in done]
     done_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in done)
@@ -486,17 +550,20 @@ def _compute(plan: Plan, ctx: Context, store: Store, summary: Summary, opts: _Op
             file=stream,
             flush=True,
         )
+    results = Results(store, plan, plan.table, consumers, done)
     bar = Progress(plan.n_points, done_points, stream, opts.progress)
 
-    def finished(k: int, cols: dict[str, np.ndarray]) -> None:
-        rows = store.write_chunk(k, cols)
+    def written(rows: int) -> None:  # (in the writer's thread, once the chunk is in its file)
         summary.computed += rows
         bar.update(rows)
         summary.compute_time = bar.elapsed  # the progress lines' clock: the same points/s
 
+    sink = ChunkWriter(store, results, written)
     try:
-        errors = _dispatch(plan, ctx, todo, finished, summary, opts)
+        errors = _dispatch(plan, ctx, store, todo, sink.put, summary, opts)
+        sink.close()  # every chunk handed over is in its file (and the table) now
     except KeyboardInterrupt:
+        sink.stop()
         bar.close()
         print(
             f"study: interrupted; the finished chunks are kept in {store.out}, "
@@ -504,19 +571,90 @@ def _compute(plan: Plan, ctx: Context, store: Store, summary: Summary, opts: _Op
             file=stream,
             flush=True,
         )
+        results.abort()
+        raise
+    except BaseException:
+        sink.stop()
+        results.abort()
         raise
     bar.close()
     summary.errors = errors
-    summary.missing_chunks = (
-        sorted(set(range(plan.n_chunks)) - store.done_chunks(plan)) if errors else []
-    )
+    if not errors:
+        return results.close()
+    results.abort()
+    summary.forget_results()
+    summary.missing_chunks = sorted(set(range(plan.n_chunks)) - store.done_chunks(plan))
+    return None
+
+
+class ChunkWriter:
+    """Writes finished chunks — their files, then the results table (:class:`Results`) — in
+    a thread of its own, so that writing overlaps computing (the main process of a
+    parallel run does nothing else).  At most :attr:`DEPTH` chunks wait to be written:
+    memory stays bounded by the chunk size.  The thread starts with the first chunk (after
+    the worker processes have been forked); ``written(rows)`` is called there as each chunk
+    is in its file.  An error of the writing (a full disk …) is raised in the caller's
+    thread by the next :meth:`put` or by :meth:`close`.
+    """
+
+    DEPTH = 2
+
+    def __init__(self, store: Store, results: Results, written: Callable[[int], None]) -> None:
+        self.store, self.results, self.written = store, results, written
+        self.queue: queue.Queue[tuple[int, dict[str, np.ndarray] | None] | None] = queue.Queue(
+            self.DEPTH
+        )
+        self.error: BaseException | None = None
+        self.thread: threading.Thread | None = None
+
+    def put(self, k: int, cols: dict[str, np.ndarray] | None) -> None:
+        """Hand over chunk ``k``: its columns, or None if a worker wrote its file (waits
+        while :attr:`DEPTH` chunks are waiting)."""
+        self._raise()
+        if self.thread is None:
+            self.thread = threading.Thread(target=self._work, name="symflight-writer")
+            self.thread.daemon = True
+            self.thread.start()
+        self.queue.put((k, cols))
+
+    def _work(self) -> None:
+        while (item := self.queue.get()) is not None:
+            if self.error is None:  # after an error the rest is only drained
+                k, cols = item
+                try:
+                    table = (
+                        self.store.read_chunk(k)
+                        if cols is None
+                        else self.store.write_chunk(k, cols)
+                    )
+                    self.written(table.num_rows)
+                    self.results.add(k, table)
+                except BaseException as exc:  # noqa: BLE001 - raised in the caller's thread
+                    self.error = exc
+
+    def stop(self) -> None:
+        """Wait until the chunks handed over are written (errors stay in :attr:`error`)."""
+        if self.thread is not None:
+            self.queue.put(None)
+            self.thread.join()
+            self.thread = None
+
+    def close(self) -> None:
+        """:meth:`stop`, then raise the writing's error, if any."""
+        self.stop()
+        self._raise()
+
+    def _raise(self) -> None:
+        if self.error is not None:
+            raise self.error
 
 
 def _dispatch(
     plan: Plan,
     ctx: Context,
+    store: Store,
     todo: list[int],
-    finished: Callable[[int, dict[str, np.ndarray]], None],
+    finished: Callable[[int, dict[str, np.ndarray] | None], None],
     summary: Summary,
     opts: _Options,
 ) -> list[str]:
@@ -542,7 +680,7 @@ def _dispatch(
             f"{plan.chunk} points (a smaller 'chunk' gives more)"
         )
     summary.evaluation = ctx.solver.evaluation
-    return _run_local(plan, todo, used, finished)
+    return _run_local(plan, store, todo, used, finished)
 
 
 def _finish(
@@ -551,40 +689,36 @@ def _finish(
     summary: Summary,
     units: dict[str, str],
     *,
-    complete: bool,
-    plots: bool,
+    paths: list[Path] | None,
+    collect: _PlotData | None,
+    consumers: list[Callable[[Any], None]],
 ) -> None:
-    """Stream the finished results through ``summary`` (and the plots' data): assemble the
-    table from the chunks, or read a ``complete`` one; then draw the plots and mark the
-    store complete."""
-    collect = _PlotData(plan) if plots and plan.plots else None
-    consumers: list[Callable[[Any], None]] = [summary.consume]
-    if collect is not None:
-        consumers.append(collect)
-    if complete:
+    """The results table is written (``paths``) or, if None, was complete already: then
+    stream it through ``consumers`` (the summary and the plots' data).  Draw the plots and
+    mark the store complete."""
+    if paths is None:
         needs = [f"needs.{name}" for name in plan.unknowns]
         columns = ["status", "method", "reason", *needs] + (collect.columns if collect else [])
         for t in store.iter_results(plan.table, list(dict.fromkeys(columns))):
             for c in consumers:
                 c(t)
         paths = store.result_paths(plan.table)
-    else:
-        paths = store.assemble(plan, plan.table, consumers)
     summary.table = [str(p) for p in paths]
     if collect is not None:
         from .plots import make_plots
 
         summary.plots = [str(p) for p in make_plots(plan, collect.data(), units, store.out)]
     store.write_manifest(complete=True, plots=[os.path.basename(p) for p in summary.plots])
-    if not complete:
-        store.remove_chunks()
+    store.remove_chunks()
 
 
 def _write_summary(store: Store, summary: Summary) -> None:
+    """summary.json and summary.txt, whole under their names but not fsync'ed: lost in a
+    crash, they are written again by ``--resume`` (from the table, or from the chunks)."""
     store.out.mkdir(parents=True, exist_ok=True)
-    with atomic_write(store.out / "summary.json", "w") as f:
+    with atomic_write(store.out / "summary.json", "w", sync=False) as f:
         json.dump(summary.to_dict(), f, indent=1)
-    with atomic_write(store.out / "summary.txt", "w") as f:
+    with atomic_write(store.out / "summary.txt", "w", sync=False) as f:
         f.write(summary.text() + "\n")
 
 
