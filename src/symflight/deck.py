@@ -22,11 +22,19 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Annotated, Any
 
-from pydantic import Field, PlainValidator, model_validator
-
 from .errors import DeckError
 from .plausibility import implausible, order_message, violations
-from .schema import Choice, Quantity, Strict, leaf_paths, model_of, validate_tree
+from .schema import (
+    Choice,
+    Field,
+    PlainValidator,
+    Quantity,
+    Strict,
+    leaf_paths,
+    model_of,
+    model_validator,
+    validate_tree,
+)
 from .units import parse_quantity
 from .yamlio import line_of, load_yaml, suggest
 

@@ -1,19 +1,26 @@
 """Building blocks for explicit, strict file schemas (decks and studies).
 
-The schemas are pydantic models (unknown keys forbidden, values frozen); this
-module supplies the field types that take units and the translation of pydantic's
-errors into symflight's one-line messages with file, key path and line.
+A schema is a class deriving from :class:`Strict` whose annotated attributes are its
+keys (unknown keys forbidden, values frozen).  This module validates a loaded YAML
+tree against it and turns the first error into symflight's one-line message with file,
+key path and line; it also supplies the field types that take units.
+
+It is a small declarative validator of its own (about 40 times cheaper to import and
+build than the pydantic models it replaced; ``scripts/bench_schema.py`` measures both
+and msgspec): a field's annotation is compiled once, when its class is defined, into a
+check function; validation walks the tree, collecting every error with its key path, so
+that the one reported is the first in the file.  What a type accepts is what pydantic's
+lax mode accepted (``int`` takes ``5``, ``5.0``, ``"5"``, ``true``; ``str`` takes text only).
 """
 
 from __future__ import annotations
 
 import difflib
 import math
+import sys
 import typing
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Annotated, Any
-
-from pydantic import BaseModel, ConfigDict, PlainValidator, ValidationError
 
 from .errors import DeckError, shown
 from .units import DIMENSIONS, QuantityError, parse_quantity
@@ -21,6 +28,9 @@ from .yamlio import join_path, line_of, suggest
 
 __all__ = [
     "Strict",
+    "Field",
+    "PlainValidator",
+    "model_validator",
     "Quantity",
     "Choice",
     "validate_tree",
@@ -29,13 +39,313 @@ __all__ = [
     "model_of",
 ]
 
-
-class Strict(BaseModel):
-    """Base of every schema model: unknown keys are errors, results are immutable."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+_REQUIRED: Any = object()
 
 
+class PlainValidator:
+    """Field metadata: ``func(value)`` validates and converts (raises ValueError)."""
+
+    __slots__ = ("func",)
+
+    def __init__(self, func: Callable[[Any], Any]) -> None:
+        self.func = func
+
+
+class FieldInfo:
+    """One key of a schema: name, alias (as written in files), annotation, default."""
+
+    __slots__ = ("name", "alias", "annotation", "metadata", "default", "check")
+
+    def __init__(self, default: Any = _REQUIRED, *, alias: str | None = None) -> None:
+        self.name = ""
+        self.alias = alias
+        self.annotation: Any = Any
+        self.metadata: list[Any] = []
+        self.default = default
+        self.check: Callable[[Any, tuple, list], Any] | None = None
+
+    @property
+    def required(self) -> bool:
+        return self.default is _REQUIRED
+
+    def value_default(self) -> Any:
+        default = self.default
+        return default.copy() if isinstance(default, dict | list) else default
+
+
+def Field(default: Any = _REQUIRED, *, alias: str | None = None) -> Any:  # noqa: N802
+    """A field's default and alias (``Field("I", alias="class")``)."""
+    return FieldInfo(default, alias=alias)
+
+
+def model_validator(*, mode: str = "after") -> Callable[[Callable], Callable]:
+    """Mark a method that checks the whole validated instance (raises ValueError)."""
+    assert mode == "after"
+
+    def mark(func: Callable) -> Callable:
+        func.__schema_after__ = True  # type: ignore[attr-defined]
+        return func
+
+    return mark
+
+
+# --------------------------------------------------------------------------- type checks
+def _fail(errors: list, loc: tuple, message: str) -> Any:
+    errors.append((loc, message))
+    return None
+
+
+def _check_any(value: Any, loc: tuple, errors: list) -> Any:
+    return value
+
+
+def _check_str(value: Any, loc: tuple, errors: list) -> Any:
+    if isinstance(value, str):
+        return value
+    return _fail(errors, loc, f"expected a string, found {_found(value)}")
+
+
+def _check_int(value: Any, loc: tuple, errors: list) -> Any:
+    if isinstance(value, int):
+        return int(value)
+    number: Any = value
+    if isinstance(value, str):
+        text = value.strip()
+        try:
+            return int(text)
+        except ValueError:
+            try:
+                number = float(text)
+            except ValueError:
+                number = None
+    if isinstance(number, float):
+        if not math.isfinite(number) and not isinstance(value, str):
+            return _fail(errors, loc, f"input should be a finite number, found {_found(value)}")
+        if math.isfinite(number) and number.is_integer():
+            return int(number)
+    return _fail(errors, loc, f"expected a whole number, found {_found(value)}")
+
+
+def _check_bool(value: Any, loc: tuple, errors: list) -> Any:
+    if isinstance(value, bool):
+        return value
+    return _fail(errors, loc, f"expected true or false, found {_found(value)}")
+
+
+def _plain(func: Callable[[Any], Any]) -> Callable:
+    def check(value: Any, loc: tuple, errors: list) -> Any:
+        try:
+            return func(value)
+        except (QuantityError, ValueError) as exc:
+            return _fail(errors, loc, str(exc))
+
+    return check
+
+
+def _optional(inner: Callable) -> Callable:
+    def check(value: Any, loc: tuple, errors: list) -> Any:
+        return None if value is None else inner(value, loc, errors)
+
+    return check
+
+
+def _list_of(inner: Callable) -> Callable:
+    def check(value: Any, loc: tuple, errors: list) -> Any:
+        if not isinstance(value, list | tuple):
+            return _fail(errors, loc, f"expected a list, found {_found(value)}")
+        return [inner(item, (*loc, i), errors) for i, item in enumerate(value)]
+
+    return check
+
+
+def _dict_of(inner: Callable) -> Callable:
+    def check(value: Any, loc: tuple, errors: list) -> Any:
+        if not isinstance(value, Mapping):
+            return _fail(errors, loc, f"expected a mapping of keys, found {_found(value)}")
+        out = {}
+        for key, item in value.items():
+            if not isinstance(key, str):
+                shown_key = int(key) if isinstance(key, bool) else key
+                shown_key = "None" if key is None else shown_key
+                _fail(errors, (*loc, shown_key, "[key]"), f"expected a string, found {_found(key)}")
+            out[key] = inner(item, (*loc, key), errors)
+        return out
+
+    return check
+
+
+def _model_check(model: type[Strict]) -> Callable:
+    def check(value: Any, loc: tuple, errors: list) -> Any:
+        return model._validate(value, loc, errors)
+
+    return check
+
+
+def _compile(annotation: Any) -> Callable:
+    """The check function of a field annotation."""
+    metadata = getattr(annotation, "__metadata__", ())
+    for meta in metadata:
+        if isinstance(meta, PlainValidator):
+            return _plain(meta.func)
+    if metadata:
+        return _compile(annotation.__origin__)
+    if annotation is Any:
+        return _check_any
+    if isinstance(annotation, type) and issubclass(annotation, Strict):
+        return _model_check(annotation)
+    simple = {str: _check_str, int: _check_int, bool: _check_bool}
+    if annotation in simple:
+        return simple[annotation]
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    if origin is list:
+        return _list_of(_compile(args[0]))
+    if origin is dict:
+        return _dict_of(_compile(args[1]))
+    if type(None) in args and len(args) == 2:
+        return _optional(_compile(next(a for a in args if a is not type(None))))
+    raise TypeError(f"schema field type {annotation!r} is not supported")
+
+
+# --------------------------------------------------------------------------- the base class
+class Strict:
+    """Base of every schema: unknown keys are errors, instances are immutable.
+
+    Subclasses declare their keys as annotated attributes; a default is a value or
+    :func:`Field`; a method marked with :func:`model_validator` checks the whole
+    instance.  ``Model.model_validate(tree)`` validates a mapping, ``Model(**keys)``
+    too (keyword names or aliases).
+    """
+
+    model_fields: typing.ClassVar[dict[str, FieldInfo]] = {}
+    _by_key: typing.ClassVar[dict[str, FieldInfo]] = {}
+    _after: typing.ClassVar[tuple[Callable, ...]] = ()
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        frame = sys._getframe(1)  # where the class statement stands (names of a closure)
+        names = {**vars(sys.modules[cls.__module__]), **frame.f_locals}
+        fields: dict[str, FieldInfo] = {}
+        for base in reversed(cls.__mro__[1:]):
+            fields.update(getattr(base, "model_fields", {}))
+        for name, text in cls.__dict__.get("__annotations__", {}).items():
+            annotation = eval(text, names) if isinstance(text, str) else text  # noqa: S307
+            if typing.get_origin(annotation) is typing.ClassVar:
+                continue
+            default = cls.__dict__.get(name, _REQUIRED)
+            info = default if isinstance(default, FieldInfo) else FieldInfo(default)
+            info.name, info.annotation = name, annotation
+            info.metadata = list(getattr(annotation, "__metadata__", ()))
+            info.check = _compile(annotation)
+            fields[name] = info
+            if name in cls.__dict__:
+                delattr(cls, name)
+        cls.model_fields = fields
+        cls._by_key = {**fields, **{f.alias: f for f in fields.values() if f.alias}}
+        cls._after = tuple(f for f in vars(cls).values() if getattr(f, "__schema_after__", False))
+
+    def __init__(self, **keys: Any) -> None:
+        errors: list = []
+        done = type(self)._validate(keys, (), errors)
+        if errors:
+            loc, message = errors[0]
+            raise ValueError(f"{join_path(loc) or type(self).__name__}: {message}")
+        object.__setattr__(self, "__dict__", done.__dict__)
+
+    @classmethod
+    def _validate(cls, tree: Any, loc: tuple, errors: list) -> Any:
+        if isinstance(tree, cls):
+            return tree
+        if not isinstance(tree, Mapping):
+            return _fail(errors, loc, f"expected a mapping of keys, found {_found(tree)}")
+        before = len(errors)
+        values = {}
+        for name, info in cls.model_fields.items():
+            key = info.alias if info.alias is not None and info.alias in tree else name
+            if key in tree:
+                values[name] = info.check(tree[key], (*loc, key), errors)  # type: ignore[misc]
+            elif info.required:
+                _fail(errors, (*loc, info.alias or name), "missing required key")
+            else:
+                values[name] = info.value_default()
+        for key in tree:
+            if key not in cls._by_key:
+                message = f"unknown key; {suggest(str(key), field_names(cls))}"
+                _fail(errors, (*loc, key), message)
+        if len(errors) > before:
+            return None
+        instance = object.__new__(cls)
+        object.__setattr__(instance, "__dict__", values)
+        for after in cls._after:
+            try:
+                after(instance)
+            except ValueError as exc:
+                return _fail(errors, loc, str(exc))
+        return instance
+
+    @classmethod
+    def model_validate(cls, tree: Any) -> Any:
+        """Validate ``tree``; raise :class:`SchemaError` with every error found."""
+        errors: list = []
+        out = cls._validate(tree, (), errors)
+        if errors:
+            raise SchemaError(errors)
+        return out
+
+    def model_dump(self, *, by_alias: bool = False) -> dict[str, Any]:
+        """The content as plain dicts and lists (keys as in files with ``by_alias``)."""
+        fields = type(self).model_fields
+        return {
+            (fields[name].alias or name) if by_alias else name: _dump(value, by_alias)
+            for name, value in self.__dict__.items()
+        }
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise TypeError(f"{type(self).__name__} is frozen: cannot set {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise TypeError(f"{type(self).__name__} is frozen: cannot delete {name!r}")
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not type(self):
+            return NotImplemented
+        return self.__dict__ == other.__dict__
+
+    def __hash__(self) -> int:
+        return hash((type(self), *self.__dict__.values()))
+
+    def __repr__(self) -> str:
+        inner = ", ".join(f"{k}={v!r}" for k, v in self.__dict__.items())
+        return f"{type(self).__name__}({inner})"
+
+    def __reduce__(self) -> tuple:
+        return (_rebuild, (type(self), self.__dict__))
+
+
+def _rebuild(cls: type[Strict], values: dict[str, Any]) -> Strict:
+    instance = object.__new__(cls)
+    object.__setattr__(instance, "__dict__", dict(values))
+    return instance
+
+
+def _dump(value: Any, by_alias: bool) -> Any:
+    if isinstance(value, Strict):
+        return value.model_dump(by_alias=by_alias)
+    if isinstance(value, list):
+        return [_dump(v, by_alias) for v in value]
+    if isinstance(value, dict):
+        return {k: _dump(v, by_alias) for k, v in value.items()}
+    return value
+
+
+class SchemaError(ValueError):
+    """Every error of one validation: ``errors`` is a list of (key path, message)."""
+
+    def __init__(self, errors: list[tuple[tuple, str]]) -> None:
+        super().__init__(f"{len(errors)} error(s); the first: {errors[0][1]}")
+        self.errors = errors
+
+
+# --------------------------------------------------------------------------- field types
 def Quantity(dimension: str = "dimensionless", *, positive: bool = False) -> Any:  # noqa: N802
     """A float field that accepts a bare SI number or ``"<number> <unit>"``.
 
@@ -69,9 +379,9 @@ def Choice(*choices: str) -> Any:  # noqa: N802
     return Annotated[str, PlainValidator(check)]
 
 
-def model_of(annotation: Any) -> type[BaseModel] | None:
-    """The schema model inside a field annotation (``X``, ``X | None`` ...), or None."""
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+def model_of(annotation: Any) -> type[Strict] | None:
+    """The schema class inside a field annotation (``X``, ``X | None`` ...), or None."""
+    if isinstance(annotation, type) and issubclass(annotation, Strict):
         return annotation
     for arg in typing.get_args(annotation):
         found = model_of(arg)
@@ -80,26 +390,13 @@ def model_of(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
-def field_names(model: type[BaseModel]) -> list[str]:
-    """The key names of a schema model, as written in files (aliases applied)."""
+def field_names(model: type[Strict]) -> list[str]:
+    """The key names of a schema, as written in files (aliases applied)."""
     return [info.alias or name for name, info in model.model_fields.items()]
 
 
-def _model_at(model: type[BaseModel], loc: tuple[Any, ...]) -> type[BaseModel] | None:
-    current: type[BaseModel] | None = model
-    for part in loc:
-        if current is None or isinstance(part, int):
-            continue
-        match = None
-        for name, info in current.model_fields.items():
-            if (info.alias or name) == part:
-                match = info
-        current = model_of(match.annotation) if match is not None else None
-    return current
-
-
-def leaf_paths(model: type[BaseModel], prefix: str = "") -> list[str]:
-    """Every dotted path to a leaf value of a schema model."""
+def leaf_paths(model: type[Strict], prefix: str = "") -> list[str]:
+    """Every dotted path to a leaf value of a schema."""
     out = []
     for name, info in model.model_fields.items():
         key = info.alias or name
@@ -112,33 +409,6 @@ def leaf_paths(model: type[BaseModel], prefix: str = "") -> list[str]:
     return out
 
 
-def _message(error: Mapping[str, Any], model: type[BaseModel], loc: tuple[Any, ...]) -> str:
-    kind = error["type"]
-    found = error.get("input")
-    if kind == "missing":
-        return "missing required key"
-    if kind == "extra_forbidden":
-        parent = _model_at(model, loc[:-1])
-        names = field_names(parent) if parent is not None else []
-        return f"unknown key; {suggest(str(loc[-1]), names)}"
-    if kind in {"model_type", "dict_type", "model_attributes_type"}:
-        return f"expected a mapping of keys, found {_found(found)}"
-    if kind in {"list_type", "tuple_type"}:
-        return f"expected a list, found {_found(found)}"
-    if kind == "value_error":
-        ctx_error = error.get("ctx", {}).get("error")
-        if isinstance(ctx_error, QuantityError | ValueError):
-            return str(ctx_error)
-    if kind in {"string_type"}:
-        return f"expected a string, found {_found(found)}"
-    if kind in {"int_type", "int_parsing", "int_from_float"}:
-        return f"expected a whole number, found {_found(found)}"
-    if kind in {"bool_type", "bool_parsing"}:
-        return f"expected true or false, found {_found(found)}"
-    msg = error.get("msg", kind)
-    return f"{msg[0].lower()}{msg[1:]}, found {_found(found)}"
-
-
 def _found(value: Any) -> str:
     if isinstance(value, bool):
         return str(value)
@@ -146,7 +416,7 @@ def _found(value: Any) -> str:
 
 
 def validate_tree(
-    model: type[BaseModel],
+    model: type[Strict],
     tree: Mapping[str, Any],
     source: str,
     *,
@@ -158,7 +428,7 @@ def validate_tree(
 
     Parameters
     ----------
-    model : pydantic model class
+    model : a :class:`Strict` subclass
     tree : mapping
         As returned by :func:`symflight.yamlio.load_yaml` (keeps key lines).
     source : str
@@ -173,15 +443,10 @@ def validate_tree(
     """
     try:
         return model.model_validate(tree)
-    except ValidationError as exc:
-        errors = sorted(
-            exc.errors(),
-            key=lambda e: (line_of(tree, tuple(e["loc"])) or 0, len(e["loc"])),
-        )
-        first = errors[0]
-        loc = tuple(first["loc"])
+    except SchemaError as exc:
+        errors = sorted(exc.errors, key=lambda e: (line_of(tree, e[0]) or 0, len(e[0])))
+        loc, message = errors[0]
         key = join_path(prefix + loc)
-        message = _message(first, model, loc)
         for path, where in (overrides or {}).items():
             if key == path or key.startswith(path + ".") or path.startswith(key + "."):
                 raise error(where, key, message) from None

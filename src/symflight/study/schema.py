@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from pydantic import Field
 
 from ..conditions import ConditionError, parse_value
 from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, leaf_valid, load_deck
@@ -38,7 +37,7 @@ from ..eom import get as get_eom
 from ..eom import names as eom_names
 from ..errors import DeckError, StudyError
 from ..plausibility import RELATIONS
-from ..schema import Choice, Strict, model_of, validate_tree
+from ..schema import Choice, Field, Strict, model_of, validate_tree
 from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity
 from ..yamlio import line_of, load_yaml, suggest
 from .limits import MAX_POINTS, check_study_tree
@@ -791,8 +790,6 @@ def _relation_error(plan, relation, dims, first, last_axis, values, fail) -> Stu
 # --------------------------------------------------------------------------- deck leaves
 def deck_leaf(path: str) -> Any:
     """The validator of one deck leaf (value -> SI float), from the deck schema itself."""
-    from pydantic import BaseModel
-
     model: Any = DeckSpec
     info = None
     for part in path.split("."):
@@ -804,7 +801,7 @@ def deck_leaf(path: str) -> Any:
         func = getattr(meta, "func", None)
         if func is not None:
             return func
-    if isinstance(model, type) and issubclass(model, BaseModel):  # pragma: no cover
+    if isinstance(model, type) and issubclass(model, Strict):  # pragma: no cover
         raise ValueError(f"{path} is a section")
     return lambda v: parse_quantity(v, "dimensionless")
 
