@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 import sys
 import typing
 from collections.abc import Callable, Mapping
@@ -108,22 +109,26 @@ def _check_str(value: Any, loc: tuple, errors: list) -> Any:
 def _check_int(value: Any, loc: tuple, errors: list) -> Any:
     if isinstance(value, int):
         return int(value)
-    number: Any = value
-    if isinstance(value, str):
-        text = value.strip()
-        try:
-            return int(text)
-        except ValueError:
-            try:
-                number = float(text)
-            except ValueError:
-                number = None
-    if isinstance(number, float):
-        if not math.isfinite(number) and not isinstance(value, str):
+    if isinstance(value, str):  # digits, then at most a ".000" (as pydantic took them)
+        match = _INT_TEXT.fullmatch(value.strip())
+        if match and match.group(0).isascii():
+            return int(match.group(1))
+    elif isinstance(value, float):
+        if not math.isfinite(value):
             return _fail(errors, loc, f"input should be a finite number, found {_found(value)}")
-        if math.isfinite(number) and number.is_integer():
-            return int(number)
+        if abs(value) >= 2.0**63:
+            return _fail(
+                errors,
+                loc,
+                "unable to parse input string as an integer, exceeded maximum size, "
+                f"found {_found(value)}",
+            )
+        if value.is_integer():
+            return int(value)
     return _fail(errors, loc, f"expected a whole number, found {_found(value)}")
+
+
+_INT_TEXT = re.compile(r"([+-]?\d+(?:_\d+)*)(?:\.0+)?")
 
 
 def _check_bool(value: Any, loc: tuple, errors: list) -> Any:
@@ -213,7 +218,7 @@ class Strict:
     Subclasses declare their keys as annotated attributes; a default is a value or
     :func:`Field`; a method marked with :func:`model_validator` checks the whole
     instance.  ``Model.model_validate(tree)`` validates a mapping, ``Model(**keys)``
-    too (keyword names or aliases).
+    too (the keys as written in files).
     """
 
     model_fields: typing.ClassVar[dict[str, FieldInfo]] = {}
@@ -240,7 +245,7 @@ class Strict:
             if name in cls.__dict__:
                 delattr(cls, name)
         cls.model_fields = fields
-        cls._by_key = {**fields, **{f.alias: f for f in fields.values() if f.alias}}
+        cls._by_key = {(f.alias or f.name): f for f in fields.values()}
         cls._after = tuple(f for f in vars(cls).values() if getattr(f, "__schema_after__", False))
 
     def __init__(self, **keys: Any) -> None:
@@ -260,7 +265,7 @@ class Strict:
         before = len(errors)
         values = {}
         for name, info in cls.model_fields.items():
-            key = info.alias if info.alias is not None and info.alias in tree else name
+            key = info.alias or name
             if key in tree:
                 values[name] = info.check(tree[key], (*loc, key), errors)  # type: ignore[misc]
             elif info.required:
