@@ -164,19 +164,28 @@ def median_ms(fn, repeat: int) -> float:
     return 1e3 * statistics.median(times)
 
 
-def cold(cmd: list[str], repeat: int) -> float:
-    times = []
+def cold(cmds: dict[str, list[str]], repeat: int) -> tuple[dict[str, float], dict[str, list]]:
+    """Median wall time of each command, a fresh process each run; the commands take turns
+    (one run of each per round), so that a load on the machine falls on all of them alike.
+    Also returns every round's times (for ratios taken round by round)."""
+    times: dict[str, list[float]] = {name: [] for name in cmds}
     for _ in range(repeat):
-        t = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+        for name, cmd in cmds.items():
+            t = time.perf_counter()
+            subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
+            times[name].append(time.perf_counter() - t)
+    return {name: statistics.median(t) for name, t in times.items()}, times
+
+
+def ratio(times: dict[str, list], a: str, b: str) -> float:
+    """The median over rounds of a's time / b's time in the same round."""
+    return statistics.median(x / y for x, y in zip(times[a], times[b], strict=True))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=200)
-    parser.add_argument("--cold-repeat", type=int, default=5)
+    parser.add_argument("--cold-repeat", type=int, default=9)
     parser.add_argument("--baseline-once", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--bare-casadi-once", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -204,10 +213,16 @@ def main() -> None:
     t_ours = median_ms(ours, args.repeat)
     t_base = median_ms(baseline, args.repeat)
     exe = [sys.executable, "-m", "symflight"]
-    c_ours = cold([*exe, "linearize", str(DECK), "-c", "V=250", "-c", "H=4000"], args.cold_repeat)
-    c_base = cold([sys.executable, __file__, "--baseline-once"], args.cold_repeat)
-    c_bare = cold([sys.executable, __file__, "--bare-casadi-once"], args.cold_repeat)
-    c_help = cold([*exe, "--help"], args.cold_repeat)
+    medians, runs = cold(
+        {
+            "ours": [*exe, "linearize", str(DECK), "-c", "V=250", "-c", "H=4000"],
+            "base": [sys.executable, __file__, "--baseline-once"],
+            "bare": [sys.executable, __file__, "--bare-casadi-once"],
+            "help": [*exe, "--help"],
+        },
+        args.cold_repeat,
+    )
+    c_ours, c_base, c_bare, c_help = (medians[k] for k in ("ours", "base", "bare", "help"))
 
     print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}")
     print(f"{'':42}{'symflight':>12}{'fsolve + FD':>14}{'ratio':>9}")
@@ -217,11 +232,16 @@ def main() -> None:
     )
     print(
         f"{'cold shell, whole command (median)':42}{c_ours:>11.2f}s{c_base:>13.2f}s"
-        f"{c_base / c_ours:>8.2f}x   target <= 1.5 s"
+        f"{ratio(runs, 'base', 'ours'):>8.2f}x   target <= 1.5 s"
     )
     print(
         f"{'cold, bare CasADi script doing the same':42}{c_ours:>11.2f}s{c_bare:>13.2f}s"
-        f"{c_ours / c_bare:>8.2f}x   (symflight / bare) target <= 1.3x"
+        f"{ratio(runs, 'ours', 'bare'):>8.2f}x   (symflight / bare) target <= 1.3x"
+    )
+    best = {k: min(v) for k, v in runs.items()}
+    print(
+        f"{'  (best of ' + str(args.cold_repeat) + ' rounds)':42}{best['ours']:>11.2f}s"
+        f"{best['bare']:>13.2f}s{best['ours'] / best['bare']:>8.2f}x"
     )
     print(f"{'cold symflight --help':42}{c_help:>11.2f}s{'':>13}{'':>9}   target < 0.15 s")
     print(
