@@ -66,7 +66,25 @@ class Compiled:
     outputs: ca.Function  # (x, u, p) -> y
     residual: ca.Function  # (x, u, p) -> scaled residual of the default trim
     output_names: tuple[str, ...]
-    trims: dict[str, CompiledTrim] = field(default_factory=dict)
+    trims: Mapping[str, CompiledTrim] = field(default_factory=dict)
+
+
+class _LazyTrims(Mapping):
+    """``{trim name: CompiledTrim}``, each compiled on first access, then kept."""
+
+    def __init__(self, specs: Mapping[str, TrimSpec], build: Any) -> None:
+        self._specs, self._build, self._done = specs, build, {}
+
+    def __getitem__(self, name: str) -> CompiledTrim:
+        if name not in self._done:
+            self._done[name] = self._build(self._specs[name])
+        return self._done[name]
+
+    def __iter__(self) -> Any:
+        return iter(self._specs)
+
+    def __len__(self) -> int:
+        return len(self._specs)
 
 
 def _by_name(names: Sequence[str], vector: ca.SX) -> dict[str, ca.SX]:
@@ -144,9 +162,10 @@ def _compile(
     f = ca.Function("f", [x, u, p], [xdot], names, ["xdot"])
     default = spec.default_trim
     r = default.residual(xs, us, ps, xdot_d)
-    trims = {
-        t.name: _compile_trim(spec, t, f, param_names, dict(options), aero) for t in spec.trims
-    }
+    trims = _LazyTrims(  # each trim compiled when first asked for (a command uses one)
+        {t.name: t for t in spec.trims},
+        lambda t: _compile_trim(spec, t, f, param_names, dict(options), aero),
+    )
     return Compiled(
         f=f,
         jacobians=ca.Function(
