@@ -9,7 +9,9 @@ and B.  Printed side by side with ratios:
 * a cold shell: ``symflight linearize aircraft/a310.yaml -c V=250 -c H=4000``
   (target ≤ 1.5 s) beside ``python scripts/bench_core.py --baseline-once``, and beside a
   bare CasADi script doing the same work (``--bare-casadi-once``: the equations written
-  directly in CasADi, Newton, exact A and B, eigenvalues; target ≤ 1.3×);
+  directly in CasADi, Newton, exact A and B, eigenvalues; target ≤ 1.3×), and beside the
+  same script taking the deck's numbers from ``a310.yaml`` with PyYAML (``--bare-yaml-once``:
+  what symflight also does; the first one has them written in);
 * a cold ``symflight --help`` (target < 0.15 s).
 
 Run: ``python scripts/bench_core.py [--repeat 200]``.
@@ -61,17 +63,29 @@ P = dict(
 )
 
 
+#: where the deck file holds each of the numbers of P
+DECK_KEYS = {
+    "m": "mass.m", "Iyy": "mass.Iyy", "S": "geometry.S", "c": "geometry.c",
+    "Vref": "aero.rates.speed", "CD0": "aero.CD.zero", "k1": "aero.CD.k1", "k2": "aero.CD.k2",
+    "CL0": "aero.CL.zero", "CLa": "aero.CL.alpha", "CLq": "aero.CL.q",
+    "CLde": "aero.CL.elevator", "Cm0": "aero.Cm.zero", "Cma": "aero.Cm.alpha",
+    "Cmq": "aero.Cm.q", "Cmad": "aero.Cm.alphadot", "Cmde": "aero.Cm.elevator",
+    "Tmax": "propulsion.T_max", "rho0": "propulsion.rho_0", "V0": "propulsion.V_0",
+    "nV": "propulsion.n_V", "nrho": "propulsion.n_rho", "aF": "propulsion.alpha_F",
+    "xF": "propulsion.x_F", "zF": "propulsion.z_F",
+}  # fmt: skip
+
+
 def rho_isa(H: float) -> float:
     T = 288.15 - 0.0065 * H
     return 1.225 * (T / 288.15) ** (G / (287.05287 * 0.0065) - 1.0)
 
 
-def a310(x, u, sin, cos):
+def a310(x, u, sin, cos, p=P):
     """The A310 longitudinal equations as users write them, for numpy or CasADi (the list
-    of the six derivatives; ``sin``, ``cos`` of the library)."""
+    of the six derivatives; ``sin``, ``cos`` of the library; ``p`` the numbers)."""
     V, gam, q, alpha, H = x[0], x[1], x[2], x[3], x[4]
     thr, de = u[0], u[1]
-    p = P
     rho = rho_isa(H)
     qbar = 0.5 * rho * V**2
     T = thr * p["Tmax"] * (rho / p["rho0"]) ** p["nrho"] * (V / p["V0"]) ** p["nV"]
@@ -127,20 +141,41 @@ def baseline(V: float = 250.0, H: float = 4000.0):
     return z, A, B, eig
 
 
-def casadi_equations():
+def casadi_equations(p=P):
     """The A310 equations of :func:`a310` as CasADi expressions: (x, u, f)."""
     import casadi as ca
 
     x, u = ca.SX.sym("x", 6), ca.SX.sym("u", 2)
-    return x, u, ca.vertcat(*a310(x, u, ca.sin, ca.cos))
+    return x, u, ca.vertcat(*a310(x, u, ca.sin, ca.cos, p))
 
 
-def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
+def deck_numbers(path: Path = DECK) -> dict[str, float]:
+    """The numbers of :data:`P` read from the deck file as a user's script would: PyYAML's
+    C loader, the number before the unit (degrees to radians), no checks."""
+    import yaml
+
+    with open(path, encoding="utf-8") as fh:
+        tree = yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+    def num(value: object) -> float:
+        text = str(value).split()
+        return float(np.radians(float(text[0])) if text[1:] == ["deg"] else float(text[0]))
+
+    def at(path: str) -> float:
+        node = tree
+        for part in path.split("."):
+            node = node.get(part, 0) if isinstance(node, dict) else 0
+        return num(node)
+
+    return {k: at(path) for k, path in DECK_KEYS.items()}
+
+
+def bare_casadi(p=P) -> tuple[np.ndarray, np.ndarray]:
     """The floor of a cold command: the same equations written directly in CasADi, a
     Newton trim on the symbolic residual, exact A and B, eigenvalues — no deck, no checks."""
     import casadi as ca
 
-    x, u, f = casadi_equations()
+    x, u, f = casadi_equations(p)
     z = ca.SX.sym("z", 3)
     at = ca.vertcat(250.0, 0, 0, z[0], 4000.0, 0, z[1], z[2])  # (x, u) of the trim
     r = ca.substitute(f[:3], ca.vertcat(x, u), at)
@@ -188,6 +223,7 @@ def main() -> None:
     parser.add_argument("--cold-repeat", type=int, default=9)
     parser.add_argument("--baseline-once", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--bare-casadi-once", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--bare-yaml-once", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.baseline_once:
         z, A, B, eig = baseline()
@@ -195,6 +231,9 @@ def main() -> None:
         return
     if args.bare_casadi_once:
         print(*bare_casadi())
+        return
+    if args.bare_yaml_once:
+        print(*bare_casadi(deck_numbers()))
         return
 
     import symflight as sf
@@ -218,6 +257,7 @@ def main() -> None:
             "ours": [*exe, "linearize", str(DECK), "-c", "V=250", "-c", "H=4000"],
             "base": [sys.executable, __file__, "--baseline-once"],
             "bare": [sys.executable, __file__, "--bare-casadi-once"],
+            "bare_yaml": [sys.executable, __file__, "--bare-yaml-once"],
             "help": [*exe, "--help"],
         },
         args.cold_repeat,
@@ -237,6 +277,10 @@ def main() -> None:
     print(
         f"{'cold, bare CasADi script doing the same':42}{c_ours:>11.2f}s{c_bare:>13.2f}s"
         f"{ratio(runs, 'ours', 'bare'):>8.2f}x   (symflight / bare) target <= 1.3x"
+    )
+    print(
+        f"{'  the same reading a310.yaml (PyYAML)':42}{c_ours:>11.2f}s"
+        f"{medians['bare_yaml']:>13.2f}s{ratio(runs, 'ours', 'bare_yaml'):>8.2f}x"
     )
     best = {k: min(v) for k, v in runs.items()}
     print(
