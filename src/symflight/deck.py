@@ -60,6 +60,7 @@ class _PositiveMark:
 _POSITIVE = _PositiveMark()
 
 
+@functools.cache
 def Positive(dimension: str) -> Any:  # noqa: N802
     """A quantity that must be finite and > 0 (mass, inertia, area, length, thrust ...)."""
     return Annotated[Quantity(dimension, positive=True), _POSITIVE]

@@ -16,6 +16,7 @@ lax mode accepted (``int`` takes ``5``, ``5.0``, ``"5"``, ``true``; ``str`` take
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 import re
 import sys
@@ -351,10 +352,12 @@ class SchemaError(ValueError):
 
 
 # --------------------------------------------------------------------------- field types
+@functools.cache
 def Quantity(dimension: str = "dimensionless", *, positive: bool = False) -> Any:  # noqa: N802
     """A float field that accepts a bare SI number or ``"<number> <unit>"``.
 
-    NaN and infinities are refused; with ``positive`` so are values <= 0.
+    NaN and infinities are refused; with ``positive`` so are values <= 0.  (One type per
+    dimension, built once: a schema declares dozens of fields of a few kinds.)
     """
     what = DIMENSIONS[dimension][0]
 
