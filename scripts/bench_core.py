@@ -251,6 +251,12 @@ def main() -> None:
 
     t_ours = median_ms(ours, args.repeat)
     t_base = median_ms(baseline, args.repeat)
+    # what a user's install has: bytecode for every module (the sandbox may set
+    # PYTHONDONTWRITEBYTECODE, and then an editable install would compile on every start)
+    import compileall
+
+    for folder in (Path(sf.__file__).parent, ROOT / "scripts"):
+        compileall.compile_dir(folder, quiet=1)
     exe = [sys.executable, "-m", "symflight"]
     medians, runs = cold(
         {
@@ -264,7 +270,10 @@ def main() -> None:
     )
     c_ours, c_base, c_bare, c_help = (medians[k] for k in ("ours", "base", "bare", "help"))
 
-    print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}")
+    print(
+        f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}, Python "
+        f"{sys.version.split()[0]}; cold runs with .pyc files, {args.cold_repeat} rounds"
+    )
     print(f"{'':42}{'symflight':>12}{'fsolve + FD':>14}{'ratio':>9}")
     print(
         f"{'in-process trim+linearize+modes (median)':42}{t_ours:>10.2f}ms{t_base:>12.2f}ms"
