@@ -15,7 +15,6 @@ lax mode accepted (``int`` takes ``5``, ``5.0``, ``"5"``, ``true``; ``str`` take
 
 from __future__ import annotations
 
-import difflib
 import functools
 import math
 import re
@@ -378,6 +377,8 @@ def Choice(*choices: str) -> Any:  # noqa: N802
     def check(value: Any) -> str:
         if isinstance(value, str) and value in choices:
             return value
+        import difflib  # (only for a message)
+
         listed = ", ".join(repr(c) for c in choices)
         hint = ""
         if isinstance(value, str) and difflib.get_close_matches(value, choices, n=1, cutoff=0.6):

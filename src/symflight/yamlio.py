@@ -13,7 +13,6 @@ otherwise; the checks and the results are the same.
 
 from __future__ import annotations
 
-import difflib
 import os
 from collections.abc import Mapping
 from typing import Any
@@ -318,6 +317,8 @@ def line_of(tree: Mapping[str, Any], loc: tuple[str | int, ...]) -> int | None:
 
 def suggest(word: str, choices: list[str]) -> str:
     """``did you mean 'alphadot'?`` or the list of valid names."""
+    import difflib  # (only for a message: not loaded by a run without errors)
+
     close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
     if close:
         return f"did you mean {close[0]!r}?"

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 import math
 import os
 import sys
@@ -147,6 +146,8 @@ def _solver_output_to_stderr() -> Iterator[None]:
 
 def print_json(record: Mapping[str, Any]) -> None:
     """One JSON object on stdout (NaN/inf as null)."""
+    import json
+
     json.dump(_clean(record), sys.stdout, indent=2, allow_nan=False)
     sys.stdout.write("\n")
 
