@@ -5,7 +5,7 @@ keys (unknown keys forbidden, values frozen).  This module validates a loaded YA
 tree against it and turns the first error into symflight's one-line message with file,
 key path and line; it also supplies the field types that take units.
 
-It is a small declarative validator of its own (about 40 times cheaper to import and
+It is a small declarative validator of its own (some 20 times cheaper to import and
 build than the pydantic models it replaced; ``scripts/bench_schema.py`` measures both
 and msgspec): a field's annotation is compiled once, when its class is defined, into a
 check function; validation walks the tree, collecting every error with its key path, so
