@@ -21,16 +21,15 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
-import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-DECK = ROOT / "aircraft" / "a310.yaml"
+# (os.path, not pathlib, and the harness's modules imported where used: the bare scripts
+# import nothing a user's script would not)
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DECK = os.path.join(ROOT, "aircraft", "a310.yaml")
 G = 9.80665
 
 # ------------------------------------------------------------------ the hand-written baseline
@@ -149,7 +148,7 @@ def casadi_equations(p=P):
     return x, u, ca.vertcat(*a310(x, u, ca.sin, ca.cos, p))
 
 
-def deck_numbers(path: Path = DECK) -> dict[str, float]:
+def deck_numbers(path: str = DECK) -> dict[str, float]:
     """The numbers of :data:`P` read from the deck file as a user's script would: PyYAML's
     C loader, the number before the unit (degrees to radians), no checks."""
     import yaml
@@ -190,6 +189,8 @@ def bare_casadi(p=P) -> tuple[np.ndarray, np.ndarray]:
 
 # ------------------------------------------------------------------ measurements
 def median_ms(fn, repeat: int) -> float:
+    import statistics  # (here and below: the bare scripts import none of the harness)
+
     fn()  # warm
     times = []
     for _ in range(repeat):
@@ -203,6 +204,9 @@ def cold(cmds: dict[str, list[str]], repeat: int) -> tuple[dict[str, float], dic
     """Median wall time of each command, a fresh process each run; the commands take turns
     (one run of each per round), so that a load on the machine falls on all of them alike.
     Also returns every round's times (for ratios taken round by round)."""
+    import statistics
+    import subprocess
+
     times: dict[str, list[float]] = {name: [] for name in cmds}
     for _ in range(repeat):
         for name, cmd in cmds.items():
@@ -214,6 +218,8 @@ def cold(cmds: dict[str, list[str]], repeat: int) -> tuple[dict[str, float], dic
 
 def ratio(times: dict[str, list], a: str, b: str) -> float:
     """The median over rounds of a's time / b's time in the same round."""
+    import statistics
+
     return statistics.median(x / y for x, y in zip(times[a], times[b], strict=True))
 
 
@@ -255,7 +261,7 @@ def main() -> None:
     # PYTHONDONTWRITEBYTECODE, and then an editable install would compile on every start)
     import compileall
 
-    for folder in (Path(sf.__file__).parent, ROOT / "scripts"):
+    for folder in (os.path.dirname(sf.__file__), os.path.join(ROOT, "scripts")):
         compileall.compile_dir(folder, quiet=1)
     exe = [sys.executable, "-m", "symflight"]
     medians, runs = cold(

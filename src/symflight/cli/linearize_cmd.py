@@ -78,13 +78,14 @@ def linear_text(lin: LinearModel, mode_list: list[Mode]) -> str:
 def run(args: argparse.Namespace) -> int:
     from ..linear import linearize
     from ..modes import modes
-    from ..records import linearization_record
 
     op, overrides = load_and_trim(args)
     lin = linearize(op, args.states, args.inputs)
     mode_list = modes(lin)
     written = _write_mat(args.mat, lin) if args.mat else None
     if args.json:
+        from ..records import linearization_record
+
         record = linearization_record(lin, mode_list, args.deck, overrides)
         record.setdefault("deck_resolved", os.path.abspath(args.deck))
         print_json(record)
