@@ -10,6 +10,7 @@ it too ends with one line (``symflight: internal error: …``) and exit status 2
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 from collections.abc import Sequence
 
@@ -60,9 +61,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: the one-point commands: Python's cyclic garbage collector is off while one runs (its
+#: start-up, importing numpy and CasADi and building the model, allocates much and frees
+#: little: the collections cost about 5 % of a cold ``linearize``); on again after
+QUICK_COMMANDS = frozenset({"trim", "linearize", "check"})
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    enabled = gc.isenabled()
+    if argv[:1] and argv[0] in QUICK_COMMANDS:
+        gc.disable()
+    try:
+        return _main(argv)
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _main(argv: list[str]) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     debug = getattr(args, "debug", False)
