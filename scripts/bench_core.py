@@ -203,17 +203,24 @@ def median_ms(fn, repeat: int) -> float:
 def cold(cmds: dict[str, list[str]], repeat: int) -> tuple[dict[str, float], dict[str, list]]:
     """Median wall time of each command, a fresh process each run; the commands take turns
     (one run of each per round), so that a load on the machine falls on all of them alike.
-    Also returns every round's times (for ratios taken round by round)."""
+    Also returns every round's wall times, and under ``"<name> cpu"`` its CPU times (user +
+    system of the process: what a load on the machine changes least)."""
+    import resource
     import statistics
     import subprocess
 
     times: dict[str, list[float]] = {name: [] for name in cmds}
+    times.update({f"{name} cpu": [] for name in cmds})
     for _ in range(repeat):
         for name, cmd in cmds.items():
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             t = time.perf_counter()
             subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
             times[name].append(time.perf_counter() - t)
-    return {name: statistics.median(t) for name, t in times.items()}, times
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
+            times[f"{name} cpu"].append(cpu)
+    return {name: statistics.median(times[name]) for name in cmds}, times
 
 
 def ratio(times: dict[str, list], a: str, b: str) -> float:
@@ -296,6 +303,13 @@ def main() -> None:
     print(
         f"{'  the same reading a310.yaml (PyYAML)':42}{c_ours:>11.2f}s"
         f"{medians['bare_yaml']:>13.2f}s{ratio(runs, 'ours', 'bare_yaml'):>8.2f}x"
+    )
+    cpu = {k: 1e3 * min(v) for k, v in runs.items() if k.endswith(" cpu")}
+    print(
+        f"{'  CPU time (user+sys, least of the rounds)':42}{cpu['ours cpu']:>10.0f}ms"
+        f"{cpu['bare cpu']:>12.0f}ms{ratio(runs, 'ours cpu', 'bare cpu'):>8.2f}x   "
+        f"(median of the rounds' ratios; reading a310.yaml: "
+        f"{ratio(runs, 'ours cpu', 'bare_yaml cpu'):.2f}x)"
     )
     best = {k: min(v) for k, v in runs.items()}
     print(
