@@ -10,7 +10,9 @@ and B.  Printed side by side with ratios:
 * a cold shell: ``symflight linearize aircraft/a310.yaml -c V=250 -c H=4000``
   (target ≤ 1.5 s) beside ``python scripts/bench_core.py --baseline-once``, and beside a
   bare CasADi script doing the same work (``--bare-casadi-once``: the equations written
-  directly in CasADi, Newton, exact A and B, eigenvalues; target ≤ 1.3×);
+  directly in CasADi, Newton, exact A and B, eigenvalues; target ≤ 1.3×), and beside the
+  same script taking the deck's numbers from ``a310.yaml`` with PyYAML (``--bare-yaml-once``:
+  what symflight also does; the first one has them written in);
 * a cold ``symflight --help`` (target < 0.15 s).
 
 Run: ``python scripts/bench_core.py [--repeat 200]``.
@@ -21,16 +23,15 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import statistics
-import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-DECK = ROOT / "aircraft" / "a310.yaml"
+# (os.path, not pathlib, and the harness's modules imported where used: the bare scripts
+# import nothing a user's script would not)
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DECK = os.path.join(ROOT, "aircraft", "a310.yaml")
 G = 9.80665
 
 # ------------------------------------------------------------------ the hand-written baseline
@@ -63,17 +64,29 @@ P = dict(
 )
 
 
+#: where the deck file holds each of the numbers of P
+DECK_KEYS = {
+    "m": "mass.m", "Iyy": "mass.Iyy", "S": "geometry.S", "c": "geometry.c",
+    "Vref": "aero.rates.speed", "CD0": "aero.CD.zero", "k1": "aero.CD.k1", "k2": "aero.CD.k2",
+    "CL0": "aero.CL.zero", "CLa": "aero.CL.alpha", "CLq": "aero.CL.q",
+    "CLde": "aero.CL.elevator", "Cm0": "aero.Cm.zero", "Cma": "aero.Cm.alpha",
+    "Cmq": "aero.Cm.q", "Cmad": "aero.Cm.alphadot", "Cmde": "aero.Cm.elevator",
+    "Tmax": "propulsion.T_max", "rho0": "propulsion.rho_0", "V0": "propulsion.V_0",
+    "nV": "propulsion.n_V", "nrho": "propulsion.n_rho", "aF": "propulsion.alpha_F",
+    "xF": "propulsion.x_F", "zF": "propulsion.z_F",
+}  # fmt: skip
+
+
 def rho_isa(H: float) -> float:
     T = 288.15 - 0.0065 * H
     return 1.225 * (T / 288.15) ** (G / (287.05287 * 0.0065) - 1.0)
 
 
-def a310(x, u, sin, cos):
+def a310(x, u, sin, cos, p=P):
     """The A310 longitudinal equations as users write them, for numpy or CasADi (the list
-    of the six derivatives; ``sin``, ``cos`` of the library)."""
+    of the six derivatives; ``sin``, ``cos`` of the library; ``p`` the numbers)."""
     V, gam, q, alpha, H = x[0], x[1], x[2], x[3], x[4]
     thr, de = u[0], u[1]
-    p = P
     rho = rho_isa(H)
     qbar = 0.5 * rho * V**2
     T = thr * p["Tmax"] * (rho / p["rho0"]) ** p["nrho"] * (V / p["V0"]) ** p["nV"]
@@ -129,20 +142,41 @@ def baseline(V: float = 250.0, H: float = 4000.0):
     return z, A, B, eig
 
 
-def casadi_equations():
+def casadi_equations(p=P):
     """The A310 equations of :func:`a310` as CasADi expressions: (x, u, f)."""
     import casadi as ca
 
     x, u = ca.SX.sym("x", 6), ca.SX.sym("u", 2)
-    return x, u, ca.vertcat(*a310(x, u, ca.sin, ca.cos))
+    return x, u, ca.vertcat(*a310(x, u, ca.sin, ca.cos, p))
 
 
-def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
+def deck_numbers(path: str = DECK) -> dict[str, float]:
+    """The numbers of :data:`P` read from the deck file as a user's script would: PyYAML's
+    C loader, the number before the unit (degrees to radians), no checks."""
+    import yaml
+
+    with open(path, encoding="utf-8") as fh:
+        tree = yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+    def num(value: object) -> float:
+        text = str(value).split()
+        return float(np.radians(float(text[0])) if text[1:] == ["deg"] else float(text[0]))
+
+    def at(path: str) -> float:
+        node = tree
+        for part in path.split("."):
+            node = node.get(part, 0) if isinstance(node, dict) else 0
+        return num(node)
+
+    return {k: at(path) for k, path in DECK_KEYS.items()}
+
+
+def bare_casadi(p=P) -> tuple[np.ndarray, np.ndarray]:
     """The floor of a cold command: the same equations written directly in CasADi, a
     Newton trim on the symbolic residual, exact A and B, eigenvalues — no deck, no checks."""
     import casadi as ca
 
-    x, u, f = casadi_equations()
+    x, u, f = casadi_equations(p)
     z = ca.SX.sym("z", 3)
     at = ca.vertcat(250.0, 0, 0, z[0], 4000.0, 0, z[1], z[2])  # (x, u) of the trim
     r = ca.substitute(f[:3], ca.vertcat(x, u), at)
@@ -159,6 +193,8 @@ def bare_casadi() -> tuple[np.ndarray, np.ndarray]:
 def median_ms(fns, repeat: int) -> list[float]:
     """Median wall times (ms) of ``fns``, run in turn ``repeat`` times: interleaved, so
     that a busy spell of a shared machine slows all of them alike (the ratio holds)."""
+    import statistics  # (here and below: the bare scripts import none of the harness)
+
     for fn in fns:
         fn()  # warm
     times: list[list[float]] = [[] for _ in fns]
@@ -170,13 +206,34 @@ def median_ms(fns, repeat: int) -> list[float]:
     return [1e3 * statistics.median(spent) for spent in times]
 
 
-def cold(cmd: list[str], repeat: int) -> float:
-    times = []
+def cold(cmds: dict[str, list[str]], repeat: int) -> tuple[dict[str, float], dict[str, list]]:
+    """Median wall time of each command, a fresh process each run; the commands take turns
+    (one run of each per round), so that a load on the machine falls on all of them alike.
+    Also returns every round's wall times, and under ``"<name> cpu"`` its CPU times (user +
+    system of the process: what a load on the machine changes least)."""
+    import resource
+    import statistics
+    import subprocess
+
+    times: dict[str, list[float]] = {name: [] for name in cmds}
+    times.update({f"{name} cpu": [] for name in cmds})
     for _ in range(repeat):
-        t = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+        for name, cmd in cmds.items():
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t = time.perf_counter()
+            subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
+            times[name].append(time.perf_counter() - t)
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
+            times[f"{name} cpu"].append(cpu)
+    return {name: statistics.median(times[name]) for name in cmds}, times
+
+
+def ratio(times: dict[str, list], a: str, b: str) -> float:
+    """The median over rounds of a's time / b's time in the same round."""
+    import statistics
+
+    return statistics.median(x / y for x, y in zip(times[a], times[b], strict=True))
 
 
 def six_dof_ms(repeat: int) -> tuple[float, float]:
@@ -197,9 +254,10 @@ def six_dof_ms(repeat: int) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=200)
-    parser.add_argument("--cold-repeat", type=int, default=5)
+    parser.add_argument("--cold-repeat", type=int, default=9)
     parser.add_argument("--baseline-once", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--bare-casadi-once", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--bare-yaml-once", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.baseline_once:
         z, A, B, eig = baseline()
@@ -207,6 +265,9 @@ def main() -> None:
         return
     if args.bare_casadi_once:
         print(*bare_casadi())
+        return
+    if args.bare_yaml_once:
+        print(*bare_casadi(deck_numbers()))
         return
 
     import symflight as sf
@@ -223,14 +284,30 @@ def main() -> None:
     err = np.max(np.abs(A_fd - lin.A) / np.maximum(np.abs(lin.A), 1e-6 * np.abs(lin.A).max()))
 
     t_ours, t_base = median_ms([ours, baseline], args.repeat)
-    exe = [sys.executable, "-m", "symflight"]
-    c_ours = cold([*exe, "linearize", str(DECK), "-c", "V=250", "-c", "H=4000"], args.cold_repeat)
-    c_base = cold([sys.executable, __file__, "--baseline-once"], args.cold_repeat)
-    c_bare = cold([sys.executable, __file__, "--bare-casadi-once"], args.cold_repeat)
-    c_help = cold([*exe, "--help"], args.cold_repeat)
-
     t_six = six_dof_ms(args.repeat)
-    print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}")
+    # what a user's install has: bytecode for every module (the sandbox may set
+    # PYTHONDONTWRITEBYTECODE, and then an editable install would compile on every start)
+    import compileall
+
+    for folder in (os.path.dirname(sf.__file__), os.path.join(ROOT, "scripts")):
+        compileall.compile_dir(folder, quiet=1)
+    exe = [sys.executable, "-m", "symflight"]
+    medians, runs = cold(
+        {
+            "ours": [*exe, "linearize", str(DECK), "-c", "V=250", "-c", "H=4000"],
+            "base": [sys.executable, __file__, "--baseline-once"],
+            "bare": [sys.executable, __file__, "--bare-casadi-once"],
+            "bare_yaml": [sys.executable, __file__, "--bare-yaml-once"],
+            "help": [*exe, "--help"],
+        },
+        args.cold_repeat,
+    )
+    c_ours, c_base, c_bare, c_help = (medians[k] for k in ("ours", "base", "bare", "help"))
+
+    print(
+        f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}, Python "
+        f"{sys.version.split()[0]}; cold runs with .pyc files, {args.cold_repeat} rounds"
+    )
     print(f"{'':42}{'symflight':>12}{'baseline':>14}{'ratio':>9}   (symflight / baseline)")
     print(
         f"{'in-process trim+linearize+modes (median)':42}{t_ours:>10.2f}ms{t_base:>12.2f}ms"
@@ -242,11 +319,27 @@ def main() -> None:
     )
     print(
         f"{'cold shell, whole command (median)':42}{c_ours:>11.2f}s{c_base:>13.2f}s"
-        f"{c_ours / c_base:>8.2f}x   fsolve + FD script; target <= 1.5 s"
+        f"{ratio(runs, 'ours', 'base'):>8.2f}x   fsolve + FD script; target <= 1.5 s"
     )
     print(
         f"{'cold, bare CasADi script doing the same':42}{c_ours:>11.2f}s{c_bare:>13.2f}s"
-        f"{c_ours / c_bare:>8.2f}x   (symflight / bare) target <= 1.3x"
+        f"{ratio(runs, 'ours', 'bare'):>8.2f}x   (symflight / bare) target <= 1.3x"
+    )
+    print(
+        f"{'  the same reading a310.yaml (PyYAML)':42}{c_ours:>11.2f}s"
+        f"{medians['bare_yaml']:>13.2f}s{ratio(runs, 'ours', 'bare_yaml'):>8.2f}x"
+    )
+    cpu = {k: 1e3 * min(v) for k, v in runs.items() if k.endswith(" cpu")}
+    print(
+        f"{'  CPU time (user+sys, least of the rounds)':42}{cpu['ours cpu']:>10.0f}ms"
+        f"{cpu['bare cpu']:>12.0f}ms{ratio(runs, 'ours cpu', 'bare cpu'):>8.2f}x   "
+        f"(median of the rounds' ratios; reading a310.yaml: "
+        f"{ratio(runs, 'ours cpu', 'bare_yaml cpu'):.2f}x)"
+    )
+    best = {k: min(v) for k, v in runs.items()}
+    print(
+        f"{'  (best of ' + str(args.cold_repeat) + ' rounds)':42}{best['ours']:>11.2f}s"
+        f"{best['bare']:>13.2f}s{best['ours'] / best['bare']:>8.2f}x"
     )
     print(f"{'cold symflight --help':42}{c_help:>11.2f}s{'':>13}{'':>9}   target < 0.15 s")
     print(

@@ -22,11 +22,19 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Annotated, Any
 
-from pydantic import Field, PlainValidator, model_validator
-
 from .errors import DeckError
 from .plausibility import implausible, order_message, violations
-from .schema import Choice, Quantity, Strict, leaf_paths, model_of, validate_tree
+from .schema import (
+    Choice,
+    Field,
+    PlainValidator,
+    Quantity,
+    Strict,
+    leaf_paths,
+    model_of,
+    model_validator,
+    validate_tree,
+)
 from .units import parse_quantity
 from .yamlio import line_of, load_yaml, suggest
 
@@ -52,6 +60,7 @@ class _PositiveMark:
 _POSITIVE = _PositiveMark()
 
 
+@functools.cache
 def Positive(dimension: str) -> Any:  # noqa: N802
     """A quantity that must be finite and > 0 (mass, inertia, area, length, thrust ...)."""
     return Annotated[Quantity(dimension, positive=True), _POSITIVE]
