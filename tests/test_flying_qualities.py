@@ -1443,13 +1443,47 @@ def test_lateral_assess_columns_and_missing_sources():
         crit = CRITERIA[name]
         ev = evaluate(name, {k: values[s] for k, s in crit.inputs.items()}, "C", "II-L")
         assert got[name].tolist() == ev.level.tolist()
-    ok = np.all([got[c] > 0 for c in LATERAL], axis=0)
+
+    # the overall Level waits for every criterion, except where its mode is absent because
+    # another took its place (roll and spiral vs the coupled roll-spiral: excused_by)
+    def present(source):
+        return np.isfinite(np.asarray(values.get(source, np.nan), float))
+
+    excused = {
+        "roll_mode": present("roll_spiral.wn"),
+        "spiral_stability": present("roll_spiral.wn"),
+        "roll_spiral": present("roll.wn") & present("spiral.wn"),
+    }
+    ok = np.all([(got[c] > 0) | excused.get(c, False) for c in LATERAL], axis=0)
     assert got["level"].tolist() == np.where(ok, np.max([got[c] for c in LATERAL], 0), 0).tolist()
     # a model without |phi/beta| (or without a roll-spiral mode) is not assessed there
     partial = {k: v for k, v in values.items() if k != "dutch_roll.phi_beta"}
     got = assess(LATERAL, partial, "C", "II-L")
     assert not got["dutch_roll"].any() and not got["level"].any()
     assert got["roll_mode"].all()
+
+
+def test_separate_roll_and_spiral_excuse_the_coupled_criterion_and_vice_versa():
+    """A point has roll and spiral roots or a coupled roll-spiral, never both: the one that
+    is absent does not leave the overall Level unassessed."""
+    separate = {
+        "dutch_roll.zeta": [0.3],
+        "dutch_roll.wn": [2.0],
+        "dutch_roll.phi_beta": [1.0],
+        "roll.zeta": [1.0],
+        "roll.wn": [2.0],
+        "spiral.zeta": [1.0],
+        "spiral.wn": [0.01],
+    }
+    got = assess(LATERAL, separate, "B", "I")
+    assert got["roll_spiral"].tolist() == [0] and got["level"].tolist() == [1]
+    coupled = {k: v for k, v in separate.items() if not k.startswith(("roll.", "spiral."))}
+    coupled.update({"roll_spiral.zeta": [0.6], "roll_spiral.wn": [1.0]})
+    got = assess(LATERAL, coupled, "B", "I")
+    assert got["roll_mode"].tolist() == [0] and got["roll_spiral"].tolist() == [1]
+    assert got["level"].tolist() == [1]
+    neither = {k: v for k, v in coupled.items() if not k.startswith("roll_spiral")}
+    assert assess(LATERAL, neither, "B", "I")["level"].tolist() == [0]
 
 
 class _LateralMode:

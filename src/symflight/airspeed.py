@@ -70,11 +70,12 @@ def speeds(V: Any, density: Any, pressure: Any, sound: Any, if_else: Any = None)
 
 
 def true_airspeed(
-    kind: str, value: Any, density: Any, pressure: Any, sound: Any
+    kind: str, value: Any, density: Any, pressure: Any, sound: Any, *, invalid: str = "raise"
 ) -> np.ndarray | float:
     """The true airspeed (m/s) of a speed given as ``kind`` (one of :data:`SPEEDS`).
 
-    Vectorised over ``value`` and the atmosphere's arrays.
+    Vectorised over ``value`` and the atmosphere's arrays; ``invalid="nan"`` gives NaN
+    where a CAS cannot be converted instead of raising (a study's points).
 
     Raises
     ------
@@ -92,17 +93,23 @@ def true_airspeed(
     elif kind == "EAS":
         out = value / np.sqrt(np.asarray(density, float) / RHO0)
     elif kind == "CAS":
-        out = _cas_to_true(value, np.asarray(pressure, float), np.asarray(sound, float))
+        out = _cas_to_true(
+            value, np.asarray(pressure, float), np.asarray(sound, float), invalid == "raise"
+        )
     else:
         raise ValueError(f"unknown speed {kind!r}; expected one of {', '.join(SPEEDS)}")
     return float(out) if np.ndim(out) == 0 else out
 
 
-def _cas_to_true(cas: np.ndarray, pressure: np.ndarray, sound: np.ndarray) -> np.ndarray:
+def _cas_to_true(
+    cas: np.ndarray, pressure: np.ndarray, sound: np.ndarray, strict: bool = True
+) -> np.ndarray:
     with np.errstate(invalid="ignore"):
         qc = P0 * ((1.0 + 0.2 * (cas / A0) ** 2) ** 3.5 - 1.0)
         mach = np.sqrt(5.0 * ((qc / pressure + 1.0) ** (2.0 / 7.0) - 1.0))
     bad = (cas >= A0) | ~(mach <= 1.0)
+    if not strict:
+        return np.where(bad, np.nan, mach * sound)
     if np.any(bad):
         k = int(np.argmax(np.broadcast_to(bad, np.broadcast(cas, mach).shape).ravel()))
         c = float(np.broadcast_to(cas, bad.shape).ravel()[k])

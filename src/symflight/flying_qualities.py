@@ -456,6 +456,10 @@ class Criterion:
     columns : mapping of str to str
         Derived quantities that become study columns (``fq.<quantity>``), with the
         column unit.
+    excused_by : tuple of str
+        Sources whose presence means this criterion's mode is absent by design (the
+        roll and spiral roots of a coupled roll-spiral): there the overall Level of
+        :func:`assess` does not wait for it.
     by_category, by_class : bool
         Whether its rows (and so its Levels) depend on the flight-phase category and
         on the airplane class.
@@ -472,6 +476,7 @@ class Criterion:
     columns: Mapping[str, str] = field(default_factory=dict)
     by_category: bool = False
     by_class: bool = False
+    excused_by: tuple[str, ...] = ()
 
 
 def time_to_double_array(zeta: ArrayLike, omega_n: ArrayLike) -> np.ndarray:
@@ -632,6 +637,7 @@ CRITERIA: dict[str, Criterion] = {
             columns={"tau_R": "s"},
             by_category=True,
             by_class=True,
+            excused_by=("roll_spiral.wn",),
         ),
         Criterion(
             name="spiral_stability",
@@ -644,6 +650,7 @@ CRITERIA: dict[str, Criterion] = {
             positive=("omega_n",),
             columns={"T2_s": "s"},
             by_category=True,
+            excused_by=("roll_spiral.wn",),
         ),
         Criterion(
             name="roll_spiral",
@@ -661,6 +668,7 @@ CRITERIA: dict[str, Criterion] = {
             positive=("omega_n",),
             columns={"zeta_omega_RS": "rad/s"},
             by_category=True,
+            excused_by=("roll.wn", "spiral.wn"),
         ),
     )
 }
@@ -1482,13 +1490,27 @@ def assess(
         inputs = {name: _source(values, source, n) for name, source in crit.inputs.items()}
         ev = evaluate(crit.name, inputs, category, airplane_class, detail=False)
         out[crit.name] = ev.level
-        ok &= ev.assessable
+        ok &= ev.assessable | _excused(crit, values, n)
         worst = np.maximum(worst, ev.level)
         for quantity in crit.columns:
             derived[quantity] = np.where(ev.assessable, ev.quantities[quantity], np.nan)
     out["level"] = np.where(ok, worst, NOT_ASSESSED)
     out.update(derived)
     return out
+
+
+def _excused(crit: Criterion, values: Mapping[str, Any], n: int) -> np.ndarray:
+    """Where a criterion's mode is absent because another took its place (N,) bool.
+
+    The roll and spiral criteria where the two merged into a coupled roll-spiral
+    oscillation, and 3.3.1.4 where they did not: their absence does not make the
+    overall Level unassessable.
+    """
+    if not crit.excused_by:
+        return np.zeros(n, dtype=bool)
+    with np.errstate(invalid="ignore"):
+        present = [np.isfinite(_source(values, s, n)) for s in crit.excused_by]
+    return np.logical_and.reduce(present)
 
 
 def study_columns(criteria: Sequence[str]) -> tuple[tuple[str, str, str], ...]:

@@ -216,12 +216,14 @@ class BatchSolver:
         self.evaluation = (
             "native code" if self.native else "partly native code" if any(parts) else "CasADi VM"
         )
-        # bounds of the unknowns, by parameter index (as symflight.trim reads them)
+        # bounds of the unknowns, by parameter index (as symflight.trim reads them), or
+        # the unknown's fixed limits (a 6-DOF trim's bank and pitch angles, a turn rate)
         spec = model.spec
         self._bounds = [
-            tuple(model.param_names.index(p) for p in spec.bounds_paths(name))
-            for name in self.unknowns
+            k.limits or tuple(model.param_names.index(p) for p in spec.bounds_paths(k.name))
+            for k in problem.spec.unknowns
         ]
+        self._fixed = [k.limits is not None for k in problem.spec.unknowns]
         self._diverged = np.array([k.diverged for k in problem.spec.unknowns])
         self._guess = np.array([k.guess for k in problem.spec.unknowns])
 
@@ -280,9 +282,18 @@ class BatchSolver:
 
     # ------------------------------------------------------------------ helpers
     def bounds(self, params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        lo = np.stack([params[:, i] for i, _ in self._bounds], axis=1)
-        hi = np.stack([params[:, j] for _, j in self._bounds], axis=1)
-        return lo, hi
+        n = params.shape[0]
+
+        def side(e: int) -> np.ndarray:
+            return np.stack(
+                [
+                    np.full(n, b[e]) if fixed else params[:, b[e]]
+                    for b, fixed in zip(self._bounds, self._fixed, strict=True)
+                ],
+                axis=1,
+            )
+
+        return side(0), side(1)
 
     # ------------------------------------------------------------------ Newton
     def newton(

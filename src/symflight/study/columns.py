@@ -71,6 +71,9 @@ def _inputs(plan: Any, spec: ModelSpec) -> list[Column]:
     for name in plan.condition_names:
         var = spec.condition(name)
         cols.append(Column(name, plan.input_units[name], words=var.tex or var.label))
+    if plan.speed != "V":
+        var = spec.condition(plan.speed)
+        cols.append(Column(plan.speed, plan.input_units[plan.speed], words=var.tex or var.label))
     cols += [Column(name, plan.input_units[name]) for name in plan.param_inputs]
     if plan.cases:
         cols.append(Column("case", "-", "str" if plan.case_names else "int"))
@@ -124,6 +127,9 @@ def _modes(spec: ModelSpec, states: tuple[str, ...]) -> list[Column]:
         cols += [
             Column(f"{fam.name}.stable", "-", "bool"),
             Column(f"{fam.name}.oscillatory", "-", "bool"),
+        ]
+        cols += [  # the declared eigenvector ratios (the Dutch roll's |φ/β|)
+            Column(f"{fam.name}.{fig}", "-", words=f"{words} |{a}/{b}|") for fig, a, b in fam.ratios
         ]
     cols.append(Column("modes.unlabelled", "-"))
     return cols

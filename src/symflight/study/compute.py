@@ -55,7 +55,7 @@ def context(plan: Plan) -> Context:
         if len(_CONTEXTS) > 4:
             _CONTEXTS.clear()
         model = build_model(plan.deck, plan.model)
-        solver = _solver(model, plan.states, plan.inputs, plan.n_points >= NATIVE_FROM)
+        solver = _solver(model, plan.states, plan.inputs, plan.n_points >= NATIVE_FROM, plan.trim)
         shape = plan.grid_shape
         strides = tuple(int(np.prod(shape[a + 1 :], dtype=np.int64)) for a in range(len(shape)))
         found = _CONTEXTS[key] = Context(
@@ -78,17 +78,23 @@ _SOLVERS: dict[tuple[int, tuple[str, ...], tuple[str, ...], bool], tuple[Any, Ba
 
 
 def _solver(
-    model: Model, states: tuple[str, ...], inputs: tuple[str, ...], compile_missing: bool
+    model: Model,
+    states: tuple[str, ...],
+    inputs: tuple[str, ...],
+    compile_missing: bool,
+    trim: str | None = None,
 ) -> BatchSolver:
-    """One solver per compiled model structure and state/input selection, per process."""
-    key = (id(model.compiled), tuple(states), tuple(inputs), compile_missing)
+    """One solver per compiled model structure, trim and state/input selection, per process."""
+    key = (id(model.compiled), tuple(states), tuple(inputs), compile_missing, trim)
     found = _SOLVERS.get(key)
     if found is None or found[0] is not model.compiled:
         if len(_SOLVERS) > 8:
             _SOLVERS.clear()
         found = _SOLVERS[key] = (
             model.compiled,
-            BatchSolver(model, states, inputs, native=True, compile_missing=compile_missing),
+            BatchSolver(
+                model, states, inputs, native=True, compile_missing=compile_missing, trim_spec=trim
+            ),
         )
     return found[1]
 
@@ -167,6 +173,8 @@ def _input_columns(plan: Plan, model: Model, pts: dict[str, Any]) -> dict[str, n
     cols: dict[str, np.ndarray] = {"point": pts["index"]}
     for j, name in enumerate(plan.condition_names):
         cols[name] = cond[:, j]
+    if plan.speed != "V":  # the speed as given (Mach, EAS or CAS), beside the V it means
+        cols[plan.speed] = pts["speed"]
     for name in plan.param_inputs:
         cols[name] = params[:, model.param_names.index(name)]
     if plan.cases:
@@ -243,7 +251,7 @@ def _mode_columns(
         else:
             out[f"{fam.name}.re1"], out[f"{fam.name}.im1"] = e1.real, e1.imag
             out[f"{fam.name}.re2"], out[f"{fam.name}.im2"] = e2.real, e2.imag
-        for fig in (*FIGURES, "stable", "oscillatory"):
+        for fig in (*FIGURES, "stable", "oscillatory", *(r[0] for r in fam.ratios)):
             out[f"{fam.name}.{fig}"] = m[f"{fam.name}.{fig}"]
     out["modes.unlabelled"] = m["unlabelled"].astype(float)
     return out

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from ..conditions import ConditionError, parse_value
+from ..conditions import SPEED_ALIASES, ConditionError, parse_value, select_trim
 from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, leaf_valid, load_deck
 from ..eom import ModelSpec
 from ..eom import get as get_eom
@@ -161,6 +161,8 @@ class Plan:
     table: str
     chunk: int
     tree: Any = field(default=None, repr=False)
+    trim: str | None = None  # the model's TrimSpec the names ask for (None: the first)
+    speed: str = "V"  # what the speed is given as (V, Mach, EAS or CAS)
 
     # -- sizes ---------------------------------------------------------------
     @property
@@ -197,19 +199,24 @@ class Plan:
         return get_eom(self.model)
 
     @property
+    def trim_spec(self) -> Any:
+        """The trim the study solves (:meth:`ModelSpec.trim_for` of its condition names)."""
+        return self.model_spec.trim_spec(self.trim)
+
+    @property
     def unknowns(self) -> tuple[str, ...]:
         """What the trim solves for (columns of the table)."""
-        return self.model_spec.default_trim.unknown_names
+        return self.trim_spec.unknown_names
 
     # -- inputs --------------------------------------------------------------
     @property
     def condition_names(self) -> tuple[str, ...]:
-        return self.model_spec.default_trim.given
+        return self.trim_spec.given
 
     @property
     def param_inputs(self) -> tuple[str, ...]:
         """Deck paths that vary between points (grid, cases, samples), in order."""
-        cond = set(self.condition_names)
+        cond = {*self.condition_names, self.speed}
         names: list[str] = []
         for name in [a.name for a in self.axes] + [k for c in self.cases for k in c]:
             if name not in cond and name not in names:
@@ -244,6 +251,8 @@ class Plan:
             cond[:, j] = self.condition.get(name, math.nan)
         params = np.repeat(base[None, :], n, axis=0)
         column = {name: ("c", j) for j, name in enumerate(cond_names)}
+        if self.speed != "V":  # a Mach, EAS or CAS fills V's column, converted below
+            column[self.speed] = column["V"]
         column.update({name: ("p", param_names.index(name)) for name in self.param_inputs})
 
         def put(name: str, values: Any, rows: Any = slice(None)) -> None:
@@ -258,7 +267,11 @@ class Plan:
             put(axis.name, axis.values[gi[:, a]])
         for j, name in enumerate(self.sample_names):
             put(name, self.samples[s, j])
+        speed = None
+        if self.speed != "V":
+            speed = self._true_airspeed(cond, cond_names)
         return {
+            "speed": speed,
             "condition": cond,
             "params": params,
             "index": idx,
@@ -266,6 +279,23 @@ class Plan:
             "case": c,
             "sample": s,
         }
+
+    def _true_airspeed(self, cond: np.ndarray, names: Sequence[str]) -> np.ndarray:
+        """Replace the given Mach/EAS/CAS in V's column by the true airspeed; return it.
+
+        At each point's altitude, with the deck's atmosphere; NaN (the point then fails
+        with its reason) where a CAS would be supersonic.
+        """
+        from ..airspeed import true_airspeed
+        from ..atmosphere import isa_numeric
+
+        jV, jH = names.index("V"), names.index("H")
+        given = cond[:, jV].copy()
+        atm = isa_numeric(cond[:, jH], dict(self.deck.options).get("altitude", "geopotential"))
+        cond[:, jV] = true_airspeed(
+            self.speed, given, atm.density, atm.pressure, atm.speed_of_sound, invalid="nan"
+        )
+        return given
 
     # -- pickling (workers): the deck travels as its validated YAML tree -------
     def __getstate__(self) -> dict[str, Any]:
@@ -336,7 +366,8 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
 
     deck = _study_deck(spec, source, fail)
     model = _model_spec(spec, deck, fail)
-    inputs = _Inputs(model, deck, fail)
+    trim, speed = _choose_trim(spec, model, fail)
+    inputs = _Inputs(model, deck, fail, trim, speed)
     condition = inputs.fixed(spec.condition)
     axes = inputs.grid(spec.grid, condition, tree, source)
     cases, names = inputs.cases(spec.cases, spec.grid, condition)
@@ -377,6 +408,8 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
         table=spec.table,
         chunk=spec.chunk,
         tree=None,
+        trim=trim.name,
+        speed=speed,
     )
     if plan.n_points > _MAX_POINTS:
         raise fail(("grid",), f"expected at most {_MAX_POINTS:,} points, found {plan.n_points:,}")
@@ -417,22 +450,47 @@ def _model_spec(spec: _StudySpec, deck: Deck, fail: Any) -> ModelSpec:
     return get_eom(name)
 
 
+def _choose_trim(spec: Any, model: ModelSpec, fail: Any) -> tuple[Any, str]:
+    """The trim the study's condition names ask for, and what its speed is given as."""
+    where: dict[str, tuple[Any, ...]] = {}
+    for name in spec.condition:
+        where.setdefault(name, ("condition", name))
+    for name in spec.grid:
+        where.setdefault(name, ("grid", name))
+    for i, case in enumerate(spec.cases):
+        for name in case:
+            where.setdefault(name, ("cases", i, name))
+    names = [n for n in where if n in model.condition_names]
+    try:
+        trim = select_trim(model, names)
+    except ConditionError as exc:
+        raise fail(where[exc.name], exc.message) from None
+    speeds = [n for n in names if n in SPEED_ALIASES]
+    return trim, speeds[0] if speeds else "V"
+
+
 class _Inputs:
     """Parses the study's inputs: condition values and deck values, with their units."""
 
-    def __init__(self, model: ModelSpec, deck: Deck, fail: Any) -> None:
+    def __init__(
+        self, model: ModelSpec, deck: Deck, fail: Any, trim: Any = None, speed: str = "V"
+    ) -> None:
         self.model, self.deck, self.fail = model, deck, fail
         self.numbers = deck.numbers
-        self.trim = model.default_trim
+        self.trim = trim or model.default_trim
+        self.speed = speed
+        # the condition names a study may give: the trim's, and a speed instead of V
+        aliases = SPEED_ALIASES if "V" in self.trim.given else ()
+        self.allowed = [n for n in (*self.trim.given, *aliases) if n in model.condition_names]
         self.units: dict[str, str] = {}
 
     def parser(self, name: str, loc: tuple[Any, ...]) -> Any:
         """The parser of one input (``parse(value, where, strict=True) -> float``)."""
-        if name in self.trim.given:
+        if name in self.allowed:
             return self._condition_parser(name)
         if name in DECK_PATHS:
             return self._deck_parser(name, loc)
-        known = list(self.trim.given) + sorted(self.numbers)
+        known = list(self.allowed) + sorted(self.numbers)
         raise self.fail(loc, f"unknown condition or deck path; {suggest(name, known)}")
 
     def _condition_parser(self, name: str) -> Any:
@@ -483,8 +541,8 @@ class _Inputs:
         condition: dict[str, float] = {}
         for name, value in given.items():
             loc = ("condition", name)
-            if name not in self.trim.given:
-                raise self.fail(loc, f"unknown condition; {suggest(name, list(self.trim.given))}")
+            if name not in self.allowed:
+                raise self.fail(loc, f"unknown condition; {suggest(name, list(self.allowed))}")
             condition[name] = self.parser(name, loc)(value, loc)
         return condition
 
@@ -540,7 +598,10 @@ class _Inputs:
         case_keys = {k for c in cases for k in c}
         for name in self.trim.given:
             var = self.model.condition(name)
-            given = name in condition or name in grid
+            alias = self.speed if name == "V" else name  # (a Mach, EAS or CAS gives V)
+            given = alias in condition or alias in grid
+            if alias != name and not given and cases and all(alias in c for c in cases):
+                given = True
             if var.required and not given and (not cases or any(name not in c for c in cases)):
                 raise self.fail(
                     ("grid",),
