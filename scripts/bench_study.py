@@ -226,6 +226,92 @@ def bare_newton(model, cond: np.ndarray, params: np.ndarray):
     return run
 
 
+SIX_DOF_STUDY = """aircraft: {deck}
+model: six_dof
+grid:
+  V: {{from: 150, to: 300, num: {nv}}}
+  H: {{from: 0, to: 10000, num: {nh}}}
+outputs: [{outputs}]
+"""
+
+
+def bare_newton_six_dof(model, cond: np.ndarray, params: np.ndarray):
+    """The floor of a 6-DOF study: the same wings-level residual (the six accelerations,
+    scaled as symflight scales them, and Ḣ/V = sin γ) from the model's own ẋ = f(x, u, p),
+    one mapped Function of it and its Jacobian, numpy Newton steps; then A, B mapped and
+    batched eigenvalues — no deck, limits, labelling or Levels."""
+    import casadi as ca
+
+    names = list(model.param_names)
+    z = ca.SX.sym("z", 7)  # alpha, beta, theta, throttle, elevator, aileron, rudder
+    c = ca.SX.sym("c", 3)  # V, H, gamma
+    p = ca.SX.sym("p", len(names))
+    x = ca.vertcat(c[0], z[0], z[1], 0, 0, 0, 0, z[2], 0, 0, 0, c[1])
+    u = z[3:]
+    xd = model.f(x, u, p)
+    m, g = p[names.index("mass.m")], G
+    b, cc = p[names.index("geometry.b")], p[names.index("geometry.c")]
+    inertia = [p[names.index(f"mass.{k}")] for k in ("Ixx", "Iyy", "Izz")]
+    r = ca.vertcat(
+        xd[0] / g,
+        xd[1] * c[0] / g,
+        xd[2] * c[0] / g,
+        xd[3] * inertia[0] / (m * g * b),
+        xd[4] * inertia[1] / (m * g * cc),
+        xd[5] * inertia[2] / (m * g * b),
+        ca.asin(xd[11] / c[0]) - c[2],
+    )
+    fn = ca.Function("rj", [z, c, p], [r, ca.densify(ca.vec(ca.jacobian(r, z).T))])
+    A_, B_ = model.jacobians(x, u, p)  # (the model's exact Jacobian Function, composed)
+    jac = ca.Function("ab", [z, c, p], [ca.densify(A_), ca.densify(B_)])
+    n = len(cond)
+    rj, ab = fn.map(n), jac.map(n)
+    start = np.array([0.05, 0.0, 0.05, 0.5, 0.0, 0.0, 0.0])
+
+    def run() -> np.ndarray:
+        Z = np.tile(start, (n, 1))
+        for _ in range(30):
+            R, J = (np.asarray(v).T for v in rj(Z.T, cond.T, params.T))
+            if np.nanmax(np.abs(R)) <= 1e-13:
+                break
+            Z -= np.linalg.solve(J.reshape(n, 7, 7), R[..., None])[..., 0]
+        A = np.asarray(ab(Z.T, cond.T, params.T)[0]).reshape(12, n, 12).transpose(1, 0, 2)
+        return np.linalg.eigvals(A)
+
+    return run
+
+
+def in_process_six_dof(tmp: Path, repeat: int) -> None:
+    """A 10 000-point 6-DOF study's computation against :func:`bare_newton_six_dof`."""
+    from symflight.study import load_study
+    from symflight.study.compute import compute_points, context
+
+    path = tmp / "six_dof.yaml"
+    path.write_text(SIX_DOF_STUDY.format(deck=DECK, nv=NV, nh=NH, outputs=TARGET))
+    plan = load_study(path)
+    ctx = context(plan)
+
+    def target() -> None:
+        for k in range(plan.n_chunks):
+            compute_points(ctx, *plan.chunk_range(k))
+
+    pts = plan.points(0, plan.n_points, ctx.model.param_names, ctx.model.param_values)
+    bare = bare_newton_six_dof(
+        ctx.model, np.ascontiguousarray(pts["condition"]), np.ascontiguousarray(pts["params"])
+    )
+    for fn in (target, bare):
+        fn()
+    rounds = max(5, repeat)
+    t_target, t_bare = best_of([target, bare], rounds)
+    how = "native C" if ctx.solver.native else "CasADi VM"
+    print(f"6-DOF, in process (no files), {plan.n_points} points, best of {rounds} in turns:")
+    print(f"  bare CasADi map + Newton + A/B + eigenvalues (CasADi VM)   {1e3 * t_bare:7.1f} ms")
+    print(
+        f"  study computation: trim + A/B + modes + Levels ({how:8s}) "
+        f"{1e3 * t_target:7.1f} ms   ratio {t_target / t_bare:4.2f}x (target <= 2x)"
+    )
+
+
 def best_of(fns, repeat: int) -> list[float]:
     """Best time of each function over ``repeat`` rounds, the functions run in turns."""
     best = [math.inf] * len(fns)
@@ -404,6 +490,9 @@ def main() -> None:
     ap.add_argument("--million", action="store_true", help="also run 1e6 points (about 1 min)")
     ap.add_argument("--in-process", action="store_true", help="only the in-process figures")
     ap.add_argument(
+        "--six-dof", action="store_true", help="only the 6-DOF in-process figures (10 000 points)"
+    )
+    ap.add_argument(
         "--scaling", action="store_true", help="only the scaling figures: 1e4, 1e5, 1e6 points"
     )
     ap.add_argument(
@@ -433,6 +522,9 @@ def main() -> None:
         os.environ["SYMFLIGHT_CACHE_DIR"] = str(tmp / "cache")
         if args.in_process:
             in_process(tmp, args.repeat)
+            return
+        if args.six_dof:
+            in_process_six_dof(tmp, args.repeat)
             return
         if args.scaling or args.ten_million:
             scaling(tmp, args.ten_million)
