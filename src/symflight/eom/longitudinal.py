@@ -442,6 +442,8 @@ MODEL = ModelSpec(
         "H",
         "gamma",
         "Mach",
+        "EAS",
+        "CAS",
         "qbar",
         "rho",
         "alpha",
