@@ -369,7 +369,6 @@ def _line_label(
 
 def short_period_chart_figure(data: dict[str, Any]) -> Any:
     """The MIL-F-8785C short-period chart (log-log ω_sp vs n/α) with the aircraft point."""
-    from matplotlib.patches import Patch
 
     fq = data["flying_qualities"]
     chart = fq["chart"]
@@ -386,19 +385,26 @@ def short_period_chart_figure(data: dict[str, Any]) -> Any:
         _chart_regions(ax, chart)
         _chart_lines(ax, chart)
         _chart_point(ax, data)
-        handles = [
-            Patch(fc=LEVEL_COLORS[n], ec="#999999", lw=0.5, label=f"Level {n}") for n in (1, 2, 3)
-        ]
-        handles.append(Patch(fc=WORSE_COLOR, ec="#999999", lw=0.5, label="worse than Level 3"))
-        ax.legend(handles=handles, loc="upper left", framealpha=0.95)
+        _chart_frame(ax, data, chart, "short-period frequency", "upper left")
         ax.set_xlabel("n/α [g/rad]")
         ax.set_ylabel("ω_sp [rad/s]")
-        ax.set_title(
-            f"MIL-F-8785C {chart['paragraph']} ({chart['source']}): short-period frequency\n"
-            f"Category {chart['category']}, Class {chart['airplane_class']} — "
-            f"{data['aircraft']}, {condition_text(data)}"
-        )
     return fig
+
+
+def _chart_frame(ax: Any, data: dict[str, Any], chart: dict[str, Any], what: str, loc: str) -> None:
+    """A MIL-F-8785C chart's Level legend and title (paragraph, category, class, point)."""
+    from matplotlib.patches import Patch
+
+    handles = [
+        Patch(fc=LEVEL_COLORS[n], ec="#999999", lw=0.5, label=f"Level {n}") for n in (1, 2, 3)
+    ]
+    handles.append(Patch(fc=WORSE_COLOR, ec="#999999", lw=0.5, label="worse than Level 3"))
+    ax.legend(handles=handles, loc=loc, framealpha=0.95)
+    ax.set_title(
+        f"MIL-F-8785C {chart['paragraph']} ({chart['source']}): {what}\n"
+        f"Category {chart['category']}, Class {chart['airplane_class']} — "
+        f"{data['aircraft']}, {condition_text(data)}"
+    )
 
 
 def _chart_regions(ax: Any, chart: dict[str, Any]) -> None:
@@ -1013,7 +1019,6 @@ def _dutch_roll_chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, An
 
 def dutch_roll_chart_figure(data: dict[str, Any]) -> Any:
     """MIL-F-8785C Table VI in the (ω_nd, ζ_d) plane (log ω) with the aircraft's point."""
-    from matplotlib.patches import Patch
 
     fq = data["flying_qualities"]
     chart = fq["dutch_roll_chart"]
@@ -1043,18 +1048,9 @@ def dutch_roll_chart_figure(data: dict[str, Any]) -> Any:
                 zorder=3,
             )
         _dutch_roll_point(ax, data)
-        handles = [
-            Patch(fc=LEVEL_COLORS[n], ec="#999999", lw=0.5, label=f"Level {n}") for n in (1, 2, 3)
-        ]
-        handles.append(Patch(fc=WORSE_COLOR, ec="#999999", lw=0.5, label="worse than Level 3"))
-        ax.legend(handles=handles, loc="upper right", framealpha=0.95)
+        _chart_frame(ax, data, chart, "Dutch roll", "upper right")
         ax.set_xlabel("ω_nd [rad/s]")
         ax.set_ylabel("ζ_d")
-        ax.set_title(
-            f"MIL-F-8785C {chart['paragraph']} ({chart['source']}): Dutch roll\n"
-            f"Category {chart['category']}, Class {chart['airplane_class']} — "
-            f"{data['aircraft']}, {condition_text(data)}"
-        )
     return fig
 
 
