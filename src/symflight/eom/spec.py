@@ -45,6 +45,10 @@ DISPLAY_FACTORS: dict[tuple[str, str], float] = {
 }
 
 
+#: the unit a condition value is shown in (angles and rates in degrees)
+_CONDITION_DISPLAY = {"rad": "deg", "rad/s": "deg/s"}
+
+
 @dataclass(frozen=True)
 class Signal:
     """A named signal (state, control or output) with its units and words.
@@ -424,7 +428,7 @@ class ModelSpec:
 
         def sig(s: Signal | ConditionVar) -> dict[str, str]:
             unit = s.unit
-            shown = s.shown_unit if isinstance(s, Signal) else ("deg" if unit == "rad" else unit)
+            shown = s.shown_unit if isinstance(s, Signal) else _CONDITION_DISPLAY.get(unit, unit)
             return {
                 "name": s.name,
                 "label": s.label,

@@ -206,7 +206,8 @@ def condition_text(data: dict[str, Any]) -> str:
             if shown:
                 parts.append(f"{sig['symbol']} = {fmt(shown)}°")
             continue
-        parts.append(f"{sig['symbol']} = {fmt(shown, 6)} {sig['display']}")
+        unit = "" if sig["display"] == "-" else f" {sig['display']}"
+        parts.append(f"{sig['symbol']} = {fmt(shown, 6)}{unit}")
     return ", ".join(parts)
 
 
