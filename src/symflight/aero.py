@@ -16,10 +16,19 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import casadi as ca
 
-__all__ = ["Term", "Aerodynamics", "build_aerodynamics", "POLYNOMIAL_TERMS", "LONGITUDINAL"]
+__all__ = [
+    "Term",
+    "Derived",
+    "Aerodynamics",
+    "build_aerodynamics",
+    "POLYNOMIAL_TERMS",
+    "LONGITUDINAL",
+    "BODY_DERIVED",
+]
 
 Factors = tuple[tuple[str, int], ...]
 
@@ -50,6 +59,8 @@ POLYNOMIAL_TERMS: dict[str, dict[str, Factors]] = {
     "CY": _LATERAL,
     "Cl": _LATERAL,
     "Cn": _LATERAL,
+    "CX": _DERIVATIVES,
+    "CZ": _DERIVATIVES,
 }
 #: the coefficients of the longitudinal (symmetric) motion
 LONGITUDINAL = ("CL", "CD", "Cm")
@@ -75,6 +86,46 @@ class Term:
             v = variables[name]
             out = out * (v if power == 1 else v**power)
         return out
+
+
+@dataclass(frozen=True)
+class Derived:
+    """A coefficient computed from others (body-axis data's wind-axis C_L and C_D).
+
+    ``coefficient`` = ``function(values)`` with ``values`` the variables and the
+    coefficients before it; ``uses`` names the coefficients it needs.
+    """
+
+    coefficient: str
+    uses: tuple[str, ...]
+    function: Any
+
+    @property
+    def factors(self) -> Factors:
+        return tuple((name, 1) for name in self.uses)
+
+    def value(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> ca.SX:
+        return self.function(variables)
+
+
+def _wind_lift(v: Mapping[str, ca.SX]) -> ca.SX:
+    """C_L = −(C_wb·C_F)_z = C_X sin α − C_Z cos α (any β: the lift is normal to the
+    velocity in the body x–z plane)."""
+    return v["CX"] * ca.sin(v["alpha"]) - v["CZ"] * ca.cos(v["alpha"])
+
+
+def _wind_drag(v: Mapping[str, ca.SX]) -> ca.SX:
+    """C_D = −(C_wb·C_F)_x = −(C_X cos α cos β + C_Y sin β + C_Z sin α cos β)."""
+    alpha, beta = v["alpha"], v.get("beta", 0.0)
+    side = v["CY"] * ca.sin(beta) if "CY" in v and "beta" in v else 0.0
+    return -(v["CX"] * ca.cos(alpha) * ca.cos(beta) + side + v["CZ"] * ca.sin(alpha) * ca.cos(beta))
+
+
+#: the wind-axis coefficients of body-axis data, computed exactly from C_X, C_Y, C_Z
+BODY_DERIVED = (
+    ("CL", Derived("CL", ("CX", "CZ"), _wind_lift)),
+    ("CD", Derived("CD", ("CX", "CZ"), _wind_drag)),  # (and C_Y, where it was evaluated)
+)
 
 
 @dataclass(frozen=True)
@@ -116,6 +167,10 @@ class Aerodynamics:
             if name in out:
                 out |= {v for term in terms for v, _ in term.factors if v in self.names}
         return out
+
+    def wanted(self, names: Iterable[str]) -> tuple[str, ...]:
+        """The coefficients of ``names`` this deck has (a lift without side force …)."""
+        return tuple(n for n in names if n in self.names)
 
     def coefficients(
         self,
@@ -161,16 +216,33 @@ class Aerodynamics:
         return out
 
 
-def build_aerodynamics(param_names: Iterable[str]) -> Aerodynamics:
-    """The terms a deck has, from its parameter paths (``aero.<coefficient>.<key>``)."""
+#: the coefficients in evaluation order, by the deck's force axes (derived ones included)
+_ORDER = {
+    "wind": ("CL", "CD", "Cm", "CY", "Cl", "Cn"),
+    "body": ("CX", "CZ", "CY", "CL", "CD", "Cm", "Cl", "Cn"),
+}
+
+
+def build_aerodynamics(param_names: Iterable[str], axes: str = "wind") -> Aerodynamics:
+    """The terms a deck has, from its parameter paths (``aero.<coefficient>.<key>``).
+
+    ``axes`` (the deck's ``aero.axes``): with ``body`` data, C_L and C_D are derived
+    exactly from C_X, C_Y, C_Z (:data:`BODY_DERIVED`), so that everything downstream
+    (the longitudinal equations, n/α, the estimates) reads the same names.
+    """
     present = set(param_names)
+    derived = dict(BODY_DERIVED) if axes == "body" else {}
     terms = []
-    for coefficient, keys in POLYNOMIAL_TERMS.items():
+    for coefficient in _ORDER[axes]:
+        if coefficient in derived:
+            terms.append((coefficient, (derived[coefficient],)))
+            continue
+        keys = POLYNOMIAL_TERMS[coefficient]
         found = tuple(
             Term(coefficient, key, factors)
             for key, factors in keys.items()
             if f"aero.{coefficient}.{key}" in present
         )
-        if found or coefficient in LONGITUDINAL:
+        if found or coefficient in LONGITUDINAL or coefficient in ("CX", "CZ"):
             terms.append((coefficient, found))
-    return Aerodynamics("wind", tuple(terms))
+    return Aerodynamics(axes, tuple(terms))

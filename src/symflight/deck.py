@@ -86,10 +86,12 @@ Flag = Annotated[bool, PlainValidator(_flag)]
 
 # --------------------------------------------------------------------------- mass, geometry
 class Mass(Strict):
-    """``mass``: mass and inertia (body axes; Ixx, Izz, Ixz for the 6-DOF model)."""
+    """``mass``: mass and inertia (body axes; Ixx, Izz, Ixz for the 6-DOF model); ``xcg``
+    the CG as a fraction of c aft of the mean chord's leading edge (with ``aero.x_ref``)."""
 
     m: Positive("mass")
     Iyy: Positive("inertia")
+    xcg: Quantity("dimensionless") | None = None
     Ixx: Positive("inertia") | None = None
     Izz: Positive("inertia") | None = None
     Ixz: Quantity("inertia") | None = None
@@ -197,20 +199,72 @@ class YawingMoment(Strict):
     rudder: Derivative = 0.0
 
 
+class BodyX(Strict):
+    """``aero.CX`` (body axes): C_X = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
+
+    zero: Number = 0.0
+    alpha: Derivative = 0.0
+    elevator: Derivative = 0.0
+    q: Derivative = 0.0
+    alphadot: Derivative = 0.0
+
+
+class BodyZ(Strict):
+    """``aero.CZ`` (body axes): C_Z = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
+
+    zero: Number = 0.0
+    alpha: Derivative
+    elevator: Derivative = 0.0
+    q: Derivative = 0.0
+    alphadot: Derivative = 0.0
+
+
+#: the force coefficients each choice of ``aero.axes`` needs
+AXES_FORCES = {"wind": ("CL", "CD"), "body": ("CX", "CZ")}
+
+
 class Aero(Strict):
     """``aero``: coefficient derivatives by coefficient, then by variable.
 
-    The lateral-directional ``CY``, ``Cl``, ``Cn`` are needed by the 6-DOF model only
-    (their rates p̂ = p·b/(kV*), r̂ = r·b/(kV*) use the span).
+    ``axes`` says which force coefficients the data give: ``wind`` (default) lift and
+    drag ``CL``, ``CD`` (and the side force ``CY``) in wind axes, or ``body`` the
+    body-axis ``CX``, ``CZ`` (and ``CY``); the moments ``Cl``, ``Cm``, ``Cn`` are body
+    axes either way.  The lateral-directional ``CY``, ``Cl``, ``Cn`` are needed by the
+    6-DOF model only (their rates p̂ = p·b/(kV*), r̂ = r·b/(kV*) use the span).
+    ``x_ref`` is the point the moment data are referred to, as a fraction of c
+    aft of the leading edge of the mean chord; with ``mass.xcg`` the moments are
+    transferred to the CG exactly (r × F).
     """
 
+    axes: Choice("wind", "body") = "wind"
     rates: Rates
-    CL: CL
-    CD: CD
+    CL: CL | None = None
+    CD: CD | None = None
+    CX: BodyX | None = None
+    CZ: BodyZ | None = None
     Cm: Cm
     CY: SideForce | None = None
     Cl: RollingMoment | None = None
     Cn: YawingMoment | None = None
+    x_ref: Quantity("dimensionless") | None = None
+
+    @model_validator(mode="after")
+    def _forces(self) -> Aero:
+        need, other = AXES_FORCES[self.axes], AXES_FORCES["body" if self.axes == "wind" else "wind"]
+        missing = [k for k in need if getattr(self, k) is None]
+        if missing:
+            raise ValueError(
+                f"expected {' and '.join(need)} with axes: {self.axes} (or axes: "
+                f"{'body' if self.axes == 'wind' else 'wind'} with {' and '.join(other)}), "
+                f"found no {missing[0]}"
+            )
+        extra = [k for k in other if getattr(self, k) is not None]
+        if extra:
+            raise ValueError(
+                f"expected {' and '.join(need)} with axes: {self.axes}, found {extra[0]} too "
+                f"(a {'body' if self.axes == 'wind' else 'wind'}-axis coefficient)"
+            )
+        return self
 
 
 # --------------------------------------------------------------------------- propulsion
@@ -451,6 +505,7 @@ class Deck:
             ("altitude", self.spec.atmosphere.altitude),
             ("rate_length", self.spec.aero.rates.length),
             ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
+            ("axes", self.spec.aero.axes),
         )
 
     @functools.cached_property

@@ -269,7 +269,7 @@ def _compile(
     eom_name: str, options: tuple[tuple[str, str], ...], param_names: tuple[str, ...]
 ) -> Compiled:
     spec = eom_registry.get(eom_name)
-    aero = build_aerodynamics(param_names)
+    aero = build_aerodynamics(param_names, dict(options).get("axes", "wind"))
     x = ca.SX.sym("x", len(spec.states))
     u = ca.SX.sym("u", len(spec.controls))
     p = ca.SX.sym("p", len(param_names))
