@@ -22,6 +22,7 @@ import casadi as ca
 
 __all__ = [
     "Term",
+    "TableTerm",
     "Derived",
     "Aerodynamics",
     "build_aerodynamics",
@@ -83,6 +84,54 @@ class Term:
         """The term's expression."""
         out = p[self.path]
         for name, power in self.factors:
+            v = variables[name]
+            out = out * (v if power == 1 else v**power)
+        return out
+
+
+@dataclass(frozen=True)
+class TableTerm:
+    """A lookup-table term: ``scale`` × table(variables) × Π variable^power.
+
+    The table is a CasADi ``interpolant`` whose data are parameters (``<path>.data[k]``),
+    so its Jacobian is exact: the slope of the cell the point lies in (the cell above, on
+    a breakpoint).  A variable declared odd or even (the table given for it >= 0) is a
+    branch, ``if_else(v >= 0, f(v), ±f(−v))``, not ``sign(v)·f(|v|)``: CasADi's derivative
+    of ``fabs`` and ``sign`` at 0 is 0, which would make ∂C/∂v vanish at v = 0.
+    """
+
+    table: Any  # symflight.tables.TableData
+
+    @property
+    def coefficient(self) -> str:
+        return self.table.coefficient
+
+    @property
+    def factors(self) -> Factors:
+        return tuple(self.table.times) + tuple((v, 1) for v in self.table.variables)
+
+    @property
+    def path(self) -> str:
+        return self.table.path
+
+    def _interpolant(self) -> ca.Function:
+        t = self.table
+        return ca.interpolant(t.path.replace(".", "_"), t.method, [list(g) for g in t.grid], 1)
+
+    def value(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> ca.SX:
+        t = self.table
+        f = self._interpolant()
+        data = ca.vertcat(*[p[k] for k in t.value_paths()])
+        x = [variables[v] for v in t.variables]
+        out = f(ca.vertcat(*x), data)
+        for name, kind in t.symmetry:
+            j = t.variables.index(name)
+            mirrored = list(x)
+            mirrored[j] = -x[j]
+            other = f(ca.vertcat(*mirrored), data)
+            out = ca.if_else(x[j] >= 0, out, -other if kind == "odd" else other)
+        out = out * p[f"{t.path}.scale"]
+        for name, power in t.times:
             v = variables[name]
             out = out * (v if power == 1 else v**power)
         return out
@@ -223,7 +272,9 @@ _ORDER = {
 }
 
 
-def build_aerodynamics(param_names: Iterable[str], axes: str = "wind") -> Aerodynamics:
+def build_aerodynamics(
+    param_names: Iterable[str], axes: str = "wind", tables: Iterable[Any] = ()
+) -> Aerodynamics:
     """The terms a deck has, from its parameter paths (``aero.<coefficient>.<key>``).
 
     ``axes`` (the deck's ``aero.axes``): with ``body`` data, C_L and C_D are derived
@@ -232,6 +283,9 @@ def build_aerodynamics(param_names: Iterable[str], axes: str = "wind") -> Aerody
     """
     present = set(param_names)
     derived = dict(BODY_DERIVED) if axes == "body" else {}
+    by_coefficient: dict[str, list[TableTerm]] = {}
+    for table in tables:
+        by_coefficient.setdefault(table.coefficient, []).append(TableTerm(table))
     terms = []
     for coefficient in _ORDER[axes]:
         if coefficient in derived:
@@ -242,7 +296,7 @@ def build_aerodynamics(param_names: Iterable[str], axes: str = "wind") -> Aerody
             Term(coefficient, key, factors)
             for key, factors in keys.items()
             if f"aero.{coefficient}.{key}" in present
-        )
+        ) + tuple(by_coefficient.get(coefficient, ()))
         if found or coefficient in LONGITUDINAL or coefficient in ("CX", "CZ"):
             terms.append((coefficient, found))
     return Aerodynamics(axes, tuple(terms))

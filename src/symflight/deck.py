@@ -27,6 +27,7 @@ from .plausibility import implausible, order_message, violations
 from .schema import (
     Choice,
     Field,
+    FieldError,
     PlainValidator,
     Quantity,
     Strict,
@@ -35,6 +36,7 @@ from .schema import (
     model_validator,
     validate_tree,
 )
+from .tables import Table, TableData, table_data
 from .units import parse_quantity
 from .yamlio import line_of, load_yaml, suggest
 
@@ -138,85 +140,113 @@ class Rates(Strict):
     speed: Annotated[float | str, PlainValidator(_rate_speed)]
 
 
-class CL(Strict):
-    """``aero.CL``: C_L = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
+OptionalDerivative = Derivative | None
 
+
+def _check_required(self: Strict) -> Strict:
+    """A coefficient's required derivatives, unless its terms are tables."""
+    if not self.tables:
+        for name in type(self).REQUIRED:
+            if getattr(self, name) is None:
+                raise FieldError((name,), "missing required key")
+    return self
+
+
+class CL(Strict):
+    """``aero.CL``: C_L = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇ (+ tables)."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha",)
     zero: Number = 0.0
-    alpha: Derivative
+    alpha: OptionalDerivative = None
     elevator: Derivative = 0.0
     q: Derivative = 0.0
     alphadot: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+    _required = model_validator(mode="after")(_check_required)
 
 
 class CD(Strict):
-    """``aero.CD``: the polar C_D = zero + k1·C_L + k2·C_L²."""
+    """``aero.CD``: the polar C_D = zero + k1·C_L + k2·C_L² (+ tables)."""
 
-    zero: Number
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("zero",)
+    zero: Number | None = None
     k1: Number = 0.0
     k2: Number = 0.0
+    tables: dict[str, Table] | None = None
+    _required = model_validator(mode="after")(_check_required)
 
 
 class Cm(Strict):
-    """``aero.Cm``: C_m = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
+    """``aero.Cm``: C_m = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇ (+ tables)."""
 
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha", "elevator", "q")
     zero: Number = 0.0
-    alpha: Derivative
-    elevator: Derivative
-    q: Derivative
+    alpha: OptionalDerivative = None
+    elevator: OptionalDerivative = None
+    q: OptionalDerivative = None
     alphadot: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+    _required = model_validator(mode="after")(_check_required)
 
 
 class SideForce(Strict):
     """``aero.CY``: C_Y = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
 
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("beta",)
     zero: Number = 0.0
-    beta: Derivative
+    beta: OptionalDerivative = None
     p: Derivative = 0.0
     r: Derivative = 0.0
     aileron: Derivative = 0.0
     rudder: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+    _required = model_validator(mode="after")(_check_required)
 
 
 class RollingMoment(Strict):
     """``aero.Cl``: C_l = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
 
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("beta", "p", "r")
     zero: Number = 0.0
-    beta: Derivative
-    p: Derivative
-    r: Derivative
+    beta: OptionalDerivative = None
+    p: OptionalDerivative = None
+    r: OptionalDerivative = None
     aileron: Derivative = 0.0
     rudder: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+    _required = model_validator(mode="after")(_check_required)
 
 
-class YawingMoment(Strict):
+class YawingMoment(RollingMoment):
     """``aero.Cn``: C_n = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
 
-    zero: Number = 0.0
-    beta: Derivative
-    p: Derivative
-    r: Derivative
-    aileron: Derivative = 0.0
-    rudder: Derivative = 0.0
+    _required = model_validator(mode="after")(_check_required)
 
 
 class BodyX(Strict):
     """``aero.CX`` (body axes): C_X = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
 
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ()
     zero: Number = 0.0
     alpha: Derivative = 0.0
     elevator: Derivative = 0.0
     q: Derivative = 0.0
     alphadot: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+    _required = model_validator(mode="after")(_check_required)
 
 
 class BodyZ(Strict):
     """``aero.CZ`` (body axes): C_Z = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
 
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha",)
     zero: Number = 0.0
-    alpha: Derivative
+    alpha: OptionalDerivative = None
     elevator: Derivative = 0.0
     q: Derivative = 0.0
     alphadot: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+    _required = model_validator(mode="after")(_check_required)
 
 
 #: the force coefficients each choice of ``aero.axes`` needs
@@ -506,7 +536,19 @@ class Deck:
             ("rate_length", self.spec.aero.rates.length),
             ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
             ("axes", self.spec.aero.axes),
+            *((("tables", tuple(t for t, _ in self.tables)),) if self.tables else ()),
         )
+
+    @functools.cached_property
+    def tables(self) -> tuple[tuple[TableData, tuple[float, ...]], ...]:
+        """The aerodynamic table terms: their structure and data (CasADi's order)."""
+        out = []
+        aero = self.spec.aero
+        for coefficient in ("CL", "CD", "CX", "CZ", "CY", "Cm", "Cl", "Cn"):
+            block = getattr(aero, coefficient)
+            for name, table in ((block.tables or {}) if block is not None else {}).items():
+                out.append(table_data(coefficient, name, table))
+        return tuple(out)
 
     @functools.cached_property
     def warnings(self) -> list[str]:
@@ -535,8 +577,10 @@ class Deck:
             else self.spec.model_dump(by_alias=True)
         )
         merged = dict(self.overrides)
+        tables = {t.path for t, _ in self.tables}
         for path, value in overrides.items():
-            _check_path(path, source)
+            if not (path.endswith(".scale") and path.removesuffix(".scale") in tables):
+                _check_path(path, source)  # (a table's scale is a value too)
             node = tree
             parts = path.split(".")
             for part in parts[:-1]:

@@ -269,7 +269,9 @@ def _compile(
     eom_name: str, options: tuple[tuple[str, str], ...], param_names: tuple[str, ...]
 ) -> Compiled:
     spec = eom_registry.get(eom_name)
-    aero = build_aerodynamics(param_names, dict(options).get("axes", "wind"))
+    aero = build_aerodynamics(
+        param_names, dict(options).get("axes", "wind"), dict(options).get("tables", ())
+    )
     x = ca.SX.sym("x", len(spec.states))
     u = ca.SX.sym("u", len(spec.controls))
     p = ca.SX.sym("p", len(param_names))
@@ -468,10 +470,14 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
     except ValueError as exc:
         raise DeckError(deck.source, "model", str(exc)) from None
     numbers = deck.numbers
+    tabled = {t.coefficient for t, _ in deck.tables}
     for path in spec.requires:
-        if path not in numbers:
+        parts = path.split(".")
+        if path not in numbers and not (parts[0] == "aero" and parts[1] in tabled):
             raise DeckError(deck.source, path, f"missing required key (the {name} model needs it)")
     options = deck.options
+    tables = {p: v for t, data in deck.tables for p, v in zip(t.value_paths(), data, strict=True)}
+    numbers = {**numbers, **tables}  # (a table's data: parameters too, after the numbers)
     param_names = tuple(numbers)
     compiled = _compile(spec.name, options, param_names)
     return Model(

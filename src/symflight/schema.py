@@ -30,6 +30,7 @@ from .yamlio import join_path, line_of, suggest
 __all__ = [
     "Strict",
     "Field",
+    "FieldError",
     "PlainValidator",
     "model_validator",
     "Quantity",
@@ -41,6 +42,14 @@ __all__ = [
 ]
 
 _REQUIRED: Any = object()
+
+
+class FieldError(ValueError):
+    """A model validator's error about one of its keys: ``at`` is the key path below it."""
+
+    def __init__(self, at: tuple, message: str) -> None:
+        super().__init__(message)
+        self.at = tuple(at)
 
 
 class PlainValidator:
@@ -284,7 +293,7 @@ class Strict:
             try:
                 after(instance)
             except ValueError as exc:
-                return _fail(errors, loc, str(exc))
+                return _fail(errors, (*loc, *getattr(exc, "at", ())), str(exc))
         return instance
 
     @classmethod

@@ -147,10 +147,24 @@ def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, s
     model = build(deck, args)
     condition = parse_condition(model, args.condition)
     if not getattr(args, "verbose", False):
-        return trim(model, condition), overrides
-    options = {"ipopt.print_level": 5, "print_time": True, "show_eval_warnings": True}
-    with _solver_output_to_stderr():  # stdout stays one JSON object / one table
-        return trim(model, condition, solver_options=options), overrides
+        op = trim(model, condition)
+    else:
+        options = {"ipopt.print_level": 5, "print_time": True, "show_eval_warnings": True}
+        with _solver_output_to_stderr():  # stdout stays one JSON object / one table
+            op = trim(model, condition, solver_options=options)
+    warn_breakpoints(op)
+    return op, overrides
+
+
+def warn_breakpoints(op: OperatingPoint) -> None:
+    """One warning line per table breakpoint the trim sits on (the Jacobian's side)."""
+    tables = op.model.deck.tables
+    if tables:
+        from ..tables import on_breakpoints
+
+        values = {**op.states, **op.controls}
+        for line in on_breakpoints([t for t, _ in tables], values):
+            print(f"symflight: warning: {line}", file=sys.stderr)
 
 
 @contextlib.contextmanager
