@@ -109,13 +109,16 @@ def default_duration(mode_list: Sequence[Mode]) -> float:
 
 
 def short_window(mode_list: Sequence[Mode], duration: float) -> float:
-    """Length (s) of the fast transient: 4 periods or 1.2 settling times of the fastest mode.
+    """Length (s) of the fast transient: 4 periods or 1.2 settling times of the fastest
+    oscillation (the short period, or the Dutch roll; the fastest mode if none oscillates —
+    a 6-DOF model's roll subsidence is faster than both and over in a fraction of a second).
 
     Rounded up like :func:`default_duration` and never longer than ``duration``.
     """
     if not mode_list:
         return duration
-    fastest = max(mode_list, key=lambda m: max(abs(e) for e in m.eigenvalues))
+    candidates = [m for m in mode_list if m.oscillatory] or list(mode_list)
+    fastest = max(candidates, key=lambda m: max(abs(e) for e in m.eigenvalues))
     raw = 0.0
     if fastest.period:
         raw = 4.0 * fastest.period
