@@ -147,7 +147,7 @@ def test_bad_deck_message(tmp_path, label, edit, message):
         (
             BASE + "\nengines: 2\n",
             "bad.yaml:51 engines: unknown key; expected one of: name, description, model, mass, "
-            "geometry, aero, propulsion, controls, limits, atmosphere, flying_qualities",
+            "geometry, aero, propulsion, controls, limits, atmosphere, environment, flying_qualities",
         ),
     ],
 )

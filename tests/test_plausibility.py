@@ -204,6 +204,7 @@ def test_positive_paths_are_the_declared_ones():
         "propulsion.T_max",
         "propulsion.rho_0",
         "propulsion.V_0",
+        "environment.gravity",
     }
     assert leaf_valid("mass.m", np.array([1.0, 0.0, -1.0, np.nan])).tolist() == [
         True,

@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from .atmosphere import G0
+from .units import STANDARD_GRAVITY
 
 __all__ = [
     "short_period_terms",
@@ -136,9 +136,20 @@ def short_period_terms(
 
 
 def phugoid_terms(
-    *, V: Any, E: Any, rho_H: Any, alpha: Any, alpha_F: Any, n_V: Any, n_rho: Any
+    *,
+    V: Any,
+    E: Any,
+    rho_H: Any,
+    alpha: Any,
+    alpha_F: Any,
+    n_V: Any,
+    n_rho: Any,
+    g: Any = STANDARD_GRAVITY,
 ) -> dict[str, np.ndarray]:
     """The 3×3 phugoid/height-mode model and its closed-form roots.
+
+    ``g`` is the acceleration of gravity (the deck's ``environment.gravity``; g_n by
+    default), like the other inputs a scalar or an array.
 
     Returns
     -------
@@ -149,7 +160,7 @@ def phugoid_terms(
         (phugoid real part, (trace − s1)/2), ``zeta`` = −σ/ω_n; and ``U_V``, ``U_H``,
         ``U_gamma``, ``Gamma_V``, ``Gamma_H``, ``engine_factor`` = 2n_ρ − n_V.
     """
-    g = G0
+    g = np.asarray(g, float)
     V, E, rho_H = np.asarray(V, float), np.asarray(E, float), np.asarray(rho_H, float)
     tan = np.tan(np.asarray(alpha, float) + alpha_F)
     U_V = (n_V - 2.0) * g / (V * E)
@@ -234,6 +245,7 @@ def _longitudinal(values: Mapping[str, Any]) -> dict[str, dict[str, np.ndarray]]
             alpha_F=v["alpha_F"],
             n_V=v["n_V"],
             n_rho=v["n_rho"],
+            g=v["environment.gravity"],
         )
     return {"short_period": sp, "phugoid_height": ph}
 
@@ -272,6 +284,7 @@ def lateral_terms(
     b: Any,
     rate_scale: Any,
     derivatives: Mapping[str, Any],
+    g: Any = STANDARD_GRAVITY,
 ) -> dict[str, Any]:
     """The Dutch roll (β, r), roll subsidence (p) and spiral approximations.
 
@@ -285,7 +298,8 @@ def lateral_terms(
 
     the spiral from the quartic's last two coefficients (−E/D), the roll from its
     rolling moment alone.  ``derivatives`` holds ``CY_beta``, ``CY_r``, ``Cl_beta``,
-    ``Cl_p``, ``Cl_r``, ``Cn_beta``, ``Cn_p``, ``Cn_r``.  Vectorised.
+    ``Cl_p``, ``Cl_r``, ``Cn_beta``, ``Cn_p``, ``Cn_r``; ``g`` is the acceleration of
+    gravity (the deck's ``environment.gravity``; g_n by default).  Vectorised.
     """
     d = {k: np.asarray(v, float) for k, v in derivatives.items()}
     V, qbar = np.asarray(V, float), np.asarray(qbar, float)
@@ -298,7 +312,7 @@ def lateral_terms(
     a11, a12 = Y_b / V, Y_r / V - 1.0
     det = a11 * N_r - a12 * N_b
     trace = a11 + N_r
-    g = G0
+    g = np.asarray(g, float)
     with np.errstate(invalid="ignore", divide="ignore"):
         wn = np.where(det > 0, np.sqrt(np.abs(det)), np.nan)
         zeta = -trace / (2.0 * wn)
@@ -341,6 +355,7 @@ def _six_dof(values: Mapping[str, Any]) -> dict[str, dict[str, np.ndarray]]:
         b=v["geometry.b"],
         rate_scale=v["rate_scale_lateral"],
         derivatives={k: v[k] for k in _LATERAL_INPUTS},
+        g=v["environment.gravity"],
     )
     return {**_longitudinal(v), "lateral": lateral}
 

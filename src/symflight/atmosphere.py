@@ -79,7 +79,9 @@ Expr = float | ca.SX | ca.MX | ca.DM
 # Constants (U.S. Standard Atmosphere 1976)
 # ---------------------------------------------------------------------------
 
-#: Standard gravitational acceleration [m/s^2].
+#: Standard gravitational acceleration [m/s^2], the 1976 standard's own g0: it defines the
+#: geopotential altitude and the hydrostatic pressure law, so it stays this constant
+#: whatever a deck's ``environment.gravity`` (the local g of the equations of motion) is.
 G0: float = 9.80665
 #: Universal gas constant as used by the 1976 standard [J/(kmol K)].
 R_STAR: float = 8314.32

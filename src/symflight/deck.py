@@ -35,7 +35,7 @@ from .schema import (
     model_validator,
     validate_tree,
 )
-from .units import parse_quantity
+from .units import STANDARD_GRAVITY, parse_quantity
 from .yamlio import line_of, load_yaml, suggest
 
 __all__ = [
@@ -293,6 +293,16 @@ class Atmosphere(Strict):
     altitude: Choice("geopotential", "geometric") = "geopotential"
 
 
+class Environment(Strict):
+    """``environment``: the local acceleration of gravity g (default g_n = 9.80665 m/s²).
+
+    Every weight m·g of the models is p["environment.gravity"]; the atmosphere keeps the
+    1976 standard's own g0 in its hydrostatic formulas (a constant of the standard).
+    """
+
+    gravity: Positive("acceleration") = STANDARD_GRAVITY
+
+
 class FlyingQualities(Strict):
     """``flying_qualities``: MIL-F-8785C airplane class and flight-phase category defaults."""
 
@@ -320,6 +330,7 @@ class DeckSpec(Strict):
     controls: Controls = Controls()
     limits: Limits = Limits()
     atmosphere: Atmosphere = Atmosphere()
+    environment: Environment = Environment()
     flying_qualities: FlyingQualities = FlyingQualities()
 
 

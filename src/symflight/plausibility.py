@@ -14,7 +14,8 @@ value arrives (the deck file, ``--set``, a study's ``grid``, ``cases`` and
 * :func:`implausible` -- one-line warnings for values that are legal but that no
   airplane is likely to have: C_Lα <= 0, k2 < 0, C_D0 < 0, C_mα >= 0 (statically
   unstable airplanes exist), magnitudes far outside anything that flies
-  (:data:`MAGNITUDES`, radii of gyration sqrt(I/m) outside 1 cm … 100 m), and angles
+  (:data:`MAGNITUDES`, radii of gyration sqrt(I/m) outside 1 cm … 100 m), a gravity
+  outside 1 … 30 m/s² (:data:`GRAVITY_RANGE`), and angles
   beyond 90° (degrees written without ``deg`` are radians).
 
 Plain Python (no CasADi; the relations are written so that they take numpy arrays
@@ -33,6 +34,7 @@ __all__ = [
     "RELATIONS",
     "MAGNITUDES",
     "GYRATION_RANGE",
+    "GRAVITY_RANGE",
     "order_message",
     "violations",
     "implausible",
@@ -193,6 +195,9 @@ MAGNITUDES: tuple[tuple[str, float, float, str], ...] = (
 #: radius of gyration sqrt(I/m) [m] of each moment of inertia (a 20 kg UAV: 0.23 m; the
 #: A310: 9 m)
 GYRATION_RANGE: tuple[float, float] = (0.01, 100.0)
+#: ``environment.gravity`` [m/s²] outside this range is no planet an airplane flies on (the
+#: Moon 1.62, Mars 3.71, Earth 9.78 … 9.83); a bare 32.17 is m/s², not ft/s²
+GRAVITY_RANGE: tuple[float, float] = (1.0, 30.0)
 #: aerodynamic coefficient terms beyond this magnitude (per rad or plain) fly nowhere
 _AERO_MAGNITUDE = 1000.0
 #: deck angles (limits, thrust inclination) beyond this are suspect [rad]
@@ -306,7 +311,7 @@ def implausible(values: Mapping[str, Any]) -> list[tuple[str, str]]:
     Returns
     -------
     list of (str, str)
-        In the order of :data:`_SIGNS`, then magnitudes, then angles; empty for the
+        In the order of :data:`_SIGNS`, then magnitudes, gravity, then angles; empty for the
         shipped decks.
     """
     out: list[tuple[str, str]] = []
@@ -315,6 +320,16 @@ def implausible(values: Mapping[str, Any]) -> list[tuple[str, str]]:
         if x is not None and test(x):
             out.append((path, words.format(x=x)))
     out.extend(_magnitudes(values))
+    g = _number(values, "environment.gravity")
+    low, high = GRAVITY_RANGE
+    if g is not None and not low <= g <= high:
+        out.append(
+            (
+                "environment.gravity",
+                f"g = {g:g} m/s^2 is outside {low:g} to {high:g} m/s^2 (standard "
+                "9.80665; a bare number is m/s^2, so 32.17 ft/s^2 needs its unit)",
+            )
+        )
     for path in _ANGLES:
         x = _number(values, path)
         if x is not None and abs(x) > _ANGLE_MAGNITUDE:

@@ -16,13 +16,33 @@ import re
 
 from .errors import shown
 
-__all__ = ["DIMENSIONS", "UNITS", "QuantityError", "parse_quantity", "format_unit"]
+__all__ = [
+    "DIMENSIONS",
+    "UNITS",
+    "STANDARD_GRAVITY",
+    "QuantityError",
+    "parse_quantity",
+    "format_unit",
+]
 
-_FT = 0.3048
-_LB = 0.45359237
+#: standard acceleration of gravity g_n (exact, by definition; CGPM 1901): the pound-force
+#: is the weight of a pound at g_n, and a deck's ``environment.gravity`` defaults to it
+STANDARD_GRAVITY = 9.80665
+
+_FT = 0.3048  # exact (international foot, 1959)
+_LB = 0.45359237  # exact (international pound, 1959)
+_LBF = 4.4482216152605  # = _LB * g_n, exact in decimal (and this is that product's float)
+#: the slug, lbf·s²/ft = 14.593902937206364 kg: the float nearest the exact quotient
+#: (_LBF / _FT in floating point is one ulp below it)
+_SLUG = 14.593902937206364
+_SLUG_FT2 = 1.3558179483314003  # slug·ft² in kg m² (nearest float; = _SLUG * _FT**2 too)
+_SLUG_FT3 = 515.3788183931962  # slug/ft³ in kg/m³ (nearest float of the exact quotient)
 _DEG = math.pi / 180.0
 
-#: unit spelling -> (dimension, factor to SI)
+#: unit spelling -> (dimension, factor to SI).  US customary units: ft, in, nmi, ft/s,
+#: ft/min, kt, mph, ft/s², lb (pound *mass*: each field declares its dimension, so a
+#: pound written for a force -- thrust, "5000 lb" -- is refused, never read as lbf),
+#: slug, lbf, ft², slug/ft³, slug·ft².
 UNITS: dict[str, tuple[str, float]] = {
     # length
     "m": ("length", 1.0),
@@ -37,7 +57,7 @@ UNITS: dict[str, tuple[str, float]] = {
     "t": ("mass", 1000.0),
     "lb": ("mass", _LB),
     "lbm": ("mass", _LB),
-    "slug": ("mass", 14.59390294),
+    "slug": ("mass", _SLUG),
     # angle
     "rad": ("angle", 1.0),
     "deg": ("angle", _DEG),
@@ -55,26 +75,44 @@ UNITS: dict[str, tuple[str, float]] = {
     # angular rate
     "rad/s": ("angular_rate", 1.0),
     "deg/s": ("angular_rate", _DEG),
+    # acceleration
+    "m/s^2": ("acceleration", 1.0),
+    "m/s2": ("acceleration", 1.0),
+    "m/s²": ("acceleration", 1.0),
+    "ft/s^2": ("acceleration", _FT),
+    "ft/s2": ("acceleration", _FT),
+    "ft/s²": ("acceleration", _FT),
     # force
     "N": ("force", 1.0),
     "kN": ("force", 1000.0),
-    "lbf": ("force", _LB * 9.80665),
+    "lbf": ("force", _LBF),
     # area
     "m^2": ("area", 1.0),
     "m2": ("area", 1.0),
+    "m²": ("area", 1.0),
     "ft^2": ("area", _FT**2),
     "ft2": ("area", _FT**2),
+    "ft²": ("area", _FT**2),
     # density
     "kg/m^3": ("density", 1.0),
     "kg/m3": ("density", 1.0),
-    "slug/ft^3": ("density", 14.59390294 / _FT**3),
+    "kg/m³": ("density", 1.0),
+    "slug/ft^3": ("density", _SLUG_FT3),
+    "slug/ft3": ("density", _SLUG_FT3),
+    "slug/ft³": ("density", _SLUG_FT3),
     # moment of inertia
     "kg m^2": ("inertia", 1.0),
     "kg*m^2": ("inertia", 1.0),
     "kg.m^2": ("inertia", 1.0),
     "kg m2": ("inertia", 1.0),
-    "slug ft^2": ("inertia", 14.59390294 * _FT**2),
-    "slug*ft^2": ("inertia", 14.59390294 * _FT**2),
+    "kg·m^2": ("inertia", 1.0),
+    "kg·m²": ("inertia", 1.0),
+    "slug ft^2": ("inertia", _SLUG_FT2),
+    "slug*ft^2": ("inertia", _SLUG_FT2),
+    "slug.ft^2": ("inertia", _SLUG_FT2),
+    "slug ft2": ("inertia", _SLUG_FT2),
+    "slug·ft^2": ("inertia", _SLUG_FT2),
+    "slug·ft²": ("inertia", _SLUG_FT2),
     # per angle (aerodynamic derivatives)
     "/rad": ("per_angle", 1.0),
     "1/rad": ("per_angle", 1.0),
@@ -94,6 +132,7 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
     "angle": ("an angle", "-2 deg", "rad"),
     "speed": ("a speed", "486 kt", "m/s"),
     "angular_rate": ("an angular rate", "5 deg/s", "rad/s"),
+    "acceleration": ("an acceleration", "32.17 ft/s^2", "m/s^2"),
     "force": ("a force", "240 kN", "N"),
     "area": ("an area", "260 m^2", "m^2"),
     "density": ("a density", "1.225 kg/m^3", "kg/m^3"),
@@ -190,9 +229,10 @@ def parse_quantity(value: object, dimension: str = "dimensionless") -> float:
         return number * factor
     if dimension == "dimensionless" and unit_dimension == "per_angle":
         return number * factor
-    raise QuantityError(
-        f"expected {_describe(dimension)}, found {_show(value)} ({DIMENSIONS[unit_dimension][0]})"
-    )
+    what = DIMENSIONS[unit_dimension][0]
+    if unit in ("lb", "lbm") and dimension == "force":
+        what += "; a pound-force is 'lbf'"
+    raise QuantityError(f"expected {_describe(dimension)}, found {_show(value)} ({what})")
 
 
 def format_unit(dimension: str) -> str:

@@ -30,7 +30,7 @@ import numpy as np
 from ..aero import LONGITUDINAL
 from ..airspeed import speeds
 from ..approximations import longitudinal_approximations
-from ..atmosphere import G0, altitude_range, isa
+from ..atmosphere import altitude_range, isa
 from ..forces import aero_forces
 from ..propulsion import thrust
 from .spec import (
@@ -189,7 +189,7 @@ def equations(
         The signals of :data:`OUTPUTS`.
     """
     V, gamma, q, alpha, H = x["V"], x["gamma"], x["q"], x["alpha"], x["H"]
-    m, Iyy = p["mass.m"], p["mass.Iyy"]
+    m, Iyy, g = p["mass.m"], p["mass.Iyy"], p["environment.gravity"]
 
     atm = isa(H, options["altitude"])
     rho = atm.density
@@ -204,7 +204,7 @@ def equations(
     forces = aero_forces(aero, p, {**variables, "alphadot_hat": adh}, qbar)
     L_0 = ca.substitute(forces.L, adh, 0)
     L_adh = ca.jacobian(forces.L, adh)
-    gdot_0 = (L_0 + T * ca.sin(alpha + alpha_F)) / (m * V) - G0 * ca.cos(gamma) / V
+    gdot_0 = (L_0 + T * ca.sin(alpha + alpha_F)) / (m * V) - g * ca.cos(gamma) / V
     a = L_adh * scale / (m * V)
     gamma_dot = (gdot_0 + a * q) / (1 + a)
     alpha_dot = q - gamma_dot
@@ -212,7 +212,7 @@ def equations(
     variables["alphadot_hat"] = alpha_dot * scale
     L, D, M_A, coeffs = _substituted(forces, adh, variables["alphadot_hat"])
     xdot = {
-        "V": (T * ca.cos(alpha + alpha_F) - D) / m - G0 * ca.sin(gamma),
+        "V": (T * ca.cos(alpha + alpha_F) - D) / m - g * ca.sin(gamma),
         "gamma": gamma_dot,
         "q": (M_A + prop.M_F) / Iyy,
         "alpha": alpha_dot,
@@ -237,8 +237,8 @@ def equations(
         "alphadot": alpha_dot,
         "theta": gamma + alpha,
         "L_over_D": coeffs["CL"] / coeffs["CD"],
-        # n/α = q̄ S C_Lα / W in g per radian (C_Lα from the aerodynamics at the trim)
-        "n_alpha": qbar * p["geometry.S"] * derivs[("CL", "alpha")] / (m * G0),
+        # n/α = q̄ S C_Lα / (m g) in g per radian (C_Lα from the aerodynamics at the trim)
+        "n_alpha": qbar * p["geometry.S"] * derivs[("CL", "alpha")] / (m * g),
         "rate_scale": scale,
     }
     for (c, v), d in derivs.items():
@@ -285,12 +285,13 @@ def _residual(
 ) -> ca.SX:
     """The equilibrium equations, made dimensionless: V̇/g, γ̇·V/g, q̇·I_yy/(m g c).
 
-    Zero at a trim (then α̇ = 0 too, since q = 0).
+    Zero at a trim (then α̇ = 0 too, since q = 0); g is the deck's ``environment.gravity``.
     """
+    g = p["environment.gravity"]
     return ca.vertcat(
-        xdot["V"] / G0,
-        xdot["gamma"] * x["V"] / G0,
-        xdot["q"] * p["mass.Iyy"] / (p["mass.m"] * G0 * p["geometry.c"]),
+        xdot["V"] / g,
+        xdot["gamma"] * x["V"] / g,
+        xdot["q"] * p["mass.Iyy"] / (p["mass.m"] * g * p["geometry.c"]),
     )
 
 
@@ -313,9 +314,10 @@ def estimate(
     """
     V, H, gamma = condition["V"], condition["H"], condition["gamma"]
     m, S, c = p["mass.m"], p["geometry.S"], p["geometry.c"]
+    weight = m * p["environment.gravity"]
     rho = isa(H, options["altitude"]).density
     qS = 0.5 * rho * V**2 * S
-    CL = load * m * G0 * ca.cos(gamma) / qS
+    CL = load * weight * ca.cos(gamma) / qS
     at_zero = {"alpha": 0.0, "elevator": 0.0, "q_hat": 0.0, "alphadot_hat": 0.0}
     zero = aero.coefficients(p, at_zero, LONGITUDINAL)
     d = aero.derivatives(p, at_zero, [(k, v) for k in ("CL", "Cm") for v in ("alpha", "elevator")])
@@ -333,7 +335,7 @@ def estimate(
 
     alpha, elevator = solve(0.0 * CL)  # first the lift alone: the drag at C_L*
     CD = aero.coefficients(p, {**at_zero, "alpha": alpha, "elevator": elevator}, ("CD",))["CD"]
-    T = qS * CD + m * G0 * ca.sin(gamma)  # thrust along the path, before the inclination
+    T = qS * CD + weight * ca.sin(gamma)  # thrust along the path, before the inclination
     prop = thrust(p, 1.0, V, rho)
     alpha, elevator = solve(-prop.M_F / prop.T * T / (qS * c))  # M_A balances M_F
     throttle = T / (prop.T * ca.cos(alpha + prop.alpha_F))

@@ -37,7 +37,7 @@ import casadi as ca
 
 from ..airspeed import speeds
 from ..approximations import six_dof_approximations
-from ..atmosphere import G0, isa
+from ..atmosphere import isa
 from ..forces import body_forces
 from ..propulsion import thrust, thrust_line
 from . import longitudinal as lon
@@ -169,14 +169,14 @@ def _kinematics(x: Mapping[str, ca.SX]) -> dict[str, ca.SX]:
 
 
 def _translation(
-    x: Mapping[str, ca.SX], k: Mapping[str, ca.SX], force: ca.SX, m: ca.SX
+    x: Mapping[str, ca.SX], k: Mapping[str, ca.SX], force: ca.SX, m: ca.SX, g: ca.SX
 ) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
-    """(V̇, α̇, β̇) from the body accelerations, and ẇ's specific force term Z/m."""
+    """(V̇, α̇, β̇) from the body accelerations (gravity g), and ẇ's specific force Z/m."""
     u, v, w = k["u"], k["v"], k["w"]
     p, q, r = x["p"], x["q"], x["r"]
-    udot = r * v - q * w + force[0] / m - G0 * k["sth"]
-    vdot = p * w - r * u + force[1] / m + G0 * k["sphi"] * k["cth"]
-    wdot = q * u - p * v + force[2] / m + G0 * k["cphi"] * k["cth"]
+    udot = r * v - q * w + force[0] / m - g * k["sth"]
+    vdot = p * w - r * u + force[1] / m + g * k["sphi"] * k["cth"]
+    wdot = q * u - p * v + force[2] / m + g * k["cphi"] * k["cth"]
     V = x["V"]
     Vdot = (u * udot + v * vdot + w * wdot) / V
     uw2 = u**2 + w**2
@@ -253,7 +253,8 @@ def _dynamics(
     force = aero.force + env["thrust_force"]
     moment = aero.moment + env["thrust_moment"]
     k = env["kinematics"]
-    Vdot, alpha_dot, beta_dot, z_specific = _translation(x, k, force, p["mass.m"])
+    g = p["environment.gravity"]
+    Vdot, alpha_dot, beta_dot, z_specific = _translation(x, k, force, p["mass.m"], g)
     return {
         "variables": variables,
         "aero": aero,
@@ -262,7 +263,7 @@ def _dynamics(
         "alphadot": alpha_dot,
         "betadot": beta_dot,
         "omegadot": _rotation(x, p, moment),
-        "n": -z_specific / G0,
+        "n": -z_specific / g,
     }
 
 
@@ -319,6 +320,7 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
     V, H = x["V"], x["H"]
     qbar, coeffs, forces = env["qbar"], d["aero"].coefficients, d["aero"]
     derivs = env["aero"].derivatives(p, d["variables"], [(c, v) for c, v, _ in DERIVATIVES])
+    weight = p["mass.m"] * p["environment.gravity"]
     out = {
         "rho": atm.density,
         "rho_H": ca.jacobian(atm.density, H) / atm.density,
@@ -337,7 +339,7 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
         "n": d["n"],
         "ay": d["force"][1] / p["mass.m"],
         "turn_rate": rates["psi"],
-        "n_alpha": qbar * p["geometry.S"] * derivs[("CL", "alpha")] / (p["mass.m"] * G0),
+        "n_alpha": qbar * p["geometry.S"] * derivs[("CL", "alpha")] / weight,  # m g
         "L_over_D": coeffs["CL"] / coeffs["CD"],
         "rate_scale": env["scale"],
         "rate_scale_lateral": env["lateral"],

@@ -31,7 +31,7 @@ from typing import Any
 
 import casadi as ca
 
-from ..atmosphere import G0
+from ..units import STANDARD_GRAVITY
 from . import longitudinal as lon
 from .spec import TrimSpec, Unknown
 
@@ -60,12 +60,13 @@ _UNKNOWNS = {
 def _residual(
     x: Mapping[str, ca.SX], u: Mapping[str, ca.SX], p: Mapping[str, ca.SX], xdot: Any
 ) -> ca.SX:
-    """The six accelerations, dimensionless."""
-    weight = p["mass.m"] * G0
+    """The six accelerations, dimensionless (g is the deck's ``environment.gravity``)."""
+    g = p["environment.gravity"]
+    weight = p["mass.m"] * g
     return ca.vertcat(
-        xdot["V"] / G0,
-        xdot["alpha"] * x["V"] / G0,
-        xdot["beta"] * x["V"] / G0,
+        xdot["V"] / g,
+        xdot["alpha"] * x["V"] / g,
+        xdot["beta"] * x["V"] / g,
         xdot["p"] * p["mass.Ixx"] / (weight * p["geometry.b"]),
         xdot["q"] * p["mass.Iyy"] / (weight * p["geometry.c"]),
         xdot["r"] * p["mass.Izz"] / (weight * p["geometry.b"]),
@@ -113,12 +114,17 @@ def _assembler(kind: str):
 
 
 def _constraints(ball: bool, load: bool):
-    """The flight path, and a centred ball and a given load factor where they apply."""
+    """The flight path, and a centred ball and a given load factor where they apply.
+
+    The ball row a_y = 0 is scaled by the fixed g_n, not the deck's gravity: a constraint
+    sees the outputs and the condition only (``TrimSpec.constraints(y, c)``), and a
+    constant row scale changes neither the solution nor a Newton step.
+    """
 
     def constraints(y: Mapping[str, ca.SX], c: Mapping[str, ca.SX]) -> ca.SX:
         rows = [y["gamma"] - c["gamma"]]
         if ball:
-            rows.append(y["ay"] / G0)
+            rows.append(y["ay"] / STANDARD_GRAVITY)
         if load:
             rows.append(y["n"] - c["n"])
         return ca.vertcat(*rows)
@@ -126,19 +132,19 @@ def _constraints(ball: bool, load: bool):
     return constraints
 
 
-def _bank_and_rate(by: str, c: Mapping[str, ca.SX]) -> tuple[Any, Any, Any]:
+def _bank_and_rate(by: str, c: Mapping[str, ca.SX], g: ca.SX) -> tuple[Any, Any, Any]:
     """A coordinated-turn estimate (φ, Ω, n) from what is given (tan φ = VΩ/g)."""
     V = c["V"]
     if by == "turn_rate":
-        phi = ca.atan(V * c["turn_rate"] / G0)
+        phi = ca.atan(V * c["turn_rate"] / g)
         return phi, c["turn_rate"], 1.0 / ca.cos(phi)
     if by == "phi":
-        return c["phi"], G0 * ca.tan(c["phi"]) / V, 1.0 / ca.cos(c["phi"])
+        return c["phi"], g * ca.tan(c["phi"]) / V, 1.0 / ca.cos(c["phi"])
     if by == "n":
         phi = ca.acos(1.0 / c["n"])
-        return phi, G0 * ca.tan(phi) / V, c["n"]
+        return phi, g * ca.tan(phi) / V, c["n"]
     if by == "pitch_rate":
-        return 0.0, 0.0, ca.cos(c["gamma"]) + V * c["pitch_rate"] / G0
+        return 0.0, 0.0, ca.cos(c["gamma"]) + V * c["pitch_rate"] / g
     return c.get("phi", 0.0), 0.0, 1.0
 
 
@@ -148,7 +154,7 @@ def _guesser(by: str, unknowns: tuple[str, ...]):
     def guess(
         c: Mapping[str, ca.SX], p: Mapping[str, ca.SX], options: Mapping[str, Any], aero: Any
     ) -> dict[str, ca.SX]:
-        phi, omega, n = _bank_and_rate(by, c)
+        phi, omega, n = _bank_and_rate(by, c, p["environment.gravity"])
         est = lon.estimate(c, p, options, aero, n)
         values = {
             "alpha": est["alpha"],

@@ -18,7 +18,6 @@ from typing import Any
 
 from .. import __version__
 from ..approximations import ENGINE_NOTE, SHORT_PERIOD_NOTE, approximations
-from ..atmosphere import G0
 from ..deck import Deck, load_deck
 from ..eom.longitudinal import (
     ALPHA_PERTURBATION_DEG,
@@ -436,9 +435,10 @@ def _phugoid_reasons(op: OperatingPoint, lin: LinearModel, exact_ph: Mode | None
                 f"(the pitch damping C_mq = {out['Cm_q']:g}, C_Lq = {out['CL_q']:g} and "
                 "the speed–moment coupling set α in the mode); the 3×3 model takes it as 0."
             )
+    g = op.model.param("environment.gravity")
     reasons.append(
         f"E = L/D = {out['L_over_D']:.4g} and ρ_H = {out['rho_H']:.4g} 1/m at the trim; the "
-        f"density gradient adds −ρ_H/(2g/V_E²) = {-out['rho_H'] / (2 * G0 / V**2):.3g} "
+        f"density gradient adds −ρ_H/(2g/V_E²) = {-out['rho_H'] / (2 * g / V**2):.3g} "
         "(relative) to the stiffness term of ω_n² = g(2g/V_E² − ρ_H)."
     )
     return reasons

@@ -885,6 +885,7 @@ _PROBE = (
     "angle",
     "speed",
     "angular_rate",
+    "acceleration",
     "force",
     "area",
     "density",
