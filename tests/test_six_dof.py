@@ -201,3 +201,18 @@ def test_a_deck_without_lateral_data_names_what_is_missing(tmp_path):
     assert str(info.value) == (
         f"{path} aero.CY.beta: missing required key (the six_dof model needs it)"
     )
+
+
+def test_engine_angular_momentum_enters_the_rotational_equations():
+    """J ω̇ = M − ω × (J ω + h) with h = (h_x, 0, 0): the gyroscopic terms, by hand."""
+    hx = 2.0e4
+    spun = sf.build_model(sf.load_deck(deck_path("a310.yaml"), {"propulsion.h_x": hx}), "six_dof")
+    plain = sf.build_model(sf.load_deck(deck_path("a310.yaml")), "six_dof")
+    x = np.array([230.0, 0.05, 0.02, 0.1, -0.2, 0.3, 0.1, 0.05, 0.0, 0.0, 0.0, 3000.0])
+    u = np.array([0.7, -0.02, 0.01, -0.01])
+    d = spun.xdot(x, u) - plain.xdot(x, u)
+    Ixx, Iyy, Izz, Ixz = (plain.param(f"mass.{k}") for k in ("Ixx", "Iyy", "Izz", "Ixz"))
+    J = np.array([[Ixx, 0, -Ixz], [0, Iyy, 0], [-Ixz, 0, Izz]])
+    expected = np.linalg.solve(J, -np.cross(x[3:6], [hx, 0.0, 0.0]))
+    np.testing.assert_allclose(d[3:6], expected, rtol=1e-10, atol=1e-15)
+    assert np.all(d[:3] == 0) and np.all(d[6:] == 0)

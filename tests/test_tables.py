@@ -185,3 +185,22 @@ def test_a_point_on_a_breakpoint_is_named(tabled):
     assert on_breakpoints(tables, {"alpha": math.radians(5.1), "elevator": 0.01}) == []
     # the ends are not kinks (linear extrapolation goes on with the end cell)
     assert on_breakpoints(tables, {"alpha": math.radians(-10.0)}) == []
+
+
+def test_a_drag_table_in_mach_number(tmp_path):
+    """C_D0(Mach) as a table: its value at the trim and exact Jacobians through a = a(H)."""
+    text = BASE.replace(
+        "  CD: {zero: 0.0175, k1: 0, k2: 0.06}\n",
+        "  CD:\n    zero: 0.0\n    k2: 0.06\n    tables:\n      wave:\n"
+        "        breakpoints: {Mach: [0.0, 0.6, 0.8, 0.9]}\n"
+        "        data: [0.0175, 0.0175, 0.020, 0.030]\n",
+    )
+    deck = _deck(tmp_path, text, "mach.yaml")
+    for name in ("longitudinal", "six_dof"):
+        model = sf.build_model(deck, name)
+        op = sf.trim(model, V=250, H=4000)
+        out = op.outputs
+        mach = out["Mach"]
+        cd0 = np.interp(mach, [0.0, 0.6, 0.8, 0.9], [0.0175, 0.0175, 0.020, 0.030])
+        assert out["CD"] == pytest.approx(cd0 + 0.06 * out["CL"] ** 2, rel=1e-12)
+        assert not fd_check(sf.linearize(op), rtol=1e-6)[0]

@@ -315,6 +315,7 @@ class Propulsion(Strict):
     x_F: Quantity("length") = 0.0
     y_F: Quantity("length") = 0.0
     z_F: Quantity("length") = 0.0
+    h_x: Quantity("angular_momentum") = 0.0  # the engine rotor's, along body x (6-DOF)
     reverse: Flag = False
 
 

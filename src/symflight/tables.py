@@ -48,6 +48,8 @@ TABLE_VARIABLES: dict[str, str] = {
     "p_hat": "dimensionless",
     "r_hat": "dimensionless",
     "alphadot_hat": "dimensionless",
+    "Mach": "dimensionless",
+    "H": "length",
 }
 
 

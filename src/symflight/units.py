@@ -113,6 +113,11 @@ UNITS: dict[str, tuple[str, float]] = {
     "slug ft2": ("inertia", _SLUG_FT2),
     "slug·ft^2": ("inertia", _SLUG_FT2),
     "slug·ft²": ("inertia", _SLUG_FT2),
+    # angular momentum (an engine's spinning rotor)
+    "kg m^2/s": ("angular_momentum", 1.0),
+    "kg*m^2/s": ("angular_momentum", 1.0),
+    "slug ft^2/s": ("angular_momentum", _SLUG_FT2),
+    "slug*ft^2/s": ("angular_momentum", _SLUG_FT2),
     # per angle (aerodynamic derivatives)
     "/rad": ("per_angle", 1.0),
     "1/rad": ("per_angle", 1.0),
@@ -137,6 +142,7 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
     "area": ("an area", "260 m^2", "m^2"),
     "density": ("a density", "1.225 kg/m^3", "kg/m^3"),
     "inertia": ("a moment of inertia", "9.72e6 kg m^2", "kg m^2"),
+    "angular_momentum": ("an angular momentum", "160 slug ft^2/s", "kg m^2/s"),
     "per_angle": ("a derivative per angle", "0.087 /deg", "1/rad"),
     "time": ("a time", "400 s", "s"),
     "fraction": ("a fraction", "80 %", "-"),

@@ -200,7 +200,7 @@ def equations(
 
     # Solve the α̇ implicit relation exactly: the forces are affine in α̂̇.
     adh = ca.SX.sym("alphadot_hat")
-    variables = {"alpha": alpha, "elevator": u["elevator"], "q_hat": q * scale}
+    variables = _variables(x, u, scale, atm.speed_of_sound)
     forces = aero_forces(aero, p, {**variables, "alphadot_hat": adh}, qbar)
     L_0 = ca.substitute(forces.L, adh, 0)
     L_adh = ca.jacobian(forces.L, adh)
@@ -246,6 +246,19 @@ def equations(
     outputs.update(thrust_exponents(p, V, rho))
     outputs["alpha_F"] = alpha_F
     return xdot, outputs
+
+
+def _variables(
+    x: Mapping[str, ca.SX], u: Mapping[str, ca.SX], scale: ca.SX, sound: ca.SX
+) -> dict[str, ca.SX]:
+    """What the aerodynamic terms read (α, δe, q̂; Mach and H for tables), α̂̇ aside."""
+    return {
+        "alpha": x["alpha"],
+        "elevator": u["elevator"],
+        "q_hat": x["q"] * scale,
+        "Mach": x["V"] / sound,
+        "H": x["H"],
+    }
 
 
 def _substituted(forces: Any, symbol: ca.SX, value: ca.SX) -> tuple[Any, ...]:
@@ -315,10 +328,12 @@ def estimate(
     V, H, gamma = condition["V"], condition["H"], condition["gamma"]
     m, S, c = p["mass.m"], p["geometry.S"], p["geometry.c"]
     weight = m * p["environment.gravity"]
-    rho = isa(H, options["altitude"]).density
+    atm = isa(H, options["altitude"])
+    rho = atm.density
     qS = 0.5 * rho * V**2 * S
     CL = load * weight * ca.cos(gamma) / qS
     at_zero = {"alpha": 0.0, "elevator": 0.0, "q_hat": 0.0, "alphadot_hat": 0.0}
+    at_zero.update(Mach=V / atm.speed_of_sound, H=H)  # (tables may depend on them)
     zero = aero.coefficients(p, at_zero, LONGITUDINAL)
     d = aero.derivatives(p, at_zero, [(k, v) for k in ("CL", "Cm") for v in ("alpha", "elevator")])
     CLa, CLd, Cma, Cmd = (

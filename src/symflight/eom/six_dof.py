@@ -187,12 +187,14 @@ def _translation(
 
 
 def _rotation(x: Mapping[str, ca.SX], p: Mapping[str, ca.SX], moment: ca.SX) -> ca.SX:
-    """ω̇ from J ω̇ = M − ω × (J ω), the inertia tensor with I_xz (Stevens & Lewis signs)."""
+    """ω̇ from J ω̇ = M − ω × (J ω + h), the inertia tensor with I_xz (Stevens & Lewis
+    signs) and h = (h_x, 0, 0) the engine rotor's angular momentum (``propulsion.h_x``)."""
     Ixx, Iyy, Izz = p["mass.Ixx"], p["mass.Iyy"], p["mass.Izz"]
     Ixz = p.get("mass.Ixz", 0.0)
     omega = ca.vertcat(x["p"], x["q"], x["r"])
     J = ca.vertcat(ca.horzcat(Ixx, 0, -Ixz), ca.horzcat(0, Iyy, 0), ca.horzcat(-Ixz, 0, Izz))
-    rhs = moment - ca.cross(omega, ca.mtimes(J, omega))
+    h = ca.vertcat(p.get("propulsion.h_x", 0.0), 0, 0)
+    rhs = moment - ca.cross(omega, ca.mtimes(J, omega) + h)
     det = Ixx * Izz - Ixz**2
     return ca.vertcat(
         (Izz * rhs[0] + Ixz * rhs[2]) / det,
@@ -249,6 +251,8 @@ def _dynamics(
         "p_hat": x["p"] * env["lateral"],
         "r_hat": x["r"] * env["lateral"],
         "alphadot_hat": env["adh"],
+        "Mach": env["Mach"],
+        "H": x["H"],
     }
     aero = body_forces(env["aero"], p, variables, env["qbar"])
     force = aero.force + env["thrust_force"]
@@ -292,6 +296,7 @@ def equations(
         "thrust_force": thrust_force,
         "thrust_moment": thrust_moment,
         "kinematics": _kinematics(x),
+        "Mach": V / atm.speed_of_sound,
     }
     trial = _dynamics(x, u, p, env)
     # α̇ = A + B·α̂̇ with α̂̇ = α̇·ℓ/(kV*): the fixed point, exactly.  α̇ is affine in α̂̇
