@@ -101,8 +101,32 @@ def _lateral(a, base, ail, rdr, damp_r, damp_p, alphas, babs, bfull) -> dict:
     }
 
 
-def deck_text(xcg: float = 0.35) -> str:
-    """The F-16 deck (aerodynamics as the book's; a placeholder engine) as YAML text."""
+def turbine_section(tree: dict) -> dict:
+    """The book's engine: thrust tables (lbf) of Mach and altitude, and its gearing."""
+    engine = tree["engine"]["thrust"]
+    out = {}
+    for key, name in (("idle", "idle"), ("mil", "military"), ("max", "maximum")):
+        t = engine[key]
+        out[name] = {
+            "breakpoints": {"Mach": t["row_breakpoints"], "H": t["col_breakpoints"]},
+            "units": {"H": "ft"},
+            "data": t["data"],
+            "data_unit": "lbf",
+        }
+    # TGEAR: 64.94·δt to 0.77, then 217.38·δt − 117.38 (100 % at 1), linear beyond; the
+    # two lines miss each other by 0.0012 % at 0.77 (50.0038 against 50.0026), so the
+    # table steps down within 1e-6 of throttle there and is exact on both sides
+    knee = 0.77 + 1e-6
+    out["gearing"] = {
+        "breakpoints": {"throttle": [0.0, 0.77, knee, 1.0]},
+        "data": [0.0, 64.94 * 0.77, 217.38 * knee - 117.38, 217.38 - 117.38],
+    }
+    return out
+
+
+def deck_text(xcg: float = 0.35, engine: bool = False) -> str:
+    """The F-16 deck (aerodynamics as the book's; its turbine with ``engine``, else a
+    placeholder power law) as YAML text."""
     tree = yaml.safe_load(DATA_FILE.read_text(encoding="utf-8"))
     mp, geo = tree["mass_properties"], tree["geometry"]
     inertia = SLUG * FT**2
@@ -119,7 +143,15 @@ def deck_text(xcg: float = 0.35) -> str:
         },
         "geometry": {"S": geo["S_ft2"] * FT**2, "c": geo["cbar_ft"] * FT, "b": geo["b_ft"] * FT},
         "aero": aero_section(tree),
-        "propulsion": {"T_max": 12680 * LBF, "V_0": 150.0, "n_V": 0, "n_rho": 1},
+        "propulsion": (
+            {
+                "turbine": turbine_section(tree),
+                "h_x": mp["engine_angular_momentum_hx_slug_ft2_s"] * inertia,
+            }
+            if engine
+            else {"T_max": 12680 * LBF, "V_0": 150.0, "n_V": 0, "n_rho": 1}
+        ),
+        "environment": {"gravity": f"{mp['g0_ft_s2']} ft/s^2"},
         "controls": {
             "elevator": {"min": "-25 deg", "max": "25 deg"},
             "aileron": {"min": "-21.5 deg", "max": "21.5 deg"},

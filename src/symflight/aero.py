@@ -192,6 +192,7 @@ class Aerodynamics:
 
     axes: str
     terms: tuple[tuple[str, tuple[Term, ...]], ...]
+    engine: tuple[tuple[str, TableTerm], ...] = ()  # a turbine's tables (idle, military …)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -286,6 +287,7 @@ def build_aerodynamics(
     by_coefficient: dict[str, list[TableTerm]] = {}
     for table in tables:
         by_coefficient.setdefault(table.coefficient, []).append(TableTerm(table))
+    engine = tuple((t.table.name, t) for t in by_coefficient.pop("turbine", ()))
     terms = []
     for coefficient in _ORDER[axes]:
         if coefficient in derived:
@@ -299,4 +301,4 @@ def build_aerodynamics(
         ) + tuple(by_coefficient.get(coefficient, ()))
         if found or coefficient in LONGITUDINAL or coefficient in ("CX", "CZ"):
             terms.append((coefficient, found))
-    return Aerodynamics(axes, tuple(terms))
+    return Aerodynamics(axes, tuple(terms), engine)

@@ -37,7 +37,7 @@ from .schema import (
     validate_tree,
 )
 from .tables import Table, TableData, table_data
-from .units import STANDARD_GRAVITY, parse_quantity
+from .units import STANDARD_GRAVITY, QuantityError, parse_quantity
 from .yamlio import line_of, load_yaml, suggest
 
 __all__ = [
@@ -298,18 +298,62 @@ class Aero(Strict):
 
 
 # --------------------------------------------------------------------------- propulsion
+#: the thrust tables of a turbine, and the throttle gearing
+TURBINE_TABLES = ("idle", "military", "maximum", "gearing")
+
+
+def _thrust_unit(table: Table, key: str) -> None:
+    try:
+        parse_quantity(f"1 {table.data_unit or 'N'}", "force")
+    except QuantityError as exc:
+        raise FieldError((key, "data_unit"), str(exc)) from None
+
+
+class Turbine(Strict):
+    """``propulsion.turbine``: the engine of Stevens & Lewis (and the shape of JSBSim's).
+
+    ``idle``, ``military``, ``maximum``: thrust tables of Mach and H (``data_unit`` the
+    force unit, e.g. lbf); ``gearing``: the commanded power level (percent) as a table of
+    the throttle (the book's 64.94·δt to 0.77, then 217.38·δt − 117.38).  The power level
+    is a state (``power``, percent) that follows the command with the book's lag (PDOT):
+    below and above 50 % the thrust interpolates between idle and military, military and
+    maximum.
+    """
+
+    idle: Table
+    military: Table
+    maximum: Table
+    gearing: Table
+
+    @model_validator(mode="after")
+    def _check(self) -> Turbine:
+        for key in TURBINE_TABLES[:3]:
+            table = getattr(self, key)
+            if not set(table.breakpoints) <= {"Mach", "H"}:
+                raise FieldError((key, "breakpoints"), "expected a table of Mach and H")
+            _thrust_unit(table, key)
+        if list(self.gearing.breakpoints) != ["throttle"]:
+            raise FieldError(("gearing", "breakpoints"), "expected a table of throttle")
+        return self
+
+
+_POWER_LAW = ("T_max", "V_0", "n_V", "n_rho")
+
+
 class Propulsion(Strict):
-    """``propulsion``: T = throttle·T_max·(ρ/rho_0)^n_rho·(V/V_0)^n_V, inclined alpha_F.
+    """``propulsion``: T = throttle·T_max·(ρ/rho_0)^n_rho·(V/V_0)^n_V, inclined alpha_F;
+    or a ``turbine`` (thrust tables, power lag), along the same line.
 
     ``reverse: true`` declares reverse thrust: only then may ``controls.throttle.min``
     be below 0 (a negative throttle is a negative thrust).
     """
 
-    T_max: Positive("force")
+    T_max: Positive("force") | None = None
     rho_0: Positive("density") = 1.225
-    V_0: Positive("speed")
-    n_V: Number
-    n_rho: Number
+    V_0: Positive("speed") | None = None
+    n_V: Number | None = None
+    n_rho: Number | None = None
+    turbine: Turbine | None = None
     alpha_F: Quantity("angle") = 0.0
     beta_F: Quantity("angle") = 0.0
     x_F: Quantity("length") = 0.0
@@ -317,6 +361,14 @@ class Propulsion(Strict):
     z_F: Quantity("length") = 0.0
     h_x: Quantity("angular_momentum") = 0.0  # the engine rotor's, along body x (6-DOF)
     reverse: Flag = False
+
+    @model_validator(mode="after")
+    def _model(self) -> Propulsion:
+        if self.turbine is None:
+            for name in _POWER_LAW:
+                if getattr(self, name) is None:
+                    raise FieldError((name,), "missing required key")
+        return self
 
 
 # --------------------------------------------------------------------------- limits
@@ -548,6 +600,7 @@ class Deck:
             ("rate_length", self.spec.aero.rates.length),
             ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
             ("axes", self.spec.aero.axes),
+            ("engine", "turbine" if self.spec.propulsion.turbine is not None else "power_law"),
             *((("tables", tuple(t for t, _ in self.tables)),) if self.tables else ()),
         )
 
@@ -560,6 +613,11 @@ class Deck:
             block = getattr(aero, coefficient)
             for name, table in ((block.tables or {}) if block is not None else {}).items():
                 out.append(table_data(coefficient, name, table))
+        turbine = self.spec.propulsion.turbine
+        for name in TURBINE_TABLES if turbine is not None else ():
+            dimension = "dimensionless" if name == "gearing" else "force"
+            table = getattr(turbine, name)
+            out.append(table_data("turbine", name, table, "propulsion.turbine", dimension))
         return tuple(out)
 
     @functools.cached_property

@@ -268,7 +268,7 @@ def _compile_trim(
 def _compile(
     eom_name: str, options: tuple[tuple[str, str], ...], param_names: tuple[str, ...]
 ) -> Compiled:
-    spec = eom_registry.get(eom_name)
+    spec = eom_registry.get(eom_name, options)
     aero = build_aerodynamics(
         param_names, dict(options).get("axes", "wind"), dict(options).get("tables", ())
     )
@@ -343,7 +343,7 @@ class Model:
     @property
     def spec(self) -> ModelSpec:
         """The model plug-in's declaration (states, conditions, families, trims …)."""
-        return eom_registry.get(self.eom)
+        return eom_registry.get(self.eom, self.options)
 
     @property
     def f(self) -> ca.Function:
@@ -466,7 +466,7 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
     """
     name = model or deck.spec.model
     try:
-        spec = eom_registry.get(name)
+        spec = eom_registry.get(name, deck.options)
     except ValueError as exc:
         raise DeckError(deck.source, "model", str(exc)) from None
     numbers = deck.numbers

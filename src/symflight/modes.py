@@ -127,6 +127,11 @@ class Mode:
             **self.ratios,
         }
 
+    @property
+    def _neutral(self) -> bool:
+        """Only zero roots (an integrator): neither stable nor unstable."""
+        return all(e == 0 for e in self.eigenvalues)
+
     def summary(self) -> str:
         """One line for people."""
         lam = self.eigenvalues[0]
@@ -148,7 +153,7 @@ class Mode:
             f"{self.name:<13} λ = {lam_s:<26} wn {fmt(self.wn, ' rad/s'):<15} "
             f"zeta {fmt(self.zeta, ''):<10} T {fmt(self.period, ' s'):<11} "
             f"ts {fmt(self.settling_time, ' s'):<11} {half}"
-            f"{'' if self.stable else '  UNSTABLE' if self.wn else '  neutral'}"
+            f"{'' if self.stable else '  neutral' if self._neutral else '  UNSTABLE'}"
         )
 
 

@@ -3,11 +3,20 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import casadi as ca
 
-__all__ = ["Thrust", "thrust", "thrust_line"]
+__all__ = [
+    "Thrust",
+    "thrust",
+    "thrust_line",
+    "turbine_thrust",
+    "power_rate",
+    "commanded_power",
+    "engine_thrust",
+    "thrust_exponents",
+]
 
 
 class Thrust(NamedTuple):
@@ -56,3 +65,81 @@ def thrust_line(p: Mapping[str, ca.SX], T: ca.SX, *, lateral: bool = True) -> tu
     force = T * direction
     arm = ca.vertcat(p["propulsion.x_F"], yF, p["propulsion.z_F"])
     return force, ca.cross(arm, force)
+
+
+# --------------------------------------------------------------------------- the turbine
+#: the power level (percent) at which the thrust switches from idle–military to
+#: military–maximum, and the book's PDOT constants
+SWITCH = 50.0
+FAST_RATE = 5.0  # 1/s: the lag's rate above the switch (and when crossing it)
+
+
+def commanded_power(engine: Mapping[str, Any], p: Mapping[str, ca.SX], throttle: ca.SX) -> ca.SX:
+    """The commanded power level (percent) of the throttle: the deck's ``gearing`` table."""
+    return engine["gearing"].value(p, {"throttle": throttle})
+
+
+def _rtau(dp: ca.SX) -> ca.SX:
+    """The book's RTAU: 1/s of the lag for a power error dp (1 to 25 %, 0.1 from 50 %)."""
+    return ca.fmin(1.0, ca.fmax(0.1, 1.9 - 0.036 * dp))
+
+
+def power_rate(power: ca.SX, command: ca.SX) -> ca.SX:
+    """The book's PDOT: the power level's rate (percent/s) towards the command.
+
+    Above the switch (both levels >= 50 %) the lag is fast (5/s); across it the level
+    heads for 60 % (up) or 40 % (down) first; below, the rate depends on the error.
+    """
+    high_cmd, high_pow = command >= SWITCH, power >= SWITCH
+    target = ca.if_else(
+        high_cmd, ca.if_else(high_pow, command, 60.0), ca.if_else(high_pow, 40.0, command)
+    )
+    rate = ca.if_else(high_pow, FAST_RATE, _rtau(target - power))
+    return rate * (target - power)
+
+
+def turbine_thrust(
+    engine: Mapping[str, Any], p: Mapping[str, ca.SX], power: ca.SX, mach: ca.SX, H: ca.SX
+) -> ca.SX:
+    """The book's THRUST (N): idle to military below 50 %, military to maximum above."""
+    at = {"Mach": mach, "H": H}
+    idle, mil, top = (engine[k].value(p, at) for k in ("idle", "military", "maximum"))
+    low = idle + (mil - idle) * power * (1.0 / SWITCH)
+    high = mil + (top - mil) * (power - SWITCH) * (1.0 / SWITCH)
+    return ca.if_else(power < SWITCH, low, high)
+
+
+def engine_thrust(
+    p: Mapping[str, ca.SX], x: Mapping[str, ca.SX], u: Mapping[str, ca.SX], atm: Any, aero: Any
+) -> Thrust:
+    """The deck's engine at the state: the power law of the throttle, or the turbine at the
+    power level ``x["power"]`` (its tables in ``aero.engine``), on the same thrust line."""
+    V, rho = x["V"], atm.density
+    if not aero.engine:
+        return thrust(p, u["throttle"], V, rho)
+    T = turbine_thrust(dict(aero.engine), p, x["power"], V / atm.speed_of_sound, x["H"])
+    _, moment = thrust_line(p, T, lateral=False)
+    return Thrust(T, p["propulsion.alpha_F"], moment[1])
+
+
+def thrust_exponents(
+    p: Mapping[str, ca.SX], x: Mapping[str, ca.SX], atm: Any, aero: Any
+) -> dict[str, ca.SX]:
+    """The thrust's local exponents n_V = (V/T)∂T/∂V and n_ρ = (ρ/T)∂T/∂ρ.
+
+    The power law's at full throttle; a turbine's at its power level, with H through the
+    density (∂T/∂ρ = (∂T/∂H)/(∂ρ/∂H)) and V through the Mach number.
+    """
+    V, H, rho = x["V"], x["H"], atm.density
+    if aero.engine:
+        v, h = ca.SX.sym("V"), ca.SX.sym("H")
+        T = turbine_thrust(dict(aero.engine), p, x["power"], v / atm.speed_of_sound, h)
+        drho_dH = ca.jacobian(rho, H)
+        exps = ca.vertcat(v * ca.jacobian(T, v) / T, rho * ca.jacobian(T, h) / (drho_dH * T))
+        exps = ca.substitute(exps, ca.vertcat(v, h), ca.vertcat(V, H))
+        return {"n_V": exps[0], "n_rho": exps[1]}
+    v, r = ca.SX.sym("V"), ca.SX.sym("rho")
+    full = thrust(p, 1.0, v, r).T
+    exps = ca.vertcat(v * ca.jacobian(full, v) / full, r * ca.jacobian(full, r) / full)
+    exps = ca.substitute(exps, ca.vertcat(v, r), ca.vertcat(V, rho))
+    return {"n_V": exps[0], "n_rho": exps[1]}

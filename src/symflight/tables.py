@@ -50,6 +50,7 @@ TABLE_VARIABLES: dict[str, str] = {
     "alphadot_hat": "dimensionless",
     "Mach": "dimensionless",
     "H": "length",
+    "throttle": "fraction",
 }
 
 
@@ -105,6 +106,7 @@ class Table(Strict):
     scale: Quantity("dimensionless") = 1.0
     symmetry: dict[str, str] | None = None
     method: Choice("linear", "bspline") = "linear"
+    data_unit: str | None = None  # (the data's unit, where they have one: a thrust in lbf)
 
     @model_validator(mode="after")
     def _check(self) -> Table:
@@ -154,10 +156,11 @@ class TableData:
     method: str
     times: tuple[tuple[str, int], ...]
     symmetry: tuple[tuple[str, str], ...]
+    prefix: str = ""  # where it stands in the deck (default ``aero.<coefficient>.tables``)
 
     @property
     def path(self) -> str:
-        return f"aero.{self.coefficient}.tables.{self.name}"
+        return f"{self.prefix or f'aero.{self.coefficient}.tables'}.{self.name}"
 
     @property
     def size(self) -> int:
@@ -168,9 +171,22 @@ class TableData:
         return tuple(f"{self.path}.data[{k}]" for k in range(self.size))
 
 
-def table_data(coefficient: str, name: str, table: Table) -> tuple[TableData, tuple[float, ...]]:
-    """The structure of a validated table and its data in CasADi's (column-major) order."""
+def table_data(
+    coefficient: str,
+    name: str,
+    table: Table,
+    prefix: str = "",
+    dimension: str = "dimensionless",
+) -> tuple[TableData, tuple[float, ...]]:
+    """The structure of a validated table and its data in CasADi's (column-major) order.
+
+    ``dimension``: what the data are (``force`` for a thrust table: ``data_unit`` converts
+    them to SI); ``prefix``: the table's deck section when not an aerodynamic term.
+    """
     grid, flat = _converted(table)
+    if table.data_unit:
+        factor = parse_quantity(f"1 {table.data_unit}", dimension)
+        flat = [v * factor for v in flat]
     shape = [len(g) for g in grid]
     # row-major (first index slowest) to column-major (first index fastest)
     strides = [math.prod(shape[i + 1 :]) for i in range(len(shape))]
@@ -190,6 +206,7 @@ def table_data(coefficient: str, name: str, table: Table) -> tuple[TableData, tu
         table.method,
         tuple(sorted((table.times or {}).items())),
         tuple(sorted((table.symmetry or {}).items())),
+        prefix,
     )
     return data, values
 

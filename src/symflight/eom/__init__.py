@@ -45,9 +45,15 @@ def names() -> tuple[str, ...]:
     return tuple(EOM)
 
 
-def get(name: str) -> ModelSpec:
-    """The model plug-in called ``name``."""
+def get(name: str, options: object = None) -> ModelSpec:
+    """The model plug-in called ``name``; with a deck's structural ``options`` (``Deck.options``)
+    its variant for that deck: with a turbine engine, the power level as one more state."""
     try:
-        return EOM[name]
+        spec = EOM[name]
     except KeyError:
         raise ValueError(f"unknown model {name!r}; expected one of {sorted(EOM)}") from None
+    if options is not None and dict(options).get("engine") == "turbine":
+        from .engine import with_turbine
+
+        return with_turbine(spec)
+    return spec

@@ -32,7 +32,7 @@ from ..airspeed import speeds
 from ..approximations import longitudinal_approximations
 from ..atmosphere import altitude_range, isa
 from ..forces import aero_forces
-from ..propulsion import thrust
+from ..propulsion import engine_thrust, thrust, thrust_exponents
 from .spec import (
     Bounds,
     ConditionVar,
@@ -52,9 +52,9 @@ __all__ = [
     "ELEVATOR_STEP_LIFT_FRACTION",
     "SPEED_CONDITIONS",
     "rate_scale",
-    "thrust_exponents",
     "estimate",
     "inside_limits",
+    "full_thrust",
 ]
 
 _DEG = math.pi / 180.0
@@ -195,7 +195,7 @@ def equations(
     rho = atm.density
     qbar = 0.5 * rho * V**2
     scale = rate_scale(V, p, options)  # q̂ = q * scale
-    prop = thrust(p, u["throttle"], V, rho)
+    prop = engine_thrust(p, x, u, atm, aero)
     T, alpha_F = prop.T, prop.alpha_F
 
     # Solve the α̇ implicit relation exactly: the forces are affine in α̂̇.
@@ -243,7 +243,7 @@ def equations(
     }
     for (c, v), d in derivs.items():
         outputs[_derivative_name(c, v)] = d
-    outputs.update(thrust_exponents(p, V, rho))
+    outputs.update(thrust_exponents(p, x, atm, aero))
     outputs["alpha_F"] = alpha_F
     return xdot, outputs
 
@@ -258,6 +258,7 @@ def _variables(
         "q_hat": x["q"] * scale,
         "Mach": x["V"] / sound,
         "H": x["H"],
+        "beta": 0.0,  # (symmetric flight: a table in β reads it at 0)
     }
 
 
@@ -275,15 +276,6 @@ def rate_scale(V: ca.SX, p: Mapping[str, ca.SX], options: Mapping[str, Any]) -> 
     return length / (p["aero.rates.factor"] * v_star)
 
 
-def thrust_exponents(p: Mapping[str, ca.SX], V: ca.SX, rho: ca.SX) -> dict[str, ca.SX]:
-    """The full-throttle thrust's local exponents n_V = (V/T)∂T/∂V, n_ρ = (ρ/T)∂T/∂ρ."""
-    v, r = ca.SX.sym("V"), ca.SX.sym("rho")
-    full = thrust(p, 1.0, v, r).T
-    exps = ca.vertcat(v * ca.jacobian(full, v) / full, r * ca.jacobian(full, r) / full)
-    exps = ca.substitute(exps, ca.vertcat(v, r), ca.vertcat(V, rho))
-    return {"n_V": exps[0], "n_rho": exps[1]}
-
-
 # --------------------------------------------------------------------------- the trim
 def _assemble(
     z: Mapping[str, ca.SX], c: Mapping[str, ca.SX], p: Mapping[str, ca.SX]
@@ -291,6 +283,13 @@ def _assemble(
     """Steady flight: V, H, γ given, q = 0; α, throttle, elevator solved for."""
     x = {"V": c["V"], "gamma": c["gamma"], "alpha": z["alpha"], "H": c["H"]}
     return x, {"throttle": z["throttle"], "elevator": z["elevator"]}
+
+
+def full_thrust(p: Mapping[str, ca.SX], V: ca.SX, H: ca.SX, atm: Any, aero: Any) -> Any:
+    """The thrust at full throttle (a turbine: at 100 % power), for the estimates."""
+    if not aero.engine:
+        return thrust(p, 1.0, V, atm.density)
+    return engine_thrust(p, {"V": V, "H": H, "power": 100.0}, {}, atm, aero)
 
 
 def _residual(
@@ -333,7 +332,7 @@ def estimate(
     qS = 0.5 * rho * V**2 * S
     CL = load * weight * ca.cos(gamma) / qS
     at_zero = {"alpha": 0.0, "elevator": 0.0, "q_hat": 0.0, "alphadot_hat": 0.0}
-    at_zero.update(Mach=V / atm.speed_of_sound, H=H)  # (tables may depend on them)
+    at_zero.update(Mach=V / atm.speed_of_sound, H=H, beta=0.0)  # (tables may read them)
     zero = aero.coefficients(p, at_zero, LONGITUDINAL)
     d = aero.derivatives(p, at_zero, [(k, v) for k in ("CL", "Cm") for v in ("alpha", "elevator")])
     CLa, CLd, Cma, Cmd = (
@@ -351,7 +350,7 @@ def estimate(
     alpha, elevator = solve(0.0 * CL)  # first the lift alone: the drag at C_L*
     CD = aero.coefficients(p, {**at_zero, "alpha": alpha, "elevator": elevator}, ("CD",))["CD"]
     T = qS * CD + weight * ca.sin(gamma)  # thrust along the path, before the inclination
-    prop = thrust(p, 1.0, V, rho)
+    prop = full_thrust(p, V, H, atm, aero)
     alpha, elevator = solve(-prop.M_F / prop.T * T / (qS * c))  # M_A balances M_F
     throttle = T / (prop.T * ca.cos(alpha + prop.alpha_F))
     return {"alpha": alpha, "throttle": throttle, "elevator": elevator}

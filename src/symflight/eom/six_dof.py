@@ -39,7 +39,7 @@ from ..airspeed import speeds
 from ..approximations import six_dof_approximations
 from ..atmosphere import isa
 from ..forces import body_forces
-from ..propulsion import thrust, thrust_line
+from ..propulsion import engine_thrust, thrust_exponents, thrust_line
 from . import longitudinal as lon
 from .six_dof_trims import TRIMS
 from .spec import Bounds, ConditionVar, ModeFamily, ModelSpec, Response, Signal
@@ -284,7 +284,7 @@ def equations(
     atm = isa(H, options["altitude"])
     qbar = 0.5 * atm.density * V**2
     scale, lateral = _scales(V, p, options)
-    prop = thrust(p, u["throttle"], V, atm.density)
+    prop = engine_thrust(p, x, u, atm, aero)
     thrust_force, thrust_moment = thrust_line(p, prop.T)
     adh = ca.SX.sym("alphadot_hat")
     env = {
@@ -354,7 +354,7 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
     }
     for (c, v), value in derivs.items():
         out[f"{c}_{v.removesuffix('_hat')}"] = value
-    out.update(lon.thrust_exponents(p, V, atm.density))
+    out.update(thrust_exponents(p, x, atm, env["aero"]))
     return out
 
 

@@ -196,7 +196,7 @@ class Plan:
     @property
     def model_spec(self) -> ModelSpec:
         """The declaration of the model the study runs."""
-        return get_eom(self.model)
+        return get_eom(self.model, self.deck.options)
 
     @property
     def trim_spec(self) -> Any:
@@ -447,7 +447,7 @@ def _model_spec(spec: _StudySpec, deck: Deck, fail: Any) -> ModelSpec:
     name = spec.model or deck.spec.model
     if name not in eom_names():
         raise fail(("model",), f"unknown model {name!r}; {suggest(name, list(eom_names()))}")
-    return get_eom(name)
+    return get_eom(name, deck.options)
 
 
 def _choose_trim(spec: Any, model: ModelSpec, fail: Any) -> tuple[Any, str]:

@@ -1,0 +1,107 @@
+"""The Stevens & Lewis F-16 as a whole deck — table aerodynamics, body axes, the CG, the
+turbine with its power lag, h_x, g = 32.17 ft/s² — against the independent reference of
+the book's subroutine F (tests/reference_f16.py) and the book's printed trims.
+
+symflight flies it in the 1976 standard atmosphere, the book in its own simple model
+(ρ₀ = 2.377e-3 slug/ft³, T = 519·(1 − 0.703e-5 h) °R): the two differ by about 4e-5 in
+density at sea level and up to ~1e-3 at 10 000 ft, which bounds the tolerances below.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import reference_f16 as ref
+from f16_aero_deck import deck_text
+
+import symflight as sf
+
+FT = ref.FT
+
+
+@pytest.fixture(scope="module")
+def f16(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("f16")
+    models = {}
+    for xcg in (0.30, 0.35, 0.38):
+        path = folder / f"f16_{xcg}.yaml"
+        path.write_text(deck_text(xcg, engine=True))
+        models[xcg] = sf.build_model(sf.load_deck(path), "six_dof")
+    return models
+
+
+#: Table 3.6-3 of the book (3rd ed.): throttle, elevator (deg), alpha (rad) at 502 ft/s, SL
+PRINTED = {
+    0.35: (0.1385, -0.7588, 0.03691),
+    0.30: (0.1485, -1.931, 0.03936),
+    0.38: (0.1325, -0.05590, 0.03544),
+}
+
+
+@pytest.mark.parametrize("xcg", sorted(PRINTED))
+def test_the_nominal_level_trims_of_table_3_6_3(f16, xcg):
+    op = sf.trim(f16[xcg], V=502 * FT, H=0)
+    assert op.residual < 1e-12 and op.states["beta"] == pytest.approx(0.0, abs=1e-12)
+    mine = (op.controls["throttle"], math.degrees(op.controls["elevator"]), op.states["alpha"])
+    z, _, _ = ref.trim(502.0, 0.0, xcg)
+    theirs = (z[0], z[1], z[2])  # the reference (the book's atmosphere): to the density's 4e-5
+    np.testing.assert_allclose(mine, theirs, rtol=3e-4, atol=3e-5)
+    for a, printed in zip(mine, PRINTED[xcg], strict=True):
+        digits = 10 ** (math.floor(math.log10(abs(printed))) - 3)  # 4 printed significant digits
+        assert abs(a - printed) <= max(1.5 * digits, 5e-5), (a, printed)  # (or the density's)
+    # the power level is in equilibrium with the throttle (TGEAR: 64.94 δt below 0.77)
+    assert op.states["power"] == pytest.approx(64.94 * op.controls["throttle"], rel=1e-12)
+
+
+def test_longitudinal_eigenvalues_match_the_reference_jacobian(f16):
+    """The relaxed-stability F-16 at x_cg = 0.35: a split, unstable short period, as the
+    book's; every longitudinal root within 5e-4 of the reference's complex-step A."""
+    op = sf.trim(f16[0.35], V=502 * FT, H=0)
+    names = ("V", "alpha", "q", "theta", "H", "power")
+    mine = np.sort_complex(np.linalg.eigvals(sf.linearize(op, states=list(names)).A))
+    _, x, u = ref.trim(502.0, 0.0, 0.35)
+    h = 1e-30
+    A = np.zeros((13, 13))
+    for k in range(13):
+        xx = np.array(x, dtype=complex)
+        xx[k] += 1j * h
+        A[:, k] = np.imag(ref.xdot(xx, u, 0.35)) / h
+    rows = [ref.STATES.index(n) for n in ("VT", "alpha", "Q", "theta", "alt", "POW")]
+    theirs = np.sort_complex(np.linalg.eigvals(A[np.ix_(rows, rows)]))
+    np.testing.assert_allclose(mine, theirs, rtol=5e-4, atol=5e-5)
+    assert max(mine.real) > 0.1  # the unstable real root of the split short period
+
+
+def test_table_3_5_2_state_derivative(f16):
+    """The book's model check: ẋ at its test state (x_cg = 0.4 there; the deck's CG set)."""
+    model = sf.build_model(f16[0.35].deck.with_overrides({"mass.xcg": 0.4}), "six_dof")
+    vt, alt = 500.0, 10000.0
+    x_book = [vt, 0.5, -0.2, -1.0, 1.0, -1.0, 0.7, -0.8, 0.9, 1000.0, 900.0, alt, 90.0]
+    u_book = [0.9, 20.0, -15.0, -20.0]
+    theirs = np.asarray(ref.xdot(np.array(x_book), np.array(u_book), 0.4), float)
+    x = np.array(
+        [vt * FT, 0.5, -0.2, 0.7, -0.8, 0.9, -1.0, 1.0, -1.0, 1000 * FT, 900 * FT, alt * FT, 90.0]
+    )
+    u = np.array([0.9, math.radians(20), math.radians(-15), math.radians(-20)])
+    mine = model.xdot(x, u)
+    order = (
+        "VT",
+        "alpha",
+        "beta",
+        "P",
+        "Q",
+        "R",
+        "phi",
+        "theta",
+        "psi",
+        "north",
+        "east",
+        "alt",
+        "POW",
+    )
+    theirs = theirs[[ref.STATES.index(n) for n in order]]
+    to_si = np.array([FT, 1, 1, 1, 1, 1, 1, 1, 1, FT, FT, FT, 1])
+    np.testing.assert_allclose(mine, theirs * to_si, rtol=2e-3, atol=1e-6)
+    assert mine[-1] == pytest.approx(theirs[-1], rel=1e-11)  # the power lag: no atmosphere in it
