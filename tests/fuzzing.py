@@ -35,7 +35,9 @@ import yaml
 from hypothesis import strategies as st
 
 ROOT = Path(__file__).resolve().parents[1]
-DECKS = {p.name: p for p in sorted((ROOT / "aircraft").glob("*.yaml"))}
+#: the course decks the fuzzer mutates (and the F-16, a table deck, for the schema's tables)
+DECKS = {p.name: p for p in sorted((ROOT / "aircraft").glob("*.yaml")) if p.name != "f16.yaml"}
+TABLE_DECK = ROOT / "aircraft" / "f16.yaml"
 STUDIES = [
     ROOT / "tests" / "golden" / "study_small.yaml",
     ROOT / "tests" / "golden" / "study_mirage_samples.yaml",

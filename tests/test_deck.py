@@ -239,8 +239,9 @@ def test_values_in_si():
     assert set(deck.numbers) <= set(DECK_PATHS)
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in AIRCRAFT.glob("*.yaml")))
-def test_every_shipped_deck_loads_trims_linearizes(name):
+@pytest.mark.parametrize("name", ["a310.yaml", "mirage.yaml", "vant.yaml"])
+def test_every_course_deck_loads_trims_linearizes(name):
+    """The course decks' longitudinal model (the F-16's is tests/test_f16.py)."""
     from conftest import CONDITIONS
 
     deck = sf.load_deck(AIRCRAFT / name)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 import reference_f16 as ref
-from f16_aero_deck import deck_text
+from f16_aero_deck import f16_model
 
 import symflight as sf
 
@@ -22,14 +22,8 @@ FT = ref.FT
 
 
 @pytest.fixture(scope="module")
-def f16(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("f16")
-    models = {}
-    for xcg in (0.30, 0.35, 0.38):
-        path = folder / f"f16_{xcg}.yaml"
-        path.write_text(deck_text(xcg, engine=True))
-        models[xcg] = sf.build_model(sf.load_deck(path), "six_dof")
-    return models
+def f16():
+    return {xcg: f16_model(xcg) for xcg in (0.30, 0.35, 0.38)}
 
 
 #: Table 3.6-3 of the book (3rd ed.): throttle, elevator (deg), alpha (rad) at 502 ft/s, SL

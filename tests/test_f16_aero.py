@@ -13,9 +13,7 @@ import math
 import numpy as np
 import pytest
 import reference_f16 as ref
-from f16_aero_deck import deck_text
-
-import symflight as sf
+from f16_aero_deck import deck_is_current, f16_model
 
 FT = ref.FT
 #: (VT ft/s, alpha deg, beta deg, p, q, r rad/s, elevator, aileron, rudder deg, xcg)
@@ -29,14 +27,18 @@ POINTS = [
 
 
 def _model(tmp_path, xcg):
-    path = tmp_path / f"f16_{xcg}.yaml"
-    path.write_text(deck_text(xcg))
-    return sf.build_model(sf.load_deck(path), "six_dof")
+    return f16_model(xcg)
+
+
+def test_the_shipped_deck_is_what_the_data_file_gives():
+    run = deck_is_current()
+    assert run.returncode == 0, run.stdout + run.stderr
 
 
 def _ours(model, point) -> np.ndarray:
     vt, a, b, p, q, r, el, ail, rdr, _ = point
-    x = np.array([vt * FT, math.radians(a), math.radians(b), p, q, r, 0.0, 0.1, 0.0, 0, 0, 3000.0])
+    x = [vt * FT, math.radians(a), math.radians(b), p, q, r, 0.0, 0.1, 0.0, 0, 0, 3000.0, 50.0]
+    x = np.array(x)  # (the last: the engine's power level, %)
     u = np.array([0.5, math.radians(el), math.radians(ail), math.radians(rdr)])
     y = model.output_values(x, u)
     qS = y["qbar"] * model.param("geometry.S")
@@ -68,12 +70,12 @@ def test_exact_jacobians_of_the_tables_against_complex_step(tmp_path):
     point = POINTS[0]
     vt, a, b, p, q, r, el, ail, rdr, xcg = point
     model = _model(tmp_path, xcg)
-    X, U = ca.SX.sym("x", 12), ca.SX.sym("u", 4)
+    X, U = ca.SX.sym("x", len(model.state_names)), ca.SX.sym("u", 4)
     y = model.outputs(X, U, model.param_values)
     names = model.output_names
     rows = [names.index(n) for n in ("Cl", "M_A", "N_A", "qbar")]
     jac = ca.Function("j", [X, U], [ca.jacobian(y[rows], X[1:3]), y[rows]])
-    x = [vt * FT, math.radians(a), math.radians(b), p, q, r, 0.0, 0.1, 0.0, 0, 0, 3000.0]
+    x = [vt * FT, math.radians(a), math.radians(b), p, q, r, 0.0, 0.1, 0.0, 0, 0, 3000.0, 50.0]
     u = [0.5, math.radians(el), math.radians(ail), math.radians(rdr)]
     J, values = (np.asarray(v) for v in jac(x, u))
     qS = float(values[3, 0]) * model.param("geometry.S")

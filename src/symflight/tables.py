@@ -215,11 +215,15 @@ def on_breakpoints(tables: Any, values: dict[str, float]) -> list[str]:
     """Where a point sits on a table's breakpoint (to 1e-9 of the cell): one line each.
 
     There the table has a kink and the Jacobian is the slope of the cell above; a small
-    perturbation below it sees the other cell.  ``values`` holds the table variables by
-    name (angles in rad); variables not in it are not checked.
+    perturbation below it sees the other cell.  A term multiplied by a variable that is 0
+    at the point (an aileron table at zero aileron) is skipped: its kink changes nothing.
+    ``values`` holds the table variables by name (angles in rad); variables not in it
+    are not checked.
     """
     out = []
     for table in tables:
+        if any(values.get(v) == 0.0 for v, _ in table.times):
+            continue  # (times a variable that is 0 here: the kink moves neither value nor slope)
         for name, grid in zip(table.variables, table.grid, strict=True):
             if name not in values:
                 continue
