@@ -229,65 +229,51 @@ def bare_newton(model, cond: np.ndarray, params: np.ndarray):
 SIX_DOF_STUDY = """aircraft: {deck}
 model: six_dof
 grid:
-  V: {{from: 150, to: 300, num: {nv}}}
+  V: {{from: 120, to: 270, num: {nv}}}
   H: {{from: 0, to: 10000, num: {nh}}}
 outputs: [{outputs}]
 """
 
 
-def bare_newton_six_dof(model, cond: np.ndarray, params: np.ndarray):
-    """The floor of a 6-DOF study: the same wings-level residual (the six accelerations,
-    scaled as symflight scales them, and Ḣ/V = sin γ) from the model's own ẋ = f(x, u, p),
-    one mapped Function of it and its Jacobian, numpy Newton steps; then A, B mapped and
-    batched eigenvalues — no deck, limits, labelling or Levels."""
+def bare_newton_trim(model, problem, cond: np.ndarray, params: np.ndarray):
+    """The floor of a study: the trim's own residual (symflight's compiled ``TrimSpec`` r(z; c,
+    p), e.g. the 6-DOF wings-level one) and its Jacobian in one mapped Function, numpy Newton
+    steps from a fixed start; then A, B mapped and batched eigenvalues — no deck, limits,
+    labelling or Levels."""
     import casadi as ca
 
-    names = list(model.param_names)
-    z = ca.SX.sym("z", 7)  # alpha, beta, theta, throttle, elevator, aileron, rudder
-    c = ca.SX.sym("c", 3)  # V, H, gamma
-    p = ca.SX.sym("p", len(names))
-    x = ca.vertcat(c[0], z[0], z[1], 0, 0, 0, 0, z[2], 0, 0, 0, c[1])
-    u = z[3:]
-    xd = model.f(x, u, p)
-    m, g = p[names.index("mass.m")], G
-    b, cc = p[names.index("geometry.b")], p[names.index("geometry.c")]
-    inertia = [p[names.index(f"mass.{k}")] for k in ("Ixx", "Iyy", "Izz")]
-    r = ca.vertcat(
-        xd[0] / g,
-        xd[1] * c[0] / g,
-        xd[2] * c[0] / g,
-        xd[3] * inertia[0] / (m * g * b),
-        xd[4] * inertia[1] / (m * g * cc),
-        xd[5] * inertia[2] / (m * g * b),
-        ca.asin(xd[11] / c[0]) - c[2],
-    )
+    z, c, p = problem.z, problem.c, problem.p
+    r = problem.r
+    n_z = r.shape[0]
     fn = ca.Function("rj", [z, c, p], [r, ca.densify(ca.vec(ca.jacobian(r, z).T))])
-    A_, B_ = model.jacobians(x, u, p)  # (the model's exact Jacobian Function, composed)
+    A_, B_ = model.jacobians(problem.x, problem.u, p)  # (the model's exact Jacobians)
     jac = ca.Function("ab", [z, c, p], [ca.densify(A_), ca.densify(B_)])
-    n = len(cond)
+    n, n_x = len(cond), A_.shape[0]
     rj, ab = fn.map(n), jac.map(n)
-    start = np.array([0.05, 0.0, 0.05, 0.5, 0.0, 0.0, 0.0])
+    guess = problem.guess.map(n) if problem.guess is not None else None
+    start = np.array([k.guess for k in problem.spec.unknowns])
 
     def run() -> np.ndarray:
-        Z = np.tile(start, (n, 1))
+        # from the equations' own estimate where the trim has one (as symflight starts)
+        Z = np.asarray(guess(cond.T, params.T)).T if guess else np.tile(start, (n, 1))
         for _ in range(30):
             R, J = (np.asarray(v).T for v in rj(Z.T, cond.T, params.T))
             if np.nanmax(np.abs(R)) <= 1e-13:
                 break
-            Z -= np.linalg.solve(J.reshape(n, 7, 7), R[..., None])[..., 0]
-        A = np.asarray(ab(Z.T, cond.T, params.T)[0]).reshape(12, n, 12).transpose(1, 0, 2)
+            Z -= np.linalg.solve(J.reshape(n, n_z, n_z), R[..., None])[..., 0]
+        A = np.asarray(ab(Z.T, cond.T, params.T)[0]).reshape(n_x, n, n_x).transpose(1, 0, 2)
         return np.linalg.eigvals(A)
 
     return run
 
 
-def in_process_six_dof(tmp: Path, repeat: int) -> None:
-    """A 10 000-point 6-DOF study's computation against :func:`bare_newton_six_dof`."""
+def in_process_six_dof(tmp: Path, repeat: int, deck: Path = DECK) -> None:
+    """A 10 000-point 6-DOF study's computation against :func:`bare_newton_trim`."""
     from symflight.study import load_study
     from symflight.study.compute import compute_points, context
 
     path = tmp / "six_dof.yaml"
-    path.write_text(SIX_DOF_STUDY.format(deck=DECK, nv=NV, nh=NH, outputs=TARGET))
+    path.write_text(SIX_DOF_STUDY.format(deck=deck, nv=NV, nh=NH, outputs=TARGET))
     plan = load_study(path)
     ctx = context(plan)
 
@@ -296,15 +282,21 @@ def in_process_six_dof(tmp: Path, repeat: int) -> None:
             compute_points(ctx, *plan.chunk_range(k))
 
     pts = plan.points(0, plan.n_points, ctx.model.param_names, ctx.model.param_values)
-    bare = bare_newton_six_dof(
-        ctx.model, np.ascontiguousarray(pts["condition"]), np.ascontiguousarray(pts["params"])
+    bare = bare_newton_trim(
+        ctx.model,
+        ctx.model.trim_problem(plan.trim),
+        np.ascontiguousarray(pts["condition"]),
+        np.ascontiguousarray(pts["params"]),
     )
     for fn in (target, bare):
         fn()
     rounds = max(5, repeat)
     t_target, t_bare = best_of([target, bare], rounds)
     how = "native C" if ctx.solver.native else "CasADi VM"
-    print(f"6-DOF, in process (no files), {plan.n_points} points, best of {rounds} in turns:")
+    print(
+        f"6-DOF {ctx.model.deck.name}, in process (no files), {plan.n_points} points, "
+        f"best of {rounds} in turns:"
+    )
     print(f"  bare CasADi map + Newton + A/B + eigenvalues (CasADi VM)   {1e3 * t_bare:7.1f} ms")
     print(
         f"  study computation: trim + A/B + modes + Levels ({how:8s}) "
@@ -493,6 +485,9 @@ def main() -> None:
         "--six-dof", action="store_true", help="only the 6-DOF in-process figures (10 000 points)"
     )
     ap.add_argument(
+        "--deck", default=str(DECK), help="the deck of --six-dof (e.g. aircraft/f16.yaml)"
+    )
+    ap.add_argument(
         "--scaling", action="store_true", help="only the scaling figures: 1e4, 1e5, 1e6 points"
     )
     ap.add_argument(
@@ -524,7 +519,7 @@ def main() -> None:
             in_process(tmp, args.repeat)
             return
         if args.six_dof:
-            in_process_six_dof(tmp, args.repeat)
+            in_process_six_dof(tmp, args.repeat, Path(args.deck).resolve())
             return
         if args.scaling or args.ten_million:
             scaling(tmp, args.ten_million)

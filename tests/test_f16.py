@@ -99,3 +99,24 @@ def test_table_3_5_2_state_derivative(f16):
     to_si = np.array([FT, 1, 1, 1, 1, 1, 1, 1, 1, FT, FT, FT, 1])
     np.testing.assert_allclose(mine, theirs * to_si, rtol=2e-3, atol=1e-6)
     assert mine[-1] == pytest.approx(theirs[-1], rel=1e-11)  # the power lag: no atmosphere in it
+
+
+def test_the_shipped_envelope_study(tmp_path):
+    """aircraft/studies/f16_envelope.yaml runs; its points equal the single-point pipeline."""
+    import pyarrow.parquet as pq
+
+    from symflight.study import load_study, run_study
+
+    plan = load_study("aircraft/studies/f16_envelope.yaml")
+    assert plan.unknowns[-1] == "power" and plan.n_points == 125
+    run_study(plan, tmp_path / "out", workers=1, progress=False, plots=False)
+    table = pq.read_table(tmp_path / "out" / "results.parquet").to_pydict()
+    model = sf.build_model(sf.load_deck("aircraft/f16.yaml"))
+    ok = [k for k, s in enumerate(table["status"]) if s == "ok"]
+    assert len(ok) >= 100
+    for k in ok[::17]:
+        op = sf.trim(model, V=table["V"][k], H=table["H"][k])
+        assert table["power"][k] == pytest.approx(op.states["power"], rel=1e-8)
+        assert table["throttle"][k] == pytest.approx(op.controls["throttle"], rel=1e-8)
+        dr = {m.name: m for m in sf.modes(sf.linearize(op))}["dutch_roll"]
+        assert table["dutch_roll.zeta"][k] == pytest.approx(dr.zeta, rel=1e-7)
