@@ -184,7 +184,8 @@ def _plot_poles(ax: Any, data: dict[str, Any], names: set[str]) -> None:
         if m["oscillatory"]:
             text = f"{titles.get(m['name'], m['name'])}\nω_n {_f(m['wn'])} rad/s, ζ {_f(m['zeta'])}"
         else:
-            text = f"{titles.get(m['name'], m['name'])}\nλ = {_f(top[0])} 1/s"
+            roots = ", ".join(_f(e[0]) for e in eigs)  # (a split pair: both real roots)
+            text = f"{titles.get(m['name'], m['name'])}\nλ = {roots} 1/s"
         anchor = to_axes.transform((top[0], top[1]))
         fx, fy, ha, va = _free_spot(anchor, text, placed)
         ax.annotate(
@@ -202,7 +203,7 @@ def _plot_poles(ax: Any, data: dict[str, Any], names: set[str]) -> None:
 
 
 #: a label's size in axes fractions per character and per line (8.5 pt on a 4.5 in axes)
-_CHAR_W, _LINE_H = 0.0125, 0.06
+_CHAR_W, _LINE_H = 0.016, 0.065
 
 
 def _free_spot(
@@ -216,7 +217,7 @@ def _free_spot(
     lines = text.split("\n")
     w, h = max(len(line) for line in lines) * _CHAR_W, len(lines) * _LINE_H
     x, y = float(anchor[0]), float(anchor[1])
-    tries = [(1, 1), (-1, 1), (1, -1), (-1, -1), (1, 2.5), (-1, 2.5), (1, -2.5), (-1, -2.5)]
+    tries = [(sx, sy) for sy in (1, -1, 3, -3, 6, -6, 9, -9) for sx in (1, -1)]
     choice = tries[0]
     for sx, sy in tries:
         x0 = x + 0.015 if sx > 0 else x - 0.015 - w
