@@ -120,3 +120,16 @@ def test_the_shipped_envelope_study(tmp_path):
         assert table["throttle"][k] == pytest.approx(op.controls["throttle"], rel=1e-8)
         dr = {m.name: m for m in sf.modes(sf.linearize(op))}["dutch_roll"]
         assert table["dutch_roll.zeta"][k] == pytest.approx(dr.zeta, rel=1e-7)
+
+
+@pytest.mark.parametrize("vt", [130.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0, 800.0])
+def test_the_level_trims_of_table_3_6_2(f16, vt):
+    """Level flight at sea level from 130 to 800 ft/s (x_cg = 0.35) against the reference
+    (which matches the book's printed Table 3.6-2): throttle to 1e-3, elevator to 0.02°, α to
+    3e-4 rad (the two atmospheres), at 130 ft/s on the tables' extrapolated part (α 45.6°)."""
+    z, _, _ = ref.trim(vt, 0.0, 0.35)
+    op = sf.trim(f16[0.35], V=vt * FT, H=0)
+    assert op.converged
+    assert op.controls["throttle"] == pytest.approx(z[0], abs=1e-3)
+    assert math.degrees(op.controls["elevator"]) == pytest.approx(z[1], abs=2e-2)
+    assert op.states["alpha"] == pytest.approx(z[2], abs=3e-4)

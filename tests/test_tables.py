@@ -204,3 +204,21 @@ def test_a_drag_table_in_mach_number(tmp_path):
         cd0 = np.interp(mach, [0.0, 0.6, 0.8, 0.9], [0.0175, 0.0175, 0.020, 0.030])
         assert out["CD"] == pytest.approx(cd0 + 0.06 * out["CL"] ** 2, rel=1e-12)
         assert not fd_check(sf.linearize(op), rtol=1e-6)[0]
+
+
+def test_a_bspline_table(tmp_path):
+    """``method: bspline`` (CasADi's cubic B-spline): a quadratic reproduced, smooth slopes."""
+    machs = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+    data = [0.0175 + 0.02 * m * m for m in machs]
+    text = BASE.replace(
+        "  CD: {zero: 0.0175, k1: 0, k2: 0.06}\n",
+        "  CD:\n    zero: 0.0\n    k2: 0.06\n    tables:\n      wave:\n"
+        f"        breakpoints: {{Mach: {machs}}}\n        data: {data}\n        method: bspline\n",
+    )
+    model = sf.build_model(_deck(tmp_path, text, "spline.yaml"))
+    op = sf.trim(model, V=200, H=4000)
+    out = op.outputs
+    assert out["CD"] == pytest.approx(
+        0.0175 + 0.02 * out["Mach"] ** 2 + 0.06 * out["CL"] ** 2, rel=1e-9
+    )
+    assert not fd_check(sf.linearize(op), rtol=1e-6)[0]
