@@ -67,6 +67,14 @@ POLYNOMIAL_TERMS: dict[str, dict[str, Factors]] = {
 LONGITUDINAL = ("CL", "CD", "Cm")
 
 
+def _times(out: ca.SX, variables: Mapping[str, ca.SX], factors: Factors) -> ca.SX:
+    """``out`` × Π variable^power."""
+    for name, power in factors:
+        v = variables[name]
+        out = out * (v if power == 1 else v**power)
+    return out
+
+
 @dataclass(frozen=True)
 class Term:
     """One term of a coefficient: the deck constant ``path`` times Π variable^power."""
@@ -82,11 +90,7 @@ class Term:
 
     def value(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> ca.SX:
         """The term's expression."""
-        out = p[self.path]
-        for name, power in self.factors:
-            v = variables[name]
-            out = out * (v if power == 1 else v**power)
-        return out
+        return _times(p[self.path], variables, self.factors)
 
 
 @dataclass(frozen=True)
@@ -130,11 +134,7 @@ class TableTerm:
             mirrored[j] = -x[j]
             other = f(ca.vertcat(*mirrored), data)
             out = ca.if_else(x[j] >= 0, out, -other if kind == "odd" else other)
-        out = out * p[f"{t.path}.scale"]
-        for name, power in t.times:
-            v = variables[name]
-            out = out * (v if power == 1 else v**power)
-        return out
+        return _times(out * p[f"{t.path}.scale"], variables, t.times)
 
 
 @dataclass(frozen=True)
