@@ -68,37 +68,40 @@ def test_longitudinal_eigenvalues_match_the_reference_jacobian(f16):
     assert max(mine.real) > 0.1  # the unstable real root of the split short period
 
 
-def test_table_3_5_2_state_derivative(f16):
-    """The book's model check: ẋ at its test state (x_cg = 0.4 there; the deck's CG set)."""
-    model = sf.build_model(f16[0.35].deck.with_overrides({"mass.xcg": 0.4}), "six_dof")
+#: Table 3.5-2 as the book prints it: XD(1..13) (VT, alpha, beta, phi, theta, psi, P, Q, R,
+#: north, east, altitude rates in ft/s, rad/s …, power %/s)
+PRINTED_352 = [-75.23724, -0.8813491, -0.4759990, 2.505734, 0.3250820, 2.145926, 12.62679]
+PRINTED_352 += [0.9649671, 0.5809759, 342.4439, -266.7707, 248.1241, -58.68999]
+
+
+@pytest.mark.parametrize("atmosphere", ["stevens_lewis", "standard"])
+def test_table_3_5_2_state_derivative(atmosphere):
+    """The book's model check: ẋ at its test state (x_cg = 0.4) against the printed values.
+
+    With the book's atmosphere (``atmosphere.model: stevens_lewis``) every row is within
+    2.5e-7 of the print but the moment rows, 2e-4 (the book's code rounds its inertia
+    constants C1…C9 to 3–4 digits: tests/test_reference_f16.py) and V̇, α̇, β̇, 5e-6 (its
+    mass);
+    with the 1976 standard, whose density at 10 000 ft is 1e-3 from the book's, within 2e-3.
+    """
+    overrides = {"mass.xcg": 0.4, "atmosphere.model": atmosphere}
+    model = sf.build_model(sf.load_deck("aircraft/f16.yaml", overrides))
     vt, alt = 500.0, 10000.0
-    x_book = [vt, 0.5, -0.2, -1.0, 1.0, -1.0, 0.7, -0.8, 0.9, 1000.0, 900.0, alt, 90.0]
-    u_book = [0.9, 20.0, -15.0, -20.0]
-    theirs = np.asarray(ref.xdot(np.array(x_book), np.array(u_book), 0.4), float)
-    x = np.array(
-        [vt * FT, 0.5, -0.2, 0.7, -0.8, 0.9, -1.0, 1.0, -1.0, 1000 * FT, 900 * FT, alt * FT, 90.0]
-    )
+    x = [vt * FT, 0.5, -0.2, 0.7, -0.8, 0.9, -1.0, 1.0, -1.0, 1000 * FT, 900 * FT, alt * FT, 90.0]
     u = np.array([0.9, math.radians(20), math.radians(-15), math.radians(-20)])
-    mine = model.xdot(x, u)
-    order = (
-        "VT",
-        "alpha",
-        "beta",
-        "P",
-        "Q",
-        "R",
-        "phi",
-        "theta",
-        "psi",
-        "north",
-        "east",
-        "alt",
-        "POW",
-    )
-    theirs = theirs[[ref.STATES.index(n) for n in order]]
-    to_si = np.array([FT, 1, 1, 1, 1, 1, 1, 1, 1, FT, FT, FT, 1])
-    np.testing.assert_allclose(mine, theirs * to_si, rtol=2e-3, atol=1e-6)
-    assert mine[-1] == pytest.approx(theirs[-1], rel=1e-11)  # the power lag: no atmosphere in it
+    mine = model.xdot(np.array(x), u)
+    book = ("VT", "alpha", "beta", "phi", "theta", "psi", "P", "Q", "R", "north", "east", "alt")
+    ours = ("V", "alpha", "beta", "phi", "theta", "psi", "p", "q", "r", "x", "y", "H")
+    printed = dict(zip(book + ("POW",), PRINTED_352, strict=True))
+    for b, o in zip(book, ours, strict=True):
+        value = mine[model.state_names.index(o)] / (FT if o in ("V", "x", "y", "H") else 1.0)
+        # (VT: the mass, 636.94 slug here, 1/RM = 636.9427 in the code that printed it)
+        close = {"P": 2e-4, "Q": 2e-4, "R": 2e-4, "VT": 5e-6, "alpha": 5e-6, "beta": 5e-6}
+        close = close.get(b, 2.5e-7)
+        tol = close if atmosphere == "stevens_lewis" else 2e-3
+        assert value == pytest.approx(printed[b], rel=tol, abs=1e-6), b
+    # (the printed −58.68999: the book's single-precision 217.38·0.9 − 117.38)
+    assert mine[model.state_names.index("power")] == pytest.approx(printed["POW"], rel=5e-7)
 
 
 def test_the_shipped_envelope_study(tmp_path):
@@ -133,3 +136,13 @@ def test_the_level_trims_of_table_3_6_2(f16, vt):
     assert op.controls["throttle"] == pytest.approx(z[0], abs=1e-3)
     assert math.degrees(op.controls["elevator"]) == pytest.approx(z[1], abs=2e-2)
     assert op.states["alpha"] == pytest.approx(z[2], abs=3e-4)
+
+
+@pytest.mark.parametrize("xcg", sorted(PRINTED))
+def test_with_the_books_atmosphere_the_trims_are_the_references(xcg):
+    """``atmosphere.model: stevens_lewis``: Table 3.6-3's trims to 1e-7 of the reference."""
+    deck = sf.load_deck("aircraft/f16.yaml", {"mass.xcg": xcg, "atmosphere.model": "stevens_lewis"})
+    op = sf.trim(sf.build_model(deck), V=502 * FT, H=0)
+    z, _, _ = ref.trim(502.0, 0.0, xcg)
+    mine = (op.controls["throttle"], math.degrees(op.controls["elevator"]), op.states["alpha"])
+    np.testing.assert_allclose(mine, z[:3], rtol=1e-7, atol=1e-9)

@@ -368,3 +368,63 @@ def isa_numeric(h: float | np.ndarray, altitude: str = "geopotential") -> Atmosp
     mapped = function.map(h_arr.size)
     values = mapped(ca.DM(h_arr.reshape(1, -1)))
     return AtmosphereState(*(np.asarray(v.full()).reshape(h_arr.shape) for v in values))
+
+
+# --------------------------------------------------------------------------- the book's
+#: Stevens & Lewis's atmosphere (their subroutine ADC, US units): ρ₀ slug/ft³, T₀ °R
+_SL_RHO0, _SL_T0, _SL_T_STRATO, _SL_H_TROPO = 2.377e-3, 519.0, 390.0, 35000.0
+_FT, _SLUG_FT3, _PSF = 0.3048, 515.3788183931962, 4.4482216152605 / 0.3048**2
+
+
+def stevens_lewis(h: Expr) -> AtmosphereState:
+    """The simple atmosphere of Stevens & Lewis's F-16 code (subroutine ADC), in SI.
+
+    T = 519·(1 − 0.703e-5 h) °R (390 °R from 35 000 ft), ρ = 2.377e-3·(1 − 0.703e-5 h)^4.14
+    slug/ft³, a = √(1.4·1716.3·T) ft/s, p = 1715·ρ·T lbf/ft², h in ft: what the book's
+    printed checks were computed with (the 1976 standard differs by 4e-5 in density at
+    sea level and about 1e-3 at 10 000 ft).  CasADi operations, so ∂ρ/∂H is exact.
+    """
+    h_ft = h / _FT
+    tfac = 1.0 - 0.703e-5 * h_ft
+    T = ca.if_else(h_ft >= _SL_H_TROPO, _SL_T_STRATO, _SL_T0 * tfac)
+    rho = _SL_RHO0 * tfac**4.14
+    return AtmosphereState(
+        T * (5.0 / 9.0),
+        1715.0 * rho * T * _PSF,
+        rho * _SLUG_FT3,
+        ca.sqrt(1.4 * 1716.3 * T) * _FT,
+    )
+
+
+#: the atmosphere models a deck may choose (``atmosphere.model``)
+MODELS = ("standard", "stevens_lewis")
+
+
+def air(h: Expr, options: dict | None = None) -> AtmosphereState:
+    """The deck's atmosphere at ``h``: the 1976 standard (with its ``altitude`` kind) or
+    the book's (``atmosphere.model: stevens_lewis``), as CasADi expressions."""
+    options = options or {}
+    if options.get("atmosphere", "standard") == "stevens_lewis":
+        return stevens_lewis(h)
+    return isa(h, options.get("altitude", "geopotential"))
+
+
+@functools.lru_cache(maxsize=4)
+def _air_function(model: str, altitude: str) -> ca.Function:
+    h = ca.SX.sym("h")
+    state = air(h, {"atmosphere": model, "altitude": altitude})
+    return ca.Function(f"air_{model}_{altitude}", [h], list(state))
+
+
+def air_numeric(h: float | np.ndarray, options: dict | None = None) -> AtmosphereState:
+    """:func:`air` for numbers or arrays (a condition's Mach, EAS or CAS conversion)."""
+    options = options or {}
+    model = options.get("atmosphere", "standard")
+    altitude = options.get("altitude", "geopotential")
+    if model == "standard":
+        return isa_numeric(h, altitude)
+    h_arr = np.asarray(h, dtype=float)
+    fn = _air_function(model, altitude)
+    values = fn.map(max(h_arr.size, 1))(ca.DM(h_arr.reshape(1, -1)))
+    out = [np.asarray(v.full()).reshape(h_arr.shape) for v in values]
+    return AtmosphereState(*(float(v) if h_arr.ndim == 0 else v for v in out))

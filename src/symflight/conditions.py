@@ -174,10 +174,10 @@ def select_trim(spec: ModelSpec, names: Iterable[str]) -> TrimSpec:
 def _true_airspeed(spec: ModelSpec, kind: str, value: Any, H: float, options: Options) -> float:
     """V (m/s) from a Mach number, EAS or CAS at altitude H (deck's atmosphere)."""
     from .airspeed import SpeedError, true_airspeed
-    from .atmosphere import isa_numeric
+    from .atmosphere import air_numeric
 
     number = parse_value(spec.condition(kind), value, options)
-    atm = isa_numeric(H, dict(options or {}).get("altitude", "geopotential"))
+    atm = air_numeric(H, dict(options or {}))
     try:
         return true_airspeed(kind, number, atm.density, atm.pressure, atm.speed_of_sound)
     except SpeedError as exc:

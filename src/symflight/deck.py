@@ -425,9 +425,12 @@ class Limits(Strict):
 
 
 class Atmosphere(Strict):
-    """``atmosphere``: the ISA 1976; altitude H taken as geopotential (default) or geometric."""
+    """``atmosphere``: the ISA 1976 (``model: standard``); altitude H taken as geopotential
+    (default) or geometric.  ``model: stevens_lewis`` is the simple atmosphere of Stevens &
+    Lewis's F-16 code, what the book's printed checks were computed with."""
 
     altitude: Choice("geopotential", "geometric") = "geopotential"
+    model: Choice("standard", "stevens_lewis") = "standard"
 
 
 class Environment(Strict):
@@ -597,6 +600,7 @@ class Deck:
         speed = self.spec.aero.rates.speed
         return (
             ("altitude", self.spec.atmosphere.altitude),
+            ("atmosphere", self.spec.atmosphere.model),
             ("rate_length", self.spec.aero.rates.length),
             ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
             ("axes", self.spec.aero.axes),

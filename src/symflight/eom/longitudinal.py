@@ -30,7 +30,7 @@ import numpy as np
 from ..aero import LONGITUDINAL
 from ..airspeed import speeds
 from ..approximations import longitudinal_approximations
-from ..atmosphere import altitude_range, isa
+from ..atmosphere import air, altitude_range
 from ..forces import aero_forces
 from ..propulsion import engine_thrust, thrust, thrust_exponents
 from .spec import (
@@ -191,7 +191,7 @@ def equations(
     V, gamma, q, alpha, H = x["V"], x["gamma"], x["q"], x["alpha"], x["H"]
     m, Iyy, g = p["mass.m"], p["mass.Iyy"], p["environment.gravity"]
 
-    atm = isa(H, options["altitude"])
+    atm = air(H, options)
     rho = atm.density
     qbar = 0.5 * rho * V**2
     scale = rate_scale(V, p, options)  # q̂ = q * scale
@@ -327,7 +327,7 @@ def estimate(
     V, H, gamma = condition["V"], condition["H"], condition["gamma"]
     m, S, c = p["mass.m"], p["geometry.S"], p["geometry.c"]
     weight = m * p["environment.gravity"]
-    atm = isa(H, options["altitude"])
+    atm = air(H, options)
     rho = atm.density
     qS = 0.5 * rho * V**2 * S
     CL = load * weight * ca.cos(gamma) / qS

@@ -37,7 +37,7 @@ import casadi as ca
 
 from ..airspeed import speeds
 from ..approximations import six_dof_approximations
-from ..atmosphere import isa
+from ..atmosphere import air
 from ..forces import body_forces
 from ..propulsion import engine_thrust, thrust_exponents, thrust_line
 from . import longitudinal as lon
@@ -281,7 +281,7 @@ def equations(
 ) -> tuple[dict[str, ca.SX], dict[str, ca.SX]]:
     """State derivatives and named outputs as CasADi expressions (see the module text)."""
     V, H = x["V"], x["H"]
-    atm = isa(H, options["altitude"])
+    atm = air(H, options)
     qbar = 0.5 * atm.density * V**2
     scale, lateral = _scales(V, p, options)
     prop = engine_thrust(p, x, u, atm, aero)

@@ -287,11 +287,11 @@ class Plan:
         with its reason) where a CAS would be supersonic.
         """
         from ..airspeed import true_airspeed
-        from ..atmosphere import isa_numeric
+        from ..atmosphere import air_numeric
 
         jV, jH = names.index("V"), names.index("H")
         given = cond[:, jV].copy()
-        atm = isa_numeric(cond[:, jH], dict(self.deck.options).get("altitude", "geopotential"))
+        atm = air_numeric(cond[:, jH], dict(self.deck.options))
         cond[:, jV] = true_airspeed(
             self.speed, given, atm.density, atm.pressure, atm.speed_of_sound, invalid="nan"
         )
