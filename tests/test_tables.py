@@ -222,3 +222,22 @@ def test_a_bspline_table(tmp_path):
         0.0175 + 0.02 * out["Mach"] ** 2 + 0.06 * out["CL"] ** 2, rel=1e-9
     )
     assert not fd_check(sf.linearize(op), rtol=1e-6)[0]
+
+
+def test_a_study_sweeps_a_tables_scale(tmp_path, tabled):
+    """A table's scale is a deck number: a study's grid varies it (no recompilation)."""
+    import pyarrow.parquet as pq
+
+    from symflight.study import load_study, run_study
+
+    study = tmp_path / "s.yaml"
+    study.write_text(
+        f"aircraft: {tmp_path / 't.yaml'}\ngrid:\n  aero.Cm.tables.base.scale: [0.9, 1.0, 1.1]\n"
+        "condition: {V: 250, H: 4000}\noutputs: [trim]\n"
+    )
+    run_study(load_study(study), tmp_path / "out", workers=1, progress=False, plots=False)
+    table = pq.read_table(tmp_path / "out" / "results.parquet").to_pydict()
+    for k, scale in enumerate(table["aero.Cm.tables.base.scale"]):
+        deck = tabled.with_overrides({"aero.Cm.tables.base.scale": scale})
+        op = sf.trim(sf.build_model(deck), V=250, H=4000)
+        assert table["elevator"][k] == pytest.approx(op.controls["elevator"], rel=1e-9)

@@ -488,7 +488,7 @@ class _Inputs:
         """The parser of one input (``parse(value, where, strict=True) -> float``)."""
         if name in self.allowed:
             return self._condition_parser(name)
-        if name in DECK_PATHS:
+        if name in DECK_PATHS or (".tables." in name and name in self.numbers):
             return self._deck_parser(name, loc)
         known = list(self.allowed) + sorted(self.numbers)
         raise self.fail(loc, f"unknown condition or deck path; {suggest(name, known)}")
@@ -853,10 +853,15 @@ def deck_leaf(path: str) -> Any:
     """The validator of one deck leaf (value -> SI float), from the deck schema itself."""
     model: Any = DeckSpec
     info = None
+    keyed = False  # the part after a mapping field is its key (a table's name)
     for part in path.split("."):
+        if keyed:
+            keyed = False
+            continue
         fields = {(f.alias or n): f for n, f in model.model_fields.items()}
         info = fields[part]
         model = model_of(info.annotation)
+        keyed = _is_mapping(info.annotation)
     assert info is not None
     for meta in _metadata(info):
         func = getattr(meta, "func", None)
@@ -865,6 +870,13 @@ def deck_leaf(path: str) -> Any:
     if isinstance(model, type) and issubclass(model, Strict):  # pragma: no cover
         raise ValueError(f"{path} is a section")
     return lambda v: parse_quantity(v, "dimensionless")
+
+
+def _is_mapping(annotation: Any) -> bool:
+    """``dict[str, X]`` (or ``dict[str, X] | None``)."""
+    if typing.get_origin(annotation) is dict:
+        return True
+    return any(typing.get_origin(a) is dict for a in typing.get_args(annotation))
 
 
 def _metadata(info: Any) -> list[Any]:
