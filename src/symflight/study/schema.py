@@ -906,6 +906,11 @@ _PROBE = (
 )
 
 
+def deck_unit(path: str) -> str:
+    """The SI unit of a deck path's value (``kg`` for ``mass.m``; ``-`` if dimensionless)."""
+    return _unit_of(deck_leaf(path))
+
+
 def _unit_of(check: Any) -> str:
     """The SI unit a deck leaf is expressed in (probing its validator with SI units)."""
     for dimension in _PROBE:

@@ -1,0 +1,112 @@
+"""Exact sensitivities of the trim and the modes against central differences of the whole
+pipeline (re-trim with a changed deck value, re-linearize, re-label)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+from conftest import CONDITIONS, ROOT, deck_path
+
+import symflight as sf
+from symflight.sensitivity import sensitivities
+
+PARAMS = [
+    "mass.m",
+    "mass.Iyy",
+    "geometry.S",
+    "geometry.c",
+    "aero.CL.alpha",
+    "aero.CL.q",
+    "aero.Cm.alpha",
+    "aero.Cm.q",
+    "aero.Cm.alphadot",
+    "aero.Cm.elevator",
+    "aero.CD.k2",
+    "propulsion.n_rho",
+]
+LATERAL = ["mass.Ixx", "mass.Izz", "aero.Cn.beta", "aero.Cn.r", "aero.Cl.p", "aero.CY.beta"]
+FIGURES = ("wn", "zeta", "time_to_half", "period")
+
+
+def _pipeline(deck, model, cond, path, value):
+    built = sf.build_model(deck.with_overrides({path: value}), model)
+    op = sf.trim(built, cond)
+    return op, {m.name: m for m in sf.modes(sf.linearize(op))}
+
+
+def _check(deck, model, cond, params, families):
+    built = sf.build_model(deck, model)
+    op = sf.trim(built, cond)
+    sens = sensitivities(op, wrt=params)
+    for j, path in enumerate(params):
+        p = built.param(path)
+        h = 1e-5 * max(abs(p), 1e-2)
+        up, m_up = _pipeline(deck, model, cond, path, p + h)
+        down, m_down = _pipeline(deck, model, cond, path, p - h)
+        for family in families:
+            for figure in FIGURES:
+                a, b = getattr(m_up[family], figure), getattr(m_down[family], figure)
+                if a is None or b is None:
+                    continue
+                fd = (a - b) / (2 * h)
+                exact = sens.modes[f"{family}.{figure}"][j]
+                y = getattr(m_up[family], figure)
+                # relative 1e-6, on the scale of the elasticity (p/y)·dy/dp (FD noise below)
+                assert abs(exact - fd) * abs(p) / abs(y) <= 1e-6 * max(abs(fd * p / y), 1.0), (
+                    path,
+                    family,
+                    figure,
+                    exact,
+                    fd,
+                )
+        for name in ("alpha", "elevator", "throttle"):
+            values = (up.states | up.controls, down.states | down.controls)
+            fd = (values[0][name] - values[1][name]) / (2 * h)
+            assert sens.trim[name][j] == pytest.approx(fd, rel=1e-6, abs=1e-9 / max(abs(p), 1e-2))
+
+
+@pytest.mark.parametrize("deck", sorted(CONDITIONS))
+def test_longitudinal_sensitivities_are_the_pipelines_derivatives(deck):
+    _check(
+        sf.load_deck(deck_path(deck)),
+        None,
+        CONDITIONS[deck][0],
+        PARAMS,
+        ("short_period", "phugoid", "height"),
+    )
+
+
+@pytest.mark.parametrize("deck", sorted(CONDITIONS))
+def test_six_dof_sensitivities_in_a_turn(deck):
+    cond = {**CONDITIONS[deck][0], "phi": 0.3}
+    families = ("short_period", "dutch_roll", "roll", "spiral")
+    _check(sf.load_deck(deck_path(deck)), "six_dof", cond, PARAMS[:4] + LATERAL, families)
+
+
+def test_the_integrators_are_repeated_roots():
+    model = sf.build_model(sf.load_deck(deck_path("a310.yaml")), "six_dof")
+    sens = sensitivities(sf.trim(model, V=250, H=4000), wrt=["aero.Cn.r"])
+    assert set(sens.repeated) == {"range", "heading"}
+    assert all(v != v for v in sens.modes["range.wn"])  # NaN: no derivative of their own
+
+
+def test_the_command_line(tmp_path):
+    cmd = [sys.executable, "-m", "symflight", "sensitivity", "aircraft/a310.yaml"]
+    cmd += ["-c", "V=250", "-c", "H=4000", "--of", "short_period.zeta,trim.alpha"]
+    run = subprocess.run(
+        [*cmd, "--wrt", "aero.Cm.q,mass.m", "--json"], capture_output=True, text=True, cwd=ROOT
+    )
+    assert run.returncode == 0, run.stderr
+    record = json.loads(run.stdout)
+    rows = record["sensitivities"]
+    assert {r["wrt"] for r in rows} == {"aero.Cm.q", "mass.m"} and len(rows) == 4
+    assert set(rows[0]) == {"of", "wrt", "value", "elasticity", "unit"}
+    assert record["modes"] and record["trim"]
+    bad = subprocess.run([*cmd, "--wrt", "aero.Cm.qq"], capture_output=True, text=True, cwd=ROOT)
+    assert bad.returncode == 2
+    assert bad.stderr.strip() == (
+        "symflight: error: --wrt aero.Cm.qq: unknown name; did you mean 'aero.Cm.q'?"
+    )
