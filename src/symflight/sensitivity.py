@@ -8,8 +8,8 @@ eigenvectors), and each mode's figures by the chain rule: for λ = σ + iω_d,
 ω_n = |λ|, ζ = −σ/|λ|, the period 2π/|ω_d|, the settling time 4.6/(−σ), the times to
 half and double ln 2/|σ|.  Repeated eigenvalues (the integrators' zero roots, a double
 root) have no derivative of their own: their sensitivities are NaN and the mode is
-flagged.  The trim's active limits, if any, are not held here: a trim on a limit is
-refused (its sensitivities would be those of another problem).
+flagged.  A trim here is square (as many equations as unknowns, none on a limit: a limit
+that binds means there is no trim), so no active limit has to be held fixed.
 """
 
 from __future__ import annotations
@@ -163,7 +163,12 @@ def sensitivities(op: Any, lin: Any = None, wrt: Sequence[str] | None = None) ->
     Jz, Jp, A, dAz, dAp = (
         np.asarray(v) for v in _function(model, problem, lin.state_names)(z, c, model.param_values)
     )
-    dz = -np.linalg.solve(Jz, Jp[:, cols])  # (n_z, n_wrt)
+    try:
+        dz = -np.linalg.solve(Jz, Jp[:, cols])  # (n_z, n_wrt)
+    except np.linalg.LinAlgError:
+        from .errors import UsageError
+
+        raise UsageError("sensitivity", "the trim's Jacobian is singular here") from None
     n = A.shape[0]
     dA = (dAp[:, cols] + dAz @ dz).reshape(n, n, len(cols), order="F")  # vec is column-major
     lam, V = np.linalg.eig(A)
