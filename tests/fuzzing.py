@@ -324,6 +324,7 @@ _ENVELOPE = {
 }
 _SANE_SET = ["aero.Cm.alphadot=0", "mass.m=1.1e5", "limits.alpha.max=15deg", "aero.CD.k2=0.07"]
 _COMMANDS = ["trim", "trim", "linearize", "linearize", "check", "report", "simulate"]
+_COMMANDS += ["sensitivity"]
 
 
 @st.composite
@@ -345,6 +346,13 @@ def clean_deck_case(draw: st.DrawFn) -> Case:
         "linearize": [[], ["--states", "V,gamma,q,alpha,H"], ["--mat", "{dir}/lin"]],
         "report": [["--out", "{dir}/r", "--format", "json"]],
         "simulate": [["--out", "{dir}/s", "--duration", "30", "--perturb", "alpha=1deg"]],
+        "sensitivity": [
+            ["--of", "short_period.zeta,trim.alpha"],
+            ["--wrt", "aero.Cm.q,mass.m", "--json"],
+            ["--of", "nope"],
+            ["--wrt", ""],
+            ["--top", "-3"],
+        ],
     }.get(command, [[]])
     return Case(command, argv + draw(st.sampled_from(extra)))
 
