@@ -31,6 +31,7 @@ FIGURES = {
     "response_alpha",
     "response_V",
     "response_elevator",
+    "sensitivities",
 }
 
 

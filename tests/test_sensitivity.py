@@ -110,3 +110,22 @@ def test_the_command_line(tmp_path):
     assert bad.stderr.strip() == (
         "symflight: error: --wrt aero.Cm.qq: unknown name; did you mean 'aero.Cm.q'?"
     )
+
+
+def test_the_report_says_what_moves_each_mode():
+    from symflight.report.data import stability_report
+
+    report = stability_report(deck_path("a310.yaml"), {"V": 250, "H": 4000}, responses=False)
+    entries = {e["mode"]: e["rows"] for e in report["sensitivities"]["modes"]}
+    assert {"short_period", "phugoid"} <= set(entries)
+    rows = entries["short_period"]
+    assert len(rows) == 10 and not any(r["wrt"].startswith("aero.rates.") for r in rows)
+    # the same numbers as the API's, ranked by |elasticity|
+    model = sf.build_model(sf.load_deck(deck_path("a310.yaml")))
+    sens = sensitivities(sf.trim(model, V=250, H=4000), wrt=[r["wrt"] for r in rows])
+    for r in rows:
+        j = sens.wrt.index(r["wrt"])
+        assert r["value"] == pytest.approx(float(sens.modes[r["of"]][j]), rel=1e-12)
+    assert [abs(r["elasticity"]) for r in rows] == sorted(
+        (abs(r["elasticity"]) for r in rows), reverse=True
+    )

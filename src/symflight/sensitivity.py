@@ -93,7 +93,8 @@ def _per(num: str, den: str) -> str:
     """The unit of d(num)/d(den)."""
     if den == "-":
         return num
-    return f"1/({den})" if num == "-" else f"{num}/({den})"
+    den = f"({den})" if " " in den or "/" in den else den
+    return f"1/{den}" if num == "-" else f"{num}/{den}"
 
 
 def _units(model: Any, figures: Sequence[str], unknowns: Sequence[str], wrt: Sequence[str]):

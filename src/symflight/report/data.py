@@ -24,7 +24,7 @@ from ..eom.longitudinal import (
     ELEVATOR_STEP_LIFT_FRACTION,
     V_PERTURBATION_FRACTION,
 )
-from ..errors import UsageError
+from ..errors import SymflightError, UsageError
 from ..flying_qualities import (
     AIRPLANE_CLASSES,
     CRITERIA,
@@ -558,6 +558,37 @@ def _mode_warnings(
 _FAMILY_WORDS = {"short_period": "short period", "dutch_roll": "Dutch roll"}
 
 
+#: deck numbers that are conventions, not design choices (their elasticities say little)
+_CONVENTIONS = ("aero.rates.", "propulsion.rho_0", "propulsion.V_0", "environment.")
+#: rows per mode and figure in the report's "What moves each mode"
+SENSITIVITY_ROWS = 5
+
+
+def _sensitivities(op: OperatingPoint, lin: LinearModel, mode_list: tuple[Mode, ...]) -> dict:
+    """Per mode, the deck numbers with the largest elasticities of its ω_n and ζ."""
+    from ..sensitivity import sensitivities
+
+    wrt = [n for n in op.model.param_names if not n.startswith(_CONVENTIONS) and ".data[" not in n]
+    try:
+        sens = sensitivities(op, lin, wrt)
+    except SymflightError as exc:
+        return {"modes": [], "note": str(exc)}
+    out = []
+    for mode in mode_list:
+        if mode.name in sens.repeated or mode.wn is None:
+            continue
+        figures = ("wn", "zeta") if mode.oscillatory else ("wn",)
+        rows = sens.rows([f"{mode.name}.{f}" for f in figures])
+        rows = [r for r in rows if r["elasticity"] == r["elasticity"]][: SENSITIVITY_ROWS * 2]
+        out.append({"mode": mode.name, "rows": rows})
+    return {
+        "modes": out,
+        "note": "Elasticity (p/y)·∂y/∂p: the per-cent change of the mode's ω_n or ζ per "
+        "per-cent change of the deck number, exact (through the trim, implicit function "
+        "theorem, and the eigenvalue derivative wᴴ dA v / wᴴ v).",
+    }
+
+
 def _dutch_roll_chart(fq: dict[str, Any]) -> dict[str, Any]:
     """Table VI's Level boundaries in the (ω_nd, ζ_d) plane, at the aircraft's |φ/β|."""
     w, ratio = fq["inputs"].get("omega_d"), fq["inputs"].get("phi_beta")
@@ -677,6 +708,7 @@ def build_report(
                 for m in mode_list
             ],
             "approximations": _approximations(op, lin, mode_list),
+            "sensitivities": _sensitivities(op, lin, mode_list),
             "flying_qualities": fq,
             "simulations": [
                 {

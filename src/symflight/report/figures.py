@@ -964,6 +964,16 @@ def _jobs(report: Any) -> list[tuple[str, str, str, Any]]:
             )
     jobs += _chart_jobs(data)
     jobs += _dutch_roll_chart_jobs(data)
+    if (data.get("sensitivities") or {}).get("modes"):
+        jobs.append(
+            (
+                "sensitivities",
+                "What moves each mode",
+                "The deck numbers with the largest elasticities of each mode's ω_n and ζ "
+                "(exact, through the trim).",
+                lambda: sensitivity_figure(data),
+            )
+        )
     jobs += _response_jobs(report)
     return jobs
 
@@ -995,6 +1005,28 @@ def _chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
         )
     )
     return jobs
+
+
+def sensitivity_figure(data: dict[str, Any]) -> Any:
+    """Bars of the largest elasticities of each mode's ω_n and ζ, one panel per mode."""
+    entries = [e for e in data["sensitivities"]["modes"] if e["rows"]]
+    titles = mode_titles(data)
+    with _style():
+        fig = _figure(9.0, 1.2 + 1.6 * len(entries), left=2.6, top=0.5)
+        axes = np.atleast_1d(fig.subplots(len(entries), 1))
+        for ax, entry in zip(axes, entries, strict=True):
+            rows = entry["rows"][::-1]
+            labels = [f"{r['wrt']} → {'ω_n' if r['of'].endswith('.wn') else 'ζ'}" for r in rows]
+            values = [r["elasticity"] for r in rows]
+            colors = ["#1f5fa8" if v >= 0 else "#c0392b" for v in values]
+            ax.barh(range(len(rows)), values, color=colors)
+            ax.set_yticks(range(len(rows)), labels, fontsize=8)
+            ax.axvline(0.0, color="black", lw=0.8)
+            ax.set_title(titles.get(entry["mode"], entry["mode"]), fontsize=10, loc="left")
+            ax.grid(True, axis="x", alpha=0.4)
+        axes[-1].set_xlabel("elasticity (p/y)·∂y/∂p")
+        fig.suptitle(f"What moves each mode — {data['aircraft']}, {condition_text(data)}")
+    return fig
 
 
 def _dutch_roll_chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
