@@ -129,3 +129,27 @@ def test_the_report_says_what_moves_each_mode():
     assert [abs(r["elasticity"]) for r in rows] == sorted(
         (abs(r["elasticity"]) for r in rows), reverse=True
     )
+
+
+@pytest.mark.parametrize("deck", sorted(CONDITIONS))
+def test_cap_and_roll_time_constant(deck):
+    """CAP = ω_sp²/(n/α) with n/α's own dependence on p, and τ_R = 1/|λ_R|."""
+    d = sf.load_deck(deck_path(deck))
+    cond = CONDITIONS[deck][0]
+    model = sf.build_model(d, "six_dof")
+    wrt = ["aero.CL.alpha", "mass.m", "aero.Cm.q", "aero.Cl.p", "mass.Ixx"]
+    sens = sensitivities(sf.trim(model, cond), wrt=wrt)
+
+    def figures(path, value):
+        op, modes = _pipeline(d, "six_dof", cond, path, value)
+        return modes["short_period"].wn ** 2 / op.outputs["n_alpha"], 1.0 / modes["roll"].wn
+
+    for j, path in enumerate(wrt):
+        p = model.param(path)
+        h = 1e-5 * max(abs(p), 1e-2)
+        (cap1, tau1), (cap0, tau0) = figures(path, p + h), figures(path, p - h)
+        for name, fd, y in (
+            ("CAP", (cap1 - cap0) / (2 * h), cap1),
+            ("tau_R", (tau1 - tau0) / (2 * h), tau1),
+        ):
+            assert abs(sens.modes[name][j] - fd) * abs(p) / y <= 1e-6 * max(abs(fd * p / y), 1.0)

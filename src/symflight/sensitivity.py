@@ -100,7 +100,8 @@ def _per(num: str, den: str) -> str:
 def _units(model: Any, figures: Sequence[str], unknowns: Sequence[str], wrt: Sequence[str]):
     from .study.schema import deck_unit
 
-    out = {f: FIGURE_UNITS.get(f.rsplit(".", 1)[1], "-") for f in figures}
+    out = {f: FIGURE_UNITS.get(f.rsplit(".", 1)[-1], "-") for f in figures}
+    out.update({"CAP": "1/(g s^2)", "tau_R": "s"})
     out.update({f"trim.{k}": model.spec.signal(k).unit for k in unknowns})
     for path in wrt:
         try:
@@ -119,8 +120,9 @@ def _functions(model: Any, problem: Any, states: tuple[str, ...]) -> Any:
     idx = [model.state_names.index(s) for s in states]
     A = A_full[idx, idx]
     vecA = ca.vec(A)
+    y = model.outputs(problem.x, problem.u, p)
     outs = [ca.jacobian(problem.r, z), ca.jacobian(problem.r, p), A]
-    outs += [ca.jacobian(vecA, z), ca.jacobian(vecA, p)]
+    outs += [ca.jacobian(vecA, z), ca.jacobian(vecA, p), ca.jacobian(y, z), ca.jacobian(y, p)]
     return ca.Function("sensitivity", [z, c, p], [ca.densify(o) for o in outs])
 
 
@@ -161,9 +163,8 @@ def sensitivities(op: Any, lin: Any = None, wrt: Sequence[str] | None = None) ->
     cols = [model.param_names.index(w) for w in wrt]
     z = _unknown_values(op, problem.unknowns)
     c = [op.condition[n] for n in problem.condition_names]
-    Jz, Jp, A, dAz, dAp = (
-        np.asarray(v) for v in _function(model, problem, lin.state_names)(z, c, model.param_values)
-    )
+    fn = _function(model, problem, lin.state_names)
+    Jz, Jp, A, dAz, dAp, dyz, dyp = (np.asarray(v) for v in fn(z, c, model.param_values))
     try:
         dz = -np.linalg.solve(Jz, Jp[:, cols])  # (n_z, n_wrt)
     except np.linalg.LinAlgError:
@@ -177,6 +178,9 @@ def sensitivities(op: Any, lin: Any = None, wrt: Sequence[str] | None = None) ->
     dlam = np.einsum("ki,ijm,jk->km", W, dA, V)  # (n_eig, n_wrt)
     mode_list = modes(lin)
     out_modes, figures, repeated = _mode_derivatives(mode_list, lam, dlam)
+    dy = dyp[:, cols] + dyz @ dz  # the outputs' total derivatives (n/α, C_L, T …)
+    outputs = dict(zip(model.output_names, dy, strict=True))
+    _criteria_derivatives(out_modes, figures, outputs, op.outputs)
     figures.update({f"trim.{k}": float(v) for k, v in zip(problem.unknowns, z, strict=True)})
     return Sensitivities(
         wrt=wrt,
@@ -187,6 +191,21 @@ def sensitivities(op: Any, lin: Any = None, wrt: Sequence[str] | None = None) ->
         repeated=tuple(repeated),
         units=_units(model, list(out_modes), problem.unknowns, wrt),
     )
+
+
+def _criteria_derivatives(modes: dict, figures: dict, d_out: dict, out: dict) -> None:
+    """CAP = ω_sp²/(n/α) (with n/α's own dependence), τ_R = 1/|λ_R|, beside the figures."""
+    if "short_period.wn" in modes and "n_alpha" in d_out:
+        w, n_a = figures["short_period.wn"], out["n_alpha"]
+        if w == w and n_a:
+            figures["CAP"] = w * w / n_a
+            modes["CAP"] = (
+                2.0 * w * modes["short_period.wn"] / n_a - w * w * d_out["n_alpha"] / n_a**2
+            )
+    if "roll.wn" in modes and figures.get("roll.wn"):
+        w = figures["roll.wn"]
+        figures["tau_R"] = 1.0 / w
+        modes["tau_R"] = -modes["roll.wn"] / w**2
 
 
 def _mode_derivatives(mode_list: Sequence[Any], lam: np.ndarray, dlam: np.ndarray) -> tuple:
