@@ -153,3 +153,25 @@ def test_cap_and_roll_time_constant(deck):
             ("tau_R", (tau1 - tau0) / (2 * h), tau1),
         ):
             assert abs(sens.modes[name][j] - fd) * abs(p) / y <= 1e-6 * max(abs(fd * p / y), 1.0)
+
+
+def test_sensitivities_follow_the_label_when_modes_cross():
+    """C_nβ raises the Dutch roll's frequency past the short period's (A310, 6-DOF): the list
+    order of the modes changes, the labelled sensitivities stay those of each mode."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    cond = {"V": 250, "H": 4000}
+    orders = []
+    for cn_beta in (1.75, 2.4):
+        d = deck.with_overrides({"aero.Cn.beta": cn_beta})
+        op = sf.trim(sf.build_model(d, "six_dof"), cond)
+        names = [m.name for m in sf.modes(sf.linearize(op))]
+        orders.append(names.index("dutch_roll") < names.index("short_period"))
+        sens = sensitivities(op, wrt=["aero.Cn.beta", "aero.Cm.q"])
+        h = 1e-5
+        _, up = _pipeline(d, "six_dof", cond, "aero.Cn.beta", cn_beta + h)
+        _, down = _pipeline(d, "six_dof", cond, "aero.Cn.beta", cn_beta - h)
+        for family in ("dutch_roll", "short_period"):
+            fd = (up[family].wn - down[family].wn) / (2 * h)
+            assert sens.modes[f"{family}.wn"][0] == pytest.approx(fd, rel=1e-6, abs=1e-9)
+        assert abs(sens.modes["dutch_roll.wn"][0]) > 100 * abs(sens.modes["short_period.wn"][0])
+    assert orders == [False, True]  # (the crossing: the Dutch roll becomes the faster)
