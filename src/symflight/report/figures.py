@@ -1009,13 +1009,18 @@ def _chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
 
 def sensitivity_figure(data: dict[str, Any]) -> Any:
     """Bars of the largest elasticities of each mode's ω_n and ζ, one panel per mode."""
-    entries = [e for e in data["sensitivities"]["modes"] if e["rows"]]
+    from ..flying_qualities import CRITERIA
+
+    verdicts = data["flying_qualities"]["verdicts"]
+    judged = {CRITERIA[v["criterion"]].family for v in verdicts if v["criterion"] in CRITERIA}
+    entries = [e for e in data["sensitivities"]["modes"] if e["rows"] and e["mode"] in judged]
+    entries = entries or [e for e in data["sensitivities"]["modes"] if e["rows"]][:2]
     titles = mode_titles(data)
     with _style():
-        fig = _figure(9.0, 1.2 + 1.6 * len(entries), left=2.6, top=0.5)
+        fig = _figure(8.0, 1.0 + 1.5 * len(entries), left=2.4, top=0.55, hspace=0.55)
         axes = np.atleast_1d(fig.subplots(len(entries), 1))
         for ax, entry in zip(axes, entries, strict=True):
-            rows = entry["rows"][::-1]
+            rows = entry["rows"][:6][::-1]  # (the table has them all)
             labels = [f"{r['wrt']} → {'ω_n' if r['of'].endswith('.wn') else 'ζ'}" for r in rows]
             values = [r["elasticity"] for r in rows]
             colors = ["#1f5fa8" if v >= 0 else "#c0392b" for v in values]
