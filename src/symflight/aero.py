@@ -218,10 +218,6 @@ class Aerodynamics:
                 out |= {v for term in terms for v, _ in term.factors if v in self.names}
         return out
 
-    def wanted(self, names: Iterable[str]) -> tuple[str, ...]:
-        """The coefficients of ``names`` this deck has (a lift without side force …)."""
-        return tuple(n for n in names if n in self.names)
-
     def coefficients(
         self,
         p: Mapping[str, ca.SX],

@@ -54,6 +54,8 @@ __all__ = [
     "rate_scale",
     "estimate",
     "inside_limits",
+    "derivative_name",
+    "derivative_signal",
     "full_thrust",
 ]
 
@@ -84,8 +86,15 @@ DERIVATIVES = (
 )
 
 
-def _derivative_name(coefficient: str, variable: str) -> str:
+def derivative_name(coefficient: str, variable: str) -> str:
+    """The output name of ∂C/∂v (``CL_alpha``, ``Cm_q`` for q̂)."""
     return f"{coefficient}_{variable.removesuffix('_hat')}"
+
+
+def derivative_signal(coefficient: str, variable: str, unit: str) -> Signal:
+    """The output signal of ∂C/∂v."""
+    name = derivative_name(coefficient, variable)
+    return Signal(name, unit, f"∂{coefficient}/∂{variable}", name)
 
 
 OUTPUTS = (
@@ -109,10 +118,7 @@ OUTPUTS = (
     Signal("n_alpha", "g/rad", "load factor per angle of attack", "n/α", r"$n/\alpha$"),
     Signal("L_over_D", "-", "lift-to-drag ratio", "L/D", "L/D"),
     Signal("rate_scale", "s", "rate scale ℓ/(kV*) of q̂ = q·ℓ/(kV*)", "ℓ/(kV*)"),
-    *(
-        Signal(_derivative_name(c, v), unit, f"∂{c}/∂{v}", f"{c}_{v.removesuffix('_hat')}")
-        for c, v, unit in DERIVATIVES
-    ),
+    *(derivative_signal(c, v, unit) for c, v, unit in DERIVATIVES),
     Signal("n_V", "-", "thrust speed exponent (V/T)∂T/∂V", "n_V"),
     Signal("n_rho", "-", "thrust density exponent (ρ/T)∂T/∂ρ", "n_ρ"),
     Signal("alpha_F", "rad", "thrust inclination", "α_F", r"$\alpha_F$", "deg"),
@@ -242,7 +248,7 @@ def equations(
         "rate_scale": scale,
     }
     for (c, v), d in derivs.items():
-        outputs[_derivative_name(c, v)] = d
+        outputs[derivative_name(c, v)] = d
     outputs.update(thrust_exponents(p, x, atm, aero))
     outputs["alpha_F"] = alpha_F
     return xdot, outputs

@@ -77,11 +77,6 @@ LATERAL_DERIVATIVES = tuple(
 DERIVATIVES = lon.DERIVATIVES + LATERAL_DERIVATIVES
 
 
-def _derivative_signal(c: str, v: str, unit: str) -> Signal:
-    short = v.removesuffix("_hat")
-    return Signal(f"{c}_{short}", unit, f"∂{c}/∂{v}", f"{c}_{short}")
-
-
 _SHARED = {s.name: s for s in lon.OUTPUTS}
 OUTPUTS = (
     *(_SHARED[n] for n in ("rho", "rho_H", "a", "Mach", "EAS", "CAS")),
@@ -100,7 +95,7 @@ OUTPUTS = (
     Signal("turn_rate", "rad/s", "turn rate ψ̇", "Ω", r"turn rate $\Omega$", "deg/s"),
     *(_SHARED[n] for n in ("n_alpha", "L_over_D", "rate_scale")),
     Signal("rate_scale_lateral", "s", "rate scale b/(kV*) of p̂, r̂", "b/(kV*)"),
-    *(_derivative_signal(c, v, unit) for c, v, unit in DERIVATIVES),
+    *(lon.derivative_signal(c, v, unit) for c, v, unit in DERIVATIVES),
     *(_SHARED[n] for n in ("n_V", "n_rho", "alpha_F")),
 )
 
@@ -353,7 +348,7 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
         "alpha_F": prop.alpha_F,
     }
     for (c, v), value in derivs.items():
-        out[f"{c}_{v.removesuffix('_hat')}"] = value
+        out[lon.derivative_name(c, v)] = value
     out.update(thrust_exponents(p, x, atm, env["aero"]))
     return out
 
@@ -364,29 +359,24 @@ RUDDER_STEP_DEG = 1.0
 BETA_PERTURBATION_DEG = 1.0
 
 
-def _inside(op: Any, name: str, delta: float) -> float | None:
-    """``delta`` or ``-delta``, whichever keeps the control or state inside the deck's limits."""
-    return lon.inside_limits(op, name, delta)
-
-
 def _aileron_pulse(op: Any, lin: Any) -> tuple | None:
     if not {"p", "phi"} <= set(lin.state_names) or "aileron" not in lin.input_names:
         return None
-    delta = _inside(op, "aileron", math.radians(AILERON_PULSE_DEG))
+    delta = lon.inside_limits(op, "aileron", math.radians(AILERON_PULSE_DEG))
     return None if delta is None else ({}, {}, {"aileron": (delta, AILERON_PULSE_S)})
 
 
 def _rudder_step(op: Any, lin: Any) -> tuple | None:
     if not {"beta", "r"} <= set(lin.state_names) or "rudder" not in lin.input_names:
         return None
-    delta = _inside(op, "rudder", math.radians(RUDDER_STEP_DEG))
+    delta = lon.inside_limits(op, "rudder", math.radians(RUDDER_STEP_DEG))
     return None if delta is None else ({}, {"rudder": delta})
 
 
 def _beta_perturbation(op: Any, lin: Any) -> tuple | None:
     if "beta" not in lin.state_names:
         return None
-    delta = _inside(op, "beta", math.radians(BETA_PERTURBATION_DEG))
+    delta = lon.inside_limits(op, "beta", math.radians(BETA_PERTURBATION_DEG))
     return None if delta is None else ({"beta": delta}, {})
 
 
