@@ -143,16 +143,21 @@ class Rates(Strict):
 OptionalDerivative = Derivative | None
 
 
-def _check_required(self: Strict) -> Strict:
-    """A coefficient's required derivatives, unless its terms are tables."""
-    if not self.tables:
-        for name in type(self).REQUIRED:
-            if getattr(self, name) is None:
-                raise FieldError((name,), "missing required key")
-    return self
+class _Terms(Strict):
+    """A coefficient block: its ``REQUIRED`` derivatives must be given unless it has tables."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ()
+
+    @model_validator(mode="after")
+    def _required(self) -> Strict:
+        if not self.tables:
+            for name in type(self).REQUIRED:
+                if getattr(self, name) is None:
+                    raise FieldError((name,), "missing required key")
+        return self
 
 
-class CL(Strict):
+class CL(_Terms):
     """``aero.CL``: C_L = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇ (+ tables)."""
 
     REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha",)
@@ -162,10 +167,9 @@ class CL(Strict):
     q: Derivative = 0.0
     alphadot: Derivative = 0.0
     tables: dict[str, Table] | None = None
-    _required = model_validator(mode="after")(_check_required)
 
 
-class CD(Strict):
+class CD(_Terms):
     """``aero.CD``: the polar C_D = zero + k1·C_L + k2·C_L² (+ tables)."""
 
     REQUIRED: typing.ClassVar[tuple[str, ...]] = ("zero",)
@@ -173,10 +177,9 @@ class CD(Strict):
     k1: Number = 0.0
     k2: Number = 0.0
     tables: dict[str, Table] | None = None
-    _required = model_validator(mode="after")(_check_required)
 
 
-class Cm(Strict):
+class Cm(_Terms):
     """``aero.Cm``: C_m = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇ (+ tables)."""
 
     REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha", "elevator", "q")
@@ -186,10 +189,9 @@ class Cm(Strict):
     q: OptionalDerivative = None
     alphadot: Derivative = 0.0
     tables: dict[str, Table] | None = None
-    _required = model_validator(mode="after")(_check_required)
 
 
-class SideForce(Strict):
+class SideForce(_Terms):
     """``aero.CY``: C_Y = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
 
     REQUIRED: typing.ClassVar[tuple[str, ...]] = ("beta",)
@@ -200,10 +202,9 @@ class SideForce(Strict):
     aileron: Derivative = 0.0
     rudder: Derivative = 0.0
     tables: dict[str, Table] | None = None
-    _required = model_validator(mode="after")(_check_required)
 
 
-class RollingMoment(Strict):
+class RollingMoment(_Terms):
     """``aero.Cl``: C_l = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
 
     REQUIRED: typing.ClassVar[tuple[str, ...]] = ("beta", "p", "r")
@@ -214,16 +215,13 @@ class RollingMoment(Strict):
     aileron: Derivative = 0.0
     rudder: Derivative = 0.0
     tables: dict[str, Table] | None = None
-    _required = model_validator(mode="after")(_check_required)
 
 
 class YawingMoment(RollingMoment):
     """``aero.Cn``: C_n = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
 
-    _required = model_validator(mode="after")(_check_required)
 
-
-class BodyX(Strict):
+class BodyX(_Terms):
     """``aero.CX`` (body axes): C_X = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
 
     REQUIRED: typing.ClassVar[tuple[str, ...]] = ()
@@ -233,10 +231,9 @@ class BodyX(Strict):
     q: Derivative = 0.0
     alphadot: Derivative = 0.0
     tables: dict[str, Table] | None = None
-    _required = model_validator(mode="after")(_check_required)
 
 
-class BodyZ(Strict):
+class BodyZ(_Terms):
     """``aero.CZ`` (body axes): C_Z = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
 
     REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha",)
@@ -246,7 +243,6 @@ class BodyZ(Strict):
     q: Derivative = 0.0
     alphadot: Derivative = 0.0
     tables: dict[str, Table] | None = None
-    _required = model_validator(mode="after")(_check_required)
 
 
 #: the force coefficients each choice of ``aero.axes`` needs

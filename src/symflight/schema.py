@@ -255,7 +255,12 @@ class Strict:
                 delattr(cls, name)
         cls.model_fields = fields
         cls._by_key = {(f.alias or f.name): f for f in fields.values()}
-        cls._after = tuple(f for f in vars(cls).values() if getattr(f, "__schema_after__", False))
+        after: dict[str, Callable] = {}  # a base's validators too (a subclass may override)
+        for klass in reversed(cls.__mro__):
+            for key, f in vars(klass).items():
+                if getattr(f, "__schema_after__", False):
+                    after[key] = f
+        cls._after = tuple(after.values())
 
     def __init__(self, **keys: Any) -> None:
         errors: list = []
