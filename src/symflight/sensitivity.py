@@ -59,7 +59,7 @@ class Sensitivities:
     def rows(self, of: Sequence[str] | None = None) -> list[dict[str, Any]]:
         """``[{"of", "wrt", "value", "elasticity", "unit"}]``, largest |elasticity| first."""
         targets = {**self.modes, **{f"trim.{k}": v for k, v in self.trim.items()}}
-        values = {**self.figures, **{f"trim.{k}": self._trim_value(k) for k in self.trim}}
+        values = self.figures  # (mode figures, CAP, τ_R and trim.<unknown>)
         names = list(of) if of is not None else list(targets)
         out = []
         for name in names:
@@ -73,9 +73,6 @@ class Sensitivities:
                 )
         key = [abs(r["elasticity"]) if math.isfinite(r["elasticity"]) else -1.0 for r in out]
         return [r for _, r in sorted(zip(key, out, strict=True), key=lambda t: -t[0])]
-
-    def _trim_value(self, name: str) -> float:
-        return self.figures.get(f"trim.{name}", math.nan)
 
 
 #: the SI unit of each mode figure

@@ -370,7 +370,6 @@ def _line_label(
 
 def short_period_chart_figure(data: dict[str, Any]) -> Any:
     """The MIL-F-8785C short-period chart (log-log ω_sp vs n/α) with the aircraft point."""
-
     fq = data["flying_qualities"]
     chart = fq["chart"]
     with _style():
@@ -380,9 +379,6 @@ def short_period_chart_figure(data: dict[str, Any]) -> Any:
         ax.set_yscale("log")
         ax.set_xlim(*chart["n_alpha_range"])
         ax.set_ylim(*chart["omega_range"])
-        ax.set_facecolor(WORSE_COLOR)
-        ax.grid(True, which="both", color="#ffffff", lw=0.6, alpha=0.9)
-        _no_minor_labels(ax)
         _chart_regions(ax, chart)
         _chart_lines(ax, chart)
         _chart_point(ax, data)
@@ -393,8 +389,13 @@ def short_period_chart_figure(data: dict[str, Any]) -> Any:
 
 
 def _chart_frame(ax: Any, data: dict[str, Any], chart: dict[str, Any], what: str, loc: str) -> None:
-    """A MIL-F-8785C chart's Level legend and title (paragraph, category, class, point)."""
+    """A MIL-F-8785C chart's frame: the worse-than-Level-3 background, the grid, the Level
+    legend and the title (paragraph, category, class, point)."""
     from matplotlib.patches import Patch
+
+    ax.set_facecolor(WORSE_COLOR)
+    ax.grid(True, which="both", color="#ffffff", lw=0.6, alpha=0.9)
+    _no_minor_labels(ax)
 
     handles = [
         Patch(fc=LEVEL_COLORS[n], ec="#999999", lw=0.5, label=f"Level {n}") for n in (1, 2, 3)
@@ -1057,7 +1058,6 @@ def _dutch_roll_chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, An
 
 def dutch_roll_chart_figure(data: dict[str, Any]) -> Any:
     """MIL-F-8785C Table VI in the (ω_nd, ζ_d) plane (log ω) with the aircraft's point."""
-
     fq = data["flying_qualities"]
     chart = fq["dutch_roll_chart"]
     with _style():
@@ -1066,9 +1066,6 @@ def dutch_roll_chart_figure(data: dict[str, Any]) -> Any:
         ax.set_xscale("log")
         ax.set_xlim(*chart["omega_range"])
         ax.set_ylim(*chart["zeta_range"])
-        ax.set_facecolor(WORSE_COLOR)
-        ax.grid(True, which="both", color="#ffffff", lw=0.6, alpha=0.9)
-        _no_minor_labels(ax)
         top = chart["zeta_range"][1]
         for level in (3, 2, 1):
             for line in chart["lines"]:
