@@ -157,13 +157,16 @@ def _zeta_rays(ax: Any, rays: Sequence[tuple[float, str]], box: tuple[float, flo
         )
 
 
-def _plot_poles(ax: Any, data: dict[str, Any], names: set[str]) -> None:
-    """The poles of the ``names`` modes, each labelled where its label overlaps none other.
+def _plot_poles(
+    ax: Any, data: dict[str, Any], names: set[str], avoid: Sequence[tuple] = ()
+) -> None:
+    """The poles of the ``names`` modes, each labelled where its label overlaps none other
+    (nor the boxes ``avoid``, in axes fractions).
 
     The axes' limits must be set first (labels are placed in axes fractions).
     """
     titles = mode_titles(data)
-    placed: list[tuple[float, float, float, float]] = []
+    placed: list[tuple[float, float, float, float]] = list(avoid)
     to_axes = ax.transLimits  # data -> axes fraction, for the limits already set
     for m in data["modes"]:
         if m["name"] not in names:
@@ -218,19 +221,18 @@ def _free_spot(
     w, h = max(len(line) for line in lines) * _CHAR_W, len(lines) * _LINE_H
     x, y = float(anchor[0]), float(anchor[1])
     tries = [(sx, sy) for sy in (1, -1, 3, -3, 6, -6, 9, -9) for sx in (1, -1)]
-    choice = tries[0]
-    for sx, sy in tries:
+
+    def box_of(sx: int, sy: int) -> tuple[float, float, float, float]:
         x0 = x + 0.015 if sx > 0 else x - 0.015 - w
         y0 = y + 0.02 * sy if sy > 0 else y + 0.02 * sy - h
-        box = (x0, y0, x0 + w, y0 + h)
+        return (x0, y0, x0 + w, y0 + h)
+
+    def free(box: tuple[float, ...]) -> bool:
         inside = box[0] >= -0.02 and box[2] <= 1.02 and box[1] >= -0.02 and box[3] <= 1.02
-        if inside and not any(_overlap(box, other) for other in placed):
-            choice = (sx, sy)
-            break
-    sx, sy = choice
-    x0 = x + 0.015 if sx > 0 else x - 0.015 - w
-    y0 = y + 0.02 * sy if sy > 0 else y + 0.02 * sy - h
-    placed.append((x0, y0, x0 + w, y0 + h))
+        return inside and not any(_overlap(box, other) for other in placed)
+
+    sx, sy = next((t for t in tries if free(box_of(*t))), tries[0])
+    placed.append(box_of(sx, sy))
     return (
         x + 0.015 if sx > 0 else x - 0.015,
         y + 0.02 * sy,
@@ -280,11 +282,10 @@ def pole_map(data: dict[str, Any]) -> Any:
             _zeta_rays(ax1, [(z_sp, f"ζ = {z_sp:g} (short period, Level 1 min.)")], box)
         ax1.set_xlim(box[0], box[1])
         ax1.set_ylim(-box[2], box[2])
-        _plot_poles(ax1, data, set(mags) - slow)
-        if slow:
-            _zoom_slow(ax1, ax2, data, slow, box)
-        else:
+        note = _zoom_slow(ax1, ax2, data, slow, box) if slow else None
+        if not slow:
             ax2.set_visible(False)
+        _plot_poles(ax1, data, set(mags) - slow, [note] if note else [])
         ax1.set_title("All eigenvalues")
         for ax in (ax1, ax2):
             ax.axhline(0, color="black", lw=0.8, zorder=2)
@@ -298,8 +299,10 @@ def pole_map(data: dict[str, Any]) -> Any:
 
 def _zoom_slow(
     ax1: Any, ax2: Any, data: dict[str, Any], slow: set[str], box: tuple[float, float, float]
-) -> None:
-    """The ``slow`` modes: marked in a box on ``ax1`` (framed by ``box``), zoomed on ``ax2``."""
+) -> tuple[float, float, float, float]:
+    """The ``slow`` modes: marked in a box on ``ax1`` (framed by ``box``), zoomed on ``ax2``.
+
+    Returns the box (axes fractions of ``ax1``) its note takes."""
     from matplotlib.patches import Rectangle
 
     z_ph = _zeta_limit(data, "phugoid_damping", "zeta_p")
@@ -319,9 +322,10 @@ def _zoom_slow(
     ax1.add_patch(
         Rectangle((sbox[0], -h / 2), w, h, fill=False, ec="#555555", lw=0.9, ls="--", zorder=3)
     )
+    corner = (sbox[0] + w, -h / 2)
     ax1.annotate(
         "slow modes\n(zoom, right)",
-        (sbox[0] + w, -h / 2),
+        corner,
         xytext=(6, -6),
         textcoords="offset points",
         fontsize=8,
@@ -335,6 +339,9 @@ def _zoom_slow(
     ax2.set_ylim(-sbox[2], sbox[2])
     _plot_poles(ax2, data, slow)
     ax2.set_title("Zoom on the slow modes")
+    fx, fy = ax1.transLimits.transform(corner)  # the note's box, for ax1's labels to avoid
+    x0, top = fx + 0.012, fy - 0.015
+    return (x0, top - 2 * _LINE_H, x0 + 13 * _CHAR_W, top)
 
 
 # -------------------------------------------------------- MIL-F-8785C charts
