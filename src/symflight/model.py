@@ -340,9 +340,10 @@ class Model:
     options: tuple[tuple[str, str], ...]
     compiled: Compiled = field(repr=False)
 
-    @property
+    @functools.cached_property
     def spec(self) -> ModelSpec:
-        """The model plug-in's declaration (states, conditions, families, trims …)."""
+        """The model plug-in's declaration (states, conditions, families, trims …), for this
+        deck's structure (with a turbine: the variant with the power state); looked up once."""
         return eom_registry.get(self.eom, self.options)
 
     @property
