@@ -110,6 +110,9 @@ def test_the_command_line(tmp_path):
     assert bad.stderr.strip() == (
         "symflight: error: --wrt aero.Cm.qq: unknown name; did you mean 'aero.Cm.q'?"
     )
+    bad = subprocess.run([*cmd, "--top", "0"], capture_output=True, text=True, cwd=ROOT)
+    assert bad.returncode == 2
+    assert bad.stderr.strip() == "symflight: error: --top 0: expected a whole number >= 1"
 
 
 def test_the_report_says_what_moves_each_mode():

@@ -52,6 +52,8 @@ def run(args: argparse.Namespace) -> int:
     from ..linear import linearize
     from ..sensitivity import sensitivities
 
+    if args.top < 1:
+        raise UsageError(f"--top {args.top}", "expected a whole number >= 1")
     op, overrides = load_and_trim(args)
     lin = linearize(op)
     wrt = _names(args.wrt, list(op.model.param_names), "--wrt")
@@ -70,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"{op.model.deck.name}: exact sensitivities, ranked by |elasticity| (p/y)·dy/dp")
     print(f"  {'of':<28}{'wrt':<26}{'dy/dp':>14}{'elasticity':>12}")
-    for r in rows[: max(args.top, 0)]:
+    for r in rows[: args.top]:
         e = r["elasticity"]
         shown = f"{e:>12.4g}" if math.isfinite(e) else f"{'-':>12}"
         print(f"  {r['of']:<28}{r['wrt']:<26}{r['value']:>14.5g}{shown}")
