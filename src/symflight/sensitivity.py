@@ -21,6 +21,8 @@ from typing import Any
 
 import numpy as np
 
+from .modal import SETTLING
+
 __all__ = ["Sensitivities", "sensitivities", "FIGURE_NAMES"]
 
 #: the mode figures whose derivatives are given, by name (as in ``linearize --json``)
@@ -244,7 +246,7 @@ def _figure_derivatives(lam: complex, d: np.ndarray, mode: Any) -> dict[str, np.
         "wn": dwn,
         "zeta": dzeta,
         "period": dperiod,
-        "settling_time": 4.6 * ds / sigma**2 if sigma < 0 else nan,
+        "settling_time": SETTLING["settling_time"] * ds / sigma**2 if sigma < 0 else nan,
         "time_to_half": half if sigma < 0 else nan,
         "time_to_double": half if sigma > 0 else nan,
     }
