@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
+import numpy as np
 
 __all__ = [
     "Term",
@@ -118,21 +119,50 @@ class TableTerm:
     def path(self) -> str:
         return self.table.path
 
-    def _interpolant(self) -> ca.Function:
+    def _lookup(self, data: ca.SX) -> Any:
+        """``x -> table(x)`` for a list of variables ``x``.
+
+        A linear table of several variables is the tensor product of one-variable
+        interpolants: ``Σ_j h_j(x₂…) g_j(x₁)``, the hats ``h_j`` of the other variables'
+        breakpoints (one fixed interpolant each) times the first variable's interpolants
+        of the data's columns.  The values and the Jacobian are those of CasADi's n-d
+        interpolant (to rounding), but the mixed second derivatives are right: CasADi's
+        n-d linear interpolant differentiates its Jacobian to 0, which would drop the
+        ∂²C/∂α∂β of a bilinear table from a sensitivity's ∂A/∂z.
+        """
         t = self.table
-        return ca.interpolant(t.path.replace(".", "_"), t.method, [list(g) for g in t.grid], 1)
+        name = t.path.replace(".", "_")
+        grid = [list(g) for g in t.grid]
+        if t.method != "linear" or len(grid) == 1:
+            f = ca.interpolant(name, t.method, grid, 1)
+            return lambda x: f(ca.vertcat(*x), data)
+        n1 = len(grid[0])
+        m = len(t.value_paths()) // n1
+        g = ca.interpolant(f"{name}_columns", "linear", grid[:1], m)
+        columns = ca.vec(ca.reshape(data, n1, m).T)  # the m outputs fastest, as g takes them
+        hats = [
+            ca.interpolant(f"{name}_hat{k}", "linear", [b], np.eye(len(b)).ravel().tolist())
+            for k, b in enumerate(grid[1:], 1)
+        ]
+
+        def lookup(x: list[Any]) -> Any:
+            w = hats[0](x[1])
+            for k in range(2, len(x)):  # the first of the other variables fastest
+                w = ca.kron(hats[k - 1](x[k]), w)
+            return ca.dot(w, g(x[0], columns))
+
+        return lookup
 
     def value(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> ca.SX:
         t = self.table
-        f = self._interpolant()
-        data = ca.vertcat(*[p[k] for k in t.value_paths()])
+        f = self._lookup(ca.vertcat(*[p[k] for k in t.value_paths()]))
         x = [variables[v] for v in t.variables]
-        out = f(ca.vertcat(*x), data)
+        out = f(x)
         for name, kind in t.symmetry:
             j = t.variables.index(name)
             mirrored = list(x)
             mirrored[j] = -x[j]
-            other = f(ca.vertcat(*mirrored), data)
+            other = f(mirrored)
             out = ca.if_else(x[j] >= 0, out, -other if kind == "odd" else other)
         return _times(out * p[f"{t.path}.scale"], variables, t.times)
 

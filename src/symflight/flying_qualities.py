@@ -81,6 +81,7 @@ __all__ = [
     "QUANTITY_UNITS",
     "WORSE_THAN_LEVEL_3",
     "ChartLine",
+    "Check",
     "ChartRegion",
     "Criterion",
     "DutchRollChart",
@@ -96,12 +97,15 @@ __all__ = [
     "dutch_roll_chart",
     "dutch_roll_damping_required",
     "evaluate",
+    "level_checks",
     "limits_for",
     "limits_table",
     "phugoid_damping",
     "point_values",
     "point_verdicts",
+    "quantity_derivatives",
     "short_period_chart",
+    "verdict_derivatives",
     "short_period_damping",
     "short_period_frequency",
     "study_columns",
@@ -496,12 +500,22 @@ def time_to_double_array(zeta: ArrayLike, omega_n: ArrayLike) -> np.ndarray:
         ``lambda = omega_n * (|zeta| + sqrt(zeta**2 - 1))``, the faster divergent root,
         where zeta <= -1; ``inf`` where zeta >= 0 (NaN from NaN inputs).
     """
-    zeta, omega_n = np.asarray(zeta, float), np.asarray(omega_n, float)
+    zeta, omega_n = _real_or_complex(zeta), _real_or_complex(omega_n)
     with np.errstate(all="ignore"):
         osc = -zeta * omega_n
         fast = omega_n * (-zeta + np.sqrt(zeta * zeta - 1.0))
         rate = np.where(zeta > -1.0, osc, fast)
         return np.where(zeta >= 0.0, np.inf, _LN2 / rate)
+
+
+def _real_or_complex(a: ArrayLike) -> np.ndarray:
+    """A float array, or a complex one as given (the complex step of :func:`level_checks`)."""
+    return np.asarray(a) if np.iscomplexobj(a) else np.asarray(a, float)
+
+
+def _magnitude(a: Any) -> Any:
+    """|a| of a real number; analytic (the sign of the real part) for a complex step."""
+    return np.where(np.real(a) < 0.0, -a, a) if np.iscomplexobj(a) else np.abs(a)
 
 
 def _short_period_damping(x: Mapping[str, Any]) -> dict[str, Any]:
@@ -526,7 +540,7 @@ _DUTCH_ROLL_THRESHOLD = 20.0  # (rad/s)^2, 3.3.1.1
 
 def _dutch_roll(x: Mapping[str, Any]) -> dict[str, Any]:
     zeta, omega = x["zeta"], x["omega_n"]
-    phi_beta = np.abs(x["phi_beta"])
+    phi_beta = _magnitude(x["phi_beta"])
     product = omega**2 * phi_beta
     excess = np.maximum(product - _DUTCH_ROLL_THRESHOLD, 0.0)
     rises = {f"zeta_omega_rise_{n}": k * excess for n, k in enumerate(_DUTCH_ROLL_RISE, 1)}
@@ -1247,6 +1261,155 @@ def _point(
     category, airplane_class = _context(crit, category, airplane_class)
     x = {name: _finite(name, inputs[name], positive=name in crit.positive) for name in crit.inputs}
     return evaluate(crit.name, x, category, airplane_class).verdict(0)
+
+
+# ------------------------------------------------------------ derivatives
+_STEP = 1e-30  # the complex step: f(x + i h dx) = f(x) + i h f'(x) dx to rounding
+
+
+@dataclass(frozen=True, eq=False)
+class Check:
+    """One side of one limit at one point, and its margin's derivatives.
+
+    Attributes
+    ----------
+    criterion, row, bound, level, quantity :
+        The criterion, the index into :data:`LIMITS`, ``"min"`` or ``"max"``, the
+        Level the limit is a requirement of, the limited quantity.
+    text : str
+        :meth:`Limit.describe` of that side.
+    value, limit_value, margin : float
+        The quantity, the bound at the point (offset and ceiling applied) and the
+        signed distance between them, positive on the allowed side.
+    d_value, d_margin : numpy.ndarray
+        Their derivatives along each tangent (``(m,)``).
+    """
+
+    criterion: str
+    row: int
+    bound: str
+    level: int
+    quantity: str
+    text: str
+    value: float
+    limit_value: float
+    margin: float
+    d_value: np.ndarray
+    d_margin: np.ndarray
+
+
+def _complex_quantities(
+    crit: Criterion, inputs: Mapping[str, float], tangents: Mapping[str, ArrayLike]
+) -> dict[str, np.ndarray]:
+    """The criterion's quantities at inputs + i·h·tangent, ``(m,)`` complex each."""
+    m = max((np.size(t) for t in tangents.values()), default=1)
+    x = {
+        k: float(inputs[k]) + 1j * _STEP * np.broadcast_to(tangents.get(k, 0.0), (m,))
+        for k in crit.inputs
+    }
+    with np.errstate(all="ignore"):
+        raw = crit.compute(x)
+    return {q: np.broadcast_to(np.asarray(v, complex), (m,)) for q, v in raw.items()}
+
+
+def level_checks(
+    criterion: str,
+    inputs: Mapping[str, float],
+    tangents: Mapping[str, ArrayLike],
+    category: str | None = None,
+    airplane_class: str | None = None,
+) -> list[Check]:
+    """Every bound of a criterion at one point, with exact derivatives of its margin.
+
+    The derivatives are complex steps through the criterion's own ``compute`` and the
+    bound's offset and ceiling (both analytic on the side of every branch the point is
+    on), so CAP's n/α, the Dutch-roll limit's rise with ω_nd²|φ/β|_d and a ceiling all
+    move the margin as they move the Level.
+
+    Parameters
+    ----------
+    criterion : str
+        Key of :data:`CRITERIA`.
+    inputs : mapping of str to float
+        The criterion's inputs by its own names (as for :func:`evaluate`).
+    tangents : mapping of str to array_like
+        ``d(input)/dp`` along ``m`` directions (missing: 0).
+    category, airplane_class : str or None
+        As for :func:`evaluate`.
+
+    Returns
+    -------
+    list of Check
+        In the table's order: by Level, then :data:`LIMITS` order, ``min`` before ``max``.
+    """
+    crit = _criterion(criterion)
+    category, airplane_class = _context(crit, category, airplane_class)
+    table = _table(crit.name, category, airplane_class)
+    q = _complex_quantities(crit, inputs, tangents)
+    out = []
+    with np.errstate(all="ignore"):
+        for k, (name, bound, upper, offset, ceiling) in enumerate(table.checks):
+            row = LIMITS[int(table.row[k])]
+            value = q[name]
+            limit = np.broadcast_to(_bound_at(bound, offset, ceiling, q), value.shape)
+            margin = limit - value if upper else value - limit
+            side = "max" if upper else "min"
+            out.append(
+                Check(
+                    crit.name,
+                    int(table.row[k]),
+                    side,
+                    row.level,
+                    name,
+                    row.describe(side, category, airplane_class),
+                    float(value[0].real),
+                    float(limit[0].real),
+                    float(margin[0].real),
+                    value.imag / _STEP,
+                    margin.imag / _STEP,
+                )
+            )
+    return out
+
+
+def quantity_derivatives(
+    criterion: str, inputs: Mapping[str, float], tangents: Mapping[str, ArrayLike]
+) -> dict[str, np.ndarray]:
+    """``{quantity: d(quantity)}`` of a criterion (CAP, τ_R, T2 …) along the tangents."""
+    q = _complex_quantities(_criterion(criterion), inputs, tangents)
+    return {name: v.imag / _STEP for name, v in q.items()}
+
+
+def verdict_derivatives(
+    criterion: str,
+    inputs: Mapping[str, float],
+    tangents: Mapping[str, ArrayLike],
+    category: str | None = None,
+    airplane_class: str | None = None,
+) -> dict[str, np.ndarray]:
+    """d(margin) of a point's deciding limit, and of its failed limit if it has one.
+
+    The limits are those :func:`evaluate` chooses at the point (held fixed: a margin
+    is differentiable while the same limit decides).
+
+    Returns
+    -------
+    dict
+        ``{"margin": (m,)}``, plus ``"failed_margin"`` for Level 2 and worse.
+    """
+    ev = evaluate(criterion, dict(inputs), category, airplane_class)
+    if not ev.assessable[0]:
+        raise ValueError(f"{criterion} cannot be assessed at this point")
+    checks = {
+        (c.row, c.bound): c
+        for c in level_checks(criterion, inputs, tangents, category, airplane_class)
+    }
+    out = {}
+    for key, choice in (("margin", ev.deciding), ("failed_margin", ev.failed)):
+        assert choice is not None
+        if choice.row[0] >= 0:
+            out[key] = checks[(int(choice.row[0]), str(choice.bound[0]))].d_margin
+    return out
 
 
 def short_period_damping(zeta: float, category: str) -> Verdict:

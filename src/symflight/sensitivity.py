@@ -1,33 +1,55 @@
-"""Exact sensitivities of the trim and of every mode to every deck number.
+"""Exact sensitivities of the trim, every mode and every Level to every deck number.
 
 At a trim r(z; c, p) = 0 the unknowns move with a deck parameter p by the implicit
 function theorem, dz/dp = −(∂r/∂z)⁻¹ ∂r/∂p, and the state matrix by its *total*
 derivative dA/dp = ∂A/∂p + ∂A/∂z·dz/dp (all from CasADi, exact to rounding).  A simple
 eigenvalue then moves by dλ/dp = wᴴ (dA/dp) v / (wᴴ v) (v, w its right and left
-eigenvectors), and each mode's figures by the chain rule: for λ = σ + iω_d,
-ω_n = |λ|, ζ = −σ/|λ|, the period 2π/|ω_d|, the settling time 4.6/(−σ), the times to
-half and double ln 2/|σ|.  Repeated eigenvalues (the integrators' zero roots, a double
-root) have no derivative of their own: their sensitivities are NaN and the mode is
-flagged.  A trim here is square (as many equations as unknowns, none on a limit: a limit
-that binds means there is no trim), so no active limit has to be held fixed.
+eigenvectors) and its eigenvector by Σ_k≠i w_kᴴ dA v / (λ − λ_k) v_k; each mode's figures
+follow by the chain rule through :func:`symflight.modal.mode_figures` (a pair's
+ω_n = |λ|, ζ = −σ/|λ|, two real roots' ω_n = √(λ₁λ₂), the slowest root's settling
+times …), the eigenvector ratios (|φ/β| of the Dutch roll) from the eigenvector's, and the
+MIL-F-8785C quantities (CAP with n/α's own dependence, τ_R, T2 …) and Level margins by a
+complex step through the criteria themselves (:func:`symflight.flying_qualities.level_checks`).
+
+A mode whose two roots coincide (a critically damped pair) has no derivative per root,
+but the sum and product of its roots have one, and so its ω_n and ζ; a root repeated
+with another mode's (the integrators' zero roots) has none: NaN, and the mode is listed
+in ``repeated`` with ``<mode>.cluster_sum``, the derivative of the sum of the cluster's
+roots (the trace of dA on their invariant subspace, which is well defined).  A trim here
+is square (as many equations as unknowns, none on a limit: a limit that binds means
+there is no trim), so no active limit has to be held fixed.
+
+:func:`batch_derivatives` is the one implementation, over N trimmed points of a study;
+:func:`sensitivities` is its N = 1 case at an :class:`~symflight.trim.OperatingPoint`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from .modal import SETTLING
+from .modal import FIGURES, IMAG_TOL, SETTLING
 
-__all__ = ["Sensitivities", "sensitivities", "FIGURE_NAMES"]
+__all__ = [
+    "FIGURE_NAMES",
+    "Sensitivities",
+    "batch_derivatives",
+    "criteria_derivatives",
+    "figure_derivatives",
+    "sensitivities",
+    "sensitivity_function",
+]
 
 #: the mode figures whose derivatives are given, by name (as in ``linearize --json``)
-FIGURE_NAMES = ("wn", "zeta", "period", "settling_time", "time_to_half", "time_to_double")
+FIGURE_NAMES = FIGURES
 _REPEAT = 1e-7  # relative distance under which two eigenvalues count as repeated
+_LN2 = math.log(2.0)
+#: figures that are factor/σ of a stable mode's slowest root σ
+_TIMED = {**SETTLING, "time_to_half": _LN2}
 
 
 @dataclass(frozen=True)
@@ -43,11 +65,17 @@ class Sensitivities:
     trim : dict
         ``{unknown: array over wrt}``: dz/dp (``alpha``, ``elevator``, ``throttle`` …).
     modes : dict
-        ``{"<mode>.<figure>": array over wrt}``: d(figure)/dp; NaN where not defined.
+        ``{name: array over wrt}``: ``"<mode>.<figure>"`` (and ``.phi_beta`` …),
+        ``"CAP"``, ``"tau_R"``, ``"<criterion>.margin"`` (the deciding limit's) and
+        ``"<criterion>.failed_margin"``; NaN where not defined.
     figures : dict
-        ``{"<mode>.<figure>": value}`` at the point, for the elasticities.
+        The same names' values at the point (and ``"trim.<unknown>"``).
     repeated : tuple of str
-        Modes with a repeated eigenvalue (no derivative of their own).
+        Modes with a root repeated with another mode's (no derivative of their own).
+    units : dict
+        SI unit of every figure, unknown and path.
+    outputs : dict
+        ``{output: array over wrt}``: the model outputs' total derivatives (n/α, C_L …).
     """
 
     wrt: tuple[str, ...]
@@ -56,18 +84,18 @@ class Sensitivities:
     modes: dict[str, np.ndarray]
     figures: dict[str, float]
     repeated: tuple[str, ...] = field(default=())
-    units: dict[str, str] = field(default_factory=dict)  # of every figure, unknown and path
+    units: dict[str, str] = field(default_factory=dict)
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
 
     def rows(self, of: Sequence[str] | None = None) -> list[dict[str, Any]]:
         """``[{"of", "wrt", "value", "elasticity", "unit"}]``, largest |elasticity| first."""
         targets = {**self.modes, **{f"trim.{k}": v for k, v in self.trim.items()}}
-        values = self.figures  # (mode figures, CAP, τ_R and trim.<unknown>)
         names = list(of) if of is not None else list(targets)
         out = []
         for name in names:
             for j, path in enumerate(self.wrt):
                 d = float(targets[name][j])
-                y, p = values.get(name, math.nan), self.values[path]
+                y, p = self.figures.get(name, math.nan), self.values[path]
                 elasticity = d * p / y if y and math.isfinite(y) else math.nan
                 unit = _per(self.units.get(name, "-"), self.units.get(path, "-"))
                 out.append(
@@ -82,9 +110,10 @@ FIGURE_UNITS = {
     "wn": "rad/s",
     "zeta": "-",
     "period": "s",
-    "settling_time": "s",
-    "time_to_half": "s",
+    **dict.fromkeys(_TIMED, "s"),
     "time_to_double": "s",
+    "phi_beta": "rad/rad",
+    "cluster_sum": "1/s",
 }
 
 
@@ -96,22 +125,9 @@ def _per(num: str, den: str) -> str:
     return f"1/{den}" if num == "-" else f"{num}/{den}"
 
 
-def _units(model: Any, figures: Sequence[str], unknowns: Sequence[str], wrt: Sequence[str]):
-    from .study.schema import deck_unit
-
-    out = {f: FIGURE_UNITS.get(f.rsplit(".", 1)[-1], "-") for f in figures}
-    out.update({"CAP": "1/(g s^2)", "tau_R": "s"})
-    out.update({f"trim.{k}": model.spec.signal(k).unit for k in unknowns})
-    for path in wrt:
-        try:
-            out[path] = deck_unit(path)
-        except (KeyError, ValueError):  # a table's data entry: the data's own unit
-            out[path] = "-"
-    return out
-
-
-def _functions(model: Any, problem: Any, states: tuple[str, ...]) -> Any:
-    """One CasADi Function: (z, c, p) -> (∂r/∂z, ∂r/∂p, A, ∂vec A/∂z, ∂vec A/∂p)."""
+# ------------------------------------------------------------------ CasADi
+def _functions(model: Any, problem: Any, states: tuple[str, ...], cols: tuple[int, ...]) -> Any:
+    """(z, c, p) -> (∂r/∂z, ∂r/∂p, A, ∂vec A/∂z, ∂vec A/∂p, ∂y/∂z, ∂y/∂p), p's ``cols`` only."""
     import casadi as ca
 
     z, c, p = problem.z, problem.c, problem.p
@@ -120,29 +136,287 @@ def _functions(model: Any, problem: Any, states: tuple[str, ...]) -> Any:
     A = A_full[idx, idx]
     vecA = ca.vec(A)
     y = model.outputs(problem.x, problem.u, p)
-    outs = [ca.jacobian(problem.r, z), ca.jacobian(problem.r, p), A]
-    outs += [ca.jacobian(vecA, z), ca.jacobian(vecA, p), ca.jacobian(y, z), ca.jacobian(y, p)]
+    cols = list(cols)
+    outs = [ca.jacobian(problem.r, z), ca.jacobian(problem.r, p)[:, cols], A]
+    outs += [ca.jacobian(vecA, z), ca.jacobian(vecA, p)[:, cols]]
+    outs += [ca.jacobian(y, z), ca.jacobian(y, p)[:, cols]]
     return ca.Function("sensitivity", [z, c, p], [ca.densify(o) for o in outs])
 
 
 _CACHE: dict[tuple, tuple[Any, Any]] = {}
 
 
-def _function(model: Any, problem: Any, states: tuple[str, ...]) -> Any:
-    key = (id(problem), states)
+def sensitivity_function(model: Any, problem: Any, states: Sequence[str], cols: Sequence[int]):
+    """The (cached) CasADi Function of the derivatives a trim's sensitivities need.
+
+    Parameters
+    ----------
+    model : Model
+    problem : CompiledTrim
+        The trim (``model.trim_problem(name)``).
+    states : sequence of str
+        The states of A.
+    cols : sequence of int
+        Indices into ``model.param_names`` to differentiate with respect to.
+    """
+    key = (id(problem), tuple(states), tuple(cols))
     found = _CACHE.get(key)
     if found is None or found[0] is not problem:
-        found = _CACHE[key] = (problem, _functions(model, problem, states))
+        if len(_CACHE) > 16:
+            _CACHE.clear()
+        found = _CACHE[key] = (problem, _functions(model, problem, tuple(states), tuple(cols)))
     return found[1]
 
 
-def _unknown_values(op: Any, names: Sequence[str]) -> np.ndarray:
-    values = {**op.outputs, **op.states, **op.controls}
-    return np.array([values[n] for n in names])
+def _evaluate(fn: Any, Z: np.ndarray, C: np.ndarray, P: np.ndarray) -> list[np.ndarray]:
+    """The Function at N points: each output as an (N, rows, cols) array."""
+    N = Z.shape[0]
+    if N == 1:
+        return [np.asarray(v)[None] for v in fn(Z[0], C[0], P[0])]
+    outs = fn.map(N)(Z.T, C.T, P.T)
+    return [np.asarray(v).reshape(v.shape[0], N, -1).transpose(1, 0, 2) for v in outs]
 
 
-def sensitivities(op: Any, lin: Any = None, wrt: Sequence[str] | None = None) -> Sensitivities:
-    """Exact sensitivities at a trim (see the module text).
+# ------------------------------------------------------------------ eigenvalues
+def _eigen(A: np.ndarray, dA: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """λ (N, n), V (N, n, n) and C = V⁻¹ dA V (N, m, n, n): C[k, l] = w_kᴴ dA v_l."""
+    lam, V = np.linalg.eig(A)
+    W = np.linalg.inv(V)
+    return lam.astype(complex), V.astype(complex), W[:, None] @ dA @ V[:, None]
+
+
+def _root_index(lam: np.ndarray, root: np.ndarray, taken: np.ndarray | None = None):
+    """Index of the eigenvalue nearest each root (N,), ``taken`` excluded."""
+    dist = np.abs(lam - np.where(np.isfinite(root), root, 0.0)[:, None])
+    if taken is not None:
+        dist[np.arange(len(root)), taken] = np.inf
+    return np.argmin(dist, axis=1)
+
+
+def _cluster(lam: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """(N, n) bool: the eigenvalues repeated with root k (itself included)."""
+    at = lam[np.arange(len(k)), k]
+    return np.abs(lam - at[:, None]) <= _REPEAT * np.maximum(1.0, np.abs(at))[:, None]
+
+
+def _family_roots(lam, C, e0, e1, count):
+    """dλ of a family's first and last roots (N, m), and whether a root is shared.
+
+    A family's own double root gets half the cluster's sum each (exact for the sum and
+    the product of the two, which is all its figures depend on).
+    """
+    N = len(e0)
+    rows = np.arange(N)
+    diag = np.einsum("nmkk->nmk", C)  # (N, m, n): dλ_k
+    k0 = _root_index(lam, e0)
+    k1 = np.where(count == 2, _root_index(lam, e1, k0), k0)
+    c0 = _cluster(lam, k0)
+    own = c0.sum(axis=1)
+    pair = (count == 2) & c0[rows, k1] & (own == 2)
+    shared = (own > 1) & ~pair
+    d0, d1 = diag[rows, :, k0], diag[rows, :, k1]
+    half = 0.5 * (d0 + d1)
+    d0, d1 = np.where(pair[:, None], half, d0), np.where(pair[:, None], half, d1)
+    nan = np.nan + 0j
+    d0, d1 = np.where(shared[:, None], nan, d0), np.where(shared[:, None], nan, d1)
+    cluster_sum = np.einsum("nmk,nk->nm", diag, c0).real
+    return k0, d0, d1, shared, cluster_sum
+
+
+def figure_derivatives(
+    e0: np.ndarray, e1: np.ndarray, count: np.ndarray, d0: np.ndarray, d1: np.ndarray
+) -> dict[str, np.ndarray]:
+    """The derivatives of :func:`symflight.modal.mode_figures`, root by root.
+
+    Parameters
+    ----------
+    e0, e1, count : numpy.ndarray
+        ``(M,)``: the modes' first and last roots and their number, as for
+        ``mode_figures``.
+    d0, d1 : numpy.ndarray
+        ``(M, m)`` complex: the roots' derivatives along m directions.
+
+    Returns
+    -------
+    dict
+        ``{figure: (M, m)}`` for every figure of :data:`symflight.modal.FIGURES`; NaN
+        where the figure does not apply.
+    """
+    re0, re1, im0 = e0.real[:, None], e1.real[:, None], e0.imag[:, None]
+    dr0, dr1, di0 = d0.real, d1.real, d0.imag
+    two, has = (count == 2)[:, None], (count > 0)[:, None]
+    with np.errstate(all="ignore"):
+        osc = two & (np.abs(im0) > IMAG_TOL)
+        product = re0 * re1
+        real2 = two & (product > 0) & ~osc
+        one = (count == 1)[:, None] & (np.abs(re0) > 0.0)
+        wn = np.where(osc, np.hypot(re0, im0), np.where(one, np.abs(re0), np.nan))
+        wn = np.where(real2, np.sqrt(product), wn)
+        dwn = np.where(osc, (re0 * dr0 + im0 * di0) / wn, np.where(one, np.sign(re0) * dr0, np.nan))
+        dwn = np.where(real2, (dr0 * re1 + re0 * dr1) / (2.0 * wn), dwn)
+        s, ds = np.where(real2, (re0 + re1) * 0.5, re0), np.where(real2, (dr0 + dr1) * 0.5, dr0)
+        slow1 = two & (np.abs(re1) < np.abs(re0))  # the slowest root (σ nearest 0)
+        slow, dslow = -np.where(slow1, re1, re0), -np.where(slow1, dr1, dr0)
+        top1 = two & (re1 > re0)
+        top, dtop = np.where(top1, re1, re0), np.where(top1, dr1, dr0)
+        stable = has & (top < 0)
+        out = {
+            "wn": dwn,
+            "zeta": -(ds * wn - s * dwn) / wn**2,
+            "period": np.where(osc, -2.0 * math.pi * np.sign(im0) * di0 / im0**2, np.nan),
+        }
+        for name, factor in _TIMED.items():
+            out[name] = np.where(stable, -factor * dslow / slow**2, np.nan)
+        out["time_to_double"] = np.where(has & (top > 0), -_LN2 * dtop / top**2, np.nan)
+    return {name: out[name] for name in FIGURES}
+
+
+def _ratio_derivative(lam, V, C, k, i: int, j: int) -> np.ndarray:
+    """d|v_i/v_j| (N, m) of root k's eigenvector: |r|·Re(dv_i/v_i − dv_j/v_j)."""
+    N, n = lam.shape
+    rows = np.arange(N)
+    lk = lam[rows, k]
+    with np.errstate(all="ignore"):
+        gap = lk[:, None] - lam  # (N, n)
+        gap[rows, k] = np.inf
+        coef = C[rows, :, :, k] / gap[:, None, :]  # (N, m, n): w_lᴴ dA v_k / (λ_k − λ_l)
+        v = V[rows, :, k]  # (N, n)
+        dv = np.einsum("nil,nml->nmi", V, coef)  # (N, m, n)
+        rel = dv[:, :, i] / v[:, None, i] - dv[:, :, j] / v[:, None, j]
+        return (np.abs(v[:, i] / v[:, j]))[:, None] * rel.real
+
+
+# ------------------------------------------------------------------ the pipeline
+def batch_derivatives(
+    model: Any,
+    problem: Any,
+    states: Sequence[str],
+    families: Sequence[Any],
+    m: Mapping[str, np.ndarray],
+    Z: np.ndarray,
+    C: np.ndarray,
+    P: np.ndarray,
+    wrt: Sequence[str],
+) -> dict[str, np.ndarray]:
+    """Exact derivatives at N trimmed points w.r.t. the deck paths ``wrt``.
+
+    Parameters
+    ----------
+    model : Model
+    problem : CompiledTrim
+    states : sequence of str
+        The states of A (the modes').
+    families : sequence of ModeFamily
+        Those labelled in ``m``.
+    m : mapping
+        :func:`symflight.modal.batch_modes` of the points' A (``<family>.e1``, ``.e2``,
+        ``.count`` and the figures).
+    Z, C, P : numpy.ndarray
+        ``(N, ·)``: the trims' unknowns, conditions and parameter vectors.
+    wrt : sequence of str
+        Deck paths (``model.param_names``).
+
+    Returns
+    -------
+    dict
+        ``{name: (N, len(wrt))}``: ``trim.<unknown>``, ``<output>`` (``out.n_alpha`` …),
+        ``<family>.<figure>``, ``<family>.<ratio>``, ``<family>.cluster_sum``, and
+        ``<family>.repeated`` (N,) bool.
+    """
+    cols = tuple(model.param_names.index(w) for w in wrt)
+    fn = sensitivity_function(model, problem, states, cols)
+    Jz, Jp, A, dAz, dAp, dyz, dyp = _evaluate(fn, Z, C, P)
+    N, n, nw = A.shape[0], A.shape[1], len(cols)
+    with np.errstate(all="ignore"):
+        dz = np.linalg.solve(Jz, Jp)  # (N, nz, m), sign below
+    dz = -dz
+    # (N, m, n, n); CasADi's vec is column-major: entry (i, j) of A is row i + n j
+    dA = (dAp + dAz @ dz).reshape(N, n, n, nw).transpose(0, 3, 2, 1)
+    out: dict[str, np.ndarray] = {}
+    out.update({f"trim.{k}": dz[:, i] for i, k in enumerate(problem.unknowns)})
+    dy = dyp + dyz @ dz
+    out.update({f"out.{k}": dy[:, i] for i, k in enumerate(model.output_names)})
+    lam, V, Cm = _eigen(A, dA)
+    names = list(states)
+    for fam in families:
+        e0, e1, count = m[f"{fam.name}.e1"], m[f"{fam.name}.e2"], m[f"{fam.name}.count"]
+        e1 = np.where(count == 2, e1, e0)
+        k0, d0, d1, shared, csum = _family_roots(lam, Cm, e0, e1, count)
+        for fig, value in figure_derivatives(e0, e1, count, d0, d1).items():
+            out[f"{fam.name}.{fig}"] = value
+        out[f"{fam.name}.cluster_sum"] = csum
+        out[f"{fam.name}.repeated"] = shared & (count > 0)
+        for figure, a, b in fam.ratios:
+            ratio = np.full((N, nw), np.nan)
+            if a in names and b in names:
+                ratio = _ratio_derivative(lam, V, Cm, k0, names.index(a), names.index(b))
+            out[f"{fam.name}.{figure}"] = np.where(shared[:, None], np.nan, ratio)
+    return out
+
+
+def criteria_derivatives(
+    criteria: Sequence[str],
+    values: Mapping[str, float],
+    derivs: Mapping[str, np.ndarray],
+    category: str,
+    airplane_class: str,
+) -> tuple[dict[str, np.ndarray], dict[str, float], dict[str, str]]:
+    """CAP, τ_R and every criterion's Level margins at one point, and their derivatives.
+
+    Parameters
+    ----------
+    criteria : sequence of str
+        Keys of :data:`symflight.flying_qualities.CRITERIA`.
+    values, derivs : mapping
+        The sources (``short_period.zeta``, ``n_alpha`` …) and their derivatives
+        ``(m,)``.
+    category, airplane_class : str
+
+    Returns
+    -------
+    (dict, dict, dict)
+        ``{name: (m,)}``, ``{name: value}`` and ``{name: unit}`` for ``CAP``, ``tau_R``,
+        ``<criterion>.margin`` and ``<criterion>.failed_margin`` (in the unit of the
+        limit's quantity).
+    """
+    from .flying_qualities import CRITERIA, evaluate, quantity_derivatives, verdict_derivatives
+
+    d_out: dict[str, np.ndarray] = {}
+    v_out: dict[str, float] = {}
+    units: dict[str, str] = {}
+    shown = {"short_period_frequency": "CAP", "roll_mode": "tau_R"}
+    for name in criteria:
+        crit = CRITERIA[name]
+        inputs = {k: values.get(s) for k, s in crit.inputs.items()}
+        if any(v is None or not math.isfinite(v) for v in inputs.values()):
+            continue
+        tangents = {k: derivs[s] for k, s in crit.inputs.items() if s in derivs}
+        try:
+            margins = verdict_derivatives(name, inputs, tangents, category, airplane_class)
+        except ValueError:  # not assessable here (an input out of its range)
+            continue
+        verdict = evaluate(name, inputs, category, airplane_class).verdict(0)
+        for key, d in margins.items():
+            d_out[f"{name}.{key}"] = d
+            v_out[f"{name}.{key}"] = getattr(verdict, key)
+            quantity = verdict.quantity if key == "margin" else verdict.failed_quantity
+            units[f"{name}.{key}"] = crit.quantities.get(quantity or "", "") or "-"
+        if name in shown:
+            q = shown[name]
+            d_out[q] = quantity_derivatives(name, inputs, tangents)[q]
+            v_out[q] = dict(verdict.inputs).get(q, math.nan)
+    return d_out, v_out, units
+
+
+def sensitivities(
+    op: Any,
+    lin: Any = None,
+    wrt: Sequence[str] | None = None,
+    *,
+    category: str | None = None,
+    airplane_class: str | None = None,
+) -> Sensitivities:
+    """Exact sensitivities at a trim (see the module text): :func:`batch_derivatives`, N = 1.
 
     Parameters
     ----------
@@ -151,8 +425,12 @@ def sensitivities(op: Any, lin: Any = None, wrt: Sequence[str] | None = None) ->
         Whose states the modes are of (default ``linearize(op)``).
     wrt : sequence of str, optional
         Deck paths (default: every numeric parameter of the model).
+    category, airplane_class : str, optional
+        MIL-F-8785C context of the Level margins (default: the deck's).
     """
+    from .flying_qualities import point_values
     from .linear import linearize
+    from .modal import batch_modes
     from .modes import modes
 
     model = op.model
@@ -161,92 +439,80 @@ def sensitivities(op: Any, lin: Any = None, wrt: Sequence[str] | None = None) ->
     wrt = tuple(wrt) if wrt is not None else tuple(model.param_names)
     cols = [model.param_names.index(w) for w in wrt]
     z = _unknown_values(op, problem.unknowns)
-    c = [op.condition[n] for n in problem.condition_names]
-    fn = _function(model, problem, lin.state_names)
-    Jz, Jp, A, dAz, dAp, dyz, dyp = (np.asarray(v) for v in fn(z, c, model.param_values))
+    c = np.array([[op.condition[k] for k in problem.condition_names]], dtype=float)
+    states = tuple(lin.state_names)
+    families = model.spec.families_for(states)
+    m = batch_modes(np.asarray(lin.A)[None], states, families)
     try:
-        dz = -np.linalg.solve(Jz, Jp[:, cols])  # (n_z, n_wrt)
+        d = batch_derivatives(
+            model, problem, states, families, m, z[None], c, model.param_values[None], wrt
+        )
     except np.linalg.LinAlgError:
         from .errors import UsageError
 
         raise UsageError("sensitivity", "the trim's Jacobian is singular here") from None
-    n = A.shape[0]
-    dA = (dAp[:, cols] + dAz @ dz).reshape(n, n, len(cols), order="F")  # vec is column-major
-    lam, V = np.linalg.eig(A)
-    W = np.linalg.inv(V)  # rows: left eigenvectors with wᴴv = 1
-    dlam = np.einsum("ki,ijm,jk->km", W, dA, V)  # (n_eig, n_wrt)
+    if not np.isfinite(np.concatenate([d[f"trim.{k}"][0] for k in problem.unknowns])).all():
+        from .errors import UsageError
+
+        raise UsageError("sensitivity", "the trim's Jacobian is singular here")
     mode_list = modes(lin)
-    out_modes, figures, repeated = _mode_derivatives(mode_list, lam, dlam)
-    dy = dyp[:, cols] + dyz @ dz  # the outputs' total derivatives (n/α, C_L, T …)
-    outputs = dict(zip(model.output_names, dy, strict=True))
-    _criteria_derivatives(out_modes, figures, outputs, op.outputs)
+    present = {mo.name: mo for mo in mode_list}
+    out_modes: dict[str, np.ndarray] = {}
+    figures: dict[str, float] = {}
+    repeated = []
+    for fam in families:
+        mode = present.get(fam.name)
+        if mode is None:
+            continue
+        if d[f"{fam.name}.repeated"][0]:
+            repeated.append(fam.name)
+        for fig in (*FIGURES, *(r[0] for r in fam.ratios), "cluster_sum"):
+            out_modes[f"{fam.name}.{fig}"] = d[f"{fam.name}.{fig}"][0]
+            v = mode.ratios.get(fig) if fig not in FIGURES else getattr(mode, fig)
+            if fig == "cluster_sum":
+                v = sum(mode.eigenvalues).real
+            figures[f"{fam.name}.{fig}"] = math.nan if v is None else float(v)
+    outputs = {k[4:]: v[0] for k, v in d.items() if k.startswith("out.")}
+    fq = model.deck.spec.flying_qualities
+    values = point_values(mode_list, op.outputs)
+    derivs = {**out_modes, **outputs}
+    crit_d, crit_v, crit_units = criteria_derivatives(
+        model.spec.criteria,
+        values,
+        derivs,
+        category or fq.category,
+        airplane_class or fq.airplane_class,
+    )
+    out_modes.update(crit_d)
+    figures.update(crit_v)
+    trim = {k: d[f"trim.{k}"][0] for k in problem.unknowns}
     figures.update({f"trim.{k}": float(v) for k, v in zip(problem.unknowns, z, strict=True)})
     return Sensitivities(
         wrt=wrt,
         values={w: float(model.param_values[j]) for w, j in zip(wrt, cols, strict=True)},
-        trim={k: dz[i] for i, k in enumerate(problem.unknowns)},
+        trim=trim,
         modes=out_modes,
         figures=figures,
         repeated=tuple(repeated),
-        units=_units(model, list(out_modes), problem.unknowns, wrt),
+        units={**_units(model, list(out_modes), problem.unknowns, wrt), **crit_units},
+        outputs=outputs,
     )
 
 
-def _criteria_derivatives(modes: dict, figures: dict, d_out: dict, out: dict) -> None:
-    """CAP = ω_sp²/(n/α) (with n/α's own dependence), τ_R = 1/|λ_R|, beside the figures."""
-    if "short_period.wn" in modes and "n_alpha" in d_out:
-        w, n_a = figures["short_period.wn"], out["n_alpha"]
-        if w == w and n_a:
-            figures["CAP"] = w * w / n_a
-            modes["CAP"] = (
-                2.0 * w * modes["short_period.wn"] / n_a - w * w * d_out["n_alpha"] / n_a**2
-            )
-    if "roll.wn" in modes and figures.get("roll.wn"):
-        w = figures["roll.wn"]
-        figures["tau_R"] = 1.0 / w
-        modes["tau_R"] = -modes["roll.wn"] / w**2
+def _unknown_values(op: Any, names: Sequence[str]) -> np.ndarray:
+    values = {**op.outputs, **op.states, **op.controls}
+    return np.array([values[n] for n in names], dtype=float)
 
 
-def _mode_derivatives(mode_list: Sequence[Any], lam: np.ndarray, dlam: np.ndarray) -> tuple:
-    """Each labelled mode's figures and their derivatives, from its first root."""
-    out: dict[str, np.ndarray] = {}
-    figures: dict[str, float] = {}
-    repeated = []
-    scale = np.maximum(1.0, np.abs(lam))
-    for mode in mode_list:
-        root = mode.eigenvalues[0]
-        k = int(np.argmin(np.abs(lam - root)))
-        near = np.abs(lam - lam[k]) <= _REPEAT * scale[k]
-        if near.sum() > 1:
-            repeated.append(mode.name)
-        d = dlam[k] if near.sum() == 1 else np.full(dlam.shape[1], np.nan + 0j)
-        for name, value in _figure_derivatives(lam[k], d, mode).items():
-            out[f"{mode.name}.{name}"] = value
-            figures[f"{mode.name}.{name}"] = getattr(mode, name)
-    return out, {k: (math.nan if v is None else float(v)) for k, v in figures.items()}, repeated
+def _units(model: Any, names: Sequence[str], unknowns: Sequence[str], wrt: Sequence[str]):
+    from .study.schema import deck_unit
 
-
-def _figure_derivatives(lam: complex, d: np.ndarray, mode: Any) -> dict[str, np.ndarray]:
-    """d(ω_n, ζ, T, t_s, t½, t₂) from dλ (a complex pair's upper root, or a real root)."""
-    sigma, wd = lam.real, abs(lam.imag)
-    ds = d.real
-    r = abs(lam)
-    nan = np.full(d.shape, np.nan)
-    if mode.oscillatory:
-        dwd = np.sign(lam.imag) * d.imag
-        dwn = (sigma * ds + lam.imag * d.imag) / r
-        dzeta = -(ds * r - sigma * dwn) / r**2
-        dperiod = -2.0 * math.pi / wd**2 * dwd
-    else:
-        dwn = np.sign(sigma) * ds if sigma else nan
-        dzeta = np.zeros(d.shape)
-        dperiod = nan
-    half = -math.log(2.0) * np.sign(sigma) * ds / sigma**2 if sigma else nan
-    return {
-        "wn": dwn,
-        "zeta": dzeta,
-        "period": dperiod,
-        "settling_time": SETTLING["settling_time"] * ds / sigma**2 if sigma < 0 else nan,
-        "time_to_half": half if sigma < 0 else nan,
-        "time_to_double": half if sigma > 0 else nan,
-    }
+    out = {f: FIGURE_UNITS.get(f.rsplit(".", 1)[-1], "-") for f in names}
+    out.update({"CAP": "1/(g s^2)", "tau_R": "s"})
+    out.update({f"trim.{k}": model.spec.signal(k).unit for k in unknowns})
+    for path in wrt:
+        try:
+            out[path] = deck_unit(path)
+        except (KeyError, ValueError):  # a table's data entry: the data's own unit
+            out[path] = "-"
+    return out
