@@ -27,7 +27,7 @@ COMMANDS = [trim_cmd, linearize_cmd, check_cmd]
 
 def _optional_commands() -> list:
     found = []
-    for name in ("report_cmd", "simulate_cmd", "study_cmd", "sensitivity_cmd"):
+    for name in ("report_cmd", "simulate_cmd", "study_cmd", "sensitivity_cmd", "design_cmd"):
         try:
             module = __import__(f"{__name__}.{name}", fromlist=["register"])
         except ModuleNotFoundError as exc:

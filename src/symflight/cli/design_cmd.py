@@ -1,0 +1,185 @@
+"""``symflight design DECK -c … --target short_period.zeta=0.5 [--target …] --free
+aero.Cm.q[:low:high],… [--at V=150,H=0 …] [--write NEW.yaml] [--json]``: inverse design."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+from typing import Any
+
+from ..errors import UsageError
+from .common import add_deck_arguments, add_output_arguments, build, load, print_json
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "design",
+        help="the least change of deck numbers that meets targets on the modes and Levels",
+        description="Find the free deck numbers that meet every target (a mode figure, CAP, "
+        "tau_R, a trim unknown or a MIL-F-8785C Level) at every flight condition with the "
+        "least normalised change from the deck's values: IPOPT with the trim solved inside "
+        "and the exact sensitivities as gradients. Exit status 1 if no point within the "
+        "bounds meets them (then it says which target cannot be met and how close it gets).",
+    )
+    add_deck_arguments(parser)
+    parser.add_argument(
+        "--at",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE,…",
+        help="one flight condition of several, e.g. --at V=150,H=0 --at V=250,H=10000 (each "
+        "over the -c values)",
+    )
+    parser.add_argument(
+        "--target",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="e.g. short_period.zeta=0.5, dutch_roll.zeta>=0.19, CAP<=3.6, level=1 (every "
+        "criterion at Level 1), dutch_roll.level=1; repeat for several",
+    )
+    parser.add_argument(
+        "--free",
+        metavar="PATHS",
+        help="deck numbers to change, comma-separated, each PATH or PATH:LOW:HIGH (bounds in "
+        "the deck's units, either may be empty), e.g. aero.Cm.q,aero.Cn.r:0:",
+    )
+    parser.add_argument("--write", metavar="NEW.yaml", help="write the designed deck here")
+    parser.add_argument("--class", dest="airplane_class", metavar="CLASS", help="airplane class")
+    parser.add_argument("--category", metavar="CAT", help="flight-phase category: A, B, C")
+    add_output_arguments(parser)
+    parser.set_defaults(func=run)
+
+
+def _free(text: str | None, deck: Any) -> list:
+    """``aero.Cm.q,aero.Cn.r:-1:0`` -> FreeParameter list (bounds converted like --set)."""
+    from ..design import FreeParameter
+
+    if not text or not text.strip():
+        raise UsageError("--free", "expected the deck numbers to change, e.g. --free aero.Cm.q")
+    out = []
+    for item in (i.strip() for i in text.split(",") if i.strip()):
+        path, *bounds = (part.strip() for part in item.split(":"))
+        if len(bounds) not in (0, 2):
+            raise UsageError(f"--free {item}", "expected PATH or PATH:LOW:HIGH")
+        lo, hi = (_bound(deck, path, b, item) if b else None for b in (bounds or ["", ""]))
+        if lo is not None and hi is not None and lo > hi:
+            raise UsageError(f"--free {item}", f"expected LOW <= HIGH, found {lo:g} > {hi:g}")
+        out.append(
+            FreeParameter(
+                path, math.nan, -math.inf if lo is None else lo, math.inf if hi is None else hi
+            )
+        )
+    return out
+
+
+def _bound(deck: Any, path: str, text: str, item: str) -> float:
+    """A bound as the deck reads the value (its units, its checks)."""
+    from ..errors import DeckError
+
+    try:
+        value = deck.with_overrides({path: text}, source="--free").values[path]
+    except DeckError as exc:
+        raise UsageError(f"--free {item}", exc.message) from None
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        raise UsageError(f"--free {item}", f"expected a number, found {text!r}")
+    return float(value)
+
+
+def _conditions(args: argparse.Namespace, model: Any) -> list[dict[str, float]]:
+    from .common import parse_condition
+
+    if not args.at:
+        return [parse_condition(model, args.condition)]
+    out = []
+    for at in args.at:
+        items = [i.strip() for i in at.split(",") if i.strip()]
+        given = {i.partition("=")[0].strip() for i in items}
+        shared = [c for c in args.condition if c.partition("=")[0].strip() not in given]
+        out.append(parse_condition(model, [*shared, *items]))
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..design import design, parse_target
+    from ..report.data import normalise_category, normalise_class
+
+    targets = [parse_target(t) for t in args.target]
+    if not targets:
+        raise UsageError("--target", "expected at least one, e.g. --target short_period.zeta=0.5")
+    deck, overrides = load(args)
+    model = build(deck, args)
+    free = _free(args.free, deck)  # (design() takes each one's value from the deck)
+    result = design(
+        deck,
+        _conditions(args, model),
+        targets,
+        free,
+        model=args.model,
+        category=normalise_category(args.category),
+        airplane_class=normalise_class(args.airplane_class),
+    )
+    written = _write(args, result) if result.met else None
+    if args.json:
+        record = {"deck": args.deck, "deck_resolved": os.path.abspath(args.deck)}
+        record.update(set=overrides, design=result.to_dict(), written=written)
+        print_json(record)
+    else:
+        _print(deck.name, result, written, args.write)
+    return 0 if result.met else 1
+
+
+def _write(args: argparse.Namespace, result: Any) -> str | None:
+    if not args.write:
+        return None
+    from ..deckwrite import write_deck
+
+    write_deck(args.deck, result.values, args.write)
+    return args.write
+
+
+def _print(name: str, result: Any, written: str | None, asked: str | None) -> None:
+    verdict = "targets met" if result.met else "NO design within the bounds meets the targets"
+    print(f"{name}: {verdict} (IPOPT: {result.status}, {result.iterations} iterations)")
+    print(f"  {'free parameter':<28}{'before':>14}{'after':>16}{'change':>11}")
+    for f in result.free:
+        bound = f"  (at its {f['at_bound']} bound)" if f["at_bound"] else ""
+        change = f"{100 * f['relative_change']:+.3g} %"
+        print(f"  {f['path']:<28}{f['before']:>14.6g}{f['after']:>16.10g}{change:>11}{bound}")
+    print(f"  {'target':<34}{'condition':<26}{'before':>12}{'after':>16}")
+    shown = set()
+    for t in result.targets:
+        state = ("met" if t["met"] else "NOT met") + (", active" if t["active"] else "")
+        values = f"{t['before']:>12.6g}{t['after']:>16.10g}  {state}"
+        if t["limit"] is None:
+            print(f"  {t['target']:<34}{t['condition']:<26}{values}")
+            continue
+        if (t["target"], t["condition"]) not in shown:  # a Level: its limits' margins
+            shown.add((t["target"], t["condition"]))
+            print(f"  {t['target']:<34}{t['condition']:<26}{'(margins to its limits)':>28}")
+        limit = t["limit"].split(" requires ", 1)[-1]
+        print(f"      {limit:<54}{values}")
+    for c in result.conditions:
+        levels = ", ".join(
+            f"{k} {c['before']['levels'][k]}->{v}" for k, v in c["after"]["levels"].items()
+        )
+        print(f"  at {c['condition']}: Levels {levels}")
+        for mode, fig in c["after"]["modes"].items():
+            if fig["wn"] is None:  # (an integrator's zero root)
+                continue
+            old = c["before"]["modes"].get(mode, {})
+            print(
+                f"    {mode:<14} wn {_f(old.get('wn'))} -> {_f(fig['wn'])} rad/s, "
+                f"zeta {_f(old.get('zeta'))} -> {_f(fig['zeta'])}"
+            )
+    for line in result.unmet:
+        print(f"  cannot be met: {line}")
+    if written:
+        print(f"  wrote {written} (only {', '.join(result.values)} changed)")
+    elif asked:
+        print(f"  {asked} not written: the targets are not met")
+
+
+def _f(value: float | None) -> str:
+    return "-" if value is None or value != value else f"{value:.4g}"

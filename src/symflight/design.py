@@ -1,0 +1,670 @@
+"""Inverse design: the least change of a few deck numbers that meets targets on the modes.
+
+``symflight design DECK -c … --target short_period.zeta=0.5 --free aero.Cm.q`` asks for
+the free parameters p that meet every target at every flight condition with the least
+normalised change, min Σ ((p − p₀)/s)² (s = |p₀|, or 1 for a zero p₀), within their
+bounds.  IPOPT solves it with the trim solved inside: at each of its iterates the deck is
+rebuilt with the new values, trimmed, linearized and labelled at every condition, and the
+targets and their exact gradients are the sensitivities of :mod:`symflight.sensitivity`
+(through the trim by the implicit function theorem; the Hessian of the constraints is
+IPOPT's limited-memory approximation).
+
+A target is a mode figure, CAP, τ_R, a trim unknown or a Level margin by name, with ``=``,
+``>=`` or ``<=`` and a number (``short_period.zeta=0.5``, ``dutch_roll.zeta>=0.19``,
+``trim.alpha<=0.2``), or a Level: ``level=1`` (every criterion the model judges, at
+Level 1 or better), ``dutch_roll.level=1`` (one criterion, or the criteria of one mode
+family).  A Level target is one constraint per bound of that Level's limits (margin ≥ 0,
+with the criteria's own 1e-9 tolerance kept as a small positive margin).
+
+When no point within the bounds meets every target, a second problem finds the point
+nearest to meeting them (least squares of the violations) and the result says which
+targets cannot be met and how close each gets.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .errors import SymflightError, TrimError, UsageError
+
+__all__ = ["Target", "FreeParameter", "DesignResult", "parse_target", "design"]
+
+_TARGET = re.compile(r"^\s*([A-Za-z_][\w.]*)\s*(>=|<=|=)\s*(.+?)\s*$")
+#: a Level target's margin must exceed this fraction of its limit (the criteria take a
+#: value within 1e-9 of a limit as on it, so a design exactly on a limit would be a coin toss)
+LEVEL_CLEARANCE = 1e-8
+#: what "met" means for a value target, relative to max(1, |target|)
+MET_TOL = 1e-7
+
+
+@dataclass(frozen=True)
+class Target:
+    """One target: ``name op value`` (``short_period.zeta >= 0.35``) or a Level.
+
+    Attributes
+    ----------
+    name : str
+        A sensitivity name (``short_period.zeta``, ``CAP``, ``trim.alpha``,
+        ``dutch_roll.margin``) or, for a Level target, ``level`` / ``<criterion>.level`` /
+        ``<family>.level``.
+    op : {"=", ">=", "<="}
+    value : float
+        The number (SI; for a Level target the Level, 1, 2 or 3).
+    text : str
+        As given.
+    """
+
+    name: str
+    op: str
+    value: float
+    text: str
+
+    @property
+    def is_level(self) -> bool:
+        """Whether it asks for a Level (``level=1``, ``dutch_roll.level=1``)."""
+        return self.name == "level" or self.name.endswith(".level")
+
+
+def parse_target(text: str) -> Target:
+    """``"short_period.zeta=0.5"`` -> :class:`Target` (UsageError if malformed)."""
+    found = _TARGET.match(text)
+    if found is None:
+        raise UsageError(f"--target {text}", "expected NAME=VALUE, NAME>=VALUE or NAME<=VALUE")
+    name, op, raw = found.groups()
+    try:
+        value = float(raw)
+    except ValueError:
+        raise UsageError(
+            f"--target {text}", f"expected a number after {op}, found {raw!r}"
+        ) from None
+    if not math.isfinite(value):
+        raise UsageError(f"--target {text}", f"expected a finite number, found {raw!r}")
+    target = Target(name, op, value, text.strip())
+    if target.is_level and (op == ">=" or value not in (1.0, 2.0, 3.0)):
+        raise UsageError(f"--target {text}", "expected a Level 1, 2 or 3 as level=N or level<=N")
+    return target
+
+
+@dataclass(frozen=True)
+class FreeParameter:
+    """A deck number the design may change, within ``[low, high]`` (SI)."""
+
+    path: str
+    value: float
+    low: float = -math.inf
+    high: float = math.inf
+
+    @property
+    def scale(self) -> float:
+        """What a change is measured against: |p₀| (1 for a zero p₀)."""
+        return abs(self.value) or 1.0
+
+
+@dataclass
+class _Row:
+    """One constraint: a target at one condition (a Level target: one limit)."""
+
+    target: Target
+    condition: int
+    lower: float
+    upper: float
+    scale: float
+    label: str
+    check: tuple[str, int, str] | None = None  # (criterion, LIMITS row, side)
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """What :func:`design` found.
+
+    Attributes
+    ----------
+    met : bool
+        Whether every target is met at every condition (checked by re-running the
+        pipeline at the new values).
+    status : str
+        IPOPT's return status of the design problem.
+    free : list of dict
+        ``{"path", "before", "after", "change", "relative_change", "low", "high",
+        "at_bound"}`` per free parameter.
+    targets : list of dict
+        ``{"target", "condition", "before", "after", "met", "active", "limit"}`` per
+        constraint (a Level target: per limit).
+    conditions : list of dict
+        Per condition: ``{"condition", "before", "after"}`` with the modes' ω_n and ζ and
+        the Level of every criterion.
+    values : dict
+        ``{path: new value}`` (SI) of the free parameters.
+    unmet : list of str
+        The targets that cannot be met (with how close they get), when ``met`` is false.
+    """
+
+    met: bool
+    status: str
+    free: list[dict[str, Any]]
+    targets: list[dict[str, Any]]
+    conditions: list[dict[str, Any]]
+    values: dict[str, float]
+    unmet: list[str] = field(default_factory=list)
+    iterations: int = 0
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {
+            "met": self.met,
+            "status": self.status,
+            "iterations": self.iterations,
+            "free": self.free,
+            "targets": self.targets,
+            "conditions": self.conditions,
+            "values": self.values,
+            "unmet": self.unmet,
+        }
+
+
+# ------------------------------------------------------------------ one evaluation
+@dataclass
+class _Point:
+    """The pipeline at one condition: the operating point, modes and sensitivities."""
+
+    op: Any
+    modes: list[Any]
+    sens: Any
+    checks: dict[tuple[str, int, str], Any]
+    levels: dict[str, int]
+
+
+class _Pipeline:
+    """Deck → model → trim → modes → sensitivities at every condition, for free values p."""
+
+    def __init__(self, deck, model_name, conditions, free, category, airplane_class, criteria):
+        self.deck, self.model_name = deck, model_name
+        self.conditions = conditions
+        self.free = free
+        self.category, self.airplane_class = category, airplane_class
+        self.criteria = criteria
+        self._cache: dict[bytes, list[_Point]] = {}
+
+    def at(self, p: np.ndarray) -> list[_Point]:
+        key = np.asarray(p, float).tobytes()
+        found = self._cache.get(key)
+        if found is None:
+            if len(self._cache) > 64:
+                self._cache.clear()
+            found = self._cache[key] = [self._point(p, c) for c in self.conditions]
+        return found
+
+    def deck_at(self, p: np.ndarray) -> Any:
+        return self.deck.with_overrides(
+            {f.path: float(v) for f, v in zip(self.free, p, strict=True)}, source="design"
+        )
+
+    def _point(self, p: np.ndarray, condition: Mapping[str, float]) -> _Point:
+        from .flying_qualities import evaluate, level_checks, point_values
+        from .linear import linearize
+        from .model import build_model
+        from .modes import modes
+        from .sensitivity import sensitivities
+        from .trim import trim
+
+        model = build_model(self.deck_at(p), self.model_name)
+        op = trim(model, condition)
+        lin = linearize(op)
+        mode_list = modes(lin)
+        sens = sensitivities(
+            op,
+            lin,
+            [f.path for f in self.free],
+            category=self.category,
+            airplane_class=self.airplane_class,
+        )
+        values = point_values(mode_list, op.outputs)
+        derivs = {**sens.modes, **sens.outputs}
+        checks, levels = {}, {}
+        for name in self.criteria:
+            from .flying_qualities import CRITERIA
+
+            crit = CRITERIA[name]
+            inputs = {k: values.get(s) for k, s in crit.inputs.items()}
+            if any(v is None or not math.isfinite(v) for v in inputs.values()):
+                continue
+            tangents = {k: derivs[s] for k, s in crit.inputs.items() if s in derivs}
+            cat, cls = self.category, self.airplane_class
+            levels[name] = int(evaluate(name, inputs, cat, cls, detail=False).level[0])
+            for c in level_checks(name, inputs, tangents, cat, cls):
+                checks[(name, c.row, c.bound)] = c
+        return _Point(op, mode_list, sens, checks, levels)
+
+
+def _value(point: _Point, name: str) -> tuple[float, np.ndarray]:
+    """A named figure and its gradient over the free parameters at one point."""
+    sens = point.sens
+    if name.startswith("trim."):
+        return sens.figures[name], sens.trim[name[5:]]
+    return sens.figures.get(name, math.nan), sens.modes[name]
+
+
+# ------------------------------------------------------------------ the constraints
+def _rows(targets: Sequence[Target], start: list[_Point], criteria: Sequence[str]) -> list[_Row]:
+    """The constraint rows of the targets at the starting point's conditions."""
+    from .flying_qualities import CRITERIA
+
+    rows = []
+    for target in targets:
+        for k, point in enumerate(start):
+            if not target.is_level:
+                available = [*point.sens.modes, *(f"trim.{u}" for u in point.sens.trim)]
+                if target.name not in available:
+                    from .yamlio import suggest
+
+                    raise UsageError(
+                        f"--target {target.text}",
+                        f"unknown name; {suggest(target.name, available)}",
+                    )
+                lo = target.value if target.op in ("=", ">=") else -math.inf
+                hi = target.value if target.op in ("=", "<=") else math.inf
+                scale = max(1.0, abs(target.value))
+                rows.append(_Row(target, k, lo, hi, scale, target.text))
+                continue
+            scope = _level_scope(target, criteria, CRITERIA)
+            level = int(target.value)
+            for (crit, row, side), check in point.checks.items():
+                if crit in scope and check.level == level:
+                    scale = max(abs(check.limit_value), 1e-3)
+                    lo = LEVEL_CLEARANCE * scale
+                    rows.append(_Row(target, k, lo, math.inf, scale, check.text, (crit, row, side)))
+    return rows
+
+
+def _level_scope(target: Target, criteria: Sequence[str], table: Mapping[str, Any]) -> list[str]:
+    """The criteria a Level target judges: all, one criterion, or one family's."""
+    if target.name == "level":
+        return list(criteria)
+    head = target.name.removesuffix(".level")
+    scope = [c for c in criteria if c == head or table[c].family == head]
+    if not scope:
+        from .yamlio import suggest
+
+        names = sorted({*criteria, *(table[c].family for c in criteria)})
+        raise UsageError(
+            f"--target {target.text}",
+            f"no criterion judges {head!r} here; {suggest(head, names)}",
+        )
+    return scope
+
+
+def _row_value(row: _Row, points: list[_Point]) -> tuple[float, np.ndarray]:
+    """A row's value and gradient (scaled), at the points of one iterate."""
+    point = points[row.condition]
+    if row.check is None:
+        y, dy = _value(point, row.target.name)
+    else:
+        check = point.checks.get(row.check)
+        if check is None:  # the criterion cannot be assessed here
+            return math.nan, np.full(len(point.sens.wrt), np.nan)
+        y, dy = check.margin, check.d_margin
+        if math.isinf(y) and y > 0:  # an infinite margin (a convergent spiral's T2)
+            return 1e6, np.zeros(len(point.sens.wrt))
+    return y / row.scale, np.asarray(dy, float) / row.scale
+
+
+class _Constraints:
+    """The rows' values and Jacobian over the normalised variables x = (p − p₀)/s."""
+
+    def __init__(self, pipeline: _Pipeline, rows: list[_Row]) -> None:
+        self.pipeline, self.rows = pipeline, rows
+        free = pipeline.free
+        self.p0 = np.array([f.value for f in free])
+        self.s = np.array([f.scale for f in free])
+
+    def p(self, x: np.ndarray) -> np.ndarray:
+        return self.p0 + self.s * np.asarray(x, float).ravel()
+
+    def _both(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        m, n = len(self.rows), len(self.s)
+        try:
+            with np.errstate(all="ignore"):
+                points = self.pipeline.at(self.p(x))
+                pairs = [_row_value(r, points) for r in self.rows]
+        except (SymflightError, ArithmeticError, np.linalg.LinAlgError, KeyError, ValueError):
+            # no trim here, or a mode is gone (a pair split into two real roots): the
+            # rows are not defined, and IPOPT steps back
+            return np.full(m, np.nan), np.full((m, n), np.nan)
+        g = np.array([v for v, _ in pairs])
+        J = np.array([d for _, d in pairs]).reshape(m, n) * self.s
+        return g, J
+
+    def values(self, x: np.ndarray) -> np.ndarray:
+        return self._both(x)[0]
+
+    def jacobian(self, x: np.ndarray) -> np.ndarray:
+        return self._both(x)[1]
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        lo = np.array([r.lower / r.scale for r in self.rows])
+        hi = np.array([r.upper / r.scale for r in self.rows])
+        return lo, hi
+
+
+def _function(cons: _Constraints) -> Any:
+    """The rows as a CasADi Function with its exact Jacobian (two Callbacks)."""
+    import casadi as ca
+
+    n, m = len(cons.s), len(cons.rows)
+
+    class Jacobian(ca.Callback):
+        def __init__(self, name: str, opts: dict) -> None:
+            ca.Callback.__init__(self)
+            self.construct(name, opts)
+
+        def get_n_in(self) -> int:
+            return 2
+
+        def get_n_out(self) -> int:
+            return 1
+
+        def get_sparsity_in(self, i: int) -> Any:
+            return ca.Sparsity.dense(n, 1) if i == 0 else ca.Sparsity.dense(m, 1)
+
+        def get_sparsity_out(self, i: int) -> Any:
+            return ca.Sparsity.dense(m, n)
+
+        def eval(self, arg: list) -> list:
+            return [ca.DM(cons.jacobian(np.asarray(arg[0])))]
+
+    class Rows(ca.Callback):
+        def __init__(self) -> None:
+            ca.Callback.__init__(self)
+            self.construct("design_targets", {})
+
+        def get_n_in(self) -> int:
+            return 1
+
+        def get_n_out(self) -> int:
+            return 1
+
+        def get_sparsity_in(self, i: int) -> Any:
+            return ca.Sparsity.dense(n, 1)
+
+        def get_sparsity_out(self, i: int) -> Any:
+            return ca.Sparsity.dense(m, 1)
+
+        def eval(self, arg: list) -> list:
+            return [ca.DM(cons.values(np.asarray(arg[0])))]
+
+        def has_jacobian(self) -> bool:
+            return True
+
+        def get_jacobian(self, name: str, inames: Any, onames: Any, opts: dict) -> Any:
+            self._jacobian = Jacobian(name, opts)  # (kept alive with the Function)
+            return self._jacobian
+
+    return Rows()
+
+
+#: IPOPT's options for the design problems (the user's merge over these)
+IPOPT_OPTIONS: dict[str, Any] = {
+    "ipopt.hessian_approximation": "limited-memory",
+    "ipopt.tol": 1e-12,
+    "ipopt.constr_viol_tol": 1e-11,
+    "ipopt.acceptable_iter": 0,
+    "ipopt.max_iter": 100,
+    "ipopt.print_level": 0,
+    "ipopt.sb": "yes",
+    "ipopt.bound_relax_factor": 0.0,
+    "print_time": False,
+}
+
+
+def _solve(cons: _Constraints, bounds: tuple[np.ndarray, np.ndarray], options: Mapping) -> tuple:
+    """min |x|² subject to the rows; if infeasible, the least-squares nearest point."""
+    import casadi as ca
+
+    rows = _function(cons)
+    n = len(cons.s)
+    x = ca.MX.sym("x", n)
+    g = rows(x)
+    lbg, ubg = cons.bounds()
+    opts = {**IPOPT_OPTIONS, **dict(options)}
+    solver = ca.nlpsol("design", "ipopt", {"x": x, "f": ca.sumsqr(x), "g": g}, opts)
+    sol = solver(x0=np.zeros(n), lbx=bounds[0], ubx=bounds[1], lbg=lbg, ubg=ubg)
+    stats = solver.stats()
+    status, iters = stats["return_status"], stats.get("iter_count", 0)
+    xs = np.asarray(sol["x"]).ravel()
+    if stats["success"]:
+        return xs, status, iters
+    # the nearest point: the least sum of violations (an exact penalty, which leaves the
+    # targets that can be met met), elastic slacks on both sides of every row
+    m = len(lbg)
+    slack = ca.MX.sym("slack", 2 * m)
+    below, above = slack[:m], slack[m:]
+    nearest = ca.nlpsol(
+        "design_nearest",
+        "ipopt",
+        {
+            "x": ca.vertcat(x, slack),
+            "f": ca.sum1(slack) + 1e-8 * ca.sumsqr(x),
+            "g": ca.vertcat(g + below, g - above),
+        },
+        opts,
+    )
+    start = xs if np.isfinite(cons.values(xs)).all() else np.zeros(n)
+    g0 = cons.values(start)
+    s0 = np.concatenate([np.maximum(lbg - g0, 0.0), np.maximum(g0 - ubg, 0.0)])
+    sol = nearest(
+        x0=np.concatenate([start, s0]),
+        lbx=np.concatenate([bounds[0], np.zeros(2 * m)]),
+        ubx=np.concatenate([bounds[1], np.full(2 * m, np.inf)]),
+        lbg=np.concatenate([lbg, np.full(m, -np.inf)]),
+        ubg=np.concatenate([np.full(m, np.inf), ubg]),
+    )
+    found = np.asarray(sol["x"]).ravel()[:n]
+    iters += nearest.stats().get("iter_count", 0)
+    g1 = cons.values(found)
+    if not np.isfinite(g1).all():  # (IPOPT's last iterate, where it failed)
+        return start, status, iters
+    # then the least change that comes as close: the violated rows relaxed to where they got
+    relaxed = solver(
+        x0=found, lbx=bounds[0], ubx=bounds[1], lbg=np.fmin(lbg, g1), ubg=np.fmax(ubg, g1)
+    )
+    iters += solver.stats().get("iter_count", 0)
+    again = np.asarray(relaxed["x"]).ravel()
+    if solver.stats()["success"] and np.isfinite(cons.values(again)).all():
+        found = again
+    return found, status, iters
+
+
+# ------------------------------------------------------------------ the whole
+def design(
+    deck: Any,
+    conditions: Sequence[Mapping[str, float]],
+    targets: Sequence[Target | str],
+    free: Sequence[FreeParameter | str],
+    *,
+    model: str | None = None,
+    category: str | None = None,
+    airplane_class: str | None = None,
+    solver_options: Mapping[str, Any] | None = None,
+) -> DesignResult:
+    """Find the least normalised change of the free deck numbers that meets every target.
+
+    Parameters
+    ----------
+    deck : Deck
+        The starting deck (:func:`symflight.load_deck`).
+    conditions : sequence of mapping
+        Flight conditions (SI, as :func:`symflight.trim` takes them); every target is
+        asked at each.
+    targets : sequence of Target or str
+        ``"short_period.zeta=0.5"``, ``"dutch_roll.zeta>=0.19"``, ``"level=1"`` …
+    free : sequence of FreeParameter or str
+        Deck paths (``model.param_names``); a str takes the deck's value, unbounded.
+    model : str, optional
+        The model plug-in (default: the deck's).
+    category, airplane_class : str, optional
+        MIL-F-8785C context of the Level targets (default: the deck's).
+    solver_options : mapping, optional
+        CasADi/IPOPT options merged over :data:`IPOPT_OPTIONS`.
+
+    Returns
+    -------
+    DesignResult
+
+    Raises
+    ------
+    UsageError
+        An unknown target name or free path, a start outside the bounds, no condition.
+    TrimError
+        No trim at the starting deck.
+    """
+    from .model import build_model
+
+    if not conditions:
+        raise UsageError("design", "expected at least one flight condition")
+    targets = [t if isinstance(t, Target) else parse_target(t) for t in targets]
+    if not targets:
+        raise UsageError("--target", "expected at least one target")
+    base = build_model(deck, model)
+    free = [_free(f, base) for f in free]
+    fq = deck.spec.flying_qualities
+    category, airplane_class = category or fq.category, airplane_class or fq.airplane_class
+    criteria = tuple(base.spec.criteria)
+    pipeline = _Pipeline(
+        deck, model, [dict(c) for c in conditions], free, category, airplane_class, criteria
+    )
+    p0 = np.array([f.value for f in free])
+    start = pipeline.at(p0)
+    rows = _rows(targets, start, criteria)
+    if not rows:
+        raise UsageError("--target", "no limit of the Levels asked for applies here")
+    lo = np.array([(f.low - f.value) / f.scale for f in free])
+    hi = np.array([(f.high - f.value) / f.scale for f in free])
+    solved, fixed = _movable(_Constraints(pipeline, rows))
+    p, status, iterations = p0, "no target depends on the free parameters", 0
+    if solved:
+        cons = _Constraints(pipeline, solved)
+        xs, status, iterations = _solve(cons, (lo, hi), solver_options or {})
+        p = cons.p(xs)
+    try:
+        after = pipeline.at(p)
+    except SymflightError as exc:
+        raise TrimError(f"design: no trim at the values found ({exc})") from None
+    return _result(pipeline, rows, start, after, p, status, iterations, fixed)
+
+
+def _movable(cons: _Constraints) -> tuple[list[_Row], list[_Row]]:
+    """The rows to solve for, and those violated that no free parameter moves."""
+    g, J = cons._both(np.zeros(len(cons.s)))
+    lo, hi = cons.bounds()
+    still = ~np.any(np.abs(J) > 1e-14 * np.maximum(1.0, np.abs(g))[:, None], axis=1)
+    violated = (g < lo) | (g > hi)
+    fixed = [r for r, k in zip(cons.rows, still & violated, strict=True) if k]
+    return [r for r in cons.rows if r not in fixed], fixed
+
+
+def _free(item: FreeParameter | str, model: Any) -> FreeParameter:
+    """A free parameter with its deck value; UsageError for a path that is not a number."""
+    if isinstance(item, FreeParameter):
+        path = item.path
+    else:
+        path = item
+    if path not in model.param_names:
+        from .yamlio import suggest
+
+        names = [n for n in model.param_names if ".data[" not in n]
+        raise UsageError(
+            f"--free {path}", f"not a deck number of this model; {suggest(path, names)}"
+        )
+    value = model.param(path)
+    if isinstance(item, str):
+        return FreeParameter(path, value)
+    return FreeParameter(path, value, item.low, item.high)
+
+
+def _row_met(row: _Row, point: _Point) -> tuple[float, bool, bool]:
+    """(value, met, active) of one row at one point (unscaled value)."""
+    if row.check is None:
+        try:
+            y = _value(point, row.target.name)[0]
+        except KeyError:  # the mode is gone here
+            return math.nan, False, False
+        tol = MET_TOL * row.scale
+        met = row.lower - tol <= y <= row.upper + tol
+        active = row.target.op == "=" or min(abs(y - row.lower), abs(y - row.upper)) <= tol
+        return y, bool(met), bool(active)
+    check = point.checks.get(row.check)
+    if check is None:
+        return math.nan, False, False
+    tol = 1e-9 * max(abs(check.limit_value), abs(check.value))
+    return check.margin, check.margin >= -tol, check.margin <= 1e-6 * row.scale
+
+
+def _result(pipeline, rows, start, after, p, status, iterations, fixed) -> DesignResult:
+    from .errors import format_condition
+
+    conds = [format_condition(c) for c in pipeline.conditions]
+    free = []
+    for f, v in zip(pipeline.free, p, strict=True):
+        near = 1e-6 * f.scale
+        at = "low" if v <= f.low + near else "high" if v >= f.high - near else None
+        free.append(
+            {
+                "path": f.path,
+                "before": f.value,
+                "after": float(v),
+                "change": float(v - f.value),
+                "relative_change": float((v - f.value) / f.scale),
+                "low": f.low,
+                "high": f.high,
+                "at_bound": at,
+            }
+        )
+    targets, unmet = [], []
+    for row in rows:
+        y0 = _row_met(row, start[row.condition])[0]
+        y, met, active = _row_met(row, after[row.condition])
+        entry = {
+            "target": row.target.text,
+            "limit": row.label if row.check else None,
+            "condition": conds[row.condition],
+            "before": y0,
+            "after": y,
+            "met": met,
+            "active": active,
+        }
+        targets.append(entry)
+        if not met:
+            what = f"margin to '{row.label}'" if row.check else row.target.name
+            why = " (no free parameter moves it)" if row in fixed else ""
+            unmet.append(
+                f"{row.target.text} at {conds[row.condition]}: {what} reaches {y:.6g} "
+                f"(from {y0:.6g}){why}"
+            )
+    summary = [
+        {"condition": c, "before": _summary(s), "after": _summary(a)}
+        for c, s, a in zip(conds, start, after, strict=True)
+    ]
+    return DesignResult(
+        met=not unmet,
+        status=status,
+        free=free,
+        targets=targets,
+        conditions=summary,
+        values={f.path: float(v) for f, v in zip(pipeline.free, p, strict=True)},
+        unmet=unmet,
+        iterations=iterations,
+    )
+
+
+def _summary(point: _Point) -> dict[str, Any]:
+    """The modes' ω_n, ζ and every criterion's Level at one point."""
+    return {
+        "modes": {m.name: {"wn": m.wn, "zeta": m.zeta} for m in point.modes},
+        "levels": dict(point.levels),
+    }

@@ -1,0 +1,227 @@
+"""Inverse design: the least normalised change of free deck numbers that meets targets."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import ROOT, deck_path
+
+import symflight as sf
+from symflight.design import FreeParameter, design, parse_target
+from symflight.sensitivity import sensitivities
+
+A310 = {"V": 250.0, "H": 4000.0}
+VANT = {"V": 33.0, "H": 30.0}
+
+
+def _zeta_sp(deck, path, value, model=None, cond=A310):
+    built = sf.build_model(deck.with_overrides({path: value}), model)
+    modes = {m.name: m for m in sf.modes(sf.linearize(sf.trim(built, cond)))}
+    return modes["short_period"].zeta
+
+
+def test_a310_short_period_damping_to_one_half():
+    """ζ_sp = 0.5 freeing C_mq: the root of ζ_sp(C_mq) = 0.5, found independently by the
+    secant method on the whole pipeline."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    result = design(deck, [A310], ["short_period.zeta=0.5"], ["aero.Cm.q"])
+    assert result.met and result.status == "Solve_Succeeded"
+    found = result.values["aero.Cm.q"]
+    a, b = -7.5, -12.0
+    fa, fb = _zeta_sp(deck, "aero.Cm.q", a) - 0.5, _zeta_sp(deck, "aero.Cm.q", b) - 0.5
+    for _ in range(30):
+        a, b, fa = b, b - fb * (b - a) / (fb - fa), fb
+        fb = _zeta_sp(deck, "aero.Cm.q", b) - 0.5
+        if abs(fb) < 1e-14:
+            break
+    assert found == pytest.approx(b, rel=1e-9)
+    assert _zeta_sp(deck, "aero.Cm.q", found) == pytest.approx(0.5, abs=1e-9)
+    (target,) = result.targets
+    assert target["met"] and target["active"] and target["before"] == pytest.approx(0.4475041133)
+    assert result.free[0]["relative_change"] == pytest.approx((found + 7.5) / 7.5, rel=1e-12)
+
+
+def test_two_free_parameters_take_the_least_normalised_change():
+    """With one equality and two free numbers, the optimum of Σ((p − p₀)/s)² has its change
+    along the normalised gradient: (p − p₀)/s² ∝ ∂ζ/∂p (the KKT condition)."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = ["aero.Cm.q", "aero.Cm.alphadot"]
+    result = design(deck, [A310], ["short_period.zeta=0.52"], free)
+    assert result.met
+    new = deck.with_overrides(result.values)
+    op = sf.trim(sf.build_model(new), A310)
+    grad = sensitivities(op, wrt=free).modes["short_period.zeta"]
+    p0 = np.array([-7.5, deck.values["aero.Cm.alphadot"]])
+    p = np.array([result.values[f] for f in free])
+    ratio = (p - p0) / p0**2 / grad
+    assert ratio[0] == pytest.approx(ratio[1], rel=1e-6)
+    assert _zeta_sp(deck.with_overrides(result.values), "mass.m", new.values["mass.m"]) == (
+        pytest.approx(0.52, abs=1e-9)
+    )
+
+
+def test_vant_dutch_roll_to_level_1_in_category_a():
+    deck = sf.load_deck(deck_path("vant.yaml"))
+    free = ["aero.Cn.r", "aero.Cn.beta"]
+    result = design(deck, [VANT], ["dutch_roll.level=1"], free, model="six_dof", category="A")
+    assert result.met
+    (summary,) = result.conditions
+    assert summary["before"]["levels"]["dutch_roll"] == 2
+    assert summary["after"]["levels"]["dutch_roll"] == 1
+    # the deciding limit ζ_d >= 0.19 is active, the others are not
+    active = [t["limit"] for t in result.targets if t["active"]]
+    assert active == ["Level 1 requires zeta_d >= 0.19 (3.3.1.1, Cat A)"]
+    assert summary["after"]["modes"]["dutch_roll"]["zeta"] == pytest.approx(0.19, abs=1e-6)
+    assert summary["after"]["modes"]["dutch_roll"]["zeta"] >= 0.19
+
+
+def test_a_target_no_free_parameter_moves_is_reported():
+    deck = sf.load_deck(deck_path("vant.yaml"))
+    free = ["aero.Cn.r", "aero.Cn.beta"]
+    result = design(deck, [VANT], ["level=1"], free, model="six_dof", category="A")
+    assert not result.met
+    assert result.unmet == [
+        "level=1 at V=33 m/s, H=30 m: margin to 'Level 1 requires CAP <= 3.6 g^-1 s^-2 "
+        "(3.2.2.1.1, Cat A)' reaches -1.26087 (from -1.26087) (no free parameter moves it)"
+    ]
+    # what can be met is met: the Dutch roll becomes Level 1
+    assert result.conditions[0]["after"]["levels"]["dutch_roll"] == 1
+
+
+def test_bounds_that_exclude_the_target_say_how_close_it_gets():
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.q", -7.5, -9.0, -8.0)]
+    result = design(deck, [A310], ["short_period.zeta=0.5"], free)
+    assert not result.met
+    assert result.values["aero.Cm.q"] == pytest.approx(-9.0, abs=1e-7)
+    assert result.free[0]["at_bound"] == "low"
+    reached = _zeta_sp(deck, "aero.Cm.q", -9.0)
+    assert result.targets[0]["after"] == pytest.approx(reached, rel=1e-6)
+    assert result.unmet[0].startswith("short_period.zeta=0.5 at V=250 m/s, H=4000 m: ")
+
+
+def test_several_conditions_at_once():
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    conds = [A310, {"V": 200.0, "H": 0.0}]
+    result = design(deck, conds, ["short_period.zeta>=0.5"], ["aero.Cm.q"])
+    assert result.met
+    after = [t["after"] for t in result.targets]
+    assert min(after) == pytest.approx(0.5, abs=1e-9) and max(after) > 0.5
+    for cond in conds:
+        assert _zeta_sp(deck, "aero.Cm.q", result.values["aero.Cm.q"], cond=cond) >= 0.5 - 1e-9
+
+
+@pytest.mark.parametrize(
+    ("text", "name", "op", "value"),
+    [
+        ("short_period.zeta=0.5", "short_period.zeta", "=", 0.5),
+        ("dutch_roll.zeta >= 0.19", "dutch_roll.zeta", ">=", 0.19),
+        ("CAP<=3.6", "CAP", "<=", 3.6),
+        ("level=1", "level", "=", 1.0),
+        ("dutch_roll.level<=2", "dutch_roll.level", "<=", 2.0),
+    ],
+)
+def test_targets_parse(text, name, op, value):
+    t = parse_target(text)
+    assert (t.name, t.op, t.value) == (name, op, value)
+
+
+BAD = [
+    (
+        ["--target", "short_period.zeta"],
+        None,
+        "--target short_period.zeta: expected NAME=VALUE, NAME>=VALUE or NAME<=VALUE",
+    ),
+    (
+        ["--target", "level=4"],
+        "aero.Cm.q",
+        "--target level=4: expected a Level 1, 2 or 3 as level=N or level<=N",
+    ),
+    (
+        ["--target", "level>=1"],
+        "aero.Cm.q",
+        "--target level>=1: expected a Level 1, 2 or 3 as level=N or level<=N",
+    ),
+    (
+        ["--target", "short_period.zeta=x"],
+        "aero.Cm.q",
+        "--target short_period.zeta=x: expected a number after =, found 'x'",
+    ),
+    (
+        ["--target", "short_period.zeta=inf"],
+        "aero.Cm.q",
+        "--target short_period.zeta=inf: expected a finite number, found 'inf'",
+    ),
+    ([], "aero.Cm.q", "--target: expected at least one, e.g. --target short_period.zeta=0.5"),
+    (
+        ["--target", "short_period.zeta=0.5"],
+        None,
+        "--free: expected the deck numbers to change, e.g. --free aero.Cm.q",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5"],
+        "aero.Cm.qq",
+        "--free aero.Cm.qq: not a deck number of this model; did you mean 'aero.Cm.q'?",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5"],
+        "aero.Cm.q:1",
+        "--free aero.Cm.q:1: expected PATH or PATH:LOW:HIGH",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5"],
+        "aero.Cm.q:-5:-9",
+        "--free aero.Cm.q:-5:-9: expected LOW <= HIGH, found -5 > -9",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5"],
+        "mass.m:-1:",
+        "--free mass.m:-1:: expected a positive mass, found '-1'",
+    ),
+    (
+        ["--target", "short_period.zeat=0.5"],
+        "aero.Cm.q",
+        "--target short_period.zeat=0.5: unknown name; did you mean 'short_period.zeta'?",
+    ),
+    (
+        ["--target", "dutch.level=1"],
+        "aero.Cm.q",
+        "--target dutch.level=1: no criterion judges "
+        "'dutch' here; expected one of: phugoid, phugoid_damping, short_period, "
+        "short_period_damping, short_period_frequency",
+    ),
+]
+
+
+@pytest.mark.parametrize(("args", "free", "message"), BAD)
+def test_bad_command_lines(args, free, message):
+    cmd = [sys.executable, "-m", "symflight", "design", "aircraft/a310.yaml", "-c", "V=250"]
+    cmd += ["-c", "H=4000", *args, *(["--free", free] if free else [])]
+    run = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert run.returncode == 2
+    assert run.stderr.strip() == f"symflight: error: {message}"
+
+
+def test_the_command_line_json_and_exit_status():
+    cmd = [sys.executable, "-m", "symflight", "design", "aircraft/a310.yaml"]
+    cmd += ["--at", "V=250,H=4000", "--at", "V=200,H=0", "--target", "short_period.zeta>=0.5"]
+    run = subprocess.run(
+        [*cmd, "--free", "aero.Cm.q", "--json"], capture_output=True, text=True, cwd=ROOT
+    )
+    assert run.returncode == 0, run.stderr
+    record = json.loads(run.stdout)["design"]
+    assert record["met"] and len(record["targets"]) == 2
+    assert [t["condition"] for t in record["targets"]] == [
+        "V=250 m/s, H=4000 m",
+        "V=200 m/s, H=0 m",
+    ]
+    run = subprocess.run(
+        [*cmd, "--free", "aero.Cm.q:-9:-8"], capture_output=True, text=True, cwd=ROOT
+    )
+    assert run.returncode == 1
+    assert "NO design within the bounds meets the targets" in run.stdout
+    assert "(at its low bound)" in run.stdout
