@@ -1386,18 +1386,20 @@ def verdict_derivatives(
     tangents: Mapping[str, ArrayLike],
     category: str | None = None,
     airplane_class: str | None = None,
+    evaluation: Evaluation | None = None,
 ) -> dict[str, np.ndarray]:
     """d(margin) of a point's deciding limit, and of its failed limit if it has one.
 
     The limits are those :func:`evaluate` chooses at the point (held fixed: a margin
-    is differentiable while the same limit decides).
+    is differentiable while the same limit decides); ``evaluation`` is that evaluation
+    if the caller has it already.
 
     Returns
     -------
     dict
         ``{"margin": (m,)}``, plus ``"failed_margin"`` for Level 2 and worse.
     """
-    ev = evaluate(criterion, dict(inputs), category, airplane_class)
+    ev = evaluation or evaluate(criterion, dict(inputs), category, airplane_class)
     if not ev.assessable[0]:
         raise ValueError(f"{criterion} cannot be assessed at this point")
     checks = {

@@ -391,11 +391,11 @@ def criteria_derivatives(
         if any(v is None or not math.isfinite(v) for v in inputs.values()):
             continue
         tangents = {k: derivs[s] for k, s in crit.inputs.items() if s in derivs}
-        try:
-            margins = verdict_derivatives(name, inputs, tangents, category, airplane_class)
-        except ValueError:  # not assessable here (an input out of its range)
+        ev = evaluate(name, inputs, category, airplane_class)
+        if not ev.assessable[0]:  # (an input out of its range)
             continue
-        verdict = evaluate(name, inputs, category, airplane_class).verdict(0)
+        margins = verdict_derivatives(name, inputs, tangents, category, airplane_class, ev)
+        verdict = ev.verdict(0)
         for key, d in margins.items():
             d_out[f"{name}.{key}"] = d
             v_out[f"{name}.{key}"] = getattr(verdict, key)
@@ -430,7 +430,6 @@ def sensitivities(
     """
     from .flying_qualities import point_values
     from .linear import linearize
-    from .modal import batch_modes
     from .modes import modes
 
     model = op.model
@@ -442,7 +441,8 @@ def sensitivities(
     c = np.array([[op.condition[k] for k in problem.condition_names]], dtype=float)
     states = tuple(lin.state_names)
     families = model.spec.families_for(states)
-    m = batch_modes(np.asarray(lin.A)[None], states, families)
+    mode_list = modes(lin)
+    m = _roots(mode_list, families)
     try:
         d = batch_derivatives(
             model, problem, states, families, m, z[None], c, model.param_values[None], wrt
@@ -455,7 +455,6 @@ def sensitivities(
         from .errors import UsageError
 
         raise UsageError("sensitivity", "the trim's Jacobian is singular here")
-    mode_list = modes(lin)
     present = {mo.name: mo for mo in mode_list}
     out_modes: dict[str, np.ndarray] = {}
     figures: dict[str, float] = {}
@@ -499,6 +498,20 @@ def sensitivities(
     )
 
 
+def _roots(mode_list: Sequence[Any], families: Sequence[Any]) -> dict[str, np.ndarray]:
+    """``<family>.e1``, ``.e2``, ``.count`` of one point's labelled modes, as
+    :func:`symflight.modal.batch_modes` gives them (N = 1; the same labeller)."""
+    present = {mo.name: mo for mo in mode_list}
+    out: dict[str, np.ndarray] = {}
+    for fam in families:
+        roots = present[fam.name].eigenvalues if fam.name in present else ()
+        e1 = complex(roots[0]) if roots else complex(np.nan)
+        out[f"{fam.name}.e1"] = np.array([e1])
+        out[f"{fam.name}.e2"] = np.array([complex(roots[-1]) if len(roots) > 1 else np.nan])
+        out[f"{fam.name}.count"] = np.array([len(roots)])
+    return out
+
+
 def _unknown_values(op: Any, names: Sequence[str]) -> np.ndarray:
     values = {**op.outputs, **op.states, **op.controls}
     return np.array([values[n] for n in names], dtype=float)
@@ -511,8 +524,15 @@ def _units(model: Any, names: Sequence[str], unknowns: Sequence[str], wrt: Seque
     out.update({"CAP": "1/(g s^2)", "tau_R": "s"})
     out.update({f"trim.{k}": model.spec.signal(k).unit for k in unknowns})
     for path in wrt:
-        try:
-            out[path] = deck_unit(path)
-        except (KeyError, ValueError):  # a table's data entry: the data's own unit
-            out[path] = "-"
+        unit = _PATH_UNITS.get(path)
+        if unit is None:
+            try:
+                unit = deck_unit(path)
+            except (KeyError, ValueError):  # a table's data entry: the data's own unit
+                unit = "-"
+            _PATH_UNITS[path] = unit
+        out[path] = unit
     return out
+
+
+_PATH_UNITS: dict[str, str] = {}  # deck path -> SI unit (the schema's, fixed)

@@ -71,11 +71,11 @@ def run(args: argparse.Namespace) -> int:
         print_json(record)
         return 0
     print(f"{op.model.deck.name}: exact sensitivities, ranked by |elasticity| (p/y)·dy/dp")
-    print(f"  {'of':<28}{'wrt':<26}{'dy/dp':>14}{'elasticity':>12}")
+    print(f"  {'of':<30}{'wrt':<26}{'elasticity':>12}{'dy/dp':>14}  unit")
     for r in rows[: args.top]:
         e = r["elasticity"]
         shown = f"{e:>12.4g}" if math.isfinite(e) else f"{'-':>12}"
-        print(f"  {r['of']:<28}{r['wrt']:<26}{r['value']:>14.5g}{shown}")
+        print(f"  {r['of']:<30}{r['wrt']:<26}{shown}{r['value']:>14.5g}  {r['unit']}")
     if sens.repeated:
         print(f"  (repeated roots, no derivative of their own: {', '.join(sens.repeated)})")
     return 0
