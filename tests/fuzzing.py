@@ -324,7 +324,16 @@ _ENVELOPE = {
 }
 _SANE_SET = ["aero.Cm.alphadot=0", "mass.m=1.1e5", "limits.alpha.max=15deg", "aero.CD.k2=0.07"]
 _COMMANDS = ["trim", "trim", "linearize", "linearize", "check", "report", "simulate"]
-_COMMANDS += ["sensitivity"]
+_COMMANDS += ["sensitivity", "design"]
+_DESIGNS = [
+    ["--target", "short_period.zeta=0.5", "--free", "aero.Cm.q"],
+    ["--target", "level=1", "--free", "aero.Cm.q:-30:0,mass.xcg", "--max-time", "4"],
+    ["--target", "short_period.zeta=9", "--free", "aero.Cm.q:-9:-7", "--max-time", "3"],
+    ["--target", "dutch_roll.zeta>=0.3", "--free", "aero.Cn.r", "--max-time", "4"],
+    ["--target", "nope=1", "--free", "aero.Cm.q"],
+    ["--target", "CAP<=1e9", "--free", "aero.Cm.q::", "--at", "V=1e4"],
+    ["--target", "short_period.zeta=0.5", "--free", "mass.m:1:2,aero.Cm.q", "--max-time", "0"],
+]
 
 
 @st.composite
@@ -353,6 +362,7 @@ def clean_deck_case(draw: st.DrawFn) -> Case:
             ["--wrt", ""],
             ["--top", "-3"],
         ],
+        "design": _DESIGNS,
     }.get(command, [[]])
     return Case(command, argv + draw(st.sampled_from(extra)))
 
@@ -397,6 +407,7 @@ def six_dof_case(draw: st.DrawFn) -> Case:
             ["--out", "{dir}/s", "--duration", "5", "--pulse", "rudder=1deg,9s"],
             ["--out", "{dir}/s", "--duration", "20", "--perturb", "beta=1deg"],
         ],
+        "design": _DESIGNS,
     }.get(command, [[]])
     return Case(command, argv + draw(st.sampled_from(extra)))
 

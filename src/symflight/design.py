@@ -422,9 +422,18 @@ IPOPT_OPTIONS: dict[str, Any] = {
 }
 
 
-def _solve(cons: _Constraints, bounds: tuple[np.ndarray, np.ndarray], options: Mapping) -> tuple:
-    """min |x|² subject to the rows; if infeasible, the least-squares nearest point."""
+def _solve(
+    cons: _Constraints, bounds: tuple[np.ndarray, np.ndarray], options: Mapping, seconds: float
+) -> tuple:
+    """min |x|² subject to the rows; if infeasible, the nearest point (within ``seconds``)."""
+    import time
+
     import casadi as ca
+
+    end = time.monotonic() + seconds
+
+    def budget(share: float) -> dict[str, float]:
+        return {"ipopt.max_wall_time": max(share * (end - time.monotonic()), 0.05)}
 
     rows = _function(cons)
     n = len(cons.s)
@@ -432,7 +441,9 @@ def _solve(cons: _Constraints, bounds: tuple[np.ndarray, np.ndarray], options: M
     g = rows(x)
     lbg, ubg = cons.bounds()
     opts = {**IPOPT_OPTIONS, **dict(options)}
-    solver = ca.nlpsol("design", "ipopt", {"x": x, "f": ca.sumsqr(x), "g": g}, opts)
+    solver = ca.nlpsol(
+        "design", "ipopt", {"x": x, "f": ca.sumsqr(x), "g": g}, {**opts, **budget(0.5)}
+    )
     sol = solver(x0=np.zeros(n), lbx=bounds[0], ubx=bounds[1], lbg=lbg, ubg=ubg)
     stats = solver.stats()
     status, iters = stats["return_status"], stats.get("iter_count", 0)
@@ -452,7 +463,7 @@ def _solve(cons: _Constraints, bounds: tuple[np.ndarray, np.ndarray], options: M
             "f": ca.sum1(slack) + 1e-8 * ca.sumsqr(x),
             "g": ca.vertcat(g + below, g - above),
         },
-        opts,
+        {**opts, **budget(0.6)},
     )
     start = xs if np.isfinite(cons.values(xs)).all() else np.zeros(n)
     g0 = cons.values(start)
@@ -470,6 +481,9 @@ def _solve(cons: _Constraints, bounds: tuple[np.ndarray, np.ndarray], options: M
     if not np.isfinite(g1).all():  # (IPOPT's last iterate, where it failed)
         return start, status, iters
     # then the least change that comes as close: the violated rows relaxed to where they got
+    solver = ca.nlpsol(
+        "design", "ipopt", {"x": x, "f": ca.sumsqr(x), "g": g}, {**opts, **budget(1.0)}
+    )
     relaxed = solver(
         x0=found, lbx=bounds[0], ubx=bounds[1], lbg=np.fmin(lbg, g1), ubg=np.fmax(ubg, g1)
     )
@@ -491,6 +505,7 @@ def design(
     category: str | None = None,
     airplane_class: str | None = None,
     solver_options: Mapping[str, Any] | None = None,
+    time_limit: float = 12.0,
 ) -> DesignResult:
     """Find the least normalised change of the free deck numbers that meets every target.
 
@@ -511,6 +526,9 @@ def design(
         MIL-F-8785C context of the Level targets (default: the deck's).
     solver_options : mapping, optional
         CasADi/IPOPT options merged over :data:`IPOPT_OPTIONS`.
+    time_limit : float
+        Seconds the solves may take in all (IPOPT's wall-time limit: half for the design
+        problem, the rest for the nearest point if it has no solution).
 
     Returns
     -------
@@ -549,7 +567,7 @@ def design(
     p, status, iterations = p0, "no target depends on the free parameters", 0
     if solved:
         cons = _Constraints(pipeline, solved)
-        xs, status, iterations = _solve(cons, (lo, hi), solver_options or {})
+        xs, status, iterations = _solve(cons, (lo, hi), solver_options or {}, time_limit)
         p = cons.p(xs)
     try:
         after = pipeline.at(p)

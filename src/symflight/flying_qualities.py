@@ -1303,13 +1303,15 @@ def _complex_quantities(
 ) -> dict[str, np.ndarray]:
     """The criterion's quantities at inputs + i·h·tangent, ``(m,)`` complex each."""
     m = max((np.size(t) for t in tangents.values()), default=1)
+    # (no directions at all: one of zeros, for the values)
     x = {
-        k: float(inputs[k]) + 1j * _STEP * np.broadcast_to(tangents.get(k, 0.0), (m,))
+        k: float(inputs[k])
+        + 1j * _STEP * np.broadcast_to(tangents.get(k, 0.0) if m else 0.0, (max(m, 1),))
         for k in crit.inputs
     }
     with np.errstate(all="ignore"):
         raw = crit.compute(x)
-    return {q: np.broadcast_to(np.asarray(v, complex), (m,)) for q, v in raw.items()}
+    return {q: np.broadcast_to(np.asarray(v, complex), (max(m, 1),)) for q, v in raw.items()}
 
 
 def level_checks(
@@ -1346,6 +1348,7 @@ def level_checks(
     category, airplane_class = _context(crit, category, airplane_class)
     table = _table(crit.name, category, airplane_class)
     q = _complex_quantities(crit, inputs, tangents)
+    m = max((np.size(t) for t in tangents.values()), default=1)
     out = []
     with np.errstate(all="ignore"):
         for k, (name, bound, upper, offset, ceiling) in enumerate(table.checks):
@@ -1365,8 +1368,8 @@ def level_checks(
                     float(value[0].real),
                     float(limit[0].real),
                     float(margin[0].real),
-                    value.imag / _STEP,
-                    margin.imag / _STEP,
+                    value.imag[:m] / _STEP,
+                    margin.imag[:m] / _STEP,
                 )
             )
     return out
@@ -1377,7 +1380,8 @@ def quantity_derivatives(
 ) -> dict[str, np.ndarray]:
     """``{quantity: d(quantity)}`` of a criterion (CAP, τ_R, T2 …) along the tangents."""
     q = _complex_quantities(_criterion(criterion), inputs, tangents)
-    return {name: v.imag / _STEP for name, v in q.items()}
+    m = max((np.size(t) for t in tangents.values()), default=1)
+    return {name: v.imag[:m] / _STEP for name, v in q.items()}
 
 
 def verdict_derivatives(

@@ -46,6 +46,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "the deck's units, either may be empty), e.g. aero.Cm.q,aero.Cn.r:0:",
     )
     parser.add_argument("--write", metavar="NEW.yaml", help="write the designed deck here")
+    parser.add_argument(
+        "--max-time",
+        type=float,
+        default=12.0,
+        metavar="SECONDS",
+        help="wall time the solves may take in all (default 12)",
+    )
     parser.add_argument("--class", dest="airplane_class", metavar="CLASS", help="airplane class")
     parser.add_argument("--category", metavar="CAT", help="flight-phase category: A, B, C")
     add_output_arguments(parser)
@@ -105,6 +112,8 @@ def run(args: argparse.Namespace) -> int:
     from ..design import design, parse_target
     from ..report.data import normalise_category, normalise_class
 
+    if not (math.isfinite(args.max_time) and args.max_time > 0):
+        raise UsageError(f"--max-time {args.max_time:g}", "expected a positive number of seconds")
     targets = [parse_target(t) for t in args.target]
     if not targets:
         raise UsageError("--target", "expected at least one, e.g. --target short_period.zeta=0.5")
@@ -119,6 +128,7 @@ def run(args: argparse.Namespace) -> int:
         model=args.model,
         category=normalise_category(args.category),
         airplane_class=normalise_class(args.airplane_class),
+        time_limit=args.max_time,
     )
     written = _write(args, result) if result.met else None
     if args.json:

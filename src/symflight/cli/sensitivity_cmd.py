@@ -42,6 +42,8 @@ def _names(text: str | None, available: list[str], option: str) -> list[str] | N
     if text is None or text == "all":
         return None
     names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise UsageError(option, "expected one name or more, comma-separated (or all)")
     for name in names:
         if name not in available:
             raise UsageError(f"{option} {name}", f"unknown name; {suggest(name, available)}")
