@@ -38,12 +38,14 @@ from .schema import (
 )
 from .tables import Table, TableData, table_data
 from .units import STANDARD_GRAVITY, QuantityError, parse_quantity
-from .yamlio import line_of, load_yaml, suggest
+from .yamlio import line_of, load_yaml, parse_yaml, suggest
 
 __all__ = [
     "Deck",
     "DeckSpec",
     "load_deck",
+    "load_deck_text",
+    "check_path",
     "deck_warnings",
     "leaf_valid",
     "Positive",
@@ -585,6 +587,15 @@ class Deck:
             if isinstance(v, float | int) and not isinstance(v, bool)
         }
 
+    @functools.cached_property
+    def parameters(self) -> dict[str, float]:
+        """:attr:`numbers`, then every table entry (``aero.Cm.tables.base.data[k]``, CasADi's
+        order): the values a model's ``param_names`` name, in that order."""
+        tables = {
+            p: v for t, data in self.tables for p, v in zip(t.value_paths(), data, strict=True)
+        }
+        return {**self.numbers, **tables}
+
     @property
     def options(self) -> tuple[tuple[str, str], ...]:
         """The structural choices settled at load, as ``(key, value)`` pairs.
@@ -650,7 +661,7 @@ class Deck:
         tables = {t.path for t, _ in self.tables}
         for path, value in overrides.items():
             if not (path.endswith(".scale") and path.removesuffix(".scale") in tables):
-                _check_path(path, source)  # (a table's scale is a value too)
+                check_path(path, source)  # (a table's scale is a value too)
             node = tree
             parts = path.split(".")
             for part in parts[:-1]:
@@ -675,8 +686,15 @@ class Deck:
         }
 
 
-def _check_path(path: str, source: str) -> None:
-    """Refuse an override path that is not a deck value, suggesting the closest key."""
+def check_path(path: str, source: str) -> None:
+    """Refuse a path that is not one of :data:`DECK_PATHS`, suggesting the closest key.
+
+    Raises
+    ------
+    DeckError
+        ``--set aero.Cm.alfa: unknown key; did you mean 'alpha'?``, ``... expected a path
+        to a value, found a section`` and the like (``source`` names where it came from).
+    """
     if path in DECK_PATHS:
         return
     parts = path.split(".")
@@ -727,11 +745,31 @@ def load_deck(
     120000.0
     """
     source = os.fspath(path)
-    tree = load_yaml(source)
-    spec = _validate(tree, source)
-    deck = Deck(source, spec, {}, tree)
+    deck = _from_tree(load_yaml(source), source)
     overrides = dict(overrides or {})
     return deck.with_overrides(overrides) if overrides else deck
+
+
+def load_deck_text(text: str, source: str = "<deck>") -> Deck:
+    """Load and validate a deck from its YAML text (as :func:`load_deck` a file).
+
+    Parameters
+    ----------
+    text : str
+        The YAML document.
+    source : str
+        The name messages give it (and :attr:`Deck.source`).
+
+    Raises
+    ------
+    DeckError
+        As :func:`load_deck`.
+    """
+    return _from_tree(parse_yaml(text, source), source)
+
+
+def _from_tree(tree: Any, source: str) -> Deck:
+    return Deck(source, _validate(tree, source), {}, tree)
 
 
 def deck_warnings(deck: Deck) -> list[str]:

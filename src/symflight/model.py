@@ -477,8 +477,7 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
         if path not in numbers and not (parts[0] == "aero" and parts[1] in tabled):
             raise DeckError(deck.source, path, f"missing required key (the {name} model needs it)")
     options = deck.options
-    tables = {p: v for t, data in deck.tables for p, v in zip(t.value_paths(), data, strict=True)}
-    numbers = {**numbers, **tables}  # (a table's data: parameters too, after the numbers)
+    numbers = deck.parameters  # (a table's data: parameters too, after the numbers)
     param_names = tuple(numbers)
     compiled = _compile(spec.name, options, param_names)
     return Model(

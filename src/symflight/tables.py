@@ -35,7 +35,14 @@ from typing import Any
 from .schema import Choice, FieldError, Quantity, Strict, model_validator
 from .units import QuantityError, parse_quantity
 
-__all__ = ["Table", "TableData", "TABLE_VARIABLES", "table_data", "on_breakpoints"]
+__all__ = [
+    "Table",
+    "TableData",
+    "TABLE_VARIABLES",
+    "table_data",
+    "entry_index",
+    "on_breakpoints",
+]
 
 #: what a table may be a function of, and the kind of unit its breakpoints take
 TABLE_VARIABLES: dict[str, str] = {
@@ -190,13 +197,10 @@ def table_data(
     shape = [len(g) for g in grid]
     # row-major (first index slowest) to column-major (first index fastest)
     strides = [math.prod(shape[i + 1 :]) for i in range(len(shape))]
-    order = []
-    for k in range(len(flat)):
-        idx, rest = [], k
-        for n in shape:
-            idx.append(rest % n)
-            rest //= n
-        order.append(sum(i * s for i, s in zip(idx, strides, strict=True)))
+    order = [
+        sum(i * s for i, s in zip(entry_index(k, shape), strides, strict=True))
+        for k in range(len(flat))
+    ]
     values = tuple(flat[j] for j in order)
     data = TableData(
         coefficient,
@@ -209,6 +213,22 @@ def table_data(
         prefix,
     )
     return data, values
+
+
+def entry_index(k: int, shape: Any) -> tuple[int, ...]:
+    """Where the k-th value in CasADi's order (first variable fastest) stands in the file's
+    nested ``data`` lists: ``data[i][j]...`` (first variable outermost).
+
+    Examples
+    --------
+    >>> entry_index(4, (3, 2))
+    (1, 1)
+    """
+    idx, rest = [], k
+    for n in shape:
+        idx.append(rest % n)
+        rest //= n
+    return tuple(idx)
 
 
 def on_breakpoints(tables: Any, values: dict[str, float]) -> list[str]:

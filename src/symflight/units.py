@@ -22,6 +22,7 @@ __all__ = [
     "STANDARD_GRAVITY",
     "QuantityError",
     "parse_quantity",
+    "split_quantity",
     "format_unit",
 ]
 
@@ -158,6 +159,7 @@ _MAX_TEXT = 200
 
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _QUANTITY = re.compile(rf"^\s*(?P<num>{_NUMBER})\s*(?P<unit>.*?)\s*$")
+_PARTS = re.compile(rf"^\s*(?P<num>{_NUMBER})(?P<sep>\s*)(?P<unit>.*?)\s*$")
 
 
 class QuantityError(ValueError):
@@ -239,6 +241,25 @@ def parse_quantity(value: object, dimension: str = "dimensionless") -> float:
     if unit in ("lb", "lbm") and dimension == "force":
         what += "; a pound-force is 'lbf'"
     raise QuantityError(f"expected {_describe(dimension)}, found {_show(value)} ({what})")
+
+
+def split_quantity(text: str) -> tuple[str, str, str] | None:
+    """``"-25 1/rad"`` -> ``("-25", " ", "1/rad")``: number, separator and unit as written.
+
+    The unit is ``""`` for a bare number; None if ``text`` is not a number with an
+    optional unit of :data:`UNITS` (``"airspeed"``, ``"nan"``).
+
+    Examples
+    --------
+    >>> split_quantity("-2deg")
+    ('-2', '', 'deg')
+    >>> split_quantity("0.25")
+    ('0.25', '', '')
+    """
+    match = _PARTS.match(text) if len(text) <= _MAX_TEXT else None
+    if match is None or (match.group("unit") and match.group("unit") not in UNITS):
+        return None
+    return match.group("num"), match.group("sep"), match.group("unit")
 
 
 def format_unit(dimension: str) -> str:

@@ -23,6 +23,8 @@ from .errors import DeckError, one_line, shown
 
 __all__ = [
     "load_yaml",
+    "parse_yaml",
+    "read_text",
     "line_of",
     "suggest",
     "join_path",
@@ -125,8 +127,15 @@ for _loader in {_LineLoader, _FastLineLoader}:
     _loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 
 
-def _read(source: str, error: type[DeckError]) -> str:
-    """The text of ``source``: at most :data:`MAX_FILE_BYTES`, UTF-8, printable."""
+def read_text(source: str, error: type[DeckError] = DeckError) -> str:
+    """The text of the file ``source``: at most :data:`MAX_FILE_BYTES`, UTF-8, printable.
+
+    Raises
+    ------
+    DeckError
+        (or ``error``) File missing, unreadable, too large, not UTF-8 or with control
+        characters.
+    """
     limit = f"{MAX_FILE_BYTES // 1024} kB"
     try:
         with open(source, "rb") as stream:
@@ -224,7 +233,21 @@ def load_yaml(path: str | os.PathLike[str], error: type[DeckError] = DeckError) 
         mapping.
     """
     source = os.fspath(path)
-    text = _read(source, error)
+    return parse_yaml(read_text(source, error), source, error)
+
+
+def parse_yaml(text: str, source: str, error: type[DeckError] = DeckError) -> _Located:
+    """The checks and the result of :func:`load_yaml` for a text already read.
+
+    Parameters
+    ----------
+    text : str
+        The YAML document (as :func:`read_text` returns it).
+    source : str
+        The name messages give it (a file path, ``<deck>``).
+    error : type
+        The :class:`DeckError` subclass to raise.
+    """
     try:
         data, duplicates = _parse(text, source, error, _FastLineLoader)
     except yaml.YAMLError as exc:
