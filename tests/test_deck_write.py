@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from symflight import build_model, load_deck
 from symflight.deck import load_deck_text
@@ -379,3 +381,46 @@ def test_write_deck_atomic_and_in_place(tmp_path):
     with pytest.raises(DeckError, match="expected a positive mass"):
         write_deck(deck, {"mass.m": -1.0}, out)
     assert load_deck(out).values["mass.m"] == 120_000.0  # (left as it was)
+
+
+# ----------------------------------------------------------------- property
+
+_LOADED = {name: load_deck(path) for name, path in DECKS.items()}
+_TEXTS = {name: path.read_text(encoding="utf-8") for name, path in DECKS.items()}
+
+
+def _writable(deck) -> list[str]:
+    """The parameters a design may change (not the integer powers and rate factor)."""
+    return [p for p in deck.parameters if ".times." not in p and p != "aero.rates.factor"]
+
+
+@st.composite
+def _changes(draw):
+    name = draw(st.sampled_from(list(DECKS)))
+    deck = _LOADED[name]
+    paths = draw(st.lists(st.sampled_from(_writable(deck)), min_size=1, max_size=6, unique=True))
+    factors = st.floats(-1e-3, 1e-3, allow_nan=False)
+    changes = {}
+    for path in paths:
+        current = deck.parameters[path]
+        step = draw(factors)
+        changes[path] = current * (1 + step) if current else step
+    return name, changes
+
+
+@settings(max_examples=40, deadline=None)
+@given(_changes())
+def test_random_changes_round_trip(case):
+    """Random parameters of a shipped deck, set to random nearby floats, read back."""
+    name, changes = case
+    out = edit_deck_text(_TEXTS[name], changes, name)
+    new = load_deck_text(out, name)
+    _assert_values(new.parameters, {**_LOADED[name].parameters, **changes})
+    removed, _ = _diff(_TEXTS[name], out)
+    assert (
+        removed
+        <= {
+            line for line in (_expected(_TEXTS[name], p, _LOADED[name])[0] for p in changes) if line
+        }
+        | set()
+    )
