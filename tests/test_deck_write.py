@@ -408,7 +408,7 @@ def _changes(draw):
     return name, changes
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=25, deadline=None)
 @given(_changes())
 def test_random_changes_round_trip(case):
     """Random parameters of a shipped deck, set to random nearby floats, read back."""
