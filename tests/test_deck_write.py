@@ -404,7 +404,7 @@ def _changes(draw):
     for path in paths:
         current = deck.parameters[path]
         step = draw(factors)
-        changes[path] = current * (1 + step) if current else step
+        changes[path] = current * (1 + step) if current else abs(step)  # (a min of 0: up)
     return name, changes
 
 

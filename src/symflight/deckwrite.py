@@ -231,6 +231,8 @@ def _locate(
         if isinstance(part, int):
             node = node.value[part]
             continue
+        if not isinstance(node, yaml.MappingNode):
+            raise _refused(path, source, f"a value where {part!r} should be a key")
         if any(key.tag == _MERGE for key, _ in node.value):
             raise _refused(path, source, "a YAML merge key (<<)")
         found = [v for k, v in node.value if isinstance(k, yaml.ScalarNode) and k.value == part]
