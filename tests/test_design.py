@@ -225,3 +225,67 @@ def test_the_command_line_json_and_exit_status():
     assert run.returncode == 1
     assert "NO design within the bounds meets the targets" in run.stdout
     assert "(at its low bound)" in run.stdout
+
+
+def _report(tmp_path, deck, *args):
+    out = tmp_path / "report"
+    cmd = [sys.executable, "-m", "symflight", "report", str(deck), *args, "--out", str(out)]
+    run = subprocess.run([*cmd, "--format", "json"], capture_output=True, text=True, cwd=ROOT)
+    assert run.returncode == 0, run.stderr
+    return json.loads((out / "report.json").read_text())
+
+
+def _design(tmp_path, deck, *args):
+    new = tmp_path / "new.yaml"
+    cmd = [sys.executable, "-m", "symflight", "design", deck, *args, "--write", str(new)]
+    run = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    return new, run.stdout
+
+
+def test_the_written_a310_deck_meets_the_target_in_the_report(tmp_path):
+    cond = ["-c", "V=250", "-c", "H=4000"]
+    new, shown = _design(
+        tmp_path,
+        "aircraft/a310.yaml",
+        *cond,
+        "--target",
+        "short_period.zeta=0.5",
+        "--free",
+        "aero.Cm.q",
+    )
+    assert f"wrote {new} (only aero.Cm.q changed)" in shown
+    old_lines = (ROOT / "aircraft/a310.yaml").read_text().splitlines()
+    new_lines = new.read_text().splitlines()
+    changed = [(a, b) for a, b in zip(old_lines, new_lines, strict=True) if a != b]
+    assert len(changed) == 1 and "q: -10.3725615392" in changed[0][1]  # comments kept
+    modes = {m["name"]: m for m in _report(tmp_path, new, *cond)["modes"]}
+    assert modes["short_period"]["zeta"] == pytest.approx(0.5, abs=1e-6)
+
+
+def test_the_written_vant_deck_has_a_level_1_dutch_roll_in_category_a(tmp_path):
+    args = ["--model", "six_dof", "--category", "A", "-c", "V=33", "-c", "H=30"]
+    new, _ = _design(
+        tmp_path,
+        "aircraft/vant.yaml",
+        *args,
+        "--target",
+        "dutch_roll.level=1",
+        "--free",
+        "aero.Cn.r,aero.Cn.beta",
+    )
+    report = _report(tmp_path, new, *args)
+    verdicts = {v["criterion"]: v for v in report["flying_qualities"]["verdicts"]}
+    assert verdicts["dutch_roll"]["level"] == 1
+    assert verdicts["dutch_roll"]["margin"] >= -1e-6
+    zeta = {m["name"]: m for m in report["modes"]}["dutch_roll"]["zeta"]
+    assert zeta == pytest.approx(0.19, abs=1e-6)
+
+
+def test_nothing_is_written_when_the_targets_are_not_met(tmp_path):
+    new = tmp_path / "new.yaml"
+    cmd = [sys.executable, "-m", "symflight", "design", "aircraft/a310.yaml", "-c", "V=250"]
+    cmd += ["-c", "H=4000", "--target", "short_period.zeta=0.5", "--free", "aero.Cm.q:-9:-8"]
+    run = subprocess.run([*cmd, "--write", str(new)], capture_output=True, text=True, cwd=ROOT)
+    assert run.returncode == 1 and not new.exists()
+    assert f"{new} not written: the targets are not met" in run.stdout

@@ -422,74 +422,83 @@ IPOPT_OPTIONS: dict[str, Any] = {
 }
 
 
+class _Problems:
+    """The design problem's NLPs over the same rows, each with a share of one time budget."""
+
+    def __init__(self, cons: _Constraints, options: Mapping, seconds: float) -> None:
+        import time
+
+        import casadi as ca
+
+        self.cons, self.end = cons, time.monotonic() + seconds
+        self.opts = {**IPOPT_OPTIONS, **dict(options)}
+        self.x = ca.MX.sym("x", len(cons.s))
+        self.rows = _function(cons)  # (the Callbacks must outlive the solvers)
+        self.g = self.rows(self.x)
+        self.lbg, self.ubg = cons.bounds()
+
+    def _budget(self, share: float) -> dict[str, Any]:
+        import time
+
+        return {
+            **self.opts,
+            "ipopt.max_wall_time": max(share * (self.end - time.monotonic()), 0.05),
+        }
+
+    def least_change(self, x0, bounds, lbg, ubg, share: float) -> tuple[np.ndarray, dict]:
+        """min |x|² subject to lbg <= rows <= ubg: (x, IPOPT's stats)."""
+        import casadi as ca
+
+        nlp = {"x": self.x, "f": ca.sumsqr(self.x), "g": self.g}
+        solver = ca.nlpsol("design", "ipopt", nlp, self._budget(share))
+        sol = solver(x0=x0, lbx=bounds[0], ubx=bounds[1], lbg=lbg, ubg=ubg)
+        return np.asarray(sol["x"]).ravel(), solver.stats()
+
+    def nearest(self, x0, bounds, share: float) -> tuple[np.ndarray, dict]:
+        """The least sum of violations (an exact penalty: what can be met stays met), with
+        elastic slacks on both sides of every row."""
+        import casadi as ca
+
+        m, lbg, ubg = len(self.lbg), self.lbg, self.ubg
+        slack = ca.MX.sym("slack", 2 * m)
+        nlp = {
+            "x": ca.vertcat(self.x, slack),
+            "f": ca.sum1(slack) + 1e-8 * ca.sumsqr(self.x),
+            "g": ca.vertcat(self.g + slack[:m], self.g - slack[m:]),
+        }
+        solver = ca.nlpsol("design_nearest", "ipopt", nlp, self._budget(share))
+        g0 = self.cons.values(x0)
+        sol = solver(
+            x0=np.concatenate([x0, np.maximum(lbg - g0, 0.0), np.maximum(g0 - ubg, 0.0)]),
+            lbx=np.concatenate([bounds[0], np.zeros(2 * m)]),
+            ubx=np.concatenate([bounds[1], np.full(2 * m, np.inf)]),
+            lbg=np.concatenate([lbg, np.full(m, -np.inf)]),
+            ubg=np.concatenate([np.full(m, np.inf), ubg]),
+        )
+        return np.asarray(sol["x"]).ravel()[: len(x0)], solver.stats()
+
+
 def _solve(
     cons: _Constraints, bounds: tuple[np.ndarray, np.ndarray], options: Mapping, seconds: float
-) -> tuple:
+) -> tuple[np.ndarray, str, int]:
     """min |x|² subject to the rows; if infeasible, the nearest point (within ``seconds``)."""
-    import time
-
-    import casadi as ca
-
-    end = time.monotonic() + seconds
-
-    def budget(share: float) -> dict[str, float]:
-        return {"ipopt.max_wall_time": max(share * (end - time.monotonic()), 0.05)}
-
-    rows = _function(cons)
+    nlp = _Problems(cons, options, seconds)
     n = len(cons.s)
-    x = ca.MX.sym("x", n)
-    g = rows(x)
-    lbg, ubg = cons.bounds()
-    opts = {**IPOPT_OPTIONS, **dict(options)}
-    solver = ca.nlpsol(
-        "design", "ipopt", {"x": x, "f": ca.sumsqr(x), "g": g}, {**opts, **budget(0.5)}
-    )
-    sol = solver(x0=np.zeros(n), lbx=bounds[0], ubx=bounds[1], lbg=lbg, ubg=ubg)
-    stats = solver.stats()
+    xs, stats = nlp.least_change(np.zeros(n), bounds, nlp.lbg, nlp.ubg, 0.5)
     status, iters = stats["return_status"], stats.get("iter_count", 0)
-    xs = np.asarray(sol["x"]).ravel()
     if stats["success"]:
         return xs, status, iters
-    # the nearest point: the least sum of violations (an exact penalty, which leaves the
-    # targets that can be met met), elastic slacks on both sides of every row
-    m = len(lbg)
-    slack = ca.MX.sym("slack", 2 * m)
-    below, above = slack[:m], slack[m:]
-    nearest = ca.nlpsol(
-        "design_nearest",
-        "ipopt",
-        {
-            "x": ca.vertcat(x, slack),
-            "f": ca.sum1(slack) + 1e-8 * ca.sumsqr(x),
-            "g": ca.vertcat(g + below, g - above),
-        },
-        {**opts, **budget(0.6)},
-    )
     start = xs if np.isfinite(cons.values(xs)).all() else np.zeros(n)
-    g0 = cons.values(start)
-    s0 = np.concatenate([np.maximum(lbg - g0, 0.0), np.maximum(g0 - ubg, 0.0)])
-    sol = nearest(
-        x0=np.concatenate([start, s0]),
-        lbx=np.concatenate([bounds[0], np.zeros(2 * m)]),
-        ubx=np.concatenate([bounds[1], np.full(2 * m, np.inf)]),
-        lbg=np.concatenate([lbg, np.full(m, -np.inf)]),
-        ubg=np.concatenate([np.full(m, np.inf), ubg]),
-    )
-    found = np.asarray(sol["x"]).ravel()[:n]
-    iters += nearest.stats().get("iter_count", 0)
+    found, stats = nlp.nearest(start, bounds, 0.6)
+    iters += stats.get("iter_count", 0)
     g1 = cons.values(found)
     if not np.isfinite(g1).all():  # (IPOPT's last iterate, where it failed)
         return start, status, iters
     # then the least change that comes as close: the violated rows relaxed to where they got
-    solver = ca.nlpsol(
-        "design", "ipopt", {"x": x, "f": ca.sumsqr(x), "g": g}, {**opts, **budget(1.0)}
-    )
-    relaxed = solver(
-        x0=found, lbx=bounds[0], ubx=bounds[1], lbg=np.fmin(lbg, g1), ubg=np.fmax(ubg, g1)
-    )
-    iters += solver.stats().get("iter_count", 0)
-    again = np.asarray(relaxed["x"]).ravel()
-    if solver.stats()["success"] and np.isfinite(cons.values(again)).all():
+    lbg, ubg = np.fmin(nlp.lbg, g1), np.fmax(nlp.ubg, g1)
+    again, stats = nlp.least_change(found, bounds, lbg, ubg, 1.0)
+    iters += stats.get("iter_count", 0)
+    if stats["success"] and np.isfinite(cons.values(again)).all():
         found = again
     return found, status, iters
 

@@ -442,35 +442,8 @@ def sensitivities(
     states = tuple(lin.state_names)
     families = model.spec.families_for(states)
     mode_list = modes(lin)
-    m = _roots(mode_list, families)
-    try:
-        d = batch_derivatives(
-            model, problem, states, families, m, z[None], c, model.param_values[None], wrt
-        )
-    except np.linalg.LinAlgError:
-        from .errors import UsageError
-
-        raise UsageError("sensitivity", "the trim's Jacobian is singular here") from None
-    if not np.isfinite(np.concatenate([d[f"trim.{k}"][0] for k in problem.unknowns])).all():
-        from .errors import UsageError
-
-        raise UsageError("sensitivity", "the trim's Jacobian is singular here")
-    present = {mo.name: mo for mo in mode_list}
-    out_modes: dict[str, np.ndarray] = {}
-    figures: dict[str, float] = {}
-    repeated = []
-    for fam in families:
-        mode = present.get(fam.name)
-        if mode is None:
-            continue
-        if d[f"{fam.name}.repeated"][0]:
-            repeated.append(fam.name)
-        for fig in (*FIGURES, *(r[0] for r in fam.ratios), "cluster_sum"):
-            out_modes[f"{fam.name}.{fig}"] = d[f"{fam.name}.{fig}"][0]
-            v = mode.ratios.get(fig) if fig not in FIGURES else getattr(mode, fig)
-            if fig == "cluster_sum":
-                v = sum(mode.eigenvalues).real
-            figures[f"{fam.name}.{fig}"] = math.nan if v is None else float(v)
+    d = _at_point(model, problem, states, families, mode_list, z, c, wrt)
+    out_modes, figures, repeated = _mode_entries(d, families, mode_list)
     outputs = {k[4:]: v[0] for k, v in d.items() if k.startswith("out.")}
     fq = model.deck.spec.flying_qualities
     values = point_values(mode_list, op.outputs)
@@ -496,6 +469,42 @@ def sensitivities(
         units={**_units(model, list(out_modes), problem.unknowns, wrt), **crit_units},
         outputs=outputs,
     )
+
+
+def _at_point(model, problem, states, families, mode_list, z, c, wrt) -> dict[str, np.ndarray]:
+    """:func:`batch_derivatives` at one point (UsageError where the trim is singular)."""
+    from .errors import UsageError
+
+    m = _roots(mode_list, families)
+    P = model.param_values[None]
+    try:
+        d = batch_derivatives(model, problem, states, families, m, z[None], c, P, wrt)
+    except np.linalg.LinAlgError:
+        d = {}
+    if not d or not all(np.isfinite(d[f"trim.{k}"]).all() for k in problem.unknowns):
+        raise UsageError("sensitivity", "the trim's Jacobian is singular here")
+    return d
+
+
+def _mode_entries(d: Mapping[str, np.ndarray], families: Sequence[Any], mode_list: Sequence[Any]):
+    """``({"<mode>.<figure>": d}, {"<mode>.<figure>": value}, repeated)`` of one point."""
+    present = {mo.name: mo for mo in mode_list}
+    out: dict[str, np.ndarray] = {}
+    figures: dict[str, float] = {}
+    repeated = []
+    for fam in families:
+        mode = present.get(fam.name)
+        if mode is None:
+            continue
+        if d[f"{fam.name}.repeated"][0]:
+            repeated.append(fam.name)
+        for fig in (*FIGURES, *(r[0] for r in fam.ratios), "cluster_sum"):
+            out[f"{fam.name}.{fig}"] = d[f"{fam.name}.{fig}"][0]
+            v = mode.ratios.get(fig) if fig not in FIGURES else getattr(mode, fig)
+            if fig == "cluster_sum":
+                v = sum(mode.eigenvalues).real
+            figures[f"{fam.name}.{fig}"] = math.nan if v is None else float(v)
+    return out, figures, repeated
 
 
 def _roots(mode_list: Sequence[Any], families: Sequence[Any]) -> dict[str, np.ndarray]:
