@@ -48,6 +48,7 @@ __all__ = [
     "label",
     "mode_figures",
     "batch_modes",
+    "split_stack",
 ]
 
 #: imaginary-part tolerance: a root with |Im λ| ≤ IMAG_TOL·max(1, |λ|) is real when roots
@@ -140,7 +141,7 @@ def _workers() -> int:
 os.register_at_fork(after_in_child=_pool.cache_clear)
 
 
-def _split(fn: Callable[[np.ndarray], tuple], A: np.ndarray) -> list[tuple]:
+def split_stack(fn: Callable[[np.ndarray], tuple], A: np.ndarray) -> list[tuple]:
     """``fn`` over the stack, split across the cores (LAPACK releases the GIL): its results."""
     workers = _workers()
     if len(A) < THREAD_MIN or workers == 1:
@@ -152,7 +153,7 @@ def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues and participation factors by :func:`eigen`.
 
     A stack whose eigenvectors are singular somewhere goes one matrix at a time, NaN
-    participation where they are.  (Called from the worker threads of :func:`_split`:
+    participation where they are.  (Called from the worker threads of :func:`split_stack`:
     it never submits to the pool.)
     """
     try:
@@ -191,7 +192,7 @@ def eigen_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     P : numpy.ndarray
         ``(N, n, n)`` participation factors (states × modes).
     """
-    parts = _split(_adjugate_participation, A)
+    parts = split_stack(_adjugate_participation, A)
     if len(parts) == 1:
         return parts[0]
     return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])

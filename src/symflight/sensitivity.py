@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from .modal import FIGURES, IMAG_TOL, SETTLING
+from .modal import FIGURES, IMAG_TOL, SETTLING, split_stack
 
 __all__ = [
     "FIGURE_NAMES",
@@ -168,21 +168,66 @@ def sensitivity_function(model: Any, problem: Any, states: Sequence[str], cols: 
     return found[1]
 
 
-def _evaluate(fn: Any, Z: np.ndarray, C: np.ndarray, P: np.ndarray) -> list[np.ndarray]:
-    """The Function at N points: each output as an (N, rows, cols) array."""
+def _evaluate(
+    fn: Any, Z: np.ndarray, C: np.ndarray, P: np.ndarray, compile_native: bool = False
+) -> list[np.ndarray]:
+    """The Function at N points: each output as an (N, rows, cols) array.
+
+    More than one point goes through a :class:`~symflight.study.batch.Mapped` map (numpy
+    buffers, no copies), as compiled C where :mod:`symflight.study.native` has it
+    (``compile_native``: compile it if it is not cached yet) — the same numbers.
+    """
     N = Z.shape[0]
     if N == 1:
         return [np.asarray(v)[None] for v in fn(Z[0], C[0], P[0])]
-    outs = fn.map(N)(Z.T, C.T, P.T)
-    return [np.asarray(v).reshape(v.shape[0], N, -1).transpose(1, 0, 2) for v in outs]
+    outs = _mapped(fn, compile_native)(Z, C, P)
+    # each output row is the column-major vec of the point's matrix
+    return [
+        o.reshape(N, fn.size2_out(i), fn.size1_out(i)).transpose(0, 2, 1)
+        for i, o in enumerate(outs)
+    ]
+
+
+_MAPPED: dict[tuple[int, bool], tuple[Any, Any]] = {}
+
+
+def _mapped(fn: Any, compile_native: bool) -> Any:
+    """The (cached) :class:`~symflight.study.batch.Mapped` of a sensitivity Function."""
+    from .study.batch import Mapped
+
+    key = (id(fn), compile_native)
+    found = _MAPPED.get(key)
+    if found is None or found[0] is not fn:
+        if len(_MAPPED) > 16:
+            _MAPPED.clear()
+        found = _MAPPED[key] = (fn, Mapped(fn, native=True, compile_missing=compile_native))
+    return found[1]
 
 
 # ------------------------------------------------------------------ eigenvalues
-def _eigen(A: np.ndarray, dA: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """λ (N, n), V (N, n, n) and C = V⁻¹ dA V (N, m, n, n): C[k, l] = w_kᴴ dA v_l."""
+def _eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """λ (N, n), right eigenvectors V and W = V⁻¹ (N, n, n), the stack split across the
+    cores (:func:`symflight.modal.split_stack`)."""
+    parts = split_stack(_eigen_part, A)
+    return tuple(np.concatenate([p[k] for p in parts]) for k in range(3))  # type: ignore
+
+
+def _eigen_part(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     lam, V = np.linalg.eig(A)
-    W = np.linalg.inv(V)
-    return lam.astype(complex), V.astype(complex), W[:, None] @ dA @ V[:, None]
+    return lam.astype(complex), V.astype(complex), np.linalg.inv(V).astype(complex)
+
+
+def _projections(W: np.ndarray, v: np.ndarray, dA: np.ndarray) -> np.ndarray:
+    """(N, m, r): w_rᴴ dA v_r, for rows w_r of W (N, r, n), columns v_r of v (N, n, r).
+
+    ``dA`` is (N, n², m), column-major vec of dA along m directions, so entry (i, j) is
+    row i + n·j: each projection is one dot product with the outer product v_r[j] w_r[i]
+    (the matrices C = V⁻¹ dA V (N, m, n, n) are never formed: only their diagonal and
+    the column of one root are needed).
+    """
+    N, r, n = W.shape
+    M = (v.transpose(0, 2, 1)[:, :, :, None] * W[:, :, None, :]).reshape(N, r, n * n)
+    return (M.real @ dA + 1j * (M.imag @ dA)).transpose(0, 2, 1)
 
 
 def _root_index(lam: np.ndarray, root: np.ndarray, taken: np.ndarray | None = None):
@@ -199,15 +244,14 @@ def _cluster(lam: np.ndarray, k: np.ndarray) -> np.ndarray:
     return np.abs(lam - at[:, None]) <= _REPEAT * np.maximum(1.0, np.abs(at))[:, None]
 
 
-def _family_roots(lam, C, e0, e1, count):
+def _family_roots(lam, diag, e0, e1, count):
     """dλ of a family's first and last roots (N, m), and whether a root is shared.
 
     A family's own double root gets half the cluster's sum each (exact for the sum and
     the product of the two, which is all its figures depend on).
     """
     N = len(e0)
-    rows = np.arange(N)
-    diag = np.einsum("nmkk->nmk", C)  # (N, m, n): dλ_k
+    rows = np.arange(N)  # diag (N, m, n): dλ_k
     k0 = _root_index(lam, e0)
     k1 = np.where(count == 2, _root_index(lam, e1, k0), k0)
     c0 = _cluster(lam, k0)
@@ -271,7 +315,7 @@ def figure_derivatives(
     return {name: out[name] for name in FIGURES}
 
 
-def _ratio_derivative(lam, V, C, k, i: int, j: int) -> np.ndarray:
+def _ratio_derivative(lam, V, W, dA, k, i: int, j: int) -> np.ndarray:
     """d|v_i/v_j| (N, m) of root k's eigenvector: |r|·Re(dv_i/v_i − dv_j/v_j)."""
     N, n = lam.shape
     rows = np.arange(N)
@@ -279,8 +323,9 @@ def _ratio_derivative(lam, V, C, k, i: int, j: int) -> np.ndarray:
     with np.errstate(all="ignore"):
         gap = lk[:, None] - lam  # (N, n)
         gap[rows, k] = np.inf
-        coef = C[rows, :, :, k] / gap[:, None, :]  # (N, m, n): w_lᴴ dA v_k / (λ_k − λ_l)
         v = V[rows, :, k]  # (N, n)
+        column = _projections(W, np.broadcast_to(v[:, :, None], V.shape), dA)
+        coef = column / gap[:, None, :]  # (N, m, n): w_lᴴ dA v_k / (λ_k − λ_l)
         dv = np.einsum("nil,nml->nmi", V, coef)  # (N, m, n)
         rel = dv[:, :, i] / v[:, None, i] - dv[:, :, j] / v[:, None, j]
         return (np.abs(v[:, i] / v[:, j]))[:, None] * rel.real
@@ -297,6 +342,8 @@ def batch_derivatives(
     C: np.ndarray,
     P: np.ndarray,
     wrt: Sequence[str],
+    *,
+    compile_native: bool = False,
 ) -> dict[str, np.ndarray]:
     """Exact derivatives at N trimmed points w.r.t. the deck paths ``wrt``.
 
@@ -315,6 +362,10 @@ def batch_derivatives(
         ``(N, ·)``: the trims' unknowns, conditions and parameter vectors.
     wrt : sequence of str
         Deck paths (``model.param_names``).
+    compile_native : bool
+        Compile the derivatives' Function to native code if it is not cached yet (a
+        study of many points; else a cached library is used if there is one, or
+        CasADi's virtual machine: the same numbers).
 
     Returns
     -------
@@ -325,23 +376,23 @@ def batch_derivatives(
     """
     cols = tuple(model.param_names.index(w) for w in wrt)
     fn = sensitivity_function(model, problem, states, cols)
-    Jz, Jp, A, dAz, dAp, dyz, dyp = _evaluate(fn, Z, C, P)
-    N, n, nw = A.shape[0], A.shape[1], len(cols)
+    Jz, Jp, A, dAz, dAp, dyz, dyp = _evaluate(fn, Z, C, P, compile_native)
+    N, nw = A.shape[0], len(cols)
     with np.errstate(all="ignore"):
         dz = np.linalg.solve(Jz, Jp)  # (N, nz, m), sign below
     dz = -dz
-    # (N, m, n, n); CasADi's vec is column-major: entry (i, j) of A is row i + n j
-    dA = (dAp + dAz @ dz).reshape(N, n, n, nw).transpose(0, 3, 2, 1)
+    dA = dAp + dAz @ dz  # (N, n², m): CasADi's vec (column-major) of each dA
     out: dict[str, np.ndarray] = {}
     out.update({f"trim.{k}": dz[:, i] for i, k in enumerate(problem.unknowns)})
     dy = dyp + dyz @ dz
     out.update({f"out.{k}": dy[:, i] for i, k in enumerate(model.output_names)})
-    lam, V, Cm = _eigen(A, dA)
+    lam, V, W = _eigen(A)
+    diag = _projections(W, V, dA)  # (N, m, n): dλ_k
     names = list(states)
     for fam in families:
         e0, e1, count = m[f"{fam.name}.e1"], m[f"{fam.name}.e2"], m[f"{fam.name}.count"]
         e1 = np.where(count == 2, e1, e0)
-        k0, d0, d1, shared, csum = _family_roots(lam, Cm, e0, e1, count)
+        k0, d0, d1, shared, csum = _family_roots(lam, diag, e0, e1, count)
         for fig, value in figure_derivatives(e0, e1, count, d0, d1).items():
             out[f"{fam.name}.{fig}"] = value
         out[f"{fam.name}.cluster_sum"] = csum
@@ -349,7 +400,7 @@ def batch_derivatives(
         for figure, a, b in fam.ratios:
             ratio = np.full((N, nw), np.nan)
             if a in names and b in names:
-                ratio = _ratio_derivative(lam, V, Cm, k0, names.index(a), names.index(b))
+                ratio = _ratio_derivative(lam, V, W, dA, k0, names.index(a), names.index(b))
             out[f"{fam.name}.{figure}"] = np.where(shared[:, None], np.nan, ratio)
     return out
 
