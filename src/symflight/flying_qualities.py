@@ -1299,17 +1299,21 @@ class Check:
 
 
 def _complex_quantities(
-    crit: Criterion, inputs: Mapping[str, float], tangents: Mapping[str, ArrayLike]
+    crit: Criterion, inputs: Mapping[str, ArrayLike], tangents: Mapping[str, ArrayLike]
 ) -> dict[str, np.ndarray]:
-    """The criterion's quantities at inputs + i·h·tangent, ``(m,)`` complex each."""
-    m = max((np.size(t) for t in tangents.values()), default=1)
+    """The criterion's quantities at inputs + i·h·tangent, complex each: ``(m,)`` at one
+    point, ``(N, m)`` for inputs ``(N,)`` of N points with tangents ``(N, m)``."""
+    lead = np.broadcast_shapes(*(np.shape(inputs[k]) for k in crit.inputs))
+    m = max((np.shape(t)[-1] if np.ndim(t) else 1 for t in tangents.values()), default=1)
+    shape = (*lead, m)
     x = {
-        k: float(inputs[k]) + 1j * _STEP * np.broadcast_to(tangents.get(k, 0.0), (m,))
+        k: np.asarray(inputs[k], dtype=float)[..., None]
+        + 1j * _STEP * np.broadcast_to(tangents.get(k, 0.0), shape)
         for k in crit.inputs
     }
     with np.errstate(all="ignore"):
         raw = crit.compute(x)
-    return {q: np.broadcast_to(np.asarray(v, complex), (m,)) for q, v in raw.items()}
+    return {q: np.broadcast_to(np.asarray(v, complex), shape) for q, v in raw.items()}
 
 
 def level_checks(
@@ -1373,9 +1377,24 @@ def level_checks(
 
 
 def quantity_derivatives(
-    criterion: str, inputs: Mapping[str, float], tangents: Mapping[str, ArrayLike]
+    criterion: str, inputs: Mapping[str, ArrayLike], tangents: Mapping[str, ArrayLike]
 ) -> dict[str, np.ndarray]:
-    """``{quantity: d(quantity)}`` of a criterion (CAP, τ_R, T2 …) along the tangents."""
+    """``{quantity: d(quantity)}`` of a criterion (CAP, τ_R, T2 …) along the tangents.
+
+    Parameters
+    ----------
+    criterion : str
+        Key of :data:`CRITERIA`.
+    inputs : mapping
+        The criterion's inputs by its own names: floats (one point) or ``(N,)`` arrays.
+    tangents : mapping
+        ``d(input)/dp``: ``(m,)`` (one point) or ``(N, m)`` (missing: 0).
+
+    Returns
+    -------
+    dict
+        ``(m,)`` or ``(N, m)`` each (whatever the point's branch, assessable or not).
+    """
     q = _complex_quantities(_criterion(criterion), inputs, tangents)
     return {name: v.imag / _STEP for name, v in q.items()}
 

@@ -24,7 +24,7 @@ from .deck import Deck
 from .eom.spec import ModelSpec, TrimSpec
 from .errors import DeckError
 
-__all__ = ["Model", "build_model", "Compiled", "CompiledTrim", "Buffered"]
+__all__ = ["Model", "build_model", "parameter_values", "Compiled", "CompiledTrim", "Buffered"]
 
 
 class Buffered:
@@ -445,6 +445,13 @@ class Model:
         )
 
 
+def parameter_values(deck: Deck) -> dict[str, float]:
+    """``{path: value}`` of a deck's symbolic parameters, in :attr:`Model.param_names` order:
+    its numeric leaves, then its tables' data entries."""
+    tables = {p: v for t, data in deck.tables for p, v in zip(t.value_paths(), data, strict=True)}
+    return {**deck.numbers, **tables}
+
+
 def build_model(deck: Deck, model: str | None = None) -> Model:
     """Compile a deck into its CasADi model.
 
@@ -470,15 +477,13 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
         spec = eom_registry.get(name, deck.options)
     except ValueError as exc:
         raise DeckError(deck.source, "model", str(exc)) from None
-    numbers = deck.numbers
     tabled = {t.coefficient for t, _ in deck.tables}
     for path in spec.requires:
         parts = path.split(".")
-        if path not in numbers and not (parts[0] == "aero" and parts[1] in tabled):
+        if path not in deck.numbers and not (parts[0] == "aero" and parts[1] in tabled):
             raise DeckError(deck.source, path, f"missing required key (the {name} model needs it)")
     options = deck.options
-    tables = {p: v for t, data in deck.tables for p, v in zip(t.value_paths(), data, strict=True)}
-    numbers = {**numbers, **tables}  # (a table's data: parameters too, after the numbers)
+    numbers = parameter_values(deck)
     param_names = tuple(numbers)
     compiled = _compile(spec.name, options, param_names)
     return Model(

@@ -35,11 +35,17 @@ import numpy as np
 from .modal import FIGURES, IMAG_TOL, SETTLING, split_stack
 
 __all__ = [
+    "CRITERION_QUANTITIES",
     "FIGURE_NAMES",
+    "FIGURE_UNITS",
     "Sensitivities",
     "batch_derivatives",
     "criteria_derivatives",
+    "derivative_targets",
+    "derivative_unit",
     "figure_derivatives",
+    "path_unit",
+    "select_derivatives",
     "sensitivities",
     "sensitivity_function",
 ]
@@ -97,7 +103,7 @@ class Sensitivities:
                 d = float(targets[name][j])
                 y, p = self.figures.get(name, math.nan), self.values[path]
                 elasticity = d * p / y if y and math.isfinite(y) else math.nan
-                unit = _per(self.units.get(name, "-"), self.units.get(path, "-"))
+                unit = derivative_unit(self.units.get(name, "-"), self.units.get(path, "-"))
                 out.append(
                     {"of": name, "wrt": path, "value": d, "elasticity": elasticity, "unit": unit}
                 )
@@ -117,12 +123,26 @@ FIGURE_UNITS = {
 }
 
 
-def _per(num: str, den: str) -> str:
-    """The unit of d(num)/d(den)."""
+def derivative_unit(num: str, den: str) -> str:
+    """The unit of d(num)/d(den) (``rad/s/kg``, ``1/(m^2)``; ``-`` is no unit)."""
     if den == "-":
         return num
     den = f"({den})" if " " in den or "/" in den else den
     return f"1/{den}" if num == "-" else f"{num}/{den}"
+
+
+#: the MIL-F-8785C quantities whose derivatives are given, and their criteria
+CRITERION_QUANTITIES = {"CAP": "short_period_frequency", "tau_R": "roll_mode"}
+
+
+def path_unit(path: str) -> str:
+    """The SI unit of a deck path (``-`` for a table's data entry: its data's own unit)."""
+    from .study.schema import deck_unit
+
+    try:
+        return deck_unit(path)
+    except (KeyError, ValueError):
+        return "-"
 
 
 # ------------------------------------------------------------------ CasADi
@@ -435,7 +455,7 @@ def criteria_derivatives(
     d_out: dict[str, np.ndarray] = {}
     v_out: dict[str, float] = {}
     units: dict[str, str] = {}
-    shown = {"short_period_frequency": "CAP", "roll_mode": "tau_R"}
+    shown = {c: q for q, c in CRITERION_QUANTITIES.items()}
     for name in criteria:
         crit = CRITERIA[name]
         inputs = {k: values.get(s) for k, s in crit.inputs.items()}
@@ -556,14 +576,89 @@ def _unknown_values(op: Any, names: Sequence[str]) -> np.ndarray:
 
 
 def _units(model: Any, names: Sequence[str], unknowns: Sequence[str], wrt: Sequence[str]):
-    from .study.schema import deck_unit
-
     out = {f: FIGURE_UNITS.get(f.rsplit(".", 1)[-1], "-") for f in names}
     out.update({"CAP": "1/(g s^2)", "tau_R": "s"})
     out.update({f"trim.{k}": model.spec.signal(k).unit for k in unknowns})
-    for path in wrt:
-        try:
-            out[path] = deck_unit(path)
-        except (KeyError, ValueError):  # a table's data entry: the data's own unit
-            out[path] = "-"
+    out.update({path: path_unit(path) for path in wrt})
+    return out
+
+
+# ------------------------------------------------------------------ studies
+def derivative_targets(spec: Any, states: Sequence[str], unknowns: Sequence[str]) -> dict[str, str]:
+    """``{name: SI unit}`` of every quantity a study can give the derivatives of.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    states : sequence of str
+        The states of A (its mode families are those of these states).
+    unknowns : sequence of str
+        The trim's unknowns.
+
+    Returns
+    -------
+    dict
+        ``<family>.<figure>`` (:data:`FIGURE_NAMES`) and ``<family>.<ratio>`` of every
+        mode family, ``trim.<unknown>``, every model output (``n_alpha``, ``CL`` …) and,
+        where the model has their criterion and inputs, ``CAP`` and ``tau_R``.
+    """
+    from .flying_qualities import CRITERIA
+
+    out: dict[str, str] = {}
+    for fam in spec.families_for(tuple(states)):
+        for fig in (*FIGURES, *(r[0] for r in fam.ratios)):
+            out[f"{fam.name}.{fig}"] = FIGURE_UNITS[fig]
+    out.update({f"trim.{k}": spec.signal(k).unit for k in unknowns})
+    out.update({s.name: s.unit for s in spec.outputs})
+    for name, criterion in CRITERION_QUANTITIES.items():
+        crit = CRITERIA[criterion]
+        if criterion in spec.criteria and all(s in out for s in crit.inputs.values()):
+            out[name] = crit.columns[name]
+    return out
+
+
+def select_derivatives(
+    d: Mapping[str, np.ndarray],
+    of: Sequence[str],
+    values: Mapping[str, np.ndarray],
+    category: str,
+    airplane_class: str,
+) -> dict[str, np.ndarray]:
+    """The derivatives of the names ``of`` (:func:`derivative_targets`) at N points.
+
+    Parameters
+    ----------
+    d : mapping
+        :func:`batch_derivatives` at the points.
+    of : sequence of str
+        ``<family>.<figure>``, ``trim.<unknown>``, an output name, ``CAP`` or ``tau_R``.
+    values : mapping
+        The points' values of the criteria's sources (``short_period.wn``, ``n_alpha``
+        …: :func:`~symflight.modal.batch_modes` and the outputs), ``(N,)`` each.
+    category, airplane_class : str
+        MIL-F-8785C context (CAP and τ_R are NaN where their criterion cannot assess).
+
+    Returns
+    -------
+    dict
+        ``{name: (N, m)}``, NaN where not defined.
+    """
+    from .flying_qualities import CRITERIA, evaluate, quantity_derivatives
+
+    def source(name: str) -> np.ndarray:
+        return d[name] if name in d else d[f"out.{name}"]
+
+    out: dict[str, np.ndarray] = {}
+    for name in of:
+        if name not in CRITERION_QUANTITIES:
+            out[name] = source(name)
+            continue
+        crit = CRITERIA[CRITERION_QUANTITIES[name]]
+        inputs = {k: np.asarray(values[s], dtype=float) for k, s in crit.inputs.items()}
+        tangents = {k: source(s) for k, s in crit.inputs.items()}
+        deriv = quantity_derivatives(crit.name, inputs, tangents)[name]
+        ev = evaluate(crit.name, inputs, category, airplane_class)
+        with np.errstate(invalid="ignore"):
+            ok = ev.assessable & np.isfinite(np.asarray(ev.quantities[name], dtype=float))
+        out[name] = np.where(ok[:, None], deriv, np.nan)
     return out

@@ -14,7 +14,7 @@ from typing import Any
 from ..eom.spec import ModelSpec
 from ..flying_qualities import study_columns
 
-__all__ = ["Column", "columns", "column_units", "MODE_FIGURES"]
+__all__ = ["Column", "columns", "column_units", "sensitivity_column", "MODE_FIGURES"]
 
 
 @dataclass(frozen=True)
@@ -147,6 +147,40 @@ def _approximations(spec: ModelSpec) -> list[Column]:
     return cols
 
 
+def _of_words(spec: ModelSpec, states: tuple[str, ...]) -> dict[str, str]:
+    """Axis words of the quantities a sensitivity may be of."""
+    words: dict[str, str] = {"CAP": "CAP", "tau_R": r"$\tau_R$"}
+    for fam in spec.families_for(states):
+        w = fam.tex or fam.title
+        words.update({f"{fam.name}.{fig}": f"{w} {t}" for fig, (_, t) in MODE_FIGURES.items()})
+        words.update({f"{fam.name}.{fig}": f"{w} |{a}/{b}|" for fig, a, b in fam.ratios})
+    for s in (*spec.states, *spec.controls, *spec.outputs):
+        words[s.name] = words[f"trim.{s.name}"] = s.symbol or s.name
+    return words
+
+
+def _sensitivities(plan: Any, spec: ModelSpec) -> list[Column]:
+    """``d(<of>)/d(<wrt>)`` of the output ``sensitivities``, in the units of the derivative."""
+    from ..sensitivity import derivative_targets, derivative_unit, path_unit
+
+    units = derivative_targets(spec, plan.states, plan.unknowns)
+    words = _of_words(spec, plan.states)
+    return [
+        Column(
+            sensitivity_column(of, wrt),
+            derivative_unit(units[of], path_unit(wrt)),
+            words=f"∂({words.get(of, of)})/∂({wrt})",
+        )
+        for of in plan.sensitivity_of
+        for wrt in plan.sensitivity_wrt
+    ]
+
+
+def sensitivity_column(of: str, wrt: str) -> str:
+    """The name of the column of d(of)/d(wrt): ``d(short_period.zeta)/d(aero.Cm.q)``."""
+    return f"d({of})/d({wrt})"
+
+
 def fq_columns(criteria: tuple[str, ...]) -> list[tuple[str, str, str]]:
     """(name, unit, words) of the flying-qualities columns, from the criterion registry."""
     return [(f"fq.{key}", unit, words) for key, unit, words in study_columns(criteria)]
@@ -169,6 +203,8 @@ def columns(plan: Any) -> tuple[Column, ...]:
             Column(name, unit, "level" if unit == "Level" else "float", words)
             for name, unit, words in fq_columns(spec.criteria)
         ]
+    if "sensitivities" in plan.outputs:
+        cols += _sensitivities(plan, spec)
     return tuple(cols)
 
 

@@ -17,8 +17,9 @@ from ..eom.spec import ModeFamily
 from ..flying_qualities import assess
 from ..modal import FIGURES, batch_modes
 from ..model import Model, build_model
+from ..sensitivity import batch_derivatives, select_derivatives
 from .batch import BatchSolver
-from .columns import Column, columns
+from .columns import Column, columns, sensitivity_column
 from .schema import Plan
 
 __all__ = ["Context", "context", "compute_points", "STATUS_OK", "STATUS_FAILED", "NATIVE_FROM"]
@@ -218,7 +219,7 @@ def _trimmed(
                 out[f"A.{r}.{c}"] = A[:, i, j]
             for j, c in enumerate(plan.inputs):
                 out[f"B.{r}.{c}"] = B[:, i, j]
-    need_modes = "modes" in plan.outputs or "flying_qualities" in plan.outputs
+    need_modes = {"modes", "flying_qualities", "sensitivities"} & set(plan.outputs)
     m = batch_modes(A, plan.states, ctx.families) if need_modes else {}
     if "modes" in plan.outputs:
         out.update(_mode_columns(m, ctx.families))
@@ -233,6 +234,8 @@ def _trimmed(
             out[name] = groups[group][key]
     if "flying_qualities" in plan.outputs:
         out.update(_fq_columns(ctx, m, values, len(z)))
+    if "sensitivities" in plan.outputs:
+        out.update(_sensitivity_columns(ctx, m, {**values, **m}, z, cond, params))
     return out
 
 
@@ -265,3 +268,55 @@ def _fq_columns(
         plan.model_spec.criteria, {**values, **m}, plan.category, plan.airplane_class, size=n
     )
     return {f"fq.{key}": column for key, column in fq.items()}
+
+
+def _sensitivity_columns(
+    ctx: Context,
+    m: dict[str, np.ndarray],
+    values: dict[str, np.ndarray],
+    z: np.ndarray,
+    cond: np.ndarray,
+    params: np.ndarray,
+) -> dict[str, np.ndarray]:
+    """``d(<of>)/d(<wrt>)`` at the trimmed points, batched (NaN where not defined)."""
+    plan, model = ctx.plan, ctx.model
+    try:
+        d = batch_derivatives(
+            model,
+            ctx.solver.problem,
+            plan.states,
+            ctx.families,
+            m,
+            z,
+            cond,
+            params,
+            plan.sensitivity_wrt,
+            compile_native=plan.n_points >= NATIVE_FROM,
+        )
+    except np.linalg.LinAlgError:  # a defective A somewhere: point by point, NaN there
+        return _sensitivities_one_by_one(ctx, m, values, z, cond, params)
+    picked = select_derivatives(d, plan.sensitivity_of, values, plan.category, plan.airplane_class)
+    return {
+        sensitivity_column(of, wrt): picked[of][:, j]
+        for of in plan.sensitivity_of
+        for j, wrt in enumerate(plan.sensitivity_wrt)
+    }
+
+
+def _sensitivities_one_by_one(ctx, m, values, z, cond, params) -> dict[str, np.ndarray]:
+    parts = []
+    for k in range(len(z)):
+        pick = {name: v[k : k + 1] for name, v in m.items()}
+        vals = {name: np.asarray(v)[k : k + 1] for name, v in values.items()}
+        try:
+            parts.append(
+                _sensitivity_columns(
+                    ctx, pick, vals, z[k : k + 1], cond[k : k + 1], params[k : k + 1]
+                )
+            )
+        except np.linalg.LinAlgError:
+            parts.append(None)
+    names = [
+        sensitivity_column(o, w) for o in ctx.plan.sensitivity_of for w in ctx.plan.sensitivity_wrt
+    ]
+    return {name: np.array([np.nan if p is None else p[name][0] for p in parts]) for name in names}

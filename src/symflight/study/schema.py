@@ -53,7 +53,7 @@ __all__ = [
 ]
 
 #: the output groups a study may ask for (columns are listed in the README)
-OUTPUT_GROUPS = ("trim", "linear", "modes", "approximations", "flying_qualities")
+OUTPUT_GROUPS = ("trim", "linear", "modes", "approximations", "flying_qualities", "sensitivities")
 DEFAULT_OUTPUTS = ("trim", "modes", "approximations", "flying_qualities")
 #: points computed (and written) together
 DEFAULT_CHUNK = 10000
@@ -87,6 +87,14 @@ class _Samples(Strict):
     vary: dict[str, Any]
 
 
+class _Sensitivities(Strict):
+    """``of`` (quantities; default: every mode's ω_n and ζ and the trim's unknowns) and
+    ``wrt`` (deck paths)."""
+
+    of: list[Any] | None = None
+    wrt: list[Any]
+
+
 class PlotSpec(Strict):
     """One plot: ``y`` (a column or a list of columns) against ``x``, one line per ``series``."""
 
@@ -115,6 +123,7 @@ class _StudySpec(Strict):
     states: list[str] | None = None
     inputs: list[str] | None = None
     flying_qualities: FlyingQualities | None = None
+    sensitivities: _Sensitivities | None = None
     plots: list[PlotSpec] = []
     table: Choice("parquet", "csv", "both") = "parquet"
     chunk: int = DEFAULT_CHUNK
@@ -163,6 +172,10 @@ class Plan:
     tree: Any = field(default=None, repr=False)
     trim: str | None = None  # the model's TrimSpec the names ask for (None: the first)
     speed: str = "V"  # what the speed is given as (V, Mach, EAS or CAS)
+    #: output ``sensitivities``: the derivatives of ``of`` (names of
+    #: :func:`symflight.sensitivity.derivative_targets`) w.r.t. the deck paths ``wrt``
+    sensitivity_of: tuple[str, ...] = ()
+    sensitivity_wrt: tuple[str, ...] = ()
 
     # -- sizes ---------------------------------------------------------------
     @property
@@ -331,6 +344,7 @@ class Plan:
             "outputs": self.outputs,
             "fq": [self.airplane_class, self.category],
             "chunk": self.chunk,
+            "sensitivities": [self.sensitivity_of, self.sensitivity_wrt],
         }
         text = json.dumps(doc, sort_keys=True, default=str)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -385,6 +399,7 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     fq = spec.flying_qualities or deck.spec.flying_qualities
     if spec.chunk < 1:
         raise fail(("chunk",), f"expected a whole number >= 1, found {spec.chunk}")
+    of, wrt = _sensitivities(spec, model, deck, states, trim.unknown_names, fail)
     plan = Plan(
         source=source,
         name=spec.name or os.path.splitext(os.path.basename(source))[0],
@@ -410,6 +425,8 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
         tree=None,
         trim=trim.name,
         speed=speed,
+        sensitivity_of=of,
+        sensitivity_wrt=wrt,
     )
     if plan.n_points > _MAX_POINTS:
         raise fail(("grid",), f"expected at most {_MAX_POINTS:,} points, found {plan.n_points:,}")
@@ -615,17 +632,60 @@ class _Inputs:
             self.units.setdefault(name, var.unit)
 
 
-def _names(requested, available, default, what, fail) -> tuple[str, ...]:
+def _sensitivities(
+    spec: _StudySpec,
+    model: ModelSpec,
+    deck: Deck,
+    states: tuple[str, ...],
+    unknowns: tuple[str, ...],
+    fail: Any,
+) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The output ``sensitivities``: (``of``, ``wrt``), checked; both empty without it."""
+    from ..model import parameter_values
+    from ..sensitivity import derivative_targets
+
+    asked = "sensitivities" in spec.outputs
+    given = spec.sensitivities
+    if not asked and given is None:
+        return (), ()
+    if given is None:
+        where = ("outputs", spec.outputs.index("sensitivities"))
+        raise fail(where, "the output 'sensitivities' needs a key 'sensitivities: {of, wrt}'")
+    if not asked:
+        raise fail(("sensitivities",), "given, but 'sensitivities' is not in outputs")
+    targets = derivative_targets(model, states, unknowns)
+    default = [f"{f.name}.{k}" for f in model.families_for(states) for k in ("wn", "zeta")]
+    default += [f"trim.{k}" for k in unknowns]
+    of = _listed(given.of, list(targets), default, ("sensitivities", "of"), "quantity", fail)
+    params = list(parameter_values(deck))
+    for i, name in enumerate(given.wrt):
+        if isinstance(name, str) and name in DECK_PATHS and name not in params:
+            raise fail(
+                ("sensitivities", "wrt", i),
+                f"not a numeric value of the deck {deck.source} (unset, or a structural choice)",
+            )
+    wrt = _listed(given.wrt, params, None, ("sensitivities", "wrt"), "deck parameter", fail)
+    return of, wrt
+
+
+def _listed(requested, available, default, loc, what, fail) -> tuple[str, ...]:
+    """Distinct names from ``available`` (``default`` if not given)."""
     if requested is None:
         return tuple(default)
     if not requested:
-        raise fail((what,), "expected at least one name")
+        raise fail(loc, "expected at least one name")
     for i, name in enumerate(requested):
+        if not isinstance(name, str):
+            raise fail(loc + (i,), f"expected a name, found {name!r}")
         if name not in available:
-            raise fail((what, i), f"unknown {what[:-1]} {name!r}; {suggest(name, available)}")
+            raise fail(loc + (i,), f"unknown {what} {name!r}; {suggest(name, available)}")
         if requested.index(name) != i:
-            raise fail((what, i), f"expected each name once, found {name!r} twice")
+            raise fail(loc + (i,), f"expected each name once, found {name!r} twice")
     return tuple(requested)
+
+
+def _names(requested, available, default, what, fail) -> tuple[str, ...]:
+    return _listed(requested, available, default, (what,), what[:-1], fail)
 
 
 def _axis_values(value, loc, parse, tree, source, fail) -> np.ndarray:
