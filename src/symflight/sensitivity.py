@@ -25,6 +25,7 @@ there is no trim), so no active limit has to be held fixed.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -135,6 +136,7 @@ def derivative_unit(num: str, den: str) -> str:
 CRITERION_QUANTITIES = {"CAP": "short_period_frequency", "tau_R": "roll_mode"}
 
 
+@functools.cache
 def path_unit(path: str) -> str:
     """The SI unit of a deck path (``-`` for a table's data entry: its data's own unit)."""
     from .study.schema import deck_unit
@@ -198,8 +200,9 @@ def _evaluate(
     (``compile_native``: compile it if it is not cached yet) — the same numbers.
     """
     N = Z.shape[0]
-    if N == 1:
-        return [np.asarray(v)[None] for v in fn(Z[0], C[0], P[0])]
+    if N == 1:  # through the Function's buffer (no DM conversions)
+        outs = _mapped(fn, None)(Z[0], C[0], P[0])
+        return [np.reshape(v, (fn.size1_out(i), fn.size2_out(i)))[None] for i, v in enumerate(outs)]
     outs = _mapped(fn, compile_native)(Z, C, P)
     # each output row is the column-major vec of the point's matrix
     return [
@@ -208,11 +211,13 @@ def _evaluate(
     ]
 
 
-_MAPPED: dict[tuple[int, bool], tuple[Any, Any]] = {}
+_MAPPED: dict[tuple[int, bool | None], tuple[Any, Any]] = {}
 
 
-def _mapped(fn: Any, compile_native: bool) -> Any:
-    """The (cached) :class:`~symflight.study.batch.Mapped` of a sensitivity Function."""
+def _mapped(fn: Any, compile_native: bool | None) -> Any:
+    """The (cached) :class:`~symflight.study.batch.Mapped` of a sensitivity Function, or
+    (``compile_native`` None) its one-point :class:`~symflight.model.Buffered`."""
+    from .model import Buffered
     from .study.batch import Mapped
 
     key = (id(fn), compile_native)
@@ -220,7 +225,12 @@ def _mapped(fn: Any, compile_native: bool) -> Any:
     if found is None or found[0] is not fn:
         if len(_MAPPED) > 16:
             _MAPPED.clear()
-        found = _MAPPED[key] = (fn, Mapped(fn, native=True, compile_missing=compile_native))
+        run = (
+            Buffered(fn)
+            if compile_native is None
+            else Mapped(fn, native=True, compile_missing=compile_native)
+        )
+        found = _MAPPED[key] = (fn, run)
     return found[1]
 
 
