@@ -79,12 +79,15 @@ def test_readme_study_example_is_a_valid_study(tmp_path):
     ]
     assert blocks
     path = ROOT / "aircraft" / "studies" / f".readme-{os.getpid()}.yaml"
+    plans = []
     try:
-        path.write_text(blocks[0])
-        plan = load_study(path)
+        for block in blocks:
+            path.write_text(block)
+            plans.append(load_study(path))
     finally:
         path.unlink()
-    assert plan.n_points == 101 * 6
+    assert plans[0].n_points == 101 * 6
+    assert len(plans) >= 2 and plans[1].sensitivity_wrt == ("aero.Cm.q", "mass.m", "aero.Cm.alpha")
 
 
 def test_readme_python_api_example_runs(capsys):

@@ -385,12 +385,9 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     condition = inputs.fixed(spec.condition)
     axes = inputs.grid(spec.grid, condition, tree, source)
     cases, names = inputs.cases(spec.cases, spec.grid, condition)
-    sample_names: list[str] = []
-    samples = np.zeros((0, 0))
+    sample_names, samples = [], np.zeros((0, 0))
     if spec.samples is not None:
-        sample_names, samples = _draw_samples(
-            spec.samples, tree, source, inputs.parser, deck.numbers, spec, fail
-        )
+        sample_names, samples = _draw_samples(spec, tree, source, inputs.parser, deck, fail)
     inputs.complete(condition, spec.grid, cases)
     states = _names(
         spec.states, list(model.state_names), list(model.default_states), "states", fail
@@ -723,8 +720,9 @@ def _axis_values(value, loc, parse, tree, source, fail) -> np.ndarray:
     return values.astype(float)
 
 
-def _draw_samples(samples, tree, source, parser, numbers, spec, fail):
+def _draw_samples(spec, tree, source, parser, deck, fail):
     """The seeded draws of ``samples``: (deck paths, (num, n_paths) values)."""
+    samples, numbers = spec.samples, deck.numbers
     loc0 = ("samples",)
     if samples.num < 1:
         raise fail(loc0 + ("num",), f"expected a whole number >= 1, found {samples.num}")
