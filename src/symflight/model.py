@@ -470,11 +470,10 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
         spec = eom_registry.get(name, deck.options)
     except ValueError as exc:
         raise DeckError(deck.source, "model", str(exc)) from None
-    numbers = deck.numbers
     tabled = {t.coefficient for t, _ in deck.tables}
     for path in spec.requires:
         parts = path.split(".")
-        if path not in numbers and not (parts[0] == "aero" and parts[1] in tabled):
+        if path not in deck.numbers and not (parts[0] == "aero" and parts[1] in tabled):
             raise DeckError(deck.source, path, f"missing required key (the {name} model needs it)")
     options = deck.options
     numbers = deck.parameters  # (a table's data: parameters too, after the numbers)

@@ -25,6 +25,7 @@ there is no trim), so no active limit has to be held fixed.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -32,14 +33,20 @@ from typing import Any
 
 import numpy as np
 
-from .modal import FIGURES, IMAG_TOL, SETTLING
+from .modal import FIGURES, IMAG_TOL, SETTLING, split_stack
 
 __all__ = [
+    "CRITERION_QUANTITIES",
     "FIGURE_NAMES",
+    "FIGURE_UNITS",
     "Sensitivities",
     "batch_derivatives",
     "criteria_derivatives",
+    "derivative_targets",
+    "derivative_unit",
     "figure_derivatives",
+    "path_unit",
+    "select_derivatives",
     "sensitivities",
     "sensitivity_function",
 ]
@@ -97,7 +104,7 @@ class Sensitivities:
                 d = float(targets[name][j])
                 y, p = self.figures.get(name, math.nan), self.values[path]
                 elasticity = d * p / y if y and math.isfinite(y) else math.nan
-                unit = _per(self.units.get(name, "-"), self.units.get(path, "-"))
+                unit = derivative_unit(self.units.get(name, "-"), self.units.get(path, "-"))
                 out.append(
                     {"of": name, "wrt": path, "value": d, "elasticity": elasticity, "unit": unit}
                 )
@@ -117,12 +124,27 @@ FIGURE_UNITS = {
 }
 
 
-def _per(num: str, den: str) -> str:
-    """The unit of d(num)/d(den)."""
+def derivative_unit(num: str, den: str) -> str:
+    """The unit of d(num)/d(den) (``rad/s/kg``, ``1/(m^2)``; ``-`` is no unit)."""
     if den == "-":
         return num
     den = f"({den})" if " " in den or "/" in den else den
     return f"1/{den}" if num == "-" else f"{num}/{den}"
+
+
+#: the MIL-F-8785C quantities whose derivatives are given, and their criteria
+CRITERION_QUANTITIES = {"CAP": "short_period_frequency", "tau_R": "roll_mode"}
+
+
+@functools.cache
+def path_unit(path: str) -> str:
+    """The SI unit of a deck path (``-`` for a table's data entry: its data's own unit)."""
+    from .study.schema import deck_unit
+
+    try:
+        return deck_unit(path)
+    except (KeyError, ValueError):
+        return "-"
 
 
 # ------------------------------------------------------------------ CasADi
@@ -168,21 +190,74 @@ def sensitivity_function(model: Any, problem: Any, states: Sequence[str], cols: 
     return found[1]
 
 
-def _evaluate(fn: Any, Z: np.ndarray, C: np.ndarray, P: np.ndarray) -> list[np.ndarray]:
-    """The Function at N points: each output as an (N, rows, cols) array."""
+def _evaluate(
+    fn: Any, Z: np.ndarray, C: np.ndarray, P: np.ndarray, compile_native: bool = False
+) -> list[np.ndarray]:
+    """The Function at N points: each output as an (N, rows, cols) array.
+
+    More than one point goes through a :class:`~symflight.study.batch.Mapped` map (numpy
+    buffers, no copies), as compiled C where :mod:`symflight.study.native` has it
+    (``compile_native``: compile it if it is not cached yet) — the same numbers.
+    """
     N = Z.shape[0]
-    if N == 1:
-        return [np.asarray(v)[None] for v in fn(Z[0], C[0], P[0])]
-    outs = fn.map(N)(Z.T, C.T, P.T)
-    return [np.asarray(v).reshape(v.shape[0], N, -1).transpose(1, 0, 2) for v in outs]
+    if N == 1:  # through the Function's buffer (no DM conversions)
+        outs = _mapped(fn, None)(Z[0], C[0], P[0])
+        return [np.reshape(v, (fn.size1_out(i), fn.size2_out(i)))[None] for i, v in enumerate(outs)]
+    outs = _mapped(fn, compile_native)(Z, C, P)
+    # each output row is the column-major vec of the point's matrix
+    return [
+        o.reshape(N, fn.size2_out(i), fn.size1_out(i)).transpose(0, 2, 1)
+        for i, o in enumerate(outs)
+    ]
+
+
+_MAPPED: dict[tuple[int, bool | None], tuple[Any, Any]] = {}
+
+
+def _mapped(fn: Any, compile_native: bool | None) -> Any:
+    """The (cached) :class:`~symflight.study.batch.Mapped` of a sensitivity Function, or
+    (``compile_native`` None) its one-point :class:`~symflight.model.Buffered`."""
+    from .model import Buffered
+    from .study.batch import Mapped
+
+    key = (id(fn), compile_native)
+    found = _MAPPED.get(key)
+    if found is None or found[0] is not fn:
+        if len(_MAPPED) > 16:
+            _MAPPED.clear()
+        run = (
+            Buffered(fn)
+            if compile_native is None
+            else Mapped(fn, native=True, compile_missing=compile_native)
+        )
+        found = _MAPPED[key] = (fn, run)
+    return found[1]
 
 
 # ------------------------------------------------------------------ eigenvalues
-def _eigen(A: np.ndarray, dA: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """λ (N, n), V (N, n, n) and C = V⁻¹ dA V (N, m, n, n): C[k, l] = w_kᴴ dA v_l."""
+def _eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """λ (N, n), right eigenvectors V and W = V⁻¹ (N, n, n), the stack split across the
+    cores (:func:`symflight.modal.split_stack`)."""
+    parts = split_stack(_eigen_part, A)
+    return tuple(np.concatenate([p[k] for p in parts]) for k in range(3))  # type: ignore
+
+
+def _eigen_part(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     lam, V = np.linalg.eig(A)
-    W = np.linalg.inv(V)
-    return lam.astype(complex), V.astype(complex), W[:, None] @ dA @ V[:, None]
+    return lam.astype(complex), V.astype(complex), np.linalg.inv(V).astype(complex)
+
+
+def _projections(W: np.ndarray, v: np.ndarray, dA: np.ndarray) -> np.ndarray:
+    """(N, m, r): w_rᴴ dA v_r, for rows w_r of W (N, r, n), columns v_r of v (N, n, r).
+
+    ``dA`` is (N, n², m), column-major vec of dA along m directions, so entry (i, j) is
+    row i + n·j: each projection is one dot product with the outer product v_r[j] w_r[i]
+    (the matrices C = V⁻¹ dA V (N, m, n, n) are never formed: only their diagonal and
+    the column of one root are needed).
+    """
+    N, r, n = W.shape
+    M = (v.transpose(0, 2, 1)[:, :, :, None] * W[:, :, None, :]).reshape(N, r, n * n)
+    return (M.real @ dA + 1j * (M.imag @ dA)).transpose(0, 2, 1)
 
 
 def _root_index(lam: np.ndarray, root: np.ndarray, taken: np.ndarray | None = None):
@@ -199,15 +274,14 @@ def _cluster(lam: np.ndarray, k: np.ndarray) -> np.ndarray:
     return np.abs(lam - at[:, None]) <= _REPEAT * np.maximum(1.0, np.abs(at))[:, None]
 
 
-def _family_roots(lam, C, e0, e1, count):
+def _family_roots(lam, diag, e0, e1, count):
     """dλ of a family's first and last roots (N, m), and whether a root is shared.
 
     A family's own double root gets half the cluster's sum each (exact for the sum and
     the product of the two, which is all its figures depend on).
     """
     N = len(e0)
-    rows = np.arange(N)
-    diag = np.einsum("nmkk->nmk", C)  # (N, m, n): dλ_k
+    rows = np.arange(N)  # diag (N, m, n): dλ_k
     k0 = _root_index(lam, e0)
     k1 = np.where(count == 2, _root_index(lam, e1, k0), k0)
     c0 = _cluster(lam, k0)
@@ -271,7 +345,7 @@ def figure_derivatives(
     return {name: out[name] for name in FIGURES}
 
 
-def _ratio_derivative(lam, V, C, k, i: int, j: int) -> np.ndarray:
+def _ratio_derivative(lam, V, W, dA, k, i: int, j: int) -> np.ndarray:
     """d|v_i/v_j| (N, m) of root k's eigenvector: |r|·Re(dv_i/v_i − dv_j/v_j)."""
     N, n = lam.shape
     rows = np.arange(N)
@@ -279,8 +353,9 @@ def _ratio_derivative(lam, V, C, k, i: int, j: int) -> np.ndarray:
     with np.errstate(all="ignore"):
         gap = lk[:, None] - lam  # (N, n)
         gap[rows, k] = np.inf
-        coef = C[rows, :, :, k] / gap[:, None, :]  # (N, m, n): w_lᴴ dA v_k / (λ_k − λ_l)
         v = V[rows, :, k]  # (N, n)
+        column = _projections(W, np.broadcast_to(v[:, :, None], V.shape), dA)
+        coef = column / gap[:, None, :]  # (N, m, n): w_lᴴ dA v_k / (λ_k − λ_l)
         dv = np.einsum("nil,nml->nmi", V, coef)  # (N, m, n)
         rel = dv[:, :, i] / v[:, None, i] - dv[:, :, j] / v[:, None, j]
         return (np.abs(v[:, i] / v[:, j]))[:, None] * rel.real
@@ -297,6 +372,8 @@ def batch_derivatives(
     C: np.ndarray,
     P: np.ndarray,
     wrt: Sequence[str],
+    *,
+    compile_native: bool = False,
 ) -> dict[str, np.ndarray]:
     """Exact derivatives at N trimmed points w.r.t. the deck paths ``wrt``.
 
@@ -315,6 +392,10 @@ def batch_derivatives(
         ``(N, ·)``: the trims' unknowns, conditions and parameter vectors.
     wrt : sequence of str
         Deck paths (``model.param_names``).
+    compile_native : bool
+        Compile the derivatives' Function to native code if it is not cached yet (a
+        study of many points; else a cached library is used if there is one, or
+        CasADi's virtual machine: the same numbers).
 
     Returns
     -------
@@ -325,23 +406,23 @@ def batch_derivatives(
     """
     cols = tuple(model.param_names.index(w) for w in wrt)
     fn = sensitivity_function(model, problem, states, cols)
-    Jz, Jp, A, dAz, dAp, dyz, dyp = _evaluate(fn, Z, C, P)
-    N, n, nw = A.shape[0], A.shape[1], len(cols)
+    Jz, Jp, A, dAz, dAp, dyz, dyp = _evaluate(fn, Z, C, P, compile_native)
+    N, nw = A.shape[0], len(cols)
     with np.errstate(all="ignore"):
         dz = np.linalg.solve(Jz, Jp)  # (N, nz, m), sign below
     dz = -dz
-    # (N, m, n, n); CasADi's vec is column-major: entry (i, j) of A is row i + n j
-    dA = (dAp + dAz @ dz).reshape(N, n, n, nw).transpose(0, 3, 2, 1)
+    dA = dAp + dAz @ dz  # (N, n², m): CasADi's vec (column-major) of each dA
     out: dict[str, np.ndarray] = {}
     out.update({f"trim.{k}": dz[:, i] for i, k in enumerate(problem.unknowns)})
     dy = dyp + dyz @ dz
     out.update({f"out.{k}": dy[:, i] for i, k in enumerate(model.output_names)})
-    lam, V, Cm = _eigen(A, dA)
+    lam, V, W = _eigen(A)
+    diag = _projections(W, V, dA)  # (N, m, n): dλ_k
     names = list(states)
     for fam in families:
         e0, e1, count = m[f"{fam.name}.e1"], m[f"{fam.name}.e2"], m[f"{fam.name}.count"]
         e1 = np.where(count == 2, e1, e0)
-        k0, d0, d1, shared, csum = _family_roots(lam, Cm, e0, e1, count)
+        k0, d0, d1, shared, csum = _family_roots(lam, diag, e0, e1, count)
         for fig, value in figure_derivatives(e0, e1, count, d0, d1).items():
             out[f"{fam.name}.{fig}"] = value
         out[f"{fam.name}.cluster_sum"] = csum
@@ -349,7 +430,7 @@ def batch_derivatives(
         for figure, a, b in fam.ratios:
             ratio = np.full((N, nw), np.nan)
             if a in names and b in names:
-                ratio = _ratio_derivative(lam, V, Cm, k0, names.index(a), names.index(b))
+                ratio = _ratio_derivative(lam, V, W, dA, k0, names.index(a), names.index(b))
             out[f"{fam.name}.{figure}"] = np.where(shared[:, None], np.nan, ratio)
     return out
 
@@ -384,7 +465,7 @@ def criteria_derivatives(
     d_out: dict[str, np.ndarray] = {}
     v_out: dict[str, float] = {}
     units: dict[str, str] = {}
-    shown = {"short_period_frequency": "CAP", "roll_mode": "tau_R"}
+    shown = {c: q for q, c in CRITERION_QUANTITIES.items()}
     for name in criteria:
         crit = CRITERIA[name]
         inputs = {k: values.get(s) for k, s in crit.inputs.items()}
@@ -527,21 +608,89 @@ def _unknown_values(op: Any, names: Sequence[str]) -> np.ndarray:
 
 
 def _units(model: Any, names: Sequence[str], unknowns: Sequence[str], wrt: Sequence[str]):
-    from .study.schema import deck_unit
-
     out = {f: FIGURE_UNITS.get(f.rsplit(".", 1)[-1], "-") for f in names}
     out.update({"CAP": "1/(g s^2)", "tau_R": "s"})
     out.update({f"trim.{k}": model.spec.signal(k).unit for k in unknowns})
-    for path in wrt:
-        unit = _PATH_UNITS.get(path)
-        if unit is None:
-            try:
-                unit = deck_unit(path)
-            except (KeyError, ValueError):  # a table's data entry: the data's own unit
-                unit = "-"
-            _PATH_UNITS[path] = unit
-        out[path] = unit
+    out.update({path: path_unit(path) for path in wrt})
     return out
 
 
-_PATH_UNITS: dict[str, str] = {}  # deck path -> SI unit (the schema's, fixed)
+# ------------------------------------------------------------------ studies
+def derivative_targets(spec: Any, states: Sequence[str], unknowns: Sequence[str]) -> dict[str, str]:
+    """``{name: SI unit}`` of every quantity a study can give the derivatives of.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    states : sequence of str
+        The states of A (its mode families are those of these states).
+    unknowns : sequence of str
+        The trim's unknowns.
+
+    Returns
+    -------
+    dict
+        ``<family>.<figure>`` (:data:`FIGURE_NAMES`) and ``<family>.<ratio>`` of every
+        mode family, ``trim.<unknown>``, every model output (``n_alpha``, ``CL`` …) and,
+        where the model has their criterion and inputs, ``CAP`` and ``tau_R``.
+    """
+    from .flying_qualities import CRITERIA
+
+    out: dict[str, str] = {}
+    for fam in spec.families_for(tuple(states)):
+        for fig in (*FIGURES, *(r[0] for r in fam.ratios)):
+            out[f"{fam.name}.{fig}"] = FIGURE_UNITS[fig]
+    out.update({f"trim.{k}": spec.signal(k).unit for k in unknowns})
+    out.update({s.name: s.unit for s in spec.outputs})
+    for name, criterion in CRITERION_QUANTITIES.items():
+        crit = CRITERIA[criterion]
+        if criterion in spec.criteria and all(s in out for s in crit.inputs.values()):
+            out[name] = crit.columns[name]
+    return out
+
+
+def select_derivatives(
+    d: Mapping[str, np.ndarray],
+    of: Sequence[str],
+    values: Mapping[str, np.ndarray],
+    category: str,
+    airplane_class: str,
+) -> dict[str, np.ndarray]:
+    """The derivatives of the names ``of`` (:func:`derivative_targets`) at N points.
+
+    Parameters
+    ----------
+    d : mapping
+        :func:`batch_derivatives` at the points.
+    of : sequence of str
+        ``<family>.<figure>``, ``trim.<unknown>``, an output name, ``CAP`` or ``tau_R``.
+    values : mapping
+        The points' values of the criteria's sources (``short_period.wn``, ``n_alpha``
+        …: :func:`~symflight.modal.batch_modes` and the outputs), ``(N,)`` each.
+    category, airplane_class : str
+        MIL-F-8785C context (CAP and τ_R are NaN where their criterion cannot assess).
+
+    Returns
+    -------
+    dict
+        ``{name: (N, m)}``, NaN where not defined.
+    """
+    from .flying_qualities import CRITERIA, evaluate, quantity_derivatives
+
+    def source(name: str) -> np.ndarray:
+        return d[name] if name in d else d[f"out.{name}"]
+
+    out: dict[str, np.ndarray] = {}
+    for name in of:
+        if name not in CRITERION_QUANTITIES:
+            out[name] = source(name)
+            continue
+        crit = CRITERIA[CRITERION_QUANTITIES[name]]
+        inputs = {k: np.asarray(values[s], dtype=float) for k, s in crit.inputs.items()}
+        tangents = {k: source(s) for k, s in crit.inputs.items()}
+        deriv = quantity_derivatives(crit.name, inputs, tangents)[name]
+        ev = evaluate(crit.name, inputs, category, airplane_class)
+        with np.errstate(invalid="ignore"):
+            ok = ev.assessable & np.isfinite(np.asarray(ev.quantities[name], dtype=float))
+        out[name] = np.where(ok[:, None], deriv, np.nan)
+    return out
