@@ -32,6 +32,7 @@ FIGURES = {
     "response_V",
     "response_elevator",
     "sensitivities",
+    "sensitivity_levels",
 }
 
 

@@ -150,7 +150,8 @@ def _state_value(name: str, unit: str, value: float) -> str:
     return fmt(value)
 
 
-def _pretty_limit(text: str | None) -> str:
+def pretty_limit(text: str | None) -> str:
+    """A limit's text for people (≥, ≤, ζ_sp …); ``–`` for none."""
     if not text:
         return "–"
     for a, b in ((">=", "≥"), ("<=", "≤"), ("g^-1 s^-2", "g⁻¹ s⁻²")):
@@ -564,9 +565,9 @@ def _verdict_row(fq: dict[str, Any], v: dict[str, Any], where: str) -> tuple[str
         f"{crit} ({where})",
         value,
         v["level_name"],
-        _pretty_limit(v["limit"]),
+        pretty_limit(v["limit"]),
         _signed(v["margin"]) + munit,
-        _pretty_limit(v["failed_limit"]),
+        pretty_limit(v["failed_limit"]),
     )
 
 
@@ -698,9 +699,10 @@ def _responses(data: dict[str, Any]) -> list[Block]:
 
 
 def _sensitivity_section(data: dict[str, Any]) -> list[Block]:
-    """7. What moves each mode: the largest elasticities of each mode's ω_n and ζ."""
+    """7. What moves each mode and each Level: the largest elasticities of each mode's ω_n
+    and ζ, and the deck numbers that move each verdict's Level margins most."""
     sens = data.get("sensitivities") or {}
-    if not sens.get("modes"):
+    if not sens.get("modes") and not sens.get("verdicts"):
         return []
     titles = mode_titles(data)
     rows = []
@@ -718,7 +720,7 @@ def _sensitivity_section(data: dict[str, Any]) -> list[Block]:
                 )
             )
     return [
-        Heading(2, "7. What moves each mode", "sensitivities"),
+        Heading(2, "7. What moves each mode and each Level", "sensitivities"),
         Paragraph(sens["note"], "note"),
         Table(
             ("Mode", "Figure", "Deck number", "Elasticity", "∂y/∂p", "Unit"),
@@ -726,6 +728,46 @@ def _sensitivity_section(data: dict[str, Any]) -> list[Block]:
             align="lllrrl",
         ),
         *_figure(data, "sensitivities"),
+        *_verdict_sensitivities(sens.get("verdicts") or [], sens.get("verdict_note", "")),
+        *_figure(data, "sensitivity_levels"),
+    ]
+
+
+def _verdict_sensitivities(entries: list[dict[str, Any]], note: str) -> list[Block]:
+    """The table of what moves each verdict's Level margins (one group per margin)."""
+    rows = []
+    for e in entries:
+        goal = "" if e["margin_of"] == "margin" else "to regain: "
+        unit = _UNIT.get(e["unit"], _UNIT_TEXT.get(e["unit"], e["unit"]))
+        head = (
+            f"{_CRITERIA.get(e['criterion'], e['criterion'])}: {e['level_name']}",
+            goal + pretty_limit(e["limit"]),
+            _signed(e["margin"]) + (f" {unit}" if unit.strip("–") else ""),
+        )
+        for i, r in enumerate(e["rows"]):
+            rows.append(
+                (
+                    *(head if i == 0 else ("", "", "")),
+                    r["wrt"],
+                    _signed(r["effect"], 3),
+                    r["gain"],
+                    fmt(r["value"]),
+                    r["unit"].replace("g^-1 s^-2", "g⁻¹ s⁻²"),
+                )
+            )
+    if not rows:
+        return []
+    header = ("Verdict", "Limit", "Margin", "Deck number", "Effect", "To gain", "∂margin/∂p")
+    return [
+        Paragraph(note, "note"),
+        Table(
+            (*header, "Unit"),
+            tuple(rows),
+            align="llrlrlrl",
+            caption="Effect = |p|·∂margin/∂p / |limit| (dimensionless): the change of the "
+            "margin, as a fraction of the limit, per unit relative change of p. To gain: the "
+            "way to move p that increases the margin (the sign of the effect).",
+        ),
     ]
 
 

@@ -564,29 +564,115 @@ _CONVENTIONS = ("aero.rates.", "propulsion.rho_0", "propulsion.V_0", "environmen
 SENSITIVITY_ROWS = 5
 
 
-def _sensitivities(op: OperatingPoint, lin: LinearModel, mode_list: tuple[Mode, ...]) -> dict:
-    """Per mode, the deck numbers with the largest elasticities of its ω_n and ζ."""
+def _sensitivities(
+    op: OperatingPoint,
+    lin: LinearModel,
+    mode_list: tuple[Mode, ...],
+    verdicts: Sequence[Mapping[str, Any]] = (),
+    context: tuple[str, str] | None = None,
+) -> dict:
+    """Per mode, the deck numbers with the largest elasticities of its ω_n and ζ; per
+    assessed verdict, those that move its Level margins most (:func:`_verdict_rows`).
+
+    ``verdicts`` are the report's (``flying_qualities.verdicts``) and ``context`` their
+    ``(category, airplane_class)``, so the margins differentiated are those shown.
+    """
     from ..sensitivity import sensitivities
 
     wrt = [n for n in op.model.param_names if not n.startswith(_CONVENTIONS) and ".data[" not in n]
+    category, airplane_class = context or (None, None)
     try:
-        sens = sensitivities(op, lin, wrt)
+        sens = sensitivities(op, lin, wrt, category=category, airplane_class=airplane_class)
     except SymflightError as exc:
-        return {"modes": [], "note": str(exc)}
+        return {"modes": [], "verdicts": [], "note": str(exc), "verdict_note": ""}
     out = []
     for mode in mode_list:
         if mode.name in sens.repeated or mode.wn is None:
             continue
         figures = ("wn", "zeta") if mode.oscillatory else ("wn",)
         rows = sens.rows([f"{mode.name}.{f}" for f in figures])
-        rows = [r for r in rows if r["elasticity"] == r["elasticity"]][: SENSITIVITY_ROWS * 2]
-        out.append({"mode": mode.name, "rows": rows})
+        # (a mode no deck number moves, e.g. a fixed engine lag, has no rows to show)
+        rows = [r for r in rows if math.isfinite(r["elasticity"]) and r["elasticity"] != 0.0]
+        if rows:
+            out.append({"mode": mode.name, "rows": rows[: SENSITIVITY_ROWS * 2]})
     return {
         "modes": out,
+        "verdicts": _verdict_rows(sens, verdicts),
         "note": "Elasticity (p/y)·∂y/∂p: the per-cent change of the mode's ω_n or ζ per "
         "per-cent change of the deck number, exact (through the trim, implicit function "
         "theorem, and the eigenvalue derivative wᴴ dA v / wᴴ v).",
+        "verdict_note": VERDICT_NOTE,
     }
+
+
+VERDICT_NOTE = (
+    "Effect on a Level margin: |p|·∂margin/∂p / |limit|, the change of the margin as a "
+    "fraction of the limit's value per unit relative change of the deck number p (+0.5: "
+    "raising p by 1 % of |p| adds 0.5 % of the limit to the margin; < 0: lowering p gains "
+    "margin); |value| stands in for a limit of 0. A margin's own elasticity would explode "
+    "where the margin is near 0. "
+    "The margin is the signed distance to the deciding limit (keeping the Level), and for "
+    "Level 2 and worse also to the failed limit (regaining the better Level), positive on "
+    "the allowed side; exact, through the trim, the modes and the criterion, with the "
+    "limit held (valid while the same limit decides)."
+)
+
+
+def _verdict_rows(sens: Any, verdicts: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Per assessed verdict and margin, the deck numbers that move that margin most.
+
+    Parameters
+    ----------
+    sens : Sensitivities
+        At the report's point, category and class.
+    verdicts : sequence of dict
+        The report's verdicts (:meth:`~symflight.flying_qualities.Verdict.to_dict`).
+
+    Returns
+    -------
+    list of dict
+        ``{"criterion", "margin_of" ("margin" or "failed_margin"), "level_name",
+        "limit", "limit_value", "margin", "unit", "scale", "rows"}`` with ``rows`` the
+        :data:`SENSITIVITY_ROWS` largest ``|effect|`` first: ``{"of", "wrt", "value"
+        (∂margin/∂p), "effect" (|p|·∂margin/∂p / scale), "gain" ("increase" or
+        "decrease": the way to move p to gain margin), "unit" (of ∂margin/∂p)}``.
+    """
+    out = []
+    for v in verdicts:
+        if v.get("level") is None:
+            continue
+        for key, prefix in (("margin", ""), ("failed_margin", "failed_")):
+            name = f"{v['criterion']}.{key}"
+            margin, limit_value = v.get(key), v.get(f"{prefix}limit_value")
+            if name not in sens.modes or margin is None or not math.isfinite(margin):
+                continue
+            value = v["value"] if key == "margin" else v["failed_value"]
+            scale = abs(limit_value) or abs(value) or 1.0
+            rows = []
+            for r in sens.rows([name]):
+                effect = r["value"] * abs(sens.values[r["wrt"]]) / scale
+                if math.isfinite(effect) and effect != 0.0:
+                    gain = "increase" if r["value"] > 0 else "decrease"
+                    rows.append({**_without(r, "elasticity"), "effect": effect, "gain": gain})
+            rows.sort(key=lambda r: -abs(r["effect"]))
+            out.append(
+                {
+                    "criterion": v["criterion"],
+                    "margin_of": key,
+                    "level_name": v["level_name"],
+                    "limit": v[f"{prefix}limit"],
+                    "limit_value": limit_value,
+                    "margin": margin,
+                    "unit": sens.units.get(name, "-"),
+                    "scale": scale,
+                    "rows": rows[:SENSITIVITY_ROWS],
+                }
+            )
+    return out
+
+
+def _without(row: Mapping[str, Any], key: str) -> dict[str, Any]:
+    return {k: v for k, v in row.items() if k != key}
 
 
 def _dutch_roll_chart(fq: dict[str, Any]) -> dict[str, Any]:
@@ -708,7 +794,7 @@ def build_report(
                 for m in mode_list
             ],
             "approximations": _approximations(op, lin, mode_list),
-            "sensitivities": _sensitivities(op, lin, mode_list),
+            "sensitivities": _sensitivities(op, lin, mode_list, fq["verdicts"], (cat, cls)),
             "flying_qualities": fq,
             "simulations": [
                 {

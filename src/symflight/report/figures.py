@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..simulate import Simulation
-from .content import condition_text, mode_titles
+from .content import condition_text, mode_titles, pretty_limit
 
 __all__ = [
     "FigureSpec",
@@ -982,6 +982,17 @@ def _jobs(report: Any) -> list[tuple[str, str, str, Any]]:
                 lambda: sensitivity_figure(data),
             )
         )
+    if any(e["rows"] for e in (data.get("sensitivities") or {}).get("verdicts", ())):
+        jobs.append(
+            (
+                "sensitivity_levels",
+                "What moves each Level",
+                "The deck numbers that move each verdict's Level margin most: the change of "
+                "the margin as a fraction of the limit per unit relative change of the deck "
+                "number (exact, through the trim); > 0: raising it gains margin.",
+                lambda: sensitivity_levels_figure(data),
+            )
+        )
     jobs += _response_jobs(report)
     return jobs
 
@@ -1025,14 +1036,13 @@ def sensitivity_figure(data: dict[str, Any]) -> Any:
     entries = entries or [e for e in data["sensitivities"]["modes"] if e["rows"]][:2]
     titles = mode_titles(data)
     with _style():
-        fig = _figure(8.0, 1.0 + 1.5 * len(entries), left=2.4, top=0.55, hspace=0.55)
+        fig = _figure(8.0, 1.15 + 1.5 * len(entries), left=2.4, top=0.7, hspace=0.55)
         axes = np.atleast_1d(fig.subplots(len(entries), 1))
         for ax, entry in zip(axes, entries, strict=True):
             rows = entry["rows"][:6][::-1]  # (the table has them all)
             labels = [f"{r['wrt']} → {'ω_n' if r['of'].endswith('.wn') else 'ζ'}" for r in rows]
             values = [r["elasticity"] for r in rows]
-            colors = ["#1f5fa8" if v >= 0 else "#c0392b" for v in values]
-            ax.barh(range(len(rows)), values, color=colors)
+            ax.barh(range(len(rows)), values, color=_bar_colors(values))
             ax.set_yticks(range(len(rows)), labels, fontsize=8)
             ax.axvline(0.0, color="black", lw=0.8)
             ax.set_title(titles.get(entry["mode"], entry["mode"]), fontsize=10, loc="left")
@@ -1040,6 +1050,54 @@ def sensitivity_figure(data: dict[str, Any]) -> Any:
         axes[-1].set_xlabel("elasticity (p/y)·∂y/∂p")
         fig.suptitle(f"What moves each mode — {data['aircraft']}, {condition_text(data)}")
     return fig
+
+
+def sensitivity_levels_figure(data: dict[str, Any]) -> Any:
+    """Bars of the deck numbers that move each verdict's Level margin most, one panel each.
+
+    The bar is |p|·∂margin/∂p / |limit| (``effect``): to the right (blue), raising the deck
+    number gains margin; to the left (red), lowering it does.
+    """
+    from ..flying_qualities import CRITERIA
+
+    entries = [e for e in data["sensitivities"]["verdicts"] if e["rows"]]
+    width, left = 8.4, 2.3
+    with _style():
+        heights = [0.45 + 0.24 * len(e["rows"]) for e in entries]
+        fig = _figure(
+            width, 1.1 + sum(heights) + 0.62 * len(entries), left=left, right=0.35, top=0.85
+        )
+        gap = 0.62 * len(entries) / sum(heights)  # 0.62 in between panels, for the titles
+        grid = fig.add_gridspec(len(entries), 1, height_ratios=heights, hspace=gap)
+        for k, entry in enumerate(entries):
+            ax = fig.add_subplot(grid[k])
+            rows = entry["rows"][::-1]
+            values = [r["effect"] for r in rows]
+            labels = [f"{r['wrt']} {'↑' if r['gain'] == 'increase' else '↓'}" for r in rows]
+            ax.barh(range(len(rows)), values, color=_bar_colors(values), height=0.7)
+            ax.set_yticks(range(len(rows)), labels, fontsize=8)
+            ax.set_ylim(-0.6, len(rows) - 0.4)
+            ax.axvline(0.0, color="black", lw=0.8)
+            ax.grid(True, axis="x", alpha=0.4)
+            ax.tick_params(axis="x", labelsize=8)
+            crit = CRITERIA[entry["criterion"]].title if entry["criterion"] in CRITERIA else ""
+            level, limit = entry["level_name"], pretty_limit(entry["limit"])
+            goal = "to regain: " if entry["margin_of"] == "failed_margin" else ""
+            head = "" if not goal and limit.startswith(level) else f"{level}; "
+            title = ax.set_title(
+                f"{crit or entry['criterion']} — {head}{goal}{limit}, "
+                f"margin {entry['margin']:+.3g}",
+                fontsize=8.5,
+                loc="left",
+            )
+            title.set_x(-(left - 0.15) / (width - left - 0.35))
+        ax.set_xlabel("|p|·∂margin/∂p / |limit|   (↑: raise p to gain margin, ↓: lower it)")
+        fig.suptitle(f"What moves each Level — {data['aircraft']}, {condition_text(data)}")
+    return fig
+
+
+def _bar_colors(values: Sequence[float]) -> list[str]:
+    return ["#1f5fa8" if v >= 0 else "#c0392b" for v in values]
 
 
 def _dutch_roll_chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
