@@ -4,6 +4,7 @@ pipeline (re-trim with a changed deck value, re-linearize, re-label)."""
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 
@@ -178,3 +179,144 @@ def test_sensitivities_follow_the_label_when_modes_cross():
             assert sens.modes[f"{family}.wn"][0] == pytest.approx(fd, rel=1e-6, abs=1e-9)
         assert abs(sens.modes["dutch_roll.wn"][0]) > 100 * abs(sens.modes["short_period.wn"][0])
     assert orders == [False, True]  # (the crossing: the Dutch roll becomes the faster)
+
+
+# ------------------------------------------------------------------ every figure and Level
+#: a dozen deck numbers of the course decks: mass, inertia, geometry, the thrust exponents,
+#: the rate derivatives (q, α̇, p, r) and the static ones the criteria feel
+LEVEL_PARAMS = [
+    "mass.m",
+    "mass.Iyy",
+    "geometry.c",
+    "aero.CL.alpha",
+    "aero.CL.q",
+    "aero.Cm.alpha",
+    "aero.Cm.q",
+    "aero.Cm.alphadot",
+    "aero.CD.zero",
+    "propulsion.n_rho",
+    "propulsion.n_V",
+    "aero.CD.k2",
+]
+LEVEL_PARAMS_6DOF = [
+    "mass.m",
+    "mass.Ixx",
+    "mass.Izz",
+    "geometry.b",
+    "aero.Cm.q",
+    "aero.Cl.p",
+    "aero.Cn.r",
+    "aero.Cn.beta",
+    "aero.Cl.beta",
+    "propulsion.n_rho",
+]
+
+
+def _pipeline_figures(deck, model, cond, overrides, category, airplane_class):
+    """Every number :func:`sensitivities` differentiates, by the whole pipeline: rebuild,
+    re-trim, re-linearize, re-label, re-judge (the Level margins of ``point_verdicts``)."""
+    from symflight.flying_qualities import point_values, point_verdicts
+    from symflight.modal import FIGURES as MODE_FIGURES
+
+    built = sf.build_model(deck.with_overrides(overrides), model)
+    op = sf.trim(built, cond)
+    mode_list = sf.modes(sf.linearize(op))
+    out = {}
+    for mode in mode_list:
+        for figure in MODE_FIGURES:
+            out[f"{mode.name}.{figure}"] = getattr(mode, figure)
+        out.update({f"{mode.name}.{k}": v for k, v in mode.ratios.items()})
+        out[f"{mode.name}.cluster_sum"] = sum(mode.eigenvalues).real
+    by = {mode.name: mode for mode in mode_list}
+    if by.get("short_period") and by["short_period"].wn:
+        out["CAP"] = by["short_period"].wn ** 2 / op.outputs["n_alpha"]
+    if by.get("roll"):
+        out["tau_R"] = 1.0 / abs(by["roll"].eigenvalues[0].real)
+    verdicts = point_verdicts(
+        built.spec.criteria, point_values(mode_list, op.outputs), category, airplane_class
+    )
+    scales = {}
+    for v in verdicts:
+        for key, prefix in (("margin", ""), ("failed_margin", "failed_")):
+            if v["level"] is not None and v.get(key) is not None:
+                out[f"{v['criterion']}.{key}"] = v[key]
+                scales[f"{v['criterion']}.{key}"] = abs(v[f"{prefix}value"])
+    known = {**op.outputs, **op.states, **op.controls}
+    for name in built.trim_problem(op.trim).unknowns:
+        out[f"trim.{name}"] = known[name]
+    return out, scales
+
+
+def _finite(*values):
+    return all(v is not None and math.isfinite(v) for v in values)
+
+
+def _errors(deck, model, cond, params, *, category=None, airplane_class=None, overrides=None):
+    """``{name: worst error}`` of the exact sensitivities against central differences of the
+    whole pipeline, each error relative on the scale of the elasticity: |exact − fd|·|p|/|y|
+    over max(|fd·p/y|, 1) (y: the figure, a margin's quantity, a trim unknown ≥ 1e-3)."""
+    overrides = dict(overrides or {})
+    fq = deck.spec.flying_qualities
+    context = (category or fq.category, airplane_class or fq.airplane_class)
+    built = sf.build_model(deck.with_overrides(overrides), model)
+    op = sf.trim(built, cond)
+    sens = sensitivities(op, wrt=params, category=context[0], airplane_class=context[1])
+    targets = {**sens.modes, **{f"trim.{k}": v for k, v in sens.trim.items()}}
+    worst: dict[str, float] = {}
+    for j, path in enumerate(params):
+        p = built.param(path)
+        h = 1e-5 * max(abs(p), 1e-2)
+        up, scales = _pipeline_figures(deck, model, cond, {**overrides, path: p + h}, *context)
+        down, _ = _pipeline_figures(deck, model, cond, {**overrides, path: p - h}, *context)
+        for name, exact in targets.items():
+            exact = float(exact[j])
+            if not _finite(up.get(name), down.get(name)):
+                continue
+            fd = (up[name] - down[name]) / (2 * h)
+            mode = name.split(".")[0]
+            assert math.isfinite(exact) or mode in sens.repeated, (path, name, exact, fd)
+            if not math.isfinite(exact):
+                continue
+            floor = 1e-3 if name.startswith("trim.") else 1e-300
+            y = max(scales.get(name, abs(up[name])), floor)
+            ps = max(abs(p), 1e-2)
+            err = abs(exact - fd) * ps / y / max(abs(fd * ps / y), 1.0)
+            worst[name] = max(worst.get(name, 0.0), err)
+    return worst, sens
+
+
+def _assert_small(worst, tol=1e-6, **looser):
+    bad = {k: e for k, e in worst.items() if e > looser.get(k, tol)}
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("model", [None, "six_dof"])
+@pytest.mark.parametrize("deck", sorted(CONDITIONS))
+def test_every_figure_and_level_margin_is_the_pipelines_derivative(deck, model):
+    """All of a point's sensitivities (mode figures, settling and doubling times, |φ/β|,
+    CAP, τ_R, every assessed criterion's deciding and failed margins, the trim) against
+    central differences of the whole pipeline, in the deck's category and class."""
+    params = LEVEL_PARAMS if model is None else LEVEL_PARAMS_6DOF
+    d = sf.load_deck(deck_path(deck))
+    worst, sens = _errors(d, model, CONDITIONS[deck][0], params)
+    _assert_small(worst)
+    margins = {k for k in worst if k.endswith("margin")}
+    assessed = {"short_period_damping", "short_period_frequency", "phugoid_damping"}
+    if model == "six_dof":
+        assessed |= {"dutch_roll", "roll_mode"}
+        assert {"dutch_roll.phi_beta", "tau_R"} <= set(worst)
+    assert {f"{c}.margin" for c in assessed} <= margins and "CAP" in worst
+    assert {k for k in sens.modes if k.endswith("failed_margin")} <= margins
+    assert any(k.endswith(".settling_time_2pct") for k in worst)
+
+
+def test_the_margins_follow_the_given_category_and_class():
+    """The margins are those of the context asked for: the Mirage as a Class IV fighter in
+    Category A (not its deck's), with the failed margin of a Level 2 or 3 verdict."""
+    d = sf.load_deck(deck_path("mirage.yaml"))
+    params = ["mass.m", "aero.Cm.q", "aero.CL.alpha", "mass.Iyy"]
+    worst, sens = _errors(
+        d, None, {"V": 250.0, "H": 4000.0}, params, category="A", airplane_class="IV"
+    )
+    _assert_small(worst)
+    assert "short_period_damping.failed_margin" in worst

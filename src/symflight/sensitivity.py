@@ -219,7 +219,8 @@ def _family_roots(lam, C, e0, e1, count):
     d0, d1 = np.where(pair[:, None], half, d0), np.where(pair[:, None], half, d1)
     nan = np.nan + 0j
     d0, d1 = np.where(shared[:, None], nan, d0), np.where(shared[:, None], nan, d1)
-    cluster_sum = np.einsum("nmk,nk->nm", diag, c0).real
+    # the sum over the mode's roots and those repeated with them: both roots of a pair
+    cluster_sum = np.einsum("nmk,nk->nm", diag, c0 | _cluster(lam, k1)).real
     return k0, d0, d1, shared, cluster_sum
 
 
