@@ -202,8 +202,9 @@ def _cluster(lam: np.ndarray, k: np.ndarray) -> np.ndarray:
 def _family_roots(lam, C, e0, e1, count):
     """dλ of a family's first and last roots (N, m), and whether a root is shared.
 
-    A family's own double root gets half the cluster's sum each (exact for the sum and
-    the product of the two, which is all its figures depend on).
+    Near a family's own double root each root's derivative is large (the two opposite),
+    but the combinations its figures use, the sum and the product of the two, are finite
+    and right (:func:`figure_derivatives`); a root repeated with another family's is NaN.
     """
     N = len(e0)
     rows = np.arange(N)
@@ -215,8 +216,6 @@ def _family_roots(lam, C, e0, e1, count):
     pair = (count == 2) & c0[rows, k1] & (own == 2)
     shared = (own > 1) & ~pair
     d0, d1 = diag[rows, :, k0], diag[rows, :, k1]
-    half = 0.5 * (d0 + d1)
-    d0, d1 = np.where(pair[:, None], half, d0), np.where(pair[:, None], half, d1)
     nan = np.nan + 0j
     d0, d1 = np.where(shared[:, None], nan, d0), np.where(shared[:, None], nan, d1)
     # the sum over the mode's roots and those repeated with them: both roots of a pair
@@ -253,9 +252,12 @@ def figure_derivatives(
         one = (count == 1)[:, None] & (np.abs(re0) > 0.0)
         wn = np.where(osc, np.hypot(re0, im0), np.where(one, np.abs(re0), np.nan))
         wn = np.where(real2, np.sqrt(product), wn)
-        dwn = np.where(osc, (re0 * dr0 + im0 * di0) / wn, np.where(one, np.sign(re0) * dr0, np.nan))
-        dwn = np.where(real2, (dr0 * re1 + re0 * dr1) / (2.0 * wn), dwn)
-        s, ds = np.where(real2, (re0 + re1) * 0.5, re0), np.where(real2, (dr0 + dr1) * 0.5, dr0)
+        # a pair's ω_n² = λ₁λ₂ and 2σ = λ₁ + λ₂ (either kind): their derivatives stay
+        # finite and right at a double root, where each root's is not (d(λ₁λ₂) has the
+        # finite (λ₁ − λ₂)(dλ₁ − dλ₂) term, lost if each root took half the sum)
+        dproduct = (d0 * e1[:, None] + e0[:, None] * d1).real
+        dwn = np.where(two, dproduct / (2.0 * wn), np.where(one, np.sign(re0) * dr0, np.nan))
+        s, ds = np.where(two, (re0 + re1) * 0.5, re0), np.where(two, (dr0 + dr1) * 0.5, dr0)
         slow1 = two & (np.abs(re1) < np.abs(re0))  # the slowest root (σ nearest 0)
         slow, dslow = -np.where(slow1, re1, re0), -np.where(slow1, dr1, dr0)
         top1 = two & (re1 > re0)
