@@ -5,10 +5,14 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
+import tempfile
+from pathlib import Path
 
 import pytest
+import yaml
 from conftest import CONDITIONS, ROOT, deck_path
 
 import symflight as sf
@@ -218,7 +222,8 @@ def _pipeline_figures(deck, model, cond, overrides, category, airplane_class):
     from symflight.flying_qualities import point_values, point_verdicts
     from symflight.modal import FIGURES as MODE_FIGURES
 
-    built = sf.build_model(deck.with_overrides(overrides), model)
+    built = sf.build_model(_overridden(deck, overrides), model)
+    assert all(built.param(k) == v for k, v in overrides.items() if ".data[" in k)
     op = sf.trim(built, cond)
     mode_list = sf.modes(sf.linearize(op))
     out = {}
@@ -247,6 +252,39 @@ def _pipeline_figures(deck, model, cond, overrides, category, airplane_class):
     return out, scales
 
 
+def _overridden(deck, overrides):
+    """The deck with ``{path: value}`` replaced; a table's data entry (``….data[k]``, k in
+    the model's order: the first variable fastest), which ``--set`` does not reach, by
+    writing the deck file again with that entry changed."""
+    entries = {k: v for k, v in overrides.items() if ".data[" in k}
+    if not entries:
+        return deck.with_overrides(overrides)
+    tree = yaml.safe_load(Path(deck.source).read_text())
+    for path, value in entries.items():
+        table_path, k = path[:-1].split(".data[")
+        table = tree
+        for part in table_path.split("."):
+            table = table[part]
+        shape = [len(points) for points in table["breakpoints"].values()]
+        index, rest = [], int(k)
+        for n in shape:
+            index.append(rest % n)
+            rest //= n
+        row = table["data"]
+        for i in index[:-1]:
+            row = row[i]
+        row[index[-1]] = value
+    fd, name = tempfile.mkstemp(suffix=".yaml")
+    try:
+        with os.fdopen(fd, "w") as f:
+            yaml.safe_dump(tree, f, sort_keys=False)
+        changed = sf.load_deck(name)
+    finally:
+        os.unlink(name)
+    rest = {k: v for k, v in overrides.items() if k not in entries}
+    return changed.with_overrides(rest) if rest else changed
+
+
 def _finite(*values):
     return all(v is not None and math.isfinite(v) for v in values)
 
@@ -258,7 +296,7 @@ def _errors(deck, model, cond, params, *, category=None, airplane_class=None, ov
     overrides = dict(overrides or {})
     fq = deck.spec.flying_qualities
     context = (category or fq.category, airplane_class or fq.airplane_class)
-    built = sf.build_model(deck.with_overrides(overrides), model)
+    built = sf.build_model(_overridden(deck, overrides), model)
     op = sf.trim(built, cond)
     sens = sensitivities(op, wrt=params, category=context[0], airplane_class=context[1])
     targets = {**sens.modes, **{f"trim.{k}": v for k, v in sens.trim.items()}}
@@ -320,3 +358,143 @@ def test_the_margins_follow_the_given_category_and_class():
     )
     _assert_small(worst)
     assert "short_period_damping.failed_margin" in worst
+
+
+# ------------------------------------------------------------------ two real roots, double roots
+def _pair(deck, overrides, cond, family="short_period"):
+    op = sf.trim(sf.build_model(deck.with_overrides(overrides)), cond)
+    return op, {m.name: m for m in sf.modes(sf.linearize(op))}[family]
+
+
+def _discriminant(deck, path, value, cond):
+    """(λ₁ − λ₂)² of the short period: < 0 a pair, > 0 two real roots, smooth in p."""
+    a, b = _pair(deck, {path: value}, cond)[1].eigenvalues
+    return ((a - b) ** 2).real
+
+
+def _double_root(deck, path, lo, hi, cond):
+    """The deck value between lo and hi where the short period's roots coincide (regula
+    falsi, Illinois, on the discriminant: a bisection that converges in a few steps)."""
+    f_lo, f_hi = _discriminant(deck, path, lo, cond), _discriminant(deck, path, hi, cond)
+    assert f_lo * f_hi < 0
+    for _ in range(30):
+        mid = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+        f_mid = _discriminant(deck, path, mid, cond)
+        if f_mid * f_hi < 0:
+            lo, f_lo = hi, f_hi
+        else:
+            f_lo *= 0.5
+        hi, f_hi = mid, f_mid
+        if abs(hi - lo) < 1e-13 * abs(hi) or f_mid == 0.0:
+            break
+    return hi
+
+
+def test_a_critically_damped_pair_has_finite_frequency_and_damping_derivatives():
+    """The A310's short period splits into two real roots between C_mq = −40 and −60; at the
+    double root (and just either side of it: a pair, two real roots) ω_n = √(λ₁λ₂) and
+    ζ = −(λ₁ + λ₂)/(2ω_n) have derivatives though each root has none (it moves as √(p − p*)).
+
+    The tolerance is looser than elsewhere: near the double root the eigenvector basis is
+    ill-conditioned (the two eigenvectors are ~1e-7 apart), each root's derivative is ~1e7
+    times the pair's and the product's derivative is their difference, so rounding is
+    amplified; measured: 3e-10 at the double root, 2e-9 beside it, against 1e-5 allowed."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    cond = {"V": 250.0, "H": 4000.0}
+    star = _double_root(deck, "aero.Cm.q", -40.0, -60.0, cond)
+    params = ["aero.Cm.q", "mass.Iyy", "mass.m", "aero.Cm.alphadot"]
+    for cm_q in (star, star * (1 - 1e-9), star * (1 + 1e-9)):
+        op, mode = _pair(deck, {"aero.Cm.q": cm_q}, cond)
+        a, b = mode.eigenvalues
+        assert abs(a - b) < 1e-4 * abs(a)  # (1e-7 at the double root)
+        sens = sensitivities(op, wrt=params)
+        assert "short_period" not in sens.repeated
+        for j, path in enumerate(params):
+            p = op.model.param(path)
+            h = 1e-5 * max(abs(p), 1e-2)
+            fd = []
+            for sign in (1, -1):
+                over = {"aero.Cm.q": cm_q, path: p + sign * h}  # (path may be aero.Cm.q)
+                x, y = _pair(deck, over, cond)[1].eigenvalues
+                wn = math.sqrt((x * y).real)
+                fd.append((wn, -(x + y).real / (2 * wn)))
+            for k, figure in enumerate(("wn", "zeta")):
+                d = (fd[0][k] - fd[1][k]) / (2 * h)
+                exact = sens.modes[f"short_period.{figure}"][j]
+                scale = max(abs(d * p / fd[0][k]), 1.0) * abs(fd[0][k] / p)
+                assert abs(exact - d) <= 1e-5 * scale, (cm_q, path, figure, exact, d)
+
+
+def test_two_real_roots_of_a_split_short_period():
+    """C_mq = −80 splits the A310's short period into two stable real roots: ω_n = √(λ₁λ₂),
+    ζ > 1, and the settling times of the slower root, all exact."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    over = {"aero.Cm.q": -80.0}
+    params = ["mass.m", "mass.Iyy", "aero.Cm.q", "aero.Cm.alpha", "aero.CL.alpha"]
+    worst, sens = _errors(deck, None, {"V": 250.0, "H": 4000.0}, params, overrides=over)
+    _assert_small(worst)
+    assert sens.figures["short_period.zeta"] > 1.0
+    assert {"short_period.wn", "short_period.zeta", "short_period.settling_time"} <= set(worst)
+
+
+def test_the_integrators_cluster_sum_is_the_derivative_of_their_roots_sum():
+    """The 6-DOF A310's range and heading roots are a triple zero (x, y, ψ feed nothing
+    back): no derivative per root (NaN), but the sum of the cluster's roots has one, which
+    central differences of the sum of the three roots give (0 to rounding)."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    cond = {"V": 250.0, "H": 4000.0, "phi": 0.3}
+    params = ["mass.m", "aero.Cn.r", "aero.Cl.p"]
+    op = sf.trim(sf.build_model(deck, "six_dof"), cond)
+    sens = sensitivities(op, wrt=params)
+    assert set(sens.repeated) == {"range", "heading"}
+    for j, path in enumerate(params):
+        p = op.model.param(path)
+        h = 1e-5 * abs(p)
+        sums = []
+        for value in (p + h, p - h):
+            modes = _pipeline(deck, "six_dof", cond, path, value)[1]
+            sums.append(sum(modes["range"].eigenvalues + modes["heading"].eigenvalues).real)
+        fd = (sums[0] - sums[1]) / (2 * h)
+        for name in ("range", "heading"):
+            assert sens.modes[f"{name}.cluster_sum"][j] == pytest.approx(fd, abs=1e-9 / abs(p))
+            assert math.isnan(sens.modes[f"{name}.wn"][j])
+
+
+# ------------------------------------------------------------------ the F-16
+#: a dozen F-16 numbers: mass, inertia, the CG, span, table data the trim point uses (it
+#: lies at α ∈ [0°, 5°], δe ∈ [−12°, 0°]: C_Z base[3] is α = 5°; C_m base (δe × α, stored
+#: δe fastest) [2 + 5·3] is δe = 0°, α = 5°; the pitch-damping table C_mq [3] is α = 5°),
+#: the roll and yaw damping tables' scales, C_Yβ and the turbine's military thrust
+F16_PARAMS = [
+    "mass.m",
+    "mass.Iyy",
+    "mass.Ixx",
+    "mass.xcg",
+    "geometry.b",
+    "aero.CZ.tables.base.data[3]",
+    "aero.Cm.tables.base.data[17]",
+    "aero.Cm.tables.q.data[3]",
+    "aero.Cl.tables.p.scale",
+    "aero.Cn.tables.r.scale",
+    "aero.CY.beta",
+    "propulsion.turbine.military.scale",
+]
+
+
+def test_the_f16_tables_engine_and_split_short_period():
+    """The F-16 (tabular aerodynamics, 6-DOF with the engine's power state) at 150 m/s,
+    3000 m: every sensitivity, of the trim (power included), the modes (the short period is
+    two real roots, one unstable: its time to double and root sum), |φ/β|, τ_R and the
+    Level margins (the Dutch roll's Level 2 and its failed Level 1 limit)."""
+    deck = sf.load_deck(deck_path("f16.yaml"))
+    cond = {"V": 150.0, "H": 3000.0}
+    worst, sens = _errors(deck, None, cond, F16_PARAMS)
+    _assert_small(worst)
+    alpha, elevator = math.degrees(sens.figures["trim.alpha"]), sens.figures["trim.elevator"]
+    assert 0.0 < alpha < 5.0 and -12.0 < math.degrees(elevator) < 0.0  # (the cell above)
+    assert {"trim.power", "short_period.time_to_double", "short_period.cluster_sum"} <= set(worst)
+    assert {"dutch_roll.failed_margin", "dutch_roll.phi_beta", "tau_R"} <= set(worst)
+    for path in F16_PARAMS[5:8]:  # the table entries move the modes, the base ones the trim
+        j = sens.wrt.index(path)
+        assert sens.modes["phugoid.wn"][j] != 0.0
+        assert (sens.trim["alpha"][j] != 0.0) == (".base." in path)  # (C_mq·q̂: q̂ = 0 here)

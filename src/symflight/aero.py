@@ -122,34 +122,33 @@ class TableTerm:
     def _lookup(self, data: ca.SX) -> Any:
         """``x -> table(x)`` for a list of variables ``x``.
 
-        A linear table of several variables is the tensor product of one-variable
-        interpolants: ``Σ_j h_j(x₂…) g_j(x₁)``, the hats ``h_j`` of the other variables'
-        breakpoints (one fixed interpolant each) times the first variable's interpolants
-        of the data's columns.  The values and the Jacobian are those of CasADi's n-d
-        interpolant (to rounding), but the mixed second derivatives are right: CasADi's
-        n-d linear interpolant differentiates its Jacobian to 0, which would drop the
-        ∂²C/∂α∂β of a bilinear table from a sensitivity's ∂A/∂z.
+        A linear table (of any number of variables) and a one-variable B-spline are
+        linear in their data: ``Σ_k w_k(x) data_k``, the weights ``w`` the tensor product
+        of each variable's cardinal functions (a fixed interpolant of the identity's
+        columns, the table's method), the first variable fastest as the data are.  The
+        values and the Jacobian in x are those of CasADi's interpolant (to rounding), and
+        the derivatives that interpolant gives as 0 are right: in the data (CasADi's
+        interpolant with parametric data differentiates to 0 in them, which would drop
+        every ``….data[k]`` sensitivity) and the mixed second derivatives (its n-d linear
+        interpolant differentiates its Jacobian to 0, which would drop the ∂²C/∂α∂β of a
+        bilinear table from a sensitivity's ∂A/∂z).
         """
         t = self.table
         name = t.path.replace(".", "_")
         grid = [list(g) for g in t.grid]
-        if t.method != "linear" or len(grid) == 1:
+        if t.method != "linear" and len(grid) > 1:
             f = ca.interpolant(name, t.method, grid, 1)
             return lambda x: f(ca.vertcat(*x), data)
-        n1 = len(grid[0])
-        m = len(t.value_paths()) // n1
-        g = ca.interpolant(f"{name}_columns", "linear", grid[:1], m)
-        columns = ca.vec(ca.reshape(data, n1, m).T)  # the m outputs fastest, as g takes them
-        hats = [
-            ca.interpolant(f"{name}_hat{k}", "linear", [b], np.eye(len(b)).ravel().tolist())
-            for k, b in enumerate(grid[1:], 1)
+        cardinals = [
+            ca.interpolant(f"{name}_w{k}", t.method, [b], np.eye(len(b)).ravel().tolist())
+            for k, b in enumerate(grid)
         ]
 
         def lookup(x: list[Any]) -> Any:
-            w = hats[0](x[1])
-            for k in range(2, len(x)):  # the first of the other variables fastest
-                w = ca.kron(hats[k - 1](x[k]), w)
-            return ca.dot(w, g(x[0], columns))
+            w = cardinals[0](x[0])
+            for k in range(1, len(x)):  # the earlier variables fastest
+                w = ca.kron(cardinals[k](x[k]), w)
+            return ca.dot(w, data)
 
         return lookup
 
