@@ -498,3 +498,95 @@ def test_the_f16_tables_engine_and_split_short_period():
         j = sens.wrt.index(path)
         assert sens.modes["phugoid.wn"][j] != 0.0
         assert (sens.trim["alpha"][j] != 0.0) == (".base." in path)  # (C_mq·q̂: q̂ = 0 here)
+
+
+# ------------------------------------------------------------------ units, the command line
+def test_the_units_of_the_rows():
+    """d(figure)/d(deck number) in the figure's unit over the number's (SI)."""
+    model = sf.build_model(sf.load_deck(deck_path("a310.yaml")), "six_dof")
+    wrt = ["mass.m", "mass.Izz", "geometry.c", "aero.Cn.r", "propulsion.alpha_F"]
+    sens = sensitivities(sf.trim(model, V=250, H=4000), wrt=wrt)
+    of = ["short_period.wn", "dutch_roll.margin", "short_period_frequency.margin"]
+    of += ["CAP", "roll_mode.margin", "trim.alpha", "phugoid.period", "dutch_roll.phi_beta"]
+    units = {(r["of"], r["wrt"]): r["unit"] for r in sens.rows([*of, "trim.throttle"])}
+    assert units[("short_period.wn", "mass.m")] == "rad/s/kg"
+    assert units[("short_period.wn", "mass.Izz")] == "rad/s/(kg m^2)"
+    assert units[("dutch_roll.margin", "aero.Cn.r")] == "-"  # (ζ_d per a number of 1)
+    assert units[("dutch_roll.margin", "mass.Izz")] == "1/(kg m^2)"
+    assert units[("short_period_frequency.margin", "geometry.c")] == "g^-1 s^-2/m"
+    assert units[("CAP", "mass.m")] == "1/(g s^2)/kg"
+    assert units[("roll_mode.margin", "mass.m")] == "s/kg"
+    assert units[("trim.alpha", "propulsion.alpha_F")] == "rad/rad"
+    assert units[("trim.throttle", "geometry.c")] == "1/m"
+    assert units[("phugoid.period", "aero.Cn.r")] == "s"
+    assert units[("dutch_roll.phi_beta", "mass.m")] == "rad/rad/kg"
+
+
+def test_the_command_line_gives_level_margins():
+    cmd = [sys.executable, "-m", "symflight", "sensitivity", "aircraft/a310.yaml"]
+    cmd += ["-c", "V=250", "-c", "H=4000", "--model", "six_dof"]
+    cmd += ["--of", "dutch_roll.margin,short_period_damping.margin"]
+    cmd += ["--wrt", "aero.Cn.r,mass.Izz,geometry.c", "--json"]
+    run = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert run.returncode == 0, run.stderr
+    rows = json.loads(run.stdout)["sensitivities"]
+    units = {(r["of"], r["wrt"]): r["unit"] for r in rows}
+    assert len(rows) == 6 and set(units) == {
+        (of, wrt)
+        for of in ("dutch_roll.margin", "short_period_damping.margin")
+        for wrt in ("aero.Cn.r", "mass.Izz", "geometry.c")
+    }
+    assert units[("dutch_roll.margin", "mass.Izz")] == "1/(kg m^2)"
+    assert units[("short_period_damping.margin", "geometry.c")] == "1/m"
+    assert units[("dutch_roll.margin", "aero.Cn.r")] == "-"
+    model = sf.build_model(sf.load_deck(deck_path("a310.yaml")), "six_dof")
+    sens = sensitivities(sf.trim(model, V=250, H=4000), wrt=["aero.Cn.r", "mass.Izz", "geometry.c"])
+    for r in rows:
+        exact = sens.modes[r["of"]][sens.wrt.index(r["wrt"])]
+        assert r["value"] == pytest.approx(float(exact), rel=1e-9)
+    # (in level flight a lateral number does not move the short period)
+    lateral = {r["wrt"]: r["value"] for r in rows if r["of"] == "short_period_damping.margin"}
+    assert lateral["aero.Cn.r"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_report_says_what_moves_each_level():
+    """§7's verdict rows: per assessed verdict (in the report's own category and class) the
+    deck numbers that move its deciding and failed margins most, by |p|·∂margin/∂p/|limit|."""
+    from symflight.report.data import SENSITIVITY_ROWS, stability_report
+
+    cond = {"V": 200.0, "H": 3000.0}
+    report = stability_report(
+        deck_path("mirage.yaml"),
+        cond,
+        category="B",
+        airplane_class="IV",
+        model="six_dof",
+        responses=False,
+    )
+    verdicts = {v["criterion"]: v for v in report["flying_qualities"]["verdicts"]}
+    entries = report["sensitivities"]["verdicts"]
+    shown = {(e["criterion"], e["margin_of"]) for e in entries}
+    for name, v in verdicts.items():
+        if v["level"] is not None and v["margin"] is not None and math.isfinite(v["margin"]):
+            assert (name, "margin") in shown
+        if v.get("failed_margin") is not None:
+            assert (name, "failed_margin") in shown
+    model = sf.build_model(sf.load_deck(deck_path("mirage.yaml")), "six_dof")
+    wrt = sorted({r["wrt"] for e in entries for r in e["rows"]})
+    sens = sensitivities(sf.trim(model, cond), wrt=wrt, category="B", airplane_class="IV")
+    for e in entries:
+        v = verdicts[e["criterion"]]
+        prefix = "" if e["margin_of"] == "margin" else "failed_"
+        assert e["limit"] == v[f"{prefix}limit"] and e["margin"] == v[e["margin_of"]]
+        assert e["margin"] == pytest.approx(sens.figures[f"{e['criterion']}.{e['margin_of']}"])
+        assert 0 < len(e["rows"]) <= SENSITIVITY_ROWS
+        effects = [abs(r["effect"]) for r in e["rows"]]
+        assert effects == sorted(effects, reverse=True)
+        for r in e["rows"]:
+            j = sens.wrt.index(r["wrt"])
+            d = float(sens.modes[r["of"]][j])
+            assert r["value"] == pytest.approx(d, rel=1e-12)
+            assert r["effect"] == pytest.approx(d * abs(sens.values[r["wrt"]]) / e["scale"])
+            assert r["gain"] == ("increase" if d > 0 else "decrease")
+    # Category B, not the deck's A: the short-period damping limits of Category B
+    assert "Cat B" in verdicts["short_period_damping"]["limit"]

@@ -459,22 +459,7 @@ def sensitivities(
 
         raise UsageError("sensitivity", "the trim's Jacobian is singular here")
     mode_list = modes(lin)
-    present = {mo.name: mo for mo in mode_list}
-    out_modes: dict[str, np.ndarray] = {}
-    figures: dict[str, float] = {}
-    repeated = []
-    for fam in families:
-        mode = present.get(fam.name)
-        if mode is None:
-            continue
-        if d[f"{fam.name}.repeated"][0]:
-            repeated.append(fam.name)
-        for fig in (*FIGURES, *(r[0] for r in fam.ratios), "cluster_sum"):
-            out_modes[f"{fam.name}.{fig}"] = d[f"{fam.name}.{fig}"][0]
-            v = mode.ratios.get(fig) if fig not in FIGURES else getattr(mode, fig)
-            if fig == "cluster_sum":
-                v = sum(mode.eigenvalues).real
-            figures[f"{fam.name}.{fig}"] = math.nan if v is None else float(v)
+    out_modes, figures, repeated = _mode_values(mode_list, families, d)
     outputs = {k[4:]: v[0] for k, v in d.items() if k.startswith("out.")}
     fq = model.deck.spec.flying_qualities
     values = point_values(mode_list, op.outputs)
@@ -500,6 +485,27 @@ def sensitivities(
         units={**_units(model, list(out_modes), problem.unknowns, wrt), **crit_units},
         outputs=outputs,
     )
+
+
+def _mode_values(mode_list: Sequence[Any], families: Sequence[Any], d: Mapping[str, np.ndarray]):
+    """``({name: derivatives}, {name: value}, repeated)`` of the labelled modes' figures."""
+    present = {mo.name: mo for mo in mode_list}
+    out_modes: dict[str, np.ndarray] = {}
+    figures: dict[str, float] = {}
+    repeated = []
+    for fam in families:
+        mode = present.get(fam.name)
+        if mode is None:
+            continue
+        if d[f"{fam.name}.repeated"][0]:
+            repeated.append(fam.name)
+        for fig in (*FIGURES, *(r[0] for r in fam.ratios), "cluster_sum"):
+            out_modes[f"{fam.name}.{fig}"] = d[f"{fam.name}.{fig}"][0]
+            v = mode.ratios.get(fig) if fig not in FIGURES else getattr(mode, fig)
+            if fig == "cluster_sum":
+                v = sum(mode.eigenvalues).real
+            figures[f"{fam.name}.{fig}"] = math.nan if v is None else float(v)
+    return out_modes, figures, repeated
 
 
 def _unknown_values(op: Any, names: Sequence[str]) -> np.ndarray:
