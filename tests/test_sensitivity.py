@@ -398,7 +398,10 @@ def test_a_critically_damped_pair_has_finite_frequency_and_damping_derivatives()
     The tolerance is looser than elsewhere: near the double root the eigenvector basis is
     ill-conditioned (the two eigenvectors are ~1e-7 apart), each root's derivative is ~1e7
     times the pair's and the product's derivative is their difference, so rounding is
-    amplified; measured: 3e-10 at the double root, 2e-9 beside it, against 1e-5 allowed."""
+    amplified (by ~1/|λ₁ − λ₂| ≈ 1e7 at worst); measured: 5e-11 at the double root and beside
+    it, against 1e-5 allowed.  (Giving each root half the pair's summed derivative, as the
+    code once did, drops the finite (λ₁ − λ₂)(dλ₁ − dλ₂) term of d(λ₁λ₂): ω_n's derivative
+    came out 3 times the true one and ζ's 0.)"""
     deck = sf.load_deck(deck_path("a310.yaml"))
     cond = {"V": 250.0, "H": 4000.0}
     star = _double_root(deck, "aero.Cm.q", -40.0, -60.0, cond)
