@@ -417,3 +417,24 @@ def test_deck_pickles_for_batch_workers():
     back = pickle.loads(pickle.dumps(deck))
     assert back.numbers == deck.numbers and back.overrides == {"mass.m": "130 t"}
     assert back.with_overrides({"aero.Cm.q": -8})["aero.Cm.q"] == -8.0
+
+
+def test_an_override_of_one_table_entry():
+    """``--set <table>.data[k]=v``: the k-th value in CasADi's order (first variable fastest),
+    SI or with a unit; a turbine thrust in the table's own data unit."""
+    deck = sf.load_deck(AIRCRAFT / "f16.yaml")
+    model = sf.build_model(deck)
+    path = "aero.Cm.tables.base.data[40]"
+    changed = sf.build_model(deck.with_overrides({path: 0.123}))
+    assert changed.param(path) == 0.123
+    others = [p for p in model.param_names if p != path]
+    assert [changed.param(p) for p in others] == [model.param(p) for p in others]
+    thrust = "propulsion.turbine.idle.data[5]"
+    lbf = sf.build_model(deck.with_overrides({thrust: "5000 lbf"})).param(thrust)
+    assert lbf == pytest.approx(5000 * 4.4482216152605, rel=1e-12)
+    with pytest.raises(sf.DeckError) as err:
+        deck.with_overrides({"aero.Cm.tables.base.data[60]": 1.0})
+    assert str(err.value) == (
+        "--set aero.Cm.tables.base.data[60]: expected a table entry data[0] to data[59], "
+        "found data[60]"
+    )

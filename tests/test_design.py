@@ -289,3 +289,30 @@ def test_nothing_is_written_when_the_targets_are_not_met(tmp_path):
     run = subprocess.run([*cmd, "--write", str(new)], capture_output=True, text=True, cwd=ROOT)
     assert run.returncode == 1 and not new.exists()
     assert f"{new} not written: the targets are not met" in run.stdout
+
+
+def test_f16_table_entry_and_cg_to_a_slower_divergence(tmp_path):
+    """The F-16's unstable short period (two real roots) made to double in 8 s, freeing a
+    Cm table entry of the trim's cell and the CG; the written deck gives the same model."""
+    deck = sf.load_deck(deck_path("f16.yaml"))
+    cond = {"V": 150.0, "H": 3000.0}
+    entry = "aero.Cm.tables.base.data[12]"
+    result = design(deck, [cond], ["short_period.time_to_double>=8"], [entry, "mass.xcg"])
+    assert result.met and result.targets[0]["active"]
+    new = deck.with_overrides(result.values)
+    modes = {m.name: m for m in sf.modes(sf.linearize(sf.trim(sf.build_model(new), cond)))}
+    assert modes["short_period"].time_to_double == pytest.approx(8.0, abs=1e-6)
+    from symflight.deckwrite import write_deck
+
+    write_deck(deck_path("f16.yaml"), result.values, tmp_path / "f16.yaml")
+    written = sf.build_model(sf.load_deck(tmp_path / "f16.yaml"))
+    for path, value in result.values.items():
+        assert written.param(path) == pytest.approx(value, rel=1e-15)
+
+
+def test_the_deck_already_meets_the_targets():
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    result = design(deck, [A310], ["short_period.zeta>=0.3"], ["aero.Cm.q"])
+    assert result.met and result.iterations == 0
+    assert result.values == {"aero.Cm.q": -7.5}
+    assert result.status == "the deck meets the targets already"

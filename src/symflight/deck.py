@@ -36,7 +36,7 @@ from .schema import (
     model_validator,
     validate_tree,
 )
-from .tables import Table, TableData, table_data
+from .tables import DATA_ENTRY, Table, TableData, entry_index, table_data
 from .units import STANDARD_GRAVITY, QuantityError, parse_quantity
 from .yamlio import line_of, load_yaml, parse_yaml, suggest
 
@@ -544,6 +544,11 @@ def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
+def table_dimension(prefix: str, name: str) -> str:
+    """What a table's data are: a thrust (the turbine's, but its gearing) or a coefficient."""
+    return "force" if prefix == "propulsion.turbine" and name != "gearing" else "dimensionless"
+
+
 @dataclass(frozen=True)
 class Deck:
     """A validated aircraft deck (values in SI units and radians).
@@ -626,7 +631,7 @@ class Deck:
                 out.append(table_data(coefficient, name, table))
         turbine = self.spec.propulsion.turbine
         for name in TURBINE_TABLES if turbine is not None else ():
-            dimension = "dimensionless" if name == "gearing" else "force"
+            dimension = table_dimension("propulsion.turbine", name)
             table = getattr(turbine, name)
             out.append(table_data("turbine", name, table, "propulsion.turbine", dimension))
         return tuple(out)
@@ -660,6 +665,15 @@ class Deck:
         merged = dict(self.overrides)
         tables = {t.path for t, _ in self.tables}
         for path, value in overrides.items():
+            entry = self._table_entry(path, value, source)
+            if entry is not None:  # one value of a table's data
+                keys, number = entry
+                node = tree
+                for key in keys[:-1]:
+                    node = node[key]
+                node[keys[-1]] = number
+                merged[path] = value
+                continue
             if not (path.endswith(".scale") and path.removesuffix(".scale") in tables):
                 check_path(path, source)  # (a table's scale is a value too)
             node = tree
@@ -675,6 +689,29 @@ class Deck:
         where = {p: source for p in overrides}
         spec = _validate(tree, self.source, where)
         return Deck(self.source, spec, merged, tree)
+
+    def _table_entry(self, path: str, value: Any, source: str) -> tuple[tuple, float] | None:
+        """``(keys into the tree, the number in the data's unit)`` of ``<table>.data[k]``
+        (None for any other path); the value SI or with a unit."""
+        found = DATA_ENTRY.fullmatch(path)
+        tables = {t.path: t for t, _ in self.tables} if found else {}
+        table = tables.get(found.group("table")) if found else None
+        if table is None:
+            return None
+        k = int(found.group("k"))
+        if k >= table.size:
+            where = f"data[0] to data[{table.size - 1}]"
+            raise DeckError(source, path, f"expected a table entry {where}, found data[{k}]")
+        dimension = table_dimension(table.prefix, table.name)
+        data_unit = self.values.get(f"{table.path}.data_unit")
+        try:
+            number = parse_quantity(value, dimension)
+            if data_unit:
+                number /= parse_quantity(f"1 {data_unit}", dimension)
+        except QuantityError as exc:
+            raise DeckError(source, path, str(exc)) from None
+        shape = tuple(len(g) for g in table.grid)
+        return (*table.path.split("."), "data", *entry_index(k, shape)), number
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: name, source, overrides, values (SI)."""

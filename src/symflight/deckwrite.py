@@ -33,7 +33,7 @@ import yaml
 
 from .deck import DECK_PATHS, Deck, check_path, load_deck_text
 from .errors import DeckError, shown
-from .tables import entry_index
+from .tables import DATA_ENTRY, entry_index
 from .units import UNITS, parse_quantity, split_quantity
 from .yamlio import read_text, suggest
 
@@ -44,7 +44,6 @@ Value = float | int | str | bool
 
 _MERGE = "tag:yaml.org,2002:merge"
 _PLAIN_TEXT = re.compile(r"[A-Za-z_][A-Za-z0-9_ .+\-/^²³°%*·]*")
-_DATA = re.compile(r"(?P<table>.+)\.data\[(?P<k>\d+)\]")
 
 
 def edit_deck_text(text: str, changes: Mapping[str, Value], source: str = "<deck>") -> str:
@@ -142,7 +141,7 @@ def _target(
 ) -> tuple[tuple[str | int, ...], str | None]:
     """The node path of ``path`` in the file (keys, list indices) and its data unit."""
     _check_value(path, value, source)
-    match = _DATA.fullmatch(path)
+    match = DATA_ENTRY.fullmatch(path)
     tables = {t.path: t for t, _ in deck.tables}
     if match and match.group("table") in tables:
         table, k = tables[match.group("table")], int(match.group("k"))

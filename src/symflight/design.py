@@ -574,6 +574,8 @@ def design(
     hi = np.array([(f.high - f.value) / f.scale for f in free])
     solved, fixed = _movable(_Constraints(pipeline, rows))
     p, status, iterations = p0, "no target depends on the free parameters", 0
+    if all(_row_met(r, start[r.condition])[1] for r in rows):
+        solved, status = [], "the deck meets the targets already"
     if solved:
         cons = _Constraints(pipeline, solved)
         xs, status, iterations = _solve(cons, (lo, hi), solver_options or {}, time_limit)

@@ -29,11 +29,15 @@ slope is the Jacobian's).
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Any
 
 from .schema import Choice, FieldError, Quantity, Strict, model_validator
 from .units import QuantityError, parse_quantity
+
+#: a table's data entry as a deck path: ``aero.Cm.tables.base.data[7]``
+DATA_ENTRY = re.compile(r"(?P<table>.+)\.data\[(?P<k>\d+)\]")
 
 __all__ = [
     "Table",

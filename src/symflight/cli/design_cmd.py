@@ -151,7 +151,8 @@ def _write(args: argparse.Namespace, result: Any) -> str | None:
 
 def _print(name: str, result: Any, written: str | None, asked: str | None) -> None:
     verdict = "targets met" if result.met else "NO design within the bounds meets the targets"
-    print(f"{name}: {verdict} (IPOPT: {result.status}, {result.iterations} iterations)")
+    how = f"IPOPT: {result.status}, {result.iterations} iterations"
+    print(f"{name}: {verdict} ({how if result.iterations else result.status})")
     print(f"  {'free parameter':<28}{'before':>14}{'after':>16}{'change':>11}")
     for f in result.free:
         bound = f"  (at its {f['at_bound']} bound)" if f["at_bound"] else ""
