@@ -197,6 +197,36 @@ BAD = [
 ]
 
 
+BAD += [
+    (
+        ["--target", "short_period.zeta=0.5"],
+        "aero.Cm.q:-9:-8,aero.Cm.q",
+        "--free aero.Cm.q: given twice",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5"],
+        " , ",
+        "--free: expected the deck numbers to change, e.g. --free aero.Cm.q",
+    ),
+    (
+        ["--target", "height.period=100"],
+        "aero.Cm.q",
+        "--target height.period=100: height.period is not defined at the start "
+        "(V=250 m/s, H=4000 m)",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5", "--write", "aircraft/a310.yaml"],
+        "aero.Cm.q",
+        "--write aircraft/a310.yaml: is the input deck; write the design beside it",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5", "--write", "/nonexistent/x.yaml"],
+        "aero.Cm.q",
+        "--write /nonexistent/x.yaml: no such folder '/nonexistent'",
+    ),
+]
+
+
 @pytest.mark.parametrize(("args", "free", "message"), BAD)
 def test_bad_command_lines(args, free, message):
     cmd = [sys.executable, "-m", "symflight", "design", "aircraft/a310.yaml", "-c", "V=250"]
@@ -316,3 +346,41 @@ def test_the_deck_already_meets_the_targets():
     assert result.met and result.iterations == 0
     assert result.values == {"aero.Cm.q": -7.5}
     assert result.status == "the deck meets the targets already"
+
+
+def test_a_criterion_that_cannot_be_assessed_is_an_error_not_a_pass():
+    """The F-16's short period at 150 m/s is two real roots (one divergent): no Level 1
+    for it can be asked of a design that starts there."""
+    cmd = [sys.executable, "-m", "symflight", "design", "aircraft/f16.yaml", "-c", "V=150"]
+    cmd += ["-c", "H=3000", "--target", "level=1", "--free", "aero.Cn.tables.base.scale"]
+    run = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert run.returncode == 2
+    assert run.stderr.strip() == (
+        "symflight: error: --target level=1: short_period_damping cannot be assessed at the "
+        "start (V=150 m/s, H=3000 m): no value of short_period.zeta"
+    )
+
+
+def test_the_written_deck_keeps_the_set_values(tmp_path):
+    """--set values are part of the deck the design was made on: they are written too."""
+    args = ["-c", "V=250", "-c", "H=4000", "--set", "mass.m=100000"]
+    new, shown = _design(
+        tmp_path,
+        "aircraft/a310.yaml",
+        *args,
+        "--target",
+        "short_period.zeta=0.5",
+        "--free",
+        "aero.Cm.q",
+    )
+    assert "(only mass.m, aero.Cm.q changed)" in shown
+    modes = {m["name"]: m for m in _report(tmp_path, new, *args[:4])["modes"]}
+    assert modes["short_period"]["zeta"] == pytest.approx(0.5, abs=1e-6)
+
+
+def test_a_start_outside_the_bounds_is_moved_into_them():
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.q", -7.5, -9.0, -8.0)]
+    result = design(deck, [A310], ["short_period.zeta>=0.4"], free)
+    assert result.met and result.values["aero.Cm.q"] == pytest.approx(-8.0, abs=1e-7)
+    assert result.free[0]["at_bound"] == "high"

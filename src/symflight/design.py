@@ -178,6 +178,7 @@ class _Point:
     sens: Any
     checks: dict[tuple[str, int, str], Any]
     levels: dict[str, int]
+    unassessed: dict[str, str] = field(default_factory=dict)  # criterion: why not
 
 
 class _Pipeline:
@@ -206,7 +207,7 @@ class _Pipeline:
         )
 
     def _point(self, p: np.ndarray, condition: Mapping[str, float]) -> _Point:
-        from .flying_qualities import evaluate, level_checks, point_values
+        from .flying_qualities import point_values
         from .linear import linearize
         from .model import build_model
         from .modes import modes
@@ -224,22 +225,30 @@ class _Pipeline:
             category=self.category,
             airplane_class=self.airplane_class,
         )
-        values = point_values(mode_list, op.outputs)
-        derivs = {**sens.modes, **sens.outputs}
-        checks, levels = {}, {}
-        for name in self.criteria:
-            from .flying_qualities import CRITERIA
+        checks, levels, unassessed = self._judge(point_values(mode_list, op.outputs), sens)
+        return _Point(op, mode_list, sens, checks, levels, unassessed)
 
-            crit = CRITERIA[name]
-            inputs = {k: values.get(s) for k, s in crit.inputs.items()}
-            if any(v is None or not math.isfinite(v) for v in inputs.values()):
+    def _judge(self, values: Mapping[str, Any], sens: Any) -> tuple[dict, dict, dict]:
+        """Every criterion's bounds with their margins' derivatives, its Level, and why a
+        criterion cannot be assessed where it cannot."""
+        from .flying_qualities import CRITERIA, excused, level_checks, point_verdicts
+
+        cat, cls = self.category, self.airplane_class
+        derivs = {**sens.modes, **sens.outputs}
+        checks, levels, unassessed = {}, {}, {}
+        for verdict in point_verdicts(self.criteria, values, cat, cls):
+            name = verdict["criterion"]
+            if verdict["level"] is None:
+                if not excused(name, values):  # (roll and spiral, coupled: not a failure)
+                    unassessed[name] = verdict["reason"]
                 continue
+            levels[name] = verdict["level"]
+            crit = CRITERIA[name]
+            inputs = {k: values[s] for k, s in crit.inputs.items()}
             tangents = {k: derivs[s] for k, s in crit.inputs.items() if s in derivs}
-            cat, cls = self.category, self.airplane_class
-            levels[name] = int(evaluate(name, inputs, cat, cls, detail=False).level[0])
             for c in level_checks(name, inputs, tangents, cat, cls):
                 checks[(name, c.row, c.bound)] = c
-        return _Point(op, mode_list, sens, checks, levels)
+        return checks, levels, unassessed
 
 
 def _value(point: _Point, name: str) -> tuple[float, np.ndarray]:
@@ -253,32 +262,52 @@ def _value(point: _Point, name: str) -> tuple[float, np.ndarray]:
 # ------------------------------------------------------------------ the constraints
 def _rows(targets: Sequence[Target], start: list[_Point], criteria: Sequence[str]) -> list[_Row]:
     """The constraint rows of the targets at the starting point's conditions."""
-    from .flying_qualities import CRITERIA
+    from .errors import format_condition
 
     rows = []
     for target in targets:
         for k, point in enumerate(start):
-            if not target.is_level:
-                available = [*point.sens.modes, *(f"trim.{u}" for u in point.sens.trim)]
-                if target.name not in available:
-                    from .yamlio import suggest
+            where = format_condition(point.op.condition)
+            make = _level_rows if target.is_level else _value_rows
+            rows += make(target, k, point, criteria, where)
+    return rows
 
-                    raise UsageError(
-                        f"--target {target.text}",
-                        f"unknown name; {suggest(target.name, available)}",
-                    )
-                lo = target.value if target.op in ("=", ">=") else -math.inf
-                hi = target.value if target.op in ("=", "<=") else math.inf
-                scale = max(1.0, abs(target.value))
-                rows.append(_Row(target, k, lo, hi, scale, target.text))
-                continue
-            scope = _level_scope(target, criteria, CRITERIA)
-            level = int(target.value)
-            for (crit, row, side), check in point.checks.items():
-                if crit in scope and check.level == level:
-                    scale = max(abs(check.limit_value), 1e-3)
-                    lo = LEVEL_CLEARANCE * scale
-                    rows.append(_Row(target, k, lo, math.inf, scale, check.text, (crit, row, side)))
+
+def _value_rows(target: Target, k: int, point: _Point, criteria: Sequence[str], where: str):
+    """A figure's row: ``target.value`` as the bound(s)."""
+    available = [*point.sens.modes, *(f"trim.{u}" for u in point.sens.trim)]
+    if target.name not in available:
+        from .yamlio import suggest
+
+        raise UsageError(
+            f"--target {target.text}", f"unknown name; {suggest(target.name, available)}"
+        )
+    if not math.isfinite(_value(point, target.name)[0]):
+        raise UsageError(
+            f"--target {target.text}", f"{target.name} is not defined at the start ({where})"
+        )
+    lo = target.value if target.op in ("=", ">=") else -math.inf
+    hi = target.value if target.op in ("=", "<=") else math.inf
+    return [_Row(target, k, lo, hi, max(1.0, abs(target.value)), target.text)]
+
+
+def _level_rows(target: Target, k: int, point: _Point, criteria: Sequence[str], where: str):
+    """One row per bound of the Level's limits of the criteria in the target's scope."""
+    from .flying_qualities import CRITERIA
+
+    scope = _level_scope(target, criteria, CRITERIA)
+    for name in scope:
+        if name in point.unassessed:
+            raise UsageError(
+                f"--target {target.text}",
+                f"{name} cannot be assessed at the start ({where}): {point.unassessed[name]}",
+            )
+    rows = []
+    for (crit, row, side), check in point.checks.items():
+        if crit in scope and check.level == int(target.value):
+            scale = max(abs(check.limit_value), 1e-3)
+            lo = LEVEL_CLEARANCE * scale
+            rows.append(_Row(target, k, lo, math.inf, scale, check.text, (crit, row, side)))
     return rows
 
 
@@ -559,6 +588,10 @@ def design(
         raise UsageError("--target", "expected at least one target")
     base = build_model(deck, model)
     free = [_free(f, base) for f in free]
+    paths = [f.path for f in free]
+    for path in paths:
+        if paths.count(path) > 1:
+            raise UsageError(f"--free {path}", "given twice")
     fq = deck.spec.flying_qualities
     category, airplane_class = category or fq.category, airplane_class or fq.airplane_class
     criteria = tuple(base.spec.criteria)
@@ -574,7 +607,8 @@ def design(
     hi = np.array([(f.high - f.value) / f.scale for f in free])
     solved, fixed = _movable(_Constraints(pipeline, rows))
     p, status, iterations = p0, "no target depends on the free parameters", 0
-    if all(_row_met(r, start[r.condition])[1] for r in rows):
+    inside = all(f.low <= f.value <= f.high for f in free)
+    if inside and all(_row_met(r, start[r.condition])[1] for r in rows):
         solved, status = [], "the deck meets the targets already"
     if solved:
         cons = _Constraints(pipeline, solved)
@@ -641,7 +675,7 @@ def _result(pipeline, rows, start, after, p, status, iterations, fixed) -> Desig
     free = []
     for f, v in zip(pipeline.free, p, strict=True):
         near = 1e-6 * f.scale
-        at = "low" if v <= f.low + near else "high" if v >= f.high - near else None
+        at = "low" if abs(v - f.low) <= near else "high" if abs(v - f.high) <= near else None
         free.append(
             {
                 "path": f.path,
@@ -694,6 +728,14 @@ def _result(pipeline, rows, start, after, p, status, iterations, fixed) -> Desig
 def _summary(point: _Point) -> dict[str, Any]:
     """The modes' ω_n, ζ and every criterion's Level at one point."""
     return {
-        "modes": {m.name: {"wn": m.wn, "zeta": m.zeta} for m in point.modes},
+        "modes": {
+            m.name: {
+                "wn": m.wn,
+                "zeta": m.zeta,
+                "time_to_double": m.time_to_double,
+                "neutral": all(abs(e) == 0.0 for e in m.eigenvalues),  # (an integrator)
+            }
+            for m in point.modes
+        },
         "levels": dict(point.levels),
     }

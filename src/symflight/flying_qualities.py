@@ -97,6 +97,7 @@ __all__ = [
     "dutch_roll_chart",
     "dutch_roll_damping_required",
     "evaluate",
+    "excused",
     "level_checks",
     "limits_for",
     "limits_table",
@@ -1702,6 +1703,12 @@ def _excused(crit: Criterion, values: Mapping[str, Any], n: int) -> np.ndarray:
     with np.errstate(invalid="ignore"):
         present = [np.isfinite(_source(values, s, n)) for s in crit.excused_by]
     return np.logical_and.reduce(present)
+
+
+def excused(criterion: str, values: Mapping[str, Any]) -> bool:
+    """Whether a criterion's mode is absent at one point because another took its place
+    (:attr:`Criterion.excused_by`: roll and spiral merged into a coupled roll-spiral)."""
+    return bool(_excused(_criterion(criterion), values, 1)[0])
 
 
 def study_columns(criteria: Sequence[str]) -> tuple[tuple[str, str, str], ...]:

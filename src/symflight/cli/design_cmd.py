@@ -63,10 +63,12 @@ def _free(text: str | None, deck: Any) -> list:
     """``aero.Cm.q,aero.Cn.r:-1:0`` -> FreeParameter list (bounds converted like --set)."""
     from ..design import FreeParameter
 
-    if not text or not text.strip():
+    text = text or ""
+    items = [i.strip() for i in text.split(",") if i.strip()]
+    if not items:
         raise UsageError("--free", "expected the deck numbers to change, e.g. --free aero.Cm.q")
     out = []
-    for item in (i.strip() for i in text.split(",") if i.strip()):
+    for item in items:
         path, *bounds = (part.strip() for part in item.split(":"))
         if len(bounds) not in (0, 2):
             raise UsageError(f"--free {item}", "expected PATH or PATH:LOW:HIGH")
@@ -86,7 +88,7 @@ def _bound(deck: Any, path: str, text: str, item: str) -> float:
     from ..errors import DeckError
 
     try:
-        value = deck.with_overrides({path: text}, source="--free").values[path]
+        value = deck.with_overrides({path: text}, source="--free").parameters.get(path)
     except DeckError as exc:
         raise UsageError(f"--free {item}", exc.message) from None
     if not isinstance(value, int | float) or isinstance(value, bool):
@@ -102,10 +104,17 @@ def _conditions(args: argparse.Namespace, model: Any) -> list[dict[str, float]]:
     out = []
     for at in args.at:
         items = [i.strip() for i in at.split(",") if i.strip()]
-        given = {i.partition("=")[0].strip() for i in items}
-        shared = [c for c in args.condition if c.partition("=")[0].strip() not in given]
+        given = {_group(i.partition("=")[0].strip()) for i in items}
+        shared = [c for c in args.condition if _group(c.partition("=")[0].strip()) not in given]
         out.append(parse_condition(model, [*shared, *items]))
     return out
+
+
+def _group(name: str) -> str:
+    """A condition's name, every speed (V, Mach, EAS, CAS) as one: ``--at`` replaces it."""
+    from ..conditions import SPEED_ALIASES
+
+    return "V" if name in SPEED_ALIASES else name
 
 
 def run(args: argparse.Namespace) -> int:
@@ -118,6 +127,7 @@ def run(args: argparse.Namespace) -> int:
     if not targets:
         raise UsageError("--target", "expected at least one, e.g. --target short_period.zeta=0.5")
     deck, overrides = load(args)
+    _check_destination(args)
     model = build(deck, args)
     free = _free(args.free, deck)  # (design() takes each one's value from the deck)
     result = design(
@@ -130,26 +140,41 @@ def run(args: argparse.Namespace) -> int:
         airplane_class=normalise_class(args.airplane_class),
         time_limit=args.max_time,
     )
-    written = _write(args, result) if result.met else None
+    written = _write(args, {**overrides, **result.values}) if result.met else None
     if args.json:
         record = {"deck": args.deck, "deck_resolved": os.path.abspath(args.deck)}
         record.update(set=overrides, design=result.to_dict(), written=written)
         print_json(record)
     else:
-        _print(deck.name, result, written, args.write)
+        _print(deck.name, result, written, args.write, overrides)
     return 0 if result.met else 1
 
 
-def _write(args: argparse.Namespace, result: Any) -> str | None:
+def _check_destination(args: argparse.Namespace) -> None:
+    """``--write``: a new file in a folder that exists, not the input deck (before solving)."""
+    if not args.write:
+        return
+    target = os.path.abspath(args.write)
+    if os.path.exists(target) and os.path.samefile(target, args.deck):
+        raise UsageError(f"--write {args.write}", "is the input deck; write the design beside it")
+    folder = os.path.dirname(target)
+    if not os.path.isdir(folder):
+        raise UsageError(f"--write {args.write}", f"no such folder {folder!r}")
+    if os.path.isdir(target):
+        raise UsageError(f"--write {args.write}", "is a folder; expected a file name")
+
+
+def _write(args: argparse.Namespace, changes: dict) -> str | None:
+    """The deck with the design's values and the ``--set`` ones (the run's whole deck)."""
     if not args.write:
         return None
     from ..deckwrite import write_deck
 
-    write_deck(args.deck, result.values, args.write)
+    write_deck(args.deck, changes, args.write)
     return args.write
 
 
-def _print(name: str, result: Any, written: str | None, asked: str | None) -> None:
+def _print(name: str, result: Any, written: str | None, asked: str | None, overrides: dict) -> None:
     verdict = "targets met" if result.met else "NO design within the bounds meets the targets"
     how = f"IPOPT: {result.status}, {result.iterations} iterations"
     print(f"{name}: {verdict} ({how if result.iterations else result.status})")
@@ -177,17 +202,18 @@ def _print(name: str, result: Any, written: str | None, asked: str | None) -> No
         )
         print(f"  at {c['condition']}: Levels {levels}")
         for mode, fig in c["after"]["modes"].items():
-            if fig["wn"] is None:  # (an integrator's zero root)
+            if fig["neutral"]:  # (an integrator's zero root)
                 continue
             old = c["before"]["modes"].get(mode, {})
+            grows = f", doubles in {_f(fig['time_to_double'])} s" if fig["time_to_double"] else ""
             print(
                 f"    {mode:<14} wn {_f(old.get('wn'))} -> {_f(fig['wn'])} rad/s, "
-                f"zeta {_f(old.get('zeta'))} -> {_f(fig['zeta'])}"
+                f"zeta {_f(old.get('zeta'))} -> {_f(fig['zeta'])}{grows}"
             )
     for line in result.unmet:
         print(f"  cannot be met: {line}")
     if written:
-        print(f"  wrote {written} (only {', '.join(result.values)} changed)")
+        print(f"  wrote {written} (only {', '.join({**overrides, **result.values})} changed)")
     elif asked:
         print(f"  {asked} not written: the targets are not met")
 
