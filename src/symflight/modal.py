@@ -77,10 +77,17 @@ SETTLING = {
 }
 
 _LN2 = math.log(2.0)
-#: the figures that are factor/σ of a stable mode's slowest root σ, and their factors
+#: the figures that are factor/σ of a stable mode's slowest root σ, and −(their factors)
+#: (−f/x is f/(−x) exactly: the slowest root's Re λ divides them)
 _STABLE_NAMES = (*SETTLING, "time_to_half")
-_STABLE_FACTORS = np.array([*SETTLING.values(), _LN2])[:, None]
+_NEG_STABLE_FACTORS = -np.array([*SETTLING.values(), _LN2])[:, None]
 _TINY = np.finfo(float).tiny
+
+# 0-d arrays of the constants of the small-array code: numpy takes a 0-d array faster than
+# a Python scalar, with the same value and result dtype (float64, intp)
+_F0, _F1, _HALF, _NAN, _TOL = (np.array(v) for v in (0.0, 1.0, 0.5, np.nan, IMAG_TOL))
+_TWO_PI, _LN2_A = np.array(2.0 * math.pi), np.array(_LN2)
+_I0, _I1, _I2, _NONE = (np.array(v, dtype=np.intp) for v in (0, 1, 2, -1))
 
 #: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
 #: adjugate loses more than 1/_CANCEL to cancellation takes the eigenvector path
@@ -277,33 +284,33 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
         (its one-mode case), bit for bit.
     """
     re0, re1, im0 = e0.real, e1.real, e0.imag
-    two, has = count == 2, count > 0
+    two, has = count == _I2, count > _I0
     size0 = np.abs(re0)
     size_im = np.abs(im0)
-    big = size_im > IMAG_TOL
+    big = size_im > _TOL
     with np.errstate(all="ignore"):
         osc = two & big
         product = re0 * re1
-        real2 = two & (product > 0) & ~osc
-        one = (count == 1) & (size0 > 0.0)
-        wn = np.where(osc, np.hypot(re0, im0), np.where(one, size0, np.nan))  # (hypot: modulus)
-        wn = np.where(real2, np.sqrt(product), wn)
-        # −σ of the slowest root, and the largest Re λ
-        slow = -np.where(two & (np.abs(re1) < size0), re1, re0)
+        real2 = (two > big) & (product > _F0)  # (two and not big: two and not osc)
+        wn = np.where((count == _I1) & (size0 > _F0), size0, _NAN)
+        np.copyto(wn, np.hypot(re0, im0), where=osc)  # (hypot: modulus)
+        np.copyto(wn, np.sqrt(product), where=real2)
+        # Re λ of the slowest root (−σ), and the largest Re λ
         top = np.where(two, np.maximum(re0, re1), re0)
-        stable = has & (top < 0)
+        stable = has & (top < _F0)
         # the settling times and the time to half at once: factor/σ, one row each
-        timed = np.where(stable, _STABLE_FACTORS / slow, np.nan)
+        slow = np.where(two & (np.abs(re1) < size0), re1, re0)
+        timed = np.where(stable, _NEG_STABLE_FACTORS / slow, _NAN)
         return {
             "wn": wn,
             # −(λ₁ + λ₂)/(2ω_n) as −((λ₁ + λ₂)·½)/ω_n (the same rounding), else −Re λ/|Re λ|
-            "zeta": -np.where(real2, (re0 + re1) * 0.5, re0) / wn,
-            "period": np.where(osc, 2.0 * math.pi / size_im, np.nan),
+            "zeta": -np.where(real2, (re0 + re1) * _HALF, re0) / wn,
+            "period": np.where(osc, _TWO_PI / size_im, _NAN),
             **dict(zip(_STABLE_NAMES, timed, strict=True)),
             # (where the slowest root grows, the largest Re λ is > 0 too)
-            "time_to_double": np.where(has & (top > 0), _LN2 / top, np.nan),
+            "time_to_double": np.where(has & (top > _F0), _LN2_A / top, _NAN),
             "stable": stable,
-            "oscillatory": has & (big | (two & (np.abs(e1.imag) > IMAG_TOL))),
+            "oscillatory": has & (big | (two & (np.abs(e1.imag) > _TOL))),
         }
 
 
