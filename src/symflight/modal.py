@@ -460,7 +460,7 @@ def label(
     ls = lam[rows, order]
     ps = P[rows[:, :, None], np.arange(n)[:, None], order[:, None, :]]
     plain, found = _label_plain(ls, ps, order, specs)
-    if not plain.all():
+    if not np.logical_and.reduce(plain):
         rest = np.flatnonzero(~plain)
         for whole, part in zip(
             found, _label_greedy(lam[rest], P[rest], order[rest], specs), strict=True
@@ -486,7 +486,7 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
     if specs.inverse is not None:
         acc = acc[:, specs.inverse]
     # (a mean of two: × 0.5, exactly / 2)
-    S = (acc * np.where(pair, 0.5, 1.0)[:, None, :]).transpose(0, 2, 1)
+    S = (acc * np.where(pair, _HALF, _F1)[:, None, :]).transpose(0, 2, 1)
     if specs.takes is not None:  # a family of real roots scores 0 for a pair, and so on
         S = S * specs.takes[pair.astype(np.intp)]
     return S
@@ -504,8 +504,8 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     """
     N, n = ls.shape
     im = ls.imag
-    cplx = np.abs(im) > IMAG_TOL * np.maximum(1.0, modulus(ls))
-    first = cplx & (im > 0)
+    cplx = np.abs(im) > _TOL * np.maximum(_F1, modulus(ls))
+    first = cplx & (im > _F0)
     second = cplx ^ first
     # plain: finite; each pair at t, t + 1, exact conjugates; all roots distinct.  Not
     # plain where bad: a second root not right after a first (bad[t] = second[t] ^
@@ -515,8 +515,9 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     bad[:, 1:] ^= first
     pl, nl = ls[:, :-1], ls[:, 1:]
     bad[:, 1:n] |= (nl == pl) | (first[:, :-1] & (nl != np.conj(pl)))
-    bad[:, :n] |= ~np.isfinite(ls)
-    plain = ~np.logical_or.reduce(bad, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
+    np.less_equal(np.isfinite(ls), bad[:, :n], out=bad[:, :n])  # (bad |= not finite)
+    # plain: all of ps finite and nothing bad (for booleans, a > b is a and not b)
+    plain = np.logical_and.reduce(np.isfinite(ps), axis=(1, 2)) > np.logical_or.reduce(bad, axis=1)
     partners = np.zeros(ps.shape)  # the partner's participation at a pair's position
     np.copyto(partners[:, :, :-1], ps[:, :, 1:], where=first[:, None, :-1])
     S = _scores(ps, partners, first, specs)
@@ -525,13 +526,11 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     else:
         best, top = np.zeros((N, n), int), np.zeros((N, n))
     start = ~second
-    family = np.where(start & (top > 0.0), best, -1)
+    family = np.where(start & (top > _F0), best, _NONE)
     # (lead, partner) at each position, and at position n (−1, −1): no group
-    groups = np.empty((N, n + 1, 2), dtype=order.dtype)
-    groups[:, n:] = -1
-    groups[:, :n, 0] = np.where(start, order, -1)
-    groups[:, : n - 1, 1] = np.where(first[:, :-1], order[:, 1:], -1)
-    groups[:, n - 1, 1] = -1
+    groups = np.full((N, n + 1, 2), _NONE, dtype=order.dtype)
+    np.copyto(groups[:, :n, 0], order, where=start)
+    np.copyto(groups[:, : n - 1, 1], order[:, 1:], where=first[:, :-1])
     found = _plain_members(family, groups, top, specs)
     plain &= found[0]
     return plain, (groups[:, :n, 0], groups[:, :n, 1], family, *found[1:])
@@ -546,15 +545,16 @@ def _plain_members(family: np.ndarray, groups: np.ndarray, top: np.ndarray, spec
     """
     member = family[:, None, :] == specs.index  # (N, F, n)
     k = np.add.reduce(member, axis=2)
-    has = k == 1
+    has = k == _I1
     t = member.argmax(axis=2)
-    head = np.where(has, t, -1)
+    head = np.where(has, t, _NONE)
     rows = np.arange(len(family))[:, None]
     roots = groups[rows, head]  # (N, F, 2); (−1, −1) where none
-    paired = roots[:, :, 1] >= 0
-    ok = ~np.logical_or.reduce((k > 1) | (paired & specs.single), axis=1)
-    count = np.add.reduce(roots >= 0, axis=2)
-    score = np.where(has, top[rows, t], np.nan)
+    held = roots >= _I0
+    # ok: no family with two groups, nor a pair in a family of one root
+    ok = ~np.logical_or.reduce((k > _I1) | (held[:, :, 1] & specs.single), axis=1)
+    count = np.add.reduce(held, axis=2)
+    score = np.where(has, top[rows, t], _NAN)
     return ok, roots, count, head, score
 
 
