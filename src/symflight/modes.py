@@ -19,7 +19,7 @@ This module is the single-point API; the analysis itself is the array code of
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -210,8 +210,8 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
     if not entries:
         return []
     first = [idx[0] for _, idx in entries]
-    count = np.array([len(idx) for _, idx in entries])
-    figures = mode_figures(lam[first], lam[[idx[-1] for _, idx in entries]], count)
+    ends = lam[np.array([first, [idx[-1] for _, idx in entries]])]  # each mode's first, last root
+    figures = mode_figures(ends[0], ends[1], np.array([len(idx) for _, idx in entries]))
     stable, oscillatory = figures["stable"].tolist(), figures["oscillatory"].tolist()
     # each mode's figures as Python floats, None where NaN (a figure does not apply)
     values = zip(
@@ -222,32 +222,48 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
     vec = vec / vec[np.abs(vec).argmax(axis=0), np.arange(len(first))]
     shapes = zip(modulus(vec).T.tolist(), np.arctan2(vec.imag, vec.real).T.tolist(), strict=True)
     roots = np.asarray(lam, dtype=complex).tolist()  # (eig gives a real array if it can)
-    by_name = {f.name: f for f in families}
-    # (positional: Mode's fields are name, eigenvalues, the FIGURES, stable, oscillatory,
-    # participation, shape, ratios; keywords would take twice as long)
+    by_name = {f.name: f for f in families if f.ratios}
+    # (Mode's fields in order: name, eigenvalues, the FIGURES, stable, oscillatory,
+    # participation, shape, ratios)
     result = [
-        Mode(
-            name,
-            tuple(roots[i] for i in idx),
-            *value,
-            stable[m],
-            oscillatory[m],
-            dict(zip(names, part, strict=True)),
-            dict(zip(names, zip(*shape, strict=True), strict=True)),
-            _ratios(lin.A, lam[first[m]], names, by_name.get(name)),
+        _mode(
+            (
+                name,
+                tuple([roots[i] for i in idx]),
+                *value,
+                stable[m],
+                oscillatory[m],
+                dict(zip(names, part, strict=True)),
+                dict(zip(names, zip(*shape, strict=True), strict=True)),
+                _ratios(lin.A, lam[first[m]], names, by_name[name]) if name in by_name else {},
+            )
         )
         for m, ((name, idx), part, shape, value) in enumerate(
             zip(entries, P[:, first].T.tolist(), shapes, values, strict=True)
         )
     ]
-    result.sort(key=lambda m: -max(abs(e) for e in m.eigenvalues))
+    result.sort(key=_speed)
     return result
+
+
+#: Mode's field names, in order
+_FIELDS = tuple(f.name for f in fields(Mode))
+
+
+def _mode(values: tuple) -> Mode:
+    """``Mode(*values)`` without the frozen dataclass's per-field ``object.__setattr__``."""
+    mode = object.__new__(Mode)
+    mode.__dict__.update(zip(_FIELDS, values, strict=True))
+    return mode
+
+
+def _speed(mode: Mode) -> float:
+    """The sort key of :func:`modes`: −(largest |λ|), fastest first."""
+    return -max(map(abs, mode.eigenvalues))
 
 
 def _ratios(A: np.ndarray, lead: complex, names: tuple[str, ...], family: Any) -> dict:
     """The family's eigenvector ratios at its first root (the N = 1 case of studies')."""
-    if family is None or not family.ratios:
-        return {}
     found = family_ratios(A[None], np.array([lead], dtype=complex), names, family)
     return {k: _optional(float(v[0])) for k, v in found.items()}
 
