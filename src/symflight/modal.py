@@ -365,7 +365,8 @@ class _Specs(NamedTuple):
     capacity: np.ndarray  # (F,) int
     index: np.ndarray  # (F, 1): 0 … F − 1
     takes: np.ndarray | None  # (2, F): may a family take a real root (row 0), a pair (row 1)
-    slots: tuple[tuple[int, np.ndarray], ...]  # per j: (families with a j-th state, those states)
+    slots: tuple[tuple[int, int], ...]  # per j: (families with a j-th state, where in states)
+    states: np.ndarray  # (R,) the families' states: of slot j, states[start : start + width]
     inverse: np.ndarray | None  # back from that family order to the given one (None: same)
     single: np.ndarray  # (F,) bool: capacity 1 (a pair does not fit)
 
@@ -383,7 +384,7 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
 
     The families are taken in order of decreasing number of states (stable), so that the
     j-th states of all families that have one are the first ``width`` of them:
-    ``slots[j] = (width, their j-th states)``.
+    ``slots[j] = (width, start)``, and those states are ``states[start : start + width]``.
     """
     names = list(state_names)
     states = []
@@ -395,10 +396,12 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
         states.append([names.index(s) for s in f.states if s in names])
     order = sorted(range(len(families)), key=lambda f: -len(states[f]))
     width = max((len(k) for k in states), default=0)
-    slots = []
+    slots, rows = [], []
     for j in range(width):
-        rows = [states[f][j] for f in order if len(states[f]) > j]
-        slots.append((len(rows), np.array(rows)))
+        these = [states[f][j] for f in order if len(states[f]) > j]
+        slots.append((len(these), len(rows)))
+        rows += these
+    rows = np.array(rows, dtype=np.intp)
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
     inverse = np.argsort(order) if order != sorted(order) else None
@@ -407,10 +410,10 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     if any(k != "any" for k in kinds):
         takes = np.array([[k != "oscillatory" for k in kinds], [k != "real" for k in kinds]])
     single = capacity < 2
-    for a in (capacity, index, inverse, takes, single, *(rows for _, rows in slots)):
+    for a in (capacity, index, inverse, takes, single, rows):
         if a is not None:
             a.flags.writeable = False  # (shared by the cache)
-    return _Specs(capacity, index, takes, tuple(slots), inverse, single)
+    return _Specs(capacity, index, takes, tuple(slots), rows, inverse, single)
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
@@ -472,17 +475,17 @@ def label(
 def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np.ndarray:
     """``(N, G, F)`` mean participation of each family's states in each of G root groups.
 
-    ``a`` and ``b`` ``(N, states, G)`` are the participation factors of each group's first
-    root and second root (zero for a real root); ``pair`` ``(N, G)`` says which groups are
-    pairs.  The sums run state by state, first root then partner (as ``modes()`` always
-    did).
+    ``a`` and ``b`` ``(N, R, G)`` are the participation factors of the families' states
+    (``specs.states``) in each group's first root and second root (zero for a real root);
+    ``pair`` ``(N, G)`` says which groups are pairs.  The sums run state by state, first
+    root then partner (as ``modes()`` always did).
     """
     N, _, G = a.shape
     acc = np.zeros((N, len(specs.capacity), G))
-    for width, rows in specs.slots:
+    for width, start in specs.slots:
         part = acc[:, :width]
-        part += a[:, rows]
-        part += b[:, rows]
+        part += a[:, start : start + width]
+        part += b[:, start : start + width]
     if specs.inverse is not None:
         acc = acc[:, specs.inverse]
     # (a mean of two: × 0.5, exactly / 2)
@@ -518,9 +521,10 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     np.less_equal(np.isfinite(ls), bad[:, :n], out=bad[:, :n])  # (bad |= not finite)
     # plain: all of ps finite and nothing bad (for booleans, a > b is a and not b)
     plain = np.logical_and.reduce(np.isfinite(ps), axis=(1, 2)) > np.logical_or.reduce(bad, axis=1)
-    partners = np.zeros(ps.shape)  # the partner's participation at a pair's position
-    np.copyto(partners[:, :, :-1], ps[:, :, 1:], where=first[:, None, :-1])
-    S = _scores(ps, partners, first, specs)
+    a = ps[:, specs.states]  # the families' states
+    b = np.zeros(a.shape)  # the partner's participation at a pair's position
+    np.copyto(b[:, :, :-1], a[:, :, 1:], where=first[:, None, :-1])
+    S = _scores(a, b, first, specs)
     if len(specs.capacity):
         best, top = S.argmax(axis=2), np.maximum.reduce(S, axis=2)
     else:
@@ -564,12 +568,13 @@ def _label_greedy(lam: np.ndarray, P: np.ndarray, order: np.ndarray, specs: _Spe
     Groups are named by their position, as in :class:`Labels` (positions keep the order
     in which the groups were formed).
     """
-    N, n = lam.shape
+    N = len(lam)
     rows = np.arange(N)[:, None]
     lead, partner = _greedy_groups(lam, order)
     pair, valid = partner >= 0, lead >= 0
-    a = P[rows[:, :, None], np.arange(n)[:, None], np.maximum(lead, 0)[:, None, :]]
-    b = P[rows[:, :, None], np.arange(n)[:, None], np.maximum(partner, 0)[:, None, :]]
+    states = specs.states[:, None]  # (the families' states)
+    a = P[rows[:, :, None], states, np.maximum(lead, 0)[:, None, :]]
+    b = P[rows[:, :, None], states, np.maximum(partner, 0)[:, None, :]]
     b = np.where(pair[:, None, :], b, 0.0)
     S = np.where(valid[:, :, None], _scores(a, b, pair, specs), -np.inf)
     members, family, score = _greedy_assign(S, pair, specs)
