@@ -293,8 +293,8 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
         product = re0 * re1
         real2 = (two > big) & (product > _F0)  # (two and not big: two and not osc)
         wn = np.where((count == _I1) & (size0 > _F0), size0, _NAN)
-        np.copyto(wn, np.hypot(re0, im0), where=osc)  # (hypot: modulus)
-        np.copyto(wn, np.sqrt(product), where=real2)
+        np.hypot(re0, im0, out=wn, where=osc)  # (hypot: modulus)
+        np.sqrt(product, out=wn, where=real2)
         # Re λ of the slowest root (−σ), and the largest Re λ
         top = np.where(two, np.maximum(re0, re1), re0)
         stable = has & (top < _F0)
@@ -373,10 +373,15 @@ class _Specs(NamedTuple):
 
 def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
     """The families' states as indices among ``state_names`` (in the family's order)."""
+    names, given, specs = _last_specs[0]
+    if state_names is names and families is given:  # (point after point: the same tuples)
+        return specs
     try:
-        return _cached_specs(state_names, families)
+        specs = _cached_specs(state_names, families)
     except TypeError:  # an unhashable family (states given as a list)
         return _build_specs(state_names, families)
+    _last_specs[0] = (state_names, families, specs)
+    return specs
 
 
 def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
@@ -417,6 +422,9 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
+#: the last hashable (state_names, families) asked for and their specs (held here, so
+#: that identity means the same immutable tuples)
+_last_specs: list[tuple] = [(None, None, None)]
 #: the kinds of root a family may take (:attr:`ModeFamily.kind`)
 _KINDS = ("any", "real", "oscillatory")
 
@@ -556,7 +564,7 @@ def _plain_members(family: np.ndarray, groups: np.ndarray, top: np.ndarray, spec
     roots = groups[rows, head]  # (N, F, 2); (−1, −1) where none
     held = roots >= _I0
     # ok: no family with two groups, nor a pair in a family of one root
-    ok = ~np.logical_or.reduce((k > _I1) | (held[:, :, 1] & specs.single), axis=1)
+    ok = np.logical_and.reduce(k + (held[:, :, 1] & specs.single) <= _I1, axis=1)
     count = np.add.reduce(held, axis=2)
     score = np.where(has, top[rows, t], _NAN)
     return ok, roots, count, head, score
