@@ -268,7 +268,8 @@ def test_fast_and_greedy_labelling_agree_with_modes(kind):
     rows = np.arange(len(A))[:, None]
     plain, fast = modal._label_plain(
         lam[rows, order],
-        P[rows[:, :, None], np.arange(5)[:, None], order[:, None, :]],
+        P[rows[:, :, None], specs.states[:, None], order[:, None, :]],
+        np.isfinite(P).all(axis=(1, 2)),
         order,
         specs,
     )

@@ -469,8 +469,9 @@ def label(
         order = np.lexsort((-lam.imag, -modulus(lam)), axis=-1)
     rows = np.arange(N)[:, None]
     ls = lam[rows, order]
-    ps = P[rows[:, :, None], np.arange(n)[:, None], order[:, None, :]]
-    plain, found = _label_plain(ls, ps, order, specs)
+    a = P[rows[:, :, None], specs.states[:, None], order[:, None, :]]  # (the families' states)
+    finite = np.logical_and.reduce(np.isfinite(P), axis=(1, 2))
+    plain, found = _label_plain(ls, a, finite, order, specs)
     if not np.logical_and.reduce(plain):
         rest = np.flatnonzero(~plain)
         for whole, part in zip(
@@ -503,11 +504,15 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
     return S
 
 
-def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Specs):
+def _label_plain(
+    ls: np.ndarray, a: np.ndarray, finite: np.ndarray, order: np.ndarray, specs: _Specs
+):
     """Labels of the points with a plain spectrum, and which points those are.
 
-    ``ls`` (N, n) are the eigenvalues sorted by ``order``, ``ps`` (N, n, n) the
-    participation factors with their columns in the same order.  On a plain point the
+    ``ls`` (N, n) are the eigenvalues sorted by ``order``, ``a`` (N, R, n) the
+    participation factors of the families' states (``specs.states``) with their columns
+    in the same order, ``finite`` (N,) where all participation factors are finite.  On a
+    plain point the
     greedy assignment reduces to "every group to its best family", and the groups are
     the positions: a real root, or a pair at t, t + 1 (positive imaginary part first).
     Returns (plain, fields): ``fields`` are :class:`Labels`' after ``order`` (arrays,
@@ -527,9 +532,8 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     pl, nl = ls[:, :-1], ls[:, 1:]
     bad[:, 1:n] |= (nl == pl) | (first[:, :-1] & (nl != np.conj(pl)))
     np.less_equal(np.isfinite(ls), bad[:, :n], out=bad[:, :n])  # (bad |= not finite)
-    # plain: all of ps finite and nothing bad (for booleans, a > b is a and not b)
-    plain = np.logical_and.reduce(np.isfinite(ps), axis=(1, 2)) > np.logical_or.reduce(bad, axis=1)
-    a = ps[:, specs.states]  # the families' states
+    # plain: all participation finite and nothing bad (for booleans, x > y is x and not y)
+    plain = finite > np.logical_or.reduce(bad, axis=1)
     b = np.zeros(a.shape)  # the partner's participation at a pair's position
     np.copyto(b[:, :, :-1], a[:, :, 1:], where=first[:, None, :-1])
     S = _scores(a, b, first, specs)
