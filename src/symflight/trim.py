@@ -279,6 +279,8 @@ def _newton(
     sound = problem.sound
     S, X, U = first if first is not None else ((), (), ())
     made = len(S)
+    # whether each step made already is sound, in one go (NaN: not sound)
+    fine = np.logical_and.reduce(np.abs(S[:, :-1]) <= sound, axis=1).tolist() if made else []
     z, prev, done, k = np.array(z0, dtype=float), math.inf, False, 0
     for k in range(NEWTON_MAXIT):  # noqa: B007 - k is the number of steps taken
         out, x, u = (S[k], X[k], U[k]) if k < made else step(z, c, p)
@@ -286,11 +288,12 @@ def _newton(
         if r <= NEWTON_TIGHT or (r >= 0.5 * prev and r <= TRIM_TOLERANCE):
             done = True
             break
-        if not (math.isfinite(r) and (np.abs(znew) <= sound).all()):  # (NaN: not sound)
+        sane = fine[k] if k < made else np.logical_and.reduce(np.abs(znew) <= sound)
+        if not (math.isfinite(r) and sane):
             return None
         z, prev = znew, r
     lo, hi = bounds
-    if not done or not ((z >= lo - 1e-9) & (z <= hi + 1e-9)).all():
+    if not done or not np.logical_and.reduce((z >= lo - 1e-9) & (z <= hi + 1e-9)):
         return None
     residual = r
     return OperatingPoint(
