@@ -77,10 +77,17 @@ SETTLING = {
 }
 
 _LN2 = math.log(2.0)
-#: the figures that are factor/σ of a stable mode's slowest root σ, and their factors
+#: the figures that are factor/σ of a stable mode's slowest root σ, and −(their factors)
+#: (−f/x is f/(−x) exactly: the slowest root's Re λ divides them)
 _STABLE_NAMES = (*SETTLING, "time_to_half")
-_STABLE_FACTORS = np.array([*SETTLING.values(), _LN2])[:, None]
+_NEG_STABLE_FACTORS = -np.array([*SETTLING.values(), _LN2])[:, None]
 _TINY = np.finfo(float).tiny
+
+# 0-d arrays of the constants of the small-array code: numpy takes a 0-d array faster than
+# a Python scalar, with the same value and result dtype (float64, intp)
+_F0, _F1, _HALF, _NAN, _TOL = (np.array(v) for v in (0.0, 1.0, 0.5, np.nan, IMAG_TOL))
+_TWO_PI, _LN2_A = np.array(2.0 * math.pi), np.array(_LN2)
+_I0, _I1, _I2, _NONE = (np.array(v, dtype=np.intp) for v in (0, 1, 2, -1))
 
 #: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
 #: adjugate loses more than 1/_CANCEL to cancellation takes the eigenvector path
@@ -277,33 +284,33 @@ def mode_figures(e0: np.ndarray, e1: np.ndarray, count: np.ndarray) -> dict[str,
         (its one-mode case), bit for bit.
     """
     re0, re1, im0 = e0.real, e1.real, e0.imag
-    two, has = count == 2, count > 0
+    two, has = count == _I2, count > _I0
     size0 = np.abs(re0)
     size_im = np.abs(im0)
-    big = size_im > IMAG_TOL
+    big = size_im > _TOL
     with np.errstate(all="ignore"):
         osc = two & big
         product = re0 * re1
-        real2 = two & (product > 0) & ~osc
-        one = (count == 1) & (size0 > 0.0)
-        wn = np.where(osc, np.hypot(re0, im0), np.where(one, size0, np.nan))  # (hypot: modulus)
-        wn = np.where(real2, np.sqrt(product), wn)
-        # −σ of the slowest root, and the largest Re λ
-        slow = -np.where(two & (np.abs(re1) < size0), re1, re0)
+        real2 = (two > big) & (product > _F0)  # (two and not big: two and not osc)
+        wn = np.where((count == _I1) & (size0 > _F0), size0, _NAN)
+        np.hypot(re0, im0, out=wn, where=osc)  # (hypot: modulus)
+        np.sqrt(product, out=wn, where=real2)
+        # Re λ of the slowest root (−σ), and the largest Re λ
         top = np.where(two, np.maximum(re0, re1), re0)
-        stable = has & (top < 0)
+        stable = has & (top < _F0)
         # the settling times and the time to half at once: factor/σ, one row each
-        timed = np.where(stable, _STABLE_FACTORS / slow, np.nan)
+        slow = np.where(two & (np.abs(re1) < size0), re1, re0)
+        timed = np.where(stable, _NEG_STABLE_FACTORS / slow, _NAN)
         return {
             "wn": wn,
             # −(λ₁ + λ₂)/(2ω_n) as −((λ₁ + λ₂)·½)/ω_n (the same rounding), else −Re λ/|Re λ|
-            "zeta": -np.where(real2, (re0 + re1) * 0.5, re0) / wn,
-            "period": np.where(osc, 2.0 * math.pi / size_im, np.nan),
+            "zeta": -np.where(real2, (re0 + re1) * _HALF, re0) / wn,
+            "period": np.where(osc, _TWO_PI / size_im, _NAN),
             **dict(zip(_STABLE_NAMES, timed, strict=True)),
             # (where the slowest root grows, the largest Re λ is > 0 too)
-            "time_to_double": np.where(has & (top > 0), _LN2 / top, np.nan),
+            "time_to_double": np.where(has & (top > _F0), _LN2_A / top, _NAN),
             "stable": stable,
-            "oscillatory": has & (big | (two & (np.abs(e1.imag) > IMAG_TOL))),
+            "oscillatory": has & (big | (two & (np.abs(e1.imag) > _TOL))),
         }
 
 
@@ -358,17 +365,23 @@ class _Specs(NamedTuple):
     capacity: np.ndarray  # (F,) int
     index: np.ndarray  # (F, 1): 0 … F − 1
     takes: np.ndarray | None  # (2, F): may a family take a real root (row 0), a pair (row 1)
-    slots: tuple[tuple[int, np.ndarray], ...]  # per j: (families with a j-th state, those states)
+    slots: tuple[tuple[int, int], ...]  # per j: (families with a j-th state, where in states)
+    states: np.ndarray  # (R,) the families' states: of slot j, states[start : start + width]
     inverse: np.ndarray | None  # back from that family order to the given one (None: same)
     single: np.ndarray  # (F,) bool: capacity 1 (a pair does not fit)
 
 
 def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
     """The families' states as indices among ``state_names`` (in the family's order)."""
+    names, given, specs = _last_specs[0]
+    if state_names is names and families is given:  # (point after point: the same tuples)
+        return specs
     try:
-        return _cached_specs(state_names, families)
+        specs = _cached_specs(state_names, families)
     except TypeError:  # an unhashable family (states given as a list)
         return _build_specs(state_names, families)
+    _last_specs[0] = (state_names, families, specs)
+    return specs
 
 
 def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
@@ -376,7 +389,7 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
 
     The families are taken in order of decreasing number of states (stable), so that the
     j-th states of all families that have one are the first ``width`` of them:
-    ``slots[j] = (width, their j-th states)``.
+    ``slots[j] = (width, start)``, and those states are ``states[start : start + width]``.
     """
     names = list(state_names)
     states = []
@@ -388,10 +401,12 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
         states.append([names.index(s) for s in f.states if s in names])
     order = sorted(range(len(families)), key=lambda f: -len(states[f]))
     width = max((len(k) for k in states), default=0)
-    slots = []
+    slots, rows = [], []
     for j in range(width):
-        rows = [states[f][j] for f in order if len(states[f]) > j]
-        slots.append((len(rows), np.array(rows)))
+        these = [states[f][j] for f in order if len(states[f]) > j]
+        slots.append((len(these), len(rows)))
+        rows += these
+    rows = np.array(rows, dtype=np.intp)
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
     inverse = np.argsort(order) if order != sorted(order) else None
@@ -400,13 +415,16 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     if any(k != "any" for k in kinds):
         takes = np.array([[k != "oscillatory" for k in kinds], [k != "real" for k in kinds]])
     single = capacity < 2
-    for a in (capacity, index, inverse, takes, single, *(rows for _, rows in slots)):
+    for a in (capacity, index, inverse, takes, single, rows):
         if a is not None:
             a.flags.writeable = False  # (shared by the cache)
-    return _Specs(capacity, index, takes, tuple(slots), inverse, single)
+    return _Specs(capacity, index, takes, tuple(slots), rows, inverse, single)
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
+#: the last hashable (state_names, families) asked for and their specs (held here, so
+#: that identity means the same immutable tuples)
+_last_specs: list[tuple] = [(None, None, None)]
 #: the kinds of root a family may take (:attr:`ModeFamily.kind`)
 _KINDS = ("any", "real", "oscillatory")
 
@@ -451,9 +469,10 @@ def label(
         order = np.lexsort((-lam.imag, -modulus(lam)), axis=-1)
     rows = np.arange(N)[:, None]
     ls = lam[rows, order]
-    ps = P[rows[:, :, None], np.arange(n)[:, None], order[:, None, :]]
-    plain, found = _label_plain(ls, ps, order, specs)
-    if not plain.all():
+    a = P[rows[:, :, None], specs.states[:, None], order[:, None, :]]  # (the families' states)
+    finite = np.logical_and.reduce(np.isfinite(P), axis=(1, 2))
+    plain, found = _label_plain(ls, a, finite, order, specs)
+    if not np.logical_and.reduce(plain):
         rest = np.flatnonzero(~plain)
         for whole, part in zip(
             found, _label_greedy(lam[rest], P[rest], order[rest], specs), strict=True
@@ -465,31 +484,35 @@ def label(
 def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np.ndarray:
     """``(N, G, F)`` mean participation of each family's states in each of G root groups.
 
-    ``a`` and ``b`` ``(N, states, G)`` are the participation factors of each group's first
-    root and second root (zero for a real root); ``pair`` ``(N, G)`` says which groups are
-    pairs.  The sums run state by state, first root then partner (as ``modes()`` always
-    did).
+    ``a`` and ``b`` ``(N, R, G)`` are the participation factors of the families' states
+    (``specs.states``) in each group's first root and second root (zero for a real root);
+    ``pair`` ``(N, G)`` says which groups are pairs.  The sums run state by state, first
+    root then partner (as ``modes()`` always did).
     """
     N, _, G = a.shape
     acc = np.zeros((N, len(specs.capacity), G))
-    for width, rows in specs.slots:
+    for width, start in specs.slots:
         part = acc[:, :width]
-        part += a[:, rows]
-        part += b[:, rows]
+        part += a[:, start : start + width]
+        part += b[:, start : start + width]
     if specs.inverse is not None:
         acc = acc[:, specs.inverse]
     # (a mean of two: × 0.5, exactly / 2)
-    S = (acc * np.where(pair, 0.5, 1.0)[:, None, :]).transpose(0, 2, 1)
+    S = (acc * np.where(pair, _HALF, _F1)[:, None, :]).transpose(0, 2, 1)
     if specs.takes is not None:  # a family of real roots scores 0 for a pair, and so on
         S = S * specs.takes[pair.astype(np.intp)]
     return S
 
 
-def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Specs):
+def _label_plain(
+    ls: np.ndarray, a: np.ndarray, finite: np.ndarray, order: np.ndarray, specs: _Specs
+):
     """Labels of the points with a plain spectrum, and which points those are.
 
-    ``ls`` (N, n) are the eigenvalues sorted by ``order``, ``ps`` (N, n, n) the
-    participation factors with their columns in the same order.  On a plain point the
+    ``ls`` (N, n) are the eigenvalues sorted by ``order``, ``a`` (N, R, n) the
+    participation factors of the families' states (``specs.states``) with their columns
+    in the same order, ``finite`` (N,) where all participation factors are finite.  On a
+    plain point the
     greedy assignment reduces to "every group to its best family", and the groups are
     the positions: a real root, or a pair at t, t + 1 (positive imaginary part first).
     Returns (plain, fields): ``fields`` are :class:`Labels`' after ``order`` (arrays,
@@ -497,8 +520,8 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     """
     N, n = ls.shape
     im = ls.imag
-    cplx = np.abs(im) > IMAG_TOL * np.maximum(1.0, modulus(ls))
-    first = cplx & (im > 0)
+    cplx = np.abs(im) > _TOL * np.maximum(_F1, modulus(ls))
+    first = cplx & (im > _F0)
     second = cplx ^ first
     # plain: finite; each pair at t, t + 1, exact conjugates; all roots distinct.  Not
     # plain where bad: a second root not right after a first (bad[t] = second[t] ^
@@ -508,23 +531,22 @@ def _label_plain(ls: np.ndarray, ps: np.ndarray, order: np.ndarray, specs: _Spec
     bad[:, 1:] ^= first
     pl, nl = ls[:, :-1], ls[:, 1:]
     bad[:, 1:n] |= (nl == pl) | (first[:, :-1] & (nl != np.conj(pl)))
-    bad[:, :n] |= ~np.isfinite(ls)
-    plain = ~np.logical_or.reduce(bad, axis=1) & np.logical_and.reduce(np.isfinite(ps), axis=(1, 2))
-    partners = np.zeros(ps.shape)  # the partner's participation at a pair's position
-    np.copyto(partners[:, :, :-1], ps[:, :, 1:], where=first[:, None, :-1])
-    S = _scores(ps, partners, first, specs)
+    np.less_equal(np.isfinite(ls), bad[:, :n], out=bad[:, :n])  # (bad |= not finite)
+    # plain: all participation finite and nothing bad (for booleans, x > y is x and not y)
+    plain = finite > np.logical_or.reduce(bad, axis=1)
+    b = np.zeros(a.shape)  # the partner's participation at a pair's position
+    np.copyto(b[:, :, :-1], a[:, :, 1:], where=first[:, None, :-1])
+    S = _scores(a, b, first, specs)
     if len(specs.capacity):
         best, top = S.argmax(axis=2), np.maximum.reduce(S, axis=2)
     else:
         best, top = np.zeros((N, n), int), np.zeros((N, n))
     start = ~second
-    family = np.where(start & (top > 0.0), best, -1)
+    family = np.where(start & (top > _F0), best, _NONE)
     # (lead, partner) at each position, and at position n (−1, −1): no group
-    groups = np.empty((N, n + 1, 2), dtype=order.dtype)
-    groups[:, n:] = -1
-    groups[:, :n, 0] = np.where(start, order, -1)
-    groups[:, : n - 1, 1] = np.where(first[:, :-1], order[:, 1:], -1)
-    groups[:, n - 1, 1] = -1
+    groups = np.full((N, n + 1, 2), _NONE, dtype=order.dtype)
+    np.copyto(groups[:, :n, 0], order, where=start)
+    np.copyto(groups[:, : n - 1, 1], order[:, 1:], where=first[:, :-1])
     found = _plain_members(family, groups, top, specs)
     plain &= found[0]
     return plain, (groups[:, :n, 0], groups[:, :n, 1], family, *found[1:])
@@ -539,15 +561,16 @@ def _plain_members(family: np.ndarray, groups: np.ndarray, top: np.ndarray, spec
     """
     member = family[:, None, :] == specs.index  # (N, F, n)
     k = np.add.reduce(member, axis=2)
-    has = k == 1
+    has = k == _I1
     t = member.argmax(axis=2)
-    head = np.where(has, t, -1)
+    head = np.where(has, t, _NONE)
     rows = np.arange(len(family))[:, None]
     roots = groups[rows, head]  # (N, F, 2); (−1, −1) where none
-    paired = roots[:, :, 1] >= 0
-    ok = ~np.logical_or.reduce((k > 1) | (paired & specs.single), axis=1)
-    count = np.add.reduce(roots >= 0, axis=2)
-    score = np.where(has, top[rows, t], np.nan)
+    held = roots >= _I0
+    # ok: no family with two groups, nor a pair in a family of one root
+    ok = np.logical_and.reduce(k + (held[:, :, 1] & specs.single) <= _I1, axis=1)
+    count = np.add.reduce(held, axis=2)
+    score = np.where(has, top[rows, t], _NAN)
     return ok, roots, count, head, score
 
 
@@ -557,12 +580,13 @@ def _label_greedy(lam: np.ndarray, P: np.ndarray, order: np.ndarray, specs: _Spe
     Groups are named by their position, as in :class:`Labels` (positions keep the order
     in which the groups were formed).
     """
-    N, n = lam.shape
+    N = len(lam)
     rows = np.arange(N)[:, None]
     lead, partner = _greedy_groups(lam, order)
     pair, valid = partner >= 0, lead >= 0
-    a = P[rows[:, :, None], np.arange(n)[:, None], np.maximum(lead, 0)[:, None, :]]
-    b = P[rows[:, :, None], np.arange(n)[:, None], np.maximum(partner, 0)[:, None, :]]
+    states = specs.states[:, None]  # (the families' states)
+    a = P[rows[:, :, None], states, np.maximum(lead, 0)[:, None, :]]
+    b = P[rows[:, :, None], states, np.maximum(partner, 0)[:, None, :]]
     b = np.where(pair[:, None, :], b, 0.0)
     S = np.where(valid[:, :, None], _scores(a, b, pair, specs), -np.inf)
     members, family, score = _greedy_assign(S, pair, specs)
