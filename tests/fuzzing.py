@@ -42,6 +42,7 @@ STUDIES = [
     ROOT / "tests" / "golden" / "study_small.yaml",
     ROOT / "tests" / "golden" / "study_mirage_samples.yaml",
     ROOT / "aircraft" / "studies" / "a310_envelope.yaml",
+    ROOT / "aircraft" / "studies" / "a310_sensitivities.yaml",
 ]
 GOLDEN = ROOT / "tests" / "golden" / "linearize_a310_V250_H4000.json"
 

@@ -223,3 +223,21 @@ def test_bad_study_exits_2(tmp_path, capsys):
         f"symflight: error: {path}:3 outputs[1]: the output 'sensitivities' needs a key "
         "'sensitivities: {of, wrt}'"
     )
+
+
+def test_the_shipped_sensitivity_study_runs(tmp_path):
+    """aircraft/studies/a310_sensitivities.yaml: its columns equal the single point's."""
+    from symflight.cli import main
+
+    out = tmp_path / "s"
+    assert main(["study", "aircraft/studies/a310_sensitivities.yaml", "--out", str(out)]) == 0
+    table = pq.read_table(out / "results.parquet").to_pydict()
+    k = table["V"].index(250.0) if 250.0 in table["V"] else 0
+    row = {name: values[k] for name, values in table.items()}
+    model = sf.build_model(sf.load_deck("aircraft/a310.yaml"))
+    op = sf.trim(model, V=row["V"], H=row["H"])
+    sens = sensitivities(op, wrt=["aero.Cm.q", "mass.Iyy"])
+    got = row["d(short_period.zeta)/d(aero.Cm.q)"]
+    assert got == pytest.approx(sens.modes["short_period.zeta"][0], rel=1e-9)
+    assert row["d(CAP)/d(mass.Iyy)"] == pytest.approx(sens.modes["CAP"][1], rel=1e-9)
+    assert len(list(out.glob("*.png"))) == 3
