@@ -9,6 +9,8 @@ import sys
 import numpy as np
 import pytest
 from conftest import ROOT, deck_path
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import symflight as sf
 from symflight.design import FreeParameter, design, parse_target
@@ -384,3 +386,23 @@ def test_a_start_outside_the_bounds_is_moved_into_them():
     result = design(deck, [A310], ["short_period.zeta>=0.4"], free)
     assert result.met and result.values["aero.Cm.q"] == pytest.approx(-8.0, abs=1e-7)
     assert result.free[0]["at_bound"] == "high"
+
+
+@settings(max_examples=8, deadline=None, derandomize=True)
+@given(
+    zeta=st.floats(0.2, 0.9),
+    op=st.sampled_from(["=", ">=", "<="]),
+    low=st.sampled_from([None, -9.0, -30.0]),
+)
+def test_whatever_it_reports_is_what_the_pipeline_gives(zeta, op, low):
+    """For any ζ_sp target and bounds: "met" means the rebuilt pipeline meets it (1e-6),
+    "not met" means the free number sits at a bound or the target cannot be reached."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.q", -7.5, -np.inf if low is None else low, 0.0)]
+    result = design(deck, [A310], [f"short_period.zeta{op}{zeta}"], free, time_limit=8.0)
+    got = _zeta_sp(deck, "aero.Cm.q", result.values["aero.Cm.q"])
+    assert result.targets[0]["after"] == pytest.approx(got, abs=1e-12)
+    ok = {"=": abs(got - zeta) <= 1e-6, ">=": got >= zeta - 1e-6, "<=": got <= zeta + 1e-6}
+    assert result.met == ok[op]
+    if not result.met:
+        assert result.free[0]["at_bound"] is not None or result.unmet
