@@ -690,9 +690,15 @@ class Deck:
         spec = _validate(tree, self.source, where)
         return Deck(self.source, spec, merged, tree)
 
-    def _table_entry(self, path: str, value: Any, source: str) -> tuple[tuple, float] | None:
-        """``(keys into the tree, the number in the data's unit)`` of ``<table>.data[k]``
-        (None for any other path); the value SI or with a unit."""
+    def table_entry(self, path: str, source: str = "--set") -> tuple[tuple, TableData] | None:
+        """Where ``<table>.data[k]`` stands in the file's tree (its keys and list indices,
+        the first variable outermost) and its table; None for any other path.
+
+        Raises
+        ------
+        DeckError
+            ``expected a table entry data[0] to data[59], found data[60]``.
+        """
         found = DATA_ENTRY.fullmatch(path)
         tables = {t.path: t for t, _ in self.tables} if found else {}
         table = tables.get(found.group("table")) if found else None
@@ -702,6 +708,16 @@ class Deck:
         if k >= table.size:
             where = f"data[0] to data[{table.size - 1}]"
             raise DeckError(source, path, f"expected a table entry {where}, found data[{k}]")
+        shape = tuple(len(g) for g in table.grid)
+        return (*table.path.split("."), "data", *entry_index(k, shape)), table
+
+    def _table_entry(self, path: str, value: Any, source: str) -> tuple[tuple, float] | None:
+        """``(keys into the tree, the number in the data's unit)`` of ``<table>.data[k]``
+        (None for any other path); the value SI or with a unit."""
+        entry = self.table_entry(path, source)
+        if entry is None:
+            return None
+        keys, table = entry
         dimension = table_dimension(table.prefix, table.name)
         data_unit = self.values.get(f"{table.path}.data_unit")
         try:
@@ -710,8 +726,7 @@ class Deck:
                 number /= parse_quantity(f"1 {data_unit}", dimension)
         except QuantityError as exc:
             raise DeckError(source, path, str(exc)) from None
-        shape = tuple(len(g) for g in table.grid)
-        return (*table.path.split("."), "data", *entry_index(k, shape)), number
+        return keys, number
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: name, source, overrides, values (SI)."""

@@ -33,7 +33,6 @@ import yaml
 
 from .deck import DECK_PATHS, Deck, check_path, load_deck_text
 from .errors import DeckError, shown
-from .tables import DATA_ENTRY, entry_index
 from .units import UNITS, parse_quantity, split_quantity
 from .yamlio import read_text, suggest
 
@@ -141,19 +140,10 @@ def _target(
 ) -> tuple[tuple[str | int, ...], str | None]:
     """The node path of ``path`` in the file (keys, list indices) and its data unit."""
     _check_value(path, value, source)
-    match = DATA_ENTRY.fullmatch(path)
-    tables = {t.path: t for t, _ in deck.tables}
-    if match and match.group("table") in tables:
-        table, k = tables[match.group("table")], int(match.group("k"))
-        if k >= table.size:
-            raise DeckError(
-                source,
-                path,
-                f"expected a table entry data[0] to data[{table.size - 1}], found data[{k}]",
-            )
-        shape = tuple(len(g) for g in table.grid)
-        unit = deck.values.get(f"{table.path}.data_unit")
-        return (*table.path.split("."), "data", *entry_index(k, shape)), unit
+    entry = deck.table_entry(path, source)
+    if entry is not None:
+        keys, table = entry
+        return keys, deck.values.get(f"{table.path}.data_unit")
     current = deck.values.get(path)
     if isinstance(current, list | dict):
         what = "a list" if isinstance(current, list) else "a mapping"

@@ -224,6 +224,7 @@ class _Pipeline:
             [f.path for f in self.free],
             category=self.category,
             airplane_class=self.airplane_class,
+            mode_list=mode_list,
         )
         checks, levels, unassessed = self._judge(point_values(mode_list, op.outputs), sens)
         return _Point(op, mode_list, sens, checks, levels, unassessed)

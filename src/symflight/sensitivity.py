@@ -168,6 +168,17 @@ def _functions(model: Any, problem: Any, states: tuple[str, ...], cols: tuple[in
 _CACHE: dict[tuple, tuple[Any, Any]] = {}
 
 
+def _memo(store: dict, key: tuple, owner: Any, make: Any) -> Any:
+    """``make()`` cached in ``store`` under ``key`` while ``owner`` is the same object (the
+    key holds its ``id``, which a new object may reuse); at most 16 kept."""
+    found = store.get(key)
+    if found is None or found[0] is not owner:
+        if len(store) > 16:
+            store.clear()
+        found = store[key] = (owner, make())
+    return found[1]
+
+
 def sensitivity_function(model: Any, problem: Any, states: Sequence[str], cols: Sequence[int]):
     """The (cached) CasADi Function of the derivatives a trim's sensitivities need.
 
@@ -181,13 +192,9 @@ def sensitivity_function(model: Any, problem: Any, states: Sequence[str], cols: 
     cols : sequence of int
         Indices into ``model.param_names`` to differentiate with respect to.
     """
-    key = (id(problem), tuple(states), tuple(cols))
-    found = _CACHE.get(key)
-    if found is None or found[0] is not problem:
-        if len(_CACHE) > 16:
-            _CACHE.clear()
-        found = _CACHE[key] = (problem, _functions(model, problem, tuple(states), tuple(cols)))
-    return found[1]
+    states, cols = tuple(states), tuple(cols)
+    key = (id(problem), states, cols)
+    return _memo(_CACHE, key, problem, lambda: _functions(model, problem, states, cols))
 
 
 def _evaluate(
@@ -220,18 +227,12 @@ def _mapped(fn: Any, compile_native: bool | None) -> Any:
     from .model import Buffered
     from .study.batch import Mapped
 
-    key = (id(fn), compile_native)
-    found = _MAPPED.get(key)
-    if found is None or found[0] is not fn:
-        if len(_MAPPED) > 16:
-            _MAPPED.clear()
-        run = (
-            Buffered(fn)
-            if compile_native is None
-            else Mapped(fn, native=True, compile_missing=compile_native)
-        )
-        found = _MAPPED[key] = (fn, run)
-    return found[1]
+    def make() -> Any:
+        if compile_native is None:
+            return Buffered(fn)
+        return Mapped(fn, native=True, compile_missing=compile_native)
+
+    return _memo(_MAPPED, (id(fn), compile_native), fn, make)
 
 
 # ------------------------------------------------------------------ eigenvalues
@@ -499,6 +500,7 @@ def sensitivities(
     *,
     category: str | None = None,
     airplane_class: str | None = None,
+    mode_list: Sequence[Any] | None = None,
 ) -> Sensitivities:
     """Exact sensitivities at a trim (see the module text): :func:`batch_derivatives`, N = 1.
 
@@ -511,6 +513,8 @@ def sensitivities(
         Deck paths (default: every numeric parameter of the model).
     category, airplane_class : str, optional
         MIL-F-8785C context of the Level margins (default: the deck's).
+    mode_list : sequence of Mode, optional
+        ``modes(lin)``, if the caller has them already (they are not labelled again).
     """
     from .flying_qualities import point_values
     from .linear import linearize
@@ -525,7 +529,7 @@ def sensitivities(
     c = np.array([[op.condition[k] for k in problem.condition_names]], dtype=float)
     states = tuple(lin.state_names)
     families = model.spec.families_for(states)
-    mode_list = modes(lin)
+    mode_list = modes(lin) if mode_list is None else mode_list
     d = _at_point(model, problem, states, families, mode_list, z, c, wrt)
     out_modes, figures, repeated = _mode_entries(d, families, mode_list)
     outputs = {k[4:]: v[0] for k, v in d.items() if k.startswith("out.")}
@@ -550,7 +554,7 @@ def sensitivities(
         modes=out_modes,
         figures=figures,
         repeated=tuple(repeated),
-        units={**_units(model, list(out_modes), problem.unknowns, wrt), **crit_units},
+        units={**_units(model, list(out_modes), states, problem.unknowns, wrt), **crit_units},
         outputs=outputs,
     )
 
@@ -610,16 +614,10 @@ def _unknown_values(op: Any, names: Sequence[str]) -> np.ndarray:
     return np.array([values[n] for n in names], dtype=float)
 
 
-def _criterion_unit(quantity: str) -> str:
-    from .flying_qualities import CRITERIA
-
-    return CRITERIA[CRITERION_QUANTITIES[quantity]].columns[quantity]
-
-
-def _units(model: Any, names: Sequence[str], unknowns: Sequence[str], wrt: Sequence[str]):
+def _units(model: Any, names: Sequence[str], states: Sequence[str], unknowns, wrt):
+    """SI units of the figures (``cluster_sum`` too), the trim, CAP, τ_R and the paths."""
     out = {f: FIGURE_UNITS.get(f.rsplit(".", 1)[-1], "-") for f in names}
-    out.update({q: _criterion_unit(q) for q in CRITERION_QUANTITIES})
-    out.update({f"trim.{k}": model.spec.signal(k).unit for k in unknowns})
+    out.update(derivative_targets(model.spec, states, unknowns))
     out.update({path: path_unit(path) for path in wrt})
     return out
 

@@ -582,7 +582,9 @@ def _sensitivities(
     wrt = [n for n in op.model.param_names if not n.startswith(_CONVENTIONS) and ".data[" not in n]
     category, airplane_class = context or (None, None)
     try:
-        sens = sensitivities(op, lin, wrt, category=category, airplane_class=airplane_class)
+        sens = sensitivities(
+            op, lin, wrt, category=category, airplane_class=airplane_class, mode_list=mode_list
+        )
     except SymflightError as exc:
         return {"modes": [], "verdicts": [], "note": str(exc), "verdict_note": ""}
     out = []
