@@ -3,8 +3,8 @@
 # alpha, beta and the surfaces, damping tables times the rates (k = 2, V* = airspeed), the
 # moments referred to 0.35 c and moved to mass.xcg, the turbine with its power lag, the
 # engine's angular momentum and the book's gravity.  Written by scripts/make_f16_deck.py
-# from ../shared/data/f16_stevens_lewis.yaml (the book's values where transcriptions
-# differ); do not edit by hand: run the script.
+# from tests/data/f16_stevens_lewis.yaml (the team's transcription, with the book's values
+# where transcriptions differ); do not edit by hand: run the script.
 name: F-16 (Stevens & Lewis)
 description: Stevens, Lewis & Johnson, Aircraft Control and Simulation, 3rd ed., App. A (NASA TP-1538
   data)

@@ -56,6 +56,16 @@ def test_first_command_of_readme_is_the_main_job():
     assert main(command.split()[1:]) == 0
 
 
+def test_opening_commands_use_their_own_venvs():
+    """The install command and the test command create different virtual environments, so
+    the second never silently runs on what the first installed (issue 17)."""
+    opening = re.findall(r"```sh\n(.*?)\n```", README, flags=re.S)[:2]
+    venvs = [re.match(r"python3 -m venv (\S+) && \. (\S+)/bin/activate", c) for c in opening]
+    assert all(venvs), opening
+    assert [m.group(1) for m in venvs] == [m.group(2) for m in venvs]
+    assert venvs[0].group(1) != venvs[1].group(1)
+
+
 def test_benchmark_script_runs():
     done = subprocess.run(
         [sys.executable, "scripts/bench_core.py", "--repeat", "3", "--cold-repeat", "1"],
