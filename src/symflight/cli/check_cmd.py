@@ -1,4 +1,4 @@
-"""``symflight check GOLDEN.json [--rtol 1e-9]`` and ``symflight check DECK -c ... --fd``."""
+"""``symflight check GOLDEN.json [--only A,B]`` and ``symflight check DECK -c ... --fd``."""
 
 from __future__ import annotations
 
@@ -11,10 +11,12 @@ from .common import add_common_flags, add_condition_arguments, add_model_argumen
 def register(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser(
         "check",
-        help="CI checks: golden linearization unchanged; A, B agree with finite differences",
+        help="CI checks: golden file unchanged; A, B agree with finite differences",
         description=(
-            "symflight check GOLDEN.json [--rtol 1e-9]: re-run a saved 'linearize --json' output "
-            "and list the entries that changed (exit 1). "
+            "symflight check GOLDEN.json [--only SECTIONS] [--rtol 1e-9]: re-run a saved "
+            "'trim --json', 'linearize --json' or report.json and list every entry that "
+            "changed or is no longer produced (exit 1): the trim, outputs, A, B, eigenvalues, "
+            "every mode's name and figures and a report's Levels and margins. "
             "symflight check DECK -c ... --fd: compare the symbolic Jacobians with a "
             "Richardson-extrapolated central difference (exit 1 beyond --rtol)."
         ),
@@ -24,6 +26,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_model_argument(parser)
     parser.add_argument("--states", metavar="NAMES", help="states (with --fd)")
     parser.add_argument("--inputs", metavar="NAMES", help="inputs (with --fd)")
+    parser.add_argument(
+        "--only",
+        metavar="SECTIONS",
+        help="compare only these sections of the golden file, e.g. 'A,B,eigenvalues' "
+        "(of: trim, outputs, A, B, eigenvalues, modes, levels)",
+    )
     parser.add_argument("--fd", action="store_true", help="finite-difference cross-check of A, B")
     parser.add_argument(
         "--rtol",
@@ -42,7 +50,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..checks import check_tolerance, compare_golden, difference_table, fd_check
+    from ..checks import check_golden, check_tolerance, difference_table, fd_check, parse_sections
     from ..linear import linearize
 
     if args.rtol is not None:
@@ -71,11 +79,17 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(
             "check", "-c/--set/--states/--inputs go with --fd; a golden file carries its own"
         )
+    only = None if args.only is None else parse_sections(args.only)
     rtol = 1e-9 if args.rtol is None else args.rtol
-    diffs, n = compare_golden(args.target, rtol=rtol, atol=args.atol)
+    result = check_golden(args.target, rtol=rtol, atol=args.atol, only=only)
+    compared = ", ".join(f"{name} {n}" for name, n in result.counts.items())
+    diffs, n = result.differences, result.compared
     if diffs:
         print(difference_table(diffs))
-        print(f"FAIL: {len(diffs)} of {n} entries changed beyond rtol {rtol:g}")
+        print(
+            f"FAIL: {len(diffs)} of {n} entries changed beyond rtol {rtol:g}, atol "
+            f"{args.atol:g} ({compared})"
+        )
         return 1
-    print(f"OK: {n} entries match {args.target} within rtol {rtol:g}")
+    print(f"OK: {n} entries match {args.target} within rtol {rtol:g} ({compared})")
     return 0
