@@ -45,6 +45,12 @@ STUDIES = [
     ROOT / "aircraft" / "studies" / "a310_sensitivities.yaml",
 ]
 GOLDEN = ROOT / "tests" / "golden" / "linearize_a310_V250_H4000.json"
+#: the golden files ``check`` reads: ``linearize --json``, ``trim --json``, ``report.json``
+GOLDENS = (
+    GOLDEN,
+    ROOT / "tests" / "golden" / "trim_a310_V250_H4000.json",
+    ROOT / "tests" / "golden" / "report_vant_V33_H30.json",
+)
 
 #: seconds a case may take (the property "bounded time")
 TIME_LIMIT = 20.0
@@ -503,8 +509,8 @@ def study_case(draw: st.DrawFn) -> Case:
 
 @st.composite
 def check_case(draw: st.DrawFn) -> Case:
-    """``symflight check GOLDEN.json`` of a mutated saved ``linearize --json``."""
-    record = json.loads(GOLDEN.read_text(encoding="utf-8"))
+    """``symflight check GOLDEN.json`` of a mutated saved ``linearize``/``trim``/report JSON."""
+    record = json.loads(draw(st.sampled_from(GOLDENS)).read_text(encoding="utf-8"))
     record["deck"] = str(ROOT / record["deck"])
     for _ in range(draw(st.integers(0, 2))):
         record = draw(tree_mutation(record))
@@ -512,7 +518,16 @@ def check_case(draw: st.DrawFn) -> Case:
     if draw(st.integers(0, 4)) == 0:
         text = text[: draw(st.integers(0, len(text)))]
     argv = ["check", "{dir}/golden.json"] + draw(
-        st.sampled_from([[], ["--rtol", "1e-9"], ["--rtol", "nan"], ["--atol", "-1"]])
+        st.sampled_from(
+            [
+                [],
+                ["--rtol", "1e-9"],
+                ["--rtol", "nan"],
+                ["--atol", "-1"],
+                ["--only", "modes,levels"],
+                ["--only", "A,bogus"],
+            ]
+        )
     )
     return Case("check", argv, {"golden.json": text.encode()})
 
