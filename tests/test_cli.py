@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import os
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +18,7 @@ import symflight as sf
 from symflight.cli import main
 from symflight.matfile import read_mat
 
+ROOT = Path(__file__).resolve().parent.parent
 A310 = ["aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000"]
 
 
@@ -336,3 +340,83 @@ def test_set_values_are_numbers_in_json_where_they_were_numbers(capsys):
     assert main(argv) == 0
     record = json.loads(capsys.readouterr().out)
     assert record["set"] == {"mass.m": "130t", "aero.Cm.alphadot": 0, "aero.CD.k2": 0.061}
+
+
+def _help_texts() -> dict[str, str]:
+    """Every subcommand's ``--help`` text (and the top level's), wrapping undone."""
+    from symflight.cli import build_parser
+
+    parser = build_parser()
+    parsers = {"symflight": parser}
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            parsers.update(action.choices)
+    texts = {}
+    for name, sub in parsers.items():
+        text = " ".join(sub.format_help().split())
+        for action in sub._actions:  # a metavar (GOLDEN.json|DECK) is no example to copy
+            if isinstance(action.metavar, str):
+                text = text.replace(action.metavar, "METAVAR")
+        texts[name] = text
+    return texts
+
+
+# NAME>=VALUE, NAME<=VALUE or a|b: copied into a shell unquoted, they redirect or pipe
+SHELL_EXPRESSION = re.compile(r"[\w.]+(?:>=|<=|>|<|\|)[\w.=]+")
+# a quoted span: opened after a space or bracket, closed before one (not the deck's)
+QUOTED = re.compile(r"(?<!\w)'[^'\s][^']*'(?!\w)")
+
+
+def test_help_examples_with_shell_operators_are_quoted(tmp_path):
+    texts = _help_texts()
+    assert {"trim", "linearize", "check", "design", "simulate", "report", "study"} <= set(texts)
+    quoted_examples = []
+    for name, text in texts.items():
+        unquoted = QUOTED.sub("''", text)
+        assert SHELL_EXPRESSION.findall(unquoted) == [], name
+        quoted_examples += [q for q in QUOTED.findall(text) if SHELL_EXPRESSION.search(q)]
+    assert "'dutch_roll.zeta>=0.19'" in quoted_examples and "'CAP<=3.6'" in quoted_examples
+    # and copied into a shell, each is one argument, as written, and creates no file
+    for example in quoted_examples:
+        done = subprocess.run(
+            ["bash", "-c", f"printf '%s\\n' --target {example}"],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        assert done.stdout == f"--target\n{example[1:-1]}\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_ci_run_builds_a_fresh_venv_each_time(tmp_path):
+    """.ci/run, with python3/python replaced by recorders: a new, empty venv every run."""
+    script = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    log = tmp_path / "log"
+    fake_python3 = bin_dir / "python3"
+    fake_python3.write_text(
+        "#!/usr/bin/env bash\n"
+        f'echo "python3 $*" >> {log}\n'
+        'venv="${@: -1}"\n'
+        'test -z "$(ls -A "$venv")" || { echo "venv not empty" >> ' + str(log) + "; }\n"
+        'mkdir -p "$venv/bin"\n'
+        'printf \'PATH="%s:$PATH"\\n\' "$venv/bin" > "$venv/bin/activate"\n'
+        'printf \'#!/usr/bin/env bash\\necho "python $* in %s" >> ' + str(log) + "\\n' "
+        '"$venv" > "$venv/bin/python"\n'
+        'chmod +x "$venv/bin/python"\n'
+    )
+    fake_python3.chmod(0o755)
+    repo = tmp_path / "repo"
+    (repo / ".ci").mkdir(parents=True)
+    (repo / ".ci" / "run").write_text(script)
+    env = {**os.environ, "PATH": f"{bin_dir}:{os.environ['PATH']}", "TMPDIR": str(tmp_path)}
+    for _ in range(2):
+        subprocess.run(["bash", str(repo / ".ci" / "run")], env=env, check=True, cwd=tmp_path)
+    lines = log.read_text().splitlines()
+    venvs = [line.split()[-1] for line in lines if line.startswith("python3 -m venv --clear ")]
+    assert len(venvs) == 2 and venvs[0] != venvs[1], lines
+    assert "venv not empty" not in lines
+    assert sum(line.startswith("python -m pytest -q in ") for line in lines) == 2
+    assert all(not Path(v).exists() for v in venvs)  # removed at exit

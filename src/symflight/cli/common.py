@@ -45,8 +45,8 @@ def add_model_argument(parser: argparse.ArgumentParser) -> None:
         metavar="NAME",
         default=None,
         help="model to run instead of the deck's: longitudinal or six_dof (the 6-DOF body "
-        "model: turns with -c turn_rate=|phi=|n=, sideslips with -c beta=, pull-ups with "
-        "-c pitch_rate=)",
+        "model: turns with -c turn_rate=…, -c phi=… or -c n=…, sideslips with -c beta=…, "
+        "pull-ups with -c pitch_rate=…)",
     )
 
 

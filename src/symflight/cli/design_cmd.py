@@ -36,8 +36,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="append",
         default=[],
         metavar="NAME=VALUE",
-        help="e.g. short_period.zeta=0.5, dutch_roll.zeta>=0.19, CAP<=3.6, level=1 (every "
-        "criterion at Level 1), dutch_roll.level=1; repeat for several",
+        help="e.g. short_period.zeta=0.5, 'dutch_roll.zeta>=0.19', 'CAP<=3.6' (quote > and < "
+        "in a shell), level=1 (every criterion at Level 1), dutch_roll.level=1; repeat for "
+        "several",
     )
     parser.add_argument(
         "--free",
