@@ -1,8 +1,12 @@
 """PNG plots of a study's columns: ``y`` against ``x``, one line per ``series`` value.
 
-Axes are labelled with words and units (SI unless ``xunit``/``yunit`` asks for another
-unit of the same kind); points that did not trim leave gaps; other inputs that vary
-(a third grid axis) give further lines of the same colour.
+Axes are labelled with words and units: an input in the unit the study writes it in
+(``V: {from: 300 ft/s …}`` is plotted in ft/s, its series values in the legend too),
+``xunit``/``yunit`` for another unit of the same kind, else SI (a deck derivative per
+radian in 1/rad); points that did not trim leave gaps; other inputs that vary (a third
+grid axis) give further lines of the same colour.  Levels are whole numbers on a Level
+axis: several series at one Level are drawn as concentric markers (the first largest),
+never moved off it.
 """
 
 from __future__ import annotations
@@ -111,6 +115,17 @@ def _scale(unit: str | None, si: str) -> tuple[float, str]:
     return 1.0 / UNITS[unit][1], unit
 
 
+def shown_units(plan: Plan, plot: PlotSpec) -> dict[str, str]:
+    """The unit each column of ``plot`` is drawn in, where it is not SI: the plot's
+    ``xunit``/``yunit``, else the unit the study writes the input in."""
+    shown_in = dict(plan.display_units)
+    if plot.xunit is not None and plot.x is not None:
+        shown_in[plot.x] = plot.xunit
+    if plot.yunit is not None:
+        shown_in.update(dict.fromkeys(_ys(plot), plot.yunit))
+    return shown_in
+
+
 def _fmt(v: Any) -> str:
     return f"{v:g}" if isinstance(v, float | np.floating) else str(v)
 
@@ -158,19 +173,22 @@ def _draw(
     sel = np.ones(len(data["status"]), dtype=bool)
     for name, value in plot.where.items():
         sel &= np.isclose(data[name], _parse_input(plan, name, value), rtol=1e-9, atol=0)
-    xs, xu = _scale(plot.xunit, units[plot.x])
+    shown_in = shown_units(plan, plot)
+    xs, xu = _scale(shown_in.get(plot.x), units[plot.x])
     fig, ax = plt.subplots(figsize=(7.5, 4.8), dpi=120)
     series_vals = [None]
+    ss = 1.0
     if plot.series:
         series_vals = list(np.unique(data[plot.series][sel]))
+        ss, _ = _scale(shown_in.get(plot.series), units[plot.series])
     others = [n for n in varying if n not in (plot.x, plot.series) and n not in plot.where]
-    colors, scale = _palette(plt, series_vals)
+    colors, scale = _palette(plt, [v if v is None else v * ss for v in series_vals])
     ok = data["status"] == "ok"
     for si, sval in enumerate(series_vals):
         rows = sel.copy()
         if plot.series:
             rows &= data[plot.series] == sval
-        s_label = f"{plot.series} = {_fmt(sval)}" if plot.series and scale is None else None
+        s_label = f"{plot.series} = {_fmt(sval * ss)}" if plot.series and scale is None else None
         if s_label and not (rows & ok).any():
             s_label += " (no trim)"
         if plot.kind == "hist":
@@ -180,14 +198,14 @@ def _draw(
             continue
         groups = _groups(data, others, rows)
         series = _Series(si, len(series_vals), colors[si], s_label, scale is None)
-        _draw_series(ax, plot, data, units, words, ok, xs, groups, series)
-    _label_axes(ax, plot, units, words, xu)
+        _draw_series(ax, plot, data, units, shown_in, words, ok, xs, groups, series)
+    _label_axes(ax, plot, units, shown_in, words, xu)
     ax.set_title(_title(plan, plot, words))
     ax.grid(True, alpha=0.35)
     if scale is None:
-        _legend(ax, plot, data, units, words, series_vals, sel, ok)
+        _legend(ax, plot, data, (units, shown_in), words, series_vals, sel, ok)
     else:
-        _colorbar(fig, ax, plot, scale, units, words)
+        _colorbar(fig, ax, plot, scale, _unit_label(plot.series, units, shown_in), words)
     fig.tight_layout()
     return fig
 
@@ -208,11 +226,15 @@ def _palette(plt: Any, series_vals: list[Any]) -> tuple[list[Any], Any]:
     return [scale.to_rgba(v) for v in values], scale
 
 
+def _unit_label(column: str, units: dict[str, str], shown_in: dict[str, str]) -> str:
+    """The unit ``column`` is drawn in (``ft``, ``m``, ``-``)."""
+    return shown_in.get(column) or units[column]
+
+
 def _colorbar(
-    fig: Any, ax: Any, plot: PlotSpec, scale: Any, units: dict[str, str], words: dict[str, str]
+    fig: Any, ax: Any, plot: PlotSpec, scale: Any, unit: str, words: dict[str, str]
 ) -> None:
     """The colour bar of a plot with many series (and a legend of its y columns, if several)."""
-    unit = units[plot.series]
     label = _describe(words, plot.series) + (f" [{unit}]" if unit != "-" else "")
     fig.colorbar(scale, ax=ax, label=label)
     if ax.get_legend_handles_labels()[1]:
@@ -244,6 +266,7 @@ def _draw_series(
     plot: PlotSpec,
     data: dict[str, np.ndarray],
     units: dict[str, str],
+    shown_in: dict[str, str],
     words: dict[str, str],
     ok: np.ndarray,
     xs: float,
@@ -254,7 +277,7 @@ def _draw_series(
     ys = _ys(plot)
     si, n_series, color, s_label, legend = series
     for yi, y in enumerate(ys):
-        ysc, _ = _scale(plot.yunit, units[y])
+        ysc, _ = _scale(shown_in.get(y), units[y])
         label = s_label
         if len(ys) > 1 and (legend or si == 0):
             label = _describe(words, y) + (f", {s_label}" if s_label else "")
@@ -263,13 +286,12 @@ def _draw_series(
             idx = idx[np.argsort(data[plot.x][idx], kind="stable")]
             xv = data[plot.x][idx] * xs
             yv = np.where(ok[idx], data[y][idx].astype(float), np.nan) * ysc
-            if units[y] == "Level" and n_series > 1:
-                # Levels are whole numbers: spread the series within ±0.3 of each
-                # Level so that no series hides another
-                yv = yv + 0.6 * (si / (n_series - 1) - 0.5)
             lab = label if gi == 0 else None
+            level = units[y] == "Level"
             if plot.kind == "scatter":
-                ax.scatter(xv, yv, s=10, color=color, label=lab, marker="os^v"[yi % 4])
+                marker = "|" if level and n_series > 1 else "os^v"[yi % 4]
+                style = _level_style(si, n_series, color) if level else {"s": 10, "color": color}
+                ax.scatter(xv, yv, label=lab, marker=marker, **style)
             else:
                 ax.plot(
                     xv,
@@ -278,18 +300,44 @@ def _draw_series(
                     color=color,
                     label=lab,
                     marker="." if len(xv) < 25 else None,
+                    **(_line_style(si, n_series) if level else {}),
                 )
 
 
+def _level_style(index: int, count: int, color: Any) -> dict[str, Any]:
+    """Markers of series ``index`` of ``count`` on a Level axis: vertical bars centred on
+    the exact Level, the first the tallest and drawn first, so that series at the same
+    Level nest (none hidden, none moved off its Level, dense grids stay apart)."""
+    if count <= 1:
+        return {"s": 30, "color": color, "zorder": 3}
+    height = 26.0 - index * 20.0 / (count - 1)  # 26 … 6 pt
+    return {"s": height**2, "color": color, "linewidths": 2.4, "zorder": 3 + index}
+
+
+def _line_style(index: int, count: int) -> dict[str, Any]:
+    """A line of Levels: widths falling with the series' index (narrower ones on top)."""
+    if count <= 1:
+        return {}
+    return {"linewidth": 1.2 + 5.0 * (1 - index / (count - 1)), "zorder": 3 + index}
+
+
 def _label_axes(
-    ax: Any, plot: PlotSpec, units: dict[str, str], words: dict[str, str], xu: str
+    ax: Any,
+    plot: PlotSpec,
+    units: dict[str, str],
+    shown_in: dict[str, str],
+    words: dict[str, str],
+    xu: str,
 ) -> None:
     ys = _ys(plot)
     ax.set_xlabel(f"{_describe(words, plot.x)} [{xu}]")
     if plot.kind == "hist":
+        from matplotlib.ticker import MaxNLocator
+
         ax.set_ylabel("points")
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # (counts)
         return
-    _, yu = _scale(plot.yunit, units[ys[0]])
+    _, yu = _scale(shown_in.get(ys[0]), units[ys[0]])
     if yu == "Level":
         ax.set_ylabel(_describe(words, ys[0]))
         ax.set_yticks([1, 2, 3, 4], ["Level 1", "Level 2", "Level 3", "worse"])
@@ -318,31 +366,39 @@ def _legend(
     ax: Any,
     plot: PlotSpec,
     data: dict[str, np.ndarray],
-    units: dict[str, str],
+    unit_maps: tuple[dict[str, str], dict[str, str]],
     words: dict[str, str],
     series_vals: list[Any],
     sel: np.ndarray,
     ok: np.ndarray,
 ) -> None:
     """The legend, if anything is labelled: one entry a series (titled with the series
-    column) when the plot has at most one y column."""
+    column, its values in the unit the series is shown in) when the plot has at most
+    one y column."""
     handles, labels = ax.get_legend_handles_labels()
     if not labels:
         return
     legend_title = None
     if plot.series and len(_ys(plot)) <= 1:
-        unit = units[plot.series]
+        units, shown_in = unit_maps
+        unit = _unit_label(plot.series, units, shown_in)
+        ss, _ = _scale(shown_in.get(plot.series), units[plot.series])
         legend_title = _describe(words, plot.series) + (f" [{unit}]" if unit != "-" else "")
         for h, sval in zip(handles, series_vals, strict=False):
             rows = sel & (data[plot.series] == sval) & ok
-            h.set_label(_fmt(sval) + ("" if rows.any() else " (no trim)"))
-    ax.legend(
+            h.set_label(_fmt(sval * ss) + ("" if rows.any() else " (no trim)"))
+    legend = ax.legend(
         title=legend_title,
         fontsize="small",
         title_fontsize="small",
         loc="best",
         ncol=2 if len(labels) > 6 else 1,
     )
+    ys = _ys(plot)
+    if ys and unit_maps[0][ys[0]] == "Level" and len(series_vals) > 1:
+        for handle in legend.legend_handles:  # (nested bars of several heights: one here)
+            if hasattr(handle, "set_sizes"):
+                handle.set_sizes([64.0])
 
 
 def _save(plt: Any, fig: Any, path: Path) -> Path:

@@ -35,10 +35,10 @@ from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, leaf_valid, load
 from ..eom import ModelSpec
 from ..eom import get as get_eom
 from ..eom import names as eom_names
-from ..errors import DeckError, StudyError
+from ..errors import DeckError, StudyError, shown
 from ..plausibility import RELATIONS
 from ..schema import Choice, Field, Strict, model_of, validate_tree
-from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity
+from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity, split_quantity
 from ..yamlio import line_of, load_yaml, suggest
 from .limits import MAX_POINTS, check_study_tree
 
@@ -99,7 +99,7 @@ class PlotSpec(Strict):
     """One plot: ``y`` (a column or a list of columns) against ``x``, one line per ``series``."""
 
     y: Any = None
-    x: str
+    x: str | None = None  # (required: checked with y, so that a histogram's message is right)
     series: str | None = None
     kind: Choice("line", "scatter", "hist") = "line"
     where: dict[str, Any] = {}
@@ -176,6 +176,9 @@ class Plan:
     #: :func:`symflight.sensitivity.derivative_targets`) w.r.t. the deck paths ``wrt``
     sensitivity_of: tuple[str, ...] = ()
     sensitivity_wrt: tuple[str, ...] = ()
+    #: the unit each input is written in by the study (``ft/s`` for ``V: {from: 300 ft/s
+    #: …}``), where all its values name the same one: its plots' axes are in it
+    display_units: dict[str, str] = field(default_factory=dict)
 
     # -- sizes ---------------------------------------------------------------
     @property
@@ -424,6 +427,7 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
         speed=speed,
         sensitivity_of=of,
         sensitivity_wrt=wrt,
+        display_units=written_units(spec.grid, spec.cases, spec.condition, inputs.units),
     )
     if plan.n_points > _MAX_POINTS:
         raise fail(("grid",), f"expected at most {_MAX_POINTS:,} points, found {plan.n_points:,}")
@@ -534,7 +538,7 @@ class _Inputs:
                 "(unset, or a structural choice): it cannot vary",
             )
         check = deck_leaf(name)
-        self.units[name] = _unit_of(check)
+        self.units[name] = input_unit(name)
         fail = self.fail
 
         def parse(value: Any, where: tuple[Any, ...], strict: bool = True) -> float:
@@ -968,6 +972,34 @@ def deck_unit(path: str) -> str:
     return _unit_of(deck_leaf(path))
 
 
+def input_unit(path: str) -> str:
+    """The SI unit of a deck path as a study input (its column, axes and summary).
+
+    As :func:`deck_unit`, but an aerodynamic derivative is per the unit of the variable
+    it multiplies: ``aero.Cm.alpha`` and ``aero.Cl.aileron`` are per radian
+    (``1/rad``), ``aero.Cm.q`` (per q̂ = q·c/2V) and ``aero.CL.zero`` are numbers (``-``),
+    as the model's ``Cm_alpha``, ``Cm_q`` outputs.
+    """
+    unit = deck_unit(path)
+    return (_term_unit(path) or unit) if unit == "-" else unit
+
+
+def _term_unit(path: str) -> str | None:
+    """``1/rad`` (``1/rad^2`` …) for a polynomial aerodynamic term of angles; None if none."""
+    from ..aero import POLYNOMIAL_TERMS
+    from ..eom.six_dof import DERIVATIVES
+
+    parts = path.split(".")
+    if len(parts) != 3 or parts[0] != "aero":
+        return None
+    factors = POLYNOMIAL_TERMS.get(parts[1], {}).get(parts[2])
+    if factors is None:
+        return None
+    per_radian = {variable for _, variable, unit in DERIVATIVES if unit == "1/rad"}
+    power = sum(n for variable, n in factors if variable in per_radian)
+    return None if power == 0 else ("1/rad" if power == 1 else f"1/rad^{power}")
+
+
 def _unit_of(check: Any) -> str:
     """The SI unit a deck leaf is expressed in (probing its validator with SI units)."""
     for dimension in _PROBE:
@@ -1014,10 +1046,26 @@ def _check_plot_columns(
 ) -> None:
     cols = list(units)
     if plot.kind == "hist":
+        if plot.x is None:
+            raise fail(
+                loc + ("x",),
+                "missing required key: a histogram counts the column given as x"
+                + (
+                    f" (found y: {shown(ys[0])}; write x: {shown(ys[0])} instead)"
+                    if len(ys) == 1
+                    else ""
+                ),
+            )
         if ys:
-            raise fail(loc + ("y",), "a histogram takes only x (the column counted)")
+            raise fail(
+                loc + ("y",),
+                f"a histogram counts only x ({plot.x}); remove y, or plot y against x "
+                "with kind: line or scatter",
+            )
+    elif plot.x is None:
+        raise fail(loc + ("x",), "missing required key (the column of the horizontal axis)")
     elif not ys:
-        raise fail(loc, "missing required key y (a column or a list of columns)")
+        raise fail(loc + ("y",), "missing required key (a column or a list of columns)")
     for j, y in enumerate(ys):
         where = loc + ("y",) + ((j,) if isinstance(plot.y, list) else ())
         if not isinstance(y, str):
@@ -1040,3 +1088,46 @@ def _check_plot_unit(unit: str, column: str, si: str, loc: tuple[Any, ...], fail
             + (f" ({', '.join(known)})" if known else " (this column has no other unit)")
             + f", found {unit!r}",
         )
+
+
+def written_units(
+    grid: Mapping[str, Any],
+    cases: Sequence[Mapping[str, Any]],
+    condition: Mapping[str, Any],
+    si: Mapping[str, str],
+) -> dict[str, str]:
+    """The unit each input's values are written in, where they all name the same one.
+
+    ``V: {from: 300 ft/s, to: 900 ft/s}`` gives ``ft/s``; bare numbers (SI) and values
+    without a unit of the input's dimension are passed over; two different units give
+    none (the plots are then in SI).
+    """
+    found: dict[str, set[str]] = {}
+
+    def note(name: str, value: Any) -> None:
+        if isinstance(value, list):
+            for v in value:
+                note(name, v)
+        elif isinstance(value, Mapping):
+            for key in ("from", "to", "step"):
+                note(name, value.get(key))
+        elif isinstance(value, str) and (parts := split_quantity(value)) and parts[2]:
+            found.setdefault(name, set()).add(parts[2])
+
+    for source in (grid, condition, *cases):
+        for name, value in source.items() if isinstance(source, Mapping) else ():
+            note(name, value)
+    out = {}
+    for name, units in found.items():
+        unit = next(iter(units))
+        if len(units) == 1 and name in si and _same_dimension(unit, si[name]):
+            out[name] = unit
+    return out
+
+
+def _same_dimension(unit: str, si: str) -> bool:
+    """``ft/s`` is a unit of what ``m/s`` measures (not ``%`` of a number)."""
+    return unit in UNITS and any(
+        UNITS[unit][0] == d and v[2] == si and d not in ("dimensionless", "fraction")
+        for d, v in DIMENSIONS.items()
+    )
