@@ -292,3 +292,181 @@ def test_dask_scheduler_restarted_mid_study_costs_only_the_lost_chunks(tmp_path)
     remote = pq.read_table(out / "results.parquet")
     assert remote.num_rows == 123 and sorted(remote.column("point").to_pylist()) == list(range(123))
     assert local.equals(remote)
+
+
+# --------------------------------------------------------------------------- the plots
+def _plot_data(plan, out):
+    """The study's table as the plots get it: ``{column: array}`` and the SI units."""
+    from symflight.study.columns import column_units
+
+    table = pq.read_table(out / "results.parquet")
+    data = {
+        n: np.asarray(table.column(n).to_numpy(zero_copy_only=False)) for n in table.schema.names
+    }
+    return data, column_units(plan)
+
+
+F16_FT = """
+    aircraft: {deck}
+    grid:
+      V: {{from: 400 ft/s, to: 600 ft/s, num: 3}}
+      H: [0 ft, 10000 ft]
+    outputs: [trim, modes, flying_qualities]
+    plots:
+      - {{y: dutch_roll.zeta, x: V, series: H}}
+      - {{y: fq.dutch_roll, x: V, series: H, kind: scatter}}
+      - {{y: dutch_roll.zeta, x: V, series: H, xunit: m/s}}
+"""
+
+
+@pytest.fixture(scope="module")
+def f16_ft(tmp_path_factory):
+    """A small F-16 study written in ft and ft/s, run once: (plan, data, units)."""
+    from conftest import ROOT
+
+    from symflight.study.schema import load_study
+
+    folder = tmp_path_factory.mktemp("f16-ft")
+    path = folder / "f16.yaml"
+    path.write_text(textwrap.dedent(F16_FT.format(deck=ROOT / "aircraft" / "f16.yaml")))
+    out = folder / "out"
+    assert main(["study", str(path), "--out", str(out)]) == 0
+    plan = load_study(path)
+    return (plan, *_plot_data(plan, out))
+
+
+def test_plots_are_in_the_units_the_study_is_written_in(f16_ft):
+    """The F-16 study in ft and ft/s is plotted in ft/s, its altitudes listed in ft."""
+    from symflight.study.plots import plot_figure, shown_units
+
+    plan, data, units = f16_ft
+    assert plan.display_units == {"V": "ft/s", "H": "ft"}
+    assert shown_units(plan, plan.plots[2]) == {"V": "m/s", "H": "ft"}
+    ax = plot_figure(plan, plan.plots[0], data, units).axes[0]
+    assert ax.get_xlabel().endswith("[ft/s]")
+    for line in ax.get_lines():
+        np.testing.assert_allclose(line.get_xdata(), [400.0, 500.0, 600.0], rtol=1e-12)
+    legend = ax.get_legend()
+    assert legend.get_title().get_text().endswith("[ft]")
+    assert [t.get_text() for t in legend.get_texts()] == ["0", "10000"]
+    ax = plot_figure(plan, plan.plots[2], data, units).axes[0]
+    assert ax.get_xlabel().endswith("[m/s]")
+    np.testing.assert_allclose(ax.get_lines()[0].get_xdata(), [121.92, 152.4, 182.88], rtol=1e-12)
+
+
+def test_levels_are_drawn_at_their_whole_values(f16_ft):
+    """No jitter on a Level axis: every point at its Level, the series as nested bars."""
+    from symflight.study.plots import plot_figure
+
+    plan, data, units = f16_ft
+    ax = plot_figure(plan, plan.plots[1], data, units).axes[0]
+    assert units["fq.dutch_roll"] == "Level"
+    collections = ax.collections
+    assert len(collections) == 2  # one a series (altitude)
+    sizes = [float(c.get_sizes()[0]) for c in collections]
+    assert sizes[0] > sizes[1]  # the first behind, taller
+    for c, height in zip(collections, (0.0, 3048.0), strict=True):
+        rows = np.isclose(data["H"], height) & (data["status"] == "ok")
+        levels = np.sort(data["fq.dutch_roll"][rows].astype(float))
+        y = np.sort(c.get_offsets()[:, 1].compressed())
+        np.testing.assert_array_equal(y, levels)  # exactly the Levels
+        assert set(y) <= {1.0, 2.0, 3.0, 4.0}
+    assert [t.get_text() for t in ax.get_yticklabels()] == [
+        "Level 1",
+        "Level 2",
+        "Level 3",
+        "worse",
+    ]
+
+
+def test_deck_number_axes_carry_their_unit(tmp_path):
+    from symflight.study.plots import plot_figure
+    from symflight.study.schema import load_study
+
+    path = write_study(
+        tmp_path,
+        """
+        grid:
+          aero.Cm.alpha: [-0.025 /deg, -0.02 /deg]
+          aero.Cm.q: [-10, -7.5]
+          V: [200, 250]
+        condition: {H: 4000}
+        outputs: [trim, modes]
+        plots:
+          - {y: short_period.zeta, x: aero.Cm.alpha, series: V, kind: scatter}
+          - {y: short_period.zeta, x: aero.Cm.alpha, series: V, xunit: 1/rad}
+          - {y: short_period.zeta, x: aero.Cm.q, series: V}
+        """,
+    )
+    out = tmp_path / "out"
+    assert main(["study", str(path), "--out", str(out)]) == 0
+    plan = load_study(path)
+    assert plan.input_units["aero.Cm.alpha"] == "1/rad"
+    assert plan.display_units == {"aero.Cm.alpha": "/deg"}
+    data, units = _plot_data(plan, out)
+    ax = plot_figure(plan, plan.plots[0], data, units).axes[0]
+    assert ax.get_xlabel() == "aero.Cm.alpha [/deg]"
+    x = np.sort(np.concatenate([c.get_offsets()[:, 0] for c in ax.collections]))
+    np.testing.assert_allclose(x, [-0.025] * 4 + [-0.02] * 4, rtol=1e-12)
+    ax = plot_figure(plan, plan.plots[1], data, units).axes[0]
+    assert ax.get_xlabel() == "aero.Cm.alpha [1/rad]"
+    np.testing.assert_allclose(
+        np.sort(ax.get_lines()[0].get_xdata()), [-0.025 * 180 / np.pi, -0.02 * 180 / np.pi]
+    )
+    # aero.Cm.q is per q̂ = q·c/2V: a number
+    ax = plot_figure(plan, plan.plots[2], data, units).axes[0]
+    assert ax.get_xlabel() == "aero.Cm.q [-]"
+
+
+def test_written_units():
+    from symflight.study.schema import written_units
+
+    si = {"V": "m/s", "H": "m", "aero.Cm.alpha": "1/rad", "throttle": "-"}
+    assert written_units(
+        {"V": {"from": "300 ft/s", "to": "900 ft/s", "num": 3}, "H": ["0 ft", 3000]},
+        [{"aero.Cm.alpha": "-0.02 /deg"}, {"aero.Cm.alpha": -1.2}],
+        {"throttle": "80 %"},
+        si,
+    ) == {"V": "ft/s", "H": "ft", "aero.Cm.alpha": "/deg"}
+    # two units, bare numbers only, a unit of another kind: SI
+    assert written_units({"V": ["300 ft/s", "100 kt"], "H": [0, 1000]}, [], {}, si) == {}
+    assert written_units({"V": ["300 s"]}, [], {}, si) == {}
+
+
+@pytest.mark.parametrize(
+    ("plot", "message"),
+    [
+        (
+            "{kind: hist, y: trim.alpha}",
+            "s.yaml:6 plots[0].x: missing required key: a histogram counts the column given as "
+            "x (found y: 'trim.alpha'; write x: 'trim.alpha' instead)",
+        ),
+        (
+            "{kind: hist}",
+            "s.yaml:6 plots[0].x: missing required key: a histogram counts the column given as x",
+        ),
+        (
+            "{kind: hist, x: trim.alpha, y: V}",
+            "s.yaml:6 plots[0].y: a histogram counts only x (trim.alpha); remove y, or plot y "
+            "against x with kind: line or scatter",
+        ),
+        (
+            "{y: trim.alpha}",
+            "s.yaml:6 plots[0].x: missing required key (the column of the horizontal axis)",
+        ),
+        ("{x: V}", "s.yaml:6 plots[0].y: missing required key (a column or a list of columns)"),
+    ],
+)
+def test_plot_spec_messages(tmp_path, capsys, plot, message):
+    path = write_study(
+        tmp_path,
+        f"""
+        grid: {{V: [200, 250]}}
+        condition: {{H: 4000}}
+        outputs: [trim]
+        plots:
+          - {plot}
+        """,
+    )
+    assert main(["study", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert capsys.readouterr().err == f"symflight: error: {path.parent / message}\n"

@@ -24,7 +24,14 @@ from ..units import UNITS
 from .columns import columns
 from .schema import Plan, PlotSpec, deck_leaf
 
-__all__ = ["make_plots", "plot_file_name", "check_plots", "MAX_LEGEND"]
+__all__ = [
+    "make_plots",
+    "plot_figure",
+    "plot_file_name",
+    "check_plots",
+    "shown_units",
+    "MAX_LEGEND",
+]
 
 _STYLES = ("-", "--", ":", "-.")
 #: with more numeric series than this, a colour bar stands for the legend
@@ -126,30 +133,58 @@ def shown_units(plan: Plan, plot: PlotSpec) -> dict[str, str]:
     return shown_in
 
 
+def _in_unit(value: Any, factor: float) -> Any:
+    """A series value in the unit it is shown in (names, such as case names, as they are)."""
+    return value * factor if isinstance(value, float | int | np.number) else value
+
+
 def _fmt(v: Any) -> str:
     return f"{v:g}" if isinstance(v, float | np.floating) else str(v)
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def make_plots(
     plan: Plan, data: dict[str, np.ndarray], units: dict[str, str], out: Path
 ) -> list[Path]:
     """Draw every plot of the plan from ``data`` (``{column: array}``); returns the files."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    words = {c.name: c.words or c.name for c in columns(plan)}
+    plt = _pyplot()
     paths = []
+    for plot in plan.plots:
+        fig = plot_figure(plan, plot, data, units)
+        paths.append(_save(plt, fig, out / plot_file_name(plot)))
+    return paths
+
+
+def plot_figure(
+    plan: Plan, plot: PlotSpec, data: dict[str, np.ndarray], units: dict[str, str]
+) -> Any:
+    """The matplotlib Figure (Agg) of one plot of ``plan`` from ``data``, not saved.
+
+    Parameters
+    ----------
+    plan : Plan
+    plot : PlotSpec
+        One of ``plan.plots``.
+    data : dict
+        ``{column: array}`` of the study's rows (SI).
+    units : dict
+        ``{column: SI unit}`` (:func:`symflight.study.columns.column_units`).
+    """
+    words = {c.name: c.words or c.name for c in columns(plan)}
     varying = [
         n
         for n in [a.name for a in plan.axes] + list(plan.param_inputs)
         if n in data and len(np.unique(data[n])) > 1
     ]
-    for plot in plan.plots:
-        fig = _draw(plt, plan, plot, data, units, words, varying)
-        paths.append(_save(plt, fig, out / plot_file_name(plot)))
-    return paths
+    return _draw(_pyplot(), plan, plot, data, units, words, varying)
 
 
 def _describe(words: dict[str, str], column: str) -> str:
@@ -182,13 +217,15 @@ def _draw(
         series_vals = list(np.unique(data[plot.series][sel]))
         ss, _ = _scale(shown_in.get(plot.series), units[plot.series])
     others = [n for n in varying if n not in (plot.x, plot.series) and n not in plot.where]
-    colors, scale = _palette(plt, [v if v is None else v * ss for v in series_vals])
+    colors, scale = _palette(plt, [_in_unit(v, ss) for v in series_vals])
     ok = data["status"] == "ok"
     for si, sval in enumerate(series_vals):
         rows = sel.copy()
         if plot.series:
             rows &= data[plot.series] == sval
-        s_label = f"{plot.series} = {_fmt(sval * ss)}" if plot.series and scale is None else None
+        s_label = (
+            f"{plot.series} = {_fmt(_in_unit(sval, ss))}" if plot.series and scale is None else None
+        )
         if s_label and not (rows & ok).any():
             s_label += " (no trim)"
         if plot.kind == "hist":
@@ -386,7 +423,7 @@ def _legend(
         legend_title = _describe(words, plot.series) + (f" [{unit}]" if unit != "-" else "")
         for h, sval in zip(handles, series_vals, strict=False):
             rows = sel & (data[plot.series] == sval) & ok
-            h.set_label(_fmt(sval * ss) + ("" if rows.any() else " (no trim)"))
+            h.set_label(_fmt(_in_unit(sval, ss)) + ("" if rows.any() else " (no trim)"))
     legend = ax.legend(
         title=legend_title,
         fontsize="small",
