@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 import re
 import shutil
 from pathlib import Path
@@ -100,7 +101,7 @@ def test_unedited_files_match(records, tmp_path, capsys):
     code, out, _ = run(capsys, "check", path)
     assert code == 0
     assert out.startswith(f"OK: {result.compared} entries match {path} within rtol 1e-09 (")
-    assert "levels 64" in out and "modes 88" in out
+    assert "levels 64" in out and "modes 88" in out and "report " in out
 
 
 def test_the_issue_edit_fails_with_each_changed_entry(records, tmp_path, capsys):
@@ -203,7 +204,7 @@ def test_only_sections(records, tmp_path, capsys):
     assert code == 2 and out == ""
     assert err == (
         "symflight: error: --only A,Q: unknown section 'Q'; expected some of: "
-        "trim, outputs, A, B, eigenvalues, modes, levels\n"
+        "trim, outputs, A, B, eigenvalues, modes, levels, report\n"
     )
     lin = write(tmp_path, records["linearize"], "lin.json")
     code, _, err = run(capsys, "check", lin, "--only", "levels")
@@ -215,7 +216,16 @@ def test_only_sections(records, tmp_path, capsys):
     assert parse_sections("B, A,B") == ("B", "A")
     with pytest.raises(UsageError, match="expected section names separated by commas"):
         parse_sections("A,,B")
-    assert tuple(SECTIONS) == ("trim", "outputs", "A", "B", "eigenvalues", "modes", "levels")
+    assert tuple(SECTIONS) == (
+        "trim",
+        "outputs",
+        "A",
+        "B",
+        "eigenvalues",
+        "modes",
+        "levels",
+        "report",
+    )
 
 
 def test_trim_golden(records, tmp_path, capsys):
@@ -304,3 +314,51 @@ def test_the_frozen_golden_files_pass(name, tmp_path, monkeypatch):
     assert result.differences == []
     assert result.kind == name.split("_")[0]
     assert result.compared >= 27
+
+
+def test_report_section(records, tmp_path):
+    """The rest of a report that is re-run: trim summary, approximations, sensitivities."""
+    golden = copy.deepcopy(records["report"])
+    golden["trim_summary"]["thrust"] *= 3
+    approx = golden["approximations"]["rows"][0]
+    assert approx["quantity"] == "omega_n"
+    approx["approximation"] *= 1.01
+    golden["approximations"]["short_period"]["reasons"][0] = "edited prose is not compared"
+    rows = golden["sensitivities"]["modes"][0]["rows"]
+    rows.reverse()  # a ranked list: matched by of/wrt, not by place
+    first = rows[0]
+    first["value"] *= 2
+    golden["sensitivities"]["note"] = "an edited note"
+    result = check_golden(write(tmp_path, golden), only=["report"])
+    assert [d.entry for d in result.differences] == [
+        "report.trim_summary.thrust",
+        "report.approximations.rows[0].approximation",
+        f"report.sensitivities.modes[0].rows[{first['of']}/{first['wrt']}].value",
+    ]
+    # the frozen report files predate the sensitivities: what they hold is compared
+    assert result.counts["report"] > 400
+
+
+def test_non_finite_figures_are_compared_as_written(tmp_path, monkeypatch):
+    """The F-16's stable spiral has an infinite time to double: the file holds null (as
+    ``report.json`` writes it), and the re-run's inf is compared as null, not as a change."""
+    from symflight.report import stability_report
+    from symflight.report.writers import jsonable
+
+    monkeypatch.chdir(ROOT)
+    data = stability_report("aircraft/f16.yaml", {"V": "502 ft/s", "H": 0}, responses=False)
+    verdict = next(
+        v for v in data["flying_qualities"]["verdicts"] if v["criterion"] == "spiral_stability"
+    )
+    assert verdict["value"] == math.inf
+    golden = jsonable(data)
+    assert (
+        next(
+            v
+            for v in golden["flying_qualities"]["verdicts"]
+            if v["criterion"] == "spiral_stability"
+        )["value"]
+        is None
+    )
+    path = write(tmp_path, golden)
+    assert check_golden(path, only=["levels", "modes"]).differences == []

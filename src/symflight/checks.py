@@ -228,6 +228,8 @@ def rerun_record(
     gives the ``trim --json`` record, ``"linearize"`` the ``linearize --json`` one and
     ``"report"`` the report's JSON without its time responses.
     """
+    from .report.writers import jsonable  # (as written: NaN and inf as null)
+
     kind = kind or record_kind(record)
     overrides = record.get("set") or {}
     deck = load_deck(_resolve_deck(record, golden_path), overrides)
@@ -237,20 +239,22 @@ def rerun_record(
     if kind == "report":
         from .report.data import stability_report
 
-        return stability_report(
-            deck,
-            record["condition"],
-            airplane_class=_option(record, "airplane_class", golden_path),
-            category=_option(record, "category", golden_path),
-            responses=False,
-            model=name,
+        return jsonable(
+            stability_report(
+                deck,
+                record["condition"],
+                airplane_class=_option(record, "airplane_class", golden_path),
+                category=_option(record, "category", golden_path),
+                responses=False,
+                model=name,
+            )
         )
     model = build_model(deck, name)
     op = trim(model, record["condition"])
     if kind == "trim":
-        return trim_record(op, record["deck"], overrides)
+        return jsonable(trim_record(op, record["deck"], overrides))
     lin = linearize(op, record["states"], record["inputs"])
-    return linearization_record(lin, modes(lin), record["deck"], overrides)
+    return jsonable(linearization_record(lin, modes(lin), record["deck"], overrides))
 
 
 # --------------------------------------------------------------------------- the sections
@@ -424,6 +428,49 @@ def _level_entries(record: Mapping[str, Any]) -> Entries:
     return out
 
 
+#: the parts of a report's JSON beside the linearization that ``report`` compares (the
+#: mode shapes are the modes' shapes scaled, compared in ``modes``; the time responses
+#: are not re-run; the declaration is the model's signal table)
+_REPORT_KEYS = ("trim_summary", "eigenvalue_table", "approximations", "sensitivities")
+
+
+#: keys of the report whose text is for people (notes, reasons): not compared
+_NOTES = frozenset({"note", "text", "reasons", "phugoid_reasons", "verdict_note"})
+
+
+def _prose(value: Any) -> bool:
+    """A note or reason (more than three words): text for people, not compared."""
+    return isinstance(value, str) and len(value.split()) > 3
+
+
+def _row_keys(rows: list[Any]) -> list[str] | None:
+    """``of/wrt`` of each sensitivity row (a ranked list: matched by name, not place)."""
+    keys = [
+        f"{r['of']}/{r['wrt']}" if isinstance(r, dict) and {"of", "wrt"} <= r.keys() else None
+        for r in rows
+    ]
+    if not all(isinstance(k, str) for k in keys) or len(set(keys)) != len(keys):
+        return None
+    return keys  # type: ignore[return-value]
+
+
+def _report_entries(record: Mapping[str, Any]) -> Entries:
+    out: Entries = {}
+    stack = [(f"report.{k}", record[k]) for k in reversed(_REPORT_KEYS) if k in record]
+    while stack:
+        key, node = stack.pop()
+        if isinstance(node, dict):
+            stack.extend((f"{key}.{k}", v) for k, v in reversed(node.items()) if k not in _NOTES)
+        elif isinstance(node, list):
+            names = _row_keys(node) or [str(i) for i in range(len(node))]
+            stack.extend(
+                (f"{key}[{n}]", v) for n, v in reversed(list(zip(names, node, strict=True)))
+            )
+        elif not _prose(node):
+            out[key] = _Leaf(node)
+    return out
+
+
 #: the sections of a golden file ``check`` compares, and the key that holds each
 SECTIONS: dict[str, str] = {
     "trim": "trim",
@@ -433,6 +480,7 @@ SECTIONS: dict[str, str] = {
     "eigenvalues": "eigenvalues",
     "modes": "modes",
     "levels": "flying_qualities",
+    "report": "report",
 }
 _EXTRACT: dict[str, Any] = {
     "trim": _trim_entries,
@@ -442,6 +490,7 @@ _EXTRACT: dict[str, Any] = {
     "eigenvalues": _eigenvalue_entries,
     "modes": _mode_entries,
     "levels": _level_entries,
+    "report": _report_entries,
 }
 
 
@@ -514,8 +563,8 @@ def _chosen(golden: Mapping[str, Any], only: Sequence[str] | None, source: str) 
 
 
 def _rerun_kind(sections: Sequence[str]) -> str:
-    """How far to re-run: the report only for Levels, no linearization for trim/outputs."""
-    if "levels" in sections:
+    """How far to re-run: the report for its sections, no linearization for trim/outputs."""
+    if {"levels", "report"} & set(sections):
         return "report"
     if set(sections) - {"trim", "outputs"}:
         return "linearize"
@@ -533,11 +582,14 @@ def check_golden(
     The sections (:data:`SECTIONS`) are the trim (states, controls, converged), the
     outputs, A, B, the eigenvalues, every mode (name, eigenvalues, ω_n, ζ, period, times,
     flags, participation, shape) and, in a report's JSON, the Levels (each criterion's
-    value, Level, limit and margin, the worst Level, the class and category).  Every
+    value, Level, limit and margin, the worst Level, the class and category) and the rest
+    of the report that is re-run (``report``: the trim summary, eigenvalue table,
+    approximations and sensitivities, without their notes).  Every
     entry of the golden file in those sections must be reproduced: a number within
     ``|new − old| <= rtol·|old| + atol``, a name, flag or Level exactly; an entry the run
     no longer produces is a difference (``current`` :data:`MISSING`).  Entries the run
-    adds are not.  Other keys (``warnings``, timings, the time responses) are not compared.
+    adds are not.  Other keys (``warnings``, timings, the time responses, the mode shapes
+    scaled for the report, notes) are not compared.
 
     Raises
     ------

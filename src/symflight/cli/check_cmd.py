@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--only",
         metavar="SECTIONS",
         help="compare only these sections of the golden file, e.g. 'A,B,eigenvalues' "
-        "(of: trim, outputs, A, B, eigenvalues, modes, levels)",
+        "(of: trim, outputs, A, B, eigenvalues, modes, levels, report)",
     )
     parser.add_argument("--fd", action="store_true", help="finite-difference cross-check of A, B")
     parser.add_argument(
