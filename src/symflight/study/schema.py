@@ -371,6 +371,13 @@ def load_study(path: str | os.PathLike[str]) -> Plan:
     return plan_from_tree(tree, source)
 
 
+def _chunk(spec: _StudySpec, fail: Any) -> int:
+    """The study's ``chunk`` (points a chunk), checked."""
+    if spec.chunk < 1:
+        raise fail(("chunk",), f"expected a whole number >= 1, found {spec.chunk}")
+    return spec.chunk
+
+
 def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     """Resolve an already-loaded study tree (see :func:`load_study`)."""
     check_study_tree(tree, source)  # the sizes it asks for, before anything is drawn
@@ -397,8 +404,6 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     )
     control_names = list(model.control_names)
     fq = spec.flying_qualities or deck.spec.flying_qualities
-    if spec.chunk < 1:
-        raise fail(("chunk",), f"expected a whole number >= 1, found {spec.chunk}")
     of, wrt = _sensitivities(spec, model, deck, states, trim.unknown_names, fail)
     plan = Plan(
         source=source,
@@ -421,7 +426,7 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
         plots=tuple(spec.plots),
         plot_lines=tuple(line_of(tree, ("plots", i)) for i in range(len(spec.plots))),
         table=spec.table,
-        chunk=spec.chunk,
+        chunk=_chunk(spec, fail),
         tree=None,
         trim=trim.name,
         speed=speed,
