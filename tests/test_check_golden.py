@@ -362,3 +362,11 @@ def test_non_finite_figures_are_compared_as_written(tmp_path, monkeypatch):
     )
     path = write(tmp_path, golden)
     assert check_golden(path, only=["levels", "modes"]).differences == []
+
+
+def test_only_is_for_golden_files(capsys):
+    code, out, err = run(capsys, "check", *A310, "--fd", "--only", "A")
+    assert code == 2 and out == ""
+    assert err == (
+        "symflight: error: --only: compares sections of a golden file; --fd checks A and B\n"
+    )

@@ -56,6 +56,8 @@ def run(args: argparse.Namespace) -> int:
     if args.rtol is not None:
         check_tolerance(args.rtol, "--rtol")
     check_tolerance(args.atol, "--atol", zero=True)
+    if args.fd and args.only is not None:
+        raise UsageError("--only", "compares sections of a golden file; --fd checks A and B")
     if args.fd:
         args.deck = args.target
         op, _ = load_and_trim(args)
