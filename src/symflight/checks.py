@@ -1,9 +1,11 @@
-"""Checks for CI: golden linearizations and a finite-difference cross-check of A and B.
+"""Checks for CI: golden files and a finite-difference cross-check of A and B.
 
-``compare_golden`` re-runs the deck and condition recorded in a saved
-``symflight linearize --json`` output and lists every entry that moved;
-``fd_jacobians`` is an independent Richardson-extrapolated central difference of
-the compiled dynamics, to confirm the symbolic Jacobian.
+:func:`check_golden` re-runs the deck, overrides and condition recorded in a saved
+``symflight trim --json``, ``linearize --json`` or ``report.json`` and compares every
+section the file holds (:data:`SECTIONS`: trim, outputs, A, B, eigenvalues, modes,
+Levels, the rest of the report), listing each entry that moved or is no longer
+produced; ``fd_jacobians`` is an independent Richardson-extrapolated central
+difference of the compiled dynamics, to confirm the symbolic Jacobian.
 """
 
 from __future__ import annotations
@@ -27,11 +29,19 @@ from .trim import trim
 
 __all__ = [
     "Difference",
+    "GoldenComparison",
+    "MISSING",
+    "SECTIONS",
+    "check_golden",
     "compare_golden",
+    "parse_sections",
+    "read_golden",
+    "record_kind",
     "fd_jacobians",
     "fd_check",
     "rerun_record",
     "check_tolerance",
+    "difference_table",
 ]
 
 
