@@ -16,7 +16,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             "symflight check GOLDEN.json [--only SECTIONS] [--rtol 1e-9]: re-run a saved "
             "'trim --json', 'linearize --json' or report.json and list every entry that "
             "changed or is no longer produced (exit 1): the trim, outputs, A, B, eigenvalues, "
-            "every mode's name and figures and a report's Levels and margins. "
+            "every mode's name and figures and, of a report, its Levels and margins, trim summary, "
+            "approximations and sensitivities (not its notes or time responses). "
             "symflight check DECK -c ... --fd: compare the symbolic Jacobians with a "
             "Richardson-extrapolated central difference (exit 1 beyond --rtol)."
         ),
