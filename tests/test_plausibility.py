@@ -17,7 +17,7 @@ from symflight.conditions import ConditionError, parse_value, resolve
 from symflight.deck import POSITIVE_PATHS, deck_warnings, leaf_valid
 from symflight.eom import get
 from symflight.errors import DeckError, StudyError, UsageError
-from symflight.plausibility import RELATIONS, implausible, violations
+from symflight.plausibility import RELATIONS, implausible, implausible_change, violations
 from symflight.study import load_study
 
 BASE = (AIRCRAFT / "a310.yaml").read_text()
@@ -483,7 +483,30 @@ WARNINGS = [
     ),
     (
         {"aero.Cm.q": -5e4},
-        "--set aero.Cm.q: -50000 is far outside any airplane's coefficients (|x| > 1000)",
+        "--set aero.Cm.q: -50000 is far outside any airplane's coefficients (|x| > 100)",
+    ),
+    (  # the design of issue 17 ended here, "targets met", without a word
+        {"aero.Cm.q": -931},
+        "--set aero.Cm.q: -931 is far outside any airplane's coefficients (|x| > 100)",
+    ),
+    (
+        {"aero.Cm.q": "+50"},
+        "--set aero.Cm.q: pitch damping C_mq = 50 is positive: the pitch rate would feed "
+        "itself (implausible; check the sign)",
+    ),
+    (
+        {"aero.Cl.p": 0.5},
+        "--set aero.Cl.p: roll damping C_lp = 0.5 is positive: the roll rate would feed "
+        "itself (implausible; check the sign)",
+    ),
+    (
+        {"aero.Cn.r": 0.3},
+        "--set aero.Cn.r: yaw damping C_nr = 0.3 is positive: the yaw rate would feed "
+        "itself (implausible; check the sign)",
+    ),
+    (  # the largest shipped value is 38.3 (the F-16's C_Zq table): 100 is no airplane's
+        {"aero.CL.alpha": 150},
+        "--set aero.CL.alpha: 150 is far outside any airplane's coefficients (|x| > 100)",
     ),
     (
         {"controls.elevator.max": 20},
@@ -517,8 +540,88 @@ def test_warnings_from_the_file_name_its_line(tmp_path):
     assert all("\n" not in w for w in deck.warnings)
 
 
+TABLE_WARNINGS = [
+    (
+        {"aero.Cn.tables.r.data[3]": 1e300},
+        "--set aero.Cn.tables.r.data[3]: 1e+300 is far outside any airplane's coefficients "
+        "(|x| > 100)",
+    ),
+    (
+        {"aero.Cm.tables.base.scale": -500},
+        "--set aero.Cm.tables.base.scale: -500 is far outside any airplane's coefficients "
+        "(|x| > 100)",
+    ),
+    (
+        {"propulsion.turbine.maximum.data[5]": "1e9 N"},
+        "--set propulsion.turbine.maximum.data[5]: 1e+09 N is far outside anything that "
+        "flies (thrust up to 1e+07 N)",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("overrides", "line"), TABLE_WARNINGS, ids=[str(o) for o, _ in TABLE_WARNINGS]
+)
+def test_a_table_entry_gets_the_same_checks(overrides, line):
+    """``--set '<table>.data[k]=…'`` (the F-16's issue-17 case) warns like any number."""
+    deck = sf.load_deck("aircraft/f16.yaml", overrides)
+    assert deck.warnings == [line]
+
+
+def test_a_table_entry_from_the_file_names_its_tables_line(tmp_path):
+    text = (ROOT / "aircraft" / "f16.yaml").read_text()
+    old = "data: [-8.8, -25.8, -28.9"
+    assert text.count(old) == 1
+    path = tmp_path / "f16.yaml"
+    path.write_text(text.replace(old, "data: [-8800, -25.8, -28.9"))
+    line = text[: text.index(old)].count("\n") + 1
+    assert sf.load_deck(path).warnings == [
+        f"{path}:{line} aero.CZ.tables.q.data[0]: -8800 is far outside any airplane's "
+        "coefficients (|x| > 100)"
+    ]
+
+
+def test_a_non_finite_table_entry_is_refused():
+    with pytest.raises(DeckError) as info:
+        sf.load_deck("aircraft/f16.yaml", {"aero.Cn.tables.r.data[3]": "inf"})
+    assert str(info.value) == (
+        "--set aero.Cn.tables.r.data[3]: expected a finite number, found inf"
+    )
+
+
+def test_implausible_change_says_what_is_new_and_a_flipped_sign():
+    """design's check of its freed numbers: the deck's own ranges, only what the change made
+    implausible, and a derivative whose sign flipped."""
+    values = sf.load_deck("aircraft/a310.yaml", {"aero.Cm.alpha": 0.1}).values
+    assert implausible_change(values, {"aero.Cm.q": -8.0}) == []  # (C_mα >= 0 is the deck's)
+    assert implausible_change(values, {"aero.Cm.q": -931.0}) == [
+        ("aero.Cm.q", "-931 is far outside any airplane's coefficients (|x| > 100)")
+    ]
+    assert implausible_change(values, {"aero.Cm.q": 2.0}) == [
+        (
+            "aero.Cm.q",
+            "pitch damping C_mq = 2 is positive: the pitch rate would feed itself "
+            "(implausible; check the sign)",
+        ),
+        (
+            "aero.Cm.q",
+            "changed sign, -7.5 -> 2 (a derivative of the other sign is another airplane; "
+            "check that this is what was meant)",
+        ),
+    ]
+    assert implausible_change(values, {"aero.CL.q": 0.2}) == [
+        (
+            "aero.CL.q",
+            "changed sign, -0.35 -> 0.2 (a derivative of the other sign is another airplane; "
+            "check that this is what was meant)",
+        )
+    ]
+    big = implausible_change(values, {"mass.m": 2e6})  # a mass beyond An-225's
+    assert big == [("mass.m", "2e+06 kg is far outside anything that flies (0.01 kg to 1e+06 kg)")]
+
+
 def test_shipped_decks_have_no_warnings():
-    for name in ("a310", "mirage", "vant"):
+    for name in ("a310", "mirage", "vant", "f16"):
         deck = sf.load_deck(f"aircraft/{name}.yaml")
         assert deck.warnings == [] and implausible(deck.values) == []
 

@@ -29,6 +29,7 @@ __all__ = [
     "build_aerodynamics",
     "POLYNOMIAL_TERMS",
     "LONGITUDINAL",
+    "LATERAL_VARIABLES",
     "BODY_DERIVED",
 ]
 
@@ -66,6 +67,10 @@ POLYNOMIAL_TERMS: dict[str, dict[str, Factors]] = {
 }
 #: the coefficients of the longitudinal (symmetric) motion
 LONGITUDINAL = ("CL", "CD", "Cm")
+#: the variables of the asymmetric motion: 0 in symmetric flight, which is what a term in
+#: them reads where a longitudinal model or estimate does not pass them (a C_m table of
+#: α and β, a C_Z term times δa: their symmetric-flight value)
+LATERAL_VARIABLES = ("beta", "p_hat", "r_hat", "aileron", "rudder")
 
 
 def _times(out: ca.SX, variables: Mapping[str, ca.SX], factors: Factors) -> ca.SX:
@@ -256,10 +261,11 @@ class Aerodynamics:
         """``{coefficient: expression}`` for the given variables (by name).
 
         ``names`` limits it to some coefficients (the longitudinal model asks for
-        :data:`LONGITUDINAL` only, and passes no sideslip or roll rate); a coefficient
-        may use the ones before it.
+        :data:`LONGITUDINAL` only, and passes no sideslip or roll rate: the
+        :data:`LATERAL_VARIABLES` it does not pass are 0); a coefficient may use the ones
+        before it.
         """
-        values: dict[str, ca.SX] = dict(variables)
+        values: dict[str, ca.SX] = {**dict.fromkeys(LATERAL_VARIABLES, 0.0), **variables}
         out: dict[str, ca.SX] = {}
         wanted = None if names is None else self._closure(set(names))
         for name, terms in self.terms:

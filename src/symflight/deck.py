@@ -36,7 +36,7 @@ from .schema import (
     model_validator,
     validate_tree,
 )
-from .tables import DATA_ENTRY, Table, TableData, entry_index, table_data
+from .tables import DATA_ENTRY, TABLE_VARIABLES, Table, TableData, entry_index, table_data
 from .units import STANDARD_GRAVITY, QuantityError, parse_quantity
 from .yamlio import line_of, load_yaml, parse_yaml, suggest
 
@@ -145,6 +145,45 @@ class Rates(Strict):
 OptionalDerivative = Derivative | None
 
 
+#: what a table term of an aerodynamic coefficient may be a function of (its breakpoints
+#: and ``times``): the throttle is the turbine gearing's alone
+AERO_TABLE_VARIABLES = tuple(v for v in TABLE_VARIABLES if v != "throttle")
+#: the largest power of a variable in a table's ``times``
+MAX_POWER = 10
+
+
+def check_table_variables(table: Table, allowed: tuple[str, ...], what: str, at: tuple) -> None:
+    """Refuse a table whose breakpoints or ``times`` name a variable ``what`` has not, or
+    whose ``times`` powers are not 1 … :data:`MAX_POWER` (FieldError at ``at``)."""
+    for key in ("breakpoints", "times"):
+        for name in getattr(table, key) or {}:
+            if name not in allowed:
+                raise FieldError(
+                    (*at, key, name),
+                    f"expected a variable of {what}: {', '.join(allowed)}; found {name!r}",
+                )
+    for name, power in (table.times or {}).items():
+        if not 1 <= power <= MAX_POWER:
+            raise FieldError(
+                (*at, "times", name),
+                f"expected a positive integer power (1 to {MAX_POWER}), found {power}",
+            )
+
+
+def _coefficient_unit(table: Table, at: tuple) -> None:
+    """An aerodynamic table's data are coefficients: no unit, or per angle (``/deg``)."""
+    if table.data_unit is None:
+        return
+    try:
+        parse_quantity(f"1 {table.data_unit}", "dimensionless")
+    except QuantityError:
+        raise FieldError(
+            (*at, "data_unit"),
+            "expected a coefficient's unit (none, or per angle such as '/deg'), found "
+            f"{table.data_unit!r}",
+        ) from None
+
+
 class _Terms(Strict):
     """A coefficient block: its ``REQUIRED`` derivatives must be given unless it has tables."""
 
@@ -156,6 +195,10 @@ class _Terms(Strict):
             for name in type(self).REQUIRED:
                 if getattr(self, name) is None:
                     raise FieldError((name,), "missing required key")
+        for name, table in (self.tables or {}).items():
+            at = ("tables", name)
+            check_table_variables(table, AERO_TABLE_VARIABLES, "an aerodynamic table", at)
+            _coefficient_unit(table, at)
         return self
 
 
@@ -329,9 +372,12 @@ class Turbine(Strict):
             table = getattr(self, key)
             if not set(table.breakpoints) <= {"Mach", "H"}:
                 raise FieldError((key, "breakpoints"), "expected a table of Mach and H")
+            check_table_variables(table, ("Mach", "H"), "a thrust table", (key,))
             _thrust_unit(table, key)
         if list(self.gearing.breakpoints) != ["throttle"]:
             raise FieldError(("gearing", "breakpoints"), "expected a table of throttle")
+        check_table_variables(self.gearing, ("throttle",), "the gearing", ("gearing",))
+        _coefficient_unit(self.gearing, ("gearing",))
         return self
 
 
@@ -830,14 +876,17 @@ def deck_warnings(deck: Deck) -> list[str]:
     ``aircraft/x.yaml:21 aero.CL.alpha: lift slope C_Lα = -4.982 /rad is not positive: …``;
     a value that came from ``--set`` names ``--set`` instead of the file.  The checks are
     :func:`symflight.plausibility.implausible` (C_Lα <= 0, k2 < 0, C_D0 < 0, C_mα >= 0,
-    magnitudes far outside anything that flies, angles beyond 90°).  Empty for the
+    C_mq, C_lp or C_nr > 0, magnitudes far outside anything that flies, table entries
+    included, angles beyond 90°).  Empty for the
     shipped decks.  The command line prints them on stderr; they never fail a run.
     """
     out = []
-    for path, message in implausible(deck.values):
+    for path, message in implausible({**deck.values, **deck.parameters}):
         if path in deck.overrides:
             out.append(str(DeckError("--set", path, message)))
             continue
-        line = line_of(deck.tree, tuple(path.split("."))) if deck.tree is not None else None
+        entry = DATA_ENTRY.fullmatch(path)  # a table entry: the line of its table's data
+        loc = (*entry.group("table").split("."), "data") if entry else tuple(path.split("."))
+        line = line_of(deck.tree, loc) if deck.tree is not None else None
         out.append(str(DeckError(deck.source, path, message, line)))
     return out

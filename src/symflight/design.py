@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import SymflightError, TrimError, UsageError
+from .errors import SymflightError, UsageError
 
 __all__ = ["Target", "FreeParameter", "DesignResult", "parse_target", "design"]
 
@@ -142,7 +142,13 @@ class DesignResult:
     values : dict
         ``{path: new value}`` (SI) of the free parameters.
     unmet : list of str
-        The targets that cannot be met (with how close they get), when ``met`` is false.
+        Why ``met`` is false, one line each: the targets that cannot be met (with how close
+        they get), a free number outside its bounds, IPOPT's failure and where.
+    iterations : int
+        IPOPT's iterations in all.
+    warnings : list of str
+        Freed numbers that end implausible (:func:`symflight.plausibility.implausible_change`:
+        the deck's own ranges, and a derivative that changed sign), one line each.
     """
 
     met: bool
@@ -153,6 +159,7 @@ class DesignResult:
     values: dict[str, float]
     unmet: list[str] = field(default_factory=list)
     iterations: int = 0
+    warnings: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready."""
@@ -165,6 +172,7 @@ class DesignResult:
             "conditions": self.conditions,
             "values": self.values,
             "unmet": self.unmet,
+            "warnings": self.warnings,
         }
 
 
@@ -344,6 +352,10 @@ def _row_value(row: _Row, points: list[_Point]) -> tuple[float, np.ndarray]:
     return y / row.scale, np.asarray(dy, float) / row.scale
 
 
+#: what makes the rows undefined at a point (IPOPT steps back from it)
+_UNDEFINED = (SymflightError, ArithmeticError, np.linalg.LinAlgError, KeyError, ValueError)
+
+
 class _Constraints:
     """The rows' values and Jacobian over the normalised variables x = (p − p₀)/s."""
 
@@ -352,6 +364,7 @@ class _Constraints:
         free = pipeline.free
         self.p0 = np.array([f.value for f in free])
         self.s = np.array([f.scale for f in free])
+        self.failure: str | None = None  # why the pipeline last failed (for the result)
 
     def p(self, x: np.ndarray) -> np.ndarray:
         return self.p0 + self.s * np.asarray(x, float).ravel()
@@ -362,9 +375,10 @@ class _Constraints:
             with np.errstate(all="ignore"):
                 points = self.pipeline.at(self.p(x))
                 pairs = [_row_value(r, points) for r in self.rows]
-        except (SymflightError, ArithmeticError, np.linalg.LinAlgError, KeyError, ValueError):
+        except _UNDEFINED as exc:
             # no trim here, or a mode is gone (a pair split into two real roots): the
             # rows are not defined, and IPOPT steps back
+            self.failure = _failure(self.pipeline.free, self.p(x), exc)
             return np.full(m, np.nan), np.full((m, n), np.nan)
         g = np.array([v for v, _ in pairs])
         J = np.array([d for _, d in pairs]).reshape(m, n) * self.s
@@ -380,6 +394,18 @@ class _Constraints:
         lo = np.array([r.lower / r.scale for r in self.rows])
         hi = np.array([r.upper / r.scale for r in self.rows])
         return lo, hi
+
+
+def _failure(free: Sequence[FreeParameter], p: np.ndarray, exc: Exception) -> str:
+    """``at aero.Cm.q = -9: no trim at V=250 m/s, H=4000 m: …`` (one line)."""
+    from .errors import one_line
+
+    at = ", ".join(f"{f.path} = {v:.6g}" for f, v in zip(free, p, strict=True))
+    if isinstance(exc, KeyError):  # (a mode that is gone: its name)
+        what = f"no {exc.args[0]} here" if exc.args else "a mode is gone"
+    else:
+        what = str(exc) or type(exc).__name__
+    return one_line(f"at {at}: {what}", 300)
 
 
 def _function(cons: _Constraints) -> Any:
@@ -511,14 +537,17 @@ class _Problems:
 def _solve(
     cons: _Constraints, bounds: tuple[np.ndarray, np.ndarray], options: Mapping, seconds: float
 ) -> tuple[np.ndarray, str, int]:
-    """min |x|² subject to the rows; if infeasible, the nearest point (within ``seconds``)."""
+    """min |x|² subject to the rows; if infeasible, the nearest point (within ``seconds``).
+
+    Both start from the deck's values moved into the bounds (x = 0 clipped to them).
+    """
     nlp = _Problems(cons, options, seconds)
-    n = len(cons.s)
-    xs, stats = nlp.least_change(np.zeros(n), bounds, nlp.lbg, nlp.ubg, 0.5)
+    x0 = np.clip(np.zeros(len(cons.s)), bounds[0], bounds[1])
+    xs, stats = nlp.least_change(x0, bounds, nlp.lbg, nlp.ubg, 0.5)
     status, iters = stats["return_status"], stats.get("iter_count", 0)
     if stats["success"]:
         return xs, status, iters
-    start = xs if np.isfinite(cons.values(xs)).all() else np.zeros(n)
+    start = xs if np.isfinite(cons.values(xs)).all() else x0
     found, stats = nlp.nearest(start, bounds, 0.6)
     iters += stats.get("iter_count", 0)
     g1 = cons.values(found)
@@ -576,9 +605,16 @@ def design(
     Raises
     ------
     UsageError
-        An unknown target name or free path, a start outside the bounds, no condition.
+        An unknown target name or free path, no condition.
     TrimError
         No trim at the starting deck.
+
+    Notes
+    -----
+    ``met`` is true only when the pipeline, re-run at the values found, meets every target
+    and every free number lies within its bounds; the solves start from the deck's values
+    moved into the bounds, and a solve that breaks down (no trim where IPOPT went, an
+    ``Invalid_Number_Detected``) is not met, with the reason in ``unmet``.
     """
     from .model import build_model
 
@@ -611,15 +647,19 @@ def design(
     inside = all(f.low <= f.value <= f.high for f in free)
     if inside and all(_row_met(r, start[r.condition])[1] for r in rows):
         solved, status = [], "the deck meets the targets already"
+    failure = None
     if solved:
         cons = _Constraints(pipeline, solved)
         xs, status, iterations = _solve(cons, (lo, hi), solver_options or {}, time_limit)
         p = cons.p(xs)
+        failure = cons.failure if status in _BROKEN else None
     try:
         after = pipeline.at(p)
-    except SymflightError as exc:
-        raise TrimError(f"design: no trim at the values found ({exc})") from None
-    return _result(pipeline, rows, start, after, p, status, iterations, fixed)
+    except SymflightError as exc:  # no trim where IPOPT stopped: the deck's values, not met
+        failure = _failure(free, p, exc)
+        p, after = p0, start
+    result = _result(pipeline, rows, start, after, p, status, iterations, fixed)
+    return _verdict(result, failure, deck)
 
 
 def _movable(cons: _Constraints) -> tuple[list[_Row], list[_Row]]:
@@ -724,6 +764,43 @@ def _result(pipeline, rows, start, after, p, status, iterations, fixed) -> Desig
         unmet=unmet,
         iterations=iterations,
     )
+
+
+#: IPOPT's statuses of a solve that broke down (not an answer about the targets)
+_BROKEN = frozenset(
+    {
+        "Invalid_Number_Detected",
+        "Restoration_Failed",
+        "Error_In_Step_Computation",
+        "Not_Enough_Degrees_Of_Freedom",
+        "Invalid_Problem_Definition",
+        "Internal_Error",
+        "Unrecoverable_Exception",
+        "NonIpopt_Exception_Thrown",
+        "Insufficient_Memory",
+    }
+)
+
+
+def _verdict(result: DesignResult, failure: str | None, deck: Any) -> DesignResult:
+    """Met only within the bounds; why not, in one line each; the freed numbers' warnings."""
+    import dataclasses
+
+    from .plausibility import implausible_change
+
+    unmet = list(result.unmet)
+    for f in result.free:
+        slack = 1e-12 * max(abs(f["before"]), 1.0)
+        if not f["low"] - slack <= f["after"] <= f["high"] + slack:
+            unmet.append(
+                f"{f['path']} = {f['after']:.6g} is outside its bounds {f['low']:.6g} to "
+                f"{f['high']:.6g}"
+            )
+    if unmet and failure is not None:
+        unmet.append(f"no design found ({result.status}): the pipeline fails {failure}")
+    values = {**deck.values, **deck.parameters}
+    warnings = [f"design: {path}: {m}" for path, m in implausible_change(values, result.values)]
+    return dataclasses.replace(result, met=not unmet, unmet=unmet, warnings=warnings)
 
 
 def _summary(point: _Point) -> dict[str, Any]:

@@ -13,10 +13,13 @@ value arrives (the deck file, ``--set``, a study's ``grid``, ``cases`` and
   on arrays (the points of a study) alike.
 * :func:`implausible` -- one-line warnings for values that are legal but that no
   airplane is likely to have: C_Lα <= 0, k2 < 0, C_D0 < 0, C_mα >= 0 (statically
-  unstable airplanes exist), magnitudes far outside anything that flies
-  (:data:`MAGNITUDES`, radii of gyration sqrt(I/m) outside 1 cm … 100 m), a gravity
-  outside 1 … 30 m/s² (:data:`GRAVITY_RANGE`), and angles
-  beyond 90° (degrees written without ``deg`` are radians).
+  unstable airplanes exist), C_nβ < 0, damping of the wrong sign (C_mq, C_lp, C_nr > 0),
+  magnitudes far outside anything that flies (:data:`MAGNITUDES`, radii of gyration
+  sqrt(I/m) outside 1 cm … 100 m, aerodynamic terms and table entries beyond
+  :data:`AERO_MAGNITUDE`), a gravity outside 1 … 30 m/s² (:data:`GRAVITY_RANGE`), and
+  angles beyond 90° (degrees written without ``deg`` are radians).
+* :func:`implausible_change` -- the same checks on changed values (``design``'s freed
+  numbers): what is newly implausible, and a derivative that changed sign.
 
 Plain Python (no CasADi; the relations are written so that they take numpy arrays
 too, without importing numpy for a deck).
@@ -35,9 +38,11 @@ __all__ = [
     "MAGNITUDES",
     "GYRATION_RANGE",
     "GRAVITY_RANGE",
+    "AERO_MAGNITUDE",
     "order_message",
     "violations",
     "implausible",
+    "implausible_change",
 ]
 
 #: relative slack of the inertia relations: a flat body meets them with equality, and a
@@ -198,8 +203,13 @@ GYRATION_RANGE: tuple[float, float] = (0.01, 100.0)
 #: ``environment.gravity`` [m/s²] outside this range is no planet an airplane flies on (the
 #: Moon 1.62, Mars 3.71, Earth 9.78 … 9.83); a bare 32.17 is m/s², not ft/s²
 GRAVITY_RANGE: tuple[float, float] = (1.0, 30.0)
-#: aerodynamic coefficient terms beyond this magnitude (per rad or plain) fly nowhere
-_AERO_MAGNITUDE = 1000.0
+#: an aerodynamic coefficient term (a deck constant or a table entry; per rad, per unit
+#: rate q̂ = q·ℓ/(kV*), or plain) beyond this magnitude flies nowhere: the shipped decks
+#: reach 38 (the F-16's C_Zq(α) table), airplanes' pitch damping C_mq some −5 … −40
+AERO_MAGNITUDE = 100.0
+#: the largest thrust in a turbine's thrust tables [N] (the upper end of T_max's range)
+_THRUST_MAGNITUDE = 1e7
+_TURBINE_THRUST = tuple(f"propulsion.turbine.{k}.data[" for k in ("idle", "military", "maximum"))
 #: deck angles (limits, thrust inclination) beyond this are suspect [rad]
 _ANGLE_MAGNITUDE = math.pi / 2
 _ANGLES = (
@@ -248,6 +258,12 @@ _SIGNS: tuple[tuple[str, Callable[[float], bool], str], ...] = (
         "(legal; check the sign)",
     ),
     (
+        "aero.Cm.q",
+        lambda x: x > 0.0,
+        "pitch damping C_mq = {x:g} is positive: the pitch rate would feed itself "
+        "(implausible; check the sign)",
+    ),
+    (
         "aero.Cl.p",
         lambda x: x > 0.0,
         "roll damping C_lp = {x:g} is positive: the roll rate would feed itself "
@@ -293,11 +309,28 @@ def _magnitudes(values: Mapping[str, Any]) -> Iterator[tuple[str, str]]:
                 f"{inertia:g} kg m^2 gives a radius of gyration sqrt({name}/m) = {k:.3g} m, "
                 f"far outside anything that flies ({low:g} m to {high:g} m)",
             )
-    for path, x in values.items():
+    yield from _coefficients(values)
+
+
+def _coefficients(values: Mapping[str, Any]) -> Iterator[tuple[str, str]]:
+    """Aerodynamic terms (constants, table entries and scales) and turbine thrusts beyond
+    anything that flies (an entry that is not a finite number: a table entry set to inf)."""
+    limit = f"{AERO_MAGNITUDE:g}"
+    for path in values:
+        x = _number(values, path)
+        if x is None:
+            continue
         if path.startswith("aero.") and not path.startswith("aero.rates."):
-            x = _number(values, path)
-            if x is not None and abs(x) > _AERO_MAGNITUDE:
-                yield path, f"{x:g} is far outside any airplane's coefficients (|x| > 1000)"
+            if not abs(x) <= AERO_MAGNITUDE:
+                yield path, f"{x:g} is far outside any airplane's coefficients (|x| > {limit})"
+        elif path.startswith(_TURBINE_THRUST) and not abs(x) <= _THRUST_MAGNITUDE:
+            yield (
+                path,
+                (
+                    f"{x:g} N is far outside anything that flies (thrust up to "
+                    f"{_THRUST_MAGNITUDE:g} N)"
+                ),
+            )
 
 
 def implausible(values: Mapping[str, Any]) -> list[tuple[str, str]]:
@@ -340,4 +373,38 @@ def implausible(values: Mapping[str, Any]) -> list[tuple[str, str]]:
                     "(a bare number is radians: degrees written without 'deg'?)",
                 )
             )
+    return out
+
+
+def implausible_change(
+    values: Mapping[str, Any], changes: Mapping[str, float]
+) -> list[tuple[str, str]]:
+    """Warnings for changed values (``design``'s freed numbers): ``[(deck path, message)]``.
+
+    What :func:`implausible` says of the changed values and did not say of the old ones
+    (the same ranges), then every changed aerodynamic term whose sign flipped (a damping
+    derivative that went positive is another airplane: the design met its targets by
+    reversing the physics, which is seldom what was meant).
+
+    Parameters
+    ----------
+    values : mapping
+        ``{deck path: value}`` before the change (SI; table entries by their
+        ``….data[k]`` paths where they may change).
+    changes : mapping
+        ``{deck path: new value}`` (SI).
+    """
+    before = set(implausible(values))
+    out = [w for w in implausible({**values, **changes}) if w not in before]
+    for path, new in changes.items():
+        old = _number(values, path)
+        if not path.startswith("aero.") or old is None or old * new >= 0.0:
+            continue
+        out.append(
+            (
+                path,
+                f"changed sign, {old:g} -> {new:g} (a derivative of the other sign is "
+                "another airplane; check that this is what was meant)",
+            )
+        )
     return out

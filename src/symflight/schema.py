@@ -10,7 +10,8 @@ build than the pydantic models it replaced; ``scripts/bench_schema.py`` measures
 and msgspec): a field's annotation is compiled once, when its class is defined, into a
 check function; validation walks the tree, collecting every error with its key path, so
 that the one reported is the first in the file.  What a type accepts is what pydantic's
-lax mode accepted (``int`` takes ``5``, ``5.0``, ``"5"``, ``true``; ``str`` takes text only).
+lax mode accepted (``int`` takes ``5``, ``5.0``, ``"5"``; ``str`` takes text only), but
+booleans are not numbers (``int`` refuses ``true``, as a :func:`Quantity` does).
 """
 
 from __future__ import annotations
@@ -116,6 +117,8 @@ def _check_str(value: Any, loc: tuple, errors: list) -> Any:
 
 
 def _check_int(value: Any, loc: tuple, errors: list) -> Any:
+    if isinstance(value, bool):  # (true is no number: as a Quantity refuses it)
+        return _fail(errors, loc, f"expected a whole number, found {shown(value)}")
     if isinstance(value, int):
         return int(value)
     if isinstance(value, str):  # digits, then at most a ".000" (as pydantic took them)

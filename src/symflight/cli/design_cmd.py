@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import sys
 from typing import Any
 
 from ..errors import UsageError
@@ -140,6 +141,8 @@ def run(args: argparse.Namespace) -> int:
         airplane_class=normalise_class(args.airplane_class),
         time_limit=args.max_time,
     )
+    for warning in result.warnings:  # freed numbers that end implausible: say so
+        print(f"symflight: warning: {warning}", file=sys.stderr)
     written = _write(args, {**overrides, **result.values}) if result.met else None
     if args.json:
         record = {"deck": args.deck, "deck_resolved": os.path.abspath(args.deck)}
@@ -152,8 +155,10 @@ def run(args: argparse.Namespace) -> int:
 
 def _check_destination(args: argparse.Namespace) -> None:
     """``--write``: a new file in a folder that exists, not the input deck (before solving)."""
-    if not args.write:
+    if args.write is None:
         return
+    if not args.write.strip():
+        raise UsageError(f"--write {args.write!r}", "expected a file name to write the deck to")
     target = os.path.abspath(args.write)
     if os.path.exists(target) and os.path.samefile(target, args.deck):
         raise UsageError(f"--write {args.write}", "is the input deck; write the design beside it")
@@ -166,7 +171,7 @@ def _check_destination(args: argparse.Namespace) -> None:
 
 def _write(args: argparse.Namespace, changes: dict) -> str | None:
     """The deck with the design's values and the ``--set`` ones (the run's whole deck)."""
-    if not args.write:
+    if args.write is None:
         return None
     from ..deckwrite import write_deck
 
@@ -178,24 +183,8 @@ def _print(name: str, result: Any, written: str | None, asked: str | None, overr
     verdict = "targets met" if result.met else "NO design within the bounds meets the targets"
     how = f"IPOPT: {result.status}, {result.iterations} iterations"
     print(f"{name}: {verdict} ({how if result.iterations else result.status})")
-    print(f"  {'free parameter':<28}{'before':>14}{'after':>16}{'change':>11}")
-    for f in result.free:
-        bound = f"  (at its {f['at_bound']} bound)" if f["at_bound"] else ""
-        change = f"{100 * f['relative_change']:+.3g} %"
-        print(f"  {f['path']:<28}{f['before']:>14.6g}{f['after']:>16.10g}{change:>11}{bound}")
-    print(f"  {'target':<34}{'condition':<26}{'before':>12}{'after':>16}")
-    shown = set()
-    for t in result.targets:
-        state = ("met" if t["met"] else "NOT met") + (", active" if t["active"] else "")
-        values = f"{t['before']:>12.6g}{t['after']:>16.10g}  {state}"
-        if t["limit"] is None:
-            print(f"  {t['target']:<34}{t['condition']:<26}{values}")
-            continue
-        if (t["target"], t["condition"]) not in shown:  # a Level: its limits' margins
-            shown.add((t["target"], t["condition"]))
-            print(f"  {t['target']:<34}{t['condition']:<26}{'(margins to its limits)':>28}")
-        limit = t["limit"].split(" requires ", 1)[-1]
-        print(f"      {limit:<54}{values}")
+    for line in _columns(_free_rows(result.free)) + _columns(_target_rows(result.targets)):
+        print(f"  {line}".rstrip())
     for c in result.conditions:
         levels = ", ".join(
             f"{k} {c['before']['levels'][k]}->{v}" for k, v in c["after"]["levels"].items()
@@ -216,6 +205,61 @@ def _print(name: str, result: Any, written: str | None, asked: str | None, overr
         print(f"  wrote {written} (only {', '.join({**overrides, **result.values})} changed)")
     elif asked:
         print(f"  {asked} not written: the targets are not met")
+
+
+def _free_rows(free: list[dict]) -> list[list[str]]:
+    rows = [["free parameter", "before", "after", "change", ""]]
+    for f in free:
+        bound = f"(at its {f['at_bound']} bound)" if f["at_bound"] else ""
+        if not f["low"] <= f["after"] <= f["high"]:
+            bound = f"(outside its bounds {f['low']:.6g} to {f['high']:.6g})"
+        change = f"{100 * f['relative_change']:+.3g} %"
+        rows.append([f["path"], f"{f['before']:.6g}", f"{f['after']:.10g}", change, bound])
+    return rows
+
+
+def _target_rows(targets: list[dict]) -> list[list[str]]:
+    rows = [["target", "condition", "before", "after", ""]]
+    shown = set()
+    for t in targets:
+        state = ("met" if t["met"] else "NOT met") + (", active" if t["active"] else "")
+        values = [f"{t['before']:.6g}", f"{t['after']:.10g}", state]
+        if t["limit"] is None:
+            rows.append([t["target"], t["condition"], *values])
+            continue
+        if (t["target"], t["condition"]) not in shown:  # a Level: its limits' margins
+            shown.add((t["target"], t["condition"]))
+            rows.append([t["target"], t["condition"], "", "", "(margins to its limits)"])
+        rows.append(["    " + t["limit"].split(" requires ", 1)[-1], "", *values])
+    return rows
+
+
+def _columns(rows: list[list[str]]) -> list[str]:
+    """Rows of cells as lines: the first two columns left-aligned, the numbers right-aligned,
+    the last (a note) left, every column as wide as its widest cell and two spaces apart
+    (so that wide numbers never run together)."""
+    widths = [max(len(r[k]) for r in rows) for k in range(len(rows[0]))]
+    out = []
+    for row in rows:
+        cells = []
+        for k, (cell, width) in enumerate(zip(row, widths, strict=True)):
+            left = k == 0 or k == len(row) - 1 or (k == 1 and not _numeric(rows, 1))
+            cells.append(cell.ljust(width) if left else cell.rjust(width))
+        out.append("  ".join(cells))
+    return out
+
+
+def _numeric(rows: list[list[str]], k: int) -> bool:
+    """Whether column ``k`` holds numbers (its header aside)."""
+    return all(_is_number(r[k].split(" ")[0]) for r in rows[1:] if r[k])
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _f(value: float | None) -> str:
