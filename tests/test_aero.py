@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import casadi as ca
 import pytest
 from conftest import CONDITIONS, deck_path
@@ -90,3 +92,60 @@ def test_derivative_outputs_equal_the_linear_decks_values(name):
     assert out["n_alpha"] == pytest.approx(
         out["qbar"] * model.param("geometry.S") * model.param("aero.CL.alpha") / W, rel=1e-14
     )
+
+
+# ------------------------------------------------------------------ lateral variables
+CM = "  Cm: {zero: -0.025, alpha: -1.246, q: -7.5, alphadot: -2.5, elevator: -1.46}\n"
+
+
+def _with_cm_table(tmp_path, table: str):
+    base = Path(deck_path("a310.yaml")).read_text()
+    assert CM in base
+    block = (
+        "  Cm:\n    zero: -0.025\n    alpha: -1.246\n    q: -7.5\n    alphadot: -2.5\n"
+        f"    elevator: -1.46\n    tables:\n      t:\n{table}"
+    )
+    path = tmp_path / "t.yaml"
+    path.write_text(base.replace(CM, block))
+    return sf.load_deck(path)
+
+
+@pytest.mark.parametrize(
+    "table",
+    [
+        "        breakpoints: {alpha: [-1, 1]}\n        data: [-0.1, -0.1]\n"
+        "        times: {aileron: 1}\n",
+        "        breakpoints: {r_hat: [-1, 1]}\n        data: [-0.1, 0.1]\n",
+        "        breakpoints: {alpha: [-1, 1], beta: [0, 1]}\n        data: [[0, -0.1], [0, -0.1]]\n"
+        "        symmetry: {beta: even}\n",
+    ],
+    ids=["times-aileron", "of-r_hat", "of-beta"],
+)
+def test_a_pitching_moment_of_lateral_variables_reads_them_as_zero_in_symmetric_flight(
+    tmp_path, table
+):
+    """A C_m term in δa, r̂ or β (issue 17: internal KeyError in the longitudinal estimate,
+    the 6-DOF trim's guess) is 0 in symmetric flight: the longitudinal and the 6-DOF trims
+    are the plain deck's (to 1e-12)."""
+    deck = _with_cm_table(tmp_path, table)
+    plain = sf.load_deck(deck_path("a310.yaml"))
+    for model in ("longitudinal", "six_dof"):
+        a = sf.trim(sf.build_model(plain, model), {"V": 250.0, "H": 4000.0})
+        b = sf.trim(sf.build_model(deck, model), {"V": 250.0, "H": 4000.0})
+        assert b.x == pytest.approx(a.x, abs=1e-12) and b.u == pytest.approx(a.u, abs=1e-12)
+
+
+def test_the_six_dof_model_reads_a_pitching_moment_in_aileron(tmp_path):
+    """C_m += -0.1·δa: ∂q̇/∂δa = q̄ S c (-0.1)/I_yy more than the plain deck's (the other
+    terms of q̇ — (I_zz − I_xx) p r, I_xz (r² − p²) — are 0 and flat at the trim)."""
+    table = "        breakpoints: {alpha: [-1, 1]}\n        data: [-0.1, -0.1]\n"
+    deck = _with_cm_table(tmp_path, table + "        times: {aileron: 1}\n")
+    plain = sf.load_deck(deck_path("a310.yaml"))
+    lins = [
+        sf.linearize(sf.trim(sf.build_model(d, "six_dof"), {"V": 250.0, "H": 4000.0}))
+        for d in (plain, deck)
+    ]
+    q, da = lins[0].state_names.index("q"), lins[0].input_names.index("aileron")
+    qbar = lins[0].operating_point.outputs["qbar"]
+    expected = qbar * 260.0 * 6.61 * -0.1 / 9.72e6
+    assert lins[1].B[q, da] - lins[0].B[q, da] == pytest.approx(expected, rel=1e-12)

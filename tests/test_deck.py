@@ -438,3 +438,135 @@ def test_an_override_of_one_table_entry():
         "--set aero.Cm.tables.base.data[60]: expected a table entry data[0] to data[59], "
         "found data[60]"
     )
+
+
+# ----------------------------------------------------------------------------- tables (issue 17)
+CM_LINE = "  Cm: {zero: -0.025, alpha: -1.246, q: -7.5, alphadot: -2.5, elevator: -1.46}\n"
+CM_TABLE = (
+    "  Cm:\n    zero: -0.025\n    alpha: -1.246\n    q: -7.5\n    alphadot: -2.5\n"
+    "    elevator: -1.46\n    tables:\n      t:\n        breakpoints: {alpha: [-1, 1]}\n"
+    "        data: [0, 0]\n"
+)
+_VARIABLES = "alpha, beta, elevator, aileron, rudder, q_hat, p_hat, r_hat, alphadot_hat, Mach, H"
+
+BAD_TABLES = [
+    pytest.param(
+        "times: {throttle: 1}",
+        "bad.yaml:33 aero.Cm.tables.t.times.throttle: expected a variable of an aerodynamic "
+        f"table: {_VARIABLES}; found 'throttle'",
+        id="throttle-times",
+    ),
+    pytest.param(
+        "breakpoints: {throttle: [0, 1]}",
+        "bad.yaml:31 aero.Cm.tables.t.breakpoints.throttle: expected a variable of an "
+        f"aerodynamic table: {_VARIABLES}; found 'throttle'",
+        id="throttle-breakpoints",
+    ),
+    pytest.param(
+        "times: {q_hat: -1}",
+        "bad.yaml:33 aero.Cm.tables.t.times.q_hat: expected a positive integer power (1 to 10), "
+        "found -1",
+        id="negative-power",
+    ),
+    pytest.param(
+        "times: {q_hat: 0}",
+        "bad.yaml:33 aero.Cm.tables.t.times.q_hat: expected a positive integer power (1 to 10), "
+        "found 0",
+        id="zero-power",
+    ),
+    pytest.param(
+        "times: {q_hat: 1000000}",
+        "bad.yaml:33 aero.Cm.tables.t.times.q_hat: expected a positive integer power (1 to 10), "
+        "found 1000000",
+        id="huge-power",
+    ),
+    pytest.param(
+        "times: {q_hat: true}",
+        "bad.yaml:33 aero.Cm.tables.t.times.q_hat: expected a whole number, found true",
+        id="boolean-power",
+    ),
+    pytest.param(
+        "times: {q_hat: 1.5}",
+        "bad.yaml:33 aero.Cm.tables.t.times.q_hat: expected a whole number, found 1.5",
+        id="fractional-power",
+    ),
+    pytest.param(
+        "data_unit: lbf",
+        "bad.yaml:33 aero.Cm.tables.t.data_unit: expected a coefficient's unit (none, or per "
+        "angle such as '/deg'), found 'lbf'",
+        id="thrust-unit-on-a-coefficient",
+    ),
+    pytest.param(
+        "data_unit: furlong",
+        "bad.yaml:33 aero.Cm.tables.t.data_unit: expected a coefficient's unit (none, or per "
+        "angle such as '/deg'), found 'furlong'",
+        id="unknown-data-unit",
+    ),
+]
+
+
+@pytest.mark.parametrize(("extra", "message"), BAD_TABLES)
+def test_bad_table_terms_are_refused_at_load(tmp_path, extra, message):
+    """Issue 17: these loaded and ended in ``internal error: KeyError`` (throttle),
+    ``ZeroDivisionError`` or a NaN trim (powers), a power of 1 (true), or a message naming
+    the key ``model`` (data_unit)."""
+    assert CM_LINE in BASE
+    table = CM_TABLE
+    if extra.startswith("breakpoints"):
+        table = table.replace("breakpoints: {alpha: [-1, 1]}", extra)
+    else:
+        table += f"        {extra}\n"
+    path = tmp_path / "bad.yaml"
+    path.write_text(BASE.replace(CM_LINE, table))
+    with pytest.raises(DeckError) as info:
+        sf.load_deck(path)
+    assert str(info.value) == f"{tmp_path}/{message}"
+
+
+def test_a_coefficient_table_in_per_degree_loads(tmp_path):
+    """``data_unit: /deg`` is a coefficient's unit: the data are converted to per rad."""
+    path = tmp_path / "ok.yaml"
+    path.write_text(
+        BASE.replace(CM_LINE, CM_TABLE.replace("[0, 0]", "[1, 2]") + "        data_unit: /deg\n")
+    )
+    ((table, data),) = sf.load_deck(path).tables
+    assert data == pytest.approx((math.degrees(1.0), math.degrees(2.0)), rel=1e-15)
+
+
+F16 = (AIRCRAFT / "f16.yaml").read_text()
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        pytest.param(
+            "    idle:\n",
+            "    idle:\n      times: {alpha: 1}\n",
+            "propulsion.turbine.idle.times.alpha: expected a variable of a thrust table: "
+            "Mach, H; found 'alpha'",
+            id="thrust-times-alpha",
+        ),
+        pytest.param(
+            "    gearing:\n",
+            "    gearing:\n      times: {Mach: 1}\n",
+            "propulsion.turbine.gearing.times.Mach: expected a variable of the gearing: "
+            "throttle; found 'Mach'",
+            id="gearing-times-mach",
+        ),
+        pytest.param(
+            "    gearing:\n",
+            "    gearing:\n      data_unit: lbf\n",
+            "propulsion.turbine.gearing.data_unit: expected a coefficient's unit (none, or per "
+            "angle such as '/deg'), found 'lbf'",
+            id="gearing-unit",
+        ),
+    ],
+)
+def test_bad_turbine_tables_are_refused_at_load(tmp_path, old, new, message):
+    assert F16.count(old) == 1
+    path = tmp_path / "bad.yaml"
+    path.write_text(F16.replace(old, new))
+    with pytest.raises(DeckError) as info:
+        sf.load_deck(path)
+    text = str(info.value)
+    assert text.startswith(f"{path}:") and text.endswith(f" {message}"), text

@@ -226,6 +226,16 @@ BAD += [
         "aero.Cm.q",
         "--write /nonexistent/x.yaml: no such folder '/nonexistent'",
     ),
+    (  # (was: silently no --write)
+        ["--target", "short_period.zeta=0.5", "--write", ""],
+        "aero.Cm.q",
+        "--write '': expected a file name to write the deck to",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5", "--write", "  "],
+        "aero.Cm.q",
+        "--write '  ': expected a file name to write the deck to",
+    ),
 ]
 
 
@@ -406,3 +416,113 @@ def test_whatever_it_reports_is_what_the_pipeline_gives(zeta, op, low):
     assert result.met == ok[op]
     if not result.met:
         assert result.free[0]["at_bound"] is not None or result.unmet
+
+
+# ------------------------------------------------------------------ issue 17
+def test_bounds_that_exclude_the_decks_value_are_never_met_outside_them():
+    """mass 400 … 500 t (the deck's 120 t outside): the start is moved to 400 t, where the
+    A310 does not trim at 250 m/s (throttle 1.59), so IPOPT breaks down at once — which is
+    not met, with the reason, and the mass is not reported as a design."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("mass.m", 120000.0, 400000.0, 500000.0)]
+    result = design(deck, [A310], ["short_period.zeta>=0.3"], free)
+    assert not result.met and result.status == "Invalid_Number_Detected"
+    assert result.unmet == [
+        "mass.m = 120000 is outside its bounds 400000 to 500000",
+        "no design found (Invalid_Number_Detected): the pipeline fails at mass.m = 400000: "
+        "no trim at V=250 m/s, H=4000 m: needs throttle 1.59 (max 1)",
+    ]
+
+
+def test_bounds_that_exclude_the_decks_value_on_the_command_line(tmp_path):
+    new = tmp_path / "new.yaml"
+    cmd = [sys.executable, "-m", "symflight", "design", "aircraft/a310.yaml", "-c", "V=250"]
+    cmd += ["-c", "H=4000", "--target", "short_period.zeta>=0.3", "--free", "mass.m:400t:500t"]
+    run = subprocess.run([*cmd, "--write", str(new)], capture_output=True, text=True, cwd=ROOT)
+    assert run.returncode == 1 and not new.exists(), run.stdout + run.stderr
+    lines = run.stdout.splitlines()
+    assert lines[0] == (
+        "Airbus A310: NO design within the bounds meets the targets (Invalid_Number_Detected)"
+    )
+    assert (
+        lines[2]
+        == "  mass.m          120000  120000    +0 %  (outside its bounds 400000 to 500000)"
+    )
+    assert "  cannot be met: mass.m = 120000 is outside its bounds 400000 to 500000" in lines
+    assert f"  {new} not written: the targets are not met" in lines
+    assert "targets met" not in run.stdout.replace("NO design", "")
+
+
+def test_a_start_moved_into_the_bounds_that_trims_is_solved_from_there():
+    """C_mq in [-12, -10]: the deck's -7.5 is outside; the start -10 trims, and the least
+    change within the bounds meets zeta_sp >= 0.45 at the bound nearest the deck."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.q", -7.5, -12.0, -10.0)]
+    result = design(deck, [A310], ["short_period.zeta>=0.45"], free)
+    assert result.met and result.unmet == [] and result.warnings == []
+    assert result.values["aero.Cm.q"] == pytest.approx(-10.0, abs=1e-7)
+    assert _zeta_sp(deck, "aero.Cm.q", -10.0) > 0.45
+
+
+def test_an_implausible_design_is_met_but_warned_and_the_table_keeps_its_columns():
+    """zeta_sp = 5 freeing C_mq (issue 17): met at C_mq ≈ -944 — far outside anything that
+    flies: a warning names it — and the table's columns never run together."""
+    cmd = [sys.executable, "-m", "symflight", "design", "aircraft/a310.yaml", "-c", "V=250"]
+    cmd += ["-c", "H=4000", "--target", "short_period.zeta=5", "--free", "aero.Cm.q"]
+    run = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert run.returncode == 0, run.stderr
+    lines = run.stdout.splitlines()
+    assert lines[1].split() == ["free", "parameter", "before", "after", "change"]
+    cells = lines[2].split()
+    assert cells[:2] == ["aero.Cm.q", "-7.5"]
+    assert float(cells[2]) == pytest.approx(-943.805, rel=1e-5)
+    assert cells[3:] == ["-1.25e+04", "%"]
+    assert lines[3].split() == ["target", "condition", "before", "after"]
+    assert lines[4].split()[-4:] == ["0.447504", "5", "met,", "active"]
+    value = float(cells[2])
+    assert run.stderr.splitlines() == [
+        f"symflight: warning: design: aero.Cm.q: {value:g} is far outside any airplane's "
+        "coefficients (|x| > 100)"
+    ]
+
+
+def test_a_freed_derivative_that_changes_sign_is_warned():
+    """C_mq free, zeta_sp = 0.3 asks for less damping than the deck's aerodynamics give:
+    C_mq goes positive (the pitch rate feeds itself): met, and two warnings say so."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    result = design(deck, [A310], ["short_period.zeta=0.2"], ["aero.Cm.q"])
+    found = result.values["aero.Cm.q"]
+    assert result.met and found > 0.0
+    assert _zeta_sp(deck, "aero.Cm.q", found) == pytest.approx(0.2, abs=1e-9)
+    assert result.warnings == [
+        f"design: aero.Cm.q: pitch damping C_mq = {found:g} is positive: the pitch rate would "
+        "feed itself (implausible; check the sign)",
+        f"design: aero.Cm.q: changed sign, -7.5 -> {found:g} (a derivative of the other sign "
+        "is another airplane; check that this is what was meant)",
+    ]
+    assert result.to_dict()["warnings"] == result.warnings
+
+
+@pytest.mark.parametrize(
+    "rows",
+    [
+        [
+            ["free parameter", "before", "after", "change", ""],
+            ["aero.Cm.q", "-7.5", "-931.0008101", "-1.23e+04 %", ""],
+        ],
+        [["a", "b", "c", "d"], ["x" * 40, "1e+300", "-1.234567890e-300", "12345678901234 %"]],
+    ],
+)
+def test_columns_are_always_two_spaces_apart(rows):
+    from symflight.cli.design_cmd import _columns
+
+    lines = _columns(rows)
+    widths = [max(len(r[k]) for r in rows) for k in range(len(rows[0]))]
+    for line, row in zip(lines, rows, strict=True):
+        assert len(line) == sum(widths) + 2 * (len(widths) - 1)
+        assert line.split() == " ".join(row).split()  # every cell on its own
+        at = 0
+        for k, width in enumerate(widths[:-1]):
+            at += width
+            assert line[at : at + 2] == "  ", (line, k)
+            at += 2

@@ -651,3 +651,59 @@ def test_json_records_the_resolved_deck(capsys, tmp_path, monkeypatch):
 def test_gitignore_ignores_virtual_environments():
     lines = (ROOT / ".gitignore").read_text().splitlines()
     assert ".venv/" in lines and ".hypothesis/" in lines
+
+
+# ----------------------------------------------------------------------------- issue 17
+_CM = "  Cm: {zero: -0.025, alpha: -1.246, q: -7.5, alphadot: -2.5, elevator: -1.46}\n"
+
+
+def _cm_table(breakpoints: str, extra: str = "") -> str:
+    return deck_text(
+        _CM,
+        "  Cm:\n    zero: -0.025\n    alpha: -1.246\n    q: -7.5\n    alphadot: -2.5\n"
+        f"    elevator: -1.46\n    tables:\n      t:\n        breakpoints: {breakpoints}\n"
+        f"        data: [0, 0]\n{extra}",
+    )
+
+
+TABLE_TERMS = [
+    pytest.param(
+        _cm_table("{alpha: [-1, 1]}", "        times: {aileron: 1}\n"), 0, "", id="aileron"
+    ),
+    pytest.param(_cm_table("{alpha: [-1, 1]}", "        times: {rudder: 2}\n"), 0, "", id="rudder"),
+    pytest.param(_cm_table("{p_hat: [-1, 1]}"), 0, "", id="p_hat"),
+    pytest.param(_cm_table("{r_hat: [-1, 1]}"), 0, "", id="r_hat"),
+    pytest.param(
+        _cm_table("{alpha: [-1, 1]}", "        times: {throttle: 1}\n"),
+        2,
+        "aero.Cm.tables.t.times.throttle: expected a variable of an aerodynamic table: alpha, "
+        "beta, elevator, aileron, rudder, q_hat, p_hat, r_hat, alphadot_hat, Mach, H; found "
+        "'throttle'",
+        id="throttle",
+    ),
+    pytest.param(
+        _cm_table("{alpha: [-1, 1]}", "        times: {q_hat: -1}\n"),
+        2,
+        "aero.Cm.tables.t.times.q_hat: expected a positive integer power (1 to 10), found -1",
+        id="negative-power",
+    ),
+]
+
+
+@pytest.mark.parametrize(("text", "code", "message"), TABLE_TERMS)
+@pytest.mark.parametrize("model", ["longitudinal", "six_dof"])
+def test_table_terms_of_any_variable_trim_or_are_refused(
+    tmp_path, capsys, text, code, message, model
+):
+    """Issue 17: each of these ended in ``internal error: KeyError`` or ``ZeroDivisionError``
+    (the longitudinal estimate is the 6-DOF trim's guess): a lateral variable is 0 in
+    symmetric flight, the throttle and a negative power are refused at load."""
+    path = tmp_path / "t.yaml"
+    path.write_text(text)
+    got, out, err = run(capsys, "trim", path, "--model", model, *COND)
+    assert got == code, err
+    if code:
+        line = one_error_line(err)
+        assert line == f"symflight: error: {path}:33 {message}"
+    else:
+        assert "alpha              2.2672 deg" in out and err == ""

@@ -41,10 +41,12 @@ def _errors(tree: Any) -> list[tuple[tuple, str]]:
 
 
 def test_whole_numbers_as_pydantic_took_them():
-    for given, expected in [(5, 5), (5.0, 5), ("5", 5), (" 7 ", 7), ("-5.00", -5), (True, 1)]:
+    for given, expected in [(5, 5), (5.0, 5), ("5", 5), (" 7 ", 7), ("-5.00", -5)]:
         assert _Outer.model_validate({"first": {"n": given}}).first.n == expected
     for given in [5.5, "1e3", "abc", None, [1]]:
         assert _errors({"first": {"n": given}})[0][1].startswith("expected a whole number")
+    # booleans are not numbers (as a Quantity refuses them): issue 17's times: {q_hat: true}
+    assert _errors({"first": {"n": True}})[0][1] == "expected a whole number, found true"
     assert _errors({"first": {"n": float("inf")}})[0][1] == (
         "input should be a finite number, found inf"
     )
