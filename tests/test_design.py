@@ -511,18 +511,35 @@ def test_a_freed_derivative_that_changes_sign_is_warned():
             ["aero.Cm.q", "-7.5", "-931.0008101", "-1.23e+04 %", ""],
         ],
         [["a", "b", "c", "d"], ["x" * 40, "1e+300", "-1.234567890e-300", "12345678901234 %"]],
+        [  # a Level's limit spans the target and condition columns
+            ["target", "condition", "before", "after", ""],
+            ["level=1", "V=33 m/s, H=30 m", "", "", "(margins to its limits)"],
+            [
+                "    zeta_d >= 0.19 (3.3.1.1, Cat A, Class I, far too long)",
+                "-0.0191",
+                "1.9e-09",
+                "met",
+            ],
+            ["CAP<=3.6", "V=33 m/s, H=30 m", "1e+300", "-1.234567890e-300", "NOT met"],
+        ],
     ],
 )
 def test_columns_are_always_two_spaces_apart(rows):
+    """Wide numbers never run together (issue 17: ``-931.0008101-1.23e+04 %``): every cell
+    is its own word, the columns two spaces apart, the numbers right-aligned."""
     from symflight.cli.design_cmd import _columns
 
     lines = _columns(rows)
-    widths = [max(len(r[k]) for r in rows) for k in range(len(rows[0]))]
+    n = len(rows[0])
+    assert len({len(line) for line in lines}) == 1  # every line as wide
     for line, row in zip(lines, rows, strict=True):
-        assert len(line) == sum(widths) + 2 * (len(widths) - 1)
         assert line.split() == " ".join(row).split()  # every cell on its own
-        at = 0
-        for k, width in enumerate(widths[:-1]):
-            at += width
-            assert line[at : at + 2] == "  ", (line, k)
-            at += 2
+    for k in range(2, n - 1):  # the numbers' right edges line up, two spaces before each
+        ends = set()
+        for line, row in zip(lines, rows, strict=True):
+            cell = row[k - (n - len(row))]
+            if cell:
+                end = line.index(cell, (line.index(row[0]) + len(row[0]))) + len(cell)
+                ends.add(end)
+                assert line[end - len(cell) - 2 : end - len(cell)] == "  ", (line, cell)
+        assert len(ends) == 1, (k, ends)

@@ -230,23 +230,37 @@ def _target_rows(targets: list[dict]) -> list[list[str]]:
         if (t["target"], t["condition"]) not in shown:  # a Level: its limits' margins
             shown.add((t["target"], t["condition"]))
             rows.append([t["target"], t["condition"], "", "", "(margins to its limits)"])
-        rows.append(["    " + t["limit"].split(" requires ", 1)[-1], "", *values])
+        rows.append(["    " + t["limit"].split(" requires ", 1)[-1], *values])  # (spans 2)
     return rows
 
 
 def _columns(rows: list[list[str]]) -> list[str]:
     """Rows of cells as lines: the first two columns left-aligned, the numbers right-aligned,
     the last (a note) left, every column as wide as its widest cell and two spaces apart
-    (so that wide numbers never run together)."""
-    widths = [max(len(r[k]) for r in rows) for k in range(len(rows[0]))]
+    (so that wide numbers never run together).  A row one cell short spans the first two
+    columns with its first cell (a Level's limit under its target and condition)."""
+    n = len(rows[0])
+    spread = [r if len(r) == n else [r[0], "", *r[1:]] for r in rows]  # (spans: col 0)
+    widths = [max(len(r[k]) for r in spread) for k in range(n)]
+    widths[0] = max(len(r[0]) for r in rows if len(r) == n)
+    for r in rows:
+        if len(r) < n:  # (the spanning cell may widen the second column)
+            widths[1] = max(widths[1], len(r[0]) - widths[0] - 2)
+    numeric = _numeric([r for r in rows if len(r) == n], 1)
     out = []
-    for row in rows:
-        cells = []
-        for k, (cell, width) in enumerate(zip(row, widths, strict=True)):
-            left = k == 0 or k == len(row) - 1 or (k == 1 and not _numeric(rows, 1))
-            cells.append(cell.ljust(width) if left else cell.rjust(width))
-        out.append("  ".join(cells))
+    for row, cells in zip(rows, spread, strict=True):
+        shown = [
+            _align(c, w, k, n, numeric) for k, (c, w) in enumerate(zip(cells, widths, strict=True))
+        ]
+        if len(row) < n:
+            shown[:2] = [row[0].ljust(widths[0] + 2 + widths[1])]
+        out.append("  ".join(shown))
     return out
+
+
+def _align(cell: str, width: int, k: int, n: int, numeric: bool) -> str:
+    left = k == 0 or k == n - 1 or (k == 1 and not numeric)
+    return cell.ljust(width) if left else cell.rjust(width)
 
 
 def _numeric(rows: list[list[str]], k: int) -> bool:
