@@ -541,15 +541,39 @@ def test_warnings_from_the_file_name_its_line(tmp_path):
 
 
 TABLE_WARNINGS = [
-    (
+    (  # issue 17's case: no word before
         {"aero.Cn.tables.r.data[3]": 1e300},
-        "--set aero.Cn.tables.r.data[3]: 1e+300 is far outside any airplane's coefficients "
-        "(|x| > 100)",
+        [
+            "--set aero.Cn.tables.r.data[3]: yaw damping C_nr = 1e+300 is positive: the yaw "
+            "rate would feed itself (implausible; check the sign)",
+            "--set aero.Cn.tables.r.data[3]: 1e+300 is far outside any airplane's coefficients "
+            "(|x| > 100)",
+        ],
     ),
     (
         {"aero.Cm.tables.base.scale": -500},
         "--set aero.Cm.tables.base.scale: -500 is far outside any airplane's coefficients "
         "(|x| > 100)",
+    ),
+    (  # a damping table's entry (C_mq at α = 5°) of the wrong sign, like the number's
+        {"aero.Cm.tables.q.data[3]": 2},
+        "--set aero.Cm.tables.q.data[3]: pitch damping C_mq = 2 is positive: the pitch rate "
+        "would feed itself (implausible; check the sign)",
+    ),
+    (  # a negative scale turns all twelve: one line, naming the scale
+        {"aero.Cl.tables.p.scale": -1},
+        "--set aero.Cl.tables.p.scale: 12 of its 12 entries, the largest: roll damping C_lp = "
+        "0.443 is positive: the roll rate would feed itself (implausible; check the sign)",
+    ),
+    (
+        {"aero.Cn.tables.r.data[3]": 1, "aero.Cn.tables.r.data[4]": 1.5},
+        "--set aero.Cn.tables.r: 2 of its 12 entries, the largest: yaw damping C_nr = 1.5 is "
+        "positive: the yaw rate would feed itself (implausible; check the sign)",
+    ),
+    (  # a table that is no damping derivative (C_l of r̂) may be positive: no warning
+        {"aero.Cl.tables.r.data[3]": 0.9, "propulsion.turbine.maximum.data[5]": "1e9 N"},
+        "--set propulsion.turbine.maximum.data[5]: 1e+09 N is far outside anything that "
+        "flies (thrust up to 1e+07 N)",
     ),
     (
         {"propulsion.turbine.maximum.data[5]": "1e9 N"},
@@ -565,7 +589,18 @@ TABLE_WARNINGS = [
 def test_a_table_entry_gets_the_same_checks(overrides, line):
     """``--set '<table>.data[k]=…'`` (the F-16's issue-17 case) warns like any number."""
     deck = sf.load_deck("aircraft/f16.yaml", overrides)
-    assert deck.warnings == [line]
+    assert deck.warnings == (line if isinstance(line, list) else [line])
+
+
+def test_the_damping_tables_are_the_rate_terms_of_the_moments():
+    from symflight.plausibility import damping_tables
+
+    tables = [t for t, _ in sf.load_deck("aircraft/f16.yaml").tables]
+    assert damping_tables(tables) == {
+        "aero.Cm.tables.q": "aero.Cm.q",
+        "aero.Cl.tables.p": "aero.Cl.p",
+        "aero.Cn.tables.r": "aero.Cn.r",
+    }
 
 
 def test_a_table_entry_from_the_file_names_its_tables_line(tmp_path):

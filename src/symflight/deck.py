@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from typing import Annotated, Any
 
 from .errors import DeckError
-from .plausibility import implausible, order_message, violations
+from .plausibility import damping_tables, implausible, order_message, violations
 from .schema import (
     Choice,
     Field,
@@ -881,9 +881,10 @@ def deck_warnings(deck: Deck) -> list[str]:
     shipped decks.  The command line prints them on stderr; they never fail a run.
     """
     out = []
-    for path, message in implausible({**deck.values, **deck.parameters}):
-        if path in deck.overrides:
-            out.append(str(DeckError("--set", path, message)))
+    damping = damping_tables(t for t, _ in deck.tables)
+    for path, message in implausible({**deck.values, **deck.parameters}, damping):
+        if path in deck.overrides or any(o.startswith(f"{path}.data[") for o in deck.overrides):
+            out.append(str(DeckError("--set", path, message)))  # (a table: entries set)
             continue
         entry = DATA_ENTRY.fullmatch(path)  # a table entry: the line of its table's data
         loc = (*entry.group("table").split("."), "data") if entry else tuple(path.split("."))

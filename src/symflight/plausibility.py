@@ -13,7 +13,8 @@ value arrives (the deck file, ``--set``, a study's ``grid``, ``cases`` and
   on arrays (the points of a study) alike.
 * :func:`implausible` -- one-line warnings for values that are legal but that no
   airplane is likely to have: C_Lα <= 0, k2 < 0, C_D0 < 0, C_mα >= 0 (statically
-  unstable airplanes exist), C_nβ < 0, damping of the wrong sign (C_mq, C_lp, C_nr > 0),
+  unstable airplanes exist), C_nβ < 0, damping of the wrong sign (C_mq, C_lp, C_nr > 0,
+  as numbers or as the entries of a table term times the rate alone, :func:`damping_tables`),
   magnitudes far outside anything that flies (:data:`MAGNITUDES`, radii of gyration
   sqrt(I/m) outside 1 cm … 100 m, aerodynamic terms and table entries beyond
   :data:`AERO_MAGNITUDE`), a gravity outside 1 … 30 m/s² (:data:`GRAVITY_RANGE`), and
@@ -28,7 +29,7 @@ too, without importing numpy for a deck).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -43,6 +44,7 @@ __all__ = [
     "violations",
     "implausible",
     "implausible_change",
+    "damping_tables",
 ]
 
 #: relative slack of the inertia relations: a flat body meets them with equality, and a
@@ -278,6 +280,62 @@ _SIGNS: tuple[tuple[str, Callable[[float], bool], str], ...] = (
 )
 
 
+#: the damping derivatives: a table term of this coefficient times its rate alone is this
+#: derivative as a function of the table's variables (the F-16's C_mq(α))
+_DAMPING = {
+    ("Cm", "q_hat"): "aero.Cm.q",
+    ("Cl", "p_hat"): "aero.Cl.p",
+    ("Cn", "r_hat"): "aero.Cn.r",
+}
+
+
+def damping_tables(tables: Iterable[Any]) -> dict[str, str]:
+    """``{table path: derivative path}`` of the tables that are a damping derivative.
+
+    Parameters
+    ----------
+    tables : iterable of TableData
+        A deck's tables (:attr:`symflight.deck.Deck.tables`, their structures).
+    """
+    out = {}
+    for table in tables:
+        times = getattr(table, "times", ())
+        if len(times) == 1 and times[0][1] == 1:
+            found = _DAMPING.get((table.coefficient, times[0][0]))
+            if found is not None:
+                out[table.path] = found
+    return out
+
+
+def _damping_entries(
+    values: Mapping[str, Any], damping: Mapping[str, str]
+) -> Iterator[tuple[str, str]]:
+    """A damping table's entries of the wrong sign (times the table's scale): one line per
+    table, naming the entry (one), the scale (a negative scale) or the table (several)."""
+    if not damping:
+        return
+    words = {path: text for path, _, text in _SIGNS}
+    entries: dict[str, list[tuple[str, float]]] = {}
+    for path in values:
+        table, dot, _ = path.partition(".data[")
+        x = _number(values, path) if dot and table in damping else None
+        if x is not None:
+            entries.setdefault(table, []).append((path, x))
+    for table, found in entries.items():
+        scale = _number(values, f"{table}.scale")
+        scale = 1.0 if scale is None else scale
+        wrong = [(path, x * scale) for path, x in found if x * scale > 0.0]
+        if not wrong:
+            continue
+        path, largest = max(wrong, key=lambda w: w[1])
+        text = words[damping[table]].format(x=largest)
+        if len(wrong) == 1:
+            yield path, text
+            continue
+        where = f"{table}.scale" if scale < 0.0 else table
+        yield where, f"{len(wrong)} of its {len(found)} entries, the largest: {text}"
+
+
 def _number(values: Mapping[str, Any], path: str) -> float | None:
     value = values.get(path)
     if isinstance(value, bool) or not isinstance(value, int | float):
@@ -333,13 +391,19 @@ def _coefficients(values: Mapping[str, Any]) -> Iterator[tuple[str, str]]:
             )
 
 
-def implausible(values: Mapping[str, Any]) -> list[tuple[str, str]]:
+def implausible(
+    values: Mapping[str, Any], damping: Mapping[str, str] | None = None
+) -> list[tuple[str, str]]:
     """Warnings for legal but implausible deck values: ``[(deck path, message)]``.
 
     Parameters
     ----------
     values : mapping
-        ``{deck path: value}`` in SI (:attr:`symflight.deck.Deck.values`).
+        ``{deck path: value}`` in SI (:attr:`symflight.deck.Deck.values`; table entries
+        by their ``….data[k]`` paths, :attr:`~symflight.deck.Deck.parameters`).
+    damping : mapping, optional
+        :func:`damping_tables`: the tables whose entries are a damping derivative, checked
+        for its sign like the derivative.
 
     Returns
     -------
@@ -352,6 +416,7 @@ def implausible(values: Mapping[str, Any]) -> list[tuple[str, str]]:
         x = _number(values, path)
         if x is not None and test(x):
             out.append((path, words.format(x=x)))
+    out.extend(_damping_entries(values, damping or {}))
     out.extend(_magnitudes(values))
     g = _number(values, "environment.gravity")
     low, high = GRAVITY_RANGE
@@ -377,7 +442,9 @@ def implausible(values: Mapping[str, Any]) -> list[tuple[str, str]]:
 
 
 def implausible_change(
-    values: Mapping[str, Any], changes: Mapping[str, float]
+    values: Mapping[str, Any],
+    changes: Mapping[str, float],
+    damping: Mapping[str, str] | None = None,
 ) -> list[tuple[str, str]]:
     """Warnings for changed values (``design``'s freed numbers): ``[(deck path, message)]``.
 
@@ -393,9 +460,11 @@ def implausible_change(
         ``….data[k]`` paths where they may change).
     changes : mapping
         ``{deck path: new value}`` (SI).
+    damping : mapping, optional
+        As :func:`implausible` takes it.
     """
-    before = set(implausible(values))
-    out = [w for w in implausible({**values, **changes}) if w not in before]
+    before = set(implausible(values, damping))
+    out = [w for w in implausible({**values, **changes}, damping) if w not in before]
     for path, new in changes.items():
         old = _number(values, path)
         if not path.startswith("aero.") or old is None or old * new >= 0.0:
