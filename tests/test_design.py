@@ -32,6 +32,7 @@ def test_a310_short_period_damping_to_one_half():
     deck = sf.load_deck(deck_path("a310.yaml"))
     result = design(deck, [A310], ["short_period.zeta=0.5"], ["aero.Cm.q"])
     assert result.met and result.status == "Solve_Succeeded"
+    assert result.warnings == []  # (-10.37: a plausible pitch damping)
     found = result.values["aero.Cm.q"]
     a, b = -7.5, -12.0
     fa, fb = _zeta_sp(deck, "aero.Cm.q", a) - 0.5, _zeta_sp(deck, "aero.Cm.q", b) - 0.5
@@ -341,6 +342,7 @@ def test_f16_table_entry_and_cg_to_a_slower_divergence(tmp_path):
     entry = "aero.Cm.tables.base.data[12]"
     result = design(deck, [cond], ["short_period.time_to_double>=8"], [entry, "mass.xcg"])
     assert result.met and result.targets[0]["active"]
+    assert result.warnings == []  # (a C_m table entry of a base table may change its sign)
     new = deck.with_overrides(result.values)
     modes = {m.name: m for m in sf.modes(sf.linearize(sf.trim(sf.build_model(new), cond)))}
     assert modes["short_period"].time_to_double == pytest.approx(8.0, abs=1e-6)

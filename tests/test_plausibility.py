@@ -651,8 +651,42 @@ def test_implausible_change_says_what_is_new_and_a_flipped_sign():
             "check that this is what was meant)",
         )
     ]
+    assert implausible_change(values, {"aero.CL.zero": -0.1}) == []  # (a C_L0, no derivative)
     big = implausible_change(values, {"mass.m": 2e6})  # a mass beyond An-225's
     assert big == [("mass.m", "2e+06 kg is far outside anything that flies (0.01 kg to 1e+06 kg)")]
+
+
+def test_implausible_change_of_table_entries():
+    """A table term times a variable is a derivative (its entries' signs are checked), a base
+    table is a coefficient's value (a C_m of -0.005 may well become +0.005)."""
+    deck = sf.load_deck("aircraft/f16.yaml")
+    values, tables = {**deck.values, **deck.parameters}, [t for t, _ in deck.tables]
+    base = "aero.Cm.tables.base.data[12]"
+    assert values[base] == -0.009
+    assert implausible_change(values, {base: -values[base]}, tables) == []
+    entry = "aero.Cm.tables.q.data[3]"
+    assert values[entry] == -5.26
+    assert implausible_change(values, {entry: 1.0}, tables) == [
+        (
+            entry,
+            "pitch damping C_mq = 1 is positive: the pitch rate would feed itself "
+            "(implausible; check the sign)",
+        ),
+        (
+            entry,
+            "changed sign, -5.26 -> 1 (a derivative of the other sign is another airplane; "
+            "check that this is what was meant)",
+        ),
+    ]
+    rate = "aero.CY.tables.p.data[3]"  # C_Yp(α): a derivative, not a damping
+    assert values[rate] == 0.11
+    assert implausible_change(values, {rate: -0.2}, tables) == [
+        (
+            rate,
+            "changed sign, 0.11 -> -0.2 (a derivative of the other sign is another airplane; "
+            "check that this is what was meant)",
+        )
+    ]
 
 
 def test_shipped_decks_have_no_warnings():

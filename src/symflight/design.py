@@ -786,7 +786,7 @@ def _verdict(result: DesignResult, failure: str | None, deck: Any) -> DesignResu
     """Met only within the bounds; why not, in one line each; the freed numbers' warnings."""
     import dataclasses
 
-    from .plausibility import damping_tables, implausible_change
+    from .plausibility import implausible_change
 
     unmet = list(result.unmet)
     for f in result.free:
@@ -799,8 +799,7 @@ def _verdict(result: DesignResult, failure: str | None, deck: Any) -> DesignResu
     if unmet and failure is not None:
         unmet.append(f"no design found ({result.status}): the pipeline fails {failure}")
     values = {**deck.values, **deck.parameters}
-    damping = damping_tables(t for t, _ in deck.tables)
-    found = implausible_change(values, result.values, damping)
+    found = implausible_change(values, result.values, (t for t, _ in deck.tables))
     warnings = [f"design: {path}: {m}" for path, m in found]
     return dataclasses.replace(result, met=not unmet, unmet=unmet, warnings=warnings)
 

@@ -441,17 +441,32 @@ def implausible(
     return out
 
 
+#: the deck keys of an aerodynamic coefficient's derivatives (per rad or per unit rate)
+_DERIVATIVE_KEYS = frozenset(
+    {"alpha", "elevator", "q", "alphadot", "beta", "p", "r", "aileron", "rudder"}
+)
+
+
+def _derivative(path: str, tabled: set[str]) -> bool:
+    """Whether a deck path is an aerodynamic derivative: ``aero.Cm.q``, or an entry or the
+    scale of a table term times a variable (``aero.Cm.tables.q.data[3]``, C_mq(α))."""
+    if not path.startswith("aero."):
+        return False
+    table, dot, _ = path.partition(".data[")
+    if dot or path.endswith(".scale"):
+        return (table if dot else path.removesuffix(".scale")) in tabled
+    return path.rsplit(".", 1)[-1] in _DERIVATIVE_KEYS
+
+
 def implausible_change(
-    values: Mapping[str, Any],
-    changes: Mapping[str, float],
-    damping: Mapping[str, str] | None = None,
+    values: Mapping[str, Any], changes: Mapping[str, float], tables: Iterable[Any] = ()
 ) -> list[tuple[str, str]]:
     """Warnings for changed values (``design``'s freed numbers): ``[(deck path, message)]``.
 
     What :func:`implausible` says of the changed values and did not say of the old ones
-    (the same ranges), then every changed aerodynamic term whose sign flipped (a damping
-    derivative that went positive is another airplane: the design met its targets by
-    reversing the physics, which is seldom what was meant).
+    (the same ranges), then every changed aerodynamic derivative whose sign flipped (a
+    damping derivative that went positive is another airplane: the design met its targets
+    by reversing the physics, which is seldom what was meant).
 
     Parameters
     ----------
@@ -460,14 +475,18 @@ def implausible_change(
         ``….data[k]`` paths where they may change).
     changes : mapping
         ``{deck path: new value}`` (SI).
-    damping : mapping, optional
-        As :func:`implausible` takes it.
+    tables : iterable of TableData, optional
+        The deck's tables: which are damping derivatives (:func:`damping_tables`) and which
+        are derivatives at all (a term times a variable, whose entries' signs are checked).
     """
+    tables = list(tables)
+    damping = damping_tables(tables)
+    tabled = {t.path for t in tables if getattr(t, "times", ())}
     before = set(implausible(values, damping))
     out = [w for w in implausible({**values, **changes}, damping) if w not in before]
     for path, new in changes.items():
         old = _number(values, path)
-        if not path.startswith("aero.") or old is None or old * new >= 0.0:
+        if not _derivative(path, tabled) or old is None or old * new >= 0.0:
             continue
         out.append(
             (
