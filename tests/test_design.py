@@ -545,3 +545,19 @@ def test_columns_are_always_two_spaces_apart(rows):
                 ends.add(end)
                 assert line[end - len(cell) - 2 : end - len(cell)] == "  ", (line, cell)
         assert len(ends) == 1, (k, ends)
+
+
+def test_where_the_nearest_bound_does_not_trim_the_middle_of_the_bounds_is_the_start():
+    """C_mδe in [-0.05, 2]: at -0.05 the elevator needed is 62° (no trim), at the middle 0.975
+    the A310 trims (and meets zeta_sp >= 0.3), so the solve starts there: met within the
+    bounds (on the positive side, the only one that trims), and the flipped sign warned."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.elevator", -1.46, -0.05, 2.0)]
+    result = design(deck, [A310], ["short_period.zeta>=0.3"], free, time_limit=3.0)
+    found = result.values["aero.Cm.elevator"]
+    assert result.met and 0.0 < found <= 2.0, result.unmet
+    assert result.warnings == [
+        f"design: aero.Cm.elevator: changed sign, -1.46 -> {found:g} (a derivative of the other "
+        "sign is another airplane; check that this is what was meant)"
+    ]
+    assert _zeta_sp(deck, "aero.Cm.elevator", found) >= 0.3

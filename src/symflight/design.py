@@ -539,10 +539,15 @@ def _solve(
 ) -> tuple[np.ndarray, str, int]:
     """min |x|² subject to the rows; if infeasible, the nearest point (within ``seconds``).
 
-    Both start from the deck's values moved into the bounds (x = 0 clipped to them).
+    Both start from the deck's values moved into the bounds (x = 0 clipped to them), or,
+    where the pipeline fails there (no trim at the nearest bound), from the middle of
+    finite bounds.
     """
     nlp = _Problems(cons, options, seconds)
     x0 = np.clip(np.zeros(len(cons.s)), bounds[0], bounds[1])
+    middle = np.where(np.isfinite(bounds[0] + bounds[1]), 0.5 * (bounds[0] + bounds[1]), x0)
+    if not np.isfinite(cons.values(x0)).all() and np.isfinite(cons.values(middle)).all():
+        x0 = middle
     xs, stats = nlp.least_change(x0, bounds, nlp.lbg, nlp.ubg, 0.5)
     status, iters = stats["return_status"], stats.get("iter_count", 0)
     if stats["success"]:
@@ -643,7 +648,8 @@ def design(
     lo = np.array([(f.low - f.value) / f.scale for f in free])
     hi = np.array([(f.high - f.value) / f.scale for f in free])
     solved, fixed = _movable(_Constraints(pipeline, rows))
-    p, status, iterations = p0, "no target depends on the free parameters", 0
+    p = np.clip(p0, [f.low for f in free], [f.high for f in free])  # (into the bounds)
+    status, iterations = "no target depends on the free parameters", 0
     inside = all(f.low <= f.value <= f.high for f in free)
     if inside and all(_row_met(r, start[r.condition])[1] for r in rows):
         solved, status = [], "the deck meets the targets already"
