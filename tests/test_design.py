@@ -561,3 +561,18 @@ def test_where_the_nearest_bound_does_not_trim_the_middle_of_the_bounds_is_the_s
         "sign is another airplane; check that this is what was meant)"
     ]
     assert _zeta_sp(deck, "aero.Cm.elevator", found) >= 0.3
+
+
+def test_a_free_number_no_target_depends_on_is_moved_into_its_bounds():
+    """The α limit of the trim in [25°, 30°] (the deck's 20° outside) moves no figure at a
+    trim of 2.3°: the solve starts at its nearest bound, the targets are met there."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    low, high = np.radians(25.0), np.radians(30.0)
+    free = [FreeParameter("limits.alpha.max", np.radians(20.0), low, high)]
+    result = design(deck, [A310], ["short_period.zeta>=0.3"], free)
+    assert result.met and result.status == "Solve_Succeeded"
+    assert (
+        result.values == {"limits.alpha.max": pytest.approx(low, abs=1e-12)}
+        and result.free[0]["at_bound"] == "low"
+    )
+    assert result.targets[0]["after"] == pytest.approx(0.4475041133, abs=1e-9)
