@@ -446,9 +446,9 @@ def test_bounds_that_exclude_the_decks_value_on_the_command_line(tmp_path):
     assert lines[0] == (
         "Airbus A310: NO design within the bounds meets the targets (Invalid_Number_Detected)"
     )
-    assert (
-        lines[2]
-        == "  mass.m          120000  120000    +0 %  (outside its bounds 400000 to 500000)"
+    assert lines[2] == (
+        "  mass.m                              120000          120000       +0 %  "
+        "(outside its bounds 400000 to 500000)"
     )
     assert "  cannot be met: mass.m = 120000 is outside its bounds 400000 to 500000" in lines
     assert f"  {new} not written: the targets are not met" in lines
@@ -576,3 +576,22 @@ def test_a_free_number_no_target_depends_on_is_moved_into_its_bounds():
         and result.free[0]["at_bound"] == "low"
     )
     assert result.targets[0]["after"] == pytest.approx(0.4475041133, abs=1e-9)
+
+
+def test_narrow_tables_keep_their_layout_and_wide_cells_widen_it():
+    """While the cells fit, the free-parameter table is the fixed layout it always was (the
+    README's transcript); a wider cell widens its column, two spaces apart."""
+    from symflight.cli.design_cmd import _FREE_WIDTHS, _columns
+
+    header = ["free parameter", "before", "after", "change", ""]
+    narrow = _columns([header, ["aero.Cm.q", "-7.5", "-10.37256154", "-38.3 %", ""]], _FREE_WIDTHS)
+    old = [
+        f"{'free parameter':<28}{'before':>14}{'after':>16}{'change':>11}",
+        f"{'aero.Cm.q':<28}{'-7.5':>14}{'-10.37256154':>16}{'-38.3 %':>11}",
+    ]
+    assert [line.rstrip() for line in narrow] == old
+    wide = _columns(
+        [header, ["aero.Cm.q", "-7.5", "-931.0008101", "-1.23e+04 %", ""]], _FREE_WIDTHS
+    )
+    assert wide[1].split() == ["aero.Cm.q", "-7.5", "-931.0008101", "-1.23e+04", "%"]
+    assert wide[1].rstrip().endswith("-931.0008101  -1.23e+04 %")

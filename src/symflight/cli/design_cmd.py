@@ -183,7 +183,9 @@ def _print(name: str, result: Any, written: str | None, asked: str | None, overr
     verdict = "targets met" if result.met else "NO design within the bounds meets the targets"
     how = f"IPOPT: {result.status}, {result.iterations} iterations"
     print(f"{name}: {verdict} ({how if result.iterations else result.status})")
-    for line in _columns(_free_rows(result.free)) + _columns(_target_rows(result.targets)):
+    tables = _columns(_free_rows(result.free), _FREE_WIDTHS)
+    tables += _columns(_target_rows(result.targets), _TARGET_WIDTHS)
+    for line in tables:
         print(f"  {line}".rstrip())
     for c in result.conditions:
         levels = ", ".join(
@@ -234,15 +236,22 @@ def _target_rows(targets: list[dict]) -> list[list[str]]:
     return rows
 
 
-def _columns(rows: list[list[str]]) -> list[str]:
+#: the columns' least widths (the layout of the tables before, kept while the cells fit)
+_FREE_WIDTHS = (26, 14, 14, 9, 0)
+_TARGET_WIDTHS = (32, 24, 12, 14, 0)
+
+
+def _columns(rows: list[list[str]], least: tuple[int, ...] = ()) -> list[str]:
     """Rows of cells as lines: the first two columns left-aligned, the numbers right-aligned,
-    the last (a note) left, every column as wide as its widest cell and two spaces apart
-    (so that wide numbers never run together).  A row one cell short spans the first two
-    columns with its first cell (a Level's limit under its target and condition)."""
+    the last (a note) left, every column as wide as its widest cell (and at least ``least``)
+    and two spaces apart (so that wide numbers never run together).  A row one cell short
+    spans the first two columns with its first cell (a Level's limit under its target and
+    condition)."""
     n = len(rows[0])
     spread = [r if len(r) == n else [r[0], "", *r[1:]] for r in rows]  # (spans: col 0)
     widths = [max(len(r[k]) for r in spread) for k in range(n)]
     widths[0] = max(len(r[0]) for r in rows if len(r) == n)
+    widths = [max(w, m) for w, m in zip(widths, least or [0] * n, strict=True)]
     for r in rows:
         if len(r) < n:  # (the spanning cell may widen the second column)
             widths[1] = max(widths[1], len(r[0]) - widths[0] - 2)
