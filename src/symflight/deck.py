@@ -152,7 +152,7 @@ AERO_TABLE_VARIABLES = tuple(v for v in TABLE_VARIABLES if v != "throttle")
 MAX_POWER = 10
 
 
-def check_table_variables(table: Table, allowed: tuple[str, ...], what: str, at: tuple) -> None:
+def _check_table_variables(table: Table, allowed: tuple[str, ...], what: str, at: tuple) -> None:
     """Refuse a table whose breakpoints or ``times`` name a variable ``what`` has not, or
     whose ``times`` powers are not 1 … :data:`MAX_POWER` (FieldError at ``at``)."""
     for key in ("breakpoints", "times"):
@@ -197,7 +197,7 @@ class _Terms(Strict):
                     raise FieldError((name,), "missing required key")
         for name, table in (self.tables or {}).items():
             at = ("tables", name)
-            check_table_variables(table, AERO_TABLE_VARIABLES, "an aerodynamic table", at)
+            _check_table_variables(table, AERO_TABLE_VARIABLES, "an aerodynamic table", at)
             _coefficient_unit(table, at)
         return self
 
@@ -372,11 +372,11 @@ class Turbine(Strict):
             table = getattr(self, key)
             if not set(table.breakpoints) <= {"Mach", "H"}:
                 raise FieldError((key, "breakpoints"), "expected a table of Mach and H")
-            check_table_variables(table, ("Mach", "H"), "a thrust table", (key,))
+            _check_table_variables(table, ("Mach", "H"), "a thrust table", (key,))
             _thrust_unit(table, key)
         if list(self.gearing.breakpoints) != ["throttle"]:
             raise FieldError(("gearing", "breakpoints"), "expected a table of throttle")
-        check_table_variables(self.gearing, ("throttle",), "the gearing", ("gearing",))
+        _check_table_variables(self.gearing, ("throttle",), "the gearing", ("gearing",))
         _coefficient_unit(self.gearing, ("gearing",))
         return self
 
