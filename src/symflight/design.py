@@ -648,7 +648,8 @@ def design(
     lo = np.array([(f.low - f.value) / f.scale for f in free])
     hi = np.array([(f.high - f.value) / f.scale for f in free])
     solved, fixed = _movable(_Constraints(pipeline, rows))
-    p = np.clip(p0, [f.low for f in free], [f.high for f in free])  # (into the bounds)
+    lows, highs = [f.low for f in free], [f.high for f in free]
+    p = np.clip(p0, lows, highs)  # (into the bounds)
     status, iterations = "no target depends on the free parameters", 0
     inside = all(f.low <= f.value <= f.high for f in free)
     if inside and all(_row_met(r, start[r.condition])[1] for r in rows):
@@ -657,7 +658,7 @@ def design(
     if solved:
         cons = _Constraints(pipeline, solved)
         xs, status, iterations = _solve(cons, (lo, hi), solver_options or {}, time_limit)
-        p = cons.p(xs)
+        p = np.clip(cons.p(xs), lows, highs)  # (p₀ + s·x may round past a bound)
         failure = cons.failure if status in _BROKEN else None
     try:
         after = pipeline.at(p)
