@@ -595,3 +595,23 @@ def test_narrow_tables_keep_their_layout_and_wide_cells_widen_it():
     )
     assert wide[1].split() == ["aero.Cm.q", "-7.5", "-931.0008101", "-1.23e+04", "%"]
     assert wide[1].rstrip().endswith("-931.0008101  -1.23e+04 %")
+
+
+@settings(max_examples=6, deadline=None, derandomize=True)
+@given(
+    zeta=st.floats(0.3, 0.7),
+    low=st.floats(-30.0, -1.0),
+    width=st.floats(0.5, 10.0),
+)
+def test_met_is_always_within_the_bounds(zeta, low, width):
+    """Bounds on C_mq that may or may not hold the deck's -7.5: "met" means within them and
+    the rebuilt pipeline meets the target; "not met" always says why."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.q", -7.5, low, low + width)]
+    result = design(deck, [A310], [f"short_period.zeta>={zeta}"], free, time_limit=4.0)
+    found = result.values["aero.Cm.q"]
+    if result.met:
+        assert low <= found <= low + width
+        assert _zeta_sp(deck, "aero.Cm.q", found) >= zeta - 1e-6
+    else:
+        assert result.unmet
