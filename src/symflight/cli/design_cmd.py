@@ -21,7 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "tau_R, a trim unknown or a MIL-F-8785C Level) at every flight condition with the "
         "least normalised change from the deck's values: IPOPT with the trim solved inside "
         "and the exact sensitivities as gradients. Exit status 1 if no point within the "
-        "bounds meets them (then it says which target cannot be met and how close it gets).",
+        "bounds meets them (then it says which target cannot be met and how close it gets, "
+        "or why the solve broke down). A freed number that ends implausible (the deck's "
+        "ranges) or a freed derivative that changes sign is a warning.",
     )
     add_deck_arguments(parser)
     parser.add_argument(
