@@ -32,6 +32,7 @@ def test_a310_short_period_damping_to_one_half():
     deck = sf.load_deck(deck_path("a310.yaml"))
     result = design(deck, [A310], ["short_period.zeta=0.5"], ["aero.Cm.q"])
     assert result.met and result.status == "Solve_Succeeded"
+    assert result.warnings == []  # (-10.37: a plausible pitch damping)
     found = result.values["aero.Cm.q"]
     a, b = -7.5, -12.0
     fa, fb = _zeta_sp(deck, "aero.Cm.q", a) - 0.5, _zeta_sp(deck, "aero.Cm.q", b) - 0.5
@@ -226,6 +227,16 @@ BAD += [
         "aero.Cm.q",
         "--write /nonexistent/x.yaml: no such folder '/nonexistent'",
     ),
+    (  # (was: silently no --write)
+        ["--target", "short_period.zeta=0.5", "--write", ""],
+        "aero.Cm.q",
+        "--write '': expected a file name to write the deck to",
+    ),
+    (
+        ["--target", "short_period.zeta=0.5", "--write", "  "],
+        "aero.Cm.q",
+        "--write '  ': expected a file name to write the deck to",
+    ),
 ]
 
 
@@ -331,6 +342,7 @@ def test_f16_table_entry_and_cg_to_a_slower_divergence(tmp_path):
     entry = "aero.Cm.tables.base.data[12]"
     result = design(deck, [cond], ["short_period.time_to_double>=8"], [entry, "mass.xcg"])
     assert result.met and result.targets[0]["active"]
+    assert result.warnings == []  # (a C_m table entry of a base table may change its sign)
     new = deck.with_overrides(result.values)
     modes = {m.name: m for m in sf.modes(sf.linearize(sf.trim(sf.build_model(new), cond)))}
     assert modes["short_period"].time_to_double == pytest.approx(8.0, abs=1e-6)
@@ -406,3 +418,200 @@ def test_whatever_it_reports_is_what_the_pipeline_gives(zeta, op, low):
     assert result.met == ok[op]
     if not result.met:
         assert result.free[0]["at_bound"] is not None or result.unmet
+
+
+# ------------------------------------------------------------------ issue 17
+def test_bounds_that_exclude_the_decks_value_are_never_met_outside_them():
+    """mass 400 … 500 t (the deck's 120 t outside): the start is moved to 400 t, where the
+    A310 does not trim at 250 m/s (throttle 1.59), so IPOPT breaks down at once — which is
+    not met, with the reason, and the mass is not reported as a design."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("mass.m", 120000.0, 400000.0, 500000.0)]
+    result = design(deck, [A310], ["short_period.zeta>=0.3"], free)
+    assert not result.met and result.status == "Invalid_Number_Detected"
+    assert result.unmet == [
+        "mass.m = 120000 is outside its bounds 400000 to 500000",
+        "no design found (Invalid_Number_Detected): the pipeline fails at mass.m = 400000: "
+        "no trim at V=250 m/s, H=4000 m: needs throttle 1.59 (max 1)",
+    ]
+
+
+def test_bounds_that_exclude_the_decks_value_on_the_command_line(tmp_path):
+    new = tmp_path / "new.yaml"
+    cmd = [sys.executable, "-m", "symflight", "design", "aircraft/a310.yaml", "-c", "V=250"]
+    cmd += ["-c", "H=4000", "--target", "short_period.zeta>=0.3", "--free", "mass.m:400t:500t"]
+    run = subprocess.run([*cmd, "--write", str(new)], capture_output=True, text=True, cwd=ROOT)
+    assert run.returncode == 1 and not new.exists(), run.stdout + run.stderr
+    lines = run.stdout.splitlines()
+    assert lines[0] == (
+        "Airbus A310: NO design within the bounds meets the targets (Invalid_Number_Detected)"
+    )
+    assert lines[2] == (
+        "  mass.m                              120000          120000       +0 %  "
+        "(outside its bounds 400000 to 500000)"
+    )
+    assert "  cannot be met: mass.m = 120000 is outside its bounds 400000 to 500000" in lines
+    assert f"  {new} not written: the targets are not met" in lines
+    assert "targets met" not in run.stdout.replace("NO design", "")
+
+
+def test_a_start_moved_into_the_bounds_that_trims_is_solved_from_there():
+    """C_mq in [-12, -10]: the deck's -7.5 is outside; the start -10 trims, and the least
+    change within the bounds meets zeta_sp >= 0.45 at the bound nearest the deck."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.q", -7.5, -12.0, -10.0)]
+    result = design(deck, [A310], ["short_period.zeta>=0.45"], free)
+    assert result.met and result.unmet == [] and result.warnings == []
+    assert result.values["aero.Cm.q"] == pytest.approx(-10.0, abs=1e-7)
+    assert _zeta_sp(deck, "aero.Cm.q", -10.0) > 0.45
+
+
+def test_an_implausible_design_is_met_but_warned_and_the_table_keeps_its_columns():
+    """zeta_sp = 5 freeing C_mq (issue 17): met at C_mq ≈ -944 — far outside anything that
+    flies: a warning names it — and the table's columns never run together."""
+    cmd = [sys.executable, "-m", "symflight", "design", "aircraft/a310.yaml", "-c", "V=250"]
+    cmd += ["-c", "H=4000", "--target", "short_period.zeta=5", "--free", "aero.Cm.q"]
+    run = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert run.returncode == 0, run.stderr
+    lines = run.stdout.splitlines()
+    assert lines[1].split() == ["free", "parameter", "before", "after", "change"]
+    cells = lines[2].split()
+    assert cells[:2] == ["aero.Cm.q", "-7.5"]
+    assert float(cells[2]) == pytest.approx(-943.805, rel=1e-5)
+    assert cells[3:] == ["-1.25e+04", "%"]
+    assert lines[3].split() == ["target", "condition", "before", "after"]
+    assert lines[4].split()[-4:] == ["0.447504", "5", "met,", "active"]
+    value = float(cells[2])
+    assert run.stderr.splitlines() == [
+        f"symflight: warning: design: aero.Cm.q: {value:g} is far outside any airplane's "
+        "coefficients (|x| > 100)"
+    ]
+
+
+def test_a_freed_derivative_that_changes_sign_is_warned():
+    """C_mq free, zeta_sp = 0.3 asks for less damping than the deck's aerodynamics give:
+    C_mq goes positive (the pitch rate feeds itself): met, and two warnings say so."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    result = design(deck, [A310], ["short_period.zeta=0.2"], ["aero.Cm.q"])
+    found = result.values["aero.Cm.q"]
+    assert result.met and found > 0.0
+    assert _zeta_sp(deck, "aero.Cm.q", found) == pytest.approx(0.2, abs=1e-9)
+    assert result.warnings == [
+        f"design: aero.Cm.q: pitch damping C_mq = {found:g} is positive: the pitch rate would "
+        "feed itself (implausible; check the sign)",
+        f"design: aero.Cm.q: changed sign, -7.5 -> {found:g} (a derivative of the other sign "
+        "is another airplane; check that this is what was meant)",
+    ]
+    assert result.to_dict()["warnings"] == result.warnings
+
+
+@pytest.mark.parametrize(
+    "rows",
+    [
+        [
+            ["free parameter", "before", "after", "change", ""],
+            ["aero.Cm.q", "-7.5", "-931.0008101", "-1.23e+04 %", ""],
+        ],
+        [["a", "b", "c", "d"], ["x" * 40, "1e+300", "-1.234567890e-300", "12345678901234 %"]],
+        [  # a Level's limit spans the target and condition columns
+            ["target", "condition", "before", "after", ""],
+            ["level=1", "V=33 m/s, H=30 m", "", "", "(margins to its limits)"],
+            [
+                "    zeta_d >= 0.19 (3.3.1.1, Cat A, Class I, far too long)",
+                "-0.0191",
+                "1.9e-09",
+                "met",
+            ],
+            ["CAP<=3.6", "V=33 m/s, H=30 m", "1e+300", "-1.234567890e-300", "NOT met"],
+        ],
+    ],
+)
+def test_columns_are_always_two_spaces_apart(rows):
+    """Wide numbers never run together (issue 17: ``-931.0008101-1.23e+04 %``): every cell
+    is its own word, the columns two spaces apart, the numbers right-aligned."""
+    from symflight.cli.design_cmd import _columns
+
+    lines = _columns(rows)
+    n = len(rows[0])
+    assert len({len(line) for line in lines}) == 1  # every line as wide
+    for line, row in zip(lines, rows, strict=True):
+        assert line.split() == " ".join(row).split()  # every cell on its own
+    for k in range(2, n - 1):  # the numbers' right edges line up, two spaces before each
+        ends = set()
+        for line, row in zip(lines, rows, strict=True):
+            cell = row[k - (n - len(row))]
+            if cell:
+                end = line.index(cell, (line.index(row[0]) + len(row[0]))) + len(cell)
+                ends.add(end)
+                assert line[end - len(cell) - 2 : end - len(cell)] == "  ", (line, cell)
+        assert len(ends) == 1, (k, ends)
+
+
+def test_where_the_nearest_bound_does_not_trim_the_middle_of_the_bounds_is_the_start():
+    """C_mδe in [-0.05, 2]: at -0.05 the elevator needed is 62° (no trim), at the middle 0.975
+    the A310 trims (and meets zeta_sp >= 0.3), so the solve starts there: met within the
+    bounds (on the positive side, the only one that trims), and the flipped sign warned."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.elevator", -1.46, -0.05, 2.0)]
+    result = design(deck, [A310], ["short_period.zeta>=0.3"], free, time_limit=3.0)
+    found = result.values["aero.Cm.elevator"]
+    assert result.met and 0.0 < found <= 2.0, result.unmet
+    assert result.warnings == [
+        f"design: aero.Cm.elevator: changed sign, -1.46 -> {found:g} (a derivative of the other "
+        "sign is another airplane; check that this is what was meant)"
+    ]
+    assert _zeta_sp(deck, "aero.Cm.elevator", found) >= 0.3
+
+
+def test_a_free_number_no_target_depends_on_is_moved_into_its_bounds():
+    """The α limit of the trim in [25°, 30°] (the deck's 20° outside) moves no figure at a
+    trim of 2.3°: the solve starts at its nearest bound, the targets are met there."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    low, high = np.radians(25.0), np.radians(30.0)
+    free = [FreeParameter("limits.alpha.max", np.radians(20.0), low, high)]
+    result = design(deck, [A310], ["short_period.zeta>=0.3"], free)
+    assert result.met and result.status == "Solve_Succeeded"
+    assert (
+        result.values == {"limits.alpha.max": pytest.approx(low, abs=1e-12)}
+        and result.free[0]["at_bound"] == "low"
+    )
+    assert result.targets[0]["after"] == pytest.approx(0.4475041133, abs=1e-9)
+
+
+def test_narrow_tables_keep_their_layout_and_wide_cells_widen_it():
+    """While the cells fit, the free-parameter table is the fixed layout it always was (the
+    README's transcript); a wider cell widens its column, two spaces apart."""
+    from symflight.cli.design_cmd import _FREE_WIDTHS, _columns
+
+    header = ["free parameter", "before", "after", "change", ""]
+    narrow = _columns([header, ["aero.Cm.q", "-7.5", "-10.37256154", "-38.3 %", ""]], _FREE_WIDTHS)
+    old = [
+        f"{'free parameter':<28}{'before':>14}{'after':>16}{'change':>11}",
+        f"{'aero.Cm.q':<28}{'-7.5':>14}{'-10.37256154':>16}{'-38.3 %':>11}",
+    ]
+    assert [line.rstrip() for line in narrow] == old
+    wide = _columns(
+        [header, ["aero.Cm.q", "-7.5", "-931.0008101", "-1.23e+04 %", ""]], _FREE_WIDTHS
+    )
+    assert wide[1].split() == ["aero.Cm.q", "-7.5", "-931.0008101", "-1.23e+04", "%"]
+    assert wide[1].rstrip().endswith("-931.0008101  -1.23e+04 %")
+
+
+@settings(max_examples=6, deadline=None, derandomize=True)
+@given(
+    zeta=st.floats(0.3, 0.7),
+    low=st.floats(-30.0, -1.0),
+    width=st.floats(0.5, 10.0),
+)
+def test_met_is_always_within_the_bounds(zeta, low, width):
+    """Bounds on C_mq that may or may not hold the deck's -7.5: "met" means within them and
+    the rebuilt pipeline meets the target; "not met" always says why."""
+    deck = sf.load_deck(deck_path("a310.yaml"))
+    free = [FreeParameter("aero.Cm.q", -7.5, low, low + width)]
+    result = design(deck, [A310], [f"short_period.zeta>={zeta}"], free, time_limit=4.0)
+    found = result.values["aero.Cm.q"]
+    if result.met:
+        assert low <= found <= low + width
+        assert _zeta_sp(deck, "aero.Cm.q", found) >= zeta - 1e-6
+    else:
+        assert result.unmet
