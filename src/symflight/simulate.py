@@ -36,6 +36,7 @@ warning; the run stands).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -59,10 +60,29 @@ __all__ = [
     "time_grid",
     "nice_ceil",
     "INTEGRATOR_OPTIONS",
+    "Cut",
 ]
 
 #: options of ``casadi.integrator`` (CVODES)
-INTEGRATOR_OPTIONS: dict[str, Any] = {"abstol": 1e-10, "reltol": 1e-10, "max_num_steps": 100000}
+INTEGRATOR_OPTIONS: dict[str, Any] = {
+    "abstol": 1e-10,
+    "reltol": 1e-10,
+    "max_num_steps": 20000,
+    "disable_internal_warnings": True,
+}
+
+#: output intervals per integrator call: a failure loses at most this stretch, which is then
+#: integrated again interval by interval to keep every point that can be computed
+CHUNK = 40
+
+#: condition ranges that bound the model's validity along a response (the atmosphere's
+#: altitudes, V > 0, |β| < 90°); those of γ and φ only bound a trim (a loop or a roll past
+#: 90° bank is still inside the equations)
+VALIDITY_CONDITIONS = ("V", "H", "beta", "alpha")
+
+#: the largest initial perturbation of a state, by SI unit: angles 180°, rates 360°/s,
+#: a percentage 100 %; a speed at most the trim speed (see :func:`check_limits`)
+PERTURBATION_RANGES: dict[str, float] = {"rad": math.pi, "rad/s": 2.0 * math.pi, "%": 100.0}
 
 _NICE = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
 
@@ -158,6 +178,30 @@ def duration_message(duration: float) -> str:
     )
 
 
+@dataclass(frozen=True)
+class Cut:
+    """Where a nonlinear response left the model's validity (or could not be integrated).
+
+    Attributes
+    ----------
+    t : float
+        The time (s) it left: the crossing, interpolated between the last valid and the
+        first invalid output point, or the last point computed when the integrator failed.
+    reason : str
+        ``H < -5000 m (the 1976 standard atmosphere, geopotential altitude)``,
+        ``alpha > 20 deg (limits.alpha)``, ``the state is not finite``, ``the integrator
+        failed (CV_TOO_MUCH_WORK)``.
+    """
+
+    t: float
+    reason: str
+
+    @property
+    def message(self) -> str:
+        """``left the model's validity at t = 12.3 s: H < -5000 m (…)``."""
+        return f"left the model's validity at t = {self.t:.4g} s: {self.reason}"
+
+
 @dataclass(frozen=True, eq=False)
 class Simulation:
     """A nonlinear and a linear time response on one grid.
@@ -165,20 +209,30 @@ class Simulation:
     Attributes
     ----------
     t : numpy.ndarray
-        Times (s), shape ``(n,)``.
+        Times (s), shape ``(n,)``; where the response was cut (:attr:`cut`), up to the last
+        valid point only.
     state_names, state_units : tuple of str
         The linear model's states (e.g. ``V, gamma, q, alpha, H``) and SI units.
     trim : numpy.ndarray
         Their trim values.
     nonlinear, linear : numpy.ndarray
         ``(n, n_states)`` absolute values (trim + perturbation) of the nonlinear
-        integration and of the linear model.
+        integration and of the linear model.  The linear model is of the deviation from
+        the trim *trajectory*: the trim's own motion ``trim_rate · t`` (x, y, ψ in a turn,
+        H with γ ≠ 0) is part of it.
     input_names, input_units : tuple of str
         The controls; ``u_trim`` their trim values, ``u`` the values held during the run.
     perturbation, steps : dict
         ``{name: δ}`` initial state perturbation and control steps (SI, radians).
     pulses : dict
         ``{control: (δ, width)}``: δ added from t = 0 to t = width (s), then removed.
+    trim_rate : numpy.ndarray or None
+        ``f(x₀, u₀)`` of the states that move in steady flight (zero for the others); None
+        is no motion.
+    cut : Cut or None
+        Where the nonlinear response left the model's validity (None: it ran to the end).
+    planned_duration : float or None
+        The run asked for (s); :attr:`duration` is where it ended.
     """
 
     t: np.ndarray
@@ -195,6 +249,9 @@ class Simulation:
     steps: dict[str, float] = field(default_factory=dict)
     integrator: str = "cvodes"
     pulses: dict[str, tuple[float, float]] = field(default_factory=dict)
+    trim_rate: np.ndarray | None = None
+    cut: Cut | None = None
+    planned_duration: float | None = None
 
     def controls_at(self, t: np.ndarray) -> np.ndarray:
         """``(len(t), n_controls)``: the held controls plus the pulses still on at ``t``."""
@@ -211,15 +268,27 @@ class Simulation:
         """Column of a state."""
         return self.state_names.index(name)
 
+    @property
+    def warning(self) -> str | None:
+        """One line where the response was cut (:attr:`Cut.message`), else None."""
+        return None if self.cut is None else self.cut.message
+
+    def reference(self) -> np.ndarray:
+        """``(n, n_states)``: the trim trajectory, ``trim + trim_rate · t``."""
+        ref = np.tile(self.trim, (len(self.t), 1))
+        if self.trim_rate is not None:
+            ref += np.outer(self.t, self.trim_rate)
+        return ref
+
     def deviation(self, name: str, which: str = "nonlinear") -> np.ndarray:
-        """Response of one state minus its trim value (``which``: nonlinear or linear)."""
+        """Response of one state minus the trim trajectory (``which``: nonlinear or linear)."""
         values = self.nonlinear if which == "nonlinear" else self.linear
         j = self.index(name)
-        return values[:, j] - self.trim[j]
+        return values[:, j] - self.reference()[:, j]
 
     def max_deviation(self) -> dict[str, float]:
-        """``{state: max |x_nonlinear(t) − x_trim|}``."""
-        dev = np.abs(self.nonlinear - self.trim)
+        """``{state: max |x_nonlinear(t) − x_trim(t)|}`` (from the trim trajectory)."""
+        dev = np.abs(self.nonlinear - self.reference())
         return dict(zip(self.state_names, map(float, dev.max(axis=0)), strict=True))
 
     def max_difference(self) -> dict[str, float]:
@@ -227,12 +296,23 @@ class Simulation:
         diff = np.abs(self.nonlinear - self.linear)
         return dict(zip(self.state_names, map(float, diff.max(axis=0)), strict=True))
 
-    def relative_difference(self) -> dict[str, float]:
-        """``{state: max |nonlinear − linear| / max |nonlinear − trim|}`` (0 if no motion)."""
-        out = {}
-        dev, diff = self.max_deviation(), self.max_difference()
+    def noise(self) -> dict[str, float]:
+        """``{state: the rounding scale of its values}``: 100 × the integrator's error
+        tolerance, ``abstol + reltol · max |x(t)|``; a deviation below it is rounding."""
+        tol_a, tol_r = INTEGRATOR_OPTIONS["abstol"], INTEGRATOR_OPTIONS["reltol"]
+        size = np.abs(self.nonlinear).max(axis=0)
+        return {
+            n: float(100.0 * (tol_a + tol_r * v))
+            for n, v in zip(self.state_names, size, strict=True)
+        }
+
+    def relative_difference(self) -> dict[str, float | None]:
+        """``{state: max |nonlinear − linear| / max |nonlinear − trim|}``; None where the
+        state does not move beyond its rounding scale (:meth:`noise`)."""
+        out: dict[str, float | None] = {}
+        dev, diff, noise = self.max_deviation(), self.max_difference(), self.noise()
         for name in self.state_names:
-            out[name] = diff[name] / dev[name] if dev[name] > 0 else 0.0
+            out[name] = diff[name] / dev[name] if dev[name] > noise[name] else None
         return out
 
     def summary(self) -> dict[str, Any]:
@@ -249,6 +329,8 @@ class Simulation:
             "max_deviation": self.max_deviation(),
             "max_difference": self.max_difference(),
             "relative_difference": self.relative_difference(),
+            "planned_duration": self.planned_duration or self.duration,
+            "cut": None if self.cut is None else {"t": self.cut.t, "reason": self.cut.reason},
         }
 
     def columns(self) -> list[tuple[str, np.ndarray]]:
@@ -356,7 +438,9 @@ def check_limits(
     ------
     UsageError
         ``--step throttle=500%: the held throttle 580.3 % is outside controls.throttle
-        (0 % to 100 %): trim 80.35 % + step 500 %``, and the like.
+        (0 % to 100 %): trim 80.35 % + step 500 %``, and the like; a perturbation larger
+        than :data:`PERTURBATION_RANGES` (angles 180°, rates 360°/s, 100 %) or, for a
+        speed, than the trim speed.
     """
     from .conditions import ConditionError, parse_value
 
@@ -375,6 +459,14 @@ def check_limits(
         signal, trim_value = spec.signal(name), op.states[name]
         option = written.get(name, f"--perturb {name}")
         how = f"trim {_shown(signal, trim_value)} + perturbation {_shown(signal, delta)}"
+        largest = abs(trim_value) if signal.unit == "m/s" else PERTURBATION_RANGES.get(signal.unit)
+        if largest is not None and not abs(delta) <= largest:
+            what = " (the trim speed)" if signal.unit == "m/s" else ""
+            raise UsageError(
+                option,
+                f"expected a perturbation of {name} from {_shown(signal, -largest)} to "
+                f"{_shown(signal, largest)}{what}, found {_shown(signal, delta)}",
+            )
         section, lo, hi = _deck_range(op, name)
         if _outside(trim_value + delta, lo, hi):
             raise UsageError(
@@ -423,6 +515,8 @@ def simulate(
     mode_list: Sequence[Mode] | None = None,
     t: np.ndarray | None = None,
     pulses: Mapping[str, tuple[float, float]] | None = None,
+    progress: Any = None,
+    budget: float | None = None,
 ) -> Simulation:
     """Nonlinear and linear response from a trim to a perturbation, control steps and pulses.
 
@@ -447,10 +541,17 @@ def simulate(
         ``{control: (δ, width)}``: δ applied from t = 0 to ``width`` seconds, then removed
         (an aileron pulse).  Both models are integrated piecewise, restarting at each
         pulse's end, so the discontinuity costs no accuracy.
+    progress : callable, optional
+        ``progress(t, duration)`` after each stretch of the nonlinear integration.
+    budget : float, optional
+        Seconds of computing after which the nonlinear integration stops (cut there).
 
     Returns
     -------
     Simulation
+        Cut (:attr:`Simulation.cut`) where the nonlinear response left the model's
+        validity (:func:`validity_rules`), could not be integrated or ran out of ``budget``:
+        the times and both responses up to there.
 
     Raises
     ------
@@ -459,8 +560,6 @@ def simulate(
         beyond :data:`MAX_DURATION`, a pulse width not inside the run, a held or pulsed
         control outside the deck's limits or an initial state outside its ranges
         (:func:`check_limits`).
-    SimulationError
-        The integrator failed.
     """
     model = op.model
     lin = linearize(op) if lin is None else lin
@@ -489,15 +588,14 @@ def simulate(
         x0[model.state_names.index(name)] += value
     du = np.array([step.get(n, 0.0) for n in lin.input_names])
     segments = _segments(t, pulse, lin.input_names)
-    nonlinear = _nonlinear(op, x0, du, segments, lin.input_names)[
-        :, [model.state_names.index(n) for n in names]
-    ]
-    if not np.all(np.isfinite(nonlinear)):
-        raise SimulationError("the nonlinear response is not finite; try a smaller perturbation")
+    rows, cut = _nonlinear(op, x0, du, segments, lin.input_names, progress, budget)
+    nonlinear = rows[:, [model.state_names.index(n) for n in names]]
     dx0 = np.array([pert.get(n, 0.0) for n in names])
-    linear = lin.x0 + _linear_piecewise(lin, dx0, du, segments)
+    rate = trim_rates(op, names)
+    n = len(nonlinear)
+    linear = lin.x0 + _linear_piecewise(lin, dx0, du, segments)[:n] + np.outer(t[:n], rate)
     return Simulation(
-        t=t,
+        t=t[:n],
         state_names=tuple(names),
         state_units=tuple(lin.state_units),
         trim=lin.x0,
@@ -511,7 +609,23 @@ def simulate(
         steps=step,
         integrator="cvodes",
         pulses=pulse,
+        trim_rate=rate,
+        cut=cut,
+        planned_duration=float(t[-1]),
     )
+
+
+#: a trim state's rate below this (SI per second) is the trim's residual, not a motion
+TRIM_RATE_FLOOR = 1e-9
+
+
+def trim_rates(op: OperatingPoint, names: Sequence[str]) -> np.ndarray:
+    """The trim trajectory's rates ``f(x₀, u₀)`` of ``names``: x, y, ψ in a turn, H with
+    γ ≠ 0; zero where below :data:`TRIM_RATE_FLOOR` (the trim's own residual)."""
+    model = op.model
+    xdot = np.asarray(model.f(op.x, op.u, model.param_values)).ravel()
+    rate = np.array([xdot[model.state_names.index(n)] for n in names])
+    return np.where(np.abs(rate) > TRIM_RATE_FLOOR, rate, 0.0)
 
 
 def _check_pulses(
@@ -550,38 +664,176 @@ def _segments(
     return out
 
 
+#: one rule of validity: (state column, "min"/"max", bound, exclusive, reason)
+Rule = tuple[int, str, float, bool, str]
+
+
+def validity_rules(op: OperatingPoint) -> list[Rule]:
+    """The bounds a nonlinear response must stay inside: the deck's ``limits.<state>`` and
+    the ranges of :data:`VALIDITY_CONDITIONS` (the atmosphere's altitudes, V > 0, |β| < 90°)."""
+    model, spec = op.model, op.model.spec
+    rules: list[Rule] = []
+    for j, name in enumerate(model.state_names):
+        signal = spec.signal(name)
+        section, lo, hi = _deck_range(op, name)
+        for side, bound in (("min", lo), ("max", hi)):
+            if bound is not None:
+                sign = "<" if side == "min" else ">"
+                rules.append(
+                    (j, side, bound, False, f"{name} {sign} {_shown(signal, bound)} ({section})")
+                )
+        if name not in VALIDITY_CONDITIONS or name not in spec.condition_names:
+            continue
+        var = spec.condition(name)
+        bounds = var.bounds_for(dict(model.options))
+        if var.positive:
+            rules.append((j, "min", 0.0, True, f"{name} <= 0"))
+        if bounds is None:
+            continue
+        note = f" ({bounds.note})" if bounds.note else ""
+        for side, bound in (("min", bounds.minimum), ("max", bounds.maximum)):
+            if bound is not None:
+                sign = ("<" if side == "min" else ">") + ("=" if bounds.exclusive else "")
+                reason = f"{name} {sign} {_shown(signal, bound)}{note}"
+                rules.append((j, side, bound, bounds.exclusive, reason))
+    return rules
+
+
+def first_invalid(
+    t: np.ndarray, rows: np.ndarray, rules: Sequence[Rule], before: tuple[float, np.ndarray]
+) -> tuple[int, Cut] | None:
+    """The first row of ``rows`` (states at ``t``) outside ``rules``, and where it crossed.
+
+    ``before`` is the last valid ``(t, x)``; the crossing time is interpolated linearly
+    between it and the first invalid row.  None if every row is valid.
+    """
+    bad = ~np.all(np.isfinite(rows), axis=1)
+    found = (int(np.argmax(bad)), Cut(float(t[int(np.argmax(bad))]), "the state is not finite"))
+    if not bad.any():
+        found = (len(t), Cut(math.inf, ""))
+    with np.errstate(invalid="ignore"):
+        for j, side, bound, exclusive, reason in rules:
+            x = rows[:, j]
+            if side == "min":
+                out = x <= bound if exclusive else x < bound
+            else:
+                out = x >= bound if exclusive else x > bound
+            k = int(np.argmax(out))
+            if out.any() and k < found[0]:
+                t0, x0 = (before[0], before[1][j]) if k == 0 else (t[k - 1], rows[k - 1, j])
+                share = (bound - x0) / (x[k] - x0) if x[k] != x0 else 1.0
+                found = (k, Cut(float(t0 + min(max(share, 0.0), 1.0) * (t[k] - t0)), reason))
+    return None if found[0] == len(t) else found
+
+
+class _Integration:
+    """CVODES in stretches of :data:`CHUNK` output intervals, each checked against the
+    validity rules; integrators cached by their (relative) grid."""
+
+    def __init__(self, op: OperatingPoint, progress: Any = None, budget: float | None = None):
+        import time
+
+        import casadi as ca
+
+        model = op.model
+        xs = ca.SX.sym("x", len(model.state_names))
+        us = ca.SX.sym("u", len(model.control_names))
+        self.dae = {"x": xs, "p": us, "ode": model.f(xs, us, model.param_values)}
+        self.cache: dict[tuple[float, ...], Any] = {}
+        self.rules = validity_rules(op)
+        self.progress, self.budget = progress, budget
+        self.started = time.perf_counter()
+        self.cut: Cut | None = None
+
+    def _call(self, start: float, grid: np.ndarray, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        import casadi as ca
+
+        rel = tuple(float(f"{v:.12g}") for v in grid - start)
+        integrator = self.cache.get(rel)
+        if integrator is None:
+            integrator = ca.integrator(
+                "simulate", "cvodes", self.dae, 0.0, list(rel), INTEGRATOR_OPTIONS
+            )
+            self.cache[rel] = integrator
+        return np.asarray(integrator(x0=x, p=u)["xf"]).T
+
+    def _stretch(
+        self, start: float, grid: np.ndarray, x: np.ndarray, u: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """States at ``grid``: all of them, or (after a failure) those before it."""
+        try:
+            return grid, self._call(start, grid, x, u)
+        except RuntimeError:
+            pass
+        rows, t0 = [], start
+        for t1 in grid:  # again interval by interval: keep what can be computed
+            try:
+                x = self._call(t0, np.array([t1]), x, u)[0]
+            except RuntimeError as exc:
+                code = re.search(r"CV_[A-Z_]+", str(exc))
+                self.cut = Cut(t0, f"the integrator failed ({code.group(0) if code else exc})")
+                break
+            rows.append(x)
+            t0 = t1
+        return grid[: len(rows)], np.asarray(rows).reshape(len(rows), len(x))
+
+    def run(self, t_x: tuple[float, np.ndarray], grid: np.ndarray, u: np.ndarray, total: float):
+        """Integrate from ``t_x = (t, x)`` over ``grid``; the valid ``(times, rows)``."""
+        import time
+
+        out_t, out_x = [], []
+        start, x = t_x
+        for k in range(0, len(grid), CHUNK):
+            times, rows = self._stretch(start, grid[k : k + CHUNK], x, u)
+            bad = first_invalid(times, rows, self.rules, (start, x))
+            if bad is not None:
+                self.cut = bad[1]
+                times, rows = times[: bad[0]], rows[: bad[0]]
+            out_t.append(times)
+            out_x.append(rows)
+            if self.cut is not None or not len(times):
+                break
+            start, x = float(times[-1]), rows[-1]
+            if self.progress is not None:
+                self.progress(start, total)
+            spent = time.perf_counter() - self.started
+            if self.budget is not None and spent > self.budget and start < total:
+                self.cut = Cut(
+                    start,
+                    f"stopped after {spent:.0f} s of computing (the "
+                    "integration is too slow to go on)",
+                )
+                break
+        n = len(x)
+        return np.concatenate(out_t), np.concatenate([r.reshape(-1, n) for r in out_x])
+
+
 def _nonlinear(
     op: OperatingPoint,
     x0: np.ndarray,
     du: np.ndarray,
     segments: list[Segment],
     names: Sequence[str],
-) -> np.ndarray:
-    """CVODES stretch by stretch; the states at the output times (first row: t = 0)."""
-    import casadi as ca
-
+    progress: Any = None,
+    budget: float | None = None,
+) -> tuple[np.ndarray, Cut | None]:
+    """CVODES stretch by stretch; the states at the output times (first row: t = 0) up to
+    where the response left the model's validity, and that :class:`Cut` (or None)."""
     model = op.model
-    xs = ca.SX.sym("x", len(model.state_names))
-    us = ca.SX.sym("u", len(model.control_names))
-    dae = {"x": xs, "p": us, "ode": model.f(xs, us, model.param_values)}
-    rows, x, start = [x0], x0, 0.0
+    run = _Integration(op, progress, budget)
+    rows, x, start = [x0[None, :]], x0, 0.0
+    total = segments[-1][1]
     for times, end, offset in segments:
         u = op.u.copy()
         for j, name in enumerate(names):
             u[model.control_names.index(name)] += du[j] + offset[j]
         grid = np.unique(np.append(times, end))
-        try:
-            integrator = ca.integrator("simulate", "cvodes", dae, start, grid, INTEGRATOR_OPTIONS)
-            xf = np.asarray(integrator(x0=x, p=u)["xf"]).T
-        except RuntimeError as exc:
-            first = str(exc).strip().splitlines()[-1] if str(exc).strip() else "failed"
-            raise SimulationError(
-                f"the nonlinear integration failed ({first}); try a smaller perturbation or step"
-            ) from None
-        keep = np.isin(grid, times)
-        rows.extend(xf[keep])
-        x, start = xf[-1], end
-    return np.asarray(rows)
+        done_t, done_x = run.run((start, x), grid, u, total)
+        rows.append(done_x[np.isin(done_t, times)])
+        if run.cut is not None:
+            break
+        x, start = done_x[-1], end
+    return np.concatenate(rows), run.cut
 
 
 def _linear_piecewise(

@@ -402,7 +402,9 @@ def inside_limits(op: Any, name: str, delta: float) -> float | None:
     return None
 
 
-def _alpha_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, float]] | None:
+def alpha_response(op: Any, lin: Any) -> tuple[dict[str, float], dict[str, float]] | None:
+    """Initial α perturbation of ALPHA_PERTURBATION_DEG (the opposite one where it would
+    leave ``limits.alpha``), for every model with α in its linear model."""
     if "alpha" not in lin.state_names:
         return None
     delta = inside_limits(op, "alpha", math.radians(ALPHA_PERTURBATION_DEG))
@@ -481,7 +483,7 @@ MODEL = ModelSpec(
     response_states=("V", "H", "q", "alpha"),
     exclusive=(("V", "Mach", "EAS", "CAS"),),
     responses=(
-        Response("alpha", "Initial angle-of-attack perturbation", _alpha_response),
+        Response("alpha", "Initial angle-of-attack perturbation", alpha_response),
         Response("V", "Initial airspeed perturbation", _speed_response),
         Response("elevator", "Elevator step (held, throttle fixed)", _elevator_response),
     ),

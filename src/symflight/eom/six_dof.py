@@ -373,6 +373,18 @@ def _rudder_step(op: Any, lin: Any) -> tuple | None:
     return None if delta is None else ({}, {"rudder": delta})
 
 
+#: the report's longitudinal responses beside them: elevator pulse (nose up) and initial α
+ELEVATOR_PULSE_DEG, ELEVATOR_PULSE_S = -1.0, 0.5
+LONGITUDINAL_RESPONSE_STATES = ("V", "H", "q", "alpha")
+
+
+def _elevator_pulse(op: Any, lin: Any) -> tuple | None:
+    if not {"q", "alpha"} <= set(lin.state_names) or "elevator" not in lin.input_names:
+        return None
+    delta = lon.inside_limits(op, "elevator", math.radians(ELEVATOR_PULSE_DEG))
+    return None if delta is None else ({}, {}, {"elevator": (delta, ELEVATOR_PULSE_S)})
+
+
 def _beta_perturbation(op: Any, lin: Any) -> tuple | None:
     if "beta" not in lin.state_names:
         return None
@@ -453,6 +465,18 @@ MODEL = ModelSpec(
         Response("aileron", "Aileron pulse (then released)", _aileron_pulse),
         Response("rudder", "Rudder step (held)", _rudder_step),
         Response("beta", "Initial sideslip perturbation", _beta_perturbation),
+        Response(
+            "elevator",
+            "Elevator pulse (then released)",
+            _elevator_pulse,
+            LONGITUDINAL_RESPONSE_STATES,
+        ),
+        Response(
+            "alpha",
+            "Initial angle-of-attack perturbation",
+            lon.alpha_response,
+            LONGITUDINAL_RESPONSE_STATES,
+        ),
     ),
     exclusive=(("V", "Mach", "EAS", "CAS"), ("turn_rate", "phi", "n", "pitch_rate")),
 )

@@ -302,11 +302,14 @@ class Response:
         ``size(op, lin) -> ({state: δx0}, {control: step})``, optionally with a third item
         ``{control: (δ, width)}`` of pulses, or None when it does not apply (a state not in
         the linear model).
+    states : tuple of str
+        The states its figure shows (default: the model's ``response_states``).
     """
 
     name: str
     title: str
     size: Callable[[Any, Any], tuple[dict[str, float], dict[str, float]] | None]
+    states: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -658,18 +658,25 @@ def _responses(data: dict[str, Any]) -> list[Block]:
             sig = _signal(data, name)
             dev = sim["max_deviation"][name]
             diff = sim["max_difference"][name]
-            rel = 100.0 * sim["relative_difference"][name]
+            rel = sim["relative_difference"][name]
             rows.append(
                 (
                     f"{sim['title']}: {_perturbation_text(data, sim)}" if first else "",
                     f"{sig['symbol']} [{sig['display'] or unit}]",
                     _state_value(name, unit, dev),
                     _state_value(name, unit, diff),
-                    fmt(rel, 2),
+                    "—" if rel is None else fmt(100.0 * rel, 2),
                 )
             )
             first = False
-    durations = sorted({fmt(s["duration"]) for s in sims})
+    cuts = tuple(
+        f"{s['title']}: cut at t = {fmt(s['cut']['t'])} s of {fmt(s['planned_duration'])} s, "
+        f"where it left the model's validity ({s['cut']['reason']}); the table and the "
+        "figure stop there."
+        for s in sims
+        if s.get("cut")
+    )
+    durations = sorted({fmt(s.get("planned_duration") or s["duration"]) for s in sims})
     csvs = ", ".join(s["csv"] for s in sims)
     return [
         Heading(2, "6. Time responses", "responses"),
@@ -692,8 +699,11 @@ def _responses(data: dict[str, Any]) -> list[Block]:
             tuple(rows),
             align="llrrr",
             caption="Relative = max |nonlinear − linear| / max |nonlinear − trim|: how far the "
-            "linear model is from the nonlinear one, as a share of the response.",
+            "linear model is from the nonlinear one, as a share of the response (— where the "
+            "state moves by no more than its rounding). Deviations are from the trim "
+            "trajectory: x, y, ψ in a turn and H on a climb move at their trim rates.",
         ),
+        Bullets(tuple(f"Warning: {c}" for c in cuts), "warning"),
         *(block for sim in sims for block in _figure(data, f"response_{sim['name']}")),
     ]
 
@@ -771,12 +781,19 @@ def _verdict_sensitivities(entries: list[dict[str, Any]], note: str) -> list[Blo
     ]
 
 
+def _warnings(data: dict[str, Any]) -> list[Block]:
+    """The report's ``warnings`` (trim validity, responses cut), one bullet each."""
+    items = tuple(f"Warning: {w}" for w in data.get("warnings") or ())
+    return [Bullets(items, "warning")] if items else []
+
+
 def document(data: dict[str, Any]) -> list[Block]:
     """The whole report as blocks, from the report dict alone."""
     title = f"Dynamic stability report — {data['aircraft']}"
     return [
         Heading(1, title, "top"),
         *_summary(data),
+        *_warnings(data),
         *_trim(data),
         *_linear(data),
         *_modes(data),

@@ -697,6 +697,10 @@ def _chart(fq: dict[str, Any]) -> dict[str, Any]:
     return chart.to_dict()
 
 
+#: seconds of computing a report's time response may take before it is cut there
+RESPONSE_BUDGET = 30.0
+
+
 def _simulations(
     op: OperatingPoint, lin: LinearModel, mode_list: tuple[Mode, ...]
 ) -> dict[str, Simulation]:
@@ -713,8 +717,33 @@ def _simulations(
                 lin=lin,
                 mode_list=mode_list,
                 pulses=pulses[0] if pulses else None,
+                budget=RESPONSE_BUDGET,
             )
     return sims
+
+
+#: unit words that make a deck a US-unit one (its mass and geometry written in them)
+_US_WORDS = ("ft", "slug", "lb", "lbf", "lbm", "in", "nmi", "kt", "mi")
+
+
+def us_units(deck: Deck) -> bool:
+    """Whether the deck's mass and geometry are written in US units (``636.94 slug``,
+    ``300 ft^2``): its report then shows ft and ft/s beside SI."""
+    import re
+
+    words = []
+    for section in ("mass", "geometry"):
+        for value in dict(deck.tree.get(section) or {}).values():
+            if isinstance(value, str):
+                words += re.findall(r"[A-Za-z]+", value)
+    return any(w in _US_WORDS for w in words)
+
+
+def response_warnings(op: OperatingPoint, sims: Mapping[str, Simulation]) -> list[str]:
+    """One line per response cut where it left the model's validity (report ``warnings``):
+    ``Rudder step (held): left the model's validity at t = 34.03 s: alpha < -20 deg …``."""
+    titles = _titles(op)
+    return [f"{titles.get(n, n)}: {sim.warning}" for n, sim in sims.items() if sim.warning]
 
 
 def _titles(op: OperatingPoint) -> dict[str, str]:
@@ -810,6 +839,8 @@ def build_report(
             "figures": [],
         }
     )
+    data["us_units"] = us_units(deck_obj)
+    data.setdefault("warnings", []).extend(response_warnings(op, sims))
     return Report(data=data, op=op, lin=lin, modes=mode_list, simulations=sims)
 
 

@@ -757,14 +757,18 @@ def _phasor_arrows(ax: Any, arrows: list[tuple[str, float, float]], color: str) 
 
 
 # -------------------------------------------------------------- responses
-def _response_states(sim: Simulation, spec: Any) -> list[tuple[str, str, float]]:
-    """(state, axis label, factor to the unit shown) of the states a response plots."""
-    wanted = spec.response_states or spec.default_states[:4]
+def _response_states(
+    sim: Simulation, spec: Any, wanted: Sequence[str] = ()
+) -> list[tuple[str, str, float]]:
+    """(state, axis label, factor to the unit shown) of the states a response plots:
+    ``wanted`` (a response's own), else the model's ``response_states``; the simulation's
+    first four states where none of those is in it (a 6-DOF run of longitudinal states)."""
+    names = [n for n in (wanted or spec.response_states or spec.default_states[:4])]
+    names = [n for n in names if n in sim.state_names] or list(sim.state_names[:4])
     out = []
-    for name in wanted:
-        if name in sim.state_names:
-            signal = spec.signal(name)
-            out.append((name, f"Δ{signal.text} [{signal.shown_unit}]", signal.shown(1.0)))
+    for name in names:
+        signal = spec.signal(name)
+        out.append((name, f"Δ{signal.text} [{signal.shown_unit}]", signal.shown(1.0)))
     return out
 
 
@@ -822,66 +826,114 @@ def _slow_only(
     return tt, nl, li
 
 
-def response_figure(sim: Simulation, title: str, short: float | None, spec: Any) -> Any:
-    """The model's response states (V, H, q, α) against time: nonlinear (solid) and linear
-    (dashed), two time windows."""
-    import matplotlib
+#: where a long-term panel starts when the fast transient would dwarf the slow motion, as a
+#: share of the short-term window: the two panels overlap over the last fifth of it
+SLOW_START = 0.8
 
-    states = _response_states(sim, spec)
-    two = short is not None and short < 0.8 * sim.duration
+#: the unit a US-unit deck's readers know, beside SI: (label, factor from SI)
+US_UNITS = {"m": ("ft", 1.0 / 0.3048), "m/s": ("ft/s", 1.0 / 0.3048)}
+
+
+def response_figure(
+    sim: Simulation,
+    title: str,
+    short: float | None,
+    spec: Any,
+    states: Sequence[str] = (),
+    us_units: bool = False,
+) -> Any:
+    """The response's states (``states``, default the model's ``response_states``) against
+    time: nonlinear (solid) and linear (dashed), two time windows; a response cut where it
+    left the model's validity is drawn up to there, the rest of the run shaded and noted.
+    With ``us_units`` a length or speed also has an axis in ft or ft/s on the right."""
+    rows = _response_states(sim, spec, states)
+    end = sim.planned_duration or sim.duration
+    two = short is not None and short < 0.8 * end
     with _style():
         fig = _figure(
             11.0 if two else 7.5,
-            1.95 * len(states) + 1.0,
+            1.95 * len(rows) + 1.0,
             left=0.8,
-            right=0.2,
+            right=0.75 if us_units else 0.2,
             top=0.75,
             bottom=0.55,
-            wspace=0.2,
+            wspace=0.32 if us_units else 0.2,
             hspace=0.12,
         )
-        axes = fig.subplots(len(states), 2 if two else 1, squeeze=False, sharex="col")
+        axes = fig.subplots(len(rows), 2 if two else 1, squeeze=False, sharex="col")
         windows = (
-            [
-                (short, f"first {short:g} s (short-term)"),
-                (sim.duration, f"0–{sim.duration:g} s (long-term)"),
-            ]
+            [(short, f"first {short:g} s (short-term)"), (end, f"0–{end:g} s (long-term)")]
             if two
-            else [(sim.duration, f"0–{sim.duration:g} s")]
+            else [(end, f"0–{end:g} s")]
         )
-        for col, (end, wtitle) in enumerate(windows):
-            mask = sim.t <= end * (1 + 1e-9)
-            t = sim.t[mask]
-            for row, (name, label, factor) in enumerate(states):
+        for col, (stop, wtitle) in enumerate(windows):
+            slow = SLOW_START * short if two and col == 1 else None
+            for row, state in enumerate(rows):
                 ax = axes[row][col]
-                nl = sim.deviation(name, "nonlinear")[mask] * factor
-                li = sim.deviation(name, "linear")[mask] * factor
-                tt = t
-                start = 2.0 * short if two else 0.0
-                if two and col == 1 and _dwarfed(t, nl, li, start):
-                    tt, nl, li = _slow_only(ax, t, nl, li, start)
-                ax.plot(tt, nl, **NONLINEAR_STYLE)
-                ax.plot(tt, li, **LINEAR_STYLE)
-                ax.axhline(0, color="#888888", lw=0.6)
-                ax.set_xlim(0, end)
-                ax.set_ylabel(label)
-                ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(5))
+                _response_panel(ax, sim, state, stop, slow)
+                if us_units:
+                    _us_axis(ax, spec.signal(state[0]), state[2])
                 if row == 0:
                     ax.set_title(wtitle)
             axes[-1][col].set_xlabel("time t [s]")
-        handles, labels = axes[0][0].get_legend_handles_labels()
-        fig.legend(
-            handles, labels, loc="upper right", ncol=2, frameon=False, bbox_to_anchor=(0.985, 1.0)
-        )
-        fig.suptitle(
-            f"{title}: {_perturbation_label(sim, spec)}",
-            fontsize=11,
-            x=0.01,
-            y=0.995,
+        _response_frame(fig, axes, sim, f"{title}: {_perturbation_label(sim, spec)}")
+    return fig
+
+
+def _response_panel(
+    ax: Any, sim: Simulation, state: tuple[str, str, float], stop: float, slow: float | None
+) -> None:
+    """One state's nonlinear and linear deviation up to ``stop`` (from ``slow`` on, greyed
+    before it, where the fast transient would dwarf the rest), and the cut if any."""
+    import matplotlib
+
+    name, label, factor = state
+    mask = sim.t <= stop * (1 + 1e-9)
+    t = sim.t[mask]
+    nl = sim.deviation(name, "nonlinear")[mask] * factor
+    li = sim.deviation(name, "linear")[mask] * factor
+    if slow is not None and _dwarfed(t, nl, li, slow):
+        t, nl, li = _slow_only(ax, t, nl, li, slow)
+    ax.plot(t, nl, **NONLINEAR_STYLE)
+    ax.plot(t, li, **LINEAR_STYLE)
+    ax.axhline(0, color="#888888", lw=0.6)
+    ax.set_xlim(0, stop)
+    ax.set_ylabel(label)
+    ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(5))
+    if sim.cut is not None and sim.cut.t < stop:
+        ax.axvspan(sim.cut.t, stop, color="#f6dede", lw=0, zorder=0)
+        ax.axvline(sim.cut.t, color="#a01c1c", lw=1.0, ls=":")
+
+
+def _us_axis(ax: Any, signal: Any, factor: float) -> None:
+    """A right-hand axis in ft or ft/s for a length or a speed (nothing for other units)."""
+    us = US_UNITS.get(signal.unit)
+    if us is None:
+        return
+    k = us[1] / factor
+    right = ax.secondary_yaxis("right", functions=(lambda v: v * k, lambda v: v / k))
+    right.set_ylabel(f"[{us[0]}]", fontsize=8)
+    right.tick_params(labelsize=7.5)
+
+
+def _response_frame(fig: Any, axes: Any, sim: Simulation, title: str) -> None:
+    """Legend, title and (for a cut response) the note of where it left the model."""
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(
+        handles, labels, loc="upper right", ncol=2, frameon=False, bbox_to_anchor=(0.985, 1.0)
+    )
+    fig.suptitle(title, fontsize=11, x=0.01, y=0.995, ha="left", va="top")
+    if sim.cut is not None:
+        fig.text(
+            0.01,
+            0.995 - 0.3 / fig.get_figheight(),
+            f"Cut: {sim.cut.message}; shaded: not computed",
+            fontsize=9,
+            color="#a01c1c",
             ha="left",
             va="top",
+            fontweight="bold",
         )
-    return fig
 
 
 # --------------------------------------------------------------- all of it
@@ -1182,20 +1234,26 @@ def _response_jobs(report: Any) -> list[tuple[str, str, str, Any]]:
     jobs: list[tuple[str, str, str, Any]] = []
     spec = report.op.model.spec
     titles = {r.name: f"Response: {r.title[:1].lower()}{r.title[1:]}" for r in spec.responses}
+    shown = {r.name: r.states for r in spec.responses}
     short = _short_window(report)
     where = f"{data['aircraft']}, {condition_text(data)}"
+    us = bool(data.get("us_units"))
     for sim_data in data.get("simulations", []):
         name = sim_data["name"]
         sim = report.simulations[name]
         title = titles.get(name, name)
+        cut = f" {sim.cut.message[:1].upper()}{sim.cut.message[1:]}: cut there." if sim.cut else ""
+        states = shown.get(name, ())
         jobs.append(
             (
                 f"response_{name}",
                 title,
                 f"{title} ({_perturbation_label(sim, spec)}): nonlinear model (solid) and "
-                "linear model (dashed), deviations from the trim; left the short-period "
-                "transient, right the whole run. Data in " + sim_data["csv"] + ".",
-                lambda sim=sim: response_figure(sim, where, short, spec),
+                "linear model (dashed), deviations from the trim trajectory; left the fast "
+                f"transient, right the whole run.{cut} Data in " + sim_data["csv"] + ".",
+                lambda sim=sim, states=states: response_figure(
+                    sim, where, short, spec, states, us
+                ),
             )
         )
     return jobs
@@ -1207,4 +1265,4 @@ def _short_window(report: Any) -> float | None:
     sims = list(report.simulations.values())
     if not sims:
         return None
-    return short_window(report.modes, sims[0].duration)
+    return short_window(report.modes, sims[0].planned_duration or sims[0].duration)
