@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 import re
+import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -73,7 +74,7 @@ INTEGRATOR_OPTIONS: dict[str, Any] = {
 
 #: output intervals per integrator call: a failure loses at most this stretch, which is then
 #: integrated again interval by interval to keep every point that can be computed
-CHUNK = 40
+CHUNK = 150
 
 #: condition ranges that bound the model's validity along a response (the atmosphere's
 #: altitudes, V > 0, |β| < 90°); those of γ and φ only bound a trim (a loop or a roll past
@@ -726,6 +727,12 @@ def first_invalid(
     return None if found[0] == len(t) else found
 
 
+#: ``{model: {relative grid: integrator}}``: a report's responses share their grids
+_INTEGRATORS: weakref.WeakKeyDictionary[Any, dict[tuple[float, ...], Any]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
 class _Integration:
     """CVODES in stretches of :data:`CHUNK` output intervals, each checked against the
     validity rules; integrators cached by their (relative) grid."""
@@ -739,7 +746,7 @@ class _Integration:
         xs = ca.SX.sym("x", len(model.state_names))
         us = ca.SX.sym("u", len(model.control_names))
         self.dae = {"x": xs, "p": us, "ode": model.f(xs, us, model.param_values)}
-        self.cache: dict[tuple[float, ...], Any] = {}
+        self.cache: dict[tuple[float, ...], Any] = _INTEGRATORS.setdefault(model, {})
         self.rules = validity_rules(op)
         self.progress, self.budget = progress, budget
         self.started = time.perf_counter()

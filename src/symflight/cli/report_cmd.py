@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from collections.abc import Mapping
 from typing import Any
 
@@ -63,7 +64,13 @@ def header(
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..report.data import build_report, normalise_category, normalise_class, slugify
+    from ..report.data import (
+        build_report,
+        normalise_category,
+        normalise_class,
+        response_warnings,
+        slugify,
+    )
     from ..report.writers import parse_formats, write_report
 
     # cheap checks first: a bad option fails before any solve or plot
@@ -78,6 +85,8 @@ def run(args: argparse.Namespace) -> int:
         deck, condition, airplane_class=airplane_class, category=category, model=model.eom
     )
     warn_breakpoints(report.op)
+    for line in response_warnings(report.op, report.simulations):
+        print(f"symflight: warning: {line}; cut there", file=sys.stderr)
     out = args.out or f"report-{slugify(deck.name)}"
     written = write_report(report, out, formats)
     data = report.data

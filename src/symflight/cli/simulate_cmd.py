@@ -163,8 +163,8 @@ def _inputs(args: argparse.Namespace, op, lin) -> tuple[dict[str, float], dict[s
 def run(args: argparse.Namespace) -> int:
     from ..linear import linearize
     from ..modes import modes
-    from ..report.data import slugify
-    from ..simulate import limit_excursions, simulate
+    from ..report.data import slugify, us_units
+    from ..simulate import simulate
 
     duration = parse_duration(args.duration)
     op, _ = load_and_trim(args)
@@ -172,9 +172,22 @@ def run(args: argparse.Namespace) -> int:
     perturb, steps = _inputs(args, op, lin)
     pulses = parse_pulses(args.pulse, lin)
     mode_list = modes(lin)
-    sim = simulate(op, perturb, steps, duration, lin=lin, mode_list=mode_list, pulses=pulses)
-    for line in limit_excursions(sim, op):
-        print(f"symflight: warning: {line}", file=sys.stderr)
+    with _Progress(sys.stderr) as progress:
+        sim = simulate(
+            op,
+            perturb,
+            steps,
+            duration,
+            lin=lin,
+            mode_list=mode_list,
+            pulses=pulses,
+            progress=progress,
+        )
+    if len(sim.t) < 2:
+        print(f"symflight: error: nothing could be integrated: {sim.warning}", file=sys.stderr)
+        return 1
+    if sim.warning:
+        print(f"symflight: warning: the response {sim.warning}; cut there", file=sys.stderr)
 
     out = args.out or f"simulate-{slugify(op.model.deck.name)}"
     try:
@@ -188,18 +201,53 @@ def run(args: argparse.Namespace) -> int:
     from ..report.figures import png, response_figure
     from ..simulate import short_window
 
-    spec = op.model.spec
-    condition = ", ".join(
-        f"{k}={v:g}" for k, v in op.condition.items() if v or spec.condition(k).required
-    )
-    fig = response_figure(
-        sim, f"{op.model.deck.name}, {condition}", short_window(mode_list, sim.duration), spec
-    )
+    spec, us = op.model.spec, us_units(op.model.deck)
+    shown = {k: v for k, v in op.condition.items() if v or spec.condition(k).required}
+    where = f"{op.model.deck.name}, {condition_title(shown, us)}"
+    short = short_window(mode_list, sim.planned_duration or sim.duration)
+    fig = response_figure(sim, where, short, spec, us_units=us)
     with open(png_path, "wb") as fh:
         fh.write(png(fig))
     _print_summary(sim, op.model.deck.name)
     print(f"wrote {csv_path}, {png_path}")
     return 0
+
+
+def condition_title(condition: dict[str, float], us: bool = False) -> str:
+    """``V=250 m/s, H=4000 m`` (with ``us``: ``V=99.06 m/s (325 ft/s), H=9144 m (30000 ft)``)."""
+    from ..errors import format_condition
+
+    parts = []
+    for name, value in condition.items():
+        text = format_condition({name: value})
+        if us and name in ("V", "H"):
+            text += f" ({value / 0.3048:.5g} {'ft/s' if name == 'V' else 'ft'})"
+        parts.append(text)
+    return ", ".join(p for p in parts if p)
+
+
+class _Progress:
+    """``integrating: 45 % (t = 189 s of 420 s)`` on a terminal while the run goes on (one
+    line, rewritten; nothing when ``stream`` is not a terminal)."""
+
+    def __init__(self, stream) -> None:
+        self.stream = stream
+        self.live = bool(getattr(stream, "isatty", lambda: False)())
+        self.shown = False
+
+    def __enter__(self) -> _Progress | None:
+        return self if self.live else None
+
+    def __call__(self, t: float, total: float) -> None:
+        share = 100.0 * t / total if total > 0 else 100.0
+        self.stream.write(f"\rintegrating: {share:3.0f} % (t = {t:.4g} s of {total:.4g} s)")
+        self.stream.flush()
+        self.shown = True
+
+    def __exit__(self, *exc) -> None:
+        if self.shown:
+            self.stream.write("\r\033[K")
+            self.stream.flush()
 
 
 def _print_summary(sim, name: str) -> None:
@@ -216,7 +264,8 @@ def _print_summary(sim, name: str) -> None:
             if unit in ("rad", "rad/s")
             else (1.0, unit)
         )
+        relative = "—" if rel[state] is None else f"{100 * rel[state]:.2f}%"
         print(
             f"  {state:<8}{dev[state] * f:>18.5g} {shown:<5}{diff[state] * f:>20.5g} {shown:<5}"
-            f"{100 * rel[state]:>9.2f}%"
+            f"{relative:>10}"
         )

@@ -846,8 +846,12 @@ def response_figure(
     time: nonlinear (solid) and linear (dashed), two time windows; a response cut where it
     left the model's validity is drawn up to there, the rest of the run shaded and noted.
     With ``us_units`` a length or speed also has an axis in ft or ft/s on the right."""
+    from ..simulate import nice_ceil
+
     rows = _response_states(sim, spec, states)
     end = sim.planned_duration or sim.duration
+    if sim.cut is not None and sim.cut.t > 0:  # the whole run would squeeze what was computed
+        end = min(end, nice_ceil(1.25 * sim.cut.t))
     two = short is not None and short < 0.8 * end
     with _style():
         fig = _figure(
@@ -1251,9 +1255,7 @@ def _response_jobs(report: Any) -> list[tuple[str, str, str, Any]]:
                 f"{title} ({_perturbation_label(sim, spec)}): nonlinear model (solid) and "
                 "linear model (dashed), deviations from the trim trajectory; left the fast "
                 f"transient, right the whole run.{cut} Data in " + sim_data["csv"] + ".",
-                lambda sim=sim, states=states: response_figure(
-                    sim, where, short, spec, states, us
-                ),
+                lambda sim=sim, states=states: response_figure(sim, where, short, spec, states, us),
             )
         )
     return jobs
