@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
@@ -193,3 +194,168 @@ def test_cli_simulate_bad_options_one_line_exit_2(extra, message, tmp_path, caps
     assert rc == 2
     assert message in err
     assert err.count("\n") == 1 and err.startswith("symflight: error: ")
+
+
+# ------------------------------------------------- trim trajectory, validity, cuts
+def test_linear_response_carries_the_trim_trajectory():
+    """--perturb x=100 in straight flight: the linear x is 100 + 250 t like the nonlinear one
+    (it stayed at 100 m, "96 %"), and states that do not move show no relative error."""
+    op = sf.trim(sf.build_model(sf.load_deck("aircraft/a310.yaml")), V=250, H=4000)
+    lin = sf.linearize(op, states="V,gamma,q,alpha,H,x")
+    sim = simulate(op, {"x": 100.0}, duration=10.0, lin=lin)
+    j = sim.index("x")
+    assert sim.linear[-1, j] == pytest.approx(op.states["x"] + 100.0 + 250.0 * 10.0, abs=1e-6)
+    assert sim.nonlinear[-1, j] == pytest.approx(sim.linear[-1, j], abs=1e-6)
+    assert sim.trim_rate[j] == pytest.approx(250.0, rel=1e-12)
+    rel = sim.relative_difference()
+    assert rel["x"] < 1e-9
+    assert rel["V"] is None and rel["alpha"] is None and rel["H"] is None  # rounding only
+    assert sim.max_deviation()["x"] == pytest.approx(100.0, abs=1e-6)
+
+
+def test_six_dof_turn_heading_follows_the_trim_turn_rate():
+    """In a 30° banked turn ψ moves at Ω = g tan φ / V: linear and nonlinear ψ agree (they
+    were 100-40 000 % apart), and the trim rates come from f(x0, u0)."""
+    m = sf.build_model(sf.load_deck("aircraft/a310.yaml"), "six_dof")
+    op = sf.trim(m, V=250, H=4000, phi=math.radians(30))
+    sim = simulate(op, {"beta": math.radians(0.2)}, duration=20.0)
+    omega = sim.trim_rate[sim.index("psi")]
+    assert omega == pytest.approx(9.80665 * math.tan(math.radians(30)) / 250.0, rel=2e-3)
+    rel = sim.relative_difference()
+    assert rel["psi"] < 2e-3 and rel["y"] < 0.05 and rel["beta"] < 1e-3
+    # the trim path itself: ψ0 + Ω t, and the deviation of ψ from it is the response only
+    assert sim.reference()[-1, sim.index("psi")] == pytest.approx(
+        op.states["psi"] + 20.0 * omega, rel=1e-6
+    )
+    assert sim.max_deviation()["psi"] < math.radians(0.5)
+
+
+def test_first_invalid_interpolates_the_crossing():
+    from symflight.simulate import first_invalid
+
+    t = np.array([1.0, 2.0, 3.0])
+    rows = np.array([[0.0, -4000.0], [0.0, -4800.0], [0.0, -5400.0]])
+    rules = [(1, "min", -5000.0, False, "H < -5000 m")]
+    k, cut = first_invalid(t, rows, rules, (0.0, np.array([0.0, -3000.0])))
+    assert k == 2 and cut.reason == "H < -5000 m"
+    assert cut.t == pytest.approx(2.0 + 200.0 / 600.0, rel=1e-12)
+    assert first_invalid(t[:2], rows[:2], rules, (0.0, rows[0])) is None
+    rows[0, 0] = np.nan
+    k, cut = first_invalid(t, rows, rules, (0.0, rows[1]))
+    assert k == 0 and cut.reason == "the state is not finite" and cut.t == 1.0
+
+
+def test_six_dof_rudder_step_is_cut_where_it_leaves_the_atmosphere():
+    """The A310 6-DOF report's 1° rudder step dives to H = -27 187 m at 417 m/s: now it ends
+    where H passes the atmosphere's -5000 m, at t = 70.7 s of 400 s."""
+    m = sf.build_model(sf.load_deck("aircraft/a310.yaml"), "six_dof")
+    op = sf.trim(m, V=250, H=4000)
+    sim = simulate(op, steps={"rudder": math.radians(1.0)})
+    assert sim.cut is not None and sim.planned_duration == 400.0
+    assert sim.cut.reason.startswith("H < -5000 m")
+    assert sim.cut.t == pytest.approx(70.68, abs=0.05)
+    assert sim.t[-1] <= sim.cut.t < sim.t[-1] + 0.35
+    assert sim.nonlinear[:, sim.index("H")].min() >= -5000.0
+    assert sim.warning == f"left the model's validity at t = {sim.cut.t:.4g} s: {sim.cut.reason}"
+    assert sim.summary()["cut"]["t"] == sim.cut.t and len(sim.linear) == len(sim.t)
+
+
+def test_a_failing_integrator_keeps_what_was_computed(a310, monkeypatch):
+    """CVODES failing after t = 2 s: the points before it are kept, the cut says why."""
+    from symflight import simulate as sim_mod
+
+    op, lin, mode_list = a310
+    real = sim_mod._Integration._call
+
+    def failing(self, start, grid, x, u):
+        if grid[-1] > 2.0 + 1e-9:
+            raise RuntimeError('CVode returned "CV_TOO_MUCH_WORK". Consult CVODES documentation.')
+        return real(self, start, grid, x, u)
+
+    monkeypatch.setattr(sim_mod._Integration, "_call", failing)
+    sim = simulate(op, {"alpha": math.radians(1.0)}, lin=lin, mode_list=mode_list)
+    assert sim.t[-1] == pytest.approx(2.0, abs=1e-9) and len(sim.t) == 41
+    assert sim.cut.t == pytest.approx(2.0, abs=1e-9)
+    assert sim.cut.reason == "the integrator failed (CV_TOO_MUCH_WORK)"
+    ref = simulate(op, {"alpha": math.radians(1.0)}, lin=lin, t=sim.t)
+    np.testing.assert_allclose(sim.nonlinear, ref.nonlinear, rtol=1e-7, atol=1e-8)
+
+
+def test_a_time_budget_cuts_the_run(a310):
+    op, lin, mode_list = a310
+    sim = simulate(op, {"alpha": 0.01}, lin=lin, mode_list=mode_list, budget=0.0)
+    assert sim.cut.reason.startswith("stopped after") and 0 < sim.t[-1] < 400.0
+
+
+@pytest.mark.parametrize(
+    "perturb, message",
+    [
+        ({"q": 1e6}, "expected a perturbation of q from -360 deg/s to 360 deg/s"),
+        ({"alpha": 4.0}, "expected a perturbation of alpha from -180 deg to 180 deg"),
+        ({"V": 300.0}, "expected a perturbation of V from -250 m/s to 250 m/s (the trim speed)"),
+    ],
+)
+def test_perturbations_are_range_checked(a310, perturb, message):
+    op, lin, _ = a310
+    with pytest.raises(UsageError, match=re.escape(message)):
+        simulate(op, perturb, lin=lin)
+
+
+def test_cli_simulate_q_1e6_is_refused_in_one_line(tmp_path, capsys):
+    rc = main(["simulate", *A310, "--perturb", "q=1e6", "--duration", "5", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1
+    assert err.startswith("symflight: error: --perturb q=1e6: expected a perturbation of q from")
+
+
+def test_cli_simulate_six_dof_longitudinal_states_plots_them(tmp_path, capsys):
+    """It ended in ``internal error: ValueError: bottom cannot be >= top``."""
+    rc = main(
+        ["simulate", "aircraft/a310.yaml", "--model", "six_dof", "-c", "V=250", "-c", "H=4000",
+         "--states", "longitudinal", "--perturb", "V=1", "--duration", "5", "--out", str(tmp_path)]
+    )  # fmt: skip
+    assert rc == 0, capsys.readouterr().err
+    assert (tmp_path / "simulation.png").stat().st_size > 20_000
+
+
+def test_cli_simulate_cut_response_warns_once_and_exits_0(tmp_path, capsys):
+    rc = main(
+        ["simulate", "aircraft/a310.yaml", "--model", "six_dof", "-c", "V=250", "-c", "H=4000",
+         "--step", "rudder=1deg", "--duration", "100", "--out", str(tmp_path)]
+    )  # fmt: skip
+    captured = capsys.readouterr()
+    assert rc == 0
+    lines = captured.err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(
+        "symflight: warning: the response left the model's validity at t = 70.6"
+    )
+    assert "H < -5000 m" in lines[0] and "CVODES" not in captured.err.replace("(CVODES)", "")
+    rows = list(csv.reader(open(tmp_path / "simulation.csv")))
+    assert 70.0 < float(rows[-1][0]) < 70.7
+
+
+def test_cli_simulate_nothing_integrated_exits_1(tmp_path, capsys, monkeypatch):
+    from symflight import simulate as sim_mod
+
+    def failing(self, start, grid, x, u):
+        raise RuntimeError('CVode returned "CV_CONV_FAILURE".')
+
+    monkeypatch.setattr(sim_mod._Integration, "_call", failing)
+    rc = main(["simulate", *A310, "--perturb", "alpha=1deg", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 1 and err.count("\n") == 1
+    assert err == (
+        "symflight: error: nothing could be integrated: left the model's validity at t = 0 s: "
+        "the integrator failed (CV_CONV_FAILURE)\n"
+    )
+
+
+def test_cli_simulate_shows_a_dash_for_a_relative_error_of_rounding(tmp_path, capsys):
+    rc = main(
+        ["simulate", *A310, "--perturb", "x=100", "--states", "V,gamma,q,alpha,H,x",
+         "--duration", "10", "--out", str(tmp_path)]
+    )  # fmt: skip
+    out = capsys.readouterr().out
+    assert rc == 0
+    rows = {line.split()[0]: line for line in out.splitlines() if line.startswith("  ")}
+    assert rows["V"].rstrip().endswith("—") and rows["x"].rstrip().endswith("0.00%")

@@ -230,6 +230,9 @@ class Simulation:
     trim_rate : numpy.ndarray or None
         ``f(x₀, u₀)`` of the states that move in steady flight (zero for the others); None
         is no motion.
+    trim_path : numpy.ndarray or None
+        ``(n, n_states)``: the trim trajectory (:func:`trim_trajectory`) the deviations
+        are measured from; None: ``trim + trim_rate · t``.
     cut : Cut or None
         Where the nonlinear response left the model's validity (None: it ran to the end).
     planned_duration : float or None
@@ -253,6 +256,7 @@ class Simulation:
     trim_rate: np.ndarray | None = None
     cut: Cut | None = None
     planned_duration: float | None = None
+    trim_path: np.ndarray | None = None
 
     def controls_at(self, t: np.ndarray) -> np.ndarray:
         """``(len(t), n_controls)``: the held controls plus the pulses still on at ``t``."""
@@ -275,7 +279,9 @@ class Simulation:
         return None if self.cut is None else self.cut.message
 
     def reference(self) -> np.ndarray:
-        """``(n, n_states)``: the trim trajectory, ``trim + trim_rate · t``."""
+        """``(n, n_states)``: the trim trajectory (``trim + trim_rate · t`` if none given)."""
+        if self.trim_path is not None:
+            return self.trim_path
         ref = np.tile(self.trim, (len(self.t), 1))
         if self.trim_rate is not None:
             ref += np.outer(self.t, self.trim_rate)
@@ -592,9 +598,9 @@ def simulate(
     rows, cut = _nonlinear(op, x0, du, segments, lin.input_names, progress, budget)
     nonlinear = rows[:, [model.state_names.index(n) for n in names]]
     dx0 = np.array([pert.get(n, 0.0) for n in names])
-    rate = trim_rates(op, names)
     n = len(nonlinear)
-    linear = lin.x0 + _linear_piecewise(lin, dx0, du, segments)[:n] + np.outer(t[:n], rate)
+    path = trim_trajectory(op, t[:n], names)
+    linear = path + _linear_piecewise(lin, dx0, du, segments)[:n]
     return Simulation(
         t=t[:n],
         state_names=tuple(names),
@@ -610,10 +616,38 @@ def simulate(
         steps=step,
         integrator="cvodes",
         pulses=pulse,
-        trim_rate=rate,
+        trim_rate=trim_rates(op, names),
         cut=cut,
+        trim_path=path,
         planned_duration=float(t[-1]),
     )
+
+
+def trim_trajectory(op: OperatingPoint, t: np.ndarray, names: Sequence[str]) -> np.ndarray:
+    """``(len(t), len(names))``: the trim's own motion, the reference of the linear model.
+
+    ``x₀ + f(x₀, u₀) · t`` where that is exact (the rates at its end are those at the
+    start: straight flight, where only x, y move); otherwise (a turn, where ψ turns the
+    velocity; a climb through the density gradient) the trim itself integrated with the
+    controls at trim, extended at its last rates past where it would leave the model.
+    """
+    model = op.model
+    cols = [model.state_names.index(n) for n in names]
+    xdot = np.asarray(model.f(op.x, op.u, model.param_values)).ravel()
+    rate = np.where(np.abs(xdot) > TRIM_RATE_FLOOR, xdot, 0.0)
+    straight = op.x[cols] + np.outer(t, rate[cols])
+    if not rate.any() or len(t) < 2:
+        return straight
+    end = np.asarray(model.f(op.x + rate * t[-1], op.u, model.param_values)).ravel()
+    if np.allclose(end, xdot, rtol=1e-9, atol=TRIM_RATE_FLOOR):
+        return straight
+    zero = np.zeros(0)
+    rows, _ = _nonlinear(op, op.x, zero, [(t[1:], float(t[-1]), zero)], ())
+    path = np.empty((len(t), len(cols)))
+    path[: len(rows)] = rows[:, cols]
+    last = len(rows) - 1
+    path[len(rows) :] = rows[last, cols] + np.outer(t[len(rows) :] - t[last], rate[cols])
+    return path
 
 
 #: a trim state's rate below this (SI per second) is the trim's residual, not a motion
@@ -708,6 +742,8 @@ def first_invalid(
     ``before`` is the last valid ``(t, x)``; the crossing time is interpolated linearly
     between it and the first invalid row.  None if every row is valid.
     """
+    if not len(t):
+        return None
     bad = ~np.all(np.isfinite(rows), axis=1)
     found = (int(np.argmax(bad)), Cut(float(t[int(np.argmax(bad))]), "the state is not finite"))
     if not bad.any():

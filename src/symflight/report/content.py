@@ -208,8 +208,28 @@ def condition_text(data: dict[str, Any]) -> str:
                 parts.append(f"{sig['symbol']} = {fmt(shown)}°")
             continue
         unit = "" if sig["display"] == "-" else f" {sig['display']}"
-        parts.append(f"{sig['symbol']} = {fmt(shown, 6)}{unit}")
+        us = _us(data, sig["unit"], value)
+        parts.append(f"{sig['symbol']} = {fmt(shown, 6)}{unit}" + (f" ({us})" if us else ""))
     return ", ".join(parts)
+
+
+#: SI unit -> (US unit, factor from SI) shown beside SI for a deck written in US units
+US_UNITS = {
+    "m": ("ft", 1.0 / 0.3048),
+    "m/s": ("ft/s", 1.0 / 0.3048),
+    "N": ("lbf", 1.0 / 4.4482216152605),
+    "Pa": ("lbf/ft²", 0.3048**2 / 4.4482216152605),
+    "kg": ("slug", 0.3048 / 4.4482216152605),
+    "kg/m^3": ("slug/ft³", 0.3048**4 / 4.4482216152605),
+}
+
+
+def _us(data: dict[str, Any], unit: str, value: Any) -> str:
+    """``820.2 ft/s``: a value of a US-unit deck's report (``us_units``) in its unit, or ''."""
+    if not data.get("us_units") or unit not in US_UNITS or value is None:
+        return ""
+    name, factor = US_UNITS[unit]
+    return f"{fmt(value * factor, 5)} {name}"
 
 
 # ----------------------------------------------------------------- sections
@@ -282,8 +302,15 @@ def _trim(data: dict[str, Any]) -> list[Block]:
         digits = 6 if sig["unit"] == "m" else 5 if sig["unit"] == "Pa" else 4
         value = values.get(name)
         shown = None if value is None else _shown(sig, value)
-        rows.append((label, fmt(shown, digits), _UNIT_TEXT.get(sig["display"], sig["display"])))
-    rows.append(("Trim residual (scaled, max-norm)", f"{ts['residual']:.2e}", "–"))
+        unit = _UNIT_TEXT.get(sig["display"], sig["display"])
+        us = _us(data, sig["unit"], value)
+        rows.append(
+            (label, fmt(shown, digits), unit, *([us or "–"] if data.get("us_units") else []))
+        )
+    rows.append(
+        ("Trim residual (scaled, max-norm)", f"{ts['residual']:.2e}", "–")
+        + (("–",) if data.get("us_units") else ())
+    )
     status = (
         f"Trim {'converged' if ts['converged'] else 'NOT converged'} "
         f"({'Newton' if ts.get('method') == 'newton' else 'IPOPT'} {ts['status']}, "
@@ -296,7 +323,11 @@ def _trim(data: dict[str, Any]) -> list[Block]:
     return [
         Heading(2, "1. Flight condition and trim", "trim"),
         Paragraph(where + "."),
-        Table(("Quantity", "Value", "Unit"), tuple(rows), align="lrl"),
+        Table(
+            ("Quantity", "Value", "Unit", *(["US units"] if data.get("us_units") else [])),
+            tuple(rows),
+            align="lrlr" if data.get("us_units") else "lrl",
+        ),
         Paragraph(status, "small"),
     ]
 

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..simulate import Simulation
-from .content import condition_text, mode_titles, pretty_limit
+from .content import US_UNITS, condition_text, mode_titles, pretty_limit
 
 __all__ = [
     "FigureSpec",
@@ -158,21 +158,28 @@ def _zeta_rays(ax: Any, rays: Sequence[tuple[float, str]], box: tuple[float, flo
 
 
 def _plot_poles(
-    ax: Any, data: dict[str, Any], names: set[str], avoid: Sequence[tuple] = ()
+    ax: Any,
+    data: dict[str, Any],
+    names: set[str],
+    avoid: Sequence[tuple] = (),
+    below: float | None = None,
 ) -> None:
-    """The poles of the ``names`` modes, each labelled where its label overlaps none other
-    (nor the boxes ``avoid``, in axes fractions).
+    """The poles of the ``names`` modes (only those with |λ| < ``below`` if given), each
+    mode labelled where its label overlaps none other (nor the boxes ``avoid``, in axes
+    fractions); unstable modes first, so that theirs get the first free places.
 
     The axes' limits must be set first (labels are placed in axes fractions).
     """
     titles = mode_titles(data)
     placed: list[tuple[float, float, float, float]] = list(avoid)
     to_axes = ax.transLimits  # data -> axes fraction, for the limits already set
-    for m in data["modes"]:
+    for m in sorted(data["modes"], key=lambda m: bool(m["stable"])):
         if m["name"] not in names:
             continue
         color = MODE_COLORS.get(m["name"], "#444444")
-        eigs = m["eigenvalues"]
+        eigs = [e for e in m["eigenvalues"] if below is None or math.hypot(*e) < below]
+        if not eigs:
+            continue
         ax.scatter(
             [e[0] for e in eigs],
             [e[1] for e in eigs],
@@ -274,7 +281,13 @@ def pole_map(data: dict[str, Any]) -> Any:
         ax1, ax2 = fig.subplots(1, 2)
         mags = {m["name"]: max(math.hypot(*e) for e in m["eigenvalues"]) for m in data["modes"]}
         fastest = max(mags.values()) if mags else 1.0
-        slow = {n for n, v in mags.items() if v < 0.2 * fastest}
+        limit = 0.2 * fastest  # the zoom holds every root below it (a split pair's slow one)
+        slow = {n for n, v in mags.items() if v < limit}
+        partly = {
+            m["name"]
+            for m in data["modes"]
+            if min(math.hypot(*e) for e in m["eigenvalues"]) < limit
+        }
         pts = [e for m in data["modes"] for e in m["eigenvalues"]]
         box = _limits(pts)
         z_sp = _zeta_limit(data, "short_period_damping", "zeta_sp")
@@ -282,8 +295,8 @@ def pole_map(data: dict[str, Any]) -> Any:
             _zeta_rays(ax1, [(z_sp, f"ζ = {z_sp:g} (short period, Level 1 min.)")], box)
         ax1.set_xlim(box[0], box[1])
         ax1.set_ylim(-box[2], box[2])
-        note = _zoom_slow(ax1, ax2, data, slow, box) if slow else None
-        if not slow:
+        note = _zoom_slow(ax1, ax2, data, (slow, partly, limit), box) if partly else None
+        if not partly:
             ax2.set_visible(False)
         _plot_poles(ax1, data, set(mags) - slow, [note] if note else [])
         ax1.set_title("All eigenvalues")
@@ -298,15 +311,29 @@ def pole_map(data: dict[str, Any]) -> Any:
 
 
 def _zoom_slow(
-    ax1: Any, ax2: Any, data: dict[str, Any], slow: set[str], box: tuple[float, float, float]
+    ax1: Any,
+    ax2: Any,
+    data: dict[str, Any],
+    which: tuple[set[str], set[str], float],
+    box: tuple[float, float, float],
 ) -> tuple[float, float, float, float]:
-    """The ``slow`` modes: marked in a box on ``ax1`` (framed by ``box``), zoomed on ``ax2``.
+    """The slow roots: marked in a box on ``ax1`` (framed by ``box``), zoomed on ``ax2``.
 
-    Returns the box (axes fractions of ``ax1``) its note takes."""
+    ``which`` is (the modes all of whose roots are slow, the modes with a slow root, the
+    |λ| below which a root is slow): the zoom holds every root below that, of whatever
+    mode (the slow root of a split short period too).  Returns the box (axes fractions of
+    ``ax1``) its note takes."""
     from matplotlib.patches import Rectangle
 
+    slow, partly, limit = which
     z_ph = _zeta_limit(data, "phugoid_damping", "zeta_p")
-    spts = [e for m in data["modes"] if m["name"] in slow for e in m["eigenvalues"]]
+    spts = [
+        e
+        for m in data["modes"]
+        if m["name"] in partly
+        for e in m["eigenvalues"]
+        if math.hypot(*e) < limit
+    ]
     sbox = _limits(spts)
     ax1.scatter(
         [e[0] for e in spts],
@@ -337,7 +364,7 @@ def _zoom_slow(
         _zeta_rays(ax2, [(z_ph, f"ζ = {z_ph:g} (phugoid, Level 1 min.)")], sbox)
     ax2.set_xlim(sbox[0], sbox[1])
     ax2.set_ylim(-sbox[2], sbox[2])
-    _plot_poles(ax2, data, slow)
+    _plot_poles(ax2, data, partly, below=limit)
     ax2.set_title("Zoom on the slow modes")
     fx, fy = ax1.transLimits.transform(corner)  # the note's box, for ax1's labels to avoid
     x0, top = fx + 0.012, fy - 0.015
@@ -669,6 +696,10 @@ def _frequency_damping_point(ax: Any, data: dict[str, Any], z_max: float) -> Non
 
 
 # ---------------------------------------------------------------- phasors
+#: points between a phasor plot's title and its axes, clear of the 90° tick label
+PHASOR_TITLE_PAD = 16.0
+
+
 def phasor_figure(data: dict[str, Any], mode_name: str) -> Any:
     """Polar plot of one oscillatory mode's scaled shape (magnitude, phase)."""
 
@@ -697,6 +728,7 @@ def phasor_figure(data: dict[str, Any], mode_name: str) -> Any:
             f"{mode_titles(data).get(mode_name, mode_name)} mode shape\n"
             f"λ = {e[0]:.4g} ± {abs(e[1]):.4g}j",
             fontsize=10,
+            pad=PHASOR_TITLE_PAD,
         )
         if small:
             fig.text(
@@ -829,9 +861,6 @@ def _slow_only(
 #: where a long-term panel starts when the fast transient would dwarf the slow motion, as a
 #: share of the short-term window: the two panels overlap over the last fifth of it
 SLOW_START = 0.8
-
-#: the unit a US-unit deck's readers know, beside SI: (label, factor from SI)
-US_UNITS = {"m": ("ft", 1.0 / 0.3048), "m/s": ("ft/s", 1.0 / 0.3048)}
 
 
 def response_figure(
