@@ -536,3 +536,116 @@ def test_eigenvalue_rows_show_each_conjugate_with_its_sign():
     rows = [line for line in md.splitlines() if line.startswith(("| 1 |", "| 2 |"))]
     assert rows[0].startswith("| 1 | -1.154 + 2.306j | Short period |")
     assert rows[1].startswith("| 2 | -1.154 − 2.306j | Short period |")
+
+
+# ------------------------------------------- responses cut, warnings, figures, US units
+F16 = "aircraft/f16.yaml"
+
+
+@pytest.fixture(scope="module")
+def f16_report(tmp_path_factory):
+    """``symflight report aircraft/f16.yaml -c V=325ft/s -c H=30000ft`` (it exited 2 after
+    raw CVODES output): run once, JSON and Markdown with the figures."""
+    import contextlib
+    import io
+
+    out = tmp_path_factory.mktemp("f16")
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        rc = main(["report", F16, "-c", "V=325ft/s", "-c", "H=30000ft", "--out", str(out),
+                   "--format", "json,md"])  # fmt: skip
+    return rc, err.getvalue(), out
+
+
+def test_f16_report_completes_with_the_cut_response_noted(f16_report):
+    rc, err, out = f16_report
+    assert rc == 0
+    data = json.loads((out / "report.json").read_text())
+    sims = {s["name"]: s for s in data["simulations"]}
+    # the 6-DOF report has the longitudinal responses beside the lateral ones
+    assert set(sims) == {"aileron", "rudder", "beta", "elevator", "alpha"}
+    cut = sims["rudder"]["cut"]
+    assert cut["reason"] == "alpha < -20 deg (limits.alpha)"
+    assert cut["t"] == pytest.approx(34.03, abs=0.05)
+    assert sims["rudder"]["planned_duration"] == 300.0 and sims["rudder"]["duration"] <= cut["t"]
+    assert all(sims[n]["cut"] is None for n in ("aileron", "beta", "alpha"))
+    line = f"Rudder step (held): left the model's validity at t = {cut['t']:.4g} s: {cut['reason']}"
+    assert line in data["warnings"]
+    assert f"symflight: warning: {line}; cut there\n" in err
+    assert "Internal t" not in err and "mxstep" not in err and "CV_" not in err
+    md = (out / "report.md").read_text()
+    assert f"- Warning: {line}" in md and "cut at t = 34.03 s of 300 s" in md
+    assert (out / "response_rudder.png").read_bytes()[:8] == PNG
+
+
+def test_f16_report_shows_us_units_beside_si(f16_report):
+    _, _, out = f16_report
+    data = json.loads((out / "report.json").read_text())
+    assert data["us_units"] is True
+    md = (out / "report.md").read_text()
+    assert "| Quantity | Value | Unit | US units |" in md
+    assert "| True airspeed V | 99.06 | m/s | 325 ft/s |" in md
+    assert "| Altitude H | 9144 | m | 30000 ft |" in md
+    assert "V = 99.06 m/s (325 ft/s), H = 9144 m (30000 ft)" in md
+    # an SI deck has no US column
+    a310 = build_report(A310, COND, responses=False).data
+    assert a310["us_units"] is False
+    assert "US units" not in render_markdown(a310)
+
+
+def test_relative_error_of_a_state_that_does_not_move_is_a_dash(written):
+    report, _, _ = written
+    data = json.loads(json.dumps(report.data, default=float))
+    data["simulations"][0]["relative_difference"]["V"] = None
+    row = next(
+        line
+        for line in render_markdown(data).splitlines()
+        if line.startswith("| Response: ") or (line.startswith("| ") and "| V [m/s] |" in line)
+    )
+    assert row.rstrip().endswith("| — |")
+
+
+def test_pole_map_zoom_holds_the_unstable_root_of_a_split_short_period():
+    """F-16 at 502 ft/s, sea level: short period -1.911 and +0.103; the zoom (|λ| below a
+    fifth of the fastest) drew neither; now it draws +0.103, the unstable root."""
+    from symflight.report.figures import pole_map
+
+    data = build_report(F16, {"V": "502 ft/s", "H": 0}, responses=False).data
+    sp = next(m for m in data["modes"] if m["name"] == "short_period")
+    assert sorted(e[0] for e in sp["eigenvalues"]) == pytest.approx([-1.9114, 0.10257], abs=1e-4)
+    fig = pole_map(data)
+    zoom = fig.axes[1]
+    xs = [float(x) for c in zoom.collections for x, _ in c.get_offsets()]
+    assert any(abs(x - 0.10257) < 1e-4 for x in xs)
+    lo, hi = zoom.get_xlim()
+    assert lo < 0.10257 < hi and not any(abs(x + 1.9114) < 1e-3 for x in xs)
+
+
+def test_phasor_title_clears_the_90_degree_label(written):
+    from symflight.report.figures import phasor_figure
+
+    report, _, _ = written
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = phasor_figure(report.data, "short_period")
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    ax = fig.axes[0]
+    label = next(t for t in ax.get_xticklabels() if t.get_text() == "90°")
+    title = ax.title.get_window_extent(renderer)
+    tick = label.get_window_extent(renderer)
+    assert title.y0 > tick.y1 + 2  # pixels between them
+
+
+def test_long_term_panel_overlaps_the_short_one(written):
+    """It started at 2 × 15 s = 30 s, so 15–30 s was in neither panel; now at 0.8 × 15 s."""
+    from symflight.report.figures import SLOW_START, response_figure
+
+    report, _, _ = written
+    sim = report.simulations["alpha"]
+    fig = response_figure(sim, "A310", 15.0, report.op.model.spec)
+    long_alpha = fig.axes[7]  # rows V, H, q, α; columns short, long
+    starts = [float(line.get_xdata()[0]) for line in long_alpha.get_lines()[:2]]
+    assert SLOW_START == 0.8 and starts == [pytest.approx(12.0, abs=0.06)] * 2
+    assert long_alpha.get_xlim() == (0.0, 400.0)

@@ -697,7 +697,7 @@ def _frequency_damping_point(ax: Any, data: dict[str, Any], z_max: float) -> Non
 
 # ---------------------------------------------------------------- phasors
 #: points between a phasor plot's title and its axes, clear of the 90° tick label
-PHASOR_TITLE_PAD = 16.0
+PHASOR_TITLE_PAD = 22.0
 
 
 def phasor_figure(data: dict[str, Any], mode_name: str) -> Any:
