@@ -218,15 +218,19 @@ def test_six_dof_turn_heading_follows_the_trim_turn_rate():
     were 100-40 000 % apart), and the trim rates come from f(x0, u0)."""
     m = sf.build_model(sf.load_deck("aircraft/a310.yaml"), "six_dof")
     op = sf.trim(m, V=250, H=4000, phi=math.radians(30))
-    sim = simulate(op, {"beta": math.radians(0.2)}, duration=20.0)
+    sim = simulate(op, {"beta": math.radians(0.2)}, duration=100.0)
     omega = sim.trim_rate[sim.index("psi")]
     assert omega == pytest.approx(9.80665 * math.tan(math.radians(30)) / 250.0, rel=2e-3)
     rel = sim.relative_difference()
-    assert rel["psi"] < 2e-3 and rel["y"] < 0.05 and rel["beta"] < 1e-3
-    # the trim path itself: ψ0 + Ω t, and the deviation of ψ from it is the response only
-    assert sim.reference()[-1, sim.index("psi")] == pytest.approx(
-        op.states["psi"] + 20.0 * omega, rel=1e-6
-    )
+    # x and y of the deviation turn with the trim's heading (Jacobian along the circle)
+    assert rel["psi"] < 3e-3 and rel["x"] < 0.01 and rel["y"] < 0.01 and rel["beta"] < 1e-3
+    assert sim.max_deviation()["x"] > 20.0 and sim.max_deviation()["y"] > 20.0  # real motion
+    # the trim path itself: ψ0 + Ω t around a circle of radius V/Ω
+    ref = sim.reference()
+    assert ref[-1, sim.index("psi")] == pytest.approx(op.states["psi"] + 100.0 * omega, rel=1e-6)
+    radius = np.hypot(*(ref[:, [sim.index("x"), sim.index("y")]] - ref[0, [9, 10]]).T).max()
+    assert radius == pytest.approx(2 * 250.0 / omega * math.sin(min(omega * 100.0, math.pi) / 2),
+                                   rel=1e-3)  # fmt: skip
     assert sim.max_deviation()["psi"] < math.radians(0.5)
 
 

@@ -599,8 +599,13 @@ def simulate(
     nonlinear = rows[:, [model.state_names.index(n) for n in names]]
     dx0 = np.array([pert.get(n, 0.0) for n in names])
     n = len(nonlinear)
-    path = trim_trajectory(op, t[:n], names)
-    linear = path + _linear_piecewise(lin, dx0, du, segments)[:n]
+    full_path, curved = trim_trajectory(op, t[:n])
+    path = full_path[:, [model.state_names.index(k) for k in names]]
+    deviation = _linear_piecewise(lin, dx0, du, segments)[:n]
+    if curved:
+        held = du + _pulses_on(t[:n], pulse, lin.input_names)
+        deviation += _along_the_path(op, lin, full_path, t[:n], (deviation, held))
+    linear = path + deviation
     return Simulation(
         t=t[:n],
         state_names=tuple(names),
@@ -623,31 +628,75 @@ def simulate(
     )
 
 
-def trim_trajectory(op: OperatingPoint, t: np.ndarray, names: Sequence[str]) -> np.ndarray:
-    """``(len(t), len(names))``: the trim's own motion, the reference of the linear model.
+def trim_trajectory(op: OperatingPoint, t: np.ndarray) -> tuple[np.ndarray, bool]:
+    """``((len(t), n_states), curved)``: the trim's own motion (all the model's states), the
+    reference of the linear model.
 
     ``x₀ + f(x₀, u₀) · t`` where that is exact (the rates at its end are those at the
-    start: straight flight, where only x, y move); otherwise (a turn, where ψ turns the
-    velocity; a climb through the density gradient) the trim itself integrated with the
-    controls at trim, extended at its last rates past where it would leave the model.
+    start: straight flight, where only x, y move; ``curved`` False); otherwise (a turn,
+    where ψ turns the velocity; a climb through the density gradient) the trim itself
+    integrated with the controls at trim, extended at its last rates past where it would
+    leave the model.
     """
     model = op.model
-    cols = [model.state_names.index(n) for n in names]
     xdot = np.asarray(model.f(op.x, op.u, model.param_values)).ravel()
     rate = np.where(np.abs(xdot) > TRIM_RATE_FLOOR, xdot, 0.0)
-    straight = op.x[cols] + np.outer(t, rate[cols])
+    straight = op.x + np.outer(t, rate)
     if not rate.any() or len(t) < 2:
-        return straight
+        return straight, False
     end = np.asarray(model.f(op.x + rate * t[-1], op.u, model.param_values)).ravel()
     if np.allclose(end, xdot, rtol=1e-9, atol=TRIM_RATE_FLOOR):
-        return straight
+        return straight, False
     zero = np.zeros(0)
     rows, _ = _nonlinear(op, op.x, zero, [(t[1:], float(t[-1]), zero)], ())
-    path = np.empty((len(t), len(cols)))
-    path[: len(rows)] = rows[:, cols]
+    path = np.empty((len(t), len(op.x)))
+    path[: len(rows)] = rows
     last = len(rows) - 1
-    path[len(rows) :] = rows[last, cols] + np.outer(t[len(rows) :] - t[last], rate[cols])
-    return path
+    path[len(rows) :] = rows[last] + np.outer(t[len(rows) :] - t[last], rate)
+    return path, True
+
+
+def kinematic_states(A: np.ndarray) -> np.ndarray:
+    """Which states feed no other but themselves and each other (x, y, ψ of a 6-DOF model):
+    the largest set whose columns of ``A`` are zero outside its own rows."""
+    keep = np.ones(A.shape[0], dtype=bool)
+    changed = True
+    while changed:
+        changed = False
+        for j in np.flatnonzero(keep):
+            if np.any(A[~keep, j] != 0.0):
+                keep[j], changed = False, True
+    return keep
+
+
+def _along_the_path(
+    op: OperatingPoint,
+    lin: LinearModel,
+    path: np.ndarray,
+    t: np.ndarray,
+    deltas: tuple[np.ndarray, np.ndarray],
+) -> np.ndarray:
+    """The correction of the kinematic states' linear deviations (:func:`kinematic_states`)
+    along a curved trim path: ``∫ (J(τ) − J(0)) [δx; δu] dτ`` (trapezoidal), with J the
+    exact Jacobian at the path's point — in a turn, x and y of a deviation turn with ψ."""
+    model = op.model
+    rows = kinematic_states(lin.A)
+    if not rows.any():
+        return np.zeros((len(t), len(lin.state_names)))
+    si = [model.state_names.index(n) for n in lin.state_names]
+    ui = [model.control_names.index(n) for n in lin.input_names]
+    along = model.jacobians.map(len(t))
+    u = np.tile(op.u, (len(t), 1))
+    A_t, B_t = (np.asarray(m) for m in along(path.T, u.T, model.param_values))
+    n_x, n_u = len(model.state_names), len(model.control_names)
+    A_t = A_t.reshape(n_x, len(t), n_x).transpose(1, 0, 2)[:, si][:, :, si]
+    B_t = B_t.reshape(n_x, len(t), n_u).transpose(1, 0, 2)[:, si][:, :, ui]
+    dx, du = deltas
+    rate = np.einsum("kij,kj->ki", A_t - lin.A, dx) + np.einsum("kij,kj->ki", B_t - lin.B, du)
+    rate[:, ~rows] = 0.0
+    out = np.zeros_like(rate)
+    out[1:] = np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t)[:, None], axis=0)
+    return out
 
 
 #: a trim state's rate below this (SI per second) is the trim's residual, not a motion
@@ -661,6 +710,16 @@ def trim_rates(op: OperatingPoint, names: Sequence[str]) -> np.ndarray:
     xdot = np.asarray(model.f(op.x, op.u, model.param_values)).ravel()
     rate = np.array([xdot[model.state_names.index(n)] for n in names])
     return np.where(np.abs(rate) > TRIM_RATE_FLOOR, rate, 0.0)
+
+
+def _pulses_on(
+    t: np.ndarray, pulses: Mapping[str, tuple[float, float]], controls: Sequence[str]
+) -> np.ndarray:
+    """``(len(t), n_controls)``: the pulse offsets on at each time."""
+    out = np.zeros((len(t), len(controls)))
+    for name, (delta, width) in pulses.items():
+        out[:, list(controls).index(name)] += np.where(t < width, delta, 0.0)
+    return out
 
 
 def _check_pulses(
