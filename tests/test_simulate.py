@@ -363,3 +363,30 @@ def test_cli_simulate_shows_a_dash_for_a_relative_error_of_rounding(tmp_path, ca
     assert rc == 0
     rows = {line.split()[0]: line for line in out.splitlines() if line.startswith("  ")}
     assert rows["V"].rstrip().endswith("—") and rows["x"].rstrip().endswith("0.00%")
+
+
+def test_progress_is_shown_on_a_terminal_only():
+    import io
+
+    from symflight.cli.simulate_cmd import _Progress
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    tty, pipe = Tty(), io.StringIO()
+    with _Progress(tty) as progress:
+        progress(189.0, 420.0)
+    assert tty.getvalue() == "\rintegrating:  45 % (t = 189 s of 420 s)\r\033[K"
+    with _Progress(pipe) as progress:
+        assert progress is None
+    assert pipe.getvalue() == ""
+
+
+def test_simulation_title_has_units_and_us_units_for_a_us_deck():
+    from symflight.cli.simulate_cmd import condition_title
+
+    assert condition_title({"V": 250.0, "H": 4000.0}) == "V=250 m/s, H=4000 m"
+    assert condition_title({"V": 99.06, "H": 9144.0}, us=True) == (
+        "V=99.06 m/s (325 ft/s), H=9144 m (30000 ft)"
+    )

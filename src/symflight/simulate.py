@@ -27,10 +27,26 @@ Limits (:func:`check_limits`): a held control (trim + step) must stay within the
 deck's ``controls.<name>.min/max`` (a throttle step to 500 % is refused), and the
 initial state (trim + perturbation) within the deck's ``limits.<name>.min/max``
 (α within ``limits.alpha``) and within the model's flight-condition ranges (V > 0,
-|γ| < 90°, H inside the atmosphere model).  Both are errors: the deck's data are
-declared for that range only.  Where the response itself leaves ``limits.<name>``
-later in the run, :func:`limit_excursions` says so (the command line prints it as a
-warning; the run stands).
+|γ| < 90°, H inside the atmosphere model); a perturbation is at most 180° for an angle,
+360°/s for a rate, 100 % for a percentage and the trim speed for a speed.  All are errors.
+
+Validity along the run (:func:`validity_rules`): the nonlinear model is integrated in
+stretches of :data:`CHUNK` output intervals, each checked against the deck's
+``limits.<state>`` and the ranges of :data:`VALIDITY_CONDITIONS` (the atmosphere's
+altitudes, V > 0, |β| < 90°) and for finite values.  A response that leaves them, that
+CVODES cannot integrate further (the failing stretch is integrated again interval by
+interval, so every point that can be computed is kept) or that runs out of its time
+``budget`` is *cut* there: :attr:`Simulation.cut` says where and why (``left the model's
+validity at t = 70.68 s: H < -5000 m (…)``), and the times and both responses end at the
+last valid point.  CVODES' own messages are switched off (``disable_internal_warnings``);
+its failure is the cut's reason.
+
+Reference (:func:`trim_trajectory`): the linear model is of the deviation from the trim
+*trajectory*.  The trim's own motion ``f(x₀, u₀)`` (x and y in straight flight, ψ in a
+turn, H on a climb) is added to the linear response: ``x₀ + f(x₀, u₀) t`` where the rates
+stay constant along it, else the trim itself integrated; along a curved path the
+kinematic states' deviations (:func:`kinematic_states`: x, y of a turn) follow the exact
+Jacobian at each point of the path, so that they turn with the heading.
 """
 
 from __future__ import annotations
@@ -64,11 +80,12 @@ __all__ = [
     "Cut",
 ]
 
-#: options of ``casadi.integrator`` (CVODES)
+#: options of ``casadi.integrator`` (CVODES); ``max_num_steps`` is the cap of the steps per
+#: output interval, each integrator allowing ``1000 + 200 h |λ|max`` (h its longest interval)
 INTEGRATOR_OPTIONS: dict[str, Any] = {
     "abstol": 1e-10,
     "reltol": 1e-10,
-    "max_num_steps": 20000,
+    "max_num_steps": 100000,
     "disable_internal_warnings": True,
 }
 
@@ -491,8 +508,9 @@ def check_limits(
 def limit_excursions(sim: Simulation, op: OperatingPoint) -> list[str]:
     """Where the nonlinear response leaves the deck's ``limits.<state>`` range, one line each.
 
-    ``alpha passes limits.alpha max 20 deg at t = 0.84 s (up to 23.1 deg)``: the response
-    is computed on with the deck's data; the command line prints it as a warning.
+    ``alpha passes limits.alpha max 20 deg at t = 0.84 s (up to 23.1 deg)``.  A response
+    of :func:`simulate` is cut where it would (:attr:`Simulation.cut`), so this is empty
+    for one; kept for time series made otherwise (a ``t`` grid of the caller's).
     """
     out = []
     for j, name in enumerate(sim.state_names):
@@ -595,7 +613,8 @@ def simulate(
         x0[model.state_names.index(name)] += value
     du = np.array([step.get(n, 0.0) for n in lin.input_names])
     segments = _segments(t, pulse, lin.input_names)
-    rows, cut = _nonlinear(op, x0, du, segments, lin.input_names, progress, budget)
+    fastest = float(np.abs(np.linalg.eigvals(lin.A)).max()) if lin.A.size else 1.0
+    rows, cut = _nonlinear(op, x0, du, segments, lin.input_names, progress, budget, fastest)
     nonlinear = rows[:, [model.state_names.index(n) for n in names]]
     dx0 = np.array([pert.get(n, 0.0) for n in names])
     n = len(nonlinear)
@@ -832,7 +851,13 @@ class _Integration:
     """CVODES in stretches of :data:`CHUNK` output intervals, each checked against the
     validity rules; integrators cached by their (relative) grid."""
 
-    def __init__(self, op: OperatingPoint, progress: Any = None, budget: float | None = None):
+    def __init__(
+        self,
+        op: OperatingPoint,
+        progress: Any = None,
+        budget: float | None = None,
+        fastest: float = 1e3,
+    ):
         import time
 
         import casadi as ca
@@ -842,6 +867,7 @@ class _Integration:
         us = ca.SX.sym("u", len(model.control_names))
         self.dae = {"x": xs, "p": us, "ode": model.f(xs, us, model.param_values)}
         self.cache: dict[tuple[float, ...], Any] = _INTEGRATORS.setdefault(model, {})
+        self.fastest = fastest
         self.rules = validity_rules(op)
         self.progress, self.budget = progress, budget
         self.started = time.perf_counter()
@@ -851,12 +877,15 @@ class _Integration:
         import casadi as ca
 
         rel = tuple(float(f"{v:.12g}") for v in grid - start)
-        integrator = self.cache.get(rel)
+        # CVODES' steps per output interval: a few hundred per time constant of the fastest
+        # mode; far more is a response gone stiff (a failure, found in seconds, not minutes)
+        h = max(np.diff((0.0, *rel)))
+        steps = int(min(INTEGRATOR_OPTIONS["max_num_steps"], 1000 + 200 * h * self.fastest))
+        integrator = self.cache.get((steps, *rel))
         if integrator is None:
-            integrator = ca.integrator(
-                "simulate", "cvodes", self.dae, 0.0, list(rel), INTEGRATOR_OPTIONS
-            )
-            self.cache[rel] = integrator
+            options = {**INTEGRATOR_OPTIONS, "max_num_steps": steps}
+            integrator = ca.integrator("simulate", "cvodes", self.dae, 0.0, list(rel), options)
+            self.cache[(steps, *rel)] = integrator
         return np.asarray(integrator(x0=x, p=u)["xf"]).T
 
     def _stretch(
@@ -876,6 +905,8 @@ class _Integration:
                 self.cut = Cut(t0, f"the integrator failed ({code.group(0) if code else exc})")
                 break
             rows.append(x)
+            if first_invalid(np.array([t1]), x[None, :], self.rules, (t0, x)) is not None:
+                break  # (the caller finds where it crossed) no work past the model's edge
             t0 = t1
         return grid[: len(rows)], np.asarray(rows).reshape(len(rows), len(x))
 
@@ -918,11 +949,12 @@ def _nonlinear(
     names: Sequence[str],
     progress: Any = None,
     budget: float | None = None,
+    fastest: float = 1e3,
 ) -> tuple[np.ndarray, Cut | None]:
     """CVODES stretch by stretch; the states at the output times (first row: t = 0) up to
     where the response left the model's validity, and that :class:`Cut` (or None)."""
     model = op.model
-    run = _Integration(op, progress, budget)
+    run = _Integration(op, progress, budget, fastest)
     rows, x, start = [x0[None, :]], x0, 0.0
     total = segments[-1][1]
     for times, end, offset in segments:
