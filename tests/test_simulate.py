@@ -390,3 +390,16 @@ def test_simulation_title_has_units_and_us_units_for_a_us_deck():
     assert condition_title({"V": 99.06, "H": 9144.0}, us=True) == (
         "V=99.06 m/s (325 ft/s), H=9144 m (30000 ft)"
     )
+
+
+def test_verbose_lets_cvodes_speak_and_quiet_does_not(monkeypatch):
+    import os
+
+    from symflight.cli.quiet import VERBOSE_ENV, quiet
+
+    monkeypatch.delenv(VERBOSE_ENV, raising=False)
+    with quiet(enabled=False):
+        assert os.environ[VERBOSE_ENV] == "1"
+    assert VERBOSE_ENV not in os.environ
+    with quiet(enabled=True):
+        assert VERBOSE_ENV not in os.environ

@@ -52,6 +52,7 @@ Jacobian at each point of the path, so that they turn with the heading.
 from __future__ import annotations
 
 import math
+import os
 import re
 import weakref
 from collections.abc import Mapping, Sequence
@@ -881,11 +882,13 @@ class _Integration:
         # mode; far more is a response gone stiff (a failure, found in seconds, not minutes)
         h = max(np.diff((0.0, *rel)))
         steps = int(min(INTEGRATOR_OPTIONS["max_num_steps"], 1000 + 200 * h * self.fastest))
-        integrator = self.cache.get((steps, *rel))
+        verbose = os.environ.get("SYMFLIGHT_VERBOSE") == "1"
+        integrator = self.cache.get((verbose, steps, *rel))
         if integrator is None:
             options = {**INTEGRATOR_OPTIONS, "max_num_steps": steps}
+            options["disable_internal_warnings"] = not verbose  # (symflight --verbose)
             integrator = ca.integrator("simulate", "cvodes", self.dae, 0.0, list(rel), options)
-            self.cache[(steps, *rel)] = integrator
+            self.cache[(verbose, steps, *rel)] = integrator
         return np.asarray(integrator(x0=x, p=u)["xf"]).T
 
     def _stretch(

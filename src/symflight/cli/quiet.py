@@ -4,7 +4,9 @@ CasADi writes its evaluation warnings (``CasADi - … WARNING("… NaN detected 
 failed evaluation, hundreds for a trim at an absurd condition) through Python's
 ``sys.stderr``; :func:`quiet` drops those lines from ``sys.stdout`` and ``sys.stderr`` for
 the duration of a command and lets everything else through as it is written (a progress
-bar stays live).  Python warnings become one line each (``symflight: warning: …``); the
+bar stays live).  CVODES' own warnings (``Internal t = … and h = … are such that
+t + h = t``, ``mxstep``) are switched off in :mod:`symflight.simulate` unless
+``--verbose`` sets :data:`VERBOSE_ENV`.  Python warnings become one line each (``symflight: warning: …``); the
 ``RuntimeWarning`` of numpy's overflowing or invalid arithmetic is not shown (its NaN
 results are what the command reports on).
 
@@ -14,6 +16,7 @@ Plain Python, no CasADi.
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
 import warnings
 from collections.abc import Iterator
@@ -21,7 +24,11 @@ from typing import Any, TextIO
 
 from ..errors import one_line
 
-__all__ = ["quiet", "DROPPED_PREFIX"]
+__all__ = ["quiet", "DROPPED_PREFIX", "VERBOSE_ENV"]
+
+#: set (to "1") while a ``--verbose`` command runs: CVODES then prints its own warnings
+#: (``symflight.simulate`` reads it; plain text, so no import between the two)
+VERBOSE_ENV = "SYMFLIGHT_VERBOSE"
 
 #: lines that begin with this are dropped (CasADi's logger writes every message so)
 DROPPED_PREFIX = "CasADi - "
@@ -104,7 +111,15 @@ def quiet(enabled: bool = True) -> Iterator[None]:
     """Drop CasADi's messages from stdout and stderr and show warnings as one line each
     (``enabled``); with ``enabled`` false (``--verbose``), change nothing."""
     if not enabled:
-        yield
+        saved_env = os.environ.get(VERBOSE_ENV)
+        os.environ[VERBOSE_ENV] = "1"  # the libraries' own messages too (CVODES' warnings)
+        try:
+            yield
+        finally:
+            if saved_env is None:
+                os.environ.pop(VERBOSE_ENV, None)
+            else:  # pragma: no cover - nested
+                os.environ[VERBOSE_ENV] = saved_env
         return
     out, err = _Filtered(sys.stdout), _Filtered(sys.stderr)
     saved = sys.stdout, sys.stderr
