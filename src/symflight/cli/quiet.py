@@ -6,8 +6,8 @@ failed evaluation, hundreds for a trim at an absurd condition) through Python's
 the duration of a command and lets everything else through as it is written (a progress
 bar stays live).  CVODES' own warnings (``Internal t = … and h = … are such that
 t + h = t``, ``mxstep``) are switched off in :mod:`symflight.simulate` unless
-``--verbose`` sets :data:`VERBOSE_ENV`.  Python warnings become one line each (``symflight: warning: …``); the
-``RuntimeWarning`` of numpy's overflowing or invalid arithmetic is not shown (its NaN
+``--verbose`` sets :data:`VERBOSE_ENV`.  Python warnings become one line each
+(``symflight: warning: …``); the ``RuntimeWarning`` of numpy's overflowing or invalid arithmetic is not shown (its NaN
 results are what the command reports on).
 
 Plain Python, no CasADi.
