@@ -7,8 +7,8 @@ the duration of a command and lets everything else through as it is written (a p
 bar stays live).  CVODES' own warnings (``Internal t = … and h = … are such that
 t + h = t``, ``mxstep``) are switched off in :mod:`symflight.simulate` unless
 ``--verbose`` sets :data:`VERBOSE_ENV`.  Python warnings become one line each
-(``symflight: warning: …``); the ``RuntimeWarning`` of numpy's overflowing or invalid arithmetic is not shown (its NaN
-results are what the command reports on).
+(``symflight: warning: …``); the ``RuntimeWarning`` of numpy's overflowing or invalid
+arithmetic is not shown (its NaN results are what the command reports on).
 
 Plain Python, no CasADi.
 """
