@@ -23,6 +23,11 @@ _DIMENSION = {
 }
 
 
+#: seconds of computing after which the nonlinear run is cut (a run gone stiff; a normal
+#: one of the longest duration, 1e5 s, takes about a second)
+BUDGET = 120.0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser(
         "simulate",
@@ -182,6 +187,7 @@ def run(args: argparse.Namespace) -> int:
             mode_list=mode_list,
             pulses=pulses,
             progress=progress,
+            budget=BUDGET,
         )
     if len(sim.t) < 2:
         print(f"symflight: error: nothing could be integrated: {sim.warning}", file=sys.stderr)
