@@ -859,7 +859,10 @@ def stability_report(
     The dict is what ``symflight report --format json`` writes (there, ``figures``
     also lists the figure files): the ``symflight linearize --json`` record (trim,
     outputs, A, B, eigenvalues, modes) plus ``trim_summary``, ``eigenvalue_table``,
-    ``mode_shapes``, ``approximations``, ``flying_qualities`` and ``simulations``.
+    ``mode_shapes``, ``approximations``, ``flying_qualities`` and ``simulations`` (each
+    with ``cut``: where it left the model's validity, or None), ``warnings`` (one list of
+    lines, for every part of the report to append to: a response cut there, …) and
+    ``us_units`` (the deck is written in US units: its tables show them beside SI).
     See :func:`build_report` for the parameters.
 
     Examples
