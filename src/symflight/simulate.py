@@ -27,15 +27,34 @@ Limits (:func:`check_limits`): a held control (trim + step) must stay within the
 deck's ``controls.<name>.min/max`` (a throttle step to 500 % is refused), and the
 initial state (trim + perturbation) within the deck's ``limits.<name>.min/max``
 (α within ``limits.alpha``) and within the model's flight-condition ranges (V > 0,
-|γ| < 90°, H inside the atmosphere model).  Both are errors: the deck's data are
-declared for that range only.  Where the response itself leaves ``limits.<name>``
-later in the run, :func:`limit_excursions` says so (the command line prints it as a
-warning; the run stands).
+|γ| < 90°, H inside the atmosphere model); a perturbation is at most 180° for an angle,
+360°/s for a rate, 100 % for a percentage and the trim speed for a speed.  All are errors.
+
+Validity along the run (:func:`validity_rules`): the nonlinear model is integrated in
+stretches of :data:`CHUNK` output intervals, each checked against the deck's
+``limits.<state>`` and the ranges of :data:`VALIDITY_CONDITIONS` (the atmosphere's
+altitudes, V > 0, |β| < 90°) and for finite values.  A response that leaves them, that
+CVODES cannot integrate further (the failing stretch is integrated again interval by
+interval, so every point that can be computed is kept) or that runs out of its time
+``budget`` is *cut* there: :attr:`Simulation.cut` says where and why (``left the model's
+validity at t = 70.68 s: H < -5000 m (…)``), and the times and both responses end at the
+last valid point.  CVODES' own messages are switched off (``disable_internal_warnings``);
+its failure is the cut's reason.
+
+Reference (:func:`trim_trajectory`): the linear model is of the deviation from the trim
+*trajectory*.  The trim's own motion ``f(x₀, u₀)`` (x and y in straight flight, ψ in a
+turn, H on a climb) is added to the linear response: ``x₀ + f(x₀, u₀) t`` where the rates
+stay constant along it, else the trim itself integrated; along a curved path the
+kinematic states' deviations (:func:`kinematic_states`: x, y of a turn) follow the exact
+Jacobian at each point of the path, so that they turn with the heading.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import re
+import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -59,10 +78,30 @@ __all__ = [
     "time_grid",
     "nice_ceil",
     "INTEGRATOR_OPTIONS",
+    "Cut",
 ]
 
-#: options of ``casadi.integrator`` (CVODES)
-INTEGRATOR_OPTIONS: dict[str, Any] = {"abstol": 1e-10, "reltol": 1e-10, "max_num_steps": 100000}
+#: options of ``casadi.integrator`` (CVODES); ``max_num_steps`` is the cap of the steps per
+#: output interval, each integrator allowing ``1000 + 200 h |λ|max`` (h its longest interval)
+INTEGRATOR_OPTIONS: dict[str, Any] = {
+    "abstol": 1e-10,
+    "reltol": 1e-10,
+    "max_num_steps": 100000,
+    "disable_internal_warnings": True,
+}
+
+#: output intervals per integrator call: a failure loses at most this stretch, which is then
+#: integrated again interval by interval to keep every point that can be computed
+CHUNK = 150
+
+#: condition ranges that bound the model's validity along a response (the atmosphere's
+#: altitudes, V > 0, |β| < 90°); those of γ and φ only bound a trim (a loop or a roll past
+#: 90° bank is still inside the equations)
+VALIDITY_CONDITIONS = ("V", "H", "beta", "alpha")
+
+#: the largest initial perturbation of a state, by SI unit: angles 180°, rates 360°/s,
+#: a percentage 100 %; a speed at most the trim speed (see :func:`check_limits`)
+PERTURBATION_RANGES: dict[str, float] = {"rad": math.pi, "rad/s": 2.0 * math.pi, "%": 100.0}
 
 _NICE = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
 
@@ -158,6 +197,30 @@ def duration_message(duration: float) -> str:
     )
 
 
+@dataclass(frozen=True)
+class Cut:
+    """Where a nonlinear response left the model's validity (or could not be integrated).
+
+    Attributes
+    ----------
+    t : float
+        The time (s) it left: the crossing, interpolated between the last valid and the
+        first invalid output point, or the last point computed when the integrator failed.
+    reason : str
+        ``H < -5000 m (the 1976 standard atmosphere, geopotential altitude)``,
+        ``alpha > 20 deg (limits.alpha)``, ``the state is not finite``, ``the integrator
+        failed (CV_TOO_MUCH_WORK)``.
+    """
+
+    t: float
+    reason: str
+
+    @property
+    def message(self) -> str:
+        """``left the model's validity at t = 12.3 s: H < -5000 m (…)``."""
+        return f"left the model's validity at t = {self.t:.4g} s: {self.reason}"
+
+
 @dataclass(frozen=True, eq=False)
 class Simulation:
     """A nonlinear and a linear time response on one grid.
@@ -165,20 +228,33 @@ class Simulation:
     Attributes
     ----------
     t : numpy.ndarray
-        Times (s), shape ``(n,)``.
+        Times (s), shape ``(n,)``; where the response was cut (:attr:`cut`), up to the last
+        valid point only.
     state_names, state_units : tuple of str
         The linear model's states (e.g. ``V, gamma, q, alpha, H``) and SI units.
     trim : numpy.ndarray
         Their trim values.
     nonlinear, linear : numpy.ndarray
         ``(n, n_states)`` absolute values (trim + perturbation) of the nonlinear
-        integration and of the linear model.
+        integration and of the linear model.  The linear model is of the deviation from
+        the trim *trajectory*: the trim's own motion ``trim_rate · t`` (x, y, ψ in a turn,
+        H with γ ≠ 0) is part of it.
     input_names, input_units : tuple of str
         The controls; ``u_trim`` their trim values, ``u`` the values held during the run.
     perturbation, steps : dict
         ``{name: δ}`` initial state perturbation and control steps (SI, radians).
     pulses : dict
         ``{control: (δ, width)}``: δ added from t = 0 to t = width (s), then removed.
+    trim_rate : numpy.ndarray or None
+        ``f(x₀, u₀)`` of the states that move in steady flight (zero for the others); None
+        is no motion.
+    trim_path : numpy.ndarray or None
+        ``(n, n_states)``: the trim trajectory (:func:`trim_trajectory`) the deviations
+        are measured from; None: ``trim + trim_rate · t``.
+    cut : Cut or None
+        Where the nonlinear response left the model's validity (None: it ran to the end).
+    planned_duration : float or None
+        The run asked for (s); :attr:`duration` is where it ended.
     """
 
     t: np.ndarray
@@ -195,6 +271,10 @@ class Simulation:
     steps: dict[str, float] = field(default_factory=dict)
     integrator: str = "cvodes"
     pulses: dict[str, tuple[float, float]] = field(default_factory=dict)
+    trim_rate: np.ndarray | None = None
+    cut: Cut | None = None
+    planned_duration: float | None = None
+    trim_path: np.ndarray | None = None
 
     def controls_at(self, t: np.ndarray) -> np.ndarray:
         """``(len(t), n_controls)``: the held controls plus the pulses still on at ``t``."""
@@ -211,15 +291,29 @@ class Simulation:
         """Column of a state."""
         return self.state_names.index(name)
 
+    @property
+    def warning(self) -> str | None:
+        """One line where the response was cut (:attr:`Cut.message`), else None."""
+        return None if self.cut is None else self.cut.message
+
+    def reference(self) -> np.ndarray:
+        """``(n, n_states)``: the trim trajectory (``trim + trim_rate · t`` if none given)."""
+        if self.trim_path is not None:
+            return self.trim_path
+        ref = np.tile(self.trim, (len(self.t), 1))
+        if self.trim_rate is not None:
+            ref += np.outer(self.t, self.trim_rate)
+        return ref
+
     def deviation(self, name: str, which: str = "nonlinear") -> np.ndarray:
-        """Response of one state minus its trim value (``which``: nonlinear or linear)."""
+        """Response of one state minus the trim trajectory (``which``: nonlinear or linear)."""
         values = self.nonlinear if which == "nonlinear" else self.linear
         j = self.index(name)
-        return values[:, j] - self.trim[j]
+        return values[:, j] - self.reference()[:, j]
 
     def max_deviation(self) -> dict[str, float]:
-        """``{state: max |x_nonlinear(t) − x_trim|}``."""
-        dev = np.abs(self.nonlinear - self.trim)
+        """``{state: max |x_nonlinear(t) − x_trim(t)|}`` (from the trim trajectory)."""
+        dev = np.abs(self.nonlinear - self.reference())
         return dict(zip(self.state_names, map(float, dev.max(axis=0)), strict=True))
 
     def max_difference(self) -> dict[str, float]:
@@ -227,12 +321,23 @@ class Simulation:
         diff = np.abs(self.nonlinear - self.linear)
         return dict(zip(self.state_names, map(float, diff.max(axis=0)), strict=True))
 
-    def relative_difference(self) -> dict[str, float]:
-        """``{state: max |nonlinear − linear| / max |nonlinear − trim|}`` (0 if no motion)."""
-        out = {}
-        dev, diff = self.max_deviation(), self.max_difference()
+    def noise(self) -> dict[str, float]:
+        """``{state: the rounding scale of its values}``: 100 × the integrator's error
+        tolerance, ``abstol + reltol · max |x(t)|``; a deviation below it is rounding."""
+        tol_a, tol_r = INTEGRATOR_OPTIONS["abstol"], INTEGRATOR_OPTIONS["reltol"]
+        size = np.abs(self.nonlinear).max(axis=0)
+        return {
+            n: float(100.0 * (tol_a + tol_r * v))
+            for n, v in zip(self.state_names, size, strict=True)
+        }
+
+    def relative_difference(self) -> dict[str, float | None]:
+        """``{state: max |nonlinear − linear| / max |nonlinear − trim|}``; None where the
+        state does not move beyond its rounding scale (:meth:`noise`)."""
+        out: dict[str, float | None] = {}
+        dev, diff, noise = self.max_deviation(), self.max_difference(), self.noise()
         for name in self.state_names:
-            out[name] = diff[name] / dev[name] if dev[name] > 0 else 0.0
+            out[name] = diff[name] / dev[name] if dev[name] > noise[name] else None
         return out
 
     def summary(self) -> dict[str, Any]:
@@ -249,6 +354,8 @@ class Simulation:
             "max_deviation": self.max_deviation(),
             "max_difference": self.max_difference(),
             "relative_difference": self.relative_difference(),
+            "planned_duration": self.planned_duration or self.duration,
+            "cut": None if self.cut is None else {"t": self.cut.t, "reason": self.cut.reason},
         }
 
     def columns(self) -> list[tuple[str, np.ndarray]]:
@@ -356,7 +463,9 @@ def check_limits(
     ------
     UsageError
         ``--step throttle=500%: the held throttle 580.3 % is outside controls.throttle
-        (0 % to 100 %): trim 80.35 % + step 500 %``, and the like.
+        (0 % to 100 %): trim 80.35 % + step 500 %``, and the like; a perturbation larger
+        than :data:`PERTURBATION_RANGES` (angles 180°, rates 360°/s, 100 %) or, for a
+        speed, than the trim speed.
     """
     from .conditions import ConditionError, parse_value
 
@@ -375,6 +484,14 @@ def check_limits(
         signal, trim_value = spec.signal(name), op.states[name]
         option = written.get(name, f"--perturb {name}")
         how = f"trim {_shown(signal, trim_value)} + perturbation {_shown(signal, delta)}"
+        largest = abs(trim_value) if signal.unit == "m/s" else PERTURBATION_RANGES.get(signal.unit)
+        if largest is not None and not abs(delta) <= largest:
+            what = " (the trim speed)" if signal.unit == "m/s" else ""
+            raise UsageError(
+                option,
+                f"expected a perturbation of {name} from {_shown(signal, -largest)} to "
+                f"{_shown(signal, largest)}{what}, found {_shown(signal, delta)}",
+            )
         section, lo, hi = _deck_range(op, name)
         if _outside(trim_value + delta, lo, hi):
             raise UsageError(
@@ -392,8 +509,9 @@ def check_limits(
 def limit_excursions(sim: Simulation, op: OperatingPoint) -> list[str]:
     """Where the nonlinear response leaves the deck's ``limits.<state>`` range, one line each.
 
-    ``alpha passes limits.alpha max 20 deg at t = 0.84 s (up to 23.1 deg)``: the response
-    is computed on with the deck's data; the command line prints it as a warning.
+    ``alpha passes limits.alpha max 20 deg at t = 0.84 s (up to 23.1 deg)``.  A response
+    of :func:`simulate` is cut where it would (:attr:`Simulation.cut`), so this is empty
+    for one; kept for time series made otherwise (a ``t`` grid of the caller's).
     """
     out = []
     for j, name in enumerate(sim.state_names):
@@ -423,6 +541,8 @@ def simulate(
     mode_list: Sequence[Mode] | None = None,
     t: np.ndarray | None = None,
     pulses: Mapping[str, tuple[float, float]] | None = None,
+    progress: Any = None,
+    budget: float | None = None,
 ) -> Simulation:
     """Nonlinear and linear response from a trim to a perturbation, control steps and pulses.
 
@@ -447,10 +567,17 @@ def simulate(
         ``{control: (δ, width)}``: δ applied from t = 0 to ``width`` seconds, then removed
         (an aileron pulse).  Both models are integrated piecewise, restarting at each
         pulse's end, so the discontinuity costs no accuracy.
+    progress : callable, optional
+        ``progress(t, duration)`` after each stretch of the nonlinear integration.
+    budget : float, optional
+        Seconds of computing after which the nonlinear integration stops (cut there).
 
     Returns
     -------
     Simulation
+        Cut (:attr:`Simulation.cut`) where the nonlinear response left the model's
+        validity (:func:`validity_rules`), could not be integrated or ran out of ``budget``:
+        the times and both responses up to there.
 
     Raises
     ------
@@ -459,8 +586,6 @@ def simulate(
         beyond :data:`MAX_DURATION`, a pulse width not inside the run, a held or pulsed
         control outside the deck's limits or an initial state outside its ranges
         (:func:`check_limits`).
-    SimulationError
-        The integrator failed.
     """
     model = op.model
     lin = linearize(op) if lin is None else lin
@@ -489,15 +614,20 @@ def simulate(
         x0[model.state_names.index(name)] += value
     du = np.array([step.get(n, 0.0) for n in lin.input_names])
     segments = _segments(t, pulse, lin.input_names)
-    nonlinear = _nonlinear(op, x0, du, segments, lin.input_names)[
-        :, [model.state_names.index(n) for n in names]
-    ]
-    if not np.all(np.isfinite(nonlinear)):
-        raise SimulationError("the nonlinear response is not finite; try a smaller perturbation")
+    fastest = float(np.abs(np.linalg.eigvals(lin.A)).max()) if lin.A.size else 1.0
+    rows, cut = _nonlinear(op, x0, du, segments, lin.input_names, progress, budget, fastest)
+    nonlinear = rows[:, [model.state_names.index(n) for n in names]]
     dx0 = np.array([pert.get(n, 0.0) for n in names])
-    linear = lin.x0 + _linear_piecewise(lin, dx0, du, segments)
+    n = len(nonlinear)
+    full_path, curved = trim_trajectory(op, t[:n])
+    path = full_path[:, [model.state_names.index(k) for k in names]]
+    deviation = _linear_piecewise(lin, dx0, du, segments)[:n]
+    if curved:
+        held = du + _pulses_on(t[:n], pulse, lin.input_names)
+        deviation += _along_the_path(op, lin, full_path, t[:n], (deviation, held))
+    linear = path + deviation
     return Simulation(
-        t=t,
+        t=t[:n],
         state_names=tuple(names),
         state_units=tuple(lin.state_units),
         trim=lin.x0,
@@ -511,7 +641,105 @@ def simulate(
         steps=step,
         integrator="cvodes",
         pulses=pulse,
+        trim_rate=trim_rates(op, names),
+        cut=cut,
+        trim_path=path,
+        planned_duration=float(t[-1]),
     )
+
+
+def trim_trajectory(op: OperatingPoint, t: np.ndarray) -> tuple[np.ndarray, bool]:
+    """``((len(t), n_states), curved)``: the trim's own motion (all the model's states), the
+    reference of the linear model.
+
+    ``x₀ + f(x₀, u₀) · t`` where that is exact (the rates at its end are those at the
+    start: straight flight, where only x, y move; ``curved`` False); otherwise (a turn,
+    where ψ turns the velocity; a climb through the density gradient) the trim itself
+    integrated with the controls at trim, extended at its last rates past where it would
+    leave the model.
+    """
+    model = op.model
+    xdot = np.asarray(model.f(op.x, op.u, model.param_values)).ravel()
+    rate = np.where(np.abs(xdot) > TRIM_RATE_FLOOR, xdot, 0.0)
+    straight = op.x + np.outer(t, rate)
+    if not rate.any() or len(t) < 2:
+        return straight, False
+    end = np.asarray(model.f(op.x + rate * t[-1], op.u, model.param_values)).ravel()
+    if np.allclose(end, xdot, rtol=1e-9, atol=TRIM_RATE_FLOOR):
+        return straight, False
+    zero = np.zeros(0)
+    rows, _ = _nonlinear(op, op.x, zero, [(t[1:], float(t[-1]), zero)], ())
+    path = np.empty((len(t), len(op.x)))
+    path[: len(rows)] = rows
+    last = len(rows) - 1
+    path[len(rows) :] = rows[last] + np.outer(t[len(rows) :] - t[last], rate)
+    return path, True
+
+
+def kinematic_states(A: np.ndarray) -> np.ndarray:
+    """Which states feed no other but themselves and each other (x, y, ψ of a 6-DOF model):
+    the largest set whose columns of ``A`` are zero outside its own rows."""
+    keep = np.ones(A.shape[0], dtype=bool)
+    changed = True
+    while changed:
+        changed = False
+        for j in np.flatnonzero(keep):
+            if np.any(A[~keep, j] != 0.0):
+                keep[j], changed = False, True
+    return keep
+
+
+def _along_the_path(
+    op: OperatingPoint,
+    lin: LinearModel,
+    path: np.ndarray,
+    t: np.ndarray,
+    deltas: tuple[np.ndarray, np.ndarray],
+) -> np.ndarray:
+    """The correction of the kinematic states' linear deviations (:func:`kinematic_states`)
+    along a curved trim path: ``∫ (J(τ) − J(0)) [δx; δu] dτ`` (trapezoidal), with J the
+    exact Jacobian at the path's point — in a turn, x and y of a deviation turn with ψ."""
+    model = op.model
+    rows = kinematic_states(lin.A)
+    if not rows.any():
+        return np.zeros((len(t), len(lin.state_names)))
+    si = [model.state_names.index(n) for n in lin.state_names]
+    ui = [model.control_names.index(n) for n in lin.input_names]
+    along = model.jacobians.map(len(t))
+    u = np.tile(op.u, (len(t), 1))
+    A_t, B_t = (np.asarray(m) for m in along(path.T, u.T, model.param_values))
+    n_x, n_u = len(model.state_names), len(model.control_names)
+    A_t = A_t.reshape(n_x, len(t), n_x).transpose(1, 0, 2)[:, si][:, :, si]
+    B_t = B_t.reshape(n_x, len(t), n_u).transpose(1, 0, 2)[:, si][:, :, ui]
+    dx, du = deltas
+    rate = np.einsum("kij,kj->ki", A_t - lin.A, dx) + np.einsum("kij,kj->ki", B_t - lin.B, du)
+    rate[:, ~rows] = 0.0
+    out = np.zeros_like(rate)
+    out[1:] = np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t)[:, None], axis=0)
+    return out
+
+
+#: a trim state's rate below this (SI per second) is the trim's residual, not a motion
+TRIM_RATE_FLOOR = 1e-9
+
+
+def trim_rates(op: OperatingPoint, names: Sequence[str]) -> np.ndarray:
+    """The trim trajectory's rates ``f(x₀, u₀)`` of ``names``: x, y, ψ in a turn, H with
+    γ ≠ 0; zero where below :data:`TRIM_RATE_FLOOR` (the trim's own residual)."""
+    model = op.model
+    xdot = np.asarray(model.f(op.x, op.u, model.param_values)).ravel()
+    rate = np.array([xdot[model.state_names.index(n)] for n in names])
+    return np.where(np.abs(rate) > TRIM_RATE_FLOOR, rate, 0.0)
+
+
+def _pulses_on(
+    t: np.ndarray, pulses: Mapping[str, tuple[float, float]], controls: Sequence[str]
+) -> np.ndarray:
+    """``(len(t), n_controls)``: the pulse offsets on at each time."""
+    out = np.zeros((len(t), len(controls)))
+    for name, (delta, width) in pulses.items():
+        out[:, list(controls).index(name)] += np.where(t < width, delta, 0.0)
+    return out
 
 
 def _check_pulses(
@@ -550,38 +778,199 @@ def _segments(
     return out
 
 
+#: one rule of validity: (state column, "min"/"max", bound, exclusive, reason)
+Rule = tuple[int, str, float, bool, str]
+
+
+def validity_rules(op: OperatingPoint) -> list[Rule]:
+    """The bounds a nonlinear response must stay inside: the deck's ``limits.<state>`` and
+    the ranges of :data:`VALIDITY_CONDITIONS` (the atmosphere's altitudes, V > 0, |β| < 90°)."""
+    model, spec = op.model, op.model.spec
+    rules: list[Rule] = []
+    for j, name in enumerate(model.state_names):
+        signal = spec.signal(name)
+        section, lo, hi = _deck_range(op, name)
+        for side, bound in (("min", lo), ("max", hi)):
+            if bound is not None:
+                sign = "<" if side == "min" else ">"
+                rules.append(
+                    (j, side, bound, False, f"{name} {sign} {_shown(signal, bound)} ({section})")
+                )
+        if name not in VALIDITY_CONDITIONS or name not in spec.condition_names:
+            continue
+        var = spec.condition(name)
+        bounds = var.bounds_for(dict(model.options))
+        if var.positive:
+            rules.append((j, "min", 0.0, True, f"{name} <= 0"))
+        if bounds is None:
+            continue
+        note = f" ({bounds.note})" if bounds.note else ""
+        for side, bound in (("min", bounds.minimum), ("max", bounds.maximum)):
+            if bound is not None:
+                sign = ("<" if side == "min" else ">") + ("=" if bounds.exclusive else "")
+                reason = f"{name} {sign} {_shown(signal, bound)}{note}"
+                rules.append((j, side, bound, bounds.exclusive, reason))
+    return rules
+
+
+def first_invalid(
+    t: np.ndarray, rows: np.ndarray, rules: Sequence[Rule], before: tuple[float, np.ndarray]
+) -> tuple[int, Cut] | None:
+    """The first row of ``rows`` (states at ``t``) outside ``rules``, and where it crossed.
+
+    ``before`` is the last valid ``(t, x)``; the crossing time is interpolated linearly
+    between it and the first invalid row.  None if every row is valid.
+    """
+    if not len(t):
+        return None
+    bad = ~np.all(np.isfinite(rows), axis=1)
+    found = (int(np.argmax(bad)), Cut(float(t[int(np.argmax(bad))]), "the state is not finite"))
+    if not bad.any():
+        found = (len(t), Cut(math.inf, ""))
+    with np.errstate(invalid="ignore"):
+        for j, side, bound, exclusive, reason in rules:
+            x = rows[:, j]
+            if side == "min":
+                out = x <= bound if exclusive else x < bound
+            else:
+                out = x >= bound if exclusive else x > bound
+            k = int(np.argmax(out))
+            if out.any() and k < found[0]:
+                t0, x0 = (before[0], before[1][j]) if k == 0 else (t[k - 1], rows[k - 1, j])
+                share = (bound - x0) / (x[k] - x0) if x[k] != x0 else 1.0
+                found = (k, Cut(float(t0 + min(max(share, 0.0), 1.0) * (t[k] - t0)), reason))
+    return None if found[0] == len(t) else found
+
+
+#: ``{model: {relative grid: integrator}}``: a report's responses share their grids
+_INTEGRATORS: weakref.WeakKeyDictionary[Any, dict[tuple[float, ...], Any]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+class _Integration:
+    """CVODES in stretches of :data:`CHUNK` output intervals, each checked against the
+    validity rules; integrators cached by their (relative) grid."""
+
+    def __init__(
+        self,
+        op: OperatingPoint,
+        progress: Any = None,
+        budget: float | None = None,
+        fastest: float = 1e3,
+    ):
+        import time
+
+        import casadi as ca
+
+        model = op.model
+        xs = ca.SX.sym("x", len(model.state_names))
+        us = ca.SX.sym("u", len(model.control_names))
+        self.dae = {"x": xs, "p": us, "ode": model.f(xs, us, model.param_values)}
+        self.cache: dict[tuple[float, ...], Any] = _INTEGRATORS.setdefault(model, {})
+        self.fastest = fastest
+        self.rules = validity_rules(op)
+        self.progress, self.budget = progress, budget
+        self.started = time.perf_counter()
+        self.cut: Cut | None = None
+
+    def _call(self, start: float, grid: np.ndarray, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        import casadi as ca
+
+        rel = tuple(float(f"{v:.12g}") for v in grid - start)
+        # CVODES' steps per output interval: a few hundred per time constant of the fastest
+        # mode; far more is a response gone stiff (a failure, found in seconds, not minutes)
+        h = max(np.diff((0.0, *rel)))
+        steps = int(min(INTEGRATOR_OPTIONS["max_num_steps"], 1000 + 200 * h * self.fastest))
+        verbose = os.environ.get("SYMFLIGHT_VERBOSE") == "1"
+        integrator = self.cache.get((verbose, steps, *rel))
+        if integrator is None:
+            options = {**INTEGRATOR_OPTIONS, "max_num_steps": steps}
+            options["disable_internal_warnings"] = not verbose  # (symflight --verbose)
+            integrator = ca.integrator("simulate", "cvodes", self.dae, 0.0, list(rel), options)
+            self.cache[(verbose, steps, *rel)] = integrator
+        return np.asarray(integrator(x0=x, p=u)["xf"]).T
+
+    def _stretch(
+        self, start: float, grid: np.ndarray, x: np.ndarray, u: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """States at ``grid``: all of them, or (after a failure) those before it."""
+        try:
+            return grid, self._call(start, grid, x, u)
+        except RuntimeError:
+            pass
+        rows, t0 = [], start
+        for t1 in grid:  # again interval by interval: keep what can be computed
+            try:
+                x = self._call(t0, np.array([t1]), x, u)[0]
+            except RuntimeError as exc:
+                code = re.search(r"CV_[A-Z_]+", str(exc))
+                self.cut = Cut(t0, f"the integrator failed ({code.group(0) if code else exc})")
+                break
+            rows.append(x)
+            if first_invalid(np.array([t1]), x[None, :], self.rules, (t0, x)) is not None:
+                break  # (the caller finds where it crossed) no work past the model's edge
+            t0 = t1
+        return grid[: len(rows)], np.asarray(rows).reshape(len(rows), len(x))
+
+    def run(self, t_x: tuple[float, np.ndarray], grid: np.ndarray, u: np.ndarray, total: float):
+        """Integrate from ``t_x = (t, x)`` over ``grid``; the valid ``(times, rows)``."""
+        import time
+
+        out_t, out_x = [], []
+        start, x = t_x
+        for k in range(0, len(grid), CHUNK):
+            times, rows = self._stretch(start, grid[k : k + CHUNK], x, u)
+            bad = first_invalid(times, rows, self.rules, (start, x))
+            if bad is not None:
+                self.cut = bad[1]
+                times, rows = times[: bad[0]], rows[: bad[0]]
+            out_t.append(times)
+            out_x.append(rows)
+            if self.cut is not None or not len(times):
+                break
+            start, x = float(times[-1]), rows[-1]
+            if self.progress is not None:
+                self.progress(start, total)
+            spent = time.perf_counter() - self.started
+            if self.budget is not None and spent > self.budget and start < total:
+                self.cut = Cut(
+                    start,
+                    f"stopped after {spent:.0f} s of computing (the "
+                    "integration is too slow to go on)",
+                )
+                break
+        n = len(x)
+        return np.concatenate(out_t), np.concatenate([r.reshape(-1, n) for r in out_x])
+
+
 def _nonlinear(
     op: OperatingPoint,
     x0: np.ndarray,
     du: np.ndarray,
     segments: list[Segment],
     names: Sequence[str],
-) -> np.ndarray:
-    """CVODES stretch by stretch; the states at the output times (first row: t = 0)."""
-    import casadi as ca
-
+    progress: Any = None,
+    budget: float | None = None,
+    fastest: float = 1e3,
+) -> tuple[np.ndarray, Cut | None]:
+    """CVODES stretch by stretch; the states at the output times (first row: t = 0) up to
+    where the response left the model's validity, and that :class:`Cut` (or None)."""
     model = op.model
-    xs = ca.SX.sym("x", len(model.state_names))
-    us = ca.SX.sym("u", len(model.control_names))
-    dae = {"x": xs, "p": us, "ode": model.f(xs, us, model.param_values)}
-    rows, x, start = [x0], x0, 0.0
+    run = _Integration(op, progress, budget, fastest)
+    rows, x, start = [x0[None, :]], x0, 0.0
+    total = segments[-1][1]
     for times, end, offset in segments:
         u = op.u.copy()
         for j, name in enumerate(names):
             u[model.control_names.index(name)] += du[j] + offset[j]
         grid = np.unique(np.append(times, end))
-        try:
-            integrator = ca.integrator("simulate", "cvodes", dae, start, grid, INTEGRATOR_OPTIONS)
-            xf = np.asarray(integrator(x0=x, p=u)["xf"]).T
-        except RuntimeError as exc:
-            first = str(exc).strip().splitlines()[-1] if str(exc).strip() else "failed"
-            raise SimulationError(
-                f"the nonlinear integration failed ({first}); try a smaller perturbation or step"
-            ) from None
-        keep = np.isin(grid, times)
-        rows.extend(xf[keep])
-        x, start = xf[-1], end
-    return np.asarray(rows)
+        done_t, done_x = run.run((start, x), grid, u, total)
+        rows.append(done_x[np.isin(done_t, times)])
+        if run.cut is not None:
+            break
+        x, start = done_x[-1], end
+    return np.concatenate(rows), run.cut
 
 
 def _linear_piecewise(
