@@ -56,6 +56,12 @@ class LinearModel:
         c = self.operating_point.controls
         return np.array([c[n] for n in self.input_names])
 
+    @property
+    def warnings(self) -> list[str]:
+        """The operating point's validity warnings (:attr:`OperatingPoint.warnings`): a
+        trim on a table's breakpoint has A and B of the cell above."""
+        return self.operating_point.warnings
+
     def eigenvalues(self) -> np.ndarray:
         """Eigenvalues of A."""
         return np.linalg.eigvals(self.A)

@@ -55,6 +55,8 @@ def trim_record(op: OperatingPoint, deck_path: str, overrides: Mapping[str, Any]
         "condition": dict(op.condition),
         "trim": op.to_dict(),
         "outputs": {k: _finite(v) for k, v in op.outputs.items()},
+        # where the trim leaves the deck's data or models (symflight.validity), as printed
+        "warnings": op.warnings,
         "units": {
             "states": dict(zip(op.model.state_names, op.model.state_units, strict=True)),
             "controls": dict(zip(op.model.control_names, op.model.control_units, strict=True)),

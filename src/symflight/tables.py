@@ -23,7 +23,8 @@ data flattened in CasADi's order (the first variable fastest), which become para
 of the compiled Functions (``aero.Cm.tables.base.data[k]``), so a study or a new deck
 of the same shape reuses them.  Linear interpolation extrapolates linearly beyond the
 ends (what the book's Fortran does); at a breakpoint the cell above is used (its
-slope is the Jacobian's).
+slope is the Jacobian's).  Where a point leaves a table's breakpoints or sits on one is
+said by :mod:`symflight.validity`.
 """
 
 from __future__ import annotations
@@ -45,7 +46,6 @@ __all__ = [
     "TABLE_VARIABLES",
     "table_data",
     "entry_index",
-    "on_breakpoints",
 ]
 
 #: what a table may be a function of, and the kind of unit its breakpoints take
@@ -233,35 +233,3 @@ def entry_index(k: int, shape: Any) -> tuple[int, ...]:
         idx.append(rest % n)
         rest //= n
     return tuple(idx)
-
-
-def on_breakpoints(tables: Any, values: dict[str, float]) -> list[str]:
-    """Where a point sits on a table's breakpoint (to 1e-9 of the cell): one line each.
-
-    There the table has a kink and the Jacobian is the slope of the cell above; a small
-    perturbation below it sees the other cell.  A term multiplied by a variable that is 0
-    at the point (an aileron table at zero aileron) is skipped: its kink changes nothing.
-    ``values`` holds the table variables by name (angles in rad); variables not in it
-    are not checked.
-    """
-    out = []
-    for table in tables:
-        if any(values.get(v) == 0.0 for v, _ in table.times):
-            continue  # (times a variable that is 0 here: the kink moves neither value nor slope)
-        for name, grid in zip(table.variables, table.grid, strict=True):
-            if name not in values:
-                continue
-            x = values[name]
-            width = min(b - a for a, b in zip(grid, grid[1:], strict=False))
-            for k, bp in enumerate(grid[1:-1], start=1):
-                if abs(x - bp) <= 1e-9 * width:
-                    shown = (
-                        f"{math.degrees(bp):.6g} deg"
-                        if TABLE_VARIABLES[name] == "angle"
-                        else f"{bp:.6g}"
-                    )
-                    out.append(
-                        f"the trim sits on breakpoint {k} of {table.path} ({name} = {shown}): "
-                        "the Jacobian takes the slope of the cell above"
-                    )
-    return out

@@ -104,6 +104,20 @@ class OperatingPoint:
         """Named outputs at the trim (rho, Mach, qbar, CL, CD, T, L, D, n_alpha, ...)."""
         return self.model.output_values(self.x, self.u)
 
+    @functools.cached_property
+    def validity(self) -> tuple[Any, ...]:
+        """Where the trim leaves the deck's data or models: tables' breakpoints, the
+        turbine's Mach and altitude, the atmosphere, ``limits.*``, or sits on a breakpoint
+        (:class:`symflight.validity.ValidityWarning` records, one per line)."""
+        from .validity import point_warnings
+
+        return tuple(point_warnings(self))
+
+    @property
+    def warnings(self) -> list[str]:
+        """:attr:`validity` as lines of text (the ``"warnings"`` of the JSON records)."""
+        return [w.text for w in self.validity]
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: states, controls, residual, converged, solver statistics."""
         return {

@@ -25,6 +25,8 @@ __all__ = [
     "parse_condition",
     "load_and_trim",
     "print_json",
+    "print_warnings",
+    "warn_validity",
 ]
 
 
@@ -134,8 +136,7 @@ def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
 
     overrides = parse_assignments(args.set, "--set")
     deck = load_deck(args.deck, overrides)
-    for warning in deck.warnings:  # implausible but legal values: say so, go on
-        print(f"symflight: warning: {warning}", file=sys.stderr)
+    print_warnings(deck.warnings)  # implausible but legal values: say so, go on
     return deck, overrides
 
 
@@ -152,19 +153,21 @@ def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, s
         options = {"ipopt.print_level": 5, "print_time": True, "show_eval_warnings": True}
         with _solver_output_to_stderr():  # stdout stays one JSON object / one table
             op = trim(model, condition, solver_options=options)
-    warn_breakpoints(op)
+    warn_validity(op)
     return op, overrides
 
 
-def warn_breakpoints(op: OperatingPoint) -> None:
-    """One warning line per table breakpoint the trim sits on (the Jacobian's side)."""
-    tables = op.model.deck.tables
-    if tables:
-        from ..tables import on_breakpoints
+def warn_validity(op: OperatingPoint) -> None:
+    """One ``symflight: warning:`` line per validity warning of the trim (stderr): outside a
+    table's breakpoints, the turbine's Mach or altitude, the atmosphere, ``limits.*``, or
+    on a breakpoint (:mod:`symflight.validity`)."""
+    print_warnings(op.warnings)
 
-        values = {**op.states, **op.controls}
-        for line in on_breakpoints([t for t, _ in tables], values):
-            print(f"symflight: warning: {line}", file=sys.stderr)
+
+def print_warnings(lines: Sequence[str]) -> None:
+    """Each line as ``symflight: warning: LINE`` on stderr."""
+    for line in lines:
+        print(f"symflight: warning: {line}", file=sys.stderr)
 
 
 @contextlib.contextmanager

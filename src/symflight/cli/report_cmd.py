@@ -9,7 +9,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ..errors import format_condition, one_line
-from .common import add_deck_arguments, build, load, parse_condition, warn_breakpoints
+from .common import add_deck_arguments, build, load, parse_condition, warn_validity
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -77,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
     report = build_report(
         deck, condition, airplane_class=airplane_class, category=category, model=model.eom
     )
-    warn_breakpoints(report.op)
+    warn_validity(report.op)
     out = args.out or f"report-{slugify(deck.name)}"
     written = write_report(report, out, formats)
     data = report.data

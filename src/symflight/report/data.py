@@ -767,6 +767,7 @@ def build_report(
     mode_list = tuple(modes(lin))
 
     data = linearization_record(lin, list(mode_list), deck_obj.source, dict(deck_obj.overrides))
+    # data["warnings"]: the report's one list, from the trim's validity (symflight.validity)
     V_E = op.states["V"]
     symbols = {n: built.spec.signal(n).text for n in lin.state_names}
     fq = flying_qualities_section(

@@ -88,6 +88,9 @@ def _trim(spec: ModelSpec, unknowns: tuple[str, ...]) -> list[Column]:
         Column("reason", "-", "str"),
         Column("method", "-", "str"),
         Column("residual", "-"),
+        # validity (symflight.validity): how many warnings, and which (bit k: check k)
+        Column("warnings", "-", "int", words="validity warnings"),
+        Column("warnings.kinds", "-", "int"),
     ]
     signals = [spec.signal(n) for n in unknowns]
     cols += [Column(s.name, s.unit, words=s.tex or s.name) for s in signals]

@@ -18,6 +18,7 @@ from ..flying_qualities import assess
 from ..modal import FIGURES, batch_modes
 from ..model import Model, build_model
 from ..sensitivity import batch_derivatives, select_derivatives
+from ..validity import kind_bits, point_values, validity
 from .batch import BatchSolver
 from .columns import Column, columns, sensitivity_column
 from .schema import Plan
@@ -197,6 +198,8 @@ def _empty(column: Column, n: int) -> np.ndarray:
         return np.zeros(n, dtype=bool)
     if column.kind == "str":
         return np.full(n, "", dtype=object)
+    if column.kind == "int":
+        return np.zeros(n, dtype=np.int64)
     return np.full(n, np.nan)
 
 
@@ -227,6 +230,7 @@ def _trimmed(
     values.update({n: x[:, j] for j, n in enumerate(model.state_names)})
     values.update({n: u[:, j] for j, n in enumerate(model.control_names)})
     values.update(Y)
+    out.update(_warning_columns(model, values, x, u, len(z)))
     approx = model.spec.approximations
     if "approximations" in plan.outputs and approx is not None:
         groups = approx.evaluate(values)
@@ -237,6 +241,21 @@ def _trimmed(
     if "sensitivities" in plan.outputs:
         out.update(_sensitivity_columns(ctx, m, {**values, **m}, z, cond, params))
     return out
+
+
+def _warning_columns(
+    model: Model, values: dict[str, np.ndarray], x: np.ndarray, u: np.ndarray, n: int
+) -> dict[str, np.ndarray]:
+    """``warnings`` (how many validity warnings) and ``warnings.kinds`` (which: bit k for
+    check k of :func:`symflight.validity.validity`), vectorised over the trimmed points."""
+    check = validity(model)
+    states = {name: x[:, j] for j, name in enumerate(model.state_names)}
+    controls = {name: u[:, j] for j, name in enumerate(model.control_names)}
+    fails = check.mask(point_values(model, states, controls, values), n)
+    return {
+        "warnings": np.count_nonzero(fails, axis=1).astype(np.int64),
+        "warnings.kinds": kind_bits(check.checks, fails),
+    }
 
 
 def _mode_columns(

@@ -102,6 +102,14 @@ class Progress:
 
 
 # --------------------------------------------------------------------------- summary
+def validity_words(model: Any) -> list[str]:
+    """The words of a model's validity checks, in the bit order of ``warnings.kinds``."""
+    from ..validity import validity
+
+    check = validity(model)
+    return [check.describe(k) for k in range(len(check.checks))]
+
+
 _NEEDS = re.compile(r"needs (\w+) (-?[0-9.e+-]+)(°?) \((\w+) (-?[0-9.e+-]+)°?\)")
 
 
@@ -147,6 +155,11 @@ class Summary:
     columns: int = 0
     #: factor from SI to the unit a reason shows a trim unknown in (degrees for angles)
     shown: dict[str, float] = field(default_factory=dict, repr=False)
+    #: the validity checks in words (bit k of ``warnings.kinds``: check k)
+    checks: list[str] = field(default_factory=list, repr=False)
+    #: points with validity warnings, and how many points fail each check (by its words)
+    warned: int = 0
+    warnings: dict[str, int] = field(default_factory=dict)
 
     def consume(self, t: Any) -> None:
         """Count the rows of the Arrow table ``t`` (a chunk of the results, in order)."""
@@ -159,6 +172,18 @@ class Summary:
         bad = np.flatnonzero(~ok)
         if bad.size:
             self._failures(t, bad)
+        if self.checks and "warnings.kinds" in t.column_names:
+            self._warnings(t.column("warnings.kinds").to_numpy(zero_copy_only=False))
+
+    def _warnings(self, kinds: np.ndarray) -> None:
+        """Count the points with validity warnings and each check's (the column's bits)."""
+        kinds = np.asarray(kinds, dtype=np.int64)
+        self.warned += int(np.count_nonzero(kinds))
+        bits = np.left_shift(np.int64(1), np.arange(len(self.checks), dtype=np.int64))
+        counts = np.count_nonzero((kinds[:, None] & bits[None, :]) != 0, axis=0)
+        for k in np.flatnonzero(counts).tolist():
+            words = self.checks[k]
+            self.warnings[words] = self.warnings.get(words, 0) + int(counts[k])
 
     def _failures(self, t: Any, rows: np.ndarray) -> None:
         """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed."""
@@ -178,8 +203,8 @@ class Summary:
 
     def forget_results(self) -> None:
         """Drop the counts of the rows consumed (a run that did not finish reports none)."""
-        self.points = self.converged = self.failed = 0
-        self.methods, self.reasons, self.needed = Counter(), {}, {}
+        self.points = self.converged = self.failed = self.warned = 0
+        self.methods, self.reasons, self.needed, self.warnings = Counter(), {}, {}, {}
 
     def text(self) -> str:
         lines = [f"study {self.name}: {self.aircraft}, {self.points} points"]
@@ -193,6 +218,7 @@ class Summary:
             ranges = self.needed.get(group, {})
             extra = "; ".join(f"{n} needed {_g(a)} … {_g(b)}" for n, (a, b) in ranges.items())
             lines.append(f"    {count:>7}  {group}" + (f"  ({extra})" if extra else ""))
+        lines += self._warning_lines()
         rate = self.computed / self.compute_time if self.compute_time > 0 else 0.0
         lines.append(
             f"  time {self.time:.2f} s; {self.computed} points computed in this run in "
@@ -212,6 +238,15 @@ class Summary:
             lines.append(f"plot  {path}")
         return "\n".join(lines)
 
+    def _warning_lines(self) -> list[str]:
+        """``  warnings  N points`` and one line per check with its count (most first)."""
+        if not self.warned:
+            return []
+        lines = [f"  warnings  {self.warned} points outside the data or models"]
+        for words, count in sorted(self.warnings.items(), key=lambda kv: -kv[1]):
+            lines.append(f"    {count:>7}  {words}")
+        return lines
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "name": self.name,
@@ -222,6 +257,8 @@ class Summary:
             "failed": self.failed,
             "reasons": self.reasons,
             "needed": self.needed,
+            "warned": self.warned,
+            "warnings": self.warnings,
             "computed": self.computed,
             "time": self.time,
             "compute_time": self.compute_time,
@@ -477,6 +514,7 @@ def _run(plan: Plan, out: Path, started: float, opts: _Options) -> Summary:
         },
     )
     summary.columns = len(ctx.units)
+    summary.checks = validity_words(ctx.model)
     collect = _PlotData(plan) if opts.plots and plan.plots else None
     consumers: list[Callable[[Any], None]] = [summary.consume]
     if collect is not None:

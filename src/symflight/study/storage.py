@@ -194,7 +194,7 @@ def parquet_writer(stream: Any, schema: Any) -> Any:
 
 
 def _kind(name: str, unit: str) -> str:
-    if name in ("point", "sample"):
+    if name in ("point", "sample", "warnings", "warnings.kinds"):
         return "int"
     if name == "case":
         return "case"
