@@ -174,17 +174,28 @@ def test_bad_tables_are_one_line(tmp_path, table, message):
 
 
 def test_a_point_on_a_breakpoint_is_named(tabled):
-    from symflight.tables import on_breakpoints
+    """On an inner breakpoint: one line per variable (symflight.validity); the ends are not
+    kinks; a point outside the breakpoints is named with the table's range."""
+    from symflight.validity import validity
 
-    tables = [t for t, _ in tabled.tables]
-    on = on_breakpoints(tables, {"alpha": math.radians(5.0), "elevator": math.radians(-3.0)})
-    assert on == [
-        "the trim sits on breakpoint 3 of aero.Cm.tables.base (alpha = 5 deg): the Jacobian "
-        "takes the slope of the cell above"
+    check = validity(sf.build_model(tabled))
+
+    def lines(alpha_deg, elevator_deg):
+        values = {"alpha": np.radians([alpha_deg]), "elevator": np.radians([elevator_deg])}
+        return [w.text for w in check.records(values, 1)]
+
+    assert lines(5.0, -3.0) == [
+        "alpha = 5 deg sits on a breakpoint of aero.Cm.tables.base: the Jacobian takes the "
+        "slope of the cell above"
     ]
-    assert on_breakpoints(tables, {"alpha": math.radians(5.1), "elevator": 0.01}) == []
+    assert lines(5.1, 0.5) == []
     # the ends are not kinks (linear extrapolation goes on with the end cell)
-    assert on_breakpoints(tables, {"alpha": math.radians(-10.0)}) == []
+    assert lines(-10.0, 20.0) == []
+    assert lines(-10.5, 0.5) == [
+        "alpha = -10.5 deg is below the breakpoints of aero.Cm.tables.base (-10 … 20 deg): the "
+        "tables are extrapolated",
+        "alpha = -10.5 deg is past limits.alpha (-10 … 20 deg)",  # (the deck's, the same here)
+    ]
 
 
 def test_a_drag_table_in_mach_number(tmp_path):

@@ -263,9 +263,7 @@ class Validity:
         self.model = model
         spec = model.spec
         lateral = "p" in model.state_names
-        tables = [
-            t for t, _ in model.deck.tables if lateral or t.coefficient not in _LATERAL
-        ]
+        tables = [t for t, _ in model.deck.tables if lateral or t.coefficient not in _LATERAL]
         self._units = _deck_units(model.deck)
         checks: list[Check] = []
         for kind, group in (
@@ -304,9 +302,7 @@ class Validity:
         if check.side == "on":
             return f"{check.variable} on a breakpoint of {_group([t.path for t in check.tables])}"
         if check.tables:
-            spans = dict.fromkeys(
-                _span(t, t.variables.index(check.variable)) for t in check.tables
-            )
+            spans = dict.fromkeys(_span(t, t.variables.index(check.variable)) for t in check.tables)
             where = "; ".join(unit.span(lo, hi) for lo, hi in spans)
             what = "engine" if check.kind == "engine" else "aerodynamic"
             return f"{check.variable} {check.side} the {what} tables' breakpoints ({where})"
@@ -352,9 +348,7 @@ class Validity:
         slack = _PAST * (np.asarray(hi) - np.asarray(lo)) if check.kind == "limit" else 0.0
         return x < lo - slack if check.side == "below" else x > hi + slack
 
-    def mask(
-        self, values: Mapping[str, Any], n: int, kinds: Sequence[str] = KINDS
-    ) -> np.ndarray:
+    def mask(self, values: Mapping[str, Any], n: int, kinds: Sequence[str] = KINDS) -> np.ndarray:
         """``(n, len(checks))`` booleans: which check each point fails (``kinds`` only).
 
         ``values``: arrays of N by name (:func:`point_values`; the study's states,
@@ -506,9 +500,9 @@ def point_values(
 def point_warnings(op: Any) -> list[ValidityWarning]:
     """The validity warnings of an :class:`~symflight.OperatingPoint` (one per line)."""
     model = op.model
-    one = {k: np.array([v]) for k, v in point_values(
-        model, op.states, op.controls, op.outputs
-    ).items()}
+    one = {
+        k: np.array([v]) for k, v in point_values(model, op.states, op.controls, op.outputs).items()
+    }
     return validity(model).records(one, 1)
 
 
