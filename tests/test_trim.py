@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import CONDITIONS, deck_path
+from conftest import AIRCRAFT, CONDITIONS, deck_path
 from reference_model import xdot
 
 import symflight as sf
@@ -163,3 +163,21 @@ def test_newton_outside_the_limits_falls_back_to_ipopt_with_the_same_reason(a310
     )
     with pytest.raises(UsageError, match="expected one of auto, ipopt, found 'fsolve'"):
         sf.trim(a310, V=250, H=0, method="fsolve")
+
+
+def test_the_trim_carries_its_validity_warnings():
+    """``OperatingPoint.validity`` (records) and ``warnings`` (their lines): what the JSON
+    record's ``"warnings"`` holds; none at the A310's normal point."""
+    from symflight.records import trim_record
+
+    f16 = sf.build_model(sf.load_deck(AIRCRAFT / "f16.yaml"))
+    op = sf.trim(f16, V=2000 * 0.3048, H=30000 * 0.3048)
+    assert [w.kind for w in op.validity] == ["engine", "breakpoint"]
+    assert [(w.variable, w.side) for w in op.validity] == [("Mach", "above"), ("H", "on")]
+    assert op.validity[0].value == pytest.approx(op.outputs["Mach"], rel=1e-15)
+    assert op.validity[0].value == pytest.approx(2.01073, abs=1e-5)
+    assert op.validity[1].paths == ("propulsion.turbine.military", "propulsion.turbine.maximum")
+    assert op.warnings == [w.text for w in op.validity]
+    assert trim_record(op, "f16.yaml", {})["warnings"] == op.warnings
+    a310 = sf.trim(sf.build_model(sf.load_deck(AIRCRAFT / "a310.yaml")), V=250, H=4000)
+    assert a310.validity == () and trim_record(a310, "a310.yaml", {})["warnings"] == []
