@@ -174,6 +174,14 @@ def _used(table: TableData, values: Mapping[str, np.ndarray], n: int) -> np.ndar
     return used
 
 
+def _on(x: np.ndarray, inner: np.ndarray, tol: float) -> np.ndarray:
+    """Where ``x`` is within ``tol`` of one of the sorted ``inner`` breakpoints."""
+    k = np.searchsorted(inner, x)
+    below = inner[np.maximum(k - 1, 0)]
+    above = inner[np.minimum(k, inner.size - 1)]
+    return (np.abs(x - below) <= tol) | (np.abs(x - above) <= tol)
+
+
 def _group(paths: Sequence[str]) -> str:
     """``aero.Cl.tables.base, aero.Cl.tables.r`` -> ``aero.Cl.tables.{base,r}``."""
     out: list[tuple[str, list[str]]] = []
@@ -322,25 +330,41 @@ class Validity:
             values[hi] if hi in values else self.model.param(hi),
         )
 
-    def _table_hits(self, check: Check, values: Mapping[str, Any], n: int) -> np.ndarray:
-        """``(n, tables)``: where each table of a table/engine/breakpoint check fires."""
+    def _table_hits(
+        self, check: Check, values: Mapping[str, Any], n: int, memo: dict | None = None
+    ) -> list[np.ndarray]:
+        """Per table of a table/engine/breakpoint check, where it fires (N booleans).
+
+        ``memo`` (one per evaluation) keeps what tables share: the tests of a grid (most
+        tables of a deck have the same α breakpoints) and whether a table counts.
+        """
+        memo = {} if memo is None else memo
         x = np.asarray(values.get(check.variable, np.zeros(n)), dtype=float)
-        hits = np.zeros((n, len(check.tables)), dtype=bool)
-        for i, table in enumerate(check.tables):
+        hits = []
+        for table in check.tables:
             j = table.variables.index(check.variable)
             if check.side == "on":
                 inner = _inner(table, j)
-                near = np.abs(x[:, None] - inner[None, :]) <= _ON * _width(table, j)
-                fire = np.logical_or.reduce(near, axis=1)
+                key: tuple = (check.variable, tuple(inner), _ON * _width(table, j))
+                if key not in memo:
+                    memo[key] = _on(x, inner, key[2])
             else:
-                lo, hi = _span(table, j)
-                fire = x < lo if check.side == "below" else x > hi
-            hits[:, i] = fire & _used(table, values, n)
+                key = (check.variable, check.side, _span(table, j))
+                if key not in memo:
+                    lo, hi = key[2]
+                    memo[key] = x < lo if check.side == "below" else x > hi
+            used = memo.get(id(table))
+            if used is None:
+                used = memo[id(table)] = _used(table, values, n)
+            hits.append(memo[key] & used)
         return hits
 
-    def _fires(self, check: Check, values: Mapping[str, Any], n: int) -> np.ndarray:
+    def _fires(self, check: Check, values: Mapping[str, Any], n: int, memo: dict) -> np.ndarray:
         if check.tables:
-            return np.logical_or.reduce(self._table_hits(check, values, n), axis=1)
+            fire = np.zeros(n, dtype=bool)
+            for hit in self._table_hits(check, values, n, memo):
+                fire |= hit
+            return fire
         if check.variable not in values:
             return np.zeros(n, dtype=bool)
         x = np.asarray(values[check.variable], dtype=float)
@@ -355,9 +379,10 @@ class Validity:
         controls, outputs and parameters).
         """
         out = np.zeros((n, len(self.checks)), dtype=bool)
+        memo: dict = {}
         for k, check in enumerate(self.checks):
             if check.kind in kinds:
-                out[:, k] = self._fires(check, values, n)
+                out[:, k] = self._fires(check, values, n, memo)
         return out
 
     def records(
@@ -385,8 +410,8 @@ class Validity:
         value = float(x.min() if check.side == "below" else x.max())
         unit = _unit(check.variable, self._units)
         if check.tables:
-            hits = self._table_hits(check, values, n)[rows]
-            named = [t for i, t in enumerate(check.tables) if hits[:, i].any()]
+            hits = self._table_hits(check, values, n)
+            named = [t for t, hit in zip(check.tables, hits, strict=True) if hit[rows].any()]
             return self._table_record(check, value, unit, named)
         lo, hi = (float(np.min(b)) for b in self._bounds(check, values))
         bound = lo if check.side == "below" else hi
@@ -508,5 +533,7 @@ def point_warnings(op: Any) -> list[ValidityWarning]:
 
 def kind_bits(checks: Sequence[Check], mask: np.ndarray) -> np.ndarray:
     """The ``warnings.kinds`` column: bit k set where check k fails (int64 per point)."""
-    weights = np.left_shift(np.int64(1), np.arange(len(checks), dtype=np.int64))
-    return mask.astype(np.int64) @ weights
+    bits = np.zeros(len(mask), dtype=np.int64)
+    for k in range(len(checks)):
+        bits |= mask[:, k].astype(np.int64) << k
+    return bits
