@@ -114,7 +114,7 @@ def test_limits_and_atmosphere_over_a_response():
     lines = [w.text for w in check.records(values, n)]
     assert lines == [
         "H = -6000 m is below the range of the 1976 standard atmosphere (geopotential "
-        "altitude) (-5000 … 84852 m): its formulas are extrapolated",
+        "altitude -5000 … 84852 m): its formulas are extrapolated",
         "alpha = -12 deg is past limits.alpha (-10 … 20 deg)",
         "alpha = 25 deg is past limits.alpha (-10 … 20 deg)",
         "elevator = 20.5 deg is past controls.elevator (-20 … 20 deg)",
@@ -180,3 +180,12 @@ def test_a_study_counts_the_warnings_of_each_point(tmp_path, capsys, f16):
     assert "  warnings  " in printed
     for line, count in summary["warnings"].items():
         assert f"{count:>11}  {line}" in printed
+
+
+def test_the_report_data_holds_the_trim_warnings():
+    """The report's one ``warnings`` list starts with the trim's validity lines."""
+    from symflight.report import stability_report
+
+    cond = {"V": "2000 ft/s", "H": "30000 ft"}
+    data = stability_report(F16, cond, responses=False)
+    assert data["warnings"][:2] == [MACH_2, ON_30000_FT]

@@ -78,7 +78,7 @@ class Check:
     tables : tuple of TableData
         The tables of a ``table``, ``engine`` or ``breakpoint`` check.
     path : str
-        The deck path of a ``limit`` (``limits.alpha``) or the atmosphere model's words.
+        The deck path of a ``limit`` (``limits.alpha``) or ``atmosphere``.
     """
 
     kind: str
@@ -282,7 +282,7 @@ class Validity:
                 having = tuple(t for t in group if variable in t.variables)
                 checks += [Check(kind, variable, side, having) for side in ("below", "above")]
         self._atmosphere = _atmosphere_words(dict(model.options))
-        checks += [Check("atmosphere", "H", s, (), self._atmosphere) for s in ("below", "above")]
+        checks += [Check("atmosphere", "H", s, (), "atmosphere") for s in ("below", "above")]
         limited = [n for n in ("alpha", "beta") if n in model.state_names]
         for name in (*limited, *model.control_names):
             path = spec.bounds_paths(name)[0].rpartition(".")[0]
@@ -316,7 +316,7 @@ class Validity:
             return f"{check.variable} {check.side} the {what} tables' breakpoints ({where})"
         lo, hi = (float(np.min(b)) for b in self._bounds(check, {}))
         if check.kind == "atmosphere":
-            return f"H {check.side} the range of {check.path} ({unit.span(lo, hi)})"
+            return f"H {check.side} the range of {self._atmosphere} {unit.span(lo, hi)})"
         return f"{check.variable} {check.side} {check.path} ({unit.span(lo, hi)})"
 
     # ------------------------------------------------------------------ evaluation
@@ -421,8 +421,8 @@ class Validity:
         where = unit.span(lo, hi)
         if check.kind == "atmosphere":
             text = (
-                f"{check.variable} = {shown} is {check.side} the range of {check.path} "
-                f"({where}): its formulas are extrapolated"
+                f"{check.variable} = {shown} is {check.side} the range of {self._atmosphere} "
+                f"{where}): its formulas are extrapolated"
             )
             paths: tuple[str, ...] = ("atmosphere",)
         else:
@@ -476,9 +476,11 @@ def _ranges(paths: Sequence[str], spans: Sequence[tuple[float, float]], unit: _U
 
 
 def _atmosphere_words(options: Mapping[str, str]) -> str:
+    """``the 1976 standard atmosphere (geopotential altitude`` (the range and ``)`` follow)."""
+    altitude = options.get("altitude", "geopotential")
     if options.get("atmosphere", "standard") == "stevens_lewis":
-        return "Stevens & Lewis's atmosphere (the 1976 standard's range)"
-    return f"the 1976 standard atmosphere ({options.get('altitude', 'geopotential')} altitude)"
+        return f"Stevens & Lewis's atmosphere ({altitude} altitude"
+    return f"the 1976 standard atmosphere ({altitude} altitude"
 
 
 _CACHE: weakref.WeakKeyDictionary[Any, Validity] = weakref.WeakKeyDictionary()
