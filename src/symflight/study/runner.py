@@ -242,7 +242,7 @@ class Summary:
         """``  warnings  N points`` and one line per check with its count (most first)."""
         if not self.warned:
             return []
-        lines = [f"  warnings  {self.warned} points outside the data or models"]
+        lines = [f"  warnings  {self.warned} points with validity warnings"]
         for words, count in sorted(self.warnings.items(), key=lambda kv: -kv[1]):
             lines.append(f"    {count:>7}  {words}")
         return lines
