@@ -31,6 +31,7 @@ from .storage import (
     cannot_write,
     lock_folder,
     release_inherited_locks,
+    to_numpy,
 )
 
 if TYPE_CHECKING:
@@ -150,21 +151,21 @@ class Summary:
 
     def consume(self, t: Any) -> None:
         """Count the rows of the Arrow table ``t`` (a chunk of the results, in order)."""
-        status = t.column("status").to_numpy(zero_copy_only=False)
+        status = to_numpy(t.column("status"))
         ok = status == STATUS_OK
         self.points += len(status)
         self.converged += int(np.count_nonzero(ok))
         self.failed += len(status) - int(np.count_nonzero(ok))
-        self.methods.update(t.column("method").to_numpy(zero_copy_only=False)[ok].tolist())
+        self.methods.update(to_numpy(t.column("method"))[ok].tolist())
         bad = np.flatnonzero(~ok)
         if bad.size:
             self._failures(t, bad)
 
     def _failures(self, t: Any, rows: np.ndarray) -> None:
         """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed."""
-        reason = t.column("reason").to_numpy(zero_copy_only=False)[rows].tolist()
+        reason = to_numpy(t.column("reason"))[rows].tolist()
         needs = {
-            c.removeprefix("needs."): t.column(c).to_numpy(zero_copy_only=False)[rows].tolist()
+            c.removeprefix("needs."): to_numpy(t.column(c))[rows].tolist()
             for c in t.column_names
             if c.startswith("needs.")
         }
@@ -737,7 +738,7 @@ class _PlotData:
     def __call__(self, t: Any) -> None:
         for name in self.columns:
             if name in t.column_names:
-                self.parts[name].append(t.column(name).to_numpy(zero_copy_only=False))
+                self.parts[name].append(to_numpy(t.column(name)))
 
     def data(self) -> dict[str, np.ndarray]:
         return {k: np.concatenate(v) for k, v in self.parts.items()}

@@ -34,6 +34,9 @@ __all__ = [
     "cannot_write",
     "release_inherited_locks",
     "LOCK",
+    "from_buffers",
+    "string_array",
+    "to_numpy",
 ]
 
 
@@ -207,6 +210,110 @@ def _kind(name: str, unit: str) -> str:
     return "float"
 
 
+def _bits(flags: np.ndarray) -> Any:
+    """A bit-packed Arrow buffer (least significant bit first) of the booleans ``flags``."""
+    return arrow().py_buffer(np.packbits(flags, bitorder="little"))
+
+
+def from_buffers(typ: Any, values: np.ndarray, valid: np.ndarray | None = None) -> Any:
+    """The Arrow array of type ``typ`` (a fixed-width number or ``bool_``) holding the
+    numpy array ``values`` (of the matching dtype; booleans are bit-packed), null where
+    ``valid`` is False; its data buffer is ``values``' own memory, not a copy.
+
+    Unlike ``pyarrow.array``, this never imports pandas.
+    """
+    pa = arrow()
+    n = len(values)
+    if values.dtype == bool:
+        data = _bits(values)
+    else:
+        data = pa.py_buffer(np.ascontiguousarray(values))
+    nulls = 0 if valid is None else n - int(np.count_nonzero(valid))
+    mask = _bits(valid) if nulls else None
+    return pa.Array.from_buffers(typ, n, [mask, data], null_count=nulls)
+
+
+def string_array(values: np.ndarray) -> Any:
+    """The Arrow ``string`` array of the Python strings ``values`` (None: null), built from
+    its offsets and UTF-8 bytes (as :func:`from_buffers`: pandas is never imported)."""
+    pa = arrow()
+    items = [s if s is None or isinstance(s, str) else str(s) for s in values.tolist()]
+    valid = np.array([s is not None for s in items], dtype=bool)
+    texts = [s or "" for s in items]
+    joined = "".join(texts)
+    data = joined.encode("utf-8")
+    if len(data) == len(joined):  # ASCII: one byte a character
+        lengths = np.fromiter(map(len, texts), dtype=np.int64, count=len(texts))
+    else:
+        encoded = [s.encode("utf-8") for s in texts]
+        lengths = np.fromiter(map(len, encoded), dtype=np.int64, count=len(texts))
+    offsets = np.zeros(len(texts) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=offsets[1:])
+    if offsets[-1] >= 2**31:  # pragma: no cover - a chunk holds far less text
+        return pa.array(texts, type=pa.large_string(), mask=~valid).cast(pa.string())
+    nulls = len(texts) - int(np.count_nonzero(valid))
+    buffers = [
+        _bits(valid) if nulls else None,
+        pa.py_buffer(offsets.astype(np.int32)),
+        pa.py_buffer(data),
+    ]
+    return pa.Array.from_buffers(pa.string(), len(texts), buffers, null_count=nulls)
+
+
+_NUMPY = {"double": np.float64, "int64": np.int64, "int8": np.int8, "int32": np.int32}
+
+
+def to_numpy(column: Any) -> np.ndarray:
+    """The numpy array of an Arrow (chunked) array, decoded from its buffers, as
+    ``to_numpy(zero_copy_only=False)`` gives it (nulls: NaN in numbers, which makes an
+    integer column float; None in booleans and strings, which are object arrays) — but
+    without importing pandas, as ``to_numpy`` does whenever it is installed.
+
+    Raises
+    ------
+    TypeError
+        For a type a study's table does not hold.
+    """
+    chunks = list(getattr(column, "chunks", [column]))
+    parts = [_chunk_to_numpy(c) for c in chunks]
+    if not parts:
+        return np.empty(0, dtype=_NUMPY.get(str(column.type), object))
+    return parts[0] if len(parts) == 1 else np.concatenate(parts)
+
+
+def _chunk_to_numpy(a: Any) -> np.ndarray:
+    n, off, typ = len(a), a.offset, str(a.type)
+    bufs = a.buffers()
+    valid = None
+    if a.null_count:
+        valid = _unbits(bufs[0], off, n)
+    if typ in _NUMPY:
+        dtype = np.dtype(_NUMPY[typ])
+        values = np.frombuffer(bufs[1], dtype=dtype, count=n, offset=off * dtype.itemsize)
+        if valid is None:
+            return values.copy()
+        return np.where(valid, values, np.nan)
+    if typ == "bool":
+        out: np.ndarray = _unbits(bufs[1], off, n)
+    elif typ == "string":
+        ends = np.frombuffer(bufs[1], dtype=np.int32, count=n + 1, offset=4 * off).tolist()
+        data = bytes(bufs[2]) if bufs[2] is not None else b""
+        out = np.empty(n, dtype=object)
+        out[:] = [data[ends[i] : ends[i + 1]].decode("utf-8") for i in range(n)]
+    else:
+        raise TypeError(f"no numpy conversion of an Arrow {typ} column")
+    if valid is not None:
+        out = out.astype(object)
+        out[~valid] = None
+    return out
+
+
+def _unbits(buf: Any, offset: int, n: int) -> np.ndarray:
+    """The booleans of ``n`` bits from bit ``offset`` of a bit-packed Arrow buffer."""
+    bits = np.unpackbits(np.frombuffer(buf, dtype=np.uint8), bitorder="little")
+    return bits[offset : offset + n].astype(bool)
+
+
 class Store:
     """The output folder of one study."""
 
@@ -256,27 +363,32 @@ class Store:
         return pa.schema(fields, metadata={"symflight.study": json.dumps(self.meta)})
 
     def table(self, cols: dict[str, np.ndarray]) -> Any:
-        """The Arrow table of a chunk's columns (NaN and unassessed Levels as null)."""
+        """The Arrow table of a chunk's columns (NaN and unassessed Levels as null).
+
+        Every column is built from its buffers (:func:`from_buffers`): ``pyarrow.array``
+        on a numpy array or a list imports pandas whenever it is installed (about 0.25 s
+        of a 10 000-point study), which a study never needs.
+        """
         pa = arrow()
         case = cols.get("case")
         schema = self.schema("str" if case is not None and case.dtype == object else None)
-        failed = cols["status"] != "ok"
+        failed = np.asarray(cols["status"] != "ok", dtype=bool)
         arrays = []
         for f in schema:
             v = cols[f.name]
             kind = _kind(f.name, self.units[f.name])
-            if kind == "case":
-                arrays.append(pa.array(list(v) if v.dtype == object else v, type=f.type))
+            if f.type == pa.string():
+                arrays.append(string_array(v))
             elif kind == "float":
-                arrays.append(pa.array(v, type=f.type, mask=~np.isfinite(v)))
+                v = np.asarray(v, dtype=np.float64)
+                arrays.append(from_buffers(f.type, v, np.isfinite(v)))
             elif kind == "level":
-                arrays.append(pa.array(v.astype(np.int8), type=f.type, mask=v == 0))
+                v = np.asarray(v)
+                arrays.append(from_buffers(f.type, v.astype(np.int8), v != 0))
             elif kind == "bool":
-                arrays.append(pa.array(v, type=f.type, mask=failed))
-            elif kind == "str" or f.type == pa.string():
-                arrays.append(pa.array(list(v), type=pa.string()))
+                arrays.append(from_buffers(f.type, np.asarray(v, dtype=bool), ~failed))
             else:
-                arrays.append(pa.array(v, type=f.type))
+                arrays.append(from_buffers(f.type, np.asarray(v, dtype=np.int64)))
         return pa.Table.from_arrays(arrays, schema=schema)
 
     def write_chunk(self, k: int, cols: dict[str, np.ndarray]) -> Any:
@@ -310,7 +422,7 @@ class Store:
                 k = int(path.name[6:-6])
                 start, stop = plan.chunk_range(k)
                 table = self.read_chunk(k)
-                points = table.column("point").to_numpy()
+                points = to_numpy(table.column("point"))
                 if k < plan.n_chunks and np.array_equal(points, np.arange(start, stop)):
                     done.add(k)
                     continue
