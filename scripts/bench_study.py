@@ -39,26 +39,29 @@ Run: ``python scripts/bench_study.py [--repeat 3] [--million] [--in-process]``
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
-import subprocess
 import sys
-import tempfile
-import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-DECK = ROOT / "aircraft" / "a310.yaml"
+if __name__ != "__main__" or sys.argv[1:2] != ["--floor-once"]:
+    # the harness's modules; a floor process (--floor-once) imports only what it uses
+    import argparse
+    import subprocess
+    import tempfile
+    import time
+    from pathlib import Path
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DECK = os.path.join(ROOT, "aircraft", "a310.yaml")
 G = 9.80665
 NV, NH = 100, 100
 
 # ------------------------------------------------------------------ the plain loop (a)
 # The plain equations, written once for both benchmarks (scripts/bench_core.py): the A310
 # longitudinal model as users write it, troposphere-only ISA (the grid stays below 11 km).
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_core import f_baseline as f_plain  # noqa: E402
 
 LIMITS = {
@@ -120,44 +123,200 @@ FULL = "trim, modes, approximations, flying_qualities"
 TARGET = "trim, modes, flying_qualities"
 
 
-def floor_once(nv: int, nh: int, out: str) -> None:
-    """The bare floor of a study process: the A310 equations written directly in CasADi
-    (:func:`bench_core.casadi_equations`), one mapped Newton Function over the whole V–H
-    grid from a fixed start, exact A and B mapped, batched eigenvalues, one Parquet file
-    — no deck, no checks, no limits, no labelling, no Levels."""
-    import casadi as ca
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-    from bench_core import casadi_equations
+#: how the floor's C is compiled: as symflight.study.native compiles a study's (no fused
+#: multiply-add, so that it rounds as CasADi's VM does)
+FLOOR_FLAGS = ("-O2", "-ffp-contract=off", "-fPIC", "-shared")
+#: the floor's map block (symflight.study.batch.Mapped.BLOCK)
+FLOOR_BLOCK = 256
+#: the floor's trim limits: alpha, throttle, elevator (the deck's)
+FLOOR_LIMITS = np.array(
+    [[math.radians(-10), 0.0, math.radians(-20)], [math.radians(20), 1.0, math.radians(20)]]
+)
 
-    x, u, f = casadi_equations()
+
+def floor_native(fns: list) -> list | None:
+    """``fns`` compiled to C in one library (CasADi's code generator, the C compiler, the
+    flags of symflight.study.native) and cached by a hash of the Functions, CasADi's version,
+    the compiler and the flags in ``$SYMFLIGHT_CACHE_DIR/native`` — as symflight caches a
+    study's; None under ``SYMFLIGHT_NATIVE=off`` or without a C compiler (the VM runs)."""
+    import hashlib
+
+    import casadi as ca
+
+    if os.environ.get("SYMFLIGHT_NATIVE", "auto").strip().lower() in ("off", "0", "no", "false"):
+        return None
+    path = os.environ.get("PATH", "").split(os.pathsep)
+    found = [os.path.join(d, c) for c in ("cc", "gcc") for d in path]
+    cc = os.environ.get("CC") or next((f for f in found if os.access(f, os.X_OK)), None)
+    if not cc:
+        return None
+    h = hashlib.sha256()
+    for part in [fn.serialize() for fn in fns] + [ca.__version__, cc, " ".join(FLOOR_FLAGS)]:
+        h.update(part.encode() + b"\0")
+    root = os.environ.get("SYMFLIGHT_CACHE_DIR") or os.path.expanduser("~/.cache/symflight")
+    folder = os.path.join(root, "native")
+    lib = os.path.join(folder, f"floor-{h.hexdigest()[:24]}.so")
+    if not os.path.exists(lib):
+        import shutil
+        import subprocess
+        import tempfile
+
+        os.makedirs(folder, exist_ok=True)
+        work = tempfile.mkdtemp(prefix=".build-", dir=folder)
+        gen = ca.CodeGenerator("floor.c", {"with_header": False})
+        for fn in fns:
+            gen.add(fn)
+        gen.generate(f"{work}{os.sep}")
+        tmp = os.path.join(work, "floor.so")
+        src = os.path.join(work, "floor.c")
+        subprocess.run([cc, *FLOOR_FLAGS, src, "-o", tmp, "-lm"], check=True)
+        os.replace(tmp, lib)
+        shutil.rmtree(work, ignore_errors=True)
+    return [ca.external(fn.name(), lib) for fn in fns]
+
+
+def floor_functions():
+    """The floor's two Functions of (z = alpha, throttle, elevator; c = V, H) from the deck's
+    numbers (read with PyYAML, :func:`bench_core.deck_numbers`): the Newton step with the
+    residual's largest element, and the exact A (5x5) and B (5x2) at the trim."""
+    import casadi as ca
+    from bench_core import casadi_equations, deck_numbers
+
+    x, u, f = casadi_equations(deck_numbers())
     z, c = ca.SX.sym("z", 3), ca.SX.sym("c", 2)
     at = ca.vertcat(c[0], 0, 0, z[0], c[1], 0, z[1], z[2])
     r = ca.substitute(f[:3], ca.vertcat(x, u), at)
-    step = ca.Function("step", [z, c], [z - ca.solve(ca.jacobian(r, z), r)])
+    step = ca.Function(
+        "floor_step", [z, c], [ca.vertcat(z - ca.solve(ca.jacobian(r, z), r), ca.mmax(ca.fabs(r)))]
+    )
     A = ca.substitute(ca.jacobian(f, x)[:5, :5], ca.vertcat(x, u), at)
     B = ca.substitute(ca.jacobian(f, u)[:5, :], ca.vertcat(x, u), at)
-    lin = ca.Function("lin", [z, c], [ca.vec(A.T), ca.vec(B.T)])
+    lin = ca.Function("floor_lin", [z, c], [ca.densify(ca.vertcat(ca.vec(A.T), ca.vec(B.T)))])
+    fns = [step, lin]
+    return floor_native(fns) or fns
+
+
+def floor_solve(step, lin, C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Newton on every point of the grid ``C`` (n, 2), blocks of the mapped step through
+    zero-copy buffers, from a fixed start, until the residual is below 1e-13 (at most 30
+    steps); then the mapped A, B.  Returns z (n, 3), the residual (n,), A|B (n, 35)."""
+    n, block = len(C), FLOOR_BLOCK
+    m = -(-n // block) * block
+    Cp = np.ascontiguousarray(np.concatenate([C, np.repeat(C[-1:], m - n, axis=0)]))
+    Z = np.tile([0.05, 0.5, 0.0], (m, 1))
+    out, AB = np.empty((m, 4)), np.empty((m, 35))
+    (sbuf, strig), (lbuf, ltrig) = step.map(block).buffer(), lin.map(block).buffer()
+    for s in range(0, m, block):
+        zb, cb, ob = Z[s : s + block], Cp[s : s + block], out[s : s + block]
+        sbuf.set_arg(0, memoryview(zb))
+        sbuf.set_arg(1, memoryview(cb))
+        sbuf.set_res(0, memoryview(ob))
+        for _ in range(30):
+            strig()
+            if not np.nanmax(ob[:, 3]) > 1e-13:
+                break
+            zb[:] = ob[:, :3]
+        lbuf.set_arg(0, memoryview(zb))
+        lbuf.set_arg(1, memoryview(cb))
+        lbuf.set_res(0, memoryview(AB[s : s + block]))
+        ltrig()
+    return Z[:n], out[:n, 3], AB[:n]
+
+
+def floor_figures(eig: np.ndarray) -> dict[str, np.ndarray]:
+    """Each eigenvalue's (not a labelled mode's) figures: 6 numbers each."""
+    re, wn = eig.real, np.abs(eig)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cols = {}
+        for k in range(eig.shape[1]):
+            cols[f"eig{k + 1}.wn"] = wn[:, k]
+            cols[f"eig{k + 1}.zeta"] = -re[:, k] / wn[:, k]
+            cols[f"eig{k + 1}.period"] = np.where(
+                eig[:, k].imag != 0, 2 * np.pi / np.abs(eig[:, k].imag), np.nan
+            )
+            cols[f"eig{k + 1}.settling_time"] = np.where(re[:, k] < 0, -4.0 / re[:, k], np.nan)
+            cols[f"eig{k + 1}.time_to_half"] = np.where(re[:, k] < 0, -np.log(2) / re[:, k], np.nan)
+            cols[f"eig{k + 1}.time_to_double"] = np.where(
+                re[:, k] > 0, np.log(2) / re[:, k], np.nan
+            )
+    return cols
+
+
+def floor_arrays(cols: dict[str, np.ndarray], ok: np.ndarray) -> dict:
+    """The Arrow arrays of the floor's columns, from their buffers (NaN as null)."""
+    import pyarrow as pa
+
+    def bits(flags: np.ndarray):
+        return pa.py_buffer(np.packbits(flags, bitorder="little"))
+
+    def text(words: list[bytes]):
+        ends = np.zeros(len(words) + 1, dtype=np.int32)
+        np.cumsum([len(w) for w in words], out=ends[1:])
+        return pa.Array.from_buffers(
+            pa.string(), len(words), [None, pa.py_buffer(ends), pa.py_buffer(b"".join(words))]
+        )
+
+    n = len(ok)
+    arrays = {"point": pa.Array.from_buffers(pa.int64(), n, [None, pa.py_buffer(np.arange(n))])}
+    arrays["status"] = text([b"ok" if o else b"failed" for o in ok])
+    arrays["reason"] = text([b"" if o else b"outside the limits" for o in ok])
+    arrays["method"] = text([b"newton"] * n)
+    for name, v in cols.items():
+        if v.dtype == bool:
+            arrays[name] = pa.Array.from_buffers(
+                pa.bool_(), n, [bits(ok), bits(v)], null_count=n - int(ok.sum())
+            )
+        else:
+            v = np.ascontiguousarray(v, dtype=np.float64)
+            good = np.isfinite(v)
+            nulls = n - int(good.sum())
+            arrays[name] = pa.Array.from_buffers(
+                pa.float64(), n, [bits(good) if nulls else None, pa.py_buffer(v)], null_count=nulls
+            )
+    return arrays
+
+
+def floor_once(nv: int, nh: int, out: str) -> None:
+    """The bare floor of a study process, on the same path as symflight: the deck's numbers
+    read with PyYAML into the A310 equations written directly in CasADi; the Newton step and
+    the exact A, B as C (CasADi's code generator and the C compiler, cached as symflight
+    caches its own; CasADi's VM under ``SYMFLIGHT_NATIVE=off``), each mapped over blocks of
+    the grid through zero-copy buffers; limits; batched eigenvalues and each eigenvalue's
+    figures; one Parquet file of the same shape as the study's table (95 columns: 1 int64,
+    3 strings, 85 float64, 6 bool, NaN as null) built from Arrow buffers — no validation,
+    labelling, outputs, progress, chunk files, summary or fsync."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    step, lin = floor_functions()
     V, H = np.meshgrid(np.linspace(100, 300, nv), np.linspace(0, 10000, nh), indexing="ij")
-    C = np.stack([V.ravel(), H.ravel()])
-    n = C.shape[1]
-    Z = np.tile([[0.05], [0.5], [0.0]], (1, n))
-    block = 1024  # (a map's construction cost grows with its size: blocks of it)
-    steps, lins = step.map(block), lin.map(block)
-    a = np.empty((25, n))
-    for s in range(0, n, block):
-        cb, m = C[:, s : s + block], min(block, n - s)
-        cb = np.pad(cb, ((0, 0), (0, block - m)), mode="edge")
-        zb = np.pad(Z[:, s : s + block], ((0, 0), (0, block - m)), mode="edge")
-        for _ in range(6):
-            zb = np.asarray(steps(zb, cb))
-        Z[:, s : s + m] = zb[:, :m]
-        a[:, s : s + m] = np.asarray(lins(zb, cb)[0])[:, :m]
-    eig = np.linalg.eigvals(a.T.reshape(n, 5, 5))
-    cols = {"V": C[0], "H": C[1], "alpha": Z[0], "throttle": Z[1], "elevator": Z[2]}
+    C = np.stack([V.ravel(), H.ravel()], axis=1)
+    Z, res, AB = floor_solve(step, lin, C)
+    n = len(C)
+    ok = (
+        (res <= 1e-10)
+        & (Z >= FLOOR_LIMITS[0] - 1e-9).all(axis=1)
+        & (Z <= FLOOR_LIMITS[1] + 1e-9).all(axis=1)
+    )
+    eig = np.full((n, 5), np.nan, dtype=complex)
+    eig[ok] = np.linalg.eigvals(AB[ok, :25].reshape(-1, 5, 5))
+    zs = np.where(ok[:, None], Z, np.nan)
+    cols = {"V": C[:, 0], "H": C[:, 1], "gamma": np.zeros(n), "residual": res}
+    cols |= dict(zip(("alpha", "throttle", "elevator"), zs.T, strict=True))
+    cols |= {
+        f"needs.{k}": np.where(ok, np.nan, Z[:, i])
+        for i, k in enumerate(("alpha", "throttle", "elevator"))
+    }
+    cols |= {f"A[{i // 5},{i % 5}]": AB[:, i] for i in range(25)}
+    cols |= {f"B[{i // 2},{i % 2}]": AB[:, 25 + i] for i in range(10)}
     for k in range(5):
         cols[f"eig{k + 1}.re"], cols[f"eig{k + 1}.im"] = eig[:, k].real, eig[:, k].imag
-    pq.write_table(pa.table(cols), out)
+    cols |= floor_figures(eig)
+    for k in range(3):
+        cols[f"eig{k + 1}.stable"] = eig[:, k].real < 0
+        cols[f"eig{k + 1}.oscillatory"] = eig[:, k].imag != 0
+    table = pa.Table.from_pydict(floor_arrays(cols, ok))
+    pq.write_table(table, out, use_dictionary=["status", "reason", "method"])
 
 
 def write_study(folder: Path, nv: int, nh: int, outputs: str = FULL) -> Path:
@@ -267,7 +426,7 @@ def bare_newton_trim(model, problem, cond: np.ndarray, params: np.ndarray):
     return run
 
 
-def in_process_six_dof(tmp: Path, repeat: int, deck: Path = DECK) -> None:
+def in_process_six_dof(tmp: Path, repeat: int, deck: str = DECK) -> None:
     """A 10 000-point 6-DOF study's computation against :func:`bare_newton_trim`."""
     from symflight.study import load_study
     from symflight.study.compute import compute_points, context
@@ -500,14 +659,11 @@ def main() -> None:
     if args.plain_loop:
         plain_loop(args.plain_loop, args.warm)
         return
-    if args.floor_once:
-        floor_once(int(args.floor_once[0]), int(args.floor_once[1]), args.floor_once[2])
-        return
     print(f"cores: {os.cpu_count()}")
     # symflight's byte code compiled once, as 'pip install' does (an editable install
     # under PYTHONDONTWRITEBYTECODE would compile every module in every process)
     subprocess.run(
-        [sys.executable, "-m", "compileall", "-q", str(ROOT / "src" / "symflight")],
+        [sys.executable, "-m", "compileall", "-q", os.path.join(ROOT, "src", "symflight")],
         check=False,
         capture_output=True,
     )
@@ -592,4 +748,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:2] == ["--floor-once"]:  # (before argparse: a floor imports only its own)
+        floor_once(int(sys.argv[2]), int(sys.argv[3]), sys.argv[4])
+    else:
+        main()

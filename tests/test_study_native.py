@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import pickle
 import shutil
+import subprocess
 
 import casadi as ca
 import numpy as np
@@ -60,7 +62,8 @@ def test_native_equals_the_virtual_machine_and_is_cached(cache, monkeypatch):
     for a, b in zip(vm(x, p), nat(x, p), strict=True):
         assert np.array_equal(a, b)  # bit for bit
     # a second process-level load uses the cached library: no compiler is run
-    monkeypatch.setattr(native.subprocess, "run", lambda *a, **k: pytest.fail("compiled again"))
+    monkeypatch.setattr(subprocess, "run", lambda *a, **k: pytest.fail("compiled again"))
+    monkeypatch.setattr(subprocess, "Popen", lambda *a, **k: pytest.fail("a program was run"))
     again = native.native(fn)
     assert again is not None and np.array_equal(
         np.array(again(x[0], p[0])[0]), np.array(fn(x[0], p[0])[0])
@@ -154,6 +157,28 @@ def test_the_key_names_the_machine_and_keeps_fused_multiply_add_off(monkeypatch)
     monkeypatch.setattr(native.platform, "machine", lambda: "some-other-arch")
     assert native._key([fn], cc) != here
     assert "-ffp-contract=off" in native.FLAGS  # fused a*b+c would round differently
+
+
+def test_the_key_names_the_compiler_file_without_running_it(tmp_path, monkeypatch):
+    """The compiler is identified by the file it resolves to, its size and its time of
+    modification: a compiler replaced (an upgrade) changes the key; nothing is run."""
+    monkeypatch.setattr(subprocess, "Popen", lambda *a, **k: pytest.fail("a program was run"))
+    exe = tmp_path / "bin" / "mycc"
+    exe.parent.mkdir()
+    exe.write_text("#!/bin/sh\n")
+    exe.chmod(0o755)
+    link = tmp_path / "bin" / "cc"
+    link.symlink_to(exe)
+    fn = _function()
+    monkeypatch.setenv("PATH", str(exe.parent))
+    monkeypatch.delenv("CC", raising=False)
+    assert native.compiler() == [str(link)]
+    first = native._key([fn], [str(link)])
+    assert native._key([fn], [str(exe)]) == first  # the link and its target: one compiler
+    assert native._key([fn], [str(link), "-w"]) != first  # (its arguments count)
+    exe.write_text("#!/bin/sh\n# a newer version\n")
+    os.utime(exe, ns=(1, 1))
+    assert native._key([fn], [str(link)]) != first
 
 
 @needs_cc

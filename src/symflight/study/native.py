@@ -21,15 +21,10 @@ rounding.
 from __future__ import annotations
 
 import contextlib
-import functools
 import hashlib
 import os
 import platform
-import shlex
-import shutil
-import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -76,20 +71,47 @@ def compiler() -> list[str] | None:
     ``cc`` (or ``gcc``) on the PATH; None if there is none."""
     cc = os.environ.get("CC")
     if cc:
+        import shlex
+
         words = shlex.split(cc)
-        exe = shutil.which(words[0]) if words else None
+        exe = _which(words[0]) if words else None
         return [exe, *words[1:]] if exe else None
-    exe = shutil.which("cc") or shutil.which("gcc")
+    exe = _which("cc") or _which("gcc")
     return [exe] if exe else None
 
 
-@functools.cache
-def _compiler_version(cc: tuple[str, ...]) -> str:
-    try:
-        done = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=30)
-        return done.stdout.splitlines()[0] if done.stdout else ""
-    except (OSError, subprocess.SubprocessError):
-        return ""
+def _which(name: str) -> str | None:
+    """``shutil.which(name)`` (an executable file, by path or on the PATH), without
+    importing shutil at start-up."""
+    if os.sep in name:
+        return name if os.path.isfile(name) and os.access(name, os.X_OK) else None
+    for folder in os.environ.get("PATH", os.defpath).split(os.pathsep):
+        path = os.path.join(folder or os.curdir, name)
+        if os.path.isfile(path) and os.access(path, os.X_OK):
+            return path
+    return None
+
+
+def _compiler_id(cc: Sequence[str]) -> str:
+    """Which compiler ``cc`` is, without running it: for each of its words that names an
+    executable, the file it resolves to (through symbolic links), its size and its time of
+    modification — a compiler installed, upgraded or switched changes them.  (Running
+    ``cc --version`` cost every study process a few milliseconds up to tens of them on a
+    loaded machine.)"""
+    parts = []
+    for word in cc:
+        exe = _which(word) if not word.startswith("-") else None
+        if exe is None:
+            parts.append(word)
+            continue
+        real = os.path.realpath(exe)
+        try:
+            st = os.stat(real)
+        except OSError:
+            parts.append(real)
+            continue
+        parts.append(f"{real}:{st.st_size}:{st.st_mtime_ns}")
+    return " ".join(parts)
 
 
 def cache_dir() -> Path:
@@ -104,15 +126,14 @@ def cache_dir() -> Path:
 
 
 def _key(fns: Sequence[ca.Function], cc: list[str]) -> str:
-    """The library's name: the Functions, CasADi, the compiler (and its version), the flags
-    and the platform (machine architecture too: a shared home holds several)."""
+    """The library's name: the Functions, CasADi, the compiler (which file it is,
+    :func:`_compiler_id`), the flags and the platform (machine architecture too: a shared home holds several)."""
     h = hashlib.sha256()
     parts = [fn.serialize() for fn in fns]
     for part in (
         *parts,
         ca.__version__,
-        " ".join(cc),
-        _compiler_version(tuple(cc)),
+        _compiler_id(cc),
         " ".join(FLAGS),
         sys.platform,
         platform.machine(),
@@ -162,6 +183,8 @@ def native_all(
     if not lib.exists():
         if not compile_missing or key in _FAILED:
             return None
+        import subprocess  # (only a compiling process needs it)
+
         try:
             _compile(fns, cc, folder, lib)
         except (OSError, subprocess.SubprocessError):
@@ -181,6 +204,10 @@ _STALE = 3600.0
 
 
 def _compile(fns: Sequence[ca.Function], cc: list[str], folder: Path, lib: Path) -> None:
+    import shutil
+    import subprocess
+    import tempfile
+
     folder.mkdir(parents=True, exist_ok=True)
     for old in folder.glob(".build-*"):
         with contextlib.suppress(OSError):

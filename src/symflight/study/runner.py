@@ -623,11 +623,12 @@ class ChunkWriter:
             if self.error is None:  # after an error the rest is only drained
                 k, cols = item
                 try:
-                    table = (
-                        self.store.read_chunk(k)
-                        if cols is None
-                        else self.store.write_chunk(k, cols)
-                    )
+                    if cols is None:
+                        table = self.store.read_chunk(k)
+                    elif self.results.completes(k):  # (no chunk file: the run ends now)
+                        table = self.store.table(cols)
+                    else:
+                        table = self.store.write_chunk(k, cols)
                     self.written(table.num_rows)
                     self.results.add(k, table)
                 except BaseException as exc:  # noqa: BLE001 - raised in the caller's thread

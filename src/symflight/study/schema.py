@@ -714,7 +714,7 @@ def _axis_values(value, loc, parse, tree, source, fail) -> np.ndarray:
             values = start + step * np.arange(count)
     else:
         values = np.array([parse(value, loc)])
-    if len(np.unique(values)) != len(values):
+    if np.any(np.diff(np.sort(values)) == 0):  # (np.unique imports numpy.ma: ~35 ms)
         raise fail(loc, "expected distinct values")
     return values.astype(float)
 

@@ -41,10 +41,11 @@ __all__ = [
 
 
 def arrow() -> Any:
-    """pyarrow, with a clear message when the study extra is not installed."""
+    """pyarrow (with ``pyarrow.ipc`` and ``pyarrow.parquet``; ``pyarrow.csv`` is imported
+    where a CSV table is written or read), with a clear message when the study extra is not
+    installed."""
     try:
         import pyarrow
-        import pyarrow.csv  # noqa: F401
         import pyarrow.ipc  # noqa: F401
         import pyarrow.parquet  # noqa: F401
     except ImportError:  # pragma: no cover - depends on the environment
@@ -488,6 +489,8 @@ class Store:
             for batch in pf.iter_batches(columns=columns):
                 yield pa.Table.from_batches([batch])
         else:
+            import pyarrow.csv
+
             opts = pa.csv.ConvertOptions(include_columns=columns)
             reader = pa.csv.open_csv(path, convert_options=opts)
             for batch in reader:
@@ -519,6 +522,12 @@ class Results:
         self.tmps: list[tuple[Path, Path]] = []
         self._drain()
 
+    def completes(self, k: int) -> bool:
+        """Whether chunk ``k``, written now, completes the table: every other chunk is in it
+        or waits in its file.  Such a chunk needs no file of its own (it serves only
+        ``--resume``, and the run ends as it goes in; a run stopped now recomputes it)."""
+        return k == self.next and self.waiting == set(range(k + 1, self.n))
+
     def add(self, k: int, table: Any) -> None:
         """Chunk ``k`` is finished: ``table`` is its Arrow table, also in its file."""
         if k != self.next:
@@ -543,6 +552,8 @@ class Results:
             if path.suffix == ".parquet":
                 self.writers.append(parquet_writer(stream, schema))
             else:
+                import pyarrow.csv
+
                 opts = pa.csv.WriteOptions(quoting_style="needed", quoting_header="none")
                 self.writers.append(pa.csv.CSVWriter(stream, schema, write_options=opts))
 
