@@ -12,7 +12,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..eom.spec import ModelSpec
-from ..flying_qualities import study_columns
 
 __all__ = ["Column", "columns", "column_units", "sensitivity_column", "MODE_FIGURES"]
 
@@ -183,6 +182,8 @@ def sensitivity_column(of: str, wrt: str) -> str:
 
 def fq_columns(criteria: tuple[str, ...]) -> list[tuple[str, str, str]]:
     """(name, unit, words) of the flying-qualities columns, from the criterion registry."""
+    from ..flying_qualities import study_columns  # (only studies of Levels import it)
+
     return [(f"fq.{key}", unit, words) for key, unit, words in study_columns(criteria)]
 
 

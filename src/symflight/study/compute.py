@@ -14,7 +14,6 @@ from typing import Any
 import numpy as np
 
 from ..eom.spec import ModeFamily
-from ..flying_qualities import assess
 from ..modal import FIGURES, batch_modes
 from ..model import Model, build_model
 from ..sensitivity import batch_derivatives, select_derivatives
@@ -263,6 +262,8 @@ def _mode_columns(
 def _fq_columns(
     ctx: Context, m: dict[str, np.ndarray], values: dict[str, np.ndarray], n: int
 ) -> dict[str, np.ndarray]:
+    from ..flying_qualities import assess  # (only studies of Levels import it: ~30 ms)
+
     plan = ctx.plan
     fq = assess(
         plan.model_spec.criteria, {**values, **m}, plan.category, plan.airplane_class, size=n

@@ -580,8 +580,8 @@ def _compute(
         raise
     bar.close()
     summary.errors = errors
-    if not errors:
-        return results.close()
+    if not errors:  # (the folder is synced by the complete manifest, written next)
+        return results.close(sync_folder=False)
     results.abort()
     summary.forget_results()
     summary.missing_chunks = sorted(set(range(plan.n_chunks)) - store.done_chunks(plan))

@@ -6,6 +6,12 @@ is always complete.  A chunk file holds the rows of one chunk of points (Arrow I
 the results table (Parquet and/or CSV) is written from them in chunk order while the
 run goes on (:class:`Results`), so memory stays at a few chunks.
 
+The chunk that completes the table (every other one is in it already) is written to the
+table only, with no file of its own: a run of one chunk writes no chunk file at all.
+Arrays are built from their numpy buffers and read back into numpy from theirs
+(:func:`from_buffers`, :func:`string_array`, :func:`to_numpy`): pyarrow's own
+conversions import pandas whenever it is installed, which a study never needs.
+
 Chunk files are not fsync'ed: they only serve ``--resume``, which reads every one back
 and recomputes any that is unreadable or holds the wrong points, so a chunk lost in an
 operating-system crash costs its time, never a wrong row.  The manifest, the results
@@ -297,15 +303,24 @@ def _chunk_to_numpy(a: Any) -> np.ndarray:
     if typ == "bool":
         out: np.ndarray = _unbits(bufs[1], off, n)
     elif typ == "string":
-        ends = np.frombuffer(bufs[1], dtype=np.int32, count=n + 1, offset=4 * off).tolist()
-        data = bytes(bufs[2]) if bufs[2] is not None else b""
-        out = np.empty(n, dtype=object)
-        out[:] = [data[ends[i] : ends[i + 1]].decode("utf-8") for i in range(n)]
+        ends = np.frombuffer(bufs[1], dtype=np.int32, count=n + 1, offset=4 * off)
+        data = np.frombuffer(bufs[2], dtype=np.uint8) if bufs[2] is not None else np.empty(0, "u1")
+        out = _strings(ends.astype(np.int64), data)
     else:
         raise TypeError(f"no numpy conversion of an Arrow {typ} column")
     if valid is not None:
         out = out.astype(object)
         out[~valid] = None
+    return out
+
+
+def _strings(ends: np.ndarray, data: np.ndarray) -> np.ndarray:
+    """The Python strings between the offsets ``ends`` into the UTF-8 bytes ``data`` (an
+    object array).  (One string at a time: as fast here as a fixed-width numpy block.)"""
+    raw = data.tobytes()
+    bounds = ends.tolist()
+    out = np.empty(len(bounds) - 1, dtype=object)
+    out[:] = [raw[bounds[i] : bounds[i + 1]].decode("utf-8") for i in range(len(out))]
     return out
 
 
@@ -568,8 +583,10 @@ class Results:
             c(t)
         self.next += 1
 
-    def close(self) -> list[Path]:
-        """Finish the table(s) (every chunk must be in) and move them into place."""
+    def close(self, *, sync_folder: bool = True) -> list[Path]:
+        """Finish the table(s) (every chunk must be in), sync them to disk and move them
+        into place; then sync the folder (unless not ``sync_folder``: the caller syncs it
+        next, e.g. by writing the manifest, which covers the table's renaming too)."""
         self._drain()
         if self.next != self.n:  # pragma: no cover - the runner only closes complete runs
             raise RuntimeError(f"results: {self.n - self.next} chunks missing")
@@ -582,7 +599,8 @@ class Results:
         for tmp, path in self.tmps:
             os.replace(tmp, path)
         self.tmps = []
-        _sync_dir(self.store.out)
+        if sync_folder:
+            _sync_dir(self.store.out)
         return self.paths
 
     def abort(self) -> None:
