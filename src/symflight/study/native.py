@@ -127,7 +127,8 @@ def cache_dir() -> Path:
 
 def _key(fns: Sequence[ca.Function], cc: list[str]) -> str:
     """The library's name: the Functions, CasADi, the compiler (which file it is,
-    :func:`_compiler_id`), the flags and the platform (machine architecture too: a shared home holds several)."""
+    :func:`_compiler_id`), the flags and the platform (machine architecture too: a shared
+    home holds several)."""
     h = hashlib.sha256()
     parts = [fn.serialize() for fn in fns]
     for part in (

@@ -504,10 +504,10 @@ class Store:
             for batch in pf.iter_batches(columns=columns):
                 yield pa.Table.from_batches([batch])
         else:
-            import pyarrow.csv
+            import pyarrow.csv as pcsv
 
-            opts = pa.csv.ConvertOptions(include_columns=columns)
-            reader = pa.csv.open_csv(path, convert_options=opts)
+            opts = pcsv.ConvertOptions(include_columns=columns)
+            reader = pcsv.open_csv(path, convert_options=opts)
             for batch in reader:
                 yield pa.Table.from_batches([batch])
 
@@ -557,7 +557,7 @@ class Results:
             self._write(self.store.read_chunk(self.next))
 
     def _open(self, schema: Any) -> None:
-        pa = arrow()
+        arrow()  # (pyarrow present, or one line saying so)
         self.schema = schema
         for path in self.paths:
             tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
@@ -567,10 +567,10 @@ class Results:
             if path.suffix == ".parquet":
                 self.writers.append(parquet_writer(stream, schema))
             else:
-                import pyarrow.csv
+                import pyarrow.csv as pcsv
 
-                opts = pa.csv.WriteOptions(quoting_style="needed", quoting_header="none")
-                self.writers.append(pa.csv.CSVWriter(stream, schema, write_options=opts))
+                opts = pcsv.WriteOptions(quoting_style="needed", quoting_header="none")
+                self.writers.append(pcsv.CSVWriter(stream, schema, write_options=opts))
 
     def _write(self, t: Any) -> None:
         if self.schema is None:
