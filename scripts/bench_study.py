@@ -17,9 +17,13 @@ One run prints:
   (target: within 2×); for information the same computation in the VM, and the
   full-output study (with approximations); all are timed in turns (best of N each)
   so that the machine's noise falls on all of them alike;
-* whole processes against the bare floor (``--floor-once``: the same equations written
-  directly in CasADi, one mapped Newton over the grid, exact A and B, batched eigenvalues,
-  one Parquet file) at 10 000 and 100 000 points (target: the study within 1.5×);
+* whole processes against the bare floor on the same path (``--floor-once``, :func:`floor_once`:
+  the deck read with PyYAML, the same equations written directly in CasADi, the Newton step
+  and A, B compiled to C as symflight compiles its own — CasADi's VM under
+  ``SYMFLIGHT_NATIVE=off`` — mapped over the grid, batched eigenvalues, one Parquet file of
+  the study's shape from Arrow buffers) at 10 000 and 100 000 points, natively and in the
+  VM, run in turns, with whether pandas is installed (target: the study within 1.5×;
+  ``--floor``: only these);
 * with ``--million``: a 1 000 000-point study as a whole process, its time and the
   peak memory of its process tree (target: < 2 GB);
 * with ``--scaling`` (only this): whole ``symflight study`` processes (trim, modes, Levels;
@@ -32,8 +36,8 @@ One run prints:
   against the default (the parallel speed-up);
 * the core count.
 
-Run: ``python scripts/bench_study.py [--repeat 3] [--million] [--in-process]``
-(``--in-process``: only the in-process figures), or
+Run: ``python scripts/bench_study.py [--repeat 3] [--million] [--in-process] [--floor]``
+(``--in-process``: only the in-process figures; ``--floor``: only the floor's), or
 ``python scripts/bench_study.py --scaling [--ten-million]``.
 """
 
@@ -317,6 +321,72 @@ def floor_once(nv: int, nh: int, out: str) -> None:
         cols[f"eig{k + 1}.oscillatory"] = eig[:, k].imag != 0
     table = pa.Table.from_pydict(floor_arrays(cols, ok))
     pq.write_table(table, out, use_dictionary=["status", "reason", "method"])
+
+
+#: what the floor is compared with: the study's trim and modes (the floor labels nothing)
+FLOOR_OUTPUTS = "trim, modes"
+
+
+def floor_cmd(nv: int, nh: int, out: Path) -> list[str]:
+    """The floor as its own process: ``python -m bench_study --floor-once`` (``-m``: from
+    its cached byte code, as symflight's modules are; this file's harness not imported)."""
+    return [sys.executable, "-m", "bench_study", "--floor-once", str(nv), str(nh), str(out)]
+
+
+def paired(a: list[str], b: list[str], repeat: int, env: dict[str, str]) -> list[tuple]:
+    """``a`` and ``b`` run in turns (a b a b …) ``repeat`` times after one of each untimed:
+    each pair's (wall a, wall b, CPU a, CPU b) — CPU: user + system of the process and the
+    children it waited for (its worker processes)."""
+    run_env = {**os.environ, **env}
+
+    def once(cmd: list[str]) -> tuple[float, float]:
+        t = time.perf_counter()
+        proc = subprocess.Popen(cmd, cwd=ROOT, env=run_env, stdout=subprocess.DEVNULL)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - t
+        if os.waitstatus_to_exitcode(status):
+            raise SystemExit(f"{' '.join(cmd)} failed")
+        return wall, usage.ru_utime + usage.ru_stime
+
+    once(a), once(b)
+    pairs = []
+    for _ in range(repeat):
+        (wa, ca_), (wb, cb) = once(a), once(b)
+        pairs.append((wa, wb, ca_, cb))
+    return pairs
+
+
+def floor_ratios(tmp: Path, repeat: int) -> None:
+    """Whole ``symflight study`` processes (A310, trim + modes) against the floor
+    (:func:`floor_once`) on the same path, at 10 000 and 100 000 points, natively and in
+    CasADi's VM: medians of the wall and CPU seconds, and the median of the pairs' ratios."""
+    import importlib.util
+    import statistics
+
+    pandas = importlib.util.find_spec("pandas") is not None
+    print(
+        f"whole processes against the floor (A310, outputs {FLOOR_OUTPUTS}; pandas "
+        f"{'installed' if pandas else 'not installed'} in this venv; median of "
+        f"{max(3, repeat)} pairs run in turns):"
+    )
+    print(
+        "    points  path       study s (CPU s)   floor s (CPU s)   ratio wall  CPU"
+        "  (target <= 1.5x)"
+    )
+    for nv, nh in ((NV, NH), (NV, 10 * NH)):
+        study = write_study(tmp, nv, nh, FLOOR_OUTPUTS)
+        for path, env in (("native C", {}), ("CasADi VM", {"SYMFLIGHT_NATIVE": "off"})):
+            a = symflight_cmd() + ["study", str(study), "--out", str(tmp / f"floor-{nh}")]
+            b = floor_cmd(nv, nh, tmp / "floor.parquet")
+            runs = paired(a, b, max(3, repeat), env)
+            med = [statistics.median(r[k] for r in runs) for k in range(4)]
+            wall = statistics.median(r[0] / r[1] for r in runs)
+            cpu = statistics.median(r[2] / r[3] for r in runs)
+            print(
+                f"  {nv * nh:>8,}  {path:9s}  {med[0]:6.2f} ({med[2]:5.2f})    "
+                f"{med[1]:6.2f} ({med[3]:5.2f})      {wall:4.2f}x  {cpu:4.2f}x",
+                flush=True,
+            )
 
 
 def write_study(folder: Path, nv: int, nh: int, outputs: str = FULL) -> Path:
@@ -618,8 +688,7 @@ def scaling(tmp: Path, ten_million: bool) -> None:
             f"  {mb:7.0f} ({mb / base[1]:4.2f}x)  {1e6 * cpu / n:9.2f} ({cpu / n / base[0]:4.2f}x)"
         )
         if with_floor:
-            floor = [sys.executable, __file__, "--floor-once", str(nv), str(nh)]
-            tf, mbf = peak_memory([*floor, str(tmp / "floor.parquet")], ROOT)
+            tf, mbf = peak_memory(floor_cmd(nv, nh, tmp / "floor.parquet"), ROOT)
             line += f"   {tf:7.2f} {mbf:5.0f}  {t / tf:4.2f}x"
         print(line, flush=True)
         if n == 1_000_000:
@@ -652,6 +721,11 @@ def main() -> None:
     ap.add_argument(
         "--ten-million", action="store_true", help="--scaling up to 1e7 points (a few minutes)"
     )
+    ap.add_argument(
+        "--floor",
+        action="store_true",
+        help="only the whole-process ratios against the floor (1e4 and 1e5 points, native and VM)",
+    )
     ap.add_argument("--plain-loop", metavar="OUT", help=argparse.SUPPRESS)
     ap.add_argument("--floor-once", nargs=3, metavar=("NV", "NH", "OUT"), help=argparse.SUPPRESS)
     ap.add_argument("--warm", action="store_true", help=argparse.SUPPRESS)
@@ -660,6 +734,11 @@ def main() -> None:
         plain_loop(args.plain_loop, args.warm)
         return
     print(f"cores: {os.cpu_count()}")
+    # the floor runs as ``python -m bench_study`` (floor_cmd): this folder on the path
+    scripts = os.path.dirname(os.path.abspath(__file__))
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        filter(None, [scripts, os.environ.get("PYTHONPATH")])
+    )
     # symflight's byte code compiled once, as 'pip install' does (an editable install
     # under PYTHONDONTWRITEBYTECODE would compile every module in every process)
     subprocess.run(
@@ -680,6 +759,9 @@ def main() -> None:
         if args.scaling or args.ten_million:
             scaling(tmp, args.ten_million)
             return
+        if args.floor:
+            floor_ratios(tmp, args.repeat)
+            return
         study = write_study(tmp, NV, NH)
         out_np = tmp / "plain.npy"
         t_plain = timed([sys.executable, __file__, "--plain-loop", str(out_np)], ROOT, 1)
@@ -691,14 +773,6 @@ def main() -> None:
         timed(cmd, ROOT, 1)  # compiles into this run's cache (not timed) ...
         t_study = timed(cmd, ROOT, args.repeat)  # ... which these runs load
         t_vm = timed(cmd, ROOT, args.repeat, env={"SYMFLIGHT_NATIVE": "off"})
-        floors = {}
-        for nv, nh in ((NV, NH), (NV, 10 * NH)):
-            floor_cmd = [sys.executable, __file__, "--floor-once", str(nv), str(nh)]
-            t_floor = timed([*floor_cmd, str(tmp / "floor.parquet")], ROOT, args.repeat)
-            big = write_study(tmp, nv, nh, TARGET)
-            study_cmd = symflight_cmd() + ["study", str(big), "--out", str(tmp / f"o{nh}")]
-            timed(study_cmd, ROOT, 1)  # (compiles its native code once)
-            floors[nv * nh] = (t_floor, timed(study_cmd, ROOT, args.repeat))
         import pyarrow.parquet as pq
 
         table = pq.read_table(tmp / "out" / "results.parquet", columns=["short_period.wn"])
@@ -721,25 +795,20 @@ def main() -> None:
             f"    CasADi VM (SYMFLIGHT_NATIVE=off)        {t_vm:8.2f} s"
             f"   ratio {t_plain / t_vm:5.1f}x"
         )
-        for points, (t_floor, t_target) in floors.items():
-            print(
-                f"  {points:>7} points: study (trim, modes, Levels) {t_target:6.2f} s, bare CasADi"
-                f" floor {t_floor:6.2f} s   ratio {t_target / t_floor:4.2f}x (target <= 1.5x)"
-            )
         dev = np.max(np.abs(wn[both] - plain[both]) / wn[both])
         print(
             f"  trimmed by both {int(both.sum())}, by one only {only_one} (fsolve failures or"
             f" limits at rounding); max |Δω_n|/ω_n {dev:.1e}"
         )
 
+        floor_ratios(tmp, args.repeat)
         in_process(tmp, args.repeat)
         if args.million:
             big = write_study(tmp, 1000, 1000)
             t_big, mb = peak_memory(
                 symflight_cmd() + ["study", str(big), "--out", str(tmp / "big")], ROOT
             )
-            floor = [sys.executable, __file__, "--floor-once", "1000", "1000"]
-            t_floor, mb_floor = peak_memory([*floor, str(tmp / "floor.parquet")], ROOT)
+            t_floor, mb_floor = peak_memory(floor_cmd(1000, 1000, tmp / "floor.parquet"), ROOT)
             print(
                 f"1 000 000 points: {t_big:.1f} s, peak memory of the process tree "
                 f"{mb:.0f} MB (target < 2048 MB); bare floor {t_floor:.1f} s, {mb_floor:.0f} MB:"
