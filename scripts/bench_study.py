@@ -341,7 +341,9 @@ def paired(a: list[str], b: list[str], repeat: int, env: dict[str, str]) -> list
 
     def once(cmd: list[str]) -> tuple[float, float]:
         t = time.perf_counter()
-        proc = subprocess.Popen(cmd, cwd=ROOT, env=run_env, stdout=subprocess.DEVNULL)
+        proc = subprocess.Popen(
+            cmd, cwd=ROOT, env=run_env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
         _, status, usage = os.wait4(proc.pid, 0)
         wall = time.perf_counter() - t
         if os.waitstatus_to_exitcode(status):
