@@ -162,20 +162,33 @@ class Summary:
             self._failures(t, bad)
 
     def _failures(self, t: Any, rows: np.ndarray) -> None:
-        """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed."""
+        """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed
+        (the needs.* columns, as the reason shows them; else the reason's own number)."""
         reason = to_numpy(t.column("reason"))[rows].tolist()
         needs = {
-            c.removeprefix("needs."): to_numpy(t.column(c))[rows].tolist()
+            c.removeprefix("needs."): to_numpy(t.column(c))[rows]
             for c in t.column_names
             if c.startswith("needs.")
         }
+        members: dict[str, list[int]] = {}  # group -> its rows (indices into ``rows``)
+        texts: dict[str, dict[str, list[float]]] = {}  # group -> name -> the reasons' numbers
         for i, r in enumerate(reason):
             group, named = reason_group(r or "")
-            self.reasons[group] = self.reasons.get(group, 0) + 1
-            for name in named:  # the values needed: the needs.* columns, as the reason shows
-                value = needs[name][i] * self.shown.get(name, 1.0) if name in needs else named[name]
-                lo_hi = self.needed.setdefault(group, {}).setdefault(name, [value, value])
-                lo_hi[0], lo_hi[1] = min(lo_hi[0], value), max(lo_hi[1], value)
+            members.setdefault(group, []).append(i)
+            if named:  # (a group's text names its quantities: the same in all its rows)
+                numbers = texts.setdefault(group, {})
+                for name, value in named.items():
+                    numbers.setdefault(name, []).append(value)
+        for group, idx in members.items():
+            self.reasons[group] = self.reasons.get(group, 0) + len(idx)
+            for name, numbers in texts.get(group, {}).items():
+                if name in needs:
+                    values = needs[name][idx] * self.shown.get(name, 1.0)
+                else:
+                    values = np.asarray(numbers)
+                lo, hi = float(np.min(values)), float(np.max(values))
+                lo_hi = self.needed.setdefault(group, {}).setdefault(name, [lo, hi])
+                lo_hi[0], lo_hi[1] = min(lo_hi[0], lo), max(lo_hi[1], hi)
 
     def forget_results(self) -> None:
         """Drop the counts of the rows consumed (a run that did not finish reports none)."""
