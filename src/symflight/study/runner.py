@@ -31,6 +31,7 @@ from .storage import (
     cannot_write,
     lock_folder,
     release_inherited_locks,
+    to_numpy,
 )
 
 if TYPE_CHECKING:
@@ -163,12 +164,12 @@ class Summary:
 
     def consume(self, t: Any) -> None:
         """Count the rows of the Arrow table ``t`` (a chunk of the results, in order)."""
-        status = t.column("status").to_numpy(zero_copy_only=False)
+        status = to_numpy(t.column("status"))
         ok = status == STATUS_OK
         self.points += len(status)
         self.converged += int(np.count_nonzero(ok))
         self.failed += len(status) - int(np.count_nonzero(ok))
-        self.methods.update(t.column("method").to_numpy(zero_copy_only=False)[ok].tolist())
+        self.methods.update(to_numpy(t.column("method"))[ok].tolist())
         bad = np.flatnonzero(~ok)
         if bad.size:
             self._failures(t, bad)
@@ -186,20 +187,33 @@ class Summary:
             self.warnings[words] = self.warnings.get(words, 0) + int(counts[k])
 
     def _failures(self, t: Any, rows: np.ndarray) -> None:
-        """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed."""
-        reason = t.column("reason").to_numpy(zero_copy_only=False)[rows].tolist()
+        """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed
+        (the needs.* columns, as the reason shows them; else the reason's own number)."""
+        reason = to_numpy(t.column("reason"))[rows].tolist()
         needs = {
-            c.removeprefix("needs."): t.column(c).to_numpy(zero_copy_only=False)[rows].tolist()
+            c.removeprefix("needs."): to_numpy(t.column(c))[rows]
             for c in t.column_names
             if c.startswith("needs.")
         }
+        members: dict[str, list[int]] = {}  # group -> its rows (indices into ``rows``)
+        texts: dict[str, dict[str, list[float]]] = {}  # group -> name -> the reasons' numbers
         for i, r in enumerate(reason):
             group, named = reason_group(r or "")
-            self.reasons[group] = self.reasons.get(group, 0) + 1
-            for name in named:  # the values needed: the needs.* columns, as the reason shows
-                value = needs[name][i] * self.shown.get(name, 1.0) if name in needs else named[name]
-                lo_hi = self.needed.setdefault(group, {}).setdefault(name, [value, value])
-                lo_hi[0], lo_hi[1] = min(lo_hi[0], value), max(lo_hi[1], value)
+            members.setdefault(group, []).append(i)
+            if named:  # (a group's text names its quantities: the same in all its rows)
+                numbers = texts.setdefault(group, {})
+                for name, value in named.items():
+                    numbers.setdefault(name, []).append(value)
+        for group, idx in members.items():
+            self.reasons[group] = self.reasons.get(group, 0) + len(idx)
+            for name, numbers in texts.get(group, {}).items():
+                if name in needs:
+                    values = needs[name][idx] * self.shown.get(name, 1.0)
+                else:
+                    values = np.asarray(numbers)
+                lo, hi = float(np.min(values)), float(np.max(values))
+                lo_hi = self.needed.setdefault(group, {}).setdefault(name, [lo, hi])
+                lo_hi[0], lo_hi[1] = min(lo_hi[0], lo), max(lo_hi[1], hi)
 
     def forget_results(self) -> None:
         """Drop the counts of the rows consumed (a run that did not finish reports none)."""
@@ -617,8 +631,8 @@ def _compute(
         raise
     bar.close()
     summary.errors = errors
-    if not errors:
-        return results.close()
+    if not errors:  # (the folder is synced by the complete manifest, written next)
+        return results.close(sync_folder=False)
     results.abort()
     summary.forget_results()
     summary.missing_chunks = sorted(set(range(plan.n_chunks)) - store.done_chunks(plan))
@@ -660,11 +674,12 @@ class ChunkWriter:
             if self.error is None:  # after an error the rest is only drained
                 k, cols = item
                 try:
-                    table = (
-                        self.store.read_chunk(k)
-                        if cols is None
-                        else self.store.write_chunk(k, cols)
-                    )
+                    if cols is None:
+                        table = self.store.read_chunk(k)
+                    elif self.results.completes(k):  # (no chunk file: the run ends now)
+                        table = self.store.table(cols)
+                    else:
+                        table = self.store.write_chunk(k, cols)
                     self.written(table.num_rows)
                     self.results.add(k, table)
                 except BaseException as exc:  # noqa: BLE001 - raised in the caller's thread
@@ -775,7 +790,7 @@ class _PlotData:
     def __call__(self, t: Any) -> None:
         for name in self.columns:
             if name in t.column_names:
-                self.parts[name].append(t.column(name).to_numpy(zero_copy_only=False))
+                self.parts[name].append(to_numpy(t.column(name)))
 
     def data(self) -> dict[str, np.ndarray]:
         return {k: np.concatenate(v) for k, v in self.parts.items()}

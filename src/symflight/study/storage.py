@@ -6,6 +6,12 @@ is always complete.  A chunk file holds the rows of one chunk of points (Arrow I
 the results table (Parquet and/or CSV) is written from them in chunk order while the
 run goes on (:class:`Results`), so memory stays at a few chunks.
 
+The chunk that completes the table (every other one is in it already) is written to the
+table only, with no file of its own: a run of one chunk writes no chunk file at all.
+Arrays are built from their numpy buffers and read back into numpy from theirs
+(:func:`from_buffers`, :func:`string_array`, :func:`to_numpy`): pyarrow's own
+conversions import pandas whenever it is installed, which a study never needs.
+
 Chunk files are not fsync'ed: they only serve ``--resume``, which reads every one back
 and recomputes any that is unreadable or holds the wrong points, so a chunk lost in an
 operating-system crash costs its time, never a wrong row.  The manifest, the results
@@ -34,14 +40,18 @@ __all__ = [
     "cannot_write",
     "release_inherited_locks",
     "LOCK",
+    "from_buffers",
+    "string_array",
+    "to_numpy",
 ]
 
 
 def arrow() -> Any:
-    """pyarrow, with a clear message when the study extra is not installed."""
+    """pyarrow (with ``pyarrow.ipc`` and ``pyarrow.parquet``; ``pyarrow.csv`` is imported
+    where a CSV table is written or read), with a clear message when the study extra is not
+    installed."""
     try:
         import pyarrow
-        import pyarrow.csv  # noqa: F401
         import pyarrow.ipc  # noqa: F401
         import pyarrow.parquet  # noqa: F401
     except ImportError:  # pragma: no cover - depends on the environment
@@ -207,6 +217,119 @@ def _kind(name: str, unit: str) -> str:
     return "float"
 
 
+def _bits(flags: np.ndarray) -> Any:
+    """A bit-packed Arrow buffer (least significant bit first) of the booleans ``flags``."""
+    return arrow().py_buffer(np.packbits(flags, bitorder="little"))
+
+
+def from_buffers(typ: Any, values: np.ndarray, valid: np.ndarray | None = None) -> Any:
+    """The Arrow array of type ``typ`` (a fixed-width number or ``bool_``) holding the
+    numpy array ``values`` (of the matching dtype; booleans are bit-packed), null where
+    ``valid`` is False; its data buffer is ``values``' own memory, not a copy.
+
+    Unlike ``pyarrow.array``, this never imports pandas.
+    """
+    pa = arrow()
+    n = len(values)
+    if values.dtype == bool:
+        data = _bits(values)
+    else:
+        data = pa.py_buffer(np.ascontiguousarray(values))
+    nulls = 0 if valid is None else n - int(np.count_nonzero(valid))
+    mask = _bits(valid) if nulls else None
+    return pa.Array.from_buffers(typ, n, [mask, data], null_count=nulls)
+
+
+def string_array(values: np.ndarray) -> Any:
+    """The Arrow ``string`` array of the Python strings ``values`` (None: null), built from
+    its offsets and UTF-8 bytes (as :func:`from_buffers`: pandas is never imported)."""
+    pa = arrow()
+    items = [s if s is None or isinstance(s, str) else str(s) for s in values.tolist()]
+    valid = np.array([s is not None for s in items], dtype=bool)
+    texts = [s or "" for s in items]
+    joined = "".join(texts)
+    data = joined.encode("utf-8")
+    if len(data) == len(joined):  # ASCII: one byte a character
+        lengths = np.fromiter(map(len, texts), dtype=np.int64, count=len(texts))
+    else:
+        encoded = [s.encode("utf-8") for s in texts]
+        lengths = np.fromiter(map(len, encoded), dtype=np.int64, count=len(texts))
+    offsets = np.zeros(len(texts) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=offsets[1:])
+    if offsets[-1] >= 2**31:  # pragma: no cover - a chunk holds far less text
+        return pa.array(texts, type=pa.large_string(), mask=~valid).cast(pa.string())
+    nulls = len(texts) - int(np.count_nonzero(valid))
+    buffers = [
+        _bits(valid) if nulls else None,
+        pa.py_buffer(offsets.astype(np.int32)),
+        pa.py_buffer(data),
+    ]
+    return pa.Array.from_buffers(pa.string(), len(texts), buffers, null_count=nulls)
+
+
+_NUMPY = {"double": np.float64, "int64": np.int64, "int8": np.int8, "int32": np.int32}
+
+
+def to_numpy(column: Any) -> np.ndarray:
+    """The numpy array of an Arrow (chunked) array, decoded from its buffers, as
+    ``to_numpy(zero_copy_only=False)`` gives it (nulls: NaN in numbers, which makes an
+    integer column float; None in booleans and strings, which are object arrays) — but
+    without importing pandas, as ``to_numpy`` does whenever it is installed.
+
+    Raises
+    ------
+    TypeError
+        For a type a study's table does not hold.
+    """
+    chunks = list(getattr(column, "chunks", [column]))
+    parts = [_chunk_to_numpy(c) for c in chunks]
+    if not parts:
+        return np.empty(0, dtype=_NUMPY.get(str(column.type), object))
+    return parts[0] if len(parts) == 1 else np.concatenate(parts)
+
+
+def _chunk_to_numpy(a: Any) -> np.ndarray:
+    n, off, typ = len(a), a.offset, str(a.type)
+    bufs = a.buffers()
+    valid = None
+    if a.null_count:
+        valid = _unbits(bufs[0], off, n)
+    if typ in _NUMPY:
+        dtype = np.dtype(_NUMPY[typ])
+        values = np.frombuffer(bufs[1], dtype=dtype, count=n, offset=off * dtype.itemsize)
+        if valid is None:
+            return values.copy()
+        return np.where(valid, values, np.nan)
+    if typ == "bool":
+        out: np.ndarray = _unbits(bufs[1], off, n)
+    elif typ == "string":
+        ends = np.frombuffer(bufs[1], dtype=np.int32, count=n + 1, offset=4 * off)
+        data = np.frombuffer(bufs[2], dtype=np.uint8) if bufs[2] is not None else np.empty(0, "u1")
+        out = _strings(ends.astype(np.int64), data)
+    else:
+        raise TypeError(f"no numpy conversion of an Arrow {typ} column")
+    if valid is not None:
+        out = out.astype(object)
+        out[~valid] = None
+    return out
+
+
+def _strings(ends: np.ndarray, data: np.ndarray) -> np.ndarray:
+    """The Python strings between the offsets ``ends`` into the UTF-8 bytes ``data`` (an
+    object array).  (One string at a time: as fast here as a fixed-width numpy block.)"""
+    raw = data.tobytes()
+    bounds = ends.tolist()
+    out = np.empty(len(bounds) - 1, dtype=object)
+    out[:] = [raw[bounds[i] : bounds[i + 1]].decode("utf-8") for i in range(len(out))]
+    return out
+
+
+def _unbits(buf: Any, offset: int, n: int) -> np.ndarray:
+    """The booleans of ``n`` bits from bit ``offset`` of a bit-packed Arrow buffer."""
+    bits = np.unpackbits(np.frombuffer(buf, dtype=np.uint8), bitorder="little")
+    return bits[offset : offset + n].astype(bool)
+
+
 class Store:
     """The output folder of one study."""
 
@@ -256,27 +379,32 @@ class Store:
         return pa.schema(fields, metadata={"symflight.study": json.dumps(self.meta)})
 
     def table(self, cols: dict[str, np.ndarray]) -> Any:
-        """The Arrow table of a chunk's columns (NaN and unassessed Levels as null)."""
+        """The Arrow table of a chunk's columns (NaN and unassessed Levels as null).
+
+        Every column is built from its buffers (:func:`from_buffers`): ``pyarrow.array``
+        on a numpy array or a list imports pandas whenever it is installed (about 0.25 s
+        of a 10 000-point study), which a study never needs.
+        """
         pa = arrow()
         case = cols.get("case")
         schema = self.schema("str" if case is not None and case.dtype == object else None)
-        failed = cols["status"] != "ok"
+        failed = np.asarray(cols["status"] != "ok", dtype=bool)
         arrays = []
         for f in schema:
             v = cols[f.name]
             kind = _kind(f.name, self.units[f.name])
-            if kind == "case":
-                arrays.append(pa.array(list(v) if v.dtype == object else v, type=f.type))
+            if f.type == pa.string():
+                arrays.append(string_array(v))
             elif kind == "float":
-                arrays.append(pa.array(v, type=f.type, mask=~np.isfinite(v)))
+                v = np.asarray(v, dtype=np.float64)
+                arrays.append(from_buffers(f.type, v, np.isfinite(v)))
             elif kind == "level":
-                arrays.append(pa.array(v.astype(np.int8), type=f.type, mask=v == 0))
+                v = np.asarray(v)
+                arrays.append(from_buffers(f.type, v.astype(np.int8), v != 0))
             elif kind == "bool":
-                arrays.append(pa.array(v, type=f.type, mask=failed))
-            elif kind == "str" or f.type == pa.string():
-                arrays.append(pa.array(list(v), type=pa.string()))
+                arrays.append(from_buffers(f.type, np.asarray(v, dtype=bool), ~failed))
             else:
-                arrays.append(pa.array(v, type=f.type))
+                arrays.append(from_buffers(f.type, np.asarray(v, dtype=np.int64)))
         return pa.Table.from_arrays(arrays, schema=schema)
 
     def write_chunk(self, k: int, cols: dict[str, np.ndarray]) -> Any:
@@ -310,7 +438,7 @@ class Store:
                 k = int(path.name[6:-6])
                 start, stop = plan.chunk_range(k)
                 table = self.read_chunk(k)
-                points = table.column("point").to_numpy()
+                points = to_numpy(table.column("point"))
                 if k < plan.n_chunks and np.array_equal(points, np.arange(start, stop)):
                     done.add(k)
                     continue
@@ -376,8 +504,10 @@ class Store:
             for batch in pf.iter_batches(columns=columns):
                 yield pa.Table.from_batches([batch])
         else:
-            opts = pa.csv.ConvertOptions(include_columns=columns)
-            reader = pa.csv.open_csv(path, convert_options=opts)
+            import pyarrow.csv as pcsv
+
+            opts = pcsv.ConvertOptions(include_columns=columns)
+            reader = pcsv.open_csv(path, convert_options=opts)
             for batch in reader:
                 yield pa.Table.from_batches([batch])
 
@@ -407,6 +537,12 @@ class Results:
         self.tmps: list[tuple[Path, Path]] = []
         self._drain()
 
+    def completes(self, k: int) -> bool:
+        """Whether chunk ``k``, written now, completes the table: every other chunk is in it
+        or waits in its file.  Such a chunk needs no file of its own (it serves only
+        ``--resume``, and the run ends as it goes in; a run stopped now recomputes it)."""
+        return k == self.next and self.waiting == set(range(k + 1, self.n))
+
     def add(self, k: int, table: Any) -> None:
         """Chunk ``k`` is finished: ``table`` is its Arrow table, also in its file."""
         if k != self.next:
@@ -421,7 +557,7 @@ class Results:
             self._write(self.store.read_chunk(self.next))
 
     def _open(self, schema: Any) -> None:
-        pa = arrow()
+        arrow()  # (pyarrow present, or one line saying so)
         self.schema = schema
         for path in self.paths:
             tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
@@ -431,8 +567,10 @@ class Results:
             if path.suffix == ".parquet":
                 self.writers.append(parquet_writer(stream, schema))
             else:
-                opts = pa.csv.WriteOptions(quoting_style="needed", quoting_header="none")
-                self.writers.append(pa.csv.CSVWriter(stream, schema, write_options=opts))
+                import pyarrow.csv as pcsv
+
+                opts = pcsv.WriteOptions(quoting_style="needed", quoting_header="none")
+                self.writers.append(pcsv.CSVWriter(stream, schema, write_options=opts))
 
     def _write(self, t: Any) -> None:
         if self.schema is None:
@@ -445,8 +583,10 @@ class Results:
             c(t)
         self.next += 1
 
-    def close(self) -> list[Path]:
-        """Finish the table(s) (every chunk must be in) and move them into place."""
+    def close(self, *, sync_folder: bool = True) -> list[Path]:
+        """Finish the table(s) (every chunk must be in), sync them to disk and move them
+        into place; then sync the folder (unless not ``sync_folder``: the caller syncs it
+        next, e.g. by writing the manifest, which covers the table's renaming too)."""
         self._drain()
         if self.next != self.n:  # pragma: no cover - the runner only closes complete runs
             raise RuntimeError(f"results: {self.n - self.next} chunks missing")
@@ -459,7 +599,8 @@ class Results:
         for tmp, path in self.tmps:
             os.replace(tmp, path)
         self.tmps = []
-        _sync_dir(self.store.out)
+        if sync_folder:
+            _sync_dir(self.store.out)
         return self.paths
 
     def abort(self) -> None:
