@@ -888,7 +888,7 @@ def response_figure(
             1.95 * len(rows) + 1.0,
             left=0.8,
             right=0.75 if us_units else 0.2,
-            top=0.75,
+            top=RESPONSE_TOP + (LINE if sim.cut is not None else 0.0),
             bottom=0.55,
             wspace=0.32 if us_units else 0.2,
             hspace=0.12,
@@ -938,6 +938,12 @@ def _response_panel(
         ax.axvline(sim.cut.t, color="#a01c1c", lw=1.0, ls=":")
 
 
+#: the response figures' top margin (title, legend line, the panels' titles) and one more
+#: line for the note of a cut response, in inches
+RESPONSE_TOP = 1.0
+LINE = 0.25
+
+
 def _us_axis(ax: Any, signal: Any, factor: float) -> None:
     """A right-hand axis in ft or ft/s for a length or a speed (nothing for other units)."""
     us = US_UNITS.get(signal.unit)
@@ -950,16 +956,24 @@ def _us_axis(ax: Any, signal: Any, factor: float) -> None:
 
 
 def _response_frame(fig: Any, axes: Any, sim: Simulation, title: str) -> None:
-    """Legend, title and (for a cut response) the note of where it left the model."""
+    """Title, then the legend, then (for a cut response) the note of where it left the model,
+    each on a line of its own above the panels (a long title never runs into the legend)."""
+    height = fig.get_figheight()
+    fig.suptitle(title, fontsize=11, x=0.01, y=0.995, ha="left", va="top")
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(
-        handles, labels, loc="upper right", ncol=2, frameon=False, bbox_to_anchor=(0.985, 1.0)
+        handles,
+        labels,
+        loc="upper left",
+        ncol=2,
+        frameon=False,
+        bbox_to_anchor=(0.0, 1.0 - 0.24 / height),
+        borderaxespad=0.3,
     )
-    fig.suptitle(title, fontsize=11, x=0.01, y=0.995, ha="left", va="top")
     if sim.cut is not None:
         fig.text(
             0.01,
-            0.995 - 0.3 / fig.get_figheight(),
+            0.995 - (0.3 + LINE) / height,
             f"Cut: {sim.cut.message}; shaded: not computed",
             fontsize=9,
             color="#a01c1c",
