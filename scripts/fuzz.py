@@ -8,9 +8,12 @@ mutated by Hypothesis).  Unlike the test suite, which stops at the first failing
 this runs every case and counts the failures; each is printed with its command line,
 the start of its files and what went wrong.
 
-Run: ``python scripts/fuzz.py [--cases 500] [--seed 0] [--kind deck|study|check|argv]``.
-Prints ``fuzz: N cases, F failures`` last; exit status 1 if F > 0.  Linux/macOS (each
-case runs in a forked process).
+Run: ``python scripts/fuzz.py [--cases 500] [--seed 0] [--kind KIND] [--known]``, KIND one
+of deck, study, check, argv and the newer surfaces six_dof, table (mutated F-16 tables),
+set_table (``--set`` on table entries), sensitivity, design, simulate, report, study6
+(6-DOF studies).  ``--known`` also generates the inputs of failures already reported
+(issue 17), which the generators skip otherwise.  Prints ``fuzz: N cases, F failures``
+last; exit status 1 if F > 0.  Linux/macOS (each case runs in a forked process).
 """
 
 from __future__ import annotations
@@ -24,20 +27,41 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
 
-from fuzzing import (  # noqa: E402 - after the path above
+import fuzzing  # noqa: E402 - after the path above
+from fuzzing import (  # noqa: E402
     Case,
     argv_case,
     cases,
     check_case,
     deck_case,
+    design_case,
     problems,
+    report_case,
     run_case,
+    sensitivity_case,
+    set_table_case,
+    simulate_case,
+    six_dof_case,
+    six_dof_study_case,
     study_case,
+    table_case,
     warm_up,
 )
 from hypothesis import HealthCheck, Phase, given, seed, settings  # noqa: E402
 
 KINDS = {"deck": deck_case, "study": study_case, "check": check_case, "argv": argv_case}
+#: the surfaces of issue 17: 6-DOF conditions, F-16 tables, --set on table entries,
+#: sensitivity, design, simulate, report and 6-DOF studies
+KINDS |= {
+    "six_dof": six_dof_case,
+    "table": table_case,
+    "set_table": set_table_case,
+    "sensitivity": sensitivity_case,
+    "design": design_case,
+    "simulate": simulate_case,
+    "report": report_case,
+    "study6": six_dof_study_case,
+}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -45,11 +69,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cases", type=int, default=500, help="how many cases (default 500)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("--kind", choices=sorted(KINDS), help="only cases of this kind")
-    parser.add_argument("--time-limit", type=float, default=20.0, help="seconds a case may take")
+    parser.add_argument(
+        "--time-limit", type=float, help="seconds a case may take (default: by kind, 20-60)"
+    )
+    parser.add_argument(
+        "--known", action="store_true", help="also the inputs of already-reported failures"
+    )
     parser.add_argument("--quiet", action="store_true", help="print only the failures")
     args = parser.parse_args(argv)
     strategy = KINDS[args.kind]() if args.kind else cases()
-    warm_up()
+    fuzzing.SKIP_KNOWN = not args.known
+    warm_up((args.kind,) if args.kind else tuple(KINDS))
     ran: list[int] = [0]
     failures: list[tuple[Case, list[str], str]] = []
     codes: Counter = Counter()
@@ -72,7 +102,8 @@ def main(argv: list[str] | None = None) -> int:
         if found:
             failures.append((case, found, outcome.stderr[-600:]))
             print(f"\nFAIL {ran[0]}: {'; '.join(found)}\n{case.show()}", flush=True)
-            print(f"exit {outcome.code}, stderr:\n{outcome.stderr[-600:]}", flush=True)
+            print(f"exit {outcome.code} in {outcome.seconds:.1f} s, stderr:", flush=True)
+            print(f"{outcome.stderr[-600:]}\nstdout:\n{outcome.stdout[-400:]}", flush=True)
         elif not args.quiet and ran[0] % 50 == 0:
             elapsed = time.perf_counter() - started
             print(f"fuzz: {ran[0]} cases in {elapsed:.0f} s, {len(failures)} failures", flush=True)
