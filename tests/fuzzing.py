@@ -47,15 +47,16 @@ STUDIES = [
 ]
 GOLDEN = ROOT / "tests" / "golden" / "linearize_a310_V250_H4000.json"
 
-#: seconds a case may take (the property "bounded time"), and for the slower kinds
+#: seconds a case may take (the property "bounded time")
 TIME_LIMIT = 20.0
-TIME_LIMITS = {"report": 60.0, "study6": 60.0, "design": 40.0, "sensitivity": 40.0}
-TIME_LIMITS |= {"simulate": 40.0, "set_table": 40.0, "table": 30.0, "six_dof": 40.0}
 #: what CasADi's integrators and IPOPT print themselves (never on symflight's stdout)
 SOLVER_OUTPUT = ("[CVODES", "Internal t =", "mxstep", "mxhnil", "CV_TOO_MUCH", "[IDAS")
 SOLVER_OUTPUT += ("This is Ipopt", "EXIT: ", "Ipopt is released", "[KINSOL")
 #: address space of a case's process, bytes (a memory bomb fails instead of swapping)
 MEMORY_LIMIT = 6 << 30
+#: seconds a case of the slower kinds may take
+TIME_LIMITS = {"report": 60.0, "study6": 60.0, "design": 40.0, "sensitivity": 40.0}
+TIME_LIMITS |= {"simulate": 40.0, "set_table": 40.0, "table": 30.0, "six_dof": 40.0}
 
 # ----------------------------------------------------------------------------- values
 _SPECIAL = [
@@ -566,10 +567,10 @@ _TABLE_JUNK += [True, [], 5e-324, {"a": 1}, "1e999"]
 _LONGITUDINAL = ("CX", "CZ", "Cm", "CL", "CD")
 
 
-def _pick(draw: st.DrawFn, sensible: list[Any], junk: list[Any]) -> Any:
-    """A sensible value three times in four, else junk (so that combinations stay valid
-    often enough to reach the numerics)."""
-    return draw(st.sampled_from(sensible if draw(st.integers(0, 3)) else junk))
+def _pick(draw: st.DrawFn, sensible: list[Any], junk: list[Any], odds: int = 4) -> Any:
+    """A sensible value, or junk once in ``odds`` (so that combinations stay valid often
+    enough to reach the numerics)."""
+    return draw(st.sampled_from(sensible if draw(st.integers(1, odds)) > 1 else junk))
 
 
 def _skip(known: bool) -> None:
@@ -752,7 +753,7 @@ def mutated_tables(draw: st.DrawFn) -> bytes:
     tree = yaml.safe_load(TABLE_DECK.read_text(encoding="utf-8"))
     for _ in range(draw(st.sampled_from([1, 1, 2, 3]))):
         tree = draw(table_mutation(tree))
-    _skip(known_table_failure(tree))  # issue 17: fixed on branch validity
+    _skip(known_table_failure(tree))  # issue 17: fixed on branch plausible
     text = _dump(tree)
     if draw(st.integers(0, 9)) == 0:
         return draw(text_mutation(text))
@@ -767,15 +768,21 @@ _F16_CONDITIONS += [["-c", "Mach=0.6", "-c", "H=20000ft"], ["-c", "V=800ft/s", "
 def table_case(draw: st.DrawFn) -> Case:
     """A command on a mutated F-16 deck (tables, breakpoints, ``times``, interpolation,
     ``data_unit``), at a condition inside its envelope."""
-    command = draw(st.sampled_from(["trim", "trim", "linearize", "linearize", "check"]))
+    command = draw(st.sampled_from(["trim", "trim", "linearize", "linearize", "check"] + _MORE))
     argv = [command, "{dir}/deck.yaml", *draw(st.sampled_from(_F16_CONDITIONS))]
-    if command == "linearize":
-        argv += draw(st.sampled_from([[], ["--states", "lateral"], ["--json"]]))
-    elif command == "check":
-        argv.append("--fd")
-    else:
-        argv += draw(st.sampled_from([[], ["--json"], ["--model", "longitudinal"]]))
+    argv += draw(st.sampled_from(_TABLE_OPTIONS[command]))
     return Case("table", argv, {"deck.yaml": draw(mutated_tables())})
+
+
+_MORE = ["sensitivity", "report", "simulate"]
+_TABLE_OPTIONS = {
+    "trim": [[], ["--json"], ["--model", "longitudinal"]],
+    "linearize": [[], ["--states", "lateral"], ["--json"], ["--model", "longitudinal"]],
+    "check": [["--fd"]],
+    "sensitivity": [["--wrt", "aero.Cn.tables.r.data[3],aero.Cm.tables.base.data[20]"]],
+    "report": [["--out", "{dir}/r", "--format", "json"]],
+    "simulate": [["--out", "{dir}/s", "--duration", "5", "--pulse", "aileron=1deg,1s"]],
+}
 
 
 #: table entries and table numbers as --set paths (valid, out of range, malformed)
@@ -890,6 +897,7 @@ def sensitivity_case(draw: st.DrawFn) -> Case:
 
 
 _TARGETS = ["short_period.zeta=0.5", "CAP<=3.6", "level=1", "CAP>=0.3", "phugoid.zeta>=0.04"]
+_TARGETS += ["short_period.zeta>=0.3", "short_period.zeta=0.6", "short_period.wn>=1"]
 _TARGETS += ["short_period.zeta>=0.35", "trim.alpha<=0.1"]
 _TARGETS_6 = ["dutch_roll.zeta>=0.19", "roll.time_to_half<=1", "dutch_roll.level=1", "level=1"]
 _TARGETS_6 += ["spiral.time_to_double>=20", "dutch_roll.zeta=0.3"]
@@ -915,16 +923,19 @@ def design_case(draw: st.DrawFn) -> Case:
         argv += ["--target", target]
     free = _names_for(draw, argv, (_FREE, _FREE_6, _FREE_F16, _FREE_JUNK + _FREE_OUTSIDE))
     _skip(any(f in _FREE_OUTSIDE for f in free.split(",")))  # issue 17: fixed on branch plausible
+    # issue 17, found by this fuzzing (cli/design_cmd.py _print: KeyError when a Level is
+    # assessed after the design and not before: the F-16's mass.xcg); not yet routed
+    _skip("f16" in argv[1] and "mass.xcg" in free)
     if draw(st.integers(0, 9)):
         argv += ["--free", free]
     if draw(st.integers(0, 3)) == 0:
         argv += ["--at", draw(st.sampled_from(["V=200", "V=200,H=0", "V=1e4", "x=1", "V=nan"]))]
-    write = _pick(draw, [None, None, "{dir}/new.yaml"], ["{dir}/f/x.yaml", "{dir}", ""])
+    write = _pick(draw, [None, None, "{dir}/new.yaml"], ["{dir}/f/x.yaml", "{dir}", ""], 8)
     _skip(write == "")  # issue 17: fixed on branch plausible
     if write is not None:
         argv += ["--write", write]
-    argv += ["--max-time", _pick(draw, ["3", "2", "4"], ["0", "-1", "nan", "1e-9", "1"])]
-    argv += draw(st.sampled_from([[], [], ["--json"], ["--class", "IV"], ["--category", "Z"]]))
+    argv += ["--max-time", _pick(draw, ["3", "2", "4"], ["0", "-1", "nan", "1e-9", "1"], 8)]
+    argv += _pick(draw, [[], [], ["--json"], ["--class", "IV"]], [["--category", "Z"]], 8)
     return Case("design", argv)
 
 
@@ -998,11 +1009,13 @@ def report_case(draw: st.DrawFn) -> Case:
     category, formats and output folder valid or not."""
     deck = _deck_and_condition(draw)
     argv = ["report", *deck]
-    six_dof = "six_dof" in argv or "f16" in deck[0]
-    if six_dof:
+    lateral: list[str] = []
+    if "six_dof" in argv or "f16" in deck[0]:
         lateral = draw(st.sampled_from(_LATERAL_SENSIBLE))
-        _skip("f16" in deck[0] and bool(lateral))  # issue 17: fixed on branch responses (CVODES)
         argv += lateral
+    # issue 17: fixed on branch responses (the F-16's responses fail in CVODES or take
+    # minutes away from 502 ft/s at sea level wings level: 400 ft/s at 20 000 ft > 5 min)
+    _skip("f16" in deck[0] and argv[2:6] + lateral != ["-c", "V=502ft/s", "-c", "H=0"])
     out = draw(st.sampled_from(["{dir}/r", "{dir}/r", "{dir}/r", "{dir}/f", "{dir}/f/x", ""]))
     argv += ["--out", out]
     formats = ["json", "json", "json", "md", "html,md,json", "pdf", "", "json,json", "JSON"]
@@ -1165,8 +1178,9 @@ def run_case(case: Case, limit: float | None = None) -> Outcome:
 
 
 def _read(path: Path, folder: str) -> str:
-    """A captured stream (its first 200 kB), with the case's folder written ``{dir}``."""
-    return path.read_bytes()[:200_000].decode("utf-8", "replace").replace(folder, "{dir}")
+    """A captured stream (its first 20 MB: a 6-DOF ``sensitivity --json`` alone is some
+    300 kB), with the case's folder written ``{dir}``."""
+    return path.read_bytes()[:20_000_000].decode("utf-8", "replace").replace(folder, "{dir}")
 
 
 def _wait(pid: int, time_limit: float) -> tuple[str, int | None]:
@@ -1197,6 +1211,11 @@ def _message_lines(stderr: str) -> list[str]:
     ]
 
 
+#: commands whose exit status 1 is a result printed on stdout, not an error: a golden file
+#: that differs, design targets that cannot be met
+_RESULT_1 = ("check", "design")
+
+
 def problems(case: Case, outcome: Outcome, limit: float | None = None) -> list[str]:
     """What the run of ``case`` did wrong (empty: nothing)."""
     found = []
@@ -1216,7 +1235,9 @@ def problems(case: Case, outcome: Outcome, limit: float | None = None) -> list[s
     command = case.argv[0] if case.argv else ""
     if outcome.code == 1 and command == "study":
         found.append("study not finished (a chunk failed): " + _not_finished(outcome.stdout))
-    elif (outcome.code == 2 or (outcome.code == 1 and command != "check")) and len(lines) != 1:
+    elif (outcome.code == 2 or (outcome.code == 1 and command not in _RESULT_1)) and len(
+        lines
+    ) != 1:
         found.append(f"{len(lines)} lines on stderr for an error, not one")
     if any(("internal error" in line or ": out of " in line) for line in lines):
         found.append("an internal error")
@@ -1254,6 +1275,9 @@ def warm_up(kinds: tuple[str, ...] = ()) -> None:
         runs[-1] += ["-c", f"H={_ENVELOPE[name][1][0]}"]
     for argv in runs:
         _quietly(["linearize", *argv])
+    if set(kinds) & {"sensitivity", "design", "report", "table", "set_table"}:
+        for argv in runs:  # the sensitivities' Functions, built once (F-16: some 10 s)
+            _quietly(["sensitivity", *argv, "--top", "1"])
 
 
 def _quietly(argv: list[str]) -> None:

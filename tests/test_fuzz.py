@@ -4,7 +4,11 @@ line on stderr for an error and nothing from CasADi (``tests/fuzzing.py`` genera
 cases and states the properties).
 
 A bounded number of examples, derandomised so that every run checks the same cases (about
-30 s in all); ``scripts/fuzz.py --cases N --seed S`` runs as many as wanted.
+30 s in all, and some 45 s more for the newer surfaces: 6-DOF conditions, the F-16's tables,
+``--set`` on table entries, sensitivity, design, simulate, report and 6-DOF studies);
+``scripts/fuzz.py --cases N --seed S [--kind K]`` runs as many as wanted.  The generators
+skip the inputs of failures issue 17 lists while they are fixed on other branches
+(``fuzzing.SKIP_KNOWN``; each skip is marked "issue 17: fixed on branch").
 """
 
 from __future__ import annotations
@@ -21,9 +25,17 @@ from fuzzing import (  # noqa: E402
     check_case,
     clean_deck_case,
     deck_case,
+    design_case,
     problems,
+    report_case,
     run_case,
+    sensitivity_case,
+    set_table_case,
+    simulate_case,
+    six_dof_case,
+    six_dof_study_case,
     study_case,
+    table_case,
     warm_up,
 )
 from hypothesis import HealthCheck, given, note, settings  # noqa: E402
@@ -43,7 +55,7 @@ def _settings(examples: int) -> settings:
 
 @pytest.fixture(scope="module", autouse=True)
 def _warm():
-    warm_up()  # the forked cases inherit the compiled models
+    warm_up(("six_dof",))  # the forked cases inherit the compiled models (6-DOF, F-16 too)
 
 
 def check(case: Case) -> None:
@@ -84,6 +96,56 @@ def test_bad_command_lines(case):
     check(case)
 
 
+@_settings(5)
+@given(six_dof_case())
+def test_six_dof_conditions(case):
+    """Turns by rate, bank or load factor, sideslips, pull-ups, Mach/EAS/CAS."""
+    check(case)
+
+
+@_settings(6)
+@given(table_case())
+def test_f16_tables(case):
+    """Mutated table data, breakpoints, ``times``, interpolation, ``data_unit``."""
+    check(case)
+
+
+@_settings(5)
+@given(set_table_case())
+def test_set_on_table_entries(case):
+    check(case)
+
+
+@_settings(4)
+@given(sensitivity_case())
+def test_sensitivity(case):
+    check(case)
+
+
+@_settings(4)
+@given(design_case())
+def test_design(case):
+    check(case)
+
+
+@_settings(4)
+@given(simulate_case())
+def test_simulate(case):
+    check(case)
+
+
+@_settings(3)
+@given(report_case())
+def test_report(case):
+    check(case)
+
+
+@_settings(3)
+@given(six_dof_study_case())
+def test_six_dof_studies(case):
+    check(case)
+
+
 def test_the_checks_catch_what_they_should():
     """The properties flag a traceback, several lines, CasADi's messages and a hang."""
     from fuzzing import Outcome
@@ -96,5 +158,34 @@ def test_the_checks_catch_what_they_should():
     assert problems(case, Outcome(None, "", "", 20.5, "timeout"))
     assert problems(case, Outcome(3, "", "symflight: error: x\n", 0.1, "exit"))
     assert problems(Case("trim", ["trim", "--json"]), Outcome(0, "{", "", 0.1, "exit"))
+    cvodes = "[CVODES WARNING]  CVode\n  Internal t = 39.26 and h = 3.1e-15 are such that\n"
+    assert problems(Case("report", ["report"]), Outcome(0, cvodes, "", 0.1, "exit"))
+    assert problems(
+        Case("trim", ["trim"]), Outcome(1, "This is Ipopt version 3.14", "a\n", 0.1, "exit")
+    )
+    assert problems(Case("report", ["report"]), Outcome(0, "", "", 59.0, "exit")) == []
+    assert problems(Case("trim", ["trim"]), Outcome(0, "", "", 21.0, "exit"))
     outcome = run_case(Case("argv", ["trim", "--help"]))
     assert outcome.code == 0 and "usage: symflight trim" in outcome.stdout
+
+
+def test_the_known_failures_skipped_are_exactly_the_listed_ones():
+    """The skipped table inputs are issue 17's (KeyError, negative or boolean powers,
+    data_unit on an aero table); the shipped F-16 and its turbine's data_unit are not."""
+    import yaml
+    from fuzzing import TABLE_DECK, known_table_failure
+
+    def edited(coefficient: str, table: str, key: str, value) -> dict:
+        tree = yaml.safe_load(TABLE_DECK.read_text(encoding="utf-8"))
+        tree["aero"][coefficient]["tables"][table][key] = value
+        return tree
+
+    assert not known_table_failure(yaml.safe_load(TABLE_DECK.read_text(encoding="utf-8")))
+    assert known_table_failure(edited("Cm", "q", "times", {"p_hat": 1}))
+    assert known_table_failure(edited("CX", "q", "times", {"rudder": 1}))
+    assert known_table_failure(edited("Cm", "q", "times", {"q_hat": -1}))
+    assert known_table_failure(edited("Cm", "q", "times", {"q_hat": True}))
+    assert known_table_failure(edited("Cn", "r", "times", {"throttle": 1}))
+    assert known_table_failure(edited("Cm", "q", "data_unit", "lbf"))
+    assert not known_table_failure(edited("Cm", "q", "times", {"q_hat": 2}))
+    assert not known_table_failure(edited("Cn", "r", "times", {"p_hat": 1}))
