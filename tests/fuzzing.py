@@ -570,7 +570,8 @@ _LONGITUDINAL = ("CX", "CZ", "Cm", "CL", "CD")
 def _pick(draw: st.DrawFn, sensible: list[Any], junk: list[Any], odds: int = 4) -> Any:
     """A sensible value, or junk once in ``odds`` (so that combinations stay valid often
     enough to reach the numerics)."""
-    return draw(st.sampled_from(sensible if draw(st.integers(1, odds)) > 1 else junk))
+    junky = draw(st.sampled_from([False] * (odds - 1) + [True]))  # (not biased to an end)
+    return draw(st.sampled_from(junk if junky else sensible))
 
 
 def _skip(known: bool) -> None:
@@ -867,17 +868,21 @@ _WRT_JUNK = ["all", "nope", "aero.Cm", "mass.m.x", "", "aero.rates.speed", "limi
 _WRT_JUNK += ["aero.Cn.tables.r.data[12]", "propulsion.turbine.gearing.data[0]", "geometry.b"]
 
 
-def _one_for(draw: st.DrawFn, argv: list[str], names: tuple[list[str], ...]) -> str:
+def _one_for(draw: st.DrawFn, argv: list[str], names: tuple[list[str], ...], odds: int = 4) -> str:
     """A name for the deck and model of ``argv`` from the longitudinal, 6-DOF or F-16 list
-    of ``names``, or from the last, junk."""
+    of ``names``, or from the last, junk (once in ``odds``)."""
     longitudinal, six_dof, f16, junk = names
     sensible = f16 if "f16" in argv[1] else six_dof if "six_dof" in argv else longitudinal
-    return _pick(draw, sensible, junk)
+    return _pick(draw, sensible, junk, odds)
 
 
-def _names_for(draw: st.DrawFn, argv: list[str], names: tuple[list[str], ...]) -> str:
+def _names_for(
+    draw: st.DrawFn, argv: list[str], names: tuple[list[str], ...], odds: int = 4
+) -> str:
     """1-3 comma-separated names of :func:`_one_for`."""
-    return ",".join(_one_for(draw, argv, names) for _ in range(draw(st.integers(1, 3))))
+    count = draw(st.integers(1, 3))
+    picked = [_one_for(draw, argv, names, odds) for _ in range(count)]
+    return ",".join(dict.fromkeys(picked))  # (each once: "given twice" is tested elsewhere)
 
 
 @st.composite
@@ -901,6 +906,8 @@ _TARGETS += ["short_period.zeta>=0.3", "short_period.zeta=0.6", "short_period.wn
 _TARGETS += ["short_period.zeta>=0.35", "trim.alpha<=0.1"]
 _TARGETS_6 = ["dutch_roll.zeta>=0.19", "roll.time_to_half<=1", "dutch_roll.level=1", "level=1"]
 _TARGETS_6 += ["spiral.time_to_double>=20", "dutch_roll.zeta=0.3"]
+_TARGETS_F16 = ["dutch_roll.zeta>=0.19", "roll.time_to_half<=1", "dutch_roll.zeta=0.3"]
+_TARGETS_F16 += ["dutch_roll.level=1", "spiral.time_to_double>=20", "trim.alpha<=0.1"]
 _TARGETS_JUNK = ["short_period.zeta=nan", "short_period.zeta=1e300", "dutch_roll.zeta>=-1"]
 _TARGETS_JUNK += ["x=1", "=1", "short_period.zeta", "short_period.wn=1e-300", "level=0"]
 _TARGETS_JUNK += ["dutch_roll.level=4", "roll.time_to_half=-1", "trim.alpha<=5deg", "CAP<>1"]
@@ -918,18 +925,17 @@ _FREE_OUTSIDE = ["mass.m:400t:500t", "mass.m:1:2", "aero.Cm.q:-30:-20", "aero.Cm
 def design_case(draw: st.DrawFn) -> Case:
     """``symflight design``: targets, freed numbers with bounds, extra conditions, --write."""
     argv = ["design", *_deck_and_condition(draw)]
-    targets = _names_for(draw, argv, (_TARGETS, _TARGETS_6, _TARGETS_6, _TARGETS_JUNK))
-    for target in targets.split(",") if draw(st.integers(0, 9)) else []:
+    targets = _names_for(draw, argv, (_TARGETS, _TARGETS_6, _TARGETS_F16, _TARGETS_JUNK), 8)
+    for target in _pick(draw, [targets.split(",")], [[]], 10):
         argv += ["--target", target]
-    free = _names_for(draw, argv, (_FREE, _FREE_6, _FREE_F16, _FREE_JUNK + _FREE_OUTSIDE))
+    free = _names_for(draw, argv, (_FREE, _FREE_6, _FREE_F16, _FREE_JUNK + _FREE_OUTSIDE), 8)
     _skip(any(f in _FREE_OUTSIDE for f in free.split(",")))  # issue 17: fixed on branch plausible
     # issue 17, found by this fuzzing (cli/design_cmd.py _print: KeyError when a Level is
     # assessed after the design and not before: the F-16's mass.xcg); not yet routed
     _skip("f16" in argv[1] and "mass.xcg" in free)
-    if draw(st.integers(0, 9)):
-        argv += ["--free", free]
+    argv += _pick(draw, [["--free", free]], [[]], 10)
     if draw(st.integers(0, 3)) == 0:
-        argv += ["--at", draw(st.sampled_from(["V=200", "V=200,H=0", "V=1e4", "x=1", "V=nan"]))]
+        argv += ["--at", _pick(draw, ["V=200", "V=200,H=0"], ["V=1e4", "x=1", "V=nan"], 8)]
     write = _pick(draw, [None, None, "{dir}/new.yaml"], ["{dir}/f/x.yaml", "{dir}", ""], 8)
     _skip(write == "")  # issue 17: fixed on branch plausible
     if write is not None:
