@@ -19,6 +19,7 @@ last; exit status 1 if F > 0.  Linux/macOS (each case runs in a forked process).
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from collections import Counter
@@ -64,6 +65,15 @@ KINDS |= {
 }
 
 
+def save(case: Case, folder: Path, found: list[str]) -> None:
+    """A failing case as files: its inputs and ``argv.txt`` (``{dir}`` is the folder)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, data in case.files.items():
+        (folder / name).write_bytes(data)
+    argv = [a.replace("{dir}", str(folder)) for a in case.argv]
+    (folder / "argv.txt").write_text(json.dumps(argv) + "\n# " + "; ".join(found) + "\n")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--cases", type=int, default=500, help="how many cases (default 500)")
@@ -74,6 +84,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument(
         "--known", action="store_true", help="also the inputs of already-reported failures"
+    )
+    parser.add_argument(
+        "--save", metavar="DIR", help="write each failing case's files and argv to DIR/fail-N/"
     )
     parser.add_argument("--quiet", action="store_true", help="print only the failures")
     args = parser.parse_args(argv)
@@ -101,6 +114,8 @@ def main(argv: list[str] | None = None) -> int:
         found = problems(case, outcome, args.time_limit)
         if found:
             failures.append((case, found, outcome.stderr[-600:]))
+            if args.save:
+                save(case, Path(args.save) / f"fail-{ran[0]}", found)
             print(f"\nFAIL {ran[0]}: {'; '.join(found)}\n{case.show()}", flush=True)
             print(f"exit {outcome.code} in {outcome.seconds:.1f} s, stderr:", flush=True)
             print(f"{outcome.stderr[-600:]}\nstdout:\n{outcome.stdout[-400:]}", flush=True)

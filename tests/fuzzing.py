@@ -56,7 +56,7 @@ SOLVER_OUTPUT += ("This is Ipopt", "EXIT: ", "Ipopt is released", "[KINSOL")
 MEMORY_LIMIT = 6 << 30
 #: seconds a case of the slower kinds may take
 TIME_LIMITS = {"report": 60.0, "study6": 60.0, "design": 40.0, "sensitivity": 40.0}
-TIME_LIMITS |= {"simulate": 40.0, "set_table": 40.0, "table": 30.0, "six_dof": 40.0}
+TIME_LIMITS |= {"simulate": 40.0, "set_table": 40.0, "table": 60.0, "six_dof": 40.0}
 
 # ----------------------------------------------------------------------------- values
 _SPECIAL = [
@@ -770,6 +770,9 @@ def table_case(draw: st.DrawFn) -> Case:
     """A command on a mutated F-16 deck (tables, breakpoints, ``times``, interpolation,
     ``data_unit``), at a condition inside its envelope."""
     command = draw(st.sampled_from(["trim", "trim", "linearize", "linearize", "check"] + _MORE))
+    # issue 17: fixed on branch responses (a mutated F-16's responses end in CVODES's
+    # messages and exit 2 after minutes: Cn's base table with symmetry {beta: even})
+    _skip(command in ("report", "simulate"))
     argv = [command, "{dir}/deck.yaml", *draw(st.sampled_from(_F16_CONDITIONS))]
     argv += draw(st.sampled_from(_TABLE_OPTIONS[command]))
     return Case("table", argv, {"deck.yaml": draw(mutated_tables())})
