@@ -944,7 +944,7 @@ def design_case(draw: st.DrawFn) -> Case:
     if write is not None:
         argv += ["--write", write]
     argv += ["--max-time", _pick(draw, ["3", "2", "4"], ["0", "-1", "nan", "1e-9", "1"], 8)]
-    argv += _pick(draw, [[], [], ["--json"], ["--class", "IV"]], [["--category", "Z"]], 8)
+    argv += _pick(draw, [[], ["--json"], ["--json"], ["--class", "IV"]], [["--category", "Z"]], 8)
     return Case("design", argv)
 
 
@@ -1254,10 +1254,29 @@ def problems(case: Case, outcome: Outcome, limit: float | None = None) -> list[s
         found.append(f"stderr not empty on success: {lines[0][:120]!r}")
     if outcome.code == 0 and "--json" in case.argv:
         try:
-            json.loads(outcome.stdout)
+            record = json.loads(outcome.stdout)
         except ValueError:
             found.append("stdout of --json is not one JSON object")
+        else:
+            found += _design_problems(command, record)
     return found
+
+
+def _design_problems(command: str, record: Any) -> list[str]:
+    """A wrong answer of ``design --json``: targets met with a freed number outside its
+    bounds (relative 1e-9)."""
+    design = record.get("design") if command == "design" and isinstance(record, dict) else None
+    if not isinstance(design, dict) or not design.get("met"):
+        return []
+    out = []
+    for free in design.get("free") or []:
+        after, low, high = free.get("after"), free.get("low"), free.get("high")
+        slack = 1e-9 * max(abs(after or 0.0), 1e-300)
+        if (low is not None and after < low - slack) or (high is not None and after > high + slack):
+            out.append(
+                f"design: targets met with {free.get('path')} = {after} outside [{low}, {high}]"
+            )
+    return out
 
 
 def _not_finished(stdout: str) -> str:

@@ -13,6 +13,7 @@ skip the inputs of failures issue 17 lists while they are fixed on other branche
 
 from __future__ import annotations
 
+import json
 import os
 
 import pytest
@@ -165,6 +166,15 @@ def test_the_checks_catch_what_they_should():
     )
     assert problems(Case("report", ["report"]), Outcome(0, "", "", 59.0, "exit")) == []
     assert problems(Case("trim", ["trim"]), Outcome(0, "", "", 21.0, "exit"))
+    design = Case("design", ["design", "--json"])
+
+    def designed(after: float) -> str:
+        free = {"path": "mass.m", "after": after, "low": 4e5, "high": 5e5}
+        return json.dumps({"design": {"met": True, "free": [free]}})
+
+    assert problems(design, Outcome(0, designed(1.2e5), "", 1.0, "exit"))  # issue 17's
+    assert problems(design, Outcome(0, designed(4.5e5), "", 1.0, "exit")) == []
+    assert problems(design, Outcome(0, designed(5e5 * (1 + 1e-12)), "", 1.0, "exit")) == []
     outcome = run_case(Case("argv", ["trim", "--help"]))
     assert outcome.code == 0 and "usage: symflight trim" in outcome.stdout
 
