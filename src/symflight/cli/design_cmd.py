@@ -192,7 +192,8 @@ def _print(name: str, result: Any, written: str | None, asked: str | None, overr
         print(f"  {line}".rstrip())
     for c in result.conditions:
         levels = ", ".join(
-            f"{k} {c['before']['levels'][k]}->{v}" for k, v in c["after"]["levels"].items()
+            f"{k} {c['before']['levels'].get(k, 'not assessed')}->{v}"
+            for k, v in c["after"]["levels"].items()
         )
         print(f"  at {c['condition']}: Levels {levels}")
         for mode, fig in c["after"]["modes"].items():
