@@ -26,7 +26,7 @@ from __future__ import annotations
 import functools
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -43,9 +43,11 @@ __all__ = [
     "SETTLING",
     "Labels",
     "eigen",
+    "eigen_in_axes",
     "eigen_participation",
     "modulus",
     "label",
+    "family_turn",
     "mode_figures",
     "batch_modes",
     "split_stack",
@@ -133,6 +135,60 @@ def eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return lam, V, P
 
 
+#: a turn of two body rates by a trim angle: (row of the x rate, row of the z rate, the
+#: angle (N,) in rad); see :attr:`symflight.eom.spec.ModeFamily.axes`
+Turn = tuple[int, int, np.ndarray]
+
+
+def eigen_in_axes(
+    A: np.ndarray, turn: Turn
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`eigen`, and the participation factors with two rates turned by an angle.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        ``(n, n)``, or a stack ``(N, n, n)``.
+    turn : tuple
+        ``(i, j, angle)``: rows i and j (the body rates p and r) are replaced by the
+        participation of ω_x' = x cos a + z sin a and ω_z' = −x sin a + z cos a (a the
+        angle: ``()`` or ``(N,)``); see :attr:`~symflight.eom.spec.ModeFamily.axes`.
+
+    Returns
+    -------
+    lam, V, P : numpy.ndarray
+        As :func:`eigen`.
+    Pt : numpy.ndarray
+        The participation factors in the turned axes, each column summing to 1.
+    """
+    lam, V = np.linalg.eig(A)
+    Wt = np.linalg.inv(V).swapaxes(-1, -2)
+    i, j, angle = turn
+    prod = Wt * V
+    cross = Wt[..., i, :] * V[..., j, :] + Wt[..., j, :] * V[..., i, :]
+    P = _normalised(np.abs(prod))
+    return lam, V, P, _turned(prod, cross, turn)
+
+
+def _normalised(P: np.ndarray) -> np.ndarray:
+    return P / np.maximum(np.add.reduce(P, axis=-2, keepdims=True), _TINY)
+
+
+def _turned(prod: np.ndarray, cross: np.ndarray, turn: Turn) -> np.ndarray:
+    """Participation in turned axes from the terms w_k v_k (``prod``, states × roots) and
+    w_i v_j + w_j v_i (``cross``): w_x' v_x' = c² w_i v_i + cs (w_i v_j + w_j v_i) + s² w_j v_j
+    (and the like for z'), in any common scale (the adjugate's diagonal serves)."""
+    i, j, angle = turn
+    c, s = np.cos(angle), np.sin(angle)
+    c, s = np.asarray(c)[..., None], np.asarray(s)[..., None]
+    pi, pj = prod[..., i, :], prod[..., j, :]
+    cs = c * s * cross
+    P = np.abs(prod)
+    P[..., i, :] = np.abs(c * c * pi + cs + s * s * pj)
+    P[..., j, :] = np.abs(s * s * pi - cs + c * c * pj)
+    return _normalised(P)
+
+
 @functools.lru_cache(maxsize=1)
 def _pool() -> ThreadPoolExecutor:
     from concurrent.futures import ThreadPoolExecutor  # (only studies need it)
@@ -148,35 +204,51 @@ def _workers() -> int:
 os.register_at_fork(after_in_child=_pool.cache_clear)
 
 
-def split_stack(fn: Callable[[np.ndarray], tuple], A: np.ndarray) -> list[tuple]:
-    """``fn`` over the stack, split across the cores (LAPACK releases the GIL): its results."""
+def split_stack(fn: Callable[..., tuple], A: np.ndarray, *more: np.ndarray) -> list[tuple]:
+    """``fn(A, *more)`` over the stack, split across the cores (LAPACK releases the GIL).
+
+    ``more``: arrays of the same length split alike.  Returns the parts' results.
+    """
     workers = _workers()
     if len(A) < THREAD_MIN or workers == 1:
-        return [fn(A)]
-    return list(_pool().map(fn, np.array_split(A, workers)))
+        return [fn(A, *more)]
+    parts = (np.array_split(x, workers) for x in (A, *more))
+    return list(_pool().map(fn, *parts))
 
 
-def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvalues and participation factors by :func:`eigen`.
+def _eig(A: np.ndarray, turn: Turn | None = None) -> tuple[np.ndarray, ...]:
+    """Eigenvalues and participation factors by :func:`eigen_in_axes` (:func:`eigen`).
 
-    A stack whose eigenvectors are singular somewhere goes one matrix at a time, NaN
-    participation where they are.  (Called from the worker threads of :func:`split_stack`:
-    it never submits to the pool.)
+    Returns ``(lam, P)``, and the turned participation ``Pt`` with ``turn``.  A stack whose
+    eigenvectors are singular somewhere goes one matrix at a time, NaN participation
+    where they are.  (Called from the worker threads of :func:`split_stack`: it never
+    submits to the pool.)
     """
+    n_out = 2 if turn is None else 3
+
+    def one(a: np.ndarray, t: Turn | None) -> tuple[np.ndarray, ...]:
+        if t is None:
+            lam, _, P = eigen(a)
+            return lam, P
+        lam, _, P, Pt = eigen_in_axes(a, t)
+        return lam, P, Pt
+
     try:
-        lam, _, P = eigen(A)
+        return one(A, turn)
     except np.linalg.LinAlgError:
-        lam = np.linalg.eig(A)[0]
-        P = np.full(A.shape, np.nan)
+        out = [np.linalg.eig(A)[0], *(np.full(A.shape, np.nan) for _ in range(n_out - 1))]
         for k in range(len(A)):
+            t = None if turn is None else (turn[0], turn[1], turn[2][k : k + 1])
             try:
-                lam[k], _, P[k] = eigen(A[k])
+                got = one(A[k : k + 1], t)
             except np.linalg.LinAlgError:
-                pass
-    return lam, P
+                continue
+            for whole, part in zip(out, got, strict=True):
+                whole[k] = part[0]
+        return tuple(out)
 
 
-def eigen_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def eigen_participation(A: np.ndarray, turn: Turn | None = None) -> tuple[np.ndarray, ...]:
     """Eigenvalues and participation factors of a stack, without eigenvectors.
 
     For a simple eigenvalue λ, adj(λI − A) = p'(λ) v wᵀ / (wᵀ v), so the
@@ -191,6 +263,9 @@ def eigen_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ----------
     A : numpy.ndarray
         ``(N, n, n)``.
+    turn : tuple, optional
+        ``(i, j, angle (N,))``: also the participation with rates i and j turned by the
+        angle (:func:`eigen_in_axes`), from adj_ij + adj_ji.
 
     Returns
     -------
@@ -198,35 +273,52 @@ def eigen_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ``(N, n)`` eigenvalues (``numpy.linalg.eigvals`` order).
     P : numpy.ndarray
         ``(N, n, n)`` participation factors (states × modes).
+    Pt : numpy.ndarray
+        With ``turn``: ``(N, n, n)``, the participation factors in the turned axes.
     """
-    parts = split_stack(_adjugate_participation, A)
+    if turn is None:
+        parts = split_stack(_adjugate_participation, A)
+    else:
+        i, j, angle = turn
+        angle = np.broadcast_to(np.asarray(angle, dtype=float), (len(A),))
+        parts = split_stack(functools.partial(_adjugate_turned, i, j), A, angle)
     if len(parts) == 1:
         return parts[0]
-    return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])
+    return tuple(np.concatenate(q) for q in zip(*parts, strict=True))
 
 
-def _adjugate_diagonals(A: np.ndarray) -> np.ndarray:
-    """D[:, k, j] = B_j[k, k] for k < n and D[:, n, j] = (n − j) c_j (for p'(λ))."""
+def _adjugate_turned(i: int, j: int, A: np.ndarray, angle: np.ndarray) -> tuple[np.ndarray, ...]:
+    return _adjugate_participation(A, (i, j, angle))
+
+
+def _adjugate_diagonals(A: np.ndarray, cross: tuple[int, int] | None = None) -> np.ndarray:
+    """D[:, k, j] = B_j[k, k] for k < n and D[:, n, j] = (n − j) c_j (for p'(λ)); with
+    ``cross`` (i, l) also D[:, n + 1, j] = B_j[i, l] + B_j[l, i]."""
     N, n = A.shape[0], A.shape[1]
-    D = np.empty((N, n + 1, n))
+    D = np.empty((N, n + 1 + (cross is not None), n))
     D[:, :n, 0] = 1.0
     D[:, n, 0] = n
     B = np.array(A, dtype=float)  # A B_0
+    if cross is not None:
+        i, l = cross
+        D[:, n + 1, 0] = 0.0
     for j in range(1, n):
         d = np.diagonal(B, axis1=1, axis2=2)  # a view: diag(A B_(j-1)), then diag(B_j)
         c = d.sum(axis=1) * (-1.0 / j)
         B.reshape(N, n * n)[:, :: n + 1] += c[:, None]  # B_j = A B_(j-1) + c_j I
         D[:, :n, j] = d
         D[:, n, j] = (n - j) * c
+        if cross is not None:
+            D[:, n + 1, j] = B[:, i, l] + B[:, l, i]
         if j < n - 1:
             B = np.matmul(A, B)
     return D
 
 
-def _adjugate_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _adjugate_participation(A: np.ndarray, turn: Turn | None = None) -> tuple[np.ndarray, ...]:
     n = A.shape[1]
     lam = np.linalg.eigvals(A)
-    D = _adjugate_diagonals(A)
+    D = _adjugate_diagonals(A, None if turn is None else turn[:2])
     with np.errstate(all="ignore"):
         # adj(λ_i I − A)_kk = Σ_j D[k, j] λ_i^(n-1-j): one real matmul on the (re, im) view
         powers = np.empty((A.shape[0], n, n), complex)
@@ -249,11 +341,15 @@ def _adjugate_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         good = (slope > _ILL * total) & (total > _CANCEL * terms[:, None]) & np.isfinite(total)
         bad = ~good.all(axis=1)
         P = P / np.maximum(total, _TINY)[:, None, :]
+        out = [lam, P]
+        if turn is not None:
+            out.append(_turned(adj[:, :n], adj[:, n + 1], turn))
     if bad.any():
-        lam_b, P_b = _eig(A[bad])
-        lam = lam.copy()
-        lam[bad], P[bad] = lam_b, P_b
-    return lam, P
+        sub = None if turn is None else (turn[0], turn[1], turn[2][bad])
+        out[0] = lam.copy()
+        for whole, part in zip(out, _eig(A[bad], sub), strict=True):
+            whole[bad] = part
+    return tuple(out)
 
 
 # ------------------------------------------------------------------ figures
@@ -369,6 +465,9 @@ class _Specs(NamedTuple):
     states: np.ndarray  # (R,) the families' states: of slot j, states[start : start + width]
     inverse: np.ndarray | None  # back from that family order to the given one (None: same)
     single: np.ndarray  # (F,) bool: capacity 1 (a pair does not fit)
+    turn: tuple[str, int, int] | None  # the families' axes: (angle, x row, z row) of the states
+    turned: np.ndarray  # (T,) the rows of the turned participation the families read
+    about: np.ndarray | None  # (F,) 0, or 1 / 2: the family's share about x' / z'
 
 
 def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
@@ -390,15 +489,23 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     The families are taken in order of decreasing number of states (stable), so that the
     j-th states of all families that have one are the first ``width`` of them:
     ``slots[j] = (width, start)``, and those states are ``states[start : start + width]``.
+    Rows are of the participation factors P (``0 … n − 1``) followed by the rows
+    ``turned`` of the participation in the families' axes (``n …``); a family with
+    :attr:`~ModeFamily.axes` reads the latter, and with :attr:`~ModeFamily.about` the
+    shares are read from the two rows after the slots' (x', then z').
     """
     names = list(state_names)
-    states = []
     for f in families:
         if f.capacity not in (1, 2):
             raise ValueError(f"mode family {f.name!r}: capacity {f.capacity}, expected 1 or 2")
         if f.kind not in _KINDS:
             raise ValueError(f"mode family {f.name!r}: kind {f.kind!r}, expected one of {_KINDS}")
-        states.append([names.index(s) for s in f.states if s in names])
+    turn, turned = _family_axes(names, families)
+    where = {k: len(names) + t for t, k in enumerate(turned)}  # turned row of state k
+    states = []
+    for f in families:
+        rows = [names.index(s) for s in f.states if s in names]
+        states.append([where[k] for k in rows] if f.axes and turn else rows)
     order = sorted(range(len(families)), key=lambda f: -len(states[f]))
     width = max((len(k) for k in states), default=0)
     slots, rows = [], []
@@ -406,6 +513,12 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
         these = [states[f][j] for f in order if len(states[f]) > j]
         slots.append((len(these), len(rows)))
         rows += these
+    about = None
+    if any(f.about for f in families):
+        about = np.array([_about(f) for f in families], dtype=np.intp)
+        rows += [where[turn[1]], where[turn[2]]] if turn else [0, 0]
+        if not turn:  # (a rate is not among the states: no share, the score stands)
+            about[:] = 0
     rows = np.array(rows, dtype=np.intp)
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
@@ -415,10 +528,59 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     if any(k != "any" for k in kinds):
         takes = np.array([[k != "oscillatory" for k in kinds], [k != "real" for k in kinds]])
     single = capacity < 2
-    for a in (capacity, index, inverse, takes, single, rows):
+    turned = np.array(turned, dtype=np.intp)
+    for a in (capacity, index, inverse, takes, single, rows, turned, about):
         if a is not None:
             a.flags.writeable = False  # (shared by the cache)
-    return _Specs(capacity, index, takes, tuple(slots), rows, inverse, single)
+    return _Specs(capacity, index, takes, tuple(slots), rows, inverse, single, turn, turned, about)
+
+
+def _family_axes(names: list[str], families: tuple[ModeFamily, ...]):
+    """``(angle, x row, z row)`` of the families' :attr:`~ModeFamily.axes` (None where no
+    family has axes or a rate is not among the states) and the states whose turned
+    participation the families read."""
+    axes = {f.axes for f in families if f.axes}
+    if len(axes) > 1:
+        raise ValueError(f"mode families in different axes {sorted(axes)}: one set expected")
+    if not axes:
+        return None, []
+    (angle, x, z), *_ = axes
+    if x not in names or z not in names:
+        return None, []
+    turn = (angle, names.index(x), names.index(z))
+    used = {names.index(s) for f in families if f.axes for s in f.states if s in names}
+    return turn, sorted(used | {turn[1], turn[2]})
+
+
+def _about(family: ModeFamily) -> int:
+    """0, or 1 / 2: the family's score is shared about the turned x / z rate."""
+    if not family.about:
+        return 0
+    if len(family.axes) != 3 or family.about not in family.axes[1:]:
+        raise ValueError(
+            f"mode family {family.name!r}: about {family.about!r}, expected one of the "
+            f"rates of its axes {family.axes}"
+        )
+    return 1 + family.axes[1:].index(family.about)
+
+
+def family_turn(
+    state_names: Sequence[str],
+    families: Sequence[ModeFamily],
+    trim: Mapping[str, np.ndarray | float] | None,
+    N: int,
+) -> Turn | None:
+    """The turn of the families' :attr:`~ModeFamily.axes` for N points (None: none).
+
+    The angle is the points' trim value ``trim[angle]`` (``(N,)`` or one value); 0 (body
+    axes) where ``trim`` does not hold it.
+    """
+    specs = _specs(tuple(state_names), tuple(families))
+    if specs.turn is None:
+        return None
+    angle, i, j = specs.turn
+    value = 0.0 if trim is None or angle not in trim else trim[angle]
+    return i, j, np.broadcast_to(np.asarray(value, dtype=float), (N,))
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
@@ -434,6 +596,7 @@ def label(
     P: np.ndarray,
     state_names: Sequence[str],
     families: Sequence[ModeFamily],
+    turned: np.ndarray | None = None,
 ) -> Labels:
     """Group the roots of N spectra and give the groups to mode families.
 
@@ -456,12 +619,19 @@ def label(
         The states of the rows of ``P``.
     families : sequence of ModeFamily
         Capacity 1 or 2 each.
+    turned : numpy.ndarray, optional
+        ``(N, n, n)`` the participation factors in the families' axes
+        (:func:`eigen_participation` with the turn of :func:`family_turn`); P where not
+        given (body axes).
 
     Returns
     -------
     Labels
     """
     specs = _specs(tuple(state_names), tuple(families))
+    if len(specs.turned):
+        extra = (P if turned is None else turned)[:, specs.turned]
+        P = np.concatenate((P, extra), axis=1)
     N, n = lam.shape
     if N == 0:
         order = np.zeros((0, n), dtype=np.intp)
@@ -499,6 +669,12 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
         acc = acc[:, specs.inverse]
     # (a mean of two: × 0.5, exactly / 2)
     S = (acc * np.where(pair, _HALF, _F1)[:, None, :]).transpose(0, 2, 1)
+    if specs.about is not None:  # × the share of rotation about x' or z' (1: none)
+        px, pz = a[:, -2] + b[:, -2], a[:, -1] + b[:, -1]
+        with np.errstate(all="ignore"):
+            shares = np.stack([np.ones_like(px), px, pz], axis=2)
+            shares[:, :, 1:] /= np.maximum(px + pz, _TINY)[:, :, None]
+        S = S * shares[:, :, specs.about]
     if specs.takes is not None:  # a family of real roots scores 0 for a pair, and so on
         S = S * specs.takes[pair.astype(np.intp)]
     return S
@@ -738,7 +914,10 @@ def family_ratios(
 
 # ------------------------------------------------------------------ studies
 def batch_modes(
-    A: np.ndarray, state_names: Sequence[str], families: Sequence[ModeFamily]
+    A: np.ndarray,
+    state_names: Sequence[str],
+    families: Sequence[ModeFamily],
+    trim: Mapping[str, np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
     """Eigenvalues and labelled modes of stacked matrices, as columns.
 
@@ -754,6 +933,10 @@ def batch_modes(
         The states of A's rows and columns.
     families : sequence of ModeFamily
         The families to label (capacity 1 or 2 each).
+    trim : mapping, optional
+        The points' trim values (``(N,)`` by state name): the angle of the families'
+        :attr:`~symflight.eom.spec.ModeFamily.axes` (α: stability axes) comes from it
+        (0, body axes, where it is not given).
 
     Returns
     -------
@@ -767,11 +950,15 @@ def batch_modes(
     """
     families = tuple(families)
     N, n = A.shape[0], A.shape[1]
+    turn = family_turn(state_names, families, trim, N)
+    turned = None
     if N == 0:
         lam, P = np.zeros((0, n), complex), np.zeros((0, n, n))
-    else:
+    elif turn is None:
         lam, P = eigen_participation(A)
-    labels = label(lam, P, state_names, families)
+    else:
+        lam, P, turned = eigen_participation(A, turn)
+    labels = label(lam, P, state_names, families, turned)
     rows = np.arange(N)[:, None]
     result: dict[str, np.ndarray] = {
         "eigenvalues": lam[rows, labels.order],

@@ -30,7 +30,9 @@ from .modal import (
     IMAG_TOL,
     Labels,
     eigen,
+    eigen_in_axes,
     family_ratios,
+    family_turn,
     label,
     mode_figures,
     modulus,
@@ -205,8 +207,15 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
         families = lin.operating_point.model.spec.mode_families
     families = tuple(families)
     names = tuple(lin.state_names)
-    lam, V, P = eigen(lin.A)
-    entries = _entries(label(lam[None], P[None], names, families), families)
+    op = lin.operating_point
+    turn = family_turn(names, families, None if op is None else op.states, 1)
+    if turn is None:
+        lam, V, P = eigen(lin.A)
+        turned = None
+    else:  # (the families' axes: stability axes at the trim α)
+        lam, V, P, turned = eigen_in_axes(lin.A, (turn[0], turn[1], turn[2][0]))
+        turned = turned[None]
+    entries = _entries(label(lam[None], P[None], names, families, turned), families)
     if not entries:
         return []
     first = [idx[0] for _, idx in entries]

@@ -129,6 +129,12 @@ CONDITIONS = (
     ConditionVar("pitch_rate", "angular_rate", "pitch rate", symbol="q", tex="pitch rate $q$"),
 )
 
+#: the body rates turned by the trim α: p_s = p cos α + r sin α, r_s = −p sin α + r cos α
+STABILITY_AXES = ("alpha", "p", "r")
+_LATERAL = ("beta", "p", "r", "phi")
+_ROLL = ("roll", "roll subsidence", _LATERAL, 1, "roll-mode")
+_SPIRAL = ("spiral", "spiral", _LATERAL, 1, "spiral-mode")
+
 MODE_FAMILIES = (
     ModeFamily("short_period", "short period", ("q", "alpha"), 2, "short-period"),
     ModeFamily("phugoid", "phugoid", ("V", "theta"), 2),
@@ -142,8 +148,11 @@ MODE_FAMILIES = (
         "oscillatory",
         (("phi_beta", "phi", "beta"),),
     ),
-    ModeFamily("roll", "roll subsidence", ("p",), 1, "roll-mode", "real"),
-    ModeFamily("spiral", "spiral", ("phi",), 1, "spiral-mode", "real"),
+    # the roll subsidence and the spiral: real lateral roots, told apart by the motion
+    # (stability axes): rolling about the velocity vector (p_s) or turning about the
+    # vertical (r_s) — at high α body-axis p is the spiral's as much as the roll's
+    ModeFamily(*_ROLL, "real", axes=STABILITY_AXES, about="p"),
+    ModeFamily(*_SPIRAL, "real", axes=STABILITY_AXES, about="r"),
     ModeFamily("roll_spiral", "coupled roll-spiral", ("p", "phi"), 2, "roll-spiral", "oscillatory"),
     ModeFamily("heading", "heading", ("psi",), 1, "heading"),
     ModeFamily("range", "range", ("x", "y"), 2, "range"),

@@ -197,6 +197,19 @@ class ModeFamily:
     ratios : tuple of (str, str, str)
         Eigenvector ratios reported with the mode: ``(figure, state, state)``, e.g.
         ``("phi_beta", "phi", "beta")`` for the Dutch roll's |φ/β|.
+    axes : tuple of (str, str, str)
+        ``(angle, x_rate, z_rate)``: measure the family's participation with the two body
+        rates turned by the trim value of ``angle`` about the y-axis, ω_x' = x cos a +
+        z sin a and ω_z' = −x sin a + z cos a (``("alpha", "p", "r")``: stability axes,
+        p_s about the velocity vector and r_s about the stability z-axis, the vertical in
+        level flight).  Empty: the states as they are.
+    about : str
+        ``x_rate`` or ``z_rate`` of ``axes`` (or empty): the family's score is its states'
+        participation times the share of rotation about that turned axis,
+        P(ω_about)/(P(ω_x') + P(ω_z')).  Two families about the two axes score
+        complementary shares, so that of two real roots the one that rolls most about
+        the velocity vector is the roll subsidence and the other the spiral, whatever
+        their order.
     """
 
     name: str
@@ -206,6 +219,8 @@ class ModeFamily:
     tex: str = ""
     kind: str = "any"
     ratios: tuple[tuple[str, str, str], ...] = ()
+    axes: tuple[str, ...] = ()
+    about: str = ""
 
 
 @dataclass(frozen=True)

@@ -220,7 +220,8 @@ def _trimmed(
             for j, c in enumerate(plan.inputs):
                 out[f"B.{r}.{c}"] = B[:, i, j]
     need_modes = {"modes", "flying_qualities", "sensitivities"} & set(plan.outputs)
-    m = batch_modes(A, plan.states, ctx.families) if need_modes else {}
+    trim = {n: x[:, j] for j, n in enumerate(model.state_names)}  # (the labels' axes: α)
+    m = batch_modes(A, plan.states, ctx.families, trim) if need_modes else {}
     if "modes" in plan.outputs:
         out.update(_mode_columns(m, ctx.families))
     values: dict[str, np.ndarray] = {name: params[:, j] for j, name in enumerate(model.param_names)}
