@@ -139,6 +139,11 @@ MODE_FAMILIES = (
     ModeFamily("short_period", "short period", ("q", "alpha"), 2, "short-period"),
     ModeFamily("phugoid", "phugoid", ("V", "theta"), 2),
     ModeFamily("height", "height mode", ("H",), 1, "height-mode"),
+    # the lateral families read the rates in stability axes (at high α body-axis p is
+    # the Dutch roll's and the spiral's as much as the roll's): the Dutch roll by
+    # sideslip and r_s, the roll-spiral oscillation by p_s and bank; the roll subsidence
+    # and the spiral, real lateral roots, by the motion: rolling about the velocity
+    # vector (p_s) or turning about the vertical (r_s)
     ModeFamily(
         "dutch_roll",
         "Dutch roll",
@@ -147,13 +152,19 @@ MODE_FAMILIES = (
         "Dutch-roll",
         "oscillatory",
         (("phi_beta", "phi", "beta"),),
+        STABILITY_AXES,
     ),
-    # the roll subsidence and the spiral: real lateral roots, told apart by the motion
-    # (stability axes): rolling about the velocity vector (p_s) or turning about the
-    # vertical (r_s) — at high α body-axis p is the spiral's as much as the roll's
     ModeFamily(*_ROLL, "real", axes=STABILITY_AXES, about="p"),
     ModeFamily(*_SPIRAL, "real", axes=STABILITY_AXES, about="r"),
-    ModeFamily("roll_spiral", "coupled roll-spiral", ("p", "phi"), 2, "roll-spiral", "oscillatory"),
+    ModeFamily(
+        "roll_spiral",
+        "coupled roll-spiral",
+        ("p", "phi"),
+        2,
+        "roll-spiral",
+        "oscillatory",
+        axes=STABILITY_AXES,
+    ),
     ModeFamily("heading", "heading", ("psi",), 1, "heading"),
     ModeFamily("range", "range", ("x", "y"), 2, "range"),
 )
