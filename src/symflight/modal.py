@@ -293,14 +293,14 @@ def _adjugate_turned(i: int, j: int, A: np.ndarray, angle: np.ndarray) -> tuple[
 
 def _adjugate_diagonals(A: np.ndarray, cross: tuple[int, int] | None = None) -> np.ndarray:
     """D[:, k, j] = B_j[k, k] for k < n and D[:, n, j] = (n − j) c_j (for p'(λ)); with
-    ``cross`` (i, l) also D[:, n + 1, j] = B_j[i, l] + B_j[l, i]."""
+    ``cross`` (i, k) also D[:, n + 1, j] = B_j[i, k] + B_j[k, i]."""
     N, n = A.shape[0], A.shape[1]
     D = np.empty((N, n + 1 + (cross is not None), n))
     D[:, :n, 0] = 1.0
     D[:, n, 0] = n
     B = np.array(A, dtype=float)  # A B_0
     if cross is not None:
-        i, l = cross
+        i, k = cross
         D[:, n + 1, 0] = 0.0
     for j in range(1, n):
         d = np.diagonal(B, axis1=1, axis2=2)  # a view: diag(A B_(j-1)), then diag(B_j)
@@ -309,7 +309,7 @@ def _adjugate_diagonals(A: np.ndarray, cross: tuple[int, int] | None = None) -> 
         D[:, :n, j] = d
         D[:, n, j] = (n - j) * c
         if cross is not None:
-            D[:, n + 1, j] = B[:, i, l] + B[:, l, i]
+            D[:, n + 1, j] = B[:, i, k] + B[:, k, i]
         if j < n - 1:
             B = np.matmul(A, B)
     return D
