@@ -50,6 +50,8 @@ __all__ = [
     "point_values",
     "ENGINE_NOTE",
     "SHORT_PERIOD_NOTE",
+    "pair_roots",
+    "divergence_note",
 ]
 
 #: why the short-period approximation differs from the exact result
@@ -418,3 +420,95 @@ def _plain(d: Mapping[str, np.ndarray]) -> dict[str, Any]:
         else:
             res[k] = v.tolist()
     return res
+
+
+# ------------------------------------------------------------------ pairing with the exact
+def pair_roots(approx: Any, exact: Any) -> np.ndarray:
+    """For each approximate root, the exact root of the same mode it stands for.
+
+    Vectorised over leading axes.  Of two approximate and two exact roots (a mode of two
+    roots: a pair, or an overdamped or split mode), the one-to-one pairing of least total
+    distance in the complex plane; otherwise each approximate root's nearest exact root.
+    Absent exact roots are NaN.
+
+    Parameters
+    ----------
+    approx : array_like
+        ``(..., k)`` complex: the approximation's roots of one mode.
+    exact : array_like
+        ``(..., m)`` complex: the exact roots of the mode the labelling gave that name.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(..., k)`` indices into ``exact`` (−1 where no exact root is there).
+    """
+    a = np.asarray(approx, dtype=complex)
+    e = np.asarray(exact, dtype=complex)
+    with np.errstate(invalid="ignore"):
+        d = np.abs(a[..., :, None] - e[..., None, :])  # (..., k, m)
+    d = np.where(np.isnan(d), np.inf, d)
+    nearest = np.argmin(d, axis=-1)
+    nearest = np.where(np.isfinite(np.min(d, axis=-1, initial=np.inf)), nearest, -1)
+    if a.shape[-1] != 2 or e.shape[-1] != 2:
+        return nearest
+    straight = d[..., 0, 0] + d[..., 1, 1]
+    crossed = d[..., 0, 1] + d[..., 1, 0]
+    both = np.isfinite(straight) | np.isfinite(crossed)
+    one_to_one = np.where((crossed < straight)[..., None], [1, 0], [0, 1])
+    return np.where(both[..., None], one_to_one, nearest)
+
+
+def divergence_note(title: str, approx: Any, exact: Any, method: str) -> str | None:
+    """A sentence naming the exact roots of a mode that diverge (None if none does).
+
+    Each exact root is named with the approximate root paired with it
+    (:func:`pair_roots`), and whether the approximation (``method``) shows the divergence.
+
+    Parameters
+    ----------
+    title : str
+        The mode's words (``short period``).
+    approx, exact : sequence of complex
+        The approximation's roots and the exact roots of the mode.
+    method : str
+        The approximation's name (``2×2 (q, α)``).
+    """
+    approx = [complex(z) for z in approx]
+    exact = [complex(z) for z in exact]
+    if not exact or not approx:
+        return None
+    index = pair_roots(approx, exact).tolist()
+    by_exact = {j: approx[i] for i, j in enumerate(index) if j >= 0}
+    parts = []
+    for j, e in enumerate(exact):
+        if not e.real > 0.0 or (e.imag < 0.0 and e.conjugate() in exact):
+            continue  # (stable, or the second root of a pair)
+        a = by_exact.get(j)
+        root = _root_text(e)
+        if a is None:
+            parts.append(f"the exact root λ = {root} 1/s diverges (t₂ = {_double(e)} s)")
+        elif a.real > 0.0:
+            parts.append(
+                f"the exact root λ = {root} 1/s diverges (t₂ = {_double(e)} s), as the "
+                f"{method} model's {_root_text(a)} 1/s does"
+            )
+        else:
+            parts.append(
+                f"the exact root λ = {root} 1/s diverges (t₂ = {_double(e)} s), where the "
+                f"{method} model's {_root_text(a)} 1/s is stable: the approximation "
+                "misses the instability"
+            )
+    if not parts:
+        return None
+    return f"{title[:1].upper()}{title[1:]}: " + "; ".join(parts) + "."
+
+
+def _root_text(z: complex) -> str:
+    if z.imag == 0.0:
+        return f"{z.real:+.4g}"
+    return f"{z.real:+.4g} ± {abs(z.imag):.4g}j"
+
+
+def _double(z: complex) -> str:
+    return f"{np.log(2.0) / z.real:.3g}"

@@ -163,30 +163,34 @@ def eigen_in_axes(
     """
     lam, V = np.linalg.eig(A)
     Wt = np.linalg.inv(V).swapaxes(-1, -2)
-    i, j, angle = turn
+    i, j, _ = turn
     prod = Wt * V
+    size = np.abs(prod)
+    total = np.add.reduce(size, axis=-2)
+    P = size / np.maximum(total[..., None, :], _TINY)
     cross = Wt[..., i, :] * V[..., j, :] + Wt[..., j, :] * V[..., i, :]
-    P = _normalised(np.abs(prod))
-    return lam, V, P, _turned(prod, cross, turn)
+    return lam, V, P, _turned(size, total, prod, cross, turn)
 
 
-def _normalised(P: np.ndarray) -> np.ndarray:
-    return P / np.maximum(np.add.reduce(P, axis=-2, keepdims=True), _TINY)
-
-
-def _turned(prod: np.ndarray, cross: np.ndarray, turn: Turn) -> np.ndarray:
-    """Participation in turned axes from the terms w_k v_k (``prod``, states × roots) and
-    w_i v_j + w_j v_i (``cross``): w_x' v_x' = c² w_i v_i + cs (w_i v_j + w_j v_i) + s² w_j v_j
-    (and the like for z'), in any common scale (the adjugate's diagonal serves)."""
+def _turned(
+    size: np.ndarray, total: np.ndarray, prod: np.ndarray, cross: np.ndarray, turn: Turn
+) -> np.ndarray:
+    """Participation in turned axes from the terms w_k v_k (``prod``, states × roots; their
+    moduli ``size`` and its column sums ``total``) and w_i v_j + w_j v_i (``cross``):
+    w_x' v_x' = c² w_i v_i + cs (w_i v_j + w_j v_i) + s² w_j v_j (and the like for z'), in
+    any common scale (the adjugate's diagonal serves)."""
     i, j, angle = turn
     c, s = np.cos(angle), np.sin(angle)
     c, s = np.asarray(c)[..., None], np.asarray(s)[..., None]
     pi, pj = prod[..., i, :], prod[..., j, :]
     cs = c * s * cross
-    P = np.abs(prod)
-    P[..., i, :] = np.abs(c * c * pi + cs + s * s * pj)
-    P[..., j, :] = np.abs(s * s * pi - cs + c * c * pj)
-    return _normalised(P)
+    ti = np.abs(c * c * pi + cs + s * s * pj)
+    tj = np.abs(s * s * pi - cs + c * c * pj)
+    turned_total = total - size[..., i, :] - size[..., j, :] + ti + tj
+    P = size / np.maximum(turned_total[..., None, :], _TINY)
+    P[..., i, :] = ti / np.maximum(turned_total, _TINY)
+    P[..., j, :] = tj / np.maximum(turned_total, _TINY)
+    return P
 
 
 @functools.lru_cache(maxsize=1)
@@ -316,8 +320,26 @@ def _adjugate_diagonals(A: np.ndarray, cross: tuple[int, int] | None = None) -> 
 
 
 def _adjugate_participation(A: np.ndarray, turn: Turn | None = None) -> tuple[np.ndarray, ...]:
-    n = A.shape[1]
+    """:func:`_adjugate_part` where the roots are distinct, :func:`_eig` where two are equal
+    (decoupled integrators: x, y, ψ of the 6-DOF model), whose adjugate vanishes there."""
     lam = np.linalg.eigvals(A)
+    ordered = np.sort(lam, axis=1)
+    equal = np.logical_or.reduce(ordered[:, 1:] == ordered[:, :-1], axis=1)
+    if not equal.any():
+        return _adjugate_part(A, lam, turn)
+    if equal.all():
+        return _eig(A, turn)
+    out = [np.empty_like(lam), *(np.empty(A.shape) for _ in range(1 + (turn is not None)))]
+    for rows in (equal, ~equal):
+        sub = None if turn is None else (turn[0], turn[1], turn[2][rows])
+        got = _eig(A[rows], sub) if rows is equal else _adjugate_part(A[rows], lam[rows], sub)
+        for whole, part in zip(out, got, strict=True):
+            whole[rows] = part
+    return tuple(out)
+
+
+def _adjugate_part(A: np.ndarray, lam: np.ndarray, turn: Turn | None) -> tuple[np.ndarray, ...]:
+    n = A.shape[1]
     D = _adjugate_diagonals(A, None if turn is None else turn[:2])
     with np.errstate(all="ignore"):
         # adj(λ_i I − A)_kk = Σ_j D[k, j] λ_i^(n-1-j): one real matmul on the (re, im) view
@@ -340,10 +362,9 @@ def _adjugate_participation(A: np.ndarray, turn: Turn | None = None) -> tuple[np
         # and sums lost to rounding take the eigenvector path
         good = (slope > _ILL * total) & (total > _CANCEL * terms[:, None]) & np.isfinite(total)
         bad = ~good.all(axis=1)
-        P = P / np.maximum(total, _TINY)[:, None, :]
-        out = [lam, P]
+        out = [lam, P / np.maximum(total, _TINY)[:, None, :]]
         if turn is not None:
-            out.append(_turned(adj[:, :n], adj[:, n + 1], turn))
+            out.append(_turned(P, total, adj[:, :n], adj[:, n + 1], turn))
     if bad.any():
         sub = None if turn is None else (turn[0], turn[1], turn[2][bad])
         out[0] = lam.copy()
@@ -669,12 +690,12 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
         acc = acc[:, specs.inverse]
     # (a mean of two: × 0.5, exactly / 2)
     S = (acc * np.where(pair, _HALF, _F1)[:, None, :]).transpose(0, 2, 1)
-    if specs.about is not None:  # × the share of rotation about x' or z' (1: none)
+    if specs.about is not None:  # × the share of rotation about x' or z'
         px, pz = a[:, -2] + b[:, -2], a[:, -1] + b[:, -1]
         with np.errstate(all="ignore"):
-            shares = np.stack([np.ones_like(px), px, pz], axis=2)
-            shares[:, :, 1:] /= np.maximum(px + pz, _TINY)[:, :, None]
-        S = S * shares[:, :, specs.about]
+            scale = 1.0 / np.maximum(px + pz, _TINY)
+            for f in np.flatnonzero(specs.about).tolist():
+                S[:, :, f] *= (px if specs.about[f] == 1 else pz) * scale
     if specs.takes is not None:  # a family of real roots scores 0 for a pair, and so on
         S = S * specs.takes[pair.astype(np.intp)]
     return S
