@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import subprocess
@@ -191,3 +192,43 @@ def test_bad_six_dof_command_lines_are_one_line_and_exit_2(args, message):
     run = _cli("trim", "aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000", *args)
     assert run.returncode == 2
     assert run.stderr.strip() == message
+
+
+# ------------------------------------------------------------------ non-finite A (issue 17)
+def test_a_non_finite_linear_model_is_a_one_line_error_not_an_internal_one():
+    """A table entry or derivative of 1e300 makes A infinite: exit 2, one line naming it."""
+    for args in (
+        ("aircraft/f16.yaml", "-c", "V=502ft/s", "-c", "H=0", "--set", "aero.Cn.tables.r.data[3]=1e300"),
+        ("aircraft/a310.yaml", "--model", "six_dof", "-c", "V=250", "-c", "H=4000", "--set", "aero.Cn.r=1e300"),
+    ):  # fmt: skip
+        run = _cli("linearize", *args)
+        assert run.returncode == 2, run.stderr
+        errors = [line for line in run.stderr.splitlines() if "error" in line]
+        assert len(errors) == 1 and "internal" not in errors[0], run.stderr
+        assert "the linear model is not finite (A[" in errors[0]
+        assert "= inf" in errors[0] and "modes cannot be computed" in errors[0]
+
+
+def test_modes_of_a_non_finite_a_raise_and_a_study_keeps_the_other_points():
+    from symflight.modal import ModesNotComputable
+
+    op = sf.trim(
+        sf.build_model(sf.load_deck(ROOT / "aircraft" / "a310.yaml"), model="six_dof"),
+        V=250.0,
+        H=4000.0,
+    )
+    lin = sf.linearize(op)
+    bad = dataclasses.replace(lin, A=np.where(np.arange(144).reshape(12, 12) == 62, np.inf, lin.A))
+    with pytest.raises(ModesNotComputable, match=r"A\[r, beta\] = inf"):
+        sf.modes(bad)
+    families = op.model.spec.mode_families
+    stack = np.stack([lin.A, bad.A, lin.A])
+    alpha = np.full(3, op.states["alpha"])
+    got = batch_modes(stack, lin.state_names, families, {"alpha": alpha})
+    one = {m.name: m for m in sf.modes(lin)}
+    for k in (0, 2):
+        assert got["dutch_roll.wn"][k] == pytest.approx(one["dutch_roll"].wn, rel=1e-12)
+        assert got["roll.e1"][k] == pytest.approx(one["roll"].eigenvalues[0], rel=1e-12)
+    assert np.isnan(got["dutch_roll.wn"][1]) and np.isnan(got["roll.e1"][1])
+    assert got["unlabelled"].tolist() == [0, 12, 0]
+    assert np.isnan(got["eigenvalues"][1]).all()

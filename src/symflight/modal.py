@@ -31,12 +31,16 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from .errors import SymflightError
+
 if TYPE_CHECKING:
     from concurrent.futures import ThreadPoolExecutor
 
     from .eom.spec import ModeFamily
 
 __all__ = [
+    "ModesNotComputable",
+    "check_finite",
     "IMAG_TOL",
     "THREAD_MIN",
     "FIGURES",
@@ -103,6 +107,37 @@ def modulus(z: np.ndarray) -> np.ndarray:
     (``numpy.abs`` of a complex *array* may differ from them in the last bit.)
     """
     return np.hypot(z.real, z.imag)
+
+
+class ModesNotComputable(ValueError, SymflightError):
+    """The modes of a linear model cannot be computed (its A is not finite).
+
+    Parameters
+    ----------
+    message : str
+        What was found (the first non-finite entries of A).
+    """
+
+    def __init__(self, message: str) -> None:
+        self.message = message
+        super().__init__(message)
+
+    def _fields(self) -> dict[str, str]:
+        return {"message": self.message}
+
+
+def check_finite(A: np.ndarray, state_names: Sequence[str]) -> None:
+    """Raise :class:`ModesNotComputable` naming A's first non-finite entries, if any."""
+    bad = np.argwhere(~np.isfinite(A))
+    if not len(bad):
+        return
+    names = list(state_names)
+    shown = ", ".join(f"A[{names[i]}, {names[j]}] = {A[i, j]}" for i, j in bad[:3].tolist())
+    more = f" and {len(bad) - 3} more" if len(bad) > 3 else ""
+    raise ModesNotComputable(
+        f"the linear model is not finite ({shown}{more}): its modes cannot be computed "
+        "(a deck value too large for the equations of motion?)"
+    )
 
 
 # ------------------------------------------------------------------ eigen-analysis
@@ -280,12 +315,21 @@ def eigen_participation(A: np.ndarray, turn: Turn | None = None) -> tuple[np.nda
     Pt : numpy.ndarray
         With ``turn``: ``(N, n, n)``, the participation factors in the turned axes.
     """
+    if turn is not None:
+        turn = (turn[0], turn[1], np.broadcast_to(np.asarray(turn[2], dtype=float), (len(A),)))
+    finite = np.logical_and.reduce(np.isfinite(A).reshape(len(A), -1), axis=1)
+    if not finite.all():  # (no eigenvalues of a non-finite A: NaN there, the others kept)
+        out = [np.full(A.shape[:2], np.nan + 0j)]
+        out += [np.full(A.shape, np.nan) for _ in range(1 + (turn is not None))]
+        if finite.any():
+            sub = None if turn is None else (turn[0], turn[1], turn[2][finite])
+            for whole, part in zip(out, eigen_participation(A[finite], sub), strict=True):
+                whole[finite] = part
+        return tuple(out)
     if turn is None:
         parts = split_stack(_adjugate_participation, A)
     else:
-        i, j, angle = turn
-        angle = np.broadcast_to(np.asarray(angle, dtype=float), (len(A),))
-        parts = split_stack(functools.partial(_adjugate_turned, i, j), A, angle)
+        parts = split_stack(functools.partial(_adjugate_turned, turn[0], turn[1]), A, turn[2])
     if len(parts) == 1:
         return parts[0]
     return tuple(np.concatenate(q) for q in zip(*parts, strict=True))

@@ -29,6 +29,8 @@ from .modal import (
     FIGURES,
     IMAG_TOL,
     Labels,
+    ModesNotComputable,
+    check_finite,
     eigen,
     eigen_in_axes,
     family_ratios,
@@ -207,14 +209,21 @@ def modes(lin: LinearModel, families: Sequence[ModeFamily] | None = None) -> lis
         families = lin.operating_point.model.spec.mode_families
     families = tuple(families)
     names = tuple(lin.state_names)
+    check_finite(lin.A, names)
     op = lin.operating_point
     turn = family_turn(names, families, None if op is None else op.states, 1)
-    if turn is None:
-        lam, V, P = eigen(lin.A)
-        turned = None
-    else:  # (the families' axes: stability axes at the trim α)
-        lam, V, P, turned = eigen_in_axes(lin.A, (turn[0], turn[1], turn[2][0]))
-        turned = turned[None]
+    try:
+        if turn is None:
+            lam, V, P = eigen(lin.A)
+            turned = None
+        else:  # (the families' axes: stability axes at the trim α)
+            lam, V, P, turned = eigen_in_axes(lin.A, (turn[0], turn[1], turn[2][0]))
+            turned = turned[None]
+    except np.linalg.LinAlgError as exc:
+        raise ModesNotComputable(
+            f"the eigenvectors of the linear model are singular ({exc}): a defective A, "
+            "whose modes cannot be told apart"
+        ) from None
     entries = _entries(label(lam[None], P[None], names, families, turned), families)
     if not entries:
         return []

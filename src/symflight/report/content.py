@@ -510,6 +510,7 @@ def _approximations(data: dict[str, Any]) -> list[Block]:
             tuple(rows),
             align="llrrrl",
         ),
+        *_divergent_paragraphs(ap),
         Heading(3, "Why the short-period approximation differs", "why-sp"),
         Paragraph(sp["note"], "note"),
         Bullets(tuple(sp["reasons"])),
@@ -521,6 +522,18 @@ def _approximations(data: dict[str, Any]) -> list[Block]:
         Paragraph(f"{eng['note']} {eng['text']}", "note"),
         *_lateral_approximations(ap),
     ]
+
+
+def _divergent_paragraphs(ap: dict[str, Any]) -> list[Block]:
+    """The exact roots that diverge, each named beside its approximation (a warning)."""
+    notes = ap.get("divergent") or ()
+    if not notes:
+        return []
+    lead = (
+        "Each approximate root is compared with the exact root of the same mode (the "
+        "nearest in the complex plane within the labelled mode). Exact roots that diverge:"
+    )
+    return [Paragraph(lead), Bullets(tuple(notes), "warning")]
 
 
 def _lateral_approximations(ap: dict[str, Any]) -> list[Block]:

@@ -17,7 +17,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from .. import __version__
-from ..approximations import ENGINE_NOTE, SHORT_PERIOD_NOTE, approximations
+from ..approximations import (
+    ENGINE_NOTE,
+    SHORT_PERIOD_NOTE,
+    approximations,
+    divergence_note,
+    pair_roots,
+)
 from ..deck import Deck, load_deck
 from ..eom.longitudinal import (
     ALPHA_PERTURBATION_DEG,
@@ -279,6 +285,7 @@ def _approximations(
             "note": SHORT_PERIOD_NOTE,
             "reasons": _short_period_reasons(op, sp, exact),
         },
+        "divergent": _divergent(ap, mode_list),
         "phugoid_height": {**ph, "note": PHUGOID_NOTE},
         "phugoid_reasons": _phugoid_reasons(op, lin, exact["phugoid"]),
         "engine": {
@@ -311,15 +318,49 @@ def _lateral_rows(la: dict[str, Any], mode_list: tuple[Mode, ...]) -> list[dict[
 
 
 def _short_period_rows(sp: dict[str, Any], exact: Mode | None) -> list[dict[str, Any]]:
-    sp_eig = sp["eigenvalues"][0]
-    e = exact.eigenvalues[0] if exact else None
+    """ω_n, ζ and each root beside the exact root of the same mode (:func:`pair_roots`): a
+    pair's Re and Im λ, or each real root of an overdamped or split short period."""
     method = "2×2 (q, α)"
-    return [
+    approx = [complex(*z) for z in sp["eigenvalues"]]
+    rows = [
         _row("short_period", "omega_n", "rad/s", sp["wn"], exact and exact.wn, method),
         _row("short_period", "zeta", "-", sp["zeta"], exact and exact.zeta, method),
-        _row("short_period", "Re lambda", "1/s", sp_eig[0], e and e.real, method),
-        _row("short_period", "Im lambda", "rad/s", sp_eig[1], e and abs(e.imag), method),
     ]
+    if exact is None or exact.oscillatory:
+        e = exact.eigenvalues[0] if exact else None
+        a = approx[int(pair_roots(approx, [e])[0])] if e is not None else approx[0]
+        rows += [
+            _row("short_period", "Re lambda", "1/s", a.real, e and e.real, method),
+            _row("short_period", "Im lambda", "rad/s", abs(a.imag), e and abs(e.imag), method),
+        ]
+        return rows
+    for i, j in enumerate(pair_roots(approx, list(exact.eigenvalues)).tolist()):
+        quantity = "lambda" if approx[i].imag == 0.0 else "Re lambda"
+        exact_root = exact.eigenvalues[j].real if j >= 0 else None
+        rows.append(_row("short_period", quantity, "1/s", approx[i].real, exact_root, method))
+    return rows
+
+
+def _divergent(ap: dict[str, Any], mode_list: tuple[Mode, ...]) -> list[str]:
+    """Sentences naming each exact root that diverges, beside its approximation."""
+    titles = {"short_period": "short period", "phugoid": "phugoid", "height": "height mode"}
+    approx = {
+        "short_period": ([complex(*z) for z in ap["short_period"]["eigenvalues"]], "2×2 (q, α)"),
+        "phugoid": ([complex(*z) for z in ap["phugoid_height"]["eigenvalues"][:2]], "3×3"),
+        "height": ([complex(*z) for z in ap["phugoid_height"]["eigenvalues"][2:]], "3×3"),
+    }
+    la = ap.get("lateral")
+    if la:
+        titles.update(roll="roll subsidence", spiral="spiral")
+        approx["roll"] = ([complex(la["roll"])], "λ_R = L_p")
+        approx["spiral"] = ([complex(la["spiral"])], "quartic −E/D")
+    notes = []
+    for name, (roots, method) in approx.items():
+        mode = _mode(mode_list, name)
+        if mode is not None and all(math.isfinite(abs(z)) for z in roots):
+            note = divergence_note(titles[name], roots, mode.eigenvalues, method)
+            notes += [note] if note else []
+    return notes
 
 
 def _phugoid_rows(ph: dict[str, Any], exact: dict[str, Mode | None]) -> list[dict[str, Any]]:
@@ -400,6 +441,12 @@ def _short_period_reasons(
                 if ratio < 0.1
                 else "the modes are close, so holding V constant is questionable."
             )
+        )
+    if exact_sp and any(e.real > 0.0 for e in exact_sp.eigenvalues):
+        reasons.append(
+            "The exact short period has a divergent root: the 2×2 model's roots are to be "
+            "read beside the exact root of the same mode (each row pairs the nearest), "
+            "not as a prediction of its stability."
         )
     if not reasons:
         reasons.append(
