@@ -290,3 +290,35 @@ def test_mode_fields_in_the_order_modes_builds_them():
         "shape",
         "ratios",
     )
+
+
+def test_a_pitch_divergence_is_the_short_period_not_the_phugoid():
+    """Issue 17: C_mq = +50 made λ = 4.78 (q 87 %, V and γ 0.03 %) half of the 'phugoid'.
+
+    A real root almost wholly made of a family's states competes with the oscillatory pairs
+    for that family (modal.DOMINANT): the short period is the pitch divergence 4.78 and the
+    slow root 0.111, the phugoid the 55 s oscillation."""
+    lin = _lin("a310.yaml", {"V": 250.0, "H": 4000.0}, {"aero.Cm.q": 50.0})
+    found = {m.name: m for m in sf.modes(lin)}
+    assert list(found) == ["short_period", "phugoid", "height"]
+    sp, ph = found["short_period"], found["phugoid"]
+    assert sorted(e.real for e in sp.eigenvalues) == pytest.approx([0.1112691, 4.780576], rel=2e-5)
+    assert sp.participation["q"] > 0.85 and not sp.stable
+    assert ph.oscillatory and ph.period == pytest.approx(55.08, abs=0.01)
+    assert ph.zeta == pytest.approx(0.8177, abs=1e-4)
+    # no root faster than 1 1/s is called the phugoid
+    assert max(abs(e) for e in ph.eigenvalues) < 0.2
+
+
+def test_a_family_takes_no_root_its_states_barely_touch():
+    """modal.MIN_SCORE: a root with 1 % of its participation in a family's states is left
+    unlabelled even where that family has room."""
+    fams = (ModeFamily("fast", "fast", ("a",), 1, kind="real"),)
+    lam = np.array([[-3.0 + 0j, -1.0 + 0j]])
+    P = np.array([[[0.99, 0.01], [0.01, 0.99]]])  # states a, b × roots
+    got = modal.label(lam, P, ("a", "b"), fams)
+    assert got.count.tolist() == [[1]] and got.roots[0, 0, 0] == 0
+    P2 = np.array([[[0.01, 0.04], [0.99, 0.96]]])  # a holds 1 % and 4 %: neither is "fast"
+    got = modal.label(lam, P2, ("a", "b"), fams)
+    assert got.count.tolist() == [[0]] and got.unlabelled.tolist() == [2]
+    assert modal.MIN_SCORE == 0.05 and modal.DOMINANT == 0.8

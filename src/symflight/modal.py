@@ -42,6 +42,8 @@ __all__ = [
     "ModesNotComputable",
     "check_finite",
     "IMAG_TOL",
+    "MIN_SCORE",
+    "DOMINANT",
     "THREAD_MIN",
     "FIGURES",
     "SETTLING",
@@ -60,6 +62,20 @@ __all__ = [
 #: imaginary-part tolerance: a root with |Im λ| ≤ IMAG_TOL·max(1, |λ|) is real when roots
 #: are paired, and a mode is oscillatory (has a period) when |Im λ| > IMAG_TOL
 IMAG_TOL = 1e-9
+
+#: the least score (participation of a family's states, × its share of rotation) with
+#: which a root group is given to a family: a root in which the family's states hold less
+#: than this is not that mode, and stays unlabelled (``mode_1`` …) if no family fits it
+#: (the A310 with C_mq = +50: the pitch divergence λ = 4.78, 87 % q, 0.03 % V and γ, is
+#: not the phugoid)
+MIN_SCORE = 0.05
+#: a real root almost wholly made of a family's states (this share or more of its
+#: participation) competes with the oscillatory pairs for that family, by score; other
+#: real roots come after the pairs (so that a pair is not crowded out of its family by a
+#: real root that only leans to it).  The A310 with C_mq = +50: the pitch divergence
+#: λ = 4.78 (q 87 %, α 13 %) is the short period's, with the slow root 0.111, and the
+#: 55 s α–γ–V oscillation is the phugoid
+DOMINANT = 0.8
 
 #: below this many matrices one thread does the eigen-decomposition of a stack
 THREAD_MIN = 400
@@ -93,6 +109,7 @@ _TINY = np.finfo(float).tiny
 # a Python scalar, with the same value and result dtype (float64, intp)
 _F0, _F1, _HALF, _NAN, _TOL = (np.array(v) for v in (0.0, 1.0, 0.5, np.nan, IMAG_TOL))
 _TWO_PI, _LN2_A = np.array(2.0 * math.pi), np.array(_LN2)
+_MIN_SCORE_A = np.array(MIN_SCORE)
 _I0, _I1, _I2, _NONE = (np.array(v, dtype=np.intp) for v in (0, 1, 2, -1))
 
 #: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
@@ -668,7 +685,8 @@ def label(
     Complex roots are paired with their conjugates; each group scores, per family, the
     mean participation of the family's states in its roots.  Oscillatory pairs are
     placed first (best score first), then the real roots fill the capacity left; a
-    group goes to a family only with a score > 0 and room for all its roots.  Points
+    group goes to a family only with a score of at least :data:`MIN_SCORE` and room for
+    all its roots (a root the family's states barely touch is not that mode).  Points
     with a plain spectrum (finite, exact conjugate pairs, distinct roots, each family's
     best group alone in it and within its capacity: the usual case) take
     :func:`_label_plain`, a few array operations; the others :func:`_label_greedy`, the
@@ -783,7 +801,7 @@ def _label_plain(
     else:
         best, top = np.zeros((N, n), int), np.zeros((N, n))
     start = ~second
-    family = np.where(start & (top > _F0), best, _NONE)
+    family = np.where(start & (top >= _MIN_SCORE_A), best, _NONE)
     # (lead, partner) at each position, and at position n (−1, −1): no group
     groups = np.full((N, n + 1, 2), _NONE, dtype=order.dtype)
     np.copyto(groups[:, :n, 0], order, where=start)
@@ -870,19 +888,21 @@ def _greedy_groups(lam: np.ndarray, order: np.ndarray) -> tuple[np.ndarray, np.n
 
 
 def _greedy_assign(S: np.ndarray, pair: np.ndarray, specs: _Specs):
-    """Candidates (group, family) in turn: oscillatory pairs first, best score first.
+    """Candidates (group, family) in turn: oscillatory pairs and the real roots a family's
+    states dominate (score ≥ :data:`DOMINANT`) first, best score first; then the others.
 
-    A candidate is taken when its group is free, its score > 0 (NaN never) and its family
-    has room.  Returns the families' groups (N, F, 2) in the order they were taken (−1:
-    none), each group's family (N, G) and the score of each family's first group (N, F).
+    A candidate is taken when its group is free, its score ≥ :data:`MIN_SCORE` (NaN never)
+    and its family has room.  Returns the families' groups (N, F, 2) in the order they were
+    taken (−1: none), each group's family (N, G) and the score of each family's first
+    group (N, F).
     """
     N, G, F = S.shape
     rows = np.arange(N)[:, None]
     S = S.reshape(N, G * F)
-    real_root = np.repeat(~pair, F, axis=1)
-    rank = np.lexsort((-S, real_root), axis=-1) if N else np.zeros((0, G * F), int)
+    later = np.repeat(~pair, F, axis=1) & ~(S >= DOMINANT)  # (NaN: later)
+    rank = np.lexsort((-S, later), axis=-1) if N else np.zeros((0, G * F), int)
     cand_score = S[rows, rank]
-    positive = cand_score > 0.0  # (NaN never)
+    positive = cand_score >= MIN_SCORE  # (NaN never)
     cand_group = rank // F
     cand_size = np.where(pair[rows, cand_group], 2, 1)
     at_group = rows * G + cand_group  # flat indices into (N, G) and (N, F)
