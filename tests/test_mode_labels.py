@@ -190,3 +190,17 @@ def test_f16_at_325_fts_30000_ft_rolls_at_minus_0_369():
         assert by_name["roll"].eigenvalues[0].real == pytest.approx(-0.36926, abs=5e-5)
         assert by_name["spiral"].eigenvalues[0].real == pytest.approx(-0.053237, abs=5e-6)
         assert by_name["roll"].time_to_half == pytest.approx(math.log(2) / 0.36926, rel=2e-4)
+
+
+def test_partial_lateral_selections():
+    """Without r (the one-degree roll model p, φ) the roll subsidence is still the root p
+    takes part in, and the bank integrator no spiral; without p and φ no roll or spiral."""
+    deck = sf.load_deck(ROOT / "aircraft" / "a310.yaml")
+    op = sf.trim(sf.build_model(deck, model="six_dof"), V=250.0, H=4000.0)
+    roll_only = {m.name: m for m in sf.modes(sf.linearize(op, states=["p", "phi"]))}
+    assert sorted(roll_only) == ["mode_1", "roll"]
+    A = sf.linearize(op, states=["p", "phi"]).A
+    assert roll_only["roll"].eigenvalues[0].real == pytest.approx(A[0, 0], rel=1e-12)  # L_p
+    assert roll_only["mode_1"].eigenvalues[0] == 0
+    yaw = [m.name for m in sf.modes(sf.linearize(op, states=["beta", "r"]))]
+    assert yaw == ["dutch_roll"]

@@ -549,7 +549,7 @@ class _Specs(NamedTuple):
     single: np.ndarray  # (F,) bool: capacity 1 (a pair does not fit)
     turn: tuple[str, int, int] | None  # the families' axes: (angle, x row, z row) of the states
     turned: np.ndarray  # (T,) the rows of the turned participation the families read
-    about: np.ndarray | None  # (F,) 0, or 1 / 2: the family's share about x' / z'
+    about: np.ndarray | None  # (F,) 0, or 1 / 2: the family's share about x' / z' (3: none)
 
 
 def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
@@ -598,9 +598,10 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     about = None
     if any(f.about for f in families):
         about = np.array([_about(f) for f in families], dtype=np.intp)
-        rows += [where[turn[1]], where[turn[2]]] if turn else [0, 0]
-        if not turn:  # (a rate is not among the states: no share, the score stands)
-            about[:] = 0
+        if turn:
+            rows += [where[turn[1]], where[turn[2]]]
+        else:
+            rows += _one_rate(names, families, about)
     rows = np.array(rows, dtype=np.intp)
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
@@ -632,6 +633,18 @@ def _family_axes(names: list[str], families: tuple[ModeFamily, ...]):
     turn = (angle, names.index(x), names.index(z))
     used = {names.index(s) for f in families if f.axes for s in f.states if s in names}
     return turn, sorted(used | {turn[1], turn[2]})
+
+
+def _one_rate(names: list[str], families: tuple[ModeFamily, ...], about: np.ndarray) -> list[int]:
+    """Share rows where one rate of the axes is not among the states (``p, phi``: the roll
+    model): a family about the rate that is there scores half where that rate takes part
+    (its share with the other counted 0), one about the missing rate is not known (3)."""
+    present = [r for f in families for r in f.axes[1:] if r in names]
+    row = names.index(present[0]) if present else 0
+    for k, f in enumerate(families):
+        if f.about and f.about not in names:
+            about[k] = 3
+    return [row, row]
 
 
 def _about(family: ModeFamily) -> int:
@@ -757,7 +770,8 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
         with np.errstate(all="ignore"):
             scale = 1.0 / np.maximum(px + pz, _TINY)
             for f in np.flatnonzero(specs.about).tolist():
-                S[:, :, f] *= (px if specs.about[f] == 1 else pz) * scale
+                k = specs.about[f]
+                S[:, :, f] *= 0.0 if k == 3 else (px if k == 1 else pz) * scale
     if specs.takes is not None:  # a family of real roots scores 0 for a pair, and so on
         S = S * specs.takes[pair.astype(np.intp)]
     return S
