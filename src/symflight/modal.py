@@ -5,13 +5,19 @@ candidates, never over points):
 
 * :func:`eigen` — eigenvalues, right eigenvectors and participation factors
   p_ki = |w_ik v_ki| (left and right eigenvectors; independent of the states' units);
-  :func:`eigen_participation` — the same eigenvalues and participation factors without
-  eigenvectors (from the adjugate; the study's fast path);
+  :func:`eigen_in_axes` — also the participation with two rates turned by an angle (p, r
+  by the trim α: stability axes); :func:`eigen_participation` — the same eigenvalues and
+  participation factors without eigenvectors (from the adjugate; the study's fast path),
+  NaN at points whose A is not finite;
 * :func:`label` — root groups (a real root, or a complex pair) and their mode family:
-  a group goes to the family whose states dominate it (mean participation), oscillatory
-  pairs before real roots, within each family's capacity (see :mod:`symflight.modes`);
-  plain spectra take a few array operations (:func:`_label_plain`), the others the
-  step-by-step greedy assignment (:func:`_label_greedy`); both give the same labels;
+  a group goes to the family whose states dominate it (mean participation; a family
+  with :attr:`~symflight.eom.spec.ModeFamily.axes` reads the body rates turned into
+  stability axes, and one with ``about`` is scored by its share of rotation about the
+  velocity vector or the vertical), oscillatory pairs and the real roots a family's
+  states dominate (:data:`DOMINANT`) before the other real roots, within each family's
+  capacity and never below :data:`MIN_SCORE` (see :mod:`symflight.modes`); plain spectra
+  take a few array operations (:func:`_label_plain`), the others the step-by-step greedy
+  assignment (:func:`_label_greedy`); both give the same labels;
 * :func:`mode_figures` — ω_n, ζ, period, settling time, time to half or double, stable,
   oscillatory of one- or two-root modes;
 * :func:`batch_modes` — all of it for a study: columns per family.

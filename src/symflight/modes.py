@@ -9,7 +9,18 @@ period (two real roots dominated by q, α) is still one ``short_period`` mode.
 Oscillatory pairs are placed before real roots, so a statically unstable airplane
 (short period split into a fast subsidence and a divergence, phugoid and height
 mode merged into one oscillation) gets ``short_period`` = the two real roots and
-``phugoid`` = the oscillation.
+``phugoid`` = the oscillation; a real root almost wholly of one family's states (80 %)
+competes with the pairs for that family (a pitch divergence is the short period's),
+and no family takes a root its states hold less than 5 % of.
+
+The lateral families of the 6-DOF model read the body rates turned into stability
+axes at the trim α (p_s = p cos α + r sin α about the velocity vector, r_s = −p sin α
++ r cos α about the vertical in level flight): the Dutch roll is the oscillation of
+sideslip and r_s, the coupled roll-spiral the one of p_s and bank, and of the real
+lateral roots the roll subsidence is the one whose rotation is most about the velocity
+vector (share P(p_s)/(P(p_s) + P(r_s))), the spiral the one most about the vertical;
+body-axis p alone takes the spiral for the roll at high α.  A linear model whose A
+is not finite has no modes (:class:`~symflight.modal.ModesNotComputable`).
 
 This module is the single-point API; the analysis itself is the array code of
 :mod:`symflight.modal` (one implementation, here its N = 1 case, in studies
