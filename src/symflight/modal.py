@@ -396,7 +396,10 @@ def _adjugate_participation(A: np.ndarray, turn: Turn | None = None) -> tuple[np
         return _adjugate_part(A, lam, turn)
     if equal.all():
         return _eig(A, turn)
-    out = [np.empty_like(lam), *(np.empty(A.shape) for _ in range(1 + (turn is not None)))]
+    out = [
+        np.empty(lam.shape, complex),
+        *(np.empty(A.shape) for _ in range(1 + (turn is not None))),
+    ]
     for rows in (equal, ~equal):
         sub = None if turn is None else (turn[0], turn[1], turn[2][rows])
         got = _eig(A[rows], sub) if rows is equal else _adjugate_part(A[rows], lam[rows], sub)
