@@ -5,13 +5,19 @@ candidates, never over points):
 
 * :func:`eigen` — eigenvalues, right eigenvectors and participation factors
   p_ki = |w_ik v_ki| (left and right eigenvectors; independent of the states' units);
-  :func:`eigen_participation` — the same eigenvalues and participation factors without
-  eigenvectors (from the adjugate; the study's fast path);
+  :func:`eigen_in_axes` — also the participation with two rates turned by an angle (p, r
+  by the trim α: stability axes); :func:`eigen_participation` — the same eigenvalues and
+  participation factors without eigenvectors (from the adjugate; the study's fast path),
+  NaN at points whose A is not finite;
 * :func:`label` — root groups (a real root, or a complex pair) and their mode family:
-  a group goes to the family whose states dominate it (mean participation), oscillatory
-  pairs before real roots, within each family's capacity (see :mod:`symflight.modes`);
-  plain spectra take a few array operations (:func:`_label_plain`), the others the
-  step-by-step greedy assignment (:func:`_label_greedy`); both give the same labels;
+  a group goes to the family whose states dominate it (mean participation; a family
+  with :attr:`~symflight.eom.spec.ModeFamily.axes` reads the body rates turned into
+  stability axes, and one with ``about`` is scored by its share of rotation about the
+  velocity vector or the vertical), oscillatory pairs and the real roots a family's
+  states dominate (:data:`DOMINANT`) before the other real roots, within each family's
+  capacity and never below :data:`MIN_SCORE` (see :mod:`symflight.modes`); plain spectra
+  take a few array operations (:func:`_label_plain`), the others the step-by-step greedy
+  assignment (:func:`_label_greedy`); both give the same labels;
 * :func:`mode_figures` — ω_n, ζ, period, settling time, time to half or double, stable,
   oscillatory of one- or two-root modes;
 * :func:`batch_modes` — all of it for a study: columns per family.
@@ -26,10 +32,12 @@ from __future__ import annotations
 import functools
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+
+from .errors import SymflightError
 
 if TYPE_CHECKING:
     from concurrent.futures import ThreadPoolExecutor
@@ -37,15 +45,21 @@ if TYPE_CHECKING:
     from .eom.spec import ModeFamily
 
 __all__ = [
+    "ModesNotComputable",
+    "check_finite",
     "IMAG_TOL",
+    "MIN_SCORE",
+    "DOMINANT",
     "THREAD_MIN",
     "FIGURES",
     "SETTLING",
     "Labels",
     "eigen",
+    "eigen_in_axes",
     "eigen_participation",
     "modulus",
     "label",
+    "family_turn",
     "mode_figures",
     "batch_modes",
     "split_stack",
@@ -54,6 +68,20 @@ __all__ = [
 #: imaginary-part tolerance: a root with |Im λ| ≤ IMAG_TOL·max(1, |λ|) is real when roots
 #: are paired, and a mode is oscillatory (has a period) when |Im λ| > IMAG_TOL
 IMAG_TOL = 1e-9
+
+#: the least score (participation of a family's states, × its share of rotation) with
+#: which a root group is given to a family: a root in which the family's states hold less
+#: than this is not that mode, and stays unlabelled (``mode_1`` …) if no family fits it
+#: (the A310 with C_mq = +50: the pitch divergence λ = 4.78, 87 % q, 0.03 % V and γ, is
+#: not the phugoid)
+MIN_SCORE = 0.05
+#: a real root almost wholly made of a family's states (this share or more of its
+#: participation) competes with the oscillatory pairs for that family, by score; other
+#: real roots come after the pairs (so that a pair is not crowded out of its family by a
+#: real root that only leans to it).  The A310 with C_mq = +50: the pitch divergence
+#: λ = 4.78 (q 87 %, α 13 %) is the short period's, with the slow root 0.111, and the
+#: 55 s α–γ–V oscillation is the phugoid
+DOMINANT = 0.8
 
 #: below this many matrices one thread does the eigen-decomposition of a stack
 THREAD_MIN = 400
@@ -87,6 +115,7 @@ _TINY = np.finfo(float).tiny
 # a Python scalar, with the same value and result dtype (float64, intp)
 _F0, _F1, _HALF, _NAN, _TOL = (np.array(v) for v in (0.0, 1.0, 0.5, np.nan, IMAG_TOL))
 _TWO_PI, _LN2_A = np.array(2.0 * math.pi), np.array(_LN2)
+_MIN_SCORE_A = np.array(MIN_SCORE)
 _I0, _I1, _I2, _NONE = (np.array(v, dtype=np.intp) for v in (0, 1, 2, -1))
 
 #: a root whose condition number exceeds 1/_ILL (near-repeated, defective) or whose
@@ -101,6 +130,37 @@ def modulus(z: np.ndarray) -> np.ndarray:
     (``numpy.abs`` of a complex *array* may differ from them in the last bit.)
     """
     return np.hypot(z.real, z.imag)
+
+
+class ModesNotComputable(ValueError, SymflightError):
+    """The modes of a linear model cannot be computed (its A is not finite).
+
+    Parameters
+    ----------
+    message : str
+        What was found (the first non-finite entries of A).
+    """
+
+    def __init__(self, message: str) -> None:
+        self.message = message
+        super().__init__(message)
+
+    def _fields(self) -> dict[str, str]:
+        return {"message": self.message}
+
+
+def check_finite(A: np.ndarray, state_names: Sequence[str]) -> None:
+    """Raise :class:`ModesNotComputable` naming A's first non-finite entries, if any."""
+    bad = np.argwhere(~np.isfinite(A))
+    if not len(bad):
+        return
+    names = list(state_names)
+    shown = ", ".join(f"A[{names[i]}, {names[j]}] = {A[i, j]}" for i, j in bad[:3].tolist())
+    more = f" and {len(bad) - 3} more" if len(bad) > 3 else ""
+    raise ModesNotComputable(
+        f"the linear model is not finite ({shown}{more}): its modes cannot be computed "
+        "(a deck value too large for the equations of motion?)"
+    )
 
 
 # ------------------------------------------------------------------ eigen-analysis
@@ -133,6 +193,64 @@ def eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return lam, V, P
 
 
+#: a turn of two body rates by a trim angle: (row of the x rate, row of the z rate, the
+#: angle (N,) in rad); see :attr:`symflight.eom.spec.ModeFamily.axes`
+Turn = tuple[int, int, np.ndarray]
+
+
+def eigen_in_axes(
+    A: np.ndarray, turn: Turn
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`eigen`, and the participation factors with two rates turned by an angle.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        ``(n, n)``, or a stack ``(N, n, n)``.
+    turn : tuple
+        ``(i, j, angle)``: rows i and j (the body rates p and r) are replaced by the
+        participation of ω_x' = x cos a + z sin a and ω_z' = −x sin a + z cos a (a the
+        angle: ``()`` or ``(N,)``); see :attr:`~symflight.eom.spec.ModeFamily.axes`.
+
+    Returns
+    -------
+    lam, V, P : numpy.ndarray
+        As :func:`eigen`.
+    Pt : numpy.ndarray
+        The participation factors in the turned axes, each column summing to 1.
+    """
+    lam, V = np.linalg.eig(A)
+    Wt = np.linalg.inv(V).swapaxes(-1, -2)
+    i, j, _ = turn
+    prod = Wt * V
+    size = np.abs(prod)
+    total = np.add.reduce(size, axis=-2)
+    P = size / np.maximum(total[..., None, :], _TINY)
+    cross = Wt[..., i, :] * V[..., j, :] + Wt[..., j, :] * V[..., i, :]
+    return lam, V, P, _turned(size, total, prod, cross, turn)
+
+
+def _turned(
+    size: np.ndarray, total: np.ndarray, prod: np.ndarray, cross: np.ndarray, turn: Turn
+) -> np.ndarray:
+    """Participation in turned axes from the terms w_k v_k (``prod``, states × roots; their
+    moduli ``size`` and its column sums ``total``) and w_i v_j + w_j v_i (``cross``):
+    w_x' v_x' = c² w_i v_i + cs (w_i v_j + w_j v_i) + s² w_j v_j (and the like for z'), in
+    any common scale (the adjugate's diagonal serves)."""
+    i, j, angle = turn
+    c, s = np.cos(angle), np.sin(angle)
+    c, s = np.asarray(c)[..., None], np.asarray(s)[..., None]
+    pi, pj = prod[..., i, :], prod[..., j, :]
+    cs = c * s * cross
+    ti = np.abs(c * c * pi + cs + s * s * pj)
+    tj = np.abs(s * s * pi - cs + c * c * pj)
+    turned_total = total - size[..., i, :] - size[..., j, :] + ti + tj
+    P = size / np.maximum(turned_total[..., None, :], _TINY)
+    P[..., i, :] = ti / np.maximum(turned_total, _TINY)
+    P[..., j, :] = tj / np.maximum(turned_total, _TINY)
+    return P
+
+
 @functools.lru_cache(maxsize=1)
 def _pool() -> ThreadPoolExecutor:
     from concurrent.futures import ThreadPoolExecutor  # (only studies need it)
@@ -148,35 +266,51 @@ def _workers() -> int:
 os.register_at_fork(after_in_child=_pool.cache_clear)
 
 
-def split_stack(fn: Callable[[np.ndarray], tuple], A: np.ndarray) -> list[tuple]:
-    """``fn`` over the stack, split across the cores (LAPACK releases the GIL): its results."""
+def split_stack(fn: Callable[..., tuple], A: np.ndarray, *more: np.ndarray) -> list[tuple]:
+    """``fn(A, *more)`` over the stack, split across the cores (LAPACK releases the GIL).
+
+    ``more``: arrays of the same length split alike.  Returns the parts' results.
+    """
     workers = _workers()
     if len(A) < THREAD_MIN or workers == 1:
-        return [fn(A)]
-    return list(_pool().map(fn, np.array_split(A, workers)))
+        return [fn(A, *more)]
+    parts = (np.array_split(x, workers) for x in (A, *more))
+    return list(_pool().map(fn, *parts))
 
 
-def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvalues and participation factors by :func:`eigen`.
+def _eig(A: np.ndarray, turn: Turn | None = None) -> tuple[np.ndarray, ...]:
+    """Eigenvalues and participation factors by :func:`eigen_in_axes` (:func:`eigen`).
 
-    A stack whose eigenvectors are singular somewhere goes one matrix at a time, NaN
-    participation where they are.  (Called from the worker threads of :func:`split_stack`:
-    it never submits to the pool.)
+    Returns ``(lam, P)``, and the turned participation ``Pt`` with ``turn``.  A stack whose
+    eigenvectors are singular somewhere goes one matrix at a time, NaN participation
+    where they are.  (Called from the worker threads of :func:`split_stack`: it never
+    submits to the pool.)
     """
+    n_out = 2 if turn is None else 3
+
+    def one(a: np.ndarray, t: Turn | None) -> tuple[np.ndarray, ...]:
+        if t is None:
+            lam, _, P = eigen(a)
+            return lam, P
+        lam, _, P, Pt = eigen_in_axes(a, t)
+        return lam, P, Pt
+
     try:
-        lam, _, P = eigen(A)
+        return one(A, turn)
     except np.linalg.LinAlgError:
-        lam = np.linalg.eig(A)[0]
-        P = np.full(A.shape, np.nan)
+        out = [np.linalg.eig(A)[0], *(np.full(A.shape, np.nan) for _ in range(n_out - 1))]
         for k in range(len(A)):
+            t = None if turn is None else (turn[0], turn[1], turn[2][k : k + 1])
             try:
-                lam[k], _, P[k] = eigen(A[k])
+                got = one(A[k : k + 1], t)
             except np.linalg.LinAlgError:
-                pass
-    return lam, P
+                continue
+            for whole, part in zip(out, got, strict=True):
+                whole[k] = part[0]
+        return tuple(out)
 
 
-def eigen_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def eigen_participation(A: np.ndarray, turn: Turn | None = None) -> tuple[np.ndarray, ...]:
     """Eigenvalues and participation factors of a stack, without eigenvectors.
 
     For a simple eigenvalue λ, adj(λI − A) = p'(λ) v wᵀ / (wᵀ v), so the
@@ -191,6 +325,9 @@ def eigen_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ----------
     A : numpy.ndarray
         ``(N, n, n)``.
+    turn : tuple, optional
+        ``(i, j, angle (N,))``: also the participation with rates i and j turned by the
+        angle (:func:`eigen_in_axes`), from adj_ij + adj_ji.
 
     Returns
     -------
@@ -198,35 +335,82 @@ def eigen_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ``(N, n)`` eigenvalues (``numpy.linalg.eigvals`` order).
     P : numpy.ndarray
         ``(N, n, n)`` participation factors (states × modes).
+    Pt : numpy.ndarray
+        With ``turn``: ``(N, n, n)``, the participation factors in the turned axes.
     """
-    parts = split_stack(_adjugate_participation, A)
+    if turn is not None:
+        turn = (turn[0], turn[1], np.broadcast_to(np.asarray(turn[2], dtype=float), (len(A),)))
+    finite = np.logical_and.reduce(np.isfinite(A).reshape(len(A), -1), axis=1)
+    if not finite.all():  # (no eigenvalues of a non-finite A: NaN there, the others kept)
+        out = [np.full(A.shape[:2], np.nan + 0j)]
+        out += [np.full(A.shape, np.nan) for _ in range(1 + (turn is not None))]
+        if finite.any():
+            sub = None if turn is None else (turn[0], turn[1], turn[2][finite])
+            for whole, part in zip(out, eigen_participation(A[finite], sub), strict=True):
+                whole[finite] = part
+        return tuple(out)
+    if turn is None:
+        parts = split_stack(_adjugate_participation, A)
+    else:
+        parts = split_stack(functools.partial(_adjugate_turned, turn[0], turn[1]), A, turn[2])
     if len(parts) == 1:
         return parts[0]
-    return np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts])
+    return tuple(np.concatenate(q) for q in zip(*parts, strict=True))
 
 
-def _adjugate_diagonals(A: np.ndarray) -> np.ndarray:
-    """D[:, k, j] = B_j[k, k] for k < n and D[:, n, j] = (n − j) c_j (for p'(λ))."""
+def _adjugate_turned(i: int, j: int, A: np.ndarray, angle: np.ndarray) -> tuple[np.ndarray, ...]:
+    return _adjugate_participation(A, (i, j, angle))
+
+
+def _adjugate_diagonals(A: np.ndarray, cross: tuple[int, int] | None = None) -> np.ndarray:
+    """D[:, k, j] = B_j[k, k] for k < n and D[:, n, j] = (n − j) c_j (for p'(λ)); with
+    ``cross`` (i, k) also D[:, n + 1, j] = B_j[i, k] + B_j[k, i]."""
     N, n = A.shape[0], A.shape[1]
-    D = np.empty((N, n + 1, n))
+    D = np.empty((N, n + 1 + (cross is not None), n))
     D[:, :n, 0] = 1.0
     D[:, n, 0] = n
     B = np.array(A, dtype=float)  # A B_0
+    if cross is not None:
+        i, k = cross
+        D[:, n + 1, 0] = 0.0
     for j in range(1, n):
         d = np.diagonal(B, axis1=1, axis2=2)  # a view: diag(A B_(j-1)), then diag(B_j)
         c = d.sum(axis=1) * (-1.0 / j)
         B.reshape(N, n * n)[:, :: n + 1] += c[:, None]  # B_j = A B_(j-1) + c_j I
         D[:, :n, j] = d
         D[:, n, j] = (n - j) * c
+        if cross is not None:
+            D[:, n + 1, j] = B[:, i, k] + B[:, k, i]
         if j < n - 1:
             B = np.matmul(A, B)
     return D
 
 
-def _adjugate_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    n = A.shape[1]
+def _adjugate_participation(A: np.ndarray, turn: Turn | None = None) -> tuple[np.ndarray, ...]:
+    """:func:`_adjugate_part` where the roots are distinct, :func:`_eig` where two are equal
+    (decoupled integrators: x, y, ψ of the 6-DOF model), whose adjugate vanishes there."""
     lam = np.linalg.eigvals(A)
-    D = _adjugate_diagonals(A)
+    ordered = np.sort(lam, axis=1)
+    equal = np.logical_or.reduce(ordered[:, 1:] == ordered[:, :-1], axis=1)
+    if not equal.any():
+        return _adjugate_part(A, lam, turn)
+    if equal.all():
+        return _eig(A, turn)
+    out = [
+        np.empty(lam.shape, complex),
+        *(np.empty(A.shape) for _ in range(1 + (turn is not None))),
+    ]
+    for rows in (equal, ~equal):
+        sub = None if turn is None else (turn[0], turn[1], turn[2][rows])
+        got = _eig(A[rows], sub) if rows is equal else _adjugate_part(A[rows], lam[rows], sub)
+        for whole, part in zip(out, got, strict=True):
+            whole[rows] = part
+    return tuple(out)
+
+
+def _adjugate_part(A: np.ndarray, lam: np.ndarray, turn: Turn | None) -> tuple[np.ndarray, ...]:
+    n = A.shape[1]
+    D = _adjugate_diagonals(A, None if turn is None else turn[:2])
     with np.errstate(all="ignore"):
         # adj(λ_i I − A)_kk = Σ_j D[k, j] λ_i^(n-1-j): one real matmul on the (re, im) view
         powers = np.empty((A.shape[0], n, n), complex)
@@ -248,12 +432,15 @@ def _adjugate_participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         # and sums lost to rounding take the eigenvector path
         good = (slope > _ILL * total) & (total > _CANCEL * terms[:, None]) & np.isfinite(total)
         bad = ~good.all(axis=1)
-        P = P / np.maximum(total, _TINY)[:, None, :]
+        out = [lam, P / np.maximum(total, _TINY)[:, None, :]]
+        if turn is not None:
+            out.append(_turned(P, total, adj[:, :n], adj[:, n + 1], turn))
     if bad.any():
-        lam_b, P_b = _eig(A[bad])
-        lam = lam.copy()
-        lam[bad], P[bad] = lam_b, P_b
-    return lam, P
+        sub = None if turn is None else (turn[0], turn[1], turn[2][bad])
+        out[0] = lam.copy()
+        for whole, part in zip(out, _eig(A[bad], sub), strict=True):
+            whole[bad] = part
+    return tuple(out)
 
 
 # ------------------------------------------------------------------ figures
@@ -369,6 +556,9 @@ class _Specs(NamedTuple):
     states: np.ndarray  # (R,) the families' states: of slot j, states[start : start + width]
     inverse: np.ndarray | None  # back from that family order to the given one (None: same)
     single: np.ndarray  # (F,) bool: capacity 1 (a pair does not fit)
+    turn: tuple[str, int, int] | None  # the families' axes: (angle, x row, z row) of the states
+    turned: np.ndarray  # (T,) the rows of the turned participation the families read
+    about: np.ndarray | None  # (F,) 0, or 1 / 2: the family's share about x' / z' (3: none)
 
 
 def _specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...]) -> _Specs:
@@ -390,15 +580,23 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     The families are taken in order of decreasing number of states (stable), so that the
     j-th states of all families that have one are the first ``width`` of them:
     ``slots[j] = (width, start)``, and those states are ``states[start : start + width]``.
+    Rows are of the participation factors P (``0 … n − 1``) followed by the rows
+    ``turned`` of the participation in the families' axes (``n …``); a family with
+    :attr:`~ModeFamily.axes` reads the latter, and with :attr:`~ModeFamily.about` the
+    shares are read from the two rows after the slots' (x', then z').
     """
     names = list(state_names)
-    states = []
     for f in families:
         if f.capacity not in (1, 2):
             raise ValueError(f"mode family {f.name!r}: capacity {f.capacity}, expected 1 or 2")
         if f.kind not in _KINDS:
             raise ValueError(f"mode family {f.name!r}: kind {f.kind!r}, expected one of {_KINDS}")
-        states.append([names.index(s) for s in f.states if s in names])
+    turn, turned = _family_axes(names, families)
+    where = {k: len(names) + t for t, k in enumerate(turned)}  # turned row of state k
+    states = []
+    for f in families:
+        rows = [names.index(s) for s in f.states if s in names]
+        states.append([where[k] for k in rows] if f.axes and turn else rows)
     order = sorted(range(len(families)), key=lambda f: -len(states[f]))
     width = max((len(k) for k in states), default=0)
     slots, rows = [], []
@@ -406,6 +604,13 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
         these = [states[f][j] for f in order if len(states[f]) > j]
         slots.append((len(these), len(rows)))
         rows += these
+    about = None
+    if any(f.about for f in families):
+        about = np.array([_about(f) for f in families], dtype=np.intp)
+        if turn:
+            rows += [where[turn[1]], where[turn[2]]]
+        else:
+            rows += _one_rate(names, families, about)
     rows = np.array(rows, dtype=np.intp)
     capacity = np.array([f.capacity for f in families], dtype=int)
     index = np.arange(len(families))[:, None]
@@ -415,10 +620,71 @@ def _build_specs(state_names: tuple[str, ...], families: tuple[ModeFamily, ...])
     if any(k != "any" for k in kinds):
         takes = np.array([[k != "oscillatory" for k in kinds], [k != "real" for k in kinds]])
     single = capacity < 2
-    for a in (capacity, index, inverse, takes, single, rows):
+    turned = np.array(turned, dtype=np.intp)
+    for a in (capacity, index, inverse, takes, single, rows, turned, about):
         if a is not None:
             a.flags.writeable = False  # (shared by the cache)
-    return _Specs(capacity, index, takes, tuple(slots), rows, inverse, single)
+    return _Specs(capacity, index, takes, tuple(slots), rows, inverse, single, turn, turned, about)
+
+
+def _family_axes(names: list[str], families: tuple[ModeFamily, ...]):
+    """``(angle, x row, z row)`` of the families' :attr:`~ModeFamily.axes` (None where no
+    family has axes or a rate is not among the states) and the states whose turned
+    participation the families read."""
+    axes = {f.axes for f in families if f.axes}
+    if len(axes) > 1:
+        raise ValueError(f"mode families in different axes {sorted(axes)}: one set expected")
+    if not axes:
+        return None, []
+    (angle, x, z), *_ = axes
+    if x not in names or z not in names:
+        return None, []
+    turn = (angle, names.index(x), names.index(z))
+    used = {names.index(s) for f in families if f.axes for s in f.states if s in names}
+    return turn, sorted(used | {turn[1], turn[2]})
+
+
+def _one_rate(names: list[str], families: tuple[ModeFamily, ...], about: np.ndarray) -> list[int]:
+    """Share rows where one rate of the axes is not among the states (``p, phi``: the roll
+    model): a family about the rate that is there scores half where that rate takes part
+    (its share with the other counted 0), one about the missing rate is not known (3)."""
+    present = [r for f in families for r in f.axes[1:] if r in names]
+    row = names.index(present[0]) if present else 0
+    for k, f in enumerate(families):
+        if f.about and f.about not in names:
+            about[k] = 3
+    return [row, row]
+
+
+def _about(family: ModeFamily) -> int:
+    """0, or 1 / 2: the family's score is shared about the turned x / z rate."""
+    if not family.about:
+        return 0
+    if len(family.axes) != 3 or family.about not in family.axes[1:]:
+        raise ValueError(
+            f"mode family {family.name!r}: about {family.about!r}, expected one of the "
+            f"rates of its axes {family.axes}"
+        )
+    return 1 + family.axes[1:].index(family.about)
+
+
+def family_turn(
+    state_names: Sequence[str],
+    families: Sequence[ModeFamily],
+    trim: Mapping[str, np.ndarray | float] | None,
+    N: int,
+) -> Turn | None:
+    """The turn of the families' :attr:`~ModeFamily.axes` for N points (None: none).
+
+    The angle is the points' trim value ``trim[angle]`` (``(N,)`` or one value); 0 (body
+    axes) where ``trim`` does not hold it.
+    """
+    specs = _specs(tuple(state_names), tuple(families))
+    if specs.turn is None:
+        return None
+    angle, i, j = specs.turn
+    value = 0.0 if trim is None or angle not in trim else trim[angle]
+    return i, j, np.broadcast_to(np.asarray(value, dtype=float), (N,))
 
 
 _cached_specs = functools.lru_cache(maxsize=64)(_build_specs)
@@ -434,13 +700,15 @@ def label(
     P: np.ndarray,
     state_names: Sequence[str],
     families: Sequence[ModeFamily],
+    turned: np.ndarray | None = None,
 ) -> Labels:
     """Group the roots of N spectra and give the groups to mode families.
 
     Complex roots are paired with their conjugates; each group scores, per family, the
     mean participation of the family's states in its roots.  Oscillatory pairs are
     placed first (best score first), then the real roots fill the capacity left; a
-    group goes to a family only with a score > 0 and room for all its roots.  Points
+    group goes to a family only with a score of at least :data:`MIN_SCORE` and room for
+    all its roots (a root the family's states barely touch is not that mode).  Points
     with a plain spectrum (finite, exact conjugate pairs, distinct roots, each family's
     best group alone in it and within its capacity: the usual case) take
     :func:`_label_plain`, a few array operations; the others :func:`_label_greedy`, the
@@ -456,12 +724,19 @@ def label(
         The states of the rows of ``P``.
     families : sequence of ModeFamily
         Capacity 1 or 2 each.
+    turned : numpy.ndarray, optional
+        ``(N, n, n)`` the participation factors in the families' axes
+        (:func:`eigen_participation` with the turn of :func:`family_turn`); P where not
+        given (body axes).
 
     Returns
     -------
     Labels
     """
     specs = _specs(tuple(state_names), tuple(families))
+    if len(specs.turned):
+        extra = (P if turned is None else turned)[:, specs.turned]
+        P = np.concatenate((P, extra), axis=1)
     N, n = lam.shape
     if N == 0:
         order = np.zeros((0, n), dtype=np.intp)
@@ -499,6 +774,13 @@ def _scores(a: np.ndarray, b: np.ndarray, pair: np.ndarray, specs: _Specs) -> np
         acc = acc[:, specs.inverse]
     # (a mean of two: × 0.5, exactly / 2)
     S = (acc * np.where(pair, _HALF, _F1)[:, None, :]).transpose(0, 2, 1)
+    if specs.about is not None:  # × the share of rotation about x' or z'
+        px, pz = a[:, -2] + b[:, -2], a[:, -1] + b[:, -1]
+        with np.errstate(all="ignore"):
+            scale = 1.0 / np.maximum(px + pz, _TINY)
+            for f in np.flatnonzero(specs.about).tolist():
+                k = specs.about[f]
+                S[:, :, f] *= 0.0 if k == 3 else (px if k == 1 else pz) * scale
     if specs.takes is not None:  # a family of real roots scores 0 for a pair, and so on
         S = S * specs.takes[pair.astype(np.intp)]
     return S
@@ -542,7 +824,7 @@ def _label_plain(
     else:
         best, top = np.zeros((N, n), int), np.zeros((N, n))
     start = ~second
-    family = np.where(start & (top > _F0), best, _NONE)
+    family = np.where(start & (top >= _MIN_SCORE_A), best, _NONE)
     # (lead, partner) at each position, and at position n (−1, −1): no group
     groups = np.full((N, n + 1, 2), _NONE, dtype=order.dtype)
     np.copyto(groups[:, :n, 0], order, where=start)
@@ -629,19 +911,21 @@ def _greedy_groups(lam: np.ndarray, order: np.ndarray) -> tuple[np.ndarray, np.n
 
 
 def _greedy_assign(S: np.ndarray, pair: np.ndarray, specs: _Specs):
-    """Candidates (group, family) in turn: oscillatory pairs first, best score first.
+    """Candidates (group, family) in turn: oscillatory pairs and the real roots a family's
+    states dominate (score ≥ :data:`DOMINANT`) first, best score first; then the others.
 
-    A candidate is taken when its group is free, its score > 0 (NaN never) and its family
-    has room.  Returns the families' groups (N, F, 2) in the order they were taken (−1:
-    none), each group's family (N, G) and the score of each family's first group (N, F).
+    A candidate is taken when its group is free, its score ≥ :data:`MIN_SCORE` (NaN never)
+    and its family has room.  Returns the families' groups (N, F, 2) in the order they were
+    taken (−1: none), each group's family (N, G) and the score of each family's first
+    group (N, F).
     """
     N, G, F = S.shape
     rows = np.arange(N)[:, None]
     S = S.reshape(N, G * F)
-    real_root = np.repeat(~pair, F, axis=1)
-    rank = np.lexsort((-S, real_root), axis=-1) if N else np.zeros((0, G * F), int)
+    later = np.repeat(~pair, F, axis=1) & ~(S >= DOMINANT)  # (NaN: later)
+    rank = np.lexsort((-S, later), axis=-1) if N else np.zeros((0, G * F), int)
     cand_score = S[rows, rank]
-    positive = cand_score > 0.0  # (NaN never)
+    positive = cand_score >= MIN_SCORE  # (NaN never)
     cand_group = rank // F
     cand_size = np.where(pair[rows, cand_group], 2, 1)
     at_group = rows * G + cand_group  # flat indices into (N, G) and (N, F)
@@ -738,7 +1022,10 @@ def family_ratios(
 
 # ------------------------------------------------------------------ studies
 def batch_modes(
-    A: np.ndarray, state_names: Sequence[str], families: Sequence[ModeFamily]
+    A: np.ndarray,
+    state_names: Sequence[str],
+    families: Sequence[ModeFamily],
+    trim: Mapping[str, np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
     """Eigenvalues and labelled modes of stacked matrices, as columns.
 
@@ -754,6 +1041,10 @@ def batch_modes(
         The states of A's rows and columns.
     families : sequence of ModeFamily
         The families to label (capacity 1 or 2 each).
+    trim : mapping, optional
+        The points' trim values (``(N,)`` by state name): the angle of the families'
+        :attr:`~symflight.eom.spec.ModeFamily.axes` (α: stability axes) comes from it
+        (0, body axes, where it is not given).
 
     Returns
     -------
@@ -767,11 +1058,15 @@ def batch_modes(
     """
     families = tuple(families)
     N, n = A.shape[0], A.shape[1]
+    turn = family_turn(state_names, families, trim, N)
+    turned = None
     if N == 0:
         lam, P = np.zeros((0, n), complex), np.zeros((0, n, n))
-    else:
+    elif turn is None:
         lam, P = eigen_participation(A)
-    labels = label(lam, P, state_names, families)
+    else:
+        lam, P, turned = eigen_participation(A, turn)
+    labels = label(lam, P, state_names, families, turned)
     rows = np.arange(N)[:, None]
     result: dict[str, np.ndarray] = {
         "eigenvalues": lam[rows, labels.order],
