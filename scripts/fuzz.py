@@ -8,12 +8,13 @@ mutated by Hypothesis).  Unlike the test suite, which stops at the first failing
 this runs every case and counts the failures; each is printed with its command line,
 the start of its files and what went wrong.
 
-Run: ``python scripts/fuzz.py [--cases 500] [--seed 0] [--kind KIND] [--known]``, KIND one
+Run: ``python scripts/fuzz.py [--cases 500] [--seed 0] [--kind KIND] [--slow]``, KIND one
 of deck, study, check, argv and the newer surfaces six_dof, table (mutated F-16 tables),
 set_table (``--set`` on table entries), sensitivity, design, simulate, report, study6
-(6-DOF studies).  ``--known`` also generates the inputs of failures already reported
-(issue 17), which the generators skip otherwise.  Prints ``fuzz: N cases, F failures``
-last; exit status 1 if F > 0.  Linux/macOS (each case runs in a forked process).
+(6-DOF studies).  ``--slow`` also runs the slow cases the test suite leaves out (F-16
+reports away from its quickest condition, reports of mutated F-16 tables).  Prints
+``fuzz: N cases, F failures`` last; exit status 1 if F > 0.  Linux/macOS (each case runs in
+a forked process).
 """
 
 from __future__ import annotations
@@ -83,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
         "--time-limit", type=float, help="seconds a case may take (default: by kind, 20-60)"
     )
     parser.add_argument(
-        "--known", action="store_true", help="also the inputs of already-reported failures"
+        "--slow", action="store_true", help="also the slow cases the test suite leaves out"
     )
     parser.add_argument(
         "--save", metavar="DIR", help="write each failing case's files and argv to DIR/fail-N/"
@@ -91,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quiet", action="store_true", help="print only the failures")
     args = parser.parse_args(argv)
     strategy = KINDS[args.kind]() if args.kind else cases()
-    fuzzing.SKIP_KNOWN = not args.known
+    fuzzing.SKIP_SLOW = not args.slow
     warm_up((args.kind,) if args.kind else tuple(KINDS))
     ran: list[int] = [0]
     failures: list[tuple[Case, list[str], str]] = []

@@ -563,10 +563,11 @@ def argv_case(draw: st.DrawFn) -> Case:
 
 
 # ----------------------------------------------------------------------------- new surfaces
-#: skip the inputs of the failures issue 17 already lists, being fixed on other branches
-#: (the Hypothesis tests keep this True so that CI stays green meanwhile; ``scripts/fuzz.py
-#: --known`` sets it False to see them).  Each skip is marked "issue 17: fixed on branch".
-SKIP_KNOWN = True
+#: leave out the slow cases (F-16 reports away from its quickest condition, reports and
+#: simulations of mutated F-16 tables: 10-30 s each here, bounded by the responses' computing
+#: budget, not failures) so that the test suite's examples stay quick; ``scripts/fuzz.py
+#: --slow`` sets it False to run them too
+SKIP_SLOW = True
 
 #: every shipped deck, the F-16 included, and conditions inside each one's envelope
 ALL_DECKS = {**DECKS, TABLE_DECK.name: TABLE_DECK}
@@ -589,11 +590,11 @@ def _pick(draw: st.DrawFn, sensible: list[Any], junk: list[Any], odds: int = 4) 
     return draw(st.sampled_from(junk if junky else sensible))
 
 
-def _skip(known: bool) -> None:
-    """Reject a generated input of an already-reported failure (while SKIP_KNOWN)."""
+def _skip(slow: bool) -> None:
+    """Reject a generated input of a slow case (while SKIP_SLOW)."""
     from hypothesis import assume
 
-    assume(not (SKIP_KNOWN and known))
+    assume(not (SKIP_SLOW and slow))
 
 
 def _table_paths(tree: Any) -> list[tuple[Any, ...]]:
@@ -621,26 +622,6 @@ def _table_variables(table: dict) -> list[str]:
     names = [*(table.get("breakpoints") or {})] if isinstance(table, dict) else []
     times = table.get("times") if isinstance(table, dict) else None
     return names + [*(times if isinstance(times, dict) else {})]
-
-
-def known_table_failure(tree: Any) -> bool:
-    """Whether a deck tree holds a table input of a failure issue 17 already lists: an
-    aileron/rudder/p_hat/r_hat variable in a longitudinal coefficient's table or throttle in
-    any aero table (KeyError), a negative or boolean power, ``data_unit`` on an aero table."""
-    for path in _table_paths(tree):
-        table = _node(tree, path)
-        if path[0] != "aero" or not isinstance(table, dict):
-            continue
-        names = {str(n) for n in _table_variables(table)}
-        if "throttle" in names or "data_unit" in table:
-            return True
-        if path[1] in _LONGITUDINAL and names & {"aileron", "rudder", "p_hat", "r_hat"}:
-            return True
-        times = table.get("times")
-        powers = times.values() if isinstance(times, dict) else ()
-        if any(isinstance(p, bool) or (isinstance(p, int | float) and p < 0) for p in powers):
-            return True
-    return False
 
 
 _TABLE_OPS = ["entry", "entry", "rows", "scale", "breakpoint", "breakpoint", "variable"]
@@ -769,7 +750,6 @@ def mutated_tables(draw: st.DrawFn) -> bytes:
     tree = yaml.safe_load(TABLE_DECK.read_text(encoding="utf-8"))
     for _ in range(draw(st.sampled_from([1, 1, 2, 3]))):
         tree = draw(table_mutation(tree))
-    _skip(known_table_failure(tree))  # issue 17: fixed on branch plausible
     text = _dump(tree)
     if draw(st.integers(0, 9)) == 0:
         return draw(text_mutation(text))
@@ -785,8 +765,8 @@ def table_case(draw: st.DrawFn) -> Case:
     """A command on a mutated F-16 deck (tables, breakpoints, ``times``, interpolation,
     ``data_unit``), at a condition inside its envelope."""
     command = draw(st.sampled_from(["trim", "trim", "linearize", "linearize", "check"] + _MORE))
-    # issue 17: fixed on branch responses (a mutated F-16's responses end in CVODES's
-    # messages and exit 2 after minutes: Cn's base table with symmetry {beta: even})
+    # slow: a mutated F-16's five responses (Cn's base table even in beta: 17 s, cut at
+    # |beta| > 30 deg); once CVODES's messages and exit 2 after minutes (issue 17)
     _skip(command in ("report", "simulate"))
     argv = [command, "{dir}/deck.yaml", *draw(st.sampled_from(_F16_CONDITIONS))]
     argv += draw(st.sampled_from(_TABLE_OPTIONS[command]))
@@ -830,24 +810,15 @@ _TABLE_SETS = [
 _SET_COMMANDS = ["trim", "linearize", "linearize", "sensitivity", "check", "simulate", "report"]
 
 
-def _known_set(command: str, path: str, value: str) -> bool:
-    """A table entry set to +-1e300 makes modal.eigen fail (LinAlgError) where the modes
-    are computed; a table entry gets no plausibility warning."""
-    return command != "trim" and value in ("1e300", "-1e300") and "data[" in path
-
-
 @st.composite
 def set_table_case(draw: st.DrawFn) -> Case:
     """``--set`` on F-16 table entries and table numbers, with extreme values."""
     command = draw(st.sampled_from(_SET_COMMANDS))
     argv = [command, str(TABLE_DECK), *draw(st.sampled_from(_F16_CONDITIONS))]
-    known = False
     for _ in range(draw(st.sampled_from([1, 1, 1, 2]))):
         path = draw(st.sampled_from(_TABLE_SETS))
         value = draw(st.sampled_from(_EXTREME))
-        known = known or _known_set(command, path, value)
         argv += ["--set", f"{path}={value}"]
-    _skip(known)  # issue 17: fixed on branch plausible
     argv += {
         "linearize": ["--json"],
         "sensitivity": ["--wrt", "aero.Cn.tables.r.data[3],aero.Cm.q", "--top", "3"],
@@ -947,15 +918,10 @@ def design_case(draw: st.DrawFn) -> Case:
     for target in _pick(draw, [targets.split(",")], [[]], 10):
         argv += ["--target", target]
     free = _names_for(draw, argv, (_FREE, _FREE_6, _FREE_F16, _FREE_JUNK + _FREE_OUTSIDE), 8)
-    _skip(any(f in _FREE_OUTSIDE for f in free.split(",")))  # issue 17: fixed on branch plausible
-    # issue 17, found by this fuzzing (cli/design_cmd.py _print: KeyError when a Level is
-    # assessed after the design and not before: the F-16's mass.xcg); not yet routed
-    _skip("f16" in argv[1] and "mass.xcg" in free)
     argv += _pick(draw, [["--free", free]], [[]], 10)
     if draw(st.integers(0, 3)) == 0:
         argv += ["--at", _pick(draw, ["V=200", "V=200,H=0"], ["V=1e4", "x=1", "V=nan"], 8)]
     write = _pick(draw, [None, None, "{dir}/new.yaml"], ["{dir}/f/x.yaml", "{dir}", ""], 8)
-    _skip(write == "")  # issue 17: fixed on branch plausible
     if write is not None:
         argv += ["--write", write]
     argv += ["--max-time", _pick(draw, ["3", "2", "4"], ["0", "-1", "nan", "1e-9", "1"], 8)]
@@ -984,22 +950,6 @@ _STATES = (_SIM_STATES, _SIM_STATES_6, _SIM_STATES_6, _SIM_STATES_JUNK)
 _LONG_ONLY = {"V", "alpha", "q", "gamma", "theta", "H", "x", "longitudinal"}
 
 
-def _known_simulate(argv: list[str], six_dof: bool) -> bool:
-    """Inputs of the failures issue 17 lists for simulate: a 6-DOF --states of longitudinal
-    states only (bottom cannot be >= top); CVODES's messages on huge perturbations, pulses
-    and steps, and on the F-16's long responses."""
-    pairs = dict(zip(argv, argv[1:], strict=False))
-    states = pairs.get("--states")
-    if six_dof and states and set(states.split(",")) <= _LONG_ONLY:
-        return True
-    values = [v for o, v in zip(argv, argv[1:], strict=False) if o in ("--perturb", "--pulse")]
-    values += [v for o, v in zip(argv, argv[1:], strict=False) if o == "--step"]
-    if any(("1e300" in v or "1e6" in v or "1e3deg" in v) for v in values):
-        return True
-    duration = pairs.get("--duration", "")
-    return "f16" in argv[1] and duration in ("7min", "100", "100000")
-
-
 @st.composite
 def simulate_case(draw: st.DrawFn) -> Case:
     """``symflight simulate`` of any deck and model: perturbations, pulses, steps,
@@ -1018,8 +968,6 @@ def simulate_case(draw: st.DrawFn) -> Case:
         argv += ["--states", _one_for(draw, argv, _STATES)]
     if draw(st.integers(0, 5)):
         argv += ["--duration", _pick(draw, _DURATIONS, _DURATIONS_JUNK)]
-    six_dof = "six_dof" in argv or "f16" in deck[0]
-    _skip(_known_simulate(argv, six_dof))  # issue 17: fixed on branch responses
     return Case("simulate", argv)
 
 
@@ -1037,8 +985,8 @@ def report_case(draw: st.DrawFn) -> Case:
     if "six_dof" in argv or "f16" in deck[0]:
         lateral = draw(st.sampled_from(_LATERAL_SENSIBLE))
         argv += lateral
-    # issue 17: fixed on branch responses (the F-16's responses fail in CVODES or take
-    # minutes away from 502 ft/s at sea level wings level: 400 ft/s at 20 000 ft > 5 min)
+    # slow: the F-16's responses away from 502 ft/s at sea level wings level (400 ft/s at
+    # 20 000 ft: 10 s, once > 5 min in CVODES before the responses were cut, issue 17)
     _skip("f16" in deck[0] and argv[2:6] + lateral != ["-c", "V=502ft/s", "-c", "H=0"])
     out = draw(st.sampled_from(["{dir}/r", "{dir}/r", "{dir}/r", "{dir}/f", "{dir}/f/x", ""]))
     argv += ["--out", out]

@@ -7,14 +7,15 @@ A bounded number of examples, derandomised so that every run checks the same cas
 30 s in all, and some 45 s more for the newer surfaces: 6-DOF conditions, the F-16's tables,
 ``--set`` on table entries, sensitivity, design, simulate, report and 6-DOF studies);
 ``scripts/fuzz.py --cases N --seed S [--kind K]`` runs as many as wanted.  The generators
-skip the inputs of failures issue 17 lists while they are fixed on other branches
-(``fuzzing.SKIP_KNOWN``; each skip is marked "issue 17: fixed on branch").
+leave out the slow cases (``fuzzing.SKIP_SLOW``: F-16 reports away from its quickest
+condition, reports of mutated F-16 tables); the inputs issue 17 listed are run one by one.
 """
 
 from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 
 import pytest
 
@@ -179,23 +180,113 @@ def test_the_checks_catch_what_they_should():
     assert outcome.code == 0 and "usage: symflight trim" in outcome.stdout
 
 
-def test_the_known_failures_skipped_are_exactly_the_listed_ones():
-    """The skipped table inputs are issue 17's (KeyError, negative or boolean powers,
-    data_unit on an aero table); the shipped F-16 and its turbine's data_unit are not."""
+_F16 = ["-c", "V=502ft/s", "-c", "H=0"]
+_ISSUE_17 = [  # the inputs issue 17 listed, each once an internal error or a false answer
+    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cm", "q", "times", {"p_hat": 1})),
+    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("CX", "q", "times", {"rudder": 1})),
+    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cm", "q", "times", {"q_hat": -1})),
+    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cm", "q", "times", {"q_hat": True})),
+    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cn", "r", "times", {"throttle": 1})),
+    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cm", "q", "data_unit", "lbf")),
+    (
+        "set_table",
+        ["linearize", "aircraft/f16.yaml", *_F16, "--set", "aero.Cn.tables.r.data[3]=1e300"],
+        None,
+    ),
+    (
+        "simulate",
+        [
+            "simulate",
+            "aircraft/a310.yaml",
+            "--model",
+            "six_dof",
+            "-c",
+            "V=250",
+            "-c",
+            "H=4000",
+            "--states",
+            "longitudinal",
+            "--perturb",
+            "V=1",
+            "--duration",
+            "5",
+            "--out",
+            "{dir}/s",
+        ],
+        None,
+    ),
+    (
+        "simulate",
+        [
+            "simulate",
+            "aircraft/a310.yaml",
+            "-c",
+            "V=250",
+            "-c",
+            "H=4000",
+            "--perturb",
+            "q=1e6",
+            "--duration",
+            "5",
+            "--out",
+            "{dir}/s",
+        ],
+        None,
+    ),
+    (
+        "design",
+        [
+            "design",
+            "aircraft/a310.yaml",
+            "-c",
+            "V=250",
+            "-c",
+            "H=4000",
+            "--target",
+            "short_period.zeta>=0.3",
+            "--free",
+            "mass.m:400t:500t",
+            "--json",
+        ],
+        None,
+    ),
+    (
+        "design",
+        [
+            "design",
+            "aircraft/a310.yaml",
+            "-c",
+            "V=250",
+            "-c",
+            "H=4000",
+            "--target",
+            "short_period.zeta=0.5",
+            "--free",
+            "aero.Cm.q",
+            "--write",
+            "",
+        ],
+        None,
+    ),
+]
+
+
+@pytest.mark.parametrize(("kind", "argv", "edit"), _ISSUE_17)
+def test_the_inputs_issue_17_listed_end_cleanly(kind, argv, edit):
+    """The fuzz properties hold on every input issue 17 listed (they were skipped by the
+    generators while being fixed): exit 0/1/2, one line, no traceback or CasADi output."""
     import yaml
-    from fuzzing import TABLE_DECK, known_table_failure
+    from fuzzing import TABLE_DECK
 
-    def edited(coefficient: str, table: str, key: str, value) -> dict:
+    files = {}
+    if edit is not None:
         tree = yaml.safe_load(TABLE_DECK.read_text(encoding="utf-8"))
+        coefficient, table, key, value = edit
         tree["aero"][coefficient]["tables"][table][key] = value
-        return tree
-
-    assert not known_table_failure(yaml.safe_load(TABLE_DECK.read_text(encoding="utf-8")))
-    assert known_table_failure(edited("Cm", "q", "times", {"p_hat": 1}))
-    assert known_table_failure(edited("CX", "q", "times", {"rudder": 1}))
-    assert known_table_failure(edited("Cm", "q", "times", {"q_hat": -1}))
-    assert known_table_failure(edited("Cm", "q", "times", {"q_hat": True}))
-    assert known_table_failure(edited("Cn", "r", "times", {"throttle": 1}))
-    assert known_table_failure(edited("Cm", "q", "data_unit", "lbf"))
-    assert not known_table_failure(edited("Cm", "q", "times", {"q_hat": 2}))
-    assert not known_table_failure(edited("Cn", "r", "times", {"p_hat": 1}))
+        files["deck.yaml"] = yaml.safe_dump(tree, sort_keys=False, width=1000).encode()
+    root = Path(__file__).resolve().parents[1]
+    argv = [str(root / a) if a.startswith("aircraft/") else a for a in argv]
+    case = Case(kind, argv, files)
+    outcome = run_case(case)
+    assert problems(case, outcome) == [], (outcome.stdout[-2000:], outcome.stderr)
+    assert "internal error" not in outcome.stderr
