@@ -66,6 +66,24 @@ def test_opening_commands_use_their_own_venvs():
     assert venvs[0].group(1) != venvs[1].group(1)
 
 
+def test_report_sections_and_figures_as_the_readme_says(tmp_path):
+    """The README's count of report sections and figures is the report's (issue 17: it said
+    six and 8 when there were seven and 10)."""
+    words = {"six": 6, "seven": 7, "eight": 8, "nine": 9}
+    said = re.search(r"The report has (\w+) sections", README)
+    figures = re.search(
+        r"The A310's longitudinal report has (\d+)\s+figures, a 6-DOF report (\d+)", README
+    )
+    assert said and figures
+    argv = ["report", "aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000", "--format", "md"]
+    assert main([*argv, "--out", str(tmp_path / "l")]) == 0
+    assert main([*argv, "--model", "six_dof", "--out", str(tmp_path / "s")]) == 0
+    md = (tmp_path / "l" / "report.md").read_text(encoding="utf-8")
+    assert len(re.findall(r"^## \d+\. ", md, flags=re.M)) == words[said.group(1)]
+    assert len(list((tmp_path / "l").glob("*.png"))) == int(figures.group(1))
+    assert len(list((tmp_path / "s").glob("*.png"))) == int(figures.group(2))
+
+
 def test_benchmark_script_runs():
     done = subprocess.run(
         [sys.executable, "scripts/bench_core.py", "--repeat", "3", "--cold-repeat", "1"],
