@@ -728,10 +728,16 @@ BAD_SIMULATIONS = [
         "20 deg): trim 2.267 deg + perturbation 19 deg",
     ),
     (
+        {"V": -250.0},
+        {},
+        "--perturb V: trim 250 m/s + perturbation -250 m/s: expected a positive airspeed V, "
+        "found 0 m/s",
+    ),
+    (  # the perturbation's own range comes first
         {"V": -300.0},
         {},
-        "--perturb V: trim 250 m/s + perturbation -300 m/s: expected a positive airspeed V, "
-        "found -50 m/s",
+        "--perturb V: expected a perturbation of V from -250 m/s to 250 m/s (the trim speed), "
+        "found -300 m/s",
     ),
     (
         {"gamma": 2.0},
