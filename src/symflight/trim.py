@@ -418,8 +418,8 @@ def limit_reasons(
     deg = [model.signal(n).unit == "rad" for n in spec.unknown_names]
     scale = np.where(deg, _RAD2DEG, 1.0)
     ks, js = np.nonzero(viol)
-    value = (z[ks, js] * scale[js]).tolist()
-    bound = (np.where(over, hi, lo)[ks, js] * scale[js]).tolist()
+    value = z[ks, js] * scale[js]
+    bound = np.where(over, hi, lo)[ks, js] * scale[js]
     heads = [
         (
             f"needs {n} ",
@@ -428,15 +428,71 @@ def limit_reasons(
         )
         for n, d in zip(spec.unknown_names, deg, strict=True)
     ]
-    texts = [""] * len(z)
-    for k, j, v, b, o in zip(
-        ks.tolist(), js.tolist(), value, bound, over[ks, js].tolist(), strict=True
+    # one text per distinct (unknown, side, bound, value to 3 significant digits)
+    first, which = _same_text(js, over[ks, js], bound, value)
+    made = []
+    for j, v, b, o in zip(
+        js[first].tolist(),
+        value[first].tolist(),
+        bound[first].tolist(),
+        over[ks, js][first].tolist(),
+        strict=True,
     ):
         head, unit, words = heads[j]
         need, lim = _distinct(v, b)
-        text = f"{head}{need}{unit} ({words[0] if o else words[1]} {lim}{unit})"
-        texts[k] = f"{texts[k]}; {text}" if texts[k] else text
-    return texts
+        made.append(f"{head}{need}{unit} ({words[0] if o else words[1]} {lim}{unit})")
+    per = np.empty(len(made), dtype=object)
+    per[:] = made
+    one = per[which]
+    texts = np.full(len(z), "", dtype=object)
+    for j in range(z.shape[1]):  # (in the unknowns' order, as ``np.nonzero`` gives them)
+        at = js == j
+        rows, add = ks[at], one[at]
+        prev = texts[rows]
+        texts[rows] = np.where(prev != "", prev + "; " + add, add)
+    return texts.tolist()
+
+
+def _same_text(
+    js: np.ndarray, over: np.ndarray, bound: np.ndarray, value: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Violations whose reason texts are the same: ``(first, which)`` with ``first`` one
+    violation of each text and ``which`` each violation's text (an index into ``first``).
+
+    Texts are the same for the same unknown, side and bound and a value whose 3 significant
+    digits are the same and differ from the bound's; a value near a rounding tie (within
+    1e-6 of a digit's half), or whose 3 digits are the bound's (:func:`_distinct` shows
+    more), has a text of its own.
+    """
+    n = len(value)
+    if n == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    mag = np.abs(value)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = np.floor(np.log10(mag))
+        m = mag / 10.0 ** (e - 2)  # in [100, 1000): the 3 digits and a fraction
+        be = np.floor(np.log10(np.abs(bound)))
+        bm = np.abs(bound) / 10.0 ** (be - 2)
+    frac = m - np.floor(m)
+    clear = (
+        np.isfinite(m)
+        & (mag > 0)
+        & (np.abs(frac - 0.5) > 1e-6)
+        & (m > 100 + 1e-6)
+        & (m < 999.5 - 1e-6)  # (no carry into a 4th digit: the text is sign, e, digits)
+    )
+    digits = np.rint(m)
+    b_clear = np.isfinite(bm) & (bm > 100 - 1e-6) & (bm < 999.5 - 1e-6)
+    near_bound = (
+        (bound != 0)
+        & (np.sign(value) == np.sign(bound))
+        & (~b_clear | ((be == e) & (np.abs(bm - digits) < 1.5)))
+    )
+    own = ~clear | near_bound  # a text of its own
+    digits = np.where(own, np.arange(n) + 1e6, digits)
+    keys = np.stack([js, over, bound, np.sign(value), np.where(own, 0.0, e), digits], axis=1)
+    _, first, which = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    return first, which.ravel()
 
 
 def _distinct(value: float, limit: float) -> tuple[str, str]:

@@ -31,6 +31,7 @@ from .storage import (
     cannot_write,
     lock_folder,
     release_inherited_locks,
+    text_codes,
     to_numpy,
 )
 
@@ -163,18 +164,26 @@ class Summary:
     warnings: dict[str, int] = field(default_factory=dict)
 
     def consume(self, t: Any) -> None:
-        """Count the rows of the Arrow table ``t`` (a chunk of the results, in order)."""
-        status = to_numpy(t.column("status"))
-        ok = status == STATUS_OK
-        self.points += len(status)
-        self.converged += int(np.count_nonzero(ok))
-        self.failed += len(status) - int(np.count_nonzero(ok))
-        self.methods.update(to_numpy(t.column("method"))[ok].tolist())
+        """Count the rows of the Arrow table ``t`` (a chunk of the results, in order).
+
+        The text columns are read as codes into their few distinct texts
+        (:func:`~symflight.study.storage.text_codes`): each distinct text is decoded, and
+        each distinct reason parsed, once."""
+        codes, texts = text_codes(t.column("status"))
+        ok = np.isin(codes, [i for i, s in enumerate(texts) if s == STATUS_OK])
+        n_ok = int(np.count_nonzero(ok))
+        self.points += len(ok)
+        self.converged += n_ok
+        self.failed += len(ok) - n_ok
+        if n_ok:
+            codes, texts = text_codes(t.column("method"), np.flatnonzero(ok))
+            for text, count in zip(texts, np.bincount(codes).tolist(), strict=True):
+                self.methods[text] += count
         bad = np.flatnonzero(~ok)
         if bad.size:
             self._failures(t, bad)
         if self.checks and "warnings.kinds" in t.column_names:
-            self._warnings(t.column("warnings.kinds").to_numpy(zero_copy_only=False))
+            self._warnings(to_numpy(t.column("warnings.kinds")))
 
     def _warnings(self, kinds: np.ndarray) -> None:
         """Count the points with validity warnings and each check's (the column's bits)."""
@@ -188,29 +197,26 @@ class Summary:
 
     def _failures(self, t: Any, rows: np.ndarray) -> None:
         """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed
-        (the needs.* columns, as the reason shows them; else the reason's own number)."""
-        reason = to_numpy(t.column("reason"))[rows].tolist()
-        needs = {
-            c.removeprefix("needs."): to_numpy(t.column(c))[rows]
-            for c in t.column_names
-            if c.startswith("needs.")
-        }
-        members: dict[str, list[int]] = {}  # group -> its rows (indices into ``rows``)
-        texts: dict[str, dict[str, list[float]]] = {}  # group -> name -> the reasons' numbers
-        for i, r in enumerate(reason):
+        (the needs.* columns, as the reason shows them; else the reason's own number).
+        Each distinct reason is parsed once; the rows are grouped on its code."""
+        codes, reasons = text_codes(t.column("reason"), rows)
+        groups: dict[str, int] = {}  # group -> its number, in the order of its first row
+        numbers: dict[str, dict[str, list[float]]] = {}  # group -> name -> reasons' numbers
+        of_text = []  # the group number of each distinct reason
+        for r in reasons:
             group, named = reason_group(r or "")
-            members.setdefault(group, []).append(i)
-            if named:  # (a group's text names its quantities: the same in all its rows)
-                numbers = texts.setdefault(group, {})
-                for name, value in named.items():
-                    numbers.setdefault(name, []).append(value)
-        for group, idx in members.items():
-            self.reasons[group] = self.reasons.get(group, 0) + len(idx)
-            for name, numbers in texts.get(group, {}).items():
-                if name in needs:
-                    values = needs[name][idx] * self.shown.get(name, 1.0)
-                else:
-                    values = np.asarray(numbers)
+            of_text.append(groups.setdefault(group, len(groups)))
+            for name, value in named.items():  # (a group's text names the same quantities)
+                numbers.setdefault(group, {}).setdefault(name, []).append(value)
+        of_row = np.asarray(of_text, dtype=np.int64)[codes]
+        counts = np.bincount(of_row, minlength=len(groups)).tolist()
+        for (group, g), count in zip(groups.items(), counts, strict=True):
+            self.reasons[group] = self.reasons.get(group, 0) + count
+            for name, values in numbers.get(group, {}).items():
+                column = f"needs.{name}"
+                if column in t.column_names:
+                    values = to_numpy(t.column(column))[rows[of_row == g]]
+                    values = values * self.shown.get(name, 1.0)
                 lo, hi = float(np.min(values)), float(np.max(values))
                 lo_hi = self.needed.setdefault(group, {}).setdefault(name, [lo, hi])
                 lo_hi[0], lo_hi[1] = min(lo_hi[0], lo), max(lo_hi[1], hi)

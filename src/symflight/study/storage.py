@@ -43,6 +43,7 @@ __all__ = [
     "from_buffers",
     "string_array",
     "to_numpy",
+    "text_codes",
 ]
 
 
@@ -322,6 +323,58 @@ def _strings(ends: np.ndarray, data: np.ndarray) -> np.ndarray:
     out = np.empty(len(bounds) - 1, dtype=object)
     out[:] = [raw[bounds[i] : bounds[i + 1]].decode("utf-8") for i in range(len(out))]
     return out
+
+
+def text_codes(column: Any, rows: np.ndarray | None = None) -> tuple[np.ndarray, list[str | None]]:
+    """The text column ``column`` (an Arrow string (chunked) array) at ``rows`` (default:
+    all) as codes into its distinct texts: ``(codes, texts)`` with ``texts[codes[i]]`` the
+    text of row ``rows[i]`` (None: null), ``texts`` in the order of their first row.
+
+    Only the distinct texts are decoded: the rows are compared as bytes (a text column of
+    a study has few distinct values), which is what the summary needs of ``status``,
+    ``method`` and ``reason`` instead of a Python string per row.
+    """
+    chunks = list(getattr(column, "chunks", [column]))
+    sizes = [len(c) for c in chunks]
+    bounds = np.concatenate([[0], np.cumsum(sizes, dtype=np.int64)])
+    picked = np.arange(bounds[-1]) if rows is None else np.asarray(rows, dtype=np.int64)
+    codes = np.empty(len(picked), dtype=np.int64)
+    found: dict[str | None, int] = {}
+    for c, a in enumerate(chunks):
+        at = (picked >= bounds[c]) & (picked < bounds[c + 1])
+        if not at.any():
+            continue
+        local, texts = _chunk_codes(a, picked[at] - bounds[c])
+        remap = np.array([found.setdefault(x, len(found)) for x in texts], dtype=np.int64)
+        codes[at] = remap[local]
+    return codes, list(found)
+
+
+def _chunk_codes(a: Any, rows: np.ndarray) -> tuple[np.ndarray, list[str | None]]:
+    """:func:`text_codes` of one Arrow string array (``rows``: indices into it)."""
+    n, off = len(a), a.offset
+    bufs = a.buffers()
+    ends = np.frombuffer(bufs[1], dtype=np.int32, count=n + 1, offset=4 * off).astype(np.int64)
+    data = np.frombuffer(bufs[2], dtype=np.uint8) if bufs[2] is not None else np.empty(0, "u1")
+    starts, lengths = ends[rows], ends[rows + 1] - ends[rows]
+    if a.null_count:  # a null is its own value: length -1
+        lengths = np.where(_unbits(bufs[0], off, n)[rows], lengths, -1)
+    width = max(int(lengths.max(initial=0)), 0)
+    # each row as one fixed-width record: its length (4 bytes), then its bytes, zero-padded
+    keys = np.zeros((len(rows), 4 + width), dtype=np.uint8)
+    keys[:, :4] = lengths.astype("<i4").view(np.uint8).reshape(-1, 4)
+    inside = np.arange(width)[None, :] < lengths[:, None]
+    keys[:, 4:][inside] = data[(starts[:, None] + np.arange(width)[None, :])[inside]]
+    records = np.ascontiguousarray(keys).view(f"V{4 + width}").ravel()
+    _, first, inverse = np.unique(records, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")  # distinct texts in the order of their first row
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    texts: list[str | None] = []
+    for i in first[order].tolist():
+        size = int(lengths[i])
+        texts.append(None if size < 0 else keys[i, 4 : 4 + size].tobytes().decode("utf-8"))
+    return rank[inverse.ravel()], texts
 
 
 def _unbits(buf: Any, offset: int, n: int) -> np.ndarray:
