@@ -326,3 +326,35 @@ def test_batch_modes_on_degenerate_matrices():
             assert got[f"{fam}.count"][k] == (0 if mode is None else len(mode.eigenvalues))
             if mode is not None:
                 assert same(mode.eigenvalues[0], got[f"{fam}.e1"][k], 1e-13), (k, fam)
+
+
+def test_limit_reasons_many_rows_as_one_by_one():
+    """Reasons formatted once per distinct text are, row by row, the texts of the rows
+    one at a time: values at rounding ties (x.xx5), next to the bound (more digits shown),
+    carrying into a 4th digit (9.995), of either sign, over and under, one or two limits."""
+    from symflight.trim import limit_reasons
+
+    spec = sf.eom.get("longitudinal")
+    trim = spec.default_trim
+    rng = np.random.default_rng(7)
+    n = 600
+    throttle = np.concatenate(
+        [
+            1 + 10.0 ** rng.uniform(-8, 0.5, n // 3),  # near and far above max 1
+            np.array([1.005, 1.015, 1.125, 1.0005, 9.995, 9.9951, 99.95, 1.25]).repeat(5),
+            -(10.0 ** rng.uniform(-6, 1, n // 3)),  # below min 0
+            rng.uniform(0, 1, n - 2 * (n // 3) - 40),  # inside
+        ]
+    )
+    alpha = np.where(rng.random(n) < 0.3, np.radians(rng.uniform(-15, 30, n)), 0.05)
+    elevator = np.where(rng.random(n) < 0.2, np.radians(rng.uniform(-25, 25, n)), 0.0)
+    z = np.stack([alpha, throttle, elevator], axis=1)
+    lo = np.tile([math.radians(-10), 0.0, math.radians(-20)], (n, 1))
+    hi = np.tile([math.radians(20), 1.0, math.radians(20)], (n, 1))
+    many = limit_reasons(spec, trim, z, lo, hi)
+    one = [
+        limit_reasons(spec, trim, z[k : k + 1], lo[k : k + 1], hi[k : k + 1])[0] for k in range(n)
+    ]
+    assert many == one
+    assert sum(bool(t) for t in many) > n // 2  # (most rows fail a limit: a real test)
+    assert len(set(many)) > 100

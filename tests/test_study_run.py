@@ -470,3 +470,70 @@ def test_plot_spec_messages(tmp_path, capsys, plot, message):
     )
     assert main(["study", str(path), "--out", str(tmp_path / "out")]) == 2
     assert capsys.readouterr().err == f"symflight: error: {path.parent / message}\n"
+
+
+def test_summary_groups_as_parsing_each_reason():
+    """The summary, grouping rows on codes into their distinct texts, counts what parsing
+    each row's reason counts: groups in the order of their first row, ranges of the values
+    needed (from the needs.* columns, in degrees for angles, else the reason's numbers)."""
+    import math
+    from collections import Counter
+
+    import pyarrow as pa
+
+    from symflight.study.runner import Summary, reason_group
+    from symflight.study.storage import from_buffers, string_array, text_codes, to_numpy
+
+    rng = np.random.default_rng(3)
+    n = 500
+    texts = np.array(
+        [
+            "",
+            "needs throttle 1.28 (max 1)",
+            "needs throttle 1.5 (max 1)",
+            "needs alpha 24.1° (limit 20°); needs throttle 1.3 (max 1)",
+            "needs throttle -0.5 (min 0)",
+            "Newton did not converge",
+            None,
+            "héllo",
+        ],
+        dtype=object,
+    )
+    reason = texts[rng.integers(0, len(texts), n)]
+    status = np.where(reason == "", "ok", "failed").astype(object)
+    method = np.where(rng.random(n) < 0.8, "newton", "ipopt").astype(object)
+    needs_t = rng.uniform(1, 2, n)
+    t = pa.Table.from_arrays(
+        [
+            string_array(status),
+            string_array(method),
+            string_array(reason),
+            from_buffers(pa.float64(), needs_t),
+        ],
+        names=["status", "method", "reason", "needs.throttle"],
+    )
+    # the codes give each row's text back, in the order of first rows
+    codes, distinct = text_codes(t.column("reason"))
+    assert [distinct[c] for c in codes] == list(reason)
+    assert distinct == list(dict.fromkeys(reason))
+    rows = np.flatnonzero(status != "ok")
+    codes, distinct = text_codes(t.column("reason"), rows)
+    assert [distinct[c] for c in codes] == list(reason[rows])
+    s = Summary("s", "a", shown={"throttle": 1.0, "alpha": math.degrees(1.0)})
+    s.consume(t.slice(0, 200))
+    s.consume(t.slice(200))
+    # the reference: each failed row's reason parsed, in row order
+    assert s.points == n and s.converged == int(np.count_nonzero(status == "ok"))
+    assert s.methods == Counter(method[status == "ok"].tolist())
+    assert list(s.methods) == list(dict.fromkeys(method[status == "ok"]))
+    want_counts, want_needed = {}, {}
+    for k in rows:
+        group, named = reason_group(reason[k] or "")
+        want_counts[group] = want_counts.get(group, 0) + 1
+        for name, value in named.items():
+            v = needs_t[k] if name == "throttle" else value
+            lo_hi = want_needed.setdefault(group, {}).setdefault(name, [v, v])
+            lo_hi[0], lo_hi[1] = min(lo_hi[0], v), max(lo_hi[1], v)
+    assert list(s.reasons.items()) == list(want_counts.items())
+    assert s.needed == want_needed
+    assert to_numpy(t.column("needs.throttle")).tolist() == needs_t.tolist()
