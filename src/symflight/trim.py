@@ -491,8 +491,13 @@ def _same_text(
     own = ~clear | near_bound  # a text of its own
     digits = np.where(own, np.arange(n) + 1e6, digits)
     keys = np.stack([js, over, bound, np.sign(value), np.where(own, 0.0, e), digits], axis=1)
-    _, first, which = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    return first, which.ravel()
+    order = np.lexsort(keys.T[::-1])  # (stable: a group's first violation leads it)
+    ordered = keys[order]
+    starts = np.ones(n, dtype=bool)
+    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    which = np.empty(n, dtype=np.int64)
+    which[order] = np.cumsum(starts) - 1
+    return order[starts], which
 
 
 def _distinct(value: float, limit: float) -> tuple[str, str]:

@@ -243,9 +243,51 @@ def from_buffers(typ: Any, values: np.ndarray, valid: np.ndarray | None = None) 
 
 def string_array(values: np.ndarray) -> Any:
     """The Arrow ``string`` array of the Python strings ``values`` (None: null), built from
-    its offsets and UTF-8 bytes (as :func:`from_buffers`: pandas is never imported)."""
+    its offsets and UTF-8 bytes (as :func:`from_buffers`: pandas is never imported).
+
+    A column of few distinct texts (status, method, reason) is built from their codes:
+    each distinct text is encoded once, the rows' bytes gathered with numpy."""
     pa = arrow()
-    items = [s if s is None or isinstance(s, str) else str(s) for s in values.tolist()]
+    items = values.tolist()
+    try:
+        distinct = dict.fromkeys(items)
+    except TypeError:  # (an unhashable item: shown as its str())
+        return _string_array_each(items)
+    if len(distinct) > _FEW_TEXTS or not all(s is None or type(s) is str for s in distinct):
+        return _string_array_each(items)
+    code = {s: i for i, s in enumerate(distinct)}
+    codes = np.fromiter(map(code.__getitem__, items), dtype=np.int64, count=len(items))
+    encoded = [b"" if s is None else s.encode("utf-8") for s in distinct]
+    sizes = np.array([len(e) for e in encoded], dtype=np.int64)
+    valid = np.array([s is not None for s in distinct], dtype=bool)[codes]
+    lengths = sizes[codes]
+    offsets = np.zeros(len(items) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=offsets[1:])
+    if offsets[-1] >= 2**31:  # pragma: no cover - a chunk holds far less text
+        return _string_array_each(items)
+    width = int(sizes.max(initial=0))
+    table = np.zeros((len(encoded), max(width, 1)), dtype=np.uint8)
+    for i, e in enumerate(encoded):
+        table[i, : len(e)] = np.frombuffer(e, dtype=np.uint8)
+    rows = table[codes]
+    data = rows[np.arange(rows.shape[1])[None, :] < lengths[:, None]]  # (row-major: in order)
+    nulls = len(items) - int(np.count_nonzero(valid))
+    buffers = [
+        _bits(valid) if nulls else None,
+        pa.py_buffer(offsets.astype(np.int32)),
+        pa.py_buffer(data.tobytes()),
+    ]
+    return pa.Array.from_buffers(pa.string(), len(items), buffers, null_count=nulls)
+
+
+#: at most this many distinct texts: :func:`string_array` builds the column from codes
+_FEW_TEXTS = 256
+
+
+def _string_array_each(items: list[Any]) -> Any:
+    """:func:`string_array` text by text (many distinct texts, or not all strings)."""
+    pa = arrow()
+    items = [s if s is None or isinstance(s, str) else str(s) for s in items]
     valid = np.array([s is not None for s in items], dtype=bool)
     texts = [s or "" for s in items]
     joined = "".join(texts)
