@@ -537,3 +537,15 @@ def test_summary_groups_as_parsing_each_reason():
     assert list(s.reasons.items()) == list(want_counts.items())
     assert s.needed == want_needed
     assert to_numpy(t.column("needs.throttle")).tolist() == needs_t.tolist()
+
+
+def test_default_workers_follow_the_idle_cores(monkeypatch):
+    """Without --workers: one process below 20 000 points; above, one per idle core (the
+    cores less the 1-minute load average, rounded), at least one."""
+    from symflight.study import runner
+
+    monkeypatch.setattr(runner.os, "sched_getaffinity", lambda pid: {0, 1, 2, 3}, raising=False)
+    for load, want in ((0.0, 4), (0.4, 4), (1.6, 2), (3.4, 1), (9.0, 1)):
+        monkeypatch.setattr(runner.os, "getloadavg", lambda load=load: (load, 0.0, 0.0))
+        assert runner.default_workers(100_000) == want, load
+        assert runner.default_workers(19_999) == 1

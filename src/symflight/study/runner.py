@@ -38,7 +38,7 @@ from .storage import (
 if TYPE_CHECKING:
     from concurrent.futures import ProcessPoolExecutor
 
-__all__ = ["run_study", "Summary", "default_out"]
+__all__ = ["run_study", "Summary", "default_out", "default_workers"]
 
 
 def default_out(plan: Plan) -> str:
@@ -302,6 +302,27 @@ def _g(v: float) -> str:
 # --------------------------------------------------------------------------- workers
 #: with the default --workers, fewer points than this are computed in this process
 _PARALLEL_FROM = 20_000
+
+
+def default_workers(points: int) -> int:
+    """The local processes of a run of ``points`` points without ``--workers``: one below
+    :data:`_PARALLEL_FROM` points (starting processes costs more than it saves), else one
+    per idle core — the cores this process may run on less the 1-minute load average,
+    rounded.  One process already keeps two cores busy (its eigenvalues run in threads,
+    and its chunks are written in another): on 2 cores shared at load 2–6, a second
+    process cost 1.2× the CPU time for 0.97× the wall time of one at 100 000 points."""
+    if points < _PARALLEL_FROM:
+        return 1
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        cores = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # pragma: no cover - no load average
+        load = 0.0
+    return max(1, min(cores, int(cores - load + 0.5)))
+
 
 #: chunks submitted per local worker process at a time
 IN_FLIGHT = 2
@@ -718,7 +739,7 @@ def _dispatch(
     opts: _Options,
 ) -> list[str]:
     """Run the chunks ``todo`` on the Dask scheduler or in local processes (how many:
-    ``opts.workers``, the default one below ``_PARALLEL_FROM`` points); returns the errors
+    ``opts.workers``, else :func:`default_workers`); returns the errors
     and writes where they ran to ``summary``."""
     if opts.client is not None:
         from .dask_backend import run_on_dask
@@ -726,10 +747,8 @@ def _dispatch(
         summary.workers = f"Dask scheduler {opts.scheduler}"
         return run_on_dask(opts.client, plan, todo, finished)
     workers = opts.workers
-    n = max(1, workers or os.cpu_count() or 1)
     todo_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in todo)
-    if workers is None and todo_points < _PARALLEL_FROM:
-        n = 1  # starting processes costs more than it saves
+    n = max(1, workers) if workers is not None else default_workers(todo_points)
     used = 1 if n <= 1 or len(todo) <= 1 else min(n, len(todo))
     summary.workers = f"{used} process{'es' if used > 1 else ''}"
     if workers is not None and used < workers and todo:
