@@ -389,7 +389,15 @@ def text_codes(column: Any, rows: np.ndarray | None = None) -> tuple[np.ndarray,
         local, texts = _chunk_codes(a, picked[at] - bounds[c])
         remap = np.array([found.setdefault(x, len(found)) for x in texts], dtype=np.int64)
         codes[at] = remap[local]
-    return codes, list(found)
+    texts = list(found)
+    if len(chunks) > 1 and len(texts) > 1:  # in the order of their first row in ``rows``
+        first = np.full(len(texts), len(codes), dtype=np.int64)
+        np.minimum.at(first, codes, np.arange(len(codes)))
+        order = np.argsort(first, kind="stable")
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        codes, texts = rank[codes], [texts[i] for i in order]
+    return codes, texts
 
 
 def _chunk_codes(a: Any, rows: np.ndarray) -> tuple[np.ndarray, list[str | None]]:
@@ -402,20 +410,28 @@ def _chunk_codes(a: Any, rows: np.ndarray) -> tuple[np.ndarray, list[str | None]
     if a.null_count:  # a null is its own value: length -1
         lengths = np.where(_unbits(bufs[0], off, n)[rows], lengths, -1)
     width = max(int(lengths.max(initial=0)), 0)
-    # each row as one fixed-width record: its length (4 bytes), then its bytes, zero-padded
-    keys = np.zeros((len(rows), 4 + width), dtype=np.uint8)
-    keys[:, :4] = lengths.astype("<i4").view(np.uint8).reshape(-1, 4)
+    # each row as one fixed-width record: its length (4 bytes; not needed, without nulls
+    # and NUL bytes, for the zero padding to tell texts apart), then its bytes, zero-padded
+    head = 4 if a.null_count or not data.all() else 0
+    size = max(head + width, 1)
+    if size <= 8:  # (a whole record in one 8-byte integer: sorted as numbers)
+        size = 8
+    keys = np.zeros((len(rows), size), dtype=np.uint8)
+    if head:
+        keys[:, :4] = lengths.astype("<i4").view(np.uint8).reshape(-1, 4)
     inside = np.arange(width)[None, :] < lengths[:, None]
-    keys[:, 4:][inside] = data[(starts[:, None] + np.arange(width)[None, :])[inside]]
-    records = np.ascontiguousarray(keys).view(f"V{4 + width}").ravel()
+    keys[:, head : head + width][inside] = data[
+        (starts[:, None] + np.arange(width)[None, :])[inside]
+    ]
+    records = keys.view(np.uint64 if size == 8 else f"V{size}").ravel()
     _, first, inverse = np.unique(records, return_index=True, return_inverse=True)
     order = np.argsort(first, kind="stable")  # distinct texts in the order of their first row
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
     texts: list[str | None] = []
     for i in first[order].tolist():
-        size = int(lengths[i])
-        texts.append(None if size < 0 else keys[i, 4 : 4 + size].tobytes().decode("utf-8"))
+        length = int(lengths[i])
+        texts.append(None if length < 0 else keys[i, head : head + length].tobytes().decode())
     return rank[inverse.ravel()], texts
 
 
