@@ -705,6 +705,79 @@ def scaling(tmp: Path, ten_million: bool) -> None:
             subprocess.run(["rm", "-rf", str(old)], check=False)
 
 
+# ------------------------------------------------------------------ --phases
+def phases(tmp: Path, nh: int = 10 * NH) -> None:
+    """CPU milliseconds (all threads, ``time.process_time``) of each phase of each 10 000-point
+    chunk of the A310 study (trim + modes), in this process, and their median and mean
+    over the chunks: what a study does per chunk beyond the floor's Newton, A/B and
+    eigenvalues (the first chunk's also hold first-call costs, e.g. pyarrow's IPC)."""
+    import io
+    import statistics
+    from typing import Any
+
+    import symflight.modal as modal
+    import symflight.study.batch as batch
+    import symflight.study.compute as compute
+    from symflight.study import load_study
+    from symflight.study.runner import Summary, validity_words
+    from symflight.study.storage import Store, parquet_writer
+
+    ms: dict[str, float] = {}
+
+    def timed_call(owner: Any, name: str, label: str) -> None:
+        f = getattr(owner, name)
+
+        def g(*a: Any, **k: Any) -> Any:
+            t = time.process_time()
+            try:
+                return f(*a, **k)
+            finally:
+                ms[label] = ms.get(label, 0.0) + 1e3 * (time.process_time() - t)
+
+        setattr(owner, name, g)
+
+    timed_call(batch, "limit_reasons", "  of which reasons (limit_reasons)")
+    timed_call(batch.BatchSolver, "trim", "trim (Newton, continuation, reasons)")
+    timed_call(batch.BatchSolver, "linear", "A, B, outputs")
+    timed_call(modal, "eigen_participation", "  of which eigenvalues")
+    timed_call(compute, "batch_modes", "modes (eigenvalues, labels, figures)")
+    timed_call(compute, "_warning_columns", "validity")
+    plan = load_study(write_study(tmp, NV, nh, FLOOR_OUTPUTS))
+    ctx = compute.context(plan)
+    store = Store(tmp / "phases", ctx.units, {"study": "phases"})
+    summary = Summary("phases", "", shown=dict.fromkeys(plan.unknowns, 1.0))
+    summary.checks = validity_words(ctx.model)
+    rows: dict[str, list[float]] = {}
+    writer = None
+
+    def clock(label: str, step: Any, *args: Any) -> Any:
+        t = time.process_time()
+        out = step(*args)
+        ms[label] = 1e3 * (time.process_time() - t)
+        return out
+
+    for k in range(plan.n_chunks):
+        ms.clear()
+        cols = clock("compute, all of it", compute.compute_points, ctx, *plan.chunk_range(k))
+        inner = sum(v for key, v in ms.items() if not key.startswith((" ", "compute")))
+        ms["  of which columns (the rest)"] = ms["compute, all of it"] - inner
+        clock("Arrow table", store.table, cols)
+        table = clock("chunk file (with its table)", store.write_chunk, k, cols)
+        writer = writer or parquet_writer(io.BytesIO(), table.schema)
+        clock("Parquet", writer.write_table, table)
+        clock("summary", summary.consume, table)
+        for key, v in ms.items():
+            rows.setdefault(key, [0.0] * k).append(v)
+        for v in rows.values():  # (a phase a chunk did not reach: 0 ms)
+            v.extend([0.0] * (k + 1 - len(v)))
+    print(f"CPU ms per chunk of 10 000 points ({plan.n_points:,} points, {plan.n_chunks} chunks):")
+    for key, v in rows.items():
+        print(
+            f"  {key:40s} median {statistics.median(v):6.1f}  mean {statistics.mean(v):6.1f}"
+            f"  ({' '.join(f'{x:.0f}' for x in v)})"
+        )
+
+
 # ------------------------------------------------------------------ main
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -727,6 +800,11 @@ def main() -> None:
         "--floor",
         action="store_true",
         help="only the whole-process ratios against the floor (1e4 and 1e5 points, native and VM)",
+    )
+    ap.add_argument(
+        "--phases",
+        action="store_true",
+        help="only the CPU ms of each phase of each chunk of the 100 000-point study",
     )
     ap.add_argument("--plain-loop", metavar="OUT", help=argparse.SUPPRESS)
     ap.add_argument("--floor-once", nargs=3, metavar=("NV", "NH", "OUT"), help=argparse.SUPPRESS)
@@ -763,6 +841,9 @@ def main() -> None:
             return
         if args.floor:
             floor_ratios(tmp, args.repeat)
+            return
+        if args.phases:
+            phases(tmp)
             return
         study = write_study(tmp, NV, NH)
         out_np = tmp / "plain.npy"
