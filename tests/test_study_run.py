@@ -541,11 +541,13 @@ def test_summary_groups_as_parsing_each_reason():
 
 def test_default_workers_follow_the_idle_cores(monkeypatch):
     """Without --workers: one process below 20 000 points; above, one per idle core (the
-    cores less the 1-minute load average, rounded), at least one."""
+    cores less the other processes running now, from /proc/loadavg), at least one."""
     from symflight.study import runner
 
     monkeypatch.setattr(runner.os, "sched_getaffinity", lambda pid: {0, 1, 2, 3}, raising=False)
-    for load, want in ((0.0, 4), (0.4, 4), (1.6, 2), (3.4, 1), (9.0, 1)):
-        monkeypatch.setattr(runner.os, "getloadavg", lambda load=load: (load, 0.0, 0.0))
-        assert runner.default_workers(100_000) == want, load
+    for running, want in ((1, 4), (2, 3), (4, 1), (9, 1)):
+        monkeypatch.setattr(runner, "_running_others", lambda r=running: r - 1)
+        assert runner.default_workers(100_000) == want, running
         assert runner.default_workers(19_999) == 1
+    monkeypatch.undo()
+    assert 0 <= runner._running_others() < 10_000  # (this process is not counted)

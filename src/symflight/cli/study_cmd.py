@@ -32,8 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="N",
         type=int,
         default=None,
-        help="local processes (default: the number of idle cores, those not busy by the "
-        "load average, for studies of 20 000 points or more, else 1)",
+        help="local processes (default: one per idle core for studies of 20 000 points "
+        "or more, else 1)",
     )
     parser.add_argument(
         "--resume",

@@ -307,21 +307,31 @@ _PARALLEL_FROM = 20_000
 def default_workers(points: int) -> int:
     """The local processes of a run of ``points`` points without ``--workers``: one below
     :data:`_PARALLEL_FROM` points (starting processes costs more than it saves), else one
-    per idle core — the cores this process may run on less the 1-minute load average,
-    rounded.  One process already keeps two cores busy (its eigenvalues run in threads,
-    and its chunks are written in another): on 2 cores shared at load 2–6, a second
-    process cost 1.2× the CPU time for 0.97× the wall time of one at 100 000 points."""
+    per idle core — the cores this process may run on less the other processes running
+    now (:func:`_running_others`).  One process already keeps two cores busy (its
+    eigenvalues run in threads, its chunks are written in another): on 2 cores shared
+    with other work, a second process cost 1.2× the CPU time for 0.97× the wall time of
+    one at 100 000 points; on 2 idle cores it halves the wall time of 10⁶ points."""
     if points < _PARALLEL_FROM:
         return 1
     try:
         cores = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):  # pragma: no cover - not Linux
         cores = os.cpu_count() or 1
+    return max(1, min(cores, cores - _running_others()))
+
+
+def _running_others() -> int:
+    """How many other processes (threads) are running or ready to run now: the first field
+    of ``/proc/loadavg``'s ``running/total`` less this one (0 where there is no such file).
+    An instant's count, not the load average, which counts the runs just finished —
+    a study's own previous run among them."""
     try:
-        load = os.getloadavg()[0]
-    except (AttributeError, OSError):  # pragma: no cover - no load average
-        load = 0.0
-    return max(1, min(cores, int(cores - load + 0.5)))
+        with open("/proc/loadavg", encoding="ascii") as f:
+            running = int(f.read().split()[3].split("/")[0])
+    except (OSError, ValueError, IndexError):  # pragma: no cover - not Linux
+        return 0
+    return max(0, running - 1)
 
 
 #: chunks submitted per local worker process at a time
