@@ -31,13 +31,14 @@ from .storage import (
     cannot_write,
     lock_folder,
     release_inherited_locks,
+    text_codes,
     to_numpy,
 )
 
 if TYPE_CHECKING:
     from concurrent.futures import ProcessPoolExecutor
 
-__all__ = ["run_study", "Summary", "default_out"]
+__all__ = ["run_study", "Summary", "default_out", "default_workers"]
 
 
 def default_out(plan: Plan) -> str:
@@ -163,18 +164,26 @@ class Summary:
     warnings: dict[str, int] = field(default_factory=dict)
 
     def consume(self, t: Any) -> None:
-        """Count the rows of the Arrow table ``t`` (a chunk of the results, in order)."""
-        status = to_numpy(t.column("status"))
-        ok = status == STATUS_OK
-        self.points += len(status)
-        self.converged += int(np.count_nonzero(ok))
-        self.failed += len(status) - int(np.count_nonzero(ok))
-        self.methods.update(to_numpy(t.column("method"))[ok].tolist())
+        """Count the rows of the Arrow table ``t`` (a chunk of the results, in order).
+
+        The text columns are read as codes into their few distinct texts
+        (:func:`~symflight.study.storage.text_codes`): each distinct text is decoded, and
+        each distinct reason parsed, once."""
+        codes, texts = text_codes(t.column("status"))
+        ok = np.isin(codes, [i for i, s in enumerate(texts) if s == STATUS_OK])
+        n_ok = int(np.count_nonzero(ok))
+        self.points += len(ok)
+        self.converged += n_ok
+        self.failed += len(ok) - n_ok
+        if n_ok:
+            codes, texts = text_codes(t.column("method"), np.flatnonzero(ok))
+            for text, count in zip(texts, np.bincount(codes).tolist(), strict=True):
+                self.methods[text] += count
         bad = np.flatnonzero(~ok)
         if bad.size:
             self._failures(t, bad)
         if self.checks and "warnings.kinds" in t.column_names:
-            self._warnings(t.column("warnings.kinds").to_numpy(zero_copy_only=False))
+            self._warnings(to_numpy(t.column("warnings.kinds")))
 
     def _warnings(self, kinds: np.ndarray) -> None:
         """Count the points with validity warnings and each check's (the column's bits)."""
@@ -188,29 +197,26 @@ class Summary:
 
     def _failures(self, t: Any, rows: np.ndarray) -> None:
         """Group the failed ``rows`` of ``t`` by reason, with the ranges of values needed
-        (the needs.* columns, as the reason shows them; else the reason's own number)."""
-        reason = to_numpy(t.column("reason"))[rows].tolist()
-        needs = {
-            c.removeprefix("needs."): to_numpy(t.column(c))[rows]
-            for c in t.column_names
-            if c.startswith("needs.")
-        }
-        members: dict[str, list[int]] = {}  # group -> its rows (indices into ``rows``)
-        texts: dict[str, dict[str, list[float]]] = {}  # group -> name -> the reasons' numbers
-        for i, r in enumerate(reason):
+        (the needs.* columns, as the reason shows them; else the reason's own number).
+        Each distinct reason is parsed once; the rows are grouped on its code."""
+        codes, reasons = text_codes(t.column("reason"), rows)
+        groups: dict[str, int] = {}  # group -> its number, in the order of its first row
+        numbers: dict[str, dict[str, list[float]]] = {}  # group -> name -> reasons' numbers
+        of_text = []  # the group number of each distinct reason
+        for r in reasons:
             group, named = reason_group(r or "")
-            members.setdefault(group, []).append(i)
-            if named:  # (a group's text names its quantities: the same in all its rows)
-                numbers = texts.setdefault(group, {})
-                for name, value in named.items():
-                    numbers.setdefault(name, []).append(value)
-        for group, idx in members.items():
-            self.reasons[group] = self.reasons.get(group, 0) + len(idx)
-            for name, numbers in texts.get(group, {}).items():
-                if name in needs:
-                    values = needs[name][idx] * self.shown.get(name, 1.0)
-                else:
-                    values = np.asarray(numbers)
+            of_text.append(groups.setdefault(group, len(groups)))
+            for name, value in named.items():  # (a group's text names the same quantities)
+                numbers.setdefault(group, {}).setdefault(name, []).append(value)
+        of_row = np.asarray(of_text, dtype=np.int64)[codes]
+        counts = np.bincount(of_row, minlength=len(groups)).tolist()
+        for (group, g), count in zip(groups.items(), counts, strict=True):
+            self.reasons[group] = self.reasons.get(group, 0) + count
+            for name, values in numbers.get(group, {}).items():
+                column = f"needs.{name}"
+                if column in t.column_names:
+                    values = to_numpy(t.column(column))[rows[of_row == g]]
+                    values = values * self.shown.get(name, 1.0)
                 lo, hi = float(np.min(values)), float(np.max(values))
                 lo_hi = self.needed.setdefault(group, {}).setdefault(name, [lo, hi])
                 lo_hi[0], lo_hi[1] = min(lo_hi[0], lo), max(lo_hi[1], hi)
@@ -296,6 +302,37 @@ def _g(v: float) -> str:
 # --------------------------------------------------------------------------- workers
 #: with the default --workers, fewer points than this are computed in this process
 _PARALLEL_FROM = 20_000
+
+
+def default_workers(points: int) -> int:
+    """The local processes of a run of ``points`` points without ``--workers``: one below
+    :data:`_PARALLEL_FROM` points (starting processes costs more than it saves), else one
+    per idle core — the cores this process may run on less the other processes running
+    now (:func:`_running_others`).  One process already keeps two cores busy (its
+    eigenvalues run in threads, its chunks are written in another): on 2 cores shared
+    with other work, a second process cost 1.2× the CPU time for 0.97× the wall time of
+    one at 100 000 points; on 2 idle cores it halves the wall time of 10⁶ points."""
+    if points < _PARALLEL_FROM:
+        return 1
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(cores, cores - _running_others()))
+
+
+def _running_others() -> int:
+    """How many other processes (threads) are running or ready to run now: the first field
+    of ``/proc/loadavg``'s ``running/total`` less this one (0 where there is no such file).
+    An instant's count, not the load average, which counts the runs just finished —
+    a study's own previous run among them."""
+    try:
+        with open("/proc/loadavg", encoding="ascii") as f:
+            running = int(f.read().split()[3].split("/")[0])
+    except (OSError, ValueError, IndexError):  # pragma: no cover - not Linux
+        return 0
+    return max(0, running - 1)
+
 
 #: chunks submitted per local worker process at a time
 IN_FLIGHT = 2
@@ -712,7 +749,7 @@ def _dispatch(
     opts: _Options,
 ) -> list[str]:
     """Run the chunks ``todo`` on the Dask scheduler or in local processes (how many:
-    ``opts.workers``, the default one below ``_PARALLEL_FROM`` points); returns the errors
+    ``opts.workers``, else :func:`default_workers`); returns the errors
     and writes where they ran to ``summary``."""
     if opts.client is not None:
         from .dask_backend import run_on_dask
@@ -720,10 +757,8 @@ def _dispatch(
         summary.workers = f"Dask scheduler {opts.scheduler}"
         return run_on_dask(opts.client, plan, todo, finished)
     workers = opts.workers
-    n = max(1, workers or os.cpu_count() or 1)
     todo_points = sum(plan.chunk_range(k)[1] - plan.chunk_range(k)[0] for k in todo)
-    if workers is None and todo_points < _PARALLEL_FROM:
-        n = 1  # starting processes costs more than it saves
+    n = max(1, workers) if workers is not None else default_workers(todo_points)
     used = 1 if n <= 1 or len(todo) <= 1 else min(n, len(todo))
     summary.workers = f"{used} process{'es' if used > 1 else ''}"
     if workers is not None and used < workers and todo:

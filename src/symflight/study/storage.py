@@ -43,6 +43,7 @@ __all__ = [
     "from_buffers",
     "string_array",
     "to_numpy",
+    "text_codes",
 ]
 
 
@@ -242,9 +243,51 @@ def from_buffers(typ: Any, values: np.ndarray, valid: np.ndarray | None = None) 
 
 def string_array(values: np.ndarray) -> Any:
     """The Arrow ``string`` array of the Python strings ``values`` (None: null), built from
-    its offsets and UTF-8 bytes (as :func:`from_buffers`: pandas is never imported)."""
+    its offsets and UTF-8 bytes (as :func:`from_buffers`: pandas is never imported).
+
+    A column of few distinct texts (status, method, reason) is built from their codes:
+    each distinct text is encoded once, the rows' bytes gathered with numpy."""
     pa = arrow()
-    items = [s if s is None or isinstance(s, str) else str(s) for s in values.tolist()]
+    items = values.tolist()
+    try:
+        distinct = dict.fromkeys(items)
+    except TypeError:  # (an unhashable item: shown as its str())
+        return _string_array_each(items)
+    if len(distinct) > _FEW_TEXTS or not all(s is None or type(s) is str for s in distinct):
+        return _string_array_each(items)
+    code = {s: i for i, s in enumerate(distinct)}
+    codes = np.fromiter(map(code.__getitem__, items), dtype=np.int64, count=len(items))
+    encoded = [b"" if s is None else s.encode("utf-8") for s in distinct]
+    sizes = np.array([len(e) for e in encoded], dtype=np.int64)
+    valid = np.array([s is not None for s in distinct], dtype=bool)[codes]
+    lengths = sizes[codes]
+    offsets = np.zeros(len(items) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=offsets[1:])
+    if offsets[-1] >= 2**31:  # pragma: no cover - a chunk holds far less text
+        return _string_array_each(items)
+    width = int(sizes.max(initial=0))
+    table = np.zeros((len(encoded), max(width, 1)), dtype=np.uint8)
+    for i, e in enumerate(encoded):
+        table[i, : len(e)] = np.frombuffer(e, dtype=np.uint8)
+    rows = table[codes]
+    data = rows[np.arange(rows.shape[1])[None, :] < lengths[:, None]]  # (row-major: in order)
+    nulls = len(items) - int(np.count_nonzero(valid))
+    buffers = [
+        _bits(valid) if nulls else None,
+        pa.py_buffer(offsets.astype(np.int32)),
+        pa.py_buffer(data.tobytes()),
+    ]
+    return pa.Array.from_buffers(pa.string(), len(items), buffers, null_count=nulls)
+
+
+#: at most this many distinct texts: :func:`string_array` builds the column from codes
+_FEW_TEXTS = 256
+
+
+def _string_array_each(items: list[Any]) -> Any:
+    """:func:`string_array` text by text (many distinct texts, or not all strings)."""
+    pa = arrow()
+    items = [s if s is None or isinstance(s, str) else str(s) for s in items]
     valid = np.array([s is not None for s in items], dtype=bool)
     texts = [s or "" for s in items]
     joined = "".join(texts)
@@ -322,6 +365,74 @@ def _strings(ends: np.ndarray, data: np.ndarray) -> np.ndarray:
     out = np.empty(len(bounds) - 1, dtype=object)
     out[:] = [raw[bounds[i] : bounds[i + 1]].decode("utf-8") for i in range(len(out))]
     return out
+
+
+def text_codes(column: Any, rows: np.ndarray | None = None) -> tuple[np.ndarray, list[str | None]]:
+    """The text column ``column`` (an Arrow string (chunked) array) at ``rows`` (default:
+    all) as codes into its distinct texts: ``(codes, texts)`` with ``texts[codes[i]]`` the
+    text of row ``rows[i]`` (None: null), ``texts`` in the order of their first row.
+
+    Only the distinct texts are decoded: the rows are compared as bytes (a text column of
+    a study has few distinct values), which is what the summary needs of ``status``,
+    ``method`` and ``reason`` instead of a Python string per row.
+    """
+    chunks = list(getattr(column, "chunks", [column]))
+    sizes = [len(c) for c in chunks]
+    bounds = np.concatenate([[0], np.cumsum(sizes, dtype=np.int64)])
+    picked = np.arange(bounds[-1]) if rows is None else np.asarray(rows, dtype=np.int64)
+    codes = np.empty(len(picked), dtype=np.int64)
+    found: dict[str | None, int] = {}
+    for c, a in enumerate(chunks):
+        at = (picked >= bounds[c]) & (picked < bounds[c + 1])
+        if not at.any():
+            continue
+        local, texts = _chunk_codes(a, picked[at] - bounds[c])
+        remap = np.array([found.setdefault(x, len(found)) for x in texts], dtype=np.int64)
+        codes[at] = remap[local]
+    texts = list(found)
+    if len(chunks) > 1 and len(texts) > 1:  # in the order of their first row in ``rows``
+        first = np.full(len(texts), len(codes), dtype=np.int64)
+        np.minimum.at(first, codes, np.arange(len(codes)))
+        order = np.argsort(first, kind="stable")
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        codes, texts = rank[codes], [texts[i] for i in order]
+    return codes, texts
+
+
+def _chunk_codes(a: Any, rows: np.ndarray) -> tuple[np.ndarray, list[str | None]]:
+    """:func:`text_codes` of one Arrow string array (``rows``: indices into it)."""
+    n, off = len(a), a.offset
+    bufs = a.buffers()
+    ends = np.frombuffer(bufs[1], dtype=np.int32, count=n + 1, offset=4 * off).astype(np.int64)
+    data = np.frombuffer(bufs[2], dtype=np.uint8) if bufs[2] is not None else np.empty(0, "u1")
+    starts, lengths = ends[rows], ends[rows + 1] - ends[rows]
+    if a.null_count:  # a null is its own value: length -1
+        lengths = np.where(_unbits(bufs[0], off, n)[rows], lengths, -1)
+    width = max(int(lengths.max(initial=0)), 0)
+    # each row as one fixed-width record: its length (4 bytes; not needed, without nulls
+    # and NUL bytes, for the zero padding to tell texts apart), then its bytes, zero-padded
+    head = 4 if a.null_count or not data.all() else 0
+    size = max(head + width, 1)
+    if size <= 8:  # (a whole record in one 8-byte integer: sorted as numbers)
+        size = 8
+    keys = np.zeros((len(rows), size), dtype=np.uint8)
+    if head:
+        keys[:, :4] = lengths.astype("<i4").view(np.uint8).reshape(-1, 4)
+    inside = np.arange(width)[None, :] < lengths[:, None]
+    keys[:, head : head + width][inside] = data[
+        (starts[:, None] + np.arange(width)[None, :])[inside]
+    ]
+    records = keys.view(np.uint64 if size == 8 else f"V{size}").ravel()
+    _, first, inverse = np.unique(records, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")  # distinct texts in the order of their first row
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    texts: list[str | None] = []
+    for i in first[order].tolist():
+        length = int(lengths[i])
+        texts.append(None if length < 0 else keys[i, head : head + length].tobytes().decode())
+    return rank[inverse.ravel()], texts
 
 
 def _unbits(buf: Any, offset: int, n: int) -> np.ndarray:
