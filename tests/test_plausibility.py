@@ -793,7 +793,8 @@ def test_simulate_command_line_limits(tmp_path, capsys):
     assert capsys.readouterr().err == (
         "symflight: error: --duration 1e9: expected at most 100000 s (27.8 h), found 1e+09 s\n"
     )
-    # a response that leaves limits.alpha later in the run is a warning, not an error
+    # a response that leaves limits.alpha later in the run is cut there with a warning, not
+    # an error
     args = [
         *base,
         "--step",
@@ -805,8 +806,10 @@ def test_simulate_command_line_limits(tmp_path, capsys):
     ]
     assert main(args) == 0
     err = capsys.readouterr().err
-    assert err.startswith("symflight: warning: alpha passes limits.alpha max 3 deg at t = ")
-    assert err.count("\n") == 1
+    assert err == (
+        "symflight: warning: the response left the model's validity at t = 0.3822 s: "
+        "alpha > 3 deg (limits.alpha); cut there\n"
+    )
 
 
 # --------------------------------------------------------------------------- check tolerances

@@ -545,7 +545,9 @@ def _solve(
     """
     nlp = _Problems(cons, options, seconds)
     x0 = np.clip(np.zeros(len(cons.s)), bounds[0], bounds[1])
-    middle = np.where(np.isfinite(bounds[0] + bounds[1]), 0.5 * (bounds[0] + bounds[1]), x0)
+    finite = np.isfinite(bounds[0]) & np.isfinite(bounds[1])  # (no inf - inf: no warning)
+    low, high = (np.where(finite, b, 0.0) for b in bounds)
+    middle = np.where(finite, 0.5 * (low + high), x0)
     if not np.isfinite(cons.values(x0)).all() and np.isfinite(cons.values(middle)).all():
         x0 = middle
     xs, stats = nlp.least_change(x0, bounds, nlp.lbg, nlp.ubg, 0.5)
