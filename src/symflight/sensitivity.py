@@ -25,10 +25,14 @@ there is no trim), so no active limit has to be held fixed.
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import hashlib
 import math
+import zlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -49,6 +53,7 @@ __all__ = [
     "select_derivatives",
     "sensitivities",
     "sensitivity_function",
+    "stored_function",
 ]
 
 #: the mode figures whose derivatives are given, by name (as in ``linearize --json``)
@@ -148,8 +153,20 @@ def path_unit(path: str) -> str:
 
 
 # ------------------------------------------------------------------ CasADi
-def _functions(model: Any, problem: Any, states: tuple[str, ...], cols: tuple[int, ...]) -> Any:
-    """(z, c, p) -> (∂r/∂z, ∂r/∂p, A, ∂vec A/∂z, ∂vec A/∂p, ∂y/∂z, ∂y/∂p), p's ``cols`` only."""
+def _functions(
+    model: Any,
+    problem: Any,
+    states: tuple[str, ...],
+    cols: tuple[int, ...],
+    outputs: tuple[int, ...],
+) -> Any:
+    """(z, c, p) -> (∂r/∂z, ∂r/∂p, A, ∂vec A/∂z, ∂vec A/∂p, ∂y/∂z, ∂y/∂p), p's ``cols`` and
+    the outputs ``outputs`` only.
+
+    The Jacobians are taken with respect to the whole p, then cut: CasADi's reverse mode
+    over the rows gives a smaller expression (the F-16's: a quarter) than the forward mode
+    it chooses for fewer columns than rows.
+    """
     import casadi as ca
 
     z, c, p = problem.z, problem.c, problem.p
@@ -158,6 +175,7 @@ def _functions(model: Any, problem: Any, states: tuple[str, ...], cols: tuple[in
     A = A_full[idx, idx]
     vecA = ca.vec(A)
     y = model.outputs(problem.x, problem.u, p)
+    y = ca.vertcat(*[y[i] for i in outputs]) if outputs else ca.SX(0, 1)
     cols = list(cols)
     outs = [ca.jacobian(problem.r, z), ca.jacobian(problem.r, p)[:, cols], A]
     outs += [ca.jacobian(vecA, z), ca.jacobian(vecA, p)[:, cols]]
@@ -179,8 +197,17 @@ def _memo(store: dict, key: tuple, owner: Any, make: Any) -> Any:
     return found[1]
 
 
-def sensitivity_function(model: Any, problem: Any, states: Sequence[str], cols: Sequence[int]):
+def sensitivity_function(
+    model: Any,
+    problem: Any,
+    states: Sequence[str],
+    cols: Sequence[int],
+    outputs: Sequence[int] | None = None,
+):
     """The (cached) CasADi Function of the derivatives a trim's sensitivities need.
+
+    Built once per model structure and kept in memory and on disk
+    (:func:`stored_function`): a later process loads it instead of differentiating again.
 
     Parameters
     ----------
@@ -191,10 +218,113 @@ def sensitivity_function(model: Any, problem: Any, states: Sequence[str], cols: 
         The states of A.
     cols : sequence of int
         Indices into ``model.param_names`` to differentiate with respect to.
+    outputs : sequence of int, optional
+        Indices into ``model.output_names`` whose derivatives are given (default: all).
     """
     states, cols = tuple(states), tuple(cols)
-    key = (id(problem), states, cols)
-    return _memo(_CACHE, key, problem, lambda: _functions(model, problem, states, cols))
+    outs = tuple(range(len(model.output_names))) if outputs is None else tuple(outputs)
+    key = (id(problem), states, cols, outs)
+    return _memo(
+        _CACHE,
+        key,
+        problem,
+        lambda: stored_function(
+            _structure_key(model, problem, states, cols, outs),
+            _shapes(model, problem, states, cols, outs),
+            lambda: _functions(model, problem, states, cols, outs),
+        ),
+    )
+
+
+#: the on-disk format of :func:`stored_function` (a new one never reads an old file)
+_FORMAT = "symflight-sensitivity-1"
+
+
+def _structure_key(model: Any, problem: Any, states, cols, outs) -> str:
+    """A hash of everything the derivatives' Function is built from: the model's equations
+    (``f``, its outputs, the trim's point and residual, serialised), the states, columns
+    and outputs chosen, and the CasADi version."""
+    import casadi as ca
+
+    h = hashlib.sha256()
+    names = [model.param_names[j] for j in cols]
+    parts = (_FORMAT, ca.__version__, repr((states, cols, names, outs)))
+    fns = (model.f, model.outputs, problem.point, problem.residual)
+    for part in (*parts, *(fn.serialize() for fn in fns)):
+        h.update(part.encode())
+        h.update(b"\0")
+    return f"sensitivity-{h.hexdigest()[:32]}"
+
+
+def _shapes(model: Any, problem: Any, states, cols, outs) -> tuple[tuple[int, int], ...]:
+    """The sizes of :func:`_functions`' inputs and outputs (a loaded file must match)."""
+    nz, nc, n_p = problem.z.numel(), problem.c.numel(), problem.p.numel()
+    nr, n, m, ny = problem.r.numel(), len(states), len(cols), len(outs)
+    ins = ((nz, 1), (nc, 1), (n_p, 1))
+    return (*ins, (nr, nz), (nr, m), (n, n), (n * n, nz), (n * n, m), (ny, nz), (ny, m))
+
+
+def stored_function(key: str, shapes: Sequence[tuple[int, int]], build: Any) -> Any:
+    """A CasADi Function kept on disk under ``key``, or ``build()`` (then saved).
+
+    Parameters
+    ----------
+    key : str
+        A file name that identifies what ``build`` makes (a hash of its inputs).
+    shapes : sequence of (int, int)
+        The sizes of its inputs, then outputs: a file that does not give them is ignored.
+    build : callable
+        ``() -> casadi.Function``, called when there is no usable file.
+
+    Returns
+    -------
+    casadi.Function
+        Read from :func:`symflight.study.native.cache_dir` when a file with this key is
+        there, whole (its length and CRC-32 check) and of these shapes; else built, and
+        written there (atomically; a cache that cannot be written is skipped).
+    """
+    from .study.native import cache_dir
+
+    path = cache_dir() / f"{key}.casadi"
+    fn = _load(path, tuple(tuple(s) for s in shapes))
+    if fn is None:
+        fn = build()
+        _save(path, fn)
+    return fn
+
+
+def _load(path: Path, shapes: tuple[tuple[int, int], ...]) -> Any:
+    """The Function in ``path``, or None if it is missing, damaged or not of ``shapes``."""
+    import casadi as ca
+
+    try:
+        blob = path.read_bytes()
+    except OSError:
+        return None
+    head, _, body = blob.partition(b"\n")
+    words = head.split()
+    if len(words) != 3 or words[0] != _FORMAT.encode():
+        return None
+    if words[1] != str(len(body)).encode() or words[2] != str(zlib.crc32(body)).encode():
+        return None
+    try:
+        fn = ca.Function.deserialize(body.decode("ascii"))
+    except (RuntimeError, UnicodeDecodeError):
+        return None
+    got = [fn.size_in(i) for i in range(fn.n_in())] + [fn.size_out(i) for i in range(fn.n_out())]
+    if fn.n_in() != 3 or tuple(tuple(s) for s in got) != shapes:
+        return None
+    return fn
+
+
+def _save(path: Path, fn: Any) -> None:
+    """Write ``fn`` for :func:`_load` (nothing if the cache cannot be written)."""
+    from .study.native import write_atomic
+
+    body = fn.serialize().encode("ascii")
+    head = f"{_FORMAT} {len(body)} {zlib.crc32(body)}\n".encode()
+    with contextlib.suppress(OSError):
+        write_atomic(path, head + body)
 
 
 def _evaluate(
@@ -378,6 +508,7 @@ def batch_derivatives(
     wrt: Sequence[str],
     *,
     compile_native: bool = False,
+    outputs: Sequence[str] | None = None,
 ) -> dict[str, np.ndarray]:
     """Exact derivatives at N trimmed points w.r.t. the deck paths ``wrt``.
 
@@ -400,6 +531,8 @@ def batch_derivatives(
         Compile the derivatives' Function to native code if it is not cached yet (a
         study of many points; else a cached library is used if there is one, or
         CasADi's virtual machine: the same numbers).
+    outputs : sequence of str, optional
+        The model outputs whose derivatives are wanted (default: all of them).
 
     Returns
     -------
@@ -409,7 +542,9 @@ def batch_derivatives(
         ``<family>.repeated`` (N,) bool.
     """
     cols = tuple(model.param_names.index(w) for w in wrt)
-    fn = sensitivity_function(model, problem, states, cols)
+    names_y = model.output_names if outputs is None else tuple(outputs)
+    outs = tuple(model.output_names.index(k) for k in names_y)
+    fn = sensitivity_function(model, problem, states, cols, outs)
     Jz, Jp, A, dAz, dAp, dyz, dyp = _evaluate(fn, Z, C, P, compile_native)
     N, nw = A.shape[0], len(cols)
     with np.errstate(all="ignore"):
@@ -419,7 +554,7 @@ def batch_derivatives(
     out: dict[str, np.ndarray] = {}
     out.update({f"trim.{k}": dz[:, i] for i, k in enumerate(problem.unknowns)})
     dy = dyp + dyz @ dz
-    out.update({f"out.{k}": dy[:, i] for i, k in enumerate(model.output_names)})
+    out.update({f"out.{k}": dy[:, i] for i, k in enumerate(names_y)})
     lam, V, W = _eigen(A)
     diag = _projections(W, V, dA)  # (N, m, n): dλ_k
     names = list(states)
@@ -501,6 +636,7 @@ def sensitivities(
     category: str | None = None,
     airplane_class: str | None = None,
     mode_list: Sequence[Any] | None = None,
+    outputs: Sequence[str] | None = None,
 ) -> Sensitivities:
     """Exact sensitivities at a trim (see the module text): :func:`batch_derivatives`, N = 1.
 
@@ -515,6 +651,9 @@ def sensitivities(
         MIL-F-8785C context of the Level margins (default: the deck's).
     mode_list : sequence of Mode, optional
         ``modes(lin)``, if the caller has them already (they are not labelled again).
+    outputs : sequence of str, optional
+        The model outputs to give the derivatives of (default: all); those the Level
+        criteria read (n/α …) are computed in any case.
     """
     from .flying_qualities import point_values
     from .linear import linearize
@@ -530,7 +669,8 @@ def sensitivities(
     states = tuple(lin.state_names)
     families = model.spec.families_for(states)
     mode_list = modes(lin) if mode_list is None else mode_list
-    d = _at_point(model, problem, states, families, mode_list, z, c, wrt)
+    outputs = _needed_outputs(model, outputs)
+    d = _at_point(model, problem, states, families, mode_list, z, c, wrt, outputs)
     out_modes, figures, repeated = _mode_entries(d, families, mode_list)
     outputs = {k[4:]: v[0] for k, v in d.items() if k.startswith("out.")}
     fq = model.deck.spec.flying_qualities
@@ -559,14 +699,28 @@ def sensitivities(
     )
 
 
-def _at_point(model, problem, states, families, mode_list, z, c, wrt) -> dict[str, np.ndarray]:
+def _needed_outputs(model: Any, wanted: Sequence[str] | None) -> tuple[str, ...]:
+    """``wanted`` (default: every output) and the outputs the model's criteria read."""
+    from .flying_qualities import CRITERIA
+
+    if wanted is None:
+        return model.output_names
+    read = {s for name in model.spec.criteria for s in CRITERIA[name].inputs.values()}
+    return tuple(k for k in model.output_names if k in read or k in wanted)
+
+
+def _at_point(
+    model, problem, states, families, mode_list, z, c, wrt, outputs
+) -> dict[str, np.ndarray]:
     """:func:`batch_derivatives` at one point (UsageError where the trim is singular)."""
     from .errors import UsageError
 
     m = _roots(mode_list, families)
     P = model.param_values[None]
     try:
-        d = batch_derivatives(model, problem, states, families, m, z[None], c, P, wrt)
+        d = batch_derivatives(
+            model, problem, states, families, m, z[None], c, P, wrt, outputs=outputs
+        )
     except np.linalg.LinAlgError:
         d = {}
     if not d or not all(np.isfinite(d[f"trim.{k}"]).all() for k in problem.unknowns):

@@ -583,7 +583,13 @@ def _sensitivities(
     category, airplane_class = context or (None, None)
     try:
         sens = sensitivities(
-            op, lin, wrt, category=category, airplane_class=airplane_class, mode_list=mode_list
+            op,
+            lin,
+            wrt,
+            category=category,
+            airplane_class=airplane_class,
+            mode_list=mode_list,
+            outputs=(),
         )
     except SymflightError as exc:
         return {"modes": [], "verdicts": [], "note": str(exc), "verdict_note": ""}

@@ -38,7 +38,16 @@ import casadi as ca
 
 from ..errors import UsageError
 
-__all__ = ["native", "native_all", "cache_dir", "compiler", "enabled", "FLAGS"]
+__all__ = [
+    "native",
+    "native_all",
+    "cache_dir",
+    "cache_root",
+    "compiler",
+    "enabled",
+    "write_atomic",
+    "FLAGS",
+]
 
 #: how the generated C is compiled; no fused multiply-add (``-ffp-contract=off``), so the
 #: compiled code rounds exactly as CasADi's virtual machine does
@@ -92,15 +101,41 @@ def _compiler_version(cc: tuple[str, ...]) -> str:
         return ""
 
 
-def cache_dir() -> Path:
-    """Where compiled Functions are kept (``native/`` inside the symflight cache)."""
+def cache_root() -> Path:
+    """The symflight cache: ``$SYMFLIGHT_CACHE_DIR``, else ``$XDG_CACHE_HOME/symflight``, else
+    ``~/.cache/symflight``."""
     root = os.environ.get("SYMFLIGHT_CACHE_DIR")
     if root:
-        base = Path(root)
-    else:
-        xdg = os.environ.get("XDG_CACHE_HOME")
-        base = (Path(xdg) if xdg else Path.home() / ".cache") / "symflight"
-    return base / "native"
+        return Path(root)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "symflight"
+
+
+def cache_dir() -> Path:
+    """Where compiled Functions are kept (``native/`` inside :func:`cache_root`); the
+    serialised symbolic Functions of :mod:`symflight.sensitivity` are kept there too."""
+    return cache_root() / "native"
+
+
+def write_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file renamed into place (other
+    processes see the whole file or none); the folder is created if need be.
+
+    Raises
+    ------
+    OSError
+        If the folder or the file cannot be written.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
 
 
 def _key(fns: Sequence[ca.Function], cc: list[str]) -> str:
