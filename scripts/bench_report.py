@@ -1,68 +1,245 @@
 #!/usr/bin/env python
-"""Time ``symflight report`` from a cold shell (a new process per run) against the 3 s target.
+"""Time cold ``symflight report`` beside a plain matplotlib floor drawing the same figures.
 
-    python scripts/bench_report.py [--runs 5] [--deck aircraft/a310.yaml] [-c V=250 -c H=4000]
+    python scripts/bench_report.py [--runs 5] [--case a310 --case f16 ...]
 
-Each run is a fresh ``python -m symflight report ...`` subprocess writing all formats
-(HTML, Markdown, JSON, 8 figures, 3 CSVs) into a temporary directory; the median
-wall time is printed beside the target.  A benchmark, not a test: exit status 0
-either way (1 only if a run fails).
+For each case (the A310, its 6-DOF model, the VANT, the Mirage and the F-16) every run
+is a fresh ``python -m symflight report ...`` process writing HTML, Markdown, JSON, the
+PNGs and the CSVs into a temporary folder, timed from the shell's side.  Beside it, in
+turns (so that the machine's noise hits both alike), the **floor**: a fresh process of
+a plain matplotlib script (no symflight, no CasADi) that draws the same figures from
+arrays saved beforehand — the same number of PNGs, the same sizes and dpi, the same
+axes at the same places with the same lines (their data, colours, widths, styles and
+markers), scatter points, filled areas, texts, titles, labels, limits, scales and
+legends — and writes them with the same ``savefig`` settings.  The inventory is taken
+from the report's own Figure objects (built once, in this process, before timing).
+
+One warm-up run of each comes first and is not counted (it fills the caches a second
+run of the same deck finds: byte-code, native libraries, sensitivity Functions).  The
+median of each and their ratio are printed beside the target (≤ 2 s for the course
+decks, ≤ 3 s for the F-16).  A benchmark, not a test: exit status 0 (1 if a run fails).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import pickle
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
-TARGET_S = 3.0
 ROOT = Path(__file__).resolve().parent.parent
+AIRCRAFT = ROOT / "aircraft"
+
+#: name: (deck, report arguments, target in s)
+CASES: dict[str, tuple[str, list[str], float]] = {
+    "a310": ("a310.yaml", ["-c", "V=250", "-c", "H=4000"], 2.0),
+    "a310_six_dof": ("a310.yaml", ["-c", "V=250", "-c", "H=4000", "--model", "six_dof"], 2.0),
+    "vant": ("vant.yaml", ["-c", "V=33", "-c", "H=30"], 2.0),
+    "mirage": ("mirage.yaml", ["-c", "V=250", "-c", "H=4000"], 2.0),
+    "f16": ("f16.yaml", ["-c", "V=502ft/s", "-c", "H=0"], 3.0),
+}
+
+# ------------------------------------------------------------------ the inventory
+_STYLE_KEYS = ("color", "linewidth", "linestyle", "marker", "markersize", "alpha", "zorder")
+
+
+def _line(line: Any) -> dict[str, Any]:
+    return {
+        "xy": line.get_xydata(),
+        **{k: getattr(line, f"get_{k}")() for k in _STYLE_KEYS},
+        "label": line.get_label(),
+    }
+
+
+def _collection(coll: Any) -> dict[str, Any]:
+    """A scatter (its offsets) or a filled area / regions (its paths' vertices)."""
+    import numpy as np
+
+    offsets = np.asarray(coll.get_offsets())
+    face = coll.get_facecolor()
+    color = tuple(face[0]) if len(face) else (0, 0, 0, 1)
+    if len(coll.get_paths()) and offsets.shape[0] > 1:
+        return {"kind": "scatter", "xy": offsets, "color": color, "sizes": coll.get_sizes()}
+    paths = [p.vertices for p in coll.get_paths()]
+    return {"kind": "fill", "paths": paths, "color": color}
+
+
+def _text(text: Any, ax: Any) -> dict[str, Any]:
+    x, y = text.get_position()
+    in_data = text.get_transform() == ax.transData
+    return {
+        "s": text.get_text(),
+        "xy": (x, y),
+        "data": in_data,
+        "size": text.get_fontsize(),
+        "ha": text.get_ha(),
+        "va": text.get_va(),
+        "color": text.get_color(),
+    }
+
+
+def _axes(ax: Any) -> dict[str, Any]:
+    from matplotlib.patches import Polygon, Rectangle
+
+    patches = []
+    for p in ax.patches:
+        if isinstance(p, Rectangle | Polygon):
+            verts = p.get_patch_transform().transform(p.get_path().vertices)
+            if isinstance(p, Polygon):
+                verts = p.get_xy()
+            patches.append({"xy": verts, "color": tuple(p.get_facecolor())})
+    legend = ax.get_legend()
+    return {
+        "bounds": ax.get_position().bounds,
+        "xlim": ax.get_xlim(),
+        "ylim": ax.get_ylim(),
+        "xscale": ax.get_xscale(),
+        "yscale": ax.get_yscale(),
+        "title": ax.get_title(),
+        "xlabel": ax.get_xlabel(),
+        "ylabel": ax.get_ylabel(),
+        "lines": [_line(line) for line in ax.lines],
+        "collections": [_collection(c) for c in ax.collections],
+        "patches": patches,
+        "texts": [_text(t, ax) for t in ax.texts],
+        "legend": None if legend is None else legend._loc,
+    }
+
+
+def inventory(deck: Path, args: list[str]) -> list[dict[str, Any]]:
+    """The report's figures as plain data (sizes, axes, artists), from its Figure objects."""
+    from symflight.report import build_report
+    from symflight.report import figures as F
+
+    pairs = list(zip(args[::2], args[1::2], strict=True))
+    condition = dict(a.split("=", 1) for flag, a in pairs if flag == "-c")
+    model = dict(pairs).get("--model")
+    report = build_report(str(deck), condition, model=model)
+    out = []
+    with F._style():  # (a benchmark may use the module's private helpers)
+        for _, _, _, make in F._jobs(report):
+            fig = make()
+            out.append(
+                {
+                    "size": tuple(fig.get_size_inches()),
+                    "dpi": fig.dpi,
+                    "axes": [_axes(ax) for ax in fig.axes],
+                    "texts": [{"s": t.get_text(), "xy": t.get_position()} for t in fig.texts],
+                    "rc": dict(F._RC),
+                }
+            )
+    return out
+
+
+# ------------------------------------------------------------------ the floor
+FLOOR = r"""
+import io, pickle, sys
+import matplotlib
+from matplotlib.figure import Figure
+
+def draw(spec):
+    fig = Figure(figsize=spec["size"], dpi=spec["dpi"])
+    for a in spec["axes"]:
+        ax = fig.add_axes(a["bounds"])
+        for ln in a["lines"]:
+            ax.plot(ln["xy"][:, 0], ln["xy"][:, 1], color=ln["color"], lw=ln["linewidth"],
+                    ls=ln["linestyle"], marker=ln["marker"], ms=ln["markersize"],
+                    alpha=ln["alpha"], zorder=ln["zorder"], label=ln["label"])
+        for c in a["collections"]:
+            if c["kind"] == "scatter":
+                ax.scatter(c["xy"][:, 0], c["xy"][:, 1], s=c["sizes"], color=[c["color"]])
+            else:
+                for v in c["paths"]:
+                    ax.fill(v[:, 0], v[:, 1], color=c["color"], lw=0)
+        for p in a["patches"]:
+            ax.fill(p["xy"][:, 0], p["xy"][:, 1], color=p["color"], lw=0)
+        for t in a["texts"]:
+            ax.text(*t["xy"], t["s"], fontsize=t["size"], ha=t["ha"], va=t["va"],
+                    color=t["color"], transform=ax.transData if t["data"] else ax.transAxes)
+        ax.set_xscale(a["xscale"]); ax.set_yscale(a["yscale"])
+        ax.set_xlim(a["xlim"]); ax.set_ylim(a["ylim"])
+        ax.set_title(a["title"]); ax.set_xlabel(a["xlabel"]); ax.set_ylabel(a["ylabel"])
+        if a["legend"] is not None:
+            ax.legend(loc=a["legend"])
+    for t in spec["texts"]:
+        fig.text(*t["xy"], t["s"])
+    return fig
+
+specs = pickle.load(open(sys.argv[1], "rb"))
+with matplotlib.rc_context(specs[0]["rc"] if specs else {}):
+    for i, spec in enumerate(specs):
+        buf = io.BytesIO()
+        draw(spec).savefig(buf, format="png", dpi=spec["dpi"], metadata={"Software": None})
+        with open(f"{sys.argv[2]}/figure{i}.png", "wb") as fh:
+            fh.write(buf.getvalue())
+"""
+
+
+# ------------------------------------------------------------------ timing
+def _timed(cmd: list[str], env: dict[str, str]) -> float:
+    start = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    elapsed = time.perf_counter() - start
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd[:5])} … exit {proc.returncode}: {proc.stderr[-400:]}")
+    return elapsed
+
+
+def bench(name: str, runs: int, tmp: Path, env: dict[str, str]) -> tuple[float, float, int]:
+    """(median report, median floor, number of PNGs) of one case."""
+    deck_name, args, _ = CASES[name]
+    deck = AIRCRAFT / deck_name
+    specs = inventory(deck, args)
+    blob, script = tmp / f"{name}.pkl", tmp / "floor.py"
+    blob.write_bytes(pickle.dumps(specs))
+    script.write_text(FLOOR)
+    out = tmp / f"{name}-out"
+    out.mkdir(exist_ok=True)
+    report = [sys.executable, "-m", "symflight", "report", str(deck), *args, "--out"]
+    floor = [sys.executable, str(script), str(blob), str(out)]
+    _timed([*report, str(out / "warm")], env)  # warm-up: not counted
+    _timed(floor, env)
+    times: tuple[list[float], list[float]] = ([], [])
+    for i in range(runs):
+        times[0].append(_timed([*report, str(out / f"run{i}")], env))
+        times[1].append(_timed(floor, env))
+    pngs = len(list((out / "warm").glob("*.png")))
+    assert pngs == len(specs), (pngs, len(specs))  # the floor draws as many
+    return statistics.median(times[0]), statistics.median(times[1]), pngs
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5)
-    parser.add_argument("--deck", default=str(ROOT / "aircraft" / "a310.yaml"))
-    parser.add_argument("-c", dest="condition", action="append", default=None)
-    parser.add_argument("--format", default="html,md,json")
+    parser.add_argument("--case", action="append", choices=list(CASES), default=None)
     args = parser.parse_args()
-    condition = args.condition or ["V=250", "H=4000"]
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    times = []
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    print(f"load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for i in range(args.runs):
-            cmd = [
-                sys.executable,
-                "-m",
-                "symflight",
-                "report",
-                args.deck,
-                *[a for c in condition for a in ("-c", c)],
-                "--format",
-                args.format,
-                "--out",
-                os.path.join(tmp, f"run{i}"),
-            ]
-            start = time.perf_counter()
-            proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
-            elapsed = time.perf_counter() - start
-            if proc.returncode != 0:
-                print(f"run {i + 1} failed (exit {proc.returncode}): {proc.stderr.strip()}")
+        for name in args.case or list(CASES):
+            try:
+                rows.append((name, *bench(name, args.runs, Path(tmp), env)))
+            except RuntimeError as exc:
+                print(f"{name}: failed: {exc}")
                 return 1
-            times.append(elapsed)
-            print(f"run {i + 1}: {elapsed:.2f} s")
-    median = statistics.median(times)
-    verdict = "within" if median <= TARGET_S else "OVER"
-    print(
-        f"symflight report {Path(args.deck).name} {' '.join(condition)} ({args.format}): "
-        f"median {median:.2f} s over {len(times)} cold runs, min {min(times):.2f} s — "
-        f"{verdict} the {TARGET_S:.0f} s target"
-    )
+            name, rep, flo, n = rows[-1]
+            target = CASES[name][2]
+            verdict = "within" if rep <= target else "OVER"
+            print(
+                f"{name:13s} report {rep:5.2f} s | floor ({n} PNGs) {flo:5.2f} s | "
+                f"ratio {rep / flo:4.2f}× | {verdict} the {target:.0f} s target "
+                f"(median of {args.runs})",
+                flush=True,
+            )
+    print(f"load average at end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0
 
 

@@ -57,6 +57,7 @@ def test_written_once_then_loaded_with_the_same_numbers(cache, point, monkeypatc
     built = _values(point, _function(point))
     files = list(cache.glob("sensitivity-*.casadi"))
     assert len(files) == 1 and not list(cache.glob(".tmp-*"))
+    assert S._sum_file(files[0]).exists()
     assert cache == native.cache_dir()  # beside the native libraries
     S._CACHE.clear()  # a new process: only the file is left
     _no_build(monkeypatch)
@@ -80,27 +81,29 @@ def test_outputs_subset_is_the_full_functions_rows(cache, point):
 
 def _damage(path: Path, how: str) -> None:
     blob = path.read_bytes()
-    head, _, body = blob.partition(b"\n")
     if how == "truncated":
         path.write_bytes(blob[: len(blob) // 2])
     elif how == "flipped":  # same length, a changed byte: only the CRC sees it
-        i = len(body) // 2
-        body = body[:i] + (b"a" if body[i : i + 1] != b"a" else b"b") + body[i + 1 :]
-        path.write_bytes(head + b"\n" + body)
+        i = len(blob) // 2
+        blob = blob[:i] + (b"a" if blob[i : i + 1] != b"a" else b"b") + blob[i + 1 :]
+        path.write_bytes(blob)
     elif how == "garbage":
         path.write_bytes(b"\x00\xff not a function")
     elif how == "empty":
         path.write_bytes(b"")
+    elif how == "no_sum":
+        S._sum_file(path).unlink()
     elif how == "foreign":  # a whole, valid file of another Function (other shapes)
         x, y, z = (ca.SX.sym(n, 2) for n in "xyz")
-        other = ca.Function("f", [x, y, z], [x * y * z] * 7).serialize().encode()
-        path.write_bytes(f"{S._FORMAT} {len(other)} {zlib.crc32(other)}\n".encode() + other)
+        ca.Function("f", [x, y, z], [x * y * z] * 7).save(str(path))
+        other = path.read_bytes()
+        S._sum_file(path).write_text(f"{S._FORMAT} {len(other)} {zlib.crc32(other)}\n")
     elif how == "old_format":
-        path.write_bytes(blob.replace(S._FORMAT.encode(), b"symflight-sensitivity-0", 1))
+        S._sum_file(path).write_text(f"symflight-sensitivity-0 {len(blob)} {zlib.crc32(blob)}\n")
 
 
 @pytest.mark.parametrize(
-    "how", ["truncated", "flipped", "garbage", "empty", "foreign", "old_format"]
+    "how", ["truncated", "flipped", "garbage", "empty", "no_sum", "foreign", "old_format"]
 )
 def test_a_damaged_file_is_ignored_and_rebuilt(cache, point, how):
     good = _values(point, _function(point))
@@ -182,3 +185,16 @@ def test_sensitivities_read_the_cache_in_a_new_process(cache, monkeypatch):
     assert second.stdout == first.stdout
     assert path.stat().st_mtime_ns == stamp  # read, not written again
     assert '["n_alpha"]' in first.stdout  # the outputs the criteria read, only
+
+
+def test_a_whole_file_with_another_checksum_is_not_read(cache, point):
+    """The CRC decides, not CasADi (which reads some damaged files as another Function)."""
+    _function(point)
+    (path,) = cache.glob("sensitivity-*.casadi")
+    shapes = S._shapes(*_key_args(point))
+    assert S._load(path, shapes) is not None
+    blob = path.read_bytes()
+    S._sum_file(path).write_text(f"{S._FORMAT} {len(blob)} {zlib.crc32(blob) ^ 1}\n")
+    assert S._load(path, shapes) is None
+    S._sum_file(path).write_text(f"{S._FORMAT} {len(blob) + 1} {zlib.crc32(blob)}\n")
+    assert S._load(path, shapes) is None

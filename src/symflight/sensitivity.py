@@ -29,6 +29,7 @@ import contextlib
 import functools
 import hashlib
 import math
+import os
 import zlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -294,22 +295,23 @@ def stored_function(key: str, shapes: Sequence[tuple[int, int]], build: Any) -> 
 
 
 def _load(path: Path, shapes: tuple[tuple[int, int], ...]) -> Any:
-    """The Function in ``path``, or None if it is missing, damaged or not of ``shapes``."""
+    """The Function in ``path``, or None if it is missing, damaged or not of ``shapes``.
+
+    ``path`` holds :meth:`casadi.Function.save`'s bytes, ``<path>.sum`` the format, their
+    length and CRC-32 (CasADi reads some damaged files as another Function)."""
     import casadi as ca
 
     try:
+        words = _sum_file(path).read_text().split()
         blob = path.read_bytes()
-    except OSError:
+    except (OSError, UnicodeDecodeError):
         return None
-    head, _, body = blob.partition(b"\n")
-    words = head.split()
-    if len(words) != 3 or words[0] != _FORMAT.encode():
+    if words != [_FORMAT, str(len(blob)), str(zlib.crc32(blob))]:
         return None
-    if words[1] != str(len(body)).encode() or words[2] != str(zlib.crc32(body)).encode():
-        return None
+    del blob
     try:
-        fn = ca.Function.deserialize(body.decode("ascii"))
-    except (RuntimeError, UnicodeDecodeError):
+        fn = ca.Function.load(str(path))
+    except RuntimeError:
         return None
     got = [fn.size_in(i) for i in range(fn.n_in())] + [fn.size_out(i) for i in range(fn.n_out())]
     if fn.n_in() != 3 or tuple(tuple(s) for s in got) != shapes:
@@ -317,14 +319,26 @@ def _load(path: Path, shapes: tuple[tuple[int, int], ...]) -> Any:
     return fn
 
 
+def _sum_file(path: Path) -> Path:
+    return path.with_name(path.name + ".sum")
+
+
 def _save(path: Path, fn: Any) -> None:
-    """Write ``fn`` for :func:`_load` (nothing if the cache cannot be written)."""
+    """Write ``fn`` for :func:`_load`, each file atomically (nothing if the cache cannot be
+    written; a reader that finds one file new and the other old rebuilds)."""
     from .study.native import write_atomic
 
-    body = fn.serialize().encode("ascii")
-    head = f"{_FORMAT} {len(body)} {zlib.crc32(body)}\n".encode()
     with contextlib.suppress(OSError):
-        write_atomic(path, head + body)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".tmp-{os.getpid()}-{path.name}")
+        try:
+            fn.save(str(tmp))
+            blob = tmp.read_bytes()
+            os.replace(tmp, path)
+        finally:
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+        write_atomic(_sum_file(path), f"{_FORMAT} {len(blob)} {zlib.crc32(blob)}\n".encode())
 
 
 def _evaluate(
