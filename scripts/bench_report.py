@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Time cold ``symflight report`` beside a plain matplotlib floor drawing the same figures.
 
-    python scripts/bench_report.py [--runs 5] [--case a310 --case f16 ...]
+    python scripts/bench_report.py [--runs 5] [--case a310 --case f16 ...] [--baseline TREE]
 
 For each case (the A310, its 6-DOF model, the VANT, the Mirage and the F-16) every run
 is a fresh ``python -m symflight report ...`` process writing HTML, Markdown, JSON, the
@@ -17,7 +17,9 @@ from the report's own Figure objects (built once, in this process, before timing
 One warm-up run of each comes first and is not counted (it fills the caches a second
 run of the same deck finds: byte-code, native libraries, sensitivity Functions).  The
 median of each and their ratio are printed beside the target (≤ 2 s for the course
-decks, ≤ 3 s for the F-16).  A benchmark, not a test: exit status 0 (1 if a run fails).
+decks, ≤ 3 s for the F-16).  ``--baseline TREE`` also times another checkout's report
+(``TREE/src`` on ``PYTHONPATH``, e.g. ``git archive main | tar -x -C TREE``) in the same
+turns.  A benchmark, not a test: exit status 0 (1 if a run fails).
 """
 
 from __future__ import annotations
@@ -191,8 +193,11 @@ def _timed(cmd: list[str], env: dict[str, str]) -> float:
     return elapsed
 
 
-def bench(name: str, runs: int, tmp: Path, env: dict[str, str]) -> tuple[float, float, int]:
-    """(median report, median floor, number of PNGs) of one case."""
+def bench(
+    name: str, runs: int, tmp: Path, envs: dict[str, dict[str, str]]
+) -> tuple[dict[str, float], float, int]:
+    """({label: median report}, median floor, number of PNGs) of one case; the reports of
+    every source tree in ``envs`` and the floor are run in turns."""
     deck_name, args, _ = CASES[name]
     deck = AIRCRAFT / deck_name
     specs = inventory(deck, args)
@@ -203,40 +208,60 @@ def bench(name: str, runs: int, tmp: Path, env: dict[str, str]) -> tuple[float, 
     out.mkdir(exist_ok=True)
     report = [sys.executable, "-m", "symflight", "report", str(deck), *args, "--out"]
     floor = [sys.executable, str(script), str(blob), str(out)]
-    _timed([*report, str(out / "warm")], env)  # warm-up: not counted
-    _timed(floor, env)
-    times: tuple[list[float], list[float]] = ([], [])
+    for label, env in envs.items():  # warm-up: not counted
+        _timed([*report, str(out / f"warm-{label}")], env)
+    first = next(iter(envs.values()))
+    _timed(floor, first)
+    times: dict[str, list[float]] = {label: [] for label in (*envs, "floor")}
     for i in range(runs):
-        times[0].append(_timed([*report, str(out / f"run{i}")], env))
-        times[1].append(_timed(floor, env))
-    pngs = len(list((out / "warm").glob("*.png")))
+        for label, env in envs.items():
+            times[label].append(_timed([*report, str(out / f"run{i}-{label}")], env))
+        times["floor"].append(_timed(floor, first))
+    pngs = len(list((out / f"warm-{next(iter(envs))}").glob("*.png")))
     assert pngs == len(specs), (pngs, len(specs))  # the floor draws as many
-    return statistics.median(times[0]), statistics.median(times[1]), pngs
+    medians = {label: statistics.median(t) for label, t in times.items()}
+    return {k: v for k, v in medians.items() if k != "floor"}, medians["floor"], pngs
+
+
+def _environments(baseline: str | None) -> dict[str, dict[str, str]]:
+    """``{label: environment}``: this tree, and ``--baseline``'s ``src`` on PYTHONPATH."""
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # byte-code written, as a user's
+    envs = {"this": env}
+    if baseline:
+        base = Path(baseline).resolve()
+        envs = {"baseline": {**env, "PYTHONPATH": str(base / "src")}, **envs}
+    return envs
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--case", action="append", choices=list(CASES), default=None)
+    parser.add_argument(
+        "--baseline",
+        metavar="TREE",
+        help="also time the report of another checkout (its src/), in the same turns",
+    )
     args = parser.parse_args()
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    envs = _environments(args.baseline)
     print(f"load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name in args.case or list(CASES):
             try:
-                rows.append((name, *bench(name, args.runs, Path(tmp), env)))
+                reports, flo, n = bench(name, args.runs, Path(tmp), envs)
             except RuntimeError as exc:
                 print(f"{name}: failed: {exc}")
                 return 1
-            name, rep, flo, n = rows[-1]
             target = CASES[name][2]
-            verdict = "within" if rep <= target else "OVER"
+            cells = " | ".join(
+                f"{label} {t:5.2f} s = {t / flo:4.2f}× floor" for label, t in reports.items()
+            )
+            verdict = "within" if reports["this"] <= target else "OVER"
             print(
-                f"{name:13s} report {rep:5.2f} s | floor ({n} PNGs) {flo:5.2f} s | "
-                f"ratio {rep / flo:4.2f}× | {verdict} the {target:.0f} s target "
-                f"(median of {args.runs})",
+                f"{name:13s} floor ({n} PNGs) {flo:5.2f} s | {cells} | {verdict} the "
+                f"{target:.0f} s target (medians of {args.runs}; load "
+                f"{os.getloadavg()[0]:.2f})",
                 flush=True,
             )
     print(f"load average at end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")

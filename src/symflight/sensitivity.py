@@ -164,9 +164,11 @@ def _functions(
     """(z, c, p) -> (∂r/∂z, ∂r/∂p, A, ∂vec A/∂z, ∂vec A/∂p, ∂y/∂z, ∂y/∂p), p's ``cols`` and
     the outputs ``outputs`` only.
 
-    The Jacobians are taken with respect to the whole p, then cut: CasADi's reverse mode
-    over the rows gives a smaller expression (the F-16's: a quarter) than the forward mode
-    it chooses for fewer columns than rows.
+    With many columns (the report's: every scalar deck number) the Jacobians are taken
+    with respect to the whole p, then cut: CasADi's reverse mode over the rows gives a
+    smaller expression (the F-16's: a fifth) than the forward mode it would choose for
+    fewer columns than rows; with a few (a study's ``wrt``) forward mode over those
+    columns only is smaller still (:data:`FORWARD_COLUMNS`).
     """
     import casadi as ca
 
@@ -177,12 +179,28 @@ def _functions(
     vecA = ca.vec(A)
     y = model.outputs(problem.x, problem.u, p)
     y = ca.vertcat(*[y[i] for i in outputs]) if outputs else ca.SX(0, 1)
-    cols = list(cols)
-    outs = [ca.jacobian(problem.r, z), ca.jacobian(problem.r, p)[:, cols], A]
-    outs += [ca.jacobian(vecA, z), ca.jacobian(vecA, p)[:, cols]]
-    outs += [ca.jacobian(y, z), ca.jacobian(y, p)[:, cols]]
+    if len(cols) <= FORWARD_COLUMNS:
+        once = sorted(set(cols))  # (a column may be asked for twice)
+        ps = ca.vertcat(*[p[j] for j in once]) if cols else ca.SX(0, 1)
+        where = [once.index(j) for j in cols]
+
+        def d_dp(e: Any) -> Any:
+            return ca.jacobian(e, ps)[:, where]
+    else:
+
+        def d_dp(e: Any) -> Any:
+            return ca.jacobian(e, p)[:, list(cols)]
+
+    outs = [ca.jacobian(problem.r, z), d_dp(problem.r), A]
+    outs += [ca.jacobian(vecA, z), d_dp(vecA)]
+    outs += [ca.jacobian(y, z), d_dp(y)]
     return ca.Function("sensitivity", [z, c, p], [ca.densify(o) for o in outs])
 
+
+#: up to this many columns the derivatives w.r.t. p are taken in forward mode over those
+#: columns only; beyond, in reverse mode over all of p, then cut (the smaller expression:
+#: the F-16's 6-DOF A with 3 columns 0.2 M nodes against 0.75 M, with 88: 3.7 M against 0.75 M)
+FORWARD_COLUMNS = 16
 
 _CACHE: dict[tuple, tuple[Any, Any]] = {}
 
@@ -244,12 +262,14 @@ _FORMAT = "symflight-sensitivity-1"
 def _structure_key(model: Any, problem: Any, states, cols, outs) -> str:
     """A hash of everything the derivatives' Function is built from: the model's equations
     (``f``, its outputs, the trim's point and residual, serialised), the states, columns
-    and outputs chosen, and the CasADi version."""
+    and outputs chosen, how it is differentiated and the CasADi version (a change of
+    :func:`_functions` itself must change :data:`_FORMAT`)."""
     import casadi as ca
 
     h = hashlib.sha256()
     names = [model.param_names[j] for j in cols]
-    parts = (_FORMAT, ca.__version__, repr((states, cols, names, outs)))
+    mode = "forward" if len(cols) <= FORWARD_COLUMNS else "reverse"  # (how it is built)
+    parts = (_FORMAT, ca.__version__, mode, repr((states, cols, names, outs)))
     fns = (model.f, model.outputs, problem.point, problem.residual)
     for part in (*parts, *(fn.serialize() for fn in fns)):
         h.update(part.encode())
@@ -346,14 +366,31 @@ def _evaluate(
 ) -> list[np.ndarray]:
     """The Function at N points: each output as an (N, rows, cols) array.
 
-    More than one point goes through a :class:`~symflight.study.batch.Mapped` map (numpy
-    buffers, no copies), as compiled C where :mod:`symflight.study.native` has it
-    (``compile_native``: compile it if it is not cached yet) — the same numbers.
+    Whole blocks of :attr:`~symflight.study.batch.Mapped.BLOCK` points go through a
+    :class:`~symflight.study.batch.Mapped` map (numpy buffers, no copies), as compiled C
+    where :mod:`symflight.study.native` has it (``compile_native``: compile it if it is not
+    cached yet); the points left over one by one through the Function's buffer (a map
+    pads its block: 6 points of the F-16 would cost 256 evaluations) — the same numbers.
     """
+    from .study.batch import Mapped
+
     N = Z.shape[0]
-    if N == 1:  # through the Function's buffer (no DM conversions)
-        outs = _mapped(fn, None)(Z[0], C[0], P[0])
-        return [np.reshape(v, (fn.size1_out(i), fn.size2_out(i)))[None] for i, v in enumerate(outs)]
+    full = N - N % Mapped.BLOCK
+    parts = [_blocks(fn, Z[:full], C[:full], P[:full], compile_native)] if full else []
+    one = _mapped(fn, None)
+    for k in range(full, N):  # through the Function's buffer (no DM conversions)
+        outs = one(Z[k], C[k], P[k])
+        parts.append(
+            [np.reshape(v, (fn.size1_out(i), fn.size2_out(i)))[None] for i, v in enumerate(outs)]
+        )
+    if len(parts) == 1:
+        return parts[0]
+    return [np.concatenate([p[i] for p in parts]) for i in range(fn.n_out())]
+
+
+def _blocks(fn: Any, Z: np.ndarray, C: np.ndarray, P: np.ndarray, compile_native: bool):
+    """:func:`_evaluate` of whole blocks, through the map."""
+    N = Z.shape[0]
     outs = _mapped(fn, compile_native)(Z, C, P)
     # each output row is the column-major vec of the point's matrix
     return [
