@@ -3,6 +3,7 @@ the same numbers; a damaged, foreign or stale file is ignored and rebuilt, never
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import zlib
@@ -179,11 +180,11 @@ def test_sensitivities_read_the_cache_in_a_new_process(cache, monkeypatch):
     first = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert first.returncode == 0, first.stderr
     (path,) = cache.glob("sensitivity-*.casadi")
-    stamp = path.stat().st_mtime_ns
+    stamp = path.stat().st_ino  # (a file written again is a new one renamed into place)
     second = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert second.returncode == 0, second.stderr
     assert second.stdout == first.stdout
-    assert path.stat().st_mtime_ns == stamp  # read, not written again
+    assert path.stat().st_ino == stamp  # read, not written again
     assert '["n_alpha"]' in first.stdout  # the outputs the criteria read, only
 
 
@@ -198,3 +199,25 @@ def test_a_whole_file_with_another_checksum_is_not_read(cache, point):
     assert S._load(path, shapes) is None
     S._sum_file(path).write_text(f"{S._FORMAT} {len(blob) + 1} {zlib.crc32(blob)}\n")
     assert S._load(path, shapes) is None
+
+
+def test_only_the_most_recently_used_files_are_kept(cache, point, monkeypatch):
+    model, problem, _, _, _ = point
+    monkeypatch.setattr(S, "KEEP", 2)
+    choices = [(0, 1), (2, 3), (4, 5)]
+
+    def use(cols):
+        S._CACHE.clear()
+        S.sensitivity_function(model, problem, model.state_names, cols)
+        outs = tuple(range(len(model.output_names)))
+        return S._structure_key(model, problem, model.state_names, cols, outs)
+
+    keys = [use(choices[0]), use(choices[1])]
+    files = sorted(cache.glob("sensitivity-*.casadi"))
+    for k, f in enumerate(sorted(files, key=lambda f: keys.index(f.stem))):
+        os.utime(f, (1000.0 + k, 1000.0 + k))  # the first written is the older
+    use(choices[0])  # read: now the most recently used
+    keys.append(use(choices[2]))  # a third: the least recently used (choices[1]) goes
+    left = {f.stem for f in cache.glob("sensitivity-*.casadi")}
+    assert left == {keys[0], keys[2]}
+    assert {f.name for f in cache.glob("*.sum")} == {f"{k}.casadi.sum" for k in left}

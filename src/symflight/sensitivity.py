@@ -311,7 +311,29 @@ def stored_function(key: str, shapes: Sequence[tuple[int, int]], build: Any) -> 
     if fn is None:
         fn = build()
         _save(path, fn)
+        _evict(path.parent)
+    else:
+        with contextlib.suppress(OSError):  # (its time of use, for _evict)
+            os.utime(path)
     return fn
+
+
+#: how many of these files the cache keeps (the least recently used beyond are removed:
+#: the F-16's are about 100 MB each, and each ``design --free`` choice makes one)
+KEEP = 12
+
+
+def _evict(folder: Path) -> None:
+    """Remove all but the :data:`KEEP` most recently used files of :func:`stored_function`."""
+    with contextlib.suppress(OSError):
+        found = []
+        for path in folder.glob("sensitivity-*.casadi"):
+            with contextlib.suppress(OSError):
+                found.append((path.stat().st_mtime, path))
+        for _, path in sorted(found)[:-KEEP]:
+            for old in (path, _sum_file(path)):
+                with contextlib.suppress(OSError):
+                    old.unlink()
 
 
 def _load(path: Path, shapes: tuple[tuple[int, int], ...]) -> Any:
