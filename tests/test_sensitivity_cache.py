@@ -24,6 +24,7 @@ AIRCRAFT = Path(__file__).resolve().parent.parent / "aircraft"
 def cache(tmp_path, monkeypatch):
     """A fresh cache folder and an empty in-process memo."""
     monkeypatch.setenv("SYMFLIGHT_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(S, "STORE_FROM", 0)  # the A310's is small: stored all the same
     S._CACHE.clear()
     yield tmp_path / "cache" / "native"
     S._CACHE.clear()
@@ -158,6 +159,7 @@ def test_an_unwritable_cache_still_gives_the_function(tmp_path, point, monkeypat
     blocker = tmp_path / "file"
     blocker.write_text("not a folder")
     monkeypatch.setenv("SYMFLIGHT_CACHE_DIR", str(blocker))  # mkdir fails under it
+    monkeypatch.setattr(S, "STORE_FROM", 0)
     S._CACHE.clear()
     try:
         values = _values(point, _function(point))
@@ -176,6 +178,7 @@ def test_sensitivities_read_the_cache_in_a_new_process(cache, monkeypatch):
         "s = sensitivities(op, outputs=())\n"
         "print(json.dumps([s.modes['short_period.wn'].tolist(), sorted(s.outputs)]))\n"
     )
+    code = "import symflight.sensitivity as S; S.STORE_FROM = 0\n" + code  # (a small deck)
     env = {"SYMFLIGHT_CACHE_DIR": str(cache.parent), "PATH": "/usr/bin:/bin"}
     first = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert first.returncode == 0, first.stderr
@@ -221,3 +224,16 @@ def test_only_the_most_recently_used_files_are_kept(cache, point, monkeypatch):
     left = {f.stem for f in cache.glob("sensitivity-*.casadi")}
     assert left == {keys[0], keys[2]}
     assert {f.name for f in cache.glob("*.sum")} == {f"{k}.casadi.sum" for k in left}
+
+
+def test_a_small_model_is_not_stored(tmp_path, point, monkeypatch):
+    monkeypatch.setenv("SYMFLIGHT_CACHE_DIR", str(tmp_path / "cache"))
+    S._CACHE.clear()
+    try:
+        assert point[0].jacobians.n_nodes() < S.STORE_FROM
+        values = _values(point, _function(point))
+    finally:
+        S._CACHE.clear()
+    assert not (tmp_path / "cache").exists()
+    n = len(point[0].state_names)
+    assert np.isfinite(values[2]).all() and values[2].shape == (n, n)

@@ -243,16 +243,23 @@ def sensitivity_function(
     states, cols = tuple(states), tuple(cols)
     outs = tuple(range(len(model.output_names))) if outputs is None else tuple(outputs)
     key = (id(problem), states, cols, outs)
-    return _memo(
-        _CACHE,
-        key,
-        problem,
-        lambda: stored_function(
-            _structure_key(model, problem, states, cols, outs),
-            _shapes(model, problem, states, cols, outs),
-            lambda: _functions(model, problem, states, cols, outs),
-        ),
-    )
+
+    def make() -> Any:
+        def build() -> Any:
+            return _functions(model, problem, states, cols, outs)
+
+        if model.jacobians.n_nodes() < STORE_FROM:  # (built faster than hashed and read)
+            return build()
+        shapes = _shapes(model, problem, states, cols, outs)
+        return stored_function(_structure_key(model, problem, states, cols, outs), shapes, build)
+
+    return _memo(_CACHE, key, problem, make)
+
+
+#: models whose Jacobians' Function has fewer nodes are differentiated in every process
+#: (the course decks': 0.5–2 k nodes, 30–50 ms, less than hashing and reading them
+#: costs); larger ones (the F-16's: 86 k, 2–3 s) are kept on disk
+STORE_FROM = 10_000
 
 
 #: the on-disk format of :func:`stored_function` (a new one never reads an old file)
