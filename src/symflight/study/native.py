@@ -148,6 +148,8 @@ def write_atomic(path: Path, data: bytes) -> None:
     OSError
         If the folder or the file cannot be written.
     """
+    import tempfile  # (only when a file is written: not on a study's start-up path)
+
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
     try:
