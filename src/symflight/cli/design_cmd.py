@@ -6,11 +6,17 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import sys
 from typing import Any
 
 from ..errors import UsageError
-from .common import add_deck_arguments, add_output_arguments, build, load, print_json
+from .common import (
+    add_deck_arguments,
+    add_output_arguments,
+    build,
+    load,
+    print_json,
+    print_warnings,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -144,8 +150,7 @@ def run(args: argparse.Namespace) -> int:
         airplane_class=normalise_class(args.airplane_class),
         time_limit=args.max_time,
     )
-    for warning in result.warnings:  # freed numbers that end implausible: say so
-        print(f"symflight: warning: {warning}", file=sys.stderr)
+    print_warnings(result.warnings)  # freed numbers that end implausible: say so
     written = _write(args, {**overrides, **result.values}) if result.met else None
     if args.json:
         record = {"deck": args.deck, "deck_resolved": os.path.abspath(args.deck)}

@@ -5,12 +5,18 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from collections.abc import Mapping
 from typing import Any
 
 from ..errors import format_condition, one_line
-from .common import add_deck_arguments, build, load, parse_condition, warn_validity
+from .common import (
+    add_deck_arguments,
+    build,
+    load,
+    parse_condition,
+    print_warnings,
+    warn_validity,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -85,8 +91,9 @@ def run(args: argparse.Namespace) -> int:
         deck, condition, airplane_class=airplane_class, category=category, model=model.eom
     )
     warn_validity(report.op)
-    for line in response_warnings(report.op, report.simulations):
-        print(f"symflight: warning: {line}; cut there", file=sys.stderr)
+    print_warnings(
+        [f"{line}; cut there" for line in response_warnings(report.op, report.simulations)]
+    )
     out = args.out or f"report-{slugify(deck.name)}"
     written = write_report(report, out, formats)
     data = report.data

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 from ..errors import UsageError
 from ..units import QuantityError, parse_quantity
-from .common import add_deck_arguments, load_and_trim, parse_assignments
+from .common import add_deck_arguments, load_and_trim, parse_assignments, print_warnings
 
 #: SI unit of a state or control -> the dimension its value is parsed in
 _DIMENSION = {
@@ -193,7 +193,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"symflight: error: nothing could be integrated: {sim.warning}", file=sys.stderr)
         return 1
     if sim.warning:
-        print(f"symflight: warning: the response {sim.warning}; cut there", file=sys.stderr)
+        print_warnings([f"the response {sim.warning}; cut there"])
 
     out = args.out or f"simulate-{slugify(op.model.deck.name)}"
     try:

@@ -328,7 +328,8 @@ def _short_period_rows(sp: dict[str, Any], exact: Mode | None) -> list[dict[str,
     ]
     if exact is None or exact.oscillatory:
         e = exact.eigenvalues[0] if exact else None
-        a = approx[int(pair_roots(approx, [e])[0])] if e is not None else approx[0]
+        j = int(pair_roots([e], approx)[0]) if e is not None else -1  # (into approx)
+        a = approx[j] if j >= 0 else approx[0]
         rows += [
             _row("short_period", "Re lambda", "1/s", a.real, e and e.real, method),
             _row("short_period", "Im lambda", "rad/s", abs(a.imag), e and abs(e.imag), method),
