@@ -61,17 +61,15 @@ from typing import Any
 
 import numpy as np
 
-from .errors import SymflightError, UsageError
+from .errors import UsageError
 from .linear import LinearModel, linearize
 from .modes import Mode, modes
 from .trim import OperatingPoint
 
 __all__ = [
     "Simulation",
-    "SimulationError",
     "simulate",
     "check_limits",
-    "limit_excursions",
     "MAX_DURATION",
     "default_duration",
     "short_window",
@@ -108,17 +106,6 @@ _NICE = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
 #: the longest run (s): 1e5 s (27.8 h), some 900 phugoid periods of the A310, in about a
 #: second; CVODES' work grows with the length, so a longer request is refused
 MAX_DURATION = 1e5
-
-
-class SimulationError(SymflightError):
-    """The nonlinear integration failed (e.g. the perturbation is far too large)."""
-
-    def __init__(self, message: str) -> None:
-        self.message = message
-        super().__init__(message)
-
-    def _fields(self) -> dict[str, Any]:
-        return {"message": self.message}
 
 
 def nice_ceil(value: float) -> float:
@@ -504,31 +491,6 @@ def check_limits(
                 parse_value(spec.condition(name), trim_value + delta, op.model.options)
             except ConditionError as exc:
                 raise UsageError(option, f"{how}: {exc.message}") from None
-
-
-def limit_excursions(sim: Simulation, op: OperatingPoint) -> list[str]:
-    """Where the nonlinear response leaves the deck's ``limits.<state>`` range, one line each.
-
-    ``alpha passes limits.alpha max 20 deg at t = 0.84 s (up to 23.1 deg)``.  A response
-    of :func:`simulate` is cut where it would (:attr:`Simulation.cut`), so this is empty
-    for one; kept for time series made otherwise (a ``t`` grid of the caller's).
-    """
-    out = []
-    for j, name in enumerate(sim.state_names):
-        section, lo, hi = _deck_range(op, name)
-        x = sim.nonlinear[:, j]
-        signal = op.model.spec.signal(name)
-        for side, bound, beyond, extreme in (
-            ("max", hi, x > (hi if hi is not None else np.inf), np.max(x)),
-            ("min", lo, x < (lo if lo is not None else -np.inf), np.min(x)),
-        ):
-            if bound is not None and beyond.any():
-                first = float(sim.t[int(np.argmax(beyond))])
-                out.append(
-                    f"{name} passes {section} {side} {_shown(signal, bound)} at t = {first:.4g} s"
-                    f" (up to {_shown(signal, float(extreme))})"
-                )
-    return out
 
 
 def simulate(
