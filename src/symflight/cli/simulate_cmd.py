@@ -10,7 +10,7 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import UsageError
-from ..units import QuantityError, parse_quantity
+from ..units import UNITS, QuantityError, parse_quantity
 from .common import add_deck_arguments, load_and_trim, parse_assignments, print_warnings
 
 #: SI unit of a state or control -> the dimension its value is parsed in
@@ -227,7 +227,7 @@ def condition_title(condition: dict[str, float], us: bool = False) -> str:
     for name, value in condition.items():
         text = format_condition({name: value})
         if us and name in ("V", "H"):
-            text += f" ({value / 0.3048:.5g} {'ft/s' if name == 'V' else 'ft'})"
+            text += f" ({value / UNITS['ft'][1]:.5g} {'ft/s' if name == 'V' else 'ft'})"
         parts.append(text)
     return ", ".join(p for p in parts if p)
 

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..eom.spec import DISPLAY_FACTORS
 from ..flying_qualities import CRITERIA
+from ..units import UNITS
 
 __all__ = [
     "Heading",
@@ -214,13 +215,14 @@ def condition_text(data: dict[str, Any]) -> str:
 
 
 #: SI unit -> (US unit, factor from SI) shown beside SI for a deck written in US units
+_FT, _LBF, _SLUG = (UNITS[u][1] for u in ("ft", "lbf", "slug"))  # SI per unit (units.py)
 US_UNITS = {
-    "m": ("ft", 1.0 / 0.3048),
-    "m/s": ("ft/s", 1.0 / 0.3048),
-    "N": ("lbf", 1.0 / 4.4482216152605),
-    "Pa": ("lbf/ft²", 0.3048**2 / 4.4482216152605),
-    "kg": ("slug", 0.3048 / 4.4482216152605),
-    "kg/m^3": ("slug/ft³", 0.3048**4 / 4.4482216152605),
+    "m": ("ft", 1.0 / _FT),
+    "m/s": ("ft/s", 1.0 / _FT),
+    "N": ("lbf", 1.0 / _LBF),
+    "Pa": ("lbf/ft²", _FT**2 / _LBF),
+    "kg": ("slug", 1.0 / _SLUG),
+    "kg/m^3": ("slug/ft³", _FT**3 / _SLUG),
 }
 
 
