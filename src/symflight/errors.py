@@ -10,8 +10,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+#: set (to "1") while a ``--verbose`` command runs: CVODES then prints its own warnings
+#: (``cli.quiet`` sets it, ``symflight.simulate`` reads it)
+VERBOSE_ENV = "SYMFLIGHT_VERBOSE"
+
 __all__ = [
     "SymflightError",
+    "VERBOSE_ENV",
     "DeckError",
     "StudyError",
     "UsageError",

@@ -61,7 +61,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import UsageError
+from .errors import VERBOSE_ENV, UsageError
 from .linear import LinearModel, linearize
 from .modes import Mode, modes
 from .trim import OperatingPoint
@@ -621,8 +621,7 @@ def trim_trajectory(op: OperatingPoint, t: np.ndarray) -> tuple[np.ndarray, bool
     leave the model.
     """
     model = op.model
-    xdot = np.asarray(model.f(op.x, op.u, model.param_values)).ravel()
-    rate = np.where(np.abs(xdot) > TRIM_RATE_FLOOR, xdot, 0.0)
+    xdot, rate = _trim_rate(op)
     straight = op.x + np.outer(t, rate)
     if not rate.any() or len(t) < 2:
         return straight, False
@@ -688,10 +687,15 @@ TRIM_RATE_FLOOR = 1e-9
 def trim_rates(op: OperatingPoint, names: Sequence[str]) -> np.ndarray:
     """The trim trajectory's rates ``f(x₀, u₀)`` of ``names``: x, y, ψ in a turn, H with
     γ ≠ 0; zero where below :data:`TRIM_RATE_FLOOR` (the trim's own residual)."""
+    rate = _trim_rate(op)[1]
+    return np.array([rate[op.model.state_names.index(n)] for n in names])
+
+
+def _trim_rate(op: OperatingPoint) -> tuple[np.ndarray, np.ndarray]:
+    """``(f(x₀, u₀), the same with rates below TRIM_RATE_FLOOR set to 0)``, every state."""
     model = op.model
     xdot = np.asarray(model.f(op.x, op.u, model.param_values)).ravel()
-    rate = np.array([xdot[model.state_names.index(n)] for n in names])
-    return np.where(np.abs(rate) > TRIM_RATE_FLOOR, rate, 0.0)
+    return xdot, np.where(np.abs(xdot) > TRIM_RATE_FLOOR, xdot, 0.0)
 
 
 def _pulses_on(
@@ -844,7 +848,7 @@ class _Integration:
         # mode; far more is a response gone stiff (a failure, found in seconds, not minutes)
         h = max(np.diff((0.0, *rel)))
         steps = int(min(INTEGRATOR_OPTIONS["max_num_steps"], 1000 + 200 * h * self.fastest))
-        verbose = os.environ.get("SYMFLIGHT_VERBOSE") == "1"
+        verbose = os.environ.get(VERBOSE_ENV) == "1"
         integrator = self.cache.get((verbose, steps, *rel))
         if integrator is None:
             options = {**INTEGRATOR_OPTIONS, "max_num_steps": steps}

@@ -22,13 +22,10 @@ import warnings
 from collections.abc import Iterator
 from typing import Any, TextIO
 
-from ..errors import one_line
+from ..errors import VERBOSE_ENV, one_line
 
 __all__ = ["quiet", "DROPPED_PREFIX", "VERBOSE_ENV"]
 
-#: set (to "1") while a ``--verbose`` command runs: CVODES then prints its own warnings
-#: (``symflight.simulate`` reads it; plain text, so no import between the two)
-VERBOSE_ENV = "SYMFLIGHT_VERBOSE"
 
 #: lines that begin with this are dropped (CasADi's logger writes every message so)
 DROPPED_PREFIX = "CasADi - "

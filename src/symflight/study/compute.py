@@ -222,15 +222,14 @@ def _trimmed(
             for j, c in enumerate(plan.inputs):
                 out[f"B.{r}.{c}"] = B[:, i, j]
     need_modes = {"modes", "flying_qualities", "sensitivities"} & set(plan.outputs)
-    trim = {n: x[:, j] for j, n in enumerate(model.state_names)}  # (the labels' axes: α)
-    m = batch_modes(A, plan.states, ctx.families, trim) if need_modes else {}
+    states = {n: x[:, j] for j, n in enumerate(model.state_names)}  # (the labels' axes: α)
+    m = batch_modes(A, plan.states, ctx.families, states) if need_modes else {}
     if "modes" in plan.outputs:
         out.update(_mode_columns(m, ctx.families))
     values: dict[str, np.ndarray] = {name: params[:, j] for j, name in enumerate(model.param_names)}
-    values.update({n: x[:, j] for j, n in enumerate(model.state_names)})
-    values.update({n: u[:, j] for j, n in enumerate(model.control_names)})
-    values.update(Y)
-    out.update(_warning_columns(model, values, x, u, len(z)))
+    controls = {n: u[:, j] for j, n in enumerate(model.control_names)}
+    values.update({**states, **controls, **Y})
+    out.update(_warning_columns(model, point_values(model, states, controls, values), len(z)))
     approx = model.spec.approximations
     if "approximations" in plan.outputs and approx is not None:
         groups = approx.evaluate(values)
@@ -243,15 +242,12 @@ def _trimmed(
     return out
 
 
-def _warning_columns(
-    model: Model, values: dict[str, np.ndarray], x: np.ndarray, u: np.ndarray, n: int
-) -> dict[str, np.ndarray]:
+def _warning_columns(model: Model, point: dict[str, np.ndarray], n: int) -> dict[str, np.ndarray]:
     """``warnings`` (how many validity warnings) and ``warnings.kinds`` (which: bit k for
-    check k of :func:`symflight.validity.validity`), vectorised over the trimmed points."""
+    check k of :func:`symflight.validity.validity`), vectorised over the trimmed points of
+    ``point`` (:func:`symflight.validity.point_values`)."""
     check = validity(model)
-    states = {name: x[:, j] for j, name in enumerate(model.state_names)}
-    controls = {name: u[:, j] for j, name in enumerate(model.control_names)}
-    fails = check.mask(point_values(model, states, controls, values), n)
+    fails = check.mask(point, n)
     return {
         "warnings": np.count_nonzero(fails, axis=1).astype(np.int64),
         "warnings.kinds": kind_bits(check.checks, fails),
