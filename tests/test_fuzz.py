@@ -180,92 +180,45 @@ def test_the_checks_catch_what_they_should():
     assert outcome.code == 0 and "usage: symflight trim" in outcome.stdout
 
 
-_F16 = ["-c", "V=502ft/s", "-c", "H=0"]
-_ISSUE_17 = [  # the inputs issue 17 listed, each once an internal error or a false answer
-    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cm", "q", "times", {"p_hat": 1})),
-    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("CX", "q", "times", {"rudder": 1})),
-    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cm", "q", "times", {"q_hat": -1})),
-    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cm", "q", "times", {"q_hat": True})),
-    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cn", "r", "times", {"throttle": 1})),
-    ("table", ["trim", "{dir}/deck.yaml", *_F16], ("Cm", "q", "data_unit", "lbf")),
-    (
-        "set_table",
-        ["linearize", "aircraft/f16.yaml", *_F16, "--set", "aero.Cn.tables.r.data[3]=1e300"],
-        None,
+_F16_TRIM = "trim {dir}/deck.yaml -c V=502ft/s -c H=0".split()
+_A310 = "aircraft/a310.yaml -c V=250 -c H=4000"
+#: the inputs issue 17 listed, each once an internal error or a false answer: (kind, argv,
+#: a table edit of the F-16 deck or None)
+_ISSUE_17 = [
+    *(
+        ("table", _F16_TRIM, edit)
+        for edit in [
+            ("Cm", "q", "times", {"p_hat": 1}),
+            ("CX", "q", "times", {"rudder": 1}),
+            ("Cm", "q", "times", {"q_hat": -1}),
+            ("Cm", "q", "times", {"q_hat": True}),
+            ("Cn", "r", "times", {"throttle": 1}),
+            ("Cm", "q", "data_unit", "lbf"),
+        ]
     ),
-    (
-        "simulate",
-        [
-            "simulate",
-            "aircraft/a310.yaml",
-            "--model",
-            "six_dof",
-            "-c",
-            "V=250",
-            "-c",
-            "H=4000",
-            "--states",
-            "longitudinal",
-            "--perturb",
-            "V=1",
-            "--duration",
-            "5",
-            "--out",
-            "{dir}/s",
-        ],
-        None,
-    ),
-    (
-        "simulate",
-        [
-            "simulate",
-            "aircraft/a310.yaml",
-            "-c",
-            "V=250",
-            "-c",
-            "H=4000",
-            "--perturb",
-            "q=1e6",
-            "--duration",
-            "5",
-            "--out",
-            "{dir}/s",
-        ],
-        None,
+    *(
+        (kind, line.split(), None)
+        for kind, line in [
+            (
+                "set_table",
+                "linearize aircraft/f16.yaml -c V=502ft/s -c H=0 "
+                "--set aero.Cn.tables.r.data[3]=1e300",
+            ),
+            (
+                "simulate",
+                f"simulate {_A310} --model six_dof --states longitudinal "
+                "--perturb V=1 --duration 5 --out {dir}/s",
+            ),
+            ("simulate", f"simulate {_A310} --perturb q=1e6 --duration 5 --out {{dir}}/s"),
+            (
+                "design",
+                f"design {_A310} --target short_period.zeta>=0.3 --free mass.m:400t:500t --json",
+            ),
+        ]
     ),
     (
         "design",
-        [
-            "design",
-            "aircraft/a310.yaml",
-            "-c",
-            "V=250",
-            "-c",
-            "H=4000",
-            "--target",
-            "short_period.zeta>=0.3",
-            "--free",
-            "mass.m:400t:500t",
-            "--json",
-        ],
-        None,
-    ),
-    (
-        "design",
-        [
-            "design",
-            "aircraft/a310.yaml",
-            "-c",
-            "V=250",
-            "-c",
-            "H=4000",
-            "--target",
-            "short_period.zeta=0.5",
-            "--free",
-            "aero.Cm.q",
-            "--write",
-            "",
-        ],
+        f"design {_A310} --target short_period.zeta=0.5 --free aero.Cm.q --write".split() + [""],
         None,
     ),
 ]
