@@ -3,11 +3,11 @@
 
 Each way validates the same deck (``aircraft/a310.yaml``) against the same schema —
 every section, key, alias, default, unit-bearing field and the min < max check of the
-ranges — generated from :class:`symflight.deck.DeckSpec` itself, so the three cannot
+ranges — generated from :class:`symflight.io.deck.DeckSpec` itself, so the three cannot
 drift apart:
 
-* ``symflight`` — ``symflight.schema``: the small declarative validator the decks and
-  studies use (its cost: importing ``symflight.schema`` and ``symflight.deck``, which
+* ``symflight`` — ``symflight.io.schema``: the small declarative validator the decks and
+  studies use (its cost: importing ``symflight.io.schema`` and ``symflight.io.deck``, which
   defines the classes);
 * ``pydantic`` — the same schema as pydantic models (``extra="forbid"``, frozen,
   ``PlainValidator`` fields, ``model_validator``), what symflight used before;
@@ -45,7 +45,7 @@ WAYS = ("symflight", "pydantic", "msgspec")
 def _fields(model: Any) -> list[tuple[str, str, Any, Any, Any]]:
     """(name, key as in files, check function or plain type, nested schema or None,
     default) of a symflight schema class; default is ``...`` for a required key."""
-    from symflight.schema import model_of
+    from symflight.io.schema import model_of
 
     out = []
     for name, info in model.model_fields.items():
@@ -183,20 +183,20 @@ def validate_msgspec(schema: Any, tree: Any) -> Any:
 # --------------------------------------------------------------------------- one way, cold
 def one(way: str) -> dict[str, Any]:
     """Measure one way in this (fresh) interpreter."""
-    import symflight.eom
     import symflight.errors
-    import symflight.plausibility
-    import symflight.units
-    import symflight.yamlio  # noqa: F401 - the dependencies every way shares
+    import symflight.io.plausibility
+    import symflight.io.units
+    import symflight.io.yamlio  # noqa: F401 - the dependencies every way shares
+    import symflight.physics.eom
 
-    tree = symflight.yamlio.load_yaml(str(DECK))
+    tree = symflight.io.yamlio.load_yaml(str(DECK))
     t0 = time.perf_counter()
-    import symflight.deck as deck
+    import symflight.io.deck as deck
 
     if way == "symflight":
         schema, validate = deck.DeckSpec, validate_pydantic  # the same call
     else:
-        t0 = time.perf_counter()  # symflight.deck only supplies the field table
+        t0 = time.perf_counter()  # symflight.io.deck only supplies the field table
         build = build_pydantic if way == "pydantic" else build_msgspec
         schema = build(deck.DeckSpec)
         validate = validate_pydantic if way == "pydantic" else validate_msgspec

@@ -60,7 +60,7 @@ def median_ms(fn, n: int) -> float:
 def single_points(n: int) -> None:
     """ms per ``sensitivities(op, lin)`` call, all parameters, every deck and model."""
     import symflight as sf
-    from symflight.sensitivity import sensitivities
+    from symflight.analysis.sensitivity import sensitivities
 
     print(f"single point, in process, median of {n} (target < 20 ms):")
     print(f"  {'deck':8s} {'model':13s} {'params':>6s} {'sensitivities':>14s} {'baseline':>10s}")

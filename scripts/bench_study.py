@@ -573,7 +573,7 @@ def in_process(tmp: Path, repeat: int) -> None:
     bare = bare_newton(
         ctx.model, np.ascontiguousarray(pts["condition"]), np.ascontiguousarray(pts["params"])
     )
-    from symflight import modal
+    from symflight.analysis import modal
 
     def one_thread() -> None:  # the eigen-analysis not split across the cores
         saved, modal.THREAD_MIN = modal.THREAD_MIN, 1 << 62
@@ -715,7 +715,7 @@ def phases(tmp: Path, nh: int = 10 * NH) -> None:
     import statistics
     from typing import Any
 
-    import symflight.modal as modal
+    import symflight.analysis.modal as modal
     import symflight.study.batch as batch
     import symflight.study.compute as compute
     from symflight.study import load_study

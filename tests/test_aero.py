@@ -9,7 +9,7 @@ import pytest
 from conftest import CONDITIONS, deck_path
 
 import symflight as sf
-from symflight.aero import build_aerodynamics
+from symflight.physics.aero import build_aerodynamics
 
 DERIVATIVE_PATHS = {
     "CL_alpha": "aero.CL.alpha",

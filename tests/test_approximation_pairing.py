@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symflight.approximations import divergence_note, pair_roots
+from symflight.physics.eom.approximations import divergence_note, pair_roots
 from symflight.report import build_report
 from symflight.report.content import document
 

@@ -1,4 +1,4 @@
-"""Tests for :mod:`symflight.atmosphere` (1976 U.S. Standard Atmosphere).
+"""Tests for :mod:`symflight.physics.atmosphere` (1976 U.S. Standard Atmosphere).
 
 Agreement with the independent ``ambiance`` package (geometric altitudes -5 km to
 80 km, measured on a 200 001-point grid):
@@ -30,7 +30,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from symflight.atmosphere import (
+from symflight.physics.atmosphere import (
     ALTITUDE_MODES,
     ALTITUDE_RANGES,
     BASE_PRESSURES,

@@ -9,7 +9,7 @@ import pytest
 from conftest import AIRCRAFT
 
 import symflight as sf
-from symflight.checks import fd_check
+from symflight.analysis.checks import fd_check
 from symflight.errors import DeckError
 
 BASE = (AIRCRAFT / "a310.yaml").read_text()

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from symflight.checks import (
+from symflight.analysis.checks import (
     MISSING,
     SECTIONS,
     Difference,

@@ -16,7 +16,7 @@ import pytest
 
 import symflight as sf
 from symflight.cli import main
-from symflight.matfile import read_mat
+from symflight.io.matfile import read_mat
 
 ROOT = Path(__file__).resolve().parent.parent
 A310 = ["aircraft/a310.yaml", "-c", "V=250", "-c", "H=4000"]

@@ -7,8 +7,8 @@ import math
 import pytest
 
 import symflight as sf
-from symflight.conditions import ConditionError, parse_value, resolve
-from symflight.eom import get
+from symflight.analysis.conditions import ConditionError, parse_value, resolve
+from symflight.physics.eom import get
 
 SPEC = get("longitudinal")
 

@@ -10,8 +10,8 @@ import pytest
 from conftest import AIRCRAFT
 
 import symflight as sf
-from symflight.deck import DECK_PATHS
 from symflight.errors import DeckError, StudyError, TrimError, UsageError
+from symflight.io.deck import DECK_PATHS
 
 BASE = (AIRCRAFT / "a310.yaml").read_text()
 

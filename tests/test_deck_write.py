@@ -1,4 +1,4 @@
-"""Writing a deck with only some values changed (symflight.deckwrite): round trips on the
+"""Writing a deck with only some values changed (symflight.io.deckwrite): round trips on the
 shipped decks, the text diff exactly the changed lines, units kept, keys inserted in
 block and flow mappings, refused paths and values with their exact messages."""
 
@@ -16,10 +16,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from symflight import build_model, load_deck
-from symflight.deck import load_deck_text
-from symflight.deckwrite import edit_deck_text, write_deck
 from symflight.errors import DeckError
-from symflight.units import parse_quantity
+from symflight.io.deck import load_deck_text
+from symflight.io.deckwrite import edit_deck_text, write_deck
+from symflight.io.units import parse_quantity
 
 ROOT = Path(__file__).resolve().parents[1]
 DECKS = {name: ROOT / "aircraft" / f"{name}.yaml" for name in ("a310", "vant", "mirage", "f16")}
@@ -78,7 +78,7 @@ def _assert_values(new: dict[str, float], expected: dict[str, float]) -> None:
 def _expected(text: str, path: str, deck) -> tuple[int | None, int]:
     """The 0-based line of the file that editing ``path`` changes (None if none) and how
     many lines it adds (an inserted key in a block mapping: one per missing key)."""
-    from symflight.tables import entry_index
+    from symflight.physics.tables import entry_index
 
     parts: list = path.split(".")
     if "[" in path:

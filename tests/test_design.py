@@ -13,8 +13,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import symflight as sf
-from symflight.design import FreeParameter, design, parse_target
-from symflight.sensitivity import sensitivities
+from symflight.analysis.design import FreeParameter, design, parse_target
+from symflight.analysis.sensitivity import sensitivities
 
 A310 = {"V": 250.0, "H": 4000.0}
 VANT = {"V": 33.0, "H": 30.0}
@@ -346,7 +346,7 @@ def test_f16_table_entry_and_cg_to_a_slower_divergence(tmp_path):
     new = deck.with_overrides(result.values)
     modes = {m.name: m for m in sf.modes(sf.linearize(sf.trim(sf.build_model(new), cond)))}
     assert modes["short_period"].time_to_double == pytest.approx(8.0, abs=1e-6)
-    from symflight.deckwrite import write_deck
+    from symflight.io.deckwrite import write_deck
 
     write_deck(deck_path("f16.yaml"), result.values, tmp_path / "f16.yaml")
     written = sf.build_model(sf.load_deck(tmp_path / "f16.yaml"))

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from symflight.flying_qualities import (
+from symflight.criteria.flying_qualities import (
     AIRPLANE_CLASSES,
     CRITERIA,
     FLIGHT_PHASE_CATEGORIES,
@@ -877,7 +877,7 @@ def test_point_verdicts_and_not_assessed_reasons():
 
 def test_registry_drives_everything(monkeypatch):
     """A criterion added as rows and one function works through every entry point."""
-    import symflight.flying_qualities as fq
+    import symflight.criteria.flying_qualities as fq
 
     def test_mode(x):
         zeta, omega = x["zeta"], x["omega_n"]
@@ -963,7 +963,7 @@ def test_level_3_rows_as_reviewed_for_issue_9():
     zeta_sp >= 0.15 everywhere; the only Level 3 omega_sp floor is Cat C, Classes I, II-C
     and IV (0.6), kept as it was (see the comment in LIMITS); no Level 3 n_alpha floor.
     """
-    from symflight.flying_qualities import LIMITS
+    from symflight.criteria.flying_qualities import LIMITS
 
     rows = sorted(
         (r.criterion, r.quantity, r.categories, r.classes, r.minimum, r.maximum)
@@ -984,7 +984,7 @@ def test_level_3_rows_as_reviewed_for_issue_9():
 
 
 # ===================================================== lateral-directional (3.3.1)
-from symflight.flying_qualities import (  # noqa: E402
+from symflight.criteria.flying_qualities import (  # noqa: E402
     DutchRollChart,
     dutch_roll_chart,
     dutch_roll_damping_required,
@@ -1622,10 +1622,10 @@ def test_dutch_roll_chart_arguments():
 
 
 def test_real_root_figures_of_modal_feed_roll_and_spiral():
-    """``wn`` = |lambda| and ``zeta`` = -sign(lambda) of one real root (symflight.modal):
+    """``wn`` = |lambda| and ``zeta`` = -sign(lambda) of one real root (symflight.analysis.modal):
     tau_R = 1/wn = time_to_half / ln 2; T2_s = ln 2 / wn = time_to_double; the figure that
     does not apply is NaN there, so the criteria read wn and zeta."""
-    from symflight.modal import mode_figures
+    from symflight.analysis.modal import mode_figures
 
     roots = np.array([-2.5 + 0j, 0.04 + 0j, -0.02 + 0j])
     f = mode_figures(roots, np.zeros_like(roots), np.ones(3, dtype=int))

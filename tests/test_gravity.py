@@ -17,11 +17,11 @@ import pytest
 from conftest import AIRCRAFT, ROOT
 
 import symflight as sf
-from symflight.approximations import approximations, lateral_terms, phugoid_terms
-from symflight.checks import fd_check
+from symflight.analysis.checks import fd_check
 from symflight.cli import main
 from symflight.errors import DeckError
-from symflight.units import STANDARD_GRAVITY
+from symflight.io.units import STANDARD_GRAVITY
+from symflight.physics.eom.approximations import approximations, lateral_terms, phugoid_terms
 
 #: the book's gravity, 32.17 ft/s² in m/s² (0.3048 m per ft, exact)
 BOOK_G = 32.17 * 0.3048

@@ -29,7 +29,7 @@ from hypothesis import strategies as st
 
 from symflight.cli import build_parser, main
 from symflight.errors import DeckError, UsageError, one_line, shown
-from symflight.units import QuantityError, parse_quantity
+from symflight.io.units import QuantityError, parse_quantity
 
 ROOT = Path(__file__).resolve().parents[1]
 A310 = ROOT / "aircraft" / "a310.yaml"

@@ -61,7 +61,7 @@ def test_alphadot_implicit_relation_solved_exactly():
 
 def test_fd_check_agrees():
     op = sf.trim(sf.build_model(sf.load_deck(deck_path("vant.yaml"))), V=33, H=30)
-    from symflight.checks import fd_check
+    from symflight.analysis.checks import fd_check
 
     diffs, worst = fd_check(sf.linearize(op))
     assert diffs == []
@@ -75,7 +75,7 @@ def test_buffered_calls_give_the_functions_numbers_bit_for_bit():
     import pickle
     from concurrent.futures import ThreadPoolExecutor
 
-    from symflight.model import Buffered
+    from symflight.physics.model import Buffered
 
     model = sf.build_model(sf.load_deck(deck_path("a310.yaml")))
     problem = model.trim_problem()

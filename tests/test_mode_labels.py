@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import symflight as sf
-from symflight.modal import batch_modes
+from symflight.analysis.modal import batch_modes
 from symflight.study import load_study
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -10,10 +10,10 @@ from conftest import CONDITIONS, deck_path
 from scipy.linalg import expm
 
 import symflight as sf
-from symflight import modal
-from symflight.eom import ModeFamily
-from symflight.linear import LinearModel
-from symflight.modes import IMAG_TOL, second_order
+from symflight.analysis import modal
+from symflight.analysis.linear import LinearModel
+from symflight.analysis.modes import IMAG_TOL, second_order
+from symflight.physics.eom import ModeFamily
 
 
 def _lin(name, condition, overrides=None, states=None):

@@ -12,12 +12,12 @@ import pytest
 from conftest import AIRCRAFT, ROOT
 
 import symflight as sf
+from symflight.analysis.conditions import ConditionError, parse_value, resolve
 from symflight.cli import main
-from symflight.conditions import ConditionError, parse_value, resolve
-from symflight.deck import POSITIVE_PATHS, deck_warnings, leaf_valid
-from symflight.eom import get
 from symflight.errors import DeckError, StudyError, UsageError
-from symflight.plausibility import RELATIONS, implausible, implausible_change, violations
+from symflight.io.deck import POSITIVE_PATHS, deck_warnings, leaf_valid
+from symflight.io.plausibility import RELATIONS, implausible, implausible_change, violations
+from symflight.physics.eom import get
 from symflight.study import load_study
 
 BASE = (AIRCRAFT / "a310.yaml").read_text()
@@ -593,7 +593,7 @@ def test_a_table_entry_gets_the_same_checks(overrides, line):
 
 
 def test_the_damping_tables_are_the_rate_terms_of_the_moments():
-    from symflight.plausibility import damping_tables
+    from symflight.io.plausibility import damping_tables
 
     tables = [t for t, _ in sf.load_deck("aircraft/f16.yaml").tables]
     assert damping_tables(tables) == {
@@ -758,7 +758,7 @@ BAD_SIMULATIONS = [
     ("perturb", "steps", "message"), BAD_SIMULATIONS, ids=range(len(BAD_SIMULATIONS))
 )
 def test_simulate_refuses_inputs_outside_the_decks_limits(a310_trim, perturb, steps, message):
-    from symflight.simulate import simulate
+    from symflight.analysis.simulate import simulate
 
     with pytest.raises(UsageError) as err:
         simulate(a310_trim, perturb, steps, duration=10.0)
@@ -768,7 +768,7 @@ def test_simulate_refuses_inputs_outside_the_decks_limits(a310_trim, perturb, st
 def test_simulate_duration_is_bounded(a310_trim):
     from types import SimpleNamespace
 
-    from symflight.simulate import MAX_DURATION, default_duration, simulate, time_grid
+    from symflight.analysis.simulate import MAX_DURATION, default_duration, simulate, time_grid
 
     assert MAX_DURATION == 1e5
     with pytest.raises(UsageError) as err:
@@ -835,7 +835,7 @@ def test_check_tolerances_must_be_positive_finite(capsys, option, value, message
 
 
 def test_check_tolerance_api(a310_trim):
-    from symflight.checks import check_tolerance, fd_check
+    from symflight.analysis.checks import check_tolerance, fd_check
 
     assert check_tolerance(1e-6, "rtol") == 1e-6 and check_tolerance(0, "atol", zero=True) == 0
     with pytest.raises(UsageError) as err:
@@ -846,7 +846,7 @@ def test_check_tolerance_api(a310_trim):
 def test_report_responses_stay_inside_the_limits():
     """The report's declared responses obey the same limits: near the α limit the 1° step
     of α(0) goes the other way, and so does an elevator step that would pass its stop."""
-    from symflight.eom.longitudinal import MODEL
+    from symflight.physics.eom.longitudinal import MODEL
 
     op = sf.trim(sf.build_model(sf.load_deck("aircraft/a310.yaml")), V=67, H=0)
     lin = sf.linearize(op)

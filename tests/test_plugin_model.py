@@ -25,9 +25,8 @@ import pytest
 from conftest import ROOT
 
 import symflight as sf
-from symflight.approximations import short_period_terms
-from symflight.atmosphere import G0, isa
-from symflight.eom import (
+from symflight.physics.atmosphere import G0, isa
+from symflight.physics.eom import (
     ConditionVar,
     ModeFamily,
     ModelSpec,
@@ -37,7 +36,8 @@ from symflight.eom import (
     Unknown,
     register,
 )
-from symflight.forces import aero_forces
+from symflight.physics.eom.approximations import short_period_terms
+from symflight.physics.forces import aero_forces
 
 NAME = "short_period_2dof"
 

@@ -1,4 +1,4 @@
-"""symflight.schema, the validator under the deck and study schemas, and what a cold
+"""symflight.io.schema, the validator under the deck and study schemas, and what a cold
 command loads."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from typing import Any
 
 import pytest
 
-from symflight.deck import DeckSpec, ThrottleRange, load_deck
-from symflight.schema import Field, SchemaError, Strict, model_validator
+from symflight.io.deck import DeckSpec, ThrottleRange, load_deck
+from symflight.io.schema import Field, SchemaError, Strict, model_validator
 
 A310 = "aircraft/a310.yaml"
 
@@ -94,8 +94,8 @@ def test_a_cold_linearize_loads_no_plotting_table_study_or_schema_library():
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         f"    main(['linearize', {A310!r}, '-c', 'V=250', '-c', 'H=4000'])\n"
         "heavy = ('matplotlib', 'pyarrow', 'pandas', 'scipy', 'dask', 'pydantic', 'tqdm', "
-        "'symflight.study', 'symflight.report', 'symflight.simulate', "
-        "'symflight.flying_qualities', 'difflib', 'json')\n"
+        "'symflight.study', 'symflight.report', 'symflight.analysis.simulate', "
+        "'symflight.criteria.flying_qualities', 'difflib', 'json')\n"
         "print(sorted(m for m in heavy if m in sys.modules))"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

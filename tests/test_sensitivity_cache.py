@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import symflight as sf
-from symflight import sensitivity as S
+from symflight.analysis import sensitivity as S
 from symflight.study import native
 
 AIRCRAFT = Path(__file__).resolve().parent.parent / "aircraft"
@@ -145,7 +145,7 @@ def test_the_key_is_the_same_in_another_process(point):
     outs = tuple(range(len(model.output_names)))
     here = S._structure_key(model, problem, model.state_names, cols, outs)
     code = (
-        "import symflight as sf; from symflight import sensitivity as S\n"
+        "import symflight as sf; from symflight.analysis import sensitivity as S\n"
         f"m = sf.build_model(sf.load_deck({str(AIRCRAFT / 'a310.yaml')!r}))\n"
         f"p = m.trim_problem({problem.spec.name!r})\n"
         f"print(S._structure_key(m, p, m.state_names, {cols!r}, {outs!r}))\n"
@@ -173,12 +173,12 @@ def test_sensitivities_read_the_cache_in_a_new_process(cache, monkeypatch):
     """The report's path: the second run differentiates nothing, same rows."""
     deck = AIRCRAFT / "a310.yaml"
     code = (
-        "import json, symflight as sf; from symflight.sensitivity import sensitivities\n"
+        "import json, symflight as sf; from symflight.analysis.sensitivity import sensitivities\n"
         f"op = sf.trim(sf.build_model(sf.load_deck({str(deck)!r})), V=250, H=4000)\n"
         "s = sensitivities(op, outputs=())\n"
         "print(json.dumps([s.modes['short_period.wn'].tolist(), sorted(s.outputs)]))\n"
     )
-    code = "import symflight.sensitivity as S; S.STORE_FROM = 0\n" + code  # (a small deck)
+    code = "import symflight.analysis.sensitivity as S; S.STORE_FROM = 0\n" + code  # (a small deck)
     env = {"SYMFLIGHT_CACHE_DIR": str(cache.parent), "PATH": "/usr/bin:/bin"}
     first = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert first.returncode == 0, first.stderr

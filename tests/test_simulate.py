@@ -11,10 +11,8 @@ import numpy as np
 import pytest
 
 import symflight as sf
-from symflight.cli import main
-from symflight.errors import UsageError
-from symflight.modes import modal_response
-from symflight.simulate import (
+from symflight.analysis.modes import modal_response
+from symflight.analysis.simulate import (
     Simulation,
     default_duration,
     nice_ceil,
@@ -22,6 +20,8 @@ from symflight.simulate import (
     simulate,
     time_grid,
 )
+from symflight.cli import main
+from symflight.errors import UsageError
 
 
 @pytest.fixture(scope="module")
@@ -235,7 +235,7 @@ def test_six_dof_turn_heading_follows_the_trim_turn_rate():
 
 
 def test_first_invalid_interpolates_the_crossing():
-    from symflight.simulate import first_invalid
+    from symflight.analysis.simulate import first_invalid
 
     t = np.array([1.0, 2.0, 3.0])
     rows = np.array([[0.0, -4000.0], [0.0, -4800.0], [0.0, -5400.0]])
@@ -266,7 +266,7 @@ def test_six_dof_rudder_step_is_cut_where_it_leaves_the_atmosphere():
 
 def test_a_failing_integrator_keeps_what_was_computed(a310, monkeypatch):
     """CVODES failing after t = 2 s: the points before it are kept, the cut says why."""
-    from symflight import simulate as sim_mod
+    from symflight.analysis import simulate as sim_mod
 
     op, lin, mode_list = a310
     real = sim_mod._Integration._call
@@ -339,7 +339,7 @@ def test_cli_simulate_cut_response_warns_once_and_exits_0(tmp_path, capsys):
 
 
 def test_cli_simulate_nothing_integrated_exits_1(tmp_path, capsys, monkeypatch):
-    from symflight import simulate as sim_mod
+    from symflight.analysis import simulate as sim_mod
 
     def failing(self, start, grid, x, u):
         raise RuntimeError('CVode returned "CV_CONV_FAILURE".')

@@ -13,11 +13,11 @@ import pytest
 from conftest import CONDITIONS, ROOT, deck_path
 
 import symflight as sf
-from symflight.approximations import approximations
+from symflight.analysis.modal import batch_modes
+from symflight.analysis.simulate import simulate
 from symflight.errors import UsageError
-from symflight.modal import batch_modes
+from symflight.physics.eom.approximations import approximations
 from symflight.report.data import stability_report
-from symflight.simulate import simulate
 
 DECKS = ("a310.yaml", "vant.yaml", "mirage.yaml")
 ALL = {"short_period", "phugoid", "height", "dutch_roll", "roll", "spiral", "heading", "range"}
@@ -210,7 +210,7 @@ def test_a_non_finite_linear_model_is_a_one_line_error_not_an_internal_one():
 
 
 def test_modes_of_a_non_finite_a_raise_and_a_study_keeps_the_other_points():
-    from symflight.modal import ModesNotComputable
+    from symflight.analysis.modal import ModesNotComputable
 
     op = sf.trim(
         sf.build_model(sf.load_deck(ROOT / "aircraft" / "a310.yaml"), model="six_dof"),

@@ -10,9 +10,14 @@ import numpy as np
 import pytest
 
 import symflight as sf
-from symflight.flying_qualities import AIRPLANE_CLASSES, FLIGHT_PHASE_CATEGORIES, LIMITS
-from symflight.linear import LinearModel
-from symflight.modal import batch_modes
+from symflight.analysis.linear import LinearModel
+from symflight.analysis.modal import batch_modes
+from symflight.criteria.flying_qualities import (
+    AIRPLANE_CLASSES,
+    FLIGHT_PHASE_CATEGORIES,
+    LIMITS,
+    assess_longitudinal,
+)
 from symflight.study import load_study
 from symflight.study.compute import compute_points, context
 from symflight.study.levels import levels
@@ -85,7 +90,7 @@ def test_sample_equals_single_point_linearize(a310_mass):
         for fam, mode in modes.items():
             for fig in FIGURES:
                 assert same(getattr(mode, fig), cols[f"{fam}.{fig}"][k], 1e-8), (fam, fig)
-        verdicts = sf.flying_qualities.assess_longitudinal(
+        verdicts = assess_longitudinal(
             zeta_sp=modes["short_period"].zeta,
             omega_sp=modes["short_period"].wn,
             n_alpha=out["n_alpha"],
@@ -229,7 +234,7 @@ def test_batch_modes_on_random_matrices():
 
 
 def test_levels_equal_assess_longitudinal():
-    from symflight.flying_qualities import assess_longitudinal
+    from symflight.criteria.flying_qualities import assess_longitudinal
 
     bounds = sorted({b for row in LIMITS for b in (row.minimum, row.maximum) if b is not None})
     rng = np.random.default_rng(5)
@@ -292,7 +297,7 @@ def test_levels_equal_assess_longitudinal():
 )
 def test_limit_reasons(z, reason):
     """One implementation for one point and many: the text of each row, exactly."""
-    from symflight.trim import limit_reasons
+    from symflight.analysis.trim import limit_reasons
 
     spec = sf.eom.get("longitudinal")
     trim = spec.default_trim
@@ -332,7 +337,7 @@ def test_limit_reasons_many_rows_as_one_by_one():
     """Reasons formatted once per distinct text are, row by row, the texts of the rows
     one at a time: values at rounding ties (x.xx5), next to the bound (more digits shown),
     carrying into a 4th digit (9.995), of either sign, over and under, one or two limits."""
-    from symflight.trim import limit_reasons
+    from symflight.analysis.trim import limit_reasons
 
     spec = sf.eom.get("longitudinal")
     trim = spec.default_trim

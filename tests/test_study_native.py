@@ -13,10 +13,10 @@ import pytest
 from test_study_batch import FIGURES, same, study
 
 import symflight as sf
-from symflight import modal
-from symflight.linear import LinearModel
-from symflight.modal import batch_modes
-from symflight.modes import second_order
+from symflight.analysis import modal
+from symflight.analysis.linear import LinearModel
+from symflight.analysis.modal import batch_modes
+from symflight.analysis.modes import second_order
 from symflight.study import compute, native
 from symflight.study.batch import Mapped
 

@@ -1,5 +1,5 @@
 """The study output ``sensitivities``: batched columns equal to the single-point
-:func:`symflight.sensitivity.sensitivities`, their units, NaN where a point did not trim,
+:func:`symflight.analysis.sensitivity.sensitivities`, their units, NaN where a point did not trim,
 and one-line errors for a bad ``sensitivities`` key."""
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ import pytest
 from conftest import AIRCRAFT
 
 import symflight as sf
+from symflight.analysis.sensitivity import sensitivities
 from symflight.errors import StudyError
-from symflight.sensitivity import sensitivities
 from symflight.study import load_study, run_study
 from symflight.study.columns import column_units
 

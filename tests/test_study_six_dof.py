@@ -10,8 +10,8 @@ import pytest
 from conftest import AIRCRAFT
 
 import symflight as sf
+from symflight.criteria.flying_qualities import point_values, point_verdicts
 from symflight.errors import StudyError
-from symflight.flying_qualities import point_values, point_verdicts
 from symflight.study import load_study, run_study
 
 STUDY = """\

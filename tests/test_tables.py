@@ -9,7 +9,7 @@ import pytest
 from conftest import AIRCRAFT
 
 import symflight as sf
-from symflight.checks import fd_check
+from symflight.analysis.checks import fd_check
 from symflight.errors import DeckError
 
 BASE = (AIRCRAFT / "a310.yaml").read_text()
@@ -174,9 +174,9 @@ def test_bad_tables_are_one_line(tmp_path, table, message):
 
 
 def test_a_point_on_a_breakpoint_is_named(tabled):
-    """On an inner breakpoint: one line per variable (symflight.validity); the ends are not
+    """On an inner breakpoint: one line per variable (symflight.analysis.validity); the ends are not
     kinks; a point outside the breakpoints is named with the table's range."""
-    from symflight.validity import validity
+    from symflight.analysis.validity import validity
 
     check = validity(sf.build_model(tabled))
 

@@ -168,7 +168,7 @@ def test_newton_outside_the_limits_falls_back_to_ipopt_with_the_same_reason(a310
 def test_the_trim_carries_its_validity_warnings():
     """``OperatingPoint.validity`` (records) and ``warnings`` (their lines): what the JSON
     record's ``"warnings"`` holds; none at the A310's normal point."""
-    from symflight.records import trim_record
+    from symflight.io.records import trim_record
 
     f16 = sf.build_model(sf.load_deck(AIRCRAFT / "f16.yaml"))
     op = sf.trim(f16, V=2000 * 0.3048, H=30000 * 0.3048)

@@ -8,7 +8,7 @@ from fractions import Fraction
 
 import pytest
 
-from symflight.units import STANDARD_GRAVITY, QuantityError, parse_quantity
+from symflight.io.units import STANDARD_GRAVITY, QuantityError, parse_quantity
 
 GOOD = [
     ("-2 deg", "angle", math.radians(-2)),

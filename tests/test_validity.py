@@ -1,4 +1,4 @@
-"""Validity warnings (symflight.validity): exact lines for the F-16 and A310, a study's count."""
+"""Validity warnings (symflight.analysis.validity): exact lines for the F-16 and A310, a study's count."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import pytest
 from conftest import AIRCRAFT
 
 import symflight as sf
+from symflight.analysis.validity import KINDS, kind_bits, point_values, validity
 from symflight.cli import main
-from symflight.validity import KINDS, kind_bits, point_values, validity
 
 F16 = str(AIRCRAFT / "f16.yaml")
 

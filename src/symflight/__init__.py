@@ -15,18 +15,16 @@ The pipeline, one small module per stage::
 from __future__ import annotations
 
 import importlib
-import sys
-import types
 from typing import TYPE_CHECKING, Any
 
-from .errors import DeckError, StudyError, SymflightError, TrimError, UsageError
+from symflight.errors import DeckError, StudyError, SymflightError, TrimError, UsageError
 
 if TYPE_CHECKING:  # (imported on first use: `import symflight` stays cheap)
-    from .deck import Deck, load_deck
-    from .linear import LinearModel, linearize
-    from .model import Model, build_model
-    from .modes import Mode, modal_response, modes
-    from .trim import OperatingPoint, trim
+    from symflight.analysis.linear import LinearModel, linearize
+    from symflight.analysis.modes import Mode, modal_response, modes
+    from symflight.analysis.trim import OperatingPoint, trim
+    from symflight.io.deck import Deck, load_deck
+    from symflight.physics.model import Model, build_model
 
 __version__ = "0.1.0"
 
@@ -51,51 +49,26 @@ __all__ = [
 
 #: public name -> the module that defines it (loaded when the name is first used)
 _LAZY = {
-    "Deck": "deck", "load_deck": "deck",
-    "LinearModel": "linear", "linearize": "linear",
-    "Model": "model", "build_model": "model",
-    "Mode": "modes", "modal_response": "modes", "modes": "modes",
-    "OperatingPoint": "trim", "trim": "trim",
+    "Deck": "io.deck", "load_deck": "io.deck",
+    "LinearModel": "analysis.linear", "linearize": "analysis.linear",
+    "Model": "physics.model", "build_model": "physics.model",
+    "Mode": "analysis.modes", "modal_response": "analysis.modes", "modes": "analysis.modes",
+    "OperatingPoint": "analysis.trim", "trim": "analysis.trim",
 }  # fmt: skip
 
 
+#: public subpackages by their short names: ``sf.eom`` is the model plug-in registry
+_MODULES = {"eom": "physics.eom"}
+
+
 def __getattr__(name: str) -> Any:
+    if name in _MODULES:
+        value = importlib.import_module(f"{__name__}.{_MODULES[name]}")
+        globals()[name] = value
+        return value
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'symflight' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
     globals()[name] = value
     return value
-
-
-class _Package(types.ModuleType):
-    """``symflight.trim`` and ``symflight.modes`` are the functions, also once the submodules
-    of the same names are imported (the import system then sets the package attribute)."""
-
-    @property
-    def trim(self) -> Any:
-        return _function("trim")
-
-    @trim.setter
-    def trim(self, value: Any) -> None:  # the submodule: sys.modules keeps it
-        pass
-
-    @property
-    def modes(self) -> Any:
-        return _function("modes")
-
-    @modes.setter
-    def modes(self, value: Any) -> None:
-        pass
-
-
-def _function(name: str) -> Any:
-    """The function ``name`` of the submodule ``name``, as it is now (imported on first use;
-    then a look-up in ``sys.modules``, not an import statement: a tenth of the time)."""
-    module = sys.modules.get(f"{__name__}.{name}")
-    if module is None:
-        module = importlib.import_module(f".{name}", __name__)
-    return getattr(module, name)
-
-
-sys.modules[__name__].__class__ = _Package

@@ -1,5 +1,5 @@
 """``python -m symflight`` — the command line."""
 
-from .cli import console
+from symflight.cli import console
 
 console()

@@ -11,7 +11,7 @@ from collections.abc import Mapping
 from typing import Any
 
 #: set (to "1") while a ``--verbose`` command runs: CVODES then prints its own warnings
-#: (``cli.quiet`` sets it, ``symflight.simulate`` reads it)
+#: (``cli.quiet`` sets it, ``symflight.analysis.simulate`` reads it)
 VERBOSE_ENV = "SYMFLIGHT_VERBOSE"
 
 __all__ = [

@@ -15,9 +15,9 @@ import os
 import sys
 from collections.abc import Sequence
 
-from ..errors import SymflightError, TrimError, one_line
-from . import check_cmd, linearize_cmd, trim_cmd
-from .quiet import quiet
+from symflight.cli import check_cmd, linearize_cmd, trim_cmd
+from symflight.cli.quiet import quiet
+from symflight.errors import SymflightError, TrimError, one_line
 
 __all__ = ["main", "console", "build_parser", "COMMANDS"]
 
@@ -52,7 +52,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="symflight",
         description="Aircraft trim, exact linearization and dynamic-stability analysis.",
     )
-    from .. import __version__
+    from symflight import __version__
 
     parser.add_argument("--version", action="version", version=f"symflight {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)

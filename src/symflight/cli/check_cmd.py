@@ -4,8 +4,13 @@ from __future__ import annotations
 
 import argparse
 
-from ..errors import UsageError
-from .common import add_common_flags, add_condition_arguments, add_model_argument, load_and_trim
+from symflight.cli.common import (
+    add_common_flags,
+    add_condition_arguments,
+    add_model_argument,
+    load_and_trim,
+)
+from symflight.errors import UsageError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -51,8 +56,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..checks import check_golden, check_tolerance, difference_table, fd_check, parse_sections
-    from ..linear import linearize
+    from symflight.analysis.checks import (
+        check_golden,
+        check_tolerance,
+        difference_table,
+        fd_check,
+        parse_sections,
+    )
+    from symflight.analysis.linear import linearize
 
     if args.rtol is not None:
         check_tolerance(args.rtol, "--rtol")

@@ -10,12 +10,12 @@ import sys
 from collections.abc import Iterator, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
-from ..errors import UsageError
+from symflight.errors import UsageError
 
 if TYPE_CHECKING:  # (the heavy stages load when a command runs, not to build --help)
-    from ..deck import Deck
-    from ..model import Model
-    from ..trim import OperatingPoint
+    from symflight.analysis.trim import OperatingPoint
+    from symflight.io.deck import Deck
+    from symflight.physics.model import Model
 
 __all__ = [
     "add_deck_arguments",
@@ -54,12 +54,12 @@ def add_model_argument(parser: argparse.ArgumentParser) -> None:
 
 def build(deck: Deck, args: argparse.Namespace) -> Model:
     """The deck's model, or the one ``--model`` names (one-line error if unknown)."""
-    from .. import eom
-    from ..model import build_model
+    from symflight.physics import eom
+    from symflight.physics.model import build_model
 
     name = getattr(args, "model", None)
     if name is not None and name not in eom.names():
-        from ..yamlio import suggest
+        from symflight.io.yamlio import suggest
 
         raise UsageError(
             f"--model {name}", f"unknown model {name!r}; {suggest(name, list(eom.names()))}"
@@ -119,7 +119,7 @@ def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
 
 def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
     """Parse ``-c`` values with units for the model's condition names (SI out)."""
-    from ..conditions import ConditionError, resolve
+    from symflight.analysis.conditions import ConditionError, resolve
 
     given = parse_assignments(items, "-c")
     try:
@@ -132,7 +132,7 @@ def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
 
 def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
     """The deck with ``--set`` overrides applied."""
-    from ..deck import load_deck
+    from symflight.io.deck import load_deck
 
     overrides = parse_assignments(args.set, "--set")
     deck = load_deck(args.deck, overrides)
@@ -142,7 +142,7 @@ def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
 
 def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, str]]:
     """Deck -> model -> trim for a command's arguments."""
-    from ..trim import trim
+    from symflight.analysis.trim import trim
 
     deck, overrides = load(args)
     model = build(deck, args)
@@ -160,7 +160,7 @@ def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, s
 def warn_validity(op: OperatingPoint) -> None:
     """One ``symflight: warning:`` line per validity warning of the trim (stderr): outside a
     table's breakpoints, the turbine's Mach or altitude, the atmosphere, ``limits.*``, or
-    on a breakpoint (:mod:`symflight.validity`)."""
+    on a breakpoint (:mod:`symflight.analysis.validity`)."""
     print_warnings(op.warnings)
 
 

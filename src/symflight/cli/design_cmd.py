@@ -8,8 +8,7 @@ import math
 import os
 from typing import Any
 
-from ..errors import UsageError
-from .common import (
+from symflight.cli.common import (
     add_deck_arguments,
     add_output_arguments,
     build,
@@ -17,6 +16,7 @@ from .common import (
     print_json,
     print_warnings,
 )
+from symflight.errors import UsageError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -71,7 +71,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _free(text: str | None, deck: Any) -> list:
     """``aero.Cm.q,aero.Cn.r:-1:0`` -> FreeParameter list (bounds converted like --set)."""
-    from ..design import FreeParameter
+    from symflight.analysis.design import FreeParameter
 
     text = text or ""
     items = [i.strip() for i in text.split(",") if i.strip()]
@@ -95,7 +95,7 @@ def _free(text: str | None, deck: Any) -> list:
 
 def _bound(deck: Any, path: str, text: str, item: str) -> float:
     """A bound as the deck reads the value (its units, its checks)."""
-    from ..errors import DeckError
+    from symflight.errors import DeckError
 
     try:
         value = deck.with_overrides({path: text}, source="--free").parameters.get(path)
@@ -107,7 +107,7 @@ def _bound(deck: Any, path: str, text: str, item: str) -> float:
 
 
 def _conditions(args: argparse.Namespace, model: Any) -> list[dict[str, float]]:
-    from .common import parse_condition
+    from symflight.cli.common import parse_condition
 
     if not args.at:
         return [parse_condition(model, args.condition)]
@@ -122,14 +122,14 @@ def _conditions(args: argparse.Namespace, model: Any) -> list[dict[str, float]]:
 
 def _group(name: str) -> str:
     """A condition's name, every speed (V, Mach, EAS, CAS) as one: ``--at`` replaces it."""
-    from ..conditions import SPEED_ALIASES
+    from symflight.analysis.conditions import SPEED_ALIASES
 
     return "V" if name in SPEED_ALIASES else name
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..design import design, parse_target
-    from ..report.data import normalise_category, normalise_class
+    from symflight.analysis.design import design, parse_target
+    from symflight.report.data import normalise_category, normalise_class
 
     if not (math.isfinite(args.max_time) and args.max_time > 0):
         raise UsageError(f"--max-time {args.max_time:g}", "expected a positive number of seconds")
@@ -181,7 +181,7 @@ def _write(args: argparse.Namespace, changes: dict) -> str | None:
     """The deck with the design's values and the ``--set`` ones (the run's whole deck)."""
     if args.write is None:
         return None
-    from ..deckwrite import write_deck
+    from symflight.io.deckwrite import write_deck
 
     write_deck(args.deck, changes, args.write)
     return args.write

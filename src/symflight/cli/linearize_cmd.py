@@ -6,15 +6,15 @@ import argparse
 import os
 from typing import TYPE_CHECKING
 
-from ..errors import UsageError
-from .common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
-from .trim_cmd import trim_table
+from symflight.cli.common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+from symflight.cli.trim_cmd import trim_table
+from symflight.errors import UsageError
 
 if TYPE_CHECKING:  # (loaded when the command runs, not to build --help)
     import numpy as np
 
-    from ..linear import LinearModel
-    from ..modes import Mode
+    from symflight.analysis.linear import LinearModel
+    from symflight.analysis.modes import Mode
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -76,15 +76,15 @@ def linear_text(lin: LinearModel, mode_list: list[Mode]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..linear import linearize
-    from ..modes import modes
+    from symflight.analysis.linear import linearize
+    from symflight.analysis.modes import modes
 
     op, overrides = load_and_trim(args)
     lin = linearize(op, args.states, args.inputs)
     mode_list = modes(lin)
     written = _write_mat(args.mat, lin) if args.mat else None
     if args.json:
-        from ..records import linearization_record
+        from symflight.io.records import linearization_record
 
         record = linearization_record(lin, mode_list, args.deck, overrides)
         record.setdefault("deck_resolved", os.path.abspath(args.deck))
@@ -100,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _write_mat(path: str, lin: LinearModel) -> str:
     """``write_mat`` with a file that cannot be written as a one-line error."""
-    from ..matfile import mat_path, write_mat
+    from symflight.io.matfile import mat_path, write_mat
 
     try:
         return write_mat(path, lin)

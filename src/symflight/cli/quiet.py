@@ -5,7 +5,7 @@ failed evaluation, hundreds for a trim at an absurd condition) through Python's
 ``sys.stderr``; :func:`quiet` drops those lines from ``sys.stdout`` and ``sys.stderr`` for
 the duration of a command and lets everything else through as it is written (a progress
 bar stays live).  CVODES' own warnings (``Internal t = … and h = … are such that
-t + h = t``, ``mxstep``) are switched off in :mod:`symflight.simulate` unless
+t + h = t``, ``mxstep``) are switched off in :mod:`symflight.analysis.simulate` unless
 ``--verbose`` sets :data:`VERBOSE_ENV`.  Python warnings become one line each
 (``symflight: warning: …``); the ``RuntimeWarning`` of numpy's overflowing or invalid
 arithmetic is not shown (its NaN results are what the command reports on).
@@ -22,7 +22,7 @@ import warnings
 from collections.abc import Iterator
 from typing import Any, TextIO
 
-from ..errors import VERBOSE_ENV, one_line
+from symflight.errors import VERBOSE_ENV, one_line
 
 __all__ = ["quiet", "DROPPED_PREFIX", "VERBOSE_ENV"]
 

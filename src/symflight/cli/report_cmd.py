@@ -8,8 +8,7 @@ import os
 from collections.abc import Mapping
 from typing import Any
 
-from ..errors import format_condition, one_line
-from .common import (
+from symflight.cli.common import (
     add_deck_arguments,
     build,
     load,
@@ -17,6 +16,7 @@ from .common import (
     print_warnings,
     warn_validity,
 )
+from symflight.errors import format_condition, one_line
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -70,14 +70,14 @@ def header(
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..report.data import (
+    from symflight.report.data import (
         build_report,
         normalise_category,
         normalise_class,
         response_warnings,
         slugify,
     )
-    from ..report.writers import parse_formats, write_report
+    from symflight.report.writers import parse_formats, write_report
 
     # cheap checks first: a bad option fails before any solve or plot
     formats = parse_formats(args.format)

@@ -7,8 +7,8 @@ import argparse
 import math
 import os
 
-from ..errors import UsageError
-from .common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+from symflight.cli.common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+from symflight.errors import UsageError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -37,7 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _names(text: str | None, available: list[str], option: str) -> list[str] | None:
-    from ..yamlio import suggest
+    from symflight.io.yamlio import suggest
 
     if text is None or text == "all":
         return None
@@ -51,8 +51,8 @@ def _names(text: str | None, available: list[str], option: str) -> list[str] | N
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..linear import linearize
-    from ..sensitivity import sensitivities
+    from symflight.analysis.linear import linearize
+    from symflight.analysis.sensitivity import sensitivities
 
     if args.top < 1:
         raise UsageError(f"--top {args.top}", "expected a whole number >= 1")
@@ -63,8 +63,8 @@ def run(args: argparse.Namespace) -> int:
     available = [*sens.modes, *(f"trim.{k}" for k in sens.trim)]
     rows = sens.rows(_names(args.of, available, "--of"))
     if args.json:
-        from ..modes import modes
-        from ..records import linearization_record
+        from symflight.analysis.modes import modes
+        from symflight.io.records import linearization_record
 
         record = linearization_record(lin, modes(lin), args.deck, overrides)
         record["deck_resolved"] = os.path.abspath(args.deck)

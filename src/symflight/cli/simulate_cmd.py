@@ -9,9 +9,14 @@ import os
 import sys
 from collections.abc import Sequence
 
-from ..errors import UsageError
-from ..units import UNITS, QuantityError, parse_quantity
-from .common import add_deck_arguments, load_and_trim, parse_assignments, print_warnings
+from symflight.cli.common import (
+    add_deck_arguments,
+    load_and_trim,
+    parse_assignments,
+    print_warnings,
+)
+from symflight.errors import UsageError
+from symflight.io.units import UNITS, QuantityError, parse_quantity
 
 #: SI unit of a state or control -> the dimension its value is parsed in
 _DIMENSION = {
@@ -82,7 +87,7 @@ def parse_values(
     items: Sequence[str], names: Sequence[str], units: Sequence[str], option: str, what: str
 ) -> dict[str, float]:
     """``["alpha=2deg"]`` -> ``{"alpha": 0.0349}`` with each name's unit; one-line errors."""
-    from ..yamlio import suggest
+    from symflight.io.yamlio import suggest
 
     out: dict[str, float] = {}
     for name, text in parse_assignments(items, option).items():
@@ -109,7 +114,7 @@ def parse_duration(text: str | None) -> float | None:
     UsageError
         Not a time, not positive and finite, or beyond ``MAX_DURATION`` (1e5 s).
     """
-    from ..simulate import MAX_DURATION, duration_message
+    from symflight.analysis.simulate import MAX_DURATION, duration_message
 
     if text is None:
         return None
@@ -147,7 +152,7 @@ def parse_pulses(items: Sequence[str], lin) -> dict[str, tuple[float, float]]:
 
 def _inputs(args: argparse.Namespace, op, lin) -> tuple[dict[str, float], dict[str, float]]:
     """The ``--perturb`` and ``--step`` values (SI), checked against the deck's limits."""
-    from ..simulate import check_limits
+    from symflight.analysis.simulate import check_limits
 
     perturb = parse_values(args.perturb, lin.state_names, lin.state_units, "--perturb", "state")
     steps = parse_values(args.step, lin.input_names, lin.input_units, "--step", "control")
@@ -166,10 +171,10 @@ def _inputs(args: argparse.Namespace, op, lin) -> tuple[dict[str, float], dict[s
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..linear import linearize
-    from ..modes import modes
-    from ..report.data import slugify, us_units
-    from ..simulate import simulate
+    from symflight.analysis.linear import linearize
+    from symflight.analysis.modes import modes
+    from symflight.analysis.simulate import simulate
+    from symflight.report.data import slugify, us_units
 
     duration = parse_duration(args.duration)
     op, _ = load_and_trim(args)
@@ -204,8 +209,8 @@ def run(args: argparse.Namespace) -> int:
     png_path = os.path.join(out, "simulation.png")
     sim.to_csv(csv_path)
 
-    from ..report.figures import png, response_figure
-    from ..simulate import short_window
+    from symflight.analysis.simulate import short_window
+    from symflight.report.figures import png, response_figure
 
     spec, us = op.model.spec, us_units(op.model.deck)
     shown = {k: v for k, v in op.condition.items() if v or spec.condition(k).required}
@@ -221,7 +226,7 @@ def run(args: argparse.Namespace) -> int:
 
 def condition_title(condition: dict[str, float], us: bool = False) -> str:
     """``V=250 m/s, H=4000 m`` (with ``us``: ``V=99.06 m/s (325 ft/s), H=9144 m (30000 ft)``)."""
-    from ..errors import format_condition
+    from symflight.errors import format_condition
 
     parts = []
     for name, value in condition.items():

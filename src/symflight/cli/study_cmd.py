@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import UsageError
+from symflight.errors import UsageError
 
 #: set when a study has returned with every file written and closed: the ``symflight``
 #: program may then end the process at once (:func:`symflight.cli.console`)
@@ -53,18 +53,18 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..study.limits import load_checked_study
-    from ..study.runner import run_study
+    from symflight.study.limits import load_checked_study
+    from symflight.study.runner import run_study
 
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers {args.workers}", "expected a whole number >= 1")
     if args.scheduler is not None and args.workers is not None:
         raise UsageError("--workers", "not with --scheduler (the cluster has its own workers)")
     if args.scheduler is not None:
-        from ..study.dask_backend import check_address
+        from symflight.study.dask_backend import check_address
 
         check_address(args.scheduler)
-    from ..study.native import enabled
+    from symflight.study.native import enabled
 
     enabled()  # a bad SYMFLIGHT_NATIVE ends here, before any work
     plan = load_checked_study(args.study)

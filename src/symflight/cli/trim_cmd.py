@@ -6,12 +6,12 @@ import argparse
 import os
 from typing import TYPE_CHECKING
 
-from ..errors import format_condition
-from .common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+from symflight.cli.common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+from symflight.errors import format_condition
 
 if TYPE_CHECKING:
-    from ..eom.spec import Signal
-    from ..trim import OperatingPoint
+    from symflight.analysis.trim import OperatingPoint
+    from symflight.physics.eom.spec import Signal
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -64,7 +64,7 @@ def trim_table(op: OperatingPoint, deck_path: str) -> str:
 def run(args: argparse.Namespace) -> int:
     op, overrides = load_and_trim(args)
     if args.json:
-        from ..records import trim_record
+        from symflight.io.records import trim_record
 
         record = trim_record(op, args.deck, overrides)
         record.setdefault("deck_resolved", os.path.abspath(args.deck))

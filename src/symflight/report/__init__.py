@@ -24,11 +24,11 @@ FORMATS = ("html", "md", "json")  # also in .writers
 
 def __getattr__(name: str) -> Any:  # lazy: matplotlib only when figures are drawn
     if name in ("Report", "build_report", "stability_report"):
-        from . import data
+        from symflight.report import data
 
         return getattr(data, name)
     if name == "write_report":
-        from .writers import write_report
+        from symflight.report.writers import write_report
 
         return write_report
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from ..eom.spec import DISPLAY_FACTORS
-from ..flying_qualities import CRITERIA
-from ..units import UNITS
+from symflight.criteria.flying_qualities import CRITERIA
+from symflight.io.units import UNITS
+from symflight.physics.eom.spec import DISPLAY_FACTORS
 
 __all__ = [
     "Heading",
@@ -179,7 +179,7 @@ def _signal(data: dict[str, Any], name: str) -> dict[str, str]:
 
 def _shown(sig: dict[str, str], value: float) -> float:
     """A value (SI) in the unit the declaration says people read it in (as
-    :meth:`symflight.eom.spec.Signal.shown` converts it)."""
+    :meth:`symflight.physics.eom.spec.Signal.shown` converts it)."""
     return value * DISPLAY_FACTORS.get((sig["unit"], sig["display"]), 1.0)
 
 

@@ -2,8 +2,8 @@
 
 One source: every number comes from the core's :class:`~symflight.OperatingPoint`,
 :class:`~symflight.LinearModel` and :class:`~symflight.Mode` objects (the same
-record as ``symflight linearize --json``), :mod:`symflight.approximations`,
-:mod:`symflight.flying_qualities` and :mod:`symflight.simulate`.  What is added
+record as ``symflight linearize --json``), :mod:`symflight.physics.eom.approximations`,
+:mod:`symflight.criteria.flying_qualities` and :mod:`symflight.analysis.simulate`.  What is added
 here is presentation (degrees, percent, the mode shapes rescaled for reading) and
 the comparisons (percentage differences, nonlinear-vs-linear agreement).
 """
@@ -16,22 +16,12 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from .. import __version__
-from ..approximations import (
-    ENGINE_NOTE,
-    SHORT_PERIOD_NOTE,
-    approximations,
-    divergence_note,
-    pair_roots,
-)
-from ..deck import Deck, load_deck
-from ..eom.longitudinal import (
-    ALPHA_PERTURBATION_DEG,
-    ELEVATOR_STEP_LIFT_FRACTION,
-    V_PERTURBATION_FRACTION,
-)
-from ..errors import SymflightError, UsageError
-from ..flying_qualities import (
+from symflight import __version__
+from symflight.analysis.linear import LinearModel, linearize
+from symflight.analysis.modes import Mode, modes, second_order
+from symflight.analysis.simulate import Simulation, simulate
+from symflight.analysis.trim import OperatingPoint, resolve_condition, trim
+from symflight.criteria.flying_qualities import (
     AIRPLANE_CLASSES,
     CRITERIA,
     FLIGHT_PHASE_CATEGORIES,
@@ -44,12 +34,22 @@ from ..flying_qualities import (
     point_verdicts,
     short_period_chart,
 )
-from ..linear import LinearModel, linearize
-from ..model import build_model
-from ..modes import Mode, modes, second_order
-from ..records import linearization_record
-from ..simulate import Simulation, simulate
-from ..trim import OperatingPoint, resolve_condition, trim
+from symflight.errors import SymflightError, UsageError
+from symflight.io.deck import Deck, load_deck
+from symflight.io.records import linearization_record
+from symflight.physics.eom.approximations import (
+    ENGINE_NOTE,
+    SHORT_PERIOD_NOTE,
+    approximations,
+    divergence_note,
+    pair_roots,
+)
+from symflight.physics.eom.longitudinal import (
+    ALPHA_PERTURBATION_DEG,
+    ELEVATOR_STEP_LIFT_FRACTION,
+    V_PERTURBATION_FRACTION,
+)
+from symflight.physics.model import build_model
 
 __all__ = [
     "Report",
@@ -259,7 +259,8 @@ def _row(
 
 
 def _second_order(pair: list[float] | None) -> tuple[float | None, float | None]:
-    """ω_n, ζ of a complex pair given as [re, im] (:func:`symflight.modes.second_order`)."""
+    """ω_n, ζ of a complex pair given as [re, im]
+    (:func:`symflight.analysis.modes.second_order`)."""
     if pair is None or pair[1] == 0.0:
         return None, None
     figures = second_order([complex(pair[0], pair[1]), complex(pair[0], -pair[1])])
@@ -505,10 +506,10 @@ def flying_qualities_section(
 ) -> dict[str, Any]:
     """MIL-F-8785C verdicts from the modes' ω_n, ζ (|φ/β| …) and the trim's n/α.
 
-    Each criterion (by default those of :data:`~symflight.flying_qualities.CRITERIA`
+    Each criterion (by default those of :data:`~symflight.criteria.flying_qualities.CRITERIA`
     that judge the short period and the phugoid) is judged on the sources it names
     (``short_period.zeta``, ``dutch_roll.phi_beta``, ``n_alpha`` ...) with
-    :func:`symflight.flying_qualities.point_verdicts`; ``modes`` are the other labelled
+    :func:`symflight.criteria.flying_qualities.point_verdicts`; ``modes`` are the other labelled
     modes (the lateral ones of a 6-DOF model).  A criterion whose mode is missing or
     has no ω_n gets ``level: None`` and a ``reason``.
     """
@@ -625,7 +626,7 @@ def _sensitivities(
     ``verdicts`` are the report's (``flying_qualities.verdicts``) and ``context`` their
     ``(category, airplane_class)``, so the margins differentiated are those shown.
     """
-    from ..sensitivity import sensitivities
+    from symflight.analysis.sensitivity import sensitivities
 
     wrt = [n for n in op.model.param_names if not n.startswith(_CONVENTIONS) and ".data[" not in n]
     category, airplane_class = context or (None, None)
@@ -682,7 +683,7 @@ def _verdict_rows(sens: Any, verdicts: Sequence[Mapping[str, Any]]) -> list[dict
     sens : Sensitivities
         At the report's point, category and class.
     verdicts : sequence of dict
-        The report's verdicts (:meth:`~symflight.flying_qualities.Verdict.to_dict`).
+        The report's verdicts (:meth:`~symflight.criteria.flying_qualities.Verdict.to_dict`).
 
     Returns
     -------
@@ -850,7 +851,7 @@ def build_report(
     mode_list = tuple(modes(lin))
 
     data = linearization_record(lin, list(mode_list), deck_obj.source, dict(deck_obj.overrides))
-    # data["warnings"]: the report's one list, from the trim's validity (symflight.validity)
+    # data["warnings"]: the report's one list, from the trim's validity (analysis.validity)
     V_E = op.states["V"]
     symbols = {n: built.spec.signal(n).text for n in lin.state_names}
     fq = flying_qualities_section(

@@ -1,7 +1,7 @@
 """The report's figures (matplotlib, Agg, PNG bytes).
 
 Every figure is drawn from the report dict (poles, mode shapes, MIL-F-8785C chart
-and limits) or, for the time responses, from the :class:`~symflight.simulate.Simulation`
+and limits) or, for the time responses, from the :class:`~symflight.analysis.simulate.Simulation`
 objects behind its ``simulations`` entries.  matplotlib is imported here only, and
 only the object-oriented API is used (no pyplot, no GUI backend).
 """
@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from ..simulate import Simulation
-from .content import US_UNITS, condition_text, mode_titles, pretty_limit
+from symflight.analysis.simulate import Simulation
+from symflight.report.content import US_UNITS, condition_text, mode_titles, pretty_limit
 
 __all__ = [
     "FigureSpec",
@@ -875,7 +875,7 @@ def response_figure(
     time: nonlinear (solid) and linear (dashed), two time windows; a response cut where it
     left the model's validity is drawn up to there, the rest of the run shaded and noted.
     With ``us_units`` a length or speed also has an axis in ft or ft/s on the right."""
-    from ..simulate import nice_ceil
+    from symflight.analysis.simulate import nice_ceil
 
     rows = _response_states(sim, spec, states)
     end = sim.planned_duration or sim.duration
@@ -1127,7 +1127,7 @@ def _chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
 
 def sensitivity_figure(data: dict[str, Any]) -> Any:
     """Bars of the largest elasticities of each mode's ω_n and ζ, one panel per mode."""
-    from ..flying_qualities import CRITERIA
+    from symflight.criteria.flying_qualities import CRITERIA
 
     verdicts = data["flying_qualities"]["verdicts"]
     judged = {CRITERIA[v["criterion"]].family for v in verdicts if v["criterion"] in CRITERIA}
@@ -1157,7 +1157,7 @@ def sensitivity_levels_figure(data: dict[str, Any]) -> Any:
     The bar is |p|·∂margin/∂p / |limit| (``effect``): to the right (blue), raising the deck
     number gains margin; to the left (red), lowering it does.
     """
-    from ..flying_qualities import CRITERIA
+    from symflight.criteria.flying_qualities import CRITERIA
 
     entries = [e for e in data["sensitivities"]["verdicts"] if e["rows"]]
     width, left = 8.4, 2.3
@@ -1305,7 +1305,7 @@ def _response_jobs(report: Any) -> list[tuple[str, str, str, Any]]:
 
 
 def _short_window(report: Any) -> float | None:
-    from ..simulate import short_window
+    from symflight.analysis.simulate import short_window
 
     sims = list(report.simulations.values())
     if not sims:

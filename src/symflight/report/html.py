@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from html import escape
 from typing import Any
 
-from .content import Bullets, FigureRef, Heading, Paragraph, Table, document
+from symflight.report.content import Bullets, FigureRef, Heading, Paragraph, Table, document
 
 __all__ = ["render_html", "CSS"]
 

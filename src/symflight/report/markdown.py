@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .content import Bullets, FigureRef, Heading, Paragraph, Table, document
+from symflight.report.content import Bullets, FigureRef, Heading, Paragraph, Table, document
 
 __all__ = ["render_markdown"]
 

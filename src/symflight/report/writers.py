@@ -11,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import UsageError
-from .data import Report
+from symflight.errors import UsageError
+from symflight.report.data import Report
 
 __all__ = ["FORMATS", "parse_formats", "jsonable", "write_report", "REPORT_FILES"]
 
@@ -82,7 +82,7 @@ def write_report(
     written: dict[str, Path] = {}
     images: dict[str, bytes] = {}
     if "html" in formats or "md" in formats:
-        from .figures import render_all
+        from symflight.report.figures import render_all
 
         figures = []
         for spec in render_all(report):
@@ -111,13 +111,13 @@ def write_report(
         )
         written["json"] = path
     if "md" in formats:
-        from .markdown import render_markdown
+        from symflight.report.markdown import render_markdown
 
         path = out / REPORT_FILES["md"]
         path.write_text(render_markdown(data), encoding="utf-8")
         written["md"] = path
     if "html" in formats:
-        from .html import render_html
+        from symflight.report.html import render_html
 
         path = out / REPORT_FILES["html"]
         path.write_text(render_html(data, images), encoding="utf-8")

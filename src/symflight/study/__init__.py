@@ -8,12 +8,13 @@ Modules: :mod:`.schema` (the file format and the resolved :class:`Plan`),
 :mod:`.batch` (vectorised Newton trim of the model's ``TrimSpec`` with continuation
 and IPOPT fallback, exact A and B), :mod:`.columns` (the table's columns, from the
 model's declaration), :mod:`.compute` (one chunk: the batched modes of
-:mod:`symflight.modal` and the Levels of :func:`symflight.flying_qualities.assess`),
+:mod:`symflight.analysis.modal` and the Levels of
+:func:`symflight.criteria.flying_qualities.assess`),
 :mod:`.storage` (atomic files, resume), :mod:`.runner` (processes, progress, summary),
 :mod:`.dask_backend`, :mod:`.plots`.
 """
 
-from .schema import Plan, load_study
+from symflight.study.schema import Plan, load_study
 
 __all__ = ["Plan", "load_study", "run_study", "compute_points", "context"]
 
@@ -21,11 +22,11 @@ __all__ = ["Plan", "load_study", "run_study", "compute_points", "context"]
 def __getattr__(name: str):
     # keep ``import symflight.study`` light: the runner pulls in more
     if name == "run_study":
-        from .runner import run_study
+        from symflight.study.runner import run_study
 
         return run_study
     if name in ("compute_points", "context"):
-        from . import compute
+        from symflight.study import compute
 
         return getattr(compute, name)
     raise AttributeError(name)

@@ -7,7 +7,7 @@ parameters (atmosphere, dynamic pressure, thrust lapse …) are split off with
 Newton iteration.  Every Function is evaluated for all points of a chunk in one
 call (``Function.map`` through zero-copy buffers on numpy arrays).
 
-The trim is the model's trim specification (:class:`~symflight.model.CompiledTrim`,
+The trim is the model's trim specification (:class:`~symflight.physics.model.CompiledTrim`,
 the same one :func:`symflight.trim` solves with IPOPT).  Newton starts from its own
 estimate (or the unknowns' default guesses); points that do
 not converge are restarted from converged neighbours along the grid
@@ -29,9 +29,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ..errors import TrimError
-from ..model import Model
-from ..trim import TRIM_TOLERANCE, limit_reasons, relaxed_bounds, trim
+from symflight.analysis.trim import TRIM_TOLERANCE, limit_reasons, relaxed_bounds, trim
+from symflight.errors import TrimError
+from symflight.physics.model import Model
 
 __all__ = ["Mapped", "BatchSolver", "TrimBatch"]
 
@@ -75,7 +75,7 @@ class Mapped:
         self._out = [fn.nnz_out(i) for i in range(fn.n_out())]
         self._local = threading.local()  # one buffer per thread (Dask workers run threads)
         if compiled is None and native:
-            from .native import native as to_native
+            from symflight.study.native import native as to_native
 
             compiled = to_native(fn, compile_missing=compile_missing)
         #: the Function evaluated: compiled C (``compiled``, or looked up), or ``fn`` itself
@@ -202,7 +202,7 @@ class BatchSolver:
         fns = self._functions(problem)
         compiled: list[Any] = [None] * len(fns)
         if native:  # the three in one library: one compiler run
-            from .native import native_all
+            from symflight.study.native import native_all
 
             compiled = native_all(fns, compile_missing=compile_missing) or compiled
         self._param, self._step, self._linear = (

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..eom.spec import ModelSpec
+from symflight.physics.eom.spec import ModelSpec
 
 __all__ = ["Column", "columns", "column_units", "sensitivity_column", "MODE_FIGURES"]
 
@@ -87,7 +87,7 @@ def _trim(spec: ModelSpec, unknowns: tuple[str, ...]) -> list[Column]:
         Column("reason", "-", "str"),
         Column("method", "-", "str"),
         Column("residual", "-"),
-        # validity (symflight.validity): how many warnings, and which (bit k: check k)
+        # validity (symflight.analysis.validity): how many warnings, and which (bit k: check k)
         Column("warnings", "-", "int", words="validity warnings"),
         Column("warnings.kinds", "-", "int"),
     ]
@@ -163,7 +163,7 @@ def _of_words(spec: ModelSpec, states: tuple[str, ...]) -> dict[str, str]:
 
 def _sensitivities(plan: Any, spec: ModelSpec) -> list[Column]:
     """``d(<of>)/d(<wrt>)`` of the output ``sensitivities``, in the units of the derivative."""
-    from ..sensitivity import derivative_targets, derivative_unit, path_unit
+    from symflight.analysis.sensitivity import derivative_targets, derivative_unit, path_unit
 
     units = derivative_targets(spec, plan.states, plan.unknowns)
     words = _of_words(spec, plan.states)
@@ -185,7 +185,9 @@ def sensitivity_column(of: str, wrt: str) -> str:
 
 def fq_columns(criteria: tuple[str, ...]) -> list[tuple[str, str, str]]:
     """(name, unit, words) of the flying-qualities columns, from the criterion registry."""
-    from ..flying_qualities import study_columns  # (only studies of Levels import it)
+    from symflight.criteria.flying_qualities import (
+        study_columns,  # (only studies of Levels import it)
+    )
 
     return [(f"fq.{key}", unit, words) for key, unit, words in study_columns(criteria)]
 

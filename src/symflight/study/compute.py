@@ -13,14 +13,14 @@ from typing import Any
 
 import numpy as np
 
-from ..eom.spec import ModeFamily
-from ..modal import FIGURES, batch_modes
-from ..model import Model, build_model
-from ..sensitivity import batch_derivatives, select_derivatives
-from ..validity import kind_bits, point_values, validity
-from .batch import BatchSolver
-from .columns import Column, columns, sensitivity_column
-from .schema import Plan
+from symflight.analysis.modal import FIGURES, batch_modes
+from symflight.analysis.sensitivity import batch_derivatives, select_derivatives
+from symflight.analysis.validity import kind_bits, point_values, validity
+from symflight.physics.eom.spec import ModeFamily
+from symflight.physics.model import Model, build_model
+from symflight.study.batch import BatchSolver
+from symflight.study.columns import Column, columns, sensitivity_column
+from symflight.study.schema import Plan
 
 __all__ = ["Context", "context", "compute_points", "STATUS_OK", "STATUS_FAILED", "NATIVE_FROM"]
 
@@ -244,8 +244,8 @@ def _trimmed(
 
 def _warning_columns(model: Model, point: dict[str, np.ndarray], n: int) -> dict[str, np.ndarray]:
     """``warnings`` (how many validity warnings) and ``warnings.kinds`` (which: bit k for
-    check k of :func:`symflight.validity.validity`), vectorised over the trimmed points of
-    ``point`` (:func:`symflight.validity.point_values`)."""
+    check k of :func:`symflight.analysis.validity.validity`), vectorised over the trimmed points of
+    ``point`` (:func:`symflight.analysis.validity.point_values`)."""
     check = validity(model)
     fails = check.mask(point, n)
     return {
@@ -278,7 +278,9 @@ def _mode_columns(
 def _fq_columns(
     ctx: Context, m: dict[str, np.ndarray], values: dict[str, np.ndarray], n: int
 ) -> dict[str, np.ndarray]:
-    from ..flying_qualities import assess  # (only studies of Levels import it: ~30 ms)
+    from symflight.criteria.flying_qualities import (
+        assess,  # (only studies of Levels import it: ~30 ms)
+    )
 
     plan = ctx.plan
     fq = assess(

@@ -1,9 +1,9 @@
 """MIL-F-8785C Levels for arrays of points: the longitudinal keyword form of ``assess``.
 
-:func:`levels` is :func:`symflight.flying_qualities.assess` on the three longitudinal
+:func:`levels` is :func:`symflight.criteria.flying_qualities.assess` on the three longitudinal
 criteria, with the inputs given by keyword.  A study calls ``assess`` with its model's
 ``criteria`` directly; this form stays for callers that name the inputs.  Each point
-gets the Level that :func:`symflight.flying_qualities.assess_longitudinal` gives it
+gets the Level that :func:`symflight.criteria.flying_qualities.assess_longitudinal` gives it
 alone (the same evaluator); points it would refuse (not finite, or a frequency ≤ 0)
 get 0.
 """
@@ -13,14 +13,14 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..flying_qualities import assess, time_to_double_array
+from symflight.criteria.flying_qualities import assess, time_to_double_array
 
 __all__ = ["levels", "time_to_double"]
 
 _LONGITUDINAL = ("short_period_damping", "short_period_frequency", "phugoid_damping")
 
 time_to_double = time_to_double_array
-""":func:`symflight.flying_qualities.time_to_double_array` (inf where ζ ≥ 0)."""
+""":func:`symflight.criteria.flying_qualities.time_to_double_array` (inf where ζ ≥ 0)."""
 
 
 def levels(

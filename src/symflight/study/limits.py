@@ -19,9 +19,9 @@ import os
 from collections.abc import Mapping
 from typing import Any
 
-from ..errors import StudyError, shown
-from ..units import DIMENSIONS, QuantityError, parse_quantity
-from ..yamlio import join_path, line_of, load_yaml
+from symflight.errors import StudyError, shown
+from symflight.io.units import DIMENSIONS, QuantityError, parse_quantity
+from symflight.io.yamlio import join_path, line_of, load_yaml
 
 __all__ = [
     "MAX_POINTS",
@@ -111,7 +111,7 @@ def check_study_tree(tree: Mapping[str, Any], source: str) -> None:
     Parameters
     ----------
     tree : mapping
-        The study file as :func:`symflight.yamlio.load_yaml` returns it.
+        The study file as :func:`symflight.io.yamlio.load_yaml` returns it.
     source : str
         The file name for messages.
 
@@ -158,7 +158,7 @@ def check_study_tree(tree: Mapping[str, Any], source: str) -> None:
 
 def load_checked_study(path: str | os.PathLike[str]) -> Any:
     """:func:`symflight.study.schema.load_study` with :func:`check_study_tree` first."""
-    from .schema import plan_from_tree
+    from symflight.study.schema import plan_from_tree
 
     source = os.fspath(path)
     tree = load_yaml(source, error=StudyError)

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from ..errors import UsageError
+from symflight.errors import UsageError
 
 __all__ = [
     "native",
@@ -135,7 +135,7 @@ def cache_root() -> Path:
 
 def cache_dir() -> Path:
     """Where compiled Functions are kept (``native/`` inside :func:`cache_root`); the
-    serialised symbolic Functions of :mod:`symflight.sensitivity` are kept there too."""
+    serialised symbolic Functions of :mod:`symflight.analysis.sensitivity` are kept there too."""
     return cache_root() / "native"
 
 

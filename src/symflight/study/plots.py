@@ -18,11 +18,11 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..conditions import parse_value
-from ..errors import StudyError, shown
-from ..units import UNITS
-from .columns import columns
-from .schema import Plan, PlotSpec, deck_leaf
+from symflight.analysis.conditions import parse_value
+from symflight.errors import StudyError, shown
+from symflight.io.units import UNITS
+from symflight.study.columns import columns
+from symflight.study.schema import Plan, PlotSpec, deck_leaf
 
 __all__ = [
     "make_plots",

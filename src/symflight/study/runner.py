@@ -21,10 +21,10 @@ from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
 
 import numpy as np
 
-from ..errors import StudyError
-from .compute import STATUS_OK, Context, compute_points, context
-from .schema import Plan
-from .storage import (
+from symflight.errors import StudyError
+from symflight.study.compute import STATUS_OK, Context, compute_points, context
+from symflight.study.schema import Plan
+from symflight.study.storage import (
     Results,
     Store,
     atomic_write,
@@ -106,7 +106,7 @@ class Progress:
 # --------------------------------------------------------------------------- summary
 def validity_words(model: Any) -> list[str]:
     """The words of a model's validity checks, in the bit order of ``warnings.kinds``."""
-    from ..validity import validity
+    from symflight.analysis.validity import validity
 
     check = validity(model)
     return [check.describe(k) for k in range(len(check.checks))]
@@ -502,14 +502,14 @@ def run_study(
     out = Path(out or default_out(plan))
     started = time.perf_counter()
     if plots and plan.plots:
-        from .plots import check_plots
+        from symflight.study.plots import check_plots
 
         check_plots(plan)  # a bad plots[].where fails now, not after the computing
     if out.exists() and not out.is_dir():
         raise StudyError("--out", "", f"{out} exists and is not a folder")
     client = None
     if scheduler:
-        from .dask_backend import connect
+        from symflight.study.dask_backend import connect
 
         client = connect(scheduler)  # a wrong address fails before the folder is touched
     try:
@@ -752,7 +752,7 @@ def _dispatch(
     ``opts.workers``, else :func:`default_workers`); returns the errors
     and writes where they ran to ``summary``."""
     if opts.client is not None:
-        from .dask_backend import run_on_dask
+        from symflight.study.dask_backend import run_on_dask
 
         summary.workers = f"Dask scheduler {opts.scheduler}"
         return run_on_dask(opts.client, plan, todo, finished)
@@ -793,7 +793,7 @@ def _finish(
         paths = store.result_paths(plan.table)
     summary.table = [str(p) for p in paths]
     if collect is not None:
-        from .plots import make_plots
+        from symflight.study.plots import make_plots
 
         summary.plots = [str(p) for p in make_plots(plan, collect.data(), units, store.out)]
     store.write_manifest(complete=True, plots=[os.path.basename(p) for p in summary.plots])

@@ -30,17 +30,17 @@ from typing import Any
 
 import numpy as np
 
-from ..conditions import SPEED_ALIASES, ConditionError, parse_value, select_trim
-from ..deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, leaf_valid, load_deck
-from ..eom import ModelSpec
-from ..eom import get as get_eom
-from ..eom import names as eom_names
-from ..errors import DeckError, StudyError, shown
-from ..plausibility import RELATIONS
-from ..schema import Choice, Field, Strict, model_of, validate_tree
-from ..units import DIMENSIONS, UNITS, QuantityError, parse_quantity, split_quantity
-from ..yamlio import line_of, load_yaml, suggest
-from .limits import MAX_POINTS, check_study_tree
+from symflight.analysis.conditions import SPEED_ALIASES, ConditionError, parse_value, select_trim
+from symflight.errors import DeckError, StudyError, shown
+from symflight.io.deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, leaf_valid, load_deck
+from symflight.io.plausibility import RELATIONS
+from symflight.io.schema import Choice, Field, Strict, model_of, validate_tree
+from symflight.io.units import DIMENSIONS, UNITS, QuantityError, parse_quantity, split_quantity
+from symflight.io.yamlio import line_of, load_yaml, suggest
+from symflight.physics.eom import ModelSpec
+from symflight.physics.eom import get as get_eom
+from symflight.physics.eom import names as eom_names
+from symflight.study.limits import MAX_POINTS, check_study_tree
 
 __all__ = [
     "OUTPUT_GROUPS",
@@ -173,7 +173,7 @@ class Plan:
     trim: str | None = None  # the model's TrimSpec the names ask for (None: the first)
     speed: str = "V"  # what the speed is given as (V, Mach, EAS or CAS)
     #: output ``sensitivities``: the derivatives of ``of`` (names of
-    #: :func:`symflight.sensitivity.derivative_targets`) w.r.t. the deck paths ``wrt``
+    #: :func:`symflight.analysis.sensitivity.derivative_targets`) w.r.t. the deck paths ``wrt``
     sensitivity_of: tuple[str, ...] = ()
     sensitivity_wrt: tuple[str, ...] = ()
     #: the unit each input is written in by the study (``ft/s`` for ``V: {from: 300 ft/s
@@ -302,8 +302,8 @@ class Plan:
         At each point's altitude, with the deck's atmosphere; NaN (the point then fails
         with its reason) where a CAS would be supersonic.
         """
-        from ..airspeed import true_airspeed
-        from ..atmosphere import air_numeric
+        from symflight.physics.airspeed import true_airspeed
+        from symflight.physics.atmosphere import air_numeric
 
         jV, jH = names.index("V"), names.index("H")
         given = cond[:, jV].copy()
@@ -330,7 +330,7 @@ class Plan:
     # -- identity ------------------------------------------------------------
     def fingerprint(self) -> str:
         """A hash of everything that decides the results (not the plots)."""
-        from .. import __version__
+        from symflight import __version__
 
         doc = {
             "symflight": __version__,
@@ -384,7 +384,7 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     spec = validate_tree(_StudySpec, tree, source, error=StudyError)
 
     def fail(loc: tuple[Any, ...], message: str) -> StudyError:
-        from ..yamlio import join_path
+        from symflight.io.yamlio import join_path
 
         return StudyError(source, join_path(loc), message, line_of(tree, loc))
 
@@ -647,7 +647,7 @@ def _sensitivities(
     fail: Any,
 ) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """The output ``sensitivities``: (``of``, ``wrt``), checked; both empty without it."""
-    from ..sensitivity import derivative_targets
+    from symflight.analysis.sensitivity import derivative_targets
 
     asked = "sensitivities" in spec.outputs
     given = spec.sensitivities
@@ -991,8 +991,8 @@ def input_unit(path: str) -> str:
 
 def _term_unit(path: str) -> str | None:
     """``1/rad`` (``1/rad^2`` …) for a polynomial aerodynamic term of angles; None if none."""
-    from ..aero import POLYNOMIAL_TERMS
-    from ..eom.six_dof import DERIVATIVES
+    from symflight.physics.aero import POLYNOMIAL_TERMS
+    from symflight.physics.eom.six_dof import DERIVATIVES
 
     parts = path.split(".")
     if len(parts) != 3 or parts[0] != "aero":
@@ -1022,7 +1022,7 @@ def _unit_of(check: Any) -> str:
 # --------------------------------------------------------------------------- plots
 def _check_plots(plan: Plan, fail) -> None:
     """Every plot names existing columns, input values and units of the right kind."""
-    from .columns import column_units
+    from symflight.study.columns import column_units
 
     units = column_units(plan)
     for i, plot in enumerate(plan.plots):
@@ -1041,7 +1041,7 @@ def _check_plots(plan: Plan, fail) -> None:
             unit = getattr(plot, key)
             if unit is not None and column is not None:
                 _check_plot_unit(unit, column, units[column], loc + (key,), fail)
-    from .plots import check_plots  # (plots imports this module)
+    from symflight.study.plots import check_plots  # (plots imports this module)
 
     check_plots(plan)  # where-values that are no value of their input
 

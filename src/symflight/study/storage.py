@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import StudyError
+from symflight.errors import StudyError
 
 __all__ = [
     "Store",

@@ -1,0 +1,900 @@
+"""Aircraft decks: one YAML file per aircraft, loaded safely and validated strictly.
+
+Plain Python (no CasADi).  The schema below *is* the deck format; the README
+documents it with the A310 as the example.  Every numeric value is converted to
+SI units and radians here, once.  A deck holds no flight condition.
+
+Each field checks itself (a finite number; positive where declared with
+:func:`Positive`); the conditions between values (inertia triangle inequalities,
+min < max, reverse thrust) are :data:`symflight.io.plausibility.RELATIONS`, checked
+after the schema for the file and for ``--set`` alike; legal but implausible values
+are :attr:`Deck.warnings` (one line each, the run goes on).
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import math
+import os
+import typing
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Annotated, Any
+
+from symflight.errors import DeckError
+from symflight.io.plausibility import damping_tables, implausible, order_message, violations
+from symflight.io.schema import (
+    Choice,
+    Field,
+    FieldError,
+    PlainValidator,
+    Quantity,
+    Strict,
+    leaf_paths,
+    model_of,
+    model_validator,
+    validate_tree,
+)
+from symflight.io.units import STANDARD_GRAVITY, QuantityError, parse_quantity
+from symflight.io.yamlio import line_of, load_yaml, parse_yaml, suggest
+from symflight.physics.tables import (
+    DATA_ENTRY,
+    TABLE_VARIABLES,
+    Table,
+    TableData,
+    entry_index,
+    table_data,
+)
+
+__all__ = [
+    "Deck",
+    "DeckSpec",
+    "load_deck",
+    "load_deck_text",
+    "check_path",
+    "deck_warnings",
+    "leaf_valid",
+    "Positive",
+    "DECK_PATHS",
+    "POSITIVE_PATHS",
+]
+
+Number = Quantity("dimensionless")
+Derivative = Quantity("dimensionless")  # per radian; "0.087 /deg" is accepted too
+
+
+class _PositiveMark:
+    """Metadata of a :func:`Positive` field (read by :func:`leaf_valid`)."""
+
+
+_POSITIVE = _PositiveMark()
+
+
+@functools.cache
+def Positive(dimension: str) -> Any:  # noqa: N802
+    """A quantity that must be finite and > 0 (mass, inertia, area, length, thrust ...)."""
+    return Annotated[Quantity(dimension, positive=True), _POSITIVE]
+
+
+def _flag(value: Any) -> bool:
+    """``true``/``false`` (also as text, for ``--set``)."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, str) and value.strip().lower() in ("true", "false"):
+        return value.strip().lower() == "true"
+    if isinstance(value, Mapping):
+        found = "a mapping"
+    elif isinstance(value, list):
+        found = "a list"
+    else:
+        found = "nothing" if value is None else repr(value)[:60]
+    raise ValueError(f"expected true or false, found {found}")
+
+
+Flag = Annotated[bool, PlainValidator(_flag)]
+
+
+# --------------------------------------------------------------------------- mass, geometry
+class Mass(Strict):
+    """``mass``: mass and inertia (body axes; Ixx, Izz, Ixz for the 6-DOF model); ``xcg``
+    the CG as a fraction of c aft of the mean chord's leading edge (with ``aero.x_ref``)."""
+
+    m: Positive("mass")
+    Iyy: Positive("inertia")
+    xcg: Quantity("dimensionless") | None = None
+    Ixx: Positive("inertia") | None = None
+    Izz: Positive("inertia") | None = None
+    Ixz: Quantity("inertia") | None = None
+
+
+class Geometry(Strict):
+    """``geometry``: reference area, mean aerodynamic chord, span."""
+
+    S: Positive("area")
+    c: Positive("length")
+    b: Positive("length") | None = None
+
+
+# --------------------------------------------------------------------------- aerodynamics
+def _rate_speed(value: Any) -> float | str:
+    if value == "airspeed":
+        return "airspeed"
+    try:
+        speed = parse_quantity(value, "speed")
+    except ValueError:
+        raise ValueError(
+            f"expected a speed (e.g. '250 m/s') or 'airspeed', found {value!r}"
+        ) from None
+    if not (math.isfinite(speed) and speed > 0.0):
+        raise ValueError(f"expected a positive speed or 'airspeed', found {value!r}")
+    return speed
+
+
+def _rate_factor(value: Any) -> float:
+    if isinstance(value, bool) or value not in (1, 2, "1", "2"):
+        raise ValueError(f"expected 1 or 2, found {value!r}")
+    return float(value)
+
+
+class Rates(Strict):
+    """``aero.rates``: how rates are made non-dimensional, q̂ = q·ℓ/(k·V*).
+
+    ``length`` ℓ is ``c`` (default) or ``b``; ``factor`` k is 1 or 2; ``speed`` V* is a
+    constant reference speed (the course decks: V_ref) or ``airspeed`` (the current V).
+    """
+
+    length: Choice("c", "b") = "c"
+    factor: Annotated[float, PlainValidator(_rate_factor)] = 1.0
+    speed: Annotated[float | str, PlainValidator(_rate_speed)]
+
+
+OptionalDerivative = Derivative | None
+
+
+#: what a table term of an aerodynamic coefficient may be a function of (its breakpoints
+#: and ``times``): the throttle is the turbine gearing's alone
+AERO_TABLE_VARIABLES = tuple(v for v in TABLE_VARIABLES if v != "throttle")
+#: the largest power of a variable in a table's ``times``
+MAX_POWER = 10
+
+
+def _check_table_variables(table: Table, allowed: tuple[str, ...], what: str, at: tuple) -> None:
+    """Refuse a table whose breakpoints or ``times`` name a variable ``what`` has not, or
+    whose ``times`` powers are not 1 … :data:`MAX_POWER` (FieldError at ``at``)."""
+    for key in ("breakpoints", "times"):
+        for name in getattr(table, key) or {}:
+            if name not in allowed:
+                raise FieldError(
+                    (*at, key, name),
+                    f"expected a variable of {what}: {', '.join(allowed)}; found {name!r}",
+                )
+    for name, power in (table.times or {}).items():
+        if not 1 <= power <= MAX_POWER:
+            raise FieldError(
+                (*at, "times", name),
+                f"expected a positive integer power (1 to {MAX_POWER}), found {power}",
+            )
+
+
+def _coefficient_unit(table: Table, at: tuple) -> None:
+    """An aerodynamic table's data are coefficients: no unit, or per angle (``/deg``)."""
+    if table.data_unit is None:
+        return
+    try:
+        parse_quantity(f"1 {table.data_unit}", "dimensionless")
+    except QuantityError:
+        raise FieldError(
+            (*at, "data_unit"),
+            "expected a coefficient's unit (none, or per angle such as '/deg'), found "
+            f"{table.data_unit!r}",
+        ) from None
+
+
+class _Terms(Strict):
+    """A coefficient block: its ``REQUIRED`` derivatives must be given unless it has tables."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ()
+
+    @model_validator(mode="after")
+    def _required(self) -> Strict:
+        if not self.tables:
+            for name in type(self).REQUIRED:
+                if getattr(self, name) is None:
+                    raise FieldError((name,), "missing required key")
+        for name, table in (self.tables or {}).items():
+            at = ("tables", name)
+            _check_table_variables(table, AERO_TABLE_VARIABLES, "an aerodynamic table", at)
+            _coefficient_unit(table, at)
+        return self
+
+
+class CL(_Terms):
+    """``aero.CL``: C_L = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇ (+ tables)."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha",)
+    zero: Number = 0.0
+    alpha: OptionalDerivative = None
+    elevator: Derivative = 0.0
+    q: Derivative = 0.0
+    alphadot: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+
+
+class CD(_Terms):
+    """``aero.CD``: the polar C_D = zero + k1·C_L + k2·C_L² (+ tables)."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("zero",)
+    zero: Number | None = None
+    k1: Number = 0.0
+    k2: Number = 0.0
+    tables: dict[str, Table] | None = None
+
+
+class Cm(_Terms):
+    """``aero.Cm``: C_m = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇ (+ tables)."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha", "elevator", "q")
+    zero: Number = 0.0
+    alpha: OptionalDerivative = None
+    elevator: OptionalDerivative = None
+    q: OptionalDerivative = None
+    alphadot: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+
+
+class SideForce(_Terms):
+    """``aero.CY``: C_Y = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("beta",)
+    zero: Number = 0.0
+    beta: OptionalDerivative = None
+    p: Derivative = 0.0
+    r: Derivative = 0.0
+    aileron: Derivative = 0.0
+    rudder: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+
+
+class RollingMoment(_Terms):
+    """``aero.Cl``: C_l = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("beta", "p", "r")
+    zero: Number = 0.0
+    beta: OptionalDerivative = None
+    p: OptionalDerivative = None
+    r: OptionalDerivative = None
+    aileron: Derivative = 0.0
+    rudder: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+
+
+class YawingMoment(RollingMoment):
+    """``aero.Cn``: C_n = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
+
+
+class BodyX(_Terms):
+    """``aero.CX`` (body axes): C_X = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ()
+    zero: Number = 0.0
+    alpha: Derivative = 0.0
+    elevator: Derivative = 0.0
+    q: Derivative = 0.0
+    alphadot: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+
+
+class BodyZ(_Terms):
+    """``aero.CZ`` (body axes): C_Z = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
+
+    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha",)
+    zero: Number = 0.0
+    alpha: OptionalDerivative = None
+    elevator: Derivative = 0.0
+    q: Derivative = 0.0
+    alphadot: Derivative = 0.0
+    tables: dict[str, Table] | None = None
+
+
+#: the force coefficients each choice of ``aero.axes`` needs
+AXES_FORCES = {"wind": ("CL", "CD"), "body": ("CX", "CZ")}
+
+
+class Aero(Strict):
+    """``aero``: coefficient derivatives by coefficient, then by variable.
+
+    ``axes`` says which force coefficients the data give: ``wind`` (default) lift and
+    drag ``CL``, ``CD`` (and the side force ``CY``) in wind axes, or ``body`` the
+    body-axis ``CX``, ``CZ`` (and ``CY``); the moments ``Cl``, ``Cm``, ``Cn`` are body
+    axes either way.  The lateral-directional ``CY``, ``Cl``, ``Cn`` are needed by the
+    6-DOF model only (their rates p̂ = p·b/(kV*), r̂ = r·b/(kV*) use the span).
+    ``x_ref`` is the point the moment data are referred to, as a fraction of c
+    aft of the leading edge of the mean chord; with ``mass.xcg`` the moments are
+    transferred to the CG exactly (r × F).
+    """
+
+    axes: Choice("wind", "body") = "wind"
+    rates: Rates
+    CL: CL | None = None
+    CD: CD | None = None
+    CX: BodyX | None = None
+    CZ: BodyZ | None = None
+    Cm: Cm
+    CY: SideForce | None = None
+    Cl: RollingMoment | None = None
+    Cn: YawingMoment | None = None
+    x_ref: Quantity("dimensionless") | None = None
+
+    @model_validator(mode="after")
+    def _forces(self) -> Aero:
+        need, other = AXES_FORCES[self.axes], AXES_FORCES["body" if self.axes == "wind" else "wind"]
+        missing = [k for k in need if getattr(self, k) is None]
+        if missing:
+            raise ValueError(
+                f"expected {' and '.join(need)} with axes: {self.axes} (or axes: "
+                f"{'body' if self.axes == 'wind' else 'wind'} with {' and '.join(other)}), "
+                f"found no {missing[0]}"
+            )
+        extra = [k for k in other if getattr(self, k) is not None]
+        if extra:
+            raise ValueError(
+                f"expected {' and '.join(need)} with axes: {self.axes}, found {extra[0]} too "
+                f"(a {'body' if self.axes == 'wind' else 'wind'}-axis coefficient)"
+            )
+        return self
+
+
+# --------------------------------------------------------------------------- propulsion
+#: the thrust tables of a turbine, and the throttle gearing
+TURBINE_TABLES = ("idle", "military", "maximum", "gearing")
+
+
+def _thrust_unit(table: Table, key: str) -> None:
+    try:
+        parse_quantity(f"1 {table.data_unit or 'N'}", "force")
+    except QuantityError as exc:
+        raise FieldError((key, "data_unit"), str(exc)) from None
+
+
+class Turbine(Strict):
+    """``propulsion.turbine``: the engine of Stevens & Lewis (and the shape of JSBSim's).
+
+    ``idle``, ``military``, ``maximum``: thrust tables of Mach and H (``data_unit`` the
+    force unit, e.g. lbf); ``gearing``: the commanded power level (percent) as a table of
+    the throttle (the book's 64.94·δt to 0.77, then 217.38·δt − 117.38).  The power level
+    is a state (``power``, percent) that follows the command with the book's lag (PDOT):
+    below and above 50 % the thrust interpolates between idle and military, military and
+    maximum.
+    """
+
+    idle: Table
+    military: Table
+    maximum: Table
+    gearing: Table
+
+    @model_validator(mode="after")
+    def _check(self) -> Turbine:
+        for key in TURBINE_TABLES[:3]:
+            table = getattr(self, key)
+            if not set(table.breakpoints) <= {"Mach", "H"}:
+                raise FieldError((key, "breakpoints"), "expected a table of Mach and H")
+            _check_table_variables(table, ("Mach", "H"), "a thrust table", (key,))
+            _thrust_unit(table, key)
+        if list(self.gearing.breakpoints) != ["throttle"]:
+            raise FieldError(("gearing", "breakpoints"), "expected a table of throttle")
+        _check_table_variables(self.gearing, ("throttle",), "the gearing", ("gearing",))
+        _coefficient_unit(self.gearing, ("gearing",))
+        return self
+
+
+_POWER_LAW = ("T_max", "V_0", "n_V", "n_rho")
+
+
+class Propulsion(Strict):
+    """``propulsion``: T = throttle·T_max·(ρ/rho_0)^n_rho·(V/V_0)^n_V, inclined alpha_F;
+    or a ``turbine`` (thrust tables, power lag), along the same line.
+
+    ``reverse: true`` declares reverse thrust: only then may ``controls.throttle.min``
+    be below 0 (a negative throttle is a negative thrust).
+    """
+
+    T_max: Positive("force") | None = None
+    rho_0: Positive("density") = 1.225
+    V_0: Positive("speed") | None = None
+    n_V: Number | None = None
+    n_rho: Number | None = None
+    turbine: Turbine | None = None
+    alpha_F: Quantity("angle") = 0.0
+    beta_F: Quantity("angle") = 0.0
+    x_F: Quantity("length") = 0.0
+    y_F: Quantity("length") = 0.0
+    z_F: Quantity("length") = 0.0
+    h_x: Quantity("angular_momentum") = 0.0  # the engine rotor's, along body x (6-DOF)
+    reverse: Flag = False
+
+    @model_validator(mode="after")
+    def _model(self) -> Propulsion:
+        if self.turbine is None:
+            for name in _POWER_LAW:
+                if getattr(self, name) is None:
+                    raise FieldError((name,), "missing required key")
+        return self
+
+
+# --------------------------------------------------------------------------- limits
+def _range(name: str, dimension: str, lo: float, hi: float, doc: str) -> type[Strict]:
+    class Range(Strict):
+        min: Quantity(dimension) = lo
+        max: Quantity(dimension) = hi
+
+        @model_validator(mode="after")
+        def _ordered(self) -> Range:
+            if not self.min < self.max:  # also a RELATION, for the values of a study
+                raise ValueError(order_message(self.min, self.max, dimension))
+            return self
+
+    Range.__doc__ = doc
+    Range.__name__ = Range.__qualname__ = name  # the module attribute, so that decks pickle
+    return Range
+
+
+ThrottleRange = _range("ThrottleRange", "fraction", 0.0, 1.0, "throttle limits (fraction, 0...1)")
+ElevatorRange = _range(
+    "ElevatorRange", "angle", -math.radians(20), math.radians(20), "elevator limits (rad)"
+)
+AlphaRange = _range(
+    "AlphaRange", "angle", -math.radians(10), math.radians(20), "alpha trim range (rad)"
+)
+AileronRange = _range(
+    "AileronRange", "angle", -math.radians(20), math.radians(20), "aileron limits (rad)"
+)
+RudderRange = _range(
+    "RudderRange", "angle", -math.radians(25), math.radians(25), "rudder limits (rad)"
+)
+BetaRange = _range(
+    "BetaRange", "angle", -math.radians(30), math.radians(30), "sideslip trim range (rad)"
+)
+
+
+class Controls(Strict):
+    """``controls``: control limits (by default throttle 0…1, elevator and aileron ±20°,
+    rudder ±25°)."""
+
+    throttle: ThrottleRange = ThrottleRange()
+    elevator: ElevatorRange = ElevatorRange()
+    aileron: AileronRange = AileronRange()
+    rudder: RudderRange = RudderRange()
+
+
+class Limits(Strict):
+    """``limits``: the ranges of angle of attack (−10°…20° by default) and sideslip
+    (±30°, 6-DOF) the trim may use."""
+
+    alpha: AlphaRange = AlphaRange()
+    beta: BetaRange = BetaRange()
+
+
+class Atmosphere(Strict):
+    """``atmosphere``: the ISA 1976 (``model: standard``); altitude H taken as geopotential
+    (default) or geometric.  ``model: stevens_lewis`` is the simple atmosphere of Stevens &
+    Lewis's F-16 code, what the book's printed checks were computed with."""
+
+    altitude: Choice("geopotential", "geometric") = "geopotential"
+    model: Choice("standard", "stevens_lewis") = "standard"
+
+
+class Environment(Strict):
+    """``environment``: the local acceleration of gravity g (default g_n = 9.80665 m/s²).
+
+    Every weight m·g of the models is p["environment.gravity"]; the atmosphere keeps the
+    1976 standard's own g0 in its hydrostatic formulas (a constant of the standard).
+    """
+
+    gravity: Positive("acceleration") = STANDARD_GRAVITY
+
+
+class FlyingQualities(Strict):
+    """``flying_qualities``: MIL-F-8785C airplane class and flight-phase category defaults."""
+
+    airplane_class: Choice("I", "II-L", "II-C", "III", "IV") = Field("I", alias="class")
+    category: Choice("A", "B", "C") = "B"
+
+
+def _model_name(value: Any) -> str:
+    """A registered model plug-in (:func:`symflight.physics.eom.register`)."""
+    from symflight.physics.eom import names
+
+    return Choice(*names()).__metadata__[0].func(value)
+
+
+class DeckSpec(Strict):
+    """The whole deck, top level."""
+
+    name: str
+    description: str = ""
+    model: Annotated[str, PlainValidator(_model_name)] = "longitudinal"
+    mass: Mass
+    geometry: Geometry
+    aero: Aero
+    propulsion: Propulsion
+    controls: Controls = Controls()
+    limits: Limits = Limits()
+    atmosphere: Atmosphere = Atmosphere()
+    environment: Environment = Environment()
+    flying_qualities: FlyingQualities = FlyingQualities()
+
+
+#: every valid dotted key path of a deck
+DECK_PATHS: tuple[str, ...] = tuple(leaf_paths(DeckSpec))
+
+
+def _positive_paths(model: Any, prefix: str = "") -> list[str]:
+    out = []
+    for name, info in model.model_fields.items():
+        path = f"{prefix}{info.alias or name}"
+        sub = model_of(info.annotation)
+        if sub is not None:
+            out.extend(_positive_paths(sub, path + "."))
+        elif _POSITIVE in [*info.metadata, *_metadata(info.annotation)]:
+            out.append(path)
+    return out
+
+
+def _metadata(annotation: Any) -> list[Any]:
+    found = list(getattr(annotation, "__metadata__", ()))
+    for arg in typing.get_args(annotation):
+        found.extend(_metadata(arg))
+    return found
+
+
+#: the deck paths whose values must be > 0 (the :func:`Positive` fields)
+POSITIVE_PATHS: frozenset[str] = frozenset(_positive_paths(DeckSpec))
+
+
+def leaf_valid(path: str, values: Any) -> Any:
+    """Which of ``values`` (SI, a float or an array) the field ``path`` accepts (vectorised).
+
+    The same rules as the schema's field (finite; > 0 for :data:`POSITIVE_PATHS`), for
+    values that did not come through it, such as a study's random draws.
+    """
+    import numpy as np
+
+    values = np.asarray(values, dtype=float)
+    ok = np.isfinite(values)
+    if path in POSITIVE_PATHS:
+        ok &= values > 0.0
+    return ok
+
+
+def _check_relations(spec: DeckSpec, tree: Any, source: str, where: Mapping[str, str]) -> None:
+    """Raise the first failed :data:`~symflight.io.plausibility.RELATIONS` as a DeckError."""
+    values = _flatten(spec.model_dump(by_alias=True))
+    for relation, _ in violations(values):
+        message = relation.message(values)
+        named = [p for p in (relation.key, *relation.paths, *relation.flags) if p in where]
+        if named:  # a value from --set (or a study's set) is involved: name it
+            raise DeckError(where[named[0]], named[0], message)
+        loc = tuple(relation.key.split("."))
+        raise DeckError(source, relation.key, message, line_of(tree, loc) if tree else None)
+
+
+def _validate(tree: Any, source: str, where: Mapping[str, str] | None = None) -> DeckSpec:
+    """The schema, then the relations between values."""
+    spec = validate_tree(DeckSpec, tree, source, overrides=where)
+    _check_relations(spec, tree, source, where or {})
+    return spec
+
+
+def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        path = f"{prefix}.{key}" if prefix else key
+        if isinstance(value, Mapping):
+            out.update(_flatten(value, path))
+        else:
+            out[path] = value
+    return out
+
+
+def table_dimension(prefix: str, name: str) -> str:
+    """What a table's data are: a thrust (the turbine's, but its gearing) or a coefficient."""
+    return "force" if prefix == "propulsion.turbine" and name != "gearing" else "dimensionless"
+
+
+@dataclass(frozen=True)
+class Deck:
+    """A validated aircraft deck (values in SI units and radians).
+
+    Attributes
+    ----------
+    source : str
+        The file path as given by the user.
+    spec : DeckSpec
+        The validated, immutable content.
+    overrides : dict
+        ``{path: value as given}`` applied on top of the file (``--set``).
+    """
+
+    source: str
+    spec: DeckSpec
+    overrides: dict[str, Any] = field(default_factory=dict)
+    _tree: Any = field(default=None, repr=False, compare=False)
+
+    @property
+    def name(self) -> str:
+        """The aircraft's name (``name`` key)."""
+        return self.spec.name
+
+    @property
+    def tree(self) -> Any:
+        """The YAML tree it was validated from (with key lines), or None."""
+        return self._tree
+
+    @functools.cached_property
+    def values(self) -> dict[str, Any]:
+        """Every leaf as ``{dotted path: value}`` (floats in SI; None where absent)."""
+        return _flatten(self.spec.model_dump(by_alias=True))
+
+    @functools.cached_property
+    def numbers(self) -> dict[str, float]:
+        """The numeric leaves ``{dotted path: float}`` that are set."""
+        return {
+            k: float(v)
+            for k, v in self.values.items()
+            if isinstance(v, float | int) and not isinstance(v, bool)
+        }
+
+    @functools.cached_property
+    def parameters(self) -> dict[str, float]:
+        """:attr:`numbers`, then every table entry (``aero.Cm.tables.base.data[k]``, CasADi's
+        order): the values a model's ``param_names`` name, in that order."""
+        tables = {
+            p: v for t, data in self.tables for p, v in zip(t.value_paths(), data, strict=True)
+        }
+        return {**self.numbers, **tables}
+
+    @property
+    def options(self) -> tuple[tuple[str, str], ...]:
+        """The structural choices settled at load, as ``(key, value)`` pairs.
+
+        ``altitude`` (geopotential or geometric), ``rate_length`` (c or b), ``rate_speed``
+        (reference or airspeed): what a flight condition's range may depend on
+        (:func:`symflight.analysis.conditions.resolve`), and what the compiled model is keyed on.
+        """
+        speed = self.spec.aero.rates.speed
+        return (
+            ("altitude", self.spec.atmosphere.altitude),
+            ("atmosphere", self.spec.atmosphere.model),
+            ("rate_length", self.spec.aero.rates.length),
+            ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
+            ("axes", self.spec.aero.axes),
+            ("engine", "turbine" if self.spec.propulsion.turbine is not None else "power_law"),
+            *((("tables", tuple(t for t, _ in self.tables)),) if self.tables else ()),
+        )
+
+    @functools.cached_property
+    def tables(self) -> tuple[tuple[TableData, tuple[float, ...]], ...]:
+        """The aerodynamic table terms: their structure and data (CasADi's order)."""
+        out = []
+        aero = self.spec.aero
+        for coefficient in ("CL", "CD", "CX", "CZ", "CY", "Cm", "Cl", "Cn"):
+            block = getattr(aero, coefficient)
+            for name, table in ((block.tables or {}) if block is not None else {}).items():
+                out.append(table_data(coefficient, name, table))
+        turbine = self.spec.propulsion.turbine
+        for name in TURBINE_TABLES if turbine is not None else ():
+            dimension = table_dimension("propulsion.turbine", name)
+            table = getattr(turbine, name)
+            out.append(table_data("turbine", name, table, "propulsion.turbine", dimension))
+        return tuple(out)
+
+    @functools.cached_property
+    def warnings(self) -> list[str]:
+        """Legal but implausible values, one line each (:func:`deck_warnings`)."""
+        return deck_warnings(self)
+
+    def __getitem__(self, path: str) -> Any:
+        values = self.values
+        if path not in values:
+            raise KeyError(path)
+        return values[path]
+
+    def with_overrides(self, overrides: Mapping[str, Any], source: str = "--set") -> Deck:
+        """A new deck with ``{dotted path: value}`` replaced (values may carry units).
+
+        Raises
+        ------
+        DeckError
+            ``--set aero.Cm.alfa: unknown key; did you mean 'alpha'?`` and the like.
+        """
+        if not overrides:
+            return self
+        tree = (
+            copy.deepcopy(self._tree)
+            if self._tree is not None
+            else self.spec.model_dump(by_alias=True)
+        )
+        merged = dict(self.overrides)
+        tables = {t.path for t, _ in self.tables}
+        for path, value in overrides.items():
+            entry = self._table_entry(path, value, source)
+            if entry is not None:  # one value of a table's data
+                keys, number = entry
+                node = tree
+                for key in keys[:-1]:
+                    node = node[key]
+                node[keys[-1]] = number
+                merged[path] = value
+                continue
+            if not (path.endswith(".scale") and path.removesuffix(".scale") in tables):
+                check_path(path, source)  # (a table's scale is a value too)
+            node = tree
+            parts = path.split(".")
+            for part in parts[:-1]:
+                child = node.get(part)
+                if not isinstance(child, dict):
+                    child = {}
+                    node[part] = child
+                node = child
+            node[parts[-1]] = value
+            merged[path] = value
+        where = {p: source for p in overrides}
+        spec = _validate(tree, self.source, where)
+        return Deck(self.source, spec, merged, tree)
+
+    def table_entry(self, path: str, source: str = "--set") -> tuple[tuple, TableData] | None:
+        """Where ``<table>.data[k]`` stands in the file's tree (its keys and list indices,
+        the first variable outermost) and its table; None for any other path.
+
+        Raises
+        ------
+        DeckError
+            ``expected a table entry data[0] to data[59], found data[60]``.
+        """
+        found = DATA_ENTRY.fullmatch(path)
+        tables = {t.path: t for t, _ in self.tables} if found else {}
+        table = tables.get(found.group("table")) if found else None
+        if table is None:
+            return None
+        k = int(found.group("k"))
+        if k >= table.size:
+            where = f"data[0] to data[{table.size - 1}]"
+            raise DeckError(source, path, f"expected a table entry {where}, found data[{k}]")
+        shape = tuple(len(g) for g in table.grid)
+        return (*table.path.split("."), "data", *entry_index(k, shape)), table
+
+    def _table_entry(self, path: str, value: Any, source: str) -> tuple[tuple, float] | None:
+        """``(keys into the tree, the number in the data's unit)`` of ``<table>.data[k]``
+        (None for any other path); the value SI or with a unit."""
+        entry = self.table_entry(path, source)
+        if entry is None:
+            return None
+        keys, table = entry
+        dimension = table_dimension(table.prefix, table.name)
+        data_unit = self.values.get(f"{table.path}.data_unit")
+        try:
+            number = parse_quantity(value, dimension)
+            if data_unit:
+                number /= parse_quantity(f"1 {data_unit}", dimension)
+        except QuantityError as exc:
+            raise DeckError(source, path, str(exc)) from None
+        return keys, number
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: name, source, overrides, values (SI)."""
+        return {
+            "name": self.name,
+            "source": self.source,
+            "set": dict(self.overrides),
+            "values": self.values,
+        }
+
+
+def check_path(path: str, source: str) -> None:
+    """Refuse a path that is not one of :data:`DECK_PATHS`, suggesting the closest key.
+
+    Raises
+    ------
+    DeckError
+        ``--set aero.Cm.alfa: unknown key; did you mean 'alpha'?``, ``... expected a path
+        to a value, found a section`` and the like (``source`` names where it came from).
+    """
+    if path in DECK_PATHS:
+        return
+    parts = path.split(".")
+    for depth, part in enumerate(parts):
+        prefix = parts[:depth]
+        children = sorted(
+            {
+                p.split(".")[depth]
+                for p in DECK_PATHS
+                if p.split(".")[:depth] == prefix and len(p.split(".")) > depth
+            }
+        )
+        if part not in children:
+            raise DeckError(source, path, f"unknown key; {suggest(part, children)}")
+        here = ".".join(parts[: depth + 1])
+        if here in DECK_PATHS and depth + 1 < len(parts):
+            raise DeckError(
+                source, path, f"expected a path to a value, found a key below the value {here!r}"
+            )
+    raise DeckError(source, path, "expected a path to a value, found a section")
+
+
+def load_deck(
+    path: str | os.PathLike[str], overrides: Mapping[str, Any] | Iterable[tuple[str, Any]] = ()
+) -> Deck:
+    """Load and validate an aircraft deck.
+
+    Parameters
+    ----------
+    path : path-like
+        The YAML file (its name appears in messages as given).
+    overrides : mapping or iterable of (path, value), optional
+        Values to replace, e.g. ``{"aero.Cm.alphadot": 0, "mass.m": "130 t"}``.
+
+    Returns
+    -------
+    Deck
+
+    Raises
+    ------
+    DeckError
+        A one-line message with file, line, key path, what was expected and found.
+
+    Examples
+    --------
+    >>> deck = load_deck("aircraft/a310.yaml", {"aero.Cm.alphadot": 0})
+    >>> deck["mass.m"]
+    120000.0
+    """
+    source = os.fspath(path)
+    deck = _from_tree(load_yaml(source), source)
+    overrides = dict(overrides or {})
+    return deck.with_overrides(overrides) if overrides else deck
+
+
+def load_deck_text(text: str, source: str = "<deck>") -> Deck:
+    """Load and validate a deck from its YAML text (as :func:`load_deck` a file).
+
+    Parameters
+    ----------
+    text : str
+        The YAML document.
+    source : str
+        The name messages give it (and :attr:`Deck.source`).
+
+    Raises
+    ------
+    DeckError
+        As :func:`load_deck`.
+    """
+    return _from_tree(parse_yaml(text, source), source)
+
+
+def _from_tree(tree: Any, source: str) -> Deck:
+    return Deck(source, _validate(tree, source), {}, tree)
+
+
+def deck_warnings(deck: Deck) -> list[str]:
+    """Legal but implausible values of a deck, one line each, naming file, line and key.
+
+    ``aircraft/x.yaml:21 aero.CL.alpha: lift slope C_Lα = -4.982 /rad is not positive: …``;
+    a value that came from ``--set`` names ``--set`` instead of the file.  The checks are
+    :func:`symflight.io.plausibility.implausible` (C_Lα <= 0, k2 < 0, C_D0 < 0, C_mα >= 0,
+    C_mq, C_lp or C_nr > 0, magnitudes far outside anything that flies, table entries
+    included, angles beyond 90°).  Empty for the
+    shipped decks.  The command line prints them on stderr; they never fail a run.
+    """
+    out = []
+    damping = damping_tables(t for t, _ in deck.tables)
+    for path, message in implausible({**deck.values, **deck.parameters}, damping):
+        if path in deck.overrides or any(o.startswith(f"{path}.data[") for o in deck.overrides):
+            out.append(str(DeckError("--set", path, message)))  # (a table: entries set)
+            continue
+        entry = DATA_ENTRY.fullmatch(path)  # a table entry: the line of its table's data
+        loc = (*entry.group("table").split("."), "data") if entry else tuple(path.split("."))
+        line = line_of(deck.tree, loc) if deck.tree is not None else None
+        out.append(str(DeckError(deck.source, path, message, line)))
+    return out

@@ -1,0 +1,67 @@
+"""Equations of motion: one pluggable model per kind, each declared as one object.
+
+A model plug-in is a :class:`~symflight.physics.eom.spec.ModelSpec` (states, controls and
+outputs with units and labels, flight conditions, mode families, trims as data,
+the equations, criteria, approximations, responses).  The registry below maps the
+deck's ``model`` value to it; :func:`register` adds one (a test or a user's
+package can plug in a model without touching symflight): ``longitudinal`` and the
+6-DOF body model ``six_dof``, fed by the same aerodynamics, propulsion and
+atmosphere parts.
+"""
+
+from __future__ import annotations
+
+from symflight.physics.eom.longitudinal import MODEL as LONGITUDINAL
+from symflight.physics.eom.six_dof import MODEL as SIX_DOF
+from symflight.physics.eom.spec import (
+    ConditionVar,
+    ModeFamily,
+    ModelSpec,
+    Response,
+    Signal,
+    TrimSpec,
+    Unknown,
+)
+
+__all__ = [
+    "EOM",
+    "get",
+    "register",
+    "names",
+    "ModelSpec",
+    "Signal",
+    "ConditionVar",
+    "ModeFamily",
+    "TrimSpec",
+    "Unknown",
+    "Response",
+]
+
+EOM: dict[str, ModelSpec] = {LONGITUDINAL.name: LONGITUDINAL, SIX_DOF.name: SIX_DOF}
+
+
+def register(spec: ModelSpec) -> ModelSpec:
+    """Add (or replace) a model plug-in under ``spec.name``; returns it."""
+    if not isinstance(spec, ModelSpec):
+        raise TypeError(f"expected a ModelSpec, found {type(spec).__name__}")
+    EOM[spec.name] = spec
+    return spec
+
+
+def names() -> tuple[str, ...]:
+    """The registered model names."""
+    return tuple(EOM)
+
+
+def get(name: str, options: object = None) -> ModelSpec:
+    """The model plug-in called ``name``; with a deck's structural ``options`` (``Deck.options``)
+    its variant for that deck: with a turbine engine, the power level as one more state."""
+    try:
+        spec = EOM[name]
+    except KeyError:
+        raise ValueError(f"unknown model {name!r}; expected one of {sorted(EOM)}") from None
+    if options is not None and dict(options).get("engine") == "turbine":
+        from symflight.physics.eom.engine import with_turbine
+
+        return with_turbine(spec)
+    return spec

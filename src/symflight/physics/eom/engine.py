@@ -1,0 +1,98 @@
+"""A model with a turbine engine: the power level as an extra state (any model plug-in).
+
+A deck whose ``propulsion`` is a ``turbine`` (thrust tables with a power lag, the book's
+F-16 engine) runs its model with one more state, ``power`` (percent): it follows the
+throttle's commanded level with the lag of :func:`symflight.physics.propulsion.power_rate`, and
+the thrust is read from the tables at that level.  :func:`with_turbine` derives that
+model from the declaration of any model — its states, trims (which solve for ``power``
+too, from one more equation: ṗower = 0), mode families (one more, ``engine``) — so that
+every later stage reads the power state like any other.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any
+
+import casadi as ca
+
+from symflight.physics.eom.spec import ModeFamily, ModelSpec, Signal, TrimSpec, Unknown
+from symflight.physics.propulsion import commanded_power, power_rate
+
+__all__ = ["with_turbine", "POWER"]
+
+POWER = Signal("power", "%", "engine power level", "P", "power level", "%")
+COMMAND = Signal("power_command", "%", "commanded power level", "P_c", "commanded power", "%")
+ENGINE = ModeFamily("engine", "engine (power lag)", ("power",), 1, "engine", "real")
+#: the power level a trim may use: wide (the throttle's limits bind first)
+_POWER = Unknown("power", 50.0, (-1000.0, 1000.0), 1e4, limits=(-500.0, 500.0))
+
+
+def _equations(base: Any) -> Any:
+    def equations(
+        x: Mapping[str, ca.SX],
+        u: Mapping[str, ca.SX],
+        p: Mapping[str, ca.SX],
+        options: Mapping[str, Any],
+        aero: Any,
+    ) -> tuple[dict[str, ca.SX], dict[str, ca.SX]]:
+        xdot, outputs = base(x, u, p, options, aero)
+        command = commanded_power(dict(aero.engine), p, u["throttle"])
+        xdot["power"] = power_rate(x["power"], command)
+        outputs["power_command"] = command
+        return xdot, outputs
+
+    return equations
+
+
+def _trim(trim: TrimSpec) -> TrimSpec:
+    def assemble(z: Any, c: Any, p: Any) -> tuple[dict, dict]:
+        x, u = trim.assemble(z, c, p)
+        return {**x, "power": z["power"]}, u
+
+    def residual(x: Any, u: Any, p: Any, xdot: Any) -> ca.SX:
+        return ca.vertcat(trim.residual(x, u, p, xdot), xdot["power"] / 100.0)
+
+    def guess(c: Any, p: Any, options: Any, aero: Any) -> dict:
+        out = dict(trim.guess(c, p, options, aero)) if trim.guess else {}
+        if "throttle" in out:
+            out["power"] = commanded_power(dict(aero.engine), p, out["throttle"])
+        return out
+
+    return dataclasses.replace(
+        trim,
+        unknowns=(*trim.unknowns, _POWER),
+        assemble=assemble,
+        residual=residual,
+        guess=guess,
+    )
+
+
+_VARIANTS: dict[int, tuple[ModelSpec, ModelSpec]] = {}
+
+
+def with_turbine(spec: ModelSpec) -> ModelSpec:
+    """``spec`` with the power level: one more state, output, family and trim unknown
+    (made once per model declaration)."""
+    found = _VARIANTS.get(id(spec))
+    if found is None or found[0] is not spec:
+        found = _VARIANTS[id(spec)] = (spec, _variant(spec))
+    return found[1]
+
+
+def _variant(spec: ModelSpec) -> ModelSpec:
+    presets = {k: tuple(v) for k, v in spec.state_presets.items()}
+    if "all" in presets:
+        presets["all"] = (*presets["all"], "power")
+    return dataclasses.replace(
+        spec,
+        states=(*spec.states, POWER),
+        outputs=(*spec.outputs, COMMAND),
+        mode_families=(*spec.mode_families, ENGINE),
+        default_states=(*spec.default_states, "power"),
+        trims=tuple(_trim(t) for t in spec.trims),
+        equations=_equations(spec.equations),
+        state_presets=presets,
+        trim_table=(*spec.trim_table, "power") if spec.trim_table else (),
+    )
