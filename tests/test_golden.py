@@ -68,6 +68,8 @@ SKIPPED_KEYS = {
     "plots": "study summary.json: paths of the plots in the run's --out folder",
     "evaluation": "study summary.json: 'CasADi VM' or 'native code', depends on a C compiler "
     "and the native-code cache (the numbers are the same either way)",
+    "deck_resolved": "the absolute path of the deck the run read (the F-16's tables sit "
+    "beside it): a path of the machine, not a number",
 }
 
 _RUNS: dict[tuple[str, ...], tuple[int, str, str, Path]] = {}

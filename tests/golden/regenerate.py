@@ -54,6 +54,9 @@ REPO = HERE.parent.parent
 A310 = "aircraft/a310.yaml"
 MIRAGE = "aircraft/mirage.yaml"
 VANT = "aircraft/vant.yaml"
+F16 = "aircraft/f16.yaml"
+#: the 6-DOF body model on the A310 deck
+SIX = ["--model", "six_dof"]
 
 
 def _c(**condition: str) -> list[str]:
@@ -106,6 +109,45 @@ ENTRIES: list[tuple[str, list[str], str]] = [
         ["linearize", VANT, *_c(V="28", H="500"), "--states", "V,gamma,q,alpha,H,x", "--json"],
         "stdout",
     ),
+    # the 6-DOF model (turn, sideslip, pull-up), a Mach condition and the F-16 (tables,
+    # turbine): frozen before the architecture issue (18) moved the code into folders
+    (
+        "linearize_a310_6dof_V200_H3000_phi30deg.json",
+        ["linearize", A310, *SIX, *_c(V="200", H="3000", phi="30deg"), "--json"],
+        "stdout",
+    ),
+    (
+        "linearize_a310_6dof_V200_H3000_beta5deg.json",
+        ["linearize", A310, *SIX, *_c(V="200", H="3000", beta="5deg"), "--json"],
+        "stdout",
+    ),
+    (
+        "linearize_a310_6dof_V200_H3000_pitchrate2degs.json",
+        ["linearize", A310, *SIX, *_c(V="200", H="3000", pitch_rate="2deg/s"), "--json"],
+        "stdout",
+    ),
+    (
+        "linearize_a310_Mach078_H10000.json",
+        ["linearize", A310, *_c(Mach="0.78", H="10000"), "--json"],
+        "stdout",
+    ),
+    (
+        "linearize_f16_V502fts_H0.json",
+        ["linearize", F16, *_c(V="502ft/s", H="0"), "--json"],
+        "stdout",
+    ),
+    (
+        "linearize_f16_V325fts_H30000ft_phi30deg.json",
+        ["linearize", F16, *_c(V="325ft/s", H="30000ft", phi="30deg"), "--json"],
+        "stdout",
+    ),
+    ("trim_f16_V502fts_H10000ft.json", ["trim", F16, *_c(V="502ft/s", H="10000ft"), "--json"], "stdout"),
+    (
+        "report_a310_6dof_V200_H3000_phi30deg.json",
+        _report(A310, *SIX, *_c(V="200", H="3000", phi="30deg")),
+        "report.json",
+    ),
+    ("report_f16_V502fts_H0.json", _report(F16, *_c(V="502ft/s", H="0")), "report.json"),
     # report --format json (report.json of the --out folder)
     ("report_a310_V250_H4000.json", _report(A310, *_c(V="250", H="4000")), "report.json"),
     (
@@ -141,6 +183,11 @@ ENTRIES: list[tuple[str, list[str], str]] = [
         "study_small.summary.json",
         ["study", "tests/golden/study_small.yaml", "--out", "{out}"],
         "summary.json",
+    ),
+    (
+        "study_a310_6dof_turns.csv",
+        ["study", "tests/golden/study_a310_6dof_turns.yaml", "--out", "{out}"],
+        "results.csv",
     ),
     (
         "study_mirage_samples.csv",
