@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from symflight.criteria.flying_qualities import (
+from symflight.criteria import (
     AIRPLANE_CLASSES,
     CRITERIA,
     FLIGHT_PHASE_CATEGORIES,
@@ -877,7 +877,8 @@ def test_point_verdicts_and_not_assessed_reasons():
 
 def test_registry_drives_everything(monkeypatch):
     """A criterion added as rows and one function works through every entry point."""
-    import symflight.criteria.flying_qualities as fq
+    import symflight.criteria as fq
+    from symflight.criteria import registry
 
     def test_mode(x):
         zeta, omega = x["zeta"], x["omega_n"]
@@ -920,7 +921,7 @@ def test_registry_drives_everything(monkeypatch):
         Limit(**common, quantity="zeta_t", level=2, minimum=0.05, maximum=None),
         Limit(**common, quantity="zeta_t", level=3, minimum=0.0, maximum=None),
     )
-    monkeypatch.setattr(fq, "LIMITS", fq.LIMITS + rows)
+    monkeypatch.setattr(registry, "LIMITS", registry.LIMITS + rows)
     monkeypatch.setitem(fq.CRITERIA, crit.name, crit)
 
     values = {
@@ -963,7 +964,7 @@ def test_level_3_rows_as_reviewed_for_issue_9():
     zeta_sp >= 0.15 everywhere; the only Level 3 omega_sp floor is Cat C, Classes I, II-C
     and IV (0.6), kept as it was (see the comment in LIMITS); no Level 3 n_alpha floor.
     """
-    from symflight.criteria.flying_qualities import LIMITS
+    from symflight.criteria import LIMITS
 
     rows = sorted(
         (r.criterion, r.quantity, r.categories, r.classes, r.minimum, r.maximum)
@@ -984,7 +985,7 @@ def test_level_3_rows_as_reviewed_for_issue_9():
 
 
 # ===================================================== lateral-directional (3.3.1)
-from symflight.criteria.flying_qualities import (  # noqa: E402
+from symflight.criteria import (  # noqa: E402
     DutchRollChart,
     dutch_roll_chart,
     dutch_roll_damping_required,

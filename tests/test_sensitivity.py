@@ -220,7 +220,7 @@ def _pipeline_figures(deck, model, cond, overrides, category, airplane_class):
     """Every number :func:`sensitivities` differentiates, by the whole pipeline: rebuild,
     re-trim, re-linearize, re-label, re-judge (the Level margins of ``point_verdicts``)."""
     from symflight.analysis.modal import FIGURES as MODE_FIGURES
-    from symflight.criteria.flying_qualities import point_values, point_verdicts
+    from symflight.criteria import point_values, point_verdicts
 
     built = sf.build_model(_overridden(deck, overrides), model)
     assert all(built.param(k) == v for k, v in overrides.items() if ".data[" in k)

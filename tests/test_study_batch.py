@@ -12,7 +12,7 @@ import pytest
 import symflight as sf
 from symflight.analysis.linear import LinearModel
 from symflight.analysis.modal import batch_modes
-from symflight.criteria.flying_qualities import (
+from symflight.criteria import (
     AIRPLANE_CLASSES,
     FLIGHT_PHASE_CATEGORIES,
     LIMITS,
@@ -20,7 +20,7 @@ from symflight.criteria.flying_qualities import (
 )
 from symflight.study import load_study
 from symflight.study.compute import compute_points, context
-from symflight.study.levels import levels
+from symflight.criteria import levels
 
 FIGURES = ("wn", "zeta", "period", "settling_time", "time_to_half", "time_to_double")
 
@@ -234,7 +234,7 @@ def test_batch_modes_on_random_matrices():
 
 
 def test_levels_equal_assess_longitudinal():
-    from symflight.criteria.flying_qualities import assess_longitudinal
+    from symflight.criteria import assess_longitudinal
 
     bounds = sorted({b for row in LIMITS for b in (row.minimum, row.maximum) if b is not None})
     rng = np.random.default_rng(5)

@@ -10,7 +10,7 @@ import pytest
 from conftest import AIRCRAFT
 
 import symflight as sf
-from symflight.criteria.flying_qualities import point_values, point_verdicts
+from symflight.criteria import point_values, point_verdicts
 from symflight.errors import StudyError
 from symflight.study import load_study, run_study
 

@@ -219,7 +219,7 @@ class _Pipeline:
         from symflight.analysis.modes import modes
         from symflight.analysis.sensitivity import sensitivities
         from symflight.analysis.trim import trim
-        from symflight.criteria.flying_qualities import point_values
+        from symflight.criteria import point_values
         from symflight.physics.model import build_model
 
         model = build_model(self.deck_at(p), self.model_name)
@@ -240,7 +240,7 @@ class _Pipeline:
     def _judge(self, values: Mapping[str, Any], sens: Any) -> tuple[dict, dict, dict]:
         """Every criterion's bounds with their margins' derivatives, its Level, and why a
         criterion cannot be assessed where it cannot."""
-        from symflight.criteria.flying_qualities import (
+        from symflight.criteria import (
             CRITERIA,
             excused,
             level_checks,
@@ -307,7 +307,7 @@ def _value_rows(target: Target, k: int, point: _Point, criteria: Sequence[str], 
 
 def _level_rows(target: Target, k: int, point: _Point, criteria: Sequence[str], where: str):
     """One row per bound of the Level's limits of the criteria in the target's scope."""
-    from symflight.criteria.flying_qualities import CRITERIA
+    from symflight.criteria import CRITERIA
 
     scope = _level_scope(target, criteria, CRITERIA)
     for name in scope:

@@ -680,7 +680,7 @@ def criteria_derivatives(
         ``<criterion>.margin`` and ``<criterion>.failed_margin`` (in the unit of the
         limit's quantity).
     """
-    from symflight.criteria.flying_qualities import (
+    from symflight.criteria import (
         CRITERIA,
         evaluate,
         quantity_derivatives,
@@ -743,7 +743,7 @@ def sensitivities(
     """
     from symflight.analysis.linear import linearize
     from symflight.analysis.modes import modes
-    from symflight.criteria.flying_qualities import point_values
+    from symflight.criteria import point_values
 
     model = op.model
     lin = lin or linearize(op)
@@ -787,7 +787,7 @@ def sensitivities(
 
 def _needed_outputs(model: Any, wanted: Sequence[str] | None) -> tuple[str, ...]:
     """``wanted`` (default: every output) and the outputs the model's criteria read."""
-    from symflight.criteria.flying_qualities import CRITERIA
+    from symflight.criteria import CRITERIA
 
     if wanted is None:
         return model.output_names
@@ -881,7 +881,7 @@ def derivative_targets(spec: Any, states: Sequence[str], unknowns: Sequence[str]
         mode family, ``trim.<unknown>``, every model output (``n_alpha``, ``CL`` …) and,
         where the model has their criterion and inputs, ``CAP`` and ``tau_R``.
     """
-    from symflight.criteria.flying_qualities import CRITERIA
+    from symflight.criteria import CRITERIA
 
     out: dict[str, str] = {}
     for fam in spec.families_for(tuple(states)):
@@ -922,7 +922,7 @@ def select_derivatives(
     dict
         ``{name: (N, m)}``, NaN where not defined.
     """
-    from symflight.criteria.flying_qualities import CRITERIA, evaluate, quantity_derivatives
+    from symflight.criteria import CRITERIA, evaluate, quantity_derivatives
 
     def source(name: str) -> np.ndarray:
         return d[name] if name in d else d[f"out.{name}"]

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from symflight.criteria.flying_qualities import CRITERIA
+from symflight.criteria import CRITERIA
 from symflight.io.units import UNITS
 from symflight.physics.eom.spec import DISPLAY_FACTORS
 

@@ -21,7 +21,7 @@ from symflight.analysis.linear import LinearModel, linearize
 from symflight.analysis.modes import Mode, modes, second_order
 from symflight.analysis.simulate import Simulation, simulate
 from symflight.analysis.trim import OperatingPoint, resolve_condition, trim
-from symflight.criteria.flying_qualities import (
+from symflight.criteria import (
     AIRPLANE_CLASSES,
     CRITERIA,
     FLIGHT_PHASE_CATEGORIES,

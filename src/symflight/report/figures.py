@@ -1127,7 +1127,7 @@ def _chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
 
 def sensitivity_figure(data: dict[str, Any]) -> Any:
     """Bars of the largest elasticities of each mode's ω_n and ζ, one panel per mode."""
-    from symflight.criteria.flying_qualities import CRITERIA
+    from symflight.criteria import CRITERIA
 
     verdicts = data["flying_qualities"]["verdicts"]
     judged = {CRITERIA[v["criterion"]].family for v in verdicts if v["criterion"] in CRITERIA}
@@ -1157,7 +1157,7 @@ def sensitivity_levels_figure(data: dict[str, Any]) -> Any:
     The bar is |p|·∂margin/∂p / |limit| (``effect``): to the right (blue), raising the deck
     number gains margin; to the left (red), lowering it does.
     """
-    from symflight.criteria.flying_qualities import CRITERIA
+    from symflight.criteria import CRITERIA
 
     entries = [e for e in data["sensitivities"]["verdicts"] if e["rows"]]
     width, left = 8.4, 2.3

@@ -185,7 +185,7 @@ def sensitivity_column(of: str, wrt: str) -> str:
 
 def fq_columns(criteria: tuple[str, ...]) -> list[tuple[str, str, str]]:
     """(name, unit, words) of the flying-qualities columns, from the criterion registry."""
-    from symflight.criteria.flying_qualities import (
+    from symflight.criteria import (
         study_columns,  # (only studies of Levels import it)
     )
 

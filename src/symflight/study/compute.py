@@ -16,6 +16,7 @@ import numpy as np
 from symflight.analysis.modal import FIGURES, batch_modes
 from symflight.analysis.sensitivity import batch_derivatives, select_derivatives
 from symflight.analysis.validity import kind_bits, point_values, validity
+from symflight.criteria import assess, criterion_values
 from symflight.physics.eom.spec import ModeFamily
 from symflight.physics.model import Model, build_model
 from symflight.study.batch import BatchSolver
@@ -235,10 +236,12 @@ def _trimmed(
         groups = approx.evaluate(values)
         for name, _, group, key in approx.columns:
             out[name] = groups[group][key]
+    # the criteria's inputs, gathered as for one point (criterion_values: N points)
+    inputs = criterion_values(m, Y, criteria=plan.model_spec.criteria) if need_modes else {}
     if "flying_qualities" in plan.outputs:
-        out.update(_fq_columns(ctx, m, values, len(z)))
+        out.update(_fq_columns(ctx, inputs, len(z)))
     if "sensitivities" in plan.outputs:
-        out.update(_sensitivity_columns(ctx, m, {**values, **m}, z, cond, params))
+        out.update(_sensitivity_columns(ctx, m, inputs, z, cond, params))
     return out
 
 
@@ -275,17 +278,11 @@ def _mode_columns(
     return out
 
 
-def _fq_columns(
-    ctx: Context, m: dict[str, np.ndarray], values: dict[str, np.ndarray], n: int
-) -> dict[str, np.ndarray]:
-    from symflight.criteria.flying_qualities import (
-        assess,  # (only studies of Levels import it: ~30 ms)
-    )
-
+def _fq_columns(ctx: Context, values: dict[str, np.ndarray], n: int) -> dict[str, np.ndarray]:
+    """``fq.<key>``: the Levels of the model's criteria (:func:`symflight.criteria.assess`)
+    on their inputs (:func:`symflight.criteria.criterion_values`)."""
     plan = ctx.plan
-    fq = assess(
-        plan.model_spec.criteria, {**values, **m}, plan.category, plan.airplane_class, size=n
-    )
+    fq = assess(plan.model_spec.criteria, values, plan.category, plan.airplane_class, size=n)
     return {f"fq.{key}": column for key, column in fq.items()}
 
 
