@@ -95,7 +95,7 @@ def test_a_cold_linearize_loads_no_plotting_table_study_or_schema_library():
         f"    main(['linearize', {A310!r}, '-c', 'V=250', '-c', 'H=4000'])\n"
         "heavy = ('matplotlib', 'pyarrow', 'pandas', 'scipy', 'dask', 'pydantic', 'tqdm', "
         "'symflight.study', 'symflight.report', 'symflight.analysis.simulate', "
-        "'symflight.criteria.flying_qualities', 'difflib', 'json')\n"
+        "'symflight.criteria', 'difflib', 'json')\n"
         "print(sorted(m for m in heavy if m in sys.modules))"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -17,10 +17,10 @@ from symflight.criteria import (
     FLIGHT_PHASE_CATEGORIES,
     LIMITS,
     assess_longitudinal,
+    levels,
 )
 from symflight.study import load_study
 from symflight.study.compute import compute_points, context
-from symflight.criteria import levels
 
 FIGURES = ("wn", "zeta", "period", "settling_time", "time_to_half", "time_to_double")
 
