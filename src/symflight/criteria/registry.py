@@ -251,7 +251,7 @@ class Criterion:
         Key in :data:`CRITERIA` and in :attr:`Limit.criterion`, e.g.
         ``"short_period_damping"``.
     paragraph : str
-        MIL-F-8785C paragraph, e.g. ``"3.2.2.1.2"`` (the paragraph of all its rows).
+        Paragraph of its specification, e.g. ``"3.2.2.1.2"`` (the paragraph of all its rows).
     title : str
         Words for people, e.g. ``"Short-period damping"``.
     family : str
