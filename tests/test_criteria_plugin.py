@@ -9,9 +9,11 @@ plug-in, also registered here).
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import math
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -172,3 +174,18 @@ def test_sources_declare_their_kind():
         assert assess([dropback.name], {}, "A", "I", size=1)[dropback.name].tolist() == [0]
     finally:
         unregister(dropback.name)
+
+
+def test_the_criteria_package_stays_in_small_modules_with_imports_on_top():
+    """No module of ``symflight.criteria`` over 800 lines; no import inside a function."""
+    found = []
+    for path in sorted(Path(criteria.__file__).parent.glob("*.py")):
+        text = path.read_text()
+        if text.count("\n") > 800:
+            found.append(f"{path.name}: {text.count(chr(10))} lines")
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                inner = [n for n in ast.walk(node) if isinstance(n, ast.Import | ast.ImportFrom)]
+                found += [f"{path.name}:{n.lineno}: import in {node.name}()" for n in inner]
+    assert len(list(Path(criteria.__file__).parent.glob("*.py"))) == 8
+    assert found == []
