@@ -27,7 +27,7 @@ import json, sys
 from symflight.cli import main
 study, out = sys.argv[1], sys.argv[2]
 codes = [main(["study", study, "--out", out]), main(["study", study, "--out", out, "--resume"])]
-names = ("pandas", "numpy.ma", "pyarrow.compute", "symflight.criteria.flying_qualities")
+names = ("pandas", "numpy.ma", "pyarrow.compute", "symflight.report", "matplotlib")
 print(json.dumps({"codes": codes, "imported": [m for m in names if m in sys.modules]}))
 """
 
