@@ -13,9 +13,10 @@ from scipy.optimize import brentq
 
 from symflight.cli import main
 from symflight.errors import UsageError
+from symflight.io.names import slugify
 from symflight.report import build_report, stability_report, write_report
+from symflight.report.compliance import flying_qualities_section
 from symflight.report.content import document
-from symflight.report.data import flying_qualities_section, slugify
 from symflight.report.html import render_html
 from symflight.report.markdown import render_markdown
 

@@ -129,7 +129,7 @@ def _group(name: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from symflight.analysis.design import design, parse_target
-    from symflight.report.data import normalise_category, normalise_class
+    from symflight.io.names import normalise_category, normalise_class
 
     if not (math.isfinite(args.max_time) and args.max_time > 0):
         raise UsageError(f"--max-time {args.max_time:g}", "expected a positive number of seconds")

@@ -70,13 +70,8 @@ def header(
 
 
 def run(args: argparse.Namespace) -> int:
-    from symflight.report.data import (
-        build_report,
-        normalise_category,
-        normalise_class,
-        response_warnings,
-        slugify,
-    )
+    from symflight.io.names import normalise_category, normalise_class, slugify
+    from symflight.report.data import build_report, response_warnings
     from symflight.report.writers import parse_formats, write_report
 
     # cheap checks first: a bad option fails before any solve or plot

@@ -174,7 +174,8 @@ def run(args: argparse.Namespace) -> int:
     from symflight.analysis.linear import linearize
     from symflight.analysis.modes import modes
     from symflight.analysis.simulate import simulate
-    from symflight.report.data import slugify, us_units
+    from symflight.io.names import slugify
+    from symflight.report.data import us_units
 
     duration = parse_duration(args.duration)
     op, _ = load_and_trim(args)

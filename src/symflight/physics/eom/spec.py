@@ -34,6 +34,7 @@ __all__ = [
     "TrimSpec",
     "Response",
     "ModelSpec",
+    "ROLES",
 ]
 
 #: display unit -> factor from the SI unit it shows (value_shown = value_SI * factor)
@@ -42,6 +43,16 @@ DISPLAY_FACTORS: dict[tuple[str, str], float] = {
     ("rad/s", "deg/s"): 180.0 / math.pi,
     ("-", "%"): 100.0,
     ("N", "kN"): 1e-3,
+}
+
+
+#: what a model may declare a signal for (:attr:`ModelSpec.roles`), and who reads it; a
+#: stage that needs a role the model does not declare leaves its part out and says why
+ROLES: dict[str, str] = {
+    "airspeed": "the true airspeed V (m/s): the mode shapes' speeds are shown divided by it",
+    "altitude": "the altitude H (m)",
+    "alpha": "the angle of attack α (rad)",
+    "n_alpha": "the load factor per angle of attack n/α (g/rad): CAP and its chart",
 }
 
 
@@ -368,6 +379,13 @@ class ModelSpec:
     exclusive : tuple of tuple of str
         Groups of condition names of which at most one may be given (the speeds ``V``,
         ``Mach``, ``EAS``, ``CAS``; a turn's ``turn_rate``, ``phi``, ``n``).
+    roles : mapping of str to str
+        ``{role: signal}``: which state or output is the airspeed, the altitude, α and
+        n/α (the keys of :data:`ROLES`).  The report and the criteria read these values
+        through :meth:`role` only; a criterion source that is a role (``n_alpha``) is the
+        signal declared for it.  A role left out is one the model does not provide (a
+        body-axis model has no α state, a two-state model no airspeed): the parts that
+        need it are left out with a line saying why.
     """
 
     name: str
@@ -388,6 +406,12 @@ class ModelSpec:
     trim_table: tuple[str, ...] = ()
     response_states: tuple[str, ...] = ()
     exclusive: tuple[tuple[str, ...], ...] = ()
+    roles: Mapping[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        unknown = sorted(set(self.roles) - set(ROLES))
+        if unknown:
+            raise ValueError(f"unknown role(s) {unknown}; expected some of {sorted(ROLES)}")
 
     # ------------------------------------------------------------------ lookups
     @functools.cached_property
@@ -431,6 +455,11 @@ class ModelSpec:
             if f.name == name:
                 return f
         raise KeyError(name)
+
+    def role(self, name: str) -> str | None:
+        """The state or output the model declares for role ``name`` (``airspeed`` ->
+        ``V``), or None when it declares none (see :data:`ROLES`)."""
+        return self.roles.get(name)
 
     def bounds_paths(self, name: str) -> tuple[str, str]:
         """Deck paths of the min and max of a trim unknown (control or state)."""

@@ -1,0 +1,263 @@
+"""The report's MIL-F-8785C section: verdicts, inputs, warnings and the charts' geometry.
+
+The criteria judged are the model's declared ones (:attr:`~symflight.physics.eom.spec.
+ModelSpec.criteria`); a criterion whose inputs include a signal the model does not provide
+(a role of :data:`~symflight.physics.eom.spec.ROLES` such as ``n_alpha``, or an output) is
+left out with one line saying why (:func:`assessable`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from symflight.analysis.modes import Mode
+from symflight.analysis.trim import OperatingPoint
+from symflight.criteria.flying_qualities import (
+    CRITERIA,
+    LEVEL_NAMES,
+    WORSE_THAN_LEVEL_3,
+    criteria_for,
+    dutch_roll_chart,
+    limits_table,
+    point_values,
+    point_verdicts,
+    short_period_chart,
+)
+from symflight.report.shapes import find_mode, finite, role_value
+
+__all__ = [
+    "compliance_section",
+    "flying_qualities_section",
+    "assessable",
+    "criterion_sources",
+    "N_ALPHA_NOTE",
+]
+
+
+N_ALPHA_NOTE = (
+    "n/alpha = qbar S C_L_alpha / W (g/rad) is taken from the deck at the trim "
+    "(dynamic pressure of the trim, the deck's C_L_alpha, weight m g)."
+)
+
+
+def flying_qualities_section(
+    short_period: Mode | None,
+    phugoid: Mode | None,
+    n_alpha: float | None,
+    airplane_class: str,
+    category: str,
+    criteria: Sequence[str] | None = None,
+    *,
+    modes: Sequence[Mode] = (),
+    outputs: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """MIL-F-8785C verdicts from the modes' ω_n, ζ (|φ/β| …) and the trim's n/α.
+
+    Each criterion (by default those of :data:`~symflight.criteria.flying_qualities.CRITERIA`
+    that judge the short period and the phugoid) is judged on the sources it names
+    (``short_period.zeta``, ``dutch_roll.phi_beta``, ``n_alpha`` ...) with
+    :func:`symflight.criteria.flying_qualities.point_verdicts`; ``modes`` are the other labelled
+    modes (the lateral ones of a 6-DOF model).  A criterion whose mode is missing or
+    has no ω_n gets ``level: None`` and a ``reason``.
+    """
+    if criteria is None:
+        criteria = criteria_for(("short_period", "phugoid"))
+    by_family = {m.name: m for m in (*modes, short_period, phugoid) if m is not None}
+    values = point_values(by_family.values(), {**(outputs or {}), "n_alpha": n_alpha})
+    verdicts = point_verdicts(criteria, values, category, airplane_class)
+    levels = [v["level"] for v in verdicts if v["level"] is not None]
+    worst = max(levels) if levels else None
+    judged = [CRITERIA[c].family for c in criteria]
+    warnings, diverges = _mode_warnings(by_family, dict.fromkeys(judged))
+    if diverges:
+        worst = WORSE_THAN_LEVEL_3
+    sp_zeta = short_period.zeta if short_period else None
+    sp_wn = short_period.wn if short_period else None
+    return {
+        "specification": "MIL-F-8785C (5 November 1980)",
+        "airplane_class": airplane_class,
+        "category": category,
+        "inputs": {
+            "zeta_sp": finite(sp_zeta),
+            "omega_sp": finite(sp_wn),
+            "n_alpha": finite(n_alpha),
+            "CAP": finite(sp_wn**2 / n_alpha) if sp_wn and n_alpha else None,
+            "zeta_p": finite(phugoid.zeta if phugoid else None),
+            "omega_p": finite(phugoid.wn if phugoid else None),
+            **_lateral_inputs(by_family, judged),
+        },
+        "n_alpha_note": N_ALPHA_NOTE,
+        "verdicts": verdicts,
+        "worst_level": worst,
+        "worst_level_name": LEVEL_NAMES[worst] if worst else "not assessed",
+        "warnings": warnings,
+        "limits": limits_table(criteria, category, airplane_class),
+    }
+
+
+def _lateral_inputs(by_family: Mapping[str, Mode], judged: Sequence[str]) -> dict[str, Any]:
+    """ζ_d, ω_d, |φ/β|, τ_R and the spiral's time to double, where the model judges them."""
+    out: dict[str, Any] = {}
+    dr = by_family.get("dutch_roll")
+    if "dutch_roll" in judged:
+        out["zeta_d"] = finite(dr.zeta if dr else None)
+        out["omega_d"] = finite(dr.wn if dr else None)
+        out["phi_beta"] = finite(dr.phi_beta if dr else None)
+    roll = by_family.get("roll")
+    if "roll" in judged:
+        out["tau_R"] = finite(1.0 / roll.wn if roll and roll.wn else None)
+    spiral = by_family.get("spiral")
+    if "spiral" in judged:
+        out["spiral_T2"] = finite(spiral.time_to_double if spiral else None)
+    return out
+
+
+#: families whose verdicts need an oscillation (an aperiodic divergence is worse than Level 3)
+_OSCILLATORY = ("short_period", "phugoid", "dutch_roll")
+
+
+#: families that may be absent without a word (the coupled roll-spiral: usually none)
+_OPTIONAL = ("roll_spiral",)
+
+
+def _mode_warnings(
+    by_family: Mapping[str, Mode], families: Mapping[str, None]
+) -> tuple[list[str], bool]:
+    """Warnings about missing, divergent or split modes; whether one diverges aperiodically."""
+    warnings = []
+    diverges = False
+    coupled = "roll_spiral" in by_family
+    for family in families:
+        mode = by_family.get(family)
+        label = _FAMILY_WORDS.get(family, family.replace("_", " "))
+        if mode is None:
+            if family not in _OPTIONAL and not (coupled and family in ("roll", "spiral")):
+                warnings.append(f"No mode is labelled {label}; its criteria are not assessed.")
+        elif family in _OPTIONAL or family not in _OSCILLATORY:
+            continue
+        elif not mode.oscillatory and not mode.stable:
+            # an aperiodic divergence (e.g. C_m_alpha > 0): no Level admits it
+            roots = ", ".join(f"{e.real:.4g}" for e in mode.eigenvalues)
+            warnings.append(
+                f"The {label} is not oscillatory and diverges (real roots λ = {roots} 1/s, "
+                f"time to double {mode.time_to_double:.3g} s): worse than Level 3."
+            )
+            diverges = True
+        elif len(mode.eigenvalues) == 1:
+            lam = mode.eigenvalues[0].real
+            warnings.append(
+                f"The {label} is a single real root (λ = {lam:.4g} 1/s), judged with "
+                f"ω_n = |λ| and ζ = {mode.zeta:g} (the convention for one real root): the "
+                "mode has split or diverges; read its verdict with the pole map."
+            )
+    return warnings, diverges
+
+
+_FAMILY_WORDS = {"short_period": "short period", "dutch_roll": "Dutch roll"}
+
+
+def _dutch_roll_chart(fq: dict[str, Any]) -> dict[str, Any]:
+    """Table VI's Level boundaries in the (ω_nd, ζ_d) plane, at the aircraft's |φ/β|."""
+    w, ratio = fq["inputs"].get("omega_d"), fq["inputs"].get("phi_beta")
+    w_range = (min(0.1, w / 2.0) if w else 0.1, max(10.0, 2.0 * w) if w else 10.0)
+    chart = dutch_roll_chart(
+        fq["category"], fq["airplane_class"], phi_beta=ratio or 0.0, omega_range=w_range
+    )
+    return chart.to_dict()
+
+
+def _chart(fq: dict[str, Any]) -> dict[str, Any]:
+    n_a, w = fq["inputs"]["n_alpha"], fq["inputs"]["omega_sp"]
+    x_range = (min(1.0, n_a / 2.0) if n_a else 1.0, max(100.0, 2.0 * n_a) if n_a else 100.0)
+    w_range = (min(0.1, w / 2.0) if w else 0.1, max(100.0, 2.0 * w) if w else 100.0)
+    chart = short_period_chart(
+        fq["category"], fq["airplane_class"], n_alpha_range=x_range, omega_range=w_range
+    )
+    return chart.to_dict()
+
+
+def criterion_sources(criterion: str) -> tuple[str, ...]:
+    """The inputs of a criterion that are signals of the model (``n_alpha``), not mode
+    figures (``short_period.zeta``)."""
+    return tuple(s for s in CRITERIA[criterion].inputs.values() if "." not in s)
+
+
+def assessable(op: OperatingPoint) -> tuple[tuple[str, ...], dict[str, float], list[str]]:
+    """The model's criteria it provides the inputs of, their signal values, and one line
+    per criterion left out.
+
+    A source is the signal the model declares for that role
+    (:meth:`~symflight.physics.eom.spec.ModelSpec.role`: ``n_alpha``), else the output of
+    that name.
+
+    Returns
+    -------
+    criteria : tuple of str
+        The model's :attr:`~symflight.physics.eom.spec.ModelSpec.criteria` that can be judged.
+    values : dict
+        ``{source: value}`` at the trim.
+    lines : list of str
+        ``CAP not assessed: the model declares no n_alpha output (…)``, one per criterion
+        left out.
+    """
+    spec = op.model.spec
+    kept, values, lines = [], {}, []
+    for name in spec.criteria:
+        absent = []
+        for source in criterion_sources(name):
+            value = role_value(op, source) if spec.role(source) else op.outputs.get(source)
+            if value is None:
+                absent.append(source)
+            else:
+                values[source] = float(value)
+        if not absent:
+            kept.append(name)
+            continue
+        crit = CRITERIA[name]
+        lines.append(
+            f"{next(iter(crit.quantities))} not assessed: the model declares no "
+            f"{', '.join(absent)} output ({crit.title}, MIL-F-8785C {crit.paragraph})."
+        )
+    return tuple(kept), values, lines
+
+
+def compliance_section(
+    op: OperatingPoint,
+    mode_list: Sequence[Mode],
+    airplane_class: str,
+    category: str,
+    given: tuple[bool, bool] = (False, False),
+) -> dict[str, Any]:
+    """The report's ``flying_qualities``: :func:`flying_qualities_section` on the criteria
+    the model declares and provides the inputs of (:func:`assessable`), the lines about
+    those left out first among its warnings, and the charts of the criteria judged.
+    ``given``: whether the class and the category were given (else the deck's)."""
+    criteria, values, left_out = assessable(op)
+    judged = {CRITERIA[c].family for c in criteria}
+    # (the modes the criteria judge: a family's figures are read only where judged)
+    judged_modes = [m for m in mode_list if m.name in judged]
+    fq = flying_qualities_section(
+        find_mode(judged_modes, "short_period"),
+        find_mode(judged_modes, "phugoid"),
+        values.get("n_alpha"),
+        airplane_class,
+        category,
+        criteria=criteria,
+        modes=judged_modes,
+        outputs={**op.outputs, **values},
+    )
+    if left_out:
+        out = [c for c in op.model.spec.criteria if c not in criteria]
+        dropped = {q for c in out for q in CRITERIA[c].quantities}
+        fq["inputs"] = {k: v for k, v in fq["inputs"].items() if v is not None or k not in dropped}
+        fq["warnings"] = [*left_out, *fq["warnings"]]
+        if "n_alpha" not in values:
+            fq["n_alpha_note"] = ""
+    fq["class_source"] = "option" if given[0] else "deck"
+    fq["category_source"] = "option" if given[1] else "deck"
+    if "short_period_frequency" in criteria:
+        fq["chart"] = _chart(fq)
+    if "dutch_roll" in criteria:
+        fq["dutch_roll_chart"] = _dutch_roll_chart(fq)
+    return fq
