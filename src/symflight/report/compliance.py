@@ -51,6 +51,7 @@ def flying_qualities_section(
     *,
     modes: Sequence[Mode] = (),
     outputs: Mapping[str, Any] | None = None,
+    titles: Mapping[str, str] | None = None,
 ) -> dict[str, Any]:
     """MIL-F-8785C verdicts from the modes' ω_n, ζ (|φ/β| …) and the trim's n/α.
 
@@ -59,7 +60,8 @@ def flying_qualities_section(
     (``short_period.zeta``, ``dutch_roll.phi_beta``, ``n_alpha`` ...) with
     :func:`symflight.criteria.flying_qualities.point_verdicts`; ``modes`` are the other labelled
     modes (the lateral ones of a 6-DOF model).  A criterion whose mode is missing or
-    has no ω_n gets ``level: None`` and a ``reason``.
+    has no ω_n gets ``level: None`` and a ``reason``.  ``titles`` are the words of the
+    families in the warnings (the model's declared titles; default: the names spelled out).
     """
     if criteria is None:
         criteria = criteria_for(("short_period", "phugoid"))
@@ -69,7 +71,8 @@ def flying_qualities_section(
     levels = [v["level"] for v in verdicts if v["level"] is not None]
     worst = max(levels) if levels else None
     judged = [CRITERIA[c].family for c in criteria]
-    warnings, diverges = _mode_warnings(by_family, dict.fromkeys(judged))
+    words = {f: (titles or {}).get(f, f.replace("_", " ")) for f in judged}
+    warnings, diverges = _mode_warnings(by_family, words)
     if diverges:
         worst = WORSE_THAN_LEVEL_3
     sp_zeta = short_period.zeta if short_period else None
@@ -122,15 +125,17 @@ _OPTIONAL = ("roll_spiral",)
 
 
 def _mode_warnings(
-    by_family: Mapping[str, Mode], families: Mapping[str, None]
+    by_family: Mapping[str, Mode], families: Mapping[str, str]
 ) -> tuple[list[str], bool]:
-    """Warnings about missing, divergent or split modes; whether one diverges aperiodically."""
+    """Warnings about missing, divergent or split modes; whether one diverges aperiodically.
+
+    ``families``: ``{family: words}`` of the families judged (their declared titles)."""
     warnings = []
     diverges = False
     coupled = "roll_spiral" in by_family
     for family in families:
         mode = by_family.get(family)
-        label = _FAMILY_WORDS.get(family, family.replace("_", " "))
+        label = families[family]
         if mode is None:
             if family not in _OPTIONAL and not (coupled and family in ("roll", "spiral")):
                 warnings.append(f"No mode is labelled {label}; its criteria are not assessed.")
@@ -152,9 +157,6 @@ def _mode_warnings(
                 "mode has split or diverges; read its verdict with the pole map."
             )
     return warnings, diverges
-
-
-_FAMILY_WORDS = {"short_period": "short period", "dutch_roll": "Dutch roll"}
 
 
 def _dutch_roll_chart(fq: dict[str, Any]) -> dict[str, Any]:
@@ -246,6 +248,7 @@ def compliance_section(
         criteria=criteria,
         modes=judged_modes,
         outputs={**op.outputs, **values},
+        titles={f.name: f.title for f in op.model.spec.mode_families},
     )
     if left_out:
         out = [c for c in op.model.spec.criteria if c not in criteria]

@@ -25,17 +25,11 @@ __all__ = [
     "FigureRef",
     "document",
     "fmt",
-    "MODE_TITLES",
+    "mode_titles",
 ]
 
-#: the longitudinal model's mode titles (a report reads its own model's from its data)
-MODE_TITLES = {
-    "short_period": "Short period",
-    "phugoid": "Phugoid",
-    "height": "Height mode",
-    "range": "Range",
-}
 _UNIT_TEXT = {"-": "–", "kg/m^3": "kg/m³"}
+#: the symbols of the criteria's quantities (their keys in ``flying_qualities``)
 _QUANTITY = {
     "zeta_sp": "ζ_sp",
     "CAP": "CAP",
@@ -164,9 +158,7 @@ def pretty_limit(text: str | None) -> str:
 
 def mode_titles(data: dict[str, Any]) -> dict[str, str]:
     """``{mode: title}`` of the report's model (capitalised), from its declaration."""
-    families = data.get("declaration", {}).get("families")
-    if families is None:
-        return dict(MODE_TITLES)
+    families = data.get("declaration", {}).get("families", ())
     return {f["name"]: f["title"][:1].upper() + f["title"][1:] for f in families}
 
 
@@ -649,13 +641,14 @@ def _verdicts(data: dict[str, Any]) -> list[Block]:
         if k != "omega_p"
     )
     note = fq["n_alpha_note"].replace("n/alpha", "n/α").replace("qbar", "q̄")
+    notes = [Paragraph(note.replace("C_L_alpha", "C_Lα"), "note")] if note else []
     return [
         Heading(2, "5. MIL-F-8785C compliance", "compliance"),
         Paragraph(
             f"{fq['specification']}: airplane Class {fq['airplane_class']} ({cls_src}), "
             f"flight-phase Category {fq['category']} ({cat_src}). {inputs}."
         ),
-        Paragraph(note.replace("C_L_alpha", "C_Lα"), "note"),
+        *notes,
         _verdict_table(fq),
         Bullets(tuple(f"Warning: {w}" for w in fq.get("warnings", ())), "warning"),
         Paragraph(
