@@ -92,7 +92,9 @@ MODEL = ModelSpec(
     states=(
         Signal("q", "rad/s", "pitch rate", "q", "pitch rate $q$", "deg/s"),
         Signal("alpha", "rad", "angle of attack", "α", r"angle of attack $\alpha$", "deg"),
-        # V and H are held: states with zero derivative, given by the condition
+        # V and H are held: states with zero derivative, given by the condition (the way
+        # the condition reaches the equations; the report reads no state by name, and this
+        # model declares no roles: ModelSpec.roles)
         Signal("V", "m/s", "true airspeed", "V", "true airspeed $V$"),
         Signal("H", "m", "altitude", "H", "altitude $H$"),
     ),
@@ -102,6 +104,7 @@ MODEL = ModelSpec(
         Signal("qbar", "Pa", "dynamic pressure", "q̄"),
         Signal("CL", "-", "lift coefficient", "C_L"),
         Signal("Cm", "-", "pitching-moment coefficient", "C_m"),
+        # (the input of its declared criterion short_period_frequency, by that name)
         Signal("n_alpha", "g/rad", "load factor per angle of attack", "n/α"),
     ),
     conditions=(

@@ -2,7 +2,12 @@
 
 * :mod:`.data` -- :func:`stability_report` (every number, as a JSON-ready dict)
   and :func:`build_report` (the same plus the core objects and time responses);
-* :mod:`.figures` -- the matplotlib figures (Agg, PNG);
+* :mod:`.approximations`, :mod:`.compliance`, :mod:`.shapes` -- its sections' numbers
+  (the model's approximations, the MIL-F-8785C verdicts on the criteria the model
+  declares and feeds, the rescaled mode shapes and the declared roles);
+* :mod:`.figures` -- which figures a report has, drawn by :mod:`.figures_modes`,
+  :mod:`.charts` and :mod:`.figures_responses` on the style of :mod:`.plotting`
+  (matplotlib, Agg, PNG; imported only when a figure is drawn);
 * :mod:`.content` -- the document (headings, tables, notes) built from the dict;
 * :mod:`.html`, :mod:`.markdown` -- its two renderings;
 * :mod:`.writers` -- :func:`write_report` writes HTML, Markdown, JSON, PNG, CSV.
@@ -15,20 +20,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from symflight.report.data import Report, build_report, stability_report
+from symflight.report.writers import FORMATS, write_report
 
 __all__ = ["Report", "build_report", "stability_report", "write_report", "FORMATS"]
-
-FORMATS = ("html", "md", "json")  # also in .writers
-
-
-def __getattr__(name: str) -> Any:  # lazy: matplotlib only when figures are drawn
-    if name in ("Report", "build_report", "stability_report"):
-        from symflight.report import data
-
-        return getattr(data, name)
-    if name == "write_report":
-        from symflight.report.writers import write_report
-
-        return write_report
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

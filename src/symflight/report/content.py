@@ -8,14 +8,30 @@ formatted once here, and a report re-rendered from its JSON file is identical.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from symflight.criteria.flying_qualities import CRITERIA
 from symflight.io.units import UNITS
-from symflight.physics.eom.spec import DISPLAY_FACTORS
+from symflight.report.blocks import (
+    CRITERION_TITLES,
+    FIGURE_SYMBOLS,
+    UNIT_TEXT,
+    Block,
+    Bullets,
+    FigureRef,
+    Heading,
+    Paragraph,
+    Table,
+    figure_blocks,
+    fmt,
+    in_display,
+    mode_titles,
+    pretty_limit,
+    signal_of,
+    signed,
+)
+from symflight.report.content_levels import compliance_blocks, sensitivity_blocks
 
 __all__ = [
     "Heading",
@@ -23,107 +39,17 @@ __all__ = [
     "Bullets",
     "Table",
     "FigureRef",
+    "Block",
     "document",
     "fmt",
     "mode_titles",
+    "pretty_limit",
+    "condition_text",
+    "US_UNITS",
 ]
-
-_UNIT_TEXT = {"-": "–", "kg/m^3": "kg/m³"}
-#: the symbols of the criteria's quantities (their keys in ``flying_qualities``)
-_QUANTITY = {
-    "zeta_sp": "ζ_sp",
-    "CAP": "CAP",
-    "omega_sp": "ω_sp",
-    "n_alpha": "n/α",
-    "zeta_p": "ζ_p",
-    "T2": "T₂",
-    "omega_p": "ω_p",
-    "zeta_d": "ζ_d",
-    "omega_d": "ω_nd",
-    "zeta_omega_d": "ζ_dω_nd",
-    "phi_beta": "|φ/β|_d",
-    "omega_d2_phi_beta": "ω_nd²|φ/β|_d",
-    "zeta_omega_rise_1": "rise L1",
-    "zeta_omega_rise_2": "rise L2",
-    "zeta_omega_rise_3": "rise L3",
-    "tau_R": "τ_R",
-    "lambda_R": "λ_R",
-    "T2_s": "T₂ (spiral)",
-    "lambda_s": "λ_s",
-    "zeta_omega_RS": "ζ_RSω_nRS",
-    "spiral_T2": "T₂ (spiral)",
-}
-_UNIT = {"g^-1 s^-2": "g⁻¹ s⁻²", "rad/s": "rad/s", "g/rad": "g/rad", "s": "s", "": ""}
-_APPROX_QUANTITY = {
-    "omega_n": "ω_n",
-    "zeta": "ζ",
-    "Re lambda": "Re λ",
-    "Im lambda": "Im λ",
-    "lambda": "λ",
-}
-_CRITERIA = {name: c.title for name, c in CRITERIA.items()}
-
-
-@dataclass(frozen=True)
-class Heading:
-    level: int
-    text: str
-    anchor: str = ""
-
-
-@dataclass(frozen=True)
-class Paragraph:
-    text: str
-    kind: str = ""  # "", "note", "summary", "small"
-
-
-@dataclass(frozen=True)
-class Bullets:
-    items: tuple[str, ...]
-    kind: str = ""
-
-
-@dataclass(frozen=True)
-class Table:
-    header: tuple[str, ...]
-    rows: tuple[tuple[str, ...], ...]
-    caption: str = ""
-    align: str = ""  # one letter per column: l or r (default: first l, others r)
-    row_kinds: tuple[str, ...] = field(default=())  # CSS class per row ("level1" ...)
-    kind: str = ""
-
-
-@dataclass(frozen=True)
-class FigureRef:
-    name: str
-    file: str
-    title: str
-    caption: str
-
-
-Block = Heading | Paragraph | Bullets | Table | FigureRef
 
 
 # ------------------------------------------------------------------ formats
-def fmt(value: Any, digits: int = 4) -> str:
-    """A number for people: ``digits`` significant digits, ``–`` for None/NaN."""
-    if value is None:
-        return "–"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, int):
-        return str(value)
-    x = float(value)
-    if not math.isfinite(x):
-        return "–" if math.isnan(x) else ("∞" if x > 0 else "−∞")
-    if x == 0.0:
-        return "0"
-    return f"{x:.{digits}g}"
-
-
-def _signed(value: Any, digits: int = 4) -> str:
-    text = fmt(value, digits)
-    return text if text.startswith(("-", "–")) or text == "0" else "+" + text
 
 
 def _eig(re: float, im: float) -> str:
@@ -145,43 +71,6 @@ def _state_value(name: str, unit: str, value: float) -> str:
     return fmt(value)
 
 
-def pretty_limit(text: str | None) -> str:
-    """A limit's text for people (≥, ≤, ζ_sp …); ``–`` for none."""
-    if not text:
-        return "–"
-    for a, b in ((">=", "≥"), ("<=", "≤"), ("g^-1 s^-2", "g⁻¹ s⁻²")):
-        text = text.replace(a, b)
-    for k, v in _QUANTITY.items():
-        text = text.replace(f" {k} ", f" {v} ")
-    return text
-
-
-def mode_titles(data: dict[str, Any]) -> dict[str, str]:
-    """``{mode: title}`` of the report's model (capitalised), from its declaration."""
-    families = data.get("declaration", {}).get("families", ())
-    return {f["name"]: f["title"][:1].upper() + f["title"][1:] for f in families}
-
-
-def _signal(data: dict[str, Any], name: str) -> dict[str, str]:
-    signals = data.get("declaration", {}).get("signals", {})
-    return signals.get(
-        name, {"name": name, "label": name, "symbol": name, "unit": "", "display": ""}
-    )
-
-
-def _shown(sig: dict[str, str], value: float) -> float:
-    """A value (SI) in the unit the declaration says people read it in (as
-    :meth:`symflight.physics.eom.spec.Signal.shown` converts it)."""
-    return value * DISPLAY_FACTORS.get((sig["unit"], sig["display"]), 1.0)
-
-
-def _figure(data: dict[str, Any], name: str) -> list[Block]:
-    for fig in data.get("figures", []):
-        if fig["name"] == name:
-            return [FigureRef(name, fig["file"], fig["title"], fig["caption"])]
-    return []
-
-
 def _figures_with_prefix(data: dict[str, Any], prefix: str) -> list[Block]:
     return [
         FigureRef(f["name"], f["file"], f["title"], f["caption"])
@@ -194,8 +83,8 @@ def condition_text(data: dict[str, Any]) -> str:
     """``V = 250 m/s, H = 4000 m`` (and γ when not zero) for titles and headlines."""
     parts = []
     for name, value in data["condition"].items():
-        sig = _signal(data, name)
-        shown = _shown(sig, value)
+        sig = signal_of(data, name)
+        shown = in_display(sig, value)
         if sig["display"] == "deg":
             if shown:
                 parts.append(f"{sig['symbol']} = {fmt(shown)}°")
@@ -258,7 +147,8 @@ def _summary(data: dict[str, Any]) -> list[Block]:
     if neutral:
         stability += f" ({', '.join(neutral)}: neutral, λ = 0)"
     levels = "; ".join(
-        f"{_CRITERIA.get(v['criterion'], v['criterion'])} {v['level_name']}" for v in fq["verdicts"]
+        f"{CRITERION_TITLES.get(v['criterion'], v['criterion'])} {v['level_name']}"
+        for v in fq["verdicts"]
     )
     return [
         Paragraph(
@@ -289,14 +179,14 @@ def _trim(data: dict[str, Any]) -> list[Block]:
     }
     rows = []
     for name in data.get("declaration", {}).get("trim_table", ()):
-        sig = _signal(data, name)
+        sig = signal_of(data, name)
         label = sig["label"][:1].upper() + sig["label"][1:]
         if sig["symbol"].lower() not in label.lower().split():
             label += f" {sig['symbol']}"
         digits = 6 if sig["unit"] == "m" else 5 if sig["unit"] == "Pa" else 4
         value = values.get(name)
-        shown = None if value is None else _shown(sig, value)
-        unit = _UNIT_TEXT.get(sig["display"], sig["display"])
+        shown = None if value is None else in_display(sig, value)
+        unit = UNIT_TEXT.get(sig["display"], sig["display"])
         us = _us(data, sig["unit"], value)
         rows.append(
             (label, fmt(shown, digits), unit, *([us or "–"] if data.get("us_units") else []))
@@ -400,7 +290,7 @@ def _linear(data: dict[str, Any]) -> list[Block]:
             align="lrlll",
             row_kinds=tuple(kinds),
         ),
-        *_figure(data, "pole_map"),
+        *figure_blocks(data, "pole_map"),
     ]
 
 
@@ -502,11 +392,11 @@ def _approximations(data: dict[str, Any]) -> list[Block]:
         rows.append(
             (
                 mode_titles(data).get(r["mode"], r["mode"]),
-                _APPROX_QUANTITY.get(r["quantity"], r["quantity"])
+                FIGURE_SYMBOLS.get(r["quantity"], r["quantity"])
                 + (f" [{r['unit']}]" if r["unit"] != "-" else ""),
                 fmt(r["approximation"]),
                 fmt(r["exact"]),
-                _signed(r["difference_percent"], 3),
+                signed(r["difference_percent"], 3),
                 r["method"],
             )
         )
@@ -583,106 +473,14 @@ def _lateral_approximations(ap: dict[str, Any]) -> list[Block]:
     ]
 
 
-def _verdict_row(fq: dict[str, Any], v: dict[str, Any], where: str) -> tuple[str, ...]:
-    """One verdict: criterion, value (with the other inputs), Level, limits, margin."""
-    crit = _CRITERIA.get(v["criterion"], v["criterion"])
-    if v["level"] is None:
-        return (f"{crit} ({where})", "–", "not assessed", v.get("reason", ""), "–", "–")
-    q = v["quantity"]
-    unit = _UNIT.get(fq_unit(fq, q), "")
-    value = f"{_QUANTITY.get(q, q)} = {fmt(v['value'])}" + (f" {unit}" if unit else "")
-    extra = [
-        f"{_QUANTITY.get(k, k)} {fmt(x)}"
-        for k, x in v["inputs"].items()
-        if k != q and not (k.startswith("zeta_omega_rise") and not x)  # (a rise of 0: no news)
-    ]
-    if extra:
-        value += " (" + ", ".join(extra) + ")"
-    munit = f" {unit}" if unit else ""
-    return (
-        f"{crit} ({where})",
-        value,
-        v["level_name"],
-        pretty_limit(v["limit"]),
-        _signed(v["margin"]) + munit,
-        pretty_limit(v["failed_limit"]),
-    )
-
-
-def _verdict_table(fq: dict[str, Any]) -> Table:
-    sources = {lim["criterion"]: lim["source"] for lim in fq["limits"]}
-    rows, kinds = [], []
-    for v in fq["verdicts"]:
-        para, src = v["paragraph"], sources.get(v["criterion"], "")
-        where = f"{para}" + (f", {src}" if src and src != para else "")
-        rows.append(_verdict_row(fq, v, where))
-        kinds.append("levelx" if v["level"] is None else f"level{v['level']}")
-    header = (
-        "Criterion",
-        "Value",
-        "Level",
-        "Deciding limit",
-        "Margin",
-        "Limit of the better Level that fails",
-    )
-    return Table(header, tuple(rows), align="llllrl", row_kinds=tuple(kinds))
-
-
-def _verdicts(data: dict[str, Any]) -> list[Block]:
-    fq = data["flying_qualities"]
-    if not fq["verdicts"]:
-        return []
-    cls_src = "deck default" if fq.get("class_source") == "deck" else "given"
-    cat_src = "deck default" if fq.get("category_source") == "deck" else "given"
-    inputs = ", ".join(
-        f"{_QUANTITY.get(k, k)} = {fmt(v)}"
-        + (f" {_UNIT.get(fq_unit(fq, k), fq_unit(fq, k))}" if fq_unit(fq, k) else "")
-        for k, v in fq["inputs"].items()
-        if k != "omega_p"
-    )
-    note = fq["n_alpha_note"].replace("n/alpha", "n/α").replace("qbar", "q̄")
-    notes = [Paragraph(note.replace("C_L_alpha", "C_Lα"), "note")] if note else []
-    return [
-        Heading(2, "5. MIL-F-8785C compliance", "compliance"),
-        Paragraph(
-            f"{fq['specification']}: airplane Class {fq['airplane_class']} ({cls_src}), "
-            f"flight-phase Category {fq['category']} ({cat_src}). {inputs}."
-        ),
-        *notes,
-        _verdict_table(fq),
-        Bullets(tuple(f"Warning: {w}" for w in fq.get("warnings", ())), "warning"),
-        Paragraph(
-            "The deciding limit is, for Level N, the Level N boundary nearest to the value "
-            "(the first one crossed on the way to Level N+1); the margin is the distance to "
-            "it, positive on the allowed side. Phugoid Level 3 is judged on the time to "
-            "double amplitude T₂ = 0.693/|ζω_n| when the phugoid is unstable.",
-            "small",
-        ),
-        Paragraph(
-            f"Overall: {fq['worst_level_name']}.", "summary level%s" % (fq["worst_level"] or "x")
-        ),
-        *_figure(data, "sp_chart"),
-        *_figure(data, "dr_chart"),
-        *_figure(data, "freq_damping"),
-    ]
-
-
-def fq_unit(fq: dict[str, Any], quantity: str) -> str:
-    """The unit of a flying-quality quantity, from the report's own limit table."""
-    for lim in fq["limits"]:
-        if lim["quantity"] == quantity:
-            return lim["unit"]
-    return ""
-
-
 def _perturbation_text(data: dict[str, Any], sim: dict[str, Any]) -> str:
     parts = []
     for name, value in sim["perturbation"].items():
-        sig = _signal(data, name)
-        parts.append(f"Δ{sig['symbol']}(0) = {_signed(_shown(sig, value), 3)} {sig['display']}")
+        sig = signal_of(data, name)
+        parts.append(f"Δ{sig['symbol']}(0) = {signed(in_display(sig, value), 3)} {sig['display']}")
     for name, value in sim["steps"].items():
-        sig = _signal(data, name)
-        parts.append(f"{sig['symbol']} step {_signed(_shown(sig, value), 3)} {sig['display']}")
+        sig = signal_of(data, name)
+        parts.append(f"{sig['symbol']} step {signed(in_display(sig, value), 3)} {sig['display']}")
     return ", ".join(parts)
 
 
@@ -694,7 +492,7 @@ def _responses(data: dict[str, Any]) -> list[Block]:
     for sim in sims:
         first = True
         for name, unit in zip(sim["states"], sim["units"], strict=True):
-            sig = _signal(data, name)
+            sig = signal_of(data, name)
             dev = sim["max_deviation"][name]
             diff = sim["max_difference"][name]
             rel = sim["relative_difference"][name]
@@ -743,80 +541,7 @@ def _responses(data: dict[str, Any]) -> list[Block]:
             "trajectory: x, y, ψ in a turn and H on a climb move at their trim rates.",
         ),
         Bullets(tuple(f"Warning: {c}" for c in cuts), "warning"),
-        *(block for sim in sims for block in _figure(data, f"response_{sim['name']}")),
-    ]
-
-
-def _sensitivity_section(data: dict[str, Any]) -> list[Block]:
-    """7. What moves each mode and each Level: the largest elasticities of each mode's ω_n
-    and ζ, and the deck numbers that move each verdict's Level margins most."""
-    sens = data.get("sensitivities") or {}
-    if not sens.get("modes") and not sens.get("verdicts"):
-        return []
-    titles = mode_titles(data)
-    rows = []
-    for entry in sens["modes"]:
-        for r in entry["rows"]:
-            figure = r["of"].rsplit(".", 1)[1]
-            rows.append(
-                (
-                    titles.get(entry["mode"], entry["mode"]),
-                    _APPROX_QUANTITY.get("omega_n" if figure == "wn" else figure, figure),
-                    r["wrt"],
-                    _signed(r["elasticity"], 3),
-                    fmt(r["value"]),
-                    r["unit"],
-                )
-            )
-    return [
-        Heading(2, "7. What moves each mode and each Level", "sensitivities"),
-        Paragraph(sens["note"], "note"),
-        Table(
-            ("Mode", "Figure", "Deck number", "Elasticity", "∂y/∂p", "Unit"),
-            tuple(rows),
-            align="lllrrl",
-        ),
-        *_figure(data, "sensitivities"),
-        *_verdict_sensitivities(sens.get("verdicts") or [], sens.get("verdict_note", "")),
-        *_figure(data, "sensitivity_levels"),
-    ]
-
-
-def _verdict_sensitivities(entries: list[dict[str, Any]], note: str) -> list[Block]:
-    """The table of what moves each verdict's Level margins (one group per margin)."""
-    rows = []
-    for e in entries:
-        goal = "" if e["margin_of"] == "margin" else "to regain: "
-        unit = _UNIT.get(e["unit"], _UNIT_TEXT.get(e["unit"], e["unit"]))
-        head = (
-            f"{_CRITERIA.get(e['criterion'], e['criterion'])}: {e['level_name']}",
-            goal + pretty_limit(e["limit"]),
-            _signed(e["margin"]) + (f" {unit}" if unit.strip("–") else ""),
-        )
-        for i, r in enumerate(e["rows"]):
-            rows.append(
-                (
-                    *(head if i == 0 else ("", "", "")),
-                    r["wrt"],
-                    _signed(r["effect"], 3),
-                    r["gain"],
-                    fmt(r["value"]),
-                    r["unit"].replace("g^-1 s^-2", "g⁻¹ s⁻²"),
-                )
-            )
-    if not rows:
-        return []
-    header = ("Verdict", "Limit", "Margin", "Deck number", "Effect", "To gain", "∂margin/∂p")
-    return [
-        Paragraph(note, "note"),
-        Table(
-            (*header, "Unit"),
-            tuple(rows),
-            align="llrlrlrl",
-            caption="Effect = |p|·∂margin/∂p / |limit| (dimensionless): the change of the "
-            "margin, as a fraction of the limit, per unit relative change of p. To gain: the "
-            "way to move p that increases the margin (the sign of the effect).",
-        ),
+        *(block for sim in sims for block in figure_blocks(data, f"response_{sim['name']}")),
     ]
 
 
@@ -837,9 +562,9 @@ def document(data: dict[str, Any]) -> list[Block]:
         *_linear(data),
         *_modes(data),
         *_approximations(data),
-        *_verdicts(data),
+        *compliance_blocks(data),
         *_responses(data),
-        *_sensitivity_section(data),
+        *sensitivity_blocks(data),
         Paragraph(
             f"Generated by {data['report']['generator']} from {data['deck']}. SI units; angles "
             "in degrees in the tables, radians in the matrices and the JSON.",

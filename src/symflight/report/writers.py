@@ -13,6 +13,9 @@ import numpy as np
 
 from symflight.errors import UsageError
 from symflight.report.data import Report
+from symflight.report.figures import render_all
+from symflight.report.html import render_html
+from symflight.report.markdown import render_markdown
 
 __all__ = ["FORMATS", "parse_formats", "jsonable", "write_report", "REPORT_FILES"]
 
@@ -82,8 +85,6 @@ def write_report(
     written: dict[str, Path] = {}
     images: dict[str, bytes] = {}
     if "html" in formats or "md" in formats:
-        from symflight.report.figures import render_all
-
         figures = []
         for spec in render_all(report):
             path = out / f"{spec['name']}.png"
@@ -111,14 +112,10 @@ def write_report(
         )
         written["json"] = path
     if "md" in formats:
-        from symflight.report.markdown import render_markdown
-
         path = out / REPORT_FILES["md"]
         path.write_text(render_markdown(data), encoding="utf-8")
         written["md"] = path
     if "html" in formats:
-        from symflight.report.html import render_html
-
         path = out / REPORT_FILES["html"]
         path.write_text(render_html(data, images), encoding="utf-8")
         written["html"] = path
