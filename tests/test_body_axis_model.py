@@ -12,9 +12,9 @@ with the forces and moments of symflight's force model (:func:`body_forces`, the
 on its thrust line) at V = |(u, v, w)|, α = atan2(w, u), β = asin(v/V), and the α̇ of the
 α̂̇ terms solved exactly as the ``six_dof`` model does (α̇ = (u ẇ − w u̇)/(u² + w²) is
 affine in α̂̇).  It is the ``six_dof`` model's physics in other coordinates, so at the
-same trim its eigenvalues are the same.  It declares its airspeed, altitude and angle
-of attack as outputs (``ModelSpec.roles``) and no load factor per α: the report leaves
-CAP out with one line, and runs the sections that apply.  Nothing in symflight is
+same trim its eigenvalues are the same.  It declares its airspeed, an output, as the
+``airspeed`` role (``ModelSpec.roles``) and no load factor per α: the report leaves CAP
+out with one line, and runs the sections that apply.  Nothing in symflight is
 changed for it.
 """
 
@@ -286,7 +286,7 @@ MODEL = ModelSpec(
     ),
     trim_table=("V", "H", "alpha", "beta", "theta", "throttle", "elevator", "CL", "T"),
     response_states=("u", "w", "q", "theta"),
-    roles={"airspeed": "V", "altitude": "H", "alpha": "alpha"},
+    roles={"airspeed": "V"},  # (an output; no n_alpha: CAP is not assessed)
 )
 
 

@@ -482,7 +482,7 @@ MODEL = ModelSpec(
     ),
     response_states=("V", "H", "q", "alpha"),
     exclusive=(("V", "Mach", "EAS", "CAS"),),
-    roles={"airspeed": "V", "altitude": "H", "alpha": "alpha", "n_alpha": "n_alpha"},
+    roles={"airspeed": "V", "n_alpha": "n_alpha"},
     responses=(
         Response("alpha", "Initial angle-of-attack perturbation", alpha_response),
         Response("V", "Initial airspeed perturbation", _speed_response),

@@ -499,5 +499,5 @@ MODEL = ModelSpec(
         ),
     ),
     exclusive=(("V", "Mach", "EAS", "CAS"), ("turn_rate", "phi", "n", "pitch_rate")),
-    roles={"airspeed": "V", "altitude": "H", "alpha": "alpha", "n_alpha": "n_alpha"},
+    roles={"airspeed": "V", "n_alpha": "n_alpha"},
 )

@@ -47,12 +47,12 @@ DISPLAY_FACTORS: dict[tuple[str, str], float] = {
 
 
 #: what a model may declare a signal for (:attr:`ModelSpec.roles`), and who reads it; a
-#: stage that needs a role the model does not declare leaves its part out and says why
+#: part that needs a role the model does not declare is left out or shown without it
 ROLES: dict[str, str] = {
-    "airspeed": "the true airspeed V (m/s): the mode shapes' speeds are shown divided by it",
-    "altitude": "the altitude H (m)",
-    "alpha": "the angle of attack α (rad)",
-    "n_alpha": "the load factor per angle of attack n/α (g/rad): CAP and its chart",
+    "airspeed": "the true airspeed V (m/s): the report's mode shapes show speeds divided "
+    "by it, lengths times |λ|/V (without it: speeds in m/s, lengths times |λ|)",
+    "n_alpha": "the load factor per angle of attack n/α (g/rad), the criteria's n_alpha: "
+    "without it the short-period frequency (CAP) is not assessed, with a line saying so",
 }
 
 
@@ -380,12 +380,12 @@ class ModelSpec:
         Groups of condition names of which at most one may be given (the speeds ``V``,
         ``Mach``, ``EAS``, ``CAS``; a turn's ``turn_rate``, ``phi``, ``n``).
     roles : mapping of str to str
-        ``{role: signal}``: which state or output is the airspeed, the altitude, α and
-        n/α (the keys of :data:`ROLES`).  The report and the criteria read these values
-        through :meth:`role` only; a criterion source that is a role (``n_alpha``) is the
-        signal declared for it.  A role left out is one the model does not provide (a
-        body-axis model has no α state, a two-state model no airspeed): the parts that
-        need it are left out with a line saying why.
+        ``{role: signal}``: which state or output is the airspeed and n/α (the keys of
+        :data:`ROLES`), e.g. ``{"airspeed": "V", "n_alpha": "n_alpha"}``.  The report and
+        the criteria read these values through :meth:`role` only; a criterion input that
+        is a role (``n_alpha``) is the signal declared for it, any other the output of that
+        name.  A role left out is one the model does not provide (a body-axis model has no
+        V state and may declare its airspeed output; a model without n/α gets no CAP).
     """
 
     name: str
