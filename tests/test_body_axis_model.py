@@ -345,39 +345,28 @@ def test_modes_are_labelled_and_match(pair):
         assert mb[name].zeta == pytest.approx(ms[name].zeta, rel=1e-9, abs=1e-12)
 
 
+#: ``symflight`` with this model registered (a plug-in is registered by the code that runs)
+CLI = f"""
+import sys
+sys.path.insert(0, {str(ROOT / "tests")!r})
+import test_body_axis_model as t
+from symflight.physics.eom import register
+from symflight.cli import main
+register(t.MODEL)
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def _symflight(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-c", CLI, *args], capture_output=True, text=True, cwd=ROOT, timeout=900
+    )
+
+
 def test_report_runs_the_sections_that_apply(tmp_path):
     """``symflight report`` on the model: exit 0, CAP left out with one line, PNGs written."""
-    script = textwrap.dedent(f"""
-        import sys
-        sys.path.insert(0, {str(ROOT / "tests")!r})
-        import test_body_axis_model as t
-        from symflight.physics.eom import register
-        from symflight.cli import main
-        register(t.MODEL)
-        sys.exit(main(sys.argv[1:]))
-    """)
-    run = subprocess.run(
-        [
-            sys.executable,
-            "-c",
-            script,
-            "report",
-            str(DECK),
-            "-c",
-            "V=200",
-            "-c",
-            "H=3000",
-            "--model",
-            NAME,
-            "--out",
-            str(tmp_path),
-            "--format",
-            "html,json,md",
-        ],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        timeout=600,
+    run = _symflight(
+        "report", str(DECK), "-c", "V=200", "-c", "H=3000", "--model", NAME, "--out", str(tmp_path)
     )
     assert run.returncode == 0, run.stderr
     data = json.loads((tmp_path / "report.json").read_text())
@@ -397,6 +386,7 @@ def test_report_runs_the_sections_that_apply(tmp_path):
 
 
 def test_study_runs_on_the_model(tmp_path, pair):
+    """``symflight study`` over a 2 × 2 grid: every point trims; the table is the single point's."""
     study = tmp_path / "body.yaml"
     study.write_text(
         textwrap.dedent(f"""
@@ -409,11 +399,10 @@ def test_study_runs_on_the_model(tmp_path, pair):
         table: csv
     """)
     )
-    from symflight.study import load_study, run_study
-
-    summary = run_study(load_study(study), tmp_path / "out", workers=1, progress=False)
+    run = _symflight("study", str(study), "--out", str(tmp_path / "out"), "--workers", "1")
+    assert run.returncode == 0, run.stderr
     rows = list(csv.DictReader(open(tmp_path / "out" / "results.csv")))
-    assert len(rows) == 4 and summary.converged == 4
+    assert len(rows) == 4 and all(r["status"] == "ok" for r in rows), rows
     (row,) = [r for r in rows if float(r["V"]) == 200.0 and float(r["H"]) == 3000.0]
     body, _ = pair
     single = sf.modes(sf.linearize(body))
@@ -423,4 +412,19 @@ def test_study_runs_on_the_model(tmp_path, pair):
     A = sf.linearize(body).A
     names = body.model.state_names
     assert float(row["A.w.q"]) == pytest.approx(A[names.index("w"), names.index("q")], rel=1e-9)
-    assert "fq.short_period_damping" in row and "n_alpha" not in row
+    assert row["fq.short_period_damping"] == "1" and "n_alpha" not in row
+    assert row["fq.short_period_frequency"] == ""  # (no n/α: not assessed)
+
+
+def test_roles_are_declared_words_only():
+    """A role outside spec.ROLES is refused when the model is declared; the shipped models
+    declare their airspeed and n/α, this one its airspeed output only."""
+    from dataclasses import replace
+
+    from symflight.physics.eom.spec import ROLES
+
+    with pytest.raises(ValueError, match=r"unknown role\(s\) \['speed'\]"):
+        replace(MODEL, roles={"speed": "V"})
+    assert set(ROLES) == {"airspeed", "n_alpha"}
+    assert SIX_DOF.role("airspeed") == "V" and SIX_DOF.role("n_alpha") == "n_alpha"
+    assert MODEL.role("airspeed") == "V" and MODEL.role("n_alpha") is None
