@@ -428,3 +428,24 @@ def test_roles_are_declared_words_only():
     assert set(ROLES) == {"airspeed", "n_alpha"}
     assert SIX_DOF.role("airspeed") == "V" and SIX_DOF.role("n_alpha") == "n_alpha"
     assert MODEL.role("airspeed") == "V" and MODEL.role("n_alpha") is None
+
+
+def test_mode_shapes_without_a_declared_airspeed(pair):
+    """Without the airspeed role the speeds stay in m/s: the same shape, u and w scaled by
+    V (200 m/s) against the angles, and labels that say so."""
+    from symflight.report.shapes import mode_shape_scaled
+
+    body, _ = pair
+    lin = sf.linearize(body)
+    sp = next(m for m in sf.modes(lin) if m.name == "short_period")
+    args = (sp, lin.state_names, lin.state_units)
+    by_v = mode_shape_scaled(*args, 200.0, {"u": "u", "w": "w"})["components"]
+    raw = mode_shape_scaled(*args, None, {"u": "u", "w": "w"})["components"]
+    assert by_v["w"]["label"] == "Δw/V_E" and raw["w"]["label"] == "Δw"
+    ratio = (raw["w"]["magnitude"] / raw["theta"]["magnitude"]) / (
+        by_v["w"]["magnitude"] / by_v["theta"]["magnitude"]
+    )
+    assert ratio == pytest.approx(200.0, rel=1e-12)
+    assert raw["q"]["phase_deg"] - raw["theta"]["phase_deg"] == pytest.approx(
+        by_v["q"]["phase_deg"] - by_v["theta"]["phase_deg"], abs=1e-9
+    )

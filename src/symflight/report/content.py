@@ -356,6 +356,30 @@ _MODE_HEADER = (
 )
 
 
+_SCALED = (
+    "Eigenvector components, magnitude and phase, normalised to the largest "
+    "(magnitude 1, phase 0). So that the components compare, speed is divided by "
+    "V_E, pitch rate by |λ| (q/|λ| is the pitch-attitude amplitude it implies) and "
+    "altitude multiplied by |λ|/V_E (the flight-path angle it implies); angles in rad."
+)
+_SCALED_WITHOUT_SPEED = (
+    "Eigenvector components, magnitude and phase, normalised to the largest "
+    "(magnitude 1, phase 0). Rates are divided by |λ| (the angle amplitude they imply) and "
+    "lengths multiplied by |λ|; the model declares no airspeed, so speeds are in m/s; "
+    "angles in rad."
+)
+
+
+def _by_speed(data: dict[str, Any]) -> bool:
+    """Whether the mode shapes' speeds are divided by the airspeed (their labels say so;
+    a model that declares no airspeed role has them in m/s)."""
+    shapes = data.get("mode_shapes") or ()
+    labels = [c["label"] for s in shapes[:1] for c in s["components"].values()]
+    units = dict(zip(data["states"], data["state_units"], strict=True))
+    moving = [u for u in units.values() if u in ("m/s", "m")]
+    return not moving or any("V_E" in label for label in labels)
+
+
 def _modes(data: dict[str, Any]) -> list[Block]:
     rows, kinds = _mode_rows(data)
     return [
@@ -371,13 +395,7 @@ def _modes(data: dict[str, Any]) -> list[Block]:
             "(t₂, time to double, for a divergent mode).",
         ),
         Heading(3, "Mode shapes", "shapes"),
-        Paragraph(
-            "Eigenvector components, magnitude and phase, normalised to the largest "
-            "(magnitude 1, phase 0). So that the components compare, speed is divided by "
-            "V_E, pitch rate by |λ| (q/|λ| is the pitch-attitude amplitude it implies) and "
-            "altitude multiplied by |λ|/V_E (the flight-path angle it implies); angles in rad.",
-            "small",
-        ),
+        Paragraph(_SCALED if _by_speed(data) else _SCALED_WITHOUT_SPEED, "small"),
         _shape_table(data),
         *_figures_with_prefix(data, "phasor_"),
     ]
