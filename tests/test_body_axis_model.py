@@ -449,3 +449,25 @@ def test_mode_shapes_without_a_declared_airspeed(pair):
     assert raw["q"]["phase_deg"] - raw["theta"]["phase_deg"] == pytest.approx(
         by_v["q"]["phase_deg"] - by_v["theta"]["phase_deg"], abs=1e-9
     )
+
+
+def test_report_with_an_unlabelled_mode(plugin):
+    """A declaration that leaves a root unlabelled (a spiral family of φ and ψ takes the
+    heading's zero root; the spiral is ``mode_1``): the report still builds, the mode is in
+    its tables and has no sensitivity rows (the sensitivities are of labelled modes)."""
+    from dataclasses import replace
+
+    from symflight.report import build_report
+
+    families = tuple(
+        replace(f, states=("phi", "psi")) if f.name == "spiral" else f for f in MODEL.mode_families
+    )
+    register(replace(MODEL, name=f"{NAME}_relabelled", mode_families=families))
+    try:
+        data = build_report(DECK, CONDITION, model=f"{NAME}_relabelled", responses=False).data
+    finally:
+        sf.eom.EOM.pop(f"{NAME}_relabelled", None)
+    names = [m["name"] for m in data["modes"]]
+    assert "mode_1" in names and "short_period" in names
+    moved = [m["mode"] for m in data["sensitivities"]["modes"]]
+    assert "mode_1" not in moved and "short_period" in moved

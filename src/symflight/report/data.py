@@ -151,7 +151,7 @@ def _sensitivities(
         return {"modes": [], "verdicts": [], "note": str(exc), "verdict_note": ""}
     out = []
     for mode in mode_list:
-        if mode.name in sens.repeated or mode.wn is None:
+        if mode.name in sens.repeated or mode.wn is None or f"{mode.name}.wn" not in sens.modes:
             continue
         figures = ("wn", "zeta") if mode.oscillatory else ("wn",)
         rows = sens.rows([f"{mode.name}.{f}" for f in figures])
