@@ -141,7 +141,11 @@ ENTRIES: list[tuple[str, list[str], str]] = [
         ["linearize", F16, *_c(V="325ft/s", H="30000ft", phi="30deg"), "--json"],
         "stdout",
     ),
-    ("trim_f16_V502fts_H10000ft.json", ["trim", F16, *_c(V="502ft/s", H="10000ft"), "--json"], "stdout"),
+    (
+        "trim_f16_V502fts_H10000ft.json",
+        ["trim", F16, *_c(V="502ft/s", H="10000ft"), "--json"],
+        "stdout",
+    ),
     (
         "report_a310_6dof_V200_H3000_phi30deg.json",
         _report(A310, *SIX, *_c(V="200", H="3000", phi="30deg")),

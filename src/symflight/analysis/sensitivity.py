@@ -10,7 +10,7 @@ follow by the chain rule through :func:`symflight.analysis.modal.mode_figures` (
 times …), the eigenvector ratios (|φ/β| of the Dutch roll) from the eigenvector's, and the
 MIL-F-8785C quantities (CAP with n/α's own dependence, τ_R, T2 …) and Level margins by a
 complex step through the criteria themselves
-(:func:`symflight.criteria.flying_qualities.level_checks`).
+(:func:`symflight.criteria.level_checks`).
 
 A mode whose two roots coincide (a critically damped pair) has no derivative per root,
 but the sum and product of its roots have one, and so its ω_n and ζ; a root repeated
@@ -667,7 +667,7 @@ def criteria_derivatives(
     Parameters
     ----------
     criteria : sequence of str
-        Keys of :data:`symflight.criteria.flying_qualities.CRITERIA`.
+        Keys of :data:`symflight.criteria.CRITERIA`.
     values, derivs : mapping
         The sources (``short_period.zeta``, ``n_alpha`` …) and their derivatives
         ``(m,)``.

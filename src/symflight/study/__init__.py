@@ -9,7 +9,7 @@ Modules: :mod:`.schema` (the file format and the resolved :class:`Plan`),
 and IPOPT fallback, exact A and B), :mod:`.columns` (the table's columns, from the
 model's declaration), :mod:`.compute` (one chunk: the batched modes of
 :mod:`symflight.analysis.modal` and the Levels of
-:func:`symflight.criteria.flying_qualities.assess`),
+:func:`symflight.criteria.assess`),
 :mod:`.storage` (atomic files, resume), :mod:`.runner` (processes, progress, summary),
 :mod:`.dask_backend`, :mod:`.plots`.
 """
