@@ -94,7 +94,8 @@ def mode_figures(modes: Iterable[Any], criteria: Iterable[str] | None = None) ->
             continue
         for source in wanted:
             if source.name == mode.name:
-                out[source.key] = getattr(mode, source.figure)
+                # a figure its family does not declare (|φ/β| without a β state): None
+                out[source.key] = getattr(mode, source.figure, None)
     return out
 
 

@@ -30,7 +30,7 @@ from symflight.io.records import linearization_record
 from symflight.physics.model import build_model
 from symflight.report.approximations import approximation_section
 from symflight.report.compliance import compliance_section
-from symflight.report.shapes import mode_shape_scaled, role_value, with_criteria_figures
+from symflight.report.shapes import mode_shape_scaled, role_value
 
 __all__ = [
     "Report",
@@ -333,7 +333,7 @@ def build_report(
     built = build_model(deck_obj, model)
     op = trim(built, resolve_condition(built, condition))
     lin = linearize(op)
-    mode_list = with_criteria_figures(modes(lin))
+    mode_list = modes(lin)
 
     data = linearization_record(lin, list(mode_list), deck_obj.source, dict(deck_obj.overrides))
     # data["warnings"]: the report's one list, from the trim's validity (analysis.validity)

@@ -5,19 +5,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
 from typing import Any
 
 from symflight.analysis.modes import Mode
 from symflight.analysis.trim import OperatingPoint
-from symflight.criteria import CRITERIA
 
 __all__ = [
     "role_value",
     "find_mode",
     "finite",
     "mode_shape_scaled",
-    "with_criteria_figures",
 ]
 
 
@@ -88,27 +85,3 @@ def mode_shape_scaled(
             "phase_deg": math.degrees(phase) if mags[name] > 0 else 0.0,
         }
     return {"mode": mode.name, "reference": ref, "lambda_abs": lam, "components": components}
-
-
-def with_criteria_figures(mode_list: Sequence[Mode]) -> tuple[Mode, ...]:
-    """The modes, each with every eigenvector ratio a criterion reads of its family
-    (``dutch_roll.phi_beta``) that its family does not declare set to None.
-
-    :func:`symflight.criteria.point_values` reads every criterion's
-    figures of every mode by name; a model whose Dutch-roll family declares no |φ/β|
-    (a body-axis model: no β state) then provides none instead of failing.  Modes
-    that declare them all are returned as they are.
-    """
-    wanted: dict[str, set[str]] = {}
-    for crit in CRITERIA.values():
-        for source in crit.inputs.values():
-            family, _, figure = source.partition(".")
-            if figure:
-                wanted.setdefault(family, set()).add(figure)
-    out = []
-    for mode in mode_list:
-        absent = sorted(f for f in wanted.get(mode.name, ()) if not hasattr(mode, f))
-        out.append(
-            replace(mode, ratios={**mode.ratios, **dict.fromkeys(absent)}) if absent else mode
-        )
-    return tuple(out)
