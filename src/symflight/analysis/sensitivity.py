@@ -27,7 +27,6 @@ there is no trim), so no active limit has to be held fixed.
 from __future__ import annotations
 
 import contextlib
-import functools
 import hashlib
 import math
 import os
@@ -39,7 +38,15 @@ from typing import Any
 
 import numpy as np
 
-from symflight.analysis.modal import FIGURES, IMAG_TOL, SETTLING, split_stack
+from symflight.analysis.derivative_targets import (
+    CRITERION_QUANTITIES,
+    FIGURE_UNITS,
+    derivative_targets,
+    derivative_unit,
+    path_unit,
+)
+from symflight.analysis.derivative_targets import TIMED_FIGURES as _TIMED
+from symflight.analysis.modal import FIGURES, IMAG_TOL, split_stack
 
 __all__ = [
     "CRITERION_QUANTITIES",
@@ -62,8 +69,6 @@ __all__ = [
 FIGURE_NAMES = FIGURES
 _REPEAT = 1e-7  # relative distance under which two eigenvalues count as repeated
 _LN2 = math.log(2.0)
-#: figures that are factor/σ of a stable mode's slowest root σ
-_TIMED = {**SETTLING, "time_to_half": _LN2}
 
 
 @dataclass(frozen=True)
@@ -117,41 +122,6 @@ class Sensitivities:
                 )
         key = [abs(r["elasticity"]) if math.isfinite(r["elasticity"]) else -1.0 for r in out]
         return [r for _, r in sorted(zip(key, out, strict=True), key=lambda t: -t[0])]
-
-
-#: the SI unit of each mode figure
-FIGURE_UNITS = {
-    "wn": "rad/s",
-    "zeta": "-",
-    "period": "s",
-    **dict.fromkeys(_TIMED, "s"),
-    "time_to_double": "s",
-    "phi_beta": "rad/rad",
-    "cluster_sum": "1/s",
-}
-
-
-def derivative_unit(num: str, den: str) -> str:
-    """The unit of d(num)/d(den) (``rad/s/kg``, ``1/(m^2)``; ``-`` is no unit)."""
-    if den == "-":
-        return num
-    den = f"({den})" if " " in den or "/" in den else den
-    return f"1/{den}" if num == "-" else f"{num}/{den}"
-
-
-#: the MIL-F-8785C quantities whose derivatives are given, and their criteria
-CRITERION_QUANTITIES = {"CAP": "short_period_frequency", "tau_R": "roll_mode"}
-
-
-@functools.cache
-def path_unit(path: str) -> str:
-    """The SI unit of a deck path (``-`` for a table's data entry: its data's own unit)."""
-    from symflight.study.schema import deck_unit
-
-    try:
-        return deck_unit(path)
-    except (KeyError, ValueError):
-        return "-"
 
 
 # ------------------------------------------------------------------ CasADi
@@ -863,39 +833,6 @@ def _units(model: Any, names: Sequence[str], states: Sequence[str], unknowns, wr
 
 
 # ------------------------------------------------------------------ studies
-def derivative_targets(spec: Any, states: Sequence[str], unknowns: Sequence[str]) -> dict[str, str]:
-    """``{name: SI unit}`` of every quantity a study can give the derivatives of.
-
-    Parameters
-    ----------
-    spec : ModelSpec
-    states : sequence of str
-        The states of A (its mode families are those of these states).
-    unknowns : sequence of str
-        The trim's unknowns.
-
-    Returns
-    -------
-    dict
-        ``<family>.<figure>`` (:data:`FIGURE_NAMES`) and ``<family>.<ratio>`` of every
-        mode family, ``trim.<unknown>``, every model output (``n_alpha``, ``CL`` …) and,
-        where the model has their criterion and inputs, ``CAP`` and ``tau_R``.
-    """
-    from symflight.criteria.flying_qualities import CRITERIA
-
-    out: dict[str, str] = {}
-    for fam in spec.families_for(tuple(states)):
-        for fig in (*FIGURES, *(r[0] for r in fam.ratios)):
-            out[f"{fam.name}.{fig}"] = FIGURE_UNITS[fig]
-    out.update({f"trim.{k}": spec.signal(k).unit for k in unknowns})
-    out.update({s.name: s.unit for s in spec.outputs})
-    for name, criterion in CRITERION_QUANTITIES.items():
-        crit = CRITERIA[criterion]
-        if criterion in spec.criteria and all(s in out for s in crit.inputs.values()):
-            out[name] = crit.columns[name]
-    return out
-
-
 def select_derivatives(
     d: Mapping[str, np.ndarray],
     of: Sequence[str],

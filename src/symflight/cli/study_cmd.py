@@ -53,8 +53,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symflight.study.limits import load_checked_study
     from symflight.study.runner import run_study
+    from symflight.study.schema import load_study
 
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers {args.workers}", "expected a whole number >= 1")
@@ -67,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
     from symflight.study.native import enabled
 
     enabled()  # a bad SYMFLIGHT_NATIVE ends here, before any work
-    plan = load_checked_study(args.study)
+    plan = load_study(args.study)
     summary = run_study(
         plan,
         args.out,

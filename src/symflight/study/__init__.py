@@ -4,7 +4,7 @@
 >>> plan = load_study("aircraft/studies/a310_envelope.yaml")
 >>> summary = run_study(plan, "out/a310_envelope")          # doctest: +SKIP
 
-Modules: :mod:`.schema` (the file format and the resolved :class:`Plan`),
+Modules: :mod:`.schema` (the file format), :mod:`.plan` (the resolved :class:`Plan`),
 :mod:`.batch` (vectorised Newton trim of the model's ``TrimSpec`` with continuation
 and IPOPT fallback, exact A and B), :mod:`.columns` (the table's columns, from the
 model's declaration), :mod:`.compute` (one chunk: the batched modes of
@@ -14,19 +14,23 @@ model's declaration), :mod:`.compute` (one chunk: the batched modes of
 :mod:`.dask_backend`, :mod:`.plots`.
 """
 
-from symflight.study.schema import Plan, load_study
+from typing import Any
+
+from symflight import lazy
+from symflight.study.plan import Plan
+from symflight.study.schema import load_study
 
 __all__ = ["Plan", "load_study", "run_study", "compute_points", "context"]
 
+#: loaded on first use (:mod:`symflight.lazy`): ``import symflight.study`` stays the schema
+_LAZY = {
+    "run_study": "symflight.study.runner",
+    "compute_points": "symflight.study.compute",
+    "context": "symflight.study.compute",
+}
 
-def __getattr__(name: str):
-    # keep ``import symflight.study`` light: the runner pulls in more
-    if name == "run_study":
-        from symflight.study.runner import run_study
 
-        return run_study
-    if name in ("compute_points", "context"):
-        from symflight.study import compute
-
-        return getattr(compute, name)
-    raise AttributeError(name)
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(name)
+    return getattr(lazy.load(_LAZY[name]), name)

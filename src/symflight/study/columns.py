@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from symflight import lazy
+from symflight.analysis.derivative_targets import derivative_targets, derivative_unit, path_unit
 from symflight.physics.eom.spec import ModelSpec
 
 __all__ = ["Column", "columns", "column_units", "sensitivity_column", "MODE_FIGURES"]
@@ -163,8 +165,6 @@ def _of_words(spec: ModelSpec, states: tuple[str, ...]) -> dict[str, str]:
 
 def _sensitivities(plan: Any, spec: ModelSpec) -> list[Column]:
     """``d(<of>)/d(<wrt>)`` of the output ``sensitivities``, in the units of the derivative."""
-    from symflight.analysis.sensitivity import derivative_targets, derivative_unit, path_unit
-
     units = derivative_targets(spec, plan.states, plan.unknowns)
     words = _of_words(spec, plan.states)
     return [
@@ -185,11 +185,8 @@ def sensitivity_column(of: str, wrt: str) -> str:
 
 def fq_columns(criteria: tuple[str, ...]) -> list[tuple[str, str, str]]:
     """(name, unit, words) of the flying-qualities columns, from the criterion registry."""
-    from symflight.criteria.flying_qualities import (
-        study_columns,  # (only studies of Levels import it)
-    )
-
-    return [(f"fq.{key}", unit, words) for key, unit, words in study_columns(criteria)]
+    fq = lazy.load("symflight.criteria.flying_qualities")  # (only studies of Levels load it)
+    return [(f"fq.{key}", unit, words) for key, unit, words in fq.study_columns(criteria)]
 
 
 def columns(plan: Any) -> tuple[Column, ...]:

@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 
 from symflight.errors import StudyError, UsageError, shown
-from symflight.study.schema import Plan
+from symflight.study.compute import compute_points, context
+from symflight.study.plan import Plan
 
 __all__ = ["run_on_dask", "connect", "check_address", "CONNECT_TIMEOUT"]
 
@@ -47,8 +48,6 @@ def check_address(address: str) -> None:
 
 
 def _chunk(plan: Plan, k: int) -> tuple[int, dict[str, np.ndarray]]:
-    from symflight.study.compute import compute_points, context
-
     start, stop = plan.chunk_range(k)
     return k, compute_points(context(plan), start, stop)
 

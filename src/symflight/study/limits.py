@@ -15,13 +15,12 @@ Plain Python, no CasADi.
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Mapping
 from typing import Any
 
 from symflight.errors import StudyError, shown
 from symflight.io.units import DIMENSIONS, QuantityError, parse_quantity
-from symflight.io.yamlio import join_path, line_of, load_yaml
+from symflight.io.yamlio import join_path, line_of
 
 __all__ = [
     "MAX_POINTS",
@@ -29,7 +28,6 @@ __all__ = [
     "MAX_CHUNK",
     "MAX_PLOTS",
     "check_study_tree",
-    "load_checked_study",
 ]
 
 #: most points of one study (the same limit as the study schema's)
@@ -154,13 +152,3 @@ def check_study_tree(tree: Mapping[str, Any], source: str) -> None:
     plots = tree.get("plots")
     if isinstance(plots, list) and len(plots) > MAX_PLOTS:
         raise fail(("plots",), f"expected at most {MAX_PLOTS} plots, found {len(plots)}")
-
-
-def load_checked_study(path: str | os.PathLike[str]) -> Any:
-    """:func:`symflight.study.schema.load_study` with :func:`check_study_tree` first."""
-    from symflight.study.schema import plan_from_tree
-
-    source = os.fspath(path)
-    tree = load_yaml(source, error=StudyError)
-    check_study_tree(tree, source)
-    return plan_from_tree(tree, source)

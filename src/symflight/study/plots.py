@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -20,9 +21,11 @@ import numpy as np
 
 from symflight.analysis.conditions import parse_value
 from symflight.errors import StudyError, shown
-from symflight.io.units import UNITS
-from symflight.study.columns import columns
-from symflight.study.schema import Plan, PlotSpec, deck_leaf
+from symflight.io.deckpaths import deck_leaf
+from symflight.io.units import DIMENSIONS, UNITS, split_quantity
+from symflight.io.yamlio import suggest
+from symflight.study.columns import column_units, columns
+from symflight.study.plan import Plan, PlotSpec
 
 __all__ = [
     "make_plots",
@@ -30,6 +33,8 @@ __all__ = [
     "plot_file_name",
     "check_plots",
     "shown_units",
+    "validate_plots",
+    "written_units",
     "MAX_LEGEND",
 ]
 
@@ -114,6 +119,122 @@ def check_plots(plan: Plan) -> None:
                     f"found {shown(value)}",
                     line,
                 )
+
+
+# --------------------------------------------------------------------------- the study file
+def validate_plots(plan: Plan, fail: Any) -> None:
+    """Every plot of the study file names existing columns, input values and units of the
+    right kind (``fail(loc, message)`` makes the study file's one-line error)."""
+    units = column_units(plan)
+    for i, plot in enumerate(plan.plots):
+        loc = ("plots", i)
+        ys = plot.y if isinstance(plot.y, list) else ([] if plot.y is None else [plot.y])
+        _check_plot_columns(plot, ys, units, loc, fail)
+        for name, value in plot.where.items():
+            if name not in plan.input_units:
+                raise fail(
+                    loc + ("where", name),
+                    f"expected an input column; {suggest(name, list(plan.input_units))}",
+                )
+            if not isinstance(value, int | float | str) or isinstance(value, bool):
+                raise fail(loc + ("where", name), f"expected a value, found {value!r}")
+        for key, column in (("xunit", plot.x), ("yunit", ys[0] if ys else None)):
+            unit = getattr(plot, key)
+            if unit is not None and column is not None:
+                _check_plot_unit(unit, column, units[column], loc + (key,), fail)
+    check_plots(plan)  # where-values that are no value of their input
+
+
+def _check_plot_columns(
+    plot: PlotSpec, ys: list[Any], units: dict[str, str], loc: tuple[Any, ...], fail: Any
+) -> None:
+    cols = list(units)
+    if plot.kind == "hist":
+        if plot.x is None:
+            raise fail(
+                loc + ("x",),
+                "missing required key: a histogram counts the column given as x"
+                + (
+                    f" (found y: {shown(ys[0])}; write x: {shown(ys[0])} instead)"
+                    if len(ys) == 1
+                    else ""
+                ),
+            )
+        if ys:
+            raise fail(
+                loc + ("y",),
+                f"a histogram counts only x ({plot.x}); remove y, or plot y against x "
+                "with kind: line or scatter",
+            )
+    elif plot.x is None:
+        raise fail(loc + ("x",), "missing required key (the column of the horizontal axis)")
+    elif not ys:
+        raise fail(loc + ("y",), "missing required key (a column or a list of columns)")
+    for j, y in enumerate(ys):
+        where = loc + ("y",) + ((j,) if isinstance(plot.y, list) else ())
+        if not isinstance(y, str):
+            raise fail(where, f"expected a column name, found {y!r}")
+        if y not in units:
+            raise fail(where, f"unknown column {y!r}; {suggest(y, cols)}")
+    for key in ("x", "series"):
+        name = getattr(plot, key)
+        if name is not None and name not in units:
+            raise fail(loc + (key,), f"unknown column {name!r}; {suggest(name, cols)}")
+
+
+def _check_plot_unit(unit: str, column: str, si: str, loc: tuple[Any, ...], fail: Any) -> None:
+    dims = [d for d, v in DIMENSIONS.items() if v[2] == si and d != "dimensionless"]
+    if unit not in UNITS or UNITS[unit][0] not in dims:
+        known = [u for u, (d, _) in UNITS.items() if d in dims]
+        raise fail(
+            loc,
+            f"expected a unit for {column} [{si}]"
+            + (f" ({', '.join(known)})" if known else " (this column has no other unit)")
+            + f", found {unit!r}",
+        )
+
+
+def written_units(
+    grid: Mapping[str, Any],
+    cases: Sequence[Mapping[str, Any]],
+    condition: Mapping[str, Any],
+    si: Mapping[str, str],
+) -> dict[str, str]:
+    """The unit each input's values are written in, where they all name the same one.
+
+    ``V: {from: 300 ft/s, to: 900 ft/s}`` gives ``ft/s``; bare numbers (SI) and values
+    without a unit of the input's dimension are passed over; two different units give
+    none (the plots are then in SI).
+    """
+    found: dict[str, set[str]] = {}
+
+    def note(name: str, value: Any) -> None:
+        if isinstance(value, list):
+            for v in value:
+                note(name, v)
+        elif isinstance(value, Mapping):
+            for key in ("from", "to", "step"):
+                note(name, value.get(key))
+        elif isinstance(value, str) and (parts := split_quantity(value)) and parts[2]:
+            found.setdefault(name, set()).add(parts[2])
+
+    for source in (grid, condition, *cases):
+        for name, value in source.items() if isinstance(source, Mapping) else ():
+            note(name, value)
+    out = {}
+    for name, units in found.items():
+        unit = next(iter(units))
+        if len(units) == 1 and name in si and _same_dimension(unit, si[name]):
+            out[name] = unit
+    return out
+
+
+def _same_dimension(unit: str, si: str) -> bool:
+    """``ft/s`` is a unit of what ``m/s`` measures (not ``%`` of a number)."""
+    return unit in UNITS and any(
+        UNITS[unit][0] == d and v[2] == si and d not in ("dimensionless", "fraction")
+        for d, v in DIMENSIONS.items()
+    )
 
 
 def _scale(unit: str | None, si: str) -> tuple[float, str]:

@@ -19,28 +19,30 @@ that enumerates its points chunk by chunk (memory stays linear in the chunk).
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import json
 import math
 import os
-import typing
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from symflight.analysis.conditions import SPEED_ALIASES, ConditionError, parse_value, select_trim
-from symflight.errors import DeckError, StudyError, shown
-from symflight.io.deck import DECK_PATHS, Deck, DeckSpec, FlyingQualities, leaf_valid, load_deck
+from symflight.analysis.derivative_targets import derivative_targets
+from symflight.errors import DeckError, StudyError
+from symflight.io.deck import DECK_PATHS, Deck, FlyingQualities, leaf_valid, load_deck
+from symflight.io.deckpaths import deck_leaf, deck_unit
 from symflight.io.plausibility import RELATIONS
-from symflight.io.schema import Choice, Field, Strict, model_of, validate_tree
-from symflight.io.units import DIMENSIONS, UNITS, QuantityError, parse_quantity, split_quantity
-from symflight.io.yamlio import line_of, load_yaml, suggest
+from symflight.io.schema import Choice, Field, Strict, validate_tree
+from symflight.io.units import QuantityError, parse_quantity
+from symflight.io.yamlio import join_path, line_of, load_yaml, suggest
+from symflight.physics.aero import POLYNOMIAL_TERMS
 from symflight.physics.eom import ModelSpec
 from symflight.physics.eom import get as get_eom
 from symflight.physics.eom import names as eom_names
+from symflight.physics.eom.six_dof import DERIVATIVES
 from symflight.study.limits import MAX_POINTS, check_study_tree
+from symflight.study.plan import Axis, Plan, PlotSpec
+from symflight.study.plots import validate_plots, written_units
 
 __all__ = [
     "OUTPUT_GROUPS",
@@ -95,20 +97,6 @@ class _Sensitivities(Strict):
     wrt: list[Any]
 
 
-class PlotSpec(Strict):
-    """One plot: ``y`` (a column or a list of columns) against ``x``, one line per ``series``."""
-
-    y: Any = None
-    x: str | None = None  # (required: checked with y, so that a histogram's message is right)
-    series: str | None = None
-    kind: Choice("line", "scatter", "hist") = "line"
-    where: dict[str, Any] = {}
-    xunit: str | None = None
-    yunit: str | None = None
-    title: str | None = None
-    file: str | None = None
-
-
 class _StudySpec(Strict):
     aircraft: str
     model: str | None = None
@@ -127,230 +115,6 @@ class _StudySpec(Strict):
     plots: list[PlotSpec] = []
     table: Choice("parquet", "csv", "both") = "parquet"
     chunk: int = DEFAULT_CHUNK
-
-
-# --------------------------------------------------------------------------- the plan
-@dataclass(frozen=True)
-class Axis:
-    """One grid axis (values in SI)."""
-
-    name: str
-    values: np.ndarray
-    unit: str
-
-
-@dataclass(frozen=True, eq=False)
-class Plan:
-    """A validated, resolved study: what to compute for which points.
-
-    Points are numbered ``0 … n_points-1``; point ``k`` is sample ``s``, case ``c``,
-    grid index ``g`` with ``k = (s·n_cases + c)·n_grid + g`` and the grid in C
-    order (last axis fastest).
-    """
-
-    source: str
-    name: str
-    description: str
-    deck: Deck
-    model: str
-    axes: tuple[Axis, ...]
-    cases: tuple[dict[str, float], ...]
-    case_names: tuple[str, ...] | None
-    sample_names: tuple[str, ...]
-    samples: np.ndarray  # (n_samples, len(sample_names)), empty if none
-    condition: dict[str, float]
-    input_units: dict[str, str]
-    states: tuple[str, ...]
-    inputs: tuple[str, ...]
-    outputs: tuple[str, ...]
-    airplane_class: str
-    category: str
-    plots: tuple[PlotSpec, ...]
-    plot_lines: tuple[int | None, ...]
-    table: str
-    chunk: int
-    tree: Any = field(default=None, repr=False)
-    trim: str | None = None  # the model's TrimSpec the names ask for (None: the first)
-    speed: str = "V"  # what the speed is given as (V, Mach, EAS or CAS)
-    #: output ``sensitivities``: the derivatives of ``of`` (names of
-    #: :func:`symflight.analysis.sensitivity.derivative_targets`) w.r.t. the deck paths ``wrt``
-    sensitivity_of: tuple[str, ...] = ()
-    sensitivity_wrt: tuple[str, ...] = ()
-    #: the unit each input is written in by the study (``ft/s`` for ``V: {from: 300 ft/s
-    #: …}``), where all its values name the same one: its plots' axes are in it
-    display_units: dict[str, str] = field(default_factory=dict)
-
-    # -- sizes ---------------------------------------------------------------
-    @property
-    def grid_shape(self) -> tuple[int, ...]:
-        return tuple(len(a.values) for a in self.axes)
-
-    @property
-    def n_grid(self) -> int:
-        return int(np.prod(self.grid_shape, dtype=np.int64)) if self.axes else 1
-
-    @property
-    def n_cases(self) -> int:
-        return max(1, len(self.cases))
-
-    @property
-    def n_samples(self) -> int:
-        return max(1, len(self.samples)) if self.sample_names else 1
-
-    @property
-    def n_points(self) -> int:
-        return self.n_grid * self.n_cases * self.n_samples
-
-    @property
-    def n_chunks(self) -> int:
-        return -(-self.n_points // self.chunk)
-
-    def chunk_range(self, k: int) -> tuple[int, int]:
-        return k * self.chunk, min((k + 1) * self.chunk, self.n_points)
-
-    # -- the model -----------------------------------------------------------
-    @property
-    def model_spec(self) -> ModelSpec:
-        """The declaration of the model the study runs."""
-        return get_eom(self.model, self.deck.options)
-
-    @property
-    def trim_spec(self) -> Any:
-        """The trim the study solves (:meth:`ModelSpec.trim_for` of its condition names)."""
-        return self.model_spec.trim_spec(self.trim)
-
-    @property
-    def unknowns(self) -> tuple[str, ...]:
-        """What the trim solves for (columns of the table)."""
-        return self.trim_spec.unknown_names
-
-    # -- inputs --------------------------------------------------------------
-    @property
-    def condition_names(self) -> tuple[str, ...]:
-        return self.trim_spec.given
-
-    @property
-    def param_inputs(self) -> tuple[str, ...]:
-        """Deck paths that vary between points (grid, cases, samples), in order."""
-        cond = {*self.condition_names, self.speed}
-        names: list[str] = []
-        for name in [a.name for a in self.axes] + [k for c in self.cases for k in c]:
-            if name not in cond and name not in names:
-                names.append(name)
-        names += [n for n in self.sample_names if n not in names]
-        return tuple(names)
-
-    def points(
-        self, start: int, stop: int, param_names: Sequence[str], base: np.ndarray
-    ) -> dict[str, Any]:
-        """The inputs of points ``start … stop-1``.
-
-        Returns
-        -------
-        dict
-            ``condition`` (n, n_condition) SI, ``params`` (n, n_params), ``index``
-            (n,), ``grid_index`` (n, n_axes), ``case`` (n,) and ``sample`` (n,) indices.
-        """
-        idx = np.arange(start, stop, dtype=np.int64)
-        n = len(idx)
-        g = idx % self.n_grid
-        c = (idx // self.n_grid) % self.n_cases
-        s = idx // (self.n_grid * self.n_cases)
-        gi = (
-            np.stack(np.unravel_index(g, self.grid_shape), axis=1)
-            if self.axes
-            else np.zeros((n, 0), dtype=np.int64)
-        )
-        cond_names = self.condition_names
-        cond = np.empty((n, len(cond_names)))
-        for j, name in enumerate(cond_names):
-            cond[:, j] = self.condition.get(name, math.nan)
-        params = np.repeat(base[None, :], n, axis=0)
-        column = {name: ("c", j) for j, name in enumerate(cond_names)}
-        if self.speed != "V":  # a Mach, EAS or CAS fills V's column, converted below
-            column[self.speed] = column["V"]
-        column.update({name: ("p", param_names.index(name)) for name in self.param_inputs})
-
-        def put(name: str, values: Any, rows: Any = slice(None)) -> None:
-            kind, j = column[name]
-            (cond if kind == "c" else params)[rows, j] = values
-
-        for case_index, case in enumerate(self.cases):
-            rows = c == case_index
-            for name, value in case.items():
-                put(name, value, rows)
-        for a, axis in enumerate(self.axes):
-            put(axis.name, axis.values[gi[:, a]])
-        for j, name in enumerate(self.sample_names):
-            put(name, self.samples[s, j])
-        speed = None
-        if self.speed != "V":
-            speed = self._true_airspeed(cond, cond_names)
-        return {
-            "speed": speed,
-            "condition": cond,
-            "params": params,
-            "index": idx,
-            "grid_index": gi,
-            "case": c,
-            "sample": s,
-        }
-
-    def _true_airspeed(self, cond: np.ndarray, names: Sequence[str]) -> np.ndarray:
-        """Replace the given Mach/EAS/CAS in V's column by the true airspeed; return it.
-
-        At each point's altitude, with the deck's atmosphere; NaN (the point then fails
-        with its reason) where a CAS would be supersonic.
-        """
-        from symflight.physics.airspeed import true_airspeed
-        from symflight.physics.atmosphere import air_numeric
-
-        jV, jH = names.index("V"), names.index("H")
-        given = cond[:, jV].copy()
-        atm = air_numeric(cond[:, jH], dict(self.deck.options))
-        cond[:, jV] = true_airspeed(
-            self.speed, given, atm.density, atm.pressure, atm.speed_of_sound, invalid="nan"
-        )
-        return given
-
-    # -- pickling (workers): the deck travels as its validated YAML tree -------
-    def __getstate__(self) -> dict[str, Any]:
-        state = dict(self.__dict__)
-        deck = state.pop("deck")
-        state["_deck"] = (deck.source, deck.tree, deck.overrides)
-        return state
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        source, tree, overrides = state.pop("_deck")
-        spec = validate_tree(DeckSpec, tree, source)
-        state["deck"] = Deck(source, spec, dict(overrides), tree)
-        for key, value in state.items():
-            object.__setattr__(self, key, value)
-
-    # -- identity ------------------------------------------------------------
-    def fingerprint(self) -> str:
-        """A hash of everything that decides the results (not the plots)."""
-        from symflight import __version__
-
-        doc = {
-            "symflight": __version__,
-            "deck": self.deck.spec.model_dump(by_alias=True),
-            "model": self.model,
-            "axes": [[a.name, a.values.tolist()] for a in self.axes],
-            "cases": [sorted(c.items()) for c in self.cases],
-            "case_names": self.case_names,
-            "sample_names": self.sample_names,
-            "samples": hashlib.sha256(np.ascontiguousarray(self.samples).tobytes()).hexdigest(),
-            "condition": sorted(self.condition.items()),
-            "states": self.states,
-            "inputs": self.inputs,
-            "outputs": self.outputs,
-            "fq": [self.airplane_class, self.category],
-            "chunk": self.chunk,
-            "sensitivities": [self.sensitivity_of, self.sensitivity_wrt],
-        }
-        text = json.dumps(doc, sort_keys=True, default=str)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 # --------------------------------------------------------------------------- loading
@@ -384,8 +148,6 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     spec = validate_tree(_StudySpec, tree, source, error=StudyError)
 
     def fail(loc: tuple[Any, ...], message: str) -> StudyError:
-        from symflight.io.yamlio import join_path
-
         return StudyError(source, join_path(loc), message, line_of(tree, loc))
 
     deck = _study_deck(spec, source, fail)
@@ -437,7 +199,7 @@ def plan_from_tree(tree: Mapping[str, Any], source: str) -> Plan:
     if plan.n_points > _MAX_POINTS:
         raise fail(("grid",), f"expected at most {_MAX_POINTS:,} points, found {plan.n_points:,}")
     _check_relations(plan, fail)
-    _check_plots(plan, fail)
+    validate_plots(plan, fail)
     return plan
 
 
@@ -647,8 +409,6 @@ def _sensitivities(
     fail: Any,
 ) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """The output ``sensitivities``: (``of``, ``wrt``), checked; both empty without it."""
-    from symflight.analysis.sensitivity import derivative_targets
-
     asked = "sensitivities" in spec.outputs
     given = spec.sensitivities
     if not asked and given is None:
@@ -915,68 +675,6 @@ def _relation_error(plan, relation, dims, first, last_axis, values, fail) -> Stu
 
 
 # --------------------------------------------------------------------------- deck leaves
-def deck_leaf(path: str) -> Any:
-    """The validator of one deck leaf (value -> SI float), from the deck schema itself."""
-    model: Any = DeckSpec
-    info = None
-    keyed = False  # the part after a mapping field is its key (a table's name)
-    for part in path.split("."):
-        if keyed:
-            keyed = False
-            continue
-        fields = {(f.alias or n): f for n, f in model.model_fields.items()}
-        info = fields[part]
-        model = model_of(info.annotation)
-        keyed = _is_mapping(info.annotation)
-    assert info is not None
-    for meta in _metadata(info):
-        func = getattr(meta, "func", None)
-        if func is not None:
-            return func
-    if isinstance(model, type) and issubclass(model, Strict):  # pragma: no cover
-        raise ValueError(f"{path} is a section")
-    return lambda v: parse_quantity(v, "dimensionless")
-
-
-def _is_mapping(annotation: Any) -> bool:
-    """``dict[str, X]`` (or ``dict[str, X] | None``)."""
-    if typing.get_origin(annotation) is dict:
-        return True
-    return any(typing.get_origin(a) is dict for a in typing.get_args(annotation))
-
-
-def _metadata(info: Any) -> list[Any]:
-    found = list(info.metadata)
-
-    def walk(annotation: Any) -> None:
-        found.extend(getattr(annotation, "__metadata__", ()))
-        for arg in typing.get_args(annotation):
-            walk(arg)
-
-    walk(info.annotation)
-    return found
-
-
-_PROBE = (
-    "length",
-    "mass",
-    "angle",
-    "speed",
-    "angular_rate",
-    "acceleration",
-    "force",
-    "area",
-    "density",
-    "inertia",
-    "time",
-)
-
-
-def deck_unit(path: str) -> str:
-    """The SI unit of a deck path's value (``kg`` for ``mass.m``; ``-`` if dimensionless)."""
-    return _unit_of(deck_leaf(path))
-
-
 def input_unit(path: str) -> str:
     """The SI unit of a deck path as a study input (its column, axes and summary).
 
@@ -991,9 +689,6 @@ def input_unit(path: str) -> str:
 
 def _term_unit(path: str) -> str | None:
     """``1/rad`` (``1/rad^2`` …) for a polynomial aerodynamic term of angles; None if none."""
-    from symflight.physics.aero import POLYNOMIAL_TERMS
-    from symflight.physics.eom.six_dof import DERIVATIVES
-
     parts = path.split(".")
     if len(parts) != 3 or parts[0] != "aero":
         return None
@@ -1003,136 +698,3 @@ def _term_unit(path: str) -> str | None:
     per_radian = {variable for _, variable, unit in DERIVATIVES if unit == "1/rad"}
     power = sum(n for variable, n in factors if variable in per_radian)
     return None if power == 0 else ("1/rad" if power == 1 else f"1/rad^{power}")
-
-
-def _unit_of(check: Any) -> str:
-    """The SI unit a deck leaf is expressed in (probing its validator with SI units)."""
-    for dimension in _PROBE:
-        unit = DIMENSIONS[dimension][2]
-        if unit not in UNITS:
-            continue
-        try:
-            check(f"1 {unit}")
-        except (ValueError, QuantityError):
-            continue
-        return unit
-    return "-"
-
-
-# --------------------------------------------------------------------------- plots
-def _check_plots(plan: Plan, fail) -> None:
-    """Every plot names existing columns, input values and units of the right kind."""
-    from symflight.study.columns import column_units
-
-    units = column_units(plan)
-    for i, plot in enumerate(plan.plots):
-        loc = ("plots", i)
-        ys = plot.y if isinstance(plot.y, list) else ([] if plot.y is None else [plot.y])
-        _check_plot_columns(plot, ys, units, loc, fail)
-        for name, value in plot.where.items():
-            if name not in plan.input_units:
-                raise fail(
-                    loc + ("where", name),
-                    f"expected an input column; {suggest(name, list(plan.input_units))}",
-                )
-            if not isinstance(value, int | float | str) or isinstance(value, bool):
-                raise fail(loc + ("where", name), f"expected a value, found {value!r}")
-        for key, column in (("xunit", plot.x), ("yunit", ys[0] if ys else None)):
-            unit = getattr(plot, key)
-            if unit is not None and column is not None:
-                _check_plot_unit(unit, column, units[column], loc + (key,), fail)
-    from symflight.study.plots import check_plots  # (plots imports this module)
-
-    check_plots(plan)  # where-values that are no value of their input
-
-
-def _check_plot_columns(
-    plot: PlotSpec, ys: list[Any], units: dict[str, str], loc: tuple[Any, ...], fail: Any
-) -> None:
-    cols = list(units)
-    if plot.kind == "hist":
-        if plot.x is None:
-            raise fail(
-                loc + ("x",),
-                "missing required key: a histogram counts the column given as x"
-                + (
-                    f" (found y: {shown(ys[0])}; write x: {shown(ys[0])} instead)"
-                    if len(ys) == 1
-                    else ""
-                ),
-            )
-        if ys:
-            raise fail(
-                loc + ("y",),
-                f"a histogram counts only x ({plot.x}); remove y, or plot y against x "
-                "with kind: line or scatter",
-            )
-    elif plot.x is None:
-        raise fail(loc + ("x",), "missing required key (the column of the horizontal axis)")
-    elif not ys:
-        raise fail(loc + ("y",), "missing required key (a column or a list of columns)")
-    for j, y in enumerate(ys):
-        where = loc + ("y",) + ((j,) if isinstance(plot.y, list) else ())
-        if not isinstance(y, str):
-            raise fail(where, f"expected a column name, found {y!r}")
-        if y not in units:
-            raise fail(where, f"unknown column {y!r}; {suggest(y, cols)}")
-    for key in ("x", "series"):
-        name = getattr(plot, key)
-        if name is not None and name not in units:
-            raise fail(loc + (key,), f"unknown column {name!r}; {suggest(name, cols)}")
-
-
-def _check_plot_unit(unit: str, column: str, si: str, loc: tuple[Any, ...], fail: Any) -> None:
-    dims = [d for d, v in DIMENSIONS.items() if v[2] == si and d != "dimensionless"]
-    if unit not in UNITS or UNITS[unit][0] not in dims:
-        known = [u for u, (d, _) in UNITS.items() if d in dims]
-        raise fail(
-            loc,
-            f"expected a unit for {column} [{si}]"
-            + (f" ({', '.join(known)})" if known else " (this column has no other unit)")
-            + f", found {unit!r}",
-        )
-
-
-def written_units(
-    grid: Mapping[str, Any],
-    cases: Sequence[Mapping[str, Any]],
-    condition: Mapping[str, Any],
-    si: Mapping[str, str],
-) -> dict[str, str]:
-    """The unit each input's values are written in, where they all name the same one.
-
-    ``V: {from: 300 ft/s, to: 900 ft/s}`` gives ``ft/s``; bare numbers (SI) and values
-    without a unit of the input's dimension are passed over; two different units give
-    none (the plots are then in SI).
-    """
-    found: dict[str, set[str]] = {}
-
-    def note(name: str, value: Any) -> None:
-        if isinstance(value, list):
-            for v in value:
-                note(name, v)
-        elif isinstance(value, Mapping):
-            for key in ("from", "to", "step"):
-                note(name, value.get(key))
-        elif isinstance(value, str) and (parts := split_quantity(value)) and parts[2]:
-            found.setdefault(name, set()).add(parts[2])
-
-    for source in (grid, condition, *cases):
-        for name, value in source.items() if isinstance(source, Mapping) else ():
-            note(name, value)
-    out = {}
-    for name, units in found.items():
-        unit = next(iter(units))
-        if len(units) == 1 and name in si and _same_dimension(unit, si[name]):
-            out[name] = unit
-    return out
-
-
-def _same_dimension(unit: str, si: str) -> bool:
-    """``ft/s`` is a unit of what ``m/s`` measures (not ``%`` of a number)."""
-    return unit in UNITS and any(
-        UNITS[unit][0] == d and v[2] == si and d not in ("dimensionless", "fraction")
-        for d, v in DIMENSIONS.items()
-    )
