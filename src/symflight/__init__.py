@@ -10,13 +10,30 @@ The pipeline, one small module per stage::
 >>> lin = sf.linearize(op)
 >>> [m.name for m in sf.modes(lin)]
 ['short_period', 'phugoid', 'height']
+
+The package, by role (each entry is a folder or a module of ``symflight/``; data flows
+down the list, and ``tests/test_architecture.py`` keeps the imports free of circles and
+every file and folder in this table):
+
+* ``errors.py`` -- the errors and their one-line messages
+* ``lazy.py`` -- the one place a module is imported on first use, and why
+* ``io/`` -- the deck (schema, YAML, units, plausibility, deck paths, writing), records, .mat
+* ``physics/`` -- atmosphere, airspeed, aerodynamics, tables, forces, propulsion, the model
+* ``physics/eom/`` -- the model plug-ins (longitudinal, six_dof) and their approximations
+* ``analysis/`` -- conditions, trim, linearization, modes, validity, sensitivities, design,
+  time responses, checks
+* ``criteria/`` -- the flying-qualities criteria (MIL-F-8785C) and their Levels
+* ``report/`` -- the stability report (data, figures, content, HTML, Markdown)
+* ``study/`` -- studies over the envelope (schema, plan, batch, compute, storage, runner)
+* ``cli/`` -- the ``symflight`` command line
+* ``__main__.py`` -- ``python -m symflight``
 """
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING, Any
 
+from symflight import lazy
 from symflight.errors import DeckError, StudyError, SymflightError, TrimError, UsageError
 
 if TYPE_CHECKING:  # (imported on first use: `import symflight` stays cheap)
@@ -47,7 +64,8 @@ __all__ = [
     "trim",
 ]
 
-#: public name -> the module that defines it (loaded when the name is first used)
+#: public name -> the module that defines it (loaded when the name is first used, through
+#: :mod:`symflight.lazy`)
 _LAZY = {
     "Deck": "io.deck", "load_deck": "io.deck",
     "LinearModel": "analysis.linear", "linearize": "analysis.linear",
@@ -63,12 +81,12 @@ _MODULES = {"eom": "physics.eom"}
 
 def __getattr__(name: str) -> Any:
     if name in _MODULES:
-        value = importlib.import_module(f"{__name__}.{_MODULES[name]}")
+        value = lazy.load(f"{__name__}.{_MODULES[name]}")
         globals()[name] = value
         return value
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'symflight' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    value = getattr(lazy.load(f"{__name__}.{module}"), name)
     globals()[name] = value
     return value

@@ -27,6 +27,10 @@ LAZY = {
     # (tests/test_study_imports.py, tests/test_schema_core.py)
     "symflight.criteria.flying_qualities": "about 60 ms of import (the criteria's tables "
     "and functions, 2 400 lines)",
+    # `symflight check` of a trim or linearize golden file loads no report (nor the
+    # criteria and the time responses the report imports)
+    "symflight.report.data": "symflight.analysis.checks: a golden report re-run",
+    "symflight.report.writers": "symflight.analysis.checks: the report's JSON values",
     # `import symflight` stays cheap (errors only): its public names load when first used
     "symflight.io.deck": "sf.load_deck, sf.Deck",
     "symflight.physics.model": "sf.build_model, sf.Model",

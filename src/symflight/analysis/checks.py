@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from symflight import lazy
 from symflight.analysis.linear import LinearModel, linearize
 from symflight.analysis.modes import modes
 from symflight.analysis.trim import trim
@@ -238,8 +239,7 @@ def rerun_record(
     gives the ``trim --json`` record, ``"linearize"`` the ``linearize --json`` one and
     ``"report"`` the report's JSON without its time responses.
     """
-    from symflight.report.writers import jsonable  # (as written: NaN and inf as null)
-
+    jsonable = lazy.load("symflight.report.writers").jsonable  # (NaN and inf as null)
     kind = kind or record_kind(record)
     overrides = record.get("set") or {}
     deck = load_deck(_resolve_deck(record, golden_path), overrides)
@@ -247,10 +247,9 @@ def rerun_record(
     if name is not None and not isinstance(name, str):
         raise DeckError(golden_path, "model", f"expected a model name, found {shown(name)}")
     if kind == "report":
-        from symflight.report.data import stability_report
-
+        report = lazy.load("symflight.report.data")
         return jsonable(
-            stability_report(
+            report.stability_report(
                 deck,
                 record["condition"],
                 airplane_class=_option(record, "airplane_class", golden_path),

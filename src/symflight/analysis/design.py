@@ -24,86 +24,36 @@ targets cannot be met and how close each gets.
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from symflight.errors import SymflightError, UsageError
+from symflight.analysis.design_inputs import FreeParameter, Target, parse_target
+from symflight.analysis.linear import linearize
+from symflight.analysis.modes import modes
+from symflight.analysis.sensitivity import sensitivities
+from symflight.analysis.trim import trim
+from symflight.criteria.flying_qualities import (
+    CRITERIA,
+    excused,
+    level_checks,
+    point_values,
+    point_verdicts,
+)
+from symflight.errors import SymflightError, UsageError, format_condition, one_line
+from symflight.io.plausibility import implausible_change
+from symflight.io.yamlio import suggest
+from symflight.physics.model import build_model
 
 __all__ = ["Target", "FreeParameter", "DesignResult", "parse_target", "design"]
 
-_TARGET = re.compile(r"^\s*([A-Za-z_][\w.]*)\s*(>=|<=|=)\s*(.+?)\s*$")
 #: a Level target's margin must exceed this fraction of its limit (the criteria take a
 #: value within 1e-9 of a limit as on it, so a design exactly on a limit would be a coin toss)
 LEVEL_CLEARANCE = 1e-8
 #: what "met" means for a value target, relative to max(1, |target|)
 MET_TOL = 1e-7
-
-
-@dataclass(frozen=True)
-class Target:
-    """One target: ``name op value`` (``short_period.zeta >= 0.35``) or a Level.
-
-    Attributes
-    ----------
-    name : str
-        A sensitivity name (``short_period.zeta``, ``CAP``, ``trim.alpha``,
-        ``dutch_roll.margin``) or, for a Level target, ``level`` / ``<criterion>.level`` /
-        ``<family>.level``.
-    op : {"=", ">=", "<="}
-    value : float
-        The number (SI; for a Level target the Level, 1, 2 or 3).
-    text : str
-        As given.
-    """
-
-    name: str
-    op: str
-    value: float
-    text: str
-
-    @property
-    def is_level(self) -> bool:
-        """Whether it asks for a Level (``level=1``, ``dutch_roll.level=1``)."""
-        return self.name == "level" or self.name.endswith(".level")
-
-
-def parse_target(text: str) -> Target:
-    """``"short_period.zeta=0.5"`` -> :class:`Target` (UsageError if malformed)."""
-    found = _TARGET.match(text)
-    if found is None:
-        raise UsageError(f"--target {text}", "expected NAME=VALUE, NAME>=VALUE or NAME<=VALUE")
-    name, op, raw = found.groups()
-    try:
-        value = float(raw)
-    except ValueError:
-        raise UsageError(
-            f"--target {text}", f"expected a number after {op}, found {raw!r}"
-        ) from None
-    if not math.isfinite(value):
-        raise UsageError(f"--target {text}", f"expected a finite number, found {raw!r}")
-    target = Target(name, op, value, text.strip())
-    if target.is_level and (op == ">=" or value not in (1.0, 2.0, 3.0)):
-        raise UsageError(f"--target {text}", "expected a Level 1, 2 or 3 as level=N or level<=N")
-    return target
-
-
-@dataclass(frozen=True)
-class FreeParameter:
-    """A deck number the design may change, within ``[low, high]`` (SI)."""
-
-    path: str
-    value: float
-    low: float = -math.inf
-    high: float = math.inf
-
-    @property
-    def scale(self) -> float:
-        """What a change is measured against: |p₀| (1 for a zero p₀)."""
-        return abs(self.value) or 1.0
 
 
 @dataclass
@@ -215,13 +165,6 @@ class _Pipeline:
         )
 
     def _point(self, p: np.ndarray, condition: Mapping[str, float]) -> _Point:
-        from symflight.analysis.linear import linearize
-        from symflight.analysis.modes import modes
-        from symflight.analysis.sensitivity import sensitivities
-        from symflight.analysis.trim import trim
-        from symflight.criteria.flying_qualities import point_values
-        from symflight.physics.model import build_model
-
         model = build_model(self.deck_at(p), self.model_name)
         op = trim(model, condition)
         lin = linearize(op)
@@ -240,13 +183,6 @@ class _Pipeline:
     def _judge(self, values: Mapping[str, Any], sens: Any) -> tuple[dict, dict, dict]:
         """Every criterion's bounds with their margins' derivatives, its Level, and why a
         criterion cannot be assessed where it cannot."""
-        from symflight.criteria.flying_qualities import (
-            CRITERIA,
-            excused,
-            level_checks,
-            point_verdicts,
-        )
-
         cat, cls = self.category, self.airplane_class
         derivs = {**sens.modes, **sens.outputs}
         checks, levels, unassessed = {}, {}, {}
@@ -276,8 +212,6 @@ def _value(point: _Point, name: str) -> tuple[float, np.ndarray]:
 # ------------------------------------------------------------------ the constraints
 def _rows(targets: Sequence[Target], start: list[_Point], criteria: Sequence[str]) -> list[_Row]:
     """The constraint rows of the targets at the starting point's conditions."""
-    from symflight.errors import format_condition
-
     rows = []
     for target in targets:
         for k, point in enumerate(start):
@@ -291,8 +225,6 @@ def _value_rows(target: Target, k: int, point: _Point, criteria: Sequence[str], 
     """A figure's row: ``target.value`` as the bound(s)."""
     available = [*point.sens.modes, *(f"trim.{u}" for u in point.sens.trim)]
     if target.name not in available:
-        from symflight.io.yamlio import suggest
-
         raise UsageError(
             f"--target {target.text}", f"unknown name; {suggest(target.name, available)}"
         )
@@ -307,8 +239,6 @@ def _value_rows(target: Target, k: int, point: _Point, criteria: Sequence[str], 
 
 def _level_rows(target: Target, k: int, point: _Point, criteria: Sequence[str], where: str):
     """One row per bound of the Level's limits of the criteria in the target's scope."""
-    from symflight.criteria.flying_qualities import CRITERIA
-
     scope = _level_scope(target, criteria, CRITERIA)
     for name in scope:
         if name in point.unassessed:
@@ -332,8 +262,6 @@ def _level_scope(target: Target, criteria: Sequence[str], table: Mapping[str, An
     head = target.name.removesuffix(".level")
     scope = [c for c in criteria if c == head or table[c].family == head]
     if not scope:
-        from symflight.io.yamlio import suggest
-
         names = sorted({*criteria, *(table[c].family for c in criteria)})
         raise UsageError(
             f"--target {target.text}",
@@ -403,8 +331,6 @@ class _Constraints:
 
 def _failure(free: Sequence[FreeParameter], p: np.ndarray, exc: Exception) -> str:
     """``at aero.Cm.q = -9: no trim at V=250 m/s, H=4000 m: …`` (one line)."""
-    from symflight.errors import one_line
-
     at = ", ".join(f"{f.path} = {v:.6g}" for f, v in zip(free, p, strict=True))
     if isinstance(exc, KeyError):  # (a mode that is gone: its name)
         what = f"no {exc.args[0]} here" if exc.args else "a mode is gone"
@@ -628,8 +554,6 @@ def design(
     moved into the bounds, and a solve that breaks down (no trim where IPOPT went, an
     ``Invalid_Number_Detected``) is not met, with the reason in ``unmet``.
     """
-    from symflight.physics.model import build_model
-
     if not conditions:
         raise UsageError("design", "expected at least one flight condition")
     targets = [t if isinstance(t, Target) else parse_target(t) for t in targets]
@@ -693,8 +617,6 @@ def _free(item: FreeParameter | str, model: Any) -> FreeParameter:
     else:
         path = item
     if path not in model.param_names:
-        from symflight.io.yamlio import suggest
-
         names = [n for n in model.param_names if ".data[" not in n]
         raise UsageError(
             f"--free {path}", f"not a deck number of this model; {suggest(path, names)}"
@@ -724,8 +646,6 @@ def _row_met(row: _Row, point: _Point) -> tuple[float, bool, bool]:
 
 
 def _result(pipeline, rows, start, after, p, status, iterations, fixed) -> DesignResult:
-    from symflight.errors import format_condition
-
     conds = [format_condition(c) for c in pipeline.conditions]
     free = []
     for f, v in zip(pipeline.free, p, strict=True):
@@ -799,8 +719,6 @@ _BROKEN = frozenset(
 def _verdict(result: DesignResult, failure: str | None, deck: Any) -> DesignResult:
     """Met only within the bounds; why not, in one line each; the freed numbers' warnings."""
     import dataclasses
-
-    from symflight.io.plausibility import implausible_change
 
     unmet = list(result.unmet)
     for f in result.free:
