@@ -1,6 +1,7 @@
 """The package's shape, kept so: no import circle, no module over 800 lines, no symflight
-import inside a function except through :mod:`symflight.lazy`, and every folder and
-top-level module in the table of roles of ``symflight/__init__.py``.
+import inside a function except through :mod:`symflight.lazy` (and of a third-party
+library only those it declares heavy), and every folder and top-level module in the table
+of roles of ``symflight/__init__.py``.
 
 The import graph is read from the source with :mod:`ast`.  An edge is every ``import`` and
 ``from … import`` of a symflight module that runs: at the top of a module, inside a
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import ast
 import re
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -94,6 +96,19 @@ def _targets(node: ast.AST, modules: dict[str, Path]) -> list[str]:
     return [n for n in names if n == "symflight" or n.startswith("symflight.")]
 
 
+def _libraries(node: ast.AST) -> list[str]:
+    """The third-party top-level packages an import statement names (not the standard
+    library's, not symflight's)."""
+    if isinstance(node, ast.Import):
+        names = [a.name for a in node.names]
+    elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+        names = [node.module]
+    else:
+        return []
+    tops = {n.split(".")[0] for n in names}
+    return sorted(t for t in tops if t != "symflight" and t not in sys.stdlib_module_names)
+
+
 class Graph:
     """The import graph of a package, and what its modules import where."""
 
@@ -105,6 +120,8 @@ class Graph:
         self.in_functions: list[tuple[str, int, str]] = []
         #: ``(module, line, target)`` of every ``lazy.load``/``lazy.command``
         self.lazy: list[tuple[str, int, str]] = []
+        #: ``(module, line, library)`` of every third-party import inside a function
+        self.libraries: list[tuple[str, int, str]] = []
         for name, path in self.modules.items():
             tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
             for node, inside in _walk(tree):
@@ -123,6 +140,8 @@ class Graph:
             self._edge(name, target)
             if inside and name != LAZY_MODULE:
                 self.in_functions.append((name, node.lineno, target))
+        if inside:
+            self.libraries += [(name, node.lineno, lib) for lib in _libraries(node)]
 
     def _edge(self, name: str, target: str) -> None:
         while target and target not in self.modules:  # symflight.x.attr -> symflight.x
@@ -203,6 +222,19 @@ def test_no_symflight_import_inside_a_function():
     assert not found, f"{len(found)} imports inside functions:\n  " + "\n  ".join(found)
 
 
+def test_only_the_declared_heavy_libraries_are_imported_inside_functions():
+    """matplotlib, pyarrow … may be imported where they are used (symflight.lazy.HEAVY
+    says why each); numpy and CasADi go at the top."""
+    from symflight import lazy
+
+    found = [
+        f"{GRAPH.modules[m].relative_to(ROOT)}:{line}: {lib}"
+        for m, line, lib in GRAPH.libraries
+        if lib not in lazy.HEAVY
+    ]
+    assert not found, "libraries imported inside functions, not in HEAVY:\n  " + "\n  ".join(found)
+
+
 def test_every_lazy_module_is_declared_and_exists():
     from symflight import lazy
 
@@ -253,7 +285,7 @@ def test_the_checks_find_what_they_should(tmp_path):
         "lazy.py": "import importlib\ndef load(n):\n    return importlib.import_module(n)\n",
         "a.py": "from symflight.sub import b\n",
         "sub/__init__.py": "",
-        "sub/b.py": "def f():\n    from symflight import a\n    import numpy\n",
+        "sub/b.py": "def f():\n    from symflight import a\n    import numpy.linalg, json\n",
         "c.py": (
             "from typing import TYPE_CHECKING\nfrom symflight import lazy\n"
             "if TYPE_CHECKING:\n    from symflight import a\n"
@@ -271,4 +303,5 @@ def test_the_checks_find_what_they_should(tmp_path):
         ("symflight.d", 2, "importlib.import_module('json')"),
         ("symflight.sub.b", 2, "symflight.a"),
     ]
+    assert graph.libraries == [("symflight.sub.b", 3, "numpy")]
     assert _present(package) == {"lazy.py", "a.py", "c.py", "d.py", "sub/"}

@@ -7,9 +7,9 @@ that never needs it: ``symflight --help`` (under 0.15 s: argparse and nothing el
 asks for no Levels.  Each such module is declared in :data:`LAZY` with the reason, and
 loaded through :func:`load`; a module not declared there cannot be loaded lazily.
 
-The heavy third-party libraries (matplotlib, pyarrow, pandas, Dask, SciPy) stay imported
-inside the functions that draw, write tables or talk to a cluster, as their own modules
-say; they are listed in :data:`HEAVY` with the same reasons, for the record.
+The heavy third-party libraries (matplotlib, pyarrow, pandas, Dask, SciPy …) are imported
+inside the functions that draw, write tables or talk to a cluster; :data:`HEAVY` lists
+the libraries that may be, and why (the standard library's modules may be too).
 """
 
 from __future__ import annotations
@@ -51,7 +51,8 @@ LAZY = {
     "symflight.cli.study_cmd": "symflight study",
 }
 
-#: third-party library -> why it is imported inside the functions that use it
+#: third-party library -> why it is imported inside the functions that use it (numpy and
+#: CasADi are not: every command that computes needs them, at the top of the module)
 HEAVY = {
     "matplotlib": "0.3-0.5 s of import: only reports and study plots draw",
     "pyarrow": "about 0.1 s: only a study writes its table",
@@ -59,7 +60,9 @@ HEAVY = {
     "(tests/test_study_imports.py)",
     "dask": "only `symflight study --scheduler` talks to a cluster",
     "distributed": "as dask",
-    "scipy": "only the time responses and the reference checks integrate",
+    "scipy": "only the time responses, the .mat files and the reference checks use it",
+    "control": "python-control, optional: only LinearModel.to_control() builds its systems",
+    "tqdm": "the progress bar, only on a terminal",
 }
 
 

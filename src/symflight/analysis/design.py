@@ -23,11 +23,14 @@ targets cannot be met and how close each gets.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import casadi as ca
 import numpy as np
 
 from symflight.analysis.design_inputs import FreeParameter, Target, parse_target
@@ -341,8 +344,6 @@ def _failure(free: Sequence[FreeParameter], p: np.ndarray, exc: Exception) -> st
 
 def _function(cons: _Constraints) -> Any:
     """The rows as a CasADi Function with its exact Jacobian (two Callbacks)."""
-    import casadi as ca
-
     n, m = len(cons.s), len(cons.rows)
 
     class Jacobian(ca.Callback):
@@ -413,10 +414,6 @@ class _Problems:
     """The design problem's NLPs over the same rows, each with a share of one time budget."""
 
     def __init__(self, cons: _Constraints, options: Mapping, seconds: float) -> None:
-        import time
-
-        import casadi as ca
-
         self.cons, self.end = cons, time.monotonic() + seconds
         self.opts = {**IPOPT_OPTIONS, **dict(options)}
         self.x = ca.MX.sym("x", len(cons.s))
@@ -425,8 +422,6 @@ class _Problems:
         self.lbg, self.ubg = cons.bounds()
 
     def _budget(self, share: float) -> dict[str, Any]:
-        import time
-
         return {
             **self.opts,
             "ipopt.max_wall_time": max(share * (self.end - time.monotonic()), 0.05),
@@ -434,8 +429,6 @@ class _Problems:
 
     def least_change(self, x0, bounds, lbg, ubg, share: float) -> tuple[np.ndarray, dict]:
         """min |x|² subject to lbg <= rows <= ubg: (x, IPOPT's stats)."""
-        import casadi as ca
-
         nlp = {"x": self.x, "f": ca.sumsqr(self.x), "g": self.g}
         solver = ca.nlpsol("design", "ipopt", nlp, self._budget(share))
         sol = solver(x0=x0, lbx=bounds[0], ubx=bounds[1], lbg=lbg, ubg=ubg)
@@ -444,8 +437,6 @@ class _Problems:
     def nearest(self, x0, bounds, share: float) -> tuple[np.ndarray, dict]:
         """The least sum of violations (an exact penalty: what can be met stays met), with
         elastic slacks on both sides of every row."""
-        import casadi as ca
-
         m, lbg, ubg = len(self.lbg), self.lbg, self.ubg
         slack = ca.MX.sym("slack", 2 * m)
         nlp = {
@@ -718,8 +709,6 @@ _BROKEN = frozenset(
 
 def _verdict(result: DesignResult, failure: str | None, deck: Any) -> DesignResult:
     """Met only within the bounds; why not, in one line each; the freed numbers' warnings."""
-    import dataclasses
-
     unmet = list(result.unmet)
     for f in result.free:
         slack = 1e-12 * max(abs(f["before"]), 1.0)

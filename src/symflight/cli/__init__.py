@@ -15,27 +15,26 @@ import os
 import sys
 from collections.abc import Sequence
 
-from symflight.cli import check_cmd, linearize_cmd, trim_cmd
+from symflight import __version__
+from symflight.cli import linearize_cmd, parsers, simulate_cmd, trim_cmd
 from symflight.cli.quiet import quiet
 from symflight.errors import SymflightError, TrimError, one_line
 
 __all__ = ["main", "console", "build_parser", "COMMANDS"]
 
-#: command modules; each has ``register(subparsers)`` setting ``func`` on its parser
-COMMANDS = [trim_cmd, linearize_cmd, check_cmd]
-
-
-def _optional_commands() -> list:
-    found = []
-    for name in ("report_cmd", "simulate_cmd", "study_cmd", "sensitivity_cmd", "design_cmd"):
-        try:
-            module = __import__(f"{__name__}.{name}", fromlist=["register"])
-        except ModuleNotFoundError as exc:
-            if exc.name != f"{__name__}.{name}":
-                raise
-            continue
-        found.append(module)
-    return found
+#: each command's parser, in the order of ``--help``: ``f(subparsers)`` adds it and sets
+#: its ``func`` (the work of check, report, study, sensitivity and design is imported when
+#: the command runs: :mod:`symflight.cli.parsers`)
+COMMANDS = [
+    trim_cmd.register,
+    linearize_cmd.register,
+    parsers.check,
+    parsers.report,
+    simulate_cmd.register,
+    parsers.study,
+    parsers.sensitivity,
+    parsers.design,
+]
 
 
 class Parser(argparse.ArgumentParser):
@@ -52,13 +51,11 @@ def build_parser() -> argparse.ArgumentParser:
         prog="symflight",
         description="Aircraft trim, exact linearization and dynamic-stability analysis.",
     )
-    from symflight import __version__
-
     parser.add_argument("--version", action="version", version=f"symflight {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
-    for module in COMMANDS + _optional_commands():
-        module.register(sub)
+    for register in COMMANDS:
+        register(sub)
     return parser
 
 

@@ -4,67 +4,21 @@ from __future__ import annotations
 
 import argparse
 
+from symflight.analysis.checks import (
+    check_golden,
+    check_tolerance,
+    difference_table,
+    fd_check,
+    parse_sections,
+)
+from symflight.analysis.linear import linearize
 from symflight.cli.common import (
-    add_common_flags,
-    add_condition_arguments,
-    add_model_argument,
     load_and_trim,
 )
 from symflight.errors import UsageError
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
-        "check",
-        help="CI checks: golden file unchanged; A, B agree with finite differences",
-        description=(
-            "symflight check GOLDEN.json [--only SECTIONS] [--rtol 1e-9]: re-run a saved "
-            "'trim --json', 'linearize --json' or report.json and list every entry that "
-            "changed or is no longer produced (exit 1): the trim, outputs, A, B, eigenvalues, "
-            "every mode's name and figures and, of a report, its Levels and margins, trim summary, "
-            "approximations and sensitivities (not its notes or time responses). "
-            "symflight check DECK -c ... --fd: compare the symbolic Jacobians with a "
-            "Richardson-extrapolated central difference (exit 1 beyond --rtol)."
-        ),
-    )
-    parser.add_argument("target", metavar="GOLDEN.json|DECK")
-    add_condition_arguments(parser, note=" (with --fd)")
-    add_model_argument(parser)
-    parser.add_argument("--states", metavar="NAMES", help="states (with --fd)")
-    parser.add_argument("--inputs", metavar="NAMES", help="inputs (with --fd)")
-    parser.add_argument(
-        "--only",
-        metavar="SECTIONS",
-        help="compare only these sections of the golden file, e.g. 'A,B,eigenvalues' "
-        "(of: trim, outputs, A, B, eigenvalues, modes, levels, report)",
-    )
-    parser.add_argument("--fd", action="store_true", help="finite-difference cross-check of A, B")
-    parser.add_argument(
-        "--rtol",
-        type=float,
-        default=None,
-        help="relative tolerance, a positive finite number (default 1e-9 golden, 1e-6 with --fd)",
-    )
-    parser.add_argument(
-        "--atol",
-        type=float,
-        default=1e-12,
-        help="absolute tolerance of the golden check, >= 0 (default 1e-12)",
-    )
-    add_common_flags(parser)
-    parser.set_defaults(func=run)
-
-
 def run(args: argparse.Namespace) -> int:
-    from symflight.analysis.checks import (
-        check_golden,
-        check_tolerance,
-        difference_table,
-        fd_check,
-        parse_sections,
-    )
-    from symflight.analysis.linear import linearize
-
     if args.rtol is not None:
         check_tolerance(args.rtol, "--rtol")
     check_tolerance(args.atol, "--atol", zero=True)

@@ -8,71 +8,22 @@ import math
 import os
 from typing import Any
 
+from symflight.analysis.conditions import SPEED_ALIASES
+from symflight.analysis.design import FreeParameter, design, parse_target
 from symflight.cli.common import (
-    add_deck_arguments,
-    add_output_arguments,
     build,
     load,
+    parse_condition,
     print_json,
     print_warnings,
 )
-from symflight.errors import UsageError
-
-
-def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
-        "design",
-        help="the least change of deck numbers that meets targets on the modes and Levels",
-        description="Find the free deck numbers that meet every target (a mode figure, CAP, "
-        "tau_R, a trim unknown or a MIL-F-8785C Level) at every flight condition with the "
-        "least normalised change from the deck's values: IPOPT with the trim solved inside "
-        "and the exact sensitivities as gradients. Exit status 1 if no point within the "
-        "bounds meets them (then it says which target cannot be met and how close it gets, "
-        "or why the solve broke down). A freed number that ends implausible (the deck's "
-        "ranges) or a freed derivative that changes sign is a warning.",
-    )
-    add_deck_arguments(parser)
-    parser.add_argument(
-        "--at",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE,…",
-        help="one flight condition of several, e.g. --at V=150,H=0 --at V=250,H=10000 (each "
-        "over the -c values)",
-    )
-    parser.add_argument(
-        "--target",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="e.g. short_period.zeta=0.5, 'dutch_roll.zeta>=0.19', 'CAP<=3.6' (quote > and < "
-        "in a shell), level=1 (every criterion at Level 1), dutch_roll.level=1; repeat for "
-        "several",
-    )
-    parser.add_argument(
-        "--free",
-        metavar="PATHS",
-        help="deck numbers to change, comma-separated, each PATH or PATH:LOW:HIGH (bounds in "
-        "the deck's units, either may be empty), e.g. aero.Cm.q,aero.Cn.r:0:",
-    )
-    parser.add_argument("--write", metavar="NEW.yaml", help="write the designed deck here")
-    parser.add_argument(
-        "--max-time",
-        type=float,
-        default=12.0,
-        metavar="SECONDS",
-        help="wall time the solves may take in all (default 12)",
-    )
-    parser.add_argument("--class", dest="airplane_class", metavar="CLASS", help="airplane class")
-    parser.add_argument("--category", metavar="CAT", help="flight-phase category: A, B, C")
-    add_output_arguments(parser)
-    parser.set_defaults(func=run)
+from symflight.errors import DeckError, UsageError
+from symflight.io.deckwrite import write_deck
+from symflight.report.data import normalise_category, normalise_class
 
 
 def _free(text: str | None, deck: Any) -> list:
     """``aero.Cm.q,aero.Cn.r:-1:0`` -> FreeParameter list (bounds converted like --set)."""
-    from symflight.analysis.design import FreeParameter
-
     text = text or ""
     items = [i.strip() for i in text.split(",") if i.strip()]
     if not items:
@@ -95,8 +46,6 @@ def _free(text: str | None, deck: Any) -> list:
 
 def _bound(deck: Any, path: str, text: str, item: str) -> float:
     """A bound as the deck reads the value (its units, its checks)."""
-    from symflight.errors import DeckError
-
     try:
         value = deck.with_overrides({path: text}, source="--free").parameters.get(path)
     except DeckError as exc:
@@ -107,8 +56,6 @@ def _bound(deck: Any, path: str, text: str, item: str) -> float:
 
 
 def _conditions(args: argparse.Namespace, model: Any) -> list[dict[str, float]]:
-    from symflight.cli.common import parse_condition
-
     if not args.at:
         return [parse_condition(model, args.condition)]
     out = []
@@ -122,15 +69,10 @@ def _conditions(args: argparse.Namespace, model: Any) -> list[dict[str, float]]:
 
 def _group(name: str) -> str:
     """A condition's name, every speed (V, Mach, EAS, CAS) as one: ``--at`` replaces it."""
-    from symflight.analysis.conditions import SPEED_ALIASES
-
     return "V" if name in SPEED_ALIASES else name
 
 
 def run(args: argparse.Namespace) -> int:
-    from symflight.analysis.design import design, parse_target
-    from symflight.report.data import normalise_category, normalise_class
-
     if not (math.isfinite(args.max_time) and args.max_time > 0):
         raise UsageError(f"--max-time {args.max_time:g}", "expected a positive number of seconds")
     targets = [parse_target(t) for t in args.target]
@@ -181,8 +123,6 @@ def _write(args: argparse.Namespace, changes: dict) -> str | None:
     """The deck with the design's values and the ``--set`` ones (the run's whole deck)."""
     if args.write is None:
         return None
-    from symflight.io.deckwrite import write_deck
-
     write_deck(args.deck, changes, args.write)
     return args.write
 

@@ -9,7 +9,6 @@ from collections.abc import Mapping
 from typing import Any
 
 from symflight.cli.common import (
-    add_deck_arguments,
     build,
     load,
     parse_condition,
@@ -17,42 +16,14 @@ from symflight.cli.common import (
     warn_validity,
 )
 from symflight.errors import format_condition, one_line
-
-
-def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
-        "report",
-        help="dynamic-stability report: trim, modes, approximations, MIL-F-8785C, responses",
-        description=(
-            "Trim, linearize and analyse one flight condition and write the dynamic-stability "
-            "report: an HTML page (figures embedded), Markdown (figures linked) and JSON (every "
-            "number shown), with the figures as PNG and the time responses as CSV."
-        ),
-    )
-    add_deck_arguments(parser)
-    parser.add_argument(
-        "--class",
-        dest="airplane_class",
-        metavar="CLASS",
-        help="MIL-F-8785C airplane class: I, II-L, II-C, III, IV "
-        "(default: the deck's flying_qualities.class)",
-    )
-    parser.add_argument(
-        "--category",
-        metavar="CAT",
-        help="MIL-F-8785C flight-phase category: A, B, C "
-        "(default: the deck's flying_qualities.category)",
-    )
-    parser.add_argument(
-        "--out", metavar="DIR", help="output directory (default: report-<aircraft>/)"
-    )
-    parser.add_argument(
-        "--format",
-        default="html,md,json",
-        metavar="LIST",
-        help="comma-separated formats among html, md, json (default: all)",
-    )
-    parser.set_defaults(func=run)
+from symflight.report.data import (
+    build_report,
+    normalise_category,
+    normalise_class,
+    response_warnings,
+    slugify,
+)
+from symflight.report.writers import parse_formats, write_report
 
 
 def header(
@@ -70,15 +41,6 @@ def header(
 
 
 def run(args: argparse.Namespace) -> int:
-    from symflight.report.data import (
-        build_report,
-        normalise_category,
-        normalise_class,
-        response_warnings,
-        slugify,
-    )
-    from symflight.report.writers import parse_formats, write_report
-
     # cheap checks first: a bad option fails before any solve or plot
     formats = parse_formats(args.format)
     airplane_class = normalise_class(args.airplane_class)

@@ -1,0 +1,219 @@
+"""What each command accepts: its argparse parser, and nothing heavier.
+
+``symflight --help`` (and any command) builds every command's parser; a command's work,
+in its own module ``symflight.cli.<name>_cmd``, is imported when it runs
+(:func:`symflight.lazy.command`), with the numpy, CasADi, report or study it needs.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from symflight import lazy
+from symflight.cli.common import (
+    add_common_flags,
+    add_condition_arguments,
+    add_deck_arguments,
+    add_model_argument,
+    add_output_arguments,
+)
+
+__all__ = ["check", "design", "report", "sensitivity", "study"]
+
+
+def check(sub: argparse._SubParsersAction) -> None:
+    """``symflight check`` (its work: :mod:`symflight.cli.check_cmd`)."""
+    parser = sub.add_parser(
+        "check",
+        help="CI checks: golden file unchanged; A, B agree with finite differences",
+        description=(
+            "symflight check GOLDEN.json [--only SECTIONS] [--rtol 1e-9]: re-run a saved "
+            "'trim --json', 'linearize --json' or report.json and list every entry that "
+            "changed or is no longer produced (exit 1): the trim, outputs, A, B, eigenvalues, "
+            "every mode's name and figures and, of a report, its Levels and margins, trim summary, "
+            "approximations and sensitivities (not its notes or time responses). "
+            "symflight check DECK -c ... --fd: compare the symbolic Jacobians with a "
+            "Richardson-extrapolated central difference (exit 1 beyond --rtol)."
+        ),
+    )
+    parser.add_argument("target", metavar="GOLDEN.json|DECK")
+    add_condition_arguments(parser, note=" (with --fd)")
+    add_model_argument(parser)
+    parser.add_argument("--states", metavar="NAMES", help="states (with --fd)")
+    parser.add_argument("--inputs", metavar="NAMES", help="inputs (with --fd)")
+    parser.add_argument(
+        "--only",
+        metavar="SECTIONS",
+        help="compare only these sections of the golden file, e.g. 'A,B,eigenvalues' "
+        "(of: trim, outputs, A, B, eigenvalues, modes, levels, report)",
+    )
+    parser.add_argument("--fd", action="store_true", help="finite-difference cross-check of A, B")
+    parser.add_argument(
+        "--rtol",
+        type=float,
+        default=None,
+        help="relative tolerance, a positive finite number (default 1e-9 golden, 1e-6 with --fd)",
+    )
+    parser.add_argument(
+        "--atol",
+        type=float,
+        default=1e-12,
+        help="absolute tolerance of the golden check, >= 0 (default 1e-12)",
+    )
+    add_common_flags(parser)
+    parser.set_defaults(func=lazy.command("symflight.cli.check_cmd"))
+
+
+def report(sub: argparse._SubParsersAction) -> None:
+    """``symflight report`` (its work: :mod:`symflight.cli.report_cmd`)."""
+    parser = sub.add_parser(
+        "report",
+        help="dynamic-stability report: trim, modes, approximations, MIL-F-8785C, responses",
+        description=(
+            "Trim, linearize and analyse one flight condition and write the dynamic-stability "
+            "report: an HTML page (figures embedded), Markdown (figures linked) and JSON (every "
+            "number shown), with the figures as PNG and the time responses as CSV."
+        ),
+    )
+    add_deck_arguments(parser)
+    parser.add_argument(
+        "--class",
+        dest="airplane_class",
+        metavar="CLASS",
+        help="MIL-F-8785C airplane class: I, II-L, II-C, III, IV "
+        "(default: the deck's flying_qualities.class)",
+    )
+    parser.add_argument(
+        "--category",
+        metavar="CAT",
+        help="MIL-F-8785C flight-phase category: A, B, C "
+        "(default: the deck's flying_qualities.category)",
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", help="output directory (default: report-<aircraft>/)"
+    )
+    parser.add_argument(
+        "--format",
+        default="html,md,json",
+        metavar="LIST",
+        help="comma-separated formats among html, md, json (default: all)",
+    )
+    parser.set_defaults(func=lazy.command("symflight.cli.report_cmd"))
+
+
+def study(sub: argparse._SubParsersAction) -> None:
+    """``symflight study`` (its work: :mod:`symflight.cli.study_cmd`)."""
+    parser = sub.add_parser(
+        "study",
+        help="batch trim + linearization + modes + Levels over a YAML study",
+        description="Run a study file: every point's trim, exact A and B, modes, "
+        "approximations and MIL-F-8785C Levels into one table, plus plots and a summary.",
+        epilog="environment: studies of 5000 points or more compile their CasADi Functions "
+        "to C once (with $CC, else cc) and keep them in $SYMFLIGHT_CACHE_DIR (default "
+        "~/.cache/symflight); SYMFLIGHT_NATIVE=off keeps CasADi's virtual machine "
+        "(the same numbers, about 3x slower).",
+    )
+    parser.add_argument("study", metavar="STUDY.yaml", help="the study file")
+    parser.add_argument(
+        "--out", metavar="DIR", help="output folder (default: the study file's name, here)"
+    )
+    parser.add_argument(
+        "--workers",
+        metavar="N",
+        type=int,
+        default=None,
+        help="local processes (default: one per idle core for studies of 20 000 points "
+        "or more, else 1)",
+    )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the finished chunks of an interrupted run, compute the rest",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run the chunks on a Dask distributed scheduler (tcp://host:8786)",
+    )
+    parser.add_argument(
+        "--verbose", action="store_true", help="show CasADi's and IPOPT's own messages"
+    )
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    parser.set_defaults(func=lazy.command("symflight.cli.study_cmd"))
+
+
+def sensitivity(sub: argparse._SubParsersAction) -> None:
+    """``symflight sensitivity`` (its work: :mod:`symflight.cli.sensitivity_cmd`)."""
+    parser = sub.add_parser(
+        "sensitivity",
+        help="exact sensitivities of the trim and the modes to deck numbers",
+        description="Trim, linearize and label the modes, then give the exact derivatives of "
+        "every mode's figures (wn, zeta, period, settling time, times to half/double) and of "
+        "the trim's unknowns with respect to deck numbers: the implicit function theorem "
+        "through the trim and the eigenvalue derivative w^H dA v / w^H v, from CasADi. A "
+        "table ranked by the elasticity (p/y)·dy/dp, or with --json one object.",
+    )
+    add_deck_arguments(parser)
+    parser.add_argument(
+        "--of",
+        metavar="NAMES",
+        help="what to differentiate, e.g. short_period.zeta,phugoid.wn,trim.alpha "
+        "(default: every mode figure and trim unknown)",
+    )
+    parser.add_argument(
+        "--wrt", metavar="PATHS", default="all", help="deck paths, e.g. aero.Cm.q,mass.m or all"
+    )
+    parser.add_argument("--top", type=int, default=20, help="rows of the table (default 20)")
+    add_output_arguments(parser)
+    parser.set_defaults(func=lazy.command("symflight.cli.sensitivity_cmd"))
+
+
+def design(sub: argparse._SubParsersAction) -> None:
+    """``symflight design`` (its work: :mod:`symflight.cli.design_cmd`)."""
+    parser = sub.add_parser(
+        "design",
+        help="the least change of deck numbers that meets targets on the modes and Levels",
+        description="Find the free deck numbers that meet every target (a mode figure, CAP, "
+        "tau_R, a trim unknown or a MIL-F-8785C Level) at every flight condition with the "
+        "least normalised change from the deck's values: IPOPT with the trim solved inside "
+        "and the exact sensitivities as gradients. Exit status 1 if no point within the "
+        "bounds meets them (then it says which target cannot be met and how close it gets, "
+        "or why the solve broke down). A freed number that ends implausible (the deck's "
+        "ranges) or a freed derivative that changes sign is a warning.",
+    )
+    add_deck_arguments(parser)
+    parser.add_argument(
+        "--at",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE,…",
+        help="one flight condition of several, e.g. --at V=150,H=0 --at V=250,H=10000 (each "
+        "over the -c values)",
+    )
+    parser.add_argument(
+        "--target",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="e.g. short_period.zeta=0.5, 'dutch_roll.zeta>=0.19', 'CAP<=3.6' (quote > and < "
+        "in a shell), level=1 (every criterion at Level 1), dutch_roll.level=1; repeat for "
+        "several",
+    )
+    parser.add_argument(
+        "--free",
+        metavar="PATHS",
+        help="deck numbers to change, comma-separated, each PATH or PATH:LOW:HIGH (bounds in "
+        "the deck's units, either may be empty), e.g. aero.Cm.q,aero.Cn.r:0:",
+    )
+    parser.add_argument("--write", metavar="NEW.yaml", help="write the designed deck here")
+    parser.add_argument(
+        "--max-time",
+        type=float,
+        default=12.0,
+        metavar="SECONDS",
+        help="wall time the solves may take in all (default 12)",
+    )
+    parser.add_argument("--class", dest="airplane_class", metavar="CLASS", help="airplane class")
+    parser.add_argument("--category", metavar="CAT", help="flight-phase category: A, B, C")
+    add_output_arguments(parser)
+    parser.set_defaults(func=lazy.command("symflight.cli.design_cmd"))
