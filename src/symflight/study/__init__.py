@@ -10,8 +10,9 @@ and IPOPT fallback, exact A and B), :mod:`.columns` (the table's columns, from t
 model's declaration), :mod:`.compute` (one chunk: the batched modes of
 :mod:`symflight.analysis.modal` and the Levels of
 :func:`symflight.criteria.flying_qualities.assess`),
-:mod:`.storage` (atomic files, resume), :mod:`.runner` (processes, progress, summary),
-:mod:`.dask_backend`, :mod:`.plots`.
+:mod:`.storage` (atomic files, resume), :mod:`.runner` (processes, progress),
+:mod:`.summary` (the counts and ``summary.json``), :mod:`.limits` (the sizes a study file
+may ask for), :mod:`.dask_backend`, :mod:`.plots` (the plots and their checks).
 """
 
 from typing import Any
