@@ -21,6 +21,8 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "src" / "symflight"
 
@@ -93,7 +95,7 @@ def _targets(node: ast.AST, modules: dict[str, Path]) -> list[str]:
     elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
         names = [f"{node.module}.{a.name}" for a in node.names]
         names = [n if n in modules else node.module for n in names]
-    return [n for n in names if n == "symflight" or n.startswith("symflight.")]
+    return list(dict.fromkeys(n for n in names if n == "symflight" or n.startswith("symflight.")))
 
 
 def _libraries(node: ast.AST) -> list[str]:
@@ -242,9 +244,11 @@ def test_every_lazy_module_is_declared_and_exists():
     assert all(isinstance(why, str) and why for why in lazy.LAZY.values())
     undeclared = [f"{m}:{line}: {t}" for m, line, t in GRAPH.lazy if t not in lazy.LAZY]
     assert not undeclared, undeclared
-    used = {t for _, _, t in GRAPH.lazy}
-    # (symflight/__init__.py and the CLI's table name theirs through variables)
-    assert {"symflight.criteria.flying_qualities", "symflight.report.data"} <= used
+    with pytest.raises(ValueError, match="not declared"):
+        lazy.load("symflight.errors")  # (a lazy import says why, or is not one)
+    with pytest.raises(ValueError, match="not declared"):
+        lazy.command("symflight.cli.nothing")
+    assert lazy.load("symflight.report.data").__name__ == "symflight.report.data"
 
 
 ROLE = re.compile(r"^\* ``([\w/.]+)`` -- \S")
