@@ -19,7 +19,7 @@ from symflight.cli.common import (
 )
 from symflight.errors import DeckError, UsageError
 from symflight.io.deckwrite import write_deck
-from symflight.report.data import normalise_category, normalise_class
+from symflight.io.names import normalise_category, normalise_class
 
 
 def _free(text: str | None, deck: Any) -> list:

@@ -16,13 +16,8 @@ from symflight.cli.common import (
     warn_validity,
 )
 from symflight.errors import format_condition, one_line
-from symflight.report.data import (
-    build_report,
-    normalise_category,
-    normalise_class,
-    response_warnings,
-    slugify,
-)
+from symflight.io.names import normalise_category, normalise_class, slugify
+from symflight.report.data import build_report, response_warnings
 from symflight.report.writers import parse_formats, write_report
 
 
