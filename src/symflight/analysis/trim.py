@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from symflight.analysis.conditions import ConditionError, resolve, select_trim
+from symflight.analysis.newton import TRIM_TOLERANCE, inside, solve_point
 from symflight.errors import TrimError, UsageError, format_condition
 from symflight.physics.eom.spec import ModelSpec, TrimSpec
 from symflight.physics.model import CompiledTrim, Model
@@ -31,9 +32,6 @@ __all__ = [
     "TRIM_TOLERANCE",
     "DEFAULT_SOLVER_OPTIONS",
 ]
-
-#: a trim is reported as converged only if the scaled residual is at most this
-TRIM_TOLERANCE = 1e-9
 
 #: IPOPT options; merged as ``{**DEFAULT_SOLVER_OPTIONS, **solver_options}``
 DEFAULT_SOLVER_OPTIONS: dict[str, Any] = {
@@ -267,9 +265,6 @@ def trim(
     )
 
 
-#: Newton stops when the scaled residual is below this (the floor is ~1e-16)
-NEWTON_TIGHT = 1e-13
-NEWTON_MAXIT = 30
 METHODS = ("auto", "ipopt")
 
 
@@ -282,34 +277,21 @@ def _newton(
     first: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
     start: float | None = None,
 ) -> OperatingPoint | None:
-    """The trim by Newton's method from ``z0``, or None if it does not converge inside.
+    """The trim by Newton's method from ``z0`` (:func:`symflight.analysis.newton.solve_point`),
+    or None if it does not converge inside the limits.
 
     ``first``: the first evaluations (step, x, u by row) from ``z0``, made already
     (:attr:`CompiledTrim.fast_start`, since ``start``); the step Function makes the others.
     """
     start = time.perf_counter() if start is None else start
     c = [cond[n] for n in problem.condition_names]
-    p, step = model.param_values, problem.fast_newton
-    sound = problem.sound
-    S, X, U = first if first is not None else ((), (), ())
-    made = len(S)
-    # whether each step made already is sound, in one go (NaN: not sound)
-    fine = np.logical_and.reduce(np.abs(S[:, :-1]) <= sound, axis=1).tolist() if made else []
-    z, prev, done, k = np.array(z0, dtype=float), math.inf, False, 0
-    for k in range(NEWTON_MAXIT):  # noqa: B007 - k is the number of steps taken
-        out, x, u = (S[k], X[k], U[k]) if k < made else step(z, c, p)
-        r, znew = float(out[-1]), out[:-1]  # (r: the residual's max-norm at z)
-        if r <= NEWTON_TIGHT or (r >= 0.5 * prev and r <= TRIM_TOLERANCE):
-            done = True
-            break
-        sane = fine[k] if k < made else np.logical_and.reduce(np.abs(znew) <= sound)
-        if not (math.isfinite(r) and sane):
-            return None
-        z, prev = znew, r
-    lo, hi = bounds
-    if not done or not np.logical_and.reduce((z >= lo - 1e-9) & (z <= hi + 1e-9)):
+    p, fast = model.param_values, problem.fast_newton
+    found = solve_point(lambda z: fast(z, c, p), z0, problem.sound, first)
+    if found is None:
         return None
-    residual = r
+    z, x, u, residual, k = found
+    if not inside(z, *bounds):
+        return None
     return OperatingPoint(
         model=model,
         condition=cond,

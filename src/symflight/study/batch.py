@@ -29,16 +29,12 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symflight.analysis.trim import TRIM_TOLERANCE, limit_reasons, relaxed_bounds, trim
+from symflight.analysis.newton import inside, solve_batch
+from symflight.analysis.trim import limit_reasons, relaxed_bounds, trim
 from symflight.errors import TrimError
 from symflight.physics.model import Model
 
 __all__ = ["Mapped", "BatchSolver", "TrimBatch"]
-
-#: Newton stops when the scaled residual is below this (the floor is ~1e-16)
-_TIGHT = 1e-13
-_MAXIT = 30
-
 
 class Mapped:
     """A CasADi Function evaluated for ``n`` points in one call.
@@ -158,7 +154,7 @@ class _State:
     hi: np.ndarray
 
     def inside(self, z: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        return ((z >= self.lo[rows] - 1e-9) & (z <= self.hi[rows] + 1e-9)).all(axis=1)
+        return inside(z, self.lo[rows], self.hi[rows])
 
     def take(self, rows: np.ndarray, z: np.ndarray, res: np.ndarray) -> None:
         """Points ``rows`` converged to ``z`` by a restart."""
@@ -224,7 +220,6 @@ class BatchSolver:
             for k in problem.spec.unknowns
         ]
         self._fixed = [k.limits is not None for k in problem.spec.unknowns]
-        self._diverged = np.array([k.diverged for k in problem.spec.unknowns])
         self._guess = np.array([k.guess for k in problem.spec.unknowns])
 
     def _functions(self, problem: Any) -> list[ca.Function]:
@@ -299,39 +294,12 @@ class BatchSolver:
     def newton(
         self, z0: np.ndarray, cond: np.ndarray, params: np.ndarray, w: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Vectorised Newton from ``z0``; returns (z, residual, converged)."""
-        n = len(z0)
-        z = np.array(z0, dtype=float)
-        res = np.full(n, np.inf)
-        done = np.zeros(n, dtype=bool)
-        act = np.arange(n)
-        # the active points' arrays, compressed only when the active set shrinks
-        zs, cs, ps, ws = z, cond, params, w
-        prev = np.full(n, np.inf)
-        for _ in range(_MAXIT):
-            if act.size == 0:
-                break
-            out = self._step(zs, cs, ps, ws)[0]
-            r, znew = out[:, -1], out[:, :-1]
-            res[act] = r
-            finished = (r <= _TIGHT) | ((r >= 0.5 * prev) & (r <= TRIM_TOLERANCE))
-            bad = ~(np.isfinite(znew).all(axis=1) & np.isfinite(r)) | (
-                np.abs(znew) > self._diverged
-            ).any(axis=1)
-            done[act[finished]] = True
-            move = ~finished & ~bad
-            if move.all():
-                zs, prev = znew, r
-            else:
-                act = act[move]
-                zs, cs, ps, ws, prev = znew[move], cs[move], ps[move], ws[move], r[move]
-            z[act] = zs
-        if act.size:  # out of iterations: judge the last iterate
-            r = self._step(zs, cs, ps, ws)[0][:, -1]
-            res[act] = r
-            done[act[r <= TRIM_TOLERANCE]] = True
-        done &= np.isfinite(z).all(axis=1)
-        return z, res, done
+        """Vectorised Newton from ``z0`` (:func:`symflight.analysis.newton.solve_batch`);
+        returns (z, residual, converged)."""
+        return solve_batch(self._newton_step, z0, self.problem.sound, cond, params, w)
+
+    def _newton_step(self, z: np.ndarray, *args: np.ndarray) -> np.ndarray:
+        return self._step(z, *args)[0]
 
     def trim(
         self,
