@@ -573,14 +573,14 @@ def in_process(tmp: Path, repeat: int) -> None:
     bare = bare_newton(
         ctx.model, np.ascontiguousarray(pts["condition"]), np.ascontiguousarray(pts["params"])
     )
-    from symflight.analysis import modal
+    from symflight.analysis import spectrum
 
     def one_thread() -> None:  # the eigen-analysis not split across the cores
-        saved, modal.THREAD_MIN = modal.THREAD_MIN, 1 << 62
+        saved, spectrum.THREAD_MIN = spectrum.THREAD_MIN, 1 << 62
         try:
             target()
         finally:
-            modal.THREAD_MIN = saved
+            spectrum.THREAD_MIN = saved
 
     fns = [target, one_thread, target_vm, full, bare]
     for fn in fns:

@@ -13,6 +13,7 @@ import symflight as sf
 from symflight.analysis import modal
 from symflight.analysis.linear import LinearModel
 from symflight.analysis.modes import IMAG_TOL, second_order
+from symflight.analysis.spectrum import eigen
 from symflight.physics.eom import ModeFamily
 
 
@@ -185,7 +186,7 @@ def test_one_labelling_for_one_point_and_for_a_stack():
     rng = np.random.default_rng(8)
     A = rng.normal(size=(200, 6, 6)) * rng.choice([0.01, 1, 10], size=(200, 1, 6))
     A[:20] = np.round(A[:20])  # repeated and defective roots: the step-by-step path
-    lam, _, P = modal.eigen(A)
+    lam, _, P = eigen(A)
     whole = modal.label(lam, P, names, fams)
     for k in range(len(A)):
         alone = modal.label(lam[k : k + 1], P[k : k + 1], names, fams)

@@ -210,7 +210,7 @@ def test_a_non_finite_linear_model_is_a_one_line_error_not_an_internal_one():
 
 
 def test_modes_of_a_non_finite_a_raise_and_a_study_keeps_the_other_points():
-    from symflight.analysis.modal import ModesNotComputable
+    from symflight.analysis.spectrum import ModesNotComputable
 
     op = sf.trim(
         sf.build_model(sf.load_deck(ROOT / "aircraft" / "a310.yaml"), model="six_dof"),

@@ -20,7 +20,7 @@ sideslip and r_s, the coupled roll-spiral the one of p_s and bank, and of the re
 lateral roots the roll subsidence is the one whose rotation is most about the velocity
 vector (share P(p_s)/(P(p_s) + P(r_s))), the spiral the one most about the vertical;
 body-axis p alone takes the spiral for the roll at high α.  A linear model whose A
-is not finite has no modes (:class:`~symflight.analysis.modal.ModesNotComputable`).
+is not finite has no modes (:class:`~symflight.analysis.spectrum.ModesNotComputable`).
 
 This module is the single-point API; the analysis itself is the array code of
 :mod:`symflight.analysis.modal` (one implementation, here its N = 1 case, in studies
@@ -40,14 +40,16 @@ from symflight.analysis.modal import (
     FIGURES,
     IMAG_TOL,
     Labels,
-    ModesNotComputable,
-    check_finite,
-    eigen,
-    eigen_in_axes,
     family_ratios,
     family_turn,
     label,
     mode_figures,
+)
+from symflight.analysis.spectrum import (
+    ModesNotComputable,
+    check_finite,
+    eigen,
+    eigen_in_axes,
     modulus,
 )
 

@@ -39,7 +39,8 @@ from typing import Any
 
 import numpy as np
 
-from symflight.analysis.modal import FIGURES, IMAG_TOL, SETTLING, split_stack
+from symflight.analysis.modal import FIGURES, IMAG_TOL, SETTLING
+from symflight.analysis.spectrum import decompose, split_stack
 
 __all__ = [
     "CRITERION_QUANTITIES",
@@ -449,14 +450,14 @@ def _mapped(fn: Any, compile_native: bool | None) -> Any:
 # ------------------------------------------------------------------ eigenvalues
 def _eigen(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """λ (N, n), right eigenvectors V and W = V⁻¹ (N, n, n), the stack split across the
-    cores (:func:`symflight.analysis.modal.split_stack`)."""
+    cores (:func:`symflight.analysis.spectrum.split_stack`)."""
     parts = split_stack(_eigen_part, A)
     return tuple(np.concatenate([p[k] for p in parts]) for k in range(3))  # type: ignore
 
 
 def _eigen_part(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    lam, V = np.linalg.eig(A)
-    return lam.astype(complex), V.astype(complex), np.linalg.inv(V).astype(complex)
+    """:func:`~symflight.analysis.spectrum.decompose`, complex throughout."""
+    return tuple(a.astype(complex) for a in decompose(A))  # type: ignore[return-value]
 
 
 def _projections(W: np.ndarray, v: np.ndarray, dA: np.ndarray) -> np.ndarray:
