@@ -127,10 +127,10 @@ FULL = "trim, modes, approximations, flying_qualities"
 TARGET = "trim, modes, flying_qualities"
 
 
-#: how the floor's C is compiled: as symflight.study.native compiles a study's (no fused
+#: how the floor's C is compiled: as symflight.analysis.native compiles a study's (no fused
 #: multiply-add, so that it rounds as CasADi's VM does)
 FLOOR_FLAGS = ("-O2", "-ffp-contract=off", "-fPIC", "-shared")
-#: the floor's map block (symflight.study.batch.Mapped.BLOCK)
+#: the floor's map block (symflight.analysis.native.Mapped.BLOCK)
 FLOOR_BLOCK = 256
 #: the floor's trim limits: alpha, throttle, elevator (the deck's)
 FLOOR_LIMITS = np.array(
@@ -140,7 +140,7 @@ FLOOR_LIMITS = np.array(
 
 def floor_native(fns: list) -> list | None:
     """``fns`` compiled to C in one library (CasADi's code generator, the C compiler, the
-    flags of symflight.study.native) and cached by a hash of the Functions, CasADi's version,
+    flags of symflight.analysis.native) and cached by a hash of the Functions, CasADi's version,
     the compiler and the flags in ``$SYMFLIGHT_CACHE_DIR/native`` — as symflight caches a
     study's; None under ``SYMFLIGHT_NATIVE=off`` or without a C compiler (the VM runs)."""
     import hashlib

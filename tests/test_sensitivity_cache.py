@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import symflight as sf
-from symflight.analysis import sensitivity as S
-from symflight.study import native
+from symflight.analysis import native, sensitivity
+from symflight.analysis import sensitivity_cache as S
 
 AIRCRAFT = Path(__file__).resolve().parent.parent / "aircraft"
 
@@ -35,7 +35,7 @@ def point():
     model = sf.build_model(sf.load_deck(AIRCRAFT / "a310.yaml"))
     op = sf.trim(model, V=250.0, H=4000.0)
     problem = model.trim_problem(op.trim)
-    z = S._unknown_values(op, problem.unknowns)
+    z = sensitivity._unknown_values(op, problem.unknowns)
     c = np.array([op.condition[k] for k in problem.condition_names])
     cols = tuple(range(0, len(model.param_names), 3))
     return model, problem, z, c, cols
@@ -145,7 +145,7 @@ def test_the_key_is_the_same_in_another_process(point):
     outs = tuple(range(len(model.output_names)))
     here = S._structure_key(model, problem, model.state_names, cols, outs)
     code = (
-        "import symflight as sf; from symflight.analysis import sensitivity as S\n"
+        "import symflight as sf; from symflight.analysis import sensitivity_cache as S\n"
         f"m = sf.build_model(sf.load_deck({str(AIRCRAFT / 'a310.yaml')!r}))\n"
         f"p = m.trim_problem({problem.spec.name!r})\n"
         f"print(S._structure_key(m, p, m.state_names, {cols!r}, {outs!r}))\n"
@@ -178,7 +178,9 @@ def test_sensitivities_read_the_cache_in_a_new_process(cache, monkeypatch):
         "s = sensitivities(op, outputs=())\n"
         "print(json.dumps([s.modes['short_period.wn'].tolist(), sorted(s.outputs)]))\n"
     )
-    code = "import symflight.analysis.sensitivity as S; S.STORE_FROM = 0\n" + code  # (a small deck)
+    code = (
+        "import symflight.analysis.sensitivity_cache as S; S.STORE_FROM = 0\n" + code
+    )  # (a small deck)
     env = {"SYMFLIGHT_CACHE_DIR": str(cache.parent), "PATH": "/usr/bin:/bin"}
     first = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert first.returncode == 0, first.stderr

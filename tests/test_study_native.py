@@ -13,12 +13,12 @@ import pytest
 from test_study_batch import FIGURES, same, study
 
 import symflight as sf
-from symflight.analysis import modal
+from symflight.analysis import modal, native
 from symflight.analysis.linear import LinearModel
 from symflight.analysis.modal import batch_modes
 from symflight.analysis.modes import second_order
-from symflight.study import compute, native
-from symflight.study.batch import Mapped
+from symflight.analysis.native import Mapped
+from symflight.study import compute
 
 needs_cc = pytest.mark.skipif(native.compiler() is None, reason="no C compiler")
 

@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         from symflight.study.dask_backend import check_address
 
         check_address(args.scheduler)
-    from symflight.study.native import enabled
+    from symflight.analysis.native import enabled
 
     enabled()  # a bad SYMFLIGHT_NATIVE ends here, before any work
     plan = load_checked_study(args.study)

@@ -22,110 +22,19 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import threading
 from collections.abc import Sequence
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
+from symflight.analysis.native import Mapped, native_all
 from symflight.analysis.newton import inside, solve_batch
 from symflight.analysis.trim import limit_reasons, relaxed_bounds, trim
 from symflight.errors import TrimError
 from symflight.physics.model import Model
 
-__all__ = ["Mapped", "BatchSolver", "TrimBatch"]
-
-class Mapped:
-    """A CasADi Function evaluated for ``n`` points in one call.
-
-    Arguments and results are C-contiguous ``(n, nnz)`` float arrays (which is the
-    column-major ``nnz × n`` layout of ``Function.map``), passed without copies
-    through ``Function.buffer``.  The map has a fixed block size (creating a map
-    costs time proportional to its size), so ``n`` points take ⌈n/block⌉ calls; the
-    last block is padded.  Outputs must be dense.
-
-    With ``native`` the Function runs as compiled C where that is available
-    (:func:`symflight.study.native.native`; ``compile_missing``: compile it if it is
-    not cached yet), else in CasADi's virtual machine — the same numbers either way.
-    Pickling sends the symbolic Function; the receiving process decides again.
-    Each thread evaluates through its own buffer, so threads may share a Mapped.
-    """
-
-    BLOCK = 256
-
-    def __init__(
-        self,
-        fn: ca.Function,
-        *,
-        native: bool = False,
-        compile_missing: bool = True,
-        compiled: ca.Function | None = None,
-    ) -> None:
-        self.fn = fn
-        self._options = {
-            "native": native or compiled is not None,
-            "compile_missing": compile_missing,
-        }
-        self._in = [fn.nnz_in(i) for i in range(fn.n_in())]
-        self._out = [fn.nnz_out(i) for i in range(fn.n_out())]
-        self._local = threading.local()  # one buffer per thread (Dask workers run threads)
-        if compiled is None and native:
-            from symflight.study.native import native as to_native
-
-            compiled = to_native(fn, compile_missing=compile_missing)
-        #: the Function evaluated: compiled C (``compiled``, or looked up), or ``fn`` itself
-        self.run = compiled if compiled is not None else fn
-        self.native = compiled is not None
-
-    def __getstate__(self) -> dict[str, Any]:
-        return {"fn": self.fn, "options": self._options}
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(state["fn"], **state.get("options", {}))
-
-    def __call__(self, *args: np.ndarray) -> list[np.ndarray]:
-        n = int(args[0].shape[0])
-        block = self.BLOCK
-        outs = [np.empty((n, k)) for k in self._out]
-        if n == 0:
-            return outs
-        buffer = getattr(self._local, "buffer", None)
-        if buffer is None:
-            buffer = self._local.buffer = self.run.map(block).buffer()
-        ins = [self._checked(i, a, n) for i, a in enumerate(args)]
-        full = n - n % block
-        for s in range(0, full, block):
-            self._trigger(buffer, [a[s : s + block] for a in ins], [o[s : s + block] for o in outs])
-        if full < n:
-            rest = n - full
-            pad_in = [
-                np.concatenate([a[full:], np.repeat(a[-1:], block - rest, axis=0)]) for a in ins
-            ]
-            pad_out = [np.empty((block, k)) for k in self._out]
-            self._trigger(buffer, pad_in, pad_out)
-            for o, po in zip(outs, pad_out, strict=True):
-                o[full:] = po[:rest]
-        return outs
-
-    def _checked(self, i: int, a: np.ndarray, n: int) -> np.ndarray:
-        a = np.ascontiguousarray(a, dtype=float)
-        if a.shape != (n, self._in[i]):
-            raise ValueError(
-                f"{self.fn.name()} input {i}: expected {(n, self._in[i])}, found {a.shape}"
-            )
-        return a
-
-    def _trigger(self, buffer: Any, ins: list[np.ndarray], outs: list[np.ndarray]) -> None:
-        """One call of the map on one block (views into contiguous rows)."""
-        buf, trigger = buffer
-        for i, a in enumerate(ins):
-            if self._in[i]:
-                buf.set_arg(i, memoryview(a))
-        for i, o in enumerate(outs):
-            if self._out[i]:
-                buf.set_res(i, memoryview(o))
-        trigger()
+__all__ = ["BatchSolver", "TrimBatch"]
 
 
 @dataclasses.dataclass
@@ -174,7 +83,7 @@ class BatchSolver:
         Rows/columns of the A and B returned by :meth:`linear`.
     native : bool
         Run the Functions as compiled C where a compiler (or a cached library) is
-        available (:mod:`symflight.study.native`); the numbers are the same.
+        available (:mod:`symflight.analysis.native`); the numbers are the same.
     compile_missing : bool
         With ``native``: compile what is not cached yet (else use only the cache).
     """
@@ -198,14 +107,12 @@ class BatchSolver:
         fns = self._functions(problem)
         compiled: list[Any] = [None] * len(fns)
         if native:  # the three in one library: one compiler run
-            from symflight.study.native import native_all
-
             compiled = native_all(fns, compile_missing=compile_missing) or compiled
         self._param, self._step, self._linear = (
             Mapped(fn, compiled=cfn, compile_missing=compile_missing)
             for fn, cfn in zip(fns, compiled, strict=True)
         )
-        #: "native code" (compiled C, :mod:`symflight.study.native`), "CasADi VM", or
+        #: "native code" (compiled C, :mod:`symflight.analysis.native`), "CasADi VM", or
         #: "partly native code"
         parts = [self._param.native, self._step.native, self._linear.native]
         self.native = all(parts)

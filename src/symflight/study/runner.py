@@ -148,7 +148,7 @@ class Summary:
     workers: str = ""
     #: why fewer processes ran than ``--workers`` asked for (empty if as asked)
     workers_note: str = ""
-    #: how the Functions ran: "native code" or "CasADi VM" (see symflight.study.native)
+    #: how the Functions ran: "native code" or "CasADi VM" (see symflight.analysis.native)
     evaluation: str = ""
     table: list[str] = field(default_factory=list)
     plots: list[str] = field(default_factory=list)

@@ -1,4 +1,4 @@
-"""CasADi Functions compiled to native code, cached on disk.
+"""CasADi Functions compiled to native code, cached on disk, and evaluated for n points at once.
 
 A study evaluates the same few Functions (trim step, parametric parts, A/B) for
 every point.  CasADi's virtual machine interprets them; the C code that
@@ -16,6 +16,10 @@ renamed into place, so parallel workers can compile the same Function at once.
 or when compiling fails, the virtual machine is used, with the same results.  The C is
 compiled without fused multiply-adds (``-ffp-contract=off``), which would change the
 rounding.
+
+:class:`Mapped` evaluates a Function (compiled or not) for ``n`` points in one call,
+through zero-copy buffers on numpy arrays: the studies' trim and A/B
+(:mod:`symflight.study.batch`) and the sensitivities (:mod:`symflight.analysis.sensitivity_cache`).
 """
 
 from __future__ import annotations
@@ -25,15 +29,19 @@ import hashlib
 import os
 import platform
 import sys
+import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
+import numpy as np
 
 from symflight.errors import UsageError
 
 __all__ = [
+    "Mapped",
     "native",
     "native_all",
     "cache_dir",
@@ -202,6 +210,10 @@ def native(fn: ca.Function, *, compile_missing: bool = True) -> ca.Function | No
     return found[0] if found is not None else None
 
 
+#: :func:`native` by another name (``Mapped``'s argument ``native`` hides it there)
+to_native = native
+
+
 def native_all(
     fns: Sequence[ca.Function], *, compile_missing: bool = True
 ) -> list[ca.Function] | None:
@@ -268,3 +280,93 @@ def _compile(fns: Sequence[ca.Function], cc: list[str], folder: Path, lib: Path)
         os.replace(tmp, lib)  # atomic: other processes see the whole library or none
     finally:
         shutil.rmtree(work, ignore_errors=True)
+
+
+class Mapped:
+    """A CasADi Function evaluated for ``n`` points in one call.
+
+    Arguments and results are C-contiguous ``(n, nnz)`` float arrays (which is the
+    column-major ``nnz × n`` layout of ``Function.map``), passed without copies
+    through ``Function.buffer``.  The map has a fixed block size (creating a map
+    costs time proportional to its size), so ``n`` points take ⌈n/block⌉ calls; the
+    last block is padded.  Outputs must be dense.
+
+    With ``native`` the Function runs as compiled C where that is available
+    (:func:`native`; ``compile_missing``: compile it if it is
+    not cached yet), else in CasADi's virtual machine — the same numbers either way.
+    Pickling sends the symbolic Function; the receiving process decides again.
+    Each thread evaluates through its own buffer, so threads may share a Mapped.
+    """
+
+    BLOCK = 256
+
+    def __init__(
+        self,
+        fn: ca.Function,
+        *,
+        native: bool = False,
+        compile_missing: bool = True,
+        compiled: ca.Function | None = None,
+    ) -> None:
+        self.fn = fn
+        self._options = {
+            "native": native or compiled is not None,
+            "compile_missing": compile_missing,
+        }
+        self._in = [fn.nnz_in(i) for i in range(fn.n_in())]
+        self._out = [fn.nnz_out(i) for i in range(fn.n_out())]
+        self._local = threading.local()  # one buffer per thread (Dask workers run threads)
+        if compiled is None and native:
+            compiled = to_native(fn, compile_missing=compile_missing)
+        #: the Function evaluated: compiled C (``compiled``, or looked up), or ``fn`` itself
+        self.run = compiled if compiled is not None else fn
+        self.native = compiled is not None
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"fn": self.fn, "options": self._options}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(state["fn"], **state.get("options", {}))
+
+    def __call__(self, *args: np.ndarray) -> list[np.ndarray]:
+        n = int(args[0].shape[0])
+        block = self.BLOCK
+        outs = [np.empty((n, k)) for k in self._out]
+        if n == 0:
+            return outs
+        buffer = getattr(self._local, "buffer", None)
+        if buffer is None:
+            buffer = self._local.buffer = self.run.map(block).buffer()
+        ins = [self._checked(i, a, n) for i, a in enumerate(args)]
+        full = n - n % block
+        for s in range(0, full, block):
+            self._trigger(buffer, [a[s : s + block] for a in ins], [o[s : s + block] for o in outs])
+        if full < n:
+            rest = n - full
+            pad_in = [
+                np.concatenate([a[full:], np.repeat(a[-1:], block - rest, axis=0)]) for a in ins
+            ]
+            pad_out = [np.empty((block, k)) for k in self._out]
+            self._trigger(buffer, pad_in, pad_out)
+            for o, po in zip(outs, pad_out, strict=True):
+                o[full:] = po[:rest]
+        return outs
+
+    def _checked(self, i: int, a: np.ndarray, n: int) -> np.ndarray:
+        a = np.ascontiguousarray(a, dtype=float)
+        if a.shape != (n, self._in[i]):
+            raise ValueError(
+                f"{self.fn.name()} input {i}: expected {(n, self._in[i])}, found {a.shape}"
+            )
+        return a
+
+    def _trigger(self, buffer: Any, ins: list[np.ndarray], outs: list[np.ndarray]) -> None:
+        """One call of the map on one block (views into contiguous rows)."""
+        buf, trigger = buffer
+        for i, a in enumerate(ins):
+            if self._in[i]:
+                buf.set_arg(i, memoryview(a))
+        for i, o in enumerate(outs):
+            if self._out[i]:
+                buf.set_res(i, memoryview(o))
+        trigger()
