@@ -235,7 +235,7 @@ def test_six_dof_turn_heading_follows_the_trim_turn_rate():
 
 
 def test_first_invalid_interpolates_the_crossing():
-    from symflight.analysis.simulate import first_invalid
+    from symflight.analysis.response_limits import first_invalid
 
     t = np.array([1.0, 2.0, 3.0])
     rows = np.array([[0.0, -4000.0], [0.0, -4800.0], [0.0, -5400.0]])

@@ -23,9 +23,9 @@ so the short period is resolved without thousands of output points.  A run is at
 most :data:`MAX_DURATION` (1e5 s, about 28 h; the default rule is capped there too),
 so that no input makes the integration run unbounded.
 
-Limits (:func:`check_limits`): a held control (trim + step) must stay within the
-deck's ``controls.<name>.min/max`` (a throttle step to 500 % is refused), and the
-initial state (trim + perturbation) within the deck's ``limits.<name>.min/max``
+Limits (:func:`~symflight.analysis.response_limits.check_limits`): a held control (trim +
+step) must stay within the deck's ``controls.<name>.min/max`` (a throttle step to 500 % is
+refused), and the initial state (trim + perturbation) within the deck's ``limits.<name>.min/max``
 (α within ``limits.alpha``) and within the model's flight-condition ranges (V > 0,
 |γ| < 90°, H inside the atmosphere model); a perturbation is at most 180° for an angle,
 360°/s for a rate, 100 % for a percentage and the trim speed for a speed.  All are errors.
@@ -54,29 +54,36 @@ from __future__ import annotations
 import math
 import os
 import re
+import time
 import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import casadi as ca
 import numpy as np
 
 from symflight.analysis.linear import LinearModel, linearize
 from symflight.analysis.modes import Mode, modes
+from symflight.analysis.response_limits import (
+    Cut,
+    check_limits,
+    first_invalid,
+    validity_rules,
+)
 from symflight.analysis.trim import OperatingPoint
 from symflight.errors import VERBOSE_ENV, UsageError
+from symflight.io.yamlio import suggest
 
 __all__ = [
     "Simulation",
     "simulate",
-    "check_limits",
     "MAX_DURATION",
     "default_duration",
     "short_window",
     "time_grid",
     "nice_ceil",
     "INTEGRATOR_OPTIONS",
-    "Cut",
 ]
 
 #: options of ``casadi.integrator`` (CVODES); ``max_num_steps`` is the cap of the steps per
@@ -91,15 +98,6 @@ INTEGRATOR_OPTIONS: dict[str, Any] = {
 #: output intervals per integrator call: a failure loses at most this stretch, which is then
 #: integrated again interval by interval to keep every point that can be computed
 CHUNK = 150
-
-#: condition ranges that bound the model's validity along a response (the atmosphere's
-#: altitudes, V > 0, |β| < 90°); those of γ and φ only bound a trim (a loop or a roll past
-#: 90° bank is still inside the equations)
-VALIDITY_CONDITIONS = ("V", "H", "beta", "alpha")
-
-#: the largest initial perturbation of a state, by SI unit: angles 180°, rates 360°/s,
-#: a percentage 100 %; a speed at most the trim speed (see :func:`check_limits`)
-PERTURBATION_RANGES: dict[str, float] = {"rad": math.pi, "rad/s": 2.0 * math.pi, "%": 100.0}
 
 _NICE = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
 
@@ -182,30 +180,6 @@ def duration_message(duration: float) -> str:
     return (
         f"expected at most {MAX_DURATION:g} s ({MAX_DURATION / 3600:.3g} h), found {duration:g} s"
     )
-
-
-@dataclass(frozen=True)
-class Cut:
-    """Where a nonlinear response left the model's validity (or could not be integrated).
-
-    Attributes
-    ----------
-    t : float
-        The time (s) it left: the crossing, interpolated between the last valid and the
-        first invalid output point, or the last point computed when the integrator failed.
-    reason : str
-        ``H < -5000 m (the 1976 standard atmosphere, geopotential altitude)``,
-        ``alpha > 20 deg (limits.alpha)``, ``the state is not finite``, ``the integrator
-        failed (CV_TOO_MUCH_WORK)``.
-    """
-
-    t: float
-    reason: str
-
-    @property
-    def message(self) -> str:
-        """``left the model's validity at t = 12.3 s: H < -5000 m (…)``."""
-        return f"left the model's validity at t = {self.t:.4g} s: {self.reason}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -391,8 +365,6 @@ def _linear_response(A: np.ndarray, Bu: np.ndarray, dx0: np.ndarray, t: np.ndarr
 def _check_names(
     values: Mapping[str, float], allowed: Sequence[str], option: str, what: str
 ) -> dict[str, float]:
-    from symflight.io.yamlio import suggest
-
     out = {}
     for name, value in values.items():
         if name not in allowed:
@@ -402,95 +374,6 @@ def _check_names(
             raise UsageError(option, f"expected a finite {what} value for {name!r}, found {value}")
         out[name] = value
     return out
-
-
-def _shown(signal: Any, value: float) -> str:
-    """A value as people read it (``580.3 %``, ``23.1 deg``)."""
-    return f"{signal.shown(value):.4g} {signal.shown_unit}".rstrip(" -")
-
-
-def _deck_range(op: OperatingPoint, name: str) -> tuple[str, float | None, float | None]:
-    """``(deck section, min, max)`` of a control (``controls.<name>``) or state (``limits``)."""
-    lo_path, hi_path = op.model.spec.bounds_paths(name)
-    numbers = op.model.deck.numbers
-    return lo_path.rsplit(".", 1)[0], numbers.get(lo_path), numbers.get(hi_path)
-
-
-def _outside(value: float, lo: float | None, hi: float | None) -> bool:
-    return (lo is not None and value < lo) or (hi is not None and value > hi)
-
-
-def _range_text(signal: Any, lo: float | None, hi: float | None) -> str:
-    ends = (
-        "-inf" if lo is None else _shown(signal, lo),
-        "inf" if hi is None else _shown(signal, hi),
-    )
-    return f"{ends[0]} to {ends[1]}"
-
-
-def check_limits(
-    op: OperatingPoint,
-    perturbation: Mapping[str, float],
-    steps: Mapping[str, float],
-    written: Mapping[str, str] | None = None,
-) -> None:
-    """Refuse a held control outside the deck's limits, or an initial state outside its ranges.
-
-    Parameters
-    ----------
-    op : OperatingPoint
-        The trim.
-    perturbation, steps : mapping
-        ``{state: δ}`` and ``{control: δ}`` in SI.
-    written : mapping, optional
-        ``{name: option as written}`` (``--step throttle=500%``) for the messages;
-        default ``--step <name>`` / ``--perturb <name>``.
-
-    Raises
-    ------
-    UsageError
-        ``--step throttle=500%: the held throttle 580.3 % is outside controls.throttle
-        (0 % to 100 %): trim 80.35 % + step 500 %``, and the like; a perturbation larger
-        than :data:`PERTURBATION_RANGES` (angles 180°, rates 360°/s, 100 %) or, for a
-        speed, than the trim speed.
-    """
-    from symflight.analysis.conditions import ConditionError, parse_value
-
-    spec, written = op.model.spec, written or {}
-    for name, delta in steps.items():
-        signal, trim_value = spec.signal(name), op.controls[name]
-        section, lo, hi = _deck_range(op, name)
-        if _outside(trim_value + delta, lo, hi):
-            raise UsageError(
-                written.get(name, f"--step {name}"),
-                f"the held {name} {_shown(signal, trim_value + delta)} is outside {section} "
-                f"({_range_text(signal, lo, hi)}): trim {_shown(signal, trim_value)} + step "
-                f"{_shown(signal, delta)}",
-            )
-    for name, delta in perturbation.items():
-        signal, trim_value = spec.signal(name), op.states[name]
-        option = written.get(name, f"--perturb {name}")
-        how = f"trim {_shown(signal, trim_value)} + perturbation {_shown(signal, delta)}"
-        largest = abs(trim_value) if signal.unit == "m/s" else PERTURBATION_RANGES.get(signal.unit)
-        if largest is not None and not abs(delta) <= largest:
-            what = " (the trim speed)" if signal.unit == "m/s" else ""
-            raise UsageError(
-                option,
-                f"expected a perturbation of {name} from {_shown(signal, -largest)} to "
-                f"{_shown(signal, largest)}{what}, found {_shown(signal, delta)}",
-            )
-        section, lo, hi = _deck_range(op, name)
-        if _outside(trim_value + delta, lo, hi):
-            raise UsageError(
-                option,
-                f"the initial {name} {_shown(signal, trim_value + delta)} is outside {section} "
-                f"({_range_text(signal, lo, hi)}): {how}",
-            )
-        if name in spec.condition_names:
-            try:
-                parse_value(spec.condition(name), trim_value + delta, op.model.options)
-            except ConditionError as exc:
-                raise UsageError(option, f"{how}: {exc.message}") from None
 
 
 def simulate(
@@ -744,70 +627,6 @@ def _segments(
     return out
 
 
-#: one rule of validity: (state column, "min"/"max", bound, exclusive, reason)
-Rule = tuple[int, str, float, bool, str]
-
-
-def validity_rules(op: OperatingPoint) -> list[Rule]:
-    """The bounds a nonlinear response must stay inside: the deck's ``limits.<state>`` and
-    the ranges of :data:`VALIDITY_CONDITIONS` (the atmosphere's altitudes, V > 0, |β| < 90°)."""
-    model, spec = op.model, op.model.spec
-    rules: list[Rule] = []
-    for j, name in enumerate(model.state_names):
-        signal = spec.signal(name)
-        section, lo, hi = _deck_range(op, name)
-        for side, bound in (("min", lo), ("max", hi)):
-            if bound is not None:
-                sign = "<" if side == "min" else ">"
-                rules.append(
-                    (j, side, bound, False, f"{name} {sign} {_shown(signal, bound)} ({section})")
-                )
-        if name not in VALIDITY_CONDITIONS or name not in spec.condition_names:
-            continue
-        var = spec.condition(name)
-        bounds = var.bounds_for(dict(model.options))
-        if var.positive:
-            rules.append((j, "min", 0.0, True, f"{name} <= 0"))
-        if bounds is None:
-            continue
-        note = f" ({bounds.note})" if bounds.note else ""
-        for side, bound in (("min", bounds.minimum), ("max", bounds.maximum)):
-            if bound is not None:
-                sign = ("<" if side == "min" else ">") + ("=" if bounds.exclusive else "")
-                reason = f"{name} {sign} {_shown(signal, bound)}{note}"
-                rules.append((j, side, bound, bounds.exclusive, reason))
-    return rules
-
-
-def first_invalid(
-    t: np.ndarray, rows: np.ndarray, rules: Sequence[Rule], before: tuple[float, np.ndarray]
-) -> tuple[int, Cut] | None:
-    """The first row of ``rows`` (states at ``t``) outside ``rules``, and where it crossed.
-
-    ``before`` is the last valid ``(t, x)``; the crossing time is interpolated linearly
-    between it and the first invalid row.  None if every row is valid.
-    """
-    if not len(t):
-        return None
-    bad = ~np.all(np.isfinite(rows), axis=1)
-    found = (int(np.argmax(bad)), Cut(float(t[int(np.argmax(bad))]), "the state is not finite"))
-    if not bad.any():
-        found = (len(t), Cut(math.inf, ""))
-    with np.errstate(invalid="ignore"):
-        for j, side, bound, exclusive, reason in rules:
-            x = rows[:, j]
-            if side == "min":
-                out = x <= bound if exclusive else x < bound
-            else:
-                out = x >= bound if exclusive else x > bound
-            k = int(np.argmax(out))
-            if out.any() and k < found[0]:
-                t0, x0 = (before[0], before[1][j]) if k == 0 else (t[k - 1], rows[k - 1, j])
-                share = (bound - x0) / (x[k] - x0) if x[k] != x0 else 1.0
-                found = (k, Cut(float(t0 + min(max(share, 0.0), 1.0) * (t[k] - t0)), reason))
-    return None if found[0] == len(t) else found
-
-
 #: ``{model: {relative grid: integrator}}``: a report's responses share their grids
 _INTEGRATORS: weakref.WeakKeyDictionary[Any, dict[tuple[float, ...], Any]] = (
     weakref.WeakKeyDictionary()
@@ -825,10 +644,6 @@ class _Integration:
         budget: float | None = None,
         fastest: float = 1e3,
     ):
-        import time
-
-        import casadi as ca
-
         model = op.model
         xs = ca.SX.sym("x", len(model.state_names))
         us = ca.SX.sym("u", len(model.control_names))
@@ -841,8 +656,6 @@ class _Integration:
         self.cut: Cut | None = None
 
     def _call(self, start: float, grid: np.ndarray, x: np.ndarray, u: np.ndarray) -> np.ndarray:
-        import casadi as ca
-
         rel = tuple(float(f"{v:.12g}") for v in grid - start)
         # CVODES' steps per output interval: a few hundred per time constant of the fastest
         # mode; far more is a response gone stiff (a failure, found in seconds, not minutes)
@@ -881,8 +694,6 @@ class _Integration:
 
     def run(self, t_x: tuple[float, np.ndarray], grid: np.ndarray, u: np.ndarray, total: float):
         """Integrate from ``t_x = (t, x)`` over ``grid``; the valid ``(times, rows)``."""
-        import time
-
         out_t, out_x = [], []
         start, x = t_x
         for k in range(0, len(grid), CHUNK):

@@ -19,6 +19,7 @@ import numpy as np
 
 from symflight.analysis.conditions import ConditionError, resolve, select_trim
 from symflight.analysis.newton import TRIM_TOLERANCE, inside, solve_point
+from symflight.analysis.validity import point_warnings
 from symflight.errors import TrimError, UsageError, format_condition
 from symflight.physics.eom.spec import ModelSpec, TrimSpec
 from symflight.physics.model import CompiledTrim, Model
@@ -107,8 +108,6 @@ class OperatingPoint:
         """Where the trim leaves the deck's data or models: tables' breakpoints, the
         turbine's Mach and altitude, the atmosphere, ``limits.*``, or sits on a breakpoint
         (:class:`symflight.analysis.validity.ValidityWarning` records, one per line)."""
-        from symflight.analysis.validity import point_warnings
-
         return tuple(point_warnings(self))
 
     @property

@@ -16,16 +16,11 @@ from symflight.cli.common import (
     print_warnings,
 )
 from symflight.errors import UsageError
-from symflight.io.units import UNITS, QuantityError, parse_quantity
+from symflight.io.units import DIMENSIONS, UNITS, QuantityError, parse_quantity
 
-#: SI unit of a state or control -> the dimension its value is parsed in
-_DIMENSION = {
-    "m/s": "speed",
-    "rad": "angle",
-    "rad/s": "angular_rate",
-    "m": "length",
-    "-": "fraction",
-}
+#: SI unit of a state or control -> the dimension its value is parsed in (io.units'
+#: DIMENSIONS read backwards; "-" is a fraction: throttle=80%)
+_DIMENSION = {si: dim for dim, (_, _, si) in reversed(DIMENSIONS.items())}
 
 
 #: seconds of computing after which the nonlinear run is cut (a run gone stiff; a normal
@@ -152,7 +147,7 @@ def parse_pulses(items: Sequence[str], lin) -> dict[str, tuple[float, float]]:
 
 def _inputs(args: argparse.Namespace, op, lin) -> tuple[dict[str, float], dict[str, float]]:
     """The ``--perturb`` and ``--step`` values (SI), checked against the deck's limits."""
-    from symflight.analysis.simulate import check_limits
+    from symflight.analysis.response_limits import check_limits
 
     perturb = parse_values(args.perturb, lin.state_names, lin.state_units, "--perturb", "state")
     steps = parse_values(args.step, lin.input_names, lin.input_units, "--step", "control")
