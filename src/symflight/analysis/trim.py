@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from symflight.analysis.conditions import ConditionError, resolve, select_trim
+from symflight.analysis.kernels import clip
 from symflight.analysis.newton import TRIM_TOLERANCE, inside, solve_point
 from symflight.analysis.validity import point_warnings
 from symflight.errors import TrimError, UsageError, format_condition
@@ -324,8 +325,7 @@ def _initial_guess(model, problem, lo, hi, initial, condition, newton=False):
         else:
             z, first = problem.fast_guess(condition, model.param_values)[0], None
         if np.isfinite(z).all():
-            # (np.clip, without its Python-level wrappers)
-            return np.minimum(np.maximum(z, lo), hi), first
+            return clip(z, lo, hi), first  # (speed kernel: np.clip without its wrappers)
     guess = {k.name: k.guess for k in problem.spec.unknowns}
     if isinstance(initial, OperatingPoint):
         guess.update(initial.states)
