@@ -31,6 +31,8 @@ __all__ = [
     "limit_reasons",
     "relaxed_bounds",
     "resolve_condition",
+    "resolve_for",
+    "Condition",
     "TRIM_TOLERANCE",
     "DEFAULT_SOLVER_OPTIONS",
 ]
@@ -151,6 +153,41 @@ def _solver(problem: CompiledTrim, options: tuple[tuple[str, Any], ...]) -> ca.F
     return ca.nlpsol("trim", "ipopt", nlp, dict(options))
 
 
+class Condition(dict):
+    """A flight condition resolved once (:func:`resolve_for`): ``{name: value in SI}`` in
+    the order of the trim it is for, a plain mapping to every reader.
+
+    :func:`trim` takes it as it is, without resolving it again, when it is for the same
+    model structure (``key``: the model's equations and options) and trim, with no more
+    keywords.
+
+    Attributes
+    ----------
+    trim : str
+        The name of the trim specification it was resolved for.
+    key : tuple
+        ``(model.eom, model.options)`` of the model it was resolved for.
+    """
+
+    __slots__ = ("trim", "key")
+
+
+def resolve_for(model: Model, given: Mapping[str, Any], spec: str | None = None) -> Condition:
+    """The condition ``given`` resolved for trim ``spec`` of ``model`` (default: the trim its
+    names ask for): checked, in SI, defaults filled in, a Mach, EAS or CAS as V.
+
+    Raises
+    ------
+    ConditionError
+        An unknown name, a bad value or a missing one
+        (:func:`~symflight.analysis.conditions.resolve`).
+    """
+    trim_spec = model.spec.trim_spec(spec) if spec else select_trim(model.spec, given)
+    out = Condition(resolve(model.spec, given, trim_spec, model.options))
+    out.trim, out.key = trim_spec.name, (model.eom, model.options)
+    return out
+
+
 def resolve_condition(
     model: Model, condition: Mapping[str, Any], spec: TrimSpec | None = None
 ) -> dict[str, float]:
@@ -167,10 +204,20 @@ def resolve_condition(
         raise UsageError("condition", exc.message) from None
 
 
-def _select(model: Model, given: Mapping[str, Any]) -> str:
-    """The name of the trim the condition's names ask for (a turn, a sideslip …)."""
+def _condition(
+    model: Model, condition: Mapping[str, Any] | None, spec: str | None, more: Mapping[str, Any]
+) -> Condition:
+    """``condition`` (and the keywords ``more``) resolved for the trim, once: a
+    :class:`Condition` for this model and trim is taken as it is."""
+    if (
+        isinstance(condition, Condition)
+        and not more
+        and spec in (None, condition.trim)
+        and condition.key == (model.eom, model.options)
+    ):
+        return condition
     try:
-        return select_trim(model.spec, given).name
+        return resolve_for(model, {**(condition or {}), **more}, spec)
     except ConditionError as exc:
         raise UsageError("condition", exc.message) from None
 
@@ -193,7 +240,8 @@ def trim(
         From :func:`symflight.build_model`.
     condition : mapping, optional
         ``{"V": 250, "H": 4000, "gamma": 0}`` in SI and radians, or text with units
-        (keywords work too).
+        (keywords work too); a :class:`Condition` (:func:`resolve_for`: the command line's)
+        is not resolved again.
     initial : OperatingPoint or mapping, optional
         Starting guess for the unknowns (``alpha``, ``throttle``, ``elevator``).
     solver_options : mapping, optional
@@ -226,9 +274,9 @@ def trim(
     """
     if method not in METHODS:
         raise UsageError("method", f"expected one of {', '.join(METHODS)}, found {method!r}")
-    given = {**(condition or {}), **condition_kw}
-    problem = model.trim_problem(spec or _select(model, given))
-    cond = resolve_condition(model, given, problem.spec)
+    resolved = _condition(model, condition, spec, condition_kw)
+    problem = model.trim_problem(resolved.trim)
+    cond = dict(resolved)  # (the operating point keeps a plain dict)
     c = [cond[n] for n in problem.condition_names]
     lo, hi = model.bounds(problem.spec)
     newton = method == "auto" and solver_options is None

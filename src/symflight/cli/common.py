@@ -118,12 +118,14 @@ def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
 
 
 def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
-    """Parse ``-c`` values with units for the model's condition names (SI out)."""
-    from symflight.analysis.conditions import ConditionError, resolve
+    """Parse ``-c`` values with units for the model's condition names (SI out), resolved
+    once for the trim they ask for (:class:`~symflight.analysis.trim.Condition`)."""
+    from symflight.analysis.conditions import ConditionError
+    from symflight.analysis.trim import resolve_for
 
     given = parse_assignments(items, "-c")
     try:
-        return resolve(model.spec, given, options=model.options)
+        return resolve_for(model, given)
     except ConditionError as exc:
         if exc.missing:
             raise UsageError("-c", f"{exc.message} (e.g. -c {exc.name}=...)") from None
