@@ -34,9 +34,19 @@ from typing import Any
 
 import numpy as np
 
+from symflight.analysis.linear import linearize
 from symflight.analysis.modal import FIGURES, IMAG_TOL, SETTLING
-from symflight.analysis.sensitivity_cache import evaluate, sensitivity_function
+from symflight.analysis.modes import modes
+from symflight.analysis.sensitivity_cache import evaluate_points, sensitivity_function
 from symflight.analysis.spectrum import decompose, split_stack
+from symflight.criteria.flying_qualities import (
+    CRITERIA,
+    evaluate,
+    point_values,
+    quantity_derivatives,
+    verdict_derivatives,
+)
+from symflight.errors import UsageError
 
 __all__ = [
     "CRITERION_QUANTITIES",
@@ -329,7 +339,7 @@ def batch_derivatives(
     names_y = model.output_names if outputs is None else tuple(outputs)
     outs = tuple(model.output_names.index(k) for k in names_y)
     fn = sensitivity_function(model, problem, states, cols, outs)
-    Jz, Jp, A, dAz, dAp, dyz, dyp = evaluate(fn, Z, C, P, compile_native)
+    Jz, Jp, A, dAz, dAp, dyz, dyp = evaluate_points(fn, Z, C, P, compile_native)
     N, nw = A.shape[0], len(cols)
     with np.errstate(all="ignore"):
         dz = np.linalg.solve(Jz, Jp)  # (N, nz, m), sign below
@@ -383,13 +393,6 @@ def criteria_derivatives(
         ``<criterion>.margin`` and ``<criterion>.failed_margin`` (in the unit of the
         limit's quantity).
     """
-    from symflight.criteria.flying_qualities import (
-        CRITERIA,
-        evaluate,
-        quantity_derivatives,
-        verdict_derivatives,
-    )
-
     d_out: dict[str, np.ndarray] = {}
     v_out: dict[str, float] = {}
     units: dict[str, str] = {}
@@ -444,10 +447,6 @@ def sensitivities(
         The model outputs to give the derivatives of (default: all); those the Level
         criteria read (n/α …) are computed in any case.
     """
-    from symflight.analysis.linear import linearize
-    from symflight.analysis.modes import modes
-    from symflight.criteria.flying_qualities import point_values
-
     model = op.model
     lin = lin or linearize(op)
     problem = model.trim_problem(op.trim)
@@ -490,8 +489,6 @@ def sensitivities(
 
 def _needed_outputs(model: Any, wanted: Sequence[str] | None) -> tuple[str, ...]:
     """``wanted`` (default: every output) and the outputs the model's criteria read."""
-    from symflight.criteria.flying_qualities import CRITERIA
-
     if wanted is None:
         return model.output_names
     read = {s for name in model.spec.criteria for s in CRITERIA[name].inputs.values()}
@@ -502,8 +499,6 @@ def _at_point(
     model, problem, states, families, mode_list, z, c, wrt, outputs
 ) -> dict[str, np.ndarray]:
     """:func:`batch_derivatives` at one point (UsageError where the trim is singular)."""
-    from symflight.errors import UsageError
-
     m = _roots(mode_list, families)
     P = model.param_values[None]
     try:
@@ -584,8 +579,6 @@ def derivative_targets(spec: Any, states: Sequence[str], unknowns: Sequence[str]
         mode family, ``trim.<unknown>``, every model output (``n_alpha``, ``CL`` …) and,
         where the model has their criterion and inputs, ``CAP`` and ``tau_R``.
     """
-    from symflight.criteria.flying_qualities import CRITERIA
-
     out: dict[str, str] = {}
     for fam in spec.families_for(tuple(states)):
         for fig in (*FIGURES, *(r[0] for r in fam.ratios)):
@@ -625,7 +618,6 @@ def select_derivatives(
     dict
         ``{name: (N, m)}``, NaN where not defined.
     """
-    from symflight.criteria.flying_qualities import CRITERIA, evaluate, quantity_derivatives
 
     def source(name: str) -> np.ndarray:
         return d[name] if name in d else d[f"out.{name}"]

@@ -2,7 +2,7 @@
 
 :func:`sensitivity_function` differentiates a compiled trim once per model structure
 (:func:`stored_function` keeps the large ones on disk, under a hash of what they are
-built from, so that a later process loads them); :func:`evaluate` runs it at N points
+built from, so that a later process loads them); :func:`evaluate_points` runs it at N points
 (whole blocks through a :class:`~symflight.analysis.native.Mapped` map, as compiled C
 where there is one).  The derivatives themselves are :mod:`symflight.analysis.sensitivity`'s.
 """
@@ -27,7 +27,7 @@ __all__ = [
     "FORWARD_COLUMNS",
     "KEEP",
     "STORE_FROM",
-    "evaluate",
+    "evaluate_points",
     "sensitivity_function",
     "stored_function",
 ]
@@ -260,7 +260,7 @@ def _save(path: Path, fn: Any) -> None:
         write_atomic(_sum_file(path), f"{_FORMAT} {len(blob)} {zlib.crc32(blob)}\n".encode())
 
 
-def evaluate(
+def evaluate_points(
     fn: Any, Z: np.ndarray, C: np.ndarray, P: np.ndarray, compile_native: bool = False
 ) -> list[np.ndarray]:
     """The Function at N points: each output as an (N, rows, cols) array.
@@ -286,7 +286,7 @@ def evaluate(
 
 
 def _blocks(fn: Any, Z: np.ndarray, C: np.ndarray, P: np.ndarray, compile_native: bool):
-    """:func:`evaluate` of whole blocks, through the map."""
+    """:func:`evaluate_points` of whole blocks, through the map."""
     N = Z.shape[0]
     outs = _mapped(fn, compile_native)(Z, C, P)
     # each output row is the column-major vec of the point's matrix
