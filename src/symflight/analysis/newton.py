@@ -36,6 +36,7 @@ __all__ = [
     "NEWTON_MAXIT",
     "LIMIT_SLACK",
     "finished",
+    "bounded",
     "sound",
     "inside",
     "solve_point",
@@ -60,10 +61,16 @@ def finished(r: Any, prev: Any) -> Any:
     return (r <= NEWTON_TIGHT) | ((r >= 0.5 * prev) & (r <= TRIM_TOLERANCE))
 
 
+def bounded(znew: np.ndarray, limit: np.ndarray) -> Any:
+    """Whether steps to ``znew`` (last axis: the unknowns) stay bounded: ``|znew| <= limit``
+    (:attr:`CompiledTrim.sound`; NaN is not)."""
+    return np.logical_and.reduce(np.abs(znew) <= limit, axis=-1)
+
+
 def sound(znew: np.ndarray, r: Any, limit: np.ndarray) -> Any:
-    """Whether steps to ``znew`` (last axis: the unknowns) from residuals ``r`` are sound:
-    ``r`` finite and ``|znew| <= limit`` (:attr:`CompiledTrim.sound`: NaN is not)."""
-    return np.isfinite(r) & np.logical_and.reduce(np.abs(znew) <= limit, axis=-1)
+    """Whether steps to ``znew`` from residuals ``r`` are sound: ``r`` finite and the step
+    :func:`bounded`."""
+    return np.isfinite(r) & bounded(znew, limit)
 
 
 def inside(z: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Any:
@@ -100,15 +107,15 @@ def solve_point(
     """
     S, X, U = first if first is not None else ((), (), ())
     made = len(S)
-    # whether each step made already is sound, in one go
-    fine = sound(S[:, :-1], S[:, -1], limit).tolist() if made else []
+    # whether each step made already is bounded, in one go (:func:`sound`: with r finite)
+    fine = bounded(S[:, :-1], limit).tolist() if made else []
     z, prev = z0, math.inf
     for k in range(NEWTON_MAXIT):
         out, x, u = (S[k], X[k], U[k]) if k < made else step(z)
         r, znew = float(out[-1]), out[:-1]  # (r: the residual's max-norm at z)
         if finished(r, prev):
             return z, x, u, r, k
-        if not (fine[k] if k < made else sound(znew, r, limit)):
+        if not (math.isfinite(r) and (fine[k] if k < made else bounded(znew, limit))):
             return None
         z, prev = znew, r
     return None

@@ -11,14 +11,14 @@ import functools
 import math
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from symflight.analysis.conditions import ConditionError, resolve, select_trim
-from symflight.analysis.kernels import clip
+from symflight.analysis.kernels import clip, frozen
 from symflight.analysis.newton import TRIM_TOLERANCE, inside, solve_point
 from symflight.analysis.validity import point_warnings
 from symflight.errors import TrimError, UsageError, format_condition
@@ -182,10 +182,18 @@ def resolve_for(model: Model, given: Mapping[str, Any], spec: str | None = None)
         An unknown name, a bad value or a missing one
         (:func:`~symflight.analysis.conditions.resolve`).
     """
-    trim_spec = model.spec.trim_spec(spec) if spec else select_trim(model.spec, given)
-    out = Condition(resolve(model.spec, given, trim_spec, model.options))
-    out.trim, out.key = trim_spec.name, (model.eom, model.options)
+    name, values = _resolved(model, given, spec)
+    out = Condition(values)
+    out.trim, out.key = name, (model.eom, model.options)
     return out
+
+
+def _resolved(
+    model: Model, given: Mapping[str, Any], spec: str | None
+) -> tuple[str, dict[str, float]]:
+    """The trim's name and the condition in SI (:func:`resolve_for`'s work)."""
+    trim_spec = model.spec.trim_spec(spec) if spec else select_trim(model.spec, given)
+    return trim_spec.name, resolve(model.spec, given, trim_spec, model.options)
 
 
 def resolve_condition(
@@ -206,18 +214,18 @@ def resolve_condition(
 
 def _condition(
     model: Model, condition: Mapping[str, Any] | None, spec: str | None, more: Mapping[str, Any]
-) -> Condition:
-    """``condition`` (and the keywords ``more``) resolved for the trim, once: a
-    :class:`Condition` for this model and trim is taken as it is."""
+) -> tuple[str, dict[str, float]]:
+    """The trim's name and ``condition`` (with the keywords ``more``) resolved for it, once:
+    a :class:`Condition` for this model and trim is taken as it is."""
     if (
         isinstance(condition, Condition)
         and not more
         and spec in (None, condition.trim)
         and condition.key == (model.eom, model.options)
     ):
-        return condition
+        return condition.trim, dict(condition)  # (the operating point keeps a plain dict)
     try:
-        return resolve_for(model, {**(condition or {}), **more}, spec)
+        return _resolved(model, {**(condition or {}), **more}, spec)
     except ConditionError as exc:
         raise UsageError("condition", exc.message) from None
 
@@ -274,9 +282,8 @@ def trim(
     """
     if method not in METHODS:
         raise UsageError("method", f"expected one of {', '.join(METHODS)}, found {method!r}")
-    resolved = _condition(model, condition, spec, condition_kw)
-    problem = model.trim_problem(resolved.trim)
-    cond = dict(resolved)  # (the operating point keeps a plain dict)
+    name, cond = _condition(model, condition, spec, condition_kw)
+    problem = model.trim_problem(name)
     c = [cond[n] for n in problem.condition_names]
     lo, hi = model.bounds(problem.spec)
     newton = method == "auto" and solver_options is None
@@ -340,19 +347,14 @@ def _newton(
     z, x, u, residual, k = found
     if not inside(z, *bounds):
         return None
-    return OperatingPoint(
-        model=model,
-        condition=cond,
-        x=x.copy(),
-        u=u.copy(),
-        residual=residual,
-        converged=residual <= TRIM_TOLERANCE,
-        status="Solve_Succeeded",
-        iterations=k,
-        solve_time=time.perf_counter() - start,
-        trim=problem.spec.name,
-        method="newton",
-    )
+    # (speed kernel: the frozen dataclass without its __init__, ~1 µs)
+    values = (model, cond, x.copy(), u.copy(), residual, residual <= TRIM_TOLERANCE)
+    values += ("Solve_Succeeded", k, time.perf_counter() - start, problem.spec.name, "newton")
+    return frozen(OperatingPoint, _FIELDS, values)
+
+
+#: OperatingPoint's field names, in order
+_FIELDS = tuple(f.name for f in fields(OperatingPoint))
 
 
 def _evaluate(
