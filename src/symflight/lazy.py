@@ -23,8 +23,8 @@ __all__ = ["HEAVY", "LAZY", "command", "load"]
 
 #: the symflight modules loaded on first use -> why
 LAZY = {
-    # a study without Levels, `symflight trim` and `linearize` never need it
-    # (tests/test_study_imports.py, tests/test_schema_core.py)
+    # `symflight trim` and `linearize` never need it (tests/test_schema_core.py); a
+    # study's chunks import it with study/compute
     "symflight.criteria": "about 60 ms of import (the criteria's tables and functions)",
     # `symflight check` of a trim or linearize golden file loads no report (nor the
     # criteria and the time responses the report imports)

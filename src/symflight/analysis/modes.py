@@ -20,7 +20,7 @@ sideslip and r_s, the coupled roll-spiral the one of p_s and bank, and of the re
 lateral roots the roll subsidence is the one whose rotation is most about the velocity
 vector (share P(p_s)/(P(p_s) + P(r_s))), the spiral the one most about the vertical;
 body-axis p alone takes the spiral for the roll at high α.  A linear model whose A
-is not finite has no modes (:class:`~symflight.analysis.modal.ModesNotComputable`).
+is not finite has no modes (:class:`~symflight.analysis.spectrum.ModesNotComputable`).
 
 This module is the single-point API; the analysis itself is the array code of
 :mod:`symflight.analysis.modal` (one implementation, here its N = 1 case, in studies
@@ -35,19 +35,22 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from symflight.analysis.kernels import frozen
 from symflight.analysis.linear import LinearModel
 from symflight.analysis.modal import (
     FIGURES,
     IMAG_TOL,
     Labels,
-    ModesNotComputable,
-    check_finite,
-    eigen,
-    eigen_in_axes,
     family_ratios,
     family_turn,
     label,
     mode_figures,
+)
+from symflight.analysis.spectrum import (
+    ModesNotComputable,
+    check_finite,
+    eigen,
+    eigen_in_axes,
     modulus,
 )
 
@@ -280,10 +283,9 @@ _FIELDS = tuple(f.name for f in fields(Mode))
 
 
 def _mode(values: tuple) -> Mode:
-    """``Mode(*values)`` without the frozen dataclass's per-field ``object.__setattr__``."""
-    mode = object.__new__(Mode)
-    mode.__dict__.update(zip(_FIELDS, values, strict=True))
-    return mode
+    """``Mode(*values)`` by the speed kernel :func:`symflight.analysis.kernels.frozen`
+    (~0.7 µs a mode)."""
+    return frozen(Mode, _FIELDS, values)
 
 
 def _speed(mode: Mode) -> float:

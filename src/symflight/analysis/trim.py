@@ -11,13 +11,16 @@ import functools
 import math
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from symflight.analysis.conditions import ConditionError, resolve, select_trim
+from symflight.analysis.kernels import clip, frozen
+from symflight.analysis.newton import TRIM_TOLERANCE, inside, solve_point
+from symflight.analysis.validity import point_warnings
 from symflight.errors import TrimError, UsageError, format_condition
 from symflight.physics.eom.spec import ModelSpec, TrimSpec
 from symflight.physics.model import CompiledTrim, Model
@@ -28,12 +31,11 @@ __all__ = [
     "limit_reasons",
     "relaxed_bounds",
     "resolve_condition",
+    "resolve_for",
+    "Condition",
     "TRIM_TOLERANCE",
     "DEFAULT_SOLVER_OPTIONS",
 ]
-
-#: a trim is reported as converged only if the scaled residual is at most this
-TRIM_TOLERANCE = 1e-9
 
 #: IPOPT options; merged as ``{**DEFAULT_SOLVER_OPTIONS, **solver_options}``
 DEFAULT_SOLVER_OPTIONS: dict[str, Any] = {
@@ -109,8 +111,6 @@ class OperatingPoint:
         """Where the trim leaves the deck's data or models: tables' breakpoints, the
         turbine's Mach and altitude, the atmosphere, ``limits.*``, or sits on a breakpoint
         (:class:`symflight.analysis.validity.ValidityWarning` records, one per line)."""
-        from symflight.analysis.validity import point_warnings
-
         return tuple(point_warnings(self))
 
     @property
@@ -153,6 +153,49 @@ def _solver(problem: CompiledTrim, options: tuple[tuple[str, Any], ...]) -> ca.F
     return ca.nlpsol("trim", "ipopt", nlp, dict(options))
 
 
+class Condition(dict):
+    """A flight condition resolved once (:func:`resolve_for`): ``{name: value in SI}`` in
+    the order of the trim it is for, a plain mapping to every reader.
+
+    :func:`trim` takes it as it is, without resolving it again, when it is for the same
+    model structure (``key``: the model's equations and options) and trim, with no more
+    keywords.
+
+    Attributes
+    ----------
+    trim : str
+        The name of the trim specification it was resolved for.
+    key : tuple
+        ``(model.eom, model.options)`` of the model it was resolved for.
+    """
+
+    __slots__ = ("trim", "key")
+
+
+def resolve_for(model: Model, given: Mapping[str, Any], spec: str | None = None) -> Condition:
+    """The condition ``given`` resolved for trim ``spec`` of ``model`` (default: the trim its
+    names ask for): checked, in SI, defaults filled in, a Mach, EAS or CAS as V.
+
+    Raises
+    ------
+    ConditionError
+        An unknown name, a bad value or a missing one
+        (:func:`~symflight.analysis.conditions.resolve`).
+    """
+    name, values = _resolved(model, given, spec)
+    out = Condition(values)
+    out.trim, out.key = name, (model.eom, model.options)
+    return out
+
+
+def _resolved(
+    model: Model, given: Mapping[str, Any], spec: str | None
+) -> tuple[str, dict[str, float]]:
+    """The trim's name and the condition in SI (:func:`resolve_for`'s work)."""
+    trim_spec = model.spec.trim_spec(spec) if spec else select_trim(model.spec, given)
+    return trim_spec.name, resolve(model.spec, given, trim_spec, model.options)
+
+
 def resolve_condition(
     model: Model, condition: Mapping[str, Any], spec: TrimSpec | None = None
 ) -> dict[str, float]:
@@ -169,10 +212,20 @@ def resolve_condition(
         raise UsageError("condition", exc.message) from None
 
 
-def _select(model: Model, given: Mapping[str, Any]) -> str:
-    """The name of the trim the condition's names ask for (a turn, a sideslip …)."""
+def _condition(
+    model: Model, condition: Mapping[str, Any] | None, spec: str | None, more: Mapping[str, Any]
+) -> tuple[str, dict[str, float]]:
+    """The trim's name and ``condition`` (with the keywords ``more``) resolved for it, once:
+    a :class:`Condition` for this model and trim is taken as it is."""
+    if (
+        isinstance(condition, Condition)
+        and not more
+        and spec in (None, condition.trim)
+        and condition.key == (model.eom, model.options)
+    ):
+        return condition.trim, dict(condition)  # (the operating point keeps a plain dict)
     try:
-        return select_trim(model.spec, given).name
+        return _resolved(model, {**(condition or {}), **more}, spec)
     except ConditionError as exc:
         raise UsageError("condition", exc.message) from None
 
@@ -195,7 +248,8 @@ def trim(
         From :func:`symflight.build_model`.
     condition : mapping, optional
         ``{"V": 250, "H": 4000, "gamma": 0}`` in SI and radians, or text with units
-        (keywords work too).
+        (keywords work too); a :class:`Condition` (:func:`resolve_for`: the command line's)
+        is not resolved again.
     initial : OperatingPoint or mapping, optional
         Starting guess for the unknowns (``alpha``, ``throttle``, ``elevator``).
     solver_options : mapping, optional
@@ -228,9 +282,8 @@ def trim(
     """
     if method not in METHODS:
         raise UsageError("method", f"expected one of {', '.join(METHODS)}, found {method!r}")
-    given = {**(condition or {}), **condition_kw}
-    problem = model.trim_problem(spec or _select(model, given))
-    cond = resolve_condition(model, given, problem.spec)
+    name, cond = _condition(model, condition, spec, condition_kw)
+    problem = model.trim_problem(name)
     c = [cond[n] for n in problem.condition_names]
     lo, hi = model.bounds(problem.spec)
     newton = method == "auto" and solver_options is None
@@ -267,9 +320,6 @@ def trim(
     )
 
 
-#: Newton stops when the scaled residual is below this (the floor is ~1e-16)
-NEWTON_TIGHT = 1e-13
-NEWTON_MAXIT = 30
 METHODS = ("auto", "ipopt")
 
 
@@ -282,47 +332,29 @@ def _newton(
     first: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
     start: float | None = None,
 ) -> OperatingPoint | None:
-    """The trim by Newton's method from ``z0``, or None if it does not converge inside.
+    """The trim by Newton's method from ``z0`` (:func:`symflight.analysis.newton.solve_point`),
+    or None if it does not converge inside the limits.
 
     ``first``: the first evaluations (step, x, u by row) from ``z0``, made already
     (:attr:`CompiledTrim.fast_start`, since ``start``); the step Function makes the others.
     """
     start = time.perf_counter() if start is None else start
     c = [cond[n] for n in problem.condition_names]
-    p, step = model.param_values, problem.fast_newton
-    sound = problem.sound
-    S, X, U = first if first is not None else ((), (), ())
-    made = len(S)
-    # whether each step made already is sound, in one go (NaN: not sound)
-    fine = np.logical_and.reduce(np.abs(S[:, :-1]) <= sound, axis=1).tolist() if made else []
-    z, prev, done, k = np.array(z0, dtype=float), math.inf, False, 0
-    for k in range(NEWTON_MAXIT):  # noqa: B007 - k is the number of steps taken
-        out, x, u = (S[k], X[k], U[k]) if k < made else step(z, c, p)
-        r, znew = float(out[-1]), out[:-1]  # (r: the residual's max-norm at z)
-        if r <= NEWTON_TIGHT or (r >= 0.5 * prev and r <= TRIM_TOLERANCE):
-            done = True
-            break
-        sane = fine[k] if k < made else np.logical_and.reduce(np.abs(znew) <= sound)
-        if not (math.isfinite(r) and sane):
-            return None
-        z, prev = znew, r
-    lo, hi = bounds
-    if not done or not np.logical_and.reduce((z >= lo - 1e-9) & (z <= hi + 1e-9)):
+    p, fast = model.param_values, problem.fast_newton
+    found = solve_point(lambda z: fast(z, c, p), z0, problem.sound, first)
+    if found is None:
         return None
-    residual = r
-    return OperatingPoint(
-        model=model,
-        condition=cond,
-        x=x.copy(),
-        u=u.copy(),
-        residual=residual,
-        converged=residual <= TRIM_TOLERANCE,
-        status="Solve_Succeeded",
-        iterations=k,
-        solve_time=time.perf_counter() - start,
-        trim=problem.spec.name,
-        method="newton",
-    )
+    z, x, u, residual, k = found
+    if not inside(z, *bounds):
+        return None
+    # (speed kernel: the frozen dataclass without its __init__, ~1 µs)
+    values = (model, cond, x.copy(), u.copy(), residual, residual <= TRIM_TOLERANCE)
+    values += ("Solve_Succeeded", k, time.perf_counter() - start, problem.spec.name, "newton")
+    return frozen(OperatingPoint, _FIELDS, values)
+
+
+#: OperatingPoint's field names, in order
+_FIELDS = tuple(f.name for f in fields(OperatingPoint))
 
 
 def _evaluate(
@@ -343,8 +375,7 @@ def _initial_guess(model, problem, lo, hi, initial, condition, newton=False):
         else:
             z, first = problem.fast_guess(condition, model.param_values)[0], None
         if np.isfinite(z).all():
-            # (np.clip, without its Python-level wrappers)
-            return np.minimum(np.maximum(z, lo), hi), first
+            return clip(z, lo, hi), first  # (speed kernel: np.clip without its wrappers)
     guess = {k.name: k.guess for k in problem.spec.unknowns}
     if isinstance(initial, OperatingPoint):
         guess.update(initial.states)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
+from symflight.analysis.native import enabled
 from symflight.errors import UsageError
 from symflight.study.dask_backend import check_address
-from symflight.study.native import enabled
 from symflight.study.runner import run_study
 from symflight.study.schema import load_study
 
