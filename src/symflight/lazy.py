@@ -43,6 +43,9 @@ LAZY = {
     # `symflight --help` builds every command's parser (argparse only, under 0.15 s); a
     # command's work, with numpy, CasADi, the report or the study, loads when it runs
     # (tests/test_cli.py::test_help_imports_no_heavy_module)
+    "symflight.cli.trim_cmd": "symflight trim",
+    "symflight.cli.linearize_cmd": "symflight linearize",
+    "symflight.cli.simulate_cmd": "symflight simulate",
     "symflight.cli.check_cmd": "symflight check",
     "symflight.cli.design_cmd": "symflight design",
     "symflight.cli.report_cmd": "symflight report",

@@ -16,21 +16,21 @@ import sys
 from collections.abc import Sequence
 
 from symflight import __version__
-from symflight.cli import linearize_cmd, parsers, simulate_cmd, trim_cmd
+from symflight.cli import parsers
 from symflight.cli.quiet import quiet
 from symflight.errors import SymflightError, TrimError, one_line
 
 __all__ = ["main", "console", "build_parser", "COMMANDS"]
 
 #: each command's parser, in the order of ``--help``: ``f(subparsers)`` adds it and sets
-#: its ``func`` (the work of check, report, study, sensitivity and design is imported when
-#: the command runs: :mod:`symflight.cli.parsers`)
+#: its ``func`` (every command's work is imported when the command runs:
+#: :mod:`symflight.cli.parsers`)
 COMMANDS = [
-    trim_cmd.register,
-    linearize_cmd.register,
+    parsers.trim,
+    parsers.linearize,
     parsers.check,
     parsers.report,
-    simulate_cmd.register,
+    parsers.simulate,
     parsers.study,
     parsers.sensitivity,
     parsers.design,

@@ -8,19 +8,17 @@ import math
 import os
 import sys
 from collections.abc import Iterator, Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
+from symflight.analysis.conditions import ConditionError
+from symflight.analysis.trim import OperatingPoint, resolve_for, trim
 from symflight.errors import UsageError
-
-if TYPE_CHECKING:  # (the heavy stages load when a command runs, not to build --help)
-    from symflight.analysis.trim import OperatingPoint
-    from symflight.io.deck import Deck
-    from symflight.physics.model import Model
+from symflight.io.deck import Deck, load_deck
+from symflight.io.yamlio import suggest
+from symflight.physics import eom
+from symflight.physics.model import Model, build_model
 
 __all__ = [
-    "add_deck_arguments",
-    "add_condition_arguments",
-    "add_output_arguments",
     "parse_assignments",
     "parse_condition",
     "load_and_trim",
@@ -30,77 +28,15 @@ __all__ = [
 ]
 
 
-def add_deck_arguments(parser: argparse.ArgumentParser, *, condition: bool = True) -> None:
-    """DECK, ``-c NAME=VALUE``, ``--set PATH=VALUE``, ``--verbose``, ``--debug``."""
-    parser.add_argument(
-        "deck", metavar="DECK", help="aircraft deck (YAML), e.g. aircraft/a310.yaml"
-    )
-    add_condition_arguments(parser, condition=condition)
-    add_model_argument(parser)
-    add_common_flags(parser)
-
-
-def add_model_argument(parser: argparse.ArgumentParser) -> None:
-    """``--model NAME``: the model plug-in to run instead of the deck's ``model``."""
-    parser.add_argument(
-        "--model",
-        metavar="NAME",
-        default=None,
-        help="model to run instead of the deck's: longitudinal or six_dof (the 6-DOF body "
-        "model: turns with -c turn_rate=…, -c phi=… or -c n=…, sideslips with -c beta=…, "
-        "pull-ups with -c pitch_rate=…)",
-    )
-
-
 def build(deck: Deck, args: argparse.Namespace) -> Model:
     """The deck's model, or the one ``--model`` names (one-line error if unknown)."""
-    from symflight.physics import eom
-    from symflight.physics.model import build_model
 
     name = getattr(args, "model", None)
     if name is not None and name not in eom.names():
-        from symflight.io.yamlio import suggest
-
         raise UsageError(
             f"--model {name}", f"unknown model {name!r}; {suggest(name, list(eom.names()))}"
         )
     return build_model(deck, name)
-
-
-def add_condition_arguments(
-    parser: argparse.ArgumentParser, *, condition: bool = True, note: str = ""
-) -> None:
-    """``-c NAME=VALUE`` (unless ``condition`` is false) and ``--set PATH=VALUE``."""
-    if condition:
-        parser.add_argument(
-            "-c",
-            "--condition",
-            dest="condition",
-            action="append",
-            default=[],
-            metavar="NAME=VALUE",
-            help="flight condition, e.g. -c V=250 -c H=13000ft -c gamma=3deg (SI if no unit); "
-            "the speed as one of V, Mach, EAS, CAS" + note,
-        )
-    parser.add_argument(
-        "--set",
-        dest="set",
-        action="append",
-        default=[],
-        metavar="PATH=VALUE",
-        help="override a deck value, e.g. --set aero.Cm.alphadot=0 --set mass.m=130t" + note,
-    )
-
-
-def add_common_flags(parser: argparse.ArgumentParser) -> None:
-    """``--verbose`` (solver output) and ``--debug`` (tracebacks)."""
-    parser.add_argument("--verbose", action="store_true", help="show IPOPT's own output")
-    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
-
-
-def add_output_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--json``."""
-    parser.add_argument("--json", action="store_true", help="print one JSON object (SI, radians)")
 
 
 def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
@@ -120,8 +56,6 @@ def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
 def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
     """Parse ``-c`` values with units for the model's condition names (SI out), resolved
     once for the trim they ask for (:class:`~symflight.analysis.trim.Condition`)."""
-    from symflight.analysis.conditions import ConditionError
-    from symflight.analysis.trim import resolve_for
 
     given = parse_assignments(items, "-c")
     try:
@@ -134,7 +68,6 @@ def parse_condition(model: Model, items: Sequence[str]) -> dict[str, float]:
 
 def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
     """The deck with ``--set`` overrides applied."""
-    from symflight.io.deck import load_deck
 
     overrides = parse_assignments(args.set, "--set")
     deck = load_deck(args.deck, overrides)
@@ -144,7 +77,6 @@ def load(args: argparse.Namespace) -> tuple[Deck, dict[str, str]]:
 
 def load_and_trim(args: argparse.Namespace) -> tuple[OperatingPoint, dict[str, str]]:
     """Deck -> model -> trim for a command's arguments."""
-    from symflight.analysis.trim import trim
 
     deck, overrides = load(args)
     model = build(deck, args)

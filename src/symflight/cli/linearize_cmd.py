@@ -6,45 +6,19 @@ import argparse
 import os
 from typing import TYPE_CHECKING
 
-from symflight.cli.common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+from symflight.analysis.linear import linearize
+from symflight.analysis.modes import modes
+from symflight.cli.common import load_and_trim, print_json
 from symflight.cli.trim_cmd import trim_table
 from symflight.errors import UsageError
+from symflight.io.matfile import mat_path, write_mat
+from symflight.io.records import linearization_record
 
 if TYPE_CHECKING:  # (loaded when the command runs, not to build --help)
     import numpy as np
 
     from symflight.analysis.linear import LinearModel
     from symflight.analysis.modes import Mode
-
-
-def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
-        "linearize",
-        help="trim, then exact A and B and the modes",
-        description="Trim the aircraft of DECK at the flight condition given by -c, then take "
-        "the exact A and B (symbolic Jacobians, never finite differences) for the chosen "
-        "states and inputs and label the modes. Prints tables (degrees, percent throttle) or, "
-        "with --json, one object in SI units and radians; --mat also writes A, B, x0, u0 and "
-        "the names for MATLAB. Exit status 1 if no trim exists, 2 for a bad deck or option.",
-    )
-    add_deck_arguments(parser)
-    add_linear_arguments(parser)
-    add_output_arguments(parser)
-    parser.add_argument(
-        "--mat",
-        metavar="FILE",
-        help="write A, B, x0, u0 and the names and units to a MATLAB file "
-        "(.mat is appended if FILE lacks it)",
-    )
-    parser.set_defaults(func=run)
-
-
-def add_linear_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--states`` and ``--inputs``."""
-    parser.add_argument(
-        "--states", metavar="NAMES", help="states and their order, e.g. V,gamma,q,H,alpha"
-    )
-    parser.add_argument("--inputs", metavar="NAMES", help="inputs, e.g. throttle,elevator")
 
 
 def matrix_table(name: str, M: np.ndarray, rows: tuple[str, ...], cols: tuple[str, ...]) -> str:
@@ -76,16 +50,12 @@ def linear_text(lin: LinearModel, mode_list: list[Mode]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symflight.analysis.linear import linearize
-    from symflight.analysis.modes import modes
 
     op, overrides = load_and_trim(args)
     lin = linearize(op, args.states, args.inputs)
     mode_list = modes(lin)
     written = _write_mat(args.mat, lin) if args.mat else None
     if args.json:
-        from symflight.io.records import linearization_record
-
         record = linearization_record(lin, mode_list, args.deck, overrides)
         record.setdefault("deck_resolved", os.path.abspath(args.deck))
         print_json(record)
@@ -100,7 +70,6 @@ def run(args: argparse.Namespace) -> int:
 
 def _write_mat(path: str, lin: LinearModel) -> str:
     """``write_mat`` with a file that cannot be written as a one-line error."""
-    from symflight.io.matfile import mat_path, write_mat
 
     try:
         return write_mat(path, lin)

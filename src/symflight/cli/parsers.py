@@ -10,15 +10,179 @@ from __future__ import annotations
 import argparse
 
 from symflight import lazy
-from symflight.cli.common import (
-    add_common_flags,
-    add_condition_arguments,
-    add_deck_arguments,
-    add_model_argument,
-    add_output_arguments,
-)
 
-__all__ = ["check", "design", "report", "sensitivity", "study"]
+__all__ = [
+    "add_common_flags",
+    "add_condition_arguments",
+    "add_deck_arguments",
+    "add_linear_arguments",
+    "add_model_argument",
+    "add_output_arguments",
+    "check",
+    "design",
+    "linearize",
+    "report",
+    "sensitivity",
+    "simulate",
+    "study",
+    "trim",
+]
+
+
+# ----------------------------------------------------------------- shared arguments
+def add_deck_arguments(parser: argparse.ArgumentParser, *, condition: bool = True) -> None:
+    """DECK, ``-c NAME=VALUE``, ``--set PATH=VALUE``, ``--verbose``, ``--debug``."""
+    parser.add_argument(
+        "deck", metavar="DECK", help="aircraft deck (YAML), e.g. aircraft/a310.yaml"
+    )
+    add_condition_arguments(parser, condition=condition)
+    add_model_argument(parser)
+    add_common_flags(parser)
+
+
+def add_model_argument(parser: argparse.ArgumentParser) -> None:
+    """``--model NAME``: the model plug-in to run instead of the deck's ``model``."""
+    parser.add_argument(
+        "--model",
+        metavar="NAME",
+        default=None,
+        help="model to run instead of the deck's: longitudinal or six_dof (the 6-DOF body "
+        "model: turns with -c turn_rate=…, -c phi=… or -c n=…, sideslips with -c beta=…, "
+        "pull-ups with -c pitch_rate=…)",
+    )
+
+
+def add_condition_arguments(
+    parser: argparse.ArgumentParser, *, condition: bool = True, note: str = ""
+) -> None:
+    """``-c NAME=VALUE`` (unless ``condition`` is false) and ``--set PATH=VALUE``."""
+    if condition:
+        parser.add_argument(
+            "-c",
+            "--condition",
+            dest="condition",
+            action="append",
+            default=[],
+            metavar="NAME=VALUE",
+            help="flight condition, e.g. -c V=250 -c H=13000ft -c gamma=3deg (SI if no unit); "
+            "the speed as one of V, Mach, EAS, CAS" + note,
+        )
+    parser.add_argument(
+        "--set",
+        dest="set",
+        action="append",
+        default=[],
+        metavar="PATH=VALUE",
+        help="override a deck value, e.g. --set aero.Cm.alphadot=0 --set mass.m=130t" + note,
+    )
+
+
+def add_common_flags(parser: argparse.ArgumentParser) -> None:
+    """``--verbose`` (solver output) and ``--debug`` (tracebacks)."""
+    parser.add_argument("--verbose", action="store_true", help="show IPOPT's own output")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+
+
+def add_output_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--json``."""
+    parser.add_argument("--json", action="store_true", help="print one JSON object (SI, radians)")
+
+
+def add_linear_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--states`` and ``--inputs``."""
+    parser.add_argument(
+        "--states", metavar="NAMES", help="states and their order, e.g. V,gamma,q,H,alpha"
+    )
+    parser.add_argument("--inputs", metavar="NAMES", help="inputs, e.g. throttle,elevator")
+
+
+# ----------------------------------------------------------------- commands
+def trim(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "trim",
+        help="find the equilibrium at a flight condition",
+        description="Find the steady flight (trim) of the aircraft of DECK at the flight "
+        "condition given by -c (speed V, altitude H, flight-path angle gamma; units allowed): "
+        "the states, the controls and the outputs (C_L, thrust, L/D, Mach ...), within the "
+        "deck's control and angle-of-attack limits. Prints a table or, with --json, one object "
+        "in SI units and radians. Exit status 1 with the reason if no trim exists (e.g. "
+        "'needs throttle 1.28 (max 1)'), 2 for a bad deck or option.",
+    )
+    add_deck_arguments(parser)
+    add_output_arguments(parser)
+    parser.set_defaults(func=lazy.command("symflight.cli.trim_cmd"))
+
+
+def linearize(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "linearize",
+        help="trim, then exact A and B and the modes",
+        description="Trim the aircraft of DECK at the flight condition given by -c, then take "
+        "the exact A and B (symbolic Jacobians, never finite differences) for the chosen "
+        "states and inputs and label the modes. Prints tables (degrees, percent throttle) or, "
+        "with --json, one object in SI units and radians; --mat also writes A, B, x0, u0 and "
+        "the names for MATLAB. Exit status 1 if no trim exists, 2 for a bad deck or option.",
+    )
+    add_deck_arguments(parser)
+    add_linear_arguments(parser)
+    add_output_arguments(parser)
+    parser.add_argument(
+        "--mat",
+        metavar="FILE",
+        help="write A, B, x0, u0 and the names and units to a MATLAB file "
+        "(.mat is appended if FILE lacks it)",
+    )
+    parser.set_defaults(func=lazy.command("symflight.cli.linearize_cmd"))
+
+
+def simulate(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "simulate",
+        help="time response from the trim: nonlinear integrator beside the linear model",
+        description=(
+            "Trim, then integrate the nonlinear model (CasADi, CVODES) and the linear model "
+            "from an initial perturbation and/or control steps; write a CSV and a plot."
+        ),
+    )
+    add_deck_arguments(parser)
+    parser.add_argument(
+        "--perturb",
+        action="append",
+        default=[],
+        metavar="STATE=VALUE",
+        help="initial perturbation of a state, e.g. --perturb alpha=2deg "
+        "--perturb V=5 (SI if no unit)",
+    )
+    parser.add_argument(
+        "--step",
+        action="append",
+        default=[],
+        metavar="CONTROL=VALUE",
+        help="control step at t = 0, held, e.g. --step elevator=-1deg --step throttle=5%%",
+    )
+    parser.add_argument(
+        "--pulse",
+        action="append",
+        default=[],
+        metavar="CONTROL=VALUE,WIDTH",
+        help="control pulse from t = 0, then released, e.g. --pulse aileron=2deg,1s",
+    )
+    parser.add_argument(
+        "--states",
+        metavar="STATES",
+        default=None,
+        help="states of the linear model to compare: a preset (the 6-DOF model: "
+        "longitudinal, lateral, all) or a comma-separated list (default: the model's)",
+    )
+    parser.add_argument(
+        "--duration",
+        metavar="TIME",
+        help="seconds, e.g. 400 or 7min (default: 3.5 periods of the slowest oscillatory mode)",
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", help="output directory (default: simulate-<aircraft>/)"
+    )
+    parser.set_defaults(func=lazy.command("symflight.cli.simulate_cmd"))
 
 
 def check(sub: argparse._SubParsersAction) -> None:

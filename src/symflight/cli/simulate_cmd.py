@@ -9,14 +9,21 @@ import os
 import sys
 from collections.abc import Sequence
 
+from symflight.analysis.linear import linearize
+from symflight.analysis.modes import modes
+from symflight.analysis.response_limits import check_limits
+from symflight.analysis.simulate import MAX_DURATION, duration_message, short_window, simulate
 from symflight.cli.common import (
-    add_deck_arguments,
     load_and_trim,
     parse_assignments,
     print_warnings,
 )
-from symflight.errors import UsageError
+from symflight.errors import UsageError, format_condition
+from symflight.io.names import slugify
 from symflight.io.units import DIMENSIONS, UNITS, QuantityError, parse_quantity
+from symflight.io.yamlio import suggest
+from symflight.report.data import us_units
+from symflight.report.figures import png, response_figure
 
 #: SI unit of a state or control -> the dimension its value is parsed in (io.units'
 #: DIMENSIONS read backwards; "-" is a fraction: throttle=80%)
@@ -28,61 +35,10 @@ _DIMENSION = {si: dim for dim, (_, _, si) in reversed(DIMENSIONS.items())}
 BUDGET = 120.0
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
-        "simulate",
-        help="time response from the trim: nonlinear integrator beside the linear model",
-        description=(
-            "Trim, then integrate the nonlinear model (CasADi, CVODES) and the linear model "
-            "from an initial perturbation and/or control steps; write a CSV and a plot."
-        ),
-    )
-    add_deck_arguments(parser)
-    parser.add_argument(
-        "--perturb",
-        action="append",
-        default=[],
-        metavar="STATE=VALUE",
-        help="initial perturbation of a state, e.g. --perturb alpha=2deg "
-        "--perturb V=5 (SI if no unit)",
-    )
-    parser.add_argument(
-        "--step",
-        action="append",
-        default=[],
-        metavar="CONTROL=VALUE",
-        help="control step at t = 0, held, e.g. --step elevator=-1deg --step throttle=5%%",
-    )
-    parser.add_argument(
-        "--pulse",
-        action="append",
-        default=[],
-        metavar="CONTROL=VALUE,WIDTH",
-        help="control pulse from t = 0, then released, e.g. --pulse aileron=2deg,1s",
-    )
-    parser.add_argument(
-        "--states",
-        metavar="STATES",
-        default=None,
-        help="states of the linear model to compare: a preset (the 6-DOF model: "
-        "longitudinal, lateral, all) or a comma-separated list (default: the model's)",
-    )
-    parser.add_argument(
-        "--duration",
-        metavar="TIME",
-        help="seconds, e.g. 400 or 7min (default: 3.5 periods of the slowest oscillatory mode)",
-    )
-    parser.add_argument(
-        "--out", metavar="DIR", help="output directory (default: simulate-<aircraft>/)"
-    )
-    parser.set_defaults(func=run)
-
-
 def parse_values(
     items: Sequence[str], names: Sequence[str], units: Sequence[str], option: str, what: str
 ) -> dict[str, float]:
     """``["alpha=2deg"]`` -> ``{"alpha": 0.0349}`` with each name's unit; one-line errors."""
-    from symflight.io.yamlio import suggest
 
     out: dict[str, float] = {}
     for name, text in parse_assignments(items, option).items():
@@ -109,7 +65,6 @@ def parse_duration(text: str | None) -> float | None:
     UsageError
         Not a time, not positive and finite, or beyond ``MAX_DURATION`` (1e5 s).
     """
-    from symflight.analysis.simulate import MAX_DURATION, duration_message
 
     if text is None:
         return None
@@ -147,7 +102,6 @@ def parse_pulses(items: Sequence[str], lin) -> dict[str, tuple[float, float]]:
 
 def _inputs(args: argparse.Namespace, op, lin) -> tuple[dict[str, float], dict[str, float]]:
     """The ``--perturb`` and ``--step`` values (SI), checked against the deck's limits."""
-    from symflight.analysis.response_limits import check_limits
 
     perturb = parse_values(args.perturb, lin.state_names, lin.state_units, "--perturb", "state")
     steps = parse_values(args.step, lin.input_names, lin.input_units, "--step", "control")
@@ -166,11 +120,6 @@ def _inputs(args: argparse.Namespace, op, lin) -> tuple[dict[str, float], dict[s
 
 
 def run(args: argparse.Namespace) -> int:
-    from symflight.analysis.linear import linearize
-    from symflight.analysis.modes import modes
-    from symflight.analysis.simulate import simulate
-    from symflight.io.names import slugify
-    from symflight.report.data import us_units
 
     duration = parse_duration(args.duration)
     op, _ = load_and_trim(args)
@@ -205,9 +154,6 @@ def run(args: argparse.Namespace) -> int:
     png_path = os.path.join(out, "simulation.png")
     sim.to_csv(csv_path)
 
-    from symflight.analysis.simulate import short_window
-    from symflight.report.figures import png, response_figure
-
     spec, us = op.model.spec, us_units(op.model.deck)
     shown = {k: v for k, v in op.condition.items() if v or spec.condition(k).required}
     where = f"{op.model.deck.name}, {condition_title(shown, us)}"
@@ -222,7 +168,6 @@ def run(args: argparse.Namespace) -> int:
 
 def condition_title(condition: dict[str, float], us: bool = False) -> str:
     """``V=250 m/s, H=4000 m`` (with ``us``: ``V=99.06 m/s (325 ft/s), H=9144 m (30000 ft)``)."""
-    from symflight.errors import format_condition
 
     parts = []
     for name, value in condition.items():

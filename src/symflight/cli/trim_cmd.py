@@ -6,28 +6,13 @@ import argparse
 import os
 from typing import TYPE_CHECKING
 
-from symflight.cli.common import add_deck_arguments, add_output_arguments, load_and_trim, print_json
+from symflight.cli.common import load_and_trim, print_json
 from symflight.errors import format_condition
+from symflight.io.records import trim_record
 
 if TYPE_CHECKING:
     from symflight.analysis.trim import OperatingPoint
     from symflight.physics.eom.spec import Signal
-
-
-def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
-        "trim",
-        help="find the equilibrium at a flight condition",
-        description="Find the steady flight (trim) of the aircraft of DECK at the flight "
-        "condition given by -c (speed V, altitude H, flight-path angle gamma; units allowed): "
-        "the states, the controls and the outputs (C_L, thrust, L/D, Mach ...), within the "
-        "deck's control and angle-of-attack limits. Prints a table or, with --json, one object "
-        "in SI units and radians. Exit status 1 with the reason if no trim exists (e.g. "
-        "'needs throttle 1.28 (max 1)'), 2 for a bad deck or option.",
-    )
-    add_deck_arguments(parser)
-    add_output_arguments(parser)
-    parser.set_defaults(func=run)
 
 
 _SOLVER = {"newton": "Newton", "ipopt": "IPOPT"}
@@ -64,8 +49,6 @@ def trim_table(op: OperatingPoint, deck_path: str) -> str:
 def run(args: argparse.Namespace) -> int:
     op, overrides = load_and_trim(args)
     if args.json:
-        from symflight.io.records import trim_record
-
         record = trim_record(op, args.deck, overrides)
         record.setdefault("deck_resolved", os.path.abspath(args.deck))
         print_json(record)

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from symflight.analysis.linear import LinearModel
+if TYPE_CHECKING:  # (types only: io stays below the analyses)
+    from symflight.analysis.linear import LinearModel
+
 
 __all__ = ["write_mat", "read_mat", "mat_path"]
 

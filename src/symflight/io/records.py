@@ -9,11 +9,13 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from symflight.analysis.linear import LinearModel
-from symflight.analysis.modes import Mode
-from symflight.analysis.trim import OperatingPoint
+if TYPE_CHECKING:  # (types only: io stays below the analyses)
+    from symflight.analysis.linear import LinearModel
+    from symflight.analysis.modes import Mode
+    from symflight.analysis.trim import OperatingPoint
+
 
 __all__ = ["trim_record", "linearization_record", "SCHEMA_VERSION"]
 
