@@ -3,8 +3,9 @@
 The toy criterion below (a limit on ``phugoid.zeta`` with made-up rows) is declared and
 registered in this file alone; :func:`symflight.criteria.assess`, the single-point
 verdicts and a study chunk (:mod:`symflight.study.compute`) judge it with no other
-change.  The study runs a longitudinal model that lists it among its criteria (a model
-plug-in, also registered here).
+change.  The study runs the shipped longitudinal model: it judges every registered
+criterion whose inputs it declares (:func:`symflight.criteria.model_criteria`), so the
+toy too, with no model edited.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from symflight.criteria import (
     Limit,
     assess,
     criterion_values,
+    model_criteria,
     parse_source,
     point_values,
     point_verdicts,
@@ -38,7 +40,7 @@ from symflight.study import load_study
 from symflight.study.compute import compute_points, context
 
 NAME = "toy_phugoid_damping"
-MODEL = "longitudinal_toy_criterion"
+MODEL = "longitudinal"
 
 TOY = Criterion(
     name=NAME,
@@ -69,10 +71,7 @@ def expected_level(zeta: np.ndarray) -> np.ndarray:
 @pytest.fixture(scope="module", autouse=True)
 def toy():
     register(TOY, rows=ROWS)
-    base = sf.eom.get("longitudinal")
-    sf.eom.register(dataclasses.replace(base, name=MODEL, criteria=(*base.criteria, NAME)))
     yield TOY
-    sf.eom.EOM.pop(MODEL, None)
     unregister(NAME)
 
 
@@ -126,7 +125,9 @@ def test_a_study_chunk_judges_the_toy(tmp_path):
     assert sorted(set(cols[f"fq.{NAME}"].tolist())) == [1, 2, 3, 4]
     assert cols[f"fq.{NAME}"].tolist() == expected_level(zeta).tolist()
     assert np.array_equal(cols["fq.twice_zeta_toy"], 2.0 * zeta)
-    others = [cols[f"fq.{c}"] for c in sf.eom.get("longitudinal").criteria]
+    judged = model_criteria(sf.eom.get(MODEL))
+    assert judged[-1] == NAME  # (registered last: judged last)
+    others = [cols[f"fq.{c}"] for c in judged[:-1]]
     assert cols["fq.level"].tolist() == np.maximum.reduce([*others, cols[f"fq.{NAME}"]]).tolist()
     # each point alone (trim, modes, point_values, point_verdicts): the same Level
     model = sf.build_model(plan.deck, MODEL)
@@ -187,5 +188,5 @@ def test_the_criteria_package_stays_in_small_modules_with_imports_on_top():
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 inner = [n for n in ast.walk(node) if isinstance(n, ast.Import | ast.ImportFrom)]
                 found += [f"{path.name}:{n.lineno}: import in {node.name}()" for n in inner]
-    assert len(list(Path(criteria.__file__).parent.glob("*.py"))) == 8
+    assert len(list(Path(criteria.__file__).parent.glob("*.py"))) == 9
     assert found == []

@@ -80,7 +80,8 @@ def derivative_targets(spec: Any, states: Sequence[str], unknowns: Sequence[str]
         mode family, ``trim.<unknown>``, every model output (``n_alpha``, ``CL`` …) and,
         where the model has their criterion and inputs, ``CAP`` and ``tau_R``.
     """
-    criteria = lazy.load("symflight.criteria").CRITERIA
+    fq = lazy.load("symflight.criteria")
+    criteria, judged = fq.CRITERIA, fq.model_criteria(spec)
     out: dict[str, str] = {}
     for fam in spec.families_for(tuple(states)):
         for fig in (*FIGURES, *(r[0] for r in fam.ratios)):
@@ -89,6 +90,6 @@ def derivative_targets(spec: Any, states: Sequence[str], unknowns: Sequence[str]
     out.update({s.name: s.unit for s in spec.outputs})
     for name, criterion in CRITERION_QUANTITIES.items():
         crit = criteria[criterion]
-        if criterion in spec.criteria and all(s in out for s in crit.inputs.values()):
+        if criterion in judged and all(s in out for s in crit.inputs.values()):
             out[name] = crit.columns[name]
     return out

@@ -40,8 +40,10 @@ from symflight.analysis.sensitivity import sensitivities
 from symflight.analysis.trim import trim
 from symflight.criteria import (
     CRITERIA,
+    criterion_inputs,
     excused,
     level_checks,
+    model_criteria,
     point_values,
     point_verdicts,
 )
@@ -197,8 +199,8 @@ class _Pipeline:
                 continue
             levels[name] = verdict["level"]
             crit = CRITERIA[name]
-            inputs = {k: values[s] for k, s in crit.inputs.items()}
-            tangents = {k: derivs[s] for k, s in crit.inputs.items() if s in derivs}
+            inputs = criterion_inputs(crit, values)
+            tangents = criterion_inputs(crit, derivs, present=True)
             for c in level_checks(name, inputs, tangents, cat, cls):
                 checks[(name, c.row, c.bound)] = c
         return checks, levels, unassessed
@@ -558,7 +560,7 @@ def design(
             raise UsageError(f"--free {path}", "given twice")
     fq = deck.spec.flying_qualities
     category, airplane_class = category or fq.category, airplane_class or fq.airplane_class
-    criteria = tuple(base.spec.criteria)
+    criteria = model_criteria(base.spec)
     pipeline = _Pipeline(
         deck, model, [dict(c) for c in conditions], free, category, airplane_class, criteria
     )

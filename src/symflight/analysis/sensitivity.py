@@ -48,7 +48,9 @@ from symflight.analysis.sensitivity_cache import evaluate_points, sensitivity_fu
 from symflight.analysis.spectrum import decompose, split_stack
 from symflight.criteria import (
     CRITERIA,
+    criterion_inputs,
     evaluate,
+    model_criteria,
     point_values,
     quantity_derivatives,
     verdict_derivatives,
@@ -369,10 +371,10 @@ def criteria_derivatives(
     shown = {c: q for q, c in CRITERION_QUANTITIES.items()}
     for name in criteria:
         crit = CRITERIA[name]
-        inputs = {k: values.get(s) for k, s in crit.inputs.items()}
+        inputs = criterion_inputs(crit, values)
         if any(v is None or not math.isfinite(v) for v in inputs.values()):
             continue
-        tangents = {k: derivs[s] for k, s in crit.inputs.items() if s in derivs}
+        tangents = criterion_inputs(crit, derivs, present=True)
         ev = evaluate(name, inputs, category, airplane_class)
         if not ev.assessable[0]:  # (an input out of its range)
             continue
@@ -435,7 +437,7 @@ def sensitivities(
     values = point_values(mode_list, op.outputs)
     derivs = {**out_modes, **outputs}
     crit_d, crit_v, crit_units = criteria_derivatives(
-        model.spec.criteria,
+        model_criteria(model.spec),
         values,
         derivs,
         category or fq.category,
@@ -461,7 +463,7 @@ def _needed_outputs(model: Any, wanted: Sequence[str] | None) -> tuple[str, ...]
     """``wanted`` (default: every output) and the outputs the model's criteria read."""
     if wanted is None:
         return model.output_names
-    read = {s for name in model.spec.criteria for s in CRITERIA[name].inputs.values()}
+    read = {s for name in model_criteria(model.spec) for s in CRITERIA[name].inputs.values()}
     return tuple(k for k in model.output_names if k in read or k in wanted)
 
 
@@ -567,8 +569,8 @@ def select_derivatives(
             out[name] = source(name)
             continue
         crit = CRITERIA[CRITERION_QUANTITIES[name]]
-        inputs = {k: np.asarray(values[s], dtype=float) for k, s in crit.inputs.items()}
-        tangents = {k: source(s) for k, s in crit.inputs.items()}
+        inputs = {k: np.asarray(v, dtype=float) for k, v in criterion_inputs(crit, values).items()}
+        tangents = criterion_inputs(crit, source)
         deriv = quantity_derivatives(crit.name, inputs, tangents)[name]
         ev = evaluate(crit.name, inputs, category, airplane_class)
         with np.errstate(invalid="ignore"):

@@ -9,7 +9,10 @@ module                      what it holds
 ``mil_f_8785c``             MIL-F-8785C's rows (paragraph, table or figure each) and
                             criteria, registered on import
 ``inputs``                  the criteria's inputs gathered from mode figures, outputs and
-                            responses: :func:`criterion_values`, :func:`point_values`
+                            responses: :func:`criterion_values`, :func:`point_values`;
+                            one criterion's bound: :func:`criterion_inputs`
+``applies``                 which criteria a model judges: :func:`model_criteria` (every
+                            registered one whose inputs it declares, unless restricted)
 ``evaluate``                :func:`evaluate`: Levels, deciding and failed limits at N points
 ``derivatives``             exact derivatives of quantities and margins (complex steps)
 ``assess``                  one point's verdicts, a study's Level columns, the limit table
@@ -17,12 +20,15 @@ module                      what it holds
 ==========================  ===============================================================
 
 A new criterion is one :class:`Criterion` and its :class:`Limit` rows handed to
-:func:`register` (a new specification: one module like ``mil_f_8785c`` imported below).
+:func:`register` (a new specification: one module like ``mil_f_8785c`` imported below);
+every model that provides its inputs then judges it (:func:`model_criteria`), in its
+reports, studies, sensitivities and designs, with no model edited.
 :data:`LIMITS` and :data:`QUANTITY_UNITS` here are MIL-F-8785C's; the evaluator reads
 every registered row from :data:`symflight.criteria.registry.LIMITS`.
 """
 
 from symflight.criteria import registry
+from symflight.criteria.applies import applies, model_criteria
 from symflight.criteria.assess import (
     assess,
     assess_longitudinal,
@@ -54,7 +60,12 @@ from symflight.criteria.derivatives import (
     verdict_derivatives,
 )
 from symflight.criteria.evaluate import Evaluation, LimitChoice, Verdict, evaluate
-from symflight.criteria.inputs import criterion_values, mode_figures, point_values
+from symflight.criteria.inputs import (
+    criterion_inputs,
+    criterion_values,
+    mode_figures,
+    point_values,
+)
 from symflight.criteria.mil_f_8785c import LIMITS, QUANTITY_UNITS, time_to_double_array
 from symflight.criteria.registry import (
     AIRPLANE_CLASSES,
@@ -96,9 +107,11 @@ __all__ = [
     "ShortPeriodChart",
     "Source",
     "Verdict",
+    "applies",
     "assess",
     "assess_longitudinal",
     "criteria_for",
+    "criterion_inputs",
     "criterion_values",
     "dutch_roll_chart",
     "dutch_roll_damping_required",
@@ -109,6 +122,7 @@ __all__ = [
     "limits_for",
     "limits_table",
     "mode_figures",
+    "model_criteria",
     "parse_source",
     "phugoid_damping",
     "point_values",

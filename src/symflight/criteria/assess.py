@@ -20,8 +20,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from symflight.criteria.evaluate import Verdict, as_column, evaluate, evaluate_point
+from symflight.criteria.inputs import criterion_inputs
 from symflight.criteria.mil_f_8785c import time_to_double_array
 from symflight.criteria.registry import (
+    CRITERIA,
     NOT_ASSESSED,
     Criterion,
     check_category,
@@ -288,7 +290,7 @@ def assess(
     ok = np.ones(n, dtype=bool)
     worst = np.zeros(n, dtype=int)
     for crit in crits:
-        inputs = {name: _source(values, source, n) for name, source in crit.inputs.items()}
+        inputs = criterion_inputs(crit, lambda source: _source(values, source, n))
         ev = evaluate(crit.name, inputs, category, airplane_class, detail=False)
         out[crit.name] = ev.level
         ok &= ev.assessable | _excused(crit, values, n)
@@ -334,7 +336,7 @@ def study_columns(criteria: Sequence[str]) -> tuple[tuple[str, str, str], ...]:
 
 
 def point_verdicts(
-    criteria: Sequence[str],
+    criteria: Sequence[str] | None,
     values: Mapping[str, Any],
     category: str,
     airplane_class: str,
@@ -343,8 +345,10 @@ def point_verdicts(
 
     Parameters
     ----------
-    criteria : sequence of str
-        Keys of :data:`CRITERIA`, in the order to list them.
+    criteria : sequence of str or None
+        Keys of :data:`CRITERIA`, in the order to list them; None: every registered
+        criterion (as for :func:`~symflight.criteria.inputs.criterion_values`; a model's
+        are :func:`~symflight.criteria.applies.model_criteria`).
     values : mapping of str to float or None
         Sources by name, as for :func:`assess` but scalars (a mode's ``wn`` and
         ``zeta``, the trim's ``n_alpha``); missing means None.
@@ -360,9 +364,9 @@ def point_verdicts(
         must be a positive finite number, got 0.0"``).
     """
     out: list[dict[str, Any]] = []
-    for name in criteria:
+    for name in tuple(CRITERIA) if criteria is None else criteria:
         crit = get_criterion(name)
-        inputs = {k: values.get(source) for k, source in crit.inputs.items()}
+        inputs = criterion_inputs(crit, values)
         try:
             absent = [s for k, s in crit.inputs.items() if inputs[k] is None]
             if absent:

@@ -12,12 +12,55 @@ point, where :func:`point_values` first reads the figures off the
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+import math
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
-from symflight.criteria.registry import CRITERIA, Source, get_criterion
+from symflight.criteria.registry import CRITERIA, Criterion, Source, get_criterion
 
-__all__ = ["criterion_values", "mode_figures", "needed_sources", "point_values"]
+__all__ = [
+    "criterion_inputs",
+    "criterion_values",
+    "input_summary",
+    "mode_figures",
+    "needed_sources",
+    "point_values",
+]
+
+
+def criterion_inputs(
+    criterion: Criterion | str,
+    values: Mapping[str, Any] | Callable[[str], Any],
+    *,
+    present: bool = False,
+) -> dict[str, Any]:
+    """One criterion's inputs by its own input names, from values by source text.
+
+    The one place a criterion's ``inputs`` (``{"omega_sp": "short_period.wn", ...}``) are
+    bound to values, for its evaluation and for the tangents of its derivatives.
+
+    Parameters
+    ----------
+    criterion : Criterion or str
+        The criterion or its registered name.
+    values : mapping or callable
+        Values (floats, arrays of N, derivatives) by source text
+        (``"short_period.wn"``, ``"n_alpha"``), or a function of the source text.
+    present : bool
+        Keep only the inputs ``values`` holds (a mapping only); otherwise a source it
+        lacks gives None.
+
+    Returns
+    -------
+    dict
+        ``{input name: value}`` in the criterion's input order.
+    """
+    crit = get_criterion(criterion) if isinstance(criterion, str) else criterion
+    if callable(values) and not isinstance(values, Mapping):
+        return {k: values(s) for k, s in crit.inputs.items()}
+    if present:
+        return {k: values[s] for k, s in crit.inputs.items() if s in values}
+    return {k: values.get(s) for k, s in crit.inputs.items()}
 
 
 def needed_sources(criteria: Iterable[str] | None = None) -> tuple[Source, ...]:
@@ -121,3 +164,41 @@ def point_values(modes: Iterable[Any], outputs: Mapping[str, Any] | None = None)
         and the outputs.
     """
     return criterion_values(mode_figures(modes), outputs)
+
+
+def input_summary(criteria: Iterable[str], values: Mapping[str, Any]) -> dict[str, Any]:
+    """What the criteria's ``summary`` declarations show at one point, in order.
+
+    Parameters
+    ----------
+    criteria : iterable of str
+        Registered criterion names, in the order to list their entries (a key two
+        criteria declare is shown once, from the first).
+    values : mapping
+        Sources by text at one point (:func:`point_values`); missing means None.
+
+    Returns
+    -------
+    dict
+        ``{key: value}``: an input's value as given, a quantity from the criterion's
+        ``compute`` where every input is finite and its ``positive`` ones are > 0 (else
+        None).
+    """
+    out: dict[str, Any] = {}
+    for name in criteria:
+        crit = get_criterion(name)
+        inputs = criterion_inputs(crit, values)
+        computed = set(crit.summary.values()) - set(crit.inputs)
+        quantities = _point_quantities(crit, inputs) if computed else {}
+        for key, shown in crit.summary.items():
+            out.setdefault(key, inputs[shown] if shown in crit.inputs else quantities.get(shown))
+    return out
+
+
+def _point_quantities(crit: Criterion, inputs: Mapping[str, Any]) -> dict[str, Any]:
+    """The criterion's quantities at one point, or {} where it cannot be assessed."""
+    if any(v is None or not math.isfinite(v) for v in inputs.values()):
+        return {}
+    if any(inputs[k] <= 0.0 for k in crit.positive):
+        return {}
+    return {k: float(v) for k, v in crit.compute(inputs).items()}

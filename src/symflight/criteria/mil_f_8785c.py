@@ -375,6 +375,7 @@ CRITERIA: dict[str, Criterion] = {
             quantities={"zeta_sp": ""},
             compute=_short_period_damping,
             by_category=True,
+            summary={"zeta_sp": "zeta"},
         ),
         Criterion(
             name="short_period_frequency",
@@ -388,6 +389,7 @@ CRITERIA: dict[str, Criterion] = {
             columns={"CAP": "1/(g s^2)"},
             by_category=True,
             by_class=True,
+            summary={"omega_sp": "omega_sp", "n_alpha": "n_alpha", "CAP": "CAP"},
         ),
         Criterion(
             name="phugoid_damping",
@@ -398,6 +400,7 @@ CRITERIA: dict[str, Criterion] = {
             quantities={"zeta_p": "", "omega_p": "rad/s", "T2": "s"},
             compute=_phugoid_damping,
             positive=("omega_n",),
+            summary={"zeta_p": "zeta", "omega_p": "omega_n"},
         ),
         Criterion(
             name="dutch_roll",
@@ -424,6 +427,7 @@ CRITERIA: dict[str, Criterion] = {
             columns={"zeta_omega_d": "rad/s", "omega_d2_phi_beta": "rad^2/s^2"},
             by_category=True,
             by_class=True,
+            summary={"zeta_d": "zeta", "omega_d": "omega_n", "phi_beta": "phi_beta"},
         ),
         Criterion(
             name="roll_mode",
@@ -438,6 +442,7 @@ CRITERIA: dict[str, Criterion] = {
             by_category=True,
             by_class=True,
             excused_by=("roll_spiral.wn",),
+            summary={"tau_R": "tau_R"},
         ),
         Criterion(
             name="spiral_stability",
@@ -451,6 +456,7 @@ CRITERIA: dict[str, Criterion] = {
             columns={"T2_s": "s"},
             by_category=True,
             excused_by=("roll_spiral.wn",),
+            summary={"spiral_T2": "T2_s"},
         ),
         Criterion(
             name="roll_spiral",

@@ -281,6 +281,11 @@ class Criterion:
     by_category, by_class : bool
         Whether its rows (and so its Levels) depend on the flight-phase category and
         on the airplane class.
+    summary : mapping of str to str
+        What a report's summary of the criteria's inputs shows of it, in order:
+        ``{key: name}`` with ``name`` one of its inputs (the value of its source) or of its
+        quantities (from ``compute``, where every input is finite and the ``positive``
+        ones are > 0), e.g. ``{"omega_sp": "omega_sp", "CAP": "CAP"}``.
     """
 
     name: str
@@ -295,6 +300,15 @@ class Criterion:
     by_category: bool = False
     by_class: bool = False
     excused_by: tuple[str, ...] = ()
+    summary: Mapping[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        unknown = [n for n in self.summary.values() if n not in (*self.inputs, *self.quantities)]
+        if unknown:
+            raise ValueError(
+                f"criterion {self.name!r}: summary names {unknown[0]!r}, "
+                "neither an input nor a quantity"
+            )
 
     @property
     def sources(self) -> tuple[Source, ...]:

@@ -1,9 +1,12 @@
 """The report's MIL-F-8785C section: verdicts, inputs, warnings and the charts' geometry.
 
-The criteria judged are the model's declared ones (:attr:`~symflight.physics.eom.spec.
-ModelSpec.criteria`); a criterion whose inputs include a signal the model does not provide
-(a role of :data:`~symflight.physics.eom.spec.ROLES` such as ``n_alpha``, or an output) is
-left out with one line saying why (:func:`assessable`).
+The criteria judged are the model's (:func:`symflight.criteria.model_criteria`: its
+``ModelSpec.criteria`` restriction, else every registered criterion whose inputs it
+declares); a criterion whose inputs include a signal the model does not provide (a role
+of :data:`~symflight.physics.eom.spec.ROLES` such as ``n_alpha``, or an output) is left out
+with one line saying why (:func:`assessable`).  The summary of the inputs
+(``zeta_sp``, ``CAP``, ``tau_R`` …) is what each criterion declares it shows
+(``Criterion.summary``: :func:`symflight.criteria.input_summary`).
 """
 
 from __future__ import annotations
@@ -19,7 +22,9 @@ from symflight.criteria import (
     WORSE_THAN_LEVEL_3,
     criteria_for,
     dutch_roll_chart,
+    input_summary,
     limits_table,
+    model_criteria,
     point_values,
     point_verdicts,
     short_period_chart,
@@ -52,6 +57,7 @@ def flying_qualities_section(
     modes: Sequence[Mode] = (),
     outputs: Mapping[str, Any] | None = None,
     titles: Mapping[str, str] | None = None,
+    shown: Sequence[str] | None = None,
 ) -> dict[str, Any]:
     """MIL-F-8785C verdicts from the modes' ω_n, ζ (|φ/β| …) and the trim's n/α.
 
@@ -62,6 +68,8 @@ def flying_qualities_section(
     modes (the lateral ones of a 6-DOF model).  A criterion whose mode is missing or
     has no ω_n gets ``level: None`` and a ``reason``.  ``titles`` are the words of the
     families in the warnings (the model's declared titles; default: the names spelled out).
+    ``inputs`` is the ``summary`` each criterion of ``shown`` (default: ``criteria``)
+    declares (:func:`symflight.criteria.input_summary`), finite values or None.
     """
     if criteria is None:
         criteria = criteria_for(("short_period", "phugoid"))
@@ -75,21 +83,12 @@ def flying_qualities_section(
     warnings, diverges = _mode_warnings(by_family, words)
     if diverges:
         worst = WORSE_THAN_LEVEL_3
-    sp_zeta = short_period.zeta if short_period else None
-    sp_wn = short_period.wn if short_period else None
+    summary = input_summary(criteria if shown is None else shown, values)
     return {
         "specification": "MIL-F-8785C (5 November 1980)",
         "airplane_class": airplane_class,
         "category": category,
-        "inputs": {
-            "zeta_sp": finite(sp_zeta),
-            "omega_sp": finite(sp_wn),
-            "n_alpha": finite(n_alpha),
-            "CAP": finite(sp_wn**2 / n_alpha) if sp_wn and n_alpha else None,
-            "zeta_p": finite(phugoid.zeta if phugoid else None),
-            "omega_p": finite(phugoid.wn if phugoid else None),
-            **_lateral_inputs(by_family, judged),
-        },
+        "inputs": {k: finite(v) for k, v in summary.items()},
         "n_alpha_note": N_ALPHA_NOTE,
         "verdicts": verdicts,
         "worst_level": worst,
@@ -97,23 +96,6 @@ def flying_qualities_section(
         "warnings": warnings,
         "limits": limits_table(criteria, category, airplane_class),
     }
-
-
-def _lateral_inputs(by_family: Mapping[str, Mode], judged: Sequence[str]) -> dict[str, Any]:
-    """ζ_d, ω_d, |φ/β|, τ_R and the spiral's time to double, where the model judges them."""
-    out: dict[str, Any] = {}
-    dr = by_family.get("dutch_roll")
-    if "dutch_roll" in judged:
-        out["zeta_d"] = finite(dr.zeta if dr else None)
-        out["omega_d"] = finite(dr.wn if dr else None)
-        out["phi_beta"] = finite(dr.phi_beta if dr else None)
-    roll = by_family.get("roll")
-    if "roll" in judged:
-        out["tau_R"] = finite(1.0 / roll.wn if roll and roll.wn else None)
-    spiral = by_family.get("spiral")
-    if "spiral" in judged:
-        out["spiral_T2"] = finite(spiral.time_to_double if spiral else None)
-    return out
 
 
 #: families whose verdicts need an oscillation (an aperiodic divergence is worse than Level 3)
@@ -196,7 +178,7 @@ def assessable(op: OperatingPoint) -> tuple[tuple[str, ...], dict[str, float], l
     Returns
     -------
     criteria : tuple of str
-        The model's :attr:`~symflight.physics.eom.spec.ModelSpec.criteria` that can be judged.
+        The model's criteria (:func:`symflight.criteria.model_criteria`) that can be judged.
     values : dict
         ``{source: value}`` at the trim.
     lines : list of str
@@ -205,7 +187,7 @@ def assessable(op: OperatingPoint) -> tuple[tuple[str, ...], dict[str, float], l
     """
     spec = op.model.spec
     kept, values, lines = [], {}, []
-    for name in spec.criteria:
+    for name in model_criteria(spec):
         absent = []
         for source in criterion_sources(name):
             value = role_value(op, source) if spec.role(source) else op.outputs.get(source)
@@ -249,9 +231,10 @@ def compliance_section(
         modes=judged_modes,
         outputs={**op.outputs, **values},
         titles={f.name: f.title for f in op.model.spec.mode_families},
+        shown=model_criteria(op.model.spec),
     )
     if left_out:
-        out = [c for c in op.model.spec.criteria if c not in criteria]
+        out = [c for c in model_criteria(op.model.spec) if c not in criteria]
         dropped = {q for c in out for q in CRITERIA[c].quantities}
         fq["inputs"] = {k: v for k, v in fq["inputs"].items() if v is not None or k not in dropped}
         fq["warnings"] = [*left_out, *fq["warnings"]]

@@ -23,6 +23,7 @@ from symflight.analysis.modes import Mode, modes
 from symflight.analysis.sensitivity import sensitivities
 from symflight.analysis.simulate import Simulation, simulate
 from symflight.analysis.trim import OperatingPoint, resolve_condition, trim
+from symflight.criteria import model_criteria
 from symflight.errors import SymflightError
 from symflight.io.deck import Deck, load_deck
 from symflight.io.names import normalise_category, normalise_class
@@ -344,7 +345,8 @@ def build_report(
     data.update(
         {
             "report": {"kind": "stability report", "generator": f"symflight {__version__}"},
-            "declaration": op.model.spec.record(),
+            # (the criteria it judges: its restriction, else every registered one that applies)
+            "declaration": {**built.spec.record(), "criteria": list(model_criteria(built.spec))},
             "trim_summary": _trim_summary(op),
             "eigenvalue_table": _eigenvalue_table(mode_list),
             "mode_shapes": [

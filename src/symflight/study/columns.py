@@ -183,10 +183,12 @@ def sensitivity_column(of: str, wrt: str) -> str:
     return f"d({of})/d({wrt})"
 
 
-def fq_columns(criteria: tuple[str, ...]) -> list[tuple[str, str, str]]:
-    """(name, unit, words) of the flying-qualities columns, from the criterion registry."""
+def fq_columns(spec: ModelSpec) -> list[tuple[str, str, str]]:
+    """(name, unit, words) of the flying-qualities columns of the criteria the model judges
+    (:func:`symflight.criteria.model_criteria`), from the criterion registry."""
     fq = lazy.load("symflight.criteria")  # (only studies of Levels load it)
-    return [(f"fq.{key}", unit, words) for key, unit, words in fq.study_columns(criteria)]
+    columns = fq.study_columns(fq.model_criteria(spec))
+    return [(f"fq.{key}", unit, words) for key, unit, words in columns]
 
 
 def columns(plan: Any) -> tuple[Column, ...]:
@@ -204,7 +206,7 @@ def columns(plan: Any) -> tuple[Column, ...]:
     if "flying_qualities" in plan.outputs:
         cols += [
             Column(name, unit, "level" if unit == "Level" else "float", words)
-            for name, unit, words in fq_columns(spec.criteria)
+            for name, unit, words in fq_columns(spec)
         ]
     if "sensitivities" in plan.outputs:
         cols += _sensitivities(plan, spec)

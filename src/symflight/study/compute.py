@@ -16,7 +16,7 @@ import numpy as np
 from symflight.analysis.modal import FIGURES, batch_modes
 from symflight.analysis.sensitivity import batch_derivatives, select_derivatives
 from symflight.analysis.validity import kind_bits, point_values, validity
-from symflight.criteria import assess, criterion_values
+from symflight.criteria import assess, criterion_values, model_criteria
 from symflight.physics.eom.spec import ModeFamily
 from symflight.physics.model import Model, build_model
 from symflight.study.batch import BatchSolver
@@ -237,7 +237,7 @@ def _trimmed(
         for name, _, group, key in approx.columns:
             out[name] = groups[group][key]
     # the criteria's inputs, gathered as for one point (criterion_values: N points)
-    inputs = criterion_values(m, Y, criteria=plan.model_spec.criteria) if need_modes else {}
+    inputs = criterion_values(m, Y, criteria=model_criteria(plan.model_spec)) if need_modes else {}
     if "flying_qualities" in plan.outputs:
         out.update(_fq_columns(ctx, inputs, len(z)))
     if "sensitivities" in plan.outputs:
@@ -282,7 +282,7 @@ def _fq_columns(ctx: Context, values: dict[str, np.ndarray], n: int) -> dict[str
     """``fq.<key>``: the Levels of the model's criteria (:func:`symflight.criteria.assess`)
     on their inputs (:func:`symflight.criteria.criterion_values`)."""
     plan = ctx.plan
-    fq = assess(plan.model_spec.criteria, values, plan.category, plan.airplane_class, size=n)
+    fq = assess(model_criteria(plan.model_spec), values, plan.category, plan.airplane_class, size=n)
     return {f"fq.{key}": column for key, column in fq.items()}
 
 

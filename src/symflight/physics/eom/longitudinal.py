@@ -459,7 +459,6 @@ MODEL = ModelSpec(
     trims=(STEADY,),
     equations=equations,
     requires=("mass.m", "mass.Iyy", "geometry.S", "geometry.c"),
-    criteria=("short_period_damping", "short_period_frequency", "phugoid_damping"),
     approximations=longitudinal_approximations,
     trim_table=(
         "V",

@@ -444,15 +444,6 @@ MODEL = ModelSpec(
         "aero.Cn.p",
         "aero.Cn.r",
     ),
-    criteria=(
-        "short_period_damping",
-        "short_period_frequency",
-        "phugoid_damping",
-        "dutch_roll",
-        "roll_mode",
-        "spiral_stability",
-        "roll_spiral",
-    ),
     approximations=six_dof_approximations,
     trim_table=(
         "V",

@@ -364,8 +364,12 @@ class ModelSpec:
         by name; ``aero`` is the deck's :class:`symflight.physics.aero.Aerodynamics`.
     requires : tuple of str
         Deck paths that must be set for this model (checked when it is built).
-    criteria : tuple of str
-        Names in :data:`symflight.criteria.CRITERIA` that apply.
+    criteria : tuple of str or None
+        An explicit restriction: the names in :data:`symflight.criteria.CRITERIA` it
+        judges, in order.  None (the default): every registered criterion whose inputs
+        the model declares (its mode families and their figures, its outputs and roles,
+        its responses), in registration order -- :func:`symflight.criteria.model_criteria`,
+        which every consumer reads.
     approximations : callable or None
         ``approximations(outputs, params) -> {name: array}`` (vectorised), see
         :mod:`symflight.physics.eom.approximations`.
@@ -400,7 +404,7 @@ class ModelSpec:
     equations: Callable[..., tuple[dict[str, Expr], dict[str, Expr]]]
     state_presets: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     requires: tuple[str, ...] = ()
-    criteria: tuple[str, ...] = ()
+    criteria: tuple[str, ...] | None = None
     approximations: Callable[..., dict[str, Any]] | None = None
     responses: tuple[Response, ...] = ()
     trim_table: tuple[str, ...] = ()
@@ -493,7 +497,7 @@ class ModelSpec:
                 for s in (*self.conditions, *self.states, *self.controls, *self.outputs)
             },
             "families": [{"name": f.name, "title": f.title} for f in self.mode_families],
-            "criteria": list(self.criteria),
+            "criteria": None if self.criteria is None else list(self.criteria),
             "trim_table": list(table),
             **(
                 {"state_presets": {k: list(v) for k, v in self.state_presets.items()}}
