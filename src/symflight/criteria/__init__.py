@@ -10,7 +10,8 @@ module                      what it holds
                             criteria, registered on import
 ``inputs``                  the criteria's inputs gathered from mode figures, outputs and
                             responses: :func:`criterion_values`, :func:`point_values`;
-                            one criterion's bound: :func:`criterion_inputs`
+                            one criterion's bound: :func:`criterion_inputs`;
+                            a report's summary of them: :func:`input_summary`
 ``applies``                 which criteria a model judges: :func:`model_criteria` (every
                             registered one whose inputs it declares, unless restricted)
 ``evaluate``                :func:`evaluate`: Levels, deciding and failed limits at N points
@@ -63,6 +64,7 @@ from symflight.criteria.evaluate import Evaluation, LimitChoice, Verdict, evalua
 from symflight.criteria.inputs import (
     criterion_inputs,
     criterion_values,
+    input_summary,
     mode_figures,
     point_values,
 )
@@ -117,6 +119,7 @@ __all__ = [
     "dutch_roll_damping_required",
     "evaluate",
     "excused",
+    "input_summary",
     "level_checks",
     "levels",
     "limits_for",
