@@ -235,7 +235,7 @@ def compliance_section(
     )
     if left_out:
         out = [c for c in model_criteria(op.model.spec) if c not in criteria]
-        dropped = {q for c in out for q in CRITERIA[c].quantities}
+        dropped = {k for c in out for k in CRITERIA[c].summary}  # (their summary's keys)
         fq["inputs"] = {k: v for k, v in fq["inputs"].items() if v is not None or k not in dropped}
         fq["warnings"] = [*left_out, *fq["warnings"]]
         if "n_alpha" not in values:
