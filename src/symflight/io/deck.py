@@ -14,9 +14,11 @@ are :attr:`Deck.warnings` (one line each, the run goes on).
 from __future__ import annotations
 
 import copy
+import dataclasses
 import functools
 import math
 import os
+import re
 import typing
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
@@ -38,13 +40,16 @@ from symflight.io.schema import (
 )
 from symflight.io.units import STANDARD_GRAVITY, QuantityError, parse_quantity
 from symflight.io.yamlio import line_of, load_yaml, parse_yaml, suggest
-from symflight.physics.tables import (
-    DATA_ENTRY,
+from symflight.physics.tables import DATA_ENTRY, Table, TableData, entry_index, table_data
+from symflight.physics.variables import (
+    MAX_POWER,
+    POLYNOMIAL_TERMS,
+    PRIMARY_CONTROLS,
+    REQUIRED_KEYS,
     TABLE_VARIABLES,
-    Table,
-    TableData,
-    entry_index,
-    table_data,
+    abs_of,
+    term_factors,
+    variable_error,
 )
 
 __all__ = [
@@ -155,8 +160,6 @@ OptionalDerivative = Derivative | None
 #: what a table term of an aerodynamic coefficient may be a function of (its breakpoints
 #: and ``times``): the throttle is the turbine gearing's alone
 AERO_TABLE_VARIABLES = tuple(v for v in TABLE_VARIABLES if v != "throttle")
-#: the largest power of a variable in a table's ``times``
-MAX_POWER = 10
 
 
 def _check_table_variables(table: Table, allowed: tuple[str, ...], what: str, at: tuple) -> None:
@@ -164,15 +167,19 @@ def _check_table_variables(table: Table, allowed: tuple[str, ...], what: str, at
     whose ``times`` powers are not 1 … :data:`MAX_POWER` (FieldError at ``at``)."""
     for key in ("breakpoints", "times"):
         for name in getattr(table, key) or {}:
-            if name not in allowed:
+            if (abs_of(name) or name) not in allowed:
                 raise FieldError(
                     (*at, key, name),
                     f"expected a variable of {what}: {', '.join(allowed)}; found {name!r}",
                 )
-    for name, power in (table.times or {}).items():
+    _check_powers(table.times or {}, (*at, "times"))
+
+
+def _check_powers(times: Mapping[str, int], at: tuple) -> None:
+    for name, power in times.items():
         if not 1 <= power <= MAX_POWER:
             raise FieldError(
-                (*at, "times", name),
+                (*at, name),
                 f"expected a positive integer power (1 to {MAX_POWER}), found {power}",
             )
 
@@ -191,14 +198,37 @@ def _coefficient_unit(table: Table, at: tuple) -> None:
         ) from None
 
 
+class Term(Strict):
+    """One named term of a coefficient's ``terms:``: a ``value`` (a number) or a ``table``
+    (as a coefficient's ``tables``), times Π variable^power of ``times`` (any variable
+    of :mod:`symflight.physics.variables`: ``alpha``, a declared control, ``abs(elevator)``,
+    ``CL_squared`` …; checked against the deck's controls by :class:`DeckSpec`)."""
+
+    value: Number | None = None
+    table: Table | None = None
+    times: dict[str, int] | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> Term:
+        if (self.value is None) == (self.table is None):
+            found = "both" if self.value is not None else "neither"
+            raise ValueError(f"expected a value or a table, found {found}")
+        _check_powers(self.times or {}, ("times",))
+        if self.table is not None:
+            _check_table_variables(self.table, AERO_TABLE_VARIABLES, "an aerodynamic table", ())
+            _coefficient_unit(self.table, ("table",))
+        return self
+
+
 class _Terms(Strict):
-    """A coefficient block: its ``REQUIRED`` derivatives must be given unless it has tables."""
+    """A coefficient block: its ``REQUIRED`` derivatives must be given unless it has tables
+    or named terms."""
 
     REQUIRED: typing.ClassVar[tuple[str, ...]] = ()
 
     @model_validator(mode="after")
     def _required(self) -> Strict:
-        if not self.tables:
+        if not self.tables and not self.terms:
             for name in type(self).REQUIRED:
                 if getattr(self, name) is None:
                     raise FieldError((name,), "missing required key")
@@ -209,92 +239,42 @@ class _Terms(Strict):
         return self
 
 
-class CL(_Terms):
-    """``aero.CL``: C_L = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇ (+ tables)."""
-
-    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha",)
-    zero: Number = 0.0
-    alpha: OptionalDerivative = None
-    elevator: Derivative = 0.0
-    q: Derivative = 0.0
-    alphadot: Derivative = 0.0
-    tables: dict[str, Table] | None = None
-
-
-class CD(_Terms):
-    """``aero.CD``: the polar C_D = zero + k1·C_L + k2·C_L² (+ tables)."""
-
-    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("zero",)
-    zero: Number | None = None
-    k1: Number = 0.0
-    k2: Number = 0.0
-    tables: dict[str, Table] | None = None
+#: the schema class name and words of each coefficient block (its keys and required ones:
+#: :data:`~symflight.physics.variables.POLYNOMIAL_TERMS`, ``REQUIRED_KEYS``)
+_COEFFICIENTS = {
+    "CL": ("CL", "``aero.CL``: C_L = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇"),
+    "CD": ("CD", "``aero.CD``: the polar C_D = zero + k1·C_L + k2·C_L²"),
+    "Cm": ("Cm", "``aero.Cm``: C_m = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇"),
+    "CY": ("SideForce", "``aero.CY``: C_Y = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr"),
+    "Cl": ("RollingMoment", "``aero.Cl``: C_l = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + …"),
+    "Cn": ("YawingMoment", "``aero.Cn``: C_n = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + …"),
+    "CX": ("BodyX", "``aero.CX`` (body axes): C_X = zero + alpha·α + elevator·δp + q·q̂ + …"),
+    "CZ": ("BodyZ", "``aero.CZ`` (body axes): C_Z = zero + alpha·α + elevator·δp + q·q̂ + …"),
+}
 
 
-class Cm(_Terms):
-    """``aero.Cm``: C_m = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇ (+ tables)."""
-
-    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha", "elevator", "q")
-    zero: Number = 0.0
-    alpha: OptionalDerivative = None
-    elevator: OptionalDerivative = None
-    q: OptionalDerivative = None
-    alphadot: Derivative = 0.0
-    tables: dict[str, Table] | None = None
-
-
-class SideForce(_Terms):
-    """``aero.CY``: C_Y = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
-
-    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("beta",)
-    zero: Number = 0.0
-    beta: OptionalDerivative = None
-    p: Derivative = 0.0
-    r: Derivative = 0.0
-    aileron: Derivative = 0.0
-    rudder: Derivative = 0.0
-    tables: dict[str, Table] | None = None
+def _coefficient_schema(coefficient: str) -> type[Strict]:
+    """The schema of one coefficient block, from its shorthand keys: a key it requires is
+    optional (None) so that tables or terms may stand for it; the others default to 0."""
+    name, doc = _COEFFICIENTS[coefficient]
+    required = REQUIRED_KEYS[coefficient]
+    annotations: dict[str, Any] = {}
+    namespace: dict[str, Any] = {"REQUIRED": required, "__module__": __name__}
+    for key in POLYNOMIAL_TERMS[coefficient]:
+        annotations[key] = OptionalDerivative if key in required else Derivative
+        namespace[key] = None if key in required else 0.0
+    annotations["tables"] = dict[str, Table] | None
+    annotations["terms"] = dict[str, Term] | None
+    namespace.update(tables=None, terms=None, __annotations__=annotations)
+    namespace["__doc__"] = f"{doc} (+ tables, + named terms)."
+    cls = type(name, (_Terms,), namespace)
+    cls.__qualname__ = name
+    return cls
 
 
-class RollingMoment(_Terms):
-    """``aero.Cl``: C_l = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
-
-    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("beta", "p", "r")
-    zero: Number = 0.0
-    beta: OptionalDerivative = None
-    p: OptionalDerivative = None
-    r: OptionalDerivative = None
-    aileron: Derivative = 0.0
-    rudder: Derivative = 0.0
-    tables: dict[str, Table] | None = None
-
-
-class YawingMoment(RollingMoment):
-    """``aero.Cn``: C_n = zero + beta·β + p·p̂ + r·r̂ + aileron·δa + rudder·δr (6-DOF)."""
-
-
-class BodyX(_Terms):
-    """``aero.CX`` (body axes): C_X = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
-
-    REQUIRED: typing.ClassVar[tuple[str, ...]] = ()
-    zero: Number = 0.0
-    alpha: Derivative = 0.0
-    elevator: Derivative = 0.0
-    q: Derivative = 0.0
-    alphadot: Derivative = 0.0
-    tables: dict[str, Table] | None = None
-
-
-class BodyZ(_Terms):
-    """``aero.CZ`` (body axes): C_Z = zero + alpha·α + elevator·δp + q·q̂ + alphadot·α̂̇."""
-
-    REQUIRED: typing.ClassVar[tuple[str, ...]] = ("alpha",)
-    zero: Number = 0.0
-    alpha: OptionalDerivative = None
-    elevator: Derivative = 0.0
-    q: Derivative = 0.0
-    alphadot: Derivative = 0.0
-    tables: dict[str, Table] | None = None
+CL, CD, Cm, SideForce, RollingMoment, YawingMoment, BodyX, BodyZ = (
+    _coefficient_schema(c) for c in _COEFFICIENTS
+)
 
 
 #: the force coefficients each choice of ``aero.axes`` needs
@@ -457,14 +437,83 @@ BetaRange = _range(
 )
 
 
+class HeldControl(Strict):
+    """A control a deck declares beyond the primary ones (a flap …): its range and the
+    value a trim holds it at (a flight condition of its own name overrides it).
+
+    ``kind``: ``angle`` (rad; the default where a value is written with an angle unit)
+    or ``fraction``.
+    """
+
+    min: Quantity("angle")
+    max: Quantity("angle")
+    value: Quantity("angle") = 0.0
+    kind: Choice("angle", "fraction") = "angle"
+
+    @model_validator(mode="after")
+    def _ordered(self) -> HeldControl:
+        dimension = "angle" if self.kind == "angle" else "fraction"
+        if not self.min < self.max:
+            raise ValueError(order_message(self.min, self.max, dimension))
+        if not self.min <= self.value <= self.max:
+            raise FieldError(
+                ("value",),
+                f"expected a value from min to max, found {self.value:g} outside "
+                f"[{self.min:g}, {self.max:g}] (SI)",
+            )
+        return self
+
+
+def _control_kind(raw: Mapping[str, Any]) -> str:
+    """``fraction`` if every number of a declared control reads as one, else ``angle``."""
+    for key in ("min", "max", "value"):
+        if key in raw:
+            try:
+                parse_quantity(raw[key], "fraction")
+            except (QuantityError, TypeError):
+                return "angle"
+    return "fraction"
+
+
 class Controls(Strict):
     """``controls``: control limits (by default throttle 0…1, elevator and aileron ±20°,
-    rudder ±25°)."""
+    rudder ±25°), and any other control by name (:class:`HeldControl`: ``min``, ``max``,
+    ``value``), held at its value in a trim and an input of the linear model's B."""
 
     throttle: ThrottleRange = ThrottleRange()
     elevator: ElevatorRange = ElevatorRange()
     aileron: AileronRange = AileronRange()
     rudder: RudderRange = RudderRange()
+
+    @classmethod
+    def _validate(cls, tree: Any, loc: tuple, errors: list) -> Any:
+        if isinstance(tree, cls) or not isinstance(tree, Mapping):
+            return super()._validate(tree, loc, errors)
+        primary = {k: v for k, v in tree.items() if k in PRIMARY_CONTROLS}
+        held: dict[str, Any] = {}
+        for key, raw in tree.items():
+            if key in PRIMARY_CONTROLS:
+                continue
+            close = suggest(str(key), list(PRIMARY_CONTROLS))
+            if not isinstance(key, str) or not key.isidentifier() or "did you mean" in close:
+                errors.append(((*loc, key), f"unknown key; {close}"))
+                continue
+            if isinstance(raw, Mapping) and "kind" not in raw:
+                raw = {**raw, "kind": _control_kind(raw)}
+            held[key] = HeldControl._validate(raw, (*loc, key), errors)
+        instance = super()._validate(primary, loc, errors)
+        if instance is not None:
+            object.__setattr__(instance, "__dict__", {**instance.__dict__, **held})
+        return instance
+
+    @property
+    def held(self) -> dict[str, HeldControl]:
+        """The declared controls beyond the primary ones, by name."""
+        return {k: v for k, v in self.__dict__.items() if k not in PRIMARY_CONTROLS}
+
+    def model_dump(self, *, by_alias: bool = False) -> dict[str, Any]:
+        """The primary controls' limits, then the declared ones (as in files)."""
+        return {k: v.model_dump(by_alias=by_alias) for k, v in self.__dict__.items()}
 
 
 class Limits(Strict):
@@ -524,9 +573,43 @@ class DeckSpec(Strict):
     environment: Environment = Environment()
     flying_qualities: FlyingQualities = FlyingQualities()
 
+    @model_validator(mode="after")
+    def _term_variables(self) -> DeckSpec:
+        """Every variable of a named term's ``times`` is one of the vocabulary's (the
+        declared controls included); ``CL_squared`` only where C_L is known before."""
+        held = tuple(self.controls.held)
+        before_lift = ("CL", "CX", "CZ", "CY") if self.aero.axes == "body" else ("CL",)
+        for coefficient in POLYNOMIAL_TERMS:
+            block = getattr(self.aero, coefficient)
+            for name, term in ((block.terms or {}) if block is not None else {}).items():
+                for variable in term.times or {}:
+                    what = f"a term of {coefficient}"
+                    why = variable_error(variable, held, coefficient not in before_lift, what)
+                    if why is not None:
+                        at = ("aero", coefficient, "terms", name, "times", variable)
+                        raise FieldError(at, why)
+        return self
 
-#: every valid dotted key path of a deck
-DECK_PATHS: tuple[str, ...] = tuple(leaf_paths(DeckSpec))
+
+class DeckPaths(tuple):
+    """The dotted key paths of a deck's schema; ``in`` also accepts the paths of what a
+    deck names itself: a declared control's ``controls.<name>.min`` (``max``, ``value``,
+    ``kind``) and a named term's ``aero.<coefficient>.terms.<name>.value``."""
+
+    __slots__ = ()
+    _NAMED = re.compile(
+        r"controls\.(?!(?:throttle|elevator|aileron|rudder)\.)[A-Za-z_]\w*\.(min|max|value|kind)"
+        r"|aero\.(?:" + "|".join(POLYNOMIAL_TERMS) + r")\.terms\.[A-Za-z_]\w*\.value"
+    )
+
+    def __contains__(self, path: object) -> bool:
+        if tuple.__contains__(self, path):
+            return True
+        return isinstance(path, str) and self._NAMED.fullmatch(path) is not None
+
+
+#: every valid dotted key path of a deck (see :class:`DeckPaths`)
+DECK_PATHS: DeckPaths = DeckPaths(leaf_paths(DeckSpec))
 
 
 def _positive_paths(model: Any, prefix: str = "") -> list[str]:
@@ -595,6 +678,16 @@ def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
         else:
             out[path] = value
     return out
+
+
+def _term_table(coefficient: str, name: str, term: Term) -> tuple[TableData, tuple[float, ...]]:
+    """A named term's table (``aero.<coefficient>.terms.<name>.table``), its ``times`` and
+    the table's own as one product."""
+    data, values = table_data(coefficient, "table", term.table, f"aero.{coefficient}.terms.{name}")
+    times = dict(data.times)
+    for variable, power in term_factors(term.times or {}):
+        times[variable] = times.get(variable, 0) + power
+    return dataclasses.replace(data, times=tuple(sorted(times.items()))), values
 
 
 def table_dimension(prefix: str, name: str) -> str:
@@ -671,6 +764,29 @@ class Deck:
             ("axes", self.spec.aero.axes),
             ("engine", "turbine" if self.spec.propulsion.turbine is not None else "power_law"),
             *((("tables", tuple(t for t, _ in self.tables)),) if self.tables else ()),
+            *((("terms", self.terms),) if self.terms else ()),
+            *((("controls", self.held_controls),) if self.held_controls else ()),
+        )
+
+    @functools.cached_property
+    def terms(self) -> tuple[tuple[str, str, tuple[tuple[str, int], ...]], ...]:
+        """The named value terms ``(coefficient, name, factors)`` of the coefficients'
+        ``terms:`` (a table term is one of :attr:`tables`)."""
+        out = []
+        for coefficient in POLYNOMIAL_TERMS:
+            block = getattr(self.spec.aero, coefficient)
+            for name, term in ((block.terms or {}) if block is not None else {}).items():
+                if term.value is not None:
+                    out.append((coefficient, name, term_factors(term.times or {})))
+        return tuple(out)
+
+    @functools.cached_property
+    def held_controls(self) -> tuple[tuple[str, str, float, float, float], ...]:
+        """The declared controls beyond the primary ones, held in a trim: ``(name, kind,
+        min, max, value)`` (SI).  Their values are a trim's condition defaults, never
+        compiled in (:func:`symflight.physics.model.build_model` compiles the names)."""
+        return tuple(
+            (name, c.kind, c.min, c.max, c.value) for name, c in self.spec.controls.held.items()
         )
 
     @functools.cached_property
@@ -682,6 +798,9 @@ class Deck:
             block = getattr(aero, coefficient)
             for name, table in ((block.tables or {}) if block is not None else {}).items():
                 out.append(table_data(coefficient, name, table))
+            for name, term in ((block.terms or {}) if block is not None else {}).items():
+                if term.table is not None:
+                    out.append(_term_table(coefficient, name, term))
         turbine = self.spec.propulsion.turbine
         for name in TURBINE_TABLES if turbine is not None else ():
             dimension = table_dimension("propulsion.turbine", name)

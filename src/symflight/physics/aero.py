@@ -4,7 +4,11 @@ A term is a deck constant times a product of variables (α, δe, q̂, α̂̇ …
 coefficient, as the drag polar's C_L), in the manner of JSBSim's aircraft files:
 ``aero.Cm.alphadot`` is the term C_mα̇·α̂̇ of C_m, ``aero.CD.k2`` the term k2·C_L² of
 C_D, ``aero.CL.zero`` the constant C_L0.  The deck keys are one notation for such
-polynomial terms; a lookup-table term slots in beside them.
+polynomial terms (:data:`~symflight.physics.variables.POLYNOMIAL_TERMS`); a lookup-table
+term slots in beside them, and so does a named term of a coefficient's ``terms:``
+(``aero.CL.terms.flap``: a value or a table times powers of any variable of
+:mod:`symflight.physics.variables`, ``abs(δe)`` and ``CL_squared`` included).  Every term is
+summed by the same code, and every derivative output (C_Lα, C_mq …) includes it.
 
 :func:`build_aerodynamics` reads which terms a deck has from its parameter paths;
 :meth:`Aerodynamics.coefficients` evaluates them for given variables, and
@@ -14,12 +18,20 @@ is how later stages get C_Lα, C_mq … without reading a deck path.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
 import numpy as np
+
+from symflight.physics.variables import (
+    LATERAL_VARIABLES,
+    POLYNOMIAL_TERMS,
+    Factors,
+    abs_of,
+)
 
 __all__ = [
     "Term",
@@ -33,44 +45,8 @@ __all__ = [
     "BODY_DERIVED",
 ]
 
-Factors = tuple[tuple[str, int], ...]
-
-#: the longitudinal derivatives: deck key -> the variable its constant multiplies
-_DERIVATIVES: dict[str, Factors] = {
-    "zero": (),
-    "alpha": (("alpha", 1),),
-    "elevator": (("elevator", 1),),
-    "q": (("q_hat", 1),),
-    "alphadot": (("alphadot_hat", 1),),
-}
-
-#: the lateral-directional derivatives (p̂ = p·b/(kV*), r̂ = r·b/(kV*))
-_LATERAL: dict[str, Factors] = {
-    "zero": (),
-    "beta": (("beta", 1),),
-    "p": (("p_hat", 1),),
-    "r": (("r_hat", 1),),
-    "aileron": (("aileron", 1),),
-    "rudder": (("rudder", 1),),
-}
-
-#: coefficient -> deck key -> the variables (with powers) its constant multiplies
-POLYNOMIAL_TERMS: dict[str, dict[str, Factors]] = {
-    "CL": _DERIVATIVES,
-    "CD": {"zero": (), "k1": (("CL", 1),), "k2": (("CL", 2),)},
-    "Cm": _DERIVATIVES,
-    "CY": _LATERAL,
-    "Cl": _LATERAL,
-    "Cn": _LATERAL,
-    "CX": _DERIVATIVES,
-    "CZ": _DERIVATIVES,
-}
 #: the coefficients of the longitudinal (symmetric) motion
 LONGITUDINAL = ("CL", "CD", "Cm")
-#: the variables of the asymmetric motion: 0 in symmetric flight, which is what a term in
-#: them reads where a longitudinal model or estimate does not pass them (a C_m table of
-#: α and β, a C_Z term times δa: their symmetric-flight value)
-LATERAL_VARIABLES = ("beta", "p_hat", "r_hat", "aileron", "rudder")
 
 
 def _times(out: ca.SX, variables: Mapping[str, ca.SX], factors: Factors) -> ca.SX:
@@ -83,7 +59,11 @@ def _times(out: ca.SX, variables: Mapping[str, ca.SX], factors: Factors) -> ca.S
 
 @dataclass(frozen=True)
 class Term:
-    """One term of a coefficient: the deck constant ``path`` times Π variable^power."""
+    """One term of a coefficient: the deck constant ``path`` times Π variable^power.
+
+    ``key`` is the deck key of a shorthand term (``alpha``: ``aero.CL.alpha``) or
+    ``terms.<name>`` of a named one (its constant ``aero.CL.terms.<name>.value``).
+    """
 
     coefficient: str
     key: str
@@ -91,8 +71,9 @@ class Term:
 
     @property
     def path(self) -> str:
-        """The deck path of its constant (``aero.CL.alpha``)."""
-        return f"aero.{self.coefficient}.{self.key}"
+        """The deck path of its constant (``aero.CL.alpha``, ``aero.CL.terms.flap.value``)."""
+        suffix = ".value" if self.key.startswith("terms.") else ""
+        return f"aero.{self.coefficient}.{self.key}{suffix}"
 
     def value(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> ca.SX:
         """The term's expression."""
@@ -244,6 +225,11 @@ class Aerodynamics:
                         seen[name] = None
         return tuple(seen)
 
+    @functools.cached_property
+    def absolute(self) -> tuple[str, ...]:
+        """The ``abs(<variable>)`` the terms use."""
+        return tuple(n for n in self.variables if abs_of(n))
+
     def _closure(self, names: set[str]) -> set[str]:
         """``names`` and the coefficients their terms use (C_D's polar uses C_L)."""
         out = set(names)
@@ -266,6 +252,9 @@ class Aerodynamics:
         before it.
         """
         values: dict[str, ca.SX] = {**dict.fromkeys(LATERAL_VARIABLES, 0.0), **variables}
+        for name in self.absolute:  # |v|: the slope from above at v = 0 (not fabs's 0)
+            v = values[abs_of(name)]
+            values[name] = ca.if_else(v >= 0, v, -v)
         out: dict[str, ca.SX] = {}
         wanted = None if names is None else self._closure(set(names))
         for name, terms in self.terms:
@@ -305,24 +294,34 @@ _ORDER = {
 
 
 def build_aerodynamics(
-    param_names: Iterable[str], axes: str = "wind", tables: Iterable[Any] = ()
+    param_names: Iterable[str],
+    axes: str = "wind",
+    tables: Iterable[Any] = (),
+    terms: Iterable[tuple[str, str, Factors]] = (),
 ) -> Aerodynamics:
     """The terms a deck has, from its parameter paths (``aero.<coefficient>.<key>``).
 
     ``axes`` (the deck's ``aero.axes``): with ``body`` data, C_L and C_D are derived
     exactly from C_X, C_Y, C_Z (:data:`BODY_DERIVED`), so that everything downstream
-    (the longitudinal equations, n/α, the estimates) reads the same names.
+    (the longitudinal equations, n/α, the estimates) reads the same names.  Each
+    coefficient's terms: its shorthand keys (:data:`POLYNOMIAL_TERMS`) that are set,
+    its tables (``tables``: :class:`~symflight.physics.tables.TableData`, named terms'
+    tables too), then its named terms ``(coefficient, name, factors)`` of ``terms:``.
     """
     present = set(param_names)
     derived = dict(BODY_DERIVED) if axes == "body" else {}
-    by_coefficient: dict[str, list[TableTerm]] = {}
+    by_coefficient: dict[str, list[Any]] = {}
     for table in tables:
         by_coefficient.setdefault(table.coefficient, []).append(TableTerm(table))
+    for coefficient, name, factors in terms:
+        by_coefficient.setdefault(coefficient, []).append(
+            Term(coefficient, f"terms.{name}", factors)
+        )
     engine = tuple((t.table.name, t) for t in by_coefficient.pop("turbine", ()))
-    terms = []
+    out = []
     for coefficient in _ORDER[axes]:
         if coefficient in derived:
-            terms.append((coefficient, (derived[coefficient],)))
+            out.append((coefficient, (derived[coefficient],)))
             continue
         keys = POLYNOMIAL_TERMS[coefficient]
         found = tuple(
@@ -331,5 +330,5 @@ def build_aerodynamics(
             if f"aero.{coefficient}.{key}" in present
         ) + tuple(by_coefficient.get(coefficient, ()))
         if found or coefficient in LONGITUDINAL or coefficient in ("CX", "CZ"):
-            terms.append((coefficient, found))
-    return Aerodynamics(axes, tuple(terms), engine)
+            out.append((coefficient, found))
+    return Aerodynamics(axes, tuple(out), engine)

@@ -22,6 +22,7 @@ from symflight.errors import DeckError
 from symflight.io.deck import Deck
 from symflight.physics import eom as eom_registry
 from symflight.physics.aero import Aerodynamics, build_aerodynamics
+from symflight.physics.eom.controls import structural
 from symflight.physics.eom.spec import ModelSpec, TrimSpec
 
 __all__ = ["Model", "build_model", "Compiled", "CompiledTrim", "Buffered"]
@@ -269,8 +270,12 @@ def _compile(
     eom_name: str, options: tuple[tuple[str, str], ...], param_names: tuple[str, ...]
 ) -> Compiled:
     spec = eom_registry.get(eom_name, options)
+    settings = dict(options)
     aero = build_aerodynamics(
-        param_names, dict(options).get("axes", "wind"), dict(options).get("tables", ())
+        param_names,
+        settings.get("axes", "wind"),
+        settings.get("tables", ()),
+        settings.get("terms", ()),
     )
     x = ca.SX.sym("x", len(spec.states))
     u = ca.SX.sym("u", len(spec.controls))
@@ -445,6 +450,12 @@ class Model:
         )
 
 
+def _structure(options: tuple[tuple[str, Any], ...]) -> tuple[tuple[str, Any], ...]:
+    """The deck's options as the compiled model is keyed on them: a held control's name
+    and kind, not its value or range (those are a trim's condition values)."""
+    return tuple((k, structural(v) if k == "controls" else v) for k, v in options)
+
+
 def build_model(deck: Deck, model: str | None = None) -> Model:
     """Compile a deck into its CasADi model.
 
@@ -478,7 +489,7 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
     options = deck.options
     numbers = deck.parameters  # (a table's data: parameters too, after the numbers)
     param_names = tuple(numbers)
-    compiled = _compile(spec.name, options, param_names)
+    compiled = _compile(spec.name, _structure(options), param_names)
     return Model(
         deck=deck,
         eom=spec.name,

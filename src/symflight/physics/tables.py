@@ -36,6 +36,7 @@ from typing import Any
 
 from symflight.io.schema import Choice, FieldError, Quantity, Strict, model_validator
 from symflight.io.units import QuantityError, parse_quantity
+from symflight.physics.variables import TABLE_VARIABLES, dimension_of
 
 #: a table's data entry as a deck path: ``aero.Cm.tables.base.data[7]``
 DATA_ENTRY = re.compile(r"(?P<table>.+)\.data\[(?P<k>\d+)\]")
@@ -48,25 +49,8 @@ __all__ = [
     "entry_index",
 ]
 
-#: what a table may be a function of, and the kind of unit its breakpoints take
-TABLE_VARIABLES: dict[str, str] = {
-    "alpha": "angle",
-    "beta": "angle",
-    "elevator": "angle",
-    "aileron": "angle",
-    "rudder": "angle",
-    "q_hat": "dimensionless",
-    "p_hat": "dimensionless",
-    "r_hat": "dimensionless",
-    "alphadot_hat": "dimensionless",
-    "Mach": "dimensionless",
-    "H": "length",
-    "throttle": "fraction",
-}
-
-
 def _breakpoints(name: str, values: Any, unit: str | None) -> tuple[float, ...]:
-    dimension = TABLE_VARIABLES[name]
+    dimension = dimension_of(name)
     if not isinstance(values, list) or len(values) < 2:
         raise FieldError(("breakpoints", name), "expected a list of at least 2 breakpoints")
     out = []
@@ -125,7 +109,7 @@ class Table(Strict):
         if not 1 <= len(names) <= 3:
             raise FieldError(("breakpoints",), f"expected 1 to 3 variables, found {len(names)}")
         for name in [*names, *(self.times or {}), *(self.units or {}), *(self.symmetry or {})]:
-            if name not in TABLE_VARIABLES:
+            if dimension_of(name) is None:
                 listed = ", ".join(TABLE_VARIABLES)
                 raise FieldError((), f"unknown table variable {name!r}; expected one of: {listed}")
         grid, _ = _converted(self)

@@ -11,6 +11,8 @@ atmosphere parts.
 
 from __future__ import annotations
 
+from symflight.physics.eom.controls import with_controls
+from symflight.physics.eom.engine import with_turbine
 from symflight.physics.eom.longitudinal import MODEL as LONGITUDINAL
 from symflight.physics.eom.six_dof import MODEL as SIX_DOF
 from symflight.physics.eom.spec import (
@@ -55,13 +57,15 @@ def names() -> tuple[str, ...]:
 
 def get(name: str, options: object = None) -> ModelSpec:
     """The model plug-in called ``name``; with a deck's structural ``options`` (``Deck.options``)
-    its variant for that deck: with a turbine engine, the power level as one more state."""
+    its variant for that deck: with a turbine engine, the power level as one more state; with
+    controls declared beyond the model's, those held (:mod:`symflight.physics.eom.controls`)."""
     try:
         spec = EOM[name]
     except KeyError:
         raise ValueError(f"unknown model {name!r}; expected one of {sorted(EOM)}") from None
-    if options is not None and dict(options).get("engine") == "turbine":
-        from symflight.physics.eom.engine import with_turbine
-
-        return with_turbine(spec)
+    settings = dict(options) if options is not None else {}
+    if settings.get("engine") == "turbine":
+        spec = with_turbine(spec)
+    if settings.get("controls"):  # controls the deck declares beyond the model's: held
+        spec = with_controls(spec, settings["controls"])
     return spec

@@ -257,8 +257,10 @@ def equations(
 def _variables(
     x: Mapping[str, ca.SX], u: Mapping[str, ca.SX], scale: ca.SX, sound: ca.SX
 ) -> dict[str, ca.SX]:
-    """What the aerodynamic terms read (α, δe, q̂; Mach and H for tables), α̂̇ aside."""
+    """What the aerodynamic terms read (α, q̂, every control by name; Mach and H), α̂̇
+    aside."""
     return {
+        **u,
         "alpha": x["alpha"],
         "elevator": u["elevator"],
         "q_hat": x["q"] * scale,

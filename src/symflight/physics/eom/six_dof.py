@@ -257,6 +257,7 @@ def _dynamics(
 ) -> dict[str, Any]:
     """Every force, moment and rate at a trial α̂̇ (the symbol ``env['adh']``)."""
     variables = {
+        **u,  # (every control by name: a held flap too)
         "alpha": x["alpha"],
         "beta": x["beta"],
         "elevator": u["elevator"],
