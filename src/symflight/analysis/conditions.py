@@ -22,6 +22,8 @@ from typing import Any
 
 from symflight.io.units import QuantityError, parse_quantity
 from symflight.io.yamlio import suggest
+from symflight.physics.airspeed import SpeedError, true_airspeed
+from symflight.physics.atmosphere import air_numeric
 from symflight.physics.eom.spec import Bounds, ConditionVar, ModelSpec, TrimSpec
 
 __all__ = [
@@ -138,7 +140,9 @@ def check_name(spec: ModelSpec, name: str, allowed: Sequence[str] | None = None)
     """The declared condition ``name`` (among ``allowed``, default all of the model's)."""
     names = list(allowed) if allowed is not None else list(spec.condition_names)
     if name not in names:
-        raise ConditionError(name, f"unknown condition {name!r}; {suggest(name, names)}")
+        held = [n for n in spec.control_names if n in spec.condition_names]
+        also = f" (the declared controls: {', '.join(spec.control_names)})" if held else ""
+        raise ConditionError(name, f"unknown condition {name!r}; {suggest(name, names)}{also}")
     return spec.condition(name)
 
 
@@ -173,9 +177,6 @@ def select_trim(spec: ModelSpec, names: Iterable[str]) -> TrimSpec:
 
 def _true_airspeed(spec: ModelSpec, kind: str, value: Any, H: float, options: Options) -> float:
     """V (m/s) from a Mach number, EAS or CAS at altitude H (deck's atmosphere)."""
-    from symflight.physics.airspeed import SpeedError, true_airspeed
-    from symflight.physics.atmosphere import air_numeric
-
     number = parse_value(spec.condition(kind), value, options)
     atm = air_numeric(H, dict(options or {}))
     try:

@@ -16,6 +16,7 @@ import numpy as np
 
 from symflight.analysis.trim import OperatingPoint
 from symflight.errors import UsageError
+from symflight.io.yamlio import suggest
 
 __all__ = ["LinearModel", "linearize", "select_names"]
 
@@ -133,8 +134,6 @@ def select_names(
         raise UsageError(option, f"expected a comma-separated list of names, found {requested!r}")
     for name in names:
         if name not in available:
-            from symflight.io.yamlio import suggest
-
             raise UsageError(
                 option, f"unknown {what[:-1]} {name!r}; {suggest(name, list(available))}"
             )

@@ -1,6 +1,6 @@
 """Aircraft decks: one YAML file per aircraft, loaded safely and validated strictly.
 
-Plain Python (no CasADi).  The schema below *is* the deck format; the README
+Plain Python (no CasADi expressions).  The schema below *is* the deck format; the README
 documents it with the A310 as the example.  Every numeric value is converted to
 SI units and radians here, once.  A deck holds no flight condition.
 
@@ -40,6 +40,7 @@ from symflight.io.schema import (
 )
 from symflight.io.units import STANDARD_GRAVITY, QuantityError, parse_quantity
 from symflight.io.yamlio import line_of, load_yaml, parse_yaml, suggest
+from symflight.physics.eom import names as eom_names
 from symflight.physics.tables import DATA_ENTRY, Table, TableData, entry_index, table_data
 from symflight.physics.variables import (
     MAX_POWER,
@@ -552,9 +553,7 @@ class FlyingQualities(Strict):
 
 def _model_name(value: Any) -> str:
     """A registered model plug-in (:func:`symflight.physics.eom.register`)."""
-    from symflight.physics.eom import names
-
-    return Choice(*names()).__metadata__[0].func(value)
+    return Choice(*eom_names()).__metadata__[0].func(value)
 
 
 class DeckSpec(Strict):

@@ -1,0 +1,314 @@
+"""Controls declared by the deck (held in a trim, inputs of B) and coefficients' named terms.
+
+A deck's ``controls:`` may declare a control the model does not solve for (a flap): it is
+held at its value, given per run as a flight condition (``-c flap=10deg``), and is a
+column of B.  A coefficient's ``terms:`` are named terms, each a value or a table times
+powers of the vocabulary's variables (a declared control, ``abs(elevator)``, ``CL_squared``,
+``Mach``, ``H`` …), deck numbers like any other.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import textwrap
+
+import numpy as np
+import pytest
+from conftest import ROOT
+
+import symflight as sf
+from symflight.cli import main
+from symflight.study import load_study
+from symflight.study.compute import compute_points, context
+
+BASE = (ROOT / "aircraft" / "a310.yaml").read_text()
+CL_LINE = "  CL: {zero: 0, alpha: 4.982, q: -0.35, elevator: 0.435}"
+CD_LINE = "  CD: {zero: 0.0175, k1: 0, k2: 0.06}"
+CM_LINE = "  Cm: {zero: -0.025, alpha: -1.246, q: -7.5, alphadot: -2.5, elevator: -1.46}"
+FLAP = math.radians(10)
+CONDITION = {"V": 200.0, "H": 3000.0}
+
+
+def deck_text(
+    cl: str = "", cm: str = "", cd: str = "", controls: str = "flap: {min: 0 deg, max: 40 deg}"
+) -> str:
+    """The A310 deck with named terms added to C_L, C_m, C_D and controls declared."""
+    text = BASE
+    for line, terms in ((CL_LINE, cl), (CM_LINE, cm), (CD_LINE, cd)):
+        assert line in text
+        if terms:
+            text = text.replace(line, f"{line[:-1]}, terms: {{{terms}}}}}")
+    if controls:
+        text = text.replace("controls:\n", f"controls:\n  {controls}\n")
+    return text
+
+
+FLAP_CL = "flap: {value: 0.9, times: {flap: 1}}"
+FLAP_CM = "flap: {value: -0.1, times: {flap: 1}}, elevator_abs: {value: 0.01, times: {abs(elevator): 1}}"
+ABS_CM = "elevator_abs: {value: 0.01, times: {abs(elevator): 1}}"
+
+
+@pytest.fixture(scope="module")
+def decks(tmp_path_factory):
+    """The flap deck, and the same deck with the flap's terms folded into the zeros at 10°
+    (the |δe| term kept in both)."""
+    tmp = tmp_path_factory.mktemp("flap")
+    flap = tmp / "flap.yaml"
+    flap.write_text(deck_text(FLAP_CL, FLAP_CM))
+    shifted = tmp / "shifted.yaml"
+    text = deck_text(cm=ABS_CM, controls="")
+    text = text.replace("CL: {zero: 0,", f"CL: {{zero: {0.9 * FLAP!r},")
+    text = text.replace("Cm: {zero: -0.025,", f"Cm: {{zero: {-0.025 - 0.1 * FLAP!r},")
+    shifted.write_text(text)
+    return flap, shifted
+
+
+def _same_trim(a, b, tol=1e-10):
+    for name in ("alpha", "V", "gamma", "q", "theta", "beta", "phi"):
+        if name in a.states:
+            assert a.states[name] == pytest.approx(b.states[name], abs=tol), name
+    for name in b.controls:
+        assert a.controls[name] == pytest.approx(b.controls[name], abs=tol), name
+
+
+@pytest.mark.parametrize("model", ["longitudinal", "six_dof"])
+def test_a_held_flap_trims_as_the_zeros_raised(decks, model):
+    flap, shifted = decks
+    m_flap = sf.build_model(sf.load_deck(flap), model)
+    m_shift = sf.build_model(sf.load_deck(shifted), model)
+    a = sf.trim(m_flap, **CONDITION, flap=FLAP)
+    b = sf.trim(m_shift, **CONDITION)
+    assert a.controls["flap"] == FLAP
+    _same_trim(a, b)
+    # the flap moved the trim (0.9·10° of lift: about 2° less angle of attack)
+    plain = sf.trim(m_flap, **CONDITION)
+    assert a.states["alpha"] < plain.states["alpha"] - math.radians(1.5)
+    la, lb = sf.linearize(a), sf.linearize(b)
+    assert la.input_names[-1] == "flap" and lb.input_names == la.input_names[:-1]
+    assert np.allclose(la.A, lb.A, rtol=1e-9, atol=1e-10)
+    ea = np.sort_complex(np.linalg.eigvals(la.A))
+    eb = np.sort_complex(np.linalg.eigvals(lb.A))
+    assert np.allclose(ea, eb, rtol=1e-9, atol=1e-10)
+
+
+def _central(model, x, u, j, h=1e-6):
+    up, down = u.copy(), u.copy()
+    up[j] += h
+    down[j] -= h
+    return (model.xdot(x, up) - model.xdot(x, down)) / (2 * h)
+
+
+@pytest.mark.parametrize("model", ["longitudinal", "six_dof"])
+def test_the_flap_is_a_column_of_b_equal_to_df_dflap(decks, model):
+    m = sf.build_model(sf.load_deck(decks[0]), model)
+    op = sf.trim(m, **CONDITION, flap=FLAP)
+    lin = sf.linearize(op, states=m.state_names)
+    j = m.control_names.index("flap")
+    column = lin.B[:, lin.input_names.index("flap")]
+    expected = _central(m, op.x, op.u, j)
+    assert np.allclose(column, expected, rtol=1e-6, atol=1e-8)
+    # the flap's lift acts: V̇ (drag through the polar) and q̇ (C_m) both move
+    assert abs(column[m.state_names.index("q")]) > 1e-3
+
+
+def test_the_cli_takes_the_flap_as_a_condition(decks, capsys):
+    flap, shifted = decks
+    argv = ["-c", "V=200", "-c", "H=3000", "--json"]
+    assert main(["trim", str(flap), *argv, "-c", "flap=10deg"]) == 0
+    a = json.loads(capsys.readouterr().out)
+    assert main(["trim", str(shifted), *argv]) == 0
+    b = json.loads(capsys.readouterr().out)
+    assert a["condition"]["flap"] == pytest.approx(FLAP, rel=1e-15)
+    assert a["trim"]["controls"]["flap"] == pytest.approx(FLAP, rel=1e-15)
+    for key in ("alpha", "V", "gamma"):
+        assert a["trim"]["states"][key] == pytest.approx(b["trim"]["states"][key], abs=1e-10)
+    for key in ("throttle", "elevator"):
+        assert a["trim"]["controls"][key] == pytest.approx(b["trim"]["controls"][key], abs=1e-10)
+
+
+def test_an_undeclared_control_is_a_one_line_error(decks, capsys):
+    flap = decks[0]
+    code = main(["trim", str(flap), "-c", "V=200", "-c", "H=3000", "-c", "slat=3deg"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1
+    assert "unknown condition 'slat'" in err
+    assert err.rstrip().endswith("(the declared controls: throttle, elevator, flap)")
+    with pytest.raises(sf.UsageError, match=r"the declared controls: throttle, elevator, flap\)"):
+        sf.trim(sf.build_model(sf.load_deck(flap)), **CONDITION, slat=0.05)
+
+
+def test_a_flap_outside_its_range_is_refused(decks):
+    with pytest.raises(sf.UsageError, match=r"expected a held control flap from 0 deg to 40 deg"):
+        sf.trim(sf.build_model(sf.load_deck(decks[0])), **CONDITION, flap=math.radians(50))
+
+
+def test_the_held_value_is_the_default_and_not_compiled_in(decks, tmp_path):
+    flap, _ = decks
+    path = tmp_path / "down.yaml"
+    path.write_text(
+        flap.read_text().replace("flap: {min: 0 deg, max: 40 deg}", "flap: {min: 0 deg, max: 40 deg, value: 10 deg}")
+    )
+    held = sf.build_model(sf.load_deck(path))
+    given = sf.trim(sf.build_model(sf.load_deck(flap)), **CONDITION, flap=FLAP)
+    default = sf.trim(held, **CONDITION)
+    assert default.condition["flap"] == FLAP
+    _same_trim(default, given, tol=0.0)
+    assert held.compiled is sf.build_model(sf.load_deck(flap)).compiled  # same structure
+
+
+def test_set_reaches_a_named_term(decks):
+    flap, _ = decks
+    m = sf.build_model(sf.load_deck(flap, {"aero.CL.terms.flap.value": 1.0}))
+    assert m.param("aero.CL.terms.flap.value") == 1.0
+    raised = sf.load_deck(
+        decks[1], {"aero.CL.zero": 1.0 * FLAP}
+    )  # (the C_m shift of the fixture's shifted deck stays)
+    _same_trim(sf.trim(m, **CONDITION, flap=FLAP), sf.trim(sf.build_model(raised), **CONDITION))
+
+
+def test_a_study_grid_over_the_flap_is_two_single_points(decks, tmp_path):
+    flap, _ = decks
+    path = tmp_path / "s.yaml"
+    path.write_text(
+        f"aircraft: {flap}\n"
+        + textwrap.dedent(
+            """
+            grid:
+              flap: [0 deg, 10 deg]
+            condition: {V: 200 m/s, H: 3000 m}
+            outputs: [trim]
+            """
+        ).lstrip()
+    )
+    plan = load_study(path)
+    assert "flap" in plan.condition_names
+    cols = compute_points(context(plan), 0, plan.n_points)
+    model = sf.build_model(sf.load_deck(flap))
+    for k, value in enumerate((0.0, FLAP)):
+        op = sf.trim(model, **CONDITION, flap=value)
+        assert cols["flap"][k] == pytest.approx(value, rel=1e-15)
+        for name in ("alpha", "throttle", "elevator"):
+            got = cols[name][k]
+            want = op.states[name] if name in op.states else op.controls[name]
+            assert got == pytest.approx(want, abs=1e-12), name
+
+
+def test_abs_takes_the_slope_from_above_at_zero(decks):
+    """∂|δe|/∂δe at δe = 0 is +1 (documented in symflight.physics.variables)."""
+    m = sf.build_model(sf.load_deck(decks[0]))
+    op = sf.trim(m, **CONDITION)
+    u = op.u.copy()
+    u[m.control_names.index("elevator")] = 0.0
+    out = m.output_values(op.x, u)
+    assert out["Cm_elevator"] == pytest.approx(-1.46 + 0.01, rel=1e-14)
+    _, B = m.jacobians(op.x, u, m.param_values)
+    column = np.asarray(B)[:, m.control_names.index("elevator")]
+    j, h = m.control_names.index("elevator"), 1e-7
+    up = u.copy()
+    up[j] = h
+    forward = (m.xdot(op.x, up) - m.xdot(op.x, u)) / h  # the one-sided slope, from above
+    assert np.allclose(column, forward, rtol=1e-5, atol=1e-9)
+    below = u.copy()
+    below[j] = -h
+    backward = (m.xdot(op.x, u) - m.xdot(op.x, below)) / h
+    iq = m.state_names.index("q")
+    assert abs(column[iq] - backward[iq]) > 1e-4  # (the slope from below differs)
+
+
+def test_cl_squared_in_drag_is_the_polar_term(tmp_path):
+    path = tmp_path / "polar.yaml"
+    text = deck_text(cd="polar: {value: 0.06, times: {CL_squared: 1}}", controls="")
+    assert "k2: 0.06, terms" in text
+    path.write_text(text.replace("k2: 0.06, terms", "k2: 0, terms"))
+    a = sf.trim(sf.build_model(sf.load_deck(path)), **CONDITION)
+    b = sf.trim(sf.build_model(sf.load_deck(ROOT / "aircraft" / "a310.yaml")), **CONDITION)
+    _same_trim(a, b, tol=1e-13)
+    assert a.outputs["CD"] == pytest.approx(b.outputs["CD"], rel=1e-14)
+
+
+def test_mach_and_altitude_as_table_breakpoints_and_times(tmp_path):
+    """A C_D table linear in Mach and a C_m table linear in H equal the value terms."""
+    tables = tmp_path / "tables.yaml"
+    tables.write_text(
+        deck_text(
+            cd="wave: {table: {breakpoints: {Mach: [0, 1]}, data: [0, 0.01]}}",
+            cm="height: {table: {breakpoints: {H: [0, 10000]}, data: [0, 0.001]}, times: {Mach: 1}}",
+            controls="",
+        )
+    )
+    values = tmp_path / "values.yaml"
+    values.write_text(
+        deck_text(
+            cd="wave: {value: 0.01, times: {Mach: 1}}",
+            cm="height: {value: 1.0e-7, times: {H: 1, Mach: 1}}",
+            controls="",
+        )
+    )
+    mt, mv = (sf.build_model(sf.load_deck(p)) for p in (tables, values))
+    assert "aero.CD.terms.wave.table.data[1]" in mt.param_names
+    a, b = sf.trim(mt, **CONDITION), sf.trim(mv, **CONDITION)
+    _same_trim(a, b, tol=1e-12)
+    plain = sf.trim(sf.build_model(sf.load_deck(ROOT / "aircraft" / "a310.yaml")), **CONDITION)
+    assert a.controls["throttle"] > plain.controls["throttle"] + 0.01  # the wave drag acts
+
+
+BAD_TERMS = [
+    (
+        "unknown variable",
+        {"cl": "x: {value: 0.1, times: {slat: 1}}"},
+        "aero.CL.terms.x.times.slat: expected a variable of a term of CL: alpha, beta, "
+        "elevator, aileron, rudder, q_hat, p_hat, r_hat, alphadot_hat, Mach, H, throttle, "
+        "flap or abs(<variable>); found 'slat'",
+    ),
+    (
+        "power 0",
+        {"cl": "x: {value: 0.1, times: {flap: 0}}"},
+        "aero.CL.terms.x.times.flap: expected a positive integer power (1 to 10), found 0",
+    ),
+    (
+        "neither value nor table",
+        {"cl": "x: {times: {flap: 1}}"},
+        "aero.CL.terms.x: expected a value or a table, found neither",
+    ),
+    (
+        "both value and table",
+        {"cl": "x: {value: 1, table: {breakpoints: {alpha: [0, 1]}, data: [0, 1]}}"},
+        "aero.CL.terms.x: expected a value or a table, found both",
+    ),
+    (
+        "CL_squared in CL",
+        {"cl": "x: {value: 0.1, times: {CL_squared: 1}}"},
+        "aero.CL.terms.x.times.CL_squared: expected a variable of a term of CL, "
+        "found 'CL_squared' (C_L² in C_L)",
+    ),
+    (
+        "unknown key of a term",
+        {"cm": "x: {valeu: 0.1}"},
+        "aero.Cm.terms.x.valeu: unknown key; did you mean 'value'?",
+    ),
+    (
+        "a held control's value outside its range",
+        {"controls": "flap: {min: 0 deg, max: 40 deg, value: 50 deg}"},
+        "controls.flap.value: expected a value from min to max, found 0.872665 outside "
+        "[0, 0.698132] (SI)",
+    ),
+    (
+        "a control's name close to a primary one",
+        {"controls": "elevatr: {min: 0 deg, max: 40 deg}"},
+        "controls.elevatr: unknown key; did you mean 'elevator'?",
+    ),
+]
+
+
+@pytest.mark.parametrize(("keys", "message"), [b[1:] for b in BAD_TERMS], ids=[b[0] for b in BAD_TERMS])
+def test_bad_terms_are_one_line_errors_with_the_key_path(tmp_path, keys, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text(deck_text(**keys))
+    with pytest.raises(sf.DeckError) as info:
+        sf.load_deck(path)
+    text = str(info.value)
+    assert "\n" not in text
+    assert text.split(" ", 1)[1] == message
+    assert text.startswith(f"{path}:")
