@@ -45,7 +45,9 @@ def deck_text(
 
 
 FLAP_CL = "flap: {value: 0.9, times: {flap: 1}}"
-FLAP_CM = "flap: {value: -0.1, times: {flap: 1}}, elevator_abs: {value: 0.01, times: {abs(elevator): 1}}"
+FLAP_CM = (
+    "flap: {value: -0.1, times: {flap: 1}}, elevator_abs: {value: 0.01, times: {abs(elevator): 1}}"
+)
 ABS_CM = "elevator_abs: {value: 0.01, times: {abs(elevator): 1}}"
 
 
@@ -148,7 +150,9 @@ def test_the_held_value_is_the_default_and_not_compiled_in(decks, tmp_path):
     flap, _ = decks
     path = tmp_path / "down.yaml"
     path.write_text(
-        flap.read_text().replace("flap: {min: 0 deg, max: 40 deg}", "flap: {min: 0 deg, max: 40 deg, value: 10 deg}")
+        flap.read_text().replace(
+            "flap: {min: 0 deg, max: 40 deg}", "flap: {min: 0 deg, max: 40 deg, value: 10 deg}"
+        )
     )
     held = sf.build_model(sf.load_deck(path))
     given = sf.trim(sf.build_model(sf.load_deck(flap)), **CONDITION, flap=FLAP)
@@ -302,7 +306,9 @@ BAD_TERMS = [
 ]
 
 
-@pytest.mark.parametrize(("keys", "message"), [b[1:] for b in BAD_TERMS], ids=[b[0] for b in BAD_TERMS])
+@pytest.mark.parametrize(
+    ("keys", "message"), [b[1:] for b in BAD_TERMS], ids=[b[0] for b in BAD_TERMS]
+)
 def test_bad_terms_are_one_line_errors_with_the_key_path(tmp_path, keys, message):
     path = tmp_path / "bad.yaml"
     path.write_text(deck_text(**keys))

@@ -49,6 +49,7 @@ __all__ = [
     "entry_index",
 ]
 
+
 def _breakpoints(name: str, values: Any, unit: str | None) -> tuple[float, ...]:
     dimension = dimension_of(name)
     if not isinstance(values, list) or len(values) < 2:

@@ -61,9 +61,7 @@ def _trim(trim: TrimSpec, names: tuple[str, ...]) -> TrimSpec:
         def guess(c: Any, p: Any, options: Any, aero: Any) -> dict:
             return trim.guess(c, p, options, _HeldAero(aero, {n: c[n] for n in names}))
 
-    return dataclasses.replace(
-        trim, given=(*trim.given, *names), assemble=assemble, guess=guess
-    )
+    return dataclasses.replace(trim, given=(*trim.given, *names), assemble=assemble, guess=guess)
 
 
 def _signal(name: str, kind: str) -> Signal:
