@@ -18,6 +18,7 @@ import pytest
 from conftest import ROOT
 
 import symflight as sf
+from symflight.analysis.sensitivity import sensitivities
 from symflight.cli import main
 from symflight.study import load_study
 from symflight.study.compute import compute_points, context
@@ -318,3 +319,20 @@ def test_bad_terms_are_one_line_errors_with_the_key_path(tmp_path, keys, message
     assert "\n" not in text
     assert text.split(" ", 1)[1] == message
     assert text.startswith(f"{path}:")
+
+
+def test_sensitivities_reach_a_named_term(decks):
+    """d(trim α)/d(aero.CL.terms.flap.value) at flap = 10°, exact, against a central
+    difference of two decks set by --set."""
+    flap, _ = decks
+    path, h = "aero.CL.terms.flap.value", 1e-5
+    op = sf.trim(sf.build_model(sf.load_deck(flap)), **CONDITION, flap=FLAP)
+    sens = sensitivities(op, wrt=[path])
+    alpha = [
+        sf.trim(sf.build_model(sf.load_deck(flap, {path: 0.9 + s})), **CONDITION, flap=FLAP)
+        for s in (h, -h)
+    ]
+    central = (alpha[0].states["alpha"] - alpha[1].states["alpha"]) / (2 * h)
+    assert sens.trim["alpha"][0] == pytest.approx(central, rel=1e-6)
+    # about Δα = −ΔC_L/C_Lα (the re-trimmed elevator adds some 7 %)
+    assert central == pytest.approx(-FLAP / 4.982, rel=0.15)

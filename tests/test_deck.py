@@ -121,6 +121,44 @@ BAD_DECKS = [
         ("speed: 250 m/s", "speed: fast"),
         "bad.yaml:20 aero.rates.speed: expected a speed (e.g. '250 m/s') or 'airspeed', found 'fast'",
     ),
+    (
+        "term of an undeclared control",
+        ("alphadot: -2.5,", "alphadot: -2.5, terms: {flap: {value: -0.1, times: {flap: 1}}},"),
+        "bad.yaml:23 aero.Cm.terms.flap.times.flap: expected a variable of a term of Cm: alpha, "
+        "beta, elevator, aileron, rudder, q_hat, p_hat, r_hat, alphadot_hat, Mach, H, throttle, "
+        "CL_squared or abs(<variable>); found 'flap'",
+    ),
+    (
+        "term power 0",
+        ("alphadot: -2.5,", "alphadot: -2.5, terms: {a: {value: 1, times: {alpha: 0}}},"),
+        "bad.yaml:23 aero.Cm.terms.a.times.alpha: expected a positive integer power (1 to 10), "
+        "found 0",
+    ),
+    (
+        "term without value or table",
+        ("alphadot: -2.5,", "alphadot: -2.5, terms: {a: {times: {alpha: 2}}},"),
+        "bad.yaml:23 aero.Cm.terms.a: expected a value or a table, found neither",
+    ),
+    (
+        "term with a value and a table",
+        (
+            "alphadot: -2.5,",
+            "alphadot: -2.5, terms: {a: {value: 1, table: {breakpoints: {alpha: [0, 1]}, "
+            "data: [0, 1]}}},",
+        ),
+        "bad.yaml:23 aero.Cm.terms.a: expected a value or a table, found both",
+    ),
+    (
+        "CL_squared in CL",
+        ("elevator: 0.435}", "elevator: 0.435, terms: {s: {value: 1, times: {CL_squared: 1}}}}"),
+        "bad.yaml:21 aero.CL.terms.s.times.CL_squared: expected a variable of a term of CL, found "
+        "'CL_squared' (C_L² in C_L)",
+    ),
+    (
+        "held control without a range",
+        ("  rudder: {min: -25 deg, max: 25 deg}", "  flap: {value: 0 deg}"),
+        "bad.yaml:43 controls.flap.min: missing required key",
+    ),
 ]
 
 
