@@ -20,6 +20,8 @@ from conftest import ROOT
 import symflight as sf
 from symflight.analysis.sensitivity import sensitivities
 from symflight.cli import main
+from symflight.io.deck import load_deck_text
+from symflight.io.deckwrite import edit_deck_text
 from symflight.study import load_study
 from symflight.study.compute import compute_points, context
 
@@ -336,3 +338,13 @@ def test_sensitivities_reach_a_named_term(decks):
     assert sens.trim["alpha"][0] == pytest.approx(central, rel=1e-6)
     # about Δα = −ΔC_L/C_Lα (the re-trimmed elevator adds some 7 %)
     assert central == pytest.approx(-FLAP / 4.982, rel=0.15)
+
+
+def test_deck_writing_reaches_terms_and_declared_controls():
+    text = deck_text(FLAP_CL, FLAP_CM)
+    out = edit_deck_text(text, {"aero.CL.terms.flap.value": 1.0, "controls.flap.max": 0.8})
+    assert "terms: {flap: {value: 1, times: {flap: 1}}}" in out
+    deck = load_deck_text(out)
+    assert deck["aero.CL.terms.flap.value"] == 1.0
+    assert deck["controls.flap.max"] == pytest.approx(0.8, rel=1e-15)
+    assert deck["aero.Cm.terms.elevator_abs.value"] == 0.01

@@ -16,6 +16,11 @@ powers of variables::
             symmetry: {beta: odd}    # optional: given for beta >= 0, odd or even in it
             method: linear           # or bspline (CasADi's cubic B-spline)
 
+The variables are those of the vocabulary (:mod:`symflight.physics.variables`: α, β, the
+rates, the primary controls, Mach, H, and ``abs(<variable>)`` of any of them, its
+breakpoints in the variable's unit).  A named term of a coefficient's ``terms:`` may
+hold such a table too (``aero.CL.terms.<name>.table``, its ``times`` multiplied in).
+
 The values are checked here (breakpoints strictly increasing and in the variable's
 units, data of the breakpoints' shape and finite, symmetry on a variable given from
 0); :class:`TableData` is the converted form the model reads: SI breakpoints and the
