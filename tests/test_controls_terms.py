@@ -348,3 +348,22 @@ def test_deck_writing_reaches_terms_and_declared_controls():
     assert deck["aero.CL.terms.flap.value"] == 1.0
     assert deck["controls.flap.max"] == pytest.approx(0.8, rel=1e-15)
     assert deck["aero.Cm.terms.elevator_abs.value"] == 0.01
+
+
+def test_a_declared_control_as_a_table_breakpoint(decks, tmp_path):
+    """A C_L table linear in the flap (breakpoints in deg) trims as the value term."""
+    path = tmp_path / "flap_table.yaml"
+    slope = 0.9 * math.radians(40)
+    table = f"breakpoints: {{flap: [0, 40]}}, units: {{flap: deg}}, data: [0, {slope!r}]"
+    path.write_text(deck_text(f"flap: {{table: {{{table}}}}}", FLAP_CM))
+    a = sf.trim(sf.build_model(sf.load_deck(path)), **CONDITION, flap=FLAP)
+    b = sf.trim(sf.build_model(sf.load_deck(decks[0])), **CONDITION, flap=FLAP)
+    _same_trim(a, b, tol=1e-12)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(deck_text(f"flap: {{table: {{{table.replace('flap', 'slat')}}}}}", FLAP_CM))
+    with pytest.raises(
+        sf.DeckError,
+        match=r"aero.CL.terms.flap.table: unknown table variable "
+        r"'slat'; expected one of: alpha, .*, throttle, flap$",
+    ):
+        sf.load_deck(bad)

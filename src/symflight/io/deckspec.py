@@ -162,12 +162,22 @@ def _check_table_variables(table: Table, allowed: tuple[str, ...], what: str, at
     whose ``times`` powers are not 1 … :data:`MAX_POWER` (FieldError at ``at``)."""
     for key in ("breakpoints", "times"):
         for name in getattr(table, key) or {}:
-            if (abs_of(name) or name) not in allowed:
+            inner = abs_of(name) or name
+            if inner not in allowed and inner in TABLE_VARIABLES:  # (others: DeckSpec's)
                 raise FieldError(
                     (*at, key, name),
                     f"expected a variable of {what}: {', '.join(allowed)}; found {name!r}",
                 )
     _check_powers(table.times or {}, (*at, "times"))
+
+
+def _known_variables(table: Table, known: tuple[str, ...], at: tuple) -> None:
+    """Refuse a table naming a variable (or ``abs`` of one) that is not ``known``."""
+    names = [*table.breakpoints, *(table.times or {}), *(table.units or {})]
+    for name in [*names, *(table.symmetry or {})]:
+        if (abs_of(name) or name) not in known:
+            listed = ", ".join(known)
+            raise FieldError(at, f"unknown table variable {name!r}; expected one of: {listed}")
 
 
 def _check_powers(times: Mapping[str, int], at: tuple) -> None:
@@ -350,6 +360,8 @@ class Turbine(Strict):
 
     @model_validator(mode="after")
     def _check(self) -> Turbine:
+        for key in TURBINE_TABLES:
+            _known_variables(getattr(self, key), tuple(TABLE_VARIABLES), (key,))
         for key in TURBINE_TABLES[:3]:
             table = getattr(self, key)
             if not set(table.breakpoints) <= {"Mach", "H"}:
@@ -567,6 +579,14 @@ class DeckSpec(Strict):
     flying_qualities: FlyingQualities = FlyingQualities()
 
     @model_validator(mode="after")
+    def _table_variables(self) -> DeckSpec:
+        """Every variable of an aerodynamic table is the vocabulary's or a declared control."""
+        known = (*TABLE_VARIABLES, *self.controls.held)
+        for coefficient, at, table in _aero_tables(self.aero):
+            _known_variables(table, known, ("aero", coefficient, *at))
+        return self
+
+    @model_validator(mode="after")
     def _term_variables(self) -> DeckSpec:
         """Every variable of a named term's ``times`` is one of the vocabulary's (the
         declared controls included); ``CL_squared`` only where C_L is known before."""
@@ -582,6 +602,21 @@ class DeckSpec(Strict):
                         at = ("aero", coefficient, "terms", name, "times", variable)
                         raise FieldError(at, why)
         return self
+
+
+def _aero_tables(aero: Aero) -> list[tuple[str, tuple[str, ...], Table]]:
+    """``(coefficient, key path below it, table)`` of every coefficient's tables and named
+    terms' tables."""
+    out = []
+    for coefficient in POLYNOMIAL_TERMS:
+        block = getattr(aero, coefficient)
+        if block is None:
+            continue
+        out += [(coefficient, ("tables", n), t) for n, t in (block.tables or {}).items()]
+        for name, term in (block.terms or {}).items():
+            if term.table is not None:
+                out.append((coefficient, ("terms", name, "table"), term.table))
+    return out
 
 
 class DeckPaths(tuple):

@@ -18,7 +18,9 @@ powers of variables::
 
 The variables are those of the vocabulary (:mod:`symflight.physics.variables`: α, β, the
 rates, the primary controls, Mach, H, and ``abs(<variable>)`` of any of them, its
-breakpoints in the variable's unit).  A named term of a coefficient's ``terms:`` may
+breakpoints in the variable's unit), and the controls the deck declares (angles, or bare
+numbers in SI; a name that is neither is refused once the deck's controls are known,
+by :class:`symflight.io.deckspec.DeckSpec`).  A named term of a coefficient's ``terms:`` may
 hold such a table too (``aero.CL.terms.<name>.table``, its ``times`` multiplied in).
 
 The values are checked here (breakpoints strictly increasing and in the variable's
@@ -41,7 +43,7 @@ from typing import Any
 
 from symflight.io.schema import Choice, FieldError, Quantity, Strict, model_validator
 from symflight.io.units import QuantityError, parse_quantity
-from symflight.physics.variables import TABLE_VARIABLES, dimension_of
+from symflight.physics.variables import TABLE_VARIABLES, abs_of, dimension_of
 
 #: a table's data entry as a deck path: ``aero.Cm.tables.base.data[7]``
 DATA_ENTRY = re.compile(r"(?P<table>.+)\.data\[(?P<k>\d+)\]")
@@ -56,7 +58,7 @@ __all__ = [
 
 
 def _breakpoints(name: str, values: Any, unit: str | None) -> tuple[float, ...]:
-    dimension = dimension_of(name)
+    dimension = dimension_of(name) or "angle"  # (a control the deck declares: an angle)
     if not isinstance(values, list) or len(values) < 2:
         raise FieldError(("breakpoints", name), "expected a list of at least 2 breakpoints")
     out = []
@@ -115,7 +117,7 @@ class Table(Strict):
         if not 1 <= len(names) <= 3:
             raise FieldError(("breakpoints",), f"expected 1 to 3 variables, found {len(names)}")
         for name in [*names, *(self.times or {}), *(self.units or {}), *(self.symmetry or {})]:
-            if dimension_of(name) is None:
+            if dimension_of(name) is None and not (abs_of(name) or name).isidentifier():
                 listed = ", ".join(TABLE_VARIABLES)
                 raise FieldError((), f"unknown table variable {name!r}; expected one of: {listed}")
         grid, _ = _converted(self)
