@@ -164,11 +164,16 @@ class Deck:
 
     @functools.cached_property
     def numbers(self) -> dict[str, float]:
-        """The numeric leaves ``{dotted path: float}`` that are set."""
+        """The numeric leaves ``{dotted path: float}`` that are set.
+
+        A declared control's range and value are not among them: they are the range and
+        default of its flight condition (:attr:`held_controls`), not model parameters.
+        """
+        held = tuple(f"controls.{name}." for name in self.spec.controls.held)
         return {
             k: float(v)
             for k, v in self.values.items()
-            if isinstance(v, float | int) and not isinstance(v, bool)
+            if isinstance(v, float | int) and not isinstance(v, bool) and not k.startswith(held)
         }
 
     @functools.cached_property

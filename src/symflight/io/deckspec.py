@@ -289,6 +289,10 @@ AXES_FORCES = {"wind": ("CL", "CD"), "body": ("CX", "CZ")}
 class Aero(Strict):
     """``aero``: coefficient derivatives by coefficient, then by variable.
 
+    Each coefficient block takes its shorthand keys (``alpha``, ``q`` …), ``tables`` and
+    named ``terms`` (:class:`Term`: ``{flap: {value: 0.9, times: {flap: 1}}}``); all are
+    terms of one sum (:mod:`symflight.physics.aero`).
+
     ``axes`` says which force coefficients the data give: ``wind`` (default) lift and
     drag ``CL``, ``CD`` (and the side force ``CY``) in wind axes, or ``body`` the
     body-axis ``CX``, ``CZ`` (and ``CY``); the moments ``Cl``, ``Cm``, ``Cn`` are body
