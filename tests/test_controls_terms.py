@@ -20,6 +20,7 @@ from conftest import ROOT
 import symflight as sf
 from symflight.analysis.sensitivity import sensitivities
 from symflight.cli import main
+from symflight.errors import StudyError
 from symflight.io.deck import load_deck_text
 from symflight.io.deckwrite import edit_deck_text
 from symflight.study import load_study
@@ -175,19 +176,19 @@ def test_set_reaches_a_named_term(decks):
     _same_trim(sf.trim(m, **CONDITION, flap=FLAP), sf.trim(sf.build_model(raised), **CONDITION))
 
 
-def test_a_study_grid_over_the_flap_is_two_single_points(decks, tmp_path):
+STUDY_INPUTS = {
+    "grid": "grid:\n  flap: [0 deg, 10 deg]\n",
+    "cases": "cases:\n  - {flap: 0 deg}\n  - {flap: 10 deg}\n",
+}
+
+
+@pytest.mark.parametrize("where", list(STUDY_INPUTS))
+def test_a_study_over_the_flap_is_two_single_points(decks, tmp_path, where):
     flap, _ = decks
     path = tmp_path / "s.yaml"
     path.write_text(
-        f"aircraft: {flap}\n"
-        + textwrap.dedent(
-            """
-            grid:
-              flap: [0 deg, 10 deg]
-            condition: {V: 200 m/s, H: 3000 m}
-            outputs: [trim]
-            """
-        ).lstrip()
+        f"aircraft: {flap}\n{STUDY_INPUTS[where]}"
+        "condition: {V: 200 m/s, H: 3000 m}\noutputs: [trim]\n"
     )
     plan = load_study(path)
     assert "flap" in plan.condition_names
@@ -367,3 +368,25 @@ def test_a_declared_control_as_a_table_breakpoint(decks, tmp_path):
         r"'slat'; expected one of: alpha, .*, throttle, flap$",
     ):
         sf.load_deck(bad)
+
+
+def test_a_study_cannot_vary_a_held_value_as_a_deck_number(decks, tmp_path):
+    """The held value is the default of the flap condition (vary ``flap:`` instead)."""
+    path = tmp_path / "s.yaml"
+    path.write_text(
+        f"aircraft: {decks[0]}\n"
+        + textwrap.dedent(
+            """
+            condition: {V: 200 m/s, H: 3000 m}
+            samples: {num: 3, vary: {controls.flap.value: {dist: uniform, low: 0, high: 0.1}}}
+            outputs: [trim]
+            """
+        ).lstrip()
+    )
+    with pytest.raises(StudyError) as info:
+        load_study(path)
+    assert "\n" not in str(info.value)
+    assert str(info.value).endswith(
+        "samples.vary.controls.flap.value: not a numeric value of the deck "
+        f"{decks[0]} (unset, or a structural choice): it cannot vary"
+    )

@@ -166,10 +166,11 @@ class Deck:
     def numbers(self) -> dict[str, float]:
         """The numeric leaves ``{dotted path: float}`` that are set.
 
-        A declared control's range and value are not among them: they are the range and
-        default of its flight condition (:attr:`held_controls`), not model parameters.
+        A declared control's ``value`` is not among them: it is the default of its flight
+        condition (:attr:`held_controls`), not a model parameter (its range is both: the
+        condition's, and the limits a trim's validity checks read).
         """
-        held = tuple(f"controls.{name}." for name in self.spec.controls.held)
+        held = tuple(f"controls.{name}.value" for name in self.spec.controls.held)
         return {
             k: float(v)
             for k, v in self.values.items()
