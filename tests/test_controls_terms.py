@@ -299,8 +299,7 @@ BAD_TERMS = [
     (
         "a held control's value outside its range",
         {"controls": "flap: {min: 0 deg, max: 40 deg, value: 50 deg}"},
-        "controls.flap.value: expected a value from min to max, found 0.872665 outside "
-        "[0, 0.698132] (SI)",
+        "controls.flap.value: expected a value from min 0 deg to max 40 deg, found 50 deg",
     ),
     (
         "a control's name close to a primary one",
@@ -390,3 +389,26 @@ def test_a_study_cannot_vary_a_held_value_as_a_deck_number(decks, tmp_path):
         "samples.vary.controls.flap.value: not a numeric value of the deck "
         f"{decks[0]} (unset, or a structural choice): it cannot vary"
     )
+
+
+def test_a_fraction_control_held_in_percent(tmp_path, capsys):
+    """A speedbrake declared as a fraction (0 … 100 %): ``-c speedbrake=50%`` adds half
+    its drag term, as C_D0 raised by 0.01."""
+    brake = tmp_path / "brake.yaml"
+    brake.write_text(
+        deck_text(
+            cd="brake: {value: 0.02, times: {speedbrake: 1}}",
+            controls="speedbrake: {min: 0 %, max: 100 %}",
+        )
+    )
+    deck = sf.load_deck(brake)
+    assert deck.held_controls == (("speedbrake", "fraction", 0.0, 1.0, 0.0),)
+    raised = sf.load_deck(ROOT / "aircraft" / "a310.yaml", {"aero.CD.zero": 0.0175 + 0.01})
+    a = sf.trim(sf.build_model(deck), **CONDITION, speedbrake="50 %")
+    b = sf.trim(sf.build_model(raised), **CONDITION)
+    assert a.controls["speedbrake"] == 0.5
+    _same_trim(a, b, tol=1e-12)
+    argv = ["trim", str(brake), "-c", "V=200", "-c", "H=3000", "-c", "speedbrake=150%"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "expected a held control speedbrake from 0 to 1" in err

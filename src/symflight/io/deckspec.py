@@ -51,6 +51,7 @@ __all__ = [
     "DeckPaths",
     "Term",
     "HeldControl",
+    "HeldFraction",
     "Controls",
     "leaf_valid",
     "Positive",
@@ -467,12 +468,24 @@ class HeldControl(Strict):
         if not self.min < self.max:
             raise ValueError(order_message(self.min, self.max, dimension))
         if not self.min <= self.value <= self.max:
+            shown = (
+                (lambda v: f"{math.degrees(v):g} deg") if self.kind == "angle" else "{:g}".format
+            )
             raise FieldError(
                 ("value",),
-                f"expected a value from min to max, found {self.value:g} outside "
-                f"[{self.min:g}, {self.max:g}] (SI)",
+                f"expected a value from min {shown(self.min)} to max {shown(self.max)}, "
+                f"found {shown(self.value)}",
             )
         return self
+
+
+class HeldFraction(HeldControl):
+    """A declared control whose range is a fraction (``{min: 0, max: 1}``, ``50 %``)."""
+
+    min: Quantity("fraction")
+    max: Quantity("fraction")
+    value: Quantity("fraction") = 0.0
+    kind: Choice("angle", "fraction") = "fraction"
 
 
 def _control_kind(raw: Mapping[str, Any]) -> str:
@@ -511,7 +524,10 @@ class Controls(Strict):
                 continue
             if isinstance(raw, Mapping) and "kind" not in raw:
                 raw = {**raw, "kind": _control_kind(raw)}
-            held[key] = HeldControl._validate(raw, (*loc, key), errors)
+            fraction = isinstance(raw, Mapping) and raw.get("kind") == "fraction"
+            held[key] = (HeldFraction if fraction else HeldControl)._validate(
+                raw, (*loc, key), errors
+            )
         instance = super()._validate(primary, loc, errors)
         if instance is not None:
             object.__setattr__(instance, "__dict__", {**instance.__dict__, **held})
