@@ -10,7 +10,7 @@ from __future__ import annotations
 import typing
 from typing import Any
 
-from symflight.io.deck import DeckSpec
+from symflight.io.deck import Controls, DeckSpec, HeldControl
 from symflight.io.schema import Strict, model_of
 from symflight.io.units import DIMENSIONS, UNITS, QuantityError, parse_quantity
 
@@ -27,6 +27,9 @@ def deck_leaf(path: str) -> Any:
             keyed = False
             continue
         fields = {(f.alias or n): f for n, f in model.model_fields.items()}
+        if part not in fields and model is Controls:  # a control the deck declares
+            model = HeldControl
+            continue
         info = fields[part]
         model = model_of(info.annotation)
         keyed = _is_mapping(info.annotation)

@@ -33,6 +33,8 @@ from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 __all__ = [
     "Relation",
     "RELATIONS",
@@ -172,8 +174,6 @@ def violations(values: Mapping[str, Any]) -> Iterator[tuple[Relation, Any]]:
             if not relation.holds(values):  # floats: NaN compares false, so it fails
                 yield relation, True
             continue
-        import numpy as np
-
         with np.errstate(invalid="ignore", over="ignore"):
             failed = ~np.asarray(relation.holds(values), dtype=bool)
         if failed.any():
