@@ -7,6 +7,7 @@ pickling, so batch workers can send them back to the parent process.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -185,6 +186,8 @@ class TrimError(SymflightError):
         The solver's return status.
     needs : Mapping[str, float], optional
         The values an unconstrained trim would need (SI, radians), when one exists.
+    units : Mapping[str, str], optional
+        SI units of the condition's other names (held controls), for the message.
     """
 
     def __init__(
@@ -193,15 +196,18 @@ class TrimError(SymflightError):
         reason: str,
         status: str = "",
         needs: Mapping[str, float] | None = None,
+        units: Mapping[str, str] | None = None,
     ) -> None:
         self.condition = dict(condition)
         self.reason = reason
         self.status = status
         self.needs = dict(needs or {})
+        self.units = dict(units or {})
         super().__init__(self.__str__())
 
     def __str__(self) -> str:
-        return f"no trim at {format_condition(self.condition)}: {one_line(self.reason)}"
+        where = format_condition(self.condition, self.units)
+        return f"no trim at {where}: {one_line(self.reason)}"
 
     def _fields(self) -> dict[str, Any]:
         return {
@@ -209,14 +215,17 @@ class TrimError(SymflightError):
             "reason": self.reason,
             "status": self.status,
             "needs": self.needs,
+            "units": self.units,
         }
 
 
-def format_condition(condition: Mapping[str, float]) -> str:
-    """Render a flight condition for messages: ``V=60 m/s, H=0 m, gamma=3 deg``."""
-    import math
+def format_condition(condition: Mapping[str, float], units: Mapping[str, str] | None = None) -> str:
+    """Render a flight condition for messages: ``V=60 m/s, H=0 m, gamma=3 deg``.
 
+    ``units`` gives the SI unit of other names (a deck's held controls: ``flap`` in
+    ``rad`` is shown in degrees, a fraction in percent)."""
     parts = []
+    units = units or {}
     for name, value in condition.items():
         if name == "gamma":
             if value != 0.0:
@@ -229,6 +238,8 @@ def format_condition(condition: Mapping[str, float]) -> str:
             parts.append(f"V={value:.4g} m/s")
         elif name == "H":
             parts.append(f"H={value:.6g} m")
+        elif units.get(name) == "rad":
+            parts.append(f"{name}={math.degrees(value):.4g} deg")
         else:
             parts.append(f"{name}={value:.6g}")
     return ", ".join(parts)

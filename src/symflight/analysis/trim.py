@@ -140,7 +140,7 @@ class OperatingPoint:
             digits = 3 if signal.shown_unit == "%" else 4
             shown.append(f"{name}={signal.shown(values[name]):.{digits}f} {signal.shown_unit}")
         return (
-            f"trim of {self.model.deck.name} at {format_condition(self.condition)}: "
+            f"trim of {self.model.deck.name} at {format_condition(self.condition, spec.units())}: "
             f"{', '.join(shown)}, residual={self.residual:.1e}"
             f"{'' if self.converged else ' (NOT converged)'}"
         )
@@ -406,6 +406,7 @@ def _explain(model, problem, cond, solver, P, z0, bounds, stats, residual) -> Tr
             cond,
             f"no equilibrium found even without the deck's limits (IPOPT: {status})",
             status,
+            units=model.spec.units(),
         )
     needs = dict(zip(problem.unknowns, map(float, z), strict=True))
     reason = limit_reasons(model.spec, problem.spec, z[None, :], lo[None, :], hi[None, :])[0]
@@ -416,7 +417,7 @@ def _explain(model, problem, cond, solver, P, z0, bounds, stats, residual) -> Tr
             status,
             needs,
         )
-    return TrimError(cond, reason, status, needs)
+    return TrimError(cond, reason, status, needs, units=model.spec.units())
 
 
 _RAD2DEG = 180.0 / math.pi  # (math.degrees multiplies by this)

@@ -27,9 +27,11 @@ def header(
     eom: str,
     condition: Mapping[str, float],
     overrides: Mapping[str, Any],
+    units: Mapping[str, str] | None = None,
 ) -> str:
-    """``Airbus A310 (aircraft/a310.yaml), longitudinal model, at V=250 m/s, H=4000 m``."""
-    line = f"{name} ({deck_path}), {eom} model, at {format_condition(condition)}"
+    """``Airbus A310 (aircraft/a310.yaml), longitudinal model, at V=250 m/s, H=4000 m``
+    (``units``: the SI units of the held controls among the condition's names)."""
+    line = f"{name} ({deck_path}), {eom} model, at {format_condition(condition, units)}"
     if overrides:
         line += "; " + ", ".join(f"{k}={one_line(str(v), 40)}" for k, v in overrides.items())
     return line
@@ -55,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     written = write_report(report, out, formats)
     data = report.data
     fq = data["flying_qualities"]
-    print(header(deck.name, args.deck, model.eom, condition, overrides))
+    print(header(deck.name, args.deck, model.eom, condition, overrides, model.spec.units()))
     for m in report.modes:
         print("  " + m.summary())
     levels = ", ".join(f"{v['criterion']} {v['level_name']}" for v in fq["verdicts"])

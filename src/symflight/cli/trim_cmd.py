@@ -29,7 +29,7 @@ def trim_table(op: OperatingPoint, deck_path: str) -> str:
     model, spec = op.model, op.model.spec
     lines = [
         f"{model.deck.name} ({deck_path}), {model.eom} model",
-        f"trim at {format_condition(op.condition) or 'the given condition'}",
+        f"trim at {format_condition(op.condition, spec.units()) or 'the given condition'}",
         "",
     ]
     lines += [_line(s, float(v)) for s, v in zip(spec.states, op.x, strict=True)]

@@ -446,6 +446,10 @@ class ModelSpec:
                     return s
         raise KeyError(name)
 
+    def units(self) -> dict[str, str]:
+        """``{name: SI unit}`` of every state, control and output."""
+        return {s.name: s.unit for g in (self.states, self.controls, self.outputs) for s in g}
+
     def condition(self, name: str) -> ConditionVar:
         """The condition value called ``name``."""
         for c in self.conditions:
