@@ -198,8 +198,9 @@ def _resolved(
 
 def resolve_condition(
     model: Model, condition: Mapping[str, Any], spec: TrimSpec | None = None
-) -> dict[str, float]:
-    """The condition of a trim in SI, checked against the model's vocabulary.
+) -> Condition:
+    """:func:`resolve_for` with a bad name or value as a :class:`UsageError` (the report's
+    and the API's one-line message); the result is taken by :func:`trim` as it is.
 
     Raises
     ------
@@ -207,7 +208,7 @@ def resolve_condition(
         ``condition: unknown condition 'Vel'; did you mean 'V'?`` and the like.
     """
     try:
-        return resolve(model.spec, condition, spec, model.options)
+        return resolve_for(model, condition, None if spec is None else spec.name)
     except ConditionError as exc:
         raise UsageError("condition", exc.message) from None
 
