@@ -11,7 +11,8 @@ the start of its files and what went wrong.
 Run: ``python scripts/fuzz.py [--cases 500] [--seed 0] [--kind KIND] [--slow]``, KIND one
 of deck, study, check, argv and the newer surfaces six_dof, table (mutated F-16 tables),
 set_table (``--set`` on table entries), sensitivity, design, simulate, report, study6
-(6-DOF studies).  ``--slow`` also runs the slow cases the test suite leaves out (F-16
+(6-DOF studies), terms (decks with declared controls and named terms), study_held
+(studies over a held control).  ``--slow`` also runs the slow cases the test suite leaves out (F-16
 reports away from its quickest condition, reports of mutated F-16 tables).  Prints
 ``fuzz: N cases, F failures`` last; exit status 1 if F > 0.  Linux/macOS (each case runs in
 a forked process).
@@ -49,7 +50,9 @@ from fuzzing import (  # noqa: E402
     table_case,
     warm_up,
 )
+from fuzzing_terms import held_study_case, terms_case  # noqa: E402
 from hypothesis import HealthCheck, Phase, given, seed, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
 
 KINDS = {"deck": deck_case, "study": study_case, "check": check_case, "argv": argv_case}
 #: the surfaces of issue 17: 6-DOF conditions, F-16 tables, --set on table entries,
@@ -64,6 +67,9 @@ KINDS |= {
     "report": report_case,
     "study6": six_dof_study_case,
 }
+#: the surfaces of issue 18: declared (held) controls and named terms, on the command
+#: line and in studies
+KINDS |= {"terms": terms_case, "study_held": held_study_case}
 
 
 def save(case: Case, folder: Path, found: list[str]) -> None:
@@ -91,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--quiet", action="store_true", help="print only the failures")
     args = parser.parse_args(argv)
-    strategy = KINDS[args.kind]() if args.kind else cases()
+    strategy = KINDS[args.kind]() if args.kind else st.one_of(cases(), terms_case(), terms_case())
     fuzzing.SKIP_SLOW = not args.slow
     warm_up((args.kind,) if args.kind else tuple(KINDS))
     ran: list[int] = [0]

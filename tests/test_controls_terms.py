@@ -306,6 +306,68 @@ BAD_TERMS = [
         {"controls": "elevatr: {min: 0 deg, max: 40 deg}"},
         "controls.elevatr: unknown key; did you mean 'elevator'?",
     ),
+    # found by the fuzzer (tests/fuzzing_terms.py): these names were accepted as held
+    # controls (alpha: "no trim … needs alpha 3.16° (limit 1°)"; V: a warning "V = 200 is
+    # past controls.V"; Mach: "-c: missing flight condition 'Mach'"; q, gamma, phi, n,
+    # theta, CL_squared … silently)
+    (
+        "a control named as a state",
+        {"controls": "V: {min: 0, max: 1}"},
+        "controls.V: expected a control's name, found 'V', which the models use (a state)",
+    ),
+    (
+        "a control named as a flight condition",
+        {"controls": "Mach: {min: 0, max: 1}"},
+        "controls.Mach: expected a control's name, found 'Mach', which the models use "
+        "(a flight condition)",
+    ),
+    (
+        "a control named as an output",
+        {"controls": "rho: {min: 0, max: 1}"},
+        "controls.rho: expected a control's name, found 'rho', which the models use "
+        "(an output)",
+    ),
+    (
+        "a control named as a variable",
+        {"controls": "CL_squared: {min: 0, max: 1}"},
+        "controls.CL_squared: expected a control's name, found 'CL_squared', which the "
+        "models use (a variable of the aerodynamics)",
+    ),
+    (
+        "a control named abs()",
+        {"controls": "abs(flap): {min: 0, max: 1}"},
+        "controls.abs(flap): expected a control's name (letters, digits and _, starting "
+        "with a letter), found 'abs(flap)'",
+    ),
+    (
+        "a control named with a leading _",
+        {"controls": "__class__: {min: 0, max: 1}"},
+        "controls.__class__: expected a control's name (letters, digits and _, starting "
+        "with a letter), found '__class__'",
+    ),
+    (
+        "a term's table on the throttle (the path lacked .table)",
+        {"cl": "x: {table: {breakpoints: {throttle: [0, 1]}, data: [0, 0.1]}}"},
+        "aero.CL.terms.x.table.breakpoints.throttle: expected a variable of an aerodynamic "
+        "table: alpha, beta, elevator, aileron, rudder, q_hat, p_hat, r_hat, alphadot_hat, "
+        "Mach, H; found 'throttle'",
+    ),
+    (
+        "a table's unit for a fraction control in degrees",
+        {
+            "cd": "b: {table: {breakpoints: {speedbrake: [0, 100]}, units: {speedbrake: deg}, "
+            "data: [0, 0.02]}}",
+            "controls": "speedbrake: {min: 0 %, max: 100 %}",
+        },
+        "aero.CD.terms.b.table.units.speedbrake: expected a unit of a fraction (the declared "
+        "control speedbrake is a fraction), found 'deg'",
+    ),
+    (
+        "a table's unit for an angle control in percent",
+        {"cl": "x: {table: {breakpoints: {flap: [0, 40]}, units: {flap: '%'}, data: [0, 1]}}"},
+        "aero.CL.terms.x.table.units.flap: expected a unit of an angle (the declared "
+        "control flap is an angle), found '%'",
+    ),
 ]
 
 
@@ -412,3 +474,47 @@ def test_a_fraction_control_held_in_percent(tmp_path, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "expected a held control speedbrake from 0 to 1" in err
+
+
+def test_a_term_in_the_throttle_trims(tmp_path):
+    """A term in the throttle (or |throttle|) is legal: the trim's first guess reads it
+    (before: ``internal error: KeyError: 'throttle'``); a lift term of 0 in it trims as
+    the plain deck."""
+    plain = sf.trim(sf.build_model(sf.load_deck(ROOT / "aircraft" / "a310.yaml")), **CONDITION)
+    for model in ("longitudinal", "six_dof"):
+        for variable in ("throttle", "abs(throttle)"):
+            path = tmp_path / "throttle.yaml"
+            path.write_text(deck_text(f"x: {{value: 0, times: {{{variable}: 1}}}}", controls=""))
+            op = sf.trim(sf.build_model(sf.load_deck(path), model), **CONDITION)
+            assert op.controls["throttle"] == pytest.approx(plain.controls["throttle"], abs=1e-12)
+            path.write_text(deck_text(f"x: {{value: 0.1, times: {{{variable}: 1}}}}", controls=""))
+            op = sf.trim(sf.build_model(sf.load_deck(path), model), **CONDITION)
+            # some 0.056 of C_L from the throttle: about 0.056/4.982 rad less alpha
+            assert op.states["alpha"] < plain.states["alpha"] - 0.005
+
+
+def test_a_fraction_control_as_a_table_breakpoint_in_percent(tmp_path, capsys):
+    """A table on a declared fraction with ``units: {speedbrake: '%'}`` (before: refused,
+    "expected an angle … found '0 %'") trims as the value term it is linear like; in a
+    bare fraction (0 … 1) too.  A wrong-kind unit is refused (BAD_TERMS)."""
+    controls = "speedbrake: {min: 0 %, max: 100 %}"
+    decks = [
+        "b: {value: 0.02, times: {speedbrake: 1}}",
+        "b: {table: {breakpoints: {speedbrake: [0, 100]}, units: {speedbrake: '%'}, "
+        "data: [0, 0.02]}}",
+        "b: {table: {breakpoints: {speedbrake: [0, 1]}, data: [0, 0.02]}}",
+    ]
+    ops = []
+    for i, terms in enumerate(decks):
+        path = tmp_path / f"brake{i}.yaml"
+        path.write_text(deck_text(cd=terms, controls=controls))
+        ops.append(sf.trim(sf.build_model(sf.load_deck(path)), **CONDITION, speedbrake="50 %"))
+    for op in ops[1:]:
+        _same_trim(op, ops[0], tol=1e-12)
+    argv = ["trim", str(tmp_path / "brake1.yaml"), "-c", "V=200", "-c", "H=3000"]
+    assert main([*argv, "-c", "speedbrake=50 deg"]) == 2
+    err = capsys.readouterr().err
+    assert err == (
+        "symflight: error: -c speedbrake=50 deg: expected a fraction (a number or e.g. "
+        "'80 %'), found '50 deg' (an angle)\n"
+    )

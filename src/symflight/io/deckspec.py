@@ -34,9 +34,11 @@ from symflight.io.schema import (
 )
 from symflight.io.units import STANDARD_GRAVITY, QuantityError, parse_quantity
 from symflight.io.yamlio import suggest
+from symflight.physics.eom import get as eom_get
 from symflight.physics.eom import names as eom_names
 from symflight.physics.tables import Table
 from symflight.physics.variables import (
+    CL_SQUARED,
     MAX_POWER,
     POLYNOMIAL_TERMS,
     PRIMARY_CONTROLS,
@@ -181,6 +183,24 @@ def _known_variables(table: Table, known: tuple[str, ...], at: tuple) -> None:
             raise FieldError(at, f"unknown table variable {name!r}; expected one of: {listed}")
 
 
+def _held_units(table: Table, held: Mapping[str, HeldControl], at: tuple) -> None:
+    """Refuse a table's unit for a declared control (or ``abs`` of one) that is not of the
+    control's kind (``deg`` for a fraction, ``%`` for an angle)."""
+    for name, unit in (table.units or {}).items():
+        control = held.get(abs_of(name) or name)
+        if control is None:
+            continue
+        kind = "an angle" if control.kind == "angle" else "a fraction"
+        try:
+            parse_quantity(f"1 {unit}", "angle" if control.kind == "angle" else "fraction")
+        except QuantityError:
+            raise FieldError(
+                (*at, "units", name),
+                f"expected a unit of {kind} (the declared control {abs_of(name) or name} is "
+                f"{kind}), found {unit!r}",
+            ) from None
+
+
 def _check_powers(times: Mapping[str, int], at: tuple) -> None:
     for name, power in times.items():
         if not 1 <= power <= MAX_POWER:
@@ -221,7 +241,9 @@ class Term(Strict):
             raise ValueError(f"expected a value or a table, found {found}")
         _check_powers(self.times or {}, ("times",))
         if self.table is not None:
-            _check_table_variables(self.table, AERO_TABLE_VARIABLES, "an aerodynamic table", ())
+            _check_table_variables(
+                self.table, AERO_TABLE_VARIABLES, "an aerodynamic table", ("table",)
+            )
             _coefficient_unit(self.table, ("table",))
         return self
 
@@ -499,6 +521,35 @@ def _control_kind(raw: Mapping[str, Any]) -> str:
     return "fraction"
 
 
+def _taken_names() -> dict[str, str]:
+    """The names a declared control may not take, with what each already is: the
+    variables of the aerodynamics, and the states, flight conditions and outputs of every
+    registered model."""
+    taken = dict.fromkeys((*TABLE_VARIABLES, CL_SQUARED), "a variable of the aerodynamics")
+    for model in eom_names():
+        spec = eom_get(model)
+        for what, signals in (("an output", spec.outputs), ("a flight condition", spec.conditions)):
+            taken.update(dict.fromkeys((s.name for s in signals), what))
+        taken.update(dict.fromkeys((s.name for s in spec.states), "a state"))
+    return taken
+
+
+def _control_name_error(key: Any) -> str | None:
+    """Why ``key`` cannot name a declared control (None if it can)."""
+    if not isinstance(key, str) or not key.isidentifier() or key.startswith("_"):
+        return (
+            "expected a control's name (letters, digits and _, starting with a letter), "
+            f"found {key!r}"
+        )
+    close = suggest(key, list(PRIMARY_CONTROLS))
+    if "did you mean" in close:
+        return f"unknown key; {close}"
+    what = _taken_names().get(key)
+    if what is not None:
+        return f"expected a control's name, found {key!r}, which the models use ({what})"
+    return None
+
+
 class Controls(Strict):
     """``controls``: control limits (by default throttle 0…1, elevator and aileron ±20°,
     rudder ±25°), and any other control by name (:class:`HeldControl`: ``min``, ``max``,
@@ -518,9 +569,9 @@ class Controls(Strict):
         for key, raw in tree.items():
             if key in PRIMARY_CONTROLS:
                 continue
-            close = suggest(str(key), list(PRIMARY_CONTROLS))
-            if not isinstance(key, str) or not key.isidentifier() or "did you mean" in close:
-                errors.append(((*loc, key), f"unknown key; {close}"))
+            why = _control_name_error(key)
+            if why is not None:
+                errors.append(((*loc, key), why))
                 continue
             if isinstance(raw, Mapping) and "kind" not in raw:
                 raw = {**raw, "kind": _control_kind(raw)}
@@ -601,9 +652,11 @@ class DeckSpec(Strict):
     @model_validator(mode="after")
     def _table_variables(self) -> DeckSpec:
         """Every variable of an aerodynamic table is the vocabulary's or a declared control."""
-        known = (*TABLE_VARIABLES, *self.controls.held)
+        held = self.controls.held
+        known = (*TABLE_VARIABLES, *held)
         for coefficient, at, table in _aero_tables(self.aero):
             _known_variables(table, known, ("aero", coefficient, *at))
+            _held_units(table, held, ("aero", coefficient, *at))
         return self
 
     @model_validator(mode="after")

@@ -174,7 +174,10 @@ def _describe(dimension: str) -> str:
     what, example, _ = DIMENSIONS[dimension]
     if dimension == "dimensionless":
         return "a number"
-    return f"{what} (a number in {DIMENSIONS[dimension][2]} or e.g. '{example}')"
+    unit = DIMENSIONS[dimension][2]
+    if unit == "-":  # a fraction: a plain number (0.8) or a percentage
+        return f"{what} (a number or e.g. '{example}')"
+    return f"{what} (a number in {unit} or e.g. '{example}')"
 
 
 def parse_quantity(value: object, dimension: str = "dimensionless") -> float:

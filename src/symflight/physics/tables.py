@@ -57,8 +57,21 @@ __all__ = [
 ]
 
 
+def _declared_dimension(unit: str | None) -> str:
+    """The dimension of a control the deck declares, as far as a table can tell: a
+    fraction where its unit is one (``%``), else an angle (``DeckSpec`` checks the unit
+    against the declared kind)."""
+    if unit is not None:
+        try:
+            parse_quantity(f"1 {unit}", "fraction")
+        except QuantityError:
+            return "angle"
+        return "fraction"
+    return "angle"
+
+
 def _breakpoints(name: str, values: Any, unit: str | None) -> tuple[float, ...]:
-    dimension = dimension_of(name) or "angle"  # (a control the deck declares: an angle)
+    dimension = dimension_of(name) or _declared_dimension(unit)
     if not isinstance(values, list) or len(values) < 2:
         raise FieldError(("breakpoints", name), "expected a list of at least 2 breakpoints")
     out = []

@@ -341,6 +341,7 @@ def estimate(
     CL = load * weight * ca.cos(gamma) / qS
     at_zero = {"alpha": 0.0, "elevator": 0.0, "q_hat": 0.0, "alphadot_hat": 0.0}
     at_zero.update(Mach=V / atm.speed_of_sound, H=H, beta=0.0)  # (tables may read them)
+    at_zero.update(throttle=0.5)  # (a term in the throttle: read at the trim's first guess)
     zero = aero.coefficients(p, at_zero, LONGITUDINAL)
     d = aero.derivatives(p, at_zero, [(k, v) for k in ("CL", "Cm") for v in ("alpha", "elevator")])
     CLa, CLd, Cma, Cmd = (
