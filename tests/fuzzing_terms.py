@@ -17,13 +17,23 @@ written.
 
 from __future__ import annotations
 
-from hypothesis import strategies as st
+from typing import Any
 
-from fuzzing import _ENVELOPE, DECKS, TIME_LIMITS, Case, _pick
+from fuzzing import _ENVELOPE, DECKS, TIME_LIMITS, Case
+from fuzzing import _pick as _pick_or_junk
+from hypothesis import strategies as st
 
 from symflight.physics.variables import abs_of
 
 TIME_LIMITS.update(terms=40.0, study_held=60.0)
+
+
+def _pick(draw: st.DrawFn, sensible: list, junk: list, odds: int = 4) -> Any:
+    """:func:`fuzzing._pick`; never junk where ``odds`` is 0."""
+    return (
+        draw(st.sampled_from(sensible)) if odds == 0 else _pick_or_junk(draw, sensible, junk, odds)
+    )
+
 
 #: declared controls: sensible (flap in degrees, speedbrake in percent), then junk
 _CONTROLS_SENSIBLE = [
@@ -86,7 +96,9 @@ def control_entry(draw: st.DrawFn, junky: bool = True) -> str:
     if not junky or draw(st.integers(0, 4)) < 3:
         return draw(st.sampled_from(_CONTROLS_SENSIBLE))
     name = draw(st.sampled_from(_CONTROL_NAMES_JUNK + ["flap", "speedbrake"]))
-    body = _pick(draw, ["{min: 0 deg, max: 40 deg}", "{min: 0 %, max: 100 %}"], _CONTROL_BODIES_JUNK, 2)
+    body = _pick(
+        draw, ["{min: 0 deg, max: 40 deg}", "{min: 0 %, max: 100 %}"], _CONTROL_BODIES_JUNK, 2
+    )
     return f"{name}: {body}"
 
 
@@ -94,8 +106,11 @@ def control_entry(draw: st.DrawFn, junky: bool = True) -> str:
 def times_text(draw: st.DrawFn, held: tuple[str, ...] = (), junky: bool = True) -> str:
     """A term's ``times``: a flow mapping of variables (the vocabulary's and the ``held``
     controls') to powers, or junk where ``junky``."""
-    odds = 4 if junky else 10**9
-    variables = [v for v in _VARIABLES if v not in _DECLARABLE] + [*held, *(f"abs({h})" for h in held)]
+    odds = 4 if junky else 0
+    variables = [v for v in _VARIABLES if v not in _DECLARABLE] + [
+        *held,
+        *(f"abs({h})" for h in held),
+    ]
     if junky and draw(st.integers(0, 12)) == 0:
         return draw(st.sampled_from(["~", "[]", "{}", "3", "yes"]))
     count = draw(st.integers(0, 3))
@@ -110,7 +125,7 @@ def times_text(draw: st.DrawFn, held: tuple[str, ...] = (), junky: bool = True) 
 @st.composite
 def table_text(draw: st.DrawFn, held: tuple[str, ...] = (), junky: bool = True) -> str:
     """A one-dimensional table, its breakpoint a variable (a declared control, abs()…)."""
-    odds = 4 if junky else 10**9
+    odds = 4 if junky else 0
     sensible = [v for v in _TABLE_BREAKPOINTS if (abs_of(v) or v) not in _DECLARABLE]
     sensible += [*held, *(f"abs({h})" for h in held)]
     variable = _pick(draw, sensible, _TABLE_BREAKPOINTS_JUNK + list(_DECLARABLE), odds)
@@ -130,7 +145,7 @@ def table_text(draw: st.DrawFn, held: tuple[str, ...] = (), junky: bool = True) 
 @st.composite
 def term_text(draw: st.DrawFn, held: tuple[str, ...] = (), junky: bool = True) -> str:
     """One named term: ``name: {value: …, times: {…}}`` or with a table (both, neither)."""
-    odds = 4 if junky else 10**9
+    odds = 4 if junky else 0
     name = _pick(draw, ["x", "x", "flap", "wave", "alpha", "zero"], ["~", "'a.b'", "1"], odds)
     shape = _pick(draw, ["value"] * 2 + ["table"], ["both", "neither", "junk"], odds)
     value = _pick(draw, ["0.1", "-0.05", "0.9", "1e-3"], ["nan", ".inf", "1e400", "yes"], odds)
@@ -142,7 +157,9 @@ def term_text(draw: st.DrawFn, held: tuple[str, ...] = (), junky: bool = True) -
     if shape != "junk" and draw(st.integers(0, 3)):
         parts.append(f"times: {draw(times_text(held, junky))}")
     if shape == "junk":
-        return f"{name}: {draw(st.sampled_from(['~', '3', '[1]', '{valeu: 1}', '{value: 1, x: 2}']))}"
+        return (
+            f"{name}: {draw(st.sampled_from(['~', '3', '[1]', '{valeu: 1}', '{value: 1, x: 2}']))}"
+        )
     return f"{name}: {{{', '.join(parts)}}}"
 
 

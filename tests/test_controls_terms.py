@@ -324,8 +324,7 @@ BAD_TERMS = [
     (
         "a control named as an output",
         {"controls": "rho: {min: 0, max: 1}"},
-        "controls.rho: expected a control's name, found 'rho', which the models use "
-        "(an output)",
+        "controls.rho: expected a control's name, found 'rho', which the models use (an output)",
     ),
     (
         "a control named as a variable",

@@ -40,6 +40,7 @@ from fuzzing import (  # noqa: E402
     table_case,
     warm_up,
 )
+from fuzzing_terms import held_study_case, terms_case  # noqa: E402
 from hypothesis import HealthCheck, given, note, settings  # noqa: E402
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="each case runs in a fork")
@@ -243,3 +244,17 @@ def test_the_inputs_issue_17_listed_end_cleanly(kind, argv, edit):
     outcome = run_case(case)
     assert problems(case, outcome) == [], (outcome.stdout[-2000:], outcome.stderr)
     assert "internal error" not in outcome.stderr
+
+
+@_settings(15)
+@given(terms_case())
+def test_declared_controls_and_named_terms(case):
+    """Decks with ``controls:`` entries and ``terms:`` (sensible or junk), ``-c`` of held
+    controls, ``--set`` / ``--wrt`` / ``--free`` of named terms (issue 18)."""
+    check(case)
+
+
+@_settings(5)
+@given(held_study_case())
+def test_studies_over_a_held_control(case):
+    check(case)
