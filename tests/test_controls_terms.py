@@ -517,3 +517,24 @@ def test_a_fraction_control_as_a_table_breakpoint_in_percent(tmp_path, capsys):
         "symflight: error: -c speedbrake=50 deg: expected a fraction (a number or e.g. "
         "'80 %'), found '50 deg' (an angle)\n"
     )
+
+
+@pytest.mark.parametrize(
+    ("path", "message"),
+    [
+        # before: "unknown key; expected one of: table, times, value" (times is one of them)
+        (
+            "aero.CL.terms.flap.times.flap",
+            "expected a number of aero.CL.terms.flap: its value or its table's scale, "
+            "found 'times.flap'",
+        ),
+        (
+            "controls.flap.min.x",
+            "expected a number of controls.flap: its min, max or value, found 'min.x'",
+        ),
+    ],
+)
+def test_set_below_a_named_term_or_control_is_one_line(decks, path, message):
+    with pytest.raises(sf.DeckError) as info:
+        sf.load_deck(decks[0], {path: 2})
+    assert str(info.value) == f"--set {path}: {message}"

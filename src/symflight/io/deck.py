@@ -19,6 +19,7 @@ import copy
 import dataclasses
 import functools
 import os
+import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -349,6 +350,13 @@ class Deck:
         }
 
 
+#: a path below a named term or a declared control that is not one of its numbers
+_NAMED_BELOW = re.compile(
+    r"(?P<head>(?P<term>aero\.C[A-Za-z]+\.terms\.[A-Za-z_]\w*)"
+    r"|controls\.(?!(?:throttle|elevator|aileron|rudder)\.)[A-Za-z_]\w*)\.(?P<rest>.+)"
+)
+
+
 def check_path(path: str, source: str) -> None:
     """Refuse a path that is not one of :data:`DECK_PATHS`, suggesting the closest key.
 
@@ -360,6 +368,14 @@ def check_path(path: str, source: str) -> None:
     """
     if path in DECK_PATHS:
         return
+    named = _NAMED_BELOW.fullmatch(path)
+    if named is not None:
+        what = "its value or its table's scale" if named["term"] else "its min, max or value"
+        raise DeckError(
+            source,
+            path,
+            f"expected a number of {named['head']}: {what}, found {named['rest']!r}",
+        )
     parts = path.split(".")
     for depth, part in enumerate(parts):
         prefix = parts[:depth]
