@@ -538,3 +538,19 @@ def test_set_below_a_named_term_or_control_is_one_line(decks, path, message):
     with pytest.raises(sf.DeckError) as info:
         sf.load_deck(decks[0], {path: 2})
     assert str(info.value) == f"--set {path}: {message}"
+
+
+@pytest.mark.parametrize("coefficient", ["CX", "CZ", "CY"])
+def test_cl_squared_is_refused_where_body_axes_make_cl_from_it(coefficient):
+    """On body axes C_L is made from C_X and C_Z (C_Y before them): C_L² is refused
+    there, as in C_L itself (the F-16)."""
+    text = (ROOT / "aircraft" / "f16.yaml").read_text()
+    block = f"\n  {coefficient}:\n"
+    assert block in text
+    terms = "    terms: {w: {value: 0.01, times: {CL_squared: 1}}}\n"
+    with pytest.raises(sf.DeckError) as info:
+        load_deck_text(text.replace(block, block + terms, 1))
+    assert str(info.value).split(" ", 1)[1] == (
+        f"aero.{coefficient}.terms.w.times.CL_squared: expected a variable of a term of "
+        f"{coefficient}, found 'CL_squared' (body axes: C_L is made from it)"
+    )

@@ -149,7 +149,8 @@ def variable_error(
     """
     extra = tuple(controls)
     if name == CL_SQUARED:
-        return None if squared else f"expected a variable of {what}, found {name!r} (C_L² in C_L)"
+        why = "C_L² in C_L" if what.endswith("CL") else "body axes: C_L is made from it"
+        return None if squared else f"expected a variable of {what}, found {name!r} ({why})"
     inner = abs_of(name) or name
     if inner in TABLE_VARIABLES or inner in extra:
         return None
