@@ -187,7 +187,8 @@ class TrimError(SymflightError):
     needs : Mapping[str, float], optional
         The values an unconstrained trim would need (SI, radians), when one exists.
     units : Mapping[str, str], optional
-        SI units of the condition's other names (held controls), for the message.
+        The units people read the condition's other names in (held controls: ``deg``,
+        ``%``), for the message.
     """
 
     def __init__(
@@ -222,8 +223,8 @@ class TrimError(SymflightError):
 def format_condition(condition: Mapping[str, float], units: Mapping[str, str] | None = None) -> str:
     """Render a flight condition for messages: ``V=60 m/s, H=0 m, gamma=3 deg``.
 
-    ``units`` gives the SI unit of other names (a deck's held controls: ``flap`` in
-    ``rad`` is shown in degrees, a fraction in percent)."""
+    ``units`` gives the unit people read other names in (a deck's held controls:
+    ``flap`` in ``deg``, a fraction in ``%``; :meth:`ModelSpec.units`); SI otherwise."""
     parts = []
     units = units or {}
     for name, value in condition.items():
@@ -238,8 +239,10 @@ def format_condition(condition: Mapping[str, float], units: Mapping[str, str] | 
             parts.append(f"V={value:.4g} m/s")
         elif name == "H":
             parts.append(f"H={value:.6g} m")
-        elif units.get(name) == "rad":
+        elif units.get(name) == "deg":
             parts.append(f"{name}={math.degrees(value):.4g} deg")
+        elif units.get(name) == "%":
+            parts.append(f"{name}={100.0 * value:.4g} %")
         else:
             parts.append(f"{name}={value:.6g}")
     return ", ".join(parts)

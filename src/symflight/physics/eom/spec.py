@@ -447,8 +447,10 @@ class ModelSpec:
         raise KeyError(name)
 
     def units(self) -> dict[str, str]:
-        """``{name: SI unit}`` of every state, control and output."""
-        return {s.name: s.unit for g in (self.states, self.controls, self.outputs) for s in g}
+        """``{name: the unit people read it in}`` (``deg``, ``%``) of every state, control
+        and output: how a one-line condition shows a held control."""
+        groups = (self.states, self.controls, self.outputs)
+        return {s.name: s.shown_unit for g in groups for s in g}
 
     def condition(self, name: str) -> ConditionVar:
         """The condition value called ``name``."""
