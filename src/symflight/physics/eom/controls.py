@@ -19,7 +19,14 @@ import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
-from symflight.physics.eom.spec import Bounds, ConditionVar, ModelSpec, Signal, TrimSpec
+from symflight.physics.eom.spec import (
+    Bounds,
+    ConditionVar,
+    ModelSpec,
+    Signal,
+    TrimSpec,
+    variant_of,
+)
 
 __all__ = ["with_controls", "structural", "Held"]
 
@@ -78,17 +85,11 @@ def _condition(entry: Held) -> ConditionVar:
     return ConditionVar(name, dimension, "held control", default, bounds=bounds)
 
 
-_VARIANTS: dict[tuple[int, tuple[Held, ...]], tuple[ModelSpec, ModelSpec]] = {}
-
-
 def with_controls(spec: ModelSpec, held: tuple[Held, ...]) -> ModelSpec:
     """``spec`` with the held controls: controls, conditions and trims (made once per
-    model declaration and held controls)."""
-    key = (id(spec), tuple(held))
-    found = _VARIANTS.get(key)
-    if found is None or found[0] is not spec:
-        found = _VARIANTS[key] = (spec, _variant(spec, tuple(held)))
-    return found[1]
+    model declaration and held controls: :func:`~symflight.physics.eom.spec.variant_of`)."""
+    held = tuple(held)
+    return variant_of(spec, ("controls", held), lambda: _variant(spec, held))
 
 
 def _variant(spec: ModelSpec, held: tuple[Held, ...]) -> ModelSpec:

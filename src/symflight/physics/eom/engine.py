@@ -17,7 +17,14 @@ from typing import Any
 
 import casadi as ca
 
-from symflight.physics.eom.spec import ModeFamily, ModelSpec, Signal, TrimSpec, Unknown
+from symflight.physics.eom.spec import (
+    ModeFamily,
+    ModelSpec,
+    Signal,
+    TrimSpec,
+    Unknown,
+    variant_of,
+)
 from symflight.physics.propulsion import commanded_power, power_rate
 
 __all__ = ["with_turbine", "POWER"]
@@ -69,16 +76,10 @@ def _trim(trim: TrimSpec) -> TrimSpec:
     )
 
 
-_VARIANTS: dict[int, tuple[ModelSpec, ModelSpec]] = {}
-
-
 def with_turbine(spec: ModelSpec) -> ModelSpec:
     """``spec`` with the power level: one more state, output, family and trim unknown
-    (made once per model declaration)."""
-    found = _VARIANTS.get(id(spec))
-    if found is None or found[0] is not spec:
-        found = _VARIANTS[id(spec)] = (spec, _variant(spec))
-    return found[1]
+    (made once per model declaration: :func:`~symflight.physics.eom.spec.variant_of`)."""
+    return variant_of(spec, ("turbine",), lambda: _variant(spec))
 
 
 def _variant(spec: ModelSpec) -> ModelSpec:

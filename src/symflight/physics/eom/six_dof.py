@@ -43,6 +43,7 @@ from symflight.physics.eom.six_dof_trims import TRIMS
 from symflight.physics.eom.spec import Bounds, ConditionVar, ModeFamily, ModelSpec, Response, Signal
 from symflight.physics.forces import body_forces
 from symflight.physics.propulsion import engine_thrust, thrust_exponents, thrust_line
+from symflight.physics.variables import LATERAL_VARIABLES
 
 __all__ = ["MODEL", "equations", "STATES", "CONTROLS"]
 
@@ -72,7 +73,7 @@ CONTROLS = (
 LATERAL_DERIVATIVES = tuple(
     (c, v, "1/rad" if v in ("beta", "aileron", "rudder") else "-")
     for c in ("CY", "Cl", "Cn")
-    for v in ("beta", "p_hat", "r_hat", "aileron", "rudder")
+    for v in LATERAL_VARIABLES
 )
 DERIVATIVES = lon.DERIVATIVES + LATERAL_DERIVATIVES
 

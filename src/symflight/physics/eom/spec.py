@@ -35,6 +35,7 @@ __all__ = [
     "Response",
     "ModelSpec",
     "ROLES",
+    "variant_of",
 ]
 
 #: display unit -> factor from the SI unit it shows (value_shown = value_SI * factor)
@@ -540,3 +541,18 @@ class ModelSpec:
             if t.name == name:
                 return t
         raise KeyError(name)
+
+
+#: model variants made by :func:`variant_of`: key -> (the declaration, its variant)
+_VARIANTS: dict[tuple, tuple[ModelSpec, ModelSpec]] = {}
+
+
+def variant_of(spec: ModelSpec, key: tuple, make: Callable[[], ModelSpec]) -> ModelSpec:
+    """``make()``, a variant of ``spec`` (a turbine's power state, a deck's held controls),
+    made once per declaration and ``key``: the same object every time, so that what is
+    compiled for it is compiled once.  The cache holds ``spec`` itself, so an ``id`` reused
+    by a new declaration never returns another's variant."""
+    found = _VARIANTS.get((id(spec), *key))
+    if found is None or found[0] is not spec:
+        found = _VARIANTS[(id(spec), *key)] = (spec, make())
+    return found[1]
