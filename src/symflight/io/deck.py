@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from symflight.errors import DeckError
+from symflight.io.aerospec import function_order, named_terms
 from symflight.io.deckspec import (
     AERO_TABLE_VARIABLES,
     AXES_FORCES,
@@ -52,7 +53,7 @@ from symflight.io.schema import validate_tree
 from symflight.io.units import QuantityError, parse_quantity
 from symflight.io.yamlio import line_of, load_yaml, parse_yaml, suggest
 from symflight.physics.tables import DATA_ENTRY, TableData, entry_index, table_data
-from symflight.physics.variables import POLYNOMIAL_TERMS, term_factors
+from symflight.physics.variables import term_factors
 
 __all__ = [
     "Deck",
@@ -205,20 +206,26 @@ class Deck:
             ("engine", "turbine" if self.spec.propulsion.turbine is not None else "power_law"),
             *((("tables", tuple(t for t, _ in self.tables)),) if self.tables else ()),
             *((("terms", self.terms),) if self.terms else ()),
+            *((("functions", self.functions),) if self.functions else ()),
             *((("controls", self.held_controls),) if self.held_controls else ()),
         )
 
     @functools.cached_property
     def terms(self) -> tuple[tuple[str, str, tuple[tuple[str, int], ...]], ...]:
         """The named value terms ``(coefficient, name, factors)`` of the coefficients'
-        ``terms:`` (a table term is one of :attr:`tables`)."""
+        ``terms:`` (a table term is one of :attr:`tables`), and the functions' (coefficient
+        ``functions.<name>``)."""
         out = []
-        for coefficient in POLYNOMIAL_TERMS:
-            block = getattr(self.spec.aero, coefficient)
-            for name, term in ((block.terms or {}) if block is not None else {}).items():
-                if term.value is not None:
-                    out.append((coefficient, name, term_factors(term.times or {})))
+        for coefficient, name, term in named_terms(self.spec.aero):  # (functions' first)
+            if term.value is not None:
+                out.append((coefficient, name, term_factors(term.times or {})))
         return tuple(out)
+
+    @functools.cached_property
+    def functions(self) -> tuple[str, ...]:
+        """The names of ``aero.functions`` in evaluation order (declaration order, each
+        after the functions it uses)."""
+        return function_order(self.spec.aero)
 
     @functools.cached_property
     def held_controls(self) -> tuple[tuple[str, str, float, float, float], ...]:
@@ -232,8 +239,13 @@ class Deck:
     @functools.cached_property
     def tables(self) -> tuple[tuple[TableData, tuple[float, ...]], ...]:
         """The aerodynamic table terms: their structure and data (CasADi's order)."""
-        out = []
         aero = self.spec.aero
+        out = [
+            _term_table(f"functions.{f}", name, term)
+            for f, function in (aero.functions or {}).items()
+            for name, term in function.terms.items()
+            if term.table is not None
+        ]
         for coefficient in ("CL", "CD", "CX", "CZ", "CY", "Cm", "Cl", "Cn"):
             block = getattr(aero, coefficient)
             for name, table in ((block.tables or {}) if block is not None else {}).items():
@@ -352,7 +364,7 @@ class Deck:
 
 #: a path below a named term or a declared control that is not one of its numbers
 _NAMED_BELOW = re.compile(
-    r"(?P<head>(?P<term>aero\.C[A-Za-z]+\.terms\.[A-Za-z_]\w*)"
+    r"(?P<head>(?P<term>aero\.(?:C[A-Za-z]+|functions\.[A-Za-z]\w*)\.terms\.[A-Za-z_]\w*)"
     r"|controls\.(?!(?:throttle|elevator|aileron|rudder)\.)[A-Za-z_]\w*)\.(?P<rest>.+)"
 )
 

@@ -20,6 +20,12 @@ from typing import Annotated, Any
 
 import numpy as np
 
+from symflight.io.aerospec import (
+    Reference,
+    check_functions,
+    check_term_variables,
+    function_units,
+)
 from symflight.io.plausibility import order_message
 from symflight.io.schema import (
     Choice,
@@ -45,7 +51,6 @@ from symflight.physics.variables import (
     REQUIRED_KEYS,
     TABLE_VARIABLES,
     abs_of,
-    variable_error,
 )
 
 __all__ = [
@@ -305,6 +310,20 @@ CL, CD, Cm, SideForce, RollingMoment, YawingMoment, BodyX, BodyZ = (
 )
 
 
+class Function(Strict):
+    """One named function of ``aero.functions``: a dimensionless sum of ``terms`` (each a
+    :class:`Term`, as a coefficient's), evaluated before the coefficients; its name is a
+    variable of any term after it and may be a table's breakpoint variable."""
+
+    terms: dict[str, Term]
+
+    @model_validator(mode="after")
+    def _some(self) -> Function:
+        if not self.terms:
+            raise FieldError(("terms",), "expected at least one term, found none")
+        return self
+
+
 #: the force coefficients each choice of ``aero.axes`` needs
 AXES_FORCES = {"wind": ("CL", "CD"), "body": ("CX", "CZ")}
 
@@ -323,7 +342,9 @@ class Aero(Strict):
     6-DOF model only (their rates p̂ = p·b/(kV*), r̂ = r·b/(kV*) use the span).
     ``x_ref`` is the point the moment data are referred to, as a fraction of c
     aft of the leading edge of the mean chord; with ``mass.xcg`` the moments are
-    transferred to the CG exactly (r × F).
+    transferred to the CG exactly (r × F).  ``reference`` (:class:`Reference`) gives that
+    point in 3-D instead, from the CG (not with ``x_ref``).  ``functions``
+    (:class:`Function`) are named dimensionless functions, sums of terms.
     """
 
     axes: Choice("wind", "body") = "wind"
@@ -337,6 +358,17 @@ class Aero(Strict):
     Cl: RollingMoment | None = None
     Cn: YawingMoment | None = None
     x_ref: Quantity("dimensionless") | None = None
+    reference: Reference | None = None
+    functions: dict[str, Function] | None = None
+
+    @model_validator(mode="after")
+    def _one_reference(self) -> Aero:
+        if self.reference is not None and self.x_ref is not None:
+            raise FieldError(
+                ("reference",),
+                "expected either reference (from the CG) or x_ref (a fraction of c), found both",
+            )
+        return self
 
     @model_validator(mode="after")
     def _forces(self) -> Aero:
@@ -650,37 +682,43 @@ class DeckSpec(Strict):
     flying_qualities: FlyingQualities = FlyingQualities()
 
     @model_validator(mode="after")
+    def _functions(self) -> DeckSpec:
+        """The functions' names (:func:`~symflight.io.aerospec.check_functions`: no
+        variable's, coefficient's or declared control's, no cycle)."""
+        check_functions(self.aero, self.controls.held)
+        return self
+
+    @model_validator(mode="after")
     def _table_variables(self) -> DeckSpec:
-        """Every variable of an aerodynamic table is the vocabulary's or a declared control."""
+        """Every variable of an aerodynamic table is the vocabulary's, a declared control or
+        a function (dimensionless: no unit)."""
         held = self.controls.held
-        known = (*TABLE_VARIABLES, *held)
+        functions = tuple(self.aero.functions or {})
+        known = (*TABLE_VARIABLES, *held, *functions)
         for coefficient, at, table in _aero_tables(self.aero):
-            _known_variables(table, known, ("aero", coefficient, *at))
-            _held_units(table, held, ("aero", coefficient, *at))
+            where = ("aero", *coefficient.split("."), *at)
+            _known_variables(table, known, where)
+            _held_units(table, held, where)
+            function_units(table, functions, where)
         return self
 
     @model_validator(mode="after")
     def _term_variables(self) -> DeckSpec:
-        """Every variable of a named term's ``times`` is one of the vocabulary's (the
-        declared controls included); ``CL_squared`` only where C_L is known before."""
-        held = tuple(self.controls.held)
-        before_lift = ("CL", "CX", "CZ", "CY") if self.aero.axes == "body" else ("CL",)
-        for coefficient in POLYNOMIAL_TERMS:
-            block = getattr(self.aero, coefficient)
-            for name, term in ((block.terms or {}) if block is not None else {}).items():
-                for variable in term.times or {}:
-                    what = f"a term of {coefficient}"
-                    why = variable_error(variable, held, coefficient not in before_lift, what)
-                    if why is not None:
-                        at = ("aero", coefficient, "terms", name, "times", variable)
-                        raise FieldError(at, why)
+        """Every variable of a named term's ``times`` is the vocabulary's, a declared
+        control's or a function's (:func:`~symflight.io.aerospec.check_term_variables`)."""
+        check_term_variables(self.aero, self.controls.held)
         return self
 
 
 def _aero_tables(aero: Aero) -> list[tuple[str, tuple[str, ...], Table]]:
     """``(coefficient, key path below it, table)`` of every coefficient's tables and named
-    terms' tables."""
-    out = []
+    terms' tables, and the functions' (coefficient ``functions.<name>``)."""
+    out = [
+        (f"functions.{f}", ("terms", name, "table"), term.table)
+        for f, function in (aero.functions or {}).items()
+        for name, term in function.terms.items()
+        if term.table is not None
+    ]
     for coefficient in POLYNOMIAL_TERMS:
         block = getattr(aero, coefficient)
         if block is None:
@@ -696,7 +734,8 @@ class DeckPaths(tuple):
     """The dotted key paths of a deck's schema; ``in`` also accepts the paths of what a
     deck names itself: a declared control's ``controls.<name>.min`` (``max``, ``value``,
     ``kind``) and a named term's ``aero.<coefficient>.terms.<name>.value`` (or its
-    table's ``….table.scale``)."""
+    table's ``….table.scale``), a function's term's ``aero.functions.<f>.terms.<name>.value``
+    (``….table.scale``)."""
 
     __slots__ = ()
     _NAMED = re.compile(
@@ -704,6 +743,7 @@ class DeckPaths(tuple):
         r"|aero\.(?:"
         + "|".join(POLYNOMIAL_TERMS)
         + r")\.terms\.[A-Za-z_]\w*\.(?:value|table\.scale)"
+        r"|aero\.functions\.[A-Za-z]\w*\.terms\.[A-Za-z_]\w*\.(?:value|table\.scale)"
     )
 
     def __contains__(self, path: object) -> bool:

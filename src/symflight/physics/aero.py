@@ -75,6 +75,11 @@ class Term:
         suffix = ".value" if self.key.startswith("terms.") else ""
         return f"aero.{self.coefficient}.{self.key}{suffix}"
 
+    @property
+    def label(self) -> str:
+        """The term's own deck path (``aero.CL.alpha``, ``aero.CL.terms.flap``)."""
+        return f"aero.{self.coefficient}.{self.key}"
+
     def value(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> ca.SX:
         """The term's expression."""
         return _times(p[self.path], variables, self.factors)
@@ -104,6 +109,26 @@ class TableTerm:
     @property
     def path(self) -> str:
         return self.table.path
+
+    @property
+    def label(self) -> str:
+        """The term's own deck path: a named term's (``aero.CL.terms.ge``, its table and
+        ``times``), else the table's (``aero.Cm.tables.base``)."""
+        t = self.table
+        return t.prefix if t.prefix.rpartition(".")[0].endswith(".terms") else t.path
+
+    def _clamped(self, x: list[Any]) -> list[Any]:
+        """Each input clamped to [first, last] breakpoint (``clamp: true``; JSBSim's
+        tables): a branch, so the slope is exactly 0 outside and the inner cell's on an
+        end breakpoint (JSBSim takes the left cell on an inner breakpoint, symflight the
+        cell above: the same value)."""
+        if not self.table.clamp:
+            return x
+        out = []
+        for value, grid in zip(x, self.table.grid, strict=True):
+            lo, hi, v = grid[0], grid[-1], ca.SX(value)
+            out.append(ca.if_else(v < lo, lo, ca.if_else(v > hi, hi, v)))
+        return out
 
     def _lookup(self, data: ca.SX) -> Any:
         """``x -> table(x)`` for a list of variables ``x``.
@@ -140,7 +165,11 @@ class TableTerm:
 
     def value(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> ca.SX:
         t = self.table
-        f = self._lookup(ca.vertcat(*[p[k] for k in t.value_paths()]))
+        lookup = self._lookup(ca.vertcat(*[p[k] for k in t.value_paths()]))
+
+        def f(x: list[Any]) -> Any:
+            return lookup(self._clamped(x))
+
         x = [variables[v] for v in t.variables]
         out = f(x)
         for name, kind in t.symmetry:
@@ -192,6 +221,22 @@ BODY_DERIVED = (
 )
 
 
+def _total(terms: tuple[Any, ...], p: Mapping[str, ca.SX], values: Mapping[str, ca.SX]) -> ca.SX:
+    """The sum of the terms, in their order."""
+    total = terms[0].value(p, values) if terms else ca.SX(0)
+    for term in terms[1:]:
+        total = total + term.value(p, values)
+    return total
+
+
+def _absolute(values: dict[str, ca.SX], names: Iterable[str]) -> None:
+    """``values[abs(v)]`` for each name: v for v >= 0, −v below (the slope from above at
+    v = 0, not ``fabs``'s 0)."""
+    for name in names:
+        v = values[abs_of(name)]
+        values[name] = ca.if_else(v >= 0, v, -v)
+
+
 @dataclass(frozen=True)
 class Aerodynamics:
     """The coefficients of a deck as sums of terms, in evaluation order.
@@ -203,11 +248,16 @@ class Aerodynamics:
         the moment coefficients C_l, C_m, C_n (body axes).
     terms : tuple of (str, tuple of Term)
         ``(coefficient, its terms)``; a coefficient may use the ones before it.
+    functions : tuple of (str, tuple of Term)
+        ``aero.functions``: ``(name, its terms)``, named dimensionless functions evaluated
+        before the coefficients in this order (each may use the ones before it); a name is
+        a variable of any term after it.
     """
 
     axes: str
     terms: tuple[tuple[str, tuple[Term, ...]], ...]
     engine: tuple[tuple[str, TableTerm], ...] = ()  # a turbine's tables (idle, military …)
+    functions: tuple[tuple[str, tuple[Any, ...]], ...] = ()
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -215,20 +265,36 @@ class Aerodynamics:
         return tuple(name for name, _ in self.terms)
 
     @property
+    def function_names(self) -> tuple[str, ...]:
+        """The named functions (``aero.functions``), in evaluation order."""
+        return tuple(name for name, _ in self.functions)
+
+    @property
     def variables(self) -> tuple[str, ...]:
-        """The variables the terms need (coefficients excluded), in first-use order."""
+        """The variables the terms need (coefficients and functions excluded), in
+        first-use order."""
         seen: dict[str, None] = {}
-        for _, terms in self.terms:
+        computed = {*self.names, *self.function_names}
+        for _, terms in (*self.functions, *self.terms):
             for term in terms:
                 for name, _ in term.factors:
-                    if name not in self.names:
+                    if name not in computed and (abs_of(name) or name) not in computed:
                         seen[name] = None
         return tuple(seen)
 
     @functools.cached_property
     def absolute(self) -> tuple[str, ...]:
-        """The ``abs(<variable>)`` the terms use."""
+        """The ``abs(<variable>)`` the terms use (of a function: :attr:`absolute_functions`)."""
         return tuple(n for n in self.variables if abs_of(n))
+
+    @functools.cached_property
+    def absolute_functions(self) -> dict[str, str]:
+        """``{function: abs(function)}`` for the functions whose ``abs`` a term uses."""
+        names = set(self.function_names)
+        used = {
+            v for _, terms in (*self.functions, *self.terms) for t in terms for v, _ in t.factors
+        }
+        return {abs_of(v): v for v in used if abs_of(v) in names}
 
     def _closure(self, names: set[str]) -> set[str]:
         """``names`` and the coefficients their terms use (C_D's polar uses C_L)."""
@@ -237,6 +303,17 @@ class Aerodynamics:
             if name in out:
                 out |= {v for term in terms for v, _ in term.factors if v in self.names}
         return out
+
+    def _inputs(self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]) -> dict[str, ca.SX]:
+        """The variables, the lateral ones 0 where not given, their ``abs``, and every
+        function evaluated in order (its ``abs`` after it)."""
+        values: dict[str, ca.SX] = {**dict.fromkeys(LATERAL_VARIABLES, 0.0), **variables}
+        _absolute(values, self.absolute)  # |v|: the slope from above at v = 0
+        for name, terms in self.functions:
+            values[name] = _total(terms, p, values)
+            if name in self.absolute_functions:
+                _absolute(values, (self.absolute_functions[name],))
+        return values
 
     def coefficients(
         self,
@@ -249,21 +326,41 @@ class Aerodynamics:
         ``names`` limits it to some coefficients (the longitudinal model asks for
         :data:`LONGITUDINAL` only, and passes no sideslip or roll rate: the
         :data:`LATERAL_VARIABLES` it does not pass are 0); a coefficient may use the ones
-        before it.
+        before it, and every one the functions (``aero.functions``, evaluated first).
         """
-        values: dict[str, ca.SX] = {**dict.fromkeys(LATERAL_VARIABLES, 0.0), **variables}
-        for name in self.absolute:  # |v|: the slope from above at v = 0 (not fabs's 0)
-            v = values[abs_of(name)]
-            values[name] = ca.if_else(v >= 0, v, -v)
+        values = self._inputs(p, variables)
         out: dict[str, ca.SX] = {}
         wanted = None if names is None else self._closure(set(names))
         for name, terms in self.terms:
             if wanted is not None and name not in wanted:
                 continue
-            total = terms[0].value(p, values) if terms else ca.SX(0)
-            for term in terms[1:]:
-                total = total + term.value(p, values)
-            out[name] = values[name] = total
+            out[name] = values[name] = _total(terms, p, values)
+        return out
+
+    def term_values(
+        self, p: Mapping[str, ca.SX], variables: Mapping[str, ca.SX]
+    ) -> dict[str, ca.SX]:
+        """Every named function, term and coefficient as ``{deck path: expression}``.
+
+        ``aero.functions.<name>`` (the function's sum) and each of its terms
+        (``aero.functions.<name>.terms.<term>``); each coefficient's terms, by their own
+        deck path (``aero.CL.alpha``, ``aero.CD.tables.base``, ``aero.CL.terms.flap``:
+        the constant or table times its ``times``), and the coefficient itself
+        (``aero.CL``).  A derived coefficient (C_L, C_D of body-axis data) has no terms of
+        its own: only its total.  A path given twice (never, in a valid deck) keeps the last.
+        """
+        values = self._inputs(p, variables)
+        out: dict[str, ca.SX] = {}
+        for name, terms in self.functions:
+            for term in terms:
+                out[term.label] = term.value(p, values)
+            out[f"aero.functions.{name}"] = values[name]
+        for name, terms in self.terms:
+            for term in terms:
+                label = getattr(term, "label", None)
+                if label is not None:
+                    out[label] = term.value(p, values)
+            out[f"aero.{name}"] = values[name] = _total(terms, p, values)
         return out
 
     def derivatives(
@@ -298,6 +395,7 @@ def build_aerodynamics(
     axes: str = "wind",
     tables: Iterable[Any] = (),
     terms: Iterable[tuple[str, str, Factors]] = (),
+    functions: Iterable[str] = (),
 ) -> Aerodynamics:
     """The terms a deck has, from its parameter paths (``aero.<coefficient>.<key>``).
 
@@ -307,6 +405,8 @@ def build_aerodynamics(
     coefficient's terms: its shorthand keys (:data:`POLYNOMIAL_TERMS`) that are set,
     its tables (``tables``: :class:`~symflight.physics.tables.TableData`, named terms'
     tables too), then its named terms ``(coefficient, name, factors)`` of ``terms:``.
+    ``functions``: the names of ``aero.functions`` in evaluation order; their terms and
+    tables are those whose coefficient is ``functions.<name>``.
     """
     present = set(param_names)
     derived = dict(BODY_DERIVED) if axes == "body" else {}
@@ -318,6 +418,7 @@ def build_aerodynamics(
             Term(coefficient, f"terms.{name}", factors)
         )
     engine = tuple((t.table.name, t) for t in by_coefficient.pop("turbine", ()))
+    named = tuple((name, tuple(by_coefficient.pop(f"functions.{name}", ()))) for name in functions)
     out = []
     for coefficient in _ORDER[axes]:
         if coefficient in derived:
@@ -331,4 +432,4 @@ def build_aerodynamics(
         ) + tuple(by_coefficient.get(coefficient, ()))
         if found or coefficient in LONGITUDINAL or coefficient in ("CX", "CZ"):
             out.append((coefficient, found))
-    return Aerodynamics(axes, tuple(out), engine)
+    return Aerodynamics(axes, tuple(out), engine, named)

@@ -42,26 +42,30 @@ def aero_forces(
     variables: Mapping[str, ca.SX],
     qbar: ca.SX,
 ) -> AeroForces:
-    """L = q̄S·C_L, D = q̄S·C_D, M_A = q̄Sc·C_m for the given variables (α, δe, q̂, α̂̇ …)."""
+    """L = q̄S·C_L, D = q̄S·C_D, M_A = q̄Sc·C_m for the given variables (α, δe, q̂, α̂̇ …),
+    the moment moved from the data's reference point to the CG (:func:`reference_arm`)."""
     coeffs = aero.coefficients(p, variables, LONGITUDINAL)
     qS = qbar * p["geometry.S"]
     L, D = qS * coeffs["CL"], qS * coeffs["CD"]
     M = qS * p["geometry.c"] * coeffs["Cm"]
     arm = reference_arm(p)
-    if arm is not None:  # the data's moment about x_ref, moved to the CG: + (r × F)_y
-        alpha = variables["alpha"]
-        F_z = -D * ca.sin(alpha) - L * ca.cos(alpha)  # body z of (−D, 0, −L) at β = 0
-        M = M - arm[0] * F_z
+    if arm is not None:  # the data's moment about the reference, moved to the CG: (r × F)_y
+        force = wind_to_body(ca.vertcat(-D, 0, -L), variables["alpha"], 0.0)  # (β = 0)
+        M = M + ca.cross(arm, force)[1]
     return AeroForces(L, D, M, coeffs)
 
 
 def reference_arm(p: Mapping[str, ca.SX]) -> ca.SX | None:
-    """r from the CG to the point the moment data are referred to (body axes, m), or None.
+    """r from the CG to the point the moment data are about (body axes, m), or None.
 
-    Both ``aero.x_ref`` and ``mass.xcg`` are fractions of c aft of the mean chord's
-    leading edge; body x points forward, so r = ((x_cg − x_ref)·c, 0, 0).  None (no
-    transfer) unless both are given.
+    ``aero.reference`` gives it directly: (x, y, z) from the CG, x forward, y right,
+    z down.  Else ``aero.x_ref`` and ``mass.xcg``, both fractions of c aft of the mean
+    chord's leading edge: body x points forward, so r = ((x_cg − x_ref)·c, 0, 0).  None
+    (no transfer) without either.  The moments about the CG are then
+    M_cg = M_ref + r × F (:func:`body_forces`; :func:`aero_forces` its y component).
     """
+    if "aero.reference.x" in p:
+        return ca.vertcat(p["aero.reference.x"], p["aero.reference.y"], p["aero.reference.z"])
     if "aero.x_ref" not in p or "mass.xcg" not in p:
         return None
     return ca.vertcat((p["mass.xcg"] - p["aero.x_ref"]) * p["geometry.c"], 0, 0)
@@ -128,6 +132,6 @@ def body_forces(
         force = wind_to_body(ca.vertcat(-D, Y, -L), alpha, beta)
     moment = qS * ca.vertcat(b * coeffs.get("Cl", 0.0), c * coeffs["Cm"], b * coeffs.get("Cn", 0.0))
     arm = reference_arm(p)
-    if arm is not None:  # the data's moments about x_ref, moved to the CG exactly
+    if arm is not None:  # the data's moments about the reference, moved to the CG exactly
         moment = moment + ca.cross(arm, force)
     return BodyForces(L, D, Y, force, moment, coeffs)

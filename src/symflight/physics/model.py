@@ -276,6 +276,7 @@ def _compile(
         settings.get("axes", "wind"),
         settings.get("tables", ()),
         settings.get("terms", ()),
+        settings.get("functions", ()),
     )
     x = ca.SX.sym("x", len(spec.states))
     u = ca.SX.sym("u", len(spec.controls))

@@ -15,6 +15,7 @@ powers of variables::
             scale: 1.0               # optional constant (``--set aero.Cm.tables.base.scale=1.1``)
             symmetry: {beta: odd}    # optional: given for beta >= 0, odd or even in it
             method: linear           # or bspline (CasADi's cubic B-spline)
+            clamp: true              # optional (default false): no extrapolation
 
 The variables are those of the vocabulary (:mod:`symflight.physics.variables`: α, β, the
 rates, the primary controls, Mach, H, and ``abs(<variable>)`` of any of them, its
@@ -30,7 +31,12 @@ data flattened in CasADi's order (the first variable fastest), which become para
 of the compiled Functions (``aero.Cm.tables.base.data[k]``), so a study or a new deck
 of the same shape reuses them.  Linear interpolation extrapolates linearly beyond the
 ends (what the book's Fortran does); at a breakpoint the cell above is used (its
-slope is the Jacobian's).  Where a point leaves a table's breakpoints or sits on one is
+slope is the Jacobian's).  ``clamp: true`` clamps each input to [first, last]
+breakpoint before the lookup instead, as JSBSim's tables do: the end values hold
+outside, with slope 0 there (exactly: a branch, not ``fmin``/``fmax``); on the end
+breakpoints themselves the slope is the inner cell's.  JSBSim takes the cell to the left
+on an inner breakpoint, symflight the cell above: the value is the same, only the
+one-sided slope differs.  Where a point leaves a table's breakpoints or sits on one is
 said by :mod:`symflight.analysis.validity`.
 """
 
@@ -123,6 +129,7 @@ class Table(Strict):
     symmetry: dict[str, str] | None = None
     method: Choice("linear", "bspline") = "linear"
     data_unit: str | None = None  # (the data's unit, where they have one: a thrust in lbf)
+    clamp: bool = False  # inputs clamped to the breakpoints' ends (JSBSim's tables)
 
     @model_validator(mode="after")
     def _check(self) -> Table:
@@ -173,6 +180,7 @@ class TableData:
     times: tuple[tuple[str, int], ...]
     symmetry: tuple[tuple[str, str], ...]
     prefix: str = ""  # where it stands in the deck (default ``aero.<coefficient>.tables``)
+    clamp: bool = False  # each input clamped to [first, last] breakpoint (no extrapolation)
 
     @property
     def path(self) -> str:
@@ -220,6 +228,7 @@ def table_data(
         tuple(sorted((table.times or {}).items())),
         tuple(sorted((table.symmetry or {}).items())),
         prefix,
+        table.clamp,
     )
     return data, values
 

@@ -142,14 +142,17 @@ def variable_error(
     controls: Iterable[str] = (),
     squared: bool = True,
     what: str = "a term",
+    reason: str | None = None,
 ) -> str | None:
     """Why ``name`` is not a variable ``what`` may use, or None if it is one.
 
-    ``squared``: whether ``CL_squared`` is allowed (not in the lift itself).
+    ``controls``: the names the deck adds (its declared controls, its functions);
+    ``squared``: whether ``CL_squared`` is allowed (not in the lift itself), ``reason``
+    why not where it is not.
     """
     extra = tuple(controls)
     if name == CL_SQUARED:
-        why = "C_L² in C_L" if what.endswith("CL") else "body axes: C_L is made from it"
+        why = reason or ("C_L² in C_L" if what.endswith("CL") else "body axes: C_L is made from it")
         return None if squared else f"expected a variable of {what}, found {name!r} ({why})"
     inner = abs_of(name) or name
     if inner in TABLE_VARIABLES or inner in extra:
