@@ -3,13 +3,19 @@
 One vectorised check over N points (a trim, a study's chunk, a response's samples):
 
 * ``table``: a table variable outside an aerodynamic table's breakpoints (the table is
-  extrapolated linearly beyond its ends);
+  extrapolated linearly beyond its ends; a ``clamp: true`` table is not: it holds its end
+  values there, as JSBSim's, and is not named);
 * ``engine``: the Mach number, altitude or throttle outside a turbine table's
   breakpoints (``propulsion.turbine``: the thrust is extrapolated);
 * ``atmosphere``: the altitude below or above the atmosphere model's range;
 * ``limit``: α, β or a control past the deck's ``limits.*`` / ``controls.*``;
 * ``breakpoint``: the point on an inner breakpoint of a table (there the Jacobian is the
-  slope of the cell above; a perturbation below sees the other cell).
+  slope of the cell above; a perturbation below sees the other cell), or on an end
+  breakpoint of a clamped table (where its slope drops to 0).
+
+A table of a function of ``aero.functions`` (its breakpoint variable) is not checked (the
+function's value is not among a point's values); a factor that is a function counts as
+non-zero.
 
 A table multiplied by a variable that is 0 at the point (an aileron table at zero
 aileron, a damping table at zero rate) is not named: its extrapolation or kink changes
@@ -37,6 +43,7 @@ import numpy as np
 from symflight.io.units import parse_quantity
 from symflight.physics.atmosphere import altitude_range
 from symflight.physics.tables import TABLE_VARIABLES, TableData
+from symflight.physics.variables import abs_of
 
 __all__ = [
     "KINDS",
@@ -142,9 +149,10 @@ def _span(table: TableData, j: int) -> tuple[float, float]:
 
 
 def _inner(table: TableData, j: int) -> np.ndarray:
-    """The inner breakpoints of variable ``j`` (the kinks; mirrored for a symmetric one)."""
+    """The inner breakpoints of variable ``j`` (the kinks; mirrored for a symmetric one),
+    and the ends of a clamped table (kinks too)."""
     grid, name = table.grid[j], table.variables[j]
-    inner = list(grid[1:-1])
+    inner = list(grid) if table.clamp else list(grid[1:-1])
     kind = dict(table.symmetry).get(name)
     if kind:
         inner = [-g for g in reversed(inner)] + ([0.0] if kind == "even" else []) + inner
@@ -156,14 +164,16 @@ def _width(table: TableData, j: int) -> float:
     return min(b - a for a, b in zip(grid, grid[1:], strict=False))
 
 
-def _used(table: TableData, values: Mapping[str, np.ndarray], n: int) -> np.ndarray:
-    """Where a table term counts: its variables known, no factor 0, the power level's."""
-    if any(v not in values for v in table.variables) or any(
-        v not in values for v, _ in table.times
-    ):
+def _used(
+    table: TableData, values: Mapping[str, np.ndarray], n: int, functions: Sequence[str] = ()
+) -> np.ndarray:
+    """Where a table term counts: its variables known, no factor 0 (a function's: unknown,
+    taken as non-zero), the power level's."""
+    factors = [v for v, _ in table.times if (abs_of(v) or v) not in functions]
+    if any(v not in values for v in table.variables) or any(v not in values for v in factors):
         return np.zeros(n, dtype=bool)
     used = np.ones(n, dtype=bool)
-    for v, _ in table.times:
+    for v in factors:
         used &= values[v] != 0.0
     power = values.get("power")
     if table.prefix == "propulsion.turbine" and power is not None:
@@ -273,10 +283,12 @@ class Validity:
         lateral = "p" in model.state_names
         tables = [t for t, _ in model.deck.tables if lateral or t.coefficient not in _LATERAL]
         self._units = _deck_units(model.deck)
+        self._functions = tuple(getattr(model.deck, "functions", ()))
         checks: list[Check] = []
+        extrapolated = [t for t in tables if not t.clamp]  # (a clamped table is not)
         for kind, group in (
-            ("table", [t for t in tables if t.prefix != "propulsion.turbine"]),
-            ("engine", [t for t in tables if t.prefix == "propulsion.turbine"]),
+            ("table", [t for t in extrapolated if t.prefix != "propulsion.turbine"]),
+            ("engine", [t for t in extrapolated if t.prefix == "propulsion.turbine"]),
         ):
             for variable in dict.fromkeys(v for t in group for v in t.variables):
                 having = tuple(t for t in group if variable in t.variables)
@@ -355,7 +367,7 @@ class Validity:
                     memo[key] = x < lo if check.side == "below" else x > hi
             used = memo.get(id(table))
             if used is None:
-                used = memo[id(table)] = _used(table, values, n)
+                used = memo[id(table)] = _used(table, values, n, self._functions)
             hits.append(memo[key] & used)
         return hits
 
