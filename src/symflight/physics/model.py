@@ -265,19 +265,26 @@ def _compile_trim(
     )
 
 
-@functools.lru_cache(maxsize=32)
-def _compile(
-    eom_name: str, options: tuple[tuple[str, str], ...], param_names: tuple[str, ...]
-) -> Compiled:
-    spec = eom_registry.get(eom_name, options)
+def _aerodynamics(
+    param_names: tuple[str, ...], options: tuple[tuple[str, Any], ...]
+) -> Aerodynamics:
+    """The aerodynamic terms of a deck's structure (its parameters and options)."""
     settings = dict(options)
-    aero = build_aerodynamics(
+    return build_aerodynamics(
         param_names,
         settings.get("axes", "wind"),
         settings.get("tables", ()),
         settings.get("terms", ()),
         settings.get("functions", ()),
     )
+
+
+@functools.lru_cache(maxsize=32)
+def _compile(
+    eom_name: str, options: tuple[tuple[str, str], ...], param_names: tuple[str, ...]
+) -> Compiled:
+    spec = eom_registry.get(eom_name, options)
+    aero = _aerodynamics(param_names, options)
     x = ca.SX.sym("x", len(spec.states))
     u = ca.SX.sym("u", len(spec.controls))
     p = ca.SX.sym("p", len(param_names))
@@ -351,6 +358,12 @@ class Model:
         """The model plug-in's declaration (states, conditions, families, trims …), for this
         deck's structure (with a turbine: the variant with the power state); looked up once."""
         return eom_registry.get(self.eom, self.options)
+
+    @functools.cached_property
+    def aero(self) -> Aerodynamics:
+        """The deck's aerodynamic terms (functions, coefficients), as the model's equations
+        read them (:func:`symflight.physics.aero.build_aerodynamics`)."""
+        return _aerodynamics(self.param_names, self.options)
 
     @property
     def f(self) -> ca.Function:
