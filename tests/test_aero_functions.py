@@ -296,3 +296,24 @@ def test_the_loads_are_the_model_s_forces(deck):
     assert found.terms["aero.Cl"] * out["qbar"] * 260 * 6.61 == pytest.approx(
         found.moment[0], rel=1e-13
     )
+
+
+def test_validity_reads_a_function_factor_as_non_zero():
+    """A table times a function is checked (the function's value is not a point value: it
+    counts as non-zero); a table of a function is not (its breakpoint variable unknown)."""
+    from symflight.analysis.validity import validity
+
+    lin = (
+        "    tables:\n      lin: {breakpoints: {alpha: [-0.1, 0.0, 0.1]}, "
+        "data: [-0.1, 0.0, 0.1], times: {kCLge: 1}}\n"
+    )
+    text = deck_text().replace(
+        "    elevator: 0.435\n    terms:\n", "    elevator: 0.435\n" + lin + "    terms:\n"
+    )
+    model = sf.build_model(load_deck_text(text, "lin.yaml"))
+    values = {"alpha": np.array([0.0]), "h_b_mac": np.array([10.0])}
+    texts = [r.text for r in validity(model).records(values, 1)]
+    assert texts == [
+        "alpha = 0 deg sits on a breakpoint of aero.CL.tables.lin: the Jacobian takes the "
+        "slope of the cell above"
+    ]

@@ -10,10 +10,16 @@ term slots in beside them, and so does a named term of a coefficient's ``terms:`
 :mod:`symflight.physics.variables`, ``abs(δe)`` and ``CL_squared`` included).  Every term is
 summed by the same code, and every derivative output (C_Lα, C_mq …) includes it.
 
+Named functions (``aero.functions``: dimensionless sums of terms, JSBSim's
+``aero/function/kCLge`` …) are evaluated first, in their order, and are variables of every
+term after them (``times``, table breakpoints).
+
 :func:`build_aerodynamics` reads which terms a deck has from its parameter paths;
 :meth:`Aerodynamics.coefficients` evaluates them for given variables, and
 :meth:`Aerodynamics.derivative` gives any ∂C/∂v exactly (``casadi.jacobian``), which
-is how later stages get C_Lα, C_mq … without reading a deck path.
+is how later stages get C_Lα, C_mq … without reading a deck path;
+:meth:`Aerodynamics.term_values` gives every function, term and coefficient by its deck
+path (:mod:`symflight.analysis.aero_values` evaluates them numerically).
 """
 
 from __future__ import annotations
