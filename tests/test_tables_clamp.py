@@ -163,3 +163,30 @@ def test_clamp_must_be_true_or_false(tmp_path, capsys):
         f"symflight: error: {path}:{line} aero.CL.tables.lift.clamp: expected true or false, "
         "found 1"
     )
+
+
+def test_a_clamped_3d_table_against_scipy_on_clipped_inputs():
+    """A table of α, Mach and a held control, clamped, against scipy's trilinear
+    ``RegularGridInterpolator`` at the inputs clipped by hand."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    rng = np.random.default_rng(19)
+    alpha, mach, flap = [-0.2, 0.0, 0.1, 0.3], [0.2, 0.6, 0.9], [0.0, 10.0, 40.0]
+    data = rng.normal(size=(4, 3, 3)).round(4)
+    table = (
+        f"    tables:\n      cube:\n        breakpoints: {{alpha: {alpha}, Mach: {mach}, "
+        f"flap: {flap}}}\n        units: {{flap: deg}}\n        data: {data.tolist()}\n"
+        "        clamp: true\n"
+    )
+    cm = "  Cm:\n    zero: -0.025\n    alpha: -1.246\n    q: -7.5\n    elevator: -1.46\n"
+    assert CM_LINE + "\n" in BASE
+    text = BASE.replace(CM_LINE + "\n", cm + table)
+    text = text.replace("controls:\n", "controls:\n  flap: {min: 0 deg, max: 50 deg}\n", 1)
+    model = sf.build_model(load_deck_text(text, "cube.yaml"))
+    grid = (np.array(alpha), np.array(mach), np.radians(flap))
+    reference = RegularGridInterpolator(grid, data)
+    for point in rng.uniform([-0.5, 0.0, -0.2], [0.6, 1.3, 1.0], size=(40, 3)):
+        clipped = [min(max(x, g[0]), g[-1]) for x, g in zip(point, grid, strict=True)]
+        variables = {"alpha": point[0], "Mach": point[1], "flap": point[2]}
+        got = aero_at(model, variables).terms["aero.Cm.tables.cube"]
+        assert got == pytest.approx(float(reference(clipped)[0]), rel=1e-12, abs=1e-14)
