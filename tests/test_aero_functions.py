@@ -317,3 +317,22 @@ def test_validity_reads_a_function_factor_as_non_zero():
         "alpha = 0 deg sits on a breakpoint of aero.CL.tables.lin: the Jacobian takes the "
         "slope of the cell above"
     ]
+
+
+def test_aero_variables_lists_what_the_terms_read(deck):
+    from symflight.analysis.aero_values import aero_variables
+
+    names = aero_variables(sf.build_model(deck, "six_dof"))
+    assert names[:2] == ("alpha", "beta")
+    assert set(names) == {
+        "alpha",
+        "beta",
+        "h_b_mac",
+        "elevator",
+        "q_hat",
+        "alphadot_hat",
+        "p_hat",
+        "r_hat",
+        "aileron",
+        "rudder",
+    }  # (the functions and CL_squared are computed, not read)

@@ -24,7 +24,7 @@ from symflight.analysis.validity import point_values
 from symflight.physics.forces import body_forces
 from symflight.physics.variables import abs_of
 
-__all__ = ["AeroValues", "aero_at", "aero_point", "term_values", "aero_loads"]
+__all__ = ["AeroValues", "aero_variables", "aero_at", "aero_point", "term_values", "aero_loads"]
 
 
 class AeroValues(NamedTuple):
@@ -87,6 +87,12 @@ def _evaluator(model: Any) -> _Evaluator:
     return found
 
 
+def aero_variables(model: Any) -> tuple[str, ...]:
+    """The aerodynamic variables a built model's terms read (what :func:`aero_at` takes):
+    α and β, then those of the terms (``abs(v)`` as v), in first-use order."""
+    return _evaluator(model).names
+
+
 def aero_at(model: Any, variables: Mapping[str, float], qbar: float = 0.0) -> AeroValues:
     """The aerodynamics of a built model at given aerodynamic variables.
 
@@ -97,7 +103,8 @@ def aero_at(model: Any, variables: Mapping[str, float], qbar: float = 0.0) -> Ae
     variables : mapping
         The variables by name (SI, rad): ``alpha``, ``beta``, ``p_hat``, ``q_hat``,
         ``r_hat``, ``alphadot_hat``, ``Mach``, ``H``, the controls (``elevator``, a held
-        ``flap`` …); a variable the terms read and not given is 0.
+        ``flap`` …); a variable the terms read and not given is 0, a name they do not
+        read is ignored (:func:`aero_variables` lists those they read).
     qbar : float
         The dynamic pressure (Pa) of the force and moment (the terms do not need it).
 
