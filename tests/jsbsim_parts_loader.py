@@ -25,7 +25,7 @@ IMPORTABLE = ["737", "787-8", "A320", "A4", "B747", "F4N", "F80C", "MD11", "OV10
 
 
 def _xml(path: Path):
-    return ET.parse(str(path)).getroot()
+    return ET.parse(str(path), forbid_entities=False).getroot()  # trusted data
 
 
 def _splice(el, base: Path) -> None:
