@@ -1,0 +1,256 @@
+"""The JSBSim importer's mass, engines and controls (io/jsbsim/{mass,engines,fcs}.py).
+
+With ``jsbsim`` and ``defusedxml`` installed (skipped without): mass, CG and inertia
+against JSBSim's own ``inertia/*`` after loading each importable aircraft (in a
+subprocess per aircraft: JSBSim can crash on some models), the engine blocks and the
+control maps of the acceptance aircraft against values read off the XML by hand.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+from jsbsim_parts_loader import (
+    IMPORTABLE,
+    ROOT,
+    aircraft,
+    engine_loader,
+    system_loader,
+)
+
+from symflight.io.jsbsim.engines import engine_block
+from symflight.io.jsbsim.fcs import control_map
+from symflight.io.jsbsim.mass import mass_properties
+
+_PROPS = ["mass-slugs", "cg-x-in", "cg-y-in", "cg-z-in", "ixx-slugs_ft2", "iyy-slugs_ft2",
+          "izz-slugs_ft2", "ixz-slugs_ft2", "ixy-slugs_ft2", "iyz-slugs_ft2"]  # fmt: skip
+
+_SCRIPT = """
+import json, sys, jsbsim
+fdm = jsbsim.FGFDMExec(sys.argv[1]); fdm.set_debug_level(0)
+fdm.load_model(sys.argv[2]); fdm.run_ic()
+print(json.dumps({p: fdm["inertia/" + p] for p in sys.argv[3:]}))
+"""
+
+
+def _jsbsim_inertia(name: str) -> dict[str, float]:
+    out = subprocess.run(
+        [sys.executable, "-c", _SCRIPT, str(ROOT), name, *_PROPS],
+        capture_output=True, text=True, timeout=120, check=True,
+    )  # fmt: skip
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize("name", IMPORTABLE)
+def test_mass_cg_inertia_equal_jsbsims(name):
+    """m, CG, Ixx … Iyz equal JSBSim's inertia/* after run_ic: 1e-12 relative."""
+    ref = _jsbsim_inertia(name)
+    r = mass_properties(aircraft(name))
+    j = r.inertia
+    ours = {
+        "mass-slugs": float(r.deck["m"].split()[0]),
+        "cg-x-in": r.cg[0], "cg-y-in": r.cg[1], "cg-z-in": r.cg[2],
+        "ixx-slugs_ft2": j[0][0], "iyy-slugs_ft2": j[1][1], "izz-slugs_ft2": j[2][2],
+        "ixz-slugs_ft2": j[0][2], "ixy-slugs_ft2": -j[0][1], "iyz-slugs_ft2": -j[1][2],
+    }  # fmt: skip
+    scale = {"cg": max(abs(r.cg[0]), 1.0), "i": j[0][0] + j[1][1] + j[2][2]}
+    for key, value in ours.items():
+        ref_value = ref[key]
+        size = scale["cg"] if key.startswith("cg") else scale["i"] if key[0] == "i" else ref_value
+        assert abs(value - ref_value) <= 1e-12 * abs(size), (key, value, ref_value)
+    # the deck's Ixz is minus JSBSim's J(1,3) (symflight's J = [[Ixx, 0, -Ixz], ...])
+    assert float(r.deck["Ixz"].split()[0]) == pytest.approx(
+        -ref["ixz-slugs_ft2"], rel=1e-12, abs=1e-9
+    )
+    for key in ("Ixx", "Iyy", "Izz"):
+        assert r.deck[key].endswith(" slug ft^2")
+
+
+def test_mass_ixz_signs_and_the_dropped_ixy():
+    """737 deck Ixz −19 109, B747 +970 000 (issue 19); the 787-8's 0.015 Ixy dropped with a note."""
+    assert float(mass_properties(aircraft("737")).deck["Ixz"].split()[0]) == pytest.approx(
+        -19109, abs=1
+    )
+    assert mass_properties(aircraft("B747")).deck["Ixz"] == "970000.0 slug ft^2"
+    notes = mass_properties(aircraft("787-8")).notes
+    assert any("Ixy of 0.015488805" in n and "dropped" in n for n in notes)
+
+
+def _engines(name):
+    root = aircraft(name)
+    return engine_block(root, engine_loader(name), mass_properties(root).cg)
+
+
+def test_737_engine_block():
+    """Two CFM56 at (540, ±193, −40) in, CG from the mass balance; bleed 0.04 folded in."""
+    r = _engines("737")
+    cg = mass_properties(aircraft("737")).cg
+    d = r.deck
+    assert d["steady_turbine"]["milthrust"] == f"{20000.0 * (1 - 0.04)!r} lbf"
+    assert d["steady_turbine"]["count"] == 2
+    assert d["alpha_F"] == "0.0 rad" and d["beta_F"] == "0.0 rad"
+    assert float(d["x_F"].split()[0]) == pytest.approx((cg[0] - 540) / 12, rel=1e-14)
+    assert float(d["z_F"].split()[0]) == pytest.approx((cg[2] + 40) / 12, rel=1e-14)
+    assert d["y_F"] == "0.0 ft"
+    idle = d["steady_turbine"]["idle"]
+    assert idle["breakpoints"]["Mach"] == [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+    assert idle["breakpoints"]["H"] == [
+        -10000.0,
+        0.0,
+        10000.0,
+        20000.0,
+        30000.0,
+        40000.0,
+        50000.0,
+        60000.0,
+    ]
+    assert idle["units"] == {"H": "ft"} and idle["clamp"] is True
+    assert idle["data"][1] == [0.0500, 0.0501, 0.0335, 0.0544, 0.0797, 0.1049, 0.1342, 0.0]
+    mil = d["steady_turbine"]["military"]
+    assert mil["data"][6] == [0.0] * 8 and mil["breakpoints"]["Mach"][-1] == 1.2
+    assert r.throttle_max == 1.0 and r.refusals == []
+
+
+@pytest.mark.parametrize(
+    ("name", "milthrust", "count", "x_in", "z_in", "top"),
+    [
+        ("f16", 17800.0, 1, [0.0], [0.0], 1.0),
+        ("B747", 58000.0, 4, [1356, 996, 996, 1356], [-97, -121, -121, -97], 1.0),
+        ("MD11", 60200.0, 3, [1325.48, 140.83, 1325.48], [-40, 60, -40], 1.0),
+        ("F4N", 10000.0, 2, [190, 190], [-18.9, -18.9], 0.99),
+    ],
+)
+def test_engine_blocks(name, milthrust, count, x_in, z_in, top):
+    """The mean thruster location relative to the CG, body axes; the afterburner left out."""
+    r = _engines(name)
+    cg = mass_properties(aircraft(name)).cg
+    t = r.deck["steady_turbine"]
+    assert t["milthrust"] == f"{milthrust!r} lbf" and t["count"] == count
+    x = sum((cg[0] - v) / 12 for v in x_in) / count
+    z = sum((cg[2] - v) / 12 for v in z_in) / count
+    assert float(r.deck["x_F"].split()[0]) == pytest.approx(x, rel=1e-13, abs=1e-13)
+    assert float(r.deck["z_F"].split()[0]) == pytest.approx(z, rel=1e-13, abs=1e-13)
+    assert float(r.deck["y_F"].split()[0]) == pytest.approx(-cg[1] / 12, abs=1e-13)
+    assert r.throttle_max == top
+    if name in ("f16", "F4N"):
+        assert any("afterburner" in n for n in r.notes)
+
+
+def test_pitched_thruster_is_alpha_F():
+    """The F80C's thruster pitched 0.03 deg: α_F = 0.03 deg (FGForce: (cos p, 0, −sin p))."""
+    d = _engines("F80C").deck
+    assert float(d["alpha_F"].split()[0]) == pytest.approx(math.radians(0.03), rel=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("name", "line"),
+    [
+        (
+            "c172p",
+            "JSBSim aircraft 'c172': propulsion/engine[1]: a piston engine (<piston_engine> in 'eng_io320') is not imported",
+        ),
+        (
+            "X15",
+            "JSBSim aircraft 'North American X-15': propulsion/engine[1]: a rocket engine (<rocket_engine> in 'XLR99') is not imported",
+        ),
+    ],
+)
+def test_engine_refusals(name, line):
+    root = aircraft(name)
+    r = engine_block(root, engine_loader(name), (0.0, 0.0, 0.0))
+    assert r.deck is None and r.refusals == [line]
+
+
+def test_engineless_aircraft_have_no_propulsion():
+    r = _engines("SGS")
+    assert r.deck is None and r.refusals == [] and r.throttle_max is None
+
+
+def _controls(name):
+    root = aircraft(name)
+    aero = root.find("aerodynamics")
+    props = {(e.text or "").strip() for e in aero.iter() if e.tag in ("property", "independentVar")}
+    return control_map(
+        root, system_loader(name), props, engines=bool(root.findall("propulsion/engine"))
+    )
+
+
+_DEG = 180.0 / math.pi
+
+
+def test_737_control_map():
+    r = _controls("737")
+    assert r.substitutions == {
+        "fcs/elevator-pos-rad": ("elevator", 1.0),
+        "fcs/left-aileron-pos-rad": ("aileron", 1.0),
+        "fcs/rudder-pos-rad": ("rudder", 1.0),
+        "fcs/mag-elevator-pos-rad": ("abs(elevator)", 1.0),
+        "fcs/flap-pos-norm": ("flap_pos_norm", 1.0),
+        "fcs/speedbrake-pos-norm": ("speedbrake_pos_norm", 1.0),
+        "fcs/spoiler-pos-norm": ("spoiler_pos_norm", 1.0),
+        "gear/gear-pos-norm": ("gear_pos_norm", 1.0),
+    }
+    c = r.controls
+    assert c["throttle"] == {"min": 0.0, "max": 1.0}
+    assert c["elevator"] == {"min": "-0.3 rad", "max": "0.3 rad"}
+    assert c["aileron"] == {"min": "-0.35 rad", "max": "0.35 rad"}
+    assert c["gear_pos_norm"] == {"min": 0.0, "max": 1.0, "value": 0.0}
+    assert r.warnings == [
+        "JSBSim aircraft '737': rudder (fcs/rudder-pos-rad) is fed a state through the FCS: "
+        "fcs/rudder-pos-rad ← 'Rudder Control' ← 'Rudder Sum' ← 'Yaw Damper Final' ← "
+        "'Yaw Damper' ← velocities/r-aero-rad_sec; JSBSim's own modes include this feedback, "
+        "the imported deck's (FCS bypassed) do not"
+    ]
+    assert r.refusals == []
+
+
+def test_normalised_elevator_maps():
+    """787-8: the normalisation has no <domain> (default ±1): norm = rad; global5000: rad/0.35."""
+    s787, sg5 = _controls("787-8").substitutions, _controls("global5000").substitutions
+    assert s787["fcs/elevator-pos-norm"] == ("elevator", 1.0)
+    assert sg5["fcs/elevator-pos-norm"] == ("elevator", 1 / 0.35)
+    assert s787["fcs/flap-pos-deg"] == ("flap_pos", _DEG)
+    assert _controls("787-8").controls["flap_pos"] == {
+        "min": "0.0 deg",
+        "max": "35.0 deg",
+        "value": "0.0 deg",
+    }
+
+
+def test_f16_control_map():
+    r = _controls("f16")
+    s = r.substitutions
+    assert s["fcs/aileron-pos-rad"] == ("aileron", 1.0)
+    assert s["fcs/lef-pos-rad"] == ("lef_pos", 1.0)
+    assert s["fcs/flaperon-mix-rad"] == ("flaperon_mix", 1.0)
+    assert s["fcs/speedbrake-pos-rad"] == ("speedbrake_pos", 1.0)
+    assert r.controls["elevator"] == {"min": "-0.436 rad", "max": "0.436 rad"}
+    assert r.controls["rudder"] == {"min": "-0.524 rad", "max": "0.524 rad"}
+    fed = [w.split(": ", 1)[1].split(" (")[0] for w in r.warnings]
+    assert fed == ["fcs/flaperon-mix-rad", "elevator", "aileron", "rudder"]
+    assert "← aero/alpha-rad;" in r.warnings[1]
+
+
+def test_f4n_and_b747_control_maps():
+    f4n, b747 = _controls("F4N"), _controls("B747")
+    assert f4n.substitutions["systems/BLC/active"] == ("blc_active", 1.0)
+    assert f4n.controls["blc_active"] == {"min": 0.0, "max": 1.0, "value": 0.0}
+    assert f4n.controls["elevator"] == {"min": "-0.35 rad", "max": "0.3 rad"}
+    assert b747.controls["elevator"] == {"min": "-0.35 rad", "max": "0.175 rad"}
+    assert b747.substitutions["fcs/flap-pos-deg"] == ("flap_pos", _DEG)
+    assert b747.controls["flap_pos"] == {"min": "0.0 deg", "max": "30.0 deg", "value": "0.0 deg"}
+    assert len(f4n.warnings) == len(b747.warnings) == 1
+    assert "Yaw Damper Beta' ← aero/beta-rad" in b747.warnings[0]
+
+
+def test_t38_refused():
+    r = _controls("T38")
+    assert r.refusals[0] == (
+        "JSBSim aircraft 'T38': the aero reads fcs/elevator-pos-norm, which the FCS does not "
+        "derive statically from a surface position (written from fcs/pitch-feel): the "
+        "surfaces cannot be bypassed"
+    )
