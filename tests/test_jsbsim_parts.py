@@ -254,3 +254,70 @@ def test_t38_refused():
         "derive statically from a surface position (written from fcs/pitch-feel): the "
         "surfaces cannot be bypassed"
     )
+
+
+_THRUST_SCRIPT = """
+import json, sys, jsbsim
+fdm = jsbsim.FGFDMExec(sys.argv[1]); fdm.set_debug_level(0); fdm.load_model(sys.argv[2])
+fdm["ic/h-sl-ft"] = float(sys.argv[3]); fdm["ic/mach"] = float(sys.argv[4])
+fdm["propulsion/set-running"] = -1
+n = fdm.get_propulsion().get_num_engines()
+for i in range(n):
+    fdm[f"fcs/throttle-cmd-norm[{i}]"] = float(sys.argv[5])
+fdm.run_ic()  # integration suspended: FGTurbine's Trim phase, N2 at its steady value
+keys = ["forces/fbx-prop-lbs", "forces/fby-prop-lbs", "forces/fbz-prop-lbs",
+        "moments/l-prop-lbsft", "moments/m-prop-lbsft", "moments/n-prop-lbsft",
+        "velocities/mach", "atmosphere/density-altitude", "fcs/throttle-pos-norm"]
+print(json.dumps({k: fdm[k] for k in keys}))
+"""
+
+
+def _clamped(table: dict, mach: float, h_ft: float) -> float:
+    """JSBSim's 2-D table lookup: bilinear in the cell, clamped at the ends (no extrapolation)."""
+    rows, cols = table["breakpoints"]["Mach"], table["breakpoints"]["H"]
+
+    def cell(bps, x):
+        x = min(max(x, bps[0]), bps[-1])
+        i = max(k for k in range(len(bps) - 1) if bps[k] <= x) if x < bps[-1] else len(bps) - 2
+        return i, (x - bps[i]) / (bps[i + 1] - bps[i])
+
+    (i, fr), (j, fc) = cell(rows, mach), cell(cols, h_ft)
+    d = table["data"]
+    top = d[i][j] + fc * (d[i][j + 1] - d[i][j])
+    bottom = d[i + 1][j] + fc * (d[i + 1][j + 1] - d[i + 1][j])
+    return top + fr * (bottom - top)
+
+
+@pytest.mark.parametrize("name", ["737", "B747", "MD11", "F80C", "f16"])
+@pytest.mark.parametrize(
+    ("h_ft", "mach", "throttle"), [(12000.0, 0.55, 0.7), (30000.0, 0.78, 0.9), (0.0, 0.2, 0.3)]
+)
+def test_engine_block_forces_and_moments_equal_jsbsims(name, h_ft, mach, throttle):
+    """The block's steady thrust along its line through r̄, summed: JSBSim's propulsion
+    forces and moments about the CG (forces/f*-prop-lbs, moments/*-prop-lbsft), 1e-10.
+
+    The deck's throttle is the engines' position: the f16's FCS doubles the pilot's
+    command (afterburner above 0.5), so JSBSim is given half of it there."""
+    command = throttle / 2 if name == "f16" else throttle
+    out = subprocess.run(
+        [sys.executable, "-c", _THRUST_SCRIPT, str(ROOT), name, str(h_ft), str(mach), str(command)],
+        capture_output=True, text=True, timeout=120, check=True,
+    )  # fmt: skip
+    ref = json.loads(out.stdout.strip().splitlines()[-1])
+    d = _engines(name).deck
+    t = d["steady_turbine"]
+    m, h = ref["velocities/mach"], ref["atmosphere/density-altitude"]
+    mt, n2 = float(t["milthrust"].split()[0]), ref["fcs/throttle-pos-norm"]
+    assert n2 == pytest.approx(throttle, rel=1e-15)
+    idle = mt * _clamped(t["idle"], m, h)
+    per_engine = idle + (mt - idle) * _clamped(t["military"], m, h) * n2 * n2
+    total = t["count"] * per_engine
+    a, b = float(d["alpha_F"].split()[0]), float(d["beta_F"].split()[0])
+    f = (total * math.cos(a) * math.cos(b), total * math.sin(b), -total * math.sin(a) * math.cos(b))
+    r = [float(d[k].split()[0]) for k in ("x_F", "y_F", "z_F")]
+    mom = (r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0])
+    scale_f, scale_m = abs(total), abs(total) * max(1.0, math.hypot(*r))
+    for k, v in zip(("fbx", "fby", "fbz"), f, strict=True):
+        assert abs(v - ref[f"forces/{k}-prop-lbs"]) <= 1e-10 * scale_f, (k, v, ref)
+    for k, v in zip("lmn", mom, strict=True):
+        assert abs(v - ref[f"moments/{k}-prop-lbsft"]) <= 1e-10 * scale_m, (k, v, ref)
