@@ -230,9 +230,14 @@ def test_f16_control_map():
     assert s["fcs/speedbrake-pos-rad"] == ("speedbrake_pos", 1.0)
     assert r.controls["elevator"] == {"min": "-0.436 rad", "max": "0.436 rad"}
     assert r.controls["rudder"] == {"min": "-0.524 rad", "max": "0.524 rad"}
+    assert r.warnings[1] == (
+        "JSBSim aircraft 'General Dynamics F-16A': the aero reads fcs/speedbrake-pos-rad, "
+        "which no FCS or system component writes (0.0 in JSBSim): held control "
+        "speedbrake_pos at 0.0"
+    )
     fed = [w.split(": ", 1)[1].split(" (")[0] for w in r.warnings]
-    assert fed == ["fcs/flaperon-mix-rad", "elevator", "aileron", "rudder"]
-    assert "← aero/alpha-rad;" in r.warnings[1]
+    assert fed[:1] + fed[2:] == ["fcs/flaperon-mix-rad", "elevator", "aileron", "rudder"]
+    assert "← aero/alpha-rad;" in r.warnings[2]
 
 
 def test_f4n_and_b747_control_maps():
@@ -245,6 +250,16 @@ def test_f4n_and_b747_control_maps():
     assert b747.controls["flap_pos"] == {"min": "0.0 deg", "max": "30.0 deg", "value": "0.0 deg"}
     assert len(f4n.warnings) == len(b747.warnings) == 1
     assert "Yaw Damper Beta' ← aero/beta-rad" in b747.warnings[0]
+
+
+def test_an_unwritten_gear_is_held_down_as_jsbsim_keeps_it():
+    """sgs233: nothing writes gear/gear-pos-norm, JSBSim's FGFCS keeps it at 1 (fixed gear)."""
+    r = _controls("sgs233")
+    assert r.controls["gear_pos_norm"] == {"min": 0.0, "max": 1.0, "value": 1.0}
+    assert (
+        "JSBSim aircraft 'sgs233': the aero reads gear/gear-pos-norm, which no FCS or system "
+        "component writes (1.0 in JSBSim): held control gear_pos_norm at 1.0"
+    ) in r.warnings
 
 
 def test_t38_refused():

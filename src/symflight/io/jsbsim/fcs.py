@@ -11,10 +11,11 @@ the FCS derives statically from a surface position (an ``aerosurface_scale`` or
 linear through 0 is refused, and an aero that reads a primary surface only through a
 position the FCS does not derive statically (the T38) is refused.  Every other ``fcs/*``,
 ``gear/*``, ``systems/*`` property the aero reads becomes a held control at 0 (gear up,
-flaps, brakes and spoilers retracted), named after the property.  Where a surface the aero
-reads is fed, through the FCS, by a state (``velocities/*``, ``aero/*``, ``attitude/*``,
-``accelerations/*``: a yaw damper, an SAS), one warning names the chain: JSBSim's own
-modes include that feedback, the imported deck's do not.
+flaps, brakes and spoilers retracted), named after the property -- or, where no component
+writes it, at the value JSBSim keeps it at (0; ``gear/gear-pos-norm`` 1: a fixed gear).
+Where a surface the aero reads is fed, through the FCS, by a state (``velocities/*``,
+``aero/*``, ``attitude/*``, ``accelerations/*``: a yaw damper, an SAS), one warning names
+the chain: JSBSim's own modes include that feedback, the imported deck's do not.
 """
 
 from __future__ import annotations
@@ -49,6 +50,8 @@ _FOLLOWERS = frozenset(
     "linear_actuator".split()
 )
 _MAX_DEPTH = 40
+#: the value JSBSim gives a property no component writes (FGFCS: the gear starts down)
+_UNWRITTEN = {"gear/gear-pos-norm": 1.0}
 
 
 @dataclass(frozen=True)
@@ -310,11 +313,7 @@ def _alias(m: _Map, prop: str) -> bool:
             return True
     surfaces = ("elevator-pos", "aileron-pos", "rudder-pos")
     if comp is None and any(s in prop for s in surfaces):
-        m.out.warnings.append(
-            f"{aircraft_name(m.root)}: the aero reads {prop}, which nothing in the FCS "
-            "writes (0 in JSBSim): a held control at 0"
-        )
-        return False
+        return False  # never written: 0 in JSBSim, a held control (warned of there)
     if any(s in prop for s in surfaces) and not prop.startswith("fcs/mag-"):
         source = ", ".join(p for p, _ in ins) or "nothing the FCS reads"
         m.refuse(
@@ -362,8 +361,18 @@ def _primary_controls(m: _Map) -> None:
 def _held_controls(m: _Map, props: Iterable[str]) -> None:
     for prop in props:
         name, factor, unit = _held(prop)
+        if name in m.out.controls:  # e.g. both fcs/x-pos-deg and fcs/x-pos-rad
+            name = f"{name}_{unit or 'value'}"
         m.out.substitutions[prop] = (name, factor)
-        m.out.controls[name] = _held_block(prop, unit, m.writers)
+        m.out.controls[name] = block = _held_block(prop, unit, m.writers)
+        if prop not in m.writers:
+            value = _UNWRITTEN.get(prop, 0.0)
+            block["max"] = max(block["max"], value) if not unit else block["max"]
+            block["value"] = value if not unit else block["value"]
+            m.out.warnings.append(
+                f"{aircraft_name(m.root)}: the aero reads {prop}, which no FCS or system "
+                f"component writes ({value!r} in JSBSim): held control {name} at {value!r}"
+            )
         chain = _state_chain(prop, m.writers)
         if chain is not None:
             m.out.warnings.append(
