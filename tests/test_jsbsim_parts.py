@@ -262,6 +262,17 @@ def test_an_unwritten_gear_is_held_down_as_jsbsim_keeps_it():
     ) in r.warnings
 
 
+def test_f22_thrust_norm_is_held_with_a_warning_that_the_engines_feed_it():
+    r = _controls("F22".lower())
+    assert r.substitutions["fcs/thrust-norm"] == ("thrust_norm", 1.0)
+    assert r.controls["thrust_norm"] == {"min": 0.0, "max": 1.5, "value": 0.0}
+    assert (
+        "JSBSim aircraft 'General Dynamics F-22A': fcs/thrust-norm (held control thrust_norm) "
+        "is fed the engines through the FCS: fcs/thrust-norm ← 'fcs/thrust-normalized' ← "
+        "propulsion/engine/thrust-lbs; the deck holds it at its value"
+    ) in r.warnings
+
+
 def test_t38_refused():
     r = _controls("T38")
     assert r.refusals[0] == (

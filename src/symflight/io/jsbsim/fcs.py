@@ -220,8 +220,10 @@ def _linear_map(comp: Element) -> float | None | str:
     return (out_hi - out_lo) / (in_hi - in_lo) * gain
 
 
-def _state_chain(prop: str, writers: dict[str, Element]) -> list[str] | None:
-    """The first chain of components from ``prop`` back to a state it reads, if any."""
+def _state_chain(
+    prop: str, writers: dict[str, Element], sources: tuple[str, ...] = STATE_PREFIXES
+) -> list[str] | None:
+    """The first chain of components from ``prop`` back to a state (or other ``sources``)."""
     seen: set[str] = set()
 
     def walk(p: str, depth: int) -> list[str] | None:
@@ -230,7 +232,7 @@ def _state_chain(prop: str, writers: dict[str, Element]) -> list[str] | None:
             return None
         seen.add(p)
         for inp, _ in _inputs(comp):
-            if inp.startswith(STATE_PREFIXES):
+            if inp.startswith(sources):
                 return [repr(comp.get("name")), inp]
             rest = walk(inp, depth + 1)
             if rest is not None:
@@ -373,10 +375,11 @@ def _held_controls(m: _Map, props: Iterable[str]) -> None:
                 f"{aircraft_name(m.root)}: the aero reads {prop}, which no FCS or system "
                 f"component writes ({value!r} in JSBSim): held control {name} at {value!r}"
             )
-        chain = _state_chain(prop, m.writers)
+        chain = _state_chain(prop, m.writers, (*STATE_PREFIXES, "propulsion/"))
         if chain is not None:
+            what = "the engines" if chain[-1].startswith("propulsion/") else "a state"
             m.out.warnings.append(
-                f"{aircraft_name(m.root)}: {prop} (held control {name}) is fed a state through "
+                f"{aircraft_name(m.root)}: {prop} (held control {name}) is fed {what} through "
                 f"the FCS: {prop} ← {' ← '.join(chain)}; the deck holds it at its value"
             )
 
