@@ -80,6 +80,23 @@ def test_mass_ixz_signs_and_the_dropped_ixy():
     assert any("Ixy of 0.015488805" in n and "dropped" in n for n in notes)
 
 
+@pytest.mark.parametrize(
+    ("name", "which"),
+    [("787-8", "Izz <= Ixx + Iyy"), ("A4", "Iyy <= Ixx + Izz"), ("MD11", "Izz <= Ixx + Iyy"),
+     ("f22", "Izz <= Ixx + Iyy"), ("global5000", "Izz <= Ixx + Iyy")],
+)  # fmt: skip
+def test_jsbsim_inertias_no_rigid_body_has_are_noted(name, which):
+    """Five importable aircraft's JSBSim inertias violate a triangle inequality (the data's,
+    reproduced exactly above); the note says so (symflight's deck loader refuses them)."""
+    notes = [n for n in mass_properties(aircraft(name)).notes if "violates" in n]
+    assert len(notes) == 1 and f"violates {which} (" in notes[0]
+
+
+def test_the_other_inertias_are_physical():
+    for name in set(IMPORTABLE) - {"787-8", "A4", "MD11", "f22", "global5000"}:
+        assert not [n for n in mass_properties(aircraft(name)).notes if "violates" in n], name
+
+
 def _engines(name):
     root = aircraft(name)
     return engine_block(root, engine_loader(name), mass_properties(root).cg)

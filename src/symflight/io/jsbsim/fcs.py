@@ -25,7 +25,9 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from xml.etree.ElementTree import Element
 
+from symflight.io.deckspec import PRIMARY_CONTROLS
 from symflight.io.jsbsim.xmlunits import aircraft_name
+from symflight.io.yamlio import suggest
 
 __all__ = ["ControlResult", "control_map", "PRIMARY", "STATE_PREFIXES"]
 
@@ -242,6 +244,11 @@ def _state_chain(
     return walk(prop, 0)
 
 
+def _near_primary(name: str) -> bool:
+    """A primary control's name, or one the deck loader takes for its typo."""
+    return name in PRIMARY_CONTROLS or "did you mean" in suggest(name, list(PRIMARY_CONTROLS))
+
+
 def _held(prop: str) -> tuple[str, float, str]:
     """A held control's name, factor (property = factor × control) and unit."""
     head, _, rest = prop.partition("/")
@@ -254,7 +261,7 @@ def _held(prop: str) -> tuple[str, float, str]:
     name = "".join(c if c.isalnum() else "_" for c in rest).strip("_")
     while "__" in name:
         name = name.replace("__", "_")
-    if not name or name[0].isdigit() or name in PRIMARY or name == "throttle":
+    if not name or name[0].isdigit() or _near_primary(name):
         name = f"{head}_{name}"
     return name, factor, unit
 

@@ -44,7 +44,8 @@ class MassResult:
     cg : tuple of float
         The total CG (x, y, z) in the structural frame, inches.
     notes : list of str
-        What was read and what was dropped.
+        What was read, what was dropped, and an inertia no rigid body can have (JSBSim's
+        787-8, MD11, global5000, A4 and f22 violate a triangle inequality).
     inertia : list of list of float
         JSBSim's total inertia matrix J (slug·ft², body axes; J[0][2] is
         ``inertia/ixz-slugs_ft2``).
@@ -223,6 +224,22 @@ def _products(root: Element, j: Matrix) -> list[str]:
     return notes
 
 
+def _unphysical(j: Matrix) -> list[str]:
+    """Notes on the inertia conditions no rigid body can violate (symflight's deck loader
+    refuses them: io/plausibility.py's RELATIONS), which some JSBSim data do."""
+    d = {"Ixx": j[0][0], "Iyy": j[1][1], "Izz": j[2][2]}
+    notes = []
+    for big, a, b in (("Izz", "Ixx", "Iyy"), ("Iyy", "Ixx", "Izz"), ("Ixx", "Iyy", "Izz")):
+        if d[big] > d[a] + d[b]:
+            notes.append(
+                f"mass: JSBSim's inertia violates {big} <= {a} + {b} ({d[big]!r} > "
+                f"{d[a] + d[b]!r} slug ft^2), which no rigid body can"
+            )
+    if j[0][2] ** 2 > d["Ixx"] * d["Izz"]:
+        notes.append("mass: JSBSim's inertia violates Ixz^2 <= Ixx Izz, which no rigid body can")
+    return notes
+
+
 def mass_properties(root: Element) -> MassResult:
     """The ``mass:`` block of the aircraft ``root`` (``<fdm_config>``, includes spliced in).
 
@@ -250,7 +267,7 @@ def mass_properties(root: Element) -> MassResult:
     weight, cg, j = _totals(root, mb)
     if not weight > 0.0:
         raise refuse(root, "mass_balance", f"expected a positive total weight, found {weight!r} lb")
-    notes = _products(root, j)
+    notes = _products(root, j) + _unphysical(j)
     n_points, n_tanks = len(mb.findall("pointmass")), len(root.findall("propulsion/tank"))
     notes.insert(
         0,
