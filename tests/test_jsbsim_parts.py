@@ -12,6 +12,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from jsbsim_parts_loader import (
@@ -364,3 +365,55 @@ def test_engine_block_forces_and_moments_equal_jsbsims(name, h_ft, mach, throttl
         assert abs(v - ref[f"forces/{k}-prop-lbs"]) <= 1e-10 * scale_f, (k, v, ref)
     for k, v in zip("lmn", mom, strict=True):
         assert abs(v - ref[f"moments/{k}-prop-lbsft"]) <= 1e-10 * scale_m, (k, v, ref)
+
+
+_BASE = Path(__file__).resolve().parents[1] / "aircraft" / "a310.yaml"
+_UNPHYSICAL = {"787-8", "A4", "MD11", "f22", "global5000"}
+
+
+@pytest.mark.parametrize("name", IMPORTABLE)
+def test_the_blocks_load_with_symflights_deck_loader(name):
+    """The A310 deck with an imported aircraft's ``mass:`` (where physical) and
+    ``controls:`` loads: names, kinds, units and ranges are what the loader takes."""
+    yaml = pytest.importorskip("yaml")
+    from symflight.io.deck import load_deck_text
+
+    root = aircraft(name)
+    deck = yaml.safe_load(_BASE.read_text())
+    r = _controls(name)
+    controls = dict(r.controls)
+    for k in ("elevator", "aileron", "rudder"):
+        controls.setdefault(k, deck["controls"][k])
+    deck["controls"] = controls
+    mass = mass_properties(root)
+    if name not in _UNPHYSICAL:
+        deck["mass"] = mass.deck
+    loaded = load_deck_text(yaml.safe_dump(deck, sort_keys=False, allow_unicode=True), name)
+
+    def si(v):  # "40.0 deg" -> rad, "0.4 rad" -> 0.4, fractions as they are
+        if not isinstance(v, str):
+            return v
+        number, unit = v.split()
+        return float(number) * (math.pi / 180 if unit == "deg" else 1.0)
+
+    expected = tuple(
+        (
+            k,
+            "angle" if isinstance(c["min"], str) else "fraction",
+            si(c["min"]),
+            si(c["max"]),
+            si(c["value"]),
+        )
+        for k, c in controls.items()
+        if k not in ("throttle", "elevator", "aileron", "rudder")
+    )
+    assert loaded.held_controls == expected
+    for k in ("throttle", "elevator", "aileron", "rudder"):
+        if k in r.controls:
+            for end in ("min", "max"):
+                assert loaded.values[f"controls.{k}.{end}"] == si(r.controls[k][end]), (k, end)
+    if name not in _UNPHYSICAL:
+        slug = 14.593902937206364  # kg, symflight's slug
+        assert loaded.values["mass.m"] == pytest.approx(
+            float(mass.deck["m"].split()[0]) * slug, rel=1e-15
+        )
