@@ -244,8 +244,8 @@ def _block(root: Element, load_engine: Callable[[str], Element], cg) -> EngineRe
                 f"{engines[0].file!r} at {engines[0].orient} rad): identical engines only"
             )
     top, notes = _flags(root, doc, where)
-    milthrust = number(root, doc, "milthrust", "LBS", eng.file) or 0.0
-    bleed = number(root, doc, "bleed", "", eng.file) or 0.0
+    milthrust = number(root, doc, "milthrust", "LBS", engines[0].file) or 0.0
+    bleed = number(root, doc, "bleed", "", engines[0].file) or 0.0
     _, pitch, yaw = engines[0].orient
     x, y, z = _mean_arm(engines, cg)
     turbine = {
