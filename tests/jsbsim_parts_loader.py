@@ -3,7 +3,8 @@
 (The importer's own loader is io/jsbsim/xmlio.py; these tests must not depend on it.)
 ``file=`` includes of other elements are spliced in; engines, thrusters and systems are
 found as JSBSim finds them: ``<ac>/Engines`` (any case) then ``<root>/engine``;
-``<ac>/Systems``, ``<ac>/systems`` then ``<root>/systems``.
+``<ac>``, ``<ac>/Systems``, ``<ac>/systems`` then ``<root>/systems`` (FGFCS::FindFullPathName:
+the aircraft folder first -- the global5000's ``<autopilot file="global5000ap">`` is there).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ def _xml(path: Path):
 def _splice(el, base: Path) -> None:
     for ch in list(el):
         f = ch.get("file")
-        if f and ch.tag not in ("engine", "thruster", "system"):
+        if f and ch.tag not in ("engine", "thruster", "system", "autopilot", "flight_control"):
             p = base / (f if f.endswith(".xml") else f + ".xml")
             sub = _xml(p)
             _splice(sub, p.parent)
@@ -65,4 +66,4 @@ def engine_loader(name: str):
 def system_loader(name: str):
     """``load_system`` for aircraft ``name``."""
     ac = ROOT / "aircraft" / name
-    return lambda file: _find([ac / "Systems", ac / "systems", ROOT / "systems"], file)
+    return lambda file: _find([ac, ac / "Systems", ac / "systems", ROOT / "systems"], file)

@@ -109,10 +109,9 @@ def _blocks(root: Element, load_system: Callable[[str], Element]) -> Iterator[El
     for el in root:
         if el.tag not in ("flight_control", "system", "autopilot"):
             continue
-        if el.get("file") and len(el) == 0:
-            yield load_system(el.get("file"))
-        else:
-            yield el
+        if el.get("file") and el.find("channel") is None:  # not spliced in already: its
+            yield load_system(el.get("file"))  # children, if any, are property values
+        yield el
 
 
 def _writers(root: Element, load_system: Callable[[str], Element]) -> dict[str, Element]:
