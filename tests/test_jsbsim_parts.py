@@ -229,6 +229,13 @@ def test_737_control_map():
 def test_normalised_elevator_maps():
     """787-8: the normalisation has no <domain> (default ±1): norm = rad; global5000: rad/0.35."""
     s787, sg5 = _controls("787-8").substitutions, _controls("global5000").substitutions
+    # the global5000's elevator is fed the climb rate by its autopilot's altitude hold,
+    # through a switch that is off unless engaged: the chain says so
+    assert (
+        "fcs/elevator-pos-rad ← 'Elevator Control' ← 'Pitch Trim Sum' ← 'fcs/elevator' ← "
+        "'fcs/altitude-hold-pid' ← 'fcs/ap-alt-hold-switch' (a switch) ← 'fcs/hdot-error' ← "
+        "velocities/h-dot-fps;"
+    ) in _controls("global5000").warnings[1]
     assert s787["fcs/elevator-pos-norm"] == ("elevator", 1.0)
     assert sg5["fcs/elevator-pos-norm"] == ("elevator", 1 / 0.35)
     assert s787["fcs/flap-pos-deg"] == ("flap_pos", _DEG)

@@ -224,7 +224,8 @@ def _linear_map(comp: Element) -> float | None | str:
 def _state_chain(
     prop: str, writers: dict[str, Element], sources: tuple[str, ...] = STATE_PREFIXES
 ) -> list[str] | None:
-    """The first chain of components from ``prop`` back to a state (or other ``sources``)."""
+    """The first chain of components from ``prop`` back to a state (or other ``sources``);
+    a switch on the way is marked (it may be off: the global5000's altitude hold)."""
     seen: set[str] = set()
 
     def walk(p: str, depth: int) -> list[str] | None:
@@ -232,12 +233,13 @@ def _state_chain(
         if comp is None or p in seen or depth > _MAX_DEPTH:
             return None
         seen.add(p)
+        label = repr(comp.get("name")) + (" (a switch)" if comp.tag == "switch" else "")
         for inp, _ in _inputs(comp):
             if inp.startswith(sources):
-                return [repr(comp.get("name")), inp]
+                return [label, inp]
             rest = walk(inp, depth + 1)
             if rest is not None:
-                return [repr(comp.get("name")), *rest]
+                return [label, *rest]
         return None
 
     return walk(prop, 0)
