@@ -89,7 +89,11 @@ class Reference:
             {"cmd": "init", "root": self.root, "aircraft": aircraft, "GM": GM}
         )
         self.aileron = next(
-            (p for p in ("fcs/aileron-pos-rad", "fcs/left-aileron-pos-rad") if p in self.info["summed"]),
+            (
+                p
+                for p in ("fcs/aileron-pos-rad", "fcs/left-aileron-pos-rad")
+                if p in self.info["summed"]
+            ),
             "fcs/left-aileron-pos-rad",
         )
         self.controls = {
@@ -183,7 +187,11 @@ def evaluate(
 
 
 def true_airspeed(
-    aircraft: str, h: float, mach: float | None = None, kcas: float | None = None, root: str | None = None
+    aircraft: str,
+    h: float,
+    mach: float | None = None,
+    kcas: float | None = None,
+    root: str | None = None,
 ) -> float:
     """The true airspeed (ft/s) at geometric altitude h (ft) of a Mach number or a calibrated
     airspeed (kt), in JSBSim's own atmosphere (``velocities/mach``, ``velocities/vc-kts``)."""
@@ -228,7 +236,9 @@ def rates(answer: Mapping[str, float]) -> dict[str, float]:
         "p": answer["accelerations/pdot-rad_sec2"],
         "q": answer["accelerations/qdot-rad_sec2"],
         "r": answer["accelerations/rdot-rad_sec2"],
-        "h": u * math.sin(theta) - v * math.sin(phi) * math.cos(theta) - w * math.cos(phi) * math.cos(theta),
+        "h": u * math.sin(theta)
+        - v * math.sin(phi) * math.cos(theta)
+        - w * math.cos(phi) * math.cos(theta),
     }
 
 
@@ -298,7 +308,14 @@ def trim_residual(kind: str, answer: Mapping[str, float]) -> np.ndarray:
 
 def _guess(kind: str, V: float, phi: float, g: float) -> dict[str, float]:
     bank = phi if kind == "bank" else 0.0
-    z = {"alpha": 0.05, "beta": 0.0, "throttle": 0.5, "elevator": 0.0, "aileron": 0.0, "rudder": 0.0}
+    z = {
+        "alpha": 0.05,
+        "beta": 0.0,
+        "throttle": 0.5,
+        "elevator": 0.0,
+        "aileron": 0.0,
+        "rudder": 0.0,
+    }
     z["theta"] = z["alpha"] * math.cos(bank)
     if kind == "bank":
         z["turn_rate"] = g * math.tan(bank) / V
@@ -316,7 +333,9 @@ def _newton_step(ref, kind, names, z, cond) -> tuple[np.ndarray, np.ndarray, dic
     """(residual, forward-difference Jacobian, answer) at ``z``: one batch of n + 1 states."""
     steps = np.array([_TRIM_STEP.get(n, 1e-7) for n in names])
     points = [z] + [z + steps[j] * np.eye(len(names))[j] for j in range(len(names))]
-    answers = ref.evaluate([trim_state(ref, kind, dict(zip(names, x, strict=True)), **cond) for x in points])
+    answers = ref.evaluate(
+        [trim_state(ref, kind, dict(zip(names, x, strict=True)), **cond) for x in points]
+    )
     res = [trim_residual(kind, a) for a in answers]
     jac = np.column_stack([(res[j + 1] - res[0]) / steps[j] for j in range(len(names))])
     return res[0], jac, answers[0]
@@ -326,7 +345,9 @@ def _line_search(ref, kind, names, z, dz, r0, cond) -> tuple[np.ndarray, np.ndar
     """The first of z + dz, z + dz/2 … (one batch) that lowers |r| enough, else the best."""
     lams = [0.5**k for k in range(8)]
     cands = [z + lam * dz for lam in lams]
-    answers = ref.evaluate([trim_state(ref, kind, dict(zip(names, x, strict=True)), **cond) for x in cands])
+    answers = ref.evaluate(
+        [trim_state(ref, kind, dict(zip(names, x, strict=True)), **cond) for x in cands]
+    )
     norms = [float(np.linalg.norm(trim_residual(kind, a))) for a in answers]
     n0 = float(np.linalg.norm(r0))
     for lam, x, n in zip(lams, cands, norms, strict=True):
@@ -410,7 +431,9 @@ def trim(
 
 
 # ------------------------------------------------------------------ A by differences
-def _steps(state: Mapping[str, Any], names: Iterable[str], step: Mapping[str, float] | None) -> dict:
+def _steps(
+    state: Mapping[str, Any], names: Iterable[str], step: Mapping[str, float] | None
+) -> dict:
     out = {}
     for n in names:
         s = (step or {}).get(n, DEFAULT_STEPS.get(n, DEFAULT_RATE_STEP))
@@ -487,7 +510,9 @@ def jacobian(
         "states": names,
         "A": mats[{1: "plus", -1: "minus", 0: "central"}[side]],
         **mats,
-        "sides_differ": dict(zip(names, np.abs(mats["plus"] - mats["minus"]).max(axis=0) / scale, strict=True)),
+        "sides_differ": dict(
+            zip(names, np.abs(mats["plus"] - mats["minus"]).max(axis=0) / scale, strict=True)
+        ),
         "rates": dict(zip(names, f0, strict=True)),
         "steps": hs,
         "side": side,

@@ -370,7 +370,9 @@ class Evaluator:
         f["ic/phi-rad"] = s.get("phi", 0.0)
         f["ic/theta-rad"] = s.get("theta", 0.0)
         f["ic/psi-true-rad"] = s.get("psi", 0.0)
-        for key, value in zip(("ic/vn-fps", "ic/ve-fps", "ic/vd-fps"), ned_velocity(s), strict=True):
+        for key, value in zip(
+            ("ic/vn-fps", "ic/ve-fps", "ic/vd-fps"), ned_velocity(s), strict=True
+        ):
             f[key] = value
         f["ic/p-rad_sec"] = s.get("p", 0.0)
         f["ic/q-rad_sec"] = s.get("q", 0.0)

@@ -81,6 +81,15 @@ def flat_earth(a: dict) -> np.ndarray:
     )
 
 
+def _term_size(a: dict) -> float:
+    """The size of the largest terms of u̇, v̇, ẇ (|ω||V|, g, |F|/m): their rounding sets the
+    floor of any comparison."""
+    omega = math.sqrt(sum(a[f"velocities/{k}-rad_sec"] ** 2 for k in "pqr"))
+    force = math.sqrt(sum(a[f"forces/fb{k}-total-lbs"] ** 2 for k in "xyz"))
+    g = a["accelerations/gravity-ft_sec2"]
+    return omega * a["velocities/vt-fps"] + g + force / a["inertia/mass-slugs"]
+
+
 def _accelerations(a: dict) -> np.ndarray:
     return np.array(
         [a[f"accelerations/{k}dot-ft_sec2"] for k in "uvw"]
@@ -91,51 +100,63 @@ def _accelerations(a: dict) -> np.ndarray:
 @pytest.mark.parametrize("aircraft", ["737", "f16"])
 def test_flat_earth_equations(aircraft):
     """On the non-rotating sphere without J2, JSBSim's accelerations are the flat-Earth
-    equations with JSBSim's local g (≤ 5e-14 ft/s², ≤ 1e-13 relative in ω̇), g = GM/r² with
+    equations with JSBSim's local g (to 1e-15 of the terms' size, ≤ 2e-13 ft/s² at rates up
+    to 0.5 rad/s; ~2e-14 near trim), ω̇ to 1e-13 relative, g = GM/r² with
     r = R + h, and the state read back is the state set."""
     states = _random_states(200, seed=19)
     t0 = time.perf_counter()
     answers = ref.evaluate(aircraft, states)
     wall = time.perf_counter() - t0
-    worst_uvw = worst_pqr = worst_state = worst_g = 0.0
+    worst_uvw = worst_ulp = worst_pqr = worst_state = worst_g = worst_h = 0.0
     for s, a in zip(states, answers, strict=True):
         diff = _accelerations(a) - flat_earth(a)
         worst_uvw = max(worst_uvw, float(np.max(np.abs(diff[:3]))))
+        worst_ulp = max(worst_ulp, float(np.max(np.abs(diff[:3]))) / _term_size(a))
         scale = max(1.0, float(np.max(np.abs(_accelerations(a)[3:]))))
         worst_pqr = max(worst_pqr, float(np.max(np.abs(diff[3:]))) / scale)
         r = ref.RADIUS_FT + s["h"]
-        worst_g = max(worst_g, abs(a["accelerations/gravity-ft_sec2"] * r * r / 14.0764417572e15 - 1))
+        worst_g = max(
+            worst_g, abs(a["accelerations/gravity-ft_sec2"] * r * r / 14.0764417572e15 - 1)
+        )
         back = [a["velocities/vt-fps"] / s["V"] - 1, a["aero/alpha-rad"] - s["alpha"]]
         back += [a["aero/beta-rad"] - s["beta"], a["attitude/phi-rad"] - s["phi"]]
-        back += [a["attitude/theta-rad"] - s["theta"], a["position/h-sl-ft"] / s["h"] - 1]
+        back += [a["attitude/theta-rad"] - s["theta"]]
         back += [a[f"velocities/{k}-rad_sec"] - s[k] for k in "pqr"]
         worst_state = max(worst_state, max(abs(x) for x in back))
+        worst_h = max(worst_h, abs(a["position/h-sl-ft"] - s["h"]))
     print(
-        f"\n{aircraft}: 200 states in {wall:.3f} s; flat Earth |Δu̇,v̇,ẇ| ≤ {worst_uvw:.2e} ft/s², "
-        f"|Δω̇|/max(1,|ω̇|) ≤ {worst_pqr:.2e}; g = GM/r² to {worst_g:.1e}; state read back to "
-        f"{worst_state:.1e}"
+        f"\n{aircraft}: 200 states in {wall:.3f} s; flat Earth |Δu̇,v̇,ẇ| ≤ {worst_uvw:.2e} ft/s² "
+        f"({worst_ulp:.1e} of the terms' size), |Δω̇|/max(1,|ω̇|) ≤ {worst_pqr:.2e}; g = GM/r² "
+        f"to {worst_g:.1e}; state read back to {worst_state:.1e} (h to {worst_h:.1e} ft)"
     )
-    assert worst_uvw <= 5e-14
+    assert worst_uvw <= 2e-13
+    assert worst_ulp <= 1e-15
     assert worst_pqr <= 1e-13
     assert worst_g <= 4e-16
     assert worst_state <= 2e-14
+    assert worst_h <= 1e-8  # the ECEF radius's rounding: ulp(2.1e7 ft) = 3.7e-9 ft
 
 
 def test_settling_and_kinematics():
     """α̇ and cl-squared (JSBSim's previous-frame inputs) have settled: 30 more frames move no
-    acceleration by more than 1e-15; the harness's α̇, β̇, ḣ equal JSBSim's own, and
+    acceleration by more than 1e-15 of its terms' size (a last-bit limit cycle); the harness's α̇, β̇, ḣ equal JSBSim's own, and
     cl-squared is the square of the total lift coefficient."""
     states = _random_states(100, seed=7)
     first = ref.evaluate("737", states)
     more = ref.evaluate("737", [{**s, "frames": 30} for s in states])
     frames = [a["settle_frames"] for a in first]
-    drift = max(float(np.max(np.abs(_accelerations(a) - _accelerations(b)))) for a, b in zip(first, more, strict=True))
+    drift = max(
+        float(np.max(np.abs(_accelerations(a) - _accelerations(b)))) / _term_size(a)
+        for a, b in zip(first, more, strict=True)
+    )
     worst = {"alpha": 0.0, "beta": 0.0, "h": 0.0, "cl2": 0.0}
     for a in first:
         d = ref.rates(a)
         worst["alpha"] = max(worst["alpha"], abs(d["alpha"] - a["aero/alphadot-rad_sec"]))
         worst["beta"] = max(worst["beta"], abs(d["beta"] - a["aero/betadot-rad_sec"]))
-        worst["h"] = max(worst["h"], abs(d["h"] - a["velocities/h-dot-fps"]) / a["velocities/vt-fps"])
+        worst["h"] = max(
+            worst["h"], abs(d["h"] - a["velocities/h-dot-fps"]) / a["velocities/vt-fps"]
+        )
         cl = -a["forces/fwz-aero-lbs"] / (a["aero/qbar-psf"] * a["metrics/Sw-sqft"])
         worst["cl2"] = max(worst["cl2"], abs(cl * cl - a["aero/cl-squared"]) / max(cl * cl, 1e-3))
     print(f"\n737: frames after run_ic {min(frames)}..{max(frames)}, drift {drift:.1e}, {worst}")
@@ -152,8 +173,12 @@ def test_reference_model_controls():
     FCS doubled it); the 787-8 keeps its static map elevator-pos-norm = f(elevator-pos-rad)."""
     f16 = ref.session("f16")
     assert f16.aileron == "fcs/aileron-pos-rad"
-    assert {"fcs/lef-pos-rad", "fcs/flaperon-mix-rad", "gear/gear-pos-norm"} <= set(f16.info["summed"])
-    a = f16.evaluate([{"V": 600.0, "h": 10000.0, "controls": {"throttle": 0.3, "fcs/aileron-pos-rad": 0.01}}])[0]
+    assert {"fcs/lef-pos-rad", "fcs/flaperon-mix-rad", "gear/gear-pos-norm"} <= set(
+        f16.info["summed"]
+    )
+    a = f16.evaluate(
+        [{"V": 600.0, "h": 10000.0, "controls": {"throttle": 0.3, "fcs/aileron-pos-rad": 0.01}}]
+    )[0]
     assert a["fcs/aileron-pos-rad"] == 0.01 and a["gear/gear-pos-norm"] == 0.0
     assert a["fcs/throttle-pos-norm[0]"] == 0.3
     b787 = ref.session("787-8")
@@ -230,7 +255,9 @@ def test_jacobian_richardson_against_central():
         # the kinematic rows, exact: θ̇ = q cos φ − r sin φ has ∂/∂q = cos φ, ∂/∂r = −sin φ
         row = names.index("theta")
         assert jac["plus"][row, names.index("q")] == pytest.approx(math.cos(phi), rel=1e-9)
-        assert jac["plus"][row, names.index("r")] == pytest.approx(-math.sin(phi), rel=1e-9, abs=1e-12)
+        assert jac["plus"][row, names.index("r")] == pytest.approx(
+            -math.sin(phi), rel=1e-9, abs=1e-12
+        )
 
 
 def test_richardson_on_known_functions():
@@ -243,6 +270,8 @@ def test_richardson_on_known_functions():
     exact = 3.0 - 2.0 * x0 + 1.5 * x0**2
     plus = ref.richardson(f(x0), fp, h, +1)
     minus = ref.richardson(f(x0), fm, h, -1)
-    assert plus[0] == pytest.approx(exact, rel=1e-12) and minus[0] == pytest.approx(exact, rel=1e-12)
+    assert plus[0] == pytest.approx(exact, rel=1e-12) and minus[0] == pytest.approx(
+        exact, rel=1e-12
+    )
     assert plus[1] == pytest.approx(1.0, rel=1e-12) and minus[1] == pytest.approx(-1.0, rel=1e-12)
     assert ref.central(fp[:2], fm[:2], h)[0] == pytest.approx(exact, rel=1e-12)
