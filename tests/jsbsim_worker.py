@@ -143,6 +143,15 @@ SETTLED = 1e-15
 
 
 # ------------------------------------------------------------------ the XML
+def _parse(path: Path) -> ET.Element:
+    """The root of a shipped XML file: no external entities; internal ones (global5000's
+    DOCTYPE) expanded, as JSBSim's own parser does."""
+    try:
+        return SafeET.parse(path, forbid_entities=False).getroot()
+    except TypeError:  # xml.etree without defusedxml
+        return SafeET.parse(path).getroot()
+
+
 def _xml_file(base: Path, name: str) -> Path:
     return base / (name if name.endswith(".xml") else name + ".xml")
 
@@ -155,7 +164,7 @@ def _included(el: ET.Element, dirs: list[Path]) -> ET.Element:
     for d in dirs:
         path = _xml_file(d, name)
         if path.is_file():
-            return SafeET.parse(path).getroot()
+            return _parse(path)
     raise FileNotFoundError(f"{name}: not found in {[str(d) for d in dirs]}")
 
 
@@ -270,7 +279,7 @@ def build_reference(root: str, aircraft: str, workdir: str, gm: float = GM_FT3_S
     ``workdir`` (a root linking ``root``'s engine/ and systems/); return what it did."""
     src_dir = Path(root) / "aircraft" / aircraft
     xml_path = _xml_file(src_dir, aircraft)
-    fdm = SafeET.parse(xml_path).getroot()
+    fdm = _parse(xml_path)
     dirs = [src_dir / "Systems", src_dir / "systems", Path(root) / "systems", src_dir]
     aero_el = fdm.find("aerodynamics")
     aero = _included(aero_el, [src_dir]) if aero_el is not None else ET.Element("aerodynamics")
@@ -294,6 +303,10 @@ def build_reference(root: str, aircraft: str, workdir: str, gm: float = GM_FT3_S
         "aircraft": aircraft,
         "xml": str(xml_path),
         "functions": functions,
+        "axes": {
+            ax.get("name"): [f.get("name") for f in ax.findall("function")]
+            for ax in aero.findall("axis")
+        },
         "reads": reads,
         "summed": summed,
         "inputs": {p: reference_input(p) for p in summed},
@@ -315,7 +328,7 @@ def engine_idle_n2(root: str, aircraft: str, fdm: ET.Element) -> list[tuple[floa
             if _xml_file(d, eng.get("file", "")).is_file():
                 path = _xml_file(d, eng.get("file", ""))
                 break
-        el = SafeET.parse(path).getroot() if path else ET.Element("none")
+        el = _parse(path) if path else ET.Element("none")
         idle = el.findtext("idlen2")
         top = el.findtext("maxn2")
         out.append((float(idle) if idle else 60.0, float(top) if top else 100.0))
@@ -346,7 +359,7 @@ class Evaluator:
 
         self.work = tempfile.mkdtemp(prefix="jsbsim-reference-")
         self.info = build_reference(root, aircraft, self.work, gm)
-        original = SafeET.parse(self.info["xml"]).getroot()
+        original = _parse(Path(self.info["xml"]))
         self.n2 = engine_idle_n2(root, aircraft, original)
         self.fdm = jsbsim.FGFDMExec(self.work, None)
         self.fdm.set_debug_level(0)
@@ -358,6 +371,10 @@ class Evaluator:
             {p for p in catalog if p.startswith(("aero/function/", "aero/coefficient/"))}
             | {f for f in self.info["functions"] if self.fdm.get_property_manager().hasNode(f)}
         )
+        manager = self.fdm.get_property_manager()
+        self.read = [p for p in READ if manager.hasNode(p)]
+        #: what an aircraft without engines lacks, answered as 0 (no propulsive load)
+        self.zero = [p for p in READ if p not in self.read and "-prop-" in p]
         self.engines = len(self.n2)
         self.info.update(engines=self.engines, idle_max_n2=self.n2, aero_properties=self.aero_props)
 
@@ -442,7 +459,8 @@ class Evaluator:
         self._engines_steady(throttle)
         frames, change = self._settle(int(s.get("frames", 1)))
         f = self.fdm
-        out = {p: f[p] for p in READ}
+        out = {p: f[p] for p in self.read}
+        out.update(dict.fromkeys(self.zero, 0.0))
         out.update({p: f[p] for p in self.aero_props})
         for i in range(self.engines):
             for k in ("thrust-lbs", "n2"):

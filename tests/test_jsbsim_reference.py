@@ -157,7 +157,7 @@ def test_settling_and_kinematics():
         worst["h"] = max(
             worst["h"], abs(d["h"] - a["velocities/h-dot-fps"]) / a["velocities/vt-fps"]
         )
-        cl = -a["forces/fwz-aero-lbs"] / (a["aero/qbar-psf"] * a["metrics/Sw-sqft"])
+        cl = a["forces/fwz-aero-lbs"] / (a["aero/qbar-psf"] * a["metrics/Sw-sqft"])
         worst["cl2"] = max(worst["cl2"], abs(cl * cl - a["aero/cl-squared"]) / max(cl * cl, 1e-3))
     print(f"\n737: frames after run_ic {min(frames)}..{max(frames)}, drift {drift:.1e}, {worst}")
     assert max(frames) < 10
@@ -185,6 +185,32 @@ def test_reference_model_controls():
     assert any("aerosurface_scale" in k for k in b787.info["kept_maps"])
     a = b787.evaluate([{"V": 700.0, "h": 30000.0, "controls": {"fcs/elevator-pos-rad": 0.1}}])[0]
     assert a["fcs/elevator-pos-rad"] == 0.1
+
+
+@pytest.mark.parametrize("aircraft", ["737", "f16"])
+def test_aero_moments_are_about_the_cg(aircraft):
+    """``moments/*-aero-lbsft`` are about the CG: each axis's functions (about AERORP) plus
+    r × F_aero with r = AERORP − CG in body axes (structural x aft, z up, inches → x fwd, z down,
+    ft), to 1e-12 of the largest term; ``forces/fwx-aero-lbs`` and ``fwz`` are the DRAG and LIFT
+    axes' sums (drag aft, lift up: both positive)."""
+    s = ref.session(aircraft)
+    axes = s.info["axes"]
+    worst = 0.0
+    for a in s.evaluate(_random_states(50, seed=3)):
+        r = np.array([a[f"metrics/aero-rp-{k}-in"] - a[f"inertia/cg-{k}-in"] for k in "xyz"])
+        r = r / 12.0 * np.array([-1.0, 1.0, -1.0])
+        F = np.array([a[f"forces/fb{k}-aero-lbs"] for k in "xyz"])
+        about_rp = np.array([sum(a[f] for f in axes[n]) for n in ("ROLL", "PITCH", "YAW")])
+        M = np.array([a[f"moments/{k}-aero-lbsft"] for k in "lmn"])
+        size = max(float(np.max(np.abs(about_rp))), float(np.max(np.abs(np.cross(r, F)))), 1.0)
+        worst = max(worst, float(np.max(np.abs(M - about_rp - np.cross(r, F)))) / size)
+        lift = sum(a[f] for f in axes["LIFT"])
+        drag = sum(a[f] for f in axes["DRAG"])
+        # JSBSim reports the wind-axis forces as lift up and drag aft, both positive
+        assert a["forces/fwz-aero-lbs"] == pytest.approx(lift, rel=1e-12, abs=1e-9)
+        assert a["forces/fwx-aero-lbs"] == pytest.approx(drag, rel=1e-12, abs=1e-9)
+    print(f"\n{aircraft}: aero moments about the CG to {worst:.1e}")
+    assert worst <= 1e-12
 
 
 def _trim_conditions():
