@@ -32,7 +32,8 @@ rates (relative to the ECEF frame, which is inertial here).  Then the controls, 
 wind zeroed (the IC turns the rounding of (vt, α, β) − v_NED into a wind of ~1e-13 ft/s),
 the engines' N2 at their steady value, and ``run()`` with integration
 suspended until α̇ and ``aero/cl-squared`` (both taken by JSBSim from the previous frame) and
-the six accelerations move by at most 1e-15 between two frames (``SETTLED``).  With integration suspended
+the six accelerations move by at most 4 ulp between two frames (``SETTLED``; 2–4 frames
+after ``run_ic`` measured, the f16 and the gliders without α̇ or cl-squared 1–2).  With integration suspended
 JSBSim's turbine computes its steady thrust for the throttle (``FGTurbine::Trim``), whatever N2.
 """
 
@@ -137,9 +138,10 @@ SETTLE = [
     *(f"accelerations/{a}dot-rad_sec2" for a in "pqr"),
 ]
 MAX_FRAMES = 60
-#: settled: no quantity of SETTLE moves by more than this between two frames (ft/s², rad/s²,
-#: rad/s; cl-squared 1); JSBSim's fixed-point iteration ends in a last-bit limit cycle
-SETTLED = 1e-15
+#: settled: no quantity of SETTLE moves by more than this times max(1, |value|) between two
+#: frames (ft/s², rad/s², rad/s; cl-squared 1): about 4 ulp, as JSBSim's fixed-point
+#: iteration can end in a last-bit limit cycle
+SETTLED = 2.0**-50
 
 
 # ------------------------------------------------------------------ the XML
@@ -443,7 +445,7 @@ class Evaluator:
         for frame in range(1, max(MAX_FRAMES, min_frames) + 1):
             f.run()
             now = [f[p] for p in SETTLE]
-            change = max(abs(a - b) for a, b in zip(now, last, strict=True))
+            change = max(abs(a - b) / max(1.0, abs(a)) for a, b in zip(now, last, strict=True))
             if change <= SETTLED and frame >= min_frames:
                 return frame, change
             last = now
