@@ -179,8 +179,9 @@ def evaluate(
     ``aero/coefficient/*`` and axis function (by its XML name), each engine's thrust,
     ``inertia/*``, ``accelerations/gravity-ft_sec2`` and the atmosphere, at each state.
 
-    Each answer also holds the state read back (``velocities/*``, ``attitude/*``), the summed
-    properties' values and ``settle_frames``/``settle_change`` (the suspended frames run after
+    Each answer also holds the state read back (``velocities/*``, ``attitude/*``), JSBSim's
+    Euler rates and ḣ, the value of every property the aero reads (``info["reads"]``, e.g.
+    ``aero/h_b-mac-ft``, ``fcs/flap-pos-norm`` of a kept map), the summed properties' values and ``settle_frames``/``settle_change`` (the suspended frames run after
     ``run_ic`` until α̇ and ``cl-squared`` settle, and the last change).
     """
     return session(aircraft, root).evaluate(states)

@@ -102,6 +102,7 @@ READ = [
     *(f"velocities/{a}-rad_sec" for a in "pqr"),
     "velocities/vt-fps",
     "velocities/h-dot-fps",
+    *(f"velocities/{a}dot-rad_sec" for a in ("phi", "theta", "psi")),
     "velocities/mach",
     "velocities/vc-kts",
     "velocities/ve-kts",
@@ -375,6 +376,7 @@ class Evaluator:
         )
         manager = self.fdm.get_property_manager()
         self.read = [p for p in READ if manager.hasNode(p)]
+        self.read += [p for p in self.info["reads"] if manager.hasNode(p) and p not in self.read]
         #: what an aircraft without engines lacks, answered as 0 (no propulsive load)
         self.zero = [p for p in READ if p not in self.read and "-prop-" in p]
         self.engines = len(self.n2)

@@ -140,7 +140,8 @@ def test_flat_earth_equations(aircraft):
 def test_settling_and_kinematics():
     """α̇ and cl-squared (JSBSim's previous-frame inputs) have settled: 30 more frames move no
     acceleration by more than 1e-15 of its terms' size (a last-bit limit cycle); the harness's α̇, β̇, ḣ equal JSBSim's own, and
-    cl-squared is the square of the total lift coefficient."""
+    cl-squared is the square of the total lift coefficient; φ̇, θ̇, ψ̇ are JSBSim's
+    ``velocities/*dot-rad_sec`` (the same flat-Earth Euler-rate formulas)."""
     states = _random_states(100, seed=7)
     first = ref.evaluate("737", states)
     more = ref.evaluate("737", [{**s, "frames": 30} for s in states])
@@ -149,9 +150,11 @@ def test_settling_and_kinematics():
         float(np.max(np.abs(_accelerations(a) - _accelerations(b)))) / _term_size(a)
         for a, b in zip(first, more, strict=True)
     )
-    worst = {"alpha": 0.0, "beta": 0.0, "h": 0.0, "cl2": 0.0}
+    worst = {"alpha": 0.0, "beta": 0.0, "h": 0.0, "cl2": 0.0, "euler": 0.0}
     for a in first:
         d = ref.rates(a)
+        euler = [d[k] - a[f"velocities/{k}dot-rad_sec"] for k in ("phi", "theta", "psi")]
+        worst["euler"] = max(worst["euler"], *(abs(x) for x in euler))
         worst["alpha"] = max(worst["alpha"], abs(d["alpha"] - a["aero/alphadot-rad_sec"]))
         worst["beta"] = max(worst["beta"], abs(d["beta"] - a["aero/betadot-rad_sec"]))
         worst["h"] = max(
@@ -165,6 +168,7 @@ def test_settling_and_kinematics():
     assert worst["alpha"] <= 1e-15 and worst["beta"] <= 1e-15
     assert worst["h"] <= 1e-15
     assert worst["cl2"] <= 1e-14
+    assert worst["euler"] <= 1e-14  # JSBSim's Euler rates from its ECEF-relative p, q, r
 
 
 def test_reference_model_controls():
@@ -211,6 +215,31 @@ def test_aero_moments_are_about_the_cg(aircraft):
         assert a["forces/fwx-aero-lbs"] == pytest.approx(drag, rel=1e-12, abs=1e-9)
     print(f"\n{aircraft}: aero moments about the CG to {worst:.1e}")
     assert worst <= 1e-12
+
+
+def test_held_property_through_a_kept_map():
+    """A held property read through a kept static map: the MD11's aero reads
+    fcs/flap-pos-norm, which its FCS's aerosurface_scale makes of fcs/flap-pos-deg (0…50 deg
+    → 0…1 here); the harness sets fcs/flap-pos-deg and the map gives the norm."""
+    md11 = ref.session("MD11")
+    assert "fcs/flap-pos-deg" in md11.info["summed"]
+    a, b = md11.evaluate(
+        [{"V": 400.0, "h": 5000.0, "held": {"fcs/flap-pos-deg": x}} for x in (0.0, 25.0)]
+    )
+    assert a["fcs/flap-pos-norm"] == 0.0
+    assert 0.0 < b["fcs/flap-pos-norm"] < 1.0
+    assert b["forces/fwz-aero-lbs"] > a["forces/fwz-aero-lbs"]
+
+
+def test_trim_at_a_given_gravity():
+    """``gravity=`` sets the planet's GM so that the local g at h is the given value (here
+    the standard g_n, for a deck at standard gravity): JSBSim's g then equals it to 1e-15."""
+    V = ref.true_airspeed("737", 30000.0, mach=0.78)
+    res = ref.trim("737", "steady", V=V, h=30000.0, gravity=ref.STANDARD_GRAVITY_FT)
+    assert res["gravity"] == pytest.approx(ref.STANDARD_GRAVITY_FT, rel=1e-15)
+    assert res["max_residual"] <= 1e-9
+    mine = ref.trim("737", "steady", V=V, h=30000.0)
+    assert res["unknowns"]["alpha"] > mine["unknowns"]["alpha"]  # more weight, more lift
 
 
 def _trim_conditions():
