@@ -85,9 +85,13 @@ class Reference:
             stderr=self._log,
             text=True,
         )
-        self.info: dict[str, Any] = self._ask(
-            {"cmd": "init", "root": self.root, "aircraft": aircraft, "GM": GM}
-        )
+        try:
+            self.info: dict[str, Any] = self._ask(
+                {"cmd": "init", "root": self.root, "aircraft": aircraft, "GM": GM}
+            )
+        except JSBSimFailed:
+            self.close()
+            raise
         self.aileron = next(
             (
                 p
@@ -307,6 +311,11 @@ def trim_residual(kind: str, answer: Mapping[str, float]) -> np.ndarray:
     return np.array(rows)
 
 
+def _gm(gravity: float | None, h: float) -> float | None:
+    """The planet's GM making the local gravity ``gravity`` at h (None: JSBSim's own)."""
+    return None if gravity is None else gravity * (RADIUS_FT + h) ** 2
+
+
 def _guess(kind: str, V: float, phi: float, g: float) -> dict[str, float]:
     bank = phi if kind == "bank" else 0.0
     z = {
@@ -400,8 +409,7 @@ def trim(
     """
     if kind not in TRIM_KINDS:
         raise ValueError(f"trim kind {kind!r}: expected one of {sorted(TRIM_KINDS)}")
-    GM = None if gravity is None else gravity * (RADIUS_FT + h) ** 2
-    ref = session(aircraft, root, GM)
+    ref = session(aircraft, root, _gm(gravity, h))
     names = TRIM_KINDS[kind]
     cond = {"V": V, "h": h, "phi": phi, "held": held or {}}
     z = np.array([_guess(kind, V, phi, gravity or 32.0)[n] for n in names])
@@ -468,7 +476,7 @@ def jacobian(
     side: int = +1,
     step: Mapping[str, float] | None = None,
     root: str | None = None,
-    gravity_GM: float | None = None,
+    gravity: float | None = None,
 ) -> dict[str, Any]:
     """A = ∂ẋ/∂x over ``states`` (of V, α, β, p, q, r, φ, θ) at ``state``, the controls, h
     and ψ held, ẋ by :func:`rates` (V̇, α̇, θ̇, q̇, β̇, φ̇, ṗ, ṙ: JSBSim's accelerations and the
@@ -483,7 +491,7 @@ def jacobian(
 
     ``step`` overrides the steps: ``V`` relative to V (default 1e-4), the others absolute
     (1e-4 rad, rad/s; the error of O(h³) is ~1e-12 relative there, and the rounding of JSBSim's
-    attitude quaternion, ~3e-15 ft/s² in the accelerations, stays below ~1e-10).  ``gravity_GM`` picks the planet of a trim with a given gravity.
+    attitude quaternion, ~3e-15 ft/s² in the accelerations, stays below ~1e-10).  ``gravity`` (ft/s² at the state's h) is :func:`trim`'s: the same planet.
     """
     if side not in (-1, 0, 1):
         raise ValueError(f"side {side!r}: expected +1, -1 or 0")
@@ -491,7 +499,7 @@ def jacobian(
     unknown = [n for n in names if n not in STATE_NAMES]
     if unknown:
         raise ValueError(f"states {unknown}: expected names of {STATE_NAMES}")
-    ref = session(aircraft, root, gravity_GM)
+    ref = session(aircraft, root, _gm(gravity, state["h"]))
     hs = _steps(state, names, step)
     points = [dict(state)]
     for n in names:

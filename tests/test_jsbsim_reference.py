@@ -330,3 +330,16 @@ def test_richardson_on_known_functions():
     )
     assert plus[1] == pytest.approx(1.0, rel=1e-12) and minus[1] == pytest.approx(-1.0, rel=1e-12)
     assert ref.central(fp[:2], fm[:2], h)[0] == pytest.approx(exact, rel=1e-12)
+
+
+def test_worker_failures_are_one_error():
+    """An unknown aircraft and a worker that dies (as JSBSim can on some models) end in one
+    JSBSimFailed naming the aircraft, not a hang or a broken pipe."""
+    with pytest.raises(ref.JSBSimFailed, match="no-such-aircraft"):
+        ref.Reference("no-such-aircraft")
+    r = ref.Reference("mk82")
+    r._proc.kill()
+    r._proc.wait()
+    with pytest.raises(ref.JSBSimFailed, match="mk82"):
+        r.evaluate([{"V": 500.0, "h": 5000.0}])
+    r.close()
