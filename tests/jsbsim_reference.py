@@ -14,6 +14,30 @@ evaluated in a subprocess per aircraft (JSBSim can crash on some models).  On it
 - :func:`jacobian` — A over named states by one-sided differences on both sides with
   Richardson extrapolation, and central differences.
 
+**JSBSim quirks met, and how they are handled** (1.3.3):
+
+- FCS and systems: removed; plain summers write what the aero reads (see the worker).  The
+  throttle with no FCS: ``FGFCS`` copies ``fcs/throttle-cmd-norm[i]`` to ``-pos-norm[i]`` every
+  frame, so both are set.  Gear: the core's default ``gear/gear-pos-norm`` is 1 (down): set 0.
+- Planet: a ``<planet>`` element in the aircraft file (rotation 0, J2 0, a = b) and
+  ``simulation/gravity-model`` 0 (GM/r², radial).  Latitude 0.
+- ICs: position first (a later ``ic/lat-geod-deg`` moves the velocity); velocity in the local
+  frame (``ic/vn-fps``…: the body-axis setters drift by ~30 ulp over many states); the wind
+  zeroed after ``run_ic`` (the IC makes a wind of ~1e-13 ft/s from its own rounding), so that
+  a state's answer does not depend on the states before it (bit-identical on repeat).
+- α̇ (``FGAuxiliary``) and ``aero/cl-squared`` (``FGAerodynamics``) come from the previous
+  frame: ``run()`` with integration suspended until they settle (2–4 frames, ≤ 16 ulp).
+- Turbines: with integration suspended (dt = 0) ``FGTurbine`` is in its trim phase and gives
+  the steady thrust of the throttle whatever N2 (N2 is still set to its steady value):
+  MilThrust·(1 − bleed)·(Idle + (1 − Idle)·Mil·N2norm²) (``FGTurbine::Trim``; CFM56's
+  ``<bleed>`` is 0.04) — not MilThrust·(Idle + (Mil − Idle)·N2norm²).
+- ``moments/*-aero-lbsft`` are about the CG (the axes' sums about AERORP plus r × F);
+  ``forces/fwx-aero-lbs`` is the drag (aft positive), ``forces/fwz-aero-lbs`` the lift (up
+  positive); ``inertia/ixz-slugs_ft2`` is the element J(1,3) itself (J ω̇ = M − ω × Jω with
+  J[0][2] = that property checks to rounding).
+- The altitude is quantised by the ECEF radius (ulp 3.7e-9 ft); the attitude quaternion's
+  rounding puts ~3e-15 ft/s² into the accelerations: the floor of any difference quotient.
+
 **Units** are JSBSim's: ft, s, rad, lbf, lbf·ft, slug, slug·ft².  A *state* is a dict: ``V``
 (true airspeed, ft/s), ``alpha``, ``beta``, ``phi``, ``theta``, ``psi`` (rad), ``p``, ``q``, ``r``
 (body rates, rad/s), ``h`` (geometric altitude above the sphere, ft), ``controls`` and ``held``

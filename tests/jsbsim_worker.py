@@ -32,7 +32,7 @@ rates (relative to the ECEF frame, which is inertial here).  Then the controls, 
 wind zeroed (the IC turns the rounding of (vt, α, β) − v_NED into a wind of ~1e-13 ft/s),
 the engines' N2 at their steady value, and ``run()`` with integration
 suspended until α̇ and ``aero/cl-squared`` (both taken by JSBSim from the previous frame) and
-the six accelerations move by at most 4 ulp between two frames (``SETTLED``; 2–4 frames
+the six accelerations move by at most 16 ulp between two frames (``SETTLED``; 2–4 frames
 after ``run_ic`` measured, the f16 and the gliders without α̇ or cl-squared 1–2).  With integration suspended
 JSBSim's turbine computes its steady thrust for the throttle (``FGTurbine::Trim``), whatever N2.
 """
@@ -140,9 +140,10 @@ SETTLE = [
 ]
 MAX_FRAMES = 60
 #: settled: no quantity of SETTLE moves by more than this times max(1, |value|) between two
-#: frames (ft/s², rad/s², rad/s; cl-squared 1): about 4 ulp, as JSBSim's fixed-point
-#: iteration can end in a last-bit limit cycle
-SETTLED = 2.0**-50
+#: frames (ft/s², rad/s², rad/s; cl-squared 1): 16 ulp, as JSBSim's fixed-point iteration
+#: can end in a last-bit limit cycle (over 200 wide random states of each of the 22 aircraft
+#: ≤ 6 of 200 reach MAX_FRAMES, cycling by ≤ 1.1e-14; 200 frames give the same to 1e-14)
+SETTLED = 2.0**-48
 
 
 # ------------------------------------------------------------------ the XML
