@@ -279,6 +279,8 @@ TRIM_KINDS = {
 #: forward-difference steps of the trim's Newton Jacobian, and the largest Newton step
 _TRIM_STEP = {"turn_rate": 1e-8}
 _TRIM_MAX = {"throttle": 0.5, "turn_rate": 0.05}
+#: a trim is ``converged`` at a scaled residual below this (measured: 5e-17…8.5e-15)
+CONVERGED = 1e-9
 
 
 def trim_state(
@@ -428,7 +430,8 @@ def trim(
     dict
         ``unknowns`` (by symflight's names: alpha, beta, theta, turn_rate, throttle, elevator,
         aileron, rudder), ``state`` (a state for :func:`evaluate`/:func:`jacobian`),
-        ``residual`` (scaled, as symflight orders it), ``max_residual``, ``iterations``,
+        ``residual`` (scaled, as symflight orders it), ``max_residual``, ``converged``
+        (max_residual ≤ 1e-9; the best point is returned either way), ``iterations``, ``history``,
         ``answer`` (JSBSim's full answer at the trim) and ``gravity`` (its local g, ft/s²).
     """
     if kind not in TRIM_KINDS:
@@ -446,7 +449,7 @@ def trim(
             best = (history[-1], z, r, answer)
         if history[-1] <= tol or (it > 3 and history[-1] >= 0.5 * min(history[-4:-1])):
             break
-        dz = _limited(names, np.linalg.solve(jac, -r))
+        dz = _limited(names, np.linalg.lstsq(jac, -r, rcond=None)[0])
         z, _ = _line_search(ref, kind, names, z, dz, r, cond)
     _, z, r, answer = best
     unknowns = dict(zip(names, (float(x) for x in z), strict=True))
@@ -456,6 +459,7 @@ def trim(
         "state": trim_state(ref, kind, unknowns, **cond),
         "residual": [float(x) for x in r],
         "max_residual": float(np.max(np.abs(r))),
+        "converged": bool(np.max(np.abs(r)) <= CONVERGED),
         "history": history,
         "iterations": len(history),
         "answer": answer,

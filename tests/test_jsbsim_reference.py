@@ -263,7 +263,7 @@ def test_trims_converge(aircraft, h, speed):
         out[kind] = res
         a = res["answer"]
         assert a[key] == pytest.approx(next(iter(speed.values())), rel=1e-12)
-        assert res["max_residual"] <= 1e-9
+        assert res["max_residual"] <= 1e-9 and res["converged"]
         assert abs(ref.rates(a)["h"]) / V <= 1e-12
         z = res["unknowns"]
         if kind == "steady":
