@@ -44,6 +44,7 @@ import json
 import math
 import os
 import re
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -362,6 +363,7 @@ class Evaluator:
         import jsbsim
 
         self.work = tempfile.mkdtemp(prefix="jsbsim-reference-")
+        _WORKDIRS.append(self.work)
         self.info = build_reference(root, aircraft, self.work, gm)
         original = _parse(Path(self.info["xml"]))
         self.n2 = engine_idle_n2(root, aircraft, original)
@@ -481,6 +483,17 @@ class Evaluator:
 
 def _serve(reader, writer) -> None:
     evaluator = None
+    try:
+        _answer(reader, writer, evaluator)
+    finally:  # the reference model's temporary root (links only, and one XML file)
+        for work in _WORKDIRS:
+            shutil.rmtree(work, ignore_errors=True)
+
+
+_WORKDIRS: list[str] = []
+
+
+def _answer(reader, writer, evaluator) -> None:
     for line in reader:
         req = json.loads(line)
         try:
