@@ -605,10 +605,12 @@ class Limits(Strict):
 class Atmosphere(Strict):
     """``atmosphere``: the ISA 1976 (``model: standard``); altitude H taken as geopotential
     (default) or geometric.  ``model: stevens_lewis`` is the simple atmosphere of Stevens &
-    Lewis's F-16 code, what the book's printed checks were computed with."""
+    Lewis's F-16 code, what the book's printed checks were computed with; ``model: jsbsim``
+    JSBSim 1.3.3's standard atmosphere (its English-unit constants and tables, to 1e-10;
+    with ``altitude: geometric`` H is JSBSim's ``position/h-sl-ft``)."""
 
     altitude: Choice("geopotential", "geometric") = "geopotential"
-    model: Choice("standard", "stevens_lewis") = "standard"
+    model: Choice("standard", "stevens_lewis", "jsbsim") = "standard"
 
 
 class Environment(Strict):

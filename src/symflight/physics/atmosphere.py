@@ -65,7 +65,11 @@ __all__ = [
     "R_STAR",
     "T0",
     "AtmosphereState",
+    "JSBSIM_PRESSURES",
+    "JSBSIM_TEMPERATURES",
     "altitude_range",
+    "density_altitude",
+    "jsbsim_atmosphere",
     "geometric_to_geopotential",
     "geopotential_to_geometric",
     "isa",
@@ -396,16 +400,141 @@ def stevens_lewis(h: Expr) -> AtmosphereState:
     )
 
 
+# --------------------------------------------------------------------------- JSBSim's
+#: JSBSim 1.3.3's constants (FGJSBBase, FGAtmosphere, FGStandardAtmosphere), in its own
+#: English units: ft per m, slug per kg, R* (ft lbf/(R mol)), M_air (slug/mol), g0 (ft/s²),
+#: R_dry = R*/M_air (ft lbf/(slug R)), the ISA 1976 Earth radius (ft), sea-level pressure (psf)
+JSBSIM_FTTOM, JSBSIM_KGTOSLUG = 0.3048, 0.06852168
+JSBSIM_RSTAR = 8.31432 * JSBSIM_KGTOSLUG / (JSBSIM_FTTOM * JSBSIM_FTTOM * 1.8)
+JSBSIM_MAIR = 28.9645 * JSBSIM_KGTOSLUG / 1000.0
+JSBSIM_RDRY = JSBSIM_RSTAR / JSBSIM_MAIR
+JSBSIM_G0 = 9.80665 / JSBSIM_FTTOM
+JSBSIM_RADIUS = 6356766.0 / JSBSIM_FTTOM
+JSBSIM_P0, JSBSIM_GAMMA = 2116.228, 1.4
+#: FGStandardAtmosphere's StdAtmosTemperatureTable: (geopotential altitude ft, T °R)
+JSBSIM_TEMPERATURES: tuple[tuple[float, float], ...] = (
+    (0.0000, 518.67),
+    (36089.2388, 389.97),
+    (65616.7979, 389.97),
+    (104986.8766, 411.57),
+    (154199.4751, 487.17),
+    (167322.8346, 487.17),
+    (232939.6325, 386.37),
+    (278385.8268, 336.5028),
+    (298556.4304, 336.5028),
+)
+#: its lapse rates (°R/ft), each from the table's neighbours as CalculateLapseRates does
+JSBSIM_LAPSE: tuple[float, ...] = tuple(
+    (t1 - t0) / (h1 - h0) for (h0, t0), (h1, t1) in pairwise(JSBSIM_TEMPERATURES)
+)
+
+
+def _jsbsim_pressure_breakpoints() -> tuple[float, ...]:
+    """CalculatePressureBreakpoints on a standard day (psf), the same operations."""
+    out = [JSBSIM_P0]
+    for (h_b, t_b), (h_up, _), lapse in zip(
+        JSBSIM_TEMPERATURES, JSBSIM_TEMPERATURES[1:], JSBSIM_LAPSE, strict=False
+    ):
+        dh = h_up - h_b
+        if lapse != 0.0:
+            out.append(out[-1] * (t_b / (t_b + lapse * dh)) ** (JSBSIM_G0 / (JSBSIM_RDRY * lapse)))
+        else:
+            out.append(out[-1] * math.exp(-JSBSIM_G0 * dh / (JSBSIM_RDRY * t_b)))
+    return tuple(out)
+
+
+#: the base pressure (psf) of each layer of :data:`JSBSIM_TEMPERATURES`
+JSBSIM_PRESSURES: tuple[float, ...] = _jsbsim_pressure_breakpoints()
+
+
+def _jsbsim_layers(h_ft: Expr) -> tuple[Expr, Expr]:
+    """T (°R) and p (psf) at geopotential altitude ``h_ft`` (ft), JSBSim's formulas:
+    GetTemperature (the table interpolated, clamped above its top, the first lapse rate
+    below 0) and GetPressure (the layer whose base is the highest at or below h; the
+    last, isothermal, layer goes on above the table)."""
+    table, n = JSBSIM_TEMPERATURES, len(JSBSIM_TEMPERATURES)
+    temperature = pressure = None
+    for b in reversed(range(n - 1)):
+        (h_b, t_b), (h_up, t_up), lapse = table[b], table[b + 1], JSBSIM_LAPSE[b]
+        t_i = (h_ft - h_b) / (h_up - h_b) * (t_up - t_b) + t_b  # FGTable::GetValue
+        dh = h_ft - h_b
+        if lapse != 0.0:  # (decided on the table's constants, never on h)
+            factor = t_b / (t_b + lapse * dh)
+            p_i = JSBSIM_PRESSURES[b] * factor ** (JSBSIM_G0 / (JSBSIM_RDRY * lapse))
+        else:
+            p_i = JSBSIM_PRESSURES[b] * ca.exp(-JSBSIM_G0 * dh / (JSBSIM_RDRY * t_b))
+        if temperature is None:  # the top layer: the table clamps, the pressure goes on
+            temperature, pressure = ca.if_else(h_ft < h_up, t_i, t_up), p_i
+        else:
+            temperature = ca.if_else(h_ft < h_up, t_i, temperature)
+            pressure = ca.if_else(h_ft < h_up, p_i, pressure)
+    below = table[0][1] + h_ft * JSBSIM_LAPSE[0]  # GeoPotAlt < 0
+    return ca.if_else(h_ft < 0.0, below, temperature), pressure
+
+
+def jsbsim_atmosphere(h: Expr, altitude: str = "geometric") -> AtmosphereState:
+    """JSBSim 1.3.3's standard atmosphere (FGStandardAtmosphere, a standard day), in SI.
+
+    Its own English-unit constants (:data:`JSBSIM_RDRY` = R*/M_air with M_air = 28.9645,
+    g0 = 9.80665/0.3048 ft/s², sea-level 2116.228 psf and 518.67 °R), its temperature
+    table in geopotential ft (:data:`JSBSIM_TEMPERATURES`, lapse rates from its rows), its
+    pressure breakpoints integrated upwards as CalculatePressureBreakpoints does, the
+    geopotential altitude H = r₀z/(r₀ + z) with r₀ = 6 356 766 m in ft, ρ = p/(R_dry T) and
+    a = √(1.4 R_dry T) (dry air: no vapour) — what JSBSim's ``atmosphere/T-R``, ``P-psf``,
+    ``rho-slugs_ft3`` and ``a-fps`` give at ``position/h-sl-ft`` = z, to 1e-10 relative
+    (``tests/test_jsbsim_atmosphere.py``), converted to K, Pa, kg/m³, m/s.  CasADi
+    operations, so ∂ρ/∂H is exact.
+
+    Parameters
+    ----------
+    h : float or casadi.SX or casadi.MX or casadi.DM
+        Altitude (m): geometric (JSBSim's ``position/h-sl-ft``, the deck's
+        ``atmosphere.altitude: geometric``) or geopotential.
+    altitude : {"geometric", "geopotential"}
+        What `h` is.
+    """
+    _check_altitude_mode(altitude)
+    z_ft = h / _FT
+    if altitude == "geometric":
+        h_ft = (z_ft * JSBSIM_RADIUS) / (JSBSIM_RADIUS + z_ft)  # GeopotentialAltitude
+    else:
+        h_ft = z_ft
+    t_r, p_psf = _jsbsim_layers(h_ft)
+    rho = p_psf / (JSBSIM_RDRY * t_r)
+    sound = ca.sqrt(JSBSIM_GAMMA * JSBSIM_RDRY * t_r)
+    return AtmosphereState(t_r / 1.8, p_psf * _PSF, rho * _SLUG_FT3, sound * _FT)
+
+
+def density_altitude(h: Expr, options: dict | None = None) -> Expr:
+    """The density altitude (m) a JSBSim engine's tables read (``atmosphere/density-altitude``),
+    at the deck's altitude ``h``.
+
+    On a standard day JSBSim's CalculateDensityAltitude inverts its own density law and
+    returns the geometric altitude: measured against ``position/h-sl-ft`` from 0 to
+    80 000 ft it equals it to 1e-11 ft (rounding), so this is the geometric altitude of
+    ``h`` — ``h`` itself with ``atmosphere.altitude: geometric``, r₀H/(r₀ − H) with
+    ``geopotential``.  No aerodynamic vocabulary: the engines' tables read it as ``H``.
+    """
+    options = options or {}
+    if options.get("altitude", "geopotential") == "geometric":
+        return h
+    return geopotential_to_geometric(h)
+
+
 #: the atmosphere models a deck may choose (``atmosphere.model``)
-MODELS = ("standard", "stevens_lewis")
+MODELS = ("standard", "stevens_lewis", "jsbsim")
 
 
 def air(h: Expr, options: dict | None = None) -> AtmosphereState:
-    """The deck's atmosphere at ``h``: the 1976 standard (with its ``altitude`` kind) or
-    the book's (``atmosphere.model: stevens_lewis``), as CasADi expressions."""
+    """The deck's atmosphere at ``h``: the 1976 standard (with its ``altitude`` kind),
+    the book's (``atmosphere.model: stevens_lewis``) or JSBSim's (``jsbsim``), as CasADi
+    expressions."""
     options = options or {}
-    if options.get("atmosphere", "standard") == "stevens_lewis":
+    model = options.get("atmosphere", "standard")
+    if model == "stevens_lewis":
         return stevens_lewis(h)
+    if model == "jsbsim":
+        return jsbsim_atmosphere(h, options.get("altitude", "geopotential"))
     return isa(h, options.get("altitude", "geopotential"))
 
 
