@@ -30,6 +30,7 @@ from symflight.io.deckspec import (
     AXES_FORCES,
     DECK_PATHS,
     POSITIVE_PATHS,
+    STEADY_TURBINE_TABLES,
     TURBINE_TABLES,
     Aero,
     AileronRange,
@@ -202,7 +203,7 @@ class Deck:
             ("rate_length", self.spec.aero.rates.length),
             ("rate_speed", "airspeed" if speed == "airspeed" else "reference"),
             ("axes", self.spec.aero.axes),
-            ("engine", "turbine" if self.spec.propulsion.turbine is not None else "power_law"),
+            ("engine", self.spec.propulsion.engine),
             *((("tables", tuple(t for t, _ in self.tables)),) if self.tables else ()),
             *((("terms", self.terms),) if self.terms else ()),
             *((("controls", self.held_controls),) if self.held_controls else ()),
@@ -246,6 +247,10 @@ class Deck:
             dimension = table_dimension("propulsion.turbine", name)
             table = getattr(turbine, name)
             out.append(table_data("turbine", name, table, "propulsion.turbine", dimension))
+        steady = self.spec.propulsion.steady_turbine
+        for name in STEADY_TURBINE_TABLES if steady is not None else ():
+            prefix = "propulsion.steady_turbine"
+            out.append(table_data("steady_turbine", name, getattr(steady, name), prefix))
         return tuple(out)
 
     @functools.cached_property

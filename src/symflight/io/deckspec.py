@@ -60,6 +60,8 @@ __all__ = [
     "DECK_PATHS",
     "POSITIVE_PATHS",
     "TURBINE_TABLES",
+    "STEADY_TURBINE_TABLES",
+    "NO_PROPULSION",
     "AXES_FORCES",
 ]
 
@@ -402,12 +404,56 @@ class Turbine(Strict):
         return self
 
 
+#: the tables of a steady turbine (JSBSim's IdleThrust and MilThrust functions)
+STEADY_TURBINE_TABLES = ("idle", "military")
+
+
+class SteadyTurbine(Strict):
+    """``propulsion.steady_turbine``: ``count`` JSBSim turbines (FGTurbine) at steady N2.
+
+    ``milthrust`` (a force, e.g. ``20000 lbf``: JSBSim's ``<milthrust>``), ``bleed`` (its
+    ``<bleed>``, the fraction of thrust lost, 0 by default), ``idle`` and ``military``:
+    dimensionless tables of Mach and H (JSBSim's IdleThrust and MilThrust functions of
+    ``velocities/mach`` and ``atmosphere/density-altitude``; ``clamp: true`` where the
+    table option exists).  Per engine T = milthrust·(1 − bleed)·(idle + (1 − idle)·military·
+    N2norm²) with N2norm = throttle (0 … 1), summed over ``count`` engines along the thrust
+    line (:func:`symflight.physics.propulsion.steady_turbine_thrust`).
+    """
+
+    milthrust: Positive("force")
+    count: Positive("dimensionless") = 1.0
+    bleed: Number = 0.0
+    idle: Table
+    military: Table
+
+    @model_validator(mode="after")
+    def _check(self) -> SteadyTurbine:
+        if self.count != int(self.count):
+            raise FieldError(
+                ("count",), f"expected a whole number of engines, found {self.count:g}"
+            )
+        if not 0.0 <= self.bleed < 1.0:
+            raise FieldError(
+                ("bleed",), f"expected a fraction 0 <= bleed < 1, found {self.bleed:g}"
+            )
+        for key in STEADY_TURBINE_TABLES:
+            table = getattr(self, key)
+            _known_variables(table, tuple(TABLE_VARIABLES), (key,))
+            if not set(table.breakpoints) <= {"Mach", "H"} or table.times:
+                raise FieldError((key, "breakpoints"), "expected a table of Mach and H")
+            _check_table_variables(table, ("Mach", "H"), "a thrust table", (key,))
+            _coefficient_unit(table, (key,))
+        return self
+
+
 _POWER_LAW = ("T_max", "V_0", "n_V", "n_rho")
 
 
 class Propulsion(Strict):
     """``propulsion``: T = throttle·T_max·(ρ/rho_0)^n_rho·(V/V_0)^n_V, inclined alpha_F;
-    or a ``turbine`` (thrust tables, power lag), along the same line.
+    or a ``turbine`` (thrust tables, power lag), or a ``steady_turbine`` (JSBSim's, no
+    power state), along the same line.  A deck without ``propulsion`` has no engine
+    (:data:`NO_PROPULSION`, :attr:`engine` ``none``): no thrust, the throttle has no effect.
 
     ``reverse: true`` declares reverse thrust: only then may ``controls.throttle.min``
     be below 0 (a negative throttle is a negative thrust).
@@ -419,6 +465,7 @@ class Propulsion(Strict):
     n_V: Number | None = None
     n_rho: Number | None = None
     turbine: Turbine | None = None
+    steady_turbine: SteadyTurbine | None = None
     alpha_F: Quantity("angle") = 0.0
     beta_F: Quantity("angle") = 0.0
     x_F: Quantity("length") = 0.0
@@ -429,11 +476,34 @@ class Propulsion(Strict):
 
     @model_validator(mode="after")
     def _model(self) -> Propulsion:
-        if self.turbine is None:
+        if self.turbine is not None and self.steady_turbine is not None:
+            raise FieldError(("steady_turbine",), "expected one engine model, found turbine too")
+        if self.turbine is None and self.steady_turbine is None:
             for name in _POWER_LAW:
                 if getattr(self, name) is None:
                     raise FieldError((name,), "missing required key")
         return self
+
+    @property
+    def engine(self) -> str:
+        """``power_law``, ``turbine``, ``steady_turbine`` or ``none`` (no ``propulsion``)."""
+        if self.turbine is not None:
+            return "turbine"
+        if self.steady_turbine is not None:
+            return "steady_turbine"
+        return "none" if self.T_max is None else "power_law"
+
+
+def _no_propulsion() -> Propulsion:
+    """The ``propulsion`` of a deck that has none: every key at its default, no engine."""
+    none = object.__new__(Propulsion)
+    fields = Propulsion.model_fields
+    object.__setattr__(none, "__dict__", {n: f.value_default() for n, f in fields.items()})
+    return none
+
+
+#: an engine-less deck's ``propulsion`` (the key omitted): no thrust
+NO_PROPULSION: Propulsion = _no_propulsion()
 
 
 # --------------------------------------------------------------------------- limits
@@ -644,7 +714,7 @@ class DeckSpec(Strict):
     mass: Mass
     geometry: Geometry
     aero: Aero
-    propulsion: Propulsion
+    propulsion: Propulsion = NO_PROPULSION
     controls: Controls = Controls()
     limits: Limits = Limits()
     atmosphere: Atmosphere = Atmosphere()

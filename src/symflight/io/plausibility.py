@@ -145,6 +145,22 @@ def _reverse_thrust() -> Relation:
     return Relation(path, (path,), holds, message, flags=("propulsion.reverse",))
 
 
+def _no_afterburner() -> Relation:
+    """A steady turbine's throttle is N2norm, 0 … 1: no afterburner above it."""
+    path, engine = "controls.throttle.max", "propulsion.steady_turbine.milthrust"
+
+    def holds(v: Mapping[str, Any]) -> Any:
+        return v[path] <= 1.0
+
+    def message(v: Mapping[str, Any]) -> str:
+        return (
+            "expected a throttle max <= 1 with propulsion.steady_turbine (N2norm 0 ... 1, "
+            f"no afterburner), found {v[path]:.6g}"
+        )
+
+    return Relation(path, (path, engine), holds, message)
+
+
 #: every relation, in the order they are checked (the order of the deck's keys)
 RELATIONS: tuple[Relation, ...] = (
     _triangle("Iyy", "Ixx", "Izz"),
@@ -152,6 +168,7 @@ RELATIONS: tuple[Relation, ...] = (
     _triangle("Izz", "Ixx", "Iyy"),
     _product_of_inertia(),
     _reverse_thrust(),
+    _no_afterburner(),
     _ordered("controls.throttle", "fraction"),
     _ordered("controls.elevator", "angle"),
     _ordered("limits.alpha", "angle"),

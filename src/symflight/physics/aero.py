@@ -317,7 +317,9 @@ def build_aerodynamics(
         by_coefficient.setdefault(coefficient, []).append(
             Term(coefficient, f"terms.{name}", factors)
         )
-    engine = tuple((t.table.name, t) for t in by_coefficient.pop("turbine", ()))
+    engine = tuple(  # an engine's tables (the turbine's or the steady turbine's)
+        (t.table.name, t) for e in ("turbine", "steady_turbine") for t in by_coefficient.pop(e, ())
+    )
     out = []
     for coefficient in _ORDER[axes]:
         if coefficient in derived:

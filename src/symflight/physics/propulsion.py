@@ -1,4 +1,5 @@
-"""Propulsion: the power-law thrust model of the course (CasADi expressions)."""
+"""Propulsion (CasADi expressions): the power-law thrust model of the course, the book's
+turbine with its power lag, JSBSim's turbine at steady N2, or no engine."""
 
 from __future__ import annotations
 
@@ -6,6 +7,8 @@ from collections.abc import Mapping
 from typing import Any, NamedTuple
 
 import casadi as ca
+
+from symflight.physics.atmosphere import density_altitude
 
 __all__ = [
     "Thrust",
@@ -15,6 +18,8 @@ __all__ = [
     "power_rate",
     "commanded_power",
     "engine_thrust",
+    "engine_kind",
+    "steady_turbine_thrust",
     "thrust_exponents",
 ]
 
@@ -109,31 +114,103 @@ def turbine_thrust(
     return ca.if_else(power < SWITCH, low, high)
 
 
+def steady_turbine_thrust(
+    engine: Mapping[str, Any], p: Mapping[str, ca.SX], throttle: ca.SX, mach: ca.SX, H: ca.SX
+) -> ca.SX:
+    """The thrust (N) of ``count`` JSBSim turbines at steady N2 (``propulsion.steady_turbine``).
+
+    JSBSim 1.3.3's FGTurbine::Run (and ::Trim, the same formula) per engine::
+
+        idlethrust = MilThrust · Idle(M, h)
+        milthrust  = (MilThrust − idlethrust) · Mil(M, h)
+        thrust     = (idlethrust + milthrust · N2norm²) · (1 − BleedDemand)
+
+    so T = MilThrust·(1 − bleed)·(Idle + (1 − Idle)·Mil·N2norm²) — not
+    MilThrust·(Idle + (Mil − Idle)·N2norm²): the military table scales what idle leaves.
+    At steady state N2 = IdleN2 + throttle·(MaxN2 − IdleN2), so N2norm = (N2 − IdleN2)/
+    (MaxN2 − IdleN2) is the throttle (0 … 1).  No power state: JSBSim's spool-up is a
+    rate limit on N2 (``Seek``: N2 moves at most N2SpoolUp·dt per step towards its
+    target and then stays there), not a lag, so it has no equilibrium dynamics of its
+    own.  Not modelled (refused by the importer): the afterburner (throttle > 1, or
+    above 0.99 with ``augmethod`` 1), water injection.  The direct thruster passes the
+    thrust through (cos 0 of its reverser angle).  ``H`` is the density altitude the
+    tables read (:func:`symflight.physics.atmosphere.density_altitude`).
+    """
+    at = {"Mach": mach, "H": H}
+    idle, mil = (engine[k].value(p, at) for k in ("idle", "military"))
+    top = p["propulsion.steady_turbine.milthrust"]
+    idlethrust = top * idle
+    milthrust = (top - idlethrust) * mil
+    per_engine = (idlethrust + milthrust * throttle * throttle) * (
+        1.0 - p["propulsion.steady_turbine.bleed"]
+    )
+    return p["propulsion.steady_turbine.count"] * per_engine
+
+
+def engine_kind(p: Mapping[str, Any], aero: Any) -> str:
+    """The deck's engine, from its structure: ``turbine``, ``steady_turbine`` (their tables
+    in ``aero.engine``), ``power_law`` (``propulsion.T_max``) or ``none`` (no propulsion)."""
+    if aero.engine:
+        return aero.engine[0][1].table.coefficient
+    return "power_law" if "propulsion.T_max" in p else "none"
+
+
 def engine_thrust(
-    p: Mapping[str, ca.SX], x: Mapping[str, ca.SX], u: Mapping[str, ca.SX], atm: Any, aero: Any
+    p: Mapping[str, ca.SX],
+    x: Mapping[str, ca.SX],
+    u: Mapping[str, ca.SX],
+    atm: Any,
+    aero: Any,
+    options: Mapping[str, Any] | None = None,
 ) -> Thrust:
-    """The deck's engine at the state: the power law of the throttle, or the turbine at the
-    power level ``x["power"]`` (its tables in ``aero.engine``), on the same thrust line."""
+    """The deck's engine at the state: the power law of the throttle, the turbine at the
+    power level ``x["power"]`` (its tables in ``aero.engine``), the steady turbine at the
+    throttle (its tables read the density altitude of ``x["H"]``, ``options`` the deck's
+    altitude kind), on the same thrust line; no thrust without propulsion."""
     V, rho = x["V"], atm.density
-    if not aero.engine:
+    kind = engine_kind(p, aero)
+    if kind == "power_law":
         return thrust(p, u["throttle"], V, rho)
-    T = turbine_thrust(dict(aero.engine), p, x["power"], V / atm.speed_of_sound, x["H"])
+    if kind == "none":
+        return Thrust(ca.SX(0.0), ca.SX(0.0), ca.SX(0.0))
+    mach = V / atm.speed_of_sound
+    if kind == "steady_turbine":
+        H = density_altitude(x["H"], dict(options or {}))
+        T = steady_turbine_thrust(dict(aero.engine), p, u["throttle"], mach, H)
+    else:
+        T = turbine_thrust(dict(aero.engine), p, x["power"], mach, x["H"])
     _, moment = thrust_line(p, T, lateral=False)
     return Thrust(T, p["propulsion.alpha_F"], moment[1])
 
 
 def thrust_exponents(
-    p: Mapping[str, ca.SX], x: Mapping[str, ca.SX], atm: Any, aero: Any
+    p: Mapping[str, ca.SX],
+    x: Mapping[str, ca.SX],
+    atm: Any,
+    aero: Any,
+    u: Mapping[str, ca.SX] | None = None,
+    options: Mapping[str, Any] | None = None,
 ) -> dict[str, ca.SX]:
     """The thrust's local exponents n_V = (V/T)∂T/∂V and n_ρ = (ρ/T)∂T/∂ρ.
 
-    The power law's at full throttle; a turbine's at its power level, with H through the
-    density (∂T/∂ρ = (∂T/∂H)/(∂ρ/∂H)) and V through the Mach number.
+    The power law's at full throttle; a turbine's at its power level, a steady turbine's
+    at the throttle ``u["throttle"]`` (full throttle without ``u``), with H through the
+    density (∂T/∂ρ = (∂T/∂H)/(∂ρ/∂H)) and V through the Mach number; 0 and 0 without
+    an engine (no thrust).
     """
     V, H, rho = x["V"], x["H"], atm.density
-    if aero.engine:
+    kind = engine_kind(p, aero)
+    if kind == "none":
+        return {"n_V": ca.SX(0.0), "n_rho": ca.SX(0.0)}
+    if kind in ("turbine", "steady_turbine"):
         v, h = ca.SX.sym("V"), ca.SX.sym("H")
-        T = turbine_thrust(dict(aero.engine), p, x["power"], v / atm.speed_of_sound, h)
+        mach, engine = v / atm.speed_of_sound, dict(aero.engine)
+        if kind == "turbine":
+            T = turbine_thrust(engine, p, x["power"], mach, h)
+        else:
+            throttle = 1.0 if u is None else u["throttle"]
+            at = density_altitude(h, dict(options or {}))
+            T = steady_turbine_thrust(engine, p, throttle, mach, at)
         drho_dH = ca.jacobian(rho, H)
         exps = ca.vertcat(v * ca.jacobian(T, v) / T, rho * ca.jacobian(T, h) / (drho_dH * T))
         exps = ca.substitute(exps, ca.vertcat(v, h), ca.vertcat(V, H))

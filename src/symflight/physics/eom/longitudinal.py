@@ -201,7 +201,7 @@ def equations(
     rho = atm.density
     qbar = 0.5 * rho * V**2
     scale = rate_scale(V, p, options)  # q̂ = q * scale
-    prop = engine_thrust(p, x, u, atm, aero)
+    prop = engine_thrust(p, x, u, atm, aero, options)
     T, alpha_F = prop.T, prop.alpha_F
 
     # Solve the α̇ implicit relation exactly: the forces are affine in α̂̇.
@@ -249,7 +249,7 @@ def equations(
     }
     for (c, v), d in derivs.items():
         outputs[derivative_name(c, v)] = d
-    outputs.update(thrust_exponents(p, x, atm, aero))
+    outputs.update(thrust_exponents(p, x, atm, aero, u, options))
     outputs["alpha_F"] = alpha_F
     return xdot, outputs
 
@@ -293,11 +293,14 @@ def _assemble(
     return x, {"throttle": z["throttle"], "elevator": z["elevator"]}
 
 
-def full_thrust(p: Mapping[str, ca.SX], V: ca.SX, H: ca.SX, atm: Any, aero: Any) -> Any:
+def full_thrust(
+    p: Mapping[str, ca.SX], V: ca.SX, H: ca.SX, atm: Any, aero: Any, options: Any = None
+) -> Any:
     """The thrust at full throttle (a turbine: at 100 % power), for the estimates."""
     if not aero.engine:
         return thrust(p, 1.0, V, atm.density)
-    return engine_thrust(p, {"V": V, "H": H, "power": 100.0}, {}, atm, aero)
+    at = {"V": V, "H": H, "power": 100.0}
+    return engine_thrust(p, at, {"throttle": 1.0}, atm, aero, options)
 
 
 def _residual(
@@ -359,7 +362,7 @@ def estimate(
     alpha, elevator = solve(0.0 * CL)  # first the lift alone: the drag at C_L*
     CD = aero.coefficients(p, {**at_zero, "alpha": alpha, "elevator": elevator}, ("CD",))["CD"]
     T = qS * CD + weight * ca.sin(gamma)  # thrust along the path, before the inclination
-    prop = full_thrust(p, V, H, atm, aero)
+    prop = full_thrust(p, V, H, atm, aero, options)
     alpha, elevator = solve(-prop.M_F / prop.T * T / (qS * c))  # M_A balances M_F
     throttle = T / (prop.T * ca.cos(alpha + prop.alpha_F))
     return {"alpha": alpha, "throttle": throttle, "elevator": elevator}

@@ -301,7 +301,7 @@ def equations(
     atm = air(H, options)
     qbar = 0.5 * atm.density * V**2
     scale, lateral = _scales(V, p, options)
-    prop = engine_thrust(p, x, u, atm, aero)
+    prop = engine_thrust(p, x, u, atm, aero, options)
     thrust_force, thrust_moment = thrust_line(p, prop.T)
     adh = ca.SX.sym("alphadot_hat")
     env = {
@@ -314,6 +314,7 @@ def equations(
         "thrust_moment": thrust_moment,
         "kinematics": _kinematics(x),
         "Mach": V / atm.speed_of_sound,
+        "options": options,
     }
     trial = _dynamics(x, u, p, env)
     # α̇ = A + B·α̂̇ with α̂̇ = α̇·ℓ/(kV*): the fixed point, exactly.  α̇ is affine in α̂̇
@@ -371,7 +372,7 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
     }
     for (c, v), value in derivs.items():
         out[lon.derivative_name(c, v)] = value
-    out.update(thrust_exponents(p, x, atm, env["aero"]))
+    out.update(thrust_exponents(p, x, atm, env["aero"], u, env["options"]))
     return out
 
 
