@@ -284,6 +284,7 @@ def trim(
     if method not in METHODS:
         raise UsageError("method", f"expected one of {', '.join(METHODS)}, found {method!r}")
     name, cond = _condition(model, condition, spec, condition_kw)
+    _needs_thrust(model, model.spec.trim_spec(name), cond)
     problem = model.trim_problem(name)
     c = [cond[n] for n in problem.condition_names]
     lo, hi = model.bounds(problem.spec)
@@ -322,6 +323,18 @@ def trim(
 
 
 METHODS = ("auto", "ipopt")
+
+
+def _needs_thrust(model: Model, spec: TrimSpec, cond: Mapping[str, float]) -> None:
+    """An engine-less deck (no ``propulsion``) has no throttle effect: a trim that solves
+    for the throttle (level or climbing flight) has no solution; one line says so."""
+    if dict(model.options).get("engine") == "none" and "throttle" in spec.unknown_names:
+        raise TrimError(
+            cond,
+            f"the deck has no propulsion: the {spec.name} trim needs thrust (it solves "
+            "for the throttle), which an engine-less aircraft does not have",
+            status="no_propulsion",
+        )
 
 
 def _newton(
