@@ -10,7 +10,6 @@ n_V and n_ρ against differences, and the one-line errors.
 
 from __future__ import annotations
 
-import math
 import xml.etree.ElementTree as ET  # noqa: S405 - the installed jsbsim package's own data
 from pathlib import Path
 

@@ -404,21 +404,13 @@ class Turbine(Strict):
         return self
 
 
-#: the tables of a steady turbine (JSBSim's IdleThrust and MilThrust functions)
-STEADY_TURBINE_TABLES = ("idle", "military")
+STEADY_TURBINE_TABLES = ("idle", "military")  # (JSBSim's IdleThrust and MilThrust)
 
 
 class SteadyTurbine(Strict):
-    """``propulsion.steady_turbine``: ``count`` JSBSim turbines (FGTurbine) at steady N2.
-
-    ``milthrust`` (a force, e.g. ``20000 lbf``: JSBSim's ``<milthrust>``), ``bleed`` (its
-    ``<bleed>``, the fraction of thrust lost, 0 by default), ``idle`` and ``military``:
-    dimensionless tables of Mach and H (JSBSim's IdleThrust and MilThrust functions of
-    ``velocities/mach`` and ``atmosphere/density-altitude``; ``clamp: true`` where the
-    table option exists).  Per engine T = milthrust·(1 − bleed)·(idle + (1 − idle)·military·
-    N2norm²) with N2norm = throttle (0 … 1), summed over ``count`` engines along the thrust
-    line (:func:`symflight.physics.propulsion.steady_turbine_thrust`).
-    """
+    """``propulsion.steady_turbine``: ``count`` JSBSim turbines at steady N2 (``milthrust``
+    a force, ``bleed`` the fraction lost, ``idle``, ``military`` dimensionless tables of Mach
+    and H): :func:`symflight.physics.propulsion.steady_turbine_thrust`."""
 
     milthrust: Positive("force")
     count: Positive("dimensionless") = 1.0
@@ -428,20 +420,15 @@ class SteadyTurbine(Strict):
 
     @model_validator(mode="after")
     def _check(self) -> SteadyTurbine:
-        if self.count != int(self.count):
-            raise FieldError(
-                ("count",), f"expected a whole number of engines, found {self.count:g}"
-            )
-        if not 0.0 <= self.bleed < 1.0:
-            raise FieldError(
-                ("bleed",), f"expected a fraction 0 <= bleed < 1, found {self.bleed:g}"
-            )
-        for key in STEADY_TURBINE_TABLES:
-            table = getattr(self, key)
+        whole, fraction = self.count == int(self.count), 0.0 <= self.bleed < 1.0
+        wanted = ("a whole number of engines", "a fraction 0 <= bleed < 1")
+        for key, ok, want in zip(("count", "bleed"), (whole, fraction), wanted, strict=True):
+            if not ok:
+                raise FieldError((key,), f"expected {want}, found {getattr(self, key):g}")
+        for key, table in ((k, getattr(self, k)) for k in STEADY_TURBINE_TABLES):
             _known_variables(table, tuple(TABLE_VARIABLES), (key,))
             if not set(table.breakpoints) <= {"Mach", "H"} or table.times:
                 raise FieldError((key, "breakpoints"), "expected a table of Mach and H")
-            _check_table_variables(table, ("Mach", "H"), "a thrust table", (key,))
             _coefficient_unit(table, (key,))
         return self
 
@@ -451,9 +438,8 @@ _POWER_LAW = ("T_max", "V_0", "n_V", "n_rho")
 
 class Propulsion(Strict):
     """``propulsion``: T = throttle·T_max·(ρ/rho_0)^n_rho·(V/V_0)^n_V, inclined alpha_F;
-    or a ``turbine`` (thrust tables, power lag), or a ``steady_turbine`` (JSBSim's, no
-    power state), along the same line.  A deck without ``propulsion`` has no engine
-    (:data:`NO_PROPULSION`, :attr:`engine` ``none``): no thrust, the throttle has no effect.
+    or a ``turbine`` (power lag) or ``steady_turbine`` (JSBSim's), along the same line; none
+    without ``propulsion`` (:data:`NO_PROPULSION`: no thrust, the throttle has no effect).
 
     ``reverse: true`` declares reverse thrust: only then may ``controls.throttle.min``
     be below 0 (a negative throttle is a negative thrust).
@@ -486,24 +472,14 @@ class Propulsion(Strict):
 
     @property
     def engine(self) -> str:
-        """``power_law``, ``turbine``, ``steady_turbine`` or ``none`` (no ``propulsion``)."""
-        if self.turbine is not None:
-            return "turbine"
-        if self.steady_turbine is not None:
-            return "steady_turbine"
-        return "none" if self.T_max is None else "power_law"
+        """``turbine``, ``steady_turbine``, ``power_law`` or ``none`` (no ``propulsion``)."""
+        kinds = [k for k in ("turbine", "steady_turbine") if getattr(self, k) is not None]
+        return kinds[0] if kinds else "none" if self.T_max is None else "power_law"
 
 
-def _no_propulsion() -> Propulsion:
-    """The ``propulsion`` of a deck that has none: every key at its default, no engine."""
-    none = object.__new__(Propulsion)
-    fields = Propulsion.model_fields
-    object.__setattr__(none, "__dict__", {n: f.value_default() for n, f in fields.items()})
-    return none
-
-
-#: an engine-less deck's ``propulsion`` (the key omitted): no thrust
-NO_PROPULSION: Propulsion = _no_propulsion()
+#: an engine-less deck's ``propulsion`` (the key omitted): every key at its default, no engine
+NO_PROPULSION: Propulsion = object.__new__(Propulsion)
+NO_PROPULSION.__dict__.update((n, f.value_default()) for n, f in Propulsion.model_fields.items())
 
 
 # --------------------------------------------------------------------------- limits
@@ -675,9 +651,7 @@ class Limits(Strict):
 class Atmosphere(Strict):
     """``atmosphere``: the ISA 1976 (``model: standard``); altitude H taken as geopotential
     (default) or geometric.  ``model: stevens_lewis`` is the simple atmosphere of Stevens &
-    Lewis's F-16 code, what the book's printed checks were computed with; ``model: jsbsim``
-    JSBSim 1.3.3's standard atmosphere (its English-unit constants and tables, to 1e-10;
-    with ``altitude: geometric`` H is JSBSim's ``position/h-sl-ft``)."""
+    Lewis's F-16 code, what the book's printed checks were computed with; ``jsbsim`` JSBSim's."""
 
     altitude: Choice("geopotential", "geometric") = "geopotential"
     model: Choice("standard", "stevens_lewis", "jsbsim") = "standard"
