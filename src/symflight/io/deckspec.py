@@ -412,8 +412,8 @@ class SteadyTurbine(Strict):
     a force, ``bleed`` the fraction lost, ``idle``, ``military`` dimensionless tables of Mach
     and H): :func:`symflight.physics.propulsion.steady_turbine_thrust`."""
 
-    milthrust: Positive("force")
-    count: Positive("dimensionless") = 1.0
+    milthrust: Quantity("force", positive=True)  # (not among POSITIVE_PATHS: as the tables)
+    count: Quantity("dimensionless", positive=True) = 1.0
     bleed: Number = 0.0
     idle: Table
     military: Table
