@@ -12,7 +12,7 @@ atmosphere parts.
 from __future__ import annotations
 
 from symflight.physics.eom.controls import with_controls
-from symflight.physics.eom.engine import with_turbine
+from symflight.physics.eom.engine import with_turbine, without_engine
 from symflight.physics.eom.longitudinal import MODEL as LONGITUDINAL
 from symflight.physics.eom.six_dof import MODEL as SIX_DOF
 from symflight.physics.eom.spec import (
@@ -66,6 +66,8 @@ def get(name: str, options: object = None) -> ModelSpec:
     settings = dict(options) if options is not None else {}
     if settings.get("engine") == "turbine":
         spec = with_turbine(spec)
+    if settings.get("engine") == "none":  # no propulsion: the trims glide
+        spec = without_engine(spec)
     if settings.get("controls"):  # controls the deck declares beyond the model's: held
         spec = with_controls(spec, settings["controls"])
     return spec

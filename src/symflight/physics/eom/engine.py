@@ -12,6 +12,7 @@ every later stage reads the power state like any other.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -27,7 +28,7 @@ from symflight.physics.eom.spec import (
 )
 from symflight.physics.propulsion import commanded_power, power_rate
 
-__all__ = ["with_turbine", "POWER"]
+__all__ = ["with_turbine", "without_engine", "POWER", "GLIDE_GUESS"]
 
 POWER = Signal("power", "%", "engine power level", "P", "power level", "%")
 COMMAND = Signal("power_command", "%", "commanded power level", "P_c", "commanded power", "%")
@@ -97,3 +98,79 @@ def _variant(spec: ModelSpec) -> ModelSpec:
         state_presets=presets,
         trim_table=(*spec.trim_table, "power") if spec.trim_table else (),
     )
+
+
+# --------------------------------------------------------------------------- no engine
+#: the flight-path angle a glide's Newton starts from (rad): about L/D 20
+GLIDE_GUESS = -0.05
+_GAMMA = Unknown("gamma", GLIDE_GUESS, (-1.5, 1.5), math.pi / 2, limits=(-1.55, 1.55))
+
+
+class _Symbols(dict):
+    """A symbol for any name asked for (to read which outputs a constraint uses)."""
+
+    def __missing__(self, key: str) -> ca.SX:
+        self[key] = value = ca.SX.sym(key)
+        return value
+
+
+def _flight_path_rows(trim: TrimSpec) -> list[int]:
+    """The rows of ``trim.constraints`` that pin the flight path to the given γ."""
+    if trim.constraints is None:
+        return []
+    c = _Symbols({n: ca.SX.sym(n) for n in trim.given})
+    rows = trim.constraints(_Symbols(), c)
+    return [i for i in range(rows.numel()) if ca.depends_on(rows[i], c["gamma"])]
+
+
+def _glide(trim: TrimSpec) -> TrimSpec:
+    """``trim`` without its throttle: the flight-path angle is solved for instead of given.
+
+    Where the trim sets γ in the state (the longitudinal model), γ takes the throttle's
+    place among the unknowns; where a constraint pins the flight path to the given γ (the
+    6-DOF trims: γ = asin(Ḣ/V)), that row goes with the throttle.  The throttle is 0.
+    """
+    pinned = _flight_path_rows(trim)
+    unknowns = [k for k in trim.unknowns if k.name != "throttle"]
+    if not pinned:
+        unknowns.append(_GAMMA)
+
+    def assemble(z: Any, c: Any, p: Any) -> tuple[dict, dict]:
+        gamma = z["gamma"] if not pinned else 0.0
+        x, u = trim.assemble({**z, "throttle": 0.0}, {**c, "gamma": gamma}, p)
+        return x, {**u, "throttle": 0.0}
+
+    def constraints(y: Any, c: Any) -> ca.SX:
+        rows = trim.constraints(y, {**c, "gamma": 0.0})
+        kept = [rows[i] for i in range(rows.numel()) if i not in pinned]
+        return ca.vertcat(*kept) if kept else ca.SX(0, 1)
+
+    def guess(c: Any, p: Any, options: Any, aero: Any) -> dict:
+        out = dict(trim.guess({**c, "gamma": GLIDE_GUESS}, p, options, aero))
+        out.pop("throttle", None)
+        return out if pinned else {**out, "gamma": GLIDE_GUESS}
+
+    return dataclasses.replace(
+        trim,
+        title=f"{trim.title}, gliding (no propulsion: γ solved for)",
+        given=tuple(n for n in trim.given if n != "gamma"),
+        unknowns=tuple(unknowns),
+        assemble=assemble,
+        constraints=constraints if trim.constraints is not None else None,
+        guess=guess if trim.guess is not None else None,
+        required=None if trim.required is None else tuple(n for n in trim.required if n != "gamma"),
+    )
+
+
+def without_engine(spec: ModelSpec) -> ModelSpec:
+    """``spec`` for an engine-less deck (no ``propulsion``): every trim that solves for the
+    throttle and is given γ glides instead (:func:`_glide`: γ solved for, the throttle at
+    0); made once per model declaration."""
+    return variant_of(spec, ("glide",), lambda: _glider(spec))
+
+
+def _glider(spec: ModelSpec) -> ModelSpec:
+    trims = tuple(
+        _glide(t) if "throttle" in t.unknown_names and "gamma" in t.given else t for t in spec.trims
+    )
+    return dataclasses.replace(spec, trims=trims)

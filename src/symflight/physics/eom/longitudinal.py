@@ -42,7 +42,7 @@ from symflight.physics.eom.spec import (
     Unknown,
 )
 from symflight.physics.forces import aero_forces
-from symflight.physics.propulsion import engine_thrust, thrust, thrust_exponents
+from symflight.physics.propulsion import Thrust, engine_thrust, thrust, thrust_exponents
 
 __all__ = [
     "MODEL",
@@ -296,7 +296,10 @@ def _assemble(
 def full_thrust(
     p: Mapping[str, ca.SX], V: ca.SX, H: ca.SX, atm: Any, aero: Any, options: Any = None
 ) -> Any:
-    """The thrust at full throttle (a turbine: at 100 % power), for the estimates."""
+    """The thrust at full throttle (a turbine: at 100 % power), for the estimates; without
+    an engine a unit thrust on no arm (the ratios stay finite; a glide has no throttle)."""
+    if "propulsion.T_max" not in p and not aero.engine:
+        return Thrust(ca.SX(1.0), ca.SX(0.0), ca.SX(0.0))
     if not aero.engine:
         return thrust(p, 1.0, V, atm.density)
     at = {"V": V, "H": H, "power": 100.0}
