@@ -30,6 +30,8 @@ PSF = 4.4482216152605 / FT**2
 #: the geopotential layer bases up to 80 000 ft (11 and 20 km), as geometric ft
 BASES = [h * 20855531.49606299 / (20855531.49606299 - h) for h, _ in JSBSIM_TEMPERATURES[1:3]]
 ALTITUDES = sorted({*np.linspace(0.0, 80000.0, 56).tolist(), *BASES, 1.0, 36089.2388, 79999.5})
+#: beyond: below sea level (the first lapse rate goes on) and up to 290 000 ft
+BEYOND = [-3000.0, -1000.0, 100000.0, 250000.0, 290000.0]
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +42,7 @@ def jsbsim_values() -> list[tuple[float, ...]]:
     fdm.set_debug_level(0)
     fdm.load_model("SGS")  # (any aircraft: the atmosphere does not depend on it)
     out = []
-    for h in ALTITUDES:
+    for h in [*ALTITUDES, *BEYOND]:
         fdm["ic/h-sl-ft"] = h
         fdm["ic/vc-kts"] = 60.0
         fdm.run_ic()
@@ -55,7 +57,7 @@ def _relative(a: float, b: float) -> float:
 
 
 def test_jsbsim_atmosphere_equals_jsbsim(jsbsim_values: list[tuple[float, ...]]) -> None:
-    assert len(jsbsim_values) >= 50
+    assert sum(0.0 <= v[0] <= 80000.0 for v in jsbsim_values) >= 50
     worst = 0.0
     for h_ft, t_r, p_psf, rho, a_fps, _ in jsbsim_values:
         atm = air_numeric(h_ft * FT, {"atmosphere": "jsbsim", "altitude": "geometric"})

@@ -10,6 +10,7 @@ n_V and n_ρ against differences, and the one-line errors.
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET  # noqa: S405 - the installed jsbsim package's own data
 from pathlib import Path
 
@@ -192,6 +193,18 @@ def test_trim_and_thrust_exponents() -> None:
     )
     n_rho = out["rho"] / reference_thrust_lbf(mach, h_ft, throttle) * dT / drho
     assert out["n_rho"] == pytest.approx(n_rho, rel=1e-6)
+
+
+def test_no_thrust_has_zero_exponents() -> None:
+    """At Mach 0.8 and 10 000 ft the CFM56's idle thrust is 0: at throttle 0, T = 0 and
+    the exponents are 0 (not 0/0)."""
+    model = build_model(_deck())
+    H = 10000.0 * FT
+    x = model.state_vector({"V": 0.8 * air_numeric(H, JSB).speed_of_sound, "H": H})
+    out = model.output_values(x, model.control_vector({"throttle": 0.0}))
+    assert out["T"] == 0.0 and out["n_V"] == 0.0 and out["n_rho"] == 0.0
+    out = model.output_values(x, model.control_vector({"throttle": 0.5}))
+    assert out["T"] > 0.0 and math.isfinite(out["n_V"]) and out["n_V"] != 0.0
 
 
 @pytest.mark.parametrize(

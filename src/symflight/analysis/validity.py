@@ -229,6 +229,8 @@ def _deck_units(deck: Any) -> dict[str, str]:
     turbine = deck.spec.propulsion.turbine
     if turbine is not None:
         tables += [turbine.idle, turbine.military, turbine.maximum]
+    steady = deck.spec.propulsion.steady_turbine
+    tables += [steady.idle, steady.military] if steady is not None else []
     for table in tables:
         for name, unit in (table.units or {}).items():
             units.setdefault(name, unit)
@@ -275,8 +277,8 @@ class Validity:
         self._units = _deck_units(model.deck)
         checks: list[Check] = []
         for kind, group in (
-            ("table", [t for t in tables if t.prefix != "propulsion.turbine"]),
-            ("engine", [t for t in tables if t.prefix == "propulsion.turbine"]),
+            ("table", [t for t in tables if not t.prefix.startswith("propulsion.")]),
+            ("engine", [t for t in tables if t.prefix.startswith("propulsion.")]),
         ):
             for variable in dict.fromkeys(v for t in group for v in t.variables):
                 having = tuple(t for t in group if variable in t.variables)
@@ -480,6 +482,8 @@ def _atmosphere_words(options: Mapping[str, str]) -> str:
     altitude = options.get("altitude", "geopotential")
     if options.get("atmosphere", "standard") == "stevens_lewis":
         return f"Stevens & Lewis's atmosphere ({altitude} altitude"
+    if options.get("atmosphere") == "jsbsim":
+        return f"JSBSim's standard atmosphere ({altitude} altitude"
     return f"the 1976 standard atmosphere ({altitude} altitude"
 
 

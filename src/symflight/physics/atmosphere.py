@@ -511,7 +511,7 @@ def density_altitude(h: Expr, options: dict | None = None) -> Expr:
 
     On a standard day JSBSim's CalculateDensityAltitude inverts its own density law and
     returns the geometric altitude: measured against ``position/h-sl-ft`` from 0 to
-    80 000 ft it equals it to 1e-11 ft (rounding), so this is the geometric altitude of
+    80 000 ft it equals it to 1.3e-10 ft (2e-15 relative), so this is the geometric altitude of
     ``h`` — ``h`` itself with ``atmosphere.altitude: geometric``, r₀H/(r₀ − H) with
     ``geopotential``.  No aerodynamic vocabulary: the engines' tables read it as ``H``.
     """

@@ -196,7 +196,7 @@ def thrust_exponents(
     The power law's at full throttle; a turbine's at its power level, a steady turbine's
     at the throttle ``u["throttle"]`` (full throttle without ``u``), with H through the
     density (∂T/∂ρ = (∂T/∂H)/(∂ρ/∂H)) and V through the Mach number; 0 and 0 without
-    an engine (no thrust).
+    an engine, or where a steady turbine gives no thrust (idle 0 at throttle 0).
     """
     V, H, rho = x["V"], x["H"], atm.density
     kind = engine_kind(p, aero)
@@ -213,6 +213,8 @@ def thrust_exponents(
             T = steady_turbine_thrust(engine, p, throttle, mach, at)
         drho_dH = ca.jacobian(rho, H)
         exps = ca.vertcat(v * ca.jacobian(T, v) / T, rho * ca.jacobian(T, h) / (drho_dH * T))
+        if kind == "steady_turbine":  # (idle thrust 0 at throttle 0: no thrust, 0 and 0)
+            exps = ca.if_else(T == 0.0, ca.SX.zeros(2), exps)
         exps = ca.substitute(exps, ca.vertcat(v, h), ca.vertcat(V, H))
         return {"n_V": exps[0], "n_rho": exps[1]}
     v, r = ca.SX.sym("V"), ca.SX.sym("rho")
