@@ -239,6 +239,8 @@ def _deck_units(deck: Any) -> dict[str, str]:
     turbine = deck.spec.propulsion.turbine
     if turbine is not None:
         tables += [turbine.idle, turbine.military, turbine.maximum]
+    steady = deck.spec.propulsion.steady_turbine
+    tables += [steady.idle, steady.military] if steady is not None else []
     for table in tables:
         for name, unit in (table.units or {}).items():
             units.setdefault(name, unit)
@@ -287,8 +289,8 @@ class Validity:
         checks: list[Check] = []
         extrapolated = [t for t in tables if not t.clamp]  # (a clamped table is not)
         for kind, group in (
-            ("table", [t for t in extrapolated if t.prefix != "propulsion.turbine"]),
-            ("engine", [t for t in extrapolated if t.prefix == "propulsion.turbine"]),
+            ("table", [t for t in extrapolated if not t.prefix.startswith("propulsion.")]),
+            ("engine", [t for t in extrapolated if t.prefix.startswith("propulsion.")]),
         ):
             for variable in dict.fromkeys(v for t in group for v in t.variables):
                 having = tuple(t for t in group if variable in t.variables)
@@ -492,6 +494,8 @@ def _atmosphere_words(options: Mapping[str, str]) -> str:
     altitude = options.get("altitude", "geopotential")
     if options.get("atmosphere", "standard") == "stevens_lewis":
         return f"Stevens & Lewis's atmosphere ({altitude} altitude"
+    if options.get("atmosphere") == "jsbsim":
+        return f"JSBSim's standard atmosphere ({altitude} altitude"
     return f"the 1976 standard atmosphere ({altitude} altitude"
 
 

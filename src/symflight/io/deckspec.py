@@ -65,6 +65,8 @@ __all__ = [
     "DECK_PATHS",
     "POSITIVE_PATHS",
     "TURBINE_TABLES",
+    "STEADY_TURBINE_TABLES",
+    "NO_PROPULSION",
     "AXES_FORCES",
 ]
 
@@ -434,12 +436,42 @@ class Turbine(Strict):
         return self
 
 
+STEADY_TURBINE_TABLES = ("idle", "military")  # (JSBSim's IdleThrust and MilThrust)
+
+
+class SteadyTurbine(Strict):
+    """``propulsion.steady_turbine``: ``count`` JSBSim turbines at steady N2 (``milthrust``
+    a force, ``bleed`` the fraction lost, ``idle``, ``military`` dimensionless tables of Mach
+    and H): :func:`symflight.physics.propulsion.steady_turbine_thrust`."""
+
+    milthrust: Quantity("force", positive=True)  # (not among POSITIVE_PATHS: as the tables)
+    count: Quantity("dimensionless", positive=True) = 1.0
+    bleed: Number = 0.0
+    idle: Table
+    military: Table
+
+    @model_validator(mode="after")
+    def _check(self) -> SteadyTurbine:
+        whole, fraction = self.count == int(self.count), 0.0 <= self.bleed < 1.0
+        wanted = ("a whole number of engines", "a fraction 0 <= bleed < 1")
+        for key, ok, want in zip(("count", "bleed"), (whole, fraction), wanted, strict=True):
+            if not ok:
+                raise FieldError((key,), f"expected {want}, found {getattr(self, key):g}")
+        for key, table in ((k, getattr(self, k)) for k in STEADY_TURBINE_TABLES):
+            _known_variables(table, tuple(TABLE_VARIABLES), (key,))
+            if not set(table.breakpoints) <= {"Mach", "H"} or table.times:
+                raise FieldError((key, "breakpoints"), "expected a table of Mach and H")
+            _coefficient_unit(table, (key,))
+        return self
+
+
 _POWER_LAW = ("T_max", "V_0", "n_V", "n_rho")
 
 
 class Propulsion(Strict):
     """``propulsion``: T = throttle·T_max·(ρ/rho_0)^n_rho·(V/V_0)^n_V, inclined alpha_F;
-    or a ``turbine`` (thrust tables, power lag), along the same line.
+    or a ``turbine`` (power lag) or ``steady_turbine`` (JSBSim's), along the same line; none
+    without ``propulsion`` (:data:`NO_PROPULSION`: no thrust, the throttle has no effect).
 
     ``reverse: true`` declares reverse thrust: only then may ``controls.throttle.min``
     be below 0 (a negative throttle is a negative thrust).
@@ -451,6 +483,7 @@ class Propulsion(Strict):
     n_V: Number | None = None
     n_rho: Number | None = None
     turbine: Turbine | None = None
+    steady_turbine: SteadyTurbine | None = None
     alpha_F: Quantity("angle") = 0.0
     beta_F: Quantity("angle") = 0.0
     x_F: Quantity("length") = 0.0
@@ -461,11 +494,24 @@ class Propulsion(Strict):
 
     @model_validator(mode="after")
     def _model(self) -> Propulsion:
-        if self.turbine is None:
+        if self.turbine is not None and self.steady_turbine is not None:
+            raise FieldError(("steady_turbine",), "expected one engine model, found turbine too")
+        if self.turbine is None and self.steady_turbine is None:
             for name in _POWER_LAW:
                 if getattr(self, name) is None:
                     raise FieldError((name,), "missing required key")
         return self
+
+    @property
+    def engine(self) -> str:
+        """``turbine``, ``steady_turbine``, ``power_law`` or ``none`` (no ``propulsion``)."""
+        kinds = [k for k in ("turbine", "steady_turbine") if getattr(self, k) is not None]
+        return kinds[0] if kinds else "none" if self.T_max is None else "power_law"
+
+
+#: an engine-less deck's ``propulsion`` (the key omitted): every key at its default, no engine
+NO_PROPULSION: Propulsion = object.__new__(Propulsion)
+NO_PROPULSION.__dict__.update((n, f.value_default()) for n, f in Propulsion.model_fields.items())
 
 
 # --------------------------------------------------------------------------- limits
@@ -637,10 +683,10 @@ class Limits(Strict):
 class Atmosphere(Strict):
     """``atmosphere``: the ISA 1976 (``model: standard``); altitude H taken as geopotential
     (default) or geometric.  ``model: stevens_lewis`` is the simple atmosphere of Stevens &
-    Lewis's F-16 code, what the book's printed checks were computed with."""
+    Lewis's F-16 code, what the book's printed checks were computed with; ``jsbsim`` JSBSim's."""
 
     altitude: Choice("geopotential", "geometric") = "geopotential"
-    model: Choice("standard", "stevens_lewis") = "standard"
+    model: Choice("standard", "stevens_lewis", "jsbsim") = "standard"
 
 
 class Environment(Strict):
@@ -674,7 +720,7 @@ class DeckSpec(Strict):
     mass: Mass
     geometry: Geometry
     aero: Aero
-    propulsion: Propulsion
+    propulsion: Propulsion = NO_PROPULSION
     controls: Controls = Controls()
     limits: Limits = Limits()
     atmosphere: Atmosphere = Atmosphere()
