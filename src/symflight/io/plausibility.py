@@ -7,10 +7,11 @@ value arrives (the deck file, ``--set``, a study's ``grid``, ``cases`` and
 
 * :data:`RELATIONS` -- conditions between several values that no aircraft can violate:
   the triangle inequalities of the moments of inertia (Ixx + Iyy >= Izz and its
-  permutations, when all three are given), Ixz² <= Ixx·Izz, every range's
-  min < max, and a throttle minimum >= 0 unless ``propulsion.reverse: true``
-  declares reverse thrust.  :func:`violations` evaluates them on scalars (a deck) or
-  on arrays (the points of a study) alike.
+  permutations, when all three are given, unless ``mass.nonphysical: true`` keeps
+  inertias that violate them as given: JSBSim's 787-8, MD11, global5000, A4 and
+  f22), Ixz² <= Ixx·Izz, every range's min < max, and a throttle minimum >= 0 unless
+  ``propulsion.reverse: true`` declares reverse thrust.  :func:`violations` evaluates
+  them on scalars (a deck) or on arrays (the points of a study) alike.
 * :func:`implausible` -- one-line warnings for values that are legal but that no
   airplane is likely to have: C_Lα <= 0, k2 < 0, C_D0 < 0, C_mα >= 0 (statically
   unstable airplanes exist), C_nβ < 0, damping of the wrong sign (C_mq, C_lp, C_nr > 0,
@@ -49,6 +50,9 @@ __all__ = [
     "damping_tables",
 ]
 
+#: the flag that keeps moments of inertia violating the triangle inequalities as given
+NONPHYSICAL = "mass.nonphysical"
+
 #: relative slack of the inertia relations: a flat body meets them with equality, and a
 #: unit conversion may move one side by an ulp
 _SLACK = 1e-12
@@ -71,6 +75,8 @@ class Relation:
         ``message(values) -> str``: what was expected and what was found (scalars).
     flags : tuple of str
         Non-numeric deck values it also reads (``propulsion.reverse``).
+    options : tuple of str
+        Flags it reads where given (False where not: ``mass.nonphysical``).
     """
 
     key: str
@@ -78,6 +84,7 @@ class Relation:
     holds: Callable[[Mapping[str, Any]], Any]
     message: Callable[[Mapping[str, Any]], str]
     flags: tuple[str, ...] = ()
+    options: tuple[str, ...] = ()
 
 
 def order_message(low: float, high: float, dimension: str) -> str:
@@ -92,7 +99,7 @@ def _triangle(big: str, a: str, b: str) -> Relation:
     pa, pb, pbig = paths
 
     def holds(v: Mapping[str, Any]) -> Any:
-        return v[pbig] <= (v[pa] + v[pb]) * (1 + _SLACK)
+        return bool(v.get(NONPHYSICAL, False)) | (v[pbig] <= (v[pa] + v[pb]) * (1 + _SLACK))
 
     def message(v: Mapping[str, Any]) -> str:
         return (
@@ -100,7 +107,7 @@ def _triangle(big: str, a: str, b: str) -> Relation:
             f"found {big} {v[pbig]:.6g} > {a} + {b} {v[pa] + v[pb]:.6g} kg m^2"
         )
 
-    return Relation(pbig, paths, holds, message)
+    return Relation(pbig, paths, holds, message, options=(NONPHYSICAL,))
 
 
 def _product_of_inertia() -> Relation:

@@ -601,6 +601,7 @@ def _check_relations(plan: Plan, fail: Any) -> None:
         dims = _relation_dims(plan, relation.paths)
         shape = tuple(len(next(iter(columns.values()))) for _, _, columns in dims)
         values: dict[str, Any] = {p: base[p] for p in (*relation.flags, *relation.paths)}
+        values.update({p: base.get(p, False) for p in relation.options})
         for axis, (_, supplies, columns) in enumerate(dims):
             for p in supplies:
                 values[p] = np.reshape(
@@ -655,7 +656,7 @@ def _relation_dims(plan: Plan, paths: Sequence[str]) -> list[tuple[Any, tuple[st
 
 def _relation_error(plan, relation, dims, first, last_axis, values, fail) -> StudyError:
     """The study error of a failed relation, at its first failing combination."""
-    at = {p: values[p] for p in relation.flags}
+    at = {p: values[p] for p in (*relation.flags, *relation.options)}
     for p in relation.paths:
         v = np.asarray(values[p])
         at[p] = float(v[tuple(i if n > 1 else 0 for i, n in zip(first, v.shape, strict=False))])

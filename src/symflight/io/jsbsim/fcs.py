@@ -25,9 +25,9 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from xml.etree.ElementTree import Element
 
-from symflight.io.deckspec import PRIMARY_CONTROLS
 from symflight.io.jsbsim.xmlunits import aircraft_name
 from symflight.io.yamlio import suggest
+from symflight.physics.variables import PRIMARY_CONTROLS
 
 __all__ = ["ControlResult", "control_map", "PRIMARY", "STATE_PREFIXES"]
 
