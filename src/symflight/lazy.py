@@ -51,6 +51,7 @@ LAZY = {
     "symflight.cli.report_cmd": "symflight report",
     "symflight.cli.sensitivity_cmd": "symflight sensitivity",
     "symflight.cli.study_cmd": "symflight study",
+    "symflight.cli.import_jsbsim_cmd": "symflight import-jsbsim",
 }
 
 #: third-party library -> why it is imported inside the functions that use it (numpy and
@@ -65,6 +66,7 @@ HEAVY = {
     "scipy": "only the time responses, the .mat files and the reference checks use it",
     "control": "python-control, optional: only LinearModel.to_control() builds its systems",
     "tqdm": "the progress bar, only on a terminal",
+    "jsbsim": "optional (extra jsbsim): only import-jsbsim, for its default root",
 }
 
 

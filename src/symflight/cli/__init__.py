@@ -34,6 +34,7 @@ COMMANDS = [
     parsers.study,
     parsers.sensitivity,
     parsers.design,
+    parsers.import_jsbsim,
 ]
 
 

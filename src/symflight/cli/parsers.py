@@ -20,6 +20,7 @@ __all__ = [
     "add_output_arguments",
     "check",
     "design",
+    "import_jsbsim",
     "linearize",
     "report",
     "sensitivity",
@@ -336,6 +337,7 @@ def design(sub: argparse._SubParsersAction) -> None:
     """``symflight design`` (its work: :mod:`symflight.cli.design_cmd`)."""
     parser = sub.add_parser(
         "design",
+    "import_jsbsim",
         help="the least change of deck numbers that meets targets on the modes and Levels",
         description="Find the free deck numbers that meet every target (a mode figure, CAP, "
         "tau_R, a trim unknown or a MIL-F-8785C Level) at every flight condition with the "
@@ -381,3 +383,30 @@ def design(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--category", metavar="CAT", help="flight-phase category: A, B, C")
     add_output_arguments(parser)
     parser.set_defaults(func=lazy.command("symflight.cli.design_cmd"))
+
+
+def import_jsbsim(sub: argparse._SubParsersAction) -> None:
+    """``symflight import-jsbsim`` (its work: :mod:`symflight.cli.import_jsbsim_cmd`)."""
+    parser = sub.add_parser(
+        "import-jsbsim",
+        help="import a JSBSim aircraft (XML) as a deck",
+        description="Read the JSBSim aircraft AIRCRAFT (a folder of ROOT/aircraft/ or an "
+        "aircraft XML file) safely and write it as an ordinary deck: the aerodynamics as "
+        "named coefficient terms (q̄S, b, c̄ factored out), mass and inertia as JSBSim totals "
+        "them, the turbines at steady state, the surfaces the aerodynamics read as controls "
+        "(the FCS bypassed), every other property they read as a held control. Prints what "
+        "was imported and left out. Exit status 2 with one line for a bad or refused aircraft.",
+    )
+    parser.add_argument(
+        "aircraft", metavar="AIRCRAFT", help="aircraft folder name (e.g. 737) or XML file"
+    )
+    parser.add_argument(
+        "--root",
+        metavar="DIR",
+        default=None,
+        help="JSBSim root with aircraft/, engine/, systems/ (default: the jsbsim package's data)",
+    )
+    parser.add_argument("--out", metavar="DECK.yaml", required=True, help="the deck to write")
+    parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    add_common_flags(parser)
+    parser.set_defaults(func=lazy.command("symflight.cli.import_jsbsim_cmd"))

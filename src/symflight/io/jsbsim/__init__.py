@@ -1,0 +1,1 @@
+"""Import of JSBSim aircraft XML into decks."""
