@@ -18,7 +18,8 @@ every file and folder in this table):
 * ``errors.py`` -- the errors and their one-line messages
 * ``lazy.py`` -- the one place a module is imported on first use, and why
 * ``io/`` -- the deck (schema, YAML, units, plausibility, deck paths, writing), records, .mat
-* ``io/jsbsim/`` -- the import of JSBSim aircraft XML (safe XML, aerodynamics, mass, engines, controls)
+* ``io/jsbsim/`` -- the import of JSBSim aircraft XML (safe XML, aerodynamics, mass, engines,
+  controls)
 * ``physics/`` -- atmosphere, airspeed, aerodynamics, tables, forces, propulsion, the model
 * ``physics/eom/`` -- the model plug-ins (longitudinal, six_dof) and their approximations
 * ``analysis/`` -- conditions, trim, linearization, modes, validity, sensitivities, design,

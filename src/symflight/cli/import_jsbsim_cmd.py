@@ -21,8 +21,9 @@ def default_root() -> str:
         import jsbsim  # (optional: only to find its data)
     except ImportError:
         raise UsageError(
-            "--root", "the jsbsim package is not installed: give the JSBSim root (the folder "
-            "holding aircraft/, engine/, systems/) with --root DIR, or pip install jsbsim"
+            "--root",
+            "the jsbsim package is not installed: give the JSBSim root (the folder "
+            "holding aircraft/, engine/, systems/) with --root DIR, or pip install jsbsim",
         ) from None
     return str(jsbsim.get_default_root_dir())
 
@@ -33,7 +34,9 @@ def run(args: argparse.Namespace) -> int:
     if root is None and not is_file:
         root = default_root()
     if root is not None and not os.path.isdir(os.path.join(root, "aircraft")) and not is_file:
-        raise UsageError("--root", f"expected a JSBSim root with an aircraft/ folder, found {root!r}")
+        raise UsageError(
+            "--root", f"expected a JSBSim root with an aircraft/ folder, found {root!r}"
+        )
     words = [args.aircraft, *(["--root", args.root] if args.root else []), "--out", args.out]
     command = "symflight import-jsbsim " + " ".join(shlex.quote(w) for w in words)
     imported = import_aircraft(args.aircraft, root, PARTS, command)
@@ -42,7 +45,9 @@ def run(args: argparse.Namespace) -> int:
         with open(args.out, "w", encoding="utf-8") as stream:
             stream.write(text)
     except OSError as exc:
-        raise DeckError(args.out, "", f"cannot write file ({exc.__class__.__name__}: {exc})") from None
+        raise DeckError(
+            args.out, "", f"cannot write file ({exc.__class__.__name__}: {exc})"
+        ) from None
     if not args.quiet:
         for line in imported.summary:
             print(line)

@@ -337,7 +337,6 @@ def design(sub: argparse._SubParsersAction) -> None:
     """``symflight design`` (its work: :mod:`symflight.cli.design_cmd`)."""
     parser = sub.add_parser(
         "design",
-    "import_jsbsim",
         help="the least change of deck numbers that meets targets on the modes and Levels",
         description="Find the free deck numbers that meet every target (a mode figure, CAP, "
         "tau_R, a trim unknown or a MIL-F-8785C Level) at every flight condition with the "

@@ -19,7 +19,7 @@ import math
 import re
 import xml.etree.ElementTree as ET
 from collections import Counter
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from symflight.io.jsbsim.tables import TableRefused, parse_table
@@ -128,7 +128,9 @@ def _number(element: ET.Element) -> float:
     try:
         return float((element.text or "").strip())
     except ValueError:
-        raise Refused(element, f"expected a number, found {(element.text or '').strip()[:40]!r}") from None
+        raise Refused(
+            element, f"expected a number, found {(element.text or '').strip()[:40]!r}"
+        ) from None
 
 
 def expand(element: ET.Element) -> list[_Monomial]:
@@ -328,11 +330,16 @@ def _check_scale(
     names = {"qbar": "aero/qbar-psf", "S": "metrics/Sw-sqft", "b": "metrics/bw-ft",
              "c": "metrics/cbarw-ft"}  # fmt: skip
     lengths = term.scale["b"] + term.scale["c"]
-    if term.scale["qbar"] != 1 or term.scale["S"] > 1 or lengths > 1 or (
-        lengths and len(wanted) == 2
+    if (
+        term.scale["qbar"] != 1
+        or term.scale["S"] > 1
+        or lengths > 1
+        or (lengths and len(wanted) == 2)
     ):
         want = "·".join(names[k] for k in wanted)
-        found = "·".join(f"{names[k]}^{n}" if n > 1 else names[k] for k, n in term.scale.items() if n)
+        found = "·".join(
+            f"{names[k]}^{n}" if n > 1 else names[k] for k, n in term.scale.items() if n
+        )
         raise Refused(
             element, f"expected a product with {want} exactly once each, found {found or 'none'}"
         )
@@ -341,7 +348,9 @@ def _check_scale(
         if key in ("b", "c") and lengths:
             other = "c" if key == "b" else "b"
             term.value *= ctx.metrics[other] / ctx.metrics[key]
-            ctx.notes.append(f"{name}: reads {names[other]} for {names[key]}: its value x {other}/{key}")
+            ctx.notes.append(
+                f"{name}: reads {names[other]} for {names[key]}: its value x {other}/{key}"
+            )
         else:
             term.value /= ctx.metrics[key]
             ctx.notes.append(f"{name}: lacks {names[key]}: its value / {key}")
@@ -404,7 +413,10 @@ def _top_functions(
         deck_name = ctx.functions[name]
         early = {n for n in _reads(function) if n in declared and ctx.functions.get(n) not in out}
         if early:
-            raise Refused(function, f"expected functions declared before use, found {sorted(early)[0]!r} after it")
+            raise Refused(
+                function,
+                f"expected functions declared before use, found {sorted(early)[0]!r} after it",
+            )
         out[deck_name] = {"terms": _function_terms(ctx, function, None, "table", {})}
         comments[("aero", "functions", deck_name)] = f'<function name="{name}">'
     return out
@@ -515,7 +527,9 @@ def aero_block(
     for coefficient, terms in coefficients.items():
         deck[coefficient] = {"terms": terms}
     notes = _notes(aerodynamics, ctx)
-    return AeroResult(deck, comments, _ground_controls(ctx), notes, {c: len(t) for c, t in coefficients.items()})
+    return AeroResult(
+        deck, comments, _ground_controls(ctx), notes, {c: len(t) for c, t in coefficients.items()}
+    )
 
 
 def _ground_controls(ctx: _Context) -> dict[str, dict]:
@@ -534,10 +548,14 @@ def _notes(aerodynamics: ET.Element, ctx: _Context) -> list[str]:
     if limits is not None:
         notes.append("<alphalimits> left out (JSBSim's stall hysteresis bounds; no such model)")
     unused = [
-        f.get("name", "") for f in aerodynamics.findall("function") if f.get("name", "").strip() not in ctx.functions
+        f.get("name", "")
+        for f in aerodynamics.findall("function")
+        if f.get("name", "").strip() not in ctx.functions
     ]
     if unused:
-        notes.append(f"{len(unused)} top-level function(s) no axis reads left out: {', '.join(unused)}")
+        notes.append(
+            f"{len(unused)} top-level function(s) no axis reads left out: {', '.join(unused)}"
+        )
     for name in ctx.ground:
         notes.append(f"ground effect: {name} held out of ground effect (set it with -c {name}=…)")
     return notes

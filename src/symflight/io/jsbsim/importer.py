@@ -127,7 +127,7 @@ def _reference(ac: Aircraft, metrics: ET.Element, cg: tuple[float, float, float]
             x, y, z = _location_in(ac, location)
             body = (-(x - cg[0]), y - cg[1], -(z - cg[2]))
             return {axis: f"{v + 0.0!r} in" for axis, v in zip("xyz", body, strict=True)}
-    raise _refuse(ac, metrics, "expected <location name=\"AERORP\">, found none")
+    raise _refuse(ac, metrics, 'expected <location name="AERORP">, found none')
 
 
 def _kinds(controls: Mapping[str, Any]) -> dict[str, str]:
@@ -195,8 +195,17 @@ def import_aircraft(
     mass = parts.mass(ac.root)
     engines = parts.engines(ac.root, ac.load_engine, tuple(mass.cg))
     _first_refusal(ac, list(engines.refusals))
-    aero.deck = {**{k: aero.deck[k] for k in ("axes", "rates")}, "reference": _reference(ac, metrics, mass.cg), **aero.deck}
-    deck: dict = {"name": f"{ac.name} (JSBSim)", "model": "six_dof", "mass": mass.deck, "geometry": geometry}
+    aero.deck = {
+        **{k: aero.deck[k] for k in ("axes", "rates")},
+        "reference": _reference(ac, metrics, mass.cg),
+        **aero.deck,
+    }
+    deck: dict = {
+        "name": f"{ac.name} (JSBSim)",
+        "model": "six_dof",
+        "mass": mass.deck,
+        "geometry": geometry,
+    }
     deck["atmosphere"] = {"model": "jsbsim", "altitude": "geometric"}
     deck["aero"] = aero.deck
     if engines.deck is not None:
@@ -224,7 +233,7 @@ def _comments(aero: Mapping[tuple, str], deck: Mapping[str, Any]) -> dict[tuple,
         ("mass",): "<mass_balance>: empty weight + point masses + tanks",
         ("geometry",): "<metrics>: wingarea, wingspan, chord",
         ("atmosphere",): "JSBSim's standard atmosphere, geometric altitude",
-        ("aero", "reference"): "<location name=\"AERORP\"> relative to the CG, body axes",
+        ("aero", "reference"): '<location name="AERORP"> relative to the CG, body axes',
         ("controls",): "the surfaces the aerodynamics read; the FCS bypassed",
     }
     if "propulsion" in deck:

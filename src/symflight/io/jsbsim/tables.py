@@ -36,9 +36,14 @@ def table_variables(table: ET.Element) -> list[tuple[int, ET.Element]]:
     2 table), in axis order."""
     found: dict[int, ET.Element] = {}
     for var in table.findall("independentVar"):
-        axis = _AXES.get((var.get("lookup") or "").strip())
+        lookup = (var.get("lookup") or "").strip()
+        axis = _AXES.get(lookup)
+        if axis is None and lookup.startswith("axis") and lookup[4:].isdigit():
+            raise TableRefused(var, f"expected a table of 1 to 3 variables, found {lookup}")
         if axis is None:
-            raise TableRefused(var, f"expected lookup row, column or table, found {var.get('lookup')!r}")
+            raise TableRefused(
+                var, f"expected lookup row, column or table, found {var.get('lookup')!r}"
+            )
         if axis in found:
             raise TableRefused(var, "expected one independentVar per lookup axis, found two")
         found[axis] = var
@@ -55,7 +60,9 @@ def _numbers(element: ET.Element) -> list[list[float]]:
             try:
                 rows.append([float(word) for word in line.split()])
             except ValueError:
-                raise TableRefused(element, f"expected numbers, found {line.strip()[:40]!r}") from None
+                raise TableRefused(
+                    element, f"expected numbers, found {line.strip()[:40]!r}"
+                ) from None
     return rows
 
 
@@ -122,7 +129,9 @@ def parse_table(table: ET.Element, variable: Callable[[ET.Element], Breakpoint])
         if name in breakpoints:
             raise TableRefused(axes[axis][1], f"expected each variable once, found {name} twice")
         values = grids[position]
-        breakpoints[name] = values if factor == 1.0 or unit is not None else [v / factor for v in values]
+        breakpoints[name] = (
+            values if factor == 1.0 or unit is not None else [v / factor for v in values]
+        )
         if unit is not None:
             units[name] = unit
     out: dict = {"breakpoints": breakpoints}

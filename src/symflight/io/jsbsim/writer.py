@@ -20,7 +20,7 @@ __all__ = ["deck_text", "flow"]
 
 _PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_ .()^/*+-]*")
 _QUANTITY = re.compile(r"-?[0-9][0-9.eE+-]* [A-Za-z][A-Za-z0-9^*/ ]*")
-_RESERVED = {"true", "false", "yes", "no", "on", "off", "null", "y", "n", "~"}
+_RESERVED = {"true", "false", "yes", "no", "on", "off", "null", "~"}
 #: the longest line written inline before a mapping is written one key a line
 WIDTH = 96
 
@@ -37,7 +37,11 @@ def _scalar(value: Any) -> str:
     if value is None:
         return "null"
     text = str(value)
-    if (_PLAIN.fullmatch(text) or _QUANTITY.fullmatch(text)) and text.strip() == text and text.lower() not in _RESERVED:
+    if (
+        (_PLAIN.fullmatch(text) or _QUANTITY.fullmatch(text))
+        and text.strip() == text
+        and text.lower() not in _RESERVED
+    ):
         return text
     return json.dumps(text, ensure_ascii=False)
 

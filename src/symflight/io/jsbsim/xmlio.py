@@ -24,7 +24,15 @@ import defusedxml.ElementTree as DET
 from symflight.errors import DeckError, one_line
 from symflight.io.yamlio import read_text
 
-__all__ = ["MAX_DEPTH", "MAX_INCLUDES", "Aircraft", "Source", "load_aircraft", "parse_xml", "splice_includes"]
+__all__ = [
+    "MAX_DEPTH",
+    "MAX_INCLUDES",
+    "Aircraft",
+    "Source",
+    "load_aircraft",
+    "parse_xml",
+    "splice_includes",
+]
 
 #: deepest nesting of elements taken (a JSBSim aircraft needs about 12)
 MAX_DEPTH = 60
@@ -51,7 +59,10 @@ class _LineBuilder(ET.TreeBuilder):
         self.depth += 1
         if self.depth > MAX_DEPTH:
             raise DeckError(
-                self.source, "", f"expected at most {MAX_DEPTH} levels of elements, found more", line
+                self.source,
+                "",
+                f"expected at most {MAX_DEPTH} levels of elements, found more",
+                line,
             )
         element = super().start(tag, attrs)
         if line is not None:
@@ -175,8 +186,7 @@ def splice_includes(root: ET.Element, path: str, source: Source, count: list[int
                 raise DeckError(
                     source.where(child, path),
                     "",
-                    f"<{child.tag} file={name!r}>: expected an included file, "
-                    f"found no {target}",
+                    f"<{child.tag} file={name!r}>: expected an included file, found no {target}",
                 )
             sub = parse_xml(target, source)
             splice_includes(sub, target, source, count)
@@ -231,9 +241,7 @@ class Aircraft:
                 splice_includes(element, target, self.source, [0])
                 return element
         looked = ", ".join(folders) or "no folder"
-        raise DeckError(
-            self.path, "", f"expected the {kind} file {name!r}, found none in {looked}"
-        )
+        raise DeckError(self.path, "", f"expected the {kind} file {name!r}, found none in {looked}")
 
 
 def _listdir(folder: str) -> list[str]:
@@ -273,7 +281,10 @@ def load_aircraft(aircraft: str, root_dir: str | None) -> Aircraft:
     root = parse_xml(path, source)
     if root.tag != "fdm_config":
         raise DeckError(
-            path, "", f"expected a JSBSim aircraft (<fdm_config>), found <{one_line(root.tag, 40)}>", 1
+            path,
+            "",
+            f"expected a JSBSim aircraft (<fdm_config>), found <{one_line(root.tag, 40)}>",
+            1,
         )
     splice_includes(root, path, source, [0])
     return Aircraft(name, path, os.path.dirname(path), root_dir, root, source)

@@ -1,0 +1,262 @@
+"""symflight import-jsbsim: safe XML, the aerodynamics as terms, refusals, the command.
+
+The importer's parts from other modules (mass, engines, control map) are replaced by
+the small fakes of tests/jsbsim_fakes.py where the real ones are missing, so that these
+tests check the XML reading, the aerodynamics and the command on their own.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import sys
+import types
+
+import pytest
+import yaml
+
+from symflight.errors import DeckError
+
+sys.path.insert(0, os.path.dirname(__file__))
+import jsbsim_fakes as fakes  # noqa: E402
+
+DATA = os.path.join(os.path.dirname(__file__), "data", "jsbsim")
+
+
+def _install_fakes() -> None:
+    for module, attr, fn in (
+        ("mass", "mass_properties", fakes.mass),
+        ("engines", "engine_block", fakes.engines),
+        ("fcs", "control_map", fakes.controls),
+    ):
+        name = f"symflight.io.jsbsim.{module}"
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            fake = types.ModuleType(name)
+            setattr(fake, attr, fn)
+            sys.modules[name] = fake
+
+
+_install_fakes()
+
+from symflight.cli import main  # noqa: E402
+from symflight.io.jsbsim.importer import Parts, import_aircraft  # noqa: E402
+from symflight.io.jsbsim.writer import deck_text  # noqa: E402
+
+PARTS = Parts(fakes.mass, fakes.engines, fakes.controls)
+
+
+def _data(name: str) -> str:
+    return os.path.join(DATA, name)
+
+
+def _error(capsys, *argv: str) -> str:
+    status = main(["import-jsbsim", *argv])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert err.count("\n") == 1, err
+    return err.strip()
+
+
+# ----------------------------------------------------------------- bad XML, one line each
+@pytest.mark.parametrize(
+    ("fixture", "expected"),
+    [
+        (
+            "laughs.xml",
+            "laughs.xml:2: expected plain XML, found a DTD (<!DOCTYPE …>) (refused: XML is parsed safely)",
+        ),
+        (
+            "external.xml",
+            "external.xml:2: expected plain XML, found a DTD (<!DOCTYPE …>) (refused: XML is parsed safely)",
+        ),
+        ("deep.xml", "deep.xml:3: expected at most 60 levels of elements, found more"),
+        (
+            "missing_include.xml",
+            "missing_include.xml:12: <aerodynamics file='no_such_aero'>: expected an included file, found no {DATA}/no_such_aero.xml",
+        ),
+        (
+            "unknown_property.xml",
+            "unknown_aero.xml:8: <property>: expected a property the import knows, found 'aero/stall-hyst-norm' (aircraft unknown_property: refused)",
+        ),
+        (
+            "fourd.xml",
+            "fourd_aero.xml:33: <independentVar>: expected a table of 1 to 3 variables, found axis4 (aircraft fourd: refused)",
+        ),
+    ],
+)
+def test_bad_xml_is_one_line_exit_2(capsys, tmp_path, fixture, expected):
+    out = tmp_path / "deck.yaml"
+    err = _error(capsys, _data(fixture), "--out", str(out))
+    assert err == f"symflight: error: {DATA}/" + expected.replace("{DATA}", DATA)
+    assert not out.exists()
+
+
+def test_unknown_aircraft_and_root(capsys, tmp_path):
+    out = str(tmp_path / "d.yaml")
+    root = str(tmp_path)
+    os.mkdir(tmp_path / "aircraft")
+    err = _error(capsys, "nonesuch", "--root", root, "--out", out)
+    assert err == (
+        f"symflight: error: nonesuch: expected an aircraft folder of {root}/aircraft with "
+        "nonesuch.xml, found none"
+    )
+    err = _error(capsys, "737", "--root", "/no/such/root", "--out", out)
+    assert (
+        err
+        == "symflight: error: --root: expected a JSBSim root with an aircraft/ folder, found '/no/such/root'"
+    )
+
+
+def test_no_jsbsim_and_no_root_asks_for_root(capsys, tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "jsbsim", None)  # (import jsbsim now fails)
+    err = _error(capsys, "737", "--out", str(tmp_path / "d.yaml"))
+    assert err.startswith("symflight: error: --root: the jsbsim package is not installed: give")
+
+
+# ----------------------------------------------------------------- the tiny aircraft
+def test_sum_expanded_rates_and_a_3d_table(tmp_path, capsys):
+    out = tmp_path / "tiny.yaml"
+    assert main(["import-jsbsim", _data("sum_term.xml"), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "sum_term: imported 4 terms (CL 2, Cm 2)" in printed
+    text = out.read_text()
+    assert text.startswith("# symflight deck imported from JSBSim aircraft 'sum_term'")
+    deck = yaml.safe_load(text)
+    assert deck["aero"]["CL"]["terms"] == {
+        "CLalpha_1": {"value": 5.5, "times": {"alpha": 1}},
+        "CLalpha_2": {"value": 0.25},
+    }
+    cm = deck["aero"]["Cm"]["terms"]
+    assert cm["Cmq"] == {"value": -12.0, "times": {"q_hat": 1}}
+    table = cm["Cm3"]["table"]
+    # JSBSim's axes: row alpha (deg), column Mach, table beta -> data[k_beta][i_alpha][j_Mach]
+    assert list(table["breakpoints"]) == ["beta", "alpha", "Mach"]
+    assert table["breakpoints"] == {"beta": [-0.1, 0.1], "alpha": [-10.0, 10.0], "Mach": [0.2, 0.8]}
+    assert table["units"] == {"beta": "rad", "alpha": "deg"}
+    assert table["data"] == [[[1.0, 2.0], [3.0, 4.0]], [[5.0, 6.0], [7.0, 8.0]]]
+    assert table["clamp"] is True
+    # AERORP (110, 0, 2) in, CG (100, 0, 0) in, structural -> body: x forward, z down
+    assert deck["aero"]["reference"] == {"x": "-10.0 in", "y": "0.0 in", "z": "-2.0 in"}
+    assert deck["geometry"] == {"S": "200.0 ft^2", "b": "30.0 ft", "c": "7.0 ft"}
+    assert deck["atmosphere"] == {"model": "jsbsim", "altitude": "geometric"}
+    assert main(["import-jsbsim", _data("sum_term.xml"), "--out", str(out), "--quiet"]) == 0
+    assert capsys.readouterr().out == ""
+
+
+def test_refused_scale_and_unpaired_rate(tmp_path):
+    text = open(_data("tiny_aero.xml")).read()
+    base = open(_data("base.xml")).read()
+    cases = {
+        # q̄ twice
+        "<property>aero/alpha-rad</property>": "<property>aero/qbar-psf</property>",
+        # q without ci2vel
+        "<property>aero/ci2vel</property>": "",
+    }
+    messages = []
+    for old, new in cases.items():
+        (tmp_path / "a.xml").write_text(text.replace(old, new, 1))
+        (tmp_path / "x.xml").write_text(base.replace('file="tiny_aero"', 'file="a"'))
+        with pytest.raises(DeckError) as info:
+            import_aircraft(str(tmp_path / "x.xml"), None, PARTS)
+        messages.append(str(info.value).split(": ", 1)[1])
+    assert messages == [
+        "<function> 'aero/coefficient/CLalpha': expected a product with aero/qbar-psf·metrics/Sw-sqft exactly once each, found aero/qbar-psf^2·metrics/Sw-sqft (aircraft x: refused)",
+        "<function> 'aero/coefficient/Cmq': expected each rate with its factor aero/ci2vel (p̂ = p·b/(2V), q̂ = q·c̄/(2V)), found 0 aero/ci2vel and 1 rates (aircraft x: refused)",
+    ]
+
+
+# ----------------------------------------------------------------- JSBSim's own aircraft
+jsbsim = pytest.importorskip("jsbsim")
+ROOT = jsbsim.get_default_root_dir()
+
+
+def _import(name: str):
+    imported = import_aircraft(name, ROOT, PARTS)
+    text = deck_text(imported.deck, imported.comments, imported.header)
+    assert yaml.safe_load(text) == imported.deck  # the writer keeps every number exactly
+    return imported
+
+
+def _counts(imported) -> dict[str, int]:
+    aero = imported.deck["aero"]
+    return {c: len(aero[c]["terms"]) for c in ("CD", "CY", "CL", "Cl", "Cm", "Cn") if c in aero}
+
+
+def test_737_terms_and_values():
+    deck = _import("737").deck
+    aero = deck["aero"]
+    assert _counts(_import("737")) == {"CD": 9, "CY": 1, "CL": 3, "Cl": 5, "Cm": 4, "Cn": 3}
+    assert aero["CD"]["terms"]["CD0"]["table"] == {
+        "breakpoints": {"alpha": [-1.57, -0.26, 0.0, 0.26, 1.57]},
+        "units": {"alpha": "rad"},
+        "data": [1.5, 0.042, 0.021, 0.042, 1.5],
+        "clamp": True,
+    }
+    assert aero["CD"]["terms"]["CDi"] == {"value": 0.043, "times": {"CL_squared": 1, "kCDge": 1}}
+    assert aero["Cm"]["terms"]["Cmq"] == {"value": -27.0, "times": {"q_hat": 1}}
+    assert aero["Cm"]["terms"]["Cmadot"] == {"value": -16.0, "times": {"alphadot_hat": 1}}
+    assert aero["Cl"]["terms"]["Clp"] == {"value": -0.4, "times": {"p_hat": 1}}
+    assert (
+        aero["functions"]["kCDge"]["terms"]["table"]["table"]["breakpoints"]["h_b_mac"][-1] == 0.8
+    )
+    # out of ground effect: above the last breakpoint of every table of h_b_mac (1.1)
+    assert deck["controls"]["h_b_mac"] == {"min": 0, "max": 100.0, "value": 10.0}
+    assert deck["geometry"] == {"S": "1171.0 ft^2", "b": "94.7 ft", "c": "12.31 ft"}
+    assert aero["rates"] == {"length": "c", "factor": 2, "speed": "airspeed"}
+
+
+def test_f16_b747_sgs():
+    assert _counts(_import("f16")) == {"CD": 8, "CY": 6, "CL": 6, "Cl": 8, "Cm": 4, "Cn": 8}
+    assert _counts(_import("B747")) == {"CD": 8, "CY": 1, "CL": 4, "Cl": 5, "Cm": 4, "Cn": 4}
+    sgs = _import("SGS")
+    assert _counts(sgs) == {"CD": 3, "CY": 3, "CL": 2, "Cl": 6, "Cm": 5, "Cn": 5}
+    assert "propulsion" not in sgs.deck
+
+
+def test_missing_length_divides_and_other_length_scales():
+    """OV10's Lde lacks S (q̄·δe·0.2 lbf): its value / S; mk82's yawing moments read c̄
+    for b: their value × c̄/b."""
+    ov10 = _import("OV10")
+    lde = ov10.deck["aero"]["CL"]["terms"]["Lde"]
+    S = float(ov10.deck["geometry"]["S"].split()[0])
+    assert lde["value"] == 0.2 / S
+    mk82 = _import("mk82")
+    geometry = {k: float(v.split()[0]) for k, v in mk82.deck["geometry"].items()}
+    cnb = mk82.deck["aero"]["Cn"]["terms"]["Cnbeta"]
+    # (a table term: the ratio is its scale; the mk82's b = c̄ = 0.9 ft, so 1, left out)
+    assert geometry["b"] == geometry["c"] == 0.9
+    assert "scale" not in cnb["table"] and cnb["times"] == {"beta": 1}
+    assert any("Cnbeta: reads metrics/cbarw-ft for metrics/bw-ft" in line for line in mk82.summary)
+
+
+@pytest.mark.parametrize(
+    ("aircraft", "expected"),
+    [
+        (
+            "ZLT-NT",
+            "ZLT-NT.xml:672: <buoyant_forces>: expected no <buoyant_forces>: buoyant forces (gas cells) have no model here (aircraft ZLT-NT: refused)",
+        ),
+        (
+            "f22",
+            "f22.xml:2041: <property>: expected a property the import knows, found 'aero/betadot-rad_sec' (aircraft f22: refused)",
+        ),
+        (
+            "c172p",
+            "c172p.xml:406: <hysteresis_limits>: expected no <hysteresis_limits> (the import has no such model) (aircraft c172p: refused)",
+        ),
+        (
+            "Concorde",
+            "Concorde.xml:1341: <aero_ref_pt_shift_x>: expected no <aero_ref_pt_shift_x> (the import has no such model) (aircraft Concorde: refused)",
+        ),
+        (
+            "p51d",
+            "p51d.xml:744: <pow>: expected product, sum, difference, value, property, table or abs, found <pow> (aircraft p51d: refused)",
+        ),
+    ],
+)
+def test_refused_aircraft(aircraft, expected):
+    with pytest.raises(DeckError) as info:
+        import_aircraft(aircraft, ROOT, PARTS)
+    assert str(info.value) == os.path.join(ROOT, "aircraft", aircraft, expected)
