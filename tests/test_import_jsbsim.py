@@ -43,6 +43,7 @@ _install_fakes()
 from symflight.cli import main  # noqa: E402
 from symflight.io.jsbsim.importer import Parts, import_aircraft  # noqa: E402
 from symflight.io.jsbsim.writer import deck_text  # noqa: E402
+from symflight.io.jsbsim.xmlio import parse_xml  # noqa: E402
 
 PARTS = Parts(fakes.mass, fakes.engines, fakes.controls)
 
@@ -65,11 +66,15 @@ def _error(capsys, *argv: str) -> str:
     [
         (
             "laughs.xml",
-            "laughs.xml:2: expected plain XML, found a DTD (<!DOCTYPE …>) (refused: XML is parsed safely)",
+            "laughs.xml:4: expected plain XML, found the entity declaration 'lol2' (only up to 100 internal entities of plain text, at most 200 characters, are read) (refused: XML is parsed safely)",
         ),
         (
             "external.xml",
-            "external.xml:2: expected plain XML, found a DTD (<!DOCTYPE …>) (refused: XML is parsed safely)",
+            "external.xml:2: expected plain XML, found the entity declaration 'ext' (only up to 100 internal entities of plain text, at most 200 characters, are read) (refused: XML is parsed safely)",
+        ),
+        (
+            "external_ref.xml",
+            "external_ref.xml:3: expected well-formed XML, found undefined entity",
         ),
         ("deep.xml", "deep.xml:3: expected at most 60 levels of elements, found more"),
         (
@@ -113,6 +118,12 @@ def test_no_jsbsim_and_no_root_asks_for_root(capsys, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "jsbsim", None)  # (import jsbsim now fails)
     err = _error(capsys, "737", "--out", str(tmp_path / "d.yaml"))
     assert err.startswith("symflight: error: --root: the jsbsim package is not installed: give")
+
+
+def test_flat_internal_entities_are_read():
+    """As JSBSim's own systems/GNCUtilities.xml declares them (<!ENTITY on "1">)."""
+    root = parse_xml(_data("entities.xml"))
+    assert [e.text for e in root.iter("value")] == ["1", "0"]
 
 
 # ----------------------------------------------------------------- the tiny aircraft

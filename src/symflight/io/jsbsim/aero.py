@@ -507,6 +507,28 @@ def aero_block(
     functions = _top_functions(ctx, aerodynamics, used, comments)
     deck: dict = {"axes": axes, "rates": {"length": "c", "factor": 2, "speed": "airspeed"}}
     comments[("aero", "rates")] = "aero/bi2vel = b/(2V), aero/ci2vel = c̄/(2V)"
+    coefficients = _coefficients(ctx, aerodynamics, names, comments)
+    functions.update(ctx.extra)
+    if functions:
+        deck["functions"] = functions
+    for coefficient, terms in coefficients.items():
+        deck[coefficient] = {"terms": terms}
+    for label, coefficient in names.items():
+        if coefficient not in coefficients:  # (JSBSim: an axis not given is zero)
+            deck[coefficient] = {"terms": {"none": {"value": 0.0}}}
+            comments[("aero", coefficient)] = f'no <axis name="{label}">: zero'
+            ctx.notes.append(f'no <axis name="{label}">: {coefficient} = 0')
+    notes = _notes(aerodynamics, ctx)
+    return AeroResult(
+        deck, comments, _ground_controls(ctx), notes, {c: len(t) for c, t in coefficients.items()}
+    )
+
+
+def _coefficients(
+    ctx: _Context, aerodynamics: ET.Element, names: Mapping[str, str], comments: dict
+) -> dict[str, dict]:
+    """Coefficient -> its terms, from every ``<axis>`` (each function's terms named after
+    it)."""
     coefficients: dict[str, dict] = {}
     for axis in aerodynamics.findall("axis"):
         label = axis.get("name", "").strip().upper()
@@ -521,15 +543,7 @@ def aero_block(
             for term in new:
                 comments[("aero", coefficient, "terms", term)] = fname.strip()
             terms.update(new)
-    functions.update(ctx.extra)
-    if functions:
-        deck["functions"] = functions
-    for coefficient, terms in coefficients.items():
-        deck[coefficient] = {"terms": terms}
-    notes = _notes(aerodynamics, ctx)
-    return AeroResult(
-        deck, comments, _ground_controls(ctx), notes, {c: len(t) for c, t in coefficients.items()}
-    )
+    return coefficients
 
 
 def _ground_controls(ctx: _Context) -> dict[str, dict]:

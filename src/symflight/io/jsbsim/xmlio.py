@@ -2,8 +2,12 @@
 
 Plain Python (no CasADi).  A file is read with :func:`symflight.io.yamlio.read_text`'s
 bounds (at most :data:`~symflight.io.yamlio.MAX_FILE_BYTES`, UTF-8, printable) and parsed
-by :mod:`defusedxml`'s expat parser with DTDs, entity declarations and external entities
-forbidden: a "billion laughs" or an external entity is refused, never expanded.  Nesting
+by :mod:`defusedxml`'s expat parser with external entities forbidden and entity
+declarations bounded: only internal entities whose values are plain text (no ``&``, no
+``%``: so none expands into another, and a "billion laughs" is refused, never expanded),
+at most :data:`MAX_ENTITIES` of at most :data:`MAX_ENTITY_CHARS` characters each, as
+JSBSim's own ``systems/GNCUtilities.xml`` and ``Autopilot.xml`` declare
+(``<!ENTITY on "1">``); parameter, external and unparsed entities are refused.  Nesting
 deeper than :data:`MAX_DEPTH` elements is refused as it is met.  Every failure is a
 :class:`~symflight.errors.DeckError`: one line naming the file (and the line where the
 parser gives it).
@@ -36,12 +40,37 @@ __all__ = [
 
 #: deepest nesting of elements taken (a JSBSim aircraft needs about 12)
 MAX_DEPTH = 60
+#: most entity declarations in one file, and the longest value of one
+MAX_ENTITIES = 100
+MAX_ENTITY_CHARS = 200
 #: most ``file=`` includes (and nested includes) spliced into one aircraft
 MAX_INCLUDES = 200
 
 #: elements whose ``file=`` names another kind of file (looked up by its own rule), not
 #: an include
 _NOT_INCLUDES = frozenset({"engine", "thruster", "system", "tank"})
+
+
+class _Parser(DET.DefusedXMLParser):
+    """defusedxml's parser, taking the flat internal entities of JSBSim's files only."""
+
+    entities = 0
+
+    def defused_entity_decl(
+        self, name, is_parameter_entity, value, base, sysid, pubid, notation_name
+    ) -> None:
+        self.entities += 1
+        flat = value is not None and "&" not in value and "%" not in value
+        if (
+            is_parameter_entity
+            or not flat
+            or sysid
+            or pubid
+            or notation_name
+            or len(value) > MAX_ENTITY_CHARS
+            or self.entities > MAX_ENTITIES
+        ):
+            raise defusedxml.EntitiesForbidden(name, value, base, sysid, pubid, notation_name)
 
 
 class _LineBuilder(ET.TreeBuilder):
@@ -118,28 +147,26 @@ def parse_xml(path: str, source: Source | None = None) -> ET.Element:
     Raises
     ------
     DeckError
-        The file is missing, unreadable, too large, not UTF-8 text; it has a DTD, an
-        entity declaration or an external entity; elements nest deeper than
-        :data:`MAX_DEPTH`; it is not well-formed XML.
+        The file is missing, unreadable, too large, not UTF-8 text; it declares an
+        entity other than a flat internal one, or refers to an external entity; elements
+        nest deeper than :data:`MAX_DEPTH`; it is not well-formed XML.
     """
     text = read_text(path)
     lines: dict[int, int] = {}
     builder = _LineBuilder(path, lines)
-    parser = DET.DefusedXMLParser(
-        target=builder, forbid_dtd=True, forbid_entities=True, forbid_external=True
-    )
+    parser = _Parser(target=builder, forbid_dtd=False, forbid_entities=True, forbid_external=True)
     builder.parser = parser
     try:
         parser.feed(text)
         root = parser.close()
     except DeckError:
         raise
-    except defusedxml.DTDForbidden:
-        raise DeckError(path, "", _refused("a DTD (<!DOCTYPE …>)"), _line(parser)) from None
     except defusedxml.EntitiesForbidden as exc:
-        raise DeckError(
-            path, "", _refused(f"the entity declaration {one_line(exc.name, 40)!r}"), _line(parser)
-        ) from None
+        what = (
+            f"the entity declaration {one_line(exc.name, 40)!r} (only up to {MAX_ENTITIES} "
+            f"internal entities of plain text, at most {MAX_ENTITY_CHARS} characters, are read)"
+        )
+        raise DeckError(path, "", _refused(what), _line(parser)) from None
     except defusedxml.ExternalReferenceForbidden:
         raise DeckError(path, "", _refused("an external entity"), _line(parser)) from None
     except ET.ParseError as exc:
