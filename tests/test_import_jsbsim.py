@@ -8,6 +8,7 @@ tests check the XML reading, the aerodynamics and the command on their own.
 from __future__ import annotations
 
 import importlib
+import math
 import os
 import sys
 import types
@@ -271,3 +272,83 @@ def test_refused_aircraft(aircraft, expected):
     with pytest.raises(DeckError) as info:
         import_aircraft(aircraft, ROOT, PARTS)
     assert str(info.value) == os.path.join(ROOT, "aircraft", aircraft, expected)
+
+
+def test_control_map_factors_in_tables_and_products():
+    """property = factor × variable: a table's breakpoints in the property become
+    breakpoint / factor in the variable's unit (deg where the factor is 180/π), a product's
+    value is multiplied by the factor."""
+    import xml.etree.ElementTree as ET
+
+    from symflight.io.jsbsim.aero import aero_block
+
+    xml = """<aerodynamics><axis name="LIFT"><function name="aero/coefficient/CLde">
+      <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property>
+        <property>fcs/elevator-pos-norm</property>
+        <table><independentVar>fcs/elevator-pos-norm</independentVar>
+          <tableData> -1 0.5
+                       1 0.25 </tableData></table>
+        <table><independentVar>fcs/flap-pos-deg</independentVar>
+          <tableData>  0 1.0
+                      40 2.0 </tableData></table>
+      </product></function></axis></aerodynamics>"""
+    subs = {
+        "fcs/elevator-pos-norm": ("elevator", 1 / 0.35),
+        "fcs/flap-pos-deg": ("flap", 180 / math.pi),
+    }
+    kinds = {"elevator": "angle", "flap": "angle"}
+    result = aero_block(ET.fromstring(xml), "x", subs, kinds, {"S": 1.0, "b": 1.0, "c": 1.0})
+    term = result.deck["CL"]["terms"]["CLde"]
+    assert term["table"]["breakpoints"] == {"elevator": [-1 / (1 / 0.35), 1 / (1 / 0.35)]}
+    assert term["table"]["units"] == {"elevator": "rad"}
+    assert term["table"]["scale"] == 1 / 0.35
+    assert term["times"] == {"elevator": 1, "CLde_table2": 1}
+    flap = result.deck["functions"]["CLde_table2"]["terms"]["table"]["table"]
+    assert flap["breakpoints"] == {"flap": [0.0, 40.0]} and flap["units"] == {"flap": "deg"}
+
+
+# ----------------------------------------------------------------- with the real parts
+def _real_parts():
+    """The command's parts (io/jsbsim/{mass,engines,fcs}.py), or skip while one is a fake."""
+    for module in ("mass", "engines", "fcs"):
+        if not getattr(sys.modules[f"symflight.io.jsbsim.{module}"], "__file__", None):
+            pytest.skip(f"io/jsbsim/{module}.py is not on this branch yet")
+    from symflight.cli.import_jsbsim_cmd import PARTS as parts
+
+    return parts
+
+
+def _features_present() -> bool:
+    """Whether the deck features issue 19 adds (clamp, functions, reference, the JSBSim
+    atmosphere, the steady turbine) are on this branch: a tiny deck with them loads."""
+    from symflight.io.deck import load_deck_text
+
+    text = open(_data("features.yaml")).read()
+    try:
+        load_deck_text(text, "features.yaml")
+    except DeckError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("aircraft", ["737", "A320", "B747", "F4N", "f16", "SGS"])
+def test_imported_decks_load(aircraft, tmp_path, capsys):
+    """symflight import-jsbsim writes a deck symflight's loader takes (once the deck
+    features of issue 19 are all merged)."""
+    _real_parts()
+    if not _features_present():
+        pytest.skip("the deck features of issue 19 are not all on this branch yet")
+    from symflight.io.deck import load_deck
+
+    out = tmp_path / f"{aircraft}.yaml"
+    assert main(["import-jsbsim", aircraft, "--out", str(out)]) == 0
+    assert f"{aircraft}: wrote {out}" in capsys.readouterr().out
+    deck = load_deck(str(out))
+    assert deck is not None
+
+
+def test_global5000_reads_the_systems_entities():
+    """global5000's FCS includes systems/GNCUtilities.xml, whose DTD declares flat
+    entities: the control map reads it."""
+    imported = import_aircraft("global5000", ROOT, _real_parts())
+    assert _counts(imported) == {"CD": 8, "CY": 1, "CL": 4, "Cl": 5, "Cm": 4, "Cn": 4}

@@ -244,7 +244,8 @@ def _breakpoint(ctx: _Context, element: ET.Element) -> tuple[str, str | None, fl
     if sign < 0:
         raise Refused(element, f"expected a table variable, found a negated one ({name!r})")
     if name in _VARIABLES:
-        return _VARIABLES[name]
+        var, unit, _ = _VARIABLES[name]
+        return var, unit, 1.0  # (the unit says it all)
     var, factor = _variable(ctx, element, name)
     if var == "CL_squared":
         raise Refused(element, "expected a table variable, found aero/cl-squared")

@@ -107,9 +107,9 @@ def parse_table(table: ET.Element, variable: Callable[[ET.Element], Breakpoint])
     table : Element
         The ``<table>``.
     variable : callable
-        ``<independentVar>`` -> (deck variable, breakpoint unit or None, factor); a
-        breakpoint x of the property is x / factor of the variable unless the unit says
-        how to read it (factor 1 or a unit's own).
+        ``<independentVar>`` -> (deck variable, breakpoint unit or None, factor): a
+        breakpoint x of the property is x / factor of the variable in that unit (factor 1
+        where the unit says it all: ``aero/alpha-deg`` is alpha in deg).
 
     Raises
     ------
@@ -129,9 +129,7 @@ def parse_table(table: ET.Element, variable: Callable[[ET.Element], Breakpoint])
         if name in breakpoints:
             raise TableRefused(axes[axis][1], f"expected each variable once, found {name} twice")
         values = grids[position]
-        breakpoints[name] = (
-            values if factor == 1.0 or unit is not None else [v / factor for v in values]
-        )
+        breakpoints[name] = values if factor == 1.0 else [v / factor for v in values]
         if unit is not None:
             units[name] = unit
     out: dict = {"breakpoints": breakpoints}
