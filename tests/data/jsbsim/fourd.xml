@@ -7,6 +7,8 @@
     <location name="AERORP" unit="IN"> <x> 110 </x> <y> 0 </y> <z> 2 </z> </location>
   </metrics>
   <mass_balance>
+    <ixx unit="SLUG*FT2"> 1000 </ixx> <iyy unit="SLUG*FT2"> 3000 </iyy> <izz unit="SLUG*FT2"> 3500 </izz>
+    <emptywt unit="LBS"> 6000 </emptywt>
     <location name="CG" unit="IN"> <x> 100 </x> <y> 0 </y> <z> 0 </z> </location>
   </mass_balance>
   <aerodynamics file="fourd_aero"/>
