@@ -165,10 +165,15 @@ def test_refused_scale_and_unpaired_rate(tmp_path):
         "<property>aero/alpha-rad</property>": "<property>aero/qbar-psf</property>",
         # q without ci2vel
         "<property>aero/ci2vel</property>": "",
+        # an operation the terms cannot hold
+        "<sum>": "<quotient>",
     }
     messages = []
     for old, new in cases.items():
-        (tmp_path / "a.xml").write_text(text.replace(old, new, 1))
+        changed = text.replace(old, new, 1).replace(
+            "</sum>", "</quotient>" if new == "<quotient>" else "</sum>"
+        )
+        (tmp_path / "a.xml").write_text(changed)
         (tmp_path / "x.xml").write_text(base.replace('file="tiny_aero"', 'file="a"'))
         with pytest.raises(DeckError) as info:
             import_aircraft(str(tmp_path / "x.xml"), None, PARTS)
@@ -176,6 +181,7 @@ def test_refused_scale_and_unpaired_rate(tmp_path):
     assert messages == [
         "<function> 'aero/coefficient/CLalpha': expected a product with aero/qbar-psf·metrics/Sw-sqft exactly once each, found aero/qbar-psf^2·metrics/Sw-sqft (aircraft x: refused)",
         "<function> 'aero/coefficient/Cmq': expected each rate with its factor aero/ci2vel (p̂ = p·b/(2V), q̂ = q·c̄/(2V)), found 0 aero/ci2vel and 1 rates (aircraft x: refused)",
+        "<quotient>: expected product, sum, difference, value, property, table or abs, found <quotient> (aircraft x: refused)",
     ]
 
 
@@ -256,15 +262,15 @@ def test_missing_length_divides_and_other_length_scales():
         ),
         (
             "c172p",
-            "c172p.xml:406: <hysteresis_limits>: expected no <hysteresis_limits> (the import has no such model) (aircraft c172p: refused)",
+            "c172p.xml: <engine file='eng_io320'>: expected a turbine, found <piston_engine> (aircraft c172p: refused)",
+        ),
+        (
+            "fokker100",
+            "fokker100.xml:734: <property>: expected a property the import knows, found 'propulsion/engine[0]/reverser-angle-rad' (aircraft fokker100: refused)",
         ),
         (
             "Concorde",
             "Concorde.xml:1341: <aero_ref_pt_shift_x>: expected no <aero_ref_pt_shift_x> (the import has no such model) (aircraft Concorde: refused)",
-        ),
-        (
-            "p51d",
-            "p51d.xml:744: <pow>: expected product, sum, difference, value, property, table or abs, found <pow> (aircraft p51d: refused)",
         ),
     ],
 )

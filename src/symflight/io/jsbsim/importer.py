@@ -187,14 +187,15 @@ def import_aircraft(
     ac = load_aircraft(aircraft, root_dir)
     _refused_elements(ac)
     aerodynamics = ac.root.find("aerodynamics")
+    # (the engines first: a propeller refuses the aircraft whatever else it has)
+    mass = parts.mass(ac.root)
+    engines = parts.engines(ac.root, ac.load_engine, tuple(mass.cg))
+    _first_refusal(ac, list(engines.refusals))
     read = [p for p in properties_read(aerodynamics) if p.startswith(CONTROL_PREFIXES)]
     controls = parts.controls(ac.root, ac.load_system, read)
     _first_refusal(ac, list(controls.refusals))
     geometry, metrics, feet = _geometry(ac)
     aero = _aero(ac, controls, feet)
-    mass = parts.mass(ac.root)
-    engines = parts.engines(ac.root, ac.load_engine, tuple(mass.cg))
-    _first_refusal(ac, list(engines.refusals))
     aero.deck = {
         **{k: aero.deck[k] for k in ("axes", "rates")},
         "reference": _reference(ac, metrics, mass.cg),
