@@ -187,10 +187,7 @@ def import_aircraft(
     ac = load_aircraft(aircraft, root_dir)
     _refused_elements(ac)
     aerodynamics = ac.root.find("aerodynamics")
-    # (the engines first: a propeller refuses the aircraft whatever else it has)
-    mass = parts.mass(ac.root)
-    engines = parts.engines(ac.root, ac.load_engine, tuple(mass.cg))
-    _first_refusal(ac, list(engines.refusals))
+    mass, engines = _mass_and_engines(ac, parts)
     read = [p for p in properties_read(aerodynamics) if p.startswith(CONTROL_PREFIXES)]
     controls = parts.controls(ac.root, ac.load_system, read)
     _first_refusal(ac, list(controls.refusals))
@@ -217,6 +214,21 @@ def import_aircraft(
     out.header = header(ac, command, engines.deck is not None)
     out.summary = _summary(ac, aero, mass, engines, controls)
     return out
+
+
+def _mass_and_engines(ac: Aircraft, parts: Parts) -> tuple[Any, Any]:
+    """The mass and engine parts' results; the engines' refusal first (a propeller refuses
+    the aircraft whatever its mass balance), then the mass's."""
+    try:
+        mass, refused = parts.mass(ac.root), None
+    except DeckError as exc:
+        mass, refused = None, exc
+    cg = (0.0, 0.0, 0.0) if mass is None else tuple(mass.cg)
+    engines = parts.engines(ac.root, ac.load_engine, cg)
+    _first_refusal(ac, list(engines.refusals))
+    if refused is not None:
+        raise refused
+    return mass, engines
 
 
 def _controls(controls: Mapping[str, Any], held: Mapping[str, dict], engines: bool) -> dict:
