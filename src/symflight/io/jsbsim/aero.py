@@ -468,7 +468,10 @@ def _refuse_extras(aerodynamics: ET.Element) -> None:
     known = {"axis", "function", "alphalimits", "hysteresis_limits", "aero_ref_pt_shift_x", *_SKIP}
     for child in aerodynamics:
         if child.tag not in known:
-            raise Refused(child, f"expected axis or function, found <{child.tag}>")
+            what = f"<{child.tag}>"
+            if child.tag == "property":
+                what = f"the declared property {(child.text or '').strip()!r} (not imported)"
+            raise Refused(child, f"expected axis or function, found {what}")
 
 
 def aero_block(
