@@ -370,3 +370,29 @@ def test_global5000_reads_the_systems_entities():
     entities: the control map reads it."""
     imported = import_aircraft("global5000", ROOT, _real_parts())
     assert _counts(imported) == {"CD": 8, "CY": 1, "CL": 4, "Cl": 5, "Cm": 4, "Cn": 4}
+
+
+IMPORTED = [
+    "737", "787-8", "A320", "A4", "B747", "F4N", "F80C", "MD11", "OV10", "T37", "XB-70",
+    "f15", "f16", "global5000", "t6texan2", "SGS", "minisgs", "sgs126", "sgs233", "Shuttle",
+    "mk82",
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("aircraft", IMPORTED)
+def test_terms_equal_jsbsims_functions(aircraft):
+    """Every imported term, evaluated independently (tests/jsbsim_terms_check.py: plain
+    clamped multilinear interpolation) and times q̄S (·b, ·c̄), sums to JSBSim's own value
+    of the function it came from, at three states: 1e-12 relative."""
+    import json
+    import subprocess
+
+    script = os.path.join(os.path.dirname(__file__), "jsbsim_terms_check.py")
+    done = subprocess.run(
+        [sys.executable, script, aircraft], capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    result = json.loads(done.stdout.strip().splitlines()[-1])
+    assert result["diffs"] == []
+    assert result["compared"] >= 3 * 9  # (the mk82 has 10 functions)
+    assert result["worst"] < 1e-12
