@@ -12,6 +12,7 @@ tested, and replaced, alone.
 
 from __future__ import annotations
 
+import os
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -211,8 +212,13 @@ def import_aircraft(
     deck["controls"] = _controls(controls.controls, aero.held, engines.deck is not None)
     out = Imported(ac.name, ac.path, deck)
     out.comments = _comments(aero.comments, deck)
-    out.header = header(ac, command, engines.deck is not None)
     out.summary = _summary(ac, aero, mass, engines, controls)
+    prefix = f"{ac.name}: "
+    out.header = [
+        *header(ac, command, engines.deck is not None),
+        "This aircraft:",
+        *(f"  {line.removeprefix(prefix)}" for line in out.summary),
+    ]
     return out
 
 
@@ -260,8 +266,12 @@ def _comments(aero: Mapping[tuple, str], deck: Mapping[str, Any]) -> dict[tuple,
 
 def header(ac: Aircraft, command: str, engines: bool) -> list[str]:
     """The deck's first comment lines: the source, the command and the traps."""
+    path = ac.path
+    if ac.root_dir is not None:
+        inside = os.path.relpath(os.path.abspath(ac.path), os.path.abspath(ac.root_dir))
+        path = path if inside.startswith("..") else inside
     lines = [
-        f"symflight deck imported from JSBSim aircraft {ac.name!r} ({ac.path})"
+        f"symflight deck imported from JSBSim aircraft {ac.name!r} ({path})"
         + (f" by `{command}`" if command else ""),
         "The FCS is bypassed: elevator, aileron and rudder are the surface positions (rad)",
         "the aerodynamics read, with the position limits the FCS gives them; every other",
@@ -276,8 +286,9 @@ def header(ac: Aircraft, command: str, engines: bool) -> list[str]:
             "throttle). Steady thrust only: the spool-up is a rate limit in JSBSim, no lag here.",
         ]
     lines += [
-        "Left out: the landing gear, the FCS and systems, <alphalimits>; JSBSim's tables",
-        "clamp at their ends (clamp: true); on a breakpoint the slope here is the cell above.",
+        "Left out: the landing gear, the FCS and the systems. JSBSim's tables clamp at their",
+        "ends (clamp: true) and take the cell below on a breakpoint; the slopes here there",
+        "are the cell above's (abs(v) too: +1 at v = 0).",
     ]
     return lines
 
