@@ -135,6 +135,7 @@ def test_sum_expanded_rates_and_a_3d_table(tmp_path, capsys):
     assert "sum_term: imported 4 terms (CL 2, Cm 2)" in printed
     text = out.read_text()
     assert text.startswith("# symflight deck imported from JSBSim aircraft 'sum_term'")
+    assert "\n# This aircraft:\n#   imported 4 terms (CL 2, Cm 2)\n" in text
     deck = yaml.safe_load(text)
     assert deck["aero"]["CL"]["terms"] == {
         "CLalpha_1": {"value": 5.5, "times": {"alpha": 1}},
