@@ -397,3 +397,14 @@ def test_terms_equal_jsbsims_functions(aircraft):
     assert result["diffs"] == []
     assert result["compared"] >= 3 * 9  # (the mk82 has 10 functions)
     assert result["worst"] < 1e-12
+
+
+def test_large_file_and_include_loop_are_one_line(capsys, tmp_path):
+    big = tmp_path / "big.xml"
+    big.write_text("<fdm_config>" + " " * (1 << 20) + "</fdm_config>")
+    err = _error(capsys, str(big), "--out", str(tmp_path / "d.yaml"))
+    assert err == f"symflight: error: {big}: expected a file of at most 1024 kB, found a larger one"
+    loop = tmp_path / "loop.xml"
+    loop.write_text('<fdm_config><aerodynamics file="loop"/></fdm_config>')
+    err = _error(capsys, str(loop), "--out", str(tmp_path / "d.yaml"))
+    assert err == f"symflight: error: {loop}:1: expected at most 200 file= includes, found more"
