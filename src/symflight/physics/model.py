@@ -495,7 +495,8 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
         spec = eom_registry.get(name, deck.options)
     except ValueError as exc:
         raise DeckError(deck.source, "model", str(exc)) from None
-    tabled = {t.coefficient for t, _ in deck.tables}
+    # (a coefficient made of tables or named terms needs none of the shorthand keys)
+    tabled = {t.coefficient for t, _ in deck.tables} | {c for c, _, _ in deck.terms}
     for path in spec.requires:
         parts = path.split(".")
         if path not in deck.numbers and not (parts[0] == "aero" and parts[1] in tabled):

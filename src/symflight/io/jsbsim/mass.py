@@ -233,7 +233,8 @@ def _unphysical(j: Matrix) -> list[str]:
         if d[big] > d[a] + d[b]:
             notes.append(
                 f"mass: JSBSim's inertia violates {big} <= {a} + {b} ({d[big]!r} > "
-                f"{d[a] + d[b]!r} slug ft^2), which no rigid body can"
+                f"{d[a] + d[b]!r} slug ft^2), which no rigid body can: kept as JSBSim has "
+                "it (mass.nonphysical: true)"
             )
     if j[0][2] ** 2 > d["Ixx"] * d["Izz"]:
         notes.append("mass: JSBSim's inertia violates Ixz^2 <= Ixx Izz, which no rigid body can")
@@ -281,4 +282,6 @@ def mass_properties(root: Element) -> MassResult:
         "Izz": f"{j[2][2]!r} slug ft^2",
         "Ixz": f"{-j[0][2] + 0.0!r} slug ft^2",
     }
+    if any("mass.nonphysical" in n for n in notes):
+        deck["nonphysical"] = True
     return MassResult(deck=deck, cg=cg, notes=notes, inertia=j)
