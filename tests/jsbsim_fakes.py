@@ -21,6 +21,7 @@ class R:
     substitutions: dict = field(default_factory=dict)
     controls: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
+    throttle_max: object = 1
 
 
 def mass(root):

@@ -209,7 +209,8 @@ def import_aircraft(
     deck["aero"] = aero.deck
     if engines.deck is not None:
         deck["propulsion"] = engines.deck
-    deck["controls"] = _controls(controls.controls, aero.held, engines.deck is not None)
+    top = engines.throttle_max if engines.deck is not None else None
+    deck["controls"] = _controls(controls.controls, aero.held, top)
     out = Imported(ac.name, ac.path, deck)
     out.comments = _comments(aero.comments, deck)
     out.summary = _summary(ac, aero, mass, engines, controls)
@@ -237,10 +238,14 @@ def _mass_and_engines(ac: Aircraft, parts: Parts) -> tuple[Any, Any]:
     return mass, engines
 
 
-def _controls(controls: Mapping[str, Any], held: Mapping[str, dict], engines: bool) -> dict:
+def _controls(
+    controls: Mapping[str, Any], held: Mapping[str, dict], throttle_max: float | None
+) -> dict:
+    """The deck's controls: the throttle (with engines: up to the engines' ``throttle_max``,
+    0.99 below an ``augmethod`` 1 afterburner), the map's, then the held ones."""
     out: dict = {}
-    if engines and "throttle" not in controls:
-        out["throttle"] = {"min": 0, "max": 1}
+    if throttle_max is not None and "throttle" not in controls:
+        out["throttle"] = {"min": 0, "max": 1 if throttle_max == 1.0 else throttle_max}
     out.update(controls)
     for name, block in held.items():
         out.setdefault(name, block)
