@@ -268,3 +268,18 @@ def test_afterburner_throttle_stops_at_099(folder):
         [{"V": 600.0, "h": 10000.0, "controls": {"throttle": t}} for t in (0.99, 0.995)]
     )
     assert b["forces/fbx-prop-lbs"] > 1.5 * a["forces/fbx-prop-lbs"]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the OV10's aero reads fcs/throttle-pos-norm (dCDprop), which is engine 0's "
+    "throttle in JSBSim (0.6 at a throttle of 0.6, measured), not 0 as the importer's "
+    "warning says: the deck holds it at 0 (fcs_throttle_pos_norm), since a table of the "
+    "throttle is not an aerodynamic variable of the deck schema yet (check 2 sets the held "
+    "control to JSBSim's value)",
+)
+def test_ov10_drag_reads_the_throttle(folder):
+    case = _case("OV10", folder)
+    a = case.ref.evaluate([{"V": 300.0, "h": 5000.0, "controls": {"throttle": 0.6}}])[0]
+    assert a["fcs/throttle-pos-norm"] == 0.6
+    assert "fcs_throttle_pos_norm" not in case.model.control_names
