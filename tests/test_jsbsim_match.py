@@ -183,6 +183,11 @@ def test_terms_functions_and_loads(ac, folder):
         ac, folder, ("terms", "functions", "aero_force", "aero_moment", "prop_force", "prop_moment")
     )
     assert max(worst.values()) < TOL, worst
+    case = _case(ac, folder)
+    every = set(case.ref.info["functions"]) | set(case.ref.info["aero_properties"])
+    header = case.path.read_text(encoding="utf-8").split("\nname:")[0]
+    left_out = {f for f in every - set(case.sources) - set(case.functions) if f not in header}
+    assert left_out == set()  # (every function compared, or named as left out in the deck)
 
 
 def _marks(ac: str, check: str) -> list:
