@@ -34,6 +34,8 @@ __all__ = [
     "check_name",
     "select_trim",
     "SPEED_ALIASES",
+    "GLIDE_NOTE",
+    "unknown_note",
 ]
 
 #: speeds a condition may give instead of the true airspeed V (converted at the altitude)
@@ -136,12 +138,30 @@ def parse_value(var: ConditionVar, value: Any, options: Options = None) -> float
     return number
 
 
-def check_name(spec: ModelSpec, name: str, allowed: Sequence[str] | None = None) -> ConditionVar:
-    """The declared condition ``name`` (among ``allowed``, default all of the model's)."""
+#: why an engine-less deck's trims take no flight-path angle (they solve for it)
+GLIDE_NOTE = "the deck has no propulsion: γ is solved for, the trims glide"
+
+
+def unknown_note(name: str, options: Options = None) -> str:
+    """Why a deck takes no condition ``name`` where that is the deck's (``" (the deck has
+    no propulsion: …)"`` for an engine-less deck's ``gamma``), else ``""``."""
+    if name == "gamma" and dict(options or {}).get("engine") == "none":
+        return f" ({GLIDE_NOTE})"
+    return ""
+
+
+def check_name(
+    spec: ModelSpec, name: str, allowed: Sequence[str] | None = None, options: Options = None
+) -> ConditionVar:
+    """The declared condition ``name`` (among ``allowed``, default all of the model's).
+
+    ``options`` (``Model.options``) say why where that is the deck's: an engine-less
+    deck's ``gamma`` (:data:`GLIDE_NOTE`)."""
     names = list(allowed) if allowed is not None else list(spec.condition_names)
     if name not in names:
         held = [n for n in spec.control_names if n in spec.condition_names]
         also = f" (the declared controls: {', '.join(spec.control_names)})" if held else ""
+        also = unknown_note(name, options) or also
         raise ConditionError(name, f"unknown condition {name!r}; {suggest(name, names)}{also}")
     return spec.condition(name)
 
@@ -234,7 +254,7 @@ def resolve(
     allowed = (*trim.given, *SPEED_ALIASES) if "V" in trim.given else trim.given
     allowed = [n for n in allowed if n in spec.condition_names]
     for name in values:
-        check_name(spec, name, allowed)
+        check_name(spec, name, allowed, options)
     values = _given(spec, values, trim, options)
     out: dict[str, float] = {}
     for name in trim.given:

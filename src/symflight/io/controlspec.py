@@ -19,6 +19,8 @@ from symflight.physics.variables import CL_SQUARED, PRIMARY_CONTROLS, TABLE_VARI
 __all__ = [
     "HeldControl",
     "HeldFraction",
+    "HeldNumber",
+    "KIND_DIMENSIONS",
     "Controls",
     "ThrottleRange",
     "ElevatorRange",
@@ -64,22 +66,31 @@ BetaRange = _range(
 )
 
 
+#: a declared control's ``kind`` -> the dimension its values are read in
+#: (:data:`symflight.io.units.DIMENSIONS`)
+KIND_DIMENSIONS = {"angle": "angle", "fraction": "fraction", "number": "dimensionless"}
+
+_KIND = Choice(*KIND_DIMENSIONS)
+
+
 class HeldControl(Strict):
     """A control a deck declares beyond the primary ones (a flap …): its range and the
     value a trim holds it at (a flight condition of its own name overrides it).
 
-    ``kind``: ``angle`` (rad; the default where a value is written with an angle unit)
-    or ``fraction``.
+    ``kind``: ``angle`` (rad; the default where a value is written with an angle unit),
+    ``fraction`` (shown in %; the default where every value is a bare number or a
+    percentage) or ``number`` (a plain number, shown as one: a ground-effect height
+    ratio; only where the deck says ``kind: number``).
     """
 
     min: Quantity("angle")
     max: Quantity("angle")
     value: Quantity("angle") = 0.0
-    kind: Choice("angle", "fraction") = "angle"
+    kind: _KIND = "angle"
 
     @model_validator(mode="after")
     def _ordered(self) -> HeldControl:
-        dimension = "angle" if self.kind == "angle" else "fraction"
+        dimension = KIND_DIMENSIONS[self.kind]
         if not self.min < self.max:
             raise ValueError(order_message(self.min, self.max, dimension))
         if not self.min <= self.value <= self.max:
@@ -100,7 +111,22 @@ class HeldFraction(HeldControl):
     min: Quantity("fraction")
     max: Quantity("fraction")
     value: Quantity("fraction") = 0.0
-    kind: Choice("angle", "fraction") = "fraction"
+    kind: _KIND = "fraction"
+
+
+class HeldNumber(HeldControl):
+    """A declared control of ``kind: number``: a plain number (``{min: 0, max: 100, value:
+    10, kind: number}``), read, written and shown as one (not in %)."""
+
+    min: Quantity("dimensionless")
+    max: Quantity("dimensionless")
+    value: Quantity("dimensionless") = 0.0
+    kind: _KIND = "number"
+
+
+#: a declared control's class by its ``kind`` (an unknown kind: HeldControl's, which names
+#: the kinds)
+_HELD = {"fraction": HeldFraction, "number": HeldNumber}
 
 
 def _control_kind(raw: Mapping[str, Any]) -> str:
@@ -168,10 +194,9 @@ class Controls(Strict):
                 continue
             if isinstance(raw, Mapping) and "kind" not in raw:
                 raw = {**raw, "kind": _control_kind(raw)}
-            fraction = isinstance(raw, Mapping) and raw.get("kind") == "fraction"
-            held[key] = (HeldFraction if fraction else HeldControl)._validate(
-                raw, (*loc, key), errors
-            )
+            kind = raw.get("kind") if isinstance(raw, Mapping) else None
+            model = _HELD.get(kind, HeldControl) if isinstance(kind, str) else HeldControl
+            held[key] = model._validate(raw, (*loc, key), errors)
         instance = super()._validate(primary, loc, errors)
         if instance is not None:
             object.__setattr__(instance, "__dict__", {**instance.__dict__, **held})

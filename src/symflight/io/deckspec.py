@@ -32,8 +32,10 @@ from symflight.io.controlspec import (  # (the ranges re-exported: tests and pic
     BetaRange,
     Controls,
     ElevatorRange,
+    KIND_DIMENSIONS,
     HeldControl,
     HeldFraction,
+    HeldNumber,
     RudderRange,
     ThrottleRange,
 )
@@ -71,6 +73,7 @@ __all__ = [
     "Term",
     "HeldControl",
     "HeldFraction",
+    "HeldNumber",
     "Controls",
     "leaf_valid",
     "Positive",
@@ -214,9 +217,9 @@ def _held_units(table: Table, held: Mapping[str, HeldControl], at: tuple) -> Non
         control = held.get(abs_of(name) or name)
         if control is None:
             continue
-        kind = "an angle" if control.kind == "angle" else "a fraction"
+        kind = {"angle": "an angle", "number": "a number"}.get(control.kind, "a fraction")
         try:
-            parse_quantity(f"1 {unit}", "angle" if control.kind == "angle" else "fraction")
+            parse_quantity(f"1 {unit}", KIND_DIMENSIONS[control.kind])
         except QuantityError:
             raise FieldError(
                 (*at, "units", name),

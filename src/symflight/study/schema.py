@@ -26,7 +26,13 @@ from typing import Any
 
 import numpy as np
 
-from symflight.analysis.conditions import SPEED_ALIASES, ConditionError, parse_value, select_trim
+from symflight.analysis.conditions import (
+    SPEED_ALIASES,
+    ConditionError,
+    parse_value,
+    select_trim,
+    unknown_note,
+)
 from symflight.analysis.derivative_targets import derivative_targets
 from symflight.errors import DeckError, StudyError
 from symflight.io.deck import DECK_PATHS, Deck, FlyingQualities, leaf_valid, load_deck
@@ -276,7 +282,8 @@ class _Inputs:
         if name in DECK_PATHS or (".tables." in name and name in self.numbers):
             return self._deck_parser(name, loc)
         known = list(self.allowed) + sorted(self.numbers)
-        raise self.fail(loc, f"unknown condition or deck path; {suggest(name, known)}")
+        note = unknown_note(name, self.deck.options)
+        raise self.fail(loc, f"unknown condition or deck path{note}; {suggest(name, known)}")
 
     def _condition_parser(self, name: str) -> Any:
         var = self.model.condition(name)
@@ -327,7 +334,9 @@ class _Inputs:
         for name, value in given.items():
             loc = ("condition", name)
             if name not in self.allowed:
-                raise self.fail(loc, f"unknown condition; {suggest(name, list(self.allowed))}")
+                note = unknown_note(name, self.deck.options)
+                known = suggest(name, list(self.allowed))
+                raise self.fail(loc, f"unknown condition{note}; {known}")
             condition[name] = self.parser(name, loc)(value, loc)
         return condition
 

@@ -71,17 +71,25 @@ def _trim(trim: TrimSpec, names: tuple[str, ...]) -> TrimSpec:
     return dataclasses.replace(trim, given=(*trim.given, *names), assemble=assemble, guess=guess)
 
 
+#: a held control's kind -> (SI unit, the unit people read it in, the dimension a condition
+#: value is read in): an angle in deg, a fraction in %, a number as it is
+_KINDS = {
+    "angle": ("rad", "deg", "angle"),
+    "fraction": ("-", "%", "fraction"),
+    "number": ("-", "-", "dimensionless"),
+}
+
+
 def _signal(name: str, kind: str) -> Signal:
-    if kind == "angle":
-        return Signal(name, "rad", f"{name} (held control)", name, name, "deg")
-    return Signal(name, "-", f"{name} (held control)", name, name, "%")
+    unit, display, _ = _KINDS.get(kind, _KINDS["fraction"])
+    return Signal(name, unit, f"{name} (held control)", name, name, display)
 
 
 def _condition(entry: Held) -> ConditionVar:
     name, kind = entry[0], entry[1]
     bounds = Bounds(entry[2], entry[3]) if len(entry) >= 5 else None
     default = float(entry[4]) if len(entry) >= 5 else 0.0
-    dimension = "angle" if kind == "angle" else "fraction"
+    dimension = _KINDS.get(kind, _KINDS["fraction"])[2]
     return ConditionVar(name, dimension, "held control", default, bounds=bounds)
 
 
