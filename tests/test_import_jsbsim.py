@@ -221,7 +221,7 @@ def test_737_terms_and_values():
         aero["functions"]["kCDge"]["terms"]["table"]["table"]["breakpoints"]["h_b_mac"][-1] == 0.8
     )
     # out of ground effect: above the last breakpoint of every table of h_b_mac (1.1)
-    assert deck["controls"]["h_b_mac"] == {"min": 0, "max": 100.0, "value": 10.0}
+    assert deck["controls"]["h_b_mac"] == {"min": 0, "max": 100.0, "value": 10.0, "kind": "number"}
     assert deck["geometry"] == {"S": "1171.0 ft^2", "b": "94.7 ft", "c": "12.31 ft"}
     assert aero["rates"] == {"length": "c", "factor": 2, "speed": "airspeed"}
 

@@ -104,11 +104,14 @@ def _engines(name):
 
 
 def test_737_engine_block():
-    """Two CFM56 at (540, ±193, −40) in, CG from the mass balance; bleed 0.04 folded in."""
+    """Two CFM56 at (540, ±193, −40) in, CG from the mass balance; milthrust and bleed as
+    the engine file has them (20000 lbf, 0.04)."""
     r = _engines("737")
     cg = mass_properties(aircraft("737")).cg
     d = r.deck
-    assert d["steady_turbine"]["milthrust"] == f"{20000.0 * (1 - 0.04)!r} lbf"
+    assert d["steady_turbine"]["milthrust"] == "20000.0 lbf"
+    assert d["steady_turbine"]["bleed"] == 0.04
+    assert "milthrust 20000.0 lbf, bleed 0.04," in r.notes[0]
     assert d["steady_turbine"]["count"] == 2
     assert d["alpha_F"] == "0.0 rad" and d["beta_F"] == "0.0 rad"
     assert float(d["x_F"].split()[0]) == pytest.approx((cg[0] - 540) / 12, rel=1e-14)
@@ -148,6 +151,7 @@ def test_engine_blocks(name, milthrust, count, x_in, z_in, top):
     cg = mass_properties(aircraft(name)).cg
     t = r.deck["steady_turbine"]
     assert t["milthrust"] == f"{milthrust!r} lbf" and t["count"] == count
+    assert "bleed" not in t  # (no <bleed> in these engines)
     x = sum((cg[0] - v) / 12 for v in x_in) / count
     z = sum((cg[2] - v) / 12 for v in z_in) / count
     assert float(r.deck["x_F"].split()[0]) == pytest.approx(x, rel=1e-13, abs=1e-13)
@@ -361,7 +365,8 @@ def test_engine_block_forces_and_moments_equal_jsbsims(name, h_ft, mach, throttl
     mt, n2 = float(t["milthrust"].split()[0]), ref["fcs/throttle-pos-norm"]
     assert n2 == pytest.approx(throttle, rel=1e-15)
     idle = mt * _clamped(t["idle"], m, h)
-    per_engine = idle + (mt - idle) * _clamped(t["military"], m, h) * n2 * n2
+    bleed = t.get("bleed", 0.0)  # (the 737's CFM56: 0.04)
+    per_engine = (idle + (mt - idle) * _clamped(t["military"], m, h) * n2 * n2) * (1 - bleed)
     total = t["count"] * per_engine
     a, b = float(d["alpha_F"].split()[0]), float(d["beta_F"].split()[0])
     f = (total * math.cos(a) * math.cos(b), total * math.sin(b), -total * math.sin(a) * math.cos(b))

@@ -120,7 +120,8 @@ def _at(x, y, z, roll=0.0, pitch=0.0, yaw=0.0):
 
 
 def test_a_pitched_and_yawed_pair_of_turbines():
-    """FGForce's direction (cos p cos y, cos p sin y, −sin p) as α_F, β_F; bleed folded in."""
+    """FGForce's direction (cos p cos y, cos p sin y, −sin p) as α_F, β_F; the bleed
+    written as the engine has it."""
     r = _engines(("t", _at(124, -24, 22, 5, 4, 3)), ("t", _at(124, 24, 22, 5, 4, 3)))
     d = r.deck
     p, y = math.radians(4), math.radians(3)
@@ -130,7 +131,7 @@ def test_a_pitched_and_yawed_pair_of_turbines():
     assert ours == pytest.approx(jsbsim, abs=1e-15)
     assert d["x_F"] == "-2.0 ft" and d["y_F"] == "0.0 ft" and d["z_F"] == "-1.0 ft"
     t = d["steady_turbine"]
-    assert t["milthrust"] == f"{10000 * (1 - 0.02)!r} lbf" and t["count"] == 2
+    assert t["milthrust"] == "10000.0 lbf" and t["bleed"] == 0.02 and t["count"] == 2
     assert t["idle"] == {
         "breakpoints": {"Mach": [0.0, 1.0], "H": [0.0, 10000.0]},
         "data": [[0.1, 0.2], [0.0, 0.1]],

@@ -73,7 +73,7 @@ _VARIABLES: dict[str, tuple[str, str | None, float]] = {
     "velocities/mach": ("Mach", None, 1.0),
     "position/h-sl-ft": ("H", "ft", 1.0 / 0.3048),
 }
-#: ground-effect heights: property -> the held control (a fraction kind: a number)
+#: ground-effect heights: property -> the held control (``kind: number``: a plain ratio)
 GROUND_EFFECT = {"aero/h_b-mac-ft": "h_b_mac", "aero/h_b-cg-ft": "h_b_cg"}
 _CL_SQUARED = "aero/cl-squared"
 #: the properties the control map (fcs.py) resolves
@@ -556,7 +556,7 @@ def _ground_controls(ctx: _Context) -> dict[str, dict]:
     out = {}
     for name, last in ctx.ground.items():
         value = 10.0 if last < 5.0 else float(math.ceil(2.0 * last))
-        out[name] = {"min": 0, "max": max(100.0, 10.0 * value), "value": value}
+        out[name] = {"min": 0, "max": max(100.0, 10.0 * value), "value": value, "kind": "number"}
     return out
 
 

@@ -7,8 +7,9 @@ JSBSim's ``FGTurbine`` at steady state (its ``Run`` and ``Trim`` phases, N2 sett
 
 with ``Idle``/``Mil`` its ``IdleThrust``/``MilThrust`` functions (tables of
 ``velocities/mach`` and ``atmosphere/density-altitude``, clamped at their ends) and
-``bleed`` the engine's ``<bleed>`` (the bleed demand, 0 without it).  The factor
-(1 − bleed) is folded into the deck's ``milthrust`` (the formula is linear in it).  The
+``bleed`` the engine's ``<bleed>`` (the bleed demand, 0 without it).  The deck's
+``milthrust`` is the engine file's, and its ``bleed`` the engine's ``<bleed>`` (written
+where the engine has one; ``propulsion.steady_turbine`` applies (1 − bleed)).  The
 spool-up is a rate limit on N2 in JSBSim, not a lag: the imported deck has no power state.
 
 A ``direct`` thruster's force is its thrust along body (cos p cos y, cos p sin y, −sin p)
@@ -249,7 +250,8 @@ def _block(root: Element, load_engine: Callable[[str], Element], cg) -> EngineRe
     _, pitch, yaw = engines[0].orient
     x, y, z = _mean_arm(engines, cg)
     turbine = {
-        "milthrust": f"{milthrust * (1.0 - bleed)!r} lbf",
+        "milthrust": f"{milthrust!r} lbf",
+        **({"bleed": bleed} if bleed else {}),
         "count": len(engines),
         "idle": _thrust_table(doc, "IdleThrust", engines[0].file),
         "military": _thrust_table(doc, "MilThrust", engines[0].file),
@@ -262,7 +264,7 @@ def _block(root: Element, load_engine: Callable[[str], Element], cg) -> EngineRe
         "y_F": f"{y + 0.0!r} ft",
         "z_F": f"{z + 0.0!r} ft",
     }
-    bled = f" × (1 − bleed {bleed!r})" if bleed else ""
+    bled = f", bleed {bleed!r}" if bleed else ""
     notes.insert(
         0,
         f"propulsion: {len(engines)} × {engines[0].file!r} (turbine, direct thruster): "
