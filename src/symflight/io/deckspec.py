@@ -27,12 +27,12 @@ from symflight.io.aerospec import (
     function_units,
 )
 from symflight.io.controlspec import (  # (the ranges re-exported: tests and pickles)
+    KIND_DIMENSIONS,
     AileronRange,
     AlphaRange,
     BetaRange,
     Controls,
     ElevatorRange,
-    KIND_DIMENSIONS,
     HeldControl,
     HeldFraction,
     HeldNumber,
