@@ -6,7 +6,9 @@ elevator; and aileron and rudder for the 6-DOF model); every other declared cont
 *held*: :func:`with_controls` derives from any model's declaration the variant with one
 more control per held one (so that it is a column of the linear model's B), one more
 flight condition of the same name (``-c flap=20deg``; its default the deck's ``value``,
-its range the deck's ``min`` … ``max``), and trims that take it as given.  The
+its range the deck's ``min`` … ``max``), and trims that take it as given.  Its kind
+says how it is read and shown: an ``angle`` (rad, in degrees), a ``fraction`` (in %) or a
+``number`` (as it is: ``h_b_mac=0.5``).  The
 equations of motion pass every control to the aerodynamic terms by name.
 
 The held values are condition values, not compiled structure: the compiled model is

@@ -448,8 +448,9 @@ class ModelSpec:
         raise KeyError(name)
 
     def units(self) -> dict[str, str]:
-        """``{name: the unit people read it in}`` (``deg``, ``%``) of every state, control
-        and output: how a one-line condition shows a held control."""
+        """``{name: the unit people read it in}`` (``deg``, ``%``; ``-`` for a plain number)
+        of every state, control and output: how a one-line condition shows a held control
+        (an angle in degrees, a fraction in %, a ``kind: number`` as it is)."""
         groups = (self.states, self.controls, self.outputs)
         return {s.name: s.shown_unit for g in groups for s in g}
 
