@@ -172,7 +172,9 @@ def _control_name_error(key: Any) -> str | None:
 class Controls(Strict):
     """``controls``: control limits (by default throttle 0…1, elevator and aileron ±20°,
     rudder ±25°), and any other control by name (:class:`HeldControl`: ``min``, ``max``,
-    ``value``), held at its value in a trim and an input of the linear model's B."""
+    ``value``, ``kind``), held at its value in a trim and an input of the linear model's B.
+    Its kind is ``angle`` where a number is written with an angle unit, else ``fraction``,
+    unless the deck says (``kind: number`` only so: :class:`HeldNumber`)."""
 
     throttle: ThrottleRange = ThrottleRange()
     elevator: ElevatorRange = ElevatorRange()
