@@ -343,7 +343,9 @@ def _clamped(table: dict, mach: float, h_ft: float) -> float:
     return top + fr * (bottom - top)
 
 
-@pytest.mark.parametrize("name", ["737", "B747", "MD11", "F80C", "f16"])
+@pytest.mark.parametrize(
+    "name", ["737", "B747", "MD11", "F80C", "f16", "787-8", "global5000", "A4"]
+)
 @pytest.mark.parametrize(
     ("h_ft", "mach", "throttle"), [(12000.0, 0.55, 0.7), (30000.0, 0.78, 0.9), (0.0, 0.2, 0.3)]
 )
