@@ -346,9 +346,9 @@ def _features_present() -> bool:
         "B747",
         "F4N",
         "f16",
-        # the control map names the SGS's held fcs/elevator-pos-norm 'elevator_pos_norm',
-        # which the deck schema refuses as a likely typo of 'elevator' (to be renamed)
-        pytest.param("SGS", marks=pytest.mark.xfail(strict=True, raises=DeckError)),
+        # (the control map names the SGS's held fcs/elevator-pos-norm
+        # 'fcs_elevator_pos_norm': 'elevator_pos_norm' would read as a typo of 'elevator')
+        "SGS",
     ],
 )
 def test_imported_decks_load(aircraft, tmp_path, capsys):
