@@ -6,7 +6,9 @@ elevator; and aileron and rudder for the 6-DOF model); every other declared cont
 *held*: :func:`with_controls` derives from any model's declaration the variant with one
 more control per held one (so that it is a column of the linear model's B), one more
 flight condition of the same name (``-c flap=20deg``; its default the deck's ``value``,
-its range the deck's ``min`` … ``max``), and trims that take it as given.  The
+its range the deck's ``min`` … ``max``), and trims that take it as given.  Its kind
+says how it is read and shown: an ``angle`` (rad, in degrees), a ``fraction`` (in %) or a
+``number`` (as it is: ``h_b_mac=0.5``).  The
 equations of motion pass every control to the aerodynamic terms by name.
 
 The held values are condition values, not compiled structure: the compiled model is
@@ -71,17 +73,25 @@ def _trim(trim: TrimSpec, names: tuple[str, ...]) -> TrimSpec:
     return dataclasses.replace(trim, given=(*trim.given, *names), assemble=assemble, guess=guess)
 
 
+#: a held control's kind -> (SI unit, the unit people read it in, the dimension a condition
+#: value is read in): an angle in deg, a fraction in %, a number as it is
+_KINDS = {
+    "angle": ("rad", "deg", "angle"),
+    "fraction": ("-", "%", "fraction"),
+    "number": ("-", "-", "dimensionless"),
+}
+
+
 def _signal(name: str, kind: str) -> Signal:
-    if kind == "angle":
-        return Signal(name, "rad", f"{name} (held control)", name, name, "deg")
-    return Signal(name, "-", f"{name} (held control)", name, name, "%")
+    unit, display, _ = _KINDS.get(kind, _KINDS["fraction"])
+    return Signal(name, unit, f"{name} (held control)", name, name, display)
 
 
 def _condition(entry: Held) -> ConditionVar:
     name, kind = entry[0], entry[1]
     bounds = Bounds(entry[2], entry[3]) if len(entry) >= 5 else None
     default = float(entry[4]) if len(entry) >= 5 else 0.0
-    dimension = "angle" if kind == "angle" else "fraction"
+    dimension = _KINDS.get(kind, _KINDS["fraction"])[2]
     return ConditionVar(name, dimension, "held control", default, bounds=bounds)
 
 
