@@ -278,13 +278,29 @@ def test_afterburner_throttle_stops_at_099(folder):
 @pytest.mark.xfail(
     strict=True,
     reason="the OV10's aero reads fcs/throttle-pos-norm (dCDprop), which is engine 0's "
-    "throttle in JSBSim (0.6 at a throttle of 0.6, measured), not 0 as the importer's "
-    "warning says: the deck holds it at 0 (fcs_throttle_pos_norm), since a table of the "
-    "throttle is not an aerodynamic variable of the deck schema yet (check 2 sets the held "
-    "control to JSBSim's value)",
+    "throttle in JSBSim (0.6 at a throttle of 0.6, measured): the deck holds it at 0 "
+    "(fcs_throttle_pos_norm, with a warning), since the throttle is not a variable of an "
+    "aerodynamic table in the deck schema (deckspec.AERO_TABLE_VARIABLES); check 2 sets "
+    "the held control to JSBSim's value",
 )
 def test_ov10_drag_reads_the_throttle(folder):
     case = _case("OV10", folder)
     a = case.ref.evaluate([{"V": 300.0, "h": 5000.0, "controls": {"throttle": 0.6}}])[0]
     assert a["fcs/throttle-pos-norm"] == 0.6
     assert "fcs_throttle_pos_norm" not in case.model.control_names
+
+
+def test_ov10_warns_that_its_drag_reads_the_throttle(folder):
+    """What the OV10's deck says of its held fcs_throttle_pos_norm is what JSBSim does: the
+    property is engine 0's throttle there (it said "no FCS or system component writes"
+    it, "0.0 in JSBSim")."""
+    case = _case("OV10", folder)
+    a = case.ref.evaluate([{"V": 300.0, "h": 5000.0, "controls": {"throttle": 0.6}}])[0]
+    assert a["fcs/throttle-pos-norm"] == 0.6
+    text = case.path.read_text(encoding="utf-8")
+    assert (
+        "the aero reads fcs/throttle-pos-norm, engine 0's throttle position (FGFCS) in "
+        "JSBSim: held control fcs_throttle_pos_norm at 0, not the throttle "
+        "(set -c fcs_throttle_pos_norm=…)"
+    ) in text
+    assert "no FCS or system component writes (0.0 in JSBSim): held control fcs_thr" not in text

@@ -54,6 +54,12 @@ _FOLLOWERS = frozenset(
 _MAX_DEPTH = 40
 #: the value JSBSim gives a property no component writes (FGFCS: the gear starts down)
 _UNWRITTEN = {"gear/gear-pos-norm": 1.0}
+#: properties no component writes that JSBSim's core does: FGFCS ties
+#: ``fcs/throttle-pos-norm`` (index 0) to engine 0's throttle position
+_CORE_WRITTEN = {
+    "fcs/throttle-pos-norm": "engine 0's throttle position (FGFCS)",
+    "fcs/throttle-pos-norm[0]": "engine 0's throttle position (FGFCS)",
+}
 
 
 @dataclass(frozen=True)
@@ -375,7 +381,12 @@ def _held_controls(m: _Map, props: Iterable[str]) -> None:
             name = f"{name}_{unit or 'value'}"
         m.out.substitutions[prop] = (name, factor)
         m.out.controls[name] = block = _held_block(prop, unit, m.writers)
-        if prop not in m.writers:
+        if prop in _CORE_WRITTEN and prop not in m.writers:
+            m.out.warnings.append(
+                f"{aircraft_name(m.root)}: the aero reads {prop}, {_CORE_WRITTEN[prop]} in "
+                f"JSBSim: held control {name} at 0, not the throttle (set -c {name}=…)"
+            )
+        elif prop not in m.writers:
             value = _UNWRITTEN.get(prop, 0.0)
             block["max"] = max(block["max"], value) if not unit else block["max"]
             block["value"] = value if not unit else block["value"]
