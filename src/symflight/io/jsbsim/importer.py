@@ -21,6 +21,7 @@ from typing import Any
 from symflight.errors import DeckError, one_line
 from symflight.io.jsbsim.aero import CONTROL_PREFIXES, Refused, aero_block, properties_read
 from symflight.io.jsbsim.xmlio import Aircraft, load_aircraft
+from symflight.physics.variables import PRIMARY_CONTROLS
 
 __all__ = ["Imported", "Parts", "import_aircraft", "REFUSED_ELEMENTS"]
 
@@ -43,7 +44,6 @@ _LENGTH = {"FT": ("ft", 12.0), "IN": ("in", 1.0), "M": ("m", 1.0 / 0.0254)}
 _AREA = {"FT2": "ft^2", "M2": "m^2"}
 #: a metric's XML unit -> its value in it per ft or ft² (JSBSim's metrics/* are in ft)
 _FEET = {"M": 0.3048, "M2": 0.3048**2, "IN": 12.0}
-_PRIMARY = {"elevator": "angle", "aileron": "angle", "rudder": "angle", "throttle": "fraction"}
 
 
 @dataclass
@@ -132,7 +132,7 @@ def _reference(ac: Aircraft, metrics: ET.Element, cg: tuple[float, float, float]
 
 
 def _kinds(controls: Mapping[str, Any]) -> dict[str, str]:
-    kinds = dict(_PRIMARY)
+    kinds = dict(PRIMARY_CONTROLS)
     for name, block in controls.items():
         text = " ".join(str(v) for v in (block or {}).values()) if isinstance(block, dict) else ""
         kinds.setdefault(name, "angle" if ("deg" in text or "rad" in text) else "fraction")
@@ -304,7 +304,7 @@ def _summary(ac: Aircraft, aero: Any, mass: Any, engines: Any, controls: Any) ->
     functions = aero.deck.get("functions", {})
     if functions:
         lines.append(f"{ac.name}: functions: {', '.join(functions)}")
-    held = [n for n in controls.controls if n not in _PRIMARY] + list(aero.held)
+    held = [n for n in controls.controls if n not in PRIMARY_CONTROLS] + list(aero.held)
     if held:
         lines.append(f"{ac.name}: held controls: {', '.join(dict.fromkeys(held))}")
     for note in [*aero.notes, *mass.notes, *engines.notes]:
