@@ -30,14 +30,20 @@ Usage::
     # write somewhere else, e.g. to check that two runs agree byte for byte
     python tests/golden/regenerate.py --out /tmp/golden-a && diff -r tests/golden /tmp/golden-a
 
+    # only some entries (names or glob patterns): the other files and their MANIFEST
+    # entries are kept as they are; each regenerated entry records its own provenance
+    python tests/golden/regenerate.py --only '*_jsbsim_*'
+
 To add a golden file, add an entry to :data:`ENTRIES` (and a study file here if needed)
-and regenerate; the test picks up every entry of ``MANIFEST.json``.
+and regenerate it with ``--only NAME`` (the others untouched); the test picks up every
+entry of ``MANIFEST.json``.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import fnmatch
 import io
 import json
 import os
@@ -55,6 +61,14 @@ A310 = "aircraft/a310.yaml"
 MIRAGE = "aircraft/mirage.yaml"
 VANT = "aircraft/vant.yaml"
 F16 = "aircraft/f16.yaml"
+#: the decks imported from JSBSim (scripts/import_jsbsim_decks.py) and their acceptance
+#: conditions: airliners at FL300 M0.78, fighters at 10 000 ft 400 KCAS (geometric altitude)
+JSBSIM_AIRLINER = {"Mach": "0.78", "H": "30000ft"}
+JSBSIM_FIGHTER = {"CAS": "400kt", "H": "10000ft"}
+JSBSIM_DECKS = {
+    **{a: JSBSIM_AIRLINER for a in ("737", "A320", "B747", "MD11", "787-8", "global5000")},
+    **{a: JSBSIM_FIGHTER for a in ("f16", "F4N")},
+}
 #: the 6-DOF body model on the A310 deck
 SIX = ["--model", "six_dof"]
 
@@ -64,6 +78,11 @@ def _c(**condition: str) -> list[str]:
     for name, value in condition.items():
         out += ["-c", f"{name}={value}"]
     return out
+
+
+def _tag(condition: dict[str, str]) -> str:
+    """``Mach078_H30000ft`` of ``{"Mach": "0.78", "H": "30000ft"}`` (a file name's part)."""
+    return "_".join(f"{k}{v.replace('.', '')}" for k, v in condition.items())
 
 
 def _report(deck: str, *args: str) -> list[str]:
@@ -203,6 +222,24 @@ ENTRIES: list[tuple[str, list[str], str]] = [
         ["study", "tests/golden/study_mirage_samples.yaml", "--out", "{out}"],
         "summary.json",
     ),
+    # the imported JSBSim decks (aircraft/jsbsim/) at their acceptance conditions: every
+    # deck's trim and linearization, and the 737's and the f16's trim alone
+    *(
+        (
+            f"linearize_jsbsim_{a}_{_tag(c)}.json",
+            ["linearize", f"aircraft/jsbsim/{a}.yaml", *_c(**c), "--json"],
+            "stdout",
+        )
+        for a, c in JSBSIM_DECKS.items()
+    ),
+    *(
+        (
+            f"trim_jsbsim_{a}_{_tag(JSBSIM_DECKS[a])}.json",
+            ["trim", f"aircraft/jsbsim/{a}.yaml", *_c(**JSBSIM_DECKS[a]), "--json"],
+            "stdout",
+        )
+        for a in ("737", "f16")
+    ),
 ]
 
 
@@ -251,6 +288,27 @@ def _provenance(root: Path) -> dict[str, object]:
     }
 
 
+def _kept_entries(out: Path, only: list[str] | None) -> dict[str, dict]:
+    """With ``--only``: the MANIFEST entries (of ``out``) of the files *not* regenerated,
+    by file name, and under ``""`` the manifest's own provenance; without it, nothing."""
+    if not only:
+        return {}
+    unknown = [p for p in only if not any(fnmatch.fnmatch(e[0], p) for e in ENTRIES)]
+    if unknown:
+        raise SystemExit(f"--only: no entry matches {', '.join(unknown)}")
+    path = out / "MANIFEST.json"
+    manifest = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else {}
+    old = {e["file"]: e for e in manifest.get("entries", [])}
+    kept = {"": {"generated_with": manifest.get("generated_with")}}
+    for name, _, _ in ENTRIES:
+        if any(fnmatch.fnmatch(name, p) for p in only):
+            continue
+        if name not in old:
+            raise SystemExit(f"--only: {name} is not in {path} yet: regenerate it too")
+        kept[name] = old[name]
+    return kept
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         description="Regenerate the golden files of tests/test_golden.py (only on purpose: "
@@ -267,6 +325,14 @@ def main(argv: list[str] | None = None) -> int:
         type=Path,
         default=HERE,
         help="where to write the golden files and MANIFEST.json (default: this folder)",
+    )
+    parser.add_argument(
+        "--only",
+        nargs="+",
+        metavar="NAME",
+        help="regenerate only these golden files (names or glob patterns, e.g. "
+        "'*_jsbsim_*'); the others and their MANIFEST entries (read from --out) are kept, "
+        "and each regenerated entry records its own provenance",
     )
     args = parser.parse_args(argv)
     root = args.root.resolve()
@@ -295,11 +361,15 @@ def main(argv: list[str] | None = None) -> int:
         shutil.copy2(study, work / "tests" / "golden" / study.name)
 
     entries = []
+    kept = _kept_entries(out, args.only)
     cwd = os.getcwd()
     runs: dict[tuple[str, ...], tuple[int, str, Path]] = {}
     try:
         os.chdir(work)
         for number, (name, command, output) in enumerate(ENTRIES):
+            if name in kept:
+                entries.append(kept[name])
+                continue
             key = tuple(command)
             if key not in runs:
                 folder = scratch / f"out-{number}"
@@ -313,7 +383,10 @@ def main(argv: list[str] | None = None) -> int:
                 target.write_text(stdout, encoding="utf-8")
             else:
                 shutil.copyfile(folder / output, target)
-            entries.append({"file": name, "argv": command, "output": output, "exit_code": code})
+            entry = {"file": name, "argv": command, "output": output, "exit_code": code}
+            if args.only:
+                entry["generated_with"] = provenance
+            entries.append(entry)
             print(f"  {name}")
     finally:
         os.chdir(cwd)
@@ -324,13 +397,14 @@ def main(argv: list[str] | None = None) -> int:
         "<argv>` run from the repository root ({out}: a fresh --out folder; output: stdout "
         "or the file of that folder that is stored). Written by regenerate.py -- run it "
         "only on purpose.",
-        "generated_with": provenance,
+        "generated_with": kept.get("", {}).get("generated_with") or provenance,
         "entries": entries,
     }
     with open(out / "MANIFEST.json", "w", encoding="utf-8") as f:
         json.dump(manifest, f, indent=2, ensure_ascii=False)
         f.write("\n")
-    print(f"wrote {len(entries)} golden files and MANIFEST.json to {out}")
+    written = len(entries) - len(kept.keys() - {""})
+    print(f"wrote {written} golden files and MANIFEST.json to {out}")
     return 0
 
 
