@@ -71,7 +71,7 @@ def _jsbsim_root(any_version: bool) -> str:
     try:
         import jsbsim
     except ImportError:
-        raise SystemExit("jsbsim is not installed: pip install jsbsim, or give --root DIR")
+        raise SystemExit("jsbsim is not installed: pip install jsbsim, or --root DIR") from None
     if jsbsim.__version__ != JSBSIM_VERSION and not any_version:
         raise SystemExit(
             f"jsbsim {jsbsim.__version__} is installed; the shipped decks are made from "
