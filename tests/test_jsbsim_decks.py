@@ -163,3 +163,42 @@ def test_the_goldens_freeze_every_deck():
             assert golden["trim"]["residual"] < 1e-10
             if command[0] == "linearize":
                 assert len(golden["eigenvalues"]) == 12
+
+
+def test_the_shipped_737_envelope_study(tmp_path):
+    """aircraft/studies/737_envelope.yaml runs; its points equal the single-point pipeline
+    (trim, modes, and the MIL-F-8785C verdicts of Class III, Category B); the points without
+    a trim are the slow corner high up, beyond the lift table's peak."""
+    import pyarrow.parquet as pq
+
+    from symflight.criteria import model_criteria, point_values, point_verdicts
+    from symflight.study import load_study, run_study
+
+    plan = load_study(str(ROOT / "aircraft" / "studies" / "737_envelope.yaml"))
+    assert plan.n_points == 27 * 9
+    run_study(plan, tmp_path / "out", workers=1, progress=False, plots=False)
+    table = pq.read_table(tmp_path / "out" / "results.parquet").to_pydict()
+    ok = [k for k, s in enumerate(table["status"]) if s == "ok"]
+    assert len(ok) >= 200
+    for k, status in enumerate(table["status"]):
+        if status != "ok":  # slow and high: below 0.55 Mach and above 10 000 ft
+            assert table["Mach"][k] < 0.55 and table["H"][k] > 10000 * FT, k
+    model = sf.build_model(sf.load_deck(str(DECKS / "737.yaml")))
+    criteria = model_criteria(model.spec)
+    for k in ok[::13]:
+        op = sf.trim(model, Mach=table["Mach"][k], H=table["H"][k])
+        for name in ("alpha", "throttle", "elevator"):
+            mine = op.states[name] if name in op.states else op.controls[name]
+            assert table[name][k] == pytest.approx(mine, rel=1e-8), (k, name)
+        modes = sf.modes(sf.linearize(op))
+        by_name = {m.name: m for m in modes}
+        for column in ("short_period.wn", "short_period.zeta", "dutch_roll.zeta", "phugoid.zeta"):
+            family, figure = column.split(".")
+            mode = by_name[family]
+            value = mode.wn if figure == "wn" else mode.zeta
+            assert table[column][k] == pytest.approx(value, rel=1e-7), (k, column)
+        verdicts = point_verdicts(criteria, point_values(modes, op.outputs), "B", "III")
+        for verdict in verdicts:
+            if verdict["level"] is not None:
+                assert table[f"fq.{verdict['criterion']}"][k] == verdict["level"], (k, verdict)
+        assert table["fq.level"][k] == max(v["level"] for v in verdicts if v["level"])
