@@ -202,3 +202,37 @@ def test_the_shipped_737_envelope_study(tmp_path):
             if verdict["level"] is not None:
                 assert table[f"fq.{verdict['criterion']}"][k] == verdict["level"], (k, verdict)
         assert table["fq.level"][k] == max(v["level"] for v in verdicts if v["level"])
+
+
+def test_the_report_of_an_imported_deck():
+    """The report of the imported 737: the headline and figure titles name a held control
+    only when it is set away from the deck's value (the trim table lists them all, by their
+    names as written); the sensitivity figures' left margin holds the longest deck path."""
+    from symflight.report import build_report
+    from symflight.report.charts import sensitivity_figure, sensitivity_levels_figure
+    from symflight.report.content import condition_text
+    from symflight.report.markdown import render_markdown
+    from symflight.report.plotting import label_inches
+
+    deck = str(DECKS / "737.yaml")
+    report = build_report(deck, AIRLINER, responses=False)
+    data = report.data
+    assert data["held_controls"] == {
+        "flap_pos_norm": 0.0,
+        "speedbrake_pos_norm": 0.0,
+        "spoiler_pos_norm": 0.0,
+        "gear_pos_norm": 0.0,
+        "h_b_mac": 10.0,
+    }
+    assert condition_text(data) == "V = 236.519 m/s (775.98 ft/s), H = 9144 m (30000 ft)"
+    text = render_markdown(data)
+    for name in data["held_controls"]:
+        assert f"| {name} (held control) |" in text
+    flaps = build_report(deck, {**AIRLINER, "flap_pos_norm": 0.1}, responses=False).data
+    assert condition_text(flaps).endswith(", H = 9144 m (30000 ft), flap_pos_norm = 10 %")
+    for figure, default in ((sensitivity_figure, 2.4), (sensitivity_levels_figure, 2.3)):
+        fig = figure(data)
+        labels = [t.get_text() for ax in fig.axes for t in ax.get_yticklabels()]
+        assert any("aero.functions.kCLge.terms.table.table.scale" in t for t in labels)
+        left = fig.subplotpars.left * fig.get_figwidth()
+        assert left == pytest.approx(label_inches(labels, 8), rel=1e-12) and left > default

@@ -15,6 +15,7 @@ from symflight.report.plotting import (
     LEVEL_COLORS,
     LEVEL_LINES,
     WORSE_COLOR,
+    label_inches,
     new_figure,
     no_minor_labels,
     style,
@@ -360,12 +361,17 @@ def sensitivity_figure(data: dict[str, Any]) -> Any:
     entries = [e for e in data["sensitivities"]["modes"] if e["rows"] and e["mode"] in judged]
     entries = entries or [e for e in data["sensitivities"]["modes"] if e["rows"]][:2]
     titles = mode_titles(data)
+    panels = []
+    for entry in entries:
+        rows = entry["rows"][:6][::-1]  # (the table has them all)
+        labels = [f"{r['wrt']} → {'ω_n' if r['of'].endswith('.wn') else 'ζ'}" for r in rows]
+        panels.append((entry, rows, labels))
     with style():
-        fig = new_figure(8.0, 1.15 + 1.5 * len(entries), left=2.4, top=0.7, hspace=0.55)
+        # (long deck paths, an imported deck's: a wider left margin, the panels as wide)
+        left = max(2.4, label_inches([t for p in panels for t in p[2]], 8))
+        fig = new_figure(5.6 + left, 1.15 + 1.5 * len(entries), left=left, top=0.7, hspace=0.55)
         axes = np.atleast_1d(fig.subplots(len(entries), 1))
-        for ax, entry in zip(axes, entries, strict=True):
-            rows = entry["rows"][:6][::-1]  # (the table has them all)
-            labels = [f"{r['wrt']} → {'ω_n' if r['of'].endswith('.wn') else 'ζ'}" for r in rows]
+        for ax, (entry, rows, labels) in zip(axes, panels, strict=True):
             values = [r["elasticity"] for r in rows]
             ax.barh(range(len(rows)), values, color=_bar_colors(values))
             ax.set_yticks(range(len(rows)), labels, fontsize=8)
@@ -385,8 +391,10 @@ def sensitivity_levels_figure(data: dict[str, Any]) -> Any:
     """
 
     entries = [e for e in data["sensitivities"]["verdicts"] if e["rows"]]
-    width, left = 8.4, 2.3
     with style():
+        # (long deck paths, an imported deck's: a wider left margin, the panels as wide)
+        left = max(2.3, label_inches([f"{r['wrt']} ↑" for e in entries for r in e["rows"]], 8))
+        width = 6.1 + left
         heights = [0.45 + 0.24 * len(e["rows"]) for e in entries]
         fig = new_figure(
             width, 1.1 + sum(heights) + 0.62 * len(entries), left=left, right=0.35, top=0.85

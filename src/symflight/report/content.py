@@ -80,9 +80,13 @@ def _figures_with_prefix(data: dict[str, Any], prefix: str) -> list[Block]:
 
 
 def condition_text(data: dict[str, Any]) -> str:
-    """``V = 250 m/s, H = 4000 m`` (and γ when not zero) for titles and headlines."""
+    """``V = 250 m/s, H = 4000 m`` (and γ when not zero) for titles and headlines; a held
+    control only when it is not at the deck's value (the trim table lists them all)."""
     parts = []
+    held = data.get("held_controls", {})
     for name, value in data["condition"].items():
+        if name in held and value == held[name]:
+            continue
         sig = signal_of(data, name)
         shown = in_display(sig, value)
         if sig["display"] == "deg":
@@ -180,7 +184,9 @@ def _trim(data: dict[str, Any]) -> list[Block]:
     rows = []
     for name in data.get("declaration", {}).get("trim_table", ()):
         sig = signal_of(data, name)
-        label = sig["label"][:1].upper() + sig["label"][1:]
+        label = sig["label"]
+        if "_" not in label.split(" ", 1)[0]:  # (a name such as flap_pos_norm stays as it is)
+            label = label[:1].upper() + label[1:]
         if sig["symbol"].lower() not in label.lower().split():
             label += f" {sig['symbol']}"
         digits = 6 if sig["unit"] == "m" else 5 if sig["unit"] == "Pa" else 4

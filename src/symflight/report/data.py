@@ -347,6 +347,12 @@ def build_report(
             "report": {"kind": "stability report", "generator": f"symflight {__version__}"},
             # (the criteria it judges: its restriction, else every registered one that applies)
             "declaration": {**built.spec.record(), "criteria": list(model_criteria(built.spec))},
+            # (the deck's values of its held controls: titles name only those set otherwise)
+            **(
+                {"held_controls": {h[0]: h[4] for h in deck_obj.held_controls}}
+                if deck_obj.held_controls
+                else {}
+            ),
             "trim_summary": _trim_summary(op),
             "eigenvalue_table": _eigenvalue_table(mode_list),
             "mode_shapes": [

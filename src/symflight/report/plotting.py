@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import io
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 __all__ = [
@@ -20,6 +20,7 @@ __all__ = [
     "RC",
     "style",
     "new_figure",
+    "label_inches",
     "png",
     "num",
     "no_minor_labels",
@@ -111,6 +112,20 @@ def new_figure(width: float, height: float, **margins: float) -> Any:
         hspace=m["hspace"],
     )
     return fig
+
+
+def label_inches(labels: Sequence[str], fontsize: float) -> float:
+    """The width in inches of the widest of ``labels`` at ``fontsize`` points, plus the
+    tick and its padding: the left margin a panel of such y tick labels needs."""
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextToPath
+
+    prop, measure = FontProperties(size=fontsize), TextToPath()
+    widest = max(
+        (measure.get_text_width_height_descent(t, prop, ismath=False)[0] for t in labels),
+        default=0.0,
+    )
+    return widest / 72.0 + 0.25
 
 
 def png(fig: Any) -> bytes:
