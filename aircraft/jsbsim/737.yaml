@@ -16,7 +16,7 @@
 #   held controls: flap_pos_norm, speedbrake_pos_norm, spoiler_pos_norm, gear_pos_norm, h_b_mac
 #   note: ground effect: h_b_mac held out of ground effect (set it with -c h_b_mac=…)
 #   note: mass: empty weight + 0 point masses + 3 tanks at their default contents = 107000.0 lb, CG (610.8130841121496, 0.0, -35.06542056074766) in
-#   note: propulsion: 2 × 'CFM56' (turbine, direct thruster): milthrust 20000.0 lbf × (1 − bleed 0.04), steady thrust, no power state (JSBSim's spool-up is a rate limit, not a lag)
+#   note: propulsion: 2 × 'CFM56' (turbine, direct thruster): milthrust 20000.0 lbf, bleed 0.04, steady thrust, no power state (JSBSim's spool-up is a rate limit, not a lag)
 #   warning: JSBSim aircraft '737': rudder (fcs/rudder-pos-rad) is fed a state through the FCS: fcs/rudder-pos-rad ← 'Rudder Control' ← 'Rudder Sum' ← 'Yaw Damper Final' ← 'Yaw Damper' ← velocities/r-aero-rad_sec; JSBSim's own modes include this feedback, the imported deck's (FCS bypassed) do not
 #   left out: the landing gear (ground reactions): in flight only
 #   left out: the FCS (bypassed: the surfaces are the deck's controls)
@@ -122,7 +122,8 @@ aero:
       Cndr: {value: -0.2, times: {rudder: 1}}  # aero/coefficient/Cndr
 propulsion:  # <propulsion>: the engines at steady state
   steady_turbine:
-    milthrust: 19200.0 lbf
+    milthrust: 20000.0 lbf
+    bleed: 0.04
     count: 2
     idle:
       breakpoints: {Mach: [0.0, 0.2, 0.4, 0.6, 0.8, 1.0], H: [-10000.0, 0.0, 10000.0, 20000.0, 30000.0, 40000.0, 50000.0, 60000.0]}
@@ -161,4 +162,4 @@ controls:  # the surfaces the aerodynamics read; the FCS bypassed
   elevator: {min: -0.3 rad, max: 0.3 rad}
   aileron: {min: -0.35 rad, max: 0.35 rad}
   rudder: {min: -0.35 rad, max: 0.35 rad}
-  h_b_mac: {min: 0, max: 100.0, value: 10.0}  # held: aero/h_b-mac-ft, out of ground effect
+  h_b_mac: {min: 0, max: 100.0, value: 10.0, kind: number}  # held: aero/h_b-mac-ft, out of ground effect

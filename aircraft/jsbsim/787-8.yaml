@@ -18,7 +18,7 @@
 #   note: mass: empty weight + 6 point masses + 3 tanks at their default contents = 420027.35731092654 lb, CG (-13.81884274671984, 0.0, 15.561569377736166) in
 #   note: mass: the total Ixy of 0.015488805 slug ft^2 is dropped (tiny)
 #   note: mass: JSBSim's inertia violates Izz <= Ixx + Iyy (24197283.819951136 > 16442102.495835261 slug ft^2), which no rigid body can: kept as JSBSim has it (mass.nonphysical: true)
-#   note: propulsion: 2 × 'trent_1000' (turbine, direct thruster): milthrust 66500.0 lbf × (1 − bleed 0.04), steady thrust, no power state (JSBSim's spool-up is a rate limit, not a lag)
+#   note: propulsion: 2 × 'trent_1000' (turbine, direct thruster): milthrust 66500.0 lbf, bleed 0.04, steady thrust, no power state (JSBSim's spool-up is a rate limit, not a lag)
 #   warning: JSBSim aircraft '787-8': rudder (fcs/rudder-pos-rad) is fed a state through the FCS: fcs/rudder-pos-rad ← 'Rudder Control' ← 'Rudder Sum' ← 'Yaw Damper Final' ← 'Yaw Damper Sum' ← 'Yaw Damper Beta' ← aero/beta-rad; JSBSim's own modes include this feedback, the imported deck's (FCS bypassed) do not
 #   left out: the landing gear (ground reactions): in flight only
 #   left out: external forces
@@ -108,7 +108,8 @@ aero:
       Yaw_aileron: {value: 0.0, times: {aileron: 1}}  # aero/moment/Yaw_aileron
 propulsion:  # <propulsion>: the engines at steady state
   steady_turbine:
-    milthrust: 63840.0 lbf
+    milthrust: 66500.0 lbf
+    bleed: 0.04
     count: 2
     idle:
       breakpoints: {Mach: [0.0, 0.2, 0.4, 0.6, 0.8, 1.0], H: [-10000.0, 0.0, 10000.0, 20000.0, 30000.0, 40000.0, 50000.0, 60000.0]}
@@ -147,4 +148,4 @@ controls:  # the surfaces the aerodynamics read; the FCS bypassed
   elevator: {min: -0.35 rad, max: 0.35 rad}
   aileron: {min: -0.25 rad, max: 0.25 rad}
   rudder: {min: -0.25 rad, max: 0.25 rad}
-  h_b_mac: {min: 0, max: 100.0, value: 10.0}  # held: aero/h_b-mac-ft, out of ground effect
+  h_b_mac: {min: 0, max: 100.0, value: 10.0, kind: number}  # held: aero/h_b-mac-ft, out of ground effect

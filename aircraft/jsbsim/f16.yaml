@@ -429,4 +429,4 @@ controls:  # the surfaces the aerodynamics read; the FCS bypassed
   elevator: {min: -0.436 rad, max: 0.436 rad}
   aileron: {min: -0.375 rad, max: 0.375 rad}
   rudder: {min: -0.524 rad, max: 0.524 rad}
-  h_b_mac: {min: 0, max: 100.0, value: 10.0}  # held: aero/h_b-mac-ft, out of ground effect
+  h_b_mac: {min: 0, max: 100.0, value: 10.0, kind: number}  # held: aero/h_b-mac-ft, out of ground effect

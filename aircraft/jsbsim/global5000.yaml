@@ -16,7 +16,7 @@
 #   note: 4 top-level function(s) no axis reads left out: aero/function/kCDge, aero/function/kCLge, aero/function/kCLsb, aero/function/kCLsp
 #   note: mass: empty weight + 1 point masses + 3 tanks at their default contents = 80113.89 lb, CG (790.8120416072669, 0.0, -29.07) in
 #   note: mass: JSBSim's inertia violates Izz <= Ixx + Iyy (834676.0016571028 > 827474.0016571028 slug ft^2), which no rigid body can: kept as JSBSim has it (mass.nonphysical: true)
-#   note: propulsion: 2 × 'BR710' (turbine, direct thruster): milthrust 15000.0 lbf × (1 − bleed 0.03), steady thrust, no power state (JSBSim's spool-up is a rate limit, not a lag)
+#   note: propulsion: 2 × 'BR710' (turbine, direct thruster): milthrust 15000.0 lbf, bleed 0.03, steady thrust, no power state (JSBSim's spool-up is a rate limit, not a lag)
 #   warning: JSBSim aircraft 'global5000': the aero reads fcs/spoiler-pos-norm, which no FCS or system component writes (0.0 in JSBSim): held control spoiler_pos_norm at 0.0
 #   warning: JSBSim aircraft 'global5000': elevator (fcs/elevator-pos-rad) is fed a state through the FCS: fcs/elevator-pos-rad ← 'Elevator Control' ← 'Pitch Trim Sum' ← 'fcs/elevator' ← 'fcs/altitude-hold-pid' ← 'fcs/ap-alt-hold-switch' (a switch) ← 'fcs/hdot-error' ← velocities/h-dot-fps; JSBSim's own modes include this feedback, the imported deck's (FCS bypassed) do not
 #   warning: JSBSim aircraft 'global5000': rudder (fcs/rudder-pos-rad) is fed a state through the FCS: fcs/rudder-pos-rad ← 'Rudder Control' ← 'Rudder Sum' ← 'Yaw Damper Rate' ← velocities/r-aero-rad_sec; JSBSim's own modes include this feedback, the imported deck's (FCS bypassed) do not
@@ -99,7 +99,8 @@ aero:
       Yaw_aileron: {value: 0.0, times: {aileron: 1}}  # aero/moment/Yaw_aileron
 propulsion:  # <propulsion>: the engines at steady state
   steady_turbine:
-    milthrust: 14550.0 lbf
+    milthrust: 15000.0 lbf
+    bleed: 0.03
     count: 2
     idle:
       breakpoints: {Mach: [0.0, 0.2, 0.4, 0.6, 0.8, 1.0], H: [-10000.0, 0.0, 10000.0, 20000.0, 30000.0, 40000.0, 50000.0, 60000.0]}
