@@ -155,3 +155,34 @@ def test_the_kernels_give_the_plain_versions_numbers():
     assert kernels.frozen(Mode, names, values) == Mode(*values)
     with pytest.raises(dataclasses.FrozenInstanceError):
         kernels.frozen(Mode, names, values).name = "other"
+
+
+# ------------------------------------------------ rounding noise at a kink is 0
+def test_snap_sets_rounding_noise_to_zero_only():
+    z = np.array([-4e-23, 3e-16, 0.0, 2e-15, -0.3, 1e-300])
+    out = newton.snap(z)
+    assert out.tolist() == [0.0, 0.0, 0.0, 2e-15, -0.3, 0.0]
+    same = np.array([0.1, 0.0, -2.0])
+    assert newton.snap(same) is same  # nothing to snap: the very array
+
+
+def test_a_symmetric_trim_sits_exactly_on_the_abs_beta_kink():
+    """The imported 737's drag has a table of |β|; its wings-level trim solves β, aileron and
+    rudder to rounding noise (±1e-24), whose sign used to choose the side of the kink in A.
+    Snapped to 0, β is exactly 0 and ∂V̇/∂β takes the slope above (abs(v)' = +1 at 0): the
+    drag's slope, so V̇ falls as β grows, in the point and in the batch alike."""
+    model = sf.build_model(sf.load_deck(deck_path("jsbsim/737.yaml")))
+    op = sf.trim(model, Mach=0.78, H=9144.0)
+    assert (op.states["beta"], op.controls["aileron"], op.controls["rudder"]) == (0.0, 0.0, 0.0)
+    lin = sf.linearize(op)
+    dV_dbeta = lin.A[lin.state_names.index("V"), lin.state_names.index("beta")]
+    assert dV_dbeta == pytest.approx(-5.534646107152791, rel=1e-9)
+    point = {"Mach": 0.78, "H": 9144.0}
+    spec = trim_module.resolve_for(model, point).trim
+    solver = BatchSolver(model, model.state_names, model.control_names, trim_spec=spec)
+    cond = np.array([[resolve_for(model, point)[n] for n in solver.condition_names]])
+    params = model.param_values[None, :]
+    batch = solver.trim(cond, params)
+    *_, x, u = solver.linear(batch.z, cond, params, batch.w_linear)
+    assert batch.ok[0] and x[0][model.state_names.index("beta")] == 0.0
+    assert np.array_equal(x[0], op.x) and np.array_equal(u[0], op.u)

@@ -129,7 +129,7 @@ propulsion:  # <propulsion>: the engines at steady state
   y_F: 0.0 ft
   z_F: 1.0756097560975608 ft
 controls:  # the surfaces the aerodynamics read; the FCS bypassed
-  throttle: {min: 0, max: 1}
+  throttle: {min: 0, max: 0.99}
   flap_pos_norm: {min: 0.0, max: 1.0, value: 0.0}
   speedbrake_pos_norm: {min: 0.0, max: 1.0, value: 0.0}
   gear_pos_norm: {min: 0.0, max: 1.0, value: 0.0}

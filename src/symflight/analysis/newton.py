@@ -11,7 +11,11 @@ here and both drivers read them:
   size of divergence (:attr:`~symflight.physics.model.CompiledTrim.sound`); an unsound
   step ends the point's Newton (the callers fall back: continuation, IPOPT);
 * at most :data:`NEWTON_MAXIT` steps;
-* a solution counts as inside the deck's limits within :data:`LIMIT_SLACK`.
+* a solution counts as inside the deck's limits within :data:`LIMIT_SLACK`;
+* an unknown that finishes within :data:`ZERO_SNAP` of 0 is 0 (:func:`snap`): rounding
+  noise such as a symmetric aircraft's β of ±4e-23 rad would otherwise choose the side of
+  a kink at 0 (``abs(beta)``, a table's breakpoint at 0, a symmetry) by its sign, and
+  with it a column of A.
 
 :func:`solve_point` drives one point (Python floats: the single trim's ~2 steps cost
 microseconds, and the first steps may come evaluated already, from the estimate:
@@ -39,6 +43,8 @@ __all__ = [
     "bounded",
     "sound",
     "inside",
+    "snap",
+    "ZERO_SNAP",
     "solve_point",
     "solve_batch",
 ]
@@ -51,6 +57,8 @@ NEWTON_TIGHT = 1e-13
 NEWTON_MAXIT = 30
 #: a solution this far outside a limit still counts as inside
 LIMIT_SLACK = 1e-9
+#: an unknown this close to 0 at a finished iterate is rounding noise: it is set to 0
+ZERO_SNAP = 1e-15
 
 
 def finished(r: Any, prev: Any) -> Any:
@@ -77,6 +85,15 @@ def inside(z: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Any:
     """Whether solutions ``z`` (last axis: the unknowns) are inside ``[lo, hi]`` (within
     :data:`LIMIT_SLACK`)."""
     return np.logical_and.reduce((z >= lo - LIMIT_SLACK) & (z <= hi + LIMIT_SLACK), axis=-1)
+
+
+def snap(z: np.ndarray) -> np.ndarray:
+    """``z`` with the unknowns within :data:`ZERO_SNAP` of 0 set to 0 (a copy; ``z``
+    itself where there are none)."""
+    tiny = (np.abs(z) < ZERO_SNAP) & (z != 0.0)
+    if not tiny.any():
+        return z
+    return np.where(tiny, 0.0, z)
 
 
 def solve_point(
@@ -114,6 +131,10 @@ def solve_point(
         out, x, u = (S[k], X[k], U[k]) if k < made else step(z)
         r, znew = float(out[-1]), out[:-1]  # (r: the residual's max-norm at z)
         if finished(r, prev):
+            zero = snap(z)
+            if zero is not z:  # (its state, controls and residual evaluated there)
+                out, x, u = step(zero)
+                z, r = zero, float(out[-1])
             return z, x, u, r, k
         if not (math.isfinite(r) and (fine[k] if k < made else bounded(znew, limit))):
             return None
@@ -172,4 +193,5 @@ def solve_batch(
         res[act] = r
         done[act[r <= TRIM_TOLERANCE]] = True
     done &= np.isfinite(z).all(axis=1)
+    z[done] = snap(z[done])  # (a change of ~1e-23 leaves the residual as it was)
     return z, res, done
