@@ -259,14 +259,23 @@ def test_f16_control_map():
     assert s["fcs/speedbrake-pos-rad"] == ("speedbrake_pos", 1.0)
     assert r.controls["elevator"] == {"min": "-0.436 rad", "max": "0.436 rad"}
     assert r.controls["rudder"] == {"min": "-0.524 rad", "max": "0.524 rad"}
-    assert r.warnings[1] == (
+    assert r.warnings[2] == (
         "JSBSim aircraft 'General Dynamics F-16A': the aero reads fcs/speedbrake-pos-rad, "
         "which no FCS or system component writes (0.0 in JSBSim): held control "
         "speedbrake_pos at 0.0"
     )
+    # the leading- and trailing-edge flaps are switches on α and the calibrated airspeed
+    assert r.warnings[1] == (
+        "JSBSim aircraft 'General Dynamics F-16A': fcs/lef-pos-rad (held control lef_pos) is "
+        "fed a state through the FCS: fcs/lef-pos-rad ← 'fcs/lef-pos-rad' (a switch on "
+        "aero/alpha-rad) ← aero/alpha-rad; the deck holds it at its value"
+    )
+    assert "(a switch on velocities/vc-kts) ← velocities/vc-kts;" in r.warnings[0]
     fed = [w.split(": ", 1)[1].split(" (")[0] for w in r.warnings]
-    assert fed[:1] + fed[2:] == ["fcs/flaperon-mix-rad", "elevator", "aileron", "rudder"]
-    assert "← aero/alpha-rad;" in r.warnings[2]
+    assert fed[:2] + fed[3:] == [
+        "fcs/flaperon-mix-rad", "fcs/lef-pos-rad", "elevator", "aileron", "rudder"
+    ]  # fmt: skip
+    assert "← aero/alpha-rad;" in r.warnings[3]
 
 
 def test_f4n_and_b747_control_maps():
@@ -277,7 +286,12 @@ def test_f4n_and_b747_control_maps():
     assert b747.controls["elevator"] == {"min": "-0.35 rad", "max": "0.175 rad"}
     assert b747.substitutions["fcs/flap-pos-deg"] == ("flap_pos", _DEG)
     assert b747.controls["flap_pos"] == {"min": "0.0 deg", "max": "30.0 deg", "value": "0.0 deg"}
-    assert len(f4n.warnings) == len(b747.warnings) == 1
+    assert len(f4n.warnings) == 2 and len(b747.warnings) == 1
+    assert f4n.warnings[0] == (  # the boundary-layer control switches on the engine's N2
+        "JSBSim aircraft 'F4N': systems/BLC/active (held control blc_active) is fed the "
+        "engines through the FCS: systems/BLC/active ← 'systems/BLC/switch' (a switch on "
+        "propulsion/engine[0]/n2) ← propulsion/engine[0]/n2; the deck holds it at its value"
+    )
     assert "Yaw Damper Beta' ← aero/beta-rad" in b747.warnings[0]
 
 

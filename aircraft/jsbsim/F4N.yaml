@@ -13,9 +13,10 @@
 # This aircraft:
 #   imported 27 terms (CL 5, CD 8, CY 1, Cl 5, Cm 4, Cn 4)
 #   held controls: flap_pos_norm, speedbrake_pos_norm, gear_pos_norm, blc_active
-#   note: mass: empty weight + 0 point masses + 1 tanks at their default contents = 41000.0 lb, CG (0.0, 0.0, -5.992682926829268) in
+#   note: mass: empty weight + 0 point masses + 1 tank at their default contents = 41000.0 lb, CG (0.0, 0.0, -5.992682926829268) in
 #   note: propulsion: 2 × 'J79-GE-11A' (turbine, direct thruster): milthrust 10000.0 lbf, steady thrust, no power state (JSBSim's spool-up is a rate limit, not a lag)
 #   note: propulsion: the afterburner (augmethod 1) is not imported: the throttle stops at 0.99 (military power)
+#   warning: JSBSim aircraft 'F4N': systems/BLC/active (held control blc_active) is fed the engines through the FCS: systems/BLC/active ← 'systems/BLC/switch' (a switch on propulsion/engine[0]/n2) ← propulsion/engine[0]/n2; the deck holds it at its value
 #   warning: JSBSim aircraft 'F4N': rudder (fcs/rudder-pos-rad) is fed a state through the FCS: fcs/rudder-pos-rad ← 'Rudder Control' ← 'Rudder Sum' ← 'Yaw Damper Final' ← 'Yaw Damper Sum' ← 'Yaw Damper Beta' ← aero/beta-rad; JSBSim's own modes include this feedback, the imported deck's (FCS bypassed) do not
 #   left out: the landing gear (ground reactions): in flight only
 #   left out: external forces

@@ -111,6 +111,15 @@ def _inputs(comp: Element) -> list[tuple[str, float]]:
     return out
 
 
+def _conditions(comp: Element) -> list[str]:
+    """The properties a switch's tests compare (``aero/alpha-rad gt 0.2618``): what it
+    switches on, not a signal it passes on."""
+    if comp.tag != "switch":
+        return []
+    words = (w for test in comp.iter("test") for w in (test.text or "").split())
+    return [w.lstrip("-") for w in words if "/" in w]
+
+
 def _blocks(root: Element, load_system: Callable[[str], Element]) -> Iterator[Element]:
     for el in root:
         if el.tag not in ("flight_control", "system", "autopilot"):
@@ -246,6 +255,9 @@ def _state_chain(
             rest = walk(inp, depth + 1)
             if rest is not None:
                 return [label, *rest]
+        for inp in _conditions(comp):  # (a state it switches on, after its signals)
+            if inp.startswith(sources):
+                return [f"{label[:-1] if label.endswith(')') else label} on {inp})", inp]
         return None
 
     return walk(prop, 0)

@@ -272,8 +272,9 @@ def mass_properties(root: Element) -> MassResult:
     n_points, n_tanks = len(mb.findall("pointmass")), len(root.findall("propulsion/tank"))
     notes.insert(
         0,
-        f"mass: empty weight + {n_points} point masses + {n_tanks} tanks at their default "
-        f"contents = {weight!r} lb, CG ({cg[0]!r}, {cg[1]!r}, {cg[2]!r}) in",
+        f"mass: empty weight + {n_points} point masses + {n_tanks} "
+        f"tank{'' if n_tanks == 1 else 's'} at their default contents = {weight!r} lb, "
+        f"CG ({cg[0]!r}, {cg[1]!r}, {cg[2]!r}) in",
     )
     deck = {
         "m": f"{(1.0 / SLUG_TO_LB) * weight!r} slug",
