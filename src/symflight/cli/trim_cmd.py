@@ -18,10 +18,11 @@ if TYPE_CHECKING:
 _SOLVER = {"newton": "Newton", "ipopt": "IPOPT"}
 
 
-def _line(signal: Signal, value: float) -> str:
+def _line(signal: Signal, value: float, width: int = 10) -> str:
     shown, unit = signal.shown(value), signal.shown_unit
     digits = {"deg": ".4f", "deg/s": ".4f", "%": ".3f", "kN": ".4f"}.get(unit, ".6g")
-    return f"  {signal.name:<10} {shown:>14{digits}} {'' if unit == '-' else unit}".rstrip()
+    name = f"{signal.name:<{width}}"
+    return f"  {name} {shown:>14{digits}} {'' if unit == '-' else unit}".rstrip()
 
 
 def trim_table(op: OperatingPoint, deck_path: str) -> str:
@@ -32,11 +33,13 @@ def trim_table(op: OperatingPoint, deck_path: str) -> str:
         f"trim at {format_condition(op.condition, spec.units()) or 'the given condition'}",
         "",
     ]
-    lines += [_line(s, float(v)) for s, v in zip(spec.states, op.x, strict=True)]
-    lines += [_line(s, float(v)) for s, v in zip(spec.controls, op.u, strict=True)]
     out = op.outputs
     shown = [n for n in spec.trim_table if n in out]
-    lines += ["", *(_line(spec.signal(n), out[n]) for n in shown)]
+    # (the names' column as wide as the longest: a deck's held controls may be long)
+    width = max(10, *(len(s.name) for s in (*spec.states, *spec.controls)), *map(len, shown))
+    lines += [_line(s, float(v), width) for s, v in zip(spec.states, op.x, strict=True)]
+    lines += [_line(s, float(v), width) for s, v in zip(spec.controls, op.u, strict=True)]
+    lines += ["", *(_line(spec.signal(n), out[n], width) for n in shown)]
     lines += [
         "",
         f"residual {op.residual:.2e} ({'converged' if op.converged else 'NOT converged'}; "
