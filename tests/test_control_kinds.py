@@ -16,6 +16,7 @@ import math
 import pytest
 import yaml
 from conftest import ROOT
+from test_no_propulsion import GLIDER  # (the same engine-less deck)
 
 import symflight as sf
 from symflight.analysis.conditions import ConditionError, parse_value
@@ -242,20 +243,6 @@ def test_the_report_shows_a_number_as_one_and_a_fraction_in_percent(tmp_path):
 
 
 # ------------------------------------------------------------------ an engine-less deck
-GLIDER = {
-    "name": "glider",
-    "mass": {"m": "500 kg", "Iyy": "2000 kg m^2", "Ixx": "3000 kg m^2", "Izz": "4500 kg m^2"},
-    "geometry": {"S": "12 m^2", "c": "1.0 m", "b": "15 m"},
-    "aero": {
-        "rates": {"length": "c", "factor": 2, "speed": "airspeed"},
-        "CL": {"zero": 0.3, "alpha": 5.5, "elevator": 0.4},
-        "CD": {"zero": 0.012, "k2": 0.02},
-        "Cm": {"zero": 0.02, "alpha": -1.0, "q": -12, "elevator": -1.5},
-        "CY": {"beta": -0.3},
-        "Cl": {"beta": -0.1, "p": -0.5, "r": 0.1, "aileron": 0.2, "rudder": 0.01},
-        "Cn": {"beta": 0.08, "p": -0.03, "r": -0.1, "aileron": -0.01, "rudder": -0.08},
-    },
-}
 GLIDE = "(the deck has no propulsion: γ is solved for, the trims glide)"
 
 
