@@ -8,6 +8,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from symflight.io.lawspec import Actuator
 from symflight.io.plausibility import order_message
 from symflight.io.schema import Choice, FieldError, Quantity, Strict, model_validator
 from symflight.io.units import QuantityError, parse_quantity
@@ -36,12 +37,19 @@ def _range(name: str, dimension: str, lo: float, hi: float, doc: str) -> type[St
     class Range(Strict):
         min: Quantity(dimension) = lo
         max: Quantity(dimension) = hi
+        actuator: Actuator | None = None  # (a surface actuator: symflight.io.lawspec)
+        delay: Quantity("time", positive=True) | None = None
 
         @model_validator(mode="after")
         def _ordered(self) -> Range:
             if not self.min < self.max:  # also a RELATION, for the values of a study
                 raise ValueError(order_message(self.min, self.max, dimension))
             return self
+
+        def model_dump(self, *, by_alias: bool = False) -> dict:
+            """The limits, and the actuator and delay where declared (as in files)."""
+            out = super().model_dump(by_alias=by_alias)
+            return {k: v for k, v in out.items() if v is not None or k in ("min", "max")}
 
     Range.__doc__ = doc
     Range.__name__ = Range.__qualname__ = name  # the module attribute, so that decks pickle

@@ -49,6 +49,7 @@ from symflight.io.deckspec import (
     ThrottleRange,
     leaf_valid,
 )
+from symflight.io.lawspec import actuator_structure, law_numbers, law_structure
 from symflight.io.plausibility import damping_tables, implausible, violations
 from symflight.io.schema import validate_tree
 from symflight.io.units import QuantityError, parse_quantity
@@ -175,9 +176,12 @@ class Deck:
         """
         held = tuple(f"controls.{name}.value" for name in self.spec.controls.held)
         return {
-            k: float(v)
-            for k, v in self.values.items()
-            if isinstance(v, float | int) and not isinstance(v, bool) and not k.startswith(held)
+            **{
+                k: float(v)
+                for k, v in self.values.items()
+                if isinstance(v, float | int) and not isinstance(v, bool) and not k.startswith(held)
+            },
+            **law_numbers(self.spec.control_laws),  # (in lists: blocks[k])
         }
 
     @functools.cached_property
@@ -209,7 +213,18 @@ class Deck:
             *((("terms", self.terms),) if self.terms else ()),
             *((("functions", self.functions),) if self.functions else ()),
             *((("controls", self.held_controls),) if self.held_controls else ()),
+            *((("laws", self.laws),) if self.laws else ()),
         )
+
+    @functools.cached_property
+    def laws(self) -> tuple[tuple[Any, ...], ...]:
+        """The structure of the control laws and surface actuators (``control_laws``,
+        ``controls.<name>.actuator``/``delay``), what the compiled model is keyed on:
+        ``(laws, actuators)`` (:func:`symflight.io.lawspec.law_structure`,
+        :func:`~symflight.io.lawspec.actuator_structure`), or () without any."""
+        laws = law_structure(self.spec.control_laws)
+        actuators = actuator_structure(self.spec.controls.__dict__)
+        return (laws, actuators) if laws or actuators else ()
 
     @functools.cached_property
     def terms(self) -> tuple[tuple[str, str, tuple[tuple[str, int], ...]], ...]:
@@ -305,15 +320,8 @@ class Deck:
                 continue
             if not (path.endswith(".scale") and path.removesuffix(".scale") in tables):
                 check_path(path, source)  # (a table's scale is a value too)
-            node = tree
-            parts = path.split(".")
-            for part in parts[:-1]:
-                child = node.get(part)
-                if not isinstance(child, dict):
-                    child = {}
-                    node[part] = child
-                node = child
-            node[parts[-1]] = value
+            node, last = _node_of(tree, path, source)
+            node[last] = value
             merged[path] = value
         where = {p: source for p in overrides}
         spec = _validate(tree, self.source, where)
@@ -365,6 +373,32 @@ class Deck:
             "set": dict(self.overrides),
             "values": self.values,
         }
+
+
+_INDEXED = re.compile(r"(?P<key>\w+)\[(?P<k>\d+)\]")
+
+
+def _node_of(tree: dict, path: str, source: str) -> tuple[Any, Any]:
+    """The node of ``tree`` that holds ``path``'s value and its key there (sections made as
+    needed; a list entry ``blocks[1]`` must exist)."""
+    node: Any = tree
+    parts = path.split(".")
+    for part in parts[:-1]:
+        indexed = _INDEXED.fullmatch(part)
+        if indexed is not None:
+            items = node.get(indexed["key"]) if isinstance(node, dict) else None
+            k = int(indexed["k"])
+            if not isinstance(items, list) or k >= len(items):
+                size = len(items) if isinstance(items, list) else 0
+                raise DeckError(source, path, f"expected one of {size} entries, found [{k}]")
+            node = items[k]
+            continue
+        child = node.get(part)
+        if not isinstance(child, dict):
+            child = {}
+            node[part] = child
+        node = child
+    return node, parts[-1]
 
 
 #: a path below a named term or a declared control that is not one of its numbers

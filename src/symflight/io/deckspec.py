@@ -39,6 +39,7 @@ from symflight.io.controlspec import (  # (the ranges re-exported: tests and pic
     RudderRange,
     ThrottleRange,
 )
+from symflight.io.lawspec import LAW_PATH, ControlLaws
 from symflight.io.schema import (
     Choice,
     Field,
@@ -588,6 +589,7 @@ class DeckSpec(Strict):
     atmosphere: Atmosphere = Atmosphere()
     environment: Environment = Environment()
     flying_qualities: FlyingQualities = FlyingQualities()
+    control_laws: ControlLaws | None = None  # (symflight.io.lawspec)
 
     @model_validator(mode="after")
     def _functions(self) -> DeckSpec:
@@ -657,6 +659,8 @@ class DeckPaths(tuple):
     def __contains__(self, path: object) -> bool:
         if tuple.__contains__(self, path):
             return True
+        if isinstance(path, str) and LAW_PATH.fullmatch(path) is not None:
+            return True  # (a control law's number: symflight.io.lawspec)
         return isinstance(path, str) and self._NAMED.fullmatch(path) is not None
 
 

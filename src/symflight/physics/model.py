@@ -24,6 +24,7 @@ from symflight.physics import eom as eom_registry
 from symflight.physics.aero import Aerodynamics, build_aerodynamics
 from symflight.physics.eom.controls import structural
 from symflight.physics.eom.spec import ModelSpec, TrimSpec
+from symflight.physics.laws import LawError
 
 __all__ = ["Model", "build_model", "Compiled", "CompiledTrim", "Buffered"]
 
@@ -470,7 +471,7 @@ def _structure(options: tuple[tuple[str, Any], ...]) -> tuple[tuple[str, Any], .
     return tuple((k, structural(v) if k == "controls" else v) for k, v in options)
 
 
-def build_model(deck: Deck, model: str | None = None) -> Model:
+def build_model(deck: Deck, model: str | None = None, *, laws: bool = True) -> Model:
     """Compile a deck into its CasADi model.
 
     Parameters
@@ -480,6 +481,9 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
     model : str, optional
         A registered model plug-in (:func:`symflight.physics.eom.register`) to use instead of
         the deck's ``model``.
+    laws : bool
+        With the deck's ``control_laws`` and surface actuators (the augmented model,
+        :mod:`symflight.physics.laws`); False: the bare airframe (``--open-loop``).
 
     Returns
     -------
@@ -491,8 +495,11 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
         The deck lacks a value the model needs.
     """
     name = model or deck.spec.model
+    options = deck.options if laws else tuple(o for o in deck.options if o[0] != "laws")
     try:
-        spec = eom_registry.get(name, deck.options)
+        spec = eom_registry.get(name, options)
+    except LawError as exc:
+        raise DeckError(deck.source, exc.key, exc.message) from None
     except ValueError as exc:
         raise DeckError(deck.source, "model", str(exc)) from None
     # (a coefficient made of tables or named terms needs none of the shorthand keys)
@@ -501,10 +508,12 @@ def build_model(deck: Deck, model: str | None = None) -> Model:
         parts = path.split(".")
         if path not in deck.numbers and not (parts[0] == "aero" and parts[1] in tabled):
             raise DeckError(deck.source, path, f"missing required key (the {name} model needs it)")
-    options = deck.options
     numbers = deck.parameters  # (a table's data: parameters too, after the numbers)
     param_names = tuple(numbers)
-    compiled = _compile(spec.name, _structure(options), param_names)
+    try:
+        compiled = _compile(spec.name, _structure(options), param_names)
+    except LawError as exc:  # (an algebraic loop: found as the equations are built)
+        raise DeckError(deck.source, exc.key, exc.message) from None
     return Model(
         deck=deck,
         eom=spec.name,

@@ -15,6 +15,7 @@ from symflight.physics.eom.controls import with_controls
 from symflight.physics.eom.engine import with_turbine, without_engine
 from symflight.physics.eom.longitudinal import MODEL as LONGITUDINAL
 from symflight.physics.eom.six_dof import MODEL as SIX_DOF
+from symflight.physics.laws import augment as laws_augment  # (with_laws, used in get)
 from symflight.physics.eom.spec import (
     ConditionVar,
     ModeFamily,
@@ -58,7 +59,9 @@ def names() -> tuple[str, ...]:
 def get(name: str, options: object = None) -> ModelSpec:
     """The model plug-in called ``name``; with a deck's structural ``options`` (``Deck.options``)
     its variant for that deck: with a turbine engine, the power level as one more state; with
-    controls declared beyond the model's, those held (:mod:`symflight.physics.eom.controls`)."""
+    controls declared beyond the model's, those held (:mod:`symflight.physics.eom.controls`);
+    with control laws or surface actuators, the augmented model
+    (:func:`symflight.physics.laws.augment.with_laws`)."""
     try:
         spec = EOM[name]
     except KeyError:
@@ -70,4 +73,6 @@ def get(name: str, options: object = None) -> ModelSpec:
         spec = without_engine(spec)
     if settings.get("controls"):  # controls the deck declares beyond the model's: held
         spec = with_controls(spec, settings["controls"])
+    if settings.get("laws"):  # control laws and surface actuators: the augmented model
+        spec = laws_augment.with_laws(spec, settings["laws"])
     return spec

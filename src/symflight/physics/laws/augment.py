@@ -1,0 +1,347 @@
+"""Control laws and surface actuators in the loop: one augmentation of any model plug-in.
+
+:func:`with_laws` derives from a model's declaration (:class:`ModelSpec`) the augmented
+model ``f([x, x_law, x_act], u_pilot) = [f(x, surface), law and actuator dynamics]``:
+
+* each law (:mod:`symflight.io.lawspec`) reads its ``from`` signal — a state, or an output
+  of the model's equations — runs it through its blocks in series
+  (:func:`symflight.physics.laws.blocks.series`) and adds its output to its control's
+  command; the laws' states are named ``<law>.<block>`` (``yaw_damper.washout``);
+* the command of a control is the pilot's input plus its laws; without an actuator or a
+  delay the surface the aerodynamics read *is* that command; with
+  ``controls.<name>.actuator`` (and ``delay``: a Padé approximation, order 2) the surface
+  is the actuator's state ``<control>.actuator`` (first order, its rate limited where the
+  deck says: an equilibrium never moves, so the linear model is the unlimited one) and the
+  model's inputs (B's columns) are the pilot's commands;
+* an algebraic loop (a law whose signal depends on the surface it drives through blocks
+  that all feed through) is refused (:class:`LawError`, naming the law's ``from``);
+* the trims solve for the laws' and actuators' states too (their derivatives join the
+  residual); the pilot's parts of the controls are the trims' control unknowns;
+* each law's states are a mode family of its own name (two states each: ``yaw_damper``,
+  then ``yaw_damper_2`` …), each actuator's ``<control>_actuator``, so that a washout's
+  root is never mistaken for the spiral.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any
+
+import casadi as ca
+
+from symflight.physics.eom.spec import ModeFamily, ModelSpec, Signal, TrimSpec, Unknown, variant_of
+from symflight.physics.laws.blocks import FEEDTHROUGH, series, state_space, state_suffixes
+
+__all__ = ["with_laws", "LawError", "law_states", "actuator_states", "Layout"]
+
+#: the (laws, actuators) structure of :attr:`symflight.io.deck.Deck.laws`
+Structure = tuple[tuple[Any, ...], ...]
+
+_DISPLAY = {"rad": "deg", "rad/s": "deg/s"}
+_SCALAR = {"gain", "washout", "integrator", "delay"}
+_KEYS = {
+    "lag": ("tau", "k"),
+    "lead_lag": ("lead", "lag"),
+    "second_order": ("wn", "zeta"),
+    "actuator": ("tau",),
+}
+
+
+class LawError(ValueError):
+    """A control law or actuator that cannot be built: ``key`` is its deck path."""
+
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(f"{key}: {message}")
+        self.key, self.message = key, message
+
+
+@dataclasses.dataclass(frozen=True)
+class Layout:
+    """The names of the augmentation's states: per law its blocks' ``(kind, order, states)``,
+    per actuated control its delay's and its actuator's states."""
+
+    laws: tuple[tuple[str, str, str, tuple[tuple[str, int, tuple[str, ...]], ...]], ...]
+    actuators: tuple[tuple[str, int, bool, tuple[str, ...], tuple[str, ...]], ...]
+
+    @property
+    def states(self) -> tuple[str, ...]:
+        law = [s for _, _, _, blocks in self.laws for _, _, names in blocks for s in names]
+        act = [s for a in self.actuators for s in (*a[3], *a[4])]
+        return (*law, *act)
+
+
+def _layout(structure: Structure) -> Layout:
+    laws, actuators = structure
+    out = []
+    for name, source, to, kinds in laws:
+        counts: dict[str, int] = {}
+        blocks = []
+        for kind, order in kinds:
+            counts[kind] = counts.get(kind, 0) + 1
+            tag = f"{name}.{kind}" if counts[kind] == 1 else f"{name}.{kind}{counts[kind]}"
+            suffixes = state_suffixes(kind, order)
+            names = tuple(f"{tag}{s[len(kind) :]}" for s in suffixes)
+            blocks.append((kind, order, names))
+        out.append((name, source, to, tuple(blocks)))
+    acts = []
+    for control, order, limited, delay in actuators:
+        delayed = tuple(f"{control}.delay.{k + 1}" for k in range(delay))
+        moving = () if order == 0 else (f"{control}.actuator",)
+        moving += (f"{control}.actuator.rate",) if order == 2 else ()
+        acts.append((control, order, limited, delayed, moving))
+    return Layout(tuple(out), tuple(acts))
+
+
+def law_states(structure: Structure) -> dict[str, tuple[str, ...]]:
+    """``{law: its states}`` of a deck's laws (:attr:`symflight.io.deck.Deck.laws`)."""
+    return {
+        name: tuple(s for _, _, names in blocks for s in names)
+        for name, _, _, blocks in _layout(structure).laws
+    }
+
+
+def actuator_states(structure: Structure) -> dict[str, tuple[str, ...]]:
+    """``{control: the states of its delay and actuator}``."""
+    return {a[0]: (*a[3], *a[4]) for a in _layout(structure).actuators}
+
+
+def _values(p: Mapping[str, Any], at: str, kind: str) -> dict[str, Any]:
+    if kind in _SCALAR:
+        return {"": p[at]}
+    return {k: p[f"{at}.{k}"] for k in _KEYS[kind]}
+
+
+def _law(x: Any, p: Any, signal: Any, name: str, blocks: Any) -> tuple[Any, dict[str, Any]]:
+    """The output of law ``name`` and its states' derivatives."""
+    made = []
+    for i, (kind, order, states) in enumerate(blocks):
+        values = _values(p, f"control_laws.{name}.blocks[{i}].{kind}", kind)
+        made.append((state_space(kind, values, order), [x[s] for s in states]))
+    out, derivatives = series(signal, made)
+    names = [s for _, _, states in blocks for s in states]
+    return out, dict(zip(names, derivatives, strict=True))
+
+
+def _actuator(x: Any, p: Any, command: Any, act: tuple) -> tuple[dict[str, Any], Any]:
+    """The derivatives of a control's delay and actuator states from its command, and the
+    surface position (the actuator's state; with a delay alone, the delay's output)."""
+    control, order, limited, delayed, moving = act
+    out: dict[str, Any] = {}
+    v = command
+    if delayed:
+        ss = state_space("delay", {"": p[f"controls.{control}.delay"]}, len(delayed))
+        v, derivatives = series(command, [(ss, [x[s] for s in delayed])])
+        out.update(zip(delayed, derivatives, strict=True))
+    if not order:
+        return out, v
+    key = f"controls.{control}.actuator"
+    if order == 1:
+        rate = (v - x[moving[0]]) / p[f"{key}.tau"]
+    else:
+        wn, zeta = p[f"{key}.wn"], p[f"{key}.zeta"]
+        out[moving[1]] = wn**2 * (v - x[moving[0]]) - 2.0 * zeta * wn * x[moving[1]]
+        rate = x[moving[1]]
+    if limited:  # (in simulation: at an equilibrium the surface does not move)
+        limit = p[f"{key}.rate"]
+        rate = ca.fmin(ca.fmax(rate, -limit), limit)
+    out[moving[0]] = rate
+    return out, x[moving[0]]
+
+
+def _resolve(targets: dict[str, Any], free: dict[str, Any], layout: Layout) -> ca.SX:
+    """The surfaces of the controls without an actuator as expressions free of the surface
+    symbols (``targets``: each surface from its command; substituted until no symbol is
+    left: an algebraic loop never empties)."""
+    sym = ca.vertcat(*free.values())
+    cmd = ca.vertcat(*(targets[c] for c in free))
+    for _ in range(len(free) + 1):
+        if not ca.depends_on(cmd, sym):
+            return cmd
+        cmd = ca.substitute(cmd, sym, cmd)
+    loop = next(law for law in layout.laws if law[2] in free)
+    name, source, to = loop[0], loop[1], loop[2]
+    raise LawError(
+        f"control_laws.{name}.from",
+        f"expected a signal that does not depend directly on the {to} it drives, found "
+        f"{source!r}, which does: an algebraic loop through blocks that all feed through "
+        "(add a lag or an actuator)",
+    )
+
+
+def _equations(base: Any, layout: Layout) -> Any:
+    acts = {a[0]: a for a in layout.actuators}
+
+    def equations(x: Any, u: Any, p: Any, options: Any, aero: Any) -> tuple[dict, dict]:
+        free = {c: ca.SX.sym(f"surface_{c}") for c in u if not (c in acts and acts[c][1])}
+        surfaces = {c: free[c] if c in free else x[acts[c][4][0]] for c in u}
+        xdot, y = base(x, surfaces, p, options, aero)
+        commands, outputs, dynamics = dict(u), {}, {}
+        for name, source, to, blocks in layout.laws:
+            signal = x[source] if source in x else y[source]
+            outputs[name], derivatives = _law(x, p, signal, name, blocks)
+            dynamics.update(derivatives)
+            commands[to] = commands[to] + outputs[name]
+        targets = dict(commands)
+        for act in layout.actuators:
+            derivatives, targets[act[0]] = _actuator(x, p, commands[act[0]], act)
+            dynamics.update(derivatives)
+        groups = (xdot, dynamics, y, outputs)
+        values = ca.vertcat(*(v for g in groups for v in g.values()))
+        if free:
+            resolved = _resolve(targets, free, layout)
+            values = ca.substitute(values, ca.vertcat(*free.values()), resolved)
+        done = iter(ca.vertsplit(values))
+        xdot_out = {k: next(done) for g in groups[:2] for k in g}
+        return xdot_out, {k: next(done) for g in groups[2:] for k in g}
+
+    return equations
+
+
+def _check(spec: ModelSpec, layout: Layout) -> None:
+    """Refuse an unknown signal or control, a law named like a signal, a state named twice."""
+    signals = (*spec.state_names, *spec.output_names)
+    taken = set(signals) | set(spec.control_names)
+    seen: dict[str, str] = {}
+    for name, source, to, blocks in layout.laws:
+        at = f"control_laws.{name}"
+        if source not in signals:
+            raise LawError(
+                f"{at}.from",
+                f"expected a state or an output of the {spec.name} model, found {source!r}",
+            )
+        if to not in spec.control_names:
+            raise LawError(
+                f"{at}.to",
+                f"expected a control of the {spec.name} model "
+                f"({', '.join(spec.control_names)}), found {to!r}",
+            )
+        if name in taken:
+            raise LawError(at, f"expected a law's name the model does not use, found {name!r}")
+        for i, (_, _, states) in enumerate(blocks):
+            for s in states:
+                _once(seen, s, f"{at}.blocks[{i}]")
+    for control, _, _, delayed, moving in layout.actuators:
+        at = f"controls.{control}"
+        if control not in spec.control_names:
+            raise LawError(at, f"expected a control of the {spec.name} model, found {control!r}")
+        for s in (*delayed, *moving):
+            _once(seen, s, f"{at}.actuator" if s in moving else f"{at}.delay")
+
+
+def _once(seen: dict[str, str], state: str, at: str) -> None:
+    if state in seen:
+        raise LawError(
+            at, f"expected a state name of its own, found {state!r}, the state of {seen[state]} too"
+        )
+    seen[state] = at
+
+
+def _unit(spec: ModelSpec, name: str) -> str:
+    return spec.signal(name).unit
+
+
+def _signals(spec: ModelSpec, layout: Layout) -> tuple[list[Signal], list[Signal]]:
+    """The new states' and outputs' declarations (units: the law's signal up to its first
+    gain, the control's after it)."""
+    states, outputs = [], []
+    for name, source, to, blocks in layout.laws:
+        unit = _unit(spec, source)
+        for kind, _, names in blocks:
+            for s in names:
+                shown = unit + "/s" if s.endswith(".rate") and unit != "-" else unit
+                label = f"{kind} state of the control law {name}"
+                states.append(Signal(s, shown, label, s, s, _DISPLAY.get(shown, "")))
+            if kind in ("gain", "integrator", "lag"):
+                unit = _unit(spec, to)
+        to_unit = _unit(spec, to)
+        label = f"output of the control law {name} (added to the {to} command)"
+        outputs.append(Signal(name, to_unit, label, name, name, _DISPLAY.get(to_unit, "")))
+    for control, _, _, delayed, moving in layout.actuators:
+        unit = _unit(spec, control)
+        for s in (*delayed, *moving):
+            shown = unit + "/s" if s.endswith(".rate") and unit != "-" else unit
+            label = f"{control} {'delay' if s in delayed else 'actuator'} state"
+            states.append(Signal(s, shown, label, s, s, _DISPLAY.get(shown, "")))
+    return states, outputs
+
+
+def _families(layout: Layout) -> tuple[ModeFamily, ...]:
+    """A family per law (its states two by two: ``yaw_damper``, ``yaw_damper_2`` …) and
+    per actuated control (``elevator_actuator``: its delay's and actuator's states)."""
+    groups = [(name, tuple(s for _, _, n in blocks for s in n)) for name, _, _, blocks in layout.laws]
+    groups += [(f"{a[0]}_actuator", (*a[3], *a[4])) for a in layout.actuators]
+    out = []
+    for name, states in groups:
+        for k in range(0, len(states), 2):
+            chunk = states[k : k + 2]
+            tag = name if k == 0 else f"{name}_{k // 2 + 1}"
+            words = tag.replace("_", " ")
+            out.append(ModeFamily(tag, words, chunk, len(chunk), words))
+    return tuple(out)
+
+
+def _trim(trim: TrimSpec, layout: Layout) -> TrimSpec:
+    new = layout.states
+    position = {a[4][0]: a[0] for a in layout.actuators if a[4]}
+    unknowns = tuple(Unknown(s, 0.0, (-1e6, 1e6), 1e9, limits=(-1e6, 1e6)) for s in new)
+
+    def assemble(z: Any, c: Any, p: Any) -> tuple[dict, dict]:
+        x, u = trim.assemble(z, c, p)
+        return {**x, **{s: z[s] for s in new}}, u
+
+    def residual(x: Any, u: Any, p: Any, xdot: Any) -> ca.SX:
+        return ca.vertcat(trim.residual(x, u, p, xdot), *(xdot[s] for s in new))
+
+    guess = None
+    if trim.guess is not None:
+
+        def guess(c: Any, p: Any, options: Any, aero: Any) -> dict:
+            out = dict(trim.guess(c, p, options, aero))
+            return {**out, **{s: out.get(control, 0.0) for s, control in position.items()}}
+
+    return dataclasses.replace(
+        trim, unknowns=(*trim.unknowns, *unknowns), assemble=assemble, residual=residual,
+        guess=guess,
+    )
+
+
+def with_laws(spec: ModelSpec, structure: Structure) -> ModelSpec:
+    """``spec`` with a deck's control laws and surface actuators (``structure``:
+    :attr:`symflight.io.deck.Deck.laws`), made once per declaration and structure.
+
+    Raises
+    ------
+    LawError
+        An unknown ``from`` signal or ``to`` control, a law named like a signal, a state
+        name used twice (the algebraic loop is found when the equations are built).
+    """
+    structure = tuple(structure)
+    return variant_of(spec, ("laws", structure), lambda: _variant(spec, structure))
+
+
+def _variant(spec: ModelSpec, structure: Structure) -> ModelSpec:
+    layout = _layout(structure)
+    _check(spec, layout)
+    states, outputs = _signals(spec, layout)
+    presets = {}
+    for preset, names in spec.state_presets.items():
+        laws = [
+            s
+            for name, source, _, blocks in layout.laws
+            if source in names or source not in spec.state_names
+            for _, _, n in blocks
+            for s in n
+        ]
+        acts = [s for a in layout.actuators for s in (*a[3], *a[4])]
+        presets[preset] = (*names, *laws, *acts)
+    return dataclasses.replace(
+        spec,
+        states=(*spec.states, *states),
+        outputs=(*spec.outputs, *outputs),
+        mode_families=(*spec.mode_families, *_families(layout)),
+        default_states=(*spec.default_states, *layout.states),
+        trims=tuple(_trim(t, layout) for t in spec.trims),
+        equations=_equations(spec.equations, layout),
+        state_presets=presets,
+    )
