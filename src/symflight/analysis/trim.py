@@ -23,6 +23,7 @@ from symflight.analysis.newton import TRIM_TOLERANCE, inside, solve_point
 from symflight.analysis.validity import point_warnings
 from symflight.errors import TrimError, UsageError, format_condition
 from symflight.physics.eom.spec import ModelSpec, TrimSpec
+from symflight.physics.laws import integrator_states
 from symflight.physics.model import CompiledTrim, Model
 
 __all__ = [
@@ -294,7 +295,7 @@ def trim(
     if newton:
         op = _newton(model, problem, cond, z0, (lo, hi), first, start)
         if op is not None:
-            return op
+            return _law_equilibrium(model, op)
     options = {**DEFAULT_SOLVER_OPTIONS, **(solver_options or {})}
     solver = _solver(problem, tuple(sorted(options.items())))
     P = np.concatenate([c, model.param_values])
@@ -308,7 +309,7 @@ def trim(
     converged = bool(stats.get("success", False)) and residual <= TRIM_TOLERANCE
     if not converged:
         raise _explain(model, problem, cond, solver, P, z0, (lo, hi), stats, residual)
-    return OperatingPoint(
+    op = OperatingPoint(
         model=model,
         condition=cond,
         x=x,
@@ -320,9 +321,41 @@ def trim(
         solve_time=elapsed,
         trim=problem.spec.name,
     )
+    return _law_equilibrium(model, op)
 
 
 METHODS = ("auto", "ipopt")
+
+#: an integrator's input beyond this (its state's rate, SI) at a trim: no equilibrium
+LAW_RATE_TOLERANCE = 1e-8
+
+
+def _law_equilibrium(model: Model, op: OperatingPoint) -> OperatingPoint:
+    """``op``, unless a control law's integrator is not at rest there (its input is not 0:
+    an integrator of r in a turn), refused in one line naming the law.  A trim holds an
+    integrator's state at 0 (:func:`symflight.physics.laws.integrator_states`)."""
+    held = _integrators(model.options)
+    if not held:
+        return op
+    xdot = model.xdot(op.x, op.u)
+    for state, (law, source) in held.items():
+        if abs(xdot[model.state_names.index(state)]) > LAW_RATE_TOLERANCE:
+            signal = model.spec.signal(source)
+            value = {**op.outputs, **op.states}[source]
+            raise TrimError(
+                op.condition,
+                f"the control law {law} has no equilibrium at this condition: its integrator "
+                f"needs {source} = 0, and the trim has {source} = "
+                f"{signal.shown(value):.4g} {signal.shown_unit}",
+                status="law_equilibrium",
+            )
+    return op
+
+
+@functools.lru_cache(maxsize=64)
+def _integrators(options: tuple[tuple[str, Any], ...]) -> dict[str, tuple[str, str]]:
+    laws = dict(options).get("laws")
+    return integrator_states(laws) if laws else {}
 
 
 def _needs_thrust(model: Model, spec: TrimSpec, cond: Mapping[str, float]) -> None:

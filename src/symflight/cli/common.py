@@ -29,14 +29,15 @@ __all__ = [
 
 
 def build(deck: Deck, args: argparse.Namespace) -> Model:
-    """The deck's model, or the one ``--model`` names (one-line error if unknown)."""
+    """The deck's model, or the one ``--model`` names (one-line error if unknown); with
+    ``--open-loop`` the bare airframe (no control laws, actuators or delays)."""
 
     name = getattr(args, "model", None)
     if name is not None and name not in eom.names():
         raise UsageError(
             f"--model {name}", f"unknown model {name!r}; {suggest(name, list(eom.names()))}"
         )
-    return build_model(deck, name)
+    return build_model(deck, name, laws=not getattr(args, "open_loop", False))
 
 
 def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:

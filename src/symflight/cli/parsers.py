@@ -51,6 +51,18 @@ def add_model_argument(parser: argparse.ArgumentParser) -> None:
         "model: turns with -c turn_rate=…, -c phi=… or -c n=…, sideslips with -c beta=…, "
         "pull-ups with -c pitch_rate=…)",
     )
+    add_open_loop_argument(parser)
+
+
+# ----------------------------------------------------------------- control laws (issue 20)
+def add_open_loop_argument(parser: argparse.ArgumentParser) -> None:
+    """``--open-loop``: the bare airframe, without the deck's control laws and actuators."""
+    parser.add_argument(
+        "--open-loop",
+        action="store_true",
+        help="the bare airframe: without the deck's control_laws and its controls' "
+        "actuators and delays (the controls are the surfaces)",
+    )
 
 
 def add_condition_arguments(

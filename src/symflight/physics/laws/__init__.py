@@ -4,6 +4,12 @@ augmentation that wraps any model plug-in with them (:mod:`~symflight.physics.la
 
 from __future__ import annotations
 
-from symflight.physics.laws.augment import LawError, actuator_states, law_states, with_laws
+from symflight.physics.laws.augment import (
+    LawError,
+    actuator_states,
+    integrator_states,
+    law_states,
+    with_laws,
+)
 
-__all__ = ["with_laws", "LawError", "law_states", "actuator_states"]
+__all__ = ["with_laws", "LawError", "law_states", "actuator_states", "integrator_states"]

@@ -33,7 +33,14 @@ import casadi as ca
 from symflight.physics.eom.spec import ModeFamily, ModelSpec, Signal, TrimSpec, Unknown, variant_of
 from symflight.physics.laws.blocks import FEEDTHROUGH, series, state_space, state_suffixes
 
-__all__ = ["with_laws", "LawError", "law_states", "actuator_states", "Layout"]
+__all__ = [
+    "with_laws",
+    "LawError",
+    "law_states",
+    "actuator_states",
+    "integrator_states",
+    "Layout",
+]
 
 #: the (laws, actuators) structure of :attr:`symflight.io.deck.Deck.laws`
 Structure = tuple[tuple[Any, ...], ...]
@@ -252,6 +259,12 @@ def _signals(spec: ModelSpec, layout: Layout) -> tuple[list[Signal], list[Signal
                 shown = unit + "/s" if s.endswith(".rate") and unit != "-" else unit
                 label = f"{kind} state of the control law {name}"
                 states.append(Signal(s, shown, label, s, s, _DISPLAY.get(shown, "")))
+            if kind == "integrator":
+                states[-1] = dataclasses.replace(
+                    states[-1],
+                    unit=unit.removesuffix("/s") if unit.endswith("/s") else f"{unit} s",
+                    display=_DISPLAY.get(unit, "").removesuffix("/s"),
+                )
             if kind in ("gain", "integrator", "lag"):
                 unit = _unit(spec, to)
         to_unit = _unit(spec, to)
@@ -281,14 +294,58 @@ def _families(layout: Layout) -> tuple[ModeFamily, ...]:
     return tuple(out)
 
 
+#: a block's steady gain (an integrator's: its state is held at 0 in a trim)
+_DC = {
+    "gain": lambda v: v[""],
+    "lag": lambda v: v["k"],
+    "washout": lambda v: 0.0,
+    "integrator": lambda v: 0.0,
+}
+
+
+def _steady(layout: Layout, x: Mapping[str, Any], p: Any) -> tuple[dict, dict]:
+    """The laws' states and outputs in steady flight at the state ``x`` (a trim's estimate:
+    the laws fed by a state; those fed by an output start at 0)."""
+    states: dict[str, Any] = {}
+    offsets: dict[str, Any] = {}
+    for name, source, to, blocks in layout.laws:
+        if source not in x:
+            continue
+        v = x[source]
+        for i, (kind, _, names) in enumerate(blocks):
+            if kind in ("lag", "lead_lag", "washout", "actuator", "second_order"):
+                states[names[0]] = v  # (a first order's state follows its input)
+            values = _values(p, f"control_laws.{name}.blocks[{i}].{kind}", kind)
+            v = v * _DC[kind](values) if kind in _DC else v
+        offsets[to] = offsets.get(to, 0.0) + v
+    return states, offsets
+
+
+def _integrators(layout: Layout) -> dict[str, tuple[str, str]]:
+    return {
+        names[0]: (name, source)
+        for name, source, _, blocks in layout.laws
+        for kind, _, names in blocks
+        if kind == "integrator"
+    }
+
+
+def integrator_states(structure: Structure) -> dict[str, tuple[str, str]]:
+    """``{integrator state: (law, from signal)}``: the states a trim holds at 0 (their
+    equilibrium needs the law's input at 0, checked after the trim,
+    :func:`symflight.analysis.trim.trim`)."""
+    return _integrators(_layout(structure))
+
+
 def _trim(trim: TrimSpec, layout: Layout) -> TrimSpec:
-    new = layout.states
+    held = _integrators(layout)  # (at 0: the pilot's part carries the trim)
+    new = tuple(s for s in layout.states if s not in held)
     position = {a[4][0]: a[0] for a in layout.actuators if a[4]}
     unknowns = tuple(Unknown(s, 0.0, (-1e6, 1e6), 1e9, limits=(-1e6, 1e6)) for s in new)
 
     def assemble(z: Any, c: Any, p: Any) -> tuple[dict, dict]:
         x, u = trim.assemble(z, c, p)
-        return {**x, **{s: z[s] for s in new}}, u
+        return {**x, **{s: z[s] for s in new}, **dict.fromkeys(held, 0.0)}, u
 
     def residual(x: Any, u: Any, p: Any, xdot: Any) -> ca.SX:
         return ca.vertcat(trim.residual(x, u, p, xdot), *(xdot[s] for s in new))
@@ -298,7 +355,13 @@ def _trim(trim: TrimSpec, layout: Layout) -> TrimSpec:
 
         def guess(c: Any, p: Any, options: Any, aero: Any) -> dict:
             out = dict(trim.guess(c, p, options, aero))
-            return {**out, **{s: out.get(control, 0.0) for s, control in position.items()}}
+            x, _ = trim.assemble({k.name: out.get(k.name, k.guess) for k in trim.unknowns}, c, p)
+            states, offsets = _steady(layout, x, p)
+            surfaces = {s: out.get(control, 0.0) for s, control in position.items()}
+            for control, offset in offsets.items():  # the pilot's part: the surface less the laws
+                if control in out:
+                    out[control] = out[control] - offset
+            return {**out, **states, **surfaces}
 
     return dataclasses.replace(
         trim, unknowns=(*trim.unknowns, *unknowns), assemble=assemble, residual=residual,
