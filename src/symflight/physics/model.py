@@ -20,6 +20,7 @@ import numpy as np
 
 from symflight.errors import DeckError
 from symflight.io.deck import Deck
+from symflight.io.yamlio import line_of
 from symflight.physics import eom as eom_registry
 from symflight.physics.aero import Aerodynamics, build_aerodynamics
 from symflight.physics.eom.controls import structural
@@ -471,6 +472,16 @@ def _structure(options: tuple[tuple[str, Any], ...]) -> tuple[tuple[str, Any], .
     return tuple((k, structural(v) if k == "controls" else v) for k, v in options)
 
 
+def _law_error(deck: Deck, exc: LawError) -> DeckError:
+    """A control law's error at its key, with the key's line in the file."""
+    loc: list[str | int] = []
+    for part in exc.key.split("."):
+        key, _, index = part.partition("[")
+        loc += [key, int(index.rstrip("]"))] if index else [key]
+    line = line_of(deck.tree, tuple(loc)) if deck.tree is not None else None
+    return DeckError(deck.source, exc.key, exc.message, line)
+
+
 def build_model(deck: Deck, model: str | None = None, *, laws: bool = True) -> Model:
     """Compile a deck into its CasADi model.
 
@@ -499,7 +510,7 @@ def build_model(deck: Deck, model: str | None = None, *, laws: bool = True) -> M
     try:
         spec = eom_registry.get(name, options)
     except LawError as exc:
-        raise DeckError(deck.source, exc.key, exc.message) from None
+        raise _law_error(deck, exc) from None
     except ValueError as exc:
         raise DeckError(deck.source, "model", str(exc)) from None
     # (a coefficient made of tables or named terms needs none of the shorthand keys)
@@ -513,7 +524,7 @@ def build_model(deck: Deck, model: str | None = None, *, laws: bool = True) -> M
     try:
         compiled = _compile(spec.name, _structure(options), param_names)
     except LawError as exc:  # (an algebraic loop: found as the equations are built)
-        raise DeckError(deck.source, exc.key, exc.message) from None
+        raise _law_error(deck, exc) from None
     return Model(
         deck=deck,
         eom=spec.name,

@@ -1,0 +1,412 @@
+"""Control laws in the loop (issue 20, item 2): the deck's ``control_laws`` and surface
+actuators, the augmented model's trim, exact A and B, modes and Levels.
+
+The closed-loop A and B are checked against an independent interconnection written here:
+the bare airframe's A, B (``laws=False``) at the same state and surface positions, and
+each law's state space assembled by hand with numpy (C picking the ``from`` state).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import symflight as sf
+from symflight.criteria import model_criteria
+from symflight.criteria.assess import point_verdicts
+from symflight.criteria.inputs import point_values
+from symflight.errors import DeckError, TrimError
+from symflight.io.deck import load_deck, load_deck_text
+
+ROOT = Path(__file__).resolve().parents[1]
+A310 = ROOT / "aircraft" / "a310.yaml"
+F16 = ROOT / "aircraft" / "f16.yaml"
+F16_SAS = ROOT / "aircraft" / "f16_sas.yaml"
+
+YAW_AND_PITCH = """
+control_laws:
+  yaw_damper:
+    from: r
+    blocks:
+      - washout: 1.0 s
+      - gain: 1.5 s
+    to: rudder
+  pitch_damper:
+    from: q
+    blocks: [{gain: 0.3 s}, {actuator: {tau: 0.05 s}}]
+    to: elevator
+"""
+
+F16_PITCH = """
+control_laws:
+  pitch_damper:
+    from: q
+    blocks: [{gain: 0.3 s}, {actuator: {tau: 0.05 s}}]
+    to: elevator
+  alpha_feedback:
+    from: alpha
+    blocks: [{lag: {tau: 0.1 s, k: 1.0}}]
+    to: elevator
+"""
+
+
+def _deck(path: Path, extra: str, name: str = "laws.yaml"):
+    return load_deck_text(path.read_text().rstrip("\n") + "\n" + extra, name)
+
+
+# --------------------------------------------------------------------------- by hand
+def _ss(kind: str, **v: float) -> tuple[np.ndarray, ...]:
+    """A block's (A, B, C, D), written out independently of symflight.physics.laws."""
+    if kind == "gain":
+        return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[v["k"]]])
+    if kind == "washout":  # τs/(τs + 1) = 1 − 1/(τs + 1)
+        t = v["tau"]
+        return np.array([[-1 / t]]), np.array([[1 / t]]), np.array([[-1.0]]), np.array([[1.0]])
+    if kind in ("actuator", "lag"):  # k/(τs + 1)
+        t, k = v["tau"], v.get("k", 1.0)
+        return np.array([[-1 / t]]), np.array([[1 / t]]), np.array([[k]]), np.array([[0.0]])
+    raise ValueError(kind)
+
+
+def _series(*blocks: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+    """Blocks in series: the first's output feeds the second."""
+    A, B, C, D = blocks[0]
+    for A2, B2, C2, D2 in blocks[1:]:
+        n1, n2 = A.shape[0], A2.shape[0]
+        A = np.block([[A, np.zeros((n1, n2))], [B2 @ C, A2]])
+        B = np.vstack([B, B2 @ D])
+        C = np.hstack([D2 @ C, C2])
+        D = D2 @ D
+    return A, B, C, D
+
+
+def _interconnect(model, op, laws, actuators=()):
+    """The closed loop's (A, B) from the bare airframe's at the same point.
+
+    ``laws``: (from state, to control, (A, B, C, D)) in the deck's order; ``actuators``:
+    (control, τ) surface actuators (a state each, after the laws').
+    """
+    bare = sf.build_model(model.deck, model.eom, laws=False)
+    names = list(bare.state_names)
+    n = len(names)
+    x = op.x[:n]
+    x_laws = op.x[n:]
+    controls = list(bare.control_names)
+    u_surface = op.u.copy()
+    k = 0
+    for source, to, (A, B, C, D) in laws:
+        m = A.shape[0]
+        y = float(x[names.index(source)])
+        u_surface[controls.index(to)] += float((C @ x_laws[k : k + m] + D[:, 0] * y)[0])
+        k += m
+    for control, _tau in actuators:  # the surface the aerodynamics read: the actuator's state
+        u_surface[controls.index(control)] = x_laws[k]
+        k += 1
+    A0, B0 = (np.asarray(v) for v in bare.jacobians(x, u_surface, bare.param_values))
+    m_total = len(op.x) - n
+    N = n + m_total
+    A = np.zeros((N, N))
+    Bc = np.zeros((N, len(controls)))
+    # the command of each control: pilot + laws (a row per control over [x, x_laws] and u)
+    Kx = np.zeros((len(controls), N))
+    Ku = np.eye(len(controls))
+    k = n
+    for source, to, (Al, Bl, Cl, Dl) in laws:
+        m = Al.shape[0]
+        j, c = names.index(source), controls.index(to)
+        A[k : k + m, k : k + m] = Al
+        A[k : k + m, j] = Bl[:, 0]
+        Kx[c, k : k + m] += Cl[0]
+        Kx[c, j] += Dl[0, 0]
+        k += m
+    surface_x, surface_u = Kx.copy(), Ku.copy()  # the surfaces over [x, x_laws] and u
+    for control, tau in actuators:
+        c = controls.index(control)
+        A[k] = -np.eye(N)[k] / tau + Kx[c] / tau
+        Bc[k] = Ku[c] / tau
+        surface_x[c], surface_u[c] = np.eye(N)[k], 0.0
+        k += 1
+    A[:n, :n] += A0
+    A[:n] += B0 @ surface_x
+    Bc[:n] += B0 @ surface_u
+    return A, Bc
+
+
+def _full(op):
+    lin = sf.linearize(op, states=list(op.model.state_names))
+    return lin.A, lin.B
+
+
+def test_a310_six_dof_closed_loop_equals_the_interconnection():
+    model = sf.build_model(_deck(A310, YAW_AND_PITCH), "six_dof")
+    assert model.state_names[-2:] == ("yaw_damper.washout", "pitch_damper.actuator")
+    laws = [
+        ("r", "rudder", _series(_ss("washout", tau=1.0), _ss("gain", k=1.5))),
+        ("q", "elevator", _series(_ss("gain", k=0.3), _ss("actuator", tau=0.05))),
+    ]
+    for condition in ({"V": 250, "H": 4000}, {"V": 200, "H": 3000, "phi": "30 deg"}):
+        op = sf.trim(model, condition)
+        A, B = _full(op)
+        A_ref, B_ref = _interconnect(model, op, laws)
+        assert np.max(np.abs(A - A_ref)) <= 1e-10 * max(1.0, np.max(np.abs(A_ref)))
+        assert np.max(np.abs(B - B_ref)) <= 1e-10 * max(1.0, np.max(np.abs(B_ref)))
+        ev = np.sort_complex(np.linalg.eigvals(A))
+        ev_ref = np.sort_complex(np.linalg.eigvals(A_ref))
+        assert np.max(np.abs(ev - ev_ref)) <= 1e-10 * max(1.0, np.max(np.abs(ev_ref)))
+
+
+def test_f16_pitch_damper_with_an_actuator_equals_the_interconnection():
+    model = sf.build_model(_deck(F16, F16_PITCH))
+    laws = [
+        ("q", "elevator", _series(_ss("gain", k=0.3), _ss("actuator", tau=0.05))),
+        ("alpha", "elevator", _ss("lag", tau=0.1, k=1.0)),
+    ]
+    op = sf.trim(model, V="502 ft/s", H=0)
+    A, B = _full(op)
+    A_ref, B_ref = _interconnect(model, op, laws)
+    assert np.max(np.abs(A - A_ref)) <= 1e-10 * np.max(np.abs(A_ref))
+    assert np.max(np.abs(B - B_ref)) <= 1e-10 * np.max(np.abs(B_ref))
+
+
+def test_f16_sas_surface_actuators_equal_the_interconnection():
+    model = sf.build_model(load_deck(F16_SAS))
+    assert model.state_names[-4:] == (
+        "yaw_damper.washout",
+        "elevator.actuator",
+        "aileron.actuator",
+        "rudder.actuator",
+    )
+    laws = [
+        ("q", "elevator", _ss("gain", k=0.3)),
+        ("alpha", "elevator", _ss("gain", k=1.0)),
+        ("r", "rudder", _series(_ss("washout", tau=1.0), _ss("gain", k=0.5))),
+    ]
+    actuators = [("elevator", 0.0495), ("aileron", 0.0495), ("rudder", 0.0495)]
+    for condition in ({"V": "502 ft/s", "H": 0}, {"V": "502 ft/s", "H": 0, "phi": "30 deg"}):
+        op = sf.trim(model, condition)
+        A, B = _full(op)
+        A_ref, B_ref = _interconnect(model, op, laws, actuators)
+        assert np.max(np.abs(A - A_ref)) <= 1e-10 * np.max(np.abs(A_ref))
+        assert np.max(np.abs(B - B_ref)) <= 1e-10 * np.max(np.abs(B_ref))
+
+
+# --------------------------------------------------------------------------- the F-16's SAS
+def test_f16_sas_short_period_is_a_stable_pair_assessed_to_level_1():
+    bare = sf.build_model(load_deck(F16_SAS), laws=False)  # the shipped F-16's airframe
+    op = sf.trim(bare, V="502 ft/s", H=0)
+    (sp,) = [m for m in sf.modes(sf.linearize(op)) if m.name == "short_period"]
+    assert np.allclose(sorted(e.real for e in sp.eigenvalues), [-1.9114, 0.10257], atol=5e-4)
+
+    model = sf.build_model(load_deck(F16_SAS))
+    op = sf.trim(model, V="502 ft/s", H=0)
+    modes = sf.modes(sf.linearize(op))
+    (sp,) = [m for m in modes if m.name == "short_period"]
+    # measured: -2.68884 ± 2.81583j (wn 3.893 rad/s, zeta 0.691)
+    assert sp.oscillatory and sp.stable
+    assert sp.eigenvalues[0].real == pytest.approx(-2.68884, abs=1e-4)
+    assert abs(sp.eigenvalues[0].imag) == pytest.approx(2.81583, abs=1e-4)
+    assert sp.zeta == pytest.approx(0.6906, abs=1e-4)
+    verdicts = point_verdicts(model_criteria(model.spec), point_values(modes, op.outputs), "A", "IV")
+    levels = {v["criterion"]: v["level"] for v in verdicts}
+    assert levels["short_period_damping"] == 1
+    assert levels["short_period_frequency"] == 1
+    # the laws' and actuators' roots are families of their own
+    names = {m.name: m for m in modes}
+    assert names["yaw_damper"].eigenvalues[0].real == pytest.approx(-1.298, abs=1e-3)
+    for control in ("elevator", "aileron", "rudder"):
+        assert f"{control}_actuator" in names
+
+
+def test_a_washout_root_is_the_yaw_damper_not_the_spiral():
+    model = sf.build_model(_deck(A310, YAW_AND_PITCH.replace("1.5 s", "0 s")), "six_dof")
+    modes = {m.name: m for m in sf.modes(sf.linearize(sf.trim(model, V=250, H=4000)))}
+    # a gain of 0: the washout's root is exactly -1/τ, decoupled from the airframe
+    assert modes["yaw_damper"].eigenvalues[0] == pytest.approx(-1.0, abs=1e-12)
+    bare = sf.build_model(load_deck(A310), "six_dof")
+    spiral = {m.name: m for m in sf.modes(sf.linearize(sf.trim(bare, V=250, H=4000)))}["spiral"]
+    assert modes["spiral"].eigenvalues[0] == pytest.approx(spiral.eigenvalues[0], abs=1e-12)
+
+
+# --------------------------------------------------------------------------- trims
+def test_a_washout_leaves_the_trim_unchanged_even_in_a_turn():
+    bare = sf.build_model(load_deck(A310), "six_dof")
+    model = sf.build_model(_deck(A310, YAW_AND_PITCH), "six_dof")
+    for condition in ({"V": 250, "H": 4000}, {"V": 200, "H": 3000, "phi": "30 deg"}):
+        op0, op = sf.trim(bare, condition), sf.trim(model, condition)
+        n = len(bare.state_names)
+        if "phi" not in condition:  # q = 0: the pitch damper's output is 0 too
+            assert np.allclose(op.x[:n], op0.x, rtol=0, atol=1e-9)
+            assert np.allclose(op.u, op0.u, rtol=0, atol=1e-9)
+        else:  # the washout's output is 0; the pitch damper's 0.3 s · q is on the elevator
+            surface = op.u.copy()
+            surface[model.control_names.index("elevator")] += op.outputs["pitch_damper"]
+            assert np.allclose(op.x[:n], op0.x, rtol=0, atol=1e-9)
+            assert np.allclose(surface, op0.u, rtol=0, atol=1e-9)
+            assert op.outputs["yaw_damper"] == pytest.approx(0.0, abs=1e-12)
+            assert op.states["yaw_damper.washout"] == pytest.approx(op.states["r"], abs=1e-12)
+            assert op.outputs["pitch_damper"] == pytest.approx(0.3 * op.states["q"], abs=1e-12)
+
+
+def test_a_pure_gain_on_q_in_level_flight_leaves_the_trim_unchanged():
+    law = "control_laws:\n  qd:\n    from: q\n    blocks: [{gain: 0.4 s}]\n    to: elevator\n"
+    for path, model_name in ((A310, "longitudinal"), (A310, "six_dof"), (F16, None)):
+        bare = sf.build_model(load_deck(path), model_name)
+        model = sf.build_model(_deck(path, law), model_name)
+        assert model.state_names == bare.state_names  # (a gain has no state)
+        condition = {"V": 250, "H": 4000} if path == A310 else {"V": "502 ft/s", "H": 0}
+        op0, op = sf.trim(bare, condition), sf.trim(model, condition)
+        assert np.allclose(op.x, op0.x, rtol=0, atol=1e-10)
+        assert np.allclose(op.u, op0.u, rtol=0, atol=1e-10)
+
+
+INTEGRATOR = "control_laws:\n  hold:\n    from: r\n    blocks: [{integrator: 0.5}]\n    to: rudder\n"
+
+
+def test_an_integrator_of_r_in_a_turn_is_refused_in_one_line():
+    model = sf.build_model(_deck(A310, INTEGRATOR), "six_dof")
+    level = sf.trim(model, V=250, H=4000)  # r = 0: at rest (its state held at 0)
+    assert level.states["hold.integrator"] == 0.0
+    with pytest.raises(TrimError) as caught:
+        sf.trim(model, V=250, H=4000, phi="30 deg")
+    assert str(caught.value) == (
+        "no trim at V=250 m/s, H=4000 m, phi=30 deg: the control law hold has no equilibrium "
+        "at this condition: its integrator needs r = 0, and the trim has r = 1.122 deg/s"
+    )
+
+
+def test_cli_integrator_in_a_turn_and_open_loop(tmp_path):
+    path = tmp_path / "hold.yaml"
+    path.write_text(A310.read_text() + "\n" + INTEGRATOR)
+    run = [sys.executable, "-m", "symflight", "trim", str(path), "--model", "six_dof"]
+    done = subprocess.run(
+        [*run, "-c", "V=250", "-c", "H=4000", "-c", "phi=30deg"], capture_output=True, text=True
+    )
+    assert done.returncode == 1 and done.stdout == ""  # (a trim that fails: exit 1)
+    assert done.stderr.count("\n") == 1 and "control law hold has no equilibrium" in done.stderr
+    done = subprocess.run(
+        [*run, "-c", "V=250", "-c", "H=4000", "-c", "phi=30deg", "--open-loop"],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0 and "hold.integrator" not in done.stdout
+
+
+def test_cli_linearize_open_loop_is_the_bare_airframe():
+    run = [sys.executable, "-m", "symflight", "linearize", str(F16_SAS), "-c", "V=502ft/s"]
+    closed = subprocess.run([*run, "-c", "H=0"], capture_output=True, text=True)
+    bare = subprocess.run([*run, "-c", "H=0", "--open-loop"], capture_output=True, text=True)
+    assert closed.returncode == 0 and bare.returncode == 0
+    assert "-2.6888 ± 2.8158j" in closed.stdout and "elevator_actuator" in closed.stdout
+    assert "-2.6888" not in bare.stdout and "actuator" not in bare.stdout
+    assert "0.10257" in bare.stdout  # the split short period's divergent root
+
+
+# --------------------------------------------------------------------------- parameters
+def test_set_reaches_a_gain_through_the_same_compiled_model():
+    deck = load_deck(F16_SAS)
+    path = "control_laws.pitch_damper.blocks[0].gain"
+    assert deck.numbers[path] == 0.3
+    changed = deck.with_overrides({path: "0.5 s"})
+    assert changed.numbers[path] == 0.5
+    m1, m2 = sf.build_model(deck), sf.build_model(changed)
+    assert m2.compiled is m1.compiled and m2.param(path) == 0.5
+    sp = {}
+    for key, m in (("0.3", m1), ("0.5", m2)):
+        op = sf.trim(m, V="502 ft/s", H=0)
+        sp[key] = [x for x in sf.modes(sf.linearize(op)) if x.name == "short_period"][0]
+    assert sp["0.5"].zeta > sp["0.3"].zeta + 0.05
+    deeper = deck.with_overrides({"control_laws.yaw_damper.blocks[0].washout": 2})
+    assert deeper.numbers["control_laws.yaw_damper.blocks[0].washout"] == 2.0
+
+
+def test_set_errors_at_law_paths():
+    deck = load_deck(F16_SAS)
+    with pytest.raises(DeckError) as caught:
+        deck.with_overrides({"control_laws.pitch_damper.blocks[3].gain": 1})
+    assert str(caught.value).endswith("expected one of 1 entries, found [3]")
+    with pytest.raises(DeckError) as caught:
+        deck.with_overrides({"control_laws.yaw_damper.blocks[0].washout": "-1 s"})
+    assert str(caught.value) == (
+        "--set control_laws.yaw_damper.blocks[0].washout: expected a positive time, found '-1 s'"
+    )
+
+
+# --------------------------------------------------------------------------- bad laws
+LAW = "control_laws:\n  yd:\n    from: {src}\n    blocks: [{blocks}]\n    to: {to}\n"
+BAD = [
+    (
+        {"src": "rr"},
+        ":53 control_laws.yd.from: expected a state or an output of the six_dof model, found 'rr'",
+    ),
+    (
+        {"to": "rudderr"},
+        ":55 control_laws.yd.to: expected a control of the six_dof model (throttle, elevator, "
+        "aileron, rudder), found 'rudderr'",
+    ),
+    (
+        {"blocks": "{washout: 0 s}"},
+        ":54 control_laws.yd.blocks[0].washout: expected a positive time, found '0 s'",
+    ),
+    (
+        {"blocks": "{lag: {tau: -1 s, k: 2}}"},
+        ":54 control_laws.yd.blocks[0].lag.tau: expected a positive time, found '-1 s'",
+    ),
+    (
+        {"blocks": "{washin: 1 s}"},
+        ":54 control_laws.yd.blocks[0]: expected one block kind of gain, lag, lead_lag, "
+        "washout, integrator, second_order, actuator, delay, found 'washin'",
+    ),
+    (
+        {"blocks": "{gain: 2 kg}"},
+        ":54 control_laws.yd.blocks[0].gain: expected a gain (a number, or a time such as "
+        "1.5 s for a rate fed back to an angle), found '2 kg'",
+    ),
+    ({"blocks": ""}, ":54 control_laws.yd.blocks: expected at least one block, found none"),
+    (
+        {"src": "CL", "to": "elevator", "blocks": "{gain: 0.1}"},
+        ":53 control_laws.yd.from: expected a signal that does not depend directly on the "
+        "elevator it drives, found 'CL', which does: an algebraic loop through blocks that all "
+        "feed through (add a lag or an actuator)",
+    ),
+    (
+        {"yd": "elevator", "src": "q", "to": "elevator", "blocks": "{actuator: {tau: 0.05 s}}"},
+        ":52 control_laws.elevator: expected a law's name the model does not use, found "
+        "'elevator'",
+    ),
+]
+
+
+@pytest.mark.parametrize(("change", "message"), BAD)
+def test_bad_laws_are_one_line_errors(tmp_path, change, message):
+    values = {"src": "r", "to": "rudder", "blocks": "{gain: 1}", **change}
+    law = LAW.format(**values).replace("  yd:", f"  {values.get('yd', 'yd')}:")
+    path = tmp_path / "bad.yaml"
+    path.write_text(A310.read_text() + "\n" + law)
+    cmd = [sys.executable, "-m", "symflight", "trim", str(path), "--model", "six_dof"]
+    done = subprocess.run([*cmd, "-c", "V=250", "-c", "H=4000"], capture_output=True, text=True)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr == f"symflight: error: {path}{message}\n"
+
+
+def test_a_lag_breaks_the_algebraic_loop():
+    law = "control_laws:\n  cl:\n    from: CL\n    blocks: [{lag: {tau: 0.2 s, k: 0.01}}]\n"
+    model = sf.build_model(_deck(A310, law + "    to: elevator\n"), "six_dof")
+    op = sf.trim(model, V=250, H=4000)
+    assert op.outputs["cl"] == pytest.approx(0.01 * op.outputs["CL"], rel=1e-9)
+
+
+def test_a_bad_surface_actuator_is_a_one_line_error():
+    text = A310.read_text().replace(
+        "elevator: {min: -20 deg, max: 20 deg}",
+        "elevator: {min: -20 deg, max: 20 deg, actuator: {tau: 0.05 s, wn: 3 rad/s}}",
+    )
+    with pytest.raises(DeckError) as caught:
+        load_deck_text(text, "act.yaml")
+    assert str(caught.value) == (
+        "act.yaml:41 controls.elevator.actuator: expected {tau} or {tau, rate} (first order) "
+        "or {wn, zeta} (second order), found ['tau', 'wn']"
+    )
