@@ -98,7 +98,7 @@ def _interconnect(model, op, laws, actuators=()):
     controls = list(bare.control_names)
     u_surface = op.u.copy()
     k = 0
-    for source, to, (A, B, C, D) in laws:
+    for source, to, (A, _, C, D) in laws:
         m = A.shape[0]
         y = float(x[names.index(source)])
         u_surface[controls.index(to)] += float((C @ x_laws[k : k + m] + D[:, 0] * y)[0])
@@ -210,7 +210,9 @@ def test_f16_sas_short_period_is_a_stable_pair_assessed_to_level_1():
     assert sp.eigenvalues[0].real == pytest.approx(-2.68884, abs=1e-4)
     assert abs(sp.eigenvalues[0].imag) == pytest.approx(2.81583, abs=1e-4)
     assert sp.zeta == pytest.approx(0.6906, abs=1e-4)
-    verdicts = point_verdicts(model_criteria(model.spec), point_values(modes, op.outputs), "A", "IV")
+    verdicts = point_verdicts(
+        model_criteria(model.spec), point_values(modes, op.outputs), "A", "IV"
+    )
     levels = {v["criterion"]: v["level"] for v in verdicts}
     assert levels["short_period_damping"] == 1
     assert levels["short_period_frequency"] == 1
@@ -263,7 +265,9 @@ def test_a_pure_gain_on_q_in_level_flight_leaves_the_trim_unchanged():
         assert np.allclose(op.u, op0.u, rtol=0, atol=1e-10)
 
 
-INTEGRATOR = "control_laws:\n  hold:\n    from: r\n    blocks: [{integrator: 0.5}]\n    to: rudder\n"
+INTEGRATOR = (
+    "control_laws:\n  hold:\n    from: r\n    blocks: [{integrator: 0.5}]\n    to: rudder\n"
+)
 
 
 def test_an_integrator_of_r_in_a_turn_is_refused_in_one_line():
@@ -374,8 +378,7 @@ BAD = [
     ),
     (
         {"yd": "elevator", "src": "q", "to": "elevator", "blocks": "{actuator: {tau: 0.05 s}}"},
-        ":52 control_laws.elevator: expected a law's name the model does not use, found "
-        "'elevator'",
+        ":52 control_laws.elevator: expected a law's name the model does not use, found 'elevator'",
     ),
 ]
 

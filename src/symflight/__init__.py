@@ -22,6 +22,8 @@ every file and folder in this table):
   controls)
 * ``physics/`` -- atmosphere, airspeed, aerodynamics, tables, forces, propulsion, the model
 * ``physics/eom/`` -- the model plug-ins (longitudinal, six_dof) and their approximations
+* ``physics/laws/`` -- control laws in the loop: the blocks' state spaces and the
+  augmentation of any model with the deck's laws, surface actuators and delays
 * ``analysis/`` -- conditions, trim, linearization, modes, validity, sensitivities, design,
   time responses, checks
 * ``criteria/`` -- the flying-qualities criteria (MIL-F-8785C) and their Levels

@@ -304,7 +304,7 @@ def actuator_numbers(controls: Mapping[str, Any]) -> dict[str, float]:
     out: dict[str, float] = {}
     for name, c in controls.items():
         act, delay = getattr(c, "actuator", None), getattr(c, "delay", None)
-        for key, value in (act.__dict__.items() if act is not None else ()):
+        for key, value in act.__dict__.items() if act is not None else ():
             if value is not None:
                 out[f"controls.{name}.actuator.{key}"] = float(value)
         if delay is not None:

@@ -15,7 +15,6 @@ from symflight.physics.eom.controls import with_controls
 from symflight.physics.eom.engine import with_turbine, without_engine
 from symflight.physics.eom.longitudinal import MODEL as LONGITUDINAL
 from symflight.physics.eom.six_dof import MODEL as SIX_DOF
-from symflight.physics.laws import augment as laws_augment  # (with_laws, used in get)
 from symflight.physics.eom.spec import (
     ConditionVar,
     ModeFamily,
@@ -25,6 +24,7 @@ from symflight.physics.eom.spec import (
     TrimSpec,
     Unknown,
 )
+from symflight.physics.laws import augment as laws_augment  # (with_laws, used in get)
 
 __all__ = [
     "EOM",

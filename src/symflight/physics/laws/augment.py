@@ -31,7 +31,7 @@ from typing import Any
 import casadi as ca
 
 from symflight.physics.eom.spec import ModeFamily, ModelSpec, Signal, TrimSpec, Unknown, variant_of
-from symflight.physics.laws.blocks import FEEDTHROUGH, series, state_space, state_suffixes
+from symflight.physics.laws.blocks import series, state_space, state_suffixes
 
 __all__ = [
     "with_laws",
@@ -282,7 +282,9 @@ def _signals(spec: ModelSpec, layout: Layout) -> tuple[list[Signal], list[Signal
 def _families(layout: Layout) -> tuple[ModeFamily, ...]:
     """A family per law (its states two by two: ``yaw_damper``, ``yaw_damper_2`` …) and
     per actuated control (``elevator_actuator``: its delay's and actuator's states)."""
-    groups = [(name, tuple(s for _, _, n in blocks for s in n)) for name, _, _, blocks in layout.laws]
+    groups = [
+        (name, tuple(s for _, _, n in blocks for s in n)) for name, _, _, blocks in layout.laws
+    ]
     groups += [(f"{a[0]}_actuator", (*a[3], *a[4])) for a in layout.actuators]
     out = []
     for name, states in groups:
@@ -364,7 +366,10 @@ def _trim(trim: TrimSpec, layout: Layout) -> TrimSpec:
             return {**out, **states, **surfaces}
 
     return dataclasses.replace(
-        trim, unknowns=(*trim.unknowns, *unknowns), assemble=assemble, residual=residual,
+        trim,
+        unknowns=(*trim.unknowns, *unknowns),
+        assemble=assemble,
+        residual=residual,
         guess=guess,
     )
 

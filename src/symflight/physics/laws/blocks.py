@@ -28,10 +28,7 @@ from typing import Any
 
 import casadi as ca
 
-__all__ = ["state_space", "state_suffixes", "series", "pade", "FEEDTHROUGH"]
-
-#: the kinds with a direct feedthrough (D ≠ 0): a loop through only these is algebraic
-FEEDTHROUGH = frozenset({"gain", "lead_lag", "washout", "delay"})
+__all__ = ["state_space", "state_suffixes", "series", "pade"]
 
 SS = tuple[ca.SX, ca.SX, ca.SX, ca.SX]
 
@@ -44,7 +41,8 @@ def pade(tau: Any, order: int) -> SS:
     """
     n = order
     c = [
-        math.factorial(2 * n - k) * math.factorial(n)
+        math.factorial(2 * n - k)
+        * math.factorial(n)
         / (math.factorial(2 * n) * math.factorial(k) * math.factorial(n - k))
         for k in range(n + 1)
     ]
