@@ -589,7 +589,31 @@ class DeckSpec(Strict):
     atmosphere: Atmosphere = Atmosphere()
     environment: Environment = Environment()
     flying_qualities: FlyingQualities = FlyingQualities()
-    control_laws: ControlLaws | None = None  # (symflight.io.lawspec)
+    #: ``control_laws`` (:mod:`symflight.io.lawspec`): an optional section, validated
+    #: beside the fields (so that the messages listing the deck's keys stay as they were)
+    control_laws: typing.ClassVar[ControlLaws | None] = None
+
+    @classmethod
+    def _validate(cls, tree: Any, loc: tuple, errors: list) -> Any:
+        if isinstance(tree, cls) or not isinstance(tree, Mapping) or "control_laws" not in tree:
+            return super()._validate(tree, loc, errors)
+        laws = ControlLaws._validate(tree["control_laws"], (*loc, "control_laws"), errors)
+        rest = {k: v for k, v in tree.items() if k != "control_laws"}
+        instance = super()._validate(rest, loc, errors)
+        if instance is not None and laws is not None:
+            object.__setattr__(instance, "__dict__", {**instance.__dict__, "control_laws": laws})
+        return instance
+
+    def model_dump(self, *, by_alias: bool = False) -> dict[str, Any]:
+        """The fields, then the control laws where the deck has them (as in files)."""
+        fields = type(self).model_fields
+        out = {
+            ((fields[k].alias if k in fields else None) or k) if by_alias else k: (
+                v.model_dump(by_alias=by_alias) if isinstance(v, Strict) else v
+            )
+            for k, v in self.__dict__.items()
+        }
+        return out
 
     @model_validator(mode="after")
     def _functions(self) -> DeckSpec:
