@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from math import factorial
 from pathlib import Path
 
 import numpy as np
@@ -413,3 +414,131 @@ def test_a_bad_surface_actuator_is_a_one_line_error():
         "act.yaml:41 controls.elevator.actuator: expected {tau} or {tau, rate} (first order) "
         "or {wn, zeta} (second order), found ['tau', 'wn']"
     )
+
+
+# --------------------------------------------------------------------------- every block
+EVERY_BLOCK = """
+control_laws:
+  pitch:
+    from: q
+    blocks:
+      - lead_lag: {lead: 0.5 s, lag: 0.1 s}
+      - gain: 0.2 s
+      - delay: 0.05 s
+        order: 3
+    to: elevator
+  roll:
+    from: p
+    blocks: [{second_order: {wn: 8 rad/s, zeta: 0.6}}, {gain: -0.1 s}]
+    to: aileron
+  yaw:
+    from: r
+    blocks: [{washout: 2 s}, {lag: {tau: 0.3 s, k: 0.8}}, {integrator: 0.5}, {gain: 1 s}]
+    to: rudder
+"""
+
+
+def _tf(num: list[float], den: list[float]) -> tuple[np.ndarray, ...]:
+    signal = pytest.importorskip("scipy.signal")
+    return tuple(np.atleast_2d(np.asarray(m, dtype=float)) for m in signal.tf2ss(num, den))
+
+
+def _pade(tau: float, n: int) -> tuple[np.ndarray, ...]:
+    """e^(−τs) ≈ num/den, Padé (n, n) (scipy's, independently of symflight's)."""
+    interpolate = pytest.importorskip("scipy.interpolate")
+    taylor = [(-tau) ** k / factorial(k) for k in range(2 * n + 1)]
+    p, q = interpolate.pade(taylor, n)
+    return _tf(list(p.coeffs), list(q.coeffs))
+
+
+def _fixed(ss: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+    A, B, C, D = ss
+    n = A.shape[0]
+    return A.reshape(n, n), B.reshape(n, 1), C.reshape(1, n), D.reshape(1, 1)
+
+
+def test_every_block_kind_against_scipy_realizations():
+    """Lead-lag, gain, Padé delay (order 3), second order, washout, lag, integrator, and
+    surface actuators (second order, first order with a delay): the closed loop's
+    frequency responses from the pilot's inputs to the airframe's states and its
+    eigenvalues equal those of an interconnection of scipy's realizations of the same
+    transfer functions (other coordinates: the responses and roots do not depend on them)."""
+    text = A310.read_text().replace(
+        "rudder: {min: -25 deg, max: 25 deg}",
+        "rudder: {min: -25 deg, max: 25 deg, actuator: {wn: 30 rad/s, zeta: 0.7}}",
+    )
+    text = text.replace(
+        "elevator: {min: -20 deg, max: 20 deg}",
+        "elevator: {min: -20 deg, max: 20 deg, actuator: {tau: 0.05 s}, delay: 0.02 s}",
+    )
+    deck = load_deck_text(text + EVERY_BLOCK, "every.yaml")
+    model = sf.build_model(deck, "six_dof")
+    bare = sf.build_model(load_deck(A310), "six_dof")
+    condition = {"V": 250, "H": 4000}
+    op, op0 = sf.trim(model, condition), sf.trim(bare, condition)
+    n = len(bare.state_names)
+    assert np.allclose(op.x[:n], op0.x, rtol=0, atol=1e-10)  # q = p = r = 0: no law acts
+    assert np.allclose(op.u, op0.u, rtol=0, atol=1e-10)
+    lin = sf.linearize(op, states=list(model.state_names))
+    A0, B0 = (np.asarray(v) for v in bare.jacobians(op0.x, op0.u, bare.param_values))
+    names, controls = list(bare.state_names), list(bare.control_names)
+    laws = [
+        ("q", "elevator", _series(_tf([0.5, 1], [0.1, 1]), _ss("gain", k=0.2), _pade(0.05, 3))),
+        ("p", "aileron", _series(_tf([64.0], [1, 2 * 0.6 * 8, 64]), _ss("gain", k=-0.1))),
+        (
+            "r",
+            "rudder",
+            _series(
+                _tf([2, 0], [2, 1]), _tf([0.8], [0.3, 1]), _tf([0.5], [1, 0]), _ss("gain", k=1)
+            ),
+        ),
+    ]
+    actuators = {
+        "elevator": _series(_pade(0.02, 2), _tf([1], [0.05, 1])),
+        "rudder": _tf([900.0], [1, 2 * 0.7 * 30, 900]),
+    }
+    A_ref, B_ref = _closed(
+        A0,
+        B0,
+        names,
+        controls,
+        [(s, t, _fixed(m)) for s, t, m in laws],
+        {c: _fixed(m) for c, m in actuators.items()},
+    )
+    assert A_ref.shape == lin.A.shape
+    for omega in (0.05, 0.5, 2.0, 20.0):
+        G = np.linalg.solve(1j * omega * np.eye(len(lin.A)) - lin.A, lin.B)[:n]
+        G_ref = np.linalg.solve(1j * omega * np.eye(len(A_ref)) - A_ref, B_ref)[:n]
+        assert np.max(np.abs(G - G_ref)) <= 1e-10 * np.max(np.abs(G_ref)), omega
+    ev = np.sort_complex(np.linalg.eigvals(lin.A))
+    ev_ref = np.sort_complex(np.linalg.eigvals(A_ref))
+    assert np.max(np.abs(ev - ev_ref)) <= 1e-8 * np.max(np.abs(ev_ref))
+
+
+def _closed(A0, B0, names, controls, laws, actuators):
+    """The interconnection: states [airframe, laws…, actuators…], inputs the pilot's."""
+    n, m = len(names), len(controls)
+    sizes = [ss[0].shape[0] for _, _, ss in laws] + [a[0].shape[0] for a in actuators.values()]
+    N = n + sum(sizes)
+    A, B = np.zeros((N, N)), np.zeros((N, m))
+    Kx, Ku = np.zeros((m, N)), np.eye(m)  # the commands: pilot + laws
+    k = n
+    for source, to, (Al, Bl, Cl, Dl) in laws:
+        s, j, c = Al.shape[0], names.index(source), controls.index(to)
+        A[k : k + s, k : k + s], A[k : k + s, j] = Al, Bl[:, 0]
+        Kx[c, k : k + s] += Cl[0]
+        Kx[c, j] += Dl[0, 0]
+        k += s
+    Sx, Su = Kx.copy(), Ku.copy()  # the surfaces
+    for control, (Aa, Ba, Ca, Da) in actuators.items():
+        s, c = Aa.shape[0], controls.index(control)
+        A[k : k + s, k : k + s] = Aa
+        A[k : k + s] += Ba @ Kx[c : c + 1]
+        B[k : k + s] += Ba @ Ku[c : c + 1]
+        Sx[c], Su[c] = Da[0, 0] * Kx[c], Da[0, 0] * Ku[c]
+        Sx[c, k : k + s] += Ca[0]
+        k += s
+    A[:n, :n] += A0
+    A[:n] += B0 @ Sx
+    B[:n] += B0 @ Su
+    return A, B
