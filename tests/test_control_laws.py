@@ -22,6 +22,8 @@ from symflight.criteria.assess import point_verdicts
 from symflight.criteria.inputs import point_values
 from symflight.errors import DeckError, TrimError
 from symflight.io.deck import load_deck, load_deck_text
+from symflight.study import load_study
+from symflight.study.compute import compute_points, context
 
 ROOT = Path(__file__).resolve().parents[1]
 A310 = ROOT / "aircraft" / "a310.yaml"
@@ -326,6 +328,26 @@ def test_set_reaches_a_gain_through_the_same_compiled_model():
     assert sp["0.5"].zeta > sp["0.3"].zeta + 0.05
     deeper = deck.with_overrides({"control_laws.yaw_damper.blocks[0].washout": 2})
     assert deeper.numbers["control_laws.yaw_damper.blocks[0].washout"] == 2.0
+
+
+def test_a_study_sweeps_a_gain_as_single_points_do(tmp_path):
+    path = tmp_path / "gain.yaml"
+    gain = "control_laws.pitch_damper.blocks[0].gain"
+    path.write_text(
+        f"aircraft: {F16_SAS}\nname: gain\n"
+        f"grid:\n  V: [400 ft/s, 502 ft/s]\n  H: [0 ft]\n  {gain}: [0.1 s, 0.6 s]\n"
+        "outputs: [trim, modes, flying_qualities]\ntable: csv\n"
+    )
+    plan = load_study(path)
+    cols = compute_points(context(plan), 0, plan.n_points)
+    assert np.all(cols["status"] == "ok")
+    deck = load_deck(F16_SAS)
+    for k in range(plan.n_points):
+        one = deck.with_overrides({gain: float(cols[gain][k])})
+        op = sf.trim(sf.build_model(one), {"V": cols["V"][k], "H": cols["H"][k]})
+        (sp,) = [m for m in sf.modes(sf.linearize(op)) if m.name == "short_period"]
+        assert cols["short_period.zeta"][k] == pytest.approx(sp.zeta, abs=1e-9)
+    assert set(np.round(cols[gain], 12)) == {0.1, 0.6}
 
 
 def test_set_errors_at_law_paths():

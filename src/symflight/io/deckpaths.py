@@ -11,6 +11,7 @@ import typing
 from typing import Any
 
 from symflight.io.deck import Controls, DeckSpec, HeldControl
+from symflight.io.lawspec import law_leaf
 from symflight.io.schema import Strict, model_of
 from symflight.io.units import DIMENSIONS, UNITS, QuantityError, parse_quantity
 
@@ -19,6 +20,9 @@ __all__ = ["deck_leaf", "deck_unit"]
 
 def deck_leaf(path: str) -> Any:
     """The validator of one deck leaf (value -> SI float), from the deck schema itself."""
+    law = law_leaf(path)  # (a control law's number: in a list, blocks[k])
+    if law is not None:
+        return law
     model: Any = DeckSpec
     info = None
     keyed = False  # the part after a mapping field is its key (a table's name)

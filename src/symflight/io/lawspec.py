@@ -35,6 +35,7 @@ __all__ = [
     "BLOCK_KINDS",
     "LAW_PATH",
     "law_numbers",
+    "law_leaf",
     "law_structure",
     "actuator_structure",
     "actuator_numbers",
@@ -259,6 +260,33 @@ LAW_PATH = re.compile(
     r"gain|washout|integrator|delay|lag\.(?:tau|k)|lead_lag\.(?:lead|lag)"
     r"|second_order\.(?:wn|zeta)|actuator\.tau)"
 )
+
+
+def _check(annotation: Any) -> Any:
+    return annotation.__metadata__[0].func
+
+
+#: a law number's last key -> its validator (value -> SI float)
+_LEAVES = {
+    "gain": _gain,
+    "integrator": _gain,
+    "k": _gain,
+    "washout": _check(_TIME),
+    "delay": _check(_TIME),
+    "tau": _check(_TIME),
+    "lead": _check(_TIME),
+    "lag": _check(_TIME),
+    "wn": _check(_RATE),
+    "zeta": _check(Quantity("dimensionless", positive=True)),
+}
+
+
+def law_leaf(path: str) -> Any:
+    """The validator (value -> SI float) of a law's number (a :data:`LAW_PATH`), or None
+    for any other path."""
+    if LAW_PATH.fullmatch(path) is None:
+        return None
+    return _LEAVES[path.rsplit(".", 1)[1]]
 
 
 def law_numbers(laws: ControlLaws | None) -> dict[str, float]:
