@@ -37,7 +37,11 @@ from hypothesis import strategies as st
 
 ROOT = Path(__file__).resolve().parents[1]
 #: the course decks the fuzzer mutates (and the F-16, a table deck, for the schema's tables)
-DECKS = {p.name: p for p in sorted((ROOT / "aircraft").glob("*.yaml")) if p.name != "f16.yaml"}
+DECKS = {
+    p.name: p
+    for p in sorted((ROOT / "aircraft").glob("*.yaml"))
+    if p.name not in ("f16.yaml", "f16_sas.yaml")  # (the F-16 and its augmented copy: tables)
+}
 TABLE_DECK = ROOT / "aircraft" / "f16.yaml"
 STUDIES = [
     ROOT / "tests" / "golden" / "study_small.yaml",

@@ -564,3 +564,44 @@ def _closed(A0, B0, names, controls, laws, actuators):
     A[:n] += B0 @ Sx
     B[:n] += B0 @ Su
     return A, B
+
+
+SCHEDULED = """    from: q
+    blocks:
+      - gain: {table: {over: Mach, breakpoints: [0.2, 0.5, 0.8], data: [0.5 s, 0.3 s, 0.1 s]}}"""
+
+
+def test_a_scheduled_gain_is_the_fixed_gain_at_the_scheduled_value():
+    """In level flight q = 0, so ∂K/∂Mach·q = 0: A is that of the fixed gain K(Mach), with
+    K interpolated here by numpy (linear, held beyond the ends)."""
+    text = F16_SAS.read_text()
+    fixed = "    from: q\n    blocks: [{gain: 0.3 s}]"
+    assert fixed in text
+    model = sf.build_model(load_deck_text(text.replace(fixed, SCHEDULED), "scheduled.yaml"))
+    path = "control_laws.pitch_damper.blocks[0].gain.table.data[1]"
+    assert model.param(path) == 0.3
+    for V in ("400 ft/s", "700 ft/s", "1000 ft/s"):
+        op = sf.trim(model, V=V, H=0)
+        gain = float(np.interp(op.outputs["Mach"], [0.2, 0.5, 0.8], [0.5, 0.3, 0.1]))
+        same = load_deck_text(text.replace("0.3 s}]", f"{gain!r}}}]", 1), "fixed.yaml")
+        op_fixed = sf.trim(sf.build_model(same), V=V, H=0)
+        A, A_fixed = sf.linearize(op).A, sf.linearize(op_fixed).A
+        assert np.max(np.abs(A - A_fixed)) <= 1e-12 * np.max(np.abs(A_fixed))
+    changed = load_deck_text(text.replace(fixed, SCHEDULED), "s.yaml").with_overrides({path: 0.6})
+    assert sf.build_model(changed).compiled is model.compiled
+
+
+def test_a_bad_schedule_is_a_one_line_error():
+    text = F16_SAS.read_text().replace("    from: q\n    blocks: [{gain: 0.3 s}]", SCHEDULED)
+    with pytest.raises(DeckError) as caught:
+        load_deck_text(text.replace("[0.2, 0.5, 0.8]", "[0.2, 0.8, 0.5]"), "s.yaml")
+    assert str(caught.value).endswith(
+        "control_laws.pitch_damper.blocks[0].gain.table.breakpoints: expected 2 or more "
+        "increasing values, found [0.2, 0.8, 0.5]"
+    )
+    with pytest.raises(DeckError) as caught:
+        sf.build_model(load_deck_text(text.replace("over: Mach", "over: Mack"), "s.yaml"))
+    assert str(caught.value).endswith(
+        "control_laws.pitch_damper.blocks[0].gain.table.over: expected a state or an output "
+        "of the six_dof model, found 'Mack'"
+    )

@@ -398,6 +398,14 @@ def _node_of(tree: dict, path: str, source: str) -> tuple[Any, Any]:
             child = {}
             node[part] = child
         node = child
+    last = _INDEXED.fullmatch(parts[-1])
+    if last is not None:  # an entry of a list: a scheduled gain's data[k]
+        items = node.get(last["key"]) if isinstance(node, dict) else None
+        k = int(last["k"])
+        if not isinstance(items, list) or k >= len(items):
+            size = len(items) if isinstance(items, list) else 0
+            raise DeckError(source, path, f"expected one of {size} entries, found [{k}]")
+        return items, k
     return node, parts[-1]
 
 

@@ -24,14 +24,16 @@ import re
 from collections.abc import Mapping
 from typing import Any
 
-from symflight.io.schema import Field, FieldError, Quantity, Strict, model_validator
-from symflight.io.units import QuantityError, parse_quantity
+from symflight.io.schema import Field, FieldError, Quantity, SchemaError, Strict, model_validator
+from symflight.io.units import DIMENSIONS, QuantityError, parse_quantity
 
 __all__ = [
     "Actuator",
     "Block",
     "Law",
     "ControlLaws",
+    "GainTable",
+    "Scheduled",
     "BLOCK_KINDS",
     "LAW_PATH",
     "law_numbers",
@@ -98,11 +100,68 @@ class FirstOrder(Strict):
     tau: _TIME
 
 
-def _field_gain(value: Any, key: str) -> float:
+def _field_gain(value: Any, key: str) -> Any:
+    if key == "gain" and isinstance(value, Mapping):  # a scheduled gain: {table: …}
+        try:
+            return Scheduled.model_validate(value)
+        except SchemaError as exc:
+            loc, message = exc.errors[0]
+            raise FieldError((key, *loc), message) from None
     try:
         return _gain(value)
     except ValueError as exc:
         raise FieldError((key,), str(exc)) from None
+
+
+def _breakpoint(value: Any) -> float:
+    """A breakpoint: a number (SI), or a quantity of any dimension (``200 kt``)."""
+    for dimension in DIMENSIONS:
+        try:
+            number = parse_quantity(value, dimension)
+        except QuantityError:
+            continue
+        if number == number and abs(number) != float("inf"):
+            return number
+    raise ValueError(f"expected a finite number, found {value!r}")
+
+
+class GainTable(Strict):
+    """``table: {over, breakpoints, data}``: a gain scheduled over a state or an output
+    (``Mach``, ``qbar``, ``V``), linear between the breakpoints and held beyond them."""
+
+    over: str
+    breakpoints: list[Any]
+    data: list[Any]
+
+    @model_validator(mode="after")
+    def _numbers(self) -> GainTable:
+        points, data = [], []
+        for i, v in enumerate(self.breakpoints):
+            try:
+                points.append(_breakpoint(v))
+            except ValueError as exc:
+                raise FieldError(("breakpoints", i), str(exc)) from None
+        for i, v in enumerate(self.data):
+            try:
+                data.append(_gain(v))
+            except ValueError as exc:
+                raise FieldError(("data", i), str(exc)) from None
+        if len(points) < 2 or any(b <= a for a, b in zip(points, points[1:], strict=False)):
+            raise FieldError(
+                ("breakpoints",), f"expected 2 or more increasing values, found {points}"
+            )
+        if len(data) != len(points):
+            raise FieldError(
+                ("data",), f"expected {len(points)} gains (one per breakpoint), found {len(data)}"
+            )
+        object.__setattr__(self, "__dict__", {**self.__dict__, "breakpoints": points, "data": data})
+        return self
+
+
+class Scheduled(Strict):
+    """``gain: {table: …}``: a scheduled gain (:class:`GainTable`)."""
+
+    table: GainTable
 
 
 #: the block kinds, in the order their messages list them
@@ -257,7 +316,7 @@ class Actuator(Strict):
 #: a law's number as a deck path: ``control_laws.<law>.blocks[k].<kind>[.<key>]``
 LAW_PATH = re.compile(
     r"control_laws\.[A-Za-z]\w*\.blocks\[\d+\]\.(?:"
-    r"gain|washout|integrator|delay|lag\.(?:tau|k)|lead_lag\.(?:lead|lag)"
+    r"gain\.table\.(?:breakpoints|data)\[\d+\]|gain|washout|integrator|delay|lag\.(?:tau|k)|lead_lag\.(?:lead|lag)"
     r"|second_order\.(?:wn|zeta)|actuator\.tau)"
 )
 
@@ -278,6 +337,8 @@ _LEAVES = {
     "lag": _check(_TIME),
     "wn": _check(_RATE),
     "zeta": _check(Quantity("dimensionless", positive=True)),
+    "data": _gain,
+    "breakpoints": _breakpoint,
 }
 
 
@@ -286,7 +347,7 @@ def law_leaf(path: str) -> Any:
     for any other path."""
     if LAW_PATH.fullmatch(path) is None:
         return None
-    return _LEAVES[path.rsplit(".", 1)[1]]
+    return _LEAVES[path.rsplit(".", 1)[1].split("[")[0]]
 
 
 def law_numbers(laws: ControlLaws | None) -> dict[str, float]:
@@ -296,7 +357,11 @@ def law_numbers(laws: ControlLaws | None) -> dict[str, float]:
         for i, block in enumerate(law.blocks):
             at = f"control_laws.{name}.blocks[{i}].{block.kind}"
             value = block.__dict__[block.kind]
-            if isinstance(value, Strict):
+            if isinstance(value, Scheduled):
+                for key in ("breakpoints", "data"):
+                    values = getattr(value.table, key)
+                    out.update({f"{at}.table.{key}[{k}]": float(v) for k, v in enumerate(values)})
+            elif isinstance(value, Strict):
                 out.update({f"{at}.{k}": float(v) for k, v in value.__dict__.items()})
             else:
                 out[at] = float(value)
@@ -305,12 +370,21 @@ def law_numbers(laws: ControlLaws | None) -> dict[str, float]:
 
 def law_structure(laws: ControlLaws | None) -> tuple[tuple[Any, ...], ...]:
     """What the compiled model depends on: ``(name, from, to, ((kind, order), …))`` per law
-    (order: a delay's Padé order, else 0)."""
+    (order: a delay's Padé order; a scheduled gain's ``(over, number of breakpoints)``;
+    else 0)."""
     out = []
     for name, law in (laws.laws if laws is not None else {}).items():
-        kinds = tuple((b.kind, b.order if b.kind == "delay" else 0) for b in law.blocks)
+        kinds = tuple((b.kind, _order_of(b)) for b in law.blocks)
         out.append((name, law.source, law.to, kinds))
     return tuple(out)
+
+
+def _order_of(block: Block) -> Any:
+    if block.kind == "delay":
+        return block.order
+    if isinstance(block.gain, Scheduled):
+        return (block.gain.table.over, len(block.gain.table.breakpoints))
+    return 0
 
 
 def actuator_structure(controls: Mapping[str, Any]) -> tuple[tuple[str, int, bool, int], ...]:

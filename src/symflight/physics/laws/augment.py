@@ -119,13 +119,30 @@ def _values(p: Mapping[str, Any], at: str, kind: str) -> dict[str, Any]:
     return {k: p[f"{at}.{k}"] for k in _KEYS[kind]}
 
 
-def _law(x: Any, p: Any, signal: Any, name: str, blocks: Any) -> tuple[Any, dict[str, Any]]:
-    """The output of law ``name`` and its states' derivatives."""
+def _scheduled(p: Any, at: str, over: Any, n: int) -> Any:
+    """A scheduled gain at ``over``: linear between the breakpoints, held beyond them,
+    K = d₀ + Σ (dᵢ₊₁ − dᵢ)·clip((v − bᵢ)/(bᵢ₊₁ − bᵢ), 0, 1)."""
+    b = [p[f"{at}.table.breakpoints[{k}]"] for k in range(n)]
+    d = [p[f"{at}.table.data[{k}]"] for k in range(n)]
+    gain = d[0]
+    for k in range(n - 1):
+        share = ca.fmin(ca.fmax((over - b[k]) / (b[k + 1] - b[k]), 0.0), 1.0)
+        gain = gain + (d[k + 1] - d[k]) * share
+    return gain
+
+
+def _law(signals: Any, p: Any, source: str, name: str, blocks: Any) -> tuple[Any, dict]:
+    """The output of law ``name`` and its states' derivatives (``signals``: the states and
+    the outputs by name)."""
     made = []
     for i, (kind, order, states) in enumerate(blocks):
-        values = _values(p, f"control_laws.{name}.blocks[{i}].{kind}", kind)
-        made.append((state_space(kind, values, order), [x[s] for s in states]))
-    out, derivatives = series(signal, made)
+        at = f"control_laws.{name}.blocks[{i}].{kind}"
+        if isinstance(order, tuple):  # a scheduled gain: (over, number of breakpoints)
+            values, order = {"": _scheduled(p, at, signals[order[0]], order[1])}, 0
+        else:
+            values = _values(p, at, kind)
+        made.append((state_space(kind, values, order), [signals[s] for s in states]))
+    out, derivatives = series(signals[source], made)
     names = [s for _, _, states in blocks for s in states]
     return out, dict(zip(names, derivatives, strict=True))
 
@@ -184,9 +201,9 @@ def _equations(base: Any, layout: Layout) -> Any:
         surfaces = {c: free[c] if c in free else x[acts[c][4][0]] for c in u}
         xdot, y = base(x, surfaces, p, options, aero)
         commands, outputs, dynamics = dict(u), {}, {}
+        signals = {**y, **x}  # (a state before an output of its name)
         for name, source, to, blocks in layout.laws:
-            signal = x[source] if source in x else y[source]
-            outputs[name], derivatives = _law(x, p, signal, name, blocks)
+            outputs[name], derivatives = _law(signals, p, source, name, blocks)
             dynamics.update(derivatives)
             commands[to] = commands[to] + outputs[name]
         targets = dict(commands)
@@ -225,7 +242,12 @@ def _check(spec: ModelSpec, layout: Layout) -> None:
             )
         if name in taken:
             raise LawError(at, f"expected a law's name the model does not use, found {name!r}")
-        for i, (_, _, states) in enumerate(blocks):
+        for i, (_, order, states) in enumerate(blocks):
+            if isinstance(order, tuple) and order[0] not in signals:
+                raise LawError(
+                    f"{at}.blocks[{i}].gain.table.over",
+                    f"expected a state or an output of the {spec.name} model, found {order[0]!r}",
+                )
             for s in states:
                 _once(seen, s, f"{at}.blocks[{i}]")
     for control, _, _, delayed, moving in layout.actuators:
@@ -314,10 +336,15 @@ def _steady(layout: Layout, x: Mapping[str, Any], p: Any) -> tuple[dict, dict]:
         if source not in x:
             continue
         v = x[source]
-        for i, (kind, _, names) in enumerate(blocks):
+        for i, (kind, order, names) in enumerate(blocks):
             if kind in ("lag", "lead_lag", "washout", "actuator", "second_order"):
                 states[names[0]] = v  # (a first order's state follows its input)
-            values = _values(p, f"control_laws.{name}.blocks[{i}].{kind}", kind)
+            at = f"control_laws.{name}.blocks[{i}].{kind}"
+            if isinstance(order, tuple):  # a scheduled gain, at the estimate (or its first)
+                over = x.get(order[0], p[f"{at}.table.breakpoints[0]"])
+                values = {"": _scheduled(p, at, over, order[1])}
+            else:
+                values = _values(p, at, kind)
             v = v * _DC[kind](values) if kind in _DC else v
         offsets[to] = offsets.get(to, 0.0) + v
     return states, offsets
