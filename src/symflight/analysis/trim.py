@@ -334,7 +334,8 @@ def _law_equilibrium(model: Model, op: OperatingPoint) -> OperatingPoint:
     """``op``, unless a control law's integrator is not at rest there (its input is not 0:
     an integrator of r in a turn), refused in one line naming the law.  A trim holds an
     integrator's state at 0 (:func:`symflight.physics.laws.integrator_states`)."""
-    held = _integrators(model.options)
+    laws = dict(model.options).get("laws")
+    held = _integrators(laws) if laws else None
     if not held:
         return op
     xdot = model.xdot(op.x, op.u)
@@ -353,9 +354,8 @@ def _law_equilibrium(model: Model, op: OperatingPoint) -> OperatingPoint:
 
 
 @functools.lru_cache(maxsize=64)
-def _integrators(options: tuple[tuple[str, Any], ...]) -> dict[str, tuple[str, str]]:
-    laws = dict(options).get("laws")
-    return integrator_states(laws) if laws else {}
+def _integrators(laws: tuple[tuple[Any, ...], ...]) -> dict[str, tuple[str, str]]:
+    return integrator_states(laws)
 
 
 def _needs_thrust(model: Model, spec: TrimSpec, cond: Mapping[str, float]) -> None:

@@ -276,10 +276,12 @@ def _signals(spec: ModelSpec, layout: Layout) -> tuple[list[Signal], list[Signal
     states, outputs = [], []
     for name, source, to, blocks in layout.laws:
         unit = _unit(spec, source)
-        for kind, _, names in blocks:
+        for kind, order, names in blocks:
             for s in names:
                 shown = unit + "/s" if s.endswith(".rate") and unit != "-" else unit
                 label = f"{kind} state of the control law {name}"
+                if kind == "delay":  # (the linear model's delay: say which approximation)
+                    label += f" (Padé ({order}, {order}) of the delay)"
                 states.append(Signal(s, shown, label, s, s, _DISPLAY.get(shown, "")))
             if kind == "integrator":
                 states[-1] = dataclasses.replace(
@@ -296,7 +298,9 @@ def _signals(spec: ModelSpec, layout: Layout) -> tuple[list[Signal], list[Signal
         unit = _unit(spec, control)
         for s in (*delayed, *moving):
             shown = unit + "/s" if s.endswith(".rate") and unit != "-" else unit
-            label = f"{control} {'delay' if s in delayed else 'actuator'} state"
+            label = f"{control} actuator state"
+            if s in delayed:
+                label = f"{control} delay state (Padé ({len(delayed)}, {len(delayed)}))"
             states.append(Signal(s, shown, label, s, s, _DISPLAY.get(shown, "")))
     return states, outputs
 
