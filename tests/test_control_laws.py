@@ -605,3 +605,29 @@ def test_a_bad_schedule_is_a_one_line_error():
         "control_laws.pitch_damper.blocks[0].gain.table.over: expected a state or an output "
         "of the six_dof model, found 'Mack'"
     )
+
+
+def test_design_frees_a_gain_writes_it_and_the_written_deck_meets_the_target(tmp_path):
+    deck = tmp_path / "f16_sas.yaml"
+    deck.write_text(F16_SAS.read_text())
+    written = tmp_path / "designed.yaml"
+    gain = "control_laws.pitch_damper.blocks[0].gain"
+    run = [sys.executable, "-m", "symflight", "design", "-c", "V=502ft/s", "-c", "H=0"]
+    run += ["--free", gain, "--target", "short_period.zeta>=0.8"]
+    done = subprocess.run(
+        [*run[:4], str(deck), *run[4:], "--write", str(written)], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    assert f"only {gain} changed" in done.stdout
+    value = load_deck(written).numbers[gain]
+    assert 0.3 < value < 0.5  # (measured 0.37732 s)
+    assert "blocks: [{gain: 0.3773" in written.read_text()
+    model = sf.build_model(load_deck(written))
+    (sp,) = [
+        m
+        for m in sf.modes(sf.linearize(sf.trim(model, V="502 ft/s", H=0)))
+        if m.name == "short_period"
+    ]
+    assert sp.zeta == pytest.approx(0.8, abs=1e-6)
+    again = subprocess.run([*run[:4], str(written), *run[4:]], capture_output=True, text=True)
+    assert again.returncode == 0 and "the deck meets the targets already" in again.stdout

@@ -33,6 +33,7 @@ import yaml
 
 from symflight.errors import DeckError, shown
 from symflight.io.deck import DECK_PATHS, Deck, check_path, load_deck_text
+from symflight.io.lawspec import path_parts
 from symflight.io.units import UNITS, parse_quantity, split_quantity
 from symflight.io.yamlio import read_text, suggest
 
@@ -154,7 +155,7 @@ def _target(
         known = [p for p in deck.parameters if ".tables." in p and "[" not in p]
         hint = suggest(path, known) if known else "the deck has no tables"
         raise DeckError(source, path, f"unknown table value; {hint}")
-    return tuple(path.split(".")), None
+    return path_parts(path), None  # (a control law's blocks[k]: a list index)
 
 
 def _check_value(path: str, value: Any, source: str) -> None:

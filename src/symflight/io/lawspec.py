@@ -38,6 +38,7 @@ __all__ = [
     "LAW_PATH",
     "law_numbers",
     "law_leaf",
+    "path_parts",
     "law_structure",
     "actuator_structure",
     "actuator_numbers",
@@ -348,6 +349,19 @@ def law_leaf(path: str) -> Any:
     if LAW_PATH.fullmatch(path) is None:
         return None
     return _LEAVES[path.rsplit(".", 1)[1].split("[")[0]]
+
+
+_INDEXED = re.compile(r"(?P<key>\w+)\[(?P<k>\d+)\]")
+
+
+def path_parts(path: str) -> tuple[str | int, ...]:
+    """The keys and list indices of a dotted deck path (``control_laws.yd.blocks[1].gain`` ->
+    ``('control_laws', 'yd', 'blocks', 1, 'gain')``)."""
+    out: list[str | int] = []
+    for part in path.split("."):
+        indexed = _INDEXED.fullmatch(part)
+        out += [indexed["key"], int(indexed["k"])] if indexed else [part]
+    return tuple(out)
 
 
 def law_numbers(laws: ControlLaws | None) -> dict[str, float]:

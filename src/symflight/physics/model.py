@@ -20,6 +20,7 @@ import numpy as np
 
 from symflight.errors import DeckError
 from symflight.io.deck import Deck
+from symflight.io.lawspec import path_parts
 from symflight.io.yamlio import line_of
 from symflight.physics import eom as eom_registry
 from symflight.physics.aero import Aerodynamics, build_aerodynamics
@@ -474,11 +475,7 @@ def _structure(options: tuple[tuple[str, Any], ...]) -> tuple[tuple[str, Any], .
 
 def _law_error(deck: Deck, exc: LawError) -> DeckError:
     """A control law's error at its key, with the key's line in the file."""
-    loc: list[str | int] = []
-    for part in exc.key.split("."):
-        key, _, index = part.partition("[")
-        loc += [key, int(index.rstrip("]"))] if index else [key]
-    line = line_of(deck.tree, tuple(loc)) if deck.tree is not None else None
+    line = line_of(deck.tree, path_parts(exc.key)) if deck.tree is not None else None
     return DeckError(deck.source, exc.key, exc.message, line)
 
 
