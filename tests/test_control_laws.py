@@ -22,6 +22,7 @@ from symflight.criteria.assess import point_verdicts
 from symflight.criteria.inputs import point_values
 from symflight.errors import DeckError, TrimError
 from symflight.io.deck import load_deck, load_deck_text
+from symflight.physics.laws import actuator_states, law_states
 from symflight.study import load_study
 from symflight.study.compute import compute_points, context
 
@@ -189,6 +190,12 @@ def test_f16_sas_surface_actuators_equal_the_interconnection():
         ("r", "rudder", _series(_ss("washout", tau=1.0), _ss("gain", k=0.5))),
     ]
     actuators = [("elevator", 0.0495), ("aileron", 0.0495), ("rudder", 0.0495)]
+    assert law_states(model.deck.laws) == {
+        "pitch_damper": (),
+        "alpha_feedback": (),
+        "yaw_damper": ("yaw_damper.washout",),
+    }
+    assert actuator_states(model.deck.laws)["rudder"] == ("rudder.actuator",)
     for condition in ({"V": "502 ft/s", "H": 0}, {"V": "502 ft/s", "H": 0, "phi": "30 deg"}):
         op = sf.trim(model, condition)
         A, B = _full(op)

@@ -41,7 +41,6 @@ __all__ = [
     "path_parts",
     "law_structure",
     "actuator_structure",
-    "actuator_numbers",
 ]
 
 _TIME = Quantity("time", positive=True)
@@ -413,16 +412,3 @@ def actuator_structure(controls: Mapping[str, Any]) -> tuple[tuple[str, int, boo
         limited = act is not None and act.rate is not None
         out.append((name, order, limited, 0 if delay is None else 2))
     return tuple(out)
-
-
-def actuator_numbers(controls: Mapping[str, Any]) -> dict[str, float]:
-    """``{deck path: value}`` of the actuators' and delays' numbers (SI)."""
-    out: dict[str, float] = {}
-    for name, c in controls.items():
-        act, delay = getattr(c, "actuator", None), getattr(c, "delay", None)
-        for key, value in act.__dict__.items() if act is not None else ():
-            if value is not None:
-                out[f"controls.{name}.actuator.{key}"] = float(value)
-        if delay is not None:
-            out[f"controls.{name}.delay"] = float(delay)
-    return out
