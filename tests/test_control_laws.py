@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 import symflight as sf
+from symflight.analysis.simulate import simulate
 from symflight.criteria import model_criteria
 from symflight.criteria.assess import point_verdicts
 from symflight.criteria.inputs import point_values
@@ -638,3 +639,22 @@ def test_design_frees_a_gain_writes_it_and_the_written_deck_meets_the_target(tmp
     assert sp.zeta == pytest.approx(0.8, abs=1e-6)
     again = subprocess.run([*run[:4], str(written), *run[4:]], capture_output=True, text=True)
     assert again.returncode == 0 and "the deck meets the targets already" in again.stdout
+
+
+def test_the_rate_limit_acts_in_simulation_only():
+    """A 10° elevator step: the linear actuator moves at up to 10°/τ = 202°/s at once; the
+    nonlinear one at no more than the deck's 60°/s (and the linear model is the unlimited
+    one: at a trim the surface does not move)."""
+    model = sf.build_model(load_deck(F16_SAS))
+    op = sf.trim(model, V="502 ft/s", H=0)
+    t = np.linspace(0.0, 1.0, 2001)
+    sim = simulate(op, steps={"elevator": np.radians(-10)}, duration=1.0, t=t)
+    k = list(sim.state_names).index("elevator.actuator")
+    rate = np.degrees(np.diff(sim.nonlinear[:, k]) / np.diff(sim.t))
+    rate_lin = np.degrees(np.diff(sim.linear[:, k]) / np.diff(sim.t))
+    assert np.max(np.abs(rate)) <= 60.0 * (1 + 1e-3)
+    assert np.max(np.abs(rate)) >= 59.0  # (it saturates)
+    assert np.max(np.abs(rate_lin)) > 150.0
+    lin = sf.linearize(op, states=list(model.state_names))
+    tau = model.param("controls.elevator.actuator.tau")
+    assert lin.A[k, k] == pytest.approx(-1.0 / tau, rel=1e-14)
