@@ -2,11 +2,14 @@
 
 A and B come from CasADi's symbolic differentiation of the compiled dynamics —
 exact to rounding, never finite differences.  The linear model carries its state
-and input names and units everywhere.
+and input names and units everywhere.  Declared outputs (``outputs=["nz", "q"]``: a
+state, an output of the model or one of its ``linear_outputs``) add δy = C δx + D δu,
+C and D the exact Jacobians of the outputs' expressions at the same point.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -15,10 +18,10 @@ from typing import Any
 import numpy as np
 
 from symflight.analysis.trim import OperatingPoint
-from symflight.errors import UsageError
+from symflight.errors import DeckError, UsageError
 from symflight.io.yamlio import suggest
 
-__all__ = ["LinearModel", "linearize", "select_names"]
+__all__ = ["LinearModel", "linearize", "select_names", "with_outputs"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,6 +38,13 @@ class LinearModel:
         Their SI units.
     operating_point : OperatingPoint
         The trim it was taken at.
+    C, D : numpy.ndarray
+        Output and feedthrough matrices of the declared outputs, δy = C δx + D δu
+        (``len(output_names)`` rows; none by default: shapes (0, n) and (0, m)).
+    output_names, output_units : tuple of str
+        The declared outputs (``linearize(op, outputs=...)``) and their SI units.
+    y0 : numpy.ndarray
+        The declared outputs' values at the operating point.
     """
 
     A: np.ndarray
@@ -44,6 +54,19 @@ class LinearModel:
     state_units: tuple[str, ...]
     input_units: tuple[str, ...]
     operating_point: OperatingPoint = field(repr=False)
+    C: np.ndarray | None = field(default=None, repr=False)
+    D: np.ndarray | None = field(default=None, repr=False)
+    output_names: tuple[str, ...] = ()
+    output_units: tuple[str, ...] = ()
+    y0: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        n, m = np.shape(self.B)
+        k = len(self.output_names)
+        empty = {"C": (k, n), "D": (k, m), "y0": (k,)}
+        for name, shape in empty.items():
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(shape))
 
     @property
     def x0(self) -> np.ndarray:
@@ -67,35 +90,46 @@ class LinearModel:
         """Eigenvalues of A."""
         return np.linalg.eigvals(self.A)
 
+    def _output_system(self) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+        """C, D and the output names of the state-space objects: the declared outputs,
+        or the states (C = I, D = 0) when none were declared."""
+        if self.output_names:
+            return self.C, self.D, self.output_names
+        n, m = self.B.shape
+        return np.eye(n), np.zeros((n, m)), self.state_names
+
     def to_scipy(self) -> Any:
-        """``scipy.signal.StateSpace`` with C = I, D = 0 (outputs are the states)."""
+        """``scipy.signal.StateSpace`` with the declared outputs' C and D (without any:
+        C = I, D = 0, the outputs are the states)."""
         from scipy import signal
 
-        n, m = self.B.shape
-        return signal.StateSpace(self.A, self.B, np.eye(n), np.zeros((n, m)))
+        C, D, _ = self._output_system()
+        return signal.StateSpace(self.A, self.B, C, D)
 
     def to_control(self) -> Any:
-        """``control.StateSpace`` (python-control, optional extra) with named signals."""
+        """``control.StateSpace`` (python-control, optional extra) with named signals: the
+        declared outputs with their C and D (without any: the states, C = I, D = 0)."""
         try:
             import control
         except ImportError as exc:  # pragma: no cover - depends on the environment
             raise ImportError(
                 "python-control is not installed; pip install 'symflight[control]'"
             ) from exc
-        n, m = self.B.shape
+        C, D, outputs = self._output_system()
         return control.ss(
             self.A,
             self.B,
-            np.eye(n),
-            np.zeros((n, m)),
+            C,
+            D,
             states=list(self.state_names),
             inputs=list(self.input_names),
-            outputs=list(self.state_names),
+            outputs=list(outputs),
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready: names, units, A and B as lists of rows."""
-        return {
+        """JSON-ready: names, units, A and B as lists of rows; with declared outputs also
+        ``outputs`` (their names), ``output_units``, ``y0``, ``C`` and ``D``."""
+        out = {
             "states": list(self.state_names),
             "inputs": list(self.input_names),
             "state_units": list(self.state_units),
@@ -103,6 +137,15 @@ class LinearModel:
             "A": self.A.tolist(),
             "B": self.B.tolist(),
         }
+        if self.output_names:
+            out.update(
+                outputs=list(self.output_names),
+                output_units=list(self.output_units),
+                y0=self.y0.tolist(),
+                C=self.C.tolist(),
+                D=self.D.tolist(),
+            )
+        return out
 
     def __repr__(self) -> str:
         return (
@@ -147,6 +190,7 @@ def linearize(
     op: OperatingPoint,
     states: Sequence[str] | str | None = None,
     inputs: Sequence[str] | str | None = None,
+    outputs: Sequence[str] | str | None = None,
 ) -> LinearModel:
     """Exact linearization at a trim.
 
@@ -160,10 +204,22 @@ def linearize(
         held at their trim values.
     inputs : sequence of str or comma-separated str, optional
         The inputs to keep (default: all controls).
+    outputs : sequence of str or comma-separated str, optional
+        Declared outputs, in this order: any state, any output of the model, or one of
+        its ``linear_outputs`` (``nz``, ``nz_pilot``, ``gamma_dot`` …); C and D are the
+        exact Jacobians of their expressions over the kept states and inputs.  Default:
+        none (C and D have no rows).
 
     Returns
     -------
     LinearModel
+
+    Raises
+    ------
+    UsageError
+        An unknown or repeated name (the message lists the available ones).
+    DeckError
+        An output read at the pilot's station on a deck without ``geometry.pilot``.
     """
     model = op.model
     spec = model.spec
@@ -176,7 +232,7 @@ def linearize(
         model.state_names, model.control_names, model.state_units, model.control_units,
         state_sel, input_sel,
     )  # fmt: skip
-    return LinearModel(
+    lin = LinearModel(
         A=A_full[rows, si],
         B=B_full[rows, ui],
         state_names=state_sel,
@@ -185,6 +241,48 @@ def linearize(
         input_units=input_units,
         operating_point=op,
     )
+    return lin if outputs is None else with_outputs(lin, outputs)
+
+
+def with_outputs(lin: LinearModel, outputs: Sequence[str] | str) -> LinearModel:
+    """``lin`` with the declared ``outputs`` (see :func:`linearize`): their values y0 and
+    exact C = ∂y/∂x, D = ∂y/∂u at its operating point, over its states and inputs."""
+    op = lin.operating_point
+    model, spec = op.model, op.model.spec
+    choices = spec.linear_output_choices
+    names = _output_names(outputs, tuple(s.name for s in choices))
+    pilot = [n for n in names if n in spec.pilot_outputs]
+    if pilot and not any(k.startswith("geometry.pilot.") for k in model.param_names):
+        raise DeckError(
+            model.deck.source,
+            "geometry.pilot",
+            f"missing: {pilot[0]} is read at the pilot's station; expected "
+            "{x: ..., z: ...} (lengths from the CG, body axes: x forward, z down; y optional)",
+        )
+    y, C, D = model.output_matrices(names)(op.x, op.u, model.param_values)
+    si = [model.state_names.index(n) for n in lin.state_names]
+    ui = [model.control_names.index(n) for n in lin.input_names]
+    units = {s.name: s.unit for s in choices}
+    return dataclasses.replace(
+        lin,
+        C=np.asarray(C)[:, si],
+        D=np.asarray(D)[:, ui],
+        output_names=names,
+        output_units=tuple(units[n] for n in names),
+        y0=np.asarray(y).ravel(),
+    )
+
+
+def _output_names(requested: Sequence[str] | str, available: tuple[str, ...]) -> tuple[str, ...]:
+    """:func:`select_names` for ``--outputs``: an unknown name is refused with the list of
+    the available ones."""
+    names = [n.strip() for n in requested.split(",")] if isinstance(requested, str) else requested
+    for name in names:
+        if name and name not in available:
+            raise UsageError(
+                "--outputs", f"unknown output {name!r}; expected some of: {', '.join(available)}"
+            )
+    return select_names(requested, available, (), "outputs")
 
 
 @functools.lru_cache(maxsize=256)

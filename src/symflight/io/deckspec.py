@@ -138,12 +138,23 @@ class Mass(Strict):
     nonphysical: Flag = False
 
 
+class Pilot(Strict):
+    """``geometry.pilot``: the pilot's station relative to the CG, body axes (x forward,
+    y right, z down; lengths), where ``nz_pilot`` and ``ay_pilot`` are read."""
+
+    x: Quantity("length")
+    y: Quantity("length") = 0.0
+    z: Quantity("length")
+
+
 class Geometry(Strict):
-    """``geometry``: reference area, mean aerodynamic chord, span."""
+    """``geometry``: reference area, mean aerodynamic chord, span; optionally the pilot's
+    station (:class:`Pilot`)."""
 
     S: Positive("area")
     c: Positive("length")
     b: Positive("length") | None = None
+    pilot: Pilot | None = None
 
 
 # --------------------------------------------------------------------------- aerodynamics

@@ -187,11 +187,37 @@ class Compiled:
     residual: ca.Function  # (x, u, p) -> scaled residual of the default trim
     output_names: tuple[str, ...]
     trims: Mapping[str, CompiledTrim] = field(default_factory=dict)
+    #: (x, u, p) symbols and every signal a linear model may output, by name: the states,
+    #: the outputs and the model's ``linear_outputs`` (:meth:`output_matrices`)
+    signals: tuple[ca.SX, ca.SX, ca.SX, Mapping[str, ca.SX]] | None = field(
+        default=None, repr=False
+    )
 
     @functools.cached_property
     def fast_jacobians(self) -> Buffered:
         """:attr:`jacobians` through its buffer (:class:`Buffered`): ``linearize``'s."""
         return Buffered(self.jacobians)
+
+    @functools.cached_property
+    def _output_matrices(self) -> dict[tuple[str, ...], Buffered]:
+        return {}
+
+    def output_matrices(self, names: tuple[str, ...]) -> Buffered:
+        """``(x, u, p) -> [y, C, D]`` of the signals ``names`` (:attr:`signals`): their
+        values and exact Jacobians C = ∂y/∂x, D = ∂y/∂u, compiled once per selection."""
+        found = self._output_matrices.get(names)
+        if found is None:
+            x, u, p, exprs = self.signals
+            y = ca.vertcat(*(exprs[n] for n in names))
+            fn = ca.Function(
+                "output_matrices",
+                [x, u, p],
+                [y, ca.densify(ca.jacobian(y, x)), ca.densify(ca.jacobian(y, u))],
+                ["x", "u", "p"],
+                ["y", "C", "D"],
+            )
+            found = self._output_matrices[names] = Buffered(fn)
+        return found
 
 
 class _LazyTrims(Mapping):
@@ -294,7 +320,7 @@ def _compile(
         _by_name(param_names, p),
     )
     xdot_d, outputs_d = spec.equations(xs, us, ps, dict(options), aero)
-    missing = set(spec.output_names) ^ set(outputs_d)
+    missing = {*spec.output_names, *spec.linear_output_names} ^ set(outputs_d)
     if missing:
         raise ValueError(
             f"model {eom_name!r}: outputs declared and returned differ: {sorted(missing)}"
@@ -319,6 +345,7 @@ def _compile(
         residual=ca.Function("residual", [x, u, p], [r], names, ["r"]),
         output_names=spec.output_names,
         trims=trims,
+        signals=(x, u, p, {**outputs_d, **xs}),
     )
 
 
@@ -389,6 +416,12 @@ class Model:
     def fast_jacobians(self) -> Buffered:
         """:attr:`jacobians` called through its buffer: ``(x, u, p) -> [A, B]`` arrays."""
         return self.compiled.fast_jacobians
+
+    def output_matrices(self, names: Sequence[str]) -> Buffered:
+        """``(x, u, p) -> [y, C, D]``: the values of the signals ``names`` (states, outputs
+        and the model's ``linear_outputs``: :attr:`ModelSpec.linear_output_choices`) and
+        their exact Jacobians C = ∂y/∂x, D = ∂y/∂u over all states and controls."""
+        return self.compiled.output_matrices(tuple(names))
 
     @functools.cached_property
     def param_dm(self) -> ca.DM:

@@ -125,6 +125,45 @@ OUTPUTS = (
 )
 
 
+#: the load factors of the linear model's outputs (``--outputs``), the 6-DOF's too
+LOAD_FACTOR_OUTPUTS = (
+    Signal(
+        "nz",
+        "-",
+        "load factor: body −z specific force over g at the CG",
+        "n_z",
+        "load factor $n_z$",
+    ),
+    Signal(
+        "nz_pilot",
+        "-",
+        "load factor at the pilot's station",
+        "n_z,p",
+        r"pilot's load factor $n_{z,p}$",
+    ),
+)
+GAMMA_DOT = Signal(
+    "gamma_dot", "rad/s", "flight-path rate", "γ̇", r"flight-path rate $\dot\gamma$", "deg/s"
+)
+#: the linear model's outputs besides :data:`OUTPUTS` and the states
+LINEAR_OUTPUTS = (*LOAD_FACTOR_OUTPUTS, GAMMA_DOT)
+#: the deck keys of the pilot's station relative to the CG (body axes)
+PILOT_KEYS = ("geometry.pilot.x", "geometry.pilot.y", "geometry.pilot.z")
+
+
+def pilot_station(p: Mapping[str, ca.SX]) -> ca.SX:
+    """The pilot's station r relative to the CG in body axes (``geometry.pilot``; the CG
+    where the deck has none: the outputs read there are then refused when asked for,
+    :func:`symflight.analysis.linear.linearize`)."""
+    return ca.vertcat(*(p.get(k, 0.0) for k in PILOT_KEYS))
+
+
+def station_specific_force(f_cg: ca.SX, omega: ca.SX, omegadot: ca.SX, r: ca.SX) -> ca.SX:
+    """The specific force at a point r of the rigid body (body axes): f = f_cg + ω̇ × r +
+    ω × (ω × r) (gravity is the same at every point, so it cancels from the difference)."""
+    return f_cg + ca.cross(omegadot, r) + ca.cross(omega, ca.cross(omega, r))
+
+
 def _altitude_bounds(options: Mapping[str, Any]) -> Bounds:
     """H inside the atmosphere model (-5000 m … 84852 m geopotential, -5 … 86 km geometric)."""
     mode = options.get("altitude", "geopotential")
@@ -251,7 +290,29 @@ def equations(
         outputs[derivative_name(c, v)] = d
     outputs.update(thrust_exponents(p, x, atm, aero, u, options))
     outputs["alpha_F"] = alpha_F
+    body = (L, D, T, alpha_F)
+    outputs.update(_linear_outputs(x, p, body, xdot["q"], gamma_dot))
     return xdot, outputs
+
+
+def _linear_outputs(
+    x: Mapping[str, ca.SX], p: Mapping[str, ca.SX], forces: tuple, qdot: ca.SX, gamma_dot: ca.SX
+) -> dict[str, ca.SX]:
+    """The signals of :data:`LINEAR_OUTPUTS`: the specific force of lift, drag and thrust
+    in body axes (the thrust α_F above body x), at the CG and at the pilot's station."""
+    L, D, T, alpha_F = forces
+    alpha, m, g = x["alpha"], p["mass.m"], p["environment.gravity"]
+    f_cg = (
+        ca.vertcat(
+            L * ca.sin(alpha) - D * ca.cos(alpha) + T * ca.cos(alpha_F),
+            0,
+            -L * ca.cos(alpha) - D * ca.sin(alpha) - T * ca.sin(alpha_F),
+        )
+        / m
+    )
+    omega, omegadot = ca.vertcat(0, x["q"], 0), ca.vertcat(0, qdot, 0)
+    f_pilot = station_specific_force(f_cg, omega, omegadot, pilot_station(p))
+    return {"nz": -f_cg[2] / g, "nz_pilot": -f_pilot[2] / g, "gamma_dot": gamma_dot}
 
 
 def _variables(
@@ -491,6 +552,8 @@ MODEL = ModelSpec(
     response_states=("V", "H", "q", "alpha"),
     exclusive=(("V", "Mach", "EAS", "CAS"),),
     roles={"airspeed": "V", "n_alpha": "n_alpha"},
+    linear_outputs=LINEAR_OUTPUTS,
+    pilot_outputs=("nz_pilot",),
     responses=(
         Response("alpha", "Initial angle-of-attack perturbation", alpha_response),
         Response("V", "Initial airspeed perturbation", _speed_response),

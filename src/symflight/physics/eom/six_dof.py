@@ -100,6 +100,19 @@ OUTPUTS = (
     *(_SHARED[n] for n in ("n_V", "n_rho", "alpha_F")),
 )
 
+#: the linear model's outputs besides :data:`OUTPUTS` and the states (``--outputs``)
+LINEAR_OUTPUTS = (
+    *lon.LOAD_FACTOR_OUTPUTS,
+    Signal(
+        "ay_pilot",
+        "m/s^2",
+        "body-y specific force at the pilot's station",
+        "a_y,p",
+        r"pilot's lateral acceleration $a_{y,p}$",
+    ),
+    lon.GAMMA_DOT,
+)
+
 CONDITIONS = (
     *lon.CONDITIONS,
     ConditionVar("turn_rate", "angular_rate", "turn rate", symbol="Ω", tex=r"turn rate $\Omega$"),
@@ -373,7 +386,27 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
     for (c, v), value in derivs.items():
         out[lon.derivative_name(c, v)] = value
     out.update(thrust_exponents(p, x, atm, env["aero"], u, env["options"]))
+    out.update(_linear_outputs(x, p, d, out["gamma"], rates))
     return out
+
+
+def _linear_outputs(x, p, d, gamma, rates) -> dict[str, ca.SX]:
+    """The signals of :data:`LINEAR_OUTPUTS`: the load factors at the CG and the pilot's
+    station, the lateral specific force there, and γ̇ = Σ (∂γ/∂s) ṡ (γ = asin(Ḣ/V) reads
+    V, α, β, φ, θ; the controls held)."""
+    g = p["environment.gravity"]
+    omega = ca.vertcat(x["p"], x["q"], x["r"])
+    f_cg = d["force"] / p["mass.m"]
+    f_pilot = lon.station_specific_force(f_cg, omega, d["omegadot"], lon.pilot_station(p))
+    path = ("V", "alpha", "beta", "phi", "theta")
+    rate = {"V": d["Vdot"], "alpha": d["alphadot"], "beta": d["betadot"], **rates}
+    slope = ca.jacobian(gamma, ca.vertcat(*(x[n] for n in path)))
+    return {
+        "nz": -f_cg[2] / g,
+        "nz_pilot": -f_pilot[2] / g,
+        "ay_pilot": f_pilot[1],
+        "gamma_dot": ca.mtimes(slope, ca.vertcat(*(rate[n] for n in path))),
+    }
 
 
 #: the report's lateral responses: aileron pulse, rudder step, initial sideslip (degrees, s)
@@ -494,4 +527,6 @@ MODEL = ModelSpec(
     ),
     exclusive=(("V", "Mach", "EAS", "CAS"), ("turn_rate", "phi", "n", "pitch_rate")),
     roles={"airspeed": "V", "n_alpha": "n_alpha"},
+    linear_outputs=LINEAR_OUTPUTS,
+    pilot_outputs=("nz_pilot", "ay_pilot"),
 )

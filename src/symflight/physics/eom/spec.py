@@ -391,6 +391,15 @@ class ModelSpec:
         is a role (``n_alpha``) is the signal declared for it, any other the output of that
         name.  A role left out is one the model does not provide (a body-axis model has no
         V state and may declare its airspeed output; a model without n/α gets no CAP).
+    linear_outputs : tuple of Signal
+        Signals ``equations`` returns besides :attr:`outputs` that a linear model may take
+        as outputs (``nz``, ``nz_pilot``, ``gamma_dot`` …: ``linearize(op, outputs=...)``,
+        ``--outputs``), but that are not among the trim's outputs (its record, the trim
+        table and a study's columns keep :attr:`outputs`).  Every state, every output and
+        these are the choices (:attr:`linear_output_choices`).
+    pilot_outputs : tuple of str
+        The names of :attr:`linear_outputs` read at the pilot's station: asked for, they
+        need the deck's ``geometry.pilot``.
     """
 
     name: str
@@ -412,6 +421,8 @@ class ModelSpec:
     response_states: tuple[str, ...] = ()
     exclusive: tuple[tuple[str, ...], ...] = ()
     roles: Mapping[str, str] = field(default_factory=dict)
+    linear_outputs: tuple[Signal, ...] = ()
+    pilot_outputs: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         unknown = sorted(set(self.roles) - set(ROLES))
@@ -432,6 +443,21 @@ class ModelSpec:
         return tuple(s.name for s in self.outputs)
 
     @functools.cached_property
+    def linear_output_names(self) -> tuple[str, ...]:
+        """The names of :attr:`linear_outputs`."""
+        return tuple(s.name for s in self.linear_outputs)
+
+    @functools.cached_property
+    def linear_output_choices(self) -> tuple[Signal, ...]:
+        """What a linear model may take as outputs: every state (as an output of itself),
+        every output and every :attr:`linear_outputs` signal, once each, in that order
+        (the longitudinal model's state ``gamma`` is the state, the 6-DOF's the output)."""
+        found: dict[str, Signal] = {}
+        for s in (*self.states, *self.outputs, *self.linear_outputs):
+            found.setdefault(s.name, s)
+        return tuple(found.values())
+
+    @functools.cached_property
     def condition_names(self) -> tuple[str, ...]:
         return tuple(c.name for c in self.conditions)
 
@@ -441,7 +467,7 @@ class ModelSpec:
 
     def signal(self, name: str) -> Signal:
         """The state, control or output called ``name``."""
-        for group in (self.states, self.controls, self.outputs):
+        for group in (self.states, self.controls, self.outputs, self.linear_outputs):
             for s in group:
                 if s.name == name:
                     return s
