@@ -1,4 +1,5 @@
-"""``symflight linearize DECK -c ... [--states ...] [--inputs ...] [--json] [--mat out.mat]``."""
+"""``symflight linearize DECK -c ... [--states ...] [--inputs ...] [--outputs ...] [--json]
+[--mat out.mat]``."""
 
 from __future__ import annotations
 
@@ -49,10 +50,25 @@ def linear_text(lin: LinearModel, mode_list: list[Mode]) -> str:
     return "\n".join(lines)
 
 
+def output_text(lin: LinearModel) -> str:
+    """The declared outputs: their units and trim values, C and D."""
+    shown = zip(lin.output_names, lin.output_units, lin.y0, strict=True)
+    values = ", ".join(f"{n} [{u}] = {y:.6g}" for n, u, y in shown)
+    return "\n".join(
+        [
+            f"outputs: {values}",
+            "",
+            matrix_table("C", lin.C, lin.output_names, lin.state_names),
+            "",
+            matrix_table("D", lin.D, lin.output_names, lin.input_names),
+        ]
+    )
+
+
 def run(args: argparse.Namespace) -> int:
 
     op, overrides = load_and_trim(args)
-    lin = linearize(op, args.states, args.inputs)
+    lin = linearize(op, args.states, args.inputs, getattr(args, "outputs", None))
     mode_list = modes(lin)
     written = _write_mat(args.mat, lin) if args.mat else None
     if args.json:
@@ -63,6 +79,9 @@ def run(args: argparse.Namespace) -> int:
         print(trim_table(op, args.deck))
         print()
         print(linear_text(lin, mode_list))
+        if lin.output_names:
+            print()
+            print(output_text(lin))
         if written:
             print(f"\nwrote {written}")
     return 0

@@ -133,6 +133,17 @@ def linearize(sub: argparse._SubParsersAction) -> None:
         help="write A, B, x0, u0 and the names and units to a MATLAB file "
         "(.mat is appended if FILE lacks it)",
     )
+    # issue 20: declared outputs (C, D)
+    parser.add_argument(
+        "--outputs",
+        metavar="NAMES",
+        default=None,
+        help="comma-separated outputs of the linear model, e.g. nz,nz_pilot,q: any state, "
+        "any output of the trim, or nz (load factor: body -z specific force over g at the "
+        "CG), nz_pilot and ay_pilot (at the deck's geometry.pilot), gamma_dot; adds C and "
+        "D (exact), the outputs' names, units and trim values y0 to the tables, to --json "
+        "and to --mat (--json then keeps the trim's outputs under trim_outputs)",
+    )
     parser.set_defaults(func=lazy.command("symflight.cli.linearize_cmd"))
 
 

@@ -72,8 +72,14 @@ def linearization_record(
     deck_path: str,
     overrides: Mapping[str, Any],
 ) -> dict[str, Any]:
-    """The ``symflight linearize --json`` object (also what ``symflight check`` compares)."""
+    """The ``symflight linearize --json`` object (also what ``symflight check`` compares).
+
+    With declared outputs (``--outputs``) ``outputs`` is their names (beside ``states``
+    and ``inputs``), with ``output_units``, ``y0``, ``C`` and ``D``; the trim's outputs
+    are then ``trim_outputs``.  Without, the record is as it always was."""
     record = trim_record(lin.operating_point, deck_path, overrides)
+    if lin.output_names:  # ("outputs" becomes the declared outputs' names, as "states")
+        record["trim_outputs"] = record.pop("outputs")
     record.update(lin.to_dict())
     eigs = sorted(
         (complex(e) for m in mode_list for e in m.eigenvalues), key=lambda e: (-abs(e), -e.imag)
