@@ -15,6 +15,10 @@ linear in α̇, so it is solved exactly and symbolically: with L = L|α̂̇=0 + 
 and α̂̇ = α̇·ℓ/(kV*), writing a = L_α̂̇·ℓ/(kV*)/(mV), γ̇ = (γ̇₀ + a q)/(1 + a) where
 γ̇₀ is γ̇ without the α̇ term.
 
+Besides the trim's outputs, a linear model may output (:data:`LINEAR_OUTPUTS`) the load
+factor n_z (the body −z specific force (L cos α + D sin α + T sin α_F)/(mg) at the CG),
+n_z at the pilot's station (``geometry.pilot``: + (q̇ x_p + q² z_p)/g) and γ̇.
+
 The whole declaration is :data:`MODEL` (a :class:`~symflight.physics.eom.spec.ModelSpec`).
 """
 
@@ -57,6 +61,12 @@ __all__ = [
     "derivative_name",
     "derivative_signal",
     "full_thrust",
+    "LOAD_FACTOR_OUTPUTS",
+    "GAMMA_DOT",
+    "LINEAR_OUTPUTS",
+    "PILOT_KEYS",
+    "pilot_station",
+    "station_specific_force",
 ]
 
 _DEG = math.pi / 180.0

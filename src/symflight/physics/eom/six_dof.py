@@ -25,6 +25,11 @@ solved; a straight sideslip (β given, φ solved); a steady turn given by its ra
 bank or its load factor, ball-centred (zero body-y specific force) or at a given β;
 a pull-up (pitch rate given, wings level).  The flight path enters as the constraint
 Ḣ/V = sin γ.
+
+Besides the trim's outputs, a linear model may output (:data:`LINEAR_OUTPUTS`) the load
+factor n_z = −f_z/g of the body specific force f = (X, Y, Z)/m at the CG (the same as
+``n``), n_z and a_y at the pilot's station r (``geometry.pilot``), f_p = f + ω̇ × r +
+ω × (ω × r) with ω̇ the rotational equations' own, and γ̇ = Σ (∂γ/∂s) ṡ.
 """
 
 from __future__ import annotations
@@ -45,7 +50,7 @@ from symflight.physics.forces import body_forces
 from symflight.physics.propulsion import engine_thrust, thrust_exponents, thrust_line
 from symflight.physics.variables import LATERAL_VARIABLES
 
-__all__ = ["MODEL", "equations", "STATES", "CONTROLS"]
+__all__ = ["MODEL", "equations", "STATES", "CONTROLS", "LINEAR_OUTPUTS"]
 
 _DEG = math.pi / 180.0
 
