@@ -114,6 +114,20 @@ def test_C_and_D_are_the_derivatives_of_the_outputs_six_dof(six_dof, deck):
     assert lin.y0[-1] == op.states["r"]
 
 
+def test_C_and_D_off_trim_with_alphadot_lift_six_dof():
+    """An arbitrary state, C_Lα̇ ≠ 0 (α̇ solved from the forces: nz and γ̇ read it)."""
+    deck = pilot_deck("mirage.yaml").with_overrides({"aero.CL.alphadot": 1.3})
+    model = sf.build_model(deck, "six_dof")
+    x = np.array([210.0, 0.09, 0.03, 0.1, 0.15, -0.05, 0.5, 0.2, 0.3, 0.0, 0.0, 3000.0])
+    u = np.array([0.7, -0.04, 0.01, 0.02])
+    names = SIX_DOF_OUTPUTS
+    _, C_exact, D_exact = model.output_matrices(names)(x, u, model.param_values)
+    C, D = _central(model, names, x, u)
+    _assert_rows_close(np.asarray(C_exact), C, 1e-6)
+    _assert_rows_close(np.asarray(D_exact), D, 1e-6)
+    assert abs(np.asarray(D_exact)[0, 1]) > 0.1  # nz reads the elevator
+
+
 @pytest.mark.parametrize("deck", list(CONDITIONS))
 def test_C_and_D_are_the_derivatives_of_the_outputs_longitudinal(longitudinal, deck):
     model = longitudinal[deck]

@@ -22,12 +22,15 @@ if TYPE_CHECKING:  # (loaded when the command runs, not to build --help)
     from symflight.analysis.modes import Mode
 
 
-def matrix_table(name: str, M: np.ndarray, rows: tuple[str, ...], cols: tuple[str, ...]) -> str:
-    """A matrix with row and column names."""
+def matrix_table(
+    name: str, M: np.ndarray, rows: tuple[str, ...], cols: tuple[str, ...], label: int = 8
+) -> str:
+    """A matrix with row and column names (the row names ``label`` characters wide)."""
     width = max(12, *(len(c) + 2 for c in cols))
-    head = f"{name:<8}" + "".join(f"{c:>{width}}" for c in cols)
+    head = f"{name:<{label}}" + "".join(f"{c:>{width}}" for c in cols)
     body = [
-        f"{r:<8}" + "".join(f"{v:>{width}.5g}" for v in row) for r, row in zip(rows, M, strict=True)
+        f"{r:<{label}}" + "".join(f"{v:>{width}.5g}" for v in row)
+        for r, row in zip(rows, M, strict=True)
     ]
     return "\n".join([head, *body])
 
@@ -54,13 +57,14 @@ def output_text(lin: LinearModel) -> str:
     """The declared outputs: their units and trim values, C and D."""
     shown = zip(lin.output_names, lin.output_units, lin.y0, strict=True)
     values = ", ".join(f"{n} [{u}] = {y:.6g}" for n, u, y in shown)
+    label = max(8, *(len(n) + 2 for n in lin.output_names))
     return "\n".join(
         [
             f"outputs: {values}",
             "",
-            matrix_table("C", lin.C, lin.output_names, lin.state_names),
+            matrix_table("C", lin.C, lin.output_names, lin.state_names, label),
             "",
-            matrix_table("D", lin.D, lin.output_names, lin.input_names),
+            matrix_table("D", lin.D, lin.output_names, lin.input_names, label),
         ]
     )
 
