@@ -25,6 +25,11 @@ solved; a straight sideslip (β given, φ solved); a steady turn given by its ra
 bank or its load factor, ball-centred (zero body-y specific force) or at a given β;
 a pull-up (pitch rate given, wings level).  The flight path enters as the constraint
 Ḣ/V = sin γ.
+
+Besides the trim's outputs, a linear model may output (:data:`LINEAR_OUTPUTS`) the load
+factor n_z = −f_z/g of the body specific force f = (X, Y, Z)/m at the CG (the same as
+``n``), n_z and a_y at the pilot's station r (``geometry.pilot``), f_p = f + ω̇ × r +
+ω × (ω × r) with ω̇ the rotational equations' own, and γ̇ = Σ (∂γ/∂s) ṡ.
 """
 
 from __future__ import annotations
@@ -45,7 +50,7 @@ from symflight.physics.forces import body_forces
 from symflight.physics.propulsion import engine_thrust, thrust_exponents, thrust_line
 from symflight.physics.variables import LATERAL_VARIABLES
 
-__all__ = ["MODEL", "equations", "STATES", "CONTROLS"]
+__all__ = ["MODEL", "equations", "STATES", "CONTROLS", "LINEAR_OUTPUTS"]
 
 _DEG = math.pi / 180.0
 
@@ -98,6 +103,19 @@ OUTPUTS = (
     Signal("rate_scale_lateral", "s", "rate scale b/(kV*) of p̂, r̂", "b/(kV*)"),
     *(lon.derivative_signal(c, v, unit) for c, v, unit in DERIVATIVES),
     *(_SHARED[n] for n in ("n_V", "n_rho", "alpha_F")),
+)
+
+#: the linear model's outputs besides :data:`OUTPUTS` and the states (``--outputs``)
+LINEAR_OUTPUTS = (
+    *lon.LOAD_FACTOR_OUTPUTS,
+    Signal(
+        "ay_pilot",
+        "m/s^2",
+        "body-y specific force at the pilot's station",
+        "a_y,p",
+        r"pilot's lateral acceleration $a_{y,p}$",
+    ),
+    lon.GAMMA_DOT,
 )
 
 CONDITIONS = (
@@ -373,7 +391,27 @@ def _outputs(x, u, p, atm, env, d, prop, rates) -> dict[str, ca.SX]:
     for (c, v), value in derivs.items():
         out[lon.derivative_name(c, v)] = value
     out.update(thrust_exponents(p, x, atm, env["aero"], u, env["options"]))
+    out.update(_linear_outputs(x, p, d, out["gamma"], rates))
     return out
+
+
+def _linear_outputs(x, p, d, gamma, rates) -> dict[str, ca.SX]:
+    """The signals of :data:`LINEAR_OUTPUTS`: the load factors at the CG and the pilot's
+    station, the lateral specific force there, and γ̇ = Σ (∂γ/∂s) ṡ (γ = asin(Ḣ/V) reads
+    V, α, β, φ, θ; the controls held)."""
+    g = p["environment.gravity"]
+    omega = ca.vertcat(x["p"], x["q"], x["r"])
+    f_cg = d["force"] / p["mass.m"]
+    f_pilot = lon.station_specific_force(f_cg, omega, d["omegadot"], lon.pilot_station(p))
+    path = ("V", "alpha", "beta", "phi", "theta")
+    rate = {"V": d["Vdot"], "alpha": d["alphadot"], "beta": d["betadot"], **rates}
+    slope = ca.jacobian(gamma, ca.vertcat(*(x[n] for n in path)))
+    return {
+        "nz": -f_cg[2] / g,
+        "nz_pilot": -f_pilot[2] / g,
+        "ay_pilot": f_pilot[1],
+        "gamma_dot": ca.mtimes(slope, ca.vertcat(*(rate[n] for n in path))),
+    }
 
 
 #: the report's lateral responses: aileron pulse, rudder step, initial sideslip (degrees, s)
@@ -494,4 +532,6 @@ MODEL = ModelSpec(
     ),
     exclusive=(("V", "Mach", "EAS", "CAS"), ("turn_rate", "phi", "n", "pitch_rate")),
     roles={"airspeed": "V", "n_alpha": "n_alpha"},
+    linear_outputs=LINEAR_OUTPUTS,
+    pilot_outputs=("nz_pilot", "ay_pilot"),
 )
