@@ -370,3 +370,27 @@ def test_only_is_for_golden_files(capsys):
     assert err == (
         "symflight: error: --only: compares sections of a golden file; --fd checks A and B\n"
     )
+
+
+def test_a_record_with_declared_outputs_is_rerun_with_them(tmp_path, capsys):
+    """``linearize --outputs`` records list the declared outputs under ``outputs`` (the
+    trim's outputs move to ``trim_outputs``): ``check`` re-runs them and compares their
+    names, C and D entry by entry, and the trim's outputs as before."""
+    record = json.loads(_stdout("linearize", *A310, "--outputs", "nz,q,gamma_dot", "--json"))
+    assert record["outputs"] == ["nz", "q", "gamma_dot"] and "CL" in record["trim_outputs"]
+    comparison = check_golden(write(tmp_path, record))
+    assert comparison.differences == []
+    n, m = len(record["states"]), len(record["inputs"])
+    assert comparison.counts["outputs"] == 3 + 3 * n + 3 * m + len(record["trim_outputs"])
+    changed = copy.deepcopy(record)
+    changed["C"][0][1] += 0.1
+    changed["trim_outputs"]["CL"] *= 1.1
+    code, out, _ = run(capsys, "check", write(tmp_path, changed, "changed.json"))
+    assert code == 1
+    rows = {row[0] for row in table_rows(out)}
+    assert rows == {f"C[nz,{record['states'][1]}]", "trim_outputs.CL"}
+    renamed = copy.deepcopy(record)
+    renamed["outputs"][2] = "alpha"  # (re-run with alpha: its rows are not gamma_dot's)
+    code, out, _ = run(capsys, "check", write(tmp_path, renamed, "renamed.json"))
+    rows = [row[0] for row in table_rows(out)]
+    assert code == 1 and rows and all(r.startswith(("C[alpha,", "D[alpha,")) for r in rows)

@@ -262,7 +262,10 @@ def rerun_record(
     op = trim(model, record["condition"])
     if kind == "trim":
         return jsonable(trim_record(op, record["deck"], overrides))
-    lin = linearize(op, record["states"], record["inputs"])
+    declared = record.get("outputs")  # (a list: the declared outputs of --outputs)
+    lin = linearize(
+        op, record["states"], record["inputs"], declared if isinstance(declared, list) else None
+    )
     return jsonable(linearization_record(lin, modes(lin), record["deck"], overrides))
 
 
@@ -338,23 +341,34 @@ def _moment_scale(outputs: Mapping[str, Any]) -> float:
 
 
 def _outputs_entries(record: Mapping[str, Any]) -> Entries:
+    """The trim's outputs (``outputs``, or ``trim_outputs`` where ``outputs`` lists the
+    declared outputs of ``linearize --outputs``: their names, C and D are compared too)."""
     out: Entries = {}
     outputs = record.get("outputs")
-    _flat(outputs, "outputs", out)
-    if isinstance(outputs, dict):
-        scale = _moment_scale(outputs)
-        for name in _MOMENTS:
-            key = f"outputs.{name}"
+    values, name = outputs, "outputs"
+    if isinstance(outputs, list):
+        _flat(outputs, "outputs", out)
+        for matrix in ("C", "D"):
+            if matrix in record:
+                out.update(_matrix_entries(record, matrix))
+        values, name = record.get("trim_outputs"), "trim_outputs"
+    _flat(values, name, out)
+    if isinstance(values, dict):
+        scale = _moment_scale(values)
+        for moment in _MOMENTS:
+            key = f"{name}.{moment}"
             if key in out:
                 out[key] = _Leaf(out[key].value, scale)
     return out
 
 
 def _matrix_entries(record: Mapping[str, Any], matrix: str) -> Entries:
-    cols = record["states"] if matrix == "A" else record["inputs"]
+    """A, B (rows the states) or C, D (rows the declared outputs) entry by entry."""
+    rows = record["states"] if matrix in ("A", "B") else record["outputs"]
+    cols = record["states"] if matrix in ("A", "C") else record["inputs"]
     return {
         f"{matrix}[{r},{c}]": _Leaf(record[matrix][i][j])
-        for i, r in enumerate(record["states"])
+        for i, r in enumerate(rows)
         for j, c in enumerate(cols)
     }
 
@@ -614,6 +628,8 @@ def check_golden(
     kind = record_kind(golden)
     sections = _chosen(golden, only, source)
     run_kind = "trim" if kind == "trim" else _rerun_kind(sections)
+    if run_kind == "trim" and isinstance(golden.get("outputs"), list):
+        run_kind = "linearize"  # (the declared outputs come with the linearization)
     current = rerun_record(golden, source, run_kind)
     if run_kind != "trim" and (
         list(current["states"]) != list(golden["states"])
