@@ -52,6 +52,7 @@ LAZY = {
     "symflight.cli.sensitivity_cmd": "symflight sensitivity",
     "symflight.cli.study_cmd": "symflight study",
     "symflight.cli.import_jsbsim_cmd": "symflight import-jsbsim",
+    "symflight.cli.freq_cmd": "symflight freq",
 }
 
 #: third-party library -> why it is imported inside the functions that use it (numpy and

@@ -35,6 +35,7 @@ COMMANDS = [
     parsers.sensitivity,
     parsers.design,
     parsers.import_jsbsim,
+    parsers.freq,
 ]
 
 

@@ -20,6 +20,7 @@ __all__ = [
     "add_output_arguments",
     "check",
     "design",
+    "freq",
     "import_jsbsim",
     "linearize",
     "report",
@@ -409,3 +410,44 @@ def import_jsbsim(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     add_common_flags(parser)
     parser.set_defaults(func=lazy.command("symflight.cli.import_jsbsim_cmd"))
+
+
+def freq(sub: argparse._SubParsersAction) -> None:
+    """``symflight freq`` (its work: :mod:`symflight.cli.freq_cmd`)."""
+    parser = sub.add_parser(
+        "freq",
+        help="frequency responses: Bode data, poles, zeros and gains of transfer functions",
+        description="Trim and linearize, then the frequency responses from one input to each "
+        "output: magnitude (dB) and phase (deg, unwrapped continuously from the lowest "
+        "frequency) of C(jωI - A)^-1 B + D, each transfer function's poles, zeros, gain and DC "
+        "gain (of its minimal realisation), a table at the decades and a Bode plot (PNG); with "
+        "--json, one object. SI units (rad, rad/s, m/s).",
+    )
+    add_deck_arguments(parser)
+    parser.add_argument("--input", required=True, metavar="NAME", help="the input, e.g. elevator")
+    parser.add_argument(
+        "--output",
+        metavar="NAMES",
+        default=None,
+        help="outputs, comma-separated: states (or declared outputs), e.g. q,alpha "
+        "(default: every state)",
+    )
+    parser.add_argument(
+        "--omega",
+        metavar="LOW:HIGH[:N]",
+        default=None,
+        help="frequency grid in rad/s, logarithmic, N points (default 0.01:100:400)",
+    )
+    parser.add_argument(
+        "--states", metavar="NAMES", help="states of the linear model (default: the model's)"
+    )
+    parser.add_argument(
+        "--open-loop",
+        action="store_true",
+        help="the bare airframe, without control laws (today a no-op: no deck has laws yet)",
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", help="folder of the Bode plot (default: freq-<aircraft>/)"
+    )
+    add_output_arguments(parser)
+    parser.set_defaults(func=lazy.command("symflight.cli.freq_cmd"))

@@ -1,0 +1,131 @@
+"""``symflight freq DECK -c ... --input elevator --output q,alpha [--omega 0.01:100[:N]]
+[--open-loop] [--json] [--out DIR]``: Bode data, poles, zeros and gains of the linear
+model's transfer functions from one input, and a Bode plot."""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import math
+import os
+
+import numpy as np
+
+from symflight.analysis.frequency import FrequencyResponse, frequency_response, parse_omega
+from symflight.analysis.linear import linearize
+from symflight.cli.common import load_and_trim, print_json
+from symflight.cli.simulate_cmd import condition_title
+from symflight.errors import UsageError
+from symflight.io.names import slugify
+from symflight.io.records import SCHEMA_VERSION
+from symflight.report.data import us_units
+from symflight.report.figures import png
+from symflight.report.figures_frequency import bode_figure
+
+__all__ = ["run", "response_text", "summary_frequencies"]
+
+
+def run(args: argparse.Namespace) -> int:
+    omega = parse_omega(args.omega)
+    outputs = _names(args.output)
+    op, overrides = load_and_trim(args)
+    lin = _linear_model(op, args.states, outputs)
+    response = frequency_response(lin, args.input, outputs, omega)
+    path = _write_plot(args, op, response)
+    if args.json:
+        record = {
+            "symflight": SCHEMA_VERSION,
+            "aircraft": op.model.deck.name,
+            "deck": args.deck,
+            "model": op.model.eom,
+            "set": dict(overrides),
+            "condition": dict(op.condition),
+            "open_loop": True,
+            "states": list(lin.state_names),
+            **response.to_dict(),
+            "plot": path,
+            "warnings": op.warnings,
+        }
+        print_json(record)
+    else:
+        print(response_text(response))
+        print(f"\nwrote {path}")
+    return 0
+
+
+def _names(text: str | None) -> list[str] | None:
+    if text is None:
+        return None
+    names = [n.strip() for n in text.split(",")]
+    if not all(names):
+        raise UsageError(f"--output {text}", "expected a comma-separated list of outputs")
+    return names
+
+
+def _linear_model(op, states: str | None, outputs: list[str] | None):
+    """The linear model with the declared outputs asked for, where ``linearize`` offers
+    them (``outputs=``); otherwise the outputs are its states."""
+    if outputs and "outputs" in inspect.signature(linearize).parameters:
+        declared = [o for o in outputs if o not in op.model.state_names]
+        if declared:
+            return linearize(op, states, outputs=declared)
+    return linearize(op, states)
+
+
+def _write_plot(args: argparse.Namespace, op, response: FrequencyResponse) -> str:
+    out = args.out or f"freq-{slugify(op.model.deck.name)}"
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as exc:
+        raise UsageError("--out", f"cannot create directory {out!r}: {exc.strerror}") from None
+    spec, us = op.model.spec, us_units(op.model.deck)
+    shown = {k: v for k, v in op.condition.items() if v or spec.condition(k).required}
+    title = f"{op.model.deck.name}, {condition_title(shown, us)}: from {response.input}"
+    path = os.path.join(out, f"bode_{slugify(response.input)}.png")
+    with open(path, "wb") as fh:
+        fh.write(png(bode_figure(response, title)))
+    return path
+
+
+def summary_frequencies(omega: np.ndarray) -> list[float]:
+    """The decades 10^k within the grid, with its two ends."""
+    low, high = float(omega[0]), float(omega[-1])
+    decades = [10.0**k for k in range(math.ceil(math.log10(low)), math.floor(math.log10(high)) + 1)]
+    return sorted({low, high, *decades})
+
+
+def _roots(roots: np.ndarray) -> str:
+    shown, done = [], set()
+    for k, z in enumerate(roots):
+        if k in done:
+            continue
+        if z.imag > 0:
+            shown.append(f"{z.real:.5g} ± {z.imag:.5g}j")
+            pair = [j for j in range(len(roots)) if j not in done and roots[j] == z.conjugate()]
+            done.update(pair[:1])
+        elif z.imag < 0:
+            continue
+        else:
+            shown.append(f"{z.real:.5g}")
+    return ", ".join(shown) or "none"
+
+
+def response_text(response: FrequencyResponse) -> str:
+    """Per output: gain, DC gain, poles, zeros and the Bode values at the decades."""
+    marks = summary_frequencies(response.omega)
+    mag, phase = response.at(marks)
+    lines = [f"frequency responses from {response.input} [{response.input_unit}] (SI units)"]
+    for k, tf in enumerate(response.transfer_functions):
+        unit = f"{response.output_units[k]}/{response.input_unit}"
+        lines += [
+            "",
+            f"{tf.output}/{tf.input} [{unit}]: gain k = {tf.gain:.6g}, DC gain {tf.dc_gain:.6g}, "
+            f"relative degree {tf.relative_degree}, order {len(tf.poles)} "
+            f"({tf.removed} states not reached or not seen)",
+            f"  poles: {_roots(tf.poles)}",
+            f"  zeros: {_roots(tf.zeros)}",
+            f"  {'ω [rad/s]':>10}{'|G| [dB]':>12}{'phase [deg]':>14}",
+        ]
+        for j, w in enumerate(marks):
+            lines.append(f"  {w:>10.4g}{mag[k, j]:>12.4f}{phase[k, j]:>14.2f}")
+    return "\n".join(lines)
