@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from symflight.analysis.frequency import TOL, transfer_function
+from symflight.analysis.frequency import TOL, evaluate, transfer_function
 
 __all__ = ["Margins", "closed_loop_poles", "loop_margins"]
 
@@ -276,7 +276,9 @@ def _disk(loop: tuple, poles: np.ndarray) -> tuple[float, float]:
         L = _value(loop, w)[0]
         return abs(1 - L) / (2 * abs(1 + L))
 
-    values = np.array([distance(w) for w in grid])
+    L = evaluate(A, b[:, None], c[None, :], np.array([[d]]), grid)[:, 0, 0]
+    with np.errstate(all="ignore"):
+        values = np.nan_to_num(np.abs(1 - L) / (2 * np.abs(1 + L)), nan=0.0, posinf=np.inf)
     k = int(np.argmax(values))
     lo, hi = np.log(grid[max(k - 1, 0)]), np.log(grid[min(k + 1, grid.size - 1)])
     best = minimize_scalar(
