@@ -151,3 +151,22 @@ def test_agrees_with_python_control(name):
     if m.disk_margin < 2:
         assert dgm == pytest.approx(20 * math.log10(m.disk_gain_margin[1]), rel=1e-6), name
         assert dpm == pytest.approx(m.disk_phase_margin, rel=1e-6), name
+
+
+def test_nichols_chart_marks_the_margins():
+    from symflight.analysis import frequency as fr
+    from symflight.report.figures_frequency import nichols_figure
+    from symflight.report.plotting import png
+
+    loop = _companion([2.0], [1, 3, 2, 0])
+    m = loop_margins(*loop)
+    w = fr.omega_grid(0.05, 20, 200)
+    G = fr.evaluate(*loop, w)[:, 0, 0]
+    tf = fr.transfer_function(loop[0], loop[1][:, 0], loop[2][0], loop[3][0, 0])
+    phase = np.degrees(fr.unwrapped_phase(G, w, tf))
+    fig = nichols_figure([("K = 2", phase, 20 * np.log10(np.abs(G)))], "Nichols", [m])
+    bars = {tuple(np.round(np.concatenate(ln.get_data()), 9)) for ln in fig.axes[0].lines}
+    gm_db = 20 * math.log10(3.0)  # 6/K
+    assert (-180.0, -180.0, round(-gm_db, 9), 0.0) in bars
+    assert (-180.0, round(-180 + m.phase_margin, 9), 0.0, 0.0) in bars
+    assert png(fig)[:4] == b"\x89PNG"
