@@ -279,3 +279,31 @@ def test_bad_names_are_one_line(args, words, capsys, tmp_path):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and words in err and "Traceback" not in err
+
+
+def test_declared_outputs_with_c_and_d(a310):
+    """A linear model that declares outputs (C, D, output_names, as issue 20's declared
+    outputs will): they come first, then every state as an output of itself."""
+    from types import SimpleNamespace
+
+    n, m = a310.B.shape
+    rng = np.random.default_rng(3)
+    C, D = rng.normal(size=(2, n)), rng.normal(size=(2, m))
+    lin = SimpleNamespace(
+        A=a310.A, B=a310.B, C=C, D=D, output_names=("nz", "q"), output_units=("-", "rad/s"),
+        state_names=a310.state_names, state_units=a310.state_units,
+        input_names=a310.input_names, input_units=a310.input_units,
+    )  # fmt: skip
+    names, units, Cs, Ds = fr.output_matrices(lin)
+    assert names == ("nz", "q", "V", "gamma", "alpha", "H")  # q is the declared one
+    assert units[:2] == ("-", "rad/s") and np.array_equal(Cs[:2], C)
+    resp = fr.frequency_response(lin, "elevator", "nz,V", fr.omega_grid(0.1, 10, 30))
+    j = a310.input_names.index("elevator")
+    rows = np.vstack([C[0], np.eye(n)[0]])
+    ref = _direct(a310.A, a310.B[:, [j]], rows, np.array([[D[0, j]], [0.0]]), resp.omega)
+    assert np.max(np.abs(resp.response - ref[:, :, 0].T) / np.abs(ref[:, :, 0].T)) <= 1e-12
+    tf = resp.transfer_functions[0]
+    assert tf.relative_degree == 0 and tf.gain == D[0, j]
+    s = 0.2 + 1.3j
+    direct = C[0] @ np.linalg.solve(s * np.eye(n) - a310.A, a310.B[:, j]) + D[0, j]
+    assert tf(s) == pytest.approx(direct, rel=1e-9)

@@ -93,7 +93,8 @@ def test_disk_margin_of_analytic_loops():
     # K/s: S − ½ = (s − K)/(2(s + K)), of modulus ½ everywhere: α = 2, gains 0…∞, 90°
     m = loop_margins(*_companion([3.0], [1, 0]))
     assert m.disk_margin == pytest.approx(2.0, rel=1e-12)
-    assert m.disk_gain_margin == (0.0, math.inf) and m.disk_phase_margin == pytest.approx(90)
+    low, high = m.disk_gain_margin
+    assert low <= 1e-12 and high >= 1e12 and m.disk_phase_margin == pytest.approx(90)
     # a static gain k: α = 2(1 + k)/|1 − k|
     m = loop_margins(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[0.5]])
     assert m.disk_margin == pytest.approx(6.0, rel=1e-12)
@@ -106,6 +107,17 @@ def test_disk_margin_of_analytic_loops():
     a = m.disk_margin / 2
     assert m.disk_gain_margin[1] == pytest.approx((1 + a) / (1 - a), rel=1e-12)
     assert m.disk_phase_margin == pytest.approx(math.degrees(2 * math.atan(a)), rel=1e-12)
+
+
+def test_disk_margin_of_a_narrow_resonance():
+    """L = 50/(s² + 2e-4 s + 100): S − ½ peaks at ω ≈ √150 in a band of about 1e-4 rad/s."""
+    m = loop_margins(*_companion([50.0], [1, 2e-4, 100]))
+    w = np.linspace(12.2, 12.3, 2_000_001)
+    s = 1j * w
+    S = (s**2 + 2e-4 * s + 100) / (s**2 + 2e-4 * s + 150)
+    k = np.argmax(np.abs(S - 0.5))
+    assert m.stable and m.disk_frequency == pytest.approx(w[k], abs=1e-7)
+    assert m.disk_margin == pytest.approx(1 / np.abs(S - 0.5)[k], rel=1e-6)
 
 
 LOOPS = {

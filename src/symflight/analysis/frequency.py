@@ -250,7 +250,7 @@ class TransferFunction:
     gain : float
         k, the first non-zero Markov parameter (the high-frequency gain · s^r).
     dc_gain : float
-        G(0); ±inf at a pole at 0, NaN for G ≡ 0's neighbours that have no value.
+        G(0); inf with a pole at 0 (an integrator the input reaches and the output sees).
     relative_degree : int
         r = poles − zeros.
     removed : int
@@ -297,28 +297,33 @@ def transfer_function(
 ) -> TransferFunction:
     """The poles, zeros, gain and DC gain of c (sI − A)⁻¹ b + d (minimal realisation)."""
     n = np.asarray(A).shape[0]
+    d = float(np.asarray(d, dtype=float).reshape(()))
     Am, bm, cm = minimal_siso(A, b, c, tol)
-    zeros, gain, r = siso_zeros(Am, bm, cm, float(d), tol)
+    zeros, gain, r = siso_zeros(Am, bm, cm, d, tol)
     poles = np.linalg.eigvals(Am) if Am.shape[0] else np.zeros(0, dtype=complex)
-    if gain == 0.0:  # G ≡ d (= 0 within tol): no dynamics at all
-        poles, zeros, r, d = np.zeros(0, dtype=complex), np.zeros(0, dtype=complex), 0, float(d)
-        gain = float(d)
+    if gain == 0.0:  # G ≡ 0: no dynamics at all
+        poles, zeros, r, Am = (
+            np.zeros(0, dtype=complex),
+            np.zeros(0, dtype=complex),
+            0,
+            np.zeros((0, 0)),
+        )
     return TransferFunction(
         input=names[0],
         output=names[1],
         poles=_sorted(poles),
         zeros=_sorted(zeros),
         gain=gain,
-        dc_gain=_dc_gain(Am, bm, cm, float(d), poles, tol) if poles.size else float(d),
+        dc_gain=_dc_gain(Am, bm, cm, d, poles, tol) if poles.size else d,
         relative_degree=r,
-        removed=n - Am.shape[0] if poles.size else n,
+        removed=n - Am.shape[0],
     )
 
 
 def _dc_gain(
     A: np.ndarray, b: np.ndarray, c: np.ndarray, d: float, poles: np.ndarray, tol: float
 ) -> float:
-    """G(0) = d − c A⁻¹ b; ±inf with a pole at 0 (within tol·‖A‖)."""
+    """G(0) = d − c A⁻¹ b; inf with a pole at 0 (within tol·‖A‖)."""
     if np.min(np.abs(poles)) <= tol * max(np.linalg.norm(A), 1.0):
         return math.inf
     return float(d - c @ np.linalg.solve(A, b))

@@ -171,7 +171,7 @@ def loop_margins(A: Any, B: Any, C: Any, D: Any = 0.0, tol: float = TOL) -> Marg
     pm, w_pm = _pick(pms, wc, abs)
     delays = [math.radians(p % 360.0) / w for p, w in zip(pms, wc, strict=True)]
     dm, w_dm = _pick(delays, wc, lambda t: t)
-    alpha, w_disk = _disk(loop, poles) if stable else (0.0, math.nan)
+    alpha, w_disk = _disk(loop, poles, tol) if stable else (0.0, math.nan)
     return Margins(
         gain_margin=gm,
         phase_crossover=w_gm,
@@ -261,36 +261,67 @@ def _newton(loop: tuple, w: float, kind: str) -> float | None:
     return w if residual <= 1e-8 else None
 
 
-def _disk(loop: tuple, poles: np.ndarray) -> tuple[float, float]:
-    """α = 1/max |S − ½| over ω ≥ 0 (with ω → ∞) and the frequency of the peak."""
-    from scipy.optimize import minimize_scalar
-
+def _disk(loop: tuple, poles: np.ndarray, tol: float = TOL) -> tuple[float, float]:
+    """α = 1/max |S − ½| over ω ≥ 0 (with ω → ∞) and the frequency of the peak: a grid and
+    a refinement, then the level set certifies it (:func:`_certified`)."""
     A, b, c, d = loop
     open_poles = np.linalg.eigvals(A) if A.shape[0] else np.zeros(0)
     marks = np.concatenate([np.abs(open_poles), np.abs(poles), np.abs(poles.imag)])
     marks = marks[np.isfinite(marks) & (marks > 0)]
     low, high = (marks.min() / 1e3, marks.max() * 1e3) if marks.size else (1e-3, 1e3)
     grid = np.unique(np.concatenate([np.geomspace(low, high, 2000), marks]))
-
-    def distance(w: float) -> float:
-        L = _value(loop, w)[0]
-        return abs(1 - L) / (2 * abs(1 + L))
-
     L = evaluate(A, b[:, None], c[None, :], np.array([[d]]), grid)[:, 0, 0]
     with np.errstate(all="ignore"):
         values = np.nan_to_num(np.abs(1 - L) / (2 * np.abs(1 + L)), nan=0.0, posinf=np.inf)
     k = int(np.argmax(values))
-    lo, hi = np.log(grid[max(k - 1, 0)]), np.log(grid[min(k + 1, grid.size - 1)])
+    shifted = _shifted_sensitivity(loop)
+    peak, w_peak = _refine(shifted, grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)])
+    if values[k] > peak:
+        peak, w_peak = float(values[k]), float(grid[k])
+    at_zero = abs(_value(shifted, 0.0)[0]) if np.all(open_poles != 0) else 0.5
+    for value, w in ((at_zero, 0.0), (abs(shifted[3]), math.inf)):
+        if value > peak:
+            peak, w_peak = value, w
+    peak, w_peak = _certified(shifted, peak, w_peak, tol)
+    return 1 / peak, w_peak
+
+
+def _shifted_sensitivity(loop: tuple) -> tuple:
+    """A realisation of S − ½ = 1/(1 + L) − ½ (the closed loop's A − b c/(1 + d))."""
+    A, b, c, d = loop
+    return A - np.outer(b, c) / (1 + d), b / (1 + d), -c / (1 + d), 1 / (1 + d) - 0.5
+
+
+def _refine(system: tuple, low: float, high: float) -> tuple[float, float]:
+    """The largest |G(jω)| for ω in [low, high] (a bounded search in log ω) and its ω."""
+    from scipy.optimize import minimize_scalar
+
     best = minimize_scalar(
-        lambda x: -distance(math.exp(x)),
-        bounds=(lo, hi),
+        lambda x: -abs(_value(system, math.exp(x))[0]),
+        bounds=(math.log(low), math.log(high)),
         method="bounded",
         options={"xatol": 1e-12},
     )
-    peak, w_peak = (-best.fun, math.exp(best.x)) if -best.fun > values[k] else (values[k], grid[k])
-    ends = [(distance(0.0) if A.shape[0] == 0 or np.all(open_poles != 0) else 0.5, 0.0)]
-    ends.append((abs(1 - d) / (2 * abs(1 + d)), math.inf))
-    for value, w in ends:
-        if value > peak:
-            peak, w_peak = value, w
-    return 1 / peak, w_peak
+    return -float(best.fun), math.exp(best.x)
+
+
+def _certified(system: tuple, peak: float, w_peak: float, tol: float) -> tuple[float, float]:
+    """The level set |G(jω)| = peak·(1 + 1e-9): where it has crossings, |G| is higher
+    between them; the highest midpoint is refined and the test repeated (the level-set
+    iteration of Boyd, Balakrishnan, Bruinsma and Steinbuch), until there is none."""
+    A, b, c, d = system
+    for _ in range(20):
+        level = peak * (1 + 1e-9)
+        scaled = (A, b / level, c, d / level)
+        found = _crossings(scaled, _gain_system(scaled), "gain", tol)
+        if len(found) < 1:
+            break
+        edges = [found[0] / 2, *found, 2 * found[-1]]
+        spans = list(zip(edges[:-1], edges[1:], strict=True))
+        mids = [math.sqrt(lo * hi) for lo, hi in spans]
+        k = int(np.argmax([abs(_value(system, w)[0]) for w in mids]))
+        value, w = _refine(system, *spans[k])
+        if value <= peak:
+            break
+        peak, w_peak = value, w
+    return peak, w_peak
