@@ -307,3 +307,15 @@ def test_declared_outputs_with_c_and_d(a310):
     s = 0.2 + 1.3j
     direct = C[0] @ np.linalg.solve(s * np.eye(n) - a310.A, a310.B[:, j]) + D[0, j]
     assert tf(s) == pytest.approx(direct, rel=1e-9)
+
+
+def test_a_chain_of_integrators_is_a_double_pole_at_zero(a310_6dof):
+    """y/rudder on the 6-DOF A310: ψ → y is a defective double eigenvalue at 0 (eig alone
+    scatters it by about 1e-7); the poles are 0, 0 and the lateral modes' roots."""
+    tf = fr.frequency_response(a310_6dof, "rudder", "y").transfer_functions[0]
+    lateral = [e for m in modes(a310_6dof) if m.name in ("dutch_roll", "roll", "spiral")
+               for e in m.eigenvalues]  # fmt: skip
+    assert np.count_nonzero(tf.poles == 0) == 2 and tf.poles.size == 2 + len(lateral) == 6
+    for root in lateral:
+        assert np.min(np.abs(tf.poles - root)) <= 1e-9 * abs(root)
+    assert math.isinf(tf.dc_gain) and tf.removed == 6

@@ -300,7 +300,7 @@ def transfer_function(
     d = float(np.asarray(d, dtype=float).reshape(()))
     Am, bm, cm = minimal_siso(A, b, c, tol)
     zeros, gain, r = siso_zeros(Am, bm, cm, d, tol)
-    poles = np.linalg.eigvals(Am) if Am.shape[0] else np.zeros(0, dtype=complex)
+    poles = _poles(Am, tol)
     if gain == 0.0:  # G ≡ 0: no dynamics at all
         poles, zeros, r, Am = (
             np.zeros(0, dtype=complex),
@@ -320,11 +320,29 @@ def transfer_function(
     )
 
 
+def _poles(A: np.ndarray, tol: float = TOL) -> np.ndarray:
+    """The eigenvalues of A, those at 0 exactly: the null space of A (singular values under
+    tol·‖A‖) deflated by an orthogonal change of basis, again on the rest until none is left
+    (a chain of integrators such as ψ → y is a defective eigenvalue, which eig alone returns
+    scattered by about √eps), then the eigenvalues of what remains."""
+    zero, M = 0, A
+    level = tol * max(np.linalg.norm(A, 2) if A.size else 0.0, np.finfo(float).tiny)
+    while M.shape[0]:
+        _, sv, Vt = np.linalg.svd(M)
+        k = int(np.sum(sv <= level))
+        if k == 0:
+            break
+        Q = np.concatenate([Vt[-k:], Vt[:-k]]).T  # the null space first
+        M, zero = (Q.T @ M @ Q)[k:, k:], zero + k
+    rest = np.linalg.eigvals(M) if M.shape[0] else np.zeros(0)
+    return np.concatenate([np.zeros(zero, dtype=complex), rest.astype(complex)])
+
+
 def _dc_gain(
     A: np.ndarray, b: np.ndarray, c: np.ndarray, d: float, poles: np.ndarray, tol: float
 ) -> float:
-    """G(0) = d − c A⁻¹ b; inf with a pole at 0 (within tol·‖A‖)."""
-    if np.min(np.abs(poles)) <= tol * max(np.linalg.norm(A), 1.0):
+    """G(0) = d − c A⁻¹ b; inf with a pole at 0."""
+    if np.any(poles == 0):
         return math.inf
     return float(d - c @ np.linalg.solve(A, b))
 

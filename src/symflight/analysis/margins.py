@@ -14,9 +14,13 @@ as python-control's ``stability_margins`` and the usual definitions do.
 The symmetric disk margin (skew σ = 0) is α = 1/max_ω |S(jω) − ½|: the loop stays stable
 for every gain and phase change f in the disk {(1 + δα/2)/(1 − δα/2) : |δ| ≤ 1}, i.e. gains
 from (1 − α/2)/(1 + α/2) to (1 + α/2)/(1 − α/2) and phases up to ±2 atan(α/2).  The peak is
-found on a logarithmic grid of 2 000 points spanning the loop's poles, zeros and closed-loop
-poles (their moduli and imaginary parts are on it), then refined between the grid's
-neighbours (bounded scalar search); ω = 0 and ω → ∞ are included.  An unstable closed loop
+found on a logarithmic grid of 2 000 points spanning the loop's and the closed loop's poles
+(their moduli and imaginary parts are on it), refined between the grid's neighbours
+(bounded scalar search), ω = 0 and ω → ∞ included, then certified: where the level set
+|S(jω) − ½| = peak·(1 + 1e-9) has crossings (the imaginary-axis zeros of a doubled system,
+as above) the highest point between them is refined and the test repeated (the iteration
+of Boyd, Balakrishnan, Bruinsma and Steinbuch), so that a narrow peak between two grid
+points is not missed.  An unstable closed loop
 has no margins: delay and disk margins are 0 there, and ``stable`` says so.
 """
 
