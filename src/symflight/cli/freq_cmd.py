@@ -18,6 +18,7 @@ from symflight.cli.simulate_cmd import condition_title
 from symflight.errors import UsageError
 from symflight.io.names import slugify
 from symflight.io.records import SCHEMA_VERSION
+from symflight.io.yamlio import suggest
 from symflight.report.data import us_units
 from symflight.report.figures import png
 from symflight.report.figures_frequency import bode_figure
@@ -63,13 +64,21 @@ def _names(text: str | None) -> list[str] | None:
 
 
 def _linear_model(op, states: str | None, outputs: list[str] | None):
-    """The linear model with the declared outputs asked for, where ``linearize`` offers
-    them (``outputs=``); otherwise the outputs are its states."""
-    if outputs and "outputs" in inspect.signature(linearize).parameters:
-        declared = [o for o in outputs if o not in op.model.state_names]
-        if declared:
-            return linearize(op, states, outputs=declared)
-    return linearize(op, states)
+    """The linear model; where ``outputs`` name more than its states, with those as declared
+    outputs (``linearize(op, outputs=...)``, exact C and D), each name checked first."""
+    lin = linearize(op, states)
+    if not outputs:
+        return lin
+    spec = op.model.spec
+    declarable = [s.name for s in getattr(spec, "linear_output_choices", ())]
+    known = [*lin.state_names, *(n for n in declarable if n not in lin.state_names)]
+    for name in outputs:
+        if name not in known:
+            raise UsageError(f"--output {name}", f"unknown output {name!r}; {suggest(name, known)}")
+    missing = [o for o in dict.fromkeys(outputs) if o not in lin.state_names]
+    if missing and "outputs" in inspect.signature(linearize).parameters:
+        return linearize(op, states, outputs=missing)
+    return lin
 
 
 def _write_plot(args: argparse.Namespace, op, response: FrequencyResponse) -> str:
