@@ -319,3 +319,23 @@ def test_a_chain_of_integrators_is_a_double_pole_at_zero(a310_6dof):
     for root in lateral:
         assert np.min(np.abs(tf.poles - root)) <= 1e-9 * abs(root)
     assert math.isinf(tf.dc_gain) and tf.removed == 6
+
+
+def test_declared_outputs_of_the_model(capsys, tmp_path):
+    """With the models' declared outputs (issue 20's nz …, ``linearize(op, outputs=...)``):
+    ``--output q,nz`` is the state q and the declared nz with its exact C and D."""
+    import inspect
+
+    if "outputs" not in inspect.signature(sf.linearize).parameters:
+        pytest.skip("this symflight declares no linear outputs")
+    op = sf.trim(sf.build_model(sf.load_deck(A310)), V=250, H=4000)
+    lin = sf.linearize(op, outputs=["nz"])
+    rec = _freq_json(capsys, tmp_path, A310, "-c", "V=250", "-c", "H=4000", "--input",
+                     "elevator", "--output", "q,nz", "--omega", "0.1:10:20")  # fmt: skip
+    assert rec["outputs"] == ["q", "nz"]
+    j = lin.input_names.index("elevator")
+    C = np.vstack([np.eye(5)[lin.state_names.index("q")], lin.C[0]])
+    D = np.array([[0.0], [lin.D[0, j]]])
+    ref = _direct(lin.A, lin.B[:, [j]], C, D, np.array(rec["omega"]))[:, :, 0].T
+    assert np.allclose(rec["magnitude_db"], 20 * np.log10(np.abs(ref)), rtol=0, atol=1e-9)
+    assert rec["relative_degree"][1] == 0 and rec["gain"][1] == pytest.approx(lin.D[0, j])

@@ -223,7 +223,7 @@ def siso_zeros(
     A = np.asarray(A, dtype=float)
     b, c = np.asarray(b, dtype=float).ravel(), np.asarray(c, dtype=float).ravel()
     if abs(d) > tol * max(np.linalg.norm(c) * np.linalg.norm(b), np.finfo(float).tiny):
-        return np.linalg.eigvals(A - np.outer(b, c) / d), float(d), 0
+        return _eigenvalues(A - np.outer(b, c) / d, tol), float(d), 0
     r = 1
     while A.shape[0] > 0 and np.any(c):
         Q, R = np.linalg.qr(c[:, None], mode="complete")
@@ -232,7 +232,7 @@ def siso_zeros(
         At, bt = T.T @ A @ T, T.T @ b
         if abs(bt[-1]) > tol * np.linalg.norm(b):
             zero_dynamics = At[:-1, :-1] - np.outer(bt[:-1], At[-1, :-1]) / bt[-1]
-            return np.linalg.eigvals(zero_dynamics), float(gamma * bt[-1]), r
+            return _eigenvalues(zero_dynamics, tol), float(gamma * bt[-1]), r
         A, b, c, r = At[:-1, :-1], bt[:-1], gamma * At[-1, :-1], r + 1
     return np.zeros(0, dtype=complex), 0.0, 0
 
@@ -300,7 +300,7 @@ def transfer_function(
     d = float(np.asarray(d, dtype=float).reshape(()))
     Am, bm, cm = minimal_siso(A, b, c, tol)
     zeros, gain, r = siso_zeros(Am, bm, cm, d, tol)
-    poles = _poles(Am, tol)
+    poles = _eigenvalues(Am, tol)
     if gain == 0.0:  # G ≡ 0: no dynamics at all
         poles, zeros, r, Am = (
             np.zeros(0, dtype=complex),
@@ -320,9 +320,9 @@ def transfer_function(
     )
 
 
-def _poles(A: np.ndarray, tol: float = TOL) -> np.ndarray:
-    """The eigenvalues of A, those at 0 exactly: the null space of A (singular values under
-    tol·‖A‖) deflated by an orthogonal change of basis, again on the rest until none is left
+def _eigenvalues(A: np.ndarray, tol: float = TOL) -> np.ndarray:
+    """The eigenvalues of A (the poles, or the zero dynamics' zeros), those at 0 exactly:
+    the null space of A (singular values under tol·‖A‖) deflated by an orthogonal change of basis, again on the rest until none is left
     (a chain of integrators such as ψ → y is a defective eigenvalue, which eig alone returns
     scattered by about √eps), then the eigenvalues of what remains."""
     zero, M = 0, A
