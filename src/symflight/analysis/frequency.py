@@ -322,9 +322,10 @@ def transfer_function(
 
 def _eigenvalues(A: np.ndarray, tol: float = TOL) -> np.ndarray:
     """The eigenvalues of A (the poles, or the zero dynamics' zeros), those at 0 exactly:
-    the null space of A (singular values under tol·‖A‖) deflated by an orthogonal change of basis, again on the rest until none is left
-    (a chain of integrators such as ψ → y is a defective eigenvalue, which eig alone returns
-    scattered by about √eps), then the eigenvalues of what remains."""
+    the null space of A (singular values under tol·‖A‖) deflated by an orthogonal change of
+    basis, again on the rest until none is left (a chain of integrators such as ψ → y is a
+    defective eigenvalue, which eig alone returns scattered by about √eps), then the
+    eigenvalues of what remains."""
     zero, M = 0, A
     level = tol * max(np.linalg.norm(A, 2) if A.size else 0.0, np.finfo(float).tiny)
     while M.shape[0]:
