@@ -658,3 +658,37 @@ def test_the_rate_limit_acts_in_simulation_only():
     lin = sf.linearize(op, states=list(model.state_names))
     tau = model.param("controls.elevator.actuator.tau")
     assert lin.A[k, k] == pytest.approx(-1.0 / tau, rel=1e-14)
+
+
+NZ_LAW = "control_laws:\n  nz_loop:\n    from: nz\n    blocks: [{blocks}]\n    to: elevator\n"
+
+
+def test_a_law_from_a_declared_output():
+    """``from: nz`` (a declared output that reads the elevator directly): with a pure gain an
+    algebraic loop, refused; through a lag its D is the airframe's (the pilot's elevator is
+    added to the surface); behind the surface actuator the elevator's D is 0."""
+    bare = sf.build_model(load_deck(A310), "six_dof")
+    if "nz" not in bare.spec.linear_output_names:  # pragma: no cover - before out20's outputs
+        pytest.skip("the models declare no nz")
+    with pytest.raises(DeckError) as caught:
+        sf.build_model(_deck(A310, NZ_LAW.replace("{blocks}", "{gain: 0.01}")), "six_dof")
+    assert str(caught.value).endswith(
+        "control_laws.nz_loop.from: expected a signal that does not depend directly on the "
+        "elevator it drives, found 'nz', which does: an algebraic loop through blocks that all "
+        "feed through (add a lag or an actuator)"
+    )
+    lagged = NZ_LAW.replace("{blocks}", "{lag: {tau: 0.2 s, k: 0.01}}")
+    model = sf.build_model(_deck(A310, lagged), "six_dof")
+    op, op0 = sf.trim(model, V=250, H=4000), sf.trim(bare, V=250, H=4000)
+    lin, lin0 = sf.linearize(op, outputs=["nz"]), sf.linearize(op0, outputs=["nz"])
+    assert op.outputs["nz_loop"] == pytest.approx(0.01 * op.states["nz_loop.lag"], rel=1e-12)
+    assert np.max(np.abs(lin.D - lin0.D)) <= 1e-12 * np.max(np.abs(lin0.D))
+    assert abs(lin0.D[0, bare.control_names.index("elevator")]) > 0.1
+    text = A310.read_text().replace(
+        "elevator: {min: -20 deg, max: 20 deg}",
+        "elevator: {min: -20 deg, max: 20 deg, actuator: {tau: 0.05 s}}",
+    )
+    behind = load_deck_text(text + "\n" + NZ_LAW.replace("{blocks}", "{gain: 0.01}"), "a.yaml")
+    op = sf.trim(sf.build_model(behind, "six_dof"), V=250, H=4000)
+    D = sf.linearize(op, outputs=["nz"]).D  # (the throttle's thrust still reads directly)
+    assert D[0, op.model.control_names.index("elevator")] == 0.0

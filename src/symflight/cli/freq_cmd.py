@@ -41,7 +41,8 @@ def run(args: argparse.Namespace) -> int:
             "model": op.model.eom,
             "set": dict(overrides),
             "condition": dict(op.condition),
-            "open_loop": True,
+            # (the bare airframe: --open-loop, or a deck without control laws and actuators)
+            "open_loop": bool(args.open_loop) or not op.model.deck.laws,
             "states": list(lin.state_names),
             **response.to_dict(),
             "plot": path,

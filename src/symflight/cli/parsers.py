@@ -464,11 +464,7 @@ def freq(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--states", metavar="NAMES", help="states of the linear model (default: the model's)"
     )
-    parser.add_argument(
-        "--open-loop",
-        action="store_true",
-        help="the bare airframe, without control laws (today a no-op: no deck has laws yet)",
-    )
+    # (--open-loop: add_deck_arguments' add_open_loop_argument, for every deck command)
     parser.add_argument(
         "--out", metavar="DIR", help="folder of the Bode plot (default: freq-<aircraft>/)"
     )

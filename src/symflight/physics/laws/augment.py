@@ -173,7 +173,9 @@ def _actuator(x: Any, p: Any, command: Any, act: tuple) -> tuple[dict[str, Any],
     return out, x[moving[0]]
 
 
-def _resolve(targets: dict[str, Any], free: dict[str, Any], layout: Layout) -> ca.SX:
+def _resolve(
+    targets: dict[str, Any], free: dict[str, Any], layout: Layout, outputs: dict[str, Any]
+) -> ca.SX:
     """The surfaces of the controls without an actuator as expressions free of the surface
     symbols (``targets``: each surface from its command; substituted until no symbol is
     left: an algebraic loop never empties)."""
@@ -183,7 +185,8 @@ def _resolve(targets: dict[str, Any], free: dict[str, Any], layout: Layout) -> c
         if not ca.depends_on(cmd, sym):
             return cmd
         cmd = ca.substitute(cmd, sym, cmd)
-    loop = next(law for law in layout.laws if law[2] in free)
+    # (the law that closes it: its output reads a surface through its feedthrough)
+    loop = next(law for law in layout.laws if ca.depends_on(outputs[law[0]], sym))
     name, source, to = loop[0], loop[1], loop[2]
     raise LawError(
         f"control_laws.{name}.from",
@@ -213,7 +216,7 @@ def _equations(base: Any, layout: Layout) -> Any:
         groups = (xdot, dynamics, y, outputs)
         values = ca.vertcat(*(v for g in groups for v in g.values()))
         if free:
-            resolved = _resolve(targets, free, layout)
+            resolved = _resolve(targets, free, layout, outputs)
             values = ca.substitute(values, ca.vertcat(*free.values()), resolved)
         done = iter(ca.vertsplit(values))
         xdot_out = {k: next(done) for g in groups[:2] for k in g}
@@ -224,7 +227,7 @@ def _equations(base: Any, layout: Layout) -> Any:
 
 def _check(spec: ModelSpec, layout: Layout) -> None:
     """Refuse an unknown signal or control, a law named like a signal, a state named twice."""
-    signals = (*spec.state_names, *spec.output_names)
+    signals = (*spec.state_names, *spec.output_names, *spec.linear_output_names)
     taken = set(signals) | set(spec.control_names)
     seen: dict[str, str] = {}
     for name, source, to, blocks in layout.laws:
