@@ -52,6 +52,18 @@ def add_model_argument(parser: argparse.ArgumentParser) -> None:
         "model: turns with -c turn_rate=…, -c phi=… or -c n=…, sideslips with -c beta=…, "
         "pull-ups with -c pitch_rate=…)",
     )
+    add_open_loop_argument(parser)
+
+
+# ----------------------------------------------------------------- control laws (issue 20)
+def add_open_loop_argument(parser: argparse.ArgumentParser) -> None:
+    """``--open-loop``: the bare airframe, without the deck's control laws and actuators."""
+    parser.add_argument(
+        "--open-loop",
+        action="store_true",
+        help="the bare airframe: without the deck's control_laws and its controls' "
+        "actuators and delays (the controls are the surfaces)",
+    )
 
 
 def add_condition_arguments(
@@ -452,11 +464,7 @@ def freq(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--states", metavar="NAMES", help="states of the linear model (default: the model's)"
     )
-    parser.add_argument(
-        "--open-loop",
-        action="store_true",
-        help="the bare airframe, without control laws (today a no-op: no deck has laws yet)",
-    )
+    # (--open-loop: add_deck_arguments' add_open_loop_argument, for every deck command)
     parser.add_argument(
         "--out", metavar="DIR", help="folder of the Bode plot (default: freq-<aircraft>/)"
     )
