@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import CONDITIONS
 
 import symflight as sf
 from symflight.analysis.simulate import simulate
@@ -146,14 +147,19 @@ def _full(op):
     return lin.A, lin.B
 
 
-def test_a310_six_dof_closed_loop_equals_the_interconnection():
-    model = sf.build_model(_deck(A310, YAW_AND_PITCH), "six_dof")
+@pytest.mark.parametrize("name", ["a310.yaml", "vant.yaml", "mirage.yaml"])
+def test_course_decks_six_dof_closed_loop_equals_the_interconnection(name):
+    """The three course decks in the 6-DOF model with a yaw damper and a pitch damper (with
+    its actuator), level and in a 30° bank: A, B and the eigenvalues against the hand-built
+    interconnection of the bare airframe's A, B and each law's state space."""
+    model = sf.build_model(_deck(ROOT / "aircraft" / name, YAW_AND_PITCH), "six_dof")
     assert model.state_names[-2:] == ("yaw_damper.washout", "pitch_damper.actuator")
     laws = [
         ("r", "rudder", _series(_ss("washout", tau=1.0), _ss("gain", k=1.5))),
         ("q", "elevator", _series(_ss("gain", k=0.3), _ss("actuator", tau=0.05))),
     ]
-    for condition in ({"V": 250, "H": 4000}, {"V": 200, "H": 3000, "phi": "30 deg"}):
+    level = CONDITIONS[name][0]
+    for condition in (level, {**level, "phi": "30 deg"}):
         op = sf.trim(model, condition)
         A, B = _full(op)
         A_ref, B_ref = _interconnect(model, op, laws)
