@@ -40,7 +40,8 @@ ROOT = Path(__file__).resolve().parents[1]
 DECKS = {
     p.name: p
     for p in sorted((ROOT / "aircraft").glob("*.yaml"))
-    if p.name not in ("f16.yaml", "f16_sas.yaml")  # (the F-16 and its augmented copy: tables)
+    # (the F-16 and its augmented copies: tables; the A310 with a yaw damper: a310.yaml + a law)
+    if p.name not in ("f16.yaml", "f16_sas.yaml", "f16_sas_scheduled.yaml", "a310_yd.yaml")
 }
 TABLE_DECK = ROOT / "aircraft" / "f16.yaml"
 STUDIES = [
