@@ -4,8 +4,8 @@
 # the breakpoints (Pa: 2.5, 5, 10, 20, 45 kPa; 0.7, 0.5, 0.35, 0.22, 0.15 s) and held beyond
 # them, chosen from a sweep of the fixed gain (0 ... 1 s) over the envelope so that the short
 # period stays an oscillatory pair with zeta near 0.6: the fixed 0.3 s is too little at
-# low qbar (zeta 0.33 at 300 ft/s and 30 000 ft) and too much at high qbar (the pair
-# splits into real roots coupled with the elevator actuator at sea level above 775 ft/s).
+# low qbar (zeta 0.33 at 300 ft/s and 30 000 ft) and too much at high qbar (at sea level
+# from 775 ft/s the pair splits: one real root is left in the short-period family).
 # Over aircraft/studies/f16_sas_envelope.yaml's 125 points (120 trim; 300-900 ft/s,
 # 0-40 000 ft; Class IV, Category A), measured:
 #   pitch damper gain        short period Level 1   oscillatory pair   zeta of the pairs

@@ -12,7 +12,8 @@ machine falls on both alike:
 * cold, a new process each run, with the modules' bytecode on disk as in a user's install
   (PYTHONDONTWRITEBYTECODE unset): ``symflight linearize aircraft/f16_sas.yaml -c V=502ft/s
   -c H=0`` against the same with ``--open-loop`` (wall and CPU medians, ratio);
-* cold ``symflight loops`` for two laws (target ≤ 0.5 s), where the install has that command.
+* cold ``symflight loops`` for two laws with its charts (target ≤ 0.5 s), where the install
+  has that command.
 
 Run: ``python scripts/bench_laws.py [--repeat 200] [--cold-repeat 15]``.
 """
@@ -25,6 +26,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 from bench_core import cold, ratio
@@ -38,8 +40,9 @@ POINTS = (
     (A310_YD, {"V": 250, "H": 4000}),
 )
 F16_CONDITION = ["-c", "V=502ft/s", "-c", "H=0"]
-#: the loops of two laws of the augmented F-16 (the third, alpha_feedback, closed)
-LOOPS = ["loops", F16_SAS, *F16_CONDITION, "--law", "pitch_damper", "--law", "yaw_damper"]
+#: the loops of two laws of the augmented F-16 (the third, alpha_feedback, closed), with
+#: their charts (written to a temporary folder)
+LOOPS = ["loops", F16_SAS, *F16_CONDITION, "--law", "pitch_damper,yaw_damper"]
 
 
 def warm(repeat: int) -> list[tuple[str, float, float, float]]:
@@ -87,7 +90,8 @@ def main() -> None:
     }
     loops = has_loops(exe, dict(os.environ))
     if loops:
-        commands["loops"] = [*exe, *LOOPS]
+        charts = tempfile.mkdtemp(prefix="bench-laws-")
+        commands["loops"] = [*exe, *LOOPS, "--out", charts]
     for cmd in commands.values():  # (a warm-up round: the bytecode and the caches on disk)
         subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
     medians, runs = cold(commands, args.cold_repeat)

@@ -8,8 +8,8 @@
 #   short period Level 1 (damping and CAP): 120 with the schedule, 117 with the fixed
 #   0.3 s of f16_sas.yaml (Level 2 at 300 ft/s 30 000 ft, 425 and 450 ft/s 40 000 ft);
 #   an oscillatory pair: 120 with the schedule (zeta 0.527 ... 0.797), 113 with the fixed
-#   gain (zeta 0.330 ... 0.865; at sea level above 750 ft/s and at 900 ft/s 10 000 ft the
-#   pair splits into real roots); no fixed gain from 0.2 s to 0.5 s has both everywhere
+#   gain (zeta 0.330 ... 0.865; at sea level from 775 ft/s and at 900 ft/s 10 000 ft the
+#   pair splits); no fixed gain from 0.2 s to 0.5 s has both everywhere
 #   (see the deck's header).  The overall Level (the lateral-directional rows too) is 1 at
 #   88 points with either gain.
 #
