@@ -53,6 +53,7 @@ LAZY = {
     "symflight.cli.study_cmd": "symflight study",
     "symflight.cli.import_jsbsim_cmd": "symflight import-jsbsim",
     "symflight.cli.freq_cmd": "symflight freq",
+    "symflight.cli.loops_cmd": "symflight loops",
 }
 
 #: third-party library -> why it is imported inside the functions that use it (numpy and

@@ -36,6 +36,7 @@ COMMANDS = [
     parsers.design,
     parsers.import_jsbsim,
     parsers.freq,
+    parsers.loops,
 ]
 
 

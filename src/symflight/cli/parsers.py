@@ -470,3 +470,32 @@ def freq(sub: argparse._SubParsersAction) -> None:
     )
     add_output_arguments(parser)
     parser.set_defaults(func=lazy.command("symflight.cli.freq_cmd"))
+
+
+def loops(sub: argparse._SubParsersAction) -> None:
+    """``symflight loops`` (its work: :mod:`symflight.cli.loops_cmd`)."""
+    parser = sub.add_parser(
+        "loops",
+        help="control-law loops broken at their controls: gain, phase, delay and disk margins",
+        description="Trim and linearize the model with its control laws, then break each law's "
+        "loop at its control (at the surface actuator's input; the other laws closed): "
+        "L = -K·G, its gain margin and phase crossover, phase margin and gain crossover, delay "
+        "margin, symmetric disk margin, every crossing, the closed loop's stability, a Bode and "
+        "a Nichols chart (PNG) per law; with --json, one object. SI units.",
+    )
+    add_deck_arguments(parser)
+    parser.add_argument(
+        "--law", metavar="NAMES", default=None, help="laws, comma-separated (default: every law)"
+    )
+    parser.add_argument(
+        "--omega",
+        metavar="LOW:HIGH[:N]",
+        default=None,
+        help="frequency grid of the charts in rad/s (default 0.01:100:400, widened to the "
+        "loop's crossings)",
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", help="folder of the charts (default: loops-<aircraft>/)"
+    )
+    add_output_arguments(parser)
+    parser.set_defaults(func=lazy.command("symflight.cli.loops_cmd"))

@@ -18,9 +18,11 @@ __all__ = ["bode_figure", "nichols_figure", "LINE_COLORS"]
 LINE_COLORS = ("#1f5fa8", "#c0392b", "#2e8b3a", "#8e44ad", "#e67e22", "#16a085", "#7f7f7f")
 
 
-def bode_figure(response: Any, title: str) -> Any:
+def bode_figure(response: Any, title: str, margins: Any | None = None) -> Any:
     """Magnitude (dB) and unwrapped phase (deg) of a
-    :class:`~symflight.analysis.frequency.FrequencyResponse` against ω (log scale)."""
+    :class:`~symflight.analysis.frequency.FrequencyResponse` against ω (log scale); with
+    ``margins`` (a loop's :class:`~symflight.analysis.margins.Margins`) every crossing
+    drawn as a vertical line, the reported ones solid and labelled (:func:`_mark_bode`)."""
     with style():
         fig = new_figure(7.5, 6.0, left=0.85, top=0.5, hspace=0.12)
         mag_ax, phase_ax = fig.subplots(2, 1, sharex=True)
@@ -38,9 +40,33 @@ def bode_figure(response: Any, title: str) -> Any:
         phase_ax.set_xlim(response.omega[0], response.omega[-1])
         for ax in (mag_ax, phase_ax):
             no_minor_labels(ax)
+        if margins is not None:
+            _mark_bode(mag_ax, phase_ax, response, margins)
         mag_ax.legend(loc="best", frameon=False)
         fig.suptitle(title, fontsize=11, x=0.01, y=0.995, ha="left", va="top")
     return fig
+
+
+def _mark_bode(mag_ax: Any, phase_ax: Any, response: Any, m: Any) -> None:
+    """0 dB and the −180° + k·360° lines; each gain crossover (red) and phase crossover
+    (green) as a dotted vertical line, the reported one solid with its margin."""
+    mag_ax.axhline(0.0, color="#888888", lw=0.8)
+    phases = response.phase_deg[np.isfinite(response.phase_deg)]
+    for turn in _critical_phases([("", phases, phases)]):
+        phase_ax.axhline(turn, color="#888888", lw=0.8)
+    marks = (
+        (m.gain_crossovers, m.gain_crossover, "#c0392b", f"PM {m.phase_margin:.3g}°"),
+        (m.phase_crossovers, m.phase_crossover, "#2e8b3a", f"GM {m.gain_margin_db:.3g} dB"),
+    )
+    for crossings, reported, color, text in marks:
+        for w in crossings:
+            main = w == reported
+            for ax in (mag_ax, phase_ax):
+                ax.axvline(w, color=color, lw=1.2 if main else 0.8, ls="-" if main else ":")
+            if main:
+                mag_ax.annotate(text, (w, 1.0), xycoords=("data", "axes fraction"),
+                                xytext=(3, -12), textcoords="offset points", color=color,
+                                fontsize=8.5)  # fmt: skip
 
 
 def _phase_ticks(ax: Any, phase: np.ndarray) -> None:
