@@ -31,6 +31,7 @@ from symflight.io.records import linearization_record
 from symflight.physics.model import build_model
 from symflight.report.approximations import approximation_section
 from symflight.report.compliance import compliance_section
+from symflight.report.laws import has_laws, laws_section
 from symflight.report.shapes import mode_shape_scaled, role_value
 
 __all__ = [
@@ -375,6 +376,8 @@ def build_report(
         }
     )
     data["us_units"] = us_units(deck_obj)
+    if has_laws(op):  # (only a deck flown with its control laws has the section)
+        data["control_laws"] = laws_section(op, mode_list)
     data.setdefault("warnings", []).extend(response_warnings(op, sims))
     return Report(data=data, op=op, lin=lin, modes=mode_list, simulations=sims)
 

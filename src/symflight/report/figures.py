@@ -26,6 +26,7 @@ from symflight.report.charts import (
     short_period_chart_figure,
 )
 from symflight.report.content import condition_text, mode_titles
+from symflight.report.figures_frequency import nichols_figure
 from symflight.report.figures_modes import phasor_figure, pole_map
 from symflight.report.figures_responses import SLOW_START, perturbation_label, response_figure
 from symflight.report.plotting import DPI, RC, png, style
@@ -179,7 +180,40 @@ def _jobs(report: Any) -> list[tuple[str, str, str, Any]]:
             )
         )
     jobs += _response_jobs(report)
+    jobs += _law_jobs(data)
     return jobs
+
+
+def _law_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:
+    """A Nichols chart per control law's loop (reports with ``control_laws`` only)."""
+    loops = (data.get("control_laws") or {}).get("loops", ())
+    where = f"{data['aircraft']}, {condition_text(data)}"
+    return [
+        (
+            f"nichols_{loop['law']}",
+            f"Nichols chart: {loop['law']}",
+            f"The loop of {loop['law']} ({loop['signal']} → {loop['control']}) broken at the "
+            f"{loop['control']} command, the other laws closed: L = −K·G, its gain against its "
+            "phase; the gain margin is the bar at −180°, the phase margin the bar at 0 dB.",
+            lambda loop=loop: nichols_figure(
+                [(f"L = −K·G ({loop['law']})", loop["phase_deg"], loop["magnitude_db"])],
+                f"{loop['law']}: loop broken at the {loop['control']}\n{where}",
+                [_margin_marks(loop["margins"])],
+            ),
+        )
+        for loop in loops
+    ]
+
+
+def _margin_marks(margins: dict[str, Any]) -> Any:
+    """The gain and phase margins of a loop's dict as the attributes the chart reads."""
+    from types import SimpleNamespace
+
+    def value(key: str) -> float:
+        x = margins.get(key)
+        return float("inf") if x is None else float(x)
+
+    return SimpleNamespace(gain_margin=value("gain_margin"), phase_margin=value("phase_margin_deg"))
 
 
 def _chart_jobs(data: dict[str, Any]) -> list[tuple[str, str, str, Any]]:

@@ -64,9 +64,9 @@ def _mark_bode(mag_ax: Any, phase_ax: Any, response: Any, m: Any) -> None:
             for ax in (mag_ax, phase_ax):
                 ax.axvline(w, color=color, lw=1.2 if main else 0.8, ls="-" if main else ":")
             if main:
-                mag_ax.annotate(text, (w, 1.0), xycoords=("data", "axes fraction"),
-                                xytext=(3, -12), textcoords="offset points", color=color,
-                                fontsize=8.5)  # fmt: skip
+                phase_ax.annotate(text, (w, 0.0), xycoords=("data", "axes fraction"),
+                                  xytext=(3, 4), textcoords="offset points", color=color,
+                                  fontsize=8.5)  # fmt: skip
 
 
 def _phase_ticks(ax: Any, phase: np.ndarray) -> None:
@@ -95,7 +95,7 @@ def nichols_figure(
             ax.plot(phase, magnitude, color=color, lw=1.6, label=label)
             m = margins[k] if k < len(margins) else None
             if m is not None:
-                _mark_margins(ax, m, color)
+                _mark_margins(ax, m, color, phase, magnitude)
         ax.axhline(0.0, color="#888888", lw=0.8)
         for turn in _critical_phases(loops):
             ax.axvline(turn, color="#bbbbbb", lw=0.8, ls=":")
@@ -117,15 +117,47 @@ def _critical_phases(loops: Sequence[tuple[str, np.ndarray, np.ndarray]]) -> lis
     return [360.0 * k - 180.0 for k in range(low, high + 1)] or [-180.0]
 
 
-def _mark_margins(ax: Any, m: Any, color: str) -> None:
+def _mark_margins(
+    ax: Any, m: Any, color: str, phase: Any = None, magnitude: Any = None
+) -> None:
     """The gain margin (a bar at −180° from the curve to 0 dB) and the phase margin (a bar
-    at 0 dB from −180° to the curve), each labelled."""
+    at 0 dB from −180° to the curve), each labelled; with the curve (``phase``,
+    ``magnitude``) at the critical phase −180° + k·360° where the curve makes that margin
+    (an unwrapped phase may cross 0 dB far from −180°)."""
+    gm_at, pm_at = _critical_at(m, phase, magnitude)
     if math.isfinite(m.gain_margin) and m.gain_margin > 0:
         gm_db = 20 * math.log10(m.gain_margin)
-        ax.plot([-180, -180], [-gm_db, 0], color=color, lw=3, alpha=0.6)
-        ax.annotate(f"GM {gm_db:.3g} dB", (-180, -gm_db / 2), xytext=(6, 0),
+        ax.plot([gm_at, gm_at], [-gm_db, 0], color=color, lw=3, alpha=0.6)
+        ax.annotate(f"GM {gm_db:.3g} dB", (gm_at, -gm_db / 2), xytext=(6, 0),
                     textcoords="offset points", color=color, fontsize=8.5, va="center")  # fmt: skip
     if math.isfinite(m.phase_margin):
-        ax.plot([-180, -180 + m.phase_margin], [0, 0], color=color, lw=3, alpha=0.6)
-        ax.annotate(f"PM {m.phase_margin:.3g}°", (-180 + m.phase_margin / 2, 0), xytext=(0, 6),
+        ax.plot([pm_at, pm_at + m.phase_margin], [0, 0], color=color, lw=3, alpha=0.6)
+        ax.annotate(f"PM {m.phase_margin:.3g}°", (pm_at + m.phase_margin / 2, 0), xytext=(0, 6),
                     textcoords="offset points", color=color, fontsize=8.5, ha="center")  # fmt: skip
+
+
+def _critical_at(m: Any, phase: Any, magnitude: Any) -> tuple[float, float]:
+    """The critical phases (−180° + k·360°) of the gain and the phase margins' bars: where
+    the curve crosses that phase at the gain margin's gain, and where it crosses 0 dB at
+    the phase margin's phase (−180° without the curve)."""
+    if phase is None or magnitude is None:
+        return -180.0, -180.0
+    p, g = np.asarray(phase, dtype=float), np.asarray(magnitude, dtype=float)
+    gm_at = pm_at = -180.0
+    if math.isfinite(m.phase_margin):
+        k = np.flatnonzero(np.diff(np.sign(g)) != 0)
+        if k.size:
+            t = g[k] / (g[k] - g[k + 1])
+            at = p[k] + t * (p[k + 1] - p[k])
+            target = -180.0 + m.phase_margin
+            best = at[np.argmin(np.abs((at - target + 180) % 360 - 180))]
+            pm_at = 360.0 * round((best - m.phase_margin + 180.0) / 360.0) - 180.0
+    if math.isfinite(m.gain_margin) and m.gain_margin > 0:
+        turns = (p + 180.0) / 360.0
+        k = np.flatnonzero(np.floor(turns[:-1]) != np.floor(turns[1:]))
+        if k.size:
+            c = 360.0 * np.maximum(np.floor(turns[k]), np.floor(turns[k + 1])) - 180.0
+            t = (c - p[k]) / (p[k + 1] - p[k])
+            at = g[k] + t * (g[k + 1] - g[k])
+            gm_at = float(c[np.argmin(np.abs(at + 20 * math.log10(m.gain_margin)))])
+    return gm_at, pm_at
