@@ -66,8 +66,10 @@ def test_a310_pitch_damper_is_minus_k_g_from_the_bare_airframe(a310_pitch):
                   + loop.D[0, 0] for w in omega])  # fmt: skip
     assert np.max(np.abs(L - L_ref) / np.abs(L_ref)) <= 1e-10
     # the response the loop carries is the same L, on its grid
-    Lg = -0.3 / (0.05j * loop.omega + 1) * np.array(
-        [c @ np.linalg.solve(1j * w * np.eye(n) - A0, b) for w in loop.omega]
+    Lg = (
+        -0.3
+        / (0.05j * loop.omega + 1)
+        * np.array([c @ np.linalg.solve(1j * w * np.eye(n) - A0, b) for w in loop.omega])
     )
     assert np.max(np.abs(loop.response - Lg) / np.abs(Lg)) <= 1e-10
 

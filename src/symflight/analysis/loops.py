@@ -211,9 +211,7 @@ def _grid(margins: Margins) -> np.ndarray:
     return omega_grid(low, high, n)
 
 
-def _loop(
-    lin: LinearModel, law: str, signal: str, control: str, omega: np.ndarray | None
-) -> Loop:
+def _loop(lin: LinearModel, law: str, signal: str, control: str, omega: np.ndarray | None) -> Loop:
     A, B, C, D = broken_loop(lin, law, control)
     Am, bm, cm = minimal_siso(A, B[:, 0], C[0])
     d = float(D[0, 0])

@@ -105,7 +105,9 @@ def loop_text(loop: Loop) -> str:
         f" at {m.delay_crossover:.4g} rad/s" if math.isfinite(m.delay_crossover) else ""
     )
     with np.errstate(divide="ignore"):
-        gains = f"{low:.4g} … {high:.4g} ({20 * np.log10(low):+.3g} … {20 * np.log10(high):+.3g} dB)"
+        gains = (
+            f"{low:.4g} … {high:.4g} ({20 * np.log10(low):+.3g} … {20 * np.log10(high):+.3g} dB)"
+        )
     return "\n".join(
         [
             f"{loop.law}: {loop.signal} -> {loop.control}, L = -K·G broken at the {loop.control} "

@@ -45,7 +45,15 @@ def _modes_table(data: dict[str, Any], section: dict[str, Any]) -> Table:
             )
         rows.append(tuple(cells))
     return Table(
-        ("Mode", "Open loop λ [1/s]", "ω_n [rad/s]", "ζ", "Closed loop λ [1/s]", "ω_n [rad/s]", "ζ"),
+        (
+            "Mode",
+            "Open loop λ [1/s]",
+            "ω_n [rad/s]",
+            "ζ",
+            "Closed loop λ [1/s]",
+            "ω_n [rad/s]",
+            "ζ",
+        ),
         tuple(rows),
         align="lrrrrrr",
         caption="Open loop: the bare airframe (--open-loop, laws=False), trimmed at the same "

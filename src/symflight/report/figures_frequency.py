@@ -117,9 +117,7 @@ def _critical_phases(loops: Sequence[tuple[str, np.ndarray, np.ndarray]]) -> lis
     return [360.0 * k - 180.0 for k in range(low, high + 1)] or [-180.0]
 
 
-def _mark_margins(
-    ax: Any, m: Any, color: str, phase: Any = None, magnitude: Any = None
-) -> None:
+def _mark_margins(ax: Any, m: Any, color: str, phase: Any = None, magnitude: Any = None) -> None:
     """The gain margin (a bar at −180° from the curve to 0 dB) and the phase margin (a bar
     at 0 dB from −180° to the curve), each labelled; with the curve (``phase``,
     ``magnitude``) at the critical phase −180° + k·360° where the curve makes that margin
