@@ -4,11 +4,13 @@
   and :func:`build_report` (the same plus the core objects and time responses);
 * :mod:`.approximations`, :mod:`.compliance`, :mod:`.shapes` -- its sections' numbers
   (the model's approximations, the MIL-F-8785C verdicts on the criteria the model
-  declares and feeds, the rescaled mode shapes and the declared roles);
+  declares and feeds, the rescaled mode shapes and the declared roles); :mod:`.laws`
+  (the "Control laws" section's numbers, for decks with control laws);
 * :mod:`.figures` -- which figures a report has, drawn by :mod:`.figures_modes`,
   :mod:`.charts` and :mod:`.figures_responses` on the style of :mod:`.plotting`
   (matplotlib, Agg, PNG; imported only when a figure is drawn);
-* :mod:`.content` -- the document (headings, tables, notes) built from the dict;
+* :mod:`.content` -- the document (headings, tables, notes) built from the dict
+  (:mod:`.content_levels`, :mod:`.content_laws`: its Levels and control-law sections);
 * :mod:`.html`, :mod:`.markdown` -- its two renderings;
 * :mod:`.writers` -- :func:`write_report` writes HTML, Markdown, JSON, PNG, CSV.
 

@@ -34,8 +34,10 @@ def _modes_table(data: dict[str, Any], section: dict[str, Any]) -> Table:
     opened = {m["name"]: m for m in section["open_loop_modes"]}
     closed = {m["name"]: m for m in section["closed_loop_modes"]}
     names = [*closed, *(n for n in opened if n not in closed)]
-    rows = []
+    rows, kinds = [], []
     for name in names:
+        both = [m for m in (opened.get(name), closed.get(name)) if m is not None]
+        kinds.append("bad" if any(e[0] > 0 for m in both for e in m["eigenvalues"]) else "")
         cells = [titles.get(name, name)]
         for m in (opened.get(name), closed.get(name)):
             cells += (
@@ -56,8 +58,10 @@ def _modes_table(data: dict[str, Any], section: dict[str, Any]) -> Table:
         ),
         tuple(rows),
         align="lrrrrrr",
+        row_kinds=tuple(kinds),
         caption="Open loop: the bare airframe (--open-loop, laws=False), trimmed at the same "
-        "condition; closed loop: with the control laws and surface actuators (the modes above).",
+        "condition; closed loop: with the control laws and surface actuators (the modes above). "
+        "Rows with a root in the right half-plane, open or closed loop, are marked.",
     )
 
 

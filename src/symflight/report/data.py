@@ -400,7 +400,9 @@ def stability_report(
     ``mode_shapes``, ``approximations``, ``flying_qualities`` and ``simulations`` (each
     with ``cut``: where it left the model's validity, or None), ``warnings`` (one list of
     lines, for every part of the report to append to: a response cut there, …) and
-    ``us_units`` (the deck is written in US units: its tables show them beside SI).
+    ``us_units`` (the deck is written in US units: its tables show them beside SI); for a
+    deck flown with its control laws also ``control_laws`` (:func:`.laws.laws_section`:
+    the laws, the actuators, open- and closed-loop modes, each law's loop and margins).
     See :func:`build_report` for the parameters.
 
     Examples

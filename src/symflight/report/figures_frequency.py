@@ -123,6 +123,8 @@ def _mark_margins(ax: Any, m: Any, color: str, phase: Any = None, magnitude: Any
     ``magnitude``) at the critical phase −180° + k·360° where the curve makes that margin
     (an unwrapped phase may cross 0 dB far from −180°)."""
     gm_at, pm_at = _critical_at(m, phase, magnitude)
+    for turn in {gm_at, pm_at} - {-180.0}:  # (a critical point beyond the curve's phases)
+        ax.plot([turn], [0.0], marker="+", color="#a01c1c", ms=12, mew=2)
     if math.isfinite(m.gain_margin) and m.gain_margin > 0:
         gm_db = 20 * math.log10(m.gain_margin)
         ax.plot([gm_at, gm_at], [-gm_db, 0], color=color, lw=3, alpha=0.6)
