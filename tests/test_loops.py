@@ -202,3 +202,32 @@ def test_cli_loops_errors_are_one_line(tmp_path, args, message):
     assert out.returncode == 2
     assert out.stderr.count("\n") == 1 and message in out.stderr
     assert "Traceback" not in out.stderr
+
+
+SCHEDULED = """    from: q
+    blocks:
+      - gain: {table: {over: Mach, breakpoints: [0.2, 0.5, 0.8], data: [0.5 s, 0.3 s, 0.1 s]}}"""
+
+
+def test_a_scheduled_gain_in_a_turn_is_exact():
+    """In a 30° banked turn q ≠ 0, so the scheduled pitch damper's output moves with Mach
+    too (q·∂K/∂Mach): L = −K·G must carry that slope.  G·K is built here from the
+    closed-loop A with the law's whole row taken out (its exact C over the states, from
+    ``linearize(outputs=...)``) and put back as the loop: −C_law (sI − A + b C_law)⁻¹ b."""
+    text = F16_SAS.read_text()
+    fixed = "    from: q\n    blocks: [{gain: 0.3 s}]"
+    deck = load_deck_text(text.replace(fixed, SCHEDULED), "scheduled.yaml")
+    op = sf.trim(sf.build_model(deck), V="600 ft/s", H=0, phi="30 deg")
+    assert abs(op.states["q"]) > 1e-3
+    lin = sf.linearize(op, outputs=["pitch_damper"])
+    b = lin.B[:, list(lin.input_names).index("elevator")]
+    c = lin.C[0]
+    assert abs(c[lin.state_names.index("V")]) > 1e-6  # (the schedule's slope, through Mach)
+    A_without = lin.A - np.outer(b, c)
+    omega = np.logspace(-2, 2, 60)
+    n = len(b)
+    L_ref = np.array([-c @ np.linalg.solve(1j * w * np.eye(n) - A_without, b) for w in omega])
+    (loop,) = law_loops(op, "pitch_damper", omega)
+    assert np.max(np.abs(loop.response - L_ref) / np.abs(L_ref)) <= 1e-9
+    closed = loop.A - loop.B @ loop.C / (1 + loop.D[0, 0])
+    assert np.max(np.abs(closed - lin.A)) <= 1e-12 * np.max(np.abs(lin.A))
