@@ -14,12 +14,11 @@ import numpy as np
 from symflight.analysis.frequency import FrequencyResponse, frequency_response, parse_omega
 from symflight.analysis.linear import linearize
 from symflight.cli.common import load_and_trim, print_json
-from symflight.cli.simulate_cmd import condition_title
+from symflight.cli.simulate_cmd import output_folder, plot_heading
 from symflight.errors import UsageError
 from symflight.io.names import slugify
 from symflight.io.records import SCHEMA_VERSION
 from symflight.io.yamlio import suggest
-from symflight.report.data import us_units
 from symflight.report.figures import png
 from symflight.report.figures_frequency import bode_figure
 
@@ -83,14 +82,8 @@ def _linear_model(op, states: str | None, outputs: list[str] | None):
 
 
 def _write_plot(args: argparse.Namespace, op, response: FrequencyResponse) -> str:
-    out = args.out or f"freq-{slugify(op.model.deck.name)}"
-    try:
-        os.makedirs(out, exist_ok=True)
-    except OSError as exc:
-        raise UsageError("--out", f"cannot create directory {out!r}: {exc.strerror}") from None
-    spec, us = op.model.spec, us_units(op.model.deck)
-    shown = {k: v for k, v in op.condition.items() if v or spec.condition(k).required}
-    title = f"{op.model.deck.name}, {condition_title(shown, us)}: from {response.input}"
+    out = output_folder(args.out, "freq", op)
+    title = f"{plot_heading(op)}: from {response.input}"
     path = os.path.join(out, f"bode_{slugify(response.input)}.png")
     with open(path, "wb") as fh:
         fh.write(png(bode_figure(response, title)))

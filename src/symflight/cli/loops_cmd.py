@@ -13,11 +13,10 @@ import numpy as np
 from symflight.analysis.frequency import parse_omega
 from symflight.analysis.loops import Loop, law_loops
 from symflight.cli.common import load_and_trim, print_json
-from symflight.cli.simulate_cmd import condition_title
-from symflight.errors import DeckError, UsageError
+from symflight.cli.simulate_cmd import output_folder, plot_heading
+from symflight.errors import DeckError
 from symflight.io.names import slugify
 from symflight.io.records import SCHEMA_VERSION
-from symflight.report.data import us_units
 from symflight.report.figures import png
 from symflight.report.figures_frequency import bode_figure, nichols_figure
 
@@ -135,14 +134,8 @@ def loop_text(loop: Loop) -> str:
 
 
 def _write_plots(args: argparse.Namespace, op, loops: list[Loop]) -> dict[str, dict[str, str]]:
-    out = args.out or f"loops-{slugify(op.model.deck.name)}"
-    try:
-        os.makedirs(out, exist_ok=True)
-    except OSError as exc:
-        raise UsageError("--out", f"cannot create directory {out!r}: {exc.strerror}") from None
-    spec, us = op.model.spec, us_units(op.model.deck)
-    shown = {k: v for k, v in op.condition.items() if v or spec.condition(k).required}
-    where = f"{op.model.deck.name}, {condition_title(shown, us)}"
+    out = output_folder(args.out, "loops", op)
+    where = plot_heading(op)
     written = {}
     for loop in loops:
         title = f"{loop.law}: L = -K·G broken at the {loop.control}\n{where}"

@@ -8,6 +8,7 @@ import math
 import os
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from symflight.analysis.linear import linearize
 from symflight.analysis.modes import modes
@@ -145,18 +146,13 @@ def run(args: argparse.Namespace) -> int:
     if sim.warning:
         print_warnings([f"the response {sim.warning}; cut there"])
 
-    out = args.out or f"simulate-{slugify(op.model.deck.name)}"
-    try:
-        os.makedirs(out, exist_ok=True)
-    except OSError as exc:
-        raise UsageError("--out", f"cannot create directory {out!r}: {exc.strerror}") from None
+    out = output_folder(args.out, "simulate", op)
     csv_path = os.path.join(out, "simulation.csv")
     png_path = os.path.join(out, "simulation.png")
     sim.to_csv(csv_path)
 
     spec, us = op.model.spec, us_units(op.model.deck)
-    shown = {k: v for k, v in op.condition.items() if v or spec.condition(k).required}
-    where = f"{op.model.deck.name}, {condition_title(shown, us)}"
+    where = plot_heading(op)
     short = short_window(mode_list, sim.planned_duration or sim.duration)
     fig = response_figure(sim, where, short, spec, us_units=us)
     with open(png_path, "wb") as fh:
@@ -164,6 +160,25 @@ def run(args: argparse.Namespace) -> int:
     _print_summary(sim, op.model.deck.name)
     print(f"wrote {csv_path}, {png_path}")
     return 0
+
+
+def output_folder(out: str | None, command: str, op: Any) -> str:
+    """The folder a command writes its plots in (``--out``, or ``<command>-<aircraft>``),
+    made if need be; one line (``--out: cannot create directory …``) if it cannot be."""
+    out = out or f"{command}-{slugify(op.model.deck.name)}"
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as exc:
+        raise UsageError("--out", f"cannot create directory {out!r}: {exc.strerror}") from None
+    return out
+
+
+def plot_heading(op: Any) -> str:
+    """``<aircraft>, V=… m/s (… ft/s), H=…``: a plot's heading (the conditions given or
+    required, in US units too where the deck is)."""
+    spec, us = op.model.spec, us_units(op.model.deck)
+    shown = {k: v for k, v in op.condition.items() if v or spec.condition(k).required}
+    return f"{op.model.deck.name}, {condition_title(shown, us)}"
 
 
 def condition_title(condition: dict[str, float], us: bool = False) -> str:
