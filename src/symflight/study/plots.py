@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import re
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -504,6 +505,10 @@ def _label_axes(
         ax.set_ylabel(f"{_describe(words, ys[0]).replace(' (approx.)', '')} [{yu}]")
 
 
+#: the characters of a made title's line (about the figure's width at the title's size)
+TITLE_WIDTH = 72
+
+
 def _title(plan: Plan, plot: PlotSpec, words: dict[str, str]) -> str:
     """The plot's ``title``, or one made of the aircraft, the columns and the ``where``."""
     if plot.title is not None:
@@ -517,7 +522,7 @@ def _title(plan: Plan, plot: PlotSpec, words: dict[str, str]) -> str:
     title = f"{plan.deck.name}: {what}" + (f" vs {_describe(words, plot.x)}" if ys else "")
     if plot.where:
         title += " (" + ", ".join(f"{k} = {v}" for k, v in plot.where.items()) + ")"
-    return title
+    return textwrap.fill(title, TITLE_WIDTH)  # (a long deck name stays inside the figure)
 
 
 def _legend(
