@@ -424,3 +424,19 @@ def test_random_changes_round_trip(case):
         }
         | set()
     )
+
+
+def test_a_plain_value_folded_over_two_lines_is_edited_on_one():
+    """The F-16 deck's ``mass`` flow mapping is wrapped at the line width, so its ``Ixz``
+    reads ``982.0\\n    slug ft^2``: one plain value, replaced on one line in the deck's
+    unit (found by the round-trip property test below: it had refused it)."""
+    text = (ROOT / "aircraft" / "f16.yaml").read_text()
+    assert "Ixz: 982.0\n" in text
+    out = edit_deck_text(text, {"mass.Ixz": 1331.6861132336355}, "f16")
+    mass = yaml.safe_load(out)["mass"]
+    assert mass["Ixz"].endswith(" slug ft^2") and mass["xcg"] == 0.35
+    assert load_deck_text(out, "f16").spec.mass.Ixz == pytest.approx(1331.6861132336355, 1e-14)
+    changed = [
+        line for line in difflib.ndiff(text.splitlines(), out.splitlines()) if line[0] in "+-"
+    ]
+    assert len(changed) == 3  # the two lines of the mapping out, one in

@@ -248,7 +248,10 @@ def _edit(
     if missing:
         return _insert(text, root, node, missing, _scalar_text(value, None, "", "", True))
     span = text[node.start_mark.index : node.end_mark.index]
-    if not isinstance(node, yaml.ScalarNode) or span[:1] in ("&", "!", "*") or "\n" in span:
+    # (a plain value folded over lines -- ``Ixz: 982.0\n    slug ft^2`` in a flow mapping
+    # wrapped at the line width -- is one value: the new one replaces it on one line)
+    folded = "\n" in span and node.style not in (None, "")
+    if not isinstance(node, yaml.ScalarNode) or span[:1] in ("&", "!", "*") or folded:
         raise _refused(path, source, "a YAML anchor, tag or a value on several lines")
     if node.style in ("|", ">"):
         raise _refused(path, source, "a block scalar")
