@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from xml.etree.ElementTree import Element
 
 from symflight.errors import DeckError
+from symflight.io.jsbsim.tables import TableRefused, parse_table
 from symflight.io.jsbsim.xmlunits import INCH_TO_FT, aircraft_name, number, triplet
 
 __all__ = ["EngineResult", "engine_block", "table_block", "AUGMETHOD_1_THROTTLE"]
@@ -80,30 +81,19 @@ class _Refused(Exception):
     """One reason to refuse the engines (collected, not raised to the caller)."""
 
 
-def _numbers(text: str, where: str) -> list[list[float]]:
-    rows = []
-    for line in (text or "").strip().splitlines():
-        if line.strip():
-            try:
-                rows.append([float(v) for v in line.split()])
-            except ValueError:
-                raise _Refused(f"{where}: expected numbers in <tableData>") from None
-    return rows
-
-
 def table_block(table: Element, where: str, variables: dict[str, tuple[str, str | None]]) -> dict:
-    """A JSBSim ``<table>`` of one or two variables as a deck table (``clamp: true``).
+    """A JSBSim ``<table>`` of the engine as a deck table (``clamp: true``), read by the
+    importer's one table reader (:func:`~symflight.io.jsbsim.tables.parse_table`).
 
     Parameters
     ----------
     table : Element
-        The ``<table>``: ``independentVar`` elements (``lookup="row"``/``"column"``) and
-        ``tableData`` (2-D: the first line the column breakpoints, then each row's
-        breakpoint and values; 1-D: breakpoint, value per line).
+        The ``<table>``.
     where : str
         The element's path, for messages.
     variables : dict
-        JSBSim property → (deck variable, unit of its breakpoints or None).
+        JSBSim property → (deck variable, unit of its breakpoints or None): the only
+        properties a thrust table may read.
 
     Returns
     -------
@@ -111,40 +101,18 @@ def table_block(table: Element, where: str, variables: dict[str, tuple[str, str 
         ``{breakpoints: {row: [...], column: [...]}, units: {...}, data: [[...]], clamp: true}``
         with ``data[i_row][j_column]``.
     """
-    ivs = table.findall("independentVar")
-    names = {}
-    for iv in ivs:
+
+    def variable(iv: Element) -> tuple[str, str | None, float]:
         prop = (iv.text or "").strip()
         if prop not in variables:
             raise _Refused(f"{where}: a thrust table of {prop!r} (expected one of "
                            f"{', '.join(variables)})")  # fmt: skip
-        names[iv.get("lookup", "row")] = variables[prop]
-    data_el = table.find("tableData")
-    if data_el is None or not 1 <= len(ivs) <= 2 or len(names) != len(ivs):
-        raise _Refused(f"{where}: expected a 1-D or 2-D <table> with <tableData>")
-    rows = _numbers(data_el.text or "", where)
-    if len(ivs) == 1:
-        (var, unit) = next(iter(names.values()))
-        if any(len(r) != 2 for r in rows):
-            raise _Refused(f"{where}: a 1-D <tableData> has two numbers a line")
-        out: dict = {"breakpoints": {var: [r[0] for r in rows]}, "data": [r[1] for r in rows]}
-        units = {var: unit} if unit else {}
-    else:
-        if "row" not in names or "column" not in names:
-            raise _Refused(f"{where}: a 2-D table needs a row and a column variable")
-        (rvar, runit), (cvar, cunit) = names["row"], names["column"]
-        columns, body = rows[0], rows[1:]
-        if not body or any(len(r) != len(columns) + 1 for r in body):
-            raise _Refused(f"{where}: the <tableData> rows do not match its column breakpoints")
-        out = {
-            "breakpoints": {rvar: [r[0] for r in body], cvar: list(columns)},
-            "data": [r[1:] for r in body],
-        }
-        units = {v: u for v, u in ((rvar, runit), (cvar, cunit)) if u}
-    if units:
-        out["units"] = units
-    out["clamp"] = True
-    return out
+        return (*variables[prop], 1.0)
+
+    try:
+        return parse_table(table, variable)
+    except TableRefused as exc:
+        raise _Refused(f"{where}: {exc.message}") from None
 
 
 def _thrust_table(engine: Element, name: str, where: str) -> dict:
