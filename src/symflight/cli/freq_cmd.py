@@ -17,7 +17,7 @@ from symflight.cli.common import load_and_trim, print_json
 from symflight.cli.simulate_cmd import output_folder, plot_heading
 from symflight.errors import UsageError
 from symflight.io.names import slugify
-from symflight.io.records import SCHEMA_VERSION
+from symflight.io.records import record_head
 from symflight.io.yamlio import suggest
 from symflight.report.figures import png
 from symflight.report.figures_frequency import bode_figure
@@ -34,12 +34,7 @@ def run(args: argparse.Namespace) -> int:
     path = _write_plot(args, op, response)
     if args.json:
         record = {
-            "symflight": SCHEMA_VERSION,
-            "aircraft": op.model.deck.name,
-            "deck": args.deck,
-            "model": op.model.eom,
-            "set": dict(overrides),
-            "condition": dict(op.condition),
+            **record_head(op, args.deck, overrides),
             # (the bare airframe: --open-loop, or a deck without control laws and actuators)
             "open_loop": bool(args.open_loop) or not op.model.deck.laws,
             "states": list(lin.state_names),

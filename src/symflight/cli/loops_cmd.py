@@ -16,7 +16,7 @@ from symflight.cli.common import load_and_trim, print_json
 from symflight.cli.simulate_cmd import output_folder, plot_heading
 from symflight.errors import DeckError
 from symflight.io.names import slugify
-from symflight.io.records import SCHEMA_VERSION
+from symflight.io.records import record_head
 from symflight.report.figures import png
 from symflight.report.figures_frequency import bode_figure, nichols_figure
 
@@ -38,12 +38,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(
             {
-                "symflight": SCHEMA_VERSION,
-                "aircraft": op.model.deck.name,
-                "deck": args.deck,
-                "model": op.model.eom,
-                "set": dict(overrides),
-                "condition": dict(op.condition),
+                **record_head(op, args.deck, overrides),
                 "loops": [{**loop.to_dict(), "plots": plots[loop.law]} for loop in loops],
                 "closed_loop_stable": stable,
                 "closed_loop_max_real": max_real,

@@ -17,7 +17,7 @@ if TYPE_CHECKING:  # (types only: io stays below the analyses)
     from symflight.analysis.trim import OperatingPoint
 
 
-__all__ = ["trim_record", "linearization_record", "SCHEMA_VERSION"]
+__all__ = ["record_head", "trim_record", "linearization_record", "SCHEMA_VERSION"]
 
 SCHEMA_VERSION = 1
 
@@ -45,16 +45,23 @@ def _number(value: Any) -> Any:
     return number if math.isfinite(number) else value
 
 
-def trim_record(op: OperatingPoint, deck_path: str, overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """The ``symflight trim --json`` object."""
-    deck = op.model.deck
+def record_head(op: OperatingPoint, deck_path: str, overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """What every command's ``--json`` object opens with: the schema version, the aircraft,
+    the deck, the model, the ``--set`` overrides and the flight condition."""
     return {
         "symflight": SCHEMA_VERSION,
-        "aircraft": deck.name,
+        "aircraft": op.model.deck.name,
         "deck": deck_path,
         "model": op.model.eom,
         "set": {k: _number(v) for k, v in overrides.items()},
         "condition": dict(op.condition),
+    }
+
+
+def trim_record(op: OperatingPoint, deck_path: str, overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``symflight trim --json`` object."""
+    return {
+        **record_head(op, deck_path, overrides),
         "trim": op.to_dict(),
         "outputs": {k: _finite(v) for k, v in op.outputs.items()},
         # where the trim leaves the deck's data or models (symflight.analysis.validity), as printed
