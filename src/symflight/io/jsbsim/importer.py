@@ -21,6 +21,7 @@ from typing import Any
 from symflight.errors import DeckError, one_line
 from symflight.io.jsbsim.aero import CONTROL_PREFIXES, Refused, aero_block, properties_read
 from symflight.io.jsbsim.xmlio import Aircraft, load_aircraft
+from symflight.io.jsbsim.xmlunits import factor
 from symflight.physics.variables import PRIMARY_CONTROLS
 
 __all__ = ["Imported", "Parts", "import_aircraft", "REFUSED_ELEMENTS"]
@@ -39,11 +40,8 @@ LEFT_OUT = {
     "input": "the input port",
     "output": "the outputs",
 }
-#: JSBSim length and area units -> the deck's, and inches per length unit
-_LENGTH = {"FT": ("ft", 12.0), "IN": ("in", 1.0), "M": ("m", 1.0 / 0.0254)}
-_AREA = {"FT2": "ft^2", "M2": "m^2"}
-#: a metric's XML unit -> its value in it per ft or ft² (JSBSim's metrics/* are in ft)
-_FEET = {"M": 0.3048, "M2": 0.3048**2, "IN": 12.0}
+#: the deck's unit of a geometry value, in the unit JSBSim converts it to (its own factors)
+_DECK_UNIT = {"FT2": "ft^2", "FT": "ft"}
 
 
 @dataclass
@@ -91,28 +89,24 @@ def _geometry(ac: Aircraft) -> tuple[dict, ET.Element, dict[str, float]]:
     if metrics is None:
         raise _refuse(ac, ac.root, "expected <metrics>, found none")
     out, feet = {}, {}
-    for key, tag, units, default in (
-        ("S", "wingarea", _AREA, "FT2"),
-        ("b", "wingspan", {k: v[0] for k, v in _LENGTH.items()}, "FT"),
-        ("c", "chord", {k: v[0] for k, v in _LENGTH.items()}, "FT"),
+    for key, tag, target in (
+        ("S", "wingarea", "FT2"),
+        ("b", "wingspan", "FT"),
+        ("c", "chord", "FT"),
     ):
         element = metrics.find(tag)
         if element is None:
             raise _refuse(ac, metrics, f"expected <{tag}>, found none")
-        unit = (element.get("unit") or default).strip().upper()
-        if unit not in units:
-            raise _refuse(ac, element, f"expected a unit of {', '.join(units)}, found {unit!r}")
-        value = _number(ac, element)
-        out[key] = f"{value!r} {units[unit]}"
-        feet[key] = value / _FEET.get(unit, 1.0)
+        unit = (element.get("unit") or target).strip().upper()
+        # (in ft and ft², converted with JSBSim's own factors: the values its metrics/* hold)
+        feet[key] = _number(ac, element) * factor(ac.root, f"metrics/{tag}", unit, target)
+        out[key] = f"{feet[key]!r} {_DECK_UNIT[target]}"
     return out, metrics, feet
 
 
 def _location_in(ac: Aircraft, location: ET.Element) -> tuple[float, float, float]:
     unit = (location.get("unit") or "IN").strip().upper()
-    if unit not in _LENGTH:
-        raise _refuse(ac, location, f"expected a unit of IN, FT, M, found {unit!r}")
-    scale = _LENGTH[unit][1]
+    scale = factor(ac.root, "metrics/location", unit, "IN")  # (JSBSim's, as mass.py's CG)
     values = []
     for axis in "xyz":
         element = location.find(axis)
