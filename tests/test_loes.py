@@ -248,6 +248,7 @@ def test_one_point_equals_the_same_point_in_a_stack_of_five(f16_sas, monkeypatch
     dirs = tuple(M[..., None] * np.ones((*M.shape, 2)) for M in (five.A, five.B, five.C, five.D))
     d5 = loes.derivative(five, v5, dirs, {})
     monkeypatch.setattr(fit_module, "CHUNK", 2)
+    monkeypatch.setattr(loes, "FIT_CHUNK", 2)
     assert len(fit_module.stack_chunks(five)) == 3
     v5c = loes.compute(five, {})
     d5c = loes.derivative(five, v5c, dirs, {})

@@ -29,9 +29,9 @@ residuals times the exact second derivatives of log L), and dM.  :func:`siso_res
 gives G(jω) = c (jωI − A)⁻¹ b + d and :func:`siso_response_derivative` its exact
 dG = c R dA R b + dc R b + c R db + dd (R = (jωI − A)⁻¹).
 
-Beside them: :class:`Modes` (the eigenvalues the fits start from, chosen by their
-participation in named states) and :func:`muad_bounds` (the maximum unnoticeable added
-dynamics envelopes of MIL-STD-1797A's LOES guidance, see :mod:`symflight.analysis.hq.loes`).
+Beside them: :func:`muad_bounds` (the maximum unnoticeable added dynamics envelopes of
+MIL-STD-1797A's LOES guidance, see :mod:`symflight.analysis.hq.loes`).  The modes the fits
+start from, and the responses by the eigenvalues, are :mod:`symflight.analysis.hq.spectrum`'s.
 """
 
 from __future__ import annotations
@@ -49,7 +49,6 @@ __all__ = [
     "Factor",
     "Form",
     "Fit",
-    "Modes",
     "STATUS",
     "fit",
     "fit_derivative",
@@ -61,6 +60,7 @@ __all__ = [
     "siso_response",
     "siso_response_derivative",
     "stack_chunks",
+    "FIT_CHUNK",
     "stack_siso",
     "status_reasons",
     "LEAVE_AFTER",
@@ -208,16 +208,24 @@ def stack_siso(
 
 
 CHUNK = 256
-"""Points fitted at once (the responses' (N, W, n, n) systems bound the memory)."""
+"""Points whose responses are solved at once (their (N, W, n, n) systems bound the memory)."""
+
+FIT_CHUNK = 4096
+"""Points fitted at once from the modes' responses (no (N, W, n, n) array: the memory is
+about 2 kB a point; one chunk of a study's stack shares each iteration's fixed cost)."""
 
 
-def stack_chunks(stack: Stack, dirs: tuple[np.ndarray, ...] = ()) -> list[Any]:
-    """The stack (and directions) in pieces of at most :data:`CHUNK` points."""
-    if stack.size <= CHUNK:
+def stack_chunks(
+    stack: Stack, dirs: tuple[np.ndarray, ...] = (), size: int | None = None
+) -> list[Any]:
+    """The stack (and directions) in pieces of at most ``size`` points (default
+    :data:`CHUNK`)."""
+    size = CHUNK if size is None else size
+    if stack.size <= size:
         return [(stack, dirs) if dirs else stack]
     out = []
-    for lo in range(0, stack.size, CHUNK):
-        cut = slice(lo, lo + CHUNK)
+    for lo in range(0, stack.size, size):
+        cut = slice(lo, lo + size)
         part = Stack(
             **{
                 **vars(stack),
@@ -248,44 +256,46 @@ def siso_response_derivative(
 
 
 # ------------------------------------------------------------------ the form's side
-def _clog(v: np.ndarray) -> np.ndarray:
-    """The principal complex log, as ``np.log`` (to 1 ulp) in 0.4 of its time: ln|v| by
-    ``hypot`` and arg v by ``arctan2`` (branch (−π, π])."""
-    out = np.empty(np.shape(v), complex)
-    out.real = np.log(np.hypot(v.real, v.imag))
-    out.imag = np.arctan2(v.imag, v.real)
+def _log_parts(re: np.ndarray, im: np.ndarray) -> np.ndarray:
+    """The principal log of re + j im (real arrays, broadcast): ½ ln(re² + im²) and
+    arctan2(im, re) (branch (−π, π]), without forming the complex number."""
+    out = np.empty(np.broadcast_shapes(np.shape(re), np.shape(im)), complex)
+    out.real = 0.5 * np.log(re * re + im * im)
+    out.imag = np.arctan2(im, re)
     return out
 
 
 def _factor_terms(
-    f: Factor, theta: np.ndarray, s: np.ndarray, order: int
+    f: Factor, theta: np.ndarray, w: np.ndarray, order: int
 ) -> tuple[np.ndarray, list[np.ndarray], list[list[np.ndarray]]]:
-    """log of one factor, (with ``order`` ≥ 1) its gradient and (2) its Hessian in its own
-    parameters, (N, W) each (broadcastable)."""
+    """log of one factor at s = jω (``w`` (1, W) the frequencies), (with ``order`` ≥ 1) its
+    gradient and (2) its Hessian in its own parameters: arrays broadcastable to (N, W)
+    (a gain's are (N, 1), an origin's (1, W); a delay's Hessian is empty: it is linear)."""
     p = [theta[:, i][:, None] for i in f.params]
     if f.kind == "gain":
         K = p[0] + 0j
         return np.log(K), [1.0 / K], [[-1.0 / K**2]]
-    if f.kind == "first":
-        v = s + p[0]
-        if order == 0:
-            return _clog(v), [], []
-        g = 1.0 / v
-        return _clog(v), [g], [[-g * g]]
     if f.kind == "delay":
-        return -p[0] * s, [-s + 0 * p[0]], [[np.zeros(1)]]
+        return -1j * p[0] * w, [-1j * w], []
     if f.kind == "origin":
-        return np.log(s), [], []
-    zeta, w = p
-    P = s * s + 2.0 * zeta * w * s + w * w
+        return _log_parts(np.zeros_like(w), w), [], []
+    if f.kind == "first":
+        value = _log_parts(p[0], w)
+        if order == 0:
+            return value, [], []
+        g = 1.0 / (p[0] + 1j * w)
+        return value, [g], [[-g * g]]
+    zeta, wn = p
+    re, im = wn * wn - w * w, 2.0 * zeta * wn * w
+    value = _log_parts(re, im)
     if order == 0:
-        return _clog(P), [], []
-    inv = 1.0 / P
-    gz, gw = 2.0 * w * s * inv, (2.0 * zeta * s + 2.0 * w) * inv
+        return value, [], []
+    inv = (re - 1j * im) / (re * re + im * im)
+    gz, gw = 2j * wn * w * inv, (2j * zeta * w + 2.0 * wn) * inv
     if order == 1:
-        return _clog(P), [gz, gw], []
-    cross = 2.0 * s * inv - gz * gw
-    return _clog(P), [gz, gw], [[-gz * gz, cross], [cross, 2.0 * inv - gw * gw]]
+        return value, [gz, gw], []
+    cross = 2j * w * inv - gz * gw
+    return value, [gz, gw], [[-gz * gz, cross], [cross, 2.0 * inv - gw * gw]]
 
 
 def log_form(
@@ -293,28 +303,18 @@ def log_form(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """log L(jω; θ) of one channel, its gradient (N, W, p) and, with ``hessian``, its
     Hessian (N, W, p, p), exactly."""
-    return _log_form(form, theta, omega, channel, 2 if hessian else 1)
-
-
-def _log_form(
-    form: Form, theta: np.ndarray, omega: np.ndarray, channel: int, order: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-    """:func:`log_form` to ``order`` 0 (the value; the gradient then empty), 1 or 2."""
-    s = (1j * omega)[None, :]
     N, p = theta.shape
-    value = np.zeros((N, omega.size), complex)
-    grad = np.zeros((N, omega.size, p), complex) if order >= 1 else np.zeros((N, omega.size, 0))
-    hess = np.zeros((N, omega.size, p, p), complex) if order >= 2 else None
+    w = np.asarray(omega, float)[None, :]
+    value = np.zeros((N, w.size), complex)
+    grad = np.zeros((N, w.size, p), complex)
+    hess = np.zeros((N, w.size, p, p), complex) if hessian else None
     for f in form.channels[channel]:
-        v, g, h = _factor_terms(f, theta, s, order)
+        v, g, h = _factor_terms(f, theta, w, 2 if hessian else 1)
         value += f.power * v
-        if order == 0:
-            continue
         for a, i in enumerate(f.params):
             grad[:, :, i] += f.power * g[a]
-            if hess is not None:
-                for b, j in enumerate(f.params):
-                    hess[:, :, i, j] += f.power * h[a][b]
+            for b, j in enumerate(f.params if (hess is not None and h) else ()):
+                hess[:, :, i, j] += f.power * h[a][b]  # type: ignore[index]
     return value, grad, hess
 
 
@@ -327,54 +327,79 @@ def mismatch_weights(n: int) -> tuple[float, float]:
 
 def _log_ratio(logG: np.ndarray, logL: np.ndarray) -> np.ndarray:
     """e = log G − log L with its imaginary part unwrapped along ω (from its principal
-    value at the lowest frequency)."""
+    value at the lowest frequency; the steps' wrapping does not depend on where the
+    values were wrapped, so only the first column is)."""
     e = logG - logL
-    phase = np.mod(e.imag + np.pi, 2.0 * np.pi) - np.pi
+    phase = e.imag
     step = np.diff(phase, axis=-1)
-    step -= 2.0 * np.pi * np.round(step / (2.0 * np.pi))
-    phase[..., 1:] = phase[..., :1] + np.cumsum(step, axis=-1)
-    return e.real + 1j * phase
+    step -= (2.0 * np.pi) * np.round(step * (0.5 / np.pi))
+    first = np.mod(phase[..., :1] + np.pi, 2.0 * np.pi) - np.pi
+    e.imag[..., :1] = first
+    e.imag[..., 1:] = first + np.cumsum(step, axis=-1)
+    return e
 
 
-def _gram(J: np.ndarray) -> np.ndarray:
-    """JᵀJ per point (N, p, p) of J (N, R, p), by matmul (einsum's loop is 7× slower)."""
-    return np.matmul(np.swapaxes(J, 1, 2), J)
+def _gram(Jt: np.ndarray) -> np.ndarray:
+    """JᵀJ per point (N, p, p) of Jᵀ (N, p, R), by matmul (einsum's loop is 7× slower)."""
+    return np.matmul(Jt, np.swapaxes(Jt, 1, 2))
+
+
+def _positive_definite(M: np.ndarray) -> np.ndarray:
+    """Whether each symmetric M (N, p, p) is positive definite: Cholesky's pivots, the
+    points at once (a loop over p², not over N; NaN: not)."""
+    N, p, _ = M.shape
+    L = np.zeros((N, p, p))
+    ok = np.ones(N, bool)
+    for j in range(p):
+        d = M[:, j, j] - np.einsum("nk,nk->n", L[:, j, :j], L[:, j, :j])
+        ok &= d > 0.0
+        L[:, j, j] = np.sqrt(np.where(d > 0.0, d, 1.0))
+        below = M[:, j + 1 :, j] - np.einsum("nik,nk->ni", L[:, j + 1 :, :j], L[:, j, :j])
+        L[:, j + 1 :, j] = below / L[:, j, j, None]
+    return ok
 
 
 def _jt(J: np.ndarray, r: np.ndarray) -> np.ndarray:
-    """Jᵀr per point (N, p)."""
-    return np.matmul(np.swapaxes(J, 1, 2), r[..., None])[..., 0]
-
-
-def _weighted_sum(a: np.ndarray, hess: np.ndarray) -> np.ndarray:
-    """Re Σ_ω a(ω) H(ω) per point (N, p, p) of a (N, W) and H (N, W, p, p), complex."""
-    N, W, p, _ = hess.shape
-    re = np.matmul(a.real[:, None, :], hess.real.reshape(N, W, p * p))
-    im = np.matmul(a.imag[:, None, :], hess.imag.reshape(N, W, p * p))
-    return (re - im).reshape(N, p, p)
+    """Jᵀr per point (N, p) of Jᵀ (N, p, R)."""
+    return np.matmul(J, r[..., None])[..., 0]
 
 
 def _residuals(
     form: Form, theta: np.ndarray, logG: Sequence[np.ndarray], omega: np.ndarray, order: int
 ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
-    """r (N, R); with ``order`` ≥ 1 ∂r/∂θ (N, R, p); with 2 also S = Σ_i r_i ∂²r_i
-    (N, p, p), the second-order part of the Hessian of M/2 (= −Re Σ_ω conj(a) ∂²log L
-    with a = c_g² Re e + j c_p² Im e)."""
+    """r (N, R); with ``order`` ≥ 1 (∂r/∂θ)ᵀ (N, p, R); with 2 also S = Σ_i r_i ∂²r_i
+    (N, p, p), the second-order part of the Hessian of M/2 (= −Re Σ_ω a ∂²log L with
+    a = c_g² Re e − j c_p² Im e), summed factor by factor (no (N, W, p, p) array)."""
     cg, cp = mismatch_weights(omega.size)
-    rs, js = [], []
-    S = None
+    N, p = theta.shape
+    W = omega.size
+    w = np.asarray(omega, float)[None, :]
+    r = np.empty((N, 2 * W * len(logG)))
+    J = np.empty((N, p, r.shape[1])) if order >= 1 else None
+    S = np.zeros((N, p, p)) if order >= 2 else None
     for k, lg in enumerate(logG):
-        logL, grad, hess = _log_form(form, theta, omega, k, order)
+        terms = [(f, _factor_terms(f, theta, w, order)) for f in form.channels[k]]
+        logL = np.zeros((N, W), complex)
+        for f, (v, _, _) in terms:
+            logL += f.power * v
         e = _log_ratio(lg, logL)
-        rs += [cg * e.real, cp * e.imag]
-        if order >= 1:
-            js += [-cg * grad.real, -cp * grad.imag]
-        if hess is not None:
-            a = cg * cg * e.real - 1j * (cp * cp * e.imag)
-            part = -_weighted_sum(a, hess)
-            S = part if S is None else S + part
-    r = np.concatenate(rs, axis=1)
-    J = np.concatenate(js, axis=1) if js else None
+        re, im = slice(2 * k * W, (2 * k + 1) * W), slice((2 * k + 1) * W, (2 * k + 2) * W)
+        r[:, re], r[:, im] = cg * e.real, cp * e.imag
+        if J is None:
+            continue
+        a = cg * cg * e.real - 1j * (cp * cp * e.imag)
+        grads: dict[int, Any] = {}
+        for f, (_, g, h) in terms:
+            for m, i in enumerate(f.params):
+                grads[i] = grads.get(i, 0.0) + (g[m] if f.power == 1 else -g[m])
+                for n, j in enumerate(f.params if (S is not None and h) else ()):
+                    S[:, i, j] -= f.power * np.sum((a * h[m][n]).real, axis=1)  # type: ignore[index]
+        for i in range(p):
+            g = grads.get(i)
+            if g is None:
+                J[:, i, re] = J[:, i, im] = 0.0
+            else:
+                J[:, i, re], J[:, i, im] = -cg * g.real, -cp * g.imag
     return r, J, S
 
 
@@ -480,7 +505,7 @@ def _lm_step(
     JTJ = _gram(J)
     full = JTJ + S
     with np.errstate(all="ignore"):
-        pd = np.all(np.linalg.eigvalsh(np.nan_to_num(full)) > 0.0, axis=1)
+        pd = _positive_definite(full)
     hess = np.where(pd[:, None, None], full, JTJ)
     g = _jt(J, r)
     diag = np.einsum("nii->ni", JTJ)
@@ -501,11 +526,9 @@ def _lm_step(
     stuck = (lam > 1e12) & flat
     theta = np.where(ok[:, None], trial, theta)
     lam = np.where(ok, np.maximum(lam / 10.0, 1e-15), lam * 4.0)
-    now = [
-        np.where(ok.reshape(-1, *[1] * (a.ndim - 1)), b, a)
-        for a, b in zip(here, there, strict=True)
-    ]
-    return (ok & (small | tiny)) | stuck | (cost < 1e-26), theta, lam, now
+    for a, b in zip(here, there, strict=True):  # (``there`` is this step's own)
+        np.copyto(b, a, where=~ok.reshape(-1, *[1] * (a.ndim - 1)))
+    return (ok & (small | tiny)) | stuck | (cost < 1e-26), theta, lam, list(there)
 
 
 def _polish(
@@ -521,7 +544,7 @@ def _polish(
         hess = _gram(J) + S
         g = _jt(J, r)
         with np.errstate(all="ignore"):
-            pd = np.all(np.linalg.eigvalsh(np.nan_to_num(hess)) > 0.0, axis=1)
+            pd = _positive_definite(hess)
             step = -np.linalg.solve(
                 np.where(pd[:, None, None], hess, np.eye(theta.shape[1])), g[..., None]
             )[..., 0]
@@ -562,66 +585,13 @@ def fit_derivative(
         drs += [cg * rel.real, cp * rel.imag]
     dr = np.concatenate(drs, axis=1)
     hess = _gram(J) + S
-    rhs = np.einsum("nri,nrk->nik", J, dr)
+    rhs = np.matmul(J, dr)
     dtheta = -np.linalg.solve(hess, rhs)
-    dM = 2.0 * np.einsum("nr,nrk->nk", r, dr + np.einsum("nri,nik->nrk", J, dtheta))
+    dM = 2.0 * np.einsum("nr,nrk->nk", r, dr + np.matmul(np.swapaxes(J, 1, 2), dtheta))
     return dtheta, dM
 
 
-# ------------------------------------------------------ the modes, the states, MUAD
-class Modes:
-    """The eigenvalues of N state matrices (N, n, n) and each one's participation in named
-    states (|w_ik v_ki| normalised over the states): the modes the fits start from."""
-
-    def __init__(self, A: np.ndarray, state_names: Sequence[str]) -> None:
-        self.lam, self.V = np.linalg.eig(A)
-        W = np.linalg.inv(self.V)
-        P = np.abs(self.V * np.swapaxes(W, -1, -2))  # P[n, state, eigenvalue]
-        self.P = P / np.maximum(P.sum(axis=1, keepdims=True), 1e-300)
-        self.names = tuple(state_names)
-        self.rows = np.arange(self.lam.shape[0])
-        scale = 1e-9 * np.abs(self.lam) + 1e-12
-        self.osc, self.real = self.lam.imag > scale, np.abs(self.lam.imag) <= scale
-
-    def score(self, states: tuple[str, ...]) -> np.ndarray:
-        rows = [self.names.index(s) for s in states if s in self.names]
-        return self.P[:, rows, :].sum(axis=1) if rows else np.zeros(self.lam.shape)
-
-    def pair(self, states: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(ζ, ω, index) of the oscillatory pair most made of ``states``, else of the two
-        real roots most made of them (index −1); NaN where none holds 5 % of them."""
-        score, lam, rows = self.score(states), self.lam, self.rows
-        best = np.argmax(np.where(self.osc, score, -1.0), axis=1)
-        ok = self.osc[rows, best] & (score[rows, best] > 0.05)
-        root = lam[rows, best]
-        omega = np.where(ok, np.abs(root), np.nan)
-        zeta = np.where(ok, -root.real / np.where(ok, np.abs(root), 1.0), np.nan)
-        if lam.shape[1] >= 2:
-            top = np.argsort(np.where(self.real, -score, np.inf), axis=1)[:, :2]
-            r1, r2 = lam[rows, top[:, 0]].real, lam[rows, top[:, 1]].real
-            use = ~ok & self.real[rows, top[:, 0]] & self.real[rows, top[:, 1]] & (r1 * r2 > 0)
-            w2 = np.where(use, np.sqrt(np.abs(r1 * r2)), 1.0)
-            omega = np.where(use, w2, omega)
-            zeta = np.where(use, -(r1 + r2) / (2.0 * w2), zeta)
-        return zeta, omega, np.where(ok, best, -1)
-
-    def real_root(self, states: tuple[str, ...]) -> np.ndarray:
-        """The real eigenvalue most made of ``states`` (NaN where none holds 5 %)."""
-        score, rows = self.score(states), self.rows
-        best = np.argmax(np.where(self.real, score, -1.0), axis=1)
-        ok = self.real[rows, best] & (score[rows, best] > 0.05)
-        return np.where(ok, self.lam[rows, best].real, np.nan)
-
-    def ratio(self, index: np.ndarray, top: str, bottom: str) -> np.ndarray:
-        """|v_top / v_bottom| of eigenvector ``index`` (NaN where −1 or a state is missing)."""
-        if top not in self.names or bottom not in self.names:
-            return np.full(index.shape, np.nan)
-        v = self.V[self.rows, :, np.maximum(index, 0)]
-        with np.errstate(all="ignore"):
-            r = np.abs(v[:, self.names.index(top)] / v[:, self.names.index(bottom)])
-        return np.where(index >= 0, r, np.nan)
-
-
+# -------------------------------------------------------------------------- MUAD
 def muad_bounds(omega: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The MUAD envelopes at ``omega``: (lower gain, upper gain) in dB and (lower phase,
     upper phase) in degrees (see the module text)."""

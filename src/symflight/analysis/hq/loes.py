@@ -88,12 +88,11 @@ from typing import Any
 import numpy as np
 
 from symflight import lazy
-from symflight.analysis.hq.axes import structural_states
 from symflight.analysis.hq.fit import (
+    FIT_CHUNK,
     Factor,
     Fit,
     Form,
-    Modes,
     fit,
     fit_derivative,
     gain_start,
@@ -105,6 +104,7 @@ from symflight.analysis.hq.fit import (
     stack_siso,
 )
 from symflight.analysis.hq.registry import HQCriterion, Stack, check_positive, register
+from symflight.analysis.hq.spectrum import Modes
 from symflight.criteria.equivalent_delay_limits import EQUIVALENT_DELAY_ROWS, delay_levels
 
 __all__ = [
@@ -270,18 +270,22 @@ def _channels(stack: Stack, axis: str, o: Mapping[str, Any]) -> list[str]:
 
 
 def _responses(
-    stack: Stack, axis: str, omega: np.ndarray, o: Mapping[str, Any], adjoint: bool = False
+    stack: Stack,
+    axis: str,
+    omega: np.ndarray,
+    o: Mapping[str, Any],
+    modes: Modes | None = None,
 ) -> list[tuple]:
-    """Per channel: (G, x, y, sign, i, j) of the high-order response at ``omega``; without
-    ``adjoint`` on the structurally minimal states (y None), with it on all (x and y for
-    dG along any direction)."""
+    """Per channel: (G, x, y, sign, i, j) of the high-order response at ``omega``; with
+    ``modes`` by them (x and y None), without on all the states (x and y for dG along any
+    direction)."""
     out = []
     for output in _channels(stack, axis, o):
         A, b, c, d, sign, i, j = stack_siso(stack, "yaw" if axis == "dutch_roll" else axis, output)
-        if not adjoint:
-            keep = structural_states(A, b, c)
-            A, b, c = A[:, keep][:, :, keep], b[:, keep], c[:, keep]
-        G, x, y = siso_response(A, b, c, d, omega, adjoint)
+        if modes is not None:
+            out.append((modes.response(A, b, c, d, omega), None, None, sign, i, j))
+            continue
+        G, x, y = siso_response(A, b, c, d, omega)
         out.append((G, x, y, sign, i, j))
     return out
 
@@ -454,7 +458,7 @@ def _axis_fit(
     """(fit, richer, responses, ω) of one axis (richer: where the pitch form has the
     phugoid, the roll's is coupled with the Dutch roll), θ in the axis's full layout."""
     omega = fitting_omega(o)
-    resp = _responses(stack, axis, omega, o)
+    resp = _responses(stack, axis, omega, o, modes)
     G = [r[0] for r in resp]
     theta0 = _start(stack, modes, axis, G, omega)
     if axis == "roll":
@@ -589,7 +593,7 @@ def compute(stack: Stack, options: Mapping[str, Any]) -> dict[str, np.ndarray]:
     """
     o = _options(options)
     parts = []
-    for part in stack_chunks(stack):
+    for part in stack_chunks(stack, size=FIT_CHUNK):
         modes = Modes(part.A, part.state_names)
         out: dict[str, np.ndarray] = {}
         for axis in AXIS_NAMES:
@@ -688,7 +692,7 @@ def _axis_derivative(
     N, k = stack.size, dirs[0].shape[-1]
     omega = fitting_omega(o)
     try:
-        resp = _responses(stack, axis, omega, o, adjoint=True)
+        resp = _responses(stack, axis, omega, o)
     except KeyError:
         return {}
     G, dG = [r[0] for r in resp], _dG(resp, dirs)
