@@ -220,39 +220,58 @@ class Factored:
     shift: np.ndarray
 
     @cached_property
-    def _roots(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(Re r, Im r, weight) of the zeros then the poles, (N, 1, R) each: weight +1 for a
-        zero, −1 for a pole, 0 for padding (whose root is set to −1: finite, no effect)."""
-        roots = np.concatenate([self.zeros, self.poles], axis=1)
-        weight = np.concatenate([np.ones(self.zeros.shape), -np.ones(self.poles.shape)], axis=1)
-        weight = np.where(np.isfinite(roots), weight, 0.0)
-        roots = np.where(np.isfinite(roots), roots, -1.0)
-        used = np.any(weight != 0.0, axis=0)  # (columns of padding at every point: dropped)
-        roots, weight = roots[:, used], weight[:, used]
-        return roots.real[:, None, :], roots.imag[:, None, :], weight[:, None, :]
+    def _roots(self) -> tuple[np.ndarray, ...]:
+        """The roots in pairs of like kind (zeros with zeros, poles with poles), (N, 1, R)
+        each: a = |Re r|, Im r and s = −1 where Re r > 0 (1 else) of each pair's first
+        and second root, the pair's weight (+1 zeros, −1 poles), and π Σ ±[Re r > 0]
+        (N, 1).  An absent root (padding, or the odd one out) is a = 1, s = 0: its
+        factor is 1 + j0 at every ω and adds nothing."""
+
+        def halves(roots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            roots = roots[:, np.any(np.isfinite(roots), axis=0)]  # (all-padding columns)
+            if roots.shape[1] % 2:
+                roots = np.concatenate([roots, np.full((roots.shape[0], 1), np.nan)], axis=1)
+            return roots[:, 0::2], roots[:, 1::2]
+
+        (z1, z2), (p1, p2) = halves(self.zeros), halves(self.poles)
+        first, second = np.concatenate([z1, p1], axis=1), np.concatenate([z2, p2], axis=1)
+        weight = np.concatenate([np.ones(z1.shape[1]), -np.ones(p1.shape[1])])
+        out = []
+        for r in (first, second):
+            there = np.isfinite(r)
+            out += [np.where(there, np.abs(r.real), 1.0), np.where(there, r.imag, 0.0)]
+            out.append(np.where(there, np.where(r.real > 0, -1.0, 1.0), 0.0))
+        rhp = sum(
+            w * np.sum(np.isfinite(r) & (r.real > 0), axis=1)
+            for w, r in ((1.0, self.zeros), (-1.0, self.poles))
+        )
+        return (*(x[:, None, :] for x in out), weight, np.pi * rhp[:, None])
 
     def _terms(
         self, omega: np.ndarray, part: str, slope: bool = True
     ) -> tuple[np.ndarray, np.ndarray | None]:
         """Σ ± arg(jω − r) and its ω-derivative (``part`` "phase"), or Σ ± ln|jω − r| and
         its derivative ("gain"), at ω (N,) or (N, K); without ``slope`` the derivative is
-        None (a grid's values only)."""
+        None (a grid's values only).
+
+        A root's angle is arctan2(s (ω − Im r), |Re r|) + π [Re r > 0] (a right-half-plane
+        root on the branch around π, s = −1 there); two roots' angles, each in
+        (−π/2, π/2], add to the angle of the product of their factors
+        (|Re r| + j s (ω − Im r)), which lies in (−π, π): one arctan2 (and one log) a
+        pair."""
         w = np.asarray(omega, dtype=float)
         flat = w.ndim == 1
-        re, im, weight = self._roots
-        y = (w[:, None] if flat else w)[..., None] - im
+        a1, b1, s1, a2, b2, s2, weight, rhp = self._roots
+        w = (w[:, None] if flat else w)[..., None]
+        y1, y2 = s1 * (w - b1), s2 * (w - b2)
+        m1, m2 = a1 * a1 + y1 * y1, a2 * a2 + y2 * y2
         if part == "phase":
-            t = np.arctan2(y, np.abs(re))
-            value = t + (re > 0) * (np.pi - 2 * t)  # a right-half-plane root: around π
-            dv = (lambda m2: -re / m2) if slope else None
+            value = np.arctan2(a1 * y2 + a2 * y1, a1 * a2 - y1 * y2)
+            total = value @ weight + rhp
+            d = ((s1 * a1 / m1 + s2 * a2 / m2) @ weight) if slope else None
         else:
-            value = y * y + re * re
-            dv = (lambda m2: y / m2) if slope else None
-            value = 0.5 * np.log(value)
-        total = np.einsum("...r,...r->...", weight, value)
-        d = None
-        if dv is not None:
-            d = np.einsum("...r,...r->...", weight, dv(y * y + re * re))
+            total = 0.5 * (np.log(m1 * m2) @ weight)
+            d = ((y1 * s1 / m1 + y2 * s2 / m2) @ weight) if slope else None
         if flat:
             return total[:, 0], None if d is None else d[:, 0]
         return total, d
@@ -388,7 +407,10 @@ def _newton(fun: Any, lo: np.ndarray, hi: np.ndarray, iterations: int = 60) -> n
         z = np.where(left, z, x)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = x - f / (df * np.exp(x))
-        inside = np.isfinite(step) & (step > np.minimum(a, z)) & (step < np.maximum(a, z))
+        tiny = np.abs(step - x) <= 1e-13 * np.maximum(1.0, np.abs(x))
+        # (a step of rounding size is taken even where x just became the bracket's end:
+        # bisecting there would throw the converged root away for ~40 halvings)
+        inside = np.isfinite(step) & ((step > np.minimum(a, z)) & (step < np.maximum(a, z)) | tiny)
         new = np.where(f == 0, x, np.where(inside, step, 0.5 * (a + z)))
         if np.all(~ok | (np.abs(new - x) <= 1e-13 * np.maximum(1.0, np.abs(x)))):
             x = new
