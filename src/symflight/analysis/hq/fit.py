@@ -210,7 +210,7 @@ def stack_siso(
 CHUNK = 256
 """Points whose responses are solved at once (their (N, W, n, n) systems bound the memory)."""
 
-FIT_CHUNK = 4096
+FIT_CHUNK = 16384
 """Points fitted at once from the modes' responses (no (N, W, n, n) array: the memory is
 about 2 kB a point; one chunk of a study's stack shares each iteration's fixed cost)."""
 

@@ -111,14 +111,22 @@ def _aircraft(modal: Modal, S: np.ndarray) -> np.ndarray:
 
 
 def modal_covariance(
-    A: np.ndarray, E: np.ndarray, F: np.ndarray, W: np.ndarray
+    A: np.ndarray,
+    E: np.ndarray,
+    F: np.ndarray,
+    W: np.ndarray,
+    eig: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, Modal]:
     """(P (N, n + n_f, n + n_f), the modal form) of the block system (module text); P is NaN
-    at the points not :attr:`Modal.ok` (and where A is unstable)."""
+    at the points not :attr:`Modal.ok` (and where A is unstable).  ``eig``: A's (λ, V, V⁻¹)
+    where already computed."""
     N, n = A.shape[:2]
     P_ff = filter_covariance(F, W)
-    lam, V = np.linalg.eig(A)
-    Vinv = np.linalg.inv(V)
+    if eig is None:
+        lam, V = np.linalg.eig(A)
+        Vinv = np.linalg.inv(V)
+    else:
+        lam, V, Vinv = eig
     cond = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(Vinv, axis=(1, 2))
     ok = (cond < MAX_CONDITION) & (lam.real.max(axis=1) < 0)
     modal = Modal(lam, V, Vinv, ok, P_ff)

@@ -21,11 +21,34 @@ import numpy as np
 from symflight.analysis.hq.axes import structural_states
 from symflight.analysis.hq.fit import siso_response
 
-__all__ = ["CANCELLATION", "Modes", "core_states"]
+__all__ = ["CANCELLATION", "Modes", "core_states", "decomposition"]
 
 #: the largest Σ|residue/(jω − λ)| / |G| at which a response is taken from the modes
 #: (its rounding error is then below about 1e-11 relative), else solved
 CANCELLATION = 1e4
+
+
+_CACHE: list[tuple[np.ndarray, bytes, tuple[np.ndarray, np.ndarray, np.ndarray]]] = []
+_CACHED = 4
+
+
+def decomposition(A: np.ndarray, keep: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(λ (N, m), V (N, m, m), V⁻¹) of ``A[:, keep][:, :, keep]``, computed once for the
+    same array ``A`` and states: the criteria of one stack (the equivalent systems' modes,
+    the turbulence's modal Lyapunov solve) share it.  The last few are kept, each with
+    its ``A`` (so that the array's identity is not reused while it is cached; criteria do
+    not write into their stack)."""
+    keep = np.asarray(keep, dtype=np.intp)
+    key = keep.tobytes()
+    for held, k, value in _CACHE:
+        if held is A and k == key:
+            return value
+    core = A[:, keep][:, :, keep]
+    lam, V = np.linalg.eig(core)
+    value = (lam, V, np.linalg.inv(V) if keep.size else V)
+    _CACHE.insert(0, (A, key, value))
+    del _CACHE[_CACHED:]
+    return value
 
 
 def core_states(A: np.ndarray) -> np.ndarray:
@@ -62,9 +85,7 @@ class Modes:
 
     def __init__(self, A: np.ndarray, state_names: Sequence[str]) -> None:
         self.keep = core_states(A)
-        core = A[:, self.keep][:, :, self.keep]
-        self.lam, self.V = np.linalg.eig(core)
-        self.W = np.linalg.inv(self.V) if self.keep.size else self.V
+        self.lam, self.V, self.W = decomposition(A, self.keep)
         P = np.abs(self.V * np.swapaxes(self.W, -1, -2))  # P[n, state, eigenvalue]
         self.P = P / np.maximum(P.sum(axis=1, keepdims=True), 1e-300)
         self.names = tuple(state_names[k] for k in self.keep)

@@ -50,6 +50,7 @@ from symflight.analysis.hq.registry import (
     check_positive,
     register,
 )
+from symflight.analysis.hq.spectrum import decomposition
 from symflight.analysis.sensitivity_cache import evaluate_points
 from symflight.physics.gust_model import gust_model
 from symflight.physics.turbulence import filters, probability, scales
@@ -257,10 +258,10 @@ def covariance(stack: Stack, options: Mapping[str, Any]) -> dict[str, Any]:
     Az[:, :n, :n], Az[:, :n, n:], Az[:, n:, n:] = A, Bg @ f.C, f.A
     G = np.concatenate([np.zeros((N, n, f.B.shape[2])), f.B], axis=1)
     c = np.concatenate([R[:, :, kept], Rg @ f.C], axis=2)
-    max_real = np.linalg.eigvals(A).real.max(axis=1) if n else np.full(N, -np.inf)
-    stable = max_real < 0
     W = f.B @ f.B.transpose(0, 2, 1)
-    P, modal = modal_covariance(A, Az[:, :n, n:], f.A, W)
+    P, modal = modal_covariance(A, Az[:, :n, n:], f.A, W, decomposition(stack.A, kept))
+    max_real = modal.lam.real.max(axis=1) if n else np.full(N, -np.inf)
+    stable = max_real < 0
     T, Z = np.full_like(Az, np.nan), np.full_like(Az, np.nan)
     d = np.ones(Az.shape[:2])
     guess = d[0]
