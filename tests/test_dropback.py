@@ -176,3 +176,27 @@ def test_the_short_term_response_holds_the_speed_and_ignores_coupled_lateral_roo
     v = handling_qualities(op, "dropback").values
     sp = next(m for m in sf.modes(sf.linearize(op)) if m.name == "short_period")
     assert v["dropback.pulse"][0] == pytest.approx(5.0 / -sp.eigenvalues[0].real, rel=2e-3)
+
+
+def test_the_peak_from_the_modes_equals_the_stepped_one_and_a_defective_point_is_stepped():
+    # the F-16 SAS at two speeds: q on the hold's instants from A = V Λ V⁻¹ against exact
+    # steps by e^(A h) (the default without an eigen-decomposition)
+    model = sf.build_model(sf.load_deck("aircraft/f16_sas.yaml"))
+    stack = stack_of([sf.linearize(sf.trim(model, V=V, H=0.0)) for V in (153.0096, 250.0)])
+    A, b, c_t, c_q, d_q, auto, _, slowest = db._pitch(stack, {})
+    eig = slowest[:3]
+    modal = db.pulse_response(A, b, c_t, c_q, d_q, auto, auto, eig=eig)
+    stepped = db.pulse_response(A, b, c_t, c_q, d_q, auto, auto)
+    for name, value in stepped.items():
+        np.testing.assert_allclose(modal[name], value, rtol=1e-12, atol=0, err_msg=name)
+    # a Jordan block (a repeated pole, V singular): the modal path is refused there
+    J = np.array([[[-2.0, 1.0], [0.0, -2.0]]])
+    lam, V = np.linalg.eig(J)
+    W = np.linalg.inv(V)
+    assert not np.linalg.norm(V) * np.linalg.norm(W) <= db.MODAL_CONDITION
+    bj, cj, dj = np.array([[0.0, 1.0]]), np.array([[1.0, 0.0]]), np.zeros(1)
+    eigj = (lam, V, W)
+    got = db.pulse_response(J, bj, cj, cj, dj, np.array([3.0]), np.array([1.0]), eig=eigj)
+    # q = x1, the step response of 1/(s + 2)²: 1/4 − (1/4 + t/2) e^(−2t), rising to the
+    # release at t = 3
+    assert got["q_peak"][0] == pytest.approx(0.25 - 1.75 * math.exp(-6.0), rel=1e-12)

@@ -168,21 +168,49 @@ def _flow(A: np.ndarray, b: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.n
     return E[:, :n, :n], E[:, :n, n]
 
 
-def _peak(A, b, cq, dq, T: np.ndarray, samples: int) -> tuple[np.ndarray, ...]:
-    """max of q(t) = cq x(t) + dq over the hold [0, T] (x(0) = 0, unit input), its time and
-    whether it lies inside the hold (else at its end or start): the best
-    of ``samples`` exact steps, refined by Newton steps on q̇ = 0 in the exact power series
-    q(t_k + s) = q_k + Σ sʲ/j! cq Aʲ⁻¹ (A x_k + b) (30 terms; |s| ≤ the step)."""
+def _stepped(A, b, cq, dq, h: np.ndarray, samples: int) -> tuple[np.ndarray, Any]:
+    """q at the ``samples`` + 1 instants k h of the hold and a function of k giving x there,
+    by exact steps x_(k+1) = e^(A h) x_k + ∫₀ʰ e^(A s) ds b."""
     N, n = b.shape
-    h = np.where(np.isfinite(T), T, 1.0) / samples
     step, forced = _flow(A, b, h)
     xs = np.zeros((samples + 1, N, n))
     for k in range(1, samples + 1):
         xs[k] = (step @ xs[k - 1][..., None])[..., 0] + forced
     q = np.einsum("ni,kni->nk", cq, xs) + dq[:, None]
+    return q, lambda k: xs[k, np.arange(N)]
+
+
+def _modal(eig: tuple, b, cq, dq, h: np.ndarray, samples: int) -> tuple[np.ndarray, Any]:
+    """:func:`_stepped`'s q and x from A = V Λ V⁻¹ (``eig`` (λ, V, V⁻¹)): x(kh) = V
+    diag(g S_k) V⁻¹ b with g = (e^(λh) − 1)/λ (h at λ = 0) and S_k = Σ_(i<k) e^(iλh)
+    (S_(k+1) = S_k e^(λh) + 1: no cancellation for a slow root)."""
+    lam, V, W = eig
+    z = np.einsum("nij,nj->ni", W, b)
+    lh = lam * h[:, None]
+    g = np.where(lh == 0, h[:, None], np.expm1(lh) / np.where(lam == 0, 1.0, lam))
+    E, w = np.exp(lh), np.einsum("ni,nij->nj", cq, V) * g * z
+    S = np.zeros((samples + 1, *lam.shape), complex)
+    for k in range(1, samples + 1):
+        S[k] = S[k - 1] * E + 1.0
+    q = np.einsum("knj,nj->nk", S, w).real + dq[:, None]
+    rows = np.arange(lam.shape[0])
+    return q, lambda k: np.einsum("nij,nj->ni", V, S[k, rows] * g * z).real
+
+
+def _peak(A, b, cq, dq, T: np.ndarray, samples: int, eig: tuple | None = None) -> tuple:
+    """max of q(t) = cq x(t) + dq over the hold [0, T] (x(0) = 0, unit input), its time and
+    whether it lies inside the hold (else at its end or start): the best
+    of ``samples`` exact instants (:func:`_stepped`, or :func:`_modal` with ``eig``), refined
+    by Newton steps on q̇ = 0 in the exact power series
+    q(t_k + s) = q_k + Σ sʲ/j! cq Aʲ⁻¹ (A x_k + b) (30 terms; |s| ≤ the step)."""
+    N, n = b.shape
+    h = np.where(np.isfinite(T), T, 1.0) / samples
+    q, x_at = (_stepped if eig is None else _modal)(
+        *((A,) if eig is None else (eig,)), b, cq, dq, h, samples
+    )
     k = np.argmax(q, axis=1)
     inner = (k > 0) & (k < samples)
-    v = np.einsum("nij,nj->ni", A, xs[k, np.arange(N)]) + b
+    v = np.einsum("nij,nj->ni", A, x_at(k)) + b
     m = []
     for _ in range(30):
         m.append(np.einsum("ni,ni->n", cq, v))
@@ -203,6 +231,11 @@ def _peak(A, b, cq, dq, T: np.ndarray, samples: int) -> tuple[np.ndarray, ...]:
     return np.maximum(best, q.max(axis=1)), t_peak, inner
 
 
+#: the largest ‖V‖‖V⁻¹‖ (Frobenius) at which a point's pitch rate on the hold's instants is
+#: taken from its eigen-decomposition (rounding below about 1e-11 relative), else stepped
+MODAL_CONDITION = 1e5
+
+
 def pulse_response(
     A: np.ndarray,
     b: np.ndarray,
@@ -212,19 +245,34 @@ def pulse_response(
     pulse: np.ndarray,
     after: np.ndarray,
     samples: int = SAMPLES,
+    eig: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
     """q_ss, q_peak, θ at release and θ at ``after`` s after release of a unit pulse of
-    length ``pulse`` (per point, (N,)); A (N,n,n), b, c_θ, c_q (N,n), d_q (N,)."""
+    length ``pulse`` (per point, (N,)); A (N,n,n), b, c_θ, c_q (N,n), d_q (N,).
+
+    The states at release and after it by matrix exponentials (θ's difference, the dropback,
+    cancels: it needs them to rounding); with ``eig`` (A's λ, V, V⁻¹) the pitch rate on
+    the hold's instants, where q peaks, from the eigen-decomposition at the points whose
+    eigenbasis is well conditioned (:data:`MODAL_CONDITION`), by exact steps elsewhere."""
     A, b = np.asarray(A, float), np.asarray(b, float)
     pulse = np.broadcast_to(np.asarray(pulse, float), (A.shape[0],))
     after = np.broadcast_to(np.asarray(after, float), (A.shape[0],))
     _, xT = _flow(A, b, pulse)
     E_after, _ = _flow(A, b, after)
     x_end = np.einsum("nij,nj->ni", E_after, xT)
-    q_ss = np.einsum("ni,ni->n", c_q, xT) + d_q
+    q_peak = np.empty(A.shape[0])
+    good = np.zeros(A.shape[0], bool)
+    if eig is not None:
+        cond = np.linalg.norm(eig[1], axis=(1, 2)) * np.linalg.norm(eig[2], axis=(1, 2))
+        good = np.isfinite(cond) & (cond <= MODAL_CONDITION)
+    for rows, e in ((np.flatnonzero(good), True), (np.flatnonzero(~good), False)):
+        if rows.size:
+            part = tuple(x[rows] for x in eig) if e else None  # type: ignore[union-attr]
+            args = (A[rows], b[rows], c_q[rows], d_q[rows], pulse[rows], samples, part)
+            q_peak[rows] = _peak(*args)[0]
     return {
-        "q_ss": q_ss,
-        "q_peak": _peak(A, b, c_q, d_q, pulse, samples)[0],
+        "q_ss": np.einsum("ni,ni->n", c_q, xT) + d_q,
+        "q_peak": q_peak,
         "theta_release": np.einsum("ni,ni->n", c_theta, xT),
         "theta_end": np.einsum("ni,ni->n", c_theta, x_end),
     }
@@ -235,15 +283,19 @@ def compute(stack: Stack, options: Mapping[str, Any]) -> dict[str, np.ndarray]:
     and ``after`` (s; default 5/σ each, see the module's docstring), ``omega_low``."""
     if not _judged(stack):
         return {}
-    A, b, c_theta, c_q, d_q, auto, _, _ = _pitch(stack, options)
+    A, b, c_theta, c_q, d_q, auto, _, slowest = _pitch(stack, options)
     pulse = np.asarray(options.get("pulse", auto), dtype=float)
     after = np.asarray(options.get("after", auto), dtype=float)
     pulse = np.broadcast_to(pulse, auto.shape)
     after = np.broadcast_to(after, auto.shape)
+    lam, V, W = slowest[:3]
     parts = [
-        pulse_response(A[at], b[at], c_theta[at], c_q[at], d_q[at], pulse[at], after[at])
+        pulse_response(
+            A[at], b[at], c_theta[at], c_q[at], d_q[at], pulse[at], after[at],
+            eig=(lam[at], V[at], W[at]),
+        )
         for at in chunks(stack.size)
-    ]
+    ]  # fmt: skip
     r = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = (r["theta_release"] - r["theta_end"]) / r["q_ss"]
