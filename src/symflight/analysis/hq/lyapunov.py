@@ -93,12 +93,25 @@ def _lift(M: np.ndarray, ndim: int) -> np.ndarray:
 
 def _cross(modal: Modal, F: np.ndarray, R: np.ndarray) -> np.ndarray:
     """Y of A Y + Y Fᵀ = R ((N, …, n, n_f), real), in modal form: (λ_i I + F) (V⁻¹Y)_iᵀ =
-    (V⁻¹R)_iᵀ per mode i."""
+    (V⁻¹R)_iᵀ per mode i, block by block of F (a filter's one or two states: no
+    (N, n, n_f, n_f) system)."""
     rhs = _lift(modal.Vinv, R.ndim) @ R
-    nf = F.shape[-1]
-    M = modal.lam[..., None, None] * np.eye(nf) + F[:, None]  # (N, n, nf, nf)
-    M = M.reshape(M.shape[0], *(1,) * (rhs.ndim - 3), *M.shape[1:])
-    Y = np.linalg.solve(np.broadcast_to(M, (*rhs.shape, nf)), rhs[..., None])[..., 0]
+    Y = np.empty(rhs.shape, complex)
+    for g in _groups(F, np.zeros_like(F[:1])):
+        s = len(g)
+        M = modal.lam[..., None, None] * np.eye(s) + F[:, g][:, :, g][:, None]  # (N, n, s, s)
+        M = M.reshape(M.shape[0], *(1,) * (rhs.ndim - 3), *M.shape[1:])
+        part = rhs[..., g]
+        if s == 1:
+            Y[..., g] = part / M[..., 0]
+        elif s == 2:  # (Cramer's rule: the Dryden v and w filters)
+            a, b, c, d = M[..., 0, 0], M[..., 0, 1], M[..., 1, 0], M[..., 1, 1]
+            det = a * d - b * c
+            Y[..., g[0]] = (d * part[..., 0] - b * part[..., 1]) / det
+            Y[..., g[1]] = (a * part[..., 1] - c * part[..., 0]) / det
+        else:
+            M = np.broadcast_to(M, (*part.shape, s))
+            Y[..., g] = np.linalg.solve(M, part[..., None])[..., 0]
     return (_lift(modal.V, Y.ndim) @ Y).real
 
 
