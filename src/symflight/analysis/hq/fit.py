@@ -267,50 +267,57 @@ def _log_parts(re: np.ndarray, im: np.ndarray) -> np.ndarray:
 
 def _factor_terms(
     f: Factor, theta: np.ndarray, w: np.ndarray, order: int
-) -> tuple[np.ndarray, list[np.ndarray], list[list[np.ndarray]]]:
-    """log of one factor at s = jω (``w`` (1, W) the frequencies), (with ``order`` ≥ 1) its
-    gradient and (2) its Hessian in its own parameters: arrays broadcastable to (N, W)
-    (a gain's are (N, 1), an origin's (1, W); a delay's Hessian is empty: it is linear)."""
+) -> tuple[Any, Any, list[np.ndarray], list[list[np.ndarray]]]:
+    """One factor at s = jω (``w`` (1, W) the frequencies): (v, d) with log of the factor
+    = log v + d (v its value, d = −jτω of a delay, whose v is 1; else d = 0), (with
+    ``order`` ≥ 1) the gradient of its log and (2) the Hessian in its own parameters:
+    arrays broadcastable to (N, W) (a gain's are (N, 1), an origin's (1, W); a delay's
+    Hessian is empty: it is linear)."""
     p = [theta[:, i][:, None] for i in f.params]
     if f.kind == "gain":
         K = p[0] + 0j
-        return np.log(K), [1.0 / K], [[-1.0 / K**2]]
+        return K, 0.0, [1.0 / K], [[-1.0 / K**2]]
     if f.kind == "delay":
-        return -1j * p[0] * w, [-1j * w], []
+        return 1.0, -1j * p[0] * w, [-1j * w], []
     if f.kind == "origin":
-        return _log_parts(np.zeros_like(w), w), [], []
+        return 1j * w, 0.0, [], []
     if f.kind == "first":
-        value = _log_parts(p[0], w)
+        v = p[0] + 1j * w
         if order == 0:
-            return value, [], []
-        g = 1.0 / (p[0] + 1j * w)
-        return value, [g], [[-g * g]]
+            return v, 0.0, [], []
+        g = 1.0 / v
+        return v, 0.0, [g], [[-g * g]]
     zeta, wn = p
-    re, im = wn * wn - w * w, 2.0 * zeta * wn * w
-    value = _log_parts(re, im)
+    v = (wn * wn - w * w) + 2j * zeta * wn * w
     if order == 0:
-        return value, [], []
-    inv = (re - 1j * im) / (re * re + im * im)
+        return v, 0.0, [], []
+    inv = 1.0 / v
     gz, gw = 2j * wn * w * inv, (2j * zeta * w + 2.0 * wn) * inv
     if order == 1:
-        return value, [gz, gw], []
+        return v, 0.0, [gz, gw], []
     cross = 2j * w * inv - gz * gw
-    return value, [gz, gw], [[-gz * gz, cross], [cross, 2.0 * inv - gw * gw]]
+    return v, 0.0, [gz, gw], [[-gz * gz, cross], [cross, 2.0 * inv - gw * gw]]
+
+
+def _clog(v: Any) -> np.ndarray:
+    """The principal log of v (complex, broadcast)."""
+    v = np.asarray(v, complex)
+    return _log_parts(v.real, v.imag)
 
 
 def log_form(
     form: Form, theta: np.ndarray, omega: np.ndarray, channel: int, hessian: bool = False
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-    """log L(jω; θ) of one channel, its gradient (N, W, p) and, with ``hessian``, its
-    Hessian (N, W, p, p), exactly."""
+    """log L(jω; θ) of one channel (the sum of its factors' principal logs), its gradient
+    (N, W, p) and, with ``hessian``, its Hessian (N, W, p, p), exactly."""
     N, p = theta.shape
     w = np.asarray(omega, float)[None, :]
     value = np.zeros((N, w.size), complex)
     grad = np.zeros((N, w.size, p), complex)
     hess = np.zeros((N, w.size, p, p), complex) if hessian else None
     for f in form.channels[channel]:
-        v, g, h = _factor_terms(f, theta, w, 2 if hessian else 1)
-        value += f.power * v
+        v, d, g, h = _factor_terms(f, theta, w, 2 if hessian else 1)
+        value += f.power * (_clog(v) + d)
         for a, i in enumerate(f.params):
             grad[:, :, i] += f.power * g[a]
             for b, j in enumerate(f.params if (hess is not None and h) else ()):
@@ -325,11 +332,12 @@ def mismatch_weights(n: int) -> tuple[float, float]:
     return scale * _DB, scale * np.sqrt(PHASE_WEIGHT) * _DEG
 
 
-def _log_ratio(logG: np.ndarray, logL: np.ndarray) -> np.ndarray:
+def _log_ratio(logG: Any, logL: Any) -> np.ndarray:
     """e = log G − log L with its imaginary part unwrapped along ω (from its principal
-    value at the lowest frequency; the steps' wrapping does not depend on where the
-    values were wrapped, so only the first column is)."""
-    e = logG - logL
+    value at the lowest frequency).  Only e modulo 2πj matters: the steps' wrapping does
+    not depend on where the values were wrapped, so only the first column is, and the
+    residuals pass log(G/L) with L's delays apart (one log a channel, not one a factor)."""
+    e = np.asarray(logG - logL, complex)
     phase = e.imag
     step = np.diff(phase, axis=-1)
     step -= (2.0 * np.pi) * np.round(step * (0.5 / np.pi))
@@ -365,7 +373,7 @@ def _jt(J: np.ndarray, r: np.ndarray) -> np.ndarray:
 
 
 def _residuals(
-    form: Form, theta: np.ndarray, logG: Sequence[np.ndarray], omega: np.ndarray, order: int
+    form: Form, theta: np.ndarray, G: Sequence[np.ndarray], omega: np.ndarray, order: int
 ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
     """r (N, R); with ``order`` ≥ 1 (∂r/∂θ)ᵀ (N, p, R); with 2 also S = Σ_i r_i ∂²r_i
     (N, p, p), the second-order part of the Hessian of M/2 (= −Re Σ_ω a ∂²log L with
@@ -374,22 +382,23 @@ def _residuals(
     N, p = theta.shape
     W = omega.size
     w = np.asarray(omega, float)[None, :]
-    r = np.empty((N, 2 * W * len(logG)))
+    r = np.empty((N, 2 * W * len(G)))
     J = np.empty((N, p, r.shape[1])) if order >= 1 else None
     S = np.zeros((N, p, p)) if order >= 2 else None
-    for k, lg in enumerate(logG):
+    for k, Gk in enumerate(G):
         terms = [(f, _factor_terms(f, theta, w, order)) for f in form.channels[k]]
-        logL = np.zeros((N, W), complex)
-        for f, (v, _, _) in terms:
-            logL += f.power * v
-        e = _log_ratio(lg, logL)
+        ratio, delay = Gk, 0.0  # (G/L with L's delays apart: one log a channel)
+        for f, (v, d, _, _) in terms:
+            ratio = ratio / v if f.power == 1 else ratio * v
+            delay = delay + d
+        e = _log_ratio(_clog(ratio), delay)
         re, im = slice(2 * k * W, (2 * k + 1) * W), slice((2 * k + 1) * W, (2 * k + 2) * W)
         r[:, re], r[:, im] = cg * e.real, cp * e.imag
         if J is None:
             continue
         a = cg * cg * e.real - 1j * (cp * cp * e.imag)
         grads: dict[int, Any] = {}
-        for f, (_, g, h) in terms:
+        for f, (_, _, g, h) in terms:
             for m, i in enumerate(f.params):
                 grads[i] = grads.get(i, 0.0) + (g[m] if f.power == 1 else -g[m])
                 for n, j in enumerate(f.params if (S is not None and h) else ()):
@@ -446,14 +455,14 @@ def fit(
     N = theta0.shape[0]
     theta = np.array(theta0, float)
     status = np.where(np.isfinite(theta).all(axis=1), 1, 2)
-    logG = [np.log(g + 0j) for g in G]
-    bad = ~np.all([np.isfinite(lg).all(axis=1) for lg in logG], axis=0)
+    resp = [np.asarray(g, complex) for g in G]
+    bad = ~np.all([(np.isfinite(g) & (g != 0)).all(axis=1) for g in resp], axis=0)
     status[bad & (status == 1)] = 3
     lam = np.full(N, 1e-3)
     iterations = np.zeros(N, int)
     act = np.flatnonzero(status == 1)
     with np.errstate(all="ignore"):  # r, J and S at θ, carried from step to step
-        start = _residuals(form, theta[act], [g[act] for g in logG], omega, 2)
+        start = _residuals(form, theta[act], [g[act] for g in resp], omega, 2)
     here = [np.zeros((N, *b.shape[1:])) for b in start]
     for a, b in zip(here, start, strict=True):
         a[act] = b
@@ -462,7 +471,7 @@ def fit(
         if act.size == 0:
             break
         done, theta[act], lam[act], now = _lm_step(
-            form, theta[act], [g[act] for g in logG], omega, lam[act], xtol, [a[act] for a in here]
+            form, theta[act], [g[act] for g in resp], omega, lam[act], xtol, [a[act] for a in here]
         )
         for a, b in zip(here, now, strict=True):
             a[act] = b
@@ -476,10 +485,10 @@ def fit(
             status[act[gone]] = 5
     done = np.flatnonzero(status == 0)
     if done.size:
-        theta[done] = _polish(form, theta[done], [g[done] for g in logG], omega)
+        theta[done] = _polish(form, theta[done], [g[done] for g in resp], omega)
     status[(status == 0) & ~np.isfinite(theta).all(axis=1)] = 3
     with np.errstate(all="ignore"):
-        r, _, _ = _residuals(form, np.nan_to_num(theta, nan=1.0), logG, omega, 0)
+        r, _, _ = _residuals(form, np.nan_to_num(theta, nan=1.0), resp, omega, 0)
     mismatch = np.where(status == 0, np.sum(r * r, axis=1), np.nan)
     theta[status != 0] = np.nan
     return Fit(theta, mismatch, status, iterations)
@@ -488,7 +497,7 @@ def fit(
 def _lm_step(
     form: Form,
     theta: np.ndarray,
-    logG: Sequence[np.ndarray],
+    G: Sequence[np.ndarray],
     omega: np.ndarray,
     lam: np.ndarray,
     xtol: float,
@@ -514,7 +523,7 @@ def _lm_step(
     with np.errstate(all="ignore"):
         step = -np.linalg.solve(lhs, g[..., None])[..., 0]
         trial = theta + step
-        there = _residuals(form, trial, logG, omega, 2)
+        there = _residuals(form, trial, G, omega, 2)
         cost_t = np.sum(there[0] * there[0], axis=1)
     # (a cost within rounding of the last is accepted: it cannot tell θ apart below
     # about √ε relative; a predicted decrease below rounding is converged)
@@ -532,14 +541,14 @@ def _lm_step(
 
 
 def _polish(
-    form: Form, theta: np.ndarray, logG: Sequence[np.ndarray], omega: np.ndarray
+    form: Form, theta: np.ndarray, G: Sequence[np.ndarray], omega: np.ndarray
 ) -> np.ndarray:
     """Two Newton steps on ∇_θ M = 0 at converged points (the cost cannot tell θ apart
     below about √ε relative; the gradient can): θ to rounding, so that the implicit
     function theorem's derivatives are those of the computed values.  A step is taken
     only where the Hessian is positive definite and the step is below 1e-6 relative."""
     for _ in range(2):
-        r, J, S = _residuals(form, theta, logG, omega, 2)
+        r, J, S = _residuals(form, theta, G, omega, 2)
         assert J is not None and S is not None
         hess = _gram(J) + S
         g = _jt(J, r)
@@ -577,7 +586,7 @@ def fit_derivative(
     """dθ (N, p, k) and dM (N, k) of a converged fit along k directions dG (one (N, W, k)
     array per channel), by the implicit function theorem on ∇_θ M = 0 (exact Hessian)."""
     cg, cp = mismatch_weights(omega.size)
-    r, J, S = _residuals(form, theta, [np.log(g + 0j) for g in G], omega, 2)
+    r, J, S = _residuals(form, theta, [np.asarray(g, complex) for g in G], omega, 2)
     assert J is not None and S is not None
     drs = []
     for g, dg in zip(G, dG, strict=True):
