@@ -124,20 +124,38 @@ def _main(argv: list[str]) -> int:
         return 2
 
 
+#: the commands after which the process ends without the interpreter's teardown (they
+#: print, and write their charts through files they close): freeing the model's CasADi
+#: expressions and the modules takes 55-60 ms of a cold F-16 ``loops`` or ``linearize``
+#: (0.55 s), a tenth, and does nothing they need
+FAST_EXIT_COMMANDS = frozenset({"trim", "linearize", "check", "loops", "freq"})
+
+
+def _end(status: int) -> None:
+    """``os._exit(status)`` once stdout and stderr are flushed (a closed pipe: still ends)."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # pragma: no cover - e.g. piped into head
+            pass
+    os._exit(status)
+
+
 def console() -> None:
     """The ``symflight`` program (and ``python -m symflight``): :func:`main`, then the
     process ends with its exit status.
 
     After a study that returned (:data:`symflight.cli.study_cmd.ENDED`: its files closed,
     synced and renamed, its folder lock released, its worker processes and Dask client
-    gone) the process ends with ``os._exit`` once stdout and stderr are flushed: the
-    interpreter's teardown of the CasADi, numpy and pyarrow objects (about 0.1 s of a
-    10 000-point study's 0.5 s) does nothing a study needs.
+    gone) and after the commands of :data:`FAST_EXIT_COMMANDS` the process ends with
+    ``os._exit`` once stdout and stderr are flushed: the interpreter's teardown of the
+    CasADi, numpy and pyarrow objects (about 0.1 s of a 10 000-point study's 0.5 s, 55 ms of
+    a cold F-16 ``linearize``) does nothing they need.
     """
     status = main()
     study = sys.modules.get(f"{__name__}.study_cmd")
     if study is not None and getattr(study, "ENDED", False):
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(status)
+        _end(status)
+    if sys.argv[1:2] and sys.argv[1] in FAST_EXIT_COMMANDS:
+        _end(status)
     raise SystemExit(status)
