@@ -294,6 +294,30 @@ def test_entry_points_cold():
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr
 
 
+def test_commands_ending_without_teardown_leave_whole_output_and_files(tmp_path):
+    """``loops`` ends by ``os._exit`` (cli.FAST_EXIT_COMMANDS): its JSON on a pipe is
+    whole and its charts are complete PNG files (each ends with its IEND chunk)."""
+    from symflight.cli import FAST_EXIT_COMMANDS
+
+    assert {"trim", "linearize", "check", "loops", "freq"} <= FAST_EXIT_COMMANDS
+    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    deck = ["aircraft/a310_yd.yaml", "-c", "V=250", "-c", "H=4000"]
+    done = subprocess.run(
+        [sys.executable, "-m", "symflight", "loops", *deck, "--json", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout)
+    charts = [p for loop in record["loops"] for p in loop["plots"].values()]
+    assert charts
+    for chart in charts:
+        data = open(chart, "rb").read()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[-8:-4] == b"IEND", chart
+
+
 def test_verbose_solver_output_goes_to_stderr():
     """--verbose shows IPOPT's own output, on stderr: --json stays one parseable object."""
     done = subprocess.run(

@@ -65,7 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
 #: the one-point commands: Python's cyclic garbage collector is off while one runs (its
 #: start-up, importing numpy and CasADi and building the model, allocates much and frees
 #: little: the collections cost about 5 % of a cold ``linearize``); on again after
-QUICK_COMMANDS = frozenset({"trim", "linearize", "check"})
+QUICK_COMMANDS = frozenset({"trim", "linearize", "check", "loops", "freq"})
 
 
 def main(argv: Sequence[str] | None = None) -> int:
