@@ -1,10 +1,10 @@
 """MIL-STD-1797A bandwidth and phase delay: closed-form crossings, Levels, derivatives."""
 
-import dataclasses
 import math
 
 import numpy as np
 import pytest
+from hq_checks import central_differences
 
 import symflight as sf
 from symflight.analysis.hq import bandwidth as bw
@@ -132,15 +132,10 @@ def test_derivatives_equal_central_differences(f16):
     mats = (stack.A, stack.B, stack.C, stack.D)
     dirs = tuple(rng.standard_normal((*M.shape, 2)) * np.abs(M)[..., None] for M in mats)
     got = bw.derivative(stack, values, dirs, {})
-    h = 1e-6
+    fds = central_differences(bw.compute, stack, dirs, {})
     for k in range(2):
-        moved = [
-            bw.compute(dataclasses.replace(stack, **{n: M + s * h * D[..., k]
-                       for n, M, D in zip("ABCD", mats, dirs, strict=True)}), {})
-            for s in (1.0, -1.0)
-        ]  # fmt: skip
         for name, deriv in got.items():
-            fd = (moved[0][name] - moved[1][name]) / (2 * h)
+            fd = fds[name][..., k]
             scale = np.abs(values[name]) + 1e-3
             np.testing.assert_allclose(deriv[:, k] / scale, fd / scale, atol=1e-6, err_msg=name)
 
@@ -231,16 +226,11 @@ def test_derivatives_gain_and_phase_limited(zeta, limited):
     mats = (stack.A, stack.B, stack.C, stack.D)
     dirs = tuple(rng.standard_normal((*M.shape, 3)) * (M != 0)[..., None] for M in mats)
     got = bw.derivative(stack, values, dirs, {})
-    h = 1e-6
+    fds = central_differences(bw.compute, stack, dirs, {})
     for k in range(3):
-        moved = [
-            bw.compute(dataclasses.replace(stack, **{n: M + s * h * D[..., k]
-                       for n, M, D in zip("ABCD", mats, dirs, strict=True)}), {})
-            for s in (1.0, -1.0)
-        ]  # fmt: skip
         for name in ("omega_180", "omega_bw_gain", "omega_bw_phase", "omega_bw", "tau_p"):
             key = f"bandwidth.pitch.{name}"
-            fd = (moved[0][key] - moved[1][key]) / (2 * h)
+            fd = fds[key][..., k]
             assert got[key][0, k] == pytest.approx(fd[0], rel=1e-6, abs=1e-9), name
 
 

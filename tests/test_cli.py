@@ -295,11 +295,11 @@ def test_entry_points_cold():
 
 
 def test_commands_ending_without_teardown_leave_whole_output_and_files(tmp_path):
-    """``loops`` ends by ``os._exit`` (cli.FAST_EXIT_COMMANDS): its JSON on a pipe is
+    """``loops`` ends by ``os._exit`` (cli.QUICK_COMMANDS): its JSON on a pipe is
     whole and its charts are complete PNG files (each ends with its IEND chunk)."""
-    from symflight.cli import FAST_EXIT_COMMANDS
+    from symflight.cli import QUICK_COMMANDS
 
-    assert {"trim", "linearize", "check", "loops", "freq"} <= FAST_EXIT_COMMANDS
+    assert {"trim", "linearize", "check", "loops", "freq"} <= QUICK_COMMANDS
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
     deck = ["aircraft/a310_yd.yaml", "-c", "V=250", "-c", "H=4000"]
     done = subprocess.run(

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from hq_checks import central_differences
 from scipy import linalg
 from scipy.optimize import brentq
 
@@ -119,7 +120,6 @@ def test_time_history_and_figure_agree_with_the_values():
 
 @pytest.mark.parametrize("options", [{}, {"pulse": 2.0, "after": 1.5}])
 def test_derivatives_equal_central_differences(options):
-    import dataclasses
 
     model = sf.build_model(sf.load_deck("aircraft/f16_sas.yaml"))
     stack = stack_of([sf.linearize(sf.trim(model, V=V, H=0.0)) for V in (153.0096, 180.0)])
@@ -128,15 +128,10 @@ def test_derivatives_equal_central_differences(options):
     mats = (stack.A, stack.B, stack.C, stack.D)
     dirs = tuple(rng.standard_normal((*M.shape, 2)) * np.abs(M)[..., None] for M in mats)
     got = db.derivative(stack, values, dirs, options)
-    h = 1e-6
+    fds = central_differences(db.compute, stack, dirs, options)
     for k in range(2):
-        moved = [
-            db.compute(dataclasses.replace(stack, **{n: M + s * h * D[..., k]
-                       for n, M, D in zip("ABCD", mats, dirs, strict=True)}), options)
-            for s in (1.0, -1.0)
-        ]  # fmt: skip
         for name, deriv in got.items():
-            fd = (moved[0][name] - moved[1][name]) / (2 * h)
+            fd = fds[name][..., k]
             scale = np.abs(values[name]) + 1e-3
             np.testing.assert_allclose(deriv[:, k] / scale, fd / scale, atol=1e-6, err_msg=name)
     assert HQ_CRITERIA["dropback"].derivative is db.derivative

@@ -46,7 +46,7 @@ def test_responses_by_the_modes_equal_direct_solves(f16):
     for out in ("q", "nz", "beta"):
         i = f16.output_names.index(out)
         b, c, d = f16.B[:, :, j], f16.C[:, i, :], f16.D[:, i, j]
-        G = modes.response(f16.A, b, c, d, omega)
+        G = modes.response(b, c, d, omega)
         ref = _direct(f16.A, b, c, d, omega)
         np.testing.assert_allclose(G, ref, rtol=1e-11, atol=1e-14 * np.abs(ref).max())
 
@@ -58,13 +58,13 @@ def test_an_output_of_a_removed_state_and_a_defective_basis_are_solved():
     omega = np.array([0.5, 2.0])
     modes = Modes(A, ("u", "x"))
     np.testing.assert_allclose(
-        modes.response(A, b, c, d, omega), _direct(A, b, c, d, omega), rtol=1e-14
+        modes.response(b, c, d, omega), _direct(A, b, c, d, omega), rtol=1e-14
     )
     # a Jordan block (s + 1)^-2 with a perturbation of 1e-14: its eigenbasis is
     # ill-conditioned, the residues cancel; the points are solved
     J = np.array([[[-1.0, 1.0], [1e-14, -1.0]], [[-1.0, 1.0], [0.0, -2.0]]])
     b, c, d = np.array([[0.0, 1.0]] * 2), np.array([[1.0, 0.0]] * 2), np.zeros(2)
-    G = Modes(J, ("a", "b")).response(J, b, c, d, omega)
+    G = Modes(J, ("a", "b")).response(b, c, d, omega)
     np.testing.assert_allclose(G, _direct(J, b, c, d, omega), rtol=1e-13)
 
 

@@ -62,9 +62,13 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-#: the one-point commands: Python's cyclic garbage collector is off while one runs (its
+#: the one-point commands.  Python's cyclic garbage collector is off while one runs (its
 #: start-up, importing numpy and CasADi and building the model, allocates much and frees
-#: little: the collections cost about 5 % of a cold ``linearize``); on again after
+#: little: the collections cost about 5 % of a cold ``linearize``); on again after.  And
+#: the process ends after one without the interpreter's teardown (:func:`console`: they
+#: print, and write their charts through files they close; freeing the model's CasADi
+#: expressions and the modules takes 55-60 ms of a cold F-16 ``loops`` or ``linearize``,
+#: a tenth, and does nothing they need)
 QUICK_COMMANDS = frozenset({"trim", "linearize", "check", "loops", "freq"})
 
 
@@ -124,13 +128,6 @@ def _main(argv: list[str]) -> int:
         return 2
 
 
-#: the commands after which the process ends without the interpreter's teardown (they
-#: print, and write their charts through files they close): freeing the model's CasADi
-#: expressions and the modules takes 55-60 ms of a cold F-16 ``loops`` or ``linearize``
-#: (0.55 s), a tenth, and does nothing they need
-FAST_EXIT_COMMANDS = frozenset({"trim", "linearize", "check", "loops", "freq"})
-
-
 def _end(status: int) -> None:
     """``os._exit(status)`` once stdout and stderr are flushed (a closed pipe: still ends)."""
     for stream in (sys.stdout, sys.stderr):
@@ -147,15 +144,14 @@ def console() -> None:
 
     After a study that returned (:data:`symflight.cli.study_cmd.ENDED`: its files closed,
     synced and renamed, its folder lock released, its worker processes and Dask client
-    gone) and after the commands of :data:`FAST_EXIT_COMMANDS` the process ends with
+    gone) and after the commands of :data:`QUICK_COMMANDS` the process ends with
     ``os._exit`` once stdout and stderr are flushed: the interpreter's teardown of the
     CasADi, numpy and pyarrow objects (about 0.1 s of a 10 000-point study's 0.5 s, 55 ms of
     a cold F-16 ``linearize``) does nothing they need.
     """
     status = main()
     study = sys.modules.get(f"{__name__}.study_cmd")
-    if study is not None and getattr(study, "ENDED", False):
-        _end(status)
-    if sys.argv[1:2] and sys.argv[1] in FAST_EXIT_COMMANDS:
+    ended = study is not None and getattr(study, "ENDED", False)
+    if ended or (sys.argv[1:2] and sys.argv[1] in QUICK_COMMANDS):
         _end(status)
     raise SystemExit(status)

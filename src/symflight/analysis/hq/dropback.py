@@ -205,9 +205,10 @@ def _peak(A, b, cq, dq, T: np.ndarray, samples: int, eig: tuple | None = None) -
     q(t_k + s) = q_k + Σ sʲ/j! cq Aʲ⁻¹ (A x_k + b) (30 terms; |s| ≤ the step)."""
     N, n = b.shape
     h = np.where(np.isfinite(T), T, 1.0) / samples
-    q, x_at = (_stepped if eig is None else _modal)(
-        *((A,) if eig is None else (eig,)), b, cq, dq, h, samples
-    )
+    if eig is None:
+        q, x_at = _stepped(A, b, cq, dq, h, samples)
+    else:
+        q, x_at = _modal(eig, b, cq, dq, h, samples)
     k = np.argmax(q, axis=1)
     inner = (k > 0) & (k < samples)
     v = np.einsum("nij,nj->ni", A, x_at(k)) + b

@@ -256,15 +256,6 @@ def siso_response_derivative(
 
 
 # ------------------------------------------------------------------ the form's side
-def _log_parts(re: np.ndarray, im: np.ndarray) -> np.ndarray:
-    """The principal log of re + j im (real arrays, broadcast): ½ ln(re² + im²) and
-    arctan2(im, re) (branch (−π, π]), without forming the complex number."""
-    out = np.empty(np.broadcast_shapes(np.shape(re), np.shape(im)), complex)
-    out.real = 0.5 * np.log(re * re + im * im)
-    out.imag = np.arctan2(im, re)
-    return out
-
-
 def _factor_terms(
     f: Factor, theta: np.ndarray, w: np.ndarray, order: int
 ) -> tuple[Any, Any, list[np.ndarray], list[list[np.ndarray]]]:
@@ -300,9 +291,13 @@ def _factor_terms(
 
 
 def _clog(v: Any) -> np.ndarray:
-    """The principal log of v (complex, broadcast)."""
+    """The principal log of v (complex, broadcast): ½ ln|v|² and arctan2 (branch (−π, π]),
+    as ``np.log`` to rounding in a fraction of its time."""
     v = np.asarray(v, complex)
-    return _log_parts(v.real, v.imag)
+    out = np.empty(v.shape, complex)
+    out.real = 0.5 * np.log(v.real * v.real + v.imag * v.imag)
+    out.imag = np.arctan2(v.imag, v.real)
+    return out
 
 
 def log_form(

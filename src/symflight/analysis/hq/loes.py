@@ -283,7 +283,7 @@ def _responses(
     for output in _channels(stack, axis, o):
         A, b, c, d, sign, i, j = stack_siso(stack, "yaw" if axis == "dutch_roll" else axis, output)
         if modes is not None:
-            out.append((modes.response(A, b, c, d, omega), None, None, sign, i, j))
+            out.append((modes.response(b, c, d, omega), None, None, sign, i, j))
             continue
         G, x, y = siso_response(A, b, c, d, omega)
         out.append((G, x, y, sign, i, j))

@@ -56,10 +56,11 @@ def core_states(A: np.ndarray) -> np.ndarray:
     and again, every state whose column of ``A`` (N, n, n) among the remaining states is
     zero at every point."""
     used = np.any(A != 0.0, axis=0)  # used[i, j]: state j acts on state i somewhere
+    itself = np.diag(used).copy()
     np.fill_diagonal(used, False)
     keep = np.ones(A.shape[-1], bool)
     while True:
-        acts = np.any(used[np.ix_(keep, keep)], axis=0) | np.diag(np.any(A != 0.0, axis=0))[keep]
+        acts = np.any(used[np.ix_(keep, keep)], axis=0) | itself[keep]
         if acts.all():
             return np.flatnonzero(keep)
         keep[np.flatnonzero(keep)[~acts]] = False
@@ -90,24 +91,24 @@ class Modes:
         self.P = P / np.maximum(P.sum(axis=1, keepdims=True), 1e-300)
         self.names = tuple(state_names[k] for k in self.keep)
         self.all_names, self.A = tuple(state_names), A
+        self.outside = np.ones(A.shape[-1], bool)  # (the states left out of the core)
+        self.outside[self.keep] = False
         self.rows = np.arange(self.lam.shape[0])
         scale = 1e-9 * np.abs(self.lam) + 1e-12
         self.osc, self.real = self.lam.imag > scale, np.abs(self.lam.imag) <= scale
 
     def response(
-        self, A: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray, omega: np.ndarray
+        self, b: np.ndarray, c: np.ndarray, d: np.ndarray, omega: np.ndarray
     ) -> np.ndarray:
-        """G(jω) = c (jωI − A)⁻¹ b + d (N, W) of the state matrices the modes are of, as
+        """G(jω) = c (jωI − A)⁻¹ b + d (N, W) of the state matrices A the modes are of, as
         Σ_k (c v_k)(w_k b)/(jω − λ_k) + d; where that sum cancels by more than
         :data:`CANCELLATION` (an ill-conditioned eigenbasis) or ``c`` reads a state
         outside the core, by :func:`~symflight.analysis.hq.fit.siso_response`'s solves on
         the structurally minimal states."""
-        s = 1j * np.asarray(omega, float)
+        A, s = self.A, 1j * np.asarray(omega, float)
         N = A.shape[0]
-        outside = np.ones(A.shape[-1], bool)
-        outside[self.keep] = False
         G = np.full((N, s.size), np.nan, complex)
-        slow = np.any(c[:, outside] != 0.0, axis=1)
+        slow = np.any(c[:, self.outside] != 0.0, axis=1)
         fast = np.flatnonzero(~slow)
         if fast.size and self.keep.size:
             cv = np.einsum("ni,nik->nk", c[fast][:, self.keep], self.V[fast])
@@ -174,7 +175,7 @@ class Modes:
         lam = self.lam[self.rows, index]
         v = np.zeros((N, n), complex)
         v[:, self.keep] = self.V[self.rows, :, index]
-        out = np.setdiff1d(np.arange(n), self.keep)
+        out = np.flatnonzero(self.outside)
         if out.size:
             Arr = A[:, out][:, :, out]
             rhs = np.einsum("nij,nj->ni", A[:, out][:, :, self.keep], v[:, self.keep])

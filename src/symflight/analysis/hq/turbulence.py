@@ -239,24 +239,6 @@ def _lyapunov(A: np.ndarray, Q: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, 
     return P, T, Z, d
 
 
-#: points solved together (the modal solve's (N, n, n) complex products stay in cache)
-CHUNK = 1024
-
-
-def _modal_covariance(A, E, F, W, eig: tuple) -> tuple[np.ndarray, Modal]:
-    """:func:`~symflight.analysis.hq.lyapunov.modal_covariance` :data:`CHUNK` points at a
-    time (the same numbers; a 10 000-point stack in 0.4 of the time at once)."""
-    parts = [
-        modal_covariance(A[at], E[at], F[at], W[at], tuple(x[at] for x in eig))
-        for at in (slice(k, k + CHUNK) for k in range(0, max(A.shape[0], 1), CHUNK))
-    ]
-    if len(parts) == 1:
-        return parts[0]
-    fields = ("lam", "V", "Vinv", "ok", "P_ff")
-    modal = Modal(**{k: np.concatenate([getattr(m, k) for _, m in parts]) for k in fields})
-    return np.concatenate([P for P, _ in parts]), modal
-
-
 def covariance(stack: Stack, options: Mapping[str, Any]) -> dict[str, Any]:
     """The augmented systems and their covariances: ``{"A", "G", "c", "P"}`` (N, …) with
     the Schur forms ``"T", "Z"`` ({point: (n, n)} of the points solved by Bartels–Stewart)
@@ -278,7 +260,7 @@ def covariance(stack: Stack, options: Mapping[str, Any]) -> dict[str, Any]:
     G = np.concatenate([np.zeros((N, n, f.B.shape[2])), f.B], axis=1)
     c = np.concatenate([R[:, :, kept], Rg @ f.C], axis=2)
     W = f.B @ f.B.transpose(0, 2, 1)
-    P, modal = _modal_covariance(A, Az[:, :n, n:], f.A, W, decomposition(stack.A, kept))
+    P, modal = modal_covariance(A, Az[:, :n, n:], f.A, W, decomposition(stack.A, kept))
     max_real = modal.lam.real.max(axis=1) if n else np.full(N, -np.inf)
     stable = max_real < 0
     T: dict[int, np.ndarray] = {}  # (the Schur forms of the points solved by them only)
